@@ -1,0 +1,162 @@
+//! A uniform hash grid over the workspace. Each obstacle is registered in every cell
+//! its clearance-inflated bounding box touches, so any shape that comes within the
+//! clearance of an obstacle passes through a cell holding that obstacle.
+
+use super::Obstacle;
+use crate::geometry::Point;
+
+/// Most cells the index may use.
+const MAX_CELLS: usize = 1 << 18;
+
+/// Compressed (CSR) cell -> obstacle lists.
+#[derive(Clone, Debug)]
+pub struct SpatialHash {
+    size: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl SpatialHash {
+    /// Build the index for obstacles inflated by `clearance`.
+    pub fn build(width: f64, height: f64, clearance: f64, obstacles: &[Obstacle]) -> Self {
+        let n = obstacles.len().max(1) as f64;
+        let mut size = (width * height / n)
+            .sqrt()
+            .max(clearance)
+            .max(width.max(height) / 512.0);
+        while ((width / size).ceil() * (height / size).ceil()) as usize > MAX_CELLS {
+            size *= 1.5;
+        }
+        let nx = ((width / size).ceil() as usize).max(1);
+        let ny = ((height / size).ceil() as usize).max(1);
+        let mut me = Self {
+            size,
+            nx,
+            ny,
+            start: vec![0; nx * ny + 1],
+            items: Vec::new(),
+        };
+        let ranges: Vec<_> = obstacles
+            .iter()
+            .map(|o| {
+                let (lo, hi) = o.bbox();
+                me.cell_range(
+                    Point::new(lo.x - clearance, lo.y - clearance),
+                    Point::new(hi.x + clearance, hi.y + clearance),
+                )
+            })
+            .collect();
+        let mut counts = vec![0u32; nx * ny];
+        for &(i0, i1, j0, j1) in &ranges {
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    counts[j * nx + i] += 1;
+                }
+            }
+        }
+        let mut acc = 0u32;
+        for (k, c) in counts.iter().enumerate() {
+            me.start[k] = acc;
+            acc += c;
+        }
+        me.start[nx * ny] = acc;
+        me.items = vec![0; acc as usize];
+        let mut fill = me.start.clone();
+        for (o, &(i0, i1, j0, j1)) in ranges.iter().enumerate() {
+            for j in j0..=j1 {
+                for i in i0..=i1 {
+                    let k = j * nx + i;
+                    me.items[fill[k] as usize] = o as u32;
+                    fill[k] += 1;
+                }
+            }
+        }
+        me
+    }
+
+    /// Side of a cell (mm).
+    pub fn cell_size(&self) -> f64 {
+        self.size
+    }
+
+    fn col(&self, x: f64) -> usize {
+        let c = (x / self.size).floor();
+        if c.is_nan() || c < 0.0 {
+            0
+        } else {
+            (c as usize).min(self.nx - 1)
+        }
+    }
+
+    fn row(&self, y: f64) -> usize {
+        let r = (y / self.size).floor();
+        if r.is_nan() || r < 0.0 {
+            0
+        } else {
+            (r as usize).min(self.ny - 1)
+        }
+    }
+
+    /// Inclusive cell range `(i0, i1, j0, j1)` of a box, clamped to the grid.
+    fn cell_range(&self, lo: Point, hi: Point) -> (usize, usize, usize, usize) {
+        (
+            self.col(lo.x),
+            self.col(hi.x),
+            self.row(lo.y),
+            self.row(hi.y),
+        )
+    }
+
+    /// The cell holding `p` (clamped to the grid).
+    pub fn cell_of(&self, p: Point) -> usize {
+        self.row(p.y) * self.nx + self.col(p.x)
+    }
+
+    /// Obstacles registered in cell `k`.
+    pub fn cell_items(&self, k: usize) -> &[u32] {
+        &self.items[self.start[k] as usize..self.start[k + 1] as usize]
+    }
+
+    /// Call `f` with each cell's obstacles for the cells touching the box; stop
+    /// when `f` returns false. An obstacle may be seen more than once.
+    pub fn for_cells_in_box(&self, lo: Point, hi: Point, mut f: impl FnMut(&[u32]) -> bool) {
+        let (i0, i1, j0, j1) = self.cell_range(lo, hi);
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                if !f(self.cell_items(j * self.nx + i)) {
+                    return;
+                }
+            }
+        }
+    }
+
+    /// Call `f` with each cell's obstacles for every cell the segment passes through
+    /// (with a tiny margin); stop when `f` returns false.
+    pub fn for_cells_on_segment(&self, a: Point, b: Point, mut f: impl FnMut(&[u32]) -> bool) {
+        let eps = 1e-9 * self.size;
+        let (xa, xb) = if a.x <= b.x { (a, b) } else { (b, a) };
+        let i0 = self.col(xa.x - eps);
+        let i1 = self.col(xb.x + eps);
+        let dx = xb.x - xa.x;
+        for i in i0..=i1 {
+            let (y0, y1) = if dx <= eps {
+                (a.y.min(b.y), a.y.max(b.y))
+            } else {
+                let cx0 = (i as f64 * self.size).max(xa.x);
+                let cx1 = ((i + 1) as f64 * self.size).min(xb.x);
+                let t0 = ((cx0 - xa.x) / dx).clamp(0.0, 1.0);
+                let t1 = ((cx1 - xa.x) / dx).clamp(0.0, 1.0);
+                let ya = xa.y + (xb.y - xa.y) * t0;
+                let yb = xa.y + (xb.y - xa.y) * t1;
+                (ya.min(yb), ya.max(yb))
+            };
+            for j in self.row(y0 - eps)..=self.row(y1 + eps) {
+                if !f(self.cell_items(j * self.nx + i)) {
+                    return;
+                }
+            }
+        }
+    }
+}

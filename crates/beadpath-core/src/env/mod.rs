@@ -1,0 +1,378 @@
+//! The environment: workspace, obstacles inflated by the clearance, a spatial index,
+//! and the exact clearance queries every planner asks. Collision checking lives here
+//! and nowhere else.
+
+mod index;
+
+use crate::error::{Error, Result};
+use crate::geometry::{Arc, Point, Polygon, Segment};
+use index::SpatialHash;
+
+/// Slack (mm) when comparing a distance with the clearance, so that a path that
+/// runs exactly at the clearance (a tangent path) counts as clear.
+pub const CLEARANCE_EPS: f64 = 1e-9;
+
+/// An obstacle. Obstacles never move within one plan.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Obstacle {
+    /// A disc; radius 0 is the paper's point obstacle.
+    Circle {
+        /// Centre (mm).
+        center: Point,
+        /// Radius (mm), `>= 0`.
+        radius: f64,
+    },
+    /// A simple polygon (its interior is blocked).
+    Polygon(Polygon),
+}
+
+impl Obstacle {
+    /// Distance from `p` to the obstacle's region (0 inside).
+    #[must_use]
+    pub fn dist_point(&self, p: Point) -> f64 {
+        match self {
+            Self::Circle { center, radius } => (p.dist(*center) - radius).max(0.0),
+            Self::Polygon(poly) => poly.dist_point(p),
+        }
+    }
+
+    /// Distance from a segment to the obstacle's region (0 when they meet).
+    #[must_use]
+    pub fn dist_segment(&self, s: &Segment) -> f64 {
+        match self {
+            Self::Circle { center, radius } => (s.dist_point(*center) - radius).max(0.0),
+            Self::Polygon(poly) => poly.dist_segment(s),
+        }
+    }
+
+    /// Distance from an arc to the obstacle's region (0 when they meet).
+    #[must_use]
+    pub fn dist_arc(&self, a: &Arc) -> f64 {
+        match self {
+            Self::Circle { center, radius } => (a.dist_point(*center) - radius).max(0.0),
+            Self::Polygon(poly) => poly.dist_arc(a),
+        }
+    }
+
+    /// Bounding box of the obstacle region.
+    #[must_use]
+    pub fn bbox(&self) -> (Point, Point) {
+        match self {
+            Self::Circle { center, radius } => (
+                Point::new(center.x - radius, center.y - radius),
+                Point::new(center.x + radius, center.y + radius),
+            ),
+            Self::Polygon(poly) => poly.bbox(),
+        }
+    }
+
+    fn validate(&self, i: usize) -> Result<()> {
+        match self {
+            Self::Circle { center, radius } => {
+                if !center.is_finite() {
+                    return Err(Error::invalid(
+                        format!("obstacles.circles[{i}]"),
+                        format!("({}, {})", center.x, center.y),
+                        "centre must be finite",
+                    ));
+                }
+                if !(radius.is_finite() && *radius >= 0.0) {
+                    return Err(Error::invalid(
+                        format!("obstacles.circles[{i}].radius"),
+                        radius,
+                        "radius must be finite and >= 0",
+                    ));
+                }
+            }
+            Self::Polygon(poly) => {
+                let field = format!("obstacles.polygons[{i}]");
+                if poly.vertices.len() < 3 {
+                    return Err(Error::invalid(
+                        field,
+                        poly.vertices.len(),
+                        "a polygon needs at least 3 vertices",
+                    ));
+                }
+                if let Some(v) = poly.vertices.iter().find(|v| !v.is_finite()) {
+                    return Err(Error::invalid(
+                        field,
+                        format!("({}, {})", v.x, v.y),
+                        "vertices must be finite",
+                    ));
+                }
+                if !poly.is_simple() {
+                    return Err(Error::invalid(
+                        field,
+                        format!("{} vertices", poly.vertices.len()),
+                        "polygon is not simple (edges cross or area is 0)",
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The immutable planning environment.
+#[derive(Clone, Debug)]
+pub struct Environment {
+    width: f64,
+    height: f64,
+    clearance: f64,
+    obstacles: Vec<Obstacle>,
+    index: SpatialHash,
+}
+
+/// Index of the obstacle nearest to a point and the distance to its region.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Nearest {
+    /// Index of the obstacle in the order given.
+    pub index: usize,
+    /// Distance from the point to the obstacle region (mm).
+    pub distance: f64,
+}
+
+impl Environment {
+    /// Build an environment: workspace `[0, width] x [0, height]`, the least allowed
+    /// distance `clearance` from the toolpath to any obstacle, and the obstacles.
+    ///
+    /// ```
+    /// use beadpath_core::env::{Environment, Obstacle};
+    /// use beadpath_core::geometry::Point;
+    /// let env = Environment::new(100.0, 100.0, 5.0, vec![
+    ///     Obstacle::Circle { center: Point::new(50.0, 50.0), radius: 10.0 },
+    /// ]).unwrap();
+    /// assert!(!env.point_clear(Point::new(50.0, 64.0)));
+    /// assert!(env.point_clear(Point::new(50.0, 65.0)));
+    /// assert!(env.segment_clear(Point::new(0.0, 80.0), Point::new(100.0, 80.0)));
+    /// assert!(!env.segment_clear(Point::new(0.0, 50.0), Point::new(100.0, 50.0)));
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming the field for a non-finite or non-positive
+    /// workspace, a negative clearance, or a malformed obstacle.
+    pub fn new(width: f64, height: f64, clearance: f64, obstacles: Vec<Obstacle>) -> Result<Self> {
+        if !(width.is_finite() && width > 0.0) {
+            return Err(Error::invalid(
+                "workspace.width",
+                width,
+                "must be finite and > 0",
+            ));
+        }
+        if !(height.is_finite() && height > 0.0) {
+            return Err(Error::invalid(
+                "workspace.height",
+                height,
+                "must be finite and > 0",
+            ));
+        }
+        if !(clearance.is_finite() && clearance >= 0.0) {
+            return Err(Error::invalid(
+                "clearance",
+                clearance,
+                "must be finite and >= 0",
+            ));
+        }
+        for (i, o) in obstacles.iter().enumerate() {
+            o.validate(i)?;
+        }
+        let index = SpatialHash::build(width, height, clearance, &obstacles);
+        Ok(Self {
+            width,
+            height,
+            clearance,
+            obstacles,
+            index,
+        })
+    }
+
+    /// Workspace width (mm).
+    #[must_use]
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+
+    /// Workspace height (mm).
+    #[must_use]
+    pub fn height(&self) -> f64 {
+        self.height
+    }
+
+    /// The clearance (mm).
+    #[must_use]
+    pub fn clearance(&self) -> f64 {
+        self.clearance
+    }
+
+    /// The obstacles, in the order given.
+    #[must_use]
+    pub fn obstacles(&self) -> &[Obstacle] {
+        &self.obstacles
+    }
+
+    /// True when `p` lies in the closed workspace rectangle.
+    #[must_use]
+    pub fn in_workspace(&self, p: Point) -> bool {
+        p.x >= 0.0 && p.y >= 0.0 && p.x <= self.width && p.y <= self.height
+    }
+
+    fn far_enough(&self, d: f64) -> bool {
+        d >= self.clearance - CLEARANCE_EPS
+    }
+
+    /// True when `p` is inside the workspace and at least the clearance from every obstacle.
+    #[must_use]
+    pub fn point_clear(&self, p: Point) -> bool {
+        if !self.in_workspace(p) {
+            return false;
+        }
+        self.index
+            .cell_items(self.index.cell_of(p))
+            .iter()
+            .all(|&i| self.far_enough(self.obstacles[i as usize].dist_point(p)))
+    }
+
+    /// True when every point of the segment `a`-`b` is clear (exact).
+    #[must_use]
+    pub fn segment_clear(&self, a: Point, b: Point) -> bool {
+        if !(self.in_workspace(a) && self.in_workspace(b)) {
+            return false;
+        }
+        let s = Segment::new(a, b);
+        let mut ok = true;
+        self.index.for_cells_on_segment(a, b, |items| {
+            for &i in items {
+                if !self.far_enough(self.obstacles[i as usize].dist_segment(&s)) {
+                    ok = false;
+                    return false;
+                }
+            }
+            true
+        });
+        ok
+    }
+
+    /// True when every point of the arc is clear (exact).
+    #[must_use]
+    pub fn arc_clear(&self, arc: &Arc) -> bool {
+        let (lo, hi) = arc_bbox(arc);
+        if !(self.in_workspace(lo) && self.in_workspace(hi)) {
+            return false;
+        }
+        let mut ok = true;
+        self.index.for_cells_in_box(lo, hi, |items| {
+            for &i in items {
+                if !self.far_enough(self.obstacles[i as usize].dist_arc(arc)) {
+                    ok = false;
+                    return false;
+                }
+            }
+            true
+        });
+        ok
+    }
+
+    /// The obstacle nearest to `p` and its distance, or `None` without obstacles.
+    #[must_use]
+    pub fn nearest_obstacle(&self, p: Point) -> Option<Nearest> {
+        self.nearest_by(p, p, |o| o.dist_point(p))
+    }
+
+    /// Distance from `p` to the nearest obstacle region (infinite without obstacles).
+    #[must_use]
+    pub fn point_distance(&self, p: Point) -> f64 {
+        self.nearest_obstacle(p)
+            .map_or(f64::INFINITY, |n| n.distance)
+    }
+
+    /// Distance from the segment to the nearest obstacle region.
+    #[must_use]
+    pub fn segment_distance(&self, a: Point, b: Point) -> f64 {
+        let s = Segment::new(a, b);
+        let lo = Point::new(a.x.min(b.x), a.y.min(b.y));
+        let hi = Point::new(a.x.max(b.x), a.y.max(b.y));
+        self.nearest_by(lo, hi, |o| o.dist_segment(&s))
+            .map_or(f64::INFINITY, |n| n.distance)
+    }
+
+    /// Distance from the arc to the nearest obstacle region.
+    #[must_use]
+    pub fn arc_distance(&self, arc: &Arc) -> f64 {
+        let (lo, hi) = arc_bbox(arc);
+        self.nearest_by(lo, hi, |o| o.dist_arc(arc))
+            .map_or(f64::INFINITY, |n| n.distance)
+    }
+
+    /// Nearest obstacle to a shape with bounding box `lo..hi`, searching the index in
+    /// growing boxes; `dist` is the exact distance from the shape to one obstacle.
+    fn nearest_by(&self, lo: Point, hi: Point, dist: impl Fn(&Obstacle) -> f64) -> Option<Nearest> {
+        if self.obstacles.is_empty() {
+            return None;
+        }
+        let mut r = self.index.cell_size();
+        let span = self.width.max(self.height);
+        loop {
+            if r > 2.0 * span + (hi.x - lo.x).max(hi.y - lo.y) {
+                break;
+            }
+            let mut best: Option<Nearest> = None;
+            self.index.for_cells_in_box(
+                Point::new(lo.x - r, lo.y - r),
+                Point::new(hi.x + r, hi.y + r),
+                |items| {
+                    for &i in items {
+                        let d = dist(&self.obstacles[i as usize]);
+                        if best.is_none_or(|b| {
+                            d < b.distance || (d == b.distance && (i as usize) < b.index)
+                        }) {
+                            best = Some(Nearest {
+                                index: i as usize,
+                                distance: d,
+                            });
+                        }
+                    }
+                    true
+                },
+            );
+            // Obstacles outside the workspace are clamped into border cells, so only a
+            // hit within `r` is proven to be the nearest.
+            if let Some(b) = best {
+                if b.distance <= r {
+                    return Some(b);
+                }
+            }
+            r *= 4.0;
+        }
+        self.obstacles
+            .iter()
+            .enumerate()
+            .map(|(i, o)| Nearest {
+                index: i,
+                distance: dist(o),
+            })
+            .min_by(|a, b| {
+                a.distance
+                    .total_cmp(&b.distance)
+                    .then(a.index.cmp(&b.index))
+            })
+    }
+}
+
+/// Bounding box of an arc: its end points and every axis extreme it sweeps over.
+#[must_use]
+pub fn arc_bbox(arc: &Arc) -> (Point, Point) {
+    let mut pts = vec![arc.start(), arc.end()];
+    for k in 0..4 {
+        let th = f64::from(k) * std::f64::consts::FRAC_PI_2;
+        if arc.contains_angle(th) {
+            pts.push(arc.center + Point::from_angle(th) * arc.radius);
+        }
+    }
+    let mut lo = pts[0];
+    let mut hi = pts[0];
+    for p in &pts {
+        lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
+    (lo, hi)
+}

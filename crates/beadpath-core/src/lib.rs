@@ -1,0 +1,19 @@
+//! beadpath-core: obstacle-avoiding toolpaths for robotic additive manufacturing.
+//!
+//! Pure Rust, no Python: geometry and exact clearance ([`geometry`], [`env`]), the
+//! planner trait and registry ([`planning`]), the planners ([`planners`]), toolpaths
+//! ([`path`]), the structural metrics ([`metrics`]) and leg-by-leg structure planning
+//! ([`structure`]).
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod env;
+pub mod error;
+pub mod geometry;
+pub mod metrics;
+pub mod path;
+pub mod planners;
+pub mod planning;
+pub mod structure;
+
+pub use error::{Error, Result};

@@ -1,0 +1,264 @@
+//! Structural metrics of a leg (DESIGN section 3) and their aggregation.
+//!
+//! The paper's metrics are computed on the leg's points (arcs discretised at the
+//! path resolution); the others from the exact geometry.
+
+use crate::env::Environment;
+use crate::geometry::{wrap_angle, Point, Segment};
+use crate::path::{Element, Toolpath};
+
+/// Default tolerance (degrees) above which a heading change counts as a turn.
+pub const DEFAULT_TURN_TOLERANCE_DEG: f64 = 1e-6;
+
+/// Metrics of one leg.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Metrics {
+    /// Mean |wrap(th_{i+1} - th_i)| over consecutive segment pairs (deg).
+    pub roughness: f64,
+    /// The paper's literal form: mean of ||th_{i+1}| - |th_i|| (deg).
+    pub roughness_paper: f64,
+    /// Consecutive pairs whose heading change exceeds the tolerance.
+    pub turns: f64,
+    /// Max distance of the path points from the chord (mm).
+    pub offset: f64,
+    /// Root mean square distance of the path points from the chord (mm).
+    pub rmse: f64,
+    /// Path length / chord length.
+    pub deviation: f64,
+    /// Exact length (mm).
+    pub length: f64,
+    /// Sum of corner angles and arc sweeps (deg).
+    pub total_turning: f64,
+    /// Largest heading jump at a joint (deg); 0 for a G1 path.
+    pub sharpest_corner: f64,
+    /// Smallest arc radius (mm); infinite without arcs.
+    pub min_radius: f64,
+    /// Least distance from the path to any obstacle (mm); infinite without obstacles.
+    pub min_clearance: f64,
+}
+
+impl Metrics {
+    /// `(name, value)` pairs with the names of DESIGN section 3.
+    #[must_use]
+    pub fn entries(&self) -> [(&'static str, f64); 11] {
+        [
+            ("roughness", self.roughness),
+            ("roughness_paper", self.roughness_paper),
+            ("turns", self.turns),
+            ("offset", self.offset),
+            ("rmse", self.rmse),
+            ("deviation", self.deviation),
+            ("length", self.length),
+            ("total_turning", self.total_turning),
+            ("sharpest_corner", self.sharpest_corner),
+            ("min_radius", self.min_radius),
+            ("min_clearance", self.min_clearance),
+        ]
+    }
+}
+
+/// Compute the metrics of a leg from `a` to `b`.
+///
+/// ```
+/// use beadpath_core::geometry::Point;
+/// use beadpath_core::metrics::leg_metrics;
+/// use beadpath_core::path::Toolpath;
+/// // a 90-degree detour: up 10, right 10, down 10 between (0,0) and (10,0)
+/// let pts = [Point::new(0., 0.), Point::new(0., 10.), Point::new(10., 10.), Point::new(10., 0.)];
+/// let m = leg_metrics(&Toolpath::polyline(&pts), pts[0], pts[3], 1.0, None, 1e-6);
+/// assert!((m.roughness - 90.0).abs() < 1e-9);
+/// assert_eq!(m.turns, 2.0);
+/// assert!((m.offset - 10.0).abs() < 1e-12);
+/// assert!((m.deviation - 3.0).abs() < 1e-12);
+/// ```
+#[must_use]
+pub fn leg_metrics(
+    path: &Toolpath,
+    a: Point,
+    b: Point,
+    resolution: f64,
+    env: Option<&Environment>,
+    turn_tolerance_deg: f64,
+) -> Metrics {
+    let pts = path.points(resolution);
+    let chord = Segment::new(a, b);
+    let headings: Vec<f64> = pts
+        .windows(2)
+        .filter(|w| w[0] != w[1])
+        .map(|w| (w[1] - w[0]).angle())
+        .collect();
+    let mut rough = 0.0;
+    let mut rough_paper = 0.0;
+    let mut turns = 0.0;
+    for h in headings.windows(2) {
+        let d = wrap_angle(h[1] - h[0]).abs().to_degrees();
+        rough += d;
+        rough_paper += (h[1].abs() - h[0].abs()).abs().to_degrees();
+        if d > turn_tolerance_deg {
+            turns += 1.0;
+        }
+    }
+    let pairs = headings.len().saturating_sub(1);
+    let (roughness, roughness_paper) = if pairs > 0 {
+        (rough / pairs as f64, rough_paper / pairs as f64)
+    } else {
+        (0.0, 0.0)
+    };
+    let dists: Vec<f64> = pts.iter().map(|&p| chord.dist_point(p)).collect();
+    let offset = dists.iter().copied().fold(0.0, f64::max);
+    let rmse = if dists.is_empty() {
+        0.0
+    } else {
+        (dists.iter().map(|d| d * d).sum::<f64>() / dists.len() as f64).sqrt()
+    };
+    let length = path.length();
+    let chord_len = chord.length();
+    let deviation = if chord_len > 0.0 {
+        length / chord_len
+    } else {
+        f64::NAN
+    };
+
+    let mut total_turning = 0.0;
+    let mut sharpest: f64 = 0.0;
+    let mut min_radius = f64::INFINITY;
+    let mut last_heading: Option<f64> = None;
+    for e in &path.elements {
+        if let (Some(prev), Some(h)) = (last_heading, e.start_heading()) {
+            let jump = wrap_angle(h - prev).abs().to_degrees();
+            total_turning += jump;
+            sharpest = sharpest.max(jump);
+        }
+        if let Element::Arc(arc) = e {
+            total_turning += arc.sweep.abs().to_degrees();
+            min_radius = min_radius.min(arc.radius);
+        }
+        if let Some(h) = e.end_heading() {
+            last_heading = Some(h);
+        }
+    }
+    let min_clearance = env.map_or(f64::INFINITY, |env| {
+        path.elements
+            .iter()
+            .map(|e| match e {
+                Element::Line(s) => env.segment_distance(s.a, s.b),
+                Element::Arc(arc) => env.arc_distance(arc),
+            })
+            .fold(f64::INFINITY, f64::min)
+    });
+    Metrics {
+        roughness,
+        roughness_paper,
+        turns,
+        offset,
+        rmse,
+        deviation,
+        length,
+        total_turning,
+        sharpest_corner: sharpest,
+        min_radius,
+        min_clearance,
+    }
+}
+
+/// Aggregate leg metrics into structure metrics: the mean over legs for the paper's
+/// metrics (roughness, roughness_paper, turns, offset, rmse, deviation), the sum for
+/// length and total_turning, the max for sharpest_corner, the min for min_radius and
+/// min_clearance.
+#[must_use]
+pub fn aggregate(legs: &[Metrics]) -> Option<Metrics> {
+    if legs.is_empty() {
+        return None;
+    }
+    let n = legs.len() as f64;
+    let mean = |f: fn(&Metrics) -> f64| legs.iter().map(f).sum::<f64>() / n;
+    let sum = |f: fn(&Metrics) -> f64| legs.iter().map(f).sum::<f64>();
+    Some(Metrics {
+        roughness: mean(|m| m.roughness),
+        roughness_paper: mean(|m| m.roughness_paper),
+        turns: mean(|m| m.turns),
+        offset: mean(|m| m.offset),
+        rmse: mean(|m| m.rmse),
+        deviation: mean(|m| m.deviation),
+        length: sum(|m| m.length),
+        total_turning: sum(|m| m.total_turning),
+        sharpest_corner: legs.iter().map(|m| m.sharpest_corner).fold(0.0, f64::max),
+        min_radius: legs
+            .iter()
+            .map(|m| m.min_radius)
+            .fold(f64::INFINITY, f64::min),
+        min_clearance: legs
+            .iter()
+            .map(|m| m.min_clearance)
+            .fold(f64::INFINITY, f64::min),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Arc;
+    use std::f64::consts::PI;
+
+    fn p(x: f64, y: f64) -> Point {
+        Point::new(x, y)
+    }
+
+    #[test]
+    fn straight_path_is_perfect() {
+        let t = Toolpath::polyline(&[p(0., 0.), p(5., 5.), p(10., 10.)]);
+        let m = leg_metrics(
+            &t,
+            p(0., 0.),
+            p(10., 10.),
+            1.0,
+            None,
+            DEFAULT_TURN_TOLERANCE_DEG,
+        );
+        assert!(m.roughness.abs() < 1e-9);
+        assert_eq!(m.turns, 0.0);
+        assert!(m.offset < 1e-12 && m.rmse < 1e-12);
+        assert!((m.deviation - 1.0).abs() < 1e-12);
+        assert_eq!(m.sharpest_corner, 0.0);
+        assert!(m.min_radius.is_infinite());
+    }
+
+    #[test]
+    fn wrapped_roughness_across_pi() {
+        // headings 170 deg then -170 deg: a 20 deg turn, not 340
+        let a = p(0., 0.);
+        let b = a + Point::from_angle(170f64.to_radians()) * 10.0;
+        let c = b + Point::from_angle((-170f64).to_radians()) * 10.0;
+        let m = leg_metrics(&Toolpath::polyline(&[a, b, c]), a, c, 1.0, None, 1e-6);
+        assert!((m.roughness - 20.0).abs() < 1e-9);
+        // the literal paper form sees ||-170| - |170|| = 0
+        assert!(m.roughness_paper.abs() < 1e-9);
+    }
+
+    #[test]
+    fn rmse_hand_computed() {
+        // points at distances 0, 3, 4, 0 from the chord y = 0
+        let t = Toolpath::polyline(&[p(0., 0.), p(1., 3.), p(2., 4.), p(3., 0.)]);
+        let m = leg_metrics(&t, p(0., 0.), p(3., 0.), 1.0, None, 1e-6);
+        assert!((m.rmse - (25.0f64 / 4.0).sqrt()).abs() < 1e-12);
+        assert!((m.offset - 4.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn tangent_arc_is_g1() {
+        // line to (10,0), quarter arc ccw around (10,5) to (15,5), line up
+        let arc = Arc::new(p(10., 5.), 5.0, -PI / 2.0, PI / 2.0);
+        let t = Toolpath {
+            elements: vec![
+                Element::Line(Segment::new(p(0., 0.), p(10., 0.))),
+                Element::Arc(arc),
+                Element::Line(Segment::new(p(15., 5.), p(15., 20.))),
+            ],
+        };
+        let m = leg_metrics(&t, p(0., 0.), p(15., 20.), 1.0, None, 1e-6);
+        assert!(m.sharpest_corner < 1e-9);
+        assert!((m.total_turning - 90.0).abs() < 1e-9);
+        assert_eq!(m.min_radius, 5.0);
+        assert!((m.length - (10.0 + 2.5 * PI + 15.0)).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,5 @@
+//! The planners, one per file, grouped by kind. Each exposes a `SPEC` that the
+//! registry in [`crate::planning`] lists.
+
+pub mod grid;
+pub mod sampling;

@@ -1,0 +1,172 @@
+//! RRT as in PythonRobotics (`RRT.planning`), the planner the paper used: goal-biased
+//! random samples, the nearest tree node steered towards the sample by `expand_dis`
+//! in steps of `path_resolution` (snapping to the sample when within one step), and a
+//! final connection to the goal once the newest node is within `expand_dis`.
+//! Corrected: every tree edge and the final connection are checked exactly by the
+//! environment instead of at sampled points.
+
+use super::rng::Sampler;
+use crate::env::Environment;
+use crate::geometry::Point;
+use crate::path::Toolpath;
+use crate::planning::{
+    LegContext, LegPlan, ParamSpec, Params, PlanStats, PlanStatus, Planner, PlannerSpec,
+};
+
+const PARAMS: [ParamSpec; 4] = [
+    ParamSpec {
+        name: "expand_dis",
+        default: 20.0,
+        min: 1e-3,
+        max: 1e6,
+        integer: false,
+        doc: "longest step of a new branch, mm",
+    },
+    ParamSpec {
+        name: "path_resolution",
+        default: 20.0,
+        min: 1e-3,
+        max: 1e6,
+        integer: false,
+        doc: "step within a branch, mm (the paper's path resolution)",
+    },
+    ParamSpec {
+        name: "goal_sample_rate",
+        default: 5.0,
+        min: 0.0,
+        max: 100.0,
+        integer: true,
+        doc: "percent of samples drawn at the goal",
+    },
+    ParamSpec {
+        name: "max_iter",
+        default: 500.0,
+        min: 1.0,
+        max: 1e8,
+        integer: true,
+        doc: "iterations before giving up",
+    },
+];
+
+/// Registry entry.
+pub const SPEC: PlannerSpec = PlannerSpec {
+    name: "rrt",
+    summary: "RRT with goal bias (PythonRobotics), exact edge clearance",
+    complete: false,
+    optimal: false,
+    any_angle: true,
+    randomized: true,
+    params: &PARAMS,
+    build: |p| Box::new(Rrt::new(p)),
+};
+
+/// The RRT planner.
+#[derive(Clone, Debug)]
+pub struct Rrt {
+    expand_dis: f64,
+    path_resolution: f64,
+    goal_sample_rate: u64,
+    max_iter: usize,
+}
+
+impl Rrt {
+    /// From resolved parameters.
+    #[must_use]
+    pub fn new(p: &Params) -> Self {
+        Self {
+            expand_dis: p.get("expand_dis"),
+            path_resolution: p.get("path_resolution"),
+            goal_sample_rate: p.get("goal_sample_rate") as u64,
+            max_iter: p.get_usize("max_iter"),
+        }
+    }
+
+    /// PythonRobotics `steer`: from `from` towards `to`, at most `extend` in whole
+    /// `path_resolution` steps, snapping to `to` when within one step of it.
+    fn steer(&self, from: Point, to: Point, extend: f64) -> Point {
+        let d = from.dist(to);
+        if d == 0.0 {
+            return to;
+        }
+        let extend = extend.min(d);
+        let steps = (extend / self.path_resolution).floor();
+        let p = from + (to - from) * (steps * self.path_resolution / d);
+        if p.dist(to) <= self.path_resolution {
+            to
+        } else {
+            p
+        }
+    }
+}
+
+impl Planner for Rrt {
+    fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
+        let mut rng = Sampler::new(ctx.seed);
+        let mut nodes: Vec<Point> = vec![start];
+        let mut parent: Vec<u32> = vec![u32::MAX];
+        let mut stats = PlanStats::default();
+        let (w, h) = (env.width(), env.height());
+        for it in 0..self.max_iter {
+            stats.iterations = it as u64 + 1;
+            if (it + 1).is_multiple_of(256) && ctx.termination.should_stop() {
+                stats.nodes = nodes.len() as u64;
+                return LegPlan::without_path(
+                    PlanStatus::Failed,
+                    "stopped by the time limit or cancel",
+                    stats,
+                );
+            }
+            // PythonRobotics: random.randint(0, 100) > goal_sample_rate -> random sample.
+            let rnd = if rng.int_inclusive(100) > self.goal_sample_rate {
+                stats.samples += 1;
+                rng.point(w, h)
+            } else {
+                goal
+            };
+            let (near, _) = nodes
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (i, p.dist_sq(rnd)))
+                .fold(
+                    (0, f64::INFINITY),
+                    |best, c| if c.1 < best.1 { c } else { best },
+                );
+            let new = self.steer(nodes[near], rnd, self.expand_dis);
+            if new != nodes[near] {
+                stats.collision_checks += 1;
+                if env.segment_clear(nodes[near], new) {
+                    nodes.push(new);
+                    parent.push(near as u32);
+                }
+            }
+            let last = nodes.len() - 1;
+            if nodes[last].dist(goal) <= self.expand_dis {
+                let fin = self.steer(nodes[last], goal, self.expand_dis);
+                stats.collision_checks += 1;
+                if fin == goal && env.segment_clear(nodes[last], goal) {
+                    let mut pts = vec![goal];
+                    let mut cur = last as u32;
+                    while cur != u32::MAX {
+                        if pts.last() != Some(&nodes[cur as usize]) {
+                            pts.push(nodes[cur as usize]);
+                        }
+                        cur = parent[cur as usize];
+                    }
+                    pts.reverse();
+                    stats.nodes = nodes.len() as u64;
+                    return LegPlan::exact(Toolpath::polyline(&pts), stats);
+                }
+            }
+        }
+        stats.nodes = nodes.len() as u64;
+        LegPlan::without_path(
+            PlanStatus::Failed,
+            format!(
+                "max_iter {} reached without reaching the goal ({} tree nodes)",
+                self.max_iter,
+                nodes.len()
+            ),
+            stats,
+        )
+    }
+}

@@ -1,0 +1,154 @@
+//! What every planner shares: the [`Planner`] trait, statuses and results, parameters
+//! and capabilities as data, termination, and the one registry.
+
+mod params;
+mod registry;
+
+pub use params::{ParamSpec, Params};
+pub use registry::{find, registry, PlannerSpec};
+
+use crate::env::Environment;
+use crate::error::Result;
+use crate::geometry::Point;
+use crate::path::Toolpath;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Outcome of planning one leg (DESIGN section 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PlanStatus {
+    /// A clear path was found.
+    Exact,
+    /// Proved that no clear path exists.
+    Infeasible,
+    /// The planner gave up (iterations, time, resolution) without a proof.
+    Failed,
+    /// The input could not be planned.
+    Invalid,
+}
+
+impl PlanStatus {
+    /// The status word used in files and in Python.
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Exact => "exact",
+            Self::Infeasible => "infeasible",
+            Self::Failed => "failed",
+            Self::Invalid => "invalid",
+        }
+    }
+}
+
+/// Counters a planner reports about its work.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PlanStats {
+    /// Search nodes expanded (grid and graph planners).
+    pub expansions: u64,
+    /// Random samples drawn (sampling planners).
+    pub samples: u64,
+    /// Iterations run (sampling planners).
+    pub iterations: u64,
+    /// Vertices of the tree or roadmap (sampling planners), or grid cells.
+    pub nodes: u64,
+    /// Edges of the roadmap.
+    pub edges: u64,
+    /// Exact segment / arc clearance queries made.
+    pub collision_checks: u64,
+}
+
+/// The result of planning one leg.
+#[derive(Clone, Debug)]
+pub struct LegPlan {
+    /// Status of the leg.
+    pub status: PlanStatus,
+    /// Why there is no path (empty for `Exact`).
+    pub reason: String,
+    /// The path, empty unless `Exact`.
+    pub path: Toolpath,
+    /// Work counters.
+    pub stats: PlanStats,
+}
+
+impl LegPlan {
+    /// A successful plan.
+    #[must_use]
+    pub fn exact(path: Toolpath, stats: PlanStats) -> Self {
+        Self {
+            status: PlanStatus::Exact,
+            reason: String::new(),
+            path,
+            stats,
+        }
+    }
+
+    /// A leg without a path, with its status and reason.
+    #[must_use]
+    pub fn without_path(status: PlanStatus, reason: impl Into<String>, stats: PlanStats) -> Self {
+        Self {
+            status,
+            reason: reason.into(),
+            path: Toolpath::default(),
+            stats,
+        }
+    }
+}
+
+/// When a planner must stop: a deadline and a shared cancel flag.
+#[derive(Clone, Debug, Default)]
+pub struct Termination {
+    /// Stop after this instant.
+    pub deadline: Option<Instant>,
+    /// Stop when this flag is raised (for example by Ctrl-C).
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl Termination {
+    /// True when the planner should stop now.
+    #[must_use]
+    pub fn should_stop(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+            || self
+                .cancel
+                .as_ref()
+                .is_some_and(|c| c.load(Ordering::Relaxed))
+    }
+}
+
+/// Per-leg inputs besides the geometry.
+#[derive(Clone, Debug, Default)]
+pub struct LegContext {
+    /// Seed for this leg (derived from the structure seed and the leg index).
+    pub seed: u64,
+    /// When to give up.
+    pub termination: Termination,
+}
+
+/// A planner: one `plan` call per leg between two clear points of one environment.
+///
+/// [`Planner::prepare`] is called once per environment before the legs (grid
+/// planners build their grid there) and [`Planner::plan`] once per leg.
+pub trait Planner: Send {
+    /// Build what the planner reuses across the legs of one environment.
+    ///
+    /// # Errors
+    /// [`crate::Error::ResourceLimit`] when the work would not fit.
+    fn prepare(&mut self, _env: &Environment) -> Result<()> {
+        Ok(())
+    }
+
+    /// Plan one leg from `start` to `goal`, both already known to be clear. A returned
+    /// `Exact` path starts exactly at `start`, ends exactly at `goal` and is clear.
+    fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan;
+}
+
+/// `SplitMix64` step: mixes a seed with a stream index into a new seed.
+#[must_use]
+pub fn mix_seed(seed: u64, stream: u64) -> u64 {
+    let mut z = seed ^ stream.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}

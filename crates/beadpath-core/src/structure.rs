@@ -1,0 +1,301 @@
+//! The paper's framework: plan a structure leg by leg between its fixed vertices.
+
+use crate::env::Environment;
+use crate::error::{Error, Result};
+use crate::geometry::Point;
+use crate::metrics::{aggregate, leg_metrics, Metrics, DEFAULT_TURN_TOLERANCE_DEG};
+use crate::path::{Element, Toolpath};
+use crate::planning::{self, mix_seed, LegContext, LegPlan, Params, PlanStatus, Termination};
+use std::time::{Duration, Instant};
+
+/// A structure: ordered fixed vertices, open (polyline) or closed (polygon).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Structure {
+    /// The design vertices in print order.
+    pub vertices: Vec<Point>,
+    /// True for a closed structure (last leg back to the first vertex).
+    pub closed: bool,
+}
+
+impl Structure {
+    /// The legs as `(start, goal)` pairs.
+    #[must_use]
+    pub fn legs(&self) -> Vec<(Point, Point)> {
+        let n = self.vertices.len();
+        let count = if self.closed { n } else { n.saturating_sub(1) };
+        (0..count)
+            .map(|i| (self.vertices[i], self.vertices[(i + 1) % n]))
+            .collect()
+    }
+
+    /// Check the vertices against the workspace.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming `structure.vertices[i]` and the value.
+    pub fn validate(&self, env: &Environment) -> Result<()> {
+        let n = self.vertices.len();
+        let need = if self.closed { 3 } else { 2 };
+        if n < need {
+            return Err(Error::invalid(
+                "structure.vertices",
+                format!("{n} vertices"),
+                format!(
+                    "a {} structure needs at least {need}",
+                    if self.closed { "closed" } else { "open" }
+                ),
+            ));
+        }
+        for (i, v) in self.vertices.iter().enumerate() {
+            let field = format!("structure.vertices[{i}]");
+            if !v.is_finite() {
+                return Err(Error::invalid(
+                    field,
+                    format!("({}, {})", v.x, v.y),
+                    "coordinates must be finite",
+                ));
+            }
+            if !env.in_workspace(*v) {
+                return Err(Error::invalid(
+                    field,
+                    format!("({}, {})", v.x, v.y),
+                    format!(
+                        "outside the workspace [0, {}] x [0, {}]",
+                        env.width(),
+                        env.height()
+                    ),
+                ));
+            }
+        }
+        for (i, (a, b)) in self.legs().iter().enumerate() {
+            if a == b {
+                return Err(Error::invalid(
+                    format!("structure.vertices[{}]", (i + 1) % n),
+                    format!("({}, {})", b.x, b.y),
+                    "repeats the previous vertex; a leg needs two distinct vertices",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Options of a structure plan besides the planner's own parameters.
+#[derive(Clone, Debug)]
+pub struct PlanOptions {
+    /// Structure seed; each leg gets `mix_seed(seed, leg)`.
+    pub seed: u64,
+    /// Resolution (mm) at which arcs are discretised for the paper's metrics.
+    pub resolution: f64,
+    /// Heading change (deg) above which a pair counts as a turn.
+    pub turn_tolerance_deg: f64,
+    /// Wall-time budget per leg (s); `None` for none.
+    pub leg_time_limit: Option<f64>,
+    /// Deadline and cancel flag shared by all legs.
+    pub termination: Termination,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        Self {
+            seed: 0,
+            resolution: 20.0,
+            turn_tolerance_deg: DEFAULT_TURN_TOLERANCE_DEG,
+            leg_time_limit: None,
+            termination: Termination::default(),
+        }
+    }
+}
+
+/// One planned leg.
+#[derive(Clone, Debug)]
+pub struct LegResult {
+    /// The leg's first vertex.
+    pub start: Point,
+    /// The leg's last vertex.
+    pub goal: Point,
+    /// The planner's answer (status, reason, path, stats).
+    pub plan: LegPlan,
+    /// Metrics of the path, for `Exact` legs.
+    pub metrics: Option<Metrics>,
+    /// Wall time of planning the leg (s).
+    pub runtime_s: f64,
+}
+
+/// A planned structure.
+#[derive(Clone, Debug)]
+pub struct StructurePlan {
+    /// Registry name of the planner used.
+    pub planner: &'static str,
+    /// The resolved parameters.
+    pub params: Params,
+    /// `Exact` when every leg is; else `Infeasible` when some leg is; else `Failed`.
+    pub status: PlanStatus,
+    /// Per-leg results in order.
+    pub legs: Vec<LegResult>,
+    /// The concatenated paths of the exact legs.
+    pub toolpath: Toolpath,
+    /// Aggregate metrics over the exact legs (see [`aggregate`]).
+    pub metrics: Option<Metrics>,
+    /// Time spent in [`planning::Planner::prepare`] (grid or roadmap shared by the legs), s.
+    pub setup_s: f64,
+}
+
+/// Plan a structure with a registered planner.
+///
+/// # Errors
+/// [`Error::UnknownPlanner`], or [`Error::InvalidInput`] / [`Error::ResourceLimit`]
+/// naming the field and value. A leg without a path is a status, not an error.
+pub fn plan_structure(
+    env: &Environment,
+    structure: &Structure,
+    planner: &str,
+    params: &[(String, f64)],
+    options: &PlanOptions,
+) -> Result<StructurePlan> {
+    let spec = planning::find(planner)?;
+    let (params, mut p) = spec.instantiate(params)?;
+    structure.validate(env)?;
+    if !(options.resolution.is_finite() && options.resolution > 0.0) {
+        return Err(Error::invalid(
+            "resolution",
+            options.resolution,
+            "must be finite and > 0",
+        ));
+    }
+    if !(options.turn_tolerance_deg.is_finite() && options.turn_tolerance_deg >= 0.0) {
+        return Err(Error::invalid(
+            "turn_tolerance",
+            options.turn_tolerance_deg,
+            "must be finite and >= 0",
+        ));
+    }
+    if let Some(t) = options.leg_time_limit {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(Error::invalid("time_limit", t, "must be finite and > 0"));
+        }
+    }
+    let t0 = Instant::now();
+    p.prepare(env)?;
+    let setup_s = t0.elapsed().as_secs_f64();
+
+    let mut legs = Vec::new();
+    let mut toolpath = Toolpath::default();
+    for (i, (start, goal)) in structure.legs().into_iter().enumerate() {
+        let t = Instant::now();
+        let plan = if let Some(reason) =
+            blocked_vertex(env, start).or_else(|| blocked_vertex(env, goal))
+        {
+            LegPlan::without_path(
+                PlanStatus::Infeasible,
+                reason,
+                planning::PlanStats::default(),
+            )
+        } else {
+            let mut termination = options.termination.clone();
+            if let Some(limit) = options.leg_time_limit {
+                let d = t + Duration::from_secs_f64(limit);
+                termination.deadline = Some(termination.deadline.map_or(d, |old| old.min(d)));
+            }
+            let ctx = LegContext {
+                seed: mix_seed(options.seed, i as u64),
+                termination,
+            };
+            check_plan(env, start, goal, p.plan(env, start, goal, &ctx))
+        };
+        let runtime_s = t.elapsed().as_secs_f64();
+        let metrics = (plan.status == PlanStatus::Exact).then(|| {
+            leg_metrics(
+                &plan.path,
+                start,
+                goal,
+                options.resolution,
+                Some(env),
+                options.turn_tolerance_deg,
+            )
+        });
+        toolpath.extend(&plan.path);
+        legs.push(LegResult {
+            start,
+            goal,
+            plan,
+            metrics,
+            runtime_s,
+        });
+    }
+    let status = if legs.iter().all(|l| l.plan.status == PlanStatus::Exact) {
+        PlanStatus::Exact
+    } else if legs.iter().any(|l| l.plan.status == PlanStatus::Infeasible) {
+        PlanStatus::Infeasible
+    } else {
+        PlanStatus::Failed
+    };
+    let leg_metrics: Vec<Metrics> = legs.iter().filter_map(|l| l.metrics).collect();
+    Ok(StructurePlan {
+        planner: spec.name,
+        params,
+        status,
+        metrics: aggregate(&leg_metrics),
+        legs,
+        toolpath,
+        setup_s,
+    })
+}
+
+/// Why a vertex cannot be on any clear path, or `None` when it is clear.
+#[must_use]
+pub fn blocked_vertex(env: &Environment, v: Point) -> Option<String> {
+    if env.point_clear(v) {
+        return None;
+    }
+    if !env.in_workspace(v) {
+        return Some(format!(
+            "vertex ({}, {}) lies outside the workspace",
+            fmt(v.x),
+            fmt(v.y)
+        ));
+    }
+    let n = env.nearest_obstacle(v)?;
+    Some(format!(
+        "vertex ({}, {}) lies {:.1} mm from obstacle {}; clearance is {} mm",
+        fmt(v.x),
+        fmt(v.y),
+        n.distance,
+        n.index,
+        fmt(env.clearance())
+    ))
+}
+
+fn fmt(x: f64) -> String {
+    let s = format!("{x:.3}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// The last line of defence: an `Exact` plan must start and end at the vertices and
+/// every element must be clear; anything else is turned into `Failed` with the reason.
+fn check_plan(env: &Environment, start: Point, goal: Point, plan: LegPlan) -> LegPlan {
+    if plan.status != PlanStatus::Exact {
+        return plan;
+    }
+    let path = &plan.path;
+    let problem = if path.start() != Some(start) || path.end() != Some(goal) {
+        Some("internal check: the path does not start and end at the leg's vertices".to_string())
+    } else if path
+        .elements
+        .windows(2)
+        .any(|w| w[0].end().dist(w[1].start()) > 1e-9)
+    {
+        Some("internal check: the path has a gap between elements".to_string())
+    } else {
+        path.elements
+            .iter()
+            .position(|e| match e {
+                Element::Line(s) => !env.segment_clear(s.a, s.b),
+                Element::Arc(a) => !env.arc_clear(a),
+            })
+            .map(|k| format!("internal check: element {k} of the path is not clear"))
+    };
+    match problem {
+        Some(reason) => LegPlan::without_path(PlanStatus::Failed, reason, plan.stats),
+        None => plan,
+    }
+}
