@@ -1,1 +1,423 @@
-//! binding
+//! `beadpath._core`: the thin PyO3 binding of beadpath-core. It converts values,
+//! maps errors to Python exceptions, releases the GIL around planning, and turns any
+//! Rust panic into `InternalError`. No planning logic lives here.
+
+use beadpath_core::env::{Environment, Obstacle};
+use beadpath_core::geometry::{Arc, Point, Polygon};
+use beadpath_core::metrics::Metrics;
+use beadpath_core::path::Element;
+use beadpath_core::planners::grid::grid_path as core_grid_path;
+use beadpath_core::planning::{registry, PlanStats, Termination};
+use beadpath_core::structure::{plan_structure as core_plan_structure, PlanOptions, Structure};
+use beadpath_core::Error;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyReadonlyArray2};
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use std::collections::BTreeMap;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+create_exception!(
+    _core,
+    BeadpathError,
+    PyException,
+    "Base of every beadpath error."
+);
+create_exception!(
+    _core,
+    InvalidInputError,
+    BeadpathError,
+    "A field of the input has a bad value."
+);
+create_exception!(
+    _core,
+    UnknownPlannerError,
+    InvalidInputError,
+    "The planner name is not registered."
+);
+create_exception!(
+    _core,
+    ResourceLimitError,
+    InvalidInputError,
+    "The request would need too much memory or work."
+);
+create_exception!(
+    _core,
+    InternalError,
+    BeadpathError,
+    "A bug in beadpath (a Rust panic was caught); please report it."
+);
+
+fn to_py_err(e: Error) -> PyErr {
+    let msg = e.to_string();
+    match e {
+        Error::InvalidInput { .. } => InvalidInputError::new_err(msg),
+        Error::UnknownPlanner { .. } => UnknownPlannerError::new_err(msg),
+        Error::ResourceLimit { .. } => ResourceLimitError::new_err(msg),
+    }
+}
+
+/// Run `f` without the GIL and with panics turned into `InternalError`.
+fn guarded<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T, Error> + Send) -> PyResult<T> {
+    let out = py.allow_threads(|| catch_unwind(AssertUnwindSafe(f)));
+    match out {
+        Ok(Ok(v)) => Ok(v),
+        Ok(Err(e)) => Err(to_py_err(e)),
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| (*s).to_string()))
+                .unwrap_or_else(|| "unknown panic".to_string());
+            Err(InternalError::new_err(format!(
+                "internal error (please report): {what}"
+            )))
+        }
+    }
+}
+
+fn points_of(arr: &PyReadonlyArray2<'_, f64>, field: &str) -> PyResult<Vec<Point>> {
+    let a = arr.as_array();
+    if a.ncols() != 2 {
+        return Err(InvalidInputError::new_err(format!(
+            "invalid {field} = array of shape {:?}: must have shape (n, 2)",
+            a.shape()
+        )));
+    }
+    Ok(a.rows()
+        .into_iter()
+        .map(|r| Point::new(r[0], r[1]))
+        .collect())
+}
+
+fn obstacles_of(
+    circles: &PyReadonlyArray2<'_, f64>,
+    polygons: &[PyReadonlyArray2<'_, f64>],
+) -> PyResult<Vec<Obstacle>> {
+    let c = circles.as_array();
+    if c.ncols() != 3 && !c.is_empty() {
+        return Err(InvalidInputError::new_err(format!(
+            "invalid obstacles.circles = array of shape {:?}: must have shape (n, 3) [x, y, radius]",
+            c.shape()
+        )));
+    }
+    let mut out: Vec<Obstacle> = c
+        .rows()
+        .into_iter()
+        .filter(|r| !r.is_empty())
+        .map(|r| Obstacle::Circle {
+            center: Point::new(r[0], r[1]),
+            radius: r[2],
+        })
+        .collect();
+    for (i, p) in polygons.iter().enumerate() {
+        out.push(Obstacle::Polygon(Polygon::new(points_of(
+            p,
+            &format!("obstacles.polygons[{i}]"),
+        )?)));
+    }
+    Ok(out)
+}
+
+fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in m.entries() {
+        d.set_item(k, v)?;
+    }
+    Ok(d)
+}
+
+fn stats_dict<'py>(py: Python<'py>, s: &PlanStats) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("expansions", s.expansions)?;
+    d.set_item("samples", s.samples)?;
+    d.set_item("iterations", s.iterations)?;
+    d.set_item("nodes", s.nodes)?;
+    d.set_item("edges", s.edges)?;
+    d.set_item("collision_checks", s.collision_checks)?;
+    Ok(d)
+}
+
+fn element_dict<'py>(py: Python<'py>, e: &Element) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    match e {
+        Element::Line(s) => {
+            d.set_item("type", "line")?;
+            d.set_item("start", (s.a.x, s.a.y))?;
+            d.set_item("end", (s.b.x, s.b.y))?;
+        }
+        Element::Arc(a) => {
+            d.set_item("type", "arc")?;
+            d.set_item("center", (a.center.x, a.center.y))?;
+            d.set_item("radius", a.radius)?;
+            d.set_item("start_angle", a.start_angle.to_degrees())?;
+            d.set_item("end_angle", a.end_angle().to_degrees())?;
+            d.set_item("ccw", a.ccw())?;
+        }
+    }
+    Ok(d)
+}
+
+/// The registered planners with their capabilities and parameters.
+#[pyfunction]
+fn planners(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
+    let out = PyList::empty(py);
+    for spec in registry() {
+        let d = PyDict::new(py);
+        d.set_item("name", spec.name)?;
+        d.set_item("summary", spec.summary)?;
+        d.set_item("complete", spec.complete)?;
+        d.set_item("optimal", spec.optimal)?;
+        d.set_item("any_angle", spec.any_angle)?;
+        d.set_item("randomized", spec.randomized)?;
+        let ps = PyList::empty(py);
+        for p in spec.params {
+            let pd = PyDict::new(py);
+            pd.set_item("name", p.name)?;
+            pd.set_item("default", p.default)?;
+            pd.set_item("min", p.min)?;
+            pd.set_item("max", p.max)?;
+            pd.set_item("integer", p.integer)?;
+            pd.set_item("doc", p.doc)?;
+            ps.append(pd)?;
+        }
+        d.set_item("params", ps)?;
+        out.append(d)?;
+    }
+    Ok(out)
+}
+
+/// Plan a structure leg by leg; see `beadpath.plan` for the friendly front.
+#[pyfunction]
+#[pyo3(signature = (width, height, clearance, circles, polygons, vertices, closed, planner, params, seed=0, resolution=20.0, turn_tolerance_deg=1e-6, time_limit=None))]
+#[allow(clippy::too_many_arguments)]
+fn plan_structure<'py>(
+    py: Python<'py>,
+    width: f64,
+    height: f64,
+    clearance: f64,
+    circles: PyReadonlyArray2<'py, f64>,
+    polygons: Vec<PyReadonlyArray2<'py, f64>>,
+    vertices: PyReadonlyArray2<'py, f64>,
+    closed: bool,
+    planner: &str,
+    params: BTreeMap<String, f64>,
+    seed: u64,
+    resolution: f64,
+    turn_tolerance_deg: f64,
+    time_limit: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let obstacles = obstacles_of(&circles, &polygons)?;
+    let vertices = points_of(&vertices, "structure.vertices")?;
+    let planner = planner.to_string();
+    let params: Vec<(String, f64)> = params.into_iter().collect();
+    let plan = guarded(py, move || {
+        let env = Environment::new(width, height, clearance, obstacles)?;
+        let structure = Structure { vertices, closed };
+        let options = PlanOptions {
+            seed,
+            resolution,
+            turn_tolerance_deg,
+            leg_time_limit: time_limit,
+            termination: Termination::default(),
+        };
+        let plan = core_plan_structure(&env, &structure, &planner, &params, &options)?;
+        let pts: Vec<Vec<Point>> = plan
+            .legs
+            .iter()
+            .map(|l| l.plan.path.points(resolution))
+            .collect();
+        Ok((plan, pts))
+    })?;
+    let (plan, leg_points) = plan;
+    let d = PyDict::new(py);
+    d.set_item("status", plan.status.as_str())?;
+    d.set_item("planner", plan.planner)?;
+    let pd = PyDict::new(py);
+    for (k, v) in plan.params.values() {
+        pd.set_item(*k, *v)?;
+    }
+    d.set_item("params", pd)?;
+    d.set_item("setup_s", plan.setup_s)?;
+    match &plan.metrics {
+        Some(m) => d.set_item("metrics", metrics_dict(py, m)?)?,
+        None => d.set_item("metrics", py.None())?,
+    }
+    let legs = PyList::empty(py);
+    for (leg, pts) in plan.legs.iter().zip(leg_points) {
+        let l = PyDict::new(py);
+        l.set_item("start", (leg.start.x, leg.start.y))?;
+        l.set_item("goal", (leg.goal.x, leg.goal.y))?;
+        l.set_item("status", leg.plan.status.as_str())?;
+        l.set_item("reason", &leg.plan.reason)?;
+        let mut arr = Array2::<f64>::zeros((pts.len(), 2));
+        for (i, p) in pts.iter().enumerate() {
+            arr[[i, 0]] = p.x;
+            arr[[i, 1]] = p.y;
+        }
+        l.set_item("points", arr.into_pyarray(py))?;
+        let els = PyList::empty(py);
+        for e in &leg.plan.path.elements {
+            els.append(element_dict(py, e)?)?;
+        }
+        l.set_item("elements", els)?;
+        match &leg.metrics {
+            Some(m) => l.set_item("metrics", metrics_dict(py, m)?)?,
+            None => l.set_item("metrics", py.None())?,
+        }
+        l.set_item("stats", stats_dict(py, &leg.plan.stats)?)?;
+        l.set_item("runtime_s", leg.runtime_s)?;
+        legs.append(l)?;
+    }
+    d.set_item("legs", legs)?;
+    Ok(d)
+}
+
+/// Shortest 8-connected path on a boolean occupancy grid (True = blocked), MovingAI rules.
+#[pyfunction]
+#[pyo3(signature = (occupancy, start, goal, planner="astar"))]
+fn grid_path<'py>(
+    py: Python<'py>,
+    occupancy: PyReadonlyArray2<'py, bool>,
+    start: (i64, i64),
+    goal: (i64, i64),
+    planner: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let astar = match planner {
+        "astar" => true,
+        "dijkstra" => false,
+        other => {
+            return Err(UnknownPlannerError::new_err(format!(
+                "unknown planner {other:?} for grid_path; known planners: astar, dijkstra"
+            )))
+        }
+    };
+    let a = occupancy.as_array();
+    let (rows, cols) = (a.nrows(), a.ncols());
+    for (name, (r, c)) in [("start", start), ("goal", goal)] {
+        if r < 0 || c < 0 {
+            return Err(InvalidInputError::new_err(format!(
+                "invalid {name} = ({r}, {c}): outside the {rows} x {cols} grid"
+            )));
+        }
+    }
+    let occ: Vec<bool> = a.iter().copied().collect();
+    let s = (start.0 as usize, start.1 as usize);
+    let g = (goal.0 as usize, goal.1 as usize);
+    let r = guarded(py, move || core_grid_path(&occ, rows, cols, s, g, astar))?;
+    let d = PyDict::new(py);
+    d.set_item(
+        "status",
+        if r.cells.is_some() {
+            "exact"
+        } else {
+            "infeasible"
+        },
+    )?;
+    match &r.cells {
+        Some(cells) => {
+            let mut arr = Array2::<i64>::zeros((cells.len(), 2));
+            for (i, &(rr, cc)) in cells.iter().enumerate() {
+                arr[[i, 0]] = rr as i64;
+                arr[[i, 1]] = cc as i64;
+            }
+            d.set_item("cells", arr.into_pyarray(py))?;
+        }
+        None => d.set_item("cells", py.None())?,
+    }
+    d.set_item("cost", r.cost)?;
+    d.set_item("expansions", r.expansions)?;
+    d.set_item("reason", r.reason)?;
+    Ok(d)
+}
+
+/// An immutable environment with exact clearance queries (for tests and tools).
+#[pyclass(name = "Environment", module = "beadpath._core", frozen)]
+struct PyEnvironment {
+    env: Environment,
+}
+
+#[pymethods]
+impl PyEnvironment {
+    #[new]
+    #[pyo3(signature = (width, height, clearance, circles, polygons=Vec::new()))]
+    fn new(
+        width: f64,
+        height: f64,
+        clearance: f64,
+        circles: PyReadonlyArray2<'_, f64>,
+        polygons: Vec<PyReadonlyArray2<'_, f64>>,
+    ) -> PyResult<Self> {
+        let obstacles = obstacles_of(&circles, &polygons)?;
+        Ok(Self {
+            env: Environment::new(width, height, clearance, obstacles).map_err(to_py_err)?,
+        })
+    }
+
+    /// True when the point is inside the workspace and at least the clearance from every obstacle.
+    fn point_clear(&self, x: f64, y: f64) -> bool {
+        self.env.point_clear(Point::new(x, y))
+    }
+
+    /// True when every point of the segment is clear (exact).
+    fn segment_clear(&self, x0: f64, y0: f64, x1: f64, y1: f64) -> bool {
+        self.env
+            .segment_clear(Point::new(x0, y0), Point::new(x1, y1))
+    }
+
+    /// True when every point of the arc is clear (exact); angles in radians.
+    fn arc_clear(&self, cx: f64, cy: f64, r: f64, start_angle: f64, sweep: f64) -> bool {
+        self.env
+            .arc_clear(&Arc::new(Point::new(cx, cy), r, start_angle, sweep))
+    }
+
+    /// Distance from the point to the nearest obstacle region.
+    fn point_distance(&self, x: f64, y: f64) -> f64 {
+        self.env.point_distance(Point::new(x, y))
+    }
+
+    /// Distance from the segment to the nearest obstacle region.
+    fn segment_distance(&self, x0: f64, y0: f64, x1: f64, y1: f64) -> f64 {
+        self.env
+            .segment_distance(Point::new(x0, y0), Point::new(x1, y1))
+    }
+
+    /// Distance from the arc to the nearest obstacle region; angles in radians.
+    fn arc_distance(&self, cx: f64, cy: f64, r: f64, start_angle: f64, sweep: f64) -> f64 {
+        self.env
+            .arc_distance(&Arc::new(Point::new(cx, cy), r, start_angle, sweep))
+    }
+
+    /// Number of obstacles.
+    fn __len__(&self) -> usize {
+        self.env.obstacles().len()
+    }
+}
+
+/// Raise a Rust panic inside the guard (tests check it becomes `InternalError`).
+#[pyfunction]
+fn _panic_for_test(py: Python<'_>) -> PyResult<()> {
+    guarded(py, || -> Result<(), Error> {
+        panic!("deliberate panic for the test suite")
+    })
+}
+
+/// The `beadpath._core` module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("BeadpathError", py.get_type::<BeadpathError>())?;
+    m.add("InvalidInputError", py.get_type::<InvalidInputError>())?;
+    m.add("UnknownPlannerError", py.get_type::<UnknownPlannerError>())?;
+    m.add("ResourceLimitError", py.get_type::<ResourceLimitError>())?;
+    m.add("InternalError", py.get_type::<InternalError>())?;
+    m.add_function(wrap_pyfunction!(planners, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_structure, m)?)?;
+    m.add_function(wrap_pyfunction!(grid_path, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
+    m.add_class::<PyEnvironment>()?;
+    Ok(())
+}
