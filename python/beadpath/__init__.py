@@ -1,0 +1,57 @@
+"""beadpath: obstacle-avoiding toolpaths for robotic additive manufacturing.
+
+>>> import beadpath as bp
+>>> scene = bp.Scene.paper(structure="closed", arrangement="periodic", count=9)
+>>> result = bp.plan(scene, planner="astar", grid_size=12)
+>>> result.status
+'exact'
+
+The planners, geometry and metrics live in the Rust core (:mod:`beadpath._core`); this
+package holds the scene model, the API, plotting and the CLI.
+"""
+
+from beadpath._core import Environment, __version__
+from beadpath.api import (
+    GridPathResult,
+    LegResult,
+    ParamInfo,
+    PlannerInfo,
+    PlanResult,
+    Toolpath,
+    grid_path,
+    plan,
+    planners,
+)
+from beadpath.errors import (
+    BeadpathError,
+    InternalError,
+    InvalidInputError,
+    ResourceLimitError,
+    SceneError,
+    UnknownPlannerError,
+)
+from beadpath.scene import Obstacles, Scene, Structure, Workspace
+
+__all__ = [
+    "BeadpathError",
+    "Environment",
+    "GridPathResult",
+    "InternalError",
+    "InvalidInputError",
+    "LegResult",
+    "Obstacles",
+    "ParamInfo",
+    "PlanResult",
+    "PlannerInfo",
+    "ResourceLimitError",
+    "Scene",
+    "SceneError",
+    "Structure",
+    "Toolpath",
+    "UnknownPlannerError",
+    "Workspace",
+    "__version__",
+    "grid_path",
+    "plan",
+    "planners",
+]

@@ -1,0 +1,431 @@
+"""The Python API: plan a scene, list the planners, search a raw occupancy grid.
+
+Thin over :mod:`beadpath._core`: values are converted and wrapped in typed dataclasses;
+planning, geometry and metrics all happen in the core.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from beadpath import _core
+from beadpath.errors import InvalidInputError
+from beadpath.scene import Scene
+
+__all__ = [
+    "TOOLPATH_FORMAT",
+    "GridPathResult",
+    "LegResult",
+    "ParamInfo",
+    "PlanResult",
+    "PlannerInfo",
+    "Toolpath",
+    "grid_path",
+    "plan",
+    "planners",
+]
+
+#: The ``format`` value of a toolpath.json written by this version.
+TOOLPATH_FORMAT = "beadpath.toolpath/1"
+
+
+# --------------------------------------------------------------------------- registry
+
+
+@dataclass(frozen=True)
+class ParamInfo:
+    """One planner parameter: name, default, inclusive range, whole-number flag, doc (unit)."""
+
+    name: str
+    default: float
+    min: float
+    max: float
+    integer: bool
+    doc: str
+
+
+@dataclass(frozen=True)
+class PlannerInfo:
+    """A registered planner with its capabilities and parameters."""
+
+    name: str
+    summary: str
+    complete: bool
+    optimal: bool
+    any_angle: bool
+    randomized: bool
+    params: list[ParamInfo]
+
+
+def planners() -> list[PlannerInfo]:
+    """Every registered planner, in the registry's order."""
+    return [
+        PlannerInfo(
+            name=d["name"],
+            summary=d["summary"],
+            complete=bool(d["complete"]),
+            optimal=bool(d["optimal"]),
+            any_angle=bool(d["any_angle"]),
+            randomized=bool(d["randomized"]),
+            params=[ParamInfo(**p) for p in d["params"]],
+        )
+        for d in _core.planners()
+    ]
+
+
+# --------------------------------------------------------------------------- results
+
+
+@dataclass
+class Toolpath:
+    """The concatenated exact legs: ``points`` (k, 2) with the shared joint vertices kept
+    once, and ``elements`` (line/arc dicts as in toolpath.json, angles in degrees)."""
+
+    points: np.ndarray
+    elements: list[dict[str, Any]]
+
+
+@dataclass
+class LegResult:
+    """One leg of a structure plan.
+
+    ``status`` is ``exact`` / ``infeasible`` / ``failed`` / ``invalid``; ``reason`` says why
+    when not exact. ``points`` is (k, 2) (arcs discretised at the resolution; empty without a
+    path); ``metrics`` is ``None`` without a path.
+    """
+
+    index: int
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    status: str
+    reason: str
+    points: np.ndarray
+    elements: list[dict[str, Any]]
+    metrics: dict[str, float] | None
+    stats: dict[str, Any]
+    runtime_s: float
+
+    def to_dict(self) -> dict[str, Any]:
+        """The leg as in toolpath.json (infinities as ``null``)."""
+        return _jsonable(
+            {
+                "index": self.index,
+                "start": list(self.start),
+                "goal": list(self.goal),
+                "status": self.status,
+                "reason": self.reason,
+                "points": self.points.tolist(),
+                "elements": self.elements,
+                "metrics": self.metrics,
+                "stats": self.stats,
+                "runtime_s": self.runtime_s,
+            }
+        )
+
+
+@dataclass
+class PlanResult:
+    """A planned structure.
+
+    ``status``: ``exact`` when every leg is, else ``infeasible`` when some leg is, else
+    ``failed``. ``metrics`` aggregates the exact legs (mean unless DESIGN.md says
+    otherwise; empty when no leg is exact). ``runtime_s`` = ``setup_s`` + the legs' times.
+    """
+
+    status: str
+    planner: str
+    params: dict[str, float]
+    seed: int
+    resolution: float
+    legs: list[LegResult]
+    metrics: dict[str, float]
+    setup_s: float
+    scene: Scene
+    runtime_s: float = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.runtime_s = self.setup_s + sum(leg.runtime_s for leg in self.legs)
+
+    @property
+    def exact(self) -> bool:
+        """True when every leg has a clear path."""
+        return all(leg.status == "exact" for leg in self.legs)
+
+    @property
+    def toolpath(self) -> Toolpath:
+        """All exact legs' paths concatenated (see :class:`Toolpath`)."""
+        chunks: list[np.ndarray] = []
+        elements: list[dict[str, Any]] = []
+        for leg in self.legs:
+            if leg.status != "exact" or len(leg.points) == 0:
+                continue
+            pts = leg.points
+            if chunks and np.array_equal(chunks[-1][-1], pts[0]):
+                pts = pts[1:]
+            chunks.append(pts)
+            elements.extend(leg.elements)
+        points = np.concatenate(chunks) if chunks else np.zeros((0, 2))
+        return Toolpath(points=points, elements=elements)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The result in the toolpath.json shape (``docs/formats.md``); infinities as ``null``."""
+        from beadpath import __version__
+
+        return _jsonable(
+            {
+                "format": TOOLPATH_FORMAT,
+                "beadpath_version": __version__,
+                "status": self.status,
+                "planner": self.planner,
+                "params": self.params,
+                "seed": self.seed,
+                "resolution": self.resolution,
+                "scene": self.scene.to_dict(),
+                "metrics": {**self.metrics, "runtime_s": self.runtime_s},
+                "setup_s": self.setup_s,
+                "legs": [leg.to_dict() for leg in self.legs],
+            }
+        )
+
+    def metrics_dict(self) -> dict[str, Any]:
+        """The content of metrics.json: aggregate and per-leg metrics with status and time."""
+        return _jsonable(
+            {
+                "status": self.status,
+                "planner": self.planner,
+                "params": self.params,
+                "seed": self.seed,
+                "metrics_form": f"paper metrics on points discretised at {self.resolution:g} mm; "
+                "roughness wrapped (roughness_paper literal)",
+                "aggregate": {**self.metrics, "runtime_s": self.runtime_s, "setup_s": self.setup_s},
+                "legs": [
+                    {
+                        "index": leg.index,
+                        "status": leg.status,
+                        "reason": leg.reason,
+                        "metrics": leg.metrics,
+                        "runtime_s": leg.runtime_s,
+                    }
+                    for leg in self.legs
+                ],
+            }
+        )
+
+    def save(self, out_dir: str | Path) -> dict[str, Path]:
+        """Write ``toolpath.json``, ``toolpath.csv`` (leg,index,x,y) and ``metrics.json``
+        into ``out_dir`` (created); return the paths by name."""
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        paths = {
+            "toolpath.json": out / "toolpath.json",
+            "toolpath.csv": out / "toolpath.csv",
+            "metrics.json": out / "metrics.json",
+        }
+        paths["toolpath.json"].write_text(json.dumps(self.to_dict(), indent=2) + "\n", encoding="utf-8")
+        paths["metrics.json"].write_text(json.dumps(self.metrics_dict(), indent=2) + "\n", encoding="utf-8")
+        with paths["toolpath.csv"].open("w", newline="", encoding="utf-8") as fh:
+            w = csv.writer(fh)
+            w.writerow(["leg", "index", "x", "y"])
+            for leg in self.legs:
+                for k, (x, y) in enumerate(leg.points.tolist()):
+                    w.writerow([leg.index, k, repr(x), repr(y)])
+        return paths
+
+    @classmethod
+    def load(cls, path: str | Path) -> PlanResult:
+        """Read a toolpath.json back (``null`` metrics read as infinity)."""
+        p = Path(path)
+        try:
+            data = json.loads(p.read_text(encoding="utf-8"))
+        except (OSError, json.JSONDecodeError) as exc:
+            raise InvalidInputError(f"invalid toolpath path = {str(p)!r}: {exc}") from None
+        if not isinstance(data, dict) or data.get("format") != TOOLPATH_FORMAT:
+            got = data.get("format") if isinstance(data, dict) else type(data).__name__
+            raise InvalidInputError(f"invalid format = {got!r}: expected {TOOLPATH_FORMAT!r}")
+        metrics = _unnull(data["metrics"])
+        metrics.pop("runtime_s", None)
+        legs = [
+            LegResult(
+                index=int(leg["index"]),
+                start=(float(leg["start"][0]), float(leg["start"][1])),
+                goal=(float(leg["goal"][0]), float(leg["goal"][1])),
+                status=leg["status"],
+                reason=leg["reason"],
+                points=np.asarray(leg["points"], dtype=np.float64).reshape(-1, 2),
+                elements=leg["elements"],
+                metrics=None if leg["metrics"] is None else _unnull(leg["metrics"]),
+                stats=leg["stats"],
+                runtime_s=float(leg["runtime_s"]),
+            )
+            for leg in data["legs"]
+        ]
+        return cls(
+            status=data["status"],
+            planner=data["planner"],
+            params=data["params"],
+            seed=int(data["seed"]),
+            resolution=float(data["resolution"]),
+            legs=legs,
+            metrics=metrics,
+            setup_s=float(data["setup_s"]),
+            scene=Scene.from_dict(data["scene"], source=str(p)),
+        )
+
+
+def _jsonable(x: Any) -> Any:
+    """Plain JSON types; non-finite floats become ``None``."""
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _jsonable(x.tolist())
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    if isinstance(x, (int, np.integer)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        return float(x) if math.isfinite(x) else None
+    return x
+
+
+def _unnull(metrics: dict[str, Any]) -> dict[str, float]:
+    return {k: math.inf if v is None else float(v) for k, v in metrics.items()}
+
+
+# --------------------------------------------------------------------------- planning
+
+
+def _float_params(params: dict[str, Any]) -> dict[str, float]:
+    out = {}
+    for name, value in params.items():
+        if isinstance(value, bool):
+            raise InvalidInputError(f"invalid {name} = {value!r}: must be a number")
+        try:
+            out[name] = float(value)
+        except (TypeError, ValueError):
+            raise InvalidInputError(f"invalid {name} = {value!r}: must be a number") from None
+    return out
+
+
+def plan(
+    scene: Scene,
+    planner: str = "astar",
+    *,
+    seed: int = 0,
+    resolution: float | None = None,
+    turn_tolerance: float = 1e-6,
+    time_limit: float | None = None,
+    **params: Any,
+) -> PlanResult:
+    """Plan every leg of ``scene``'s structure with a registered planner.
+
+    ``params`` are the planner's parameters (see :func:`planners`; unset ones take their
+    defaults). ``seed`` seeds randomised planners (each leg gets a seed mixed from it).
+    ``resolution`` (mm, default the bead width) discretises arcs for the paper's metrics;
+    ``turn_tolerance`` (deg) is the heading change that counts as a turn; ``time_limit``
+    (s) bounds each leg. A leg without a path is a status, not an exception; bad input
+    raises :class:`beadpath.errors.InvalidInputError` (or a subclass) naming the field.
+
+    >>> import beadpath as bp
+    >>> r = bp.plan(bp.Scene.paper("open", "periodic", 9), "astar", grid_size=10)
+    >>> r.status
+    'exact'
+    """
+    if not isinstance(scene, Scene):
+        raise InvalidInputError(f"invalid scene = {type(scene).__name__}: expected a beadpath.Scene")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InvalidInputError(f"invalid seed = {seed!r}: must be a whole number >= 0")
+    res = scene.bead_width if resolution is None else float(resolution)
+    raw = _core.plan_structure(
+        scene.workspace.width,
+        scene.workspace.height,
+        scene.effective_clearance,
+        scene.circles_array(),
+        scene.polygons_arrays(),
+        scene.vertices_array(),
+        scene.structure.closed,
+        planner,
+        _float_params(params),
+        int(seed),
+        res,
+        float(turn_tolerance),
+        None if time_limit is None else float(time_limit),
+    )
+    legs = [
+        LegResult(
+            index=i,
+            start=(float(leg["start"][0]), float(leg["start"][1])),
+            goal=(float(leg["goal"][0]), float(leg["goal"][1])),
+            status=leg["status"],
+            reason=leg["reason"],
+            points=np.asarray(leg["points"], dtype=np.float64).reshape(-1, 2),
+            elements=list(leg["elements"]),
+            metrics=None if leg["metrics"] is None else dict(leg["metrics"]),
+            stats=dict(leg["stats"]),
+            runtime_s=float(leg["runtime_s"]),
+        )
+        for i, leg in enumerate(raw["legs"])
+    ]
+    return PlanResult(
+        status=raw["status"],
+        planner=raw["planner"],
+        params=dict(raw["params"]),
+        seed=int(seed),
+        resolution=res,
+        legs=legs,
+        metrics=dict(raw["metrics"] or {}),
+        setup_s=float(raw["setup_s"]),
+        scene=scene,
+    )
+
+
+# --------------------------------------------------------------------------- raw grids
+
+
+@dataclass
+class GridPathResult:
+    """A path on an occupancy grid: ``status`` (``exact``/``infeasible``), ``cells`` (k, 2)
+    int64 (row, col) from start to goal (``None`` without a path), ``cost`` (straight 1,
+    diagonal sqrt 2; infinity without a path), ``expansions`` and ``reason``."""
+
+    status: str
+    cells: np.ndarray | None
+    cost: float
+    expansions: int
+    reason: str
+
+
+def grid_path(
+    occupancy: np.ndarray,
+    start: tuple[int, int],
+    goal: tuple[int, int],
+    planner: str = "astar",
+) -> GridPathResult:
+    """Shortest 8-connected path on a bool grid (True = blocked), no corner cutting.
+
+    ``start`` and ``goal`` are ``(row, col)``; ``planner`` is ``astar`` or ``dijkstra``.
+
+    >>> import numpy as np
+    >>> grid_path(np.zeros((3, 3), bool), (0, 0), (2, 2)).cost
+    2.8284271247461903
+    """
+    occ = np.ascontiguousarray(occupancy, dtype=np.bool_)
+    if occ.ndim != 2:
+        raise InvalidInputError(f"invalid occupancy = array of shape {occ.shape}: must be 2-D (rows, cols)")
+    raw = _core.grid_path(occ, (int(start[0]), int(start[1])), (int(goal[0]), int(goal[1])), planner)
+    cells = raw["cells"]
+    return GridPathResult(
+        status=raw["status"],
+        cells=None if cells is None else np.asarray(cells, dtype=np.int64).reshape(-1, 2),
+        cost=float(raw["cost"]),
+        expansions=int(raw["expansions"]),
+        reason=raw["reason"],
+    )

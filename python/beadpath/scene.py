@@ -1,0 +1,305 @@
+"""The scene: workspace, bead, clearance, structure and obstacles (pydantic v2 models).
+
+Canonical YAML shape (see ``docs/formats.md``)::
+
+    workspace: {width: 800, height: 800}
+    bead_width: 20
+    clearance: 20            # optional, default bead_width / 2
+    structure: {kind: closed, vertices: [[700, 480], [480, 700], [180, 619]]}
+    obstacles:
+      circles: [[412.3, 77.0, 0.0], [120.5, 640.2, 15.0]]   # [x, y, radius]
+      polygons: [[[300, 300], [340, 300], [340, 360], [300, 360]]]
+
+Optional keys: ``name``, ``planner`` (defaults for ``beadpath plan``) and ``meta`` (free
+form, e.g. the generator that made the scene). Unknown keys are errors. Units are mm.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import numpy as np
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic_core import PydanticCustomError
+
+from beadpath.errors import SceneError, scene_error_from_validation
+
+__all__ = [
+    "PAPER_CLOSED_VERTICES",
+    "PAPER_OPEN_VERTICES",
+    "Obstacles",
+    "PlannerDefaults",
+    "Scene",
+    "Structure",
+    "Workspace",
+]
+
+#: The paper's open structure (a wall): two vertices.
+PAPER_OPEN_VERTICES: tuple[tuple[float, float], ...] = ((100.0, 100.0), (700.0, 700.0))
+#: The paper's closed structure: a hexagon of six vertices, in print order.
+PAPER_CLOSED_VERTICES: tuple[tuple[float, float], ...] = (
+    (700.0, 480.0),
+    (480.0, 700.0),
+    (180.0, 619.0),
+    (100.0, 319.0),
+    (319.0, 100.0),
+    (619.0, 180.0),
+)
+
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+Point = tuple[Finite, Finite]
+Circle = tuple[Finite, Finite, NonNegative]
+Polygon = Annotated[list[Point], Field(min_length=3)]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+def _scene_error(field: str, value: Any, reason: str) -> PydanticCustomError:
+    return PydanticCustomError(
+        "scene", "{field} = {value}: {reason}", {"field": field, "value": value, "reason": reason}
+    )
+
+
+def _fmt(x: float) -> str:
+    return f"{x:g}"
+
+
+class Workspace(_Strict):
+    """The axis-aligned workspace rectangle ``[0, width] x [0, height]`` (mm)."""
+
+    width: Positive = Field(description="Width along x (mm), > 0.")
+    height: Positive = Field(description="Height along y (mm), > 0.")
+
+
+class Structure(_Strict):
+    """The structure to print: fixed vertices in print order.
+
+    ``open`` is a polyline (n - 1 legs), ``closed`` a polygon (n legs, the last back to the
+    first vertex).
+    """
+
+    kind: Literal["open", "closed"] = Field(description="`open` (polyline) or `closed` (polygon).")
+    vertices: list[Point] = Field(description="Design vertices [[x, y], ...] (mm), in print order.")
+
+    @property
+    def closed(self) -> bool:
+        """True for a closed structure."""
+        return self.kind == "closed"
+
+    @property
+    def legs(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The legs as ``(start, goal)`` pairs."""
+        v = self.vertices
+        n = len(v) if self.closed else len(v) - 1
+        return [(v[i], v[(i + 1) % len(v)]) for i in range(max(n, 0))]
+
+
+class Obstacles(_Strict):
+    """Obstacles: circles ``[x, y, radius]`` (radius 0 = point obstacle) and simple polygons."""
+
+    circles: list[Circle] = Field(default_factory=list, description="Circles [[x, y, radius], ...] (mm).")
+    polygons: list[Polygon] = Field(
+        default_factory=list, description="Simple polygons, each [[x, y], ...] with >= 3 vertices (mm)."
+    )
+
+
+class PlannerDefaults(_Strict):
+    """Planner defaults for ``beadpath plan`` when the command line gives none."""
+
+    name: str = Field(default="astar", description="Registry name of the planner.")
+    params: dict[str, float] = Field(default_factory=dict, description="Planner parameters by name.")
+    seed: int = Field(default=0, ge=0, description="Seed for randomised planners.")
+
+
+class Scene(_Strict):
+    """A planning scene. Load with :meth:`Scene.load`, build presets with :meth:`Scene.paper`."""
+
+    name: str | None = Field(default=None, description="A label for reports.")
+    workspace: Workspace
+    bead_width: Positive = Field(default=20.0, description="Width of the printed bead (mm).")
+    clearance: NonNegative | None = Field(
+        default=None,
+        description="Least distance from the toolpath centre line to any obstacle (mm); "
+        "default bead_width / 2.",
+    )
+    structure: Structure
+    obstacles: Obstacles = Field(default_factory=Obstacles)
+    planner: PlannerDefaults | None = Field(default=None, description="Planner defaults.")
+    meta: dict[str, Any] = Field(default_factory=dict, description="Free-form metadata (generator spec).")
+
+    @model_validator(mode="after")
+    def _check(self) -> Scene:
+        v = self.structure.vertices
+        need = 3 if self.structure.closed else 2
+        if len(v) < need:
+            raise _scene_error(
+                "structure.vertices", f"{len(v)} vertices", f"a {self.structure.kind} structure needs >= {need}"
+            )
+        w, h = self.workspace.width, self.workspace.height
+        for i, (x, y) in enumerate(v):
+            if not (0 <= x <= w and 0 <= y <= h):
+                raise _scene_error(
+                    f"structure.vertices[{i}]",
+                    f"({_fmt(x)}, {_fmt(y)})",
+                    f"outside the workspace [0, {_fmt(w)}] x [0, {_fmt(h)}]",
+                )
+        for i, (a, b) in enumerate(self.structure.legs):
+            if a == b:
+                j = (i + 1) % len(v)
+                raise _scene_error(
+                    f"structure.vertices[{j}]", f"({_fmt(b[0])}, {_fmt(b[1])})", "repeats the previous vertex"
+                )
+        return self
+
+    # ----------------------------------------------------------------- derived values
+
+    @property
+    def effective_clearance(self) -> float:
+        """The clearance used for planning: ``clearance`` or, when unset, ``bead_width / 2``."""
+        return self.bead_width / 2 if self.clearance is None else self.clearance
+
+    def circles_array(self) -> np.ndarray:
+        """Circles as a float64 array of shape (n, 3): x, y, radius."""
+        return np.asarray(self.obstacles.circles, dtype=np.float64).reshape(-1, 3)
+
+    def polygons_arrays(self) -> list[np.ndarray]:
+        """Polygons as a list of float64 arrays of shape (k, 2)."""
+        return [np.asarray(p, dtype=np.float64).reshape(-1, 2) for p in self.obstacles.polygons]
+
+    def vertices_array(self) -> np.ndarray:
+        """Structure vertices as a float64 array of shape (m, 2)."""
+        return np.asarray(self.structure.vertices, dtype=np.float64).reshape(-1, 2)
+
+    def environment(self) -> Any:
+        """The core's exact clearance environment (:class:`beadpath._core.Environment`)."""
+        from beadpath._core import Environment
+
+        return Environment(
+            self.workspace.width,
+            self.workspace.height,
+            self.effective_clearance,
+            self.circles_array(),
+            self.polygons_arrays(),
+        )
+
+    # ----------------------------------------------------------------- construction
+
+    @classmethod
+    def from_dict(cls, data: Any, source: str | None = None) -> Scene:
+        """Validate a plain dict (as read from YAML/JSON); raise :class:`SceneError` naming the field."""
+        if not isinstance(data, dict):
+            head = f"{source}: " if source else ""
+            raise SceneError(f"{head}invalid scene = {type(data).__name__}: a scene must be a mapping")
+        try:
+            return cls.model_validate(data)
+        except ValidationError as exc:
+            raise scene_error_from_validation(exc, source) from None
+
+    @classmethod
+    def load(cls, path: str | Path) -> Scene:
+        """Read a scene from a ``.yaml``/``.yml`` or ``.json`` file."""
+        p = Path(path)
+        suffix = p.suffix.lower()
+        if suffix not in (".yaml", ".yml", ".json"):
+            raise SceneError(f"invalid scene path = {str(p)!r}: extension must be .yaml, .yml or .json")
+        try:
+            text = p.read_text(encoding="utf-8")
+        except OSError as exc:
+            raise SceneError(f"invalid scene path = {str(p)!r}: {exc.strerror or exc}") from None
+        try:
+            data = json.loads(text) if suffix == ".json" else yaml.safe_load(text)
+        except (json.JSONDecodeError, yaml.YAMLError) as exc:
+            raise SceneError(f"invalid scene file = {str(p)!r}: cannot parse: {exc}") from None
+        return cls.from_dict(data, source=str(p))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene as plain JSON types, unset optional keys left out."""
+        return self.model_dump(mode="json", exclude_none=True)
+
+    def to_yaml(self) -> str:
+        """The scene as YAML text in the canonical shape (coordinates in flow style)."""
+        return yaml.dump(self.to_dict(), Dumper=_FlowDumper, sort_keys=False, allow_unicode=True)
+
+    def save(self, path: str | Path) -> Path:
+        """Write the scene to ``.yaml``/``.yml`` or ``.json`` (chosen by the extension)."""
+        p = Path(path)
+        suffix = p.suffix.lower()
+        if suffix == ".json":
+            p.write_text(json.dumps(self.to_dict(), indent=2) + "\n", encoding="utf-8")
+        elif suffix in (".yaml", ".yml"):
+            p.write_text(self.to_yaml(), encoding="utf-8")
+        else:
+            raise SceneError(f"invalid scene path = {str(p)!r}: extension must be .yaml, .yml or .json")
+        return p
+
+    @classmethod
+    def json_schema(cls) -> dict[str, Any]:
+        """The JSON Schema of the scene format (shipped as ``beadpath/scene.schema.json``)."""
+        schema = cls.model_json_schema()
+        schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+        schema["title"] = "beadpath scene"
+        return schema
+
+    @classmethod
+    def paper(
+        cls,
+        structure: Literal["open", "closed"] = "closed",
+        arrangement: Literal["random", "periodic"] = "random",
+        count: int = 64,
+        seed: int = 0,
+    ) -> Scene:
+        """A scene of the paper: 800 x 800 mm, bead 20 mm, clearance 20 mm, point obstacles.
+
+        ``random``: ``count`` centres from :func:`beadpath.generate.random_circles` with
+        ``seed``; ``periodic``: :func:`beadpath.generate.periodic_circles` with ``count``
+        (the seed is recorded but unused). Vertices: open (100, 100) -> (700, 700); closed
+        the hexagon :data:`PAPER_CLOSED_VERTICES`.
+        """
+        from beadpath import generate
+
+        if structure not in ("open", "closed"):
+            raise SceneError(f"invalid structure = {structure!r}: must be 'open' or 'closed'")
+        if arrangement not in ("random", "periodic"):
+            raise SceneError(f"invalid arrangement = {arrangement!r}: must be 'random' or 'periodic'")
+        width = height = 800.0
+        vertices = PAPER_OPEN_VERTICES if structure == "open" else PAPER_CLOSED_VERTICES
+        if arrangement == "random":
+            circles = generate.random_circles(count, width, height, seed)
+        else:
+            circles = generate.periodic_circles(width, height, count=count)
+        return cls(
+            name=f"paper-{arrangement}-{structure}-{count}-seed{seed}",
+            workspace=Workspace(width=width, height=height),
+            bead_width=20.0,
+            clearance=20.0,
+            structure=Structure(kind=structure, vertices=[list(v) for v in vertices]),
+            obstacles=Obstacles(circles=circles.tolist()),
+            meta={
+                "generator": {
+                    "preset": "paper",
+                    "structure": structure,
+                    "arrangement": arrangement,
+                    "count": count,
+                    "seed": seed,
+                }
+            },
+        )
+
+
+class _FlowDumper(yaml.SafeDumper):
+    """YAML dumper writing lists of scalars (coordinates) in flow style: ``[x, y]``."""
+
+
+def _represent_list(dumper: yaml.SafeDumper, data: list[Any]) -> yaml.Node:
+    flow = all(not isinstance(x, (list, dict)) for x in data)
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+
+
+_FlowDumper.add_representer(list, _represent_list)
