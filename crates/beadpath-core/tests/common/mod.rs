@@ -1,0 +1,107 @@
+//! Shared test helpers: seeded scenes and an independent brute-force clearance check.
+#![allow(dead_code)]
+
+use beadpath_core::env::{Environment, Obstacle};
+use beadpath_core::geometry::Point;
+use beadpath_core::path::{Element, Toolpath};
+
+/// A tiny xorshift generator so tests do not depend on the core's sampler.
+pub struct XorShift(pub u64);
+
+impl XorShift {
+    pub fn unit(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// `n` point obstacles uniform in `w x h`.
+pub fn random_points(n: usize, w: f64, h: f64, seed: u64) -> Vec<Obstacle> {
+    let mut r = XorShift(
+        seed.wrapping_mul(2_654_435_761)
+            .wrapping_add(88_172_645_463_325_252),
+    );
+    (0..n)
+        .map(|_| Obstacle::Circle {
+            center: Point::new(r.unit() * w, r.unit() * h),
+            radius: 0.0,
+        })
+        .collect()
+}
+
+/// The paper's closed hexagon.
+pub const HEXAGON: [(f64, f64); 6] = [
+    (700.0, 480.0),
+    (480.0, 700.0),
+    (180.0, 619.0),
+    (100.0, 319.0),
+    (319.0, 100.0),
+    (619.0, 180.0),
+];
+
+/// Distance from `p` to a raw obstacle, computed here independently of the core.
+pub fn raw_dist(o: &Obstacle, p: Point) -> f64 {
+    match o {
+        Obstacle::Circle { center, radius } => {
+            ((p.x - center.x).hypot(p.y - center.y) - radius).max(0.0)
+        }
+        Obstacle::Polygon(poly) => {
+            let n = poly.vertices.len();
+            let mut inside = false;
+            let mut best = f64::INFINITY;
+            for i in 0..n {
+                let a = poly.vertices[i];
+                let b = poly.vertices[(i + 1) % n];
+                let (dx, dy) = (b.x - a.x, b.y - a.y);
+                let t =
+                    (((p.x - a.x) * dx + (p.y - a.y) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+                best = best.min((a.x + t * dx - p.x).hypot(a.y + t * dy - p.y));
+                if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * dx / dy {
+                    inside = !inside;
+                }
+            }
+            if inside {
+                0.0
+            } else {
+                best
+            }
+        }
+    }
+}
+
+/// Brute force: sample every element densely (`step` mm) and return the least
+/// distance from a sample to any obstacle; asserts every sample is in the workspace.
+pub fn brute_min_clearance(
+    path: &Toolpath,
+    obstacles: &[Obstacle],
+    w: f64,
+    h: f64,
+    step: f64,
+) -> f64 {
+    let mut best = f64::INFINITY;
+    for e in &path.elements {
+        let n = ((e.length() / step).ceil() as usize).max(1);
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            let p = match e {
+                Element::Line(s) => s.a + (s.b - s.a) * t,
+                Element::Arc(a) => a.point_at(t),
+            };
+            assert!(
+                p.x >= -1e-9 && p.y >= -1e-9 && p.x <= w + 1e-9 && p.y <= h + 1e-9,
+                "point {p:?} outside"
+            );
+            for o in obstacles {
+                best = best.min(raw_dist(o, p));
+            }
+        }
+    }
+    best
+}
+
+/// An 800 x 800 environment.
+pub fn env(obstacles: Vec<Obstacle>, clearance: f64) -> Environment {
+    Environment::new(800.0, 800.0, clearance, obstacles).unwrap()
+}
