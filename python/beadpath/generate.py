@@ -143,11 +143,19 @@ def periodic_circles(
     w = _positive("width", width)
     h = _positive("height", height)
     r = _non_negative("radius", radius)
-    given = [name for name, v in (("rows/cols", rows if rows is not None else cols), ("count", count),
-                                  ("spacing", spacing)) if v is not None]
+    given = [
+        name
+        for name, v in (
+            ("rows/cols", rows if rows is not None else cols),
+            ("count", count),
+            ("spacing", spacing),
+        )
+        if v is not None
+    ]
     if len(given) != 1:
         raise InvalidInputError(
-            f"invalid lattice = {', '.join(given) or 'none'}: give exactly one of rows + cols, count or spacing"
+            f"invalid lattice = {', '.join(given) or 'none'}: "
+            "give exactly one of rows + cols, count or spacing"
         )
     try:
         ox, oy = (float(offset[0]), float(offset[1]))

@@ -50,18 +50,16 @@ def plot_result(
             ax.add_collection(PatchCollection(zones, facecolor="tab:red", alpha=0.12, edgecolor="none"))
             solid = [Circle((x, y), r) for x, y, r in circles if r > 0]
             if solid:
-                ax.add_collection(PatchCollection(solid, facecolor="dimgray", edgecolor="black", linewidth=0.4))
+                ax.add_collection(
+                    PatchCollection(solid, facecolor="dimgray", edgecolor="black", linewidth=0.4)
+                )
             points = circles[circles[:, 2] == 0]
             if len(points):
                 ax.plot(points[:, 0], points[:, 1], "k.", markersize=3)
         for poly in scene.polygons_arrays():
             if c > 0:
-                # The clearance zone of a polygon: its outline stroked at width 2c (in data units).
-                xs = list(poly[:, 0]) + [poly[0, 0]]
-                ys = list(poly[:, 1]) + [poly[0, 1]]
-                (zone,) = ax.plot(xs, ys, color="tab:red", alpha=0.12, solid_capstyle="round",
-                                  solid_joinstyle="round")
-                zone.set_linewidth(_data_to_points(ax, fig, 2 * c))
+                zone = [Circle((x, y), c) for x, y in poly] + _edge_bands(poly, c)
+                ax.add_collection(PatchCollection(zone, facecolor="tab:red", alpha=0.12, edgecolor="none"))
             ax.add_patch(Polygon(poly, closed=True, facecolor="tab:red", alpha=0.12, edgecolor="none"))
             ax.add_patch(Polygon(poly, closed=True, facecolor="dimgray", edgecolor="black", linewidth=0.6))
         for leg in result.legs:
@@ -69,8 +67,14 @@ def plot_result(
             if leg.status == "exact" and len(leg.points):
                 ax.plot(leg.points[:, 0], leg.points[:, 1], "-", color=colour, linewidth=1.6)
             else:
-                ax.plot([leg.start[0], leg.goal[0]], [leg.start[1], leg.goal[1]], "--", color=colour,
-                        linewidth=1.0, alpha=0.8)
+                ax.plot(
+                    [leg.start[0], leg.goal[0]],
+                    [leg.start[1], leg.goal[1]],
+                    "--",
+                    color=colour,
+                    linewidth=1.0,
+                    alpha=0.8,
+                )
         verts = scene.vertices_array()
         ax.plot(verts[:, 0], verts[:, 1], "o", color="tab:green", markersize=6, zorder=5)
         for i, (x, y) in enumerate(verts):
@@ -90,10 +94,17 @@ def plot_result(
         plt.close(fig)
 
 
-def _data_to_points(ax: Any, fig: Any, length: float) -> float:
-    """A length in data units (x axis) as a line width in points, for the current limits."""
-    w = ax.get_xlim()
-    ax.set_xlim(w)  # freeze
-    bbox = ax.get_window_extent()
-    span = abs(w[1] - w[0]) or 1.0
-    return length * bbox.width / span * 72.0 / fig.dpi
+def _edge_bands(poly: Any, c: float) -> list[Any]:
+    """Rectangles of half-width ``c`` around each polygon edge (part of its clearance zone)."""
+    import numpy as np
+    from matplotlib.patches import Polygon
+
+    bands = []
+    for a, b in zip(poly, np.roll(poly, -1, axis=0), strict=True):
+        d = b - a
+        n = np.hypot(*d)
+        if n == 0:
+            continue
+        off = np.array([-d[1], d[0]]) / n * c
+        bands.append(Polygon([a + off, b + off, b - off, a - off], closed=True))
+    return bands

@@ -140,7 +140,9 @@ class Scene(_Strict):
         need = 3 if self.structure.closed else 2
         if len(v) < need:
             raise _scene_error(
-                "structure.vertices", f"{len(v)} vertices", f"a {self.structure.kind} structure needs >= {need}"
+                "structure.vertices",
+                f"{len(v)} vertices",
+                f"a {self.structure.kind} structure needs >= {need}",
             )
         w, h = self.workspace.width, self.workspace.height
         for i, (x, y) in enumerate(v):
