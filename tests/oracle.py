@@ -97,9 +97,8 @@ def arc_point_distance(center, radius, start, sweep, p: np.ndarray) -> np.ndarra
     ends = np.array([c + radius * np.array([math.cos(t), math.sin(t)]) for t in (start, start + sweep)])
     d_end = np.minimum(np.hypot(*(p - ends[0]).T), np.hypot(*(p - ends[1]).T))
     radial = np.abs(rho - radius)
-    return np.where(
-        _on_arc(theta, start, sweep) & (rho > 0), np.minimum(radial, d_end), np.minimum(d_end, radius)
-    )
+    near = np.where(_on_arc(theta, start, sweep), np.minimum(radial, d_end), d_end)
+    return np.where(rho > 0, near, radius)
 
 
 def arc_samples(center, radius, start, sweep, step: float = 0.05) -> np.ndarray:
