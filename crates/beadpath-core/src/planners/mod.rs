@@ -1,5 +1,6 @@
 //! The planners, one per file, grouped by kind. Each exposes a `SPEC` that the
 //! registry in [`crate::planning`] lists.
 
+pub mod exact;
 pub mod grid;
 pub mod sampling;

@@ -51,6 +51,7 @@ static REGISTRY: &[PlannerSpec] = &[
     planners::grid::astar::SPEC,
     planners::sampling::rrt::SPEC,
     planners::sampling::prm::SPEC,
+    planners::exact::tangent::SPEC,
 ];
 
 /// Every registered planner, in a fixed order.

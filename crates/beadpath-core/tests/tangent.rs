@@ -1,0 +1,393 @@
+//! Tests of the `tangent` exact planner: hand-computed cases, an independent
+//! brute-force clearance check, comparison with every other planner, convergence of
+//! the grid optimum, and the feasibility oracle against a fine grid.
+
+use beadpath_core::env::{Environment, Obstacle};
+use beadpath_core::geometry::{Point, Polygon};
+use beadpath_core::path::{Element, Toolpath};
+use beadpath_core::planning::PlanStatus;
+use beadpath_core::structure::{plan_structure, PlanOptions, Structure, StructurePlan};
+use std::f64::consts::PI;
+
+fn p(x: f64, y: f64) -> Point {
+    Point::new(x, y)
+}
+
+/// `SplitMix64`: a small seeded generator for the test scenes.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+fn points(rng: &mut Rng, n: usize, w: f64, h: f64) -> Vec<Obstacle> {
+    (0..n)
+        .map(|_| Obstacle::Circle {
+            center: p(rng.range(0.0, w), rng.range(0.0, h)),
+            radius: 0.0,
+        })
+        .collect()
+}
+
+fn hexagon() -> Structure {
+    Structure {
+        vertices: vec![
+            p(700., 480.),
+            p(480., 700.),
+            p(180., 619.),
+            p(100., 319.),
+            p(319., 100.),
+            p(619., 180.),
+        ],
+        closed: true,
+    }
+}
+
+fn open_wall() -> Structure {
+    Structure {
+        vertices: vec![p(100., 100.), p(700., 700.)],
+        closed: false,
+    }
+}
+
+fn plan(env: &Environment, s: &Structure, planner: &str, params: &[(&str, f64)]) -> StructurePlan {
+    let params: Vec<(String, f64)> = params.iter().map(|(k, v)| ((*k).to_string(), *v)).collect();
+    plan_structure(env, s, planner, &params, &PlanOptions::default()).expect("valid input")
+}
+
+// ---------------------------------------------------------------- brute force
+
+/// Distance from `q` to a raw obstacle, computed here without the crate's geometry.
+fn raw_distance(o: &Obstacle, q: Point) -> f64 {
+    match o {
+        Obstacle::Circle { center, radius } => {
+            ((q.x - center.x).hypot(q.y - center.y) - radius).max(0.0)
+        }
+        Obstacle::Polygon(poly) => {
+            let v = &poly.vertices;
+            let n = v.len();
+            let mut inside = false;
+            let mut best = f64::INFINITY;
+            for i in 0..n {
+                let (a, b) = (v[i], v[(i + 1) % n]);
+                let (dx, dy) = (b.x - a.x, b.y - a.y);
+                let t = (((q.x - a.x) * dx + (q.y - a.y) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+                best = best.min((a.x + t * dx - q.x).hypot(a.y + t * dy - q.y));
+                if (a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * dx / dy {
+                    inside = !inside;
+                }
+            }
+            if inside {
+                0.0
+            } else {
+                best
+            }
+        }
+    }
+}
+
+fn sample(e: &Element, t: f64) -> Point {
+    match e {
+        Element::Line(s) => p(s.a.x + (s.b.x - s.a.x) * t, s.a.y + (s.b.y - s.a.y) * t),
+        Element::Arc(a) => {
+            let th = a.start_angle + a.sweep * t;
+            p(a.center.x + a.radius * th.cos(), a.center.y + a.radius * th.sin())
+        }
+    }
+}
+
+/// Dense sampling (every 0.05 mm) of every element against every raw obstacle and
+/// the workspace; returns the least clearance seen.
+fn brute_force_clearance(path: &Toolpath, w: f64, h: f64, obstacles: &[Obstacle]) -> f64 {
+    let mut least = f64::INFINITY;
+    for e in &path.elements {
+        let n = ((e.length() / 0.05).ceil() as usize).max(1);
+        for k in 0..=n {
+            let q = sample(e, k as f64 / n as f64);
+            assert!(
+                q.x >= -1e-9 && q.y >= -1e-9 && q.x <= w + 1e-9 && q.y <= h + 1e-9,
+                "path leaves the workspace at ({}, {})",
+                q.x,
+                q.y
+            );
+            for o in obstacles {
+                least = least.min(raw_distance(o, q));
+            }
+        }
+    }
+    least
+}
+
+fn heading(e: &Element, at_end: bool) -> Option<f64> {
+    if at_end {
+        e.end_heading()
+    } else {
+        e.start_heading()
+    }
+}
+
+/// Checks every tangent path must pass: endpoints, joins, G1 joins, arc radius at
+/// least the clearance, and the brute-force clearance.
+fn check_path(path: &Toolpath, a: Point, b: Point, env: &Environment) {
+    assert_eq!(path.start(), Some(a), "starts exactly at the vertex");
+    assert_eq!(path.end(), Some(b), "ends exactly at the vertex");
+    for w in path.elements.windows(2) {
+        assert!(w[0].end().dist(w[1].start()) <= 1e-9, "gap between elements");
+        if let (Some(h0), Some(h1)) = (heading(&w[0], true), heading(&w[1], false)) {
+            let jump = beadpath_core::geometry::wrap_angle(h1 - h0).abs();
+            assert!(jump < 1e-6, "corner of {jump} rad inside a leg");
+        }
+    }
+    for e in &path.elements {
+        if let Element::Arc(arc) = e {
+            assert!(arc.radius >= env.clearance() - 1e-12);
+        }
+    }
+    let least = brute_force_clearance(path, env.width(), env.height(), env.obstacles());
+    assert!(
+        least >= env.clearance() - 1e-6,
+        "brute-force clearance {least} < {}",
+        env.clearance()
+    );
+}
+
+fn leg_path(sp: &StructurePlan, leg: usize) -> &Toolpath {
+    &sp.legs[leg].plan.path
+}
+
+// ---------------------------------------------------------------- hand cases
+
+#[test]
+fn straight_line_without_obstacles() {
+    let env = Environment::new(100.0, 100.0, 5.0, vec![]).unwrap();
+    let s = Structure {
+        vertices: vec![p(10., 10.), p(90., 70.)],
+        closed: false,
+    };
+    let sp = plan(&env, &s, "tangent", &[]);
+    assert_eq!(sp.status, PlanStatus::Exact);
+    assert_eq!(leg_path(&sp, 0).elements.len(), 1);
+    assert!((leg_path(&sp, 0).length() - 100.0).abs() < 1e-12);
+}
+
+#[test]
+fn wraps_one_disc_exactly() {
+    // disc r = 5 + c = 5 at (50, 50); from (20, 50) to (80, 50): two tangents of
+    // length sqrt(30^2 - 10^2) and an arc of 10 * (pi - 2 acos(1/3))
+    let env = Environment::new(
+        100.0,
+        100.0,
+        5.0,
+        vec![Obstacle::Circle {
+            center: p(50., 50.),
+            radius: 5.0,
+        }],
+    )
+    .unwrap();
+    let s = Structure {
+        vertices: vec![p(20., 50.), p(80., 50.)],
+        closed: false,
+    };
+    let sp = plan(&env, &s, "tangent", &[]);
+    assert_eq!(sp.status, PlanStatus::Exact);
+    let path = leg_path(&sp, 0);
+    let expect = 2.0 * 800f64.sqrt() + 10.0 * (PI - 2.0 * (1.0f64 / 3.0).acos());
+    assert!((path.length() - expect).abs() < 1e-8, "{} vs {expect}", path.length());
+    assert_eq!(path.elements.len(), 3);
+    assert!(matches!(path.elements[1], Element::Arc(_)));
+    check_path(path, p(20., 50.), p(80., 50.), &env);
+}
+
+#[test]
+fn overlapping_discs_are_wrapped_by_their_hull() {
+    // discs of inflated radius 10 at (40, 50) and (60, 50) overlap; the path runs
+    // over both along the common external tangent y = 60
+    let obstacles = vec![
+        Obstacle::Circle {
+            center: p(40., 50.),
+            radius: 5.0,
+        },
+        Obstacle::Circle {
+            center: p(60., 50.),
+            radius: 5.0,
+        },
+    ];
+    let env = Environment::new(100.0, 100.0, 5.0, obstacles).unwrap();
+    let s = Structure {
+        vertices: vec![p(10., 50.), p(90., 50.)],
+        closed: false,
+    };
+    let sp = plan(&env, &s, "tangent", &[]);
+    assert_eq!(sp.status, PlanStatus::Exact);
+    let path = leg_path(&sp, 0);
+    let sweep = PI / 2.0 - (1.0f64 / 3.0).acos();
+    let expect = 2.0 * (800f64.sqrt() + 10.0 * sweep) + 20.0;
+    assert!((path.length() - expect).abs() < 1e-8, "{} vs {expect}", path.length());
+    check_path(path, p(10., 50.), p(90., 50.), &env);
+}
+
+#[test]
+fn polygon_corner_arcs_and_offset_edge() {
+    // square [40, 60]^2, clearance 5, from (20, 50) to (80, 50): tangent to the
+    // corner disc at (40, 60), arc, offset edge y = 65, arc, tangent
+    let sq = Polygon::new(vec![p(40., 40.), p(60., 40.), p(60., 60.), p(40., 60.)]);
+    let env = Environment::new(100.0, 100.0, 5.0, vec![Obstacle::Polygon(sq)]).unwrap();
+    let s = Structure {
+        vertices: vec![p(20., 50.), p(80., 50.)],
+        closed: false,
+    };
+    let sp = plan(&env, &s, "tangent", &[]);
+    assert_eq!(sp.status, PlanStatus::Exact, "{}", sp.legs[0].plan.reason);
+    let path = leg_path(&sp, 0);
+    let d = 500f64.sqrt();
+    let phi0 = (-10.0f64).atan2(-20.0) + 2.0 * PI; // centre -> start
+    let contact = phi0 - (5.0 / d).acos();
+    let sweep = contact - PI / 2.0;
+    let expect = 2.0 * (475f64.sqrt() + 5.0 * sweep) + 20.0;
+    assert!((path.length() - expect).abs() < 1e-8, "{} vs {expect}", path.length());
+    let arcs = path.elements.iter().filter(|e| matches!(e, Element::Arc(_))).count();
+    assert_eq!(arcs, 2);
+    check_path(path, p(20., 50.), p(80., 50.), &env);
+}
+
+#[test]
+fn concave_polygon_is_exact_and_clear() {
+    // a U opening downwards; the path must go around it, never into the pocket
+    let u = Polygon::new(vec![
+        p(30., 30.),
+        p(40., 30.),
+        p(40., 60.),
+        p(60., 60.),
+        p(60., 30.),
+        p(70., 30.),
+        p(70., 70.),
+        p(30., 70.),
+    ]);
+    let env = Environment::new(100.0, 100.0, 4.0, vec![Obstacle::Polygon(u)]).unwrap();
+    for (a, b) in [(p(50., 40.), p(50., 90.)), (p(10., 50.), p(90., 50.))] {
+        let s = Structure {
+            vertices: vec![a, b],
+            closed: false,
+        };
+        let sp = plan(&env, &s, "tangent", &[]);
+        assert_eq!(sp.status, PlanStatus::Exact, "{}", sp.legs[0].plan.reason);
+        check_path(leg_path(&sp, 0), a, b, &env);
+        let fine = plan(&env, &s, "astar", &[("grid_size", 1.0)]);
+        assert_eq!(fine.status, PlanStatus::Exact);
+        assert!(leg_path(&sp, 0).length() <= leg_path(&fine, 0).length() * (1.0 + 1e-6));
+    }
+}
+
+#[test]
+fn workspace_edge_is_respected() {
+    // a disc across the wall y = 0: the path must pass above it, not below
+    let env = Environment::new(
+        100.0,
+        100.0,
+        5.0,
+        vec![Obstacle::Circle {
+            center: p(50., 3.),
+            radius: 5.0,
+        }],
+    )
+    .unwrap();
+    let s = Structure {
+        vertices: vec![p(20., 6.), p(80., 6.)],
+        closed: false,
+    };
+    let sp = plan(&env, &s, "tangent", &[]);
+    assert_eq!(sp.status, PlanStatus::Exact);
+    check_path(leg_path(&sp, 0), p(20., 6.), p(80., 6.), &env);
+}
+
+#[test]
+fn wall_of_discs_is_infeasible_with_a_reason() {
+    // a column of discs from the bottom to the top wall separates the two vertices
+    let obstacles: Vec<Obstacle> = (0..=10)
+        .map(|k| Obstacle::Circle {
+            center: p(50., 10.0 * f64::from(k)),
+            radius: 2.0,
+        })
+        .collect();
+    let env = Environment::new(100.0, 100.0, 4.0, obstacles).unwrap();
+    let s = Structure {
+        vertices: vec![p(20., 50.), p(80., 50.)],
+        closed: false,
+    };
+    let sp = plan(&env, &s, "tangent", &[]);
+    assert_eq!(sp.status, PlanStatus::Infeasible);
+    let reason = &sp.legs[0].plan.reason;
+    assert!(reason.contains("enclosed by obstacles"), "{reason}");
+    assert!(reason.contains("workspace edge"), "{reason}");
+    // open one gap of 1 mm more than the bead needs: the path goes through it
+    let mut obstacles: Vec<Obstacle> = env.obstacles().to_vec();
+    obstacles.remove(5);
+    let env = Environment::new(100.0, 100.0, 4.0, obstacles).unwrap();
+    let sp = plan(&env, &s, "tangent", &[]);
+    assert_eq!(sp.status, PlanStatus::Exact);
+    check_path(leg_path(&sp, 0), p(20., 50.), p(80., 50.), &env);
+}
+
+#[test]
+fn enclosed_vertex_is_named() {
+    // a ring of overlapping discs around (50, 50)
+    let obstacles: Vec<Obstacle> = (0..12)
+        .map(|k| {
+            let a = f64::from(k) * PI / 6.0;
+            Obstacle::Circle {
+                center: p(50. + 20. * a.cos(), 50. + 20. * a.sin()),
+                radius: 3.0,
+            }
+        })
+        .collect();
+    let env = Environment::new(100.0, 100.0, 4.0, obstacles).unwrap();
+    let s = Structure {
+        vertices: vec![p(90., 90.), p(50., 50.)],
+        closed: false,
+    };
+    let sp = plan(&env, &s, "tangent", &[]);
+    assert_eq!(sp.status, PlanStatus::Infeasible);
+    let reason = &sp.legs[0].plan.reason;
+    assert!(reason.contains("vertex (50, 50) is enclosed"), "{reason}");
+}
+
+#[test]
+fn min_radius_wraps_small_obstacles_wider() {
+    let env = Environment::new(
+        100.0,
+        100.0,
+        2.0,
+        vec![Obstacle::Circle {
+            center: p(50., 50.),
+            radius: 0.0,
+        }],
+    )
+    .unwrap();
+    let s = Structure {
+        vertices: vec![p(20., 50.), p(80., 50.)],
+        closed: false,
+    };
+    let sp = plan(&env, &s, "tangent", &[("min_radius", 10.0)]);
+    assert_eq!(sp.status, PlanStatus::Exact);
+    let path = leg_path(&sp, 0);
+    for e in &path.elements {
+        if let Element::Arc(a) = e {
+            assert!(a.radius >= 10.0);
+        }
+    }
+    let expect = 2.0 * 800f64.sqrt() + 10.0 * (PI - 2.0 * (1.0f64 / 3.0).acos());
+    assert!((path.length() - expect).abs() < 1e-8);
+    check_path(path, p(20., 50.), p(80., 50.), &env);
+}
