@@ -135,8 +135,10 @@ class PlanResult:
     """A planned structure.
 
     ``status``: ``exact`` when every leg is, else ``infeasible`` when some leg is, else
-    ``failed``. ``metrics`` aggregates the exact legs (mean unless DESIGN.md says
-    otherwise; empty when no leg is exact). ``runtime_s`` = ``setup_s`` + the legs' times.
+    ``failed``. ``metrics`` aggregates the exact legs (empty when none is): the mean of
+    the paper's metrics, the sum of ``length`` and ``total_turning``, the max of
+    ``sharpest_corner``, the min of ``min_radius`` and ``min_clearance``.
+    ``runtime_s`` = ``setup_s`` + the legs' times.
     """
 
     status: str
@@ -367,7 +369,7 @@ def plan(
             status=leg["status"],
             reason=leg["reason"],
             points=np.asarray(leg["points"], dtype=np.float64).reshape(-1, 2),
-            elements=list(leg["elements"]),
+            elements=_jsonable(list(leg["elements"])),
             metrics=None if leg["metrics"] is None else dict(leg["metrics"]),
             stats=dict(leg["stats"]),
             runtime_s=float(leg["runtime_s"]),
