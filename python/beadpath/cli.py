@@ -14,6 +14,7 @@ from typing import Annotated, Any
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from beadpath import api
@@ -66,7 +67,7 @@ class BadInput(typer.Exit):
     """Bad input: the message was printed; exit code 2."""
 
     def __init__(self, message: str) -> None:
-        err_console.print(f"[bold red]error:[/] {message}", highlight=False, markup=True, soft_wrap=True)
+        err_console.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
         super().__init__(code=2)
 
 
@@ -165,7 +166,7 @@ def plan(
     )
     for leg in result.legs:
         if leg.status != "exact":
-            console.print(f"leg {leg.index}: [red]{leg.status}[/]: {leg.reason}", highlight=False)
+            console.print(f"leg {leg.index}: [red]{leg.status}[/]: {escape(leg.reason)}", highlight=False)
     console.print(f"wrote {out}/", highlight=False)
     if not result.exact:
         raise typer.Exit(code=1)
