@@ -391,3 +391,177 @@ fn min_radius_wraps_small_obstacles_wider() {
     assert!((path.length() - expect).abs() < 1e-8);
     check_path(path, p(20., 50.), p(80., 50.), &env);
 }
+
+// ---------------------------------------------------------------- paper scenes
+
+fn paper_env(n: usize, clearance: f64, seed: u64) -> Environment {
+    let mut rng = Rng(seed);
+    Environment::new(800.0, 800.0, clearance, points(&mut rng, n, 800.0, 800.0)).unwrap()
+}
+
+#[test]
+fn never_longer_than_any_other_planner() {
+    let mut compared = 0;
+    for seed in 1..=3u64 {
+        for (structure, n) in [(open_wall(), 256), (hexagon(), 64)] {
+            let env = paper_env(n, 20.0, seed);
+            let exact = plan(&env, &structure, "tangent", &[]);
+            for leg in &exact.legs {
+                if leg.plan.status == PlanStatus::Exact {
+                    check_path(&leg.plan.path, leg.start, leg.goal, &env);
+                }
+            }
+            for other in ["dijkstra", "astar", "rrt", "prm"] {
+                let sp = plan(&env, &structure, other, &[]);
+                for (k, leg) in sp.legs.iter().enumerate() {
+                    if leg.plan.status != PlanStatus::Exact {
+                        continue;
+                    }
+                    let t = &exact.legs[k].plan;
+                    assert_eq!(t.status, PlanStatus::Exact, "{other} found leg {k}: {}", t.reason);
+                    let (lt, lo) = (t.path.length(), leg.plan.path.length());
+                    assert!(
+                        lt <= lo * (1.0 + 1e-6),
+                        "seed {seed} leg {k}: tangent {lt} > {other} {lo}"
+                    );
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert!(compared > 20, "only {compared} legs compared");
+}
+
+#[test]
+fn grid_optimum_approaches_tangent_from_above() {
+    let env = paper_env(256, 20.0, 7);
+    let s = open_wall();
+    let exact = plan(&env, &s, "tangent", &[]);
+    assert_eq!(exact.status, PlanStatus::Exact);
+    let lt = exact.toolpath.length();
+    let mut gaps = Vec::new();
+    for g in [8.0, 4.0, 2.0] {
+        let sp = plan(&env, &s, "astar", &[("grid_size", g)]);
+        assert_eq!(sp.status, PlanStatus::Exact);
+        let la = sp.toolpath.length();
+        assert!(la >= lt * (1.0 - 1e-9), "astar {la} at {g} below tangent {lt}");
+        gaps.push((la - lt) / lt);
+    }
+    eprintln!("relative gap of astar over tangent at 8, 4, 2 mm: {gaps:?}");
+    // An 8-connected path is at most ~8.24 % longer than the any-angle path it
+    // follows, so the gap tends to a positive limit, not to 0; it must not grow.
+    assert!(gaps[2] <= gaps[1] + 1e-3 && gaps[1] <= gaps[0] + 1e-3, "{gaps:?}");
+    assert!(gaps[2] < 0.0824 + 0.02, "{gaps:?}");
+}
+
+/// Random dense 200 x 200 scenes: circles, point obstacles, a few polygons.
+fn dense_scene(rng: &mut Rng) -> (Environment, Structure) {
+    let c = rng.range(4.0, 8.0);
+    let n = 70 + (rng.unit() * 110.0) as usize;
+    let mut obstacles = Vec::new();
+    for _ in 0..n {
+        let center = p(rng.range(0.0, 200.0), rng.range(0.0, 200.0));
+        if rng.unit() < 0.12 {
+            // a random convex-ish quadrilateral or triangle around the centre
+            let k = 3 + (rng.unit() * 2.0) as usize;
+            let r = rng.range(4.0, 14.0);
+            let a0 = rng.range(0.0, 2.0 * PI);
+            let v: Vec<Point> = (0..k)
+                .map(|i| {
+                    let a = a0 + 2.0 * PI * i as f64 / k as f64;
+                    let rr = r * rng.range(0.5, 1.0);
+                    p(center.x + rr * a.cos(), center.y + rr * a.sin())
+                })
+                .collect();
+            obstacles.push(Obstacle::Polygon(Polygon::new(v)));
+        } else {
+            let radius = if rng.unit() < 0.5 { 0.0 } else { rng.range(0.0, 8.0) };
+            obstacles.push(Obstacle::Circle { center, radius });
+        }
+    }
+    let env = Environment::new(200.0, 200.0, c, obstacles).unwrap();
+    let mut vertex = |x0: f64, x1: f64| {
+        let mut v = p(rng.range(x0, x1), rng.range(5.0, 195.0));
+        for _ in 0..100 {
+            if env.point_clear(v) {
+                break;
+            }
+            v = p(rng.range(x0, x1), rng.range(5.0, 195.0));
+        }
+        v
+    };
+    let s = Structure {
+        vertices: vec![vertex(5.0, 60.0), vertex(140.0, 195.0)],
+        closed: false,
+    };
+    (env, s)
+}
+
+#[test]
+fn infeasible_exactly_when_the_fine_grid_finds_nothing() {
+    let mut rng = Rng(2024);
+    let (mut both, mut neither, mut only_tangent, mut blocked) = (0, 0, 0, 0);
+    for _ in 0..300 {
+        let (env, s) = dense_scene(&mut rng);
+        let t = plan(&env, &s, "tangent", &[]);
+        let g = plan(&env, &s, "astar", &[("grid_size", 2.0)]);
+        let (ts, gs) = (t.legs[0].plan.status, g.legs[0].plan.status);
+        assert_ne!(ts, PlanStatus::Failed, "{}", t.legs[0].plan.reason);
+        if env.point_distance(s.vertices[0]) < env.clearance()
+            || env.point_distance(s.vertices[1]) < env.clearance()
+        {
+            blocked += 1;
+            assert_eq!(ts, PlanStatus::Infeasible);
+            continue;
+        }
+        match (ts, gs) {
+            (PlanStatus::Exact, PlanStatus::Exact) => {
+                both += 1;
+                check_path(leg_path(&t, 0), s.vertices[0], s.vertices[1], &env);
+                assert!(t.toolpath.length() <= g.toolpath.length() * (1.0 + 1e-6));
+            }
+            (PlanStatus::Exact, _) => {
+                only_tangent += 1;
+                check_path(leg_path(&t, 0), s.vertices[0], s.vertices[1], &env);
+            }
+            (PlanStatus::Infeasible, PlanStatus::Exact) => {
+                panic!("tangent infeasible but the grid found a path: {}", t.legs[0].plan.reason)
+            }
+            (PlanStatus::Infeasible, _) => neither += 1,
+            other => panic!("unexpected statuses {other:?}"),
+        }
+    }
+    eprintln!(
+        "300 dense scenes: both exact {both}, both without path {neither}, \
+         tangent exact + grid failed {only_tangent}, vertex blocked {blocked}"
+    );
+    assert!(both > 30 && neither > 10, "scenes not mixed enough");
+}
+
+/// Timing of the headline targets; run with
+/// `cargo test -p beadpath-core --release --test tangent -- --ignored --nocapture`.
+#[test]
+#[ignore = "timing, not a pass/fail test"]
+fn timing_hexagon() {
+    for n in [64usize, 1024] {
+        let mut times = Vec::new();
+        let mut statuses = Vec::new();
+        for seed in 1..=10u64 {
+            let env = paper_env(n, 10.0, seed);
+            let t0 = std::time::Instant::now();
+            let sp = plan(&env, &hexagon(), "tangent", &[]);
+            times.push(t0.elapsed().as_secs_f64() * 1e3);
+            statuses.push(sp.status.as_str());
+            for leg in &sp.legs {
+                assert_ne!(leg.plan.status, PlanStatus::Failed, "{}", leg.plan.reason);
+            }
+        }
+        times.sort_by(f64::total_cmp);
+        eprintln!(
+            "hexagon, {n} random point obstacles, clearance 10: median {:.3} ms, max {:.3} ms \
+             per structure (6 legs, incl. prepare) over 10 seeds; statuses {statuses:?}",
+            times[times.len() / 2],
+            times[times.len() - 1]
+        );
+    }
+}

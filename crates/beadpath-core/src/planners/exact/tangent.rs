@@ -782,7 +782,7 @@ fn list(ids: &[u32]) -> String {
 }
 
 impl Planner for TangentPlanner {
-    fn prepare(&mut self, env: &Environment) -> crate::error::Result<()> {
+    fn prepare(&mut self, env: &Environment, _ctx: &LegContext) -> crate::error::Result<()> {
         self.scene = Some(Scene::build(env, self.min_radius));
         Ok(())
     }
