@@ -175,7 +175,13 @@ pub fn plan_structure(
         }
     }
     let t0 = Instant::now();
-    p.prepare(env)?;
+    p.prepare(
+        env,
+        &LegContext {
+            seed: options.seed,
+            termination: options.termination.clone(),
+        },
+    )?;
     let setup_s = t0.elapsed().as_secs_f64();
 
     let mut legs = Vec::new();

@@ -12,6 +12,15 @@ use index::SpatialHash;
 /// runs exactly at the clearance (a tangent path) counts as clear.
 pub const CLEARANCE_EPS: f64 = 1e-9;
 
+/// True when a point at distance `d` from an obstacle region keeps the clearance `c`:
+/// `d >= c` up to [`CLEARANCE_EPS`], and never inside or touching the region itself
+/// (so a zero clearance still forbids entering an obstacle). Every clearance decision
+/// of the crate goes through this function.
+#[must_use]
+pub fn keeps_clearance(d: f64, c: f64) -> bool {
+    d >= c - CLEARANCE_EPS && d > 0.0
+}
+
 /// An obstacle. Obstacles never move within one plan.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Obstacle {
@@ -217,7 +226,7 @@ impl Environment {
     }
 
     fn far_enough(&self, d: f64) -> bool {
-        d >= self.clearance - CLEARANCE_EPS
+        keeps_clearance(d, self.clearance)
     }
 
     /// True when `p` is inside the workspace and at least the clearance from every obstacle.

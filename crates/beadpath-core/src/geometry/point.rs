@@ -37,7 +37,7 @@ impl Point {
     /// Euclidean length.
     #[must_use]
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        (self.x * self.x + self.y * self.y).sqrt()
     }
 
     /// Squared length.

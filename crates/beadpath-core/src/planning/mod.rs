@@ -127,14 +127,15 @@ pub struct LegContext {
 
 /// A planner: one `plan` call per leg between two clear points of one environment.
 ///
-/// [`Planner::prepare`] is called once per environment before the legs (grid
-/// planners build their grid there) and [`Planner::plan`] once per leg.
+/// [`Planner::prepare`] is called once per structure before the legs, with the
+/// structure seed (grid planners build their grid there, PRM its roadmap), and
+/// [`Planner::plan`] once per leg, with the leg's seed.
 pub trait Planner: Send {
     /// Build what the planner reuses across the legs of one environment.
     ///
     /// # Errors
     /// [`crate::Error::ResourceLimit`] when the work would not fit.
-    fn prepare(&mut self, _env: &Environment) -> Result<()> {
+    fn prepare(&mut self, _env: &Environment, _ctx: &LegContext) -> Result<()> {
         Ok(())
     }
 

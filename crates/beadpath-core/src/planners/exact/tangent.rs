@@ -563,7 +563,11 @@ impl<'a> Search<'a> {
             let mut list = Vec::with_capacity(2 * cands.len() + 1);
             let mut push = |to_disc: u32, dst: OrientedCircle, list: &mut Vec<Tan>| {
                 if let Some(t) = tangent(&src, &dst) {
-                    if self.env.in_workspace(t.from) && self.env.in_workspace(t.to) {
+                    // a clear segment has clear ends: drop tangents that start or end
+                    // inside another inflated obstacle before they reach the heap
+                    if !(self.env.in_workspace(t.from) && self.env.in_workspace(t.to)) {
+                        self.wall = true;
+                    } else if self.env.point_clear(t.from) && self.env.point_clear(t.to) {
                         let phi = if r > 0.0 { (t.from - c).angle() } else { 0.0 };
                         list.push(Tan {
                             to_disc,
@@ -573,8 +577,6 @@ impl<'a> Search<'a> {
                             to: t.to,
                             len: t.length(),
                         });
-                    } else {
-                        self.wall = true;
                     }
                 }
             };
@@ -584,7 +586,11 @@ impl<'a> Search<'a> {
                 }
                 let d = &self.scene.discs[k as usize];
                 for to_ccw in [true, false] {
-                    push(k, OrientedCircle::new(d.center, d.radius, to_ccw), &mut list);
+                    push(
+                        k,
+                        OrientedCircle::new(d.center, d.radius, to_ccw),
+                        &mut list,
+                    );
                 }
             }
             push(goal_id, OrientedCircle::point(goal), &mut list);
@@ -730,7 +736,9 @@ impl<'a> Search<'a> {
             if rec.parent == NONE {
                 break;
             }
-            rev.push(Element::Line(crate::geometry::Segment::new(rec.from, rec.to)));
+            rev.push(Element::Line(crate::geometry::Segment::new(
+                rec.from, rec.to,
+            )));
             let parent = records[rec.parent as usize];
             if rec.sweep != 0.0 {
                 let (c, r) = self.circle(parent.disc);

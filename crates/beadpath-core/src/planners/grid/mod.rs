@@ -11,7 +11,7 @@
 pub mod astar;
 pub mod dijkstra;
 
-use crate::env::{Environment, CLEARANCE_EPS};
+use crate::env::{keeps_clearance, Environment, Obstacle, CLEARANCE_EPS};
 use crate::error::{Error, Result};
 use crate::geometry::{Point, Segment};
 use crate::path::Toolpath;
@@ -147,9 +147,40 @@ impl Lattice {
         }
     }
 
-    /// Best-first search from several sources (node, start cost) to several goals
-    /// (node, end cost). `step` is the length of an orthogonal move.
-    #[allow(clippy::too_many_arguments)]
+    /// Visit the usable moves from node `u`: `f(v, cost)` per free neighbour whose move
+    /// is clear, diagonal moves only when both orthogonal neighbours are free.
+    #[inline]
+    fn moves(&self, u: usize, step: f64, mut f: impl FnMut(usize, f64)) {
+        let nx = self.nx;
+        let (i, j) = ((u % nx) as i64, (u / nx) as i64);
+        let m = self.mask[u];
+        for (d, &(dx, dy)) in DIRS.iter().enumerate() {
+            if m & (1 << d) != 0 {
+                continue;
+            }
+            let (vi, vj) = (i + dx, j + dy);
+            if vi < 0 || vj < 0 || vi >= nx as i64 || vj >= self.ny as i64 {
+                continue;
+            }
+            let v = vj as usize * nx + vi as usize;
+            if self.blocked(v) {
+                continue;
+            }
+            let diagonal = d % 2 == 1;
+            if diagonal
+                && (self.blocked(j as usize * nx + vi as usize)
+                    || self.blocked(vj as usize * nx + i as usize))
+            {
+                continue;
+            }
+            f(v, if diagonal { step * SQRT_2 } else { step });
+        }
+    }
+
+    /// Shortest path from several sources (node, start cost) to several goals (node,
+    /// end cost). `step` is the length of an orthogonal move. Dijkstra runs on a
+    /// bucket queue of width `step` (exact, since no move is shorter than `step`); A*
+    /// on a binary heap ordered by f, ties to the deeper node.
     fn search(
         &self,
         buf: &mut SearchBuffers,
@@ -177,89 +208,152 @@ impl Lattice {
             .iter()
             .map(|&(g, t)| ((g as usize % nx) as i64, (g as usize / nx) as i64, t))
             .collect();
-        let h = |node: usize| -> f64 {
-            match heuristic {
-                Heuristic::None => 0.0,
-                Heuristic::Octile => {
-                    let (i, j) = ((node % nx) as i64, (node / nx) as i64);
-                    goal_xy
-                        .iter()
-                        .map(|&(gi, gj, t)| {
-                            let dx = (i - gi).abs() as f64;
-                            let dy = (j - gj).abs() as f64;
-                            step * (dx.max(dy) + (SQRT_2 - 1.0) * dx.min(dy)) + t
-                        })
-                        .fold(f64::INFINITY, f64::min)
-                }
+        // goals sit in a small block; test the block before the list
+        let (gmin, gmax) = goals
+            .iter()
+            .fold((u32::MAX, 0u32), |(lo, hi), &(g, _)| (lo.min(g), hi.max(g)));
+        let goal_term = |u: u32| -> Option<f64> {
+            if u < gmin || u > gmax {
+                return None;
             }
+            goals
+                .iter()
+                .filter(|&&(g, _)| g == u)
+                .map(|&(_, t)| t)
+                .reduce(f64::min)
         };
-        let mut heap = BinaryHeap::new();
-        for &(s, c) in sources {
-            let s_us = s as usize;
-            if buf.stamp[s_us] != gen || c < buf.cost[s_us] {
-                buf.stamp[s_us] = gen;
-                buf.cost[s_us] = c;
-                buf.parent[s_us] = NONE;
-                heap.push(Entry {
-                    f: c + h(s_us),
-                    g: c,
-                    node: s,
-                });
-            }
-        }
+        let h = |node: usize| -> f64 {
+            let (i, j) = ((node % nx) as i64, (node / nx) as i64);
+            goal_xy
+                .iter()
+                .map(|&(gi, gj, t)| {
+                    let dx = (i - gi).abs() as f64;
+                    let dy = (j - gj).abs() as f64;
+                    step * (dx.max(dy) + (SQRT_2 - 1.0) * dx.min(dy)) + t
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
         let mut best_total = f64::INFINITY;
         let mut best_goal = NONE;
         let mut expansions = 0u64;
         let mut stopped = false;
-        while let Some(e) = heap.pop() {
-            if e.f >= best_total {
-                break;
+        let relax = |buf: &mut SearchBuffers, v: usize, ng: f64, u: u32| -> bool {
+            if buf.stamp[v] != gen || ng < buf.cost[v] {
+                buf.stamp[v] = gen;
+                buf.cost[v] = ng;
+                buf.parent[v] = u;
+                true
+            } else {
+                false
             }
-            let u = e.node as usize;
-            if e.g > buf.cost[u] {
-                continue;
-            }
-            expansions += 1;
-            if expansions.is_multiple_of(4096) && term.should_stop() {
-                stopped = true;
-                break;
-            }
-            if let Some(&(_, t)) = goals.iter().find(|&&(g, _)| g == e.node) {
-                if e.g + t < best_total {
-                    best_total = e.g + t;
-                    best_goal = e.node;
+        };
+        match heuristic {
+            Heuristic::None => {
+                // Dial's buckets of width `step`, in a ring of 3 (a move adds at most
+                // sqrt 2 steps); a node's bucket is floor(cost / step).
+                let mut ring: [Vec<(u32, f64)>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+                let bucket = |c: f64| (c / step).max(0.0) as u64; // truncation = floor here
+                let mut pending = 0usize;
+                let mut k = u64::MAX;
+                for &(s, c) in sources {
+                    if relax(buf, s as usize, c, NONE) {
+                        k = k.min(bucket(c));
+                    }
+                }
+                // sources may span many buckets: seed them through a sorted list
+                let mut seeds: Vec<(u32, f64)> = sources.to_vec();
+                seeds.sort_by(|a, b| b.1.total_cmp(&a.1));
+                while pending > 0 || !seeds.is_empty() {
+                    while let Some(&(s, c)) = seeds.last() {
+                        if bucket(c) > k.saturating_add(1) {
+                            break;
+                        }
+                        seeds.pop();
+                        if buf.cost[s as usize] == c {
+                            ring[(bucket(c) % 3) as usize].push((s, c));
+                            pending += 1;
+                        }
+                    }
+                    if pending == 0 {
+                        if let Some(&(_, c)) = seeds.last() {
+                            k = bucket(c);
+                        }
+                        continue;
+                    }
+                    if (k as f64) * step >= best_total {
+                        break;
+                    }
+                    let slot = (k % 3) as usize;
+                    while let Some((u, g)) = ring[slot].pop() {
+                        pending -= 1;
+                        let uu = u as usize;
+                        if g > buf.cost[uu] {
+                            continue;
+                        }
+                        expansions += 1;
+                        if expansions.is_multiple_of(4096) && term.should_stop() {
+                            stopped = true;
+                            break;
+                        }
+                        if let Some(t) = goal_term(u) {
+                            if g + t < best_total {
+                                best_total = g + t;
+                                best_goal = u;
+                            }
+                        }
+                        self.moves(uu, step, |v, w| {
+                            let ng = g + w;
+                            if relax(buf, v, ng, u) {
+                                ring[(bucket(ng) % 3) as usize].push((v as u32, ng));
+                                pending += 1;
+                            }
+                        });
+                    }
+                    if stopped {
+                        break;
+                    }
+                    k += 1;
                 }
             }
-            let (i, j) = ((u % nx) as i64, (u / nx) as i64);
-            let m = self.mask[u];
-            for (d, &(dx, dy)) in DIRS.iter().enumerate() {
-                if m & (1 << d) != 0 {
-                    continue;
+            Heuristic::Octile => {
+                let mut heap = BinaryHeap::new();
+                for &(s, c) in sources {
+                    if relax(buf, s as usize, c, NONE) {
+                        heap.push(Entry {
+                            f: c + h(s as usize),
+                            g: c,
+                            node: s,
+                        });
+                    }
                 }
-                let (vi, vj) = (i + dx, j + dy);
-                if vi < 0 || vj < 0 || vi >= nx as i64 || vj >= self.ny as i64 {
-                    continue;
-                }
-                let v = vj as usize * nx + vi as usize;
-                if self.blocked(v) {
-                    continue;
-                }
-                let diagonal = d % 2 == 1;
-                if diagonal
-                    && (self.blocked(j as usize * nx + vi as usize)
-                        || self.blocked(vj as usize * nx + i as usize))
-                {
-                    continue;
-                }
-                let ng = e.g + if diagonal { step * SQRT_2 } else { step };
-                if buf.stamp[v] != gen || ng < buf.cost[v] {
-                    buf.stamp[v] = gen;
-                    buf.cost[v] = ng;
-                    buf.parent[v] = e.node;
-                    heap.push(Entry {
-                        f: ng + h(v),
-                        g: ng,
-                        node: v as u32,
+                while let Some(e) = heap.pop() {
+                    if e.f >= best_total {
+                        break;
+                    }
+                    let u = e.node as usize;
+                    if e.g > buf.cost[u] {
+                        continue;
+                    }
+                    expansions += 1;
+                    if expansions.is_multiple_of(4096) && term.should_stop() {
+                        stopped = true;
+                        break;
+                    }
+                    if let Some(t) = goal_term(e.node) {
+                        if e.g + t < best_total {
+                            best_total = e.g + t;
+                            best_goal = e.node;
+                        }
+                    }
+                    self.moves(u, step, |v, w| {
+                        let ng = e.g + w;
+                        if relax(buf, v, ng, e.node) {
+                            heap.push(Entry {
+                                f: ng + h(v),
+                                g: ng,
+                                node: v as u32,
+                            });
+                        }
                     });
                 }
             }
@@ -328,33 +422,90 @@ impl EnvGrid {
             let (i0, i1) = (idx_lo(lo.x - reach, nx), idx_hi(hi.x + reach, nx));
             let (j0, j1) = (idx_lo(lo.y - reach, ny), idx_hi(hi.y + reach, ny));
             let w = i1 - i0 + 1;
+            let inside = |vi: i64, vj: i64| {
+                vi >= i0 as i64 && vj >= j0 as i64 && vi <= i1 as i64 && vj <= j1 as i64
+            };
+            // `dist` holds, per footprint node, a key that is monotone in the distance to
+            // the obstacle: the squared distance to the centre for a disc, the distance
+            // to the region for a polygon. Near the clearance boundary the exact
+            // expression of the environment decides, so grid and environment agree.
             dist.clear();
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    let d = o.dist_point(pos(i, j));
-                    if d < c - CLEARANCE_EPS {
-                        mask[j * nx + i] |= NODE_BLOCKED;
+            dist.resize(w * (j1 - j0 + 1), f64::INFINITY);
+            let (lim_orth, lim_diag) = match o {
+                Obstacle::Circle { center, radius } => {
+                    let big_r = radius + c;
+                    let big_r2 = big_r * big_r;
+                    // Only nodes within `reach` of the centre can touch a blocked edge.
+                    let reach_c = big_r + size * SQRT_2 + 1e-9;
+                    for j in j0..=j1 {
+                        let y = (j as f64 + 0.5) * size;
+                        let span2 = reach_c * reach_c - (y - center.y) * (y - center.y);
+                        if span2 < 0.0 {
+                            continue;
+                        }
+                        let half = span2.sqrt();
+                        let ia = idx_lo(center.x - half, nx).max(i0);
+                        let ib = idx_hi(center.x + half, nx).min(i1);
+                        for i in ia..=ib {
+                            let p = pos(i, j);
+                            let d2 = p.dist_sq(*center);
+                            let near = (d2 - big_r2).abs() <= 1e-6 * (1.0 + big_r2);
+                            let blocked = if near {
+                                !keeps_clearance(o.dist_point(p), c)
+                            } else {
+                                d2 < big_r2
+                            };
+                            if blocked {
+                                mask[j * nx + i] |= NODE_BLOCKED;
+                            }
+                            dist[(j - j0) * w + (i - i0)] = if blocked { -1.0 } else { d2 };
+                        }
                     }
-                    dist.push(d);
+                    // A segment of length L whose ends are both at least R from the centre
+                    // comes within R only if one end is within sqrt(R^2 + L^2 / 4).
+                    let lim = |l: f64| (big_r2 + l * l / 4.0) * (1.0 + 1e-9) + 1e-9;
+                    (lim(size), lim(size * SQRT_2))
                 }
-            }
+                Obstacle::Polygon(_) => {
+                    for j in j0..=j1 {
+                        for i in i0..=i1 {
+                            let d = o.dist_point(pos(i, j));
+                            let blocked = !keeps_clearance(d, c);
+                            if blocked {
+                                mask[j * nx + i] |= NODE_BLOCKED;
+                            }
+                            dist[(j - j0) * w + (i - i0)] = if blocked { -1.0 } else { d };
+                        }
+                    }
+                    // every point of a segment is within L / 2 of an end
+                    (c + half_diag, c + half_diag)
+                }
+            };
+            let lim = |d: usize| if d % 2 == 1 { lim_diag } else { lim_orth };
+            let lim_max = lim_orth.max(lim_diag);
             for j in j0..=j1 {
                 for i in i0..=i1 {
                     let du = dist[(j - j0) * w + (i - i0)];
-                    for (d, &(dx, dy)) in DIRS.iter().enumerate().take(4) {
+                    if du < 0.0 || du >= lim_max {
+                        continue; // blocked nodes' edges are never used; far nodes' edges are decided by the near end
+                    }
+                    for (d, &(dx, dy)) in DIRS.iter().enumerate() {
                         let (vi, vj) = (i as i64 + dx, j as i64 + dy);
-                        if vi < i0 as i64 || vj < j0 as i64 || vi > i1 as i64 || vj > j1 as i64 {
+                        if !inside(vi, vj) {
                             continue;
                         }
                         let (vi, vj) = (vi as usize, vj as usize);
                         let dv = dist[(vj - j0) * w + (vi - i0)];
-                        if du >= c + half_diag && dv >= c + half_diag {
+                        // each edge once: from its end with the smaller key (ties: dirs 0..3)
+                        if dv < 0.0 || du.min(dv) >= lim(d) || dv < du || (dv == du && d >= 4) {
                             continue;
                         }
-                        if o.dist_segment(&Segment::new(pos(i, j), pos(vi, vj))) < c - CLEARANCE_EPS
-                        {
+                        if !keeps_clearance(
+                            o.dist_segment(&Segment::new(pos(i, j), pos(vi, vj))),
+                            c,
+                        ) {
                             mask[j * nx + i] |= 1 << d;
-                            mask[vj * nx + vi] |= 1 << (d + 4);
+                            mask[vj * nx + vi] |= 1 << ((d + 4) % 8);
                         }
                     }
                 }
@@ -432,14 +583,14 @@ impl GridPlanner {
 }
 
 impl Planner for GridPlanner {
-    fn prepare(&mut self, env: &Environment) -> Result<()> {
+    fn prepare(&mut self, env: &Environment, _ctx: &LegContext) -> Result<()> {
         self.grid = Some(EnvGrid::build(env, self.size)?);
         Ok(())
     }
 
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
         if self.grid.is_none() {
-            if let Err(e) = self.prepare(env) {
+            if let Err(e) = self.prepare(env, ctx) {
                 return LegPlan::without_path(
                     PlanStatus::Invalid,
                     e.to_string(),

@@ -1,16 +1,22 @@
 //! PRM as in PythonRobotics (`prm_planning`), the planner the paper used: `n_sample`
-//! free samples plus the two vertices; each node tries its neighbours in order of
-//! distance, within `max_edge_len`, keeping clear edges until it has `n_knn`; then the
-//! shortest path on the roadmap. Corrected: edges are checked exactly, sampling is
-//! bounded (PythonRobotics loops forever when free space is nearly empty), and the
-//! roadmap is undirected (an edge kept by either end serves both directions).
+//! free samples; each node tries its neighbours in order of distance, within
+//! `max_edge_len`, keeping clear edges until it has `n_knn`; the two vertices join the
+//! roadmap the same way; then the shortest path on the roadmap.
+//!
+//! Corrected and changed, as documented in `docs/planners.md`: edges are checked
+//! exactly; sampling is bounded (PythonRobotics loops forever when free space is
+//! nearly empty); the roadmap is undirected (an edge kept by either end serves both
+//! directions); and the roadmap is built once per structure from the structure seed
+//! (multi-query PRM) while each leg only links its two vertices, where PythonRobotics
+//! resamples a roadmap per leg.
 
 use super::rng::Sampler;
 use crate::env::Environment;
+use crate::error::Result;
 use crate::geometry::Point;
 use crate::path::Toolpath;
 use crate::planning::{
-    LegContext, LegPlan, ParamSpec, Params, PlanStats, PlanStatus, Planner, PlannerSpec,
+    mix_seed, LegContext, LegPlan, ParamSpec, Params, PlanStats, PlanStatus, Planner, PlannerSpec,
 };
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -69,6 +75,17 @@ pub struct Prm {
     n_knn: usize,
     max_edge_len: f64,
     max_draws: u64,
+    roadmap: Option<Roadmap>,
+}
+
+/// A roadmap shared by the legs of one structure.
+#[derive(Clone, Debug)]
+struct Roadmap {
+    pts: Vec<Point>,
+    adj: Vec<Vec<u32>>,
+    buckets: Buckets,
+    stats: PlanStats,
+    failure: Option<String>,
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -85,6 +102,87 @@ impl Ord for QEntry {
     }
 }
 
+/// Samples bucketed in a uniform grid (CSR), for ring-by-ring neighbour search.
+#[derive(Clone, Debug)]
+struct Buckets {
+    size: f64,
+    nx: usize,
+    ny: usize,
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Buckets {
+    fn new(pts: &[Point], w: f64, h: f64, k: usize) -> Self {
+        // about k samples in a 2 x 2 block of cells
+        let n = pts.len().max(1) as f64;
+        let mut size = (w * h * k as f64 / (4.0 * n)).sqrt().max(w.max(h) / 1024.0);
+        if !(size.is_finite() && size > 0.0) {
+            size = w.max(h);
+        }
+        let nx = ((w / size).ceil() as usize).max(1);
+        let ny = ((h / size).ceil() as usize).max(1);
+        let cell_of = |p: Point| {
+            let i = ((p.x / size).floor().max(0.0) as usize).min(nx - 1);
+            let j = ((p.y / size).floor().max(0.0) as usize).min(ny - 1);
+            j * nx + i
+        };
+        let mut start = vec![0u32; nx * ny + 1];
+        for p in pts {
+            start[cell_of(*p) + 1] += 1;
+        }
+        for k in 0..nx * ny {
+            start[k + 1] += start[k];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; pts.len()];
+        for (idx, p) in pts.iter().enumerate() {
+            let c = cell_of(*p);
+            items[fill[c] as usize] = idx as u32;
+            fill[c] += 1;
+        }
+        Self {
+            size,
+            nx,
+            ny,
+            start,
+            items,
+        }
+    }
+
+    fn cell(&self, p: Point) -> (usize, usize) {
+        let i = ((p.x / self.size).floor().max(0.0) as usize).min(self.nx - 1);
+        let j = ((p.y / self.size).floor().max(0.0) as usize).min(self.ny - 1);
+        (i, j)
+    }
+
+    /// Visit the samples of the cells at Chebyshev distance `r` from `(ci, cj)`;
+    /// false when no such cell lies in the grid.
+    fn ring(&self, ci: usize, cj: usize, r: usize, mut f: impl FnMut(u32)) -> bool {
+        let (ci, cj, r) = (ci as i64, cj as i64, r as i64);
+        let mut any = false;
+        for j in (cj - r)..=(cj + r) {
+            if j < 0 || j >= self.ny as i64 {
+                continue;
+            }
+            let edge_row = j == cj - r || j == cj + r;
+            let step = if edge_row || r == 0 { 1 } else { 2 * r };
+            let mut i = ci - r;
+            while i <= ci + r {
+                if i >= 0 && i < self.nx as i64 {
+                    any = true;
+                    let k = j as usize * self.nx + i as usize;
+                    for &it in &self.items[self.start[k] as usize..self.start[k + 1] as usize] {
+                        f(it);
+                    }
+                }
+                i += step;
+            }
+        }
+        any
+    }
+}
+
 impl Prm {
     /// From resolved parameters.
     #[must_use]
@@ -95,34 +193,34 @@ impl Prm {
             n_knn: p.get_usize("n_knn"),
             max_edge_len: p.get("max_edge_len"),
             max_draws: (n_sample as u64).saturating_mul(p.get("max_sample_factor") as u64),
+            roadmap: None,
         }
     }
-}
 
-impl Planner for Prm {
-    fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
-        let mut rng = Sampler::new(ctx.seed);
+    /// Sample the roadmap and link every sample to its nearest clear neighbours.
+    fn build(&self, env: &Environment, ctx: &LegContext) -> Roadmap {
+        let mut rng = Sampler::new(mix_seed(ctx.seed, 0x5052_4d00));
         let mut stats = PlanStats::default();
-        let mut pts: Vec<Point> = Vec::with_capacity(self.n_sample + 2);
+        let mut pts: Vec<Point> = Vec::with_capacity(self.n_sample);
+        let fail = |pts: Vec<Point>, stats: PlanStats, why: String| Roadmap {
+            buckets: Buckets::new(&[], env.width(), env.height(), 1),
+            adj: vec![Vec::new(); pts.len()],
+            pts,
+            stats,
+            failure: Some(why),
+        };
         while pts.len() < self.n_sample {
             if stats.samples >= self.max_draws {
-                return LegPlan::without_path(
-                    PlanStatus::Failed,
-                    format!(
-                        "sampling budget exhausted: {} of n_sample {} free samples after {} draws",
-                        pts.len(),
-                        self.n_sample,
-                        stats.samples
-                    ),
-                    stats,
+                let why = format!(
+                    "sampling budget exhausted: {} of n_sample {} free samples after {} draws",
+                    pts.len(),
+                    self.n_sample,
+                    stats.samples
                 );
+                return fail(pts, stats, why);
             }
             if (stats.samples + 1).is_multiple_of(4096) && ctx.termination.should_stop() {
-                return LegPlan::without_path(
-                    PlanStatus::Failed,
-                    "stopped by the time limit or cancel",
-                    stats,
-                );
+                return fail(pts, stats, "stopped by the time limit or cancel".into());
             }
             stats.samples += 1;
             let p = rng.point(env.width(), env.height());
@@ -130,65 +228,35 @@ impl Planner for Prm {
                 pts.push(p);
             }
         }
-        pts.push(start);
-        pts.push(goal);
         let n = pts.len();
-        let (s, g) = (n - 2, n - 1);
-
-        // For each node, its neighbours within max_edge_len by distance; keep clear
-        // edges until n_knn. `tried[j]` remembers j's verdicts so no edge is checked twice.
-        let max2 = self.max_edge_len * self.max_edge_len;
+        let buckets = Buckets::new(&pts, env.width(), env.height(), self.n_knn);
         let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
+        // `tried[j]` remembers j's verdicts so no edge is checked twice.
         let mut tried: Vec<Vec<(u32, bool)>> = vec![Vec::new(); n];
-        let mut cand: Vec<(f64, u32)> = Vec::with_capacity(n);
+        let mut heap = BinaryHeap::new();
         for i in 0..n {
             if (i + 1).is_multiple_of(64) && ctx.termination.should_stop() {
-                return LegPlan::without_path(
-                    PlanStatus::Failed,
-                    "stopped by the time limit or cancel",
-                    stats,
-                );
+                return fail(pts, stats, "stopped by the time limit or cancel".into());
             }
-            cand.clear();
             let pi = pts[i];
-            for (j, pj) in pts.iter().enumerate() {
-                let d2 = pi.dist_sq(*pj);
-                if j != i && d2 < max2 {
-                    cand.push((d2, j as u32));
-                }
-            }
             let mut kept = 0usize;
-            let mut lo = 0usize;
-            let chunk = (2 * self.n_knn).max(8);
-            while kept < self.n_knn && lo < cand.len() {
-                let hi = (lo + chunk).min(cand.len());
-                if hi < cand.len() {
-                    cand[lo..].select_nth_unstable_by(hi - lo - 1, |a, b| {
-                        a.0.total_cmp(&b.0).then(a.1.cmp(&b.1))
-                    });
+            self.by_distance(&pts, &buckets, pi, Some(i), &mut heap, |j| {
+                let ju = j as usize;
+                let ok = if let Some(&(_, v)) = tried[ju].iter().find(|e| e.0 == i as u32) {
+                    v
+                } else {
+                    stats.collision_checks += 1;
+                    let v = env.segment_clear(pi, pts[ju]);
+                    tried[i].push((j, v));
+                    v
+                };
+                if ok {
+                    adj[i].push(j);
+                    adj[ju].push(i as u32);
+                    kept += 1;
                 }
-                cand[lo..hi].sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                for &(_, j) in &cand[lo..hi] {
-                    let ju = j as usize;
-                    let ok = if let Some(&(_, v)) = tried[ju].iter().find(|e| e.0 == i as u32) {
-                        v
-                    } else {
-                        stats.collision_checks += 1;
-                        let v = env.segment_clear(pi, pts[ju]);
-                        tried[i].push((j, v));
-                        v
-                    };
-                    if ok {
-                        adj[i].push(j);
-                        adj[ju].push(i as u32);
-                        kept += 1;
-                        if kept >= self.n_knn {
-                            break;
-                        }
-                    }
-                }
-                lo = hi;
-            }
+                kept < self.n_knn
+            });
         }
         for a in &mut adj {
             a.sort_unstable();
@@ -196,48 +264,165 @@ impl Planner for Prm {
         }
         stats.nodes = n as u64;
         stats.edges = adj.iter().map(|a| a.len() as u64).sum::<u64>() / 2;
+        Roadmap {
+            pts,
+            adj,
+            buckets,
+            stats,
+            failure: None,
+        }
+    }
 
-        // Dijkstra on the roadmap.
-        let mut dist = vec![f64::INFINITY; n];
-        let mut parent = vec![u32::MAX; n];
+    /// Offer the samples within `max_edge_len` of `p` to `f` in order of distance
+    /// (ties by index), ring by ring over the buckets, until `f` returns false.
+    fn by_distance(
+        &self,
+        pts: &[Point],
+        buckets: &Buckets,
+        p: Point,
+        skip: Option<usize>,
+        heap: &mut BinaryHeap<QEntry>,
+        mut f: impl FnMut(u32) -> bool,
+    ) {
+        let max2 = self.max_edge_len * self.max_edge_len;
+        let (ci, cj) = buckets.cell(p);
+        heap.clear();
+        let mut ring = 0usize;
+        loop {
+            let any = buckets.ring(ci, cj, ring, |j| {
+                let d2 = p.dist_sq(pts[j as usize]);
+                if Some(j as usize) != skip && d2 < max2 {
+                    heap.push(QEntry(d2, j));
+                }
+            });
+            // every sample within ring * size of p has been collected
+            let safe = ring as f64 * buckets.size;
+            let done = !any || safe * safe >= max2;
+            while let Some(&QEntry(d2, j)) = heap.peek() {
+                if !done && d2 > safe * safe {
+                    break;
+                }
+                heap.pop();
+                if !f(j) {
+                    return;
+                }
+            }
+            if done {
+                return;
+            }
+            ring += 1;
+        }
+    }
+
+    /// The samples a vertex links to: its `n_knn` nearest clear ones, with edge lengths.
+    fn links(
+        &self,
+        env: &Environment,
+        rm: &Roadmap,
+        v: Point,
+        stats: &mut PlanStats,
+    ) -> Vec<(u32, f64)> {
+        let mut out = Vec::new();
         let mut heap = BinaryHeap::new();
-        dist[s] = 0.0;
-        heap.push(QEntry(0.0, s as u32));
+        self.by_distance(&rm.pts, &rm.buckets, v, None, &mut heap, |j| {
+            stats.collision_checks += 1;
+            let q = rm.pts[j as usize];
+            if env.segment_clear(v, q) {
+                out.push((j, v.dist(q)));
+            }
+            out.len() < self.n_knn
+        });
+        out
+    }
+}
+
+impl Planner for Prm {
+    fn prepare(&mut self, env: &Environment, ctx: &LegContext) -> Result<()> {
+        self.roadmap = Some(self.build(env, ctx));
+        Ok(())
+    }
+
+    fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
+        if self.roadmap.is_none() {
+            self.roadmap = Some(self.build(env, ctx));
+        }
+        let rm = self.roadmap.as_ref().expect("roadmap built above");
+        let mut stats = PlanStats {
+            collision_checks: 0,
+            ..rm.stats
+        };
+        if let Some(why) = &rm.failure {
+            return LegPlan::without_path(PlanStatus::Failed, why.clone(), stats);
+        }
+        let from = self.links(env, rm, start, &mut stats);
+        let to = self.links(env, rm, goal, &mut stats);
+        let m = rm.pts.len();
+        // the direct edge, when short enough and clear
+        let mut best = f64::INFINITY;
+        let mut best_last = u32::MAX;
+        let direct = start.dist(goal);
+        if direct < self.max_edge_len {
+            stats.collision_checks += 1;
+            if env.segment_clear(start, goal) {
+                best = direct;
+            }
+        }
+        let mut goal_cost = vec![f64::INFINITY; m];
+        for &(j, c) in &to {
+            goal_cost[j as usize] = goal_cost[j as usize].min(c);
+        }
+        let mut dist = vec![f64::INFINITY; m];
+        let mut parent = vec![u32::MAX; m];
+        let mut heap = BinaryHeap::new();
+        for &(j, c) in &from {
+            if c < dist[j as usize] {
+                dist[j as usize] = c;
+                heap.push(QEntry(c, j));
+            }
+        }
         while let Some(QEntry(d, u)) = heap.pop() {
-            let u = u as usize;
-            if d > dist[u] {
+            if d >= best {
+                break;
+            }
+            let uu = u as usize;
+            if d > dist[uu] {
                 continue;
             }
             stats.expansions += 1;
-            if u == g {
-                break;
+            if d + goal_cost[uu] < best {
+                best = d + goal_cost[uu];
+                best_last = u;
             }
-            for &v in &adj[u] {
-                let v = v as usize;
-                let nd = d + pts[u].dist(pts[v]);
-                if nd < dist[v] {
-                    dist[v] = nd;
-                    parent[v] = u as u32;
-                    heap.push(QEntry(nd, v as u32));
+            for &v in &rm.adj[uu] {
+                let vu = v as usize;
+                let nd = d + rm.pts[uu].dist(rm.pts[vu]);
+                if nd < dist[vu] {
+                    dist[vu] = nd;
+                    parent[vu] = u;
+                    heap.push(QEntry(nd, v));
                 }
             }
         }
-        if dist[g].is_infinite() {
+        if best.is_infinite() {
             return LegPlan::without_path(
                 PlanStatus::Failed,
                 format!(
-                    "no path on the roadmap ({} nodes, {} edges)",
-                    n, stats.edges
+                    "no path on the roadmap ({} samples, {} edges; start links {}, goal links {})",
+                    m,
+                    stats.edges,
+                    from.len(),
+                    to.len()
                 ),
                 stats,
             );
         }
         let mut path = vec![goal];
-        let mut cur = g;
-        while parent[cur] != u32::MAX {
-            cur = parent[cur] as usize;
-            path.push(pts[cur]);
+        let mut cur = best_last;
+        while cur != u32::MAX {
+            path.push(rm.pts[cur as usize]);
+            cur = parent[cur as usize];
         }
+        path.push(start);
         path.reverse();
         LegPlan::exact(Toolpath::polyline(&path), stats)
     }
