@@ -83,7 +83,8 @@ fn raw_distance(o: &Obstacle, q: Point) -> f64 {
             for i in 0..n {
                 let (a, b) = (v[i], v[(i + 1) % n]);
                 let (dx, dy) = (b.x - a.x, b.y - a.y);
-                let t = (((q.x - a.x) * dx + (q.y - a.y) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+                let t =
+                    (((q.x - a.x) * dx + (q.y - a.y) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
                 best = best.min((a.x + t * dx - q.x).hypot(a.y + t * dy - q.y));
                 if (a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * dx / dy {
                     inside = !inside;
@@ -103,7 +104,10 @@ fn sample(e: &Element, t: f64) -> Point {
         Element::Line(s) => p(s.a.x + (s.b.x - s.a.x) * t, s.a.y + (s.b.y - s.a.y) * t),
         Element::Arc(a) => {
             let th = a.start_angle + a.sweep * t;
-            p(a.center.x + a.radius * th.cos(), a.center.y + a.radius * th.sin())
+            p(
+                a.center.x + a.radius * th.cos(),
+                a.center.y + a.radius * th.sin(),
+            )
         }
     }
 }
@@ -144,7 +148,10 @@ fn check_path(path: &Toolpath, a: Point, b: Point, env: &Environment) {
     assert_eq!(path.start(), Some(a), "starts exactly at the vertex");
     assert_eq!(path.end(), Some(b), "ends exactly at the vertex");
     for w in path.elements.windows(2) {
-        assert!(w[0].end().dist(w[1].start()) <= 1e-9, "gap between elements");
+        assert!(
+            w[0].end().dist(w[1].start()) <= 1e-9,
+            "gap between elements"
+        );
         if let (Some(h0), Some(h1)) = (heading(&w[0], true), heading(&w[1], false)) {
             let jump = beadpath_core::geometry::wrap_angle(h1 - h0).abs();
             assert!(jump < 1e-6, "corner of {jump} rad inside a leg");
@@ -204,7 +211,11 @@ fn wraps_one_disc_exactly() {
     assert_eq!(sp.status, PlanStatus::Exact);
     let path = leg_path(&sp, 0);
     let expect = 2.0 * 800f64.sqrt() + 10.0 * (PI - 2.0 * (1.0f64 / 3.0).acos());
-    assert!((path.length() - expect).abs() < 1e-8, "{} vs {expect}", path.length());
+    assert!(
+        (path.length() - expect).abs() < 1e-8,
+        "{} vs {expect}",
+        path.length()
+    );
     assert_eq!(path.elements.len(), 3);
     assert!(matches!(path.elements[1], Element::Arc(_)));
     check_path(path, p(20., 50.), p(80., 50.), &env);
@@ -234,7 +245,11 @@ fn overlapping_discs_are_wrapped_by_their_hull() {
     let path = leg_path(&sp, 0);
     let sweep = PI / 2.0 - (1.0f64 / 3.0).acos();
     let expect = 2.0 * (800f64.sqrt() + 10.0 * sweep) + 20.0;
-    assert!((path.length() - expect).abs() < 1e-8, "{} vs {expect}", path.length());
+    assert!(
+        (path.length() - expect).abs() < 1e-8,
+        "{} vs {expect}",
+        path.length()
+    );
     check_path(path, p(10., 50.), p(90., 50.), &env);
 }
 
@@ -256,8 +271,16 @@ fn polygon_corner_arcs_and_offset_edge() {
     let contact = phi0 - (5.0 / d).acos();
     let sweep = contact - PI / 2.0;
     let expect = 2.0 * (475f64.sqrt() + 5.0 * sweep) + 20.0;
-    assert!((path.length() - expect).abs() < 1e-8, "{} vs {expect}", path.length());
-    let arcs = path.elements.iter().filter(|e| matches!(e, Element::Arc(_))).count();
+    assert!(
+        (path.length() - expect).abs() < 1e-8,
+        "{} vs {expect}",
+        path.length()
+    );
+    let arcs = path
+        .elements
+        .iter()
+        .filter(|e| matches!(e, Element::Arc(_)))
+        .count();
     assert_eq!(arcs, 2);
     check_path(path, p(20., 50.), p(80., 50.), &env);
 }
@@ -418,7 +441,12 @@ fn never_longer_than_any_other_planner() {
                         continue;
                     }
                     let t = &exact.legs[k].plan;
-                    assert_eq!(t.status, PlanStatus::Exact, "{other} found leg {k}: {}", t.reason);
+                    assert_eq!(
+                        t.status,
+                        PlanStatus::Exact,
+                        "{other} found leg {k}: {}",
+                        t.reason
+                    );
                     let (lt, lo) = (t.path.length(), leg.plan.path.length());
                     assert!(
                         lt <= lo * (1.0 + 1e-6),
@@ -444,13 +472,19 @@ fn grid_optimum_approaches_tangent_from_above() {
         let sp = plan(&env, &s, "astar", &[("grid_size", g)]);
         assert_eq!(sp.status, PlanStatus::Exact);
         let la = sp.toolpath.length();
-        assert!(la >= lt * (1.0 - 1e-9), "astar {la} at {g} below tangent {lt}");
+        assert!(
+            la >= lt * (1.0 - 1e-9),
+            "astar {la} at {g} below tangent {lt}"
+        );
         gaps.push((la - lt) / lt);
     }
     eprintln!("relative gap of astar over tangent at 8, 4, 2 mm: {gaps:?}");
     // An 8-connected path is at most ~8.24 % longer than the any-angle path it
     // follows, so the gap tends to a positive limit, not to 0; it must not grow.
-    assert!(gaps[2] <= gaps[1] + 1e-3 && gaps[1] <= gaps[0] + 1e-3, "{gaps:?}");
+    assert!(
+        gaps[2] <= gaps[1] + 1e-3 && gaps[1] <= gaps[0] + 1e-3,
+        "{gaps:?}"
+    );
     assert!(gaps[2] < 0.0824 + 0.02, "{gaps:?}");
 }
 
@@ -475,7 +509,11 @@ fn dense_scene(rng: &mut Rng) -> (Environment, Structure) {
                 .collect();
             obstacles.push(Obstacle::Polygon(Polygon::new(v)));
         } else {
-            let radius = if rng.unit() < 0.5 { 0.0 } else { rng.range(0.0, 8.0) };
+            let radius = if rng.unit() < 0.5 {
+                0.0
+            } else {
+                rng.range(0.0, 8.0)
+            };
             obstacles.push(Obstacle::Circle { center, radius });
         }
     }
@@ -525,7 +563,10 @@ fn infeasible_exactly_when_the_fine_grid_finds_nothing() {
                 check_path(leg_path(&t, 0), s.vertices[0], s.vertices[1], &env);
             }
             (PlanStatus::Infeasible, PlanStatus::Exact) => {
-                panic!("tangent infeasible but the grid found a path: {}", t.legs[0].plan.reason)
+                panic!(
+                    "tangent infeasible but the grid found a path: {}",
+                    t.legs[0].plan.reason
+                )
             }
             (PlanStatus::Infeasible, _) => neither += 1,
             other => panic!("unexpected statuses {other:?}"),
@@ -554,6 +595,15 @@ fn timing_hexagon() {
             statuses.push(sp.status.as_str());
             for leg in &sp.legs {
                 assert_ne!(leg.plan.status, PlanStatus::Failed, "{}", leg.plan.reason);
+                if std::env::var_os("TANGENT_LEGS").is_some() {
+                    eprintln!(
+                        "  n {n} seed {seed}: {} {:.3} ms, {} expansions, {} checks",
+                        leg.plan.status.as_str(),
+                        leg.runtime_s * 1e3,
+                        leg.plan.stats.expansions,
+                        leg.plan.stats.collision_checks
+                    );
+                }
             }
         }
         times.sort_by(f64::total_cmp);

@@ -224,22 +224,14 @@ impl Coverage {
         }
     }
 
-    /// The walls of the workspace, for a disc of centre `c`, radius `r`.
-    fn walls(&mut self, c: Point, r: f64, width: f64, height: f64) {
-        let w = Self::bin_width();
-        for k in 0..BINS {
-            let (s0, c0) = (k as f64 * w).sin_cos();
-            let (s1, c1) = (((k + 1) as f64) * w).sin_cos();
-            // (speed away from the wall at both bin ends, room before the wall)
-            for (f0, f1, room) in [
-                (-c0, -c1, c.x + r),
-                (c0, c1, width - c.x + r),
-                (-s0, -s1, c.y + r),
-                (s0, s1, height - c.y + r),
-            ] {
-                let kappa = f0.min(f1);
-                if kappa > 1e-9 {
-                    let d = room.max(0.0) / kappa * (1.0 + 1e-9) + 1e-9;
+    /// The walls of the workspace, for a disc of centre `c`, radius `r`; `kappa`
+    /// is [`wall_speeds`].
+    fn walls(&mut self, kappa: &[[f64; 4]], c: Point, r: f64, width: f64, height: f64) {
+        let room = [c.x + r, width - c.x + r, c.y + r, height - c.y + r];
+        for (k, speeds) in kappa.iter().enumerate() {
+            for (&speed, &room) in speeds.iter().zip(&room) {
+                if speed > 1e-9 {
+                    let d = room.max(0.0) / speed * (1.0 + 1e-9) + 1e-9;
                     if d < self.dist[k] {
                         self.dist[k] = d;
                         self.by[k] = u32::MAX;
@@ -254,6 +246,25 @@ impl Coverage {
     }
 }
 
+/// Per direction bin, the least speed (over the bin's directions) towards the walls
+/// `x = 0`, `x = W`, `y = 0`, `y = H` (0 when some direction of the bin does not
+/// approach the wall).
+fn wall_speeds() -> Vec<[f64; 4]> {
+    let w = Coverage::bin_width();
+    (0..BINS)
+        .map(|k| {
+            let (s0, c0) = (k as f64 * w).sin_cos();
+            let (s1, c1) = (((k + 1) as f64) * w).sin_cos();
+            [
+                (-c0).min(-c1).max(0.0),
+                c0.min(c1).max(0.0),
+                (-s0).min(-s1).max(0.0),
+                s0.min(s1).max(0.0),
+            ]
+        })
+        .collect()
+}
+
 /// The planner's view of one environment.
 #[derive(Clone, Debug, Default)]
 struct Scene {
@@ -262,6 +273,7 @@ struct Scene {
     max_wrap: f64,
     width: f64,
     height: f64,
+    wall_kappa: Vec<[f64; 4]>,
     fingerprint: (u64, u64, u64, usize),
 }
 
@@ -346,6 +358,7 @@ impl Scene {
             max_wrap,
             width: env.width(),
             height: env.height(),
+            wall_kappa: wall_speeds(),
             fingerprint: fingerprint(env),
         }
     }
@@ -355,7 +368,7 @@ impl Scene {
     fn candidates(&self, center: Point, radius: f64, ccw: bool) -> (Vec<u32>, Coverage) {
         let s = if ccw { radius } else { -radius };
         let mut cov = Coverage::new();
-        cov.walls(center, radius, self.width, self.height);
+        cov.walls(&self.wall_kappa, center, radius, self.width, self.height);
         let g = &self.grid;
         let (ci, cj) = g.cell(center);
         let last = ci.max(g.nx - 1 - ci).max(cj).max(g.ny - 1 - cj);
@@ -563,6 +576,15 @@ impl<'a> Search<'a> {
             let mut list = Vec::with_capacity(2 * cands.len() + 1);
             let mut push = |to_disc: u32, dst: OrientedCircle, list: &mut Vec<Tan>| {
                 if let Some(t) = tangent(&src, &dst) {
+                    // the ray in this direction is proved blocked within cov.dist
+                    let beta = (t.to - t.from).angle().rem_euclid(TAU);
+                    let bin = ((beta / Coverage::bin_width()) as usize).min(BINS - 1);
+                    if to_disc != goal_id && t.length() > cov.dist[bin] {
+                        if cov.by[bin] == NONE {
+                            self.wall = true;
+                        }
+                        return;
+                    }
                     // a clear segment has clear ends: drop tangents that start or end
                     // inside another inflated obstacle before they reach the heap
                     if !(self.env.in_workspace(t.from) && self.env.in_workspace(t.to)) {
