@@ -357,11 +357,15 @@ impl Planner for Prm {
         let from = self.links(env, rm, start, &mut stats);
         let to = self.links(env, rm, goal, &mut stats);
         let m = rm.pts.len();
-        // the direct edge, when short enough and clear
+        // The direct edge, as PythonRobotics would have it: only when one vertex is
+        // among the other's n_knn nearest clear neighbours.
         let mut best = f64::INFINITY;
         let mut best_last = u32::MAX;
         let direct = start.dist(goal);
-        if direct < self.max_edge_len {
+        let among = |links: &[(u32, f64)]| {
+            links.len() < self.n_knn || links.iter().any(|&(_, c)| c > direct)
+        };
+        if direct < self.max_edge_len && (among(&from) || among(&to)) {
             stats.collision_checks += 1;
             if env.segment_clear(start, goal) {
                 best = direct;
