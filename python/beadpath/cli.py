@@ -21,7 +21,7 @@ from beadpath import api
 from beadpath.errors import BeadpathError
 from beadpath.scene import Scene
 
-__all__ = ["DEMO_CASES", "PAPER_PLANNERS", "app", "main"]
+__all__ = ["DEMO_CASES", "PAPER_PLANNERS", "app", "demo_scene", "main"]
 
 #: The paper's four planners; ``demo`` runs those of them that are registered.
 PAPER_PLANNERS: tuple[str, ...] = ("dijkstra", "astar", "rrt", "prm")
@@ -34,8 +34,22 @@ DEMO_CASES: tuple[tuple[str, str, str, int], ...] = (
     ("periodic-closed-128", "closed", "periodic", 128),
 )
 
-#: Seed of the demo scenes and planners.
+#: First seed tried for the demo scenes, and the planners' seed.
 DEMO_SEED = 1
+
+
+def demo_scene(structure: str, arrangement: str, count: int) -> tuple[Scene, int]:
+    """The demo scene of a headline case and its seed.
+
+    The paper reports its headline cases on instances where every vertex is clear (no
+    planner can print through a vertex inside an obstacle's clearance), so the demo takes
+    the first seed from :data:`DEMO_SEED` whose scene has all vertices clear.
+    """
+    for seed in range(DEMO_SEED, DEMO_SEED + 1000):
+        scene = Scene.paper(structure=structure, arrangement=arrangement, count=count, seed=seed)
+        if not scene.blocked_vertices():
+            return scene, seed
+    return Scene.paper(structure=structure, arrangement=arrangement, count=count, seed=DEMO_SEED), DEMO_SEED
 
 #: Metric columns of the tables: (key, header, format).
 _COLUMNS: tuple[tuple[str, str, str], ...] = (
@@ -177,11 +191,15 @@ def demo(
     out: Annotated[Path, typer.Option("--out", "-o", help="Output directory.")] = Path("demo-out"),
     plot: Annotated[bool, typer.Option(help="Write a plot per case and planner.")] = True,
 ) -> None:
-    """The paper's four headline cases with each of its planners (seed 1); tables and plots."""
+    """The paper's four headline cases with every registered planner; tables and plots.
+
+    The paper's four planners come first, then beadpath's own. Random cases use the first
+    seed from 1 whose vertices are all clear (printed in the table title).
+    """
     registered = [p.name for p in api.planners()]
-    names = [n for n in registered if n in PAPER_PLANNERS]
+    names = [n for n in PAPER_PLANNERS if n in registered] + [n for n in registered if n not in PAPER_PLANNERS]
     for case, structure, arrangement, count in DEMO_CASES:
-        scene = Scene.paper(structure=structure, arrangement=arrangement, count=count, seed=DEMO_SEED)
+        scene, scene_seed = demo_scene(structure, arrangement, count)
         rows = []
         for name in names:
             result = api.plan(scene, name, seed=DEMO_SEED)
@@ -191,7 +209,8 @@ def demo(
             else:
                 result.save(target)
             rows.append((name, result))
-        console.print(_metrics_table(f"{case}: {count} {arrangement} obstacles, {structure}", rows))
+        seed_note = f", scene seed {scene_seed}" if arrangement == "random" else ""
+        console.print(_metrics_table(f"{case}: {count} {arrangement} obstacles, {structure}{seed_note}", rows))
     console.print(
         "metrics: mean over exact legs; paper metrics on points at the bead width (20 mm); "
         "roughness wrapped to (-180, 180]",

@@ -191,6 +191,14 @@ class Scene(_Strict):
             self.polygons_arrays(),
         )
 
+    def blocked_vertices(self) -> list[int]:
+        """Indices of the structure vertices that lie within the clearance of an obstacle.
+
+        No clear toolpath can pass through such a vertex, whatever the planner.
+        """
+        env = self.environment()
+        return [i for i, (x, y) in enumerate(self.structure.vertices) if not env.point_clear(x, y)]
+
     # ----------------------------------------------------------------- construction
 
     @classmethod
