@@ -51,6 +51,7 @@ def demo_scene(structure: str, arrangement: str, count: int) -> tuple[Scene, int
             return scene, seed
     return Scene.paper(structure=structure, arrangement=arrangement, count=count, seed=DEMO_SEED), DEMO_SEED
 
+
 #: Metric columns of the tables: (key, header, format).
 _COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("roughness", "roughness °", ".2f"),
@@ -197,7 +198,8 @@ def demo(
     seed from 1 whose vertices are all clear (printed in the table title).
     """
     registered = [p.name for p in api.planners()]
-    names = [n for n in PAPER_PLANNERS if n in registered] + [n for n in registered if n not in PAPER_PLANNERS]
+    names = [n for n in PAPER_PLANNERS if n in registered]
+    names += [n for n in registered if n not in PAPER_PLANNERS]
     for case, structure, arrangement, count in DEMO_CASES:
         scene, scene_seed = demo_scene(structure, arrangement, count)
         rows = []
@@ -210,7 +212,8 @@ def demo(
                 result.save(target)
             rows.append((name, result))
         seed_note = f", scene seed {scene_seed}" if arrangement == "random" else ""
-        console.print(_metrics_table(f"{case}: {count} {arrangement} obstacles, {structure}{seed_note}", rows))
+        title = f"{case}: {count} {arrangement} obstacles, {structure}{seed_note}"
+        console.print(_metrics_table(title, rows))
     console.print(
         "metrics: mean over exact legs; paper metrics on points at the bead width (20 mm); "
         "roughness wrapped to (-180, 180]",
