@@ -16,8 +16,10 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
+use std::cell::Cell;
 use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Once;
 
 create_exception!(
     _core,
@@ -59,9 +61,34 @@ fn to_py_err(e: Error) -> PyErr {
     }
 }
 
+thread_local! {
+    /// True while this thread runs guarded core code: a panic there becomes an
+    /// `InternalError` carrying the message, so the panic hook stays quiet.
+    static GUARDED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Install (once) a panic hook that is silent inside [`guarded`] and defers to the
+/// previous hook elsewhere.
+fn install_quiet_hook() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !GUARDED.with(Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+}
+
 /// Run `f` without the GIL and with panics turned into `InternalError`.
 fn guarded<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T, Error> + Send) -> PyResult<T> {
-    let out = py.allow_threads(|| catch_unwind(AssertUnwindSafe(f)));
+    let out = py.allow_threads(|| {
+        GUARDED.with(|g| g.set(true));
+        let r = catch_unwind(AssertUnwindSafe(f));
+        GUARDED.with(|g| g.set(false));
+        r
+    });
     match out {
         Ok(Ok(v)) => Ok(v),
         Ok(Err(e)) => Err(to_py_err(e)),
@@ -408,6 +435,7 @@ fn _panic_for_test(py: Python<'_>) -> PyResult<()> {
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    install_quiet_hook();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("BeadpathError", py.get_type::<BeadpathError>())?;
     m.add("InvalidInputError", py.get_type::<InvalidInputError>())?;
