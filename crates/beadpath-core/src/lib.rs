@@ -2,8 +2,8 @@
 //!
 //! Pure Rust, no Python: geometry and exact clearance ([`geometry`], [`env`]), the
 //! planner trait and registry ([`planning`]), the planners ([`planners`]), toolpaths
-//! ([`path`]), the structural metrics ([`metrics`]) and leg-by-leg structure planning
-//! ([`structure`]).
+//! ([`path`]), smoothing after any planner ([`smooth`]), the structural metrics
+//! ([`metrics`]) and leg-by-leg structure planning ([`structure`]).
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 
@@ -14,6 +14,7 @@ pub mod metrics;
 pub mod path;
 pub mod planners;
 pub mod planning;
+pub mod smooth;
 pub mod structure;
 
 pub use error::{Error, Result};

@@ -6,6 +6,7 @@ use crate::geometry::Point;
 use crate::metrics::{aggregate, leg_metrics, Metrics, DEFAULT_TURN_TOLERANCE_DEG};
 use crate::path::{Element, Toolpath};
 use crate::planning::{self, mix_seed, LegContext, LegPlan, Params, PlanStatus, Termination};
+use crate::smooth::{smooth, Smoothing};
 use std::time::{Duration, Instant};
 
 /// A structure: ordered fixed vertices, open (polyline) or closed (polygon).
@@ -92,6 +93,10 @@ pub struct PlanOptions {
     pub leg_time_limit: Option<f64>,
     /// Deadline and cancel flag shared by all legs.
     pub termination: Termination,
+    /// Smoothing applied to each exact leg after planning, before the metrics
+    /// (default: none). Its time is part of the leg's `runtime_s` and also reported
+    /// alone in [`LegResult::smooth_s`].
+    pub smoothing: Smoothing,
 }
 
 impl Default for PlanOptions {
@@ -102,6 +107,7 @@ impl Default for PlanOptions {
             turn_tolerance_deg: DEFAULT_TURN_TOLERANCE_DEG,
             leg_time_limit: None,
             termination: Termination::default(),
+            smoothing: Smoothing::default(),
         }
     }
 }
@@ -117,8 +123,10 @@ pub struct LegResult {
     pub plan: LegPlan,
     /// Metrics of the path, for `Exact` legs.
     pub metrics: Option<Metrics>,
-    /// Wall time of planning the leg (s).
+    /// Wall time of planning the leg (s), smoothing included.
     pub runtime_s: f64,
+    /// Wall time of smoothing the leg (s), 0 without smoothing; part of `runtime_s`.
+    pub smooth_s: f64,
 }
 
 /// A planned structure.
@@ -169,6 +177,7 @@ pub fn plan_structure(
             "must be finite and >= 0",
         ));
     }
+    options.smoothing.validate()?;
     if let Some(t) = options.leg_time_limit {
         if !(t.is_finite() && t > 0.0) {
             return Err(Error::invalid("time_limit", t, "must be finite and > 0"));
@@ -208,6 +217,9 @@ pub fn plan_structure(
             };
             check_plan(env, start, goal, p.plan(env, start, goal, &ctx))
         };
+        let ts = Instant::now();
+        let plan = smooth_plan(env, start, goal, plan, &options.smoothing);
+        let smooth_s = ts.elapsed().as_secs_f64();
         let runtime_s = t.elapsed().as_secs_f64();
         let metrics = (plan.status == PlanStatus::Exact).then(|| {
             leg_metrics(
@@ -226,6 +238,7 @@ pub fn plan_structure(
             plan,
             metrics,
             runtime_s,
+            smooth_s,
         });
     }
     let status = if legs.iter().all(|l| l.plan.status == PlanStatus::Exact) {
@@ -274,6 +287,30 @@ pub fn blocked_vertex(env: &Environment, v: Point) -> Option<String> {
 fn fmt(x: f64) -> String {
     let s = format!("{x:.3}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// Smooth an exact leg; the smoothed path passes [`check_plan`] or the leg keeps the
+/// planner's path.
+fn smooth_plan(
+    env: &Environment,
+    start: Point,
+    goal: Point,
+    plan: LegPlan,
+    smoothing: &Smoothing,
+) -> LegPlan {
+    if plan.status != PlanStatus::Exact || smoothing.mode == crate::smooth::SmoothMode::None {
+        return plan;
+    }
+    let smoothed = LegPlan {
+        path: smooth(env, &plan.path, smoothing),
+        ..plan.clone()
+    };
+    let checked = check_plan(env, start, goal, smoothed);
+    if checked.status == PlanStatus::Exact {
+        checked
+    } else {
+        plan
+    }
 }
 
 /// The last line of defence: an `Exact` plan must start and end at the vertices and

@@ -8,6 +8,7 @@ use beadpath_core::metrics::Metrics;
 use beadpath_core::path::Element;
 use beadpath_core::planners::grid::grid_path as core_grid_path;
 use beadpath_core::planning::{registry, PlanStats, Termination};
+use beadpath_core::smooth::{SmoothMode, Smoothing, DEFAULT_MIN_RADIUS};
 use beadpath_core::structure::{plan_structure as core_plan_structure, PlanOptions, Structure};
 use beadpath_core::Error;
 use numpy::ndarray::Array2;
@@ -217,8 +218,11 @@ fn planners(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
 }
 
 /// Plan a structure leg by leg; see `beadpath.plan` for the friendly front.
+///
+/// `smooth` is `none`, `shortcut`, `fillet` or `both`; `min_radius` (mm) is the
+/// smallest fillet radius, `None` for the core's default (10 mm, half the paper's bead).
 #[pyfunction]
-#[pyo3(signature = (width, height, clearance, circles, polygons, vertices, closed, planner, params, seed=0, resolution=20.0, turn_tolerance_deg=1e-6, time_limit=None))]
+#[pyo3(signature = (width, height, clearance, circles, polygons, vertices, closed, planner, params, seed=0, resolution=20.0, turn_tolerance_deg=1e-6, time_limit=None, smooth="none", min_radius=None))]
 #[allow(clippy::too_many_arguments)]
 fn plan_structure<'py>(
     py: Python<'py>,
@@ -235,7 +239,13 @@ fn plan_structure<'py>(
     resolution: f64,
     turn_tolerance_deg: f64,
     time_limit: Option<f64>,
+    smooth: &str,
+    min_radius: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let smoothing = Smoothing {
+        mode: SmoothMode::parse(smooth).map_err(to_py_err)?,
+        min_radius: min_radius.unwrap_or(DEFAULT_MIN_RADIUS),
+    };
     let obstacles = obstacles_of(&circles, &polygons)?;
     let vertices = points_of(&vertices, "structure.vertices")?;
     let planner = planner.to_string();
@@ -249,6 +259,7 @@ fn plan_structure<'py>(
             turn_tolerance_deg,
             leg_time_limit: time_limit,
             termination: Termination::default(),
+            smoothing,
         };
         let plan = core_plan_structure(&env, &structure, &planner, &params, &options)?;
         let pts: Vec<Vec<Point>> = plan
@@ -268,6 +279,7 @@ fn plan_structure<'py>(
     }
     d.set_item("params", pd)?;
     d.set_item("setup_s", plan.setup_s)?;
+    d.set_item("smooth", smoothing.mode.as_str())?;
     match &plan.metrics {
         Some(m) => d.set_item("metrics", metrics_dict(py, m)?)?,
         None => d.set_item("metrics", py.None())?,
@@ -296,6 +308,7 @@ fn plan_structure<'py>(
         }
         l.set_item("stats", stats_dict(py, &leg.plan.stats)?)?;
         l.set_item("runtime_s", leg.runtime_s)?;
+        l.set_item("smooth_s", leg.smooth_s)?;
         legs.append(l)?;
     }
     d.set_item("legs", legs)?;

@@ -49,6 +49,8 @@ impl PlannerSpec {
 static REGISTRY: &[PlannerSpec] = &[
     planners::grid::dijkstra::SPEC,
     planners::grid::astar::SPEC,
+    planners::grid::theta_star::SPEC,
+    planners::grid::lazy_theta_star::SPEC,
     planners::sampling::rrt::SPEC,
     planners::sampling::prm::SPEC,
     planners::exact::tangent::SPEC,

@@ -10,6 +10,8 @@
 
 pub mod astar;
 pub mod dijkstra;
+pub mod lazy_theta_star;
+pub mod theta_star;
 
 use crate::env::{keeps_clearance, Environment, Obstacle, CLEARANCE_EPS};
 use crate::error::{Error, Result};
