@@ -53,6 +53,10 @@ static REGISTRY: &[PlannerSpec] = &[
     planners::grid::lazy_theta_star::SPEC,
     planners::sampling::rrt::SPEC,
     planners::sampling::prm::SPEC,
+    planners::sampling::rrt_connect::SPEC,
+    planners::sampling::rrt_star::SPEC,
+    planners::sampling::informed_rrt_star::SPEC,
+    planners::sampling::prm_star::SPEC,
     planners::exact::tangent::SPEC,
 ];
 
