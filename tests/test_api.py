@@ -22,10 +22,11 @@ LEG_KEYS = {
     "metrics",
     "stats",
     "runtime_s",
+    "smooth_s",
 }
 TOP_KEYS = {
     "format", "beadpath_version", "status", "planner", "params", "seed", "resolution", "scene", "metrics",
-    "setup_s", "legs",
+    "setup_s", "legs", "smooth",
 }  # fmt: skip
 METRIC_KEYS = {
     "roughness", "roughness_paper", "turns", "offset", "rmse", "deviation", "length", "total_turning",

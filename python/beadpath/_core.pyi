@@ -28,6 +28,8 @@ def plan_structure(
     resolution: float = 20.0,
     turn_tolerance_deg: float = 1e-6,
     time_limit: float | None = None,
+    smooth: str = "none",
+    min_radius: float | None = None,
 ) -> dict[str, Any]: ...
 def grid_path(
     occupancy: npt.NDArray[np.bool_],

@@ -111,6 +111,7 @@ class LegResult:
     metrics: dict[str, float] | None
     stats: dict[str, Any]
     runtime_s: float
+    smooth_s: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
         """The leg as in toolpath.json (infinities as ``null``)."""
@@ -126,6 +127,7 @@ class LegResult:
                 "metrics": self.metrics,
                 "stats": self.stats,
                 "runtime_s": self.runtime_s,
+                "smooth_s": self.smooth_s,
             }
         )
 
@@ -138,7 +140,10 @@ class PlanResult:
     ``failed``. ``metrics`` aggregates the exact legs (empty when none is): the mean of
     the paper's metrics, the sum of ``length`` and ``total_turning``, the max of
     ``sharpest_corner``, the min of ``min_radius`` and ``min_clearance``.
-    ``runtime_s`` = ``setup_s`` + the legs' times.
+    ``runtime_s`` = ``setup_s`` + the legs' times (smoothing included; each leg's
+    ``smooth_s`` is its smoothing time alone). ``smooth`` is the smoothing mode run after
+    planning (``none`` / ``shortcut`` / ``fillet`` / ``both``) and ``smooth_min_radius``
+    its smallest fillet radius (mm; ``None`` when no fillet was asked).
     """
 
     status: str
@@ -150,6 +155,8 @@ class PlanResult:
     metrics: dict[str, float]
     setup_s: float
     scene: Scene
+    smooth: str = "none"
+    smooth_min_radius: float | None = None
     runtime_s: float = field(init=False)
 
     def __post_init__(self) -> None:
@@ -189,6 +196,7 @@ class PlanResult:
                 "params": self.params,
                 "seed": self.seed,
                 "resolution": self.resolution,
+                "smooth": {"mode": self.smooth, "min_radius": self.smooth_min_radius},
                 "scene": self.scene.to_dict(),
                 "metrics": {**self.metrics, "runtime_s": self.runtime_s},
                 "setup_s": self.setup_s,
@@ -204,6 +212,7 @@ class PlanResult:
                 "planner": self.planner,
                 "params": self.params,
                 "seed": self.seed,
+                "smooth": self.smooth,
                 "metrics_form": f"paper metrics on points discretised at {self.resolution:g} mm; "
                 "roughness wrapped (roughness_paper literal)",
                 "aggregate": {**self.metrics, "runtime_s": self.runtime_s, "setup_s": self.setup_s},
@@ -253,6 +262,7 @@ class PlanResult:
             raise InvalidInputError(f"invalid format = {got!r}: expected {TOOLPATH_FORMAT!r}")
         metrics = _unnull(data["metrics"])
         metrics.pop("runtime_s", None)
+        smooth = data.get("smooth") or {}
         legs = [
             LegResult(
                 index=int(leg["index"]),
@@ -265,6 +275,7 @@ class PlanResult:
                 metrics=None if leg["metrics"] is None else _unnull(leg["metrics"]),
                 stats=leg["stats"],
                 runtime_s=float(leg["runtime_s"]),
+                smooth_s=float(leg.get("smooth_s", 0.0)),
             )
             for leg in data["legs"]
         ]
@@ -278,6 +289,8 @@ class PlanResult:
             metrics=metrics,
             setup_s=float(data["setup_s"]),
             scene=Scene.from_dict(data["scene"], source=str(p)),
+            smooth=str(smooth.get("mode", "none")),
+            smooth_min_radius=None if smooth.get("min_radius") is None else float(smooth["min_radius"]),
         )
 
 
@@ -325,6 +338,8 @@ def plan(
     resolution: float | None = None,
     turn_tolerance: float = 1e-6,
     time_limit: float | None = None,
+    smooth: str | None = None,
+    min_radius: float | None = None,
     **params: Any,
 ) -> PlanResult:
     """Plan every leg of ``scene``'s structure with a registered planner.
@@ -333,7 +348,10 @@ def plan(
     defaults). ``seed`` seeds randomised planners (each leg gets a seed mixed from it).
     ``resolution`` (mm, default the bead width) discretises arcs for the paper's metrics;
     ``turn_tolerance`` (deg) is the heading change that counts as a turn; ``time_limit``
-    (s) bounds each leg. A leg without a path is a status, not an exception; bad input
+    (s) bounds each leg. ``smooth`` (``none`` / ``shortcut`` / ``fillet`` / ``both``;
+    default none) smooths each exact leg after planning, re-checked exactly so it stays
+    clear: greedy shortcuts, then fillet arcs of radius >= ``min_radius`` (mm, default
+    half the bead width) where they fit. A leg without a path is a status, not an exception; bad input
     raises :class:`beadpath.errors.InvalidInputError` (or a subclass) naming the field.
 
     >>> import beadpath as bp
@@ -346,6 +364,15 @@ def plan(
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InvalidInputError(f"invalid seed = {seed!r}: must be a whole number >= 0")
     res = scene.bead_width if resolution is None else float(resolution)
+    mode = "none" if smooth is None else smooth
+    if not isinstance(mode, str):
+        raise InvalidInputError(f"invalid smooth = {mode!r}: must be one of none, shortcut, fillet, both")
+    if min_radius is None:
+        radius = scene.bead_width / 2
+    elif isinstance(min_radius, bool) or not isinstance(min_radius, (int, float, np.integer, np.floating)):
+        raise InvalidInputError(f"invalid min_radius = {min_radius!r}: must be a number")
+    else:
+        radius = float(min_radius)
     raw = _core.plan_structure(
         scene.workspace.width,
         scene.workspace.height,
@@ -360,6 +387,8 @@ def plan(
         res,
         float(turn_tolerance),
         None if time_limit is None else float(time_limit),
+        mode,
+        radius,
     )
     legs = [
         LegResult(
@@ -373,6 +402,7 @@ def plan(
             metrics=None if leg["metrics"] is None else dict(leg["metrics"]),
             stats=dict(leg["stats"]),
             runtime_s=float(leg["runtime_s"]),
+            smooth_s=float(leg["smooth_s"]),
         )
         for i, leg in enumerate(raw["legs"])
     ]
@@ -386,6 +416,8 @@ def plan(
         metrics=dict(raw["metrics"] or {}),
         setup_s=float(raw["setup_s"]),
         scene=scene,
+        smooth=str(raw["smooth"]),
+        smooth_min_radius=radius if raw["smooth"] in ("fillet", "both") else None,
     )
 
 

@@ -52,6 +52,9 @@ def demo_scene(structure: str, arrangement: str, count: int) -> tuple[Scene, int
     return Scene.paper(structure=structure, arrangement=arrangement, count=count, seed=DEMO_SEED), DEMO_SEED
 
 
+_SMOOTH_HELP = "Smoothing after planning: none, shortcut, fillet or both."
+_MIN_RADIUS_HELP = "Smallest fillet radius (mm); default half the bead width."
+
 #: Metric columns of the tables: (key, header, format).
 _COLUMNS: tuple[tuple[str, str, str], ...] = (
     ("roughness", "roughness °", ".2f"),
@@ -158,6 +161,8 @@ def plan(
         typer.Option(help="Arc discretisation for the paper's metrics (mm); default bead width."),
     ] = None,
     time_limit: Annotated[float | None, typer.Option(help="Wall-time budget per leg (s).")] = None,
+    smooth: Annotated[str | None, typer.Option(help=_SMOOTH_HELP)] = None,
+    min_radius: Annotated[float | None, typer.Option(help=_MIN_RADIUS_HELP)] = None,
     plot: Annotated[bool, typer.Option(help="Write plot.png and plot.svg.")] = True,
 ) -> None:
     """Plan SCENE; write toolpath.json, toolpath.csv, metrics.json and plot.png/.svg to --out."""
@@ -169,7 +174,16 @@ def plan(
         params.update(_parse_params(param))
         if seed is None:
             seed = defaults.seed if defaults else 0
-        result = api.plan(scene, name, seed=seed, resolution=resolution, time_limit=time_limit, **params)
+        result = api.plan(
+            scene,
+            name,
+            seed=seed,
+            resolution=resolution,
+            time_limit=time_limit,
+            smooth=smooth,
+            min_radius=min_radius,
+            **params,
+        )
     except BeadpathError as exc:
         raise BadInput(str(exc)) from None
     if plot:
@@ -191,6 +205,10 @@ def plan(
 def demo(
     out: Annotated[Path, typer.Option("--out", "-o", help="Output directory.")] = Path("demo-out"),
     plot: Annotated[bool, typer.Option(help="Write a plot per case and planner.")] = True,
+    smooth: Annotated[
+        str | None, typer.Option(help=_SMOOTH_HELP + " Adds a smoothed row after each planner's.")
+    ] = None,
+    min_radius: Annotated[float | None, typer.Option(help=_MIN_RADIUS_HELP)] = None,
 ) -> None:
     """The paper's four headline cases with every registered planner; tables and plots.
 
@@ -203,14 +221,19 @@ def demo(
     for case, structure, arrangement, count in DEMO_CASES:
         scene, scene_seed = demo_scene(structure, arrangement, count)
         rows = []
+        variants = [(None, "")] + ([(smooth, f" +{smooth}")] if smooth not in (None, "none") else [])
         for name in names:
-            result = api.plan(scene, name, seed=DEMO_SEED)
-            target = out / case / name
-            if plot:
-                _write_outputs(result, target, title=case)
-            else:
-                result.save(target)
-            rows.append((name, result))
+            for mode, suffix in variants:
+                try:
+                    result = api.plan(scene, name, seed=DEMO_SEED, smooth=mode, min_radius=min_radius)
+                except BeadpathError as exc:
+                    raise BadInput(str(exc)) from None
+                target = out / case / (f"{name}-{mode}" if suffix else name)
+                if plot:
+                    _write_outputs(result, target, title=case + suffix)
+                else:
+                    result.save(target)
+                rows.append((name + suffix, result))
         seed_note = f", scene seed {scene_seed}" if arrangement == "random" else ""
         title = f"{case}: {count} {arrangement} obstacles, {structure}{seed_note}"
         console.print(_metrics_table(title, rows))
