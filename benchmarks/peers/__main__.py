@@ -1,0 +1,60 @@
+"""``python -m benchmarks.peers --out DIR [--smoke] [--reps N] [--group G ...] [--docs]``.
+
+Runs beadpath and every installed peer on the same tasks (:mod:`benchmarks.peers.tasks`),
+writes ``results.json``, ``report.md`` and the scaling plots (PNG + SVG) into ``DIR``;
+``--docs`` also copies the plots to ``docs/img/`` and the report into ``docs/benchmarks.md``
+between its result markers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .report import write_outputs
+from .runner import run_all
+from .tasks import all_tasks
+
+GROUPS = ("headline", "cells", "obstacles", "search_rate")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Parse the arguments, run the benchmark, write the outputs; 0 on success."""
+    from .registry import all_tools
+
+    ap = argparse.ArgumentParser(prog="python -m benchmarks.peers", description=__doc__)
+    ap.add_argument("--out", required=True, type=Path, help="output directory")
+    ap.add_argument("--smoke", action="store_true", help="tiny sizes, one repetition")
+    ap.add_argument("--reps", type=int, default=None, help="runs per task and tool (default 5; smoke 1)")
+    ap.add_argument("--group", action="append", choices=GROUPS, help="only these task groups")
+    ap.add_argument("--tool", action="append", help="only tools whose name contains this")
+    ap.add_argument("--no-memory", action="store_true", help="skip the tracemalloc and RSS runs")
+    ap.add_argument("--docs", action="store_true", help="update docs/benchmarks.md and docs/img/")
+    a = ap.parse_args(argv)
+    reps = a.reps or (1 if a.smoke else 5)
+    tools, status = all_tools()
+    if a.tool:
+        tools = [t for t in tools if any(s.lower() in t.name.lower() for s in a.tool)]
+    for name, st in status.items():
+        print(f"peer {name}: {'ok ' + st['version'] if st['available'] else 'MISSING: ' + st['reason']}")
+    tasks = all_tasks(a.smoke, tuple(a.group) if a.group else None)
+    records = run_all(
+        tasks,
+        tools,
+        reps,
+        memory=not a.no_memory,
+        rss=not a.no_memory and not a.smoke,
+        smoke=a.smoke,
+    )
+    a.out.mkdir(parents=True, exist_ok=True)
+    written = write_outputs(records, status, a.out, smoke=a.smoke, reps=reps, docs=a.docs)
+    for p in written:
+        print(f"wrote {p}")
+    json.dumps(records)  # fail loudly here rather than in a reader if something is not JSON
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,113 @@
+"""beadpath itself: every registered planner through ``bp.plan``, and ``bp.grid_path`` on
+the same numpy raster the grid peers get (for the same-problem cross-check).
+
+The registry is read at run time, so planners added later are benchmarked without edits:
+a planner with a ``grid_size`` parameter is a grid planner (run on the ``cells`` tasks at
+the task's cell size); one with ``max_iter`` gets the task's iteration cap when it sets one.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import beadpath as bp
+import numpy as np
+
+from ._grid import run_grid_workflow
+from .common import Outcome, Task, Tool, timer
+
+NAME = "beadpath"
+
+
+def available() -> tuple[bool, str]:
+    """beadpath is always available (it is the package under test)."""
+    return True, bp.__version__
+
+
+def _params_for(info: bp.PlannerInfo, task: Task) -> dict[str, Any]:
+    names = {p.name for p in info.params}
+    params: dict[str, Any] = {}
+    if "grid_size" in names:
+        params["grid_size"] = task.grid_size
+    for key, value in task.params.get("beadpath", {}).get(info.name, {}).items():
+        if key in names:
+            params[key] = value
+    if "max_iter" in names and "max_iter" in task.params:
+        params["max_iter"] = task.params["max_iter"]
+    return params
+
+
+def _plan_tool(info: bp.PlannerInfo) -> Tool:
+    is_grid = any(p.name == "grid_size" for p in info.params)
+
+    def run(task: Task) -> Outcome:
+        params = _params_for(info, task)
+        t0 = timer()
+        result = bp.plan(task.scene, info.name, seed=task.seed, **params)
+        e2e = timer() - t0
+        paths = [leg.points if leg.status == "exact" else None for leg in result.legs]
+        stats: dict[str, float] = {}
+        for leg in result.legs:
+            for k, v in leg.stats.items():
+                if isinstance(v, (int, float)):
+                    stats[k] = stats.get(k, 0) + v
+        return Outcome(
+            paths=paths,
+            e2e_s=e2e,
+            plan_s=sum(leg.runtime_s for leg in result.legs),
+            elements=[leg.elements if leg.status == "exact" else None for leg in result.legs],
+            info={
+                "setup_s": result.setup_s,
+                "core_runtime_s": result.runtime_s,
+                "params": result.params,
+                "stats": stats,
+                "statuses": [leg.status for leg in result.legs],
+                "reasons": [leg.reason for leg in result.legs if leg.status != "exact"],
+            },
+        )
+
+    def supports(task: Task) -> bool:
+        if task.group == "search_rate":
+            return False
+        if task.group == "cells":
+            return is_grid
+        return True
+
+    return Tool(
+        name=f"beadpath {info.name}",
+        family="grid" if is_grid else ("sampling" if info.randomized else "exact"),
+        run=run,
+        supports=supports,
+        skip_reason=lambda task: "continuous planner: not part of the grid-size scaling",
+    )
+
+
+def _grid_path_tool(planner: str) -> Tool:
+    def run(task: Task) -> Outcome:
+        expansions = [0]
+
+        def query(occ: np.ndarray, s: tuple[int, int], g: tuple[int, int]) -> tuple[np.ndarray | None, float]:
+            r = bp.grid_path(occ, s, g, planner=planner)
+            expansions[0] += r.expansions
+            return r.cells, r.cost
+
+        out = run_grid_workflow(task, lambda occ: occ, query)
+        out.info["expansions"] = expansions[0]
+        return out
+
+    return Tool(
+        name=f"beadpath grid_path {planner}",
+        family="grid",
+        run=run,
+        supports=lambda task: task.group in ("headline", "cells", "search_rate"),
+        rules="octile-nocut",
+        skip_reason=lambda task: "raw-grid search: not part of the obstacle scaling",
+    )
+
+
+def tools() -> list[Tool]:
+    """``beadpath <planner>`` for every registered planner, then ``beadpath grid_path``
+    A* and Dijkstra on the peers' raster."""
+    out = [_plan_tool(info) for info in bp.planners()]
+    out += [_grid_path_tool("astar"), _grid_path_tool("dijkstra")]
+    return out

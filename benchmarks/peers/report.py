@@ -1,0 +1,542 @@
+"""Outputs of a peer run: ``results.json``, ``report.md`` (tables with beadpath/peer ratios)
+and log-log scaling plots (``scaling_cells``, ``scaling_obstacles``; PNG + SVG).
+
+Ratios are written as ``peer time / beadpath time`` ("x12" = beadpath 12 times faster).
+Each peer is set against its beadpath counterpart (:func:`counterpart`): grid peers against
+``beadpath astar`` end to end (bp.plan builds its own grid) and against ``beadpath
+grid_path astar`` for the search alone (same raster); OMPL planners against the beadpath
+planner of the same algorithm when it is registered.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import math
+import os
+import platform
+import re
+import shutil
+import subprocess
+from pathlib import Path
+from typing import Any
+
+import beadpath as bp
+
+#: OMPL planner -> beadpath planners to compare with, first registered one wins.
+OMPL_COUNTERPARTS: dict[str, tuple[str, ...]] = {
+    "RRT": ("rrt",),
+    "RRTConnect": ("rrt_connect", "rrt"),
+    "PRM": ("prm",),
+    "RRTstar": ("rrt_star", "tangent"),
+    "InformedRRTstar": ("informed_rrt_star", "rrt_star", "tangent"),
+    "BITstar": ("informed_rrt_star", "tangent"),
+    "PRMstar": ("prm_star", "prm"),
+}
+
+DOCS_START = "<!-- results:start -->"
+DOCS_END = "<!-- results:end -->"
+
+
+def counterpart(tool: str, names: set[str], plan: bool = False) -> str | None:
+    """The beadpath tool ``tool`` is compared with (``None`` for beadpath's own tools)."""
+    if tool.startswith("beadpath"):
+        return None
+    if tool.startswith("OMPL "):
+        for p in OMPL_COUNTERPARTS.get(tool[5:], ()):
+            if f"beadpath {p}" in names:
+                return f"beadpath {p}"
+        return None
+    want = "beadpath grid_path astar" if plan else "beadpath astar"
+    return want if want in names else None
+
+
+# --------------------------------------------------------------------------- formatting
+
+
+def _ms(s: float | None) -> str:
+    if s is None or (isinstance(s, float) and math.isnan(s)):
+        return "-"
+    ms = s * 1e3
+    if ms >= 1000:
+        return f"{ms:,.0f}"
+    if ms >= 10:
+        return f"{ms:.1f}"
+    return f"{ms:.3f}"
+
+
+def _ratio(peer: float | None, ours: float | None) -> str:
+    if not peer or not ours or math.isnan(peer) or math.isnan(ours):
+        return "-"
+    r = peer / ours
+    return f"x{r:,.0f}" if r >= 100 else f"x{r:.1f}" if r >= 1 else f"x{r:.2f}"
+
+
+def _num(x: float | None, fmt: str = ".1f") -> str:
+    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else format(x, fmt)
+
+
+def _by_tool(task: dict[str, Any]) -> dict[str, dict[str, Any]]:
+    return {r["tool"]: r for r in task["results"]}
+
+
+def _table(header: list[str], rows: list[list[str]]) -> list[str]:
+    out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    out += ["| " + " | ".join(r) + " |" for r in rows]
+    return out
+
+
+def _clear_cell(r: dict[str, Any], clearance: float) -> str:
+    if r.get("min_clearance") is None:
+        return "-"
+    mark = "yes" if r.get("keeps_clearance") else f"**NO** ({r['min_clearance']:.2f} < {clearance:g})"
+    return mark
+
+
+# --------------------------------------------------------------------------- summary
+
+
+def summary(records: list[dict[str, Any]]) -> dict[str, Any]:
+    """The headline ratios the issue's targets ask for, from this run."""
+    out: dict[str, Any] = {}
+    head = [t for t in records if t["group"] == "headline"]
+    grid = {}
+    for t in head:
+        r = _by_tool(t)
+        if "pyastar2d" in r and "beadpath astar" in r:
+            grid[t["name"]] = {
+                "astar": r["pyastar2d"]["e2e_s"] / r["beadpath astar"]["e2e_s"],
+                "dijkstra": r["pyastar2d"]["e2e_s"] / r["beadpath dijkstra"]["e2e_s"]
+                if "beadpath dijkstra" in r
+                else None,
+            }
+    out["grid_e2e_vs_pyastar2d_12mm"] = grid
+    rate = {}
+    for t in records:
+        if t["group"] != "search_rate" or not t["name"].startswith("exhaust"):
+            continue
+        comp = t["params"].get("component", {})
+        for r in t["results"]:
+            if "error" in r:
+                continue
+            n = comp.get("cut") if r.get("rules") in ("octile-cut", "chebyshev-cut") else comp.get("nocut")
+            if n is None:
+                n = r.get("info", {}).get("expansions")
+            rate[r["tool"]] = {
+                "cells": n,
+                "plan_s": r["plan_s"],
+                "cells_per_s": n / r["plan_s"] if n else None,
+            }
+    for t in records:
+        if t["group"] == "search_rate" and t["name"].startswith("trivial"):
+            for r in t["results"]:
+                rate.setdefault(r["tool"], {})["trivial_query_s"] = r.get("plan_s")
+    out["search_rate"] = rate
+    rrt = {}
+    for t in head:
+        r = _by_tool(t)
+        for peer in ("OMPL RRT", "OMPL RRTConnect"):
+            ours = counterpart(peer, set(r))
+            if peer not in r or ours is None or "error" in r[peer] or "error" in r[ours]:
+                continue
+            it_p = r[peer]["info"].get("iterations")
+            it_o = r[ours]["info"].get("stats", {}).get("iterations")
+            rrt.setdefault(peer, {})[t["name"]] = {
+                "vs": ours,
+                "time_ratio": r[peer]["plan_s"] / r[ours]["plan_s"],
+                "e2e_ratio": r[peer]["e2e_s"] / r[ours]["e2e_s"],
+                "ompl_iterations": it_p,
+                "beadpath_iterations": it_o,
+                "per_iteration_ratio": (r[peer]["plan_s"] / it_p) / (r[ours]["plan_s"] / it_o)
+                if it_p and it_o
+                else None,
+            }
+    out["rrt_vs_ompl"] = rrt
+    quality = {}
+    for t in head:
+        r = _by_tool(t)
+        row = {}
+        for name, rec in r.items():
+            if (name.startswith("OMPL") and rec.get("info", {}).get("time_per_leg_s")) or (
+                name.startswith("beadpath") and rec["family"] != "grid"
+            ):
+                row[name] = {
+                    "length": rec.get("length"),
+                    "plan_s": rec.get("plan_s"),
+                    "success": rec.get("success"),
+                }
+        quality[t["name"]] = row
+    out["quality_vs_time"] = quality
+    clear = []
+    for t in records:
+        for r in t["results"]:
+            if t["group"] != "search_rate" and r.get("legs_solved") and not r.get("keeps_clearance"):
+                clear.append(
+                    {
+                        "task": t["name"],
+                        "tool": r["tool"],
+                        "min_clearance": r["min_clearance"],
+                        "clearance": t["clearance"],
+                    }
+                )
+    out["clearance_violations"] = clear
+    out["crosscheck_disagreements"] = [
+        {"task": t["name"], **c} for t in records for c in t["crosscheck"] if not c["agree"]
+    ]
+    return out
+
+
+# --------------------------------------------------------------------------- markdown
+
+
+def markdown(records: list[dict[str, Any]], status: dict[str, Any], meta: dict[str, Any]) -> str:
+    """The report: peers, headline tables, scaling, search rate, cross-check, clearance."""
+    lines: list[str] = []
+    lines.append(
+        f"Run of {meta['date']} on {meta['machine']} (beadpath {meta['beadpath']}, commit "
+        f"{meta['commit']}; {meta['reps_policy']})."
+    )
+    lines.append("")
+    lines.append(
+        "Peers: "
+        + ", ".join(
+            f"{k} {v.get('version')}" if v["available"] else f"{k} (missing: {v['reason']})"
+            for k, v in status.items()
+        )
+        + "."
+    )
+    lines.append("")
+    s = summary(records)
+    lines += _summary_md(s)
+    for t in [t for t in records if t["group"] == "headline"]:
+        lines += _task_md(t)
+    lines += _scaling_md(records, "cells", "cells", lambda t: f"{t['grid_size']:g} mm ({t['cells']:,} cells)")
+    lines += _scaling_md(records, "obstacles", "obstacles", lambda t: f"{t['obstacles']:,}")
+    lines += _search_md(records, s)
+    lines += _crosscheck_md(records)
+    lines += _clearance_md(s)
+    return "\n".join(lines) + "\n"
+
+
+def _summary_md(s: dict[str, Any]) -> list[str]:
+    out = ["### Headline ratios (peer time / beadpath time)", ""]
+    rows = []
+    for case, v in s["grid_e2e_vs_pyastar2d_12mm"].items():
+        rows.append(
+            [f"grid A* end to end vs numpy raster + pyastar2d, 12 mm, {case}", _ratio(v["astar"], 1.0)]
+        )
+    for tool, v in s["search_rate"].items():
+        if v.get("cells_per_s"):
+            rows.append(
+                [
+                    f"search rate, exhaustive raw-grid query: {tool}",
+                    f"{v['cells_per_s'] / 1e6:.2f} M cells/s; "
+                    f"trivial query {_ms(v.get('trivial_query_s'))} ms",
+                ]
+            )
+    for peer, cases in s["rrt_vs_ompl"].items():
+        for case, v in cases.items():
+            per_it = f"{v['per_iteration_ratio']:.0f}" if v["per_iteration_ratio"] else "-"
+            rows.append(
+                [
+                    f"{peer} vs {v['vs']}, {case} (planning)",
+                    f"{_ratio(v['time_ratio'], 1.0)}; per iteration x{per_it} "
+                    f"({v['ompl_iterations']} vs {v['beadpath_iterations']} iterations)",
+                ]
+            )
+    out += _table(["comparison", "result"], rows)
+    out.append("")
+    return out
+
+
+def _task_md(t: dict[str, Any]) -> list[str]:
+    r = _by_tool(t)
+    names = set(r)
+    out = [
+        f"### {t['name']} ({t['obstacles']} obstacles, {t['legs']} legs, clearance {t['clearance']:g} mm, "
+        f"grid {t['grid_size']:g} mm)",
+        "",
+    ]
+    rows = []
+    for rec in t["results"]:
+        if "error" in rec:
+            rows.append([rec["tool"], "error", "-", "-", "-", "-", "-", "-", rec["error"][:80]])
+            continue
+        cp_e = counterpart(rec["tool"], names)
+        cp_p = counterpart(rec["tool"], names, plan=True)
+        note = []
+        info = rec.get("info", {})
+        if "iterations" in info:
+            note.append(f"{info['iterations']:.0f} it")
+        if info.get("stats", {}).get("iterations"):
+            note.append(f"{info['stats']['iterations']:.0f} it")
+        if rec.get("corner_cuts"):
+            note.append(f"{rec['corner_cuts']} corner cuts")
+        if info.get("time_per_leg_s"):
+            note.append(f"{info['time_per_leg_s']:g} s/leg budget")
+        if rec.get("crosscheck_agrees") is False:
+            note.append("**cost disagrees**")
+        succ = f"{rec['legs_solved']}/{rec['legs']}"
+        if rec.get("reps", 1) > 1:
+            succ += f" ({rec['success_runs']}/{rec['reps']} runs)"
+        rows.append(
+            [
+                rec["tool"],
+                succ,
+                _ms(rec["e2e_s"]),
+                _ms(rec["plan_s"]),
+                _ratio(rec["e2e_s"], r[cp_e]["e2e_s"]) if cp_e else "",
+                _ratio(rec["plan_s"], r[cp_p]["plan_s"]) if cp_p else "",
+                _num(rec.get("length")),
+                _clear_cell(rec, t["clearance"]),
+                ", ".join(note),
+            ]
+        )
+    out += _table(
+        [
+            "tool",
+            "legs solved",
+            "e2e ms",
+            "plan ms",
+            "e2e ratio",
+            "plan ratio",
+            "length mm",
+            "keeps clearance",
+            "notes",
+        ],
+        rows,
+    )
+    out.append("")
+    return out
+
+
+def _scaling_md(records: list[dict[str, Any]], group: str, key: str, label: Any) -> list[str]:
+    tasks = [t for t in records if t["group"] == group]
+    if not tasks:
+        return []
+    title = "Grid-size scaling" if group == "cells" else "Obstacle-count scaling (fixed density)"
+    out = [f"### {title}: end-to-end ms (planning ms); ratio = peer / beadpath counterpart", ""]
+    tools: list[str] = []
+    for t in tasks:
+        for rec in t["results"]:
+            if rec["tool"] not in tools:
+                tools.append(rec["tool"])
+    rows = []
+    for tool in tools:
+        row = [tool]
+        for t in tasks:
+            r = _by_tool(t)
+            rec = r.get(tool)
+            if rec is None:
+                row.append("skipped")
+                continue
+            if "error" in rec:
+                row.append("error")
+                continue
+            cp = counterpart(tool, set(r))
+            cell = f"{_ms(rec['e2e_s'])} ({_ms(rec['plan_s'])})"
+            if not rec.get("success"):
+                cell += f" {rec['legs_solved']}/{rec['legs']} solved"
+            elif not rec.get("keeps_clearance"):
+                cell += " clearance NO"
+            if cp and cp in r:
+                cell += f" {_ratio(rec['e2e_s'], r[cp]['e2e_s'])}"
+            row.append(cell)
+        rows.append(row)
+    out += _table(["tool"] + [label(t) for t in tasks], rows)
+    out.append("")
+    return out
+
+
+def _search_md(records: list[dict[str, Any]], s: dict[str, Any]) -> list[str]:
+    if not s["search_rate"]:
+        return []
+    out = ["### Search rate on the raw 0.2 mm raster (exhaustive query; trivial query = fixed cost)", ""]
+    rows = []
+    for tool, v in s["search_rate"].items():
+        rows.append(
+            [
+                tool,
+                f"{v['cells']:,}" if v.get("cells") else "-",
+                _ms(v.get("plan_s")),
+                f"{v['cells_per_s'] / 1e6:.2f}" if v.get("cells_per_s") else "-",
+                _ms(v.get("trivial_query_s")),
+            ]
+        )
+    out += _table(["tool", "cells settled", "exhaustive ms", "M cells/s", "trivial query ms"], rows)
+    out.append("")
+    return out
+
+
+def _crosscheck_md(records: list[dict[str, Any]]) -> list[str]:
+    out = ["### Cross-check of optimal costs (same raster, same start and goal)", ""]
+    rows = []
+    for t in records:
+        for c in t["crosscheck"]:
+            rows.append(
+                [
+                    t["name"],
+                    c["rules"],
+                    c["reference"],
+                    c["tool"],
+                    f"{c['max_abs_diff']:.2e}",
+                    "yes" if c["agree"] else "**NO**",
+                ]
+            )
+    if not rows:
+        return []
+    out += _table(["task", "rules", "reference", "tool", "max cost diff (cells)", "agree"], rows)
+    out.append("")
+    out.append(
+        "Rules: `octile-nocut` = 8-connected, diagonal sqrt 2, no corner cutting (beadpath, MovingAI); "
+        "`octile-cut` = the same with corner cutting (scikit-image); `chebyshev-cut` = every move "
+        "costs 1, corner cutting (pyastar2d, read from its source). networkx solves each rule set as "
+        "an independent reference."
+    )
+    out.append("")
+    return out
+
+
+def _clearance_md(s: dict[str, Any]) -> list[str]:
+    out = ["### Paths that do not keep the full clearance (measured by beadpath's exact environment)", ""]
+    if not s["clearance_violations"]:
+        return [*out, "None.", ""]
+    rows = [
+        [v["task"], v["tool"], f"{v['min_clearance']:.3f}", f"{v['clearance']:g}"]
+        for v in s["clearance_violations"]
+    ]
+    out += _table(["task", "tool", "min clearance mm", "required mm"], rows)
+    out.append("")
+    return out
+
+
+# --------------------------------------------------------------------------- plots
+
+
+def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> list[Path]:
+    """Log-log time against cells (``cells``) or obstacles (``obstacles``): end to end and
+    planning alone, one line per tool. Returns the PNG and SVG paths."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    tasks = [t for t in records if t["group"] == group]
+    if not tasks:
+        return []
+    xkey = "cells" if group == "cells" else "obstacles"
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5.2), sharey=True)
+    series: dict[str, list[tuple[float, float, float]]] = {}
+    for t in tasks:
+        for rec in t["results"]:
+            if "error" in rec or not rec.get("success"):
+                continue
+            series.setdefault(rec["tool"], []).append((t[xkey], rec["e2e_s"], rec["plan_s"]))
+    markers = "osD^v<>ph*xP"
+    for i, (tool, pts) in enumerate(sorted(series.items())):
+        pts.sort()
+        xs = [p[0] for p in pts]
+        style = {"marker": markers[i % len(markers)], "lw": 2.0 if tool.startswith("beadpath") else 1.2}
+        if not tool.startswith("beadpath"):
+            style["ls"] = "--"
+        axes[0].plot(xs, [max(p[1], 1e-7) for p in pts], label=tool, **style)
+        axes[1].plot(xs, [max(p[2], 1e-7) for p in pts], label=tool, **style)
+    for ax, what in zip(axes, ("end to end", "planning alone"), strict=True):
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("grid cells" if group == "cells" else "obstacles (fixed density)")
+        ax.set_title(what)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("time per structure, s (median)")
+    axes[1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    fig.suptitle(
+        "time vs grid cells (closed hexagon, 64 random obstacles)"
+        if group == "cells"
+        else "time vs obstacles (random points at fixed density, open leg)"
+    )
+    fig.tight_layout()
+    paths = []
+    for ext in ("png", "svg"):
+        p = out_dir / f"scaling_{group}.{ext}"
+        fig.savefig(p, dpi=90 if ext == "png" else None)
+        paths.append(p)
+    plt.close(fig)
+    return paths
+
+
+# --------------------------------------------------------------------------- writing
+
+
+def run_meta(smoke: bool, reps: int) -> dict[str, Any]:
+    """Where and how this run happened."""
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=False
+        ).stdout.strip()
+    except OSError:
+        commit = "?"
+    return {
+        "date": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "machine": f"{platform.machine()} Linux, {os.cpu_count()} cores (shared), "
+        f"Python {platform.python_version()}",
+        "beadpath": bp.__version__,
+        "commit": commit or "?",
+        "smoke": smoke,
+        "reps": reps,
+        "reps_policy": f"median of {reps} runs per task and tool; 3 when a run takes over 4 s, 1 over 20 s"
+        if reps > 1
+        else "one run per task and tool (smoke)",
+        "loadavg": os.getloadavg(),
+    }
+
+
+def write_outputs(
+    records: list[dict[str, Any]],
+    status: dict[str, Any],
+    out: Path,
+    smoke: bool,
+    reps: int,
+    docs: bool = False,
+) -> list[Path]:
+    """Write results.json, report.md and the plots into ``out``; with ``docs`` also
+    update docs/benchmarks.md (between its markers) and docs/img/."""
+    meta = run_meta(smoke, reps)
+    data = {"meta": meta, "peers": status, "summary": summary(records), "tasks": records}
+    paths = [out / "results.json", out / "report.md"]
+    paths[0].write_text(json.dumps(data, indent=1, default=_json_default) + "\n", encoding="utf-8")
+    md = markdown(records, status, meta)
+    paths[1].write_text(md, encoding="utf-8")
+    plots = plot_scaling(records, "cells", out) + plot_scaling(records, "obstacles", out)
+    paths += plots
+    if docs:
+        root = Path(__file__).resolve().parents[2]
+        img = root / "docs" / "img"
+        img.mkdir(parents=True, exist_ok=True)
+        for p in plots:
+            if p.suffix == ".png":
+                shutil.copy(p, img / f"bench_{p.name}")
+                paths.append(img / f"bench_{p.name}")
+        doc = root / "docs" / "benchmarks.md"
+        if doc.exists():
+            text = doc.read_text(encoding="utf-8")
+            if DOCS_START in text and DOCS_END in text:
+                new = f"{DOCS_START}\n{md}{DOCS_END}"
+                text = re.sub(
+                    re.escape(DOCS_START) + ".*?" + re.escape(DOCS_END), lambda _m: new, text, flags=re.S
+                )
+                doc.write_text(text, encoding="utf-8")
+                paths.append(doc)
+    return paths
+
+
+def _json_default(x: Any) -> Any:
+    try:
+        import numpy as np
+
+        if isinstance(x, np.generic):
+            return x.item()
+        if isinstance(x, np.ndarray):
+            return x.tolist()
+    except ImportError:
+        pass
+    return str(x)

@@ -1,0 +1,75 @@
+"""Smoke run of the benchmark scripts: tiny sizes, one repetition, only peers that import.
+
+Keeps ``benchmarks/`` working in CI; asserts structure and correctness facts, never timings.
+Skips when none of the bench extra's peers is installed (CI installs only ``.[test]``).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+# benchmarks/ is a top-level package of the repository, not of the installed distribution
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+PEERS = ("ompl", "pyastar2d", "skimage", "networkx", "pathfinding")
+
+
+def _installed() -> list[str]:
+    return [m for m in PEERS if importlib.util.find_spec(m) is not None]
+
+
+pytestmark = pytest.mark.skipif(
+    not _installed(), reason="bench extra not installed (pip install -e .[bench])"
+)
+
+
+def test_peers_smoke(tmp_path):
+    from benchmarks.peers.__main__ import main
+
+    assert main(["--out", str(tmp_path), "--smoke", "--no-memory"]) == 0
+    data = json.loads((tmp_path / "results.json").read_text())
+    assert (tmp_path / "report.md").read_text().startswith("Run of")
+    assert (tmp_path / "scaling_cells.png").stat().st_size > 0
+    groups = {t["group"] for t in data["tasks"]}
+    assert groups == {"headline", "cells", "obstacles", "search_rate"}
+    for task in data["tasks"]:
+        for rec in task["results"]:
+            assert "error" not in rec, (task["name"], rec["tool"], rec.get("error"))
+            # beadpath's own paths keep the full clearance on every task they solve
+            if rec["tool"].startswith("beadpath") and rec.get("legs_solved"):
+                assert rec["keeps_clearance"], (task["name"], rec["tool"], rec["min_clearance"])
+        # tools solving the same optimal grid problem agree on its cost
+        for c in task["crosscheck"]:
+            assert c["agree"], (task["name"], c)
+
+
+def test_baseline_smoke():
+    from benchmarks import baseline_pythonrobotics as pr
+
+    res = pr.run(reps=1, smoke=True)
+    names = {r["planner"] for r in res["rows"]}
+    assert {"astar", "dijkstra", "rrt", "prm"} <= names
+    for r in res["rows"]:
+        assert r["baseline_s"] > 0 and r["beadpath_s"] > 0
+    # the re-implemented grid planners find a path of the optimal grid cost on both rule sets
+    assert res["rows"][0]["baseline_legs_solved"] == res["rows"][0]["legs"]
+
+
+def test_headline_smoke(tmp_path):
+    from benchmarks import headline
+
+    data = headline.run(reps=1, out=tmp_path / "headline.json", planners=["astar", "rrt"])
+    assert set(data["cases"]) == {
+        "random open 256",
+        "random closed 64",
+        "periodic open 128",
+        "periodic closed 128",
+    }
+    assert (tmp_path / "headline.json").exists()
