@@ -124,6 +124,20 @@ fn main() {
         ("prm_star", p(&[("shortcut", 1.0)])),
         ("tangent", p(&[])),
     ];
+    // optional: `-- <scenes> <planner> k=v ...` runs only that configuration
+    let args: Vec<String> = std::env::args().skip(2).collect();
+    let only: Option<(String, Vec<(String, f64)>)> = args.first().map(|name| {
+        let kv = args[1..]
+            .iter()
+            .filter_map(|a| a.split_once('='))
+            .filter_map(|(k, v)| Some((k.to_string(), v.parse().ok()?)))
+            .collect();
+        (name.clone(), kv)
+    });
+    let configs: Vec<(&str, Vec<(String, f64)>)> = match &only {
+        Some((name, kv)) => vec![(name.as_str(), kv.clone())],
+        None => configs,
+    };
     for (name, st, n) in &cases {
         println!("\n## {name} ({scenes} scenes, clearance 20 mm; time per leg, mean over legs tangent solves)");
         println!("| planner | params | solved | ms/leg | setup ms | mean gap % | max gap % | iterations/leg | checks/leg |");
@@ -151,15 +165,20 @@ fn main() {
             let max = row.gaps.iter().copied().fold(0.0, f64::max);
             let ps: Vec<String> = params.iter().map(|(k, v)| format!("{k}={v}")).collect();
             println!(
-                "| {planner} | {} | {}/{} | {:.3} | {:.2} | {:.3} | {:.3} |",
+                "| {planner} | {} | {}/{} | {:.3} | {:.2} | {:.3} | {:.3} | {} | {} |",
                 ps.join(" "),
                 row.exact,
                 row.legs,
                 row.time * 1e3 / row.legs.max(1) as f64,
                 row.setup * 1e3 / scenes as f64,
                 mean * 100.0,
-                max * 100.0
+                max * 100.0,
+                row.iters / row.legs.max(1) as u64,
+                row.checks / row.legs.max(1) as u64
             );
+        }
+        if only.is_some() {
+            continue;
         }
         println!("\ninformed_rrt_star gap to tangent vs iterations / time:");
         println!("| max_iter | shortcut | ms/leg | mean gap % | max gap % | solved |");

@@ -15,7 +15,7 @@
 use super::nn::NnGrid;
 use super::rng::Sampler;
 use super::rrt_connect::TIGHTEN_ROUNDS;
-use super::shortcut::tighten;
+use super::shortcut::{polyline_length, tighten};
 use crate::env::Environment;
 use crate::geometry::Point;
 use crate::path::Toolpath;
@@ -160,6 +160,54 @@ fn informed_sample(rng: &mut Sampler, a: Point, b: Point, c_best: f64, w: f64, h
     rng.point(w, h)
 }
 
+/// Points from the root to tree node `last`, then the goal.
+fn tree_path(nn: &NnGrid, parent: &[u32], last: u32, goal: Point) -> Vec<Point> {
+    let mut pts = vec![goal];
+    let mut cur = last;
+    while cur != u32::MAX {
+        pts.push(nn.point(cur));
+        cur = parent[cur as usize];
+    }
+    pts.reverse();
+    pts
+}
+
+impl RrtStar {
+    /// The informed cost bound `c_inf`: the best tree cost, or (with `shortcut`) the
+    /// length of the best tree path pulled taut, re-tightened whenever the tree's best
+    /// cost has dropped by 1 % since the last time.
+    #[allow(clippy::too_many_arguments)]
+    fn improve_bound(
+        &self,
+        env: &Environment,
+        nn: &NnGrid,
+        parent: &[u32],
+        best: (f64, u32),
+        goal: Point,
+        taut: &mut Option<Vec<Point>>,
+        c_inf: &mut f64,
+        last_from: &mut f64,
+        stats: &mut PlanStats,
+        ctx: &LegContext,
+    ) {
+        if !self.informed || best.1 == u32::MAX {
+            return;
+        }
+        *c_inf = c_inf.min(best.0);
+        if !self.shortcut || best.0 > 0.99 * *last_from {
+            return;
+        }
+        *last_from = best.0;
+        let pts = tree_path(nn, parent, best.1, goal);
+        let t = tighten(env, &pts, TIGHTEN_ROUNDS, stats, &ctx.termination);
+        let len = polyline_length(&t);
+        if len < *c_inf {
+            *c_inf = len;
+            *taut = Some(t);
+        }
+    }
+}
+
 impl Planner for RrtStar {
     #[allow(clippy::too_many_lines)]
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
@@ -177,6 +225,10 @@ impl Planner for RrtStar {
         // nodes with a clear straight edge to the goal, and that edge's length
         let mut goal_links: Vec<(u32, f64)> = Vec::new();
         let mut best = (f64::INFINITY, u32::MAX);
+        // Informed with shortcut: the best tree path, pulled taut, bounds the informed set.
+        let mut taut: Option<Vec<Point>> = None;
+        let mut c_inf = f64::INFINITY;
+        let mut last_taut_from = f64::INFINITY;
         let mut stats = PlanStats::default();
         let mut near: Vec<u32> = Vec::new();
         let mut cand: Vec<(f64, u32)> = Vec::new();
@@ -192,12 +244,12 @@ impl Planner for RrtStar {
                 break;
             }
             stats.iterations = it as u64 + 1;
-            let q = if self.informed && best.0.is_finite() {
+            let q = if self.informed && c_inf.is_finite() {
                 stats.samples += 1;
-                if best.0 <= c_min {
+                if c_inf <= c_min {
                     break; // the chord: nothing can be shorter
                 }
-                informed_sample(&mut rng, start, goal, best.0, w, h)
+                informed_sample(&mut rng, start, goal, c_inf, w, h)
             } else if rng.int_inclusive(99) < self.goal_bias {
                 goal
             } else {
@@ -217,8 +269,8 @@ impl Planner for RrtStar {
             }
             let n = nn.len() as f64 + 1.0;
             // Informed: the measure of the informed set replaces the workspace area.
-            let g = if self.informed && best.0.is_finite() {
-                let e = 0.25 * PI * best.0 * (best.0 * best.0 - c_min * c_min).max(0.0).sqrt();
+            let g = if self.informed && c_inf.is_finite() {
+                let e = 0.25 * PI * c_inf * (c_inf * c_inf - c_min * c_min).max(0.0).sqrt();
                 gamma * (e / (w * h)).min(1.0).sqrt()
             } else {
                 gamma
@@ -261,9 +313,21 @@ impl Planner for RrtStar {
                 if cx < best.0 {
                     best = (cx, px);
                 }
+                self.improve_bound(
+                    env,
+                    &nn,
+                    &parent,
+                    best,
+                    goal,
+                    &mut taut,
+                    &mut c_inf,
+                    &mut last_taut_from,
+                    &mut stats,
+                    ctx,
+                );
                 continue;
             }
-            if self.informed && best.0.is_finite() && cx + x.dist(goal) >= best.0 {
+            if self.informed && c_inf.is_finite() && cx + x.dist(goal) >= c_inf {
                 continue; // cannot lie on a better path
             }
             let xi = nn.insert(x);
@@ -325,6 +389,18 @@ impl Planner for RrtStar {
                         best = (c, j);
                     }
                 }
+                self.improve_bound(
+                    env,
+                    &nn,
+                    &parent,
+                    best,
+                    goal,
+                    &mut taut,
+                    &mut c_inf,
+                    &mut last_taut_from,
+                    &mut stats,
+                    ctx,
+                );
             }
         }
         stats.nodes = nn.len() as u64;
@@ -347,15 +423,14 @@ impl Planner for RrtStar {
             };
             return LegPlan::without_path(PlanStatus::Failed, why, stats);
         }
-        let mut pts = vec![goal];
-        let mut cur = best.1;
-        while cur != u32::MAX {
-            pts.push(nn.point(cur));
-            cur = parent[cur as usize];
-        }
-        pts.reverse();
+        let mut pts = tree_path(&nn, &parent, best.1, goal);
         if self.shortcut {
             pts = tighten(env, &pts, TIGHTEN_ROUNDS, &mut stats, &ctx.termination);
+            if let Some(t) = taut {
+                if polyline_length(&t) < polyline_length(&pts) {
+                    pts = t;
+                }
+            }
         }
         LegPlan::exact(Toolpath::polyline(&pts), stats)
     }
