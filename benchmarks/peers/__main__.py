@@ -3,7 +3,7 @@
 Runs beadpath and every installed peer on the same tasks (:mod:`benchmarks.peers.tasks`),
 writes ``results.json``, ``report.md`` and the scaling plots (PNG + SVG) into ``DIR``;
 ``--docs`` also copies the plots to ``docs/img/`` and the report into ``docs/benchmarks.md``
-between its result markers.
+between its result markers; ``--from-json FILE`` re-renders a saved run without running.
 """
 
 from __future__ import annotations
@@ -32,7 +32,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tool", action="append", help="only tools whose name contains this")
     ap.add_argument("--no-memory", action="store_true", help="skip the tracemalloc and RSS runs")
     ap.add_argument("--docs", action="store_true", help="update docs/benchmarks.md and docs/img/")
+    ap.add_argument("--from-json", type=Path, help="re-render the outputs of a saved results.json, no run")
     a = ap.parse_args(argv)
+    if a.from_json:
+        saved = json.loads(a.from_json.read_text(encoding="utf-8"))
+        a.out.mkdir(parents=True, exist_ok=True)
+        m = saved["meta"]
+        for p in write_outputs(saved["tasks"], saved["peers"], a.out, m["smoke"], m["reps"], a.docs, meta=m):
+            print(f"wrote {p}")
+        return 0
     reps = a.reps or (1 if a.smoke else 5)
     tools, status = all_tools()
     if a.tool:

@@ -497,10 +497,12 @@ def write_outputs(
     smoke: bool,
     reps: int,
     docs: bool = False,
+    meta: dict[str, Any] | None = None,
 ) -> list[Path]:
     """Write results.json, report.md and the plots into ``out``; with ``docs`` also
-    update docs/benchmarks.md (between its markers) and docs/img/."""
-    meta = run_meta(smoke, reps)
+    update docs/benchmarks.md (between its markers) and docs/img/. ``meta`` (when
+    re-rendering a saved run) keeps that run's date, machine and commit."""
+    meta = meta or run_meta(smoke, reps)
     data = {"meta": meta, "peers": status, "summary": summary(records), "tasks": records}
     paths = [out / "results.json", out / "report.md"]
     paths[0].write_text(json.dumps(data, indent=1, default=_json_default) + "\n", encoding="utf-8")
