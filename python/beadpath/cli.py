@@ -19,6 +19,7 @@ from rich.table import Table
 
 from beadpath import api
 from beadpath.errors import BeadpathError
+from beadpath.export.cli import register_commands
 from beadpath.scene import Scene
 
 __all__ = ["DEMO_CASES", "PAPER_PLANNERS", "app", "demo_scene", "main"]
@@ -76,6 +77,7 @@ app = typer.Typer(
 scene_app = typer.Typer(help="Make scene files and their schema.", no_args_is_help=True)
 app.add_typer(scene_app, name="scene")
 
+register_commands(app)  # beadpath export, beadpath verify
 # Wide tables when the output is not a terminal (files, CI logs); the terminal's width otherwise.
 console = Console(width=None if sys.stdout.isatty() else 160)
 err_console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)

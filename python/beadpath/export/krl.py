@@ -1,0 +1,97 @@
+"""KUKA KRL from a :class:`~beadpath.export.program.PrintProgram`.
+
+``NAME.src`` holds the main program (``$BASE``, ``$TOOL``, ``$APO.CDIS`` from the bead
+width, a ``PTP`` approach at safe height) and local sub-programs of at most
+``line_budget`` motion lines each, called in order; motion is ``LIN {X, Y, Z, A, B, C}
+C_DIS`` (or ``CIRC``) with ``$VEL.CP`` in m/s. Extrusion is ``$OUT[n]`` switched by
+``TRIGGER WHEN DISTANCE=0`` so the advance run (and the approximation) is not stopped.
+``NAME.dat`` declares the print values.
+"""
+
+from __future__ import annotations
+
+import math
+
+from beadpath.export.program import PrintProgram
+from beadpath.export.rapid import _arc_pieces
+
+__all__ = ["to_krl"]
+
+
+def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
+    """The program as ``{stem}.src`` and ``{stem}.dat`` texts (stem: ``krl.name``)."""
+    s = prog.settings
+    o = s.krl
+    name = stem or o.name
+    d = o.decimals
+    a, b, c = o.orientation
+
+    def frame(p: tuple[float, float, float], full: bool = True) -> str:
+        x, y, z = (f"{v:.{d}f}" for v in p)
+        if not full:
+            return f"{{X {x},Y {y},Z {z}}}"
+        return f"{{X {x},Y {y},Z {z},A {a:g},B {b:g},C {c:g}}}"
+
+    body: list[str] = []
+    state = False
+    vel: str | None = None
+    approach: tuple[float, float, float] | None = None
+    for m in prog.moves:
+        if m.start is None:
+            if not math.isnan(m.end[0]):
+                approach = m.end
+            continue
+        want = m.kind == "print"
+        v = "BP_VEL_PRINT" if want else "BP_VEL_TRAVEL"
+        if v != vel:
+            body.append(f"$VEL.CP = {v}")
+            vel = v
+        if want != state:
+            body.append(f"TRIGGER WHEN DISTANCE=0 DELAY=0 DO $OUT[{o.output}]={'TRUE' if want else 'FALSE'}")
+            state = want
+        if m.arc is not None and o.arcs == "circ":
+            for via, end in _arc_pieces(m.arc, m.start, m.end[2]):
+                body.append(f"CIRC {frame(via, False)}, {frame(end)} C_DIS")
+        else:
+            body.append(f"LIN {frame(m.end)} C_DIS")
+    per = max(10, o.line_budget)
+    chunks = [body[i : i + per] for i in range(0, len(body), per)] or [[]]
+    subs = [f"{name}_p{k + 1}" for k in range(len(chunks))]
+    res = prog.result
+    src = [
+        "&ACCESS RVP",
+        "&REL 1",
+        f"DEF {name}( )",
+        f"; beadpath KRL, profile {s.name}; scene {res.scene.name or '-'}, planner {res.planner}",
+        f"; {prog.layers} layers x {prog.layer_height:g} mm, bead {prog.bead_width:g} mm, "
+        f"toolpath {prog.toolpath_length:.3f} mm; coordinates in BASE_DATA[{o.base}] (the workspace frame)",
+        ";FOLD INI",
+        "  BAS (#INITMOV,0 )",
+        ";ENDFOLD (INI)",
+        f"$BASE = BASE_DATA[{o.base}]",
+        f"$TOOL = TOOL_DATA[{o.tool}]",
+        "$ADVANCE = 3",
+        "$APO.CDIS = BP_CDIS",
+        f"$OUT[{o.output}] = FALSE",
+        "$VEL.CP = BP_VEL_TRAVEL",
+    ]
+    if approach is not None:
+        src.append(f"PTP {frame(approach)} ; approach at safe height")
+    src += [f"{sub}( )" for sub in subs]
+    src += [f"$OUT[{o.output}] = FALSE", "END", ""]
+    for sub, chunk in zip(subs, chunks, strict=False):
+        src += [f"DEF {sub}( )", *chunk, "END", ""]
+    dat = [
+        "&ACCESS RVP",
+        "&REL 1",
+        f"DEFDAT {name}",
+        "; beadpath print values",
+        f"DECL INT BP_LAYERS={prog.layers}",
+        f"DECL REAL BP_LAYER_HEIGHT={prog.layer_height:.4f}",
+        f"DECL REAL BP_BEAD_WIDTH={prog.bead_width:.4f}",
+        f"DECL REAL BP_VEL_PRINT={s.print_speed / 1000:.5f} ; m/s",
+        f"DECL REAL BP_VEL_TRAVEL={s.travel_speed / 1000:.5f} ; m/s",
+        f"DECL REAL BP_CDIS={o.cdis_fraction * prog.bead_width:.3f} ; mm",
+        "ENDDAT",
+    ]
+    return {f"{name}.src": "\n".join(src), f"{name}.dat": "\n".join(dat) + "\n"}

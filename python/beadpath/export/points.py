@@ -1,0 +1,68 @@
+"""Print-points: the neutral hand-off format, CSV or JSON.
+
+One row per move target: ``x, y, z`` (mm), ``speed`` (mm/s), ``extrude`` (1 when the
+move *to* this point prints, else 0), ``layer`` (0-based) and ``leg`` (-1 for travel).
+Arcs are circumscribed polylines. The first row is the approach at safe height.
+JSON: ``{"format": "beadpath.printpoints/1", "units": ..., "points": [{...}, ...]}``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+from beadpath.export.program import PrintProgram, arc_polyline
+
+__all__ = ["POINTS_FORMAT", "POINT_FIELDS", "point_rows", "to_csv", "to_json"]
+
+#: The ``format`` value of print-points JSON.
+POINTS_FORMAT = "beadpath.printpoints/1"
+#: Columns of a print-points row, in order.
+POINT_FIELDS: tuple[str, ...] = ("x", "y", "z", "speed", "extrude", "layer", "leg")
+
+
+def point_rows(prog: PrintProgram) -> list[dict[str, Any]]:
+    """The rows, arcs expanded (the Z-only first lift from an unknown position is left out)."""
+    s = prog.settings
+    rows: list[dict[str, Any]] = []
+    for m in prog.moves:
+        if math.isnan(m.end[0]):
+            continue
+        speed = s.print_speed if m.kind == "print" else s.travel_speed
+        pts = [m.end[:2]] if m.arc is None else arc_polyline(m.arc, s.arc_tolerance)[1:]
+        for x, y in pts:
+            rows.append(
+                {
+                    "x": round(x, 6),
+                    "y": round(y, 6),
+                    "z": round(m.end[2], 6),
+                    "speed": speed,
+                    "extrude": int(m.kind == "print"),
+                    "layer": m.layer,
+                    "leg": m.leg,
+                }
+            )
+    return rows
+
+
+def to_csv(prog: PrintProgram) -> str:
+    """Print-points as CSV text with a header row."""
+    lines = [",".join(POINT_FIELDS)]
+    for r in point_rows(prog):
+        lines.append(",".join(f"{r[k]:g}" if isinstance(r[k], float) else str(r[k]) for k in POINT_FIELDS))
+    return "\n".join(lines) + "\n"
+
+
+def to_json(prog: PrintProgram) -> str:
+    """Print-points as JSON text."""
+    doc = {
+        "format": POINTS_FORMAT,
+        "units": {"length": "mm", "speed": "mm/s"},
+        "profile": prog.settings.name,
+        "layers": prog.layers,
+        "layer_height": prog.layer_height,
+        "bead_width": prog.bead_width,
+        "points": point_rows(prog),
+    }
+    return json.dumps(doc, indent=1) + "\n"

@@ -1,0 +1,340 @@
+"""Print settings: layers, speeds, bead, feedstock and per-format options (pydantic v2).
+
+Settings are YAML files. A file may start from a shipped machine profile with
+``base: NAME`` (see :func:`profile_names`) and override any key; nested mappings are
+merged key by key. A bad value raises :class:`SettingsError` naming the field path, e.g.
+``invalid feedstock.diameter = -1.75: Input should be greater than 0``.
+"""
+
+from __future__ import annotations
+
+import math
+import string
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic_core import PydanticCustomError
+
+from beadpath.errors import InvalidInputError, format_field
+
+__all__ = [
+    "PROFILE_DIR",
+    "TEMPLATE_FIELDS",
+    "Bead",
+    "Feedstock",
+    "GcodeOptions",
+    "KrlOptions",
+    "PrintSettings",
+    "RapidOptions",
+    "SettingsError",
+    "load_settings",
+    "profile_names",
+    "settings_from_dict",
+]
+
+#: Directory of the shipped machine profiles (``NAME.yaml``).
+PROFILE_DIR = Path(__file__).with_name("profiles")
+
+#: Placeholders a start/end template may use (``str.format`` syntax, e.g. ``{safe_z:.3f}``).
+TEMPLATE_FIELDS: tuple[str, ...] = (
+    "name",
+    "layers",
+    "layer_height",
+    "bead_width",
+    "print_speed",
+    "travel_speed",
+    "print_feed",
+    "travel_feed",
+    "safe_z",
+    "top_z",
+)
+
+Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
+NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class SettingsError(InvalidInputError):
+    """Print settings failed validation; the message names the field path and the value."""
+
+
+def _err(field: str, value: Any, reason: str) -> PydanticCustomError:
+    return PydanticCustomError(
+        "settings", "{field} = {value}: {reason}", {"field": field, "value": value, "reason": reason}
+    )
+
+
+def _check_template(field: str, text: str) -> None:
+    try:
+        names = [f for _, f, _, _ in string.Formatter().parse(text) if f is not None]
+    except ValueError as exc:
+        raise _err(field, repr(text[:40]), f"bad template: {exc}") from None
+    for n in names:
+        base = n.split(".")[0].split("[")[0]
+        if base not in TEMPLATE_FIELDS:
+            raise _err(field, "{" + n + "}", f"unknown placeholder; use one of {', '.join(TEMPLATE_FIELDS)}")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+
+class Bead(_Strict):
+    """Cross-section of the printed bead.
+
+    ``rectangle``: width x layer height. ``stadium``: a rectangle with semicircular sides
+    of diameter = layer height, area ``(w - h) h + pi h^2 / 4`` (needs ``w >= h``).
+    ``width`` defaults to the scene's ``bead_width``.
+    """
+
+    shape: Literal["rectangle", "stadium"] = Field(default="rectangle", description="Cross-section shape.")
+    width: Positive | None = Field(default=None, description="Bead width (mm); default the scene's.")
+
+
+class Feedstock(_Strict):
+    """What the E axis measures: ``filament`` of ``diameter`` (E = mm of filament) or
+    ``volumetric`` (E = mm^3, for a pump)."""
+
+    kind: Literal["filament", "volumetric"] = Field(default="filament", description="filament or volumetric.")
+    diameter: Positive = Field(default=1.75, description="Filament diameter (mm); unused when volumetric.")
+
+    @property
+    def area(self) -> float:
+        """Cross-section that one unit of E feeds (mm^2); 1 when volumetric."""
+        return 1.0 if self.kind == "volumetric" else math.pi * self.diameter**2 / 4
+
+
+class GcodeOptions(_Strict):
+    """G-code (Marlin / RepRap) options."""
+
+    e_mode: Literal["relative", "absolute"] = Field(
+        default="relative", description="relative (M83) or absolute (M82 + G92 E0) extrusion."
+    )
+    arcs: Literal["polyline", "g2g3"] = Field(
+        default="polyline", description="Arcs as G1 polylines or as G2/G3 with I/J."
+    )
+    xy_decimals: int = Field(default=4, ge=2, le=8, description="Decimals of X, Y, Z, I, J.")
+    e_decimals: int = Field(default=5, ge=5, le=9, description="Decimals of E (>= 5).")
+    start: str = Field(default="", description="Start template (placeholders: TEMPLATE_FIELDS).")
+    end: str = Field(default="", description="End template.")
+
+    @model_validator(mode="after")
+    def _templates(self) -> GcodeOptions:
+        _check_template("gcode.start", self.start)
+        _check_template("gcode.end", self.end)
+        return self
+
+
+class RapidOptions(_Strict):
+    """ABB RAPID options. ``tooldata``/``wobjdata`` are placeholders the user sets on the
+    controller (written as ``PERS`` with the values given here)."""
+
+    module: str = Field(
+        default="BP_Print", pattern=r"^[A-Za-z][A-Za-z0-9_]{0,15}$", description="Module name."
+    )
+    tool: str = Field(default="tExtruder", pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$", description="tooldata.")
+    tool_tcp: tuple[Finite, Finite, Finite] = Field(default=(0.0, 0.0, 200.0), description="TCP (mm).")
+    tool_mass: Positive = Field(default=5.0, description="Tool mass (kg).")
+    wobj: str = Field(default="wobjSite", pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$", description="wobjdata.")
+    wobj_origin: tuple[Finite, Finite, Finite] = Field(
+        default=(0.0, 0.0, 0.0), description="Origin of the workspace frame in the user frame (mm)."
+    )
+    quaternion: tuple[Finite, Finite, Finite, Finite] = Field(
+        default=(0.0, 1.0, 0.0, 0.0),
+        description="Tool orientation q1..q4 (q1 scalar); default tool z pointing down.",
+    )
+    extrusion: Literal["do", "triggl"] = Field(
+        default="do", description="Switch extrusion by SetDO or by TriggL with TriggIO."
+    )
+    signal: str = Field(default="doExtrude", pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$", description="DO name.")
+    zone_fraction: NonNegative = Field(
+        default=0.1, description="Zone radius as a fraction of the bead width (0 = fine)."
+    )
+    line_budget: int = Field(default=5000, ge=50, description="Most lines per module before splitting.")
+    decimals: int = Field(default=3, ge=1, le=6, description="Decimals of coordinates.")
+    arcs: Literal["polyline", "movec"] = Field(default="polyline", description="Arcs as MoveL or MoveC.")
+
+    @model_validator(mode="after")
+    def _unit(self) -> RapidOptions:
+        n = math.sqrt(sum(q * q for q in self.quaternion))
+        if abs(n - 1) > 1e-6:
+            raise _err("rapid.quaternion", list(self.quaternion), f"must have norm 1 (has {n:.6g})")
+        return self
+
+
+class KrlOptions(_Strict):
+    """KUKA KRL options (``$BASE = BASE_DATA[base]``, ``$TOOL = TOOL_DATA[tool]``)."""
+
+    name: str = Field(
+        default="bp_print", pattern=r"^[A-Za-z][A-Za-z0-9_]{0,19}$", description="Program name."
+    )
+    base: int = Field(default=1, ge=1, le=32, description="BASE_DATA index.")
+    tool: int = Field(default=1, ge=1, le=16, description="TOOL_DATA index.")
+    orientation: tuple[Finite, Finite, Finite] = Field(
+        default=(0.0, 90.0, 0.0), description="A, B, C (deg) of the tool; default tool x pointing down."
+    )
+    output: int = Field(default=1, ge=1, le=4096, description="$OUT index that switches extrusion.")
+    cdis_fraction: NonNegative = Field(default=0.1, description="$APO.CDIS as a fraction of the bead width.")
+    line_budget: int = Field(default=5000, ge=50, description="Most motion lines per sub-program.")
+    decimals: int = Field(default=3, ge=1, le=6, description="Decimals of coordinates.")
+    arcs: Literal["polyline", "circ"] = Field(default="polyline", description="Arcs as LIN or CIRC.")
+
+
+class PrintSettings(_Strict):
+    """How to print a toolpath: layers, speeds, bead, feedstock and per-format options.
+
+    Layer ``k`` (0-based) prints at ``z = z_offset + (k + 1) * layer_height``. Give
+    ``layers`` or ``wall_height`` (a whole multiple of the layer height), not both.
+    ``layer_height`` defaults to half the bead width.
+    """
+
+    name: str = Field(default="custom", description="Profile name, for comments.")
+    layer_height: Positive | None = Field(default=None, description="Layer height (mm); default w / 2.")
+    layers: int | None = Field(default=None, ge=1, le=100000, description="Number of layers.")
+    wall_height: Positive | None = Field(default=None, description="Wall height (mm), instead of layers.")
+    z_offset: Finite = Field(default=0.0, description="Z of the bed (mm).")
+    print_speed: Positive = Field(default=50.0, description="Print speed (mm/s).")
+    travel_speed: Positive = Field(default=150.0, description="Travel speed (mm/s).")
+    travel_lift: NonNegative = Field(default=5.0, description="Z lift above the layer for travel (mm).")
+    bead: Bead = Field(default_factory=Bead)
+    feedstock: Feedstock = Field(default_factory=Feedstock)
+    open_wall: Literal["travel", "alternate"] = Field(
+        default="travel",
+        description="Open structure: travel back to the start (along the path, lifted) or print "
+        "every other layer in the opposite direction.",
+    )
+    arc_tolerance: Positive = Field(
+        default=0.02, description="Most distance of a polyline vertex from its arc (mm)."
+    )
+    gcode: GcodeOptions = Field(default_factory=GcodeOptions)
+    rapid: RapidOptions = Field(default_factory=RapidOptions)
+    krl: KrlOptions = Field(default_factory=KrlOptions)
+
+    @model_validator(mode="after")
+    def _layers(self) -> PrintSettings:
+        if self.layers is not None and self.wall_height is not None:
+            raise _err("layers", self.layers, "give layers or wall_height, not both")
+        if self.wall_height is not None and self.layer_height is not None:
+            n = self.wall_height / self.layer_height
+            if abs(n - round(n)) > 1e-6 or round(n) < 1:
+                raise _err(
+                    "wall_height",
+                    f"{self.wall_height:g}",
+                    f"must be a whole multiple of layer_height = {self.layer_height:g}",
+                )
+        return self
+
+    # ------------------------------------------------------------ resolved values
+
+    def resolved_layer_height(self, bead_width: float) -> float:
+        """The layer height (mm), ``bead_width / 2`` when unset."""
+        return self.layer_height if self.layer_height is not None else bead_width / 2
+
+    def resolved_layers(self, bead_width: float) -> int:
+        """The number of layers (1 when neither ``layers`` nor ``wall_height`` is set)."""
+        if self.layers is not None:
+            return self.layers
+        if self.wall_height is not None:
+            h = self.resolved_layer_height(bead_width)
+            n = self.wall_height / h
+            if abs(n - round(n)) > 1e-6 or round(n) < 1:
+                raise SettingsError(
+                    f"invalid wall_height = {self.wall_height:g}: must be a whole multiple of "
+                    f"layer_height = {h:g}"
+                )
+            return round(n)
+        return 1
+
+    def resolved_bead_width(self, scene_bead_width: float) -> float:
+        """The bead width (mm): ``bead.width`` or the scene's."""
+        return self.bead.width if self.bead.width is not None else scene_bead_width
+
+    def bead_area(self, scene_bead_width: float) -> float:
+        """Cross-section of the bead (mm^2) for this shape, width and layer height."""
+        w = self.resolved_bead_width(scene_bead_width)
+        h = self.resolved_layer_height(scene_bead_width)
+        if self.bead.shape == "rectangle":
+            return w * h
+        if w < h:
+            raise SettingsError(
+                f"invalid bead.width = {w:g}: a stadium bead needs width >= layer_height = {h:g}"
+            )
+        return (w - h) * h + math.pi * h * h / 4
+
+    def layer_z(self, k: int, bead_width: float) -> float:
+        """Z of layer ``k`` (0-based)."""
+        return self.z_offset + (k + 1) * self.resolved_layer_height(bead_width)
+
+
+def profile_names() -> list[str]:
+    """Names of the shipped machine profiles."""
+    return sorted(p.stem for p in PROFILE_DIR.glob("*.yaml"))
+
+
+def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+
+
+def _read_yaml(p: Path) -> Any:
+    try:
+        return yaml.safe_load(p.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise SettingsError(f"invalid settings path = {str(p)!r}: {exc.strerror or exc}") from None
+    except yaml.YAMLError as exc:
+        raise SettingsError(f"invalid settings file = {str(p)!r}: cannot parse: {exc}") from None
+
+
+def _resolve(data: Any, source: str, depth: int = 0) -> dict[str, Any]:
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise SettingsError(f"{source}: invalid settings = {type(data).__name__}: must be a mapping")
+    base = data.get("base")
+    rest = {k: v for k, v in data.items() if k != "base"}
+    if base is None:
+        return rest
+    if depth > 8 or not isinstance(base, str) or base not in profile_names():
+        raise SettingsError(f"{source}: invalid base = {base!r}: must be one of {', '.join(profile_names())}")
+    parent = _resolve(_read_yaml(PROFILE_DIR / f"{base}.yaml"), base, depth + 1)
+    # layers and wall_height are alternatives: the file's choice replaces the profile's.
+    for mine, other in (("layers", "wall_height"), ("wall_height", "layers")):
+        if rest.get(mine) is not None:
+            parent.pop(other, None)
+    return _merge(parent, rest)
+
+
+def settings_from_dict(data: Any, source: str = "settings") -> PrintSettings:
+    """Validate a plain mapping (``base:`` resolved); raise :class:`SettingsError` naming the field."""
+    merged = _resolve(data, source)
+    try:
+        return PrintSettings.model_validate(merged)
+    except ValidationError as exc:
+        lines = []
+        for err in exc.errors(include_url=False):
+            ctx = err.get("ctx") or {}
+            if err.get("type") == "settings":
+                lines.append(f"invalid {ctx.get('field')} = {ctx.get('value')}: {ctx.get('reason')}")
+                continue
+            field = format_field(err.get("loc", ()))
+            reason = "unknown key" if err.get("type") == "extra_forbidden" else err.get("msg", "invalid")
+            value = repr(err.get("input"))
+            if len(value) > 60:
+                value = value[:57] + "..."
+            lines.append(f"invalid {field or 'settings'} = {value}: {reason}")
+        raise SettingsError(f"{source}: " + "; ".join(lines)) from None
+
+
+def load_settings(path_or_name: str | Path | None = None) -> PrintSettings:
+    """Load settings from a YAML file, or a shipped profile by name; ``None`` = ``generic-marlin``."""
+    if path_or_name is None:
+        path_or_name = "generic-marlin"
+    text = str(path_or_name)
+    if text in profile_names() and not Path(text).exists():
+        return settings_from_dict({"base": text}, source=text)
+    p = Path(path_or_name)
+    return settings_from_dict(_read_yaml(p), source=str(p))

@@ -1,0 +1,69 @@
+"""SVG of the print: the workspace, obstacles with their clearance zones, and one
+Inkscape layer (``<g inkscape:groupmode="layer">``) per print layer with the printed
+path (arcs as exact SVG arcs) and the travel (dashed). y points up as in the scene.
+"""
+
+from __future__ import annotations
+
+import math
+from xml.sax.saxutils import escape
+
+from beadpath.export.program import PrintProgram
+
+__all__ = ["to_svg"]
+
+
+def to_svg(prog: PrintProgram) -> str:
+    """The program as an SVG document."""
+    sc = prog.result.scene
+    w, h = sc.workspace.width, sc.workspace.height
+    c = sc.effective_clearance
+
+    def pt(x: float, y: float) -> str:
+        return f"{x:.3f},{h - y:.3f}"
+
+    out = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<svg xmlns="http://www.w3.org/2000/svg" '
+        f'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" '
+        f'width="{w:g}mm" height="{h:g}mm" viewBox="0 0 {w:g} {h:g}">',
+        f"<title>{escape(sc.name or 'beadpath print')}: {prog.layers} layers</title>",
+        f'<rect x="0" y="0" width="{w:g}" height="{h:g}" fill="white" stroke="black" stroke-width="1"/>',
+        '<g id="obstacles">',
+    ]
+    for x, y, r in sc.obstacles.circles:
+        out.append(f'<circle cx="{x:.3f}" cy="{h - y:.3f}" r="{r + c:.3f}" fill="red" fill-opacity="0.12"/>')
+        out.append(f'<circle cx="{x:.3f}" cy="{h - y:.3f}" r="{max(r, 1.0):.3f}" fill="dimgray"/>')
+    for poly in sc.obstacles.polygons:
+        d = " ".join(pt(x, y) for x, y in poly)
+        out.append(
+            f'<polygon points="{d}" fill="dimgray" stroke="red" stroke-opacity="0.12" '
+            f'stroke-width="{2 * c:.3f}" stroke-linejoin="round"/>'
+        )
+    out.append("</g>")
+    for k in range(prog.layers):
+        z = prog.settings.layer_z(k, sc.bead_width)
+        out.append(f'<g id="layer-{k}" inkscape:groupmode="layer" inkscape:label="layer {k} z={z:g}">')
+        for kind, style in (
+            ("print", f'stroke="steelblue" stroke-width="{prog.bead_width:g}" stroke-opacity="0.5"'),
+            ("travel", 'stroke="gray" stroke-width="1" stroke-dasharray="4 3"'),
+        ):
+            d: list[str] = []
+            last = None
+            for m in prog.moves:
+                if m.layer != k or m.kind != kind or m.start is None:
+                    continue
+                if last is None or math.dist(last, m.start[:2]) > 1e-9:
+                    d.append("M " + pt(*m.start[:2]))
+                if m.arc is None:
+                    d.append("L " + pt(*m.end[:2]))
+                else:
+                    large = int(abs(m.arc.sweep) > math.pi)
+                    sweep_flag = int(m.arc.sweep < 0)  # y is flipped
+                    d.append(f"A {m.arc.r:.3f} {m.arc.r:.3f} 0 {large} {sweep_flag} {pt(*m.end[:2])}")
+                last = m.end[:2]
+            if d:
+                out.append(f'<path d="{" ".join(d)}" fill="none" {style} stroke-linecap="round"/>')
+        out.append("</g>")
+    out.append("</svg>")
+    return "\n".join(out) + "\n"

@@ -1,0 +1,87 @@
+"""``beadpath verify``: check a program against a scene.
+
+Exit codes: 0 clean; 1 violations (a table: file, line, move, what, by how much); 2 the
+program, scene, toolpath or settings cannot be read (the message, no traceback).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from beadpath.errors import BeadpathError
+
+__all__ = ["MAX_ROWS", "verify_cmd"]
+
+#: Most violation rows printed (the count is always printed).
+MAX_ROWS = 200
+
+
+def verify_cmd(
+    program: Annotated[
+        Path, typer.Argument(metavar="PROGRAM", help="G-code, RAPID, KRL or print-points file.")
+    ],
+    scene_path: Annotated[Path, typer.Option("--scene", help="Scene file (.yaml/.json).")],
+    settings: Annotated[
+        str | None,
+        typer.Option(
+            "--settings", "-s", help="Settings YAML or profile (extrusion signal / output, E mode)."
+        ),
+    ] = None,
+    fmt: Annotated[
+        str | None,
+        typer.Option("--format", "-f", help="gcode, rapid, krl, csv or json; default by extension."),
+    ] = None,
+    toolpath: Annotated[
+        Path | None, typer.Option("--toolpath", help="toolpath.json: printing must stay on it.")
+    ] = None,
+    tolerance: Annotated[float, typer.Option(help="Slack for clearance and workspace (mm).")] = 1e-3,
+    path_tolerance: Annotated[
+        float, typer.Option(help="Most distance of a printing move from --toolpath (mm).")
+    ] = 0.1,
+) -> None:
+    """Check every move of PROGRAM: workspace, clearance, crossings, and the toolpath if given."""
+    from rich.markup import escape
+    from rich.table import Table
+
+    from beadpath import api
+    from beadpath.cli import BadInput, console
+    from beadpath.export.settings import load_settings
+    from beadpath.scene import Scene
+    from beadpath.verify import ParseError, verify_file
+
+    try:
+        scene = Scene.load(scene_path)
+        s = load_settings(settings) if settings else None
+        tp = api.PlanResult.load(toolpath) if toolpath else None
+        opts = {}
+        if s is not None:
+            opts = {"e_mode": s.gcode.e_mode, "signal": s.rapid.signal, "output": s.krl.output}
+        rep = verify_file(program, scene, fmt, tp, tolerance=tolerance, path_tolerance=path_tolerance, **opts)
+    except (BeadpathError, ParseError) as exc:
+        raise BadInput(str(exc)) from None
+    for note in rep.notes:
+        console.print(f"note: {escape(note)}", highlight=False)
+    summary = ", ".join(f"{k} {v:.3f}" if isinstance(v, float) else f"{k} {v}" for k, v in rep.stats.items())
+    console.print(escape(summary), highlight=False)
+    if rep.ok:
+        console.print(f"[green]clean[/]: {escape(str(program))}", highlight=False)
+        return
+    table = Table(title=f"{len(rep.violations)} violations in {program.name}")
+    for col in ("file", "line", "move", "what", "detail", "by mm"):
+        table.add_column(col, overflow="fold")
+    for v in rep.violations[:MAX_ROWS]:
+        table.add_row(
+            escape(Path(v.file).name),
+            str(v.line),
+            escape(v.move[:60]),
+            v.what,
+            escape(v.detail),
+            f"{v.amount:.4g}" if v.amount else "-",
+        )
+    console.print(table)
+    if len(rep.violations) > MAX_ROWS:
+        console.print(f"... and {len(rep.violations) - MAX_ROWS} more", highlight=False)
+    raise typer.Exit(code=1)

@@ -1,0 +1,198 @@
+"""An independent KUKA KRL reader for the verifier.
+
+Reads ``NAME.src`` (and ``NAME.dat`` beside it for declared positions), runs the first
+``DEF`` and the sub-programs it calls (local, or ``.src`` files of the same directory):
+``PTP``/``LIN``/``CIRC`` to aggregates (``{X .., Y .., Z ..}``, partial ones keep the other
+components) or declared ``E6POS``/``POS``/``FRAME`` names, ``LIN_REL``/``PTP_REL``,
+``$OUT[n]=TRUE|FALSE`` and ``TRIGGER WHEN DISTANCE=0|1 ... DO $OUT[n]=...`` (0: at the
+start of the next motion, 1: at its end). Coordinates are read in the base, which must be
+the workspace frame. ``PTP`` is checked as a straight line (its real path is not); the
+approximation (``C_DIS``) is not modelled. Flow control is read once, in order.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from beadpath.verify.model import ParsedProgram, ParseError, VMove, arc_through
+
+__all__ = ["parse_krl"]
+
+_NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_AGG = re.compile(r"\{([^}]*)\}")
+_COMP = re.compile(rf"\b([A-Za-z]\w*)\s+({_NUM})")
+_DECL = re.compile(r"^(?:DECL\s+)?(?:GLOBAL\s+)?(E6POS|POS|FRAME|E6AXIS|AXIS)\s+(\w+)\s*=\s*(\{.*\})", re.I)
+_OUT = re.compile(r"\$OUT\s*\[\s*(\d+)\s*\]\s*=\s*(TRUE|FALSE)", re.I)
+_FLOW = re.compile(r"^(IF|FOR|WHILE|LOOP|REPEAT|SWITCH)\b", re.I)
+
+
+def _lines(text: str) -> list[tuple[int, str]]:
+    out = []
+    for ln, raw in enumerate(text.splitlines(), start=1):
+        s = raw.split(";", 1)[0].strip()
+        if s and not s.startswith("&"):
+            out.append((ln, s))
+    return out
+
+
+def _agg(text: str) -> dict[str, float]:
+    body = text.strip()[1:-1]
+    if ":" in body.split(",")[0]:
+        body = body.split(":", 1)[1]
+    return {k.upper(): float(v) for k, v in _COMP.findall(body)}
+
+
+def parse_krl(path: str | Path, output: int = 1) -> ParsedProgram:
+    """Read a KRL program from ``path`` (a ``.src``); extrusion is ``$OUT[output]``."""
+    path = Path(path)
+    file = str(path)
+    if not path.is_file():
+        raise ParseError("cannot read: no such file", file)
+    positions: dict[str, dict[str, float]] = {}
+    defs: dict[str, list[tuple[str, int, str]]] = {}
+    order: list[str] = []
+    loaded: set[Path] = set()
+    flow = [0]
+
+    def load_dat(p: Path) -> None:
+        if p.exists():
+            try:
+                lines = _lines(p.read_text(encoding="utf-8"))
+            except (OSError, UnicodeDecodeError) as exc:
+                raise ParseError(f"cannot read: {exc}", str(p)) from None
+            for _, s in lines:
+                d = _DECL.match(s)
+                if d and d.group(1).upper() in ("E6POS", "POS", "FRAME"):
+                    positions[d.group(2).lower()] = _agg(d.group(3))
+
+    def load_src(p: Path) -> None:
+        loaded.add(p.resolve())
+        try:
+            src = p.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ParseError(f"cannot read: {exc}", str(p)) from None
+        load_dat(p.with_suffix(".dat"))
+        cur: str | None = None
+        for ln, s in _lines(src):
+            m = re.match(r"^(?:GLOBAL\s+)?DEF\s+(\w+)\s*\(", s, re.I)
+            if m:
+                cur = m.group(1).lower()
+                defs[cur] = []
+                order.append(cur)
+                continue
+            if re.match(r"^(END|ENDFCT)\b", s, re.I) or re.match(r"^(?:GLOBAL\s+)?DEFFCT\b", s, re.I):
+                cur = None
+                continue
+            if cur is None:
+                continue
+            d = _DECL.match(s)
+            if d:
+                positions[d.group(2).lower()] = _agg(d.group(3))
+                continue
+            if _FLOW.match(s):
+                flow[0] += 1
+            defs[cur].append((str(p), ln, s))
+
+    load_src(path)
+    if not defs:
+        raise ParseError("no DEF found (not a KRL program?)", file)
+
+    def find(name: str):
+        if name in defs:
+            return defs[name]
+        for other in sorted(path.parent.glob("*")):
+            if other.suffix.lower() == ".src" and other.resolve() not in loaded:
+                load_src(other)
+                if name in defs:
+                    return defs[name]
+        return None
+
+    prog = ParsedProgram(format="krl")
+    st = {"on": False, "pos": None, "pending": [], "seen": False}
+    full = {"X": None, "Y": None, "Z": None}
+
+    def target(arg: str, f: str, ln: int, rel: bool) -> dict[str, float]:
+        arg = arg.strip()
+        if arg.startswith("{"):
+            comps = _agg(arg)
+        elif arg.lower() in positions:
+            comps = positions[arg.lower()]
+        else:
+            raise ParseError(f"unknown position {arg[:40]!r}", f, ln)
+        if rel:
+            return (
+                {k: (full[k] or 0.0) + comps.get(k, 0.0) for k in "XYZ"} if None not in full.values() else {}
+            )
+        return comps
+
+    def motion(f: str, ln: int, s: str, comps: dict[str, float], via=None) -> None:
+        before = dict(full)
+        for k in "XYZ":
+            if k in comps:
+                full[k] = comps[k]
+        printing = st["on"]
+        for dist, value in st["pending"]:
+            if dist == 0:
+                printing = value
+                st["on"] = value
+        for dist, value in st["pending"]:
+            if dist != 0:
+                printing = printing or value
+                st["on"] = value
+        st["pending"] = []
+        if None in before.values() or None in full.values():
+            prog.unchecked += 1
+            return
+        start = (before["X"], before["Y"], before["Z"])
+        end = (full["X"], full["Y"], full["Z"])
+        arc = arc_through(start[:2], via[:2], end[:2]) if via is not None else None
+        prog.moves.append(VMove(f, ln, s, start, end, printing, arc))  # type: ignore[arg-type]
+
+    def run(stmts, depth: int) -> None:
+        if depth > 50:
+            raise ParseError("sub-program calls nested deeper than 50", file)
+        for f, ln, s in stmts:
+            m = re.match(r"^(PTP_REL|LIN_REL|PTP|LIN|CIRC)\b\s*(.*)$", s, re.I)
+            if m:
+                kind, rest = m.group(1).upper(), m.group(2)
+                rel = kind.endswith("_REL")
+                if kind == "CIRC":
+                    parts = [p for p in re.findall(r"\{[^}]*\}|[A-Za-z_]\w*", rest)]
+                    if len(parts) < 2:
+                        raise ParseError(f"CIRC needs an auxiliary and an end point: {s!r}", f, ln)
+                    aux = target(parts[0], f, ln, False)
+                    end = target(parts[1], f, ln, False)
+                    via = tuple(aux.get(k, full[k] or 0.0) for k in "XYZ")
+                    motion(f, ln, s, end, via)
+                else:
+                    tok = re.match(r"^(\{[^}]*\}|\w+)", rest.strip())
+                    if tok is None:
+                        raise ParseError(f"{kind} without a target: {s!r}", f, ln)
+                    motion(f, ln, s, target(tok.group(1), f, ln, rel))
+                continue
+            t = re.match(r"^TRIGGER\s+WHEN\s+DISTANCE\s*=\s*(\d)\b.*\bDO\b(.*)$", s, re.I)
+            if t:
+                o = _OUT.search(t.group(2))
+                if o and int(o.group(1)) == output:
+                    st["pending"].append((int(t.group(1)), o.group(2).upper() == "TRUE"))
+                    st["seen"] = True
+                continue
+            o = _OUT.match(s)
+            if o:
+                if int(o.group(1)) == output:
+                    st["on"] = o.group(2).upper() == "TRUE"
+                    st["seen"] = True
+                continue
+            c = re.match(r"^(\w+)\s*\(.*\)$", s)
+            if c and not re.match(r"^(BAS|WAIT|IF|FOR|WHILE)$", c.group(1), re.I):
+                body = find(c.group(1).lower())
+                if body is not None:
+                    run(body, depth + 1)
+
+    run(defs[order[0]], 0)
+    if flow[0]:
+        prog.notes.append(f"{flow[0]} IF/FOR/WHILE/LOOP blocks were read once, in order, not simulated")
+    if not st["seen"]:
+        prog.notes.append(f"$OUT[{output}] is never set: every move is treated as travel")
+    return prog
