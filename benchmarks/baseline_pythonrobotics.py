@@ -403,14 +403,53 @@ def run(reps: int = 5, smoke: bool = False, out: Path | None = None) -> dict[str
     return data
 
 
+def markdown(data: dict[str, Any]) -> str:
+    """The rows as a markdown table (times in ms, ratios = baseline / beadpath)."""
+    lines = [
+        f"{data['scene']}, clearance {data['clearance']:g} mm, median of {data['reps']} runs, "
+        f"KD-tree: {data['kdtree']}. Paper's reported times: A*/Dijkstra 0.38 s, RRT 0.12 s, PRM 2.7 s.",
+        "",
+        "| planner | baseline ms (map build) | baseline legs solved | baseline min clearance mm "
+        "| beadpath bp.plan ms | beadpath core ms | ratio (wall) | ratio (core) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in data["rows"]:
+        mc = r["baseline_min_clearance"]
+        lines.append(
+            f"| {r['planner']} | {r['baseline_s'] * 1e3:,.1f} ({r['baseline_build_s'] * 1e3:.1f}) "
+            f"| {r['baseline_legs_solved']}/{r['legs']} | {'-' if mc is None else f'{mc:.2f}'} "
+            f"| {r['beadpath_s'] * 1e3:.3f} | {r['beadpath_core_s'] * 1e3:.3f} "
+            f"| x{r['ratio_wall']:,.0f} | x{r['ratio_core']:,.0f} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def write_docs(data: dict[str, Any]) -> Path:
+    """Put :func:`markdown` into docs/benchmarks.md between its baseline markers."""
+    import re
+
+    doc = Path(__file__).resolve().parents[1] / "docs" / "benchmarks.md"
+    start, end = "<!-- baseline:start -->", "<!-- baseline:end -->"
+    text = doc.read_text(encoding="utf-8")
+    new = f"{start}\n{markdown(data)}{end}"
+    doc.write_text(
+        re.sub(re.escape(start) + ".*?" + re.escape(end), lambda _m: new, text, flags=re.S), "utf-8"
+    )
+    return doc
+
+
 def main() -> None:
-    """Command line: run, print a table, optionally write JSON."""
+    """Command line: run (or ``--from-json``), print a table, optionally write JSON and docs."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--smoke", action="store_true")
     ap.add_argument("--out", type=Path)
+    ap.add_argument("--from-json", type=Path, help="print / document a saved run instead of running")
+    ap.add_argument("--docs", action="store_true", help="update docs/benchmarks.md")
     a = ap.parse_args()
-    data = run(a.reps, a.smoke, a.out)
+    data = json.loads(a.from_json.read_text(encoding="utf-8")) if a.from_json else run(a.reps, a.smoke, a.out)
+    if a.docs:
+        print(f"wrote {write_docs(data)}")
     print(f"{data['scene']} (clearance {data['clearance']:g} mm), median of {data['reps']}, {data['kdtree']}")
     print(
         f"{'planner':<9} {'baseline s':>11} {'(map s)':>8} {'beadpath s':>11} {'core s':>10} "
