@@ -173,6 +173,7 @@ def test_same_seed_same_path_bit_for_bit(planner):
 
 @pytest.mark.parametrize("planner", RANDOMIZED)
 def test_different_seeds_usually_give_different_paths(planner):
-    scene = FIXTURES["clear-closed"]
+    # Obstacles, so that an optimal planner's answer is not simply the chord.
+    scene = FIXTURES["periodic-closed-128-seed1"]
     paths = {tuple(bp.plan(scene, planner, seed=s).toolpath.points.ravel().tolist()) for s in range(6)}
     assert len(paths) > 1

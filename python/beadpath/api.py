@@ -62,6 +62,7 @@ class PlannerInfo:
     any_angle: bool
     randomized: bool
     params: list[ParamInfo]
+    asymptotically_optimal: bool = False
 
 
 def planners() -> list[PlannerInfo]:
@@ -75,6 +76,7 @@ def planners() -> list[PlannerInfo]:
             any_angle=bool(d["any_angle"]),
             randomized=bool(d["randomized"]),
             params=[ParamInfo(**p) for p in d["params"]],
+            asymptotically_optimal=bool(d.get("asymptotically_optimal", False)),
         )
         for d in _core.planners()
     ]

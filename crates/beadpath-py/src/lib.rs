@@ -198,6 +198,7 @@ fn planners(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
         d.set_item("summary", spec.summary)?;
         d.set_item("complete", spec.complete)?;
         d.set_item("optimal", spec.optimal)?;
+        d.set_item("asymptotically_optimal", spec.asymptotically_optimal)?;
         d.set_item("any_angle", spec.any_angle)?;
         d.set_item("randomized", spec.randomized)?;
         let ps = PyList::empty(py);

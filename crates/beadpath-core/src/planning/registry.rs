@@ -14,8 +14,10 @@ pub struct PlannerSpec {
     pub summary: &'static str,
     /// Finds a path whenever one exists at its resolution.
     pub complete: bool,
-    /// Returns a shortest path (on its graph or grid).
+    /// Returns a shortest path (on its graph or grid): exactly, not in the limit.
     pub optimal: bool,
+    /// Converges to a shortest path as its budget grows (RRT*, PRM*, ...).
+    pub asymptotically_optimal: bool,
     /// Paths are not restricted to grid directions.
     pub any_angle: bool,
     /// Draws random samples (takes a `seed`).

@@ -61,6 +61,7 @@ pub const SPEC: PlannerSpec = PlannerSpec {
               obstacles, lazy A* on the tangent graph",
     complete: true,
     optimal: true,
+    asymptotically_optimal: false,
     any_angle: true,
     randomized: false,
     params: &PARAMS,

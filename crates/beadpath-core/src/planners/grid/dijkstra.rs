@@ -10,6 +10,7 @@ pub const SPEC: PlannerSpec = PlannerSpec {
     summary: "Dijkstra on an 8-connected grid (diagonal cost sqrt 2), exact edge clearance",
     complete: true,
     optimal: true,
+    asymptotically_optimal: false,
     any_angle: false,
     randomized: false,
     params: &GRID_PARAMS,

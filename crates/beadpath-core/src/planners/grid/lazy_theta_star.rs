@@ -14,6 +14,7 @@ pub const SPEC: PlannerSpec = PlannerSpec {
     summary: "Lazy Theta*: any-angle grid search, line of sight checked exactly on expansion",
     complete: true,
     optimal: false,
+    asymptotically_optimal: false,
     any_angle: true,
     randomized: false,
     params: &GRID_PARAMS,

@@ -142,40 +142,61 @@ impl Lattice {
             .iter()
             .map(|&b| if b { NODE_BLOCKED } else { 0 })
             .collect();
-        Self {
+        let mut me = Self {
             nx: cols,
             ny: rows,
             mask,
-        }
+        };
+        me.seal_border();
+        me
     }
 
     /// Visit the usable moves from node `u`: `f(v, cost)` per free neighbour whose move
     /// is clear, diagonal moves only when both orthogonal neighbours are free.
     #[inline]
     fn moves(&self, u: usize, step: f64, mut f: impl FnMut(usize, f64)) {
-        let nx = self.nx;
-        let (i, j) = ((u % nx) as i64, (u / nx) as i64);
+        // The border is sealed (moves off the grid are blocked in the mask), so the
+        // neighbours are plain index offsets.
+        let nx = self.nx as isize;
         let m = self.mask[u];
+        let u = u as isize;
         for (d, &(dx, dy)) in DIRS.iter().enumerate() {
             if m & (1 << d) != 0 {
                 continue;
             }
-            let (vi, vj) = (i + dx, j + dy);
-            if vi < 0 || vj < 0 || vi >= nx as i64 || vj >= self.ny as i64 {
-                continue;
-            }
-            let v = vj as usize * nx + vi as usize;
+            let v = (u + dy as isize * nx + dx as isize) as usize;
             if self.blocked(v) {
                 continue;
             }
             let diagonal = d % 2 == 1;
             if diagonal
-                && (self.blocked(j as usize * nx + vi as usize)
-                    || self.blocked(vj as usize * nx + i as usize))
+                && (self.blocked((u + dx as isize) as usize)
+                    || self.blocked((u + dy as isize * nx) as usize))
             {
                 continue;
             }
             f(v, if diagonal { step * SQRT_2 } else { step });
+        }
+    }
+
+    /// Block every move that would leave the grid.
+    fn seal_border(&mut self) {
+        let (nx, ny) = (self.nx as i64, self.ny as i64);
+        let seal = |i: i64, j: i64, mask: &mut Vec<u16>| {
+            for (d, &(dx, dy)) in DIRS.iter().enumerate() {
+                let (vi, vj) = (i + dx, j + dy);
+                if vi < 0 || vj < 0 || vi >= nx || vj >= ny {
+                    mask[(j * nx + i) as usize] |= 1 << d;
+                }
+            }
+        };
+        for i in 0..nx {
+            seal(i, 0, &mut self.mask);
+            seal(i, ny - 1, &mut self.mask);
+        }
+        for j in 0..ny {
+            seal(0, j, &mut self.mask);
+            seal(nx - 1, j, &mut self.mask);
         }
     }
 
@@ -514,7 +535,11 @@ impl EnvGrid {
             }
         }
         Ok(Self {
-            lattice: Lattice { nx, ny, mask },
+            lattice: {
+                let mut l = Lattice { nx, ny, mask };
+                l.seal_border();
+                l
+            },
             size,
         })
     }

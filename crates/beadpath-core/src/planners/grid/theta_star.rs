@@ -25,6 +25,7 @@ pub const SPEC: PlannerSpec = PlannerSpec {
     summary: "Theta*: any-angle A* on the 8-connected grid, exact line-of-sight checks",
     complete: true,
     optimal: false,
+    asymptotically_optimal: false,
     any_angle: true,
     randomized: false,
     params: &GRID_PARAMS,

@@ -20,7 +20,8 @@ pub const SPEC: PlannerSpec = PlannerSpec {
               after the first solution, then exact shortcutting; asymptotically optimal (not \
               exactly optimal), anytime, exact edge clearance",
     complete: false,
-    optimal: true,
+    optimal: false,
+    asymptotically_optimal: true,
     any_angle: true,
     randomized: true,
     params: &PARAMS,

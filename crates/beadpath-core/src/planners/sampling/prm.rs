@@ -62,6 +62,7 @@ pub const SPEC: PlannerSpec = PlannerSpec {
     summary: "probabilistic roadmap with k nearest clear neighbours (PythonRobotics), exact edge clearance",
     complete: false,
     optimal: false,
+    asymptotically_optimal: false,
     any_angle: true,
     randomized: true,
     params: &PARAMS,

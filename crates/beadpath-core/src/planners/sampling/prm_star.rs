@@ -66,7 +66,8 @@ pub const SPEC: PlannerSpec = PlannerSpec {
               shrinking radius, shortest roadmap path; asymptotically optimal (not exactly \
               optimal), exact edge clearance",
     complete: false,
-    optimal: true,
+    optimal: false,
+    asymptotically_optimal: true,
     any_angle: true,
     randomized: true,
     params: &PARAMS,

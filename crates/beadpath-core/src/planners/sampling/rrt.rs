@@ -54,6 +54,7 @@ pub const SPEC: PlannerSpec = PlannerSpec {
     summary: "RRT with goal bias (PythonRobotics), exact edge clearance",
     complete: false,
     optimal: false,
+    asymptotically_optimal: false,
     any_angle: true,
     randomized: true,
     params: &PARAMS,

@@ -61,6 +61,7 @@ pub const SPEC: PlannerSpec = PlannerSpec {
               not optimal",
     complete: false,
     optimal: false,
+    asymptotically_optimal: false,
     any_angle: true,
     randomized: true,
     params: &PARAMS,
