@@ -7,8 +7,8 @@ first run takes more than :data:`SLOW_S` gets 3 runs and one over :data:`VERY_SL
 Memory: ``peak_py_bytes`` is the tracemalloc peak of one extra run (Python allocations,
 numpy arrays included; native allocations of Rust / C++ are invisible to it); for the
 ``cells`` and ``search_rate`` tasks ``rss_delta_bytes`` is the growth of ``ru_maxrss`` over
-one run in a fresh subprocess (:mod:`benchmarks.peers.memprobe`), which does see native
-allocations.
+one run (of runs under :data:`VERY_SLOW_S`) in a fresh subprocess
+(:mod:`benchmarks.peers.memprobe`), which does see native allocations.
 """
 
 from __future__ import annotations
@@ -83,7 +83,7 @@ def run_tool(
             rec["peak_py_bytes"] = tracemalloc.get_traced_memory()[1]
         finally:
             tracemalloc.stop()
-    if rss:
+    if rss and rec["e2e_s"] < VERY_SLOW_S:
         rec["rss_delta_bytes"] = memprobe(task, tool, smoke)
     return rec
 

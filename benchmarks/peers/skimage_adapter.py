@@ -64,6 +64,12 @@ def _route_query(
     return np.asarray(path, dtype=np.int64), float(cost)
 
 
+#: Largest grids (cells) for MCP_Geometric and route_through_array: at 4000^2 one run of
+#: the closed hexagon already takes 20-30 s on the shared 2-core machine.
+MCP_MAX_CELLS = 16_000_000
+ROUTE_MAX_CELLS = 1_000_000
+
+
 def _fits(task: Task) -> bool:
     # costs (8 B) + cumulative costs (8 B) + traceback (8 B) + flat index/offset arrays (~16 B)
     return task.cells * 40 < 0.5 * free_memory_bytes()
@@ -85,16 +91,18 @@ def tools() -> list[Tool]:
             name="skimage MCP_Geometric",
             family="grid",
             run=_mcp_run,
-            supports=lambda t: t.group in groups and _fits(t),
+            supports=lambda t: t.group in groups and _fits(t) and t.cells <= MCP_MAX_CELLS,
             rules="octile-cut",
-            skip_reason=lambda t: "grid would need more than half the free memory",
+            skip_reason=lambda t: f"over {MCP_MAX_CELLS:,} cells: minutes per run (or memory)",
         ),
         Tool(
             name="skimage route_through_array",
             family="grid",
             run=_route_run,
-            supports=lambda t: t.group in ("headline", "cells") and _fits(t),
+            supports=lambda t: t.group in ("headline", "cells") and _fits(t) and t.cells <= ROUTE_MAX_CELLS,
             rules="octile-cut",
-            skip_reason=lambda t: "convenience wrapper: headline and grid-size tasks only",
+            skip_reason=lambda t: (
+                f"convenience wrapper: headline and grid tasks up to {ROUTE_MAX_CELLS:,} cells"
+            ),
         ),
     ]
