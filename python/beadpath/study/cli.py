@@ -1,0 +1,192 @@
+"""``beadpath study``: run, resume, export and report studies (typer sub-app)."""
+
+from __future__ import annotations
+
+import shlex
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+
+from beadpath.errors import BeadpathError
+
+__all__ = ["study_app"]
+
+study_app = typer.Typer(
+    help="Run the paper's study or your own: resumable, parallel, on Dask.", no_args_is_help=True
+)
+_err = Console(stderr=True)
+_out = Console(width=None if sys.stdout.isatty() else 160)
+
+Out = Annotated[Path, typer.Option("--out", "-o", help="Study directory (study.sqlite, figures, report).")]
+Workers = Annotated[
+    int | None, typer.Option("--workers", "-j", help="Local worker processes (default: all cores).")
+]
+Executor = Annotated[str, typer.Option("--executor", help="process (default), serial or dask.")]
+Scheduler = Annotated[str | None, typer.Option("--scheduler", help="Dask scheduler address tcp://HOST:PORT.")]
+DaskWorkers = Annotated[
+    int | None, typer.Option("--dask-workers", help="Start a local Dask cluster of N workers.")
+]
+Seeds = Annotated[int | None, typer.Option("--seeds", min=1, help="Override the seeds per point.")]
+Quick = Annotated[bool, typer.Option("--quick", help="A smoke run: 4 seeds per point.")]
+Report = Annotated[
+    bool, typer.Option("--report/--no-report", help="Write figures and report.md/html after the run.")
+]
+ProgressOpt = Annotated[bool, typer.Option("--progress/--no-progress", help="Show the progress bar.")]
+
+#: Seeds per point of ``--quick``.
+QUICK_SEEDS = 4
+
+
+def _fail(message: str) -> typer.Exit:
+    _err.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
+    return typer.Exit(code=2)
+
+
+def _run(
+    cfg_path: Path,
+    resume_cmd: str,
+    out: Path,
+    workers: int | None,
+    executor: str,
+    scheduler: str | None,
+    dask_workers: int | None,
+    seeds: int | None,
+    quick: bool,
+    report: bool,
+    progress: bool,
+) -> None:
+    from beadpath.study.config import load_config
+    from beadpath.study.executors import make_executor
+    from beadpath.study.runner import run_study
+
+    try:
+        cfg = load_config(cfg_path)
+        if quick or seeds:
+            cfg = cfg.with_seeds(seeds or QUICK_SEEDS)
+        ex = make_executor(executor, workers, scheduler, dask_workers)
+    except BeadpathError as exc:
+        raise _fail(str(exc)) from None
+    try:
+        summary = run_study(cfg, out, ex, progress=progress, console=_err)
+    except BeadpathError as exc:
+        raise _fail(str(exc)) from None
+    finally:
+        ex.close()
+    _out.print(
+        f"{summary.total} trials: {summary.skipped} already done, {summary.ran} run in "
+        f"{summary.elapsed_s:.1f} s ({summary.rate:,.0f} trials/s, {escape(summary.executor)})",
+        highlight=False,
+    )
+    if summary.interrupted:
+        _out.print(
+            f"interrupted: finished trials are saved in {out / 'study.sqlite'}; resume with:\n  {resume_cmd}",
+            highlight=False,
+        )
+        raise typer.Exit(code=130)
+    if report:
+        from beadpath.study.report import write_report
+
+        paths = write_report(out)
+        _out.print(f"wrote {paths['md']} and {paths['html']}", highlight=False)
+
+
+def _resume(fallback: list[str]) -> str:
+    """The command that resumes this run: the command line as given (it is idempotent)."""
+    argv = sys.argv[1:]
+    if len(argv) >= 2 and argv[0] == "study":
+        return "beadpath " + shlex.join(argv)
+    return "beadpath study " + shlex.join(fallback)
+
+
+@study_app.command("run")
+def run(
+    config: Annotated[Path, typer.Argument(metavar="STUDY.yaml", help="Study config.")],
+    out: Out = Path("study-out"),
+    workers: Workers = None,
+    executor: Executor = "process",
+    scheduler: Scheduler = None,
+    dask_workers: DaskWorkers = None,
+    seeds: Seeds = None,
+    quick: Quick = False,
+    report: Report = True,
+    progress: ProgressOpt = True,
+) -> None:
+    """Run (or resume) the study in STUDY.yaml into --out; then write the report."""
+    _run(
+        config,
+        _resume(["run", str(config), "--out", str(out)]),
+        out,
+        workers,
+        executor,
+        scheduler,
+        dask_workers,
+        seeds,
+        quick,
+        report,
+        progress,
+    )
+
+
+@study_app.command("paper")
+def paper(
+    out: Out = Path("study-paper"),
+    workers: Workers = None,
+    executor: Executor = "process",
+    scheduler: Scheduler = None,
+    dask_workers: DaskWorkers = None,
+    seeds: Seeds = None,
+    quick: Quick = False,
+    report: Report = True,
+    progress: ProgressOpt = True,
+) -> None:
+    """Run (or resume) the paper's whole study (the config shipped in the package)."""
+    from beadpath.study.config import paper_config_path
+
+    extra = ["--seeds", str(seeds)] if seeds else (["--quick"] if quick else [])
+    _run(
+        paper_config_path(),
+        _resume(["paper", "--out", str(out), *extra]),
+        out,
+        workers,
+        executor,
+        scheduler,
+        dask_workers,
+        seeds,
+        quick,
+        report,
+        progress,
+    )
+
+
+@study_app.command("report")
+def report_cmd(directory: Annotated[Path, typer.Argument(metavar="DIR", help="Study directory.")]) -> None:
+    """(Re)write figures, tables, report.md and report.html of a study directory."""
+    from beadpath.study.report import write_report
+
+    try:
+        paths = write_report(directory)
+    except BeadpathError as exc:
+        raise _fail(str(exc)) from None
+    _out.print(f"wrote {paths['md']} and {paths['html']}", highlight=False)
+
+
+@study_app.command("export")
+def export(
+    directory: Annotated[Path, typer.Argument(metavar="DIR", help="Study directory.")],
+    fmt: Annotated[str, typer.Option("--format", "-f", help="csv or parquet.")] = "csv",
+    output: Annotated[
+        Path | None, typer.Option("--output", "-o", help="File (default DIR/trials.FORMAT).")
+    ] = None,
+) -> None:
+    """Export every trial row to CSV or Parquet."""
+    from beadpath.study.export import export_rows
+
+    try:
+        path = export_rows(directory, fmt, output)
+    except BeadpathError as exc:
+        raise _fail(str(exc)) from None
+    _out.print(f"wrote {path}", highlight=False)

@@ -1,0 +1,380 @@
+"""Study configs: pydantic models of a study YAML, validated against the planner registry.
+
+A study is a list of *sweeps*. Each sweep is scenes (structures x arrangements x obstacle
+counts, or explicit ``cases``) x seeds x planners x a parameter grid x repetitions::
+
+    name: my-study
+    seeds: 50                      # scene seeds 0..49 for every sweep (override per sweep)
+    oracle: auto                   # feasibility oracle: auto | a planner name | none
+    sweeps:
+      - name: grid
+        x: grid_size               # the swept variable the figures plot against
+        structures: [open]
+        arrangements: [random]
+        counts: [128]
+        planners: [dijkstra, astar]
+        grid: {grid_size: [4, 8, 12]}
+
+``counts`` may also be derived from an earlier sweep: ``{near_success: 0.5, of: obstacles}``
+picks, per planner, structure and arrangement, the count whose success rate in sweep
+``obstacles`` is nearest 50 % (``combine: min`` takes the least over that sweep's planners).
+Errors name the field: ``invalid sweeps[1].planners[0] = 'rrtx': unknown planner ...``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from beadpath.errors import InvalidInputError, format_field
+
+__all__ = [
+    "Case",
+    "DerivedCount",
+    "PaperClaim",
+    "PlannerEntry",
+    "StudyConfig",
+    "StudyConfigError",
+    "Sweep",
+    "Table1Row",
+    "load_config",
+    "paper_config_path",
+]
+
+Structure = Literal["open", "closed"]
+Arrangement = Literal["random", "periodic"]
+Name = Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=64)]
+
+
+class StudyConfigError(InvalidInputError):
+    """A study config failed validation; the message names the field and the value."""
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class PlannerEntry(_Strict):
+    """A planner of a sweep with its own fixed ``params`` and parameter ``grid``."""
+
+    name: str = Field(description="Registry name (see `beadpath planners`).")
+    params: dict[str, float] = Field(default_factory=dict, description="Fixed parameters.")
+    grid: dict[str, list[float]] = Field(
+        default_factory=dict, description="Parameter values to sweep (cartesian product)."
+    )
+    optional: bool = Field(default=False, description="Skip silently when the planner is not registered.")
+
+
+class Case(_Strict):
+    """One scene family: structure, arrangement and obstacle count."""
+
+    structure: Structure
+    arrangement: Arrangement
+    count: int = Field(ge=0, le=100_000)
+
+
+class DerivedCount(_Strict):
+    """Obstacle counts taken from an earlier sweep's results: the count whose success rate
+    is nearest ``near_success`` (ties: the larger count)."""
+
+    near_success: float = Field(gt=0, lt=1, description="Target success rate, e.g. 0.5.")
+    of: str = Field(description="Name of an earlier sweep whose x is `count`.")
+    combine: Literal["per_planner", "min", "max"] = Field(
+        default="per_planner",
+        description="per_planner: each planner its own count (the source must hold it); "
+        "min/max: one count per structure and arrangement over the source's planners.",
+    )
+
+
+class Sweep(_Strict):
+    """One sweep: a cartesian product of scenes, seeds, planners and parameter values."""
+
+    name: Name
+    title: str = Field(default="", description="Heading in the report.")
+    figure: str = Field(default="", description="The paper's figure it reproduces, e.g. 'Fig. 3a'.")
+    kind: Literal["sensitivity", "performance", "density"] = Field(
+        default="sensitivity",
+        description="sensitivity: success/run time vs x; performance: metric bars per case; "
+        "density: the highest count where some planner still succeeds.",
+    )
+    x: str = Field(default="count", description="Swept variable plotted on the x axis: count or a param.")
+    structures: list[Structure] = Field(default_factory=lambda: ["open", "closed"], min_length=1)
+    arrangements: list[Arrangement] = Field(default_factory=lambda: ["random"], min_length=1)
+    counts: list[Annotated[int, Field(ge=0, le=100_000)]] | DerivedCount | None = None
+    cases: list[Case] | None = Field(
+        default=None, description="Explicit scene families (instead of the product)."
+    )
+    planners: Literal["all"] | list[str | PlannerEntry] = Field(
+        description="`all` (every registered planner) or a list of names / entries."
+    )
+    params: dict[str, float] = Field(
+        default_factory=dict, description="Fixed parameters, applied to each planner that has them."
+    )
+    grid: dict[str, list[float]] = Field(
+        default_factory=dict, description="Swept parameters, applied to each planner that has them."
+    )
+    seeds: int | None = Field(
+        default=None, ge=1, description="Scene seeds for this sweep (default: study's)."
+    )
+    repetitions: int = Field(default=1, ge=1, description="Planner seeds per scene for randomised planners.")
+    limit_success: float = Field(
+        default=0.5, gt=0, le=1, description="density: success rate a planner must reach at a count."
+    )
+    paper: dict[str, float] = Field(
+        default_factory=dict,
+        description="The paper's values for the report, e.g. density limits by structure-arrangement.",
+    )
+
+    @model_validator(mode="after")
+    def _scenes(self) -> Sweep:
+        if (self.counts is None) == (self.cases is None):
+            raise ValueError("give exactly one of counts or cases")
+        if self.cases is not None and not self.cases:
+            raise ValueError("cases is empty")
+        if isinstance(self.counts, list) and not self.counts:
+            raise ValueError("counts is empty")
+        return self
+
+    @field_validator("grid")
+    @classmethod
+    def _grid_non_empty(cls, v: dict[str, list[float]]) -> dict[str, list[float]]:
+        for k, vals in v.items():
+            if not vals:
+                raise ValueError(f"grid.{k} is empty")
+        return v
+
+
+class Table1Row(_Strict):
+    """A row of the paper's Table 1 and the rule that regenerates it from a sweep.
+
+    Rule ``max_success``: among the swept values, those with the highest success rate
+    (pooled over the sweep's structures, arrangements and the listed planners); ties broken
+    by ``tie``: ``largest`` / ``smallest`` value or ``fastest`` (least mean run time).
+    Without ``sweep`` the row is a fixed setting, reported as such.
+    """
+
+    label: str
+    paper: float
+    param: str | None = None
+    sweep: str | None = None
+    planners: list[str] = Field(
+        default_factory=list, description="Planners pooled (default: all of the sweep's)."
+    )
+    tie: Literal["largest", "smallest", "fastest"] = "largest"
+    value: float | None = Field(default=None, description="The value used when not swept.")
+
+
+class PaperClaim(_Strict):
+    """A number the paper reports, set beside beadpath's in the report.
+
+    ``metric`` is a metric column (``runtime_s``, ``rmse``...). With ``planner`` the claim
+    is that planner's mean; with ``versus`` it is ``mean(versus) - mean(planner...)``
+    (the paper's "~0.4 s shorter than PRM"), ``planner`` may list several, pooled.
+    """
+
+    case: str = Field(description="Case key structure-arrangement-count, e.g. open-random-256.")
+    metric: str
+    value: float
+    planner: list[str]
+    versus: str | None = None
+    text: str = ""
+
+
+class StudyConfig(_Strict):
+    """A whole study (see the module docs)."""
+
+    name: Name
+    description: str = ""
+    seeds: int = Field(default=100, ge=1, description="Scene seeds per point (0 .. seeds-1 + seed_start).")
+    seed_start: int = Field(default=0, ge=0)
+    oracle: str = Field(
+        default="auto",
+        description="Feasibility oracle: auto (a complete, optimal, any-angle planner when "
+        "registered, else astar with grid_size 2), a planner name, or none.",
+    )
+    time_limit: float | None = Field(default=None, gt=0, description="Wall-time budget per leg (s).")
+    sweeps: list[Sweep] = Field(min_length=1)
+    table1: list[Table1Row] = Field(default_factory=list)
+    paper_claims: list[PaperClaim] = Field(default_factory=list)
+    examples: bool = Field(default=True, description="Draw example scenes of the performance cases.")
+
+    @model_validator(mode="after")
+    def _names(self) -> StudyConfig:
+        seen: set[str] = set()
+        for i, s in enumerate(self.sweeps):
+            if s.name in seen:
+                raise ValueError(f"sweeps[{i}].name = {s.name!r} repeats an earlier sweep")
+            if isinstance(s.counts, DerivedCount):
+                earlier = {t.name: t for t in self.sweeps[:i]}
+                src = earlier.get(s.counts.of)
+                if src is None:
+                    raise ValueError(
+                        f"sweeps[{i}].counts.of = {s.counts.of!r}: not an earlier sweep "
+                        f"(earlier: {sorted(earlier)})"
+                    )
+                if src.x != "count":
+                    raise ValueError(f"sweeps[{i}].counts.of = {s.counts.of!r}: that sweep's x is not count")
+            seen.add(s.name)
+        for i, row in enumerate(self.table1):
+            if row.sweep is not None and row.sweep not in seen:
+                raise ValueError(f"table1[{i}].sweep = {row.sweep!r}: no such sweep")
+        return self
+
+    # ------------------------------------------------------------------ helpers
+
+    def sweep(self, name: str) -> Sweep:
+        """The sweep called ``name``."""
+        for s in self.sweeps:
+            if s.name == name:
+                return s
+        raise KeyError(name)
+
+    def with_seeds(self, seeds: int) -> StudyConfig:
+        """A copy with ``seeds`` scene seeds everywhere (per-sweep overrides capped at it)."""
+        data = self.model_dump()
+        data["seeds"] = seeds
+        for s in data["sweeps"]:
+            if s["seeds"] is not None:
+                s["seeds"] = min(s["seeds"], seeds)
+        return StudyConfig.model_validate(data)
+
+    def to_yaml(self) -> str:
+        """The config as YAML (unset defaults included)."""
+        return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
+
+
+def _is_union_tag(part: Any) -> bool:
+    """pydantic puts union member tags (``list[int]``, ``DerivedCount``) in error locations."""
+    return isinstance(part, str) and ("[" in part or part[:1].isupper() or part in ("str", "int", "float"))
+
+
+def _errors(exc: ValidationError, source: str | None) -> StudyConfigError:
+    lines = []
+    for err in exc.errors(include_url=False):
+        loc = tuple(p for p in err.get("loc", ()) if not _is_union_tag(p))
+        field = format_field(loc)
+        reason = str(err.get("msg", "invalid")).removeprefix("Value error, ")
+        if err.get("type") == "extra_forbidden":
+            reason = "unknown key"
+        if reason.startswith(("sweeps[", "table1[")):
+            lines.append(f"invalid {reason}")
+            continue
+        value = repr(err.get("input"))
+        if len(value) > 80:
+            value = value[:77] + "..."
+        lines.append(f"invalid {field or 'study'} = {value}: {reason}")
+    head = f"{source}: " if source else ""
+    return StudyConfigError(head + "; ".join(dict.fromkeys(lines)))
+
+
+def _check_registry(cfg: StudyConfig) -> list[str]:
+    from beadpath.api import planners
+
+    reg = {p.name: p for p in planners()}
+    problems: list[str] = []
+
+    def check_params(field: str, planner: str, values: dict[str, Any], strict: bool) -> None:
+        info = {p.name: p for p in reg[planner].params}
+        for k, v in values.items():
+            vals = v if isinstance(v, list) else [v]
+            if k not in info:
+                if strict:
+                    problems.append(
+                        f"invalid {field}.{k} = {v!r}: {planner} has no parameter {k!r} (has: {sorted(info)})"
+                    )
+                continue
+            p = info[k]
+            for x in vals:
+                if not (p.min <= x <= p.max) or (p.integer and x != int(x)):
+                    kind = " whole" if p.integer else ""
+                    problems.append(
+                        f"invalid {field}.{k} = {x!r}: must be a{kind} number in [{p.min:g}, {p.max:g}] "
+                        f"({p.doc})"
+                    )
+
+    if cfg.oracle not in ("auto", "none") and cfg.oracle not in reg:
+        problems.append(f"invalid oracle = {cfg.oracle!r}: unknown planner; registered: {sorted(reg)}")
+    for i, s in enumerate(cfg.sweeps):
+        base = f"sweeps[{i}]"
+        entries = resolve_planners(s, reg)
+        if s.planners != "all":
+            for j, e in enumerate(s.planners):
+                name = e if isinstance(e, str) else e.name
+                if name not in reg and not (isinstance(e, PlannerEntry) and e.optional):
+                    problems.append(
+                        f"invalid {base}.planners[{j}] = {name!r}: unknown planner; registered: {sorted(reg)}"
+                    )
+                elif isinstance(e, PlannerEntry):
+                    check_params(f"{base}.planners[{j}].params", name, e.params, True)
+                    check_params(f"{base}.planners[{j}].grid", name, e.grid, True)
+        known = {p.name for e in entries if e.name in reg for p in reg[e.name].params}
+        for key in ("params", "grid"):
+            for k, v in getattr(s, key).items():
+                if k not in known:
+                    problems.append(
+                        f"invalid {base}.{key}.{k} = {v!r}: no planner of the sweep has parameter {k!r}"
+                    )
+            for e in entries:
+                if e.name in reg:
+                    check_params(f"{base}.{key}", e.name, getattr(s, key), False)
+        axes = {k for e in entries for k in e.grid} | set(s.grid)
+        if s.x != "count" and s.x not in axes:
+            problems.append(f"invalid {base}.x = {s.x!r}: must be 'count' or a parameter of the grid")
+        if s.x == "count" and s.counts is not None and not isinstance(s.counts, list):
+            problems.append(f"invalid {base}.x = 'count': counts are derived; sweep a parameter instead")
+    return problems
+
+
+def resolve_planners(sweep: Sweep, registry: dict[str, Any]) -> list[PlannerEntry]:
+    """The sweep's planners as entries, with the sweep-level ``params``/``grid`` merged into
+    each planner that has them (the entry's own values win). ``all`` = the registry order."""
+    if sweep.planners == "all":
+        raw: list[PlannerEntry] = [PlannerEntry(name=n) for n in registry]
+    else:
+        raw = [PlannerEntry(name=e) if isinstance(e, str) else e for e in sweep.planners]
+        raw = [e for e in raw if not (e.optional and e.name not in registry)]
+    out = []
+    for e in raw:
+        names = {p.name for p in registry[e.name].params} if e.name in registry else set()
+        params = {k: v for k, v in sweep.params.items() if k in names} | e.params
+        grid = {k: v for k, v in sweep.grid.items() if k in names} | e.grid
+        out.append(PlannerEntry(name=e.name, params=params, grid=grid))
+    return out
+
+
+def parse_config(data: Any, source: str | None = None) -> StudyConfig:
+    """Validate a plain mapping (as read from YAML) into a :class:`StudyConfig`; also checks
+    planner names and parameters against the registry. Raises :class:`StudyConfigError`."""
+    head = f"{source}: " if source else ""
+    if not isinstance(data, dict):
+        raise StudyConfigError(f"{head}invalid study = {type(data).__name__}: a study must be a mapping")
+    try:
+        cfg = StudyConfig.model_validate(data)
+    except ValidationError as exc:
+        raise _errors(exc, source) from None
+    problems = _check_registry(cfg)
+    if problems:
+        raise StudyConfigError(head + "; ".join(problems))
+    return cfg
+
+
+def load_config(path: str | Path) -> StudyConfig:
+    """Read and validate a study YAML file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise StudyConfigError(f"invalid study path = {str(p)!r}: {exc.strerror or exc}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise StudyConfigError(f"invalid study file = {str(p)!r}: cannot parse: {exc}") from None
+    return parse_config(data, source=str(p))
+
+
+def paper_config_path() -> Path:
+    """The shipped config of the paper's study (``beadpath/study/paper.yaml``)."""
+    return Path(__file__).with_name("paper.yaml")

@@ -1,0 +1,148 @@
+"""Executors: where batches of trials run. All give the same rows (runtime aside).
+
+Each executor has ``submit(batch) -> future`` and ``wait(futures) -> (done, pending)``
+(first-completed semantics) and ``close()``. The runner keeps a bounded number of batches
+in flight, so an interruption or a crash loses at most those.
+
+- :class:`SerialExecutor`: in this process, one batch at a time (the batch runs at submit).
+- :class:`ProcessExecutor`: a local process pool (``forkserver``, workers ignore SIGINT).
+- :class:`DaskExecutor`: Dask distributed, an existing scheduler or a local cluster.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import os
+from typing import Any
+
+from beadpath.study.worker import run_batch
+
+__all__ = ["DaskExecutor", "Executor", "ProcessExecutor", "SerialExecutor", "make_executor"]
+
+Batch = list[tuple[str, dict[str, Any]]]
+
+
+class Executor:
+    """The executor interface."""
+
+    #: Batches kept in flight at once.
+    slots: int = 1
+    #: A short description for the progress line.
+    label: str = ""
+
+    def submit(self, batch: Batch) -> Any:
+        """Start running ``batch``; return a future whose ``result()`` is the rows."""
+        raise NotImplementedError
+
+    def wait(self, futures: set[Any]) -> tuple[set[Any], set[Any]]:
+        """Block until at least one of ``futures`` is done; return (done, not done)."""
+        raise NotImplementedError
+
+    def close(self) -> None:
+        """Release workers (in-flight work is waited for by the runner first)."""
+
+
+class SerialExecutor(Executor):
+    """Run each batch in this process when submitted."""
+
+    slots = 1
+    label = "serial"
+
+    def submit(self, batch: Batch) -> cf.Future:
+        fut: cf.Future = cf.Future()
+        try:
+            fut.set_result(run_batch(batch))
+        except Exception as exc:  # a bug in a trial: surfaced by result()
+            fut.set_exception(exc)
+        return fut
+
+    def wait(self, futures: set[Any]) -> tuple[set[Any], set[Any]]:
+        return set(futures), set()
+
+
+class ProcessExecutor(Executor):
+    """A local process pool of ``workers`` processes (default: all cores)."""
+
+    def __init__(self, workers: int | None = None) -> None:
+        import multiprocessing as mp
+
+        n = workers or os.cpu_count() or 1
+        ctx = mp.get_context("forkserver")
+        ctx.set_forkserver_preload(["beadpath.study.worker", "beadpath.api"])
+        from beadpath.study.worker import ignore_sigint
+
+        self.pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=ignore_sigint)
+        self.slots = 2 * n
+        self.label = f"{n} processes"
+
+    def submit(self, batch: Batch) -> cf.Future:
+        return self.pool.submit(run_batch, batch)
+
+    def wait(self, futures: set[Any]) -> tuple[set[Any], set[Any]]:
+        done, pending = cf.wait(futures, return_when=cf.FIRST_COMPLETED)
+        return set(done), set(pending)
+
+    def close(self) -> None:
+        self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+class DaskExecutor(Executor):
+    """Dask distributed: connect to ``scheduler`` (``tcp://HOST:PORT``) or start a local
+    cluster of ``n_workers`` single-threaded processes on 127.0.0.1."""
+
+    def __init__(
+        self, scheduler: str | None = None, n_workers: int | None = None, processes: bool = True
+    ) -> None:
+        from distributed import Client, LocalCluster
+
+        self.cluster = None
+        if scheduler:
+            self.client = Client(scheduler)
+        else:
+            self.cluster = LocalCluster(
+                n_workers=n_workers or os.cpu_count() or 1,
+                threads_per_worker=1,
+                processes=processes,
+                host="127.0.0.1",
+                protocol="tcp",
+                dashboard_address=None,
+            )
+            self.client = Client(self.cluster)
+        threads = sum(self.client.nthreads().values()) or 1
+        self.slots = 2 * threads
+        self.label = f"dask {self.client.scheduler.address} ({threads} threads)"
+
+    def submit(self, batch: Batch) -> Any:
+        return self.client.submit(run_batch, batch, pure=False)
+
+    def wait(self, futures: set[Any]) -> tuple[set[Any], set[Any]]:
+        from distributed import wait
+
+        res = wait(list(futures), return_when="FIRST_COMPLETED")
+        return set(res.done), set(res.not_done)
+
+    def close(self) -> None:
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def make_executor(
+    kind: str = "process",
+    workers: int | None = None,
+    scheduler: str | None = None,
+    dask_workers: int | None = None,
+) -> Executor:
+    """Build an executor: ``serial``, ``process`` (``workers``) or ``dask`` (``scheduler``
+    or ``dask_workers``). A scheduler or dask_workers implies ``dask``."""
+    if scheduler or dask_workers:
+        kind = "dask"
+    if kind == "serial":
+        return SerialExecutor()
+    if kind == "process":
+        return ProcessExecutor(workers)
+    if kind == "dask":
+        return DaskExecutor(scheduler, dask_workers)
+    from beadpath.errors import InvalidInputError
+
+    raise InvalidInputError(f"invalid executor = {kind!r}: must be serial, process or dask")

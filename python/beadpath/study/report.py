@@ -1,0 +1,674 @@
+"""The study report: figures, tables, ``report.md`` and ``report.html`` of a study directory.
+
+Everything is computed from the stored rows and the config saved beside them
+(``study.yaml``); nothing is hard-coded but the paper's own numbers, which come from the
+config (``table1``, ``paper_claims``, a sweep's ``paper``). The report is a list of blocks
+rendered twice: to Markdown and to self-contained HTML (no extra dependency).
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import statistics
+from collections import defaultdict
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from beadpath.study.analysis import PointStats, density_limits, point_stats, select_value
+from beadpath.study.config import StudyConfig, parse_config
+from beadpath.study.runner import expand_study
+from beadpath.study.spec import Point, SceneSpec, registry
+from beadpath.study.store import DB_NAME, Store
+
+__all__ = ["StudyResults", "load_results", "write_report"]
+
+_INCOMPLETE = "incomplete: rerun the same command to resume"
+_METRIC_COLS = ("roughness", "roughness_paper", "turns", "offset", "rmse", "deviation", "runtime_s")
+
+
+@dataclass
+class StudyResults:
+    """A study directory loaded: config, rows by id, points by sweep, planner order."""
+
+    directory: Path
+    cfg: StudyConfig
+    rows: dict[str, dict[str, Any]]
+    points: dict[str, list[Point]]
+    planners: list[str]
+
+    def stats(self, pt: Point) -> PointStats:
+        """The point's statistics over its finished trials."""
+        return point_stats(self.rows[t] for t in pt.trial_ids if t in self.rows)
+
+    def pooled(self, pts: list[Point]) -> list[dict[str, Any]]:
+        """Finished rows of ``pts``, each trial once."""
+        ids = dict.fromkeys(t for p in pts for t in p.trial_ids)
+        return [self.rows[t] for t in ids if t in self.rows]
+
+
+def load_results(directory: str | Path) -> StudyResults:
+    """Load a study directory (``study.yaml`` + ``study.sqlite``)."""
+    from beadpath.errors import InvalidInputError
+
+    d = Path(directory)
+    if not (d / DB_NAME).is_file() or not (d / "study.yaml").is_file():
+        raise InvalidInputError(
+            f"invalid DIR = {str(d)!r}: no {DB_NAME} and study.yaml in it (run a study first)"
+        )
+    cfg = parse_config(yaml.safe_load((d / "study.yaml").read_text(encoding="utf-8")), str(d / "study.yaml"))
+    with Store.in_dir(d) as store:
+        rows = {r["trial_id"]: r for r in store.rows()}
+    points = expand_study(cfg, rows)
+    order = list(registry())
+    seen = {p.planner for pts in points.values() for p in pts}
+    return StudyResults(d, cfg, rows, points, [p for p in order if p in seen] + sorted(seen - set(order)))
+
+
+# ---------------------------------------------------------------------------- formatting
+
+
+def _pct(ci: tuple[float, float, float]) -> str:
+    p, lo, hi = ci
+    if math.isnan(p):
+        return "-"
+    return f"{100 * p:.0f} % [{100 * lo:.0f}, {100 * hi:.0f}]"
+
+
+def _num(v: float | None, spec: str = ".2f") -> str:
+    if v is None or (isinstance(v, float) and (math.isnan(v))):
+        return "-"
+    if isinstance(v, float) and math.isinf(v):
+        return "inf"
+    return format(v, spec)
+
+
+def _g(v: float) -> str:
+    return f"{v:g}"
+
+
+# ---------------------------------------------------------------------------- blocks
+
+Block = tuple[Any, ...]
+
+
+def _md(blocks: list[Block]) -> str:
+    out: list[str] = []
+    for b in blocks:
+        kind = b[0]
+        if kind == "h":
+            out.append("#" * b[1] + " " + b[2])
+        elif kind == "p":
+            out.append(b[1])
+        elif kind == "ul":
+            out.append("\n".join(f"- {x}" for x in b[1]))
+        elif kind == "table":
+            head, rows = b[1], b[2]
+            lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+            lines += ["| " + " | ".join(str(c).replace("|", "/") for c in r) + " |" for r in rows]
+            out.append("\n".join(lines))
+        elif kind == "img":
+            out.append(f"![{b[2]}]({b[1]})\n\n*{b[2]}* ([SVG]({Path(b[1]).with_suffix('.svg').as_posix()}))")
+    return "\n\n".join(out) + "\n"
+
+
+def _inline(text: str) -> str:
+    """Escape, then the two inline forms the report uses: `code` and **bold**."""
+    t = html.escape(text)
+    parts = t.split("`")
+    t = "".join(f"<code>{p}</code>" if i % 2 else p for i, p in enumerate(parts))
+    parts = t.split("**")
+    return "".join(f"<strong>{p}</strong>" if i % 2 else p for i, p in enumerate(parts))
+
+
+def _html(blocks: list[Block], title: str) -> str:
+    body: list[str] = []
+    for b in blocks:
+        kind = b[0]
+        if kind == "h":
+            body.append(f"<h{b[1]}>{_inline(b[2])}</h{b[1]}>")
+        elif kind == "p":
+            body.append(f"<p>{_inline(b[1])}</p>")
+        elif kind == "ul":
+            body.append("<ul>" + "".join(f"<li>{_inline(x)}</li>" for x in b[1]) + "</ul>")
+        elif kind == "table":
+            head = "".join(f"<th>{_inline(h)}</th>" for h in b[1])
+            rows = "".join("<tr>" + "".join(f"<td>{_inline(str(c))}</td>" for c in r) + "</tr>" for r in b[2])
+            body.append(f"<table><thead><tr>{head}</tr></thead><tbody>{rows}</tbody></table>")
+        elif kind == "img":
+            body.append(
+                f'<figure><img src="{html.escape(b[1])}" alt="{html.escape(b[2])}">'
+                f"<figcaption>{_inline(b[2])}</figcaption></figure>"
+            )
+    style = (
+        "body{font-family:sans-serif;max-width:1200px;margin:2em auto;line-height:1.4}"
+        "table{border-collapse:collapse;margin:1em 0;font-size:0.85em}"
+        "td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}th{background:#eee}"
+        "img{max-width:100%}figcaption{font-style:italic;font-size:0.9em}"
+    )
+    return (
+        f"<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+        f"<style>{style}</style></head><body>\n" + "\n".join(body) + "\n</body></html>\n"
+    )
+
+
+# ---------------------------------------------------------------------------- sections
+
+
+def _family(pt: Point) -> str:
+    return f"{pt.structure}-{pt.arrangement}"
+
+
+def _sweep_section(res: StudyResults, sweep: Any, fig_dir: Path, make_figs: bool) -> list[Block]:
+    from beadpath.study import figures
+
+    pts = res.points[sweep.name]
+    blocks: list[Block] = [
+        ("h", 2, f"{sweep.figure + ': ' if sweep.figure else ''}{sweep.title or sweep.name}")
+    ]
+    if not pts:
+        blocks.append(("p", "No points (a derived sweep whose source has no results yet)."))
+        return blocks
+    params = ", ".join(f"{k}={_g(v)}" for k, v in sweep.params.items())
+    blocks.append(
+        (
+            "p",
+            f"Sweep `{sweep.name}` ({sweep.kind}); x = `{sweep.x}`; {len(res.pooled(pts))} trials"
+            + (f"; fixed {params}" if params else "")
+            + ".",
+        )
+    )
+    if sweep.kind == "performance":
+        return blocks + _performance(res, sweep, pts, fig_dir, make_figs)
+    series: dict[tuple[str, str], list[tuple[float, PointStats]]] = defaultdict(list)
+    table = []
+    derived = {}
+    for pt in pts:
+        st = res.stats(pt)
+        if not st.n:
+            continue
+        series[(pt.planner, _family(pt))].append((pt.x, st))
+        if sweep.x != "count":
+            derived[(pt.planner, _family(pt))] = pt.count
+        table.append(
+            [
+                pt.planner,
+                _family(pt),
+                _g(pt.x) if sweep.x != "count" else str(pt.count),
+                str(st.n),
+                _pct(st.success),
+                _pct(st.solved_feasible),
+                f"{st.feasible}/{st.n}",
+                _num(st.runtime[0] * 1e3, ".3f"),
+                _num(st.metrics["rmse"][0]),
+                _num(st.metrics["roughness"][0]),
+            ]
+        )
+    for v in series.values():
+        v.sort(key=lambda t: t[0])
+    if make_figs:
+        stem = fig_dir / f"fig-{sweep.name}"
+        figures.sweep_figure(series, sweep.x, sweep.title or sweep.name, stem, res.planners)
+        blocks.append(
+            (
+                "img",
+                f"figures/{stem.name}.png",
+                f"{sweep.figure or sweep.name}: success rate (band: Wilson 95 %; grey: the oracle's "
+                f"feasible share) and run time against {sweep.x}",
+            )
+        )
+    if derived and not isinstance(sweep.counts, list):
+        blocks.append(
+            (
+                "p",
+                "Obstacle counts derived from `" + sweep.counts.of + "` (success nearest "
+                f"{100 * sweep.counts.near_success:.0f} %): "
+                + ", ".join(f"{p} {f}: {n}" for (p, f), n in sorted(derived.items()))
+                + ".",
+            )
+        )
+    blocks.append(
+        (
+            "table",
+            [
+                "planner",
+                "scenes",
+                sweep.x,
+                "n",
+                "success (raw)",
+                "solved / feasible",
+                "feasible",
+                "run time ms",
+                "RMSE mm",
+                "roughness deg",
+            ],
+            table,
+        )
+    )
+    if sweep.kind == "density":
+        blocks += _density(res, sweep, pts)
+    return blocks
+
+
+def _density(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]:
+    stats = {(p.planner, p.structure, p.arrangement, p.count): res.stats(p) for p in pts}
+    lim = density_limits(stats, sweep.limit_success)
+    rows = []
+    for (s, a), d in sorted(lim.items()):
+        paper = sweep.paper.get(f"{s}-{a}")
+        rows.append(
+            [
+                f"{s}-{a}",
+                _num(d["count"], "d") if d["count"] is not None else "none",
+                ", ".join(d["planners"]) or "-",
+                str(d["any_count"]),
+                "-" if paper is None else _g(paper),
+            ]
+        )
+    return [
+        ("h", 3, "Highest density where some planner still succeeds"),
+        (
+            "p",
+            f"A planner 'succeeds' at a count when its success rate is >= {100 * sweep.limit_success:.0f} % "
+            "over the seeds; the paper ran one instance per density and used 'finds a path'.",
+        ),
+        (
+            "table",
+            [
+                "scenes",
+                f"highest count (>= {100 * sweep.limit_success:.0f} %)",
+                "planners there",
+                "highest count with any success",
+                "paper",
+            ],
+            rows,
+        ),
+    ]
+
+
+def _performance(
+    res: StudyResults, sweep: Any, pts: list[Point], fig_dir: Path, make_figs: bool
+) -> list[Block]:
+    from beadpath.study import figures
+
+    blocks: list[Block] = []
+    by_case: dict[str, dict[str, PointStats]] = defaultdict(dict)
+    for pt in pts:
+        st = res.stats(pt)
+        if st.n:
+            by_case[pt.case][pt.planner] = st
+    for case, stats in by_case.items():
+        blocks.append(("h", 3, f"Case {case}"))
+        if make_figs:
+            stem = fig_dir / f"fig-{sweep.name}-{case}"
+            figures.case_figure(stats, case, stem, res.planners)
+            blocks.append(
+                (
+                    "img",
+                    f"figures/{stem.name}.png",
+                    f"{case}: success and metrics per planner (mean over exact trials, 95 %)",
+                )
+            )
+        rows = []
+        for p in res.planners:
+            if p not in stats:
+                continue
+            st = stats[p]
+            m = st.metrics
+            rows.append(
+                [
+                    p,
+                    str(st.n),
+                    _pct(st.success),
+                    _pct(st.solved_feasible),
+                    f"{st.feasible}/{st.n}",
+                    *(_num(m[k][0], ".3f" if k == "deviation" else ".2f") for k in _METRIC_COLS[:-1]),
+                    _num(m["runtime_s"][0] * 1e3, ".3f"),
+                ]
+            )
+        blocks.append(
+            (
+                "table",
+                [
+                    "planner",
+                    "n",
+                    "success (raw)",
+                    "solved / feasible",
+                    "feasible",
+                    "roughness deg",
+                    "roughness (paper form) deg",
+                    "turns",
+                    "offset mm",
+                    "RMSE mm",
+                    "deviation",
+                    "run time ms",
+                ],
+                rows,
+            )
+        )
+        reasons: dict[str, int] = defaultdict(int)
+        for r in res.pooled([p for p in pts if p.case == case]):
+            if r.get("feasible") == 0:
+                reasons[r["feasible_reason"]] += 1
+        if reasons:
+            blocks.append(
+                (
+                    "p",
+                    "Infeasible trials (oracle): "
+                    + ", ".join(f"{k} {v}" for k, v in sorted(reasons.items()))
+                    + ".",
+                )
+            )
+    return blocks
+
+
+def _table1(res: StudyResults) -> list[Block]:
+    rows = []
+    for row in res.cfg.table1:
+        if row.sweep is None:
+            rows.append(
+                [
+                    row.label,
+                    _g(row.value) if row.value is not None else "-",
+                    "fixed (not swept)",
+                    "",
+                    _g(row.paper),
+                    "",
+                ]
+            )
+            continue
+        pts = [p for p in res.points.get(row.sweep, []) if not row.planners or p.planner in row.planners]
+        by_value: dict[float, list[dict[str, Any]]] = defaultdict(list)
+        for v in sorted({p.x for p in pts}):
+            by_value[v] = res.pooled([p for p in pts if p.x == v])
+        chosen, best = select_value(by_value, row.tie)
+        if chosen is None:
+            rows.append([row.label, "-", "no results", "", _g(row.paper), ""])
+            continue
+        rate = sum(r["status"] == "exact" for r in by_value[chosen]) / len(by_value[chosen])
+        rows.append(
+            [
+                row.label,
+                _g(chosen),
+                f"{100 * rate:.0f} %",
+                ", ".join(_g(v) for v in best),
+                _g(row.paper),
+                "same" if chosen == row.paper else "differs",
+            ]
+        )
+    return [
+        ("h", 2, "Table 1 regenerated"),
+        (
+            "p",
+            "Rule (the paper's): among the swept values, those with the highest success rate (pooled over "
+            "the sweep's scenes and planners); ties broken as configured: grid size the largest (coarser "
+            "is faster), RRT / PRM the fastest (least mean run time).",
+        ),
+        ("table", ["parameter", "beadpath", "success there", "values tied at the top", "paper", ""], rows),
+    ]
+
+
+def _summary(res: StudyResults, fig_dir: Path, make_figs: bool) -> list[Block]:
+    from beadpath.study import figures
+
+    perf = [s for s in res.cfg.sweeps if s.kind == "performance"]
+    if not perf:
+        return []
+    acc: dict[str, dict[str, dict[str, list[float]]]] = defaultdict(
+        lambda: defaultdict(lambda: defaultdict(list))
+    )
+    for s in perf:
+        for pt in res.points[s.name]:
+            st = res.stats(pt)
+            for m in ("roughness", "turns", "offset", "rmse", "deviation", "runtime_s"):
+                v = st.metrics[m][0]
+                if not math.isnan(v):
+                    acc[pt.structure][pt.planner][m].append(v)
+    table = {
+        st: {p: {m: statistics.fmean(v) for m, v in ms.items()} for p, ms in ps.items()}
+        for st, ps in acc.items()
+    }
+    blocks: list[Block] = [("h", 2, "Fig. 7: summary per planner")]
+    if make_figs and table:
+        figures.summary_figure(table, fig_dir / "fig7-summary", res.planners)
+        blocks.append(
+            (
+                "img",
+                "figures/fig7-summary.png",
+                "Fig. 7: each metric (mean over the cases of a structure) divided by its largest value "
+                "among the planners",
+            )
+        )
+    rows = []
+    for st, ps in table.items():
+        for p in res.planners:
+            if p in ps:
+                m = ps[p]
+                rows.append(
+                    [
+                        st,
+                        p,
+                        *(
+                            _num(m.get(k), ".3f" if k == "deviation" else ".2f")
+                            for k in ("roughness", "turns", "offset", "rmse", "deviation")
+                        ),
+                        _num(m.get("runtime_s", math.nan) * 1e3, ".3f"),
+                    ]
+                )
+    blocks.append(
+        (
+            "table",
+            [
+                "structure",
+                "planner",
+                "roughness deg",
+                "turns",
+                "offset mm",
+                "RMSE mm",
+                "deviation",
+                "run time ms",
+            ],
+            rows,
+        )
+    )
+    return blocks
+
+
+def _claims(res: StudyResults) -> list[Block]:
+    if not res.cfg.paper_claims:
+        return []
+    perf_pts = [p for s in res.cfg.sweeps if s.kind == "performance" for p in res.points[s.name]]
+    rows = []
+    for c in res.cfg.paper_claims:
+
+        def mean(planners: list[str], metric: str = c.metric, case: str = c.case) -> float:
+            rs = [
+                r
+                for r in res.pooled([p for p in perf_pts if p.case == case and p.planner in planners])
+                if r["status"] == "exact" and r.get(metric) is not None
+            ]
+            return statistics.fmean(r[metric] for r in rs) if rs else math.nan
+
+        ours = mean([c.versus]) - mean(c.planner) if c.versus else mean(c.planner)
+        unit = 1.0
+        if math.isnan(ours):
+            verdict = "no exact trials"
+        elif c.versus and (ours > 0) != (c.value > 0):
+            verdict = "opposite sign"
+        elif abs(ours - c.value) <= 0.25 * abs(c.value) * unit:
+            verdict = "within 25 %"
+        else:
+            verdict = f"differs ({ours / c.value:.2g}x)" if c.value else "differs"
+        rows.append(
+            [
+                c.case,
+                c.text or c.metric,
+                "+".join(c.planner) + (f" vs {c.versus}" if c.versus else ""),
+                _g(c.value),
+                _num(ours, ".4g"),
+                verdict,
+            ]
+        )
+    # the floor of grid RMSE: the least A*-type RMSE actually observed
+    return [
+        ("h", 2, "The paper's numbers beside beadpath's"),
+        (
+            "p",
+            "Each row is a number from the paper's section IV and the same quantity from this study "
+            "(mean over the exact trials of the case; run time in s, measured in-process in the Rust core).",
+        ),
+        ("table", ["case", "quantity", "planners", "paper", "beadpath", "verdict"], rows),
+    ]
+
+
+def _grid_floor(res: StudyResults) -> list[str]:
+    out = []
+    for p in res.planners:
+        rs = [
+            r
+            for r in res.rows.values()
+            if r["planner"] == p and r["status"] == "exact" and r.get("rmse") is not None
+        ]
+        if rs:
+            best = min(rs, key=lambda r: r["rmse"])
+            out.append(
+                f"{p}: least RMSE over {len(rs)} exact trials {best['rmse']:.2f} mm "
+                f"({best['structure']}-{best['arrangement']}-{best['count']})"
+            )
+    return out
+
+
+def _examples(res: StudyResults, fig_dir: Path) -> list[Block]:
+    from beadpath.api import plan
+    from beadpath.study import figures
+
+    perf = [s for s in res.cfg.sweeps if s.kind == "performance"]
+    if not perf or not res.cfg.examples:
+        return []
+    blocks: list[Block] = [("h", 2, "Example scenes")]
+    for s in perf:
+        cases: dict[str, list[Point]] = defaultdict(list)
+        for pt in res.points[s.name]:
+            cases[pt.case].append(pt)
+        for case, pts in cases.items():
+            # the first trial of the case whose scene the oracle found feasible
+            trial = None
+            for t in pts[0].trials:
+                r = res.rows.get(t.trial_id)
+                if r is not None and r.get("feasible") != 0:
+                    trial = t
+                    break
+            trial = trial or pts[0].trials[0]
+            scene = SceneSpec.from_dict(trial.scene.to_dict()).build()
+            results = {}
+            for pt in pts:
+                t = next((u for u in pt.trials if u.scene == trial.scene), pt.trials[0])
+                results[pt.planner] = plan(scene, t.planner, seed=t.seed or 0, **dict(t.params))
+            stem = fig_dir / f"example-{s.name}-{case}"
+            figures.example_figure(scene, results, f"{case}, scene seed {trial.scene.seed}", stem)
+            blocks.append(
+                (
+                    "img",
+                    f"figures/{stem.name}.png",
+                    f"{case} (scene seed {trial.scene.seed}): each planner's path; dashed: a leg without a "
+                    "path",
+                )
+            )
+    return blocks
+
+
+def _notes(res: StudyResults) -> list[Block]:
+    floor = _grid_floor(res)
+    return [
+        ("h", 2, "Where beadpath differs from the paper, and why"),
+        (
+            "ul",
+            [
+                "Run time: the paper timed PythonRobotics in Python (0.06-0.8 s per structure); beadpath's "
+                "planners "
+                "run in the Rust core with exact collision checks, so run times here are milliseconds. "
+                "Differences "
+                "of run time are therefore orders of magnitude apart; only orderings can be compared.",
+                "Clearance: the scenes use the paper's 20 mm bead and a 20 mm clearance from the centre "
+                "line to each "
+                "point obstacle. Many random instances are infeasible outright (a vertex lies within an "
+                "obstacle's "
+                "clearance); the paper's success rates mix these with planner failures. Here the oracle "
+                f"(`{next(iter({r['oracle'] for r in res.rows.values()}), 'none')}`) separates them: "
+                "'solved / feasible' is the planners' own success.",
+                "Seeds: the paper reports one instance per case; here every point has many scene seeds "
+                "(random "
+                "arrangements) and planner seeds (randomised planners), so the numbers are means with 95 % "
+                "intervals. "
+                "Periodic scenes do not depend on the seed: a deterministic planner has one trial there.",
+                "Roughness: `roughness` is the mean wrapped heading change; `roughness (paper form)` is the "
+                "paper's "
+                "literal |th_i+1| - |th_i|, as the core computes it. Both are on the path's points at the "
+                "bead width; a "
+                "grid path with many collinear points has a lower mean roughness than a sparse any-angle "
+                "path.",
+                "RMSE floor of grid paths: an 8-connected grid path between vertices that are not on one "
+                "grid line "
+                "deviates from the chord by up to a cell; "
+                + ("; ".join(floor) if floor else "no exact trials")
+                + ". RMSE values of grid planners below a few mm at 12 mm cells, as the paper reports for "
+                "A*, "
+                "are only possible on nearly empty scenes.",
+            ],
+        ),
+    ]
+
+
+def write_report(directory: str | Path, figures_on: bool = True) -> dict[str, Path]:
+    """Write ``figures/*.png|svg``, ``report.md`` and ``report.html`` into ``directory``."""
+    res = load_results(directory)
+    d = res.directory
+    fig_dir = d / "figures"
+    fig_dir.mkdir(exist_ok=True)
+    rows = list(res.rows.values())
+    total = len({t for pts in res.points.values() for p in pts for t in p.trial_ids})
+    wall = sum(r["wall_s"] or 0 for r in rows)
+    span = ""
+    if rows:
+        first, last = min(r["started_at"] for r in rows), max(r["finished_at"] for r in rows)
+        span = f"; first trial started {first}, last finished {last}"
+    blocks: list[Block] = [
+        ("h", 1, f"Study `{res.cfg.name}`"),
+        ("p", res.cfg.description or ""),
+        (
+            "ul",
+            [
+                f"{len(rows)} trial rows of {total} in the config "
+                f"({'complete' if len(rows) >= total else _INCOMPLETE}){span}.",
+                f"Planners: {', '.join(res.planners)}; oracle: "
+                f"{', '.join(sorted({r['oracle'] for r in rows})) or '-'}; "
+                f"beadpath {', '.join(sorted({r['version'] for r in rows})) or '-'}; hosts: "
+                f"{', '.join(sorted({r['host'] for r in rows})) or '-'}.",
+                f"Compute: {wall:.1f} s of trial wall time in workers (scene generation, oracle and "
+                "planner).",
+                "Metrics: means over exact trials of the structure aggregates (mean over legs); paper "
+                "metrics on the path's "
+                "points discretised at the bead width (20 mm); roughness wrapped to (-180, 180], the "
+                "paper's literal form "
+                "beside it. Success: raw = exact / all trials (the paper's); solved / feasible = exact / "
+                "trials the oracle "
+                "found feasible. Brackets: Wilson 95 % intervals.",
+            ],
+        ),
+    ]
+    for s in res.cfg.sweeps:
+        blocks += _sweep_section(res, s, fig_dir, figures_on)
+    blocks += _table1(res)
+    blocks += _summary(res, fig_dir, figures_on)
+    blocks += _claims(res)
+    if figures_on:
+        blocks += _examples(res, fig_dir)
+    blocks += _notes(res)
+    md = d / "report.md"
+    md.write_text(_md(blocks), encoding="utf-8")
+    page = d / "report.html"
+    page.write_text(_html(blocks, f"beadpath study {res.cfg.name}"), encoding="utf-8")
+    return {"md": md, "html": page, "figures": fig_dir}

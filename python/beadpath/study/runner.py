@@ -1,0 +1,291 @@
+"""The study runner: expand the config, skip finished trials, run the rest on an executor,
+commit each finished batch, show progress, stop cleanly on Ctrl-C.
+
+Sweeps whose counts derive from an earlier sweep's results run after that sweep.
+Batches are sized from the observed time per trial of the same point (target
+:data:`TARGET_BATCH_S`), so a commit lands about every fraction of a second.
+"""
+
+from __future__ import annotations
+
+import collections
+import signal
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from beadpath.study.analysis import derive_counts
+from beadpath.study.config import DerivedCount, StudyConfig, resolve_planners
+from beadpath.study.executors import Executor, SerialExecutor
+from beadpath.study.spec import Point, expand_sweep, registry
+from beadpath.study.store import Store
+
+__all__ = ["TARGET_BATCH_S", "RunSummary", "expand_study", "run_study"]
+
+#: Wanted wall time of one batch (s).
+TARGET_BATCH_S = 0.15
+#: Largest batch (trials).
+MAX_BATCH = 256
+
+
+@dataclass
+class RunSummary:
+    """What a run did: trials in the study, finished before, run now, time, interruption."""
+
+    total: int = 0
+    skipped: int = 0
+    ran: int = 0
+    elapsed_s: float = 0.0
+    interrupted: bool = False
+    executor: str = ""
+    points: dict[str, list[Point]] = field(default_factory=dict)
+
+    @property
+    def rate(self) -> float:
+        """Trials run per second of wall time."""
+        return self.ran / self.elapsed_s if self.elapsed_s > 0 else 0.0
+
+
+def _stages(cfg: StudyConfig) -> list[list[int]]:
+    """Sweep indices grouped so that a derived sweep runs after its source's stage."""
+    stages: list[list[int]] = [[]]
+    stage_of: dict[str, int] = {}
+    for i, s in enumerate(cfg.sweeps):
+        k = len(stages) - 1
+        if isinstance(s.counts, DerivedCount) and stage_of.get(s.counts.of) == k:
+            stages.append([])
+            k += 1
+        stages[k].append(i)
+        stage_of[s.name] = k
+    return [st for st in stages if st]
+
+
+def expand_study(
+    cfg: StudyConfig, rows_by_id: dict[str, dict[str, Any]] | None = None
+) -> dict[str, list[Point]]:
+    """Every sweep's points. Derived sweeps use ``rows_by_id`` (finished rows) of their source;
+    without those rows they are empty."""
+    reg = registry()
+    points: dict[str, list[Point]] = {}
+    for s in cfg.sweeps:
+        derived = None
+        if isinstance(s.counts, DerivedCount):
+            names = [e.name for e in resolve_planners(s, reg)]
+            derived = derive_counts(
+                points.get(s.counts.of, []), rows_by_id or {}, s.counts.near_success, s.counts.combine, names
+            )
+        points[s.name] = expand_sweep(cfg, s, reg, derived)
+    return points
+
+
+class _Stopper:
+    """SIGINT handler: the first Ctrl-C asks to stop after the trials in flight, the second
+    raises KeyboardInterrupt."""
+
+    def __init__(self, on_stop: Callable[[], None] | None = None) -> None:
+        self.stop = False
+        self.on_stop = on_stop
+        self._old: Any = None
+
+    def __enter__(self) -> _Stopper:
+        try:
+            self._old = signal.signal(signal.SIGINT, self._handle)
+        except ValueError:  # not the main thread: no handler
+            self._old = None
+        return self
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        if self.stop:
+            raise KeyboardInterrupt
+        self.stop = True
+        if self.on_stop:
+            self.on_stop()
+
+    def __exit__(self, *exc: object) -> None:
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+
+
+def run_study(
+    cfg: StudyConfig,
+    out_dir: str | Path,
+    executor: Executor | None = None,
+    progress: bool = True,
+    console: Any = None,
+    max_trials: int | None = None,
+) -> RunSummary:
+    """Run (or resume) ``cfg`` into ``out_dir`` (``study.sqlite``, ``study.yaml``).
+
+    Finished trials are skipped; each finished batch is committed at once. The first
+    SIGINT stops after the batches in flight (``interrupted`` in the summary). ``max_trials``
+    caps the trials run now (for tests and smoke runs). The executor is not closed here.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "study.yaml").write_text(cfg.to_yaml(), encoding="utf-8")
+    executor = executor or SerialExecutor()
+    summary = RunSummary(executor=executor.label)
+    t0 = time.perf_counter()
+    with Store.in_dir(out) as store:
+        old = store.get_meta("study")
+        if old is not None and old != cfg.name:
+            from beadpath.study.config import StudyConfigError
+
+            raise StudyConfigError(
+                f"invalid name = {cfg.name!r}: {out / 'study.sqlite'} holds study {old!r}; use another --out"
+            )
+        store.set_meta("study", cfg.name)
+        store.set_meta("config", cfg.model_dump(mode="json"))
+        done = store.done_ids()
+        done_before = set(done)
+        seen: set[str] = set()
+        bar = _Progress(progress, console)
+        with bar, _Stopper(bar.stopping) as stopper:
+            rows_by_id: dict[str, dict[str, Any]] = {}
+            for stage in _stages(cfg):
+                if any(isinstance(cfg.sweeps[i].counts, DerivedCount) for i in stage):
+                    rows_by_id = {r["trial_id"]: r for r in store.rows()}
+                pts = expand_study(cfg, rows_by_id)
+                todo: dict[str, tuple[str, dict[str, Any]]] = {}
+                for i in stage:
+                    for pt in pts[cfg.sweeps[i].name]:
+                        key = f"{pt.planner}|{sorted(pt.params.items())}|{pt.count}"
+                        for t in pt.trials:
+                            tid = t.trial_id
+                            if tid not in todo:
+                                todo[tid] = (key, t.to_dict())
+                stage_total = len(todo)
+                pending = [(tid, key, spec) for tid, (key, spec) in todo.items() if tid not in done]
+                seen |= set(todo)
+                if max_trials is not None:
+                    pending = pending[: max(0, max_trials - summary.ran)]
+                bar.add(stage_total, stage_total - len(pending))
+                ran = _run_pending(pending, executor, store, cfg.name, bar, stopper)
+                summary.ran += ran
+                done = store.done_ids()
+                if stopper.stop or (max_trials is not None and summary.ran >= max_trials):
+                    summary.interrupted = stopper.stop
+                    break
+        summary.points = expand_study(cfg, {r["trial_id"]: r for r in store.rows()})
+        every = {t for pts in summary.points.values() for p in pts for t in p.trial_ids}
+        summary.total = len(every | seen)
+        summary.skipped = len((every | seen) & done_before)
+    summary.elapsed_s = time.perf_counter() - t0
+    return summary
+
+
+def _batches(
+    pending: list[tuple[str, str, dict[str, Any]]], per_trial: dict[str, float]
+) -> Iterator[list[tuple[str, dict[str, Any]]]]:
+    """Cut ``pending`` into batches of one point key, sized by the observed time per trial."""
+    i = 0
+    while i < len(pending):
+        key = pending[i][1]
+        est = per_trial.get(key)
+        size = 8 if est is None else int(min(MAX_BATCH, max(1, TARGET_BATCH_S / max(est, 1e-6))))
+        batch = []
+        while i < len(pending) and len(batch) < size and pending[i][1] == key:
+            batch.append((pending[i][0], pending[i][2]))
+            i += 1
+        yield batch
+
+
+def _run_pending(
+    pending: list[tuple[str, str, dict[str, Any]]],
+    executor: Executor,
+    store: Store,
+    study: str,
+    bar: _Progress,
+    stopper: _Stopper,
+) -> int:
+    per_trial: dict[str, float] = {}
+    key_of = {tid: key for tid, key, _ in pending}
+    batches = _batches(pending, per_trial)
+    in_flight: set[Any] = set()
+    ran = 0
+    exhausted = False
+    while True:
+        while not stopper.stop and not exhausted and len(in_flight) < executor.slots:
+            b = next(batches, None)
+            if b is None:
+                exhausted = True
+                break
+            in_flight.add(executor.submit(b))
+        if not in_flight:
+            break
+        finished, in_flight = executor.wait(in_flight)
+        for fut in finished:
+            rows = fut.result()
+            store.add(rows, study)
+            ran += len(rows)
+            bar.advance(len(rows))
+            by_key: dict[str, list[float]] = collections.defaultdict(list)
+            for r in rows:
+                by_key[key_of[r["trial_id"]]].append(r["wall_s"])
+            for k, ws in by_key.items():
+                m = sum(ws) / len(ws)
+                per_trial[k] = m if k not in per_trial else 0.5 * per_trial[k] + 0.5 * m
+    return ran
+
+
+class _Progress:
+    """A rich progress bar (trials, rate, ETA) on stderr, or nothing."""
+
+    def __init__(self, enabled: bool, console: Any) -> None:
+        self.enabled = enabled
+        self.task: Any = None
+        self.p: Any = None
+        if enabled:
+            from rich.console import Console
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TextColumn,
+                TimeElapsedColumn,
+                TimeRemainingColumn,
+            )
+
+            self.p = Progress(
+                TextColumn("[bold]{task.description}"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("{task.fields[rate]} trials/s"),
+                TimeElapsedColumn(),
+                TextColumn("ETA"),
+                TimeRemainingColumn(),
+                console=console or Console(stderr=True),
+                transient=False,
+            )
+        self.t0 = time.perf_counter()
+        self.ran = 0
+
+    def __enter__(self) -> _Progress:
+        if self.p is not None:
+            self.p.start()
+            self.task = self.p.add_task("trials", total=0, rate="-")
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.p is not None:
+            self.p.stop()
+
+    def add(self, total: int, completed: int) -> None:
+        """Add a stage of ``total`` trials of which ``completed`` were already done."""
+        if self.p is not None:
+            t = self.p.tasks[0]
+            self.p.update(self.task, total=(t.total or 0) + total, completed=t.completed + completed)
+
+    def advance(self, n: int) -> None:
+        """``n`` more trials finished."""
+        self.ran += n
+        if self.p is not None:
+            rate = self.ran / max(time.perf_counter() - self.t0, 1e-9)
+            self.p.update(self.task, advance=n, rate=f"{rate:,.0f}")
+
+    def stopping(self) -> None:
+        """Show that a stop was asked."""
+        if self.p is not None:
+            self.p.update(self.task, description="stopping after the trials in flight")
