@@ -75,6 +75,7 @@ app = typer.Typer(
     add_completion=False,
 )
 scene_app = typer.Typer(help="Make scene files and their schema.", no_args_is_help=True)
+app.add_typer(__import__("beadpath.study.cli", fromlist=["study_app"]).study_app, name="study")
 app.add_typer(scene_app, name="scene")
 
 register_commands(app)  # beadpath export, beadpath verify
