@@ -21,6 +21,7 @@ from beadpath import api
 from beadpath.errors import BeadpathError
 from beadpath.export.cli import register_commands
 from beadpath.scene import Scene
+from beadpath.study.cli import study_app
 
 __all__ = ["DEMO_CASES", "PAPER_PLANNERS", "app", "demo_scene", "main"]
 
@@ -75,7 +76,7 @@ app = typer.Typer(
     add_completion=False,
 )
 scene_app = typer.Typer(help="Make scene files and their schema.", no_args_is_help=True)
-app.add_typer(__import__("beadpath.study.cli", fromlist=["study_app"]).study_app, name="study")
+app.add_typer(study_app, name="study")
 app.add_typer(scene_app, name="scene")
 
 register_commands(app)  # beadpath export, beadpath verify
