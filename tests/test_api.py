@@ -17,6 +17,7 @@ LEG_KEYS = {
     "goal",
     "status",
     "reason",
+    "cause",
     "points",
     "elements",
     "metrics",

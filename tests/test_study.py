@@ -6,6 +6,8 @@ from __future__ import annotations
 import csv
 import math
 
+import beadpath as bp
+import numpy as np
 import pytest
 import yaml
 from beadpath.study.analysis import density_limits, derive_counts, point_stats, select_value, wilson
@@ -201,10 +203,30 @@ def test_density_limits():
 
 
 def test_classify_infeasible():
-    assert classify_infeasible(["vertex (700, 700) lies 16.9 mm from obstacle 155; clearance is 20 mm"]) == (
-        "vertex_in_clearance"
+    assert classify_infeasible(["enclosed", "vertex_in_clearance"]) == "vertex_in_clearance"
+    assert classify_infeasible(["enclosed"]) == "enclosed"
+    assert classify_infeasible(["gave_up"]) == "other"
+
+
+def test_the_core_says_why_a_leg_is_infeasible():
+    blocked = bp.Scene.from_dict(
+        {
+            "workspace": {"width": 800, "height": 800},
+            "structure": {"kind": "open", "vertices": [[100, 100], [700, 700]]},
+            "obstacles": {"circles": [[105, 100, 0]]},
+        }
     )
-    assert classify_infeasible(["no clear path: vertex (1, 2) is enclosed by obstacles 3, 4"]) == "enclosed"
+    ring = [[400 + 40 * np.cos(t), 400 + 40 * np.sin(t), 8.0] for t in np.linspace(0, 2 * np.pi, 24)[:-1]]
+    enclosed = bp.Scene.from_dict(
+        {
+            "workspace": {"width": 800, "height": 800},
+            "structure": {"kind": "open", "vertices": [[400, 400], [700, 700]]},
+            "obstacles": {"circles": ring},
+        }
+    )
+    assert [leg.cause for leg in bp.plan(blocked, "tangent").legs] == ["vertex_in_clearance"]
+    assert [leg.cause for leg in bp.plan(enclosed, "tangent").legs] == ["enclosed"]
+    assert [leg.cause for leg in bp.plan(blocked, "astar").legs] == ["vertex_in_clearance"]
 
 
 # ---------------------------------------------------------------------------- specs

@@ -99,7 +99,9 @@ class LegResult:
     """One leg of a structure plan.
 
     ``status`` is ``exact`` / ``infeasible`` / ``failed`` / ``invalid``; ``reason`` says why
-    when not exact. ``points`` is (k, 2) (arcs discretised at the resolution; empty without a
+    when not exact, and ``cause`` says it as a word: ``vertex_in_clearance`` or ``enclosed``
+    (proofs, with ``infeasible``), ``gave_up`` or ``internal_check`` (with ``failed``), ``""``
+    with a path. ``points`` is (k, 2) (arcs discretised at the resolution; empty without a
     path); ``metrics`` is ``None`` without a path.
     """
 
@@ -114,6 +116,7 @@ class LegResult:
     stats: dict[str, Any]
     runtime_s: float
     smooth_s: float = 0.0
+    cause: str = ""
 
     def to_dict(self) -> dict[str, Any]:
         """The leg as in toolpath.json (infinities as ``null``)."""
@@ -124,6 +127,7 @@ class LegResult:
                 "goal": list(self.goal),
                 "status": self.status,
                 "reason": self.reason,
+                "cause": self.cause,
                 "points": self.points.tolist(),
                 "elements": self.elements,
                 "metrics": self.metrics,
@@ -223,6 +227,7 @@ class PlanResult:
                         "index": leg.index,
                         "status": leg.status,
                         "reason": leg.reason,
+                        "cause": leg.cause,
                         "metrics": leg.metrics,
                         "runtime_s": leg.runtime_s,
                     }
@@ -278,6 +283,7 @@ class PlanResult:
                 stats=leg["stats"],
                 runtime_s=float(leg["runtime_s"]),
                 smooth_s=float(leg.get("smooth_s", 0.0)),
+                cause=str(leg.get("cause", "")),
             )
             for leg in data["legs"]
         ]
@@ -405,6 +411,7 @@ def plan(
             stats=dict(leg["stats"]),
             runtime_s=float(leg["runtime_s"]),
             smooth_s=float(leg["smooth_s"]),
+            cause=str(leg["cause"]),
         )
         for i, leg in enumerate(raw["legs"])
     ]

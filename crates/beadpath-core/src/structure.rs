@@ -5,7 +5,9 @@ use crate::error::{Error, Result};
 use crate::geometry::Point;
 use crate::metrics::{aggregate, leg_metrics, Metrics, DEFAULT_TURN_TOLERANCE_DEG};
 use crate::path::{Element, Toolpath};
-use crate::planning::{self, mix_seed, LegContext, LegPlan, Params, PlanStatus, Termination};
+use crate::planning::{
+    self, mix_seed, Cause, LegContext, LegPlan, Params, PlanStatus, Termination,
+};
 use crate::smooth::{smooth, Smoothing};
 use std::time::{Duration, Instant};
 
@@ -205,6 +207,7 @@ pub fn plan_structure(
                 reason,
                 planning::PlanStats::default(),
             )
+            .with_cause(Cause::VertexInClearance)
         } else {
             let mut termination = options.termination.clone();
             if let Some(limit) = options.leg_time_limit {
@@ -338,7 +341,8 @@ fn check_plan(env: &Environment, start: Point, goal: Point, plan: LegPlan) -> Le
             .map(|k| format!("internal check: element {k} of the path is not clear"))
     };
     match problem {
-        Some(reason) => LegPlan::without_path(PlanStatus::Failed, reason, plan.stats),
+        Some(reason) => LegPlan::without_path(PlanStatus::Failed, reason, plan.stats)
+            .with_cause(Cause::InternalCheck),
         None => plan,
     }
 }

@@ -292,6 +292,7 @@ fn plan_structure<'py>(
         l.set_item("goal", (leg.goal.x, leg.goal.y))?;
         l.set_item("status", leg.plan.status.as_str())?;
         l.set_item("reason", &leg.plan.reason)?;
+        l.set_item("cause", leg.plan.cause.as_str())?;
         let mut arr = Array2::<f64>::zeros((pts.len(), 2));
         for (i, p) in pts.iter().enumerate() {
             arr[[i, 0]] = p.x;

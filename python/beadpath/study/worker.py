@@ -52,18 +52,16 @@ def ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def classify_infeasible(reasons: list[str]) -> str:
-    """Why no clear path exists, from the oracle's leg reasons: ``vertex_in_clearance``
-    (a vertex is within an obstacle's clearance or outside the workspace), ``enclosed``
-    (the vertex's free region does not reach the next one), or ``other``."""
-    text = " ".join(reasons)
-    if "enclosed" in text or "no clear path" in text:
-        if "vertex (" in text and ("mm from obstacle" in text or "is not clear" in text):
-            return "vertex_in_clearance"
-        return "enclosed"
-    if "mm from obstacle" in text or "is not clear" in text or "outside the workspace" in text:
+def classify_infeasible(causes: list[str]) -> str:
+    """Why no clear path exists, from the oracle's leg causes (the core's ``cause`` words):
+    ``vertex_in_clearance`` (a vertex is within an obstacle's clearance or outside the
+    workspace) wins over ``enclosed`` (a vertex's free region does not reach the next);
+    ``other`` for anything else."""
+    if "vertex_in_clearance" in causes:
         return "vertex_in_clearance"
-    return "other" if text else "enclosed"
+    if "enclosed" in causes:
+        return "enclosed"
+    return "other"
 
 
 def _oracle(scene: Any, oracle: dict[str, Any], time_limit: float | None) -> dict[str, Any]:
@@ -80,8 +78,8 @@ def _oracle(scene: Any, oracle: dict[str, Any], time_limit: float | None) -> dic
             "oracle_length": float(r.metrics.get("length", math.nan)),
         }
     if r.status == "infeasible":
-        reasons = [leg.reason for leg in r.legs if leg.status == "infeasible"]
-        return {"feasible": 0, "feasible_reason": classify_infeasible(reasons), "oracle_length": None}
+        causes = [leg.cause for leg in r.legs if leg.status == "infeasible"]
+        return {"feasible": 0, "feasible_reason": classify_infeasible(causes), "oracle_length": None}
     return {"feasible": None, "feasible_reason": f"oracle {r.status}", "oracle_length": None}
 
 

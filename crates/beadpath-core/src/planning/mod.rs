@@ -58,6 +58,36 @@ pub struct PlanStats {
     pub collision_checks: u64,
 }
 
+/// Machine-readable cause of a leg without a path (the `reason` says it for people).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Cause {
+    /// The leg has a path.
+    #[default]
+    None,
+    /// A vertex lies within an obstacle's clearance or outside the workspace (proof).
+    VertexInClearance,
+    /// The free space holding one vertex does not reach the other (proof).
+    Enclosed,
+    /// The planner gave up: iterations, samples, time, or its resolution.
+    GaveUp,
+    /// The planner's path failed the structure's exact re-check (a bug).
+    InternalCheck,
+}
+
+impl Cause {
+    /// The cause word used in files and in Python (empty for [`Cause::None`]).
+    #[must_use]
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::None => "",
+            Self::VertexInClearance => "vertex_in_clearance",
+            Self::Enclosed => "enclosed",
+            Self::GaveUp => "gave_up",
+            Self::InternalCheck => "internal_check",
+        }
+    }
+}
+
 /// The result of planning one leg.
 #[derive(Clone, Debug)]
 pub struct LegPlan {
@@ -65,6 +95,8 @@ pub struct LegPlan {
     pub status: PlanStatus,
     /// Why there is no path (empty for `Exact`).
     pub reason: String,
+    /// The same, as a [`Cause`].
+    pub cause: Cause,
     /// The path, empty unless `Exact`.
     pub path: Toolpath,
     /// Work counters.
@@ -78,20 +110,36 @@ impl LegPlan {
         Self {
             status: PlanStatus::Exact,
             reason: String::new(),
+            cause: Cause::None,
             path,
             stats,
         }
     }
 
-    /// A leg without a path, with its status and reason.
+    /// A leg without a path, with its status and reason. The cause is
+    /// [`Cause::Enclosed`] for `Infeasible` and [`Cause::GaveUp`] otherwise; use
+    /// [`LegPlan::with_cause`] to say otherwise.
     #[must_use]
     pub fn without_path(status: PlanStatus, reason: impl Into<String>, stats: PlanStats) -> Self {
+        let cause = if status == PlanStatus::Infeasible {
+            Cause::Enclosed
+        } else {
+            Cause::GaveUp
+        };
         Self {
             status,
             reason: reason.into(),
+            cause,
             path: Toolpath::default(),
             stats,
         }
+    }
+
+    /// The same plan with another cause.
+    #[must_use]
+    pub fn with_cause(mut self, cause: Cause) -> Self {
+        self.cause = cause;
+        self
     }
 }
 

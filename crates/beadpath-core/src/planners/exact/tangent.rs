@@ -835,7 +835,8 @@ impl Planner for TangentPlanner {
                         fmt(v.y)
                     ),
                     stats,
-                );
+                )
+                .with_cause(crate::planning::Cause::VertexInClearance);
                 self.scene = Some(scene);
                 return plan;
             }
