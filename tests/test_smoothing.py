@@ -41,7 +41,7 @@ def test_astar_smoothed_is_clear_and_turns_less(case):
     scene = HEADLINE[case]
     raw = bp.plan(scene, "astar")
     smooth = bp.plan(scene, "astar", smooth="both")
-    assert smooth.smooth == "both" and smooth.smooth_min_radius == scene.bead_width / 2
+    assert smooth.smooth == "both" and smooth.fillet_radius == scene.bead_width / 2
     assert [leg.status for leg in smooth.legs] == [leg.status for leg in raw.legs]
     assert smooth.status == "exact", [leg.reason for leg in smooth.legs]
     _assert_clear(scene, smooth)
@@ -61,7 +61,7 @@ def test_astar_smoothed_is_clear_and_turns_less(case):
 def test_every_mode_after_other_planners_stays_clear(planner, mode):
     scene = HEADLINE["random-closed-64"]
     raw = bp.plan(scene, planner, seed=2)
-    smooth = bp.plan(scene, planner, seed=2, smooth=mode, min_radius=12.5)
+    smooth = bp.plan(scene, planner, seed=2, smooth=mode, fillet_radius=12.5)
     _assert_clear(scene, smooth)
     for leg, leg0 in zip(smooth.legs, raw.legs, strict=True):
         assert leg.status == leg0.status
@@ -76,19 +76,19 @@ def test_none_is_the_default_and_changes_nothing():
     scene = HEADLINE["periodic-open-128"]
     a = bp.plan(scene, "astar")
     b = bp.plan(scene, "astar", smooth="none")
-    assert a.smooth == b.smooth == "none" and a.smooth_min_radius is None
+    assert a.smooth == b.smooth == "none" and a.fillet_radius is None
     assert [leg.elements for leg in a.legs] == [leg.elements for leg in b.legs]
 
 
 def test_smooth_is_saved_and_read_back(tmp_path):
-    r = bp.plan(HEADLINE["periodic-closed-128"], "astar", smooth="fillet", min_radius=8)
+    r = bp.plan(HEADLINE["periodic-closed-128"], "astar", smooth="fillet", fillet_radius=8)
     r.save(tmp_path)
     data = json.loads((tmp_path / "toolpath.json").read_text())
-    assert data["smooth"] == {"mode": "fillet", "min_radius": 8.0}
+    assert data["smooth"] == {"mode": "fillet", "fillet_radius": 8.0}
     assert all("smooth_s" in leg for leg in data["legs"])
     assert any(e["type"] == "arc" for leg in data["legs"] for e in leg["elements"])
     back = bp.PlanResult.load(tmp_path / "toolpath.json")
-    assert back.smooth == "fillet" and back.smooth_min_radius == 8.0
+    assert back.smooth == "fillet" and back.fillet_radius == 8.0
 
 
 @pytest.mark.parametrize(
@@ -96,10 +96,10 @@ def test_smooth_is_saved_and_read_back(tmp_path):
     [
         ({"smooth": "spline"}, "smooth"),
         ({"smooth": 3}, "smooth"),
-        ({"smooth": "both", "min_radius": 0}, "min_radius"),
-        ({"smooth": "fillet", "min_radius": -1}, "min_radius"),
-        ({"smooth": "fillet", "min_radius": math.nan}, "min_radius"),
-        ({"smooth": "fillet", "min_radius": "big"}, "min_radius"),
+        ({"smooth": "both", "fillet_radius": 0}, "fillet_radius"),
+        ({"smooth": "fillet", "fillet_radius": -1}, "fillet_radius"),
+        ({"smooth": "fillet", "fillet_radius": math.nan}, "fillet_radius"),
+        ({"smooth": "fillet", "fillet_radius": "big"}, "fillet_radius"),
     ],
 )
 def test_bad_smoothing_is_invalid_input_naming_the_field(kwargs, field):
@@ -111,11 +111,11 @@ def test_cli_plan_smooth(tmp_path):
     out = tmp_path / "out"
     res = runner.invoke(
         app, ["plan", str(EXAMPLES / "paper-periodic-open-128.yaml"), "--planner", "astar",
-              "--smooth", "both", "--min-radius", "10", "--no-plot", "--out", str(out)],
+              "--smooth", "both", "--fillet-radius", "10", "--no-plot", "--out", str(out)],
     )  # fmt: skip
     assert res.exit_code == 0, res.output
     data = json.loads((out / "toolpath.json").read_text())
-    assert data["smooth"] == {"mode": "both", "min_radius": 10.0}
+    assert data["smooth"] == {"mode": "both", "fillet_radius": 10.0}
     arcs = [e for leg in data["legs"] for e in leg["elements"] if e["type"] == "arc"]
     assert arcs and all(e["radius"] >= 10.0 for e in arcs)
 
@@ -125,7 +125,15 @@ def test_cli_bad_smooth_exits_2_naming_the_field(tmp_path):
     res = runner.invoke(app, ["plan", scene, "--smooth", "spline", "--out", str(tmp_path)])
     assert res.exit_code == 2
     assert "smooth" in res.output and "spline" in res.output
-    res = runner.invoke(app, ["plan", scene, "--smooth", "fillet", "--min-radius", "-3", "-o", str(tmp_path)])
-    assert res.exit_code == 2 and "min_radius" in res.output
+    args = ["plan", scene, "--smooth", "fillet", "--fillet-radius", "-3", "-o", str(tmp_path)]
+    res = runner.invoke(app, args)
+    assert res.exit_code == 2 and "fillet_radius" in res.output
     res = runner.invoke(app, ["demo", "--smooth", "spline", "--no-plot", "--out", str(tmp_path)])
     assert res.exit_code == 2 and "smooth" in res.output
+
+
+def test_tangent_min_radius_is_the_planner_parameter_not_the_fillet_radius():
+    scene = HEADLINE["periodic-closed-128"]
+    r = bp.plan(scene, "tangent", smooth="both", min_radius=30)
+    assert r.params["min_radius"] == 30
+    assert r.fillet_radius == scene.bead_width / 2

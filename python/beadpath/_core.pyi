@@ -29,7 +29,7 @@ def plan_structure(
     turn_tolerance_deg: float = 1e-6,
     time_limit: float | None = None,
     smooth: str = "none",
-    min_radius: float | None = None,
+    fillet_radius: float | None = None,
 ) -> dict[str, Any]: ...
 def grid_path(
     occupancy: npt.NDArray[np.bool_],

@@ -148,7 +148,7 @@ class PlanResult:
     ``sharpest_corner``, the min of ``min_radius`` and ``min_clearance``.
     ``runtime_s`` = ``setup_s`` + the legs' times (smoothing included; each leg's
     ``smooth_s`` is its smoothing time alone). ``smooth`` is the smoothing mode run after
-    planning (``none`` / ``shortcut`` / ``fillet`` / ``both``) and ``smooth_min_radius``
+    planning (``none`` / ``shortcut`` / ``fillet`` / ``both``) and ``fillet_radius``
     its smallest fillet radius (mm; ``None`` when no fillet was asked).
     """
 
@@ -162,7 +162,7 @@ class PlanResult:
     setup_s: float
     scene: Scene
     smooth: str = "none"
-    smooth_min_radius: float | None = None
+    fillet_radius: float | None = None
     runtime_s: float = field(init=False)
 
     def __post_init__(self) -> None:
@@ -202,7 +202,7 @@ class PlanResult:
                 "params": self.params,
                 "seed": self.seed,
                 "resolution": self.resolution,
-                "smooth": {"mode": self.smooth, "min_radius": self.smooth_min_radius},
+                "smooth": {"mode": self.smooth, "fillet_radius": self.fillet_radius},
                 "scene": self.scene.to_dict(),
                 "metrics": {**self.metrics, "runtime_s": self.runtime_s},
                 "setup_s": self.setup_s,
@@ -298,7 +298,7 @@ class PlanResult:
             setup_s=float(data["setup_s"]),
             scene=Scene.from_dict(data["scene"], source=str(p)),
             smooth=str(smooth.get("mode", "none")),
-            smooth_min_radius=None if smooth.get("min_radius") is None else float(smooth["min_radius"]),
+            fillet_radius=None if smooth.get("fillet_radius") is None else float(smooth["fillet_radius"]),
         )
 
 
@@ -347,7 +347,7 @@ def plan(
     turn_tolerance: float = 1e-6,
     time_limit: float | None = None,
     smooth: str | None = None,
-    min_radius: float | None = None,
+    fillet_radius: float | None = None,
     **params: Any,
 ) -> PlanResult:
     """Plan every leg of ``scene``'s structure with a registered planner.
@@ -358,8 +358,9 @@ def plan(
     ``turn_tolerance`` (deg) is the heading change that counts as a turn; ``time_limit``
     (s) bounds each leg. ``smooth`` (``none`` / ``shortcut`` / ``fillet`` / ``both``;
     default none) smooths each exact leg after planning, re-checked exactly so it stays
-    clear: greedy shortcuts, then fillet arcs of radius >= ``min_radius`` (mm, default
-    half the bead width) where they fit. A leg without a path is a status, not an exception; bad input
+    clear: greedy shortcuts, then fillet arcs of radius >= ``fillet_radius`` (mm, default
+    half the bead width) where they fit (``min_radius`` is the ``tangent`` planner's own
+    parameter, not the fillet radius). A leg without a path is a status, not an exception; bad input
     raises :class:`beadpath.errors.InvalidInputError` (or a subclass) naming the field.
 
     >>> import beadpath as bp
@@ -375,12 +376,14 @@ def plan(
     mode = "none" if smooth is None else smooth
     if not isinstance(mode, str):
         raise InvalidInputError(f"invalid smooth = {mode!r}: must be one of none, shortcut, fillet, both")
-    if min_radius is None:
+    if fillet_radius is None:
         radius = scene.bead_width / 2
-    elif isinstance(min_radius, bool) or not isinstance(min_radius, (int, float, np.integer, np.floating)):
-        raise InvalidInputError(f"invalid min_radius = {min_radius!r}: must be a number")
+    elif isinstance(fillet_radius, bool) or not isinstance(
+        fillet_radius, (int, float, np.integer, np.floating)
+    ):
+        raise InvalidInputError(f"invalid fillet_radius = {fillet_radius!r}: must be a number")
     else:
-        radius = float(min_radius)
+        radius = float(fillet_radius)
     raw = _core.plan_structure(
         scene.workspace.width,
         scene.workspace.height,
@@ -426,7 +429,7 @@ def plan(
         setup_s=float(raw["setup_s"]),
         scene=scene,
         smooth=str(raw["smooth"]),
-        smooth_min_radius=radius if raw["smooth"] in ("fillet", "both") else None,
+        fillet_radius=radius if raw["smooth"] in ("fillet", "both") else None,
     )
 
 

@@ -55,7 +55,7 @@ def demo_scene(structure: str, arrangement: str, count: int) -> tuple[Scene, int
 
 
 _SMOOTH_HELP = "Smoothing after planning: none, shortcut, fillet or both."
-_MIN_RADIUS_HELP = "Smallest fillet radius (mm); default half the bead width."
+_FILLET_RADIUS_HELP = "Smallest fillet radius (mm); default half the bead width."
 
 #: Metric columns of the tables: (key, header, format).
 _COLUMNS: tuple[tuple[str, str, str], ...] = (
@@ -166,7 +166,7 @@ def plan(
     ] = None,
     time_limit: Annotated[float | None, typer.Option(help="Wall-time budget per leg (s).")] = None,
     smooth: Annotated[str | None, typer.Option(help=_SMOOTH_HELP)] = None,
-    min_radius: Annotated[float | None, typer.Option(help=_MIN_RADIUS_HELP)] = None,
+    fillet_radius: Annotated[float | None, typer.Option(help=_FILLET_RADIUS_HELP)] = None,
     plot: Annotated[bool, typer.Option(help="Write plot.png and plot.svg.")] = True,
 ) -> None:
     """Plan SCENE; write toolpath.json, toolpath.csv, metrics.json and plot.png/.svg to --out."""
@@ -185,7 +185,7 @@ def plan(
             resolution=resolution,
             time_limit=time_limit,
             smooth=smooth,
-            min_radius=min_radius,
+            fillet_radius=fillet_radius,
             **params,
         )
     except BeadpathError as exc:
@@ -212,7 +212,7 @@ def demo(
     smooth: Annotated[
         str | None, typer.Option(help=_SMOOTH_HELP + " Adds a smoothed row after each planner's.")
     ] = None,
-    min_radius: Annotated[float | None, typer.Option(help=_MIN_RADIUS_HELP)] = None,
+    fillet_radius: Annotated[float | None, typer.Option(help=_FILLET_RADIUS_HELP)] = None,
 ) -> None:
     """The paper's four headline cases with every registered planner; tables and plots.
 
@@ -229,7 +229,7 @@ def demo(
         for name in names:
             for mode, suffix in variants:
                 try:
-                    result = api.plan(scene, name, seed=DEMO_SEED, smooth=mode, min_radius=min_radius)
+                    result = api.plan(scene, name, seed=DEMO_SEED, smooth=mode, fillet_radius=fillet_radius)
                 except BeadpathError as exc:
                     raise BadInput(str(exc)) from None
                 target = out / case / (f"{name}-{mode}" if suffix else name)

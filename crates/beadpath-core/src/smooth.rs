@@ -126,12 +126,12 @@ impl Smoothing {
     /// Check the options.
     ///
     /// # Errors
-    /// [`Error::InvalidInput`] naming `min_radius` when the mode fillets and the radius
+    /// [`Error::InvalidInput`] naming `fillet_radius` (the user's name) when the mode fillets and the radius
     /// is not finite and `> 0`.
     pub fn validate(&self) -> Result<()> {
         if self.mode.fillets() && !(self.min_radius.is_finite() && self.min_radius > 0.0) {
             return Err(Error::invalid(
-                "min_radius",
+                "fillet_radius",
                 self.min_radius,
                 "must be finite and > 0",
             ));

@@ -220,10 +220,10 @@ fn planners(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
 
 /// Plan a structure leg by leg; see `beadpath.plan` for the friendly front.
 ///
-/// `smooth` is `none`, `shortcut`, `fillet` or `both`; `min_radius` (mm) is the
+/// `smooth` is `none`, `shortcut`, `fillet` or `both`; `fillet_radius` (mm) is the
 /// smallest fillet radius, `None` for the core's default (10 mm, half the paper's bead).
 #[pyfunction]
-#[pyo3(signature = (width, height, clearance, circles, polygons, vertices, closed, planner, params, seed=0, resolution=20.0, turn_tolerance_deg=1e-6, time_limit=None, smooth="none", min_radius=None))]
+#[pyo3(signature = (width, height, clearance, circles, polygons, vertices, closed, planner, params, seed=0, resolution=20.0, turn_tolerance_deg=1e-6, time_limit=None, smooth="none", fillet_radius=None))]
 #[allow(clippy::too_many_arguments)]
 fn plan_structure<'py>(
     py: Python<'py>,
@@ -241,11 +241,11 @@ fn plan_structure<'py>(
     turn_tolerance_deg: f64,
     time_limit: Option<f64>,
     smooth: &str,
-    min_radius: Option<f64>,
+    fillet_radius: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let smoothing = Smoothing {
         mode: SmoothMode::parse(smooth).map_err(to_py_err)?,
-        min_radius: min_radius.unwrap_or(DEFAULT_MIN_RADIUS),
+        min_radius: fillet_radius.unwrap_or(DEFAULT_MIN_RADIUS),
     };
     let obstacles = obstacles_of(&circles, &polygons)?;
     let vertices = points_of(&vertices, "structure.vertices")?;

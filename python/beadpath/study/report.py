@@ -21,7 +21,7 @@ import yaml
 from beadpath.study.analysis import PointStats, density_limits, point_stats, select_value
 from beadpath.study.config import StudyConfig, parse_config
 from beadpath.study.runner import expand_study
-from beadpath.study.spec import Point, SceneSpec, registry
+from beadpath.study.spec import Point, SceneSpec, TrialSpec, registry
 from beadpath.study.store import DB_NAME, Store
 
 __all__ = ["StudyResults", "load_results", "write_report"]
@@ -541,20 +541,15 @@ def _grid_floor(res: StudyResults) -> list[str]:
     return out
 
 
-def _examples(res: StudyResults, fig_dir: Path) -> list[Block]:
-    from beadpath.api import plan
-    from beadpath.study import figures
-
-    perf = [s for s in res.cfg.sweeps if s.kind == "performance"]
-    if not perf or not res.cfg.examples:
-        return []
-    blocks: list[Block] = [("h", 2, "Example scenes")]
-    for s in perf:
+def _example_cases(res: StudyResults) -> list[tuple[Any, str, Any, dict[str, TrialSpec]]]:
+    """Per performance sweep and case: the first scene the oracle found feasible, and the
+    trial of each planner on that scene, as ``(sweep, case, scene spec, {planner: trial})``."""
+    out = []
+    for s in [s for s in res.cfg.sweeps if s.kind == "performance"]:
         cases: dict[str, list[Point]] = defaultdict(list)
         for pt in res.points[s.name]:
             cases[pt.case].append(pt)
         for case, pts in cases.items():
-            # the first trial of the case whose scene the oracle found feasible
             trial = None
             for t in pts[0].trials:
                 r = res.rows.get(t.trial_id)
@@ -562,21 +557,92 @@ def _examples(res: StudyResults, fig_dir: Path) -> list[Block]:
                     trial = t
                     break
             trial = trial or pts[0].trials[0]
-            scene = SceneSpec.from_dict(trial.scene.to_dict()).build()
-            results = {}
-            for pt in pts:
-                t = next((u for u in pt.trials if u.scene == trial.scene), pt.trials[0])
-                results[pt.planner] = plan(scene, t.planner, seed=t.seed or 0, **dict(t.params))
-            stem = fig_dir / f"example-{s.name}-{case}"
-            figures.example_figure(scene, results, f"{case}, scene seed {trial.scene.seed}", stem)
-            blocks.append(
-                (
-                    "img",
-                    f"figures/{stem.name}.png",
-                    f"{case} (scene seed {trial.scene.seed}): each planner's path; dashed: a leg without a "
-                    "path",
-                )
+            by_planner = {
+                pt.planner: next((u for u in pt.trials if u.scene == trial.scene), pt.trials[0]) for pt in pts
+            }
+            out.append((s, case, trial.scene, by_planner))
+    return out
+
+
+def _examples(res: StudyResults, fig_dir: Path) -> list[Block]:
+    from beadpath.api import plan
+    from beadpath.study import figures
+
+    cases = _example_cases(res)
+    if not cases or not res.cfg.examples:
+        return []
+    blocks: list[Block] = [("h", 2, "Example scenes")]
+    for s, case, scene_spec, trials in cases:
+        scene = SceneSpec.from_dict(scene_spec.to_dict()).build()
+        results = {
+            name: plan(scene, t.planner, seed=t.seed or 0, **dict(t.params)) for name, t in trials.items()
+        }
+        stem = fig_dir / f"example-{s.name}-{case}"
+        figures.example_figure(scene, results, f"{case}, scene seed {scene_spec.seed}", stem)
+        blocks.append(
+            (
+                "img",
+                f"figures/{stem.name}.png",
+                f"{case} (scene seed {scene_spec.seed}): each planner's path; dashed: a leg without a path",
             )
+        )
+    return blocks
+
+
+#: Metric columns of the smoothing comparison.
+_SMOOTH_METRICS = (
+    "roughness",
+    "turns",
+    "offset",
+    "rmse",
+    "deviation",
+    "length",
+    "total_turning",
+    "sharpest_corner",
+    "min_radius",
+    "min_clearance",
+)
+
+
+def _smoothing(res: StudyResults) -> list[Block]:
+    """Each headline case's example scene planned by every planner without and with
+    smoothing (shortcuts + fillets of radius >= half the bead width), every metric."""
+    from beadpath.api import plan
+
+    cases = _example_cases(res)
+    if not cases:
+        return []
+    blocks: list[Block] = [
+        ("h", 2, "Smoothing: every planner without and with `smooth=both`"),
+        (
+            "p",
+            "The example scene of each case (the first feasible scene seed), planned again by every planner "
+            "with its trial parameters, then with shortcutting and corner fillets of radius >= half the bead "
+            "width, every element re-checked exactly (`beadpath plan --smooth both`). Structure aggregates "
+            "as in the tables above; `total_turning`, `sharpest_corner` and `min_radius` are exact (arcs "
+            "are not discretised), the paper's metrics are on points at the bead width, so smoothing can "
+            "raise the point-based roughness while it lowers the exact turning.",
+        ),
+    ]
+    head = ["case", "planner", "smooth", "legs exact", *_SMOOTH_METRICS]
+    rows = []
+    for _s, case, scene_spec, trials in cases:
+        scene = SceneSpec.from_dict(scene_spec.to_dict()).build()
+        for name, t in trials.items():
+            for mode in ("none", "both"):
+                r = plan(scene, t.planner, seed=t.seed or 0, smooth=mode, **dict(t.params))
+                exact = sum(leg.status == "exact" for leg in r.legs)
+                m = r.metrics or {}
+                rows.append(
+                    [
+                        case,
+                        name,
+                        mode,
+                        f"{exact}/{len(r.legs)}",
+                        *(_num(m.get(k)) if exact == len(r.legs) else "-" for k in _SMOOTH_METRICS),
+                    ]
+                )
+    blocks.append(("table", head, rows))
     return blocks
 
 
@@ -666,6 +732,7 @@ def write_report(directory: str | Path, figures_on: bool = True) -> dict[str, Pa
     blocks += _claims(res)
     if figures_on:
         blocks += _examples(res, fig_dir)
+    blocks += _smoothing(res)
     blocks += _notes(res)
     md = d / "report.md"
     md.write_text(_md(blocks), encoding="utf-8")
