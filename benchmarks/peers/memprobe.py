@@ -1,8 +1,11 @@
 """Peak-RSS probe: ``python -m benchmarks.peers.memprobe GROUP TASK TOOL [--smoke]``.
 
-Builds the named task, imports the tool and warms the interpreter, reads ``ru_maxrss``,
-runs the tool once and prints ``RSS_DELTA <bytes>``: the growth of the process's peak
-resident set over that run (native allocations included). Linux reports ru_maxrss in KiB.
+Builds the named task, imports the tool and warms the interpreter, reads the peak resident
+set, runs the tool once and prints ``RSS_DELTA <bytes>``: the growth of the process's peak
+resident set over that run (native allocations included). The peak is ``VmHWM`` from
+``/proc/self/status``, which starts afresh at exec; ``ru_maxrss`` is the fallback, but on
+Linux it keeps the high-water mark of the forking parent across exec, so a probe spawned by
+a large benchmark process would read 0.
 """
 
 from __future__ import annotations
@@ -12,6 +15,18 @@ import resource
 
 from .registry import all_tools
 from .tasks import all_tasks
+
+
+def peak_rss() -> int:
+    """Peak resident set of this process in bytes (VmHWM; ru_maxrss where unavailable)."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 
 
 def main() -> None:
@@ -25,10 +40,9 @@ def main() -> None:
     a = ap.parse_args()
     task = next(t for t in all_tasks(a.smoke, (a.group,)) if t.name == a.task)
     tool = next(t for t in all_tools()[0] if t.name == a.tool)
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    before = peak_rss()
     tool.run(task)
-    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    print(f"RSS_DELTA {(after - before) * 1024}")
+    print(f"RSS_DELTA {peak_rss() - before}")
 
 
 if __name__ == "__main__":
