@@ -379,7 +379,7 @@ fn larger_radius_is_used_only_when_it_fits_and_radius_never_below_the_minimum() 
 }
 
 #[test]
-fn bad_min_radius_is_invalid_input_naming_the_field() {
+fn bad_fillet_radius_is_invalid_input_naming_the_field() {
     let e = env(vec![], CLEARANCE);
     for bad in [0.0, -2.0, f64::NAN] {
         let err = plan_structure(
@@ -393,7 +393,7 @@ fn bad_min_radius_is_invalid_input_naming_the_field() {
             },
         )
         .unwrap_err();
-        assert!(err.to_string().contains("min_radius"), "{err}");
+        assert!(err.to_string().contains("fillet_radius"), "{err}");
     }
     // shortcut-only does not need a radius
     let ok = plan_structure(
