@@ -409,7 +409,7 @@ def plan(
             status=leg["status"],
             reason=leg["reason"],
             points=np.asarray(leg["points"], dtype=np.float64).reshape(-1, 2),
-            elements=_jsonable(list(leg["elements"])),
+            elements=list(leg["elements"]),  # plain lists and floats already (the binding's form)
             metrics=None if leg["metrics"] is None else dict(leg["metrics"]),
             stats=dict(leg["stats"]),
             runtime_s=float(leg["runtime_s"]),

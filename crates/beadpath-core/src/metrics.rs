@@ -138,13 +138,11 @@ pub fn leg_metrics(
         }
     }
     let min_clearance = env.map_or(f64::INFINITY, |env| {
-        path.elements
-            .iter()
-            .map(|e| match e {
-                Element::Line(s) => env.segment_distance(s.a, s.b),
-                Element::Arc(arc) => env.arc_distance(arc),
-            })
-            .fold(f64::INFINITY, f64::min)
+        // each element searches only within the least distance found so far
+        path.elements.iter().fold(f64::INFINITY, |best, e| match e {
+            Element::Line(s) => env.segment_distance_capped(s.a, s.b, best),
+            Element::Arc(arc) => env.arc_distance_capped(arc, best),
+        })
     });
     Metrics {
         roughness,

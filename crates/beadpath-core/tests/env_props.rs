@@ -63,6 +63,18 @@ proptest! {
     }
 
     #[test]
+    fn capped_distance_is_the_min_of_cap_and_distance(
+        circles in prop::collection::vec(circle(), 0..30),
+        a in pt(), b in pt(), cap in 0.0..80.0f64,
+    ) {
+        let env = Environment::new(200.0, 200.0, 1.0, circles).unwrap();
+        let full = env.segment_distance(a, b);
+        prop_assert_eq!(env.segment_distance_capped(a, b, cap), full.min(cap));
+        let arc = Arc::new(a, 5.0 + b.x / 20.0, b.y / 30.0, 1.0 - b.x / 100.0);
+        prop_assert_eq!(env.arc_distance_capped(&arc, cap), env.arc_distance(&arc).min(cap));
+    }
+
+    #[test]
     fn point_clear_matches_brute_force(circles in prop::collection::vec(circle(), 0..20), p in pt(), c in 0.0..20.0f64) {
         let env = Environment::new(200.0, 200.0, c, circles.clone()).unwrap();
         let d = circles.iter().map(|o| raw_dist(o, p)).fold(f64::INFINITY, f64::min);

@@ -168,17 +168,18 @@ fn stats_dict<'py>(py: Python<'py>, s: &PlanStats) -> PyResult<Bound<'py, PyDict
     Ok(d)
 }
 
+/// An element as plain Python values (lists, floats), exactly as toolpath.json holds it.
 fn element_dict<'py>(py: Python<'py>, e: &Element) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     match e {
         Element::Line(s) => {
             d.set_item("type", "line")?;
-            d.set_item("start", (s.a.x, s.a.y))?;
-            d.set_item("end", (s.b.x, s.b.y))?;
+            d.set_item("start", [s.a.x, s.a.y])?;
+            d.set_item("end", [s.b.x, s.b.y])?;
         }
         Element::Arc(a) => {
             d.set_item("type", "arc")?;
-            d.set_item("center", (a.center.x, a.center.y))?;
+            d.set_item("center", [a.center.x, a.center.y])?;
             d.set_item("radius", a.radius)?;
             d.set_item("start_angle", a.start_angle.to_degrees())?;
             d.set_item("end_angle", a.end_angle().to_degrees())?;

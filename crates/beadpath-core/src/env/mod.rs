@@ -284,7 +284,7 @@ impl Environment {
     /// The obstacle nearest to `p` and its distance, or `None` without obstacles.
     #[must_use]
     pub fn nearest_obstacle(&self, p: Point) -> Option<Nearest> {
-        self.nearest_by(p, p, |o| o.dist_point(p))
+        self.nearest_by(p, p, f64::INFINITY, |o| o.dist_point(p))
     }
 
     /// Distance from `p` to the nearest obstacle region (infinite without obstacles).
@@ -297,28 +297,50 @@ impl Environment {
     /// Distance from the segment to the nearest obstacle region.
     #[must_use]
     pub fn segment_distance(&self, a: Point, b: Point) -> f64 {
+        self.segment_distance_capped(a, b, f64::INFINITY)
+    }
+
+    /// `min(cap, distance from the segment to the nearest obstacle region)`: searches
+    /// only within `cap` of the segment, so a path's least clearance costs what its
+    /// neighbourhood holds (pass the least distance found so far as `cap`).
+    #[must_use]
+    pub fn segment_distance_capped(&self, a: Point, b: Point, cap: f64) -> f64 {
         let s = Segment::new(a, b);
         let lo = Point::new(a.x.min(b.x), a.y.min(b.y));
         let hi = Point::new(a.x.max(b.x), a.y.max(b.y));
-        self.nearest_by(lo, hi, |o| o.dist_segment(&s))
-            .map_or(f64::INFINITY, |n| n.distance)
+        self.nearest_by(lo, hi, cap, |o| o.dist_segment(&s))
+            .map_or(cap, |n| n.distance.min(cap))
     }
 
     /// Distance from the arc to the nearest obstacle region.
     #[must_use]
     pub fn arc_distance(&self, arc: &Arc) -> f64 {
+        self.arc_distance_capped(arc, f64::INFINITY)
+    }
+
+    /// `min(cap, distance from the arc to the nearest obstacle region)`, searching only
+    /// within `cap` (see [`Environment::segment_distance_capped`]).
+    #[must_use]
+    pub fn arc_distance_capped(&self, arc: &Arc, cap: f64) -> f64 {
         let (lo, hi) = arc_bbox(arc);
-        self.nearest_by(lo, hi, |o| o.dist_arc(arc))
-            .map_or(f64::INFINITY, |n| n.distance)
+        self.nearest_by(lo, hi, cap, |o| o.dist_arc(arc))
+            .map_or(cap, |n| n.distance.min(cap))
     }
 
     /// Nearest obstacle to a shape with bounding box `lo..hi`, searching the index in
     /// growing boxes; `dist` is the exact distance from the shape to one obstacle.
-    fn nearest_by(&self, lo: Point, hi: Point, dist: impl Fn(&Obstacle) -> f64) -> Option<Nearest> {
-        if self.obstacles.is_empty() {
+    /// `None` when there are no obstacles or none lies within `cap` (infinite: no cap).
+    fn nearest_by(
+        &self,
+        lo: Point,
+        hi: Point,
+        cap: f64,
+        dist: impl Fn(&Obstacle) -> f64,
+    ) -> Option<Nearest> {
+        if self.obstacles.is_empty() || cap.is_nan() || cap < 0.0 {
             return None;
         }
-        let mut r = self.index.cell_size();
+        let mut r = self.index.cell_size().min(cap);
         let span = self.width.max(self.height);
         loop {
             if r > 2.0 * span + (hi.x - lo.x).max(hi.y - lo.y) {
@@ -350,7 +372,10 @@ impl Environment {
                     return Some(b);
                 }
             }
-            r *= 4.0;
+            if r >= cap {
+                return None; // nothing within the cap
+            }
+            r = (r * 4.0).min(cap);
         }
         self.obstacles
             .iter()
