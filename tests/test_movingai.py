@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import beadpath as bp
@@ -84,3 +85,26 @@ def test_grid_path_blocked_and_disconnected():
 def test_no_corner_cutting():
     grid = np.array([[False, True], [True, False]])
     assert bp.grid_path(grid, (0, 0), (1, 1)).status == "infeasible"
+
+
+def test_grid_map_answers_many_queries_like_grid_path():
+    rng = np.random.default_rng(7)
+    occ = rng.random((60, 80)) < 0.25
+    free = np.argwhere(~occ)
+    m = bp.GridMap(occ)
+    assert m.shape == (60, 80)
+    for _ in range(40):
+        s, g = (tuple(int(v) for v in free[i]) for i in rng.integers(0, len(free), 2))
+        for planner in ("astar", "dijkstra"):
+            one = bp.grid_path(occ, s, g, planner)
+            many = m.path(s, g, planner)
+            assert one.status == many.status
+            assert one.cost == many.cost or (math.isinf(one.cost) and math.isinf(many.cost))
+
+
+def test_grid_map_bad_cells_name_the_field():
+    m = bp.GridMap(np.zeros((4, 4), bool))
+    with pytest.raises(bp.InvalidInputError, match="goal"):
+        m.path((0, 0), (4, 0))
+    with pytest.raises(bp.InvalidInputError, match="start"):
+        m.path((-1, 0), (1, 1))

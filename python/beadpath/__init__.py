@@ -12,6 +12,7 @@ package holds the scene model, the API, plotting and the CLI.
 
 from beadpath._core import Environment, __version__
 from beadpath.api import (
+    GridMap,
     GridPathResult,
     LegResult,
     ParamInfo,
@@ -35,6 +36,7 @@ from beadpath.scene import Obstacles, Scene, Structure, Workspace
 __all__ = [
     "BeadpathError",
     "Environment",
+    "GridMap",
     "GridPathResult",
     "InternalError",
     "InvalidInputError",

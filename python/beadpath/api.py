@@ -463,10 +463,45 @@ def grid_path(
     >>> grid_path(np.zeros((3, 3), bool), (0, 0), (2, 2)).cost
     2.8284271247461903
     """
+    raw = _core.grid_path(_occupancy(occupancy), _cell(start), _cell(goal), planner)
+    return _grid_result(raw)
+
+
+class GridMap:
+    """An occupancy grid (bool, True = blocked) kept for many queries: the grid is read
+    once, and each :meth:`path` costs what its search visits, not the grid size.
+
+    >>> import numpy as np
+    >>> m = GridMap(np.zeros((100, 100), bool))
+    >>> m.path((0, 0), (99, 99)).status, m.shape
+    ('exact', (100, 100))
+    """
+
+    def __init__(self, occupancy: np.ndarray) -> None:
+        self._map = _core.GridMap(_occupancy(occupancy))
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(rows, cols)``."""
+        return tuple(self._map.shape)
+
+    def path(self, start: tuple[int, int], goal: tuple[int, int], planner: str = "astar") -> GridPathResult:
+        """As :func:`grid_path` on this grid."""
+        return _grid_result(self._map.path(_cell(start), _cell(goal), planner))
+
+
+def _occupancy(occupancy: np.ndarray) -> np.ndarray:
     occ = np.ascontiguousarray(occupancy, dtype=np.bool_)
     if occ.ndim != 2:
         raise InvalidInputError(f"invalid occupancy = array of shape {occ.shape}: must be 2-D (rows, cols)")
-    raw = _core.grid_path(occ, (int(start[0]), int(start[1])), (int(goal[0]), int(goal[1])), planner)
+    return occ
+
+
+def _cell(c: tuple[int, int]) -> tuple[int, int]:
+    return (int(c[0]), int(c[1]))
+
+
+def _grid_result(raw: dict[str, Any]) -> GridPathResult:
     cells = raw["cells"]
     return GridPathResult(
         status=raw["status"],

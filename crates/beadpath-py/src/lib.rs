@@ -6,7 +6,7 @@ use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::geometry::{Arc, Point, Polygon};
 use beadpath_core::metrics::Metrics;
 use beadpath_core::path::Element;
-use beadpath_core::planners::grid::grid_path as core_grid_path;
+use beadpath_core::planners::grid::{GridMap, GridPathResult};
 use beadpath_core::planning::{registry, PlanStats, Termination};
 use beadpath_core::smooth::{SmoothMode, Smoothing, DEFAULT_MIN_RADIUS};
 use beadpath_core::structure::{plan_structure as core_plan_structure, PlanOptions, Structure};
@@ -20,7 +20,7 @@ use pyo3::types::{PyDict, PyList};
 use std::cell::Cell;
 use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::Once;
+use std::sync::{Mutex, Once};
 
 create_exception!(
     _core,
@@ -318,38 +318,26 @@ fn plan_structure<'py>(
     Ok(d)
 }
 
-/// Shortest 8-connected path on a boolean occupancy grid (True = blocked), MovingAI rules.
-#[pyfunction]
-#[pyo3(signature = (occupancy, start, goal, planner="astar"))]
-fn grid_path<'py>(
-    py: Python<'py>,
-    occupancy: PyReadonlyArray2<'py, bool>,
-    start: (i64, i64),
-    goal: (i64, i64),
-    planner: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    let astar = match planner {
-        "astar" => true,
-        "dijkstra" => false,
-        other => {
-            return Err(UnknownPlannerError::new_err(format!(
-                "unknown planner {other:?} for grid_path; known planners: astar, dijkstra"
-            )))
-        }
-    };
-    let a = occupancy.as_array();
-    let (rows, cols) = (a.nrows(), a.ncols());
-    for (name, (r, c)) in [("start", start), ("goal", goal)] {
-        if r < 0 || c < 0 {
-            return Err(InvalidInputError::new_err(format!(
-                "invalid {name} = ({r}, {c}): outside the {rows} x {cols} grid"
-            )));
-        }
+fn grid_planner(planner: &str) -> PyResult<bool> {
+    match planner {
+        "astar" => Ok(true),
+        "dijkstra" => Ok(false),
+        other => Err(UnknownPlannerError::new_err(format!(
+            "unknown planner {other:?} for grid_path; known planners: astar, dijkstra"
+        ))),
     }
-    let occ: Vec<bool> = a.iter().copied().collect();
-    let s = (start.0 as usize, start.1 as usize);
-    let g = (goal.0 as usize, goal.1 as usize);
-    let r = guarded(py, move || core_grid_path(&occ, rows, cols, s, g, astar))?;
+}
+
+fn cell_of(name: &str, (r, c): (i64, i64), rows: usize, cols: usize) -> PyResult<(usize, usize)> {
+    if r < 0 || c < 0 {
+        return Err(InvalidInputError::new_err(format!(
+            "invalid {name} = ({r}, {c}): outside the {rows} x {cols} grid"
+        )));
+    }
+    Ok((r as usize, c as usize))
+}
+
+fn grid_result<'py>(py: Python<'py>, r: &GridPathResult) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item(
         "status",
@@ -372,8 +360,84 @@ fn grid_path<'py>(
     }
     d.set_item("cost", r.cost)?;
     d.set_item("expansions", r.expansions)?;
-    d.set_item("reason", r.reason)?;
+    d.set_item("reason", &r.reason)?;
     Ok(d)
+}
+
+fn grid_map_of(occupancy: &PyReadonlyArray2<'_, bool>) -> Result<GridMap, Error> {
+    let a = occupancy.as_array();
+    let (rows, cols) = (a.nrows(), a.ncols());
+    match a.as_slice() {
+        Some(flat) => GridMap::new(flat.iter().copied(), rows, cols),
+        None => GridMap::new(a.iter().copied(), rows, cols),
+    }
+}
+
+/// Shortest 8-connected path on a boolean occupancy grid (True = blocked), MovingAI rules.
+#[pyfunction]
+#[pyo3(signature = (occupancy, start, goal, planner="astar"))]
+fn grid_path<'py>(
+    py: Python<'py>,
+    occupancy: PyReadonlyArray2<'py, bool>,
+    start: (i64, i64),
+    goal: (i64, i64),
+    planner: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let astar = grid_planner(planner)?;
+    let (rows, cols) = (occupancy.as_array().nrows(), occupancy.as_array().ncols());
+    let s = cell_of("start", start, rows, cols)?;
+    let g = cell_of("goal", goal, rows, cols)?;
+    let mut map = grid_map_of(&occupancy).map_err(to_py_err)?;
+    let r = guarded(py, move || map.path(s, g, astar))?;
+    grid_result(py, &r)
+}
+
+/// An occupancy grid kept for many queries (the lattice is built once; a query costs
+/// what it visits).
+#[pyclass(name = "GridMap", module = "beadpath._core")]
+struct PyGridMap {
+    map: Mutex<GridMap>,
+}
+
+#[pymethods]
+impl PyGridMap {
+    #[new]
+    fn new(occupancy: PyReadonlyArray2<'_, bool>) -> PyResult<Self> {
+        Ok(Self {
+            map: Mutex::new(grid_map_of(&occupancy).map_err(to_py_err)?),
+        })
+    }
+
+    /// `(rows, cols)` of the grid.
+    #[getter]
+    fn shape(&self) -> PyResult<(usize, usize)> {
+        let m = self
+            .map
+            .lock()
+            .map_err(|_| InternalError::new_err("grid map lock poisoned"))?;
+        Ok((m.rows(), m.cols()))
+    }
+
+    /// Shortest path between two `(row, col)` cells; as `grid_path`.
+    #[pyo3(signature = (start, goal, planner="astar"))]
+    fn path<'py>(
+        &self,
+        py: Python<'py>,
+        start: (i64, i64),
+        goal: (i64, i64),
+        planner: &str,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let astar = grid_planner(planner)?;
+        let (rows, cols) = self.shape()?;
+        let s = cell_of("start", start, rows, cols)?;
+        let g = cell_of("goal", goal, rows, cols)?;
+        let map = &self.map;
+        let r = guarded(py, move || match map.lock() {
+            Ok(mut m) => m.path(s, g, astar),
+            Err(_) => panic!("grid map lock poisoned"),
+        })?;
+        grid_result(py, &r)
+    }
 }
 
 /// An immutable environment with exact clearance queries (for tests and tools).
@@ -463,5 +527,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(grid_path, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<PyEnvironment>()?;
+    m.add_class::<PyGridMap>()?;
     Ok(())
 }
