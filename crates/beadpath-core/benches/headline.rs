@@ -110,7 +110,7 @@ fn main() {
     let reps = 51;
     let mut json = String::from("[\n");
     println!(
-        "{:<22} {:<9} {:>8} {:>12} {:>12} {:>12} {:>12}",
+        "{:<22} {:<18} {:>8} {:>12} {:>12} {:>12} {:>12}",
         "case", "planner", "exact", "env_us", "setup_us", "struct_us", "leg_us"
     );
     for (name, structure, gen) in &cases {
@@ -163,7 +163,7 @@ fn main() {
             let (t, l, su) = (median(total), median(per_leg), median(setup));
             let legs = structure.legs().len();
             println!(
-                "{name:<22} {:<9} {:>5}/{legs:<2} {env_us:>12.1} {su:>12.1} {t:>12.1} {l:>12.1}",
+                "{name:<22} {:<18} {:>5}/{legs:<2} {env_us:>12.1} {su:>12.1} {t:>12.1} {l:>12.1}",
                 spec.name, exact
             );
             let _ = writeln!(
