@@ -259,10 +259,14 @@ impl Lattice {
         };
         match heuristic {
             Heuristic::None => {
-                // Dial's buckets of width `step`, in a ring of 3 (a move adds at most
-                // sqrt 2 steps); a node's bucket is floor(cost / step).
-                let mut ring: [Vec<(u32, f64)>; 3] = [Vec::new(), Vec::new(), Vec::new()];
-                let bucket = |c: f64| (c / step).max(0.0) as u64; // truncation = floor here
+                // Dial's buckets of width `step` (a node's bucket is floor(cost / step),
+                // by a multiply), in a ring of 4: a move adds at most sqrt 2 steps, so
+                // three would do; four makes the slot a bit mask. A node whose cost
+                // rounds across a bucket edge is at worst expanded again when improved.
+                let mut ring: [Vec<(u32, f64)>; 4] =
+                    [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
+                let inv_step = 1.0 / step;
+                let bucket = |c: f64| (c * inv_step).max(0.0) as u64; // truncation = floor here
                 let mut pending = 0usize;
                 let mut k = u64::MAX;
                 for &(s, c) in sources {
@@ -280,7 +284,7 @@ impl Lattice {
                         }
                         seeds.pop();
                         if buf.cost[s as usize] == c {
-                            ring[(bucket(c) % 3) as usize].push((s, c));
+                            ring[(bucket(c) & 3) as usize].push((s, c));
                             pending += 1;
                         }
                     }
@@ -293,7 +297,7 @@ impl Lattice {
                     if (k as f64) * step >= best_total {
                         break;
                     }
-                    let slot = (k % 3) as usize;
+                    let slot = (k & 3) as usize;
                     while let Some((u, g)) = ring[slot].pop() {
                         pending -= 1;
                         let uu = u as usize;
@@ -314,7 +318,7 @@ impl Lattice {
                         self.moves(uu, step, |v, w| {
                             let ng = g + w;
                             if relax(buf, v, ng, u) {
-                                ring[(bucket(ng) % 3) as usize].push((v as u32, ng));
+                                ring[(bucket(ng) & 3) as usize].push((v as u32, ng));
                                 pending += 1;
                             }
                         });
