@@ -11,16 +11,26 @@ fn main() {
             s ^= s << 13;
             s ^= s >> 7;
             s ^= s << 17;
-            (s >> 11) % 5 == 0
+            (s >> 11).is_multiple_of(5)
         })
         .collect();
-    let free = |k: usize| (0..n * n).map(|i| (i + k) % (n * n)).find(|&i| !occ[i]).unwrap_or(0);
+    let free = |k: usize| {
+        (0..n * n)
+            .map(|i| (i + k) % (n * n))
+            .find(|&i| !occ[i])
+            .unwrap_or(0)
+    };
     let (a, b) = (free(0), free(n * n - 1));
     let mut map = GridMap::new(occ.iter().copied(), n, n).unwrap();
     for _ in 0..3 {
         let t = Instant::now();
         let r = map.path((a / n, a % n), (b / n, b % n), astar).unwrap();
         let dt = t.elapsed().as_secs_f64();
-        println!("{} expansions in {dt:.3} s: {:.2} M/s, cost {:.3}", r.expansions, r.expansions as f64 / dt / 1e6, r.cost);
+        println!(
+            "{} expansions in {dt:.3} s: {:.2} M/s, cost {:.3}",
+            r.expansions,
+            r.expansions as f64 / dt / 1e6,
+            r.cost
+        );
     }
 }
