@@ -6,6 +6,7 @@ pub mod nn;
 pub mod prm;
 pub mod prm_star;
 pub mod rng;
+mod roadmap;
 pub mod rrt;
 pub mod rrt_connect;
 pub mod rrt_star;

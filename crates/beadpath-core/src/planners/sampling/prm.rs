@@ -11,6 +11,7 @@
 //! resamples a roadmap per leg.
 
 use super::rng::Sampler;
+use super::roadmap::{query, MinEntry};
 use crate::env::Environment;
 use crate::error::Result;
 use crate::geometry::Point;
@@ -18,7 +19,6 @@ use crate::path::Toolpath;
 use crate::planning::{
     mix_seed, LegContext, LegPlan, ParamSpec, Params, PlanStats, PlanStatus, Planner, PlannerSpec,
 };
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 const PARAMS: [ParamSpec; 4] = [
@@ -87,20 +87,6 @@ struct Roadmap {
     buckets: Buckets,
     stats: PlanStats,
     failure: Option<String>,
-}
-
-#[derive(Clone, Copy, PartialEq)]
-struct QEntry(f64, u32);
-impl Eq for QEntry {}
-impl PartialOrd for QEntry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for QEntry {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
 }
 
 /// Samples bucketed in a uniform grid (CSR), for ring-by-ring neighbour search.
@@ -282,7 +268,7 @@ impl Prm {
         buckets: &Buckets,
         p: Point,
         skip: Option<usize>,
-        heap: &mut BinaryHeap<QEntry>,
+        heap: &mut BinaryHeap<MinEntry>,
         mut f: impl FnMut(u32) -> bool,
     ) {
         let max2 = self.max_edge_len * self.max_edge_len;
@@ -293,13 +279,13 @@ impl Prm {
             let any = buckets.ring(ci, cj, ring, |j| {
                 let d2 = p.dist_sq(pts[j as usize]);
                 if Some(j as usize) != skip && d2 < max2 {
-                    heap.push(QEntry(d2, j));
+                    heap.push(MinEntry(d2, j));
                 }
             });
             // every sample within ring * size of p has been collected
             let safe = ring as f64 * buckets.size;
             let done = !any || safe * safe >= max2;
-            while let Some(&QEntry(d2, j)) = heap.peek() {
+            while let Some(&MinEntry(d2, j)) = heap.peek() {
                 if !done && d2 > safe * safe {
                     break;
                 }
@@ -360,55 +346,25 @@ impl Planner for Prm {
         let m = rm.pts.len();
         // The direct edge, as PythonRobotics would have it: only when one vertex is
         // among the other's n_knn nearest clear neighbours.
-        let mut best = f64::INFINITY;
-        let mut best_last = u32::MAX;
         let direct = start.dist(goal);
         let among = |links: &[(u32, f64)]| {
             links.len() < self.n_knn || links.iter().any(|&(_, c)| c > direct)
         };
+        let mut direct_cost = f64::INFINITY;
         if direct < self.max_edge_len && (among(&from) || among(&to)) {
             stats.collision_checks += 1;
             if env.segment_clear(start, goal) {
-                best = direct;
+                direct_cost = direct;
             }
         }
-        let mut goal_cost = vec![f64::INFINITY; m];
-        for &(j, c) in &to {
-            goal_cost[j as usize] = goal_cost[j as usize].min(c);
-        }
-        let mut dist = vec![f64::INFINITY; m];
-        let mut parent = vec![u32::MAX; m];
-        let mut heap = BinaryHeap::new();
-        for &(j, c) in &from {
-            if c < dist[j as usize] {
-                dist[j as usize] = c;
-                heap.push(QEntry(c, j));
+        let pts = &rm.pts;
+        let adj = &rm.adj;
+        let neighbours = |u: usize, f: &mut dyn FnMut(u32, f64)| {
+            for &v in &adj[u] {
+                f(v, pts[u].dist(pts[v as usize]));
             }
-        }
-        while let Some(QEntry(d, u)) = heap.pop() {
-            if d >= best {
-                break;
-            }
-            let uu = u as usize;
-            if d > dist[uu] {
-                continue;
-            }
-            stats.expansions += 1;
-            if d + goal_cost[uu] < best {
-                best = d + goal_cost[uu];
-                best_last = u;
-            }
-            for &v in &rm.adj[uu] {
-                let vu = v as usize;
-                let nd = d + rm.pts[uu].dist(rm.pts[vu]);
-                if nd < dist[vu] {
-                    dist[vu] = nd;
-                    parent[vu] = u;
-                    heap.push(QEntry(nd, v));
-                }
-            }
-        }
-        if best.is_infinite() {
+        };
+        let Some(route) = query(m, &from, &to, direct_cost, neighbours, &mut stats) else {
             return LegPlan::without_path(
                 PlanStatus::Failed,
                 format!(
@@ -420,15 +376,10 @@ impl Planner for Prm {
                 ),
                 stats,
             );
-        }
-        let mut path = vec![goal];
-        let mut cur = best_last;
-        while cur != u32::MAX {
-            path.push(rm.pts[cur as usize]);
-            cur = parent[cur as usize];
-        }
-        path.push(start);
-        path.reverse();
+        };
+        let mut path = vec![start];
+        path.extend(route.iter().map(|&j| pts[j as usize]));
+        path.push(goal);
         LegPlan::exact(Toolpath::polyline(&path), stats)
     }
 }

@@ -10,6 +10,7 @@
 
 use super::nn::NnGrid;
 use super::rng::Sampler;
+use super::roadmap::query;
 use super::rrt_connect::TIGHTEN_ROUNDS;
 use super::shortcut::tighten;
 use crate::env::Environment;
@@ -19,8 +20,6 @@ use crate::path::Toolpath;
 use crate::planning::{
     mix_seed, LegContext, LegPlan, ParamSpec, Params, PlanStats, PlanStatus, Planner, PlannerSpec,
 };
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::f64::consts::PI;
 
 const PARAMS: [ParamSpec; 4] = [
@@ -91,20 +90,6 @@ struct Roadmap {
     radius: f64,
     stats: PlanStats,
     failure: Option<String>,
-}
-
-#[derive(Clone, Copy, PartialEq)]
-struct QEntry(f64, u32);
-impl Eq for QEntry {}
-impl PartialOrd for QEntry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for QEntry {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
-    }
 }
 
 impl PrmStar {
@@ -223,51 +208,21 @@ impl Planner for PrmStar {
         let from = links(env, rm, start, &mut stats);
         let to = links(env, rm, goal, &mut stats);
         let m = rm.nn.len();
-        let mut best = f64::INFINITY;
-        let mut best_last = u32::MAX;
         let direct = start.dist(goal);
+        let mut direct_cost = f64::INFINITY;
         if direct <= rm.radius {
             stats.collision_checks += 1;
             if env.segment_clear(start, goal) {
-                best = direct;
+                direct_cost = direct;
             }
         }
-        let mut goal_cost = vec![f64::INFINITY; m];
-        for &(j, c) in &to {
-            goal_cost[j as usize] = c;
-        }
-        let mut dist = vec![f64::INFINITY; m];
-        let mut parent = vec![u32::MAX; m];
-        let mut heap = BinaryHeap::new();
-        for &(j, c) in &from {
-            if c < dist[j as usize] {
-                dist[j as usize] = c;
-                heap.push(QEntry(c, j));
+        let adj = &rm.adj;
+        let neighbours = |u: usize, f: &mut dyn FnMut(u32, f64)| {
+            for &(v, len) in &adj[u] {
+                f(v, len);
             }
-        }
-        while let Some(QEntry(d, u)) = heap.pop() {
-            if d >= best {
-                break;
-            }
-            let uu = u as usize;
-            if d > dist[uu] {
-                continue;
-            }
-            stats.expansions += 1;
-            if d + goal_cost[uu] < best {
-                best = d + goal_cost[uu];
-                best_last = u;
-            }
-            for &(v, len) in &rm.adj[uu] {
-                let nd = d + len;
-                if nd < dist[v as usize] {
-                    dist[v as usize] = nd;
-                    parent[v as usize] = u;
-                    heap.push(QEntry(nd, v));
-                }
-            }
-        }
-        if best.is_infinite() {
+        };
+        let Some(route) = query(m, &from, &to, direct_cost, neighbours, &mut stats) else {
             return LegPlan::without_path(
                 PlanStatus::Failed,
                 format!(
@@ -282,15 +237,10 @@ impl Planner for PrmStar {
                 ),
                 stats,
             );
-        }
-        let mut pts = vec![goal];
-        let mut cur = best_last;
-        while cur != u32::MAX {
-            pts.push(rm.nn.point(cur));
-            cur = parent[cur as usize];
-        }
-        pts.push(start);
-        pts.reverse();
+        };
+        let mut pts = vec![start];
+        pts.extend(route.iter().map(|&j| rm.nn.point(j)));
+        pts.push(goal);
         if self.shortcut {
             pts = tighten(env, &pts, TIGHTEN_ROUNDS, &mut stats, &ctx.termination);
         }

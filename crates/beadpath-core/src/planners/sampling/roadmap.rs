@@ -1,0 +1,88 @@
+//! What the roadmap planners (`prm`, `prm_star`) share: the min-heap entry and the
+//! query — Dijkstra from a virtual start, linked to some roadmap nodes, to a virtual
+//! goal, linked to others, optionally joined by a direct edge.
+
+use crate::planning::PlanStats;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// A min-heap entry `(key, node)`: smaller key first, ties to the smaller node.
+#[derive(Clone, Copy, PartialEq)]
+pub(crate) struct MinEntry(pub f64, pub u32);
+
+impl Eq for MinEntry {}
+
+impl PartialOrd for MinEntry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+impl Ord for MinEntry {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.0.total_cmp(&self.0).then(o.1.cmp(&self.1))
+    }
+}
+
+/// Shortest route start -> goal over a roadmap of `n` nodes. `from` / `to` are the
+/// start's and goal's links `(node, length)`; `direct` the length of a clear direct
+/// edge (infinite without one); `neighbours(u, f)` calls `f(v, length)` per edge of
+/// `u`. Returns the roadmap nodes of the route in order (empty when the direct edge
+/// wins), or `None` without a route; counts expansions in `stats`.
+pub(crate) fn query(
+    n: usize,
+    from: &[(u32, f64)],
+    to: &[(u32, f64)],
+    direct: f64,
+    neighbours: impl Fn(usize, &mut dyn FnMut(u32, f64)),
+    stats: &mut PlanStats,
+) -> Option<Vec<u32>> {
+    let mut best = direct;
+    let mut best_last = u32::MAX;
+    let mut goal_cost = vec![f64::INFINITY; n];
+    for &(j, c) in to {
+        goal_cost[j as usize] = goal_cost[j as usize].min(c);
+    }
+    let mut dist = vec![f64::INFINITY; n];
+    let mut parent = vec![u32::MAX; n];
+    let mut heap = BinaryHeap::new();
+    for &(j, c) in from {
+        if c < dist[j as usize] {
+            dist[j as usize] = c;
+            heap.push(MinEntry(c, j));
+        }
+    }
+    while let Some(MinEntry(d, u)) = heap.pop() {
+        if d >= best {
+            break;
+        }
+        let uu = u as usize;
+        if d > dist[uu] {
+            continue;
+        }
+        stats.expansions += 1;
+        if d + goal_cost[uu] < best {
+            best = d + goal_cost[uu];
+            best_last = u;
+        }
+        neighbours(uu, &mut |v, len| {
+            let nd = d + len;
+            if nd < dist[v as usize] {
+                dist[v as usize] = nd;
+                parent[v as usize] = u;
+                heap.push(MinEntry(nd, v));
+            }
+        });
+    }
+    if best.is_infinite() {
+        return None;
+    }
+    let mut route = Vec::new();
+    let mut cur = best_last;
+    while cur != u32::MAX {
+        route.push(cur);
+        cur = parent[cur as usize];
+    }
+    route.reverse();
+    Some(route)
+}
