@@ -70,6 +70,45 @@ struct SearchBuffers {
     cost: Vec<f64>,
     parent: Vec<u32>,
     generation: u32,
+    /// The backward search's memory (bidirectional Dijkstra).
+    back: Option<Box<SearchBuffers>>,
+}
+
+impl SearchBuffers {
+    /// Size the arrays for `n` nodes and start a new generation; returns its stamp.
+    fn begin(&mut self, n: usize) -> u32 {
+        if self.stamp.len() != n {
+            self.stamp = vec![0; n];
+            self.cost = vec![0.0; n];
+            self.parent = vec![0; n];
+            self.generation = 0;
+        }
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.stamp.iter_mut().for_each(|s| *s = 0);
+            self.generation = 1;
+        }
+        self.generation
+    }
+
+    /// Lower the cost of `v` to `c` (parent `p`) if that improves it; true when it did.
+    #[inline]
+    fn relax(&mut self, gen: u32, v: usize, c: f64, p: u32) -> bool {
+        if self.stamp[v] != gen || c < self.cost[v] {
+            self.stamp[v] = gen;
+            self.cost[v] = c;
+            self.parent[v] = p;
+            true
+        } else {
+            false
+        }
+    }
+
+    /// The cost of `v` in this generation, if it has one.
+    #[inline]
+    fn get(&self, gen: u32, v: usize) -> Option<f64> {
+        (self.stamp[v] == gen).then(|| self.cost[v])
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -187,6 +226,128 @@ impl Lattice {
         }
     }
 
+    /// Dijkstra from both ends: a forward search from the sources (start costs) and a
+    /// backward one from the goals (end costs), each on Dial's buckets of width `step`
+    /// (exact, since no move is shorter than `step`; a node whose cost rounds across a
+    /// bucket edge is at worst expanded again). The side with the lower bucket floor
+    /// expands a bucket; `mu`, the best start-to-goal cost through a node both sides
+    /// have reached, is final once the two floors add up to it. The moves are symmetric
+    /// (an edge is blocked from both ends, and a diagonal needs the same two orthogonal
+    /// nodes both ways), so the backward search runs on the same lattice. About half the
+    /// nodes of a one-sided search, and the same cost.
+    fn dijkstra_bidirectional(
+        &self,
+        fwd: &mut SearchBuffers,
+        sources: &[(u32, f64)],
+        goals: &[(u32, f64)],
+        step: f64,
+        term: &Termination,
+    ) -> SearchOutcome {
+        const RING: usize = 8; // a move adds at most sqrt 2 steps; end costs span < 4
+        let n = self.nx * self.ny;
+        let mut bwd = fwd.back.take().unwrap_or_default();
+        let (gf, gb) = (fwd.begin(n), bwd.begin(n));
+        let inv_step = 1.0 / step;
+        let bucket = |c: f64| (c * inv_step).max(0.0) as u64; // truncation = floor here
+        let mut rings: [Vec<Vec<(u32, f64)>>; 2] = [vec![Vec::new(); RING], vec![Vec::new(); RING]];
+        let mut pending = [0usize; 2];
+        let mut k = [u64::MAX; 2];
+        let mut mu = f64::INFINITY;
+        let mut meet = NONE;
+        for (side, ends) in [(0usize, sources), (1usize, goals)] {
+            let buf: &mut SearchBuffers = if side == 0 { &mut *fwd } else { &mut bwd };
+            let gen = if side == 0 { gf } else { gb };
+            for &(v, c) in ends {
+                if buf.relax(gen, v as usize, c, NONE) {
+                    rings[side][(bucket(c) as usize) % RING].push((v, c));
+                    pending[side] += 1;
+                    k[side] = k[side].min(bucket(c));
+                }
+            }
+        }
+        // a node that is both a source and a goal
+        for &(v, _) in goals {
+            if let (Some(a), Some(b)) = (fwd.get(gf, v as usize), bwd.get(gb, v as usize)) {
+                if a + b < mu {
+                    mu = a + b;
+                    meet = v;
+                }
+            }
+        }
+        let mut expansions = 0u64;
+        let mut stopped = false;
+        while pending[0] > 0 && pending[1] > 0 {
+            for side in 0..2 {
+                while pending[side] > 0 && rings[side][(k[side] as usize) % RING].is_empty() {
+                    k[side] += 1;
+                }
+            }
+            if (k[0] + k[1]) as f64 * step >= mu {
+                break;
+            }
+            let side = usize::from(k[1] < k[0]);
+            let (me, other, gme, gother) = if side == 0 {
+                (&mut *fwd, &*bwd, gf, gb)
+            } else {
+                (&mut *bwd, &*fwd, gb, gf)
+            };
+            let slot = (k[side] as usize) % RING;
+            while let Some((u, g)) = rings[side][slot].pop() {
+                pending[side] -= 1;
+                let uu = u as usize;
+                if g > me.cost[uu] {
+                    continue;
+                }
+                expansions += 1;
+                if expansions.is_multiple_of(4096) && term.should_stop() {
+                    stopped = true;
+                    break;
+                }
+                let ring = &mut rings[side];
+                let pend = &mut pending[side];
+                self.moves(uu, step, |v, w| {
+                    let ng = g + w;
+                    if me.relax(gme, v, ng, u) {
+                        ring[(bucket(ng) as usize) % RING].push((v as u32, ng));
+                        *pend += 1;
+                        if let Some(c) = other.get(gother, v) {
+                            if ng + c < mu {
+                                mu = ng + c;
+                                meet = v as u32;
+                            }
+                        }
+                    }
+                });
+            }
+            if stopped {
+                break;
+            }
+            k[side] += 1;
+        }
+        let nodes = (meet != NONE && !stopped).then(|| {
+            let mut path = vec![meet];
+            let mut cur = meet;
+            while fwd.parent[cur as usize] != NONE {
+                cur = fwd.parent[cur as usize];
+                path.push(cur);
+            }
+            path.reverse();
+            let mut cur = meet;
+            while bwd.parent[cur as usize] != NONE {
+                cur = bwd.parent[cur as usize];
+                path.push(cur);
+            }
+            path
+        });
+        fwd.back = Some(bwd);
+        SearchOutcome {
+            cost: if nodes.is_some() { mu } else { f64::INFINITY },
+            nodes,
+            expansions,
+            stopped,
+        }
+    }
+
     /// Shortest path from several sources (node, start cost) to several goals (node,
     /// end cost). `step` is the length of an orthogonal move. Dijkstra runs on a
     /// bucket queue of width `step` (exact, since no move is shorter than `step`); A*
@@ -200,19 +361,11 @@ impl Lattice {
         step: f64,
         term: &Termination,
     ) -> SearchOutcome {
+        if heuristic == Heuristic::None {
+            return self.dijkstra_bidirectional(buf, sources, goals, step, term);
+        }
         let n = self.nx * self.ny;
-        if buf.stamp.len() != n {
-            buf.stamp = vec![0; n];
-            buf.cost = vec![0.0; n];
-            buf.parent = vec![0; n];
-            buf.generation = 0;
-        }
-        buf.generation = buf.generation.wrapping_add(1);
-        if buf.generation == 0 {
-            buf.stamp.iter_mut().for_each(|s| *s = 0);
-            buf.generation = 1;
-        }
-        let gen = buf.generation;
+        let gen = buf.begin(n);
         let nx = self.nx;
         let goal_xy: Vec<(i64, i64, f64)> = goals
             .iter()
