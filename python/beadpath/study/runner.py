@@ -19,7 +19,7 @@ from typing import Any
 from beadpath.study.analysis import derive_counts
 from beadpath.study.config import DerivedCount, StudyConfig, resolve_planners
 from beadpath.study.executors import Executor, SerialExecutor
-from beadpath.study.spec import Point, expand_sweep, registry
+from beadpath.study.spec import Point, TrialSpec, expand_sweep, registry
 from beadpath.study.store import Store
 
 __all__ = ["TARGET_BATCH_S", "RunSummary", "expand_study", "run_study"]
@@ -148,16 +148,17 @@ def run_study(
                 if any(isinstance(cfg.sweeps[i].counts, DerivedCount) for i in stage):
                     rows_by_id = {r["trial_id"]: r for r in store.rows()}
                 pts = expand_study(cfg, rows_by_id)
-                todo: dict[str, tuple[str, dict[str, Any]]] = {}
+                todo: dict[str, tuple[str, TrialSpec]] = {}
                 for i in stage:
                     for pt in pts[cfg.sweeps[i].name]:
                         key = f"{pt.planner}|{sorted(pt.params.items())}|{pt.count}"
                         for t in pt.trials:
                             tid = t.trial_id
                             if tid not in todo:
-                                todo[tid] = (key, t.to_dict())
+                                todo[tid] = (key, t)
                 stage_total = len(todo)
-                pending = [(tid, key, spec) for tid, (key, spec) in todo.items() if tid not in done]
+                # only the trials still to run need their spec as a plain dict
+                pending = [(tid, key, t.to_dict()) for tid, (key, t) in todo.items() if tid not in done]
                 seen |= set(todo)
                 if max_trials is not None:
                     pending = pending[: max(0, max_trials - summary.ran)]
@@ -168,7 +169,11 @@ def run_study(
                 if stopper.stop or (max_trials is not None and summary.ran >= max_trials):
                     summary.interrupted = stopper.stop
                     break
-        summary.points = expand_study(cfg, {r["trial_id"]: r for r in store.rows()})
+        # rows are needed only by derived sweeps; reuse the ones read when nothing ran since
+        derived = any(isinstance(s.counts, DerivedCount) for s in cfg.sweeps)
+        if derived and (summary.ran > 0 or not rows_by_id):
+            rows_by_id = {r["trial_id"]: r for r in store.rows()}
+        summary.points = expand_study(cfg, rows_by_id)
         every = {t for pts in summary.points.values() for p in pts for t in p.trial_ids}
         summary.total = len(every | seen)
         summary.skipped = len((every | seen) & done_before)

@@ -16,6 +16,7 @@ import hashlib
 import itertools
 import json
 from dataclasses import dataclass, field
+from functools import cache
 from typing import Any
 
 from beadpath.study.config import DerivedCount, StudyConfig, Sweep, resolve_planners
@@ -149,8 +150,14 @@ class TrialSpec:
 
     @property
     def trial_id(self) -> str:
-        """Stable id: hash of :meth:`to_dict`."""
-        return spec_hash(self.to_dict())
+        """Stable id: hash of :meth:`to_dict` (computed once per distinct spec)."""
+        return _trial_id(self)
+
+
+@cache
+def _trial_id(spec: TrialSpec) -> str:
+    # A study expands its specs more than once (derived sweeps); equal specs share an id.
+    return spec_hash(spec.to_dict())
 
 
 @dataclass
