@@ -688,6 +688,28 @@ impl EnvGrid {
         })
     }
 
+    /// The grid in `slot`, built there first when the planner was not prepared; a
+    /// build error becomes an `Invalid` leg.
+    pub(crate) fn ensure<'a>(
+        slot: &'a mut Option<EnvGrid>,
+        env: &Environment,
+        size: f64,
+    ) -> std::result::Result<&'a EnvGrid, LegPlan> {
+        if slot.is_none() {
+            let built = Self::build(env, size).map_err(|e| {
+                LegPlan::without_path(PlanStatus::Invalid, e.to_string(), PlanStats::default())
+            })?;
+            *slot = Some(built);
+        }
+        slot.as_ref().ok_or_else(|| {
+            LegPlan::without_path(
+                PlanStatus::Invalid,
+                "grid not prepared",
+                PlanStats::default(),
+            )
+        })
+    }
+
     /// The lattice.
     #[must_use]
     pub fn lattice(&self) -> &Lattice {
@@ -760,16 +782,10 @@ impl Planner for GridPlanner {
     }
 
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
-        if self.grid.is_none() {
-            if let Err(e) = self.prepare(env, ctx) {
-                return LegPlan::without_path(
-                    PlanStatus::Invalid,
-                    e.to_string(),
-                    PlanStats::default(),
-                );
-            }
-        }
-        let grid = self.grid.as_ref().expect("grid prepared above");
+        let grid = match EnvGrid::ensure(&mut self.grid, env, self.size) {
+            Ok(g) => g,
+            Err(leg) => return leg,
+        };
         let mut stats = PlanStats {
             nodes: (grid.lattice.nx * grid.lattice.ny) as u64,
             ..PlanStats::default()

@@ -274,21 +274,9 @@ impl Planner for AnyAnglePlanner {
     }
 
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
-        if self.grid.is_none() {
-            if let Err(e) = self.prepare(env, ctx) {
-                return LegPlan::without_path(
-                    PlanStatus::Invalid,
-                    e.to_string(),
-                    PlanStats::default(),
-                );
-            }
-        }
-        let Some(grid) = self.grid.as_ref() else {
-            return LegPlan::without_path(
-                PlanStatus::Invalid,
-                "grid not prepared",
-                PlanStats::default(),
-            );
+        let grid = match EnvGrid::ensure(&mut self.grid, env, self.size) {
+            Ok(g) => g,
+            Err(leg) => return leg,
         };
         let n = grid.lattice.nx * grid.lattice.ny;
         let mut stats = PlanStats {

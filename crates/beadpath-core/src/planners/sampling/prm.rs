@@ -11,7 +11,7 @@
 //! resamples a roadmap per leg.
 
 use super::rng::Sampler;
-use super::roadmap::{query, MinEntry};
+use super::roadmap::{query, sample_free, MinEntry};
 use crate::env::Environment;
 use crate::error::Result;
 use crate::geometry::Point;
@@ -196,24 +196,16 @@ impl Prm {
             stats,
             failure: Some(why),
         };
-        while pts.len() < self.n_sample {
-            if stats.samples >= self.max_draws {
-                let why = format!(
-                    "sampling budget exhausted: {} of n_sample {} free samples after {} draws",
-                    pts.len(),
-                    self.n_sample,
-                    stats.samples
-                );
-                return fail(pts, stats, why);
-            }
-            if (stats.samples + 1).is_multiple_of(4096) && ctx.termination.should_stop() {
-                return fail(pts, stats, "stopped by the time limit or cancel".into());
-            }
-            stats.samples += 1;
-            let p = rng.point(env.width(), env.height());
-            if env.point_clear(p) {
-                pts.push(p);
-            }
+        if let Err(why) = sample_free(
+            env,
+            &mut rng,
+            self.n_sample,
+            self.max_draws,
+            &mut stats,
+            &ctx.termination,
+            |p| pts.push(p),
+        ) {
+            return fail(pts, stats, why);
         }
         let n = pts.len();
         let buckets = Buckets::new(&pts, env.width(), env.height(), self.n_knn);

@@ -10,7 +10,7 @@
 
 use super::nn::NnGrid;
 use super::rng::Sampler;
-use super::roadmap::query;
+use super::roadmap::{query, sample_free};
 use super::rrt_connect::TIGHTEN_ROUNDS;
 use super::shortcut::tighten;
 use crate::env::Environment;
@@ -118,25 +118,18 @@ impl PrmStar {
             stats,
             failure: Some(why),
         };
-        while nn.len() < self.n_sample {
-            if stats.samples >= self.max_draws {
-                let why = format!(
-                    "sampling budget exhausted: {} of n_sample {} free samples after {} draws; \
-                     free space is nearly empty (raise max_sample_factor)",
-                    nn.len(),
-                    self.n_sample,
-                    stats.samples
-                );
-                return fail(nn, stats, why);
-            }
-            if (stats.samples + 1).is_multiple_of(4096) && ctx.termination.should_stop() {
-                return fail(nn, stats, "stopped by the time limit or cancel".into());
-            }
-            stats.samples += 1;
-            let p = rng.point(w, h);
-            if env.point_clear(p) {
+        if let Err(why) = sample_free(
+            env,
+            &mut rng,
+            self.n_sample,
+            self.max_draws,
+            &mut stats,
+            &ctx.termination,
+            |p| {
                 nn.insert(p);
-            }
+            },
+        ) {
+            return fail(nn, stats, why);
         }
         let n = nn.len();
         let nf = n.max(2) as f64;

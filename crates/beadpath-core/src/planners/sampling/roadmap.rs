@@ -2,7 +2,10 @@
 //! query — Dijkstra from a virtual start, linked to some roadmap nodes, to a virtual
 //! goal, linked to others, optionally joined by a direct edge.
 
-use crate::planning::PlanStats;
+use super::rng::Sampler;
+use crate::env::Environment;
+use crate::geometry::Point;
+use crate::planning::{PlanStats, Termination};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -85,4 +88,39 @@ pub(crate) fn query(
     }
     route.reverse();
     Some(route)
+}
+
+/// Draw uniform samples until `want` of them are clear, handing each clear one to
+/// `keep`; `Err` with the reason when `max_draws` draws did not find enough (free space
+/// nearly empty) or the termination condition fired. Draws are counted in
+/// `stats.samples`.
+pub(crate) fn sample_free(
+    env: &Environment,
+    rng: &mut Sampler,
+    want: usize,
+    max_draws: u64,
+    stats: &mut PlanStats,
+    term: &Termination,
+    mut keep: impl FnMut(Point),
+) -> Result<(), String> {
+    let mut kept = 0usize;
+    while kept < want {
+        if stats.samples >= max_draws {
+            return Err(format!(
+                "sampling budget exhausted: {kept} of n_sample {want} free samples after {} draws; \
+                 free space is nearly empty (raise max_sample_factor)",
+                stats.samples
+            ));
+        }
+        if (stats.samples + 1).is_multiple_of(4096) && term.should_stop() {
+            return Err("stopped by the time limit or cancel".into());
+        }
+        stats.samples += 1;
+        let p = rng.point(env.width(), env.height());
+        if env.point_clear(p) {
+            keep(p);
+            kept += 1;
+        }
+    }
+    Ok(())
 }
