@@ -37,8 +37,9 @@ const DIRS: [(i64, i64); 8] = [
     (0, -1),
     (1, -1),
 ];
-/// Bytes of memory a lattice node costs (mask, cost, parent, stamp).
-const BYTES_PER_NODE: f64 = 18.0;
+/// Bytes of memory a lattice node may cost at most (mask, both search sides' cost
+/// keys and lists of reached nodes).
+const BYTES_PER_NODE: f64 = 26.0;
 /// The most memory a lattice may take.
 const MAX_GRID_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
 const NONE: u32 = u32::MAX;
@@ -54,60 +55,78 @@ pub const GRID_PARAMS: [ParamSpec; 1] = [ParamSpec {
 }];
 
 /// An 8-connected lattice with per-node blocked bits and per-direction blocked edges.
+///
+/// Once built (`finish`), bit `d` of a node's mask says whether the move in direction
+/// `d` is unusable for any reason (edge not clear, neighbour blocked, corner cut, off the
+/// grid), so a search reads one word per node it expands.
 #[derive(Clone, Debug, Default)]
 pub struct Lattice {
     nx: usize,
     ny: usize,
     mask: Vec<u16>,
+    /// Index offset of a move in each direction.
+    off: [isize; 8],
 }
 
-/// Reusable search memory; stamps make a new search O(visited), not O(grid).
+/// Reusable search memory. A node's cost is kept as a key, `!cost.to_bits()`, so that
+/// the zeroed memory a new array gets from the OS means "not reached" (key 0 ranks
+/// below every cost: costs are non-negative, where the bits of an `f64` order like the
+/// value). Each search lists the nodes it reached and the next one resets only those, so
+/// a query costs what it visits, never the grid size.
 #[derive(Clone, Debug, Default)]
 struct SearchBuffers {
-    // Separate arrays allocate zeroed (lazily by the OS), so a first search touches
-    // only the pages it visits; one record per node measured no faster.
-    stamp: Vec<u32>,
-    cost: Vec<f64>,
-    parent: Vec<u32>,
-    generation: u32,
+    key: Vec<u64>,
+    touched: Vec<u32>,
     /// The backward search's memory (bidirectional Dijkstra).
     back: Option<Box<SearchBuffers>>,
 }
 
+/// The key of a cost (larger key = smaller cost).
+#[inline]
+fn key_of(c: f64) -> u64 {
+    !c.to_bits()
+}
+
 impl SearchBuffers {
-    /// Size the arrays for `n` nodes and start a new generation; returns its stamp.
-    fn begin(&mut self, n: usize) -> u32 {
-        if self.stamp.len() != n {
-            self.stamp = vec![0; n];
-            self.cost = vec![0.0; n];
-            self.parent = vec![0; n];
-            self.generation = 0;
+    /// Size the arrays for `n` nodes and forget the previous search.
+    fn begin(&mut self, n: usize) {
+        if self.key.len() == n {
+            for &v in &self.touched {
+                self.key[v as usize] = 0;
+            }
+        } else {
+            self.key = vec![0; n];
         }
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
-            self.stamp.iter_mut().for_each(|s| *s = 0);
-            self.generation = 1;
-        }
-        self.generation
+        self.touched.clear();
     }
 
-    /// Lower the cost of `v` to `c` (parent `p`) if that improves it; true when it did.
+    /// Lower the cost of `v` to `c` if that improves it; true when it did.
     #[inline]
-    fn relax(&mut self, gen: u32, v: usize, c: f64, p: u32) -> bool {
-        if self.stamp[v] != gen || c < self.cost[v] {
-            self.stamp[v] = gen;
-            self.cost[v] = c;
-            self.parent[v] = p;
+    fn relax(&mut self, v: usize, c: f64) -> bool {
+        let k = key_of(c);
+        let old = self.key[v];
+        if k > old {
+            if old == 0 {
+                self.touched.push(v as u32);
+            }
+            self.key[v] = k;
             true
         } else {
             false
         }
     }
 
-    /// The cost of `v` in this generation, if it has one.
+    /// True when `c` is worse than the best cost known for `v` (a stale queue entry).
     #[inline]
-    fn get(&self, gen: u32, v: usize) -> Option<f64> {
-        (self.stamp[v] == gen).then(|| self.cost[v])
+    fn stale(&self, v: usize, c: f64) -> bool {
+        key_of(c) < self.key[v]
+    }
+
+    /// The cost of `v` in this search, if it has one.
+    #[inline]
+    fn get(&self, v: usize) -> Option<f64> {
+        let k = self.key[v];
+        (k != 0).then(|| f64::from_bits(!k))
     }
 }
 
@@ -181,27 +200,48 @@ impl Lattice {
     /// is clear, diagonal moves only when both orthogonal neighbours are free.
     #[inline]
     fn moves(&self, u: usize, step: f64, mut f: impl FnMut(usize, f64)) {
-        // The border is sealed (moves off the grid are blocked in the mask), so the
-        // neighbours are plain index offsets.
-        let nx = self.nx as isize;
-        let m = self.mask[u];
-        let u = u as isize;
+        // `finish` folded every reason a move is unusable into the low mask bits.
+        let mut free = !self.mask[u] & 0xFF;
+        let diag = step * SQRT_2;
+        while free != 0 {
+            let d = free.trailing_zeros() as usize;
+            free &= free - 1;
+            let v = (u as isize + self.off[d]) as usize;
+            f(v, if d % 2 == 1 { diag } else { step });
+        }
+    }
+
+    /// Fold into each node's mask every reason a move is unusable: a move off the grid,
+    /// onto a blocked node, or diagonally past a blocked orthogonal neighbour (no corner
+    /// cutting); a blocked node gets no moves. Called once, after all stamping; the work
+    /// is the border plus the blocked nodes' neighbourhoods.
+    fn finish(&mut self) {
+        let (nx, ny) = (self.nx, self.ny);
         for (d, &(dx, dy)) in DIRS.iter().enumerate() {
-            if m & (1 << d) != 0 {
-                continue;
+            self.off[d] = dy as isize * nx as isize + dx as isize;
+        }
+        self.seal_border();
+        for j in 0..ny {
+            for i in 0..nx {
+                let u = j * nx + i;
+                if self.mask[u] & NODE_BLOCKED == 0 {
+                    continue;
+                }
+                self.mask[u] |= 0xFF;
+                for (d, &(dx, dy)) in DIRS.iter().enumerate() {
+                    let (wi, wj) = (i as i64 + dx, j as i64 + dy);
+                    if wi < 0 || wj < 0 || wi >= nx as i64 || wj >= ny as i64 {
+                        continue;
+                    }
+                    // the neighbour's move back towards u, and past u when that is orthogonal
+                    let back = (d + 4) % 8;
+                    let mut bits = 1u16 << back;
+                    if back % 2 == 0 {
+                        bits |= (1 << ((back + 1) % 8)) | (1 << ((back + 7) % 8));
+                    }
+                    self.mask[wj as usize * nx + wi as usize] |= bits;
+                }
             }
-            let v = (u + dy as isize * nx + dx as isize) as usize;
-            if self.blocked(v) {
-                continue;
-            }
-            let diagonal = d % 2 == 1;
-            if diagonal
-                && (self.blocked((u + dx as isize) as usize)
-                    || self.blocked((u + dy as isize * nx) as usize))
-            {
-                continue;
-            }
-            f(v, if diagonal { step * SQRT_2 } else { step });
         }
     }
 
@@ -226,6 +266,42 @@ impl Lattice {
         }
     }
 
+    /// Nodes from `end` back to one of `ends` (node, start cost) along reached nodes of
+    /// `buf`, so that each step's cost is exactly the difference of the two costs. No
+    /// parent links are kept: the node whose cost a node's cost was computed from is
+    /// found again among its neighbours (costs are sums of the same terms, so the
+    /// equality is exact in floating point). Should a cost rounded across a bucket edge
+    /// have left no exact predecessor, the cheapest reached neighbour of lower cost is
+    /// taken; costs fall strictly along the walk, so it ends at a start node.
+    fn trace(&self, buf: &SearchBuffers, end: u32, ends: &[(u32, f64)], step: f64) -> Vec<u32> {
+        let mut path = vec![end];
+        let mut cur = end as usize;
+        while let Some(c) = buf.get(cur) {
+            if ends.iter().any(|&(s, sc)| s as usize == cur && sc == c) {
+                break;
+            }
+            let mut exact = None;
+            let mut fallback: Option<(f64, usize)> = None;
+            self.moves(cur, step, |p, w| {
+                if let Some(cp) = buf.get(p) {
+                    if cp + w == c {
+                        exact = Some(p);
+                    } else if cp < c && fallback.is_none_or(|(b, _)| cp + w < b) {
+                        fallback = Some((cp + w, p));
+                    }
+                }
+            });
+            match exact.or(fallback.map(|(_, p)| p)) {
+                Some(p) => {
+                    path.push(p as u32);
+                    cur = p;
+                }
+                None => break,
+            }
+        }
+        path
+    }
+
     /// Dijkstra from both ends: a forward search from the sources (start costs) and a
     /// backward one from the goals (end costs), each on Dial's buckets of width `step`
     /// (exact, since no move is shorter than `step`; a node whose cost rounds across a
@@ -246,7 +322,8 @@ impl Lattice {
         const RING: usize = 8; // a move adds at most sqrt 2 steps; end costs span < 4
         let n = self.nx * self.ny;
         let mut bwd = fwd.back.take().unwrap_or_default();
-        let (gf, gb) = (fwd.begin(n), bwd.begin(n));
+        fwd.begin(n);
+        bwd.begin(n);
         let inv_step = 1.0 / step;
         let bucket = |c: f64| (c * inv_step).max(0.0) as u64; // truncation = floor here
         let mut rings: [Vec<Vec<(u32, f64)>>; 2] = [vec![Vec::new(); RING], vec![Vec::new(); RING]];
@@ -256,9 +333,8 @@ impl Lattice {
         let mut meet = NONE;
         for (side, ends) in [(0usize, sources), (1usize, goals)] {
             let buf: &mut SearchBuffers = if side == 0 { &mut *fwd } else { &mut bwd };
-            let gen = if side == 0 { gf } else { gb };
             for &(v, c) in ends {
-                if buf.relax(gen, v as usize, c, NONE) {
+                if buf.relax(v as usize, c) {
                     rings[side][(bucket(c) as usize) % RING].push((v, c));
                     pending[side] += 1;
                     k[side] = k[side].min(bucket(c));
@@ -267,7 +343,7 @@ impl Lattice {
         }
         // a node that is both a source and a goal
         for &(v, _) in goals {
-            if let (Some(a), Some(b)) = (fwd.get(gf, v as usize), bwd.get(gb, v as usize)) {
+            if let (Some(a), Some(b)) = (fwd.get(v as usize), bwd.get(v as usize)) {
                 if a + b < mu {
                     mu = a + b;
                     meet = v;
@@ -286,16 +362,16 @@ impl Lattice {
                 break;
             }
             let side = usize::from(k[1] < k[0]);
-            let (me, other, gme, gother) = if side == 0 {
-                (&mut *fwd, &*bwd, gf, gb)
+            let (me, other) = if side == 0 {
+                (&mut *fwd, &*bwd)
             } else {
-                (&mut *bwd, &*fwd, gb, gf)
+                (&mut *bwd, &*fwd)
             };
             let slot = (k[side] as usize) % RING;
             while let Some((u, g)) = rings[side][slot].pop() {
                 pending[side] -= 1;
                 let uu = u as usize;
-                if g > me.cost[uu] {
+                if me.stale(uu, g) {
                     continue;
                 }
                 expansions += 1;
@@ -307,10 +383,10 @@ impl Lattice {
                 let pend = &mut pending[side];
                 self.moves(uu, step, |v, w| {
                     let ng = g + w;
-                    if me.relax(gme, v, ng, u) {
+                    if me.relax(v, ng) {
                         ring[(bucket(ng) as usize) % RING].push((v as u32, ng));
                         *pend += 1;
-                        if let Some(c) = other.get(gother, v) {
+                        if let Some(c) = other.get(v) {
                             if ng + c < mu {
                                 mu = ng + c;
                                 meet = v as u32;
@@ -325,18 +401,9 @@ impl Lattice {
             k[side] += 1;
         }
         let nodes = (meet != NONE && !stopped).then(|| {
-            let mut path = vec![meet];
-            let mut cur = meet;
-            while fwd.parent[cur as usize] != NONE {
-                cur = fwd.parent[cur as usize];
-                path.push(cur);
-            }
+            let mut path = self.trace(fwd, meet, sources, step);
             path.reverse();
-            let mut cur = meet;
-            while bwd.parent[cur as usize] != NONE {
-                cur = bwd.parent[cur as usize];
-                path.push(cur);
-            }
+            path.extend(self.trace(&bwd, meet, goals, step).into_iter().skip(1));
             path
         });
         fwd.back = Some(bwd);
@@ -349,9 +416,9 @@ impl Lattice {
     }
 
     /// Shortest path from several sources (node, start cost) to several goals (node,
-    /// end cost). `step` is the length of an orthogonal move. Dijkstra runs on a
-    /// bucket queue of width `step` (exact, since no move is shorter than `step`); A*
-    /// on a binary heap ordered by f, ties to the deeper node.
+    /// end cost). `step` is the length of an orthogonal move. Dijkstra runs from both
+    /// ends on bucket queues of width `step` (exact, since no move is shorter than
+    /// `step`); A* on a binary heap ordered by f, ties to the deeper node.
     fn search(
         &self,
         buf: &mut SearchBuffers,
@@ -364,8 +431,7 @@ impl Lattice {
         if heuristic == Heuristic::None {
             return self.dijkstra_bidirectional(buf, sources, goals, step, term);
         }
-        let n = self.nx * self.ny;
-        let gen = buf.begin(n);
+        buf.begin(self.nx * self.ny);
         let nx = self.nx;
         let goal_xy: Vec<(i64, i64, f64)> = goals
             .iter()
@@ -400,138 +466,48 @@ impl Lattice {
         let mut best_goal = NONE;
         let mut expansions = 0u64;
         let mut stopped = false;
-        let relax = |buf: &mut SearchBuffers, v: usize, ng: f64, u: u32| -> bool {
-            if buf.stamp[v] != gen || ng < buf.cost[v] {
-                buf.stamp[v] = gen;
-                buf.cost[v] = ng;
-                buf.parent[v] = u;
-                true
-            } else {
-                false
-            }
-        };
-        match heuristic {
-            Heuristic::None => {
-                // Dial's buckets of width `step` (a node's bucket is floor(cost / step),
-                // by a multiply), in a ring of 4: a move adds at most sqrt 2 steps, so
-                // three would do; four makes the slot a bit mask. A node whose cost
-                // rounds across a bucket edge is at worst expanded again when improved.
-                let mut ring: [Vec<(u32, f64)>; 4] =
-                    [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
-                let inv_step = 1.0 / step;
-                let bucket = |c: f64| (c * inv_step).max(0.0) as u64; // truncation = floor here
-                let mut pending = 0usize;
-                let mut k = u64::MAX;
-                for &(s, c) in sources {
-                    if relax(buf, s as usize, c, NONE) {
-                        k = k.min(bucket(c));
-                    }
-                }
-                // sources may span many buckets: seed them through a sorted list
-                let mut seeds: Vec<(u32, f64)> = sources.to_vec();
-                seeds.sort_by(|a, b| b.1.total_cmp(&a.1));
-                while pending > 0 || !seeds.is_empty() {
-                    while let Some(&(s, c)) = seeds.last() {
-                        if bucket(c) > k.saturating_add(1) {
-                            break;
-                        }
-                        seeds.pop();
-                        if buf.cost[s as usize] == c {
-                            ring[(bucket(c) & 3) as usize].push((s, c));
-                            pending += 1;
-                        }
-                    }
-                    if pending == 0 {
-                        if let Some(&(_, c)) = seeds.last() {
-                            k = bucket(c);
-                        }
-                        continue;
-                    }
-                    if (k as f64) * step >= best_total {
-                        break;
-                    }
-                    let slot = (k & 3) as usize;
-                    while let Some((u, g)) = ring[slot].pop() {
-                        pending -= 1;
-                        let uu = u as usize;
-                        if g > buf.cost[uu] {
-                            continue;
-                        }
-                        expansions += 1;
-                        if expansions.is_multiple_of(4096) && term.should_stop() {
-                            stopped = true;
-                            break;
-                        }
-                        if let Some(t) = goal_term(u) {
-                            if g + t < best_total {
-                                best_total = g + t;
-                                best_goal = u;
-                            }
-                        }
-                        self.moves(uu, step, |v, w| {
-                            let ng = g + w;
-                            if relax(buf, v, ng, u) {
-                                ring[(bucket(ng) & 3) as usize].push((v as u32, ng));
-                                pending += 1;
-                            }
-                        });
-                    }
-                    if stopped {
-                        break;
-                    }
-                    k += 1;
-                }
-            }
-            Heuristic::Octile => {
-                let mut heap = BinaryHeap::new();
-                for &(s, c) in sources {
-                    if relax(buf, s as usize, c, NONE) {
-                        heap.push(Entry {
-                            f: c + h(s as usize),
-                            g: c,
-                            node: s,
-                        });
-                    }
-                }
-                while let Some(e) = heap.pop() {
-                    if e.f >= best_total {
-                        break;
-                    }
-                    let u = e.node as usize;
-                    if e.g > buf.cost[u] {
-                        continue;
-                    }
-                    expansions += 1;
-                    if expansions.is_multiple_of(4096) && term.should_stop() {
-                        stopped = true;
-                        break;
-                    }
-                    if let Some(t) = goal_term(e.node) {
-                        if e.g + t < best_total {
-                            best_total = e.g + t;
-                            best_goal = e.node;
-                        }
-                    }
-                    self.moves(u, step, |v, w| {
-                        let ng = e.g + w;
-                        if relax(buf, v, ng, e.node) {
-                            heap.push(Entry {
-                                f: ng + h(v),
-                                g: ng,
-                                node: v as u32,
-                            });
-                        }
-                    });
-                }
+        let mut heap = BinaryHeap::new();
+        for &(s, c) in sources {
+            if buf.relax(s as usize, c) {
+                heap.push(Entry {
+                    f: c + h(s as usize),
+                    g: c,
+                    node: s,
+                });
             }
         }
-        let nodes = (best_goal != NONE).then(|| {
-            let mut path = vec![best_goal];
-            let mut cur = best_goal;
-            while buf.parent[cur as usize] != NONE {
-                cur = buf.parent[cur as usize];
-                path.push(cur);
+        while let Some(e) = heap.pop() {
+            if e.f >= best_total {
+                break;
             }
+            let u = e.node as usize;
+            if buf.stale(u, e.g) {
+                continue;
+            }
+            expansions += 1;
+            if expansions.is_multiple_of(4096) && term.should_stop() {
+                stopped = true;
+                break;
+            }
+            if let Some(t) = goal_term(e.node) {
+                if e.g + t < best_total {
+                    best_total = e.g + t;
+                    best_goal = e.node;
+                }
+            }
+            self.moves(u, step, |v, w| {
+                let ng = e.g + w;
+                if buf.relax(v, ng) {
+                    heap.push(Entry {
+                        f: ng + h(v),
+                        g: ng,
+                        node: v as u32,
+                    });
+                }
+            });
+        }
+        let nodes = (best_goal != NONE).then(|| {
+            let mut path = self.trace(buf, best_goal, sources, step);
             path.reverse();
             path
         });
@@ -680,8 +656,13 @@ impl EnvGrid {
         }
         Ok(Self {
             lattice: {
-                let mut l = Lattice { nx, ny, mask };
-                l.seal_border();
+                let mut l = Lattice {
+                    nx,
+                    ny,
+                    mask,
+                    off: [0; 8],
+                };
+                l.finish();
                 l
             },
             size,
@@ -895,8 +876,9 @@ impl GridMap {
             nx: cols,
             ny: rows,
             mask: occ.map(|b| if b { NODE_BLOCKED } else { 0 }).collect(),
+            off: [0; 8],
         };
-        lattice.seal_border();
+        lattice.finish();
         Ok(Self {
             lattice,
             buffers: SearchBuffers::default(),
