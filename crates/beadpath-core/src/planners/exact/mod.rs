@@ -6,4 +6,6 @@
 //! - [`bitangent`]: the tangent geometry of oriented circles it is built on.
 
 pub mod bitangent;
+#[cfg(test)]
+mod reference;
 pub mod tangent;

@@ -176,15 +176,66 @@ impl DiscGrid {
     }
 }
 
+/// Pseudo-angle of a non-zero direction `v`: a number in `[0, 4]` that increases
+/// with the angle of `v` counter-clockwise from the positive x axis (`0` at
+/// `+x`, `1` at `+y`, `2` at `-x`, `3` at `-y`), computed with one division. It
+/// orders directions exactly like `atan2` and names the direction bins of a
+/// [`Coverage`] without a transcendental function.
+fn pseudo_angle(v: Point) -> f64 {
+    let s = v.x.abs() + v.y.abs();
+    if v.y >= 0.0 {
+        if v.x >= 0.0 {
+            v.y / s
+        } else {
+            1.0 - v.x / s
+        }
+    } else if v.x < 0.0 {
+        2.0 - v.y / s
+    } else {
+        3.0 + v.x / s
+    }
+}
+
+/// The unit direction of pseudo-angle `p` in `[0, 4]` (inverse of [`pseudo_angle`]).
+fn pseudo_direction(p: f64) -> Point {
+    let q = p.floor().clamp(0.0, 3.0);
+    let f = p - q;
+    let v = match q as u8 {
+        0 => Point::new(1.0 - f, f),
+        1 => Point::new(-f, 1.0 - f),
+        2 => Point::new(f - 1.0, -f),
+        _ => Point::new(f, f - 1.0),
+    };
+    v * (1.0 / v.norm())
+}
+
+/// Width of one direction bin in pseudo-angle.
+const BIN_WIDTH: f64 = 4.0 / BINS as f64;
+
+/// The bin holding direction `v` (non-zero).
+fn bin_of(v: Point) -> usize {
+    ((pseudo_angle(v) * (1.0 / BIN_WIDTH)) as usize).min(BINS - 1)
+}
+
+/// The direction of `vh` (unit) turned clockwise by `asin(x)`: `cos = sqrt(1 - x^2)`.
+fn turned(vh: Point, x: f64) -> Point {
+    let q = (1.0 - x * x).max(0.0).sqrt();
+    Point::new(vh.x * q + vh.y * x, vh.y * q - vh.x * x)
+}
+
 /// Per direction bin, the least distance within which every ray leaving a disc in
 /// that bin's directions is proved to leave the free space.
 ///
-/// A ray leaving wrap disc `i` (centre `c`, signed radius `s`) in direction `b`
-/// starts at `c - s l(b)` (`l` the left normal). It enters a blocking disc `k`
-/// (centre at distance `D`, direction `a`, radius `R_k`) when `|D sin(a - b) + s| <
-/// R_k` and `cos(a - b) > 0`, within distance `D`: an interval of directions. It
-/// leaves the workspace through the wall `x = 0` within `(c_x + r) / (-cos b)`, and
-/// so on. Bins are closed direction intervals covered whole.
+/// Bins are equal intervals of [`pseudo_angle`] (64 per quadrant, so about 0.9 to
+/// 1.8 degrees wide). A ray leaving wrap disc `i` (centre `c`, signed radius `s`)
+/// in direction `b` starts at `c - s l(b)` (`l` the left normal). It enters a
+/// blocking disc `k` (centre at distance `D`, direction `a`, radius `R_k`) when
+/// `|D sin(a - b) + s| < R_k` and `cos(a - b) > 0`, within distance `D`: for the
+/// directions `b` from `a - asin(hi)` to `a - asin(lo)`, with `hi, lo = (+-R_k -
+/// s) / D` clamped to `[-1, 1]`. It leaves the workspace through the wall `x = 0`
+/// within `(c_x + r) / (-cos b)`, and so on. Bins are closed direction intervals
+/// covered whole.
+#[derive(Clone, Debug)]
 struct Coverage {
     dist: [f64; BINS],
     /// Blocking disc (or `u32::MAX` for a wall) that set each bin's distance.
@@ -199,30 +250,52 @@ impl Coverage {
         }
     }
 
-    fn bin_width() -> f64 {
-        TAU / BINS as f64
-    }
-
-    /// Mark the direction interval `(b0, b1)` (radians, `b1 - b0 < pi`) blocked
-    /// within `d` by disc `who`.
-    fn block(&mut self, b0: f64, b1: f64, d: f64, who: u32) {
-        let w = Self::bin_width();
-        let b0 = b0 + 1e-9;
-        let b1 = b1 - 1e-9;
-        if b1 <= b0 {
+    /// Mark the pseudo-angle interval `(p0, p1)` (`0 <= p0 <= 4`, `p1 - p0 <= 2`,
+    /// a half turn) blocked within `d` by disc `who`: every bin whose closed interval
+    /// lies inside `(p0 + 1e-9, p1 - 1e-9)`. The bin width is a power of two, so the
+    /// bin bounds below are exact.
+    fn block(&mut self, p0: f64, p1: f64, d: f64, who: u32) {
+        let b0 = (p0 + 1e-9) * (1.0 / BIN_WIDTH);
+        let b1 = (p1 - 1e-9) * (1.0 / BIN_WIDTH);
+        // bins k with k >= b0 and k + 1 <= b1
+        let k0 = b0.ceil();
+        let k1 = b1.floor();
+        if k1 <= k0 {
             return;
         }
-        let shift = (b0 / TAU).floor() * TAU;
-        let (b0, b1) = (b0 - shift, b1 - shift);
-        let mut k = (b0 / w).ceil() as usize;
-        while ((k + 1) as f64) * w <= b1 {
-            let slot = k % BINS;
-            if d < self.dist[slot] {
-                self.dist[slot] = d;
-                self.by[slot] = who;
+        let (k0, k1) = (k0 as usize, k1 as usize);
+        let mut mark = |range: std::ops::Range<usize>| {
+            for (dist, by) in self.dist[range.clone()].iter_mut().zip(&mut self.by[range]) {
+                if d < *dist {
+                    *dist = d;
+                    *by = who;
+                }
             }
-            k += 1;
+        };
+        if k1 <= BINS {
+            mark(k0..k1);
+        } else if k0 >= BINS {
+            mark(k0 - BINS..k1 - BINS);
+        } else {
+            mark(k0..BINS);
+            mark(0..k1 - BINS);
         }
+    }
+
+    /// Mark the directions from `e0` counter-clockwise to `e1` (at most a half
+    /// turn) blocked within `d` by disc `who`.
+    fn block_dirs(&mut self, e0: Point, e1: Point, d: f64, who: u32) {
+        let p0 = pseudo_angle(e0);
+        let mut p1 = pseudo_angle(e1);
+        if p1 < p0 {
+            if p0 - p1 < 1.0 {
+                // an empty or rounding-reversed interval: a genuine wrap through
+                // `+x` of at most a half turn has `p0 - p1 >= 2`
+                return;
+            }
+            p1 += 4.0;
+        }
+        self.block(p0, p1, d, who);
     }
 
     /// The walls of the workspace, for a disc of centre `c`, radius `r`; `kappa`
@@ -243,27 +316,39 @@ impl Coverage {
     }
 
     fn max(&self) -> f64 {
-        self.dist.iter().copied().fold(0.0, f64::max)
+        self.dist
+            .iter()
+            .fold(0.0, |m: f64, &d| if d > m { d } else { m })
     }
 }
 
 /// Per direction bin, the least speed (over the bin's directions) towards the walls
 /// `x = 0`, `x = W`, `y = 0`, `y = H` (0 when some direction of the bin does not
-/// approach the wall).
+/// approach the wall). A bin lies in one quadrant, where both coordinates of the
+/// direction are monotone, so its end directions bound them.
 fn wall_speeds() -> Vec<[f64; 4]> {
-    let w = Coverage::bin_width();
     (0..BINS)
         .map(|k| {
-            let (s0, c0) = (k as f64 * w).sin_cos();
-            let (s1, c1) = (((k + 1) as f64) * w).sin_cos();
+            let e0 = pseudo_direction(k as f64 * BIN_WIDTH);
+            let e1 = pseudo_direction((k + 1) as f64 * BIN_WIDTH);
             [
-                (-c0).min(-c1).max(0.0),
-                c0.min(c1).max(0.0),
-                (-s0).min(-s1).max(0.0),
-                s0.min(s1).max(0.0),
+                (-e0.x).min(-e1.x).max(0.0),
+                e0.x.min(e1.x).max(0.0),
+                (-e0.y).min(-e1.y).max(0.0),
+                e0.y.min(e1.y).max(0.0),
             ]
         })
         .collect()
+}
+
+/// A wrap disc near a source, seen from the source's centre.
+#[derive(Clone, Copy, Debug)]
+struct Cand {
+    disc: u32,
+    /// Unit vector from the source's centre to the disc's centre.
+    vh: Point,
+    /// Distance between the centres (> 0).
+    d: f64,
 }
 
 /// The planner's view of one environment.
@@ -275,16 +360,42 @@ struct Scene {
     width: f64,
     height: f64,
     wall_kappa: Vec<[f64; 4]>,
-    fingerprint: (u64, u64, u64, usize),
+    /// Middle direction of each bin.
+    bin_mid: Vec<Point>,
+    fingerprint: (u64, u64, u64, usize, u64),
 }
 
-/// Enough of an environment to notice when `plan` is called without `prepare`.
-fn fingerprint(env: &Environment) -> (u64, u64, u64, usize) {
+/// Enough of an environment to notice when `plan` is called without `prepare`
+/// (the tangent lists kept across legs depend on every obstacle): the workspace,
+/// the clearance and a hash of the obstacles' coordinates.
+fn fingerprint(env: &Environment) -> (u64, u64, u64, usize, u64) {
+    let mut h = KeyHasher::default();
+    let mut mix = |x: f64| {
+        let prev = h.0;
+        h.write_u64(prev ^ x.to_bits());
+    };
+    for o in env.obstacles() {
+        match o {
+            Obstacle::Circle { center, radius } => {
+                mix(center.x);
+                mix(center.y);
+                mix(*radius);
+            }
+            Obstacle::Polygon(poly) => {
+                for v in &poly.vertices {
+                    mix(v.x);
+                    mix(v.y);
+                }
+                mix(f64::NAN);
+            }
+        }
+    }
     (
         env.width().to_bits(),
         env.height().to_bits(),
         env.clearance().to_bits(),
         env.obstacles().len(),
+        h.0,
     )
 }
 
@@ -360,78 +471,87 @@ impl Scene {
             width: env.width(),
             height: env.height(),
             wall_kappa: wall_speeds(),
+            bin_mid: (0..BINS)
+                .map(|k| pseudo_direction((k as f64 + 0.5) * BIN_WIDTH))
+                .collect(),
             fingerprint: fingerprint(env),
         }
     }
 
-    /// Wrap discs that a clear tangent segment leaving `(center, radius, ccw)` may
-    /// reach, and the coverage used to prove the others unreachable.
-    fn candidates(&self, center: Point, radius: f64, ccw: bool) -> (Vec<u32>, Coverage) {
-        let s = if ccw { radius } else { -radius };
-        let mut cov = Coverage::new();
-        cov.walls(&self.wall_kappa, center, radius, self.width, self.height);
+    /// Visit ring `r` of the bucket grid around the cell of `center` (the cells at
+    /// Chebyshev distance `r` from it): every blocking disc met blocks `cov`, every
+    /// wrap disc met is added to `cands`. `s` is the source's signed radius.
+    fn visit_ring(
+        &self,
+        center: Point,
+        s: f64,
+        r: usize,
+        cov: &mut Coverage,
+        cands: &mut Vec<Cand>,
+    ) {
         let g = &self.grid;
         let (ci, cj) = g.cell(center);
-        let last = ci.max(g.nx - 1 - ci).max(cj).max(g.ny - 1 - cj);
-        let mut cands = Vec::new();
-        let mut visit = |k: u32, cov: &mut Coverage| {
+        let mut visit = |k: u32| {
             let disc = &self.discs[k as usize];
             let v = disc.center - center;
             let d = v.norm();
-            if disc.wraps {
-                cands.push((k, d));
+            if !(d > 0.0 && d.is_finite()) {
+                return; // no tangent to a disc of the same centre; it blocks nothing
             }
-            if disc.block > 0.0 && d > 0.0 {
+            let vh = v * (1.0 / d);
+            if disc.wraps {
+                cands.push(Cand { disc: k, vh, d });
+            }
+            if disc.block > 0.0 {
                 let lo = ((-disc.block - s) / d).max(-1.0);
                 let hi = ((disc.block - s) / d).min(1.0);
                 if lo < hi {
-                    let a = v.angle();
-                    cov.block(a - hi.asin(), a - lo.asin(), d, k);
+                    cov.block_dirs(turned(vh, hi), turned(vh, lo), d, k);
                 }
             }
         };
-        for r in 0..=last {
-            let (r_i, ci_i, cj_i) = (r as i64, ci as i64, cj as i64);
-            for j in (cj_i - r_i)..=(cj_i + r_i) {
-                if j < 0 || j >= g.ny as i64 {
-                    continue;
-                }
-                let edge_row = j == cj_i - r_i || j == cj_i + r_i;
-                let step = if edge_row || r == 0 {
-                    1
-                } else {
-                    (2 * r_i) as usize
-                };
-                let mut i = ci_i - r_i;
-                while i <= ci_i + r_i {
-                    if i >= 0 && i < g.nx as i64 {
-                        for &k in g.items(i as usize, j as usize) {
-                            visit(k, &mut cov);
-                        }
-                    }
-                    i += step as i64;
-                }
+        let (r_i, ci_i, cj_i) = (r as i64, ci as i64, cj as i64);
+        for j in (cj_i - r_i)..=(cj_i + r_i) {
+            if j < 0 || j >= g.ny as i64 {
+                continue;
             }
-            // unvisited discs have centres at least r * size away
-            let bound = r as f64 * g.size - radius - self.max_wrap - 1e-9;
-            if bound > 0.0 && cov.max() <= bound {
-                break;
+            let edge_row = j == cj_i - r_i || j == cj_i + r_i;
+            let step = if edge_row || r == 0 {
+                1
+            } else {
+                (2 * r_i) as usize
+            };
+            let mut i = ci_i - r_i;
+            while i <= ci_i + r_i {
+                if i >= 0 && i < g.nx as i64 {
+                    for &k in g.items(i as usize, j as usize) {
+                        visit(k);
+                    }
+                }
+                i += step as i64;
             }
         }
-        let reach = cov.max();
-        let out = cands
-            .into_iter()
-            .filter(|&(k, d)| d - radius - self.discs[k as usize].radius <= reach)
-            .map(|(k, _)| k)
-            .collect();
-        (out, cov)
+    }
+
+    /// The last ring around the cell of `center` that holds cells.
+    fn last_ring(&self, center: Point) -> usize {
+        let g = &self.grid;
+        let (ci, cj) = g.cell(center);
+        ci.max(g.nx - 1 - ci).max(cj).max(g.ny - 1 - cj)
+    }
+
+    /// After rings `0..=r` around a source of radius `radius` are visited, every
+    /// tangent to an unvisited wrap disc is longer than this: their centres are at
+    /// least `r * size` away.
+    fn ring_bound(&self, r: usize, radius: f64) -> f64 {
+        r as f64 * self.grid.size - radius - self.max_wrap - 1e-9
     }
 }
 
 /// A tangent segment leaving a wrap disc (or the start) in a given sense.
 #[derive(Clone, Copy, Debug)]
 struct Tan {
-    /// Target: a disc index, or `GOAL`.
+    /// Target: a disc index, or the goal's id.
     to_disc: u32,
     to_ccw: bool,
     /// Departure angle on the source disc.
@@ -439,6 +559,238 @@ struct Tan {
     from: Point,
     to: Point,
     len: f64,
+}
+
+/// A tangent to judge again with a list's final coverage: `gap` is the centre
+/// distance minus the target's radius, `len` the length, `bin` the direction bin.
+#[derive(Clone, Copy, Debug)]
+struct Judged {
+    gap: f64,
+    len: f64,
+    bin: u16,
+}
+
+/// How far the construction of a [`TanList`] has come.
+#[derive(Clone, Debug)]
+struct Build {
+    cov: Coverage,
+    /// Rings visited: `0..next`.
+    next: usize,
+    last: usize,
+    /// Per tangent of the list.
+    kept: Vec<Judged>,
+    /// Per tangent dropped so far because its ray leaves the workspace first
+    /// (`false`), or because an end is beyond the workspace edge (`true`).
+    walled: Vec<(Judged, bool)>,
+}
+
+/// The tangent segments leaving one (disc, sense) towards other wrap discs, and
+/// what is known about them; the goal's tangent is not in it (it is per search).
+///
+/// The list is built ring by ring ([`TanList::extend`]): each ring's wrap discs
+/// add their tangents, dropped when the coverage so far proves them blocked or
+/// when an end is not clear. Once the coverage closes every direction bin before
+/// the next ring, the list is complete and every tangent is judged again with the
+/// final coverage (as if the list had been built in one go): the ones now proved
+/// blocked are marked so, without a collision check. Until then, every tangent
+/// still missing is longer than [`Scene::ring_bound`] and leaves in a bin the
+/// coverage has not closed, which [`TanList::bound`] turns into a lower bound on
+/// its cost for the search.
+#[derive(Clone, Debug)]
+struct TanList {
+    center: Point,
+    radius: f64,
+    ccw: bool,
+    /// The source's own disc (no tangent to itself), or `NONE`.
+    skip: u32,
+    tans: Vec<Tan>,
+    /// Per tangent: `UNKNOWN`, `CLEAR` or `BLOCKED` (`Environment::segment_clear`).
+    seg: Vec<u8>,
+    /// A tangent was dropped at the workspace edge, or had an end beyond it.
+    wall: bool,
+    /// `None` once complete.
+    build: Option<Box<Build>>,
+}
+
+const UNKNOWN: u8 = 0;
+const CLEAR: u8 = 1;
+const BLOCKED: u8 = 2;
+
+/// Bound on the distance, per unit length, between a direction of a bin and the
+/// bin's middle direction (half the widest bin is `1 / 64` rad; with margin).
+const BIN_SLACK: f64 = 0.02;
+
+/// Rings a list visits when it is first needed.
+const FIRST_RINGS: usize = 2;
+
+impl TanList {
+    fn new(scene: &Scene, (center, radius, ccw): (Point, f64, bool), skip: u32) -> Self {
+        let mut cov = Coverage::new();
+        cov.walls(&scene.wall_kappa, center, radius, scene.width, scene.height);
+        Self {
+            center,
+            radius,
+            ccw,
+            skip,
+            tans: Vec::new(),
+            seg: Vec::new(),
+            wall: false,
+            build: Some(Box::new(Build {
+                cov,
+                next: 0,
+                last: scene.last_ring(center),
+                kept: Vec::new(),
+                walled: Vec::new(),
+            })),
+        }
+    }
+
+    /// Visit the next ring and add its tangents. When that completes the list,
+    /// return the final build state (its coverage names the blocking discs).
+    fn extend(
+        &mut self,
+        env: &Environment,
+        scene: &Scene,
+        cands: &mut Vec<Cand>,
+    ) -> Option<Box<Build>> {
+        let (center, radius) = (self.center, self.radius);
+        let s = if self.ccw { radius } else { -radius };
+        let src = OrientedCircle::new(center, radius, self.ccw);
+        let b = self.build.as_mut()?;
+        let r = b.next;
+        cands.clear();
+        scene.visit_ring(center, s, r, &mut b.cov, cands);
+        b.next += 1;
+        for cand in cands.iter() {
+            if cand.disc == self.skip {
+                continue;
+            }
+            let disc = &scene.discs[cand.disc as usize];
+            for to_ccw in [true, false] {
+                // the tangent's direction and length, as in `bitangent::tangent`
+                let rb = if to_ccw { disc.radius } else { -disc.radius };
+                let k = (rb - s) / cand.d;
+                if k.abs() >= 1.0 {
+                    continue;
+                }
+                let q = (1.0 - k * k).sqrt();
+                let u = Point::new(cand.vh.x * q + cand.vh.y * k, cand.vh.y * q - cand.vh.x * k);
+                let judged = Judged {
+                    gap: cand.d - disc.radius,
+                    len: cand.d * q,
+                    bin: bin_of(u) as u16,
+                };
+                // the ray in this direction is proved blocked within cov.dist
+                let bin = usize::from(judged.bin);
+                if judged.len > b.cov.dist[bin] {
+                    if b.cov.by[bin] == NONE {
+                        b.walled.push((judged, false));
+                    }
+                    continue;
+                }
+                let dst = OrientedCircle::new(disc.center, disc.radius, to_ccw);
+                let Some(t) = tangent(&src, &dst) else {
+                    continue;
+                };
+                // a clear segment has clear ends: drop tangents that start or end
+                // inside another inflated obstacle before they reach the heap
+                if !(env.in_workspace(t.from) && env.in_workspace(t.to)) {
+                    b.walled.push((judged, true));
+                } else if env.point_clear(t.from) && env.point_clear(t.to) {
+                    let phi = if radius > 0.0 {
+                        (t.from - center).angle()
+                    } else {
+                        0.0
+                    };
+                    self.tans.push(Tan {
+                        to_disc: cand.disc,
+                        to_ccw,
+                        phi,
+                        from: t.from,
+                        to: t.to,
+                        len: t.length(),
+                    });
+                    self.seg.push(UNKNOWN);
+                    b.kept.push(judged);
+                }
+            }
+        }
+        let bound = scene.ring_bound(r, radius);
+        if r < b.last && !(bound > 0.0 && b.cov.max() <= bound) {
+            return None;
+        }
+        // complete: judge every tangent again with the final coverage, as a list
+        // built in one go would have (which also decides whether the workspace edge
+        // took part: a tangent whose ray leaves it first, or that has an end beyond)
+        let b = self.build.take()?;
+        let reach = b.cov.max();
+        let judge = |j: &Judged| {
+            if j.gap - radius > reach {
+                Some(false) // farther than any ray goes
+            } else if j.len > b.cov.dist[usize::from(j.bin)] {
+                Some(b.cov.by[usize::from(j.bin)] == NONE)
+            } else {
+                None
+            }
+        };
+        for (j, seg) in b.kept.iter().zip(&mut self.seg) {
+            if let Some(wall) = judge(j) {
+                if *seg == UNKNOWN {
+                    *seg = BLOCKED;
+                }
+                self.wall |= wall;
+            }
+        }
+        for (j, outside) in &b.walled {
+            self.wall |= judge(j).unwrap_or(*outside);
+        }
+        Some(b)
+    }
+
+    /// A lower bound on `length + |end - goal|` over the tangents not yet in the
+    /// list (infinite when it is complete). Such a tangent leaves from `P` (`|P -
+    /// c| = r`) in a direction `u` of a bin the coverage has not closed before
+    /// `D` ([`Scene::ring_bound`]), with length `L >= D`; `L + |P + L u - goal|`
+    /// grows with `L`, so it is at least `D + |c + D u - goal| - r`, and `u` is
+    /// within `BIN_SLACK` of its bin's middle direction.
+    fn bound(&self, scene: &Scene, goal: Point) -> f64 {
+        let Some(b) = self.build.as_ref() else {
+            return f64::INFINITY;
+        };
+        let d = scene
+            .ring_bound(b.next.saturating_sub(1), self.radius)
+            .max(0.0);
+        let mut best = f64::INFINITY;
+        for (dist, mid) in b.cov.dist.iter().zip(&scene.bin_mid) {
+            if *dist >= d {
+                let p = self.center + *mid * d;
+                best = best.min(p.dist(goal));
+            }
+        }
+        best + d * (1.0 - BIN_SLACK) - self.radius
+    }
+}
+
+/// The tangent lists of one scene, built on demand and kept across searches (the
+/// legs of a structure, and the backward search of an infeasible leg): a wrap
+/// disc's list depends on the scene only.
+#[derive(Clone, Debug, Default)]
+struct ListCache {
+    /// Per `disc * 2 + ccw`: index into `lists`, or `NONE`.
+    of: Vec<u32>,
+    lists: Vec<TanList>,
+    /// Scratch for [`Scene::visit_ring`].
+    cands: Vec<Cand>,
+}
+
+impl ListCache {
+    fn new(discs: usize) -> Self {
+        Self {
+            of: vec![NONE; 2 * discs],
+            lists: Vec::new(),
+            cands: Vec::new(),
+        }
+    }
 }
 
 /// A reached state: the arrival point on a disc, and how it was reached.
@@ -456,6 +808,9 @@ struct Record {
     g: f64,
 }
 
+/// A heap entry: a tangent `idx` of list `list` leaving record `parent` (`key` its
+/// state), or, with `key == CONTINUE`, the tangents of `list` from `idx` on that
+/// `parent` has not pushed yet (`f` a lower bound on their `f`).
 #[derive(Clone, Copy, Debug)]
 struct Entry {
     f: f64,
@@ -463,8 +818,16 @@ struct Entry {
     key: u64,
     parent: u32,
     sweep: f64,
-    tan: Tan,
+    list: u32,
+    idx: u32,
 }
+
+/// `Entry::key` of a continuation.
+const CONTINUE: u64 = u64::MAX;
+/// `Entry::list` of the start's list.
+const START_LIST: u32 = u32::MAX;
+/// `Entry::list` of a goal tangent (in `Search::goal_tans`).
+const GOAL_LIST: u32 = u32::MAX - 1;
 
 impl PartialEq for Entry {
     fn eq(&self, o: &Self) -> bool {
@@ -523,18 +886,49 @@ enum Outcome {
 }
 
 /// One A* search over the tangent graph from `start` to `goal`.
+///
+/// Partial expansion: popping a state pushes the tangents its list holds so far
+/// and a continuation keyed by a lower bound on the `f` of the rest
+/// ([`TanList::bound`]); popping the continuation grows the list by a ring and
+/// does the same again. A state is therefore popped only after every entry,
+/// pushed or not yet, with a smaller `f`: the search is exactly A*.
 struct Search<'a> {
     env: &'a Environment,
     scene: &'a Scene,
     start: Point,
     goal: Point,
-    cache: HashMap<u32, Vec<Tan>, KeyBuild>,
+    lists: &'a mut ListCache,
+    /// The start's tangents (a list of this search only).
+    start_list: Option<TanList>,
+    /// The goal tangents pushed, one per expanded record at most.
+    goal_tans: Vec<Tan>,
     stats: PlanStats,
     wall: bool,
     start_cover: Vec<u32>,
 }
 
 impl<'a> Search<'a> {
+    fn new(
+        env: &'a Environment,
+        scene: &'a Scene,
+        lists: &'a mut ListCache,
+        start: Point,
+        goal: Point,
+    ) -> Self {
+        Self {
+            env,
+            scene,
+            start,
+            goal,
+            lists,
+            start_list: None,
+            goal_tans: Vec::new(),
+            stats: PlanStats::default(),
+            wall: false,
+            start_cover: Vec::new(),
+        }
+    }
+
     fn start_id(&self) -> u32 {
         self.scene.discs.len() as u32
     }
@@ -554,72 +948,175 @@ impl<'a> Search<'a> {
         }
     }
 
+    fn in_ws(&self, p: Point) -> bool {
+        self.env.in_workspace(p)
+    }
+
+    fn list(&self, li: u32) -> &TanList {
+        if li == START_LIST {
+            self.start_list
+                .as_ref()
+                .expect("the start's list is built first")
+        } else {
+            &self.lists.lists[li as usize]
+        }
+    }
+
+    /// Grow list `li` by a ring (when it is not complete yet).
+    fn extend(&mut self, li: u32) {
+        let (env, scene) = (self.env, self.scene);
+        let cands = &mut self.lists.cands;
+        let list = if li == START_LIST {
+            self.start_list
+                .as_mut()
+                .expect("the start's list is built first")
+        } else {
+            &mut self.lists.lists[li as usize]
+        };
+        if let Some(b) = list.extend(env, scene, cands) {
+            if li == START_LIST {
+                self.start_cover = b.cov.by.to_vec();
+            }
+        }
+        self.wall |= list.wall;
+    }
+
+    /// The tangent list of `(id, ccw)`, created (and grown by `FIRST_RINGS`) when
+    /// first needed.
+    fn ensure_list(&mut self, id: u32, ccw: bool) -> u32 {
+        let (c, r) = self.circle(id);
+        let li = if id == self.start_id() {
+            if self.start_list.is_none() {
+                self.start_list = Some(TanList::new(self.scene, (c, r, ccw), NONE));
+                for _ in 0..FIRST_RINGS {
+                    self.extend(START_LIST);
+                }
+            }
+            START_LIST
+        } else {
+            let slot = (id * 2 + u32::from(ccw)) as usize;
+            if self.lists.of[slot] == NONE {
+                let li = self.lists.lists.len() as u32;
+                self.lists.of[slot] = li;
+                self.lists
+                    .lists
+                    .push(TanList::new(self.scene, (c, r, ccw), id));
+                for _ in 0..FIRST_RINGS {
+                    self.extend(li);
+                }
+            }
+            self.lists.of[slot]
+        };
+        self.wall |= self.list(li).wall;
+        li
+    }
+
+    /// The tangent from `(c, r, ccw)` to the goal, if it exists and has clear ends.
+    fn goal_tangent(&mut self, c: Point, r: f64, ccw: bool) -> Option<Tan> {
+        let t = tangent(
+            &OrientedCircle::new(c, r, ccw),
+            &OrientedCircle::point(self.goal),
+        )?;
+        if !(self.in_ws(t.from) && self.in_ws(t.to)) {
+            self.wall = true;
+            return None;
+        }
+        if !(self.env.point_clear(t.from) && self.env.point_clear(t.to)) {
+            return None;
+        }
+        Some(Tan {
+            to_disc: self.goal_id(),
+            to_ccw: true,
+            phi: if r > 0.0 { (t.from - c).angle() } else { 0.0 },
+            from: t.from,
+            to: t.to,
+            len: t.length(),
+        })
+    }
+
+    fn tan(&self, li: u32, idx: u32) -> Tan {
+        if li == GOAL_LIST {
+            self.goal_tans[idx as usize]
+        } else {
+            self.list(li).tans[idx as usize]
+        }
+    }
+
+    /// The state key of a tangent from `(from, from_ccw)` to `(to, to_ccw)`.
     fn key(&self, from: u32, from_ccw: bool, to: u32, to_ccw: bool) -> u64 {
         let m = u64::from(self.goal_id()) + 1;
         ((u64::from(from) * 2 + u64::from(from_ccw)) * m + u64::from(to)) * 2 + u64::from(to_ccw)
     }
 
-    fn in_ws(&self, p: Point) -> bool {
-        self.env.in_workspace(p)
+    /// Push the successor of record `ri` along tangent `idx` of list `li`.
+    fn push(
+        &mut self,
+        heap: &mut BinaryHeap<Entry>,
+        closed: &HashSet<u64, KeyBuild>,
+        (ri, rec): (u32, &Record),
+        (li, idx): (u32, u32),
+    ) {
+        let t = self.tan(li, idx);
+        let key = self.key(rec.disc, rec.ccw, t.to_disc, t.to_ccw);
+        if closed.contains(&key) {
+            return;
+        }
+        let (_, r) = self.circle(rec.disc);
+        let sweep = if r > 0.0 {
+            let d = if rec.ccw {
+                t.phi - rec.theta
+            } else {
+                rec.theta - t.phi
+            };
+            // both angles are in [-pi, pi]: this is d.rem_euclid(TAU)
+            let s = if d < 0.0 { d + TAU } else { d };
+            let s = if s > TAU - 1e-12 { 0.0 } else { s };
+            if rec.ccw {
+                s
+            } else {
+                -s
+            }
+        } else {
+            0.0
+        };
+        let g = rec.g + r * sweep.abs() + t.len;
+        self.stats.edges += 1;
+        heap.push(Entry {
+            f: g + t.to.dist(self.goal),
+            g,
+            key,
+            parent: ri,
+            sweep,
+            list: li,
+            idx,
+        });
     }
 
-    /// The tangent segments leaving `(id, ccw)`, computed once.
-    fn tangents(&mut self, id: u32, ccw: bool) -> &[Tan] {
-        let ck = id * 2 + u32::from(ccw);
-        if !self.cache.contains_key(&ck) {
-            let (c, r) = self.circle(id);
-            let (cands, cov) = self.scene.candidates(c, r, ccw);
-            if id == self.start_id() {
-                self.start_cover = cov.by.to_vec();
-            }
-            let src = OrientedCircle::new(c, r, ccw);
-            let (goal_id, goal) = (self.goal_id(), self.goal);
-            let mut list = Vec::with_capacity(2 * cands.len() + 1);
-            let mut push = |to_disc: u32, dst: OrientedCircle, list: &mut Vec<Tan>| {
-                if let Some(t) = tangent(&src, &dst) {
-                    // the ray in this direction is proved blocked within cov.dist
-                    let beta = (t.to - t.from).angle().rem_euclid(TAU);
-                    let bin = ((beta / Coverage::bin_width()) as usize).min(BINS - 1);
-                    if to_disc != goal_id && t.length() > cov.dist[bin] {
-                        if cov.by[bin] == NONE {
-                            self.wall = true;
-                        }
-                        return;
-                    }
-                    // a clear segment has clear ends: drop tangents that start or end
-                    // inside another inflated obstacle before they reach the heap
-                    if !(self.env.in_workspace(t.from) && self.env.in_workspace(t.to)) {
-                        self.wall = true;
-                    } else if self.env.point_clear(t.from) && self.env.point_clear(t.to) {
-                        let phi = if r > 0.0 { (t.from - c).angle() } else { 0.0 };
-                        list.push(Tan {
-                            to_disc,
-                            to_ccw: dst.ccw,
-                            phi,
-                            from: t.from,
-                            to: t.to,
-                            len: t.length(),
-                        });
-                    }
-                }
-            };
-            for k in cands {
-                if k == id {
-                    continue;
-                }
-                let d = &self.scene.discs[k as usize];
-                for to_ccw in [true, false] {
-                    push(
-                        k,
-                        OrientedCircle::new(d.center, d.radius, to_ccw),
-                        &mut list,
-                    );
-                }
-            }
-            push(goal_id, OrientedCircle::point(goal), &mut list);
-            self.cache.insert(ck, list);
+    /// Push the tangents of list `li` from `from` on, leaving record `ri`, and a
+    /// continuation when the list is not complete.
+    fn push_list(
+        &mut self,
+        heap: &mut BinaryHeap<Entry>,
+        closed: &HashSet<u64, KeyBuild>,
+        (ri, rec): (u32, &Record),
+        (li, from): (u32, u32),
+    ) {
+        let n = self.list(li).tans.len() as u32;
+        for idx in from..n {
+            self.push(heap, closed, (ri, rec), (li, idx));
         }
-        self.cache.get(&ck).map_or(&[], Vec::as_slice)
+        let bound = self.list(li).bound(self.scene, self.goal);
+        if bound < f64::INFINITY {
+            heap.push(Entry {
+                f: rec.g + bound,
+                g: rec.g,
+                key: CONTINUE,
+                parent: ri,
+                sweep: 0.0,
+                list: li,
+                idx: n,
+            });
+        }
     }
 
     fn run(&mut self, term: &crate::planning::Termination) -> Outcome {
@@ -636,47 +1133,20 @@ impl<'a> Search<'a> {
             to: self.start,
             g: 0.0,
         }];
-        let goal = self.goal;
         let mut to_expand = Some(0u32);
         let mut pops = 0u64;
         loop {
             if let Some(ri) = to_expand.take() {
                 let rec = records[ri as usize];
                 self.stats.expansions += 1;
-                let (_, r) = self.circle(rec.disc);
-                let tans: Vec<Tan> = self.tangents(rec.disc, rec.ccw).to_vec();
-                for t in tans {
-                    let key = self.key(rec.disc, rec.ccw, t.to_disc, t.to_ccw);
-                    if closed.contains(&key) {
-                        continue;
-                    }
-                    let sweep = if r > 0.0 {
-                        let d = if rec.ccw {
-                            t.phi - rec.theta
-                        } else {
-                            rec.theta - t.phi
-                        };
-                        let s = d.rem_euclid(TAU);
-                        let s = if s > TAU - 1e-12 { 0.0 } else { s };
-                        if rec.ccw {
-                            s
-                        } else {
-                            -s
-                        }
-                    } else {
-                        0.0
-                    };
-                    let g = rec.g + r * sweep.abs() + t.len;
-                    self.stats.edges += 1;
-                    heap.push(Entry {
-                        f: g + t.to.dist(goal),
-                        g,
-                        key,
-                        parent: ri,
-                        sweep,
-                        tan: t,
-                    });
+                let (c, r) = self.circle(rec.disc);
+                let li = self.ensure_list(rec.disc, rec.ccw);
+                if let Some(t) = self.goal_tangent(c, r, rec.ccw) {
+                    self.goal_tans.push(t);
+                    let idx = (self.goal_tans.len() - 1) as u32;
+                    self.push(&mut heap, &closed, (ri, &rec), (GOAL_LIST, idx));
                 }
+                self.push_list(&mut heap, &closed, (ri, &rec), (li, 0));
             }
             let Some(e) = heap.pop() else {
                 let mut enclosing: Vec<u32> = records
@@ -707,6 +1177,12 @@ impl<'a> Search<'a> {
             if pops.is_multiple_of(STOP_CHECK_EVERY) && term.should_stop() {
                 return Outcome::Stopped;
             }
+            if e.key == CONTINUE {
+                self.extend(e.list);
+                let rec = records[e.parent as usize];
+                self.push_list(&mut heap, &closed, (e.parent, &rec), (e.list, e.idx));
+                continue;
+            }
             if closed.contains(&e.key) {
                 continue;
             }
@@ -723,28 +1199,42 @@ impl<'a> Search<'a> {
                     continue;
                 }
             }
-            let ok = *seg_ok.entry(e.key).or_insert_with(|| {
-                self.stats.collision_checks += 1;
-                self.env.segment_clear(e.tan.from, e.tan.to)
-            });
+            let tan = self.tan(e.list, e.idx);
+            let ok = if e.list == START_LIST || e.list == GOAL_LIST {
+                *seg_ok.entry(e.key).or_insert_with(|| {
+                    self.stats.collision_checks += 1;
+                    self.env.segment_clear(tan.from, tan.to)
+                })
+            } else {
+                let state = &mut self.lists.lists[e.list as usize].seg[e.idx as usize];
+                if *state == UNKNOWN {
+                    self.stats.collision_checks += 1;
+                    *state = if self.env.segment_clear(tan.from, tan.to) {
+                        CLEAR
+                    } else {
+                        BLOCKED
+                    };
+                }
+                *state == CLEAR
+            };
             if !ok {
                 continue;
             }
             closed.insert(e.key);
-            let (c, _) = self.circle(e.tan.to_disc);
+            let (c, _) = self.circle(tan.to_disc);
             records.push(Record {
-                disc: e.tan.to_disc,
-                ccw: e.tan.to_ccw,
-                theta: (e.tan.to - c).angle(),
+                disc: tan.to_disc,
+                ccw: tan.to_ccw,
+                theta: (tan.to - c).angle(),
                 parent: e.parent,
                 sweep: e.sweep,
-                from: e.tan.from,
-                to: e.tan.to,
+                from: tan.from,
+                to: tan.to,
                 g: e.g,
             });
             self.stats.nodes += 1;
             let ri = (records.len() - 1) as u32;
-            if e.tan.to_disc == self.goal_id() {
+            if tan.to_disc == self.goal_id() {
                 return Outcome::Found(self.path(&records, ri));
             }
             to_expand = Some(ri);
@@ -779,6 +1269,8 @@ impl<'a> Search<'a> {
 pub struct TangentPlanner {
     min_radius: f64,
     scene: Option<Scene>,
+    /// Tangent lists of `scene`, shared by the legs planned in it.
+    lists: ListCache,
 }
 
 impl TangentPlanner {
@@ -788,6 +1280,7 @@ impl TangentPlanner {
         Self {
             min_radius,
             scene: None,
+            lists: ListCache::default(),
         }
     }
 
@@ -814,15 +1307,22 @@ fn list(ids: &[u32]) -> String {
 
 impl Planner for TangentPlanner {
     fn prepare(&mut self, env: &Environment, _ctx: &LegContext) -> crate::error::Result<()> {
-        self.scene = Some(Scene::build(env, self.min_radius));
+        let scene = Scene::build(env, self.min_radius);
+        self.lists = ListCache::new(scene.discs.len());
+        self.scene = Some(scene);
         Ok(())
     }
 
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
         let scene = match self.scene.take() {
             Some(s) if s.fingerprint == fingerprint(env) => s,
-            _ => Scene::build(env, self.min_radius),
+            _ => {
+                let s = Scene::build(env, self.min_radius);
+                self.lists = ListCache::new(s.discs.len());
+                s
+            }
         };
+        let mut lists = std::mem::take(&mut self.lists);
         let mut stats = PlanStats::default();
         for (name, v) in [("start", start), ("goal", goal)] {
             if !v.is_finite() || !env.point_clear(v) {
@@ -838,20 +1338,12 @@ impl Planner for TangentPlanner {
                 )
                 .with_cause(crate::planning::Cause::VertexInClearance);
                 self.scene = Some(scene);
+                self.lists = lists;
                 return plan;
             }
         }
         let relaxed = self.min_radius > env.clearance();
-        let mut search = Search {
-            env,
-            scene: &scene,
-            start,
-            goal,
-            cache: HashMap::default(),
-            stats,
-            wall: false,
-            start_cover: Vec::new(),
-        };
+        let mut search = Search::new(env, &scene, &mut lists, start, goal);
         let outcome = search.run(&ctx.termination);
         stats = search.stats;
         let plan = match outcome {
@@ -868,16 +1360,7 @@ impl Planner for TangentPlanner {
             } => {
                 // Which side is enclosed? Search back from the goal and report the
                 // vertex whose reachable region is bounded by fewer obstacles.
-                let mut back = Search {
-                    env,
-                    scene: &scene,
-                    start: goal,
-                    goal: start,
-                    cache: HashMap::default(),
-                    stats: PlanStats::default(),
-                    wall: false,
-                    start_cover: Vec::new(),
-                };
+                let mut back = Search::new(env, &scene, &mut lists, goal, start);
                 let other = back.run(&ctx.termination);
                 stats.expansions += back.stats.expansions;
                 stats.collision_checks += back.stats.collision_checks;
@@ -915,6 +1398,204 @@ impl Planner for TangentPlanner {
             }
         };
         self.scene = Some(scene);
+        self.lists = lists;
         plan
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The optimised search against the verbatim earlier implementation
+    //! ([`super::super::reference`]): same status, same reason, same length.
+    use super::super::reference::ReferencePlanner;
+    use super::*;
+    use crate::geometry::Polygon;
+    use crate::planning::LegContext;
+
+    /// `SplitMix64`.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+        fn unit(&mut self) -> f64 {
+            (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.unit()
+        }
+    }
+
+    /// A random scene of `w x w`: `n` circles, points and (some) polygons.
+    fn scene(rng: &mut Rng, w: f64, n: usize, c: f64, polygons: bool) -> Environment {
+        let mut obstacles = Vec::new();
+        for _ in 0..n {
+            let center = Point::new(rng.range(-5.0, w + 5.0), rng.range(-5.0, w + 5.0));
+            if polygons && rng.unit() < 0.15 {
+                let k = 3 + (rng.unit() * 4.0) as usize;
+                let r = rng.range(0.02, 0.08) * w;
+                let a0 = rng.range(0.0, TAU);
+                let v: Vec<Point> = (0..k)
+                    .map(|i| {
+                        let a = a0 + TAU * i as f64 / k as f64;
+                        // every other vertex pulled in: reflex corners too
+                        let rr = if i % 2 == 1 && rng.unit() < 0.5 {
+                            r * 0.3
+                        } else {
+                            r * rng.range(0.6, 1.0)
+                        };
+                        center + Point::from_angle(a) * rr
+                    })
+                    .collect();
+                let poly = Polygon::new(v);
+                if poly.is_simple() {
+                    obstacles.push(Obstacle::Polygon(poly));
+                }
+            } else {
+                let radius = if rng.unit() < 0.5 {
+                    0.0
+                } else {
+                    rng.range(0.0, 0.04 * w)
+                };
+                obstacles.push(Obstacle::Circle { center, radius });
+            }
+        }
+        Environment::new(w, w, c, obstacles).unwrap()
+    }
+
+    /// A clear point of `env`, if one is found.
+    fn clear_point(rng: &mut Rng, env: &Environment) -> Option<Point> {
+        let w = env.width();
+        (0..200)
+            .map(|_| Point::new(rng.range(0.0, w), rng.range(0.0, w)))
+            .find(|&p| env.point_clear(p))
+    }
+
+    /// Plan `legs` legs of one scene with one planner of each kind (the new one
+    /// keeps its lists across the legs); compare every answer. Returns the number
+    /// of exact legs.
+    fn compare(env: &Environment, legs: &[(Point, Point)], min_radius: f64) -> usize {
+        let ctx = LegContext::default();
+        let mut new = TangentPlanner::new(min_radius);
+        new.prepare(env, &ctx).unwrap();
+        let mut exact = 0;
+        for &(a, b) in legs {
+            let mut old = ReferencePlanner::new(min_radius);
+            old.prepare(env, &ctx).unwrap();
+            let (po, pn) = (old.plan(env, a, b, &ctx), new.plan(env, a, b, &ctx));
+            assert_eq!(
+                po.status, pn.status,
+                "{a:?} -> {b:?}: {} / {}",
+                po.reason, pn.reason
+            );
+            assert_eq!(po.reason, pn.reason, "{a:?} -> {b:?}");
+            if po.status == PlanStatus::Exact {
+                let (lo, ln) = (po.path.length(), pn.path.length());
+                assert!(
+                    (lo - ln).abs() <= 1e-9 * lo.max(1.0),
+                    "{a:?} -> {b:?}: reference {lo}, new {ln}"
+                );
+                let (first, last) = (&pn.path.elements[0], pn.path.elements.last().unwrap());
+                assert!(first.start().dist(a) < 1e-9 && last.end().dist(b) < 1e-9);
+                for e in &pn.path.elements {
+                    match e {
+                        Element::Line(s) => assert!(env.segment_clear(s.a, s.b)),
+                        Element::Arc(arc) => assert!(env.arc_clear(arc)),
+                    }
+                }
+                exact += 1;
+            }
+        }
+        exact
+    }
+
+    #[test]
+    fn same_answers_as_the_reference_on_dense_small_scenes() {
+        let mut rng = Rng(7);
+        let (mut legs, mut exact) = (0, 0);
+        for i in 0..300 {
+            let n = 20 + (rng.unit() * 220.0) as usize;
+            let c = if i % 10 == 0 {
+                0.0
+            } else {
+                rng.range(1.0, 8.0)
+            };
+            let env = scene(&mut rng, 200.0, n, c, true);
+            let pts: Vec<Point> = (0..3).filter_map(|_| clear_point(&mut rng, &env)).collect();
+            let pairs: Vec<(Point, Point)> = pts.windows(2).map(|w| (w[0], w[1])).collect();
+            let min_radius = if i % 7 == 3 {
+                c + rng.range(1.0, 6.0)
+            } else {
+                0.0
+            };
+            exact += compare(&env, &pairs, min_radius);
+            legs += pairs.len();
+        }
+        eprintln!("{legs} legs, {exact} exact");
+        assert!(
+            legs > 400 && exact > 150 && legs - exact > 50,
+            "{legs} legs, {exact} exact"
+        );
+    }
+
+    #[test]
+    fn same_answers_as_the_reference_on_paper_scenes() {
+        let mut rng = Rng(11);
+        let mut exact = 0;
+        for n in [64usize, 256, 1024] {
+            for _ in 0..4 {
+                let mut obstacles = Vec::new();
+                for _ in 0..n {
+                    let center = Point::new(rng.range(0.0, 800.0), rng.range(0.0, 800.0));
+                    obstacles.push(Obstacle::Circle {
+                        center,
+                        radius: 0.0,
+                    });
+                }
+                let env = Environment::new(800.0, 800.0, 10.0, obstacles).unwrap();
+                let pts: Vec<Point> = (0..4).filter_map(|_| clear_point(&mut rng, &env)).collect();
+                let pairs: Vec<(Point, Point)> = pts.windows(2).map(|w| (w[0], w[1])).collect();
+                exact += compare(&env, &pairs, 0.0);
+            }
+        }
+        eprintln!("{exact} exact");
+        assert!(exact > 20, "{exact} exact");
+    }
+
+    #[test]
+    fn pseudo_angle_orders_like_atan2() {
+        let mut rng = Rng(3);
+        let mut v: Vec<Point> = (0..2000)
+            .map(|_| Point::from_angle(rng.range(-3.2, 3.2)) * rng.range(1e-3, 1e3))
+            .collect();
+        v.extend([
+            Point::new(1.0, 0.0),
+            Point::new(0.0, 1.0),
+            Point::new(-1.0, 0.0),
+            Point::new(0.0, -1.0),
+        ]);
+        let key = |p: &Point| p.angle().rem_euclid(TAU);
+        v.sort_by(|a, b| key(a).total_cmp(&key(b)));
+        for w in v.windows(2) {
+            assert!(pseudo_angle(w[0]) <= pseudo_angle(w[1]), "{w:?}");
+        }
+        for k in 0..BINS {
+            let p = k as f64 * BIN_WIDTH;
+            assert!((pseudo_angle(pseudo_direction(p)) - p).abs() < 1e-12);
+        }
+        // the bin slack covers every bin: each direction is within BIN_SLACK of
+        // its bin's middle
+        let mids: Vec<Point> = (0..BINS)
+            .map(|k| pseudo_direction((k as f64 + 0.5) * BIN_WIDTH))
+            .collect();
+        for p in &v {
+            let u = *p * (1.0 / p.norm());
+            assert!(u.dist(mids[bin_of(u)]) <= BIN_SLACK * 0.8);
+        }
     }
 }

@@ -1,0 +1,182 @@
+//! Timing of the exact planner `tangent` on the closed hexagon (the paper's preset)
+//! among N uniform random point obstacles in 800 x 800, clearance 10 mm, over many
+//! seeds: whole structures (through `plan_structure`, `prepare` included) and single
+//! legs (the planner called directly, `prepare` excluded), split by outcome.
+//!
+//! `cargo run --release -p beadpath-core --example tangent_bench -- [seeds] [reps] [n...]`
+//! (defaults: 50 seeds, 5 repetitions per timing (the median is kept), n = 64 1024).
+//! Scenes use the same `SplitMix64` generator as `tests/tangent.rs` (`paper_env`), so
+//! seed `s` here is seed `s` there. With `TANGENT_BENCH_LENGTHS=1` every exact leg's
+//! length is printed (to compare two builds' answers).
+use beadpath_core::env::{Environment, Obstacle};
+use beadpath_core::geometry::Point;
+use beadpath_core::planners::exact::tangent::TangentPlanner;
+use beadpath_core::planning::{LegContext, PlanStatus, Planner};
+use beadpath_core::structure::{plan_structure, PlanOptions, Structure};
+use std::time::Instant;
+
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+fn paper_env(n: usize, clearance: f64, seed: u64) -> Environment {
+    let mut rng = Rng(seed);
+    let obstacles = (0..n)
+        .map(|_| {
+            let x = rng.unit() * 800.0;
+            let y = rng.unit() * 800.0;
+            Obstacle::Circle {
+                center: Point::new(x, y),
+                radius: 0.0,
+            }
+        })
+        .collect();
+    Environment::new(800.0, 800.0, clearance, obstacles).unwrap()
+}
+
+fn hexagon() -> Structure {
+    Structure {
+        vertices: [
+            (700., 480.),
+            (480., 700.),
+            (180., 619.),
+            (100., 319.),
+            (319., 100.),
+            (619., 180.),
+        ]
+        .iter()
+        .map(|&(x, y)| Point::new(x, y))
+        .collect(),
+        closed: true,
+    }
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median of `reps` timings (ms) of `f`.
+fn time_ms(reps: usize, mut f: impl FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..reps)
+        .map(|_| {
+            let t0 = Instant::now();
+            f();
+            t0.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    median(&mut t)
+}
+
+fn summary(name: &str, v: &mut [f64]) {
+    if v.is_empty() {
+        println!("  {name:<34} none");
+        return;
+    }
+    let n = v.len();
+    let med = median(v);
+    let sum: f64 = v.iter().sum();
+    println!(
+        "  {name:<34} n {n:>4}  median {med:>8.3} ms  max {:>8.3} ms  sum {sum:>9.2} ms",
+        v[n - 1]
+    );
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let seeds: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(50);
+    let reps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5);
+    let mut ns: Vec<usize> = args.iter().skip(3).filter_map(|s| s.parse().ok()).collect();
+    if ns.is_empty() {
+        ns = vec![64, 1024];
+    }
+    let show_lengths = std::env::var_os("TANGENT_BENCH_LENGTHS").is_some();
+    let st = hexagon();
+    let ctx = LegContext::default();
+    for &n in &ns {
+        let (mut s_exact, mut s_blocked, mut s_exhausted) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut l_exact, mut l_blocked, mut l_exhausted) = (Vec::new(), Vec::new(), Vec::new());
+        let mut prep = Vec::new();
+        let mut expansions = (0u64, 0u64);
+        for seed in 1..=seeds {
+            let env = paper_env(n, 10.0, seed);
+            // whole structure, as a user calls it
+            let mut status = PlanStatus::Exact;
+            let mut vertex_blocked = false;
+            let ms = time_ms(reps, || {
+                let sp = plan_structure(&env, &st, "tangent", &[], &PlanOptions::default())
+                    .expect("valid input");
+                status = sp.status;
+                vertex_blocked = st.vertices.iter().any(|&v| !env.point_clear(v));
+            });
+            match (status, vertex_blocked) {
+                (PlanStatus::Exact, _) => s_exact.push(ms),
+                (_, true) => s_blocked.push(ms),
+                _ => s_exhausted.push(ms),
+            }
+            // single legs, planner called directly on a fresh planner (nothing kept
+            // from an earlier leg)
+            let mut p = TangentPlanner::new(0.0);
+            prep.push(time_ms(reps, || p.prepare(&env, &ctx).unwrap()));
+            for (k, (a, b)) in st.legs().into_iter().enumerate() {
+                let mut plan = None;
+                let mut t: Vec<f64> = (0..reps)
+                    .map(|_| {
+                        let mut p = TangentPlanner::new(0.0);
+                        p.prepare(&env, &ctx).unwrap();
+                        let t0 = Instant::now();
+                        plan = Some(p.plan(&env, a, b, &ctx));
+                        t0.elapsed().as_secs_f64() * 1e3
+                    })
+                    .collect();
+                let ms = median(&mut t);
+                let plan = plan.unwrap();
+                match plan.status {
+                    PlanStatus::Exact => {
+                        l_exact.push(ms);
+                        expansions.0 += plan.stats.expansions;
+                        expansions.1 += 1;
+                        if show_lengths {
+                            println!("len n {n} seed {seed} leg {k} {:.12}", plan.path.length());
+                        }
+                    }
+                    _ if !(env.point_clear(a) && env.point_clear(b)) => l_blocked.push(ms),
+                    _ => {
+                        l_exhausted.push(ms);
+                        if show_lengths {
+                            println!("len n {n} seed {seed} leg {k} none");
+                        }
+                    }
+                }
+            }
+        }
+        println!(
+            "hexagon, {n} random point obstacles, clearance 10, seeds 1..={seeds}, median of \
+             {reps} runs each"
+        );
+        summary("structure, all legs exact", &mut s_exact);
+        summary("structure, a vertex blocked", &mut s_blocked);
+        summary("structure, graph exhausted", &mut s_exhausted);
+        summary("prepare", &mut prep);
+        summary("leg exact", &mut l_exact);
+        summary("leg exhausted (enclosed)", &mut l_exhausted);
+        summary("leg with a blocked vertex", &mut l_blocked);
+        if expansions.1 > 0 {
+            println!(
+                "  mean expansions per exact leg: {:.0}",
+                expansions.0 as f64 / expansions.1 as f64
+            );
+        }
+    }
+}
