@@ -16,11 +16,62 @@ pub struct SpatialHash {
     ny: usize,
     start: Vec<u32>,
     items: Vec<u32>,
+    /// Per entry of `items`, the obstacle's squared-distance screen (see [`Screen`]).
+    screens: Vec<Screen>,
+}
+
+/// A cheap, conservative pre-test of one circle obstacle against the clearance, laid
+/// out next to the cell lists: a point at squared distance `d2` from `center` keeps
+/// the clearance for certain when `d2 > clear2`, and for certain not when
+/// `d2 < blocked2`; in between (a band of about 1e-7 mm) only the exact test decides.
+/// Polygons have `blocked2 = clear2 = NaN` (never certain).
+#[derive(Clone, Copy, Debug)]
+pub struct Screen {
+    /// Centre of the circle.
+    pub center: Point,
+    /// Squared distance above which the clearance is kept for certain.
+    pub clear2: f64,
+    /// Squared distance below which the clearance is violated for certain.
+    pub blocked2: f64,
+}
+
+impl Screen {
+    /// The screen of one obstacle at clearance `clearance`, with `eps` the slack of the
+    /// exact clearance test.
+    pub fn new(o: &Obstacle, clearance: f64, eps: f64) -> Self {
+        match o {
+            Obstacle::Circle { center, radius } => {
+                let reach = radius + clearance;
+                // far beyond any rounding of the screen's squared distance (about 1e-12
+                // mm in the workspace's coordinates) and far below any meaningful length
+                let m = 1e-7 + 1e-9 * reach;
+                let lo = reach - eps - m;
+                Self {
+                    center: *center,
+                    clear2: (reach + m) * (reach + m),
+                    blocked2: if lo > 0.0 { lo * lo } else { -1.0 },
+                }
+            }
+            Obstacle::Polygon(_) => Self {
+                center: Point::new(f64::NAN, f64::NAN),
+                clear2: f64::NAN,
+                blocked2: f64::NAN,
+            },
+        }
+    }
 }
 
 impl SpatialHash {
     /// Build the index for obstacles inflated by `clearance`.
-    pub fn build(width: f64, height: f64, clearance: f64, obstacles: &[Obstacle]) -> Self {
+    ///
+    /// `eps` is the slack of the exact clearance test (for the screens).
+    pub fn build(
+        width: f64,
+        height: f64,
+        clearance: f64,
+        eps: f64,
+        obstacles: &[Obstacle],
+    ) -> Self {
         let n = obstacles.len().max(1) as f64;
         let mut size = (width * height / n)
             .sqrt()
@@ -37,6 +88,7 @@ impl SpatialHash {
             ny,
             start: vec![0; nx * ny + 1],
             items: Vec::new(),
+            screens: Vec::new(),
         };
         let ranges: Vec<_> = obstacles
             .iter()
@@ -73,7 +125,39 @@ impl SpatialHash {
                 }
             }
         }
+        let screens: Vec<Screen> = obstacles
+            .iter()
+            .map(|o| Screen::new(o, clearance, eps))
+            .collect();
+        me.screens = me.items.iter().map(|&o| screens[o as usize]).collect();
         me
+    }
+
+    /// Obstacle and screen of entry `k` of the cell lists.
+    #[inline]
+    pub fn entry(&self, k: usize) -> (u32, &Screen) {
+        (self.items[k], &self.screens[k])
+    }
+
+    /// Entries `start..end` (into [`SpatialHash::entry`]) of cell `k`.
+    #[inline]
+    pub fn cell_entries(&self, k: usize) -> (usize, usize) {
+        (self.start[k] as usize, self.start[k + 1] as usize)
+    }
+
+    /// Inclusive cell range `(i0, i1, j0, j1)` of the box `lo..hi` grown by a tiny
+    /// margin (the one of [`SpatialHash::for_cells_on_segment`]), clamped to the grid.
+    pub fn cell_range_padded(&self, lo: Point, hi: Point) -> (usize, usize, usize, usize) {
+        let eps = 1e-9 * self.size;
+        self.cell_range(
+            Point::new(lo.x - eps, lo.y - eps),
+            Point::new(hi.x + eps, hi.y + eps),
+        )
+    }
+
+    /// Number of columns of the grid.
+    pub fn columns(&self) -> usize {
+        self.nx
     }
 
     /// Side of a cell (mm).
@@ -81,22 +165,16 @@ impl SpatialHash {
         self.size
     }
 
+    /// Column of `x`: `floor(x / size)` clamped to the grid, NaN to 0. (The cast
+    /// truncates towards zero, saturating, NaN to 0: the floor for every value the
+    /// clamp keeps, without a call to `floor`.)
     fn col(&self, x: f64) -> usize {
-        let c = (x / self.size).floor();
-        if c.is_nan() || c < 0.0 {
-            0
-        } else {
-            (c as usize).min(self.nx - 1)
-        }
+        ((x / self.size) as i64).clamp(0, self.nx as i64 - 1) as usize
     }
 
+    /// Row of `y`, as [`SpatialHash::col`].
     fn row(&self, y: f64) -> usize {
-        let r = (y / self.size).floor();
-        if r.is_nan() || r < 0.0 {
-            0
-        } else {
-            (r as usize).min(self.ny - 1)
-        }
+        ((y / self.size) as i64).clamp(0, self.ny as i64 - 1) as usize
     }
 
     /// Inclusive cell range `(i0, i1, j0, j1)` of a box, clamped to the grid.
@@ -132,9 +210,9 @@ impl SpatialHash {
         }
     }
 
-    /// Call `f` with each cell's obstacles for every cell the segment passes through
-    /// (with a tiny margin); stop when `f` returns false.
-    pub fn for_cells_on_segment(&self, a: Point, b: Point, mut f: impl FnMut(&[u32]) -> bool) {
+    /// Call `f` with the index of every cell the segment passes through (with a tiny
+    /// margin), column by column from the smaller x; stop when `f` returns false.
+    pub fn for_cell_ids_on_segment(&self, a: Point, b: Point, mut f: impl FnMut(usize) -> bool) {
         let eps = 1e-9 * self.size;
         let (xa, xb) = if a.x <= b.x { (a, b) } else { (b, a) };
         let i0 = self.col(xa.x - eps);
@@ -153,7 +231,7 @@ impl SpatialHash {
                 (ya.min(yb), ya.max(yb))
             };
             for j in self.row(y0 - eps)..=self.row(y1 + eps) {
-                if !f(self.cell_items(j * self.nx + i)) {
+                if !f(j * self.nx + i) {
                     return;
                 }
             }

@@ -185,7 +185,7 @@ impl Environment {
         for (i, o) in obstacles.iter().enumerate() {
             o.validate(i)?;
         }
-        let index = SpatialHash::build(width, height, clearance, &obstacles);
+        let index = SpatialHash::build(width, height, clearance, CLEARANCE_EPS, &obstacles);
         Ok(Self {
             width,
             height,
@@ -242,23 +242,67 @@ impl Environment {
     }
 
     /// True when every point of the segment `a`-`b` is clear (exact).
+    ///
+    /// Each obstacle near the segment is first screened by the squared distance from
+    /// its centre to the segment (circles); only when that lies within about 1e-7 mm
+    /// of the clearance, and for polygons, is the exact distance taken. The answer is
+    /// always the exact test's: `keeps_clearance(distance, clearance)` for every
+    /// obstacle. A short segment (its bounding box within 2 x 2 cells of the index)
+    /// tests the obstacles of those cells; a longer one walks the cells it crosses.
     #[must_use]
     pub fn segment_clear(&self, a: Point, b: Point) -> bool {
         if !(self.in_workspace(a) && self.in_workspace(b)) {
             return false;
         }
         let s = Segment::new(a, b);
-        let mut ok = true;
-        self.index.for_cells_on_segment(a, b, |items| {
-            for &i in items {
-                if !self.far_enough(self.obstacles[i as usize].dist_segment(&s)) {
-                    ok = false;
+        let d = b - a;
+        let l2 = d.norm2();
+        let inv = if l2 > 0.0 { 1.0 / l2 } else { 0.0 };
+        let lo = Point::new(a.x.min(b.x), a.y.min(b.y));
+        let hi = Point::new(a.x.max(b.x), a.y.max(b.y));
+        let (i0, i1, j0, j1) = self.index.cell_range_padded(lo, hi);
+        if i1 - i0 <= 1 && j1 - j0 <= 1 {
+            let nx = self.index.columns();
+            for j in j0..=j1 {
+                let (k0, _) = self.index.cell_entries(j * nx + i0);
+                let (_, k1) = self.index.cell_entries(j * nx + i1);
+                if !self.entries_clear(&s, d, inv, k0, k1) {
                     return false;
                 }
             }
-            true
+            return true;
+        }
+        let mut ok = true;
+        self.index.for_cell_ids_on_segment(a, b, |k| {
+            let (k0, k1) = self.index.cell_entries(k);
+            ok = self.entries_clear(&s, d, inv, k0, k1);
+            ok
         });
         ok
+    }
+
+    /// True when the segment `s` (direction `d = s.b - s.a`, `inv = 1 / |d|^2` or 0 for
+    /// a point) keeps the clearance from the obstacles of index entries `k0..k1`.
+    #[inline]
+    fn entries_clear(&self, s: &Segment, d: Point, inv: f64, k0: usize, k1: usize) -> bool {
+        for k in k0..k1 {
+            let (i, sc) = self.index.entry(k);
+            // squared distance from the centre to the segment (the same closest point
+            // as `Segment::dist_point`, up to rounding far below the screen's band)
+            let t = ((sc.center - s.a).dot(d) * inv).clamp(0.0, 1.0);
+            let d2 = (s.a + d * t).dist_sq(sc.center);
+            if d2 > sc.clear2 {
+                continue;
+            }
+            if d2 < sc.blocked2 {
+                return false;
+            }
+            // in the band, or a polygon (NaN screen): the exact test
+            if !self.far_enough(self.obstacles[i as usize].dist_segment(s)) {
+                return false;
+            }
+        }
+        true
     }
 
     /// True when every point of the arc is clear (exact).
@@ -409,4 +453,105 @@ pub fn arc_bbox(arc: &Arc) -> (Point, Point) {
         hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
     }
     (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// `segment_clear` by definition: both ends in the workspace and the exact test
+    /// against every obstacle, no index, no screen.
+    fn reference_clear(env: &Environment, a: Point, b: Point) -> bool {
+        let s = Segment::new(a, b);
+        env.in_workspace(a)
+            && env.in_workspace(b)
+            && env
+                .obstacles()
+                .iter()
+                .all(|o| keeps_clearance(o.dist_segment(&s), env.clearance()))
+    }
+
+    fn scene() -> impl Strategy<Value = Vec<Obstacle>> {
+        let circle = (
+            0.0..200.0f64,
+            0.0..200.0f64,
+            prop_oneof![Just(0.0), 0.0..12.0f64],
+        )
+            .prop_map(|(x, y, r)| Obstacle::Circle {
+                center: Point::new(x, y),
+                radius: r,
+            });
+        let square = (0.0..180.0f64, 0.0..180.0f64, 2.0..25.0f64).prop_map(|(x, y, s)| {
+            Obstacle::Polygon(Polygon::new(vec![
+                Point::new(x, y),
+                Point::new(x + s, y),
+                Point::new(x + s, y + s * 0.6),
+                Point::new(x, y + s),
+            ]))
+        });
+        (
+            prop::collection::vec(circle, 0..60),
+            prop::collection::vec(square, 0..3),
+        )
+            .prop_map(|(mut c, s)| {
+                c.extend(s);
+                c
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(400))]
+
+        /// Short and long segments, anywhere (also partly outside the workspace).
+        #[test]
+        fn segment_clear_is_the_exact_test(
+            obs in scene(),
+            c in prop_oneof![Just(0.0), 0.0..25.0f64],
+            a in (-5.0..205.0f64, -5.0..205.0f64),
+            v in (-1.0..1.0f64, -1.0..1.0f64),
+            len in prop_oneof![0.0..3.0f64, 0.0..25.0f64, 0.0..250.0f64],
+        ) {
+            let env = Environment::new(200.0, 200.0, c, obs).unwrap();
+            let a = Point::new(a.0, a.1);
+            let b = a + Point::new(v.0, v.1) * len;
+            prop_assert_eq!(env.segment_clear(a, b), reference_clear(&env, a, b));
+        }
+
+        /// Segments that pass a circle at the clearance, give or take the slack of the
+        /// exact test and the screen's band: the screen never decides there.
+        #[test]
+        fn grazing_segments_get_the_exact_answer(
+            obs in scene(),
+            pick in any::<prop::sample::Index>(),
+            c in prop_oneof![Just(0.0), 0.0..25.0f64],
+            theta in 0.0..std::f64::consts::TAU,
+            delta in prop_oneof![
+                Just(0.0),
+                Just(CLEARANCE_EPS),
+                Just(-CLEARANCE_EPS),
+                -1e-8..1e-8f64,
+                -1e-6..1e-6f64,
+            ],
+            before in 0.0..30.0f64,
+            after in 0.0..30.0f64,
+        ) {
+            let circles: Vec<(Point, f64)> = obs
+                .iter()
+                .filter_map(|o| match o {
+                    Obstacle::Circle { center, radius } => Some((*center, *radius)),
+                    Obstacle::Polygon(_) => None,
+                })
+                .collect();
+            prop_assume!(!circles.is_empty());
+            let (o, r) = circles[pick.index(circles.len())];
+            let u = Point::from_angle(theta);
+            let n = Point::new(-u.y, u.x);
+            let foot = o + n * (r + c + delta);
+            let (a, b) = (foot - u * before, foot + u * after);
+            let env = Environment::new(200.0, 200.0, c, obs).unwrap();
+            prop_assert_eq!(env.segment_clear(a, b), reference_clear(&env, a, b));
+            prop_assert_eq!(env.segment_clear(b, a), reference_clear(&env, b, a));
+        }
+    }
 }

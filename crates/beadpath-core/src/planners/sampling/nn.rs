@@ -1,43 +1,89 @@
 //! A growing nearest-neighbour index for the sampling planners' trees and roadmaps: a
 //! uniform bucket grid over the workspace, searched ring by ring, so that a nearest or
 //! radius query costs about the number of points near the query, not the tree size.
-//! Small sets are scanned linearly. Every query is deterministic (ties by index).
+//!
+//! - Below [`LINEAR_BELOW`] points there is no grid: queries scan the list (a small tree
+//!   costs no allocation beyond its points).
+//! - The grid is rebuilt whenever the point count has doubled, with cells sized for
+//!   about [`PER_CELL`] points each over the workspace (at most [`MAX_SIDE`] a side).
+//! - Each bucket keeps its points' coordinates and indices contiguously in one shared
+//!   slot array (a bucket that outgrows its slots moves to twice as many at the end),
+//!   so a query reads memory in order and an insertion costs amortised O(1).
+//! - The ring search visits only the cells inside the bounding box of the occupied cells
+//!   (a far query jumps straight to the first ring that reaches the points) and stops as
+//!   soon as no unseen cell can hold a nearer point.
+//!
+//! Every query is exact and deterministic: it returns what a brute-force scan returns
+//! (the smallest squared distance, ties by the smallest index).
 
 use crate::geometry::Point;
 
-/// Below this many points a nearest query scans the list.
-const LINEAR_BELOW: usize = 64;
+/// Below this many points queries scan the list and no grid exists.
+const LINEAR_BELOW: usize = 256;
+/// Points per cell the grid is sized for (over the whole workspace).
+const PER_CELL: f64 = 1.5;
 /// Most buckets per side.
-const MAX_SIDE: f64 = 64.0;
+const MAX_SIDE: usize = 128;
+
+/// One bucket: its slots `start..start + cap`, the first `len` in use.
+#[derive(Clone, Copy, Debug, Default)]
+struct Bucket {
+    start: u32,
+    len: u32,
+    cap: u32,
+}
 
 /// Points in insertion order, bucketed in a uniform grid.
 #[derive(Clone, Debug)]
 pub struct NnGrid {
+    width: f64,
+    height: f64,
+    pts: Vec<Point>,
+    /// Point count at which the grid is rebuilt next.
+    rebuild_at: usize,
     size: f64,
+    inv: f64,
     nx: usize,
     ny: usize,
-    cells: Vec<Vec<u32>>,
-    pts: Vec<Point>,
+    /// Per cell; empty: no grid yet.
+    buckets: Vec<Bucket>,
+    /// Coordinates and index of the point in each slot.
+    slot_pt: Vec<Point>,
+    slot_id: Vec<u32>,
+    /// Inclusive bounding box of the occupied cells (columns, rows).
+    occ: (usize, usize, usize, usize),
 }
 
 impl NnGrid {
-    /// An empty index over the workspace `[0, width] x [0, height]`.
+    /// An empty index over the workspace `[0, width] x [0, height]` (points outside are
+    /// allowed: they go to the border buckets).
     #[must_use]
     pub fn new(width: f64, height: f64) -> Self {
-        let span = width.max(height);
-        let mut size = span / MAX_SIDE;
-        if !(size.is_finite() && size > 0.0) {
-            size = 1.0;
-        }
-        let nx = ((width / size).ceil() as usize).clamp(1, MAX_SIDE as usize);
-        let ny = ((height / size).ceil() as usize).clamp(1, MAX_SIDE as usize);
+        let ok = |v: f64| if v.is_finite() && v > 0.0 { v } else { 1.0 };
         Self {
-            size,
-            nx,
-            ny,
-            cells: vec![Vec::new(); nx * ny],
+            width: ok(width),
+            height: ok(height),
             pts: Vec::new(),
+            rebuild_at: LINEAR_BELOW,
+            size: 1.0,
+            inv: 1.0,
+            nx: 1,
+            ny: 1,
+            buckets: Vec::new(),
+            slot_pt: Vec::new(),
+            slot_id: Vec::new(),
+            occ: (usize::MAX, 0, usize::MAX, 0),
         }
+    }
+
+    /// Remove every point, keeping the allocations (for reuse across legs).
+    pub fn clear(&mut self) {
+        self.pts.clear();
+        self.buckets.clear();
+        self.slot_pt.clear();
+        self.slot_id.clear();
+        self.rebuild_at = LINEAR_BELOW;
+        self.occ = (usize::MAX, 0, usize::MAX, 0);
     }
 
     /// Number of points.
@@ -64,31 +110,137 @@ impl NnGrid {
         self.pts[i as usize]
     }
 
+    /// Column of `x`, clamped to the grid (NaN: 0). The cast truncates towards zero
+    /// (saturating, NaN to 0), which is the floor for the values the clamp keeps.
     fn col(&self, x: f64) -> usize {
-        let c = (x / self.size).floor();
-        if c.is_nan() || c < 0.0 {
-            0
-        } else {
-            (c as usize).min(self.nx - 1)
-        }
+        ((x * self.inv) as i32).clamp(0, self.nx as i32 - 1) as usize
     }
 
+    /// Row of `y`, as [`NnGrid::col`].
     fn row(&self, y: f64) -> usize {
-        let r = (y / self.size).floor();
-        if r.is_nan() || r < 0.0 {
-            0
-        } else {
-            (r as usize).min(self.ny - 1)
+        ((y * self.inv) as i32).clamp(0, self.ny as i32 - 1) as usize
+    }
+
+    /// Put point `i` into its bucket.
+    fn bucket(&mut self, i: u32) {
+        let p = self.pts[i as usize];
+        let (c, r) = (self.col(p.x), self.row(p.y));
+        let b = &mut self.buckets[r * self.nx + c];
+        if b.len == b.cap {
+            // move to twice the slots at the end of the slot array
+            let cap = (2 * b.cap).max(4);
+            let (old, new) = (b.start as usize, self.slot_pt.len());
+            let len = b.len as usize;
+            b.start = new as u32;
+            b.cap = cap;
+            self.slot_pt.resize(new + cap as usize, Point::default());
+            self.slot_id.resize(new + cap as usize, 0);
+            self.slot_pt.copy_within(old..old + len, new);
+            self.slot_id.copy_within(old..old + len, new);
         }
+        let k = (b.start + b.len) as usize;
+        b.len += 1;
+        self.slot_pt[k] = p;
+        self.slot_id[k] = i;
+        let o = &mut self.occ;
+        *o = (o.0.min(c), o.1.max(c), o.2.min(r), o.3.max(r));
+    }
+
+    /// (Re)build the grid for the current points.
+    fn rebuild(&mut self) {
+        let n = self.pts.len() as f64;
+        let span = self.width.max(self.height);
+        let side = ((span * span / (self.width * self.height) * n / PER_CELL)
+            .sqrt()
+            .ceil() as usize)
+            .clamp(1, MAX_SIDE);
+        self.size = span / side as f64;
+        self.inv = 1.0 / self.size;
+        self.nx = ((self.width * self.inv).ceil() as usize).clamp(1, MAX_SIDE);
+        self.ny = ((self.height * self.inv).ceil() as usize).clamp(1, MAX_SIDE);
+        // count, then give every bucket room for twice its points
+        self.buckets.clear();
+        self.buckets.resize(self.nx * self.ny, Bucket::default());
+        for q in &self.pts {
+            let k = self.row(q.y) * self.nx + self.col(q.x);
+            self.buckets[k].cap += 2;
+        }
+        let mut acc = 0u32;
+        for b in &mut self.buckets {
+            b.start = acc;
+            acc += b.cap;
+        }
+        self.slot_pt.clear();
+        self.slot_pt.resize(acc as usize, Point::default());
+        self.slot_id.clear();
+        self.slot_id.resize(acc as usize, 0);
+        self.occ = (usize::MAX, 0, usize::MAX, 0);
+        for i in 0..self.pts.len() as u32 {
+            self.bucket(i);
+        }
+        self.rebuild_at = self.pts.len() * 2;
     }
 
     /// Add a point; returns its index.
     pub fn insert(&mut self, p: Point) -> u32 {
         let i = self.pts.len() as u32;
-        let k = self.row(p.y) * self.nx + self.col(p.x);
-        self.cells[k].push(i);
         self.pts.push(p);
+        if self.pts.len() >= self.rebuild_at {
+            self.rebuild();
+        } else if !self.buckets.is_empty() {
+            self.bucket(i);
+        }
         i
+    }
+
+    /// Fold the points of cells `k0..k1` into `best` (squared distance, index).
+    #[inline(always)]
+    fn scan(&self, p: Point, k0: usize, k1: usize, best: &mut (f64, u32)) {
+        let (mut bd, mut bi) = *best;
+        for b in &self.buckets[k0..k1] {
+            let (s, e) = (b.start as usize, (b.start + b.len) as usize);
+            for (q, &i) in self.slot_pt[s..e].iter().zip(&self.slot_id[s..e]) {
+                let d = p.dist_sq(*q);
+                let better = d < bd || (d == bd && i < bi);
+                bd = if better { d } else { bd };
+                bi = if better { i } else { bi };
+            }
+        }
+        *best = (bd, bi);
+    }
+
+    /// Nearest by scanning the list (at least one point): four independent running
+    /// minima (points `4k + l`), merged with the tie rule, so the scan is not one long
+    /// chain of dependent comparisons.
+    fn linear_nearest(&self, p: Point) -> u32 {
+        let mut bd = [f64::INFINITY; 4];
+        let mut bi = [u32::MAX; 4];
+        let chunks = self.pts.chunks_exact(4);
+        let rest = chunks.remainder();
+        for (c, q) in chunks.enumerate() {
+            for l in 0..4 {
+                let d = p.dist_sq(q[l]);
+                // indices grow within a lane: strict `<` keeps the smallest among equals
+                let better = d < bd[l];
+                bd[l] = if better { d } else { bd[l] };
+                bi[l] = if better { (4 * c + l) as u32 } else { bi[l] };
+            }
+        }
+        let base = self.pts.len() - rest.len();
+        for (l, q) in rest.iter().enumerate() {
+            let d = p.dist_sq(*q);
+            if d < bd[l] {
+                bd[l] = d;
+                bi[l] = (base + l) as u32;
+            }
+        }
+        let mut best = (bd[0], bi[0]);
+        for l in 1..4 {
+            if bd[l] < best.0 || (bd[l] == best.0 && bi[l] < best.1) {
+                best = (bd[l], bi[l]);
+            }
+        }
+        best.1
     }
 
     /// Index of the point nearest to `p` (smallest index among equals), `None` when empty.
@@ -97,45 +249,76 @@ impl NnGrid {
         if self.pts.is_empty() {
             return None;
         }
-        let better = |d: f64, i: u32, best: (f64, u32)| d < best.0 || (d == best.0 && i < best.1);
-        let mut best = (f64::INFINITY, u32::MAX);
-        if self.pts.len() < LINEAR_BELOW {
-            for (i, q) in self.pts.iter().enumerate() {
-                let d = p.dist_sq(*q);
-                if better(d, i as u32, best) {
-                    best = (d, i as u32);
-                }
-            }
-            return Some(best.1);
+        if self.buckets.is_empty() {
+            return Some(self.linear_nearest(p));
         }
-        let (ci, cj) = (self.col(p.x) as i64, self.row(p.y) as i64);
-        let (nx, ny) = (self.nx as i64, self.ny as i64);
-        let mut r = 0i64;
+        let mut best = (f64::INFINITY, u32::MAX);
+        let (ci, cj) = (self.col(p.x) as isize, self.row(p.y) as isize);
+        let (oi0, oi1, oj0, oj1) = (
+            self.occ.0 as isize,
+            self.occ.1 as isize,
+            self.occ.2 as isize,
+            self.occ.3 as isize,
+        );
+        let nx = self.nx as isize;
+        // the first ring that reaches the occupied box; from there on every side of the
+        // ring's square is at most one ring outside the box
+        let mut r = (oi0 - ci).max(ci - oi1).max(oj0 - cj).max(cj - oj1).max(0);
         loop {
-            let mut any = false;
-            for j in (cj - r)..=(cj + r) {
-                if j < 0 || j >= ny {
-                    continue;
+            let (i0, i1, j0, j1) = (ci - r, ci + r, cj - r, cj + r);
+            // the ring's cells inside the box: rows j0 and j1 in full, columns i0 and
+            // i1 between them
+            let (ri0, ri1) = (i0.max(oi0), i1.min(oi1) + 1);
+            if j0 >= oj0 {
+                self.scan(
+                    p,
+                    (j0 * nx + ri0) as usize,
+                    (j0 * nx + ri1) as usize,
+                    &mut best,
+                );
+            }
+            if r > 0 {
+                if j1 <= oj1 {
+                    self.scan(
+                        p,
+                        (j1 * nx + ri0) as usize,
+                        (j1 * nx + ri1) as usize,
+                        &mut best,
+                    );
                 }
-                let edge_row = j == cj - r || j == cj + r;
-                let step = if edge_row || r == 0 { 1 } else { 2 * r };
-                let mut i = ci - r;
-                while i <= ci + r {
-                    if i >= 0 && i < nx {
-                        any = true;
-                        for &k in &self.cells[(j * nx + i) as usize] {
-                            let d = p.dist_sq(self.pts[k as usize]);
-                            if better(d, k, best) {
-                                best = (d, k);
-                            }
+                let (rj0, rj1) = ((j0 + 1).max(oj0), (j1 - 1).min(oj1));
+                for i in [i0, i1] {
+                    if i >= oi0 && i <= oi1 {
+                        let mut j = rj0;
+                        while j <= rj1 {
+                            let k = (j * nx + i) as usize;
+                            self.scan(p, k, k + 1, &mut best);
+                            j += 1;
                         }
                     }
-                    i += step;
                 }
             }
-            // every point not yet seen is at least r * size away
-            let safe = r as f64 * self.size;
-            if !any || best.0 <= safe * safe {
+            // every unseen point lies beyond one of the square's open sides
+            let mut bound = f64::INFINITY;
+            if i0 > oi0 {
+                bound = bound.min(p.x - i0 as f64 * self.size);
+            }
+            if i1 < oi1 {
+                bound = bound.min((i1 + 1) as f64 * self.size - p.x);
+            }
+            if j0 > oj0 {
+                bound = bound.min(p.y - j0 as f64 * self.size);
+            }
+            if j1 < oj1 {
+                bound = bound.min((j1 + 1) as f64 * self.size - p.y);
+            }
+            if bound == f64::INFINITY {
+                break; // the square covers every occupied cell
+            }
+            // strict, with margins for rounding (cell of a point, squares): an unseen
+            // point could tie
+            let bound = bound - self.size * 1e-9;
+            if bound > 0.0 && best.0 < bound * bound * (1.0 - 1e-12) {
                 break;
             }
             r += 1;
@@ -151,16 +334,27 @@ impl NnGrid {
             return;
         }
         let r2 = radius * radius;
-        if self.pts.len() < LINEAR_BELOW {
+        if self.buckets.is_empty() {
             out.extend(
                 (0..self.pts.len() as u32).filter(|&i| p.dist_sq(self.pts[i as usize]) <= r2),
             );
             return;
         }
-        for j in self.row(p.y - radius)..=self.row(p.y + radius) {
-            for i in self.col(p.x - radius)..=self.col(p.x + radius) {
-                for &k in &self.cells[j * self.nx + i] {
-                    if p.dist_sq(self.pts[k as usize]) <= r2 {
+        let (oi0, oi1, oj0, oj1) = self.occ;
+        let (i0, i1) = (
+            self.col(p.x - radius).max(oi0),
+            self.col(p.x + radius).min(oi1),
+        );
+        let (j0, j1) = (
+            self.row(p.y - radius).max(oj0),
+            self.row(p.y + radius).min(oj1),
+        );
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                let b = self.buckets[j * self.nx + i];
+                let (s, e) = (b.start as usize, (b.start + b.len) as usize);
+                for (q, &k) in self.slot_pt[s..e].iter().zip(&self.slot_id[s..e]) {
+                    if p.dist_sq(*q) <= r2 {
                         out.push(k);
                     }
                 }
@@ -173,6 +367,17 @@ impl NnGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    fn brute_nearest(g: &NnGrid, q: Point) -> u32 {
+        (0..g.len() as u32)
+            .min_by(|&a, &b| {
+                q.dist_sq(g.point(a))
+                    .total_cmp(&q.dist_sq(g.point(b)))
+                    .then(a.cmp(&b))
+            })
+            .unwrap()
+    }
 
     #[test]
     fn grid_agrees_with_brute_force() {
@@ -184,25 +389,75 @@ mod tests {
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
         let mut g = NnGrid::new(800.0, 500.0);
-        for _ in 0..500 {
-            g.insert(Point::new(u() * 800.0, u() * 500.0));
-        }
         let mut out = Vec::new();
-        for _ in 0..200 {
+        for n in 0..3000 {
+            g.insert(Point::new(u() * 800.0, u() * 500.0));
+            if n % 7 != 0 {
+                continue;
+            }
             let q = Point::new(u() * 900.0 - 50.0, u() * 600.0 - 50.0);
-            let brute = (0..g.len() as u32)
-                .min_by(|&a, &b| {
-                    q.dist_sq(g.point(a))
-                        .total_cmp(&q.dist_sq(g.point(b)))
-                        .then(a.cmp(&b))
-                })
-                .unwrap();
-            assert_eq!(g.nearest(q), Some(brute));
+            assert_eq!(g.nearest(q), Some(brute_nearest(&g, q)));
             g.within(q, 60.0, &mut out);
             let want: Vec<u32> = (0..g.len() as u32)
                 .filter(|&i| q.dist_sq(g.point(i)) <= 3600.0)
                 .collect();
             assert_eq!(out, want);
+        }
+    }
+
+    #[test]
+    fn clustered_points_and_far_queries() {
+        // a tree grown in one corner, queried from everywhere; duplicates tie by index
+        let mut g = NnGrid::new(800.0, 800.0);
+        for k in 0..400 {
+            let t = f64::from(k);
+            g.insert(Point::new(100.0 + (t * 0.37).sin() * 40.0, 90.0 + t * 0.2));
+            if k % 50 == 0 {
+                g.insert(Point::new(100.0, 90.0));
+            }
+        }
+        for k in 0..500 {
+            let t = f64::from(k);
+            let q = Point::new((t * 7.3) % 850.0 - 25.0, (t * 11.9) % 850.0 - 25.0);
+            assert_eq!(g.nearest(q), Some(brute_nearest(&g, q)));
+        }
+        assert_eq!(g.nearest(Point::new(100.0, 90.0)), Some(0));
+        g.clear();
+        assert!(g.is_empty());
+        assert_eq!(g.nearest(Point::new(1.0, 1.0)), None);
+        g.insert(Point::new(3.0, 4.0));
+        assert_eq!(g.nearest(Point::new(1.0, 1.0)), Some(0));
+    }
+
+    proptest! {
+        #[test]
+        fn nearest_and_within_match_brute_force(
+            pts in prop::collection::vec((-20.0f64..820.0, -20.0f64..420.0), 0..400),
+            qs in prop::collection::vec((-100.0f64..900.0, -100.0f64..500.0), 1..20),
+            radius in 0.0f64..200.0,
+            snap in 0u8..3,
+        ) {
+            // `snap` puts points on a coarse lattice so that ties occur
+            let f = |v: f64| match snap {
+                0 => v,
+                1 => (v / 25.0).round() * 25.0,
+                _ => (v / 100.0).round() * 100.0,
+            };
+            let mut g = NnGrid::new(800.0, 400.0);
+            for &(x, y) in &pts {
+                g.insert(Point::new(f(x), f(y)));
+            }
+            let mut out = Vec::new();
+            for &(x, y) in &qs {
+                let q = Point::new(f(x), f(y));
+                let want = (!pts.is_empty()).then(|| brute_nearest(&g, q));
+                prop_assert_eq!(g.nearest(q), want);
+                g.within(q, radius, &mut out);
+                let w: Vec<u32> = (0..g.len() as u32)
+                    .filter(|&i| q.dist_sq(g.point(i)) <= radius * radius)
+                    .collect();
+                prop_assert_eq!(&out, &w);
+            }
         }
     }
 }

@@ -5,6 +5,7 @@
 //! Corrected: every tree edge and the final connection are checked exactly by the
 //! environment instead of at sampled points.
 
+use super::nn::NnGrid;
 use super::rng::Sampler;
 use crate::env::Environment;
 use crate::geometry::Point;
@@ -103,10 +104,11 @@ impl Rrt {
 impl Planner for Rrt {
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
         let mut rng = Sampler::new(ctx.seed);
-        let mut nodes: Vec<Point> = vec![start];
+        let (w, h) = (env.width(), env.height());
+        let mut nodes = NnGrid::new(w, h);
+        nodes.insert(start);
         let mut parent: Vec<u32> = vec![u32::MAX];
         let mut stats = PlanStats::default();
-        let (w, h) = (env.width(), env.height());
         for it in 0..self.max_iter {
             stats.iterations = it as u64 + 1;
             if (it + 1).is_multiple_of(256) && ctx.termination.should_stop() {
@@ -124,32 +126,29 @@ impl Planner for Rrt {
             } else {
                 goal
             };
-            let (near, _) = nodes
-                .iter()
-                .enumerate()
-                .map(|(i, p)| (i, p.dist_sq(rnd)))
-                .fold(
-                    (0, f64::INFINITY),
-                    |best, c| if c.1 < best.1 { c } else { best },
-                );
-            let new = self.steer(nodes[near], rnd, self.expand_dis);
-            if new != nodes[near] {
+            // the first node at the least distance, as PythonRobotics' list scan
+            let near = nodes.nearest(rnd).unwrap_or(0);
+            let pn = nodes.point(near);
+            let new = self.steer(pn, rnd, self.expand_dis);
+            if new != pn {
                 stats.collision_checks += 1;
-                if env.segment_clear(nodes[near], new) {
-                    nodes.push(new);
-                    parent.push(near as u32);
+                if env.segment_clear(pn, new) {
+                    nodes.insert(new);
+                    parent.push(near);
                 }
             }
-            let last = nodes.len() - 1;
-            if nodes[last].dist(goal) <= self.expand_dis {
-                let fin = self.steer(nodes[last], goal, self.expand_dis);
+            let last = nodes.len() as u32 - 1;
+            let pl = nodes.point(last);
+            if pl.dist(goal) <= self.expand_dis {
+                let fin = self.steer(pl, goal, self.expand_dis);
                 stats.collision_checks += 1;
-                if fin == goal && env.segment_clear(nodes[last], goal) {
+                if fin == goal && env.segment_clear(pl, goal) {
                     let mut pts = vec![goal];
-                    let mut cur = last as u32;
+                    let mut cur = last;
                     while cur != u32::MAX {
-                        if pts.last() != Some(&nodes[cur as usize]) {
-                            pts.push(nodes[cur as usize]);
+                        let q = nodes.point(cur);
+                        if pts.last() != Some(&q) {
+                            pts.push(q);
                         }
                         cur = parent[cur as usize];
                     }
