@@ -6,7 +6,9 @@
 //! `cargo run --release -p beadpath-core --example tangent_bench -- [seeds] [reps] [n...]`
 //! (defaults: 50 seeds, 5 repetitions per timing (the median is kept), n = 64 1024).
 //! Scenes use the same `SplitMix64` generator as `tests/tangent.rs` (`paper_env`), so
-//! seed `s` here is seed `s` there. With `TANGENT_BENCH_LENGTHS=1` every exact leg's
+//! seed `s` here is seed `s` there. A structure's time is the wall time of
+//! `plan_structure` (which also checks each path and computes its metrics); "of which
+//! prepare + legs" is the planner's share (`setup_s` plus the legs' `runtime_s`). With `TANGENT_BENCH_LENGTHS=1` every exact leg's
 //! length is printed (to compare two builds' answers).
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::geometry::Point;
@@ -108,20 +110,26 @@ fn main() {
         let (mut s_exact, mut s_blocked, mut s_exhausted) = (Vec::new(), Vec::new(), Vec::new());
         let (mut l_exact, mut l_blocked, mut l_exhausted) = (Vec::new(), Vec::new(), Vec::new());
         let mut prep = Vec::new();
+        let mut s_inner = Vec::new();
         let mut expansions = (0u64, 0u64);
         for seed in 1..=seeds {
             let env = paper_env(n, 10.0, seed);
             // whole structure, as a user calls it
             let mut status = PlanStatus::Exact;
             let mut vertex_blocked = false;
+            let mut inner = Vec::new();
             let ms = time_ms(reps, || {
                 let sp = plan_structure(&env, &st, "tangent", &[], &PlanOptions::default())
                     .expect("valid input");
                 status = sp.status;
                 vertex_blocked = st.vertices.iter().any(|&v| !env.point_clear(v));
+                inner.push((sp.setup_s + sp.legs.iter().map(|l| l.runtime_s).sum::<f64>()) * 1e3);
             });
             match (status, vertex_blocked) {
-                (PlanStatus::Exact, _) => s_exact.push(ms),
+                (PlanStatus::Exact, _) => {
+                    s_exact.push(ms);
+                    s_inner.push(median(&mut inner));
+                }
                 (_, true) => s_blocked.push(ms),
                 _ => s_exhausted.push(ms),
             }
@@ -145,6 +153,15 @@ fn main() {
                 match plan.status {
                     PlanStatus::Exact => {
                         l_exact.push(ms);
+                        if std::env::var_os("TANGENT_BENCH_SLOW").is_some() && ms > 1.0 {
+                            println!(
+                                "slow leg: n {n} seed {seed} leg {k}: {ms:.3} ms, {} expansions, {} checks, length {:.1}, chord {:.1}",
+                                plan.stats.expansions,
+                                plan.stats.collision_checks,
+                                plan.path.length(),
+                                a.dist(b)
+                            );
+                        }
                         expansions.0 += plan.stats.expansions;
                         expansions.1 += 1;
                         if show_lengths {
@@ -166,6 +183,7 @@ fn main() {
              {reps} runs each"
         );
         summary("structure, all legs exact", &mut s_exact);
+        summary("  of which prepare + legs", &mut s_inner);
         summary("structure, a vertex blocked", &mut s_blocked);
         summary("structure, graph exhausted", &mut s_exhausted);
         summary("prepare", &mut prep);

@@ -362,6 +362,9 @@ struct Scene {
     wall_kappa: Vec<[f64; 4]>,
     /// Middle direction of each bin.
     bin_mid: Vec<Point>,
+    /// Per bin, `1 / (largest speed over the bin's directions)` towards `-x`,
+    /// `+x`, `-y`, `+y` (0 when no direction of the bin approaches that side).
+    bin_inv: Vec<[f64; 4]>,
     fingerprint: (u64, u64, u64, usize, u64),
 }
 
@@ -474,6 +477,20 @@ impl Scene {
             bin_mid: (0..BINS)
                 .map(|k| pseudo_direction((k as f64 + 0.5) * BIN_WIDTH))
                 .collect(),
+            bin_inv: (0..BINS)
+                .map(|k| {
+                    let e0 = pseudo_direction(k as f64 * BIN_WIDTH);
+                    let e1 = pseudo_direction((k + 1) as f64 * BIN_WIDTH);
+                    // a bin lies in one quadrant: its end directions bound the speeds
+                    let inv = |s: f64| if s > 1e-12 { 1.0 / s } else { 0.0 };
+                    [
+                        inv((-e0.x).max(-e1.x)),
+                        inv(e0.x.max(e1.x)),
+                        inv((-e0.y).max(-e1.y)),
+                        inv(e0.y.max(e1.y)),
+                    ]
+                })
+                .collect(),
             fingerprint: fingerprint(env),
         }
     }
@@ -540,11 +557,41 @@ impl Scene {
         ci.max(g.nx - 1 - ci).max(cj).max(g.ny - 1 - cj)
     }
 
-    /// After rings `0..=r` around a source of radius `radius` are visited, every
-    /// tangent to an unvisited wrap disc is longer than this: their centres are at
-    /// least `r * size` away.
-    fn ring_bound(&self, r: usize, radius: f64) -> f64 {
-        r as f64 * self.grid.size - radius - self.max_wrap - 1e-9
+    /// After rings `0..=r` around a source of radius `radius` at `center` are
+    /// visited, the centres of the unvisited discs lie outside the square `S` of
+    /// those cells. A tangent to one of them, from `P` (`|P - c| = radius`) in
+    /// direction `u`, ends within `max_wrap` of a point outside `S`, so `c + L u`
+    /// lies outside `S` shrunk by `radius + max_wrap` on every side: `L` is at least
+    /// the distance from `c` along `u` to that shrunk square's boundary. Returns the
+    /// room from `c` to its four sides (left, right, bottom, top; negative when `c`
+    /// is not inside it), for [`exit_bound`].
+    fn ring_rooms(&self, center: Point, r: usize, radius: f64) -> [f64; 4] {
+        let g = &self.grid;
+        let (ci, cj) = g.cell(center);
+        let m = radius + self.max_wrap;
+        let (r, ci, cj) = (r as f64, ci as f64, cj as f64);
+        [
+            center.x - (ci - r) * g.size - m,
+            (ci + r + 1.0) * g.size - center.x - m,
+            center.y - (cj - r) * g.size - m,
+            (cj + r + 1.0) * g.size - center.y - m,
+        ]
+    }
+
+    /// The least distance along any direction of bin `b` from `c` to the boundary
+    /// of the square whose sides are `rooms` away ([`Scene::ring_rooms`]), rounded
+    /// down; 0 when `c` is not inside.
+    fn exit_bound(&self, rooms: &[f64; 4], b: usize) -> f64 {
+        if rooms.iter().any(|&x| x <= 0.0) {
+            return 0.0;
+        }
+        let mut d = f64::INFINITY;
+        for (&room, &inv) in rooms.iter().zip(&self.bin_inv[b]) {
+            if inv > 0.0 {
+                d = d.min(room * inv);
+            }
+        }
+        (d * (1.0 - 1e-12) - 1e-9).max(0.0)
     }
 }
 
@@ -582,6 +629,44 @@ struct Build {
     /// Per tangent dropped so far because its ray leaves the workspace first
     /// (`false`), or because an end is beyond the workspace edge (`true`).
     walled: Vec<(Judged, bool)>,
+    /// Bit per bin: not yet closed before [`Scene::exit_bound`] of the last ring
+    /// visited (only these can hold tangents still missing).
+    open: [u64; BINS / 64],
+}
+
+/// The first set bit of `bits` at or after `from`, going up (`up`) or down,
+/// circularly.
+fn next_bit(bits: &[u64; BINS / 64], from: usize, up: bool) -> Option<usize> {
+    let words = bits.len();
+    let (w0, k) = (from / 64, from % 64);
+    // the part of the first word on the right side of `from`, then whole words,
+    // then the rest of the first word
+    let first = if up {
+        bits[w0] & (u64::MAX << k)
+    } else {
+        bits[w0] & (u64::MAX >> (63 - k))
+    };
+    let pick = |w: usize, m: u64| {
+        if up {
+            w * 64 + m.trailing_zeros() as usize
+        } else {
+            w * 64 + 63 - m.leading_zeros() as usize
+        }
+    };
+    if first != 0 {
+        return Some(pick(w0, first));
+    }
+    for step in 1..=words {
+        let w = if up {
+            (w0 + step) % words
+        } else {
+            (w0 + words - step) % words
+        };
+        if bits[w] != 0 {
+            return Some(pick(w, bits[w]));
+        }
+    }
+    None
 }
 
 /// The tangent segments leaving one (disc, sense) towards other wrap discs, and
@@ -593,7 +678,7 @@ struct Build {
 /// the next ring, the list is complete and every tangent is judged again with the
 /// final coverage (as if the list had been built in one go): the ones now proved
 /// blocked are marked so, without a collision check. Until then, every tangent
-/// still missing is longer than [`Scene::ring_bound`] and leaves in a bin the
+/// still missing is longer than [`Scene::exit_bound`] and leaves in a bin the
 /// coverage has not closed, which [`TanList::bound`] turns into a lower bound on
 /// its cost for the search.
 #[derive(Clone, Debug)]
@@ -623,6 +708,10 @@ const BIN_SLACK: f64 = 0.02;
 /// Rings a list visits when it is first needed.
 const FIRST_RINGS: usize = 2;
 
+/// Bins on either side of the goal's direction whose continuation bound is taken
+/// one by one (see [`TanList::bound`]).
+const WINDOW: usize = 32;
+
 impl TanList {
     fn new(scene: &Scene, (center, radius, ccw): (Point, f64, bool), skip: u32) -> Self {
         let mut cov = Coverage::new();
@@ -641,6 +730,7 @@ impl TanList {
                 last: scene.last_ring(center),
                 kept: Vec::new(),
                 walled: Vec::new(),
+                open: [u64::MAX; BINS / 64],
             })),
         }
     }
@@ -715,8 +805,24 @@ impl TanList {
                 }
             }
         }
-        let bound = scene.ring_bound(r, radius);
-        if r < b.last && !(bound > 0.0 && b.cov.max() <= bound) {
+        // close the bins whose rays are all blocked before any unvisited disc; once
+        // all are, the list holds every tangent a complete build would keep (an
+        // unvisited blocker lies outside the square too, so it could only have
+        // blocked rays beyond the exit bound: the final judgement is the same)
+        let rooms = scene.ring_rooms(center, r, radius);
+        let mut any_open = false;
+        for (w, word) in b.open.iter_mut().enumerate() {
+            let mut bits = *word;
+            while bits != 0 {
+                let k = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                if b.cov.dist[w * 64 + k] < scene.exit_bound(&rooms, w * 64 + k) {
+                    *word &= !(1u64 << k);
+                }
+            }
+            any_open |= *word != 0;
+        }
+        if r < b.last && any_open {
             return None;
         }
         // complete: judge every tangent again with the final coverage, as a list
@@ -748,26 +854,51 @@ impl TanList {
     }
 
     /// A lower bound on `length + |end - goal|` over the tangents not yet in the
-    /// list (infinite when it is complete). Such a tangent leaves from `P` (`|P -
-    /// c| = r`) in a direction `u` of a bin the coverage has not closed before
-    /// `D` ([`Scene::ring_bound`]), with length `L >= D`; `L + |P + L u - goal|`
-    /// grows with `L`, so it is at least `D + |c + D u - goal| - r`, and `u` is
-    /// within `BIN_SLACK` of its bin's middle direction.
+    /// list (infinite when it is complete). Such a tangent leaves from `P(u) = c -
+    /// s l(u)` in a direction `u` of an open bin `b`, with length `L >= D_b`
+    /// ([`Scene::exit_bound`]); `L + |P + L u - goal|` grows with `L`, so it is at
+    /// least `D_b + |P(u) + D_b u - goal|`, and `u` (so `l(u)`) is within
+    /// `BIN_SLACK` of the bin's middle direction. Bins within `WINDOW` of the
+    /// goal's direction are bounded that way one by one; the others together by
+    /// the least `D` over all bins and `|P - c| = r`, where the distance grows with
+    /// the angle from the goal's direction, so the nearest open bin on either side
+    /// gives their least.
     fn bound(&self, scene: &Scene, goal: Point) -> f64 {
         let Some(b) = self.build.as_ref() else {
             return f64::INFINITY;
         };
-        let d = scene
-            .ring_bound(b.next.saturating_sub(1), self.radius)
-            .max(0.0);
+        let (c, r) = (self.center, self.radius);
+        let s = if self.ccw { r } else { -r };
+        let rooms = scene.ring_rooms(c, b.next.saturating_sub(1), r);
+        let v = goal - c;
+        let gb = if v.x == 0.0 && v.y == 0.0 {
+            0
+        } else {
+            bin_of(v)
+        };
         let mut best = f64::INFINITY;
-        for (dist, mid) in b.cov.dist.iter().zip(&scene.bin_mid) {
-            if *dist >= d {
-                let p = self.center + *mid * d;
-                best = best.min(p.dist(goal));
+        for off in 0..=2 * WINDOW {
+            let k = (gb + BINS - WINDOW + off) % BINS;
+            if b.open[k / 64] & (1u64 << (k % 64)) == 0 {
+                continue;
+            }
+            let d = scene.exit_bound(&rooms, k);
+            let u = scene.bin_mid[k];
+            let p = c - Point::new(-u.y, u.x) * s;
+            best = best.min(d * (1.0 - BIN_SLACK) + (p + u * d).dist(goal));
+        }
+        best -= r * BIN_SLACK;
+        let dmin = (rooms.iter().fold(f64::INFINITY, |m, &x| m.min(x)) - 1e-9).max(0.0);
+        for (from, up) in [
+            ((gb + WINDOW + 1) % BINS, true),
+            ((gb + BINS - WINDOW - 1) % BINS, false),
+        ] {
+            if let Some(k) = next_bit(&b.open, from, up) {
+                let far = (c + scene.bin_mid[k] * dmin).dist(goal);
+                best = best.min(far + dmin * (1.0 - BIN_SLACK) - r);
             }
         }
-        best + d * (1.0 - BIN_SLACK) - self.radius
+        best
     }
 }
 
@@ -1149,6 +1280,19 @@ impl<'a> Search<'a> {
                 self.push_list(&mut heap, &closed, (ri, &rec), (li, 0));
             }
             let Some(e) = heap.pop() else {
+                // the graph is exhausted: finish the lists of the states reached, so
+                // that what took part (the workspace edge, the start's blockers) is
+                // judged on complete lists
+                for rec in &records {
+                    let li = if rec.disc == self.start_id() {
+                        START_LIST
+                    } else {
+                        self.lists.of[(rec.disc * 2 + u32::from(rec.ccw)) as usize]
+                    };
+                    while self.list(li).build.is_some() {
+                        self.extend(li);
+                    }
+                }
                 let mut enclosing: Vec<u32> = records
                     .iter()
                     .skip(1)
@@ -1565,6 +1709,70 @@ mod tests {
         }
         eprintln!("{exact} exact");
         assert!(exact > 20, "{exact} exact");
+    }
+
+    #[test]
+    fn continuation_bound_is_a_lower_bound() {
+        // every tangent a list gains after `bound` was taken costs at least the
+        // bound (length + distance from its end to the goal), on every stage
+        let mut rng = Rng(5);
+        let mut checked = 0;
+        for i in 0..40 {
+            let (w, n) = if i % 2 == 0 {
+                (800.0, 1024)
+            } else {
+                (200.0, 150)
+            };
+            let c = rng.range(2.0, 10.0);
+            let env = scene(&mut rng, w, n, c, i % 4 == 1);
+            let sc = Scene::build(&env, 0.0);
+            let mut cands = Vec::new();
+            for _ in 0..10 {
+                let id = (rng.unit() * sc.discs.len() as f64) as usize;
+                let disc = sc.discs[id];
+                if !disc.wraps {
+                    continue;
+                }
+                let ccw = rng.unit() < 0.5;
+                let goal = Point::new(rng.range(0.0, w), rng.range(0.0, w));
+                let src = (disc.center, disc.radius, ccw);
+                let mut list = TanList::new(&sc, src, id as u32);
+                list.extend(&env, &sc, &mut cands);
+                let mut bound = f64::NEG_INFINITY;
+                while list.build.is_some() {
+                    // each bound holds for every tangent added later, not only next
+                    bound = bound.max(list.bound(&sc, goal));
+                    let before = list.tans.len();
+                    list.extend(&env, &sc, &mut cands);
+                    for t in &list.tans[before..] {
+                        assert!(
+                            t.len + t.to.dist(goal) >= bound - 1e-9,
+                            "{} < {bound}",
+                            t.len + t.to.dist(goal)
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 1000, "{checked}");
+    }
+
+    #[test]
+    fn next_bit_scans_circularly() {
+        let mut bits = [0u64; BINS / 64];
+        assert_eq!(next_bit(&bits, 17, true), None);
+        for k in [3usize, 64, 200] {
+            bits[k / 64] |= 1 << (k % 64);
+        }
+        assert_eq!(next_bit(&bits, 3, true), Some(3));
+        assert_eq!(next_bit(&bits, 4, true), Some(64));
+        assert_eq!(next_bit(&bits, 65, true), Some(200));
+        assert_eq!(next_bit(&bits, 201, true), Some(3));
+        assert_eq!(next_bit(&bits, 63, false), Some(3));
+        assert_eq!(next_bit(&bits, 2, false), Some(200));
+        assert_eq!(next_bit(&bits, 255, false), Some(200));
+        assert_eq!(next_bit(&bits, 199, false), Some(64));
     }
 
     #[test]
