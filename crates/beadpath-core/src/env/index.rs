@@ -12,6 +12,8 @@ const MAX_CELLS: usize = 1 << 18;
 #[derive(Clone, Debug)]
 pub struct SpatialHash {
     size: f64,
+    /// `1 / size`.
+    inv: f64,
     nx: usize,
     ny: usize,
     start: Vec<u32>,
@@ -84,6 +86,7 @@ impl SpatialHash {
         let ny = ((height / size).ceil() as usize).max(1);
         let mut me = Self {
             size,
+            inv: 1.0 / size,
             nx,
             ny,
             start: vec![0; nx * ny + 1],
@@ -145,13 +148,19 @@ impl SpatialHash {
         (self.start[k] as usize, self.start[k + 1] as usize)
     }
 
-    /// Inclusive cell range `(i0, i1, j0, j1)` of the box `lo..hi` grown by a tiny
-    /// margin (the one of [`SpatialHash::for_cells_on_segment`]), clamped to the grid.
+    /// Inclusive cell range `(i0, i1, j0, j1)` covering the box `lo..hi` grown by a
+    /// tiny margin (the one of [`SpatialHash::for_cell_ids_on_segment`]), clamped to
+    /// the grid. It multiplies by `1 / size` instead of dividing: the rounding
+    /// difference (about 1e-16 of a coordinate) is far inside the margin (1e-9 of a
+    /// cell), so the range still holds every cell the box meets.
     pub fn cell_range_padded(&self, lo: Point, hi: Point) -> (usize, usize, usize, usize) {
         let eps = 1e-9 * self.size;
-        self.cell_range(
-            Point::new(lo.x - eps, lo.y - eps),
-            Point::new(hi.x + eps, hi.y + eps),
+        let c = |v: f64, n: usize| ((v * self.inv) as i64).clamp(0, n as i64 - 1) as usize;
+        (
+            c(lo.x - eps, self.nx),
+            c(hi.x + eps, self.nx),
+            c(lo.y - eps, self.ny),
+            c(hi.y + eps, self.ny),
         )
     }
 
@@ -215,22 +224,25 @@ impl SpatialHash {
     pub fn for_cell_ids_on_segment(&self, a: Point, b: Point, mut f: impl FnMut(usize) -> bool) {
         let eps = 1e-9 * self.size;
         let (xa, xb) = if a.x <= b.x { (a, b) } else { (b, a) };
-        let i0 = self.col(xa.x - eps);
-        let i1 = self.col(xb.x + eps);
+        let (i0, i1, _, _) = self.cell_range_padded(xa, xb);
         let dx = xb.x - xa.x;
+        // t per unit x (rounding far inside the margin, as in `cell_range_padded`)
+        let inv_dx = if dx <= eps { 0.0 } else { 1.0 / dx };
+        let (ylo, yhi) = (a.y.min(b.y), a.y.max(b.y));
         for i in i0..=i1 {
             let (y0, y1) = if dx <= eps {
-                (a.y.min(b.y), a.y.max(b.y))
+                (ylo, yhi)
             } else {
                 let cx0 = (i as f64 * self.size).max(xa.x);
                 let cx1 = ((i + 1) as f64 * self.size).min(xb.x);
-                let t0 = ((cx0 - xa.x) / dx).clamp(0.0, 1.0);
-                let t1 = ((cx1 - xa.x) / dx).clamp(0.0, 1.0);
+                let t0 = ((cx0 - xa.x) * inv_dx).clamp(0.0, 1.0);
+                let t1 = ((cx1 - xa.x) * inv_dx).clamp(0.0, 1.0);
                 let ya = xa.y + (xb.y - xa.y) * t0;
                 let yb = xa.y + (xb.y - xa.y) * t1;
                 (ya.min(yb), ya.max(yb))
             };
-            for j in self.row(y0 - eps)..=self.row(y1 + eps) {
+            let (_, _, j0, j1) = self.cell_range_padded(Point::new(0.0, y0), Point::new(0.0, y1));
+            for j in j0..=j1 {
                 if !f(j * self.nx + i) {
                     return;
                 }

@@ -2,13 +2,16 @@
 //! uniform bucket grid over the workspace, searched ring by ring, so that a nearest or
 //! radius query costs about the number of points near the query, not the tree size.
 //!
-//! - Below [`LINEAR_BELOW`] points there is no grid: queries scan the list (a small tree
-//!   costs no allocation beyond its points).
+//! - Below [`LINEAR_BELOW`] points there is no grid: queries scan the coordinate arrays
+//!   with four independent running minima (no chain of dependent comparisons, so the
+//!   scan vectorises; a tree of a few hundred points is scanned faster than a grid is
+//!   searched, and costs no allocation beyond its points).
 //! - The grid is rebuilt whenever the point count has doubled, with cells sized for
 //!   about [`PER_CELL`] points each over the workspace (at most [`MAX_SIDE`] a side).
 //! - Each bucket keeps its points' coordinates and indices contiguously in one shared
 //!   slot array (a bucket that outgrows its slots moves to twice as many at the end),
-//!   so a query reads memory in order and an insertion costs amortised O(1).
+//!   so a query reads memory in order and an insertion costs amortised O(1); buckets
+//!   are read in groups of four slots, the unused ones holding a point at infinity.
 //! - The ring search visits only the cells inside the bounding box of the occupied cells
 //!   (a far query jumps straight to the first ring that reaches the points) and stops as
 //!   soon as no unseen cell can hold a nearer point.
@@ -21,9 +24,13 @@ use crate::geometry::Point;
 /// Below this many points queries scan the list and no grid exists.
 const LINEAR_BELOW: usize = 256;
 /// Points per cell the grid is sized for (over the whole workspace).
-const PER_CELL: f64 = 1.5;
+const PER_CELL: f64 = 4.0;
 /// Most buckets per side.
 const MAX_SIDE: usize = 128;
+
+/// What an unused slot holds: a point farther than any (its squared distance from
+/// every finite point is infinite).
+const FAR: Point = Point::new(f64::INFINITY, f64::INFINITY);
 
 /// One bucket: its slots `start..start + cap`, the first `len` in use.
 #[derive(Clone, Copy, Debug, Default)]
@@ -33,12 +40,27 @@ struct Bucket {
     cap: u32,
 }
 
+/// The least of four running minima (squared distance, index), ties by index.
+fn merge(best: &([f64; 4], [u32; 4])) -> (f64, u32) {
+    let (bd, bi) = best;
+    let mut m = (bd[0], bi[0]);
+    for l in 1..4 {
+        if bd[l] < m.0 || (bd[l] == m.0 && bi[l] < m.1) {
+            m = (bd[l], bi[l]);
+        }
+    }
+    m
+}
+
 /// Points in insertion order, bucketed in a uniform grid.
 #[derive(Clone, Debug)]
 pub struct NnGrid {
     width: f64,
     height: f64,
     pts: Vec<Point>,
+    /// The points' coordinates apart, for the list scan.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
     /// Point count at which the grid is rebuilt next.
     rebuild_at: usize,
     size: f64,
@@ -64,6 +86,8 @@ impl NnGrid {
             width: ok(width),
             height: ok(height),
             pts: Vec::new(),
+            xs: Vec::new(),
+            ys: Vec::new(),
             rebuild_at: LINEAR_BELOW,
             size: 1.0,
             inv: 1.0,
@@ -76,9 +100,20 @@ impl NnGrid {
         }
     }
 
+    /// Remove every point and cover the workspace `[0, width] x [0, height]`, keeping
+    /// the allocations (for reuse across legs): the same index as [`NnGrid::new`].
+    pub fn reset(&mut self, width: f64, height: f64) {
+        let fresh = Self::new(width, height);
+        self.width = fresh.width;
+        self.height = fresh.height;
+        self.clear();
+    }
+
     /// Remove every point, keeping the allocations (for reuse across legs).
     pub fn clear(&mut self) {
         self.pts.clear();
+        self.xs.clear();
+        self.ys.clear();
         self.buckets.clear();
         self.slot_pt.clear();
         self.slot_id.clear();
@@ -128,13 +163,13 @@ impl NnGrid {
         let b = &mut self.buckets[r * self.nx + c];
         if b.len == b.cap {
             // move to twice the slots at the end of the slot array
-            let cap = (2 * b.cap).max(4);
+            let cap = (2 * b.cap).max(4); // a multiple of 4
             let (old, new) = (b.start as usize, self.slot_pt.len());
             let len = b.len as usize;
             b.start = new as u32;
             b.cap = cap;
-            self.slot_pt.resize(new + cap as usize, Point::default());
-            self.slot_id.resize(new + cap as usize, 0);
+            self.slot_pt.resize(new + cap as usize, FAR);
+            self.slot_id.resize(new + cap as usize, u32::MAX);
             self.slot_pt.copy_within(old..old + len, new);
             self.slot_id.copy_within(old..old + len, new);
         }
@@ -167,13 +202,14 @@ impl NnGrid {
         }
         let mut acc = 0u32;
         for b in &mut self.buckets {
+            b.cap = (b.cap + 3) & !3;
             b.start = acc;
             acc += b.cap;
         }
         self.slot_pt.clear();
-        self.slot_pt.resize(acc as usize, Point::default());
+        self.slot_pt.resize(acc as usize, FAR);
         self.slot_id.clear();
-        self.slot_id.resize(acc as usize, 0);
+        self.slot_id.resize(acc as usize, u32::MAX);
         self.occ = (usize::MAX, 0, usize::MAX, 0);
         for i in 0..self.pts.len() as u32 {
             self.bucket(i);
@@ -185,6 +221,8 @@ impl NnGrid {
     pub fn insert(&mut self, p: Point) -> u32 {
         let i = self.pts.len() as u32;
         self.pts.push(p);
+        self.xs.push(p.x);
+        self.ys.push(p.y);
         if self.pts.len() >= self.rebuild_at {
             self.rebuild();
         } else if !self.buckets.is_empty() {
@@ -193,20 +231,28 @@ impl NnGrid {
         i
     }
 
-    /// Fold the points of cells `k0..k1` into `best` (squared distance, index).
+    /// Fold the points of cells `k0..k1` into the four running minima `best` (squared
+    /// distance, index; merged by [`merge`]). A bucket is read in whole groups of four
+    /// slots: the unused ones hold infinitely far points with index `u32::MAX`, which
+    /// never win.
     #[inline(always)]
-    fn scan(&self, p: Point, k0: usize, k1: usize, best: &mut (f64, u32)) {
-        let (mut bd, mut bi) = *best;
+    fn scan(&self, p: Point, k0: usize, k1: usize, best: &mut ([f64; 4], [u32; 4])) {
+        let (bd, bi) = best;
         for b in &self.buckets[k0..k1] {
-            let (s, e) = (b.start as usize, (b.start + b.len) as usize);
-            for (q, &i) in self.slot_pt[s..e].iter().zip(&self.slot_id[s..e]) {
-                let d = p.dist_sq(*q);
-                let better = d < bd || (d == bd && i < bi);
-                bd = if better { d } else { bd };
-                bi = if better { i } else { bi };
+            let s = b.start as usize;
+            let e = s + ((b.len as usize + 3) & !3);
+            for (q, id) in self.slot_pt[s..e]
+                .chunks_exact(4)
+                .zip(self.slot_id[s..e].chunks_exact(4))
+            {
+                for l in 0..4 {
+                    let d = p.dist_sq(q[l]);
+                    let better = d < bd[l] || (d == bd[l] && id[l] < bi[l]);
+                    bd[l] = if better { d } else { bd[l] };
+                    bi[l] = if better { id[l] } else { bi[l] };
+                }
             }
         }
-        *best = (bd, bi);
     }
 
     /// Nearest by scanning the list (at least one point): four independent running
@@ -214,33 +260,42 @@ impl NnGrid {
     /// chain of dependent comparisons.
     fn linear_nearest(&self, p: Point) -> u32 {
         let mut bd = [f64::INFINITY; 4];
-        let mut bi = [u32::MAX; 4];
-        let chunks = self.pts.chunks_exact(4);
-        let rest = chunks.remainder();
-        for (c, q) in chunks.enumerate() {
+        let mut bc = [0u32; 4];
+        let xs = self.xs.chunks_exact(4);
+        let ys = self.ys.chunks_exact(4);
+        let base = self.xs.len() - xs.remainder().len();
+        let (rx, ry) = (xs.remainder(), ys.remainder());
+        for (c, (qx, qy)) in xs.zip(ys).enumerate() {
             for l in 0..4 {
-                let d = p.dist_sq(q[l]);
+                // `p.dist_sq(q)`, operation for operation
+                let (dx, dy) = (p.x - qx[l], p.y - qy[l]);
+                let d = dx * dx + dy * dy;
                 // indices grow within a lane: strict `<` keeps the smallest among equals
                 let better = d < bd[l];
                 bd[l] = if better { d } else { bd[l] };
-                bi[l] = if better { (4 * c + l) as u32 } else { bi[l] };
+                bc[l] = if better { c as u32 } else { bc[l] };
             }
         }
-        let base = self.pts.len() - rest.len();
-        for (l, q) in rest.iter().enumerate() {
-            let d = p.dist_sq(*q);
+        let mut bi = [u32::MAX; 4];
+        for l in 0..4 {
+            if bd[l] < f64::INFINITY {
+                bi[l] = 4 * bc[l] + l as u32;
+            }
+        }
+        for (l, (&x, &y)) in rx.iter().zip(ry).enumerate() {
+            let d = p.dist_sq(Point::new(x, y));
             if d < bd[l] {
                 bd[l] = d;
                 bi[l] = (base + l) as u32;
             }
         }
-        let mut best = (bd[0], bi[0]);
-        for l in 1..4 {
-            if bd[l] < best.0 || (bd[l] == best.0 && bi[l] < best.1) {
-                best = (bd[l], bi[l]);
-            }
+        // no finite distance at all (a non-finite query): the first point
+        let (_, i) = merge(&(bd, bi));
+        if i == u32::MAX {
+            0
+        } else {
+            i
         }
-        best.1
     }
 
     /// Index of the point nearest to `p` (smallest index among equals), `None` when empty.
@@ -252,7 +307,7 @@ impl NnGrid {
         if self.buckets.is_empty() {
             return Some(self.linear_nearest(p));
         }
-        let mut best = (f64::INFINITY, u32::MAX);
+        let mut best = ([f64::INFINITY; 4], [u32::MAX; 4]);
         let (ci, cj) = (self.col(p.x) as isize, self.row(p.y) as isize);
         let (oi0, oi1, oj0, oj1) = (
             self.occ.0 as isize,
@@ -318,12 +373,12 @@ impl NnGrid {
             // strict, with margins for rounding (cell of a point, squares): an unseen
             // point could tie
             let bound = bound - self.size * 1e-9;
-            if bound > 0.0 && best.0 < bound * bound * (1.0 - 1e-12) {
+            if bound > 0.0 && merge(&best).0 < bound * bound * (1.0 - 1e-12) {
                 break;
             }
             r += 1;
         }
-        Some(best.1)
+        Some(merge(&best).1)
     }
 
     /// Indices of the points within distance `radius` of `p` (inclusive), in

@@ -45,3 +45,44 @@ impl Sampler {
         Point::new(x, y)
     }
 }
+
+/// `a.dist(b) <= r`, bit for bit, mostly without the square root: the squared
+/// distance decides unless it lies within a relative 1e-14 of `r * r` (far beyond the
+/// rounding of either side), where the square root is taken as in `Point::dist`.
+#[inline]
+#[must_use]
+pub fn dist_at_most(a: Point, b: Point, r: f64) -> bool {
+    let d2 = a.dist_sq(b);
+    let r2 = r * r;
+    if d2 < r2 * (1.0 - 1e-14) {
+        true
+    } else if d2 > r2 * (1.0 + 1e-14) {
+        false
+    } else {
+        d2.sqrt() <= r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #[test]
+        fn dist_at_most_is_the_distance_test(
+            a in (-1e3..1e3f64, -1e3..1e3f64),
+            v in (-1.0..1.0f64, -1.0..1.0f64),
+            r in 0.0..100.0f64,
+            k in prop_oneof![Just(1.0), 0.999_999_999_999..1.000_000_000_001f64, 0.0..2.0f64],
+        ) {
+            // b at about `k * r` from a: right at the radius, near it, or anywhere
+            let a = Point::new(a.0, a.1);
+            let u = Point::new(v.0, v.1);
+            let n = u.norm();
+            prop_assume!(n > 1e-6);
+            let b = a + u * (k * r / n);
+            prop_assert_eq!(dist_at_most(a, b, r), a.dist(b) <= r);
+        }
+    }
+}

@@ -4,9 +4,14 @@
 //! final connection to the goal once the newest node is within `expand_dis`.
 //! Corrected: every tree edge and the final connection are checked exactly by the
 //! environment instead of at sampled points.
+//!
+//! The nearest node comes from [`NnGrid`] (exactly PythonRobotics' list scan: the
+//! first node at the least distance), and distance comparisons with a radius go
+//! through [`dist_at_most`] (the same answer as comparing the square root): same seed,
+//! same tree, node for node.
 
 use super::nn::NnGrid;
-use super::rng::Sampler;
+use super::rng::{dist_at_most, Sampler};
 use crate::env::Environment;
 use crate::geometry::Point;
 use crate::path::Toolpath;
@@ -93,7 +98,7 @@ impl Rrt {
         let extend = extend.min(d);
         let steps = (extend / self.path_resolution).floor();
         let p = from + (to - from) * (steps * self.path_resolution / d);
-        if p.dist(to) <= self.path_resolution {
+        if dist_at_most(p, to, self.path_resolution) {
             to
         } else {
             p
@@ -139,7 +144,7 @@ impl Planner for Rrt {
             }
             let last = nodes.len() as u32 - 1;
             let pl = nodes.point(last);
-            if pl.dist(goal) <= self.expand_dis {
+            if dist_at_most(pl, goal, self.expand_dis) {
                 let fin = self.steer(pl, goal, self.expand_dis);
                 stats.collision_checks += 1;
                 if fin == goal && env.segment_clear(pl, goal) {

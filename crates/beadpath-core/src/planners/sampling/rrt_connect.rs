@@ -6,7 +6,9 @@
 //! asks whether the whole segment from the other tree's nearest node to the new node is
 //! clear; when it is, the segment is added as nodes at most `step` apart (the tree the
 //! paper's step-by-step CONNECT would build, found with one check), otherwise it
-//! advances step by step until blocked. Nearest neighbours come from a bucket grid.
+//! advances step by step until blocked. Nearest neighbours come from a bucket grid
+//! ([`NnGrid`]); the two trees are kept by the planner between legs for their
+//! allocations (each leg starts from the two single-node trees).
 
 use super::nn::NnGrid;
 use super::rng::Sampler;
@@ -78,9 +80,12 @@ pub struct RrtConnect {
     max_iter: usize,
     max_time: f64,
     shortcut: bool,
+    /// The two trees of the last leg, kept for their allocations.
+    trees: Option<Box<[Tree; 2]>>,
 }
 
 /// One tree: points in a nearest-neighbour grid and parent links.
+#[derive(Clone, Debug)]
 struct Tree {
     nn: NnGrid,
     parent: Vec<u32>,
@@ -94,6 +99,14 @@ impl Tree {
             nn,
             parent: vec![u32::MAX],
         }
+    }
+
+    /// Back to the single node `root` (as [`Tree::new`]), keeping the allocations.
+    fn reset(&mut self, root: Point, w: f64, h: f64) {
+        self.nn.reset(w, h);
+        self.nn.insert(root);
+        self.parent.clear();
+        self.parent.push(u32::MAX);
     }
 
     fn add(&mut self, p: Point, parent: u32) -> u32 {
@@ -127,6 +140,7 @@ impl RrtConnect {
             max_iter: p.get_usize("max_iter"),
             max_time: p.get("max_time"),
             shortcut: p.get("shortcut") != 0.0,
+            trees: None,
         }
     }
 
@@ -197,11 +211,28 @@ impl RrtConnect {
 
 impl Planner for RrtConnect {
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
+        let (w, h) = (env.width(), env.height());
+        let mut trees = match self.trees.take() {
+            Some(mut t) => {
+                t[0].reset(start, w, h);
+                t[1].reset(goal, w, h);
+                t
+            }
+            None => Box::new([Tree::new(start, w, h), Tree::new(goal, w, h)]),
+        };
+        let plan = self.grow(env, &mut trees, ctx);
+        self.trees = Some(trees);
+        plan
+    }
+}
+
+impl RrtConnect {
+    /// The search of one leg from the two single-node trees (start, goal).
+    fn grow(&self, env: &Environment, trees: &mut [Tree; 2], ctx: &LegContext) -> LegPlan {
         let t0 = Instant::now();
         let deadline = (self.max_time > 0.0).then(|| t0 + Duration::from_secs_f64(self.max_time));
         let mut rng = Sampler::new(ctx.seed);
         let (w, h) = (env.width(), env.height());
-        let mut trees = [Tree::new(start, w, h), Tree::new(goal, w, h)];
         let mut stats = PlanStats::default();
         let nodes = |t: &[Tree; 2]| (t[0].nn.len() + t[1].nn.len()) as u64;
         for it in 0..self.max_iter {
@@ -209,14 +240,14 @@ impl Planner for RrtConnect {
             if (it + 1).is_multiple_of(32)
                 && (ctx.termination.should_stop() || deadline.is_some_and(|d| Instant::now() >= d))
             {
-                stats.nodes = nodes(&trees);
+                stats.nodes = nodes(trees);
                 return LegPlan::without_path(
                     PlanStatus::Failed,
                     format!(
                         "stopped by the time limit or cancel after {} iterations ({} tree nodes); \
                          allow more time",
                         it,
-                        nodes(&trees)
+                        nodes(trees)
                     ),
                     stats,
                 );
@@ -253,21 +284,21 @@ impl Planner for RrtConnect {
                     pts.extend_from_slice(&b);
                     pts.extend_from_slice(&aa[1..]);
                 }
-                stats.nodes = nodes(&trees);
+                stats.nodes = nodes(trees);
                 if self.shortcut {
                     pts = tighten(env, &pts, TIGHTEN_ROUNDS, &mut stats, &ctx.termination);
                 }
                 return LegPlan::exact(Toolpath::polyline(&pts), stats);
             }
         }
-        stats.nodes = nodes(&trees);
+        stats.nodes = nodes(trees);
         LegPlan::without_path(
             PlanStatus::Failed,
             format!(
                 "max_iter {} reached without connecting the two trees ({} tree nodes); raise \
                  max_iter, or the vertices may be walled in (try the tangent planner for a proof)",
                 self.max_iter,
-                nodes(&trees)
+                nodes(trees)
             ),
             stats,
         )
