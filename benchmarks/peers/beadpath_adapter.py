@@ -83,15 +83,19 @@ def _plan_tool(info: bp.PlannerInfo) -> Tool:
 
 
 def _grid_path_tool(planner: str) -> Tool:
+    """The raw-grid search on the peers' raster, the way a user with many queries runs it:
+    ``bp.GridMap(occupancy)`` once (part of the end-to-end time), then one ``path`` per
+    leg (the planning time), so a query costs what it visits, not the grid size."""
+
     def run(task: Task) -> Outcome:
         expansions = [0]
 
-        def query(occ: np.ndarray, s: tuple[int, int], g: tuple[int, int]) -> tuple[np.ndarray | None, float]:
-            r = bp.grid_path(occ, s, g, planner=planner)
+        def query(grid: bp.GridMap, s: tuple[int, int], g: tuple[int, int]) -> tuple[np.ndarray | None, float]:
+            r = grid.path(s, g, planner=planner)
             expansions[0] += r.expansions
             return r.cells, r.cost
 
-        out = run_grid_workflow(task, lambda occ: occ, query)
+        out = run_grid_workflow(task, bp.GridMap, query)
         out.info["expansions"] = expansions[0]
         return out
 

@@ -119,15 +119,30 @@ def summary(records: list[dict[str, Any]]) -> dict[str, Any]:
         for r in t["results"]:
             if "error" in r:
                 continue
-            n = comp.get("cut") if r.get("rules") in ("octile-cut", "chebyshev-cut") else comp.get("nocut")
-            if n is None:
-                n = r.get("info", {}).get("expansions")
+            # A tool that counts what it settled is taken at its word (beadpath's
+            # bidirectional Dijkstra proves the walled-in goal unreachable from the goal
+            # side after a handful of nodes); the others exhaust the start's component.
+            own = r.get("info", {}).get("expansions")
+            n = own if own is not None else (
+                comp.get("cut") if r.get("rules") in ("octile-cut", "chebyshev-cut") else comp.get("nocut")
+            )
             rate[r["tool"]] = {
                 "cells": n,
                 "plan_s": r["plan_s"],
                 "cells_per_s": n / r["plan_s"] if n else None,
             }
     for t in records:
+        if t["group"] == "search_rate" and t["name"].startswith("far"):
+            for r in t["results"]:
+                if "error" in r:
+                    continue
+                own = r.get("info", {}).get("expansions")
+                rate.setdefault(r["tool"], {}).update(
+                    far_query_s=r.get("plan_s"),
+                    far_cells=own,
+                    far_cells_per_s=own / r["plan_s"] if own and r.get("plan_s") else None,
+                    far_cost=(r.get("costs") or [None])[0],
+                )
         if t["group"] == "search_rate" and t["name"].startswith("trivial"):
             for r in t["results"]:
                 rate.setdefault(r["tool"], {})["trivial_query_s"] = r.get("plan_s")
@@ -225,15 +240,21 @@ def _summary_md(s: dict[str, Any]) -> list[str]:
         rows.append(
             [f"grid A* end to end vs numpy raster + pyastar2d, 12 mm, {case}", _ratio(v["astar"], 1.0)]
         )
+    far_ref = (s["search_rate"].get("pyastar2d") or {}).get("far_query_s")
     for tool, v in s["search_rate"].items():
-        if v.get("cells_per_s"):
-            rows.append(
-                [
-                    f"search rate, exhaustive raw-grid query: {tool}",
-                    f"{v['cells_per_s'] / 1e6:.2f} M cells/s; "
-                    f"trivial query {_ms(v.get('trivial_query_s'))} ms",
-                ]
-            )
+        if v.get("cells_per_s") or v.get("far_query_s"):
+            parts = []
+            if v.get("cells_per_s"):
+                parts.append(f"exhaustive {v['cells_per_s'] / 1e6:.2f} M cells/s")
+            if v.get("far_query_s"):
+                far = f"far query {_ms(v['far_query_s'])} ms"
+                if v.get("far_cells_per_s"):
+                    far += f" ({v['far_cells_per_s'] / 1e6:.2f} M settled/s)"
+                if far_ref and tool != "pyastar2d":
+                    far += f", {_ratio(far_ref, v['far_query_s'])} vs pyastar2d"
+                parts.append(far)
+            parts.append(f"trivial query {_ms(v.get('trivial_query_s'))} ms")
+            rows.append([f"search on the raw 0.2 mm raster: {tool}", "; ".join(parts)])
     for peer, cases in s["rrt_vs_ompl"].items():
         for case, v in cases.items():
             per_it = f"{v['per_iteration_ratio']:.0f}" if v["per_iteration_ratio"] else "-"
@@ -351,19 +372,43 @@ def _scaling_md(records: list[dict[str, Any]], group: str, key: str, label: Any)
 def _search_md(records: list[dict[str, Any]], s: dict[str, Any]) -> list[str]:
     if not s["search_rate"]:
         return []
-    out = ["### Search rate on the raw 0.2 mm raster (exhaustive query; trivial query = fixed cost)", ""]
+    out = [
+        "### Search on the raw 0.2 mm raster",
+        "",
+        "*exhaustive*: the goal walled in (cells settled: the tool's own count where it reports "
+        "one, else the start's component); *far*: the same cells, reachable (opposite hexagon "
+        "corners), settled cells as the tool counts them; *trivial*: a neighbour cell (the fixed "
+        "cost of one query). Query times only: building each tool's input is in the end-to-end "
+        "times of the other tables.",
+        "",
+    ]
     rows = []
     for tool, v in s["search_rate"].items():
         rows.append(
             [
                 tool,
-                f"{v['cells']:,}" if v.get("cells") else "-",
+                f"{int(v['cells']):,}" if v.get("cells") else "-",
                 _ms(v.get("plan_s")),
                 f"{v['cells_per_s'] / 1e6:.2f}" if v.get("cells_per_s") else "-",
+                _ms(v.get("far_query_s")),
+                f"{int(v['far_cells']):,}" if v.get("far_cells") else "-",
+                f"{v['far_cells_per_s'] / 1e6:.2f}" if v.get("far_cells_per_s") else "-",
                 _ms(v.get("trivial_query_s")),
             ]
         )
-    out += _table(["tool", "cells settled", "exhaustive ms", "M cells/s", "trivial query ms"], rows)
+    out += _table(
+        [
+            "tool",
+            "exhaustive: cells settled",
+            "ms",
+            "M cells/s",
+            "far query ms",
+            "far: cells settled",
+            "M cells/s",
+            "trivial query ms",
+        ],
+        rows,
+    )
     out.append("")
     return out
 

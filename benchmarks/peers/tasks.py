@@ -122,7 +122,9 @@ def obstacle_tasks(smoke: bool = False) -> list[Task]:
 
 
 def search_rate_tasks(smoke: bool = False) -> list[Task]:
-    """Exhaustive and trivial queries on the raw 4000^2 raster (134^2 in the smoke run)."""
+    """Queries on the raw 4000^2 raster (134^2 in the smoke run): ``exhaust`` (the goal
+    walled in: a one-sided search settles the start's whole component), ``far`` (the same
+    two cells, reachable: opposite corners of the hexagon) and ``trivial`` (a neighbour)."""
     scene, seed = demo_scene("closed", "random", 64)
     g = 6.0 if smoke else 0.2
     occ = rasterize(scene, g)
@@ -146,6 +148,16 @@ def search_rate_tasks(smoke: bool = False) -> list[Task]:
             start_cell=s,
             goal_cell=goal,
             params={**base, "component": component_sizes(walled, s)},
+        ),
+        Task(
+            name=f"far {occ.shape[0]}^2",
+            group="search_rate",
+            scene=scene,
+            grid_size=g,
+            occupancy=occ,
+            start_cell=s,
+            goal_cell=goal,
+            params=base,
         ),
         Task(
             name=f"trivial {occ.shape[0]}^2",

@@ -37,13 +37,10 @@ fn reference(occ: &[bool], rows: usize, cols: usize, s: usize, g: usize) -> f64 
     let mut dist = vec![f64::INFINITY; n];
     let mut done = vec![false; n];
     dist[s] = 0.0;
-    loop {
-        let Some(u) = (0..n)
-            .filter(|&u| !done[u] && dist[u].is_finite())
-            .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
-        else {
-            break;
-        };
+    while let Some(u) = (0..n)
+        .filter(|&u| !done[u] && dist[u].is_finite())
+        .min_by(|&a, &b| dist[a].total_cmp(&dist[b]))
+    {
         done[u] = true;
         let (r, c) = ((u / cols) as i64, (u % cols) as i64);
         for &(dc, dr) in &DIRS {

@@ -87,6 +87,13 @@ fn key_of(c: f64) -> u64 {
     !c.to_bits()
 }
 
+/// Improvements of fewer units in the last place than this are rounding noise, not a
+/// shorter path: the same lattice cost summed in another order. Ignoring them keeps a
+/// node from being queued and expanded again for nothing. 2^16 ulps is 1.5e-11 relative,
+/// far below the least difference between two distinct lattice costs a + b sqrt 2 on any
+/// grid that fits in memory (about 1e-9 relative at 20000 cells per side).
+const NOISE_ULPS: u64 = 1 << 16;
+
 impl SearchBuffers {
     /// Size the arrays for `n` nodes and forget the previous search.
     fn begin(&mut self, n: usize) {
@@ -100,12 +107,13 @@ impl SearchBuffers {
         self.touched.clear();
     }
 
-    /// Lower the cost of `v` to `c` if that improves it; true when it did.
+    /// Lower the cost of `v` to `c` if that improves it by more than rounding noise
+    /// ([`NOISE_ULPS`]); true when it did.
     #[inline]
     fn relax(&mut self, v: usize, c: f64) -> bool {
         let k = key_of(c);
         let old = self.key[v];
-        if k > old {
+        if k > old.saturating_add(NOISE_ULPS) {
             if old == 0 {
                 self.touched.push(v as u32);
             }
@@ -520,6 +528,86 @@ impl Lattice {
     }
 }
 
+/// Stamp one disc obstacle (`center`, `radius`, clearance `c`) into `mask`: nodes closer
+/// than `radius + c` are blocked, and so is every edge between free nodes that passes
+/// closer. A segment of length `L` whose ends are both at least `R` from the centre comes
+/// within `R` only if one end is within `sqrt(R^2 + L^2 / 4)`, so only the nodes within
+/// that radius are visited, each edge from its end nearer the centre (ties: directions
+/// 0..3). Near the clearance boundary the environment's exact expression decides, so
+/// grid and environment agree.
+#[allow(clippy::too_many_arguments)]
+fn stamp_disc(
+    mask: &mut [u16],
+    nx: usize,
+    ny: usize,
+    size: f64,
+    center: Point,
+    radius: f64,
+    c: f64,
+) {
+    let disc = Obstacle::Circle { center, radius };
+    let big_r = radius + c;
+    let big_r2 = big_r * big_r;
+    let band = 1e-6 * (1.0 + big_r2);
+    let lim = |l: f64| (big_r2 + l * l / 4.0) * (1.0 + 1e-9) + 1e-9;
+    let (lim_orth, lim_diag) = (lim(size), lim(size * SQRT_2));
+    // every node this disc can block, or that is the nearer end of an edge it may block
+    let outer2 = lim_diag.max(big_r2 + band) * (1.0 + 1e-12);
+    let reach = outer2.sqrt();
+    let pos = |i: usize, j: usize| Point::new((i as f64 + 0.5) * size, (j as f64 + 0.5) * size);
+    let blocked_at = |p: Point, d2: f64| -> bool {
+        if (d2 - big_r2).abs() <= band {
+            !keeps_clearance(disc.dist_point(p), c)
+        } else {
+            d2 < big_r2
+        }
+    };
+    let lo = |x: f64, n: usize| ((x / size - 0.5).floor().max(0.0) as usize).min(n - 1);
+    let hi = |x: f64, n: usize| ((x / size - 0.5).ceil().max(0.0) as usize).min(n - 1);
+    for j in lo(center.y - reach, ny)..=hi(center.y + reach, ny) {
+        let y = (j as f64 + 0.5) * size;
+        let span2 = outer2 - (y - center.y) * (y - center.y);
+        if span2 < 0.0 {
+            continue;
+        }
+        let half = span2.sqrt();
+        for i in lo(center.x - half, nx)..=hi(center.x + half, nx) {
+            let p = pos(i, j);
+            let du = p.dist_sq(center);
+            if du >= outer2 {
+                continue;
+            }
+            let u = j * nx + i;
+            if blocked_at(p, du) {
+                mask[u] |= NODE_BLOCKED;
+                continue;
+            }
+            if du >= lim_diag.max(lim_orth) {
+                continue;
+            }
+            for (d, &(dx, dy)) in DIRS.iter().enumerate() {
+                if du >= if d % 2 == 1 { lim_diag } else { lim_orth } {
+                    continue;
+                }
+                let (vi, vj) = (i as i64 + dx, j as i64 + dy);
+                if vi < 0 || vj < 0 || vi >= nx as i64 || vj >= ny as i64 {
+                    continue;
+                }
+                let (vi, vj) = (vi as usize, vj as usize);
+                let q = pos(vi, vj);
+                let dv = q.dist_sq(center);
+                if dv < du || (dv == du && d >= 4) || blocked_at(q, dv) {
+                    continue; // the nearer end decides; blocked nodes' edges are never used
+                }
+                if !keeps_clearance(disc.dist_segment(&Segment::new(p, q)), c) {
+                    mask[u] |= 1 << d;
+                    mask[vj * nx + vi] |= 1 << ((d + 4) % 8);
+                }
+            }
+        }
+    }
+}
+
 /// The lattice of an environment at a given grid size.
 #[derive(Clone, Debug, Default)]
 pub struct EnvGrid {
@@ -554,6 +642,10 @@ impl EnvGrid {
         let idx_hi = |x: f64, n: usize| ((x / size - 0.5).ceil().max(0.0) as usize).min(n - 1);
         let mut dist = Vec::new();
         for o in env.obstacles() {
+            if let Obstacle::Circle { center, radius } = o {
+                stamp_disc(&mut mask, nx, ny, size, *center, *radius, c);
+                continue;
+            }
             let (lo, hi) = o.bbox();
             if hi.x + reach < 0.0
                 || hi.y + reach < 0.0
@@ -568,47 +660,12 @@ impl EnvGrid {
             let inside = |vi: i64, vj: i64| {
                 vi >= i0 as i64 && vj >= j0 as i64 && vi <= i1 as i64 && vj <= j1 as i64
             };
-            // `dist` holds, per footprint node, a key that is monotone in the distance to
-            // the obstacle: the squared distance to the centre for a disc, the distance
-            // to the region for a polygon. Near the clearance boundary the exact
-            // expression of the environment decides, so grid and environment agree.
+            // A polygon: `dist` holds, per footprint node, its distance to the region
+            // (the environment's exact expression, so grid and environment agree).
             dist.clear();
             dist.resize(w * (j1 - j0 + 1), f64::INFINITY);
             let (lim_orth, lim_diag) = match o {
-                Obstacle::Circle { center, radius } => {
-                    let big_r = radius + c;
-                    let big_r2 = big_r * big_r;
-                    // Only nodes within `reach` of the centre can touch a blocked edge.
-                    let reach_c = big_r + size * SQRT_2 + 1e-9;
-                    for j in j0..=j1 {
-                        let y = (j as f64 + 0.5) * size;
-                        let span2 = reach_c * reach_c - (y - center.y) * (y - center.y);
-                        if span2 < 0.0 {
-                            continue;
-                        }
-                        let half = span2.sqrt();
-                        let ia = idx_lo(center.x - half, nx).max(i0);
-                        let ib = idx_hi(center.x + half, nx).min(i1);
-                        for i in ia..=ib {
-                            let p = pos(i, j);
-                            let d2 = p.dist_sq(*center);
-                            let near = (d2 - big_r2).abs() <= 1e-6 * (1.0 + big_r2);
-                            let blocked = if near {
-                                !keeps_clearance(o.dist_point(p), c)
-                            } else {
-                                d2 < big_r2
-                            };
-                            if blocked {
-                                mask[j * nx + i] |= NODE_BLOCKED;
-                            }
-                            dist[(j - j0) * w + (i - i0)] = if blocked { -1.0 } else { d2 };
-                        }
-                    }
-                    // A segment of length L whose ends are both at least R from the centre
-                    // comes within R only if one end is within sqrt(R^2 + L^2 / 4).
-                    let lim = |l: f64| (big_r2 + l * l / 4.0) * (1.0 + 1e-9) + 1e-9;
-                    (lim(size), lim(size * SQRT_2))
-                }
+                Obstacle::Circle { .. } => continue, // stamped by `stamp_disc` above
                 Obstacle::Polygon(_) => {
                     for j in j0..=j1 {
                         for i in i0..=i1 {
@@ -983,4 +1040,76 @@ pub fn grid_path(
     astar: bool,
 ) -> Result<GridPathResult> {
     GridMap::new(occ.iter().copied(), rows, cols)?.path(start, goal, astar)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Polygon;
+
+    /// Every node and move of a built lattice agrees with the environment's exact
+    /// queries: a node is free exactly when its centre is clear, and a move is usable
+    /// exactly when both nodes are free, the segment between them is clear, and (for a
+    /// diagonal) both orthogonal neighbours are free.
+    #[test]
+    fn lattice_agrees_with_the_environment() {
+        let mut s = 0x2545_F491_4F6C_DD1Du64;
+        let mut u = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..60 {
+            let (w, h) = (200.0 + 100.0 * u(), 150.0 + 100.0 * u());
+            let mut obs: Vec<Obstacle> = (0..(1 + case % 12))
+                .map(|_| Obstacle::Circle {
+                    center: Point::new(u() * (w + 40.0) - 20.0, u() * (h + 40.0) - 20.0),
+                    radius: if u() < 0.5 { 0.0 } else { u() * 25.0 },
+                })
+                .collect();
+            if case % 3 == 0 {
+                let (x, y) = (u() * w, u() * h);
+                obs.push(Obstacle::Polygon(Polygon::new(vec![
+                    Point::new(x, y),
+                    Point::new(x + 30.0, y + 5.0),
+                    Point::new(x + 10.0, y + 25.0),
+                ])));
+            }
+            let c = [0.0, 4.0, 10.0, 20.0][case % 4];
+            let env = Environment::new(w, h, c, obs).unwrap();
+            let size = [12.0, 5.0, 7.7, 3.0][(case / 4) % 4];
+            let grid = EnvGrid::build(&env, size).unwrap();
+            let l = &grid.lattice;
+            let (nx, ny) = (l.nx as i64, l.ny as i64);
+            let free = |i: i64, j: i64| {
+                i >= 0 && j >= 0 && i < nx && j < ny && !l.blocked((j * nx + i) as usize)
+            };
+            for j in 0..ny {
+                for i in 0..nx {
+                    let n = (j * nx + i) as u32;
+                    let p = grid.position(n);
+                    assert_eq!(
+                        free(i, j),
+                        env.point_clear(p),
+                        "case {case} node ({i}, {j})"
+                    );
+                    let mut usable = [false; 8];
+                    l.moves(n as usize, size, |v, _| {
+                        let (vi, vj) = ((v % l.nx) as i64, (v / l.nx) as i64);
+                        let d = DIRS.iter().position(|&dd| dd == (vi - i, vj - j)).unwrap();
+                        usable[d] = true;
+                    });
+                    for (d, &(dx, dy)) in DIRS.iter().enumerate() {
+                        let (vi, vj) = (i + dx, j + dy);
+                        let want = free(i, j)
+                            && free(vi, vj)
+                            && (d % 2 == 0 || (free(vi, j) && free(i, vj)))
+                            && env.segment_clear(p, grid.position((vj * nx + vi) as u32));
+                        assert_eq!(usable[d], want, "case {case} move ({i}, {j}) dir {d}");
+                    }
+                }
+            }
+        }
+    }
 }
