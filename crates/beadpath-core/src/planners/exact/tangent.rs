@@ -182,17 +182,14 @@ impl DiscGrid {
 /// orders directions exactly like `atan2` and names the direction bins of a
 /// [`Coverage`] without a transcendental function.
 fn pseudo_angle(v: Point) -> f64 {
-    let s = v.x.abs() + v.y.abs();
-    if v.y >= 0.0 {
-        if v.x >= 0.0 {
-            v.y / s
-        } else {
-            1.0 - v.x / s
-        }
-    } else if v.x < 0.0 {
-        2.0 - v.y / s
+    // with t = y / (|x| + |y|): t on the right half (0 to 1 up, 4 + t down), 2 - t
+    // on the left; written as selects, without branches
+    let t = v.y / (v.x.abs() + v.y.abs());
+    let right = if t >= 0.0 { t } else { 4.0 + t };
+    if v.x < 0.0 {
+        2.0 - t
     } else {
-        3.0 + v.x / s
+        right
     }
 }
 
@@ -266,10 +263,9 @@ impl Coverage {
         let (k0, k1) = (k0 as usize, k1 as usize);
         let mut mark = |range: std::ops::Range<usize>| {
             for (dist, by) in self.dist[range.clone()].iter_mut().zip(&mut self.by[range]) {
-                if d < *dist {
-                    *dist = d;
-                    *by = who;
-                }
+                let nearer = d < *dist;
+                *dist = if nearer { d } else { *dist };
+                *by = if nearer { who } else { *by };
             }
         };
         if k1 <= BINS {
@@ -706,7 +702,7 @@ const BLOCKED: u8 = 2;
 const BIN_SLACK: f64 = 0.02;
 
 /// Rings a list visits when it is first needed.
-const FIRST_RINGS: usize = 2;
+const FIRST_RINGS: usize = 3;
 
 /// Bins on either side of the goal's direction whose continuation bound is taken
 /// one by one (see [`TanList::bound`]).
