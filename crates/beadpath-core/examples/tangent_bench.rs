@@ -1,15 +1,19 @@
 //! Timing of the exact planner `tangent` on the closed hexagon (the paper's preset)
 //! among N uniform random point obstacles in 800 x 800, clearance 10 mm, over many
 //! seeds: whole structures (through `plan_structure`, `prepare` included) and single
-//! legs (the planner called directly, `prepare` excluded), split by outcome.
+//! legs (the planner called directly on a fresh planner, `prepare` excluded), split by
+//! outcome.
 //!
 //! `cargo run --release -p beadpath-core --example tangent_bench -- [seeds] [reps] [n...]`
 //! (defaults: 50 seeds, 5 repetitions per timing (the median is kept), n = 64 1024).
 //! Scenes use the same `SplitMix64` generator as `tests/tangent.rs` (`paper_env`), so
-//! seed `s` here is seed `s` there. A structure's time is the wall time of
-//! `plan_structure` (which also checks each path and computes its metrics); "of which
-//! prepare + legs" is the planner's share (`setup_s` plus the legs' `runtime_s`). With `TANGENT_BENCH_LENGTHS=1` every exact leg's
-//! length is printed (to compare two builds' answers).
+//! seed `s` here is seed `s` there.
+//!
+//! A structure's time is the wall time of `plan_structure` (which also checks each
+//! path and computes its metrics); "of which prepare + legs" is the planner's share
+//! (`setup_s` plus the legs' `runtime_s`). With `TANGENT_BENCH_SLOW=1` every all-exact
+//! structure and every exact leg over 1 ms is listed; with `TANGENT_BENCH_LENGTHS=1`
+//! every exact leg's length is printed (to compare two builds' answers).
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::geometry::Point;
 use beadpath_core::planners::exact::tangent::TangentPlanner;
@@ -127,6 +131,9 @@ fn main() {
             });
             match (status, vertex_blocked) {
                 (PlanStatus::Exact, _) => {
+                    if std::env::var_os("TANGENT_BENCH_SLOW").is_some() {
+                        println!("exact structure: n {n} seed {seed}: {ms:.3} ms");
+                    }
                     s_exact.push(ms);
                     s_inner.push(median(&mut inner));
                 }

@@ -1454,19 +1454,10 @@ impl Planner for TangentPlanner {
     }
 
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
-        let scene = match self.scene.take() {
-            Some(s) if s.fingerprint == fingerprint(env) => s,
-            _ => {
-                let s = Scene::build(env, self.min_radius);
-                self.lists = ListCache::new(s.discs.len());
-                s
-            }
-        };
-        let mut lists = std::mem::take(&mut self.lists);
         let mut stats = PlanStats::default();
         for (name, v) in [("start", start), ("goal", goal)] {
             if !v.is_finite() || !env.point_clear(v) {
-                let plan = LegPlan::without_path(
+                return LegPlan::without_path(
                     PlanStatus::Infeasible,
                     format!(
                         "{name} vertex ({}, {}) is not clear (outside the workspace or within \
@@ -1477,11 +1468,17 @@ impl Planner for TangentPlanner {
                     stats,
                 )
                 .with_cause(crate::planning::Cause::VertexInClearance);
-                self.scene = Some(scene);
-                self.lists = lists;
-                return plan;
             }
         }
+        let scene = match self.scene.take() {
+            Some(s) if s.fingerprint == fingerprint(env) => s,
+            _ => {
+                let s = Scene::build(env, self.min_radius);
+                self.lists = ListCache::new(s.discs.len());
+                s
+            }
+        };
+        let mut lists = std::mem::take(&mut self.lists);
         let relaxed = self.min_radius > env.clearance();
         let mut search = Search::new(env, &scene, &mut lists, start, goal);
         let outcome = search.run(&ctx.termination);
