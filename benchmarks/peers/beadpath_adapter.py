@@ -90,7 +90,9 @@ def _grid_path_tool(planner: str) -> Tool:
     def run(task: Task) -> Outcome:
         expansions = [0]
 
-        def query(grid: bp.GridMap, s: tuple[int, int], g: tuple[int, int]) -> tuple[np.ndarray | None, float]:
+        def query(
+            grid: bp.GridMap, s: tuple[int, int], g: tuple[int, int]
+        ) -> tuple[np.ndarray | None, float]:
             r = grid.path(s, g, planner=planner)
             expansions[0] += r.expansions
             return r.cells, r.cost

@@ -123,8 +123,14 @@ def summary(records: list[dict[str, Any]]) -> dict[str, Any]:
             # bidirectional Dijkstra proves the walled-in goal unreachable from the goal
             # side after a handful of nodes); the others exhaust the start's component.
             own = r.get("info", {}).get("expansions")
-            n = own if own is not None else (
-                comp.get("cut") if r.get("rules") in ("octile-cut", "chebyshev-cut") else comp.get("nocut")
+            n = (
+                own
+                if own is not None
+                else (
+                    comp.get("cut")
+                    if r.get("rules") in ("octile-cut", "chebyshev-cut")
+                    else comp.get("nocut")
+                )
             )
             rate[r["tool"]] = {
                 "cells": n,

@@ -408,10 +408,11 @@ def plan(
             goal=(float(leg["goal"][0]), float(leg["goal"][1])),
             status=leg["status"],
             reason=leg["reason"],
-            points=np.asarray(leg["points"], dtype=np.float64).reshape(-1, 2),
-            elements=list(leg["elements"]),  # plain lists and floats already (the binding's form)
-            metrics=None if leg["metrics"] is None else dict(leg["metrics"]),
-            stats=dict(leg["stats"]),
+            # the binding made these objects for this call alone: no copies needed
+            points=leg["points"],  # float64 (k, 2) array
+            elements=leg["elements"],  # plain lists and floats (toolpath.json's form)
+            metrics=leg["metrics"],
+            stats=leg["stats"],
             runtime_s=float(leg["runtime_s"]),
             smooth_s=float(leg["smooth_s"]),
             cause=str(leg["cause"]),

@@ -15,8 +15,10 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
+use pyo3::intern;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::sync::GILOnceCell;
+use pyo3::types::{PyDict, PyList, PyString};
 use std::cell::Cell;
 use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -149,22 +151,31 @@ fn obstacles_of(
     Ok(out)
 }
 
+/// The metric names as Python strings, made once (the entries come in a fixed order).
+static METRIC_KEYS: GILOnceCell<Vec<Py<PyString>>> = GILOnceCell::new();
+
 fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
+    let keys = METRIC_KEYS.get_or_init(py, || {
+        m.entries()
+            .iter()
+            .map(|(k, _)| PyString::intern(py, k).unbind())
+            .collect()
+    });
     let d = PyDict::new(py);
-    for (k, v) in m.entries() {
-        d.set_item(k, v)?;
+    for ((_, v), k) in m.entries().iter().zip(keys) {
+        d.set_item(k.bind(py), v)?;
     }
     Ok(d)
 }
 
 fn stats_dict<'py>(py: Python<'py>, s: &PlanStats) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("expansions", s.expansions)?;
-    d.set_item("samples", s.samples)?;
-    d.set_item("iterations", s.iterations)?;
-    d.set_item("nodes", s.nodes)?;
-    d.set_item("edges", s.edges)?;
-    d.set_item("collision_checks", s.collision_checks)?;
+    d.set_item(intern!(py, "expansions"), s.expansions)?;
+    d.set_item(intern!(py, "samples"), s.samples)?;
+    d.set_item(intern!(py, "iterations"), s.iterations)?;
+    d.set_item(intern!(py, "nodes"), s.nodes)?;
+    d.set_item(intern!(py, "edges"), s.edges)?;
+    d.set_item(intern!(py, "collision_checks"), s.collision_checks)?;
     Ok(d)
 }
 
@@ -173,17 +184,17 @@ fn element_dict<'py>(py: Python<'py>, e: &Element) -> PyResult<Bound<'py, PyDict
     let d = PyDict::new(py);
     match e {
         Element::Line(s) => {
-            d.set_item("type", "line")?;
-            d.set_item("start", [s.a.x, s.a.y])?;
-            d.set_item("end", [s.b.x, s.b.y])?;
+            d.set_item(intern!(py, "type"), intern!(py, "line"))?;
+            d.set_item(intern!(py, "start"), [s.a.x, s.a.y])?;
+            d.set_item(intern!(py, "end"), [s.b.x, s.b.y])?;
         }
         Element::Arc(a) => {
-            d.set_item("type", "arc")?;
-            d.set_item("center", [a.center.x, a.center.y])?;
-            d.set_item("radius", a.radius)?;
-            d.set_item("start_angle", a.start_angle.to_degrees())?;
-            d.set_item("end_angle", a.end_angle().to_degrees())?;
-            d.set_item("ccw", a.ccw())?;
+            d.set_item(intern!(py, "type"), intern!(py, "arc"))?;
+            d.set_item(intern!(py, "center"), [a.center.x, a.center.y])?;
+            d.set_item(intern!(py, "radius"), a.radius)?;
+            d.set_item(intern!(py, "start_angle"), a.start_angle.to_degrees())?;
+            d.set_item(intern!(py, "end_angle"), a.end_angle().to_degrees())?;
+            d.set_item(intern!(py, "ccw"), a.ccw())?;
         }
     }
     Ok(d)
@@ -195,25 +206,28 @@ fn planners(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
     let out = PyList::empty(py);
     for spec in registry() {
         let d = PyDict::new(py);
-        d.set_item("name", spec.name)?;
-        d.set_item("summary", spec.summary)?;
-        d.set_item("complete", spec.complete)?;
-        d.set_item("optimal", spec.optimal)?;
-        d.set_item("asymptotically_optimal", spec.asymptotically_optimal)?;
-        d.set_item("any_angle", spec.any_angle)?;
-        d.set_item("randomized", spec.randomized)?;
+        d.set_item(intern!(py, "name"), spec.name)?;
+        d.set_item(intern!(py, "summary"), spec.summary)?;
+        d.set_item(intern!(py, "complete"), spec.complete)?;
+        d.set_item(intern!(py, "optimal"), spec.optimal)?;
+        d.set_item(
+            intern!(py, "asymptotically_optimal"),
+            spec.asymptotically_optimal,
+        )?;
+        d.set_item(intern!(py, "any_angle"), spec.any_angle)?;
+        d.set_item(intern!(py, "randomized"), spec.randomized)?;
         let ps = PyList::empty(py);
         for p in spec.params {
             let pd = PyDict::new(py);
-            pd.set_item("name", p.name)?;
-            pd.set_item("default", p.default)?;
-            pd.set_item("min", p.min)?;
-            pd.set_item("max", p.max)?;
-            pd.set_item("integer", p.integer)?;
-            pd.set_item("doc", p.doc)?;
+            pd.set_item(intern!(py, "name"), p.name)?;
+            pd.set_item(intern!(py, "default"), p.default)?;
+            pd.set_item(intern!(py, "min"), p.min)?;
+            pd.set_item(intern!(py, "max"), p.max)?;
+            pd.set_item(intern!(py, "integer"), p.integer)?;
+            pd.set_item(intern!(py, "doc"), p.doc)?;
             ps.append(pd)?;
         }
-        d.set_item("params", ps)?;
+        d.set_item(intern!(py, "params"), ps)?;
         out.append(d)?;
     }
     Ok(out)
@@ -273,48 +287,48 @@ fn plan_structure<'py>(
     })?;
     let (plan, leg_points) = plan;
     let d = PyDict::new(py);
-    d.set_item("status", plan.status.as_str())?;
-    d.set_item("planner", plan.planner)?;
+    d.set_item(intern!(py, "status"), plan.status.as_str())?;
+    d.set_item(intern!(py, "planner"), plan.planner)?;
     let pd = PyDict::new(py);
     for (k, v) in plan.params.values() {
         pd.set_item(*k, *v)?;
     }
-    d.set_item("params", pd)?;
-    d.set_item("setup_s", plan.setup_s)?;
-    d.set_item("smooth", smoothing.mode.as_str())?;
+    d.set_item(intern!(py, "params"), pd)?;
+    d.set_item(intern!(py, "setup_s"), plan.setup_s)?;
+    d.set_item(intern!(py, "smooth"), smoothing.mode.as_str())?;
     match &plan.metrics {
-        Some(m) => d.set_item("metrics", metrics_dict(py, m)?)?,
-        None => d.set_item("metrics", py.None())?,
+        Some(m) => d.set_item(intern!(py, "metrics"), metrics_dict(py, m)?)?,
+        None => d.set_item(intern!(py, "metrics"), py.None())?,
     }
     let legs = PyList::empty(py);
     for (leg, pts) in plan.legs.iter().zip(leg_points) {
         let l = PyDict::new(py);
-        l.set_item("start", (leg.start.x, leg.start.y))?;
-        l.set_item("goal", (leg.goal.x, leg.goal.y))?;
-        l.set_item("status", leg.plan.status.as_str())?;
-        l.set_item("reason", &leg.plan.reason)?;
-        l.set_item("cause", leg.plan.cause.as_str())?;
+        l.set_item(intern!(py, "start"), (leg.start.x, leg.start.y))?;
+        l.set_item(intern!(py, "goal"), (leg.goal.x, leg.goal.y))?;
+        l.set_item(intern!(py, "status"), leg.plan.status.as_str())?;
+        l.set_item(intern!(py, "reason"), &leg.plan.reason)?;
+        l.set_item(intern!(py, "cause"), leg.plan.cause.as_str())?;
         let mut arr = Array2::<f64>::zeros((pts.len(), 2));
         for (i, p) in pts.iter().enumerate() {
             arr[[i, 0]] = p.x;
             arr[[i, 1]] = p.y;
         }
-        l.set_item("points", arr.into_pyarray(py))?;
+        l.set_item(intern!(py, "points"), arr.into_pyarray(py))?;
         let els = PyList::empty(py);
         for e in &leg.plan.path.elements {
             els.append(element_dict(py, e)?)?;
         }
-        l.set_item("elements", els)?;
+        l.set_item(intern!(py, "elements"), els)?;
         match &leg.metrics {
-            Some(m) => l.set_item("metrics", metrics_dict(py, m)?)?,
-            None => l.set_item("metrics", py.None())?,
+            Some(m) => l.set_item(intern!(py, "metrics"), metrics_dict(py, m)?)?,
+            None => l.set_item(intern!(py, "metrics"), py.None())?,
         }
-        l.set_item("stats", stats_dict(py, &leg.plan.stats)?)?;
-        l.set_item("runtime_s", leg.runtime_s)?;
-        l.set_item("smooth_s", leg.smooth_s)?;
+        l.set_item(intern!(py, "stats"), stats_dict(py, &leg.plan.stats)?)?;
+        l.set_item(intern!(py, "runtime_s"), leg.runtime_s)?;
+        l.set_item(intern!(py, "smooth_s"), leg.smooth_s)?;
         legs.append(l)?;
     }
-    d.set_item("legs", legs)?;
+    d.set_item(intern!(py, "legs"), legs)?;
     Ok(d)
 }
 
@@ -354,13 +368,13 @@ fn grid_result<'py>(py: Python<'py>, r: &GridPathResult) -> PyResult<Bound<'py, 
                 arr[[i, 0]] = rr as i64;
                 arr[[i, 1]] = cc as i64;
             }
-            d.set_item("cells", arr.into_pyarray(py))?;
+            d.set_item(intern!(py, "cells"), arr.into_pyarray(py))?;
         }
-        None => d.set_item("cells", py.None())?,
+        None => d.set_item(intern!(py, "cells"), py.None())?,
     }
-    d.set_item("cost", r.cost)?;
-    d.set_item("expansions", r.expansions)?;
-    d.set_item("reason", &r.reason)?;
+    d.set_item(intern!(py, "cost"), r.cost)?;
+    d.set_item(intern!(py, "expansions"), r.expansions)?;
+    d.set_item(intern!(py, "reason"), &r.reason)?;
     Ok(d)
 }
 
