@@ -304,3 +304,56 @@ impl RrtConnect {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::Obstacle;
+    use crate::planning::{find, Termination};
+
+    /// A planner that kept its trees from earlier legs plans a leg exactly as a fresh one.
+    #[test]
+    fn trees_kept_between_legs_change_nothing() {
+        let mut s = 11u64;
+        let mut u = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let obs = (0..120)
+            .map(|_| Obstacle::Circle {
+                center: Point::new(u() * 800.0, u() * 800.0),
+                radius: 0.0,
+            })
+            .collect();
+        let env = Environment::new(800.0, 800.0, 20.0, obs).unwrap();
+        let legs = [
+            (Point::new(100.0, 100.0), Point::new(700.0, 700.0)),
+            (Point::new(700.0, 480.0), Point::new(100.0, 319.0)),
+            (Point::new(480.0, 700.0), Point::new(619.0, 180.0)),
+        ];
+        let clear: Vec<_> = legs
+            .iter()
+            .filter(|(a, b)| env.point_clear(*a) && env.point_clear(*b))
+            .collect();
+        assert!(
+            clear.len() >= 2,
+            "the scene should leave most vertices clear"
+        );
+        let spec = find("rrt_connect").unwrap();
+        let (_, mut kept) = spec.instantiate(&[]).unwrap();
+        for (k, (a, b)) in clear.iter().enumerate() {
+            let ctx = LegContext {
+                seed: 40 + k as u64,
+                termination: Termination::default(),
+            };
+            let (_, mut fresh) = spec.instantiate(&[]).unwrap();
+            let x = kept.plan(&env, *a, *b, &ctx);
+            let y = fresh.plan(&env, *a, *b, &ctx);
+            assert_eq!(x.status, y.status);
+            assert_eq!(x.stats, y.stats);
+            assert_eq!(x.path, y.path);
+        }
+    }
+}
