@@ -74,6 +74,8 @@ pub struct Rrt {
     path_resolution: f64,
     goal_sample_rate: u64,
     max_iter: usize,
+    /// The tree of the last leg (nodes, parents), kept for its allocations.
+    tree: Option<Box<(NnGrid, Vec<u32>)>>,
 }
 
 impl Rrt {
@@ -85,6 +87,7 @@ impl Rrt {
             path_resolution: p.get("path_resolution"),
             goal_sample_rate: p.get("goal_sample_rate") as u64,
             max_iter: p.get_usize("max_iter"),
+            tree: None,
         }
     }
 
@@ -108,11 +111,35 @@ impl Rrt {
 
 impl Planner for Rrt {
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
+        let (w, h) = (env.width(), env.height());
+        let mut tree = self
+            .tree
+            .take()
+            .unwrap_or_else(|| Box::new((NnGrid::new(w, h), Vec::new())));
+        // the single-node tree at the start, in the kept allocations
+        tree.0.reset(w, h);
+        tree.0.insert(start);
+        tree.1.clear();
+        tree.1.push(u32::MAX);
+        let (nodes, parent) = &mut *tree;
+        let plan = self.grow(env, goal, ctx, nodes, parent);
+        self.tree = Some(tree);
+        plan
+    }
+}
+
+impl Rrt {
+    /// The search of one leg from the tree holding only the start.
+    fn grow(
+        &self,
+        env: &Environment,
+        goal: Point,
+        ctx: &LegContext,
+        nodes: &mut NnGrid,
+        parent: &mut Vec<u32>,
+    ) -> LegPlan {
         let mut rng = Sampler::new(ctx.seed);
         let (w, h) = (env.width(), env.height());
-        let mut nodes = NnGrid::new(w, h);
-        nodes.insert(start);
-        let mut parent: Vec<u32> = vec![u32::MAX];
         let mut stats = PlanStats::default();
         for it in 0..self.max_iter {
             stats.iterations = it as u64 + 1;
@@ -173,5 +200,62 @@ impl Planner for Rrt {
             ),
             stats,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::Obstacle;
+    use crate::planning::{find, Termination};
+
+    /// A planner that kept its tree from earlier legs plans a leg exactly as a fresh one.
+    #[test]
+    fn tree_kept_between_legs_changes_nothing() {
+        let mut s = 5u64;
+        let mut u = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let obs = (0..64)
+            .map(|_| Obstacle::Circle {
+                center: Point::new(u() * 800.0, u() * 800.0),
+                radius: 0.0,
+            })
+            .collect();
+        let env = Environment::new(800.0, 800.0, 20.0, obs).unwrap();
+        let hex = [
+            (700., 480.),
+            (480., 700.),
+            (180., 619.),
+            (100., 319.),
+            (319., 100.),
+            (619., 180.),
+        ]
+        .map(|(x, y)| Point::new(x, y));
+        let spec = find("rrt").unwrap();
+        let params = [("max_iter".to_string(), 2000.0)];
+        let (_, mut kept) = spec.instantiate(&params).unwrap();
+        let mut exact = 0;
+        for k in 0..hex.len() {
+            let (a, b) = (hex[k], hex[(k + 1) % hex.len()]);
+            if !(env.point_clear(a) && env.point_clear(b)) {
+                continue;
+            }
+            let ctx = LegContext {
+                seed: 7 + k as u64,
+                termination: Termination::default(),
+            };
+            let (_, mut fresh) = spec.instantiate(&params).unwrap();
+            let x = kept.plan(&env, a, b, &ctx);
+            let y = fresh.plan(&env, a, b, &ctx);
+            assert_eq!(x.status, y.status);
+            assert_eq!(x.stats, y.stats);
+            assert_eq!(x.path, y.path);
+            exact += usize::from(x.status == PlanStatus::Exact);
+        }
+        assert!(exact >= 2, "most legs of the scene should be solved");
     }
 }
