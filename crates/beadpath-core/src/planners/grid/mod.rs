@@ -229,25 +229,36 @@ impl Lattice {
             self.off[d] = dy as isize * nx as isize + dx as isize;
         }
         self.seal_border();
+        // what the neighbour in direction d of a blocked node loses: its move back
+        // (direction d + 4) and, when that move is orthogonal, the two diagonals past it
+        let mut lose = [0u16; 8];
+        for (d, l) in lose.iter_mut().enumerate() {
+            let back = (d + 4) % 8;
+            *l = 1 << back;
+            if back % 2 == 0 {
+                *l |= (1 << ((back + 1) % 8)) | (1 << ((back + 7) % 8));
+            }
+        }
         for j in 0..ny {
+            let interior_row = j > 0 && j + 1 < ny;
             for i in 0..nx {
                 let u = j * nx + i;
                 if self.mask[u] & NODE_BLOCKED == 0 {
                     continue;
                 }
                 self.mask[u] |= 0xFF;
+                if interior_row && i > 0 && i + 1 < nx {
+                    for d in 0..8 {
+                        let w = (u as isize + self.off[d]) as usize;
+                        self.mask[w] |= lose[d];
+                    }
+                    continue;
+                }
                 for (d, &(dx, dy)) in DIRS.iter().enumerate() {
                     let (wi, wj) = (i as i64 + dx, j as i64 + dy);
-                    if wi < 0 || wj < 0 || wi >= nx as i64 || wj >= ny as i64 {
-                        continue;
+                    if wi >= 0 && wj >= 0 && wi < nx as i64 && wj < ny as i64 {
+                        self.mask[wj as usize * nx + wi as usize] |= lose[d];
                     }
-                    // the neighbour's move back towards u, and past u when that is orthogonal
-                    let back = (d + 4) % 8;
-                    let mut bits = 1u16 << back;
-                    if back % 2 == 0 {
-                        bits |= (1 << ((back + 1) % 8)) | (1 << ((back + 7) % 8));
-                    }
-                    self.mask[wj as usize * nx + wi as usize] |= bits;
                 }
             }
         }
@@ -255,22 +266,17 @@ impl Lattice {
 
     /// Block every move that would leave the grid.
     fn seal_border(&mut self) {
-        let (nx, ny) = (self.nx as i64, self.ny as i64);
-        let seal = |i: i64, j: i64, mask: &mut Vec<u16>| {
-            for (d, &(dx, dy)) in DIRS.iter().enumerate() {
-                let (vi, vj) = (i + dx, j + dy);
-                if vi < 0 || vj < 0 || vi >= nx || vj >= ny {
-                    mask[(j * nx + i) as usize] |= 1 << d;
-                }
-            }
-        };
+        let (nx, ny) = (self.nx, self.ny);
+        // directions (see DIRS) that leave through each side
+        let (right, up, left, down): (u16, u16, u16, u16) =
+            (0b1000_0011, 0b0000_1110, 0b0011_1000, 0b1110_0000);
         for i in 0..nx {
-            seal(i, 0, &mut self.mask);
-            seal(i, ny - 1, &mut self.mask);
+            self.mask[i] |= down;
+            self.mask[(ny - 1) * nx + i] |= up;
         }
         for j in 0..ny {
-            seal(0, j, &mut self.mask);
-            seal(nx - 1, j, &mut self.mask);
+            self.mask[j * nx] |= left;
+            self.mask[j * nx + nx - 1] |= right;
         }
     }
 
@@ -441,9 +447,9 @@ impl Lattice {
         }
         buf.begin(self.nx * self.ny);
         let nx = self.nx;
-        let goal_xy: Vec<(i64, i64, f64)> = goals
+        let goal_xy: Vec<(f64, f64, f64)> = goals
             .iter()
-            .map(|&(g, t)| ((g as usize % nx) as i64, (g as usize / nx) as i64, t))
+            .map(|&(g, t)| ((g as usize % nx) as f64, (g as usize / nx) as f64, t))
             .collect();
         // goals sit in a small block; test the block before the list
         let (gmin, gmax) = goals
@@ -460,15 +466,14 @@ impl Lattice {
                 .reduce(f64::min)
         };
         let h = |node: usize| -> f64 {
-            let (i, j) = ((node % nx) as i64, (node / nx) as i64);
-            goal_xy
-                .iter()
-                .map(|&(gi, gj, t)| {
-                    let dx = (i - gi).abs() as f64;
-                    let dy = (j - gj).abs() as f64;
-                    step * (dx.max(dy) + (SQRT_2 - 1.0) * dx.min(dy)) + t
-                })
-                .fold(f64::INFINITY, f64::min)
+            let (i, j) = ((node % nx) as f64, (node / nx) as f64);
+            let mut best = f64::INFINITY;
+            for &(gi, gj, t) in &goal_xy {
+                let (dx, dy) = ((i - gi).abs(), (j - gj).abs());
+                let d = step * (dx.max(dy) + (SQRT_2 - 1.0) * dx.min(dy)) + t;
+                best = if d < best { d } else { best };
+            }
+            best
         };
         let mut best_total = f64::INFINITY;
         let mut best_goal = NONE;
