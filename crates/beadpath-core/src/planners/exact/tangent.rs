@@ -206,6 +206,16 @@ fn pseudo_direction(p: f64) -> Point {
     v * (1.0 / v.norm())
 }
 
+/// The end directions of each bin, in order.
+fn bin_ends() -> impl Iterator<Item = (Point, Point)> {
+    (0..BINS).map(|k| {
+        (
+            pseudo_direction(k as f64 * BIN_WIDTH),
+            pseudo_direction((k + 1) as f64 * BIN_WIDTH),
+        )
+    })
+}
+
 /// Width of one direction bin in pseudo-angle.
 const BIN_WIDTH: f64 = 4.0 / BINS as f64;
 
@@ -240,13 +250,6 @@ struct Coverage {
 }
 
 impl Coverage {
-    fn new() -> Self {
-        Self {
-            dist: [f64::INFINITY; BINS],
-            by: [u32::MAX; BINS],
-        }
-    }
-
     /// Mark the pseudo-angle interval `(p0, p1)` (`0 <= p0 <= 4`, `p1 - p0 <= 2`,
     /// a half turn) blocked within `d` by disc `who`: every bin whose closed interval
     /// lies inside `(p0 + 1e-9, p1 - 1e-9)`. The bin width is a power of two, so the
@@ -294,20 +297,25 @@ impl Coverage {
         self.block(p0, p1, d, who);
     }
 
-    /// The walls of the workspace, for a disc of centre `c`, radius `r`; `kappa`
-    /// is [`wall_speeds`].
-    fn walls(&mut self, kappa: &[[f64; 4]], c: Point, r: f64, width: f64, height: f64) {
-        let room = [c.x + r, width - c.x + r, c.y + r, height - c.y + r];
-        for (k, speeds) in kappa.iter().enumerate() {
-            for (&speed, &room) in speeds.iter().zip(&room) {
-                if speed > 1e-9 {
-                    let d = room.max(0.0) / speed * (1.0 + 1e-9) + 1e-9;
-                    if d < self.dist[k] {
-                        self.dist[k] = d;
-                        self.by[k] = u32::MAX;
-                    }
-                }
-            }
+    /// A coverage of the walls of the workspace alone, for a disc of centre `c`,
+    /// radius `r` (`walls` is [`Walls`]): the ray in bin `k` from a point within `r`
+    /// of `c` leaves through the wall `x = 0` within `(c_x + r) / v`, `v` the bin's
+    /// least speed towards it, and so on.
+    fn walls(walls: &Walls, c: Point, r: f64, width: f64, height: f64) -> Self {
+        // a room of 0 (a disc beyond the edge) stays 0 for the approaching
+        // directions and infinite for the others
+        let room = [c.x + r, width - c.x + r, c.y + r, height - c.y + r].map(|x| x.max(1e-300));
+        let mut dist = [0.0; BINS];
+        for (k, d) in dist.iter_mut().enumerate() {
+            let m = (room[0] * walls.inv[0][k])
+                .min(room[1] * walls.inv[1][k])
+                .min(room[2] * walls.inv[2][k])
+                .min(room[3] * walls.inv[3][k]);
+            *d = m + 1e-9;
+        }
+        Self {
+            dist,
+            by: [u32::MAX; BINS],
         }
     }
 
@@ -318,23 +326,42 @@ impl Coverage {
     }
 }
 
-/// Per direction bin, the least speed (over the bin's directions) towards the walls
-/// `x = 0`, `x = W`, `y = 0`, `y = H` (0 when some direction of the bin does not
-/// approach the wall). A bin lies in one quadrant, where both coordinates of the
-/// direction are monotone, so its end directions bound them.
-fn wall_speeds() -> Vec<[f64; 4]> {
-    (0..BINS)
-        .map(|k| {
-            let e0 = pseudo_direction(k as f64 * BIN_WIDTH);
-            let e1 = pseudo_direction((k + 1) as f64 * BIN_WIDTH);
-            [
-                (-e0.x).min(-e1.x).max(0.0),
-                e0.x.min(e1.x).max(0.0),
-                (-e0.y).min(-e1.y).max(0.0),
-                e0.y.min(e1.y).max(0.0),
-            ]
-        })
-        .collect()
+/// Per wall (`x = 0`, `x = W`, `y = 0`, `y = H`) and direction bin, `(1 + 1e-9) /
+/// v` with `v` the least speed over the bin's directions towards the wall, or
+/// infinite when some direction of the bin does not approach it (`v <= 1e-9`). A bin
+/// lies in one quadrant, where both coordinates of the direction are monotone, so its
+/// end directions bound them.
+#[derive(Clone, Debug)]
+struct Walls {
+    inv: [[f64; BINS]; 4],
+}
+
+impl Walls {
+    fn new() -> Self {
+        let inv = |v: f64| {
+            if v > 1e-9 {
+                (1.0 + 1e-9) / v
+            } else {
+                f64::INFINITY
+            }
+        };
+        let mut w = Self {
+            inv: [[0.0; BINS]; 4],
+        };
+        for (k, (e0, e1)) in bin_ends().enumerate() {
+            w.inv[0][k] = inv((-e0.x).min(-e1.x));
+            w.inv[1][k] = inv(e0.x.min(e1.x));
+            w.inv[2][k] = inv((-e0.y).min(-e1.y));
+            w.inv[3][k] = inv(e0.y.min(e1.y));
+        }
+        w
+    }
+}
+
+impl Default for Walls {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 /// A wrap disc near a source, seen from the source's centre.
@@ -345,6 +372,8 @@ struct Cand {
     vh: Point,
     /// Distance between the centres (> 0).
     d: f64,
+    /// `1 / d`.
+    inv_d: f64,
 }
 
 /// The planner's view of one environment.
@@ -355,12 +384,12 @@ struct Scene {
     max_wrap: f64,
     width: f64,
     height: f64,
-    wall_kappa: Vec<[f64; 4]>,
+    walls: Box<Walls>,
     /// Middle direction of each bin.
     bin_mid: Vec<Point>,
-    /// Per bin, `1 / (largest speed over the bin's directions)` towards `-x`,
-    /// `+x`, `-y`, `+y` (0 when no direction of the bin approaches that side).
-    bin_inv: Vec<[f64; 4]>,
+    /// Per side (`-x`, `+x`, `-y`, `+y`) and bin, `1 / (largest speed over the
+    /// bin's directions towards that side)`, infinite when none approaches it.
+    bin_inv: Vec<[f64; BINS]>,
     fingerprint: (u64, u64, u64, usize, u64),
 }
 
@@ -469,24 +498,22 @@ impl Scene {
             max_wrap,
             width: env.width(),
             height: env.height(),
-            wall_kappa: wall_speeds(),
+            walls: Box::new(Walls::new()),
             bin_mid: (0..BINS)
                 .map(|k| pseudo_direction((k as f64 + 0.5) * BIN_WIDTH))
                 .collect(),
-            bin_inv: (0..BINS)
-                .map(|k| {
-                    let e0 = pseudo_direction(k as f64 * BIN_WIDTH);
-                    let e1 = pseudo_direction((k + 1) as f64 * BIN_WIDTH);
-                    // a bin lies in one quadrant: its end directions bound the speeds
-                    let inv = |s: f64| if s > 1e-12 { 1.0 / s } else { 0.0 };
-                    [
-                        inv((-e0.x).max(-e1.x)),
-                        inv(e0.x.max(e1.x)),
-                        inv((-e0.y).max(-e1.y)),
-                        inv(e0.y.max(e1.y)),
-                    ]
-                })
-                .collect(),
+            bin_inv: {
+                let mut inv = vec![[0.0; BINS]; 4];
+                // a bin lies in one quadrant: its end directions bound the speeds
+                let f = |s: f64| if s > 1e-12 { 1.0 / s } else { f64::INFINITY };
+                for (k, (e0, e1)) in bin_ends().enumerate() {
+                    inv[0][k] = f((-e0.x).max(-e1.x));
+                    inv[1][k] = f(e0.x.max(e1.x));
+                    inv[2][k] = f((-e0.y).max(-e1.y));
+                    inv[3][k] = f(e0.y.max(e1.y));
+                }
+                inv
+            },
             fingerprint: fingerprint(env),
         }
     }
@@ -511,13 +538,19 @@ impl Scene {
             if !(d > 0.0 && d.is_finite()) {
                 return; // no tangent to a disc of the same centre; it blocks nothing
             }
-            let vh = v * (1.0 / d);
+            let inv_d = 1.0 / d;
+            let vh = v * inv_d;
             if disc.wraps {
-                cands.push(Cand { disc: k, vh, d });
+                cands.push(Cand {
+                    disc: k,
+                    vh,
+                    d,
+                    inv_d,
+                });
             }
             if disc.block > 0.0 {
-                let lo = ((-disc.block - s) / d).max(-1.0);
-                let hi = ((disc.block - s) / d).min(1.0);
+                let lo = ((-disc.block - s) * inv_d).max(-1.0);
+                let hi = ((disc.block - s) * inv_d).min(1.0);
                 if lo < hi {
                     cov.block_dirs(turned(vh, hi), turned(vh, lo), d, k);
                 }
@@ -560,7 +593,7 @@ impl Scene {
     /// lies outside `S` shrunk by `radius + max_wrap` on every side: `L` is at least
     /// the distance from `c` along `u` to that shrunk square's boundary. Returns the
     /// room from `c` to its four sides (left, right, bottom, top; negative when `c`
-    /// is not inside it), for [`exit_bound`].
+    /// is not inside it), for [`Scene::exit_bound`].
     fn ring_rooms(&self, center: Point, r: usize, radius: f64) -> [f64; 4] {
         let g = &self.grid;
         let (ci, cj) = g.cell(center);
@@ -575,18 +608,14 @@ impl Scene {
     }
 
     /// The least distance along any direction of bin `b` from `c` to the boundary
-    /// of the square whose sides are `rooms` away ([`Scene::ring_rooms`]), rounded
-    /// down; 0 when `c` is not inside.
+    /// of the square whose sides are `rooms` away ([`Scene::ring_rooms`], all
+    /// positive: `c` inside), rounded down.
     fn exit_bound(&self, rooms: &[f64; 4], b: usize) -> f64 {
-        if rooms.iter().any(|&x| x <= 0.0) {
-            return 0.0;
-        }
-        let mut d = f64::INFINITY;
-        for (&room, &inv) in rooms.iter().zip(&self.bin_inv[b]) {
-            if inv > 0.0 {
-                d = d.min(room * inv);
-            }
-        }
+        let inv = &self.bin_inv;
+        let d = (rooms[0] * inv[0][b])
+            .min(rooms[1] * inv[1][b])
+            .min(rooms[2] * inv[2][b])
+            .min(rooms[3] * inv[3][b]);
         (d * (1.0 - 1e-12) - 1e-9).max(0.0)
     }
 }
@@ -701,6 +730,9 @@ const BLOCKED: u8 = 2;
 /// bin's middle direction (half the widest bin is `1 / 64` rad; with margin).
 const BIN_SLACK: f64 = 0.02;
 
+/// Room reserved for the tangents of a list (most hold fewer).
+const LIST_CAPACITY: usize = 16;
+
 /// Rings a list visits when it is first needed.
 const FIRST_RINGS: usize = 3;
 
@@ -710,21 +742,20 @@ const WINDOW: usize = 32;
 
 impl TanList {
     fn new(scene: &Scene, (center, radius, ccw): (Point, f64, bool), skip: u32) -> Self {
-        let mut cov = Coverage::new();
-        cov.walls(&scene.wall_kappa, center, radius, scene.width, scene.height);
+        let cov = Coverage::walls(&scene.walls, center, radius, scene.width, scene.height);
         Self {
             center,
             radius,
             ccw,
             skip,
-            tans: Vec::new(),
-            seg: Vec::new(),
+            tans: Vec::with_capacity(LIST_CAPACITY),
+            seg: Vec::with_capacity(LIST_CAPACITY),
             wall: false,
             build: Some(Box::new(Build {
                 cov,
                 next: 0,
                 last: scene.last_ring(center),
-                kept: Vec::new(),
+                kept: Vec::with_capacity(LIST_CAPACITY),
                 walled: Vec::new(),
                 open: [u64::MAX; BINS / 64],
             })),
@@ -755,7 +786,7 @@ impl TanList {
             for to_ccw in [true, false] {
                 // the tangent's direction and length, as in `bitangent::tangent`
                 let rb = if to_ccw { disc.radius } else { -disc.radius };
-                let k = (rb - s) / cand.d;
+                let k = (rb - s) * cand.inv_d;
                 if k.abs() >= 1.0 {
                     continue;
                 }
@@ -806,18 +837,20 @@ impl TanList {
         // unvisited blocker lies outside the square too, so it could only have
         // blocked rays beyond the exit bound: the final judgement is the same)
         let rooms = scene.ring_rooms(center, r, radius);
-        let mut any_open = false;
-        for (w, word) in b.open.iter_mut().enumerate() {
-            let mut bits = *word;
-            while bits != 0 {
-                let k = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                if b.cov.dist[w * 64 + k] < scene.exit_bound(&rooms, w * 64 + k) {
-                    *word &= !(1u64 << k);
+        if rooms.iter().all(|&x| x > 0.0) {
+            for (w, word) in b.open.iter_mut().enumerate() {
+                if *word == 0 {
+                    continue;
                 }
+                let mut closed = 0u64;
+                for j in 0..64 {
+                    let k = w * 64 + j;
+                    closed |= u64::from(b.cov.dist[k] < scene.exit_bound(&rooms, k)) << j;
+                }
+                *word &= !closed;
             }
-            any_open |= *word != 0;
         }
+        let any_open = b.open.iter().any(|&w| w != 0);
         if r < b.last && any_open {
             return None;
         }
@@ -866,6 +899,7 @@ impl TanList {
         let (c, r) = (self.center, self.radius);
         let s = if self.ccw { r } else { -r };
         let rooms = scene.ring_rooms(c, b.next.saturating_sub(1), r);
+        let inside = rooms.iter().all(|&x| x > 0.0);
         let v = goal - c;
         let gb = if v.x == 0.0 && v.y == 0.0 {
             0
@@ -878,7 +912,11 @@ impl TanList {
             if b.open[k / 64] & (1u64 << (k % 64)) == 0 {
                 continue;
             }
-            let d = scene.exit_bound(&rooms, k);
+            let d = if inside {
+                scene.exit_bound(&rooms, k)
+            } else {
+                0.0
+            };
             let u = scene.bin_mid[k];
             let p = c - Point::new(-u.y, u.x) * s;
             best = best.min(d * (1.0 - BIN_SLACK) + (p + u * d).dist(goal));
@@ -1247,7 +1285,7 @@ impl<'a> Search<'a> {
     }
 
     fn run(&mut self, term: &crate::planning::Termination) -> Outcome {
-        let mut heap = BinaryHeap::new();
+        let mut heap = BinaryHeap::with_capacity(256);
         let mut closed: HashSet<u64, KeyBuild> = HashSet::default();
         let mut seg_ok: HashMap<u64, bool, KeyBuild> = HashMap::default();
         let mut records: Vec<Record> = vec![Record {
