@@ -79,6 +79,8 @@ struct SearchBuffers {
     touched: Vec<u32>,
     /// The backward search's memory (bidirectional Dijkstra).
     back: Option<Box<SearchBuffers>>,
+    /// Bucket vectors of both Dijkstra sides, kept for their allocations.
+    rings: Vec<Vec<(u32, f64)>>,
 }
 
 /// The key of a cost (larger key = smaller cost).
@@ -340,7 +342,11 @@ impl Lattice {
         bwd.begin(n);
         let inv_step = 1.0 / step;
         let bucket = |c: f64| (c * inv_step).max(0.0) as u64; // truncation = floor here
-        let mut rings: [Vec<Vec<(u32, f64)>>; 2] = [vec![Vec::new(); RING], vec![Vec::new(); RING]];
+        let mut kept = std::mem::take(&mut fwd.rings);
+        kept.resize_with(2 * RING, Vec::new);
+        kept.iter_mut().for_each(Vec::clear);
+        let (r0, r1) = kept.split_at_mut(RING);
+        let mut rings: [&mut [Vec<(u32, f64)>]; 2] = [r0, r1];
         let mut pending = [0usize; 2];
         let mut k = [u64::MAX; 2];
         let mut mu = f64::INFINITY;
@@ -421,6 +427,7 @@ impl Lattice {
             path
         });
         fwd.back = Some(bwd);
+        fwd.rings = kept;
         SearchOutcome {
             cost: if nodes.is_some() { mu } else { f64::INFINITY },
             nodes,
