@@ -251,8 +251,12 @@ fn turned(vh: Point, x: f64) -> Point {
 #[derive(Clone, Debug)]
 struct Coverage {
     dist: [f64; BINS],
-    /// Blocking disc (or `u32::MAX` for a wall) that set each bin's distance.
-    by: [u32; BINS],
+    /// Room from the disc to the walls ([`Coverage::walls`]): a bin whose distance
+    /// is still its wall distance was set by a wall ([`Coverage::by_wall`]).
+    room: [f64; 4],
+    /// When asked for: the blocking disc (or `u32::MAX` for a wall) that set each
+    /// bin's distance.
+    by: Option<Box<[u32; BINS]>>,
 }
 
 impl Coverage {
@@ -271,10 +275,16 @@ impl Coverage {
         }
         let (k0, k1) = (k0 as usize, k1 as usize);
         let mut mark = |range: std::ops::Range<usize>| {
-            for (dist, by) in self.dist[range.clone()].iter_mut().zip(&mut self.by[range]) {
-                let nearer = d < *dist;
-                *dist = if nearer { d } else { *dist };
-                *by = if nearer { who } else { *by };
+            if let Some(by) = self.by.as_deref_mut() {
+                for (dist, by) in self.dist[range.clone()].iter_mut().zip(&mut by[range]) {
+                    let nearer = d < *dist;
+                    *dist = if nearer { d } else { *dist };
+                    *by = if nearer { who } else { *by };
+                }
+            } else {
+                for dist in &mut self.dist[range] {
+                    *dist = if d < *dist { d } else { *dist };
+                }
             }
         };
         if k1 <= BINS {
@@ -306,23 +316,39 @@ impl Coverage {
     /// A coverage of the walls of the workspace alone, for a disc of centre `c`,
     /// radius `r` (`walls` is [`Walls`]): the ray in bin `k` from a point within `r`
     /// of `c` leaves through the wall `x = 0` within `(c_x + r) / v`, `v` the bin's
-    /// least speed towards it, and so on.
-    fn walls(walls: &Walls, c: Point, r: f64, width: f64, height: f64) -> Self {
+    /// least speed towards it, and so on. `track`: keep which disc blocks each bin.
+    fn walls(
+        walls: &Walls,
+        (c, r): (Point, f64),
+        (width, height): (f64, f64),
+        track: bool,
+    ) -> Self {
         // a room of 0 (a disc beyond the edge) stays 0 for the approaching
         // directions and infinite for the others
         let room = [c.x + r, width - c.x + r, c.y + r, height - c.y + r].map(|x| x.max(1e-300));
         let mut dist = [0.0; BINS];
         for (k, d) in dist.iter_mut().enumerate() {
-            let m = (room[0] * walls.inv[0][k])
-                .min(room[1] * walls.inv[1][k])
-                .min(room[2] * walls.inv[2][k])
-                .min(room[3] * walls.inv[3][k]);
-            *d = m + 1e-9;
+            *d = Self::wall_dist(walls, &room, k);
         }
         Self {
             dist,
-            by: [u32::MAX; BINS],
+            room,
+            by: track.then(|| Box::new([u32::MAX; BINS])),
         }
+    }
+
+    /// The wall distance of bin `k`.
+    fn wall_dist(walls: &Walls, room: &[f64; 4], k: usize) -> f64 {
+        let m = (room[0] * walls.inv[0][k])
+            .min(room[1] * walls.inv[1][k])
+            .min(room[2] * walls.inv[2][k])
+            .min(room[3] * walls.inv[3][k]);
+        m + 1e-9
+    }
+
+    /// True when bin `k`'s distance was set by a wall (no disc blocks it closer).
+    fn by_wall(&self, walls: &Walls, k: usize) -> bool {
+        self.dist[k] == Self::wall_dist(walls, &self.room, k)
     }
 
     fn max(&self) -> f64 {
@@ -748,7 +774,15 @@ const WINDOW: usize = 32;
 
 impl TanList {
     fn new(scene: &Scene, (center, radius, ccw): (Point, f64, bool), skip: u32) -> Self {
-        let cov = Coverage::walls(&scene.walls, center, radius, scene.width, scene.height);
+        // the start's list (no disc of its own) keeps the blockers of its rays, for
+        // the reason of an enclosed vertex
+        let track = skip == NONE;
+        let cov = Coverage::walls(
+            &scene.walls,
+            (center, radius),
+            (scene.width, scene.height),
+            track,
+        );
         Self {
             center,
             radius,
@@ -806,7 +840,7 @@ impl TanList {
                 // the ray in this direction is proved blocked within cov.dist
                 let bin = usize::from(judged.bin);
                 if judged.len > b.cov.dist[bin] {
-                    if b.cov.by[bin] == NONE {
+                    if b.cov.by_wall(&scene.walls, bin) {
                         b.walled.push((judged, false));
                     }
                     continue;
@@ -845,13 +879,21 @@ impl TanList {
         let rooms = scene.ring_rooms(center, r, radius);
         if rooms.iter().all(|&x| x > 0.0) {
             for (w, word) in b.open.iter_mut().enumerate() {
-                if *word == 0 {
-                    continue;
-                }
                 let mut closed = 0u64;
-                for j in 0..64 {
-                    let k = w * 64 + j;
-                    closed |= u64::from(b.cov.dist[k] < scene.exit_bound(&rooms, k)) << j;
+                if word.count_ones() > 16 {
+                    // many open: every bin of the word, without branches
+                    for j in 0..64 {
+                        let k = w * 64 + j;
+                        closed |= u64::from(b.cov.dist[k] < scene.exit_bound(&rooms, k)) << j;
+                    }
+                } else {
+                    let mut bits = *word;
+                    while bits != 0 {
+                        let j = bits.trailing_zeros() as usize;
+                        bits &= bits - 1;
+                        let k = w * 64 + j;
+                        closed |= u64::from(b.cov.dist[k] < scene.exit_bound(&rooms, k)) << j;
+                    }
                 }
                 *word &= !closed;
             }
@@ -869,7 +911,7 @@ impl TanList {
             if j.gap - radius > reach {
                 Some(false) // farther than any ray goes
             } else if j.len > b.cov.dist[usize::from(j.bin)] {
-                Some(b.cov.by[usize::from(j.bin)] == NONE)
+                Some(b.cov.by_wall(&scene.walls, usize::from(j.bin)))
             } else {
                 None
             }
@@ -1146,7 +1188,7 @@ impl<'a> Search<'a> {
         };
         if let Some(b) = list.extend(env, scene, cands) {
             if li == START_LIST {
-                self.start_cover = b.cov.by.to_vec();
+                self.start_cover = b.cov.by.map(|by| by.to_vec()).unwrap_or_default();
             }
         }
         self.wall |= list.wall;
