@@ -390,12 +390,6 @@ impl Walls {
     }
 }
 
-impl Default for Walls {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
 /// A wrap disc near a source, seen from the source's centre.
 #[derive(Clone, Copy, Debug)]
 struct Cand {
@@ -409,20 +403,51 @@ struct Cand {
 }
 
 /// The planner's view of one environment.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 struct Scene {
     discs: Vec<Disc>,
     grid: DiscGrid,
     max_wrap: f64,
     width: f64,
     height: f64,
-    walls: Box<Walls>,
+    walls: &'static Walls,
     /// Middle direction of each bin.
-    bin_mid: Vec<Point>,
+    bin_mid: &'static [Point; BINS],
     /// Per side (`-x`, `+x`, `-y`, `+y`) and bin, `1 / (largest speed over the
     /// bin's directions towards that side)`, infinite when none approaches it.
-    bin_inv: Vec<[f64; BINS]>,
+    bin_inv: &'static [[f64; BINS]; 4],
     fingerprint: (u64, u64, u64, usize, u64),
+}
+
+/// The tables of the direction bins (the same for every scene), built once.
+struct BinTables {
+    walls: Walls,
+    mid: [Point; BINS],
+    inv: [[f64; BINS]; 4],
+}
+
+fn bin_tables() -> &'static BinTables {
+    static TABLES: std::sync::OnceLock<BinTables> = std::sync::OnceLock::new();
+    TABLES.get_or_init(|| {
+        let mut mid = [Point::new(0.0, 0.0); BINS];
+        for (k, m) in mid.iter_mut().enumerate() {
+            *m = pseudo_direction((k as f64 + 0.5) * BIN_WIDTH);
+        }
+        let mut inv = [[0.0; BINS]; 4];
+        // a bin lies in one quadrant: its end directions bound the speeds
+        let f = |s: f64| if s > 1e-12 { 1.0 / s } else { f64::INFINITY };
+        for (k, (e0, e1)) in bin_ends().enumerate() {
+            inv[0][k] = f((-e0.x).max(-e1.x));
+            inv[1][k] = f(e0.x.max(e1.x));
+            inv[2][k] = f((-e0.y).max(-e1.y));
+            inv[3][k] = f(e0.y.max(e1.y));
+        }
+        BinTables {
+            walls: Walls::new(),
+            mid,
+            inv,
+        }
+    })
 }
 
 /// Enough of an environment to notice when `plan` is called without `prepare`
@@ -463,7 +488,7 @@ impl Scene {
     fn build(env: &Environment, min_radius: f64) -> Self {
         let c = env.clearance();
         let shrink = |r: f64| (r * (1.0 - REL_SHRINK) - ABS_SHRINK).max(0.0);
-        let mut discs = Vec::new();
+        let mut discs = Vec::with_capacity(env.obstacles().len());
         for (k, o) in env.obstacles().iter().enumerate() {
             let obstacle = k as u32;
             match o {
@@ -530,22 +555,9 @@ impl Scene {
             max_wrap,
             width: env.width(),
             height: env.height(),
-            walls: Box::new(Walls::new()),
-            bin_mid: (0..BINS)
-                .map(|k| pseudo_direction((k as f64 + 0.5) * BIN_WIDTH))
-                .collect(),
-            bin_inv: {
-                let mut inv = vec![[0.0; BINS]; 4];
-                // a bin lies in one quadrant: its end directions bound the speeds
-                let f = |s: f64| if s > 1e-12 { 1.0 / s } else { f64::INFINITY };
-                for (k, (e0, e1)) in bin_ends().enumerate() {
-                    inv[0][k] = f((-e0.x).max(-e1.x));
-                    inv[1][k] = f(e0.x.max(e1.x));
-                    inv[2][k] = f((-e0.y).max(-e1.y));
-                    inv[3][k] = f(e0.y.max(e1.y));
-                }
-                inv
-            },
+            walls: &bin_tables().walls,
+            bin_mid: &bin_tables().mid,
+            bin_inv: &bin_tables().inv,
             fingerprint: fingerprint(env),
         }
     }
@@ -643,7 +655,7 @@ impl Scene {
     /// of the square whose sides are `rooms` away ([`Scene::ring_rooms`], all
     /// positive: `c` inside), rounded down.
     fn exit_bound(&self, rooms: &[f64; 4], b: usize) -> f64 {
-        let inv = &self.bin_inv;
+        let inv = self.bin_inv;
         let d = (rooms[0] * inv[0][b])
             .min(rooms[1] * inv[1][b])
             .min(rooms[2] * inv[2][b])
@@ -778,7 +790,7 @@ impl TanList {
         // the reason of an enclosed vertex
         let track = skip == NONE;
         let cov = Coverage::walls(
-            &scene.walls,
+            scene.walls,
             (center, radius),
             (scene.width, scene.height),
             track,
@@ -840,7 +852,7 @@ impl TanList {
                 // the ray in this direction is proved blocked within cov.dist
                 let bin = usize::from(judged.bin);
                 if judged.len > b.cov.dist[bin] {
-                    if b.cov.by_wall(&scene.walls, bin) {
+                    if b.cov.by_wall(scene.walls, bin) {
                         b.walled.push((judged, false));
                     }
                     continue;
@@ -911,7 +923,7 @@ impl TanList {
             if j.gap - radius > reach {
                 Some(false) // farther than any ray goes
             } else if j.len > b.cov.dist[usize::from(j.bin)] {
-                Some(b.cov.by_wall(&scene.walls, usize::from(j.bin)))
+                Some(b.cov.by_wall(scene.walls, usize::from(j.bin)))
             } else {
                 None
             }
