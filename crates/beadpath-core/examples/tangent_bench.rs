@@ -5,7 +5,8 @@
 //! outcome.
 //!
 //! `cargo run --release -p beadpath-core --example tangent_bench -- [seeds] [reps] [n...]`
-//! (defaults: 50 seeds, 5 repetitions per timing (the median is kept), n = 64 1024).
+//! (defaults: 50 seeds, 5 repetitions per timing (the median is kept), n = 64 1024);
+//! `-- [seeds] [reps] headline` times the paper's headline scenes (clearance 20).
 //! Scenes use the same `SplitMix64` generator as `tests/tangent.rs` (`paper_env`), so
 //! seed `s` here is seed `s` there.
 //!
@@ -99,10 +100,69 @@ fn summary(name: &str, v: &mut [f64]) {
     );
 }
 
+/// The paper's headline scenes at clearance 20: the open wall (100,100)-(700,700)
+/// among 256 random points, the hexagon among 64 random points, both among a
+/// periodic lattice of 128; whole structures, median over seeds (and runs).
+fn headline(seeds: u64, reps: usize) {
+    let wall = Structure {
+        vertices: vec![Point::new(100.0, 100.0), Point::new(700.0, 700.0)],
+        closed: false,
+    };
+    let lattice: Vec<Obstacle> = (0..8)
+        .flat_map(|j| {
+            (0..16).map(move |i| Obstacle::Circle {
+                center: Point::new((i as f64 + 0.5) * 50.0, (j as f64 + 0.5) * 100.0),
+                radius: 0.0,
+            })
+        })
+        .collect();
+    println!("headline scenes, clearance 20, seeds 1..={seeds}, median of {reps} runs each");
+    for (name, st, n) in [
+        ("random-open-256", &wall, 256),
+        ("random-closed-64", &hexagon(), 64),
+        ("periodic-open-128", &wall, 0),
+        ("periodic-closed-128", &hexagon(), 0),
+    ] {
+        let mut t = Vec::new();
+        let mut exact = 0;
+        for seed in 1..=seeds {
+            let env = if n == 0 {
+                Environment::new(800.0, 800.0, 20.0, lattice.clone()).unwrap()
+            } else {
+                let mut rng = Rng(seed);
+                let obstacles = (0..n)
+                    .map(|_| {
+                        let x = rng.unit() * 800.0;
+                        let y = rng.unit() * 800.0;
+                        Obstacle::Circle {
+                            center: Point::new(x, y),
+                            radius: 0.0,
+                        }
+                    })
+                    .collect();
+                Environment::new(800.0, 800.0, 20.0, obstacles).unwrap()
+            };
+            t.push(time_ms(reps, || {
+                let sp = plan_structure(&env, st, "tangent", &[], &PlanOptions::default())
+                    .expect("valid input");
+                exact += usize::from(sp.status == PlanStatus::Exact);
+            }));
+            if n == 0 {
+                break; // the lattice has no seed
+            }
+        }
+        summary(&format!("{name} ({} all exact)", exact / reps), &mut t);
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let seeds: u64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(50);
     let reps: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(5);
+    if args.get(3).map(String::as_str) == Some("headline") {
+        headline(seeds, reps);
+        return;
+    }
     let mut ns: Vec<usize> = args.iter().skip(3).filter_map(|s| s.parse().ok()).collect();
     if ns.is_empty() {
         ns = vec![64, 1024];
