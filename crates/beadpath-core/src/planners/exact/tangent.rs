@@ -1381,7 +1381,10 @@ impl<'a> Search<'a> {
                     let li = if rec.disc == self.start_id() {
                         START_LIST
                     } else {
-                        self.lists.of[(rec.disc * 2 + u32::from(rec.ccw)) as usize]
+                        match self.lists.of[(rec.disc * 2 + u32::from(rec.ccw)) as usize] {
+                            NONE => continue, // not expanded (cannot happen here)
+                            li => li,
+                        }
                     };
                     while self.list(li).build.is_some() {
                         self.extend(li);
@@ -1800,6 +1803,33 @@ mod tests {
         }
         eprintln!("{exact} exact");
         assert!(exact > 20, "{exact} exact");
+    }
+
+    #[test]
+    fn kept_lists_follow_the_environment() {
+        // prepare on one scene, plan on another of the same size and clearance: the
+        // lists kept from the first must not be used for the second
+        let mut rng = Rng(17);
+        let ctx = LegContext::default();
+        for _ in 0..10 {
+            let a = scene(&mut rng, 200.0, 120, 5.0, false);
+            let b = scene(&mut rng, 200.0, 120, 5.0, false);
+            let (Some(p), Some(q)) = (clear_point(&mut rng, &b), clear_point(&mut rng, &b)) else {
+                continue;
+            };
+            let mut new = TangentPlanner::new(0.0);
+            new.prepare(&a, &ctx).unwrap();
+            if let (Some(pa), Some(qa)) = (clear_point(&mut rng, &a), clear_point(&mut rng, &a)) {
+                let _ = new.plan(&a, pa, qa, &ctx);
+            }
+            let mut old = ReferencePlanner::new(0.0);
+            old.prepare(&b, &ctx).unwrap();
+            let (po, pn) = (old.plan(&b, p, q, &ctx), new.plan(&b, p, q, &ctx));
+            assert_eq!(po.status, pn.status);
+            assert!(
+                (po.path.length() - pn.path.length()).abs() <= 1e-9 * po.path.length().max(1.0)
+            );
+        }
     }
 
     #[test]
