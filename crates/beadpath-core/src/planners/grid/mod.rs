@@ -10,6 +10,7 @@
 
 pub mod astar;
 pub mod dijkstra;
+mod heuristic;
 pub mod lazy_theta_star;
 pub mod theta_star;
 
@@ -241,6 +242,7 @@ impl Lattice {
                 *l |= (1 << ((back + 1) % 8)) | (1 << ((back + 7) % 8));
             }
         }
+        let off = self.off;
         for j in 0..ny {
             let interior_row = j > 0 && j + 1 < ny;
             for i in 0..nx {
@@ -250,9 +252,8 @@ impl Lattice {
                 }
                 self.mask[u] |= 0xFF;
                 if interior_row && i > 0 && i + 1 < nx {
-                    for d in 0..8 {
-                        let w = (u as isize + self.off[d]) as usize;
-                        self.mask[w] |= lose[d];
+                    for (&off, &l) in off.iter().zip(&lose) {
+                        self.mask[(u as isize + off) as usize] |= l;
                     }
                     continue;
                 }
@@ -454,10 +455,13 @@ impl Lattice {
         }
         buf.begin(self.nx * self.ny);
         let nx = self.nx;
-        let goal_xy: Vec<(f64, f64, f64)> = goals
-            .iter()
-            .map(|&(g, t)| ((g as usize % nx) as f64, (g as usize / nx) as f64, t))
-            .collect();
+        let to_goals = heuristic::OctileToGoals::new(
+            goals
+                .iter()
+                .map(|&(g, t)| ((g as usize % nx) as f64, (g as usize / nx) as f64, t))
+                .collect(),
+            step,
+        );
         // goals sit in a small block; test the block before the list
         let (gmin, gmax) = goals
             .iter()
@@ -472,16 +476,7 @@ impl Lattice {
                 .map(|&(_, t)| t)
                 .reduce(f64::min)
         };
-        let h = |node: usize| -> f64 {
-            let (i, j) = ((node % nx) as f64, (node / nx) as f64);
-            let mut best = f64::INFINITY;
-            for &(gi, gj, t) in &goal_xy {
-                let (dx, dy) = ((i - gi).abs(), (j - gj).abs());
-                let d = step * (dx.max(dy) + (SQRT_2 - 1.0) * dx.min(dy)) + t;
-                best = if d < best { d } else { best };
-            }
-            best
-        };
+        let h = |node: usize| -> f64 { to_goals.at((node % nx) as f64, (node / nx) as f64) };
         let mut best_total = f64::INFINITY;
         let mut best_goal = NONE;
         let mut expansions = 0u64;
