@@ -701,6 +701,8 @@ struct Build {
     /// Bit per bin: not yet closed before [`Scene::exit_bound`] of the last ring
     /// visited (only these can hold tangents still missing).
     open: [u64; BINS / 64],
+    /// The last [`TanList::bound`]: for this goal, at this stage (reset by a ring).
+    last_bound: std::cell::Cell<Option<(Point, f64)>>,
 }
 
 /// The first set bit of `bits` at or after `from`, going up (`up`) or down,
@@ -810,6 +812,7 @@ impl TanList {
                 kept: Vec::with_capacity(LIST_CAPACITY),
                 walled: Vec::new(),
                 open: [u64::MAX; BINS / 64],
+                last_bound: std::cell::Cell::new(None),
             })),
         }
     }
@@ -830,6 +833,7 @@ impl TanList {
         cands.clear();
         scene.visit_ring(center, s, r, &mut b.cov, cands);
         b.next += 1;
+        b.last_bound.set(None);
         for cand in cands.iter() {
             if cand.disc == self.skip {
                 continue;
@@ -956,6 +960,11 @@ impl TanList {
         let Some(b) = self.build.as_ref() else {
             return f64::INFINITY;
         };
+        if let Some((g, v)) = b.last_bound.get() {
+            if g == goal {
+                return v;
+            }
+        }
         let (c, r) = (self.center, self.radius);
         let s = if self.ccw { r } else { -r };
         let rooms = scene.ring_rooms(c, b.next.saturating_sub(1), r);
@@ -992,6 +1001,7 @@ impl TanList {
                 best = best.min(far + dmin * (1.0 - BIN_SLACK) - r);
             }
         }
+        b.last_bound.set(Some((goal, best)));
         best
     }
 }
