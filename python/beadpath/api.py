@@ -9,6 +9,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -21,6 +22,7 @@ from beadpath.scene import Scene
 
 __all__ = [
     "TOOLPATH_FORMAT",
+    "Elements",
     "GridPathResult",
     "LegResult",
     "ParamInfo",
@@ -94,6 +96,57 @@ class Toolpath:
     elements: list[dict[str, Any]]
 
 
+class Elements(Sequence[dict[str, Any]]):
+    """A leg's elements as toolpath.json's dictionaries (``line``: ``start``, ``end``;
+    ``arc``: ``center``, ``radius``, ``start_angle``, ``end_angle`` in degrees, ``ccw``),
+    unpacked from the core's packed rows the first time they are read, so a caller that
+    only wants metrics or points never builds them. Compares equal to the same list."""
+
+    __slots__ = ("_items", "_packed")
+
+    def __init__(self, packed: np.ndarray | None = None, items: list[dict[str, Any]] | None = None) -> None:
+        self._packed = packed
+        self._items = items
+
+    def _list(self) -> list[dict[str, Any]]:
+        if self._items is None:
+            rows = [] if self._packed is None else self._packed.tolist()
+            self._items = [_element(row) for row in rows]
+            self._packed = None
+        return self._items
+
+    def __getitem__(self, i: Any) -> Any:
+        return self._list()[i]
+
+    def __len__(self) -> int:
+        if self._items is None and self._packed is not None:
+            return len(self._packed)
+        return len(self._list())
+
+    def __iter__(self) -> Any:
+        return iter(self._list())
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Elements):
+            return self._list() == other._list()
+        if isinstance(other, list):
+            return self._list() == other
+        return NotImplemented
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return repr(self._list())
+
+
+def _element(row: list[float]) -> dict[str, Any]:
+    kind, a, b, c, d, e = row
+    if kind == 0.0:
+        return {"type": "line", "start": [a, b], "end": [c, d]}
+    ccw = kind == 1.0
+    return {"type": "arc", "center": [a, b], "radius": c, "start_angle": d, "end_angle": e, "ccw": ccw}
+
+
 @dataclass
 class LegResult:
     """One leg of a structure plan.
@@ -111,7 +164,7 @@ class LegResult:
     status: str
     reason: str
     points: np.ndarray
-    elements: list[dict[str, Any]]
+    elements: Sequence[dict[str, Any]]
     metrics: dict[str, float] | None
     stats: dict[str, Any]
     runtime_s: float
@@ -129,7 +182,7 @@ class LegResult:
                 "reason": self.reason,
                 "cause": self.cause,
                 "points": self.points.tolist(),
-                "elements": self.elements,
+                "elements": list(self.elements),
                 "metrics": self.metrics,
                 "stats": self.stats,
                 "runtime_s": self.runtime_s,
@@ -410,7 +463,7 @@ def plan(
             reason=leg["reason"],
             # the binding made these objects for this call alone: no copies needed
             points=leg["points"],  # float64 (k, 2) array
-            elements=leg["elements"],  # plain lists and floats (toolpath.json's form)
+            elements=Elements(leg["elements"]),  # packed rows, unpacked when first read
             metrics=leg["metrics"],
             stats=leg["stats"],
             runtime_s=float(leg["runtime_s"]),

@@ -179,25 +179,29 @@ fn stats_dict<'py>(py: Python<'py>, s: &PlanStats) -> PyResult<Bound<'py, PyDict
     Ok(d)
 }
 
-/// An element as plain Python values (lists, floats), exactly as toolpath.json holds it.
-fn element_dict<'py>(py: Python<'py>, e: &Element) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    match e {
-        Element::Line(s) => {
-            d.set_item(intern!(py, "type"), intern!(py, "line"))?;
-            d.set_item(intern!(py, "start"), [s.a.x, s.a.y])?;
-            d.set_item(intern!(py, "end"), [s.b.x, s.b.y])?;
-        }
-        Element::Arc(a) => {
-            d.set_item(intern!(py, "type"), intern!(py, "arc"))?;
-            d.set_item(intern!(py, "center"), [a.center.x, a.center.y])?;
-            d.set_item(intern!(py, "radius"), a.radius)?;
-            d.set_item(intern!(py, "start_angle"), a.start_angle.to_degrees())?;
-            d.set_item(intern!(py, "end_angle"), a.end_angle().to_degrees())?;
-            d.set_item(intern!(py, "ccw"), a.ccw())?;
+/// A leg's elements packed one row each, `[kind, a, b, c, d, e]`: a line is kind 0 with
+/// its start and end (`a, b` and `c, d`); an arc is kind 1 (counter-clockwise) or 2
+/// (clockwise) with its centre, radius and start and end angles in degrees. Python
+/// unpacks a row into toolpath.json's element dictionary when it is first read.
+fn packed_elements(elements: &[Element]) -> Array2<f64> {
+    let mut arr = Array2::<f64>::zeros((elements.len(), 6));
+    for (i, e) in elements.iter().enumerate() {
+        let row = match e {
+            Element::Line(s) => [0.0, s.a.x, s.a.y, s.b.x, s.b.y, 0.0],
+            Element::Arc(a) => [
+                if a.ccw() { 1.0 } else { 2.0 },
+                a.center.x,
+                a.center.y,
+                a.radius,
+                a.start_angle.to_degrees(),
+                a.end_angle().to_degrees(),
+            ],
+        };
+        for (k, v) in row.into_iter().enumerate() {
+            arr[[i, k]] = v;
         }
     }
-    Ok(d)
+    arr
 }
 
 /// The registered planners with their capabilities and parameters.
@@ -314,11 +318,10 @@ fn plan_structure<'py>(
             arr[[i, 1]] = p.y;
         }
         l.set_item(intern!(py, "points"), arr.into_pyarray(py))?;
-        let els = PyList::empty(py);
-        for e in &leg.plan.path.elements {
-            els.append(element_dict(py, e)?)?;
-        }
-        l.set_item(intern!(py, "elements"), els)?;
+        l.set_item(
+            intern!(py, "elements"),
+            packed_elements(&leg.plan.path.elements).into_pyarray(py),
+        )?;
         match &leg.metrics {
             Some(m) => l.set_item(intern!(py, "metrics"), metrics_dict(py, m)?)?,
             None => l.set_item(intern!(py, "metrics"), py.None())?,
