@@ -243,9 +243,10 @@ def _summary_md(s: dict[str, Any]) -> list[str]:
     out = ["### Headline ratios (peer time / beadpath time)", ""]
     rows = []
     for case, v in s["grid_e2e_vs_pyastar2d_12mm"].items():
-        rows.append(
-            [f"grid A* end to end vs numpy raster + pyastar2d, 12 mm, {case}", _ratio(v["astar"], 1.0)]
-        )
+        cell = f"A* {_ratio(v['astar'], 1.0)}"
+        if v.get("dijkstra"):
+            cell += f", Dijkstra {_ratio(v['dijkstra'], 1.0)}"
+        rows.append([f"grid end to end vs numpy raster + pyastar2d, 12 mm, {case}", cell])
     far_ref = (s["search_rate"].get("pyastar2d") or {}).get("far_query_s")
     for tool, v in s["search_rate"].items():
         if v.get("cells_per_s") or v.get("far_query_s"):
