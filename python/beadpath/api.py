@@ -455,20 +455,21 @@ def plan(
         radius,
     )
     legs = [
+        # the binding made these objects (floats, a (x, y) tuple, str, a (k, 2) float64
+        # array, fresh dicts) for this call alone: used as they are, no conversions
         LegResult(
             index=i,
-            start=(float(leg["start"][0]), float(leg["start"][1])),
-            goal=(float(leg["goal"][0]), float(leg["goal"][1])),
+            start=leg["start"],
+            goal=leg["goal"],
             status=leg["status"],
             reason=leg["reason"],
-            # the binding made these objects for this call alone: no copies needed
-            points=leg["points"],  # float64 (k, 2) array
+            points=leg["points"],
             elements=Elements(leg["elements"]),  # packed rows, unpacked when first read
             metrics=leg["metrics"],
             stats=leg["stats"],
-            runtime_s=float(leg["runtime_s"]),
-            smooth_s=float(leg["smooth_s"]),
-            cause=str(leg["cause"]),
+            runtime_s=leg["runtime_s"],
+            smooth_s=leg["smooth_s"],
+            cause=leg["cause"],
         )
         for i, leg in enumerate(raw["legs"])
     ]
