@@ -615,6 +615,9 @@ fn stamp_disc(
     }
 }
 
+/// Nodes a vertex joins the lattice at, each with its segment's length.
+type Ends = Vec<(u32, f64)>;
+
 /// The lattice of an environment at a given grid size.
 #[derive(Clone, Debug, Default)]
 pub struct EnvGrid {
@@ -771,6 +774,32 @@ impl EnvGrid {
         )
     }
 
+    /// The start's and the goal's connectors (see `connectors`), or a `Failed` leg
+    /// naming the vertex that reaches no free node.
+    pub(crate) fn endpoints(
+        &self,
+        env: &Environment,
+        start: Point,
+        goal: Point,
+        stats: &mut PlanStats,
+    ) -> std::result::Result<(Ends, Ends), LegPlan> {
+        let sources = self.connectors(env, start, stats);
+        let goals = self.connectors(env, goal, stats);
+        for (list, v) in [(&sources, start), (&goals, goal)] {
+            if list.is_empty() {
+                return Err(LegPlan::without_path(
+                    PlanStatus::Failed,
+                    format!(
+                        "no free node of the {} mm grid is reachable by a clear segment from vertex ({}, {})",
+                        self.size, v.x, v.y
+                    ),
+                    *stats,
+                ));
+            }
+        }
+        Ok((sources, goals))
+    }
+
     /// Free nodes near `v` that `v` reaches by a clear segment, with that segment's length.
     fn connectors(&self, env: &Environment, v: Point, stats: &mut PlanStats) -> Vec<(u32, f64)> {
         let (nx, ny) = (self.lattice.nx as i64, self.lattice.ny as i64);
@@ -835,21 +864,11 @@ impl Planner for GridPlanner {
             nodes: (grid.lattice.nx * grid.lattice.ny) as u64,
             ..PlanStats::default()
         };
-        let sources = grid.connectors(env, start, &mut stats);
-        let goals = grid.connectors(env, goal, &mut stats);
+        let (sources, goals) = match grid.endpoints(env, start, goal, &mut stats) {
+            Ok(ends) => ends,
+            Err(leg) => return leg,
+        };
         let size = self.size;
-        for (list, v) in [(&sources, start), (&goals, goal)] {
-            if list.is_empty() {
-                return LegPlan::without_path(
-                    PlanStatus::Failed,
-                    format!(
-                        "no free node of the {size} mm grid is reachable by a clear segment from vertex ({}, {})",
-                        v.x, v.y
-                    ),
-                    stats,
-                );
-            }
-        }
         let out = grid.lattice.search(
             &mut self.buffers,
             &sources,

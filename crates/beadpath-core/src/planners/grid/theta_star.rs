@@ -288,21 +288,11 @@ impl Planner for AnyAnglePlanner {
         if env.segment_clear(start, goal) {
             return LegPlan::exact(Toolpath::polyline(&[start, goal]), stats);
         }
-        let sources = grid.connectors(env, start, &mut stats);
-        let goals = grid.connectors(env, goal, &mut stats);
+        let (sources, goals) = match grid.endpoints(env, start, goal, &mut stats) {
+            Ok(ends) => ends,
+            Err(leg) => return leg,
+        };
         let size = self.size;
-        for (list, v) in [(&sources, start), (&goals, goal)] {
-            if list.is_empty() {
-                return LegPlan::without_path(
-                    PlanStatus::Failed,
-                    format!(
-                        "no free node of the {size} mm grid is reachable by a clear segment from vertex ({}, {})",
-                        v.x, v.y
-                    ),
-                    stats,
-                );
-            }
-        }
         let search = Search {
             grid,
             env,
