@@ -11,6 +11,13 @@
 //! open-wall scenes. It prints medians over `rounds` rounds, the least per-iteration
 //! time, and a digest of every path and iteration count (equal digests: bit-identical
 //! plans).
+//!
+//! `... --example sampling_bench -- count [planner] [seeds] [scene]` plans the four
+//! headline scenes (or only scene `0..4`) once per structure seed with `planner`
+//! (`rrt` at `max_iter` 500, or `rrt_connect`) and prints the legs, iterations and a
+//! digest per scene: a fixed, untimed workload for instruction counts, e.g.
+//! `valgrind --tool=callgrind --toggle-collect='*Planner*plan*' ...` gives the
+//! planner's instructions, to divide by the printed iterations.
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::geometry::Point;
 use beadpath_core::planning::PlanStatus;
@@ -96,6 +103,16 @@ fn main() {
         };
         let only = std::env::args().nth(4);
         speed(arg(2, 7), arg(3, 20) as u64, only.as_deref());
+        return;
+    }
+    if std::env::args().nth(1).as_deref() == Some("count") {
+        let planner = std::env::args().nth(2).unwrap_or_else(|| "rrt".to_string());
+        let seeds = std::env::args()
+            .nth(3)
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(20);
+        let scene = std::env::args().nth(4).and_then(|s| s.parse().ok());
+        count(&planner, seeds, scene);
         return;
     }
     let scenes: u64 = std::env::args()
@@ -266,8 +283,14 @@ struct Case<'a> {
 }
 
 /// (ms per leg: median over legs, us per iteration: total time / total iterations,
-/// ms per leg: mean, iterations per leg, solved legs / legs) of one round, and the digest.
-fn round(c: &Case, seeds: u64, digest: &mut DefaultHasher) -> (f64, f64, f64, f64, String) {
+/// ms per leg: mean, iterations per leg, solved legs / legs) of one round, and the
+/// digest; adds the tree nodes of the counted legs to `nodes`.
+fn round(
+    c: &Case,
+    seeds: u64,
+    digest: &mut DefaultHasher,
+    nodes: &mut u64,
+) -> (f64, f64, f64, f64, String) {
     let mut times = Vec::new();
     let (mut total, mut iters, mut exact) = (0.0, 0u64, 0usize);
     for (k, env) in c.envs.iter().enumerate() {
@@ -293,6 +316,7 @@ fn round(c: &Case, seeds: u64, digest: &mut DefaultHasher) -> (f64, f64, f64, f6
                 exact += usize::from(leg.plan.status == PlanStatus::Exact);
                 leg.plan.stats.iterations.hash(digest);
                 leg.plan.stats.nodes.hash(digest);
+                *nodes += leg.plan.stats.nodes;
                 for q in leg.plan.path.points(1e9) {
                     q.x.to_bits().hash(digest);
                     q.y.to_bits().hash(digest);
@@ -309,6 +333,68 @@ fn round(c: &Case, seeds: u64, digest: &mut DefaultHasher) -> (f64, f64, f64, f6
         iters as f64 / legs as f64,
         format!("{exact}/{legs}"),
     )
+}
+
+/// The four headline scenes of `benchmarks/peers/tasks.py`: name, obstacles, closed.
+fn headline_scenes() -> [(&'static str, Environment, bool); 4] {
+    let env = |v: &[(f64, f64)]| Environment::new(800., 800., 20., points(v)).unwrap();
+    [
+        ("random open 256", env(&RANDOM_OPEN_256), false),
+        ("random closed 64", env(&RANDOM_CLOSED_64), true),
+        ("periodic open 128", env(&PERIODIC_128), false),
+        ("periodic closed 128", env(&PERIODIC_128), true),
+    ]
+}
+
+/// The untimed workload of the `count` mode.
+fn count(planner: &str, seeds: u64, scene: Option<usize>) {
+    let hex = [
+        (700., 480.),
+        (480., 700.),
+        (180., 619.),
+        (100., 319.),
+        (319., 100.),
+        (619., 180.),
+    ];
+    let open = Structure {
+        vertices: vec![Point::new(100., 100.), Point::new(700., 700.)],
+        closed: false,
+    };
+    let closed = Structure {
+        vertices: hex.iter().map(|&(x, y)| Point::new(x, y)).collect(),
+        closed: true,
+    };
+    let params = if planner == "rrt" {
+        vec![("max_iter".to_string(), 500.0)]
+    } else {
+        vec![]
+    };
+    let mut all = DefaultHasher::new();
+    for (k, (name, env, is_closed)) in headline_scenes().iter().enumerate() {
+        if scene.is_some_and(|s| s != k) {
+            continue;
+        }
+        let st = if *is_closed { &closed } else { &open };
+        let c = Case {
+            name: (*name).to_string(),
+            envs: vec![env],
+            st,
+            planner: if planner == "rrt" { "rrt" } else { "rrt_connect" },
+            params: params.clone(),
+            legs: None,
+        };
+        let mut d = DefaultHasher::new();
+        let mut nodes = 0;
+        let (_, _, _, per_leg, solved) = round(&c, seeds, &mut d, &mut nodes);
+        let h = d.finish();
+        h.hash(&mut all);
+        let legs: usize = solved.split('/').nth(1).unwrap().parse().unwrap();
+        println!(
+            "{planner} | {name} | solved {solved} | iterations {} | nodes {nodes} | {h:016x}",
+            (per_leg * legs as f64).round()
+        );
+    }
+    println!("digest {:016x}", all.finish());
 }
 
 fn speed(rounds: usize, seeds: u64, only: Option<&str>) {
@@ -388,7 +474,7 @@ fn speed(rounds: usize, seeds: u64, only: Option<&str>) {
         let mut digest = DefaultHasher::new();
         for r in 0..rounds {
             let mut d = DefaultHasher::new();
-            rows.push(round(c, seeds, &mut d));
+            rows.push(round(c, seeds, &mut d, &mut 0));
             if r == 0 {
                 digest = d;
             }
