@@ -137,13 +137,7 @@ pub fn leg_metrics(
             last_heading = Some(h);
         }
     }
-    let min_clearance = env.map_or(f64::INFINITY, |env| {
-        // each element searches only within the least distance found so far
-        path.elements.iter().fold(f64::INFINITY, |best, e| match e {
-            Element::Line(s) => env.segment_distance_capped(s.a, s.b, best),
-            Element::Arc(arc) => env.arc_distance_capped(arc, best),
-        })
-    });
+    let min_clearance = env.map_or(f64::INFINITY, |env| path_clearance(env, &path.elements));
     Metrics {
         roughness,
         roughness_paper,
@@ -157,6 +151,41 @@ pub fn leg_metrics(
         min_radius,
         min_clearance,
     }
+}
+
+/// Least distance from `elements` to the obstacles. Each search looks only within the
+/// least distance found so far, and a run of line elements that continue one another
+/// (each starts where the last ended, in exactly the same direction) is measured as the
+/// one segment that is their union: the same distance in one search instead of one per
+/// piece (a grid path is mostly such runs).
+fn path_clearance(env: &Environment, elements: &[Element]) -> f64 {
+    let mut best = f64::INFINITY;
+    let mut run: Option<(Point, Point)> = None;
+    for e in elements {
+        match e {
+            Element::Line(s) => {
+                if let Some((a, b)) = run {
+                    let (u, v) = (b - a, s.b - s.a);
+                    if b == s.a && u.cross(v) == 0.0 && u.dot(v) > 0.0 {
+                        run = Some((a, s.b));
+                        continue;
+                    }
+                    best = env.segment_distance_capped(a, b, best);
+                }
+                run = Some((s.a, s.b));
+            }
+            Element::Arc(arc) => {
+                if let Some((a, b)) = run.take() {
+                    best = env.segment_distance_capped(a, b, best);
+                }
+                best = env.arc_distance_capped(arc, best);
+            }
+        }
+    }
+    if let Some((a, b)) = run {
+        best = env.segment_distance_capped(a, b, best);
+    }
+    best
 }
 
 /// Aggregate leg metrics into structure metrics: the mean over legs for the paper's
@@ -219,6 +248,65 @@ mod tests {
         assert!((m.deviation - 1.0).abs() < 1e-12);
         assert_eq!(m.sharpest_corner, 0.0);
         assert!(m.min_radius.is_infinite());
+    }
+
+    /// The merged-run clearance equals the least distance over every element measured
+    /// alone, on lattice-like polylines (long straight and diagonal runs, U-turns that
+    /// double back, repeated points) among random discs.
+    #[test]
+    fn merged_runs_keep_the_least_clearance() {
+        use crate::env::Obstacle;
+        let mut s = 7u64;
+        let mut u = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let dirs = [
+            (1, 0),
+            (1, 1),
+            (0, 1),
+            (-1, 1),
+            (-1, 0),
+            (-1, -1),
+            (0, -1),
+            (1, -1),
+        ];
+        for case in 0..300 {
+            let obs: Vec<Obstacle> = (0..(case % 40 + 1))
+                .map(|_| Obstacle::Circle {
+                    center: p(u() * 400.0, u() * 400.0),
+                    radius: u() * 15.0,
+                })
+                .collect();
+            let env = Environment::new(400.0, 400.0, 5.0, obs).unwrap();
+            let size = 3.0 + u() * 10.0;
+            let (mut i, mut j) = (10i64, 10i64);
+            let mut pts = vec![];
+            let mut d = 0usize;
+            for _ in 0..(5 + case % 60) {
+                pts.push(p((i as f64 + 0.5) * size, (j as f64 + 0.5) * size));
+                let r = u();
+                if r < 0.3 {
+                    d = (u() * 8.0) as usize % 8;
+                } else if r < 0.35 {
+                    d = (d + 4) % 8; // double back over the run
+                }
+                i = (i + dirs[d].0).clamp(0, 30);
+                j = (j + dirs[d].1).clamp(0, 30);
+            }
+            let t = Toolpath::polyline(&pts);
+            let each = t.elements.iter().fold(f64::INFINITY, |best, e| match e {
+                Element::Line(s) => best.min(env.segment_distance(s.a, s.b)),
+                Element::Arc(arc) => best.min(env.arc_distance(arc)),
+            });
+            let merged = path_clearance(&env, &t.elements);
+            assert!(
+                (merged - each).abs() <= 1e-9 * (1.0 + each.abs()) || merged == each,
+                "case {case}: merged {merged} vs per element {each}"
+            );
+        }
     }
 
     #[test]

@@ -141,19 +141,42 @@ impl SearchBuffers {
     }
 }
 
-#[derive(Clone, Copy, Debug)]
+/// A heap entry of the best-first searches: `f` and `g` kept as their bit patterns,
+/// which order like the values since both are non-negative, so the heap compares
+/// integers instead of floats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 struct Entry {
-    f: f64,
-    g: f64,
+    f_bits: u64,
+    g_bits: u64,
     node: u32,
 }
 
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
+impl Entry {
+    /// The entry of `node` reached at cost `g`, ranked by `f`; both must be >= 0.
+    #[inline]
+    fn new(f: f64, g: f64, node: u32) -> Self {
+        debug_assert!(f >= 0.0 && g >= 0.0);
+        // `+ 0.0` turns a -0.0 into +0.0, whose bits order first
+        Self {
+            f_bits: (f + 0.0).to_bits(),
+            g_bits: (g + 0.0).to_bits(),
+            node,
+        }
+    }
+
+    /// The entry's rank `f`.
+    #[inline]
+    fn f(&self) -> f64 {
+        f64::from_bits(self.f_bits)
+    }
+
+    /// The entry's cost `g`.
+    #[inline]
+    fn g(&self) -> f64 {
+        f64::from_bits(self.g_bits)
     }
 }
-impl Eq for Entry {}
+
 impl PartialOrd for Entry {
     fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
         Some(self.cmp(o))
@@ -161,10 +184,9 @@ impl PartialOrd for Entry {
 }
 impl Ord for Entry {
     // Max-heap order: smaller f first, then larger g (deeper), then smaller node.
+    #[inline]
     fn cmp(&self, o: &Self) -> Ordering {
-        o.f.total_cmp(&self.f)
-            .then(self.g.total_cmp(&o.g))
-            .then(o.node.cmp(&self.node))
+        (o.f_bits, self.g_bits, o.node).cmp(&(self.f_bits, o.g_bits, self.node))
     }
 }
 
@@ -224,45 +246,45 @@ impl Lattice {
 
     /// Fold into each node's mask every reason a move is unusable: a move off the grid,
     /// onto a blocked node, or diagonally past a blocked orthogonal neighbour (no corner
-    /// cutting); a blocked node gets no moves. Called once, after all stamping; the work
-    /// is the border plus the blocked nodes' neighbourhoods.
+    /// cutting); a blocked node gets no moves. Called once, after all stamping: one
+    /// branch-free pass over the nodes, reading the blocked bits of each node's eight
+    /// neighbours from a copy padded by a free border (the compiler vectorises it).
     fn finish(&mut self) {
         let (nx, ny) = (self.nx, self.ny);
         for (d, &(dx, dy)) in DIRS.iter().enumerate() {
             self.off[d] = dy as isize * nx as isize + dx as isize;
         }
         self.seal_border();
-        // what the neighbour in direction d of a blocked node loses: its move back
-        // (direction d + 4) and, when that move is orthogonal, the two diagonals past it
-        let mut lose = [0u16; 8];
-        for (d, l) in lose.iter_mut().enumerate() {
-            let back = (d + 4) % 8;
-            *l = 1 << back;
-            if back % 2 == 0 {
-                *l |= (1 << ((back + 1) % 8)) | (1 << ((back + 7) % 8));
+        // blocked bits, 1 or 0, on an (nx + 2) x (ny + 2) grid with a free border
+        let w = nx + 2;
+        let mut blk = vec![0u16; w * (ny + 2)];
+        for (row, src) in blk[w..].chunks_exact_mut(w).zip(self.mask.chunks_exact(nx)) {
+            for (b, &m) in row[1..=nx].iter_mut().zip(src) {
+                *b = (m >> 8) & 1;
             }
         }
-        let off = self.off;
-        for j in 0..ny {
-            let interior_row = j > 0 && j + 1 < ny;
-            for i in 0..nx {
-                let u = j * nx + i;
-                if self.mask[u] & NODE_BLOCKED == 0 {
-                    continue;
-                }
-                self.mask[u] |= 0xFF;
-                if interior_row && i > 0 && i + 1 < nx {
-                    for (&off, &l) in off.iter().zip(&lose) {
-                        self.mask[(u as isize + off) as usize] |= l;
-                    }
-                    continue;
-                }
-                for (d, &(dx, dy)) in DIRS.iter().enumerate() {
-                    let (wi, wj) = (i as i64 + dx, j as i64 + dy);
-                    if wi >= 0 && wj >= 0 && wi < nx as i64 && wj < ny as i64 {
-                        self.mask[wj as usize * nx + wi as usize] |= lose[d];
-                    }
-                }
+        for (j, row) in self.mask.chunks_exact_mut(nx).enumerate() {
+            // rows j - 1, j, j + 1 of the padded grid, each starting one column left
+            let (dn, mid, up) = (
+                &blk[j * w..][..w],
+                &blk[(j + 1) * w..][..w],
+                &blk[(j + 2) * w..][..w],
+            );
+            for (i, m) in row.iter_mut().enumerate() {
+                let (e, ne, n, nw) = (mid[i + 2], up[i + 2], up[i + 1], up[i]);
+                let (wst, sw, s, se) = (mid[i], dn[i], dn[i + 1], dn[i + 2]);
+                // directions as in DIRS: 0 E, 1 NE, 2 N, 3 NW, 4 W, 5 SW, 6 S, 7 SE
+                let lost = e
+                    | ((ne | n | e) << 1)
+                    | (n << 2)
+                    | ((nw | n | wst) << 3)
+                    | (wst << 4)
+                    | ((sw | s | wst) << 5)
+                    | (s << 6)
+                    | ((se | s | e) << 7);
+                // a blocked node (bit 8 of its own mask) loses every move
+                let own = 0u16.wrapping_sub(mid[i + 1]) & 0xFF;
+                *m |= lost | own;
             }
         }
     }
@@ -484,19 +506,16 @@ impl Lattice {
         let mut heap = BinaryHeap::new();
         for &(s, c) in sources {
             if buf.relax(s as usize, c) {
-                heap.push(Entry {
-                    f: c + h(s as usize),
-                    g: c,
-                    node: s,
-                });
+                heap.push(Entry::new(c + h(s as usize), c, s));
             }
         }
         while let Some(e) = heap.pop() {
-            if e.f >= best_total {
+            let (ef, eg) = (e.f(), e.g());
+            if ef >= best_total {
                 break;
             }
             let u = e.node as usize;
-            if buf.stale(u, e.g) {
+            if buf.stale(u, eg) {
                 continue;
             }
             expansions += 1;
@@ -505,19 +524,15 @@ impl Lattice {
                 break;
             }
             if let Some(t) = goal_term(e.node) {
-                if e.g + t < best_total {
-                    best_total = e.g + t;
+                if eg + t < best_total {
+                    best_total = eg + t;
                     best_goal = e.node;
                 }
             }
             self.moves(u, step, |v, w| {
-                let ng = e.g + w;
+                let ng = eg + w;
                 if buf.relax(v, ng) {
-                    heap.push(Entry {
-                        f: ng + h(v),
-                        g: ng,
-                        node: v as u32,
-                    });
+                    heap.push(Entry::new(ng + h(v), ng, v as u32));
                 }
             });
         }
