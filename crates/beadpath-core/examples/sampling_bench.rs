@@ -379,7 +379,11 @@ fn count(planner: &str, seeds: u64, scene: Option<usize>) {
             name: (*name).to_string(),
             envs: vec![env],
             st,
-            planner: if planner == "rrt" { "rrt" } else { "rrt_connect" },
+            planner: if planner == "rrt" {
+                "rrt"
+            } else {
+                "rrt_connect"
+            },
             params: params.clone(),
             legs: None,
         };

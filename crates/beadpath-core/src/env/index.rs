@@ -153,6 +153,7 @@ impl SpatialHash {
     /// the grid. It multiplies by `1 / size` instead of dividing: the rounding
     /// difference (about 1e-16 of a coordinate) is far inside the margin (1e-9 of a
     /// cell), so the range still holds every cell the box meets.
+    #[inline]
     pub fn cell_range_padded(&self, lo: Point, hi: Point) -> (usize, usize, usize, usize) {
         let eps = 1e-9 * self.size;
         let c = |v: f64, n: usize| ((v * self.inv) as i64).clamp(0, n as i64 - 1) as usize;
@@ -165,6 +166,7 @@ impl SpatialHash {
     }
 
     /// Number of columns of the grid.
+    #[inline]
     pub fn columns(&self) -> usize {
         self.nx
     }

@@ -141,6 +141,10 @@ impl Rrt {
         let mut rng = Sampler::new(ctx.seed);
         let (w, h) = (env.width(), env.height());
         let mut stats = PlanStats::default();
+        // the node nearest to the goal and its squared distance (the tree's first
+        // node when this starts), as `nodes.nearest(goal)` would find it
+        debug_assert_eq!(nodes.len(), 1);
+        let mut goal_near = (goal.dist_sq(nodes.point(0)), 0u32);
         for it in 0..self.max_iter {
             stats.iterations = it as u64 + 1;
             if (it + 1).is_multiple_of(256) && ctx.termination.should_stop() {
@@ -152,21 +156,33 @@ impl Rrt {
                 );
             }
             // PythonRobotics: random.randint(0, 100) > goal_sample_rate -> random sample.
-            let rnd = if rng.int_inclusive(100) > self.goal_sample_rate {
+            let random = rng.int_inclusive(100) > self.goal_sample_rate;
+            let rnd = if random {
                 stats.samples += 1;
                 rng.point(w, h)
             } else {
                 goal
             };
-            // the first node at the least distance, as PythonRobotics' list scan
-            let near = nodes.nearest(rnd).unwrap_or(0);
+            // the first node at the least distance, as PythonRobotics' list scan (for
+            // the goal, kept up to date as nodes are added)
+            let near = if random {
+                nodes.nearest(rnd).unwrap_or(0)
+            } else {
+                goal_near.1
+            };
             let pn = nodes.point(near);
             let new = self.steer(pn, rnd, self.expand_dis);
             if new != pn {
                 stats.collision_checks += 1;
                 if env.segment_clear(pn, new) {
-                    nodes.insert(new);
+                    let k = nodes.insert(new);
                     parent.push(near);
+                    // a later node is nearer only when strictly nearer (ties: the
+                    // smallest index)
+                    let d = goal.dist_sq(new);
+                    if d < goal_near.0 {
+                        goal_near = (d, k);
+                    }
                 }
             }
             let last = nodes.len() as u32 - 1;
