@@ -38,6 +38,17 @@ const DIRS: [(i64, i64); 8] = [
     (0, -1),
     (1, -1),
 ];
+/// `DIRS` as floats, for lattice coordinates.
+const DIRS_F: [(f64, f64); 8] = [
+    (1.0, 0.0),
+    (1.0, 1.0),
+    (0.0, 1.0),
+    (-1.0, 1.0),
+    (-1.0, 0.0),
+    (-1.0, -1.0),
+    (0.0, -1.0),
+    (1.0, -1.0),
+];
 /// Bytes of memory a lattice node may cost at most (mask, both search sides' cost
 /// keys and lists of reached nodes).
 const BYTES_PER_NODE: f64 = 26.0;
@@ -82,6 +93,9 @@ struct SearchBuffers {
     back: Option<Box<SearchBuffers>>,
     /// Bucket vectors of both Dijkstra sides, kept for their allocations.
     rings: Vec<Vec<(u32, f64)>>,
+    /// A*'s open list (heap and tie stack), kept for their allocations.
+    heap: BinaryHeap<Entry>,
+    fast: Vec<Entry>,
 }
 
 /// The key of a cost (larger key = smaller cost).
@@ -96,6 +110,12 @@ fn key_of(c: f64) -> u64 {
 /// far below the least difference between two distinct lattice costs a + b sqrt 2 on any
 /// grid that fits in memory (about 1e-9 relative at 20000 cells per side).
 const NOISE_ULPS: u64 = 1 << 16;
+
+/// Relative slack within which A* takes a successor's `f` as equal to its parent's
+/// (rounding noise: `g + step + h` and `g + h` differ in the last bits even where the
+/// heuristic falls by exactly `step`). 1e-12 is about 4500 ulps, below [`NOISE_ULPS`],
+/// so an entry taken early by this slack is at most noise away from the heap's order.
+const FAST_TOLERANCE: f64 = 1e-12;
 
 impl SearchBuffers {
     /// Size the arrays for `n` nodes and forget the previous search.
@@ -233,6 +253,12 @@ impl Lattice {
     /// is clear, diagonal moves only when both orthogonal neighbours are free.
     #[inline]
     fn moves(&self, u: usize, step: f64, mut f: impl FnMut(usize, f64)) {
+        self.moves_dir(u, step, |v, w, _| f(v, w));
+    }
+
+    /// [`Lattice::moves`] that also passes each move's direction (index into `DIRS`).
+    #[inline]
+    fn moves_dir(&self, u: usize, step: f64, mut f: impl FnMut(usize, f64, usize)) {
         // `finish` folded every reason a move is unusable into the low mask bits.
         let mut free = !self.mask[u] & 0xFF;
         let diag = step * SQRT_2;
@@ -240,7 +266,7 @@ impl Lattice {
             let d = free.trailing_zeros() as usize;
             free &= free - 1;
             let v = (u as isize + self.off[d]) as usize;
-            f(v, if d % 2 == 1 { diag } else { step });
+            f(v, if d % 2 == 1 { diag } else { step }, d);
         }
     }
 
@@ -462,7 +488,8 @@ impl Lattice {
     /// Shortest path from several sources (node, start cost) to several goals (node,
     /// end cost). `step` is the length of an orthogonal move. Dijkstra runs from both
     /// ends on bucket queues of width `step` (exact, since no move is shorter than
-    /// `step`); A* on a binary heap ordered by f, ties to the deeper node.
+    /// `step`); A* on a binary heap ordered by f, ties to the deeper node, with the
+    /// successors that tie with their parent's f expanded straight from a stack.
     fn search(
         &self,
         buf: &mut SearchBuffers,
@@ -498,18 +525,32 @@ impl Lattice {
                 .map(|&(_, t)| t)
                 .reduce(f64::min)
         };
-        let h = |node: usize| -> f64 { to_goals.at((node % nx) as f64, (node / nx) as f64) };
+        // lattice coordinates of a node (one integer division: only for the sources;
+        // a successor's are its parent's plus the move's direction)
+        let coords =
+            |node: usize| -> (f64, f64) { ((node % nx) as u32 as f64, (node / nx) as u32 as f64) };
         let mut best_total = f64::INFINITY;
         let mut best_goal = NONE;
         let mut expansions = 0u64;
         let mut stopped = false;
-        let mut heap = BinaryHeap::new();
+        // The open list: a binary heap, and beside it a stack of the entries whose `f`
+        // is no more than that of the node being expanded (up to rounding noise, see
+        // `FAST_TOLERANCE`). With a consistent heuristic a successor's `f` never falls
+        // below its parent's, so these are exactly the successors that tie with the
+        // heap's least `f`: they are expanded next, without a trip through the heap
+        // (on open ground, most moves towards the goal). Both are kept for their
+        // allocations.
+        let mut heap = std::mem::take(&mut buf.heap);
+        let mut fast = std::mem::take(&mut buf.fast);
+        heap.clear();
+        fast.clear();
         for &(s, c) in sources {
             if buf.relax(s as usize, c) {
-                heap.push(Entry::new(c + h(s as usize), c, s));
+                let (i, j) = coords(s as usize);
+                heap.push(Entry::new(c + to_goals.at(i, j), c, s));
             }
         }
-        while let Some(e) = heap.pop() {
+        while let Some(e) = fast.pop().or_else(|| heap.pop()) {
             let (ef, eg) = (e.f(), e.g());
             if ef >= best_total {
                 break;
@@ -529,13 +570,24 @@ impl Lattice {
                     best_goal = e.node;
                 }
             }
-            self.moves(u, step, |v, w| {
+            let tie = ef * (1.0 + FAST_TOLERANCE);
+            let (ui, uj) = coords(u);
+            self.moves_dir(u, step, |v, w, d| {
                 let ng = eg + w;
                 if buf.relax(v, ng) {
-                    heap.push(Entry::new(ng + h(v), ng, v as u32));
+                    let (dx, dy) = DIRS_F[d];
+                    let f = ng + to_goals.at(ui + dx, uj + dy);
+                    let entry = Entry::new(f, ng, v as u32);
+                    if f <= tie {
+                        fast.push(entry);
+                    } else {
+                        heap.push(entry);
+                    }
                 }
             });
         }
+        buf.heap = heap;
+        buf.fast = fast;
         let nodes = (best_goal != NONE).then(|| {
             let mut path = self.trace(buf, best_goal, sources, step);
             path.reverse();
@@ -550,13 +602,38 @@ impl Lattice {
     }
 }
 
+/// Coordinate of node index `i` along an axis: the centre of cell `i`, `(i + 0.5) size`.
+/// Node indices fit in `u32` (the lattice has fewer than `u32::MAX` nodes), and the
+/// `u32` conversion is cheaper than the `usize` one and gives the same value.
+#[inline]
+fn node_coord(i: usize, size: f64) -> f64 {
+    (i as u32 as f64 + 0.5) * size
+}
+
+/// `floor(v)` clamped to `0..n`, for a node range's lower end (no libm call: after the
+/// clamp at 0, truncation is the floor).
+#[inline]
+fn cell_floor(v: f64, n: usize) -> usize {
+    (v.max(0.0) as usize).min(n - 1)
+}
+
+/// `ceil(v)` clamped to `0..n`, for a node range's upper end.
+#[inline]
+fn cell_ceil(v: f64, n: usize) -> usize {
+    let v = v.max(0.0);
+    let t = v as usize;
+    (if (t as f64) < v { t + 1 } else { t }).min(n - 1)
+}
+
 /// Stamp one disc obstacle (`center`, `radius`, clearance `c`) into `mask`: nodes closer
-/// than `radius + c` are blocked, and so is every edge between free nodes that passes
-/// closer. A segment of length `L` whose ends are both at least `R` from the centre comes
-/// within `R` only if one end is within `sqrt(R^2 + L^2 / 4)`, so only the nodes within
-/// that radius are visited, each edge from its end nearer the centre (ties: directions
-/// 0..3). Near the clearance boundary the environment's exact expression decides, so
-/// grid and environment agree.
+/// than `R = radius + c` are blocked, and so is every move between free nodes that
+/// passes closer. A segment of length `L` whose ends are both at least `R` from the
+/// centre comes within `R` only if one end is within `sqrt(R^2 + L^2 / 4)`, so only the
+/// nodes within that radius are visited. Per row, the run of nodes well inside the disc
+/// is blocked without a distance per node. A move's squared distance to the centre is
+/// found by projection (end or perpendicular foot); only where it falls within a narrow
+/// band of `R^2` does the environment's exact expression decide, so grid and environment
+/// agree. A move is judged from each visited end (the same answer twice at worst).
 #[allow(clippy::too_many_arguments)]
 fn stamp_disc(
     mask: &mut [u16],
@@ -570,13 +647,16 @@ fn stamp_disc(
     let disc = Obstacle::Circle { center, radius };
     let big_r = radius + c;
     let big_r2 = big_r * big_r;
+    // squared-distance band around R^2 where rounding could matter: decided exactly
     let band = 1e-6 * (1.0 + big_r2);
     let lim = |l: f64| (big_r2 + l * l / 4.0) * (1.0 + 1e-9) + 1e-9;
     let (lim_orth, lim_diag) = (lim(size), lim(size * SQRT_2));
-    // every node this disc can block, or that is the nearer end of an edge it may block
+    // every node this disc can block, or that is an end of a move it may block
     let outer2 = lim_diag.max(big_r2 + band) * (1.0 + 1e-12);
     let reach = outer2.sqrt();
-    let pos = |i: usize, j: usize| Point::new((i as f64 + 0.5) * size, (j as f64 + 0.5) * size);
+    // nodes nearer than this are blocked outright (far inside the band)
+    let inner2 = big_r2 - 2.0 * band;
+    let pos = |i: usize, j: usize| Point::new(node_coord(i, size), node_coord(j, size));
     let blocked_at = |p: Point, d2: f64| -> bool {
         if (d2 - big_r2).abs() <= band {
             !keeps_clearance(disc.dist_point(p), c)
@@ -584,22 +664,52 @@ fn stamp_disc(
             d2 < big_r2
         }
     };
-    let lo = |x: f64, n: usize| ((x / size - 0.5).floor().max(0.0) as usize).min(n - 1);
-    let hi = |x: f64, n: usize| ((x / size - 0.5).ceil().max(0.0) as usize).min(n - 1);
+    // moves as vectors, with their squared lengths and visiting limits
+    let moves: [(f64, f64, f64, f64); 8] = std::array::from_fn(|d| {
+        let (dx, dy) = DIRS[d];
+        let l2 = if d % 2 == 1 {
+            2.0 * size * size
+        } else {
+            size * size
+        };
+        let lim_d = if d % 2 == 1 { lim_diag } else { lim_orth };
+        (dx as f64 * size, dy as f64 * size, l2, lim_d)
+    });
+    let lo = |x: f64, n: usize| cell_floor(x / size - 0.5, n);
+    let hi = |x: f64, n: usize| cell_ceil(x / size - 0.5, n);
     for j in lo(center.y - reach, ny)..=hi(center.y + reach, ny) {
-        let y = (j as f64 + 0.5) * size;
-        let span2 = outer2 - (y - center.y) * (y - center.y);
+        let y = node_coord(j, size);
+        let dy2 = (y - center.y) * (y - center.y);
+        let span2 = outer2 - dy2;
         if span2 < 0.0 {
             continue;
         }
         let half = span2.sqrt();
-        for i in lo(center.x - half, nx)..=hi(center.x + half, nx) {
+        let (i0, i1) = (lo(center.x - half, nx), hi(center.x + half, nx));
+        let row = j * nx;
+        // the run [a, b) of nodes certainly inside: checked at its two ends
+        let (mut a, mut b) = (i0, i0);
+        if inner2 - dy2 > 0.0 {
+            let h = (inner2 - dy2).sqrt();
+            a = lo(center.x - h, nx).max(i0);
+            b = (hi(center.x + h, nx) + 1).min(i1 + 1).max(a);
+            while a < b && pos(a, j).dist_sq(center) >= inner2 {
+                a += 1;
+            }
+            while b > a && pos(b - 1, j).dist_sq(center) >= inner2 {
+                b -= 1;
+            }
+            for m in &mut mask[row + a..row + b] {
+                *m |= NODE_BLOCKED;
+            }
+        }
+        for i in (i0..a).chain(b..=i1) {
             let p = pos(i, j);
             let du = p.dist_sq(center);
             if du >= outer2 {
                 continue;
             }
-            let u = j * nx + i;
+            let u = row + i;
             if blocked_at(p, du) {
                 mask[u] |= NODE_BLOCKED;
                 continue;
@@ -607,21 +717,31 @@ fn stamp_disc(
             if du >= lim_diag.max(lim_orth) {
                 continue;
             }
-            for (d, &(dx, dy)) in DIRS.iter().enumerate() {
-                if du >= if d % 2 == 1 { lim_diag } else { lim_orth } {
+            let cu = center - p;
+            for (d, &(sx, sy, l2, lim_d)) in moves.iter().enumerate() {
+                if du >= lim_d {
                     continue;
                 }
-                let (vi, vj) = (i as i64 + dx, j as i64 + dy);
+                // squared distance from the centre to the move p -> p + s
+                let t = cu.x * sx + cu.y * sy;
+                let ds2 = if t <= 0.0 {
+                    du
+                } else if t >= l2 {
+                    du - 2.0 * t + l2
+                } else {
+                    du - t * t / l2
+                };
+                if ds2 > big_r2 + band {
+                    continue;
+                }
+                let (vi, vj) = (i as i64 + DIRS[d].0, j as i64 + DIRS[d].1);
                 if vi < 0 || vj < 0 || vi >= nx as i64 || vj >= ny as i64 {
                     continue;
                 }
                 let (vi, vj) = (vi as usize, vj as usize);
-                let q = pos(vi, vj);
-                let dv = q.dist_sq(center);
-                if dv < du || (dv == du && d >= 4) || blocked_at(q, dv) {
-                    continue; // the nearer end decides; blocked nodes' edges are never used
-                }
-                if !keeps_clearance(disc.dist_segment(&Segment::new(p, q)), c) {
+                let blocked = ds2 < big_r2 - band
+                    || !keeps_clearance(disc.dist_segment(&Segment::new(p, pos(vi, vj))), c);
+                if blocked {
                     mask[u] |= 1 << d;
                     mask[vj * nx + vi] |= 1 << ((d + 4) % 8);
                 }
@@ -662,9 +782,9 @@ impl EnvGrid {
         let c = env.clearance();
         let reach = c + 1.5 * size;
         let half_diag = size * SQRT_2 / 2.0 * (1.0 + 1e-9) + CLEARANCE_EPS;
-        let pos = |i: usize, j: usize| Point::new((i as f64 + 0.5) * size, (j as f64 + 0.5) * size);
-        let idx_lo = |x: f64, n: usize| ((x / size - 0.5).floor().max(0.0) as usize).min(n - 1);
-        let idx_hi = |x: f64, n: usize| ((x / size - 0.5).ceil().max(0.0) as usize).min(n - 1);
+        let pos = |i: usize, j: usize| Point::new(node_coord(i, size), node_coord(j, size));
+        let idx_lo = |x: f64, n: usize| cell_floor(x / size - 0.5, n);
+        let idx_hi = |x: f64, n: usize| cell_ceil(x / size - 0.5, n);
         let mut dist = Vec::new();
         for o in env.obstacles() {
             if let Obstacle::Circle { center, radius } = o {
@@ -784,8 +904,8 @@ impl EnvGrid {
     pub fn position(&self, n: u32) -> Point {
         let n = n as usize;
         Point::new(
-            ((n % self.lattice.nx) as f64 + 0.5) * self.size,
-            ((n / self.lattice.nx) as f64 + 0.5) * self.size,
+            node_coord(n % self.lattice.nx, self.size),
+            node_coord(n / self.lattice.nx, self.size),
         )
     }
 
