@@ -1,10 +1,17 @@
 //! Search rate on a 4000 x 4000 raster with 20 % random blocked cells (profiling aid):
-//! `cargo run --release -p beadpath-core --example grid_rate -- dijkstra`.
+//! `cargo run --release -p beadpath-core --example grid_rate -- dijkstra [side] [queries]`
+//! (side 4000 and 3 queries by default).
 use beadpath_core::planners::grid::GridMap;
 use std::time::Instant;
 fn main() {
     let astar = std::env::args().nth(1).as_deref() == Some("astar");
-    let n = 4000usize;
+    let arg = |i: usize, d: usize| {
+        std::env::args()
+            .nth(i)
+            .and_then(|a| a.parse().ok())
+            .unwrap_or(d)
+    };
+    let n = arg(2, 4000);
     let mut s = 7u64;
     let occ: Vec<bool> = (0..n * n)
         .map(|_| {
@@ -22,7 +29,7 @@ fn main() {
     };
     let (a, b) = (free(0), free(n * n - 1));
     let mut map = GridMap::new(occ.iter().copied(), n, n).unwrap();
-    for _ in 0..3 {
+    for _ in 0..arg(3, 3) {
         let t = Instant::now();
         let r = map.path((a / n, a % n), (b / n, b % n), astar).unwrap();
         let dt = t.elapsed().as_secs_f64();

@@ -339,7 +339,8 @@ impl Lattice {
     /// have left no exact predecessor, the cheapest reached neighbour of lower cost is
     /// taken; costs fall strictly along the walk, so it ends at a start node.
     fn trace(&self, buf: &SearchBuffers, end: u32, ends: &[(u32, f64)], step: f64) -> Vec<u32> {
-        let mut path = vec![end];
+        let mut path = Vec::with_capacity(64);
+        path.push(end);
         let mut cur = end as usize;
         while let Some(c) = buf.get(cur) {
             if ends.iter().any(|&(s, sc)| s as usize == cur && sc == c) {
@@ -390,12 +391,18 @@ impl Lattice {
         fwd.begin(n);
         bwd.begin(n);
         let inv_step = 1.0 / step;
-        let bucket = |c: f64| (c * inv_step).max(0.0) as u64; // truncation = floor here
+        // truncation = floor here (c >= 0); through i64, a cheaper conversion than to u64
+        let bucket = |c: f64| (c * inv_step).max(0.0) as i64 as u64;
         let mut kept = std::mem::take(&mut fwd.rings);
         kept.resize_with(2 * RING, Vec::new);
         kept.iter_mut().for_each(Vec::clear);
         let (r0, r1) = kept.split_at_mut(RING);
-        let mut rings: [&mut [Vec<(u32, f64)>]; 2] = [r0, r1];
+        type Ring = [Vec<(u32, f64)>; RING];
+        let (r0, r1): (&mut Ring, &mut Ring) = (
+            r0.try_into().expect("RING bucket vectors per side"),
+            r1.try_into().expect("RING bucket vectors per side"),
+        );
+        let rings = [r0, r1];
         let mut pending = [0usize; 2];
         let mut k = [u64::MAX; 2];
         let mut mu = f64::INFINITY;
@@ -448,7 +455,7 @@ impl Lattice {
                     stopped = true;
                     break;
                 }
-                let ring = &mut rings[side];
+                let ring = &mut *rings[side];
                 let pend = &mut pending[side];
                 self.moves(uu, step, |v, w| {
                     let ng = g + w;
@@ -918,8 +925,27 @@ impl EnvGrid {
         goal: Point,
         stats: &mut PlanStats,
     ) -> std::result::Result<(Ends, Ends), LegPlan> {
-        let sources = self.connectors(env, start, stats);
+        self.endpoints_reusing(env, start, goal, stats, &mut None)
+    }
+
+    /// [`EnvGrid::endpoints`] that takes the start's list from `last` when `last` holds
+    /// the previous leg's goal and it is this leg's start (consecutive legs share a
+    /// vertex), and leaves this leg's goal list there for the next leg. `last` must be
+    /// cleared whenever the grid or the environment changes.
+    pub(crate) fn endpoints_reusing(
+        &self,
+        env: &Environment,
+        start: Point,
+        goal: Point,
+        stats: &mut PlanStats,
+        last: &mut Option<(Point, Ends)>,
+    ) -> std::result::Result<(Ends, Ends), LegPlan> {
+        let sources = match last.take() {
+            Some((v, list)) if v == start => list,
+            _ => self.connectors(env, start, stats),
+        };
         let goals = self.connectors(env, goal, stats);
+        *last = Some((goal, goals.clone()));
         for (list, v) in [(&sources, start), (&goals, goal)] {
             if list.is_empty() {
                 return Err(LegPlan::without_path(
@@ -940,7 +966,7 @@ impl EnvGrid {
         let (nx, ny) = (self.lattice.nx as i64, self.lattice.ny as i64);
         let ci = (v.x / self.size - 0.5).floor() as i64;
         let cj = (v.y / self.size - 0.5).floor() as i64;
-        let mut out = Vec::new();
+        let mut out = Vec::with_capacity(16);
         for j in (cj - 1)..=(cj + 2) {
             for i in (ci - 1)..=(ci + 2) {
                 if i < 0 || j < 0 || i >= nx || j >= ny {
@@ -969,6 +995,8 @@ pub struct GridPlanner {
     heuristic: Heuristic,
     grid: Option<EnvGrid>,
     buffers: SearchBuffers,
+    /// The previous leg's goal and its connectors (see [`EnvGrid::endpoints_reusing`]).
+    last_goal: Option<(Point, Ends)>,
 }
 
 impl GridPlanner {
@@ -980,6 +1008,7 @@ impl GridPlanner {
             heuristic,
             grid: None,
             buffers: SearchBuffers::default(),
+            last_goal: None,
         }
     }
 }
@@ -987,10 +1016,14 @@ impl GridPlanner {
 impl Planner for GridPlanner {
     fn prepare(&mut self, env: &Environment, _ctx: &LegContext) -> Result<()> {
         self.grid = Some(EnvGrid::build(env, self.size)?);
+        self.last_goal = None;
         Ok(())
     }
 
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
+        if self.grid.is_none() {
+            self.last_goal = None; // a grid built here: no list of another grid's
+        }
         let grid = match EnvGrid::ensure(&mut self.grid, env, self.size) {
             Ok(g) => g,
             Err(leg) => return leg,
@@ -999,7 +1032,8 @@ impl Planner for GridPlanner {
             nodes: (grid.lattice.nx * grid.lattice.ny) as u64,
             ..PlanStats::default()
         };
-        let (sources, goals) = match grid.endpoints(env, start, goal, &mut stats) {
+        let ends = grid.endpoints_reusing(env, start, goal, &mut stats, &mut self.last_goal);
+        let (sources, goals) = match ends {
             Ok(ends) => ends,
             Err(leg) => return leg,
         };
