@@ -1242,6 +1242,54 @@ mod tests {
     use super::*;
     use crate::geometry::Polygon;
 
+    /// A planner that reuses the previous leg's goal connectors as the next start's
+    /// plans every leg of a closed structure exactly as a fresh planner per leg does
+    /// (same status, path and cost), for A* and Dijkstra, including legs whose vertex
+    /// has no clear connector and legs planned out of order.
+    #[test]
+    fn reused_connectors_plan_like_fresh_ones() {
+        let mut s = 11u64;
+        let mut u = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let params = Params::resolve("astar", &GRID_PARAMS, &[("grid_size".into(), 7.0)]).unwrap();
+        for case in 0..40 {
+            let obs: Vec<Obstacle> = (0..(case + 5))
+                .map(|_| Obstacle::Circle {
+                    center: Point::new(u() * 400.0, u() * 400.0),
+                    radius: u() * 8.0,
+                })
+                .collect();
+            let env = Environment::new(400.0, 400.0, 6.0, obs).unwrap();
+            let verts: Vec<Point> = (0..5)
+                .map(|_| Point::new(u() * 400.0, u() * 400.0))
+                .collect();
+            let ctx = LegContext::default();
+            for h in [Heuristic::Octile, Heuristic::None] {
+                let mut reused = GridPlanner::new(&params, h);
+                reused.prepare(&env, &ctx).unwrap();
+                // consecutive legs, then legs out of order (starts that are not the
+                // previous goal), then a leg again
+                for k in [0, 1, 2, 3, 4, 2, 0, 3, 3] {
+                    let (a, b) = (verts[k], verts[(k + 1) % verts.len()]);
+                    let mut fresh = GridPlanner::new(&params, h);
+                    fresh.prepare(&env, &ctx).unwrap();
+                    let (x, y) = (reused.plan(&env, a, b, &ctx), fresh.plan(&env, a, b, &ctx));
+                    assert_eq!(x.status, y.status, "case {case} leg {k}");
+                    assert_eq!(x.reason, y.reason, "case {case} leg {k}");
+                    assert_eq!(x.path, y.path, "case {case} leg {k}");
+                    assert_eq!(
+                        x.stats.expansions, y.stats.expansions,
+                        "case {case} leg {k}"
+                    );
+                }
+            }
+        }
+    }
+
     /// Every node and move of a built lattice agrees with the environment's exact
     /// queries: a node is free exactly when its centre is clear, and a move is usable
     /// exactly when both nodes are free, the segment between them is clear, and (for a
