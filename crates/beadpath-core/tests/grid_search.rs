@@ -98,3 +98,95 @@ proptest! {
         }
     }
 }
+
+/// Cells reachable from `s` by allowed moves (breadth-first): the independent answer to
+/// "is there a path at all" on maps too big for [`reference`].
+fn reachable(occ: &[bool], rows: usize, cols: usize, s: usize) -> Vec<bool> {
+    let mut seen = vec![false; rows * cols];
+    if occ[s] {
+        return seen;
+    }
+    seen[s] = true;
+    let mut queue = std::collections::VecDeque::from([s]);
+    while let Some(u) = queue.pop_front() {
+        let (r, c) = ((u / cols) as i64, (u % cols) as i64);
+        for &(dc, dr) in &DIRS {
+            if allowed(occ, rows, cols, r, c, dr, dc) {
+                let v = ((r + dr) as usize) * cols + (c + dc) as usize;
+                if !seen[v] {
+                    seen[v] = true;
+                    queue.push_back(v);
+                }
+            }
+        }
+    }
+    seen
+}
+
+/// Maps large enough that A*'s flood from the goals starts (beyond 4096 expansions),
+/// dense enough to split into components: A* agrees with bidirectional Dijkstra (checked
+/// against the reference above on small maps) in cost, and both agree with a plain
+/// breadth-first search on whether a path exists.
+#[test]
+fn large_maps_with_pockets_agree() {
+    let mut s = 5u64;
+    let mut u = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for case in 0..12 {
+        let (rows, cols) = (120 + case * 7, 150 - case * 3);
+        let density = 0.30 + 0.012 * case as f64;
+        let occ: Vec<bool> = (0..rows * cols).map(|_| u() < density).collect();
+        let mut map = GridMap::new(occ.iter().copied(), rows, cols).unwrap();
+        for q in 0..25 {
+            let a = ((u() * rows as f64) as usize, (u() * cols as f64) as usize);
+            let b = ((u() * rows as f64) as usize, (u() * cols as f64) as usize);
+            let (sa, sb) = (a.0 * cols + a.1, b.0 * cols + b.1);
+            let exists = !occ[sb] && reachable(&occ, rows, cols, sa)[sb];
+            let x = map.path(a, b, true).unwrap();
+            let y = map.path(a, b, false).unwrap();
+            assert_eq!(x.cells.is_some(), exists, "case {case} query {q} A*");
+            assert_eq!(y.cells.is_some(), exists, "case {case} query {q} Dijkstra");
+            if exists {
+                assert!(
+                    (x.cost - y.cost).abs() <= 1e-9 * (1.0 + y.cost),
+                    "case {case} query {q}"
+                );
+            }
+        }
+    }
+}
+
+/// A goal walled into a small pocket of a big open map: A* proves it unreachable from
+/// the goal side, after far fewer expansions than the start's component holds.
+#[test]
+fn astar_proves_a_walled_in_goal_unreachable_quickly() {
+    let (rows, cols) = (400usize, 400usize);
+    let mut occ = vec![false; rows * cols];
+    // a ring of blocked cells around (300, 300), leaving a 5 x 5 pocket inside
+    for r in 297..=303 {
+        for c in 297..=303 {
+            if r == 297 || r == 303 || c == 297 || c == 303 {
+                occ[r * cols + c] = true;
+            }
+        }
+    }
+    let mut map = GridMap::new(occ.iter().copied(), rows, cols).unwrap();
+    let r = map.path((10, 10), (300, 300), true).unwrap();
+    assert!(r.cells.is_none() && r.cost.is_infinite());
+    assert!(r.expansions < 20_000, "{} expansions", r.expansions);
+    // and the reverse query: the start in the pocket exhausts the pocket itself
+    let r = map.path((300, 300), (10, 10), true).unwrap();
+    assert!(
+        r.cells.is_none() && r.expansions < 100,
+        "{} expansions",
+        r.expansions
+    );
+    // a reachable goal beside the pocket is still found, at the Dijkstra cost
+    let x = map.path((10, 10), (300, 310), true).unwrap();
+    let y = map.path((10, 10), (300, 310), false).unwrap();
+    assert!(x.cells.is_some() && (x.cost - y.cost).abs() <= 1e-9 * y.cost);
+}

@@ -93,9 +93,8 @@ struct SearchBuffers {
     back: Option<Box<SearchBuffers>>,
     /// Bucket vectors of both Dijkstra sides, kept for their allocations.
     rings: Vec<Vec<(u32, f64)>>,
-    /// A*'s open list (heap and tie stack), kept for their allocations.
+    /// A*'s heap, kept for its allocation.
     heap: BinaryHeap<Entry>,
-    fast: Vec<Entry>,
 }
 
 /// The key of a cost (larger key = smaller cost).
@@ -111,11 +110,11 @@ fn key_of(c: f64) -> u64 {
 /// grid that fits in memory (about 1e-9 relative at 20000 cells per side).
 const NOISE_ULPS: u64 = 1 << 16;
 
-/// Relative slack within which A* takes a successor's `f` as equal to its parent's
-/// (rounding noise: `g + step + h` and `g + h` differ in the last bits even where the
-/// heuristic falls by exactly `step`). 1e-12 is about 4500 ulps, below [`NOISE_ULPS`],
-/// so an entry taken early by this slack is at most noise away from the heap's order.
-const FAST_TOLERANCE: f64 = 1e-12;
+/// A*'s flood from the goals advances one node per this many expansions (a few per cent
+/// of the search's work while the goal is reachable)...
+const FLOOD_EVERY: u64 = 4;
+/// ... from this many expansions on.
+const FLOOD_AFTER: u64 = 4096;
 
 impl SearchBuffers {
     /// Size the arrays for `n` nodes and forget the previous search.
@@ -151,6 +150,15 @@ impl SearchBuffers {
     #[inline]
     fn stale(&self, v: usize, c: f64) -> bool {
         key_of(c) < self.key[v]
+    }
+
+    /// Mark `v` reached (reachability floods: cost 0), listing it when new.
+    #[inline]
+    fn mark(&mut self, v: usize) {
+        if self.key[v] == 0 {
+            self.key[v] = key_of(0.0);
+            self.touched.push(v as u32);
+        }
     }
 
     /// The cost of `v` in this search, if it has one.
@@ -496,7 +504,7 @@ impl Lattice {
     /// end cost). `step` is the length of an orthogonal move. Dijkstra runs from both
     /// ends on bucket queues of width `step` (exact, since no move is shorter than
     /// `step`); A* on a binary heap ordered by f, ties to the deeper node, with the
-    /// successors that tie with their parent's f expanded straight from a stack.
+    /// best successor expanded straight away when the heap would pop it next.
     fn search(
         &self,
         buf: &mut SearchBuffers,
@@ -540,24 +548,30 @@ impl Lattice {
         let mut best_goal = NONE;
         let mut expansions = 0u64;
         let mut stopped = false;
-        // The open list: a binary heap, and beside it a stack of the entries whose `f`
-        // is no more than that of the node being expanded (up to rounding noise, see
-        // `FAST_TOLERANCE`). With a consistent heuristic a successor's `f` never falls
-        // below its parent's, so these are exactly the successors that tie with the
-        // heap's least `f`: they are expanded next, without a trip through the heap
-        // (on open ground, most moves towards the goal). Both are kept for their
-        // allocations.
+        // The open list is a binary heap plus one entry held aside: the best successor
+        // of the node just expanded, when it outranks the heap's top (on open ground,
+        // nearly always: the next move along the front). The heap would pop it next
+        // anyway, so it is expanded without a trip through the heap, in exactly the
+        // heap's order. The heap is kept for its allocation.
         let mut heap = std::mem::take(&mut buf.heap);
-        let mut fast = std::mem::take(&mut buf.fast);
         heap.clear();
-        fast.clear();
+        let mut next: Option<Entry> = None;
         for &(s, c) in sources {
             if buf.relax(s as usize, c) {
                 let (i, j) = coords(s as usize);
                 heap.push(Entry::new(c + to_goals.at(i, j), c, s));
             }
         }
-        while let Some(e) = fast.pop().or_else(|| heap.pop()) {
+        // Beside a long search, a flood from the goals (reachability only, one node per
+        // FLOOD_EVERY expansions from expansion FLOOD_AFTER on, in the backward
+        // buffers): once it has exhausted the goals' component without holding a
+        // source, no path exists. So a goal walled into a pocket is proved unreachable
+        // after a few times the pocket's size, not after the start's whole component;
+        // short searches never start it.
+        let mut flood: Option<Box<SearchBuffers>> = None;
+        let mut flood_head = 0usize;
+        let mut flooding = true;
+        while let Some(e) = next.take().or_else(|| heap.pop()) {
             let (ef, eg) = (e.f(), e.g());
             if ef >= best_total {
                 break;
@@ -571,30 +585,60 @@ impl Lattice {
                 stopped = true;
                 break;
             }
+            if flooding && expansions >= FLOOD_AFTER && expansions.is_multiple_of(FLOOD_EVERY) {
+                let fl = flood.get_or_insert_with(|| {
+                    let mut fl = buf.back.take().unwrap_or_default();
+                    fl.begin(self.nx * self.ny);
+                    for &(g, _) in goals {
+                        fl.mark(g as usize);
+                    }
+                    fl
+                });
+                if let Some(&x) = fl.touched.get(flood_head) {
+                    flood_head += 1;
+                    self.moves(x as usize, step, |y, _| fl.mark(y));
+                } else {
+                    flooding = false;
+                    if !sources.iter().any(|&(s, _)| fl.get(s as usize).is_some()) {
+                        break; // the goals' component holds no source
+                    }
+                }
+            }
             if let Some(t) = goal_term(e.node) {
                 if eg + t < best_total {
                     best_total = eg + t;
                     best_goal = e.node;
                 }
             }
-            let tie = ef * (1.0 + FAST_TOLERANCE);
             let (ui, uj) = coords(u);
+            let mut best: Option<Entry> = None;
             self.moves_dir(u, step, |v, w, d| {
                 let ng = eg + w;
                 if buf.relax(v, ng) {
                     let (dx, dy) = DIRS_F[d];
-                    let f = ng + to_goals.at(ui + dx, uj + dy);
-                    let entry = Entry::new(f, ng, v as u32);
-                    if f <= tie {
-                        fast.push(entry);
-                    } else {
-                        heap.push(entry);
+                    let entry = Entry::new(ng + to_goals.at(ui + dx, uj + dy), ng, v as u32);
+                    match best {
+                        Some(b) if b >= entry => heap.push(entry),
+                        Some(b) => {
+                            heap.push(b);
+                            best = Some(entry);
+                        }
+                        None => best = Some(entry),
                     }
                 }
             });
+            if let Some(b) = best {
+                if heap.peek().is_none_or(|top| b > *top) {
+                    next = Some(b);
+                } else {
+                    heap.push(b);
+                }
+            }
         }
         buf.heap = heap;
-        buf.fast = fast;
+        if flood.is_some() {
+            buf.back = flood;
+        }
         let nodes = (best_goal != NONE).then(|| {
             let mut path = self.trace(buf, best_goal, sources, step);
             path.reverse();
