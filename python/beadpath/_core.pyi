@@ -18,7 +18,7 @@ def plan_structure(
     width: float,
     height: float,
     clearance: float,
-    circles: npt.NDArray[np.float64],
+    circles: npt.NDArray[np.float64] | list[tuple[float, float, float]],
     polygons: list[npt.NDArray[np.float64]],
     vertices: npt.NDArray[np.float64],
     closed: bool,
@@ -45,7 +45,7 @@ class Environment:
         width: float,
         height: float,
         clearance: float,
-        circles: npt.NDArray[np.float64],
+        circles: npt.NDArray[np.float64] | list[tuple[float, float, float]],
         polygons: list[npt.NDArray[np.float64]] = ...,
     ) -> None: ...
     def point_clear(self, x: float, y: float) -> bool: ...

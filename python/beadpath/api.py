@@ -441,7 +441,7 @@ def plan(
         scene.workspace.width,
         scene.workspace.height,
         scene.effective_clearance,
-        scene.circles_array(),
+        scene.obstacles.circles,  # the validated list, read by the core as it is
         scene.polygons_arrays(),
         scene.vertices_array(),
         scene.structure.closed,

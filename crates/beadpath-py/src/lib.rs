@@ -122,10 +122,40 @@ fn points_of(arr: &PyReadonlyArray2<'_, f64>, field: &str) -> PyResult<Vec<Point
         .collect())
 }
 
+/// Circles given as a list of `(x, y, radius)` triples (a scene's validated list, read
+/// as it is: no array to build first) or as an (n, 3) float array.
+fn circles_from_list(list: &Bound<'_, PyList>) -> PyResult<Vec<Obstacle>> {
+    let mut out = Vec::with_capacity(list.len());
+    for (i, item) in list.iter().enumerate() {
+        let (x, y, r): (f64, f64, f64) = item.extract().map_err(|_| {
+            InvalidInputError::new_err(format!(
+                "invalid obstacles.circles[{i}] = {}: must be [x, y, radius] numbers",
+                item.repr()
+                    .map_or_else(|_| "?".to_string(), |s| s.to_string())
+            ))
+        })?;
+        out.push(Obstacle::Circle {
+            center: Point::new(x, y),
+            radius: r,
+        });
+    }
+    Ok(out)
+}
+
 fn obstacles_of(
-    circles: &PyReadonlyArray2<'_, f64>,
+    circles: &Bound<'_, PyAny>,
     polygons: &[PyReadonlyArray2<'_, f64>],
 ) -> PyResult<Vec<Obstacle>> {
+    if let Ok(list) = circles.downcast::<PyList>() {
+        let mut out = circles_from_list(list)?;
+        push_polygons(&mut out, polygons)?;
+        return Ok(out);
+    }
+    let circles: PyReadonlyArray2<'_, f64> = circles.extract().map_err(|_| {
+        InvalidInputError::new_err(
+            "invalid obstacles.circles: must be a list of [x, y, radius] or an (n, 3) float array",
+        )
+    })?;
     let c = circles.as_array();
     if c.ncols() != 3 && !c.is_empty() {
         return Err(InvalidInputError::new_err(format!(
@@ -142,13 +172,18 @@ fn obstacles_of(
             radius: r[2],
         })
         .collect();
+    push_polygons(&mut out, polygons)?;
+    Ok(out)
+}
+
+fn push_polygons(out: &mut Vec<Obstacle>, polygons: &[PyReadonlyArray2<'_, f64>]) -> PyResult<()> {
     for (i, p) in polygons.iter().enumerate() {
         out.push(Obstacle::Polygon(Polygon::new(points_of(
             p,
             &format!("obstacles.polygons[{i}]"),
         )?)));
     }
-    Ok(out)
+    Ok(())
 }
 
 /// The metric names as Python strings, made once (the entries come in a fixed order).
@@ -249,7 +284,7 @@ fn plan_structure<'py>(
     width: f64,
     height: f64,
     clearance: f64,
-    circles: PyReadonlyArray2<'py, f64>,
+    circles: Bound<'py, PyAny>,
     polygons: Vec<PyReadonlyArray2<'py, f64>>,
     vertices: PyReadonlyArray2<'py, f64>,
     closed: bool,
@@ -471,7 +506,7 @@ impl PyEnvironment {
         width: f64,
         height: f64,
         clearance: f64,
-        circles: PyReadonlyArray2<'_, f64>,
+        circles: Bound<'_, PyAny>,
         polygons: Vec<PyReadonlyArray2<'_, f64>>,
     ) -> PyResult<Self> {
         let obstacles = obstacles_of(&circles, &polygons)?;
