@@ -206,3 +206,41 @@ def test_error_hierarchy():
     assert issubclass(errors.SceneError, errors.InvalidInputError)
     for cls in (errors.InvalidInputError, errors.UnknownPlannerError, errors.ResourceLimitError):
         assert issubclass(cls, errors.BeadpathError)
+
+
+def test_core_takes_circles_as_list_or_array():
+    """The binding reads a scene's list of circle triples as it is, or an (n, 3) array:
+    the same plan either way; a malformed triple is an error naming its index."""
+    from beadpath import _core
+
+    scene = bp.Scene.paper("closed", "random", 64, 3)
+    args = dict(planner="astar", params={"grid_size": 12.0})
+
+    def run(circles: object) -> dict:
+        return _core.plan_structure(
+            scene.workspace.width,
+            scene.workspace.height,
+            scene.effective_clearance,
+            circles,
+            scene.polygons_arrays(),
+            scene.vertices_array(),
+            scene.structure.closed,
+            args["planner"],
+            args["params"],
+            0,
+            scene.bead_width,
+            1e-6,
+            None,
+            "none",
+            scene.bead_width / 2,
+        )
+
+    a, b = run(scene.obstacles.circles), run(scene.circles_array())
+    assert a["metrics"] == b["metrics"]
+    assert [leg["points"].tolist() for leg in a["legs"]] == [leg["points"].tolist() for leg in b["legs"]]
+    bad = list(scene.obstacles.circles)
+    bad[5] = (1.0, "two", 3.0)
+    with pytest.raises(bp.errors.InvalidInputError, match=r"obstacles\.circles\[5\]"):
+        run(bad)
+    with pytest.raises(bp.errors.InvalidInputError, match=r"obstacles\.circles"):
+        run("not circles")
