@@ -105,6 +105,10 @@ fn main() {
         speed(arg(2, 7), arg(3, 20) as u64, only.as_deref());
         return;
     }
+    if std::env::args().nth(1).as_deref() == Some("nn") {
+        nn_speed();
+        return;
+    }
     if std::env::args().nth(1).as_deref() == Some("count") {
         let planner = std::env::args().nth(2).unwrap_or_else(|| "rrt".to_string());
         let seeds = std::env::args()
@@ -344,6 +348,40 @@ fn headline_scenes() -> [(&'static str, Environment, bool); 4] {
         ("periodic open 128", env(&PERIODIC_128), false),
         ("periodic closed 128", env(&PERIODIC_128), true),
     ]
+}
+
+/// The `nn` mode: nanoseconds per `NnGrid::nearest` query on trees of uniform random
+/// points over 800 x 800 (the least of 400 runs of 1024 queries), and a checksum of the answers.
+fn nn_speed() {
+    use beadpath_core::planners::sampling::nn::NnGrid;
+    let mut s = 3u64;
+    let mut u = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let qs: Vec<Point> = (0..1024)
+        .map(|_| Point::new(u() * 800.0, u() * 800.0))
+        .collect();
+    for n in [8, 16, 32, 64, 100, 128, 192, 255, 400] {
+        let mut g = NnGrid::new(800.0, 800.0);
+        for _ in 0..n {
+            g.insert(Point::new(u() * 800.0, u() * 800.0));
+        }
+        let mut best = f64::INFINITY;
+        let mut sum = 0u64;
+        // short runs, many of them: the least is the least disturbed
+        for _ in 0..400 {
+            let t = Instant::now();
+            sum = 0;
+            for &q in &qs {
+                sum += u64::from(g.nearest(std::hint::black_box(q)).unwrap());
+            }
+            best = best.min(t.elapsed().as_secs_f64() * 1e9 / qs.len() as f64);
+        }
+        println!("nn | {n} points | {best:.1} ns/query | {sum}");
+    }
 }
 
 /// The untimed workload of the `count` mode.

@@ -3,9 +3,14 @@
 //! radius query costs about the number of points near the query, not the tree size.
 //!
 //! - Below [`LINEAR_BELOW`] points there is no grid: queries scan the coordinate arrays
-//!   with four independent running minima (no chain of dependent comparisons, so the
-//!   scan vectorises; a tree of a few hundred points is scanned faster than a grid is
-//!   searched, and costs no allocation beyond its points).
+//!   (a tree of a few hundred points is scanned faster than a grid is searched, and
+//!   costs no allocation beyond its points). From [`PREFILTER_FROM`] points on the scan
+//!   is an exact single-precision prefilter (see [`NnGrid::prefiltered_nearest`]): one
+//!   packed pass over `f32` copies of the coordinates finds, per lane, the least and
+//!   second least `f32` squared distance (with the point's chunk in its low bits), and
+//!   only the few points within a proven rounding bound of the least are compared in
+//!   `f64`. Smaller trees, and coordinates the bound does not cover, are scanned in
+//!   `f64` with four independent running minima (no chain of dependent comparisons).
 //! - The grid is rebuilt whenever the point count has doubled, with cells sized for
 //!   about [`PER_CELL`] points each over the workspace (at most [`MAX_SIDE`] a side).
 //! - Each bucket keeps its points' coordinates and indices contiguously in one shared
@@ -23,6 +28,28 @@ use crate::geometry::Point;
 
 /// Below this many points queries scan the list and no grid exists.
 const LINEAR_BELOW: usize = 256;
+/// From this many points the list scan goes through the `f32` prefilter.
+const PREFILTER_FROM: usize = 16;
+/// Lanes of the `f32` scan (the `f32` coordinate arrays are padded to a multiple).
+const LANES: usize = 8;
+/// Low bits of an `f32` squared distance's pattern that the prefilter replaces by the
+/// point's chunk number (chunks of [`LANES`] points below [`LINEAR_BELOW`]).
+const CHUNK_BITS: u32 = (LINEAR_BELOW / LANES).next_power_of_two().trailing_zeros();
+const CHUNK_MASK: u32 = (1 << CHUNK_BITS) - 1;
+/// The prefilter's bound holds for coordinate magnitudes `M` in
+/// `[MAG_MIN, MAG_MAX]`: no `f32` overflow, and underflow's absolute errors
+/// negligible against `u M^2` (see [`NnGrid::prefiltered_nearest`]).
+const MAG_MIN: f64 = 1.0 / (1u64 << 40) as f64;
+const MAG_MAX: f64 = (1u64 << 40) as f64;
+/// `u = 2^-24`, the unit roundoff of `f32`.
+const F32_U: f64 = 1.0 / (1u64 << 24) as f64;
+/// The prefilter's error bound `B = PREFILTER_C u M^2` on `|key - d2_f64|` (the
+/// derivation gives `561 u M^2`; 640 leaves a margin).
+const PREFILTER_C: f64 = 640.0;
+/// What the prefilter adds to the least key for its candidate threshold, in `u M^2`:
+/// `2B` plus more than the rounding of that `f32` sum (`u` times at most
+/// `8.02 M^2 + 2B`).
+const THRESHOLD_C: f64 = 2.0 * PREFILTER_C + 16.0;
 /// Points per cell the grid is sized for (over the whole workspace).
 const PER_CELL: f64 = 4.0;
 /// Most buckets per side.
@@ -61,6 +88,12 @@ pub struct NnGrid {
     /// The points' coordinates apart, for the list scan.
     xs: Vec<f64>,
     ys: Vec<f64>,
+    /// The coordinates rounded to `f32`, padded with `+inf` to a multiple of [`LANES`].
+    xs32: Vec<f32>,
+    ys32: Vec<f32>,
+    /// The largest coordinate magnitude over the points (`+inf` once any coordinate
+    /// is not finite).
+    mag: f64,
     /// Point count at which the grid is rebuilt next.
     rebuild_at: usize,
     size: f64,
@@ -88,6 +121,9 @@ impl NnGrid {
             pts: Vec::new(),
             xs: Vec::new(),
             ys: Vec::new(),
+            xs32: Vec::new(),
+            ys32: Vec::new(),
+            mag: 0.0,
             rebuild_at: LINEAR_BELOW,
             size: 1.0,
             inv: 1.0,
@@ -114,6 +150,9 @@ impl NnGrid {
         self.pts.clear();
         self.xs.clear();
         self.ys.clear();
+        self.xs32.clear();
+        self.ys32.clear();
+        self.mag = 0.0;
         self.buckets.clear();
         self.slot_pt.clear();
         self.slot_id.clear();
@@ -223,6 +262,17 @@ impl NnGrid {
         self.pts.push(p);
         self.xs.push(p.x);
         self.ys.push(p.y);
+        if i as usize == self.xs32.len() {
+            self.xs32.resize(self.xs32.len() + LANES, f32::INFINITY);
+            self.ys32.resize(self.ys32.len() + LANES, f32::INFINITY);
+        }
+        self.xs32[i as usize] = p.x as f32;
+        self.ys32[i as usize] = p.y as f32;
+        self.mag = if p.x.is_finite() && p.y.is_finite() {
+            self.mag.max(p.x.abs()).max(p.y.abs())
+        } else {
+            f64::INFINITY
+        };
         if self.pts.len() >= self.rebuild_at {
             self.rebuild();
         } else if !self.buckets.is_empty() {
@@ -298,6 +348,114 @@ impl NnGrid {
         }
     }
 
+    /// Nearest by the exact `f32` prefilter (at least one point), `None` when the
+    /// query or the points are outside the range the error bound covers, or when a
+    /// lane holds two candidates (then the caller scans in `f64`). The same answer as
+    /// [`NnGrid::linear_nearest`].
+    ///
+    /// Each point `i = LANES c + l` (chunk `c`, lane `l`) gets a key: the bit pattern
+    /// of its `f32` squared distance `d32(i)` (non-negative, so patterns order as the
+    /// values) with the low [`CHUNK_BITS`] replaced by `c`. One pass keeps, per lane,
+    /// the least and the second least key (integer minima, no blends); the chunk of
+    /// the least is in its low bits. With `m` the least key overall and `t >= m + 2B`:
+    /// when no lane's second least is `<= t`, the candidates (keys `<= t`) are some
+    /// lanes' least keys, and the least exact `f64` squared distance among them, ties
+    /// by the smallest index, is the answer.
+    ///
+    /// Correctness: let `B` bound `|key(i) - d64(i)|` for every point (keys read as
+    /// `f32` values, `d64` as `p.dist_sq(q)` computes it), `w` the answer (least `d64`,
+    /// smallest index) and `j` a point with `key(j) = m`. Then
+    /// `key(w) <= d64(w) + B <= d64(j) + B <= key(j) + 2B <= t`, and the same for
+    /// every point tying with `w`: they are all candidates, and the candidates are
+    /// compared exactly.
+    ///
+    /// The bound: let `M` be the largest coordinate magnitude over the query and the
+    /// points (here `M` in `[2^-40, 2^40]`), `u = 2^-24`, `dx = px - qx` in exact
+    /// arithmetic, `d = dx^2 + dy^2`, and `eta = 2^-150` the absolute error of a result
+    /// rounded in the subnormal range (`eta <= 2^-110 M`, negligible below).
+    /// 1. Rounding a coordinate to `f32` moves it by at most `u M + eta`.
+    /// 2. The difference of the rounded coordinates is within `2uM + 2eta` of `dx` and
+    ///    at most `2M(1 + u) + 2eta` in magnitude; rounding it (a subnormal difference
+    ///    is exact) adds `u` of that: the `f32` difference `dx'` is within
+    ///    `e = 4uM + 2u^2 M + 2eta(1 + u) <= 4.001 uM` of `dx`, and `|dx'| <= 2M + e`.
+    /// 3. `|dx'^2 - dx^2| <= e (|dx'| + |dx|) <= e (4M + e)`, and rounding the square
+    ///    adds `u dx'^2 + eta <= u (2M + e)^2 + eta`: in all `20 uM^2 + O(u^2 M^2)`.
+    /// 4. The same for `y`; the sum of the two squares (each `<= (2M + e)^2 (1 + u)`)
+    ///    is rounded by at most `8 uM^2 + O(u^2 M^2)`, and `d32 <= 8.01 M^2` (finite:
+    ///    changing its low bits gives no infinity or NaN).
+    /// 5. The key differs from `d32`'s pattern in the low [`CHUNK_BITS`] (5) bits only:
+    ///    by less than 32 units in the last place, `32 * 2^-23 d32 <= 64u * 8.01 M^2 <=
+    ///    513 uM^2` (a zero `d32` gives a subnormal below `2^-144`).
+    ///
+    /// So `|key - d| <= 561 uM^2`; `d64` is within `48 * 2^-53 M^2` of `d` by steps 2
+    /// to 4 without the first. `B = 640 uM^2` covers both with a margin that absorbs
+    /// every `O(u^2 M^2)` term. The threshold is the `f32` sum of the least key and
+    /// `1296 uM^2` rounded up (more than `2B + u (m + 1296 uM^2)` as `m <= 8.02 M^2`,
+    /// so the rounded sum is at least `m + 2B`). No step overflows: every value is
+    /// below `2^84`. The `+inf` padding's keys are above every finite key.
+    fn prefiltered_nearest(&self, p: Point) -> Option<u32> {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return None;
+        }
+        let m = self.mag.max(p.x.abs()).max(p.y.abs());
+        if !(MAG_MIN..=MAG_MAX).contains(&m) || self.xs32.len() > LANES << CHUNK_BITS {
+            return None; // also `mag` infinite: a non-finite point
+        }
+        // `THRESHOLD_C u M^2`, rounded up to `f32` (positive, finite)
+        let add = f32::from_bits(((THRESHOLD_C * F32_U * m * m) as f32).to_bits() + 1);
+        let (first, second) = self.lane_keys(p.x as f32, p.y as f32);
+        let least = first
+            .iter()
+            .fold(u32::MAX, |a, &k| if k < a { k } else { a });
+        let t = (f32::from_bits(least) + add).to_bits();
+        let (mut crowded, mut lanes) = (false, 0u32);
+        for l in 0..LANES {
+            crowded |= second[l] <= t;
+            lanes |= u32::from(first[l] <= t) << l;
+        }
+        if crowded {
+            return None;
+        }
+        // the candidates: every lane's least key within `t` (usually one)
+        let (mut best, mut bi) = (f64::INFINITY, u32::MAX);
+        while lanes != 0 {
+            let l = lanes.trailing_zeros();
+            lanes &= lanes - 1;
+            let i = (first[l as usize] & CHUNK_MASK) * LANES as u32 + l;
+            let d = p.dist_sq(self.pts[i as usize]);
+            if d < best || (d == best && i < bi) {
+                best = d;
+                bi = i;
+            }
+        }
+        Some(bi)
+    }
+
+    /// The prefilter's pass (see [`NnGrid::prefiltered_nearest`]): per lane, the least
+    /// and the second least key of the points from `(px, py)`. Not inlined: on its
+    /// own the loop compiles to packed operations without lane shuffles.
+    #[inline(never)]
+    fn lane_keys(&self, px: f32, py: f32) -> ([u32; LANES], [u32; LANES]) {
+        let mut first = [u32::MAX; LANES];
+        let mut second = [u32::MAX; LANES];
+        for (c, (cx, cy)) in self
+            .xs32
+            .chunks_exact(LANES)
+            .zip(self.ys32.chunks_exact(LANES))
+            .enumerate()
+        {
+            for l in 0..LANES {
+                let (dx, dy) = (px - cx[l], py - cy[l]);
+                let key = ((dx * dx + dy * dy).to_bits() & !CHUNK_MASK) | c as u32;
+                // the larger of the old least and `key`
+                let hi = if key > first[l] { key } else { first[l] };
+                second[l] = if hi < second[l] { hi } else { second[l] };
+                first[l] = if key < first[l] { key } else { first[l] };
+            }
+        }
+        (first, second)
+    }
+
     /// Index of the point nearest to `p` (smallest index among equals), `None` when empty.
     #[must_use]
     pub fn nearest(&self, p: Point) -> Option<u32> {
@@ -305,6 +463,11 @@ impl NnGrid {
             return None;
         }
         if self.buckets.is_empty() {
+            if self.pts.len() >= PREFILTER_FROM {
+                if let Some(i) = self.prefiltered_nearest(p) {
+                    return Some(i);
+                }
+            }
             return Some(self.linear_nearest(p));
         }
         let mut best = ([f64::INFINITY; 4], [u32::MAX; 4]);
@@ -484,7 +647,140 @@ mod tests {
         assert_eq!(g.nearest(Point::new(1.0, 1.0)), Some(0));
     }
 
+    /// Points of one adversarial kind (`kind`), scaled by `scale` about `centre`.
+    fn adversarial(
+        kind: u8,
+        n: usize,
+        scale: f64,
+        centre: f64,
+        u: &mut impl FnMut() -> f64,
+    ) -> Vec<Point> {
+        let mut v: Vec<Point> = Vec::with_capacity(n);
+        for k in 0..n {
+            let q = match kind {
+                // uniform
+                0 => Point::new(u(), u()),
+                // a few tight clusters
+                1 => {
+                    let c = (k % 3) as f64 * 0.3;
+                    Point::new(c + u() * 1e-6, c + u() * 1e-6)
+                }
+                // exact duplicates of earlier points
+                2 if k > 0 && u() < 0.5 => v[(u() * k as f64) as usize],
+                // a coarse lattice: exact ties
+                3 => Point::new((u() * 8.0).floor() / 8.0, (u() * 8.0).floor() / 8.0),
+                // a ring about the origin, radii equal up to a few units in the last place
+                4 => {
+                    let t = u() * std::f64::consts::TAU;
+                    let r = 0.5 * (1.0 + (u() * 8.0).floor() * f64::EPSILON);
+                    Point::new(r * t.cos(), r * t.sin())
+                }
+                // near (1, 1), at distances from (-1, -1) equal up to a few units in
+                // the last place: far from the query, in every chunk
+                5 => {
+                    let t = std::f64::consts::FRAC_PI_4 + (u() - 0.5) * 0.2;
+                    let r = 8f64.sqrt() * (1.0 + (u() * 8.0).floor() * f64::EPSILON);
+                    Point::new(r * t.cos() - 1.0, r * t.sin() - 1.0)
+                }
+                _ => Point::new(u(), u()),
+            };
+            v.push(q);
+        }
+        v.iter()
+            .map(|q| Point::new(centre + q.x * scale, centre + q.y * scale))
+            .collect()
+    }
+
+    /// The prefilter (when it answers) and `nearest` against brute force.
+    fn check_prefilter(pts: &[Point], qs: &[Point]) -> Result<usize, TestCaseError> {
+        let mut g = NnGrid::new(800.0, 800.0);
+        let mut answered = 0;
+        for &q in pts {
+            g.insert(q);
+            if g.len() < PREFILTER_FROM {
+                continue;
+            }
+            for &p in qs.iter().chain(&pts[..1]).chain(&[q]) {
+                let want = brute_nearest(&g, p);
+                prop_assert_eq!(g.nearest(p), Some(want), "n {} query {:?}", g.len(), p);
+                if g.buckets.is_empty() {
+                    if let Some(i) = g.prefiltered_nearest(p) {
+                        answered += 1;
+                        prop_assert_eq!(i, want, "prefilter, n {} query {:?}", g.len(), p);
+                    }
+                }
+            }
+        }
+        Ok(answered)
+    }
+
+    #[test]
+    fn prefilter_near_ties_and_ranges() {
+        // deterministic adversarial sweep: every kind at every scale, queries at the
+        // points, near them (an ulp off), at the ring's centre and far away
+        let mut s = 11u64;
+        let mut u = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut answered = 0;
+        for kind in 0..6 {
+            for (scale, centre) in [
+                (800.0, 0.0),
+                (1.0, 400.0),
+                (1e-9, 1e-9),
+                (1e11, -5e10),
+                (1e-13, 0.0),
+                (1e14, 0.0),
+            ] {
+                let pts = adversarial(kind, 120, scale, centre, &mut u);
+                let mut qs: Vec<Point> = (0..6)
+                    .map(|_| pts[(u() * pts.len() as f64) as usize])
+                    .collect();
+                let near = |v: f64| f64::from_bits(v.to_bits() ^ 1);
+                qs.extend(qs.clone().iter().map(|q| Point::new(near(q.x), near(q.y))));
+                qs.push(Point::new(centre, centre));
+                qs.push(Point::new(centre - scale, centre - scale));
+                qs.push(Point::new(centre + 3.0 * scale, centre - 2.0 * scale));
+                answered += check_prefilter(&pts, &qs).unwrap();
+            }
+        }
+        // the prefilter itself answers most of these queries (it is what is tested)
+        assert!(
+            answered > 10_000,
+            "the prefilter answered {answered} queries"
+        );
+    }
+
     proptest! {
+        #[test]
+        fn prefilter_matches_brute_force(
+            kind in 0u8..7,
+            n in 16usize..300,
+            scale in prop::sample::select(vec![1e-9, 1e-3, 1.0, 800.0, 1e6, 1e11]),
+            centre in -1.0f64..2.0,
+            seed in any::<u64>(),
+            qs in prop::collection::vec((-0.5f64..1.5, -0.5f64..1.5), 1..8),
+        ) {
+            let mut s = seed | 1;
+            let mut u = move || {
+                s ^= s << 13;
+                s ^= s >> 7;
+                s ^= s << 17;
+                (s >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let c = centre * scale;
+            let pts = adversarial(kind, n, scale, c, &mut u);
+            let qs: Vec<Point> = qs
+                .iter()
+                .chain(&[(-1.0, -1.0)])
+                .map(|&(x, y)| Point::new(c + x * scale, c + y * scale))
+                .collect();
+            check_prefilter(&pts, &qs)?;
+        }
+
         #[test]
         fn nearest_and_within_match_brute_force(
             pts in prop::collection::vec((-20.0f64..820.0, -20.0f64..420.0), 0..400),
