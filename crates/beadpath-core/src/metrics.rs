@@ -256,13 +256,8 @@ mod tests {
     #[test]
     fn merged_runs_keep_the_least_clearance() {
         use crate::env::Obstacle;
-        let mut s = 7u64;
-        let mut u = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::planners::sampling::rng::Sampler::new(7);
+        let mut u = move || rng.unit();
         let dirs = [
             (1, 0),
             (1, 1),

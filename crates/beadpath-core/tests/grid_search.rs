@@ -129,13 +129,8 @@ fn reachable(occ: &[bool], rows: usize, cols: usize, s: usize) -> Vec<bool> {
 /// breadth-first search on whether a path exists.
 #[test]
 fn large_maps_with_pockets_agree() {
-    let mut s = 5u64;
-    let mut u = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = beadpath_core::planners::sampling::rng::Sampler::new(5);
+    let mut u = move || rng.unit();
     for case in 0..12 {
         let (rows, cols) = (120 + case * 7, 150 - case * 3);
         let density = 0.30 + 0.012 * case as f64;

@@ -1292,13 +1292,8 @@ mod tests {
     /// has no clear connector and legs planned out of order.
     #[test]
     fn reused_connectors_plan_like_fresh_ones() {
-        let mut s = 11u64;
-        let mut u = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::planners::sampling::rng::Sampler::new(11);
+        let mut u = move || rng.unit();
         let params = Params::resolve("astar", &GRID_PARAMS, &[("grid_size".into(), 7.0)]).unwrap();
         for case in 0..40 {
             let obs: Vec<Obstacle> = (0..(case + 5))

@@ -718,13 +718,8 @@ mod tests {
     fn prefilter_near_ties_and_ranges() {
         // deterministic adversarial sweep: every kind at every scale, queries at the
         // points, near them (an ulp off), at the ring's centre and far away
-        let mut s = 11u64;
-        let mut u = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::planners::sampling::rng::Sampler::new(11);
+        let mut u = move || rng.unit();
         let mut answered = 0;
         for kind in 0..6 {
             for (scale, centre) in [
