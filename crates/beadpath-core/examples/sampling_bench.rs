@@ -384,8 +384,8 @@ fn nn_speed() {
     }
 }
 
-/// The untimed workload of the `count` mode.
-fn count(planner: &str, seeds: u64, scene: Option<usize>) {
+/// The paper's two headline structures: the open wall and the closed hexagon.
+fn headline_structures() -> (Structure, Structure) {
     let hex = [
         (700., 480.),
         (480., 700.),
@@ -402,6 +402,12 @@ fn count(planner: &str, seeds: u64, scene: Option<usize>) {
         vertices: hex.iter().map(|&(x, y)| Point::new(x, y)).collect(),
         closed: true,
     };
+    (open, closed)
+}
+
+/// The untimed workload of the `count` mode.
+fn count(planner: &str, seeds: u64, scene: Option<usize>) {
+    let (open, closed) = headline_structures();
     let params = if planner == "rrt" {
         vec![("max_iter".to_string(), 500.0)]
     } else {
@@ -440,22 +446,7 @@ fn count(planner: &str, seeds: u64, scene: Option<usize>) {
 }
 
 fn speed(rounds: usize, seeds: u64, only: Option<&str>) {
-    let hex = [
-        (700., 480.),
-        (480., 700.),
-        (180., 619.),
-        (100., 319.),
-        (319., 100.),
-        (619., 180.),
-    ];
-    let open = Structure {
-        vertices: vec![Point::new(100., 100.), Point::new(700., 700.)],
-        closed: false,
-    };
-    let closed = Structure {
-        vertices: hex.iter().map(|&(x, y)| Point::new(x, y)).collect(),
-        closed: true,
-    };
+    let (open, closed) = headline_structures();
     let env = |v: &[(f64, f64)]| Environment::new(800., 800., 20., points(v)).unwrap();
     let headline = [
         ("random open 256", env(&RANDOM_OPEN_256), &open),
