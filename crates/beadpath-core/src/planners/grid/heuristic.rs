@@ -1,92 +1,138 @@
 //! A*'s heuristic: the least octile distance to a set of goal nodes plus each goal's
-//! end cost, `h(n) = min_g step * oct(n - g) + t_g`, in O(1) for most nodes.
+//! end cost, `h(n) = min_g step * oct(n - g) + t_g`, in O(1) for nearly every node.
 //!
-//! Seen from a node outside the goals' bounding box, in one octant of every goal (the
-//! same signs of `dx`, `dy` and the same larger axis for all of them), the octile
-//! distance is linear: `a sx dx + b sy dy` with `(a, b) = (1, sqrt 2 - 1)` or the
-//! reverse. The goal of least distance is then the same for every node of that octant
-//! (the one of least `t_g - step (a sx gx + b sy gy)`), found once per search, and `h`
-//! is that goal's term evaluated as the direct minimum evaluates it (so the same value
-//! to the bit, and A* breaks ties the same way). Nodes near the goals, where the goals
-//! fall in different octants, take the minimum over the list.
+//! Take a node beyond the goals' bounding box in both axes, in quadrant `(sx, sy)` of
+//! every goal, and write `X_g = sx (i - g_i) >= 0`, `Y_g = sy (j - g_j) >= 0`. Then
+//! `oct = (1 - K) max(X_g, Y_g) + K (X_g + Y_g)` with `K = sqrt 2 - 1`. A diagonal move
+//! away from the box, `(sx, sy)`, adds 1 to every `X_g` and `Y_g`, so the same amount
+//! to every goal's term: the goal of least term is the same all along the diagonal
+//! line, and the line is named by `k = sx i - sy j`. Per quadrant, a short table over
+//! `k` (clamped to the range of the goals' own `k`, beyond which every goal has the same
+//! major axis and the choice no longer changes) gives that goal. Likewise, in the band
+//! of rows through the box, far enough out that the x axis is major for every goal, a
+//! move along x adds 1 to every term: one goal per row; the same for the band of
+//! columns. `h` is then that goal's term, evaluated as the direct minimum evaluates it.
+//! Nodes in or next to the box take the minimum over the list.
 use std::f64::consts::SQRT_2;
 
 const K: f64 = SQRT_2 - 1.0;
+
+/// A goal in lattice units `(i, j)` with its end cost.
+type Goal = (f64, f64, f64);
 
 /// The heuristic of one search (see the module documentation).
 #[derive(Clone, Debug)]
 pub(crate) struct OctileToGoals {
     step: f64,
-    /// Goal nodes in lattice units `(i, j)` with their end costs.
-    goals: Vec<(f64, f64, f64)>,
+    goals: Vec<Goal>,
     /// Bounding box of the goals.
     lo: (f64, f64),
     hi: (f64, f64),
-    /// Per octant (`sx`, `sy` and the major axis, see `octant`): the goal of least
-    /// `t_g - step * (a sx gx + b sy gy)`, and the greatest `major_g` that the node's
-    /// own `major` must reach for every goal to lie in that octant.
-    nearest: [(f64, f64, f64); 8],
-    threshold: [f64; 8],
+    /// Per quadrant (bit 0: `sx < 0`, bit 1: `sy < 0`): the least goal `k`, and
+    /// `sx i` of the quadrant's nodes at which its table is filled.
+    kmin: [f64; 4],
+    fill_x: [f64; 4],
+    /// Distance beyond the box from which a band's table holds (the other axis' extent,
+    /// beyond which every goal has the same major axis).
+    reach: (f64, f64),
+    /// The tables one after the other, filled when first read (`NaN` end cost: not yet):
+    /// quadrants 0..4 (per diagonal line from `kmin` on, the last entry serving beyond),
+    /// then bands 4 east, 5 west (per row from `lo.1`), 6 north, 7 south (per column
+    /// from `lo.0`). Table `t` is `table[start[t]..start[t + 1]]`.
+    table: Vec<Goal>,
+    start: [usize; 9],
 }
 
-/// Octant index and its coefficients: bit 0 = `sx < 0`, bit 1 = `sy < 0`, bit 2 = y is
-/// the major axis.
-fn octant(o: usize) -> (f64, f64, f64, f64) {
-    let sx = if o & 1 == 0 { 1.0 } else { -1.0 };
-    let sy = if o & 2 == 0 { 1.0 } else { -1.0 };
-    let (a, b) = if o & 4 == 0 { (1.0, K) } else { (K, 1.0) };
-    (sx, sy, a, b)
-}
+const UNSET: Goal = (0.0, 0.0, f64::NAN);
 
-/// The quantity whose sign says which axis is major: `sx dx - sy dy` for an x-major
-/// octant, `sy dy - sx dx` for a y-major one, as a node term minus a goal term.
-fn major(o: usize, sx: f64, sy: f64, x: f64, y: f64) -> f64 {
-    if o & 4 == 0 {
-        sx * x - sy * y
-    } else {
-        sy * y - sx * x
-    }
+/// The signs of quadrant `q`.
+fn signs(q: usize) -> (f64, f64) {
+    (
+        if q & 1 == 0 { 1.0 } else { -1.0 },
+        if q & 2 == 0 { 1.0 } else { -1.0 },
+    )
 }
 
 impl OctileToGoals {
     /// The heuristic towards `goals` (lattice coordinates, end cost), for moves of
     /// length `step`. `goals` must not be empty.
-    pub fn new(goals: Vec<(f64, f64, f64)>, step: f64) -> Self {
+    pub fn new(goals: Vec<Goal>, step: f64) -> Self {
         let mut lo = (f64::INFINITY, f64::INFINITY);
         let mut hi = (f64::NEG_INFINITY, f64::NEG_INFINITY);
         for &(x, y, _) in &goals {
             lo = (lo.0.min(x), lo.1.min(y));
             hi = (hi.0.max(x), hi.1.max(y));
         }
-        let mut nearest = [goals[0]; 8];
-        let mut threshold = [f64::NEG_INFINITY; 8];
-        for o in 0..8 {
-            let (sx, sy, a, b) = octant(o);
-            let mut least = f64::INFINITY;
-            for &(x, y, t) in &goals {
-                let c = t - step * (a * sx * x + b * sy * y);
-                if c < least {
-                    least = c;
-                    nearest[o] = (x, y, t);
-                }
-                threshold[o] = threshold[o].max(major(o, sx, sy, x, y));
+        let (wx, wy) = (hi.0 - lo.0, hi.1 - lo.1);
+        let mut kmin = [0.0; 4];
+        let mut fill_x = [0.0; 4];
+        let mut start = [0usize; 9];
+        for q in 0..4 {
+            let (sx, sy) = signs(q);
+            let (mut k0, mut k1, mut top) = (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+            for &(x, y, _) in &goals {
+                let k = sx * x - sy * y;
+                (k0, k1, top) = (k0.min(k), k1.max(k), top.max(sy * y));
             }
+            // a node of the quadrant on line k: `sx i` beyond every `sx g_i` (edge), and
+            // far enough out that `sy j = sx i - k` is beyond every `sy g_j` too
+            let edge = if sx > 0.0 { hi.0 } else { -lo.0 };
+            kmin[q] = k0;
+            fill_x[q] = edge + (k1 + top - edge).max(0.0);
+            start[q + 1] = start[q] + (k1 - k0) as usize + 1;
+        }
+        for b in 4..8 {
+            let len = if b < 6 { wy } else { wx };
+            start[b + 1] = start[b] + len as usize + 1;
         }
         Self {
             step,
             goals,
             lo,
             hi,
-            nearest,
-            threshold,
+            kmin,
+            fill_x,
+            reach: (wy, wx),
+            table: vec![UNSET; start[8]],
+            start,
         }
+    }
+
+    /// Entry `n` of table `t`: the goal of least term at a node of the table's region.
+    #[cold]
+    fn fill(&self, t: usize, n: usize) -> Goal {
+        let n = n as f64;
+        let (i, j) = match t {
+            0..=3 => {
+                let (sx, sy) = signs(t);
+                let sxi = self.fill_x[t];
+                (sx * sxi, sy * (sxi - (self.kmin[t] + n)))
+            }
+            4 => (self.hi.0 + self.reach.0, self.lo.1 + n),
+            5 => (self.lo.0 - self.reach.0, self.lo.1 + n),
+            6 => (self.lo.0 + n, self.hi.1 + self.reach.1),
+            _ => (self.lo.0 + n, self.lo.1 - self.reach.1),
+        };
+        self.nearest(i, j)
     }
 
     /// One goal's term.
     #[inline]
-    fn term(&self, i: f64, j: f64, (gi, gj, t): (f64, f64, f64)) -> f64 {
+    fn term(&self, i: f64, j: f64, (gi, gj, t): Goal) -> f64 {
         let (dx, dy) = ((i - gi).abs(), (j - gj).abs());
         self.step * (dx.max(dy) + K * dx.min(dy)) + t
+    }
+
+    /// The goal of least term at `(i, j)` (the first of equal ones).
+    fn nearest(&self, i: f64, j: f64) -> Goal {
+        let mut best = (f64::INFINITY, self.goals[0]);
+        for &g in &self.goals {
+            let d = self.term(i, j, g);
+            if d < best.0 {
+                best = (d, g);
+            }
+        }
+        best.1
     }
 
     /// The minimum over the list (the definition).
@@ -101,28 +147,58 @@ impl OctileToGoals {
 
     /// `h` at lattice coordinates `(i, j)`.
     #[inline]
-    pub fn at(&self, i: f64, j: f64) -> f64 {
-        let xs = if i >= self.hi.0 {
-            0
-        } else if i <= self.lo.0 {
-            1
-        } else {
-            return self.direct(i, j);
-        };
-        let ys = if j >= self.hi.1 {
-            0
-        } else if j <= self.lo.1 {
-            2
-        } else {
-            return self.direct(i, j);
-        };
-        for o in [xs | ys, xs | ys | 4] {
-            let (sx, sy, _, _) = octant(o);
-            if major(o, sx, sy, i, j) >= self.threshold[o] {
-                return self.term(i, j, self.nearest[o]);
+    pub fn at(&mut self, i: f64, j: f64) -> f64 {
+        // 0: beyond the box on the positive side, 1: on the negative side, 2: within
+        let side = |v: f64, lo: f64, hi: f64| {
+            if v >= hi {
+                0
+            } else if v <= lo {
+                1
+            } else {
+                2
             }
+        };
+        let (t, n) = match (side(i, self.lo.0, self.hi.0), side(j, self.lo.1, self.hi.1)) {
+            (2, 2) => return self.direct(i, j),
+            (2, ys) => {
+                let out = if ys == 0 {
+                    j - self.hi.1
+                } else {
+                    self.lo.1 - j
+                };
+                if out < self.reach.1 {
+                    return self.direct(i, j);
+                }
+                (6 + ys, (i - self.lo.0) as usize)
+            }
+            (xs, 2) => {
+                let out = if xs == 0 {
+                    i - self.hi.0
+                } else {
+                    self.lo.0 - i
+                };
+                if out < self.reach.0 {
+                    return self.direct(i, j);
+                }
+                (4 + xs, (j - self.lo.1) as usize)
+            }
+            (xs, ys) => {
+                let q = xs | (ys << 1);
+                let (sx, sy) = signs(q);
+                let last = self.start[q + 1] - self.start[q] - 1;
+                (
+                    q,
+                    ((sx * i - sy * j - self.kmin[q]).max(0.0) as usize).min(last),
+                )
+            }
+        };
+        let slot = self.start[t] + n;
+        let mut goal = self.table[slot];
+        if goal.2.is_nan() {
+            goal = self.fill(t, n);
+            self.table[slot] = goal;
         }
-        self.direct(i, j)
+        self.term(i, j, goal)
     }
 }
 
@@ -151,7 +227,7 @@ mod tests {
                 })
                 .collect();
             let step = [1.0, 12.0, 0.2][case % 3];
-            let h = OctileToGoals::new(goals, step);
+            let mut h = OctileToGoals::new(goals, step);
             for i in 0..70 {
                 for j in 0..70 {
                     let (i, j) = (f64::from(i), f64::from(j));

@@ -9,6 +9,7 @@
 //! space, and the vertices join the lattice by exactly checked segments.
 
 pub mod astar;
+mod buckets;
 pub mod dijkstra;
 mod heuristic;
 pub mod lazy_theta_star;
@@ -22,7 +23,6 @@ use crate::planning::{
     LegContext, LegPlan, ParamSpec, Params, PlanStats, PlanStatus, Planner, Termination,
 };
 use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 use std::f64::consts::SQRT_2;
 
 /// Bit of a cell's mask: the node itself is blocked.
@@ -93,8 +93,8 @@ struct SearchBuffers {
     back: Option<Box<SearchBuffers>>,
     /// Bucket vectors of both Dijkstra sides, kept for their allocations.
     rings: Vec<Vec<(u32, f64)>>,
-    /// A*'s heap, kept for its allocation.
-    heap: BinaryHeap<Entry>,
+    /// A*'s open list, kept for its allocations.
+    open: buckets::BucketQueue,
 }
 
 /// The key of a cost (larger key = smaller cost).
@@ -115,6 +115,8 @@ const NOISE_ULPS: u64 = 1 << 16;
 const FLOOD_EVERY: u64 = 4;
 /// ... from this many expansions on.
 const FLOOD_AFTER: u64 = 4096;
+/// A*'s buckets of f per orthogonal move length.
+const BUCKETS_PER_STEP: f64 = 32.0;
 
 impl SearchBuffers {
     /// Size the arrays for `n` nodes and forget the previous search.
@@ -519,7 +521,7 @@ impl Lattice {
         }
         buf.begin(self.nx * self.ny);
         let nx = self.nx;
-        let to_goals = heuristic::OctileToGoals::new(
+        let mut to_goals = heuristic::OctileToGoals::new(
             goals
                 .iter()
                 .map(|&(g, t)| ((g as usize % nx) as f64, (g as usize / nx) as f64, t))
@@ -548,19 +550,30 @@ impl Lattice {
         let mut best_goal = NONE;
         let mut expansions = 0u64;
         let mut stopped = false;
-        // The open list is a binary heap plus one entry held aside: the best successor
-        // of the node just expanded, when it outranks the heap's top (on open ground,
-        // nearly always: the next move along the front). The heap would pop it next
-        // anyway, so it is expanded without a trip through the heap, in exactly the
-        // heap's order. The heap is kept for its allocation.
-        let mut heap = std::mem::take(&mut buf.heap);
-        heap.clear();
-        let mut next: Option<Entry> = None;
+        // The open list: buckets of f of width step / BUCKETS_PER_STEP, newest first
+        // within a bucket (see `buckets`). A move raises f by at most twice its length
+        // (h is consistent), which sizes the ring. A node expanded before its cost is
+        // final (another node of its bucket improves it) is queued and expanded again,
+        // so the cost is exact; the search ends once the buckets' floor reaches the
+        // best cost found.
+        let mut seeds = Vec::with_capacity(sources.len());
         for &(s, c) in sources {
             if buf.relax(s as usize, c) {
                 let (i, j) = coords(s as usize);
-                heap.push(Entry::new(c + to_goals.at(i, j), c, s));
+                seeds.push(Entry::new(c + to_goals.at(i, j), c, s));
             }
+        }
+        let (f0, f_hi) = seeds.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), e| {
+            (lo.min(e.f()), hi.max(e.f()))
+        });
+        let mut open = std::mem::take(&mut buf.open);
+        open.reset(
+            f0.min(f_hi),
+            step / BUCKETS_PER_STEP,
+            (f_hi - f0).max(0.0) + 2.0 * SQRT_2 * step,
+        );
+        for e in seeds {
+            open.push(e);
         }
         // Beside a long search, a flood from the goals (reachability only, one node per
         // FLOOD_EVERY expansions from expansion FLOOD_AFTER on, in the backward
@@ -571,71 +584,79 @@ impl Lattice {
         let mut flood: Option<Box<SearchBuffers>> = None;
         let mut flood_head = 0usize;
         let mut flooding = true;
-        while let Some(e) = next.take().or_else(|| heap.pop()) {
-            let (ef, eg) = (e.f(), e.g());
-            if ef >= best_total {
+        'search: while let Some(floor) = open.advance() {
+            if floor >= best_total {
                 break;
             }
-            let u = e.node as usize;
-            if buf.stale(u, eg) {
-                continue;
-            }
-            expansions += 1;
-            if expansions.is_multiple_of(4096) && term.should_stop() {
-                stopped = true;
-                break;
-            }
-            if flooding && expansions >= FLOOD_AFTER && expansions.is_multiple_of(FLOOD_EVERY) {
-                let fl = flood.get_or_insert_with(|| {
-                    let mut fl = buf.back.take().unwrap_or_default();
-                    fl.begin(self.nx * self.ny);
-                    for &(g, _) in goals {
-                        fl.mark(g as usize);
-                    }
-                    fl
-                });
-                if let Some(&x) = fl.touched.get(flood_head) {
-                    flood_head += 1;
-                    self.moves(x as usize, step, |y, _| fl.mark(y));
-                } else {
-                    flooding = false;
-                    if !sources.iter().any(|&(s, _)| fl.get(s as usize).is_some()) {
-                        break; // the goals' component holds no source
-                    }
+            while let Some(e) = open.pop_current() {
+                let (ef, eg) = (e.f(), e.g());
+                if ef >= best_total {
+                    continue;
                 }
-            }
-            if let Some(t) = goal_term(e.node) {
-                if eg + t < best_total {
-                    best_total = eg + t;
-                    best_goal = e.node;
+                let u = e.node as usize;
+                if buf.stale(u, eg) {
+                    continue;
                 }
-            }
-            let (ui, uj) = coords(u);
-            let mut best: Option<Entry> = None;
-            self.moves_dir(u, step, |v, w, d| {
-                let ng = eg + w;
-                if buf.relax(v, ng) {
-                    let (dx, dy) = DIRS_F[d];
-                    let entry = Entry::new(ng + to_goals.at(ui + dx, uj + dy), ng, v as u32);
-                    match best {
-                        Some(b) if b >= entry => heap.push(entry),
-                        Some(b) => {
-                            heap.push(b);
-                            best = Some(entry);
+                expansions += 1;
+                if expansions.is_multiple_of(4096) && term.should_stop() {
+                    stopped = true;
+                    break 'search;
+                }
+                if flooding && expansions >= FLOOD_AFTER && expansions.is_multiple_of(FLOOD_EVERY) {
+                    let fl = flood.get_or_insert_with(|| {
+                        let mut fl = buf.back.take().unwrap_or_default();
+                        fl.begin(self.nx * self.ny);
+                        for &(g, _) in goals {
+                            fl.mark(g as usize);
                         }
-                        None => best = Some(entry),
+                        fl
+                    });
+                    if let Some(&x) = fl.touched.get(flood_head) {
+                        flood_head += 1;
+                        self.moves(x as usize, step, |y, _| fl.mark(y));
+                    } else {
+                        flooding = false;
+                        if !sources.iter().any(|&(s, _)| fl.get(s as usize).is_some()) {
+                            break 'search; // the goals' component holds no source
+                        }
                     }
                 }
-            });
-            if let Some(b) = best {
-                if heap.peek().is_none_or(|top| b > *top) {
-                    next = Some(b);
-                } else {
-                    heap.push(b);
+                if let Some(t) = goal_term(e.node) {
+                    if eg + t < best_total {
+                        best_total = eg + t;
+                        best_goal = e.node;
+                    }
+                }
+                let (ui, uj) = coords(u);
+                // the best successor (least f, then deepest) goes in last, so that it is
+                // the next out of its bucket: on a plateau of equal f the search runs
+                // straight on instead of widening
+                let mut best: Option<Entry> = None;
+                self.moves_dir(u, step, |v, w, d| {
+                    let ng = eg + w;
+                    if buf.relax(v, ng) {
+                        let (dx, dy) = DIRS_F[d];
+                        let entry = Entry::new(ng + to_goals.at(ui + dx, uj + dy), ng, v as u32);
+                        let out = match best {
+                            Some(b) if b >= entry => entry,
+                            Some(b) => {
+                                best = Some(entry);
+                                b
+                            }
+                            None => {
+                                best = Some(entry);
+                                return;
+                            }
+                        };
+                        open.push(out);
+                    }
+                });
+                if let Some(b) = best {
+                    open.push(b);
                 }
             }
         }
-        buf.heap = heap;
+        buf.open = open;
         if flood.is_some() {
             buf.back = flood;
         }
