@@ -17,8 +17,8 @@ use std::f64::consts::SQRT_2;
 
 const K: f64 = SQRT_2 - 1.0;
 
-/// A goal in lattice units `(i, j)` with its end cost.
-type Goal = (f64, f64, f64);
+/// A goal node `(i, j)` with its end cost.
+pub(crate) type Goal = (i32, i32, f64);
 
 /// The heuristic of one search (see the module documentation).
 #[derive(Clone, Debug)]
@@ -26,15 +26,16 @@ pub(crate) struct OctileToGoals {
     step: f64,
     goals: Vec<Goal>,
     /// Bounding box of the goals.
-    lo: (f64, f64),
-    hi: (f64, f64),
-    /// Per quadrant (bit 0: `sx < 0`, bit 1: `sy < 0`): the least goal `k`, and
-    /// `sx i` of the quadrant's nodes at which its table is filled.
-    kmin: [f64; 4],
-    fill_x: [f64; 4],
+    lo: (i32, i32),
+    hi: (i32, i32),
+    /// Per quadrant (bit 0: `sx < 0`, bit 1: `sy < 0`): its signs, the least goal `k`,
+    /// and `sx i` of the quadrant's nodes at which its table is filled.
+    sign: [(i32, i32); 4],
+    kmin: [i32; 4],
+    fill_x: [i32; 4],
     /// Distance beyond the box from which a band's table holds (the other axis' extent,
     /// beyond which every goal has the same major axis).
-    reach: (f64, f64),
+    reach: (i32, i32),
     /// The tables one after the other, filled when first read (`NaN` end cost: not yet):
     /// quadrants 0..4 (per diagonal line from `kmin` on, the last entry serving beyond),
     /// then bands 4 east, 5 west (per row from `lo.1`), 6 north, 7 south (per column
@@ -43,42 +44,34 @@ pub(crate) struct OctileToGoals {
     start: [usize; 9],
 }
 
-const UNSET: Goal = (0.0, 0.0, f64::NAN);
-
-/// The signs of quadrant `q`.
-fn signs(q: usize) -> (f64, f64) {
-    (
-        if q & 1 == 0 { 1.0 } else { -1.0 },
-        if q & 2 == 0 { 1.0 } else { -1.0 },
-    )
-}
+const UNSET: Goal = (0, 0, f64::NAN);
 
 impl OctileToGoals {
     /// The heuristic towards `goals` (lattice coordinates, end cost), for moves of
     /// length `step`. `goals` must not be empty.
     pub fn new(goals: Vec<Goal>, step: f64) -> Self {
-        let mut lo = (f64::INFINITY, f64::INFINITY);
-        let mut hi = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let mut lo = (i32::MAX, i32::MAX);
+        let mut hi = (i32::MIN, i32::MIN);
         for &(x, y, _) in &goals {
             lo = (lo.0.min(x), lo.1.min(y));
             hi = (hi.0.max(x), hi.1.max(y));
         }
         let (wx, wy) = (hi.0 - lo.0, hi.1 - lo.1);
-        let mut kmin = [0.0; 4];
-        let mut fill_x = [0.0; 4];
+        let sign = [(1, 1), (-1, 1), (1, -1), (-1, -1)];
+        let mut kmin = [0; 4];
+        let mut fill_x = [0; 4];
         let mut start = [0usize; 9];
-        for q in 0..4 {
-            let (sx, sy) = signs(q);
-            let (mut k0, mut k1, mut top) = (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for (q, &(sx, sy)) in sign.iter().enumerate() {
+            let (mut k0, mut k1, mut top) = (i32::MAX, i32::MIN, i32::MIN);
             for &(x, y, _) in &goals {
                 let k = sx * x - sy * y;
                 (k0, k1, top) = (k0.min(k), k1.max(k), top.max(sy * y));
             }
             // a node of the quadrant on line k: `sx i` beyond every `sx g_i` (edge), and
             // far enough out that `sy j = sx i - k` is beyond every `sy g_j` too
-            let edge = if sx > 0.0 { hi.0 } else { -lo.0 };
+            let edge = if sx > 0 { hi.0 } else { -lo.0 };
             kmin[q] = k0;
-            fill_x[q] = edge + (k1 + top - edge).max(0.0);
+            fill_x[q] = edge + (k1 + top - edge).max(0);
             start[q + 1] = start[q] + (k1 - k0) as usize + 1;
         }
         for b in 4..8 {
@@ -90,6 +83,7 @@ impl OctileToGoals {
             goals,
             lo,
             hi,
+            sign,
             kmin,
             fill_x,
             reach: (wy, wx),
@@ -101,10 +95,10 @@ impl OctileToGoals {
     /// Entry `n` of table `t`: the goal of least term at a node of the table's region.
     #[cold]
     fn fill(&self, t: usize, n: usize) -> Goal {
-        let n = n as f64;
+        let n = n as i32;
         let (i, j) = match t {
             0..=3 => {
-                let (sx, sy) = signs(t);
+                let (sx, sy) = self.sign[t];
                 let sxi = self.fill_x[t];
                 (sx * sxi, sy * (sxi - (self.kmin[t] + n)))
             }
@@ -118,13 +112,14 @@ impl OctileToGoals {
 
     /// One goal's term.
     #[inline]
-    fn term(&self, i: f64, j: f64, (gi, gj, t): Goal) -> f64 {
-        let (dx, dy) = ((i - gi).abs(), (j - gj).abs());
+    fn term(&self, i: i32, j: i32, (gi, gj, t): Goal) -> f64 {
+        let dx = f64::from((i - gi).unsigned_abs());
+        let dy = f64::from((j - gj).unsigned_abs());
         self.step * (dx.max(dy) + K * dx.min(dy)) + t
     }
 
     /// The goal of least term at `(i, j)` (the first of equal ones).
-    fn nearest(&self, i: f64, j: f64) -> Goal {
+    fn nearest(&self, i: i32, j: i32) -> Goal {
         let mut best = (f64::INFINITY, self.goals[0]);
         for &g in &self.goals {
             let d = self.term(i, j, g);
@@ -135,8 +130,10 @@ impl OctileToGoals {
         best.1
     }
 
-    /// The minimum over the list (the definition).
-    fn direct(&self, i: f64, j: f64) -> f64 {
+    /// The minimum over the list (the definition), kept out of line so that `at`
+    /// inlines into the search loop.
+    #[inline(never)]
+    fn direct(&self, i: i32, j: i32) -> f64 {
         let mut best = f64::INFINITY;
         for &g in &self.goals {
             let d = self.term(i, j, g);
@@ -145,11 +142,11 @@ impl OctileToGoals {
         best
     }
 
-    /// `h` at lattice coordinates `(i, j)`.
-    #[inline]
-    pub fn at(&mut self, i: f64, j: f64) -> f64 {
+    /// `h` at node `(i, j)`.
+    #[inline(always)]
+    pub fn at(&mut self, i: i32, j: i32) -> f64 {
         // 0: beyond the box on the positive side, 1: on the negative side, 2: within
-        let side = |v: f64, lo: f64, hi: f64| {
+        let side = |v: i32, lo: i32, hi: i32| {
             if v >= hi {
                 0
             } else if v <= lo {
@@ -184,12 +181,9 @@ impl OctileToGoals {
             }
             (xs, ys) => {
                 let q = xs | (ys << 1);
-                let (sx, sy) = signs(q);
-                let last = self.start[q + 1] - self.start[q] - 1;
-                (
-                    q,
-                    ((sx * i - sy * j - self.kmin[q]).max(0.0) as usize).min(last),
-                )
+                let (sx, sy) = self.sign[q];
+                let last = (self.start[q + 1] - self.start[q] - 1) as i32;
+                (q, (sx * i - sy * j - self.kmin[q]).clamp(0, last) as usize)
             }
         };
         let slot = self.start[t] + n;
@@ -216,12 +210,14 @@ mod tests {
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
         for case in 0..300 {
-            let (cx, cy) = ((u() * 60.0).floor(), (u() * 60.0).floor());
-            let goals: Vec<(f64, f64, f64)> = (0..(1 + case % 16))
+            let (cx, cy) = ((u() * 60.0) as i32, (u() * 60.0) as i32);
+            // blocks of 4 x 4 (the connectors' window) and, every fifth case, 8 x 8
+            let side = if case % 5 == 4 { 8.0 } else { 4.0 };
+            let goals: Vec<Goal> = (0..(1 + case % 16))
                 .map(|_| {
                     (
-                        cx + (u() * 4.0).floor(),
-                        cy + (u() * 4.0).floor(),
+                        cx + (u() * side) as i32,
+                        cy + (u() * side) as i32,
                         u() * 25.0,
                     )
                 })
@@ -230,7 +226,6 @@ mod tests {
             let mut h = OctileToGoals::new(goals, step);
             for i in 0..70 {
                 for j in 0..70 {
-                    let (i, j) = (f64::from(i), f64::from(j));
                     let (want, got) = (h.direct(i, j), h.at(i, j));
                     assert!(
                         (want - got).abs() <= 1e-9 * (1.0 + want),

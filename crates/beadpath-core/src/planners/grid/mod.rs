@@ -38,16 +38,16 @@ const DIRS: [(i64, i64); 8] = [
     (0, -1),
     (1, -1),
 ];
-/// `DIRS` as floats, for lattice coordinates.
-const DIRS_F: [(f64, f64); 8] = [
-    (1.0, 0.0),
-    (1.0, 1.0),
-    (0.0, 1.0),
-    (-1.0, 1.0),
-    (-1.0, 0.0),
-    (-1.0, -1.0),
-    (0.0, -1.0),
-    (1.0, -1.0),
+/// `DIRS` in the heuristic's lattice coordinates.
+const DIRS_I32: [(i32, i32); 8] = [
+    (1, 0),
+    (1, 1),
+    (0, 1),
+    (-1, 1),
+    (-1, 0),
+    (-1, -1),
+    (0, -1),
+    (1, -1),
 ];
 /// Bytes of memory a lattice node may cost at most (mask, both search sides' cost
 /// keys and lists of reached nodes).
@@ -524,7 +524,7 @@ impl Lattice {
         let mut to_goals = heuristic::OctileToGoals::new(
             goals
                 .iter()
-                .map(|&(g, t)| ((g as usize % nx) as f64, (g as usize / nx) as f64, t))
+                .map(|&(g, t)| ((g as usize % nx) as i32, (g as usize / nx) as i32, t))
                 .collect(),
             step,
         );
@@ -542,10 +542,9 @@ impl Lattice {
                 .map(|&(_, t)| t)
                 .reduce(f64::min)
         };
-        // lattice coordinates of a node (one integer division: only for the sources;
-        // a successor's are its parent's plus the move's direction)
-        let coords =
-            |node: usize| -> (f64, f64) { ((node % nx) as u32 as f64, (node / nx) as u32 as f64) };
+        // lattice coordinates of a node (one integer division per expansion; a
+        // successor's are its parent's plus the move's direction)
+        let coords = |node: usize| -> (i32, i32) { ((node % nx) as i32, (node / nx) as i32) };
         let mut best_total = f64::INFINITY;
         let mut best_goal = NONE;
         let mut expansions = 0u64;
@@ -635,7 +634,7 @@ impl Lattice {
                 self.moves_dir(u, step, |v, w, d| {
                     let ng = eg + w;
                     if buf.relax(v, ng) {
-                        let (dx, dy) = DIRS_F[d];
+                        let (dx, dy) = DIRS_I32[d];
                         let entry = Entry::new(ng + to_goals.at(ui + dx, uj + dy), ng, v as u32);
                         let out = match best {
                             Some(b) if b >= entry => entry,
