@@ -300,15 +300,16 @@ impl Lattice {
             }
         }
         for (j, row) in self.mask.chunks_exact_mut(nx).enumerate() {
-            // rows j - 1, j, j + 1 of the padded grid, each starting one column left
-            let (dn, mid, up) = (
-                &blk[j * w..][..w],
-                &blk[(j + 1) * w..][..w],
-                &blk[(j + 2) * w..][..w],
-            );
-            for (i, m) in row.iter_mut().enumerate() {
-                let (e, ne, n, nw) = (mid[i + 2], up[i + 2], up[i + 1], up[i]);
-                let (wst, sw, s, se) = (mid[i], dn[i], dn[i + 1], dn[i + 2]);
+            // rows j - 1, j, j + 1 of the padded grid, each as three windows of `nx`
+            // cells shifted by 0, 1 and 2 columns (west, here, east), all of one length
+            // so that the loop below has no bounds checks and vectorises
+            let win = |r: usize, k: usize| &blk[r * w + k..][..nx];
+            let (sw, s, se) = (win(j, 0), win(j, 1), win(j, 2));
+            let (wst, own, e) = (win(j + 1, 0), win(j + 1, 1), win(j + 1, 2));
+            let (nw, n, ne) = (win(j + 2, 0), win(j + 2, 1), win(j + 2, 2));
+            for i in 0..nx {
+                let (e, ne, n, nw) = (e[i], ne[i], n[i], nw[i]);
+                let (wst, sw, s, se) = (wst[i], sw[i], s[i], se[i]);
                 // directions as in DIRS: 0 E, 1 NE, 2 N, 3 NW, 4 W, 5 SW, 6 S, 7 SE
                 let lost = e
                     | ((ne | n | e) << 1)
@@ -319,8 +320,7 @@ impl Lattice {
                     | (s << 6)
                     | ((se | s | e) << 7);
                 // a blocked node (bit 8 of its own mask) loses every move
-                let own = 0u16.wrapping_sub(mid[i + 1]) & 0xFF;
-                *m |= lost | own;
+                row[i] |= lost | (0u16.wrapping_sub(own[i]) & 0xFF);
             }
         }
     }
@@ -681,19 +681,19 @@ fn node_coord(i: usize, size: f64) -> f64 {
     (i as u32 as f64 + 0.5) * size
 }
 
-/// `floor(v)` clamped to `0..n`, for a node range's lower end (no libm call: after the
-/// clamp at 0, truncation is the floor).
+/// `floor(v)` clamped to `0..n`, for a node range's lower end (`as` saturates and maps
+/// NaN to 0; truncation is the floor for `v >= 0`, and below 0 both clamp to 0).
 #[inline]
 fn cell_floor(v: f64, n: usize) -> usize {
-    (v.max(0.0) as usize).min(n - 1)
+    (v as i64).clamp(0, n as i64 - 1) as usize
 }
 
 /// `ceil(v)` clamped to `0..n`, for a node range's upper end.
 #[inline]
 fn cell_ceil(v: f64, n: usize) -> usize {
-    let v = v.max(0.0);
-    let t = v as usize;
-    (if (t as f64) < v { t + 1 } else { t }).min(n - 1)
+    let t = v as i64;
+    t.saturating_add(i64::from((t as f64) < v))
+        .clamp(0, n as i64 - 1) as usize
 }
 
 /// Stamp one disc obstacle (`center`, `radius`, clearance `c`) into `mask`: nodes closer
@@ -746,30 +746,34 @@ fn stamp_disc(
         let lim_d = if d % 2 == 1 { lim_diag } else { lim_orth };
         (dx as f64 * size, dy as f64 * size, l2, lim_d)
     });
-    let lo = |x: f64, n: usize| cell_floor(x / size - 0.5, n);
-    let hi = |x: f64, n: usize| cell_ceil(x / size - 0.5, n);
-    for j in lo(center.y - reach, ny)..=hi(center.y + reach, ny) {
+    // in lattice units (node i at i): the centre, and the visited and inner radii
+    let inv = 1.0 / size;
+    let (cu, cv) = (center.x * inv - 0.5, center.y * inv - 0.5);
+    for j in cell_floor(cv - reach * inv, ny)..=cell_ceil(cv + reach * inv, ny) {
         let y = node_coord(j, size);
         let dy2 = (y - center.y) * (y - center.y);
         let span2 = outer2 - dy2;
         if span2 < 0.0 {
             continue;
         }
-        let half = span2.sqrt();
-        let (i0, i1) = (lo(center.x - half, nx), hi(center.x + half, nx));
+        let half = span2.sqrt() * inv;
+        let (i0, i1) = (cell_floor(cu - half, nx), cell_ceil(cu + half, nx));
         let row = j * nx;
-        // the run [a, b) of nodes certainly inside: checked at its two ends
+        // The run [a, b) of nodes within the inner radius, blocked outright. Rounding
+        // may move its ends by a node whose squared distance is within a few ulps of
+        // `inner2`, two bands below R^2: still blocked, so the run needs no check.
         let (mut a, mut b) = (i0, i0);
         if inner2 - dy2 > 0.0 {
-            let h = (inner2 - dy2).sqrt();
-            a = lo(center.x - h, nx).max(i0);
-            b = (hi(center.x + h, nx) + 1).min(i1 + 1).max(a);
-            while a < b && pos(a, j).dist_sq(center) >= inner2 {
-                a += 1;
-            }
-            while b > a && pos(b - 1, j).dist_sq(center) >= inner2 {
-                b -= 1;
-            }
+            let h = (inner2 - dy2).sqrt() * inv;
+            // ceil(cu - h) ..= floor(cu + h), cut to the visited nodes i0 ..= i1
+            let (lo, hi) = (cu - h, cu + h);
+            let (tl, th) = (lo as i64, hi as i64);
+            let first = tl + i64::from((tl as f64) < lo);
+            let last = th - i64::from((th as f64) > hi);
+            let end = i1 as i64 + 1;
+            let a64 = first.clamp(i0 as i64, end);
+            a = a64 as usize;
+            b = (last + 1).clamp(a64, end) as usize;
             for m in &mut mask[row + a..row + b] {
                 *m |= NODE_BLOCKED;
             }
@@ -789,7 +793,23 @@ fn stamp_disc(
                 continue;
             }
             let cu = center - p;
-            for (d, &(sx, sy, l2, lim_d)) in moves.iter().enumerate() {
+            // only a move at less than 90 degrees from the centre's direction can come
+            // nearer than the node: with the centre in sector k (of 45 degrees, k = 0 E,
+            // counter-clockwise as DIRS), those are among directions k - 1 ..= k + 2
+            let k = if cu.y >= 0.0 {
+                if cu.x > 0.0 {
+                    usize::from(cu.x <= cu.y)
+                } else {
+                    2 + usize::from(-cu.x >= cu.y)
+                }
+            } else if cu.x < 0.0 {
+                4 + usize::from(cu.x >= cu.y)
+            } else {
+                6 + usize::from(cu.x >= -cu.y)
+            };
+            for m in 0..4 {
+                let d = (k + 7 + m) & 7;
+                let (sx, sy, l2, lim_d) = moves[d];
                 if du >= lim_d {
                     continue;
                 }
