@@ -7,10 +7,13 @@
 //! entries, in buckets; the search sizes it from the largest rise of `f` along a move.
 use super::{Entry, NONE};
 
-/// One queued entry and the slot below it in its bucket (or in the free list).
+/// One queued entry (`Entry`'s fields, flattened into 24 bytes) and the slot below it
+/// in its bucket (or in the free list).
 #[derive(Clone, Copy, Debug)]
 struct Slot {
-    entry: Entry,
+    f_bits: u64,
+    g_bits: u64,
+    node: u32,
     next: u32,
 }
 
@@ -59,7 +62,9 @@ impl BucketQueue {
         let b = (((e.f() - self.f0) * self.inv_width) as i64).max(self.cur as i64) as usize;
         let head = &mut self.heads[b & self.mask];
         let slot = Slot {
-            entry: e,
+            f_bits: e.f_bits,
+            g_bits: e.g_bits,
+            node: e.node,
             next: *head,
         };
         if self.free == NONE {
@@ -87,7 +92,11 @@ impl BucketQueue {
         self.slots[s as usize].next = self.free;
         self.free = s;
         self.len -= 1;
-        Some(slot.entry)
+        Some(Entry {
+            f_bits: slot.f_bits,
+            g_bits: slot.g_bits,
+            node: slot.node,
+        })
     }
 
     /// Move to the first non-empty bucket and return a lower bound of the `f` of every

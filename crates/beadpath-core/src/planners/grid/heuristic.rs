@@ -145,6 +145,9 @@ impl OctileToGoals {
     /// `h` at node `(i, j)`.
     #[inline(always)]
     pub fn at(&mut self, i: i32, j: i32) -> f64 {
+        if let [goal] = self.goals[..] {
+            return self.term(i, j, goal);
+        }
         // 0: beyond the box on the positive side, 1: on the negative side, 2: within
         let side = |v: i32, lo: i32, hi: i32| {
             if v >= hi {

@@ -352,22 +352,39 @@ impl Lattice {
         let mut path = Vec::with_capacity(64);
         path.push(end);
         let mut cur = end as usize;
+        // a node costlier than every end is not one (most of the walk)
+        let top = ends.iter().fold(f64::NEG_INFINITY, |m, &(_, sc)| m.max(sc));
+        let diag = step * SQRT_2;
         while let Some(c) = buf.get(cur) {
-            if ends.iter().any(|&(s, sc)| s as usize == cur && sc == c) {
+            if c <= top && ends.iter().any(|&(s, sc)| s as usize == cur && sc == c) {
                 break;
             }
+            // the exact predecessor of highest direction (directions from 7 down, so
+            // the first found), else the cheapest reached neighbour of lower cost
             let mut exact = None;
-            let mut fallback: Option<(f64, usize)> = None;
-            self.moves(cur, step, |p, w| {
-                if let Some(cp) = buf.get(p) {
-                    if cp + w == c {
-                        exact = Some(p);
-                    } else if cp < c && fallback.is_none_or(|(b, _)| cp + w < b) {
-                        fallback = Some((cp + w, p));
-                    }
+            let mut free = !self.mask[cur] & 0xFF;
+            while free != 0 {
+                let d = 15 - free.leading_zeros() as usize;
+                free &= !(1 << d);
+                let p = (cur as isize + self.off[d]) as usize;
+                let w = if d % 2 == 1 { diag } else { step };
+                if buf.get(p).is_some_and(|cp| cp + w == c) {
+                    exact = Some(p);
+                    break;
                 }
+            }
+            let next = exact.or_else(|| {
+                let mut fallback: Option<(f64, usize)> = None;
+                self.moves(cur, step, |p, w| {
+                    if let Some(cp) = buf.get(p) {
+                        if cp < c && fallback.is_none_or(|(b, _)| cp + w < b) {
+                            fallback = Some((cp + w, p));
+                        }
+                    }
+                });
+                fallback.map(|(_, p)| p)
             });
-            match exact.or(fallback.map(|(_, p)| p)) {
+            match next {
                 Some(p) => {
                     path.push(p as u32);
                     cur = p;
