@@ -533,9 +533,23 @@ impl Lattice {
         step: f64,
         term: &Termination,
     ) -> SearchOutcome {
-        if heuristic == Heuristic::None {
-            return self.dijkstra_bidirectional(buf, sources, goals, step, term);
+        match heuristic {
+            Heuristic::None => self.dijkstra_bidirectional(buf, sources, goals, step, term),
+            Heuristic::Octile => self.astar(buf, sources, goals, step, term, BUCKETS_PER_STEP),
         }
+    }
+
+    /// A* with the octile heuristic on buckets of f, `per_step` buckets per `step` (any
+    /// width gives the exact cost; narrower buckets re-expand fewer nodes).
+    fn astar(
+        &self,
+        buf: &mut SearchBuffers,
+        sources: &[(u32, f64)],
+        goals: &[(u32, f64)],
+        step: f64,
+        term: &Termination,
+        per_step: f64,
+    ) -> SearchOutcome {
         buf.begin(self.nx * self.ny);
         let nx = self.nx;
         let mut to_goals = heuristic::OctileToGoals::new(
@@ -566,7 +580,7 @@ impl Lattice {
         let mut best_goal = NONE;
         let mut expansions = 0u64;
         let mut stopped = false;
-        // The open list: buckets of f of width step / BUCKETS_PER_STEP, newest first
+        // The open list: buckets of f of width step / per_step, newest first
         // within a bucket (see `buckets`). A move raises f by at most twice its length
         // (h is consistent), which sizes the ring. A node expanded before its cost is
         // final (another node of its bucket improves it) is queued and expanded again,
@@ -585,7 +599,7 @@ impl Lattice {
         let mut open = std::mem::take(&mut buf.open);
         open.reset(
             f0.min(f_hi),
-            step / BUCKETS_PER_STEP,
+            step / per_step,
             (f_hi - f0).max(0.0) + 2.0 * SQRT_2 * step,
         );
         for e in seeds {
@@ -1342,6 +1356,7 @@ pub fn grid_path(
 mod tests {
     use super::*;
     use crate::geometry::Polygon;
+    use crate::planners::sampling::rng::Sampler;
 
     /// A planner that reuses the previous leg's goal connectors as the next start's
     /// plans every leg of a closed structure exactly as a fresh planner per leg does
@@ -1384,6 +1399,79 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A* on buckets of any width, even several moves wide (where many nodes are
+    /// expanded before their cost is final and must be expanded again), finds the cost
+    /// of bidirectional Dijkstra, with several sources and goals at fractional end costs.
+    #[test]
+    fn astar_is_exact_for_any_bucket_width() {
+        let mut rng = Sampler::new(0xB0C4E7);
+        let mut checked = 0;
+        for case in 0..40 {
+            let (w, h) = (300.0 + 200.0 * rng.unit(), 250.0 + 200.0 * rng.unit());
+            let obs: Vec<Obstacle> = (0..(10 + case * 3))
+                .map(|_| Obstacle::Circle {
+                    center: Point::new(rng.unit() * w, rng.unit() * h),
+                    radius: 8.0 * rng.unit(),
+                })
+                .collect();
+            let env = Environment::new(w, h, 6.0, obs).unwrap();
+            let size = [10.0, 7.0, 5.5][case % 3];
+            let grid = EnvGrid::build(&env, size).unwrap();
+            let l = &grid.lattice;
+            let n = (l.nx * l.ny) as u32;
+            let ends = |rng: &mut Sampler| -> Vec<(u32, f64)> {
+                (0..(1 + (rng.unit() * 5.0) as usize))
+                    .map(|_| {
+                        (
+                            ((rng.unit() * f64::from(n)) as u32).min(n - 1),
+                            rng.unit() * 2.0 * size,
+                        )
+                    })
+                    .filter(|&(v, _)| !l.blocked(v as usize))
+                    .collect()
+            };
+            let (src, dst) = (ends(&mut rng), ends(&mut rng));
+            if src.is_empty() || dst.is_empty() {
+                continue;
+            }
+            let term = Termination::default();
+            let mut buf = SearchBuffers::default();
+            let want = l
+                .dijkstra_bidirectional(&mut buf, &src, &dst, size, &term)
+                .cost;
+            checked += usize::from(want.is_finite());
+            for per_step in [0.2, 1.0, 4.0, BUCKETS_PER_STEP] {
+                let got = l.astar(&mut buf, &src, &dst, size, &term, per_step);
+                assert!(
+                    (got.cost == want) || (got.cost - want).abs() <= 1e-9 * want,
+                    "case {case}, {per_step} buckets per step: {} vs {want}",
+                    got.cost
+                );
+                if let Some(nodes) = &got.nodes {
+                    // the path's own cost: its end terms plus its moves
+                    let pos = |v: u32| grid.position(v);
+                    let len: f64 = nodes.windows(2).map(|p| pos(p[0]).dist(pos(p[1]))).sum();
+                    let s = src
+                        .iter()
+                        .filter(|e| e.0 == nodes[0])
+                        .map(|e| e.1)
+                        .fold(f64::INFINITY, f64::min);
+                    let t = dst
+                        .iter()
+                        .filter(|e| e.0 == *nodes.last().unwrap())
+                        .map(|e| e.1)
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(
+                        (s + len + t - want).abs() <= 1e-9 * want,
+                        "case {case}: path cost {}",
+                        s + len + t
+                    );
+                }
+            }
+        }
+        assert!(checked >= 30, "only {checked} cases with a path");
     }
 
     /// Every node and move of a built lattice agrees with the environment's exact
