@@ -6,6 +6,7 @@
 use crate::env::Environment;
 use crate::geometry::{wrap_angle, Point, Segment};
 use crate::path::{Element, Toolpath};
+use std::f64::consts::{PI, TAU};
 
 /// Default tolerance (degrees) above which a heading change counts as a turn.
 pub const DEFAULT_TURN_TOLERANCE_DEG: f64 = 1e-6;
@@ -80,52 +81,47 @@ pub fn leg_metrics(
     env: Option<&Environment>,
     turn_tolerance_deg: f64,
 ) -> Metrics {
-    let pts = path.points(resolution);
-    let chord = Segment::new(a, b);
-    let headings: Vec<f64> = pts
-        .windows(2)
-        .filter(|w| w[0] != w[1])
-        .map(|w| (w[1] - w[0]).angle())
-        .collect();
-    let mut rough = 0.0;
-    let mut rough_paper = 0.0;
-    let mut turns = 0.0;
-    for h in headings.windows(2) {
-        let d = wrap_angle(h[1] - h[0]).abs().to_degrees();
-        rough += d;
-        rough_paper += (h[1].abs() - h[0].abs()).abs().to_degrees();
-        if d > turn_tolerance_deg {
-            turns += 1.0;
-        }
-    }
-    let pairs = headings.len().saturating_sub(1);
-    let (roughness, roughness_paper) = if pairs > 0 {
-        (rough / pairs as f64, rough_paper / pairs as f64)
-    } else {
-        (0.0, 0.0)
-    };
-    let dists: Vec<f64> = pts.iter().map(|&p| chord.dist_point(p)).collect();
-    let offset = dists.iter().copied().fold(0.0, f64::max);
-    let rmse = if dists.is_empty() {
-        0.0
-    } else {
-        (dists.iter().map(|d| d * d).sum::<f64>() / dists.len() as f64).sqrt()
-    };
-    let length = path.length();
-    let chord_len = chord.length();
-    let deviation = if chord_len > 0.0 {
-        length / chord_len
-    } else {
-        f64::NAN
-    };
-
+    // One pass over the elements: the points of `path.points(resolution)` are visited
+    // as they are made (no vector), each distinct direction's heading is taken once
+    // (a line's start and end headings and its point pair share one `atan2`, and so
+    // do the consecutive pieces of a straight run), and every sum runs in the order
+    // of the definition, so the values are those of the straightforward computation
+    // bit for bit (see the test against it).
+    let mut pts = PointMetrics::new(Segment::new(a, b), turn_tolerance_deg);
+    let mut headings = HeadingMemo::default();
+    // the neutral element of `f64` sums (as `path.length()` starts from)
+    let mut length: f64 = std::iter::empty::<f64>().sum();
     let mut total_turning = 0.0;
     let mut sharpest: f64 = 0.0;
     let mut min_radius = f64::INFINITY;
     let mut last_heading: Option<f64> = None;
+    if let Some(p) = path.start() {
+        pts.first(p);
+    }
     for e in &path.elements {
-        if let (Some(prev), Some(h)) = (last_heading, e.start_heading()) {
-            let jump = wrap_angle(h - prev).abs().to_degrees();
+        let (start_heading, end_heading) = match e {
+            Element::Line(s) => {
+                let len = s.length();
+                length += len;
+                let h = (len > 0.0).then(|| headings.of(s.b - s.a));
+                pts.push(s.b, &mut headings);
+                (h, h)
+            }
+            Element::Arc(arc) => {
+                length += arc.length();
+                let n = if resolution > 0.0 {
+                    (arc.length() / resolution).ceil().max(1.0) as usize
+                } else {
+                    1
+                };
+                for k in 1..=n {
+                    pts.push(arc.point_at(k as f64 / n as f64), &mut headings);
+                }
+                (e.start_heading(), e.end_heading())
+            }
+        };
+        if let (Some(prev), Some(h)) = (last_heading, start_heading) {
+            let jump = wrap(h - prev).abs().to_degrees();
             total_turning += jump;
             sharpest = sharpest.max(jump);
         }
@@ -133,16 +129,35 @@ pub fn leg_metrics(
             total_turning += arc.sweep.abs().to_degrees();
             min_radius = min_radius.min(arc.radius);
         }
-        if let Some(h) = e.end_heading() {
+        if let Some(h) = end_heading {
             last_heading = Some(h);
         }
     }
+    let (roughness, roughness_paper) = if pts.pairs > 0 {
+        (
+            pts.rough / pts.pairs as f64,
+            pts.rough_paper / pts.pairs as f64,
+        )
+    } else {
+        (0.0, 0.0)
+    };
+    let rmse = if pts.count == 0 {
+        0.0
+    } else {
+        (pts.sum_sq / pts.count as f64).sqrt()
+    };
+    let chord_len = pts.chord.length();
+    let deviation = if chord_len > 0.0 {
+        length / chord_len
+    } else {
+        f64::NAN
+    };
     let min_clearance = env.map_or(f64::INFINITY, |env| path_clearance(env, &path.elements));
     Metrics {
         roughness,
         roughness_paper,
-        turns,
-        offset,
+        turns: pts.turns,
+        offset: pts.offset,
         rmse,
         deviation,
         length,
@@ -150,6 +165,113 @@ pub fn leg_metrics(
         sharpest_corner: sharpest,
         min_radius,
         min_clearance,
+    }
+}
+
+/// `wrap_angle(a)`, without the remainder when `|a| < 2 pi` (where it is `a` itself:
+/// the floating-point remainder is exact), the case of every difference of two headings.
+#[inline]
+fn wrap(a: f64) -> f64 {
+    if a.abs() < TAU {
+        if a <= -PI {
+            a + TAU
+        } else if a > PI {
+            a - TAU
+        } else {
+            a
+        }
+    } else {
+        wrap_angle(a)
+    }
+}
+
+/// The heading (`atan2`) of the last direction asked, kept so that a run of equal
+/// direction vectors (compared bit for bit: `-0.0` and `0.0` have different headings)
+/// costs one `atan2`.
+#[derive(Default)]
+struct HeadingMemo {
+    last: Option<(u64, u64, f64)>,
+}
+
+impl HeadingMemo {
+    #[inline]
+    fn of(&mut self, v: Point) -> f64 {
+        let key = (v.x.to_bits(), v.y.to_bits());
+        match self.last {
+            Some((x, y, h)) if (x, y) == key => h,
+            _ => {
+                let h = v.angle();
+                self.last = Some((key.0, key.1, h));
+                h
+            }
+        }
+    }
+}
+
+/// The paper's metrics of the leg's points, accumulated point by point in order.
+struct PointMetrics {
+    chord: Segment,
+    turn_tolerance_deg: f64,
+    prev: Point,
+    /// Heading of the last pair of distinct consecutive points.
+    heading: Option<f64>,
+    rough: f64,
+    rough_paper: f64,
+    turns: f64,
+    /// Consecutive heading pairs seen.
+    pairs: usize,
+    offset: f64,
+    sum_sq: f64,
+    count: usize,
+}
+
+impl PointMetrics {
+    fn new(chord: Segment, turn_tolerance_deg: f64) -> Self {
+        Self {
+            chord,
+            turn_tolerance_deg,
+            prev: Point::default(),
+            heading: None,
+            rough: 0.0,
+            rough_paper: 0.0,
+            turns: 0.0,
+            pairs: 0,
+            offset: 0.0,
+            sum_sq: std::iter::empty::<f64>().sum(),
+            count: 0,
+        }
+    }
+
+    #[inline]
+    fn distance(&mut self, p: Point) {
+        let d = self.chord.dist_point(p);
+        self.offset = self.offset.max(d);
+        self.sum_sq += d * d;
+        self.count += 1;
+    }
+
+    fn first(&mut self, p: Point) {
+        self.distance(p);
+        self.prev = p;
+    }
+
+    #[inline]
+    fn push(&mut self, q: Point, headings: &mut HeadingMemo) {
+        self.distance(q);
+        if q != self.prev {
+            let h = headings.of(q - self.prev);
+            if let Some(h0) = self.heading {
+                let d = wrap(h - h0).abs().to_degrees();
+                self.rough += d;
+                self.rough_paper += (h.abs() - h0.abs()).abs().to_degrees();
+                if d > self.turn_tolerance_deg {
+                    self.turns += 1.0;
+                }
+                self.pairs += 1;
+            }
+            self.heading = Some(h);
+        }
+        self.prev = q;
     }
 }
 
@@ -224,8 +346,8 @@ pub fn aggregate(legs: &[Metrics]) -> Option<Metrics> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Arc;
-    use std::f64::consts::PI;
+    use crate::geometry::{wrap_angle, Arc};
+    use std::f64::consts::{PI, TAU};
 
     fn p(x: f64, y: f64) -> Point {
         Point::new(x, y)
@@ -300,6 +422,192 @@ mod tests {
             assert!(
                 (merged - each).abs() <= 1e-9 * (1.0 + each.abs()) || merged == each,
                 "case {case}: merged {merged} vs per element {each}"
+            );
+        }
+    }
+
+    /// `leg_metrics` as first written: the points collected, then each metric in its
+    /// own pass. The one-pass form must give the same values bit for bit.
+    fn reference_leg_metrics(
+        path: &Toolpath,
+        a: Point,
+        b: Point,
+        resolution: f64,
+        env: Option<&Environment>,
+        turn_tolerance_deg: f64,
+    ) -> Metrics {
+        let pts = path.points(resolution);
+        let chord = Segment::new(a, b);
+        let headings: Vec<f64> = pts
+            .windows(2)
+            .filter(|w| w[0] != w[1])
+            .map(|w| (w[1] - w[0]).angle())
+            .collect();
+        let mut rough = 0.0;
+        let mut rough_paper = 0.0;
+        let mut turns = 0.0;
+        for h in headings.windows(2) {
+            let d = wrap_angle(h[1] - h[0]).abs().to_degrees();
+            rough += d;
+            rough_paper += (h[1].abs() - h[0].abs()).abs().to_degrees();
+            if d > turn_tolerance_deg {
+                turns += 1.0;
+            }
+        }
+        let pairs = headings.len().saturating_sub(1);
+        let (roughness, roughness_paper) = if pairs > 0 {
+            (rough / pairs as f64, rough_paper / pairs as f64)
+        } else {
+            (0.0, 0.0)
+        };
+        let dists: Vec<f64> = pts.iter().map(|&p| chord.dist_point(p)).collect();
+        let offset = dists.iter().copied().fold(0.0, f64::max);
+        let rmse = if dists.is_empty() {
+            0.0
+        } else {
+            (dists.iter().map(|d| d * d).sum::<f64>() / dists.len() as f64).sqrt()
+        };
+        let length = path.length();
+        let chord_len = chord.length();
+        let deviation = if chord_len > 0.0 {
+            length / chord_len
+        } else {
+            f64::NAN
+        };
+        let mut total_turning = 0.0;
+        let mut sharpest: f64 = 0.0;
+        let mut min_radius = f64::INFINITY;
+        let mut last_heading: Option<f64> = None;
+        for e in &path.elements {
+            if let (Some(prev), Some(h)) = (last_heading, e.start_heading()) {
+                let jump = wrap_angle(h - prev).abs().to_degrees();
+                total_turning += jump;
+                sharpest = sharpest.max(jump);
+            }
+            if let Element::Arc(arc) = e {
+                total_turning += arc.sweep.abs().to_degrees();
+                min_radius = min_radius.min(arc.radius);
+            }
+            if let Some(h) = e.end_heading() {
+                last_heading = Some(h);
+            }
+        }
+        let min_clearance = env.map_or(f64::INFINITY, |env| path_clearance(env, &path.elements));
+        Metrics {
+            roughness,
+            roughness_paper,
+            turns,
+            offset,
+            rmse,
+            deviation,
+            length,
+            total_turning,
+            sharpest_corner: sharpest,
+            min_radius,
+            min_clearance,
+        }
+    }
+
+    fn bits(m: &Metrics) -> Vec<(&'static str, u64)> {
+        m.entries().iter().map(|&(k, v)| (k, v.to_bits())).collect()
+    }
+
+    /// The one-pass metrics equal the reference bit for bit on lattice runs (repeated
+    /// directions and points, doubling back, signed zeros), arcs (fillets, full
+    /// circles, both senses), zero-length and gapped elements, and the empty path.
+    #[test]
+    fn one_pass_metrics_equal_the_reference_bit_for_bit() {
+        use crate::env::Obstacle;
+        use crate::geometry::Arc;
+        let mut rng = crate::planners::sampling::rng::Sampler::new(11);
+        let mut u = move || rng.unit();
+        let env = Environment::new(
+            400.0,
+            400.0,
+            5.0,
+            (0..20)
+                .map(|i| Obstacle::Circle {
+                    center: p(20.0 * f64::from(i), 400.0 - 19.0 * f64::from(i)),
+                    radius: 3.0,
+                })
+                .collect(),
+        )
+        .unwrap();
+        let steps = [
+            p(12.0, 0.0),
+            p(12.0, 12.0),
+            p(0.0, 12.0),
+            p(-12.0, 12.0),
+            p(-12.0, 0.0),
+            p(-12.0, -12.0),
+            p(0.0, -12.0),
+            p(12.0, -12.0),
+            p(0.0, 0.0),
+            p(-0.0, 0.0),
+            p(14.0, 2.0),
+        ];
+        assert_eq!(
+            bits(&leg_metrics(
+                &Toolpath::default(),
+                p(0., 0.),
+                p(1., 1.),
+                1.0,
+                Some(&env),
+                1e-6
+            )),
+            bits(&reference_leg_metrics(
+                &Toolpath::default(),
+                p(0., 0.),
+                p(1., 1.),
+                1.0,
+                Some(&env),
+                1e-6
+            ))
+        );
+        for case in 0..2000 {
+            let mut q = if case % 7 == 0 {
+                p(-0.0, 0.0)
+            } else {
+                p(u() * 400.0, u() * 400.0)
+            };
+            let start = q;
+            let mut elements = vec![];
+            let mut k = (u() * 11.0) as usize % 11;
+            for _ in 0..(1 + case % 40) {
+                let r = u();
+                if r < 0.25 {
+                    k = (u() * 11.0) as usize % 11;
+                }
+                if r < 0.12 {
+                    let radius = if r < 0.01 { 1e-3 } else { 1.0 + u() * 30.0 };
+                    let sweep = if r < 0.02 {
+                        std::f64::consts::TAU
+                    } else {
+                        (u() - 0.5) * 2.0 * PI
+                    };
+                    let th = u() * TAU - PI;
+                    let arc = Arc::new(q - Point::from_angle(th) * radius, radius, th, sweep);
+                    elements.push(Element::Arc(arc));
+                    q = if r < 0.06 {
+                        arc.end()
+                    } else {
+                        arc.end() + p(1e-12, 0.0)
+                    };
+                } else {
+                    let nq = q + steps[k];
+                    elements.push(Element::Line(Segment::new(q, nq)));
+                    q = if r > 0.98 { nq + p(0.0, 3e-10) } else { nq };
+                }
+            }
+            let t = Toolpath { elements };
+            let goal = if case % 13 == 0 { start } else { q };
+            let res = [1.0, 3.0, 20.0, 0.0][case % 4];
+            let tol = [1e-6, 0.0, 5.0][case % 3];
+            let e = (case % 2 == 0).then_some(&env);
+            assert_eq!(
+                bits(&leg_metrics(&t, start, goal, res, e, tol)),
+                bits(&reference_leg_metrics(&t, start, goal, res, e, tol)),
+                "case {case}"
             );
         }
     }
