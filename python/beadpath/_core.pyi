@@ -19,8 +19,8 @@ def plan_structure(
     height: float,
     clearance: float,
     circles: npt.NDArray[np.float64] | list[tuple[float, float, float]],
-    polygons: list[npt.NDArray[np.float64]],
-    vertices: npt.NDArray[np.float64],
+    polygons: list[npt.NDArray[np.float64] | list[tuple[float, float]]],
+    vertices: npt.NDArray[np.float64] | list[tuple[float, float]],
     closed: bool,
     planner: str,
     params: dict[str, float],
@@ -31,6 +31,27 @@ def plan_structure(
     smooth: str = "none",
     fillet_radius: float | None = None,
 ) -> dict[str, Any]: ...
+
+# As plan_structure, as the tuple (status, planner, params, setup_s, smooth, metrics, legs),
+# each leg (start, goal, status, reason, points, packed elements, metrics, stats,
+# runtime_s, smooth_s, cause).
+def plan_structure_rows(
+    width: float,
+    height: float,
+    clearance: float,
+    circles: npt.NDArray[np.float64] | list[tuple[float, float, float]],
+    polygons: list[npt.NDArray[np.float64] | list[tuple[float, float]]],
+    vertices: npt.NDArray[np.float64] | list[tuple[float, float]],
+    closed: bool,
+    planner: str,
+    params: dict[str, float],
+    seed: int = 0,
+    resolution: float = 20.0,
+    turn_tolerance_deg: float = 1e-6,
+    time_limit: float | None = None,
+    smooth: str = "none",
+    fillet_radius: float | None = None,
+) -> tuple[str, str, dict[str, float], float, str, dict[str, float], list[tuple[Any, ...]]]: ...
 def grid_path(
     occupancy: npt.NDArray[np.bool_],
     start: tuple[int, int],

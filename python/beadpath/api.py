@@ -219,7 +219,7 @@ class PlanResult:
     runtime_s: float = field(init=False)
 
     def __post_init__(self) -> None:
-        self.runtime_s = self.setup_s + sum(leg.runtime_s for leg in self.legs)
+        self.runtime_s = self.setup_s + sum([leg.runtime_s for leg in self.legs])
 
     @property
     def exact(self) -> bool:
@@ -437,13 +437,14 @@ def plan(
         raise InvalidInputError(f"invalid fillet_radius = {fillet_radius!r}: must be a number")
     else:
         radius = float(fillet_radius)
-    raw = _core.plan_structure(
+    status, planner_name, params_out, setup_s, smooth_out, metrics, raw_legs = _core.plan_structure_rows(
         scene.workspace.width,
         scene.workspace.height,
         scene.effective_clearance,
-        scene.obstacles.circles,  # the validated list, read by the core as it is
-        scene.polygons_arrays(),
-        scene.vertices_array(),
+        # the validated lists, read by the core as they are (no arrays to build first)
+        scene.obstacles.circles,
+        scene.obstacles.polygons,
+        scene.structure.vertices,
         scene.structure.closed,
         planner,
         _float_params(params),
@@ -454,37 +455,26 @@ def plan(
         mode,
         radius,
     )
+    # The binding made these objects (floats, (x, y) tuples, str, (k, 2) float64 arrays,
+    # fresh dicts) for this call alone: used as they are, no conversions. Each leg is
+    # LegResult's fields after ``index``, in order; the elements are packed rows,
+    # unpacked when first read.
     legs = [
-        # the binding made these objects (floats, a (x, y) tuple, str, a (k, 2) float64
-        # array, fresh dicts) for this call alone: used as they are, no conversions
-        LegResult(
-            index=i,
-            start=leg["start"],
-            goal=leg["goal"],
-            status=leg["status"],
-            reason=leg["reason"],
-            points=leg["points"],
-            elements=Elements(leg["elements"]),  # packed rows, unpacked when first read
-            metrics=leg["metrics"],
-            stats=leg["stats"],
-            runtime_s=leg["runtime_s"],
-            smooth_s=leg["smooth_s"],
-            cause=leg["cause"],
-        )
-        for i, leg in enumerate(raw["legs"])
+        LegResult(i, start, goal, st, why, points, Elements(packed), m, stats, t, t_smooth, cause)
+        for i, (start, goal, st, why, points, packed, m, stats, t, t_smooth, cause) in enumerate(raw_legs)
     ]
     return PlanResult(
-        status=raw["status"],
-        planner=raw["planner"],
-        params=dict(raw["params"]),
-        seed=int(seed),
-        resolution=res,
-        legs=legs,
-        metrics=dict(raw["metrics"] or {}),
-        setup_s=float(raw["setup_s"]),
-        scene=scene,
-        smooth=str(raw["smooth"]),
-        fillet_radius=radius if raw["smooth"] in ("fillet", "both") else None,
+        status,
+        planner_name,
+        params_out,
+        int(seed),
+        res,
+        legs,
+        metrics,
+        setup_s,
+        scene,
+        smooth_out,
+        radius if smooth_out in ("fillet", "both") else None,
     )
 
 

@@ -7,18 +7,20 @@ use beadpath_core::geometry::{Arc, Point, Polygon};
 use beadpath_core::metrics::Metrics;
 use beadpath_core::path::Element;
 use beadpath_core::planners::grid::{GridMap, GridPathResult};
-use beadpath_core::planning::{registry, PlanStats, Termination};
+use beadpath_core::planning::{registry, Cause, PlanStats, PlanStatus, Termination};
 use beadpath_core::smooth::{SmoothMode, Smoothing, DEFAULT_MIN_RADIUS};
-use beadpath_core::structure::{plan_structure as core_plan_structure, PlanOptions, Structure};
+use beadpath_core::structure::{
+    plan_structure as core_plan_structure, LegResult, PlanOptions, Structure, StructurePlan,
+};
 use beadpath_core::Error;
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyReadonlyArray2};
+use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 use std::cell::Cell;
 use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -142,86 +144,182 @@ fn circles_from_list(list: &Bound<'_, PyList>) -> PyResult<Vec<Obstacle>> {
     Ok(out)
 }
 
-fn obstacles_of(
-    circles: &Bound<'_, PyAny>,
-    polygons: &[PyReadonlyArray2<'_, f64>],
-) -> PyResult<Vec<Obstacle>> {
-    if let Ok(list) = circles.downcast::<PyList>() {
-        let mut out = circles_from_list(list)?;
-        push_polygons(&mut out, polygons)?;
+/// Points given as a list of `(x, y)` pairs (a scene's validated list, read as it is:
+/// no array to build first) or as an (n, 2) float array.
+fn points_from(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<Vec<Point>> {
+    if let Ok(list) = obj.downcast::<PyList>() {
+        let mut out = Vec::with_capacity(list.len());
+        for (i, item) in list.iter().enumerate() {
+            let (x, y): (f64, f64) = item
+                .extract()
+                .or_else(|_| match item.extract::<Vec<f64>>() {
+                    Ok(v) if v.len() == 2 => Ok((v[0], v[1])),
+                    _ => Err(()),
+                })
+                .map_err(|()| {
+                    InvalidInputError::new_err(format!(
+                        "invalid {field}[{i}] = {}: must be [x, y] numbers",
+                        item.repr()
+                            .map_or_else(|_| "?".to_string(), |s| s.to_string())
+                    ))
+                })?;
+            out.push(Point::new(x, y));
+        }
         return Ok(out);
     }
-    let circles: PyReadonlyArray2<'_, f64> = circles.extract().map_err(|_| {
-        InvalidInputError::new_err(
-            "invalid obstacles.circles: must be a list of [x, y, radius] or an (n, 3) float array",
-        )
+    let arr: PyReadonlyArray2<'_, f64> = obj.extract().map_err(|_| {
+        InvalidInputError::new_err(format!(
+            "invalid {field}: must be a list of [x, y] or an (n, 2) float array"
+        ))
     })?;
-    let c = circles.as_array();
-    if c.ncols() != 3 && !c.is_empty() {
-        return Err(InvalidInputError::new_err(format!(
-            "invalid obstacles.circles = array of shape {:?}: must have shape (n, 3) [x, y, radius]",
-            c.shape()
-        )));
-    }
-    let mut out: Vec<Obstacle> = c
-        .rows()
-        .into_iter()
-        .filter(|r| !r.is_empty())
-        .map(|r| Obstacle::Circle {
-            center: Point::new(r[0], r[1]),
-            radius: r[2],
-        })
-        .collect();
-    push_polygons(&mut out, polygons)?;
-    Ok(out)
+    points_of(&arr, field)
 }
 
-fn push_polygons(out: &mut Vec<Obstacle>, polygons: &[PyReadonlyArray2<'_, f64>]) -> PyResult<()> {
+fn obstacles_of(
+    circles: &Bound<'_, PyAny>,
+    polygons: &Bound<'_, PyAny>,
+) -> PyResult<Vec<Obstacle>> {
+    let mut out = if let Ok(list) = circles.downcast::<PyList>() {
+        circles_from_list(list)?
+    } else {
+        let circles: PyReadonlyArray2<'_, f64> = circles.extract().map_err(|_| {
+            InvalidInputError::new_err(
+                "invalid obstacles.circles: must be a list of [x, y, radius] or an (n, 3) float array",
+            )
+        })?;
+        let c = circles.as_array();
+        if c.ncols() != 3 && !c.is_empty() {
+            return Err(InvalidInputError::new_err(format!(
+                "invalid obstacles.circles = array of shape {:?}: must have shape (n, 3) [x, y, radius]",
+                c.shape()
+            )));
+        }
+        c.rows()
+            .into_iter()
+            .filter(|r| !r.is_empty())
+            .map(|r| Obstacle::Circle {
+                center: Point::new(r[0], r[1]),
+                radius: r[2],
+            })
+            .collect()
+    };
+    let polygons: Vec<Bound<'_, PyAny>> = if let Ok(list) = polygons.downcast::<PyList>() {
+        list.iter().collect()
+    } else if let Ok(tuple) = polygons.downcast::<PyTuple>() {
+        tuple.iter().collect()
+    } else {
+        return Err(InvalidInputError::new_err(
+            "invalid obstacles.polygons: must be a list of polygons",
+        ));
+    };
     for (i, p) in polygons.iter().enumerate() {
-        out.push(Obstacle::Polygon(Polygon::new(points_of(
+        out.push(Obstacle::Polygon(Polygon::new(points_from(
             p,
             &format!("obstacles.polygons[{i}]"),
         )?)));
     }
-    Ok(())
+    Ok(out)
 }
 
-/// The metric names as Python strings, made once (the entries come in a fixed order).
-static METRIC_KEYS: GILOnceCell<Vec<Py<PyString>>> = GILOnceCell::new();
+/// A dict with `keys` in order, all `None`: copied (one allocation of the right size,
+/// the keys' hashes kept) and filled, instead of grown key by key.
+fn template(py: Python<'_>, keys: &[&'static str]) -> Py<PyDict> {
+    let d = PyDict::new(py);
+    for k in keys {
+        d.set_item(PyString::intern(py, k), py.None())
+            .expect("a str key and None");
+    }
+    d.unbind()
+}
+
+/// The metric names as Python strings and an empty metrics dict, made once (the
+/// entries come in a fixed order).
+static METRICS_TEMPLATE: GILOnceCell<(Py<PyDict>, Vec<Py<PyString>>)> = GILOnceCell::new();
 
 fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
-    let keys = METRIC_KEYS.get_or_init(py, || {
-        m.entries()
-            .iter()
-            .map(|(k, _)| PyString::intern(py, k).unbind())
-            .collect()
+    let (t, keys) = METRICS_TEMPLATE.get_or_init(py, || {
+        let names: Vec<&'static str> = m.entries().iter().map(|(k, _)| *k).collect();
+        (
+            template(py, &names),
+            names
+                .iter()
+                .map(|k| PyString::intern(py, k).unbind())
+                .collect(),
+        )
     });
-    let d = PyDict::new(py);
+    let d = t.bind(py).copy()?;
     for ((_, v), k) in m.entries().iter().zip(keys) {
         d.set_item(k.bind(py), v)?;
     }
     Ok(d)
 }
 
+/// The stats names, in the order of the dict.
+const STATS_KEYS: [&str; 6] = [
+    "expansions",
+    "samples",
+    "iterations",
+    "nodes",
+    "edges",
+    "collision_checks",
+];
+
+static STATS_TEMPLATE: GILOnceCell<(Py<PyDict>, Vec<Py<PyString>>)> = GILOnceCell::new();
+
 fn stats_dict<'py>(py: Python<'py>, s: &PlanStats) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    d.set_item(intern!(py, "expansions"), s.expansions)?;
-    d.set_item(intern!(py, "samples"), s.samples)?;
-    d.set_item(intern!(py, "iterations"), s.iterations)?;
-    d.set_item(intern!(py, "nodes"), s.nodes)?;
-    d.set_item(intern!(py, "edges"), s.edges)?;
-    d.set_item(intern!(py, "collision_checks"), s.collision_checks)?;
+    let (t, keys) = STATS_TEMPLATE.get_or_init(py, || {
+        (
+            template(py, &STATS_KEYS),
+            STATS_KEYS
+                .iter()
+                .map(|k| PyString::intern(py, k).unbind())
+                .collect(),
+        )
+    });
+    let d = t.bind(py).copy()?;
+    let values = [
+        s.expansions,
+        s.samples,
+        s.iterations,
+        s.nodes,
+        s.edges,
+        s.collision_checks,
+    ];
+    for (k, v) in keys.iter().zip(values) {
+        d.set_item(k.bind(py), v)?;
+    }
     Ok(d)
+}
+
+/// A fresh C-contiguous float64 array of shape `(rows, N)` filled from `rows`.
+fn array_of_rows<'py, const N: usize>(
+    py: Python<'py>,
+    rows: impl ExactSizeIterator<Item = [f64; N]>,
+) -> Bound<'py, PyArray2<f64>> {
+    let n = rows.len();
+    // SAFETY: the array is new, C-contiguous, of `n * N` elements, and every element is
+    // written below before the array is handed out.
+    unsafe {
+        let arr = PyArray2::<f64>::new(py, [n, N], false);
+        let data = arr.data();
+        let mut written = 0;
+        for (i, row) in rows.take(n).enumerate() {
+            std::ptr::copy_nonoverlapping(row.as_ptr(), data.add(i * N), N);
+            written += 1;
+        }
+        assert_eq!(written, n, "row iterator shorter than its length");
+        arr
+    }
 }
 
 /// A leg's elements packed one row each, `[kind, a, b, c, d, e]`: a line is kind 0 with
 /// its start and end (`a, b` and `c, d`); an arc is kind 1 (counter-clockwise) or 2
 /// (clockwise) with its centre, radius and start and end angles in degrees. Python
 /// unpacks a row into toolpath.json's element dictionary when it is first read.
-fn packed_elements(elements: &[Element]) -> Array2<f64> {
-    let mut arr = Array2::<f64>::zeros((elements.len(), 6));
-    for (i, e) in elements.iter().enumerate() {
-        let row = match e {
+fn packed_elements<'py>(py: Python<'py>, elements: &[Element]) -> Bound<'py, PyArray2<f64>> {
+    array_of_rows(
+        py,
+        elements.iter().map(|e| match e {
             Element::Line(s) => [0.0, s.a.x, s.a.y, s.b.x, s.b.y, 0.0],
             Element::Arc(a) => [
                 if a.ccw() { 1.0 } else { 2.0 },
@@ -231,12 +329,43 @@ fn packed_elements(elements: &[Element]) -> Array2<f64> {
                 a.start_angle.to_degrees(),
                 a.end_angle().to_degrees(),
             ],
-        };
-        for (k, v) in row.into_iter().enumerate() {
-            arr[[i, k]] = v;
-        }
+        }),
+    )
+}
+
+/// The (k, 2) points array of a leg.
+fn points_array<'py>(py: Python<'py>, pts: &[Point]) -> Bound<'py, PyArray2<f64>> {
+    array_of_rows(py, pts.iter().map(|p| [p.x, p.y]))
+}
+
+/// A status word as a Python string (interned: the same object each time).
+fn status_str(py: Python<'_>, s: PlanStatus) -> &Bound<'_, PyString> {
+    match s {
+        PlanStatus::Exact => intern!(py, "exact"),
+        PlanStatus::Infeasible => intern!(py, "infeasible"),
+        PlanStatus::Failed => intern!(py, "failed"),
+        PlanStatus::Invalid => intern!(py, "invalid"),
     }
-    arr
+}
+
+/// A cause word as a Python string (interned).
+fn cause_str(py: Python<'_>, c: Cause) -> &Bound<'_, PyString> {
+    match c {
+        Cause::None => intern!(py, ""),
+        Cause::VertexInClearance => intern!(py, "vertex_in_clearance"),
+        Cause::Enclosed => intern!(py, "enclosed"),
+        Cause::GaveUp => intern!(py, "gave_up"),
+        Cause::InternalCheck => intern!(py, "internal_check"),
+    }
+}
+
+/// A reason as a Python string (the empty one interned: an exact leg's).
+fn reason_str<'py>(py: Python<'py>, r: &str) -> Bound<'py, PyString> {
+    if r.is_empty() {
+        intern!(py, "").clone()
+    } else {
+        PyString::new(py, r)
+    }
 }
 
 /// The registered planners with their capabilities and parameters.
@@ -272,21 +401,17 @@ fn planners(py: Python<'_>) -> PyResult<Bound<'_, PyList>> {
     Ok(out)
 }
 
-/// Plan a structure leg by leg; see `beadpath.plan` for the friendly front.
-///
-/// `smooth` is `none`, `shortcut`, `fillet` or `both`; `fillet_radius` (mm) is the
-/// smallest fillet radius, `None` for the core's default (10 mm, half the paper's bead).
-#[pyfunction]
-#[pyo3(signature = (width, height, clearance, circles, polygons, vertices, closed, planner, params, seed=0, resolution=20.0, turn_tolerance_deg=1e-6, time_limit=None, smooth="none", fillet_radius=None))]
+/// Read the arguments, build the environment and plan (without the GIL); also the
+/// legs' points at the resolution.
 #[allow(clippy::too_many_arguments)]
-fn plan_structure<'py>(
-    py: Python<'py>,
+fn run_plan(
+    py: Python<'_>,
     width: f64,
     height: f64,
     clearance: f64,
-    circles: Bound<'py, PyAny>,
-    polygons: Vec<PyReadonlyArray2<'py, f64>>,
-    vertices: PyReadonlyArray2<'py, f64>,
+    circles: &Bound<'_, PyAny>,
+    polygons: &Bound<'_, PyAny>,
+    vertices: &Bound<'_, PyAny>,
     closed: bool,
     planner: &str,
     params: BTreeMap<String, f64>,
@@ -296,16 +421,16 @@ fn plan_structure<'py>(
     time_limit: Option<f64>,
     smooth: &str,
     fillet_radius: Option<f64>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<(StructurePlan, Vec<Vec<Point>>, SmoothMode)> {
     let smoothing = Smoothing {
         mode: SmoothMode::parse(smooth).map_err(to_py_err)?,
         min_radius: fillet_radius.unwrap_or(DEFAULT_MIN_RADIUS),
     };
-    let obstacles = obstacles_of(&circles, &polygons)?;
-    let vertices = points_of(&vertices, "structure.vertices")?;
+    let obstacles = obstacles_of(circles, polygons)?;
+    let vertices = points_from(vertices, "structure.vertices")?;
     let planner = planner.to_string();
     let params: Vec<(String, f64)> = params.into_iter().collect();
-    let plan = guarded(py, move || {
+    let (plan, points) = guarded(py, move || {
         let env = Environment::new(width, height, clearance, obstacles)?;
         let structure = Structure { vertices, closed };
         let options = PlanOptions {
@@ -324,50 +449,189 @@ fn plan_structure<'py>(
             .collect();
         Ok((plan, pts))
     })?;
-    let (plan, leg_points) = plan;
-    let d = PyDict::new(py);
-    d.set_item(intern!(py, "status"), plan.status.as_str())?;
-    d.set_item(intern!(py, "planner"), plan.planner)?;
+    Ok((plan, points, smoothing.mode))
+}
+
+/// The resolved parameters as a fresh dict.
+fn params_dict<'py>(py: Python<'py>, plan: &StructurePlan) -> PyResult<Bound<'py, PyDict>> {
     let pd = PyDict::new(py);
     for (k, v) in plan.params.values() {
         pd.set_item(*k, *v)?;
     }
-    d.set_item(intern!(py, "params"), pd)?;
+    Ok(pd)
+}
+
+/// One leg as the tuple `(start, goal, status, reason, points, elements, metrics,
+/// stats, runtime_s, smooth_s, cause)`: `LegResult`'s fields after `index`, in order,
+/// with `elements` packed (see [`packed_elements`]) and `metrics` `None` without a path.
+fn leg_tuple<'py>(
+    py: Python<'py>,
+    leg: &LegResult,
+    pts: &[Point],
+) -> PyResult<Bound<'py, PyTuple>> {
+    let metrics = match &leg.metrics {
+        Some(m) => Some(metrics_dict(py, m)?),
+        None => None,
+    };
+    (
+        (leg.start.x, leg.start.y),
+        (leg.goal.x, leg.goal.y),
+        status_str(py, leg.plan.status),
+        reason_str(py, &leg.plan.reason),
+        points_array(py, pts),
+        packed_elements(py, &leg.plan.path.elements),
+        metrics,
+        stats_dict(py, &leg.plan.stats)?,
+        leg.runtime_s,
+        leg.smooth_s,
+        cause_str(py, leg.plan.cause),
+    )
+        .into_pyobject(py)
+}
+
+/// Plan a structure leg by leg; see `beadpath.plan` for the friendly front.
+///
+/// `circles` is a list of `(x, y, radius)` or an (n, 3) array, each polygon and
+/// `vertices` a list of `(x, y)` or an (n, 2) array. `smooth` is `none`, `shortcut`,
+/// `fillet` or `both`; `fillet_radius` (mm) is the smallest fillet radius, `None` for
+/// the core's default (10 mm, half the paper's bead). Returns a dict (`status`,
+/// `planner`, `params`, `setup_s`, `smooth`, `metrics`, `legs` as dicts).
+#[pyfunction]
+#[pyo3(signature = (width, height, clearance, circles, polygons, vertices, closed, planner, params, seed=0, resolution=20.0, turn_tolerance_deg=1e-6, time_limit=None, smooth="none", fillet_radius=None))]
+#[allow(clippy::too_many_arguments)]
+fn plan_structure<'py>(
+    py: Python<'py>,
+    width: f64,
+    height: f64,
+    clearance: f64,
+    circles: Bound<'py, PyAny>,
+    polygons: Bound<'py, PyAny>,
+    vertices: Bound<'py, PyAny>,
+    closed: bool,
+    planner: &str,
+    params: BTreeMap<String, f64>,
+    seed: u64,
+    resolution: f64,
+    turn_tolerance_deg: f64,
+    time_limit: Option<f64>,
+    smooth: &str,
+    fillet_radius: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (plan, leg_points, mode) = run_plan(
+        py,
+        width,
+        height,
+        clearance,
+        &circles,
+        &polygons,
+        &vertices,
+        closed,
+        planner,
+        params,
+        seed,
+        resolution,
+        turn_tolerance_deg,
+        time_limit,
+        smooth,
+        fillet_radius,
+    )?;
+    let d = PyDict::new(py);
+    d.set_item(intern!(py, "status"), status_str(py, plan.status))?;
+    d.set_item(intern!(py, "planner"), plan.planner)?;
+    d.set_item(intern!(py, "params"), params_dict(py, &plan)?)?;
     d.set_item(intern!(py, "setup_s"), plan.setup_s)?;
-    d.set_item(intern!(py, "smooth"), smoothing.mode.as_str())?;
+    d.set_item(intern!(py, "smooth"), mode.as_str())?;
     match &plan.metrics {
         Some(m) => d.set_item(intern!(py, "metrics"), metrics_dict(py, m)?)?,
         None => d.set_item(intern!(py, "metrics"), py.None())?,
     }
     let legs = PyList::empty(py);
-    for (leg, pts) in plan.legs.iter().zip(leg_points) {
+    for (leg, pts) in plan.legs.iter().zip(&leg_points) {
+        let t = leg_tuple(py, leg, pts)?;
         let l = PyDict::new(py);
-        l.set_item(intern!(py, "start"), (leg.start.x, leg.start.y))?;
-        l.set_item(intern!(py, "goal"), (leg.goal.x, leg.goal.y))?;
-        l.set_item(intern!(py, "status"), leg.plan.status.as_str())?;
-        l.set_item(intern!(py, "reason"), &leg.plan.reason)?;
-        l.set_item(intern!(py, "cause"), leg.plan.cause.as_str())?;
-        let mut arr = Array2::<f64>::zeros((pts.len(), 2));
-        for (i, p) in pts.iter().enumerate() {
-            arr[[i, 0]] = p.x;
-            arr[[i, 1]] = p.y;
+        for (k, i) in [
+            (intern!(py, "start"), 0),
+            (intern!(py, "goal"), 1),
+            (intern!(py, "status"), 2),
+            (intern!(py, "reason"), 3),
+            (intern!(py, "cause"), 10),
+            (intern!(py, "points"), 4),
+            (intern!(py, "elements"), 5),
+            (intern!(py, "metrics"), 6),
+            (intern!(py, "stats"), 7),
+            (intern!(py, "runtime_s"), 8),
+            (intern!(py, "smooth_s"), 9),
+        ] {
+            l.set_item(k, t.get_item(i)?)?;
         }
-        l.set_item(intern!(py, "points"), arr.into_pyarray(py))?;
-        l.set_item(
-            intern!(py, "elements"),
-            packed_elements(&leg.plan.path.elements).into_pyarray(py),
-        )?;
-        match &leg.metrics {
-            Some(m) => l.set_item(intern!(py, "metrics"), metrics_dict(py, m)?)?,
-            None => l.set_item(intern!(py, "metrics"), py.None())?,
-        }
-        l.set_item(intern!(py, "stats"), stats_dict(py, &leg.plan.stats)?)?;
-        l.set_item(intern!(py, "runtime_s"), leg.runtime_s)?;
-        l.set_item(intern!(py, "smooth_s"), leg.smooth_s)?;
         legs.append(l)?;
     }
     d.set_item(intern!(py, "legs"), legs)?;
     Ok(d)
+}
+
+/// As [`plan_structure`], returning the tuple `(status, planner, params, setup_s,
+/// smooth, metrics, legs)` with `metrics` a dict (empty when no leg is exact) and each
+/// leg a tuple (see [`leg_tuple`]): what `beadpath.plan` reads, without a dict per leg.
+#[pyfunction]
+#[pyo3(signature = (width, height, clearance, circles, polygons, vertices, closed, planner, params, seed=0, resolution=20.0, turn_tolerance_deg=1e-6, time_limit=None, smooth="none", fillet_radius=None))]
+#[allow(clippy::too_many_arguments)]
+fn plan_structure_rows<'py>(
+    py: Python<'py>,
+    width: f64,
+    height: f64,
+    clearance: f64,
+    circles: Bound<'py, PyAny>,
+    polygons: Bound<'py, PyAny>,
+    vertices: Bound<'py, PyAny>,
+    closed: bool,
+    planner: &str,
+    params: BTreeMap<String, f64>,
+    seed: u64,
+    resolution: f64,
+    turn_tolerance_deg: f64,
+    time_limit: Option<f64>,
+    smooth: &str,
+    fillet_radius: Option<f64>,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let (plan, leg_points, mode) = run_plan(
+        py,
+        width,
+        height,
+        clearance,
+        &circles,
+        &polygons,
+        &vertices,
+        closed,
+        planner,
+        params,
+        seed,
+        resolution,
+        turn_tolerance_deg,
+        time_limit,
+        smooth,
+        fillet_radius,
+    )?;
+    let legs = plan
+        .legs
+        .iter()
+        .zip(&leg_points)
+        .map(|(leg, pts)| leg_tuple(py, leg, pts))
+        .collect::<PyResult<Vec<_>>>()?;
+    let metrics = match &plan.metrics {
+        Some(m) => metrics_dict(py, m)?,
+        None => PyDict::new(py),
+    };
+    (
+        status_str(py, plan.status),
+        plan.planner,
+        params_dict(py, &plan)?,
+        plan.setup_s,
+        mode.as_str(),
+        metrics,
+        PyList::new(py, legs)?,
+    )
+        .into_pyobject(py)
 }
 
 fn grid_planner(planner: &str) -> PyResult<bool> {
@@ -501,14 +765,16 @@ struct PyEnvironment {
 #[pymethods]
 impl PyEnvironment {
     #[new]
-    #[pyo3(signature = (width, height, clearance, circles, polygons=Vec::new()))]
+    #[pyo3(signature = (width, height, clearance, circles, polygons=None))]
     fn new(
+        py: Python<'_>,
         width: f64,
         height: f64,
         clearance: f64,
         circles: Bound<'_, PyAny>,
-        polygons: Vec<PyReadonlyArray2<'_, f64>>,
+        polygons: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        let polygons = polygons.unwrap_or_else(|| PyList::empty(py).into_any());
         let obstacles = obstacles_of(&circles, &polygons)?;
         Ok(Self {
             env: Environment::new(width, height, clearance, obstacles).map_err(to_py_err)?,
@@ -576,6 +842,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InternalError", py.get_type::<InternalError>())?;
     m.add_function(wrap_pyfunction!(planners, m)?)?;
     m.add_function(wrap_pyfunction!(plan_structure, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_structure_rows, m)?)?;
     m.add_function(wrap_pyfunction!(grid_path, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<PyEnvironment>()?;
