@@ -1,8 +1,8 @@
 //! The paper's framework: plan a structure leg by leg between its fixed vertices.
 
-use crate::env::Environment;
+use crate::env::{Environment, MARGIN_CLEAR};
 use crate::error::{Error, Result};
-use crate::geometry::Point;
+use crate::geometry::{Point, Segment};
 use crate::metrics::{aggregate, leg_metrics, Metrics, DEFAULT_TURN_TOLERANCE_DEG};
 use crate::path::{Element, Toolpath};
 use crate::planning::{
@@ -332,17 +332,170 @@ fn check_plan(env: &Environment, start: Point, goal: Point, plan: LegPlan) -> Le
     {
         Some("internal check: the path has a gap between elements".to_string())
     } else {
-        path.elements
-            .iter()
-            .position(|e| match e {
-                Element::Line(s) => !env.segment_clear(s.a, s.b),
-                Element::Arc(a) => !env.arc_clear(a),
-            })
+        first_unclear(env, &path.elements)
             .map(|k| format!("internal check: element {k} of the path is not clear"))
     };
     match problem {
         Some(reason) => LegPlan::without_path(PlanStatus::Failed, reason, plan.stats)
             .with_cause(Cause::InternalCheck),
         None => plan,
+    }
+}
+
+/// Index of the first element that is not clear, or `None`: the exact test of every
+/// element, in order.
+///
+/// A run of line elements that continue one another (each starts where the last ended,
+/// in the same direction: a grid path is mostly such runs) is first tried as the one
+/// segment that is their union, with [`Environment::segment_clear_with_margin`]: when
+/// the union is clear with room to spare and every joint lies in the workspace and on
+/// the union (within [`JOINT_SLACK`], far inside that room), every piece is clear by
+/// the exact test, so one query decides them all. Otherwise each piece is tested
+/// alone, so the answer and the index are always those of the element-by-element test.
+fn first_unclear(env: &Environment, elements: &[Element]) -> Option<usize> {
+    let mut k = 0;
+    while k < elements.len() {
+        let s = match &elements[k] {
+            Element::Arc(a) => {
+                if !env.arc_clear(a) {
+                    return Some(k);
+                }
+                k += 1;
+                continue;
+            }
+            Element::Line(s) => s,
+        };
+        let (a, mut b) = (s.a, s.b);
+        let mut end = k + 1;
+        while let Some(Element::Line(t)) = elements.get(end) {
+            let (u, v) = (b - a, t.b - t.a);
+            if !(b == t.a && u.cross(v) == 0.0 && u.dot(v) > 0.0) {
+                break;
+            }
+            b = t.b;
+            end += 1;
+        }
+        let union = Segment::new(a, b);
+        let run_clear = end - k > 1
+            && elements[k..end - 1].iter().all(|e| {
+                let joint = e.end();
+                env.in_workspace(joint) && union.dist_point(joint) <= JOINT_SLACK
+            })
+            && env.segment_clear_with_margin(a, b);
+        if !run_clear {
+            for (i, e) in elements.iter().enumerate().take(end).skip(k) {
+                if let Element::Line(t) = e {
+                    if !env.segment_clear(t.a, t.b) {
+                        return Some(i);
+                    }
+                }
+            }
+        }
+        k = end;
+    }
+    None
+}
+
+/// How far (mm) a joint of a run may lie from the run's union segment for the union's
+/// margin to cover the pieces: a hundredth of [`MARGIN_CLEAR`], less the rounding of
+/// the distance itself.
+const JOINT_SLACK: f64 = MARGIN_CLEAR / 1000.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::Obstacle;
+    use crate::geometry::Polygon;
+
+    fn p(x: f64, y: f64) -> Point {
+        Point::new(x, y)
+    }
+
+    /// The element-by-element test `first_unclear` must agree with.
+    fn reference(env: &Environment, elements: &[Element]) -> Option<usize> {
+        elements.iter().position(|e| match e {
+            Element::Line(s) => !env.segment_clear(s.a, s.b),
+            Element::Arc(a) => !env.arc_clear(a),
+        })
+    }
+
+    /// Lattice-like polylines (long straight runs, doubling back, repeated points,
+    /// leaving the workspace) among random discs, discs placed to graze a run at the
+    /// clearance give or take the slack and the screen's band, and a polygon: the run
+    /// test gives the element-by-element answer and index every time.
+    #[test]
+    fn runs_give_the_element_by_element_answer() {
+        let mut rng = crate::planners::sampling::rng::Sampler::new(5);
+        let mut u = move || rng.unit();
+        let dirs = [
+            (1, 0),
+            (1, 1),
+            (0, 1),
+            (-1, 1),
+            (-1, 0),
+            (-1, -1),
+            (0, -1),
+            (1, -1),
+            (2, 1),
+        ];
+        let mut merged = 0;
+        for case in 0..3000 {
+            let size = [12.0, 7.0, 3.0 + u() * 10.0][case % 3];
+            let c = [20.0, 0.0, 5.0][case % 3];
+            let (mut i, mut j) = (12i64, 12i64);
+            let mut pts = vec![];
+            let mut d = 0usize;
+            for _ in 0..(3 + case % 50) {
+                pts.push(p((i as f64 + 0.5) * size, (j as f64 + 0.5) * size));
+                let r = u();
+                if r < 0.3 {
+                    d = (u() * 9.0) as usize % 9;
+                } else if r < 0.33 {
+                    d = (d + 4) % 8;
+                } else if r < 0.35 {
+                    continue; // a repeated point: a zero-length piece
+                }
+                i = (i + dirs[d].0).clamp(-1, 70);
+                j = (j + dirs[d].1).clamp(-1, 70);
+            }
+            let t = crate::path::Toolpath::polyline(&pts);
+            let mut obs: Vec<Obstacle> = (0..(case % 30))
+                .map(|_| Obstacle::Circle {
+                    center: p(u() * 400.0, u() * 400.0),
+                    radius: u() * 15.0,
+                })
+                .collect();
+            // graze one piece's supporting line at the clearance
+            if let Some(Element::Line(s)) = t.elements.get((u() * t.elements.len() as f64) as usize)
+            {
+                let len = s.length();
+                if len > 0.0 {
+                    let dir = (s.b - s.a) * (1.0 / len);
+                    let n = p(-dir.y, dir.x);
+                    let radius = [0.0, 4.0][case % 2];
+                    let delta = [0.0, 1e-9, -1e-9, 5e-8, -5e-8, 2e-7, -2e-7, 1e-3][case % 8];
+                    obs.push(Obstacle::Circle {
+                        center: s.a + dir * (u() * len) + n * (radius + c + delta),
+                        radius,
+                    });
+                }
+            }
+            if case % 5 == 0 {
+                let (x, y) = (u() * 350.0, u() * 350.0);
+                obs.push(Obstacle::Polygon(Polygon::new(vec![
+                    p(x, y),
+                    p(x + 30.0, y),
+                    p(x + 30.0, y + 20.0),
+                ])));
+            }
+            let env = Environment::new(400.0, 400.0, c, obs).unwrap();
+            let want = reference(&env, &t.elements);
+            assert_eq!(first_unclear(&env, &t.elements), want, "case {case}");
+            merged += usize::from(want.is_none());
+        }
+        assert!(
+            merged > 300,
+            "too few clear paths to exercise the runs: {merged}"
+        );
     }
 }

@@ -46,7 +46,7 @@ impl Screen {
                 let reach = radius + clearance;
                 // far beyond any rounding of the screen's squared distance (about 1e-12
                 // mm in the workspace's coordinates) and far below any meaningful length
-                let m = 1e-7 + 1e-9 * reach;
+                let m = super::MARGIN_CLEAR + 1e-9 * reach;
                 let lo = reach - eps - m;
                 Self {
                     center: *center,

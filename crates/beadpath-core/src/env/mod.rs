@@ -12,6 +12,10 @@ use index::SpatialHash;
 /// runs exactly at the clearance (a tangent path) counts as clear.
 pub const CLEARANCE_EPS: f64 = 1e-9;
 
+/// The least room (mm) by which [`Environment::segment_clear_with_margin`] proves a
+/// segment clear: the screen's band half-width at a zero reach (see `index::Screen`).
+pub const MARGIN_CLEAR: f64 = 1e-7;
+
 /// True when a point at distance `d` from an obstacle region keeps the clearance `c`:
 /// `d >= c` up to [`CLEARANCE_EPS`], and never inside or touching the region itself
 /// (so a zero clearance still forbids entering an obstacle). Every clearance decision
@@ -276,6 +280,49 @@ impl Environment {
         self.index.for_cell_ids_on_segment(a, b, |k| {
             let (k0, k1) = self.index.cell_entries(k);
             ok = self.entries_clear(&s, d, inv, k0, k1);
+            ok
+        });
+        ok
+    }
+
+    /// True when the segment `a`-`b` keeps the clearance with room to spare: both ends
+    /// in the workspace and every obstacle near it decided clear by the squared-distance
+    /// screen of [`Environment::segment_clear`] alone, that is, farther than the clearance
+    /// by more than [`MARGIN_CLEAR`] (no polygon near, none in the screen's band). Then
+    /// every segment with its ends in the workspace and within [`MARGIN_CLEAR`] / 100 of
+    /// this one (a piece of it, in particular) is clear by the exact test. `false` says
+    /// only that the screen could not decide.
+    #[must_use]
+    pub fn segment_clear_with_margin(&self, a: Point, b: Point) -> bool {
+        if !(self.in_workspace(a) && self.in_workspace(b)) {
+            return false;
+        }
+        let d = b - a;
+        let l2 = d.norm2();
+        let inv = if l2 > 0.0 { 1.0 / l2 } else { 0.0 };
+        let screened = |k0: usize, k1: usize| {
+            (k0..k1).all(|k| {
+                let (_, sc) = self.index.entry(k);
+                let t = ((sc.center - a).dot(d) * inv).clamp(0.0, 1.0);
+                // false for NaN (a polygon) too
+                (a + d * t).dist_sq(sc.center) > sc.clear2
+            })
+        };
+        let lo = Point::new(a.x.min(b.x), a.y.min(b.y));
+        let hi = Point::new(a.x.max(b.x), a.y.max(b.y));
+        let (i0, i1, j0, j1) = self.index.cell_range_padded(lo, hi);
+        if i1 - i0 <= 1 && j1 - j0 <= 1 {
+            let nx = self.index.columns();
+            return (j0..=j1).all(|j| {
+                let (k0, _) = self.index.cell_entries(j * nx + i0);
+                let (_, k1) = self.index.cell_entries(j * nx + i1);
+                screened(k0, k1)
+            });
+        }
+        let mut ok = true;
+        self.index.for_cell_ids_on_segment(a, b, |k| {
+            let (k0, k1) = self.index.cell_entries(k);
+            ok = screened(k0, k1);
             ok
         });
         ok
