@@ -535,7 +535,8 @@ def run_meta(smoke: bool, reps: int) -> dict[str, Any]:
         "commit": commit or "?",
         "smoke": smoke,
         "reps": reps,
-        "reps_policy": f"median of {reps} runs per task and tool; 3 when a run takes over 4 s, 1 over 20 s"
+        "reps_policy": f"after one uncounted warm-up run when it takes under 1 s, the median of {reps} "
+        f"runs per task and tool ({reps * 5} when a run takes under 10 ms; 3 over 4 s, 1 over 20 s)"
         if reps > 1
         else "one run per task and tool (smoke)",
         "loadavg": os.getloadavg(),

@@ -3,6 +3,12 @@
 Repetitions: ``reps`` runs per (task, tool) (5 by default, 1 in the smoke run); a tool whose
 first run takes more than :data:`SLOW_S` gets 3 runs and one over :data:`VERY_SLOW_S` gets
 1, so the full run stays within minutes on a shared machine (the JSON records the count).
+Outside the smoke run, a first run shorter than :data:`WARMUP_S` is a warm-up and is not
+counted: right after another tool has run, caches and branch predictors are cold, and the
+first run of a sub-millisecond planner measured 2-3 times its steady time (the JSON records
+``warmup``), and a run shorter than :data:`FAST_S` is repeated :data:`FAST_REPS` times as
+often, since the median of 5 sub-millisecond runs still moved by +-20 % between whole runs
+on the shared machine. Every tool is treated alike.
 
 Memory: ``peak_py_bytes`` is the tracemalloc peak of one extra run (Python allocations,
 numpy arrays included; native allocations of Rust / C++ are invisible to it); for the
@@ -25,6 +31,11 @@ from .common import Outcome, Task, Tool, corner_cuts, measure_paths, octile_cost
 
 SLOW_S = 4.0
 VERY_SLOW_S = 20.0
+#: A first run shorter than this (s) is a warm-up, not counted (outside the smoke run).
+WARMUP_S = 1.0
+#: A tool whose (warm) first run is shorter than this (s) runs FAST_REPS x reps times.
+FAST_S = 0.01
+FAST_REPS = 5
 
 
 def _median(xs: list[float]) -> float:
@@ -39,9 +50,15 @@ def run_tool(
     outs: list[Outcome] = []
     try:
         first = tool.run(task)
+        warmup = not smoke and first.e2e_s < WARMUP_S
+        if warmup:
+            first = tool.run(task)
+        rec["warmup"] = warmup
         outs.append(first)
         n = reps
-        if first.e2e_s > VERY_SLOW_S:
+        if not smoke and first.e2e_s < FAST_S:
+            n = reps * FAST_REPS
+        elif first.e2e_s > VERY_SLOW_S:
             n = 1
         elif first.e2e_s > SLOW_S:
             n = min(reps, 3)
