@@ -614,6 +614,9 @@ impl Lattice {
         let mut flood: Option<Box<SearchBuffers>> = None;
         let mut flood_head = 0usize;
         let mut flooding = true;
+        let off = self.off;
+        let weight: [f64; 8] =
+            std::array::from_fn(|d| if d % 2 == 1 { step * SQRT_2 } else { step });
         'search: while let Some(floor) = open.advance() {
             if floor >= best_total {
                 break;
@@ -662,25 +665,49 @@ impl Lattice {
                 // the next out of its bucket: on a plateau of equal f the search runs
                 // straight on instead of widening
                 let mut best: Option<Entry> = None;
-                self.moves_dir(u, step, |v, w, d| {
-                    let ng = eg + w;
-                    if buf.relax(v, ng) {
-                        let (dx, dy) = DIRS_I32[d];
-                        let entry = Entry::new(ng + to_goals.at(ui + dx, uj + dy), ng, v as u32);
-                        let out = match best {
-                            Some(b) if b >= entry => entry,
-                            Some(b) => {
-                                best = Some(entry);
-                                b
-                            }
-                            None => {
-                                best = Some(entry);
-                                return;
-                            }
-                        };
-                        open.push(out);
+                // the relaxation written out (as `SearchBuffers::relax` over
+                // `Lattice::moves_dir`) with the arrays it touches borrowed once
+                // per move class (orthogonal, diagonal): the cost, its key, and the
+                // threshold an old key must be below for the cost to improve it by
+                // more than noise (`k > old + NOISE` as `old < k - NOISE`, both
+                // saturating: the same test for every `old`)
+                let ng2 = [eg + weight[0], eg + weight[1]];
+                let k2 = [key_of(ng2[0]), key_of(ng2[1])];
+                let need2 = [
+                    k2[0].saturating_sub(NOISE_ULPS),
+                    k2[1].saturating_sub(NOISE_ULPS),
+                ];
+                let (key, touched) = (&mut buf.key[..], &mut buf.touched);
+                let mut free = !self.mask[u] & 0xFF;
+                while free != 0 {
+                    let d = free.trailing_zeros() as usize;
+                    free &= free - 1;
+                    let v = (u as isize + off[d]) as usize;
+                    let old = key[v];
+                    let c = d & 1;
+                    if old >= need2[c] {
+                        continue;
                     }
-                });
+                    if old == 0 {
+                        touched.push(v as u32);
+                    }
+                    key[v] = k2[c];
+                    let ng = ng2[c];
+                    let (dx, dy) = DIRS_I32[d];
+                    let entry = Entry::new(ng + to_goals.at(ui + dx, uj + dy), ng, v as u32);
+                    let out = match best {
+                        Some(b) if b >= entry => entry,
+                        Some(b) => {
+                            best = Some(entry);
+                            b
+                        }
+                        None => {
+                            best = Some(entry);
+                            continue;
+                        }
+                    };
+                    open.push(out);
+                }
                 if let Some(b) = best {
                     open.push(b);
                 }
