@@ -483,20 +483,41 @@ impl Lattice {
                     break;
                 }
                 let ring = &mut *rings[side];
-                let pend = &mut pending[side];
-                self.moves(uu, step, |v, w| {
-                    let ng = g + w;
-                    if me.relax(v, ng) {
-                        ring[(bucket(ng) as usize) % RING].push((v as u32, ng));
-                        *pend += 1;
-                        if let Some(c) = other.get(v) {
-                            if ng + c < mu {
-                                mu = ng + c;
-                                meet = v as u32;
-                            }
+                // the relaxation written out, per move class as in A*'s loop
+                let ng2 = [g + step, g + step * SQRT_2];
+                let k2 = [key_of(ng2[0]), key_of(ng2[1])];
+                let need2 = [
+                    k2[0].saturating_sub(NOISE_ULPS),
+                    k2[1].saturating_sub(NOISE_ULPS),
+                ];
+                let slot2 = [
+                    (bucket(ng2[0]) as usize) % RING,
+                    (bucket(ng2[1]) as usize) % RING,
+                ];
+                let mut free = !self.mask[uu] & 0xFF;
+                while free != 0 {
+                    let d = free.trailing_zeros() as usize;
+                    free &= free - 1;
+                    let v = (uu as isize + self.off[d]) as usize;
+                    let old = me.key[v];
+                    let c = d & 1;
+                    if old >= need2[c] {
+                        continue;
+                    }
+                    if old == 0 {
+                        me.touched.push(v as u32);
+                    }
+                    me.key[v] = k2[c];
+                    let ng = ng2[c];
+                    ring[slot2[c]].push((v as u32, ng));
+                    pending[side] += 1;
+                    if let Some(oc) = other.get(v) {
+                        if ng + oc < mu {
+                            mu = ng + oc;
+                            meet = v as u32;
                         }
                     }
-                });
+                }
             }
             if stopped {
                 break;
