@@ -397,8 +397,8 @@ fn first_unclear(env: &Environment, elements: &[Element]) -> Option<usize> {
 }
 
 /// How far (mm) a joint of a run may lie from the run's union segment for the union's
-/// margin to cover the pieces: a hundredth of [`MARGIN_CLEAR`], less the rounding of
-/// the distance itself.
+/// margin to cover the pieces: a thousandth of [`MARGIN_CLEAR`] (ten times below what
+/// the margin covers, for the rounding of the distance itself).
 const JOINT_SLACK: f64 = MARGIN_CLEAR / 1000.0;
 
 #[cfg(test)]
