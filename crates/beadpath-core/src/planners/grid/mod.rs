@@ -38,17 +38,6 @@ const DIRS: [(i64, i64); 8] = [
     (0, -1),
     (1, -1),
 ];
-/// `DIRS` in the heuristic's lattice coordinates.
-const DIRS_I32: [(i32, i32); 8] = [
-    (1, 0),
-    (1, 1),
-    (0, 1),
-    (-1, 1),
-    (-1, 0),
-    (-1, -1),
-    (0, -1),
-    (1, -1),
-];
 /// Bytes of memory a lattice node may cost at most (mask, both search sides' cost
 /// keys and lists of reached nodes).
 const BYTES_PER_NODE: f64 = 26.0;
@@ -714,8 +703,9 @@ impl Lattice {
                     }
                     key[v] = k2[c];
                     let ng = ng2[c];
-                    let (dx, dy) = DIRS_I32[d];
-                    let entry = Entry::new(ng + to_goals.at(ui + dx, uj + dy), ng, v as u32);
+                    let (dx, dy) = DIRS[d];
+                    let h = to_goals.at(ui + dx as i32, uj + dy as i32);
+                    let entry = Entry::new(ng + h, ng, v as u32);
                     let out = match best {
                         Some(b) if b >= entry => entry,
                         Some(b) => {
