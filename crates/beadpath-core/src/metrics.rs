@@ -380,16 +380,7 @@ mod tests {
         use crate::env::Obstacle;
         let mut rng = crate::planners::sampling::rng::Sampler::new(7);
         let mut u = move || rng.unit();
-        let dirs = [
-            (1, 0),
-            (1, 1),
-            (0, 1),
-            (-1, 1),
-            (-1, 0),
-            (-1, -1),
-            (0, -1),
-            (1, -1),
-        ];
+        let dirs = crate::planners::grid::DIRS;
         for case in 0..300 {
             let obs: Vec<Obstacle> = (0..(case % 40 + 1))
                 .map(|_| Obstacle::Circle {

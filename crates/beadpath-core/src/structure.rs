@@ -427,17 +427,12 @@ mod tests {
     fn runs_give_the_element_by_element_answer() {
         let mut rng = crate::planners::sampling::rng::Sampler::new(5);
         let mut u = move || rng.unit();
-        let dirs = [
-            (1, 0),
-            (1, 1),
-            (0, 1),
-            (-1, 1),
-            (-1, 0),
-            (-1, -1),
-            (0, -1),
-            (1, -1),
-            (2, 1),
-        ];
+        // the lattice's eight moves and a knight's move
+        let dirs: Vec<(i64, i64)> = crate::planners::grid::DIRS
+            .iter()
+            .copied()
+            .chain([(2, 1)])
+            .collect();
         let mut merged = 0;
         for case in 0..3000 {
             let size = [12.0, 7.0, 3.0 + u() * 10.0][case % 3];

@@ -28,7 +28,7 @@ use std::f64::consts::SQRT_2;
 /// Bit of a cell's mask: the node itself is blocked.
 const NODE_BLOCKED: u16 = 1 << 8;
 /// Neighbour offsets; direction `d` and `d + 4` are opposite.
-const DIRS: [(i64, i64); 8] = [
+pub(crate) const DIRS: [(i64, i64); 8] = [
     (1, 0),
     (1, 1),
     (0, 1),
@@ -92,6 +92,14 @@ fn key_of(c: f64) -> u64 {
     !c.to_bits()
 }
 
+/// The bound an old key must lie below for key `k` to improve it by more than rounding
+/// noise: `k > old + NOISE_ULPS` written as `old < k - NOISE_ULPS` (both saturating, the
+/// same test for every `old`), so a search computes it once per cost, not per neighbour.
+#[inline]
+fn improve_below(k: u64) -> u64 {
+    k.saturating_sub(NOISE_ULPS)
+}
+
 /// Improvements of fewer units in the last place than this are rounding noise, not a
 /// shorter path: the same lattice cost summed in another order. Ignoring them keeps a
 /// node from being queued and expanded again for nothing. 2^16 ulps is 1.5e-11 relative,
@@ -126,7 +134,7 @@ impl SearchBuffers {
     fn relax(&mut self, v: usize, c: f64) -> bool {
         let k = key_of(c);
         let old = self.key[v];
-        if k > old.saturating_add(NOISE_ULPS) {
+        if old < improve_below(k) {
             if old == 0 {
                 self.touched.push(v as u32);
             }
@@ -134,6 +142,41 @@ impl SearchBuffers {
             true
         } else {
             false
+        }
+    }
+
+    /// [`SearchBuffers::relax`] over every usable move of `lattice` out of `u`, reached
+    /// at cost `g`: `f(v, cost, direction)` for each neighbour improved. The two move
+    /// classes' costs (`weight`: orthogonal, diagonal), keys and thresholds are computed
+    /// once, not per move: the search loops' hot path.
+    #[inline(always)]
+    fn relax_moves(
+        &mut self,
+        lattice: &Lattice,
+        u: usize,
+        g: f64,
+        weight: [f64; 2],
+        mut f: impl FnMut(usize, f64, usize),
+    ) {
+        let cost = [g + weight[0], g + weight[1]];
+        let k = [key_of(cost[0]), key_of(cost[1])];
+        let need = [improve_below(k[0]), improve_below(k[1])];
+        let (key, touched) = (&mut self.key[..], &mut self.touched);
+        let mut free = !lattice.mask[u] & 0xFF;
+        while free != 0 {
+            let d = free.trailing_zeros() as usize;
+            free &= free - 1;
+            let v = (u as isize + lattice.off[d]) as usize;
+            let old = key[v];
+            let c = d & 1;
+            if old >= need[c] {
+                continue;
+            }
+            if old == 0 {
+                touched.push(v as u32);
+            }
+            key[v] = k[c];
+            f(v, cost[c], d);
         }
     }
 
@@ -252,12 +295,6 @@ impl Lattice {
     /// is clear, diagonal moves only when both orthogonal neighbours are free.
     #[inline]
     fn moves(&self, u: usize, step: f64, mut f: impl FnMut(usize, f64)) {
-        self.moves_dir(u, step, |v, w, _| f(v, w));
-    }
-
-    /// [`Lattice::moves`] that also passes each move's direction (index into `DIRS`).
-    #[inline]
-    fn moves_dir(&self, u: usize, step: f64, mut f: impl FnMut(usize, f64, usize)) {
         // `finish` folded every reason a move is unusable into the low mask bits.
         let mut free = !self.mask[u] & 0xFF;
         let diag = step * SQRT_2;
@@ -265,7 +302,7 @@ impl Lattice {
             let d = free.trailing_zeros() as usize;
             free &= free - 1;
             let v = (u as isize + self.off[d]) as usize;
-            f(v, if d % 2 == 1 { diag } else { step }, d);
+            f(v, if d % 2 == 1 { diag } else { step });
         }
     }
 
@@ -407,6 +444,7 @@ impl Lattice {
         fwd.begin(n);
         bwd.begin(n);
         let inv_step = 1.0 / step;
+        let weight = [step, step * SQRT_2];
         // truncation = floor here (c >= 0); through i64, a cheaper conversion than to u64
         let bucket = |c: f64| (c * inv_step).max(0.0) as i64 as u64;
         let mut kept = std::mem::take(&mut fwd.rings);
@@ -472,33 +510,12 @@ impl Lattice {
                     break;
                 }
                 let ring = &mut *rings[side];
-                // the relaxation written out, per move class as in A*'s loop
-                let ng2 = [g + step, g + step * SQRT_2];
-                let k2 = [key_of(ng2[0]), key_of(ng2[1])];
-                let need2 = [
-                    k2[0].saturating_sub(NOISE_ULPS),
-                    k2[1].saturating_sub(NOISE_ULPS),
+                let slot = [
+                    (bucket(g + weight[0]) as usize) % RING,
+                    (bucket(g + weight[1]) as usize) % RING,
                 ];
-                let slot2 = [
-                    (bucket(ng2[0]) as usize) % RING,
-                    (bucket(ng2[1]) as usize) % RING,
-                ];
-                let mut free = !self.mask[uu] & 0xFF;
-                while free != 0 {
-                    let d = free.trailing_zeros() as usize;
-                    free &= free - 1;
-                    let v = (uu as isize + self.off[d]) as usize;
-                    let old = me.key[v];
-                    let c = d & 1;
-                    if old >= need2[c] {
-                        continue;
-                    }
-                    if old == 0 {
-                        me.touched.push(v as u32);
-                    }
-                    me.key[v] = k2[c];
-                    let ng = ng2[c];
-                    ring[slot2[c]].push((v as u32, ng));
+                me.relax_moves(self, uu, g, weight, |v, ng, d| {
+                    ring[slot[d & 1]].push((v as u32, ng));
                     pending[side] += 1;
                     if let Some(oc) = other.get(v) {
                         if ng + oc < mu {
@@ -506,7 +523,7 @@ impl Lattice {
                             meet = v as u32;
                         }
                     }
-                }
+                });
             }
             if stopped {
                 break;
@@ -624,9 +641,7 @@ impl Lattice {
         let mut flood: Option<Box<SearchBuffers>> = None;
         let mut flood_head = 0usize;
         let mut flooding = true;
-        let off = self.off;
-        let weight: [f64; 8] =
-            std::array::from_fn(|d| if d % 2 == 1 { step * SQRT_2 } else { step });
+        let weight = [step, step * SQRT_2];
         'search: while let Some(floor) = open.advance() {
             if floor >= best_total {
                 break;
@@ -675,34 +690,7 @@ impl Lattice {
                 // the next out of its bucket: on a plateau of equal f the search runs
                 // straight on instead of widening
                 let mut best: Option<Entry> = None;
-                // the relaxation written out (as `SearchBuffers::relax` over
-                // `Lattice::moves_dir`) with the arrays it touches borrowed once
-                // per move class (orthogonal, diagonal): the cost, its key, and the
-                // threshold an old key must be below for the cost to improve it by
-                // more than noise (`k > old + NOISE` as `old < k - NOISE`, both
-                // saturating: the same test for every `old`)
-                let ng2 = [eg + weight[0], eg + weight[1]];
-                let k2 = [key_of(ng2[0]), key_of(ng2[1])];
-                let need2 = [
-                    k2[0].saturating_sub(NOISE_ULPS),
-                    k2[1].saturating_sub(NOISE_ULPS),
-                ];
-                let (key, touched) = (&mut buf.key[..], &mut buf.touched);
-                let mut free = !self.mask[u] & 0xFF;
-                while free != 0 {
-                    let d = free.trailing_zeros() as usize;
-                    free &= free - 1;
-                    let v = (u as isize + off[d]) as usize;
-                    let old = key[v];
-                    let c = d & 1;
-                    if old >= need2[c] {
-                        continue;
-                    }
-                    if old == 0 {
-                        touched.push(v as u32);
-                    }
-                    key[v] = k2[c];
-                    let ng = ng2[c];
+                buf.relax_moves(self, u, eg, weight, |v, ng, d| {
                     let (dx, dy) = DIRS[d];
                     let h = to_goals.at(ui + dx as i32, uj + dy as i32);
                     let entry = Entry::new(ng + h, ng, v as u32);
@@ -714,11 +702,11 @@ impl Lattice {
                         }
                         None => {
                             best = Some(entry);
-                            continue;
+                            return;
                         }
                     };
                     open.push(out);
-                }
+                });
                 if let Some(b) = best {
                     open.push(b);
                 }
