@@ -4,7 +4,8 @@
 //! planner trait and registry ([`planning`]), the planners ([`planners`]), toolpaths
 //! ([`path`]), smoothing after any planner ([`smooth`]), the structural metrics
 //! ([`metrics`]) and leg-by-leg structure planning ([`structure`]).
-#![forbid(unsafe_code)]
+// `unsafe` is denied everywhere but in the one prefetch hint (`prefetch.rs`).
+#![deny(unsafe_code)]
 #![deny(missing_docs)]
 
 pub mod env;
@@ -14,6 +15,7 @@ pub mod metrics;
 pub mod path;
 pub mod planners;
 pub mod planning;
+mod prefetch;
 pub mod smooth;
 pub mod structure;
 

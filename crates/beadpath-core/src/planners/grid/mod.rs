@@ -22,6 +22,7 @@ use crate::path::Toolpath;
 use crate::planning::{
     LegContext, LegPlan, ParamSpec, Params, PlanStats, PlanStatus, Planner, Termination,
 };
+use crate::prefetch::prefetch;
 use std::cmp::Ordering;
 use std::f64::consts::SQRT_2;
 
@@ -112,6 +113,9 @@ const NOISE_ULPS: u64 = 1 << 16;
 const FLOOD_EVERY: u64 = 4;
 /// ... from this many expansions on.
 const FLOOD_AFTER: u64 = 4096;
+/// Dijkstra starts loading a node's memory this many expansions before it expands it
+/// (a few hundred nanoseconds ahead: about a cache miss).
+const PREFETCH_AHEAD: usize = 8;
 /// A*'s buckets of f per orthogonal move length.
 const BUCKETS_PER_STEP: f64 = 32.0;
 
@@ -304,6 +308,16 @@ impl Lattice {
             let v = (u as isize + self.off[d]) as usize;
             f(v, if d % 2 == 1 { diag } else { step });
         }
+    }
+
+    /// Start loading what expanding node `u` will read: its mask, and its row of
+    /// costs with the rows above and below (see [`crate::prefetch`]).
+    #[inline(always)]
+    fn prefetch_node(&self, buf: &SearchBuffers, u: usize) {
+        prefetch(&self.mask, u);
+        prefetch(&buf.key, u);
+        prefetch(&buf.key, u.wrapping_sub(self.nx));
+        prefetch(&buf.key, u + self.nx);
     }
 
     /// Fold into each node's mask every reason a move is unusable: a move off the grid,
@@ -500,6 +514,11 @@ impl Lattice {
             let slot = (k[side] as usize) % RING;
             while let Some((u, g)) = rings[side][slot].pop() {
                 pending[side] -= 1;
+                // the node expanded PREFETCH_AHEAD expansions from now (newest first)
+                let now = &rings[side][slot];
+                if let Some(&(ahead, _)) = now.len().checked_sub(PREFETCH_AHEAD).map(|i| &now[i]) {
+                    self.prefetch_node(me, ahead as usize);
+                }
                 let uu = u as usize;
                 if me.stale(uu, g) {
                     continue;
