@@ -116,6 +116,8 @@ const FLOOD_AFTER: u64 = 4096;
 /// Dijkstra starts loading a node's memory this many expansions before it expands it
 /// (a few hundred nanoseconds ahead: about a cache miss).
 const PREFETCH_AHEAD: usize = 8;
+/// ... on lattices of at least this many nodes (smaller ones stay in cache).
+const PREFETCH_FROM: usize = 1 << 18;
 /// A*'s buckets of f per orthogonal move length.
 const BUCKETS_PER_STEP: f64 = 32.0;
 
@@ -458,6 +460,12 @@ impl Lattice {
         fwd.begin(n);
         bwd.begin(n);
         let inv_step = 1.0 / step;
+        // on a lattice whose costs outgrow the caches, load each node's memory ahead
+        let ahead_by = if n >= PREFETCH_FROM {
+            PREFETCH_AHEAD
+        } else {
+            usize::MAX
+        };
         let weight = [step, step * SQRT_2];
         // truncation = floor here (c >= 0); through i64, a cheaper conversion than to u64
         let bucket = |c: f64| (c * inv_step).max(0.0) as i64 as u64;
@@ -514,9 +522,9 @@ impl Lattice {
             let slot = (k[side] as usize) % RING;
             while let Some((u, g)) = rings[side][slot].pop() {
                 pending[side] -= 1;
-                // the node expanded PREFETCH_AHEAD expansions from now (newest first)
+                // the node expanded `ahead_by` expansions from now (newest first)
                 let now = &rings[side][slot];
-                if let Some(&(ahead, _)) = now.len().checked_sub(PREFETCH_AHEAD).map(|i| &now[i]) {
+                if let Some(&(ahead, _)) = now.len().checked_sub(ahead_by).map(|i| &now[i]) {
                     self.prefetch_node(me, ahead as usize);
                 }
                 let uu = u as usize;
