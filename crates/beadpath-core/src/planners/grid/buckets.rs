@@ -55,11 +55,23 @@ impl BucketQueue {
         self.len
     }
 
+    /// The bucket `e` goes into: that of its `f`, the current one at least.
+    #[inline]
+    fn bucket(&self, e: &Entry) -> usize {
+        // truncation is the floor for f >= f0; below, the clamp takes over
+        (((e.f() - self.f0) * self.inv_width) as i64).max(self.cur as i64) as usize
+    }
+
+    /// True when [`BucketQueue::push`] would put `e` into the current bucket.
+    #[inline]
+    pub fn in_current(&self, e: &Entry) -> bool {
+        self.bucket(e) == self.cur
+    }
+
     /// Queue `e` in the bucket of its `f` (the current one at least).
     #[inline]
     pub fn push(&mut self, e: Entry) {
-        // truncation is the floor for f >= f0; below, the clamp takes over
-        let b = (((e.f() - self.f0) * self.inv_width) as i64).max(self.cur as i64) as usize;
+        let b = self.bucket(&e);
         let head = &mut self.heads[b & self.mask];
         let slot = Slot {
             f_bits: e.f_bits,

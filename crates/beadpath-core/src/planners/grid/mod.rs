@@ -673,7 +673,10 @@ impl Lattice {
             if floor >= best_total {
                 break;
             }
-            while let Some(e) = open.pop_current() {
+            // the best successor of the last expansion when it belongs in the current
+            // bucket: it would go on top and come straight back out, so it skips the queue
+            let mut next: Option<Entry> = None;
+            while let Some(e) = next.take().or_else(|| open.pop_current()) {
                 let (ef, eg) = (e.f(), e.g());
                 if ef >= best_total {
                     continue;
@@ -735,7 +738,11 @@ impl Lattice {
                     open.push(out);
                 });
                 if let Some(b) = best {
-                    open.push(b);
+                    if open.in_current(&b) {
+                        next = Some(b);
+                    } else {
+                        open.push(b);
+                    }
                 }
             }
         }
