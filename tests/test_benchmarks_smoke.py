@@ -48,6 +48,19 @@ def test_peers_smoke(tmp_path):
         # tools solving the same optimal grid problem agree on its cost
         for c in task["crosscheck"]:
             assert c["agree"], (task["name"], c)
+    # the search-rate queries run a second time on the kept map, and that second run is
+    # neither counted in the settled cells nor in the end-to-end time
+    import beadpath as bp
+    from benchmarks.peers.tasks import search_rate_tasks
+
+    far = next(t for t in search_rate_tasks(smoke=True) if t.name.startswith("far"))
+    rec_far = next(t for t in data["tasks"] if t["name"] == far.name)
+    for planner in ("astar", "dijkstra"):
+        rec = next(r for r in rec_far["results"] if r["tool"] == f"beadpath grid_path {planner}")
+        once = bp.GridMap(far.occupancy).path(far.start_cell, far.goal_cell, planner=planner)
+        assert rec["info"]["expansions"] == once.expansions
+        assert rec["info"]["repeat_plan_s"] > 0
+        assert rec["e2e_s"] >= rec["plan_s"]
 
 
 def test_baseline_smoke():

@@ -14,6 +14,12 @@ from .common import Outcome, Task, cells_to_world, rasterize, timer, world_to_ce
 Query = Callable[[Any, tuple[int, int], tuple[int, int]], tuple[np.ndarray | None, float]]
 
 
+#: On ``search_rate`` tasks a query faster than this is run a second time on the same
+#: prepared input (``info["repeat_plan_s"]``, outside the end-to-end time); slower ones
+#: are not repeated (their time is their search, and a rerun would double the run).
+REPEAT_BELOW_S = 2.0
+
+
 def run_grid_workflow(task: Task, prepare: Callable[[np.ndarray], Any], query: Query) -> Outcome:
     """Time a grid peer end to end on ``task``.
 
@@ -41,10 +47,18 @@ def run_grid_workflow(task: Task, prepare: Callable[[np.ndarray], Any], query: Q
     paths: list[np.ndarray | None] = []
     costs: list[float] = []
     cells_out: list[np.ndarray | None] = []
+    repeat_s = None
     for s, g, a, b in queries:
         q0 = timer()
         cells, cost = query(prepared, s, g)
-        plan += timer() - q0
+        dt = timer() - q0
+        plan += dt
+        if task.occupancy is not None and dt < REPEAT_BELOW_S:
+            # the same query again on the same prepared input: what a query costs a user
+            # who keeps the tool's map (a first query also pays for fresh memory)
+            q0 = timer()
+            query(prepared, s, g)
+            repeat_s = timer() - q0
         costs.append(cost)
         cells_out.append(cells)
         if cells is None:
@@ -53,5 +67,8 @@ def run_grid_workflow(task: Task, prepare: Callable[[np.ndarray], Any], query: Q
             paths.append(np.asarray(cells, dtype=np.float64))
         else:
             paths.append(cells_to_world(cells, task.grid_size, a, b))
-    e2e = timer() - t0
-    return Outcome(paths=paths, e2e_s=e2e, plan_s=plan, costs=costs, info={"_cells": cells_out, "_occ": occ})
+    e2e = timer() - t0 - (repeat_s or 0.0)  # the repeated query is not part of the workflow
+    info: dict[str, Any] = {"_cells": cells_out, "_occ": occ}
+    if repeat_s is not None:
+        info["repeat_plan_s"] = repeat_s
+    return Outcome(paths=paths, e2e_s=e2e, plan_s=plan, costs=costs, info=info)

@@ -88,17 +88,19 @@ def _grid_path_tool(planner: str) -> Tool:
     leg (the planning time), so a query costs what it visits, not the grid size."""
 
     def run(task: Task) -> Outcome:
-        expansions = [0]
+        expansions: list[int] = []
 
         def query(
             grid: bp.GridMap, s: tuple[int, int], g: tuple[int, int]
         ) -> tuple[np.ndarray | None, float]:
             r = grid.path(s, g, planner=planner)
-            expansions[0] += r.expansions
+            expansions.append(r.expansions)
             return r.cells, r.cost
 
         out = run_grid_workflow(task, bp.GridMap, query)
-        out.info["expansions"] = expansions[0]
+        if "repeat_plan_s" in out.info:
+            expansions.pop()  # the repeated query: the same search again
+        out.info["expansions"] = sum(expansions)
         return out
 
     return Tool(

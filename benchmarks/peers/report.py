@@ -143,11 +143,14 @@ def summary(records: list[dict[str, Any]]) -> dict[str, Any]:
                 if "error" in r:
                     continue
                 own = r.get("info", {}).get("expansions")
+                again = r.get("info", {}).get("repeat_plan_s")
                 rate.setdefault(r["tool"], {}).update(
                     far_query_s=r.get("plan_s"),
                     far_cells=own,
                     far_cells_per_s=own / r["plan_s"] if own and r.get("plan_s") else None,
                     far_cost=(r.get("costs") or [None])[0],
+                    far_repeat_s=again,
+                    far_repeat_cells_per_s=own / again if own and again else None,
                 )
         if t["group"] == "search_rate" and t["name"].startswith("trivial"):
             for r in t["results"]:
@@ -259,6 +262,10 @@ def _summary_md(s: dict[str, Any]) -> list[str]:
                     far += f" ({v['far_cells_per_s'] / 1e6:.2f} M settled/s)"
                 if far_ref and tool != "pyastar2d":
                     far += f", {_ratio(far_ref, v['far_query_s'])} vs pyastar2d"
+                if v.get("far_repeat_s"):
+                    far += f"; again on the same map {_ms(v['far_repeat_s'])} ms"
+                    if v.get("far_repeat_cells_per_s"):
+                        far += f" ({v['far_repeat_cells_per_s'] / 1e6:.2f} M settled/s)"
                 parts.append(far)
             parts.append(f"trivial query {_ms(v.get('trivial_query_s'))} ms")
             rows.append([f"search on the raw 0.2 mm raster: {tool}", "; ".join(parts)])
@@ -384,9 +391,10 @@ def _search_md(records: list[dict[str, Any]], s: dict[str, Any]) -> list[str]:
         "",
         "*exhaustive*: the goal walled in (cells settled: the tool's own count where it reports "
         "one, else the start's component); *far*: the same cells, reachable (opposite hexagon "
-        "corners), settled cells as the tool counts them; *trivial*: a neighbour cell (the fixed "
-        "cost of one query). Query times only: building each tool's input is in the end-to-end "
-        "times of the other tables.",
+        "corners), settled cells as the tool counts them; *again*: the far query a second time "
+        "on the same prepared input (the first query on a new map also pays for the fresh "
+        "memory it touches); *trivial*: a neighbour cell (the fixed cost of one query). Query "
+        "times only: building each tool's input is in the end-to-end times of the other tables.",
         "",
     ]
     rows = []
@@ -400,6 +408,8 @@ def _search_md(records: list[dict[str, Any]], s: dict[str, Any]) -> list[str]:
                 _ms(v.get("far_query_s")),
                 f"{int(v['far_cells']):,}" if v.get("far_cells") else "-",
                 f"{v['far_cells_per_s'] / 1e6:.2f}" if v.get("far_cells_per_s") else "-",
+                _ms(v.get("far_repeat_s")),
+                f"{v['far_repeat_cells_per_s'] / 1e6:.2f}" if v.get("far_repeat_cells_per_s") else "-",
                 _ms(v.get("trivial_query_s")),
             ]
         )
@@ -411,6 +421,8 @@ def _search_md(records: list[dict[str, Any]], s: dict[str, Any]) -> list[str]:
             "M cells/s",
             "far query ms",
             "far: cells settled",
+            "M cells/s",
+            "far again ms",
             "M cells/s",
             "trivial query ms",
         ],
