@@ -51,6 +51,7 @@ def test_peers_smoke(tmp_path):
     # the search-rate queries run a second time on the kept map, and that second run is
     # neither counted in the settled cells nor in the end-to-end time
     import beadpath as bp
+
     from benchmarks.peers.tasks import search_rate_tasks
 
     far = next(t for t in search_rate_tasks(smoke=True) if t.name.startswith("far"))
