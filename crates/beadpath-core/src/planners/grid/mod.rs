@@ -479,7 +479,8 @@ impl Lattice {
             r1.try_into().expect("RING bucket vectors per side"),
         );
         let rings = [r0, r1];
-        let mut pending = [0usize; 2];
+        // whether a side has queued entries: asked once per bucket, not counted per entry
+        let queued = |ring: &Ring| ring.iter().any(|b| !b.is_empty());
         let mut k = [u64::MAX; 2];
         let mut mu = f64::INFINITY;
         let mut meet = NONE;
@@ -488,7 +489,6 @@ impl Lattice {
             for &(v, c) in ends {
                 if buf.relax(v as usize, c) {
                     rings[side][(bucket(c) as usize) % RING].push((v, c));
-                    pending[side] += 1;
                     k[side] = k[side].min(bucket(c));
                 }
             }
@@ -504,9 +504,9 @@ impl Lattice {
         }
         let mut expansions = 0u64;
         let mut stopped = false;
-        while pending[0] > 0 && pending[1] > 0 {
+        while queued(rings[0]) && queued(rings[1]) {
             for side in 0..2 {
-                while pending[side] > 0 && rings[side][(k[side] as usize) % RING].is_empty() {
+                while rings[side][(k[side] as usize) % RING].is_empty() {
                     k[side] += 1;
                 }
             }
@@ -520,8 +520,12 @@ impl Lattice {
                 (&mut *bwd, &*fwd)
             };
             let slot = (k[side] as usize) % RING;
+            // A node of this bucket has a cost in [k, k + 1) steps, so a move takes it to
+            // bucket k + 1 (orthogonal) or k + 1 or k + 2 (diagonal): found by comparing
+            // with the next two bucket edges, not by converting each cost. An entry whose
+            // cost rounds below the next edge stays in this bucket (expanded in this pass).
+            let edge = [(k[side] + 1) as f64 * step, (k[side] + 2) as f64 * step];
             while let Some((u, g)) = rings[side][slot].pop() {
-                pending[side] -= 1;
                 // the node expanded `ahead_by` expansions from now (newest first)
                 let now = &rings[side][slot];
                 if let Some(&(ahead, _)) = now.len().checked_sub(ahead_by).map(|i| &now[i]) {
@@ -537,13 +541,13 @@ impl Lattice {
                     break;
                 }
                 let ring = &mut *rings[side];
+                let (ortho, diag) = (g + weight[0], g + weight[1]);
                 let slot = [
-                    (bucket(g + weight[0]) as usize) % RING,
-                    (bucket(g + weight[1]) as usize) % RING,
+                    (slot + usize::from(ortho >= edge[0])) % RING,
+                    (slot + usize::from(diag >= edge[0]) + usize::from(diag >= edge[1])) % RING,
                 ];
                 me.relax_moves(self, uu, g, weight, |v, ng, d| {
                     ring[slot[d & 1]].push((v as u32, ng));
-                    pending[side] += 1;
                     if let Some(oc) = other.get(v) {
                         if ng + oc < mu {
                             mu = ng + oc;
