@@ -1,6 +1,6 @@
 //! beadpath-core: obstacle-avoiding toolpaths for robotic additive manufacturing.
 //!
-//! Pure Rust, no Python: geometry and exact clearance ([`geometry`], [`env`]), the
+//! Pure Rust, no Python: geometry and exact clearance ([`geometry`], [`mod@env`]), the
 //! planner trait and registry ([`planning`]), the planners ([`planners`]), toolpaths
 //! ([`path`]), smoothing after any planner ([`smooth`]), the structural metrics
 //! ([`metrics`]) and leg-by-leg structure planning ([`structure`]).

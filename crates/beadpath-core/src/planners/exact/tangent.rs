@@ -16,11 +16,11 @@
 //!   departure point; they are generated when the state is popped (lazily), from
 //!   the discs near `i` only: discs are visited ring by ring in a bucket grid, and
 //!   the visit stops once every ray leaving `i` is proved blocked closer than any
-//!   unvisited disc (an exact bound, see [`Coverage`]); the list of a (disc, sense)
+//!   unvisited disc (an exact bound, see `Coverage`); the list of a (disc, sense)
 //!   is kept across the legs of a structure;
 //! - partial expansion: a state's list is grown only as far as the search needs.
 //!   Popping a state pushes the tangents found so far and a continuation keyed by a
-//!   lower bound on the cost of the rest ([`TanList::bound`]); popping that grows
+//!   lower bound on the cost of the rest (`TanList::bound`); popping that grows
 //!   the list by one ring, so the far rings in directions away from the goal are
 //!   never visited, and the search stays exactly A*;
 //! - arcs and segments are checked exactly by the environment when their state is

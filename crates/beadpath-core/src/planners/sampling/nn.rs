@@ -2,17 +2,17 @@
 //! uniform bucket grid over the workspace, searched ring by ring, so that a nearest or
 //! radius query costs about the number of points near the query, not the tree size.
 //!
-//! - Below [`LINEAR_BELOW`] points there is no grid: queries scan the coordinate arrays
+//! - Below `LINEAR_BELOW` points there is no grid: queries scan the coordinate arrays
 //!   (a tree of a few hundred points is scanned faster than a grid is searched, and
-//!   costs no allocation beyond its points). From [`PREFILTER_FROM`] points on the scan
-//!   is an exact single-precision prefilter (see [`NnGrid::prefiltered_nearest`]): one
+//!   costs no allocation beyond its points). From `PREFILTER_FROM` points on the scan
+//!   is an exact single-precision prefilter (see `NnGrid::prefiltered_nearest`): one
 //!   packed pass over `f32` copies of the coordinates finds, per lane, the least and
 //!   second least `f32` squared distance (with the point's chunk in its low bits), and
 //!   only the few points within a proven rounding bound of the least are compared in
 //!   `f64`. Smaller trees, and coordinates the bound does not cover, are scanned in
 //!   `f64` with four independent running minima (no chain of dependent comparisons).
 //! - The grid is rebuilt whenever the point count has doubled, with cells sized for
-//!   about [`PER_CELL`] points each over the workspace (at most [`MAX_SIDE`] a side).
+//!   about `PER_CELL` points each over the workspace (at most `MAX_SIDE` a side).
 //! - Each bucket keeps its points' coordinates and indices contiguously in one shared
 //!   slot array (a bucket that outgrows its slots moves to twice as many at the end),
 //!   so a query reads memory in order and an insertion costs amortised O(1); buckets
