@@ -168,17 +168,22 @@ impl SearchBuffers {
         let k = [key_of(cost[0]), key_of(cost[1])];
         let need = [improve_below(k[0]), improve_below(k[1])];
         let (key, touched) = (&mut self.key[..], &mut self.touched);
-        let mut free = !lattice.mask[u] & 0xFF;
-        while free != 0 {
-            let d = free.trailing_zeros() as usize;
-            free &= free - 1;
+        // First, branch-free, which of the eight neighbours this cost would improve (a
+        // move off the grid reads no key: its index falls outside and counts as not
+        // improved), then only those moves, of the usable ones, are taken.
+        let mut better = 0u16;
+        for (d, &off) in lattice.off.iter().enumerate() {
+            let v = (u as isize + off) as usize;
+            let old = key.get(v).copied().unwrap_or(u64::MAX);
+            better |= u16::from(old < need[d & 1]) << d;
+        }
+        let mut todo = !lattice.mask[u] & better;
+        while todo != 0 {
+            let d = todo.trailing_zeros() as usize;
+            todo &= todo - 1;
             let v = (u as isize + lattice.off[d]) as usize;
-            let old = key[v];
             let c = d & 1;
-            if old >= need[c] {
-                continue;
-            }
-            if old == 0 {
+            if key[v] == 0 {
                 touched.push(v as u32);
             }
             key[v] = k[c];
