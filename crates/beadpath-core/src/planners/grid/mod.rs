@@ -168,15 +168,36 @@ impl SearchBuffers {
         let k = [key_of(cost[0]), key_of(cost[1])];
         let need = [improve_below(k[0]), improve_below(k[1])];
         let (key, touched) = (&mut self.key[..], &mut self.touched);
-        // First, branch-free, which of the eight neighbours this cost would improve (a
-        // move off the grid reads no key: its index falls outside and counts as not
-        // improved), then only those moves, of the usable ones, are taken.
-        let mut better = 0u16;
-        for (d, &off) in lattice.off.iter().enumerate() {
-            let v = (u as isize + off) as usize;
-            let old = key.get(v).copied().unwrap_or(u64::MAX);
-            better |= u16::from(old < need[d & 1]) << d;
-        }
+        // First, branch-free, which of the eight neighbours this cost would improve; then
+        // only those of the usable moves are taken. (A window that wraps to the next row
+        // at the first or last column reads a key the mask then discards.)
+        let nx = lattice.nx;
+        let row =
+            |r: usize| -> Option<&[u64; 3]> { key.get(r.checked_sub(1)?..r + 2)?.try_into().ok() };
+        let better = match (u.checked_sub(nx).and_then(row), row(u), row(u + nx)) {
+            // the three rows through the node, one bounds check each (directions as DIRS)
+            (Some(s), Some(m), Some(n)) => {
+                let (o, d) = (need[0], need[1]);
+                u16::from(m[2] < o)
+                    | u16::from(n[2] < d) << 1
+                    | u16::from(n[1] < o) << 2
+                    | u16::from(n[0] < d) << 3
+                    | u16::from(m[0] < o) << 4
+                    | u16::from(s[0] < d) << 5
+                    | u16::from(s[1] < o) << 6
+                    | u16::from(s[2] < d) << 7
+            }
+            // a node of the first or last row: an index off the grid counts as no gain
+            _ => {
+                let mut better = 0u16;
+                for (d, &off) in lattice.off.iter().enumerate() {
+                    let v = (u as isize + off) as usize;
+                    let old = key.get(v).copied().unwrap_or(u64::MAX);
+                    better |= u16::from(old < need[d & 1]) << d;
+                }
+                better
+            }
+        };
         let mut todo = !lattice.mask[u] & better;
         while todo != 0 {
             let d = todo.trailing_zeros() as usize;
