@@ -606,8 +606,8 @@ impl Lattice {
     /// Shortest path from several sources (node, start cost) to several goals (node,
     /// end cost). `step` is the length of an orthogonal move. Dijkstra runs from both
     /// ends on bucket queues of width `step` (exact, since no move is shorter than
-    /// `step`); A* on a binary heap ordered by f, ties to the deeper node, with the
-    /// best successor expanded straight away when the heap would pop it next.
+    /// `step`); A* on buckets of f (see [`Lattice::astar`]), the best successor going
+    /// in last, or straight on when it belongs in the bucket being emptied.
     fn search(
         &self,
         buf: &mut SearchBuffers,
