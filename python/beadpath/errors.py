@@ -21,6 +21,7 @@ __all__ = [
     "ResourceLimitError",
     "SceneError",
     "SettingsError",
+    "SiteFileError",
     "StudyConfigError",
     "UnknownPlannerError",
     "format_field",
@@ -88,6 +89,22 @@ class ParseError(InvalidInputError):
         self.file, self.line, self.message = file, line, message
         where = f"{file}:{line}: " if line else (f"{file}: " if file else "")
         super().__init__(where + message, field=file or None, reason=message)
+
+
+class SiteFileError(InvalidInputError):
+    """A site file (DXF, map, GeoJSON, IFC, scan) cannot be imported as it is.
+
+    ``source`` is the file, ``item`` the entity in it (``handle 1F on layer WALLS``,
+    ``features[3]``, ``line 12``, ``cells 40..52 of row 7``; empty when the whole file is
+    meant). The message reads ``FILE: ITEM: invalid FIELD = VALUE: REASON`` and the
+    reason says what to change.
+    """
+
+    def __init__(self, source: str, item: str, field: str, value: Any, reason: str) -> None:
+        self.source, self.item = source, item
+        text = _short(value, 60) if not isinstance(value, str) else value
+        where = f"{source}: " + (f"{item}: " if item else "")
+        super().__init__(f"{where}invalid {field} = {text}: {reason}", field=field, value=text, reason=reason)
 
 
 def format_field(loc: tuple[Any, ...] | list[Any]) -> str:

@@ -25,13 +25,17 @@ SNIFF_BYTES = 4096
 @dataclass(frozen=True)
 class ImporterEntry:
     """One scene format: ``name``, the ``suffixes`` that select it (lower case), ``sniff``
-    (leading bytes -> is it this format?), ``load`` (the importer) and a one-line ``doc``."""
+    (leading bytes -> is it this format?), ``load`` (the importer), a one-line ``doc``,
+    the ``options`` (keyword names) its importer takes and the pip ``extra`` it needs
+    (``None``: none)."""
 
     name: str
     suffixes: tuple[str, ...]
     sniff: Callable[[bytes], bool]
     load: Importer
     doc: str
+    options: tuple[str, ...] = ()
+    extra: str | None = None
 
 
 #: Every scene importer by name.
@@ -44,7 +48,9 @@ IMPORTERS: dict[str, ImporterEntry] = {
             geojson.sniff_geojson,
             geojson.load_geojson,
             "GeoJSON features with a role property: obstacles, a structure, the workspace.",
+            ("default_radius",),
         ),
+        # one line per format, in this order: dxf, ros, geojson (above), ifc, las, ply
     )
 }
 
@@ -75,5 +81,19 @@ def importer_for(path: str | Path, fmt: str | None = None) -> ImporterEntry:
 
 
 def import_file(path: str | Path, fmt: str | None = None, **options: Any) -> SceneParts:
-    """Read ``path`` with its importer (:func:`importer_for`) and the format's ``options``."""
-    return importer_for(path, fmt).load(Path(path), **options)
+    """Read ``path`` with its importer (:func:`importer_for`) and the format's ``options``.
+
+    Options left at ``None`` are not passed; an option the format does not take is an
+    :class:`InvalidInputError` naming it."""
+    entry = importer_for(path, fmt)
+    given = {k: v for k, v in options.items() if v is not None}
+    for key in given:
+        if key not in entry.options:
+            takes = ", ".join(entry.options) or "none"
+            raise InvalidInputError.of(
+                key, repr(given[key]), f"the {entry.name} importer does not take it (it takes: {takes})"
+            )
+    p = Path(path)
+    if not p.is_file():
+        raise InvalidInputError.of("path", repr(str(p)), "no such file")
+    return entry.load(p, **given)
