@@ -120,10 +120,12 @@ def test_geojson_errors_at_the_top(data, needle):
         parse_geojson(data)
 
 
-def test_to_scene_needs_a_workspace_and_a_structure():
-    with pytest.raises(InvalidInputError, match="invalid workspace = None"):
-        parse_geojson(_collection(WALL)).to_scene()
-    with pytest.raises(InvalidInputError, match=r"invalid structure = 0: .* has 0 structures"):
+def test_to_scene_needs_a_structure_and_grows_a_missing_workspace():
+    # no workspace: the bounding box of everything, grown by the margin
+    scene = parse_geojson(_collection(WALL)).to_scene(margin=50)
+    assert (scene.workspace.width, scene.workspace.height) == (700, 700)
+    assert scene.meta["import"]["offset"] == [-150, -150]
+    with pytest.raises(InvalidInputError, match=r"invalid structure = 0: .* has 0 structure"):
         parse_geojson(_collection(WORKSPACE)).to_scene()
     outside = _feature({"type": "LineString", "coordinates": [[200, 200], [950, 800]]}, role="structure")
     with pytest.raises(InvalidInputError, match=r"structure.vertices\[1\]"):

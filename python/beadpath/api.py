@@ -204,6 +204,7 @@ def plan(
     seed = check_seed("seed", seed)
     res_in = _resolution(scene, _number("resolution", resolution))
     mode = "none" if smooth is None else smooth
+    plain = scene.is_plain()
     if not isinstance(mode, str):
         raise InvalidInputError.of("smooth", repr(mode), "must be one of none, shortcut, fillet, both")
     (
@@ -223,9 +224,10 @@ def plan(
         scene.workspace.height,
         scene.effective_clearance,
         scene.bead_width,
-        # the validated lists, read by the core as they are (no arrays to build first)
-        scene.obstacles.circles,
-        scene.obstacles.polygons,
+        # the validated lists, read by the core as they are (no arrays to build first);
+        # a site's regions, polylines and rasters as the circles and polygons they become
+        scene.obstacles.circles if plain else scene.circles_array(),
+        scene.obstacles.polygons if plain else scene.polygons_arrays(),
         scene.structure.vertices,
         scene.structure.closed,
         planner,

@@ -177,12 +177,19 @@ class SceneParts:
         name: str | None = None,
         structure: int = 0,
         margin: float | None = None,
+        height: tuple[float, float] | None = None,
     ) -> Scene:
         """A :class:`~beadpath.scene.Scene` of these parts (see :mod:`beadpath.io.assemble`)."""
         from beadpath.io.assemble import parts_to_scene
 
         return parts_to_scene(
-            self, bead_width=bead_width, clearance=clearance, name=name, structure=structure, margin=margin
+            self,
+            bead_width=bead_width,
+            clearance=clearance,
+            name=name,
+            structure=structure,
+            margin=margin,
+            height=height,
         )
 
 

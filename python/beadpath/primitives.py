@@ -1,0 +1,268 @@
+"""How the planners see a site's obstacles: exact circles and simple polygons.
+
+The core plans among discs and simple polygons; every other kind of a scene becomes a set
+of them whose union is the obstacle itself (exact) or contains it (never smaller):
+
+- a **region** (polygon with holes): its constrained Delaunay triangles (GEOS, through
+  shapely), whose corners are the region's own vertices, bit for bit: the union is the
+  region exactly;
+- a **thick polyline** of width ``w``: a disc of radius ``w / 2`` at every point and, per
+  straight segment, the rectangle of half-width ``w / 2`` along it (grown by
+  :data:`GROW` so rounding never makes it narrower): the union is the swept band exactly;
+  an arc segment's band (an annular sector) is replaced by a polygon around it, its
+  outer side circumscribed and its inner side inscribed, lying outside the band by at
+  most :data:`ARC_TOLERANCE` and never inside it;
+- a **raster**: its occupied cells merged into rectangles (runs along each row, equal runs
+  of consecutive rows joined), each the exact union of its cells.
+
+An obstacle whose source gives a height range that misses the structure's band
+(``structure.z``) is left out. Each primitive keeps its owner (list and index in the
+scene), so that a message about a primitive names the obstacle the user wrote.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from beadpath.errors import SceneError
+
+if TYPE_CHECKING:
+    from beadpath.scene import Polyline, Raster, Region, Scene
+
+__all__ = ["ARC_TOLERANCE", "GROW", "KIND_CODES", "Primitives", "check_regions", "lower", "raster_rectangles"]
+
+#: Largest distance (mm) by which the polygon replacing an arc's band lies outside it.
+ARC_TOLERANCE = 0.05
+#: Relative growth of a thick polyline's rectangles and arc polygons, so that rounding
+#: never puts their sides inside the band (1e-12 of the width, plus 1e-12 mm).
+GROW = 1e-12
+#: Most sides of the polygon around one arc (a larger arc then lies further outside).
+MAX_ARC_SIDES = 512
+#: The code of each obstacle list in :attr:`Primitives.circle_owner` and ``polygon_owner``.
+KIND_CODES: dict[str, int] = {"circles": 0, "polygons": 1, "regions": 2, "polylines": 3, "rasters": 4}
+
+
+@dataclass(frozen=True)
+class Primitives:
+    """The planners' obstacles: ``circles`` (n, 3) and ``polygons`` (a list of (k, 2)
+    arrays), with each one's owner: ``(list code, index)`` rows of ``circle_owner`` and
+    ``polygon_owner`` (codes: :data:`KIND_CODES`)."""
+
+    circles: np.ndarray
+    polygons: list[np.ndarray]
+    circle_owner: np.ndarray
+    polygon_owner: np.ndarray
+
+    def owner(self, kind: str, index: int) -> tuple[str, int]:
+        """The scene obstacle (list name, index) of primitive ``index`` of ``kind``
+        (``"circles"`` or ``"polygons"``)."""
+        rows = self.circle_owner if kind == "circles" else self.polygon_owner
+        code, i = rows[index]
+        return next(k for k, c in KIND_CODES.items() if c == code), int(i)
+
+
+def _ring_error(field: str, value: str, reason: str) -> SceneError:
+    return SceneError(f"invalid {field} = {value}: {reason}", field=field, value=value, reason=reason)
+
+
+def check_regions(regions: Sequence[Region]) -> None:
+    """Refuse a region whose rings cross, touch along an edge, or whose holes leave its
+    outer ring (shapely's validity, which names the place): :class:`SceneError` naming
+    ``obstacles.regions[i]``."""
+    if not regions:
+        return
+    import shapely
+    from shapely.validation import explain_validity
+
+    for i, r in enumerate(regions):
+        poly = shapely.Polygon(r.outer, r.holes)
+        if not poly.is_valid or poly.area <= 0:
+            why = explain_validity(poly) if poly.area > 0 else "area is 0"
+            raise _ring_error(
+                f"obstacles.regions[{i}]",
+                f"{len(r.outer)} + {sum(len(h) for h in r.holes)} vertices",
+                f"not a valid polygon with holes ({why}): rings must not cross, and holes lie inside",
+            )
+
+
+def _region_pieces(r: Region) -> list[np.ndarray]:
+    """The region's constrained Delaunay triangles (corners: its own vertices)."""
+    import shapely
+
+    if not r.holes:
+        return [np.asarray(r.outer, np.float64)]  # already a simple polygon (checked)
+    tris = shapely.constrained_delaunay_triangles(shapely.Polygon(r.outer, r.holes))
+    out = []
+    for t in shapely.get_parts(tris):
+        c = shapely.get_coordinates(t)[:-1]
+        if abs(np.cross(c[1] - c[0], c[2] - c[0])) > 0:  # GEOS may return slivers of area 0
+            out.append(np.ascontiguousarray(c, np.float64))
+    return out
+
+
+def _arc(
+    p: tuple[float, float], q: tuple[float, float], bulge: float
+) -> tuple[float, float, float, float, float]:
+    """Centre x, y, radius, start angle and signed sweep of the arc of ``bulge`` from p to q."""
+    theta = 4.0 * math.atan(bulge)  # signed sweep, + counter-clockwise
+    dx, dy = q[0] - p[0], q[1] - p[1]
+    chord = math.hypot(dx, dy)
+    radius = chord / (2.0 * abs(math.sin(theta / 2.0)))
+    # the centre lies on the chord's bisector, at signed distance chord / (2 tan(theta / 2))
+    h = chord / (2.0 * math.tan(theta / 2.0))
+    mx, my = (p[0] + q[0]) / 2.0, (p[1] + q[1]) / 2.0
+    cx, cy = mx - h * dy / chord, my + h * dx / chord
+    start = math.atan2(p[1] - cy, p[0] - cx)
+    return cx, cy, radius, start, theta
+
+
+def _arc_band(
+    cx: float, cy: float, radius: float, start: float, sweep: float, half: float
+) -> list[np.ndarray]:
+    """Polygons around the band of half-width ``half`` along an arc (each spans <= pi/2)."""
+    outer = (radius + half) * (1.0 + GROW) + GROW
+    inner = max((radius - half) * (1.0 - GROW) - GROW, 0.0)
+    pieces = max(1, math.ceil(abs(sweep) / (math.pi / 2)))
+    # sides so that the circumscribed outer chain lies within the tolerance of the circle
+    step_max = 2.0 * math.acos(outer / (outer + ARC_TOLERANCE))
+    out = []
+    for k in range(pieces):
+        a0 = start + sweep * k / pieces
+        span = sweep / pieces
+        n = min(MAX_ARC_SIDES, max(1, math.ceil(abs(span) / step_max)))
+        pad = math.copysign(1e-12, span)  # a sliver past each radial side
+        ang = np.linspace(a0 - pad, a0 + span + pad, n + 1)
+        # the circumscribed chain: corners at radius outer / cos(step / 2), each side
+        # tangent to the outer circle halfway between two corners' angles
+        r_out = outer / math.cos(abs(span + 2 * pad) / n / 2.0)
+        xs, ys = cx + r_out * np.cos(ang), cy + r_out * np.sin(ang)
+        if inner > 0.0:
+            ia = ang[::-1]
+            ix, iy = cx + inner * np.cos(ia), cy + inner * np.sin(ia)
+        else:
+            ix, iy = np.array([cx]), np.array([cy])
+        out.append(np.column_stack((np.concatenate((xs, ix)), np.concatenate((ys, iy)))))
+    return out
+
+
+def _polyline_parts(pl: Polyline) -> tuple[list[list[float]], list[np.ndarray]]:
+    """Discs and polygons whose union is (around) the band of the thick polyline."""
+    half = pl.width / 2.0
+    pts = [tuple(p) for p in pl.points]
+    circles = [[x, y, half] for x, y in pts]
+    segs = list(zip(pts, pts[1:] + pts[:1], strict=True)) if pl.closed else list(itertools.pairwise(pts))
+    bulges = pl.bulges or [0.0] * len(segs)
+    polys: list[np.ndarray] = []
+    for (p, q), b in zip(segs, bulges, strict=True):
+        if p == q:
+            continue  # a zero-length segment: its disc is at the point already
+        if b != 0.0:
+            polys.extend(_arc_band(*_arc(p, q, b), half))
+            continue
+        dx, dy = q[0] - p[0], q[1] - p[1]
+        length = math.hypot(dx, dy)
+        w = half * (1.0 + GROW) + GROW
+        nx, ny = -dy / length * w, dx / length * w
+        polys.append(
+            np.array(
+                [
+                    [p[0] + nx, p[1] + ny],
+                    [p[0] - nx, p[1] - ny],
+                    [q[0] - nx, q[1] - ny],
+                    [q[0] + nx, q[1] + ny],
+                ]
+            )
+        )
+    return circles, polys
+
+
+def raster_rectangles(cells: np.ndarray) -> np.ndarray:
+    """The occupied cells of a boolean ``(rows, cols)`` array as rectangles ``[c0, r0, c1,
+    r1]`` (half-open cell ranges): the runs of each row, equal runs of consecutive rows
+    joined. The rectangles do not overlap and cover the occupied cells exactly."""
+    rows, cols = cells.shape
+    pad = np.zeros((rows, cols + 2), np.int8)
+    pad[:, 1:-1] = cells
+    d = np.diff(pad, axis=1)
+    r_start, c_start = np.nonzero(d == 1)
+    _, c_end = np.nonzero(d == -1)  # row-major order pairs each run's start with its end
+    if r_start.size == 0:
+        return np.zeros((0, 4), np.int64)
+    order = np.lexsort((r_start, c_end, c_start))
+    cs, ce, rs = c_start[order], c_end[order], r_start[order]
+    new = np.ones(cs.size, bool)
+    new[1:] = (cs[1:] != cs[:-1]) | (ce[1:] != ce[:-1]) | (rs[1:] != rs[:-1] + 1)
+    first = np.flatnonzero(new)
+    last = np.append(first[1:], cs.size) - 1
+    return np.column_stack((cs[first], rs[first], ce[first], rs[last] + 1)).astype(np.int64)
+
+
+def _raster_parts(r: Raster) -> list[np.ndarray]:
+    """The raster's rectangles as 4-point polygons in scene coordinates."""
+    rect = raster_rectangles(r.occupied()).astype(np.float64) * r.resolution
+    u0, v0, u1, v1 = rect.T
+    corners_u = np.stack((u0, u1, u1, u0), axis=1)
+    corners_v = np.stack((v0, v0, v1, v1), axis=1)
+    c, s = math.cos(r.yaw), math.sin(r.yaw)
+    if r.yaw == 0.0:
+        xs, ys = r.origin[0] + corners_u, r.origin[1] + corners_v
+    else:
+        xs = r.origin[0] + corners_u * c - corners_v * s
+        ys = r.origin[1] + corners_u * s + corners_v * c
+    quads = np.stack((xs, ys), axis=2)
+    return list(quads)
+
+
+def _meets(z: tuple[float, float] | None, band: tuple[float, float] | None) -> bool:
+    return z is None or band is None or (z[0] <= band[1] and band[0] <= z[1])
+
+
+def lower(scene: Scene) -> Primitives:
+    """The planners' circles and polygons of ``scene`` (see the module doc)."""
+    obs = scene.obstacles
+    band = scene.structure.z
+    keep: dict[str, np.ndarray] = {}
+    for kind in KIND_CODES:
+        n = len(getattr(obs, kind))
+        mask = np.ones(n, bool)
+        if band is not None:
+            for src in obs.sources:
+                if src.kind == kind and not _meets(src.z, band):
+                    mask[src.first : src.first + src.count] = False
+        keep[kind] = mask
+    circles: list[list[float]] = []
+    c_owner: list[tuple[int, int]] = []
+    polys: list[np.ndarray] = []
+    p_owner: list[tuple[int, int]] = []
+    for i in np.flatnonzero(keep["circles"]):
+        circles.append(list(obs.circles[i]))
+        c_owner.append((0, int(i)))
+    for i in np.flatnonzero(keep["polygons"]):
+        polys.append(np.asarray(obs.polygons[i], np.float64).reshape(-1, 2))
+        p_owner.append((1, int(i)))
+    for i in np.flatnonzero(keep["regions"]):
+        pieces = _region_pieces(obs.regions[i])
+        polys.extend(pieces)
+        p_owner.extend([(2, int(i))] * len(pieces))
+    for i in np.flatnonzero(keep["polylines"]):
+        discs, pieces = _polyline_parts(obs.polylines[i])
+        circles.extend(discs)
+        c_owner.extend([(3, int(i))] * len(discs))
+        polys.extend(pieces)
+        p_owner.extend([(3, int(i))] * len(pieces))
+    for i in np.flatnonzero(keep["rasters"]):
+        pieces = _raster_parts(obs.rasters[i])
+        polys.extend(pieces)
+        p_owner.extend([(4, int(i))] * len(pieces))
+    return Primitives(
+        np.asarray(circles, np.float64).reshape(-1, 3),
+        polys,
+        np.asarray(c_owner, np.int64).reshape(-1, 2),
+        np.asarray(p_owner, np.int64).reshape(-1, 2),
+    )
