@@ -519,11 +519,11 @@ class Scene(_Strict):
 
         >>> # Scene.from_file("plan.dxf", units="mm", layers=["obstacle=COL*"])
         """
-        from beadpath.io import import_file
+        from beadpath.io import import_files
         from beadpath.io.assemble import merge_parts
 
         paths = path if isinstance(path, list) else [path]
-        parts = merge_parts([import_file(p, format, **options) for p in paths])
+        parts = merge_parts(import_files(paths, format, **options))
         return parts.to_scene(
             bead_width=bead_width,
             clearance=clearance,

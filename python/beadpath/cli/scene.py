@@ -4,13 +4,16 @@ registry) and the scene format's JSON Schema."""
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
 from beadpath.cli.common import Force, bad_input, console, err_console, or_list
-from beadpath.io import IMPORTERS, import_file
+from beadpath.errors import InvalidInputError
+from beadpath.io import IMPORTERS, import_files
+from beadpath.io.assemble import merge_parts
 from beadpath.outputs import check_files, writing
 from beadpath.scene import Scene
 
@@ -38,28 +41,107 @@ def scene_paper(
         _emit(scene, output)
 
 
+def _pair(text: str | None, field: str, sep: str) -> tuple[float, float] | None:
+    """``A<sep>B`` as two finite numbers (``--height 0:3000``, ``--origin 5e5,4e6``)."""
+    if text is None:
+        return None
+    a, mid, b = text.partition(sep)
+    try:
+        x, y = float(a), float(b)
+    except ValueError:
+        x = y = math.nan
+    if not mid or not (math.isfinite(x) and math.isfinite(y)):
+        raise InvalidInputError.of(field, repr(text), f"must read A{sep}B with two finite numbers")
+    return x, y
+
+
 @scene_app.command("import")
 def scene_import(
-    source: Annotated[Path, typer.Argument(metavar="FILE", help="The file to import.")],
+    sources: Annotated[
+        list[Path],
+        typer.Argument(metavar="FILE...", help="The site files to import (merged into one scene)."),
+    ],
     fmt: Annotated[
         str | None,
-        typer.Option("--format", "-f", help=or_list(list(IMPORTERS)) + "; default by suffix/content."),
+        typer.Option("--format", "-f", help=or_list(list(IMPORTERS)) + "; default by suffix, then content."),
+    ] = None,
+    units: Annotated[
+        str | None, typer.Option(help="Length unit of the files (mm, cm, m, in, ft); default the file's own.")
+    ] = None,
+    layers: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--layers",
+            "-l",
+            metavar="ROLE=PATTERN",
+            help="Layer roles (obstacle, structure, workspace, ignore) by name pattern, e.g. "
+            "obstacle=COL*; repeat; the defaults after (docs/sites.md).",
+        ),
+    ] = None,
+    height: Annotated[
+        str | None,
+        typer.Option(metavar="Z0:Z1", help="The print's band of heights (mm): the IFC cut, the scan's band."),
+    ] = None,
+    line_width: Annotated[
+        float | None, typer.Option(help="Width (mm) of open lines that have none (pipes, walls as lines).")
+    ] = None,
+    tolerance: Annotated[
+        float | None, typer.Option(help="Most error (mm) of a flattened curve, always outside it.")
+    ] = None,
+    cell: Annotated[float | None, typer.Option(help="Raster cell side (mm) of a scan.")] = None,
+    ground: Annotated[
+        float | None, typer.Option(help="Ground height (mm) of a scan; default estimated.")
+    ] = None,
+    min_cluster: Annotated[
+        int | None, typer.Option(help="Drop scan clusters of fewer cells (noise).")
+    ] = None,
+    unknown: Annotated[
+        str | None, typer.Option(help="Unknown cells of a map: obstacle (default) or free.")
+    ] = None,
+    origin: Annotated[
+        str | None,
+        typer.Option(metavar="X,Y", help="A point subtracted first (file units), e.g. a UTM origin."),
     ] = None,
     bead_width: Annotated[float, typer.Option(help="Bead width (mm).")] = 20.0,
     clearance: Annotated[
         float | None, typer.Option(help="Clearance (mm); default half the bead width.")
     ] = None,
+    structure: Annotated[int, typer.Option(help="Which of the files' structures to print (0 = first).")] = 0,
+    margin: Annotated[
+        float | None, typer.Option(help="Room (mm) around everything when no file gives the workspace.")
+    ] = None,
+    name: Annotated[str | None, typer.Option(help="The scene's name; default the first file's stem.")] = None,
     output: Annotated[
         Path | None, typer.Option("--output", "-o", help="Scene file (.yaml/.json); stdout when omitted.")
     ] = None,
     force: Force = False,
 ) -> None:
-    """Import a scene (obstacles, structure, workspace) from FILE, e.g. GeoJSON; FILE is never replaced."""
+    """Import a site (obstacles, structure, workspace) from DXF, ROS map, GeoJSON, IFC,
+    LAS/LAZ or PLY files, merged into one scene; no FILE is ever replaced."""
     with bad_input():
         if output is not None:
-            check_files([output], [source], force=force)
-        parts = import_file(source, fmt)
-        scene = parts.to_scene(bead_width=bead_width, clearance=clearance)
+            check_files([output], sources, force=force)
+        options = {
+            "units": units,
+            "layers": layers or None,
+            "height": _pair(height, "height", ":"),
+            "line_width": line_width,
+            "tolerance": tolerance,
+            "cell": cell,
+            "ground": ground,
+            "min_cluster": min_cluster,
+            "unknown": unknown,
+            "origin": _pair(origin, "origin", ","),
+        }
+        parts = merge_parts(import_files(list(sources), fmt, **options))
+        scene = parts.to_scene(
+            bead_width=bead_width,
+            clearance=clearance,
+            structure=structure,
+            margin=margin,
+            name=name,
+            height=options["height"],
+        )
         for w in parts.warnings:
             err_console.print(f"warning: {w}", highlight=False, markup=False)
         _emit(scene, output)

@@ -1,13 +1,14 @@
 """Scene importers: obstacles, structures and the workspace read from other formats.
 
-What goes here: one module per format (``geojson`` today; ``dxf``, ``ros_map``, ``ifc``,
-``cloud`` to come), each with one importer function ``(path, **options) -> SceneParts``
+What goes here: one module per format (``dxf``, ``ros_map``, ``geojson``, ``ifc``,
+``cloud``), each with one importer function ``(path, **options) -> SceneParts``
 (the :class:`~beadpath.io.model.Importer` protocol) and, when the format can be told by
 its content, a sniffing function; and one table, :data:`~beadpath.io.registry.IMPORTERS`,
 that names each format, its file suffixes and its sniffer. A new format is one module
 plus one line in that table. Importers only read and convert: the scene's rules stay in
-:class:`beadpath.scene.Scene` (and the core); :meth:`SceneParts.to_scene` assembles a
-scene from the parts.
+:class:`beadpath.scene.Scene` (and the core); :mod:`beadpath.io.assemble` merges the parts
+of several files and makes the scene; :mod:`beadpath.io.roles` maps layers to roles and
+:mod:`beadpath.io.units` units to millimetres.
 
 >>> from beadpath.io import import_file
 >>> # parts = import_file("site.geojson")
@@ -20,7 +21,7 @@ field, e.g. ``invalid features[2].properties.radius = -5: must be a number >= 0`
 from __future__ import annotations
 
 from beadpath.io.model import ImportedObstacle, ImportedStructure, Importer, Provenance, SceneParts
-from beadpath.io.registry import IMPORTERS, ImporterEntry, import_file, importer_for
+from beadpath.io.registry import IMPORTERS, ImporterEntry, import_file, import_files, importer_for
 
 __all__ = [
     "IMPORTERS",
@@ -31,5 +32,6 @@ __all__ = [
     "Provenance",
     "SceneParts",
     "import_file",
+    "import_files",
     "importer_for",
 ]

@@ -16,7 +16,7 @@ from beadpath.errors import InvalidInputError
 from beadpath.io import geojson
 from beadpath.io.model import Importer, SceneParts
 
-__all__ = ["IMPORTERS", "SNIFF_BYTES", "ImporterEntry", "import_file", "importer_for"]
+__all__ = ["IMPORTERS", "SNIFF_BYTES", "ImporterEntry", "import_file", "import_files", "importer_for"]
 
 #: How many leading bytes of a file the sniffers see.
 SNIFF_BYTES = 4096
@@ -97,3 +97,21 @@ def import_file(path: str | Path, fmt: str | None = None, **options: Any) -> Sce
     if not p.is_file():
         raise InvalidInputError.of("path", repr(str(p)), "no such file")
     return entry.load(p, **given)
+
+
+def import_files(paths: list[str | Path], fmt: str | None = None, **options: Any) -> list[SceneParts]:
+    """Read several files: each gets the ``options`` its format takes; an option no file's
+    format takes is an :class:`InvalidInputError` naming it (but ``height``, which is also
+    the structure's band of heights)."""
+    if not paths:
+        raise InvalidInputError.of("files", "[]", "give at least one file to import")
+    entries = [importer_for(p, fmt) for p in paths]
+    given = {k: v for k, v in options.items() if v is not None}
+    for key, value in given.items():
+        if key != "height" and not any(key in e.options for e in entries):
+            names = ", ".join(dict.fromkeys(e.name for e in entries))
+            raise InvalidInputError.of(key, repr(value), f"no importer of these files ({names}) takes it")
+    return [
+        import_file(p, e.name, **{k: v for k, v in given.items() if k in e.options})
+        for p, e in zip(paths, entries, strict=True)
+    ]
