@@ -19,7 +19,7 @@ of cells (:func:`box_pairs`); every obstacle within ``reach`` of a shape is amon
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -168,10 +168,26 @@ class ObstacleSet:
         #: one bounding box per obstacle, ``xmin, ymin, xmax, ymax``
         self.boxes = np.concatenate(boxes)
 
+    #: For a site scene: ``(primitive kind, index) -> what the user wrote`` (see :meth:`name`).
+    owners: Callable[[str, int], str] | None = None
+
     @classmethod
     def from_scene(cls, scene) -> ObstacleSet:
-        """The obstacles of a :class:`~beadpath.scene.Scene` (read from its fields only)."""
-        return cls(scene.circles_array(), scene.polygons_arrays())
+        """The obstacles of a :class:`~beadpath.scene.Scene`: its circles and polygons, or,
+        for a site, the circles and polygons its regions, polylines and rasters become
+        (:mod:`beadpath.primitives`: each the obstacle exactly, or around it), named after
+        the obstacle they come from."""
+        out = cls(scene.circles_array(), scene.polygons_arrays())
+        if not scene.is_plain():
+            prims = scene.primitives()
+
+            def owner(kind: str, index: int) -> str:
+                lst, i = prims.owner(kind, index)
+                src = scene.obstacles.source_of(lst, i)
+                return f"obstacles.{lst}[{i}]" + (f" ({src.label()})" if src is not None else "")
+
+            out.owners = owner
+        return out
 
     def __len__(self) -> int:
         """The number of obstacles."""
@@ -181,8 +197,10 @@ class ObstacleSet:
         """How reports name obstacle ``index``: ``circle i (x, y, r R)`` or ``polygon j``."""
         if index < len(self.circles):
             x, y, r = self.circles[index].tolist()
-            return f"circle {index} ({x:g}, {y:g}, r {r:g})"
-        return f"polygon {index - len(self.circles)}"
+            head = f"circle {index} ({x:g}, {y:g}, r {r:g})"
+            return head if self.owners is None else f"{head} of {self.owners('circles', index)}"
+        j = index - len(self.circles)
+        return f"polygon {j}" if self.owners is None else f"polygon {j} of {self.owners('polygons', j)}"
 
     def pair_distances(self, shapes: Shapes, si: np.ndarray, oi: np.ndarray) -> np.ndarray:
         """Exact distance from shape ``si[k]`` to the region of obstacle ``oi[k]``, for every k."""
