@@ -30,8 +30,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from beadpath.errors import SceneError
-
 if TYPE_CHECKING:
     from beadpath.scene import Polyline, Raster, Region, Scene
 
@@ -67,28 +65,25 @@ class Primitives:
         return next(k for k, c in KIND_CODES.items() if c == code), int(i)
 
 
-def _ring_error(field: str, value: str, reason: str) -> SceneError:
-    return SceneError(f"invalid {field} = {value}: {reason}", field=field, value=value, reason=reason)
-
-
-def check_regions(regions: Sequence[Region]) -> None:
-    """Refuse a region whose rings cross, touch along an edge, or whose holes leave its
-    outer ring (shapely's validity, which names the place): :class:`SceneError` naming
-    ``obstacles.regions[i]``."""
+def check_regions(regions: Sequence[Region]) -> tuple[str, str, str] | None:
+    """The first region whose rings cross, touch along an edge, or whose holes leave its
+    outer ring (shapely's validity, which names the place), as ``(field, value, reason)``
+    naming ``obstacles.regions[i]``; ``None`` when every region is valid."""
     if not regions:
-        return
+        return None
     import shapely
     from shapely.validation import explain_validity
 
     for i, r in enumerate(regions):
         poly = shapely.Polygon(r.outer, r.holes)
         if not poly.is_valid or poly.area <= 0:
-            why = explain_validity(poly) if poly.area > 0 else "area is 0"
-            raise _ring_error(
+            why = explain_validity(poly) if not poly.is_valid else "area is 0"
+            return (
                 f"obstacles.regions[{i}]",
                 f"{len(r.outer)} + {sum(len(h) for h in r.holes)} vertices",
                 f"not a valid polygon with holes ({why}): rings must not cross, and holes lie inside",
             )
+    return None
 
 
 def _region_pieces(r: Region) -> list[np.ndarray]:

@@ -342,7 +342,9 @@ class Obstacles(_Strict):
                 raise _scene_error(
                     f"obstacles.sources[{i}].z", list(src.z), "must be [z_min, z_max] with z_min <= z_max"
                 )
-        check_regions(self.regions)
+        bad = check_regions(self.regions)
+        if bad is not None:
+            raise _scene_error(*bad)
         return self
 
     def source_of(self, kind: str, index: int) -> Source | None:

@@ -14,6 +14,7 @@ from beadpath.cli.common import Force, bad_input, console, err_console, or_list
 from beadpath.errors import InvalidInputError
 from beadpath.io import IMPORTERS, import_files
 from beadpath.io.assemble import merge_parts
+from beadpath.io.roles import parse_role_patterns
 from beadpath.outputs import check_files, writing
 from beadpath.scene import Scene
 
@@ -121,6 +122,7 @@ def scene_import(
     with bad_input():
         if output is not None:
             check_files([output], sources, force=force)
+        parse_role_patterns(layers)  # a bad ROLE=PATTERN is named before any file is read
         options = {
             "units": units,
             "layers": layers or None,

@@ -134,7 +134,7 @@ class ImportedObstacle:
             x, y, r = self.circle
             return x - r, y - r, x + r, y + r
         if self.raster is not None:
-            return self.raster.bounds()
+            return tuple(float(v) for v in self.raster.bounds())  # type: ignore[return-value]
         if self.polyline is not None:
             pts, grow = self.polyline.points, self.polyline.width / 2
             if self.polyline.bulges and any(self.polyline.bulges):
@@ -146,7 +146,7 @@ class ImportedObstacle:
         else:
             pts, grow = self.polygon or (), 0.0
         xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-        return min(xs) - grow, min(ys) - grow, max(xs) + grow, max(ys) + grow
+        return float(min(xs) - grow), float(min(ys) - grow), float(max(xs) + grow), float(max(ys) + grow)
 
 
 @dataclass(frozen=True)
