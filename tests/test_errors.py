@@ -115,10 +115,16 @@ def _params(name: str) -> list[bp.ParamInfo]:
 
 def test_every_beadpath_error_class_is_a_beadpath_error():
     classes = [c for _, c in inspect.getmembers(errors, inspect.isclass) if issubclass(c, Exception)]
-    assert len(classes) == 9
+    assert len(classes) == 10
     for cls in classes:
         assert issubclass(cls, errors.BeadpathError), cls
-    for cls in (errors.SceneError, errors.SettingsError, errors.StudyConfigError, errors.ParseError):
+    for cls in (
+        errors.SceneError,
+        errors.SettingsError,
+        errors.StudyConfigError,
+        errors.ParseError,
+        errors.SiteFileError,
+    ):
         assert issubclass(cls, errors.InvalidInputError) and issubclass(cls, ValueError)
 
 

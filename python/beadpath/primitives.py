@@ -92,13 +92,12 @@ def _region_pieces(r: Region) -> list[np.ndarray]:
 
     if not r.holes:
         return [np.asarray(r.outer, np.float64)]  # already a simple polygon (checked)
-    tris = shapely.constrained_delaunay_triangles(shapely.Polygon(r.outer, r.holes))
-    out = []
-    for t in shapely.get_parts(tris):
-        c = shapely.get_coordinates(t)[:-1]
-        if abs(np.cross(c[1] - c[0], c[2] - c[0])) > 0:  # GEOS may return slivers of area 0
-            out.append(np.ascontiguousarray(c, np.float64))
-    return out
+    tris = shapely.get_parts(shapely.constrained_delaunay_triangles(shapely.Polygon(r.outer, r.holes)))
+    # every triangle is a closed ring of 4 coordinates: (n, 4, 2), the last the first again
+    c = shapely.get_coordinates(tris).reshape(-1, 4, 2)[:, :3]
+    u, v = c[:, 1] - c[:, 0], c[:, 2] - c[:, 0]
+    keep = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0] != 0  # GEOS may return slivers of area 0
+    return list(np.ascontiguousarray(c[keep]))
 
 
 def _arc(
