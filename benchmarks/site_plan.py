@@ -38,7 +38,7 @@ def site_scene(seed: int = 0) -> bp.Scene:
         r, c = rng.integers(0, 28), rng.integers(0, 236)
         cells[r : r + 2, c : c + 3] = True
     raster = Raster.of(cells, 50.0, (0.0, 2950.0))
-    structure = [[300, 4700], [3500, 4900], [7000, 4600], [11500, 4800], [11700, 7800]]
+    structure = [[300, 2000], [3550, 4600], [7000, 2300], [10500, 4600], [11700, 7800]]
     return bp.Scene.from_dict(
         {
             "name": "site-bench",
