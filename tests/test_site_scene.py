@@ -250,3 +250,44 @@ def test_cli_imports_several_files_into_one_scene(tmp_path):
     assert r.exit_code == 2 and plan.read_text().startswith('{"type"')
     r = runner.invoke(app, ["scene", "import", str(tmp_path / "missing.geojson")])
     assert r.exit_code == 2 and "missing.geojson" in r.output
+
+
+def test_the_core_and_python_lowerings_plan_alike():
+    # the core lowers the site kinds itself (ear clipping); Python's primitives (GEOS
+    # triangles) are another set with the same union: tangent's optimum is the same
+    cells = np.zeros((12, 20), bool)
+    cells[3:9, 8:10] = True
+    cells[2, 2:15] = True
+    data = {
+        "workspace": {"width": 3000, "height": 2000},
+        "bead_width": 20,
+        "structure": {"kind": "open", "vertices": [[100, 1000], [2900, 420]]},
+        "obstacles": {
+            "regions": [
+                {
+                    "outer": [[500, 500], [900, 500], [900, 1500], [500, 1500]],
+                    "holes": [[[600, 600], [800, 600], [800, 1400], [600, 1400]]],
+                }
+            ],
+            "polylines": [
+                {"points": [[1200, 700], [1400, 1300], [1700, 900]], "width": 40, "bulges": [0.0, 0.6]}
+            ],
+            "rasters": [SceneRaster.of(cells, 60.0, (1800, 500), 0.3).model_dump()],
+        },
+    }
+    site = bp.Scene.from_dict(data)
+    prims = site.primitives()
+    plain = bp.Scene.from_dict(
+        {
+            **data,
+            "obstacles": {
+                "circles": prims.circles.tolist(),
+                "polygons": [p.tolist() for p in prims.polygons],
+            },
+        }
+    )
+    assert len(site.environment()) == len(plain.environment())
+    a, b = bp.plan(site, "tangent"), bp.plan(plain, "tangent")
+    assert a.status == b.status == "exact"
+    assert a.metrics["length"] == pytest.approx(b.metrics["length"], rel=1e-9)
+    assert a.metrics["length"] > 2860  # it does go round things

@@ -51,6 +51,7 @@ def plan(
     smooth: str = "none",
     fillet_radius: float | None = None,
     check_overlap: bool = True,
+    site: tuple[list[Any], list[Any], list[Any]] | None = None,
 ) -> tuple[
     str,
     str,
@@ -87,6 +88,7 @@ class Environment:
         clearance: float,
         circles: npt.NDArray[np.float64] | list[tuple[float, float, float]],
         polygons: list[npt.NDArray[np.float64]] | None = None,
+        site: tuple[list[Any], list[Any], list[Any]] | None = None,
     ) -> Self: ...
     def point_clear(self, x: float, y: float) -> bool: ...
     def segment_clear(self, x0: float, y0: float, x1: float, y1: float) -> bool: ...

@@ -14,6 +14,7 @@ import numpy as np
 
 from beadpath import _core
 from beadpath.errors import InvalidInputError, ResourceLimitError
+from beadpath.primitives import core_inputs
 from beadpath.scene import Scene, check_seed
 from beadpath.toolpath import TOOLPATH_FORMAT, Elements, LegResult, PlanResult, Toolpath
 
@@ -205,6 +206,9 @@ def plan(
     res_in = _resolution(scene, _number("resolution", resolution))
     mode = "none" if smooth is None else smooth
     plain = scene.is_plain()
+    circles, polygons, site = (
+        (scene.obstacles.circles, scene.obstacles.polygons, None) if plain else core_inputs(scene)
+    )
     if not isinstance(mode, str):
         raise InvalidInputError.of("smooth", repr(mode), "must be one of none, shortcut, fillet, both")
     (
@@ -225,9 +229,9 @@ def plan(
         scene.effective_clearance,
         scene.bead_width,
         # the validated lists, read by the core as they are (no arrays to build first);
-        # a site's regions, polylines and rasters as the circles and polygons they become
-        scene.obstacles.circles if plain else scene.circles_array(),
-        scene.obstacles.polygons if plain else scene.polygons_arrays(),
+        # a site's regions, polylines and rasters are lowered by the core (`site`)
+        circles,
+        polygons,
         scene.structure.vertices,
         scene.structure.closed,
         planner,
@@ -239,6 +243,7 @@ def plan(
         mode,
         _number("fillet_radius", fillet_radius, lenient=False),
         bool(check_overlap),
+        site,
     )
     # The binding made these objects (floats, (x, y) tuples, str, (k, 2) float64 arrays,
     # fresh dicts) for this call alone: used as they are, no conversions. Each leg is

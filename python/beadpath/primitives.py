@@ -1,11 +1,15 @@
-"""How the planners see a site's obstacles: exact circles and simple polygons.
+"""A site's obstacles as exact circles and simple polygons, on the Python side.
 
-The core plans among discs and simple polygons; every other kind of a scene becomes a set
-of them whose union is the obstacle itself (exact) or contains it (never smaller):
+The core plans among discs and simple polygons, and lowers a scene's regions, thick
+polylines and rasters into them itself (``crates/beadpath-core/src/env/kinds.rs``;
+:func:`core_inputs` is what it is given). This module does the same on its own, for what
+must not depend on the core — ``verify``, whose checks are independent of the planner's
+geometry — and for plots and reports: every kind becomes a set of circles and polygons
+whose union is the obstacle itself (exact) or contains it (never smaller):
 
 - a **region** (polygon with holes): its constrained Delaunay triangles (GEOS, through
-  shapely), whose corners are the region's own vertices, bit for bit: the union is the
-  region exactly;
+  shapely; the core uses ear clipping instead), whose corners are the region's own
+  vertices, bit for bit: the union is the region exactly;
 - a **thick polyline** of width ``w``: a disc of radius ``w / 2`` at every point and, per
   straight segment, the rectangle of half-width ``w / 2`` along it (grown by
   :data:`GROW` so rounding never makes it narrower): the union is the swept band exactly;
@@ -26,14 +30,24 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 if TYPE_CHECKING:
     from beadpath.scene import Polyline, Raster, Region, Scene
 
-__all__ = ["ARC_TOLERANCE", "GROW", "KIND_CODES", "Primitives", "check_regions", "lower", "raster_rectangles"]
+__all__ = [
+    "ARC_TOLERANCE",
+    "GROW",
+    "KIND_CODES",
+    "Primitives",
+    "check_regions",
+    "core_inputs",
+    "kept",
+    "lower",
+    "raster_rectangles",
+]
 
 #: Largest distance (mm) by which the polygon replacing an arc's band lies outside it.
 ARC_TOLERANCE = 0.05
@@ -217,19 +231,45 @@ def _meets(z: tuple[float, float] | None, band: tuple[float, float] | None) -> b
     return z is None or band is None or (z[0] <= band[1] and band[0] <= z[1])
 
 
-def lower(scene: Scene) -> Primitives:
-    """The planners' circles and polygons of ``scene`` (see the module doc)."""
+def kept(scene: Scene) -> dict[str, np.ndarray]:
+    """Per obstacle list, which obstacles meet the structure's band of heights."""
     obs = scene.obstacles
     band = scene.structure.z
     keep: dict[str, np.ndarray] = {}
     for kind in KIND_CODES:
-        n = len(getattr(obs, kind))
-        mask = np.ones(n, bool)
+        mask = np.ones(len(getattr(obs, kind)), bool)
         if band is not None:
             for src in obs.sources:
                 if src.kind == kind and not _meets(src.z, band):
                     mask[src.first : src.first + src.count] = False
         keep[kind] = mask
+    return keep
+
+
+def core_inputs(scene: Scene) -> tuple[list[Any], list[Any], tuple[list[Any], list[Any], list[Any]]]:
+    """What the core plans among: the circles, the polygons and the site obstacles
+    ``(regions, polylines, rasters)`` that meet the band of heights, as the core's
+    binding reads them (the core lowers the site obstacles itself)."""
+    obs = scene.obstacles
+    keep = kept(scene)
+    circles = [obs.circles[i] for i in np.flatnonzero(keep["circles"])]
+    polygons = [obs.polygons[i] for i in np.flatnonzero(keep["polygons"])]
+    regions = [(obs.regions[i].outer, obs.regions[i].holes) for i in np.flatnonzero(keep["regions"])]
+    polylines = [
+        (p.points, p.width, p.bulges, p.closed)
+        for p in (obs.polylines[i] for i in np.flatnonzero(keep["polylines"]))
+    ]
+    rasters = [
+        (r.origin[0], r.origin[1], r.resolution, r.yaw, r.rows, r.cols, r.packed())
+        for r in (obs.rasters[i] for i in np.flatnonzero(keep["rasters"]))
+    ]
+    return circles, polygons, (regions, polylines, rasters)
+
+
+def lower(scene: Scene) -> Primitives:
+    """The planners' circles and polygons of ``scene`` (see the module doc)."""
+    obs = scene.obstacles
+    keep = kept(scene)
     circles: list[list[float]] = []
     c_owner: list[tuple[int, int]] = []
     polys: list[np.ndarray] = []

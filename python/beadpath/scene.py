@@ -213,18 +213,20 @@ class Raster(_Strict):
     cols: Annotated[int, Field(ge=1, le=MAX_RASTER_CELLS, strict=True)]
     cells: str = Field(description="base64(zlib(packbits(occupied))), row-major.")
     _bits: np.ndarray | None = PrivateAttr(default=None)
+    _packed: bytes | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
     def _decode(self) -> Raster:
         self._bits = None
+        self._packed = None
         if self.rows * self.cols > MAX_RASTER_CELLS:
             raise _scene_error("cells", f"{self.rows} x {self.cols}", f"at most {MAX_RASTER_CELLS:,} cells")
-        self.occupied()
+        self.packed()
         return self
 
-    def occupied(self) -> np.ndarray:
-        """The cells as a read-only boolean array of shape ``(rows, cols)``."""
-        if self._bits is None:
+    def packed(self) -> bytes:
+        """The cells' packed bits (numpy ``packbits`` of the row-major cells)."""
+        if self._packed is None:
             need = (self.rows * self.cols + 7) // 8
             try:
                 raw = base64.b64decode(self.cells, validate=True)
@@ -240,6 +242,13 @@ class Raster(_Strict):
                     f"{len(packed)} bytes",
                     f"rows x cols = {self.rows} x {self.cols} needs {need} bytes",
                 )
+            self._packed = packed
+        return self._packed
+
+    def occupied(self) -> np.ndarray:
+        """The cells as a read-only boolean array of shape ``(rows, cols)``."""
+        if self._bits is None:
+            packed = self.packed()
             bits = np.unpackbits(np.frombuffer(packed, np.uint8), count=self.rows * self.cols).astype(bool)
             bits = bits.reshape(self.rows, self.cols)
             bits.flags.writeable = False
@@ -453,12 +462,24 @@ class Scene(_Strict):
         """The core's exact clearance environment (:class:`beadpath._core.Environment`)."""
         from beadpath._core import Environment
 
+        if self.is_plain():
+            return Environment(
+                self.workspace.width,
+                self.workspace.height,
+                self.effective_clearance,
+                self.circles_array(),
+                self.polygons_arrays(),
+            )
+        from beadpath.primitives import core_inputs
+
+        circles, polygons, site = core_inputs(self)
         return Environment(
             self.workspace.width,
             self.workspace.height,
             self.effective_clearance,
-            self.circles_array(),
-            self.polygons_arrays(),
+            np.asarray(circles, np.float64).reshape(-1, 3),
+            [np.asarray(p, np.float64).reshape(-1, 2) for p in polygons],
+            site,
         )
 
     def blocked_vertices(self) -> list[int]:

@@ -3,6 +3,7 @@
 //! Only types are checked here; every rule on the values is the core's.
 
 use crate::errors::{bad_type, bad_value};
+use beadpath_core::env::kinds::{Raster, Region, SiteObstacles, ThickPolyline};
 use beadpath_core::env::Obstacle;
 use beadpath_core::geometry::{Point, Polygon};
 use beadpath_core::metrics::{Metrics, METRIC_NAMES};
@@ -12,7 +13,7 @@ use numpy::{PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
-use pyo3::types::{PyDict, PyList, PyString, PyTuple};
+use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
 
 /// The repr of a Python value, for a message (`?` when it has none).
 fn repr(item: &Bound<'_, PyAny>) -> String {
@@ -135,6 +136,91 @@ pub fn obstacles_from(
         out.push(Obstacle::Polygon(Polygon::new(points_from(p, &field)?)));
     }
     Ok(out)
+}
+
+/// The items of a list or tuple (`field` named when it is neither).
+fn items<'py>(obj: &Bound<'py, PyAny>, field: &str) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    if let Ok(list) = obj.downcast::<PyList>() {
+        return Ok(list.iter().collect());
+    }
+    if let Ok(tuple) = obj.downcast::<PyTuple>() {
+        return Ok(tuple.iter().collect());
+    }
+    Err(bad_type(obj.py(), field, "must be a list"))
+}
+
+/// The site obstacles `(regions, polylines, rasters)`: each region `(outer, holes)`
+/// (point lists), each polyline `(points, width, bulges, closed)`, each raster
+/// `(origin_x, origin_y, resolution, yaw, rows, cols, bits)` (`bits` bytes, numpy's
+/// `packbits` of the row-major cells). Only types are checked here.
+pub fn site_from(obj: Option<&Bound<'_, PyAny>>) -> PyResult<SiteObstacles> {
+    let mut site = SiteObstacles::default();
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(site);
+    };
+    let py = obj.py();
+    let Ok((regions, polylines, rasters)) =
+        obj.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>, Bound<'_, PyAny>)>()
+    else {
+        return Err(bad_type(
+            py,
+            "site",
+            "must be (regions, polylines, rasters)",
+        ));
+    };
+    for (i, r) in items(&regions, "obstacles.regions")?.iter().enumerate() {
+        let field = format!("obstacles.regions[{i}]");
+        let Ok((outer, holes)) = r.extract::<(Bound<'_, PyAny>, Bound<'_, PyAny>)>() else {
+            return Err(bad_type(py, &field, "must be (outer, holes)"));
+        };
+        let outer = points_from(&outer, &format!("{field}.outer"))?;
+        let mut rings = Vec::new();
+        for (h, ring) in items(&holes, &format!("{field}.holes"))?.iter().enumerate() {
+            rings.push(points_from(ring, &format!("{field}.holes[{h}]"))?);
+        }
+        site.regions.push(Region {
+            outer,
+            holes: rings,
+        });
+    }
+    for (i, p) in items(&polylines, "obstacles.polylines")?.iter().enumerate() {
+        let field = format!("obstacles.polylines[{i}]");
+        let Ok((points, width, bulges, closed)) =
+            p.extract::<(Bound<'_, PyAny>, f64, Vec<f64>, bool)>()
+        else {
+            return Err(bad_type(
+                py,
+                &field,
+                "must be (points, width, bulges, closed)",
+            ));
+        };
+        let points = points_from(&points, &format!("{field}.points"))?;
+        site.polylines.push(ThickPolyline {
+            points,
+            width,
+            bulges,
+            closed,
+        });
+    }
+    for (i, r) in items(&rasters, "obstacles.rasters")?.iter().enumerate() {
+        let field = format!("obstacles.rasters[{i}]");
+        let Ok((ox, oy, resolution, yaw, rows, cols, bits)) =
+            r.extract::<(f64, f64, f64, f64, usize, usize, Bound<'_, PyBytes>)>()
+        else {
+            let reason = "must be (origin_x, origin_y, resolution, yaw, rows, cols, bits: bytes)";
+            return Err(bad_type(py, &field, reason));
+        };
+        let bits = bits.as_bytes().to_vec();
+        site.rasters.push(Raster {
+            origin: Point::new(ox, oy),
+            resolution,
+            yaw,
+            rows,
+            cols,
+            bits,
+        });
+    }
+    Ok(site)
 }
 
 /// A dict with `keys` in order, all `None`, and the keys as interned strings: copied

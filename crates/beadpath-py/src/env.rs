@@ -1,7 +1,7 @@
 //! The core's immutable environment with its exact clearance queries (for tests and
 //! tools such as `beadpath verify`).
 
-use crate::convert::obstacles_from;
+use crate::convert::{obstacles_from, site_from};
 use crate::errors::{bad_value, to_py_err};
 use beadpath_core::env::Environment;
 use beadpath_core::geometry::{Arc, Point};
@@ -53,7 +53,7 @@ fn arc_of(v: [&Bound<'_, PyAny>; 5]) -> PyResult<Arc> {
 #[pymethods]
 impl PyEnvironment {
     #[new]
-    #[pyo3(signature = (width, height, clearance, circles, polygons=None))]
+    #[pyo3(signature = (width, height, clearance, circles, polygons=None, site=None))]
     fn new(
         py: Python<'_>,
         width: Bound<'_, PyAny>,
@@ -61,14 +61,16 @@ impl PyEnvironment {
         clearance: Bound<'_, PyAny>,
         circles: Bound<'_, PyAny>,
         polygons: Option<Bound<'_, PyAny>>,
+        site: Option<Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let width = number("width", &width)?;
         let height = number("height", &height)?;
         let clearance = number("clearance", &clearance)?;
         let polygons = polygons.unwrap_or_else(|| PyList::empty(py).into_any());
         let obstacles = obstacles_from(&circles, &polygons)?;
-        let env =
-            Environment::new(width, height, clearance, obstacles).map_err(|e| to_py_err(py, e))?;
+        let site = site_from(site.as_ref())?;
+        let env = Environment::with_site(width, height, clearance, obstacles, &site)
+            .map_err(|e| to_py_err(py, e))?;
         Ok(Self { env })
     }
 

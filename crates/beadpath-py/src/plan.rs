@@ -3,7 +3,7 @@
 
 use crate::convert::{
     metrics_dict, obstacles_from, packed_elements, points_array, points_from, reason_str,
-    stats_dict, word,
+    site_from, stats_dict, word,
 };
 use crate::errors::{run_core, to_py_err, Stop};
 use beadpath_core::env::Environment;
@@ -47,6 +47,7 @@ fn leg_tuple<'py>(py: Python<'py>, leg: &LegResult) -> PyResult<Bound<'py, PyTup
 /// `fillet_radius` left `None` take the core's defaults (see `option_specs`: the bead
 /// width, 1e-6 deg, none, half the bead width). With `check_overlap` a leg whose bead
 /// overlaps bead printed elsewhere in the structure is `failed` (`self_crossing`).
+/// `site` is `(regions, polylines, rasters)` (see `site_from`), lowered by the core.
 /// Ctrl-C stops the plan (`KeyboardInterrupt`).
 ///
 /// Returns `(status, planner, params, setup_s, smooth, resolution, fillet_radius,
@@ -55,7 +56,7 @@ fn leg_tuple<'py>(py: Python<'py>, leg: &LegResult) -> PyResult<Bound<'py, PyTup
 /// tuple (see `leg_tuple`), the toolpath the exact legs concatenated (points (k, 2),
 /// elements packed rows).
 #[pyfunction]
-#[pyo3(signature = (width, height, clearance, bead_width, circles, polygons, vertices, closed, planner, params, seed=0, resolution=None, turn_tolerance=None, time_limit=None, smooth="none", fillet_radius=None, check_overlap=true))]
+#[pyo3(signature = (width, height, clearance, bead_width, circles, polygons, vertices, closed, planner, params, seed=0, resolution=None, turn_tolerance=None, time_limit=None, smooth="none", fillet_radius=None, check_overlap=true, site=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan<'py>(
     py: Python<'py>,
@@ -76,8 +77,10 @@ pub fn plan<'py>(
     smooth: &str,
     fillet_radius: Option<f64>,
     check_overlap: bool,
+    site: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let obstacles = obstacles_from(&circles, &polygons)?;
+    let site = site_from(site.as_ref())?;
     let vertices = points_from(&vertices, "structure.vertices")?;
     let given = StructureOptions {
         resolution,
@@ -92,7 +95,7 @@ pub fn plan<'py>(
         if !check_overlap {
             options.bead_width = None;
         }
-        let env = Environment::new(width, height, clearance, obstacles)?;
+        let env = Environment::with_site(width, height, clearance, obstacles, &site)?;
         let structure = Structure { vertices, closed };
         let plan = plan_structure(&env, &structure, planner, &params, &options)?;
         Ok((plan, options))

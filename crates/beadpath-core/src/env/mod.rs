@@ -3,6 +3,7 @@
 //! and nowhere else.
 
 mod index;
+pub mod kinds;
 
 use crate::error::{Error, Result};
 use crate::geometry::{Arc, Point, Polygon, Segment};
@@ -208,6 +209,23 @@ impl Environment {
             obstacles,
             index,
         })
+    }
+
+    /// An environment of `obstacles` and the site obstacles `site` (regions, thick
+    /// polylines, rasters), each lowered to the discs and simple polygons of
+    /// [`kinds::lower`] and appended after `obstacles`.
+    ///
+    /// # Errors
+    /// As [`Environment::new`], and [`kinds::lower`]'s for a malformed site obstacle.
+    pub fn with_site(
+        width: f64,
+        height: f64,
+        clearance: f64,
+        mut obstacles: Vec<Obstacle>,
+        site: &kinds::SiteObstacles,
+    ) -> Result<Self> {
+        kinds::lower(site, &mut obstacles)?;
+        Self::new(width, height, clearance, obstacles)
     }
 
     /// The identity of this environment's contents: every [`Environment::new`] makes a
