@@ -139,6 +139,8 @@ def _arc_band(
     pieces = max(1, math.ceil(abs(sweep) / (math.pi / 2)))
     # sides so that the circumscribed outer chain lies within the tolerance of the circle
     step_max = 2.0 * math.acos(outer / (outer + ARC_TOLERANCE))
+    if not step_max > 0.0:  # a radius so large that the tolerance is below its rounding
+        step_max = math.pi / 2 / MAX_ARC_SIDES
     out = []
     for k in range(pieces):
         a0 = start + sweep * k / pieces
@@ -170,12 +172,19 @@ def _polyline_parts(pl: Polyline) -> tuple[list[list[float]], list[np.ndarray]]:
     for (p, q), b in zip(segs, bulges, strict=True):
         if p == q:
             continue  # a zero-length segment: its disc is at the point already
-        if b != 0.0:
-            polys.extend(_arc_band(*_arc(p, q, b), half))
-            continue
         dx, dy = q[0] - p[0], q[1] - p[1]
         length = math.hypot(dx, dy)
-        w = half * (1.0 + GROW) + GROW
+        grow = 0.0
+        if b != 0.0:
+            sagitta = abs(b) * length / 2.0  # how far the arc leaves its chord
+            if sagitta > ARC_TOLERANCE:
+                polys.extend(_arc_band(*_arc(p, q, b), half))
+                continue
+            # an arc this flat lies within its sagitta of the chord: the band of the
+            # chord grown by it (ends included) holds the arc's band
+            grow = sagitta
+            circles.extend([[p[0], p[1], half + grow], [q[0], q[1], half + grow]])
+        w = (half + grow) * (1.0 + GROW) + GROW
         nx, ny = -dy / length * w, dx / length * w
         polys.append(
             np.array(

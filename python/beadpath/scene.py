@@ -48,7 +48,15 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
 from beadpath import _core
@@ -176,6 +184,29 @@ class Region(_Strict):
 
     outer: Polygon = Field(description="The outer ring [[x, y], ...] (>= 3 points).")
     holes: list[Polygon] = Field(default_factory=list, description="The inner rings, each >= 3 points.")
+
+    @field_validator("outer")
+    @classmethod
+    def _outer(cls, ring: list[Any]) -> list[Any]:
+        return _clean_ring(ring)
+
+    @field_validator("holes")
+    @classmethod
+    def _holes(cls, rings: list[list[Any]]) -> list[list[Any]]:
+        return [_clean_ring(h) for h in rings]
+
+
+def _clean_ring(ring: list[Any]) -> list[Any]:
+    """A ring written closed (its first point again at the end, as GeoJSON and shapely
+    write them) or with a point repeated in a row is the same ring without the repeats."""
+    out = [p for k, p in enumerate(ring) if k == 0 or p != ring[k - 1]]
+    if len(out) > 1 and out[0] == out[-1]:
+        out.pop()
+    if len(out) < 3:
+        raise PydanticCustomError(
+            "ring", "a ring needs >= 3 distinct points; this one has {n}", {"n": len(out)}
+        )
+    return out
 
 
 class Polyline(_Strict):

@@ -111,6 +111,21 @@ pub fn lower(site: &SiteObstacles, out: &mut Vec<Obstacle>) -> Result<()> {
     Ok(())
 }
 
+/// The ring without a closing repeat of its first point and without points repeated in
+/// a row (the same ring).
+fn clean_ring(ring: &[Point]) -> Vec<Point> {
+    let mut out: Vec<Point> = Vec::with_capacity(ring.len());
+    for &p in ring {
+        if out.last() != Some(&p) {
+            out.push(p);
+        }
+    }
+    if out.len() > 1 && out.first() == out.last() {
+        out.pop();
+    }
+    out
+}
+
 fn ring_ok(ring: &[Point], field: &str) -> Result<()> {
     if ring.len() < 3 {
         return Err(Error::invalid(
@@ -168,6 +183,10 @@ fn rings_touch(rings: &[&[Point]]) -> bool {
 }
 
 fn lower_region(r: &Region, i: usize, out: &mut Vec<Obstacle>) -> Result<()> {
+    let r = &Region {
+        outer: clean_ring(&r.outer),
+        holes: r.holes.iter().map(|h| clean_ring(h)).collect(),
+    };
     let field = format!("obstacles.regions[{i}]");
     ring_ok(&r.outer, &format!("{field}.outer"))?;
     for (h, ring) in r.holes.iter().enumerate() {
@@ -267,7 +286,11 @@ fn arc_band(center: Point, radius: f64, start: f64, sweep: f64, half: f64) -> Ve
     let outer = (radius + half) * (1.0 + GROW) + GROW;
     let inner = ((radius - half) * (1.0 - GROW) - GROW).max(0.0);
     let pieces = ((sweep.abs() / FRAC_PI_2).ceil() as usize).max(1);
-    let step_max = 2.0 * (outer / (outer + ARC_TOLERANCE)).acos();
+    let mut step_max = 2.0 * (outer / (outer + ARC_TOLERANCE)).acos();
+    if step_max.is_nan() || step_max <= 0.0 {
+        // a radius so large that the tolerance is below its rounding
+        step_max = FRAC_PI_2 / MAX_ARC_SIDES as f64;
+    }
     let mut out = Vec::with_capacity(pieces);
     for k in 0..pieces {
         let a0 = start + sweep * k as f64 / pieces as f64;
