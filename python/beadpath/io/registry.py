@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from beadpath.errors import InvalidInputError
-from beadpath.io import geojson
+from beadpath.io import geojson, ifc
 from beadpath.io.model import Importer, SceneParts
 
 __all__ = ["IMPORTERS", "SNIFF_BYTES", "ImporterEntry", "import_file", "importer_for"]
@@ -49,6 +49,15 @@ IMPORTERS: dict[str, ImporterEntry] = {
             geojson.load_geojson,
             "GeoJSON features with a role property: obstacles, a structure, the workspace.",
             ("default_radius",),
+        ),
+        ImporterEntry(
+            "ifc",
+            (".ifc",),
+            ifc.sniff_ifc,
+            ifc.load_ifc,
+            "IFC model: element footprints cut between two heights.",
+            ("height", "layers", "units", "tolerance"),
+            "ifc",
         ),
         # one line per format, in this order: dxf, ros, geojson (above), ifc, las, ply
     )
