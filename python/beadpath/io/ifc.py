@@ -18,9 +18,10 @@ an element that only touches it (the floor slab the print stands on, its top at 
 is not in it. Each obstacle's ``z`` is the element's height range inside the band.
 
 Curved surfaces (circular, elliptic and spline profiles or curves, revolutions, spheres,
-cylinders) are tessellated with chords that lie inside them: those footprints are grown
-by the ``tolerance`` (mm, default 0.5, also the mesher's deflection), so that they lie
-outside the true shape (the note says so).
+cylinders) are tessellated with chords that lie inside them: those footprints are
+meshed with a deflection of half the ``tolerance`` (mm, default 0.5) and grown by half the
+tolerance (mitred), so that they lie outside the true shape, within the tolerance of it
+(the note says so).
 
 Roles come from the element's IFC class (``IfcColumn``, ``IfcWall``, ...) through
 ``layers`` patterns (``ROLE=PATTERN``, e.g. ``ignore=IfcFurnishing*``,
@@ -167,12 +168,11 @@ def load_ifc(
         if shape is None or shape.is_empty:
             continue
         hits += 1
-        name = e.Name
-        item = f"{e.is_a()} {name!r}" if name else f"{e.is_a()} #{e.id()}"
+        item = _item(e)
         note = f"cut z {z0:g}..{z1:g} mm"
         if _curved(model, e):
-            shape = shape.buffer(tol, join_style="mitre")
-            note += f"; curved faces tessellated, footprint grown by {tol:g} mm (outside)"
+            shape = shape.buffer(tol / 2, join_style="mitre")
+            note += f"; curved faces tessellated (chords), footprint grown by {tol / 2:g} mm (outside)"
         prov = Provenance(source, "ifc", item, e.GlobalId, note, e.is_a())
         pieces = list(getattr(shape, "geoms", [shape]))
         _add(parts, role, pieces, prov, zr, shapely)
@@ -263,7 +263,8 @@ def _meshes(
     element whose geometry fails is a warning naming its GlobalId."""
     settings = ifcopenshell.geom.settings()
     settings.set("use-world-coords", True)
-    settings.set("mesher-linear-deflection", tol / 1000.0)
+    # chords within tol / 2 of a curve (the mesher keeps them closer still), grown by tol / 2
+    settings.set("mesher-linear-deflection", tol / 2000.0)
     out: dict[int, tuple[np.ndarray, np.ndarray]] = {}
     threads = max(1, min(8, multiprocessing.cpu_count()))
     try:
@@ -282,8 +283,8 @@ def _meshes(
         try:
             shape = ifcopenshell.geom.create_shape(settings, e)
         except Exception as exc:
-            reason = str(exc).strip() or type(exc).__name__
-            parts.warnings.append(f"{e.is_a()} #{e.GlobalId}: no geometry ({reason}), skipped")
+            reason = str(exc).strip().split(". Product:")[0] or type(exc).__name__
+            parts.warnings.append(f"{_item(e)} #{e.GlobalId}: no geometry ({reason}), skipped")
             continue
         _keep(out, e.id(), shape.geometry, parts, model)
     return out
@@ -294,11 +295,16 @@ def _keep(out: dict[int, Any], sid: int, geom: Any, parts: SceneParts, model: An
     if len(faces) > MAX_TRIANGLES:
         e = model.by_id(sid)
         parts.warnings.append(
-            f"{e.is_a()} #{e.GlobalId}: {len(faces)} triangles (> {MAX_TRIANGLES}), skipped: simplify it"
+            f"{_item(e)} #{e.GlobalId}: {len(faces)} triangles (> {MAX_TRIANGLES}), skipped: simplify it"
         )
         out[sid] = None
         return
     out[sid] = (np.asarray(geom.verts, dtype=np.float64).reshape(-1, 3), faces)
+
+
+def _item(e: Any) -> str:
+    """``IfcColumn 'C1'`` (``IfcColumn #42``, its step id, without a Name)."""
+    return f"{e.is_a()} {e.Name!r}" if e.Name else f"{e.is_a()} #{e.id()}"
 
 
 def _curved(model: Any, element: Any) -> bool:
@@ -310,9 +316,8 @@ def _curved(model: Any, element: Any) -> bool:
             info = item.get_info(recursive=False)
             if any(info.get(f) for f in _FILLETS):
                 return True
-        if item.is_a("IfcIndexedPolyCurve") and item.Segments:
-            if any(s.is_a("IfcArcIndex") for s in item.Segments):
-                return True
+        if item.is_a("IfcIndexedPolyCurve") and any(s.is_a("IfcArcIndex") for s in item.Segments or ()):
+            return True
     return False
 
 
