@@ -1,4 +1,4 @@
-"""Scene importers: the registry and the GeoJSON importer (hand-written GeoJSON)."""
+"""Scene importers: the registry and the GeoJSON importer (GeoJSON by hand and by shapely)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import json
 import beadpath as bp
 import pytest
 from beadpath.cli import app
-from beadpath.errors import InvalidInputError
+from beadpath.errors import InvalidInputError, SiteFileError
 from beadpath.io import IMPORTERS, import_file, importer_for
 from beadpath.io.geojson import parse_geojson, sniff_geojson
 from typer.testing import CliRunner
@@ -47,16 +47,14 @@ def test_geojson_parts_with_provenance_and_warnings():
     parts = parse_geojson(SITE, "site.geojson")
     assert parts.workspace == (100, 100, 900, 900)
     assert [s.kind for s in parts.structures] == ["open"]
-    assert [o.kind for o in parts.obstacles] == ["circle", "polygon", "circle", "circle"]
+    assert [o.kind for o in parts.obstacles] == ["circle", "region", "circle", "circle"]
     tree = parts.obstacles[0]
     assert tree.circle == (300, 600, 15) and tree.provenance.id == "tree-1"
     assert tree.provenance.item == "features[2]" and tree.provenance.format == "geojson"
-    hole = parts.obstacles[1]
-    assert len(hole.polygon) == 4 and "hole" in hole.provenance.note
+    holed = parts.obstacles[1]  # the hole is kept (a region), its ring closed by shapely
+    assert len(holed.polygon) == 4 and holed.holes == (((520, 320), (540, 320), (540, 340)),)
     assert parts.obstacles[2].circle == (700, 250, 0)  # z ignored, default radius 0
-    assert parts.warnings == [
-        "features[3].geometry.coordinates: 1 hole(s) filled (the scene has no polygons with holes yet)"
-    ]
+    assert parts.warnings == []
 
 
 def test_geojson_to_scene_moves_the_workspace_to_the_origin_and_plans():
@@ -92,27 +90,35 @@ HOLED = {"type": "Polygon", "coordinates": [_square(1, 1, 5), _square(2, 2, 1)]}
 @pytest.mark.parametrize(
     ("feature", "needle"),
     [
-        (_pt([1, 2], role="wall"), "features[2].properties.role = 'wall'"),
-        (_pt([1, 2], radius=-5), "features[2].properties.radius = -5"),
-        (_pt([1, "y"]), "features[2].geometry.coordinates[1] = 'y'"),
-        (_pt([1, 2], radius=True), "features[2].properties.radius = True"),
-        (_feature({"type": "LineString", "coordinates": [[1, 2], [3, 4]]}), "features[2].geometry.type"),
+        (_pt([1, 2], role="wall"), "features[2]: invalid properties.role = 'wall'"),
+        (_pt([1, 2], radius=-5), "features[2]: invalid properties.radius = -5"),
+        (_pt([1, "y"]), "features[2]: invalid geometry.coordinates[1] = 'y'"),
+        (_pt([1, 2], radius=True), "features[2]: invalid properties.radius = True"),
+        (
+            _feature({"type": "MultiLineString", "coordinates": [[[1, 2], [3, 4]]]}, role="structure"),
+            "features[2]: invalid geometry.type = 'MultiLineString': a structure must be LineString, Polygon",
+        ),
         (_feature({"type": "Polygon", "coordinates": [[[0, 0], [1, 1], [0, 0]]]}), "geometry.coordinates[0]"),
-        (WORKSPACE, "features[2].properties.role = 'workspace': a file has one workspace"),
-        (_feature(HOLED, role="structure"), "features[2].geometry.coordinates = '2 rings'"),
-        (_pt([1, 2], role="structure"), "features[2].geometry.type = 'Point'"),
-        ({"type": "Point"}, "features[2].type = 'Point': must be 'Feature'"),
+        (WORKSPACE, "features[2]: invalid properties.role = 'workspace': a file has one workspace"),
+        (_feature(HOLED, role="structure"), "features[2]: invalid geometry.coordinates = <2 rings>"),
+        (_pt([1, 2], role="structure"), "features[2]: invalid geometry.type = 'Point'"),
+        ({"type": "Point"}, "features[2]: invalid type = 'Point': must be 'Feature'"),
+        (
+            _feature({"type": "LineString", "coordinates": [[1, 2], [1, 2]]}),
+            "features[2]: invalid geometry.coordinates = <a point>",
+        ),
+        (_pt([1, 2], z_min=5), "features[2]: invalid properties.z_max = None: give both"),
     ],
 )
 def test_geojson_errors_name_the_feature_and_field(feature, needle):
-    with pytest.raises(InvalidInputError) as exc:
+    with pytest.raises(SiteFileError) as exc:
         parse_geojson(_collection(WORKSPACE, WALL, feature))
     assert needle in str(exc.value)
 
 
 @pytest.mark.parametrize(
     ("data", "needle"),
-    [([1, 2], "invalid GeoJSON = 'list'"), ({"type": "Topology"}, "invalid type = 'Topology'"),
+    [([1, 2], "invalid GeoJSON = <list>"), ({"type": "Topology"}, "invalid type = 'Topology'"),
      ({"type": "FeatureCollection"}, "invalid features = None")],
 )  # fmt: skip
 def test_geojson_errors_at_the_top(data, needle):
@@ -131,7 +137,7 @@ def test_to_scene_needs_a_workspace_and_a_structure():
 
 
 def test_registry_by_suffix_content_and_name(tmp_path):
-    assert list(IMPORTERS) == ["geojson"]
+    assert {"geojson", "ifc"} <= set(IMPORTERS)
     f = tmp_path / "site.json"  # no GeoJSON suffix: chosen by content
     f.write_text(json.dumps(SITE))
     assert importer_for(f).name == "geojson" and sniff_geojson(f.read_bytes())
@@ -145,7 +151,7 @@ def test_registry_by_suffix_content_and_name(tmp_path):
         importer_for(other, "dxf")
     bad = tmp_path / "bad.geojson"
     bad.write_text("{not json")
-    with pytest.raises(InvalidInputError, match=r"invalid GeoJSON = .*bad.geojson.*: line 1"):
+    with pytest.raises(SiteFileError, match=r"bad.geojson: line 1: invalid JSON = unreadable"):
         import_file(bad)
 
 
@@ -155,7 +161,8 @@ def test_shapely_geometries_import():
     data = _collection(WORKSPACE, WALL, _feature(shapely.mapping(ring)))
     data = json.loads(json.dumps(data))  # shapely gives tuples; GeoJSON text gives lists
     parts = parse_geojson(data)
-    assert len(parts.obstacles[0].polygon) == 3 and parts.warnings
+    assert len(parts.obstacles[0].polygon) == 3 and len(parts.obstacles[0].holes) == 1
+    assert parts.obstacles[0].kind == "region" and parts.warnings == []
 
 
 def test_cli_scene_import(tmp_path):
@@ -164,7 +171,6 @@ def test_cli_scene_import(tmp_path):
     out = tmp_path / "scene.yaml"
     res = runner.invoke(app, ["scene", "import", str(src), "-o", str(out), "--bead-width", "10"])
     assert res.exit_code == 0, res.output
-    assert "hole(s) filled" in res.output
     scene = bp.Scene.load(out)
     assert scene.bead_width == 10 and len(scene.obstacles.circles) == 3
     res = runner.invoke(app, ["scene", "import", str(src)])

@@ -47,8 +47,8 @@ IMPORTERS: dict[str, ImporterEntry] = {
             (".geojson",),
             geojson.sniff_geojson,
             geojson.load_geojson,
-            "GeoJSON features with a role property: obstacles, a structure, the workspace.",
-            ("default_radius",),
+            "GeoJSON features (role or layer property): obstacles, structures, workspace; plane or lon/lat.",
+            ("default_radius", "line_width", "layers", "units", "origin", "crs", "to_crs", "height"),
         ),
         ImporterEntry(
             "ifc",
