@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 
 import beadpath as bp
 import pytest
@@ -179,3 +180,187 @@ def test_cli_scene_import(tmp_path):
     res = runner.invoke(app, ["scene", "import", str(src)])
     assert res.exit_code == 2 and "features[2].geometry.coordinates" in res.output
     assert "Traceback" not in res.output
+
+
+# ---- GeoJSON written by shapely ------------------------------------------------------------
+
+sg = pytest.importorskip("shapely.geometry")
+
+
+def _shapely_feature(geom, **props):
+    return {"type": "Feature", "properties": props, "geometry": json.loads(json.dumps(sg.mapping(geom)))}
+
+
+SHED = sg.Polygon(
+    [(0, 0), (4000, 0), (4000, 3000), (0, 3000)],
+    holes=[[(1000, 1000), (3000, 1000), (3000, 2000), (1000, 2000)]],
+)
+FENCE = sg.LineString([(-500, -500), (5000, -500), (5000, 4000)])
+TREES = sg.MultiPoint([(6000, 1000), (6000, 2500)])
+
+
+def _yard(**extra):
+    return _collection(
+        _shapely_feature(SHED, layer="shed", z_min=0, z_max=2400),
+        _shapely_feature(FENCE, layer="fence", width=60, height=1200),
+        _shapely_feature(TREES, layer="trees", radius=300),
+        _shapely_feature(sg.LineString([(500, 3500), (3500, 3500)]), role="structure"),
+        _shapely_feature(sg.box(-1000, -1000, 7000, 5000), layer="site-boundary"),
+        *extra.get("more", ()),
+    )
+
+
+def test_geojson_by_shapely_regions_lines_points_heights_layers():
+    parts = parse_geojson(_yard(), "yard.geojson")
+    assert parts.workspace == (-1000, -1000, 7000, 5000)  # the layer "site-boundary": the default patterns
+    assert [o.kind for o in parts.obstacles] == ["region", "polyline", "circle", "circle"]
+    shed, fence, t1, _ = parts.obstacles
+    got = sg.Polygon(shed.polygon, shed.holes)
+    assert got.symmetric_difference(SHED).area == 0 and got.area == 4000 * 3000 - 2000 * 1000
+    assert shed.z == (0, 2400) and shed.provenance.layer == "shed" and shed.provenance.item == "features[0]"
+    line = fence.polyline
+    assert (
+        line.points == tuple(FENCE.coords) and line.width == 60 and not line.closed and fence.z == (0, 1200)
+    )
+    assert t1.circle == (6000, 1000, 300) and t1.z is None
+    assert [s.kind for s in parts.structures] == ["open"] and parts.warnings == []
+    # layers: the user's patterns first (trees ignored, the fence a structure)
+    parts = parse_geojson(_yard(), layers=["ignore=tree*", "structure=fence"])
+    assert [o.kind for o in parts.obstacles] == ["region"] and len(parts.structures) == 2
+
+
+def test_geojson_units_origin_band_and_line_width():
+    ring = sg.LinearRing([(0, 0), (2, 0), (2, 1)])
+    more = [
+        _shapely_feature(sg.LineString(ring.coords)),
+        _shapely_feature(sg.MultiLineString([[(0, 0), (1, 1)], [(2, 2), (3, 3)]])),
+    ]
+    parts = parse_geojson(
+        _yard(more=more), units="m", origin=(-1000, -1000), line_width=25, height=(1.5e6, 3e6)
+    )
+    assert parts.workspace == (0, 0, 8_000_000, 6_000_000)
+    kinds = [o.kind for o in parts.obstacles]
+    assert kinds == [
+        "region",
+        "circle",
+        "circle",
+        "polyline",
+        "polyline",
+        "polyline",
+    ]  # the fence is below the band
+    assert parts.warnings == ["features[1]: z 0..1.2e+06 mm outside the band 1.5e+06..3e+06, skipped"]
+    shed = parts.obstacles[0]
+    assert shed.z == (0, 2_400_000) and shed.polygon[0] == (1_000_000, 1_000_000)
+    assert parts.obstacles[1].circle == (7_000_000, 2_000_000, 300_000)  # radius in the file's unit too
+    closed = parts.obstacles[3].polyline
+    assert closed.closed and len(closed.points) == 3 and closed.width == 25  # line_width is in mm
+    assert [len(o.polyline.points) for o in parts.obstacles[4:]] == [2, 2]
+    no_width = parse_geojson(_collection(_shapely_feature(sg.LineString([(0, 0), (5, 5)]))))
+    assert no_width.obstacles[0].polyline.width == 0 and "the line itself" in no_width.warnings[0]
+
+
+@pytest.mark.parametrize(
+    ("geom", "needle"),
+    [
+        (sg.Polygon([(0, 0), (10, 10), (10, 0), (0, 10)]), "Self-intersection"),
+        (
+            sg.Polygon([(0, 0), (10, 0), (10, 10), (0, 10)], holes=[[(20, 20), (30, 20), (30, 30)]]),
+            "Hole lies outside shell",
+        ),
+        (
+            sg.MultiPolygon([sg.box(0, 0, 1, 1), sg.Polygon([(5, 5), (9, 9), (9, 5), (5, 9)])]),
+            "geometry.coordinates[1] = <Self-intersection",
+        ),
+    ],
+)
+def test_geojson_invalid_polygons_name_the_feature_and_the_fix(geom, needle):
+    with pytest.raises(SiteFileError) as exc:
+        parse_geojson(_collection(WORKSPACE, _shapely_feature(geom)), "bad.geojson")
+    text = str(exc.value)
+    assert text.startswith("bad.geojson: features[1]: invalid geometry.coordinates") and needle in text
+    assert "each ring must be simple" in text
+
+
+def test_geojson_projected_crs_from_the_legacy_member_and_the_option():
+    pyproj = pytest.importorskip("pyproj")
+    data = _collection(_shapely_feature(sg.box(500_000, 5_300_000, 500_010, 5_300_020)))
+    data["crs"] = {
+        "type": "name",
+        "properties": {"name": "urn:ogc:def:crs:EPSG::25832"},
+    }  # ETRS89 / UTM 32N, m
+    parts = parse_geojson(data)
+    assert sg.Polygon(parts.obstacles[0].polygon).equals(sg.box(5e8, 5.3e9, 5.0001e8, 5.30002e9))
+    # US survey feet (NY Long Island): 1200/3937 m per foot
+    parts = parse_geojson(data, crs="EPSG:2263", origin=(500_000, 5_300_000))
+    xmin, ymin, xmax, ymax = sg.Polygon(parts.obstacles[0].polygon).bounds
+    assert (xmin, ymin) == (0, 0) and xmax == pytest.approx(10 * 1200 / 3937 * 1000, rel=1e-12)
+    assert ymax == pytest.approx(2 * xmax)
+    assert pyproj.CRS.from_epsg(2263).is_projected
+    with pytest.raises(InvalidInputError, match="invalid crs = 'EPSG:999999'"):
+        parse_geojson(data, crs="EPSG:999999")
+    data["crs"] = {"type": "name", "properties": {"name": "urn:nowhere:42"}}
+    with pytest.raises(SiteFileError, match=r"crs: invalid properties.name = 'urn:nowhere:42'"):
+        parse_geojson(data, "x.geojson")
+
+
+def test_geojson_geographic_coordinates_project_to_metres():
+    pyproj = pytest.importorskip("pyproj")
+    lon, lat = 11.5755, 48.1374  # Munich
+    d = 0.0005  # degrees
+    square = sg.box(lon, lat, lon + d, lat + d)
+    tree = sg.Point(lon + d / 2, lat + d / 2)
+    data = _collection(_shapely_feature(square), _shapely_feature(tree, radius=2))  # radius in metres
+    for opts in ({"crs": "EPSG:4326"}, {"crs": "OGC:CRS84"}, {"crs": 4326}):
+        parts = parse_geojson(data, origin=(lon, lat), **opts)
+        got = sg.Polygon(parts.obstacles[0].polygon)
+        # the geodesic area of the square (pyproj.Geod, on the ellipsoid) vs the UTM one: within 0.1 %
+        geod_area = abs(pyproj.Geod(ellps="WGS84").geometry_area_perimeter(square)[0]) * 1e6
+        assert got.area == pytest.approx(geod_area, rel=1e-3)
+        assert min(sg.Point(c).distance(sg.Point(0, 0)) for c in got.exterior.coords) < 1e-3  # origin at 0
+        x, y, r = parts.obstacles[1].circle
+        assert r == 2000 and (x, y) == pytest.approx(got.centroid.coords[0], abs=1)
+        assert "to WGS 84 / UTM zone 32N" in parts.obstacles[0].provenance.note
+    data["crs"] = {"type": "name", "properties": {"name": "urn:ogc:def:crs:OGC:1.3:CRS84"}}
+    parts = parse_geojson(data, to_crs="EPSG:25832")  # a given metric CRS
+    east = parts.obstacles[0].polygon[0][0]
+    assert 6.9e8 < east < 7.0e8  # about 690 km east (UTM 32N false easting 500 km + 90 km)
+    with pytest.raises(InvalidInputError, match="invalid to_crs = 'EPSG:4326': must be a projected"):
+        parse_geojson(data, to_crs="EPSG:4326")
+
+
+def test_geojson_lonlat_without_crs_is_plane_with_a_warning():
+    data = _collection(_shapely_feature(sg.box(11.57, 48.13, 11.58, 48.14)))
+    parts = parse_geojson(data)
+    assert parts.obstacles[0].polygon[0][0] in (11.57, 11.58) and "crs='EPSG:4326'" in parts.warnings[0]
+    assert parse_geojson(_collection(_shapely_feature(sg.box(0, 0, 50, 40)))).warnings == []
+
+
+def test_geojson_without_pyproj(monkeypatch):
+    monkeypatch.setitem(sys.modules, "pyproj", None)
+    data = _collection(_shapely_feature(sg.box(11.57, 48.13, 11.58, 48.14)))
+    with pytest.raises(InvalidInputError, match=r"pip install 'beadpath\[geo\]'"):
+        parse_geojson(data, crs="EPSG:4326")
+    assert len(parse_geojson(data, units="m").obstacles) == 1  # plane data needs no pyproj
+
+
+@pytest.mark.parametrize(
+    ("opts", "field"),
+    [({"units": "furlong"}, "units"), ({"origin": (1,)}, "origin"), ({"height": (5, 1)}, "height"),
+     ({"line_width": -1}, "line_width"), ({"layers": ["tree"]}, r"layers\[0\]")],
+)  # fmt: skip
+def test_geojson_bad_options(opts, field):
+    with pytest.raises(InvalidInputError, match=f"invalid {field} = "):
+        parse_geojson(_yard(), **opts)
+
+
+def test_geojson_files_bad_and_good(tmp_path):
+    f = tmp_path / "yard.geojson"
+    f.write_text(json.dumps(_yard()))
+    parts = import_file(f, layers=["ignore=trees"], units="cm")
+    assert len(parts.obstacles) == 2 and parts.source == str(f)
+    f.write_text(json.dumps(_yard())[:200])
+    with pytest.raises(SiteFileError, match=r"yard.geojson: line 1: invalid JSON = unreadable"):
+        import_file(f)
+    f.write_bytes(b"\xff\xfe{")
+    with pytest.raises(SiteFileError, match="cannot read"):
+        import_file(f)
