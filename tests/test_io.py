@@ -108,7 +108,7 @@ HOLED = {"type": "Polygon", "coordinates": [_square(1, 1, 5), _square(2, 2, 1)]}
             _feature({"type": "LineString", "coordinates": [[1, 2], [1, 2]]}),
             "features[2]: invalid geometry.coordinates = <a point>",
         ),
-        (_pt([1, 2], z_min=5), "features[2]: invalid properties.z_max = None: give both"),
+        (_pt([1, 2], z_min=5), "features[2]: invalid properties.z_max = None: give z_max"),
     ],
 )
 def test_geojson_errors_name_the_feature_and_field(feature, needle):

@@ -16,7 +16,7 @@ layer ``site-boundary`` is the workspace); a feature with neither is an obstacle
   without the repeated closing point), vertices in print order;
 - ``workspace``: a ``Polygon`` whose bounding box is the workspace (one per file).
 
-Heights: ``properties.z_min`` / ``z_max`` (or ``height``: ``z_max`` with ``z_min`` 0) give
+Heights: ``properties.z_min`` / ``z_max`` (``height`` = ``z_max``; ``z_min`` 0 when absent) give
 the obstacle's ``z``; with the ``height`` option ``(z0, z1)`` (mm) an obstacle whose range
 does not meet the band is skipped (a warning). A third coordinate is ignored.
 
@@ -46,8 +46,12 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+import numpy as np
+import shapely
 
 from beadpath.errors import InvalidInputError, SiteFileError
 from beadpath.io.model import ImportedObstacle, ImportedStructure, Provenance, SceneParts, ThickPolyline
@@ -114,12 +118,17 @@ def parse_geojson(
         raise InvalidInputError.of("height", repr(height), "must be (z0, z1) in mm, z0 < z1")
     org = None if origin is None else _pair(origin, "origin")
     ctx = _Context(source, RoleMap.of(layers), float(default_radius), float(line_width), band)
-    features = _features(ctx, data)
-    ctx.frame = _frame(ctx, data, features, units, org, crs, to_crs)
-    parts = ctx.parts
-    for item, feature in features:
-        _feature(ctx, item, feature)
-    return parts
+    records = [r for item, feature in _features(ctx, data) if (r := _read(ctx, item, feature)) is not None]
+    raws = np.array([r.raw for r in records], dtype=object)
+    ctx.frame = _frame(ctx, data, raws, units, org, crs, to_crs)
+    try:  # every geometry at once: projected, moved and scaled to mm
+        shapes = ctx.frame.apply(raws) if len(raws) else raws
+    except Exception as exc:
+        raise ctx.bad("", "coordinates", "<unprojectable>", f"{exc}: check crs") from None
+    valid = shapely.is_valid(shapes) & (shapely.area(shapes) > 0) if len(shapes) else []
+    for rec, shape, ok in zip(records, shapes, valid, strict=True):
+        _emit(ctx, rec, shape, bool(ok))
+    return ctx.parts
 
 
 class _Context:
@@ -129,6 +138,13 @@ class _Context:
         self.source, self.roles, self.radius, self.width, self.band = source, roles, radius, width, band
         self.parts = SceneParts(source=source, format="geojson")
         self.frame: _Frame | None = None
+        self._roles: dict[str | None, str] = {}
+
+    def role(self, layer: str | None) -> str:
+        """The role of ``layer`` (memoized: a file has few layers and many features)."""
+        if layer not in self._roles:
+            self._roles[layer] = self.roles.role(layer)
+        return self._roles[layer]
 
     def bad(self, item: str, field: str, value: Any, reason: str) -> SiteFileError:
         text = value if isinstance(value, str) and value.startswith("<") else repr(value)
@@ -141,9 +157,8 @@ class _Frame:
     def __init__(self, k: float, size_k: float, origin: tuple[float, float], transformer: Any, note: str):
         self.k, self.size_k, self.origin, self.transformer, self.note = k, size_k, origin, transformer, note
 
-    def apply(self, geom: Any) -> Any:
-        import numpy as np
-        import shapely
+    def apply(self, geoms: np.ndarray) -> np.ndarray:
+        """The geometries ``geoms`` (an array) in mm."""
 
         def fn(xy: np.ndarray) -> np.ndarray:
             if self.transformer is not None:
@@ -151,7 +166,7 @@ class _Frame:
                 xy = np.column_stack([x, y])
             return (xy - np.asarray(self.origin)) * self.k
 
-        out = shapely.transform(shapely.force_2d(geom), fn)
+        out = shapely.transform(shapely.force_2d(geoms), fn)
         if not np.all(np.isfinite(shapely.get_coordinates(out))):
             raise ValueError("a coordinate does not project (outside the CRS's area?)")
         return out
@@ -190,7 +205,7 @@ def _crs_name(ctx: _Context, data: dict[str, Any]) -> str | None:
 def _frame(
     ctx: _Context,
     data: dict[str, Any],
-    features: list[tuple[str, dict[str, Any]]],
+    raws: np.ndarray,
     units: str | None,
     origin: tuple[float, float] | None,
     crs: str | int | None,
@@ -205,7 +220,7 @@ def _frame(
     if name is None or name.strip().lower() in ("local", "none", "plane"):
         k = given if given is not None else 1.0
         frame = _Frame(k, k, origin or (0.0, 0.0), None, "")
-        if name is None and crs is None and _looks_geographic(features):
+        if name is None and crs is None and _looks_geographic(raws):
             ctx.parts.warnings.append(
                 "every coordinate fits longitude/latitude and the data spans less than 1 unit: read as plane "
                 f"coordinates in {units or 'mm'}; give crs='EPSG:4326' if they are longitude, latitude"
@@ -224,7 +239,7 @@ def _frame(
             raise InvalidInputError.of("crs", repr(name), f"not a CRS pyproj knows ({exc})") from None
         raise ctx.bad("crs", "properties.name", name, "not a CRS pyproj knows: give the crs option") from None
     if src.is_geographic or name.strip().lower() in _GEOGRAPHIC_NAMES:
-        lon, lat = _centre(features, origin)
+        lon, lat = _centre(raws, origin)
         if to_crs is None:
             zone = math.floor((lon + 180.0) / 6.0) % 60 + 1
             dst = pyproj.CRS.from_epsg((32600 if lat >= 0 else 32700) + zone)
@@ -258,49 +273,36 @@ def _unit_mm(crs: Any) -> float:
     return float(crs.axis_info[0].unit_conversion_factor) * 1000.0
 
 
-def _coords(geom: Any) -> list[tuple[float, float]]:
-    """The (x, y) positions of a geometry object (no validation: numbers only)."""
-    out: list[tuple[float, float]] = []
-
-    def walk(c: Any, depth: int) -> None:
-        if depth > 4 or not isinstance(c, list):
-            return
-        if len(c) >= 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in c[:2]):
-            out.append((float(c[0]), float(c[1])))
-            return
-        for v in c:
-            walk(v, depth + 1)
-
-    if isinstance(geom, dict):
-        walk(geom.get("coordinates"), 0)
-    return out
-
-
-def _all_coords(features: list[tuple[str, dict[str, Any]]]) -> list[tuple[float, float]]:
-    pts: list[tuple[float, float]] = []
-    for _, f in features:
-        if isinstance(f, dict):
-            pts += _coords(f.get("geometry"))
-    return pts
-
-
-def _looks_geographic(features: list[tuple[str, dict[str, Any]]]) -> bool:
-    pts = _all_coords(features)
-    if not pts:
+def _looks_geographic(raws: np.ndarray) -> bool:
+    if not len(raws):
         return False
-    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-    fits = all(abs(x) <= 180 for x in xs) and all(abs(y) <= 90 for y in ys)
-    return fits and max(xs) - min(xs) < 1 and max(ys) - min(ys) < 1
+    xmin, ymin, xmax, ymax = shapely.total_bounds(raws)
+    fits = max(abs(xmin), abs(xmax)) <= 180 and max(abs(ymin), abs(ymax)) <= 90
+    return bool(fits and xmax - xmin < 1 and ymax - ymin < 1)
 
 
-def _centre(features: list[tuple[str, dict[str, Any]]], origin: Any) -> tuple[float, float]:
-    pts = _all_coords(features) or ([origin] if origin else [(0.0, 0.0)])
-    xs, ys = [p[0] for p in pts], [p[1] for p in pts]
-    return (min(xs) + max(xs)) / 2, (min(ys) + max(ys)) / 2
+def _centre(raws: np.ndarray, origin: Any) -> tuple[float, float]:
+    if not len(raws):
+        return origin or (0.0, 0.0)
+    xmin, ymin, xmax, ymax = shapely.total_bounds(raws)
+    return float(xmin + xmax) / 2, float(ymin + ymax) / 2
 
 
-def _feature(ctx: _Context, item: str, feature: Any) -> None:
-    parts = ctx.parts
+@dataclass
+class _Record:
+    """A feature read (checked, as a shapely geometry in the file's coordinates)."""
+
+    item: str
+    role: str
+    kind: str
+    raw: Any
+    props: dict[str, Any]
+    fid: str | None
+    layer: str | None
+
+
+def _read(ctx: _Context, item: str, feature: Any) -> _Record | None:
+    """The feature checked and its geometry read (``None``: skipped)."""
     if not isinstance(feature, dict) or feature.get("type") != "Feature":
         got = feature.get("type") if isinstance(feature, dict) else feature
         raise ctx.bad(item, "type", got, "must be 'Feature'")
@@ -315,13 +317,13 @@ def _feature(ctx: _Context, item: str, feature: Any) -> None:
         if role not in ROLES:
             raise ctx.bad(item, "properties.role", role, f"must be one of {', '.join(ROLES)}")
     else:
-        role = ctx.roles.role(layer)
+        role = ctx.role(layer)
     if role == "ignore":
-        return
+        return None
     geom = feature.get("geometry")
     if geom is None:
-        parts.warnings.append(f"{item}: no geometry, skipped")
-        return
+        ctx.parts.warnings.append(f"{item}: no geometry, skipped")
+        return None
     g = "geometry"
     if not isinstance(geom, dict):
         raise ctx.bad(item, g, geom, "must be a geometry object or null")
@@ -330,33 +332,34 @@ def _feature(ctx: _Context, item: str, feature: Any) -> None:
     if kind not in allowed:
         raise ctx.bad(item, f"{g}.type", kind, f"a {role} must be {', '.join(allowed)}")
     _check_coords(ctx, item, kind, geom.get("coordinates"), f"{g}.coordinates")
-    shape = _shape(ctx, item, geom)
+    if role == "structure" and kind == "Polygon" and len(geom["coordinates"]) > 1:
+        rings = f"<{len(geom['coordinates'])} rings>"
+        raise ctx.bad(item, f"{g}.coordinates", rings, "a structure polygon has one ring (no holes)")
+    if role == "workspace" and ctx.parts.workspace is not None:
+        raise ctx.bad(item, "properties.role", role, "a file has one workspace; an earlier feature is one")
+    if role == "workspace":
+        ctx.parts.workspace = (0.0, 0.0, 0.0, 0.0)  # set in _emit
     fid = feature.get("id")
+    return _Record(item, role, kind, _shape(ctx, item, geom), props, None if fid is None else str(fid), layer)
+
+
+def _emit(ctx: _Context, rec: _Record, shape: Any, valid: bool) -> None:
+    """The parts of one feature, its geometry in mm (``valid``: shapely finds it valid, with an area)."""
+    parts, item, where = ctx.parts, rec.item, "geometry.coordinates"
     assert ctx.frame is not None
-    prov = Provenance(ctx.source, "geojson", item, None if fid is None else str(fid), ctx.frame.note, layer)
-    if role == "obstacle":
-        _obstacle(ctx, item, prov, kind, shape, props)
-    elif role == "structure":
-        if kind == "Polygon" and len(shape.interiors):
-            raise ctx.bad(
-                item,
-                f"{g}.coordinates",
-                f"<{1 + len(shape.interiors)} rings>",
-                "a structure polygon has one ring (no holes)",
-            )
-        _valid(ctx, item, f"{g}.coordinates", shape)
-        ring = (
-            _ring(shape.exterior)
-            if kind == "Polygon"
-            else tuple((float(x), float(y)) for x, y in shape.coords)
-        )
-        parts.structures.append(ImportedStructure("closed" if kind == "Polygon" else "open", ring, prov))
+    prov = Provenance(ctx.source, "geojson", item, rec.fid, ctx.frame.note, rec.layer)
+    if rec.role == "obstacle":
+        _obstacle(ctx, item, prov, rec.kind, shape, rec.props, valid)
+    elif rec.role == "structure":
+        if rec.kind == "Polygon":
+            _valid(ctx, item, where, shape, valid)
+            ring = _ring(shape.exterior)
+        else:
+            _valid(ctx, item, where, shape, False)
+            ring = tuple((float(x), float(y)) for x, y in shape.coords)
+        parts.structures.append(ImportedStructure("closed" if rec.kind == "Polygon" else "open", ring, prov))
     else:
-        if parts.workspace is not None:
-            raise ctx.bad(
-                item, "properties.role", role, "a file has one workspace; an earlier feature is one"
-            )
-        _valid(ctx, item, f"{g}.coordinates", shape)
+        _valid(ctx, item, where, shape, valid)
         xmin, ymin, xmax, ymax = shape.bounds
         parts.workspace = (float(xmin), float(ymin), float(xmax), float(ymax))
         if shape.area < (xmax - xmin) * (ymax - ymin) * (1 - 1e-9):
@@ -364,23 +367,21 @@ def _feature(ctx: _Context, item: str, feature: Any) -> None:
 
 
 def _shape(ctx: _Context, item: str, geom: dict[str, Any]) -> Any:
-    """The geometry in mm (projected and moved by the frame)."""
+    """The geometry as shapely reads it (the file's coordinates)."""
     from shapely.geometry import shape
 
     try:
-        raw = shape(geom)
+        return shape(geom)
     except Exception as exc:  # coordinates shapely cannot build (checked before: rare)
         raise ctx.bad(item, "geometry.coordinates", "<invalid>", f"shapely cannot read it ({exc})") from None
-    assert ctx.frame is not None
-    try:
-        return ctx.frame.apply(raw)
-    except Exception as exc:
-        raise ctx.bad(item, "geometry.coordinates", "<unprojectable>", f"{exc}: check crs") from None
 
 
-def _valid(ctx: _Context, item: str, where: str, g: Any) -> None:
+def _valid(ctx: _Context, item: str, where: str, g: Any, known: bool = False) -> None:
+    """A :class:`SiteFileError` naming ``where`` unless ``g`` is valid (``known``: it is)."""
     from shapely.validation import explain_validity
 
+    if known:
+        return
     if g.geom_type == "LineString":
         if g.length <= 0:
             raise ctx.bad(item, where, "<a point>", "a line needs >= 2 distinct points")
@@ -399,18 +400,13 @@ def _z(ctx: _Context, item: str, props: dict[str, Any]) -> tuple[float, float] |
     assert ctx.frame is not None
     k = ctx.frame.size_k
     lo, hi = props.get("z_min"), props.get("z_max")
-    if hi is None and "height" in props:
-        lo, hi = props.get("z_min", 0.0), props["height"]
-        hi = _number(ctx, item, "properties.height", hi)
+    if hi is None and props.get("height") is not None:
+        hi = _number(ctx, item, "properties.height", props["height"])
     if lo is None and hi is None:
         return None
-    if lo is None or hi is None:
-        raise ctx.bad(
-            item,
-            "properties.z_min" if lo is None else "properties.z_max",
-            None,
-            "give both z_min and z_max (or height)",
-        )
+    if hi is None:
+        raise ctx.bad(item, "properties.z_max", None, "give z_max (or height) with z_min")
+    lo = 0.0 if lo is None else lo
     z0 = _number(ctx, item, "properties.z_min", lo) * k
     z1 = _number(ctx, item, "properties.z_max", hi) * k
     if not z0 <= z1:
@@ -419,7 +415,7 @@ def _z(ctx: _Context, item: str, props: dict[str, Any]) -> tuple[float, float] |
 
 
 def _obstacle(
-    ctx: _Context, item: str, prov: Provenance, kind: str, shape: Any, props: dict[str, Any]
+    ctx: _Context, item: str, prov: Provenance, kind: str, shape: Any, props: dict[str, Any], valid: bool
 ) -> None:
     parts = ctx.parts
     z = _z(ctx, item, props)
@@ -444,7 +440,7 @@ def _obstacle(
         for i, g in enumerate(geoms):
             where = f"geometry.coordinates[{i}]" if multi else "geometry.coordinates"
             _valid(ctx, item, where, g)
-            pts = [(float(x), float(y)) for x, y in g.coords]
+            pts = [(x, y) for x, y in shapely.get_coordinates(g).tolist()]
             closed = len(pts) >= 4 and pts[0] == pts[-1]
             if closed:
                 pts.pop()
@@ -453,7 +449,7 @@ def _obstacle(
         return
     for i, g in enumerate(geoms):
         where = f"geometry.coordinates[{i}]" if multi else "geometry.coordinates"
-        _valid(ctx, item, where, g)
+        _valid(ctx, item, where, g, valid)
         holes = tuple(_ring(r) for r in g.interiors)
         parts.obstacles.append(
             ImportedObstacle(
@@ -471,7 +467,7 @@ def _size(ctx: _Context, item: str, props: dict[str, Any], key: str, default_mm:
 
 
 def _ring(ring: Any) -> tuple[tuple[float, float], ...]:
-    pts = [(float(x), float(y)) for x, y in ring.coords]
+    pts = [(x, y) for x, y in shapely.get_coordinates(ring).tolist()]
     return tuple(pts[:-1] if len(pts) > 1 and pts[0] == pts[-1] else pts)
 
 
@@ -505,6 +501,9 @@ def _list(ctx: _Context, item: str, value: Any, field: str, least: int) -> list[
     return value
 
 
+_NUMBER = (int, float)
+
+
 def _finite(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
@@ -530,6 +529,10 @@ def _number(
 
 
 def _position(ctx: _Context, item: str, value: Any, field: str) -> tuple[float, float]:
+    if type(value) is list and len(value) >= 2:  # the common case, quickly (a bool is no number)
+        x, y = value[0], value[1]
+        if type(x) in _NUMBER and type(y) in _NUMBER and math.isfinite(x) and math.isfinite(y):
+            return (float(x), float(y))
     if not isinstance(value, list) or len(value) < 2:
         raise ctx.bad(item, field, value, "must be a position [x, y]")
     return (_number(ctx, item, f"{field}[0]", value[0]), _number(ctx, item, f"{field}[1]", value[1]))
