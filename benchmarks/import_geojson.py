@@ -90,7 +90,10 @@ def main(argv: list[str] | None = None) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "site.geojson"
         write_site(path, args.features, args.crs)
-        runs = {"beadpath": lambda: beadpath_import(path), "shapely-only": lambda: shapely_only(path, args.crs)}
+        runs = {
+            "beadpath": lambda: beadpath_import(path),
+            "shapely-only": lambda: shapely_only(path, args.crs),
+        }
         times: dict[str, list[float]] = {k: [] for k in runs}
         for _ in range(args.rounds):
             for label, fn in runs.items():
@@ -98,7 +101,8 @@ def main(argv: list[str] | None = None) -> int:
                 fn()
                 times[label].append((time.perf_counter() - t) * 1000)
         size = path.stat().st_size
-    print(f"{args.features} features, {size / 1e6:.1f} MB, {'UTM 32N m (crs member)' if args.crs else 'plane mm'}")
+    frame = "UTM 32N m (crs member)" if args.crs else "plane mm"
+    print(f"{args.features} features, {size / 1e6:.1f} MB, {frame}")
     for label, ts in times.items():
         print(f"{label:>13}: median {statistics.median(ts):8.1f} ms  min {min(ts):8.1f} ms  n={len(ts)}")
     ratio = statistics.median(times["beadpath"]) / statistics.median(times["shapely-only"])

@@ -75,7 +75,9 @@ for name, length, x, y, yaw in [
     ("north wall", 6400, 6200, 4200, 180),
     ("west wall", 4400, -200, 4200, 270),
 ]:
-    rep = api.geometry.add_wall_representation(f, context=body, length=length / 1000, height=3.0, thickness=0.2)
+    rep = api.geometry.add_wall_representation(
+        f, context=body, length=length / 1000, height=3.0, thickness=0.2
+    )
     place(element("IfcWall", name, rep), x, y, 0, yaw)
 
 prism("IfcColumn", "C1", rect(300, 300), 3000, 1200, 1200)
