@@ -370,13 +370,15 @@ def footprint(
     if not meets.any():
         return None, (z0, z1)
     zr = (max(z0, float(lo[meets].min())), min(z1, float(hi[meets].max())))
-    inside = meets & (lo >= z0) & (hi <= z1)
-    pieces: list[np.ndarray] = [t[:, :2] for t in tri[inside]]
-    for idx in np.nonzero(meets & ~inside)[0]:
+    # a vertical triangle projects to a segment: nothing (the sections below give the area)
+    e1, e2 = tri[:, 1, :2] - tri[:, 0, :2], tri[:, 2, :2] - tri[:, 0, :2]
+    flat = np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]) > 1e-9  # twice the projected area
+    inside = meets & flat & (lo >= z0) & (hi <= z1)
+    polys: list[Any] = list(shapely.polygons(tri[inside][:, :, :2]))
+    for idx in np.nonzero(meets & flat & ~((lo >= z0) & (hi <= z1)))[0]:
         poly = _clip(faces[idx], verts, z0, z1)
-        if len(poly) >= 3:
-            pieces.append(poly)
-    polys = [shapely.Polygon(q) for q in pieces if abs(_area2(q)) > 1e-9]
+        if len(poly) >= 3 and abs(_area2(poly)) > 1e-9:
+            polys.append(shapely.Polygon(poly))
     vlo, vhi = float(verts[:, 2].min()), float(verts[:, 2].max())
     # the sections just inside the band's ends (a vertex at z0 or z1 is outside the band)
     if vlo <= z0 < vhi:
@@ -443,27 +445,32 @@ def _section(verts: np.ndarray, faces: np.ndarray, z: float, *, above_if_equal: 
     above = verts[:, 2] >= z if above_if_equal else verts[:, 2] > z
     fa = above[faces]
     n_above = fa.sum(axis=1)
-    crossing = np.nonzero((n_above == 1) | (n_above == 2))[0]
-    segs = []
-    for idx in crossing:
-        f = faces[idx]
-        pts = []
-        for k in range(3):
-            a, b = int(f[k]), int(f[(k + 1) % 3])
-            if above[a] != above[b]:
-                pts.append(_cut(verts, a, b, z)[:2])
-        p, q = pts
-        if p[0] == q[0] and p[1] == q[1]:
-            continue
-        t = verts[f]
-        n = np.cross(t[1] - t[0], t[2] - t[0])
-        d = q - p
-        if d[1] * n[0] - d[0] * n[1] < 0:  # the solid on the segment's left
-            p, q = q, p
-        segs.append((p, q))
-    if not segs:
+    crossing = (n_above == 1) | (n_above == 2)
+    f, fa = faces[crossing], fa[crossing]
+    if not len(f):
         return []
-    s = np.array(segs)  # (k, 2, 2)
+    pts = np.empty((len(f), 3, 2))
+    cuts = np.zeros((len(f), 3), dtype=bool)
+    for k in range(3):  # each edge's point at z, from its lower-numbered vertex (shared exactly)
+        a, b = f[:, k], f[:, (k + 1) % 3]
+        i, j = np.minimum(a, b), np.maximum(a, b)
+        p, q = verts[i], verts[j]
+        cuts[:, k] = fa[:, k] != fa[:, (k + 1) % 3]
+        dz = np.where(cuts[:, k], q[:, 2] - p[:, 2], 1.0)
+        t = (z - p[:, 2]) / dz
+        pts[:, k] = p[:, :2] + t[:, None] * (q[:, :2] - p[:, :2])
+    order = np.argsort(~cuts, axis=1, kind="stable")[:, :2]  # the two cut edges, in order
+    rows = np.arange(len(f))
+    p, q = pts[rows, order[:, 0]], pts[rows, order[:, 1]]
+    t = verts[f]
+    n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+    d = q - p
+    flip = d[:, 1] * n[:, 0] - d[:, 0] * n[:, 1] < 0  # the solid on each segment's left
+    p, q = np.where(flip[:, None], q, p), np.where(flip[:, None], p, q)
+    keep = (p != q).any(axis=1)
+    if not keep.any():
+        return []
+    s = np.stack([p[keep], q[keep]], axis=1)  # (k, 2, 2) directed segments
     lines = shapely.unary_union(shapely.linestrings(s))
     faces_2d = list(shapely.get_parts(shapely.polygonize(shapely.get_parts(lines))))
     out = []
