@@ -42,6 +42,7 @@ from __future__ import annotations
 import math
 import multiprocessing
 import re
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -150,32 +151,30 @@ def load_ifc(
             "0",
             "the model has no element with a representation (walls, columns, ...)",
         )
-    meshes = _meshes(model, elements, tol, ifcopenshell, parts)
     zlo, zhi = math.inf, -math.inf
-    hits = 0
-    for e in elements:
-        mesh = meshes.get(e.id())
-        if mesh is None:
-            continue
-        verts, faces = mesh
+    cuts: dict[int, tuple[Any, tuple[float, float]]] = {}
+    # each mesh is cut as it comes (the meshes are not kept), the parts added in the file's order
+    for e, verts, faces in _meshes(model, elements, tol, ifcopenshell, parts):
         verts = verts * k
         if len(verts):
             zlo, zhi = min(zlo, float(verts[:, 2].min())), max(zhi, float(verts[:, 2].max()))
-        role = roles.role(e.is_a())
-        if role == "ignore":
+        if roles.role(e.is_a()) == "ignore":
             continue
         shape, zr = footprint(verts, faces, z0, z1)
-        if shape is None or shape.is_empty:
+        if shape is not None and not shape.is_empty:
+            cuts[e.id()] = (shape, zr)
+    hits = 0
+    for e in elements:
+        if e.id() not in cuts:
             continue
+        shape, zr = cuts[e.id()]
         hits += 1
-        item = _item(e)
         note = f"cut z {z0:g}..{z1:g} mm"
         if _curved(model, e):
             shape = shape.buffer(tol / 2, join_style="mitre")
             note += f"; curved faces tessellated (chords), footprint grown by {tol / 2:g} mm (outside)"
-        prov = Provenance(source, "ifc", item, e.GlobalId, note, e.is_a())
-        pieces = list(getattr(shape, "geoms", [shape]))
-        _add(parts, role, pieces, prov, zr, shapely)
+        prov = Provenance(source, "ifc", _item(e), e.GlobalId, note, e.is_a())
+        _add(parts, roles.role(e.is_a()), list(getattr(shape, "geoms", [shape])), prov, zr, shapely)
     if hits == 0:
         span = "has no meshed element" if zlo > zhi else f"spans z {zlo:g}..{zhi:g} mm"
         raise SiteFileError(
@@ -258,27 +257,30 @@ def _band(height: Any) -> tuple[float, float]:
 
 def _meshes(
     model: Any, elements: list[Any], tol: float, ifcopenshell: Any, parts: SceneParts
-) -> dict[int, tuple[np.ndarray, np.ndarray]]:
-    """Each element's world mesh ``(verts (n, 3) metres, faces (m, 3))`` by step id; an
+) -> Iterator[tuple[Any, np.ndarray, np.ndarray]]:
+    """Each element with its world mesh: ``verts`` (n, 3) metres, ``faces`` (m, 3); an
     element whose geometry fails is a warning naming its GlobalId."""
     settings = ifcopenshell.geom.settings()
     settings.set("use-world-coords", True)
     # chords within tol / 2 of a curve (the mesher keeps them closer still), grown by tol / 2
     settings.set("mesher-linear-deflection", tol / 2000.0)
-    out: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+    done: set[int] = set()
     threads = max(1, min(8, multiprocessing.cpu_count()))
     try:
         it = ifcopenshell.geom.iterator(settings, model, threads, include=elements)
         if it.initialize():
             while True:
                 shape = it.get()
-                _keep(out, shape.id, shape.geometry, parts, model)
+                done.add(shape.id)
+                mesh = _mesh(model.by_id(shape.id), shape.geometry, parts)
+                if mesh is not None:
+                    yield mesh
                 if not it.next():
                     break
     except Exception:  # the iterator gave up: element by element below
         pass
     for e in elements:
-        if e.id() in out:
+        if e.id() in done:
             continue
         try:
             shape = ifcopenshell.geom.create_shape(settings, e)
@@ -286,20 +288,19 @@ def _meshes(
             reason = str(exc).strip().split(". Product:")[0] or type(exc).__name__
             parts.warnings.append(f"{_item(e)} #{e.GlobalId}: no geometry ({reason}), skipped")
             continue
-        _keep(out, e.id(), shape.geometry, parts, model)
-    return out
+        mesh = _mesh(e, shape.geometry, parts)
+        if mesh is not None:
+            yield mesh
 
 
-def _keep(out: dict[int, Any], sid: int, geom: Any, parts: SceneParts, model: Any) -> None:
+def _mesh(e: Any, geom: Any, parts: SceneParts) -> tuple[Any, np.ndarray, np.ndarray] | None:
     faces = np.asarray(geom.faces, dtype=np.int64).reshape(-1, 3)
     if len(faces) > MAX_TRIANGLES:
-        e = model.by_id(sid)
         parts.warnings.append(
             f"{_item(e)} #{e.GlobalId}: {len(faces)} triangles (> {MAX_TRIANGLES}), skipped: simplify it"
         )
-        out[sid] = None
-        return
-    out[sid] = (np.asarray(geom.verts, dtype=np.float64).reshape(-1, 3), faces)
+        return None
+    return e, np.asarray(geom.verts, dtype=np.float64).reshape(-1, 3), faces
 
 
 def _item(e: Any) -> str:
