@@ -180,7 +180,7 @@ def test_cli_scene_import(tmp_path):
     assert res.exit_code == 0 and "workspace:" in res.stdout
     src.write_text(json.dumps(_collection(WORKSPACE, WALL, _feature({"type": "Point", "coordinates": [1]}))))
     res = runner.invoke(app, ["scene", "import", str(src)])
-    assert res.exit_code == 2 and "features[2].geometry.coordinates" in res.output
+    assert res.exit_code == 2 and "features[2]: invalid geometry.coordinates" in res.output
     assert "Traceback" not in res.output
 
 
