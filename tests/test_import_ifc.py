@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 from beadpath.errors import InvalidInputError, SiteFileError
-from beadpath.io import import_file, importer_for
+from beadpath.io import IMPORTERS, import_file, importer_for
 from beadpath.io.ifc import footprint, load_ifc, sniff_ifc
 
 pytest.importorskip("ifcopenshell")
@@ -216,7 +216,7 @@ def test_layers_give_roles_by_class(room_file):
 
 
 def test_registry_and_sniff(room_file, tmp_path):
-    assert importer_for(room_file).name == "ifc"
+    assert importer_for(room_file).name == "ifc" and IMPORTERS["ifc"].extra == "ifc"
     step = tmp_path / "room.step"  # no IFC suffix: chosen by content
     step.write_bytes(room_file.read_bytes())
     assert importer_for(step).name == "ifc" and len(import_file(step).obstacles) == 5
@@ -298,3 +298,23 @@ def test_missing_extra(room_file, monkeypatch):
     monkeypatch.setitem(sys.modules, "ifcopenshell", None)
     with pytest.raises(InvalidInputError, match=r"pip install 'beadpath\[ifc\]'"):
         load_ifc(room_file)
+
+
+def test_plan_on_the_imported_room_keeps_the_clearance_of_the_written_model(tmp_path):
+    import beadpath as bp
+    from shapely_clearance import least_clearance
+
+    m = room()
+    # the border to print (its outline is the structure): its bottom edge would cut C1 and C2
+    m.extruded("IfcBuildingElementProxy", "border", m.rect(3600, 800), 400, 2800, 1400)
+    path = m.write(tmp_path / "room_print.ifc")
+    parts = load_ifc(path, layers=["structure=IfcBuildingElementProxy"])
+    _same(Polygon(parts.structures[0].vertices), box(1000, 1000, 4600, 1800))
+    scene = parts.to_scene(bead_width=30, clearance=25)
+    originals = [(WALL, 0), (C1, 0), (C2, 0), (Point(3000, 3000), 150), (S1, 0)]
+    for planner in ("tangent", "astar"):
+        res = bp.plan(scene, planner=planner)
+        assert res.status == "exact", (planner, [leg.reason for leg in res.legs])
+        assert least_clearance(res, scene, originals) >= 25 - 1e-6, planner
+    # the straight edge would have cut the columns: the path went round them
+    assert res.metrics["length"] > 2 * (3600 + 800) + 1

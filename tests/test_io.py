@@ -140,7 +140,7 @@ def test_to_scene_needs_a_structure_and_grows_a_missing_workspace():
 
 
 def test_registry_by_suffix_content_and_name(tmp_path):
-    assert {"geojson", "ifc"} <= set(IMPORTERS)
+    assert "geojson" in IMPORTERS
     f = tmp_path / "site.json"  # no GeoJSON suffix: chosen by content
     f.write_text(json.dumps(SITE))
     assert importer_for(f).name == "geojson" and sniff_geojson(f.read_bytes())
@@ -150,8 +150,8 @@ def test_registry_by_suffix_content_and_name(tmp_path):
     other.write_text("hello")
     with pytest.raises(InvalidInputError, match="not a known scene format"):
         importer_for(other)
-    with pytest.raises(InvalidInputError, match="invalid format = 'dxf'"):
-        importer_for(other, "dxf")
+    with pytest.raises(InvalidInputError, match="invalid format = 'dwg'"):
+        importer_for(other, "dwg")
     bad = tmp_path / "bad.geojson"
     bad.write_text("{not json")
     with pytest.raises(SiteFileError, match=r"bad.geojson: line 1: invalid JSON = unreadable"):
@@ -366,3 +366,35 @@ def test_geojson_files_bad_and_good(tmp_path):
     f.write_bytes(b"\xff\xfe{")
     with pytest.raises(SiteFileError, match="cannot read"):
         import_file(f)
+
+
+def test_plan_on_the_imported_yard_keeps_the_clearance_of_the_written_shapes():
+    """The yard in UTM metres (legacy crs member): planned with tangent and astar, checked
+    with shapely against the shapes the file was written with (in mm)."""
+    pytest.importorskip("pyproj")
+    from shapely import affinity
+    from shapely_clearance import least_clearance
+
+    tree = sg.Point(2000, 3500)  # on the straight structure leg: the path goes round it
+    data = _yard(more=[_shapely_feature(tree, layer="trees", radius=300)])
+
+    def to_utm(geom):  # mm -> UTM 32N metres, around a real corner
+        return affinity.translate(affinity.scale(geom, 0.001, 0.001, origin=(0, 0)), 691_000, 5_335_000)
+
+    for f in data["features"]:
+        g = to_utm(sg.shape(f["geometry"]))
+        f["geometry"] = json.loads(json.dumps(sg.mapping(g)))
+        for key in ("radius", "width", "z_max", "height"):
+            if key in f["properties"]:
+                f["properties"][key] /= 1000
+    data["crs"] = {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::25832"}}
+    parts = parse_geojson(data, "yard.geojson", origin=(691_000, 5_335_000))
+    assert parts.workspace == pytest.approx((-1000, -1000, 7000, 5000))
+    scene = parts.to_scene(bead_width=40, clearance=30)
+    points = [(sg.Point(6000, 1000), 300), (sg.Point(6000, 2500), 300), (tree, 300)]
+    originals = [(SHED, 0), (FENCE, 30), *points]
+    for planner in ("tangent", "astar"):
+        res = bp.plan(scene, planner=planner)
+        assert res.status == "exact", (planner, [leg.reason for leg in res.legs])
+        assert least_clearance(res, scene, originals) >= 30 - 1e-6, planner
+    assert res.metrics["length"] > 3000 + 1  # not the straight leg through the tree

@@ -92,8 +92,10 @@ prism("IfcFurnishingElement", "cabinet", rect(1000, 500), 1800, 5300, 300)
 along_x = [[0, 0, 1], [0, 1, 0], [-1, 0, 0]]  # the extrusion (local z) along world x
 prism("IfcBeam", "B1", rect(300, 400), 6000, 0, 2000, 3300, rot=along_x)  # overhead: 3150..3450 mm
 slab("floor", 6400, 4400, 200, -200, -200, -200)  # the floor slab, top at 0: carries the print
-# what to print: a planter's outline (a proxy: import it with --layers structure=IfcBuildingElementProxy)
-prism("IfcBuildingElementProxy", "planter", rect(1600, 900), 600, 3000, 1700)
+# what to print: the border of a planter bed (a proxy: import it with --layers
+# structure=IfcBuildingElementProxy), 800..5400 x 1200..2600: its straight edges would cut
+# columns C1 and C2, so the toolpath goes round them
+prism("IfcBuildingElementProxy", "planter border", rect(4600, 1400), 600, 3100, 1900)
 
 out = Path(__file__).with_name("room.ifc")
 f.write(str(out))
