@@ -19,9 +19,9 @@ is not in it. Each obstacle's ``z`` is the element's height range inside the ban
 
 Curved surfaces (circular, elliptic and spline profiles or curves, revolutions, spheres,
 cylinders) are tessellated with chords that lie inside them: those footprints are
-meshed with a deflection of half the ``tolerance`` (mm, default 0.5) and grown by half the
-tolerance (mitred), so that they lie outside the true shape, within the tolerance of it
-(the note says so).
+meshed with a deflection of a quarter of the ``tolerance`` (mm, default 0.5) and grown by
+half the tolerance (mitred), so that they lie outside the true shape, within the
+tolerance of it (the note says so).
 
 Roles come from the element's IFC class (``IfcColumn``, ``IfcWall``, ...) through
 ``layers`` patterns (``ROLE=PATTERN``, e.g. ``ignore=IfcFurnishing*``,
@@ -40,7 +40,6 @@ provenance of an element: ``id`` = GlobalId, ``layer`` = IFC class, ``item`` =
 from __future__ import annotations
 
 import math
-import multiprocessing
 import re
 from collections.abc import Iterator
 from pathlib import Path
@@ -63,6 +62,10 @@ MAX_TRIANGLES = 5_000_000
 
 #: Footprint vertices this close (mm) to the line through their neighbours are dropped.
 SNAP = 1e-7
+
+#: The meshing kernel: CGAL's simple one (several times faster on extrusions), Open
+#: CASCADE where it cannot (ifcopenshell's names; its default kernel when it lacks this).
+GEOMETRY_LIBRARY = "hybrid-cgal-simple-opencascade"
 
 #: Representation items and profiles whose mesh cuts chords through a curve.
 _CURVED = (
@@ -262,12 +265,16 @@ def _meshes(
     element whose geometry fails is a warning naming its GlobalId."""
     settings = ifcopenshell.geom.settings()
     settings.set("use-world-coords", True)
-    # chords within tol / 2 of a curve (the mesher keeps them closer still), grown by tol / 2
-    settings.set("mesher-linear-deflection", tol / 2000.0)
+    # chords within tol / 4 of a curve (the deflection bounds them), footprints grown by tol / 2
+    settings.set("mesher-linear-deflection", tol / 4000.0)
     done: set[int] = set()
-    threads = max(1, min(8, multiprocessing.cpu_count()))
     try:
-        it = ifcopenshell.geom.iterator(settings, model, threads, include=elements)
+        try:
+            it = ifcopenshell.geom.iterator(
+                settings, model, 1, include=elements, geometry_library=GEOMETRY_LIBRARY
+            )
+        except Exception:  # an ifcopenshell without that library: its default one
+            it = ifcopenshell.geom.iterator(settings, model, 1, include=elements)
         if it.initialize():
             while True:
                 shape = it.get()
