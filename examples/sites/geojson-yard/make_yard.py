@@ -27,9 +27,10 @@ shed = Polygon(
     [at(12, 5), at(18, 5), at(18, 10), at(12, 10)],
     holes=[[at(14, 6.5), at(16, 6.5), at(16, 8.5), at(14, 8.5)]],  # the courtyard (open to the sky)
 )
-trees = MultiPoint([at(3, 9), at(6, 10.5), at(9, 3)])
+trees = MultiPoint([at(4.5, 4.0), at(8, 6.5), at(3, 9)])
 fence = LineString([at(0.5, 0.5), at(19.5, 0.5), at(19.5, 3)])
-wall = LineString([at(2, 2), at(7, 6), at(10.5, 7), at(10.5, 11)])  # the garden wall to print
+# the garden wall to print: its straight legs would cut two trees and the shed's corner
+wall = LineString([at(1.5, 2.5), at(10, 7.5), at(13, 11)])
 
 collection = {
     "type": "FeatureCollection",

@@ -167,13 +167,14 @@ def load_ifc(
         if shape is not None and not shape.is_empty:
             cuts[e.id()] = (shape, zr)
     hits = 0
+    curved: dict[str, bool] = {}
     for e in elements:
         if e.id() not in cuts:
             continue
         shape, zr = cuts[e.id()]
         hits += 1
         note = f"cut z {z0:g}..{z1:g} mm"
-        if _curved(model, e):
+        if _curved(model, e, curved):
             shape = shape.buffer(tol / 2, join_style="mitre")
             note += f"; curved faces tessellated (chords), footprint grown by {tol / 2:g} mm (outside)"
         prov = Provenance(source, "ifc", _item(e), e.GlobalId, note, e.is_a())
@@ -203,7 +204,7 @@ def _open(p: Path, source: str, ifcopenshell: Any) -> Any:
         raise SiteFileError(source, "", "path", source, f"cannot read: {exc}") from None
     if not sniff_ifc(head):
         raise SiteFileError(
-            source, "header", "format", repr(head[:20].decode("latin-1")),
+            source, "header", "format", repr(head.lstrip()[:40].split(b"\n")[0].decode("latin-1").strip()),
             "not an IFC file (it must begin with ISO-10303-21; and name an IFC FILE_SCHEMA)",
         )  # fmt: skip
     if b"END-ISO-10303-21;" not in tail:
@@ -315,16 +316,20 @@ def _item(e: Any) -> str:
     return f"{e.is_a()} {e.Name!r}" if e.Name else f"{e.is_a()} #{e.id()}"
 
 
-def _curved(model: Any, element: Any) -> bool:
-    """Whether the element's representation holds a curve its mesh approximates by chords."""
+def _curved(model: Any, element: Any, memo: dict[str, bool]) -> bool:
+    """Whether the element's representation holds a curve its mesh approximates by chords
+    (``memo``: the answer by entity class, most items' classes needing no more look)."""
     for item in model.traverse(element.Representation):
-        if any(item.is_a(t) for t in _CURVED):
+        cls = item.is_a()
+        if cls not in memo:
+            memo[cls] = any(item.is_a(t) for t in _CURVED)
+        if memo[cls]:
             return True
-        if item.is_a("IfcProfileDef"):
+        if cls.endswith("ProfileDef"):
             info = item.get_info(recursive=False)
             if any(info.get(f) for f in _FILLETS):
                 return True
-        if item.is_a("IfcIndexedPolyCurve") and any(s.is_a("IfcArcIndex") for s in item.Segments or ()):
+        if cls == "IfcIndexedPolyCurve" and any(s.is_a("IfcArcIndex") for s in item.Segments or ()):
             return True
     return False
 
@@ -395,7 +400,7 @@ def footprint(
         polys += _section(verts, faces, z1, above_if_equal=True)
     if not polys:
         return None, zr
-    shape = shapely.union_all(polys)
+    shape = polys[0] if len(polys) == 1 else shapely.union_all(polys)
     # the triangles' union keeps vertices on straight edges (where a diagonal met the edge):
     # drop those within SNAP of the line through their neighbours
     shape = shapely.simplify(shape, SNAP)
@@ -479,6 +484,11 @@ def _section(verts: np.ndarray, faces: np.ndarray, z: float, *, above_if_equal: 
     if not keep.any():
         return []
     s = np.stack([p[keep], q[keep]], axis=1)  # (k, 2, 2) directed segments
+    loop = _one_loop(s)
+    if loop is not None:  # the usual case (a prism cut across): one simple ring
+        ring = shapely.Polygon(loop)
+        if ring.is_valid and ring.area > 0:
+            return [ring]
     lines = shapely.unary_union(shapely.linestrings(s))
     faces_2d = list(shapely.get_parts(shapely.polygonize(shapely.get_parts(lines))))
     out = []
@@ -489,6 +499,24 @@ def _section(verts: np.ndarray, faces: np.ndarray, z: float, *, above_if_equal: 
         if _winding(s, px, py) != 0:
             out.append(g)
     return out
+
+
+def _one_loop(s: np.ndarray) -> list[tuple[float, float]] | None:
+    """The ring the directed segments ``s`` chain into, when they make exactly one (each
+    end the start of exactly one other segment); ``None`` otherwise."""
+    starts = {}
+    for k, (x0, y0, x1, y1) in enumerate(s.reshape(-1, 4).tolist()):
+        if (x0, y0) in starts:
+            return None
+        starts[(x0, y0)] = (k, (x1, y1))
+    first = next(iter(starts))
+    ring, at = [first], starts[first][1]
+    while at != first:
+        if at not in starts or len(ring) > len(s):
+            return None
+        ring.append(at)
+        at = starts[at][1]
+    return ring if len(ring) == len(s) else None
 
 
 def _winding(s: np.ndarray, px: float, py: float) -> int:
