@@ -398,3 +398,12 @@ def test_plan_on_the_imported_yard_keeps_the_clearance_of_the_written_shapes():
         assert res.status == "exact", (planner, [leg.reason for leg in res.legs])
         assert least_clearance(res, scene, originals) >= 30 - 1e-6, planner
     assert res.metrics["length"] > 3000 + 1  # not the straight leg through the tree
+
+
+def test_geojson_empty_collection_and_every_feature_ignored():
+    empty = parse_geojson(_collection())
+    assert empty.obstacles == [] and empty.structures == [] and empty.workspace is None
+    with pytest.raises(InvalidInputError, match="has 0 structure"):
+        empty.to_scene()
+    parts = parse_geojson(_yard(), layers=["ignore=*"])
+    assert parts.obstacles == [] and len(parts.structures) == 1  # the role property still counts

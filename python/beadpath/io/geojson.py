@@ -51,7 +51,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import shapely
 
 from beadpath.errors import InvalidInputError, SiteFileError
 from beadpath.io.model import ImportedObstacle, ImportedStructure, Provenance, SceneParts, ThickPolyline
@@ -111,6 +110,8 @@ def parse_geojson(
     height: tuple[float, float] | list[float] | None = None,
 ) -> SceneParts:
     """Convert a parsed GeoJSON object (see the module doc) into :class:`SceneParts`."""
+    import shapely
+
     _option(default_radius, "default_radius", minimum=0.0)
     _option(line_width, "line_width", minimum=0.0)
     band = None if height is None else _pair(height, "height")
@@ -159,6 +160,7 @@ class _Frame:
 
     def apply(self, geoms: np.ndarray) -> np.ndarray:
         """The geometries ``geoms`` (an array) in mm."""
+        import shapely
 
         def fn(xy: np.ndarray) -> np.ndarray:
             if self.transformer is not None:
@@ -274,6 +276,8 @@ def _unit_mm(crs: Any) -> float:
 
 
 def _looks_geographic(raws: np.ndarray) -> bool:
+    import shapely
+
     if not len(raws):
         return False
     xmin, ymin, xmax, ymax = shapely.total_bounds(raws)
@@ -282,6 +286,8 @@ def _looks_geographic(raws: np.ndarray) -> bool:
 
 
 def _centre(raws: np.ndarray, origin: Any) -> tuple[float, float]:
+    import shapely
+
     if not len(raws):
         return origin or (0.0, 0.0)
     xmin, ymin, xmax, ymax = shapely.total_bounds(raws)
@@ -417,6 +423,8 @@ def _z(ctx: _Context, item: str, props: dict[str, Any]) -> tuple[float, float] |
 def _obstacle(
     ctx: _Context, item: str, prov: Provenance, kind: str, shape: Any, props: dict[str, Any], valid: bool
 ) -> None:
+    import shapely
+
     parts = ctx.parts
     z = _z(ctx, item, props)
     if z is not None and ctx.band is not None and not (z[1] > ctx.band[0] and z[0] < ctx.band[1]):
@@ -467,6 +475,8 @@ def _size(ctx: _Context, item: str, props: dict[str, Any], key: str, default_mm:
 
 
 def _ring(ring: Any) -> tuple[tuple[float, float], ...]:
+    import shapely
+
     pts = [(x, y) for x, y in shapely.get_coordinates(ring).tolist()]
     return tuple(pts[:-1] if len(pts) > 1 and pts[0] == pts[-1] else pts)
 
