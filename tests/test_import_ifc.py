@@ -318,3 +318,16 @@ def test_plan_on_the_imported_room_keeps_the_clearance_of_the_written_model(tmp_
         assert least_clearance(res, scene, originals) >= 25 - 1e-6, planner
     # the straight edge would have cut the columns: the path went round them
     assert res.metrics["length"] > 2 * (3600 + 800) + 1
+
+
+def test_the_shipped_example_room_imports_and_plans():
+    from pathlib import Path
+
+    import beadpath as bp
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "sites" / "ifc-room" / "room.ifc"
+    parts = load_ifc(path, layers=["structure=IfcBuildingElementProxy"])
+    assert len(parts.obstacles) == 9 and len(parts.structures) == 1 and parts.warnings == []
+    assert sum(o.kind == "region" for o in parts.obstacles) == 1  # the bench with its cut-out
+    res = bp.plan(parts.to_scene(bead_width=30, clearance=25), planner="tangent")
+    assert res.status == "exact" and res.metrics["min_clearance"] >= 25 - 1e-6

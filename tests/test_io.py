@@ -407,3 +407,15 @@ def test_geojson_empty_collection_and_every_feature_ignored():
         empty.to_scene()
     parts = parse_geojson(_yard(), layers=["ignore=*"])
     assert parts.obstacles == [] and len(parts.structures) == 1  # the role property still counts
+
+
+def test_the_shipped_example_yard_imports_and_plans():
+    pytest.importorskip("pyproj")
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "sites" / "geojson-yard" / "yard.geojson"
+    parts = import_file(path)
+    assert [o.kind for o in parts.obstacles] == ["region", "circle", "circle", "circle", "polyline"]
+    assert parts.workspace == (691_000_000, 5_335_000_000, 691_020_000, 5_335_012_000)
+    res = bp.plan(parts.to_scene(bead_width=40, clearance=30), planner="tangent")
+    assert res.status == "exact" and res.metrics["min_clearance"] >= 30 - 1e-6
