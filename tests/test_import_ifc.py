@@ -78,8 +78,8 @@ class Model:
         api.geometry.assign_representation(self.f, product=e, representation=rep)
         return self.place(e, x, y, z, yaw, rot)
 
-    def wall(self, name, length, height, thickness, x, y):
-        e = api.root.create_entity(self.f, ifc_class="IfcWall", name=name)
+    def wall(self, name, length, height, thickness, x, y, cls="IfcWall"):
+        e = api.root.create_entity(self.f, ifc_class=cls, name=name)
         rep = api.geometry.add_wall_representation(
             self.f, context=self.body, length=length / 1000, height=height / 1000, thickness=thickness / 1000
         )
@@ -331,3 +331,15 @@ def test_the_shipped_example_room_imports_and_plans():
     assert sum(o.kind == "region" for o in parts.obstacles) == 1  # the bench with its cut-out
     res = bp.plan(parts.to_scene(bead_width=30, clearance=25), planner="tangent")
     assert res.status == "exact" and res.metrics["min_clearance"] >= 25 - 1e-6
+
+
+def test_classes_match_their_supertypes(tmp_path):
+    m = Model()  # IfcWallStandardCase (IFC2X3's walls, still in IFC4) is an IfcWall
+    m.wall("W1", 5000, 3000, 200, 0, 0, cls="IfcWallStandardCase")
+    m.extruded("IfcColumn", "C1", m.rect(300, 400), 3500, 2000, 1000)
+    path = m.write(tmp_path / "old.ifc")
+    got = _shapes(load_ifc(path))
+    _same(got["IfcWallStandardCase 'W1'"][0], WALL)
+    parts = load_ifc(path, layers=["ignore=IfcWall", "structure=IfcBuildingElement"])
+    assert [o.provenance.item for o in parts.obstacles] == []  # the wall ignored (its supertype)
+    _same(Polygon(parts.structures[0].vertices), C1)  # the column by its supertype

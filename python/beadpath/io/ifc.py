@@ -25,8 +25,10 @@ tolerance of it (the note says so).
 
 Roles come from the element's IFC class (``IfcColumn``, ``IfcWall``, ...) through
 ``layers`` patterns (``ROLE=PATTERN``, e.g. ``ignore=IfcFurnishing*``,
-``structure=IfcBuildingElementProxy``); without a pattern every element is an obstacle
-(the default patterns of DXF layers are not applied). A ``structure`` element's footprint
+``structure=IfcBuildingElementProxy``), matched against the class, then its supertypes
+(``IfcWall`` also matches ``IfcWallStandardCase``, ``IfcBuiltElement`` every built
+element); without a pattern every element is an obstacle (the default patterns of DXF
+layers are not applied). A ``structure`` element's footprint
 outline (each piece's outer ring) is a closed structure; a ``workspace`` element's
 footprint bounding box is the workspace. The file gives no workspace otherwise (the scene
 takes the bounding box of everything plus a margin).
@@ -42,6 +44,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterator
+from fnmatch import fnmatchcase
 from pathlib import Path
 from typing import Any
 
@@ -154,6 +157,7 @@ def load_ifc(
             "0",
             "the model has no element with a representation (walls, columns, ...)",
         )
+    role_of = _RoleOf(roles, model.schema)
     zlo, zhi = math.inf, -math.inf
     cuts: dict[int, tuple[Any, tuple[float, float]]] = {}
     # each mesh is cut as it comes (the meshes are not kept), the parts added in the file's order
@@ -161,7 +165,7 @@ def load_ifc(
         verts = verts * k
         if len(verts):
             zlo, zhi = min(zlo, float(verts[:, 2].min())), max(zhi, float(verts[:, 2].max()))
-        if roles.role(e.is_a()) == "ignore":
+        if role_of(e) == "ignore":
             continue
         shape, zr = footprint(verts, faces, z0, z1)
         if shape is not None and not shape.is_empty:
@@ -178,7 +182,7 @@ def load_ifc(
             shape = shape.buffer(tol / 2, join_style="mitre")
             note += f"; curved faces tessellated (chords), footprint grown by {tol / 2:g} mm (outside)"
         prov = Provenance(source, "ifc", _item(e), e.GlobalId, note, e.is_a())
-        _add(parts, roles.role(e.is_a()), list(getattr(shape, "geoms", [shape])), prov, zr, shapely)
+        _add(parts, role_of(e), list(getattr(shape, "geoms", [shape])), prov, zr, shapely)
     if hits == 0:
         span = "has no meshed element" if zlo > zhi else f"spans z {zlo:g}..{zhi:g} mm"
         raise SiteFileError(
@@ -309,6 +313,37 @@ def _mesh(e: Any, geom: Any, parts: SceneParts) -> tuple[Any, np.ndarray, np.nda
         )
         return None
     return e, np.asarray(geom.verts, dtype=np.float64).reshape(-1, 3), faces
+
+
+class _RoleOf:
+    """An element's role: the first ``layers`` pattern that matches its class or, failing
+    that, a supertype's (``IfcWall`` matches an ``IfcWallStandardCase``); else obstacle."""
+
+    def __init__(self, roles: RoleMap, schema: str) -> None:
+        self.patterns, self.schema, self.memo = roles.patterns, schema, {}
+
+    def __call__(self, e: Any) -> str:
+        cls = e.is_a()
+        if cls not in self.memo:
+            self.memo[cls] = self._role(cls)
+        return self.memo[cls]
+
+    def _role(self, cls: str) -> str:
+        import ifcopenshell.ifcopenshell_wrapper as wrapper
+
+        names = [cls]
+        try:
+            decl = wrapper.schema_by_name(self.schema).declaration_by_name(cls).supertype()
+            while decl is not None:
+                names.append(decl.name())
+                decl = decl.supertype()
+        except Exception:  # a schema without declarations: the class alone
+            pass
+        for name in names:
+            for role, pat in self.patterns:
+                if fnmatchcase(name.lower(), pat.lower()):
+                    return role
+        return "obstacle"
 
 
 def _item(e: Any) -> str:
