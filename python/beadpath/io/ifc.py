@@ -435,6 +435,8 @@ def footprint(
         polys += _section(verts, faces, z1, above_if_equal=True)
     if not polys:
         return None, zr
+    if len(polys) == 2 and polys[0].equals_exact(polys[1], 0.0):  # a prism's two sections
+        polys = polys[:1]
     shape = polys[0] if len(polys) == 1 else shapely.union_all(polys)
     # the triangles' union keeps vertices on straight edges (where a diagonal met the edge):
     # drop those within SNAP of the line through their neighbours
@@ -511,9 +513,11 @@ def _section(verts: np.ndarray, faces: np.ndarray, z: float, *, above_if_equal: 
     rows = np.arange(len(f))
     p, q = pts[rows, order[:, 0]], pts[rows, order[:, 1]]
     t = verts[f]
-    n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+    e1, e2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+    nx = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]  # the normal's horizontal part
+    ny = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
     d = q - p
-    flip = d[:, 1] * n[:, 0] - d[:, 0] * n[:, 1] < 0  # the solid on each segment's left
+    flip = d[:, 1] * nx - d[:, 0] * ny < 0  # the solid on each segment's left
     p, q = np.where(flip[:, None], q, p), np.where(flip[:, None], p, q)
     keep = (p != q).any(axis=1)
     if not keep.any():
@@ -521,7 +525,7 @@ def _section(verts: np.ndarray, faces: np.ndarray, z: float, *, above_if_equal: 
     s = np.stack([p[keep], q[keep]], axis=1)  # (k, 2, 2) directed segments
     loop = _one_loop(s)
     if loop is not None:  # the usual case (a prism cut across): one simple ring
-        ring = shapely.Polygon(loop)
+        ring = shapely.Polygon(np.asarray(loop))
         if ring.is_valid and ring.area > 0:
             return [ring]
     lines = shapely.unary_union(shapely.linestrings(s))
