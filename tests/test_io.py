@@ -292,6 +292,7 @@ def test_geojson_projected_crs_from_the_legacy_member_and_the_option():
     }  # ETRS89 / UTM 32N, m
     parts = parse_geojson(data)
     assert sg.Polygon(parts.obstacles[0].polygon).equals(sg.box(5e8, 5.3e9, 5.0001e8, 5.30002e9))
+    assert parts.obstacles[0].provenance.note == "coordinates of ETRS89 / UTM zone 32N"
     # US survey feet (NY Long Island): 1200/3937 m per foot
     parts = parse_geojson(data, crs="EPSG:2263", origin=(500_000, 5_300_000))
     xmin, ymin, xmax, ymax = sg.Polygon(parts.obstacles[0].polygon).bounds

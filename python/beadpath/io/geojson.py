@@ -262,7 +262,7 @@ def _frame(
     if not src.is_projected:
         raise InvalidInputError.of("crs", repr(name), "must be a geographic or a projected CRS")
     k = given if given is not None else _unit_mm(src)
-    return _Frame(k, k, origin or (0.0, 0.0), None, "")
+    return _Frame(k, k, origin or (0.0, 0.0), None, f"coordinates of {src.name}")
 
 
 def _epsg(name: str) -> str:
