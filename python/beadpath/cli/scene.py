@@ -103,6 +103,12 @@ def scene_import(
         str | None,
         typer.Option(metavar="X,Y", help="A point subtracted first (file units), e.g. a UTM origin."),
     ] = None,
+    crs: Annotated[
+        str | None, typer.Option(help="The files' CRS when they do not say (GeoJSON), e.g. EPSG:4326.")
+    ] = None,
+    to_crs: Annotated[
+        str | None, typer.Option(help="The metric CRS geographic coordinates go to; default the UTM zone.")
+    ] = None,
     bead_width: Annotated[float, typer.Option(help="Bead width (mm).")] = 20.0,
     clearance: Annotated[
         float | None, typer.Option(help="Clearance (mm); default half the bead width.")
@@ -134,6 +140,8 @@ def scene_import(
             "min_cluster": min_cluster,
             "unknown": unknown,
             "origin": _pair(origin, "origin", ","),
+            "crs": crs,
+            "to_crs": to_crs,
         }
         parts = merge_parts(import_files(list(sources), fmt, **options))
         scene = parts.to_scene(
