@@ -1,16 +1,73 @@
-"""Figures of a planned structure (matplotlib, imported only when a figure is drawn)."""
+"""Figures of scenes and planned structures (matplotlib, imported only when a figure is drawn).
+
+:func:`plot_scene` draws a scene (``beadpath scene plot``), :func:`plot_result` a planned
+structure (``beadpath plan``). Both draw every obstacle as the scene lists it, not the
+primitives the planners see (:mod:`beadpath.primitives`), through :func:`draw_obstacles`:
+
+- circles as discs (:class:`~matplotlib.collections.EllipseCollection` in data units),
+  points (radius 0) as dots; polygons filled;
+- regions as filled paths with holes (outer ring counter-clockwise, holes clockwise);
+- thick polylines as their swept band: the centre line (arcs as true arcs, Bézier
+  curves) stroked with round caps and joins at the polyline's width in data units, which
+  is the band exactly;
+- rasters as images (``imshow``) with their extent, rotated about their origin by an
+  :class:`~matplotlib.transforms.Affine2D`; a raster larger than the figure is first
+  reduced by blocks (a block is occupied when any of its cells is), so that no obstacle
+  cell disappears and a 4000 x 4000 raster draws as fast as a small one;
+- clearance zones (the obstacles grown by the clearance) beneath them in an opaque light
+  colour: discs of radius ``r + c``, polygons and regions filled and stroked at ``2c``
+  (round joins: the exact Minkowski sum), polylines stroked at ``width + 2c``, rasters
+  dilated by ``c`` on the reduced grid.
+
+Obstacles left out by their height range (``structure.z``) are drawn grey.
+"""
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
+from beadpath.errors import InvalidInputError
+from beadpath.scene import OBSTACLE_LISTS
+
 if TYPE_CHECKING:
     from beadpath.api import PlanResult
+    from beadpath.scene import Polyline, Raster, Region, Scene
 
-__all__ = ["plot_result"]
+__all__ = ["PLOT_SUFFIXES", "ScenePlot", "draw_obstacles", "obstacle_colours", "plot_result", "plot_scene"]
+
+#: The figure formats :func:`plot_scene` writes, by file suffix.
+PLOT_SUFFIXES: tuple[str, ...] = (".png", ".svg", ".pdf")
+#: Largest side (cells) of a raster as drawn; larger ones are reduced by blocks.
+MAX_RASTER_SIDE = 1024
+#: Most structure vertices numbered in a figure (beyond it, every k-th).
+MAX_VERTEX_LABELS = 200
 
 _STATUS_COLOURS = {"exact": "tab:blue", "failed": "tab:orange", "infeasible": "tab:red", "invalid": "tab:red"}
+#: Colours of the source layers (tab10 without the structure's green and the zones' red).
+_PALETTE = (
+    "tab:blue",
+    "tab:orange",
+    "tab:purple",
+    "tab:brown",
+    "tab:pink",
+    "tab:olive",
+    "tab:cyan",
+    "tab:gray",
+    "navy",
+    "darkgoldenrod",
+    "teal",
+    "indigo",
+)
+_OBSTACLE = "dimgray"
+_LEFT_OUT = (0.82, 0.82, 0.82, 1.0)
+_ZONE = (1.0, 0.86, 0.86, 1.0)
+_HAIRLINE = 0.6  # points: the narrowest a polyline is drawn (a width-0 polyline)
 
 
 def _pyplot() -> Any:
@@ -22,6 +79,424 @@ def _pyplot() -> Any:
     return plt
 
 
+# --------------------------------------------------------------------------- colours
+
+
+def obstacle_colours(
+    scene: Scene, by_source: bool = True
+) -> tuple[dict[str, np.ndarray], list[tuple[str, tuple[float, ...]]]]:
+    """RGBA colours (n, 4) per obstacle list and the legend entries ``(label, rgba)``.
+
+    With ``by_source``, one colour per source layer (the file when the source names no
+    layer; obstacles without a source dim grey); otherwise dim grey. Obstacles left out
+    by their height range are light grey either way."""
+    from matplotlib.colors import to_rgba
+
+    from beadpath.sceneinfo import kept_masks, meets_band
+
+    o = scene.obstacles
+    base = np.array(to_rgba(_OBSTACLE))
+    colours = {kind: np.tile(base, (len(getattr(o, kind)), 1)) for kind in OBSTACLE_LISTS}
+    legend: list[tuple[str, tuple[float, ...]]] = []
+    if by_source and o.sources:
+        keys = [_layer_key(s) for s in o.sources]
+        palette = {k: to_rgba(_PALETTE[i % len(_PALETTE)]) for i, k in enumerate(dict.fromkeys(keys))}
+        if not _all_covered(scene):
+            legend.append(("no source", tuple(base)))
+        band = scene.structure.z
+        shown = {k for s, k in zip(o.sources, keys, strict=True) if meets_band(s.z, band)}
+        legend.extend((k, tuple(rgba)) for k, rgba in palette.items() if k in shown)
+        for s, key in zip(reversed(o.sources), reversed(keys), strict=True):  # the first entry wins
+            colours[s.kind][s.first : s.first + s.count] = palette[key]
+    masks = kept_masks(scene)
+    left = sum(int((~m).sum()) for m in masks.values())
+    for kind, m in masks.items():
+        colours[kind][~m] = _LEFT_OUT
+    if left:
+        z = scene.structure.z
+        assert z is not None
+        legend.append((f"left out: outside z [{z[0]:g}, {z[1]:g}] ({left})", _LEFT_OUT))
+    return colours, legend
+
+
+def _short(text: str, n: int) -> str:
+    """``text`` cut to ``n`` characters (an ellipsis at the end when cut)."""
+    return text if len(text) <= n else text[: n - 1] + "…"
+
+
+def _layer_key(src: Any) -> str:
+    """The legend entry of a source: its layer, else its file (or format)."""
+    if src.layer is not None:
+        return str(src.layer)
+    return str(src.file or src.format or "source")
+
+
+def _all_covered(scene: Scene) -> bool:
+    """True when a source entry covers every obstacle."""
+    o = scene.obstacles
+    for kind in OBSTACLE_LISTS:
+        covered = np.zeros(len(getattr(o, kind)), bool)
+        for s in o.sources:
+            if s.kind == kind:
+                covered[s.first : s.first + s.count] = True
+        if not covered.all():
+            return False
+    return True
+
+
+# --------------------------------------------------------------------------- paths
+
+
+def _ring_codes(n: int) -> np.ndarray:
+    from matplotlib.path import Path as MPath
+
+    codes = np.full(n + 1, MPath.LINETO, MPath.code_type)
+    codes[0], codes[-1] = MPath.MOVETO, MPath.CLOSEPOLY
+    return codes
+
+
+def _signed_area(ring: np.ndarray) -> float:
+    x, y = ring[:, 0], ring[:, 1]
+    return float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)) / 2
+
+
+def _region_path(r: Region) -> Any:
+    """A compound path: the outer ring counter-clockwise, each hole clockwise."""
+    from matplotlib.path import Path as MPath
+
+    verts, codes = [], []
+    for k, ring in enumerate([r.outer, *r.holes]):
+        a = np.asarray(ring, np.float64)
+        if (_signed_area(a) > 0) != (k == 0):
+            a = a[::-1]
+        verts.append(np.vstack((a, a[:1])))
+        codes.append(_ring_codes(len(a)))
+    return MPath(np.concatenate(verts), np.concatenate(codes))
+
+
+def _polygon_path(poly: Any) -> Any:
+    from matplotlib.path import Path as MPath
+
+    a = np.asarray(poly, np.float64)
+    return MPath(np.vstack((a, a[:1])), _ring_codes(len(a)))
+
+
+def _polyline_path(pl: Polyline) -> Any:
+    """The centre line: straight segments as lines, arcs as Bézier arcs."""
+    from matplotlib.path import Path as MPath
+
+    from beadpath.primitives import _arc
+    from beadpath.sceneinfo import polyline_segments
+
+    segs = polyline_segments(pl)
+    verts: list[np.ndarray] = [np.asarray([pl.points[0]], np.float64)]
+    codes: list[np.ndarray] = [np.array([MPath.MOVETO], MPath.code_type)]
+    for p, q, b in segs:
+        if b == 0.0 or p == q:
+            verts.append(np.asarray([q], np.float64))
+            codes.append(np.array([MPath.LINETO], MPath.code_type))
+            continue
+        cx, cy, radius, start, sweep = _arc(p, q, b)
+        a0, a1 = math.degrees(start), math.degrees(start + sweep)
+        arc = MPath.arc(min(a0, a1), max(a0, a1))
+        v = arc.vertices[::-1] if sweep < 0 else arc.vertices
+        v = v * radius + (cx, cy)
+        v[0], v[-1] = p, q  # the ends exactly
+        verts.append(v[1:])
+        codes.append(arc.codes[1:])
+    if pl.closed:
+        verts.append(np.zeros((1, 2)))
+        codes.append(np.array([MPath.CLOSEPOLY], MPath.code_type))
+    return MPath(np.concatenate(verts), np.concatenate(codes))
+
+
+_DATA_WIDTH_CLASS: list[Any] = []
+
+
+def _data_width_collection(paths: list[Any], widths: np.ndarray, min_width: float = 0.0, **kw: Any) -> Any:
+    """A :class:`~matplotlib.collections.PathCollection` of ``paths`` stroked with round
+    caps and joins at ``widths`` in data units (mm, at least ``min_width`` points),
+    recomputed at every draw (any dpi, any backend)."""
+    if not _DATA_WIDTH_CLASS:
+        from matplotlib.collections import PathCollection
+
+        class DataWidthPaths(PathCollection):  # type: ignore[misc]
+            """Line widths in data units (``_data_widths``, mm)."""
+
+            _data_widths: np.ndarray
+            _min_width: float
+
+            def draw(self, renderer: Any) -> None:
+                (x0, _), (x1, _) = self.axes.transData.transform([(0.0, 0.0), (1.0, 0.0)])
+                points_per_mm = abs(x1 - x0) * 72.0 / self.figure.dpi
+                self.set_linewidth(np.maximum(self._data_widths * points_per_mm, self._min_width))
+                super().draw(renderer)
+
+        _DATA_WIDTH_CLASS.append(DataWidthPaths)
+    coll = _DATA_WIDTH_CLASS[0](paths, capstyle="round", joinstyle="round", **kw)
+    coll._data_widths = np.asarray(widths, np.float64)
+    coll._min_width = min_width
+    return coll
+
+
+# --------------------------------------------------------------------------- rasters
+
+
+def _reduce(cells: np.ndarray, block: int) -> np.ndarray:
+    """``cells`` reduced by ``block`` x ``block`` blocks (any cell occupied: the block is)."""
+    if block == 1:
+        return cells
+    rows, cols = cells.shape
+    r, c = -(-rows // block), -(-cols // block)
+    pad = np.zeros((r * block, c * block), bool)
+    pad[:rows, :cols] = cells
+    return pad.reshape(r, block, c, block).any(axis=(1, 3))
+
+
+def _dilate(a: np.ndarray, radius: float) -> tuple[np.ndarray, int]:
+    """``a`` grown by ``radius`` cells (a cell is in when its centre lies within
+    ``radius`` of an occupied cell's square), padded by the returned margin on every side."""
+    k_max = int(math.floor(radius + 0.5))
+    h, w = a.shape
+    pad = np.zeros((h + 2 * k_max, w + 2 * k_max), bool)
+    pad[k_max : k_max + h, k_max : k_max + w] = a
+    rows, cols = pad.shape
+    csum = np.zeros((rows, cols + 1), np.int32)
+    np.cumsum(pad, axis=1, out=csum[:, 1:])
+    across: dict[int, np.ndarray] = {}
+    out = np.zeros_like(pad)
+    j = np.arange(cols)
+    for dy in range(-k_max, k_max + 1):
+        ey = max(abs(dy) - 0.5, 0.0)
+        k = int(math.floor(0.5 + math.sqrt(max(radius * radius - ey * ey, 0.0))))
+        if k not in across:
+            lo, hi = np.clip(j - k, 0, cols), np.clip(j + k + 1, 0, cols)
+            across[k] = (csum[:, hi] - csum[:, lo]) > 0
+        hk = across[k]
+        if dy >= 0:
+            out[dy:] |= hk[: rows - dy]
+        else:
+            out[:dy] |= hk[-dy:]
+    return out, k_max
+
+
+def _draw_raster(ax: Any, r: Raster, rgba: Any, zone: float | None, zorder: float) -> None:
+    from matplotlib.transforms import Affine2D
+
+    cells = r.occupied()
+    block = max(1, -(-max(r.rows, r.cols) // MAX_RASTER_SIDE))
+    img = _reduce(cells, block)
+    side = r.resolution * block
+    x0, y0 = r.origin
+    trans = (Affine2D().rotate_around(x0, y0, r.yaw) if r.yaw else Affine2D()) + ax.transData
+    layers = [(img, 0, side, rgba, zorder)]
+    if zone:
+        # the zone on a grid fine enough for the clearance (a quarter of it), within bounds
+        fine = max(1, min(math.ceil(4 * side / zone), MAX_RASTER_SIDE // max(img.shape)))
+        sub = np.repeat(np.repeat(img, fine, axis=0), fine, axis=1) if fine > 1 else img
+        grown, margin = _dilate(sub, zone / (side / fine))
+        layers.insert(0, (grown, margin, side / fine, _ZONE, 0.5))
+    for a, margin, side, colour, z in layers:
+        rgba_img = np.zeros((*a.shape, 4), np.uint8)
+        rgba_img[a] = np.round(np.asarray(colour) * 255).astype(np.uint8)
+        extent = (
+            x0 - margin * side,
+            x0 + (a.shape[1] - margin) * side,
+            y0 - margin * side,
+            y0 + (a.shape[0] - margin) * side,
+        )
+        ax.imshow(rgba_img, origin="lower", extent=extent, transform=trans, zorder=z, resample=False)
+
+
+# --------------------------------------------------------------------------- obstacles
+
+
+def draw_obstacles(
+    ax: Any,
+    scene: Scene,
+    colours: dict[str, np.ndarray] | None = None,
+    clearance: bool = True,
+) -> None:
+    """Draw every obstacle of ``scene`` as itself on ``ax`` (see the module doc), filled
+    with ``colours`` (per list, (n, 4) RGBA; default :func:`obstacle_colours` without
+    sources), with the clearance zones beneath when ``clearance``."""
+    from matplotlib.collections import EllipseCollection, PathCollection
+
+    if colours is None:
+        colours, _ = obstacle_colours(scene, by_source=False)
+    o = scene.obstacles
+    c = scene.effective_clearance if clearance else 0.0
+    circles = np.asarray(o.circles, np.float64).reshape(-1, 3)
+    if len(circles):
+        xy = circles[:, :2]
+        if c > 0:
+            d = 2 * (circles[:, 2] + c)
+            ax.add_collection(
+                EllipseCollection(
+                    d, d, 0.0, units="xy", offsets=xy, offset_transform=ax.transData,
+                    facecolors=[_ZONE], edgecolors="none", zorder=0.5,
+                )
+            )  # fmt: skip
+        solid = circles[:, 2] > 0
+        if solid.any():
+            d = 2 * circles[solid, 2]
+            ax.add_collection(
+                EllipseCollection(
+                    d, d, 0.0, units="xy", offsets=xy[solid], offset_transform=ax.transData,
+                    facecolors=colours["circles"][solid], edgecolors="black", linewidths=0.4, zorder=2,
+                )
+            )  # fmt: skip
+        if (~solid).any():
+            ax.scatter(
+                xy[~solid, 0], xy[~solid, 1], s=6, c=colours["circles"][~solid], marker="o",
+                linewidths=0, zorder=2.1,
+            )  # fmt: skip
+    shapes = [_polygon_path(p) for p in o.polygons] + [_region_path(r) for r in o.regions]
+    if shapes:
+        fill = np.concatenate((colours["polygons"], colours["regions"]))
+        if c > 0:
+            ax.add_collection(
+                _data_width_collection(
+                    shapes, np.full(len(shapes), 2 * c), facecolors=[_ZONE], edgecolors=[_ZONE], zorder=0.5
+                )
+            )
+        ax.add_collection(
+            PathCollection(shapes, facecolors=fill, edgecolors="black", linewidths=0.5, zorder=2)
+        )
+    if o.polylines:
+        lines = [_polyline_path(pl) for pl in o.polylines]
+        widths = np.array([pl.width for pl in o.polylines])
+        if c > 0:
+            ax.add_collection(
+                _data_width_collection(
+                    lines, widths + 2 * c, facecolors="none", edgecolors=[_ZONE], zorder=0.5
+                )
+            )
+        ax.add_collection(
+            _data_width_collection(
+                lines, widths, facecolors="none", edgecolors=colours["polylines"], zorder=2,
+                min_width=_HAIRLINE,
+            )
+        )  # fmt: skip
+    for r, rgba in zip(o.rasters, colours["rasters"], strict=True):
+        _draw_raster(ax, r, rgba, c if c > 0 else None, zorder=1.8)
+
+
+def _draw_vertices(ax: Any, scene: Scene, chords: bool) -> None:
+    """The structure: its vertices numbered (every k-th beyond a few hundred), and with
+    ``chords`` the design polyline dashed."""
+    verts = scene.vertices_array()
+    if chords:
+        loop = np.vstack((verts, verts[:1])) if scene.structure.closed else verts
+        ax.plot(loop[:, 0], loop[:, 1], "--", color="tab:green", linewidth=1.0, zorder=4, label="structure")
+    ax.plot(verts[:, 0], verts[:, 1], "o", color="tab:green", markersize=6 if len(verts) < 500 else 2, zorder=5)
+    step = max(1, math.ceil(len(verts) / MAX_VERTEX_LABELS))
+    for i in range(0, len(verts), step):
+        x, y = verts[i]
+        ax.annotate(str(i), (x, y), textcoords="offset points", xytext=(6, 6), fontsize=9, zorder=6)
+
+
+def _frame(ax: Any, scene: Scene, extra: Any = None) -> None:
+    """The workspace outline and the view: the workspace and ``extra`` bounds, 2% around."""
+    from matplotlib.patches import Rectangle
+
+    w, h = scene.workspace.width, scene.workspace.height
+    ax.add_patch(Rectangle((0, 0), w, h, fill=False, edgecolor="black", linewidth=1.2, zorder=3))
+    x0, y0, x1, y1 = 0.0, 0.0, w, h
+    if extra is not None:
+        x0, y0, x1, y1 = min(x0, extra[0]), min(y0, extra[1]), max(x1, extra[2]), max(y1, extra[3])
+    pad = 0.02 * max(x1 - x0, y1 - y0)
+    ax.set_xlim(x0 - pad, x1 + pad)
+    ax.set_ylim(y0 - pad, y1 + pad)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+
+
+# --------------------------------------------------------------------------- figures
+
+
+@dataclass(frozen=True)
+class ScenePlot:
+    """What :func:`plot_scene` wrote: the ``paths``, and for its PNG output the image
+    ``size`` (width, height pixels) and ``to_pixel``: a 3 x 3 affine matrix from scene mm
+    to pixel (column, row from the top)."""
+
+    paths: tuple[Path, ...]
+    size: tuple[int, int]
+    to_pixel: np.ndarray
+
+    def pixel(self, x: float, y: float) -> tuple[int, int]:
+        """The (column, row) of the PNG pixel showing scene point ``(x, y)``."""
+        u, v, _ = self.to_pixel @ np.array([x, y, 1.0])
+        return int(math.floor(u)), int(math.floor(v))
+
+
+def check_plot_paths(paths: Sequence[str | Path], option: str = "--output") -> list[Path]:
+    """``paths`` as :class:`Path`; :class:`InvalidInputError` for a suffix not in
+    :data:`PLOT_SUFFIXES` or no path at all."""
+    out = [Path(p) for p in paths]
+    if not out:
+        raise InvalidInputError.of(option, "none", "give a figure file, e.g. -o scene.png")
+    for p in out:
+        if p.suffix.lower() not in PLOT_SUFFIXES:
+            raise InvalidInputError.of(
+                option, repr(str(p)), f"the figure's extension must be {', '.join(PLOT_SUFFIXES)}"
+            )
+    return out
+
+
+def plot_scene(
+    scene: Scene,
+    paths: str | Path | Sequence[str | Path],
+    *,
+    clearance: bool = False,
+    title: str | None = None,
+    legend: bool = True,
+    dpi: int = 110,
+) -> ScenePlot:
+    """Draw ``scene`` into each of ``paths`` (``.png``, ``.svg`` or ``.pdf``): the
+    workspace, every obstacle as itself coloured by its source layer (grey when left out
+    by height), the clearance zones when ``clearance``, the structure with its vertices
+    numbered, and a legend by layer. Equal aspect, mm; PNG at ``dpi``."""
+    from beadpath.sceneinfo import obstacle_bounds
+
+    targets = check_plot_paths([paths] if isinstance(paths, (str, Path)) else list(paths), "paths")
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(9.5, 7), dpi=dpi)
+    # fixed margins (a layout engine would measure every artist again, for each output)
+    fig.subplots_adjust(left=0.09, right=0.7 if legend else 0.97, bottom=0.08, top=0.9)
+    try:
+        colours, entries = obstacle_colours(scene, by_source=True)
+        draw_obstacles(ax, scene, colours, clearance=clearance)
+        _draw_vertices(ax, scene, chords=True)
+        _frame(ax, scene, obstacle_bounds(scene))
+        o = scene.obstacles
+        head = title or scene.name or "scene"
+        counts = ", ".join(f"{k} {len(getattr(o, k)):,}" for k in OBSTACLE_LISTS if len(getattr(o, k)))
+        extra = f"clearance {scene.effective_clearance:g} mm" if clearance else ""
+        ax.set_title(f"{head}\n{counts or 'no obstacles'}" + (f"; {extra}" if extra else ""))
+        if legend and entries:
+            from matplotlib.patches import Patch
+
+            shown = entries[:16]
+            handles = [
+                Patch(facecolor=rgba, edgecolor="black", linewidth=0.4, label=_short(k, 40)) for k, rgba in shown
+            ]
+            if len(entries) > len(shown):
+                handles.append(Patch(facecolor="white", label=f"... {len(entries) - len(shown)} more layers"))
+            ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+        for p in targets:
+            fig.savefig(p, dpi=dpi)
+        # the view as last drawn (the axes' place is fixed by the draw), at the PNG's dpi
+        width, height = fig.canvas.get_width_height()
+        flip = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, height], [0.0, 0.0, 1.0]])
+        to_pixel = flip @ ax.transData.get_matrix()
+    finally:
+        plt.close(fig)
+    return ScenePlot(tuple(targets), (int(width), int(height)), to_pixel)
+
+
 def plot_result(
     result: PlanResult,
     path_png: str | Path,
@@ -30,42 +505,21 @@ def plot_result(
 ) -> None:
     """Draw ``result`` and save it as PNG (and SVG when ``path_svg`` is given).
 
-    Shows the workspace, the obstacles (points as dots, circles and polygons filled) with
-    their clearance zones translucent, each leg's path (legs without a path as a dashed
-    chord), the vertices numbered, and the status in the title. Equal aspect, mm.
+    Shows the workspace, the obstacles as the scene lists them (:func:`draw_obstacles`:
+    points as dots, circles, polygons, regions with holes, polyline bands and rasters
+    filled; those left out by height grey) with their clearance zones, each leg's path
+    (legs without a path as a dashed chord), the vertices numbered, and the status in
+    the title. Equal aspect, mm.
     """
     plt = _pyplot()
-    from matplotlib.collections import PatchCollection
-    from matplotlib.patches import Circle, Polygon, Rectangle
-
     scene = result.scene
-    c = scene.effective_clearance
-    w, h = scene.workspace.width, scene.workspace.height
     fig, ax = plt.subplots(figsize=(7, 7))
     try:
-        ax.add_patch(Rectangle((0, 0), w, h, fill=False, edgecolor="black", linewidth=1.2))
-        circles = scene.circles_array()
-        if len(circles):
-            zones = [Circle((x, y), r + c) for x, y, r in circles]
-            ax.add_collection(PatchCollection(zones, facecolor="tab:red", alpha=0.12, edgecolor="none"))
-            solid = [Circle((x, y), r) for x, y, r in circles if r > 0]
-            if solid:
-                ax.add_collection(
-                    PatchCollection(solid, facecolor="dimgray", edgecolor="black", linewidth=0.4)
-                )
-            points = circles[circles[:, 2] == 0]
-            if len(points):
-                ax.plot(points[:, 0], points[:, 1], "k.", markersize=3)
-        for poly in scene.polygons_arrays():
-            if c > 0:
-                zone = [Circle((x, y), c) for x, y in poly] + _edge_bands(poly, c)
-                ax.add_collection(PatchCollection(zone, facecolor="tab:red", alpha=0.12, edgecolor="none"))
-            ax.add_patch(Polygon(poly, closed=True, facecolor="tab:red", alpha=0.12, edgecolor="none"))
-            ax.add_patch(Polygon(poly, closed=True, facecolor="dimgray", edgecolor="black", linewidth=0.6))
+        draw_obstacles(ax, scene, clearance=True)
         for leg in result.legs:
             colour = _STATUS_COLOURS.get(leg.status, "black")
             if leg.status == "exact" and len(leg.points):
-                ax.plot(leg.points[:, 0], leg.points[:, 1], "-", color=colour, linewidth=1.6)
+                ax.plot(leg.points[:, 0], leg.points[:, 1], "-", color=colour, linewidth=1.6, zorder=4)
             else:
                 ax.plot(
                     [leg.start[0], leg.goal[0]],
@@ -74,16 +528,10 @@ def plot_result(
                     color=colour,
                     linewidth=1.0,
                     alpha=0.8,
+                    zorder=4,
                 )
-        verts = scene.vertices_array()
-        ax.plot(verts[:, 0], verts[:, 1], "o", color="tab:green", markersize=6, zorder=5)
-        for i, (x, y) in enumerate(verts):
-            ax.annotate(str(i), (x, y), textcoords="offset points", xytext=(6, 6), fontsize=9, zorder=6)
-        ax.set_xlim(-0.02 * w, 1.02 * w)
-        ax.set_ylim(-0.02 * h, 1.02 * h)
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (mm)")
-        ax.set_ylabel("y (mm)")
+        _draw_vertices(ax, scene, chords=False)
+        _frame(ax, scene)
         exact = sum(leg.status == "exact" for leg in result.legs)
         head = title or (scene.name or "scene")
         ax.set_title(f"{head}\n{result.planner}: {result.status} ({exact}/{len(result.legs)} legs exact)")
@@ -92,19 +540,3 @@ def plot_result(
             fig.savefig(path_svg, bbox_inches="tight")
     finally:
         plt.close(fig)
-
-
-def _edge_bands(poly: Any, c: float) -> list[Any]:
-    """Rectangles of half-width ``c`` around each polygon edge (part of its clearance zone)."""
-    import numpy as np
-    from matplotlib.patches import Polygon
-
-    bands = []
-    for a, b in zip(poly, np.roll(poly, -1, axis=0), strict=True):
-        d = b - a
-        n = np.hypot(*d)
-        if n == 0:
-            continue
-        off = np.array([-d[1], d[0]]) / n * c
-        bands.append(Polygon([a + off, b + off, b - off, a - off], closed=True))
-    return bands
