@@ -1,5 +1,5 @@
 """``beadpath scene``: write scene files of the paper, import scenes (formats: the io
-registry) and the scene format's JSON Schema."""
+registry), the scene format's JSON Schema, and look at a scene (``info``, ``plot``)."""
 
 from __future__ import annotations
 
@@ -18,9 +18,9 @@ from beadpath.io.roles import parse_role_patterns
 from beadpath.outputs import check_files, writing
 from beadpath.scene import Scene
 
-__all__ = ["scene_app", "scene_import", "scene_paper", "scene_schema"]
+__all__ = ["scene_app", "scene_import", "scene_info", "scene_paper", "scene_plot", "scene_schema"]
 
-scene_app = typer.Typer(help="Make scene files and their schema.", no_args_is_help=True)
+scene_app = typer.Typer(help="Make scene files and their schema; show what a scene holds.", no_args_is_help=True)
 
 
 @scene_app.command("paper")
@@ -173,3 +173,53 @@ def _emit(scene: Scene, output: Path | None) -> None:
         with writing(output):
             scene.save(output)
         console.print(f"wrote {output}", highlight=False)
+
+
+#: The ``SCENE`` argument of ``scene info`` and ``scene plot``.
+SceneArg = Annotated[Path, typer.Argument(metavar="SCENE", help="Scene file (.yaml, .yml or .json).")]
+
+
+@scene_app.command("info")
+def scene_info(
+    scene_path: SceneArg,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+    every: Annotated[
+        bool, typer.Option("--all", help="List every obstacle with its source (not only a summary).")
+    ] = False,
+) -> None:
+    """Print what SCENE holds: obstacles per kind, what the planners see, bounds, the
+    structure, obstacles left out by height, and the source of each obstacle (with the
+    obstacle ids other commands use: circles first, then polygons, regions, polylines, rasters)."""
+    from beadpath.cli.sceneview import print_info
+
+    with bad_input():
+        scene = Scene.load(scene_path)
+        print_info(scene, scene_path, as_json=as_json, every=every)
+
+
+@scene_app.command("plot")
+def scene_plot(
+    scene_path: SceneArg,
+    output: Annotated[
+        list[Path],
+        typer.Option("--output", "-o", help="Figure file: .png, .svg or .pdf (repeat for several)."),
+    ],
+    clearance: Annotated[
+        bool, typer.Option("--clearance", help="Draw the clearance zones (obstacles grown by the clearance).")
+    ] = False,
+    title: Annotated[str | None, typer.Option(help="Title; default the scene's name.")] = None,
+    dpi: Annotated[int, typer.Option(min=20, max=1200, help="Resolution of a PNG (dots per inch).")] = 110,
+    force: Force = False,
+) -> None:
+    """Draw SCENE: the workspace, every obstacle as itself coloured by its source layer
+    (grey when left out by height), the structure with its vertices numbered."""
+    from beadpath.plot import check_plot_paths, plot_scene
+
+    with bad_input():
+        check_files(output, [scene_path], force=force)
+        outs = check_plot_paths(output)
+        scene = Scene.load(scene_path)
+        with writing(outs[0]):
+            plot_scene(scene, outs, clearance=clearance, title=title, dpi=dpi)
+    for p in outs:
+        console.print(f"wrote {p}", highlight=False)
