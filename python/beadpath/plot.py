@@ -24,6 +24,7 @@ Obstacles left out by their height range (``structure.z``) are drawn grey.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -145,69 +146,132 @@ def _all_covered(scene: Scene) -> bool:
 
 
 # --------------------------------------------------------------------------- paths
+#
+# Obstacles of one colour are one compound path: the rings oriented (outer rings
+# counter-clockwise, holes clockwise), so that the nonzero fill rule draws the union of
+# the obstacles with their holes; circles are four Bézier quarters each, polylines a
+# centre line of lines and Bézier arcs. One path per colour keeps 10^5 obstacles fast
+# in every backend (SVG and PDF write a path per artist item).
 
 
-def _ring_codes(n: int) -> np.ndarray:
+@dataclass(frozen=True)
+class _Rings:
+    """Rings of several shapes: vertices ``xy`` (N, 2), each ring's ``length``, whether
+    it is an ``outer`` ring, and its ``owner`` (the shape's index)."""
+
+    xy: np.ndarray
+    length: np.ndarray
+    outer: np.ndarray
+    owner: np.ndarray
+
+    @classmethod
+    def of(cls, polygons: Sequence[Any], regions: Sequence[Region]) -> _Rings:
+        """The rings of ``polygons`` (owners 0 ..) then ``regions`` (owners after them)."""
+        rings: list[Any] = list(polygons)
+        outer = [True] * len(polygons)
+        owner = list(range(len(polygons)))
+        for i, r in enumerate(regions):
+            rings.append(r.outer)
+            rings.extend(r.holes)
+            outer.extend([True] + [False] * len(r.holes))
+            owner.extend([len(polygons) + i] * (1 + len(r.holes)))
+        length = np.fromiter(map(len, rings), np.int64, count=len(rings))
+        flat = itertools.chain.from_iterable(itertools.chain.from_iterable(rings))
+        xy = np.fromiter(flat, np.float64, count=2 * int(length.sum())).reshape(-1, 2)
+        return cls(xy, length, np.array(outer, bool), np.array(owner, np.int64))
+
+    def path(self, shapes: np.ndarray | None = None) -> Any:
+        """One compound path of the rings of ``shapes`` (owner indices; default all)."""
+        from matplotlib.path import Path as MPath
+
+        keep = np.ones(len(self.length), bool) if shapes is None else np.isin(self.owner, shapes)
+        length, outer = self.length[keep], self.outer[keep]
+        xy = self.xy[np.repeat(keep, self.length)]
+        n, r = len(xy), len(length)
+        start = np.cumsum(length) - length
+        ring = np.repeat(np.arange(r), length)
+        nxt = np.arange(1, n + 1)
+        nxt[start + length - 1] = start
+        area = np.add.reduceat(xy[:, 0] * xy[nxt, 1] - xy[nxt, 0] * xy[:, 1], start) if r else np.zeros(0)
+        flip = (area > 0) != outer
+        pos = np.arange(n) - start[ring]
+        src = np.where(flip[ring], start[ring] + length[ring] - 1 - pos, np.arange(n))
+        verts = np.empty((n + r, 2))
+        verts[np.arange(n) + ring] = xy[src]
+        close = start + length + np.arange(r)
+        verts[close] = xy[src[start]] if r else verts[close]
+        codes = np.full(n + r, MPath.LINETO, MPath.code_type)
+        codes[start + np.arange(r)] = MPath.MOVETO
+        codes[close] = MPath.CLOSEPOLY
+        return MPath(verts, codes)
+
+
+def _circles_path(circles: np.ndarray, grow: float = 0.0) -> Any:
+    """One compound path of discs ``(x, y, r)`` grown by ``grow`` (all counter-clockwise)."""
     from matplotlib.path import Path as MPath
 
-    codes = np.full(n + 1, MPath.LINETO, MPath.code_type)
-    codes[0], codes[-1] = MPath.MOVETO, MPath.CLOSEPOLY
-    return codes
+    unit = MPath.unit_circle()
+    v = unit.vertices[None] * (circles[:, 2:3, None] + grow) + circles[:, None, :2]
+    return MPath(v.reshape(-1, 2), np.tile(unit.codes, len(circles)))
 
 
-def _signed_area(ring: np.ndarray) -> float:
-    x, y = ring[:, 0], ring[:, 1]
-    return float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)) / 2
+def _arc_bezier(cx: float, cy: float, radius: float, start: float, sweep: float) -> np.ndarray:
+    """The cubic Bézier control points (3 per piece, the start left out) of an arc cut
+    into pieces of at most 90 degrees."""
+    n = max(1, math.ceil(abs(sweep) / (math.pi / 2) - 1e-9))
+    a = start + sweep * np.arange(n + 1) / n
+    k = 4.0 / 3.0 * math.tan(sweep / n / 4.0) * radius
+    cos, sin = np.cos(a), np.sin(a)
+    px, py = cx + radius * cos, cy + radius * sin
+    c1 = np.column_stack((px[:-1] - k * sin[:-1], py[:-1] + k * cos[:-1]))
+    c2 = np.column_stack((px[1:] + k * sin[1:], py[1:] - k * cos[1:]))
+    end = np.column_stack((px[1:], py[1:]))
+    return np.stack((c1, c2, end), axis=1).reshape(-1, 2)
 
 
-def _region_path(r: Region) -> Any:
-    """A compound path: the outer ring counter-clockwise, each hole clockwise."""
-    from matplotlib.path import Path as MPath
-
-    verts, codes = [], []
-    for k, ring in enumerate([r.outer, *r.holes]):
-        a = np.asarray(ring, np.float64)
-        if (_signed_area(a) > 0) != (k == 0):
-            a = a[::-1]
-        verts.append(np.vstack((a, a[:1])))
-        codes.append(_ring_codes(len(a)))
-    return MPath(np.concatenate(verts), np.concatenate(codes))
-
-
-def _polygon_path(poly: Any) -> Any:
-    from matplotlib.path import Path as MPath
-
-    a = np.asarray(poly, np.float64)
-    return MPath(np.vstack((a, a[:1])), _ring_codes(len(a)))
-
-
-def _polyline_path(pl: Polyline) -> Any:
-    """The centre line: straight segments as lines, arcs as Bézier arcs."""
+def _polylines_path(lines: Sequence[Polyline]) -> Any:
+    """One compound path of the polylines' centre lines: straight segments as lines,
+    arcs (bulges) as Bézier arcs, closed ones closed."""
     from matplotlib.path import Path as MPath
 
     from beadpath.primitives import _arc
     from beadpath.sceneinfo import polyline_segments
 
-    segs = polyline_segments(pl)
-    verts: list[np.ndarray] = [np.asarray([pl.points[0]], np.float64)]
-    codes: list[np.ndarray] = [np.array([MPath.MOVETO], MPath.code_type)]
-    for p, q, b in segs:
-        if b == 0.0 or p == q:
-            verts.append(np.asarray([q], np.float64))
-            codes.append(np.array([MPath.LINETO], MPath.code_type))
-            continue
-        cx, cy, radius, start, sweep = _arc(p, q, b)
-        a0, a1 = math.degrees(start), math.degrees(start + sweep)
-        arc = MPath.arc(min(a0, a1), max(a0, a1))
-        v = arc.vertices[::-1] if sweep < 0 else arc.vertices
-        v = v * radius + (cx, cy)
-        v[0], v[-1] = p, q  # the ends exactly
-        verts.append(v[1:])
-        codes.append(arc.codes[1:])
-    if pl.closed:
-        verts.append(np.zeros((1, 2)))
-        codes.append(np.array([MPath.CLOSEPOLY], MPath.code_type))
-    return MPath(np.concatenate(verts), np.concatenate(codes))
+    verts: list[Any] = []
+    codes: list[Any] = []
+    for pl in lines:
+        verts.append([pl.points[0]])
+        codes.append([MPath.MOVETO])
+        for p, q, b in polyline_segments(pl):
+            if b == 0.0 or p == q:
+                verts.append([q])
+                codes.append([MPath.LINETO])
+                continue
+            v = _arc_bezier(*_arc(p, q, b))
+            v[-1] = q  # the end exactly
+            verts.append(v)
+            codes.append([MPath.CURVE4] * len(v))
+        if pl.closed:
+            verts.append([pl.points[0]])
+            codes.append([MPath.CLOSEPOLY])
+    return MPath(
+        np.concatenate([np.asarray(v, np.float64).reshape(-1, 2) for v in verts]),
+        np.fromiter(itertools.chain.from_iterable(codes), MPath.code_type),
+    )
+
+
+def _groups(colours: np.ndarray) -> list[tuple[tuple[float, ...], np.ndarray]]:
+    """``(rgba, indices)`` of the obstacles of each colour."""
+    if not len(colours):
+        return []
+    uniq, inv = np.unique(colours, axis=0, return_inverse=True)
+    inv = inv.reshape(-1)
+    return [(tuple(float(x) for x in uniq[g]), np.flatnonzero(inv == g)) for g in range(len(uniq))]
+
+
+def _edge(rgba: Sequence[float]) -> tuple[float, ...]:
+    """A darker shade of ``rgba`` for outlines."""
+    return (rgba[0] * 0.55, rgba[1] * 0.55, rgba[2] * 0.55, 1.0)
 
 
 _DATA_WIDTH_CLASS: list[Any] = []
@@ -248,9 +312,14 @@ def _reduce(cells: np.ndarray, block: int) -> np.ndarray:
         return cells
     rows, cols = cells.shape
     r, c = -(-rows // block), -(-cols // block)
-    pad = np.zeros((r * block, c * block), bool)
+    pad = np.zeros((r * block, c * block), np.uint8)
     pad[:rows, :cols] = cells
-    return pad.reshape(r, block, c, block).any(axis=(1, 3))
+    # OR of the block's rows, then of its columns: strided slices (a 4-d .any() is 30x slower)
+    across = np.bitwise_or.reduce(pad.reshape(r, block, c * block), axis=1)
+    out = across[:, 0::block].copy()
+    for k in range(1, block):
+        out |= across[:, k::block]
+    return out.astype(bool)
 
 
 def _dilate(a: np.ndarray, radius: float) -> tuple[np.ndarray, int]:
@@ -320,64 +389,58 @@ def draw_obstacles(
     """Draw every obstacle of ``scene`` as itself on ``ax`` (see the module doc), filled
     with ``colours`` (per list, (n, 4) RGBA; default :func:`obstacle_colours` without
     sources), with the clearance zones beneath when ``clearance``."""
-    from matplotlib.collections import EllipseCollection, PathCollection
+    from matplotlib.collections import PathCollection
 
     if colours is None:
         colours, _ = obstacle_colours(scene, by_source=False)
     o = scene.obstacles
     c = scene.effective_clearance if clearance else 0.0
+    zone = {"facecolors": [_ZONE], "edgecolors": [_ZONE], "zorder": 0.5}
     circles = np.asarray(o.circles, np.float64).reshape(-1, 3)
     if len(circles):
-        xy = circles[:, :2]
         if c > 0:
-            d = 2 * (circles[:, 2] + c)
-            ax.add_collection(
-                EllipseCollection(
-                    d, d, 0.0, units="xy", offsets=xy, offset_transform=ax.transData,
-                    facecolors=[_ZONE], edgecolors="none", zorder=0.5,
-                )
-            )  # fmt: skip
+            ax.add_collection(PathCollection([_circles_path(circles, c)], **{**zone, "edgecolors": "none"}))
         solid = circles[:, 2] > 0
-        if solid.any():
-            d = 2 * circles[solid, 2]
-            ax.add_collection(
-                EllipseCollection(
-                    d, d, 0.0, units="xy", offsets=xy[solid], offset_transform=ax.transData,
-                    facecolors=colours["circles"][solid], edgecolors="black", linewidths=0.4, zorder=2,
-                )
-            )  # fmt: skip
-        if (~solid).any():
-            ax.scatter(
-                xy[~solid, 0], xy[~solid, 1], s=6, c=colours["circles"][~solid], marker="o",
-                linewidths=0, zorder=2.1,
-            )  # fmt: skip
-    shapes = [_polygon_path(p) for p in o.polygons] + [_region_path(r) for r in o.regions]
-    if shapes:
+        for rgba, idx in _groups(colours["circles"]):
+            disc = idx[solid[idx]]
+            if len(disc):
+                ax.add_collection(
+                    PathCollection(
+                        [_circles_path(circles[disc])], facecolors=[rgba], edgecolors=[_edge(rgba)],
+                        linewidths=0.4, zorder=2,
+                    )
+                )  # fmt: skip
+            dots = idx[~solid[idx]]
+            if len(dots):
+                ax.plot(circles[dots, 0], circles[dots, 1], "o", color=rgba, markersize=2, mew=0, zorder=2.1)
+    if o.polygons or o.regions:
+        rings = _Rings.of(o.polygons, o.regions)
+        if c > 0:
+            ax.add_collection(_data_width_collection([rings.path()], np.array([2 * c]), **zone))
         fill = np.concatenate((colours["polygons"], colours["regions"]))
-        if c > 0:
+        for rgba, idx in _groups(fill):
             ax.add_collection(
-                _data_width_collection(
-                    shapes, np.full(len(shapes), 2 * c), facecolors=[_ZONE], edgecolors=[_ZONE], zorder=0.5
+                PathCollection(
+                    [rings.path(idx)], facecolors=[rgba], edgecolors=[_edge(rgba)], linewidths=0.5, zorder=2
                 )
             )
-        ax.add_collection(
-            PathCollection(shapes, facecolors=fill, edgecolors="black", linewidths=0.5, zorder=2)
-        )
     if o.polylines:
-        lines = [_polyline_path(pl) for pl in o.polylines]
         widths = np.array([pl.width for pl in o.polylines])
-        if c > 0:
-            ax.add_collection(
-                _data_width_collection(
-                    lines, widths + 2 * c, facecolors="none", edgecolors=[_ZONE], zorder=0.5
+        for w in np.unique(widths):
+            same = np.flatnonzero(widths == w)
+            if c > 0:
+                path = _polylines_path([o.polylines[i] for i in same])
+                ax.add_collection(
+                    _data_width_collection([path], np.array([w + 2 * c]), **{**zone, "facecolors": "none"})
                 )
-            )
-        ax.add_collection(
-            _data_width_collection(
-                lines, widths, facecolors="none", edgecolors=colours["polylines"], zorder=2,
-                min_width=_HAIRLINE,
-            )
-        )  # fmt: skip
+            for rgba, idx in _groups(colours["polylines"][same]):
+                path = _polylines_path([o.polylines[i] for i in same[idx]])
+                ax.add_collection(
+                    _data_width_collection(
+                        [path], np.array([w]), facecolors="none", edgecolors=[rgba], zorder=2,
+                        min_width=_HAIRLINE,
+                    )
+                )  # fmt: skip
     for r, rgba in zip(o.rasters, colours["rasters"], strict=True):
         _draw_raster(ax, r, rgba, c if c > 0 else None, zorder=1.8)
 
