@@ -19,7 +19,9 @@ primitives the planners see (:mod:`beadpath.primitives`), through :func:`draw_ob
   (round joins: the exact Minkowski sum), polylines stroked at ``width + 2c``, rasters
   dilated by ``c`` on the reduced grid.
 
-Obstacles left out by their height range (``structure.z``) are drawn grey.
+Obstacles left out by their height range (``structure.z``) are drawn grey. Obstacles of
+one colour are drawn as one compound path (10^5 obstacles draw in about a second), and
+beyond :data:`RASTERIZE_ABOVE` obstacles SVG and PDF figures hold them as an image.
 """
 
 from __future__ import annotations
@@ -46,6 +48,10 @@ __all__ = ["PLOT_SUFFIXES", "ScenePlot", "draw_obstacles", "obstacle_colours", "
 PLOT_SUFFIXES: tuple[str, ...] = (".png", ".svg", ".pdf")
 #: Largest side (cells) of a raster as drawn; larger ones are reduced by blocks.
 MAX_RASTER_SIDE = 1024
+#: Obstacle count above which SVG and PDF figures hold the obstacles as an image at the
+#: figure's dpi (matplotlib's ``rasterized``), not as 10^5 vector paths: seconds and
+#: megabytes less; the PNG is the same.
+RASTERIZE_ABOVE = 20_000
 #: Most structure vertices numbered in a figure (beyond it, every k-th).
 MAX_VERTEX_LABELS = 200
 
@@ -215,18 +221,23 @@ def _circles_path(circles: np.ndarray, grow: float = 0.0) -> Any:
     return MPath(v.reshape(-1, 2), np.tile(unit.codes, len(circles)))
 
 
-def _arc_bezier(cx: float, cy: float, radius: float, start: float, sweep: float) -> np.ndarray:
+def _arc_bezier(cx: float, cy: float, radius: float, start: float, sweep: float) -> list[tuple[float, float]]:
     """The cubic Bézier control points (3 per piece, the start left out) of an arc cut
-    into pieces of at most 90 degrees."""
+    into pieces of at most 90 degrees (plain floats: an arc has a few pieces)."""
     n = max(1, math.ceil(abs(sweep) / (math.pi / 2) - 1e-9))
-    a = start + sweep * np.arange(n + 1) / n
-    k = 4.0 / 3.0 * math.tan(sweep / n / 4.0) * radius
-    cos, sin = np.cos(a), np.sin(a)
-    px, py = cx + radius * cos, cy + radius * sin
-    c1 = np.column_stack((px[:-1] - k * sin[:-1], py[:-1] + k * cos[:-1]))
-    c2 = np.column_stack((px[1:] + k * sin[1:], py[1:] - k * cos[1:]))
-    end = np.column_stack((px[1:], py[1:]))
-    return np.stack((c1, c2, end), axis=1).reshape(-1, 2)
+    step = sweep / n
+    k = 4.0 / 3.0 * math.tan(step / 4.0) * radius
+    out = []
+    a0 = start
+    c0, s0 = math.cos(a0), math.sin(a0)
+    for i in range(1, n + 1):
+        a1 = start + step * i
+        c1, s1 = math.cos(a1), math.sin(a1)
+        out.append((cx + radius * c0 - k * s0, cy + radius * s0 + k * c0))
+        out.append((cx + radius * c1 + k * s1, cy + radius * s1 - k * c1))
+        out.append((cx + radius * c1, cy + radius * s1))
+        c0, s0 = c1, s1
+    return out
 
 
 def _polylines_path(lines: Sequence[Polyline]) -> Any:
@@ -238,35 +249,48 @@ def _polylines_path(lines: Sequence[Polyline]) -> Any:
     from beadpath.sceneinfo import polyline_segments
 
     verts: list[Any] = []
-    codes: list[Any] = []
+    codes: list[int] = []
     for pl in lines:
-        verts.append([pl.points[0]])
-        codes.append([MPath.MOVETO])
+        verts.append(tuple(pl.points[0]))
+        codes.append(MPath.MOVETO)
         for p, q, b in polyline_segments(pl):
             if b == 0.0 or p == q:
-                verts.append([q])
-                codes.append([MPath.LINETO])
+                verts.append(q)
+                codes.append(MPath.LINETO)
                 continue
             v = _arc_bezier(*_arc(p, q, b))
             v[-1] = q  # the end exactly
-            verts.append(v)
-            codes.append([MPath.CURVE4] * len(v))
+            verts.extend(v)
+            codes.extend([MPath.CURVE4] * len(v))
         if pl.closed:
-            verts.append([pl.points[0]])
-            codes.append([MPath.CLOSEPOLY])
-    return MPath(
-        np.concatenate([np.asarray(v, np.float64).reshape(-1, 2) for v in verts]),
-        np.fromiter(itertools.chain.from_iterable(codes), MPath.code_type),
-    )
+            verts.append(tuple(pl.points[0]))
+            codes.append(MPath.CLOSEPOLY)
+    xy = np.fromiter(itertools.chain.from_iterable(verts), np.float64, count=2 * len(verts)).reshape(-1, 2)
+    return MPath(xy, np.asarray(codes, MPath.code_type))
 
 
 def _groups(colours: np.ndarray) -> list[tuple[tuple[float, ...], np.ndarray]]:
     """``(rgba, indices)`` of the obstacles of each colour."""
     if not len(colours):
         return []
-    uniq, inv = np.unique(colours, axis=0, return_inverse=True)
+    q = np.round(np.asarray(colours) * 255).astype(np.uint64)  # one integer per colour: sorts fast
+    key = (q[:, 0] << 24) | (q[:, 1] << 16) | (q[:, 2] << 8) | q[:, 3]
+    uniq, first, inv = np.unique(key, return_index=True, return_inverse=True)
     inv = inv.reshape(-1)
-    return [(tuple(float(x) for x in uniq[g]), np.flatnonzero(inv == g)) for g in range(len(uniq))]
+    return [(tuple(float(x) for x in colours[first[g]]), np.flatnonzero(inv == g)) for g in range(len(uniq))]
+
+
+#: Two antialiasing flags (one per path, cycled): a collection of one path and one colour
+#: would otherwise measure the path's extent in Python, Bézier by Bézier, at every draw
+#: (matplotlib's single-path optimisation), seconds for 10^4 circles.
+_AA = (True, True)
+
+
+def _collection(paths: list[Any], **kw: Any) -> Any:
+    """A :class:`~matplotlib.collections.PathCollection` of ``paths`` (see :data:`_AA`)."""
+    from matplotlib.collections import PathCollection
+
+    return PathCollection(paths, antialiaseds=_AA, **kw)
 
 
 def _edge(rgba: Sequence[float]) -> tuple[float, ...]:
@@ -297,7 +321,7 @@ def _data_width_collection(paths: list[Any], widths: np.ndarray, min_width: floa
                 super().draw(renderer)
 
         _DATA_WIDTH_CLASS.append(DataWidthPaths)
-    coll = _DATA_WIDTH_CLASS[0](paths, capstyle="round", joinstyle="round", **kw)
+    coll = _DATA_WIDTH_CLASS[0](paths, capstyle="round", joinstyle="round", antialiaseds=_AA, **kw)
     coll._data_widths = np.asarray(widths, np.float64)
     coll._min_width = min_width
     return coll
@@ -389,38 +413,46 @@ def draw_obstacles(
     """Draw every obstacle of ``scene`` as itself on ``ax`` (see the module doc), filled
     with ``colours`` (per list, (n, 4) RGBA; default :func:`obstacle_colours` without
     sources), with the clearance zones beneath when ``clearance``."""
-    from matplotlib.collections import PathCollection
-
     if colours is None:
         colours, _ = obstacle_colours(scene, by_source=False)
     o = scene.obstacles
     c = scene.effective_clearance if clearance else 0.0
+
+    large = o.count() > RASTERIZE_ABOVE
+
+    def add(coll: Any) -> None:
+        coll.set_rasterized(large)
+        ax.add_collection(coll, autolim=False)  # the view is set by the caller
+
     zone = {"facecolors": [_ZONE], "edgecolors": [_ZONE], "zorder": 0.5}
     circles = np.asarray(o.circles, np.float64).reshape(-1, 3)
     if len(circles):
         if c > 0:
-            ax.add_collection(PathCollection([_circles_path(circles, c)], **{**zone, "edgecolors": "none"}))
+            add(_collection([_circles_path(circles, c)], **{**zone, "edgecolors": "none"}))
         solid = circles[:, 2] > 0
         for rgba, idx in _groups(colours["circles"]):
             disc = idx[solid[idx]]
             if len(disc):
-                ax.add_collection(
-                    PathCollection(
+                add(
+                    _collection(
                         [_circles_path(circles[disc])], facecolors=[rgba], edgecolors=[_edge(rgba)],
                         linewidths=0.4, zorder=2,
                     )
                 )  # fmt: skip
             dots = idx[~solid[idx]]
             if len(dots):
-                ax.plot(circles[dots, 0], circles[dots, 1], "o", color=rgba, markersize=2, mew=0, zorder=2.1)
+                (line,) = ax.plot(
+                    circles[dots, 0], circles[dots, 1], "o", color=rgba, markersize=2, mew=0, zorder=2.1
+                )
+                line.set_rasterized(large)
     if o.polygons or o.regions:
         rings = _Rings.of(o.polygons, o.regions)
         if c > 0:
-            ax.add_collection(_data_width_collection([rings.path()], np.array([2 * c]), **zone))
+            add(_data_width_collection([rings.path()], np.array([2 * c]), **zone))
         fill = np.concatenate((colours["polygons"], colours["regions"]))
         for rgba, idx in _groups(fill):
-            ax.add_collection(
-                PathCollection(
+            add(
+                _collection(
                     [rings.path(idx)], facecolors=[rgba], edgecolors=[_edge(rgba)], linewidths=0.5, zorder=2
                 )
             )
@@ -430,12 +462,12 @@ def draw_obstacles(
             same = np.flatnonzero(widths == w)
             if c > 0:
                 path = _polylines_path([o.polylines[i] for i in same])
-                ax.add_collection(
+                add(
                     _data_width_collection([path], np.array([w + 2 * c]), **{**zone, "facecolors": "none"})
                 )
             for rgba, idx in _groups(colours["polylines"][same]):
                 path = _polylines_path([o.polylines[i] for i in same[idx]])
-                ax.add_collection(
+                add(
                     _data_width_collection(
                         [path], np.array([w]), facecolors="none", edgecolors=[rgba], zorder=2,
                         min_width=_HAIRLINE,

@@ -181,11 +181,18 @@ def obstacle_bounds(scene: Scene) -> Bounds | None:
         boxes.append(_points_box(np.concatenate([np.asarray(p, np.float64) for p in o.polygons])))
     if o.regions:
         boxes.append(_points_box(np.concatenate([np.asarray(r.outer, np.float64) for r in o.regions])))
-    for pl in o.polylines:
-        half = pl.width / 2
-        b = _union([arc_box(p, q, bu) for p, q, bu in polyline_segments(pl)])
-        assert b is not None
-        boxes.append((b[0] - half, b[1] - half, b[2] + half, b[3] + half))
+    if o.polylines:
+        # straight segments by their points (numpy), arcs by their exact boxes
+        pts = np.concatenate([np.asarray(pl.points, np.float64) for pl in o.polylines])
+        half = np.repeat([pl.width / 2 for pl in o.polylines], [len(pl.points) for pl in o.polylines])
+        boxes.append(_points_box(pts, half))
+        for pl in o.polylines:
+            if any(pl.bulges):
+                h = pl.width / 2
+                for p, q, bu in polyline_segments(pl):
+                    if bu != 0.0:
+                        x0, y0, x1, y1 = arc_box(p, q, bu)
+                        boxes.append((x0 - h, y0 - h, x1 + h, y1 + h))
     for r in o.rasters:
         cells = _occupied_box(r)
         if cells is not None:
