@@ -35,7 +35,11 @@ def _scene_dict() -> dict:
         "workspace": {"width": 1000, "height": 1000},
         "bead_width": 20,
         "clearance": 15,
-        "structure": {"kind": "closed", "vertices": [[50, 50], [950, 50], [950, 950], [50, 950]], "z": [0, 100]},
+        "structure": {
+            "kind": "closed",
+            "vertices": [[50, 50], [950, 50], [950, 950], [50, 950]],
+            "z": [0, 100],
+        },
         "obstacles": {
             "circles": [[200, 200, 30], [300, 200, 0], [800, 800, 20]],
             "polygons": [[[400, 100], [450, 100], [450, 150], [400, 150]]],
@@ -84,7 +88,7 @@ def test_obstacle_ids_follow_the_lists(scene):
     for bad in (-1, 7, True, 2.0):
         with pytest.raises(InvalidInputError, match="obstacle id"):
             obstacle_at(o, bad)
-    with pytest.raises(InvalidInputError, match="obstacles.polygons index"):
+    with pytest.raises(InvalidInputError, match=r"obstacles\.polygons index"):
         obstacle_id(o, "polygons", 1)
     with pytest.raises(InvalidInputError, match="kind"):
         obstacle_id(o, "lines", 0)
@@ -101,7 +105,12 @@ def test_summary_counts_primitives_and_heights(scene):
     assert s.primitives["circles"] == len(prim.circles) == 2 + 3  # 2 kept circles + 3 polyline discs
     assert s.primitives["polygons"] == len(prim.polygons)
     assert s.left_out == {"circles": 1, "polygons": 0, "regions": 0, "polylines": 0, "rasters": 0}
-    assert (s.structure.kind, s.structure.vertices, s.structure.legs, s.structure.z) == ("closed", 4, 4, (0.0, 100.0))
+    assert (s.structure.kind, s.structure.vertices, s.structure.legs, s.structure.z) == (
+        "closed",
+        4,
+        4,
+        (0.0, 100.0),
+    )
     assert (s.units, s.bead_width, s.clearance, s.clearance_default) == ("mm", 20.0, 15.0, False)
     assert s.workspace == (0.0, 0.0, 1000.0, 1000.0)
 
@@ -110,7 +119,7 @@ def test_obstacle_bounds_are_exact(scene):
     x0, y0, x1, y1 = summarize(scene).obstacle_bounds
     assert (x0, y0) == (100.0, 100.0)  # the region's corner, the polygon's bottom
     # the right: the arc's rightmost point (sampled densely) grown by the half width 15
-    cx, cy, r, a, sweep = _arc((800, 300), (900, 500), 0.5)
+    cx, _, r, a, sweep = _arc((800, 300), (900, 500), 0.5)
     t = a + sweep * np.linspace(0, 1, 100001)
     assert x1 == pytest.approx((cx + r * np.cos(t)).max() + 15, abs=1e-6)
     # the top: the raster's occupied cells (rows 2-17, columns 3-21) rotated by 0.3 rad

@@ -306,6 +306,7 @@ def _data_width_collection(paths: list[Any], widths: np.ndarray, min_width: floa
     caps and joins at ``widths`` in data units (mm, at least ``min_width`` points),
     recomputed at every draw (any dpi, any backend)."""
     if not _DATA_WIDTH_CLASS:
+        from matplotlib.artist import allow_rasterization
         from matplotlib.collections import PathCollection
 
         class DataWidthPaths(PathCollection):  # type: ignore[misc]
@@ -314,6 +315,7 @@ def _data_width_collection(paths: list[Any], widths: np.ndarray, min_width: floa
             _data_widths: np.ndarray
             _min_width: float
 
+            @allow_rasterization
             def draw(self, renderer: Any) -> None:
                 (x0, _), (x1, _) = self.axes.transData.transform([(0.0, 0.0), (1.0, 0.0)])
                 points_per_mm = abs(x1 - x0) * 72.0 / self.figure.dpi
@@ -349,7 +351,7 @@ def _reduce(cells: np.ndarray, block: int) -> np.ndarray:
 def _dilate(a: np.ndarray, radius: float) -> tuple[np.ndarray, int]:
     """``a`` grown by ``radius`` cells (a cell is in when its centre lies within
     ``radius`` of an occupied cell's square), padded by the returned margin on every side."""
-    k_max = int(math.floor(radius + 0.5))
+    k_max = math.floor(radius + 0.5)
     h, w = a.shape
     pad = np.zeros((h + 2 * k_max, w + 2 * k_max), bool)
     pad[k_max : k_max + h, k_max : k_max + w] = a
@@ -361,7 +363,7 @@ def _dilate(a: np.ndarray, radius: float) -> tuple[np.ndarray, int]:
     j = np.arange(cols)
     for dy in range(-k_max, k_max + 1):
         ey = max(abs(dy) - 0.5, 0.0)
-        k = int(math.floor(0.5 + math.sqrt(max(radius * radius - ey * ey, 0.0))))
+        k = math.floor(0.5 + math.sqrt(max(radius * radius - ey * ey, 0.0)))
         if k not in across:
             lo, hi = np.clip(j - k, 0, cols), np.clip(j + k + 1, 0, cols)
             across[k] = (csum[:, hi] - csum[:, lo]) > 0
@@ -462,9 +464,7 @@ def draw_obstacles(
             same = np.flatnonzero(widths == w)
             if c > 0:
                 path = _polylines_path([o.polylines[i] for i in same])
-                add(
-                    _data_width_collection([path], np.array([w + 2 * c]), **{**zone, "facecolors": "none"})
-                )
+                add(_data_width_collection([path], np.array([w + 2 * c]), **{**zone, "facecolors": "none"}))
             for rgba, idx in _groups(colours["polylines"][same]):
                 path = _polylines_path([o.polylines[i] for i in same[idx]])
                 add(
@@ -484,7 +484,9 @@ def _draw_vertices(ax: Any, scene: Scene, chords: bool) -> None:
     if chords:
         loop = np.vstack((verts, verts[:1])) if scene.structure.closed else verts
         ax.plot(loop[:, 0], loop[:, 1], "--", color="tab:green", linewidth=1.0, zorder=4, label="structure")
-    ax.plot(verts[:, 0], verts[:, 1], "o", color="tab:green", markersize=6 if len(verts) < 500 else 2, zorder=5)
+    ax.plot(
+        verts[:, 0], verts[:, 1], "o", color="tab:green", markersize=6 if len(verts) < 500 else 2, zorder=5
+    )
     step = max(1, math.ceil(len(verts) / MAX_VERTEX_LABELS))
     for i in range(0, len(verts), step):
         x, y = verts[i]
@@ -524,7 +526,7 @@ class ScenePlot:
     def pixel(self, x: float, y: float) -> tuple[int, int]:
         """The (column, row) of the PNG pixel showing scene point ``(x, y)``."""
         u, v, _ = self.to_pixel @ np.array([x, y, 1.0])
-        return int(math.floor(u)), int(math.floor(v))
+        return math.floor(u), math.floor(v)
 
 
 def check_plot_paths(paths: Sequence[str | Path], option: str = "--output") -> list[Path]:
@@ -576,11 +578,14 @@ def plot_scene(
 
             shown = entries[:16]
             handles = [
-                Patch(facecolor=rgba, edgecolor="black", linewidth=0.4, label=_short(k, 40)) for k, rgba in shown
+                Patch(facecolor=rgba, edgecolor="black", linewidth=0.4, label=_short(k, 40))
+                for k, rgba in shown
             ]
             if len(entries) > len(shown):
                 handles.append(Patch(facecolor="white", label=f"... {len(entries) - len(shown)} more layers"))
-            ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+            ax.legend(
+                handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False
+            )
         for p in targets:
             fig.savefig(p, dpi=dpi)
         # the view as last drawn (the axes' place is fixed by the draw), at the PNG's dpi

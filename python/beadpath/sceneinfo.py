@@ -19,6 +19,7 @@ structure's band ``structure.z`` is left out of planning (:mod:`beadpath.primiti
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -169,6 +170,13 @@ def _points_box(points: np.ndarray, grow: np.ndarray | float = 0.0) -> Bounds | 
     )
 
 
+def _flat(rings: list[Any]) -> np.ndarray:
+    """The points of ``rings`` (lists of ``[x, y]``) as one (n, 2) array, in one pass."""
+    n = sum(map(len, rings))
+    flat = itertools.chain.from_iterable(itertools.chain.from_iterable(rings))
+    return np.fromiter(flat, np.float64, count=2 * n).reshape(-1, 2)
+
+
 def obstacle_bounds(scene: Scene) -> Bounds | None:
     """The bounding box of every obstacle the scene lists (kept or not; a raster: its
     occupied cells; a polyline: its band, arcs exactly); ``None`` without obstacles."""
@@ -178,12 +186,12 @@ def obstacle_bounds(scene: Scene) -> Bounds | None:
         c = np.asarray(o.circles, np.float64)
         boxes.append(_points_box(c[:, :2], c[:, 2]))
     if o.polygons:
-        boxes.append(_points_box(np.concatenate([np.asarray(p, np.float64) for p in o.polygons])))
+        boxes.append(_points_box(_flat(o.polygons)))
     if o.regions:
-        boxes.append(_points_box(np.concatenate([np.asarray(r.outer, np.float64) for r in o.regions])))
+        boxes.append(_points_box(_flat([r.outer for r in o.regions])))
     if o.polylines:
-        # straight segments by their points (numpy), arcs by their exact boxes
-        pts = np.concatenate([np.asarray(pl.points, np.float64) for pl in o.polylines])
+        # straight segments by their points, arcs by their exact boxes
+        pts = _flat([pl.points for pl in o.polylines])
         half = np.repeat([pl.width / 2 for pl in o.polylines], [len(pl.points) for pl in o.polylines])
         boxes.append(_points_box(pts, half))
         for pl in o.polylines:

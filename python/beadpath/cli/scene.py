@@ -20,7 +20,9 @@ from beadpath.scene import Scene
 
 __all__ = ["scene_app", "scene_import", "scene_info", "scene_paper", "scene_plot", "scene_schema"]
 
-scene_app = typer.Typer(help="Make scene files and their schema; show what a scene holds.", no_args_is_help=True)
+scene_app = typer.Typer(
+    help="Make scene files and their schema; show what a scene holds.", no_args_is_help=True
+)
 
 
 @scene_app.command("paper")

@@ -116,7 +116,8 @@ def _grouped_table(rows: list[SourceRow]) -> Table:
         key = (r.kind, r.file if r.entry is not None else "(no source)", r.format, r.layer or "")
         groups.setdefault(key, []).append(r)
     table = Table(
-        title=f"sources: {len(rows):,} rows by kind, file and layer (--all lists every obstacle)", title_justify="left"
+        title=f"sources: {len(rows):,} rows by kind, file and layer (--all lists every obstacle)",
+        title_justify="left",
     )
     for col in ("kind", "file", "format", "layer", "entries", "count", "z", "left out"):
         table.add_column(col, justify="right" if col in ("entries", "count", "left out") else "left")
