@@ -379,3 +379,9 @@ def test_plot_refuses_its_input_and_other_suffixes(tmp_path, scene_file):
     assert res.exit_code == 2 and "--output" in res.output
     res = runner.invoke(app, ["scene", "plot", str(scene_file), "-o", str(tmp_path)])
     assert res.exit_code == 2 and "is a directory" in res.output
+
+
+@pytest.mark.parametrize("command", ["info", "plot"])
+def test_help(command):
+    res = runner.invoke(app, ["scene", command, "--help"])
+    assert res.exit_code == 0 and "Usage" in res.output and "SCENE" in res.output

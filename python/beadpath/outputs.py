@@ -1,6 +1,6 @@
 """The one place that decides whether a command may write a file: outputs never replace inputs.
 
-Every command that writes (``plan``, ``demo``, ``export``, ``scene paper|import|schema``,
+Every command that writes (``plan``, ``demo``, ``export``, ``scene paper|import|schema|plot``,
 ``study run|paper|report|export``) names its outputs and its inputs first:
 
 - an output that *is* an input (the same path after resolving, or :func:`os.path.samefile`)
