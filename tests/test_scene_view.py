@@ -272,6 +272,10 @@ def test_plot_clearance_zones(tmp_path, scene):
         assert px != bg and px[0] > px[1], (x, y, px)
     assert img.getpixel(fig.pixel(300, 600)) == bg  # the hole's centre: 100 mm from its ring
     assert img.getpixel(fig.pixel(60, 600)) == bg  # 40 mm outside
+    # no zone around the circle left out by height (r 20 at (800, 800)), one around the column
+    assert img.getpixel(fig.pixel(830, 800)) == bg
+    px = img.getpixel(fig.pixel(240, 200))
+    assert px != bg and px[0] > px[1]
 
 
 def test_plot_svg_and_pdf(tmp_path, scene):

@@ -414,13 +414,17 @@ def draw_obstacles(
 ) -> None:
     """Draw every obstacle of ``scene`` as itself on ``ax`` (see the module doc), filled
     with ``colours`` (per list, (n, 4) RGBA; default :func:`obstacle_colours` without
-    sources), with the clearance zones beneath when ``clearance``."""
+    sources), with the clearance zones beneath when ``clearance`` (around the obstacles
+    the planners see: none around those left out by height)."""
+    from beadpath.sceneinfo import kept_masks
+
     if colours is None:
         colours, _ = obstacle_colours(scene, by_source=False)
     o = scene.obstacles
     c = scene.effective_clearance if clearance else 0.0
 
     large = o.count() > RASTERIZE_ABOVE
+    kept = kept_masks(scene)  # zones only around the obstacles the planners see
 
     def add(coll: Any) -> None:
         coll.set_rasterized(large)
@@ -430,7 +434,7 @@ def draw_obstacles(
     circles = np.asarray(o.circles, np.float64).reshape(-1, 3)
     if len(circles):
         if c > 0:
-            add(_collection([_circles_path(circles, c)], **{**zone, "edgecolors": "none"}))
+            add(_collection([_circles_path(circles[kept["circles"]], c)], **{**zone, "edgecolors": "none"}))
         solid = circles[:, 2] > 0
         for rgba, idx in _groups(colours["circles"]):
             disc = idx[solid[idx]]
@@ -450,7 +454,8 @@ def draw_obstacles(
     if o.polygons or o.regions:
         rings = _Rings.of(o.polygons, o.regions)
         if c > 0:
-            add(_data_width_collection([rings.path()], np.array([2 * c]), **zone))
+            shapes = np.flatnonzero(np.concatenate((kept["polygons"], kept["regions"])))
+            add(_data_width_collection([rings.path(shapes)], np.array([2 * c]), **zone))
         fill = np.concatenate((colours["polygons"], colours["regions"]))
         for rgba, idx in _groups(fill):
             add(
@@ -462,8 +467,8 @@ def draw_obstacles(
         widths = np.array([pl.width for pl in o.polylines])
         for w in np.unique(widths):
             same = np.flatnonzero(widths == w)
-            if c > 0:
-                path = _polylines_path([o.polylines[i] for i in same])
+            if c > 0 and kept["polylines"][same].any():
+                path = _polylines_path([o.polylines[i] for i in same if kept["polylines"][i]])
                 add(_data_width_collection([path], np.array([w + 2 * c]), **{**zone, "facecolors": "none"}))
             for rgba, idx in _groups(colours["polylines"][same]):
                 path = _polylines_path([o.polylines[i] for i in same[idx]])
@@ -473,8 +478,8 @@ def draw_obstacles(
                         min_width=_HAIRLINE,
                     )
                 )  # fmt: skip
-    for r, rgba in zip(o.rasters, colours["rasters"], strict=True):
-        _draw_raster(ax, r, rgba, c if c > 0 else None, zorder=1.8)
+    for r, rgba, keep in zip(o.rasters, colours["rasters"], kept["rasters"], strict=True):
+        _draw_raster(ax, r, rgba, c if c > 0 and keep else None, zorder=1.8)
 
 
 def _draw_vertices(ax: Any, scene: Scene, chords: bool) -> None:
