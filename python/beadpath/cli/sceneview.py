@@ -112,12 +112,18 @@ def _sources_table(rows: Iterable[SourceRow]) -> Table:
 def _grouped_table(rows: list[SourceRow]) -> Table:
     """The source rows grouped by kind, file, format and layer."""
     groups: dict[tuple[str, str, str, str], list[SourceRow]] = {}
-    for r in rows:
-        key = (r.kind, r.file if r.entry is not None else "(no source)", r.format, r.layer or "")
-        groups.setdefault(key, []).append(r)
+    by = "kind, file and layer"
+    for with_layer in (True, False):  # by layer too while that stays short
+        groups = {}
+        for r in rows:
+            file = r.file if r.entry is not None else "(no source)"
+            key = (r.kind, file, r.format, (r.layer or "") if with_layer else "*")
+            groups.setdefault(key, []).append(r)
+        if len(groups) <= MAX_SOURCE_ROWS:
+            break
+        by = "kind and file"
     table = Table(
-        title=f"sources: {len(rows):,} rows by kind, file and layer (--all lists every obstacle)",
-        title_justify="left",
+        title=f"sources: {len(rows):,} rows by {by} (--all lists every obstacle)", title_justify="left"
     )
     for col in ("kind", "file", "format", "layer", "entries", "count", "z", "left out"):
         table.add_column(col, justify="right" if col in ("entries", "count", "left out") else "left")
