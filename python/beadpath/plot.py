@@ -31,7 +31,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -217,8 +217,9 @@ def _circles_path(circles: np.ndarray, grow: float = 0.0) -> Any:
     from matplotlib.path import Path as MPath
 
     unit = MPath.unit_circle()
-    v = unit.vertices[None] * (circles[:, 2:3, None] + grow) + circles[:, None, :2]
-    return MPath(v.reshape(-1, 2), np.tile(unit.codes, len(circles)))
+    template = np.asarray(unit.vertices, np.float64)
+    v = template[None] * (circles[:, 2:3, None] + grow) + circles[:, None, :2]
+    return MPath(v.reshape(-1, 2), np.tile(np.asarray(unit.codes), len(circles)))
 
 
 def _arc_bezier(cx: float, cy: float, radius: float, start: float, sweep: float) -> list[tuple[float, float]]:
@@ -249,7 +250,7 @@ def _polylines_path(lines: Sequence[Polyline]) -> Any:
     from beadpath.sceneinfo import polyline_segments
 
     verts: list[Any] = []
-    codes: list[int] = []
+    codes: list[Any] = []
     for pl in lines:
         verts.append(tuple(pl.points[0]))
         codes.append(MPath.MOVETO)
@@ -317,6 +318,7 @@ def _data_width_collection(paths: list[Any], widths: np.ndarray, min_width: floa
 
             @allow_rasterization
             def draw(self, renderer: Any) -> None:
+                assert self.axes is not None
                 (x0, _), (x1, _) = self.axes.transData.transform([(0.0, 0.0), (1.0, 0.0)])
                 points_per_mm = abs(x1 - x0) * 72.0 / self.figure.dpi
                 self.set_linewidth(np.maximum(self._data_widths * points_per_mm, self._min_width))
@@ -430,7 +432,7 @@ def draw_obstacles(
         coll.set_rasterized(large)
         ax.add_collection(coll, autolim=False)  # the view is set by the caller
 
-    zone = {"facecolors": [_ZONE], "edgecolors": [_ZONE], "zorder": 0.5}
+    zone: dict[str, Any] = {"facecolors": [_ZONE], "edgecolors": [_ZONE], "zorder": 0.5}
     circles = np.asarray(o.circles, np.float64).reshape(-1, 3)
     if len(circles):
         if c > 0:
@@ -583,7 +585,7 @@ def plot_scene(
 
             shown = entries[:16]
             handles = [
-                Patch(facecolor=rgba, edgecolor="black", linewidth=0.4, label=_short(k, 40))
+                Patch(facecolor=cast(Any, rgba), edgecolor="black", linewidth=0.4, label=_short(k, 40))
                 for k, rgba in shown
             ]
             if len(entries) > len(shown):
