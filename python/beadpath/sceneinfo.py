@@ -97,13 +97,10 @@ def meets_band(z: tuple[float, float] | None, band: tuple[float, float] | None) 
 
 def kept_masks(scene: Scene) -> dict[str, np.ndarray]:
     """Per obstacle list, a boolean array: True for the obstacles the planners see (those
-    not left out by their source's height range; :func:`beadpath.primitives.lower`)."""
-    obs, band = scene.obstacles, scene.structure.z
-    masks = {kind: np.ones(len(getattr(obs, kind)), bool) for kind in OBSTACLE_LISTS}
-    for src in obs.sources:
-        if not meets_band(src.z, band):
-            masks[src.kind][src.first : src.first + src.count] = False
-    return masks
+    not left out by their source's height range): :func:`beadpath.primitives.kept`."""
+    from beadpath.primitives import kept
+
+    return kept(scene)
 
 
 # --------------------------------------------------------------------------- geometry
@@ -291,8 +288,10 @@ class SceneSummary:
     """What a scene holds (:func:`summarize`). Lengths in ``units`` (mm).
 
     ``counts`` per obstacle list; ``primitives`` the circles and simple polygons the
-    planners see after lowering (``{"circles", "polygons", "polygon_vertices"}``: those
-    left out by height not among them); ``left_out`` per list, the obstacles whose height
+    obstacles become (``{"circles", "polygons", "polygon_vertices"}``, those left out by
+    height not among them), as :func:`beadpath.primitives.lower` makes them (the core
+    lowers the site kinds itself, regions by ear clipping: the same obstacles, its
+    pieces may differ); ``left_out`` per list, the obstacles whose height
     range misses the structure's band; ``workspace`` and ``obstacle_bounds`` as
     ``(xmin, ymin, xmax, ymax)``; ``sources`` the runs of obstacles by provenance, in id
     order (obstacles without a source as rows whose ``entry`` is ``None``)."""
