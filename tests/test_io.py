@@ -131,7 +131,7 @@ def test_to_scene_needs_a_workspace_and_a_structure():
 
 
 def test_registry_by_suffix_content_and_name(tmp_path):
-    assert list(IMPORTERS) == ["geojson"]
+    assert "geojson" in IMPORTERS
     f = tmp_path / "site.json"  # no GeoJSON suffix: chosen by content
     f.write_text(json.dumps(SITE))
     assert importer_for(f).name == "geojson" and sniff_geojson(f.read_bytes())
@@ -141,8 +141,8 @@ def test_registry_by_suffix_content_and_name(tmp_path):
     other.write_text("hello")
     with pytest.raises(InvalidInputError, match="not a known scene format"):
         importer_for(other)
-    with pytest.raises(InvalidInputError, match="invalid format = 'dxf'"):
-        importer_for(other, "dxf")
+    with pytest.raises(InvalidInputError, match="invalid format = 'dwg'"):
+        importer_for(other, "dwg")
     bad = tmp_path / "bad.geojson"
     bad.write_text("{not json")
     with pytest.raises(InvalidInputError, match=r"invalid GeoJSON = .*bad.geojson.*: line 1"):

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from beadpath.errors import InvalidInputError
-from beadpath.io import geojson
+from beadpath.io import dxf, geojson
 from beadpath.io.model import Importer, SceneParts
 
 __all__ = ["IMPORTERS", "SNIFF_BYTES", "ImporterEntry", "import_file", "importer_for"]
@@ -42,6 +42,15 @@ class ImporterEntry:
 IMPORTERS: dict[str, ImporterEntry] = {
     e.name: e
     for e in (
+        ImporterEntry(
+            "dxf",
+            (".dxf",),
+            dxf.sniff_dxf,
+            dxf.load_dxf,
+            "DXF drawings (ezdxf): entities by layer role, blocks, curves outside within a tolerance.",
+            ("units", "layers", "height", "line_width", "tolerance", "origin", "holes"),
+            extra="dxf",
+        ),
         ImporterEntry(
             "geojson",
             (".geojson",),
