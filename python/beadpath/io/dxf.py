@@ -51,6 +51,8 @@ that no entity has, blocks nested too deeply, more than :data:`MAX_ENTITIES` ent
 
 from __future__ import annotations
 
+import bisect
+import functools
 import itertools
 import math
 from collections.abc import Iterable, Iterator, Mapping
@@ -82,7 +84,7 @@ MAX_ENTITIES = 200_000
 #: Deepest nesting of block inserts (a block that inserts itself meets it).
 MAX_BLOCK_DEPTH = 16
 #: Most outline vertices made from curves (arcs, ellipses, splines) in one file (a
-#: spline's vertex counts 10: it costs a subdivision).
+#: spline's subdivisions count as vertices too).
 MAX_POINTS = 2_000_000
 
 #: ``$INSUNITS`` codes -> millimetres per drawing unit (0, unitless, is not here).
@@ -293,8 +295,16 @@ class _Conic:
         dt = (self.t1 - self.t0) / n
         if outside:
             k = 1.0 / math.cos(dt / 2)
-            return [self.at(self.t0 + (i + 0.5) * dt, k) for i in range(n)]
-        return [self.at(self.t0 + i * dt) for i in range(1, n)]
+            t = self.t0 + (np.arange(n) + 0.5) * dt
+        else:
+            k = 1.0
+            t = self.t0 + np.arange(1, n) * dt
+        if n < 8:
+            return [self.at(float(ti), k) for ti in t]
+        ct, st = np.cos(t) * k, np.sin(t) * k
+        xs = self.c[0] + self.u[0] * ct + self.v[0] * st
+        ys = self.c[1] + self.u[1] * ct + self.v[1] * st
+        return list(zip(xs.tolist(), ys.tolist(), strict=True))
 
 
 def _arc_ends(c: _Conic, p: Point, q: Point, bulge: float) -> _Conic:
@@ -446,9 +456,9 @@ def _bspline_beziers(ctrl: np.ndarray, knots: list[float], p: int) -> list[np.nd
     t = list(knots)
     lo, hi = t[p], t[len(cps)]
     for u in sorted({v for v in t if lo <= v <= hi}):
-        while sum(1 for v in t if v == u) < p:
+        while bisect.bisect_right(t, u) - bisect.bisect_left(t, u) < p:
             # the span the insertion works in: t[k] <= u < t[k+1] (at the end: t[k] < u)
-            k = max(i for i in range(len(cps)) if (t[i] < u if u == hi else t[i] <= u))
+            k = min(len(cps), bisect.bisect_left(t, u) if u == hi else bisect.bisect_right(t, u)) - 1
             new = cps[: k - p + 1]
             for i in range(k - p + 1, k + 1):
                 den = t[i + p] - t[i]
@@ -460,50 +470,91 @@ def _bspline_beziers(ctrl: np.ndarray, knots: list[float], p: int) -> list[np.nd
     return [np.array(cps[k - p : k + 1]) for k in range(p, len(cps)) if t[k] < t[k + 1]]
 
 
-def _split_bezier(b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    left, right = [b[0]], [b[-1]]
-    cur = b
-    while len(cur) > 1:
-        cur = (cur[:-1] + cur[1:]) * 0.5
-        left.append(cur[0])
-        right.append(cur[-1])
-    return np.array(left), np.array(right[::-1])
+def _split_matrices(p: int) -> tuple[np.ndarray, np.ndarray]:
+    """The de Casteljau matrices of a degree-``p`` Bezier's halves: ``left = L @ b``, ``right = R @ b``."""
+    left = np.zeros((p + 1, p + 1))
+    right = np.zeros((p + 1, p + 1))
+    for i in range(p + 1):
+        for k in range(i + 1):
+            left[i, k] = math.comb(i, k) / 2**i
+        for k in range(i, p + 1):
+            right[i, k] = math.comb(p - i, k - i) / 2 ** (p - i)
+    return left, right
 
 
-def _hull_dev(pts: np.ndarray) -> float:
-    """The largest distance of ``pts[1:-1]`` from the segment ``pts[0]``-``pts[-1]``."""
-    a, b = pts[0], pts[-1]
-    d = b - a
-    len2 = float(d @ d)
-    mid = pts[1:-1] - a
-    if len2 == 0.0:
-        return float(np.sqrt((mid**2).sum(axis=1)).max(initial=0.0))
-    s = np.clip(mid @ d / len2, 0.0, 1.0)
-    return float(np.sqrt(((mid - s[:, None] * d) ** 2).sum(axis=1)).max(initial=0.0))
+@functools.lru_cache(maxsize=64)
+def _uniform_split(p: int, m: int) -> np.ndarray:
+    """``(m, p + 1, p + 1)``: the matrices of a degree-``p`` Bezier's pieces on
+    ``[k / m, (k + 1) / m]`` (the right part after ``a``, then the left part of that)."""
 
+    def bern(n: int, k: int, t: float) -> float:
+        return math.comb(n, k) * t**k * (1 - t) ** (n - k)
 
-def _flatten_spline(
-    hctrl: np.ndarray, knots: list[float], p: int, dev: float, budget: _Budget
-) -> list[Point]:
-    """Chord vertices of the (rational, homogeneous ``(w x, w y, w)``) B-spline such that the
-    curve lies within ``dev`` of them: a Bezier piece is split until its control points
-    (whose convex hull holds it, weights > 0) lie within ``dev`` of its chord."""
-    out: list[Point] = []
-    for bez in _bspline_beziers(hctrl, knots, p):
-        stack = [bez]
-        while stack:
-            b = stack.pop()
-            xy = b[:, :2] / b[:, 2:3]
-            if not out:
-                out.append((float(xy[0, 0]), float(xy[0, 1])))
-            if len(b) <= 2 or _hull_dev(xy) <= dev:
-                out.append((float(xy[-1, 0]), float(xy[-1, 1])))
-                budget.take(10)
-                continue
-            left, right = _split_bezier(b)
-            stack.append(right)
-            stack.append(left)
+    out = np.zeros((m, p + 1, p + 1))
+    for k in range(m):
+        a, b = k / m, (k + 1) / m
+        right = np.zeros((p + 1, p + 1))
+        for i in range(p + 1):
+            for j in range(i, p + 1):
+                right[i, j] = bern(p - i, j - i, a)
+        t = (b - a) / (1 - a)
+        left = np.zeros((p + 1, p + 1))
+        for i in range(p + 1):
+            for j in range(i + 1):
+                left[i, j] = bern(i, j, t)
+        out[k] = left @ right
     return out
+
+
+def _hull_devs(xy: np.ndarray) -> np.ndarray:
+    """Per piece ``(n, p + 1, 2)``: the largest distance of its inner control points from
+    the segment between its end points."""
+    a, b = xy[:, :1, :], xy[:, -1:, :]
+    d = b - a
+    len2 = (d**2).sum(axis=2)
+    mid = xy[:, 1:-1, :] - a
+    s = np.clip((mid * d).sum(axis=2) / np.where(len2 > 0, len2, 1.0), 0.0, 1.0)
+    s = np.where(len2 > 0, s, 0.0)
+    return np.sqrt(((mid - s[:, :, None] * d) ** 2).sum(axis=2)).max(axis=1, initial=0.0)
+
+
+def _flatten_spline(hctrl: np.ndarray, knots: list[float], p: int, dev: float, budget: _Budget) -> list[Point]:
+    """Chord vertices of the (rational, homogeneous ``(w x, w y, w)``) B-spline such that the
+    curve lies within ``dev`` of them: each Bezier piece is halved until its control points
+    (whose convex hull holds it, weights > 0) lie within ``dev`` of its chord. All pieces
+    of a level are split at once; ``keys`` keep their order along the curve."""
+    cur = np.array(_bspline_beziers(hctrl, knots, p))
+    start = cur[0, 0, :2] / cur[0, 0, 2]
+    left, right = _split_matrices(p)
+    keys = np.arange(len(cur), dtype=float)
+    size = 1.0
+    if p > 1:
+        # a first uniform split into m pieces each (a piece's deviation falls as 1/m^2),
+        # then halving where that is not enough
+        worst = float(_hull_devs(cur[:, :, :2] / cur[:, :, 2:3]).max())
+        m = int(min(256, max(1, math.ceil(math.sqrt(worst / dev)))))
+        if m > 1:
+            budget.take(len(cur) * m)
+            cur = np.einsum("mij,njk->nmik", _uniform_split(p, m), cur).reshape(-1, p + 1, cur.shape[2])
+            keys = (keys[:, None] + np.arange(m)[None, :] / m).reshape(-1)
+            size = 1.0 / m
+    got_keys: list[np.ndarray] = []
+    got_ends: list[np.ndarray] = []
+    while len(cur):
+        budget.take(len(cur))
+        xy = cur[:, :, :2] / cur[:, :, 2:3]
+        ok = _hull_devs(xy) <= dev if p > 1 else np.ones(len(cur), dtype=bool)
+        got_keys.append(keys[ok])
+        got_ends.append(xy[ok, -1, :])
+        bad = cur[~ok]
+        size /= 2
+        cur = np.concatenate([np.einsum("ij,njk->nik", left, bad), np.einsum("ij,njk->nik", right, bad)])
+        keys = np.concatenate([keys[~ok], keys[~ok] + size])
+    order = np.argsort(np.concatenate(got_keys), kind="stable")
+    pts = np.concatenate([start[None, :], np.concatenate(got_ends)[order]])
+    keep = np.ones(len(pts), dtype=bool)
+    keep[1:] = np.abs(np.diff(pts, axis=0)).max(axis=1) > 1e-9 * np.maximum(1.0, np.abs(pts[1:]).max(axis=1))
+    return list(map(tuple, pts[keep].tolist()))
 
 
 # ---------------------------------------------------------------------------------------
@@ -532,6 +583,7 @@ class _Closed:
     group: tuple[Any, ...] | None  # shapes of one group nest (None: alone)
     circle: tuple[float, float, float] | None = None
     outer: Any = None  # shapely polygon outside the shape
+    ring: list[Point] | None = None  # its vertices, while they are the polygon as it is
     seq: int = 0  # the entity's place in the drawing (the obstacles keep the drawing's order)
     bands: list[list[Point]] = field(default_factory=list)
 
@@ -724,8 +776,9 @@ class _Reader:
         if kind == "INSERT":
             self.insert(e, ctx, layer)
             return
-        role = self.roles.role(layer)
-        self.layers_seen.setdefault(layer, role)
+        role = self.layers_seen.get(layer)
+        if role is None:
+            role = self.layers_seen[layer] = self.roles.role(layer)
         self.count += 1
         self.seq += 1
         if self.count > MAX_ENTITIES:
@@ -855,7 +908,7 @@ class _Reader:
         elif kind == "LWPOLYLINE":
             xf = self.ocs_xf(e, ctx)
             elev = e.dxf.get("elevation", 0.0)
-            pts = list(e.get_points("xyseb"))
+            pts = _lwpoints(e)
             widths = [w for q in pts for w in q[2:4]]
             cw = e.dxf.get("const_width", 0.0)
             self.poly2d(
@@ -991,10 +1044,10 @@ class _Reader:
             )
         p = bs.order - 1
         knots = list(bs.knots())
-        if p < 1 or len(ctrl) < p + 1 or len(knots) != len(ctrl) + p + 1:
+        if p < 1 or len(ctrl) < p + 1 or len(knots) != len(ctrl) + p + 1 or knots != sorted(knots):
             raise self.error(e, ctx, layer, "SPLINE", f"degree {p}", "inconsistent control points and knots")
         h = np.array([(x * wi, y * wi, wi) for (x, y, _), wi in zip(ctrl, w, strict=True)], dtype=float)
-        return _dedupe(_flatten_spline(h, knots, p, dev, self.budget))
+        return _flatten_spline(h, knots, p, dev, self.budget)
 
     def poly2d(self, e, ctx, layer, xf, pts, elev, closed, width, varying) -> None:
         """An LWPOLYLINE's or 2D POLYLINE's vertices ``(x, y, start_w, end_w, bulge)`` in its plane."""
@@ -1218,16 +1271,44 @@ class _Reader:
         for s in self.closed:
             self.budget.item = s.prov.label()
             self.seq = s.seq
-            ring, s.bands = _ring_outline(s.pieces, False, self.tol, self.budget)
-            poly = Polygon(ring) if len(ring) >= 3 else None
-            if poly is None or poly.area <= 0 or not poly.is_valid:
-                poly = self.repair(s, ring, poly)
+            if s.group is None and s.circle is not None:
+                self.emit(ImportedObstacle("circle", s.circle, None, s.prov), s.z)
+                continue
+            s.ring, s.bands = _ring_outline(s.pieces, False, self.tol, self.budget)
+            if s.group is None and len(s.pieces) == 1 and isinstance(s.pieces[0], _Conic):
+                # a whole ellipse: its tangent polygon is convex, nothing to check
+                self.emit(ImportedObstacle("polygon", None, tuple(s.ring), s.prov), s.z)
+                continue
+            keep.append(s)
+        # every outline's polygon and validity in one pass of shapely
+        polys = np.full(len(keep), None, dtype=object)
+        full = [i for i, s in enumerate(keep) if len(s.ring) >= 3]
+        if full:
+            coords = np.concatenate([np.asarray(keep[i].ring, dtype=float) for i in full])
+            idx = np.repeat(np.arange(len(full)), [len(keep[i].ring) for i in full])
+            polys[full] = shapely.polygons(shapely.linearrings(coords, indices=idx))
+        good = np.zeros(len(keep), dtype=bool)
+        if full:
+            good[full] = shapely.is_valid(polys[full]) & (shapely.area(polys[full]) > 0)
+        done: list[_Closed] = []
+        for s, poly, ok in zip(keep, polys, good, strict=True):
+            self.budget.item = s.prov.label()
+            self.seq = s.seq
+            if not ok:
+                poly = self.repair(s, s.ring, poly)
                 if poly is None:
                     continue
+                s.ring = None
             if s.bands:
-                poly = poly.union(_band(s.bands, s.pieces))
+                if all(isinstance(q, _Chords) for q in s.pieces):  # all curve: grow it all
+                    dev = max(q.dev for q in s.pieces if isinstance(q, _Chords))
+                    poly = poly.buffer(dev, join_style="mitre", mitre_limit=2.0)
+                else:
+                    poly = poly.union(_band(s.bands, s.pieces))
+                s.ring = None
             s.outer = poly
-            keep.append(s)
+            done.append(s)
+        keep = done
         self.closed = keep
         groups: dict[Any, list[int]] = {}
         for i, s in enumerate(keep):
@@ -1263,6 +1344,8 @@ class _Reader:
             if not kids:
                 if s.circle is not None:
                     self.emit(ImportedObstacle("circle", s.circle, None, s.prov), s.z)
+                elif s.ring is not None:  # valid as it is
+                    self.emit(ImportedObstacle("polygon", None, tuple(s.ring), s.prov), s.z)
                 else:
                     self.emit_polygons(s.outer, s.prov, s.z)
                 continue
@@ -1350,7 +1433,7 @@ class _Reader:
         if kind == "LWPOLYLINE":
             xf = self.ocs_xf(e, ctx)
             elev = e.dxf.get("elevation", 0.0)
-            raw = list(e.get_points("xyb"))
+            raw = [(x, y, b) for x, y, _, _, b in _lwpoints(e)]
             closed = bool(e.closed)
         elif kind == "POLYLINE" and not (e.is_poly_face_mesh or e.is_polygon_mesh):
             xf = ctx.xf if e.is_3d_polyline else self.ocs_xf(e, ctx)
@@ -1506,6 +1589,12 @@ class _Reader:
             )
 
 
+def _lwpoints(e: Any) -> list[tuple[float, float, float, float, float]]:
+    """An LWPOLYLINE's vertices ``(x, y, start width, end width, bulge)``, from its array."""
+    vals = np.asarray(e.lwpoints.values, dtype=float).reshape(-1, 5)
+    return list(map(tuple, vals.tolist()))
+
+
 def _layer_hidden(doc: Any, name: str) -> bool:
     try:
         layer = doc.layers.get(name)
@@ -1575,5 +1664,7 @@ def _polygons(geom: Any) -> Iterator[Any]:
 
 
 def _ring_coords(ring: Any) -> list[Point]:
-    pts = [(float(x), float(y)) for x, y, *_ in ring.coords]
+    import shapely
+
+    pts = list(map(tuple, shapely.get_coordinates(ring).tolist()))
     return pts[:-1] if len(pts) > 1 and pts[0] == pts[-1] else pts
