@@ -8,8 +8,10 @@ must hold the true shape and stay within the tolerance of it.
 
 from __future__ import annotations
 
+import importlib.util
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -46,7 +48,10 @@ def _geom(ob):
     if ob.kind in ("polygon", "region"):
         return Polygon(ob.polygon, ob.holes)
     assert ob.kind == "polyline" and not ob.polyline.bulges
-    return LineString(ob.polyline.points).buffer(ob.polyline.width / 2, quad_segs=64)
+    # circumscribed round ends and joins (the buffer's arcs outside the true ones)
+    return LineString(ob.polyline.points).buffer(
+        ob.polyline.width / 2 / math.cos(math.pi / 256), quad_segs=64
+    )
 
 
 def _dense(points):
@@ -555,3 +560,82 @@ def test_empty_drawing_layers_and_roles(tmp_path):
     assert "COL (obstacle)" in str(err.value)
     parts = load_dxf(path, layers=["obstacle=PIPES*"])
     assert any("obstacle=PIPES*: no entity" in w for w in parts.warnings)
+
+
+# ---------------------------------------------------------------------------------------
+# the shipped example: examples/sites/floor-plan
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "sites" / "floor-plan"
+
+
+def _example_site():
+    spec = importlib.util.spec_from_file_location("make_floor_plan", EXAMPLE / "make_floor_plan.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def site_truth(site):
+    """The example's obstacles as shapely geometries in mm, from the numbers the drawing
+    was written with (not from the drawing): ``{name: geometry}``."""
+    from shapely import affinity
+
+    k = 1000.0
+    out = {
+        "walls": Polygon(
+            [(x * k, y * k) for x, y in site["outer_wall"]], [[(x * k, y * k) for x, y in site["room"]]]
+        )
+    }
+    for i, (x, y, r) in enumerate(site["columns"]):
+        out[f"column{i}"] = Point(x * k, y * k).buffer(r * k, quad_segs=512)
+    for i, (x, y, rot, s) in enumerate(site["square_columns"]):
+        sq = Polygon([(-150, -150), (150, -150), (150, 150), (-150, 150)])
+        out[f"square{i}"] = affinity.translate(
+            affinity.rotate(affinity.scale(sq, s, s, origin=(0, 0)), rot, origin=(0, 0)), x * k, y * k
+        )
+    x, y, sx, sy = site["oval_column"]
+    out["oval"] = affinity.translate(
+        affinity.scale(Point(0, 0).buffer(150, quad_segs=512), sx, sy, origin=(0, 0)), x * k, y * k
+    )
+    pts, w = site["existing_wall"]
+    out["l_wall"] = LineString([(x * k, y * k) for x, y in pts]).buffer(w * k / 2, quad_segs=256)
+    for i, (pts, w) in enumerate(site["pipes"]):
+        out[f"pipe{i}"] = LineString([(x * k, y * k) for x, y in pts]).buffer(w * k / 2, quad_segs=256)
+    (cx, cy), r0, r1, a0, a1 = site["curved_wall"]
+    t = np.radians(np.linspace(a0, a1, 4000))
+    outer = list(zip(cx * k + r1 * k * np.cos(t), cy * k + r1 * k * np.sin(t), strict=True))
+    inner = list(zip(cx * k + r0 * k * np.cos(t[::-1]), cy * k + r0 * k * np.sin(t[::-1]), strict=True))
+    out["curved_wall"] = Polygon(outer + inner)
+    (cx, cy), (mx, my), ratio = site["tank"]
+    t = np.linspace(0, 2 * math.pi, 8000)
+    a, b = math.hypot(mx, my) * k, math.hypot(mx, my) * ratio * k
+    out["tank"] = Polygon(list(zip(cx * k + a * np.cos(t), cy * k + b * np.sin(t), strict=True)))
+    bs = closed_uniform_bspline([(x * k, y * k) for x, y in site["planter"]], order=4)
+    out["planter"] = Polygon([(p[0], p[1]) for p in bs.approximate(20000)])
+    ring, (hx, hy, hr) = site["plinth"]
+    hole = Point(hx * k, hy * k).buffer(hr * k, quad_segs=512)
+    out["plinth"] = Polygon([(x * k, y * k) for x, y in ring]).difference(hole)
+    return out
+
+
+def test_floor_plan_example_against_the_numbers_it_was_drawn_with(tmp_path):
+    mod = _example_site()
+    fresh = mod.main(tmp_path / "floor-plan.dxf")  # the script still writes the drawing
+    for path in (EXAMPLE / "floor-plan.dxf", fresh):
+        parts = load_dxf(path)
+        assert parts.warnings == [] and parts.workspace == (0, 0, 12000, 8000)
+        (wall,) = parts.structures
+        assert wall.kind == "open" and np.allclose(wall.vertices, np.array(mod.SITE["structure"]) * 1000)
+        layers = {o.provenance.layer for o in parts.obstacles}
+        assert layers == {"WALLS", "COLUMNS", "EXISTING-WALL", "PIPES", "TANK", "PLANTER", "PLINTH"}
+        assert len(parts.obstacles) == 14
+        imported = [
+            _geom(o) if o.kind != "polyline" or not o.polyline.bulges else None for o in parts.obstacles
+        ]
+        assert all(g is not None for g in imported)  # the example has no bulged thick lines
+        # every true obstacle is covered by an imported one, which stays within 0.5 mm of it
+        for name, truth in site_truth(mod.SITE).items():
+            hits = [g for g in imported if g.buffer(1e-6).covers(truth.buffer(-1e-3))]
+            assert hits, name
+            g = min(hits, key=lambda h: h.area)
+            assert g.hausdorff_distance(truth) <= 0.5 + 0.05, name

@@ -49,7 +49,7 @@ def square_column_block(doc):
     return blk
 
 
-def main() -> Path:
+def main(out: Path = OUT) -> Path:
     doc = ezdxf.new("R2010", setup=True)
     doc.header["$INSUNITS"] = 6  # metres
     for name, color in (
@@ -117,8 +117,8 @@ def main() -> Path:
     ).render()
     msp.add_text("ROOM 1 (print area)", height=0.25, dxfattribs={"layer": "TEXT"}).set_placement((4.6, 4.4))
     msp.add_text("C1", height=0.2, dxfattribs={"layer": "TEXT"}).set_placement((4.3, 2.3))
-    doc.saveas(OUT)
-    return OUT
+    doc.saveas(out)
+    return out
 
 
 def _closed_spline(points):
