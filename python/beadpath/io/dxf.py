@@ -518,7 +518,9 @@ def _hull_devs(xy: np.ndarray) -> np.ndarray:
     return np.sqrt(((mid - s[:, :, None] * d) ** 2).sum(axis=2)).max(axis=1, initial=0.0)
 
 
-def _flatten_spline(hctrl: np.ndarray, knots: list[float], p: int, dev: float, budget: _Budget) -> list[Point]:
+def _flatten_spline(
+    hctrl: np.ndarray, knots: list[float], p: int, dev: float, budget: _Budget
+) -> list[Point]:
     """Chord vertices of the (rational, homogeneous ``(w x, w y, w)``) B-spline such that the
     curve lies within ``dev`` of them: each Bezier piece is halved until its control points
     (whose convex hull holds it, weights > 0) lie within ``dev`` of its chord. All pieces
@@ -1265,7 +1267,6 @@ class _Reader:
     # -- closed shapes: validity, nesting, regions --------------------------------------
     def finish_closed(self) -> None:
         import shapely
-        from shapely.geometry import Polygon
 
         keep: list[_Closed] = []
         for s in self.closed:
