@@ -639,3 +639,50 @@ def test_floor_plan_example_against_the_numbers_it_was_drawn_with(tmp_path):
             assert hits, name
             g = min(hits, key=lambda h: h.area)
             assert g.hausdorff_distance(truth) <= 0.5 + 0.05, name
+
+
+def test_polyline_2d_3d_mirrored_ocs_points_origin_and_hidden_layers(tmp_path):
+    doc, msp = _doc(6)
+    p2 = msp.add_polyline2d(
+        [(0, 0, 0.02, 0.04, 0), (1, 0, 0.04, 0.02, 0.5), (1, 1, 0, 0, 0)],
+        format="xyseb",
+        dxfattribs={"layer": "PIPES"},
+    )
+    p3 = msp.add_polyline3d([(2, 0, 0), (3, 0, 1), (3, 1, 2)], dxfattribs={"layer": "PIPES"})
+    # drawn with the extrusion pointing down (a mirrored view): OCS x is WCS -x
+    mir = msp.add_lwpolyline(
+        [(1, 1, 0), (2, 1, 0.4), (2, 2, 0)],
+        format="xyb",
+        dxfattribs={"layer": "MIRRORED", "extrusion": (0, 0, -1), "const_width": 0.05},
+    )
+    circ = msp.add_circle((1, 2), 0.5, dxfattribs={"layer": "MIRRORED", "extrusion": (0, 0, -1)})
+    dot = msp.add_point((5, 5), dxfattribs={"layer": "REBAR"})
+    tilt = msp.add_circle((0, 0), 1, dxfattribs={"layer": "TILTED", "extrusion": (1, 0, 0)})
+    doc.layers.add("REBAR").off()
+    path = _save(doc, tmp_path)
+    parts = load_dxf(path, origin=(1, 1), line_width=10)
+    by_id = {o.provenance.id: o for o in parts.obstacles}
+    a = by_id[p2.dxf.handle].polyline
+    assert np.allclose(a.points, [(-1000, -1000), (0, -1000), (0, 0)]) and a.bulges == (0, 0.5)
+    assert a.width == pytest.approx(40) and "largest" in by_id[p2.dxf.handle].provenance.note
+    b = by_id[p3.dxf.handle].polyline
+    assert np.allclose(b.points, [(1000, -1000), (2000, -1000), (2000, 0)]) and b.width == 10
+    # the mirrored LWPOLYLINE against ezdxf's own WCS vertices and arc
+    rdoc = ezdxf.readfile(path)
+    wcs = np.array([(v[0] - 1, v[1] - 1) for v in rdoc.entitydb[mir.dxf.handle].vertices_in_wcs()]) * 1000
+    m = by_id[mir.dxf.handle].polyline
+    assert np.allclose(m.points, wcs) and m.width == pytest.approx(50)
+    (arc,) = [e for e in rdoc.entitydb[mir.dxf.handle].virtual_entities() if e.dxftype() == "ARC"]
+    mid = np.array(next(iter(arc.vertices([(arc.dxf.start_angle + arc.dxf.end_angle) / 2]))))[:2]
+    (p, q), bulge = m.points[1:3], m.bulges[1]
+    c = math.dist(p, q)
+    right = np.array([q[1] - p[1], p[0] - q[0]]) / c  # a positive bulge bulges to the chord's right
+    ours = (np.array(p) + np.array(q)) / 2 + bulge * c / 2 * right
+    assert np.allclose(ours, (mid - 1) * 1000)
+    cc = by_id[circ.dxf.handle].circle
+    centre = rdoc.entitydb[circ.dxf.handle].ocs().to_wcs((1, 2, 0))
+    assert cc == pytest.approx(((centre[0] - 1) * 1000, (centre[1] - 1) * 1000, 500))
+    assert by_id[dot.dxf.handle].circle == (4000, 4000, 5)
+    assert tilt.dxf.handle in by_id  # projected, with a warning
+    assert any("tilted" in w for w in parts.warnings)
+    assert any("off or frozen" in w and "REBAR" in w for w in parts.warnings)
