@@ -686,3 +686,35 @@ def test_polyline_2d_3d_mirrored_ocs_points_origin_and_hidden_layers(tmp_path):
     assert tilt.dxf.handle in by_id  # projected, with a warning
     assert any("tilted" in w for w in parts.warnings)
     assert any("off or frozen" in w and "REBAR" in w for w in parts.warnings)
+
+
+def test_damaged_copies_of_the_example_are_refused_cleanly(tmp_path):
+    """Lines of the example replaced, dropped, repeated or cut (a fixed seed): each copy
+    imports or raises InvalidInputError (SiteFileError), never a library's exception."""
+    import random
+
+    lines = (EXAMPLE / "floor-plan.dxf").read_bytes().split(b"\n")
+    rng = random.Random(15)
+    junk = [b"nan", b"1e308", b"-1", b"0", b"xyz", b"inf", b"  0", b"SECTION", b"ENDSEC", b"EOF"]
+    refused = 0
+    for i in range(40):
+        ls = list(lines)
+        for _ in range(rng.randint(1, 4)):
+            j = rng.randrange(len(ls))
+            op = rng.random()
+            if op < 0.4:
+                ls[j] = rng.choice(junk)
+            elif op < 0.7:
+                del ls[j]
+            elif op < 0.85:
+                ls.insert(j, rng.choice(ls))
+            else:
+                ls[j] = ls[j][: len(ls[j]) // 2]
+        path = tmp_path / f"damaged{i}.dxf"
+        path.write_bytes(b"\n".join(ls))
+        try:
+            load_dxf(path)
+        except InvalidInputError as exc:
+            refused += 1
+            assert str(path) in str(exc)
+    assert refused > 0

@@ -122,6 +122,9 @@ _TAU = 2.0 * math.pi
 
 Point = tuple[float, float]
 
+#: What numpy and ezdxf raise on bad data (besides ezdxf's DXFError and shapely's errors).
+_LIBRARY_ERRORS = (ValueError, ArithmeticError, IndexError, KeyError, TypeError, AttributeError)
+
 
 def sniff_dxf(head: bytes) -> bool:
     """True when the first bytes of a file look like DXF: binary DXF's sentinel, or ASCII
@@ -670,7 +673,9 @@ def load_dxf(
         )
     try:
         doc = ezdxf.readfile(src)
-    except (DXFError, OSError, ValueError, KeyError, IndexError, TypeError, UnicodeError, EOFError) as exc:
+    except (MemoryError, RecursionError):
+        raise SiteFileError(src, "", "file", "not readable DXF", "too large or nested too deeply") from None
+    except Exception as exc:  # ezdxf raises many kinds on a damaged file: never a traceback
         reason = str(exc).strip() or type(exc).__name__
         raise SiteFileError(
             src,
@@ -690,6 +695,9 @@ class _Reader:
         self.width0, self.tol, self.holes = width0, tol, holes
         self.explicit = roles.patterns
         self.DXFError = dxferror
+        from shapely.errors import ShapelyError
+
+        self.errors = (*_LIBRARY_ERRORS, dxferror, ShapelyError)
         self.parts = SceneParts(source=src, format="dxf")
         self.budget = _Budget(src)
         self.count = 0
@@ -742,7 +750,19 @@ class _Reader:
         n_any = 0
         for e in msp:
             n_any += 1
-            self.entity(e, ctx)
+            try:
+                self.entity(e, ctx)
+            except (SiteFileError, InvalidInputError):
+                raise
+            except self.errors as exc:  # a damaged entity the reader let through
+                h = getattr(e.dxf, "handle", None) or "?"
+                raise SiteFileError(
+                    self.src,
+                    f"handle {h}",
+                    "entity",
+                    type(e).__name__.upper(),
+                    f"cannot read it ({exc}): the file is damaged, save it again from the CAD program",
+                ) from None
         if n_any == 0:
             raise SiteFileError(
                 self.src, "", "model space", "empty", "the drawing has no entities in model space"
@@ -807,12 +827,14 @@ class _Reader:
                 self.obstacle(e, ctx, layer, kind)
         except (SiteFileError, InvalidInputError):
             raise
-        except (self.DXFError, ValueError, ZeroDivisionError, ArithmeticError, IndexError, TypeError) as exc:
+        except self.errors as exc:
             raise self.error(
                 e, ctx, layer, kind, "unreadable", f"cannot read its geometry ({exc}): redraw or explode it"
             ) from None
         for c in self.closed[n_closed:]:
             c.seq = self.seq
+            if not all(_finite(q) for q in c.pieces):
+                raise self.bad_numbers(c.prov)
 
     def skip(self, kind: str, where: str) -> None:
         self.skipped.setdefault(kind, []).append(where)
@@ -959,8 +981,20 @@ class _Reader:
             if self.band is not None and (z[1] < self.band[0] or z[0] > self.band[1]):
                 self.dropped_by_height += 1
                 return
+        lo_hi = ob.bounds()
+        if not all(math.isfinite(v) for v in lo_hi):
+            raise self.bad_numbers(ob.provenance)
         self.parts.obstacles.append(ob)
         self.order.append(self.seq if seq is None else seq)
+
+    def bad_numbers(self, prov: Provenance) -> SiteFileError:
+        return SiteFileError(
+            self.src,
+            f"handle {prov.id} on layer {prov.layer}",
+            "coordinates",
+            "not finite",
+            f"the {prov.item} has NaN or infinite coordinates (or overflows in mm): redraw it",
+        )
 
     def circle(self, e: Any, ctx: _Ctx, layer: str) -> None:
         xf = self.ocs_xf(e, ctx)
@@ -1049,6 +1083,8 @@ class _Reader:
         if p < 1 or len(ctrl) < p + 1 or len(knots) != len(ctrl) + p + 1 or knots != sorted(knots):
             raise self.error(e, ctx, layer, "SPLINE", f"degree {p}", "inconsistent control points and knots")
         h = np.array([(x * wi, y * wi, wi) for (x, y, _), wi in zip(ctrl, w, strict=True)], dtype=float)
+        if not np.isfinite(h).all() or not all(math.isfinite(k) for k in knots):
+            raise self.error(e, ctx, layer, "coordinates", "not finite", "NaN or infinite numbers: redraw it")
         return _flatten_spline(h, knots, p, dev, self.budget)
 
     def poly2d(self, e, ctx, layer, xf, pts, elev, closed, width, varying) -> None:
@@ -1470,6 +1506,8 @@ class _Reader:
             raise self.error(
                 e, ctx, layer, "vertices", str(len(pts)), "a structure needs >= 2 distinct vertices"
             )
+        if not all(math.isfinite(v) for pt in pts for v in pt):
+            raise self.bad_numbers(prov)
         self.parts.structures.append(ImportedStructure("closed" if closed else "open", tuple(pts), prov))
 
     def finish_lines(self) -> None:
@@ -1521,6 +1559,8 @@ class _Reader:
             p0 = self.lines[first][2]
             note = f"a chain of {len(chain)} LINEs" if len(chain) > 1 else ""
             prov = Provenance(p0.source, p0.format, "LINE", p0.id, note, p0.layer)
+            if not all(math.isfinite(v) for pt in pts for v in pt):
+                raise self.bad_numbers(prov)
             self.parts.structures.append(ImportedStructure("closed" if closed else "open", tuple(pts), prov))
 
     # -- workspace and the end ----------------------------------------------------------
@@ -1602,6 +1642,16 @@ def _layer_hidden(doc: Any, name: str) -> bool:
     except Exception:  # a layer missing from the table: the entity's own layer name
         return False
     return bool(layer.is_off() or layer.is_frozen())
+
+
+def _finite(piece: _Piece) -> bool:
+    if isinstance(piece, _Conic):
+        nums = [*piece.c, *piece.u, *piece.v, piece.t0, piece.t1]
+    elif isinstance(piece, _Line):
+        nums = [*piece.p, *piece.q]
+    else:
+        return bool(np.isfinite(np.asarray(piece.points, dtype=float)).all())
+    return all(math.isfinite(v) for v in nums)
 
 
 def _is_circular(c: _Conic) -> bool:
