@@ -718,3 +718,173 @@ def test_damaged_copies_of_the_example_are_refused_cleanly(tmp_path):
             refused += 1
             assert str(path) in str(exc)
     assert refused > 0
+
+
+def _dense_outer(points, sag):
+    """A polygon through points on a closed curve, grown by ``sag`` (the most the curve
+    leaves its chords): it holds the curve's region."""
+    return Polygon(points).buffer(sag, join_style="mitre", mitre_limit=2.0)
+
+
+def _arc(cx, cy, r, a0, a1, sag):
+    """Points on an arc (radians) whose chords stay within ``sag`` of it."""
+    n = max(2, math.ceil(abs(a1 - a0) / (2 * math.acos(1 - sag / r))) + 1)
+    t = np.linspace(a0, a1, n)
+    return list(zip(cx + r * np.cos(t), cy + r * np.sin(t), strict=True))
+
+
+def _closed_cubic(control, n):
+    """``n`` points per span of the closed uniform cubic B-spline of ``control`` (the
+    curve ezdxf's ``closed_uniform_bspline`` makes; spans in order, as 1/6 of the
+    uniform basis), and the midpoints between them."""
+    p = np.asarray(control, dtype=float)
+    m = len(p)
+    t = np.arange(2 * n) / (2 * n)
+    basis = (
+        np.column_stack([(1 - t) ** 3, 3 * t**3 - 6 * t**2 + 4, -3 * t**3 + 3 * t**2 + 3 * t + 1, t**3]) / 6
+    )
+    pts = np.concatenate([basis @ p[[(i + k) % m for k in range(4)]] for i in range(m)])
+    return pts[0::2], pts[1::2]
+
+
+def site_outer_truth(site, sag=5e-8):
+    """The example's obstacles from its numbers, each as ``name -> (make, inflate)``:
+    ``make()`` gives an exact shape, or a polygon holding a curved one within ``sag`` mm;
+    the obstacle is that grown by ``inflate`` (a disc's radius, a thick line's half width)."""
+    from shapely import affinity
+
+    k = 1000.0
+    out = {}
+    walls = Polygon(
+        [(x * k, y * k) for x, y in site["outer_wall"]], [[(x * k, y * k) for x, y in site["room"]]]
+    )
+    out["walls"] = (lambda: walls, 0.0)
+    for i, (x, y, r) in enumerate(site["columns"]):
+        out[f"column{i}"] = (lambda x=x, y=y: Point(x * k, y * k), r * k)
+    for i, (x, y, rot, s) in enumerate(site["square_columns"]):
+        sq = Polygon([(-150, -150), (150, -150), (150, 150), (-150, 150)])
+        sq = affinity.translate(
+            affinity.rotate(affinity.scale(sq, s, s, origin=(0, 0)), rot, origin=(0, 0)), x * k, y * k
+        )
+        out[f"square{i}"] = (lambda sq=sq: sq, 0.0)
+
+    def ellipse(cx, cy, a, b):
+        big = max(a, b)
+        pts = _arc(0, 0, big, 0, 2 * math.pi, sag * min(a, b) / big)
+        return _dense_outer([(cx + px * a / big, cy + py * b / big) for px, py in pts], sag)
+
+    x, y, sx, sy = site["oval_column"]
+    out["oval"] = (lambda: ellipse(x * k, y * k, 150 * sx, 150 * sy), 0.0)
+    pts, w = site["existing_wall"]
+    out["l_wall"] = (lambda: LineString([(x * k, y * k) for x, y in pts]), w * k / 2)
+    for i, (pts, w) in enumerate(site["pipes"]):
+        out[f"pipe{i}"] = (lambda pts=pts: LineString([(x * k, y * k) for x, y in pts]), w * k / 2)
+    (cx, cy), r0, r1, a0, a1 = site["curved_wall"]
+    a0, a1 = math.radians(a0), math.radians(a1)
+    ring = lambda: _arc(cx * k, cy * k, r1 * k, a0, a1, sag) + _arc(cx * k, cy * k, r0 * k, a1, a0, sag)  # noqa: E731
+    out["curved_wall"] = (lambda: _dense_outer(ring(), sag), 0.0)
+    (tx, ty), (mx, my), ratio = site["tank"]
+    a = math.hypot(mx, my) * k
+    out["tank"] = (lambda: ellipse(tx * k, ty * k, a, a * ratio), 0.0)
+
+    def planter():
+        n = max(50, int(40 * math.sqrt(5e-4 / sag)))  # points per span
+        pts, mids = _closed_cubic([(x * k, y * k) for x, y in site["planter"]], n)
+        a, b = pts, np.roll(pts, -1, axis=0)
+        d = b - a
+        s = np.clip(((mids - a) * d).sum(axis=1) / (d**2).sum(axis=1), 0, 1)
+        dev = float(np.hypot(*(mids - a - s[:, None] * d).T).max())  # the curve's sagitta: ~4/3 of it
+        return _dense_outer([tuple(p) for p in pts], 2 * dev + 1e-9)
+
+    out["planter"] = (planter, 0.0)
+    ring_p, _ = site["plinth"]
+    plinth = Polygon([(x * k, y * k) for x, y in ring_p])  # (the drain hole left out: no path runs in it)
+    out["plinth"] = (lambda: plinth, 0.0)
+    return out
+
+
+def _path_pieces(res, offset, sag=1e-8):
+    """The toolpath's elements in the file's coordinates: lines exact, arcs as chords within
+    ``sag`` of them; ``[(geometry, slack)]`` (slack: how much the true element may be nearer)."""
+    from beadpath.toolpath import Arc
+
+    dx, dy = offset
+    out = []
+    for el in res.toolpath.geometry():
+        if isinstance(el, Arc):
+            pts = _arc(el.cx, el.cy, el.r, el.start, el.start + el.sweep, sag)
+            out.append((LineString([(x - dx, y - dy) for x, y in pts]), sag))
+        else:
+            (x0, y0), (x1, y1) = el.start, el.end
+            out.append((LineString([(x0 - dx, y0 - dy), (x1 - dx, y1 - dy)]), 0.0))
+    return out
+
+
+def _distances(lines, geom):
+    """shapely.distance of each of ``lines`` to ``geom`` (a large polygon or a line),
+    through an STRtree of short pieces of its boundary (GEOS' own is pairwise)."""
+    out = np.zeros(len(lines))
+    if geom.geom_type in ("Point", "LineString"):
+        return shapely.distance(lines, geom)
+    inside = shapely.intersects(lines, geom)
+    parts = []
+    for ring in [geom.exterior, *geom.interiors]:
+        xy = shapely.get_coordinates(ring)
+        parts += [LineString(xy[i : i + 33]) for i in range(0, len(xy) - 1, 32)]
+    tree = shapely.STRtree(parts)
+    for i, line in enumerate(lines):
+        if inside[i]:
+            continue
+        xy = shapely.get_coordinates(line)
+        segs = shapely.linestrings(np.stack([xy[:-1], xy[1:]], axis=1))
+        _, dist = tree.query_nearest(segs, return_distance=True, all_matches=False)
+        out[i] = dist.min()
+    return out
+
+
+@pytest.mark.parametrize("planner", ["tangent", "astar"])
+def test_floor_plan_plans_clear_of_the_true_obstacles(planner):
+    import beadpath as bp
+
+    mod = _example_site()
+    parts = load_dxf(EXAMPLE / "floor-plan.dxf")
+    scene = parts.to_scene(bead_width=40, clearance=30)
+    res = bp.plan(scene, planner=planner)
+    assert res.status == "exact"
+    offset = scene.meta["import"]["offset"]  # scene = file + offset
+    pieces = _path_pieces(res, offset)
+    c = scene.clearance
+    verts = [(x - offset[0], y - offset[1]) for x, y in scene.structure.vertices]
+    assert np.allclose(verts, np.array(mod.SITE["structure"]) * 1000)
+    geoms = np.array([g for g, _ in pieces])
+    slack = np.array([sl for _, sl in pieces])
+    fine = site_outer_truth(mod.SITE)
+    for name, (make, inflate) in site_outer_truth(mod.SITE, sag=0.5).items():
+        # a coarse outer shape first (it holds the fine one), the fine one where it is near
+        d = shapely.distance(geoms, make()) - inflate - slack
+        near = d < c - 1e-6
+        if near.any():
+            make_fine, _ = fine[name]
+            d[near] = _distances(geoms[near], make_fine()) - inflate - slack[near]
+        assert d.min() >= c - 1e-6, (name, planner, d.min())
+
+
+def test_floor_plan_import_plan_export_verify_from_the_command_line(tmp_path):
+    from beadpath.cli import app
+    from typer.testing import CliRunner
+
+    runner = CliRunner()
+    scene = tmp_path / "floor-plan.yaml"
+    steps = [
+        ["scene", "import", str(EXAMPLE / "floor-plan.dxf"), "--bead-width", "40", "--clearance", "30"],
+        ["plan", str(scene), "--planner", "tangent", "--out", str(tmp_path / "plan")],
+        ["export", str(tmp_path / "plan" / "toolpath.json"), "--format", "gcode"],
+        ["verify", str(tmp_path / "plan" / "print.gcode"), "--scene", str(scene)],
+    ]
+    steps[0] += ["-o", str(scene)]
+    for args in steps:
+        res = runner.invoke(app, args)
+        assert res.exit_code == 0, (args[0], res.output)
+    assert "clean" in res.output
+    text = scene.read_text()
+    assert "floor-plan.dxf" in text and "regions" in text and "COLUMNS" in text

@@ -1278,7 +1278,11 @@ class _Reader:
                     pts.pop()
                 else:
                     bl.append(0.0)
-            elif len(pts) > 2 and _close(pts[-1], pts[0]):
+                if len(pts) < 3:  # a ring of two arcs: written open, back to its start
+                    pts.append(pts[0])
+                    bl = bl[: len(pts) - 1]
+                    closed = False
+            elif len(pts) > 3 and _close(pts[-1], pts[0]):
                 pts.pop()
                 closed = True
             if len(pts) < 2:
