@@ -183,19 +183,28 @@ def main(argv: list[str] | None = None) -> int:
     counts = write_plan(path, args.entities)
     print(f"plan {path} ({path.stat().st_size / 1e6:.2f} MB): {counts}")
     times: dict[str, list[float]] = {k: [] for k in CASES}
+    cpu: dict[str, list[float]] = {k: [] for k in CASES}
     sizes = {}
     for _ in range(args.rounds):
         for name, fn in CASES.items():
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             sizes[name] = fn(path)
             ms = (time.perf_counter() - t) * 1000
             times[name].append(ms)
-            print(f"CASE {name} ({sizes[name]} shapes) in {ms:.1f} ms")
+            cpu[name].append((time.process_time() - c) * 1000)
+            print(f"CASE {name} ({sizes[name]} shapes) in {ms:.1f} ms (cpu {cpu[name][-1]:.1f} ms)")
     med = {k: statistics.median(v) for k, v in times.items()}
-    print("\nmedian over", args.rounds, "rounds (min):")
+    print("\nmedian over", args.rounds, "rounds, wall (min) and cpu (min): a loaded machine's wall")
+    print("time is the cpu time and the time waiting for a core")
     for k, v in times.items():
-        print(f"  {k:9s} {med[k]:8.1f} ms  ({min(v):.1f})")
-    print(f"  beadpath / shapely = {med['beadpath'] / med['shapely']:.2f}")
+        print(
+            f"  {k:9s} {med[k]:8.1f} ms  ({min(v):.1f})   "
+            f"cpu {statistics.median(cpu[k]):8.1f} ms ({min(cpu[k]):.1f})"
+        )
+    print(
+        f"  beadpath / shapely = {med['beadpath'] / med['shapely']:.2f} (wall), "
+        f"{statistics.median(cpu['beadpath']) / statistics.median(cpu['shapely']):.2f} (cpu)"
+    )
     print(
         f"  conversion alone (minus the read): beadpath {med['beadpath'] - med['read']:.1f} ms, "
         f"shapely {med['shapely'] - med['read']:.1f} ms"

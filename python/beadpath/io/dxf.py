@@ -354,8 +354,8 @@ class _Chords:
         return _Chords(self.points[::-1], self.dev)
 
     def area2(self) -> float:
-        p = self.points
-        return sum(a[0] * b[1] - a[1] * b[0] for a, b in itertools.pairwise(p))
+        p = np.asarray(self.points, dtype=float)
+        return float((p[:-1, 0] * p[1:, 1] - p[:-1, 1] * p[1:, 0]).sum())
 
 
 _Piece = _Conic | _Line | _Chords
@@ -981,8 +981,14 @@ class _Reader:
             if self.band is not None and (z[1] < self.band[0] or z[0] > self.band[1]):
                 self.dropped_by_height += 1
                 return
-        lo_hi = ob.bounds()
-        if not all(math.isfinite(v) for v in lo_hi):
+        if ob.circle is not None:
+            total = sum(ob.circle)
+        elif ob.polyline is not None:
+            tp = ob.polyline
+            total = sum(x + y for x, y in tp.points) + tp.width + sum(tp.bulges)
+        else:
+            total = sum(x + y for x, y in ob.polygon or ()) + sum(x + y for h in ob.holes for x, y in h)
+        if not math.isfinite(total):  # a NaN or an infinity anywhere makes the sum one
             raise self.bad_numbers(ob.provenance)
         self.parts.obstacles.append(ob)
         self.order.append(self.seq if seq is None else seq)
