@@ -13,11 +13,14 @@ Obstacles, in millimetres (``$INSUNITS``, or the ``units`` option):
   bulges), a full ELLIPSE, a closed SPLINE, SOLID / TRACE, and each HATCH's boundary paths
   (polyline paths with bulges; edge paths of lines, arcs, elliptic arcs and splines);
 - holes: the boundary paths of a HATCH nest by the even-odd rule (a path inside another is
-  its hole, a path inside that hole an island), giving ``region`` obstacles. Closed shapes
-  on one layer nest the same way (an outer wall outline with the room's outline inside it
-  is a wall with a hole), among the shapes of the same block insert (or of model space)
-  with the same height range; option ``holes="filled"`` turns that off (every closed
-  shape filled). Shapes that overlap without one containing the other stay separate;
+  its hole, a path inside that hole an island), giving ``region`` obstacles. Closed
+  LWPOLYLINE / POLYLINE outlines drawn in model space on one layer, with the same height
+  range, nest the same way (an outer wall outline with the room's outline inside it is a
+  wall with a hole; a column outline inside the room is an obstacle again); each hole is
+  named in the outer shape's provenance note. Circles, ellipses, splines and the
+  outlines inside blocks (a symbol's lines) never become holes; option
+  ``holes="filled"`` turns nesting off (every closed outline filled). Outlines that
+  overlap without one containing the other stay separate obstacles;
 - open shapes -> thick polylines: LINE, open LWPOLYLINE / POLYLINE (bulges kept as exact
   arcs), ARC (an exact arc), open ELLIPSE and SPLINE (flattened). The width is the
   entity's (LWPOLYLINE ``const_width``, else the largest start / end width; POLYLINE
@@ -44,9 +47,16 @@ structure is its vertices). The workspace (role ``workspace``) is the bounding b
 entities on those layers.
 
 Bad files raise :class:`~beadpath.errors.SiteFileError` naming the file, the entity
-(handle and layer) and what to change: unreadable or truncated files, an unknown
-``$INSUNITS``, a closed outline that crosses itself, a role the ``layers`` option asks for
-that no entity has, blocks nested too deeply, more than :data:`MAX_ENTITIES` entities.
+(handle and layer) and what to change: unreadable, truncated or damaged files (whatever
+ezdxf raises; ``ezdxf.recover`` is not tried, as a repaired drawing may have lost
+obstacles: the message asks for the file to be saved again from CAD), an unknown
+``$INSUNITS``, a closed outline that crosses itself (where), NaN or infinite
+coordinates, a role the ``layers`` option asks for that no entity has, blocks nested
+deeper than :data:`MAX_BLOCK_DEPTH`, more than :data:`MAX_ENTITIES` entities or
+:data:`MAX_POINTS` curve vertices (a tolerance too small). ``$INSUNITS`` = 0 (unitless)
+reads millimetres with a warning. Degenerate entities are kept with a warning: a circle
+of radius 0 or a zero-length line or arc as a point, a closed outline without area as a
+line.
 """
 
 from __future__ import annotations
