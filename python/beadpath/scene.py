@@ -48,7 +48,15 @@ from typing import Annotated, Any, Literal
 
 import numpy as np
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
 from beadpath import _core
@@ -177,6 +185,29 @@ class Region(_Strict):
     outer: Polygon = Field(description="The outer ring [[x, y], ...] (>= 3 points).")
     holes: list[Polygon] = Field(default_factory=list, description="The inner rings, each >= 3 points.")
 
+    @field_validator("outer")
+    @classmethod
+    def _outer(cls, ring: list[Any]) -> list[Any]:
+        return _clean_ring(ring)
+
+    @field_validator("holes")
+    @classmethod
+    def _holes(cls, rings: list[list[Any]]) -> list[list[Any]]:
+        return [_clean_ring(h) for h in rings]
+
+
+def _clean_ring(ring: list[Any]) -> list[Any]:
+    """A ring written closed (its first point again at the end, as GeoJSON and shapely
+    write them) or with a point repeated in a row is the same ring without the repeats."""
+    out = [p for k, p in enumerate(ring) if k == 0 or p != ring[k - 1]]
+    if len(out) > 1 and out[0] == out[-1]:
+        out.pop()
+    if len(out) < 3:
+        raise PydanticCustomError(
+            "ring", "a ring needs >= 3 distinct points; this one has {n}", {"n": len(out)}
+        )
+    return out
+
 
 class Polyline(_Strict):
     """A thick polyline: a centre line swept by a disc of diameter ``width`` (a pipe, an
@@ -213,18 +244,20 @@ class Raster(_Strict):
     cols: Annotated[int, Field(ge=1, le=MAX_RASTER_CELLS, strict=True)]
     cells: str = Field(description="base64(zlib(packbits(occupied))), row-major.")
     _bits: np.ndarray | None = PrivateAttr(default=None)
+    _packed: bytes | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
     def _decode(self) -> Raster:
         self._bits = None
+        self._packed = None
         if self.rows * self.cols > MAX_RASTER_CELLS:
             raise _scene_error("cells", f"{self.rows} x {self.cols}", f"at most {MAX_RASTER_CELLS:,} cells")
-        self.occupied()
+        self.packed()
         return self
 
-    def occupied(self) -> np.ndarray:
-        """The cells as a read-only boolean array of shape ``(rows, cols)``."""
-        if self._bits is None:
+    def packed(self) -> bytes:
+        """The cells' packed bits (numpy ``packbits`` of the row-major cells)."""
+        if self._packed is None:
             need = (self.rows * self.cols + 7) // 8
             try:
                 raw = base64.b64decode(self.cells, validate=True)
@@ -240,6 +273,13 @@ class Raster(_Strict):
                     f"{len(packed)} bytes",
                     f"rows x cols = {self.rows} x {self.cols} needs {need} bytes",
                 )
+            self._packed = packed
+        return self._packed
+
+    def occupied(self) -> np.ndarray:
+        """The cells as a read-only boolean array of shape ``(rows, cols)``."""
+        if self._bits is None:
+            packed = self.packed()
             bits = np.unpackbits(np.frombuffer(packed, np.uint8), count=self.rows * self.cols).astype(bool)
             bits = bits.reshape(self.rows, self.cols)
             bits.flags.writeable = False
@@ -453,12 +493,24 @@ class Scene(_Strict):
         """The core's exact clearance environment (:class:`beadpath._core.Environment`)."""
         from beadpath._core import Environment
 
+        if self.is_plain():
+            return Environment(
+                self.workspace.width,
+                self.workspace.height,
+                self.effective_clearance,
+                self.circles_array(),
+                self.polygons_arrays(),
+            )
+        from beadpath.primitives import core_inputs
+
+        circles, polygons, site = core_inputs(self)
         return Environment(
             self.workspace.width,
             self.workspace.height,
             self.effective_clearance,
-            self.circles_array(),
-            self.polygons_arrays(),
+            np.asarray(circles, np.float64).reshape(-1, 3),
+            [np.asarray(p, np.float64).reshape(-1, 2) for p in polygons],
+            site,
         )
 
     def blocked_vertices(self) -> list[int]:

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from beadpath.errors import InvalidInputError
-from beadpath.io import dxf, geojson
+from beadpath.io import dxf, geojson, ifc
 from beadpath.io.model import Importer, SceneParts
 
 __all__ = ["IMPORTERS", "SNIFF_BYTES", "ImporterEntry", "import_file", "import_files", "importer_for"]
@@ -56,8 +56,17 @@ IMPORTERS: dict[str, ImporterEntry] = {
             (".geojson",),
             geojson.sniff_geojson,
             geojson.load_geojson,
-            "GeoJSON features with a role property: obstacles, a structure, the workspace.",
-            ("default_radius",),
+            "GeoJSON features (role or layer property): obstacles, structures, workspace; plane or lon/lat.",
+            ("default_radius", "line_width", "layers", "units", "origin", "crs", "to_crs", "height"),
+        ),
+        ImporterEntry(
+            "ifc",
+            (".ifc",),
+            ifc.sniff_ifc,
+            ifc.load_ifc,
+            "IFC model: element footprints cut between two heights.",
+            ("height", "layers", "units", "tolerance"),
+            "ifc",
         ),
         # one line per format, in this order: dxf, ros, geojson (above), ifc, las, ply
     )
