@@ -246,7 +246,7 @@ def _polylines_path(lines: Sequence[Polyline]) -> Any:
     arcs (bulges) as Bézier arcs, closed ones closed."""
     from matplotlib.path import Path as MPath
 
-    from beadpath.primitives import _arc
+    from beadpath.primitives import arc_of
     from beadpath.sceneinfo import polyline_segments
 
     verts: list[Any] = []
@@ -259,7 +259,7 @@ def _polylines_path(lines: Sequence[Polyline]) -> Any:
                 verts.append(q)
                 codes.append(MPath.LINETO)
                 continue
-            v = _arc_bezier(*_arc(p, q, b))
+            v = _arc_bezier(*arc_of(p, q, b))
             v[-1] = q  # the end exactly
             verts.extend(v)
             codes.extend([MPath.CURVE4] * len(v))

@@ -42,6 +42,7 @@ __all__ = [
     "GROW",
     "KIND_CODES",
     "Primitives",
+    "arc_of",
     "check_regions",
     "core_inputs",
     "kept",
@@ -114,7 +115,7 @@ def _region_pieces(r: Region) -> list[np.ndarray]:
     return list(np.ascontiguousarray(c[keep]))
 
 
-def _arc(
+def arc_of(
     p: tuple[float, float], q: tuple[float, float], bulge: float
 ) -> tuple[float, float, float, float, float]:
     """Centre x, y, radius, start angle and signed sweep of the arc of ``bulge`` from p to q."""
@@ -178,7 +179,7 @@ def _polyline_parts(pl: Polyline) -> tuple[list[list[float]], list[np.ndarray]]:
         if b != 0.0:
             sagitta = abs(b) * length / 2.0  # how far the arc leaves its chord
             if sagitta > ARC_TOLERANCE:
-                polys.extend(_arc_band(*_arc(p, q, b), half))
+                polys.extend(_arc_band(*arc_of(p, q, b), half))
                 continue
             # an arc this flat lies within its sagitta of the chord: the band of the
             # chord grown by it (ends included) holds the arc's band

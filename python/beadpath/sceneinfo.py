@@ -109,11 +109,11 @@ def kept_masks(scene: Scene) -> dict[str, np.ndarray]:
 def arc_box(p: tuple[float, float], q: tuple[float, float], bulge: float) -> Bounds:
     """The exact bounding box of the arc of DXF ``bulge`` from ``p`` to ``q`` (a straight
     segment when the bulge is 0)."""
-    from beadpath.primitives import _arc
+    from beadpath.primitives import arc_of
 
     xs, ys = [p[0], q[0]], [p[1], q[1]]
     if bulge != 0.0 and p != q:
-        cx, cy, r, start, sweep = _arc(p, q, bulge)
+        cx, cy, r, start, sweep = arc_of(p, q, bulge)
         lo, hi = (start, start + sweep) if sweep > 0 else (start + sweep, start)
         # the axis extremes (angles k * pi/2) the arc passes through
         for k in range(math.ceil(lo / (math.pi / 2)), math.floor(hi / (math.pi / 2)) + 1):
@@ -289,9 +289,8 @@ class SceneSummary:
 
     ``counts`` per obstacle list; ``primitives`` the circles and simple polygons the
     obstacles become (``{"circles", "polygons", "polygon_vertices"}``, those left out by
-    height not among them), as :func:`beadpath.primitives.lower` makes them (the core
-    lowers the site kinds itself, regions by ear clipping: the same obstacles, its
-    pieces may differ); ``left_out`` per list, the obstacles whose height
+    height not among them), as the core lowers them (``Environment.counts``);
+    ``left_out`` per list, the obstacles whose height
     range misses the structure's band; ``workspace`` and ``obstacle_bounds`` as
     ``(xmin, ymin, xmax, ymax)``; ``sources`` the runs of obstacles by provenance, in id
     order (obstacles without a source as rows whose ``entry`` is ``None``)."""
@@ -368,8 +367,8 @@ def _source_rows(scene: Scene) -> list[SourceRow]:
 
 
 def summarize(scene: Scene) -> SceneSummary:
-    """The :class:`SceneSummary` of ``scene``. Lowers the scene to the planners'
-    primitives (cached by the scene) unless it is plain (circles and polygons only)."""
+    """The :class:`SceneSummary` of ``scene``; its ``primitives`` are the core's own
+    counts (its environment of the scene)."""
     o = scene.obstacles
     circles = np.asarray(o.circles, np.float64).reshape(-1, 3)
     widths = [pl.width for pl in o.polylines]
@@ -397,7 +396,8 @@ def summarize(scene: Scene) -> SceneSummary:
         )
         for i, r in enumerate(o.rasters)
     ]
-    polys = scene.polygons_arrays()
+    # what the core plans among: its own lowering of the site kinds
+    n_circles, n_polygons, n_vertices = scene.environment().counts()
     s = scene.structure
     return SceneSummary(
         name=scene.name,
@@ -409,11 +409,7 @@ def summarize(scene: Scene) -> SceneSummary:
         structure=StructureInfo(s.kind, len(s.vertices), len(s.legs), s.z),
         counts=counts,
         rasters=rasters,
-        primitives={
-            "circles": int(scene.circles_array().shape[0]),
-            "polygons": len(polys),
-            "polygon_vertices": int(sum(len(p) for p in polys)),
-        },
+        primitives={"circles": n_circles, "polygons": n_polygons, "polygon_vertices": n_vertices},
         obstacle_bounds=obstacle_bounds(scene),
         left_out={k: int((~m).sum()) for k, m in kept_masks(scene).items()},
         sources=_source_rows(scene),

@@ -3,7 +3,7 @@
 
 use crate::convert::{obstacles_from, site_from};
 use crate::errors::{bad_value, to_py_err};
-use beadpath_core::env::Environment;
+use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::geometry::{Arc, Point};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyList};
@@ -141,5 +141,21 @@ impl PyEnvironment {
     /// Number of obstacles.
     fn __len__(&self) -> usize {
         self.env.obstacles().len()
+    }
+
+    /// What the planners see: `(circles, polygons, polygon vertices)` (a site's regions,
+    /// polylines and rasters as the core lowered them).
+    fn counts(&self) -> (usize, usize, usize) {
+        let mut out = (0, 0, 0);
+        for o in self.env.obstacles() {
+            match o {
+                Obstacle::Circle { .. } => out.0 += 1,
+                Obstacle::Polygon(p) => {
+                    out.1 += 1;
+                    out.2 += p.vertices.len();
+                }
+            }
+        }
+        out
     }
 }

@@ -6,7 +6,7 @@ the clutter on the slab); :func:`parts_to_scene` makes the :class:`~beadpath.sce
 - the workspace is the files' own (the union when several give one) or, when none does,
   the bounding box of every obstacle and structure grown by ``margin``;
 - every coordinate is moved so that the workspace's lower-left corner is the origin (the
-  shift is ``meta.import.offset``: add it to a scene point to get the file's);
+  shift is ``meta.import.offset``: a scene point is the file's point plus it);
 - each obstacle goes to its list (circles, polygons, regions, polylines, rasters) and its
   provenance and height range to ``obstacles.sources`` (one entry per run of obstacles of
   one list with the same provenance);
