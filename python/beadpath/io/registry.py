@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from beadpath.errors import InvalidInputError
-from beadpath.io import geojson
+from beadpath.io import cloud, geojson, ros_map
 from beadpath.io.model import Importer, SceneParts
 
 __all__ = ["IMPORTERS", "SNIFF_BYTES", "ImporterEntry", "import_file", "importer_for"]
@@ -43,6 +43,14 @@ IMPORTERS: dict[str, ImporterEntry] = {
     e.name: e
     for e in (
         ImporterEntry(
+            "ros",
+            (),  # a map.yaml: .yaml is a scene's suffix too, so the content tells (sniff_ros_map)
+            ros_map.sniff_ros_map,
+            ros_map.load_ros_map,
+            "ROS map_server map (map.yaml + PGM/PNG image): one occupancy raster obstacle.",
+            ("unknown", "units", "origin", "crop"),
+        ),
+        ImporterEntry(
             "geojson",
             (".geojson",),
             geojson.sniff_geojson,
@@ -51,6 +59,23 @@ IMPORTERS: dict[str, ImporterEntry] = {
             ("default_radius",),
         ),
         # one line per format, in this order: dxf, ros, geojson (above), ifc, las, ply
+        ImporterEntry(
+            "las",
+            (".las", ".laz"),
+            cloud.sniff_las,
+            cloud.load_las,
+            "LAS/LAZ point cloud: the points in a height band above the ground, as an occupancy raster.",
+            cloud.OPTIONS,
+            "scan",
+        ),
+        ImporterEntry(
+            "ply",
+            (".ply",),
+            cloud.sniff_ply,
+            cloud.load_ply,
+            "PLY point cloud (its vertices): the points in a height band, as an occupancy raster.",
+            cloud.OPTIONS,
+        ),
     )
 }
 
