@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import os
+import struct
 from pathlib import Path
 from typing import Any
 
@@ -67,6 +68,8 @@ GROUND_PERCENTILE = 1.0
 MAX_CELLS = 10**8
 #: The most points read from one file.
 MAX_POINTS = 2 * 10**8
+#: The largest coordinate magnitude read (mm): 10^6 km.
+MAX_COORDINATE = 1e12
 #: Points converted per chunk.
 _CHUNK = 2_000_000
 
@@ -92,6 +95,8 @@ _PLY_FORMATS = {"ascii": None, "binary_little_endian": "<", "binary_big_endian":
 _MAX_PLY_HEADER = 1 << 20
 # GeoTIFF keys: the model type, the projected linear unit, the vertical unit; metres per unit
 _GEOKEY_MODEL, _GEOKEY_LINEAR, _GEOKEY_VERTICAL = 1024, 3076, 4099
+# the bytes of a point record of each point format (before extra bytes)
+_LAS_RECORD = (20, 28, 26, 34, 57, 63, 30, 36, 38, 59, 67)
 _EPSG_UNITS = {9001: 1.0, 9002: 0.3048, 9003: 1200 / 3937, 9036: 1000.0, 9096: 0.9144}
 
 
@@ -158,6 +163,18 @@ def rasterize(
     n = int(x.size)
     if n == 0:
         raise SiteFileError(source, "points", "points", "0", "the file holds no points")
+    lo = (float(x.min()), float(y.min()), float(z.min()))
+    hi = (float(x.max()), float(y.max()), float(z.max()))
+    for axis, a, b in zip("xyz", lo, hi, strict=True):
+        if not (math.isfinite(a) and math.isfinite(b) and max(-a, b) <= MAX_COORDINATE):
+            raise SiteFileError(
+                source,
+                "points",
+                axis,
+                f"{a:g}..{b:g} mm",
+                f"coordinates must be finite and within {MAX_COORDINATE:g} mm: check the file's scales "
+                "and offsets (or units), or subtract an origin",
+            )
     estimated = ground is None
     if ground is None:
         k = int(GROUND_PERCENTILE / 100.0 * (n - 1))
@@ -167,6 +184,8 @@ def rasterize(
             "of the points' z); give ground for a sloping site"
         )
     z0, z1 = ground + height[0], ground + height[1]
+    if not (math.isfinite(z0) and math.isfinite(z1)):
+        raise InvalidInputError.of("ground", f"{ground:g}", "ground + height must be finite")
     band = (z >= z0) & (z <= z1)
     m = int(np.count_nonzero(band))
     if m == 0:
@@ -176,10 +195,10 @@ def rasterize(
             "height",
             f"({height[0]:g}, {height[1]:g})",
             f"no point of the {n:,} lies in the band z = {z0:g}..{z1:g} mm (ground {ground:g} mm"
-            f"{', estimated' if estimated else ''}; the points' z spans {float(z.min()):g}.."
-            f"{float(z.max()):g} mm): change height or ground",
+            f"{', estimated' if estimated else ''}; the points' z spans {lo[2]:g}..{hi[2]:g} mm): "
+            "change height or ground",
         )
-    parts.workspace = (float(x.min()), float(y.min()), float(x.max()), float(y.max()))
+    parts.workspace = (lo[0], lo[1], hi[0], hi[1])
     bx, by = x[band], y[band]
     gx0, gy0 = math.floor(float(bx.min()) / cell), math.floor(float(by.min()) / cell)
     gx1, gy1 = math.floor(float(bx.max()) / cell), math.floor(float(by.max()) / cell)
@@ -264,9 +283,11 @@ def load_las(
         ) from None
     src = str(path)
     warns: list[str] = []
+    _check_las_header(path, src)
     try:
         reader = laspy.open(path)
-    except Exception as exc:  # laspy raises its own errors, ValueError, OSError, struct errors
+    except BaseException as exc:  # laspy's errors, ValueError, OSError, struct errors, lazrs panics
+        _reraise_interrupts(exc)
         raise SiteFileError(
             src, "header", "file", repr(src), f"not a readable LAS/LAZ file ({exc})"
         ) from None
@@ -309,12 +330,13 @@ def load_las(
         zs: list[np.ndarray] = []
         read = 0
         try:
-            for chunk in reader.chunk_iterator(_CHUNK):
+            for chunk in reader.chunk_iterator(max(1, min(_CHUNK, n))):
                 xs.append(np.asarray(chunk.X) * kx + bx)
                 ys.append(np.asarray(chunk.Y) * ky + by)
                 zs.append(np.asarray(chunk.Z) * kz + bz)
                 read += len(xs[-1])
-        except Exception as exc:
+        except BaseException as exc:  # lazrs panics are BaseExceptions
+            _reraise_interrupts(exc)
             raise SiteFileError(
                 src,
                 f"points after {read:,}",
@@ -326,10 +348,52 @@ def load_las(
         raise SiteFileError(
             src, "points", "point_count", f"{n:,}", f"the file ends after {read:,} points (truncated?)"
         )
-    x, y, z = (np.concatenate(a) if len(a) != 1 else a[0] for a in (xs, ys, zs))
+    x, y, z = (np.concatenate(a) if len(a) > 1 else a[0] if a else np.zeros(0) for a in (xs, ys, zs))
     return rasterize(
         x, y, z, source=src, fmt="las", cell=c, height=h, ground=g, min_cluster=mc, warnings=warns
     )
+
+
+def _reraise_interrupts(exc: BaseException) -> None:
+    """Raise ``exc`` again when it is an interrupt, not a library's failure on a bad file."""
+    if isinstance(exc, (KeyboardInterrupt, SystemExit, GeneratorExit)):
+        raise exc
+
+
+def _check_las_header(path: Path, src: str) -> None:
+    """Refuse a LAS header whose counts cannot fit in the file (laspy would loop over them)."""
+    size = os.path.getsize(path)
+    with open(path, "rb") as fh:
+        head = fh.read(375)
+
+    def bad(field: str, value: Any, reason: str) -> SiteFileError:
+        return SiteFileError(src, "header", field, value, reason + "; not a valid LAS/LAZ file (truncated?)")
+
+    if len(head) < 227 or head[:4] != b"LASF":
+        raise bad("file", f"{size} bytes", "too short for a LAS header or no LASF signature")
+    major, minor = head[24], head[25]
+    if major != 1 or minor > 4:
+        raise bad("version", f"{major}.{minor}", "must be 1.0 to 1.4")
+    header_size, to_points, n_vlrs = struct.unpack_from("<HII", head, 94)
+    if header_size < 227 or header_size > size:
+        raise bad("header_size", str(header_size), f"must be 227..{size} (the file's size)")
+    if to_points < header_size or to_points > size:
+        raise bad("offset_to_point_data", str(to_points), f"must be {header_size}..{size}")
+    fmt_id, record = head[104] & 0x3F, struct.unpack_from("<H", head, 105)[0]
+    if fmt_id >= len(_LAS_RECORD):
+        raise bad("point_format", str(head[104]), "must be 0 to 10 (+128 compressed)")
+    if not _LAS_RECORD[fmt_id] <= record <= _LAS_RECORD[fmt_id] + 1024:
+        raise bad(
+            "point_record_length", str(record), f"must be {_LAS_RECORD[fmt_id]}.. for point format {fmt_id}"
+        )
+    if n_vlrs * 54 > to_points - header_size:
+        raise bad("number_of_vlrs", f"{n_vlrs:,}", f"more than fit before the points (at byte {to_points})")
+    if minor >= 4:
+        if len(head) < 375:
+            raise bad("file", f"{size} bytes", "too short for a LAS 1.4 header")
+        first_evlr, n_evlrs = struct.unpack_from("<QI", head, 235)
+        if n_evlrs and (first_evlr > size or n_evlrs * 60 > size - first_evlr):
+            raise bad("number_of_evlrs", f"{n_evlrs:,}", "more than fit in the file")
 
 
 def _las_units(header: Any, units: str | None, src: str, warns: list[str]) -> tuple[float, float]:
