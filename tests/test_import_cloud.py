@@ -38,7 +38,10 @@ def occupied(obs):
     """The occupied cells as a set of (x, y) cell corners (mm)."""
     r = obs.raster
     rows, cols = np.nonzero(r.cells)
-    return {(r.origin[0] + c * r.resolution, r.origin[1] + j * r.resolution) for j, c in zip(rows, cols)}
+    return {
+        (r.origin[0] + c * r.resolution, r.origin[1] + j * r.resolution)
+        for j, c in zip(rows, cols, strict=True)
+    }
 
 
 # points in metres: a floor (z = 0), posts in the band, one point below and one above the band
@@ -178,7 +181,8 @@ def test_ply_big_endian_other_properties_and_elements(tmp_path):
     rec = np.zeros(3, dtype=dtype)
     rec["x"], rec["y"], rec["z"], rec["red"] = [0, 205, 990], [0, 105, 990], [0, 500, 10], 7
     head = (
-        "ply\nformat binary_big_endian 1.0\nelement camera 2\nproperty list uchar float view\nproperty int id\n"
+        "ply\nformat binary_big_endian 1.0\n"
+        "element camera 2\nproperty list uchar float view\nproperty int id\n"
         "element vertex 3\nproperty uchar red\nproperty double z\nproperty int x\nproperty float y\n"
         "property ushort intensity\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n"
     )
@@ -188,7 +192,10 @@ def test_ply_big_endian_other_properties_and_elements(tmp_path):
     pts, others = read_ply(path)
     assert pts.tolist() == [[0, 0, 0], [205, 105, 500], [990, 990, 10]] and others == ["2 camera"]
     assert occupied(raster_of(load_ply(path, units="mm", ground=0))) == {(200.0, 100.0)}
-    text = "ply\nformat ascii 1.0\nelement note 1\nproperty list uchar int v\nelement vertex 2\nproperty float z\nproperty float y\nproperty float x\nend_header\n3 1 2 3\n1 2 3\n4 5 6\n"
+    text = (
+        "ply\nformat ascii 1.0\nelement note 1\nproperty list uchar int v\nelement vertex 2\n"
+        "property float z\nproperty float y\nproperty float x\nend_header\n3 1 2 3\n1 2 3\n4 5 6\n"
+    )
     (tmp_path / "a.ply").write_text(text)
     assert read_ply(tmp_path / "a.ply")[0].tolist() == [[3, 2, 1], [6, 5, 4]]
 
@@ -228,7 +235,7 @@ def test_corrupt_and_truncated_las(tmp_path):
         load_las(tmp_path / "junk.las")
     for name, at, value, needle in [
         ("vlrs.las", 100, struct.pack("<I", 4_000_000_000), "invalid number_of_vlrs = 4,000,000,000"),
-        ("format.las", 104, bytes([50]), "invalid file = .*not a readable LAS/LAZ file"),
+        ("format.las", 104, bytes([50]), "invalid point_format = 50: must be 0 to 10"),
         ("offset.las", 96, struct.pack("<I", 10**9), "invalid offset_to_point_data = 1000000000"),
     ]:
         broken = bytearray(data)

@@ -133,7 +133,7 @@ def test_to_scene_needs_a_structure_and_grows_a_missing_workspace():
 
 
 def test_registry_by_suffix_content_and_name(tmp_path):
-    assert list(IMPORTERS) == ["geojson"]
+    assert "geojson" in IMPORTERS and list(IMPORTERS)[-2:] == ["las", "ply"]
     f = tmp_path / "site.json"  # no GeoJSON suffix: chosen by content
     f.write_text(json.dumps(SITE))
     assert importer_for(f).name == "geojson" and sniff_geojson(f.read_bytes())
