@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+import math
 import struct
 
 import laspy
@@ -350,3 +352,51 @@ def test_point_cap(tmp_path, monkeypatch):
         SiteFileError, match=r"many\.las: header: invalid point_count = 66: over the limit of 10"
     ):
         load_las(path)
+
+
+# -- import -> plan -> an independent check against the points as written -----------------
+
+
+def _slab(rng):
+    """A slab scan (metres): the floor, rebar chairs (small cylinders) and a column, with noise."""
+    gx, gy = np.meshgrid(np.arange(0, 3.0, 0.04), np.arange(0, 2.0, 0.04))
+    floor = np.column_stack([gx.ravel(), gy.ravel(), rng.normal(0, 0.002, gx.size)])
+    parts = [floor]
+    for cx, cy in [(0.8, 1.0), (1.2, 0.95), (1.6, 1.05), (2.0, 1.0)]:
+        t, z = np.meshgrid(np.linspace(0, 2 * np.pi, 120, endpoint=False), np.arange(0.0, 0.08, 0.01))
+        parts.append(
+            np.column_stack([cx + 0.025 * np.cos(t.ravel()), cy + 0.025 * np.sin(t.ravel()), z.ravel()])
+        )
+    col = np.column_stack(
+        [rng.uniform(2.4, 2.6, 3000), rng.uniform(0.3, 0.5, 3000), rng.uniform(0, 1.5, 3000)]
+    )
+    parts.append(col)
+    return np.round(np.vstack(parts), 3)
+
+
+@pytest.mark.parametrize("planner", ["tangent", "astar"])
+@pytest.mark.parametrize("fmt", ["las", "ply"])
+def test_plan_on_an_imported_scan_keeps_the_clearance_from_the_points_as_written(tmp_path, planner, fmt):
+    import beadpath as bp
+    import shapely
+    from beadpath.io.model import ImportedStructure, Provenance
+    from site_check import min_distance
+
+    pts = _slab(np.random.default_rng(3))
+    if fmt == "las":
+        parts = load_las(write_las(tmp_path / "slab.las", pts), ground=0.0, cell=20)
+    else:
+        (tmp_path / "slab.ply").write_bytes(trimesh.PointCloud(pts * 1000).export(file_type="ply"))
+        parts = load_ply(tmp_path / "slab.ply", units="mm", ground=0.0, cell=20)
+    wall = ((300.0, 1000.0), (2300.0, 1000.0), (2800.0, 250.0))  # through the chairs, past the column
+    parts.structures.append(ImportedStructure("open", wall, Provenance("wall", "test", "wall")))
+    scene = parts.to_scene(bead_width=20, clearance=25, height=(0, 1000))
+    assert len(scene.obstacles.rasters) == 1
+    res = bp.plan(scene, planner=planner)
+    assert res.status == "exact"
+    mm = pts * 1000
+    band = mm[(mm[:, 2] >= 50) & (mm[:, 2] <= 3000)]
+    assert len(band) > 1000
+    assert min_distance(res, scene, shapely.MultiPoint(band[:, :2])) >= 25 - 1e-6
+    straight = sum(math.dist(a, b) for a, b in itertools.pairwise(wall))
+    assert res.metrics["length"] > straight + 10  # round the chairs and the column

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -263,3 +264,42 @@ def test_bad_options(tmp_path, options, field):
     with pytest.raises(InvalidInputError) as e:
         load_ros_map(path, **options)
     assert e.value.field == field
+
+
+# -- import -> plan -> an independent check against the map as written --------------------
+
+
+def _room(rows=60, cols=80):
+    """A room as map_saver writes it: walls 2 cells thick, a box, an unknown patch; image rows top first."""
+    img = np.full((rows, cols), FREE, dtype=np.uint8)
+    img[:2], img[-2:], img[:, :2], img[:, -2:] = OCC, OCC, OCC, OCC
+    img[20:36, 30:46] = OCC  # the box: image rows 20..35, columns 30..45
+    img[3:10, 3:10] = UNK
+    return img
+
+
+@pytest.mark.parametrize("planner", ["tangent", "astar"])
+@pytest.mark.parametrize("yaw", [0.0, 0.3])
+def test_plan_on_an_imported_map_keeps_the_clearance_from_the_map_as_written(tmp_path, planner, yaw):
+    import beadpath as bp
+    from beadpath.io.model import ImportedStructure, Provenance
+    from site_check import cells_geometry, min_distance
+
+    img = _room()
+    path = write_map(tmp_path, img, origin=[-1.0, 0.5, yaw], resolution=0.05)
+    parts = load_ros_map(path)
+    # a wall straight through the box (map frame, mm), placed in the file's frame by the yaw
+    c, s = math.cos(yaw), math.sin(yaw)
+    local = [(400.0, 1500.0), (2600.0, 1500.0), (2600.0, 600.0)]
+    wall = tuple((-1000 + x * c - y * s, 500 + x * s + y * c) for x, y in local)
+    parts.structures.append(ImportedStructure("open", wall, Provenance("wall", "test", "wall")))
+    scene = parts.to_scene(bead_width=20, clearance=30)
+    assert len(scene.obstacles.rasters) == 1
+    res = bp.plan(scene, planner=planner)
+    assert res.status == "exact"
+    # the original: every cell the image says is occupied or unknown (obstacles by default)
+    original = cells_geometry((img != FREE)[::-1], 50.0, (-1000.0, 500.0), yaw)
+    assert min_distance(res, scene, original) >= 30 - 1e-6
+    # and the path went round the box: it is longer than the straight wall
+    straight = sum(math.dist(a, b) for a, b in itertools.pairwise(wall))
+    assert res.metrics["length"] > straight + 10
