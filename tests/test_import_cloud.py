@@ -95,7 +95,8 @@ def test_ground_is_estimated_from_a_low_percentile(tmp_path):
     post = [(0.5, 0.5, 0.36), (0.5, 0.5, 0.34)]  # 60 mm and 40 mm above the floor
     parts = load_las(write_las(tmp_path / "g.las", np.vstack([floor, below, post])))
     obs = raster_of(parts)
-    assert obs.z == (350.0, 3300.0) and occupied(obs) == {(500.0, 500.0)}
+    assert obs.z == (50.0, 3000.0) and occupied(obs) == {(500.0, 500.0)}  # above the ground
+    assert "z = 350..3300 mm (ground 300 mm, estimated)" in obs.provenance.note
     assert any("ground estimated at z = 300.0 mm" in w for w in parts.warnings)
     assert "estimated" in obs.provenance.note
 

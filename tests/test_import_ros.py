@@ -148,6 +148,7 @@ def test_the_registry_picks_ros_by_content(tmp_path):
     path = write_map(tmp_path, IMAGE)
     assert importer_for(path).name == "ros"
     parts = import_file(path, unknown="free", crop=False)
+    assert load_ros_map(str(path)).obstacles[0].raster.cells.shape == (3, 4)  # a str path too
     assert parts.format == "ros" and len(parts.obstacles) == 1
     head = path.read_bytes()
     assert sniff_ros_map(head)

@@ -18,8 +18,10 @@ of it (cell ``floor(x / cell)``), whose closed square holds it.
   has no units: metres are assumed, with a warning, unless ``units`` is given.
   ``origin`` ``(x, y)`` (in the file's units) is subtracted from every point first.
 
-The result is one ``raster`` obstacle with ``z`` the band in absolute heights (mm), and
-the workspace the points' xy bounds. A raster over :data:`MAX_CELLS` cells or a cloud
+The result is one ``raster`` obstacle with ``z`` the band as heights above the ground,
+``height`` itself (mm: the frame of the structure's ``height``, which the same
+``--height`` gives; the ground's own z is in the note), and the workspace the points' xy
+bounds. A raster over :data:`MAX_CELLS` cells or a cloud
 over :data:`MAX_POINTS` points is refused, naming the bounds and the cell.
 
 The PLY reader takes ``ascii``, ``binary_little_endian`` and ``binary_big_endian``
@@ -180,8 +182,8 @@ def rasterize(
         k = int(GROUND_PERCENTILE / 100.0 * (n - 1))
         ground = float(np.partition(z, k)[k])
         parts.warnings.append(
-            f"{source}: ground estimated at z = {ground:.1f} mm (the {GROUND_PERCENTILE:g}th percentile "
-            "of the points' z); give ground for a sloping site"
+            f"ground estimated at z = {ground:.1f} mm ({GROUND_PERCENTILE:g} % of the points lie "
+            "below it); give ground for a sloping site"
         )
     z0, z1 = ground + height[0], ground + height[1]
     if not (math.isfinite(z0) and math.isfinite(z1)):
@@ -230,15 +232,14 @@ def rasterize(
         if removed:
             text = f"{removed} clusters ({removed_cells} cells) of fewer than {min_cluster} cells removed"
             notes.append(text)
-            parts.warnings.append(f"{source}: {text}")
+            parts.warnings.append(f"{text}")
     if not cells.any():
-        parts.warnings.append(
-            f"{source}: no occupied cell is left (every cluster was smaller than min_cluster)"
-        )
+        parts.warnings.append("no occupied cell is left (every cluster was smaller than min_cluster)")
         return parts
     raster = Raster(cells, cell, (gx0 * cell, gy0 * cell), 0.0)
     prov = Provenance(source, fmt, f"cells {rows} x {cols}", note="; ".join(notes))
-    parts.obstacles.append(ImportedObstacle("raster", None, None, prov, raster=raster, z=(z0, z1)))
+    # z above the ground, the frame of the structure's height band (the same --height)
+    parts.obstacles.append(ImportedObstacle("raster", None, None, prov, raster=raster, z=height))
     return parts
 
 
@@ -264,7 +265,7 @@ def _drop_small_clusters(cells: np.ndarray, least: int) -> tuple[int, int]:
 
 
 def load_las(
-    path: Path,
+    path: str | Path,
     *,
     cell: float = DEFAULT_CELL,
     height: tuple[float, float] = DEFAULT_HEIGHT,
@@ -403,9 +404,7 @@ def _las_units(header: Any, units: str | None, src: str, warns: list[str]) -> tu
         return f, f
     found = _crs_units(header, src)
     if found is None:
-        warns.append(
-            f"{src}: no CRS with units in the file: coordinates taken as metres (give units otherwise)"
-        )
+        warns.append("no CRS with units in the file: coordinates taken as metres (give units otherwise)")
         return 1000.0, 1000.0
     return found
 
@@ -456,7 +455,7 @@ def _geokey_units(header: Any, src: str) -> tuple[float, float] | None:
 
 
 def load_ply(
-    path: Path,
+    path: str | Path,
     *,
     cell: float = DEFAULT_CELL,
     height: tuple[float, float] = DEFAULT_HEIGHT,
@@ -471,12 +470,12 @@ def load_ply(
     warns: list[str] = []
     if units is None:
         f = 1000.0
-        warns.append(f"{src}: PLY has no units: coordinates taken as metres (give units otherwise)")
+        warns.append("PLY has no units: coordinates taken as metres (give units otherwise)")
     else:
         f = mm_per(units)
     pts, others = read_ply(path)
     if others:
-        warns.append(f"{src}: skipped {', '.join(others)}: only the vertices are binned")
+        warns.append(f"skipped {', '.join(others)}: only the vertices are binned")
     x = (pts[:, 0] - o[0]) * f
     y = (pts[:, 1] - o[1]) * f
     z = pts[:, 2] * f
@@ -485,7 +484,7 @@ def load_ply(
     )
 
 
-def read_ply(path: Path) -> tuple[np.ndarray, list[str]]:
+def read_ply(path: str | Path) -> tuple[np.ndarray, list[str]]:
     """The ``(n, 3)`` float64 ``x, y, z`` of the PLY file's ``vertex`` element and the
     other elements skipped (``"12 face"``); :class:`SiteFileError` for a bad file."""
     src = str(path)

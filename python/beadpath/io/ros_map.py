@@ -64,7 +64,7 @@ def sniff_ros_map(head: bytes) -> bool:
 
 
 def load_ros_map(
-    path: Path,
+    path: str | Path,
     *,
     unknown: str = "obstacle",
     units: str | None = None,
@@ -78,6 +78,7 @@ def load_ros_map(
         raise InvalidInputError.of("crop", repr(crop), "must be true or false")
     mm = 1000.0 if units is None else mm_per(units)
     shift = _shift(origin)
+    path = Path(path)
     src = str(path)
     meta = load_yaml(path, "map", SiteFileError_for(src))
     if not isinstance(meta, dict):
@@ -121,7 +122,8 @@ def load_ros_map(
     occupied = cls == OCCUPIED if unknown == "free" else cls != FREE
     n_unknown_kept = int(np.count_nonzero(cls == UNKNOWN))
     raster = Raster(np.ascontiguousarray(occupied), res, (x0, y0), yaw)
-    parts.workspace = raster.bounds()
+    xa, ya, xb, yb = raster.bounds()
+    parts.workspace = (float(xa), float(ya), float(xb), float(yb))
     if yaw != 0.0:
         parts.warnings.append(f"the map is rotated by {yaw:g} rad: the workspace is its bounding box")
     notes = [f"{spec['mode']} map of {cols} x {rows} cells at {res:g} mm"]
@@ -129,9 +131,9 @@ def load_ros_map(
         notes.append(f"{n_unknown_kept} unknown cells {'free' if unknown == 'free' else 'obstacles'}")
     elif n_unknown and crop:
         notes.append(f"{n_unknown} unknown cells cropped off")
-    prov = Provenance(src, "ros", f"cells {rows} x {cols}", note="; ".join(notes), layer=str(meta["image"]))
+    prov = Provenance(src, "ros", f"cells {rows} x {cols} of {meta['image']}", note="; ".join(notes))
     if not occupied.any():
-        parts.warnings.append(f"{src}: no occupied cells: the map is all free")
+        parts.warnings.append("no occupied cells: the map is all free")
     else:
         parts.obstacles.append(ImportedObstacle("raster", None, None, prov, raster=raster))
     return parts
@@ -239,7 +241,7 @@ def _spec(meta: dict[str, Any], src: str, parts: SceneParts) -> dict[str, Any]:
             src, "origin", "origin", repr(org), "must be [x, y, yaw]: finite numbers (m, rad)"
         )
     if len(org) == 2:
-        parts.warnings.append(f"{src}: origin has no yaw: 0 used")
+        parts.warnings.append("origin has no yaw: 0 used")
     neg = meta.get("negate", 0)
     if neg not in (0, 1) or (not isinstance(neg, (bool, int))):
         raise SiteFileError(src, "negate", "negate", repr(neg), "must be 0 or 1 (or true / false)")
@@ -248,7 +250,7 @@ def _spec(meta: dict[str, Any], src: str, parts: SceneParts) -> dict[str, Any]:
         raise SiteFileError(src, "mode", "mode", repr(mode), f"must be one of {', '.join(MODES)}")
     for key, default in (("occupied_thresh", _DEFAULT_OCCUPIED), ("free_thresh", _DEFAULT_FREE)):
         if key not in meta:
-            parts.warnings.append(f"{src}: no {key}: map_server's usual {default} used")
+            parts.warnings.append(f"no {key}: map_server's usual {default} used")
     occ = _number(meta, "occupied_thresh", src, _DEFAULT_OCCUPIED, 0.0, 1.0)
     free = _number(meta, "free_thresh", src, _DEFAULT_FREE, 0.0, 1.0)
     if free > occ:
