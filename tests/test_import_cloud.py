@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import math
 import struct
+import sys
 
 import laspy
 import numpy as np
@@ -401,3 +402,38 @@ def test_plan_on_an_imported_scan_keeps_the_clearance_from_the_points_as_written
     assert min_distance(res, scene, shapely.MultiPoint(band[:, :2])) >= 25 - 1e-6
     straight = sum(math.dist(a, b) for a, b in itertools.pairwise(wall))
     assert res.metrics["length"] > straight + 10  # round the chairs and the column
+
+
+def test_missing_extras_name_the_pip_extra(tmp_path, monkeypatch):
+    path = write_las(tmp_path / "x.las", [*FLOOR, (0.5, 0.5, 0.5)])
+    monkeypatch.setitem(sys.modules, "scipy", None)
+    with pytest.raises(
+        InvalidInputError, match=r"min_cluster = 2: needs the optional extra: pip install 'beadpath\[scan\]'"
+    ):
+        load_las(path, ground=0.0, min_cluster=2)
+    assert len(load_las(path, ground=0.0).obstacles) == 1  # scipy is only needed for min_cluster
+    monkeypatch.setitem(sys.modules, "laspy", None)
+    with pytest.raises(InvalidInputError, match=r"invalid format = 'las': needs the optional extra"):
+        load_las(path)
+
+
+def test_geotiff_units_without_pyproj(tmp_path, monkeypatch):
+    path = write_las(tmp_path / "ft.las", [(10.0, 20.0, 0.0), (10.0, 20.0, 1.0)], scale=0.01, crs="EPSG:2263")
+    monkeypatch.setitem(sys.modules, "pyproj", None)
+    # an EPSG code alone: its units need pyproj
+    with pytest.raises(
+        InvalidInputError, match=r"units = None: the file's CRS is EPSG:2263 and reading it needs"
+    ):
+        load_las(path, ground=0.0)
+    assert load_las(path, ground=0.0, units="ft").workspace == pytest.approx((3048.0, 6096.0, 3048.0, 6096.0))
+    # the GeoTIFF keys' ProjLinearUnitsGeoKey (9003: US survey foot), read without pyproj
+    las = laspy.read(path)
+    geo = las.header.vlrs.get("GeoKeyDirectoryVlr")[0]
+    entry = type(geo.geo_keys[0])()
+    entry.id, entry.tiff_tag_location, entry.count, entry.value_offset = 3076, 0, 1, 9003
+    geo.geo_keys.append(entry)
+    geo.geo_keys_header.number_of_keys += 1
+    las.write(tmp_path / "keys.las")
+    parts = load_las(tmp_path / "keys.las", ground=0.0, cell=100)
+    us_ft = 1200 / 3937 * 1000
+    assert parts.workspace == pytest.approx((10 * us_ft, 20 * us_ft, 10 * us_ft, 20 * us_ft))

@@ -95,8 +95,8 @@ _PLY_TYPES = {
 }
 _PLY_FORMATS = {"ascii": None, "binary_little_endian": "<", "binary_big_endian": ">"}
 _MAX_PLY_HEADER = 1 << 20
-# GeoTIFF keys: the model type, the projected linear unit, the vertical unit; metres per unit
-_GEOKEY_MODEL, _GEOKEY_LINEAR, _GEOKEY_VERTICAL = 1024, 3076, 4099
+# GeoTIFF keys: the model type, the projected CRS, its linear unit, the vertical unit; metres per unit
+_GEOKEY_MODEL, _GEOKEY_PROJECTED, _GEOKEY_LINEAR, _GEOKEY_VERTICAL = 1024, 3072, 3076, 4099
 # the bytes of a point record of each point format (before extra bytes)
 _LAS_RECORD = (20, 28, 26, 34, 57, 63, 30, 36, 38, 59, 67)
 _EPSG_UNITS = {9001: 1.0, 9002: 0.3048, 9003: 1200 / 3937, 9036: 1000.0, 9096: 0.9144}
@@ -419,7 +419,7 @@ def _crs_units(header: Any, src: str) -> tuple[float, float] | None:
     except Exception:
         crs = None
     if crs is None:
-        return _geokey_units(header, src)
+        return _geokey_units(header, src, pyproj=True)
     if crs.is_geographic and not crs.is_projected:
         raise SiteFileError(
             src,
@@ -436,15 +436,27 @@ def _crs_units(header: Any, src: str) -> tuple[float, float] | None:
     return fxy, fz
 
 
-def _geokey_units(header: Any, src: str) -> tuple[float, float] | None:
+def _geokey_units(header: Any, src: str, pyproj: bool = False) -> tuple[float, float] | None:
+    """The units of the GeoTIFF keys' ``ProjLinearUnitsGeoKey``; ``None`` when the file has
+    no CRS; an error when it has one whose units this cannot read (without pyproj, a CRS
+    named by its EPSG code alone, or a WKT one)."""
     keys: dict[int, int] = {}
+    wkt = False
     for vlr in header.vlrs:
+        wkt = wkt or type(vlr).__name__ == "WktCoordinateSystemVlr"
         for key in getattr(vlr, "geo_keys", ()) or ():
             keys[int(key.id)] = int(key.value_offset)
     if keys.get(_GEOKEY_MODEL) == 2:
         raise SiteFileError(src, "CRS", "crs", "geographic", "a geographic CRS (degrees): reproject the scan")
     lin = keys.get(_GEOKEY_LINEAR)
     if lin not in _EPSG_UNITS:
+        code = keys.get(_GEOKEY_PROJECTED)
+        if wkt or (code and code != 32767):
+            crs = f"EPSG:{code}" if code else "a WKT CRS"
+            how = (
+                "pyproj cannot read it" if pyproj else "reading it needs pyproj (pip install 'beadpath[geo]')"
+            )
+            raise InvalidInputError.of("units", "None", f"the file's CRS is {crs} and {how}: give units")
         return None
     fxy = 1000.0 * _EPSG_UNITS[lin]
     vert = keys.get(_GEOKEY_VERTICAL)
