@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from beadpath.errors import InvalidInputError
-from beadpath.io import cloud, geojson, ros_map
+from beadpath.io import cloud, geojson, ifc, ros_map
 from beadpath.io.model import Importer, SceneParts
 
 __all__ = ["IMPORTERS", "SNIFF_BYTES", "ImporterEntry", "import_file", "import_files", "importer_for"]
@@ -42,6 +42,7 @@ class ImporterEntry:
 IMPORTERS: dict[str, ImporterEntry] = {
     e.name: e
     for e in (
+        # one line per format, in this order: dxf, ros, geojson, ifc, las, ply
         ImporterEntry(
             "ros",
             (),  # a map.yaml: .yaml is a scene's suffix too, so the content tells (sniff_ros_map)
@@ -55,10 +56,18 @@ IMPORTERS: dict[str, ImporterEntry] = {
             (".geojson",),
             geojson.sniff_geojson,
             geojson.load_geojson,
-            "GeoJSON features with a role property: obstacles, a structure, the workspace.",
-            ("default_radius",),
+            "GeoJSON features (role or layer property): obstacles, structures, workspace; plane or lon/lat.",
+            ("default_radius", "line_width", "layers", "units", "origin", "crs", "to_crs", "height"),
         ),
-        # one line per format, in this order: dxf, ros, geojson (above), ifc, las, ply
+        ImporterEntry(
+            "ifc",
+            (".ifc",),
+            ifc.sniff_ifc,
+            ifc.load_ifc,
+            "IFC model: element footprints cut between two heights.",
+            ("height", "layers", "units", "tolerance"),
+            "ifc",
+        ),
         ImporterEntry(
             "las",
             (".las", ".laz"),
