@@ -437,3 +437,15 @@ def test_geotiff_units_without_pyproj(tmp_path, monkeypatch):
     parts = load_las(tmp_path / "keys.las", ground=0.0, cell=100)
     us_ft = 1200 / 3937 * 1000
     assert parts.workspace == pytest.approx((10 * us_ft, 20 * us_ft, 10 * us_ft, 20 * us_ft))
+
+
+def test_the_slab_scan_example_imports_as_its_readme_says():
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "examples" / "sites" / "slab-scan"
+    parts = import_file(root / "slab.laz", height=(20, 1500), min_cluster=3)
+    obs = raster_of(parts)
+    assert parts.workspace == (0.0, 0.0, 6000.0, 4000.0) and obs.z == (20.0, 1500.0)
+    assert obs.raster.cells.shape == (200, 291) and int(obs.raster.cells.sum()) == 301
+    assert parts.warnings[1] == "146 clusters (148 cells) of fewer than 3 cells removed"
+    assert (root / "slab.laz").stat().st_size < 1_000_000

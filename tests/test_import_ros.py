@@ -304,3 +304,14 @@ def test_plan_on_an_imported_map_keeps_the_clearance_from_the_map_as_written(tmp
     # and the path went round the box: it is longer than the straight wall
     straight = sum(math.dist(a, b) for a, b in itertools.pairwise(wall))
     assert res.metrics["length"] > straight + 10
+
+
+def test_the_room_map_example_imports_as_its_readme_says():
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "examples" / "sites" / "room-map"
+    parts = import_file(root / "room.yaml")
+    r = cells_of(parts)
+    assert parts.workspace == (-2000.0, -1500.0, 8000.0, 6500.0)
+    assert r.cells.shape == (160, 200) and int(r.cells.sum()) == 16192
+    assert parts.obstacles[0].provenance.note.endswith("12960 unknown cells obstacles")
