@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from beadpath.errors import InvalidInputError
-from beadpath.io import dxf, geojson, ifc
+from beadpath.io import cloud, dxf, geojson, ifc, ros_map
 from beadpath.io.model import Importer, SceneParts
 
 __all__ = ["IMPORTERS", "SNIFF_BYTES", "ImporterEntry", "import_file", "import_files", "importer_for"]
@@ -42,6 +42,7 @@ class ImporterEntry:
 IMPORTERS: dict[str, ImporterEntry] = {
     e.name: e
     for e in (
+        # one line per format, in this order: dxf, ros, geojson, ifc, las, ply
         ImporterEntry(
             "dxf",
             (".dxf",),
@@ -50,6 +51,14 @@ IMPORTERS: dict[str, ImporterEntry] = {
             "DXF drawings (ezdxf): entities by layer role, blocks, curves outside within a tolerance.",
             ("units", "layers", "height", "line_width", "tolerance", "origin", "holes"),
             extra="dxf",
+        ),
+        ImporterEntry(
+            "ros",
+            (),  # a map.yaml: .yaml is a scene's suffix too, so the content tells (sniff_ros_map)
+            ros_map.sniff_ros_map,
+            ros_map.load_ros_map,
+            "ROS map_server map (map.yaml + PGM/PNG image): one occupancy raster obstacle.",
+            ("unknown", "units", "origin", "crop"),
         ),
         ImporterEntry(
             "geojson",
@@ -68,7 +77,23 @@ IMPORTERS: dict[str, ImporterEntry] = {
             ("height", "layers", "units", "tolerance"),
             "ifc",
         ),
-        # one line per format, in this order: dxf, ros, geojson (above), ifc, las, ply
+        ImporterEntry(
+            "las",
+            (".las", ".laz"),
+            cloud.sniff_las,
+            cloud.load_las,
+            "LAS/LAZ point cloud: the points in a height band above the ground, as an occupancy raster.",
+            cloud.OPTIONS,
+            "scan",
+        ),
+        ImporterEntry(
+            "ply",
+            (".ply",),
+            cloud.sniff_ply,
+            cloud.load_ply,
+            "PLY point cloud (its vertices): the points in a height band, as an occupancy raster.",
+            cloud.OPTIONS,
+        ),
     )
 }
 
