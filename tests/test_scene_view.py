@@ -13,7 +13,7 @@ import pytest
 from beadpath.cli import app
 from beadpath.errors import InvalidInputError
 from beadpath.plot import _dilate, _reduce, plot_result, plot_scene
-from beadpath.primitives import _arc
+from beadpath.primitives import arc_of as _arc
 from beadpath.scene import Raster
 from beadpath.sceneinfo import arc_box, obstacle_at, obstacle_id, obstacle_rows, summarize
 from PIL import Image
