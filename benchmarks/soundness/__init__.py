@@ -1,6 +1,6 @@
 """Seeded random-scene soundness run (issue 14, part 10).
 
-``python -m benchmarks.soundness --scenes N --seed S --out DIR [--planners a,b]
+``python -m benchmarks.soundness --scenes N --seed S --out DIR [--planners a,b] [--kinds]
 [--timeout SEC] [--time-limit SEC] [-j JOBS] [--strict-points]`` generates ``N`` seeded
 scenes of several families, a share of them degenerate on purpose
 (:mod:`benchmarks.soundness.scenes`), plans each with every registered planner in worker

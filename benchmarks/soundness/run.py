@@ -36,6 +36,7 @@ from beadpath.errors import BeadpathError, InternalError, InvalidInputError, Res
 
 from benchmarks.soundness.check import EPS, SceneGeometry, check_leg
 from benchmarks.soundness.scenes import DEGENERATE, FAMILIES, make_scene, scenes
+from benchmarks.soundness.sites import KIND_FAMILIES, SiteGeometry, shapes_of_leg
 
 __all__ = [
     "GRID_REL",
@@ -66,10 +67,13 @@ KEEP_PER_LEG = 5
 # --------------------------------------------------------------------------- one task
 
 
-def leg_record(geo: SceneGeometry, leg: Any) -> dict[str, Any]:
+def leg_record(geo: SceneGeometry, leg: Any, site: SiteGeometry | None = None) -> dict[str, Any]:
     """A leg of a plan result (a :class:`beadpath.LegResult` or anything with its fields) as
     the run keeps it: status, cause, reason, the core's length and, when exact, the
-    checker's verdict (violation counts by kind, a few examples, the exact length)."""
+    checker's verdict (violation counts by kind, a few examples, the exact length). With
+    ``site`` (a scene with regions, polylines or rasters), its elements and points are also
+    measured against the obstacles as written (:mod:`benchmarks.soundness.sites`): a shape
+    closer than ``c - EPS`` is a ``site_clearance`` violation."""
     rec: dict[str, Any] = {
         "status": leg.status,
         "cause": leg.cause,
@@ -78,6 +82,24 @@ def leg_record(geo: SceneGeometry, leg: Any) -> dict[str, Any]:
     }
     if leg.status == "exact":
         chk = check_leg(geo, leg.start, leg.goal, list(leg.elements), leg.points)
+        if site is not None:
+            elements, points = shapes_of_leg(leg)
+            for found, shapes, label in (
+                (chk.violations, elements, "element"),
+                (chk.point_violations, points, "point segment"),
+            ):
+                for k, shape in enumerate(shapes):
+                    d, name = site.distance(shape)
+                    if d < site.clearance - EPS:
+                        found.append(
+                            {
+                                "what": "site_clearance",
+                                "index": k,
+                                "detail": f"{label} {k} is {d:.12g} mm from {name} as written; "
+                                f"clearance is {site.clearance:g} mm",
+                                "amount": site.clearance - d,
+                            }
+                        )
         rec.update(
             length=chk.length,
             min_clearance=None if math.isinf(chk.min_clearance) else chk.min_clearance,
@@ -105,8 +127,9 @@ def plan_task(
         # overlap (`self_crossing`) would hide a leg's path from them
         result = bp.plan(scene, planner, seed=seed, time_limit=time_limit, check_overlap=False)
         geo = SceneGeometry.of(scene)
+        site = None if scene.is_plain() else SiteGeometry.of(scene)
         out["status"] = result.status
-        out["legs"] = [leg_record(geo, leg) for leg in result.legs]
+        out["legs"] = [leg_record(geo, leg, site) for leg in result.legs]
     except InternalError as exc:
         out.update(outcome="crash", error=f"{type(exc).__name__}: {exc}")
     except ResourceLimitError as exc:
@@ -642,9 +665,10 @@ def run(
     if unknown:
         raise SystemExit(f"invalid --planners = {','.join(unknown)}: registered are {', '.join(names)}")
     fams = tuple(families) if families else FAMILIES
-    unknown = [f for f in fams if f not in FAMILIES]
+    known = FAMILIES + tuple(KIND_FAMILIES)
+    unknown = [f for f in fams if f not in known]
     if unknown:
-        raise SystemExit(f"invalid --families = {','.join(unknown)}: known are {', '.join(FAMILIES)}")
+        raise SystemExit(f"invalid --families = {','.join(unknown)}: known are {', '.join(known)}")
     if only:
         made = [(fam, int(sseed), make_scene(fam, int(sseed))) for fam, sseed in only]
         (out / "scenes").mkdir(parents=True, exist_ok=True)
@@ -742,6 +766,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--time-limit", type=float, default=10.0, help="beadpath.plan time_limit per leg, s")
     ap.add_argument("-j", "--jobs", type=int, default=1, help="worker processes (default 1)")
     ap.add_argument("--strict-points", action="store_true", help="point violations fail the run too")
+    ap.add_argument(
+        "--kinds",
+        action="store_true",
+        help="site scenes (regions with holes, polylines with arcs, rasters; families "
+        f"{', '.join(KIND_FAMILIES)}) instead of the default families, also checked against "
+        "the obstacles as written",
+    )
     ap.add_argument("--quiet", action="store_true", help="no progress lines")
     ap.add_argument("--from-json", type=Path, default=None, help="re-count a saved soundness.json into --out")
     ap.add_argument(
@@ -754,6 +785,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(resummarize(a.from_json, a.out)["exit_code"])
     split = [p for p in a.planners.split(",") if p]
     fams = [f for f in a.families.split(",") if f]
+    if a.kinds and not fams:
+        fams = list(KIND_FAMILIES)
     try:
         only = [(f, int(x)) for f, x in (pair.split(":") for pair in a.only.split(",") if pair)]
     except ValueError:

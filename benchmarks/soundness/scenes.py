@@ -509,6 +509,10 @@ FAMILIES: tuple[str, ...] = tuple(REGULAR) + tuple(DEGENERATE)
 
 def make_scene(family: str, seed: int) -> bp.Scene:
     """The scene of ``family`` for ``seed`` (``meta.soundness`` records both)."""
+    from benchmarks.soundness.sites import KIND_FAMILIES, site_scene
+
+    if family in KIND_FAMILIES:
+        return site_scene(family, seed)
     makers = {**REGULAR, **DEGENERATE}
     if family not in makers:
         raise ValueError(f"invalid family = {family!r}: must be one of {', '.join(makers)}")
