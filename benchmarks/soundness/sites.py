@@ -88,7 +88,9 @@ class Arc:
         return len(self.cx)
 
 
-def bulge_arc(p: Sequence[float], q: Sequence[float], bulge: float) -> tuple[float, float, float, float, float]:
+def bulge_arc(
+    p: Sequence[float], q: Sequence[float], bulge: float
+) -> tuple[float, float, float, float, float]:
     """The arc of a DXF bulge from ``p`` to ``q`` (``p != q``, ``bulge != 0``): centre x, y,
     radius, start direction and signed sweep. By the sagitta: the arc's middle lies
     ``bulge * chord / 2`` to the right of the chord's middle (going p -> q), the radius is
@@ -180,11 +182,13 @@ def _seg_arc_pairs(ax, ay, bx, by, cx, cy, r, start, sweep, e0x, e0y, e1x, e1y) 
         return np.where(on, np.minimum(d, np.abs(np.hypot(px - cx, py - cy) - r)), d)
 
     def pt_seg(px, py):
-        return pt_segs(0.0, 0.0, np.column_stack((ax - px, ay - py, bx - px, by - py)).reshape(-1, 4)).reshape(
-            px.shape
-        )
+        return pt_segs(
+            0.0, 0.0, np.column_stack((ax - px, ay - py, bx - px, by - py)).reshape(-1, 4)
+        ).reshape(px.shape)
 
-    out = np.minimum(np.minimum(pt_arc(ax, ay), pt_arc(bx, by)), np.minimum(pt_seg(e0x, e0y), pt_seg(e1x, e1y)))
+    out = np.minimum(
+        np.minimum(pt_arc(ax, ay), pt_arc(bx, by)), np.minimum(pt_seg(e0x, e0y), pt_seg(e1x, e1y))
+    )
     dx, dy = bx - ax, by - ay
     dd = dx * dx + dy * dy
     long = dd > 0
@@ -256,9 +260,7 @@ def arc_arcs(arc: Arc, arcs: Arc) -> np.ndarray:
             ok &= in_sweep(np.arctan2(s_b * uy, s_b * ux), arcs.start, arcs.sweep)
             out = np.where(ok, np.minimum(out, np.hypot(px - qx, py - qy)), out)
     # concentric arcs sharing a direction
-    shared = in_sweep(np.full(len(arcs), s1), arcs.start, arcs.sweep) | in_sweep(
-        arcs.start + 0.0, s1, w1
-    )
+    shared = in_sweep(np.full(len(arcs), s1), arcs.start, arcs.sweep) | in_sweep(arcs.start + 0.0, s1, w1)
     out = np.where((d == 0) & shared, np.minimum(out, np.abs(r1 - arcs.r)), out)
     return out
 
@@ -340,6 +342,8 @@ class SiteGeometry:
     disc_names: list[str]
     ring_sets: list[tuple[str, np.ndarray]]  # (name, edges (k, 4)) with even-odd inside
     bands: list[_Band] = field(default_factory=list)
+    _edges: np.ndarray | None = field(default=None, repr=False)
+    _starts: np.ndarray | None = field(default=None, repr=False)
 
     @classmethod
     def of(cls, scene: Any) -> SiteGeometry:
@@ -421,16 +425,17 @@ class SiteGeometry:
             d = np.maximum(_to_points(shape, self.discs[:, :2]) - self.discs[:, 2], 0.0)
             k = int(np.argmin(d))
             best, name = float(d[k]), self.disc_names[k]
-        sx, sy = shape_start(shape)
-        for nm, edges in self.ring_sets:
-            if best == 0.0:
-                break
-            if _parity(sx, sy, edges).sum() % 2 == 1:
-                d = 0.0
-            else:
-                d = float(_to_segs(shape, edges).min())
-            if d < best:
-                best, name = d, nm
+        if self.ring_sets:
+            if self._edges is None:
+                self._edges = np.concatenate([e for _, e in self.ring_sets])
+                counts = np.array([len(e) for _, e in self.ring_sets])
+                self._starts = np.cumsum(counts) - counts
+            sx, sy = shape_start(shape)
+            inside = np.add.reduceat(_parity(sx, sy, self._edges), self._starts) % 2 == 1
+            d = np.where(inside, 0.0, np.minimum.reduceat(_to_segs(shape, self._edges), self._starts))
+            k = int(np.argmin(d))
+            if d[k] < best:
+                best, name = float(d[k]), self.ring_sets[k][0]
         for b in self.bands:
             d = float(_to_points(shape, b.points).min())
             if len(b.segs):
@@ -472,6 +477,8 @@ def _ring(rng: Rng, cx: float, cy: float, r0: float, r1: float, n: int) -> list[
         p = [float(round(cx + r * math.cos(a))), float(round(cy + r * math.sin(a)))]
         if not pts or p != pts[-1]:
             pts.append(p)
+    if len(pts) > 1 and pts[-1] == pts[0]:
+        pts.pop()
     return pts
 
 
@@ -485,9 +492,11 @@ def _random_region(rng: Rng, w: float, h: float) -> dict[str, Any] | None:
     for _ in range(int(rng.integers(0, 4))):
         a, rr = rng.uniform(0, TWO_PI), rng.uniform(0, 0.35 * size)
         hs = rng.uniform(0.08, 0.2) * size
-        holes.append(_ring(rng, cx + rr * math.cos(a), cy + rr * math.sin(a), 0.5 * hs, hs, int(rng.integers(3, 8))))
-    poly = shapely.Polygon(outer, holes)
-    if not poly.is_valid or poly.area <= 0 or len(outer) < 3:
+        holes.append(
+            _ring(rng, cx + rr * math.cos(a), cy + rr * math.sin(a), 0.5 * hs, hs, int(rng.integers(3, 8)))
+        )
+    holes = [x for x in holes if len(x) >= 3]
+    if len(outer) < 3 or not shapely.Polygon(outer).is_valid or shapely.Polygon(outer).area <= 0:
         return None
     keep = []
     for hole in holes:
@@ -502,9 +511,9 @@ def _random_polyline(rng: Rng, w: float, h: float) -> dict[str, Any]:
     x, y = rng.uniform(0.1 * w, 0.9 * w), rng.uniform(0.1 * h, 0.9 * h)
     pts = [[float(round(x)), float(round(y))]]
     for _ in range(n - 1):
-        a, L = rng.uniform(0, TWO_PI), rng.uniform(0.05, 0.25) * min(w, h)
-        x = float(np.clip(x + L * math.cos(a), 0, w))
-        y = float(np.clip(y + L * math.sin(a), 0, h))
+        a, step = rng.uniform(0, TWO_PI), rng.uniform(0.05, 0.25) * min(w, h)
+        x = float(np.clip(x + step * math.cos(a), 0, w))
+        y = float(np.clip(y + step * math.sin(a), 0, h))
         pts.append([float(round(x)), float(round(y))])
     if rng.random() < 0.15:
         pts.insert(int(rng.integers(0, len(pts))), list(pts[0]))  # a repeated point
