@@ -32,6 +32,7 @@ The open defects are ``xfail(strict=True)`` with the reason.
 from __future__ import annotations
 
 import itertools
+import json
 import math
 
 import beadpath as bp
@@ -977,3 +978,44 @@ def test_tangent_through_a_bow_tie_at_clearance_0(c):
     r = bp.plan(bowtie, "tangent", check_overlap=False)
     assert r.status == "exact"
     assert _leg_length(r.legs[0]) == pytest.approx(60 * math.sqrt(2), rel=1e-9)
+
+
+# =========================================================================== the soundness run
+
+
+def test_soundness_kinds_counts_a_path_into_an_obstacle_as_written():
+    """The run's site check fails a leg that crosses a thick pipe, through the record."""
+    from benchmarks.soundness.check import SceneGeometry
+    from benchmarks.soundness.run import leg_record
+
+    scene, _ = _pipe_tangent()
+    start, goal = (20.0, 100.0), (280.0, 80.0)
+    leg = bp.LegResult(
+        0,
+        start,
+        goal,
+        "exact",
+        "",
+        np.array([start, goal]),
+        [{"type": "line", "start": list(start), "end": list(goal)}],
+        {"length": math.dist(start, goal)},
+        {},
+        0.0,
+    )
+    rec = leg_record(SceneGeometry.of(scene), leg, SiteGeometry.of(scene))
+    assert rec["violation_kinds"].get("site_clearance") == 1
+    assert rec["point_violation_kinds"].get("site_clearance") == 1
+    assert "polyline 0 as written" in rec["examples"][-1]["detail"]
+
+
+def test_soundness_kinds_run(tmp_path):
+    from benchmarks.soundness.run import main
+
+    code = main(
+        ["--kinds", "--scenes", "6", "--out", str(tmp_path), "--planners", "tangent,astar", "--quiet"]
+    )
+    data = json.loads((tmp_path / "soundness.json").read_text())
+    assert data["families"] == ["site_random", "site_tangent", "site_gap"]
+    t = data["summary"]["totals"]
+    assert t["scenes"] == 6 and t["degenerate_scenes"] == 4
+    assert code == 0 and t["violations"] == 0 and t["crashes"] == 0

@@ -36,7 +36,7 @@ from beadpath.errors import BeadpathError, InternalError, InvalidInputError, Res
 
 from benchmarks.soundness.check import EPS, SceneGeometry, check_leg
 from benchmarks.soundness.scenes import DEGENERATE, FAMILIES, make_scene, scenes
-from benchmarks.soundness.sites import KIND_FAMILIES, SiteGeometry, shapes_of_leg
+from benchmarks.soundness.sites import KIND_DEGENERATE, KIND_FAMILIES, SiteGeometry, shapes_of_leg
 
 __all__ = [
     "GRID_REL",
@@ -292,6 +292,11 @@ def roles(infos: Iterable[bp.PlannerInfo]) -> dict[str, list[str]]:
     }
 
 
+def _degenerate(family: str) -> bool:
+    """True for a family built to be degenerate (the default ones and the ``--kinds`` ones)."""
+    return family in DEGENERATE or family in KIND_DEGENERATE
+
+
 def _clear(leg: dict[str, Any]) -> bool:
     return leg.get("status") == "exact" and leg.get("violations", 1) == 0 and leg.get("length") is not None
 
@@ -513,9 +518,9 @@ def summarize(
     totals["contradictions"] = sum(contra_kinds.values())
     totals["legs"] = legs_total
     totals["scenes"] = len(scene_rows)
-    totals["degenerate_scenes"] = sum(1 for r in scene_rows if r["family"] in DEGENERATE)
+    totals["degenerate_scenes"] = sum(1 for r in scene_rows if _degenerate(r["family"]))
     totals["contradictions_degenerate"] = sum(
-        sum(c.values()) for f, c in contra_by_family.items() if f in DEGENERATE
+        sum(c.values()) for f, c in contra_by_family.items() if _degenerate(f)
     )
     totals["contradictions_regular"] = totals["contradictions"] - totals["contradictions_degenerate"]
     return {
@@ -601,7 +606,7 @@ def write_markdown(data: dict[str, Any], path: Path) -> None:
     for fam in data["families"]:
         counts = s["contradictions_by_family"].get(fam, {})
         text = ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) or "0"
-        degenerate = "yes" if fam in DEGENERATE else ""
+        degenerate = "yes" if _degenerate(fam) else ""
         bad = f"{s['family_contradiction_scenes'].get(fam, 0)} / {s['family_contradiction_legs'].get(fam, 0)}"
         lines.append(f"| `{fam}` | {degenerate} | {s['family_scenes'].get(fam, 0)} | {bad} | {text} |")
     if s["cases"]:

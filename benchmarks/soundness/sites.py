@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "KIND_DEGENERATE",
     "KIND_FAMILIES",
     "Arc",
     "SiteGeometry",
@@ -676,9 +677,13 @@ KIND_FAMILIES: dict[str, Callable[[Rng], Any]] = {
 }
 
 
+#: The ``--kinds`` families built so that a path runs exactly at the clearance.
+KIND_DEGENERATE: tuple[str, ...] = ("site_tangent", "site_gap")
+
+
 def site_scene(family: str, seed: int) -> Any:
     """The ``--kinds`` scene of ``family`` for ``seed``."""
     rng = np.random.default_rng(seed)
     scene = KIND_FAMILIES[family](rng)
-    meta = {"soundness": {"family": family, "scene_seed": seed, "degenerate": family != "site_random"}}
+    meta = {"soundness": {"family": family, "scene_seed": seed, "degenerate": family in KIND_DEGENERATE}}
     return scene.model_copy(update={"name": f"soundness-{family}-{seed}", "meta": meta})
