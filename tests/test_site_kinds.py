@@ -548,7 +548,7 @@ def _check_plan(scene, result, geo: SiteGeometry) -> dict[int, float]:
         for label, shapes in (("element", elements), ("point segment", points)):
             for k, shape in enumerate(shapes):
                 d, name = geo.distance(shape)
-                assert d >= c - TOL, (
+                assert d >= c - TOL and d > 0.0, (
                     f"{result.planner} leg {leg.index} {label} {k} is {d!r} mm from {name}; clearance {c}"
                 )
         geom = leg.geometry()
@@ -902,8 +902,10 @@ def _zero_clearance_scene(seed: int):
 
 @pytest.mark.parametrize("seed", range(8))
 def test_tangent_equals_a_visibility_graph_at_clearance_0(seed):
-    """At clearance 0 the shortest path among a raster and a region is a visibility-graph
-    path over their vertices: ``tangent`` equals it, and its points never enter an obstacle."""
+    """At clearance 0 the shortest path among a raster and a region is (the limit of clear
+    paths along) a visibility-graph path over their vertices: ``tangent`` equals it to 1e-9,
+    and its elements never touch an obstacle. (These seeds have no passage of width 0,
+    where the graph would pass and a clear path cannot: see the next tests.)"""
     scene, union, vertices = _zero_clearance_scene(seed)
     ref = _visibility_length(union, *scene.structure.vertices, vertices)
     r = bp.plan(scene, "tangent", check_overlap=False)
@@ -911,6 +913,7 @@ def test_tangent_equals_a_visibility_graph_at_clearance_0(seed):
     assert _leg_length(r.legs[0]) == pytest.approx(ref, rel=1e-9)
     line = shapely.LineString(r.legs[0].points)
     assert shapely.relate_pattern(line, union, "F********"), "the path enters an obstacle"
+    _check_plan(scene, r, SiteGeometry.of(scene))  # d > 0: never touching
 
 
 @pytest.mark.xfail(
@@ -918,8 +921,9 @@ def test_tangent_equals_a_visibility_graph_at_clearance_0(seed):
     reason="core bug (tangent): at clearance 0 a point obstacle (circle of radius 0) exactly on the "
     "chord makes tangent report `infeasible` (cause `enclosed`, 'vertex (100, 150) is enclosed by "
     "the workspace edge') in a 300 x 300 workspace with nothing else in it, while astar, theta_star "
-    "and rrt_connect return clear paths (108.9, 105.3, 104.6 mm); with clearance 1e-10 or 1e-9 "
-    "tangent returns the chord (100 mm), the point off the chord by 1 mm gives 100 mm too",
+    "and rrt_connect return clear paths round it (108.9, 105.3, 104.6 mm); the chord itself touches "
+    "the point (d = 0, not clear); with clearance 1e-12 ... 1e-6 tangent passes the point at "
+    "c + ~1e-10 (100 mm), and with the point 1 mm off the chord it returns the chord",
 )
 def test_tangent_point_obstacle_on_the_chord_at_clearance_0():
     scene = _scene({"circles": [[150.0, 150.0, 0.0]]}, [(100, 150), (200, 150)], c=0.0, w=300, h=300)
@@ -930,39 +934,12 @@ def test_tangent_point_obstacle_on_the_chord_at_clearance_0():
     assert _leg_length(r.legs[0]) <= _leg_length(other.legs[0]) + 1e-6
 
 
-_TOUCH = (
-    "core bug (tangent): obstacles that touch at a single point leave a passage of width 0 there, "
-    "which keeps clearance 0 (distance 0 >= 0 - 1e-9), and docs/tangent.md says touching wrap circles "
-    "are passed through their contact point; "
-)
-
-
-@pytest.mark.xfail(
-    strict=True,
-    reason=_TOUCH + "in a checkerboard raster (6 x 7 cells of 10 mm at (60, 60)), clearance 0, the "
-    "leg (95, 115) -> (85, 85) between free cells is reported `infeasible` ('vertex (85, 85) is "
-    "enclosed by the workspace edge') though a 34.14 mm path through two shared corners exists",
-)
-def test_tangent_through_checkerboard_corners_at_clearance_0():
-    cells = (np.add.outer(np.arange(6), np.arange(7)) % 2).astype(bool)
-    raster = Raster.of(cells, 10.0, (60.0, 60.0))
-    scene = _scene({"rasters": [raster]}, [(95, 115), (85, 85)], c=0.0, w=300, h=300)
-    union = shapely.union_all([shapely.Polygon(s) for s in cell_squares(raster)])
-    ref = _visibility_length(union, (95.0, 115.0), (85.0, 85.0), cell_squares(raster).reshape(-1, 2))
-    assert ref == pytest.approx(20 + 10 * math.sqrt(2), rel=1e-12)  # through two corners
-    r = bp.plan(scene, "tangent", check_overlap=False)
-    assert r.status == "exact", r.legs[0].reason
-    assert _leg_length(r.legs[0]) == pytest.approx(ref, rel=1e-9)
-
-
-@pytest.mark.xfail(
-    strict=True,
-    reason=_TOUCH + "two square regions meeting at the corner (150, 150), clearance 0: the leg "
-    "(120, 180) -> (180, 120), whose chord passes through that corner, is 172.11 mm round the bow "
-    "tie instead of 84.85 mm (also at clearance 1e-10, where 0 >= c - 1e-9 still holds)",
-)
-@pytest.mark.parametrize("c", [0.0, 1e-10])
-def test_tangent_through_a_bow_tie_at_clearance_0(c):
+def test_obstacles_touching_at_a_point_close_the_passage_at_clearance_0():
+    """A path keeps the clearance when ``d >= c - 1e-9`` *and* ``d > 0``
+    (``env::keeps_clearance``: never touching an obstacle), so a passage of width 0 where
+    two obstacles touch is closed even at clearance 0: ``tangent`` goes round a bow tie of
+    two square regions (not through the shared corner) and proves a checkerboard raster's
+    free cell enclosed; no other planner finds a way out either."""
     bowtie = _scene(
         {
             "regions": [
@@ -971,13 +948,21 @@ def test_tangent_through_a_bow_tie_at_clearance_0(c):
             ]
         },
         [(120, 180), (180, 120)],
-        c=c,
+        c=0.0,
         w=300,
         h=300,
     )
+    assert not bowtie.environment().segment_clear(120.0, 180.0, 180.0, 120.0)
     r = bp.plan(bowtie, "tangent", check_overlap=False)
-    assert r.status == "exact"
-    assert _leg_length(r.legs[0]) == pytest.approx(60 * math.sqrt(2), rel=1e-9)
+    _check_plan(bowtie, r, SiteGeometry.of(bowtie))
+    assert _leg_length(r.legs[0]) == pytest.approx(100 + 2 * math.sqrt(1300), abs=1e-6)  # round a square
+    cells = (np.add.outer(np.arange(6), np.arange(7)) % 2).astype(bool)
+    board = _scene(
+        {"rasters": [Raster.of(cells, 10.0, (60.0, 60.0))]}, [(95, 115), (85, 85)], c=0.0, w=300, h=300
+    )
+    results = _plan_all(board)
+    assert results["tangent"][0].legs[0].cause == "enclosed"
+    assert all(r.legs[0].status != "exact" for r, _ in results.values())
 
 
 # =========================================================================== the soundness run

@@ -73,7 +73,8 @@ def leg_record(geo: SceneGeometry, leg: Any, site: SiteGeometry | None = None) -
     checker's verdict (violation counts by kind, a few examples, the exact length). With
     ``site`` (a scene with regions, polylines or rasters), its elements and points are also
     measured against the obstacles as written (:mod:`benchmarks.soundness.sites`): a shape
-    closer than ``c - EPS`` is a ``site_clearance`` violation."""
+    closer than ``c - EPS`` (or touching one: ``env::keeps_clearance`` also asks ``d > 0``) is
+    a ``site_clearance`` violation."""
     rec: dict[str, Any] = {
         "status": leg.status,
         "cause": leg.cause,
@@ -90,7 +91,7 @@ def leg_record(geo: SceneGeometry, leg: Any, site: SiteGeometry | None = None) -
             ):
                 for k, shape in enumerate(shapes):
                     d, name = site.distance(shape)
-                    if d < site.clearance - EPS:
+                    if d < site.clearance - EPS or d <= 0.0:  # env::keeps_clearance
                         found.append(
                             {
                                 "what": "site_clearance",
