@@ -919,19 +919,35 @@ def test_tangent_equals_a_visibility_graph_at_clearance_0(seed):
 @pytest.mark.xfail(
     strict=True,
     reason="core bug (tangent): at clearance 0 a point obstacle (circle of radius 0) exactly on the "
-    "chord makes tangent report `infeasible` (cause `enclosed`, 'vertex (100, 150) is enclosed by "
-    "the workspace edge') in a 300 x 300 workspace with nothing else in it, while astar, theta_star "
-    "and rrt_connect return clear paths round it (108.9, 105.3, 104.6 mm); the chord itself touches "
-    "the point (d = 0, not clear); with clearance 1e-12 ... 1e-6 tangent passes the point at "
-    "c + ~1e-10 (100 mm), and with the point 1 mm off the chord it returns the chord",
+    "chord (100, 150) -> (200, 150) of a 300 x 300 workspace: alone, tangent reports `infeasible` "
+    "(cause `enclosed`, 'vertex (100, 150) is enclosed by the workspace edge'); with a circle "
+    "(150, 250, 20) too, it returns a 271.48 mm detour over that circle; astar, theta_star and "
+    "rrt_star return clear paths of 108.88, 105.27 and 100.00002 mm (the chord itself touches the "
+    "point, d = 0, so is not clear). With clearance 1e-12 .. 1e-6 tangent passes the point at "
+    "c + ~1e-10 (100 mm), as it does at clearance 0 past a width-0 polyline's end point",
 )
-def test_tangent_point_obstacle_on_the_chord_at_clearance_0():
-    scene = _scene({"circles": [[150.0, 150.0, 0.0]]}, [(100, 150), (200, 150)], c=0.0, w=300, h=300)
-    other = bp.plan(scene, "astar", check_overlap=False)
+@pytest.mark.parametrize("others", [[], [[150.0, 250.0, 20.0]]], ids=["alone", "with_a_circle"])
+def test_tangent_point_obstacle_on_the_chord_at_clearance_0(others):
+    scene = _scene({"circles": [[150.0, 150.0, 0.0], *others]}, [(100, 150), (200, 150)], c=0.0, w=300, h=300)
+    other = bp.plan(scene, "theta_star", check_overlap=False)
     assert other.status == "exact"
+    _check_plan(scene, other, SiteGeometry.of(scene))
     r = bp.plan(scene, "tangent", check_overlap=False)
     assert r.status == "exact", r.legs[0].reason
     assert _leg_length(r.legs[0]) <= _leg_length(other.legs[0]) + 1e-6
+
+
+def test_tangent_passes_a_width_0_polyline_end_on_the_chord_at_clearance_0():
+    scene = _scene(
+        {"polylines": [{"points": [[150, 150], [150, 250]], "width": 0}]},
+        [(100, 150), (200, 150)],
+        c=0.0,
+        w=300,
+        h=300,
+    )
+    r = bp.plan(scene, "tangent", check_overlap=False)
+    _check_plan(scene, r, SiteGeometry.of(scene))
+    assert _leg_length(r.legs[0]) == pytest.approx(100.0, abs=1e-6)
 
 
 def test_obstacles_touching_at_a_point_close_the_passage_at_clearance_0():
@@ -997,7 +1013,18 @@ def test_soundness_kinds_run(tmp_path):
     from benchmarks.soundness.run import main
 
     code = main(
-        ["--kinds", "--scenes", "6", "--out", str(tmp_path), "--planners", "tangent,astar", "--quiet"]
+        [
+            "--kinds",
+            "--families",
+            "site_random,site_tangent,site_gap",
+            "--scenes",
+            "6",
+            "--out",
+            str(tmp_path),
+            "--planners",
+            "tangent,astar",
+            "--quiet",
+        ]
     )
     data = json.loads((tmp_path / "soundness.json").read_text())
     assert data["families"] == ["site_random", "site_tangent", "site_gap"]

@@ -21,12 +21,14 @@ points, one on each shape, and the candidates include every critical pair (end p
 crossings, the foot of a centre on a segment, the points on the line of two centres).
 
 :func:`site_scene` makes the ``--kinds`` scenes of the soundness run: random regions with
-holes, polylines with arcs and rasters, and degenerate ones built so that the shortest
-path runs exactly at the clearance along a kind.
+holes, polylines with arcs and rasters (``site_random``), degenerate ones built so that the
+shortest path runs exactly at the clearance along a kind (``site_tangent``, ``site_gap``),
+and clearance-0 ones with point obstacles, some on a leg's chord (``site_zero``).
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -194,26 +196,28 @@ def _seg_arc_pairs(ax, ay, bx, by, cx, cy, r, start, sweep, e0x, e0y, e1x, e1y) 
     dd = dx * dx + dy * dy
     long = dd > 0
     dds = np.where(long, dd, 1.0)
-    ox, oy = ax - cx, ay - cy
-    # crossings of the segment with the circle
-    half_b = ox * dx + oy * dy
-    disc = half_b * half_b - dd * (ox * ox + oy * oy - r * r)
-    root = np.sqrt(np.maximum(disc, 0.0))
-    for sgn in (-1.0, 1.0):
-        t = (-half_b + sgn * root) / dds
-        x, y = ax + t * dx, ay + t * dy
-        hit = long & (disc >= 0) & (t >= 0) & (t <= 1) & in_sweep(np.arctan2(y - cy, x - cx), start, sweep)
-        out = np.where(hit, 0.0, out)
-    # the foot of the centre on the segment against the arc points along the normal
-    t = -half_b / dds
-    fx, fy = ax + t * dx, ay + t * dy
-    on = long & (t >= 0) & (t <= 1)
     length = np.sqrt(dds)
-    nx, ny = -dy / length, dx / length
+    ux, uy = dx / length, dy / length
+    nx, ny = -uy, ux
+    ox, oy = ax - cx, ay - cy
+    o_u, o_n = ox * ux + oy * uy, ox * nx + oy * ny  # a in the frame of the centre and the line
+    # crossings with the circle, relative to the centre (no cancellation for tiny radii):
+    # the points o_n n +- sqrt(r^2 - o_n^2) u, on the segment when their u-coordinate is
+    # within [o_u, o_u + length]
+    half2 = (r - o_n) * (r + o_n)
+    chord = np.sqrt(np.maximum(half2, 0.0))
     for sgn in (-1.0, 1.0):
-        x, y = cx + sgn * r * nx, cy + sgn * r * ny
+        along = sgn * chord
+        px, py = o_n * nx + along * ux, o_n * ny + along * uy
+        hit = long & (half2 >= 0) & (along >= o_u) & (along <= o_u + length)
+        hit &= in_sweep(np.arctan2(py, px), start, sweep)
+        out = np.where(hit, 0.0, out)
+    # the foot of the centre on the segment (o_n n from the centre) against the arc points
+    # along the normal: their distance is |o_n - sgn r|
+    on = long & (o_u <= 0) & (o_u + length >= 0)
+    for sgn in (-1.0, 1.0):
         ok = on & in_sweep(np.arctan2(sgn * ny, sgn * nx), start, sweep)
-        out = np.where(ok, np.minimum(out, np.hypot(x - fx, y - fy)), out)
+        out = np.where(ok, np.minimum(out, np.abs(o_n - sgn * r)), out)
     return out
 
 
@@ -242,15 +246,16 @@ def arc_arcs(arc: Arc, arcs: Arc) -> np.ndarray:
     d = np.hypot(dx, dy)
     safe = np.where(d > 0, d, 1.0)
     ux, uy = dx / safe, dy / safe
-    # crossings of the two circles
-    a = (d * d + r1 * r1 - arcs.r * arcs.r) / (2 * safe)
-    h2 = r1 * r1 - a * a
+    # crossings of the two circles, relative to each centre (stable for tiny radii)
+    a = ((d - arcs.r) * (d + arcs.r) + r1 * r1) / (2 * safe)
+    h2 = (r1 - a) * (r1 + a)
     h = np.sqrt(np.maximum(h2, 0.0))
     meet = (d > 0) & (h2 >= 0)
     for sgn in (-1.0, 1.0):
-        x, y = c1x + a * ux - sgn * h * uy, c1y + a * uy + sgn * h * ux
-        on1 = in_sweep(np.arctan2(y - c1y, x - c1x), s1, w1)
-        on2 = in_sweep(np.arctan2(y - arcs.cy, x - arcs.cx), arcs.start, arcs.sweep)
+        px, py = a * ux - sgn * h * uy, a * uy + sgn * h * ux  # from centre 1
+        qx, qy = (a - d) * ux - sgn * h * uy, (a - d) * uy + sgn * h * ux  # from centre 2
+        on1 = in_sweep(np.arctan2(py, px), s1, w1)
+        on2 = in_sweep(np.arctan2(qy, qx), arcs.start, arcs.sweep)
         out = np.where(meet & on1 & on2, 0.0, out)
     # pairs on the line of the centres
     for s_a in (-1.0, 1.0):
@@ -569,7 +574,7 @@ def _scene(name: str, w, h, c, vertices, closed, obstacles: dict[str, Any], z=No
     return bp.Scene(
         name=name,
         workspace=bp.Workspace(width=float(w), height=float(h)),
-        bead_width=2.0 * c,
+        bead_width=max(2.0 * c, 1.0),
         clearance=float(c),
         structure=bp.Structure(kind="closed" if closed else "open", vertices=vertices, z=z),
         obstacles=bp.Obstacles(**obstacles),
@@ -596,6 +601,35 @@ def _site_random(rng: Rng) -> Any:
     v = _free_vertices(rng, geo_of, w, h, c, n)
     closed = len(v) >= 3 and rng.random() < 0.4
     return _scene("site_random", w, h, c, v, closed, obstacles, z)
+
+
+def _site_zero(rng: Rng) -> Any:
+    """Clearance 0: random site kinds, point obstacles and width-0 polylines, a point at the
+    middle of some legs (on the chord) and vertices on obstacle boundaries' whole numbers."""
+    w, h = 300.0, 300.0
+    regions = [r for r in (_random_region(rng, w, h) for _ in range(int(rng.integers(0, 2)))) if r]
+    polylines = [_random_polyline(rng, w, h) for _ in range(int(rng.integers(0, 3)))]
+    for pl in polylines:
+        if rng.random() < 0.5:
+            pl["width"] = 0.0
+    rasters = [_random_raster(rng, w, h) for _ in range(int(rng.integers(0, 2)))]
+    points = [[float(x), float(y), 0.0] for x, y in rng.integers(10, 290, (int(rng.integers(0, 6)), 2))]
+    obstacles: dict[str, Any] = {
+        "circles": points,
+        "regions": regions,
+        "polylines": polylines,
+        "rasters": rasters,
+    }
+
+    def geo_of(v):
+        return SiteGeometry.of(_scene("probe", w, h, 0.0, v, False, obstacles))
+
+    v = _free_vertices(rng, geo_of, w, h, 0.0, int(rng.integers(2, 5)))
+    for a, b in itertools.pairwise(v):
+        if rng.random() < 0.3:
+            points.append([(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, 0.0])
+    closed = len(v) >= 3 and rng.random() < 0.3
+    return _scene("site_zero", w, h, 0.0, v, closed, obstacles)
 
 
 def _site_tangent_pipe(rng: Rng) -> Any:
@@ -674,11 +708,12 @@ KIND_FAMILIES: dict[str, Callable[[Rng], Any]] = {
     "site_random": _site_random,
     "site_tangent": _site_tangent_pipe,
     "site_gap": _site_gap,
+    "site_zero": _site_zero,
 }
 
 
 #: The ``--kinds`` families built so that a path runs exactly at the clearance.
-KIND_DEGENERATE: tuple[str, ...] = ("site_tangent", "site_gap")
+KIND_DEGENERATE: tuple[str, ...] = ("site_tangent", "site_gap", "site_zero")
 
 
 def site_scene(family: str, seed: int) -> Any:
