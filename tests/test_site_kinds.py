@@ -115,6 +115,23 @@ def test_exact_distances_agree_with_dense_sampling():
         assert d <= sampled + 1e-9 and sampled - d < 0.2, (kinds, a, b, d, sampled)
 
 
+def test_exact_distances_are_stable_for_tiny_radii():
+    """An arc of radius 1e-10 (tangent's wrap at clearance 0) round a corner far from the
+    origin is 1e-10 from the corner's edges, not 0 by cancellation; one across an edge is 0."""
+    x0, y0 = 284.08872806439535, 165.78324016861185
+    edges = np.array([[x0 - 17.8, y0 - 9.07, x0, y0], [x0, y0, x0 - 9.07, y0 + 17.8]])
+    out = math.atan2(-9.07, -17.8) + math.pi  # away from both edges
+    wrap = Arc.of([[x0, y0, 1e-10, out - 0.5, 1.0]])
+    # the edges are perpendicular: the first meets the sweep's directions only at the corner,
+    # the second's normal is 0.5 rad from the nearest direction of the sweep
+    assert arc_segs(wrap, edges) == pytest.approx([1e-10, 1e-10 * math.cos(0.5)], rel=1e-4)
+    across = Arc.of([[x0, y0, 1e-10, out - 0.5, 2 * math.pi - 0.1]])
+    assert arc_segs(across, edges).tolist() == [0.0, 0.0]
+    big = Arc.of([[x0 - 20.0, y0, 20.0, -0.5, 1.0]])  # through the small arc's centre
+    assert 0.0 < arc_arcs(wrap, big)[0] <= 1e-10
+    assert arc_arcs(across, big)[0] == 0.0
+
+
 @pytest.mark.parametrize("bulge", [1e-6, 0.3, -0.4, 1.0, -1.0, 0.999999, 2.0, -3.0, 1e3])
 def test_bulge_arc_passes_through_its_points(bulge):
     p, q = (3.0, 4.0), (10.0, -2.0)
