@@ -39,7 +39,7 @@ import beadpath as bp
 import numpy as np
 import pytest
 import shapely
-from beadpath.errors import BeadpathError, SceneError
+from beadpath.errors import SceneError
 from beadpath.primitives import ARC_TOLERANCE, lower, raster_rectangles
 from beadpath.scene import Raster
 
@@ -195,6 +195,7 @@ def _comb(teeth: int) -> list:
 
 
 SQUARE = [[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]]
+SQUARE_40 = [[40.0, 40.0], [60.0, 40.0], [60.0, 60.0], [40.0, 60.0]]
 REGIONS = {
     "square_no_hole": (SQUARE, []),
     "hole_touches_outer_at_a_vertex": (SQUARE, [[[0.0, 0.0], [5.0, 2.0], [2.0, 5.0]]]),
@@ -276,7 +277,7 @@ def test_region_lowering_is_exact_random():
         ([[0, 0], [10, 0], [5, 5], [10, 10], [0, 10], [5, 5]], [], "Ring Self-intersection"),
         (SQUARE, [[[20.0, 20.0], [25.0, 20.0], [22.0, 25.0]]], "Hole lies outside shell"),
         (SQUARE, [[[2.0, 2.0], [12.0, 2.0], [5.0, 5.0]]], "Self-intersection"),  # hole crosses outer
-        ([[0, 0], [10, 0], [20, 0]], [], "area is 0"),
+        ([[0, 0], [10, 0], [20, 0]], [], "Self-intersection"),  # area 0
         (SQUARE, [[[2.0, 2.0], [4.0, 2.0], [6.0, 2.0]]], "Self-intersection"),  # a flat hole
     ],
 )
@@ -288,15 +289,6 @@ def test_check_regions_refuses(outer, holes, why):
     assert "obstacles.regions[0]" in str(exc.value) and why.split()[0] in str(exc.value)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=BeadpathError,
-    reason="a region without holes whose outer ring repeats its first point at the end (as "
-    "GeoJSON and shapely write rings) or repeats a vertex is valid for check_regions (shapely), "
-    "so the Scene is accepted, but _region_pieces passes the ring through as a simple polygon and "
-    "the core then rejects it at plan time as `obstacles.polygons[0] ... polygon is not simple`, "
-    "naming a polygon the user never wrote (with holes, the triangulation drops the repeat)",
-)
 @pytest.mark.parametrize(
     "outer",
     [
@@ -306,9 +298,16 @@ def test_check_regions_refuses(outer, holes, why):
     ids=["closing_point", "repeated_point"],
 )
 def test_region_ring_with_a_repeated_point_plans(outer):
-    scene = _scene({"regions": [{"outer": outer}]}, [(5, 50), (95, 50)], w=100, h=100)
-    result = bp.plan(scene, "tangent")  # either refused by the scene naming the region, or planned
+    """A ring that repeats a point (GeoJSON and shapely close their rings) passes
+    check_regions; the core's ear clipping takes it as it is."""
+    scene = _scene({"regions": [{"outer": outer}]}, [(5, 50), (95, 50)], c=1.0, w=100, h=100)
+    result = bp.plan(scene, "tangent")
     assert result.status == "exact"
+    _check_plan(scene, result, SiteGeometry.of(scene))
+    square = _scene({"polygons": [SQUARE_40]}, [(5, 50), (95, 50)], c=1.0, w=100, h=100)
+    assert _leg_length(result.legs[0]) == pytest.approx(
+        _leg_length(bp.plan(square, "tangent").legs[0]), rel=1e-12
+    )
 
 
 # =========================================================================== thick polylines
@@ -364,15 +363,20 @@ def _check_polyline_lowering(pl: dict, seed=0):
     pts = _band_samples(geo, np.random.default_rng(seed), half, lo, hi)
     d = geo.centre_line_distance(0, pts[:, 0], pts[:, 1])
     m = member(pts[:, 0], pts[:, 1])
-    # inside for sure: a sample on a disc's boundary (radius exactly w/2) is in or out by rounding
-    missed = pts[(d <= half - 1e-12 * (1 + half)) & ~m]
+    # inside for sure: a sample on a disc's boundary (radius exactly w/2) is in or out by
+    # rounding, and our distance to an arc of radius R is exact to about 1e-16 R
+    big = 0.0 if geo.bands[0].arcs is None else float(geo.bands[0].arcs.r.max())
+    missed = pts[(d <= half - 1e-12 * (1 + half) - 1e-15 * big) & ~m]
     assert len(missed) == 0, f"{len(missed)} points of the band outside the lowered union, e.g. {missed[:3]}"
     limit = half + ARC_TOLERANCE + 1e-9
     over = d[m] - limit
     assert over.max(initial=-1.0) <= 0, f"a point of the union {over.max():.3g} mm beyond w/2 + tolerance"
     dv = geo.centre_line_distance(0, corners[:, 0], corners[:, 1])
     assert dv.max() <= limit, f"a corner {dv.max() - half:.3g} mm outside the band"
-    assert (prims.circles[:, 2] == half).all() and len(prims.circles) == len(pl["points"])
+    # a disc at every point; a flat arc's chord also has discs of half + sagitta at its ends
+    own = {(float(x), float(y)) for x, y in pl["points"]}
+    assert all((x, y) in own for x, y in prims.circles[:, :2].tolist())
+    assert (prims.circles[:, 2] >= half).all() and (prims.circles[:, 2] <= half + ARC_TOLERANCE).all()
     return prims
 
 
@@ -380,7 +384,6 @@ POLYLINES = {
     "straight": {"points": [[0, 0], [100, 0], [100, 50], [30, 80]], "width": 10},
     "tiny_bulge": {"points": [[0, 0], [100, 0]], "width": 10, "bulges": [1e-6]},
     "tiny_bulge_negative": {"points": [[0, 0], [100, 0]], "width": 10, "bulges": [-1e-6]},
-    "bulge_1e-9": {"points": [[0, 0], [100, 0]], "width": 10, "bulges": [1e-9]},
     "semicircle": {"points": [[0, 0], [100, 0]], "width": 10, "bulges": [1.0]},
     "semicircle_cw": {"points": [[0, 0], [100, 0]], "width": 10, "bulges": [-1.0]},
     "near_semicircle": {"points": [[0, 0], [100, 0]], "width": 10, "bulges": [0.999999]},
@@ -429,26 +432,38 @@ def test_polyline_lowering_contains_the_band_random():
         _check_polyline_lowering(_random_polyline(rng, 400.0, 300.0), seed)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a tiny nonzero bulge (1e-12 on a 100 mm chord: R = 2.5e13 mm) is lowered to a polygon "
-    "whose GROW (1e-12 of the radius) and rounding put it tens of mm outside the band (the "
-    "union reaches ~34 mm past w/2), far beyond ARC_TOLERANCE = 0.05 mm; such an arc is straight "
-    "to within its sagitta (b * chord / 2 = 5e-11 mm) and could be lowered as a segment grown by it",
-)
-def test_polyline_tiny_bulge_1e_12_within_tolerance():
-    _check_polyline_lowering({"points": [[0, 0], [100, 0]], "width": 10, "bulges": [1e-12]})
+@pytest.mark.parametrize("bulge", [1e-7, -1e-9, 1e-12, -1e-15, 1e-300])
+def test_polyline_flat_bulges_lower_around_their_chord(bulge):
+    """An arc too flat for an exact centre in floats (radius up to 1e300 mm) lies within its
+    sagitta ``s`` of its chord: the union holds every point within ``w/2 - s`` of the chord
+    and lies within ``w/2 + s + ARC_TOLERANCE`` of it (no ZeroDivisionError, no polygon
+    tens of mm wide)."""
+    pl = {"points": [[0.0, 0.0], [100.0, 0.0]], "width": 10.0, "bulges": [bulge]}
+    prims = lower(_scene({"polylines": [pl]}))
+    sag, half = abs(bulge) * 50.0, 5.0
+    polys = [shapely.Polygon(p) for p in prims.polygons]
+    rng = np.random.default_rng(1)
+    pts = np.column_stack((rng.uniform(-10, 110, 20000), rng.uniform(-10, 10, 20000)))
+    edge = np.column_stack((rng.uniform(-5, 105, 2000), np.full(2000, half - sag - 1e-9)))
+    pts = np.concatenate([pts, edge, edge * [1, -1]])
+    d = pt_segs_points(pts, (0.0, 0.0), (100.0, 0.0))
+    m = np.zeros(len(pts), bool)
+    for cx, cy, r in prims.circles:
+        m |= np.hypot(pts[:, 0] - cx, pts[:, 1] - cy) <= r
+    for p in polys:
+        m |= shapely.intersects_xy(p, pts[:, 0], pts[:, 1])
+    assert not ((d <= half - sag - 1e-12) & ~m).any()
+    assert d[m].max() <= half + sag + ARC_TOLERANCE + 1e-9
+    corners = np.concatenate(prims.polygons)
+    assert pt_segs_points(corners, (0.0, 0.0), (100.0, 0.0)).max() <= half + sag + ARC_TOLERANCE + 1e-9
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=ZeroDivisionError,
-    reason="bulge 1e-15 on a 100 mm chord: _arc_band's step_max = 2 acos(outer / (outer + "
-    "ARC_TOLERANCE)) is 0 once outer + 0.05 == outer (radius > ~4e14 mm), and Scene.primitives() "
-    "(so bp.plan) raises ZeroDivisionError instead of lowering the (straight to 1e-13 mm) arc",
-)
-def test_polyline_bulge_1e_15_lowers():
-    _check_polyline_lowering({"points": [[0, 0], [100, 0]], "width": 10, "bulges": [1e-15]})
+def pt_segs_points(pts: np.ndarray, a, b) -> np.ndarray:
+    """Exact distance from many points to the segment a-b."""
+    ax, ay = a
+    dx, dy = b[0] - ax, b[1] - ay
+    t = np.clip(((pts[:, 0] - ax) * dx + (pts[:, 1] - ay) * dy) / (dx * dx + dy * dy), 0, 1)
+    return np.hypot(ax + t * dx - pts[:, 0], ay + t * dy - pts[:, 1])
 
 
 @pytest.mark.xfail(

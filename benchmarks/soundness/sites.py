@@ -11,7 +11,8 @@ obstacle smaller would show up as a clearance violation:
   (even-odd over every ring), else its distance is the least to a ring edge;
 - a **thick polyline** of width ``w``: the band ``{x : d(x, centre line) <= w / 2}``, so
   the distance of a shape is ``max(0, d(shape, centre line) - w / 2)``; the centre line's
-  arcs are found from the DXF bulge by the sagitta (:func:`bulge_arc`);
+  arcs are found from the DXF bulge by the sagitta (:func:`bulge_arc`); an arc flatter
+  than :data:`FLAT_SAGITTA` is measured from its chord, less its sagitta;
 - a **raster**: every occupied cell as its own square, corners ``origin + R(yaw) (j s, i s)``;
 - circles and simple polygons as they are; an obstacle whose source's height range misses
   ``structure.z`` is left out.
@@ -55,6 +56,9 @@ __all__ = [
 ]
 
 TWO_PI = 2.0 * math.pi
+#: An arc whose sagitta is at most this (mm) is measured from its chord, its band's
+#: half-width grown by the sagitta (a radius above ~1e12 mm has no exact centre in floats).
+FLAT_SAGITTA = 1e-9
 
 #: A shape: ``("seg", ax, ay, bx, by)`` or ``("arc", cx, cy, r, start, sweep)`` (radians).
 Shape = tuple[Any, ...]
@@ -385,11 +389,13 @@ class SiteGeometry:
             pts = [tuple(map(float, p)) for p in pl.points]
             n = len(pts) if pl.closed else len(pts) - 1
             bulges = list(pl.bulges) or [0.0] * n
-            segs, arcs, ends = [], [], []
+            segs, arcs, ends, flat = [], [], [], []
             for k in range(n):
                 p, q, b = pts[k], pts[(k + 1) % len(pts)], float(bulges[k])
                 if p == q or b == 0.0:
                     segs.append((*p, *q))
+                elif abs(b) * math.dist(p, q) / 2.0 <= FLAT_SAGITTA:
+                    flat.append((p, q, abs(b) * math.dist(p, q) / 2.0))
                 else:
                     arcs.append(bulge_arc(p, q, b))
                     ends.append((*p, *q))
@@ -402,6 +408,16 @@ class SiteGeometry:
                     np.asarray(pts, np.float64),
                 )
             )
+            for p, q, sag in flat:  # within its sagitta of the chord: measured from it, less
+                bands.append(
+                    _Band(
+                        f"polyline {i}",
+                        float(pl.width) / 2.0 + sag,
+                        np.asarray([(*p, *q)], np.float64),
+                        None,
+                        np.asarray([p, q], np.float64),
+                    )
+                )
         return cls(
             float(scene.effective_clearance),
             np.asarray([c for c, _ in discs], np.float64).reshape(-1, 3),
