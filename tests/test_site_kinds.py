@@ -39,7 +39,7 @@ import beadpath as bp
 import numpy as np
 import pytest
 import shapely
-from beadpath.errors import SceneError
+from beadpath.errors import InvalidInputError, SceneError
 from beadpath.primitives import ARC_TOLERANCE, lower, raster_rectangles
 from beadpath.scene import Raster
 
@@ -1063,3 +1063,137 @@ def test_soundness_kinds_run(tmp_path):
     t = data["summary"]["totals"]
     assert t["scenes"] == 6 and t["degenerate_scenes"] == 4
     assert code == 0 and t["violations"] == 0 and t["crashes"] == 0
+
+
+# =========================================================================== the core's own lowering
+
+
+def _core_distances(scene, pts: np.ndarray) -> np.ndarray:
+    """The core's exact distance from each point to the obstacles it lowered (clearance 0)."""
+    env = scene.model_copy(update={"clearance": 0.0}).environment()
+    return np.array([env.point_distance(float(x), float(y)) for x, y in pts])
+
+
+def _our_distances(scene, pts: np.ndarray) -> np.ndarray:
+    geo = SiteGeometry.of(scene)
+    if geo.bands and not geo.ring_sets and not len(geo.discs):  # bands alone: vectorised
+        x, y = pts[:, 0], pts[:, 1]
+        d = [np.maximum(geo.centre_line_distance(k, x, y) - b.half, 0.0) for k, b in enumerate(geo.bands)]
+        return np.minimum.reduce(d)
+    return np.array([geo.distance(("seg", x, y, x, y))[0] for x, y in pts.tolist()])
+
+
+def _samples_near(vertices: np.ndarray, rng, n: int, pad: float) -> np.ndarray:
+    lo, hi = vertices.min(0) - pad, vertices.max(0) + pad
+    box = np.column_stack((rng.uniform(lo[0], hi[0], n), rng.uniform(lo[1], hi[1], n)))
+    near = vertices[rng.integers(0, len(vertices), n)] + rng.normal(0, pad / 4, (n, 2))
+    return np.concatenate([box, near, vertices])
+
+
+def _core_region_matches(outer, holes, seed=0):
+    scene = _scene({"regions": [{"outer": outer, "holes": holes}]}, c=0.0)
+    rings = [np.asarray(r, float) for r in [outer, *holes]]
+    edges = [(r, np.roll(r, -1, axis=0)) for r in rings]
+    rng = np.random.default_rng(seed)
+    along = [a + rng.uniform(0, 1, (len(a), 1)) * (b - a) for a, b in edges]
+    pts = np.concatenate([_samples_near(np.concatenate(rings), rng, 300, 2.0), *along])
+    core, ours = _core_distances(scene, pts), _our_distances(scene, pts)
+    scale = 1 + np.abs(np.concatenate(rings)).max()
+    worst = int(np.argmax(np.abs(core - ours)))
+    assert abs(core[worst] - ours[worst]) <= 1e-9 * scale, (
+        f"at {pts[worst].tolist()} the core's region is {core[worst]!r} mm away, the region {ours[worst]!r}"
+    )
+
+
+_TOUCHING = ("hole_touches_outer_at_a_vertex", "hole_vertex_on_outer_edge", "holes_touch_each_other")
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(
+            n,
+            marks=pytest.mark.xfail(
+                strict=True,
+                raises=InvalidInputError,
+                reason="core bug (env/kinds.rs): a region whose hole touches the outer ring (or another "
+                "hole) at a single point is valid for shapely, so Scene and check_regions accept it, but "
+                "the core refuses it when planning or building the environment: 'invalid "
+                "obstacles.regions[0] = 7 vertices: rings cross, touch or have no area' (a courtyard "
+                "meeting a wall corner in a DXF plan then cannot be planned at all)",
+            ),
+        )
+        if n in _TOUCHING
+        else n
+        for n in REGIONS
+    ],
+)
+def test_core_lowers_regions_exactly(name):
+    """The core's ear clipping: its distance from points inside, on and around the rings
+    equals the region's (so its triangles are the region, no more, no less)."""
+    _core_region_matches(*REGIONS[name])
+
+
+def test_core_lowers_random_regions_exactly():
+    for k, (outer, holes) in enumerate(_random_regions(8).values()):
+        _core_region_matches(outer, holes, k)
+
+
+@pytest.mark.parametrize("yaw", [0.0, 0.3, -2.0, math.pi / 2])
+@pytest.mark.parametrize(
+    "name", ["random0", "random5", "all", "checkerboard", "single_1x1", "one_row", "one_column"]
+)
+def test_core_lowers_rasters_exactly(name, yaw):
+    raster = Raster.of(MASKS[name], 2.5, (13.0, -4.0), yaw)
+    scene = _scene({"rasters": [raster]}, c=0.0)
+    pts = _samples_near(cell_squares(raster).reshape(-1, 2), np.random.default_rng(2), 300, 3.0)
+    core, ours = _core_distances(scene, pts), _our_distances(scene, pts)
+    assert np.abs(core - ours).max() <= 1e-9 * 100
+
+
+def _core_polyline_within(pl: dict, seed=0):
+    """The core's band never smaller than the true band (its distance <= ours) and
+    within ARC_TOLERANCE of it."""
+    scene = _scene({"polylines": [pl]}, c=0.0, w=1e9, h=1e9)
+    geo = SiteGeometry.of(scene)
+    pts = np.asarray(pl["points"], float)
+    rng = np.random.default_rng(seed)
+    samples = [_samples_near(pts, rng, 300, pl["width"] + 5.0)]
+    for b in geo.bands:  # on and just off the band's boundary
+        if b.arcs is not None:
+            for k in range(len(b.arcs)):
+                a = b.arcs.start[k] + rng.uniform(0, 1, 100) * b.arcs.sweep[k]
+                u = np.column_stack((np.cos(a), np.sin(a)))
+                for rad in (b.arcs.r[k] + b.half, max(b.arcs.r[k] - b.half, 0.0)):
+                    for eps in (-1e-6, 1e-6, 0.01):
+                        samples.append(np.array([b.arcs.cx[k], b.arcs.cy[k]]) + (rad + eps) * u)
+    pts = np.concatenate(samples)
+    core, ours = _core_distances(scene, pts), _our_distances(scene, pts)
+    over = core - ours
+    assert over.max() <= 1e-9 * (1 + np.abs(pts).max()), f"the core's band is thinner by {over.max():.3g} mm"
+    assert over.min() >= -(ARC_TOLERANCE + 1e-9), f"the core's band is {-over.min():.3g} mm too wide"
+
+
+@pytest.mark.parametrize("name", list(POLYLINES))
+def test_core_lowers_polylines_around_the_band(name):
+    _core_polyline_within(POLYLINES[name])
+
+
+def test_core_lowers_random_polylines_around_the_band():
+    rng = np.random.default_rng(4)
+    for seed in range(12):
+        _core_polyline_within(_random_polyline(rng, 400.0, 300.0), seed)
+
+
+_FLAT = pytest.mark.xfail(
+    strict=True,
+    reason="core bug (env/kinds.rs): a nearly straight arc (bulge 1e-12 or -1e-15 on a 100 mm chord, "
+    "radius 2.5e13 / 2.5e16 mm) becomes a polygon whose GROW (1e-12 of the radius) and rounding "
+    "make the 10 mm pipe's band ~15.7 mm too wide (ARC_TOLERANCE is 0.05 mm); python/beadpath/"
+    "primitives.py lowers such arcs round their chord, grown by the sagitta, and kinds.rs does not",
+)
+
+
+@pytest.mark.parametrize("bulge", [1e-7, pytest.param(1e-12, marks=_FLAT), pytest.param(-1e-15, marks=_FLAT)])
+def test_core_lowers_flat_bulges_around_the_band(bulge):
+    _core_polyline_within({"points": [[0.0, 0.0], [100.0, 0.0]], "width": 10.0, "bulges": [bulge]})
