@@ -1197,3 +1197,26 @@ _FLAT = pytest.mark.xfail(
 @pytest.mark.parametrize("bulge", [1e-7, pytest.param(1e-12, marks=_FLAT), pytest.param(-1e-15, marks=_FLAT)])
 def test_core_lowers_flat_bulges_around_the_band(bulge):
     _core_polyline_within({"points": [[0.0, 0.0], [100.0, 0.0]], "width": 10.0, "bulges": [bulge]})
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="Python bug (scene.py): Scene.primitives() caches the lowering under (id(obstacles), "
+    "id(structure), z, list lengths, len(sources)), so an in-place edit of a site obstacle "
+    "(`scene.obstacles.polylines[0].width = 40`, allowed by validate_assignment) leaves the old "
+    "discs and polygons: bp.plan (the core lowers afresh) goes round the wider pipe, but "
+    "circles_array() / polygons_arrays(), hence verify's ObstacleSet.from_scene, still see the "
+    "4 mm one, so a program through the new pipe would pass verify",
+)
+def test_python_lowering_follows_an_in_place_edit():
+    scene = _scene(
+        {"polylines": [{"points": [[150, 100], [150, 140]], "width": 4}]},
+        [(20, 150), (280, 150)],
+        c=5.0,
+        w=300,
+        h=300,
+    )
+    assert scene.circles_array()[:, 2].tolist() == [2.0, 2.0]
+    scene.obstacles.polylines[0].width = 40.0
+    assert bp.plan(scene, "tangent").metrics["length"] > 260.0  # the core sees the new width
+    assert scene.circles_array()[:, 2].tolist() == [20.0, 20.0]
