@@ -1220,3 +1220,25 @@ def test_python_lowering_follows_an_in_place_edit():
     scene.obstacles.polylines[0].width = 40.0
     assert bp.plan(scene, "tangent").metrics["length"] > 260.0  # the core sees the new width
     assert scene.circles_array()[:, 2].tolist() == [20.0, 20.0]
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="Python/core mismatch: python/beadpath/primitives.py (verify's lowering) replaces an arc "
+    "flatter than ARC_TOLERANCE (sagitta s <= 0.05 mm) by its chord grown by s, with end discs of "
+    "radius w/2 + s, while the core (env/kinds.rs, the planners' lowering) keeps the arc polygon and "
+    "discs of w/2: a wall the core plans exactly at the clearance past such a pipe's end is then "
+    "`s` too close for verify and the soundness checker (1020 site scenes, seed 2028: 169 element "
+    "and 256 point violations, all `circle ... of obstacles.polylines`, up to 4.6e-5 mm; none "
+    "against the pipes as written)",
+)
+def test_verify_geometry_agrees_with_the_core_on_flat_arcs():
+    from benchmarks.soundness.check import SceneGeometry, check_leg
+
+    pipe = {"points": [[50.0, 100.0], [150.0, 100.0]], "width": 10.0, "bulges": [1e-4]}  # sagitta 5e-3 mm
+    scene = _scene({"polylines": [pipe]}, [(160, 50), (160, 150)], c=5.0, w=300, h=300)
+    r = bp.plan(scene, "tangent")
+    assert r.status == "exact" and _leg_length(r.legs[0]) == pytest.approx(100.0, abs=1e-6)
+    _check_plan(scene, r, SiteGeometry.of(scene))  # clear of the pipe as written
+    leg = r.legs[0]
+    assert check_leg(SceneGeometry.of(scene), leg.start, leg.goal, list(leg.elements), leg.points).clear
