@@ -39,7 +39,7 @@ import beadpath as bp
 import numpy as np
 import pytest
 import shapely
-from beadpath.errors import InvalidInputError, SceneError
+from beadpath.errors import SceneError
 from beadpath.primitives import ARC_TOLERANCE, lower, raster_rectangles
 from beadpath.scene import Raster
 
@@ -466,13 +466,6 @@ def pt_segs_points(pts: np.ndarray, a, b) -> np.ndarray:
     return np.hypot(ax + t * dx - pts[:, 0], ay + t * dy - pts[:, 1])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a large-radius arc (chord 100 m, bulge 0.4: R = 72.5 m, a quarter-circle piece) needs "
-    "more than MAX_ARC_SIDES = 512 sides per piece, so its polygon lies ~0.08 mm outside the band: "
-    "primitives' module doc and ARC_TOLERANCE promise at most 0.05 mm (only MAX_ARC_SIDES's own "
-    "comment says a larger arc lies further out); conservative, not unsound",
-)
 def test_polyline_large_radius_within_tolerance():
     _check_polyline_lowering({"points": [[0, 0], [100000, 0]], "width": 100, "bulges": [0.4]})
 
@@ -1105,28 +1098,9 @@ def _core_region_matches(outer, holes, seed=0):
     )
 
 
-_TOUCHING = ("hole_touches_outer_at_a_vertex", "hole_vertex_on_outer_edge", "holes_touch_each_other")
-
-
 @pytest.mark.parametrize(
     "name",
-    [
-        pytest.param(
-            n,
-            marks=pytest.mark.xfail(
-                strict=True,
-                raises=InvalidInputError,
-                reason="core bug (env/kinds.rs): a region whose hole touches the outer ring (or another "
-                "hole) at a single point is valid for shapely, so Scene and check_regions accept it, but "
-                "the core refuses it when planning or building the environment: 'invalid "
-                "obstacles.regions[0] = 7 vertices: rings cross, touch or have no area' (a courtyard "
-                "meeting a wall corner in a DXF plan then cannot be planned at all)",
-            ),
-        )
-        if n in _TOUCHING
-        else n
-        for n in REGIONS
-    ],
+    [n for n in REGIONS],
 )
 def test_core_lowers_regions_exactly(name):
     """The core's ear clipping: its distance from points inside, on and around the rings
@@ -1185,29 +1159,11 @@ def test_core_lowers_random_polylines_around_the_band():
         _core_polyline_within(_random_polyline(rng, 400.0, 300.0), seed)
 
 
-_FLAT = pytest.mark.xfail(
-    strict=True,
-    reason="core bug (env/kinds.rs): a nearly straight arc (bulge 1e-12 or -1e-15 on a 100 mm chord, "
-    "radius 2.5e13 / 2.5e16 mm) becomes a polygon whose GROW (1e-12 of the radius) and rounding "
-    "make the 10 mm pipe's band ~15.7 mm too wide (ARC_TOLERANCE is 0.05 mm); python/beadpath/"
-    "primitives.py lowers such arcs round their chord, grown by the sagitta, and kinds.rs does not",
-)
-
-
-@pytest.mark.parametrize("bulge", [1e-7, pytest.param(1e-12, marks=_FLAT), pytest.param(-1e-15, marks=_FLAT)])
+@pytest.mark.parametrize("bulge", [1e-7, 1e-12, -1e-15])
 def test_core_lowers_flat_bulges_around_the_band(bulge):
     _core_polyline_within({"points": [[0.0, 0.0], [100.0, 0.0]], "width": 10.0, "bulges": [bulge]})
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Python bug (scene.py): Scene.primitives() caches the lowering under (id(obstacles), "
-    "id(structure), z, list lengths, len(sources)), so an in-place edit of a site obstacle "
-    "(`scene.obstacles.polylines[0].width = 40`, allowed by validate_assignment) leaves the old "
-    "discs and polygons: bp.plan (the core lowers afresh) goes round the wider pipe, but "
-    "circles_array() / polygons_arrays(), hence verify's ObstacleSet.from_scene, still see the "
-    "4 mm one, so a program through the new pipe would pass verify",
-)
 def test_python_lowering_follows_an_in_place_edit():
     scene = _scene(
         {"polylines": [{"points": [[150, 100], [150, 140]], "width": 4}]},
@@ -1222,16 +1178,6 @@ def test_python_lowering_follows_an_in_place_edit():
     assert scene.circles_array()[:, 2].tolist() == [20.0, 20.0]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Python/core mismatch: python/beadpath/primitives.py (verify's lowering) replaces an arc "
-    "flatter than ARC_TOLERANCE (sagitta s <= 0.05 mm) by its chord grown by s, with end discs of "
-    "radius w/2 + s, while the core (env/kinds.rs, the planners' lowering) keeps the arc polygon and "
-    "discs of w/2: a wall the core plans exactly at the clearance past such a pipe's end is then "
-    "`s` too close for verify and the soundness checker (1020 site scenes, seed 2028: 169 element "
-    "and 256 point violations, all `circle ... of obstacles.polylines`, up to 4.6e-5 mm; none "
-    "against the pipes as written)",
-)
 def test_verify_geometry_agrees_with_the_core_on_flat_arcs():
     from benchmarks.soundness.check import SceneGeometry, check_leg
 

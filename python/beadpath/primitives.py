@@ -56,7 +56,7 @@ ARC_TOLERANCE = 0.05
 #: never puts their sides inside the band (1e-12 of the width, plus 1e-12 mm).
 GROW = 1e-12
 #: Most sides of the polygon around one arc (a larger arc then lies further outside).
-MAX_ARC_SIDES = 512
+MAX_ARC_SIDES = 4096
 #: The code of each obstacle list in :attr:`Primitives.circle_owner` and ``polygon_owner``.
 KIND_CODES: dict[str, int] = {"circles": 0, "polygons": 1, "regions": 2, "polylines": 3, "rasters": 4}
 

@@ -422,7 +422,6 @@ class Scene(_Strict):
     obstacles: Obstacles = Field(default_factory=Obstacles)
     planner: PlannerDefaults | None = Field(default=None, description="Planner defaults.")
     meta: dict[str, Any] = Field(default_factory=dict, description="Free-form metadata (generator spec).")
-    _lowered: tuple[Any, Primitives] | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
     def _check(self) -> Scene:
@@ -452,21 +451,12 @@ class Scene(_Strict):
         return self.structure.z is None or all(src.z is None for src in o.sources)
 
     def primitives(self) -> Primitives:
-        """The planners' circles and polygons (:func:`beadpath.primitives.lower`), kept
-        until an obstacle list, the structure or the height band is replaced."""
+        """The site's circles and polygons as Python lowers them
+        (:func:`beadpath.primitives.lower`; the core lowers its own), made afresh on each
+        call so that they follow any change to the scene."""
         from beadpath.primitives import lower
 
-        o = self.obstacles
-        key = (
-            id(o),
-            id(self.structure),
-            self.structure.z,
-            *(len(getattr(o, k)) for k in OBSTACLE_LISTS),
-            len(o.sources),
-        )
-        if self._lowered is None or self._lowered[0] != key:
-            self._lowered = (key, lower(self))
-        return self._lowered[1]
+        return lower(self)
 
     def circles_array(self) -> np.ndarray:
         """The planners' circles as a float64 array of shape (n, 3): x, y, radius (the

@@ -177,16 +177,17 @@ class ObstacleSet:
         for a site, the circles and polygons its regions, polylines and rasters become
         (:mod:`beadpath.primitives`: each the obstacle exactly, or around it), named after
         the obstacle they come from."""
-        out = cls(scene.circles_array(), scene.polygons_arrays())
-        if not scene.is_plain():
-            prims = scene.primitives()
+        if scene.is_plain():
+            return cls(scene.circles_array(), scene.polygons_arrays())
+        prims = scene.primitives()
+        out = cls(prims.circles, prims.polygons)
 
-            def owner(kind: str, index: int) -> str:
-                lst, i = prims.owner(kind, index)
-                src = scene.obstacles.source_of(lst, i)
-                return f"obstacles.{lst}[{i}]" + (f" ({src.label()})" if src is not None else "")
+        def owner(kind: str, index: int) -> str:
+            lst, i = prims.owner(kind, index)
+            src = scene.obstacles.source_of(lst, i)
+            return f"obstacles.{lst}[{i}]" + (f" ({src.label()})" if src is not None else "")
 
-            out.owners = owner
+        out.owners = owner
         return out
 
     def __len__(self) -> int:

@@ -18,7 +18,7 @@
 
 use super::Obstacle;
 use crate::error::{Error, Result};
-use crate::geometry::{Point, Polygon, Segment};
+use crate::geometry::{orient, Point, Polygon, Segment};
 use std::f64::consts::FRAC_PI_2;
 
 /// Largest distance (mm) by which the polygons replacing an arc's band lie outside it.
@@ -26,8 +26,9 @@ pub const ARC_TOLERANCE: f64 = 0.05;
 /// Relative growth (and absolute, in mm) of a band's rectangles and arc polygons, so that
 /// rounding never puts their sides inside the band.
 pub const GROW: f64 = 1e-12;
-/// Most sides of the polygon around a quarter of an arc.
-pub const MAX_ARC_SIDES: usize = 512;
+/// Most sides of the polygon around a quarter of an arc (enough for the tolerance up to
+/// a radius of about 4 km; a larger arc's polygon lies further outside, never inside).
+pub const MAX_ARC_SIDES: usize = 4096;
 /// Most cells of one raster.
 pub const MAX_RASTER_CELLS: usize = 100_000_000;
 
@@ -148,10 +149,35 @@ fn area(ring: &[Point]) -> f64 {
     Polygon::new(ring.to_vec()).signed_area().abs()
 }
 
-/// True when two edges of the rings meet where they should not: any two edges of
-/// different rings, or two non-adjacent edges of one ring. A sweep over the edges sorted
-/// by their lowest x, so only edges whose x ranges overlap are compared.
-fn rings_touch(rings: &[&[Point]]) -> bool {
+/// True when two segments cross at a point inside both, or overlap along a length
+/// (collinear): touching at a single point (a vertex on the other, shared ends) is not.
+fn crosses(a: &Segment, b: &Segment) -> bool {
+    let (d1, d2) = (orient(b.a, b.b, a.a), orient(b.a, b.b, a.b));
+    let (d3, d4) = (orient(a.a, a.b, b.a), orient(a.a, a.b, b.b));
+    if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+        return true;
+    }
+    if d1 == 0.0 && d2 == 0.0 {
+        // collinear: the overlap along the longer axis
+        let along = |p: Point| {
+            if (a.b.x - a.a.x).abs() >= (a.b.y - a.a.y).abs() {
+                p.x
+            } else {
+                p.y
+            }
+        };
+        let (a0, a1) = (along(a.a).min(along(a.b)), along(a.a).max(along(a.b)));
+        let (b0, b1) = (along(b.a).min(along(b.b)), along(b.a).max(along(b.b)));
+        return a1.min(b1) > a0.max(b0);
+    }
+    false
+}
+
+/// True when two edges of the rings cross (see [`crosses`]): any two edges of different
+/// rings, or two non-adjacent edges of one ring. Rings may touch at single points (a hole
+/// touching the outer ring at a vertex), as in shapely's validity. A sweep over the edges
+/// sorted by their lowest x, so only edges whose x ranges overlap are compared.
+fn rings_cross(rings: &[&[Point]]) -> bool {
     let mut edges: Vec<(f64, f64, usize, usize, Segment)> = Vec::new();
     for (k, ring) in rings.iter().enumerate() {
         let n = ring.len();
@@ -170,16 +196,25 @@ fn rings_touch(rings: &[&[Point]]) -> bool {
             if ka == kj {
                 let n = rings[ka].len();
                 if ia.abs_diff(ij) == 1 || ia.abs_diff(ij) == n - 1 {
-                    continue; // neighbours share their vertex
+                    // neighbours share their vertex; they may only fold back on each other
+                    if crosses(&sa, &sj) {
+                        return true;
+                    }
+                    continue;
                 }
             }
-            if sa.intersects(&sj) {
+            if crosses(&sa, &sj) {
                 return true;
             }
         }
         active.push(j);
     }
     false
+}
+
+/// True when `p` lies inside `poly` and off its boundary.
+fn strictly_inside(poly: &Polygon, p: Point) -> bool {
+    poly.contains(p) && poly.edges().all(|e| e.dist_point(p) > 0.0)
 }
 
 fn lower_region(r: &Region, i: usize, out: &mut Vec<Obstacle>) -> Result<()> {
@@ -196,32 +231,32 @@ fn lower_region(r: &Region, i: usize, out: &mut Vec<Obstacle>) -> Result<()> {
     rings.extend(r.holes.iter().map(Vec::as_slice));
     let vertices: usize = rings.iter().map(|x| x.len()).sum();
     let outer = Polygon::new(r.outer.clone());
-    if rings_touch(&rings) || area(&r.outer) <= 0.0 {
+    if rings_cross(&rings) || area(&r.outer) <= 0.0 {
         return Err(Error::invalid(
             field,
             format!("{vertices} vertices"),
-            "rings cross, touch or have no area: a polygon with holes needs rings apart",
+            "rings cross or have no area: the rings of a polygon with holes meet at most at points",
         ));
     }
+    let holes: Vec<Polygon> = r.holes.iter().map(|h| Polygon::new(h.clone())).collect();
     for (h, ring) in r.holes.iter().enumerate() {
-        // no ring meets another, so one point tells whether a hole lies inside
-        if !outer.contains(ring[0]) {
+        // no two rings cross, so a hole with every vertex in or on the outer ring is inside
+        if let Some(v) = ring.iter().find(|&&v| outer.dist_point(v) > 0.0) {
             return Err(Error::invalid(
                 format!("{field}.holes[{h}]"),
-                format!("({}, {})", ring[0].x, ring[0].y),
+                format!("({}, {})", v.x, v.y),
                 "a hole must lie inside the outer ring",
             ));
         }
-        let inside_other = r
-            .holes
+        let within = holes
             .iter()
             .enumerate()
-            .any(|(g, other)| g != h && Polygon::new(other.clone()).contains(ring[0]));
-        if inside_other {
+            .find(|(g, other)| *g != h && ring.iter().any(|&v| strictly_inside(other, v)));
+        if let Some((g, _)) = within {
             return Err(Error::invalid(
                 format!("{field}.holes[{h}]"),
-                format!("({}, {})", ring[0].x, ring[0].y),
-                "a hole must not lie inside another hole",
+                format!("{} points", ring.len()),
+                format!("a hole must not lie inside another hole (holes[{g}])"),
             ));
         }
     }
@@ -364,17 +399,27 @@ fn lower_polyline(pl: &ThickPolyline, i: usize, out: &mut Vec<Obstacle>) -> Resu
             continue; // its disc is at the point already
         }
         let bulge = pl.bulges.get(s).copied().unwrap_or(0.0);
-        if bulge != 0.0 {
-            let (c, r, a, sweep) = arc_of(p, q, bulge);
-            out.extend(
-                arc_band(c, r, a, sweep, half)
-                    .into_iter()
-                    .map(Obstacle::Polygon),
-            );
-            continue;
-        }
         let d = q - p;
-        let w = half * (1.0 + GROW) + GROW;
+        let mut grow = 0.0;
+        if bulge != 0.0 {
+            let sagitta = bulge.abs() * d.norm() / 2.0; // how far the arc leaves its chord
+            if sagitta > ARC_TOLERANCE {
+                let (c, r, a, sweep) = arc_of(p, q, bulge);
+                out.extend(
+                    arc_band(c, r, a, sweep, half)
+                        .into_iter()
+                        .map(Obstacle::Polygon),
+                );
+                continue;
+            }
+            // an arc this flat lies within its sagitta of the chord: the chord's band
+            // grown by it (ends included) holds the arc's band
+            grow = sagitta;
+            let radius = half + grow;
+            out.push(Obstacle::Circle { center: p, radius });
+            out.push(Obstacle::Circle { center: q, radius });
+        }
+        let w = (half + grow) * (1.0 + GROW) + GROW;
         let nrm = Point::new(-d.y, d.x) * (w / d.norm());
         out.push(Obstacle::Polygon(Polygon::new(vec![
             p + nrm,

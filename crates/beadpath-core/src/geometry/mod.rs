@@ -12,7 +12,7 @@ mod segment;
 pub use arc::Arc;
 pub use point::Point;
 pub use polygon::Polygon;
-pub use segment::Segment;
+pub use segment::{orient, Segment};
 
 /// Wrap an angle in radians into `(-pi, pi]`.
 #[must_use]
