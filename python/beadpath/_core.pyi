@@ -51,6 +51,7 @@ def plan(
     smooth: str = "none",
     fillet_radius: float | None = None,
     check_overlap: bool = True,
+    avoid_beads: bool = False,
 ) -> tuple[
     str,
     str,

@@ -173,6 +173,7 @@ def plan(
     smooth: str | None = None,
     fillet_radius: float | None = None,
     check_overlap: bool = True,
+    avoid_beads: bool = False,
     **params: Any,
 ) -> PlanResult:
     """Plan every leg of ``scene``'s structure with a registered planner.
@@ -189,6 +190,10 @@ def plan(
     With ``check_overlap`` (default), a leg whose bead (the path swept by the bead width)
     crosses or overlaps bead printed elsewhere in the structure is ``failed`` with cause
     ``self_crossing`` (``False``: each leg alone, as the paper's framework plans them).
+    With ``avoid_beads`` (default ``False``), each leg is planned around the beads of the
+    legs printed before it, so their centre lines keep the bead width apart outside the
+    joint zones (docs/beads.md); a leg that cannot is ``infeasible`` (or ``failed``) with
+    cause ``self_crossing``. It implies the overlap check.
     A leg without a path is a status, not an exception; bad input raises
     :class:`beadpath.errors.InvalidInputError` (or a subclass) naming the field. Ctrl-C
     stops the plan (``KeyboardInterrupt``).
@@ -239,6 +244,7 @@ def plan(
         mode,
         _number("fillet_radius", fillet_radius, lenient=False),
         bool(check_overlap),
+        _flag("avoid_beads", avoid_beads),
     )
     # The binding made these objects (floats, (x, y) tuples, str, (k, 2) float64 arrays,
     # fresh dicts) for this call alone: used as they are, no conversions. Each leg is
@@ -329,6 +335,12 @@ class GridMap:
 #: Most cells of an occupancy grid (:func:`grid_path`, :class:`GridMap`): the core
 #: keeps about 26 bytes per cell, so this is the 4 GiB limit of :func:`plan`'s grids.
 MAX_GRID_CELLS = 4 * 1024**3 // 26
+
+
+def _flag(field: str, value: Any) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise InvalidInputError.of(field, repr(value), "must be True or False")
+    return bool(value)
 
 
 def _name(field: str, value: Any) -> str:

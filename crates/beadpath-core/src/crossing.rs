@@ -157,12 +157,12 @@ fn shared_vertex(
 
 /// Largest joint zone, in bead widths: beads that leave a vertex almost back along
 /// each other are an overlap, not a corner.
-const MAX_ZONE: f64 = 10.0;
+pub(crate) const MAX_ZONE: f64 = 10.0;
 
 /// Radius of the joint zone where leg `into` ends and leg `out` starts: the beads of
 /// two straight legs meeting at an angle `t` overlap within `w / (2 sin(t / 2))` of
 /// the vertex (the corner the design asks for), and at least within `w`.
-fn joint_zone(into: &Toolpath, out: &Toolpath, w: f64) -> f64 {
+pub(crate) fn joint_zone(into: &Toolpath, out: &Toolpath, w: f64) -> f64 {
     let arrive = into.elements.iter().rev().find_map(Element::end_heading);
     let leave = out.elements.iter().find_map(Element::start_heading);
     let (Some(a), Some(b)) = (arrive, leave) else {
@@ -255,7 +255,7 @@ fn other_legs(
 const VERTEX_ZONE: f64 = 1e-3;
 
 /// The parts of `e` outside every open disc of `zones` (centre, radius).
-fn outside(e: &Element, zones: &[(Point, f64)]) -> Vec<Element> {
+pub(crate) fn outside(e: &Element, zones: &[(Point, f64)]) -> Vec<Element> {
     let mut parts = vec![*e];
     for &(v, z) in zones {
         parts = parts.iter().flat_map(|p| cut(p, v, z)).collect();

@@ -5,12 +5,14 @@
 //! ([`path`]), smoothing after any planner ([`smooth`]), the structural metrics
 //! ([`metrics`]) and leg-by-leg structure planning ([`structure`]); a prepared site
 //! changed by obstacle insertions and removals ([`site`]); the points a machine is
-//! given ([`discretize`]) and where beads meet ([`crossing`]); seeded test scenes for
+//! given ([`discretize`]), where beads meet ([`crossing`]) and the printed bead as an
+//! obstacle ([`beads`]); seeded test scenes for
 //! tests, benches and examples ([`fixtures`]).
 // `unsafe` is denied everywhere but in the one prefetch hint (`prefetch.rs`).
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod beads;
 pub mod crossing;
 pub mod discretize;
 pub mod env;

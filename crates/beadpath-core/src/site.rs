@@ -196,6 +196,10 @@ impl Site {
             setup_s,
             options,
         );
+        if options.avoid_beads {
+            // planned around the beads: prepared last on a leg's environment, not the site's
+            kept.revision = None;
+        }
         // most recently used last; the oldest goes when too many are kept
         self.kept.push(kept);
         if self.kept.len() > MAX_KEPT {

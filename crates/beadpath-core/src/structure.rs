@@ -161,6 +161,13 @@ pub struct PlanOptions {
     /// bead comes closer than this to bead printed elsewhere in the structure is
     /// `failed` with [`Cause::SelfCrossing`]); `None` checks nothing.
     pub bead_width: Option<f64>,
+    /// Plan each leg around the beads of the legs printed before it (see
+    /// [`crate::beads`]): their centre lines, cut away in the joint zones around the
+    /// vertices they share with it, swept by `max(w - c, 0)`, are obstacles of that leg
+    /// alone, so its centre line keeps the bead width from theirs. A leg that cannot
+    /// is `infeasible` (or `failed`, without a proof) with [`Cause::SelfCrossing`].
+    /// Needs [`PlanOptions::bead_width`]; default `false` (the paper's legs alone).
+    pub avoid_beads: bool,
 }
 
 impl PlanOptions {
@@ -185,6 +192,7 @@ impl PlanOptions {
                 min_radius: options.fillet_radius,
             },
             bead_width: Some(options.bead_width),
+            avoid_beads: false,
         }
     }
 }
@@ -238,6 +246,10 @@ pub struct LegResult {
     /// that keeps the clearance, from exactly the leg's start to exactly its goal (see
     /// [`leg_points`]); empty without a path.
     pub points: Vec<Point>,
+    /// With [`PlanOptions::avoid_beads`], the radii (mm) of the joint zones cut from
+    /// the earlier beads around the leg's start and goal vertices for the plan kept
+    /// (see [`crate::beads::bead_obstacles`]); `None` when no bead was in the way.
+    pub bead_cuts: Option<(f64, f64)>,
 }
 
 /// A planned structure.
@@ -301,6 +313,13 @@ impl PlanOptions {
         if let Some(t) = self.leg_time_limit {
             TIME_LIMIT.check(t)?;
         }
+        if self.avoid_beads && !self.bead_width.is_some_and(|w| w.is_finite() && w > 0.0) {
+            return Err(Error::invalid(
+                "avoid_beads",
+                "true",
+                "needs a finite bead width > 0 (the bead-overlap check on)",
+            ));
+        }
         Ok(())
     }
 }
@@ -335,41 +354,32 @@ pub fn plan_legs(
     setup_s: f64,
     options: &PlanOptions,
 ) -> StructurePlan {
-    let mut legs = Vec::new();
+    let mut legs: Vec<LegResult> = Vec::new();
     let mut toolpath = Toolpath::default();
     let mut toolpath_points: Vec<Point> = Vec::new();
+    let avoid = options.bead_width.filter(|_| options.avoid_beads);
+    // the environment the planner is prepared on
+    let mut on = env.id();
     for (i, (start, goal)) in structure.legs().into_iter().enumerate() {
         let t = Instant::now();
-        let plan = if options.termination.should_stop() {
-            LegPlan::without_path(
-                PlanStatus::Failed,
-                "not planned: the plan was stopped (cancelled or out of time) before this leg",
-                planning::PlanStats::default(),
-            )
-        } else if let Some(reason) =
-            blocked_vertex(env, start).or_else(|| blocked_vertex(env, goal))
-        {
-            LegPlan::without_path(
-                PlanStatus::Infeasible,
-                reason,
-                planning::PlanStats::default(),
-            )
-            .with_cause(Cause::VertexInClearance)
-        } else {
-            let mut termination = options.termination.clone();
-            if let Some(limit) = options.leg_time_limit {
-                let d = t + Duration::from_secs_f64(limit);
-                termination.deadline = Some(termination.deadline.map_or(d, |old| old.min(d)));
+        let (plan, smooth_s, leg_env) = match avoid {
+            Some(w) => {
+                let mut around = Around {
+                    env,
+                    structure,
+                    w,
+                    planner: &mut *p,
+                    on: &mut on,
+                    options,
+                    t,
+                };
+                around.plan(&legs, i, (start, goal))
             }
-            let ctx = LegContext {
-                seed: mix_seed(options.seed, i as u64),
-                termination,
-            };
-            check_plan(env, start, goal, p.plan(env, start, goal, &ctx))
+            None => {
+                let (plan, smooth_s) = plan_leg(env, (start, goal), i, p, options, t);
+                (plan, smooth_s, None)
+            }
         };
-        let ts = Instant::now();
-        let plan = smooth_plan(env, start, goal, plan, &options.smoothing);
-        let smooth_s = ts.elapsed().as_secs_f64();
         let runtime_s = t.elapsed().as_secs_f64();
         let metrics = (plan.status == PlanStatus::Exact).then(|| {
             leg_metrics(
@@ -381,7 +391,12 @@ pub fn plan_legs(
                 options.turn_tolerance_deg,
             )
         });
-        let points = leg_points(env, &plan.path, (start, goal), options.resolution);
+        let points = leg_points(
+            leg_env.as_ref().map_or(env, |(e, _)| e),
+            &plan.path,
+            (start, goal),
+            options.resolution,
+        );
         legs.push(LegResult {
             start,
             goal,
@@ -390,6 +405,7 @@ pub fn plan_legs(
             runtime_s,
             smooth_s,
             points,
+            bead_cuts: leg_env.map(|(_, cuts)| cuts),
         });
     }
     if let Some(w) = options.bead_width {
@@ -440,26 +456,321 @@ fn fail_overlapping(legs: &mut [LegResult], structure: &Structure, w: f64) {
         else {
             return;
         };
-        let other = if o.first_leg == o.second_leg {
-            "itself".to_string()
-        } else {
-            format!("leg {}'s", o.first_leg)
-        };
-        let reason = format!(
-            "the bead of leg {} comes within {:.1} mm of {other} near ({}, {}); beads need the \
-             bead width, {} mm, between them",
-            o.second_leg,
-            o.distance,
-            fmt(o.near.x),
-            fmt(o.near.y),
-            fmt(w)
-        );
+        let reason = overlap_reason(&o, w);
         let leg = &mut legs[o.second_leg];
         leg.plan = LegPlan::without_path(PlanStatus::Failed, reason, leg.plan.stats)
             .with_cause(Cause::SelfCrossing);
         leg.metrics = None;
         leg.points.clear();
     }
+}
+
+/// Why leg `o.second_leg` overlaps, in words.
+fn overlap_reason(o: &crossing::Overlap, w: f64) -> String {
+    let other = if o.first_leg == o.second_leg {
+        "itself".to_string()
+    } else {
+        format!("leg {}'s", o.first_leg)
+    };
+    format!(
+        "the bead of leg {} comes within {:.1} mm of {other} near ({}, {}); beads need the \
+         bead width, {} mm, between them",
+        o.second_leg,
+        o.distance,
+        fmt(o.near.x),
+        fmt(o.near.y),
+        fmt(w)
+    )
+}
+
+/// Plan leg `i` from `start` to `goal` on `env`, `p` prepared on it: the stop and vertex
+/// checks, the planner, the exact check, the smoothing; the plan and the smoothing's
+/// seconds. `t` is when the leg began (its time limit runs from there).
+fn plan_leg(
+    env: &Environment,
+    (start, goal): (Point, Point),
+    i: usize,
+    p: &mut dyn Planner,
+    options: &PlanOptions,
+    t: Instant,
+) -> (LegPlan, f64) {
+    let plan = if options.termination.should_stop() {
+        LegPlan::without_path(
+            PlanStatus::Failed,
+            "not planned: the plan was stopped (cancelled or out of time) before this leg",
+            planning::PlanStats::default(),
+        )
+    } else if let Some(reason) = blocked_vertex(env, start).or_else(|| blocked_vertex(env, goal)) {
+        LegPlan::without_path(
+            PlanStatus::Infeasible,
+            reason,
+            planning::PlanStats::default(),
+        )
+        .with_cause(Cause::VertexInClearance)
+    } else {
+        let mut termination = options.termination.clone();
+        if let Some(limit) = options.leg_time_limit {
+            let d = t + Duration::from_secs_f64(limit);
+            termination.deadline = Some(termination.deadline.map_or(d, |old| old.min(d)));
+        }
+        let ctx = LegContext {
+            seed: mix_seed(options.seed, i as u64),
+            termination,
+        };
+        check_plan(env, start, goal, p.plan(env, start, goal, &ctx))
+    };
+    let ts = Instant::now();
+    let plan = smooth_plan(env, start, goal, plan, &options.smoothing);
+    (plan, ts.elapsed().as_secs_f64())
+}
+
+/// Most plans of one leg around the beads: the first with the largest joint zones,
+/// then with the zones of the path found (when it overlapped), down to the least.
+const MAX_ATTEMPTS: usize = 3;
+
+/// Planning one leg around the beads printed before it ([`PlanOptions::avoid_beads`]).
+struct Around<'a> {
+    /// The scene's environment.
+    env: &'a Environment,
+    structure: &'a Structure,
+    /// The bead width.
+    w: f64,
+    planner: &'a mut dyn Planner,
+    /// [`Environment::id`] of the environment the planner is prepared on.
+    on: &'a mut u64,
+    options: &'a PlanOptions,
+    t: Instant,
+}
+
+impl Around<'_> {
+    /// Prepare the planner on `e` unless it is already; `false` when that failed.
+    fn prepared_on(&mut self, e: &Environment) -> std::result::Result<(), String> {
+        if e.id() == *self.on {
+            return Ok(());
+        }
+        prepare(e, &mut *self.planner, self.options).map_err(|err| err.to_string())?;
+        *self.on = e.id();
+        Ok(())
+    }
+
+    /// Plan leg `i` around the beads of the exact legs of `done` (legs `0..i`): the
+    /// plan, the smoothing's seconds and the leg's environment with the joint zones cut
+    /// (`None`: the scene's, no bead in the way).
+    ///
+    /// The beads of the earlier legs, cut away within the joint zones of the vertices
+    /// leg `i` shares with them ([`crate::beads::bead_obstacles`]), join the scene's
+    /// obstacles. The first plan cuts the largest zone a joint can have
+    /// (`crossing::MAX_ZONE` bead widths); a path found is checked by
+    /// [`crossing::first_overlap`] with its own joint zones, and when it overlaps (it
+    /// ran close to the earlier bead inside the larger zone) the leg is planned again
+    /// with the zones of that path, smaller, down to the least (the bead width).
+    fn plan(
+        &mut self,
+        done: &[LegResult],
+        i: usize,
+        ends: (Point, Point),
+    ) -> (LegPlan, f64, Option<(Environment, (f64, f64))>) {
+        let (env, w) = (self.env, self.w);
+        let vertices = &self.structure.vertices;
+        let closed = self.structure.closed;
+        let n = self.structure.legs().len();
+        let empty = Toolpath::default();
+        let paths: Vec<&Toolpath> = (0..n)
+            .map(|j| match done.get(j) {
+                Some(l) if l.plan.status == PlanStatus::Exact => &l.plan.path,
+                _ => &empty,
+            })
+            .collect();
+        let mut smooth_s = 0.0;
+        // a vertex in a scene obstacle's clearance is that, beads or not
+        if blocked_vertex(env, ends.0).is_some() || blocked_vertex(env, ends.1).is_some() {
+            if let Err(why) = self.prepared_on(env) {
+                return (failed_setup(&why), 0.0, None);
+            }
+            let (plan, s) = plan_leg(env, ends, i, &mut *self.planner, self.options, self.t);
+            return (plan, s, None);
+        }
+        // the least cut: the joint zone's least, and never so small that an earlier
+        // bead's end (half-width `h >= w - c`) reaches into the shared vertex's clearance
+        let h = crate::beads::half_width(w, env.clearance());
+        let least = (w.max(h + env.clearance())) * (1.0 + 1e-9);
+        let mut cuts = (crossing::MAX_ZONE * w, crossing::MAX_ZONE * w);
+        let mut overlapped: Option<String> = None;
+        for attempt in 0..MAX_ATTEMPTS {
+            let beads = crate::beads::bead_obstacles(
+                &paths,
+                vertices,
+                closed,
+                i,
+                (w, env.clearance()),
+                cuts,
+            );
+            let leg_env = if beads.is_empty() {
+                None
+            } else {
+                let mut all = env.obstacles().to_vec();
+                all.extend(beads);
+                match Environment::new(env.width(), env.height(), env.clearance(), all) {
+                    Ok(e) => Some(e),
+                    Err(err) => return (failed_setup(&err.to_string()), smooth_s, None),
+                }
+            };
+            let e = leg_env.as_ref().unwrap_or(env);
+            if let Some(reason) = self.bead_on_vertex(e, &paths, i, ends) {
+                let plan = match &overlapped {
+                    None => LegPlan::without_path(
+                        PlanStatus::Infeasible,
+                        reason,
+                        planning::PlanStats::default(),
+                    ),
+                    Some(why) => LegPlan::without_path(
+                        PlanStatus::Failed,
+                        format!("{why}; planned again with smaller joint zones: {reason}"),
+                        planning::PlanStats::default(),
+                    ),
+                };
+                return (
+                    plan.with_cause(Cause::SelfCrossing),
+                    smooth_s,
+                    leg_env.map(|e| (e, cuts)),
+                );
+            }
+            if let Err(why) = self.prepared_on(e) {
+                return (failed_setup(&why), smooth_s, leg_env.map(|e| (e, cuts)));
+            }
+            let (plan, s) = plan_leg(e, ends, i, &mut *self.planner, self.options, self.t);
+            smooth_s += s;
+            if plan.status != PlanStatus::Exact {
+                let plan = match &overlapped {
+                    None => self.blame_beads(plan, leg_env.is_some(), ends, i),
+                    Some(why) => LegPlan::without_path(
+                        PlanStatus::Failed,
+                        format!(
+                            "{why}; planned again with joint zones of {} mm: {}",
+                            fmt(cuts.0.min(cuts.1)),
+                            plan.reason
+                        ),
+                        plan.stats,
+                    )
+                    .with_cause(Cause::SelfCrossing),
+                };
+                return (plan, smooth_s, leg_env.map(|e| (e, cuts)));
+            }
+            let mut check = paths.clone();
+            check[i] = &plan.path;
+            let Some(o) = crossing::first_overlap(&check, vertices, closed, w) else {
+                return (plan, smooth_s, leg_env.map(|e| (e, cuts)));
+            };
+            let why = overlap_reason(&o, w);
+            // the zones of the path found, never larger than those tried
+            let z0 = if i > 0 {
+                crossing::joint_zone(paths[i - 1], &plan.path, w)
+            } else {
+                least
+            };
+            let z1 = if closed && i + 1 == n {
+                crossing::joint_zone(&plan.path, paths[0], w)
+            } else {
+                least
+            };
+            // first the zones of the path found, then the least
+            let mut next = (z0.max(least).min(cuts.0), z1.max(least).min(cuts.1));
+            if attempt > 0 || next == cuts {
+                next = (least.min(cuts.0), least.min(cuts.1));
+            }
+            if o.first_leg == i || next == cuts || attempt + 1 == MAX_ATTEMPTS {
+                let plan = LegPlan::without_path(PlanStatus::Failed, why, plan.stats)
+                    .with_cause(Cause::SelfCrossing);
+                return (plan, smooth_s, leg_env.map(|e| (e, cuts)));
+            }
+            overlapped.get_or_insert(why);
+            cuts = next;
+        }
+        unreachable!("the last attempt returns")
+    }
+
+    /// Why a vertex of leg `i` is within the clearance of an earlier bead (`e` the
+    /// leg's environment, its vertices clear of the scene's obstacles), or `None`.
+    fn bead_on_vertex(
+        &self,
+        e: &Environment,
+        paths: &[&Toolpath],
+        i: usize,
+        (start, goal): (Point, Point),
+    ) -> Option<String> {
+        let v = [start, goal].into_iter().find(|&v| !e.point_clear(v))?;
+        let at = Element::Line(Segment::new(v, v));
+        let (j, d) = paths[..i]
+            .iter()
+            .enumerate()
+            .flat_map(|(j, p)| {
+                p.elements
+                    .iter()
+                    .map(move |el| (j, crossing::distance(el, &at)))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        Some(format!(
+            "vertex ({}, {}) lies {:.1} mm from the bead of leg {j} (centre lines need the bead \
+             width, {} mm, between them)",
+            fmt(v.x),
+            fmt(v.y),
+            d,
+            fmt(self.w)
+        ))
+    }
+
+    /// A leg without a path among the beads whose scene alone has one: `Infeasible`
+    /// (a proof among the beads) or `Failed` (the planner gave up among them) because
+    /// of the beads, [`Cause::SelfCrossing`]. Other legs are kept as they are.
+    fn blame_beads(
+        &mut self,
+        plan: LegPlan,
+        beads: bool,
+        ends: (Point, Point),
+        i: usize,
+    ) -> LegPlan {
+        let proof = plan.status == PlanStatus::Infeasible && plan.cause == Cause::Enclosed;
+        let gave_up = plan.status == PlanStatus::Failed
+            && plan.cause == Cause::GaveUp
+            && !plan.reason.contains("stopped");
+        if !(beads && (proof || gave_up)) {
+            return plan;
+        }
+        let env = self.env;
+        if self.prepared_on(env).is_err() {
+            return plan;
+        }
+        let (alone, _) = plan_leg(env, ends, i, &mut *self.planner, self.options, self.t);
+        if alone.status != PlanStatus::Exact {
+            return plan;
+        }
+        let what = if proof {
+            "no path keeps"
+        } else {
+            "the planner found no path that keeps"
+        };
+        LegPlan::without_path(
+            plan.status,
+            format!(
+                "{what} the bead width from the beads printed before (outside {} bead widths \
+                 of the shared vertices), and the scene alone has one: {}",
+                fmt(crossing::MAX_ZONE),
+                plan.reason
+            ),
+            plan.stats,
+        )
+        .with_cause(Cause::SelfCrossing)
+    }
+}
+
+/// A leg whose environment or planner could not be set up around the beads.
+fn failed_setup(why: &str) -> LegPlan {
+    LegPlan::without_path(
+        PlanStatus::Failed,
+        format!("internal check: the leg's environment around the beads: {why}"),
+        planning::PlanStats::default(),
+    )
+    .with_cause(Cause::InternalCheck)
 }
 
 /// The points of a leg's path for machines: [`discretize::clear_points`] (arcs as

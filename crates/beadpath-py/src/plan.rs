@@ -46,7 +46,9 @@ fn leg_tuple<'py>(py: Python<'py>, leg: &LegResult) -> PyResult<Bound<'py, PyTup
 /// `fillet` or `both`. `resolution`, `turn_tolerance`, `time_limit` and
 /// `fillet_radius` left `None` take the core's defaults (see `option_specs`: the bead
 /// width, 1e-6 deg, none, half the bead width). With `check_overlap` a leg whose bead
-/// overlaps bead printed elsewhere in the structure is `failed` (`self_crossing`).
+/// overlaps bead printed elsewhere in the structure is `failed` (`self_crossing`). With
+/// `avoid_beads` each leg is planned around the beads printed before it (and checked,
+/// whatever `check_overlap` says).
 /// Ctrl-C stops the plan (`KeyboardInterrupt`).
 ///
 /// Returns `(status, planner, params, setup_s, smooth, resolution, fillet_radius,
@@ -55,7 +57,7 @@ fn leg_tuple<'py>(py: Python<'py>, leg: &LegResult) -> PyResult<Bound<'py, PyTup
 /// tuple (see `leg_tuple`), the toolpath the exact legs concatenated (points (k, 2),
 /// elements packed rows).
 #[pyfunction]
-#[pyo3(signature = (width, height, clearance, bead_width, circles, polygons, vertices, closed, planner, params, seed=0, resolution=None, turn_tolerance=None, time_limit=None, smooth="none", fillet_radius=None, check_overlap=true))]
+#[pyo3(signature = (width, height, clearance, bead_width, circles, polygons, vertices, closed, planner, params, seed=0, resolution=None, turn_tolerance=None, time_limit=None, smooth="none", fillet_radius=None, check_overlap=true, avoid_beads=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn plan<'py>(
     py: Python<'py>,
@@ -76,6 +78,7 @@ pub fn plan<'py>(
     smooth: &str,
     fillet_radius: Option<f64>,
     check_overlap: bool,
+    avoid_beads: bool,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let obstacles = obstacles_from(&circles, &polygons)?;
     let vertices = points_from(&vertices, "structure.vertices")?;
@@ -89,7 +92,8 @@ pub fn plan<'py>(
     let (plan, options) = run_core(py, Stop::OnCancel, move |termination| {
         let mode = SmoothMode::parse(smooth)?;
         let mut options = PlanOptions::new(seed, mode, &given.resolve(bead_width)?, termination);
-        if !check_overlap {
+        options.avoid_beads = avoid_beads;
+        if !check_overlap && !avoid_beads {
             options.bead_width = None;
         }
         let env = Environment::new(width, height, clearance, obstacles)?;

@@ -43,6 +43,13 @@ def plan(
     time_limit: Annotated[float | None, typer.Option(help="Wall-time budget per leg (s).")] = None,
     smooth: Annotated[str | None, typer.Option(help=SMOOTH_HELP)] = None,
     fillet_radius: Annotated[float | None, typer.Option(help=FILLET_RADIUS_HELP)] = None,
+    avoid_beads: Annotated[
+        bool,
+        typer.Option(
+            "--avoid-beads",
+            help="Plan each leg around the beads printed before it (centre lines >= bead width apart).",
+        ),
+    ] = False,
     plot: Annotated[bool, typer.Option(help="Write plot.png and plot.svg.")] = True,
 ) -> None:
     """Plan SCENE; write toolpath.json, toolpath.csv, metrics.json and plot.png/.svg to --out.
@@ -65,6 +72,7 @@ def plan(
             time_limit=time_limit,
             smooth=smooth,
             fillet_radius=fillet_radius,
+            avoid_beads=avoid_beads,
             **params,
         )
     write_outputs(result, out, plot=plot, inputs=(scene_path,))
