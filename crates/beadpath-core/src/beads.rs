@@ -229,7 +229,7 @@ mod tests {
             false,
             1,
             (w, c),
-            (w, w),
+            (0.0, 0.0), // nothing cut
         );
         crate::env::Environment::new(800.0, 800.0, c, obs.clone()).expect("valid obstacles");
         let mut rng = crate::planners::sampling::rng::Sampler::new(3);

@@ -163,20 +163,25 @@ pub(crate) const MAX_ZONE: f64 = 10.0;
 /// two straight legs meeting at an angle `t` overlap within `w / (2 sin(t / 2))` of
 /// the vertex (the corner the design asks for), and at least within `w`.
 pub(crate) fn joint_zone(into: &Toolpath, out: &Toolpath, w: f64) -> f64 {
-    let arrive = into.elements.iter().rev().find_map(Element::end_heading);
-    let leave = out.elements.iter().find_map(Element::start_heading);
-    let (Some(a), Some(b)) = (arrive, leave) else {
+    let Some(t) = joint_angle(into, out) else {
         return w;
     };
-    // the angle between the way back along `into` and the way along `out`
-    let t = (b - a + PI).rem_euclid(TAU);
-    let t = t.min(TAU - t);
     let s = (0.5 * t).sin();
     if s * 2.0 * MAX_ZONE <= 1.0 {
         MAX_ZONE * w
     } else {
         (w / (2.0 * s)).max(w) * (1.0 + 1e-9)
     }
+}
+
+/// The angle (radians, in `[0, pi]`) of the corner where leg `into` ends and leg `out`
+/// starts: between the way back along `into` and the way along `out` (`pi`: straight
+/// on); `None` when either has no heading there.
+pub(crate) fn joint_angle(into: &Toolpath, out: &Toolpath) -> Option<f64> {
+    let a = into.elements.iter().rev().find_map(Element::end_heading)?;
+    let b = out.elements.iter().find_map(Element::start_heading)?;
+    let t = (b - a + PI).rem_euclid(TAU);
+    Some(t.min(TAU - t))
 }
 
 /// Two pieces of one leg: closer than `w` with more than `pi w / 2` of path between

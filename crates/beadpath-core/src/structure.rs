@@ -11,6 +11,7 @@ use crate::planning::{
 };
 use crate::smooth::{smooth, SmoothMode, Smoothing};
 use crate::{crossing, discretize};
+use std::f64::consts::FRAC_PI_2;
 use std::time::{Duration, Instant};
 
 /// A structure: ordered fixed vertices, open (polyline) or closed (polygon).
@@ -372,11 +373,12 @@ pub fn plan_legs(
                     on: &mut on,
                     options,
                     t,
+                    randomized: planning::find(name).is_ok_and(|s| s.randomized),
                 };
                 around.plan(&legs, i, (start, goal))
             }
             None => {
-                let (plan, smooth_s) = plan_leg(env, (start, goal), i, p, options, t);
+                let (plan, smooth_s) = plan_leg(env, (start, goal), mix_seed(options.seed, i as u64), p, options, t);
                 (plan, smooth_s, None)
             }
         };
@@ -483,13 +485,13 @@ fn overlap_reason(o: &crossing::Overlap, w: f64) -> String {
     )
 }
 
-/// Plan leg `i` from `start` to `goal` on `env`, `p` prepared on it: the stop and vertex
-/// checks, the planner, the exact check, the smoothing; the plan and the smoothing's
-/// seconds. `t` is when the leg began (its time limit runs from there).
+/// Plan a leg from `start` to `goal` on `env` with the leg's `seed`, `p` prepared on
+/// it: the stop and vertex checks, the planner, the exact check, the smoothing; the plan
+/// and the smoothing's seconds. `t` is when the leg began (its time limit runs from there).
 fn plan_leg(
     env: &Environment,
     (start, goal): (Point, Point),
-    i: usize,
+    seed: u64,
     p: &mut dyn Planner,
     options: &PlanOptions,
     t: Instant,
@@ -514,7 +516,7 @@ fn plan_leg(
             termination.deadline = Some(termination.deadline.map_or(d, |old| old.min(d)));
         }
         let ctx = LegContext {
-            seed: mix_seed(options.seed, i as u64),
+            seed,
             termination,
         };
         check_plan(env, start, goal, p.plan(env, start, goal, &ctx))
@@ -525,8 +527,9 @@ fn plan_leg(
 }
 
 /// Most plans of one leg around the beads: the first with the largest joint zones,
-/// then with the zones of the path found (when it overlapped), down to the least.
-const MAX_ATTEMPTS: usize = 3;
+/// then, while the path found overlaps, with smaller zones (an earlier bead) or, for a
+/// randomised planner, another seed (its own bead).
+const MAX_ATTEMPTS: usize = 6;
 
 /// Planning one leg around the beads printed before it ([`PlanOptions::avoid_beads`]).
 struct Around<'a> {
@@ -540,10 +543,13 @@ struct Around<'a> {
     on: &'a mut u64,
     options: &'a PlanOptions,
     t: Instant,
+    /// True for a randomised planner: an overlapping path is tried again with another
+    /// seed.
+    randomized: bool,
 }
 
 impl Around<'_> {
-    /// Prepare the planner on `e` unless it is already; `false` when that failed.
+    /// Prepare the planner on `e` unless it is already; why, when that failed.
     fn prepared_on(&mut self, e: &Environment) -> std::result::Result<(), String> {
         if e.id() == *self.on {
             return Ok(());
@@ -587,35 +593,51 @@ impl Around<'_> {
             if let Err(why) = self.prepared_on(env) {
                 return (failed_setup(&why), 0.0, None);
             }
-            let (plan, s) = plan_leg(env, ends, i, &mut *self.planner, self.options, self.t);
+            let (plan, s) = plan_leg(env, ends, self.seed(i, 0), &mut *self.planner, self.options, self.t);
             return (plan, s, None);
         }
         // the least cut: the joint zone's least, and never so small that an earlier
         // bead's end (half-width `h >= w - c`) reaches into the shared vertex's clearance
         let h = crate::beads::half_width(w, env.clearance());
         let least = (w.max(h + env.clearance())) * (1.0 + 1e-9);
-        let mut cuts = (crossing::MAX_ZONE * w, crossing::MAX_ZONE * w);
+        // the largest zone at a vertex shared with an earlier leg (the least elsewhere:
+        // nothing to cut there)
+        let shares_start = i > 0;
+        let shares_goal = closed && i + 1 == n && i > 0;
+        let largest = crossing::MAX_ZONE * w;
+        let mut cuts = (
+            if shares_start { largest } else { least },
+            if shares_goal { largest } else { least },
+        );
         let mut overlapped: Option<String> = None;
+        let mut leg_env: Option<Environment> = None;
+        let mut built: Option<(f64, f64)> = None;
         for attempt in 0..MAX_ATTEMPTS {
-            let beads = crate::beads::bead_obstacles(
-                &paths,
-                vertices,
-                closed,
-                i,
-                (w, env.clearance()),
-                cuts,
-            );
-            let leg_env = if beads.is_empty() {
-                None
-            } else {
-                let mut all = env.obstacles().to_vec();
-                all.extend(beads);
-                match Environment::new(env.width(), env.height(), env.clearance(), all) {
-                    Ok(e) => Some(e),
-                    Err(err) => return (failed_setup(&err.to_string()), smooth_s, None),
-                }
-            };
+            if built != Some(cuts) {
+                let beads = crate::beads::bead_obstacles(
+                    &paths,
+                    vertices,
+                    closed,
+                    i,
+                    (w, env.clearance()),
+                    cuts,
+                );
+                leg_env = if beads.is_empty() {
+                    None
+                } else {
+                    let mut all = env.obstacles().to_vec();
+                    all.extend(beads);
+                    match Environment::new(env.width(), env.height(), env.clearance(), all) {
+                        Ok(e) => Some(e),
+                        Err(err) => return (failed_setup(&err.to_string()), smooth_s, None),
+                    }
+                };
+                built = Some(cuts);
+            }
             let e = leg_env.as_ref().unwrap_or(env);
+            let done = |plan: LegPlan, smooth_s: f64, leg_env: Option<Environment>| {
+                (plan, smooth_s, leg_env.map(|e| (e, cuts)))
+            };
             if let Some(reason) = self.bead_on_vertex(e, &paths, i, ends) {
                 let plan = match &overlapped {
                     None => LegPlan::without_path(
@@ -629,16 +651,13 @@ impl Around<'_> {
                         planning::PlanStats::default(),
                     ),
                 };
-                return (
-                    plan.with_cause(Cause::SelfCrossing),
-                    smooth_s,
-                    leg_env.map(|e| (e, cuts)),
-                );
+                return done(plan.with_cause(Cause::SelfCrossing), smooth_s, leg_env);
             }
             if let Err(why) = self.prepared_on(e) {
-                return (failed_setup(&why), smooth_s, leg_env.map(|e| (e, cuts)));
+                return done(failed_setup(&why), smooth_s, leg_env);
             }
-            let (plan, s) = plan_leg(e, ends, i, &mut *self.planner, self.options, self.t);
+            let seed = self.seed(i, attempt);
+            let (plan, s) = plan_leg(e, ends, seed, &mut *self.planner, self.options, self.t);
             smooth_s += s;
             if plan.status != PlanStatus::Exact {
                 let plan = match &overlapped {
@@ -646,7 +665,7 @@ impl Around<'_> {
                     Some(why) => LegPlan::without_path(
                         PlanStatus::Failed,
                         format!(
-                            "{why}; planned again with joint zones of {} mm: {}",
+                            "{why}; planned again (joint zones of {} mm): {}",
                             fmt(cuts.0.min(cuts.1)),
                             plan.reason
                         ),
@@ -654,39 +673,103 @@ impl Around<'_> {
                     )
                     .with_cause(Cause::SelfCrossing),
                 };
-                return (plan, smooth_s, leg_env.map(|e| (e, cuts)));
+                return done(plan, smooth_s, leg_env);
             }
-            let mut check = paths.clone();
-            check[i] = &plan.path;
-            let Some(o) = crossing::first_overlap(&check, vertices, closed, w) else {
-                return (plan, smooth_s, leg_env.map(|e| (e, cuts)));
+            let overlap_of = |path: &Toolpath| {
+                let mut check: Vec<&Toolpath> = paths.clone();
+                check[i] = path;
+                crossing::first_overlap(&check, vertices, closed, w)
+            };
+            let mut found = overlap_of(&plan.path);
+            let mut plan = plan;
+            if found.is_some() {
+                // a leg wandering close to a bead (its own, where no obstacle can stop
+                // it, or an earlier one inside the larger zone): shortcut it (checked
+                // exactly among the beads) and look again
+                let shortcut = Smoothing {
+                    mode: SmoothMode::Shortcut,
+                    min_radius: self.options.smoothing.min_radius,
+                };
+                let ts = Instant::now();
+                let short = smooth_plan(e, ends.0, ends.1, plan.clone(), &shortcut);
+                smooth_s += ts.elapsed().as_secs_f64();
+                found = overlap_of(&short.path);
+                plan = short;
+            }
+            let Some(o) = found else {
+                return done(plan, smooth_s, leg_env);
             };
             let why = overlap_reason(&o, w);
-            // the zones of the path found, never larger than those tried
-            let z0 = if i > 0 {
-                crossing::joint_zone(paths[i - 1], &plan.path, w)
+            let next = if o.first_leg == i {
+                cuts // its own bead: smaller zones would not help
             } else {
-                least
+                self.smaller_cuts(&paths, &plan.path, i, cuts, least)
             };
-            let z1 = if closed && i + 1 == n {
-                crossing::joint_zone(&plan.path, paths[0], w)
-            } else {
-                least
-            };
-            // first the zones of the path found, then the least
-            let mut next = (z0.max(least).min(cuts.0), z1.max(least).min(cuts.1));
-            if attempt > 0 || next == cuts {
-                next = (least.min(cuts.0), least.min(cuts.1));
-            }
-            if o.first_leg == i || next == cuts || attempt + 1 == MAX_ATTEMPTS {
+            // the same zones again only with another seed (a randomised planner)
+            if (next == cuts && !self.randomized) || attempt + 1 == MAX_ATTEMPTS {
                 let plan = LegPlan::without_path(PlanStatus::Failed, why, plan.stats)
                     .with_cause(Cause::SelfCrossing);
-                return (plan, smooth_s, leg_env.map(|e| (e, cuts)));
+                return done(plan, smooth_s, leg_env);
             }
             overlapped.get_or_insert(why);
             cuts = next;
         }
         unreachable!("the last attempt returns")
+    }
+
+    /// The leg's seed for attempt `k`: the structure's leg seed first, then others.
+    fn seed(&self, i: usize, k: usize) -> u64 {
+        let leg = mix_seed(self.options.seed, i as u64);
+        if k == 0 {
+            leg
+        } else {
+            mix_seed(leg, k as u64)
+        }
+    }
+
+    /// Smaller joint zones for leg `i` after `path` overlapped an earlier bead with the
+    /// zones `cuts` (`cuts` again when none is smaller): from the corners `path` makes
+    /// with its neighbours, first the zone in which a straight leg leaving at that angle
+    /// keeps the width from a straight earlier one (`w / sin t`), then the joint zone of
+    /// that angle, then the least; the first that shrinks a zone by more than a hundredth.
+    fn smaller_cuts(
+        &self,
+        paths: &[&Toolpath],
+        path: &Toolpath,
+        i: usize,
+        cuts: (f64, f64),
+        least: f64,
+    ) -> (f64, f64) {
+        let w = self.w;
+        let n = paths.len();
+        let corner = |into: &Toolpath, out: &Toolpath| {
+            let Some(t) = crossing::joint_angle(into, out) else {
+                return [least; 3];
+            };
+            let straight = if t < FRAC_PI_2 && t > 0.0 {
+                w / t.sin() * (1.0 + 1e-9)
+            } else {
+                least
+            };
+            [straight, crossing::joint_zone(into, out, w), least]
+        };
+        let z0 = if i > 0 {
+            corner(paths[i - 1], path)
+        } else {
+            [least; 3]
+        };
+        let z1 = if self.structure.closed && i + 1 == n && i > 0 {
+            corner(path, paths[0])
+        } else {
+            [least; 3]
+        };
+        for k in 0..3 {
+            let (a, b) = (z0[k].max(least), z1[k].max(least));
+            if a < 0.99 * cuts.0 || b < 0.99 * cuts.1 {
+                return (a.min(cuts.0), b.min(cuts.1));
+            }
+        }
+        cuts
     }
 
     /// Why a vertex of leg `i` is within the clearance of an earlier bead (`e` the
@@ -740,7 +823,7 @@ impl Around<'_> {
         if self.prepared_on(env).is_err() {
             return plan;
         }
-        let (alone, _) = plan_leg(env, ends, i, &mut *self.planner, self.options, self.t);
+        let (alone, _) = plan_leg(env, ends, self.seed(i, 0), &mut *self.planner, self.options, self.t);
         if alone.status != PlanStatus::Exact {
             return plan;
         }
