@@ -378,7 +378,14 @@ pub fn plan_legs(
                 around.plan(&legs, i, (start, goal))
             }
             None => {
-                let (plan, smooth_s) = plan_leg(env, (start, goal), mix_seed(options.seed, i as u64), p, options, t);
+                let (plan, smooth_s) = plan_leg(
+                    env,
+                    (start, goal),
+                    mix_seed(options.seed, i as u64),
+                    p,
+                    options,
+                    t,
+                );
                 (plan, smooth_s, None)
             }
         };
@@ -515,10 +522,7 @@ fn plan_leg(
             let d = t + Duration::from_secs_f64(limit);
             termination.deadline = Some(termination.deadline.map_or(d, |old| old.min(d)));
         }
-        let ctx = LegContext {
-            seed,
-            termination,
-        };
+        let ctx = LegContext { seed, termination };
         check_plan(env, start, goal, p.plan(env, start, goal, &ctx))
     };
     let ts = Instant::now();
@@ -530,6 +534,10 @@ fn plan_leg(
 /// then, while the path found overlaps, with smaller zones (an earlier bead) or, for a
 /// randomised planner, another seed (its own bead).
 const MAX_ATTEMPTS: usize = 6;
+
+/// A leg's own environment (the scene's obstacles and the earlier beads) and the joint
+/// zones cut from those beads at its start and goal.
+type LegEnv = (Environment, (f64, f64));
 
 /// Planning one leg around the beads printed before it ([`PlanOptions::avoid_beads`]).
 struct Around<'a> {
@@ -575,7 +583,7 @@ impl Around<'_> {
         done: &[LegResult],
         i: usize,
         ends: (Point, Point),
-    ) -> (LegPlan, f64, Option<(Environment, (f64, f64))>) {
+    ) -> (LegPlan, f64, Option<LegEnv>) {
         let (env, w) = (self.env, self.w);
         let vertices = &self.structure.vertices;
         let closed = self.structure.closed;
@@ -593,7 +601,14 @@ impl Around<'_> {
             if let Err(why) = self.prepared_on(env) {
                 return (failed_setup(&why), 0.0, None);
             }
-            let (plan, s) = plan_leg(env, ends, self.seed(i, 0), &mut *self.planner, self.options, self.t);
+            let (plan, s) = plan_leg(
+                env,
+                ends,
+                self.seed(i, 0),
+                &mut *self.planner,
+                self.options,
+                self.t,
+            );
             return (plan, s, None);
         }
         // the least cut: the joint zone's least, and never so small that an earlier
@@ -823,7 +838,14 @@ impl Around<'_> {
         if self.prepared_on(env).is_err() {
             return plan;
         }
-        let (alone, _) = plan_leg(env, ends, self.seed(i, 0), &mut *self.planner, self.options, self.t);
+        let (alone, _) = plan_leg(
+            env,
+            ends,
+            self.seed(i, 0),
+            &mut *self.planner,
+            self.options,
+            self.t,
+        );
         if alone.status != PlanStatus::Exact {
             return plan;
         }
