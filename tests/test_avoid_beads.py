@@ -9,10 +9,9 @@ from __future__ import annotations
 
 import math
 
+import beadpath as bp
 import pytest
 import shapely
-
-import beadpath as bp
 from beadpath.paper import DEMO_CASES, DEMO_SEED, demo_scene
 
 W = 20.0
@@ -163,9 +162,8 @@ def test_avoid_beads_is_off_by_default_and_a_flag():
 
 
 def test_the_cli_takes_avoid_beads(tmp_path):
-    from typer.testing import CliRunner
-
     from beadpath.cli.main import app
+    from typer.testing import CliRunner
 
     path = tmp_path / "zigzag.yaml"
     _scene(ZIGZAG, closed=True).save(path)
