@@ -239,3 +239,28 @@ fn avoid_beads_is_off_by_default_and_needs_a_width() {
     let e = plan_structure(&env, &zigzag(), "astar", &[], &options).unwrap_err();
     assert!(e.to_string().contains("avoid_beads"), "{e}");
 }
+
+/// A site plans around the beads like a fresh plan, and a plan after it on the same
+/// site (its planner last prepared on a leg's environment) is prepared again.
+#[test]
+fn a_site_plans_around_the_beads_like_a_fresh_plan() {
+    let mut site = beadpath_core::site::Site::new(800.0, 800.0, 20.0, vec![]).unwrap();
+    let plain = PlanOptions {
+        seed: 1,
+        ..PlanOptions::default()
+    };
+    for planner in ["astar", "tangent", "prm"] {
+        let env = site.environment().clone();
+        let fresh = plan_structure(&env, &zigzag(), planner, &[], &avoiding(20.0)).unwrap();
+        let kept = site
+            .plan_structure(&zigzag(), planner, &[], &avoiding(20.0))
+            .unwrap();
+        assert_eq!(kept.toolpath, fresh.toolpath, "{planner}");
+        let fresh = plan_structure(&env, &zigzag(), planner, &[], &plain).unwrap();
+        let kept = site
+            .plan_structure(&zigzag(), planner, &[], &plain)
+            .unwrap();
+        assert_eq!(kept.toolpath, fresh.toolpath, "{planner}");
+        assert!(kept.setup_s > 0.0, "{planner}: prepared again");
+    }
+}
