@@ -174,3 +174,16 @@ def test_the_cli_takes_avoid_beads(tmp_path):
         app, ["plan", str(path), "-p", "astar", "-o", str(tmp_path / "b"), "--no-plot", "--avoid-beads"]
     )
     assert avoid.exit_code == 0, avoid.output
+
+
+@pytest.mark.parametrize("case", ["random-closed-64", "periodic-closed-128"])
+def test_every_planner_keeps_the_beads_apart_on_the_closed_demo_cases(case):
+    _, structure, arrangement, count = next(c for c in DEMO_CASES if c[0] == case)
+    scene, _ = demo_scene(structure, arrangement, count)
+    for info in bp.planners():
+        r = bp.plan(scene, info.name, seed=DEMO_SEED, avoid_beads=True, resolution=0.5)
+        gap, pair = _least_gap(r, closed=True)
+        # arcs become polygons around them: within about 2e-3 mm at this resolution
+        assert gap >= W - 1e-2, (info.name, gap, pair)
+        for leg in r.legs:
+            assert leg.status == "exact" or leg.reason, (info.name, leg.index)

@@ -164,7 +164,7 @@ pub struct PlanOptions {
     pub bead_width: Option<f64>,
     /// Plan each leg around the beads of the legs printed before it (see
     /// [`crate::beads`]): their centre lines, cut away in the joint zones around the
-    /// vertices they share with it, swept by `max(w - c, 0)`, are obstacles of that leg
+    /// vertices they share with it, swept by `max(w - c, 1e-6 w)`, are obstacles of that leg
     /// alone, so its centre line keeps the bead width from theirs. A leg that cannot
     /// is `infeasible` (or `failed`, without a proof) with [`Cause::SelfCrossing`].
     /// Needs [`PlanOptions::bead_width`]; default `false` (the paper's legs alone).
