@@ -51,6 +51,7 @@ def plan(
     smooth: str = "none",
     fillet_radius: float | None = None,
     check_overlap: bool = True,
+    avoid_beads: bool = False,
     site: tuple[list[Any], list[Any], list[Any]] | None = None,
 ) -> tuple[
     str,

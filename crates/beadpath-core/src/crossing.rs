@@ -157,26 +157,31 @@ fn shared_vertex(
 
 /// Largest joint zone, in bead widths: beads that leave a vertex almost back along
 /// each other are an overlap, not a corner.
-const MAX_ZONE: f64 = 10.0;
+pub(crate) const MAX_ZONE: f64 = 10.0;
 
 /// Radius of the joint zone where leg `into` ends and leg `out` starts: the beads of
 /// two straight legs meeting at an angle `t` overlap within `w / (2 sin(t / 2))` of
 /// the vertex (the corner the design asks for), and at least within `w`.
-fn joint_zone(into: &Toolpath, out: &Toolpath, w: f64) -> f64 {
-    let arrive = into.elements.iter().rev().find_map(Element::end_heading);
-    let leave = out.elements.iter().find_map(Element::start_heading);
-    let (Some(a), Some(b)) = (arrive, leave) else {
+pub(crate) fn joint_zone(into: &Toolpath, out: &Toolpath, w: f64) -> f64 {
+    let Some(t) = joint_angle(into, out) else {
         return w;
     };
-    // the angle between the way back along `into` and the way along `out`
-    let t = (b - a + PI).rem_euclid(TAU);
-    let t = t.min(TAU - t);
     let s = (0.5 * t).sin();
     if s * 2.0 * MAX_ZONE <= 1.0 {
         MAX_ZONE * w
     } else {
         (w / (2.0 * s)).max(w) * (1.0 + 1e-9)
     }
+}
+
+/// The angle (radians, in `[0, pi]`) of the corner where leg `into` ends and leg `out`
+/// starts: between the way back along `into` and the way along `out` (`pi`: straight
+/// on); `None` when either has no heading there.
+pub(crate) fn joint_angle(into: &Toolpath, out: &Toolpath) -> Option<f64> {
+    let a = into.elements.iter().rev().find_map(Element::end_heading)?;
+    let b = out.elements.iter().find_map(Element::start_heading)?;
+    let t = (b - a + PI).rem_euclid(TAU);
+    Some(t.min(TAU - t))
 }
 
 /// Two pieces of one leg: closer than `w` with more than `pi w / 2` of path between
@@ -255,7 +260,7 @@ fn other_legs(
 const VERTEX_ZONE: f64 = 1e-3;
 
 /// The parts of `e` outside every open disc of `zones` (centre, radius).
-fn outside(e: &Element, zones: &[(Point, f64)]) -> Vec<Element> {
+pub(crate) fn outside(e: &Element, zones: &[(Point, f64)]) -> Vec<Element> {
     let mut parts = vec![*e];
     for &(v, z) in zones {
         parts = parts.iter().flat_map(|p| cut(p, v, z)).collect();
