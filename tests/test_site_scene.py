@@ -291,3 +291,32 @@ def test_the_core_and_python_lowerings_plan_alike():
     assert a.status == b.status == "exact"
     assert a.metrics["length"] == pytest.approx(b.metrics["length"], rel=1e-9)
     assert a.metrics["length"] > 2860  # it does go round things
+
+
+def test_a_scene_given_to_import_is_named_as_one(tmp_path):
+    scene = bp.Scene.from_dict(_scene())
+    path = scene.save(tmp_path / "scene.yaml")
+    r = runner.invoke(app, ["scene", "import", str(path)])
+    assert r.exit_code == 2 and "this is a beadpath scene already" in " ".join(r.output.split())
+
+
+def test_dxf_holes_option_reaches_the_importer(tmp_path):
+    ezdxf = pytest.importorskip("ezdxf")
+    doc = ezdxf.new()
+    doc.header["$INSUNITS"] = 4  # mm
+    msp = doc.modelspace()
+    msp.add_lwpolyline([(0, 0), (900, 0), (900, 600), (0, 600)], close=True, dxfattribs={"layer": "WALLS"})
+    msp.add_lwpolyline(
+        [(100, 100), (800, 100), (800, 500), (100, 500)], close=True, dxfattribs={"layer": "WALLS"}
+    )
+    msp.add_lwpolyline([(-200, 700), (1100, 700)], dxfattribs={"layer": "STRUCTURE"})
+    f = tmp_path / "walls.dxf"
+    doc.saveas(f)
+    kinds = {}
+    for holes in ("nested", "filled"):
+        out = tmp_path / f"{holes}.yaml"
+        r = runner.invoke(app, ["scene", "import", str(f), "--holes", holes, "-o", str(out)])
+        assert r.exit_code == 0, r.output
+        o = bp.Scene.load(out).obstacles
+        kinds[holes] = (len(o.regions), len(o.polygons))
+    assert kinds == {"nested": (1, 0), "filled": (0, 2)}

@@ -105,6 +105,12 @@ def scene_import(
         str | None,
         typer.Option(metavar="X,Y", help="A point subtracted first (file units), e.g. a UTM origin."),
     ] = None,
+    holes: Annotated[
+        str | None,
+        typer.Option(
+            help="DXF: closed outlines nested on a layer become holes (nested, the default) or not (filled)."
+        ),
+    ] = None,
     crs: Annotated[
         str | None, typer.Option(help="The files' CRS when they do not say (GeoJSON), e.g. EPSG:4326.")
     ] = None,
@@ -142,6 +148,7 @@ def scene_import(
             "min_cluster": min_cluster,
             "unknown": unknown,
             "origin": _pair(origin, "origin", ","),
+            "holes": holes,
             "crs": crs,
             "to_crs": to_crs,
         }

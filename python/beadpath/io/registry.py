@@ -117,6 +117,11 @@ def importer_for(path: str | Path, fmt: str | None = None) -> ImporterEntry:
     for e in IMPORTERS.values():
         if e.sniff(head):
             return e
+    if suffix in (".yaml", ".yml", ".json") and b"workspace" in head and b"structure" in head:
+        raise InvalidInputError(
+            f"invalid path = {str(p)!r}: this is a beadpath scene already: plan it as it is "
+            "(beadpath plan), or import the site files it was made from"
+        )
     raise InvalidInputError(
         f"invalid path = {str(p)!r}: not a known scene format (by suffix or content): "
         f"{', '.join(IMPORTERS)}; give the format"
