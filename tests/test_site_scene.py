@@ -320,3 +320,28 @@ def test_dxf_holes_option_reaches_the_importer(tmp_path):
         o = bp.Scene.load(out).obstacles
         kinds[holes] = (len(o.regions), len(o.polygons))
     assert kinds == {"nested": (1, 0), "filled": (0, 2)}
+
+
+def test_messages_name_obstacles_by_their_scene_ids():
+    # ids: circles 0-1, polygons 2, regions 3, polylines 4 (the pipe), rasters 5
+    cells = np.ones((2, 2), bool)
+    data = _scene(
+        circles=[[50, 50, 5], [950, 950, 5]],
+        polygons=[[[700, 700], [720, 700], [720, 720]]],
+        regions=[{"outer": SQUARE, "holes": [HOLE]}],
+        polylines=[{"points": [[100, 300], [100, 700]], "width": 40}],
+        rasters=[SceneRaster.of(cells, 10, (800, 100)).model_dump()],
+    )
+    data["structure"]["vertices"] = [
+        [100, 515],
+        [900, 500],
+    ]  # the first within 20 mm of the pipe's arc? no: of its band
+    scene = bp.Scene.from_dict(data)
+    r = bp.plan(scene, "tangent")
+    why = r.legs[0].reason
+    assert r.legs[0].cause == "vertex_in_clearance" and "from obstacle 4;" in why, why
+    # a circle left out by its height: the core numbers fewer obstacles, the message does not
+    data["obstacles"]["sources"] = [{"kind": "circles", "first": 0, "z": [5000, 6000]}]
+    data["structure"]["z"] = [0, 1000]
+    r = bp.plan(bp.Scene.from_dict(data), "tangent")
+    assert "from obstacle 4;" in r.legs[0].reason, r.legs[0].reason

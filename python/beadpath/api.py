@@ -7,6 +7,7 @@ model is :mod:`beadpath.toolpath` (its names are re-exported here).
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Any
 
@@ -14,7 +15,7 @@ import numpy as np
 
 from beadpath import _core
 from beadpath.errors import InvalidInputError, ResourceLimitError
-from beadpath.primitives import core_inputs
+from beadpath.primitives import core_ids, core_inputs
 from beadpath.scene import Scene, check_seed
 from beadpath.toolpath import TOOLPATH_FORMAT, Elements, LegResult, PlanResult, Toolpath
 
@@ -163,6 +164,17 @@ def _resolution(scene: Scene, resolution: float | None) -> float | None:
     return resolution
 
 
+_OBSTACLE_NUMBER = re.compile(r"\bobstacle (\d+)\b")
+
+
+def _renumber(reason: str, ids: np.ndarray | None) -> str:
+    """``reason`` with the core's obstacle numbers as the scene's ids (see
+    :func:`beadpath.primitives.core_ids`); as it is when they agree."""
+    if ids is None or not reason:
+        return reason
+    return _OBSTACLE_NUMBER.sub(lambda m: f"obstacle {int(ids[int(m.group(1))])}", reason)
+
+
 def plan(
     scene: Scene,
     planner: str = "astar",
@@ -255,8 +267,11 @@ def plan(
     # fresh dicts) for this call alone: used as they are, no conversions. Each leg is
     # LegResult's fields after ``index``, in order; the elements are packed rows,
     # decoded when first read.
+    ids = None if plain else core_ids(scene)
     legs = [
-        LegResult(i, start, goal, st, why, points, Elements(packed), m, stats, t, t_smooth, cause)
+        LegResult(
+            i, start, goal, st, _renumber(why, ids), points, Elements(packed), m, stats, t, t_smooth, cause
+        )
         for i, (start, goal, st, why, points, packed, m, stats, t, t_smooth, cause) in enumerate(raw_legs)
     ]
     return PlanResult(

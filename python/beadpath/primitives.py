@@ -44,6 +44,7 @@ __all__ = [
     "Primitives",
     "arc_of",
     "check_regions",
+    "core_ids",
     "core_inputs",
     "kept",
     "lower",
@@ -274,6 +275,21 @@ def core_inputs(scene: Scene) -> tuple[list[Any], list[Any], tuple[list[Any], li
         for r in (obs.rasters[i] for i in np.flatnonzero(keep["rasters"]))
     ]
     return circles, polygons, (regions, polylines, rasters)
+
+
+def core_ids(scene: Scene) -> np.ndarray | None:
+    """The scene id (``beadpath scene info``'s numbering: circles, polygons, regions,
+    polylines, rasters) of each obstacle :func:`core_inputs` gives the core, in the core's
+    numbering of them; ``None`` when the two agree (no obstacle left out by height)."""
+    keep = kept(scene)
+    if all(m.all() for m in keep.values()):
+        return None
+    parts, offset = [], 0
+    for kind in KIND_CODES:
+        mask = keep[kind]
+        parts.append(np.flatnonzero(mask) + offset)
+        offset += len(mask)
+    return np.concatenate(parts)
 
 
 def lower(scene: Scene) -> Primitives:

@@ -918,7 +918,7 @@ pub fn blocked_vertex(env: &Environment, v: Point) -> Option<String> {
         fmt(v.x),
         fmt(v.y),
         n.distance,
-        n.index,
+        env.owner(n.index),
         fmt(env.clearance())
     ))
 }

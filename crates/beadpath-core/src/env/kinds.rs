@@ -93,21 +93,37 @@ impl SiteObstacles {
 }
 
 /// Append the discs and simple polygons of every site obstacle to `out` (see the module
-/// doc).
+/// doc), and to `owners` the number of each one's obstacle: `first` for the first region,
+/// then on through the regions, polylines and rasters.
 ///
 /// # Errors
 /// [`Error::InvalidInput`] naming `obstacles.regions[i]`, `obstacles.polylines[i]` or
 /// `obstacles.rasters[i]` for a malformed one; [`Error::ResourceLimit`] for a raster of
 /// more than [`MAX_RASTER_CELLS`] cells.
-pub fn lower(site: &SiteObstacles, out: &mut Vec<Obstacle>) -> Result<()> {
+pub fn lower(
+    site: &SiteObstacles,
+    out: &mut Vec<Obstacle>,
+    owners: &mut Vec<usize>,
+    first: usize,
+) -> Result<()> {
+    let mut id = first;
+    let own = |out: &Vec<Obstacle>, owners: &mut Vec<usize>, id: usize| {
+        owners.resize(out.len(), id);
+    };
     for (i, r) in site.regions.iter().enumerate() {
         lower_region(r, i, out)?;
+        own(out, owners, id);
+        id += 1;
     }
     for (i, p) in site.polylines.iter().enumerate() {
         lower_polyline(p, i, out)?;
+        own(out, owners, id);
+        id += 1;
     }
     for (i, r) in site.rasters.iter().enumerate() {
         lower_raster(r, i, out)?;
+        own(out, owners, id);
+        id += 1;
     }
     Ok(())
 }
@@ -550,6 +566,10 @@ fn lower_raster(r: &Raster, i: usize, out: &mut Vec<Obstacle>) -> Result<()> {
 mod tests {
     use super::*;
 
+    fn lower_all(site: &SiteObstacles, out: &mut Vec<Obstacle>) -> Result<()> {
+        lower(site, out, &mut Vec::new(), 0)
+    }
+
     fn pack(cells: &[bool]) -> Vec<u8> {
         let mut out = vec![0u8; cells.len().div_ceil(8)];
         for (k, &b) in cells.iter().enumerate() {
@@ -616,7 +636,7 @@ mod tests {
             outer: sq(0.0, 0.0, 10.0),
             holes: vec![sq(5.0, 5.0, 10.0)],
         };
-        let e = lower(
+        let e = lower_all(
             &SiteObstacles {
                 regions: vec![crossing],
                 ..Default::default()
@@ -630,7 +650,7 @@ mod tests {
             outer: sq(0.0, 0.0, 10.0),
             holes: vec![sq(20.0, 0.0, 1.0)],
         };
-        let e = lower(
+        let e = lower_all(
             &SiteObstacles {
                 regions: vec![outside],
                 ..Default::default()
@@ -648,7 +668,7 @@ mod tests {
             cols: 4,
             bits: vec![0],
         };
-        let e = lower(
+        let e = lower_all(
             &SiteObstacles {
                 rasters: vec![r],
                 ..Default::default()
@@ -666,7 +686,7 @@ mod tests {
             cols: 3,
             bits: vec![],
         };
-        let e = lower(
+        let e = lower_all(
             &SiteObstacles {
                 rasters: vec![huge],
                 ..Default::default()

@@ -137,6 +137,8 @@ pub struct Environment {
     clearance: f64,
     obstacles: Vec<Obstacle>,
     index: SpatialHash,
+    /// The number, in what the user gave, of each obstacle's owner (empty: each its own).
+    owners: Vec<usize>,
 }
 
 /// Index of the obstacle nearest to a point and the distance to its region.
@@ -208,6 +210,7 @@ impl Environment {
             clearance,
             obstacles,
             index,
+            owners: Vec::new(),
         })
     }
 
@@ -224,8 +227,23 @@ impl Environment {
         mut obstacles: Vec<Obstacle>,
         site: &kinds::SiteObstacles,
     ) -> Result<Self> {
-        kinds::lower(site, &mut obstacles)?;
-        Self::new(width, height, clearance, obstacles)
+        let given = obstacles.len();
+        let mut owners: Vec<usize> = (0..given).collect();
+        kinds::lower(site, &mut obstacles, &mut owners, given)?;
+        let mut env = Self::new(width, height, clearance, obstacles)?;
+        if !site.is_empty() {
+            env.owners = owners;
+        }
+        Ok(env)
+    }
+
+    /// The number of obstacle `index`'s owner among the obstacles as given: itself for a
+    /// circle or polygon; for a piece of a site obstacle, that obstacle's number counting
+    /// the circles, the polygons, then the regions, polylines and rasters (the ids of
+    /// `beadpath scene info`).
+    #[must_use]
+    pub fn owner(&self, index: usize) -> usize {
+        self.owners.get(index).copied().unwrap_or(index)
     }
 
     /// The identity of this environment's contents: every [`Environment::new`] makes a
