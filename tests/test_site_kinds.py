@@ -26,7 +26,7 @@ every planner's paths keep the clearance from the obstacles as the user wrote th
    equal to the known optimum, and the same on a region as on another decomposition of
    it; ``beadpath verify`` on a site scene's exported program.
 
-The open defects are ``xfail(strict=True)`` with the reason.
+Defects found here were fixed; a new one is written as ``xfail(strict=True)`` with its reason.
 """
 
 from __future__ import annotations
@@ -941,16 +941,6 @@ def test_tangent_equals_a_visibility_graph_at_clearance_0(seed):
     _check_plan(scene, r, SiteGeometry.of(scene))  # d > 0: never touching
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="core bug (tangent): at clearance 0 a point obstacle (circle of radius 0) exactly on the "
-    "chord (100, 150) -> (200, 150) of a 300 x 300 workspace: alone, tangent reports `infeasible` "
-    "(cause `enclosed`, 'vertex (100, 150) is enclosed by the workspace edge'); with a circle "
-    "(150, 250, 20) too, it returns a 271.48 mm detour over that circle; astar, theta_star and "
-    "rrt_star return clear paths of 108.88, 105.27 and 100.00002 mm (the chord itself touches the "
-    "point, d = 0, so is not clear). With clearance 1e-12 .. 1e-6 tangent passes the point at "
-    "c + ~1e-10 (100 mm), as it does at clearance 0 past a width-0 polyline's end point",
-)
 @pytest.mark.parametrize("others", [[], [[150.0, 250.0, 20.0]]], ids=["alone", "with_a_circle"])
 def test_tangent_point_obstacle_on_the_chord_at_clearance_0(others):
     scene = _scene({"circles": [[150.0, 150.0, 0.0], *others]}, [(100, 150), (200, 150)], c=0.0, w=300, h=300)

@@ -95,10 +95,9 @@ impl Scene {
             let obstacle = k as u32;
             match o {
                 Obstacle::Circle { center, radius } => {
+                    // a point with no clearance still forbids touching it (`keeps_clearance`
+                    // asks d > 0): it is wrapped at the least radius and blocks nothing
                     let r = radius + c;
-                    if r <= 0.0 {
-                        continue; // a point with no clearance blocks nothing
-                    }
                     discs.push(Disc {
                         center: *center,
                         radius: wrap_radius(r.max(min_radius)),
