@@ -20,7 +20,7 @@
 //! rounding never makes it narrower than the band. The union contains the swept bead and
 //! lies outside it by at most the arc tolerance (and the growth), never inside.
 
-use crate::crossing;
+use crate::crossing::{self, BeadLeg};
 use crate::env::Obstacle;
 use crate::geometry::{Arc, Point, Polygon, Segment};
 use crate::path::{Element, Toolpath};
@@ -85,6 +85,76 @@ pub fn bead_obstacles(
         sweep(&pieces, h, tol, &mut out);
     }
     out
+}
+
+/// The obstacles of the beads `before` (a layer's legs printed before, of any
+/// structure) for planning a leg from `ends.0` to `ends.1` of bead width `w` with
+/// clearance `c`: each bead's centre line, cut away within `cuts.0` of the leg's start
+/// and `cuts.1` of its goal where that point is one of the bead's ends too (by position),
+/// swept by `half_width((w + w_j) / 2, c)` (`w_j` its width), so a path keeping `c` from
+/// it keeps the mean width from its centre line. Empty paths print no bead.
+#[must_use]
+pub fn layer_bead_obstacles(
+    before: &[BeadLeg],
+    ends: (Point, Point),
+    w: f64,
+    c: f64,
+    cuts: (f64, f64),
+) -> Vec<Obstacle> {
+    let mut out = Vec::new();
+    for b in before {
+        if b.path.elements.is_empty() {
+            continue;
+        }
+        let mut zones: Vec<(Point, f64)> = Vec::new();
+        for (v, z) in [(ends.0, cuts.0), (ends.1, cuts.1)] {
+            if b.ends.0 == v || b.ends.1 == v {
+                zones.push((v, z));
+            }
+        }
+        let wp = 0.5 * (w + b.width);
+        swept_bead(
+            b.path,
+            half_width(wp, c),
+            arc_tolerance(wp.min(w)),
+            &zones,
+            &mut out,
+        );
+    }
+    out
+}
+
+/// The wet beads `beads` as obstacles of a travel between `ends` for a nozzle that keeps
+/// its clearance from the beads' edges: each centre line swept by half its width, cut
+/// away within `cuts.0` of the travel's start and `cuts.1` of its goal (whatever bead
+/// passes there: the travel leaves the bead it ends and reaches the one it starts).
+#[must_use]
+pub fn travel_bead_obstacles(
+    beads: &[BeadLeg],
+    ends: (Point, Point),
+    cuts: (f64, f64),
+) -> Vec<Obstacle> {
+    let mut out = Vec::new();
+    let zones = [(ends.0, cuts.0), (ends.1, cuts.1)];
+    for b in beads {
+        swept_bead(
+            b.path,
+            0.5 * b.width,
+            arc_tolerance(b.width),
+            &zones,
+            &mut out,
+        );
+    }
+    out
+}
+
+/// `path` without the open discs `zones`, swept by `h` (see the module docs).
+fn swept_bead(path: &Toolpath, h: f64, tol: f64, zones: &[(Point, f64)], out: &mut Vec<Obstacle>) {
+    let mut pieces = Vec::new();
+    for e in merged_runs(&path.elements) {
+        pieces.extend(crossing::outside(&e, zones));
+    }
+    sweep(&pieces, h, tol, out);
 }
 
 /// The elements with each run of lines that continue one another exactly (the same

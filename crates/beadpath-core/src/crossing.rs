@@ -62,22 +62,51 @@ pub fn first_overlap(
     closed: bool,
     bead_width: f64,
 ) -> Option<Overlap> {
-    let w = bead_width;
-    if !(w.is_finite() && w > 0.0) || legs.is_empty() {
+    if vertices.is_empty() {
         return None;
     }
-    let n = legs.len();
-    let ends = |i: usize| {
-        (
-            vertices[i % vertices.len()],
-            vertices[(i + 1) % vertices.len()],
-        )
-    };
-    let zone = |i: usize, j: usize| joint_zone(legs[i], legs[j], w);
+    let n = vertices.len();
+    let beads: Vec<BeadLeg> = legs
+        .iter()
+        .enumerate()
+        .map(|(i, path)| BeadLeg {
+            path,
+            ends: (vertices[i % n], vertices[(i + 1) % n]),
+            width: bead_width,
+        })
+        .collect();
+    let _ = closed; // the closing leg shares vertex 0 with leg 0 by position
+    first_overlap_among(&beads)
+}
+
+/// One leg of a layer's bead: its centre line `path`, its design `ends` (start, goal)
+/// and its bead `width` (mm).
+#[derive(Clone, Copy, Debug)]
+pub struct BeadLeg<'a> {
+    /// The leg's centre line (empty: no bead printed).
+    pub path: &'a Toolpath,
+    /// The design vertices the leg runs between.
+    pub ends: (Point, Point),
+    /// The bead width (mm).
+    pub width: f64,
+}
+
+/// The first overlap among the beads of `legs` (a layer's legs in print order, of one
+/// structure or several), or `None`. Two legs keep their centre lines the mean of their
+/// widths apart outside the joint zone of every point that is an end of both (by
+/// position: consecutive legs, a closed structure's first and last, strokes that meet
+/// at a vertex); within one leg the rule of the module docs holds with its own width.
+#[must_use]
+pub fn first_overlap_among(legs: &[BeadLeg]) -> Option<Overlap> {
+    let good = |w: f64| w.is_finite() && w > 0.0;
+    if legs.is_empty() || !legs.iter().all(|l| good(l.width)) {
+        return None;
+    }
+    let reach = legs.iter().map(|l| l.width).fold(0.0, f64::max);
     let mut pieces = Vec::new();
     for (i, leg) in legs.iter().enumerate() {
         let mut at = 0.0;
-        for (k, e) in leg.elements.iter().enumerate() {
+        for (k, e) in leg.path.elements.iter().enumerate() {
             // each piece keeps its full extent here; joint zones are cut per pair
             let (lo, hi) = bbox(e);
             pieces.push(Piece {
@@ -91,7 +120,7 @@ pub fn first_overlap(
             at += e.length();
         }
     }
-    // sweep the pieces by x: only boxes within `w` of each other are compared
+    // sweep the pieces by x: only boxes within `reach` of each other are compared
     let mut order: Vec<usize> = (0..pieces.len()).collect();
     order.sort_by(|&a, &b| pieces[a].lo.x.total_cmp(&pieces[b].lo.x));
     let mut best: Option<Overlap> = None;
@@ -99,10 +128,10 @@ pub fn first_overlap(
         let pa = pieces[a];
         for &b in &order[oa + 1..] {
             let pb = pieces[b];
-            if pb.lo.x > pa.hi.x + w {
+            if pb.lo.x > pa.hi.x + reach {
                 break;
             }
-            if pb.lo.y > pa.hi.y + w || pa.lo.y > pb.hi.y + w {
+            if pb.lo.y > pa.hi.y + reach || pa.lo.y > pb.hi.y + reach {
                 continue;
             }
             let (p, q) = if (pa.leg, pa.element) < (pb.leg, pb.element) {
@@ -111,10 +140,12 @@ pub fn first_overlap(
                 (pb, pa)
             };
             let found = if p.leg == q.leg {
-                same_leg(&p, &q, w)
+                same_leg(&p, &q, legs[p.leg].width)
             } else {
-                let shared = shared_vertex(p.leg, q.leg, n, closed, ends);
-                other_legs(&p, &q, &shared, zone, w)
+                let (a, b) = (&legs[p.leg], &legs[q.leg]);
+                let w = 0.5 * (a.width + b.width);
+                let zones = shared_zones(a, b, w);
+                other_legs(&p, &q, &zones, w)
             };
             if let Some((distance, near)) = found {
                 let o = Overlap {
@@ -136,36 +167,51 @@ pub fn first_overlap(
     best
 }
 
-/// The vertices legs `i < j` both end at, each with the leg that arrives there
-/// and the leg that leaves it.
-fn shared_vertex(
-    i: usize,
-    j: usize,
-    n: usize,
-    closed: bool,
-    ends: impl Fn(usize) -> (Point, Point),
-) -> Vec<(Point, usize, usize)> {
+/// The points that are an end of both `a` and `b` (by position), each with the radius
+/// of its joint zone for beads `w` apart (see [`zone_of_angle`]).
+#[must_use]
+pub fn shared_zones(a: &BeadLeg, b: &BeadLeg, w: f64) -> Vec<(Point, f64)> {
     let mut out = Vec::new();
-    if j == i + 1 {
-        out.push((ends(i).1, i, j));
-    }
-    if closed && i == 0 && j == n - 1 && n > 1 {
-        out.push((ends(0).0, j, i));
+    for (pa, a_start) in [(a.ends.0, true), (a.ends.1, false)] {
+        for (pb, b_start) in [(b.ends.0, true), (b.ends.1, false)] {
+            if pa == pb && !out.iter().any(|&(v, _)| v == pa) {
+                let z = match (away(a.path, a_start), away(b.path, b_start)) {
+                    (Some(x), Some(y)) => zone_of_angle(angle_between(x, y), w),
+                    _ => w,
+                };
+                out.push((pa, z));
+            }
+        }
     }
     out
 }
 
-/// Largest joint zone, in bead widths: beads that leave a vertex almost back along
-/// each other are an overlap, not a corner.
-pub(crate) const MAX_ZONE: f64 = 10.0;
+/// The heading (radians) pointing away from the leg's start (`at_start`) or from its
+/// goal, into the leg; `None` without a heading there.
+#[must_use]
+pub fn away(path: &Toolpath, at_start: bool) -> Option<f64> {
+    if at_start {
+        path.elements.iter().find_map(Element::start_heading)
+    } else {
+        path.elements
+            .iter()
+            .rev()
+            .find_map(Element::end_heading)
+            .map(|h| h + PI)
+    }
+}
 
-/// Radius of the joint zone where leg `into` ends and leg `out` starts: the beads of
-/// two straight legs meeting at an angle `t` overlap within `w / (2 sin(t / 2))` of
-/// the vertex (the corner the design asks for), and at least within `w`.
-pub(crate) fn joint_zone(into: &Toolpath, out: &Toolpath, w: f64) -> f64 {
-    let Some(t) = joint_angle(into, out) else {
-        return w;
-    };
+/// The angle (radians, in `[0, pi]`) between two headings.
+#[must_use]
+pub fn angle_between(a: f64, b: f64) -> f64 {
+    let t = (b - a).rem_euclid(TAU);
+    t.min(TAU - t)
+}
+
+/// Radius of the joint zone of two beads `w` apart leaving a point at an angle `t`
+/// between them: `w / (2 sin(t / 2))`, at least `w`, at most [`MAX_ZONE`] `w`.
+#[must_use]
+pub fn zone_of_angle(t: f64, w: f64) -> f64 {
     let s = (0.5 * t).sin();
     if s * 2.0 * MAX_ZONE <= 1.0 {
         MAX_ZONE * w
@@ -174,15 +220,9 @@ pub(crate) fn joint_zone(into: &Toolpath, out: &Toolpath, w: f64) -> f64 {
     }
 }
 
-/// The angle (radians, in `[0, pi]`) of the corner where leg `into` ends and leg `out`
-/// starts: between the way back along `into` and the way along `out` (`pi`: straight
-/// on); `None` when either has no heading there.
-pub(crate) fn joint_angle(into: &Toolpath, out: &Toolpath) -> Option<f64> {
-    let a = into.elements.iter().rev().find_map(Element::end_heading)?;
-    let b = out.elements.iter().find_map(Element::start_heading)?;
-    let t = (b - a + PI).rem_euclid(TAU);
-    Some(t.min(TAU - t))
-}
+/// Largest joint zone, in bead widths: beads that leave a vertex almost back along
+/// each other are an overlap, not a corner.
+pub const MAX_ZONE: f64 = 10.0;
 
 /// Two pieces of one leg: closer than `w` with more than `pi w / 2` of path between
 /// (the pieces' near ends are trimmed, half of the missing path length each).
@@ -223,14 +263,8 @@ fn trim(e: &Element, head: f64, tail: f64) -> Option<Element> {
     })
 }
 
-/// Pieces of two legs: closer than `w` outside the joint zones of `shared`.
-fn other_legs(
-    p: &Piece,
-    q: &Piece,
-    shared: &[(Point, usize, usize)],
-    zone: impl Fn(usize, usize) -> f64,
-    w: f64,
-) -> Option<(f64, Point)> {
+/// Pieces of two legs: closer than `w` outside the joint `zones` (point, radius).
+fn other_legs(p: &Piece, q: &Piece, zones: &[(Point, f64)], w: f64) -> Option<(f64, Point)> {
     let mut best: Option<(f64, Point)> = None;
     let mut closer = |zones: &[(Point, f64)], limit: f64| {
         let (ps, qs) = (outside(&p.shape, zones), outside(&q.shape, zones));
@@ -244,13 +278,9 @@ fn other_legs(
         }
     };
     // outside the joint zones: closer than the bead width
-    let zones: Vec<(Point, f64)> = shared.iter().map(|&(v, i, j)| (v, zone(i, j))).collect();
-    closer(&zones, w - CLEARANCE_EPS);
+    closer(zones, w - CLEARANCE_EPS);
     // inside them too, but only where the centre lines cross (not at the vertex itself)
-    let vertices: Vec<(Point, f64)> = shared
-        .iter()
-        .map(|&(v, _, _)| (v, VERTEX_ZONE * w))
-        .collect();
+    let vertices: Vec<(Point, f64)> = zones.iter().map(|&(v, _)| (v, VERTEX_ZONE * w)).collect();
     closer(&vertices, CLEARANCE_EPS);
     best
 }

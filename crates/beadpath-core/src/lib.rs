@@ -12,6 +12,7 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+mod around;
 pub mod beads;
 pub mod crossing;
 pub mod discretize;

@@ -1,5 +1,7 @@
 //! The paper's framework: plan a structure leg by leg between its fixed vertices.
 
+use crate::around::{bead_name, overlap_reason, Around};
+use crate::crossing::BeadLeg;
 use crate::env::{Environment, MARGIN_CLEAR};
 use crate::error::{Error, Result};
 use crate::geometry::{Point, Segment};
@@ -11,7 +13,6 @@ use crate::planning::{
 };
 use crate::smooth::{smooth, SmoothMode, Smoothing};
 use crate::{crossing, discretize};
-use std::f64::consts::FRAC_PI_2;
 use std::time::{Duration, Instant};
 
 /// A structure: ordered fixed vertices, open (polyline) or closed (polygon).
@@ -355,6 +356,34 @@ pub fn plan_legs(
     setup_s: f64,
     options: &PlanOptions,
 ) -> StructurePlan {
+    plan_legs_among(
+        env,
+        structure,
+        (name, params),
+        p,
+        setup_s,
+        options,
+        &[],
+        &[],
+    )
+}
+
+/// [`plan_legs`] after the beads `earlier` were printed in the same layer (other
+/// strokes of a print, named `names[j]` in messages): with
+/// [`PlanOptions::avoid_beads`] every leg is planned around them too, and with the
+/// overlap check a leg whose bead overlaps one of them fails (`self_crossing`).
+#[must_use]
+#[allow(clippy::too_many_arguments)]
+pub fn plan_legs_among(
+    env: &Environment,
+    structure: &Structure,
+    (name, params): (&'static str, Params),
+    p: &mut dyn Planner,
+    setup_s: f64,
+    options: &PlanOptions,
+    earlier: &[BeadLeg],
+    names: &[String],
+) -> StructurePlan {
     let mut legs: Vec<LegResult> = Vec::new();
     let mut toolpath = Toolpath::default();
     let mut toolpath_points: Vec<Point> = Vec::new();
@@ -374,6 +403,8 @@ pub fn plan_legs(
                     options,
                     t,
                     randomized: planning::find(name).is_ok_and(|s| s.randomized),
+                    earlier,
+                    names,
                 };
                 around.plan(&legs, i, (start, goal))
             }
@@ -418,7 +449,7 @@ pub fn plan_legs(
         });
     }
     if let Some(w) = options.bead_width {
-        fail_overlapping(&mut legs, structure, w);
+        fail_overlapping(&mut legs, structure, w, earlier, names);
     }
     for leg in legs.iter().filter(|l| l.plan.status == PlanStatus::Exact) {
         toolpath.extend(&leg.plan.path);
@@ -447,26 +478,42 @@ pub fn plan_legs(
 }
 
 /// Fail, one at a time, the exact legs whose bead overlaps bead printed elsewhere in
-/// the structure (the later leg of the first overlap, until none is left).
-fn fail_overlapping(legs: &mut [LegResult], structure: &Structure, w: f64) {
+/// the structure or in `earlier` (the later leg of the first overlap, until none of the
+/// structure's is left).
+fn fail_overlapping(
+    legs: &mut [LegResult],
+    structure: &Structure,
+    w: f64,
+    earlier: &[BeadLeg],
+    names: &[String],
+) {
     let empty = Toolpath::default();
+    let m = earlier.len();
     loop {
-        let paths: Vec<&Toolpath> = legs
-            .iter()
-            .map(|l| {
-                if l.plan.status == PlanStatus::Exact {
-                    &l.plan.path
-                } else {
-                    &empty
-                }
-            })
-            .collect();
-        let Some(o) = crossing::first_overlap(&paths, &structure.vertices, structure.closed, w)
-        else {
+        let mut all: Vec<BeadLeg> = earlier.to_vec();
+        all.extend(
+            structure
+                .legs()
+                .into_iter()
+                .zip(legs.iter())
+                .map(|(ends, l)| BeadLeg {
+                    path: if l.plan.status == PlanStatus::Exact {
+                        &l.plan.path
+                    } else {
+                        &empty
+                    },
+                    ends,
+                    width: w,
+                }),
+        );
+        let Some(o) = crossing::first_overlap_among(&all) else {
             return;
         };
-        let reason = overlap_reason(&o, w);
-        let leg = &mut legs[o.second_leg];
+        if o.second_leg < m {
+            return; // between earlier beads: not this structure's to fail
+        }
+        let reason = overlap_reason(&o, w, |j| bead_name(names, j));
+        let leg = &mut legs[o.second_leg - m];
         leg.plan = LegPlan::without_path(PlanStatus::Failed, reason, leg.plan.stats)
             .with_cause(Cause::SelfCrossing);
         leg.metrics = None;
@@ -474,28 +521,10 @@ fn fail_overlapping(legs: &mut [LegResult], structure: &Structure, w: f64) {
     }
 }
 
-/// Why leg `o.second_leg` overlaps, in words.
-fn overlap_reason(o: &crossing::Overlap, w: f64) -> String {
-    let other = if o.first_leg == o.second_leg {
-        "itself".to_string()
-    } else {
-        format!("leg {}'s", o.first_leg)
-    };
-    format!(
-        "the bead of leg {} comes within {:.1} mm of {other} near ({}, {}); beads need the \
-         bead width, {} mm, between them",
-        o.second_leg,
-        o.distance,
-        fmt(o.near.x),
-        fmt(o.near.y),
-        fmt(w)
-    )
-}
-
 /// Plan a leg from `start` to `goal` on `env` with the leg's `seed`, `p` prepared on
 /// it: the stop and vertex checks, the planner, the exact check, the smoothing; the plan
 /// and the smoothing's seconds. `t` is when the leg began (its time limit runs from there).
-fn plan_leg(
+pub(crate) fn plan_leg(
     env: &Environment,
     (start, goal): (Point, Point),
     seed: u64,
@@ -530,354 +559,6 @@ fn plan_leg(
     (plan, ts.elapsed().as_secs_f64())
 }
 
-/// Most plans of one leg around the beads: the first with the largest joint zones,
-/// then, while the path found overlaps, with smaller zones (an earlier bead) or, for a
-/// randomised planner, another seed (its own bead).
-const MAX_ATTEMPTS: usize = 6;
-
-/// A leg's own environment (the scene's obstacles and the earlier beads) and the joint
-/// zones cut from those beads at its start and goal.
-type LegEnv = (Environment, (f64, f64));
-
-/// Planning one leg around the beads printed before it ([`PlanOptions::avoid_beads`]).
-struct Around<'a> {
-    /// The scene's environment.
-    env: &'a Environment,
-    structure: &'a Structure,
-    /// The bead width.
-    w: f64,
-    planner: &'a mut dyn Planner,
-    /// [`Environment::id`] of the environment the planner is prepared on.
-    on: &'a mut u64,
-    options: &'a PlanOptions,
-    t: Instant,
-    /// True for a randomised planner: an overlapping path is tried again with another
-    /// seed.
-    randomized: bool,
-}
-
-impl Around<'_> {
-    /// Prepare the planner on `e` unless it is already; why, when that failed.
-    fn prepared_on(&mut self, e: &Environment) -> std::result::Result<(), String> {
-        if e.id() == *self.on {
-            return Ok(());
-        }
-        prepare(e, &mut *self.planner, self.options).map_err(|err| err.to_string())?;
-        *self.on = e.id();
-        Ok(())
-    }
-
-    /// Plan leg `i` around the beads of the exact legs of `done` (legs `0..i`): the
-    /// plan, the smoothing's seconds and the leg's environment with the joint zones cut
-    /// (`None`: the scene's, no bead in the way).
-    ///
-    /// The beads of the earlier legs, cut away within the joint zones of the vertices
-    /// leg `i` shares with them ([`crate::beads::bead_obstacles`]), join the scene's
-    /// obstacles. The first plan cuts the largest zone a joint can have
-    /// (`crossing::MAX_ZONE` bead widths); a path found is checked by
-    /// [`crossing::first_overlap`] with its own joint zones, and when it overlaps (it
-    /// ran close to the earlier bead inside the larger zone) the leg is planned again
-    /// with the zones of that path, smaller, down to the least (the bead width).
-    fn plan(
-        &mut self,
-        done: &[LegResult],
-        i: usize,
-        ends: (Point, Point),
-    ) -> (LegPlan, f64, Option<LegEnv>) {
-        let (env, w) = (self.env, self.w);
-        let vertices = &self.structure.vertices;
-        let closed = self.structure.closed;
-        let n = self.structure.legs().len();
-        let empty = Toolpath::default();
-        let paths: Vec<&Toolpath> = (0..n)
-            .map(|j| match done.get(j) {
-                Some(l) if l.plan.status == PlanStatus::Exact => &l.plan.path,
-                _ => &empty,
-            })
-            .collect();
-        let mut smooth_s = 0.0;
-        // a vertex in a scene obstacle's clearance is that, beads or not
-        if blocked_vertex(env, ends.0).is_some() || blocked_vertex(env, ends.1).is_some() {
-            if let Err(why) = self.prepared_on(env) {
-                return (failed_setup(&why), 0.0, None);
-            }
-            let (plan, s) = plan_leg(
-                env,
-                ends,
-                self.seed(i, 0),
-                &mut *self.planner,
-                self.options,
-                self.t,
-            );
-            return (plan, s, None);
-        }
-        // the least cut: the joint zone's least, and never so small that an earlier
-        // bead's end (half-width `h >= w - c`) reaches into the shared vertex's clearance
-        let h = crate::beads::half_width(w, env.clearance());
-        let least = (w.max(h + env.clearance())) * (1.0 + 1e-9);
-        // the largest zone at a vertex shared with an earlier leg (the least elsewhere:
-        // nothing to cut there)
-        let shares_start = i > 0;
-        let shares_goal = closed && i + 1 == n && i > 0;
-        let largest = crossing::MAX_ZONE * w;
-        let mut cuts = (
-            if shares_start { largest } else { least },
-            if shares_goal { largest } else { least },
-        );
-        let mut overlapped: Option<String> = None;
-        let mut leg_env: Option<Environment> = None;
-        let mut built: Option<(f64, f64)> = None;
-        for attempt in 0..MAX_ATTEMPTS {
-            if built != Some(cuts) {
-                let beads = crate::beads::bead_obstacles(
-                    &paths,
-                    vertices,
-                    closed,
-                    i,
-                    (w, env.clearance()),
-                    cuts,
-                );
-                leg_env = if beads.is_empty() {
-                    None
-                } else {
-                    let mut all = env.obstacles().to_vec();
-                    all.extend(beads);
-                    match Environment::new(env.width(), env.height(), env.clearance(), all) {
-                        Ok(e) => Some(e),
-                        Err(err) => return (failed_setup(&err.to_string()), smooth_s, None),
-                    }
-                };
-                built = Some(cuts);
-            }
-            let e = leg_env.as_ref().unwrap_or(env);
-            let done = |plan: LegPlan, smooth_s: f64, leg_env: Option<Environment>| {
-                (plan, smooth_s, leg_env.map(|e| (e, cuts)))
-            };
-            if let Some(reason) = self.bead_on_vertex(e, &paths, i, ends) {
-                let plan = match &overlapped {
-                    None => LegPlan::without_path(
-                        PlanStatus::Infeasible,
-                        reason,
-                        planning::PlanStats::default(),
-                    ),
-                    Some(why) => LegPlan::without_path(
-                        PlanStatus::Failed,
-                        format!("{why}; planned again with smaller joint zones: {reason}"),
-                        planning::PlanStats::default(),
-                    ),
-                };
-                return done(plan.with_cause(Cause::SelfCrossing), smooth_s, leg_env);
-            }
-            if let Err(why) = self.prepared_on(e) {
-                return done(failed_setup(&why), smooth_s, leg_env);
-            }
-            let seed = self.seed(i, attempt);
-            let (plan, s) = plan_leg(e, ends, seed, &mut *self.planner, self.options, self.t);
-            smooth_s += s;
-            if plan.status != PlanStatus::Exact {
-                let plan = match &overlapped {
-                    None => self.blame_beads(plan, leg_env.is_some(), ends, i),
-                    Some(why) => LegPlan::without_path(
-                        PlanStatus::Failed,
-                        format!(
-                            "{why}; planned again (joint zones of {} mm): {}",
-                            fmt(cuts.0.min(cuts.1)),
-                            plan.reason
-                        ),
-                        plan.stats,
-                    )
-                    .with_cause(Cause::SelfCrossing),
-                };
-                return done(plan, smooth_s, leg_env);
-            }
-            let overlap_of = |path: &Toolpath| {
-                let mut check: Vec<&Toolpath> = paths.clone();
-                check[i] = path;
-                crossing::first_overlap(&check, vertices, closed, w)
-            };
-            let mut found = overlap_of(&plan.path);
-            let mut plan = plan;
-            if found.is_some() {
-                // a leg wandering close to a bead (its own, where no obstacle can stop
-                // it, or an earlier one inside the larger zone): shortcut it (checked
-                // exactly among the beads) and look again
-                let shortcut = Smoothing {
-                    mode: SmoothMode::Shortcut,
-                    min_radius: self.options.smoothing.min_radius,
-                };
-                let ts = Instant::now();
-                let short = smooth_plan(e, ends.0, ends.1, plan.clone(), &shortcut);
-                smooth_s += ts.elapsed().as_secs_f64();
-                found = overlap_of(&short.path);
-                plan = short;
-            }
-            let Some(o) = found else {
-                return done(plan, smooth_s, leg_env);
-            };
-            let why = overlap_reason(&o, w);
-            let next = if o.first_leg == i {
-                cuts // its own bead: smaller zones would not help
-            } else {
-                self.smaller_cuts(&paths, &plan.path, i, cuts, least)
-            };
-            // the same zones again only with another seed (a randomised planner)
-            if (next == cuts && !self.randomized) || attempt + 1 == MAX_ATTEMPTS {
-                let plan = LegPlan::without_path(PlanStatus::Failed, why, plan.stats)
-                    .with_cause(Cause::SelfCrossing);
-                return done(plan, smooth_s, leg_env);
-            }
-            overlapped.get_or_insert(why);
-            cuts = next;
-        }
-        unreachable!("the last attempt returns")
-    }
-
-    /// The leg's seed for attempt `k`: the structure's leg seed first, then others.
-    fn seed(&self, i: usize, k: usize) -> u64 {
-        let leg = mix_seed(self.options.seed, i as u64);
-        if k == 0 {
-            leg
-        } else {
-            mix_seed(leg, k as u64)
-        }
-    }
-
-    /// Smaller joint zones for leg `i` after `path` overlapped an earlier bead with the
-    /// zones `cuts` (`cuts` again when none is smaller): from the corners `path` makes
-    /// with its neighbours, first the zone in which a straight leg leaving at that angle
-    /// keeps the width from a straight earlier one (`w / sin t`), then the joint zone of
-    /// that angle, then the least; the first that shrinks a zone by more than a hundredth.
-    fn smaller_cuts(
-        &self,
-        paths: &[&Toolpath],
-        path: &Toolpath,
-        i: usize,
-        cuts: (f64, f64),
-        least: f64,
-    ) -> (f64, f64) {
-        let w = self.w;
-        let n = paths.len();
-        let corner = |into: &Toolpath, out: &Toolpath| {
-            let Some(t) = crossing::joint_angle(into, out) else {
-                return [least; 3];
-            };
-            let straight = if t < FRAC_PI_2 && t > 0.0 {
-                w / t.sin() * (1.0 + 1e-9)
-            } else {
-                least
-            };
-            [straight, crossing::joint_zone(into, out, w), least]
-        };
-        let z0 = if i > 0 {
-            corner(paths[i - 1], path)
-        } else {
-            [least; 3]
-        };
-        let z1 = if self.structure.closed && i + 1 == n && i > 0 {
-            corner(path, paths[0])
-        } else {
-            [least; 3]
-        };
-        for k in 0..3 {
-            let (a, b) = (z0[k].max(least), z1[k].max(least));
-            if a < 0.99 * cuts.0 || b < 0.99 * cuts.1 {
-                return (a.min(cuts.0), b.min(cuts.1));
-            }
-        }
-        cuts
-    }
-
-    /// Why a vertex of leg `i` is within the clearance of an earlier bead (`e` the
-    /// leg's environment, its vertices clear of the scene's obstacles), or `None`.
-    fn bead_on_vertex(
-        &self,
-        e: &Environment,
-        paths: &[&Toolpath],
-        i: usize,
-        (start, goal): (Point, Point),
-    ) -> Option<String> {
-        let v = [start, goal].into_iter().find(|&v| !e.point_clear(v))?;
-        let at = Element::Line(Segment::new(v, v));
-        let (j, d) = paths[..i]
-            .iter()
-            .enumerate()
-            .flat_map(|(j, p)| {
-                p.elements
-                    .iter()
-                    .map(move |el| (j, crossing::distance(el, &at)))
-            })
-            .min_by(|a, b| a.1.total_cmp(&b.1))?;
-        Some(format!(
-            "vertex ({}, {}) lies {:.1} mm from the bead of leg {j} (centre lines need the bead \
-             width, {} mm, between them)",
-            fmt(v.x),
-            fmt(v.y),
-            d,
-            fmt(self.w)
-        ))
-    }
-
-    /// A leg without a path among the beads whose scene alone has one: `Infeasible`
-    /// (a proof among the beads) or `Failed` (the planner gave up among them) because
-    /// of the beads, [`Cause::SelfCrossing`]. Other legs are kept as they are.
-    fn blame_beads(
-        &mut self,
-        plan: LegPlan,
-        beads: bool,
-        ends: (Point, Point),
-        i: usize,
-    ) -> LegPlan {
-        let proof = plan.status == PlanStatus::Infeasible && plan.cause == Cause::Enclosed;
-        let gave_up = plan.status == PlanStatus::Failed
-            && plan.cause == Cause::GaveUp
-            && !plan.reason.contains("stopped");
-        if !(beads && (proof || gave_up)) {
-            return plan;
-        }
-        let env = self.env;
-        if self.prepared_on(env).is_err() {
-            return plan;
-        }
-        let (alone, _) = plan_leg(
-            env,
-            ends,
-            self.seed(i, 0),
-            &mut *self.planner,
-            self.options,
-            self.t,
-        );
-        if alone.status != PlanStatus::Exact {
-            return plan;
-        }
-        let what = if proof {
-            "no path keeps"
-        } else {
-            "the planner found no path that keeps"
-        };
-        LegPlan::without_path(
-            plan.status,
-            format!(
-                "{what} the bead width from the beads printed before (outside {} bead widths \
-                 of the shared vertices), and the scene alone has one: {}",
-                fmt(crossing::MAX_ZONE),
-                plan.reason
-            ),
-            plan.stats,
-        )
-        .with_cause(Cause::SelfCrossing)
-    }
-}
-
-/// A leg whose environment or planner could not be set up around the beads.
-fn failed_setup(why: &str) -> LegPlan {
-    LegPlan::without_path(
-        PlanStatus::Failed,
-        format!("internal check: the leg's environment around the beads: {why}"),
-        planning::PlanStats::default(),
-    )
-    .with_cause(Cause::InternalCheck)
-}
-
 /// The points of a leg's path for machines: [`discretize::clear_points`] (arcs as
 /// polygons that keep the clearance, every segment checked exactly), with the first
 /// and last point exactly the leg's vertices (a path that begins or ends with an arc
@@ -908,29 +589,30 @@ pub fn blocked_vertex(env: &Environment, v: Point) -> Option<String> {
     if !env.in_workspace(v) {
         return Some(format!(
             "vertex ({}, {}) lies outside the workspace",
-            fmt(v.x),
-            fmt(v.y)
+            fmt_mm(v.x),
+            fmt_mm(v.y)
         ));
     }
     let n = env.nearest_obstacle(v)?;
     Some(format!(
         "vertex ({}, {}) lies {:.1} mm from obstacle {}; clearance is {} mm",
-        fmt(v.x),
-        fmt(v.y),
+        fmt_mm(v.x),
+        fmt_mm(v.y),
         n.distance,
         env.owner(n.index),
-        fmt(env.clearance())
+        fmt_mm(env.clearance())
     ))
 }
 
-fn fmt(x: f64) -> String {
+/// `x` with at most three decimals, trailing zeros dropped (`12.5`, `0.001`).
+pub(crate) fn fmt_mm(x: f64) -> String {
     let s = format!("{x:.3}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// Smooth an exact leg; the smoothed path passes [`check_plan`] or the leg keeps the
 /// planner's path.
-fn smooth_plan(
+pub(crate) fn smooth_plan(
     env: &Environment,
     start: Point,
     goal: Point,

@@ -1,0 +1,419 @@
+//! Planning one leg around the beads printed before it in its layer
+//! ([`crate::structure::PlanOptions::avoid_beads`]): the earlier legs of its own
+//! structure, and the legs of the strokes printed before it (a print's layer).
+//!
+//! The beads are those of [`crate::beads::layer_bead_obstacles`], cut away within the
+//! joint zones of the leg's ends where an earlier leg ends too (by position); the rule
+//! is [`crate::crossing::first_overlap_among`]'s.
+
+use crate::beads::{half_width, layer_bead_obstacles};
+use crate::crossing::{self, angle_between, away, zone_of_angle, BeadLeg, Overlap};
+use crate::env::Environment;
+use crate::geometry::{Point, Segment};
+use crate::path::{Element, Toolpath};
+use crate::planning::{self, mix_seed, Cause, LegPlan, PlanStatus, Planner};
+use crate::smooth::{SmoothMode, Smoothing};
+use crate::structure::{
+    blocked_vertex, fmt_mm, plan_leg, prepare, smooth_plan, LegResult, PlanOptions, Structure,
+};
+use std::f64::consts::FRAC_PI_2;
+use std::time::Instant;
+
+/// Most plans of one leg around the beads: the first with the largest joint zones,
+/// then, while the path found overlaps, with smaller zones (an earlier bead) or, for a
+/// randomised planner, another seed (its own bead).
+const MAX_ATTEMPTS: usize = 6;
+
+/// A leg's own environment (the scene's obstacles and the earlier beads) and the joint
+/// zones cut from those beads at its start and goal.
+pub(crate) type LegEnv = (Environment, (f64, f64));
+
+/// Planning one leg around the beads printed before it.
+pub(crate) struct Around<'a> {
+    /// The scene's environment.
+    pub env: &'a Environment,
+    pub structure: &'a Structure,
+    /// The bead width.
+    pub w: f64,
+    pub planner: &'a mut dyn Planner,
+    /// [`Environment::id`] of the environment the planner is prepared on.
+    pub on: &'a mut u64,
+    pub options: &'a PlanOptions,
+    pub t: Instant,
+    /// True for a randomised planner: an overlapping path is tried again with another
+    /// seed.
+    pub randomized: bool,
+    /// The beads printed before the structure in its layer (other strokes).
+    pub earlier: &'a [BeadLeg<'a>],
+    /// Their names in messages (`stroke 2 leg 0`).
+    pub names: &'a [String],
+}
+
+/// The name of bead `j` of a layer whose first `names.len()` beads are named, the rest
+/// being the structure's legs.
+pub(crate) fn bead_name(names: &[String], j: usize) -> String {
+    match names.get(j) {
+        Some(s) => s.clone(),
+        None => format!("leg {}", j - names.len()),
+    }
+}
+
+/// Why the later bead of `o` overlaps, in words (`name` names a bead by its index).
+pub(crate) fn overlap_reason(o: &Overlap, w: f64, name: impl Fn(usize) -> String) -> String {
+    let other = if o.first_leg == o.second_leg {
+        "itself".to_string()
+    } else {
+        format!("{}'s", name(o.first_leg))
+    };
+    format!(
+        "the bead of {} comes within {:.1} mm of {other} near ({}, {}); beads need the \
+         bead width, {} mm, between them",
+        name(o.second_leg),
+        o.distance,
+        fmt_mm(o.near.x),
+        fmt_mm(o.near.y),
+        fmt_mm(w)
+    )
+}
+
+impl Around<'_> {
+    /// Prepare the planner on `e` unless it is already; why, when that failed.
+    fn prepared_on(&mut self, e: &Environment) -> std::result::Result<(), String> {
+        if e.id() == *self.on {
+            return Ok(());
+        }
+        prepare(e, &mut *self.planner, self.options).map_err(|err| err.to_string())?;
+        *self.on = e.id();
+        Ok(())
+    }
+
+    /// The structure's legs as beads, `own[j]` the path of leg `j`.
+    fn own_beads<'p>(&self, own: &[&'p Toolpath]) -> Vec<BeadLeg<'p>> {
+        self.structure
+            .legs()
+            .into_iter()
+            .zip(own)
+            .map(|(ends, path)| BeadLeg {
+                path,
+                ends,
+                width: self.w,
+            })
+            .collect()
+    }
+
+    /// Plan leg `i` around the earlier strokes' beads and those of the exact legs of
+    /// `done` (legs `0..i`): the plan, the smoothing's seconds and the leg's environment
+    /// with the joint zones cut (`None`: the scene's, no bead in the way).
+    ///
+    /// The beads, cut away within the joint zones of the leg's ends where they end too
+    /// ([`layer_bead_obstacles`]), join the scene's obstacles. The first plan cuts the
+    /// largest zone a joint can have (`crossing::MAX_ZONE` bead widths); a path found is
+    /// checked by [`crossing::first_overlap_among`] with its own joint zones, and when it
+    /// overlaps (it ran close to an earlier bead inside the larger zone) the leg is
+    /// planned again with the zones of that path, smaller, down to the least.
+    pub fn plan(
+        &mut self,
+        done: &[LegResult],
+        i: usize,
+        ends: (Point, Point),
+    ) -> (LegPlan, f64, Option<LegEnv>) {
+        let (env, w) = (self.env, self.w);
+        let n = self.structure.legs().len();
+        let m = self.earlier.len();
+        let empty = Toolpath::default();
+        let own: Vec<&Toolpath> = (0..n)
+            .map(|j| match done.get(j) {
+                Some(l) if l.plan.status == PlanStatus::Exact => &l.plan.path,
+                _ => &empty,
+            })
+            .collect();
+        let mine = self.own_beads(&own);
+        let before: Vec<BeadLeg> = self
+            .earlier
+            .iter()
+            .copied()
+            .chain(mine[..i].iter().copied())
+            .collect();
+        let mut smooth_s = 0.0;
+        // a vertex in a scene obstacle's clearance is that, beads or not
+        if blocked_vertex(env, ends.0).is_some() || blocked_vertex(env, ends.1).is_some() {
+            if let Err(why) = self.prepared_on(env) {
+                return (failed_setup(&why), 0.0, None);
+            }
+            let (plan, s) = plan_leg(
+                env,
+                ends,
+                self.seed(i, 0),
+                &mut *self.planner,
+                self.options,
+                self.t,
+            );
+            return (plan, s, None);
+        }
+        // the least cut: the joint zone's least, and never so small that an earlier
+        // bead's end (half-width `h >= w - c`) reaches into the shared vertex's clearance
+        let c = env.clearance();
+        let wide = before.iter().map(|b| 0.5 * (w + b.width)).fold(w, f64::max);
+        let least = (wide.max(half_width(wide, c) + c)) * (1.0 + 1e-9);
+        // the largest zone at a point an earlier bead ends at too (the least elsewhere:
+        // nothing to cut there)
+        let shares = |v: Point| before.iter().any(|b| b.ends.0 == v || b.ends.1 == v);
+        let largest = crossing::MAX_ZONE * wide;
+        let mut cuts = (
+            if shares(ends.0) { largest } else { least },
+            if shares(ends.1) { largest } else { least },
+        );
+        let mut overlapped: Option<String> = None;
+        let mut leg_env: Option<Environment> = None;
+        let mut built: Option<(f64, f64)> = None;
+        let names = self.names;
+        let name = |j: usize| bead_name(names, j);
+        for attempt in 0..MAX_ATTEMPTS {
+            if built != Some(cuts) {
+                let beads = layer_bead_obstacles(&before, ends, w, c, cuts);
+                leg_env = if beads.is_empty() {
+                    None
+                } else {
+                    let mut all = env.obstacles().to_vec();
+                    all.extend(beads);
+                    match Environment::new(env.width(), env.height(), c, all) {
+                        Ok(e) => Some(e),
+                        Err(err) => return (failed_setup(&err.to_string()), smooth_s, None),
+                    }
+                };
+                built = Some(cuts);
+            }
+            let e = leg_env.as_ref().unwrap_or(env);
+            let done = |plan: LegPlan, smooth_s: f64, leg_env: Option<Environment>| {
+                (plan, smooth_s, leg_env.map(|e| (e, cuts)))
+            };
+            if let Some(reason) = self.bead_on_vertex(e, &before, ends) {
+                let plan = match &overlapped {
+                    None => LegPlan::without_path(
+                        PlanStatus::Infeasible,
+                        reason,
+                        planning::PlanStats::default(),
+                    ),
+                    Some(why) => LegPlan::without_path(
+                        PlanStatus::Failed,
+                        format!("{why}; planned again with smaller joint zones: {reason}"),
+                        planning::PlanStats::default(),
+                    ),
+                };
+                return done(plan.with_cause(Cause::SelfCrossing), smooth_s, leg_env);
+            }
+            if let Err(why) = self.prepared_on(e) {
+                return done(failed_setup(&why), smooth_s, leg_env);
+            }
+            let seed = self.seed(i, attempt);
+            let (plan, s) = plan_leg(e, ends, seed, &mut *self.planner, self.options, self.t);
+            smooth_s += s;
+            if plan.status != PlanStatus::Exact {
+                let plan = match &overlapped {
+                    None => self.blame_beads(plan, leg_env.is_some(), ends, i),
+                    Some(why) => LegPlan::without_path(
+                        PlanStatus::Failed,
+                        format!(
+                            "{why}; planned again (joint zones of {} mm): {}",
+                            fmt_mm(cuts.0.min(cuts.1)),
+                            plan.reason
+                        ),
+                        plan.stats,
+                    )
+                    .with_cause(Cause::SelfCrossing),
+                };
+                return done(plan, smooth_s, leg_env);
+            }
+            let overlap_of = |path: &Toolpath| {
+                let mut all: Vec<BeadLeg> = self.earlier.to_vec();
+                all.extend(mine.iter().copied());
+                all[m + i].path = path;
+                crossing::first_overlap_among(&all)
+            };
+            let mut found = overlap_of(&plan.path);
+            let mut plan = plan;
+            if found.is_some() {
+                // a leg wandering close to a bead (its own, where no obstacle can stop
+                // it, or an earlier one inside the larger zone): shortcut it (checked
+                // exactly among the beads) and look again
+                let shortcut = Smoothing {
+                    mode: SmoothMode::Shortcut,
+                    min_radius: self.options.smoothing.min_radius,
+                };
+                let ts = Instant::now();
+                let short = smooth_plan(e, ends.0, ends.1, plan.clone(), &shortcut);
+                smooth_s += ts.elapsed().as_secs_f64();
+                found = overlap_of(&short.path);
+                plan = short;
+            }
+            let Some(o) = found else {
+                return done(plan, smooth_s, leg_env);
+            };
+            let why = overlap_reason(&o, w, name);
+            let next = if o.first_leg == m + i {
+                cuts // its own bead: smaller zones would not help
+            } else {
+                self.smaller_cuts(&before, &plan.path, ends, cuts, least)
+            };
+            // the same zones again only with another seed (a randomised planner)
+            if (next == cuts && !self.randomized) || attempt + 1 == MAX_ATTEMPTS {
+                let plan = LegPlan::without_path(PlanStatus::Failed, why, plan.stats)
+                    .with_cause(Cause::SelfCrossing);
+                return done(plan, smooth_s, leg_env);
+            }
+            overlapped.get_or_insert(why);
+            cuts = next;
+        }
+        unreachable!("the last attempt returns")
+    }
+
+    /// The leg's seed for attempt `k`: the structure's leg seed first, then others.
+    fn seed(&self, i: usize, k: usize) -> u64 {
+        let leg = mix_seed(self.options.seed, i as u64);
+        if k == 0 {
+            leg
+        } else {
+            mix_seed(leg, k as u64)
+        }
+    }
+
+    /// Smaller joint zones for a leg from `ends.0` to `ends.1` after `path` overlapped an
+    /// earlier bead with the zones `cuts` (`cuts` again when none is smaller): from the
+    /// corners `path` makes with the beads that end where it does, first the zone in
+    /// which a straight leg leaving at that angle keeps the width from a straight earlier
+    /// one (`w / sin t`), then the joint zone of that angle, then the least; the first
+    /// that shrinks a zone by more than a hundredth. With several beads at an end, each
+    /// zone is the largest they need.
+    fn smaller_cuts(
+        &self,
+        before: &[BeadLeg],
+        path: &Toolpath,
+        ends: (Point, Point),
+        cuts: (f64, f64),
+        least: f64,
+    ) -> (f64, f64) {
+        let w = self.w;
+        let side = |v: Point, at_start: bool| -> [f64; 3] {
+            let mut z = [least; 3];
+            let Some(mine) = away(path, at_start) else {
+                return z;
+            };
+            for b in before.iter().filter(|b| b.ends.0 == v || b.ends.1 == v) {
+                let Some(theirs) = away(b.path, b.ends.0 == v) else {
+                    continue;
+                };
+                let t = angle_between(mine, theirs);
+                let wp = 0.5 * (w + b.width);
+                let straight = if t < FRAC_PI_2 && t > 0.0 {
+                    wp / t.sin() * (1.0 + 1e-9)
+                } else {
+                    least
+                };
+                let need = [straight, zone_of_angle(t, wp), least];
+                for k in 0..3 {
+                    z[k] = z[k].max(need[k]);
+                }
+            }
+            z
+        };
+        let (z0, z1) = (side(ends.0, true), side(ends.1, false));
+        for k in 0..3 {
+            let (a, b) = (z0[k].max(least), z1[k].max(least));
+            if a < 0.99 * cuts.0 || b < 0.99 * cuts.1 {
+                return (a.min(cuts.0), b.min(cuts.1));
+            }
+        }
+        cuts
+    }
+
+    /// Why a vertex of the leg is within the clearance of an earlier bead (`e` the
+    /// leg's environment, its vertices clear of the scene's obstacles), or `None`.
+    fn bead_on_vertex(
+        &self,
+        e: &Environment,
+        before: &[BeadLeg],
+        (start, goal): (Point, Point),
+    ) -> Option<String> {
+        let v = [start, goal].into_iter().find(|&v| !e.point_clear(v))?;
+        let at = Element::Line(Segment::new(v, v));
+        let (j, d) = before
+            .iter()
+            .enumerate()
+            .flat_map(|(j, b)| {
+                b.path
+                    .elements
+                    .iter()
+                    .map(move |el| (j, crossing::distance(el, &at)))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        Some(format!(
+            "vertex ({}, {}) lies {:.1} mm from the bead of {} (centre lines need the bead \
+             width, {} mm, between them)",
+            fmt_mm(v.x),
+            fmt_mm(v.y),
+            d,
+            bead_name(self.names, j),
+            fmt_mm(self.w)
+        ))
+    }
+
+    /// A leg without a path among the beads whose scene alone has one: `Infeasible`
+    /// (a proof among the beads) or `Failed` (the planner gave up among them) because
+    /// of the beads, [`Cause::SelfCrossing`]. Other legs are kept as they are.
+    fn blame_beads(
+        &mut self,
+        plan: LegPlan,
+        beads: bool,
+        ends: (Point, Point),
+        i: usize,
+    ) -> LegPlan {
+        let proof = plan.status == PlanStatus::Infeasible && plan.cause == Cause::Enclosed;
+        let gave_up = plan.status == PlanStatus::Failed
+            && plan.cause == Cause::GaveUp
+            && !plan.reason.contains("stopped");
+        if !(beads && (proof || gave_up)) {
+            return plan;
+        }
+        let env = self.env;
+        if self.prepared_on(env).is_err() {
+            return plan;
+        }
+        let (alone, _) = plan_leg(
+            env,
+            ends,
+            self.seed(i, 0),
+            &mut *self.planner,
+            self.options,
+            self.t,
+        );
+        if alone.status != PlanStatus::Exact {
+            return plan;
+        }
+        let what = if proof {
+            "no path keeps"
+        } else {
+            "the planner found no path that keeps"
+        };
+        LegPlan::without_path(
+            plan.status,
+            format!(
+                "{what} the bead width from the beads printed before (outside {} bead widths \
+                 of the shared vertices), and the scene alone has one: {}",
+                fmt_mm(crossing::MAX_ZONE),
+                plan.reason
+            ),
+            plan.stats,
+        )
+        .with_cause(Cause::SelfCrossing)
+    }
+}
+
+/// A leg whose environment or planner could not be set up around the beads.
+fn failed_setup(why: &str) -> LegPlan {
+    LegPlan::without_path(
+        PlanStatus::Failed,
+        format!("internal check: the leg's environment around the beads: {why}"),
+        planning::PlanStats::default(),
+    )
+    .with_cause(Cause::InternalCheck)
+}
