@@ -20,8 +20,15 @@ whose union is the obstacle itself (exact) or contains it (never smaller):
   of consecutive rows joined), each the exact union of its cells.
 
 An obstacle whose source gives a height range that misses the structure's band
-(``structure.z``) is left out. Each primitive keeps its owner (list and index in the
-scene), so that a message about a primitive names the obstacle the user wrote.
+(``structure.z``; for a print, the band of all its layers: :meth:`Scene.height_band`) is
+left out. Each primitive keeps its owner (list and index in the scene), so that a message
+about a primitive names the obstacle the user wrote.
+
+**Layers.** A print's layer ``k`` occupies the band :meth:`Scene.layer_band` ``(z0 + k h,
+z0 + (k + 1) h)``; an obstacle meets it when every source of it that gives a height range
+overlaps the band (ranges closed: touching counts), and a travel of the layer meets it when
+it overlaps the band extended up by the lift height. :func:`layer_groups` groups the layers
+that meet the same obstacles.
 """
 
 from __future__ import annotations
@@ -30,7 +37,7 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -41,12 +48,14 @@ __all__ = [
     "ARC_TOLERANCE",
     "GROW",
     "KIND_CODES",
+    "LayerGroup",
     "Primitives",
     "arc_of",
     "check_regions",
     "core_ids",
     "core_inputs",
     "kept",
+    "layer_groups",
     "lower",
     "raster_rectangles",
 ]
@@ -243,9 +252,13 @@ def _meets(z: tuple[float, float] | None, band: tuple[float, float] | None) -> b
 
 
 def kept(scene: Scene) -> dict[str, np.ndarray]:
-    """Per obstacle list, which obstacles meet the structure's band of heights."""
+    """Per obstacle list, which obstacles meet the scene's band of heights
+    (:meth:`Scene.height_band`: the structure's, or for a print all its layers')."""
+    return _kept_in(scene, scene.height_band())
+
+
+def _kept_in(scene: Scene, band: tuple[float, float] | None) -> dict[str, np.ndarray]:
     obs = scene.obstacles
-    band = scene.structure.z
     keep: dict[str, np.ndarray] = {}
     for kind in KIND_CODES:
         mask = np.ones(len(getattr(obs, kind)), bool)
@@ -257,12 +270,102 @@ def kept(scene: Scene) -> dict[str, np.ndarray]:
     return keep
 
 
-def core_inputs(scene: Scene) -> tuple[list[Any], list[Any], tuple[list[Any], list[Any], list[Any]]]:
-    """What the core plans among: the circles, the polygons and the site obstacles
-    ``(regions, polylines, rasters)`` that meet the band of heights, as the core's
-    binding reads them (the core lowers the site obstacles itself)."""
+class LayerGroup(NamedTuple):
+    """Layers that meet the same obstacles (:func:`layer_groups`): the ``layers`` (sorted
+    indices, not always consecutive), the obstacles a stroke of them is planned among
+    (``kept``, per list a boolean mask as :func:`kept` gives) and those a travel of them
+    avoids (``travel_kept``: meeting the bands extended up by the lift)."""
+
+    layers: list[int]
+    kept: dict[str, np.ndarray]
+    travel_kept: dict[str, np.ndarray]
+
+
+def layer_groups(scene: Scene, layers: int, lift: float) -> list[LayerGroup]:
+    """The layers ``0 .. layers - 1`` of ``scene`` grouped by the obstacles that meet them.
+
+    Layer ``k``'s band is :meth:`Scene.layer_band` ``(b_k, t_k)``: an obstacle is kept for
+    printing it when each of its sources' height ranges ``[z_min, z_max]`` meets the band
+    (``z_min <= t_k`` and ``b_k <= z_max``; a source without ``z`` meets every layer), and
+    kept for travelling it when they meet ``(b_k, t_k + lift)`` (a lifted nozzle passes up
+    to ``lift`` mm above the layer). Two layers are in one group when both masks are the
+    same. ``lift = 0`` groups by the printing mask alone (the travel masks are then the
+    same). Groups come in the order of their first layer; every layer is in exactly one.
+    A scene whose sources give no heights has one group of every layer.
+
+    >>> # for layers, keep, travel_keep in layer_groups(scene, scene.layer_count(), scene.lift_height()): ...
+    """
+    from beadpath.errors import InvalidInputError
+    from beadpath.scene import MAX_LAYERS
+
+    if isinstance(layers, bool) or not isinstance(layers, (int, np.integer)) or not 0 <= layers <= MAX_LAYERS:
+        raise InvalidInputError.of("layers", repr(layers), f"must be a whole number in [0, {MAX_LAYERS:,}]")
+    if isinstance(lift, bool) or not isinstance(lift, (int, float, np.floating, np.integer)):
+        raise InvalidInputError.of("lift", repr(lift), "must be a finite number >= 0 (mm)")
+    lift = float(lift)
+    if not (math.isfinite(lift) and lift >= 0.0):
+        raise InvalidInputError.of("lift", repr(lift), "must be a finite number >= 0 (mm)")
+    n = int(layers)
+    if n == 0:
+        return []
     obs = scene.obstacles
-    keep = kept(scene)
+    sized = [(src, len(getattr(obs, src.kind))) for src in obs.sources if src.z is not None]
+    full = {kind: np.ones(len(getattr(obs, kind)), bool) for kind in KIND_CODES}
+    if not sized:
+        return [LayerGroup(list(range(n)), full, {k: m.copy() for k, m in full.items()})]
+    # the bands exactly as Scene.layer_band computes them (the same float operations)
+    z0 = scene.print.z0 if scene.print is not None else 0.0
+    h = scene.layer_height()
+    k = np.arange(n, dtype=np.float64)
+    bottoms = z0 + k * h
+    tops = z0 + (k + 1.0) * h
+    lifted = tops + lift
+    lo = np.array([src.z[0] for src, _ in sized], np.float64)  # type: ignore[index]
+    hi = np.array([src.z[1] for src, _ in sized], np.float64)  # type: ignore[index]
+    # layers meeting a source are a run: bottom_k <= z_max (k < end) and z_min <= top_k
+    # (k >= start); for travels z_min <= top_k + lift (k >= travel start)
+    end = np.searchsorted(bottoms, hi, side="right")
+    start = np.searchsorted(tops, lo, side="left")
+    tstart = np.searchsorted(lifted, lo, side="left")
+    cuts = np.unique(np.concatenate(([0, n], start, end, tstart)).clip(0, n))
+    groups: dict[bytes, LayerGroup] = {}
+    for a, b in itertools.pairwise(cuts.tolist()):
+        if a >= b:
+            continue
+        meets = (start <= a) & (a < end)
+        travel = (tstart <= a) & (a < end)
+        keep = _masks_of(sized, full, meets)
+        tkeep = _masks_of(sized, full, travel)
+        key = b"".join(np.packbits(m).tobytes() for m in (*keep.values(), *tkeep.values()))
+        group = groups.get(key)
+        if group is None:
+            groups[key] = LayerGroup(list(range(a, b)), keep, tkeep)
+        else:
+            group.layers.extend(range(a, b))
+    return sorted(groups.values(), key=lambda g: g.layers[0])
+
+
+def _masks_of(
+    sized: list[tuple[Any, int]], full: dict[str, np.ndarray], meets: np.ndarray
+) -> dict[str, np.ndarray]:
+    """Per list, the obstacles no source of which misses (``meets[i]`` False for source ``i``
+    of ``sized``)."""
+    out = {kind: m.copy() for kind, m in full.items()}
+    for (src, _), ok in zip(sized, meets.tolist(), strict=True):
+        if not ok:
+            out[src.kind][src.first : src.first + src.count] = False
+    return out
+
+
+def core_inputs(
+    scene: Scene, keep: dict[str, np.ndarray] | None = None
+) -> tuple[list[Any], list[Any], tuple[list[Any], list[Any], list[Any]]]:
+    """What the core plans among: the circles, the polygons and the site obstacles
+    ``(regions, polylines, rasters)`` that meet the band of heights (or those ``keep``
+    says, per list a boolean mask as :func:`kept` and :func:`layer_groups` give), as the
+    core's binding reads them (the core lowers the site obstacles itself)."""
+    obs = scene.obstacles
+    keep = kept(scene) if keep is None else keep
     circles = [obs.circles[i] for i in np.flatnonzero(keep["circles"])]
     polygons = [obs.polygons[i] for i in np.flatnonzero(keep["polygons"])]
     regions = [(obs.regions[i].outer, obs.regions[i].holes) for i in np.flatnonzero(keep["regions"])]
@@ -277,11 +380,12 @@ def core_inputs(scene: Scene) -> tuple[list[Any], list[Any], tuple[list[Any], li
     return circles, polygons, (regions, polylines, rasters)
 
 
-def core_ids(scene: Scene) -> np.ndarray | None:
+def core_ids(scene: Scene, keep: dict[str, np.ndarray] | None = None) -> np.ndarray | None:
     """The scene id (``beadpath scene info``'s numbering: circles, polygons, regions,
-    polylines, rasters) of each obstacle :func:`core_inputs` gives the core, in the core's
-    numbering of them; ``None`` when the two agree (no obstacle left out by height)."""
-    keep = kept(scene)
+    polylines, rasters) of each obstacle :func:`core_inputs` gives the core (with the same
+    ``keep``), in the core's numbering of them; ``None`` when the two agree (no obstacle
+    left out)."""
+    keep = kept(scene) if keep is None else keep
     if all(m.all() for m in keep.values()):
         return None
     parts, offset = [], 0
@@ -292,10 +396,12 @@ def core_ids(scene: Scene) -> np.ndarray | None:
     return np.concatenate(parts)
 
 
-def lower(scene: Scene) -> Primitives:
-    """The planners' circles and polygons of ``scene`` (see the module doc)."""
+def lower(scene: Scene, keep: dict[str, np.ndarray] | None = None) -> Primitives:
+    """The planners' circles and polygons of ``scene`` (see the module doc): of the
+    obstacles that meet its band of heights, or of those ``keep`` says (per list a boolean
+    mask, as :func:`kept` and :func:`layer_groups` give)."""
     obs = scene.obstacles
-    keep = kept(scene)
+    keep = kept(scene) if keep is None else keep
     circles: list[list[float]] = []
     c_owner: list[tuple[int, int]] = []
     polys: list[np.ndarray] = []

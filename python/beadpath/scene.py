@@ -28,12 +28,28 @@ origin, rotated by ``yaw`` radians about it). ``structure.z`` is the band of hei
 print occupies: an obstacle whose source gives a height range meets the print only when
 the ranges overlap (:mod:`beadpath.primitives` says how the planners see each kind).
 
+A *print* (issue 16) has ``structures:`` instead of ``structure:`` (a list; give exactly
+one of the two), each with its own ``id``, ``bead_width``, ``layers`` and ``start_layer``, and
+an optional ``print:`` section (:class:`PrintOptions`: layers, heights, layer mode, order,
+joining, seams, travels)::
+
+    structures:
+      - {id: north, kind: open, vertices: [[500, 500], [5500, 500]], layers: 30}
+      - {id: room, kind: closed, vertices: [[1000, 1000], [2000, 1000], [2000, 2000]]}
+    print: {layers: 10, layer_height: 20, travel: {lift: when_needed}}
+
+A scene with ``structures:`` or ``print:`` is a print (:meth:`Scene.is_print`); its layer
+``k`` occupies the band :meth:`Scene.layer_band` and an obstacle meets the layers whose
+bands its source's ``z`` overlaps (:func:`beadpath.primitives.layer_groups`).
+
 Optional keys: ``name``, ``planner`` (defaults for ``beadpath plan``) and ``meta`` (free
 form, e.g. the generator that made the scene). Unknown keys are errors. Units are mm.
 Numbers are numbers: ``true`` is not 1. A scene holds at most :data:`MAX_CIRCLES` circles,
 :data:`MAX_POLYGONS` polygons of at most :data:`MAX_POLYGON_VERTICES` vertices in all, and
 :data:`MAX_STRUCTURE_VERTICES` structure vertices; a YAML file is read under the limits
-of :mod:`beadpath.io.text` (a large obstacle set belongs in a ``.json`` scene).
+of :mod:`beadpath.io.text` (a large obstacle set belongs in a ``.json`` scene). A print holds
+at most :data:`MAX_STRUCTURES` structures of :data:`MAX_PRINT_VERTICES` vertices in all, and
+:data:`MAX_LAYERS` layers.
 """
 
 from __future__ import annotations
@@ -42,9 +58,10 @@ import base64
 import binascii
 import itertools
 import json
+import math
 import zlib
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
 import yaml
@@ -65,10 +82,13 @@ from beadpath.primitives import Primitives, check_regions
 
 __all__ = [
     "MAX_CIRCLES",
+    "MAX_LAYERS",
     "MAX_POLYGONS",
     "MAX_POLYGON_VERTICES",
+    "MAX_PRINT_VERTICES",
     "MAX_RASTER_CELLS",
     "MAX_SEED",
+    "MAX_STRUCTURES",
     "MAX_STRUCTURE_VERTICES",
     "OBSTACLE_LISTS",
     "PAPER_CLOSED_VERTICES",
@@ -76,11 +96,14 @@ __all__ = [
     "Obstacles",
     "PlannerDefaults",
     "Polyline",
+    "PrintOptions",
+    "PrintStructure",
     "Raster",
     "Region",
     "Scene",
     "Source",
     "Structure",
+    "TravelOptions",
     "Workspace",
     "check_seed",
 ]
@@ -113,6 +136,12 @@ OBSTACLE_LISTS: tuple[str, ...] = ("circles", "polygons", "regions", "polylines"
 MAX_STRUCTURE_VERTICES = 10_000
 #: Largest seed: seeds are unsigned 64-bit integers.
 MAX_SEED = 2**64 - 1
+#: Most structures of a scene's ``structures:`` list.
+MAX_STRUCTURES = 10_000
+#: Most structure vertices of a print, every structure together.
+MAX_PRINT_VERTICES = 100_000
+#: Most layers of a print: ``start_layer + layers`` of every structure is at most this.
+MAX_LAYERS = 100_000
 
 # strict: a bool is not a number (pydantic's lax mode reads ``true`` as 1.0)
 Finite = Annotated[float, Field(allow_inf_nan=False, strict=True)]
@@ -123,6 +152,20 @@ Circle = tuple[Finite, Finite, NonNegative]
 Polygon = Annotated[list[Point], Field(min_length=3)]
 #: A seed: an unsigned 64-bit integer (not a bool, not a float).
 Seed = Annotated[int, Field(ge=0, le=MAX_SEED, strict=True)]
+#: A count of layers: a whole number in [1, MAX_LAYERS].
+LayerCount = Annotated[int, Field(ge=1, le=MAX_LAYERS, strict=True)]
+#: A layer index: a whole number in [0, MAX_LAYERS - 1].
+LayerIndex = Annotated[int, Field(ge=0, le=MAX_LAYERS - 1, strict=True)]
+#: A structure id: 1 to 64 characters, no control characters, no space at either end.
+StructureId = Annotated[
+    str,
+    Field(
+        min_length=1,
+        max_length=64,
+        pattern=r"^[^\s\x00-\x1f\x7f](?:[^\x00-\x1f\x7f]*[^\s\x00-\x1f\x7f])?$",
+        strict=True,
+    ),
+]
 
 
 class _Strict(BaseModel):
@@ -142,7 +185,27 @@ class Workspace(_Strict):
     height: Positive = Field(description="Height along y (mm), > 0.")
 
 
-class Structure(_Strict):
+class _Path:
+    """What a structure's ``kind`` and ``vertices`` give: :attr:`closed` and :attr:`legs`."""
+
+    if TYPE_CHECKING:  # the models' fields (not fields of this mixin: pydantic would collect them)
+        kind: Literal["open", "closed"]
+        vertices: list[tuple[float, float]]
+
+    @property
+    def closed(self) -> bool:
+        """True for a closed structure."""
+        return self.kind == "closed"
+
+    @property
+    def legs(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The legs as ``(start, goal)`` pairs."""
+        v = self.vertices
+        n = len(v) if self.closed else len(v) - 1
+        return [(v[i], v[(i + 1) % len(v)]) for i in range(max(n, 0))]
+
+
+class Structure(_Strict, _Path):
     """The structure to print: fixed vertices in print order.
 
     ``open`` is a polyline (n - 1 legs), ``closed`` a polygon (n legs, the last back to the
@@ -156,7 +219,8 @@ class Structure(_Strict):
     z: tuple[Finite, Finite] | None = Field(
         default=None,
         description="The band of heights [z0, z1] (mm) the print occupies; obstacles whose "
-        "height range misses it are left out. Default: every obstacle.",
+        "height range misses it are left out. Default: every obstacle. Not with `print:` "
+        "(a print's heights are its layers' bands).",
     )
 
     @model_validator(mode="after")
@@ -165,17 +229,46 @@ class Structure(_Strict):
             raise _scene_error("structure.z", list(self.z), "must be [z0, z1] with z0 <= z1")
         return self
 
-    @property
-    def closed(self) -> bool:
-        """True for a closed structure."""
-        return self.kind == "closed"
+
+class PrintStructure(_Strict, _Path):
+    """One structure of a print (an entry of ``structures:``): fixed vertices in print
+    order, printed in the layers ``start_layer`` to ``start_layer + layers - 1``.
+
+    Unset keys take the scene's values (:meth:`Scene.print_structures` resolves them):
+    ``id`` ``"s<index>"``, ``bead_width`` the scene's, ``layers`` ``print.layers``,
+    ``start_layer`` 0.
+    """
+
+    id: StructureId | None = Field(
+        default=None,
+        description="Unique name of the structure (1-64 characters, no control characters, "
+        "no space at either end); default `s<index>` (`s0`, `s1`, ...).",
+    )
+    kind: Literal["open", "closed"] = Field(description="`open` (polyline) or `closed` (polygon).")
+    vertices: list[Point] = Field(
+        max_length=MAX_STRUCTURE_VERTICES,
+        description="Design vertices [[x, y], ...] (mm), in print order; inside the workspace; "
+        "open >= 2, closed >= 3; none equal to the previous one.",
+    )
+    bead_width: Positive | None = Field(
+        default=None, description="Width of this structure's bead (mm); default the scene's bead_width."
+    )
+    layers: LayerCount | None = Field(
+        default=None,
+        description=f"How many layers the structure has (1 to {MAX_LAYERS:,}); default print.layers.",
+    )
+    start_layer: LayerIndex | None = Field(
+        default=None,
+        description="The layer the structure starts in (0 = the first); default 0. "
+        f"start_layer + layers is at most {MAX_LAYERS:,}.",
+    )
 
     @property
-    def legs(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
-        """The legs as ``(start, goal)`` pairs."""
-        v = self.vertices
-        n = len(v) if self.closed else len(v) - 1
-        return [(v[i], v[(i + 1) % len(v)]) for i in range(max(n, 0))]
+    def layer_range(self) -> range:
+        """The layers the structure is printed in (of a resolved structure, see
+        :meth:`Scene.print_structures`; unset keys read as their defaults 0 and 1)."""
+        first = self.start_layer or 0
+        return range(first, first + (self.layers or 1))
 
 
 class Region(_Strict):
@@ -407,6 +500,80 @@ class PlannerDefaults(_Strict):
     seed: Seed = Field(default=0, description="Seed for randomised planners (unsigned 64-bit).")
 
 
+class TravelOptions(_Strict):
+    """How the nozzle moves between strokes without printing (``print.travel``)."""
+
+    clearance: NonNegative | None = Field(
+        default=None,
+        description="Least distance (mm) of the nozzle's centre from obstacles and from the "
+        "edge of wet beads during a travel; default the scene's effective clearance "
+        "(`clearance`, or bead_width / 2).",
+    )
+    lift: Literal["never", "when_needed", "always"] = Field(
+        default="when_needed",
+        description="`never`: every travel stays on the layer; `when_needed`: a travel that "
+        "cannot stay on the layer rises by lift_height over the wet beads (obstacles still "
+        "avoided); `always`: every travel rises.",
+    )
+    lift_height: Positive | None = Field(
+        default=None, description="How far a lifted travel rises (mm); default 2 * layer_height."
+    )
+
+
+class PrintOptions(_Strict):
+    """How a print is laid out in layers, ordered, joined and travelled (``print:``).
+    Every key is optional; :meth:`Scene.print_options` gives them resolved."""
+
+    layers: LayerCount = Field(
+        default=1, description=f"Layer count of a structure that does not give its own (1 to {MAX_LAYERS:,})."
+    )
+    layer_height: Positive | None = Field(
+        default=None, description="Height of one layer (mm); default half the scene's bead_width."
+    )
+    z0: Finite = Field(
+        default=0.0,
+        description="Bottom of layer 0 (mm). Layer k's band is [z0 + k h, z0 + (k + 1) h] "
+        "(h = layer_height); the nozzle prints it at z0 + (k + 1) h.",
+    )
+    layer_mode: Literal["all", "each"] = Field(
+        default="all",
+        description="`all`: one path per stroke for all its layers, planned against every "
+        "obstacle that meets any of them; `each`: one path per group of layers that meet the "
+        "same obstacles, consecutive layers within max_layer_shift.",
+    )
+    max_layer_shift: NonNegative | None = Field(
+        default=None,
+        description="Largest distance (mm) between a leg's paths in consecutive layers "
+        "(layer_mode each); default a quarter of the stroke's bead width.",
+    )
+    order: Literal["auto", "given"] = Field(
+        default="auto",
+        description="`auto`: beadpath picks a short tour of the strokes; `given`: the list "
+        "order, each structure from its first vertex, open ones forwards.",
+    )
+    join: bool = Field(
+        default=False,
+        strict=True,
+        description="Join structures that meet (shared vertices, T junctions) into as few "
+        "strokes as possible.",
+    )
+    seam: Literal["aligned", "staggered", "vertex"] = Field(
+        default="aligned",
+        description="Where a closed stroke starts in each layer: `aligned` (the same vertex "
+        "every layer), `staggered` (moved on every layer) or `vertex` (seam_vertex). Open "
+        "strokes: aligned = the same direction every layer, staggered = alternate "
+        "directions; vertex = as aligned.",
+    )
+    seam_vertex: Annotated[int, Field(ge=0, lt=MAX_STRUCTURE_VERTICES, strict=True)] = Field(
+        default=0,
+        description="With seam `vertex`: the vertex every closed stroke starts at (less than "
+        "the vertex count of every closed structure). Only with seam `vertex`.",
+    )
+    travel: TravelOptions = Field(
+        default_factory=TravelOptions, description="Travels between strokes: clearance and lifts."
+    )
+
+
 class Scene(_Strict):
     """A planning scene. Load with :meth:`Scene.load`, build presets with :meth:`Scene.paper`."""
 
@@ -418,7 +585,18 @@ class Scene(_Strict):
         description="Least distance from the toolpath centre line to any obstacle (mm); "
         "default bead_width / 2.",
     )
-    structure: Structure
+    structure: Structure | None = Field(
+        default=None, description="The one structure to print (give this or `structures`)."
+    )
+    structures: list[PrintStructure] | None = Field(
+        default=None,
+        min_length=1,
+        max_length=MAX_STRUCTURES,
+        description="The structures of a print, in the given order (give this or `structure`).",
+    )
+    print: PrintOptions | None = Field(
+        default=None, description="Layers, order, joins, seams and travels of a print; every key optional."
+    )
     obstacles: Obstacles = Field(default_factory=Obstacles)
     planner: PlannerDefaults | None = Field(default=None, description="Planner defaults.")
     meta: dict[str, Any] = Field(default_factory=dict, description="Free-form metadata (generator spec).")
@@ -427,13 +605,85 @@ class Scene(_Strict):
     def _check(self) -> Scene:
         # The cross-field rules (enough vertices, each in the workspace, none repeated)
         # are the core's; its error becomes this model's, with the same field and value.
-        try:
-            _core.check_scene(
-                self.workspace.width, self.workspace.height, self.structure.vertices, self.structure.closed
+        if self.structure is not None and self.structures is not None:
+            raise _scene_error(
+                "structures",
+                "given with structure",
+                "give exactly one of structure (one) and structures (a list)",
             )
-        except InvalidInputError as exc:
-            raise _scene_error(str(exc.field), exc.value, str(exc.reason)) from None
+        if self.structure is None and self.structures is None:
+            raise _scene_error(
+                "structure", "missing", "give exactly one of structure (one) and structures (a list)"
+            )
+        w, h = self.workspace.width, self.workspace.height
+        if self.structure is not None:
+            _check_vertices(w, h, self.structure, "structure")
+            if self.print is not None and self.structure.z is not None:
+                raise _scene_error(
+                    "structure.z",
+                    list(self.structure.z),
+                    "a print's heights are its layers' bands (print.z0, print.layer_height): leave z out",
+                )
+        else:
+            self._check_structures()
+        if self.print is not None:
+            self._check_print()
         return self
+
+    def _check_structures(self) -> None:
+        assert self.structures is not None
+        w, h = self.workspace.width, self.workspace.height
+        total = sum(len(s.vertices) for s in self.structures)
+        if total > MAX_PRINT_VERTICES:
+            raise _scene_error("structures", f"{total:,} vertices", f"at most {MAX_PRINT_VERTICES:,} in all")
+        default_layers = self.print.layers if self.print is not None else 1
+        seen: dict[str, int] = {}
+        for i, s in enumerate(self.structures):
+            _check_vertices(w, h, s, f"structures[{i}]")
+            sid = s.id if s.id is not None else f"s{i}"
+            if sid in seen:
+                given = "" if s.id is not None else " (its default id)"
+                raise _scene_error(
+                    f"structures[{i}].id", repr(sid), f"repeats the id of structures[{seen[sid]}]{given}"
+                )
+            seen[sid] = i
+            first = s.start_layer or 0
+            n = s.layers if s.layers is not None else default_layers
+            if first + n > MAX_LAYERS:
+                field = f"structures[{i}].layers" if s.layers is not None else f"structures[{i}].start_layer"
+                raise _scene_error(
+                    field,
+                    f"start_layer {first} + layers {n}",
+                    f"a print has at most {MAX_LAYERS:,} layers (start_layer + layers <= {MAX_LAYERS:,})",
+                )
+
+    def _check_print(self) -> None:
+        opts = self.print
+        assert opts is not None
+        h = self.layer_height()
+        top = opts.z0 + self.layer_count() * h
+        lift = self.lift_height()
+        if not math.isfinite(top + lift):
+            field = "print.layer_height" if opts.layer_height is not None else "print.z0"
+            if math.isfinite(top) and opts.travel.lift_height is not None:
+                field = "print.travel.lift_height"
+            raise _scene_error(
+                field, f"{top + lift}", "the top of the last layer (plus the lift height) must be finite"
+            )
+        if opts.seam != "vertex":
+            if "seam_vertex" in opts.model_fields_set:
+                raise _scene_error(
+                    "print.seam_vertex", opts.seam_vertex, f"only with seam: vertex (seam is {opts.seam})"
+                )
+            return
+        for i, s in enumerate(self.print_structures()):
+            if s.closed and opts.seam_vertex >= len(s.vertices):
+                where = "structure" if self.structures is None else f"structures[{i}]"
+                raise _scene_error(
+                    "print.seam_vertex",
+                    opts.seam_vertex,
+                    f"{where} is closed with {len(s.vertices)} vertices (0 .. {len(s.vertices) - 1})",
+                )
 
     # ----------------------------------------------------------------- derived values
 
@@ -442,13 +692,145 @@ class Scene(_Strict):
         """The clearance used for planning: ``clearance`` or, when unset, ``bead_width / 2``."""
         return self.bead_width / 2 if self.clearance is None else self.clearance
 
+    def clearance_for(self, bead_width: float) -> float:
+        """The clearance of a structure of bead width ``bead_width`` (mm): the scene's
+        ``clearance`` or, when unset, ``bead_width / 2``."""
+        return bead_width / 2 if self.clearance is None else self.clearance
+
+    def is_print(self) -> bool:
+        """True for a print: the scene has ``structures:`` or a ``print:`` section."""
+        return self.structures is not None or self.print is not None
+
+    def print_structures(self) -> list[PrintStructure]:
+        """The structures, every key resolved (``id``, ``bead_width``, ``layers``,
+        ``start_layer``; see :class:`PrintStructure`): the ``structures:`` list, or the one
+        ``structure:`` as a one-element list (id ``s0``). New objects on each call."""
+        layers = self.print.layers if self.print is not None else 1
+        if self.structures is None:
+            assert self.structure is not None
+            s = self.structure
+            return [
+                PrintStructure.model_construct(
+                    id="s0",
+                    kind=s.kind,
+                    vertices=list(s.vertices),
+                    bead_width=self.bead_width,
+                    layers=layers,
+                    start_layer=0,
+                )
+            ]
+        return [
+            PrintStructure.model_construct(
+                id=s.id if s.id is not None else f"s{i}",
+                kind=s.kind,
+                vertices=list(s.vertices),
+                bead_width=s.bead_width if s.bead_width is not None else self.bead_width,
+                layers=s.layers if s.layers is not None else layers,
+                start_layer=s.start_layer if s.start_layer is not None else 0,
+            )
+            for i, s in enumerate(self.structures)
+        ]
+
+    def layer_count(self) -> int:
+        """How many layers the print has: the largest ``start_layer + layers`` of its
+        structures (1 for a scene that is not a print)."""
+        default = self.print.layers if self.print is not None else 1
+        if self.structures is None:
+            return default
+        return max(
+            (s.start_layer or 0) + (s.layers if s.layers is not None else default) for s in self.structures
+        )
+
+    def layer_height(self) -> float:
+        """The height of one layer (mm): ``print.layer_height`` or half the scene's bead width."""
+        h = self.print.layer_height if self.print is not None else None
+        return self.bead_width / 2 if h is None else h
+
+    def lift_height(self) -> float:
+        """How far a lifted travel rises (mm): ``print.travel.lift_height`` or twice the
+        layer height."""
+        lh = self.print.travel.lift_height if self.print is not None else None
+        return 2 * self.layer_height() if lh is None else lh
+
+    def travel_clearance(self) -> float:
+        """The nozzle's clearance during travels (mm): ``print.travel.clearance`` or the
+        scene's :attr:`effective_clearance`."""
+        c = self.print.travel.clearance if self.print is not None else None
+        return self.effective_clearance if c is None else c
+
+    def max_layer_shift(self, bead_width: float) -> float:
+        """The largest shift between consecutive layers (mm) of a stroke of bead width
+        ``bead_width``: ``print.max_layer_shift`` or ``bead_width / 4``."""
+        m = self.print.max_layer_shift if self.print is not None else None
+        return bead_width / 4 if m is None else m
+
+    def layer_band(self, k: int) -> tuple[float, float]:
+        """The band of heights (bottom, top) in mm of layer ``k``: ``(z0 + k h, z0 + (k + 1)
+        h)``, ``h`` the :meth:`layer_height`. Any ``k`` in ``[0, MAX_LAYERS)`` (the print's
+        layers are ``0 .. layer_count() - 1``); :class:`InvalidInputError` naming ``layer``
+        otherwise."""
+        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < MAX_LAYERS:
+            raise InvalidInputError.of("layer", repr(k), f"must be a whole number in [0, {MAX_LAYERS - 1:,}]")
+        z0 = self.print.z0 if self.print is not None else 0.0
+        h = self.layer_height()
+        return z0 + int(k) * h, z0 + (int(k) + 1) * h
+
+    def layer_z(self, k: int) -> float:
+        """The nozzle's height (mm) printing layer ``k``: the top of its band."""
+        return self.layer_band(k)[1]
+
+    def height_band(self) -> tuple[float, float] | None:
+        """The band of heights that decides which obstacles the scene's planning sees
+        (:func:`beadpath.primitives.kept`): ``structure.z`` for a scene that is not a print
+        (``None``: every height), for a print the band of all its layers, ``(z0, z0 + n h)``
+        (an obstacle meets it when it meets some layer)."""
+        if not self.is_print():
+            return self.structure.z if self.structure is not None else None
+        return self.layer_band(0)[0], self.layer_band(self.layer_count() - 1)[1]
+
+    def print_options(self) -> dict[str, Any]:
+        """Every print option resolved to its value (plain JSON types, the shape of the
+        ``print:`` section, so it is a valid ``print:`` itself): ``layers``,
+        ``layer_height``, ``z0``, ``layer_mode``, ``max_layer_shift``, ``order``, ``join``,
+        ``seam``, ``seam_vertex`` and ``travel`` (``clearance``, ``lift``,
+        ``lift_height``). ``max_layer_shift`` stays ``None`` when unset: its default is
+        per stroke, a quarter of the stroke's bead width (:meth:`max_layer_shift`)."""
+        o = self.print if self.print is not None else PrintOptions()
+        return {
+            "layers": o.layers,
+            "layer_height": self.layer_height(),
+            "z0": o.z0,
+            "layer_mode": o.layer_mode,
+            "max_layer_shift": o.max_layer_shift,
+            "order": o.order,
+            "join": o.join,
+            "seam": o.seam,
+            "seam_vertex": o.seam_vertex,
+            "travel": {
+                "clearance": self.travel_clearance(),
+                "lift": o.travel.lift,
+                "lift_height": self.lift_height(),
+            },
+        }
+
+    def _single(self) -> Structure:
+        """The one ``structure:``; :class:`InvalidInputError` for a scene with ``structures:``."""
+        if self.structure is None:
+            raise InvalidInputError.of(
+                "structure",
+                "none",
+                f"the scene has structures: ({len(self.structures or [])}); use Scene.print_structures()",
+            )
+        return self.structure
+
     def is_plain(self) -> bool:
         """True when the planners see the scene's circles and polygons as they are: no
-        regions, polylines or rasters, and no obstacle left out by its height."""
+        regions, polylines or rasters, and no obstacle left out by its height (a print:
+        no source gives a height range, since each layer meets its own obstacles)."""
         o = self.obstacles
         if o.regions or o.polylines or o.rasters:
             return False
-        return self.structure.z is None or all(src.z is None for src in o.sources)
+        return self.height_band() is None or all(src.z is None for src in o.sources)
 
     def primitives(self) -> Primitives:
         """The site's circles and polygons as Python lowers them
@@ -475,29 +857,35 @@ class Scene(_Strict):
         return [np.asarray(p, dtype=np.float64).reshape(-1, 2) for p in self.obstacles.polygons]
 
     def vertices_array(self) -> np.ndarray:
-        """Structure vertices as a float64 array of shape (m, 2)."""
-        v = self.structure.vertices
+        """Structure vertices as a float64 array of shape (m, 2) (the one ``structure:``;
+        :class:`InvalidInputError` for a scene with ``structures:``)."""
+        v = self._single().vertices
         return np.fromiter(itertools.chain.from_iterable(v), np.float64, count=2 * len(v)).reshape(-1, 2)
 
-    def environment(self) -> Any:
-        """The core's exact clearance environment (:class:`beadpath._core.Environment`)."""
+    def environment(self, keep: dict[str, np.ndarray] | None = None, clearance: float | None = None) -> Any:
+        """The core's exact clearance environment (:class:`beadpath._core.Environment`) at
+        ``clearance`` (mm, default :attr:`effective_clearance`) among the obstacles ``keep``
+        says (per list a boolean mask, as :func:`beadpath.primitives.kept` and
+        :func:`~beadpath.primitives.layer_groups` give; default: those meeting
+        :meth:`height_band`)."""
         from beadpath._core import Environment
 
-        if self.is_plain():
+        c = self.effective_clearance if clearance is None else clearance
+        if keep is None and self.is_plain():
             return Environment(
                 self.workspace.width,
                 self.workspace.height,
-                self.effective_clearance,
+                c,
                 self.circles_array(),
                 self.polygons_arrays(),
             )
         from beadpath.primitives import core_inputs
 
-        circles, polygons, site = core_inputs(self)
+        circles, polygons, site = core_inputs(self, keep)
         return Environment(
             self.workspace.width,
             self.workspace.height,
-            self.effective_clearance,
+            c,
             np.asarray(circles, np.float64).reshape(-1, 3),
             [np.asarray(p, np.float64).reshape(-1, 2) for p in polygons],
             site,
@@ -506,10 +894,12 @@ class Scene(_Strict):
     def blocked_vertices(self) -> list[int]:
         """Indices of the structure vertices that lie within the clearance of an obstacle.
 
-        No clear toolpath can pass through such a vertex, whatever the planner.
+        No clear toolpath can pass through such a vertex, whatever the planner (the one
+        ``structure:``; :class:`InvalidInputError` for a scene with ``structures:``).
         """
+        vertices = self._single().vertices
         env = self.environment()
-        return [i for i, (x, y) in enumerate(self.structure.vertices) if not env.point_clear(x, y)]
+        return [i for i, (x, y) in enumerate(vertices) if not env.point_clear(x, y)]
 
     # ----------------------------------------------------------------- construction
 
@@ -601,6 +991,11 @@ class Scene(_Strict):
     def json_schema(cls) -> dict[str, Any]:
         """The JSON Schema of the scene format (shipped as ``beadpath/scene.schema.json``)."""
         schema = cls.model_json_schema()
+        # exactly one of structure (one) and structures (a list)
+        schema["oneOf"] = [
+            {"required": ["structure"], "not": {"required": ["structures"]}},
+            {"required": ["structures"], "not": {"required": ["structure"]}},
+        ]
         schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
         schema["title"] = "beadpath scene"
         return schema
@@ -658,12 +1053,34 @@ class Scene(_Strict):
         )
 
 
+def _check_vertices(width: float, height: float, s: Structure | PrintStructure, field: str) -> None:
+    """The core's rules for the vertices of ``s`` (enough, inside the workspace, none
+    repeated), its error naming ``field`` (``structure`` or ``structures[i]``)."""
+    try:
+        _core.check_scene(width, height, s.vertices, s.closed)
+    except InvalidInputError as exc:
+        name = str(exc.field)
+        if name.startswith("structure"):
+            name = field + name[len("structure") :]
+        raise _scene_error(name, exc.value, str(exc.reason)) from None
+
+
 def _check_counts(data: dict[str, Any], source: str | None) -> None:
-    """Refuse too many circles, polygons or structure vertices before validating any (a
-    list of 10^6 items is counted, not validated and then reported item by item)."""
+    """Refuse too many circles, polygons, structures or structure vertices before
+    validating any (a list of 10^6 items is counted, not validated and then reported item
+    by item)."""
     obstacles = data.get("obstacles")
     structure = data.get("structure")
+    structures = data.get("structures")
+    counted: list[tuple[str, Any, int]] = []
+    if isinstance(structures, list):
+        counted.append(("structures", structures, MAX_STRUCTURES))
+        if len(structures) <= MAX_STRUCTURES:
+            for i, st in enumerate(structures):
+                if isinstance(st, dict):
+                    counted.append((f"structures[{i}].vertices", st.get("vertices"), MAX_STRUCTURE_VERTICES))
     for field, items, limit in (
+        *counted,
         ("obstacles.circles", obstacles.get("circles") if isinstance(obstacles, dict) else None, MAX_CIRCLES),
         (
             "obstacles.polygons",
@@ -681,6 +1098,21 @@ def _check_counts(data: dict[str, Any], source: str | None) -> None:
             value, reason = f"{len(items):,} items", f"at most {limit:,}"
             raise SceneError(
                 f"{head}invalid {field} = {value}: {reason}", field=field, value=value, reason=reason
+            )
+    if isinstance(structures, list):
+        total = sum(
+            len(st["vertices"])
+            for st in structures
+            if isinstance(st, dict) and isinstance(st.get("vertices"), list)
+        )
+        if total > MAX_PRINT_VERTICES:
+            head = f"{source}: " if source else ""
+            value, reason = f"{total:,} vertices", f"at most {MAX_PRINT_VERTICES:,} in all"
+            raise SceneError(
+                f"{head}invalid structures = {value}: {reason}",
+                field="structures",
+                value=value,
+                reason=reason,
             )
 
 

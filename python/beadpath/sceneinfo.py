@@ -13,8 +13,14 @@ and :func:`obstacle_at` convert between ids and ``(list, index)`` pairs; the onl
 events of issue 17 (``remove: [3]``) name obstacles by these ids.
 
 **Height band.** An obstacle whose source gives a height range ``z`` that misses the
-structure's band ``structure.z`` is left out of planning (:mod:`beadpath.primitives`);
-:func:`kept_masks` says which obstacles are kept, list by list.
+structure's band ``structure.z`` (for a print: the band of all its layers,
+:meth:`~beadpath.scene.Scene.height_band`) is left out of planning
+(:mod:`beadpath.primitives`); :func:`kept_masks` says which obstacles are kept, list by list.
+
+**Prints.** For a print (:meth:`~beadpath.scene.Scene.is_print`) the summary also lists the
+structures (:class:`PrintStructureInfo`), the layer count, the band of all layers and the
+resolved print options (:meth:`~beadpath.scene.Scene.print_options`); for any other scene
+these keys are ``None`` and left out of :meth:`SceneSummary.to_dict`.
 """
 
 from __future__ import annotations
@@ -36,6 +42,7 @@ __all__ = [
     "Bounds",
     "KindCounts",
     "ObstacleRow",
+    "PrintStructureInfo",
     "RasterInfo",
     "SceneSummary",
     "SourceRow",
@@ -261,6 +268,22 @@ class StructureInfo:
 
 
 @dataclass(frozen=True)
+class PrintStructureInfo:
+    """A structure of a print: its ``id``, ``kind``, ``vertices`` and ``legs`` counts, its
+    ``bead_width`` and ``clearance`` (mm) and its layers ``start_layer`` to ``start_layer +
+    layers - 1``."""
+
+    id: str
+    kind: str
+    vertices: int
+    legs: int
+    bead_width: float
+    clearance: float
+    layers: int
+    start_layer: int
+
+
+@dataclass(frozen=True)
 class SourceRow:
     """One run of obstacles of one list with one provenance: the source entry's
     ``entry`` number in ``obstacles.sources`` (``None``: obstacles no entry covers), the
@@ -293,7 +316,13 @@ class SceneSummary:
     ``left_out`` per list, the obstacles whose height
     range misses the structure's band; ``workspace`` and ``obstacle_bounds`` as
     ``(xmin, ymin, xmax, ymax)``; ``sources`` the runs of obstacles by provenance, in id
-    order (obstacles without a source as rows whose ``entry`` is ``None``)."""
+    order (obstacles without a source as rows whose ``entry`` is ``None``).
+
+    A print also has ``structures`` (every structure, resolved), ``layers`` (the layer
+    count), ``band`` (the heights of all its layers, mm) and ``print`` (the resolved
+    options, :meth:`~beadpath.scene.Scene.print_options`); ``structure`` is ``None`` when
+    the scene gives ``structures:``. ``left_out`` then counts the obstacles that meet no
+    layer."""
 
     name: str | None
     units: str
@@ -301,20 +330,28 @@ class SceneSummary:
     bead_width: float
     clearance: float
     clearance_default: bool
-    structure: StructureInfo
+    structure: StructureInfo | None
     counts: KindCounts
     rasters: list[RasterInfo]
     primitives: dict[str, int]
     obstacle_bounds: Bounds | None
     left_out: dict[str, int]
     sources: list[SourceRow] = field(default_factory=list)
+    structures: list[PrintStructureInfo] | None = None
+    layers: int | None = None
+    band: tuple[float, float] | None = None
+    print: dict[str, Any] | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain JSON types (tuples as lists); ``counts`` gains ``total``, each raster its ``cells``."""
+        """Plain JSON types (tuples as lists); ``counts`` gains ``total``, each raster its
+        ``cells``; the print keys are left out for a scene that is not a print."""
         d = asdict(self)
         d["counts"]["total"] = self.counts.total
         for r, info in zip(d["rasters"], self.rasters, strict=True):
             r["cells"] = info.cells
+        if self.print is None:
+            for key in ("structures", "layers", "band", "print"):
+                del d[key]
         return _lists(d)
 
 
@@ -334,7 +371,7 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def _source_rows(scene: Scene) -> list[SourceRow]:
-    o, band = scene.obstacles, scene.structure.z
+    o, band = scene.obstacles, scene.height_band()
     offsets = _offsets(o)
     covered = {kind: np.zeros(len(getattr(o, kind)), bool) for kind in OBSTACLE_LISTS}
     rows = []
@@ -399,6 +436,26 @@ def summarize(scene: Scene) -> SceneSummary:
     # what the core plans among: its own lowering of the site kinds
     n_circles, n_polygons, n_vertices = scene.environment().counts()
     s = scene.structure
+    printing: dict[str, Any] = {}
+    if scene.is_print():
+        printing = {
+            "structures": [
+                PrintStructureInfo(
+                    str(p.id),
+                    p.kind,
+                    len(p.vertices),
+                    len(p.legs),
+                    float(p.bead_width or scene.bead_width),
+                    scene.clearance_for(float(p.bead_width or scene.bead_width)),
+                    int(p.layers or 1),
+                    int(p.start_layer or 0),
+                )
+                for p in scene.print_structures()
+            ],
+            "layers": scene.layer_count(),
+            "band": scene.height_band(),
+            "print": scene.print_options(),
+        }
     return SceneSummary(
         name=scene.name,
         units="mm",
@@ -406,13 +463,14 @@ def summarize(scene: Scene) -> SceneSummary:
         bead_width=scene.bead_width,
         clearance=scene.effective_clearance,
         clearance_default=scene.clearance is None,
-        structure=StructureInfo(s.kind, len(s.vertices), len(s.legs), s.z),
+        structure=StructureInfo(s.kind, len(s.vertices), len(s.legs), s.z) if s is not None else None,
         counts=counts,
         rasters=rasters,
         primitives={"circles": n_circles, "polygons": n_polygons, "polygon_vertices": n_vertices},
         obstacle_bounds=obstacle_bounds(scene),
         left_out={k: int((~m).sum()) for k, m in kept_masks(scene).items()},
         sources=_source_rows(scene),
+        **printing,
     )
 
 

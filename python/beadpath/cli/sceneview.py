@@ -71,7 +71,7 @@ def _kinds_table(s: SceneSummary, first_ids: dict[str, int]) -> Table:
     table = Table(title=f"obstacles ({s.counts.total:,})", title_justify="left")
     for col, justify in (("kind", "left"), ("ids", "right"), ("count", "right"), ("detail", "left")):
         table.add_column(col, justify=justify)  # type: ignore[arg-type]
-    band = s.structure.z is not None
+    band = _band(s) is not None
     if band:
         table.add_column("left out by height", justify="right")
     details = _details(s)
@@ -84,6 +84,50 @@ def _kinds_table(s: SceneSummary, first_ids: dict[str, int]) -> Table:
             row.append(f"{s.left_out[kind]:,}")
         table.add_row(*map(escape, row))
     return table
+
+
+def _band(s: SceneSummary) -> tuple[float, float] | None:
+    """The heights that decide which obstacles are left out: the structure's band, or a
+    print's layers'."""
+    if s.print is not None:
+        return s.band
+    return s.structure.z if s.structure is not None else None
+
+
+def _structures_table(s: SceneSummary) -> Table:
+    rows = s.structures or []
+    table = Table(title=f"structures ({len(rows):,})", title_justify="left")
+    cols = ("id", "kind", "vertices", "legs", "bead width", "clearance", "layers")
+    for col in cols:
+        table.add_column(col, justify="left" if col in ("id", "kind") else "right")
+    for r in rows:
+        last = r.start_layer + r.layers - 1
+        layers = f"{r.layers:,} ({r.start_layer:,}-{last:,})" if r.layers > 1 else f"1 ({r.start_layer:,})"
+        table.add_row(
+            escape(r.id),
+            r.kind,
+            f"{r.vertices:,}",
+            f"{r.legs:,}",
+            f"{r.bead_width:g}",
+            f"{r.clearance:g}",
+            layers,
+        )
+    return table
+
+
+def _print_lines(s: SceneSummary) -> list[str]:
+    """The print options, resolved (``Scene.print_options``)."""
+    o = s.print or {}
+    t = o["travel"]
+    shift = "a quarter of each bead width" if o["max_layer_shift"] is None else f"{o['max_layer_shift']:g} mm"
+    seam = o["seam"] + (f" {o['seam_vertex']}" if o["seam"] == "vertex" else "")
+    band = _z(s.band)
+    return [
+        f"print: {_plural(s.layers or 1, 'layer')} of {o['layer_height']:g} mm from z0 {o['z0']:g} "
+        f"(z {band}); layer mode {o['layer_mode']}, max layer shift {shift}",
+        f"order {o['order']}; join {'yes' if o['join'] else 'no'}; seam {seam}; "
+        f"travel clearance {t['clearance']:g}, lift {t['lift']} by {t['lift_height']:g} mm",
+    ]
 
 
 def _sources_table(rows: Iterable[SourceRow]) -> Table:
@@ -170,16 +214,25 @@ def print_info(scene: Scene, path: Path, as_json: bool = False, every: bool = Fa
         n += getattr(s.counts, kind)
     st = s.structure
     default = " (default: half the bead width)" if s.clearance_default else ""
+    if s.print is not None and s.structures is not None and len({r.bead_width for r in s.structures}) > 1:
+        default = " (default: half each structure's bead width)" if s.clearance_default else ""
     lines = [
         f"[bold]{escape(s.name or path.stem)}[/] ({escape(str(path))})",
         f"units {s.units}; workspace {s.workspace[2]:g} x {s.workspace[3]:g}; "
         f"bead width {s.bead_width:g}; clearance {s.clearance:g}{default}",
-        f"structure {st.kind}: {_plural(st.vertices, 'vertex', 'vertices')}, "
-        f"{_plural(st.legs, 'leg')}; z {_z(st.z) if st.z is not None else 'any (every obstacle)'}",
-        f"obstacles within {_box(s.obstacle_bounds)}",
     ]
+    if s.print is None and st is not None:
+        lines.append(
+            f"structure {st.kind}: {_plural(st.vertices, 'vertex', 'vertices')}, "
+            f"{_plural(st.legs, 'leg')}; z {_z(st.z) if st.z is not None else 'any (every obstacle)'}"
+        )
+    else:
+        lines.extend(_print_lines(s))
+    lines.append(f"obstacles within {_box(s.obstacle_bounds)}")
     for line in lines:
         console.print(line, highlight=False)
+    if s.print is not None:
+        console.print(_structures_table(s))
     if s.counts.total:
         console.print(_kinds_table(s, first))
     left = sum(s.left_out.values())
@@ -187,7 +240,7 @@ def print_info(scene: Scene, path: Path, as_json: bool = False, every: bool = Fa
     console.print(
         f"planners see {_plural(p['circles'], 'circle')} and {_plural(p['polygons'], 'polygon')} "
         f"({_plural(p['polygon_vertices'], 'vertex', 'vertices')})"
-        + (f"; {_plural(left, 'obstacle')} left out by height (outside z {_z(st.z)})" if left else ""),
+        + (f"; {_plural(left, 'obstacle')} left out by height (outside z {_z(_band(s))})" if left else ""),
         highlight=False,
     )
     if not s.sources:
