@@ -567,7 +567,7 @@ class PrintOptions(_Strict):
     seam_vertex: Annotated[int, Field(ge=0, lt=MAX_STRUCTURE_VERTICES, strict=True)] = Field(
         default=0,
         description="With seam `vertex`: the vertex every closed stroke starts at (less than "
-        "the vertex count of every closed structure). Only with seam `vertex`.",
+        "the vertex count of every closed structure). Not 0 only with seam `vertex`.",
     )
     travel: TravelOptions = Field(
         default_factory=TravelOptions, description="Travels between strokes: clearance and lifts."
@@ -664,14 +664,15 @@ class Scene(_Strict):
         top = opts.z0 + self.layer_count() * h
         lift = self.lift_height()
         if not math.isfinite(top + lift):
-            field = "print.layer_height" if opts.layer_height is not None else "print.z0"
-            if math.isfinite(top) and opts.travel.lift_height is not None:
-                field = "print.travel.lift_height"
+            lifted = math.isfinite(top) and opts.travel.lift_height is not None
             raise _scene_error(
-                field, f"{top + lift}", "the top of the last layer (plus the lift height) must be finite"
+                "print.travel.lift_height" if lifted else "print.layer_height",
+                f"{lift if lifted else h}",
+                f"the top of the last layer, z0 + {self.layer_count():,} x layer_height (+ lift_height), "
+                f"reaches {top + lift}: it must be finite",
             )
         if opts.seam != "vertex":
-            if "seam_vertex" in opts.model_fields_set:
+            if opts.seam_vertex != 0:
                 raise _scene_error(
                     "print.seam_vertex", opts.seam_vertex, f"only with seam: vertex (seam is {opts.seam})"
                 )
