@@ -21,6 +21,7 @@ from beadpath.api import (
     Toolpath,
     grid_path,
     plan,
+    plan_print,
     planners,
 )
 from beadpath.errors import (
@@ -31,6 +32,7 @@ from beadpath.errors import (
     SceneError,
     UnknownPlannerError,
 )
+from beadpath.print_result import PrintResult
 from beadpath.scene import Obstacles, Scene, Structure, Workspace
 
 __all__ = [
@@ -45,6 +47,7 @@ __all__ = [
     "ParamInfo",
     "PlanResult",
     "PlannerInfo",
+    "PrintResult",
     "ResourceLimitError",
     "Scene",
     "SceneError",
@@ -55,5 +58,6 @@ __all__ = [
     "__version__",
     "grid_path",
     "plan",
+    "plan_print",
     "planners",
 ]

@@ -8,6 +8,7 @@ model is :mod:`beadpath.toolpath` (its names are re-exported here).
 from __future__ import annotations
 
 import re
+import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -16,6 +17,7 @@ import numpy as np
 from beadpath import _core
 from beadpath.errors import InvalidInputError, ResourceLimitError
 from beadpath.primitives import core_ids, core_inputs
+from beadpath.print_result import Layer, LayerShift, Pass, PrintResult, Stroke, StrokePart, StrokePlan, Travel
 from beadpath.scene import Scene, check_seed
 from beadpath.toolpath import TOOLPATH_FORMAT, Elements, LegResult, PlanResult, Toolpath
 
@@ -36,6 +38,7 @@ __all__ = [
     "metric_names",
     "option_specs",
     "plan",
+    "plan_print",
     "planners",
 ]
 
@@ -427,4 +430,218 @@ def _grid_result(raw: dict[str, Any]) -> GridPathResult:
         cost=float(raw["cost"]),
         expansions=int(raw["expansions"]),
         reason=raw["reason"],
+    )
+
+
+# --------------------------------------------------------------------------- prints
+
+
+def plan_print(
+    scene: Scene,
+    planner: str = "tangent",
+    *,
+    seed: int = 0,
+    resolution: float | None = None,
+    turn_tolerance: float | None = None,
+    time_limit: float | None = None,
+    smooth: str | None = None,
+    fillet_radius: float | None = None,
+    **params: Any,
+) -> PrintResult:
+    """Plan a print: every structure of ``scene`` in every one of its layers, in an order
+    and with the travels between strokes (``docs/print.md``).
+
+    The scene's ``print:`` section says how (layers, layer mode, order, joining, seams,
+    travels); the options are :func:`plan`'s. Every leg is planned around the obstacles
+    that meet its layers and around the beads printed before it in its layer (the rule
+    of ``docs/beads.md``, between strokes too); travels are planned exactly (``tangent``)
+    around the obstacles and the wet beads, or lifted over the beads. A part without a
+    clear path is a status, not an exception.
+
+    >>> import beadpath as bp
+    >>> scene = bp.Scene.from_dict({"workspace": {"width": 400, "height": 300},
+    ...     "structures": [{"kind": "open", "vertices": [[50, 50], [350, 50]]},
+    ...                    {"kind": "open", "vertices": [[350, 250], [50, 250]]}],
+    ...     "print": {"layers": 3}})
+    >>> r = bp.plan_print(scene)
+    >>> r.status, len(r.layers), r.summary["after_join"]["starts"]
+    ('exact', 3, 6)
+    """
+    from beadpath.primitives import layer_groups
+
+    if not isinstance(scene, Scene):
+        raise InvalidInputError.of("scene", type(scene).__name__, "expected a beadpath.Scene")
+    _name("planner", planner)
+    seed = check_seed("seed", seed)
+    res_in = _resolution(scene, _number("resolution", resolution))
+    mode = "none" if smooth is None else smooth
+    if not isinstance(mode, str):
+        raise InvalidInputError.of("smooth", repr(mode), "must be one of none, shortcut, fillet, both")
+    options = scene.print_options()
+    structures = scene.print_structures()
+    layers = scene.layer_count()
+    lift = scene.lift_height()
+    groups = layer_groups(scene, layers, lift)
+    # the obstacle sets the core plans among: each distinct mask once
+    sets: list[dict[str, np.ndarray]] = []
+    keys: dict[bytes, int] = {}
+
+    def index_of(mask: dict[str, np.ndarray]) -> int:
+        key = b"".join(np.packbits(m).tobytes() + len(m).to_bytes(8, "little") for m in mask.values())
+        if key not in keys:
+            keys[key] = len(sets)
+            sets.append(mask)
+        return keys[key]
+
+    print_group = [0] * layers
+    travel_groups = [0] * layers
+    layer_masks: list[dict[str, np.ndarray]] = [{}] * layers
+    for g in groups:
+        t = index_of(g.travel_kept)
+        for k in g.layers:
+            layer_masks[k] = g.kept
+            travel_groups[k] = t
+    each = options["layer_mode"] == "each"
+    core_structures = []
+    for s in structures:
+        span = list(s.layer_range)
+        if each:
+            sgroups = [index_of(layer_masks[k]) for k in span]
+        else:  # one set for all its layers: every obstacle that meets any of them
+            first = layer_masks[span[0]]
+            union = {kind: np.logical_or.reduce([layer_masks[k][kind] for k in span]) for kind in first}
+            sgroups = [index_of(union)] * len(span)
+        for k, g in zip(span, sgroups, strict=True):
+            print_group[k] = g
+        width = float(s.bead_width)
+        clearance = scene.clearance if scene.clearance is not None else width / 2
+        core_structures.append((s.vertices, s.closed, width, float(clearance), span[0], len(span), sgroups))
+    envs = [core_inputs(scene, mask) for mask in sets]
+    seam: Any = options["seam"]
+    if seam == "vertex":
+        seam = int(options["seam_vertex"])
+    t0 = time.perf_counter()
+    raw = _core.plan_print(
+        scene.workspace.width,
+        scene.workspace.height,
+        envs,
+        travel_groups,
+        core_structures,
+        planner,
+        _float_params(params),
+        float(scene.bead_width),
+        seed,
+        res_in,
+        _number("turn_tolerance", turn_tolerance),
+        _number("time_limit", time_limit),
+        mode,
+        _number("fillet_radius", fillet_radius, lenient=False),
+        options["order"] == "given",
+        bool(options["join"]),
+        seam,
+        options["travel"]["lift"],
+        float(scene.travel_clearance()),
+        options["max_layer_shift"],
+    )
+    runtime = time.perf_counter() - t0
+    return _print_result(scene, raw, sets, travel_groups, seed, runtime)
+
+
+def _print_result(
+    scene: Scene,
+    raw: dict[str, Any],
+    sets: list[dict[str, np.ndarray]],
+    travel_groups: list[int],
+    seed: int,
+    runtime: float,
+) -> PrintResult:
+    """The :class:`PrintResult` of the binding's answer (obstacle numbers in reasons made
+    the scene's ids, per obstacle set)."""
+    ids = [core_ids(scene, mask) for mask in sets]
+    strokes = [
+        Stroke(
+            index=i,
+            vertices=[(float(x), float(y)) for x, y in s["vertices"].tolist()],
+            closed=bool(s["closed"]),
+            parts=[StrokePart(int(a), int(b), bool(c)) for a, b, c in s["parts"]],
+            bead_width=float(s["bead_width"]),
+            clearance=float(s["clearance"]),
+            first_layer=int(s["first_layer"]),
+            layers=int(s["layers"]),
+        )
+        for i, s in enumerate(raw["strokes"])
+    ]
+    plans = []
+    for i, p in enumerate(raw["plans"]):
+        g = ids[p["group"]]
+        legs = [
+            LegResult(j, start, goal, st, _renumber(why, g), pts, Elements(packed), m, stats, t, ts, cause)
+            for j, (start, goal, st, why, pts, packed, m, stats, t, ts, cause) in enumerate(p["legs"])
+        ]
+        plans.append(StrokePlan(i, int(p["stroke"]), list(p["layers"]), p["status"], legs, p["metrics"]))
+    layers = []
+    for k, lay in enumerate(raw["layers"]):
+        passes = []
+        for item in lay["passes"]:
+            if item[0] == "stroke":
+                _, plan_index, start_vertex, back = item
+                passes.append(
+                    Pass("stroke", plan=int(plan_index), start_vertex=int(start_vertex), reversed=bool(back))
+                )
+            else:
+                _, start, goal, st, why, cause, lift, pts, packed, length = item
+                travel = Travel(
+                    start,
+                    goal,
+                    st,
+                    _renumber(why, ids[travel_groups[k]]),
+                    cause,
+                    bool(lift),
+                    list(Elements(packed)),
+                    pts,
+                    float(length),
+                )
+                passes.append(Pass("travel", travel=travel))
+        metrics = {
+            **lay["metrics"],
+            "travel_length": float(lay["travel_length"]),
+            "travels": int(lay["travels"]),
+            "lifts": int(lay["lifts"]),
+            "starts": sum(1 for p in passes if p.kind == "stroke"),
+        }
+        layers.append(Layer(k, scene.layer_z(k), scene.layer_band(k), lay["status"], passes, metrics))
+    shifts = []
+    for stroke, leg, layer, shift, limit in raw["shifts"]:
+        part = strokes[stroke].parts[leg]
+        shifts.append(LayerShift(stroke, leg, part.structure, part.leg, layer, float(shift), float(limit)))
+    travel_length = sum(lay.metrics["travel_length"] for lay in layers)
+    metrics = {
+        **raw["metrics"],
+        "travel_length": travel_length,
+        "travels": sum(lay.metrics["travels"] for lay in layers),
+        "lifts": sum(lay.metrics["lifts"] for lay in layers),
+        "starts": sum(lay.metrics["starts"] for lay in layers),
+        "strokes": len(strokes),
+    }
+    after = {**raw["after_join"], "travel_length": travel_length}
+    summary = {"before_join": raw["before_join"], "after_join": after, "order": list(raw["order"])}
+    setup_s = float(raw["setup_s"])
+    return PrintResult(
+        status=raw["status"],
+        planner=raw["planner"],
+        params=raw["params"],
+        seed=int(seed),
+        resolution=float(raw["resolution"]),
+        scene=scene,
+        strokes=strokes,
+        plans=plans,
+        layers=layers,
+        shifts=shifts,
+        metrics=metrics,
+        structure_metrics=list(raw["structure_metrics"]),
+        summary=summary,
+        options=scene.print_options(),
+        setup_s=setup_s,
+        runtime_s=runtime,
+        meta={"smooth": raw["smooth"], "fillet_radius": raw["fillet_radius"]},
     )

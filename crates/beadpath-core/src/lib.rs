@@ -25,6 +25,7 @@ pub mod path;
 pub mod planners;
 pub mod planning;
 mod prefetch;
+pub mod print;
 pub mod site;
 pub mod smooth;
 pub mod structure;

@@ -1,7 +1,7 @@
 //! `beadpath._core`: the thin PyO3 binding of beadpath-core. Every function converts
 //! the Python values, calls the core and converts the answer; the exceptions are the
 //! classes of `beadpath.errors`. By concept: [`errors`] (error mapping, the guard of
-//! long calls), [`convert`] (values both ways), [`plan`], [`grid`], [`env`],
+//! long calls), [`convert`] (values both ways), [`plan`], [`print`], [`grid`], [`env`],
 //! [`registry`] (planners, options, metric names).
 
 mod convert;
@@ -9,6 +9,7 @@ mod env;
 mod errors;
 mod grid;
 mod plan;
+mod print;
 mod registry;
 
 use beadpath_core::Error;
@@ -33,6 +34,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(registry::resolve_params, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
     m.add_function(wrap_pyfunction!(plan::check_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(print::plan_print, m)?)?;
     m.add_function(wrap_pyfunction!(grid::grid_path, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<env::PyEnvironment>()?;

@@ -17,7 +17,7 @@ use std::collections::BTreeMap;
 /// One leg as the tuple `(start, goal, status, reason, points, elements, metrics,
 /// stats, runtime_s, smooth_s, cause)`: `LegResult`'s fields after `index`, in
 /// Python's order, with `elements` packed rows and `metrics` `None` without a path.
-fn leg_tuple<'py>(py: Python<'py>, leg: &LegResult) -> PyResult<Bound<'py, PyTuple>> {
+pub(crate) fn leg_tuple<'py>(py: Python<'py>, leg: &LegResult) -> PyResult<Bound<'py, PyTuple>> {
     let metrics = leg
         .metrics
         .as_ref()

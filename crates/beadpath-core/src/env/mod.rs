@@ -237,6 +237,16 @@ impl Environment {
         Ok(env)
     }
 
+    /// The same obstacles (and owners) with another `clearance`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming `clearance` when it is not finite and >= 0.
+    pub fn with_clearance(&self, clearance: f64) -> Result<Self> {
+        let mut env = Self::new(self.width, self.height, clearance, self.obstacles.clone())?;
+        env.owners.clone_from(&self.owners);
+        Ok(env)
+    }
+
     /// The number of obstacle `index`'s owner among the obstacles as given: itself for a
     /// circle or polygon; for a piece of a site obstacle, that obstacle's number counting
     /// the circles, the polygons, then the regions, polylines and rasters (the ids of

@@ -1,0 +1,306 @@
+//! From structures to strokes: the shared points snapped together, the legs split at T
+//! junctions, and (optionally) the structures that meet joined into as few strokes as
+//! possible, so the pump stops less often.
+//!
+//! Two design vertices within [`SNAP`] of each other are one point (the earlier one's
+//! coordinates); a vertex within [`SNAP`] of another structure's leg, away from its ends,
+//! splits that leg there (a T junction). Joining works per group of structures that can
+//! print as one bead (the same bead width, clearance and layers): their legs are the edges
+//! of a graph on the shared points, and each connected part is covered by the fewest
+//! trails (Euler: one per pair of odd points, or one closed stroke when there is none),
+//! continuing as straight as the graph allows at every point.
+
+use crate::geometry::{Point, Segment};
+use crate::print::{PrintStructure, Stroke, StrokePart};
+use std::collections::BTreeMap;
+
+/// Distance (mm) within which two design points are one.
+pub const SNAP: f64 = 1e-6;
+
+/// One leg of a structure after snapping and splitting: its ends and where it comes from.
+#[derive(Clone, Copy, Debug)]
+struct Edge {
+    a: Point,
+    b: Point,
+    part: StrokePart,
+}
+
+/// The structures' legs with shared points snapped and T junctions split, per structure.
+fn edges(structures: &[PrintStructure]) -> Vec<Vec<Edge>> {
+    // every design point, snapped to the first one within SNAP
+    let mut points: Vec<Point> = Vec::new();
+    let snap = |p: Point, points: &mut Vec<Point>| -> Point {
+        if let Some(q) = points.iter().find(|q| (**q - p).norm() <= SNAP) {
+            return *q;
+        }
+        points.push(p);
+        p
+    };
+    let snapped: Vec<Vec<Point>> = structures
+        .iter()
+        .map(|s| s.vertices.iter().map(|&v| snap(v, &mut points)).collect())
+        .collect();
+    let mut out = Vec::with_capacity(structures.len());
+    for (si, s) in structures.iter().enumerate() {
+        let v = &snapped[si];
+        let n = v.len();
+        let count = if s.closed { n } else { n.saturating_sub(1) };
+        let mut legs = Vec::new();
+        for i in 0..count {
+            let (a, b) = (v[i], v[(i + 1) % n]);
+            let seg = Segment::new(a, b);
+            // points of other structures on this leg, away from its ends: T junctions
+            let mut cuts: Vec<(f64, Point)> = snapped
+                .iter()
+                .enumerate()
+                .filter(|&(sj, _)| sj != si)
+                .flat_map(|(_, w)| w.iter().copied())
+                .filter(|&p| (p - a).norm() > SNAP && (p - b).norm() > SNAP)
+                .filter(|&p| seg.dist_point(p) <= SNAP)
+                .map(|p| ((p - a).dot(b - a), p))
+                .collect();
+            cuts.sort_by(|x, y| x.0.total_cmp(&y.0));
+            cuts.dedup_by(|x, y| x.1 == y.1);
+            let mut from = a;
+            for (_, p) in cuts {
+                legs.push(Edge {
+                    a: from,
+                    b: p,
+                    part: StrokePart {
+                        structure: si,
+                        leg: i,
+                        reversed: false,
+                    },
+                });
+                from = p;
+            }
+            legs.push(Edge {
+                a: from,
+                b,
+                part: StrokePart {
+                    structure: si,
+                    leg: i,
+                    reversed: false,
+                },
+            });
+        }
+        out.push(legs);
+    }
+    out
+}
+
+/// The strokes of `structures`: one per structure (its legs split at T junctions), or
+/// with `join`, the fewest that cover each group of structures that meet.
+#[must_use]
+pub fn strokes(structures: &[PrintStructure], join: bool) -> Vec<Stroke> {
+    let per = edges(structures);
+    let stroke_of = |s: &PrintStructure, legs: &[Edge], closed: bool| {
+        let mut vertices: Vec<Point> = legs.iter().map(|e| e.a).collect();
+        if !closed {
+            vertices.push(legs.last().map_or(Point::new(0.0, 0.0), |e| e.b));
+        }
+        Stroke {
+            vertices,
+            closed,
+            parts: legs.iter().map(|e| e.part).collect(),
+            bead_width: s.bead_width,
+            clearance: s.clearance,
+            first_layer: s.first_layer,
+            layers: s.layers,
+        }
+    };
+    if !join {
+        return structures
+            .iter()
+            .zip(&per)
+            .map(|(s, legs)| stroke_of(s, legs, s.closed))
+            .collect();
+    }
+    // groups of structures that may share a bead, in the order of their first member
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, s) in structures.iter().enumerate() {
+        let key = |t: &PrintStructure| {
+            (
+                t.bead_width.to_bits(),
+                t.clearance.to_bits(),
+                t.first_layer,
+                t.layers,
+            )
+        };
+        match groups.iter_mut().find(|g| key(&structures[g[0]]) == key(s)) {
+            Some(g) => g.push(i),
+            None => groups.push(vec![i]),
+        }
+    }
+    let mut out = Vec::new();
+    for g in groups {
+        let edges: Vec<Edge> = g.iter().flat_map(|&i| per[i].iter().copied()).collect();
+        for (legs, closed) in trails(&edges) {
+            out.push(stroke_of(&structures[g[0]], &legs, closed));
+        }
+    }
+    out
+}
+
+/// The fewest trails covering `edges`, each as its edges in order (oriented) and
+/// whether it is closed. A connected part with `2k` odd points gives `k` open trails
+/// (`k >= 1`), one without gives a closed trail.
+fn trails(edges: &[Edge]) -> Vec<(Vec<Edge>, bool)> {
+    // points by exact coordinates (snapped), in the order met
+    let mut ids: BTreeMap<(u64, u64), usize> = BTreeMap::new();
+    let mut at: Vec<Point> = Vec::new();
+    let mut id = |p: Point| {
+        *ids.entry((p.x.to_bits(), p.y.to_bits()))
+            .or_insert_with(|| {
+                at.push(p);
+                at.len() - 1
+            })
+    };
+    let ends: Vec<(usize, usize)> = edges.iter().map(|e| (id(e.a), id(e.b))).collect();
+    let n = at.len();
+    // incidence: (edge, true when leaving from its a end), virtual edges after the real
+    let mut inc: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut all: Vec<(usize, usize)> = ends.clone();
+    for (k, &(a, b)) in ends.iter().enumerate() {
+        inc[a].push(k);
+        inc[b].push(k);
+    }
+    // connected parts (union-find)
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    for &(a, b) in &ends {
+        let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+        if ra != rb {
+            parent[ra.max(rb)] = ra.min(rb);
+        }
+    }
+    let real = edges.len();
+    let mut out = Vec::new();
+    let mut used = vec![false; real];
+    let mut parts: Vec<usize> = Vec::new();
+    for &(a, _) in &ends {
+        let r = root(&mut parent, a);
+        if !parts.contains(&r) {
+            parts.push(r);
+        }
+    }
+    for r in parts {
+        // odd points of the part, paired nearest first by virtual edges
+        let mut odd: Vec<usize> = (0..n)
+            .filter(|&v| root(&mut parent, v) == r && inc[v].len() % 2 == 1)
+            .collect();
+        let closed = odd.is_empty();
+        let first_virtual = all.len();
+        while odd.len() > 2 {
+            let a = odd.remove(0);
+            let (k, _) = odd
+                .iter()
+                .enumerate()
+                .map(|(k, &b)| (k, (at[a] - at[b]).norm()))
+                .min_by(|x, y| x.1.total_cmp(&y.1))
+                .unwrap_or((0, 0.0));
+            let b = odd.remove(k);
+            all.push((a, b));
+            let e = all.len() - 1;
+            inc[a].push(e);
+            inc[b].push(e);
+        }
+        // an Euler circuit (or path between the last two odd points), Hierholzer
+        let start = if odd.len() == 2 {
+            odd[0]
+        } else {
+            ends.iter()
+                .map(|&(a, _)| a)
+                .find(|&a| root(&mut parent, a) == r)
+                .unwrap_or(0)
+        };
+        let mut taken = vec![false; all.len()];
+        let mut stack: Vec<(usize, Option<usize>)> = vec![(start, None)];
+        let mut circuit: Vec<(usize, Option<usize>)> = Vec::new();
+        while let Some(&(v, came)) = stack.last() {
+            // continue as straight as possible
+            let heading = came.map(|e| {
+                let (a, b) = all[e];
+                let from = if b == v { a } else { b };
+                at[v] - at[from]
+            });
+            let next = inc[v]
+                .iter()
+                .copied()
+                .filter(|&e| !taken[e])
+                .max_by(|&x, &y| {
+                    let turn = |e: usize| {
+                        let (a, b) = all[e];
+                        let to = if a == v { b } else { a };
+                        let d = at[to] - at[v];
+                        heading.map_or(0.0, |h| {
+                            let den = h.norm() * d.norm();
+                            if den > 0.0 {
+                                h.dot(d) / den
+                            } else {
+                                0.0
+                            }
+                        })
+                    };
+                    turn(x).total_cmp(&turn(y)).then(y.cmp(&x))
+                });
+            match next {
+                Some(e) => {
+                    taken[e] = true;
+                    let (a, b) = all[e];
+                    stack.push((if a == v { b } else { a }, Some(e)));
+                }
+                None => {
+                    circuit.push((v, came));
+                    stack.pop();
+                }
+            }
+        }
+        circuit.reverse();
+        // the walk as oriented edges; virtual edges split it into trails
+        let mut walk: Vec<(usize, usize)> = Vec::new(); // (edge, from point)
+        for k in 1..circuit.len() {
+            if let Some(e) = circuit[k].1 {
+                walk.push((e, circuit[k - 1].0));
+            }
+        }
+        // for a circuit with virtual edges, start the walk after one
+        if let Some(pos) = walk.iter().position(|&(e, _)| e >= first_virtual) {
+            walk.rotate_left(pos + 1);
+        }
+        let mut current: Vec<Edge> = Vec::new();
+        for (e, from) in walk {
+            if e >= real {
+                if !current.is_empty() {
+                    out.push((std::mem::take(&mut current), false));
+                }
+                continue;
+            }
+            used[e] = true;
+            let mut edge = edges[e];
+            if ends[e].0 != from {
+                edge = Edge {
+                    a: edge.b,
+                    b: edge.a,
+                    part: StrokePart {
+                        reversed: !edge.part.reversed,
+                        ..edge.part
+                    },
+                };
+            }
+            current.push(edge);
+        }
+        if !current.is_empty() {
+            let is_closed = closed && current.first().map(|e| e.a) == current.last().map(|e| e.b);
+            out.push((current, is_closed));
+        }
+    }
+    debug_assert!(used.iter().all(|&u| u), "every leg is in a trail");
+    out
+}
