@@ -191,8 +191,10 @@ def plan(
     check_overlap: bool = True,
     avoid_beads: bool = False,
     **params: Any,
-) -> PlanResult:
-    """Plan every leg of ``scene``'s structure with a registered planner.
+) -> PlanResult | PrintResult:
+    """Plan every leg of ``scene``'s structure with a registered planner; for a print
+    (a scene with ``structures:`` or ``print:``) this is :func:`plan_print` (the bead
+    checks always on) and the result a :class:`PrintResult`.
 
     ``params`` are the planner's parameters (see :func:`planners`; unset ones take their
     defaults). ``seed`` seeds randomised planners (each leg gets a seed mixed from it).
@@ -221,6 +223,18 @@ def plan(
     """
     if not isinstance(scene, Scene):
         raise InvalidInputError.of("scene", type(scene).__name__, "expected a beadpath.Scene")
+    if scene.is_print():
+        return plan_print(
+            scene,
+            planner,
+            seed=seed,
+            resolution=resolution,
+            turn_tolerance=turn_tolerance,
+            time_limit=time_limit,
+            smooth=smooth,
+            fillet_radius=fillet_radius,
+            **params,
+        )
     _name("planner", planner)
     seed = check_seed("seed", seed)
     res_in = _resolution(scene, _number("resolution", resolution))

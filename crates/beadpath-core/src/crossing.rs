@@ -290,7 +290,7 @@ fn other_legs(p: &Piece, q: &Piece, zones: &[(Point, f64)], w: f64) -> Option<(f
 const VERTEX_ZONE: f64 = 1e-3;
 
 /// The parts of `e` outside every open disc of `zones` (centre, radius).
-pub(crate) fn outside(e: &Element, zones: &[(Point, f64)]) -> Vec<Element> {
+pub fn outside(e: &Element, zones: &[(Point, f64)]) -> Vec<Element> {
     let mut parts = vec![*e];
     for &(v, z) in zones {
         parts = parts.iter().flat_map(|p| cut(p, v, z)).collect();

@@ -196,7 +196,6 @@ fn trails(edges: &[Edge]) -> Vec<(Vec<Edge>, bool)> {
             .filter(|&v| root(&mut parent, v) == r && inc[v].len() % 2 == 1)
             .collect();
         let closed = odd.is_empty();
-        let first_virtual = all.len();
         while odd.len() > 2 {
             let a = odd.remove(0);
             let (k, _) = odd
@@ -270,10 +269,8 @@ fn trails(edges: &[Edge]) -> Vec<(Vec<Edge>, bool)> {
                 walk.push((e, circuit[k - 1].0));
             }
         }
-        // for a circuit with virtual edges, start the walk after one
-        if let Some(pos) = walk.iter().position(|&(e, _)| e >= first_virtual) {
-            walk.rotate_left(pos + 1);
-        }
+        // all but two odd points are paired, so the walk runs between those two (or is a
+        // circuit without virtual edges): no virtual edge is at either end of it
         let mut current: Vec<Edge> = Vec::new();
         for (e, from) in walk {
             if e >= real {
