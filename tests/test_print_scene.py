@@ -533,7 +533,10 @@ def test_layer_groups_without_heights_is_one_group():
     assert g.layers == [0, 1, 2] and g.kept["circles"].shape == (5,)
 
 
-def test_layer_groups_random_against_the_definition():
+@pytest.mark.parametrize("chunk", [None, 7])
+def test_layer_groups_random_against_the_definition(monkeypatch, chunk):
+    if chunk is not None:  # a few segments at a time: the same groups
+        monkeypatch.setattr("beadpath.primitives._CHUNK_CELLS", chunk)
     rng = np.random.default_rng(16)
     for trial in range(40):
         h = float(rng.choice([0.1, 1.0, 7.5, 20.0, 1 / 3]))

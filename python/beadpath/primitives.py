@@ -328,32 +328,52 @@ def layer_groups(scene: Scene, layers: int, lift: float) -> list[LayerGroup]:
     start = np.searchsorted(tops, lo, side="left")
     tstart = np.searchsorted(lifted, lo, side="left")
     cuts = np.unique(np.concatenate(([0, n], start, end, tstart)).clip(0, n))
+    # segments [a, b) of layers between the cuts: every source meets all of one or none;
+    # their masks are made a chunk of segments at a time (segments x obstacles booleans)
+    bounds = cuts.tolist()
+    chunk = max(1, _CHUNK_CELLS // max(1, len(sized) + sum(len(m) for m in full.values())))
     groups: dict[bytes, LayerGroup] = {}
-    for a, b in itertools.pairwise(cuts.tolist()):
-        if a >= b:
-            continue
-        meets = (start <= a) & (a < end)
-        travel = (tstart <= a) & (a < end)
-        keep = _masks_of(sized, full, meets)
-        tkeep = _masks_of(sized, full, travel)
-        key = b"".join(np.packbits(m).tobytes() for m in (*keep.values(), *tkeep.values()))
-        group = groups.get(key)
-        if group is None:
-            groups[key] = LayerGroup(list(range(a, b)), keep, tkeep)
-        else:
-            group.layers.extend(range(a, b))
+    for c0 in range(0, len(bounds) - 1, chunk):
+        a = cuts[c0 : min(c0 + chunk, len(bounds) - 1)]
+        seg_keep = _masks_of(sized, full, (start[None, :] <= a[:, None]) & (a[:, None] < end[None, :]))
+        seg_travel = _masks_of(sized, full, (tstart[None, :] <= a[:, None]) & (a[:, None] < end[None, :]))
+        for j in range(a.size):
+            first, stop = bounds[c0 + j], bounds[c0 + j + 1]
+            keep = {kind: m[j] for kind, m in seg_keep.items()}
+            tkeep = {kind: m[j] for kind, m in seg_travel.items()}
+            key = b"".join(np.packbits(m).tobytes() for m in (*keep.values(), *tkeep.values()))
+            group = groups.get(key)
+            if group is None:
+                copies = ({k: m.copy() for k, m in keep.items()}, {k: m.copy() for k, m in tkeep.items()})
+                groups[key] = LayerGroup(list(range(first, stop)), *copies)
+            else:
+                group.layers.extend(range(first, stop))
     return sorted(groups.values(), key=lambda g: g.layers[0])
+
+
+#: Most cells (segments x (sources + obstacles)) :func:`layer_groups` holds at once.
+_CHUNK_CELLS = 1 << 22
 
 
 def _masks_of(
     sized: list[tuple[Any, int]], full: dict[str, np.ndarray], meets: np.ndarray
 ) -> dict[str, np.ndarray]:
-    """Per list, the obstacles no source of which misses (``meets[i]`` False for source ``i``
-    of ``sized``)."""
-    out = {kind: m.copy() for kind, m in full.items()}
-    for (src, _), ok in zip(sized, meets.tolist(), strict=True):
-        if not ok:
-            out[src.kind][src.first : src.first + src.count] = False
+    """Per list, a (segments, obstacles) array: True where no source of the obstacle
+    misses the segment (``meets[j, i]`` False: source ``i`` of ``sized`` misses segment ``j``)."""
+    out: dict[str, np.ndarray] = {}
+    for kind, mask in full.items():
+        idx = [i for i, (src, _) in enumerate(sized) if src.kind == kind]
+        if not idx:
+            out[kind] = np.broadcast_to(mask, (meets.shape[0], mask.size)).copy()
+            continue
+        first = np.array([sized[i][0].first for i in idx], np.int64)
+        stop = first + np.array([sized[i][0].count for i in idx], np.int64)
+        miss = (~meets[:, idx]).astype(np.int32).T  # (sources of the list, segments)
+        # how many missing sources cover each obstacle: +1 at a source's first, -1 past it
+        diff = np.zeros((mask.size + 1, meets.shape[0]), np.int32)
+        np.add.at(diff, first, miss)
+        np.add.at(diff, stop, -miss)
+        out[kind] = np.ascontiguousarray((np.cumsum(diff[:-1], axis=0) == 0).T)
     return out
 
 
