@@ -575,7 +575,15 @@ class PrintOptions(_Strict):
 
 
 class Scene(_Strict):
-    """A planning scene. Load with :meth:`Scene.load`, build presets with :meth:`Scene.paper`."""
+    """A planning scene. Load with :meth:`Scene.load`, build presets with :meth:`Scene.paper`.
+
+    It has exactly one of ``structure`` (one structure) and ``structures`` (a print's
+    list); a scene with ``structures`` or ``print`` is a print (:meth:`is_print`), and
+    then :meth:`print_structures`, :meth:`print_options`, :meth:`layer_band` and
+    :func:`beadpath.primitives.layer_groups` describe it. ``structure`` is ``None`` for a
+    scene with ``structures``: code written for one structure (``vertices_array``,
+    ``blocked_vertices``) raises :class:`InvalidInputError` on it.
+    """
 
     name: str | None = Field(default=None, description="A label for reports.")
     workspace: Workspace
