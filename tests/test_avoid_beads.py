@@ -72,7 +72,9 @@ def _least_gap(result, closed):
             if closed and a.index == 0 and b.index == n - 1:
                 zones.append((a.start, _zone(b.points, a.points, W)))
             for v, z in zones:
-                disc = shapely.Point(v).buffer(z, quad_segs=256)
+                # circumscribed about the zone (a buffer's vertices lie on the circle and
+                # its sides inside it), so what is left lies outside the true disc
+                disc = shapely.Point(v).buffer(z / math.cos(math.pi / 1024), quad_segs=256)
                 la, lb = la.difference(disc), lb.difference(disc)
             if la.is_empty or lb.is_empty:
                 continue

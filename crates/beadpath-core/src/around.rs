@@ -58,6 +58,27 @@ pub(crate) fn bead_name(names: &[String], j: usize) -> String {
     }
 }
 
+/// True when bead `b`'s bounding box comes within `reach` of the bounding box of the
+/// segment `ends`.
+pub(crate) fn near(b: &BeadLeg, ends: (Point, Point), reach: f64) -> bool {
+    let (mut lo, mut hi) = (
+        Point::new(f64::INFINITY, f64::INFINITY),
+        Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    let lo_of = |p: Point, q: Point| Point::new(p.x.min(q.x), p.y.min(q.y));
+    let hi_of = |p: Point, q: Point| Point::new(p.x.max(q.x), p.y.max(q.y));
+    for e in &b.path.elements {
+        let (a, z) = match e {
+            Element::Line(s) => (lo_of(s.a, s.b), hi_of(s.a, s.b)),
+            Element::Arc(a) => crate::env::arc_bbox(a),
+        };
+        lo = lo_of(lo, a);
+        hi = hi_of(hi, z);
+    }
+    let (slo, shi) = (lo_of(ends.0, ends.1), hi_of(ends.0, ends.1));
+    lo.x <= shi.x + reach && slo.x <= hi.x + reach && lo.y <= shi.y + reach && slo.y <= hi.y + reach
+}
+
 /// Why the later bead of `o` overlaps, in words (`name` names a bead by its index).
 pub(crate) fn overlap_reason(o: &Overlap, w: f64, name: impl Fn(usize) -> String) -> String {
     let other = if o.first_leg == o.second_leg {
@@ -150,6 +171,32 @@ impl Around<'_> {
             );
             return (plan, s, None);
         }
+        if !before.is_empty() {
+            // the leg alone first: a path that keeps the rule with every bead is also the
+            // planner's among them (and the shortest among them for an optimal planner);
+            // without a path alone there is none among the beads either
+            if let Err(why) = self.prepared_on(env) {
+                return (failed_setup(&why), 0.0, None);
+            }
+            let (plan, s) = plan_leg(
+                env,
+                ends,
+                self.seed(i, 0),
+                &mut *self.planner,
+                self.options,
+                self.t,
+            );
+            smooth_s += s;
+            if plan.status != PlanStatus::Exact {
+                return (plan, smooth_s, None);
+            }
+            let mut all: Vec<BeadLeg> = self.earlier.to_vec();
+            all.extend(mine.iter().copied());
+            all[m + i].path = &plan.path;
+            if crossing::first_overlap_among(&all).is_none() {
+                return (plan, smooth_s, None);
+            }
+        }
         // the least cut: the joint zone's least, and never so small that an earlier
         // bead's end (half-width `h >= w - c`) reaches into the shared vertex's clearance
         let c = env.clearance();
@@ -165,12 +212,24 @@ impl Around<'_> {
         );
         let mut overlapped: Option<String> = None;
         let mut leg_env: Option<Environment> = None;
-        let mut built: Option<(f64, f64)> = None;
+        let mut built: Option<((f64, f64), bool)> = None;
+        // the earlier strokes' beads near the leg are its obstacles first; a path found is
+        // checked against all of them, and one that meets a far bead is planned again
+        // among all
+        let reach = (ends.1 - ends.0).norm().max(crossing::MAX_ZONE * wide) + wide + c;
+        let near_mask: Vec<bool> = self.earlier.iter().map(|b| near(b, ends, reach)).collect();
+        let mut everything = near_mask.iter().all(|&x| x);
         let names = self.names;
         let name = |j: usize| bead_name(names, j);
         for attempt in 0..MAX_ATTEMPTS {
-            if built != Some(cuts) {
-                let beads = layer_bead_obstacles(&before, ends, w, c, cuts);
+            if built != Some((cuts, everything)) {
+                let used: Vec<BeadLeg> = before
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| everything || j >= m || near_mask[j])
+                    .map(|(_, b)| *b)
+                    .collect();
+                let beads = layer_bead_obstacles(&used, ends, w, c, cuts);
                 leg_env = if beads.is_empty() {
                     None
                 } else {
@@ -181,7 +240,7 @@ impl Around<'_> {
                         Err(err) => return (failed_setup(&err.to_string()), smooth_s, None),
                     }
                 };
-                built = Some(cuts);
+                built = Some((cuts, everything));
             }
             let e = leg_env.as_ref().unwrap_or(env);
             let done = |plan: LegPlan, smooth_s: f64, leg_env: Option<Environment>| {
@@ -249,6 +308,10 @@ impl Around<'_> {
             let Some(o) = found else {
                 return done(plan, smooth_s, leg_env);
             };
+            if o.first_leg < m && !near_mask[o.first_leg] && !everything {
+                everything = true; // a far bead it was not planned around
+                continue;
+            }
             let why = overlap_reason(&o, w, name);
             let next = if o.first_leg == m + i {
                 cuts // its own bead: smaller zones would not help

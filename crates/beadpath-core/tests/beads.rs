@@ -175,7 +175,9 @@ fn tangent_stays_optimal() {
             if leg.plan.status != PlanStatus::Exact {
                 continue;
             }
-            let cuts = leg.bead_cuts.expect("an earlier bead");
+            // a leg planned alone kept the rule: it is clear of the beads cut at the
+            // largest zones too, so the shortest among them is as long
+            let cuts = leg.bead_cuts.unwrap_or((10.0 * w, 10.0 * w));
             let beads = bead_obstacles(&refs, &s.vertices, s.closed, i, (w, 20.0), cuts);
             let mut all: Vec<Obstacle> = base.obstacles().to_vec();
             all.extend(beads);

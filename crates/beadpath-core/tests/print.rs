@@ -7,7 +7,7 @@ use beadpath_core::geometry::Point;
 use beadpath_core::path::Element;
 use beadpath_core::planning::{PlanStatus, StructureOptions, Termination};
 use beadpath_core::print::strokes::strokes;
-use beadpath_core::print::travel::Lift;
+use beadpath_core::print::travel::{end_zone, Lift};
 use beadpath_core::print::{plan_print, Pass, PrintPlan, PrintSettings, PrintStructure, Seam};
 use beadpath_core::smooth::SmoothMode;
 use beadpath_core::structure::PlanOptions;
@@ -137,7 +137,10 @@ fn check(plan: &PrintPlan, env: &Environment, c_t: f64) {
                         "layer {k}: {}",
                         t.plan.reason
                     );
-                    let zones = [(t.start, 10.0 + c_t), (t.goal, 10.0 + c_t)];
+                    let zones = [
+                        (t.start, end_zone(&wet, t.start, c_t)),
+                        (t.goal, end_zone(&wet, t.goal, c_t)),
+                    ];
                     for e in &t.plan.path.elements {
                         let (a, b) = (e.start(), e.end());
                         if let Element::Line(_) = e {

@@ -372,6 +372,7 @@ pub fn plan_print(
     // them: the bead rule is symmetric)
     let mut plans: Vec<StrokePlan> = Vec::new();
     let mut memo: HashMap<(usize, usize, Vec<usize>), usize> = HashMap::new();
+    let mut last_plan: HashMap<usize, usize> = HashMap::new();
     let mut plan_of_layer: Vec<HashMap<usize, usize>> = vec![HashMap::new(); layers];
     let mut setup_s = 0.0;
     for (k, in_layer) in plan_of_layer.iter_mut().enumerate() {
@@ -384,7 +385,17 @@ pub fn plan_print(
             let s = &strokes[c.stroke];
             let g = group_of(s, k);
             let key = (c.stroke, g, before.clone());
+            // the plan of the layer below when it still keeps the rule here (a stroke that
+            // stopped or started elsewhere does not move the others)
+            let below = k
+                .checked_sub(1)
+                .and_then(|b| last_plan.get(&c.stroke).filter(|_| s.in_layer(b)))
+                .copied()
+                .filter(|&id| plans[id].group == g && fits(&plans, &strokes, &before, id));
             let id = if let Some(&id) = memo.get(&key) {
+                id
+            } else if let Some(id) = below {
+                memo.insert(key, id);
                 id
             } else {
                 let env = env_for(g, s.clearance)?;
@@ -429,6 +440,7 @@ pub fn plan_print(
             };
             plans[id].layers.push(k);
             in_layer.insert(c.stroke, id);
+            last_plan.insert(c.stroke, id);
             before.push(id);
         }
     }
@@ -569,6 +581,34 @@ pub fn plan_print(
         after_join,
         setup_s,
     })
+}
+
+/// The beads of stroke plans `ids`, each leg with its design ends and width.
+fn beads_of<'a>(plans: &'a [StrokePlan], strokes: &[Stroke], ids: &[usize]) -> Vec<BeadLeg<'a>> {
+    let mut out = Vec::new();
+    for &q in ids {
+        let s = &strokes[plans[q].stroke];
+        for (leg, ends) in plans[q].plan.legs.iter().zip(s.legs()) {
+            if leg.plan.status == PlanStatus::Exact {
+                out.push(BeadLeg {
+                    path: &leg.plan.path,
+                    ends,
+                    width: s.bead_width,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// True when plan `id` keeps the bead rule with the plans `before` (printed before it).
+fn fits(plans: &[StrokePlan], strokes: &[Stroke], before: &[usize], id: usize) -> bool {
+    if before.is_empty() {
+        return true;
+    }
+    let mut ids = before.to_vec();
+    ids.push(id);
+    crate::crossing::first_overlap_among(&beads_of(plans, strokes, &ids)).is_none()
 }
 
 /// A layer's status, metrics and travel counts from its passes.

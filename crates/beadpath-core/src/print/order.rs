@@ -87,23 +87,59 @@ pub fn tour(strokes: &[Stroke], given: bool, seam: Option<usize>, layers: usize)
         return measure(&opts, choices);
     }
     let nn = nearest_neighbour(&opts, layers);
-    let mut order: Vec<usize> = nn.choices.iter().map(|c| c.stroke).collect();
-    let mut best = best_entries(&opts, &order, layers);
-    if nn.cost(layers) < best.cost(layers) {
-        best = nn.clone();
-    }
-    // 2-opt on the order, the entries chosen exactly for each
-    let n = order.len();
-    for _pass in 0..20 {
+    // 2-opt on the tour with its entries: reversing a run flips its open strokes
+    let mut cur: Vec<(usize, Point, Point, usize)> = nn
+        .choices
+        .iter()
+        .map(|c| {
+            let o = opts[c.stroke]
+                .iter()
+                .find(|o| o.0 == c.entry)
+                .unwrap_or(&opts[c.stroke][0]);
+            (c.stroke, o.1, o.2, o.0)
+        })
+        .collect();
+    let flip = |x: &(usize, Point, Point, usize)| -> (usize, Point, Point, usize) {
+        if strokes[x.0].closed {
+            *x
+        } else {
+            (x.0, x.2, x.1, 1 - x.3)
+        }
+    };
+    let cost_of = |at: &dyn Fn(usize) -> (usize, Point, Point, usize), n: usize| -> f64 {
+        let mut within = 0.0;
+        for k in 1..n {
+            within += (at(k).1 - at(k - 1).2).norm();
+        }
+        let back = if n > 0 {
+            (at(0).1 - at(n - 1).2).norm()
+        } else {
+            0.0
+        };
+        within * layers as f64 + back * layers.saturating_sub(1) as f64
+    };
+    let n = cur.len();
+    let mut best_cost = cost_of(&|k| cur[k], n);
+    for _pass in 0..50 {
         let mut improved = false;
         for i in 0..n {
             for j in i + 1..n {
-                let mut cand = order.clone();
-                cand[i..=j].reverse();
-                let t = best_entries(&opts, &cand, layers);
-                if t.cost(layers) < best.cost(layers) - 1e-9 {
-                    best = t;
-                    order = cand;
+                let c = cost_of(
+                    &|k| {
+                        if k >= i && k <= j {
+                            flip(&cur[i + j - k])
+                        } else {
+                            cur[k]
+                        }
+                    },
+                    n,
+                );
+                if c < best_cost - 1e-9 {
+                    cur[i..=j].reverse();
+                    for x in &mut cur[i..=j] {
+                        *x = flip(x);
+                    }
+                    best_cost = c;
                     improved = true;
                 }
             }
@@ -111,6 +147,26 @@ pub fn tour(strokes: &[Stroke], given: bool, seam: Option<usize>, layers: usize)
         if !improved {
             break;
         }
+    }
+    // the entries of the order found, chosen exactly: never longer than it is
+    let order: Vec<usize> = cur.iter().map(|x| x.0).collect();
+    let two_opt = measure(
+        &opts,
+        cur.iter()
+            .map(|x| Choice {
+                stroke: x.0,
+                entry: x.3,
+            })
+            .collect(),
+    );
+    let exact = best_entries(&opts, &order, layers);
+    let mut best = if exact.cost(layers) < two_opt.cost(layers) {
+        exact
+    } else {
+        two_opt
+    };
+    if nn.cost(layers) < best.cost(layers) {
+        best = nn;
     }
     best
 }

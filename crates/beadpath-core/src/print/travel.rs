@@ -9,7 +9,7 @@
 //! the print's lift height and avoids only the obstacles.
 
 use crate::beads::travel_bead_obstacles;
-use crate::crossing::BeadLeg;
+use crate::crossing::{self, BeadLeg};
 use crate::discretize;
 use crate::env::Environment;
 use crate::error::Result;
@@ -51,6 +51,71 @@ impl TravelPlan {
     pub fn length(&self) -> f64 {
         self.plan.path.length()
     }
+}
+
+/// The radius (mm) of the zone around a travel's end `p` within which the wet `beads`
+/// are not obstacles: `r = w / 2 + c` (`w` the widest bead, `c` the travel clearance)
+/// where at most one bead ends at `p`; where several do (a corner, a junction), `r /
+/// sin(t / 2)` for the narrowest angle `t` between them, so a travel leaving along the
+/// middle of that angle keeps its clearance past the zone (at most
+/// [`crossing::MAX_ZONE`] bead widths).
+#[must_use]
+pub fn end_zone(beads: &[BeadLeg], p: Point, c: f64) -> f64 {
+    let widest = beads.iter().map(|b| b.width).fold(0.0, f64::max);
+    let r = 0.5 * widest + c;
+    let mut headings: Vec<f64> = beads
+        .iter()
+        .filter_map(|b| {
+            if b.ends.0 == p {
+                crossing::away(b.path, true)
+            } else if b.ends.1 == p {
+                crossing::away(b.path, false)
+            } else {
+                None
+            }
+        })
+        .map(|h| h.rem_euclid(std::f64::consts::TAU))
+        .collect();
+    let grow = |x: f64| x * (1.0 + 1e-9) + 1e-9;
+    if headings.len() < 2 {
+        return grow(r);
+    }
+    headings.sort_by(f64::total_cmp);
+    let n = headings.len();
+    let narrowest = (0..n)
+        .map(|k| {
+            let next = if k + 1 < n {
+                headings[k + 1]
+            } else {
+                headings[0] + std::f64::consts::TAU
+            };
+            next - headings[k]
+        })
+        .fold(std::f64::consts::PI, f64::min);
+    let s = (0.5 * narrowest).sin();
+    let cap = crossing::MAX_ZONE * widest.max(r);
+    grow(if s * cap <= r { cap } else { r / s })
+}
+
+/// True when `path` keeps `c` from the edges of `beads` (centre lines swept by half their
+/// width) outside the discs `cuts` around `ends`.
+fn clear_of(
+    path: &Toolpath,
+    beads: &[BeadLeg],
+    ends: (Point, Point),
+    cuts: (f64, f64),
+    c: f64,
+) -> bool {
+    let zones = [(ends.0, cuts.0), (ends.1, cuts.1)];
+    beads.iter().all(|b| {
+        b.path.elements.iter().all(|be| {
+            crossing::outside(be, &zones).iter().all(|piece| {
+                path.elements
+                    .iter()
+                    .all(|e| crossing::distance(e, piece) >= 0.5 * b.width + c)
+            })
+        })
+    })
 }
 
 /// The travel planner: `tangent` with its default parameters, prepared again only when
@@ -150,19 +215,51 @@ impl Travels {
             let plan = self.on(env, start, goal);
             return done(plan, lift == Lift::Always && !wet.is_empty(), env, res);
         }
+        let c = env.clearance();
+        let cuts = (end_zone(&wet, start, c), end_zone(&wet, goal, c));
+        // the beads near the straight move first; a path that comes too close to a far
+        // one is planned again among all
         let widest = wet.iter().map(|b| b.width).fold(0.0, f64::max);
-        let cut = (0.5 * widest + env.clearance()) * (1.0 + 1e-9) + 1e-9;
-        let mut all = env.obstacles().to_vec();
-        all.extend(travel_bead_obstacles(&wet, (start, goal), (cut, cut)));
-        let among = match Environment::new(env.width(), env.height(), env.clearance(), all) {
+        let reach = (goal - start).norm() + crossing::MAX_ZONE * widest + c;
+        let near: Vec<bool> = wet
+            .iter()
+            .map(|b| crate::around::near(b, (start, goal), reach))
+            .collect();
+        let among_beads = |all: bool| -> std::result::Result<Environment, String> {
+            let used: Vec<BeadLeg> = wet
+                .iter()
+                .zip(&near)
+                .filter(|(_, &n)| all || n)
+                .map(|(b, _)| *b)
+                .collect();
+            let mut obstacles = env.obstacles().to_vec();
+            obstacles.extend(travel_bead_obstacles(&used, (start, goal), cuts));
+            Environment::new(env.width(), env.height(), c, obstacles).map_err(|e| e.to_string())
+        };
+        let mut among = match among_beads(near.iter().all(|&n| n)) {
             Ok(e) => e,
             Err(e) => {
-                let plan =
-                    LegPlan::without_path(PlanStatus::Failed, e.to_string(), PlanStats::default());
+                let plan = LegPlan::without_path(PlanStatus::Failed, e, PlanStats::default());
                 return done(plan, false, env, res);
             }
         };
         let mut plan = self.on(&among, start, goal);
+        let far: Vec<BeadLeg> = wet
+            .iter()
+            .zip(&near)
+            .filter(|(_, &n)| !n)
+            .map(|(b, _)| *b)
+            .collect();
+        if plan.status == PlanStatus::Exact && !clear_of(&plan.path, &far, (start, goal), cuts, c) {
+            among = match among_beads(true) {
+                Ok(e) => e,
+                Err(e) => {
+                    let plan = LegPlan::without_path(PlanStatus::Failed, e, PlanStats::default());
+                    return done(plan, false, env, res);
+                }
+            };
+            plan = self.on(&among, start, goal);
+        }
         if plan.status == PlanStatus::Exact {
             return done(plan, false, &among, res);
         }
