@@ -32,8 +32,7 @@ def to_gcode(prog: PrintProgram) -> str:
     res = prog.result
     out: list[str] = [
         f"; beadpath G-code, profile {comment(s.name)}",
-        f"; scene {comment(res.scene.name or '-')}, planner {comment(res.planner)}, {len(res.legs)} legs, "
-        f"toolpath {prog.toolpath_length:.3f} mm",
+        f"; scene {comment(res.scene.name or '-')}, planner {comment(res.planner)}, {prog.describe()}",
         f"; {prog.layers} layers x {prog.layer_height:g} mm, bead {s.bead.shape} {prog.bead_width:g} mm "
         f"(area {prog.bead_area:.6g} mm^2)",
         "; feedstock "
@@ -43,6 +42,7 @@ def to_gcode(prog: PrintProgram) -> str:
             else f"filament {s.feedstock.diameter:g} mm (E in mm)"
         )
         + f", E per mm {prog.e_for(1.0):.6g}",
+        *([f"; {comment(prog.note, 400)}"] if prog.note else []),
         "G21 ; millimetres",
         "G90 ; absolute XYZ",
     ]
@@ -62,18 +62,22 @@ def to_gcode(prog: PrintProgram) -> str:
     layer: int | None = None
     leg: int | None = None
     kind: str | None = None
+    stroke = -1
     print_f = s.print_speed * 60
     travel_f = s.travel_speed * 60
     for m in prog.moves:
         if m.layer != layer:
             layer = m.layer
             leg = kind = None
-            out.append(f";LAYER:{layer} Z={s.layer_z(layer, res.scene.bead_width):.{dx}f}")
-        if m.kind == "print" and (m.leg != leg or kind != "print"):
-            out.append(f"; leg {m.leg}")
+            out.append(f";LAYER:{layer} Z={prog.layer_z(layer):.{dx}f}")
+        if m.kind == "print" and (m.leg != leg or kind != "print" or m.stroke != stroke):
+            if m.stroke >= 0:
+                out.append(f"; stroke {m.stroke} structure {m.structure} leg {m.leg}")
+            else:
+                out.append(f"; leg {m.leg}")
         elif m.kind == "travel" and kind != "travel":
-            out.append("; travel")
-        leg, kind = m.leg, m.kind
+            out.append("; travel" if m.start != m.end else "; pump stop")
+        leg, kind, stroke = m.leg, m.kind, m.stroke
         words: list[str] = []
         x, y, z = m.end
         if m.kind == "travel":
@@ -83,7 +87,7 @@ def to_gcode(prog: PrintProgram) -> str:
         else:
             words.append("G1")
         xy = (_num(x, dx), _num(y, dx))
-        if not math.isnan(x) and (xy != cur_xy or m.arc is not None):
+        if not math.isnan(x) and (xy != cur_xy or m.arc is not None or m.start == m.end):
             words += [f"X{xy[0]}", f"Y{xy[1]}"]
             cur_xy = xy
         if cur_z is None or abs(z - cur_z) > 10 ** (-dx) / 2:
@@ -93,7 +97,7 @@ def to_gcode(prog: PrintProgram) -> str:
             assert m.start is not None
             words += [f"I{_num(m.arc.cx - m.start[0], dx)}", f"J{_num(m.arc.cy - m.start[1], dx)}"]
         if m.kind == "print":
-            e = prog.e_for(m.xy_length)
+            e = prog.e_of(m)
             if g.e_mode == "relative":
                 words.append(f"E{e:.{de}f}")
             else:

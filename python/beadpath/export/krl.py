@@ -68,6 +68,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         f"planner {comment(res.planner)}",
         f"; {prog.layers} layers x {prog.layer_height:g} mm, bead {prog.bead_width:g} mm, "
         f"toolpath {prog.toolpath_length:.3f} mm; coordinates in BASE_DATA[{o.base}] (the workspace frame)",
+        *([f"; {comment(prog.note, 400)}", f"; {comment(prog.describe(), 400)}"] if prog.note else []),
         ";FOLD INI",
         "  BAS (#INITMOV,0 )",
         ";ENDFOLD (INI)",

@@ -6,6 +6,15 @@ print-points describe the same motion. Arcs stay arcs (for G2/G3, MoveC, CIRC) o
 outside it by at most ``arc_tolerance``, so every polyline segment is tangent to the arc
 and never comes closer to the arc's centre than the arc itself (a tangent toolpath
 keeps its clearance exactly).
+
+A one-structure plan (:class:`~beadpath.toolpath.PlanResult`) is laid out in the
+settings' layers (:func:`build_program`). A print (:class:`~beadpath.print_result.PrintResult`,
+``beadpath.toolpath/2``) brings its own layers: every layer at its ``z``, its passes in
+order (each stroke rotated or reversed as its :class:`~beadpath.print_result.Pass` says,
+each travel at the layer's z, or lifted by the plan's ``lift_height``: rise, move,
+descend), the pump stopping at every stroke's end and starting at every stroke's start
+(:func:`build_print_program`). The plan's layers and heights win over the settings';
+a setting given explicitly that contradicts them is an error naming it.
 """
 
 from __future__ import annotations
@@ -17,9 +26,19 @@ from typing import Any, Literal
 
 from beadpath.errors import InvalidInputError
 from beadpath.export.settings import PrintSettings
-from beadpath.toolpath import Arc, Line, PlanResult
+from beadpath.print_result import PRINT_FORMAT, Pass, PrintResult
+from beadpath.toolpath import Arc, LegResult, Line, PlanResult
 
-__all__ = ["Arc", "Move", "PrintProgram", "arc_polyline", "build_program", "toolpath_elements"]
+__all__ = [
+    "Arc",
+    "Move",
+    "PrintProgram",
+    "arc_polyline",
+    "build_print_program",
+    "build_program",
+    "plan_settings_conflicts",
+    "toolpath_elements",
+]
 
 _GAP = 1e-6  # mm: element ends farther apart than this are a discontinuity
 
@@ -30,7 +49,10 @@ class Move:
 
     ``kind`` ``print`` extrudes, ``travel`` does not. ``arc`` is set for a planar arc at
     ``end[2]``; otherwise the move is straight. ``layer`` is 0-based; ``leg`` is the
-    structure's leg index, or -1 for a travel that belongs to no leg.
+    structure's leg index, or -1 for a travel that belongs to no leg. In a print,
+    ``stroke`` and ``structure`` say which stroke and structure a printing move belongs
+    to (-1 otherwise). A travel with ``start == end`` is a pump stop between two strokes
+    that meet (no motion).
     """
 
     kind: Literal["print", "travel"]
@@ -39,6 +61,8 @@ class Move:
     layer: int
     leg: int
     arc: Arc | None = None
+    stroke: int = -1
+    structure: int = -1
 
     @property
     def xy_length(self) -> float:
@@ -52,10 +76,13 @@ class Move:
 
 @dataclass
 class PrintProgram:
-    """A toolpath laid out in layers, with the resolved print values."""
+    """A toolpath laid out in layers, with the resolved print values.
+
+    For a print, ``layer_zs`` holds each layer's z and ``areas`` each stroke's bead area
+    (its own bead width x the layer height), ``note`` says where the layers come from."""
 
     settings: PrintSettings
-    result: PlanResult
+    result: PlanResult | PrintResult
     moves: list[Move]
     layers: int
     layer_height: float
@@ -66,10 +93,48 @@ class PrintProgram:
     safe_z: float
     top_z: float
     meta: dict[str, Any] = field(default_factory=dict)
+    layer_zs: dict[int, float] = field(default_factory=dict)
+    areas: dict[int, float] = field(default_factory=dict)
+    note: str = ""
+
+    @property
+    def is_print(self) -> bool:
+        """True for a print (``beadpath.toolpath/2``)."""
+        return isinstance(self.result, PrintResult)
+
+    def layer_z(self, k: int) -> float:
+        """Z of layer ``k``: the plan's for a print, else the settings'."""
+        if k in self.layer_zs:
+            return self.layer_zs[k]
+        return self.settings.layer_z(k, self.result.scene.bead_width)
 
     def e_for(self, length: float) -> float:
         """E for a printing move of ``length`` mm: bead area x length / feedstock area."""
         return self.bead_area * length / self.feed_area
+
+    def e_of(self, move: Move) -> float:
+        """E for ``move``: its stroke's bead area (a print), else the program's, x length
+        / feedstock area."""
+        area = self.areas.get(move.stroke, self.bead_area)
+        return area * move.xy_length / self.feed_area
+
+    def describe(self) -> str:
+        """One line on what is printed: the legs and toolpath length of a plan, or the
+        structures, strokes, starts and travel length of a print."""
+        res = self.result
+        if isinstance(res, PrintResult):
+            starts = sum(
+                1
+                for a, b in itertools.pairwise([None, *self.moves])
+                if b.kind == "print" and (a is None or a.kind != "print")
+            )
+            lifts = int(self.meta.get("lifts", 0))
+            structures = len({p.structure for s in res.strokes for p in s.parts})
+            return (
+                f"{structures} structures, {len(res.strokes)} strokes, "
+                f"{starts} pump starts, {lifts} lifts, printed {self.print_length:.3f} mm"
+            )
+        return f"{len(res.legs)} legs, toolpath {self.toolpath_length:.3f} mm"
 
     @property
     def print_length(self) -> float:
@@ -143,7 +208,8 @@ def _reverse(elements: list[Element]) -> list[Element]:
 def build_program(
     result: PlanResult, settings: PrintSettings, arcs: Literal["keep", "polyline"] = "polyline"
 ) -> PrintProgram:
-    """Lay ``result``'s toolpath out in the settings' layers.
+    """Lay ``result``'s toolpath out in the settings' layers (a print: in its own layers,
+    :func:`build_print_program`).
 
     Every leg must be ``exact`` (a leg without a clear path cannot be printed safely).
     Layer ``k`` prints at ``settings.layer_z(k)``. A closed structure (or an open one
@@ -152,6 +218,8 @@ def build_program(
     Print arcs become circumscribed polylines unless ``arcs="keep"``; travel arcs
     always do.
     """
+    if isinstance(result, PrintResult):
+        return build_print_program(result, settings, arcs)
     bad = [leg for leg in result.legs if leg.status != "exact"]
     if bad:
         leg = bad[0]
@@ -235,4 +303,287 @@ def build_program(
         safe_z=safe,
         top_z=top,
         meta={"closed": closed},
+    )
+
+
+# --------------------------------------------------------------------------- a print
+
+
+def _fmt(x: float) -> str:
+    return f"{x:g}"
+
+
+def plan_layer_height(result: PrintResult) -> float:
+    """The print's layer height (mm): its first layer's band height."""
+    return result.layers[0].height if result.layers else 0.0
+
+
+def lift_height(result: PrintResult) -> float:
+    """The lift (mm) of a lifted travel: the plan's ``travel.lift_height`` option, else
+    twice the layer height."""
+    opts = result.options or {}
+    travel = opts.get("travel") if isinstance(opts.get("travel"), dict) else {}
+    for v in (travel.get("lift_height"), opts.get("lift_height")):
+        if isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) and v >= 0:
+            return float(v)
+    return 2 * plan_layer_height(result)
+
+
+def plan_settings_conflicts(result: PrintResult, settings: PrintSettings) -> None:
+    """Refuse (:class:`InvalidInputError` naming the setting) an export setting given
+    explicitly (in the settings file itself, not from its ``base`` profile) that
+    contradicts the print's layers and heights: ``layers`` (the plan's layer count),
+    ``layer_height``, ``wall_height`` (the top of the last layer above ``z0``),
+    ``z_offset`` (the plan's ``z0``) and ``bead.width`` (every stroke's bead width)."""
+    if not result.layers:
+        return
+    given = settings.explicit()
+    n = len(result.layers)
+    h = plan_layer_height(result)
+    z0 = result.layers[0].band[0]
+    top = max(x.band[1] for x in result.layers)
+    widths = sorted({s.bead_width for s in result.strokes})
+
+    def close(a: float, b: float) -> bool:
+        return abs(a - b) <= 1e-9 * max(1.0, abs(a), abs(b))
+
+    checks: list[tuple[str, Any, bool, str]] = [
+        ("layers", settings.layers, settings.layers is not None and settings.layers != n, f"{n} layers"),
+        (
+            "layer_height",
+            settings.layer_height,
+            settings.layer_height is not None and not close(settings.layer_height, h),
+            f"layer height {_fmt(h)} mm",
+        ),
+        (
+            "wall_height",
+            settings.wall_height,
+            settings.wall_height is not None and not close(settings.wall_height, top - z0),
+            f"height {_fmt(top - z0)} mm",
+        ),
+        ("z_offset", settings.z_offset, not close(settings.z_offset, z0), f"z0 {_fmt(z0)} mm"),
+        (
+            "bead.width",
+            settings.bead.width,
+            settings.bead.width is not None and any(not close(settings.bead.width, w) for w in widths),
+            "bead width " + ", ".join(_fmt(w) for w in widths) + " mm",
+        ),
+    ]
+    for name, value, contradicts, plan in checks:
+        if name in given and contradicts:
+            reason = f"the print's plan has {plan}; the plan's layers and heights win (leave the setting out)"
+            raise InvalidInputError(
+                f"invalid {name} = {value!r}: {reason}", field=name, value=repr(value), reason=reason
+            )
+
+
+def _leg_elements(
+    leg: LegResult, reverse: bool
+) -> list[tuple[tuple[float, float], tuple[float, float], Arc | None]]:
+    """A leg's geometry as ``(start, end, arc or None)`` in the direction it is printed."""
+    out: list[tuple[tuple[float, float], tuple[float, float], Arc | None]] = []
+    if not leg.elements:
+        pts = [tuple(map(float, p)) for p in leg.points.tolist()]
+        out = [(a, b, None) for a, b in itertools.pairwise(pts) if a != b]  # type: ignore[misc]
+    else:
+        for el in leg.geometry():
+            if isinstance(el, Line):
+                if el.start != el.end:
+                    out.append((el.start, el.end, None))
+            elif el.length > 0:
+                out.append((el.point(0.0), el.point(1.0), el))
+    if reverse:
+        out = [(b, a, None if arc is None else arc.reversed()) for a, b, arc in reversed(out)]
+    return out
+
+
+def _travel_points(t: Any, tolerance: float) -> list[tuple[float, float]]:
+    """A travel's path as points from its start (arcs as circumscribed polylines)."""
+    pts: list[tuple[float, float]] = [t.start]
+    els = t.geometry() if t.elements else []
+    if not els:
+        pts += [tuple(map(float, p)) for p in t.points.tolist()]  # type: ignore[misc]
+    for el in els:
+        if isinstance(el, Line):
+            pts += [el.start, el.end]
+        else:
+            pts += arc_polyline(el, tolerance)
+    pts.append(t.goal)
+    return pts
+
+
+def _where_pass(i: int, j: int) -> str:
+    return f"layers[{i}].passes[{j}]"
+
+
+def build_print_program(
+    result: PrintResult, settings: PrintSettings, arcs: Literal["keep", "polyline"] = "polyline"
+) -> PrintProgram:
+    """Lay a print out: every layer at its ``z`` in order, its passes in order.
+
+    Approach at safe height (the top layer's z + ``travel_lift``) above the first point,
+    descend; a stroke pass prints its plan's legs rotated / reversed as the pass says
+    (:meth:`~beadpath.print_result.PrintResult.pass_legs`); a travel pass moves at the
+    layer's z, or rises by the plan's lift height (:func:`lift_height`), follows the
+    travel and descends; before the first pass of a higher layer the nozzle climbs
+    straight up. Two strokes that meet without a travel get a pump stop between them
+    (a travel of no length). Every stroke plan printed and every travel taken must be
+    ``exact``, every pass must start where the nozzle is, and no layer shift may be over
+    its limit; :class:`InvalidInputError` naming the pass, plan or shift otherwise.
+    Settings that contradict the plan's layers are refused (:func:`plan_settings_conflicts`).
+    """
+    s = settings
+    if not result.layers or not any(p.kind == "stroke" for x in result.layers for p in x.passes):
+        raise InvalidInputError("invalid toolpath layers = []: nothing to print")
+    plan_settings_conflicts(result, s)
+    if result.shifts:
+        sh = result.shifts[0]
+        raise InvalidInputError(
+            f"invalid toolpath shifts[0] = {sh.shift:.6g} mm: leg {sh.leg} of stroke {sh.stroke} "
+            f"(structure {sh.structure} leg {sh.structure_leg}) in layer {sh.layer} lies farther than "
+            f"max_layer_shift = {sh.limit:g} mm from the layer below (an overhang)",
+            field="shifts[0]",
+        )
+    h = plan_layer_height(result)
+    lift = lift_height(result)
+    zs = {x.index: float(x.z) for x in result.layers}
+    top = max(zs.values())
+    safe = top + s.travel_lift
+    widths = [st.bead_width for st in result.strokes] or [result.scene.bead_width]
+    areas = {st.index: s.area_of(st.bead_width, h) for st in result.strokes}
+    moves: list[Move] = []
+    pos: list[tuple[float, float, float] | None] = [None]
+    lifts = 0
+
+    def go(
+        kind: str, xy, z: float, layer: int, leg: int = -1, arc: Arc | None = None, stroke=-1, structure=-1
+    ):
+        end = (float(xy[0]), float(xy[1]), float(z))
+        if pos[0] is not None and math.dist(pos[0], end) <= _GAP:
+            return
+        moves.append(Move(kind, pos[0], end, layer, leg, arc, stroke, structure))  # type: ignore[arg-type]
+        pos[0] = end
+
+    def here(where: str, xy: tuple[float, float], what: str) -> None:
+        cur = pos[0]
+        assert cur is not None
+        gap = math.dist(cur[:2], xy)
+        if gap > _GAP:
+            raise InvalidInputError(
+                f"invalid toolpath {where} = {what} from ({xy[0]:.6g}, {xy[1]:.6g}): the nozzle is at "
+                f"({cur[0]:.6g}, {cur[1]:.6g}), {gap:.6g} mm away, and no travel joins them",
+                field=where,
+            )
+
+    def climb(z: float, layer: int) -> None:
+        cur = pos[0]
+        assert cur is not None
+        if cur[2] < z - _GAP:  # up over what was just printed: straight up
+            go("travel", cur[:2], z, layer)
+
+    def first_point(p: Pass) -> tuple[float, float]:
+        if p.kind == "travel":
+            assert p.travel is not None
+            return p.travel.start
+        _, leg, rev = result.pass_legs(p)[0]
+        return leg.goal if rev else leg.start
+
+    printed = 0.0
+    started = False
+    for i, layer in enumerate(result.layers):
+        z = zs[layer.index]
+        for j, p in enumerate(layer.passes):
+            where = _where_pass(i, j)
+            if p.kind == "travel":
+                t = p.travel
+                if t is None:
+                    raise InvalidInputError(
+                        f"invalid toolpath {where}.travel = None: a travel pass needs its travel"
+                    )
+                if t.status != "exact":
+                    raise InvalidInputError(
+                        f"invalid toolpath {where}.travel.status = {t.status!r}: every travel must be "
+                        f"exact to print ({t.reason or t.cause or 'no path'})",
+                        field=f"{where}.travel.status",
+                    )
+                if not started:
+                    continue  # before the first stroke: the approach goes to the first stroke
+                if math.dist(t.start, t.goal) <= _GAP and len(t.elements) == 0:
+                    continue
+                climb(z, layer.index)
+                here(f"{where}.travel.start", t.start, "a travel")
+                zt = z + lift if t.lift else z
+                if t.lift:
+                    lifts += 1
+                go("travel", t.start, zt, layer.index)
+                for xy in _travel_points(t, s.arc_tolerance)[1:]:
+                    go("travel", xy, zt, layer.index)
+                go("travel", t.goal, z, layer.index)
+                continue
+            plan = result.plans[p.plan]
+            bad = [leg for leg in plan.legs if leg.status != "exact"]
+            if bad:
+                raise InvalidInputError(
+                    f"invalid toolpath plans[{plan.index}].legs[{bad[0].index}].status = {bad[0].status!r}: "
+                    f"every leg printed must be exact ({bad[0].reason or 'no path'}); used by {where}",
+                    field=f"plans[{plan.index}].legs[{bad[0].index}].status",
+                )
+            stroke = result.strokes[plan.stroke]
+            legs = result.pass_legs(p)
+            start = first_point(p)
+            if not started:
+                moves.append(Move("travel", None, (math.nan, math.nan, safe), layer.index, -1))
+                pos[0] = None
+                go("travel", start, safe, layer.index)
+                go("travel", start, z, layer.index)
+                started = True
+            else:
+                prev = moves[-1]
+                climb(z, layer.index)
+                here(where, start, f"stroke {stroke.index}")
+                cur = pos[0]
+                assert cur is not None
+                if cur[2] > z + _GAP:
+                    go("travel", cur[:2], z, layer.index)
+                elif moves[-1] is prev and prev.kind == "print":
+                    # the strokes meet: stop the pump between them (no motion)
+                    moves.append(Move("travel", cur, cur, layer.index, -1))
+            for k, leg, rev in legs:
+                part = stroke.parts[k]
+                for a, b, arc in _leg_elements(leg, rev):
+                    here(f"{where} (stroke {stroke.index} leg {k})", a, "an element")
+                    printed += arc.length if arc is not None else math.dist(a, b)
+                    if arc is None:
+                        go("print", b, z, layer.index, part.leg, None, stroke.index, part.structure)
+                    elif arcs == "keep":
+                        go("print", b, z, layer.index, part.leg, arc, stroke.index, part.structure)
+                    else:
+                        for q in arc_polyline(arc, s.arc_tolerance)[1:]:
+                            go("print", q, z, layer.index, part.leg, None, stroke.index, part.structure)
+    cur = pos[0]
+    assert cur is not None
+    go("travel", cur[:2], safe, result.layers[-1].index)
+    n = len(result.layers)
+    w = min(widths)
+    note = (
+        f"layers from the plan ({PRINT_FORMAT}): {n} layers, z0 {_fmt(result.layers[0].band[0])} mm, "
+        f"layer height {_fmt(h)} mm, lift {_fmt(lift)} mm; the settings' layers, layer_height, wall_height, "
+        "z_offset and open_wall are not used"
+    )
+    return PrintProgram(
+        settings=s,
+        result=result,
+        moves=moves,
+        layers=n,
+        layer_height=h,
+        bead_width=w,
+        bead_area=s.area_of(w, h),
+        feed_area=s.feedstock.area,
+        toolpath_length=printed,
+        safe_z=safe,
+        top_z=top,
+        meta={"lifts": lifts, "lift_height": lift},
+        layer_zs=zs,
+        areas=areas,
+        note=note,
     )

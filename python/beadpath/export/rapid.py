@@ -94,7 +94,7 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                     )
                 body.append(instr)
         if nxt is not None and nxt.layer != m.layer:
-            body.append(f"! layer {nxt.layer} z={s.layer_z(nxt.layer, prog.result.scene.bead_width):.3f}")
+            body.append(f"! layer {nxt.layer} z={prog.layer_z(nxt.layer):.3f}")
     if state and o.extrusion == "do":
         body.append(f"SetDO {signal}, 0;")
 
@@ -124,6 +124,7 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
         f"planner {comment(res.planner)}",
         f"  ! {prog.layers} layers x {prog.layer_height:g} mm, bead {prog.bead_width:g} mm, "
         f"toolpath {prog.toolpath_length:.3f} mm; coordinates in {wobj} (the workspace frame)",
+        *([f"  ! {comment(prog.note, 400)}", f"  ! {comment(prog.describe(), 400)}"] if prog.note else []),
         "  ! tooldata and wobjdata are placeholders: set them to the real tool and site frame",
         f"  PERS tooldata {tool} := [TRUE,[[{tx:g},{ty:g},{tz:g}],[1,0,0,0]],"
         f"[{o.tool_mass:g},[0,0,{tz / 2:g}],[1,0,0,0],0,0,0]];",

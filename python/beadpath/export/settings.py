@@ -13,7 +13,7 @@ import string
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 from pydantic_core import PydanticCustomError
 
 from beadpath.errors import SettingsError, format_field
@@ -241,6 +241,22 @@ class PrintSettings(_Strict):
     gcode: GcodeOptions = Field(default_factory=GcodeOptions)
     rapid: RapidOptions = Field(default_factory=RapidOptions)
     krl: KrlOptions = Field(default_factory=KrlOptions)
+    #: The keys the settings file itself gave (dotted), not its ``base`` profile's; None:
+    #: every key set when the settings were made.
+    _explicit: frozenset[str] | None = PrivateAttr(default=None)
+
+    def explicit(self) -> frozenset[str]:
+        """The keys given explicitly (dotted: ``layers``, ``bead.width``): the settings
+        file's own keys for settings read by :func:`settings_from_dict` (a ``base``
+        profile's are not), else every key set when the settings were made. A print's
+        plan refuses an explicit key that contradicts its layers."""
+        if self._explicit is not None:
+            return self._explicit
+        keys = set(self.model_fields_set)
+        for name in ("bead", "feedstock", "gcode", "rapid", "krl"):
+            if name in keys:
+                keys |= {f"{name}.{k}" for k in getattr(self, name).model_fields_set}
+        return frozenset(keys)
 
     @model_validator(mode="after")
     def _layers(self) -> PrintSettings:
@@ -285,6 +301,10 @@ class PrintSettings(_Strict):
         """Cross-section of the bead (mm^2) for this shape, width and layer height."""
         w = self.resolved_bead_width(scene_bead_width)
         h = self.resolved_layer_height(scene_bead_width)
+        return self.area_of(w, h)
+
+    def area_of(self, w: float, h: float) -> float:
+        """Cross-section (mm^2) of a bead of this shape, width ``w`` and height ``h``."""
         if self.bead.shape == "rectangle":
             return w * h
         if w < h:
@@ -343,7 +363,7 @@ def settings_from_dict(data: Any, source: str = "settings") -> PrintSettings:
     """Validate a plain mapping (``base:`` resolved); raise :class:`SettingsError` naming the field."""
     merged = _resolve(data, source)
     try:
-        return PrintSettings.model_validate(merged)
+        settings = PrintSettings.model_validate(merged)
     except ValidationError as exc:
         problems = []
         for err in exc.errors(include_url=False):
@@ -360,6 +380,13 @@ def settings_from_dict(data: Any, source: str = "settings") -> PrintSettings:
         text = "; ".join(f"invalid {f} = {v}: {r}" for f, v, r in problems)
         field, value, reason = problems[0]
         raise SettingsError(f"{source}: {text}", field=field, value=value, reason=reason) from None
+    own = data if isinstance(data, dict) else {}
+    keys = {k for k, v in own.items() if k != "base" and v is not None}
+    for k, v in own.items():
+        if isinstance(v, dict):
+            keys |= {f"{k}.{sub}" for sub, x in v.items() if x is not None}
+    settings._explicit = frozenset(keys)
+    return settings
 
 
 def load_settings(path_or_name: str | Path | None = None) -> PrintSettings:

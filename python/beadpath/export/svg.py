@@ -43,7 +43,7 @@ def to_svg(prog: PrintProgram) -> str:
         )
     out.append("</g>")
     for k in range(prog.layers):
-        z = prog.settings.layer_z(k, sc.bead_width)
+        z = prog.layer_z(k)
         out.append(f'<g id="layer-{k}" inkscape:groupmode="layer" inkscape:label="layer {k} z={z:g}">')
         for kind, style in (
             ("print", f'stroke="steelblue" stroke-width="{prog.bead_width:g}" stroke-opacity="0.5"'),
