@@ -26,7 +26,16 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 
 from beadpath.errors import InvalidInputError
-from beadpath.toolpath import TOOLPATH_FORMAT, Element, LegResult, PlanResult, _jsonable, _unnull, elements_of
+from beadpath.toolpath import (
+    TOOLPATH_FORMAT,
+    Element,
+    LegResult,
+    PlanResult,
+    _jsonable,
+    _unnull,
+    element_from_dict,
+    elements_of,
+)
 
 if TYPE_CHECKING:
     from beadpath.scene import Scene
@@ -216,10 +225,7 @@ class Travel:
         """A travel read back (``where`` names it in errors); its elements are checked."""
         r = _Reader(d, where)
         elements = r.list("elements")
-        for k, el in enumerate(elements):
-            if not isinstance(el, dict):
-                raise _bad(f"{where}.elements[{k}]", el, "must be an object")
-        elements_of(elements, f"{where}.elements")
+        _elements(elements, f"{where}.elements")
         length = r.get("length")
         return cls(
             start=_point(r.get("start"), f"{where}.start"),
@@ -705,6 +711,14 @@ def _points(v: list[Any], where: str) -> np.ndarray:
     return np.asarray([_point(p, f"{where}[{k}]") for k, p in enumerate(v)], dtype=np.float64).reshape(-1, 2)
 
 
+def _elements(elements: list[Any], where: str) -> None:
+    """Every element an object the one codec reads (named ``where[k]`` when not)."""
+    for k, el in enumerate(elements):
+        if not isinstance(el, dict):
+            raise _bad(f"{where}[{k}]", el, "must be an object")
+        element_from_dict(el, f"{where}[{k}]")
+
+
 def _leg(d: Any, where: str) -> LegResult:
     r = _Reader(d, where)
     for key in ("index", "start", "goal", "status", "reason", "points", "elements", "stats", "runtime_s"):
@@ -715,10 +729,7 @@ def _leg(d: Any, where: str) -> LegResult:
     r.str("status")
     r.str("reason")
     _points(r.list("points"), f"{where}.points")
-    for k, el in enumerate(r.list("elements")):
-        if not isinstance(el, dict):
-            raise _bad(f"{where}.elements[{k}]", el, "must be an object")
-    elements_of(d["elements"], f"{where}.elements")
+    _elements(r.list("elements"), f"{where}.elements")
     if d.get("metrics") is not None:
         r.metrics("metrics")
     r.dict("stats")

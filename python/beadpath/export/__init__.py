@@ -25,8 +25,9 @@ from beadpath.export.settings import (
     profile_names,
     settings_from_dict,
 )
-from beadpath.export.validate import check_toolpath, load_toolpath
+from beadpath.export.validate import check_print, check_toolpath, load_toolpath
 from beadpath.outputs import check_files, writing
+from beadpath.print_result import PrintResult
 
 __all__ = [
     "EXPORTERS",
@@ -39,6 +40,7 @@ __all__ = [
     "SettingsError",
     "arc_polyline",
     "build_program",
+    "check_print",
     "check_toolpath",
     "exporter",
     "load_settings",
@@ -66,21 +68,28 @@ def _numbers(prog: PrintProgram):
                 yield f"move {k} {axis}", v
 
 
-def render(result: PlanResult, fmt: str, settings: PrintSettings, stem: str = "print") -> dict[str, str]:
-    """Render ``result`` in ``fmt``: file texts by file name (RAPID and KRL give several).
+def render(
+    result: PlanResult | PrintResult, fmt: str, settings: PrintSettings, stem: str = "print"
+) -> dict[str, str]:
+    """Render ``result`` (a plan or a print) in ``fmt``: file texts by file name (RAPID and
+    KRL give several).
 
-    The toolpath is first re-checked against its scene (:func:`check_toolpath`), and every
+    The toolpath is first re-checked against its scene (:func:`check_toolpath`; a print:
+    :func:`check_print`), and every
     number of the program must be finite and sane (:func:`~beadpath.export.sanitize.check_numbers`);
     :class:`~beadpath.errors.InvalidInputError` otherwise."""
     entry = exporter(fmt)
-    check_toolpath(result)
+    if isinstance(result, PrintResult):
+        check_print(result)
+    else:
+        check_toolpath(result)
     prog = build_program(result, settings, arcs="keep" if entry.native_arcs(settings) else "polyline")
     check_numbers(_numbers(prog))
     return entry.write(prog, stem)
 
 
 def write_program(
-    result: PlanResult,
+    result: PlanResult | PrintResult,
     fmt: str,
     settings: PrintSettings,
     out: str | Path,

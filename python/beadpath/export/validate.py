@@ -13,6 +13,13 @@ refuses, before any program is written, a toolpath whose exact legs
 
 Every refusal is an :class:`~beadpath.errors.InvalidInputError` naming the leg, the
 element index and the value.
+
+A print (``beadpath.toolpath/2``, :func:`check_print`) is checked the same way per stroke
+plan (its legs on its stroke's vertices, with the stroke's clearance, against the
+obstacles that meet the bands of the plan's layers) and per travel taken (its elements
+join its start to its goal, in the workspace, with the travel clearance from the
+obstacles that meet its layer's band, extended up by the lift for a lifted travel). The
+wet beads are verify's to check (``beadpath verify``).
 """
 
 from __future__ import annotations
@@ -27,12 +34,13 @@ import numpy as np
 from beadpath.api import TOOLPATH_FORMAT, PlanResult
 from beadpath.errors import BeadpathError, InvalidInputError
 from beadpath.io.text import load_json
+from beadpath.print_result import PRINT_FORMAT, PrintResult
 from beadpath.verify.elements import element_shape
 from beadpath.verify.model import VArc
 from beadpath.verify.obstacles import ObstacleSet
 from beadpath.verify.shapes import Shapes
 
-__all__ = ["CLEARANCE_EPS", "JOIN_TOLERANCE", "check_toolpath", "load_toolpath"]
+__all__ = ["CLEARANCE_EPS", "JOIN_TOLERANCE", "check_print", "check_toolpath", "load_toolpath"]
 
 #: Most distance (mm) between consecutive elements of a leg, and between a leg's ends and
 #: its structure vertices.
@@ -99,17 +107,21 @@ def _require_point(value: Any, field: str) -> None:
         raise _bad(field, value, "must be [x, y] (numbers)")
 
 
-def load_toolpath(path: str | Path) -> PlanResult:
-    """Read a toolpath.json; :class:`InvalidInputError` naming the file and the field when
-    it is not JSON, has the wrong ``format``, or a key is missing or of the wrong type."""
+def load_toolpath(path: str | Path) -> PlanResult | PrintResult:
+    """Read a toolpath.json: ``beadpath.toolpath/1`` as a :class:`PlanResult`,
+    ``beadpath.toolpath/2`` (a print) as a :class:`PrintResult`; :class:`InvalidInputError`
+    naming the file and the field when it is not JSON, has the wrong ``format``, or a key
+    is missing or of the wrong type."""
     p = Path(path)
     # unreadable, too big, not UTF-8, not JSON, nested too deeply: named, never a traceback
     data = load_json(p, "toolpath", InvalidInputError)
     try:
         if not isinstance(data, dict):
             raise _bad("toolpath", type(data).__name__, "must be a JSON object")
+        if data.get("format") == PRINT_FORMAT:
+            return PrintResult.from_dict(data, source=str(p))
         if data.get("format") != TOOLPATH_FORMAT:
-            raise _bad("format", data.get("format"), f"expected {TOOLPATH_FORMAT!r}")
+            raise _bad("format", data.get("format"), f"expected {TOOLPATH_FORMAT!r} or {PRINT_FORMAT!r}")
         _require(data, _TOP, "")
         _require_metrics(data["metrics"], "metrics")
         for i, leg in enumerate(data["legs"]):
@@ -129,9 +141,9 @@ def load_toolpath(path: str | Path) -> PlanResult:
         raise InvalidInputError(f"{p}: invalid toolpath: {type(exc).__name__}: {exc}") from None
 
 
-def _leg_shapes(leg: Any) -> list[tuple[str, _Shape]]:
+def _leg_shapes(leg: Any, where: str | None = None) -> list[tuple[str, _Shape]]:
     """``(field, shape)`` per element of an exact leg (its points as segments without elements)."""
-    where = f"legs[{leg.index}]"
+    where = where or f"legs[{leg.index}]"
     if not leg.elements:
         pts = [tuple(map(float, p)) for p in np.asarray(leg.points).tolist()]
         for k, p in enumerate(pts):
@@ -150,9 +162,11 @@ def _leg_shapes(leg: Any) -> list[tuple[str, _Shape]]:
     return out
 
 
-def _check_joins(leg: Any, goal: tuple[float, float], start: tuple[float, float], shapes) -> None:
+def _check_joins(
+    leg: Any, goal: tuple[float, float], start: tuple[float, float], shapes, where: str | None = None
+) -> None:
     """Consecutive elements join; the leg runs from its structure vertex ``start`` to ``goal``."""
-    where = f"legs[{leg.index}]"
+    where = where or f"legs[{leg.index}]"
     first_field, first = shapes[0]
     gap = math.dist(first[0], start)
     if gap > JOIN_TOLERANCE:
@@ -169,7 +183,7 @@ def _check_joins(leg: Any, goal: tuple[float, float], start: tuple[float, float]
     gap = math.dist(last[1], goal)
     if gap > JOIN_TOLERANCE:
         raise _bad(f"{last_field}.end", list(last[1]), f"is {gap:.6g} mm off the leg's vertex {goal}")
-    for key, want, got in (("start", start, leg.start), ("goal", goal, leg.goal)):
+    for key, want, got in (("start", start, leg.start), ("goal", goal, getattr(leg, "goal", goal))):
         if math.dist(want, got) > JOIN_TOLERANCE:
             raise _bad(f"{where}.{key}", list(got), f"is not the structure's vertex {list(want)}")
 
@@ -224,3 +238,117 @@ def _describe(shape: _Shape) -> str:
         return f"line ({x0:.6g}, {y0:.6g}) -> ({x1:.6g}, {y1:.6g})"
     ends = f"from ({x0:.6g}, {y0:.6g}) to ({x1:.6g}, {y1:.6g})"
     return f"arc centre ({arc.cx:.6g}, {arc.cy:.6g}) r {arc.r:.6g} {ends}"
+
+
+def _band_obstacles(scene: Any, band: tuple[float, float]) -> tuple[ObstacleSet, str]:
+    """The obstacles of ``scene`` that meet the heights ``band`` (a source's range ``z``
+    overlapping it, ends included; an obstacle without a range meets every band), and a
+    note for messages."""
+    obs = scene.obstacles
+    if all(src.z is None for src in obs.sources):
+        return ObstacleSet.from_scene(scene), ""
+    lists = ("circles", "polygons", "regions", "polylines", "rasters")
+    masks = {k: np.ones(len(getattr(obs, k)), bool) for k in lists}
+    for src in obs.sources:
+        if src.z is not None and (src.z[1] < band[0] or src.z[0] > band[1]):
+            masks[src.kind][src.first : src.first + src.count] = False
+    kept = {k: [x for x, m in zip(getattr(obs, k), masks[k], strict=True) if m] for k in lists}
+    copy = scene.model_copy(update={"obstacles": obs.model_copy(update={**kept, "sources": []})})
+    return ObstacleSet.from_scene(
+        copy
+    ), f" (numbered among the obstacles meeting z [{band[0]:g}, {band[1]:g}])"
+
+
+def _check_clear(scene: Any, shapes: list[_Shape], fields: list[str], clearance: float, band) -> None:
+    """Workspace and clearance (from the obstacles meeting ``band``) of ``shapes``."""
+    if not shapes:
+        return
+    found = Shapes.of(shapes)
+    w, h = scene.workspace.width, scene.workspace.height
+    out = np.max(found.boxes() * [-1, -1, 1, 1] - [0, 0, w, h], axis=1)
+    k = int(np.argmax(out))
+    if out[k] > CLEARANCE_EPS:
+        reason = f"leaves the workspace [0, {w:g}] x [0, {h:g}] by {out[k]:.6g} mm"
+        raise _bad(fields[k], _describe(shapes[k]), reason)
+    obstacles, note = _band_obstacles(scene, band)
+    if not len(obstacles):
+        return
+    near = obstacles.nearest(found, reach=clearance + CLEARANCE_EPS)
+    bad = np.flatnonzero((near.distance < clearance - CLEARANCE_EPS) | (near.distance <= 0))
+    if len(bad):
+        k = int(bad[0])
+        d = float(near.distance[k])
+        raise _bad(
+            fields[k],
+            _describe(shapes[k]),
+            f"comes {d:.6g} mm from {obstacles.name(int(near.index[k]))}{note}; "
+            f"the clearance is {clearance:g} mm",
+        )
+
+
+def _travel_shapes(t: Any, where: str) -> list[tuple[str, _Shape]]:
+    """``(field, shape)`` per element of a travel, checked to run from its start to its goal."""
+
+    class _Leg:
+        elements = t.elements
+        points = t.points
+        start = t.start
+        goal = t.goal
+
+    if not t.elements and len(t.points) < 2:
+        shapes = [(f"{where}.points", (t.start, t.goal, None))] if t.start != t.goal else []
+    else:
+        shapes = _leg_shapes(_Leg, where)
+    if shapes:
+        _check_joins(_Leg, t.goal, t.start, shapes, where)
+    return shapes
+
+
+def _travel_clearance(result: PrintResult) -> float | None:
+    travel = (result.options or {}).get("travel")
+    v = travel.get("clearance") if isinstance(travel, dict) else None
+    if isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) and v >= 0:
+        return float(v)
+    return None
+
+
+def check_print(result: PrintResult) -> None:
+    """Refuse (:class:`InvalidInputError` naming ``plans[p].legs[k]...`` or
+    ``layers[i].passes[j].travel...``) a print whose printed stroke plans or travels are
+    malformed, do not join, are off their vertices, leave the workspace or cut their
+    clearance from the obstacles of their layers (see the module doc)."""
+    from beadpath.export.program import lift_height
+
+    scene = result.scene
+    bands = {x.index: x.band for x in result.layers}
+    used = {p.plan for x in result.layers for p in x.passes if p.kind == "stroke"}
+    for pi in sorted(used):
+        plan = result.plans[pi]
+        stroke = result.strokes[plan.stroke]
+        v = stroke.vertices
+        fields: list[str] = []
+        shapes: list[_Shape] = []
+        for k, leg in enumerate(plan.legs):
+            if leg.status != "exact":
+                continue
+            where = f"plans[{pi}].legs[{k}]"
+            mine = _leg_shapes(leg, where)
+            a, b = v[k], v[(k + 1) % len(v)]
+            _check_joins(leg, (float(b[0]), float(b[1])), (float(a[0]), float(a[1])), mine, where)
+            fields += [f for f, _ in mine]
+            shapes += [sh for _, sh in mine]
+        mine_bands = [bands[i] for i in plan.layers if i in bands] or list(bands.values())
+        band = (min(b[0] for b in mine_bands), max(b[1] for b in mine_bands))
+        _check_clear(scene, shapes, fields, stroke.clearance, band)
+    lift = lift_height(result)
+    c = _travel_clearance(result)
+    if c is None:
+        c = scene.effective_clearance
+    for i, layer in enumerate(result.layers):
+        for j, p in enumerate(layer.passes):
+            if p.kind != "travel" or p.travel is None or p.travel.status != "exact":
+                continue
+            where = f"layers[{i}].passes[{j}].travel"
+            mine = _travel_shapes(p.travel, where)
+            band = (layer.band[0], layer.band[1] + (lift if p.travel.lift else 0.0))
+            _check_clear(scene, [sh for _, sh in mine], [f for f, _ in mine], c, band)
