@@ -1,8 +1,12 @@
 """``beadpath export``: a toolpath.json to printer or robot code (formats: the export registry).
 
-The toolpath is re-checked against its scene before anything is written
-(:func:`beadpath.export.check_toolpath`); outputs never replace an input, nor an existing
-file without ``--force`` (:mod:`beadpath.outputs`).
+TOOLPATH is a one-structure plan (``beadpath.toolpath/1``) or a print
+(``beadpath.toolpath/2``: every structure and layer, with its travels, lifts and pump
+stops; its layers and heights win over the settings', and a setting that contradicts
+them exits 2 naming it). The toolpath is re-checked against its scene before anything is
+written (:func:`beadpath.export.check_toolpath`, :func:`beadpath.export.check_print`);
+outputs never replace an input, nor an existing file without ``--force``
+(:mod:`beadpath.outputs`).
 """
 
 from __future__ import annotations
@@ -20,7 +24,10 @@ __all__ = ["export_cmd"]
 
 
 def export_cmd(
-    toolpath: Annotated[Path, typer.Argument(metavar="TOOLPATH", help="toolpath.json from `beadpath plan`.")],
+    toolpath: Annotated[
+        Path,
+        typer.Argument(metavar="TOOLPATH", help="toolpath.json from `beadpath plan` (a plan or a print)."),
+    ],
     fmt: Annotated[str, typer.Option("--format", "-f", help=or_list(list(EXPORTERS)) + ".")] = "gcode",
     settings: Annotated[
         str | None,
@@ -31,7 +38,11 @@ def export_cmd(
     ] = None,
     force: Force = False,
 ) -> None:
-    """Export TOOLPATH as G-code, ABB RAPID, KUKA KRL, print-points (CSV/JSON) or SVG."""
+    """Export TOOLPATH as G-code, ABB RAPID, KUKA KRL, print-points (CSV/JSON) or SVG.
+
+    A print (toolpath.json format beadpath.toolpath/2) is written with every structure and
+    layer, its travels, lifts and pump stops; its layers and heights win over the settings'.
+    """
     with bad_input():
         entry = exporter(fmt, field="--format")
         result = load_toolpath(toolpath)
