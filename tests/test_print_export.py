@@ -455,7 +455,12 @@ def test_refusals_name_the_part(printed):
 def test_check_print_uses_the_layers_obstacles(printed):
     # the straight wall is clear in layer 2 (the column ends at z 15) but not in layer 0
     res = make_print()
-    res.plans[1].layers = [0]
+    res.plans[1].layers = [0]  # but layer 2 prints it
+    with pytest.raises(
+        InvalidInputError, match=r"layers\[2\]\.passes\[1\]\.plan = 1: plan 1 was planned for"
+    ):
+        render(res, "gcode", settings_from_dict(SETTINGS))
+    res.plans[1].layers = [0, 2]
     with pytest.raises(
         InvalidInputError, match=r"plans\[1\]\.legs\[0\]\.elements\[0\].*comes .* from circle 0"
     ):

@@ -510,9 +510,9 @@ def build_print_program(
                     continue  # before the first stroke: the approach goes to the first stroke
                 if math.dist(t.start, t.goal) <= _GAP and len(t.elements) == 0:
                     continue
-                climb(z, layer.index)
                 here(f"{where}.travel.start", t.start, "a travel")
                 zt = z + lift if t.lift else z
+                climb(zt, layer.index)  # a lifted travel rises straight to its height
                 if t.lift:
                     lifts += 1
                 go("travel", t.start, zt, layer.index)

@@ -321,6 +321,20 @@ def check_print(result: PrintResult) -> None:
 
     scene = result.scene
     bands = {x.index: x.band for x in result.layers}
+    for i, layer in enumerate(result.layers):
+        for j, p in enumerate(layer.passes):
+            if p.kind != "stroke":
+                continue
+            where = f"layers[{i}].passes[{j}].plan"
+            if not 0 <= p.plan < len(result.plans):
+                raise _bad(where, p.plan, f"must index plans (0 to {len(result.plans) - 1})")
+            plan = result.plans[p.plan]
+            if layer.index not in plan.layers:
+                raise _bad(
+                    where,
+                    p.plan,
+                    f"plan {p.plan} was planned for layers {plan.layers}, not layer {layer.index}",
+                )
     used = {p.plan for x in result.layers for p in x.passes if p.kind == "stroke"}
     for pi in sorted(used):
         plan = result.plans[pi]
