@@ -45,19 +45,29 @@ ROOM = [(1100.0, 100.0), (1500.0, 100.0), (1500.0, 400.0), (1100.0, 400.0)]  # s
 COLUMN = (500.0, 100.0, 5.0)  # on the wall's line, z 0..15: meets layers 0 and 1 only
 
 
+#: The scene knows ``structures:`` (issue 16's scene) or only ``structure:``.
+MANY = hasattr(bp.Scene, "print_structures")
+
+
 def scene() -> bp.Scene:
-    return bp.Scene.from_dict(
-        {
-            "name": "two-walls",
-            "workspace": {"width": 2000, "height": 1000},
-            "bead_width": 20,
-            "structure": {"kind": "open", "vertices": [list(p) for p in WALL]},
-            "obstacles": {
-                "circles": [list(COLUMN)],
-                "sources": [{"kind": "circles", "first": 0, "count": 1, "z": [0, 15]}],
-            },
-        }
-    )
+    data = {
+        "name": "two-walls",
+        "workspace": {"width": 2000, "height": 1000},
+        "bead_width": 20,
+        "obstacles": {
+            "circles": [list(COLUMN)],
+            "sources": [{"kind": "circles", "first": 0, "count": 1, "z": [0, 15]}],
+        },
+    }
+    if MANY:
+        data["structures"] = [
+            {"id": "wall", "kind": "open", "vertices": [list(p) for p in WALL]},
+            {"id": "room", "kind": "closed", "vertices": [list(p) for p in ROOM]},
+        ]
+        data["print"] = {"layers": 3, "layer_height": H, "travel": {"lift_height": LIFT}}
+    else:
+        data["structure"] = {"kind": "open", "vertices": [list(p) for p in WALL]}
+    return bp.Scene.from_dict(data)
 
 
 def _leg(i: int, elements: list[dict]) -> LegResult:
@@ -442,6 +452,18 @@ def test_refusals_name_the_part(printed):
     del res.layers[1].passes[2]  # no travel from the wall's end to the room's seam
     with pytest.raises(InvalidInputError, match=r"layers\[1\]\.passes\[2\] = stroke 1 from \(1500, 400\)"):
         render(res, "gcode", settings_from_dict(SETTINGS))
+    if MANY:
+        res = make_print()
+        res.strokes[1].parts[2] = StrokePart(2, 0)
+        with pytest.raises(
+            InvalidInputError, match=r"strokes\[1\]\.parts\[2\]\.structure = 2: the scene has 2"
+        ):
+            render(res, "gcode", settings_from_dict(SETTINGS))
+        res.strokes[1].parts[2] = StrokePart(0, 1)
+        with pytest.raises(
+            InvalidInputError, match=r"strokes\[1\]\.parts\[2\]\.leg = 1: structure 0 has 1 legs"
+        ):
+            render(res, "gcode", settings_from_dict(SETTINGS))
     res = make_print()
     res.plans[2].legs[1].status = "failed"
     with pytest.raises(InvalidInputError, match=r"plans\[2\]\.legs\[1\]\.status = 'failed'"):

@@ -335,6 +335,19 @@ def check_print(result: PrintResult) -> None:
                     p.plan,
                     f"plan {p.plan} was planned for layers {plan.layers}, not layer {layer.index}",
                 )
+    structures = scene.print_structures() if hasattr(scene, "print_structures") else []
+    for si, stroke in enumerate(result.strokes):
+        for k, part in enumerate(stroke.parts):
+            where = f"strokes[{si}].parts[{k}]"
+            if not structures:
+                break
+            if not 0 <= part.structure < len(structures):
+                raise _bad(
+                    f"{where}.structure", part.structure, f"the scene has {len(structures)} structures"
+                )
+            legs = len(structures[part.structure].legs)
+            if not 0 <= part.leg < legs:
+                raise _bad(f"{where}.leg", part.leg, f"structure {part.structure} has {legs} legs")
     used = {p.plan for x in result.layers for p in x.passes if p.kind == "stroke"}
     for pi in sorted(used):
         plan = result.plans[pi]
