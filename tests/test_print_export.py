@@ -404,9 +404,12 @@ def test_svg_and_wkt(printed):
     assert len(wkt) == 3 and all(line.count("(") == 3 for line in wkt)  # two strokes a layer
 
 
-def test_meeting_strokes_get_a_pump_stop(printed):
+def test_meeting_strokes_get_a_pump_stop(tmp_path, printed):
     # the room printed right after itself in one layer: the stroke ends where the next starts
     res = make_print([[_stroke(2, 0), _stroke(2, 0)]])
+    s = settings_from_dict(SETTINGS)
+    assert len(_runs(parse_rapid(write_program(res, "rapid", s, tmp_path / "p.mod")[0]).moves)) == 2
+    assert len(_runs(parse_krl(write_program(res, "krl", s, tmp_path / "bp_print.src")[0]).moves)) == 2
     texts = render(res, "csv", settings_from_dict(SETTINGS))
     parsed = parse_points(next(iter(texts.values())), "p")
     assert len(_runs(parsed.moves)) == 2
