@@ -319,13 +319,15 @@ def plan_layer_height(result: PrintResult) -> float:
 
 
 def lift_height(result: PrintResult) -> float:
-    """The lift (mm) of a lifted travel: the plan's ``travel.lift_height`` option, else
-    twice the layer height."""
+    """The lift (mm) of a lifted travel: the plan's ``travel.lift_height`` option, else the
+    scene's (:meth:`~beadpath.scene.Scene.lift_height`), else twice the layer height."""
     opts = result.options or {}
     travel = opts.get("travel") if isinstance(opts.get("travel"), dict) else {}
     for v in (travel.get("lift_height"), opts.get("lift_height")):
         if isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) and v >= 0:
             return float(v)
+    if hasattr(result.scene, "lift_height") and result.scene.is_print():
+        return float(result.scene.lift_height())
     return 2 * plan_layer_height(result)
 
 

@@ -309,6 +309,8 @@ def _travel_clearance(result: PrintResult) -> float | None:
     v = travel.get("clearance") if isinstance(travel, dict) else None
     if isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) and v >= 0:
         return float(v)
+    if hasattr(result.scene, "travel_clearance") and result.scene.is_print():
+        return float(result.scene.travel_clearance())
     return None
 
 
