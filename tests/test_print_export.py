@@ -513,3 +513,108 @@ def test_cli_exports_a_print(tmp_path, printed):
         app, ["export", str(paths["toolpath.json"]), "-s", str(bad), "-o", str(tmp_path / "q.gcode")]
     )
     assert res.exit_code == 2 and "layer_height" in res.output and not Path(tmp_path / "q.gcode").exists()
+
+
+# ----------------------------------------------------------------------------- random prints
+
+
+def random_print(seed: int) -> PrintResult:
+    """Open walls and closed rooms on rows of an empty workspace, each in its own layers
+    (random start layer and count), printed in a random order per layer with random seams
+    and directions; travels straight, some lifted."""
+    rng = np.random.default_rng(seed)
+    strokes, plans = [], []
+    structures = []
+    for i in range(int(rng.integers(2, 6))):
+        y = 100.0 + 150 * i
+        x0 = float(rng.integers(1, 5)) * 100
+        if rng.random() < 0.5:
+            v = [(x0, y), (x0 + 400, y), (x0 + 400, y + 80)]
+            closed = False
+        else:
+            v = [(x0, y), (x0 + 300, y), (x0 + 300, y + 90), (x0, y + 90)]
+            closed = True
+        first, n = int(rng.integers(0, 3)), int(rng.integers(1, 4))
+        structures.append(
+            {
+                "kind": "closed" if closed else "open",
+                "vertices": [list(p) for p in v],
+                "layers": n,
+                "start_layer": first,
+            }
+        )
+        legs = len(v) if closed else len(v) - 1
+        strokes.append(Stroke(i, v, closed, [StrokePart(i, k) for k in range(legs)], 20.0, 10.0, first, n))
+        plans.append(
+            StrokePlan(
+                i,
+                i,
+                list(range(first, first + n)),
+                "exact",
+                [_leg(k, _line(v[k], v[(k + 1) % len(v)])) for k in range(legs)],
+                {},
+            )
+        )
+    data = {"name": f"random-{seed}", "workspace": {"width": 2000, "height": 1000}, "bead_width": 20}
+    if MANY:
+        data["structures"] = structures
+        data["print"] = {"layer_height": H, "travel": {"lift_height": LIFT}}
+    else:
+        data["structure"] = {"kind": "open", "vertices": [[10, 10], [20, 10]]}
+    res = make_print()
+    res.scene, res.strokes, res.plans, res.layers = bp.Scene.from_dict(data), strokes, plans, []
+    pos = None
+    for k in range(max(s.first_layer + s.layers for s in strokes)):
+        passes = []
+        here = [s for s in strokes if s.first_layer <= k < s.first_layer + s.layers]
+        for j in rng.permutation(len(here)).tolist():
+            s = here[j]
+            p = _stroke(
+                s.index, int(rng.integers(0, len(s.vertices))) if s.closed else 0, bool(rng.random() < 0.5)
+            )
+            start, end = _ends(res, p)
+            if pos is not None and pos != start:
+                passes.append(_travel(pos, start, lift=bool(rng.random() < 0.5)))
+            passes.append(p)
+            pos = end
+        res.layers.append(Layer(k, (k + 1) * H, (k * H, (k + 1) * H), "exact", passes, {}))
+    return res
+
+
+def _ends(res: PrintResult, p: Pass):
+    """Where a stroke pass starts and ends."""
+    legs = res.pass_legs(p)
+    start = legs[0][1].goal if legs[0][2] else legs[0][1].start
+    end = legs[-1][1].start if legs[-1][2] else legs[-1][1].goal
+    return start, end
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_random_prints_read_back_in_every_format(tmp_path, seed):
+    res = random_print(seed)
+    want = [(layer.z, ps) for layer in res.layers for ps in layer.passes if ps.kind == "stroke"]
+    lifts = sum(1 for layer in res.layers for ps in layer.passes if ps.kind == "travel" and ps.travel.lift)
+    s = settings_from_dict(SETTINGS)
+    res = PrintResult.from_dict(json.loads(json.dumps(res.to_dict())))  # through the file form
+    programs = {
+        "gcode": parse_gcode(next(iter(render(res, "gcode", s).values())), "g", e_mode="relative"),
+        "rapid": parse_rapid(write_program(res, "rapid", s, tmp_path / "p.mod")[0]),
+        "krl": parse_krl(write_program(res, "krl", s, tmp_path / "bp_print.src")[0]),
+        "csv": parse_points(next(iter(render(res, "csv", s).values())), "c"),
+    }
+    for fmt, parsed in programs.items():
+        runs = _runs(parsed.moves)
+        assert len(runs) == len(want), fmt  # one pump start per stroke pass
+        for (z, a, b), (wz, ps) in zip(runs, want, strict=True):
+            start, end = _ends(res, ps)
+            assert z == pytest.approx(wz), fmt
+            assert a == pytest.approx(start, abs=1e-3) and b == pytest.approx(end, abs=1e-3), fmt
+        high = [m for m in parsed.moves if not m.printing and m.start[2] == pytest.approx(m.end[2])]
+        lifted = (
+            {round(m.end[2], 3) for m in high}
+            - {round(z, 3) for z, _ in want}
+            - {round(max(z for z, _ in want) + 5, 3)}
+        )
+        assert all(any(z == pytest.approx(x.z + LIFT) for x in res.layers) for z in lifted), fmt
+        if lifts == 0:
+            assert not lifted, fmt
