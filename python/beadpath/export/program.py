@@ -492,6 +492,9 @@ def build_print_program(
 
     printed = 0.0
     started = False
+    geometry: dict[
+        tuple[int, int, bool], list[tuple[tuple[float, float], tuple[float, float], Arc | None]]
+    ] = {}
     for i, layer in enumerate(result.layers):
         z = zs[layer.index]
         for j, p in enumerate(layer.passes):
@@ -552,7 +555,10 @@ def build_print_program(
                     moves.append(Move("travel", cur, cur, layer.index, -1))
             for k, leg, rev in legs:
                 part = stroke.parts[k]
-                for a, b, arc in _leg_elements(leg, rev):
+                key = (p.plan, k, rev)
+                if key not in geometry:  # a plan prints in many layers: read its legs once
+                    geometry[key] = _leg_elements(leg, rev)
+                for a, b, arc in geometry[key]:
                     here(f"{where} (stroke {stroke.index} leg {k})", a, "an element")
                     printed += arc.length if arc is not None else math.dist(a, b)
                     if arc is None:

@@ -240,50 +240,79 @@ def _describe(shape: _Shape) -> str:
     return f"arc centre ({arc.cx:.6g}, {arc.cy:.6g}) r {arc.r:.6g} {ends}"
 
 
-def _band_obstacles(scene: Any, band: tuple[float, float]) -> tuple[ObstacleSet, str]:
-    """The obstacles of ``scene`` that meet the heights ``band`` (a source's range ``z``
-    overlapping it, ends included; an obstacle without a range meets every band), and a
-    note for messages."""
+def _band_key(scene: Any, band: tuple[float, float]) -> tuple[bool, ...]:
+    """Which of the scene's sources meet the heights ``band`` (ranges closed; a source
+    without a range meets every band): the obstacle set's key."""
+    return tuple(
+        src.z is None or not (src.z[1] < band[0] or src.z[0] > band[1]) for src in scene.obstacles.sources
+    )
+
+
+def _band_obstacles(scene: Any, key: tuple[bool, ...], band: tuple[float, float]) -> tuple[ObstacleSet, str]:
+    """The obstacles of ``scene`` whose sources ``key`` keeps, and a note for messages."""
     obs = scene.obstacles
-    if all(src.z is None for src in obs.sources):
+    if all(key):
         return ObstacleSet.from_scene(scene), ""
     lists = ("circles", "polygons", "regions", "polylines", "rasters")
     masks = {k: np.ones(len(getattr(obs, k)), bool) for k in lists}
-    for src in obs.sources:
-        if src.z is not None and (src.z[1] < band[0] or src.z[0] > band[1]):
+    for src, keep in zip(obs.sources, key, strict=True):
+        if not keep:
             masks[src.kind][src.first : src.first + src.count] = False
     kept = {k: [x for x, m in zip(getattr(obs, k), masks[k], strict=True) if m] for k in lists}
     copy = scene.model_copy(update={"obstacles": obs.model_copy(update={**kept, "sources": []})})
-    return ObstacleSet.from_scene(
-        copy
-    ), f" (numbered among the obstacles meeting z [{band[0]:g}, {band[1]:g}])"
+    note = f" (numbered among the obstacles meeting z [{band[0]:g}, {band[1]:g}])"
+    return ObstacleSet.from_scene(copy), note
 
 
-def _check_clear(scene: Any, shapes: list[_Shape], fields: list[str], clearance: float, band) -> None:
-    """Workspace and clearance (from the obstacles meeting ``band``) of ``shapes``."""
-    if not shapes:
-        return
-    found = Shapes.of(shapes)
-    w, h = scene.workspace.width, scene.workspace.height
-    out = np.max(found.boxes() * [-1, -1, 1, 1] - [0, 0, w, h], axis=1)
-    k = int(np.argmax(out))
-    if out[k] > CLEARANCE_EPS:
-        reason = f"leaves the workspace [0, {w:g}] x [0, {h:g}] by {out[k]:.6g} mm"
-        raise _bad(fields[k], _describe(shapes[k]), reason)
-    obstacles, note = _band_obstacles(scene, band)
-    if not len(obstacles):
-        return
-    near = obstacles.nearest(found, reach=clearance + CLEARANCE_EPS)
-    bad = np.flatnonzero((near.distance < clearance - CLEARANCE_EPS) | (near.distance <= 0))
-    if len(bad):
-        k = int(bad[0])
-        d = float(near.distance[k])
-        raise _bad(
-            fields[k],
-            _describe(shapes[k]),
-            f"comes {d:.6g} mm from {obstacles.name(int(near.index[k]))}{note}; "
-            f"the clearance is {clearance:g} mm",
-        )
+class _Clear:
+    """Shapes to check for the workspace and their clearance, grouped by the obstacles
+    that meet their bands, checked all at once (:meth:`check`)."""
+
+    def __init__(self, scene: Any) -> None:
+        self.scene = scene
+        self.groups: dict[
+            tuple[bool, ...], tuple[tuple[float, float], list[_Shape], list[str], list[float]]
+        ] = {}
+
+    def add(
+        self, shapes: list[_Shape], fields: list[str], clearance: float, band: tuple[float, float]
+    ) -> None:
+        key = _band_key(self.scene, band)
+        group = self.groups.setdefault(key, (band, [], [], []))
+        group[1].extend(shapes)
+        group[2].extend(fields)
+        group[3].extend([clearance] * len(shapes))
+
+    def check(self) -> None:
+        scene = self.scene
+        w, h = scene.workspace.width, scene.workspace.height
+        for _band, shapes, fields, _c in self.groups.values():
+            if not shapes:
+                continue
+            found = Shapes.of(shapes)
+            out = np.max(found.boxes() * [-1, -1, 1, 1] - [0, 0, w, h], axis=1)
+            k = int(np.argmax(out))
+            if out[k] > CLEARANCE_EPS:
+                reason = f"leaves the workspace [0, {w:g}] x [0, {h:g}] by {out[k]:.6g} mm"
+                raise _bad(fields[k], _describe(shapes[k]), reason)
+        for key, (band, shapes, fields, clearances) in self.groups.items():
+            if not shapes:
+                continue
+            obstacles, note = _band_obstacles(scene, key, band)
+            if not len(obstacles):
+                continue
+            c = np.asarray(clearances)
+            near = obstacles.nearest(Shapes.of(shapes), reach=float(c.max()) + CLEARANCE_EPS)
+            bad = np.flatnonzero((near.distance < c - CLEARANCE_EPS) | (near.distance <= 0))
+            if len(bad):
+                k = int(bad[0])
+                d = float(near.distance[k])
+                raise _bad(
+                    fields[k],
+                    _describe(shapes[k]),
+                    f"comes {d:.6g} mm from {obstacles.name(int(near.index[k]))}{note}; "
+                    f"the clearance is {c[k]:g} mm",
+                )
 
 
 def _travel_shapes(t: Any, where: str) -> list[tuple[str, _Shape]]:
@@ -351,6 +380,7 @@ def check_print(result: PrintResult) -> None:
             if not 0 <= part.leg < legs:
                 raise _bad(f"{where}.leg", part.leg, f"structure {part.structure} has {legs} legs")
     used = {p.plan for x in result.layers for p in x.passes if p.kind == "stroke"}
+    clear = _Clear(scene)
     for pi in sorted(used):
         plan = result.plans[pi]
         stroke = result.strokes[plan.stroke]
@@ -368,7 +398,7 @@ def check_print(result: PrintResult) -> None:
             shapes += [sh for _, sh in mine]
         mine_bands = [bands[i] for i in plan.layers if i in bands] or list(bands.values())
         band = (min(b[0] for b in mine_bands), max(b[1] for b in mine_bands))
-        _check_clear(scene, shapes, fields, stroke.clearance, band)
+        clear.add(shapes, fields, stroke.clearance, band)
     lift = lift_height(result)
     c = _travel_clearance(result)
     if c is None:
@@ -380,4 +410,5 @@ def check_print(result: PrintResult) -> None:
             where = f"layers[{i}].passes[{j}].travel"
             mine = _travel_shapes(p.travel, where)
             band = (layer.band[0], layer.band[1] + (lift if p.travel.lift else 0.0))
-            _check_clear(scene, [sh for _, sh in mine], [f for f, _ in mine], c, band)
+            clear.add([sh for _, sh in mine], [f for f, _ in mine], c, band)
+    clear.check()
