@@ -78,7 +78,7 @@ class StrokePart:
     def from_dict(cls, d: Any, where: str = "part") -> StrokePart:
         """A part read back (``where`` names it in errors)."""
         r = _Reader(d, where)
-        return cls(r.int("structure"), r.int("leg"), r.bool("reversed", False))
+        return cls(r.integer("structure"), r.integer("leg"), r.flag("reversed", False))
 
 
 @dataclass
@@ -114,9 +114,9 @@ class Stroke:
     def from_dict(cls, d: Any, where: str = "stroke") -> Stroke:
         """A stroke read back (``where`` names it in errors)."""
         r = _Reader(d, where)
-        vertices = [_point(v, f"{where}.vertices[{k}]") for k, v in enumerate(r.list("vertices"))]
-        parts = [StrokePart.from_dict(p, f"{where}.parts[{k}]") for k, p in enumerate(r.list("parts"))]
-        closed = r.bool("closed")
+        vertices = [_point(v, f"{where}.vertices[{k}]") for k, v in enumerate(r.items("vertices"))]
+        parts = [StrokePart.from_dict(p, f"{where}.parts[{k}]") for k, p in enumerate(r.items("parts"))]
+        closed = r.flag("closed")
         legs = len(vertices) if closed else len(vertices) - 1
         if len(parts) != max(legs, 0):
             raise _bad(
@@ -125,14 +125,14 @@ class Stroke:
                 f"a stroke of {len(vertices)} vertices has {legs} legs",
             )
         return cls(
-            index=r.int("index"),
+            index=r.integer("index"),
             vertices=vertices,
             closed=closed,
             parts=parts,
-            bead_width=r.float("bead_width"),
-            clearance=r.float("clearance"),
-            first_layer=r.int("first_layer"),
-            layers=r.int("layers"),
+            bead_width=r.number("bead_width"),
+            clearance=r.number("clearance"),
+            first_layer=r.integer("first_layer"),
+            layers=r.integer("layers"),
         )
 
     @property
@@ -171,13 +171,13 @@ class StrokePlan:
         """A stroke plan read back (``where`` names it in errors)."""
         r = _Reader(d, where)
         legs = []
-        for k, leg in enumerate(r.list("legs")):
+        for k, leg in enumerate(r.items("legs")):
             legs.append(_leg(leg, f"{where}.legs[{k}]"))
         return cls(
-            index=r.int("index"),
-            stroke=r.int("stroke"),
-            layers=[_int(v, f"{where}.layers[{k}]") for k, v in enumerate(r.list("layers"))],
-            status=r.str("status"),
+            index=r.integer("index"),
+            stroke=r.integer("stroke"),
+            layers=[_int(v, f"{where}.layers[{k}]") for k, v in enumerate(r.items("layers"))],
+            status=r.text("status"),
             legs=legs,
             metrics=r.metrics("metrics"),
         )
@@ -224,18 +224,18 @@ class Travel:
     def from_dict(cls, d: Any, where: str = "travel") -> Travel:
         """A travel read back (``where`` names it in errors); its elements are checked."""
         r = _Reader(d, where)
-        elements = r.list("elements")
+        elements = r.items("elements")
         _elements(elements, f"{where}.elements")
         length = r.get("length")
         return cls(
             start=_point(r.get("start"), f"{where}.start"),
             goal=_point(r.get("goal"), f"{where}.goal"),
-            status=r.str("status"),
-            reason=r.str("reason", ""),
-            cause=r.str("cause", ""),
-            lift=r.bool("lift", False),
+            status=r.text("status"),
+            reason=r.text("reason", ""),
+            cause=r.text("cause", ""),
+            lift=r.flag("lift", False),
             elements=elements,
-            points=_points(r.list("points", []), f"{where}.points"),
+            points=_points(r.items("points", []), f"{where}.points"),
             length=math.inf if length is None else _num(length, f"{where}.length"),
         )
 
@@ -269,7 +269,7 @@ class Pass:
     def from_dict(cls, d: Any, where: str = "pass") -> Pass:
         """A pass read back (``where`` names it in errors)."""
         r = _Reader(d, where)
-        kind = r.str("kind")
+        kind = r.text("kind")
         if kind == "travel":
             t = r.get("travel")
             if not isinstance(t, dict):
@@ -279,9 +279,9 @@ class Pass:
             raise _bad(f"{where}.kind", kind, "must be 'stroke' or 'travel'")
         return cls(
             "stroke",
-            plan=r.int("plan"),
-            start_vertex=r.int("start_vertex", 0),
-            reversed=r.bool("reversed", False),
+            plan=r.integer("plan"),
+            start_vertex=r.integer("start_vertex", 0),
+            reversed=r.flag("reversed", False),
         )
 
 
@@ -325,11 +325,11 @@ class Layer:
         if not band[0] <= band[1]:
             raise _bad(f"{where}.band", list(band), "must be [bottom, top] with bottom <= top")
         return cls(
-            index=r.int("index"),
-            z=r.float("z"),
+            index=r.integer("index"),
+            z=r.number("z"),
             band=band,
-            status=r.str("status"),
-            passes=[Pass.from_dict(p, f"{where}.passes[{k}]") for k, p in enumerate(r.list("passes"))],
+            status=r.text("status"),
+            passes=[Pass.from_dict(p, f"{where}.passes[{k}]") for k, p in enumerate(r.items("passes"))],
             metrics=r.metrics("metrics"),
         )
 
@@ -366,9 +366,9 @@ class LayerShift:
         """A layer shift read back (``where`` names it in errors)."""
         r = _Reader(d, where)
         return cls(
-            *(r.int(k) for k in ("stroke", "leg", "structure", "structure_leg", "layer")),
-            shift=r.float("shift"),
-            limit=r.float("limit"),
+            *(r.integer(k) for k in ("stroke", "leg", "structure", "structure_leg", "layer")),
+            shift=r.number("shift"),
+            limit=r.number("limit"),
         )
 
 
@@ -479,10 +479,10 @@ class PrintResult:
                 reason=f"expected {PRINT_FORMAT!r}",
             )
         r = _Reader(data, "")
-        strokes = [Stroke.from_dict(s, f"strokes[{i}]") for i, s in enumerate(r.list("strokes"))]
-        plans = [StrokePlan.from_dict(p, f"plans[{i}]") for i, p in enumerate(r.list("plans"))]
-        layers = [Layer.from_dict(x, f"layers[{i}]") for i, x in enumerate(r.list("layers"))]
-        shifts = [LayerShift.from_dict(x, f"shifts[{i}]") for i, x in enumerate(r.list("shifts", []))]
+        strokes = [Stroke.from_dict(s, f"strokes[{i}]") for i, s in enumerate(r.items("strokes"))]
+        plans = [StrokePlan.from_dict(p, f"plans[{i}]") for i, p in enumerate(r.items("plans"))]
+        layers = [Layer.from_dict(x, f"layers[{i}]") for i, x in enumerate(r.items("layers"))]
+        shifts = [LayerShift.from_dict(x, f"shifts[{i}]") for i, x in enumerate(r.items("shifts", []))]
         for i, s in enumerate(strokes):
             if s.index != i:
                 raise _bad(f"strokes[{i}].index", s.index, f"must be {i}")
@@ -514,11 +514,11 @@ class PrintResult:
         if not isinstance(scene, dict):
             raise _bad("scene", scene, "must be an object")
         return cls(
-            status=r.str("status"),
-            planner=r.str("planner"),
-            params=r.dict("params"),
-            seed=r.int("seed"),
-            resolution=r.float("resolution"),
+            status=r.text("status"),
+            planner=r.text("planner"),
+            params=r.mapping("params"),
+            seed=r.integer("seed"),
+            resolution=r.number("resolution"),
             scene=Scene.from_dict(scene, source=source),
             strokes=strokes,
             plans=plans,
@@ -527,13 +527,13 @@ class PrintResult:
             metrics=metrics,
             structure_metrics=[
                 r.metrics_of(m, f"structure_metrics[{i}]")
-                for i, m in enumerate(r.list("structure_metrics", []))
+                for i, m in enumerate(r.items("structure_metrics", []))
             ],
-            summary=r.dict("summary", {}),
-            options=r.dict("options", {}),
-            setup_s=r.float("setup_s", 0.0),
-            runtime_s=r.float("runtime_s", 0.0),
-            meta=r.dict("meta", {}),
+            summary=r.mapping("summary", {}),
+            options=r.mapping("options", {}),
+            setup_s=r.number("setup_s", 0.0),
+            runtime_s=r.number("runtime_s", 0.0),
+            meta=r.mapping("meta", {}),
         )
 
     def csv_rows(self) -> list[list[Any]]:
@@ -726,14 +726,14 @@ def _leg(d: Any, where: str) -> LegResult:
     _int(d["index"], f"{where}.index")
     _point(d["start"], f"{where}.start")
     _point(d["goal"], f"{where}.goal")
-    r.str("status")
-    r.str("reason")
-    _points(r.list("points"), f"{where}.points")
-    _elements(r.list("elements"), f"{where}.elements")
+    r.text("status")
+    r.text("reason")
+    _points(r.items("points"), f"{where}.points")
+    _elements(r.items("elements"), f"{where}.elements")
     if d.get("metrics") is not None:
         r.metrics("metrics")
-    r.dict("stats")
-    r.float("runtime_s")
+    r.mapping("stats")
+    r.number("runtime_s")
     return LegResult.from_dict(d)
 
 
@@ -762,31 +762,31 @@ class _Reader:
             )
         return default
 
-    def int(self, key: str, default: Any = _MISSING) -> int:
+    def integer(self, key: str, default: Any = _MISSING) -> int:
         return _int(self.get(key, default), self.field(key))
 
-    def float(self, key: str, default: Any = _MISSING) -> float:
+    def number(self, key: str, default: Any = _MISSING) -> float:
         return _num(self.get(key, default), self.field(key))
 
-    def bool(self, key: str, default: Any = _MISSING) -> bool:
+    def flag(self, key: str, default: Any = _MISSING) -> bool:
         v = self.get(key, default)
         if not isinstance(v, bool):
             raise _bad(self.field(key), v, "must be true or false")
         return v
 
-    def str(self, key: str, default: Any = _MISSING) -> str:
+    def text(self, key: str, default: Any = _MISSING) -> str:
         v = self.get(key, default)
         if not isinstance(v, str):
             raise _bad(self.field(key), v, "must be a string")
         return v
 
-    def list(self, key: str, default: Any = _MISSING) -> list[Any]:
+    def items(self, key: str, default: Any = _MISSING) -> list[Any]:
         v = self.get(key, default)
         if not isinstance(v, list):
             raise _bad(self.field(key), v, "must be a list")
         return v
 
-    def dict(self, key: str, default: Any = _MISSING) -> dict[str, Any]:
+    def mapping(self, key: str, default: Any = _MISSING) -> dict[str, Any]:
         v = self.get(key, default)
         if not isinstance(v, dict):
             raise _bad(self.field(key), v, "must be an object")
