@@ -618,3 +618,76 @@ def test_random_prints_read_back_in_every_format(tmp_path, seed):
         assert all(any(z == pytest.approx(x.z + LIFT) for x in res.layers) for z in lifted), fmt
         if lifts == 0:
             assert not lifted, fmt
+
+
+# ----------------------------------------------------------------------------- real plans
+
+
+def _real_scene(lift: str, seam: str) -> bp.Scene:
+    return bp.Scene.from_dict(
+        {
+            "name": "real",
+            "workspace": {"width": 3000, "height": 2000},
+            "bead_width": 20,
+            "structures": [
+                {"id": "a", "kind": "open", "vertices": [[200, 200], [1400, 200], [1400, 900]]},
+                {
+                    "id": "b",
+                    "kind": "closed",
+                    "vertices": [[1800, 300], [2600, 300], [2600, 1200], [1800, 1200]],
+                },
+                {
+                    "id": "c",
+                    "kind": "open",
+                    "vertices": [[200, 1500], [1500, 1500]],
+                    "layers": 2,
+                    "start_layer": 1,
+                },
+                {"id": "t", "kind": "open", "vertices": [[800, 200], [800, 800]]},
+            ],
+            "print": {"layers": 4, "layer_height": 10, "seam": seam, "join": True, "travel": {"lift": lift}},
+            "obstacles": {
+                "circles": [[1000, 900, 40], [2200, 800, 60], [600, 1500, 30]],
+                "polygons": [[[1000, 1100], [1300, 1100], [1300, 1300], [1000, 1300]]],
+                "sources": [{"kind": "circles", "first": 2, "count": 1, "z": [0, 15]}],
+            },
+        }
+    )
+
+
+@pytest.mark.skipif(not hasattr(bp, "plan_print"), reason="needs bp.plan_print")
+@pytest.mark.parametrize(
+    ("lift", "seam"), [("always", "staggered"), ("when_needed", "aligned"), ("never", "vertex")]
+)
+def test_real_plans_export_every_layer_and_pump_start(tmp_path, lift, seam):
+    res = bp.plan_print(_real_scene(lift, seam), "tangent")
+    assert res.exact
+    paths = res.save(tmp_path / "out")
+    res = load_result(paths["toolpath.json"])
+    want = [(layer.z, ps) for layer in res.layers for ps in layer.passes if ps.kind == "stroke"]
+    lifted = sum(1 for layer in res.layers for ps in layer.passes if ps.kind == "travel" and ps.travel.lift)
+    assert len(want) == res.summary["after_join"]["starts"]
+    s = settings_from_dict({"base": "gantry-pump"})
+    prog = build_program(res, s)
+    assert prog.meta["lifts"] == lifted == res.metrics.get("lifts", lifted)
+    programs = {
+        "gcode": parse_gcode(
+            write_program(res, "gcode", s, tmp_path / "p.gcode")[0].read_text(), "g", e_mode="relative"
+        ),
+        "rapid": parse_rapid(write_program(res, "rapid", s, tmp_path / "p.mod")[0]),
+        "krl": parse_krl(write_program(res, "krl", s, tmp_path / "bp_print.src")[0]),
+        "json": parse_points(
+            write_program(res, "json", s, tmp_path / "p.json")[0].read_text(), "j", kind="json"
+        ),
+    }
+    for fmt, parsed in programs.items():
+        runs = _runs(parsed.moves)
+        assert len(runs) == len(want), fmt
+        for (z, a, b), (wz, ps) in zip(runs, want, strict=True):
+            start, end = _ends(res, ps)
+            assert z == pytest.approx(wz) and a == pytest.approx(start, abs=1e-3), fmt
+            assert b == pytest.approx(end, abs=1e-3), fmt
+    res2 = CliRunner().invoke(
+        app, ["export", str(paths["toolpath.json"]), "-f", "krl", "-o", str(tmp_path / "cli.src")]
+    )
+    assert res2.exit_code == 0, res2.output
