@@ -400,6 +400,10 @@ def test_points_read_back(printed, fmt):
 def test_svg_and_wkt(printed):
     svg = next(iter(render(printed, "svg", settings_from_dict(SETTINGS)).values()))
     assert all(f'inkscape:label="layer {k} z={(k + 1) * 10:g}"' in svg for k in range(3))
+    # the column (z 0..15) is drawn in layers 0 and 1 only
+    groups = svg.split('<g id="layer-')
+    assert "<circle" not in groups[0].split('<g id="obstacles">')[1]
+    assert ['cx="500.000"' in g for g in groups[1:]] == [True, True, False]
     wkt = next(iter(render(printed, "wkt", settings_from_dict(SETTINGS)).values())).splitlines()
     assert len(wkt) == 3 and all(line.count("(") == 3 for line in wkt)  # two strokes a layer
 

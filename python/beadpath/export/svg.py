@@ -1,6 +1,8 @@
 """SVG of the print: the workspace, obstacles with their clearance zones, and one
 Inkscape layer (``<g inkscape:groupmode="layer">``) per print layer with the printed
 path (arcs as exact SVG arcs) and the travel (dashed). y points up as in the scene.
+In a print (``beadpath.toolpath/2``) an obstacle with a height range is drawn in the
+layers whose band it meets only.
 """
 
 from __future__ import annotations
@@ -32,19 +34,43 @@ def to_svg(prog: PrintProgram) -> str:
         f'<rect x="0" y="0" width="{w:g}" height="{h:g}" fill="white" stroke="black" stroke-width="1"/>',
         '<g id="obstacles">',
     ]
-    for x, y, r in sc.obstacles.circles:
-        out.append(f'<circle cx="{x:.3f}" cy="{h - y:.3f}" r="{r + c:.3f}" fill="red" fill-opacity="0.12"/>')
-        out.append(f'<circle cx="{x:.3f}" cy="{h - y:.3f}" r="{max(r, 1.0):.3f}" fill="dimgray"/>')
-    for poly in sc.obstacles.polygons:
-        d = " ".join(pt(x, y) for x, y in poly)
-        out.append(
-            f'<polygon points="{d}" fill="dimgray" stroke="red" stroke-opacity="0.12" '
-            f'stroke-width="{2 * c:.3f}" stroke-linejoin="round"/>'
-        )
+    # a print: an obstacle with a height range is drawn in the layers whose band it meets
+    ranged = {}
+    if prog.is_print:
+        for kind in ("circles", "polygons"):
+            for i in range(len(getattr(sc.obstacles, kind))):
+                src = sc.obstacles.source_of(kind, i)
+                if src is not None and src.z is not None:
+                    ranged[(kind, i)] = src.z
+
+    def obstacles(keep) -> list[str]:
+        lines = []
+        for i, (x, y, r) in enumerate(sc.obstacles.circles):
+            if keep(("circles", i)):
+                lines.append(
+                    f'<circle cx="{x:.3f}" cy="{h - y:.3f}" r="{r + c:.3f}" fill="red" fill-opacity="0.12"/>'
+                )
+                lines.append(f'<circle cx="{x:.3f}" cy="{h - y:.3f}" r="{max(r, 1.0):.3f}" fill="dimgray"/>')
+        for i, poly in enumerate(sc.obstacles.polygons):
+            if keep(("polygons", i)):
+                d = " ".join(pt(x, y) for x, y in poly)
+                lines.append(
+                    f'<polygon points="{d}" fill="dimgray" stroke="red" stroke-opacity="0.12" '
+                    f'stroke-width="{2 * c:.3f}" stroke-linejoin="round"/>'
+                )
+        return lines
+
+    out += obstacles(lambda key: key not in ranged)
     out.append("</g>")
+    bands = {x.index: x.band for x in prog.result.layers} if prog.is_print else {}  # type: ignore[union-attr]
     for k in range(prog.layers):
         z = prog.layer_z(k)
         out.append(f'<g id="layer-{k}" inkscape:groupmode="layer" inkscape:label="layer {k} z={z:g}">')
+        if ranged and k in bands:
+            lo, hi = bands[k]
+            out += obstacles(
+                lambda key, lo=lo, hi=hi: key in ranged and ranged[key][0] <= hi and ranged[key][1] >= lo
+            )
         for kind, style in (
             ("print", f'stroke="steelblue" stroke-width="{prog.bead_width:g}" stroke-opacity="0.5"'),
             ("travel", 'stroke="gray" stroke-width="1" stroke-dasharray="4 3"'),
