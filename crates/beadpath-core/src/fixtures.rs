@@ -234,6 +234,7 @@ pub fn kept_plans_like_fresh(
         let ctx = LegContext {
             seed,
             termination: Termination::default(),
+            max_length: None,
         };
         let (_, mut fresh) = spec.instantiate(params).expect("valid parameters");
         let x = kept.plan(env, a, b, &ctx);

@@ -170,6 +170,9 @@ pub struct PlanOptions {
     /// is `infeasible` (or `failed`, without a proof) with [`Cause::SelfCrossing`].
     /// Needs [`PlanOptions::bead_width`]; default `false` (the paper's legs alone).
     pub avoid_beads: bool,
+    /// A bound (mm) on the length of the paths looked for (see
+    /// [`planning::LegContext::max_length`]); `None` (default) for none.
+    pub max_length: Option<f64>,
 }
 
 impl PlanOptions {
@@ -195,6 +198,7 @@ impl PlanOptions {
             },
             bead_width: Some(options.bead_width),
             avoid_beads: false,
+            max_length: None,
         }
     }
 }
@@ -338,6 +342,7 @@ pub fn prepare(env: &Environment, planner: &mut dyn Planner, options: &PlanOptio
         &LegContext {
             seed: options.seed,
             termination: options.termination.clone(),
+            max_length: None,
         },
     )?;
     Ok(t0.elapsed().as_secs_f64())
@@ -551,7 +556,11 @@ pub(crate) fn plan_leg(
             let d = t + Duration::from_secs_f64(limit);
             termination.deadline = Some(termination.deadline.map_or(d, |old| old.min(d)));
         }
-        let ctx = LegContext { seed, termination };
+        let ctx = LegContext {
+            seed,
+            termination,
+            max_length: options.max_length,
+        };
         check_plan(env, start, goal, p.plan(env, start, goal, &ctx))
     };
     let ts = Instant::now();

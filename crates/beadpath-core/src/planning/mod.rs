@@ -182,6 +182,10 @@ pub struct LegContext {
     pub seed: u64,
     /// When to give up.
     pub termination: Termination,
+    /// For an optimal planner that can prove it (`tangent`): look for paths no longer
+    /// than this (mm) only, and answer `Failed` with [`Cause::GaveUp`] when none is;
+    /// `None` for no bound.
+    pub max_length: Option<f64>,
 }
 
 /// A planner: one `plan` call per leg between two clear points of one environment.

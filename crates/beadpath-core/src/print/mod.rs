@@ -485,6 +485,7 @@ pub fn plan_print(
     // travels, layer by layer
     let mut travels = Travels::new(options)?;
     let mut travel_memo: HashMap<TravelKey, TravelPlan> = HashMap::new();
+    let mut last_travel: HashMap<(usize, [u64; 4]), (TravelPlan, Vec<usize>)> = HashMap::new();
     let mut out_layers: Vec<LayerPlan> = Vec::with_capacity(layers);
     let mut at: Option<Point> = None;
     for (k, row) in rows.iter().enumerate() {
@@ -520,7 +521,23 @@ pub fn plan_print(
                             });
                         }
                     }
-                    let t = travels.plan(&tenv, &wet, (from, a), settings.lift);
+                    // the travel between the same points of an earlier layer, when it
+                    // still holds: a move that keeps its clearance from these beads, or
+                    // a lift over beads that include those it was lifted over
+                    let ids: Vec<usize> = printed.iter().map(|p| p.0).collect();
+                    let ends_key = (travel_groups[k], key.1);
+                    let earlier = last_travel.get(&ends_key).filter(|(t, was)| {
+                        if t.lift {
+                            was.iter().all(|q| ids.contains(q))
+                        } else {
+                            travels.still_clear(&tenv, &wet, t)
+                        }
+                    });
+                    let t = match earlier {
+                        Some((t, _)) => t.clone(),
+                        None => travels.plan(&tenv, &wet, (from, a), settings.lift),
+                    };
+                    last_travel.insert(ends_key, (t.clone(), ids));
                     travel_memo.insert(key, t.clone());
                     t
                 };

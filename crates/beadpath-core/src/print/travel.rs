@@ -53,6 +53,13 @@ impl TravelPlan {
     }
 }
 
+/// With `lift: when_needed`, a travel round the wet beads longer than `MAX_DETOUR` times
+/// the straight move plus `DETOUR_SLACK` bead widths is not looked for: the nozzle lifts.
+pub const MAX_DETOUR: f64 = 3.0;
+
+/// See [`MAX_DETOUR`].
+pub const DETOUR_SLACK: f64 = 10.0;
+
 /// The radius (mm) of the zone around a travel's end `p` within which the wet `beads`
 /// are not obstacles: `r = w / 2 + c` (`w` the widest bead, `c` the travel clearance)
 /// where at most one bead ends at `p`; where several do (a corner, a junction), `r /
@@ -146,6 +153,18 @@ impl Travels {
     }
 
     fn on(&mut self, env: &Environment, start: Point, goal: Point) -> LegPlan {
+        self.bounded(env, start, goal, None)
+    }
+
+    /// [`Travels::on`] looking for paths no longer than `max_length` only.
+    fn bounded(
+        &mut self,
+        env: &Environment,
+        start: Point,
+        goal: Point,
+        max_length: Option<f64>,
+    ) -> LegPlan {
+        self.options.max_length = max_length;
         if env.id() != self.on {
             if let Err(e) = prepare(env, &mut *self.planner, &self.options) {
                 return LegPlan::without_path(
@@ -165,6 +184,23 @@ impl Travels {
             Instant::now(),
         );
         plan
+    }
+
+    /// True when travel `t` (exact, not lifted) keeps its clearance in `env` among the
+    /// wet `beads` (with the end zones of these beads).
+    #[must_use]
+    pub fn still_clear(&self, env: &Environment, beads: &[BeadLeg], t: &TravelPlan) -> bool {
+        if t.plan.status != PlanStatus::Exact || t.lift {
+            return false;
+        }
+        let wet: Vec<BeadLeg> = beads
+            .iter()
+            .filter(|b| !b.path.elements.is_empty())
+            .copied()
+            .collect();
+        let c = env.clearance();
+        let cuts = (end_zone(&wet, t.start, c), end_zone(&wet, t.goal, c));
+        clear_of(&t.plan.path, &wet, (t.start, t.goal), cuts, c)
     }
 
     /// The travel from `start` to `goal` in `env` (the layer's obstacles, the travel
@@ -243,7 +279,11 @@ impl Travels {
                 return done(plan, false, env, res);
             }
         };
-        let mut plan = self.on(&among, start, goal);
+        // a way round the beads much longer than the move is not looked for when a lift
+        // may replace it
+        let bound = (lift == Lift::WhenNeeded)
+            .then(|| MAX_DETOUR * (goal - start).norm() + DETOUR_SLACK * widest);
+        let mut plan = self.bounded(&among, start, goal, bound);
         let far: Vec<BeadLeg> = wet
             .iter()
             .zip(&near)
@@ -258,7 +298,7 @@ impl Travels {
                     return done(plan, false, env, res);
                 }
             };
-            plan = self.on(&among, start, goal);
+            plan = self.bounded(&among, start, goal, bound);
         }
         if plan.status == PlanStatus::Exact {
             return done(plan, false, &among, res);

@@ -119,6 +119,22 @@ fn fmt(x: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
+/// States the forward search reaches before the backward one gets its turn (and 4 times
+/// more each round).
+const RACE_START: usize = 1024;
+
+/// The bound of the race's backward search: the forward one's.
+fn search_bound(ctx: &LegContext) -> f64 {
+    ctx.max_length.unwrap_or(f64::INFINITY)
+}
+
+/// `total` plus the work counters of `more`.
+fn add(total: &mut crate::planning::PlanStats, more: &crate::planning::PlanStats) {
+    total.expansions += more.expansions;
+    total.collision_checks += more.collision_checks;
+    total.nodes += more.nodes;
+}
+
 fn list(ids: &[u32]) -> String {
     const SHOWN: usize = 12;
     let mut s: Vec<String> = ids.iter().take(SHOWN).map(u32::to_string).collect();
@@ -163,14 +179,57 @@ impl Planner for TangentPlanner {
         };
         let mut lists = std::mem::take(&mut self.lists);
         let relaxed = self.min_radius > env.clearance();
-        let mut search = Search::new(env, &scene, &mut lists, start, goal);
-        let outcome = search.run(&ctx.termination);
-        stats = search.stats;
+        // The two directions race: the forward search runs up to `cap` states, then the
+        // backward one; a side whose region is exhausted within the cap is enclosed (no
+        // path), so proving that costs about the smaller region, not the larger. A
+        // backward path proves that one exists: the forward search then runs to the end.
+        let mut cap = RACE_START;
+        let mut enclosed_goal: Option<(Vec<u32>, bool)> = None;
+        let outcome = loop {
+            let mut search = Search::new(env, &scene, &mut lists, start, goal);
+            search.max_records = cap;
+            search.max_f = ctx.max_length.unwrap_or(f64::INFINITY);
+            let o = search.run(&ctx.termination);
+            add(&mut stats, &search.stats);
+            if !matches!(o, Outcome::Capped) {
+                break o;
+            }
+            let mut back = Search::new(env, &scene, &mut lists, goal, start);
+            back.max_records = cap;
+            back.max_f = search_bound(ctx);
+            let b = back.run(&ctx.termination);
+            add(&mut stats, &back.stats);
+            match b {
+                Outcome::Capped => cap = cap.saturating_mul(4),
+                Outcome::Found(_) => cap = usize::MAX,
+                Outcome::Longer => break Outcome::Longer,
+                Outcome::Exhausted {
+                    enclosing, wall, ..
+                } => {
+                    enclosed_goal = Some((enclosing, wall));
+                    break Outcome::Exhausted {
+                        enclosing: Vec::new(),
+                        wall: false,
+                        reached: usize::MAX,
+                    };
+                }
+                other => break other,
+            }
+        };
         let plan = match outcome {
             Outcome::Found(path) => LegPlan::exact(path, stats),
             Outcome::Stopped => LegPlan::without_path(
                 PlanStatus::Failed,
                 "stopped by the time limit or cancel",
+                stats,
+            ),
+            Outcome::Capped => unreachable!("the race runs until an answer"),
+            Outcome::Longer => LegPlan::without_path(
+                PlanStatus::Failed,
+                format!(
+                    "no clear path of at most {} mm (the bound asked for)",
+                    fmt(ctx.max_length.unwrap_or(f64::INFINITY))
+                ),
                 stats,
             ),
             Outcome::TooBig(bytes) => LegPlan::without_path(
@@ -188,19 +247,24 @@ impl Planner for TangentPlanner {
                 wall,
                 reached,
             } => {
-                // Which side is enclosed? Search back from the goal and report the
-                // vertex whose reachable region is bounded by fewer obstacles.
-                let mut back = Search::new(env, &scene, &mut lists, goal, start);
-                let other = back.run(&ctx.termination);
-                stats.expansions += back.stats.expansions;
-                stats.collision_checks += back.stats.collision_checks;
-                let (v, ids, wall) = match other {
-                    Outcome::Exhausted {
-                        enclosing: e2,
-                        wall: w2,
-                        reached: r2,
-                    } if (r2, e2.len()) < (reached, enclosing.len()) => (goal, e2, w2),
-                    _ => (start, enclosing, wall),
+                // Which side is enclosed? The goal when the race said so; else search
+                // back from the goal (no farther than the start's region reached) and
+                // report the vertex whose reachable region is bounded by fewer obstacles.
+                let (v, ids, wall) = if let Some((e2, w2)) = enclosed_goal {
+                    (goal, e2, w2)
+                } else {
+                    let mut back = Search::new(env, &scene, &mut lists, goal, start);
+                    back.max_records = reached;
+                    let other = back.run(&ctx.termination);
+                    add(&mut stats, &back.stats);
+                    match other {
+                        Outcome::Exhausted {
+                            enclosing: e2,
+                            wall: w2,
+                            reached: r2,
+                        } if (r2, e2.len()) < (reached, enclosing.len()) => (goal, e2, w2),
+                        _ => (start, enclosing, wall),
+                    }
                 };
                 let edge = if wall { " and the workspace edge" } else { "" };
                 let what = if ids.is_empty() {

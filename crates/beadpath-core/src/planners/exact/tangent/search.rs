@@ -94,6 +94,10 @@ pub(super) enum Outcome {
         reached: usize,
     },
     Stopped,
+    /// More states were reached than [`Search::max_records`] allows.
+    Capped,
+    /// Every path left is longer than [`Search::max_f`].
+    Longer,
     /// The search's memory outgrew [`MAX_SEARCH_BYTES`]: the bytes it held.
     TooBig(usize),
 }
@@ -136,6 +140,12 @@ pub(super) struct Search<'a> {
     pub(super) start_cover: Vec<u32>,
     /// Most bytes the search may hold ([`MAX_SEARCH_BYTES`]; lowered by tests).
     pub(super) max_bytes: usize,
+    /// Most states the search may reach before it answers [`Outcome::Capped`] (the
+    /// race of the two directions, see the planner).
+    pub(super) max_records: usize,
+    /// Most length of the paths looked for: a popped entry whose `f` (a lower bound of
+    /// every path through it) is larger ends the search with [`Outcome::Longer`].
+    pub(super) max_f: f64,
 }
 
 impl<'a> Search<'a> {
@@ -164,6 +174,8 @@ impl<'a> Search<'a> {
             wall: false,
             start_cover: Vec::new(),
             max_bytes: MAX_SEARCH_BYTES,
+            max_records: usize::MAX,
+            max_f: f64::INFINITY,
         }
     }
 
@@ -593,6 +605,9 @@ impl<'a> Search<'a> {
                     reached: records.len(),
                 };
             };
+            if e.f() > self.max_f {
+                return Outcome::Longer;
+            }
             pops += 1;
             if pops.is_multiple_of(STOP_CHECK_EVERY) {
                 if term.should_stop() {
@@ -667,6 +682,9 @@ impl<'a> Search<'a> {
                 g: e.g(),
             });
             self.stats.nodes += 1;
+            if records.len() > self.max_records {
+                return Outcome::Capped;
+            }
             let ri = (records.len() - 1) as u32;
             if tan.to_disc == self.goal_id() {
                 return Outcome::Found(self.path(&records, ri));
