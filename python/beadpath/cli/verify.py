@@ -1,5 +1,9 @@
 """``beadpath verify``: check a program against a scene (parsers: the verify registry).
 
+A print scene (``structures:`` or ``print:``) is checked layer by layer (obstacles of each
+layer's band, travels against obstacles and wet beads, beads of a layer against each
+other); ``--layer-height`` / ``--z0`` / ``--by-layer`` do the same for any scene.
+
 Exit codes: 0 clean; 1 violations (a table: file, line, move, what, by how much), moves it
 cannot check and statements it does not understand included unless ``--allow-unchecked``;
 2 the program, scene, toolpath, settings or a tolerance is bad (the message, no traceback).
@@ -58,6 +62,25 @@ def verify_cmd(
             "verify does not understand; count them in a note.",
         ),
     ] = False,
+    by_layer: Annotated[
+        bool,
+        typer.Option(
+            "--by-layer",
+            help="Check layer by layer (a print scene always is): layers from the scene's print "
+            "section, --layer-height/--z0, or the Z of the printing moves.",
+        ),
+    ] = False,
+    layer_height: Annotated[
+        float | None, typer.Option(help="Layer height (mm); default the scene's print section.")
+    ] = None,
+    z0: Annotated[float | None, typer.Option(help="Bottom of layer 0 (mm); default the scene's.")] = None,
+    travel_clearance: Annotated[
+        float | None,
+        typer.Option(help="Nozzle clearance of travels from obstacles and wet beads' edges (mm)."),
+    ] = None,
+    lift_height: Annotated[
+        float | None, typer.Option(help="Lift of a lifted travel (mm): its obstacles' band.")
+    ] = None,
 ) -> None:
     """Check every move of PROGRAM: workspace, clearance, crossings, and the toolpath if given.
 
@@ -79,6 +102,11 @@ def verify_cmd(
             tolerance=tolerance,
             path_tolerance=path_tolerance,
             allow_unchecked=allow_unchecked,
+            by_layer=True if by_layer else None,
+            layer_height=layer_height,
+            z0=z0,
+            travel_clearance=travel_clearance,
+            lift_height=lift_height,
             **opts,
         )
     except (BeadpathError, ParseError) as exc:
@@ -98,12 +126,16 @@ def _print_report(rep: Report, program: Path) -> None:
         console.print(f"[green]clean[/]: {escape(str(program))}", highlight=False)
         return
     table = Table(title=f"{len(rep.violations)} violations in {program.name}")
-    for col in ("file", "line", "move", "what", "detail", "by mm"):
+    layered = any(v.layer is not None for v in rep.violations)
+    cols = ("file", "line", *(("layer",) if layered else ()), "move", "what", "detail", "by mm")
+    for col in cols:
         table.add_column(col, overflow="fold")
     for v in rep.violations[:MAX_ROWS]:
+        layer = (("-" if v.layer is None else str(v.layer)),) if layered else ()
         table.add_row(
             escape(Path(v.file).name),
             str(v.line),
+            *layer,
             escape(v.move[:60]),
             v.what,
             escape(v.detail),

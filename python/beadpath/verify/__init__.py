@@ -2,7 +2,8 @@
 
 The parsers (:func:`parse_gcode`, :func:`parse_rapid`, :func:`parse_krl`,
 :func:`parse_points`) read program text on their own, knowing nothing of the exporters;
-:func:`check_program` checks every move (see :mod:`beadpath.verify.check`);
+:func:`check_program` checks every move (see :mod:`beadpath.verify.check`; a print layer
+by layer, :mod:`beadpath.verify.layers`);
 :func:`verify_file` does both for a file, choosing the parser by its extension from the one
 table of formats, :data:`~beadpath.verify.registry.PARSERS`.
 """
@@ -12,10 +13,12 @@ from __future__ import annotations
 from pathlib import Path
 
 from beadpath.api import PlanResult
+from beadpath.print_result import PrintResult
 from beadpath.scene import Scene
 from beadpath.verify.check import Report, Violation, check_program, check_tolerance, toolpath_shapes
 from beadpath.verify.gcode import parse_gcode
 from beadpath.verify.krl import parse_krl
+from beadpath.verify.layers import PrintSpec, check_layers, print_spec
 from beadpath.verify.model import ParsedProgram, ParseError, Skipped, VArc, VMove
 from beadpath.verify.points import parse_points
 from beadpath.verify.rapid import parse_rapid
@@ -26,12 +29,14 @@ __all__ = [
     "PARSERS",
     "ParseError",
     "ParsedProgram",
+    "PrintSpec",
     "ProgramFormat",
     "Report",
     "Skipped",
     "VArc",
     "VMove",
     "Violation",
+    "check_layers",
     "check_program",
     "check_tolerance",
     "format_for",
@@ -41,6 +46,7 @@ __all__ = [
     "parse_points",
     "parse_rapid",
     "parser",
+    "print_spec",
     "toolpath_shapes",
     "verify_file",
 ]
@@ -64,19 +70,42 @@ def verify_file(
     path: str | Path,
     scene: Scene,
     fmt: str | None = None,
-    toolpath: PlanResult | None = None,
+    toolpath: PlanResult | PrintResult | None = None,
     tolerance: float = 1e-3,
     path_tolerance: float = 0.1,
     allow_unchecked: bool = False,
+    *,
+    by_layer: bool | None = None,
+    layer_height: float | None = None,
+    z0: float | None = None,
+    travel_clearance: float | None = None,
+    lift_height: float | None = None,
     **parse_options: object,
 ) -> Report:
     """Parse ``path`` and check it against ``scene`` (and ``toolpath`` when given); what
-    cannot be checked is a violation unless ``allow_unchecked`` (see :func:`check_program`)."""
+    cannot be checked is a violation unless ``allow_unchecked`` (see :func:`check_program`).
+
+    A print scene is checked layer by layer (:mod:`beadpath.verify.layers`), and so is any
+    scene when ``by_layer`` or one of the layer options is given: ``layer_height`` and
+    ``z0`` (mm; default the scene's print section, else read from the printing moves' Z),
+    ``travel_clearance`` and ``lift_height`` (mm; default the scene's)."""
     check_tolerance("tolerance", tolerance, scene.bead_width)
     check_tolerance("path_tolerance", path_tolerance, scene.bead_width)
     prog = parse_file(path, fmt, **parse_options)  # type: ignore[arg-type]
     if not prog.moves:
         raise ParseError("no checkable moves found", str(path))
+    options = {
+        "layer_height": layer_height,
+        "z0": z0,
+        "travel_clearance": travel_clearance,
+        "lift_height": lift_height,
+    }
+    layered = by_layer
+    if layered is None:
+        layered = any(v is not None for v in options.values()) or bool(
+            getattr(scene, "is_print", lambda: False)()
+        )
+    spec = print_spec(scene, prog.moves, **options) if layered else None  # type: ignore[arg-type]
     return check_program(
         prog,
         scene,
@@ -84,4 +113,5 @@ def verify_file(
         tolerance=tolerance,
         path_tolerance=path_tolerance,
         allow_unchecked=allow_unchecked,
+        layers=spec,
     )

@@ -15,7 +15,15 @@ and for printing moves:
   at a vertex both share; the move right before it (when connected) is exempt;
 - ``off-path`` (only with a toolpath): it stays within ``path_tolerance`` of the toolpath
   (sampled every ``path_tolerance / 2``, so exact to 1.25 x the tolerance; every
-  :data:`MIN_STEP` / 2 when the tolerance is smaller).
+  :data:`MIN_STEP` / 2 when the tolerance is smaller; for a print's toolpath, of the stroke
+  plans of the move's layer).
+
+**A print** (a scene with ``structures:`` or ``print:``, or when layers are asked for:
+``layers=`` a :class:`~beadpath.verify.layers.PrintSpec`) is checked layer by layer
+instead (:mod:`beadpath.verify.layers`): the obstacles of each layer's band only, the
+travel clearance for travel moves, the beads of a layer against the rule of
+``docs/beads.md`` (``crossing``, with joint zones at the design vertices), travels against
+the wet beads (``wet-bead``) and every printing move at a layer's height (``layer``).
 
 Distances are compared with a slack ``tolerance`` (default 1 µm) for the rounding of
 coordinates in the program text; both tolerances must be finite and in [0, bead width]
@@ -46,7 +54,9 @@ from beadpath.verify.shapes import Shapes
 
 if TYPE_CHECKING:
     from beadpath.api import PlanResult
+    from beadpath.print_result import PrintResult
     from beadpath.scene import Scene
+    from beadpath.verify.layers import PrintSpec
 
 __all__ = ["MIN_STEP", "Report", "Violation", "check_program", "check_tolerance", "toolpath_shapes"]
 
@@ -58,8 +68,9 @@ MIN_STEP = 0.01
 @dataclass(frozen=True)
 class Violation:
     """One problem: where (file, line, the statement), ``what`` (``workspace``,
-    ``clearance``, ``crossing``, ``off-path``, ``unchecked``, ``unsupported``), ``detail``
-    and ``amount`` (mm)."""
+    ``clearance``, ``crossing``, ``off-path``, ``unchecked``, ``unsupported``; for a print
+    also ``layer`` and ``wet-bead``), ``detail``, ``amount`` (mm) and, when the program is
+    checked layer by layer, the ``layer`` (0-based; ``None`` otherwise)."""
 
     file: str
     line: int
@@ -67,6 +78,7 @@ class Violation:
     what: str
     detail: str
     amount: float
+    layer: int | None = None
 
 
 @dataclass
@@ -83,11 +95,17 @@ class Report:
         return not self.violations
 
 
-def toolpath_shapes(result: PlanResult) -> list[Shape]:
+def toolpath_shapes(result: PlanResult | PrintResult, layer: int | None = None) -> list[Shape]:
     """The exact legs of a toolpath as segments and arcs (read from the legs' elements by
-    :func:`~beadpath.verify.elements.element_shape`; a leg without elements by its points)."""
+    :func:`~beadpath.verify.elements.element_shape`; a leg without elements by its points).
+    For a print, the legs of every stroke plan (of layer ``layer`` only, when given)."""
+    plans = getattr(result, "plans", None)
+    if plans is not None:
+        legs = [leg for p in plans if layer is None or layer in p.layers for leg in p.legs]
+    else:
+        legs = result.legs
     shapes: list[Shape] = []
-    for leg in result.legs:
+    for leg in legs:
         if leg.status != "exact":
             continue
         if not leg.elements:
@@ -209,6 +227,32 @@ def _off_path(
     return found
 
 
+def _off_path_layers(
+    moves: list[VMove],
+    boxes: np.ndarray,
+    result: PrintResult,
+    layer_of: dict[int, int],
+    path_tolerance: float,
+) -> list[tuple[int, Violation]]:
+    """:func:`_off_path` layer by layer, against the stroke plans of each layer."""
+    by_layer: dict[int, list[int]] = {}
+    for k, layer in layer_of.items():
+        by_layer.setdefault(layer, []).append(k)
+    found = []
+    for layer, ks in sorted(by_layer.items()):
+        path = toolpath_shapes(result, layer)
+        sub = [moves[k] for k in ks]
+        for n, v in _off_path(sub, boxes[ks], path, path_tolerance):
+            found.append(
+                (
+                    ks[n],
+                    Violation(v.file, v.line, v.move, v.what, f"layer {layer}: {v.detail}", v.amount, layer),
+                )
+            )
+    found.sort(key=lambda t: t[0])
+    return found
+
+
 def _groups(sorted_index: np.ndarray, n: int) -> list[int]:
     """For pairs sorted by ``sorted_index`` (values in ``0..n-1``): the bounds, so that the
     pairs of value ``v`` are ``bounds[v]:bounds[v + 1]``."""
@@ -239,16 +283,20 @@ def check_tolerance(name: str, value: float, bead_width: float) -> float:
 def check_program(
     prog: ParsedProgram,
     scene: Scene,
-    toolpath: PlanResult | None = None,
+    toolpath: PlanResult | PrintResult | None = None,
     tolerance: float = 1e-3,
     path_tolerance: float = 0.1,
     allow_unchecked: bool = False,
+    layers: PrintSpec | None = None,
 ) -> Report:
     """Check every move of ``prog`` against ``scene`` (see the module doc); the violations
     come move by move, in the order workspace, clearance, crossing, off-path, then what
-    could not be checked (unless ``allow_unchecked``). Raises :class:`ParseError` for a move
-    with a non-finite coordinate, :class:`~beadpath.errors.InvalidInputError` for a bad
-    tolerance."""
+    could not be checked (unless ``allow_unchecked``); for a print (or with ``layers``)
+    layer by layer, in the order workspace, layer, clearance, crossing, wet-bead,
+    off-path. Raises :class:`ParseError` for a move with a non-finite coordinate,
+    :class:`~beadpath.errors.InvalidInputError` for a bad tolerance."""
+    from beadpath.verify.layers import check_layers, print_spec
+
     tolerance = check_tolerance("tolerance", tolerance, scene.bead_width)
     path_tolerance = check_tolerance("path_tolerance", path_tolerance, scene.bead_width)
     rep = Report(notes=list(prog.notes))
@@ -256,14 +304,26 @@ def check_program(
     shapes = Shapes.of([(m.start, m.end, m.arc) for m in moves])
     boxes = shapes.boxes()
     _require_finite(moves, boxes)
-    found = [
-        _workspace(moves, boxes, scene, tolerance),
-        _clearance(moves, shapes, scene, tolerance),
-        _crossings(moves, boxes, tolerance),
-    ]
+    if layers is None and getattr(scene, "is_print", lambda: False)():
+        layers = print_spec(scene, moves)
+    layer_stats: dict[str, float] = {}
+    if layers is None:
+        found = [
+            _workspace(moves, boxes, scene, tolerance),
+            _clearance(moves, shapes, scene, tolerance),
+            _crossings(moves, boxes, tolerance),
+        ]
+        layer_of = None
+    else:
+        rep.notes += layers.notes
+        by_layer, layer_stats, layer_of = check_layers(moves, shapes, scene, layers, tolerance)
+        found = [_workspace(moves, boxes, scene, tolerance), *by_layer]
     path = toolpath_shapes(toolpath) if toolpath is not None else None
     if path is not None:
-        found.append(_off_path(moves, boxes, path, path_tolerance))
+        if layer_of is not None and hasattr(toolpath, "plans"):
+            found.append(_off_path_layers(moves, boxes, toolpath, layer_of, path_tolerance))
+        else:
+            found.append(_off_path(moves, boxes, path, path_tolerance))
     ranked = [(k, rank, v) for rank, vs in enumerate(found) for k, v in vs]
     rep.violations = [v for _, _, v in sorted(ranked, key=lambda t: t[:2])]
     if allow_unchecked:
@@ -281,6 +341,7 @@ def check_program(
         "print length mm": print_len,
         "travel length mm": sum(m.xy_length for m in moves if not m.printing),
     }
+    rep.stats.update(layer_stats)
     if prog.extruded is not None:
         rep.stats["extruded E"] = prog.extruded
     if toolpath is not None and path:

@@ -20,6 +20,13 @@ on each shape, so the least candidate is the distance once the set holds the min
   on the sweep). Both interior means the joining vector is normal to the segment and
   radial to the circle, which only that pair satisfies.
 
+- arc to arc: 0 when the two circles meet at a direction on both sweeps; else the least
+  of: each arc's end points to the other arc, and the interior critical pairs, the points
+  of both circles on the line of the centres (directions ``phi`` and ``phi + pi``) where
+  both lie on their sweeps (a joining vector normal to both circles lies on that line;
+  concentric arcs are at ``|r1 - r2|`` wherever their sweeps share a direction, which an
+  end point of one then shows).
+
 Directions on a sweep are tested without slack: a point just past an end by rounding is
 measured to that end point instead, which gives the same distance to rounding.
 """
@@ -29,6 +36,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
+    "arc_arc",
     "arc_boxes",
     "arc_points",
     "arc_segment",
@@ -120,6 +128,46 @@ def arc_segment(cx, cy, r, start, sweep, ax, ay, bx, by) -> np.ndarray:
         ok = proper & (tf >= 0) & (tf <= 1) & in_sweep(np.arctan2(side * ny, side * nx), start, sweep)
         d = np.hypot(cx + side * r * nx - fx, cy + side * r * ny - fy)
         best = np.where(ok, np.minimum(best, d), best)
+    return best
+
+
+def arc_arc(cx, cy, r, start, sweep, dx, dy, q, qstart, qsweep) -> np.ndarray:
+    """Distance between the arcs ``(cx, cy, r, start, sweep)`` and ``(dx, dy, q, qstart,
+    qsweep)`` (0 when they meet; see the module doc for the candidates)."""
+    x0, y0 = arc_points(cx, cy, r, start)
+    x1, y1 = arc_points(cx, cy, r, start + sweep)
+    u0, v0 = arc_points(dx, dy, q, qstart)
+    u1, v1 = arc_points(dx, dy, q, qstart + qsweep)
+    best = np.minimum(
+        np.minimum(
+            point_arc(x0, y0, dx, dy, q, qstart, qsweep), point_arc(x1, y1, dx, dy, q, qstart, qsweep)
+        ),
+        np.minimum(point_arc(u0, v0, cx, cy, r, start, sweep), point_arc(u1, v1, cx, cy, r, start, sweep)),
+    )
+    ex, ey = dx - cx, dy - cy
+    d = np.hypot(ex, ey)
+    apart = d > 0
+    ds = np.where(apart, d, 1.0)
+    # the circles meet at c + a e/d +- h e_perp/d when |r - q| <= d <= r + q
+    a = (r * r - q * q + d * d) / (2 * ds)
+    h = np.sqrt(np.maximum(r * r - a * a, 0.0))
+    meet = apart & (d <= r + q) & (d >= np.abs(r - q))
+    for side in (1.0, -1.0):
+        px = cx + (a * ex - side * h * ey) / ds
+        py = cy + (a * ey + side * h * ex) / ds
+        on = in_sweep(np.arctan2(py - cy, px - cx), start, sweep) & in_sweep(
+            np.arctan2(py - dy, px - dx), qstart, qsweep
+        )
+        best = np.where(meet & on, 0.0, best)
+    # the interior critical pairs, on the line of the centres
+    phi = np.arctan2(ey, ex)
+    for t1 in (phi, phi + np.pi):
+        on1 = in_sweep(t1, start, sweep)
+        p1x, p1y = arc_points(cx, cy, r, t1)
+        for t2 in (phi, phi + np.pi):
+            ok = on1 & in_sweep(t2, qstart, qsweep)
+            p2x, p2y = arc_points(dx, dy, q, t2)
+            best = np.where(ok, np.minimum(best, np.hypot(p2x - p1x, p2y - p1y)), best)
     return best
 
 

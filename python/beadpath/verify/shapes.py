@@ -11,7 +11,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from beadpath.verify.distance import arc_boxes, arc_segment, point_arc, point_segment, segment_segment
+from beadpath.verify.distance import (
+    arc_arc,
+    arc_boxes,
+    arc_segment,
+    point_arc,
+    point_segment,
+    segment_segment,
+)
 from beadpath.verify.model import VArc
 
 __all__ = ["Shapes"]
@@ -98,3 +105,21 @@ class Shapes:
             lambda s, m: segment_segment(*self._segment(s), ax[m], ay[m], bx[m], by[m]),
             lambda s, m: arc_segment(*self._arc(s), ax[m], ay[m], bx[m], by[m]),
         )
+
+    def shape_distance(self, si: np.ndarray, other: Shapes, oi: np.ndarray) -> np.ndarray:
+        """Exact distance from shape ``si[k]`` to shape ``oi[k]`` of ``other``, for every k."""
+        si, oi = np.asarray(si, np.int64), np.asarray(oi, np.int64)
+        out = np.empty(len(si))
+        mine, theirs = self.arc[si], other.arc[oi]
+        seg = ~theirs
+        if seg.any():
+            o = oi[seg]
+            out[seg] = self.segment_distance(si[seg], other.x0[o], other.y0[o], other.x1[o], other.y1[o])
+        flip = theirs & ~mine
+        if flip.any():
+            s = si[flip]
+            out[flip] = arc_segment(*other._arc(oi[flip]), self.x0[s], self.y0[s], self.x1[s], self.y1[s])
+        both = theirs & mine
+        if both.any():
+            out[both] = arc_arc(*self._arc(si[both]), *other._arc(oi[both]))
+        return out

@@ -1,0 +1,776 @@
+"""Layer by layer: a program of a print (many structures, many layers) against its scene.
+
+:func:`print_spec` finds the layers — layer ``k`` occupies the band ``[z0 + k h, z0 + (k +
+1) h]`` and is printed with the nozzle at its top — from the scene's ``print:`` section,
+from options (``layer_height``, ``z0``), or from the Z of the printing moves (``h`` their
+least step, the first layer one step above ``z0``). :func:`check_layers` then checks:
+
+- ``layer``: every printing move prints at a layer's height (within ``max(tolerance,
+  h / 100)``), at one Z, and in a layer the print has;
+- ``clearance``: a printing move of layer ``k`` keeps its structure's clearance from the
+  obstacles meeting the band of layer ``k`` (an obstacle meets a band when every source of
+  it that gives a height range ``obstacles.sources[*].z`` overlaps it, touching counts); a
+  travel move of layer ``k`` (the layer of the next printing move, or of the last one
+  after the print) keeps the *travel clearance* from the obstacles meeting the band
+  extended up by the lift height (and down and up to the move's own heights);
+- ``crossing``: the beads of one layer keep the rule of ``docs/beads.md`` (the core's
+  ``crossing::first_overlap_among``). The printing moves are cut into *legs* where they pass
+  a design vertex of a structure of the scene (and where the bead stops); two legs keep
+  their centre lines the mean of their bead widths apart outside the *joint zone* of every
+  point that is an end of both (radius ``w / (2 sin(t / 2))`` for legs leaving it at an
+  angle ``t``, at least ``w``, at most ``10 w``), and inside it must not cross but at the
+  point itself; two pieces of one leg closer than ``w`` overlap when more than ``pi w / 2``
+  of path lies between them (their near ends trimmed by half the missing length each, as
+  the core does: what is found is an overlap, a fold just inside that length may pass);
+- ``wet-bead``: a travel move keeps the travel clearance from the *edge* of every bead
+  printed before it that it is not lifted over (the centre line ``w / 2 + travel
+  clearance`` away), except inside the joint zone around the travel's start and end for
+  the continuous beads that reach them (radius as above for the distance ``w / 2 +
+  clearance``, from the angle between the travel and the bead there); inside it the travel
+  must not cross the bead but at the point itself. A travel move is lifted over a bead
+  when its lowest point is at least one layer height above the bead's top (so a travel at
+  the nozzle height of layer ``k`` is checked against the beads of layer ``k`` printed
+  before it, and a lift of ``lift_height >= h`` clears every bead).
+
+Every finding names the layer, the program line and the distance. Distances are exact
+(:mod:`beadpath.verify.distance`, :mod:`beadpath.verify.pieces`) and compared with the
+slack ``tolerance``; a point matches a design vertex within ``10 tolerance``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from beadpath.errors import InvalidInputError
+from beadpath.verify import pieces as pc
+from beadpath.verify.check import Violation
+from beadpath.verify.model import VMove
+from beadpath.verify.obstacles import ObstacleSet, box_pairs
+from beadpath.verify.shapes import Shapes
+
+if TYPE_CHECKING:
+    from beadpath.scene import Scene
+
+__all__ = ["PrintSpec", "StructureSpec", "check_layers", "print_spec"]
+
+#: Radius (in bead widths) around a shared point where two centre lines may meet.
+VERTEX_ZONE = 1e-3
+
+Pt = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class StructureSpec:
+    """One structure as the checks see it: design ``vertices`` (k, 2), ``closed``, its
+    ``bead_width`` and ``clearance`` (mm)."""
+
+    vertices: np.ndarray
+    closed: bool
+    bead_width: float
+    clearance: float
+
+    def legs(self) -> np.ndarray:
+        """The design legs as ``ax, ay, bx, by`` rows."""
+        v = self.vertices
+        if len(v) < 2:
+            return np.zeros((0, 4))
+        ends = np.roll(v, -1, axis=0) if self.closed else v[1:]
+        starts = v if self.closed else v[:-1]
+        return np.column_stack([starts, ends])
+
+
+@dataclass(frozen=True)
+class PrintSpec:
+    """The layers of a print: layer ``k``'s band ``[z0 + k h, z0 + (k + 1) h]`` (``h`` =
+    ``layer_height``), printed at its top; ``layers`` the count when known; travels rise by
+    ``lift_height`` and keep ``travel_clearance``; ``structures`` the scene's; ``source``
+    says where the heights came from (``scene``, ``options`` or ``moves``)."""
+
+    z0: float
+    layer_height: float
+    layers: int | None
+    lift_height: float
+    travel_clearance: float
+    structures: list[StructureSpec]
+    source: str
+    notes: list[str] = field(default_factory=list)
+
+    def band(self, k: int) -> tuple[float, float]:
+        """The band of heights (bottom, top) of layer ``k`` (mm)."""
+        return self.z0 + k * self.layer_height, self.z0 + (k + 1) * self.layer_height
+
+    def nozzle(self, k: int) -> float:
+        """The nozzle's height printing layer ``k`` (mm): the top of its band."""
+        return self.z0 + (k + 1) * self.layer_height
+
+    def layer_of(self, z: float) -> int:
+        """The layer printed at (or nearest to) nozzle height ``z``."""
+        return round((z - self.z0) / self.layer_height) - 1
+
+    @property
+    def z_tolerance(self) -> float:
+        """How far (mm) a printing move's Z may be off its layer's height: 1 % of ``h``."""
+        return 0.01 * self.layer_height
+
+
+def _number(name: str, value: Any, positive: bool = False, minimum: float | None = None) -> float | None:
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        raise InvalidInputError(f"invalid {name} = {value!r}: must be a finite number (mm)")
+    if positive and value <= 0:
+        raise InvalidInputError(f"invalid {name} = {value:g}: must be > 0 (mm)")
+    if minimum is not None and value < minimum:
+        raise InvalidInputError(f"invalid {name} = {value:g}: must be >= {minimum:g} (mm)")
+    return float(value)
+
+
+def _structures(scene: Scene) -> list[StructureSpec]:
+    """The scene's structures (a print's list, or the one ``structure``)."""
+    out = []
+    if hasattr(scene, "print_structures"):
+        for s in scene.print_structures():
+            w = float(s.bead_width if s.bead_width is not None else scene.bead_width)
+            c = scene.clearance_for(w) if hasattr(scene, "clearance_for") else scene.effective_clearance
+            out.append(
+                StructureSpec(np.asarray(s.vertices, np.float64).reshape(-1, 2), s.kind == "closed", w, c)
+            )
+        return out
+    s = scene.structure
+    return [
+        StructureSpec(
+            np.asarray(s.vertices, np.float64).reshape(-1, 2),
+            s.closed,
+            float(scene.bead_width),
+            float(scene.effective_clearance),
+        )
+    ]
+
+
+def _print_zs(moves: list[VMove], tol: float) -> list[float]:
+    """The distinct Z (clustered within ``tol``) of the printing moves, ascending."""
+    zs = sorted({m.end[2] for m in moves if m.printing and not math.isnan(m.end[2])})
+    out: list[float] = []
+    for z in zs:
+        if not out or z - out[-1] > tol:
+            out.append(z)
+    return out
+
+
+def print_spec(
+    scene: Scene,
+    moves: list[VMove] | None = None,
+    *,
+    layer_height: float | None = None,
+    z0: float | None = None,
+    travel_clearance: float | None = None,
+    lift_height: float | None = None,
+) -> PrintSpec:
+    """The layers of ``scene``'s print: its ``print:`` section (:meth:`Scene.layer_band`,
+    :meth:`Scene.lift_height`, :meth:`Scene.travel_clearance`) unless the options say
+    otherwise; for a scene that is not a print without ``layer_height``, from the Z of the
+    printing ``moves``. Raises :class:`~beadpath.errors.InvalidInputError` naming a bad
+    option."""
+    layer_height = _number("layer_height", layer_height, positive=True)
+    z0 = _number("z0", z0)
+    travel_clearance = _number("travel_clearance", travel_clearance, minimum=0.0)
+    lift_height = _number("lift_height", lift_height, minimum=0.0)
+    notes: list[str] = []
+    is_print = bool(getattr(scene, "is_print", lambda: False)())
+    count: int | None = None
+    if is_print:
+        h0, base = float(scene.layer_height()), float(scene.layer_band(0)[0])
+        count = int(scene.layer_count())
+        for name, given, own in (("layer_height", layer_height, h0), ("z0", z0, base)):
+            if given is not None and given != own:
+                notes.append(f"{name} = {given:g} given; the scene's print says {own:g}")
+        h = h0 if layer_height is None else layer_height
+        base = base if z0 is None else z0
+        source = "scene" if layer_height is None and z0 is None else "options"
+    elif layer_height is not None:
+        h, base, source = layer_height, 0.0 if z0 is None else z0, "options"
+    else:
+        zs = _print_zs(moves or [], 1e-6 * max(1.0, scene.bead_width))
+        gaps = np.diff(zs)
+        if len(gaps):
+            h = float(gaps.min())
+        elif zs and z0 is not None and zs[0] > z0:
+            h = zs[0] - z0
+        else:
+            h = scene.bead_width / 2
+        base = z0 if z0 is not None else (zs[0] - h if zs else 0.0)
+        source = "moves"
+    if lift_height is None:
+        lift_height = float(scene.lift_height()) if is_print and layer_height is None else 2 * h
+    if travel_clearance is None:
+        tc = getattr(scene, "travel_clearance", None)
+        travel_clearance = float(tc()) if callable(tc) else float(scene.effective_clearance)
+    return PrintSpec(base, h, count, lift_height, travel_clearance, _structures(scene), source, notes)
+
+
+# ------------------------------------------------------------------ obstacles by height
+
+
+class _Layered:
+    """The scene's obstacles (all heights) with, per obstacle, what decides the bands it
+    meets; :meth:`meeting` gives the obstacles of a band as an :class:`ObstacleSet` whose
+    names are the full set's."""
+
+    def __init__(self, scene: Scene) -> None:
+        obs = scene.obstacles
+        sources = [s for s in obs.sources if s.z is not None]
+        if not (obs.regions or obs.polylines or obs.rasters):
+            self.full = ObstacleSet(scene.circles_array(), scene.polygons_arrays())
+            owner = np.array(
+                [("circles", i) for i in range(len(obs.circles))]
+                + [("polygons", j) for j in range(len(obs.polygons))],
+                dtype=object,
+            ).reshape(-1, 2)
+        else:
+            prims = _lower_all(scene)
+            self.full = ObstacleSet(prims.circles, prims.polygons)
+
+            def name(kind: str, index: int) -> str:
+                lst, i = prims.owner(kind, index)
+                src = obs.source_of(lst, i)
+                return f"obstacles.{lst}[{i}]" + (f" ({src.label()})" if src is not None else "")
+
+            self.full.owners = name
+            rows = [prims.owner("circles", i) for i in range(len(prims.circles))]
+            rows += [prims.owner("polygons", j) for j in range(len(prims.polygons))]
+            owner = np.array(rows, dtype=object).reshape(-1, 2)
+        self.kinds = owner[:, 0].tolist() if len(owner) else []
+        self.index = np.array(owner[:, 1].tolist() if len(owner) else [], np.int64)
+        self.sources = sources
+        self._cache: dict[bytes, ObstacleSet] = {}
+
+    def mask(self, band: tuple[float, float]) -> np.ndarray:
+        """Which obstacles (of :attr:`full`) meet ``band``."""
+        keep = np.ones(len(self.full), bool)
+        lo, hi = band
+        for src in self.sources:
+            if src.z[0] <= hi and lo <= src.z[1]:
+                continue
+            of_kind = np.array([k == src.kind for k in self.kinds], bool)
+            keep &= ~(of_kind & (self.index >= src.first) & (self.index < src.first + src.count))
+        return keep
+
+    def meeting(self, band: tuple[float, float]) -> tuple[ObstacleSet, np.ndarray]:
+        """The obstacles meeting ``band`` and their indices in the full set."""
+        keep = self.mask(band) if self.sources else np.ones(len(self.full), bool)
+        which = np.flatnonzero(keep)
+        key = np.packbits(keep).tobytes() + len(keep).to_bytes(8, "little")
+        if key not in self._cache:
+            if keep.all():
+                self._cache[key] = self.full
+            else:
+                nc = len(self.full.circles)
+                circles = self.full.circles[which[which < nc]]
+                polys = [self.full.polygons[j - nc] for j in which[which >= nc].tolist()]
+                self._cache[key] = ObstacleSet(circles, polys)
+        return self._cache[key], which
+
+
+def _lower_all(scene: Scene):
+    """The circles and polygons of every obstacle of ``scene``, whatever its height."""
+    from beadpath.primitives import KIND_CODES, lower
+
+    keep = {kind: np.ones(len(getattr(scene.obstacles, kind)), bool) for kind in KIND_CODES}
+    try:
+        return lower(scene, keep)  # type: ignore[call-arg]
+    except TypeError:  # a lower() without masks: the heights come from structure.z
+        from types import SimpleNamespace
+
+        return lower(SimpleNamespace(obstacles=scene.obstacles, structure=SimpleNamespace(z=None)))  # type: ignore[arg-type]
+
+
+# ------------------------------------------------------------------ the pieces of the beads
+
+
+@dataclass
+class _Leg:
+    """A leg of a layer's bead: its ends (points), the headings away from them into the
+    leg, its length so far, bead width and clearance, and its chain (continuous bead)."""
+
+    start: Pt
+    end: Pt
+    away_start: float | None
+    away_end: float | None
+    length: float
+    width: float
+    clearance: float
+    chain: int
+
+
+@dataclass
+class _Beads:
+    """Every printing move cut into pieces: per piece its shape, its move (index into
+    the program's moves), leg (index into :attr:`legs`), the path length from its leg's
+    start (``at``) and its layer; :attr:`chains` lists the pieces of each continuous bead."""
+
+    shapes: list[pc.Shape] = field(default_factory=list)
+    move: list[int] = field(default_factory=list)
+    leg: list[int] = field(default_factory=list)
+    at: list[float] = field(default_factory=list)
+    layer: list[int] = field(default_factory=list)
+    legs: list[_Leg] = field(default_factory=list)
+    chains: list[list[int]] = field(default_factory=list)
+
+
+def _joints(spec: PrintSpec) -> np.ndarray:
+    """Every design vertex of the print's structures (n, 2), without repeats."""
+    pts = [s.vertices for s in spec.structures if len(s.vertices)]
+    if not pts:
+        return np.zeros((0, 2))
+    return np.unique(np.concatenate(pts), axis=0)
+
+
+class _Owner:
+    """Which structure a bead belongs to: the one with the design leg nearest to a point
+    of it (only asked when the structures' bead widths or clearances differ)."""
+
+    def __init__(self, spec: PrintSpec) -> None:
+        legs = [s.legs() for s in spec.structures]
+        self.legs = np.concatenate(legs) if legs else np.zeros((0, 4))
+        self.of = np.repeat(np.arange(len(legs)), [len(g) for g in legs])
+        self.uniform = len({(s.bead_width, s.clearance) for s in spec.structures}) <= 1
+
+    def __call__(self, points: np.ndarray) -> np.ndarray:
+        if self.uniform or len(self.legs) == 0 or len(points) == 0:
+            return np.zeros(len(points), np.int64)
+        from beadpath.verify.distance import point_segment
+
+        out = np.empty(len(points), np.int64)
+        ax, ay, bx, by = self.legs.T
+        for lo in range(0, len(points), 2048):
+            p = points[lo : lo + 2048]
+            d = point_segment(p[:, :1], p[:, 1:], ax, ay, bx, by)
+            out[lo : lo + 2048] = self.of[np.argmin(d, axis=1)]
+        return out
+
+
+def _shape(m: VMove) -> pc.Shape:
+    return (m.start[:2], m.end[:2], m.arc)
+
+
+def _build_beads(
+    moves: list[VMove], layer_of: dict[int, int], spec: PrintSpec, who: dict[int, int], tol_j: float
+) -> _Beads:
+    """Cut each layer's printing moves into chains (continuous beads: each move starting
+    where the one before it in the program ended, in the same layer) and legs (split at
+    every design vertex a move passes within ``tol_j``, and at the chain's ends)."""
+    beads = _Beads()
+    joints = _joints(spec)
+    printing = sorted(layer_of)
+    splits: dict[int, list[tuple[float, Pt]]] = {}
+    if printing and len(joints):
+        shapes = Shapes.of([_shape(moves[k]) for k in printing])
+        mi, ji = box_pairs(shapes.boxes(), np.column_stack([joints, joints]), tol_j)
+        if len(mi):
+            near = shapes.point_distance(mi, joints[ji, 0], joints[ji, 1]) <= tol_j
+            for a, b in zip(mi[near].tolist(), ji[near].tolist(), strict=True):
+                k, p = printing[a], (float(joints[b, 0]), float(joints[b, 1]))
+                splits.setdefault(k, []).append((pc.nearest_t(_shape(moves[k]), p), p))
+
+    def new_leg(start: Pt, k: int) -> None:
+        s = spec.structures[who[k]]
+        beads.legs.append(
+            _Leg(start, start, None, None, 0.0, s.bead_width, s.clearance, len(beads.chains) - 1)
+        )
+
+    def add_piece(shape: pc.Shape, k: int) -> None:
+        leg, n = beads.legs[-1], pc.length(shape)
+        if leg.away_start is None:
+            leg.away_start = pc.heading_at(shape, 0.0)
+        h = pc.heading_at(shape, 1.0)
+        leg.away_end = None if h is None else h + math.pi
+        beads.shapes.append(shape)
+        beads.move.append(k)
+        beads.leg.append(len(beads.legs) - 1)
+        beads.at.append(leg.length)
+        beads.layer.append(layer_of[k])
+        beads.chains[-1].append(len(beads.shapes) - 1)
+        leg.length += n
+        leg.end = shape[1]
+
+    prev: int | None = None
+    for k in printing:
+        m = moves[k]
+        shape = _shape(m)
+        connected = (
+            prev is not None
+            and layer_of[prev] == layer_of[k]
+            and math.dist(moves[prev].end[:2], m.start[:2]) <= tol_j
+            and sum(moves[i].xy_length for i in range(prev + 1, k)) <= tol_j
+        )
+        if not connected:
+            beads.chains.append([])
+            new_leg(shape[0], k)
+        n, at = pc.length(shape), 0.0
+        for t, p in sorted(splits.get(k, [])):
+            if (t - at) * n > tol_j:
+                add_piece(pc.sub(shape, at, t), k)
+            leg = beads.legs[-1]
+            if leg.length > tol_j:  # the leg ends at the design vertex, the next starts there
+                leg.end = p
+                new_leg(p, k)
+            else:  # nothing printed yet: the leg starts at the design vertex
+                leg.start = leg.end = p
+            at = max(at, t)
+        if (1.0 - at) * n > tol_j:
+            add_piece(pc.sub(shape, at, 1.0) if at > 0 else shape, k)
+        prev = k
+    return beads
+
+
+def _shared_zones(a: _Leg, b: _Leg, w: float, tol_j: float) -> list[tuple[Pt, float]]:
+    """The points that are an end of both legs, each with its joint zone's radius."""
+    out: list[tuple[Pt, float]] = []
+    for pa, ha in ((a.start, a.away_start), (a.end, a.away_end)):
+        for pb, hb in ((b.start, b.away_start), (b.end, b.away_end)):
+            if math.dist(pa, pb) <= tol_j and not any(math.dist(v, pa) <= tol_j for v, _ in out):
+                z = w if ha is None or hb is None else pc.zone_of_angle(pc.angle_between(ha, hb), w)
+                out.append((pa, z))
+    return out
+
+
+def _take(shapes: Shapes, idx: np.ndarray) -> Shapes:
+    """The shapes ``idx`` of ``shapes``."""
+    return Shapes(*(getattr(shapes, f.name)[idx] for f in fields(Shapes)))
+
+
+# ------------------------------------------------------------------ the checks
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.4g}"
+
+
+class _Found:
+    """Findings per (move, other move): the least distance kept."""
+
+    def __init__(self) -> None:
+        self.best: dict[tuple[int, int], tuple[float, str, float]] = {}
+
+    def add(self, k: int, other: int, d: float, what: str, limit: float) -> None:
+        key = (k, other)
+        if key not in self.best or d < self.best[key][0]:
+            self.best[key] = (d, what, limit)
+
+
+def check_layers(
+    moves: list[VMove],
+    shapes: Shapes,
+    scene: Scene,
+    spec: PrintSpec,
+    tolerance: float,
+) -> tuple[list[list[tuple[int, Violation]]], dict[str, float], dict[int, int]]:
+    """The layer checks of the module doc: the findings per check (``layer``,
+    ``clearance``, ``crossing``, ``wet-bead``) as ``(move index, violation)`` lists, the
+    stats, and each printing move's layer."""
+    ztol = max(tolerance, spec.z_tolerance)
+    tol_j = max(10 * tolerance, 1e-9 * max(1.0, scene.bead_width))
+    layer_of: dict[int, int] = {}
+    found_layer: list[tuple[int, Violation]] = []
+
+    def bad_layer(k: int, layer: int | None, detail: str) -> None:
+        m = moves[k]
+        found_layer.append((k, Violation(m.file, m.line, m.text, "layer", detail, 0.0, layer)))
+
+    h = spec.layer_height
+    for k, m in enumerate(moves):
+        if not m.printing:
+            continue
+        za, zb = m.start[2], m.end[2]
+        if math.isnan(zb):
+            bad_layer(k, None, "prints at an unknown Z: its layer cannot be told")
+            continue
+        layer = spec.layer_of(zb)
+        layer_of[k] = layer
+        if not math.isnan(za) and abs(za - zb) > ztol:
+            bad_layer(k, layer, f"layer {layer}: prints while Z changes from {za:g} to {zb:g}")
+        off = abs(zb - spec.nozzle(layer))
+        if off > ztol:
+            bad_layer(
+                k,
+                layer,
+                f"prints at Z {zb:g}, {_fmt(off)} mm off the height of layer {layer} "
+                f"({spec.nozzle(layer):g}; layer height {h:g}, z0 {spec.z0:g})",
+            )
+        elif layer < 0 or (spec.layers is not None and layer >= spec.layers):
+            n = spec.layers
+            has = f"the print's layers are 0 to {n - 1}" if n is not None else "below the first layer"
+            bad_layer(k, layer, f"prints layer {layer} at Z {zb:g}: {has}")
+
+    # each travel move's layer: that of the next printing move (the last one's at the end)
+    travel_of: dict[int, int] = {}
+    groups: list[list[int]] = []
+    current: list[int] = []
+    for k, m in enumerate(moves):
+        if m.printing:
+            if current:
+                groups.append(current)
+                current = []
+        else:
+            current.append(k)
+    if current:
+        groups.append(current)
+    after = sorted(layer_of)
+    group_of: dict[int, int] = {}
+    for g, ks in enumerate(groups):
+        nxt = np.searchsorted(after, ks[-1])
+        if nxt < len(after):
+            layer = layer_of[after[nxt]]
+        elif after:
+            layer = layer_of[after[-1]]
+        else:
+            z = moves[ks[0]].end[2]
+            layer = spec.layer_of(z) if not math.isnan(z) else 0
+        for k in ks:
+            travel_of[k] = layer
+            group_of[k] = g
+
+    owner = _Owner(spec)
+    printing = sorted(layer_of)
+    mids = np.array([pc.point_at(_shape(moves[k]), 0.5) for k in printing]).reshape(-1, 2)
+    who = dict(zip(printing, owner(mids).tolist(), strict=True))
+    found_clear = _obstacles(moves, shapes, scene, spec, layer_of, travel_of, who, tolerance)
+    beads = _build_beads(moves, layer_of, spec, who, tol_j)
+    found_cross = _crossings(moves, beads, layer_of, tolerance, tol_j)
+    found_wet = _wet_beads(moves, shapes, beads, spec, groups, group_of, travel_of, tolerance, tol_j, ztol)
+    stats = {
+        "layers": len(set(layer_of.values())),
+        "layer height mm": h,
+        "legs": sum(1 for g in beads.legs if g.length > 0),
+    }
+    return [found_layer, found_clear, found_cross, found_wet], stats, layer_of
+
+
+def _obstacles(
+    moves: list[VMove],
+    shapes: Shapes,
+    scene: Scene,
+    spec: PrintSpec,
+    layer_of: dict[int, int],
+    travel_of: dict[int, int],
+    who: dict[int, int],
+    tolerance: float,
+) -> list[tuple[int, Violation]]:
+    """Moves closer than their clearance to an obstacle of their band (module doc)."""
+    lay = _Layered(scene)
+    if len(lay.full) == 0:
+        return []
+    h = spec.layer_height
+    bands: dict[tuple[tuple[float, float], float, bool], list[int]] = {}
+    for k, m in enumerate(moves):
+        if m.printing:
+            if k in layer_of:
+                band, c = spec.band(layer_of[k]), spec.structures[who[k]].clearance
+            else:
+                band, c = (-math.inf, math.inf), max(s.clearance for s in spec.structures)
+            bands.setdefault((band, c, False), []).append(k)
+        else:
+            lo, hi = spec.band(travel_of[k])
+            hi += spec.lift_height
+            zs = [z for z in (m.start[2], m.end[2]) if not math.isnan(z)]
+            if zs:
+                lo, hi = min(lo, min(zs) - h), max(hi, max(zs))
+            bands.setdefault(((lo, hi), spec.travel_clearance, True), []).append(k)
+    found = []
+    for (band, c, travel), ks in bands.items():
+        oset, which = lay.meeting(band)
+        if len(oset) == 0:
+            continue
+        idx = np.asarray(ks, np.int64)
+        near = oset.nearest(_take(shapes, idx), reach=c + max(tolerance, 0.0))
+        bad = np.nonzero((near.distance < c - tolerance) | (near.distance <= 0))[0].tolist()
+        for b in bad:
+            k, d = ks[b], float(near.distance[b])
+            m = moves[k]
+            layer = travel_of[k] if travel else layer_of.get(k)
+            name = lay.full.name(int(which[near.index[b]]))
+            head = "" if layer is None else f"layer {layer}: "
+            kind = "travel clearance" if travel else "clearance"
+            detail = f"{head}{'travel ' if travel else ''}{_fmt(d)} mm from {name}; {kind} is {c:g} mm"
+            found.append((k, Violation(m.file, m.line, m.text, "clearance", detail, c - d, layer)))
+    found.sort(key=lambda t: t[0])
+    return found
+
+
+def _crossings(
+    moves: list[VMove], beads: _Beads, layer_of: dict[int, int], tolerance: float, tol_j: float
+) -> list[tuple[int, Violation]]:
+    """Beads of one layer closer than the rule allows (module doc), one finding per pair
+    of moves (on the later one, with the least distance)."""
+    if not beads.shapes:
+        return []
+    ps = Shapes.of(beads.shapes)
+    boxes = ps.boxes()
+    layer = np.asarray(beads.layer)
+    leg = np.asarray(beads.leg)
+    width = np.array([g.width for g in beads.legs])[leg]
+    reach = float(width.max())
+    found = _Found()
+    eps = max(tolerance, 1e-9 * reach)
+    for lay in np.unique(layer).tolist():
+        idx = np.flatnonzero(layer == lay)
+        i, j = box_pairs(boxes[idx], boxes[idx], reach)
+        keep = i < j
+        gi, gj = idx[i[keep]], idx[j[keep]]
+        if not len(gi):
+            continue
+        w = np.where(leg[gi] == leg[gj], width[gi], 0.5 * (width[gi] + width[gj]))
+        d = ps.shape_distance(gi, ps, gj)
+        for p, q, wp in zip(*(a[d < w - tolerance].tolist() for a in (gi, gj, w)), strict=True):
+            a, b = beads.shapes[p], beads.shapes[q]
+            mp, mq = beads.move[p], beads.move[q]
+            if beads.leg[p] == beads.leg[q]:
+                between = beads.at[q] - (beads.at[p] + pc.length(a))
+                missing = 0.5 * math.pi * wp - between
+                ta = pc.trim(a, 0.0, 0.5 * missing) if missing > 0 else a
+                tb = pc.trim(b, 0.5 * missing, 0.0) if missing > 0 else b
+                if ta is None or tb is None:
+                    continue
+                dd = pc.distance([ta], [tb])
+                if dd < wp - tolerance:
+                    found.add(mq, mp, dd, "leg", wp)
+                continue
+            zones = _shared_zones(beads.legs[beads.leg[p]], beads.legs[beads.leg[q]], wp, tol_j)
+            dd = pc.distance(pc.outside(a, zones), pc.outside(b, zones))
+            if dd < wp - tolerance:
+                found.add(mq, mp, dd, "near", wp)
+            elif zones:
+                tiny = [(v, VERTEX_ZONE * wp) for v, _ in zones]
+                dd = pc.distance(pc.outside(a, tiny), pc.outside(b, tiny))
+                if dd <= eps:
+                    found.add(mq, mp, dd, "zone", wp)
+    out = []
+    for (k, other), (d, what, w) in sorted(found.best.items()):
+        m, o = moves[k], moves[other]
+        lay = layer_of[k]
+        if what == "zone":
+            detail = f"layer {lay}: crosses the bead of line {o.line} inside their joint zone ({_fmt(d)} mm)"
+        else:
+            same = " (the same leg, more than pi w / 2 of path between)" if what == "leg" else ""
+            detail = (
+                f"layer {lay}: {_fmt(d)} mm from the bead of line {o.line}{same}; centre lines must "
+                f"be {w:g} mm apart outside the joint zones"
+            )
+        out.append((k, Violation(m.file, m.line, m.text, "crossing", detail, w - d, lay)))
+    return out
+
+
+def _wet_beads(
+    moves: list[VMove],
+    shapes: Shapes,
+    beads: _Beads,
+    spec: PrintSpec,
+    groups: list[list[int]],
+    group_of: dict[int, int],
+    travel_of: dict[int, int],
+    tolerance: float,
+    tol_j: float,
+    ztol: float,
+) -> list[tuple[int, Violation]]:
+    """Travel moves closer than the travel clearance to the edge of a wet bead they are
+    not lifted over (module doc), one finding per (travel move, bead move)."""
+    travels = np.asarray(sorted(travel_of), np.int64)
+    if not beads.shapes or not len(travels):
+        return []
+    ps = Shapes.of(beads.shapes)
+    width = np.array([g.width for g in beads.legs])[np.asarray(beads.leg)]
+    need = width / 2 + spec.travel_clearance
+    ti, pj = box_pairs(_take(shapes, travels).boxes(), ps.boxes(), float(need.max()))
+    tk = travels[ti]
+    piece_move = np.asarray(beads.move)[pj]
+    tops = spec.z0 + (np.asarray(beads.layer)[pj] + 1) * spec.layer_height
+    zmin = np.array([min(moves[k].start[2], moves[k].end[2]) for k in tk.tolist()], np.float64)
+    zmin = np.where(np.isnan(zmin), -math.inf, zmin)
+    keep = (piece_move < tk) & (zmin < tops + spec.layer_height - ztol)
+    tk, pj = tk[keep], pj[keep]
+    if not len(tk):
+        return []
+    d = shapes.shape_distance(tk, ps, pj)
+    close = d < need[pj] - tolerance
+    found = _Found()
+    ends: dict[int, list[tuple[Pt, float | None]]] = {}
+    touch: dict[tuple[int, Pt], list[float]] = {}
+    for k, p in zip(tk[close].tolist(), pj[close].tolist(), strict=True):
+        g = group_of[k]
+        if g not in ends:
+            ends[g] = _travel_ends(moves, groups[g], tol_j)
+        dist_need = float(need[p])
+        zones = []
+        chain = beads.legs[beads.leg[p]].chain
+        for x, away in ends[g]:
+            key = (chain, x)
+            if key not in touch:
+                touch[key] = _headings_at(beads, ps, chain, x, tol_j)
+            heads = touch[key]
+            if not heads:
+                continue
+            if away is None:
+                zones.append((x, dist_need))
+            else:
+                t = min(pc.angle_between(away, hb) for hb in heads)
+                zones.append((x, min(pc.zone_of_angle(t, dist_need), pc.MAX_ZONE * dist_need)))
+        a, b = _shape(moves[k]), beads.shapes[p]
+        dd = pc.distance(pc.outside(a, zones), pc.outside(b, zones))
+        if dd < dist_need - tolerance:
+            found.add(k, beads.move[p], dd, "near", dist_need)
+        elif zones:
+            tiny = [(v, VERTEX_ZONE * width[p]) for v, _ in zones]
+            dd = pc.distance(pc.outside(a, tiny), pc.outside(b, tiny))
+            if dd <= max(tolerance, 1e-9 * dist_need):
+                found.add(k, beads.move[p], dd, "zone", dist_need)
+    out = []
+    for (k, other), (dist, what, dist_need) in sorted(found.best.items()):
+        m, o = moves[k], moves[other]
+        lay = travel_of[k]
+        half = dist_need - spec.travel_clearance
+        if what == "zone":
+            detail = (
+                f"layer {lay}: travel crosses the wet bead of line {o.line} inside the joint zone of its end"
+            )
+        else:
+            detail = (
+                f"layer {lay}: travel {_fmt(dist)} mm from the centre line of the wet bead of line "
+                f"{o.line}; needs {dist_need:g} mm (half the bead {half:g} + travel clearance "
+                f"{spec.travel_clearance:g})"
+            )
+        out.append((k, Violation(m.file, m.line, m.text, "wet-bead", detail, dist_need - dist, lay)))
+    return out
+
+
+def _travel_ends(moves: list[VMove], ks: list[int], tol_j: float) -> list[tuple[Pt, float | None]]:
+    """A travel's start and end points, each with the heading away from it into the travel."""
+    moving = [k for k in ks if moves[k].xy_length > tol_j]
+    s, e = moves[ks[0]].start[:2], moves[ks[-1]].end[:2]
+    if not moving:
+        return [(s, None), (e, None)]
+    hs = pc.heading_at(_shape(moves[moving[0]]), 0.0)
+    he = pc.heading_at(_shape(moves[moving[-1]]), 1.0)
+    return [(s, hs), (e, None if he is None else he + math.pi)]
+
+
+def _headings_at(beads: _Beads, ps: Shapes, chain: int, x: Pt, tol_j: float) -> list[float]:
+    """The headings away from ``x`` along the continuous bead ``chain`` where it passes
+    within ``tol_j`` of ``x`` (none when it does not)."""
+    idx = np.asarray(beads.chains[chain], np.int64)
+    d = ps.point_distance(idx, np.full(len(idx), x[0]), np.full(len(idx), x[1]))
+    out: list[float] = []
+    for i in idx[d <= tol_j].tolist():
+        s = beads.shapes[i]
+        t, n = pc.nearest_t(s, x), pc.length(s)
+        h = pc.heading_at(s, t)
+        if h is None:
+            continue
+        if t * n > tol_j:
+            out.append(h + math.pi)
+        if (1 - t) * n > tol_j:
+            out.append(h)
+    return out
