@@ -27,10 +27,11 @@ least step, the first layer one step above ``z0``). :func:`check_layers` then ch
   clearance`` away), except inside the joint zone around the travel's start and end for
   the continuous beads that reach them (radius as above for the distance ``w / 2 +
   clearance``, from the angle between the travel and the bead there); inside it the travel
-  must not cross the bead but at the point itself. A travel move is lifted over a bead
-  when its lowest point is at least one layer height above the bead's top (so a travel at
-  the nozzle height of layer ``k`` is checked against the beads of layer ``k`` printed
-  before it, and a lift of ``lift_height >= h`` clears every bead).
+  must not cross the bead but at the point itself. A travel move passes over a bead when
+  its lowest point is above the bead's top (the top of its layer's band) by more than the
+  Z tolerance ``max(tolerance, h / 100)``: a travel at the nozzle height of layer ``k`` is
+  checked against the beads of layer ``k`` printed before it (not those of the layers
+  below), a lifted one against none.
 
 Every finding names the layer, the program line and the distance. Distances are exact
 (:mod:`beadpath.verify.distance`, :mod:`beadpath.verify.pieces`) and compared with the
@@ -690,7 +691,7 @@ def _wet_beads(
     tops = spec.z0 + (np.asarray(beads.layer)[pj] + 1) * spec.layer_height
     zmin = np.array([min(moves[k].start[2], moves[k].end[2]) for k in tk.tolist()], np.float64)
     zmin = np.where(np.isnan(zmin), -math.inf, zmin)
-    keep = (piece_move < tk) & (zmin < tops + spec.layer_height - ztol)
+    keep = (piece_move < tk) & (zmin <= tops + ztol)
     tk, pj = tk[keep], pj[keep]
     if not len(tk):
         return []
