@@ -420,3 +420,29 @@ def test_check_program_takes_a_print_spec(tmp_path):
     spec = print_spec(scene, prog.moves, layer_height=10.0, z0=10.0)
     rep = check_program(prog, scene, layers=spec)
     assert rep.ok and rep.stats["layers"] == 1
+
+
+def test_site_obstacles_meet_the_layers_of_their_heights(tmp_path):
+    # a thick polyline (a wall of width 20) 25 mm beside the first leg: its edge is 15 mm
+    # from the centre line (clearance 20), but it stands only from Z 30 up
+    obstacles = {
+        "polylines": [{"points": [[300, 125], [700, 125]], "width": 20}],
+        "sources": [{"kind": "polylines", "first": 0, "count": 1, "z": [30, 1000], "id": "W1"}],
+    }
+    scene = bp.Scene.load(scene_file(tmp_path, obstacles=obstacles))
+    text = "\n".join([layer_of_u(20, 0), "G0 Z200", "G0 X100 Y100", "G0 Z40", layer_of_u(40, 3), "G0 Z200"])
+    rep = check(tmp_path, text, scene)
+    assert whats(rep) == [("clearance", 12, 1)]
+    assert "obstacles.polylines[0]" in rep.violations[0].detail
+    assert rep.violations[0].amount == pytest.approx(5.0)
+
+
+def test_the_planned_site_exported_is_clean_layer_by_layer(tmp_path):
+    scene = bp.Scene.load(Path(__file__).parents[1] / "examples" / "site-columns-and-walls.yaml")
+    result = bp.plan(scene, "tangent")
+    assert result.exact
+    s = settings_from_dict({"base": "generic-marlin", "layers": 3})
+    out = write_program(result, "gcode", s, tmp_path / "site.gcode")[0]
+    rep = verify_file(out, scene, toolpath=result, by_layer=True)
+    assert rep.ok, rep.violations[:3]
+    assert rep.stats["layers"] == 3

@@ -40,6 +40,7 @@ slack ``tolerance``; a point matches a design vertex within ``10 tolerance``.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any
@@ -244,20 +245,24 @@ class _Layered:
             rows = [prims.owner("circles", i) for i in range(len(prims.circles))]
             rows += [prims.owner("polygons", j) for j in range(len(prims.polygons))]
             owner = np.array(rows, dtype=object).reshape(-1, 2)
-        self.kinds = owner[:, 0].tolist() if len(owner) else []
-        self.index = np.array(owner[:, 1].tolist() if len(owner) else [], np.int64)
+        kinds = np.array(owner[:, 0].tolist() if len(owner) else [], dtype=object)
+        index = np.array(owner[:, 1].tolist() if len(owner) else [], np.int64)
         self.sources = sources
+        #: per source with heights: the obstacles (of :attr:`full`) it covers
+        self.covers = [
+            np.flatnonzero((kinds == src.kind) & (index >= src.first) & (index < src.first + src.count))
+            for src in sources
+        ]
         self._cache: dict[bytes, ObstacleSet] = {}
 
     def mask(self, band: tuple[float, float]) -> np.ndarray:
-        """Which obstacles (of :attr:`full`) meet ``band``."""
+        """Which obstacles (of :attr:`full`) meet ``band``: those no source of which
+        gives a height range that misses it."""
         keep = np.ones(len(self.full), bool)
         lo, hi = band
-        for src in self.sources:
-            if src.z[0] <= hi and lo <= src.z[1]:
-                continue
-            of_kind = np.array([k == src.kind for k in self.kinds], bool)
-            keep &= ~(of_kind & (self.index >= src.first) & (self.index < src.first + src.count))
+        for src, covers in zip(self.sources, self.covers, strict=True):
+            if not (src.z[0] <= hi and lo <= src.z[1]):
+                keep[covers] = False
         return keep
 
     def meeting(self, band: tuple[float, float]) -> tuple[ObstacleSet, np.ndarray]:
@@ -523,7 +528,7 @@ def check_layers(
     after = sorted(layer_of)
     group_of: dict[int, int] = {}
     for g, ks in enumerate(groups):
-        nxt = np.searchsorted(after, ks[-1])
+        nxt = bisect.bisect_left(after, ks[-1])
         if nxt < len(after):
             layer = layer_of[after[nxt]]
         elif after:
@@ -683,16 +688,35 @@ def _wet_beads(
     if not beads.shapes or not len(travels):
         return []
     ps = Shapes.of(beads.shapes)
+    pboxes = ps.boxes()
     width = np.array([g.width for g in beads.legs])[np.asarray(beads.leg)]
     need = width / 2 + spec.travel_clearance
-    ti, pj = box_pairs(_take(shapes, travels).boxes(), ps.boxes(), float(need.max()))
-    tk = travels[ti]
-    piece_move = np.asarray(beads.move)[pj]
-    tops = spec.z0 + (np.asarray(beads.layer)[pj] + 1) * spec.layer_height
-    zmin = np.array([min(moves[k].start[2], moves[k].end[2]) for k in tk.tolist()], np.float64)
+    piece_move = np.asarray(beads.move)
+    piece_layer = np.asarray(beads.layer)
+    tops = spec.z0 + (piece_layer + 1) * spec.layer_height
+    zmin = np.array([min(moves[k].start[2], moves[k].end[2]) for k in travels.tolist()], np.float64)
     zmin = np.where(np.isnan(zmin), -math.inf, zmin)
-    keep = (piece_move < tk) & (zmin <= tops + ztol)
-    tk, pj = tk[keep], pj[keep]
+    # the lowest layer whose beads' tops a travel move is not above: it meets those beads
+    # and the ones of the layers over it (printed before it)
+    low = np.where(
+        np.isfinite(zmin), np.ceil((zmin - ztol - spec.z0) / spec.layer_height - 1 - 1e-9), piece_layer.min()
+    ).astype(np.int64)
+    reach = float(need.max())
+    tks, pjs = [], []
+    tboxes = _take(shapes, travels).boxes()
+    for j0 in np.unique(low).tolist():
+        ts = np.flatnonzero(low == j0)
+        ps_idx = np.flatnonzero((piece_layer >= j0) & (piece_move < travels[ts].max()))
+        if not len(ps_idx):
+            continue
+        a, b = box_pairs(tboxes[ts], pboxes[ps_idx], reach)
+        tk, pj = travels[ts[a]], ps_idx[b]
+        keep = (piece_move[pj] < tk) & (zmin[ts[a]] <= tops[pj] + ztol)
+        tks.append(tk[keep])
+        pjs.append(pj[keep])
+    if not tks:
+        return []
+    tk, pj = np.concatenate(tks), np.concatenate(pjs)
     if not len(tk):
         return []
     d = shapes.shape_distance(tk, ps, pj)

@@ -25,6 +25,7 @@ __all__ = [
     "length",
     "nearest_t",
     "outside",
+    "segment_distance",
     "sub",
     "trim",
     "zone_of_angle",
@@ -160,11 +161,35 @@ def outside(s: Shape, zones: list[tuple[Pt, float]]) -> list[Shape]:
     return parts
 
 
+def _point_segment(p: Pt, a: Pt, b: Pt) -> float:
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    n2 = dx * dx + dy * dy
+    t = 0.0 if n2 == 0 else min(1.0, max(0.0, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / n2))
+    return math.hypot(a[0] + t * dx - p[0], a[1] + t * dy - p[1])
+
+
+def _side(o: Pt, a: Pt, b: Pt) -> float:
+    v = (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+    return (v > 0) - (v < 0)
+
+
+def segment_distance(a: Pt, b: Pt, p: Pt, q: Pt) -> float:
+    """The distance between the segments ``a``-``b`` and ``p``-``q`` (as
+    :func:`beadpath.verify.distance.segment_segment`, for one pair in plain floats)."""
+    if _side(a, b, p) * _side(a, b, q) < 0 and _side(p, q, a) * _side(p, q, b) < 0:
+        return 0.0
+    return min(
+        _point_segment(a, p, q), _point_segment(b, p, q), _point_segment(p, a, b), _point_segment(q, a, b)
+    )
+
+
 def distance(a: list[Shape], b: list[Shape]) -> float:
     """The least distance between the shapes of ``a`` and those of ``b`` (``inf`` when
     either is empty)."""
     if not a or not b:
         return math.inf
+    if all(s[2] is None for s in a) and all(s[2] is None for s in b):
+        return min(segment_distance(s[0], s[1], t[0], t[1]) for s in a for t in b)
     sa, sb = Shapes.of(a), Shapes.of(b)
     i = np.repeat(np.arange(len(a)), len(b))
     j = np.tile(np.arange(len(b)), len(a))
