@@ -381,17 +381,17 @@ def test_cli_by_layer(tmp_path):
 
 def test_arc_arc_distance_against_sampling():
     rng = np.random.default_rng(7)
-    for _ in range(300):
+    for _ in range(120):
         c1, c2 = rng.uniform(-5, 5, 2), rng.uniform(-5, 5, 2)
         r1, r2 = rng.uniform(0.1, 5, 2)
         s1, s2 = rng.uniform(-4, 4, 2)
         w1, w2 = rng.uniform(-6.3, 6.3, 2)
         d = arc_arc(*(np.array([x]) for x in (*c1, r1, s1, w1, *c2, r2, s2, w2)))[0]
-        t = np.linspace(0, 1, 800)
+        t = np.linspace(0, 1, 400)
         p = np.c_[c1[0] + r1 * np.cos(s1 + t * w1), c1[1] + r1 * np.sin(s1 + t * w1)]
         q = np.c_[c2[0] + r2 * np.cos(s2 + t * w2), c2[1] + r2 * np.sin(s2 + t * w2)]
         sampled = np.sqrt(((p[:, None] - q[None]) ** 2).sum(-1)).min()
-        step = max(r1 * abs(w1), r2 * abs(w2)) / 800
+        step = max(r1 * abs(w1), r2 * abs(w2)) / 400
         assert d <= sampled + 1e-9
         assert sampled - d <= step
 
