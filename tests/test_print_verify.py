@@ -176,22 +176,26 @@ def test_arc_beads_exactly_one_width_apart(tmp_path):
     rep = check(
         tmp_path, text.replace("X740", "X739.9").replace("X260 Y500 I-240", "X260.1 Y500 I-239.9"), scene
     )
-    # the nozzle comes down 39.9 mm from the wet arc, then prints 39.9 mm beside it
-    assert [(v.what, v.line) for v in rep.violations] == [("wet-bead", 8), ("crossing", 9)]
-    assert rep.violations[1].amount == pytest.approx(0.1, abs=1e-6)
+    # the nozzle comes down 39.9 mm from the wet arc's end (inside the travel's end zone:
+    # no wet-bead), then prints 39.9 mm beside it
+    assert [(v.what, v.line) for v in rep.violations] == [("crossing", 9)]
+    assert rep.violations[0].amount == pytest.approx(0.1, abs=1e-6)
 
 
 # ------------------------------------------------------------------------------- wet beads
 
 
 def test_a_travel_through_a_wet_bead(tmp_path):
-    # after layer 0 the travel (not lifted) crosses the first leg twice on its way back
+    # after layer 0 the travel (not lifted) leaves the last leg's end leaning back over it
+    # (65 degrees: within 40 mm of the bead beyond the end zone), crosses the first leg,
+    # then grazes along it to its start (closer than 40 mm outside the end zone there)
     text = "\n".join([layer_of_u(20, 0), "G0 X500 Y50", "G0 X100 Y100", "G0 Z40", layer_of_u(40, 3)])
     rep = check(tmp_path, text)
-    assert whats(rep) == [("wet-bead", 8, 1)]
-    v = rep.violations[0]
-    assert "line 5" in v.detail and "needs 40 mm" in v.detail
-    assert v.amount == pytest.approx(40.0)
+    assert whats(rep) == [("wet-bead", 8, 1), ("wet-bead", 8, 1), ("wet-bead", 9, 1)]
+    across = rep.violations[0]
+    assert "line 5" in across.detail and "needs 40 mm" in across.detail
+    assert across.amount == pytest.approx(40.0)
+    assert "line 7" in rep.violations[1].detail
 
 
 def test_a_lifted_travel_passes_over_the_wet_bead(tmp_path):
@@ -209,8 +213,9 @@ def test_a_travel_near_a_wet_bead_keeps_the_travel_clearance(tmp_path):
         rep = check(tmp_path, text)
         assert rep.ok is ok, rep.violations
         if not ok:
-            # the descent at (300, y), the move along and the rise at (700, y)
-            assert whats(rep) == [("wet-bead", 10, 0), ("wet-bead", 11, 0), ("wet-bead", 12, 0)]
+            # the descent at (300, y) and the move along (the rise at (700, y) is the
+            # travel's end: the bead within 40 mm of it is in the end zone)
+            assert whats(rep) == [("wet-bead", 10, 0), ("wet-bead", 11, 0)]
             assert rep.violations[1].amount == pytest.approx(0.1, abs=1e-9)
     # with a travel clearance of 10 mm, 30 mm from the centre line is enough
     text = "\n".join([base, "G0 Z60", "G0 X300 Y130", "G0 Z20", "G0 X700 Y130", "G0 Z60"])
@@ -226,7 +231,6 @@ def test_a_travel_leaving_a_bead_end_is_in_its_joint_zone(tmp_path):
     # the same nozzle dragged back along the last leg runs through it
     rep = check(tmp_path, "\n".join([layer_of_u(20, 0), "G0 X600 Y900", "G0 Z60"]))
     assert whats(rep) == [("wet-bead", 8, 0)]
-    assert "inside the joint zone" in rep.violations[0].detail
 
 
 # ------------------------------------------------------------------------ obstacles by layer

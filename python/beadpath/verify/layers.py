@@ -24,13 +24,14 @@ least step, the first layer one step above ``z0``). :func:`check_layers` then ch
   the core does: what is found is an overlap, a fold just inside that length may pass);
 - ``wet-bead``: a travel move keeps the travel clearance from the *edge* of every bead
   printed before it that it is not lifted over (the centre line ``w / 2 + travel
-  clearance`` away), except inside the joint zone around the travel's start and end for
-  the continuous beads that reach them (radius as above for the distance ``w / 2 +
-  clearance``, from the angle between the travel and the bead there); inside it the travel
-  must not cross the bead but at the point itself. A travel move passes over a bead when
-  its lowest point is above the bead's top (the top of its layer's band) by more than the
-  Z tolerance ``max(tolerance, h / 100)``: a travel at the nozzle height of layer ``k`` is
-  checked against the beads of layer ``k`` printed before it (not those of the layers
+  clearance`` away), except where the bead lies inside the zone around the travel's start
+  or end, as the core plans travels (``print::travel::end_zone``): a disc of radius ``r =
+  w / 2 + c`` (``w`` the widest bead of the layer printed before the travel) where at most
+  one leg printed before ends at the point, ``r / sin(t / 2)`` where several do (``t`` the
+  narrowest angle between them; at most ``10 max(w, r)``). A travel move passes over a bead
+  when its lowest point is above the bead's top (the top of its layer's band) by more than
+  the Z tolerance ``max(tolerance, h / 100)``: a travel at the nozzle height of layer ``k``
+  is checked against the beads of layer ``k`` printed before it (not those of the layers
   below), a lifted one against none.
 
 Every finding names the layer, the program line and the distance. Distances are exact
@@ -41,6 +42,7 @@ slack ``tolerance``; a point matches a design vertex within ``10 tolerance``.
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
 from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any
@@ -310,6 +312,8 @@ class _Leg:
     width: float
     clearance: float
     chain: int
+    layer: int
+    last_move: int
 
 
 @dataclass
@@ -385,7 +389,18 @@ def _build_beads(
     def new_leg(start: Pt, k: int) -> None:
         s = spec.structures[who[k]]
         beads.legs.append(
-            _Leg(start, start, None, None, 0.0, s.bead_width, s.clearance, len(beads.chains) - 1)
+            _Leg(
+                start,
+                start,
+                None,
+                None,
+                0.0,
+                s.bead_width,
+                s.clearance,
+                len(beads.chains) - 1,
+                layer_of[k],
+                k,
+            )
         )
 
     def add_piece(shape: pc.Shape, k: int) -> None:
@@ -402,6 +417,7 @@ def _build_beads(
         beads.chains[-1].append(len(beads.shapes) - 1)
         leg.length += n
         leg.end = shape[1]
+        leg.last_move = k
 
     prev: int | None = None
     for k in printing:
@@ -722,80 +738,68 @@ def _wet_beads(
     d = shapes.shape_distance(tk, ps, pj)
     close = d < need[pj] - tolerance
     found = _Found()
-    ends: dict[int, list[tuple[Pt, float | None]]] = {}
-    touch: dict[tuple[int, Pt], list[float]] = {}
+    legs = beads.legs
+    ends = np.array([(*g.start, *g.end) for g in legs], np.float64).reshape(-1, 4)
+    leg_layer = np.array([g.layer for g in legs], np.int64)
+    leg_last = np.array([g.last_move for g in legs], np.int64)
+    leg_width = np.array([g.width for g in legs])
+    zones_of: dict[tuple[int, int], list[tuple[Pt, float]]] = {}
     for k, p in zip(tk[close].tolist(), pj[close].tolist(), strict=True):
-        g = group_of[k]
-        if g not in ends:
-            ends[g] = _travel_ends(moves, groups[g], tol_j)
-        dist_need = float(need[p])
-        zones = []
-        chain = beads.legs[beads.leg[p]].chain
-        for x, away in ends[g]:
-            key = (chain, x)
-            if key not in touch:
-                touch[key] = _headings_at(beads, ps, chain, x, tol_j)
-            heads = touch[key]
-            if not heads:
-                continue
-            if away is None:
-                zones.append((x, dist_need))
-            else:
-                t = min(pc.angle_between(away, hb) for hb in heads)
-                zones.append((x, min(pc.zone_of_angle(t, dist_need), pc.MAX_ZONE * dist_need)))
-        a, b = _shape(moves[k]), beads.shapes[p]
-        dd = pc.distance(pc.outside(a, zones), pc.outside(b, zones))
-        if dd < dist_need - tolerance:
-            found.add(k, beads.move[p], dd, "near", dist_need)
-        elif zones:
-            tiny = [(v, VERTEX_ZONE * width[p]) for v, _ in zones]
-            dd = pc.distance(pc.outside(a, tiny), pc.outside(b, tiny))
-            if dd <= max(tolerance, 1e-9 * dist_need):
-                found.add(k, beads.move[p], dd, "zone", dist_need)
+        g, lay = group_of[k], beads.layer[p]
+        if (g, lay) not in zones_of:
+            first = groups[g][0]
+            wet = np.flatnonzero((leg_layer == lay) & (leg_last < first))
+            s, e = moves[groups[g][0]].start[:2], moves[groups[g][-1]].end[:2]
+            zones_of[(g, lay)] = [
+                (x, _end_zone(legs, wet, ends, leg_width, x, spec.travel_clearance, tol_j)) for x in (s, e)
+            ]
+        zones = zones_of[(g, lay)]
+        dd = pc.distance([_shape(moves[k])], pc.outside(beads.shapes[p], zones))
+        if dd < need[p] - tolerance:
+            found.add(k, beads.move[p], dd, "near", float(need[p]))
     out = []
-    for (k, other), (dist, what, dist_need) in sorted(found.best.items()):
+    for (k, other), (dist, _, need_k) in sorted(found.best.items()):
         m, o = moves[k], moves[other]
         lay = travel_of[k]
-        half = dist_need - spec.travel_clearance
-        if what == "zone":
-            detail = (
-                f"layer {lay}: travel crosses the wet bead of line {o.line} inside the joint zone of its end"
-            )
-        else:
-            detail = (
-                f"layer {lay}: travel {_fmt(dist)} mm from the centre line of the wet bead of line "
-                f"{o.line}; needs {dist_need:g} mm (half the bead {half:g} + travel clearance "
-                f"{spec.travel_clearance:g})"
-            )
-        out.append((k, Violation(m.file, m.line, m.text, "wet-bead", detail, dist_need - dist, lay)))
+        half = need_k - spec.travel_clearance
+        detail = (
+            f"layer {lay}: travel {_fmt(dist)} mm from the centre line of the wet bead of line "
+            f"{o.line}; needs {need_k:g} mm (half the bead {half:g} + travel clearance "
+            f"{spec.travel_clearance:g})"
+        )
+        out.append((k, Violation(m.file, m.line, m.text, "wet-bead", detail, need_k - dist, lay)))
     return out
 
 
-def _travel_ends(moves: list[VMove], ks: list[int], tol_j: float) -> list[tuple[Pt, float | None]]:
-    """A travel's start and end points, each with the heading away from it into the travel."""
-    moving = [k for k in ks if moves[k].xy_length > tol_j]
-    s, e = moves[ks[0]].start[:2], moves[ks[-1]].end[:2]
-    if not moving:
-        return [(s, None), (e, None)]
-    hs = pc.heading_at(_shape(moves[moving[0]]), 0.0)
-    he = pc.heading_at(_shape(moves[moving[-1]]), 1.0)
-    return [(s, hs), (e, None if he is None else he + math.pi)]
-
-
-def _headings_at(beads: _Beads, ps: Shapes, chain: int, x: Pt, tol_j: float) -> list[float]:
-    """The headings away from ``x`` along the continuous bead ``chain`` where it passes
-    within ``tol_j`` of ``x`` (none when it does not)."""
-    idx = np.asarray(beads.chains[chain], np.int64)
-    d = ps.point_distance(idx, np.full(len(idx), x[0]), np.full(len(idx), x[1]))
-    out: list[float] = []
-    for i in idx[d <= tol_j].tolist():
-        s = beads.shapes[i]
-        t, n = pc.nearest_t(s, x), pc.length(s)
-        h = pc.heading_at(s, t)
-        if h is None:
-            continue
-        if t * n > tol_j:
-            out.append(h + math.pi)
-        if (1 - t) * n > tol_j:
-            out.append(h)
-    return out
+def _end_zone(
+    legs: list[_Leg],
+    wet: np.ndarray,
+    ends: np.ndarray,
+    width: np.ndarray,
+    x: Pt,
+    c: float,
+    tol_j: float,
+) -> float:
+    """The radius of the zone around a travel's end ``x`` within which the wet beads
+    (legs ``wet``) are not obstacles, as the core's ``print::travel::end_zone``: ``r = w /
+    2 + c`` (``w`` the widest wet bead) where at most one wet leg ends at ``x``; where
+    several do, ``r / sin(t / 2)`` for the narrowest angle ``t`` between them (at most
+    :data:`~beadpath.verify.pieces.MAX_ZONE` times ``max(w, r)``)."""
+    if not len(wet):
+        return 0.0
+    widest = float(width[wet].max())
+    r = 0.5 * widest + c
+    e = ends[wet]
+    at_start = np.hypot(e[:, 0] - x[0], e[:, 1] - x[1]) <= tol_j
+    at_end = np.hypot(e[:, 2] - x[0], e[:, 3] - x[1]) <= tol_j
+    heads = [legs[i].away_start for i in wet[at_start].tolist()]
+    heads += [legs[i].away_end for i in wet[at_end & ~at_start].tolist()]
+    heads = sorted(h % pc.TWO_PI for h in heads if h is not None)
+    if len(heads) < 2:
+        return r * (1 + 1e-9) + 1e-9
+    gaps = [b - a for a, b in itertools.pairwise(heads)] + [heads[0] + pc.TWO_PI - heads[-1]]
+    narrowest = min(math.pi, *gaps)
+    sine = math.sin(0.5 * narrowest)
+    cap = pc.MAX_ZONE * max(widest, r)
+    z = cap if sine * cap <= r else r / sine
+    return z * (1 + 1e-9) + 1e-9
