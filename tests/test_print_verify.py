@@ -450,3 +450,195 @@ def test_the_planned_site_exported_is_clean_layer_by_layer(tmp_path):
     rep = verify_file(out, scene, toolpath=result, by_layer=True)
     assert rep.ok, rep.violations[:3]
     assert rep.stats["layers"] == 3
+
+
+# ------------------------------------------------------------------ print scenes (structures:)
+
+
+def print_scene(structures, **print_options) -> bp.Scene:
+    options = {"layers": 2, "layer_height": 20, **print_options}
+    return bp.Scene.from_dict(
+        {
+            "workspace": {"width": 1000, "height": 1000},
+            "bead_width": W,
+            "structures": structures,
+            "print": options,
+        }
+    )
+
+
+WALL = {"id": "wall", "kind": "open", "vertices": [[100, 500], [900, 500]]}
+STEM = {"id": "stem", "kind": "open", "vertices": [[500, 500], [500, 900]]}
+
+
+def t_program(z0=20.0, stem_start=(500, 500), lifted=True) -> str:
+    lines, e = [], 0
+    for k in range(2):
+        z = z0 + 20 * k
+        e += 1
+        lines += [f"G0 X100 Y500 Z{z:g}" if k == 0 else f"G0 X100 Y500\nG0 Z{z:g}", f"G1 X900 Y500 E{e}"]
+        if lifted:
+            lines.append(f"G0 Z{z + 40:g}")
+        e += 1
+        sx, sy = stem_start
+        lines += [f"G0 X{sx} Y{sy}", f"G0 Z{z:g}", f"G1 X500 Y900 E{e}", f"G0 Z{z + 40:g}"]
+    return "\n".join(lines)
+
+
+def test_a_t_junction_is_a_joint(tmp_path):
+    scene = print_scene([WALL, STEM])
+    rep = verify_file(gcode(tmp_path, t_program()), scene)  # a print: layer by layer, no options
+    assert rep.ok, rep.violations
+    assert rep.stats["layers"] == 2
+    assert rep.stats["legs"] == 6  # the wall is split at the T point in each layer
+
+
+def test_a_travel_along_the_wet_wall_to_the_t(tmp_path):
+    scene = print_scene([WALL, STEM])
+    rep = verify_file(gcode(tmp_path, t_program(lifted=False)), scene)
+    assert {(v.what, v.layer) for v in rep.violations} == {("wet-bead", 0), ("wet-bead", 1)}
+    assert all("line" in v.detail and "needs 40 mm" in v.detail for v in rep.violations)
+
+
+def test_a_stem_stopping_short_of_the_wall_crosses_its_bead(tmp_path):
+    # the stem drawn 20 mm short of the wall: no junction, and its bead runs into the wall's
+    stem = {**STEM, "vertices": [[500, 520], [500, 900]]}
+    scene = print_scene([WALL, stem])
+    rep = verify_file(gcode(tmp_path, t_program(stem_start=(500, 520))), scene)
+    crossings = [v for v in rep.violations if v.what == "crossing"]
+    assert [v.layer for v in crossings] == [0, 1]
+    assert all(v.amount == pytest.approx(20.0) for v in crossings)
+
+
+@pytest.mark.parametrize(("gap", "ok"), [(30.0, True), (29.9, False)])
+def test_beads_of_different_widths_keep_their_mean_apart(tmp_path, gap, ok):
+    a = {"id": "a", "kind": "open", "vertices": [[100, 100], [900, 100]], "bead_width": 40}
+    b = {"id": "b", "kind": "open", "vertices": [[100, 100 + gap], [900, 100 + gap]], "bead_width": 20}
+    scene = print_scene([a, b], layers=1)
+    y = f"Y{100 + gap:g}"
+    text = f"G0 X100 Y100 Z20\nG1 X900 Y100 E1\nG0 Z60\nG0 X100 {y}\nG0 Z20\nG1 X900 {y} E2\nG0 Z60"
+    rep = verify_file(gcode(tmp_path, text), scene)
+    assert rep.ok is ok, rep.violations
+    if not ok:
+        assert [(v.what, v.line, v.amount) for v in rep.violations] == [("crossing", 9, pytest.approx(0.1))]
+        assert "must be 30 mm apart" in rep.violations[0].detail
+
+
+def test_the_print_section_sets_layers_heights_and_travel_clearance(tmp_path):
+    # z0 100: layer 0 at Z 120; two layers only
+    scene = print_scene([WALL], z0=100, travel={"clearance": 10})
+    text = "G0 X100 Y500 Z120\nG1 X900 Y500 E1\nG0 Z160\nG0 X100 Y500\nG0 Z140\nG1 X900 Y500 E2"
+    assert verify_file(gcode(tmp_path, text), scene).ok
+    rep = verify_file(gcode(tmp_path, text.replace("Z140", "Z20").replace("Z120", "Z0")), scene)
+    assert {v.what for v in rep.violations} == {"layer"}
+    third = text + "\nG0 Z200\nG0 X100 Y500\nG0 Z160\nG1 X900 Y500 E3"
+    rep = verify_file(gcode(tmp_path, third), scene)
+    assert [(v.what, v.layer) for v in rep.violations] == [("layer", 2)]
+    assert "the print's layers are 0 to 1" in rep.violations[0].detail
+    # a travel 30 mm beside the wet wall keeps the travel clearance 10 from its edge
+    near = "G0 X100 Y500 Z120\nG1 X900 Y500 E1\nG0 Z160\nG0 X300 Y530\nG0 Z120\nG0 X700 Y530\nG0 Z160"
+    assert verify_file(gcode(tmp_path, near), scene).ok
+    assert not verify_file(gcode(tmp_path, near.replace("Y530", "Y529")), scene).ok
+
+
+def test_a_print_scene_checks_each_layer_against_its_obstacles(tmp_path):
+    scene = bp.Scene.from_dict(
+        {
+            **print_scene([WALL], layers=3).to_dict(),
+            "obstacles": {
+                "circles": [[500, 535, 0]],  # a point 35 mm off the wall's line, clearance 20
+                "polygons": [[[300, 520], [340, 520], [340, 560], [300, 560]]],  # 20 mm off
+                "sources": [
+                    {"kind": "circles", "first": 0, "count": 1, "z": [45, 60]},
+                    {"kind": "polygons", "first": 0, "count": 1, "z": [0, 5]},
+                ],
+            },
+        }
+    )
+    text = "\n".join(
+        f"G0 X100 Y500\nG0 Z{20 * (k + 1)}\nG1 X900 Y500 E{k + 1}\nG0 Z{20 * (k + 1) + 40}" for k in range(3)
+    )
+    rep = verify_file(gcode(tmp_path, text), scene)
+    assert rep.ok, rep.violations  # 35 and 20 mm: clear in every layer
+    text = text.replace("Y500", "Y520")  # 15 mm from the point, on the square's edge
+    rep = verify_file(gcode(tmp_path, text), scene)
+    bad = [(v.layer, v.what) for v in rep.violations if "travel" not in v.detail]
+    assert bad == [(0, "clearance"), (2, "clearance")]
+    assert "polygon 0" in rep.violations[0].detail
+    assert "circle 0 (500, 535, r 0)" in next(v for v in rep.violations if v.layer == 2).detail
+
+
+def test_cli_on_a_print_scene(tmp_path):
+    path = tmp_path / "print.yaml"
+    print_scene([WALL, STEM]).save(path)
+    good = gcode(tmp_path, t_program(), "good.gcode")
+    bad = gcode(tmp_path, t_program(lifted=False), "bad.gcode")
+    runner = CliRunner()
+    res = runner.invoke(app, ["verify", str(good), "--scene", str(path)])
+    assert res.exit_code == 0, res.output
+    res = runner.invoke(app, ["verify", str(bad), "--scene", str(path)], terminal_width=250)
+    assert res.exit_code == 1 and "wet-bead" in res.output, res.output
+
+
+# ------------------------------------------------------------ real prints, planned and exported
+
+
+def _planned_scene(lift: str) -> bp.Scene:
+    return bp.Scene.from_dict(
+        {
+            "workspace": {"width": 3000, "height": 2000},
+            "bead_width": 20,
+            "structures": [
+                {
+                    "id": "room",
+                    "kind": "closed",
+                    "vertices": [[200, 200], [1400, 200], [1400, 1200], [200, 1200]],
+                },
+                {"id": "t", "kind": "open", "vertices": [[800, 200], [800, 900]]},  # a T onto the room
+                {
+                    "id": "low",
+                    "kind": "open",
+                    "vertices": [[1800, 300], [2700, 300], [2700, 1500]],
+                    "layers": 2,
+                },
+                {"id": "top", "kind": "open", "vertices": [[1800, 1800], [2800, 1800]], "start_layer": 1},
+            ],
+            "print": {"layers": 4, "layer_height": 10, "join": True, "travel": {"lift": lift}},
+            "obstacles": {
+                "circles": [[1000, 900, 40], [2200, 800, 60], [2300, 1800, 30]],
+                "polygons": [[[400, 500], [600, 500], [600, 700], [400, 700]]],
+                "sources": [{"kind": "circles", "first": 2, "count": 1, "z": [0, 15]}],
+            },
+        }
+    )
+
+
+@pytest.mark.skipif(not hasattr(bp, "plan_print"), reason="needs bp.plan_print")
+@pytest.mark.parametrize("lift", ["always", "when_needed", "never"])
+def test_planned_prints_exported_are_clean_layer_by_layer(tmp_path, lift):
+    scene = _planned_scene(lift)
+    res = bp.plan_print(scene, "tangent")
+    assert res.exact
+    paths = res.save(tmp_path / "out")
+    for base in ("generic-marlin", "gantry-pump"):
+        s = settings_from_dict({"base": base})
+        for fmt, ext in EXT.items():
+            out = write_program(res, fmt, s, tmp_path / f"p{ext}")[0]
+            tp = res if fmt == "gcode" else None  # the off-path check samples finely: once is enough
+            rep = verify_file(out, scene, toolpath=tp, signal=s.rapid.signal, e_mode=s.gcode.e_mode)
+            assert rep.ok, (base, fmt, rep.violations[:3])
+            assert rep.stats["layers"] == scene.layer_count() == 5
+    # the CLI with the print's toolpath.json
+    scene_path = tmp_path / "scene.yaml"
+    scene.save(scene_path)
+    args = ["verify", str(tmp_path / "p.gcode"), "--scene", str(scene_path)]
+    res_cli = CliRunner().invoke(app, [*args, "--toolpath", str(paths["toolpath.json"]), "-s", "gantry-pump"])
+    assert res_cli.exit_code == 0, res_cli.output
+    # layer 1 printed at layer 0's height: its beads lie on layer 0's
+    s = settings_from_dict({"base": "generic-marlin"})
+    out = write_program(res, "gcode", s, tmp_path / "twice.gcode")[0]
+    text = re.sub(r"Z20(?:\.0*)?(?=\s|$)", "Z10", out.read_text(), flags=re.M)
+    out.write_text(text)
+    rep = verify_file(out, scene, e_mode=s.gcode.e_mode)
+    assert "crossing" in {v.what for v in rep.violations}
+    assert {v.layer for v in rep.violations if v.what == "crossing"} == {0}
