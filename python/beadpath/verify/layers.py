@@ -637,7 +637,9 @@ def _crossings(
     width = np.array([g.width for g in beads.legs])[leg]
     reach = float(width.max())
     found = _Found()
-    eps = max(tolerance, 1e-9 * reach)
+    # inside a joint zone only a true crossing or touch counts (exactly 0 for crossing shapes),
+    # as in the core: two legs leaving a point at a shallow angle are close just past it
+    eps = 1e-9 * reach
     for lay in np.unique(layer).tolist():
         idx = np.flatnonzero(layer == lay)
         i, j = box_pairs(boxes[idx], boxes[idx], reach)
