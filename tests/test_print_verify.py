@@ -642,3 +642,22 @@ def test_planned_prints_exported_are_clean_layer_by_layer(tmp_path, lift):
     rep = verify_file(out, scene, e_mode=s.gcode.e_mode)
     assert "crossing" in {v.what for v in rep.violations}
     assert {v.layer for v in rep.violations if v.what == "crossing"} == {0}
+
+
+def test_obstacles_above_the_print_are_still_numbered_as_the_scene_lists_them(tmp_path):
+    # circle 0 stands above every layer (the planners never see it); circle 1 is 15 mm from
+    # the wall in every layer: named by its own index
+    scene = bp.Scene.from_dict(
+        {
+            **print_scene([WALL], layers=2).to_dict(),
+            "obstacles": {
+                "circles": [[500, 500, 10], [700, 515, 0]],
+                "polygons": [[[200, 700], [240, 700], [240, 740]]],
+                "sources": [{"kind": "circles", "first": 0, "count": 1, "z": [500, 600]}],
+            },
+        }
+    )
+    text = "G0 X100 Y500 Z20\nG1 X900 Y500 E1\nG0 Z60\nG0 X100 Y500\nG0 Z40\nG1 X900 Y500 E2\nG0 Z80"
+    rep = verify_file(gcode(tmp_path, text), scene)
+    assert [(v.what, v.layer) for v in rep.violations] == [("clearance", 0), ("clearance", 1)]
+    assert all("circle 1 (700, 515, r 0)" in v.detail for v in rep.violations)

@@ -228,7 +228,9 @@ class _Layered:
         obs = scene.obstacles
         sources = [s for s in obs.sources if s.z is not None]
         if not (obs.regions or obs.polylines or obs.rasters):
-            self.full = ObstacleSet(scene.circles_array(), scene.polygons_arrays())
+            # the scene's own lists (circles_array() leaves out what misses the print's heights)
+            circles = np.asarray(obs.circles, np.float64).reshape(-1, 3)
+            self.full = ObstacleSet(circles, [np.asarray(p, np.float64).reshape(-1, 2) for p in obs.polygons])
             owner = np.array(
                 [("circles", i) for i in range(len(obs.circles))]
                 + [("polygons", j) for j in range(len(obs.polygons))],
