@@ -659,5 +659,10 @@ def test_obstacles_above_the_print_are_still_numbered_as_the_scene_lists_them(tm
     )
     text = "G0 X100 Y500 Z20\nG1 X900 Y500 E1\nG0 Z60\nG0 X100 Y500\nG0 Z40\nG1 X900 Y500 E2\nG0 Z80"
     rep = verify_file(gcode(tmp_path, text), scene)
-    assert [(v.what, v.layer) for v in rep.violations] == [("clearance", 0), ("clearance", 1)]
+    # the two layers' beads and the travel back along the wall (lines 5, 7, 9)
+    assert [(v.what, v.line, v.layer) for v in rep.violations] == [
+        ("clearance", 5, 0),
+        ("clearance", 7, 1),
+        ("clearance", 9, 1),
+    ]
     assert all("circle 1 (700, 515, r 0)" in v.detail for v in rep.violations)
