@@ -18,10 +18,12 @@ least step, the first layer one step above ``z0``). :func:`check_layers` then ch
   a design vertex of a structure of the scene (and where the bead stops); two legs keep
   their centre lines the mean of their bead widths apart outside the *joint zone* of every
   point that is an end of both (radius ``w / (2 sin(t / 2))`` for legs leaving it at an
-  angle ``t``, at least ``w``, at most ``10 w``), and inside it must not cross but at the
-  point itself; two pieces of one leg closer than ``w`` overlap when more than ``pi w / 2``
-  of path lies between them (their near ends trimmed by half the missing length each, as
-  the core does: what is found is an overlap, a fold just inside that length may pass);
+  angle ``t``, at least ``w``, at most ``10 w``), and inside it must not cross or touch
+  (distance ``<= 1e-9 w``) but within ``10^-3 w`` of the point itself; two pieces of one leg
+  closer than ``w`` overlap when more than ``pi w / 2`` of path lies between them (their
+  near ends trimmed by half the missing length each, as the core does: what is found is an
+  overlap, a fold just inside that length may pass). A bead's width (and clearance) is
+  that of the structure whose design leg lies nearest to its middle;
 - ``wet-bead``: a travel move keeps the travel clearance from the *edge* of every bead
   printed before it that it is not lifted over (the centre line ``w / 2 + travel
   clearance`` away), except where the bead lies inside the zone around the travel's start
