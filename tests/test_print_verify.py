@@ -377,7 +377,7 @@ def test_cli_by_layer(tmp_path):
     res = runner.invoke(app, ["verify", str(good), "--scene", str(scene), "--by-layer"])
     assert res.exit_code == 0, res.output
     res = runner.invoke(app, ["verify", str(good), "--scene", str(scene), "--layer-height", "-2"])
-    assert res.exit_code == 2 and "layer_height" in res.output
+    assert res.exit_code == 2 and "--layer-height = -2" in res.output
 
 
 # ---------------------------------------------------------------------------- the geometry

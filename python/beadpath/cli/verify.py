@@ -24,6 +24,7 @@ from beadpath.export.settings import load_settings
 from beadpath.export.validate import load_toolpath
 from beadpath.scene import Scene
 from beadpath.verify import ParseError, Report, check_tolerance, verify_file
+from beadpath.verify.layers import check_length
 from beadpath.verify.registry import PARSERS
 
 __all__ = ["MAX_ROWS", "verify_cmd"]
@@ -89,6 +90,10 @@ def verify_cmd(
         scene = Scene.load(scene_path)
         check_tolerance("--tolerance", tolerance, scene.bead_width)
         check_tolerance("--path-tolerance", path_tolerance, scene.bead_width)
+        check_length("--layer-height", layer_height, positive=True)
+        check_length("--z0", z0)
+        check_length("--travel-clearance", travel_clearance, minimum=0.0)
+        check_length("--lift-height", lift_height, minimum=0.0)
         s = load_settings(settings) if settings else None
         tp = load_toolpath(toolpath) if toolpath else None
         opts = {}

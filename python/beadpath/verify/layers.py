@@ -61,7 +61,7 @@ from beadpath.verify.shapes import Shapes
 if TYPE_CHECKING:
     from beadpath.scene import Scene
 
-__all__ = ["PrintSpec", "StructureSpec", "check_layers", "print_spec"]
+__all__ = ["PrintSpec", "StructureSpec", "check_layers", "check_length", "print_spec"]
 
 #: Radius (in bead widths) around a shared point where two centre lines may meet.
 VERTEX_ZONE = 1e-3
@@ -123,7 +123,10 @@ class PrintSpec:
         return 0.01 * self.layer_height
 
 
-def _number(name: str, value: Any, positive: bool = False, minimum: float | None = None) -> float | None:
+def check_length(name: str, value: Any, positive: bool = False, minimum: float | None = None) -> float | None:
+    """``value`` (mm) as a float when it is ``None`` or a finite number (``> 0`` when
+    ``positive``, ``>= minimum`` when given); else :class:`InvalidInputError` naming
+    ``name`` and the value."""
     if value is None:
         return None
     if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
@@ -181,10 +184,10 @@ def print_spec(
     otherwise; for a scene that is not a print without ``layer_height``, from the Z of the
     printing ``moves``. Raises :class:`~beadpath.errors.InvalidInputError` naming a bad
     option."""
-    layer_height = _number("layer_height", layer_height, positive=True)
-    z0 = _number("z0", z0)
-    travel_clearance = _number("travel_clearance", travel_clearance, minimum=0.0)
-    lift_height = _number("lift_height", lift_height, minimum=0.0)
+    layer_height = check_length("layer_height", layer_height, positive=True)
+    z0 = check_length("z0", z0)
+    travel_clearance = check_length("travel_clearance", travel_clearance, minimum=0.0)
+    lift_height = check_length("lift_height", lift_height, minimum=0.0)
     notes: list[str] = []
     is_print = bool(getattr(scene, "is_print", lambda: False)())
     count: int | None = None
