@@ -40,9 +40,19 @@ from beadpath.scene import OBSTACLE_LISTS
 
 if TYPE_CHECKING:
     from beadpath.api import PlanResult
+    from beadpath.print_result import PrintResult
     from beadpath.scene import Polyline, Raster, Region, Scene
 
-__all__ = ["PLOT_SUFFIXES", "ScenePlot", "draw_obstacles", "obstacle_colours", "plot_result", "plot_scene"]
+__all__ = [
+    "PLOT_SUFFIXES",
+    "ScenePlot",
+    "draw_obstacles",
+    "layer_masks",
+    "obstacle_colours",
+    "plot_print",
+    "plot_result",
+    "plot_scene",
+]
 
 #: The figure formats :func:`plot_scene` writes, by file suffix.
 PLOT_SUFFIXES: tuple[str, ...] = (".png", ".svg", ".pdf")
@@ -90,18 +100,25 @@ def _pyplot() -> Any:
 
 
 def obstacle_colours(
-    scene: Scene, by_source: bool = True
+    scene: Scene,
+    by_source: bool = True,
+    kept: dict[str, np.ndarray] | None = None,
+    band: tuple[float, float] | None = None,
 ) -> tuple[dict[str, np.ndarray], list[tuple[str, tuple[float, ...]]]]:
     """RGBA colours (n, 4) per obstacle list and the legend entries ``(label, rgba)``.
 
     With ``by_source``, one colour per source layer (the file when the source names no
     layer; obstacles without a source dim grey); otherwise dim grey. Obstacles left out
-    by their height range are light grey either way."""
+    by their height range are light grey either way: those outside ``kept`` (per list,
+    as :func:`layer_masks` gives them, with ``band`` the heights they were kept for;
+    default the structure's band, :func:`~beadpath.sceneinfo.kept_masks`)."""
     from matplotlib.colors import to_rgba
 
     from beadpath.sceneinfo import kept_masks, meets_band
 
     o = scene.obstacles
+    if kept is None:
+        band = scene.structure.z
     base = np.array(to_rgba(_OBSTACLE))
     colours = {kind: np.tile(base, (len(getattr(o, kind)), 1)) for kind in OBSTACLE_LISTS}
     legend: list[tuple[str, tuple[float, ...]]] = []
@@ -110,20 +127,39 @@ def obstacle_colours(
         palette = {k: to_rgba(_PALETTE[i % len(_PALETTE)]) for i, k in enumerate(dict.fromkeys(keys))}
         if not _all_covered(scene):
             legend.append(("no source", tuple(base)))
-        band = scene.structure.z
-        shown = {k for s, k in zip(o.sources, keys, strict=True) if meets_band(s.z, band)}
+        if kept is None:
+            shown = {k for s, k in zip(o.sources, keys, strict=True) if meets_band(s.z, band)}
+        else:
+            shown = {
+                k
+                for s, k in zip(o.sources, keys, strict=True)
+                if kept[s.kind][s.first : s.first + s.count].any()
+            }
         legend.extend((k, tuple(rgba)) for k, rgba in palette.items() if k in shown)
         for s, key in zip(reversed(o.sources), reversed(keys), strict=True):  # the first entry wins
             colours[s.kind][s.first : s.first + s.count] = palette[key]
-    masks = kept_masks(scene)
+    masks = kept_masks(scene) if kept is None else kept
     left = sum(int((~m).sum()) for m in masks.values())
     for kind, m in masks.items():
         colours[kind][~m] = _LEFT_OUT
     if left:
-        z = scene.structure.z
-        assert z is not None
-        legend.append((f"left out: outside z [{z[0]:g}, {z[1]:g}] ({left})", _LEFT_OUT))
+        where = f"outside z [{band[0]:g}, {band[1]:g}]" if band is not None else "outside the heights"
+        legend.append((f"left out: {where} ({left})", _LEFT_OUT))
     return colours, legend
+
+
+def layer_masks(scene: Scene, bands: Sequence[tuple[float, float]]) -> dict[str, np.ndarray]:
+    """Per obstacle list, True for the obstacles that meet at least one of ``bands``
+    (the height bands of print layers, mm): an obstacle meets a band when its source's
+    height range overlaps it (no range: every band)."""
+    from beadpath.sceneinfo import meets_band
+
+    o = scene.obstacles
+    keep = {kind: np.ones(len(getattr(o, kind)), bool) for kind in OBSTACLE_LISTS}
+    for src in o.sources:
+        if src.z is not None and not any(meets_band(src.z, b) for b in bands):
+            keep[src.kind][src.first : src.first + src.count] = False
+    return keep
 
 
 def _short(text: str, n: int) -> str:
@@ -413,20 +449,23 @@ def draw_obstacles(
     scene: Scene,
     colours: dict[str, np.ndarray] | None = None,
     clearance: bool = True,
+    kept: dict[str, np.ndarray] | None = None,
 ) -> None:
     """Draw every obstacle of ``scene`` as itself on ``ax`` (see the module doc), filled
     with ``colours`` (per list, (n, 4) RGBA; default :func:`obstacle_colours` without
-    sources), with the clearance zones beneath when ``clearance`` (around the obstacles
-    the planners see: none around those left out by height)."""
+    sources), with the clearance zones beneath when ``clearance`` around the obstacles
+    the planners see (``kept``, per list; default those not left out by the structure's
+    band of heights)."""
     from beadpath.sceneinfo import kept_masks
 
+    if kept is None:
+        kept = kept_masks(scene)  # zones only around the obstacles the planners see
     if colours is None:
-        colours, _ = obstacle_colours(scene, by_source=False)
+        colours, _ = obstacle_colours(scene, by_source=False, kept=kept)
     o = scene.obstacles
     c = scene.effective_clearance if clearance else 0.0
 
     large = o.count() > RASTERIZE_ABOVE
-    kept = kept_masks(scene)  # zones only around the obstacles the planners see
 
     def add(coll: Any) -> None:
         coll.set_rasterized(large)
@@ -647,3 +686,241 @@ def plot_result(
             fig.savefig(path_svg, bbox_inches="tight")
     finally:
         plt.close(fig)
+
+
+# --------------------------------------------------------------------------- prints
+
+#: Colour of a travel (dashed), of a lifted travel (dash-dot, a ``^`` where the nozzle
+#: rises and a ``v`` where it comes down) and of a travel without a clear path (a dotted chord).
+TRAVEL_COLOUR = "#e6007e"
+LIFT_COLOUR = "#7f00ff"
+NO_TRAVEL_COLOUR = "tab:red"
+#: The colour map of the print order (first stroke dark, last light).
+ORDER_CMAP = "viridis"
+
+
+def _order_colours(n: int) -> list[tuple[float, ...]]:
+    """``n`` colours of :data:`ORDER_CMAP`, first to last (its top end left out: too pale)."""
+    from matplotlib import colormaps
+
+    cmap = colormaps[ORDER_CMAP]
+    return [tuple(cmap(0.85 * i / max(n - 1, 1))) for i in range(n)]
+
+
+def _pass_start(stroke: Any, p: Any) -> tuple[float, float]:
+    """Where pass ``p`` of ``stroke`` starts: vertex ``start_vertex`` (closed), the last
+    vertex (open, reversed) or the first."""
+    v = stroke.vertices
+    if stroke.closed:
+        return tuple(v[p.start_vertex % len(v)])  # type: ignore[return-value]
+    return tuple(v[-1] if p.reversed else v[0])  # type: ignore[return-value]
+
+
+def _pass_end(stroke: Any, p: Any) -> tuple[float, float]:
+    """Where pass ``p`` of ``stroke`` ends (a closed stroke: where it started)."""
+    if stroke.closed:
+        return _pass_start(stroke, p)
+    v = stroke.vertices
+    return tuple(v[0] if p.reversed else v[-1])  # type: ignore[return-value]
+
+
+def _travel_xy(t: Any) -> tuple[np.ndarray, bool]:
+    """A travel's drawn points and whether it has a path (else its chord)."""
+    if t.status == "exact" and len(t.points):
+        return np.asarray(t.points, np.float64).reshape(-1, 2), True
+    return np.array([t.start, t.goal], np.float64), False
+
+
+def _draw_plan(ax: Any, plan: Any, stroke: Any, colour: Any, band: bool) -> None:
+    """A stroke plan's legs (exact: the path; else the chord dashed in the status colour),
+    with its bead (``band``: the path swept by the bead width) beneath, light."""
+    chunks = []
+    for k, leg in enumerate(plan.legs):
+        if leg.status == "exact" and len(leg.points):
+            pts = np.asarray(leg.points, np.float64).reshape(-1, 2)
+            chunks.append(pts)
+            ax.plot(
+                pts[:, 0], pts[:, 1], "-", color=colour, linewidth=1.8, zorder=4.2, solid_capstyle="round"
+            )
+        else:
+            a = stroke.vertices[k]
+            b = stroke.vertices[(k + 1) % len(stroke.vertices)]
+            ax.plot(
+                [a[0], b[0]], [a[1], b[1]], "--", color=_STATUS_COLOURS.get(leg.status, "black"),
+                linewidth=1.2, zorder=4.2,
+            )  # fmt: skip
+    if band and chunks:
+        from matplotlib.path import Path as MPath
+
+        verts = np.concatenate(chunks)
+        codes = np.full(len(verts), MPath.LINETO, MPath.code_type)
+        codes[np.cumsum([0] + [len(c) for c in chunks[:-1]])] = MPath.MOVETO
+        rgba = (*colour[:3], 0.22)
+        coll = _data_width_collection(
+            [MPath(verts, codes)],
+            np.array([stroke.bead_width]),
+            facecolors="none",
+            edgecolors=[rgba],
+            zorder=3.5,
+        )
+        ax.add_collection(coll, autolim=False)
+
+
+def _draw_travel(ax: Any, t: Any) -> None:
+    xy, ok = _travel_xy(t)
+    if not ok:
+        ax.plot(xy[:, 0], xy[:, 1], ":", color=NO_TRAVEL_COLOUR, linewidth=1.4, zorder=4.6)
+        ax.plot(*xy.mean(axis=0), "x", color=NO_TRAVEL_COLOUR, markersize=8, mew=2, zorder=4.7)
+        return
+    if t.lift:
+        ax.plot(xy[:, 0], xy[:, 1], "-.", color=LIFT_COLOUR, linewidth=1.6, zorder=4.6)
+        ax.plot(xy[0, 0], xy[0, 1], "^", color=LIFT_COLOUR, markersize=7, zorder=4.7)
+        ax.plot(xy[-1, 0], xy[-1, 1], "v", color=LIFT_COLOUR, markersize=7, zorder=4.7)
+    else:
+        ax.plot(xy[:, 0], xy[:, 1], "--", color=TRAVEL_COLOUR, linewidth=1.6, zorder=4.6, dashes=(4, 2))
+
+
+def _find_layer(result: PrintResult, layer: int) -> Any:
+    for lay in result.layers:
+        if lay.index == layer:
+            return lay
+    have = f"{result.layers[0].index} .. {result.layers[-1].index}" if result.layers else "none"
+    raise InvalidInputError.of("layer", repr(layer), f"the print's layers are {have}")
+
+
+def _print_order(result: PrintResult, layers: Sequence[Any]) -> list[int]:
+    """The strokes in print order: the summary's ``order``, else their first passes'."""
+    order = [int(i) for i in (result.summary.get("order") or [])]
+    seen = dict.fromkeys(order)
+    for lay in layers:
+        for p in lay.passes:
+            if p.kind == "stroke":
+                seen.setdefault(result.plans[p.plan].stroke)
+    return list(seen)
+
+
+def plot_print(
+    result: PrintResult,
+    layer: int | None = None,
+    paths: str | Path | Sequence[str | Path] = (),
+    *,
+    title: str | None = None,
+    clearance: bool = True,
+    legend: bool = True,
+    dpi: int = 110,
+) -> ScenePlot:
+    """Draw a planned print into each of ``paths`` (``.png``, ``.svg`` or ``.pdf``).
+
+    ``layer`` (a layer index) draws that layer: its strokes in its print order, each
+    coloured by its place in the order (:data:`ORDER_CMAP`, first dark) and numbered
+    1, 2, ... at its start (a dot; a square where it stops), its bead beneath, light; its
+    travels dashed (:data:`TRAVEL_COLOUR`), lifted ones dash-dot with ``^``/``v`` where the
+    nozzle rises and comes down (:data:`LIFT_COLOUR`), travels without a clear path as a
+    dotted red chord; the obstacles that meet the layer's band of heights as
+    :func:`draw_obstacles` draws them (with their clearance zones when ``clearance``),
+    the others light grey. ``layer=None`` draws the whole print: every stroke plan, the
+    strokes numbered in the print's order (``summary["order"]``), every distinct travel
+    of every layer, the obstacles that meet any layer. Equal aspect, mm; PNG at ``dpi``.
+    Returns the :class:`ScenePlot` (pixel of a scene point in the PNG)."""
+    from beadpath.sceneinfo import obstacle_bounds
+
+    targets = check_plot_paths([paths] if isinstance(paths, (str, Path)) else list(paths), "paths")
+    scene = result.scene
+    layers = list(result.layers) if layer is None else [_find_layer(result, layer)]
+    kept = layer_masks(scene, [lay.band for lay in layers])
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(9.5, 7), dpi=dpi)
+    fig.subplots_adjust(left=0.09, right=0.72 if legend else 0.97, bottom=0.08, top=0.88)
+    try:
+        band = (min(lay.band[0] for lay in layers), max(lay.band[1] for lay in layers)) if layers else None
+        colours, entries = obstacle_colours(scene, by_source=True, kept=kept, band=band)
+        draw_obstacles(ax, scene, colours, clearance=clearance, kept=kept)
+        order = _print_order(result, layers)
+        if layer is not None:  # this layer's own order
+            order = [result.plans[p.plan].stroke for p in layers[0].passes if p.kind == "stroke"]
+        rank = {s: i for i, s in enumerate(dict.fromkeys(order))}
+        palette = _order_colours(len(rank))
+        starts: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
+        drawn: set[int] = set()
+        travels: dict[Any, Any] = {}
+        for lay in layers:
+            for p in lay.passes:
+                if p.kind == "travel" and p.travel is not None:
+                    t = p.travel
+                    key = (t.start, t.goal, t.lift, t.status, round(float(t.length), 6))
+                    travels.setdefault(key, t)
+                    continue
+                plan = result.plans[p.plan]
+                stroke = result.strokes[plan.stroke]
+                if plan.index not in drawn:
+                    drawn.add(plan.index)
+                    _draw_plan(ax, plan, stroke, palette[rank[plan.stroke]], band=layer is not None)
+                starts.setdefault(plan.stroke, (_pass_start(stroke, p), _pass_end(stroke, p)))
+        for t in travels.values():
+            _draw_travel(ax, t)
+        step = max(1, math.ceil(len(starts) / MAX_VERTEX_LABELS))
+        for s, (a, b) in starts.items():
+            colour = palette[rank[s]]
+            ax.plot(*a, "o", color=colour, markeredgecolor="black", markersize=6, zorder=5)
+            ax.plot(*b, "s", color=colour, markeredgecolor="black", markersize=4, zorder=5)
+            if rank[s] % step == 0:
+                ax.annotate(
+                    str(rank[s] + 1), a, textcoords="offset points", xytext=(6, 6), fontsize=9, zorder=6,
+                    color="black", bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": colour, "lw": 1},
+                )  # fmt: skip
+        _frame(ax, scene, obstacle_bounds(scene))
+        head = title or scene.name or "print"
+        m = layers[0].metrics if layer is not None else result.metrics
+        where = (
+            f"layer {layers[0].index} (z {layers[0].z:g} mm)"
+            if layer is not None
+            else f"{len(result.layers)} layers"
+        )
+        ax.set_title(
+            f"{head}\n{result.planner}: {result.status}; {where}: {len(rank)} strokes, "
+            f"{int(m.get('travels', len(travels)))} travels ({float(m.get('travel_length', 0.0)):.0f} mm), "
+            f"{int(m.get('lifts', 0))} lifts"
+        )
+        if legend:
+            from matplotlib.lines import Line2D
+            from matplotlib.patches import Patch
+
+            handles: list[Any] = []
+            if palette:
+                handles.append(Line2D([], [], color=palette[0], lw=1.8, marker="o", label="stroke 1 (first)"))
+                if len(palette) > 1:
+                    handles.append(
+                        Line2D(
+                            [],
+                            [],
+                            color=palette[-1],
+                            lw=1.8,
+                            marker="o",
+                            label=f"stroke {len(palette)} (last)",
+                        )
+                    )
+                handles.append(Line2D([], [], color="black", lw=0, marker="s", ms=4, label="stroke end"))
+            handles.append(Line2D([], [], color=TRAVEL_COLOUR, ls="--", lw=1.6, label="travel"))
+            if any(t.lift for t in travels.values()):
+                handles.append(
+                    Line2D([], [], color=LIFT_COLOUR, ls="-.", lw=1.6, marker="^", label="lifted travel")
+                )
+            if any(t.status != "exact" for t in travels.values()):
+                handles.append(
+                    Line2D([], [], color=NO_TRAVEL_COLOUR, ls=":", lw=1.4, label="no clear travel")
+                )
+            handles += [
+                Patch(facecolor=cast(Any, rgba), edgecolor="black", linewidth=0.4, label=_short(k, 40))
+                for k, rgba in entries[:12]
+            ]
+            ax.legend(
+                handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False
+            )
+        for p in targets:
+            fig.savefig(p, dpi=dpi)
+        width, height = fig.canvas.get_width_height()
+        flip = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, height], [0.0, 0.0, 1.0]])
+        to_pixel = flip @ ax.transData.get_matrix()
+    finally:
+        plt.close(fig)
+    return ScenePlot(tuple(targets), (int(width), int(height)), to_pixel)

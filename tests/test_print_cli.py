@@ -1,0 +1,223 @@
+"""The plot and the ``plan`` command of a print (many structures, many layers): the
+figure read back as a PNG (a travel's colour where the travel is), the summary tables,
+the print flags overriding the scene's ``print:`` section, and ``--out``.
+
+The prints are built by hand (:func:`hand_print`: straight walls, each leg one line,
+travels straight) so that every pixel tested is known."""
+
+from __future__ import annotations
+
+import math
+
+import beadpath as bp
+import numpy as np
+import pytest
+from beadpath.errors import InvalidInputError
+from beadpath.plot import LIFT_COLOUR, TRAVEL_COLOUR, plot_print
+from beadpath.print_result import Layer, Pass, PrintResult, Stroke, StrokePart, StrokePlan, Travel
+from beadpath.toolpath import LegResult
+from matplotlib.colors import to_rgb
+from PIL import Image
+
+Point = tuple[float, float]
+
+
+def _line(a: Point, b: Point) -> dict:
+    return {"type": "line", "start": [float(a[0]), float(a[1])], "end": [float(b[0]), float(b[1])]}
+
+
+def _leg(k: int, a: Point, b: Point) -> LegResult:
+    d = math.dist(a, b)
+    return LegResult(
+        index=k, start=a, goal=b, status="exact", reason="", points=np.array([a, b], float),
+        elements=[_line(a, b)], metrics={"length": d}, stats={}, runtime_s=0.0,
+    )  # fmt: skip
+
+
+def _travel(a: Point, b: Point, lift: bool = False, status: str = "exact") -> Travel:
+    ok = status == "exact"
+    return Travel(
+        start=a, goal=b, status=status, reason="" if ok else "no clear travel", cause="" if ok else "travel",
+        lift=lift, elements=[_line(a, b)] if ok else [],
+        points=np.array([a, b], float) if ok else np.zeros((0, 2)),
+        length=math.dist(a, b) if ok else math.inf,
+    )  # fmt: skip
+
+
+def hand_print(
+    scene: bp.Scene,
+    walls: list[tuple[list[Point], bool]],
+    layers: int = 2,
+    lifts: set[int] = frozenset(),
+    height: float = 10.0,
+) -> PrintResult:
+    """A print of ``walls`` (vertices, closed) in list order, every layer the same: each
+    wall one stroke planned straight, travels straight from one stroke's end to the next
+    one's start (travel ``i`` of a layer lifted when ``i`` is in ``lifts``), and from the
+    end of a layer to the start of the next."""
+    strokes, plans = [], []
+    for i, (verts, closed) in enumerate(walls):
+        n = len(verts) if closed else len(verts) - 1
+        strokes.append(
+            Stroke(i, [tuple(map(float, v)) for v in verts], closed, [StrokePart(i, k) for k in range(n)],
+                   scene.bead_width, scene.effective_clearance, 0, layers)
+        )  # fmt: skip
+        legs = [_leg(k, verts[k], verts[(k + 1) % len(verts)]) for k in range(n)]
+        plans.append(
+            StrokePlan(
+                i, i, list(range(layers)), "exact", legs, {"length": sum(g.metrics["length"] for g in legs)}
+            )
+        )
+    out_layers = []
+    prev_end = None
+    total_travel = 0.0
+    n_travels = n_lifts = 0
+    for k in range(layers):
+        passes: list[Pass] = []
+        length = 0.0
+        travels = lifted = 0
+        for i, s in enumerate(strokes):
+            start = s.vertices[0]
+            if prev_end is not None:
+                t = _travel(prev_end, start, lift=travels in lifts)
+                passes.append(Pass("travel", travel=t))
+                length += t.length
+                lifted += t.lift
+                travels += 1
+            passes.append(Pass("stroke", plan=i))
+            prev_end = s.vertices[0] if s.closed else s.vertices[-1]
+        metrics = {"travel_length": length, "travels": travels, "lifts": lifted, "starts": len(strokes)}
+        band = (k * height, (k + 1) * height)
+        out_layers.append(Layer(k, band[1], band, "exact", passes, metrics))
+        total_travel += length
+        n_travels += travels
+        n_lifts += lifted
+    counts = {"strokes": len(strokes), "starts": len(strokes) * layers, "travel_length": total_travel}
+    return PrintResult(
+        status="exact", planner="hand", params={}, seed=0, resolution=scene.bead_width, scene=scene,
+        strokes=strokes, plans=plans, layers=out_layers, shifts=[],
+        metrics={"length": sum(p.metrics["length"] for p in plans) * layers, "travel_length": total_travel,
+                 "travels": n_travels, "lifts": n_lifts, "starts": len(strokes) * layers,
+                 "strokes": len(strokes)},
+        structure_metrics=[dict(p.metrics) for p in plans],
+        summary={"before_join": counts, "after_join": counts, "order": list(range(len(strokes)))},
+        options={"layer_mode": "all", "join": False, "order": "given", "seam": "aligned"},
+        setup_s=0.0, runtime_s=0.0,
+    )  # fmt: skip
+
+
+#: Three walls of a floor: two open, one closed room; a column, a low slab (z 0..15: only
+#: layer 0 meets it) and a high beam (z 25..40: only layer 2).
+WALLS: list[tuple[list[Point], bool]] = [
+    ([(100, 100), (900, 100)], False),
+    ([(900, 300), (900, 900)], False),
+    ([(200, 400), (600, 400), (600, 800), (200, 800)], True),
+]
+
+
+def _scene(**extra) -> bp.Scene:
+    d = {
+        "name": "three-walls",
+        "workspace": {"width": 1000, "height": 1000},
+        "bead_width": 20,
+        "structure": {"kind": "open", "vertices": [[100, 100], [900, 100]]},
+        "obstacles": {
+            "circles": [[400, 250, 30], [750, 600, 30], [100, 950, 20]],
+            "sources": [
+                {"kind": "circles", "first": 0, "layer": "COLUMN", "z": [0, 3000]},
+                {"kind": "circles", "first": 1, "layer": "SLAB", "z": [0, 15]},
+                {"kind": "circles", "first": 2, "layer": "BEAM", "z": [25, 40]},
+            ],
+        },
+    }
+    d.update(extra)
+    return bp.Scene.from_dict(d)
+
+
+def _near(px: tuple[int, ...], colour: str, tol: int = 60) -> bool:
+    want = [round(255 * c) for c in to_rgb(colour)]
+    return sum(abs(int(a) - b) for a, b in zip(px[:3], want, strict=True)) <= tol
+
+
+def _along(fig, img, a: Point, b: Point, colour: str, n: int = 40) -> int:
+    """How many of ``n`` points on the segment a-b show ``colour`` (dashes leave gaps)."""
+    hits = 0
+    for t in np.linspace(0.1, 0.9, n):
+        x, y = a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])
+        hits += _near(img.getpixel(fig.pixel(x, y)), colour)
+    return hits
+
+
+# --------------------------------------------------------------------------- the plot
+
+
+def test_plot_print_travels_where_they_are(tmp_path):
+    res = hand_print(_scene(), WALLS, layers=3, lifts={1})
+    out = tmp_path / "print.png"
+    fig = plot_print(res, 0, out)
+    img = Image.open(out).convert("RGB")
+    assert img.size == fig.size
+    # layer 0's travels: (900, 100) -> (900, 300) on the floor, (900, 900) -> (200, 400) lifted
+    assert _along(fig, img, (900, 100), (900, 300), TRAVEL_COLOUR) >= 10
+    assert _along(fig, img, (900, 900), (200, 400), LIFT_COLOUR) >= 5
+    assert _along(fig, img, (900, 900), (200, 400), TRAVEL_COLOUR) == 0
+    # nothing of a travel's colour where no travel is (a wall, the empty middle)
+    assert _along(fig, img, (150, 100), (850, 100), TRAVEL_COLOUR) == 0
+    assert _along(fig, img, (300, 550), (500, 550), TRAVEL_COLOUR) == 0
+    # layer 0 has no travel from an earlier layer; layer 1 has (200, 400) -> (100, 100)
+    assert _along(fig, img, (200, 400), (100, 100), TRAVEL_COLOUR) == 0
+    fig1 = plot_print(res, 1, tmp_path / "l1.png")
+    img1 = Image.open(tmp_path / "l1.png").convert("RGB")
+    assert _along(fig1, img1, (200, 400), (100, 100), TRAVEL_COLOUR) >= 10
+
+
+def test_plot_print_strokes_coloured_by_order(tmp_path):
+    res = hand_print(_scene(), WALLS, layers=1)
+    fig = plot_print(res, 0, tmp_path / "p.png")
+    img = Image.open(tmp_path / "p.png").convert("RGB")
+    from beadpath.plot import _order_colours
+
+    first, _, last = _order_colours(3)
+    # the first wall dark (viridis' start), the room light (its end)
+    hits_first = sum(_near(img.getpixel(fig.pixel(x, 100)), first, 40) for x in range(200, 800, 25))
+    hits_last = sum(_near(img.getpixel(fig.pixel(400, y)), last, 40) for y in (400,)) + sum(
+        _near(img.getpixel(fig.pixel(600, y)), last, 40) for y in range(450, 750, 25)
+    )
+    assert hits_first >= 15 and hits_last >= 8
+
+
+def test_plot_print_obstacles_of_the_layer(tmp_path):
+    res = hand_print(_scene(), WALLS, layers=3)
+    grey = []
+    for k in range(3):
+        fig = plot_print(res, k, tmp_path / f"l{k}.png", clearance=False)
+        img = Image.open(tmp_path / f"l{k}.png").convert("RGB")
+        slab, beam, column = (img.getpixel(fig.pixel(*c)) for c in ((750, 600), (100, 950), (400, 250)))
+        assert column[0] != column[1] or column[1] != column[2]  # the column meets every layer: coloured
+        grey.append((slab[0] == slab[1] == slab[2], beam[0] == beam[1] == beam[2]))
+    # the slab (z 0..15) meets layer 0 and 1 (bands 0..10, 10..20), the beam (25..40) layers 2 only
+    assert grey == [(False, True), (False, True), (True, False)]
+
+
+def test_plot_print_whole_print_and_files(tmp_path):
+    res = hand_print(_scene(), WALLS, layers=2, lifts={1})
+    outs = [tmp_path / "all.png", tmp_path / "all.svg"]
+    fig = plot_print(res, None, outs)
+    img = Image.open(outs[0]).convert("RGB")
+    assert _along(fig, img, (200, 400), (100, 100), TRAVEL_COLOUR) >= 10  # layer 1's first travel
+    assert _along(fig, img, (900, 900), (200, 400), LIFT_COLOUR) >= 5
+    assert outs[1].read_text().lstrip().startswith(("<?xml", "<svg"))
+    with pytest.raises(InvalidInputError, match="layer"):
+        plot_print(res, 7, tmp_path / "x.png")
+    with pytest.raises(InvalidInputError, match="extension"):
+        plot_print(res, 0, tmp_path / "x.txt")
+
+
+def test_plot_print_travel_without_a_path(tmp_path):
+    res = hand_print(_scene(), WALLS, layers=1)
+    lay = res.layers[0]
+    lay.passes[1] = Pass("travel", travel=_travel((900, 100), (900, 300), status="infeasible"))
+    fig = plot_print(res, 0, tmp_path / "bad.png")
+    img = Image.open(tmp_path / "bad.png").convert("RGB")
+    assert _along(fig, img, (900, 100), (900, 300), "tab:red") >= 5
+    assert _along(fig, img, (900, 100), (900, 300), TRAVEL_COLOUR) == 0
