@@ -10,11 +10,26 @@ from rich.markup import escape
 
 from beadpath import api
 from beadpath.cli.common import EXIT_NO, bad_input, console, parse_params
-from beadpath.cli.output import FILLET_RADIUS_HELP, OUTPUT_NAMES, SMOOTH_HELP, metrics_table, write_outputs
+from beadpath.cli.output import (
+    FILLET_RADIUS_HELP,
+    OUTPUT_NAMES,
+    SMOOTH_HELP,
+    metrics_table,
+    print_problems,
+    print_tables,
+    stroke_labels,
+    write_outputs,
+)
 from beadpath.outputs import check_dir
+from beadpath.print_result import PrintResult
 from beadpath.scene import Scene
+from beadpath.study.print_options import PRINT_OPTIONS, check_print_option, with_print_options
 
 __all__ = ["plan"]
+
+
+def _choices(name: str) -> str:
+    return " | ".join(PRINT_OPTIONS[name].choices)
 
 
 def plan(
@@ -51,19 +66,58 @@ def plan(
         ),
     ] = False,
     plot: Annotated[bool, typer.Option(help="Write plot.png and plot.svg.")] = True,
+    layer_mode: Annotated[
+        str | None,
+        typer.Option("--layer-mode", help=f"Print: {_choices('layer_mode')}; default the scene's."),
+    ] = None,
+    join: Annotated[
+        bool | None,
+        typer.Option(
+            "--join/--no-join", help="Print: join structures that meet into as few strokes as possible."
+        ),
+    ] = None,
+    order: Annotated[
+        str | None, typer.Option(help=f"Print: {_choices('order')}; default the scene's.")
+    ] = None,
+    seam: Annotated[str | None, typer.Option(help=f"Print: {_choices('seam')}; default the scene's.")] = None,
+    max_layer_shift: Annotated[
+        float | None,
+        typer.Option(help="Print: most a leg may move between layers (mm); default the scene's."),
+    ] = None,
+    lift: Annotated[str | None, typer.Option(help=f"Print: {_choices('lift')}; default the scene's.")] = None,
 ) -> None:
     """Plan SCENE; write toolpath.json, toolpath.csv, metrics.json and plot.png/.svg to --out.
 
-    --out may exist: those files of a previous run are replaced, nothing else; SCENE never."""
+    A print scene (`structures:` or `print:`) is planned as a print: every structure and
+    layer with the travels between them; the print flags override the scene's `print:`
+    section (on a one-structure scene they make it a print). --out may exist: those files
+    of a previous run are replaced, nothing else; SCENE never."""
     with bad_input():
         check_dir(out, OUTPUT_NAMES, (scene_path,))
         scene = Scene.load(scene_path)
+        overrides = {
+            "layer_mode": layer_mode, "join": join, "order": order, "seam": seam,
+            "max_layer_shift": max_layer_shift, "lift": lift,
+        }  # fmt: skip
+        for key, value in overrides.items():
+            if value is not None:
+                check_print_option(key, value, "--" + key.replace("_", "-"))
+        scene = with_print_options(scene, overrides)
         defaults = scene.planner
         name = planner or (defaults.name if defaults else "astar")
         params = dict(defaults.params) if defaults and defaults.name == name else {}
         params.update(parse_params(param))
         if seed is None:
             seed = defaults.seed if defaults else 0
+        if scene.is_print():
+            printed = api.plan_print(
+                scene, name, seed=seed, resolution=resolution, time_limit=time_limit, smooth=smooth,
+                fillet_radius=fillet_radius, **params,
+            )  # fmt: skip
+    if scene.is_print():
+        _report_print(printed, scene_path, scene, seed, out, plot)
+        return
+    with bad_input():
         result = api.plan(
             scene,
             name,
@@ -80,6 +134,25 @@ def plan(
     for leg in result.legs:
         if leg.status != "exact":
             console.print(f"leg {leg.index}: [red]{leg.status}[/]: {escape(leg.reason)}", highlight=False)
+    console.print(f"wrote {out}/", highlight=False)
+    if not result.exact:
+        raise typer.Exit(code=EXIT_NO)
+
+
+def _report_print(
+    result: PrintResult, scene_path: Path, scene: Scene, seed: int, out: Path, plot: bool
+) -> None:
+    """Write a print's files, print its tables and its problems; exit 1 unless exact."""
+    write_outputs(result, out, plot=plot, inputs=(scene_path,))
+    for table in print_tables(f"{scene.name or scene_path.name} (seed {seed})", result):
+        console.print(table)
+    labels = stroke_labels(result)
+    order = [int(i) for i in result.summary.get("order") or []]
+    if order:
+        text = ", ".join(f"{i} ({labels[i]})" for i in order[:50]) + (" ..." if len(order) > 50 else "")
+        console.print(f"print order: {escape(text)}", highlight=False)
+    for problem in print_problems(result):
+        console.print(f"[red]{escape(problem)}[/]", highlight=False)
     console.print(f"wrote {out}/", highlight=False)
     if not result.exact:
         raise typer.Exit(code=EXIT_NO)
