@@ -13,7 +13,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from beadpath.study.worker import METRICS
+from beadpath.study.worker import METRICS, PRINT_METRICS
 
 __all__ = [
     "PAPER_FORMS",
@@ -133,9 +133,10 @@ class PointStats:
     ``success`` = exact / all trials (the paper's raw rate); ``solved_feasible`` = exact /
     trials the oracle found feasible (``nan`` with none); each with its Wilson interval.
     ``metrics[name] = (mean, lo, hi)`` over exact trials (``runtime_s`` included) of the
-    stored structure aggregates; ``paper[name]`` the same of :func:`paper_form` (the paper's
-    way of counting: turns summed over legs); ``runtime`` over all trials that ran,
-    whatever their status.
+    stored structure aggregates and the print columns
+    (:data:`~beadpath.study.worker.PRINT_METRICS`); ``paper[name]`` the same of
+    :func:`paper_form` (the paper's way of counting: turns summed over legs); ``runtime``
+    over all trials that ran, whatever their status.
     """
 
     n: int
@@ -173,7 +174,7 @@ def point_stats(rows: Iterable[dict[str, Any]]) -> PointStats:
         success=wilson(len(exact), n),
         solved_feasible=wilson(exact_feas, len(feas)),
         runtime=mean_ci([r["runtime_s"] for r in rows if r.get("runtime_s") is not None]),
-        metrics={m: mean_ci([r.get(m) for r in exact]) for m in (*METRICS, "runtime_s")},
+        metrics={m: mean_ci([r.get(m) for r in exact]) for m in (*METRICS, *PRINT_METRICS, "runtime_s")},
         statuses=dict(statuses),
         paper={m: mean_ci([paper_form(r, m) for r in exact]) for m in PAPER_FORMS},
     )

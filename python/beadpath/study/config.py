@@ -19,6 +19,19 @@ counts, or explicit ``cases``) x seeds x planners x a parameter grid x repetitio
 picks, per planner, structure and arrangement, the count whose success rate in sweep
 ``obstacles`` is nearest 50 % (``combine: min`` takes the least over that sweep's planners).
 Errors name the field: ``invalid sweeps[1].planners[0] = 'rrtx': unknown planner ...``.
+
+**Prints.** A sweep may plan print scenes (many structures, many layers) instead of the
+paper's: ``scenes`` (scene files, relative to the study file) or ``floor_plans``
+(:func:`beadpath.generate.floor_plan` with each scene seed), and sweep the print options
+(:data:`~beadpath.study.print_options.PRINT_OPTIONS`) as axes under ``print``; ``x`` may
+name one of them. Its trials record the print's metrics (travel length, starts, lifts,
+layer shifts; :data:`~beadpath.study.worker.PRINT_COLUMNS`)::
+
+      - name: print-options
+        floor_plans: {walls: [8], obstacles: [40], layers: 6}
+        planners: [tangent]
+        x: join
+        print: {join: [false, true], lift: [never, when_needed]}
 """
 
 from __future__ import annotations
@@ -39,6 +52,7 @@ __all__ = [
     "MAX_TRIALS",
     "Case",
     "DerivedCount",
+    "FloorPlans",
     "PaperClaim",
     "PlannerEntry",
     "StudyConfig",
@@ -69,7 +83,7 @@ Name = Annotated[str, Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", max_length=
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
 
 
 class PlannerEntry(_Strict):
@@ -104,6 +118,19 @@ class DerivedCount(_Strict):
     )
 
 
+class FloorPlans(_Strict):
+    """Generated floor plans (:func:`beadpath.generate.floor_plan`), one per scene seed and
+    per ``walls`` x ``obstacles`` value."""
+
+    walls: list[Annotated[int, Field(ge=0, le=10_000, strict=True)]] = Field(min_length=1)
+    obstacles: list[Count] = Field(min_length=1)
+    partial: float = Field(
+        default=0.5, ge=0, le=1, strict=True, description="Share of partial-height obstacles."
+    )
+    rooms: int = Field(default=1, ge=0, le=10_000, strict=True, description="Free-standing closed rooms.")
+    layers: int = Field(default=10, ge=1, le=100_000, strict=True, description="Layers of every structure.")
+
+
 class Sweep(_Strict):
     """One sweep: a cartesian product of scenes, seeds, planners and parameter values."""
 
@@ -121,6 +148,19 @@ class Sweep(_Strict):
     counts: list[Count] | DerivedCount | None = None
     cases: list[Case] | None = Field(
         default=None, description="Explicit scene families (instead of the product)."
+    )
+    scenes: list[str] | None = Field(
+        default=None,
+        description="Scene files (print scenes or any), relative to the study file (instead of counts).",
+    )
+    floor_plans: FloorPlans | None = Field(
+        default=None, description="Generated floor plans (instead of counts)."
+    )
+    print_axes: dict[str, list[Any]] = Field(
+        default_factory=dict,
+        alias="print",
+        description="Print options to sweep (cartesian product): layer_mode, join, order, seam, "
+        "seam_vertex, max_layer_shift, lift, lift_height, layers.",
     )
     planners: Literal["all"] | list[str | PlannerEntry] = Field(
         description="`all` (every registered planner) or a list of names / entries."
@@ -159,13 +199,40 @@ class Sweep(_Strict):
 
     @model_validator(mode="after")
     def _scenes(self) -> Sweep:
-        if (self.counts is None) == (self.cases is None):
-            raise ValueError("give exactly one of counts or cases")
+        given = [
+            self.counts is not None,
+            self.cases is not None,
+            self.scenes is not None,
+            self.floor_plans is not None,
+        ]
+        if sum(given) != 1:
+            raise ValueError("give exactly one of counts, cases, scenes or floor_plans")
         if self.cases is not None and not self.cases:
             raise ValueError("cases is empty")
+        if self.scenes is not None and not self.scenes:
+            raise ValueError("scenes is empty")
         if isinstance(self.counts, list) and not self.counts:
             raise ValueError("counts is empty")
         return self
+
+    @field_validator("print_axes")
+    @classmethod
+    def _print_axes(cls, v: dict[str, list[Any]]) -> dict[str, list[Any]]:
+        from beadpath.study.print_options import check_print_option
+
+        out = {}
+        for name, values in v.items():
+            if not values:
+                raise ValueError(f"print.{name} is empty")
+            out[name] = [check_print_option(name, x, f"print.{name}[{i}]") for i, x in enumerate(values)]
+            if len(set(map(repr, out[name]))) != len(out[name]):
+                raise ValueError(f"print.{name} = {values!r}: a value repeats")
+        return out
+
+    @property
+    def is_print(self) -> bool:
+        """True when the sweep plans print scenes (files, floor plans) or sweeps print options."""
+        return self.scenes is not None or self.floor_plans is not None or bool(self.print_axes)
 
     @field_validator("grid")
     @classmethod
@@ -292,7 +359,7 @@ class StudyConfig(_Strict):
 
     def to_yaml(self) -> str:
         """The config as YAML (unset defaults included)."""
-        return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
+        return yaml.safe_dump(self.model_dump(mode="json", by_alias=True), sort_keys=False)
 
 
 def _is_union_tag(part: Any) -> bool:
@@ -367,9 +434,11 @@ def _check_registry(cfg: StudyConfig) -> list[str]:
             for e in entries:
                 if e.name in reg:
                     check_params(f"{base}.{key}", e.name, getattr(s, key), False)
-        axes = {k for e in entries for k in e.grid} | set(s.grid)
+        axes = {k for e in entries for k in e.grid} | set(s.grid) | set(s.print_axes)
         if s.x != "count" and s.x not in axes:
-            problems.append(f"invalid {base}.x = {s.x!r}: must be 'count' or a parameter of the grid")
+            problems.append(
+                f"invalid {base}.x = {s.x!r}: must be 'count', a parameter of the grid or a print axis"
+            )
         if s.x == "count" and s.counts is not None and not isinstance(s.counts, list):
             problems.append(f"invalid {base}.x = 'count': counts are derived; sweep a parameter instead")
     return problems
@@ -438,6 +507,10 @@ def estimate_trials(cfg: StudyConfig) -> int:
     for s in cfg.sweeps:
         if s.cases is not None:
             families = len(s.cases)
+        elif s.scenes is not None:
+            families = len(s.scenes)
+        elif s.floor_plans is not None:
+            families = len(s.floor_plans.walls) * len(s.floor_plans.obstacles)
         else:
             counts = len(s.counts) if isinstance(s.counts, list) else 1
             families = len(s.structures) * len(s.arrangements) * counts
@@ -447,6 +520,8 @@ def estimate_trials(cfg: StudyConfig) -> int:
             for values in e.grid.values():
                 combos *= len(values)
             per_planner += combos
+        for values in s.print_axes.values():
+            per_planner *= len(values)
         total += families * (s.seeds or cfg.seeds) * s.repetitions * per_planner
     return total
 
@@ -454,7 +529,13 @@ def estimate_trials(cfg: StudyConfig) -> int:
 def load_config(path: str | Path) -> StudyConfig:
     """Read and validate a study YAML file (read under the limits of :mod:`beadpath.io.text`)."""
     p = Path(path)
-    return parse_config(load_yaml(p, "study", StudyConfigError), source=str(p))
+    data = load_yaml(p, "study", StudyConfigError)
+    if isinstance(data, dict) and isinstance(data.get("sweeps"), list):
+        for sweep in data["sweeps"]:
+            files = sweep.get("scenes") if isinstance(sweep, dict) else None
+            if isinstance(files, list):
+                sweep["scenes"] = [str((p.parent / f).resolve()) if isinstance(f, str) else f for f in files]
+    return parse_config(data, source=str(p))
 
 
 def paper_config_path() -> Path:

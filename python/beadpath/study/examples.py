@@ -1,6 +1,6 @@
 """The example trials a study's report draws, planned once by the runner into the store.
 
-For each case of a performance sweep the example scene is the first scene seed the oracle
+For each case of a performance sweep (not a print sweep) the example scene is the first scene seed the oracle
 found feasible (else the first); each planner's trial on that scene is planned without
 and with smoothing (:data:`SMOOTH_MODES`) and its ``toolpath.json`` saved in the store's
 ``paths`` table (:meth:`~beadpath.study.store.Store.add_paths`). The report reads those
@@ -45,7 +45,8 @@ class ExampleCase:
 
 def performance_trial_ids(cfg: StudyConfig, points: dict[str, list[Point]]) -> list[str]:
     """Ids of the trials of the performance sweeps (the rows :func:`example_cases` reads)."""
-    return [t for s in cfg.sweeps if s.kind == "performance" for p in points[s.name] for t in p.trial_ids]
+    perf = [s for s in cfg.sweeps if s.kind == "performance" and not s.is_print]
+    return [t for s in perf for p in points[s.name] for t in p.trial_ids]
 
 
 def example_cases(
@@ -54,7 +55,7 @@ def example_cases(
     """Per performance sweep and case: the first scene whose row the oracle found feasible
     (the first scene when none is), and the trial of each planner on that scene."""
     out = []
-    for s in [s for s in cfg.sweeps if s.kind == "performance"]:
+    for s in [s for s in cfg.sweeps if s.kind == "performance" and not s.is_print]:
         cases: dict[str, list[Point]] = defaultdict(list)
         for pt in points[s.name]:
             cases[pt.case].append(pt)

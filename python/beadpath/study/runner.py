@@ -141,7 +141,7 @@ def run_study(
                 f"invalid name = {cfg.name!r}: {out / 'study.sqlite'} holds study {old!r}; use another --out"
             )
         store.set_meta("study", cfg.name)
-        store.set_meta("config", cfg.model_dump(mode="json"))
+        store.set_meta("config", cfg.model_dump(mode="json", by_alias=True))
         store.set_meta("schema", SCHEMA)
         done = store.done_ids()
         done_before = set(done)

@@ -17,18 +17,24 @@ import itertools
 import json
 from dataclasses import dataclass, field
 from functools import cache
+from pathlib import Path
 from typing import Any
 
 from beadpath.study.config import DerivedCount, StudyConfig, Sweep, resolve_planners
 
 __all__ = [
+    "AnySceneSpec",
+    "FileSceneSpec",
+    "FloorPlanSpec",
     "OracleSpec",
     "Point",
     "SceneSpec",
     "TrialSpec",
     "expand_sweep",
+    "print_x",
     "registry",
     "resolve_oracle",
+    "scene_spec_from_dict",
     "spec_hash",
 ]
 
@@ -88,6 +94,150 @@ class SceneSpec:
 
 
 @dataclass(frozen=True)
+class FileSceneSpec:
+    """A scene file (a print scene or any): its resolved ``path``, the ``sha256`` of its
+    bytes (a changed file is another scene), and what the rows show of it: ``name`` (the
+    file's stem, the ``arrangement`` column), ``kind`` (``print`` or the structure's kind,
+    the ``structure`` column) and ``count`` (its obstacles). The scene seed does not enter."""
+
+    path: str
+    sha256: str
+    name: str
+    kind: str
+    count: int
+    seed: None = None
+
+    @property
+    def structure(self) -> str:
+        """The ``structure`` column."""
+        return self.kind
+
+    @property
+    def arrangement(self) -> str:
+        """The ``arrangement`` column."""
+        return self.name
+
+    def to_dict(self) -> dict[str, Any]:
+        """The spec as a plain dict (the ``scene`` column)."""
+        return {
+            "preset": "file", "path": self.path, "sha256": self.sha256, "name": self.name,
+            "kind": self.kind, "count": self.count, "seed": None,
+        }  # fmt: skip
+
+    @property
+    def hash(self) -> str:
+        """Stable id of the scene."""
+        return spec_hash(self.to_dict())
+
+    def build(self) -> Any:
+        """The :class:`beadpath.Scene` read from the file; :class:`InvalidInputError` when
+        the file changed since the study was expanded."""
+        from beadpath.errors import InvalidInputError
+        from beadpath.scene import Scene
+
+        now = _sha256(Path(self.path))
+        if now != self.sha256:
+            raise InvalidInputError.of(
+                "scenes", repr(self.path), "the file changed since the study was expanded; run it again"
+            )
+        return Scene.load(self.path)
+
+    @classmethod
+    def of(cls, path: str | Path) -> FileSceneSpec:
+        """The spec of the file ``path`` (read once per process while it is unchanged)."""
+        p = Path(path).resolve()
+        st = p.stat() if p.exists() else None
+        key = (str(p), st.st_mtime_ns if st else 0, st.st_size if st else 0)
+        hit = _FILE_SPECS.get(key)
+        if hit is None:
+            from beadpath.scene import Scene
+
+            scene = Scene.load(p)
+            kind = "print" if scene.is_print() else scene.structure.kind
+            hit = cls(str(p), _sha256(p), p.stem, kind, scene.obstacles.count())
+            _FILE_SPECS[key] = hit
+        return hit
+
+
+_FILE_SPECS: dict[tuple[str, int, int], FileSceneSpec] = {}
+
+
+def _sha256(p: Path) -> str:
+    from beadpath.errors import InvalidInputError
+
+    try:
+        return hashlib.sha256(p.read_bytes()).hexdigest()
+    except OSError as exc:
+        raise InvalidInputError.of("scenes", repr(str(p)), f"cannot read it: {exc.strerror or exc}") from None
+
+
+@dataclass(frozen=True)
+class FloorPlanSpec:
+    """A generated floor plan (:func:`beadpath.generate.floor_plan`): ``walls`` open walls,
+    ``obstacles`` obstacles (a share ``partial`` of partial height), ``rooms`` closed rooms,
+    ``layers`` layers, scene ``seed``. Rows: ``structure`` ``floor_plan``, ``arrangement``
+    ``walls<N>``, ``count`` the obstacles."""
+
+    walls: int
+    obstacles: int
+    partial: float
+    rooms: int
+    layers: int
+    seed: int
+
+    structure = "floor_plan"
+
+    @property
+    def arrangement(self) -> str:
+        """The ``arrangement`` column: ``walls<N>``."""
+        return f"walls{self.walls}"
+
+    @property
+    def count(self) -> int:
+        """The ``count`` column: the obstacles."""
+        return self.obstacles
+
+    def to_dict(self) -> dict[str, Any]:
+        """The spec as a plain dict (the ``scene`` column)."""
+        return {
+            "preset": "floor_plan", "walls": self.walls, "obstacles": self.obstacles, "partial": self.partial,
+            "rooms": self.rooms, "layers": self.layers, "seed": self.seed,
+        }  # fmt: skip
+
+    @property
+    def hash(self) -> str:
+        """Stable id of the scene."""
+        return spec_hash(self.to_dict())
+
+    def build(self) -> Any:
+        """The :class:`beadpath.Scene`."""
+        from beadpath.generate import floor_plan
+        from beadpath.scene import Scene
+
+        data = floor_plan(
+            self.seed, self.walls, self.obstacles, self.partial, rooms=self.rooms, layers=self.layers
+        )
+        return Scene.from_dict(data, source=f"floor_plan(seed {self.seed})")
+
+
+#: Any scene spec of a trial.
+AnySceneSpec = SceneSpec | FileSceneSpec | FloorPlanSpec
+
+
+def scene_spec_from_dict(d: dict[str, Any]) -> AnySceneSpec:
+    """The scene spec of a ``scene`` column / a trial's ``scene`` (by its ``preset``)."""
+    preset = d.get("preset", "paper")
+    if preset == "file":
+        return FileSceneSpec(d["path"], d["sha256"], d["name"], d["kind"], int(d["count"]))
+    if preset == "floor_plan":
+        return FloorPlanSpec(
+            int(d["walls"]), int(d["obstacles"]), float(d["partial"]), int(d["rooms"]), int(d["layers"]),
+            int(d["seed"]),
+        )  # fmt: skip
+    return SceneSpec.from_dict(d)
+
+
+@dataclass(frozen=True)
 class OracleSpec:
     """The feasibility oracle: a planner and its parameters, or ``none``."""
 
@@ -130,16 +280,19 @@ class TrialSpec:
     """One trial. ``params`` are the effective parameters (registry defaults filled in),
     sorted; ``seed`` is the planner seed (None for a deterministic planner)."""
 
-    scene: SceneSpec
+    scene: AnySceneSpec
     planner: str
     params: tuple[tuple[str, float], ...]
     seed: int | None
     oracle: OracleSpec
     time_limit: float | None = None
+    #: Print options set over the scene's ``print:`` section (sorted by name).
+    print_options: tuple[tuple[str, Any], ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
-        """Plain dict: what the id hashes and what a worker receives."""
-        return {
+        """Plain dict: what the id hashes and what a worker receives (``print`` only when
+        print options are set: the ids of the paper's trials are unchanged)."""
+        d = {
             "scene": self.scene.to_dict(),
             "planner": self.planner,
             "params": dict(self.params),
@@ -147,6 +300,9 @@ class TrialSpec:
             "oracle": {"planner": self.oracle.planner, "params": dict(self.oracle.params)},
             "time_limit": self.time_limit,
         }
+        if self.print_options:
+            d["print"] = dict(self.print_options)
+        return d
 
     @property
     def trial_id(self) -> str:
@@ -173,11 +329,20 @@ class Point:
     count: int
     x: float
     trials: list[TrialSpec] = field(default_factory=list)
+    #: The print options of the point (a print sweep's axes), else empty.
+    print_options: dict[str, Any] = field(default_factory=dict)
 
     @property
     def case(self) -> str:
         """``structure-arrangement-count``, e.g. ``open-random-256``."""
         return f"{self.structure}-{self.arrangement}-{self.count}"
+
+    @property
+    def label(self) -> str:
+        """The planner with its print options: ``tangent (join=true, lift=never)``."""
+        from beadpath.study.print_options import print_label
+
+        return f"{self.planner} ({print_label(self.print_options)})" if self.print_options else self.planner
 
     @property
     def trial_ids(self) -> list[str]:
@@ -189,6 +354,85 @@ def _families(sweep: Sweep, counts: list[int]) -> list[tuple[str, str, int]]:
     if sweep.cases is not None:
         return [(c.structure, c.arrangement, c.count) for c in sweep.cases]
     return [(s, a, n) for s in sweep.structures for a in sweep.arrangements for n in counts]
+
+
+def print_x(name: str, value: Any) -> float:
+    """The x of a print option's value: a number as itself, ``false``/``true`` as 0/1, a
+    choice as its place among the option's choices."""
+    from beadpath.study.print_options import PRINT_OPTIONS
+
+    opt = PRINT_OPTIONS[name]
+    if opt.kind == "choice":
+        return float(opt.choices.index(value))
+    return float(value)
+
+
+def _print_combos(sweep: Sweep) -> list[dict[str, Any]]:
+    from beadpath.study.print_options import PRINT_OPTIONS
+
+    axes = [k for k in PRINT_OPTIONS if k in sweep.print_axes]
+    return [dict(zip(axes, c, strict=True)) for c in itertools.product(*(sweep.print_axes[a] for a in axes))]
+
+
+def _print_points(
+    cfg: StudyConfig, sweep: Sweep, reg: dict[str, Any], oracle: OracleSpec, seeds: range
+) -> list[Point]:
+    """The points of a print sweep: scene files or floor plans x planners x their grids x
+    the print options' product."""
+    if sweep.scenes is not None:
+        files = [FileSceneSpec.of(f) for f in sweep.scenes]
+        families: list[tuple[tuple[str, str, int], list[AnySceneSpec]]] = [
+            ((f.structure, f.arrangement, f.count), [f]) for f in files
+        ]
+    elif sweep.floor_plans is not None:
+        fp = sweep.floor_plans
+        families = []
+        for w in fp.walls:
+            for n in fp.obstacles:
+                specs: list[AnySceneSpec] = [
+                    FloorPlanSpec(w, n, fp.partial, fp.rooms, fp.layers, s) for s in seeds
+                ]
+                families.append((("floor_plan", f"walls{w}", n), specs))
+    else:  # the paper's scenes with print options set: each a one-structure print
+        fams = (
+            _families(sweep, list(sweep.counts or [])) if not isinstance(sweep.counts, DerivedCount) else []
+        )
+        families = [
+            ((st, ar, n), [SceneSpec(st, ar, n, s if ar == "random" else None) for s in seeds])
+            for st, ar, n in fams
+        ]
+    points: list[Point] = []
+    for entry in resolve_planners(sweep, reg):
+        info = reg[entry.name]
+        defaults = {p.name: float(p.default) for p in info.params}
+        axes = sorted(entry.grid)
+        combos = list(itertools.product(*(entry.grid[a] for a in axes))) or [()]
+        for (structure, arrangement, count), scenes in families:
+            for combo in combos:
+                given = dict(entry.params) | {a: float(v) for a, v in zip(axes, combo, strict=True)}
+                eff = defaults | given
+                params = tuple(sorted(eff.items()))
+                for options in _print_combos(sweep):
+                    if sweep.x == "count":
+                        x = float(count)
+                    elif sweep.x in options:
+                        x = print_x(sweep.x, options[sweep.x])
+                    else:
+                        x = float(eff[sweep.x])
+                    pt = Point(
+                        sweep.name, entry.name, given, structure, arrangement, count, x, print_options=options
+                    )
+                    popts = tuple(sorted(options.items()))
+                    for scene in dict.fromkeys(scenes):
+                        n_reps = sweep.repetitions
+                        base = scene.seed if scene.seed is not None else 0
+                        for r in range(n_reps):
+                            pseed = base * n_reps + r if info.randomized else None
+                            pt.trials.append(
+                                TrialSpec(scene, entry.name, params, pseed, oracle, cfg.time_limit, popts)
+                            )
+                    points.append(pt)
+    return points
 
 
 def expand_sweep(
@@ -206,6 +450,8 @@ def expand_sweep(
     oracle = resolve_oracle(cfg.oracle, reg)
     n_seeds = sweep.seeds or cfg.seeds
     seeds = range(cfg.seed_start, cfg.seed_start + n_seeds)
+    if sweep.is_print:
+        return _print_points(cfg, sweep, reg, oracle, seeds)
     points: list[Point] = []
     for entry in resolve_planners(sweep, reg):
         info = reg[entry.name]

@@ -8,8 +8,8 @@ primary key makes reruns and resumes idempotent.
 
 Besides ``trials`` and ``meta``, the ``paths`` table holds the ``toolpath.json`` of the
 example trials the report draws (:mod:`beadpath.study.examples`), keyed by trial id and
-smoothing mode. Stores written before it existed get the table, empty, when opened;
-:data:`SCHEMA` in ``meta`` says which layout wrote the file.
+smoothing mode. Stores written before it existed get the table, empty, when opened, and
+the print columns (NULL); :data:`SCHEMA` in ``meta`` says which layout wrote the file.
 """
 
 from __future__ import annotations
@@ -21,14 +21,16 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
-from beadpath.study.worker import METRICS
+from beadpath.study.worker import METRICS, PRINT_COLUMNS
 
 __all__ = ["COLUMNS", "DB_NAME", "SCHEMA", "Store"]
 
 #: The database file name inside a study directory.
 DB_NAME = "study.sqlite"
 
-#: The layout version the runner records in ``meta`` (2: the ``paths`` table).
+#: The layout version the runner records in ``meta`` (2: the ``paths`` table). The print
+#: columns (:data:`~beadpath.study.worker.PRINT_COLUMNS`) are added to any store that
+#: lacks them when it is opened, whatever its version.
 SCHEMA = 2
 
 #: Most ids per ``IN (...)`` query.
@@ -64,6 +66,7 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("host", "TEXT NOT NULL"),
     ("started_at", "TEXT NOT NULL"),
     ("finished_at", "TEXT NOT NULL"),
+    *PRINT_COLUMNS,
 )
 
 _NAMES = [c for c, _ in COLUMNS]
@@ -85,6 +88,12 @@ class Store:
         self.conn.execute(f"CREATE TABLE IF NOT EXISTS trials ({cols})")
         self.conn.execute("CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL)")
         self.conn.execute("CREATE INDEX IF NOT EXISTS trials_scene ON trials (scene_hash)")
+        # a store written before the print columns: add them (NULL in the old rows)
+        have = {r[1] for r in self.conn.execute("PRAGMA table_info(trials)")}
+        for name, kind in COLUMNS:
+            if name not in have:
+                with contextlib.suppress(sqlite3.OperationalError):  # read-only: read without them
+                    self.conn.execute(f'ALTER TABLE trials ADD COLUMN "{name}" {kind}')
         # an old store on a read-only file: read it without paths
         with contextlib.suppress(sqlite3.OperationalError):
             self.conn.execute(

@@ -17,18 +17,43 @@ from datetime import datetime, timezone
 from typing import Any
 
 from beadpath._core import metric_names
+from beadpath.print_result import PrintResult
 
 __all__ = [
     "METRICS",
+    "PRINT_COLUMNS",
+    "PRINT_METRICS",
     "VOLATILE_COLUMNS",
     "classify_infeasible",
     "ignore_sigint",
+    "print_causes",
+    "print_row",
     "run_batch",
     "run_trial",
 ]
 
 #: Metric columns of a trial row (the core's structure aggregates; NULL unless status exact).
 METRICS: tuple[str, ...] = tuple(metric_names())
+
+#: The print columns of a trial row (NULL for a one-structure plan), from its
+#: :class:`~beadpath.print_result.PrintResult`: the print options set (JSON), the layer,
+#: stroke, pump start, travel and lift counts, the travel length (mm), the layer shifts
+#: over their limit, the layers exact, and the starts and travel length before joining.
+PRINT_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("print_options", "TEXT"),
+    ("print_layers", "INTEGER"),
+    ("print_layers_exact", "INTEGER"),
+    ("print_strokes", "INTEGER"),
+    ("print_starts", "INTEGER"),
+    ("print_travels", "INTEGER"),
+    ("print_lifts", "INTEGER"),
+    ("print_travel_length", "REAL"),
+    ("print_shifts", "INTEGER"),
+    ("print_starts_before_join", "INTEGER"),
+    ("print_travel_length_before_join", "REAL"),
+)
+#: The numeric print columns (the report's means).
+PRINT_METRICS: tuple[str, ...] = tuple(c for c, _ in PRINT_COLUMNS if c != "print_options")
 
 #: Columns that differ between runs of the same trial (time, place); all others are equal.
 VOLATILE_COLUMNS: tuple[str, ...] = ("runtime_s", "setup_s", "wall_s", "host", "started_at", "finished_at")
@@ -47,20 +72,43 @@ def classify_infeasible(causes: list[str]) -> str:
     ``vertex_in_clearance`` (a vertex is within an obstacle's clearance or outside the
     workspace) wins over ``enclosed`` (a vertex's free region does not reach the next);
     ``other`` for anything else."""
-    if "vertex_in_clearance" in causes:
-        return "vertex_in_clearance"
-    if "enclosed" in causes:
-        return "enclosed"
+    for cause in ("vertex_in_clearance", "enclosed", "self_crossing", "layer_shift", "travel"):
+        if cause in causes:
+            return cause
     return "other"
 
 
-def _oracle(scene: Any, oracle: dict[str, Any], time_limit: float | None) -> dict[str, Any]:
+def print_causes(r: Any) -> list[str]:
+    """The causes of a print's infeasible parts: its stroke plans' legs, its travels, and
+    ``layer_shift`` for a layer shift over its limit."""
+    causes = [leg.cause for plan in r.plans for leg in plan.legs if leg.status == "infeasible"]
+    causes += [
+        p.travel.cause or "travel"
+        for layer in r.layers
+        for p in layer.passes
+        if p.kind == "travel" and p.travel is not None and p.travel.status == "infeasible"
+    ]
+    if any(s.shift > s.limit for s in r.shifts):
+        causes.append("layer_shift")
+    return causes
+
+
+def _plan_any(scene: Any, planner: str, seed: int, time_limit: float | None, params: dict[str, Any]) -> Any:
+    """``plan_print`` for a print scene, ``plan`` otherwise."""
+    if scene.is_print():
+        from beadpath.api import plan_print
+
+        return plan_print(scene, planner, seed=seed, time_limit=time_limit, **params)
     from beadpath.api import plan
 
+    return plan(scene, planner, seed=seed, time_limit=time_limit, **params)
+
+
+def _oracle(scene: Any, oracle: dict[str, Any], time_limit: float | None) -> dict[str, Any]:
     name = oracle.get("planner")
     if name is None:
         return {"feasible": None, "feasible_reason": "", "oracle_length": None}
-    r = plan(scene, name, seed=0, time_limit=time_limit, **oracle.get("params", {}))
+    r = _plan_any(scene, name, 0, time_limit, oracle.get("params", {}))
     if r.status == "exact":
         return {
             "feasible": 1,
@@ -68,20 +116,25 @@ def _oracle(scene: Any, oracle: dict[str, Any], time_limit: float | None) -> dic
             "oracle_length": float(r.metrics.get("length", math.nan)),
         }
     if r.status == "infeasible":
-        causes = [leg.cause for leg in r.legs if leg.status == "infeasible"]
+        if isinstance(r, PrintResult):
+            causes = print_causes(r)
+        else:
+            causes = [leg.cause for leg in r.legs if leg.status == "infeasible"]
         return {"feasible": 0, "feasible_reason": classify_infeasible(causes), "oracle_length": None}
     return {"feasible": None, "feasible_reason": f"oracle {r.status}", "oracle_length": None}
 
 
 def _scene_and_oracle(spec: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
-    from beadpath.study.spec import SceneSpec, spec_hash
+    from beadpath.study.print_options import with_print_options
+    from beadpath.study.spec import scene_spec_from_dict, spec_hash
 
-    key = (spec_hash(spec["scene"]), spec_hash([spec["oracle"], spec["time_limit"]]))
+    options = spec.get("print") or {}
+    key = (spec_hash([spec["scene"], options]), spec_hash([spec["oracle"], spec["time_limit"]]))
     hit = _CACHE.get(key)
     if hit is not None:
         _CACHE.move_to_end(key)
         return hit
-    scene = SceneSpec.from_dict(spec["scene"]).build()
+    scene = with_print_options(scene_spec_from_dict(spec["scene"]).build(), options)
     verdict = _oracle(scene, spec["oracle"], spec["time_limit"])
     _CACHE[key] = (scene, verdict)
     if len(_CACHE) > _CACHE_SIZE:
@@ -97,21 +150,21 @@ def run_trial(spec: dict[str, Any], trial_id: str | None = None) -> dict[str, An
     """Run one trial (a :meth:`TrialSpec.to_dict`) and return its row (see the store's
     columns). Bad input is a row with status ``invalid``, never an exception."""
     from beadpath import __version__
-    from beadpath.api import plan
     from beadpath.errors import BeadpathError
-    from beadpath.study.spec import spec_hash
+    from beadpath.study.spec import scene_spec_from_dict, spec_hash
 
     started = _now()
     t0 = time.perf_counter()
     sc = spec["scene"]
+    family = scene_spec_from_dict(sc)
     row: dict[str, Any] = {
         "trial_id": trial_id or spec_hash(spec),
         "scene": json.dumps(sc, sort_keys=True),
         "scene_hash": spec_hash(sc),
-        "structure": sc["structure"],
-        "arrangement": sc["arrangement"],
-        "count": int(sc["count"]),
-        "scene_seed": sc["seed"],
+        "structure": family.structure,
+        "arrangement": family.arrangement,
+        "count": int(family.count),
+        "scene_seed": family.seed,
         "planner": spec["planner"],
         "params": json.dumps(spec["params"], sort_keys=True),
         "seed": spec["seed"],
@@ -121,22 +174,25 @@ def run_trial(spec: dict[str, Any], trial_id: str | None = None) -> dict[str, An
     try:
         scene, verdict = _scene_and_oracle(spec)
         row.update(verdict)
-        r = plan(
-            scene, spec["planner"], seed=spec["seed"] or 0, time_limit=spec["time_limit"], **spec["params"]
-        )
-        bad = [leg for leg in r.legs if leg.status != "exact"]
+        r = _plan_any(scene, spec["planner"], spec["seed"] or 0, spec["time_limit"], spec["params"])
+        legs = [leg for plan in r.plans for leg in plan.legs] if isinstance(r, PrintResult) else r.legs
+        bad = [leg for leg in legs if leg.status != "exact"]
+        reason = bad[0].reason if bad else ""
+        if isinstance(r, PrintResult):
+            row.update(print_row(r, spec.get("print") or {}))
+            reason = reason or next(iter(_print_reasons(r)), "")
         row.update(
             status=r.status,
-            reason=bad[0].reason if bad else "",
-            legs=len(r.legs),
-            legs_exact=len(r.legs) - len(bad),
+            reason=reason,
+            legs=len(legs),
+            legs_exact=len(legs) - len(bad),
             runtime_s=r.runtime_s,
             setup_s=r.setup_s,
         )
         if r.status == "exact":
             metrics = r.metrics
         stats: dict[str, float] = {}
-        for leg in r.legs:
+        for leg in legs:
             for k, v in leg.stats.items():
                 if isinstance(v, (int, float)):
                     stats[k] = stats.get(k, 0) + v
@@ -156,6 +212,49 @@ def run_trial(spec: dict[str, Any], trial_id: str | None = None) -> dict[str, An
     row["started_at"] = started
     row["finished_at"] = _now()
     return row
+
+
+def _print_reasons(r: PrintResult) -> list[str]:
+    """Why a print is not exact, beyond its legs: its travels, then its layer shifts."""
+    out = [
+        f"layer {layer.index} travel: {p.travel.reason}"
+        for layer in r.layers
+        for p in layer.passes
+        if p.kind == "travel" and p.travel is not None and p.travel.status != "exact"
+    ]
+    out += [
+        f"layer {s.layer} stroke {s.stroke} leg {s.leg}: shift {s.shift:.3g} mm over {s.limit:g} mm"
+        for s in r.shifts
+        if s.shift > s.limit
+    ]
+    return out
+
+
+def _finite(v: Any) -> float | None:
+    return None if v is None or not math.isfinite(float(v)) else float(v)
+
+
+def _int(v: Any) -> int | None:
+    return None if v is None or not math.isfinite(float(v)) else int(v)
+
+
+def print_row(r: PrintResult, options: dict[str, Any]) -> dict[str, Any]:
+    """The :data:`PRINT_COLUMNS` of a print's row (the print options set: ``options``)."""
+    m = r.metrics
+    before = r.summary.get("before_join") or {}
+    return {
+        "print_options": json.dumps(options, sort_keys=True),
+        "print_layers": len(r.layers),
+        "print_layers_exact": sum(layer.status == "exact" for layer in r.layers),
+        "print_strokes": _int(m.get("strokes", len(r.strokes))),
+        "print_starts": _int(m.get("starts")),
+        "print_travels": _int(m.get("travels")),
+        "print_lifts": _int(m.get("lifts")),
+        "print_travel_length": _finite(m.get("travel_length")),
+        "print_shifts": sum(s.shift > s.limit for s in r.shifts),
+        "print_starts_before_join": _int(before.get("starts")),
+        "print_travel_length_before_join": _finite(before.get("travel_length")),
+    }
 
 
 def _oracle_label(o: dict[str, Any]) -> str:

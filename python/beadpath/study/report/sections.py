@@ -15,7 +15,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from beadpath.study.analysis import PointStats, density_limits, paper_form, paper_form_label, select_value
+from beadpath.study.config import DerivedCount
 from beadpath.study.examples import SMOOTH_MODES, example_cases, wanted_keys
+from beadpath.study.print_options import print_label
 from beadpath.study.report.load import StoredPath, StudyResults
 from beadpath.study.spec import Point, SceneSpec
 from beadpath.study.worker import METRICS
@@ -108,6 +110,8 @@ def _sweep_section(res: StudyResults, sweep: Any, make_figs: bool) -> list[Block
             + ".",
         )
     )
+    if sweep.is_print:
+        return blocks + _print_sweep(res, sweep, pts)
     if sweep.kind == "performance":
         return blocks + _performance(res, sweep, pts, make_figs)
     series: dict[tuple[str, str], list[tuple[float, PointStats]]] = defaultdict(list)
@@ -150,7 +154,7 @@ def _sweep_section(res: StudyResults, sweep: Any, make_figs: bool) -> list[Block
                 f"feasible share) and run time against {sweep.x}",
             )
         )
-    if derived and not isinstance(sweep.counts, list):
+    if derived and isinstance(sweep.counts, DerivedCount):
         blocks.append(
             (
                 "p",
@@ -181,6 +185,48 @@ def _sweep_section(res: StudyResults, sweep: Any, make_figs: bool) -> list[Block
     if sweep.kind == "density":
         blocks += _density(res, sweep, pts)
     return blocks
+
+
+def _print_sweep(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]:
+    """A print sweep: per point (planner, scenes, print options) the success and the
+    print's means over its exact trials: layers, strokes, pump starts (before joining ->
+    after), travels, travel length (before -> after), lifts, layer shifts over the limit."""
+    table = []
+    for pt in pts:
+        st = res.stats(pt)
+        if not st.n:
+            continue
+        m = {k: v[0] for k, v in st.metrics.items()}
+        table.append(
+            [
+                pt.planner,
+                pt.case,
+                print_label(pt.print_options) or "-",
+                str(st.n),
+                _pct(st.success),
+                f"{st.feasible}/{st.n}",
+                _num(st.runtime[0] * 1e3, ".1f"),
+                _num(m.get("print_layers"), ".0f"),
+                _num(m.get("print_strokes"), ".1f"),
+                f"{_num(m.get('print_starts_before_join'), '.1f')} -> {_num(m.get('print_starts'), '.1f')}",
+                _num(m.get("print_travels"), ".1f"),
+                f"{_num(m.get('print_travel_length_before_join'), '.0f')} -> "
+                f"{_num(m.get('print_travel_length'), '.0f')}",
+                _num(m.get("print_lifts"), ".1f"),
+                _num(m.get("print_shifts"), ".1f"),
+            ]
+        )
+    head = ["planner", "scenes", "print options", "n", "success (raw)", "feasible", "run time ms", "layers",
+            "strokes", "starts (before -> after join)", "travels", "travel mm (before -> after join)",
+            "lifts", "shifts over limit"]  # fmt: skip
+    return [
+        (
+            "p",
+            "Print sweep: each row a planner with one set of print options on one scene family; the print "
+            "columns are means over the exact trials (travel length summed over the layers).",
+        ),
+        ("table", head, table),
+    ]
 
 
 def _density(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]:
