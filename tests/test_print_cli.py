@@ -7,17 +7,24 @@ travels straight) so that every pixel tested is known."""
 
 from __future__ import annotations
 
+import json
 import math
+import re
 
 import beadpath as bp
 import numpy as np
 import pytest
+import yaml
+from beadpath.cli import app
 from beadpath.errors import InvalidInputError
 from beadpath.plot import LIFT_COLOUR, TRAVEL_COLOUR, plot_print
 from beadpath.print_result import Layer, Pass, PrintResult, Stroke, StrokePart, StrokePlan, Travel
 from beadpath.toolpath import LegResult
 from matplotlib.colors import to_rgb
 from PIL import Image
+from typer.testing import CliRunner
+
+runner = CliRunner()
 
 Point = tuple[float, float]
 
@@ -221,3 +228,152 @@ def test_plot_print_travel_without_a_path(tmp_path):
     img = Image.open(tmp_path / "bad.png").convert("RGB")
     assert _along(fig, img, (900, 100), (900, 300), "tab:red") >= 5
     assert _along(fig, img, (900, 100), (900, 300), TRAVEL_COLOUR) == 0
+
+
+# --------------------------------------------------------------------------- the plan command
+
+PRINT_SCENE = {
+    "name": "three-walls",
+    "workspace": {"width": 1000, "height": 1000},
+    "bead_width": 20,
+    "structures": [
+        {"id": "south", "kind": "open", "vertices": [[100, 100], [900, 100]]},
+        {"id": "east", "kind": "open", "vertices": [[900, 300], [900, 900]]},
+        {"id": "room", "kind": "closed", "vertices": [[200, 400], [600, 400], [600, 800], [200, 800]]},
+    ],
+    "print": {"layers": 3, "layer_height": 10},
+    "obstacles": _scene().obstacles.model_dump(exclude_none=True),
+}
+
+
+@pytest.fixture
+def fake_plan_print(monkeypatch):
+    """``api.plan_print`` replaced by :func:`hand_print` of the scene's structures; the
+    calls (scene, planner, keywords) are recorded."""
+    from beadpath import api
+
+    calls = []
+
+    def fake(scene, planner="tangent", **kw):
+        calls.append((scene, planner, kw))
+        walls = [(list(map(tuple, s.vertices)), s.kind == "closed") for s in scene.print_structures()]
+        res = hand_print(scene, walls, layers=scene.layer_count(), lifts={1}, height=scene.layer_height())
+        res.planner = planner
+        return res
+
+    monkeypatch.setattr(api, "plan_print", fake, raising=False)
+    return calls
+
+
+def _write(tmp_path, data: dict, name: str = "print.yaml"):
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(data))
+    return p
+
+
+def test_plan_print_scene_prints_the_tables(tmp_path, fake_plan_print):
+    scene = _write(tmp_path, PRINT_SCENE)
+    res = runner.invoke(app, ["plan", str(scene), "-o", str(tmp_path / "out"), "-p", "tangent"])
+    assert res.exit_code == 0, res.output
+    out = res.output
+    for needle in (
+        "joining",
+        "structures",
+        "layers (print order",
+        "south",
+        "east",
+        "room",
+        "print order: 0 (south)",
+    ):
+        assert needle in out, (needle, out)
+    # 3 layers x 3 strokes = 9 pump starts; the per-structure rows give legs and layers
+    assert re.search(r"│ tangent\s*│ exact\s*│\s*3 │\s*3 │\s*9 │", out), out
+    assert re.search(r"│ 2\s*│ room\s*│ closed\s*│\s*4 │ 0-2", out), out
+    # layer 0 has no travel from a layer before; layers 1-2 are alike: one row
+    assert re.search(r"│ 0\s*│\s*10 │ exact\s*│ 0 1 2\s*│\s*3 │\s*2 │", out), out
+    assert re.search(r"│ 1-2\s*│ 20-30 │ exact\s*│ 0 1 2\s*│\s*3 │\s*3 │", out), out
+    called, planner, _ = fake_plan_print[0]
+    assert planner == "tangent" and called.print.layer_mode == "all"
+
+
+def test_plan_print_flags_override_the_print_section(tmp_path, fake_plan_print):
+    scene = _write(tmp_path, PRINT_SCENE)
+    before = scene.read_text()
+    args = ["--layer-mode", "each", "--join", "--order", "given", "--seam", "staggered",
+            "--max-layer-shift", "3", "--lift", "always"]  # fmt: skip
+    res = runner.invoke(app, ["plan", str(scene), "-o", str(tmp_path / "out"), "--no-plot", *args])
+    assert res.exit_code == 0, res.output
+    got = fake_plan_print[0][0].print
+    assert (got.layer_mode, got.join, got.order, got.seam, got.max_layer_shift, got.travel.lift) == (
+        "each", True, "given", "staggered", 3.0, "always",
+    )  # fmt: skip
+    assert got.layers == 3 and got.layer_height == 10  # the rest of the section kept
+    assert scene.read_text() == before  # the scene file is not touched
+    res = runner.invoke(app, ["plan", str(scene), "-o", str(tmp_path / "out"), "--no-plot", "--no-join"])
+    assert res.exit_code == 0 and fake_plan_print[1][0].print.join is False
+
+
+def test_plan_print_flag_makes_a_one_structure_scene_a_print(tmp_path, fake_plan_print):
+    one = {k: v for k, v in PRINT_SCENE.items() if k not in ("structures", "print")}
+    one["structure"] = {"kind": "open", "vertices": [[100, 100], [900, 100]]}
+    scene = _write(tmp_path, one)
+    res = runner.invoke(
+        app, ["plan", str(scene), "-o", str(tmp_path / "out"), "--no-plot", "--lift", "never"]
+    )
+    assert res.exit_code == 0, res.output
+    got = fake_plan_print[0][0]
+    assert got.is_print() and got.print.travel.lift == "never"
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--layer-mode", "some"], "--layer-mode"),
+        (["--order", "random"], "--order"),
+        (["--seam", "middle"], "--seam"),
+        (["--lift", "sometimes"], "--lift"),
+        (["--max-layer-shift", "-1"], "--max-layer-shift"),
+    ],
+)
+def test_plan_print_bad_flags_exit_2(tmp_path, fake_plan_print, args, needle):
+    scene = _write(tmp_path, PRINT_SCENE)
+    res = runner.invoke(app, ["plan", str(scene), "-o", str(tmp_path / "out"), *args])
+    assert res.exit_code == 2, res.output
+    assert needle in res.output and "Traceback" not in res.output
+    assert not fake_plan_print
+
+
+def test_plan_print_problems_and_exit_1(tmp_path, monkeypatch):
+    from beadpath import api
+    from beadpath.print_result import LayerShift
+
+    def fake(scene, planner="tangent", **kw):
+        walls = [(list(map(tuple, s.vertices)), s.kind == "closed") for s in scene.print_structures()]
+        res = hand_print(scene, walls, layers=2)
+        res.layers[1].passes[1] = Pass("travel", travel=_travel((900, 100), (900, 300), status="infeasible"))
+        res.layers[1].status = "infeasible"
+        res.shifts.append(LayerShift(2, 1, 2, 1, 1, 7.5, 5.0))
+        res.status = "infeasible"
+        return res
+
+    monkeypatch.setattr(api, "plan_print", fake, raising=False)
+    scene = _write(tmp_path, PRINT_SCENE)
+    res = runner.invoke(app, ["plan", str(scene), "-o", str(tmp_path / "out"), "--no-plot"])
+    assert res.exit_code == 1, res.output
+    assert "layer 1 travel (900, 100) -> (900, 300): infeasible (travel)" in res.output
+    assert "layer 1 stroke 2 leg 1 (structure room leg 1): shifts 7.50 mm" in res.output
+
+
+def test_plan_print_out_writes_the_files_and_the_plot(tmp_path, fake_plan_print):
+    scene = _write(tmp_path, PRINT_SCENE)
+    out = tmp_path / "out"
+    res = runner.invoke(app, ["plan", str(scene), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    for name in ("toolpath.json", "toolpath.csv", "metrics.json", "plot.png", "plot.svg"):
+        assert (out / name).stat().st_size > 0, name
+    assert json.loads((out / "toolpath.json").read_text())["format"] == "beadpath.toolpath/2"
+    assert Image.open(out / "plot.png").format == "PNG"
+    # the scene itself is never an output
+    res = runner.invoke(app, ["plan", str(scene), "-o", str(tmp_path)])
+    assert res.exit_code in (0, 2)
+    assert yaml.safe_load(scene.read_text()) == PRINT_SCENE

@@ -118,7 +118,7 @@ def obstacle_colours(
 
     o = scene.obstacles
     if kept is None:
-        band = scene.structure.z
+        band = scene.height_band()
     base = np.array(to_rgba(_OBSTACLE))
     colours = {kind: np.tile(base, (len(getattr(o, kind)), 1)) for kind in OBSTACLE_LISTS}
     legend: list[tuple[str, tuple[float, ...]]] = []
@@ -524,19 +524,30 @@ def draw_obstacles(
 
 
 def _draw_vertices(ax: Any, scene: Scene, chords: bool) -> None:
-    """The structure: its vertices numbered (every k-th beyond a few hundred), and with
-    ``chords`` the design polyline dashed."""
-    verts = scene.vertices_array()
-    if chords:
-        loop = np.vstack((verts, verts[:1])) if scene.structure.closed else verts
-        ax.plot(loop[:, 0], loop[:, 1], "--", color="tab:green", linewidth=1.0, zorder=4, label="structure")
-    ax.plot(
-        verts[:, 0], verts[:, 1], "o", color="tab:green", markersize=6 if len(verts) < 500 else 2, zorder=5
-    )
-    step = max(1, math.ceil(len(verts) / MAX_VERTEX_LABELS))
-    for i in range(0, len(verts), step):
-        x, y = verts[i]
-        ax.annotate(str(i), (x, y), textcoords="offset points", xytext=(6, 6), fontsize=9, zorder=6)
+    """The structures: their vertices numbered (every k-th beyond a few hundred; a print
+    of several structures: each named by its id at its first vertex), and with ``chords``
+    the design polylines dashed."""
+    structures = scene.print_structures()
+    total = sum(len(s.vertices) for s in structures)
+    step = max(1, math.ceil(total / MAX_VERTEX_LABELS))
+    for n, st in enumerate(structures):
+        verts = np.asarray(st.vertices, np.float64).reshape(-1, 2)
+        if chords:
+            loop = np.vstack((verts, verts[:1])) if st.kind == "closed" else verts
+            label = "structure" if n == 0 else None
+            ax.plot(loop[:, 0], loop[:, 1], "--", color="tab:green", linewidth=1.0, zorder=4, label=label)
+        size = 6 if total < 500 else 2
+        ax.plot(verts[:, 0], verts[:, 1], "o", color="tab:green", markersize=size, zorder=5)
+        if len(structures) > 1:
+            x, y = verts[0]
+            ax.annotate(
+                _short(str(st.id), 24), (x, y), textcoords="offset points", xytext=(6, -12), fontsize=8,
+                color="darkgreen", zorder=6,
+            )  # fmt: skip
+            continue
+        for i in range(0, len(verts), step):
+            x, y = verts[i]
+            ax.annotate(str(i), (x, y), textcoords="offset points", xytext=(6, 6), fontsize=9, zorder=6)
 
 
 def _frame(ax: Any, scene: Scene, extra: Any = None) -> None:
