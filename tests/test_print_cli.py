@@ -242,7 +242,7 @@ PRINT_SCENE = {
         {"id": "room", "kind": "closed", "vertices": [[200, 400], [600, 400], [600, 800], [200, 800]]},
     ],
     "print": {"layers": 3, "layer_height": 10},
-    "obstacles": _scene().obstacles.model_dump(exclude_none=True),
+    "obstacles": _scene().obstacles.model_dump(mode="json", exclude_none=True),
 }
 
 
@@ -373,7 +373,11 @@ def test_plan_print_out_writes_the_files_and_the_plot(tmp_path, fake_plan_print)
         assert (out / name).stat().st_size > 0, name
     assert json.loads((out / "toolpath.json").read_text())["format"] == "beadpath.toolpath/2"
     assert Image.open(out / "plot.png").format == "PNG"
-    # the scene itself is never an output
-    res = runner.invoke(app, ["plan", str(scene), "-o", str(tmp_path)])
-    assert res.exit_code in (0, 2)
-    assert yaml.safe_load(scene.read_text()) == PRINT_SCENE
+    data = json.loads((out / "toolpath.json").read_text())
+    assert [s["id"] for s in data["scene"]["structures"]] == ["south", "east", "room"]
+    # a second run replaces the files; the scene is never touched
+    before = scene.read_text()
+    res = runner.invoke(app, ["plan", str(scene), "-o", str(out), "--join"])
+    assert res.exit_code == 0, res.output
+    assert json.loads((out / "toolpath.json").read_text())["scene"]["print"]["join"] is True
+    assert scene.read_text() == before
