@@ -69,8 +69,9 @@ def test_print_axes_are_validated_naming_the_field(scene_file):
         ({"print": {"join": [False, "yes"]}}, "sweeps[0].print.join[1]"),
         ({"print": {"lift": ["never", "sometimes"]}}, "sweeps[0].print.lift[1]"),
         ({"print": {"max_layer_shift": [-1]}}, "sweeps[0].print.max_layer_shift[0]"),
-        ({"print": {"colour": ["red"]}}, "sweeps[0].print"),
-        ({"print": {"join": []}}, "sweeps[0].print"),
+        ({"print": {"colour": ["red"]}}, "sweeps[0].print.colour"),
+        ({"print": {"join": []}}, "sweeps[0].print.join"),
+        ({"print": {"seam": ["aligned", "aligned"]}}, "sweeps[0].print.seam"),
         ({"x": "seam", "print": {"join": [True]}}, "sweeps[0].x"),
         ({"counts": [4]}, "sweeps[0]"),
     ]:

@@ -218,15 +218,15 @@ class Sweep(_Strict):
     @field_validator("print_axes")
     @classmethod
     def _print_axes(cls, v: dict[str, list[Any]]) -> dict[str, list[Any]]:
+        # values as the scene holds them (2 -> 2.0 mm); bad ones are named by _check_registry
         from beadpath.study.print_options import check_print_option
 
         out = {}
         for name, values in v.items():
-            if not values:
-                raise ValueError(f"print.{name} is empty")
-            out[name] = [check_print_option(name, x, f"print.{name}[{i}]") for i, x in enumerate(values)]
-            if len(set(map(repr, out[name]))) != len(out[name]):
-                raise ValueError(f"print.{name} = {values!r}: a value repeats")
+            try:
+                out[name] = [check_print_option(name, x) for x in values]
+            except InvalidInputError:
+                out[name] = values
         return out
 
     @property
@@ -434,6 +434,7 @@ def _check_registry(cfg: StudyConfig) -> list[str]:
             for e in entries:
                 if e.name in reg:
                     check_params(f"{base}.{key}", e.name, getattr(s, key), False)
+        problems += _print_problems(base, s)
         axes = {k for e in entries for k in e.grid} | set(s.grid) | set(s.print_axes)
         if s.x != "count" and s.x not in axes:
             problems.append(
@@ -441,6 +442,32 @@ def _check_registry(cfg: StudyConfig) -> list[str]:
             )
         if s.x == "count" and s.counts is not None and not isinstance(s.counts, list):
             problems.append(f"invalid {base}.x = 'count': counts are derived; sweep a parameter instead")
+    return problems
+
+
+def _print_problems(base: str, sweep: Sweep) -> list[str]:
+    """What is wrong with a sweep's print axes, each naming its field."""
+    from beadpath.study.print_options import PRINT_OPTIONS, check_print_option
+
+    problems = []
+    for name, values in sweep.print_axes.items():
+        field = f"{base}.print.{name}"
+        if name not in PRINT_OPTIONS:
+            problems.append(
+                f"invalid {field} = {values!r}: not a print option; options: {', '.join(PRINT_OPTIONS)}"
+            )
+            continue
+        if not values:
+            problems.append(f"invalid {field} = []: give at least one value")
+        for i, x in enumerate(values):
+            try:
+                check_print_option(name, x, f"{field}[{i}]")
+            except InvalidInputError as exc:
+                problems.append(str(exc))
+        if len({repr(x) for x in values}) != len(values):
+            problems.append(f"invalid {field} = {values!r}: a value repeats")
+    if sweep.print_axes and isinstance(sweep.counts, DerivedCount):
+        problems.append(f"invalid {base}.print = {sweep.print_axes!r}: not with derived counts")
     return problems
 
 
