@@ -381,3 +381,47 @@ def test_plan_print_out_writes_the_files_and_the_plot(tmp_path, fake_plan_print)
     assert res.exit_code == 0, res.output
     assert json.loads((out / "toolpath.json").read_text())["scene"]["print"]["join"] is True
     assert scene.read_text() == before
+
+
+def test_scene_plot_of_a_print_draws_every_structure(tmp_path):
+    from beadpath.plot import plot_scene
+
+    svg = tmp_path / "scene.svg"
+    fig = plot_scene(bp.Scene.from_dict(PRINT_SCENE), [tmp_path / "scene.png", svg])
+    text = svg.read_text()
+    assert all(sid in text for sid in ("south", "east", "room"))
+    img = Image.open(tmp_path / "scene.png").convert("RGB")
+    green = [img.getpixel(fig.pixel(x, y)) for x, y in ((900, 300), (600, 800), (100, 100))]
+    assert all(_near(px, "tab:green", 80) for px in green), green
+
+
+# --------------------------------------------------------------------------- with the core's plan_print
+
+needs_plan_print = pytest.mark.skipif(
+    not hasattr(bp, "plan_print"), reason="bp.plan_print lands with the lead's core (issue 16)"
+)
+
+
+@needs_plan_print
+def test_plan_print_with_the_core_writes_a_plot_of_its_travels(tmp_path):
+    from beadpath.print_result import PrintResult
+
+    scene = _write(tmp_path, PRINT_SCENE)
+    out = tmp_path / "out"
+    res = runner.invoke(app, ["plan", str(scene), "-p", "tangent", "-o", str(out), "--layer-mode", "each"])
+    assert res.exit_code == 0, res.output
+    assert "joining" in res.output and "room" in res.output
+    result = PrintResult.load(out / "toolpath.json")
+    assert result.options["layer_mode"] == "each" and len(result.layers) == 3
+    fig = plot_print(result, 1, tmp_path / "layer1.png")
+    img = Image.open(tmp_path / "layer1.png").convert("RGB")
+    travels = [p.travel for p in result.layers[1].passes if p.kind == "travel" and p.travel is not None]
+    assert travels
+    for t in travels:
+        colour = LIFT_COLOUR if t.lift else TRAVEL_COLOUR
+        pts = np.asarray(t.points).reshape(-1, 2)
+        hits = sum(
+            _along(fig, img, tuple(a), tuple(b), colour, 10) for a, b in zip(pts[:-1], pts[1:], strict=True)
+        )
+        length = sum(math.dist(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True))
+        assert hits or length < 60, (t.start, t.goal)

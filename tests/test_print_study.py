@@ -218,3 +218,20 @@ def test_an_older_store_gets_the_print_columns(tmp_path):
     with Store(db) as store:
         (row,) = store.rows()
     assert row["trial_id"] == "old" and all(row[c] is None for c, _ in PRINT_COLUMNS)
+
+
+@pytest.mark.skipif(
+    not hasattr(__import__("beadpath"), "plan_print"), reason="bp.plan_print lands with the lead's core"
+)
+def test_a_print_study_with_the_core(tmp_path, scene_file):
+    cfg = parse_config(
+        _study({"scenes": [str(scene_file)], "planners": ["tangent"], "print": {"join": [False, True]}},
+               oracle="auto")
+    )  # fmt: skip
+    summary = run_study(cfg, tmp_path / "study", SerialExecutor(), progress=False)
+    assert summary.ran == 2
+    with Store.in_dir(tmp_path / "study") as store:
+        rows = store.rows()
+    for r in rows:
+        assert r["status"] == "exact" and r["feasible"] == 1, r["reason"]
+        assert r["print_layers"] == 3 and r["print_starts"] >= 3 and r["print_travel_length"] > 0
