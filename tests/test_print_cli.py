@@ -7,6 +7,7 @@ travels straight) so that every pixel tested is known."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import re
@@ -420,8 +421,6 @@ def test_plan_print_with_the_core_writes_a_plot_of_its_travels(tmp_path):
     for t in travels:
         colour = LIFT_COLOUR if t.lift else TRAVEL_COLOUR
         pts = np.asarray(t.points).reshape(-1, 2)
-        hits = sum(
-            _along(fig, img, tuple(a), tuple(b), colour, 10) for a, b in zip(pts[:-1], pts[1:], strict=True)
-        )
-        length = sum(math.dist(a, b) for a, b in zip(pts[:-1], pts[1:], strict=True))
+        hits = sum(_along(fig, img, tuple(a), tuple(b), colour, 10) for a, b in itertools.pairwise(pts))
+        length = sum(math.dist(a, b) for a, b in itertools.pairwise(pts))
         assert hits or length < 60, (t.start, t.goal)
