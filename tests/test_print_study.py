@@ -163,7 +163,8 @@ def test_a_print_trial_records_the_print_columns(scene_file, fake_plan_print):
     assert json.loads(row["print_options"]) == {"join": True}
     assert (row["print_layers"], row["print_layers_exact"], row["print_strokes"]) == (3, 3, 3)
     assert row["print_starts"] == 8 and row["print_starts_before_join"] == 9
-    assert row["print_travel_length"] == pytest.approx(row["print_travel_length_before_join"] / 2)
+    assert row["print_travel_length"] == pytest.approx(row["print_travel_estimate_before_join"] / 2)
+    assert row["print_travel_estimate"] == row["print_travel_estimate_before_join"]  # hand-built: no estimate
     assert row["print_shifts"] == 0 and row["print_lifts"] == 0
     assert row["legs"] == row["legs_exact"] == 6 and row["length"] > 0
     assert fake_plan_print[0].print.join is True  # the option reached the planned scene
@@ -187,7 +188,7 @@ def test_a_print_study_runs_and_reports(tmp_path, scene_file, fake_plan_print):
     assert by[(False, "always")]["print_lifts"] > 0 == by[(False, "never")]["print_lifts"]
     md = write_report(out, figures_on=False)["md"].read_text()
     assert "| tangent | print-walls-3 | join=true, lift=always | 1 |" in md
-    assert "starts (before -> after join)" in md and "9.0 -> 8.0" in md
+    assert "starts (before -> after join)" in md and "9.0 -> 8.0" in md and "travel estimate mm" in md
     again = run_study(cfg, out, SerialExecutor(), progress=False)
     assert again.ran == 0 and again.skipped == 4
 

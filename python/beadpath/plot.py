@@ -870,15 +870,20 @@ def plot_print(
         for t in travels.values():
             _draw_travel(ax, t)
         step = max(1, math.ceil(len(starts) / MAX_VERTEX_LABELS))
+        at: dict[tuple[float, float], list[int]] = {}  # strokes starting at one point: one label
         for s, (a, b) in starts.items():
             colour = palette[rank[s]]
             ax.plot(*a, "o", color=colour, markeredgecolor="black", markersize=6, zorder=5)
             ax.plot(*b, "s", color=colour, markeredgecolor="black", markersize=4, zorder=5)
             if rank[s] % step == 0:
-                ax.annotate(
-                    str(rank[s] + 1), a, textcoords="offset points", xytext=(6, 6), fontsize=9, zorder=6,
-                    color="black", bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": colour, "lw": 1},
-                )  # fmt: skip
+                at.setdefault((round(a[0], 6), round(a[1], 6)), []).append(rank[s])
+        for a, ranks in at.items():
+            ranks.sort()
+            ax.annotate(
+                ",".join(str(r + 1) for r in ranks), a, textcoords="offset points", xytext=(6, 6), fontsize=9,
+                zorder=6, color="black",
+                bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": palette[ranks[0]], "lw": 1},
+            )  # fmt: skip
         _frame(ax, scene, obstacle_bounds(scene))
         head = title or scene.name or "print"
         m = layers[0].metrics if layer is not None else result.metrics

@@ -126,8 +126,10 @@ def _m(metrics: dict[str, Any], key: str, spec: str) -> str:
 
 
 def print_tables(title: str, result: PrintResult) -> list[Table]:
-    """The tables of a print: the whole print, before and after joining, one row per
-    structure and one per run of alike layers (same status, order and travels)."""
+    """The tables of a print: the whole print, before and after joining (strokes, pump
+    starts and stops, the tour's travel estimate, the planned travel length: planned only
+    after joining), one row per structure and one per run of alike layers (same status,
+    order and travels)."""
     m = result.metrics
     whole = Table(title=title, title_justify="left")
     heads = ("planner", "status", "layers", "strokes", "starts", "travels", "travel mm", "lifts", "shifts",
@@ -144,11 +146,14 @@ def print_tables(title: str, result: PrintResult) -> list[Table]:
     tables = [whole]
 
     join = Table(title="joining", title_justify="left")
-    for h in ("", "strokes", "starts / stops", "travel mm"):
+    for h in ("", "strokes", "starts / stops", "travel estimate mm", "travel mm"):
         join.add_column(h, justify="right" if h else "left")
     for key, label in (("before_join", "before"), ("after_join", "after")):
         d = result.summary.get(key) or {}
-        join.add_row(label, _m(d, "strokes", ".0f"), _m(d, "starts", ".0f"), _m(d, "travel_length", ".1f"))
+        join.add_row(
+            label, _m(d, "strokes", ".0f"), _m(d, "starts", ".0f"), _m(d, "travel_estimate", ".1f"),
+            _m(d, "travel_length", ".1f"),
+        )  # fmt: skip
     tables.append(join)
 
     ids = structure_ids(result)

@@ -38,7 +38,9 @@ METRICS: tuple[str, ...] = tuple(metric_names())
 #: The print columns of a trial row (NULL for a one-structure plan), from its
 #: :class:`~beadpath.print_result.PrintResult`: the print options set (JSON), the layer,
 #: stroke, pump start, travel and lift counts, the travel length (mm), the layer shifts
-#: over their limit, the layers exact, and the starts and travel length before joining.
+#: over their limit, the layers exact, the starts before joining, and the tour's travel
+#: estimate (mm) before and after joining (the summary's ``travel_estimate``; its
+#: ``travel_length`` where it gives no estimate).
 PRINT_COLUMNS: tuple[tuple[str, str], ...] = (
     ("print_options", "TEXT"),
     ("print_layers", "INTEGER"),
@@ -50,7 +52,8 @@ PRINT_COLUMNS: tuple[tuple[str, str], ...] = (
     ("print_travel_length", "REAL"),
     ("print_shifts", "INTEGER"),
     ("print_starts_before_join", "INTEGER"),
-    ("print_travel_length_before_join", "REAL"),
+    ("print_travel_estimate_before_join", "REAL"),
+    ("print_travel_estimate", "REAL"),
 )
 #: The numeric print columns (the report's means).
 PRINT_METRICS: tuple[str, ...] = tuple(c for c, _ in PRINT_COLUMNS if c != "print_options")
@@ -242,6 +245,11 @@ def print_row(r: PrintResult, options: dict[str, Any]) -> dict[str, Any]:
     """The :data:`PRINT_COLUMNS` of a print's row (the print options set: ``options``)."""
     m = r.metrics
     before = r.summary.get("before_join") or {}
+    after = r.summary.get("after_join") or {}
+
+    def estimate(d: dict[str, Any]) -> float | None:
+        return _finite(d.get("travel_estimate", d.get("travel_length")))
+
     return {
         "print_options": json.dumps(options, sort_keys=True),
         "print_layers": len(r.layers),
@@ -253,7 +261,8 @@ def print_row(r: PrintResult, options: dict[str, Any]) -> dict[str, Any]:
         "print_travel_length": _finite(m.get("travel_length")),
         "print_shifts": sum(s.shift > s.limit for s in r.shifts),
         "print_starts_before_join": _int(before.get("starts")),
-        "print_travel_length_before_join": _finite(before.get("travel_length")),
+        "print_travel_estimate_before_join": estimate(before),
+        "print_travel_estimate": estimate(after),
     }
 
 

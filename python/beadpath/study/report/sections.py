@@ -190,7 +190,8 @@ def _sweep_section(res: StudyResults, sweep: Any, make_figs: bool) -> list[Block
 def _print_sweep(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]:
     """A print sweep: per point (planner, scenes, print options) the success and the
     print's means over its exact trials: layers, strokes, pump starts (before joining ->
-    after), travels, travel length (before -> after), lifts, layer shifts over the limit."""
+    after), travels, the tour's travel estimate (before -> after), the planned travel
+    length, lifts, layer shifts over the limit."""
     table = []
     for pt in pts:
         st = res.stats(pt)
@@ -210,15 +211,17 @@ def _print_sweep(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]
                 _num(m.get("print_strokes"), ".1f"),
                 f"{_num(m.get('print_starts_before_join'), '.1f')} -> {_num(m.get('print_starts'), '.1f')}",
                 _num(m.get("print_travels"), ".1f"),
-                f"{_num(m.get('print_travel_length_before_join'), '.0f')} -> "
-                f"{_num(m.get('print_travel_length'), '.0f')}",
+                f"{_num(m.get('print_travel_estimate_before_join'), '.0f')} -> "
+                f"{_num(m.get('print_travel_estimate'), '.0f')}",
+                _num(m.get("print_travel_length"), ".0f"),
                 _num(m.get("print_lifts"), ".1f"),
                 _num(m.get("print_shifts"), ".1f"),
             ]
         )
     head = ["planner", "scenes", "print options", "n", "success (raw)", "feasible", "run time ms", "layers",
-            "strokes", "starts (before -> after join)", "travels", "travel mm (before -> after join)",
-            "lifts", "shifts over limit"]  # fmt: skip
+            "strokes", "starts (before -> after join)", "travels",
+            "travel estimate mm (before -> after join)", "travel mm", "lifts",
+            "shifts over limit"]  # fmt: skip
     return [
         (
             "p",
