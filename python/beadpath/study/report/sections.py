@@ -198,6 +198,7 @@ def _print_sweep(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]
         if not st.n:
             continue
         m = {k: v[0] for k, v in st.metrics.items()}
+        judged = any(r.get("feasible") is not None for r in res.pooled([pt]))
         table.append(
             [
                 pt.planner,
@@ -205,7 +206,7 @@ def _print_sweep(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]
                 print_label(pt.print_options) or "-",
                 str(st.n),
                 _pct(st.success),
-                f"{st.feasible}/{st.n}",
+                f"{st.feasible}/{st.n}" if judged else "-",
                 _num(st.runtime[0] * 1e3, ".1f"),
                 _num(m.get("print_layers"), ".0f"),
                 _num(m.get("print_strokes"), ".1f"),
@@ -381,7 +382,7 @@ def _table1(res: StudyResults) -> list[Block]:
 
 
 def _summary(res: StudyResults, make_figs: bool) -> list[Block]:
-    perf = [s for s in res.cfg.sweeps if s.kind == "performance"]
+    perf = [s for s in res.cfg.sweeps if s.kind == "performance" and not s.is_print]
     if not perf:
         return []
     acc: dict[str, dict[str, dict[str, list[float]]]] = defaultdict(
@@ -458,7 +459,7 @@ def _claims(res: StudyResults) -> list[Block]:
     as the paper counts it (:data:`~beadpath.study.analysis.PAPER_FORMS`)."""
     if not res.cfg.paper_claims:
         return []
-    perf = [s for s in res.cfg.sweeps if s.kind == "performance"]
+    perf = [s for s in res.cfg.sweeps if s.kind == "performance" and not s.is_print]
     by_sweep = {s.name: res.points[s.name] for s in perf}
 
     def mean(pts: list[Point], planners: list[str], metric: str, case: str) -> float:
