@@ -236,3 +236,33 @@ def test_a_print_study_with_the_core(tmp_path, scene_file):
     for r in rows:
         assert r["status"] == "exact" and r["feasible"] == 1, r["reason"]
         assert r["print_layers"] == 3 and r["print_starts"] >= 3 and r["print_travel_length"] > 0
+
+
+@pytest.mark.skipif(
+    not (
+        hasattr(__import__("beadpath"), "plan_print")
+        and hasattr(__import__("beadpath.generate").generate, "floor_plan")
+    ),
+    reason="bp.plan_print and generate.floor_plan land with the lead's core and H4",
+)
+def test_a_floor_plan_study_with_the_core(tmp_path):
+    from beadpath.study.report import write_report
+
+    cfg = parse_config(
+        _study({"floor_plans": {"walls": [4], "obstacles": [12], "layers": 3}, "planners": ["tangent"],
+                "x": "join", "print": {"join": [False, True]}}, seeds=1)
+    )  # fmt: skip
+    out = tmp_path / "study"
+    assert run_study(cfg, out, SerialExecutor(), progress=False).ran == 2
+    with Store.in_dir(out) as store:
+        rows = {json.loads(r["print_options"])["join"]: r for r in store.rows()}
+    for r in rows.values():
+        assert r["status"] == "exact", r["reason"]
+        assert r["structure"] == "floor_plan" and r["arrangement"] == "walls4" and r["count"] == 12
+    assert (
+        rows[True]["print_starts"] <= rows[False]["print_starts"] == rows[False]["print_starts_before_join"]
+    )
+    assert (
+        "| tangent | floor_plan-walls4-12 | join=true |"
+        in write_report(out, figures_on=False)["md"].read_text()
+    )
