@@ -376,6 +376,11 @@ def test_plan_print_out_writes_the_files_and_the_plot(tmp_path, fake_plan_print)
     assert Image.open(out / "plot.png").format == "PNG"
     data = json.loads((out / "toolpath.json").read_text())
     assert [s["id"] for s in data["scene"]["structures"]] == ["south", "east", "room"]
+    res = runner.invoke(app, ["plan", str(scene), "-o", str(out), "--no-plot", "--plot-layer", "2"])
+    assert res.exit_code == 0, res.output
+    assert Image.open(out / "plot-layer-2.png").format == "PNG"
+    res = runner.invoke(app, ["plan", str(scene), "-o", str(out), "--plot-layer", "3"])
+    assert res.exit_code == 2 and "--plot-layer" in res.output and "0 .. 2" in res.output
     # a second run replaces the files; the scene is never touched
     before = scene.read_text()
     res = runner.invoke(app, ["plan", str(scene), "-o", str(out), "--join"])

@@ -18,6 +18,7 @@ __all__ = [
     "FILLET_RADIUS_HELP",
     "OUTPUT_NAMES",
     "SMOOTH_HELP",
+    "layer_plot_names",
     "metrics_table",
     "print_problems",
     "print_tables",
@@ -73,19 +74,23 @@ def write_outputs(
     plot: bool = True,
     title: str | None = None,
     inputs: tuple[Path, ...] = (),
+    layers: list[int] | tuple[int, ...] = (),
 ) -> None:
     """Save ``result`` into ``out`` (toolpath.json, toolpath.csv, metrics.json) and, with
-    ``plot``, plot.png and plot.svg (a print: the whole print, :func:`~beadpath.plot.plot_print`);
-    bad input (exit 2) when one of them is an input, the directory is a file, or a write
-    fails (see :mod:`beadpath.outputs`)."""
+    ``plot``, plot.png and plot.svg (a print: the whole print, :func:`~beadpath.plot.plot_print`,
+    and each of ``layers`` alone as plot-layer-K.png); bad input (exit 2) when one of them
+    is an input, the directory is a file, or a write fails (see :mod:`beadpath.outputs`)."""
     with bad_input():
-        check_dir(out, OUTPUT_NAMES, inputs)
+        check_dir(out, OUTPUT_NAMES + layer_plot_names(layers), inputs)
         with writing(out):
             result.save(out)
-            if plot and isinstance(result, PrintResult):
+            if isinstance(result, PrintResult):
                 from beadpath.plot import plot_print
 
-                plot_print(result, None, [out / "plot.png", out / "plot.svg"], title=title)
+                if plot:
+                    plot_print(result, None, [out / "plot.png", out / "plot.svg"], title=title)
+                for k, name in zip(layers, layer_plot_names(layers), strict=True):
+                    plot_print(result, k, out / name, title=title)
             elif plot:
                 from beadpath.plot import plot_result
 
@@ -93,6 +98,12 @@ def write_outputs(
 
 
 # --------------------------------------------------------------------------- prints
+
+
+def layer_plot_names(layers: list[int] | tuple[int, ...]) -> tuple[str, ...]:
+    """The file names of the plots of single layers: ``plot-layer-K.png``."""
+    return tuple(f"plot-layer-{k}.png" for k in layers)
+
 
 #: Most rows of a print's layer table (consecutive layers alike are one row) and most
 #: problems listed.

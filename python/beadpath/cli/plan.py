@@ -14,12 +14,14 @@ from beadpath.cli.output import (
     FILLET_RADIUS_HELP,
     OUTPUT_NAMES,
     SMOOTH_HELP,
+    layer_plot_names,
     metrics_table,
     print_problems,
     print_tables,
     stroke_labels,
     write_outputs,
 )
+from beadpath.errors import InvalidInputError
 from beadpath.outputs import check_dir
 from beadpath.print_result import PrintResult
 from beadpath.scene import Scene
@@ -85,6 +87,12 @@ def plan(
         typer.Option(help="Print: most a leg may move between layers (mm); default the scene's."),
     ] = None,
     lift: Annotated[str | None, typer.Option(help=f"Print: {_choices('lift')}; default the scene's.")] = None,
+    plot_layer: Annotated[
+        list[int] | None,
+        typer.Option(
+            "--plot-layer", help="Print: also plot layer K alone, as plot-layer-K.png (repeatable)."
+        ),
+    ] = None,
 ) -> None:
     """Plan SCENE; write toolpath.json, toolpath.csv, metrics.json and plot.png/.svg to --out.
 
@@ -103,6 +111,12 @@ def plan(
             if value is not None:
                 check_print_option(key, value, "--" + key.replace("_", "-"))
         scene = with_print_options(scene, overrides)
+        layers = sorted(set(plot_layer or []))
+        for k in layers:
+            if not scene.is_print() or not 0 <= k < scene.layer_count():
+                have = f"0 .. {scene.layer_count() - 1}" if scene.is_print() else "none: not a print"
+                raise InvalidInputError.of("--plot-layer", str(k), f"the print's layers are {have}")
+        check_dir(out, layer_plot_names(layers), (scene_path,))
         defaults = scene.planner
         name = planner or (defaults.name if defaults else "astar")
         params = dict(defaults.params) if defaults and defaults.name == name else {}
@@ -115,7 +129,7 @@ def plan(
                 fillet_radius=fillet_radius, **params,
             )  # fmt: skip
     if scene.is_print():
-        _report_print(printed, scene_path, scene, seed, out, plot)
+        _report_print(printed, scene_path, scene, seed, out, plot, layers)
         return
     with bad_input():
         result = api.plan(
@@ -140,10 +154,11 @@ def plan(
 
 
 def _report_print(
-    result: PrintResult, scene_path: Path, scene: Scene, seed: int, out: Path, plot: bool
+    result: PrintResult, scene_path: Path, scene: Scene, seed: int, out: Path, plot: bool, layers: list[int]
 ) -> None:
-    """Write a print's files, print its tables and its problems; exit 1 unless exact."""
-    write_outputs(result, out, plot=plot, inputs=(scene_path,))
+    """Write a print's files (and the plots of ``layers``), print its tables and its
+    problems; exit 1 unless exact."""
+    write_outputs(result, out, plot=plot, inputs=(scene_path,), layers=layers)
     for table in print_tables(f"{scene.name or scene_path.name} (seed {seed})", result):
         console.print(table)
     labels = stroke_labels(result)
