@@ -199,28 +199,34 @@ def print_tables(title: str, result: PrintResult) -> list[Table]:
     tables.append(per)
 
     lay = Table(title="layers (print order: strokes by index)", title_justify="left")
-    for h in ("layers", "z mm", "status", "order", "starts", "travels", "travel mm", "lifts"):
+    for h in ("layers", "z mm", "status", "order", "starts", "travels", "travel mm", "lifts", "shifts"):
         lay.add_column(h, justify="left" if h in ("layers", "status", "order") else "right")
     rows: list[tuple[Any, list[Any]]] = []
+    shifted_in: dict[int, int] = {}  # layer -> its shifts over the limit
+    for sh in result.shifts:
+        if sh.shift > sh.limit:
+            shifted_in[sh.layer] = shifted_in.get(sh.layer, 0) + 1
     for layer in result.layers:
         order = [result.plans[p.plan].stroke for p in layer.passes if p.kind == "stroke"]
         lm = layer.metrics
         key = (layer.status, tuple(order), lm.get("starts"), lm.get("travels"),
-               round(float(lm.get("travel_length") or 0.0), 3), lm.get("lifts"))  # fmt: skip
+               round(float(lm.get("travel_length") or 0.0), 3), lm.get("lifts"),
+               shifted_in.get(layer.index, 0))  # fmt: skip
         if rows and rows[-1][0] == key and rows[-1][1][-1].index == layer.index - 1:
             rows[-1][1].append(layer)
         else:
             rows.append((key, [layer]))
-    for (status, order, starts, travels, length, lifts), group in rows[:MAX_LAYER_ROWS]:
+    for (status, order, starts, travels, length, lifts, shifted), group in rows[:MAX_LAYER_ROWS]:
         z = group[0].z if len(group) == 1 else None
         lay.add_row(
             _span(group[0].index, group[-1].index),
             f"{z:g}" if z is not None else f"{group[0].z:g}-{group[-1].z:g}",
             _status(status), " ".join(map(str, order)) or "-",
             fmt_value(starts, ".0f"), fmt_value(travels, ".0f"), f"{length:.1f}", fmt_value(lifts, ".0f"),
+            _status("exact" if not shifted else "shift", str(shifted)),
         )  # fmt: skip
     if len(rows) > MAX_LAYER_ROWS:
-        lay.add_row(f"... {len(rows) - MAX_LAYER_ROWS} more rows", "", "", "", "", "", "", "")
+        lay.add_row(f"... {len(rows) - MAX_LAYER_ROWS} more rows", *[""] * 8)
     tables.append(lay)
     return tables
 
