@@ -840,8 +840,12 @@ def plot_print(
     layers = list(result.layers) if layer is None else [_find_layer(result, layer)]
     kept = layer_masks(scene, [lay.band for lay in layers])
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(9.5, 7), dpi=dpi)
-    fig.subplots_adjust(left=0.09, right=0.72 if legend else 0.97, bottom=0.08, top=0.88)
+    # the figure's height follows the workspace's shape (the axes keep equal aspect)
+    w, h = scene.workspace.width, scene.workspace.height
+    right = 0.72 if legend else 0.97
+    height = min(9.0, max(4.5, 9.5 * (right - 0.09) * h / w / 0.8 + 0.3))
+    fig, ax = plt.subplots(figsize=(9.5, height), dpi=dpi)
+    fig.subplots_adjust(left=0.09, right=right, bottom=0.5 / height, top=1 - 0.85 / height)
     try:
         band = (min(lay.band[0] for lay in layers), max(lay.band[1] for lay in layers)) if layers else None
         colours, entries = obstacle_colours(scene, by_source=True, kept=kept, band=band)
