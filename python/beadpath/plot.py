@@ -710,12 +710,12 @@ NO_TRAVEL_COLOUR = "tab:red"
 ORDER_CMAP = "viridis"
 
 
-def _order_colours(n: int) -> list[tuple[float, ...]]:
+def _order_colours(n: int) -> list[tuple[float, float, float, float]]:
     """``n`` colours of :data:`ORDER_CMAP`, first to last (its top end left out: too pale)."""
     from matplotlib import colormaps
 
     cmap = colormaps[ORDER_CMAP]
-    return [tuple(cmap(0.85 * i / max(n - 1, 1))) for i in range(n)]
+    return [cast(Any, tuple(cmap(0.85 * i / max(n - 1, 1)))) for i in range(n)]
 
 
 def _pass_start(stroke: Any, p: Any) -> tuple[float, float]:

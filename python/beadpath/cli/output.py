@@ -209,13 +209,13 @@ def print_tables(title: str, result: PrintResult) -> list[Table]:
     for layer in result.layers:
         order = [result.plans[p.plan].stroke for p in layer.passes if p.kind == "stroke"]
         lm = layer.metrics
-        key = (layer.status, tuple(order), lm.get("starts"), lm.get("travels"),
+        alike = (layer.status, tuple(order), lm.get("starts"), lm.get("travels"),
                round(float(lm.get("travel_length") or 0.0), 3), lm.get("lifts"),
                shifted_in.get(layer.index, 0))  # fmt: skip
-        if rows and rows[-1][0] == key and rows[-1][1][-1].index == layer.index - 1:
+        if rows and rows[-1][0] == alike and rows[-1][1][-1].index == layer.index - 1:
             rows[-1][1].append(layer)
         else:
-            rows.append((key, [layer]))
+            rows.append((alike, [layer]))
     for (status, order, starts, travels, length, lifts, shifted), group in rows[:MAX_LAYER_ROWS]:
         z = group[0].z if len(group) == 1 else None
         lay.add_row(

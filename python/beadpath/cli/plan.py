@@ -24,6 +24,7 @@ from beadpath.cli.output import (
 from beadpath.errors import InvalidInputError
 from beadpath.outputs import check_dir
 from beadpath.print_result import PrintResult
+from beadpath.toolpath import PlanResult
 from beadpath.scene import Scene
 from beadpath.study.print_options import PRINT_OPTIONS, check_print_option, with_print_options
 
@@ -143,6 +144,7 @@ def plan(
             avoid_beads=avoid_beads,
             **params,
         )
+    assert isinstance(result, PlanResult)  # a scene that is not a print: one structure
     write_outputs(result, out, plot=plot, inputs=(scene_path,))
     console.print(metrics_table(f"{scene.name or scene_path.name} (seed {seed})", [(result.planner, result)]))
     for leg in result.legs:

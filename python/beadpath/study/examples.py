@@ -67,6 +67,7 @@ def example_cases(
             by_planner = {
                 pt.planner: next((u for u in pt.trials if u.scene == trial.scene), pt.trials[0]) for pt in pts
             }
+            assert isinstance(trial.scene, SceneSpec)  # print sweeps have no examples
             out.append(ExampleCase(s, case, trial.scene, by_planner))
     return out
 
