@@ -24,9 +24,9 @@ from beadpath.cli.output import (
 from beadpath.errors import InvalidInputError
 from beadpath.outputs import check_dir
 from beadpath.print_result import PrintResult
-from beadpath.toolpath import PlanResult
 from beadpath.scene import Scene
 from beadpath.study.print_options import PRINT_OPTIONS, check_print_option, with_print_options
+from beadpath.toolpath import PlanResult
 
 __all__ = ["plan"]
 

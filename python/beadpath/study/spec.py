@@ -153,7 +153,7 @@ class FileSceneSpec:
             from beadpath.scene import Scene
 
             scene = Scene.load(p)
-            kind = "print" if scene.is_print() else scene.structure.kind
+            kind = "print" if scene.is_print() or scene.structure is None else scene.structure.kind
             hit = cls(str(p), _sha256(p), p.stem, kind, scene.obstacles.count())
             _FILE_SPECS[key] = hit
         return hit
