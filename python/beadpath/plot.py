@@ -570,6 +570,21 @@ def _frame(ax: Any, scene: Scene, extra: Any = None) -> None:
 # --------------------------------------------------------------------------- figures
 
 
+def _save(
+    fig: Any, ax: Any, targets: Sequence[Path], dpi: int, handles: list[Any] | None = None
+) -> ScenePlot:
+    """Add the legend ``handles`` (right of the axes), save ``fig`` into each of
+    ``targets`` and say where scene points are in the PNG (the view as last drawn: the
+    axes' place is fixed by the draw, at the PNG's dpi)."""
+    if handles:
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False)
+    for p in targets:
+        fig.savefig(p, dpi=dpi)
+    width, height = fig.canvas.get_width_height()
+    flip = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, height], [0.0, 0.0, 1.0]])
+    return ScenePlot(tuple(targets), (int(width), int(height)), flip @ ax.transData.get_matrix())
+
+
 @dataclass(frozen=True)
 class ScenePlot:
     """What :func:`plot_scene` wrote: the ``paths``, and for its PNG output the image
@@ -630,6 +645,7 @@ def plot_scene(
         counts = ", ".join(f"{k} {len(getattr(o, k)):,}" for k in OBSTACLE_LISTS if len(getattr(o, k)))
         extra = f"clearance {scene.effective_clearance:g} mm" if clearance else ""
         ax.set_title(f"{head}\n{counts or 'no obstacles'}" + (f"; {extra}" if extra else ""))
+        handles: list[Any] = []
         if legend and entries:
             from matplotlib.patches import Patch
 
@@ -640,18 +656,9 @@ def plot_scene(
             ]
             if len(entries) > len(shown):
                 handles.append(Patch(facecolor="white", label=f"... {len(entries) - len(shown)} more layers"))
-            ax.legend(
-                handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False
-            )
-        for p in targets:
-            fig.savefig(p, dpi=dpi)
-        # the view as last drawn (the axes' place is fixed by the draw), at the PNG's dpi
-        width, height = fig.canvas.get_width_height()
-        flip = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, height], [0.0, 0.0, 1.0]])
-        to_pixel = flip @ ax.transData.get_matrix()
+        return _save(fig, ax, targets, dpi, handles)
     finally:
         plt.close(fig)
-    return ScenePlot(tuple(targets), (int(width), int(height)), to_pixel)
 
 
 def plot_result(
@@ -933,14 +940,6 @@ def plot_print(
                 Patch(facecolor=cast(Any, rgba), edgecolor="black", linewidth=0.4, label=_short(k, 40))
                 for k, rgba in entries[:12]
             ]
-            ax.legend(
-                handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, frameon=False
-            )
-        for p in targets:
-            fig.savefig(p, dpi=dpi)
-        width, height = fig.canvas.get_width_height()
-        flip = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, height], [0.0, 0.0, 1.0]])
-        to_pixel = flip @ ax.transData.get_matrix()
+        return _save(fig, ax, targets, dpi, handles if legend else None)
     finally:
         plt.close(fig)
-    return ScenePlot(tuple(targets), (int(width), int(height)), to_pixel)

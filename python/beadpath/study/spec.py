@@ -93,8 +93,20 @@ class SceneSpec:
         return cls(d["structure"], d["arrangement"], int(d["count"]), d["seed"])
 
 
+class _Hashed:
+    """A scene spec's ``hash``: the stable id of its :meth:`to_dict`."""
+
+    def to_dict(self) -> dict[str, Any]:
+        raise NotImplementedError
+
+    @property
+    def hash(self) -> str:
+        """Stable id of the scene."""
+        return spec_hash(self.to_dict())
+
+
 @dataclass(frozen=True)
-class FileSceneSpec:
+class FileSceneSpec(_Hashed):
     """A scene file (a print scene or any): its resolved ``path``, the ``sha256`` of its
     bytes (a changed file is another scene), and what the rows show of it: ``name`` (the
     file's stem, the ``arrangement`` column), ``kind`` (``print`` or the structure's kind,
@@ -109,12 +121,12 @@ class FileSceneSpec:
 
     @property
     def structure(self) -> str:
-        """The ``structure`` column."""
+        """The ``structure`` column: ``print`` or the structure's kind."""
         return self.kind
 
     @property
     def arrangement(self) -> str:
-        """The ``arrangement`` column."""
+        """The ``arrangement`` column: the file's stem."""
         return self.name
 
     def to_dict(self) -> dict[str, Any]:
@@ -123,11 +135,6 @@ class FileSceneSpec:
             "preset": "file", "path": self.path, "sha256": self.sha256, "name": self.name,
             "kind": self.kind, "count": self.count, "seed": None,
         }  # fmt: skip
-
-    @property
-    def hash(self) -> str:
-        """Stable id of the scene."""
-        return spec_hash(self.to_dict())
 
     def build(self) -> Any:
         """The :class:`beadpath.Scene` read from the file; :class:`InvalidInputError` when
@@ -172,7 +179,7 @@ def _sha256(p: Path) -> str:
 
 
 @dataclass(frozen=True)
-class FloorPlanSpec:
+class FloorPlanSpec(_Hashed):
     """A generated floor plan (:func:`beadpath.generate.floor_plan`): ``walls`` open walls,
     ``obstacles`` obstacles (a share ``partial`` of partial height), ``rooms`` closed rooms,
     ``layers`` layers, scene ``seed``. Rows: ``structure`` ``floor_plan``, ``arrangement``
@@ -203,11 +210,6 @@ class FloorPlanSpec:
             "preset": "floor_plan", "walls": self.walls, "obstacles": self.obstacles, "partial": self.partial,
             "rooms": self.rooms, "layers": self.layers, "seed": self.seed,
         }  # fmt: skip
-
-    @property
-    def hash(self) -> str:
-        """Stable id of the scene."""
-        return spec_hash(self.to_dict())
 
     def build(self) -> Any:
         """The :class:`beadpath.Scene`."""
