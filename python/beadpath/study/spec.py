@@ -108,32 +108,22 @@ class _Hashed:
 @dataclass(frozen=True)
 class FileSceneSpec(_Hashed):
     """A scene file (a print scene or any): its resolved ``path``, the ``sha256`` of its
-    bytes (a changed file is another scene), and what the rows show of it: ``name`` (the
-    file's stem, the ``arrangement`` column), ``kind`` (``print`` or the structure's kind,
-    the ``structure`` column) and ``count`` (its obstacles). The scene seed does not enter."""
+    bytes (a changed file is another scene), and what the rows show of it: ``arrangement``
+    (the file's stem; ``name`` in the ``scene`` column), ``structure`` (``print`` or the
+    structure's kind; ``kind``) and ``count`` (its obstacles). The scene seed does not enter."""
 
     path: str
     sha256: str
-    name: str
-    kind: str
+    arrangement: str
+    structure: str
     count: int
     seed: None = None
-
-    @property
-    def structure(self) -> str:
-        """The ``structure`` column: ``print`` or the structure's kind."""
-        return self.kind
-
-    @property
-    def arrangement(self) -> str:
-        """The ``arrangement`` column: the file's stem."""
-        return self.name
 
     def to_dict(self) -> dict[str, Any]:
         """The spec as a plain dict (the ``scene`` column)."""
         return {
-            "preset": "file", "path": self.path, "sha256": self.sha256, "name": self.name,
-            "kind": self.kind, "count": self.count, "seed": None,
+            "preset": "file", "path": self.path, "sha256": self.sha256, "name": self.arrangement,
+            "kind": self.structure, "count": self.count, "seed": None,
         }  # fmt: skip
 
     def build(self) -> Any:
