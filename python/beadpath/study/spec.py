@@ -348,6 +348,16 @@ def _families(sweep: Sweep, counts: list[int]) -> list[tuple[str, str, int]]:
     return [(s, a, n) for s in sweep.structures for a in sweep.arrangements for n in counts]
 
 
+def _grid_of(
+    entry: Any, reg: dict[str, Any]
+) -> tuple[Any, dict[str, float], list[str], list[tuple[Any, ...]]]:
+    """A planner entry's registry info, parameter defaults, swept axes and their product."""
+    info = reg[entry.name]
+    defaults = {p.name: float(p.default) for p in info.params}
+    axes = sorted(entry.grid)
+    return info, defaults, axes, list(itertools.product(*(entry.grid[a] for a in axes))) or [()]
+
+
 def print_x(name: str, value: Any) -> float:
     """The x of a print option's value: a number as itself, ``false``/``true`` as 0/1, a
     choice as its place among the option's choices."""
@@ -395,10 +405,7 @@ def _print_points(
         ]
     points: list[Point] = []
     for entry in resolve_planners(sweep, reg):
-        info = reg[entry.name]
-        defaults = {p.name: float(p.default) for p in info.params}
-        axes = sorted(entry.grid)
-        combos = list(itertools.product(*(entry.grid[a] for a in axes))) or [()]
+        info, defaults, axes, combos = _grid_of(entry, reg)
         for (structure, arrangement, count), scenes in families:
             for combo in combos:
                 given = dict(entry.params) | {a: float(v) for a, v in zip(axes, combo, strict=True)}
@@ -446,10 +453,7 @@ def expand_sweep(
         return _print_points(cfg, sweep, reg, oracle, seeds)
     points: list[Point] = []
     for entry in resolve_planners(sweep, reg):
-        info = reg[entry.name]
-        defaults = {p.name: float(p.default) for p in info.params}
-        axes = sorted(entry.grid)
-        combos = list(itertools.product(*(entry.grid[a] for a in axes))) or [()]
+        info, defaults, axes, combos = _grid_of(entry, reg)
         if isinstance(sweep.counts, DerivedCount):
             fams = []
             for s in sweep.structures:
