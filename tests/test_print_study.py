@@ -83,6 +83,16 @@ def test_print_axes_are_validated_naming_the_field(scene_file):
     assert "print:" in cfg.to_yaml() and parse_config(yaml.safe_load(cfg.to_yaml())) == cfg
 
 
+def test_the_shipped_print_study_is_valid():
+    from beadpath.study.config import print_config_path
+
+    cfg = load_config(print_config_path())
+    assert all(s.is_print and s.floor_plans is not None for s in cfg.sweeps)
+    pts = expand_study(cfg)
+    assert len(pts["join-order"]) == 2 * 4 and len(pts["lift"]) == 3 and len(pts["layers"]) == 2 * 4
+    assert all(len(p.trials) == cfg.seeds for ps in pts.values() for p in ps)
+
+
 def test_scene_files_are_relative_to_the_study_file(tmp_path, scene_file):
     (tmp_path / "sub").mkdir()
     study = tmp_path / "sub" / "study.yaml"

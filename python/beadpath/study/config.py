@@ -62,6 +62,7 @@ __all__ = [
     "estimate_trials",
     "load_config",
     "paper_config_path",
+    "print_config_path",
 ]
 
 #: Most scene seeds per point (``seeds``, per study and per sweep).
@@ -568,3 +569,8 @@ def load_config(path: str | Path) -> StudyConfig:
 def paper_config_path() -> Path:
     """The shipped config of the paper's study (``beadpath/study/paper.yaml``)."""
     return Path(__file__).with_name("paper.yaml")
+
+
+def print_config_path() -> Path:
+    """The shipped study of the print options on floor plans (``beadpath/study/print.yaml``)."""
+    return Path(__file__).with_name("print.yaml")
