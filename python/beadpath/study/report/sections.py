@@ -14,13 +14,20 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Any
 
-from beadpath.study.analysis import PointStats, density_limits, paper_form, paper_form_label, select_value
+from beadpath.study.analysis import (
+    PointStats,
+    density_limits,
+    mean_ci,
+    paper_form,
+    paper_form_label,
+    select_value,
+)
 from beadpath.study.config import DerivedCount
 from beadpath.study.examples import SMOOTH_MODES, example_cases, wanted_keys
 from beadpath.study.print_options import print_label
 from beadpath.study.report.load import StoredPath, StudyResults
 from beadpath.study.spec import Point, SceneSpec
-from beadpath.study.worker import METRICS
+from beadpath.study.worker import METRICS, PRINT_METRICS
 
 __all__ = ["Block", "Figure", "report_blocks"]
 
@@ -189,16 +196,18 @@ def _sweep_section(res: StudyResults, sweep: Any, make_figs: bool) -> list[Block
 
 def _print_sweep(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]:
     """A print sweep: per point (planner, scenes, print options) the success and the
-    print's means over its exact trials: layers, strokes, pump starts (before joining ->
-    after), travels, the tour's travel estimate (before -> after), the planned travel
-    length, lifts, layer shifts over the limit."""
+    print's means over every trial that planned: layers, strokes, pump starts (before
+    joining -> after), travels, the tour's travel estimate (before -> after), the planned
+    travel length, lifts, layer shifts over the limit."""
     table = []
     for pt in pts:
         st = res.stats(pt)
         if not st.n:
             continue
-        m = {k: v[0] for k, v in st.metrics.items()}
-        judged = any(r.get("feasible") is not None for r in res.pooled([pt]))
+        rows = res.pooled([pt])
+        # over every trial that planned, exact or not (a print's shifts say why it is not)
+        m = {c: mean_ci([r.get(c) for r in rows])[0] for c in PRINT_METRICS}
+        judged = any(r.get("feasible") is not None for r in rows)
         table.append(
             [
                 pt.planner,
@@ -227,7 +236,9 @@ def _print_sweep(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]
         (
             "p",
             "Print sweep: each row a planner with one set of print options on one scene family; the print "
-            "columns are means over the exact trials (travel length summed over the layers).",
+            "columns (layers to shifts) are means over every trial that planned, exact or not (the shifts "
+            "over max_layer_shift say why a print is not); travel lengths are summed over the layers, "
+            "over the trials whose travels all have a clear path.",
         ),
         ("table", head, table),
     ]
