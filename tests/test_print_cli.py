@@ -403,12 +403,7 @@ def test_scene_plot_of_a_print_draws_every_structure(tmp_path):
 
 # --------------------------------------------------------------------------- with the core's plan_print
 
-needs_plan_print = pytest.mark.skipif(
-    not hasattr(bp, "plan_print"), reason="bp.plan_print lands with the lead's core (issue 16)"
-)
 
-
-@needs_plan_print
 def test_plan_print_with_the_core_writes_a_plot_of_its_travels(tmp_path):
     from beadpath.print_result import PrintResult
 

@@ -231,9 +231,6 @@ def test_an_older_store_gets_the_print_columns(tmp_path):
     assert row["trial_id"] == "old" and all(row[c] is None for c, _ in PRINT_COLUMNS)
 
 
-@pytest.mark.skipif(
-    not hasattr(__import__("beadpath"), "plan_print"), reason="bp.plan_print lands with the lead's core"
-)
 def test_a_print_study_with_the_core(tmp_path, scene_file):
     cfg = parse_config(
         _study({"scenes": [str(scene_file)], "planners": ["tangent"], "print": {"join": [False, True]}},
@@ -249,11 +246,8 @@ def test_a_print_study_with_the_core(tmp_path, scene_file):
 
 
 @pytest.mark.skipif(
-    not (
-        hasattr(__import__("beadpath"), "plan_print")
-        and hasattr(__import__("beadpath.generate").generate, "floor_plan")
-    ),
-    reason="bp.plan_print and generate.floor_plan land with the lead's core and H4",
+    not hasattr(__import__("beadpath.generate").generate, "floor_plan"),
+    reason="generate.floor_plan lands with H4 (remove this mark at that merge)",
 )
 def test_a_floor_plan_study_with_the_core(tmp_path):
     from beadpath.study.report import write_report
