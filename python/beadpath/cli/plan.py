@@ -10,11 +10,29 @@ from rich.markup import escape
 
 from beadpath import api
 from beadpath.cli.common import EXIT_NO, bad_input, console, parse_params
-from beadpath.cli.output import FILLET_RADIUS_HELP, OUTPUT_NAMES, SMOOTH_HELP, metrics_table, write_outputs
+from beadpath.cli.output import (
+    FILLET_RADIUS_HELP,
+    OUTPUT_NAMES,
+    SMOOTH_HELP,
+    layer_plot_names,
+    metrics_table,
+    print_problems,
+    print_tables,
+    stroke_labels,
+    write_outputs,
+)
+from beadpath.errors import InvalidInputError
 from beadpath.outputs import check_dir
+from beadpath.print_result import PrintResult
 from beadpath.scene import Scene
+from beadpath.study.print_options import PRINT_OPTIONS, check_print_option, with_print_options
+from beadpath.toolpath import PlanResult
 
 __all__ = ["plan"]
+
+
+def _choices(name: str) -> str:
+    return " | ".join(PRINT_OPTIONS[name].choices)
 
 
 def plan(
@@ -51,19 +69,70 @@ def plan(
         ),
     ] = False,
     plot: Annotated[bool, typer.Option(help="Write plot.png and plot.svg.")] = True,
+    layer_mode: Annotated[
+        str | None,
+        typer.Option("--layer-mode", help=f"Print: {_choices('layer_mode')}; default the scene's."),
+    ] = None,
+    join: Annotated[
+        bool | None,
+        typer.Option(
+            "--join/--no-join", help="Print: join structures that meet into as few strokes as possible."
+        ),
+    ] = None,
+    order: Annotated[
+        str | None, typer.Option(help=f"Print: {_choices('order')}; default the scene's.")
+    ] = None,
+    seam: Annotated[str | None, typer.Option(help=f"Print: {_choices('seam')}; default the scene's.")] = None,
+    max_layer_shift: Annotated[
+        float | None,
+        typer.Option(help="Print: most a leg may move between layers (mm); default the scene's."),
+    ] = None,
+    lift: Annotated[str | None, typer.Option(help=f"Print: {_choices('lift')}; default the scene's.")] = None,
+    plot_layer: Annotated[
+        list[int] | None,
+        typer.Option(
+            "--plot-layer", help="Print: also plot layer K alone, as plot-layer-K.png (repeatable)."
+        ),
+    ] = None,
 ) -> None:
     """Plan SCENE; write toolpath.json, toolpath.csv, metrics.json and plot.png/.svg to --out.
 
-    --out may exist: those files of a previous run are replaced, nothing else; SCENE never."""
+    A print scene (`structures:` or `print:`) is planned as a print: every structure and
+    layer with the travels between them; the print flags override the scene's `print:`
+    section (on a one-structure scene they make it a print). --out may exist: those files
+    of a previous run are replaced, nothing else; SCENE never."""
     with bad_input():
         check_dir(out, OUTPUT_NAMES, (scene_path,))
         scene = Scene.load(scene_path)
+        overrides = {
+            "layer_mode": layer_mode, "join": join, "order": order, "seam": seam,
+            "max_layer_shift": max_layer_shift, "lift": lift,
+        }  # fmt: skip
+        for key, value in overrides.items():
+            if value is not None:
+                check_print_option(key, value, "--" + key.replace("_", "-"))
+        scene = with_print_options(scene, overrides)
+        layers = sorted(set(plot_layer or []))
+        for k in layers:
+            if not scene.is_print() or not 0 <= k < scene.layer_count():
+                have = f"0 .. {scene.layer_count() - 1}" if scene.is_print() else "none: not a print"
+                raise InvalidInputError.of("--plot-layer", str(k), f"the print's layers are {have}")
+        check_dir(out, layer_plot_names(layers), (scene_path,))
         defaults = scene.planner
         name = planner or (defaults.name if defaults else "astar")
         params = dict(defaults.params) if defaults and defaults.name == name else {}
         params.update(parse_params(param))
         if seed is None:
             seed = defaults.seed if defaults else 0
+        if scene.is_print():
+            printed = api.plan_print(
+                scene, name, seed=seed, resolution=resolution, time_limit=time_limit, smooth=smooth,
+                fillet_radius=fillet_radius, **params,
+            )  # fmt: skip
+    if scene.is_print():
+        _report_print(printed, scene_path, scene, seed, out, plot, layers)
+        return
+    with bad_input():
         result = api.plan(
             scene,
             name,
@@ -75,11 +144,32 @@ def plan(
             avoid_beads=avoid_beads,
             **params,
         )
+    assert isinstance(result, PlanResult)  # a scene that is not a print: one structure
     write_outputs(result, out, plot=plot, inputs=(scene_path,))
     console.print(metrics_table(f"{scene.name or scene_path.name} (seed {seed})", [(result.planner, result)]))
     for leg in result.legs:
         if leg.status != "exact":
             console.print(f"leg {leg.index}: [red]{leg.status}[/]: {escape(leg.reason)}", highlight=False)
+    console.print(f"wrote {out}/", highlight=False)
+    if not result.exact:
+        raise typer.Exit(code=EXIT_NO)
+
+
+def _report_print(
+    result: PrintResult, scene_path: Path, scene: Scene, seed: int, out: Path, plot: bool, layers: list[int]
+) -> None:
+    """Write a print's files (and the plots of ``layers``), print its tables and its
+    problems; exit 1 unless exact."""
+    write_outputs(result, out, plot=plot, inputs=(scene_path,), layers=layers)
+    for table in print_tables(f"{scene.name or scene_path.name} (seed {seed})", result):
+        console.print(table)
+    labels = stroke_labels(result)
+    order = [int(i) for i in result.summary.get("order") or []]
+    if order:
+        text = ", ".join(f"{i} ({labels[i]})" for i in order[:50]) + (" ..." if len(order) > 50 else "")
+        console.print(f"print order: {escape(text)}", highlight=False)
+    for problem in print_problems(result):
+        console.print(f"[red]{escape(problem)}[/]", highlight=False)
     console.print(f"wrote {out}/", highlight=False)
     if not result.exact:
         raise typer.Exit(code=EXIT_NO)

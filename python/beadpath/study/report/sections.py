@@ -14,11 +14,20 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Any
 
-from beadpath.study.analysis import PointStats, density_limits, paper_form, paper_form_label, select_value
+from beadpath.study.analysis import (
+    PointStats,
+    density_limits,
+    mean_ci,
+    paper_form,
+    paper_form_label,
+    select_value,
+)
+from beadpath.study.config import DerivedCount
 from beadpath.study.examples import SMOOTH_MODES, example_cases, wanted_keys
+from beadpath.study.print_options import print_label
 from beadpath.study.report.load import StoredPath, StudyResults
 from beadpath.study.spec import Point, SceneSpec
-from beadpath.study.worker import METRICS
+from beadpath.study.worker import METRICS, PRINT_METRICS
 
 __all__ = ["Block", "Figure", "report_blocks"]
 
@@ -108,6 +117,8 @@ def _sweep_section(res: StudyResults, sweep: Any, make_figs: bool) -> list[Block
             + ".",
         )
     )
+    if sweep.is_print:
+        return blocks + _print_sweep(res, sweep, pts)
     if sweep.kind == "performance":
         return blocks + _performance(res, sweep, pts, make_figs)
     series: dict[tuple[str, str], list[tuple[float, PointStats]]] = defaultdict(list)
@@ -150,7 +161,7 @@ def _sweep_section(res: StudyResults, sweep: Any, make_figs: bool) -> list[Block
                 f"feasible share) and run time against {sweep.x}",
             )
         )
-    if derived and not isinstance(sweep.counts, list):
+    if derived and isinstance(sweep.counts, DerivedCount):
         blocks.append(
             (
                 "p",
@@ -181,6 +192,56 @@ def _sweep_section(res: StudyResults, sweep: Any, make_figs: bool) -> list[Block
     if sweep.kind == "density":
         blocks += _density(res, sweep, pts)
     return blocks
+
+
+def _print_sweep(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]:
+    """A print sweep: per point (planner, scenes, print options) the success and the
+    print's means over every trial that planned: layers, strokes, pump starts (before
+    joining -> after), travels, the tour's travel estimate (before -> after), the planned
+    travel length, lifts, layer shifts over the limit."""
+    table = []
+    for pt in pts:
+        st = res.stats(pt)
+        if not st.n:
+            continue
+        rows = res.pooled([pt])
+        # over every trial that planned, exact or not (a print's shifts say why it is not)
+        m = {c: mean_ci([r.get(c) for r in rows])[0] for c in PRINT_METRICS}
+        judged = any(r.get("feasible") is not None for r in rows)
+        table.append(
+            [
+                pt.planner,
+                pt.case,
+                print_label(pt.print_options) or "-",
+                str(st.n),
+                _pct(st.success),
+                f"{st.feasible}/{st.n}" if judged else "-",
+                _num(st.runtime[0] * 1e3, ".1f"),
+                _num(m.get("print_layers"), ".0f"),
+                _num(m.get("print_strokes"), ".1f"),
+                f"{_num(m.get('print_starts_before_join'), '.1f')} -> {_num(m.get('print_starts'), '.1f')}",
+                _num(m.get("print_travels"), ".1f"),
+                f"{_num(m.get('print_travel_estimate_before_join'), '.0f')} -> "
+                f"{_num(m.get('print_travel_estimate'), '.0f')}",
+                _num(m.get("print_travel_length"), ".0f"),
+                _num(m.get("print_lifts"), ".1f"),
+                _num(m.get("print_shifts"), ".1f"),
+            ]
+        )
+    head = ["planner", "scenes", "print options", "n", "success (raw)", "feasible", "run time ms", "layers",
+            "strokes", "starts (before -> after join)", "travels",
+            "travel estimate mm (before -> after join)", "travel mm", "lifts",
+            "shifts over limit"]  # fmt: skip
+    return [
+        (
+            "p",
+            "Print sweep: each row a planner with one set of print options on one scene family; the print "
+            "columns (layers to shifts) are means over every trial that planned, exact or not (the shifts "
+            "over max_layer_shift say why a print is not); travel lengths are summed over the layers, "
+            "over the trials whose travels all have a clear path.",
+        ),
+        ("table", head, table),
+    ]
 
 
 def _density(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]:
@@ -332,7 +393,7 @@ def _table1(res: StudyResults) -> list[Block]:
 
 
 def _summary(res: StudyResults, make_figs: bool) -> list[Block]:
-    perf = [s for s in res.cfg.sweeps if s.kind == "performance"]
+    perf = [s for s in res.cfg.sweeps if s.kind == "performance" and not s.is_print]
     if not perf:
         return []
     acc: dict[str, dict[str, dict[str, list[float]]]] = defaultdict(
@@ -409,7 +470,7 @@ def _claims(res: StudyResults) -> list[Block]:
     as the paper counts it (:data:`~beadpath.study.analysis.PAPER_FORMS`)."""
     if not res.cfg.paper_claims:
         return []
-    perf = [s for s in res.cfg.sweeps if s.kind == "performance"]
+    perf = [s for s in res.cfg.sweeps if s.kind == "performance" and not s.is_print]
     by_sweep = {s.name: res.points[s.name] for s in perf}
 
     def mean(pts: list[Point], planners: list[str], metric: str, case: str) -> float:
