@@ -55,10 +55,10 @@ impl TravelPlan {
 
 /// With `lift: when_needed`, a travel round the wet beads longer than `MAX_DETOUR` times
 /// the straight move plus `DETOUR_SLACK` bead widths is not looked for: the nozzle lifts.
-pub const MAX_DETOUR: f64 = 3.0;
+pub const MAX_DETOUR: f64 = 1.0;
 
 /// See [`MAX_DETOUR`].
-pub const DETOUR_SLACK: f64 = 10.0;
+pub const DETOUR_SLACK: f64 = 25.0;
 
 /// The radius (mm) of the zone around a travel's end `p` within which the wet `beads`
 /// are not obstacles: `r = w / 2 + c` (`w` the widest bead, `c` the travel clearance)
