@@ -221,7 +221,9 @@ impl Around<'_> {
         let mut everything = near_mask.iter().all(|&x| x);
         let names = self.names;
         let name = |j: usize| bead_name(names, j);
-        for attempt in 0..MAX_ATTEMPTS {
+        // one more plan when a far bead was met (that happens once at most)
+        let mut switched = false;
+        for attempt in 0..=MAX_ATTEMPTS {
             if built != Some((cuts, everything)) {
                 let used: Vec<BeadLeg> = before
                     .iter()
@@ -310,6 +312,7 @@ impl Around<'_> {
             };
             if o.first_leg < m && !near_mask[o.first_leg] && !everything {
                 everything = true; // a far bead it was not planned around
+                switched = true;
                 continue;
             }
             let why = overlap_reason(&o, w, name);
@@ -319,7 +322,9 @@ impl Around<'_> {
                 self.smaller_cuts(&before, &plan.path, ends, cuts, least)
             };
             // the same zones again only with another seed (a randomised planner)
-            if (next == cuts && !self.randomized) || attempt + 1 == MAX_ATTEMPTS {
+            if (next == cuts && !self.randomized)
+                || attempt + 1 >= MAX_ATTEMPTS + usize::from(switched)
+            {
                 let plan = LegPlan::without_path(PlanStatus::Failed, why, plan.stats)
                     .with_cause(Cause::SelfCrossing);
                 return done(plan, smooth_s, leg_env);
