@@ -440,7 +440,8 @@ def floor_plan(
     for i, j in cells:
         if len(taken) >= n_rooms:
             break
-        x0, x1, y0, y1 = xs[i] + inset, xs[i + 1] - inset, ys[j] + inset, ys[j + 1] - inset
+        x0, x1 = float(xs[i]) + inset, float(xs[i + 1]) - inset
+        y0, y1 = float(ys[j]) + inset, float(ys[j + 1]) - inset
         if x1 - x0 < 10 * w or y1 - y0 < 10 * w:
             continue
         cut = min(x1 - x0, y1 - y0) * float(rng.uniform(0.2, 0.4))
