@@ -10,8 +10,10 @@ the issue states them (``w`` a bead width, ``c`` a clearance, ``h`` the layer he
   the two share an end (a design vertex of both, or one's end on the other's design leg):
   a disc of radius ``min(10 w, max(w, w / sin t))`` for the design angle ``t`` between
   the two legs there; inside it the centre lines still do not cross (but within
-  ``1e-3 w`` of the point). Within one leg, two points closer than ``w`` with more than
-  ``pi w / 2`` of path between them are an overlap (sampled every ``w / 8``);
+  ``1e-3 w`` of the point). (The core reads ``t`` as the corner the planned paths make,
+  which a path can make sharper than the design's; ``zone="path"`` checks that reading.)
+  Within one leg, two points closer than ``w`` with more than ``pi w / 2`` of path
+  between them are an overlap (sampled every ``w / 8``);
 - **layer shifts** (:func:`shift_problems`): a leg whose paths in two consecutive layers
   lie farther apart than ``max_layer_shift`` (Hausdorff distance, from densified points:
   a lower bound) is reported in ``result.shifts`` with a shift at least that large, and
@@ -360,9 +362,34 @@ def joints(x: LegPath, y: LegPath) -> list[tuple[tuple[float, float], float]]:
     return out
 
 
-def _pair_problem(x: LegPath, y: LegPath) -> str | None:
+def _heading(pts: np.ndarray, p: tuple[float, float]) -> np.ndarray | None:
+    """The direction in which the polyline ``pts`` leaves its end at ``p``."""
+    seq = pts if _close(pts[0], p, 1e3) else pts[::-1] if _close(pts[-1], p, 1e3) else None
+    if seq is None:
+        return None
+    for q in seq[1:]:
+        if math.dist(q, p) > 1e-9:
+            return _direction(p, tuple(q))
+    return None
+
+
+def path_zone(w: float, x: LegPath, y: LegPath, p: tuple[float, float]) -> float:
+    """The joint zone of the corner the two *paths* make at ``p`` (the core's reading,
+    ``crates/beadpath-core/src/crossing.rs``): ``w / (2 sin(t / 2))`` for the angle ``t``
+    between the directions they leave ``p`` in, at least ``w``, at most ``10 w``."""
+    u, v = _heading(x.pts, p), _heading(y.pts, p)
+    if u is None or v is None:
+        return w
+    t = math.acos(max(-1.0, min(1.0, float(u @ v))))
+    s = math.sin(t / 2)
+    return MAX_ZONE * w if s * 2 * MAX_ZONE <= 1 else min(MAX_ZONE * w, max(w, w / (2 * s)))
+
+
+def _pair_problem(x: LegPath, y: LegPath, zone: str = "design") -> str | None:
     w = (x.w + y.w) / 2
     zones = [(p, joint_zone(w, t)) for p, t in joints(x, y)]
+    if zone == "path":
+        zones = [(p, max(r, path_zone(w, x, y, p))) for p, r in zones]
     discs = [(p[0], p[1], r) for p, r in zones]
     gx, gy = pieces_geometry(outside(x.pts, discs)), pieces_geometry(outside(y.pts, discs))
     if gx is not None and gy is not None:
@@ -398,7 +425,7 @@ def _self_problem(x: LegPath) -> str | None:
     return None
 
 
-def _layer_beads(pr: Print, plans: tuple[int, ...]) -> list[str]:
+def _layer_beads(pr: Print, plans: tuple[int, ...], zone: str = "design") -> list[str]:
     legs = [leg for p in plans for leg in pr.legs(p)]
     out = [m for leg in legs if (m := _self_problem(leg))]
     if len(legs) < 2:
@@ -408,20 +435,23 @@ def _layer_beads(pr: Print, plans: tuple[int, ...]) -> list[str]:
     reach = max(leg.w for leg in legs)
     left, right = tree.query(geoms, predicate="dwithin", distance=reach)
     for i, j in zip(left.tolist(), right.tolist(), strict=True):
-        if i < j and (m := _pair_problem(legs[i], legs[j])):
+        if i < j and (m := _pair_problem(legs[i], legs[j], zone)):
             out.append(m)
     return out
 
 
-def bead_problems(result: Any, pr: Print | None = None) -> list[str]:
-    """Beads of one layer closer than the rule allows (see the module doc)."""
+def bead_problems(result: Any, pr: Print | None = None, zone: str = "design") -> list[str]:
+    """Beads of one layer closer than the rule allows (see the module doc). ``zone``
+    ``"path"`` widens each joint zone to the one of the corner the planned paths make
+    there when that is larger (the core's reading of the rule; the design's is the
+    default)."""
     pr = pr or Print(result)
     seen: dict[tuple[int, ...], list[str]] = {}
     out = []
     for layer in result.layers:
         plans = tuple(sorted(p.plan for p in layer.passes if p.kind == "stroke"))
         if plans not in seen:
-            seen[plans] = _layer_beads(pr, plans)
+            seen[plans] = _layer_beads(pr, plans, zone)
         out.extend(f"layer {layer.index}: {m}" for m in seen[plans])
     return out
 
@@ -664,14 +694,36 @@ def layer_problems(result: Any, pr: Print | None = None) -> list[str]:
     return out
 
 
-def check_print(result: Any, *, order: bool = True) -> list[str]:
-    """Every check of the module on ``result``: the problems found (empty: none)."""
+def check_print(result: Any, *, order: bool = True, zone: str = "design") -> list[str]:
+    """Every check of the module on ``result``: the problems found (empty: none).
+    ``order=False`` leaves the order check out; ``zone``: see :func:`bead_problems`."""
     pr = Print(result)
     out = layer_problems(result, pr)
     out += stroke_problems(result, pr)
-    out += bead_problems(result, pr)
+    out += bead_problems(result, pr, zone)
     out += shift_problems(result, pr)
     out += travel_problems(result, pr)
     if order:
         out += order_problems(result, pr)
+    return out
+
+
+def plan_overlaps(plan: Any, zone: str = "design") -> list[str]:
+    """The bead rule on a one-structure plan (:class:`beadpath.toolpath.PlanResult`): its
+    exact legs as one layer of one stroke."""
+    s = plan.scene.print_structures()[0] if hasattr(plan.scene, "print_structures") else plan.scene.structure
+    v = [tuple(map(float, q)) for q in s.vertices]
+    w = float(getattr(s, "bead_width", None) or plan.scene.bead_width)
+    legs = []
+    for k, leg in enumerate(plan.legs):
+        if leg.status != "exact":
+            continue
+        pts = polyline(elements_of(leg.elements), leg.points)
+        if len(pts):
+            legs.append(LegPath(0, 0, k, pts, v[k], v[(k + 1) % len(v)], w))
+    out = [m for leg in legs if (m := _self_problem(leg))]
+    for i in range(len(legs)):
+        for j in range(i + 1, len(legs)):
+            if m := _pair_problem(legs[i], legs[j], zone):
+                out.append(m)
     return out

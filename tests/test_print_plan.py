@@ -422,6 +422,19 @@ def test_checker_finds_a_sharp_corner_too_close():
     assert found and "20.9" in found[0]
 
 
+def test_checker_zone_of_the_design_or_of_the_paths():
+    data = house()
+    data["structures"].append({"id": "up", "kind": "open", "vertices": [[1100, 800], [1100, 1000]]})
+    res = clean(data)
+    assert bead_problems(res) == []
+    # the leg leaves the pier's end almost back along it (20.6 degrees), 15 mm off it at
+    # 42.7 mm from the vertex: outside the design's zone (90 degrees: w = 40 mm), inside
+    # the zone of the corner the paths make (40 / (2 sin 10.3 deg) = 112 mm)
+    a, b = (1100.0, 800.0), (1100.0, 1000.0)
+    res.plans[5].legs[0] = _leg(0, a, b, np.array([a, (1060.0, 815.0), b]))
+    assert bead_problems(res) and bead_problems(res, zone="path") == []
+
+
 def test_checker_finds_a_leg_folding_onto_itself():
     res = clean()
     a, b = (800.0, 800.0), (1100.0, 800.0)
