@@ -282,6 +282,22 @@ class Print:
         lh = self.opts["travel"].get("lift_height")
         self.lift_height = 0.0 if lift == "never" else float(2 * self.h if lh is None else lh)
         self._legs: dict[int, list[LegPath]] = {}
+        self._self: dict[tuple[int, int], str | None] = {}
+        self._geom: dict[tuple[int, int], Any] = {}
+
+    def self_problem(self, leg: LegPath) -> str | None:
+        """:func:`_self_problem` of ``leg``, once per plan and leg."""
+        key = (leg.plan, leg.leg)
+        if key not in self._self:
+            self._self[key] = _self_problem(leg)
+        return self._self[key]
+
+    def geom(self, leg: LegPath) -> Any:
+        """The shapely line of ``leg``, once per plan and leg."""
+        key = (leg.plan, leg.leg)
+        if key not in self._geom:
+            self._geom[key] = line_of(leg.pts)
+        return self._geom[key]
 
     def band(self, k: int) -> tuple[float, float]:
         return (self.z0 + k * self.h, self.z0 + (k + 1) * self.h)
@@ -410,27 +426,32 @@ def _name(x: LegPath) -> str:
 
 def _self_problem(x: LegPath) -> str | None:
     """Two points of one leg closer than ``w`` with more than ``pi w / 2`` between them."""
+    from scipy.spatial import cKDTree
+
     step = x.w / 8
     line = line_of(x.pts)
-    if not isinstance(line, LineString):
+    if not isinstance(line, LineString) or line.length <= math.pi * x.w / 2:
         return None
     n = max(2, math.ceil(line.length / step) + 1)
     s = np.linspace(0.0, line.length, n)
     pts = shapely.get_coordinates(shapely.line_interpolate_point(line, s))
-    gap = np.abs(s[:, None] - s[None, :]) > math.pi * x.w / 2 + 2 * step
-    d = np.hypot(pts[:, None, 0] - pts[None, :, 0], pts[:, None, 1] - pts[None, :, 1])
-    bad = gap & (d < x.w - step - TOL)
+    pairs = cKDTree(pts).query_pairs(x.w - step - TOL, output_type="ndarray")
+    if len(pairs) == 0:
+        return None
+    i, j = pairs[:, 0], pairs[:, 1]
+    bad = np.abs(s[i] - s[j]) > math.pi * x.w / 2 + 2 * step
     if bad.any():
-        return f"{_name(x)} folds onto itself ({float(d[bad].min()):.3f} mm < {x.w:g})"
+        d = np.hypot(*(pts[i[bad]] - pts[j[bad]]).T)
+        return f"{_name(x)} folds onto itself ({float(d.min()):.3f} mm < {x.w:g})"
     return None
 
 
 def _layer_beads(pr: Print, plans: tuple[int, ...], zone: str = "design") -> list[str]:
     legs = [leg for p in plans for leg in pr.legs(p)]
-    out = [m for leg in legs if (m := _self_problem(leg))]
+    out = [m for leg in legs if (m := pr.self_problem(leg))]
     if len(legs) < 2:
         return out
-    geoms = [line_of(leg.pts) for leg in legs]
+    geoms = [pr.geom(leg) for leg in legs]
     tree = shapely.STRtree(geoms)
     reach = max(leg.w for leg in legs)
     left, right = tree.query(geoms, predicate="dwithin", distance=reach)
@@ -609,13 +630,12 @@ def travel_problems(result: Any, pr: Print | None = None) -> list[str]:
             free = pieces_geometry(outside(pts, [(t.start[0], t.start[1], r), (t.goal[0], t.goal[1], r)]))
             if free is None:
                 continue
-            for leg in printed:
-                d = float(free.distance(line_of(leg.pts))) - leg.w / 2
-                if d < c - TOL:
-                    out.append(
-                        f"{where}: travel is {d:.4f} mm from the wet bead of {_name(leg)} (clearance {c:g})"
-                    )
-                    break
+            geoms = [pr.geom(leg) for leg in printed]
+            d = shapely.distance(free, geoms) - np.array([leg.w / 2 for leg in printed])
+            k = int(np.argmin(d))
+            if d[k] < c - TOL:
+                bead = _name(printed[k])
+                out.append(f"{where}: travel is {d[k]:.4f} mm from the wet bead of {bead} (clearance {c:g})")
     return out
 
 
