@@ -12,6 +12,7 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+mod around;
 pub mod beads;
 pub mod crossing;
 pub mod discretize;
@@ -24,6 +25,7 @@ pub mod path;
 pub mod planners;
 pub mod planning;
 mod prefetch;
+pub mod print;
 pub mod site;
 pub mod smooth;
 pub mod structure;
