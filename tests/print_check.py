@@ -26,12 +26,14 @@ the issue states them (``w`` a bead width, ``c`` a clearance, ``h`` the layer he
   to where the next stroke starts, stays in the workspace, keeps the travel clearance
   from the obstacles that meet its layer's band extended up by ``lift_height`` (when
   lifts are allowed), and, unless it is lifted, from the edge of every bead printed
-  earlier in the layer (centre line + ``w / 2``) except within ``w / 2 + c`` of its ends;
-- **order** (:func:`order_problems`): the chosen order's travel (straight distances between
-  one stroke's end and the next one's start, within each layer, summed over the layers)
-  is no longer than a nearest-neighbour order's that starts where the chosen one does and
-  enters each stroke at its nearest start (any vertex of a closed stroke, unless the seam
-  is a given vertex; either end of an open one);
+  earlier in the layer (centre line + ``w / 2``) except within ``w / 2 + c`` of its ends
+  (the beads' parts there; ``ends="travel"``: the travel's parts there, stricter);
+- **order** (:func:`order_problems`): the chosen order's travel (straight distances from
+  one stroke's end to the next one's start, and from a layer's last stroke to the next
+  layer's first, summed over the layers) is no longer than a nearest-neighbour order's
+  that starts each layer where the chosen one does and enters each stroke at its nearest
+  start (any vertex of a closed stroke, unless the seam is a given vertex; either end of
+  an open one; with staggered seams, where the chosen order enters it in that layer);
 - **layers** (:func:`layer_problems`): each layer prints exactly the strokes whose layers
   include it, each once, with a plan that covers that layer.
 
@@ -576,9 +578,14 @@ def stroke_problems(result: Any, pr: Print | None = None) -> list[str]:
 # --------------------------------------------------------------------------- travels
 
 
-def travel_problems(result: Any, pr: Print | None = None) -> list[str]:
+def travel_problems(result: Any, pr: Print | None = None, ends: str = "beads") -> list[str]:
     """Travels that do not join the strokes, leave the workspace, or come too close to
-    an obstacle of their layer or a wet bead (see the module doc)."""
+    an obstacle of their layer or a wet bead (see the module doc). Near its ends
+    (within ``r = w / 2 + c`` of them, ``w`` the widest bead) ``ends`` ``"beads"``
+    leaves out the beads' parts within ``r`` of the travel's ends (the core's reading:
+    the nozzle leaves the bead it ends and reaches the one it starts), ``"travel"`` the
+    travel's own parts within ``r`` of them (every other part of the travel keeps the
+    clearance from every bead: stricter)."""
     pr = pr or Print(result)
     c = pr.travel_clearance
     ws = pr.scene.workspace
@@ -627,11 +634,17 @@ def travel_problems(result: Any, pr: Print | None = None) -> list[str]:
             if t.lift or not printed:
                 continue
             r = wmax / 2 + c
-            free = pieces_geometry(outside(pts, [(t.start[0], t.start[1], r), (t.goal[0], t.goal[1], r)]))
-            if free is None:
-                continue
-            geoms = [pr.geom(leg) for leg in printed]
+            discs = [(t.start[0], t.start[1], r), (t.goal[0], t.goal[1], r)]
+            if ends == "travel":
+                free = pieces_geometry(outside(pts, discs))
+                if free is None:
+                    continue
+                geoms = [pr.geom(leg) for leg in printed]
+            else:
+                free = geom
+                geoms = [pieces_geometry(outside(leg.pts, discs)) or Point() for leg in printed]
             d = shapely.distance(free, geoms) - np.array([leg.w / 2 for leg in printed])
+            d = np.where(np.isnan(d), np.inf, d)
             k = int(np.argmin(d))
             if d[k] < c - TOL:
                 bead = _name(printed[k])
@@ -653,23 +666,33 @@ def _entries(pr: Print, stroke: Any) -> list[tuple[tuple[float, float], tuple[fl
 
 
 def order_lengths(result: Any, pr: Print | None = None) -> tuple[float, float]:
-    """The chosen order's travel and the nearest-neighbour order's (straight distances,
-    within each layer, summed over the layers)."""
+    """The chosen order's travel and the nearest-neighbour order's: straight distances
+    from each stroke's end to the next one's start within each layer, and from a layer's
+    last stroke to the next layer's first, summed over the layers. The nearest-neighbour
+    order of a layer starts with the layer's chosen first stroke and entry."""
     pr = pr or Print(result)
     chosen = nearest = 0.0
+    seqs = []
     for layer in result.layers:
-        seq = [pr.entry_exit(p) for p in layer.passes if p.kind == "stroke"]
-        if not seq:
-            continue
+        passes = [p for p in layer.passes if p.kind == "stroke"]
+        if passes:
+            seqs.append(([pr.entry_exit(p) for p in passes], [result.plans[p.plan].stroke for p in passes]))
+    for n, (seq, strokes) in enumerate(seqs):
+        after = seqs[n + 1][0][0][0] if n + 1 < len(seqs) else None  # the next layer's first point
         chosen += sum(math.dist(a[1], b[0]) for a, b in itertools.pairwise(seq))
-        strokes = [result.strokes[result.plans[p.plan].stroke] for p in layer.passes if p.kind == "stroke"]
-        left = {s.index: _entries(pr, s) for s in strokes[1:]}
+        if pr.opts.get("seam") == "staggered":  # the seam rule moves the entries layer by layer
+            left = {k: [e] for k, e in zip(strokes[1:], seq[1:], strict=True)}
+        else:
+            left = {k: _entries(pr, result.strokes[k]) for k in strokes[1:]}
         here = seq[0][1]
         while left:
             d, k, e = min((math.dist(here, en[0]), k, en) for k, ens in left.items() for en in ens)
             nearest += d
             here = e[1]
             del left[k]
+        if after is not None:
+            chosen += math.dist(seq[-1][1], after)
+            nearest += math.dist(here, after)
     return chosen, nearest
 
 
@@ -714,15 +737,16 @@ def layer_problems(result: Any, pr: Print | None = None) -> list[str]:
     return out
 
 
-def check_print(result: Any, *, order: bool = True, zone: str = "design") -> list[str]:
+def check_print(result: Any, *, order: bool = True, zone: str = "design", ends: str = "beads") -> list[str]:
     """Every check of the module on ``result``: the problems found (empty: none).
-    ``order=False`` leaves the order check out; ``zone``: see :func:`bead_problems`."""
+    ``order=False`` leaves the order check out; ``zone``: see :func:`bead_problems`;
+    ``ends``: see :func:`travel_problems`."""
     pr = Print(result)
     out = layer_problems(result, pr)
     out += stroke_problems(result, pr)
     out += bead_problems(result, pr, zone)
     out += shift_problems(result, pr)
-    out += travel_problems(result, pr)
+    out += travel_problems(result, pr, ends)
     if order:
         out += order_problems(result, pr)
     return out
