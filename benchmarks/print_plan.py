@@ -3,21 +3,26 @@
 Three tables:
 
 1. **the floor plan** (:func:`beadpath.generate.floor_plan`, seed 0): ``bp.plan_print``
-   with ``tangent`` (plan + order + travels; median wall time of ``--rounds`` runs),
-   then G-code export (``beadpath.export.render``), against the target of 1 s for all
-   three; the travel planning per layer (target < 10 ms): the print's ``meta`` timing
-   when it has one, else an upper bound (the print's time less its stroke legs' time, per
-   layer);
-2. **the independent check** (``tests/print_check.py``) of that print: the problems it
-   finds (beads, shifts, travels, order) and the order's travel against nearest neighbour;
+   with ``tangent`` (plan + order + travels; median wall time of ``--rounds`` runs) with
+   lifts ``always`` (travels among the obstacles only), then G-code export
+   (``beadpath.export.render``), against the target of 1 s for all three, and its travel
+   planning per layer (target < 10 ms: the print's ``meta`` timing when it has one, else
+   an upper bound, the print's time less its stroke legs' per layer); then the travels
+   kept on the layer around the wet beads (lift ``when_needed``, the default) on a plan
+   of ``--travel-walls`` walls, 100 obstacles and 3 layers, and with ``--full-layers N``
+   on the target plan's first ``N`` layers (minutes today);
+2. **the independent check** (``tests/print_check.py``) of the target print: the problems
+   it finds (beads, shifts, travels, order) and the order's travel against nearest
+   neighbour;
 3. **crossings** on the demo cases (the four headline scenes of ``beadpath demo``) with
    ``prm`` and ``rrt_connect``, bead avoidance off and on: the legs the core fails as
    ``self_crossing`` and the overlaps the independent check finds in the exact legs (both
    readings of the joint zone), then the same two planners on a smaller floor plan with
-   ``plan_print`` (beads of a layer always avoided).
+   ``plan_print`` (beads of a layer always avoided; ``rrt_connect`` shortcut, whose raw
+   paths make the travels among their beads take minutes).
 
 ``python -m benchmarks.print_plan [--rounds 3] [--walls 40] [--obstacles 500] [--layers 30]``
-(under 2 minutes on a 2-core machine). Timings are wall times on a shared machine:
+(about a minute on a 2-core machine). Timings are wall times on a shared machine:
 figures, not thresholds.
 """
 
@@ -62,9 +67,19 @@ def _ms(s: float) -> str:
     return f"{1e3 * s:.1f}"
 
 
-def scene_of(walls: int, obstacles: int, layers: int, seed: int = 0) -> tuple[bp.Scene, dict[str, Any]]:
+def scene_of(
+    walls: int, obstacles: int, layers: int, seed: int = 0, lift: str = "when_needed"
+) -> tuple[bp.Scene, dict[str, Any]]:
     """The benchmark's floor plan: ``walls`` walls and six rooms (about 5 legs a wall)."""
-    data = floor_plan(seed, walls=walls, obstacles=obstacles, layers=layers, rooms=6, partial=0.5)
+    data = floor_plan(
+        seed,
+        walls=walls,
+        obstacles=obstacles,
+        layers=layers,
+        rooms=6 if walls >= 20 else 1,
+        partial=0.5,
+        print_options={"travel": {"lift": lift}},
+    )
     return bp.Scene.from_dict(data), data
 
 
@@ -92,39 +107,65 @@ def _travel_per_layer(res: Any) -> tuple[float, str]:
     )
 
 
-def floor_plan_rows(walls: int, obstacles: int, layers: int, rounds: int) -> tuple[str, Any]:
-    scene, data = scene_of(walls, obstacles, layers)
-    legs = sum(len(s["vertices"]) - (s["kind"] == "open") for s in data["structures"])
-    j = junctions(data)
-    plan_print = bp.plan_print
+def _plan(scene: bp.Scene, rounds: int, planner: str = "tangent", **kw: Any) -> tuple[float, Any]:
     times, res = [], None
     for _ in range(rounds):
         t0 = time.perf_counter()
-        res = plan_print(scene, "tangent")
+        res = bp.plan_print(scene, planner, **kw)
         times.append(time.perf_counter() - t0)
-    assert res is not None
-    plan_s = statistics.median(times)
+    return statistics.median(times), res
+
+
+def _travels(res: Any) -> tuple[int, int]:
+    ts = [p.travel for x in res.layers for p in x.passes if p.kind == "travel"]
+    return len(ts), sum(1 for t in ts if t.lift)
+
+
+def floor_plan_rows(
+    walls: int, obstacles: int, layers: int, rounds: int, travel_walls: int, full_layers: int
+) -> tuple[str, Any]:
+    """The target scene planned with lifts ``always`` (travels among the obstacles only),
+    then the travels kept on the layer around the wet beads (``when_needed``, the default)
+    on a smaller plan, and, with ``full_layers``, on the target scene's first layers."""
+    scene, data = scene_of(walls, obstacles, layers, lift="always")
+    legs = sum(len(s["vertices"]) - (s["kind"] == "open") for s in data["structures"])
+    j = junctions(data)
+    plan_s, res = _plan(scene, rounds)
     export_s, export_note = _export(res)
     per_layer, per_layer_note = _travel_per_layer(res)
-    travels = sum(1 for x in res.layers for p in x.passes if p.kind == "travel")
-    lifts = sum(1 for x in res.layers for p in x.passes if p.kind == "travel" and p.travel.lift)
+    n_travel, _ = _travels(res)
     n_obst = len(data["obstacles"].get("circles", [])) + len(data["obstacles"].get("polygons", []))
     head = (
-        f"floor plan: {len(data['structures'])} structures ({walls} walls), {legs} legs, "
+        f"floor plan: {len(data['structures'])} structures ({walls} walls, shell, rooms), {legs} legs, "
         f"junctions T {j['T']} / L {j['L']} / X {j['X']}, {n_obst} obstacles "
         f"({len(data['obstacles'].get('sources', []))} with a height range), {scene.layer_count()} layers"
     )
     rows = [
         [
-            "plan_print tangent (plan + order + travels)",
+            "plan_print tangent, lift always",
             _ms(plan_s),
-            f"status {res.status}, {len(res.plans)} plans",
+            f"{res.status}, {len(res.plans)} plans, {n_travel} travels",
         ],
         ["export G-code", _ms(export_s), export_note],
         ["plan + order + export", _ms(plan_s + export_s), "target < 1000 ms"],
-        ["travel planning per layer", _ms(per_layer), f"{per_layer_note}; target < 10 ms"],
-        ["travels / lifts", f"{travels} / {lifts}", f"over {len(res.layers)} layers"],
+        ["travel planning per layer, lift always", _ms(per_layer), f"{per_layer_note}; target < 10 ms"],
     ]
+    cases = [(travel_walls, 100, 3)]
+    if full_layers:
+        cases.append((walls, obstacles, full_layers))
+    for w, o, n in cases:
+        sc, _ = scene_of(w, o, n)
+        dt, r = _plan(sc, 1)
+        t, lifted = _travels(r)
+        stroke_s = sum(leg.runtime_s for p in r.plans for leg in p.legs)
+        rows.append(
+            [
+                f"plan_print tangent, lift when_needed: {w} walls, {o} obstacles, {n} layers",
+                _ms(dt),
+                f"{r.status}; {t} travels ({lifted} lifted): {_ms((dt - stroke_s) / max(1, n))} ms a layer, "
+                f"{_ms((dt - stroke_s) / max(1, t))} ms a travel (all but the stroke legs)",
+            ]
+        )
     return head + "\n\n" + table(rows, ["what", "ms", "note"]), res
 
 
@@ -202,14 +243,15 @@ def crossing_rows(walls: int, layers: int) -> str:
     rows = []
     for planner in ("prm", "rrt_connect"):
         t0 = time.perf_counter()
-        res = bp.plan_print(scene, planner)
+        res = bp.plan_print(scene, planner, **({"smooth": "shortcut"} if planner == "rrt_connect" else {}))
         dt = time.perf_counter() - t0
         failed = sum(1 for p in res.plans for leg in p.legs if leg.cause == "self_crossing")
         beads = [m for m in check_print(res, order=False) if "apart" in m or "cross" in m or "folds" in m]
         beads_path = [m for m in check_print(res, order=False, zone="path") if "apart" in m or "cross" in m]
         rows.append([planner, res.status, _ms(dt), failed, len(beads), len(beads_path)])
-    out += f"\n\nfloor plan of {walls} walls, {layers} layers, plan_print:\n\n" + table(
-        rows, ["planner", "status", "ms", "self_crossing legs", "bead problems (design)", "(path)"]
+    out += (
+        f"\n\nfloor plan of {walls} walls, {layers} layers, plan_print (rrt_connect smooth shortcut):\n\n"
+        + table(rows, ["planner", "status", "ms", "self_crossing legs", "bead problems (design)", "(path)"])
     )
     return out
 
@@ -220,15 +262,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--walls", type=int, default=40)
     ap.add_argument("--obstacles", type=int, default=500)
     ap.add_argument("--layers", type=int, default=30)
+    ap.add_argument("--small-walls", type=int, default=8, help="walls of the plan for prm / rrt_connect")
+    ap.add_argument("--travel-walls", type=int, default=10, help="walls of the plan for travels on the layer")
     ap.add_argument(
-        "--small-walls", type=int, default=8, help="walls of the floor plan for prm / rrt_connect"
+        "--full-layers", type=int, default=0, help="plan N layers of the target with lift when_needed"
     )
     args = ap.parse_args(argv)
     if not hasattr(bp, "plan_print"):
         print("bp.plan_print is not there yet (issue 16's core)")
         return 1
     t0 = time.perf_counter()
-    text, res = floor_plan_rows(args.walls, args.obstacles, args.layers, args.rounds)
+    text, res = floor_plan_rows(
+        args.walls, args.obstacles, args.layers, args.rounds, args.travel_walls, args.full_layers
+    )
     print(text, end="\n\n", flush=True)
     print(check_rows(res), end="\n\n", flush=True)
     print(crossing_rows(args.small_walls, 3), end="\n\n", flush=True)
