@@ -27,7 +27,9 @@ the issue states them (``w`` a bead width, ``c`` a clearance, ``h`` the layer he
   from the obstacles that meet its layer's band extended up by ``lift_height`` (when
   lifts are allowed), and, unless it is lifted, from the edge of every bead printed
   earlier in the layer (centre line + ``w / 2``) except within ``w / 2 + c`` of its ends
-  (the beads' parts there; ``ends="travel"``: the travel's parts there, stricter);
+  (the beads' parts there, the zone opened to ``(w / 2 + c) / sin(t / 2)`` where beads
+  meet at an angle ``t`` at the end: :func:`end_zone`; ``ends="travel"``: the travel's
+  parts within ``w / 2 + c``, stricter);
 - **order** (:func:`order_problems`): the chosen order's travel (straight distances from
   one stroke's end to the next one's start, and from a layer's last stroke to the next
   layer's first, summed over the layers) is no longer than a nearest-neighbour order's
@@ -578,18 +580,42 @@ def stroke_problems(result: Any, pr: Print | None = None) -> list[str]:
 # --------------------------------------------------------------------------- travels
 
 
+def end_zone(printed: Sequence[LegPath], p: tuple[float, float], r: float) -> float:
+    """The radius around a travel's end ``p`` within which the wet beads are not its
+    obstacles: ``r = w / 2 + c`` (``w`` the widest wet bead) where at most one bead ends
+    at ``p``; where several do (a corner, a junction), ``r / sin(t / 2)`` for the
+    narrowest angle ``t`` between the directions their paths leave ``p`` in (a travel
+    leaving along the middle of it keeps its clearance past the zone), at most ``10``
+    times the larger of ``w`` and ``r``."""
+    widest = max(leg.w for leg in printed)
+    headings = []
+    for leg in printed:
+        for end in (leg.a, leg.b):
+            if _close(end, p, 1e3):
+                u = _heading(leg.pts, p)
+                if u is not None:
+                    headings.append(math.atan2(u[1], u[0]) % (2 * math.pi))
+    if len(headings) < 2:
+        return r
+    headings.sort()
+    gaps = [b - a for a, b in itertools.pairwise(headings)] + [headings[0] + 2 * math.pi - headings[-1]]
+    narrowest = min(math.pi, *gaps)
+    s = math.sin(narrowest / 2)
+    cap = MAX_ZONE * max(widest, r)
+    return cap if s * cap <= r else r / s
+
+
 def travel_problems(result: Any, pr: Print | None = None, ends: str = "beads") -> list[str]:
     """Travels that do not join the strokes, leave the workspace, or come too close to
     an obstacle of their layer or a wet bead (see the module doc). Near its ends
-    (within ``r = w / 2 + c`` of them, ``w`` the widest bead) ``ends`` ``"beads"``
-    leaves out the beads' parts within ``r`` of the travel's ends (the core's reading:
-    the nozzle leaves the bead it ends and reaches the one it starts), ``"travel"`` the
-    travel's own parts within ``r`` of them (every other part of the travel keeps the
-    clearance from every bead: stricter)."""
+    ``ends`` ``"beads"`` leaves out the beads' parts within :func:`end_zone` of the
+    travel's ends (the core's reading: the nozzle leaves the bead it ends and reaches the
+    one it starts; ``r = w / 2 + c``, more where beads meet at an angle), ``"travel"`` the
+    travel's own parts within ``r = w / 2 + c`` of them (every other part of the travel
+    keeps the clearance from every bead: stricter)."""
     pr = pr or Print(result)
     c = pr.travel_clearance
     ws = pr.scene.workspace
-    wmax = max((s.bead_width for s in result.strokes), default=float(pr.scene.bead_width))
     out = []
     here: tuple[float, float] | None = None
     for layer in result.layers:
@@ -633,14 +659,15 @@ def travel_problems(result: Any, pr: Print | None = None, ends: str = "beads") -
                 out.append(f"{where}: travel is {hit[0]:.4f} mm from {hit[1]} (clearance {c:g})")
             if t.lift or not printed:
                 continue
-            r = wmax / 2 + c
-            discs = [(t.start[0], t.start[1], r), (t.goal[0], t.goal[1], r)]
+            r = max(leg.w for leg in printed) / 2 + c
             if ends == "travel":
+                discs = [(t.start[0], t.start[1], r), (t.goal[0], t.goal[1], r)]
                 free = pieces_geometry(outside(pts, discs))
                 if free is None:
                     continue
                 geoms = [pr.geom(leg) for leg in printed]
             else:
+                discs = [(q[0], q[1], end_zone(printed, q, r)) for q in (t.start, t.goal)]
                 free = geom
                 geoms = [pieces_geometry(outside(leg.pts, discs)) or Point() for leg in printed]
             d = shapely.distance(free, geoms) - np.array([leg.w / 2 for leg in printed])

@@ -366,6 +366,21 @@ def test_checker_geometry_helpers():
     assert hausdorff(a, b, 0.5) == pytest.approx(7.0, abs=1e-9)
 
 
+def test_checker_end_zone_opens_at_corners():
+    from print_check import LegPath, end_zone
+
+    def leg(k, a, b):
+        return LegPath(0, 0, k, np.array([a, b], np.float64), a, b, 40.0)
+
+    corner = [leg(0, (0.0, 0.0), (100.0, 0.0)), leg(1, (0.0, 0.0), (0.0, 100.0))]
+    assert end_zone(corner[:1], (0.0, 0.0), 40.0) == 40.0
+    assert end_zone(corner, (0.0, 0.0), 40.0) == pytest.approx(40.0 / math.sin(math.pi / 4))
+    straight = [corner[0], leg(2, (0.0, 0.0), (-100.0, 0.0))]
+    assert end_zone(straight, (0.0, 0.0), 40.0) == pytest.approx(40.0)
+    sharp = [corner[0], leg(3, (0.0, 0.0), (100.0, 1.0))]
+    assert end_zone(sharp, (0.0, 0.0), 40.0) == pytest.approx(400.0)
+
+
 def test_checker_passes_a_clean_print():
     res = clean()
     assert check_print(res) == []
