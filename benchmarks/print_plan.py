@@ -18,8 +18,7 @@ Three tables:
    ``prm`` and ``rrt_connect``, bead avoidance off and on: the legs the core fails as
    ``self_crossing`` and the overlaps the independent check finds in the exact legs (both
    readings of the joint zone), then the same two planners on a smaller floor plan with
-   ``plan_print`` (beads of a layer always avoided; ``rrt_connect`` shortcut, whose raw
-   paths make the travels among their beads take minutes).
+   ``plan_print`` (beads of a layer always avoided).
 
 ``python -m benchmarks.print_plan [--rounds 3] [--walls 40] [--obstacles 500] [--layers 30]``
 (about a minute on a 2-core machine). Timings are wall times on a shared machine:
@@ -243,15 +242,14 @@ def crossing_rows(walls: int, layers: int) -> str:
     rows = []
     for planner in ("prm", "rrt_connect"):
         t0 = time.perf_counter()
-        res = bp.plan_print(scene, planner, **({"smooth": "shortcut"} if planner == "rrt_connect" else {}))
+        res = bp.plan_print(scene, planner)
         dt = time.perf_counter() - t0
         failed = sum(1 for p in res.plans for leg in p.legs if leg.cause == "self_crossing")
         beads = [m for m in check_print(res, order=False) if "apart" in m or "cross" in m or "folds" in m]
         beads_path = [m for m in check_print(res, order=False, zone="path") if "apart" in m or "cross" in m]
         rows.append([planner, res.status, _ms(dt), failed, len(beads), len(beads_path)])
-    out += (
-        f"\n\nfloor plan of {walls} walls, {layers} layers, plan_print (rrt_connect smooth shortcut):\n\n"
-        + table(rows, ["planner", "status", "ms", "self_crossing legs", "bead problems (design)", "(path)"])
+    out += f"\n\nfloor plan of {walls} walls, {layers} layers, plan_print:\n\n" + table(
+        rows, ["planner", "status", "ms", "self_crossing legs", "bead problems (design)", "(path)"]
     )
     return out
 
