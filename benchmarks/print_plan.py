@@ -11,9 +11,9 @@ Three tables:
    kept on the layer around the wet beads (lift ``when_needed``, the default) on a plan
    of ``--travel-walls`` walls, 100 obstacles and 3 layers, and with ``--full-layers N``
    on the target plan's first ``N`` layers (minutes today);
-2. **the independent check** (``tests/print_check.py``) of the target print: the problems
-   it finds (beads, shifts, travels, order) and the order's travel against nearest
-   neighbour;
+2. **the independent check** (``tests/print_check.py``) of each print planned above: the
+   problems it finds (beads, shifts, travels, order) and the order's travel against
+   nearest neighbour;
 3. **crossings** on the demo cases (the four headline scenes of ``beadpath demo``) with
    ``prm`` and ``rrt_connect``, bead avoidance off and on: the legs the core fails as
    ``self_crossing`` and the overlaps the independent check finds in the exact legs (both
@@ -21,8 +21,8 @@ Three tables:
    ``plan_print`` (beads of a layer always avoided).
 
 ``python -m benchmarks.print_plan [--rounds 3] [--walls 40] [--obstacles 500] [--layers 30]``
-(about a minute on a 2-core machine). Timings are wall times on a shared machine:
-figures, not thresholds.
+(about a minute on a 2-core machine; ``--full-layers 30`` adds 10 to 15 s). Timings are
+wall times on a shared machine: figures, not thresholds.
 """
 
 from __future__ import annotations
@@ -152,9 +152,11 @@ def floor_plan_rows(
     cases = [(travel_walls, 100, 3)]
     if full_layers:
         cases.append((walls, obstacles, full_layers))
+    prints = [("lift always", res)]
     for w, o, n in cases:
         sc, _ = scene_of(w, o, n)
         dt, r = _plan(sc, 1)
+        prints.append((f"lift when_needed, {w} walls, {n} layers", r))
         t, lifted = _travels(r)
         stroke_s = sum(leg.runtime_s for p in r.plans for leg in p.legs)
         rows.append(
@@ -165,10 +167,10 @@ def floor_plan_rows(
                 f"{_ms((dt - stroke_s) / max(1, t))} ms a travel (all but the stroke legs)",
             ]
         )
-    return head + "\n\n" + table(rows, ["what", "ms", "note"]), res
+    return head + "\n\n" + table(rows, ["what", "ms", "note"]), prints
 
 
-def check_rows(res: Any) -> str:
+def check_rows(name: str, res: Any) -> str:
     t0 = time.perf_counter()
     design = check_print(res)
     check_s = time.perf_counter() - t0
@@ -198,7 +200,7 @@ def check_rows(res: Any) -> str:
         ],
         ["check time (ms)", _ms(check_s), "shapely"],
     ]
-    out = table(rows, ["independent check", "value", "note"])
+    out = table(rows, [f"independent check: {name}", "value", "note"])
     if design:
         out += "\n\nfirst problems:\n" + "\n".join(f"  {m}" for m in design[:5])
     return out
@@ -270,11 +272,12 @@ def main(argv: list[str] | None = None) -> int:
         print("bp.plan_print is not there yet (issue 16's core)")
         return 1
     t0 = time.perf_counter()
-    text, res = floor_plan_rows(
+    text, prints = floor_plan_rows(
         args.walls, args.obstacles, args.layers, args.rounds, args.travel_walls, args.full_layers
     )
     print(text, end="\n\n", flush=True)
-    print(check_rows(res), end="\n\n", flush=True)
+    for name, res in prints:
+        print(check_rows(name, res), end="\n\n", flush=True)
     print(crossing_rows(args.small_walls, 3), end="\n\n", flush=True)
     print(f"total {time.perf_counter() - t0:.1f} s")
     return 0
