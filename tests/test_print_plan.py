@@ -708,11 +708,16 @@ def test_the_example_is_its_script_output():
     assert bp.Scene.from_dict(module.scene_dict()) == _example()
 
 
-def test_the_example_plans_exact_with_tangent():
+def test_the_example_plans_exact_with_tangent(tmp_path):
     scene = _example()
     res = bp.plan_print(scene, "tangent")
     assert res.status == "exact", _why(res)
     assert check_print(res, order=False) == []  # the order: see the xfail above
+    # the same print read back from its toolpath.json (format beadpath.toolpath/2)
+    res.save(tmp_path)
+    back = PrintResult.load(tmp_path / "toolpath.json")
+    assert check_print(back, order=False) == []
+    assert order_lengths(back) == pytest.approx(order_lengths(res))
     # what the example is meant to show: several structures and layers, partial heights
     assert len(res.strokes) >= 8 and len(res.layers) >= 8
     tops = {s.first_layer + s.layers for s in res.strokes}
