@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import shapely
 from beadpath import generate
-from beadpath.errors import InternalError, InvalidInputError
+from beadpath.errors import InvalidInputError
 from beadpath.print_result import Layer, LayerShift, Pass, PrintResult, Stroke, StrokePart, StrokePlan, Travel
 from beadpath.toolpath import LegResult
 from print_check import (
@@ -603,14 +603,7 @@ def _cases() -> list[Any]:
     out = []
     for seed in (0, 1, 2):
         for planner in PLANNERS:
-            marks = ()
-            if (seed, planner) == (2, "rrt_connect"):
-                marks = pytest.mark.xfail(
-                    raises=InternalError,
-                    strict=True,
-                    reason="core panic: 'entered unreachable code: the last attempt returns' (reported)",
-                )
-            out.append(pytest.param(seed, planner, marks=marks, id=f"{seed}-{planner}"))
+            out.append(pytest.param(seed, planner, id=f"{seed}-{planner}"))
     return out
 
 

@@ -85,7 +85,7 @@ def test_schema_is_up_to_date():
 @pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
 def test_examples_load(path):
     s = bp.Scene.load(path)
-    assert s.structure.vertices
+    assert all(st.vertices for st in s.print_structures())
 
 
 def _error(mutate) -> str:

@@ -215,7 +215,9 @@ fn sweep(pieces: &[Element], h: f64, tol: f64, out: &mut Vec<Obstacle>) {
 fn rectangle(s: &Segment, h: f64) -> Option<Polygon> {
     let d = s.b - s.a;
     let len = d.norm();
-    if len <= 0.0 {
+    // a piece this short is inside the grown discs at its ends (they fall short of the
+    // band by len^2 / 8h, below the growth), and its rectangle would not be simple
+    if len <= 1e-6 * h {
         return None;
     }
     let g = grown(h, magnitude(s.a).max(magnitude(s.b)));
