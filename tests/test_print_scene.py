@@ -27,7 +27,8 @@ from beadpath.sceneinfo import summarize
 from typer.testing import CliRunner
 
 ROOT = Path(__file__).resolve().parents[1]
-EXAMPLES = sorted((ROOT / "examples").glob("*.yaml"))
+#: The one-structure example scenes (the print examples have ``structures:``).
+EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.yaml") if "\nstructures:" not in p.read_text())
 
 PRINT = """
 workspace: {width: 6000, height: 4000}

@@ -19,6 +19,7 @@ __all__ = [
     "metric_names",
     "option_specs",
     "plan",
+    "plan_print",
     "planners",
     "resolve_params",
 ]
@@ -66,6 +67,28 @@ def plan(
     npt.NDArray[np.float64],
     npt.NDArray[np.float64],
 ]: ...
+def plan_print(
+    width: float,
+    height: float,
+    envs: list[tuple[Any, Any, tuple[list[Any], list[Any], list[Any]] | None]],
+    travel_groups: list[int],
+    structures: list[tuple[Any, bool, float, float, int, int, list[int]]],
+    planner: str,
+    params: dict[str, float],
+    bead_width: float,
+    seed: int = 0,
+    resolution: float | None = None,
+    turn_tolerance: float | None = None,
+    time_limit: float | None = None,
+    smooth: str = "none",
+    fillet_radius: float | None = None,
+    given_order: bool = False,
+    join: bool = False,
+    seam: str | int | None = None,
+    lift: str = "when_needed",
+    travel_clearance: float = 0.0,
+    max_layer_shift: float | None = None,
+) -> dict[str, Any]: ...
 def check_scene(
     width: float,
     height: float,
