@@ -172,3 +172,20 @@ def test_bad_input_is_named():
         bp.plan_print("scene.yaml")  # type: ignore[arg-type]
     with pytest.raises(InvalidInputError, match="grid_size"):
         bp.plan_print(_scene(), "astar", grid_size=-3)
+
+
+def test_a_print_too_big_to_hold_is_refused_before_planning():
+    from beadpath.api import MAX_PASSES
+    from beadpath.errors import ResourceLimitError
+
+    scene = bp.Scene.from_dict(
+        {
+            "workspace": {"width": 1000, "height": 1000},
+            "structures": [
+                {"kind": "open", "vertices": [[100, 100 + 5 * i], [900, 100 + 5 * i]]} for i in range(20)
+            ],
+            "print": {"layers": MAX_PASSES // 20 + 1},
+        }
+    )
+    with pytest.raises(ResourceLimitError, match=r"structures\[\*\]\.layers"):
+        bp.plan_print(scene)

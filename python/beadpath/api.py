@@ -23,6 +23,7 @@ from beadpath.toolpath import TOOLPATH_FORMAT, Elements, LegResult, PlanResult, 
 
 __all__ = [
     "MAX_GRID_CELLS",
+    "MAX_PASSES",
     "MAX_POINTS",
     "TOOLPATH_FORMAT",
     "Elements",
@@ -144,6 +145,10 @@ def _number(name: str, value: Any, *, lenient: bool = True) -> float | None:
         raise InvalidInputError.of(name, repr(value), "must be a number")
     return number
 
+
+#: Most stroke passes of a print (every structure once per layer it is printed in; the
+#: core's ``print::MAX_PASSES``): the result holds a pass, and a travel, for each.
+MAX_PASSES = 1_000_000
 
 #: Most points of one leg's ``points`` polyline (arcs discretised at the resolution).
 MAX_POINTS = 1_000_000
@@ -494,6 +499,13 @@ def plan_print(
     options = scene.print_options()
     structures = scene.print_structures()
     layers = scene.layer_count()
+    passes = sum(len(s.layer_range) for s in structures)
+    if passes > MAX_PASSES:
+        raise ResourceLimitError.of(
+            "structures[*].layers",
+            f"{len(structures):,} structures",
+            f"{passes:,} stroke passes (structures times their layers), over the limit of {MAX_PASSES:,}",
+        )
     lift = scene.lift_height()
     groups = layer_groups(scene, layers, lift)
     # the obstacle sets the core plans among: each distinct mask once

@@ -665,6 +665,10 @@ fn layer_plan(passes: Vec<Pass>, plans: &[StrokePlan]) -> LayerPlan {
     }
 }
 
+/// Most stroke passes of a print (every structure once per layer it is printed in):
+/// the result holds a pass, and a travel, for each.
+pub const MAX_PASSES: usize = 1_000_000;
+
 /// The input rules of [`plan_print`].
 fn validate(
     envs: &[Environment],
@@ -693,6 +697,15 @@ fn validate(
             g,
             format!("no such environment (there are {})", envs.len()),
         ));
+    }
+    let passes: usize = structures.iter().map(|s| s.layers).sum();
+    if passes > MAX_PASSES {
+        return Err(Error::ResourceLimit {
+            field: "structures[*].layers".into(),
+            value: format!("{} structures", structures.len()),
+            needed: format!("{passes} stroke passes (structures times their layers)"),
+            limit: format!("{MAX_PASSES}"),
+        });
     }
     let (w, h) = (envs[0].width(), envs[0].height());
     for (i, s) in structures.iter().enumerate() {
