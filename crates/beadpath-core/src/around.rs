@@ -61,13 +61,25 @@ pub(crate) fn bead_name(names: &[String], j: usize) -> String {
 /// True when bead `b`'s bounding box comes within `reach` of the bounding box of the
 /// segment `ends`.
 pub(crate) fn near(b: &BeadLeg, ends: (Point, Point), reach: f64) -> bool {
+    let (lo, hi) = (lo_of(ends.0, ends.1), hi_of(ends.0, ends.1));
+    boxes_near(bbox_of(b.path), (lo, hi), reach)
+}
+
+fn lo_of(p: Point, q: Point) -> Point {
+    Point::new(p.x.min(q.x), p.y.min(q.y))
+}
+
+fn hi_of(p: Point, q: Point) -> Point {
+    Point::new(p.x.max(q.x), p.y.max(q.y))
+}
+
+/// The bounding box of a path (empty: the inverted infinite box).
+fn bbox_of(path: &Toolpath) -> (Point, Point) {
     let (mut lo, mut hi) = (
         Point::new(f64::INFINITY, f64::INFINITY),
         Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
     );
-    let lo_of = |p: Point, q: Point| Point::new(p.x.min(q.x), p.y.min(q.y));
-    let hi_of = |p: Point, q: Point| Point::new(p.x.max(q.x), p.y.max(q.y));
-    for e in &b.path.elements {
+    for e in &path.elements {
         let (a, z) = match e {
             Element::Line(s) => (lo_of(s.a, s.b), hi_of(s.a, s.b)),
             Element::Arc(a) => crate::env::arc_bbox(a),
@@ -75,7 +87,11 @@ pub(crate) fn near(b: &BeadLeg, ends: (Point, Point), reach: f64) -> bool {
         lo = lo_of(lo, a);
         hi = hi_of(hi, z);
     }
-    let (slo, shi) = (lo_of(ends.0, ends.1), hi_of(ends.0, ends.1));
+    (lo, hi)
+}
+
+/// True when two boxes come within `reach` of each other.
+fn boxes_near((lo, hi): (Point, Point), (slo, shi): (Point, Point), reach: f64) -> bool {
     lo.x <= shi.x + reach && slo.x <= hi.x + reach && lo.y <= shi.y + reach && slo.y <= hi.y + reach
 }
 
@@ -190,9 +206,19 @@ impl Around<'_> {
             if plan.status != PlanStatus::Exact {
                 return (plan, smooth_s, None);
             }
-            let mut all: Vec<BeadLeg> = self.earlier.to_vec();
+            // the earlier strokes' beads within reach of the path (a farther one keeps
+            // more than any bead width from it), and all of the structure's own
+            let reach = self.earlier.iter().map(|b| b.width).fold(w, f64::max);
+            let around = bbox_of(&plan.path);
+            let mut all: Vec<BeadLeg> = self
+                .earlier
+                .iter()
+                .filter(|b| boxes_near(bbox_of(b.path), around, reach))
+                .copied()
+                .collect();
+            let k = all.len();
             all.extend(mine.iter().copied());
-            all[m + i].path = &plan.path;
+            all[k + i].path = &plan.path;
             if crossing::first_overlap_among(&all).is_none() {
                 return (plan, smooth_s, None);
             }

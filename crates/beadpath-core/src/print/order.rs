@@ -14,6 +14,19 @@
 use crate::geometry::Point;
 use crate::print::Stroke;
 
+/// Most entries of a closed stroke considered (every `ceil(n / MAX_ENTRIES)`-th vertex
+/// of one with more).
+pub const MAX_ENTRIES: usize = 64;
+
+/// Most first strokes the nearest-neighbour tour is tried from (evenly spread).
+pub const MAX_FIRSTS: usize = 64;
+
+/// The work (strokes squared, summed over the tries) the nearest-neighbour tours may take.
+const NN_WORK: usize = 20_000_000;
+
+/// Most strokes of an order improved by 2-opt (a pass is cubic in them).
+pub const MAX_TWO_OPT: usize = 400;
+
 /// How a stroke is entered: `entry` is the vertex a closed stroke starts at, or `0`
 /// (forwards) / `1` (backwards) for an open one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -33,7 +46,14 @@ fn options(s: &Stroke, seam: Option<usize>) -> Vec<(usize, Point, Point)> {
                 let k = k % v.len();
                 vec![(k, v[k], v[k])]
             }
-            None => (0..v.len()).map(|k| (k, v[k], v[k])).collect(),
+            // every vertex, or every few of a stroke with many (the DP is quadratic in them)
+            None => {
+                let step = v.len().div_ceil(MAX_ENTRIES);
+                (0..v.len())
+                    .step_by(step)
+                    .map(|k| (k, v[k], v[k]))
+                    .collect()
+            }
         }
     } else {
         let (a, b) = (v[0], v[v.len() - 1]);
@@ -120,7 +140,9 @@ pub fn tour(strokes: &[Stroke], given: bool, seam: Option<usize>, layers: usize)
     };
     let n = cur.len();
     let mut best_cost = cost_of(&|k| cur[k], n);
-    for _pass in 0..50 {
+    // a pass is cubic in the strokes: only for orders that small
+    let passes = if n <= MAX_TWO_OPT { 50 } else { 0 };
+    for _pass in 0..passes {
         let mut improved = false;
         for i in 0..n {
             for j in i + 1..n {
@@ -198,7 +220,9 @@ fn measure(opts: &[Vec<(usize, Point, Point)>], choices: Vec<Choice>) -> Tour {
 fn nearest_neighbour(opts: &[Vec<(usize, Point, Point)>], layers: usize) -> Tour {
     let n = opts.len();
     let mut best: Option<Tour> = None;
-    for first in 0..n {
+    // each try is quadratic in the strokes: fewer tries for many strokes
+    let tries = (NN_WORK / (n * n).max(1)).clamp(1, MAX_FIRSTS);
+    for first in (0..n).step_by(n.div_ceil(tries).max(1)) {
         for o in &opts[first] {
             let mut done = vec![false; n];
             done[first] = true;

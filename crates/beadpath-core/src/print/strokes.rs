@@ -12,7 +12,7 @@
 
 use crate::geometry::{Point, Segment};
 use crate::print::{PrintStructure, Stroke, StrokePart};
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 /// Distance (mm) within which two design points are one.
 pub const SNAP: f64 = 1e-6;
@@ -25,21 +25,102 @@ struct Edge {
     part: StrokePart,
 }
 
+/// A uniform grid of points for the near-point queries of [`edges`] (snapping, T
+/// junctions): cells of side `side`, keyed by their integer coordinates.
+struct PointGrid {
+    side: f64,
+    cells: HashMap<(i64, i64), Vec<(Point, usize)>>,
+}
+
+impl PointGrid {
+    fn key(&self, p: Point) -> (i64, i64) {
+        (
+            (p.x / self.side).floor() as i64,
+            (p.y / self.side).floor() as i64,
+        )
+    }
+
+    /// The points (with their structure) in the cells that the box `lo..hi` grown by
+    /// `SNAP` meets.
+    fn near(&self, lo: Point, hi: Point) -> impl Iterator<Item = &(Point, usize)> {
+        let g = Point::new(SNAP, SNAP);
+        let (k0, k1) = (self.key(lo - g), self.key(hi + g));
+        (k0.1..=k1.1)
+            .flat_map(move |j| (k0.0..=k1.0).map(move |i| (i, j)))
+            .filter_map(|k| self.cells.get(&k))
+            .flatten()
+    }
+
+    /// The points in the cells within one cell of the segment `a`-`b` (a corridor
+    /// wider than `SNAP` on both sides, the cells along it found by steps of half a cell).
+    fn along(&self, a: Point, b: Point) -> Vec<(Point, usize)> {
+        let steps = ((b - a).norm() / (0.5 * self.side)).ceil().max(1.0) as usize;
+        let mut keys: Vec<(i64, i64)> = Vec::with_capacity(9 * (steps + 1));
+        for k in 0..=steps {
+            let (cx, cy) = self.key(a + (b - a) * (k as f64 / steps as f64));
+            for dj in -1..=1 {
+                for di in -1..=1 {
+                    keys.push((cx + di, cy + dj));
+                }
+            }
+        }
+        keys.sort_unstable();
+        keys.dedup();
+        keys.iter()
+            .filter_map(|k| self.cells.get(k))
+            .flatten()
+            .copied()
+            .collect()
+    }
+}
+
 /// The structures' legs with shared points snapped and T junctions split, per structure.
 fn edges(structures: &[PrintStructure]) -> Vec<Vec<Edge>> {
-    // every design point, snapped to the first one within SNAP
-    let mut points: Vec<Point> = Vec::new();
-    let snap = |p: Point, points: &mut Vec<Point>| -> Point {
-        if let Some(q) = points.iter().find(|q| (**q - p).norm() <= SNAP) {
-            return *q;
+    // every design point, snapped to the first one within SNAP (a grid of cells of
+    // 1000 SNAP: a point's match is in its cell or a neighbour)
+    let mut snap_grid = PointGrid {
+        side: 1000.0 * SNAP,
+        cells: HashMap::new(),
+    };
+    let mut snap = |p: Point| -> Point {
+        let found = snap_grid
+            .near(p, p)
+            .find(|(q, _)| (*q - p).norm() <= SNAP)
+            .map(|(q, _)| *q);
+        if let Some(q) = found {
+            return q;
         }
-        points.push(p);
+        let k = snap_grid.key(p);
+        snap_grid.cells.entry(k).or_default().push((p, 0));
         p
     };
     let snapped: Vec<Vec<Point>> = structures
         .iter()
-        .map(|s| s.vertices.iter().map(|&v| snap(v, &mut points)).collect())
+        .map(|s| s.vertices.iter().map(|&v| snap(v)).collect())
         .collect();
+    // the snapped points by structure, in a grid of about one point a cell
+    let all: Vec<(Point, usize)> = snapped
+        .iter()
+        .enumerate()
+        .flat_map(|(si, v)| v.iter().map(move |&p| (p, si)))
+        .collect();
+    let (mut lo, mut hi) = (
+        Point::new(f64::INFINITY, f64::INFINITY),
+        Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for (p, _) in &all {
+        lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
+    let extent = (hi.x - lo.x).max(hi.y - lo.y).max(1.0);
+    let mut grid = PointGrid {
+        side: (extent / (all.len() as f64).sqrt().max(1.0)).max(1000.0 * SNAP),
+        cells: HashMap::new(),
+    };
+    for &(p, si) in &all {
+        let k = grid.key(p);
+        grid.cells.entry(k).or_default().push((p, si));
+    }
     let mut out = Vec::with_capacity(structures.len());
     for (si, s) in structures.iter().enumerate() {
         let v = &snapped[si];
@@ -50,11 +131,11 @@ fn edges(structures: &[PrintStructure]) -> Vec<Vec<Edge>> {
             let (a, b) = (v[i], v[(i + 1) % n]);
             let seg = Segment::new(a, b);
             // points of other structures on this leg, away from its ends: T junctions
-            let mut cuts: Vec<(f64, Point)> = snapped
-                .iter()
-                .enumerate()
-                .filter(|&(sj, _)| sj != si)
-                .flat_map(|(_, w)| w.iter().copied())
+            let mut cuts: Vec<(f64, Point)> = grid
+                .along(a, b)
+                .into_iter()
+                .filter(|&(_, sj)| sj != si)
+                .map(|(p, _)| p)
                 .filter(|&p| (p - a).norm() > SNAP && (p - b).norm() > SNAP)
                 .filter(|&p| seg.dist_point(p) <= SNAP)
                 .map(|p| ((p - a).dot(b - a), p))
