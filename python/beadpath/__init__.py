@@ -34,6 +34,7 @@ from beadpath.errors import (
 )
 from beadpath.print_result import PrintResult
 from beadpath.scene import Obstacles, Scene, Structure, Workspace
+from beadpath.site import Site
 
 __all__ = [
     "BeadpathError",
@@ -51,6 +52,7 @@ __all__ = [
     "ResourceLimitError",
     "Scene",
     "SceneError",
+    "Site",
     "Structure",
     "Toolpath",
     "UnknownPlannerError",

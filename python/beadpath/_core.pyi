@@ -12,6 +12,7 @@ from typing_extensions import Self
 __all__ = [
     "Environment",
     "GridMap",
+    "Site",
     "__version__",
     "_panic_for_test",
     "check_scene",
@@ -129,3 +130,37 @@ class GridMap:
     @property
     def shape(self) -> tuple[int, int]: ...
     def path(self, start: tuple[int, int], goal: tuple[int, int], planner: str) -> dict[str, Any]: ...
+
+@final
+class Site:
+    def __new__(
+        cls,
+        width: float,
+        height: float,
+        clearance: float,
+        circles: npt.NDArray[np.float64] | list[tuple[float, float, float]],
+        polygons: list[npt.NDArray[np.float64] | list[tuple[float, float]]],
+    ) -> Self: ...
+    def add_circle(self, x: float, y: float, radius: float) -> int: ...
+    def add_polygon(self, points: npt.NDArray[np.float64] | list[tuple[float, float]]) -> int: ...
+    def remove(self, id: int) -> None: ...
+    def ids(self) -> list[int]: ...
+    @property
+    def revision(self) -> int: ...
+    def __len__(self) -> int: ...
+    def plan(
+        self,
+        vertices: npt.NDArray[np.float64] | list[tuple[float, float]],
+        closed: bool,
+        planner: str,
+        params: dict[str, float],
+        bead_width: float,
+        seed: int = 0,
+        resolution: float | None = None,
+        turn_tolerance: float | None = None,
+        time_limit: float | None = None,
+        smooth: str = "none",
+        fillet_radius: float | None = None,
+        check_overlap: bool = True,
+        avoid_beads: bool = False,
+    ) -> tuple[Any, ...]: ...

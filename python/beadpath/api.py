@@ -250,19 +250,7 @@ def plan(
     )
     if not isinstance(mode, str):
         raise InvalidInputError.of("smooth", repr(mode), "must be one of none, shortcut, fillet, both")
-    (
-        status,
-        planner_name,
-        params_out,
-        setup_s,
-        smooth_out,
-        res,
-        radius,
-        metrics,
-        raw_legs,
-        tp_points,
-        tp_packed,
-    ) = _core.plan(
+    raw = _core.plan(
         scene.workspace.width,
         scene.workspace.height,
         scene.effective_clearance,
@@ -285,11 +273,29 @@ def plan(
         _flag("avoid_beads", avoid_beads),
         site,
     )
+    return _plan_result(scene, raw, seed, None if plain else core_ids(scene))
+
+
+def _plan_result(scene: Scene, raw: tuple[Any, ...], seed: int, ids: np.ndarray | None) -> PlanResult:
+    """The :class:`PlanResult` of the binding's answer to a structure plan (``_core.plan``,
+    ``_core.Site.plan``): obstacle numbers in reasons made the scene's ids by ``ids``."""
+    (
+        status,
+        planner_name,
+        params_out,
+        setup_s,
+        smooth_out,
+        res,
+        radius,
+        metrics,
+        raw_legs,
+        tp_points,
+        tp_packed,
+    ) = raw
     # The binding made these objects (floats, (x, y) tuples, str, (k, 2) float64 arrays,
     # fresh dicts) for this call alone: used as they are, no conversions. Each leg is
     # LegResult's fields after ``index``, in order; the elements are packed rows,
     # decoded when first read.
-    ids = None if plain else core_ids(scene)
     legs = [
         LegResult(
             i, start, goal, st, _renumber(why, ids), points, Elements(packed), m, stats, t, t_smooth, cause

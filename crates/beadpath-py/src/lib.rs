@@ -1,7 +1,7 @@
 //! `beadpath._core`: the thin PyO3 binding of beadpath-core. Every function converts
 //! the Python values, calls the core and converts the answer; the exceptions are the
 //! classes of `beadpath.errors`. By concept: [`errors`] (error mapping, the guard of
-//! long calls), [`convert`] (values both ways), [`plan`], [`print`], [`grid`], [`env`],
+//! long calls), [`convert`] (values both ways), [`plan`], [`print`], [`grid`], [`env`], [`site`],
 //! [`registry`] (planners, options, metric names).
 
 mod convert;
@@ -11,6 +11,7 @@ mod grid;
 mod plan;
 mod print;
 mod registry;
+mod site;
 
 use beadpath_core::Error;
 use pyo3::prelude::*;
@@ -39,5 +40,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<env::PyEnvironment>()?;
     m.add_class::<grid::PyGridMap>()?;
+    m.add_class::<site::PySite>()?;
     Ok(())
 }
