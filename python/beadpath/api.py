@@ -172,6 +172,20 @@ def _resolution(scene: Scene, resolution: float | None) -> float | None:
     return resolution
 
 
+def _leg_options(
+    scene: Scene, planner: Any, seed: Any, resolution: Any, smooth: Any
+) -> tuple[int, float | None, str]:
+    """The options every plan checks first: the planner's name, the seed, the resolution
+    (against the workspace) and the smoothing mode (``None`` is ``none``)."""
+    _name("planner", planner)
+    seed = check_seed("seed", seed)
+    res_in = _resolution(scene, _number("resolution", resolution))
+    mode = "none" if smooth is None else smooth
+    if not isinstance(mode, str):
+        raise InvalidInputError.of("smooth", repr(mode), "must be one of none, shortcut, fillet, both")
+    return seed, res_in, mode
+
+
 _OBSTACLE_NUMBER = re.compile(r"\bobstacle (\d+)\b")
 
 
@@ -240,16 +254,11 @@ def plan(
             fillet_radius=fillet_radius,
             **params,
         )
-    _name("planner", planner)
-    seed = check_seed("seed", seed)
-    res_in = _resolution(scene, _number("resolution", resolution))
-    mode = "none" if smooth is None else smooth
+    seed, res_in, mode = _leg_options(scene, planner, seed, resolution, smooth)
     plain = scene.is_plain()
     circles, polygons, site = (
         (scene.obstacles.circles, scene.obstacles.polygons, None) if plain else core_inputs(scene)
     )
-    if not isinstance(mode, str):
-        raise InvalidInputError.of("smooth", repr(mode), "must be one of none, shortcut, fillet, both")
     raw = _core.plan(
         scene.workspace.width,
         scene.workspace.height,
@@ -496,12 +505,7 @@ def plan_print(
 
     if not isinstance(scene, Scene):
         raise InvalidInputError.of("scene", type(scene).__name__, "expected a beadpath.Scene")
-    _name("planner", planner)
-    seed = check_seed("seed", seed)
-    res_in = _resolution(scene, _number("resolution", resolution))
-    mode = "none" if smooth is None else smooth
-    if not isinstance(mode, str):
-        raise InvalidInputError.of("smooth", repr(mode), "must be one of none, shortcut, fillet, both")
+    seed, res_in, mode = _leg_options(scene, planner, seed, resolution, smooth)
     options = scene.print_options()
     structures = scene.print_structures()
     layers = scene.layer_count()

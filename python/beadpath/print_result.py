@@ -31,6 +31,7 @@ from beadpath.toolpath import (
     Element,
     LegResult,
     PlanResult,
+    Point2,
     _jsonable,
     _unnull,
     element_from_dict,
@@ -55,8 +56,6 @@ __all__ = [
 
 #: The ``format`` value of a print's toolpath.json.
 PRINT_FORMAT = "beadpath.toolpath/2"
-
-Point2 = tuple[float, float]
 
 
 @dataclass(frozen=True)

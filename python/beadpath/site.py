@@ -16,9 +16,9 @@ from typing import Any
 import numpy as np
 
 from beadpath import _core
-from beadpath.api import _float_params, _name, _number, _plan_result, _resolution
+from beadpath.api import _flag, _float_params, _leg_options, _number, _plan_result
 from beadpath.errors import InvalidInputError
-from beadpath.scene import Scene, check_seed
+from beadpath.scene import Scene
 from beadpath.toolpath import PlanResult
 
 __all__ = ["Site"]
@@ -166,14 +166,8 @@ class Site:
         """Plan the structure on the site as :func:`beadpath.plan` plans it on
         :meth:`scene` (the options are the same), with the planner kept across calls:
         ``setup_s`` is 0 when the site did not change since this planner's last plan."""
-        _name("planner", planner)
-        seed = check_seed("seed", seed)
         scene = self.scene()
-        mode = "none" if smooth is None else smooth
-        if not isinstance(mode, str):
-            raise InvalidInputError.of("smooth", repr(mode), "must be one of none, shortcut, fillet, both")
-        if not isinstance(avoid_beads, bool) or not isinstance(check_overlap, bool):
-            raise InvalidInputError.of("avoid_beads", repr(avoid_beads), "must be True or False")
+        seed, res_in, mode = _leg_options(scene, planner, seed, resolution, smooth)
         raw = self._core.plan(
             scene.structure.vertices,
             scene.structure.closed,
@@ -181,13 +175,13 @@ class Site:
             _float_params(params),
             scene.bead_width,
             seed,
-            _resolution(scene, _number("resolution", resolution)),
+            res_in,
             _number("turn_tolerance", turn_tolerance),
             _number("time_limit", time_limit),
             mode,
             _number("fillet_radius", fillet_radius, lenient=False),
-            check_overlap,
-            avoid_beads,
+            _flag("check_overlap", check_overlap),
+            _flag("avoid_beads", avoid_beads),
         )
         # the core numbers obstacles in the site's order; the scene lists circles first
         order = self.ids()

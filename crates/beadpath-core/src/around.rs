@@ -174,34 +174,14 @@ impl Around<'_> {
         let mut smooth_s = 0.0;
         // a vertex in a scene obstacle's clearance is that, beads or not
         if blocked_vertex(env, ends.0).is_some() || blocked_vertex(env, ends.1).is_some() {
-            if let Err(why) = self.prepared_on(env) {
-                return (failed_setup(&why), 0.0, None);
-            }
-            let (plan, s) = plan_leg(
-                env,
-                ends,
-                self.seed(i, 0),
-                &mut *self.planner,
-                self.options,
-                self.t,
-            );
+            let (plan, s) = self.plan_alone(i, ends);
             return (plan, s, None);
         }
         if !before.is_empty() {
             // the leg alone first: a path that keeps the rule with every bead is also the
             // planner's among them (and the shortest among them for an optimal planner);
             // without a path alone there is none among the beads either
-            if let Err(why) = self.prepared_on(env) {
-                return (failed_setup(&why), 0.0, None);
-            }
-            let (plan, s) = plan_leg(
-                env,
-                ends,
-                self.seed(i, 0),
-                &mut *self.planner,
-                self.options,
-                self.t,
-            );
+            let (plan, s) = self.plan_alone(i, ends);
             smooth_s += s;
             if plan.status != PlanStatus::Exact {
                 return (plan, smooth_s, None);
@@ -361,6 +341,23 @@ impl Around<'_> {
         unreachable!("the last attempt returns")
     }
 
+    /// Leg `i` planned on the scene's environment alone (no bead), with its first seed;
+    /// a leg that failed when the planner could not be prepared.
+    fn plan_alone(&mut self, i: usize, ends: (Point, Point)) -> (LegPlan, f64) {
+        if let Err(why) = self.prepared_on(self.env) {
+            return (failed_setup(&why), 0.0);
+        }
+        let seed = self.seed(i, 0);
+        plan_leg(
+            self.env,
+            ends,
+            seed,
+            &mut *self.planner,
+            self.options,
+            self.t,
+        )
+    }
+
     /// The leg's seed for attempt `k`: the structure's leg seed first, then others.
     fn seed(&self, i: usize, k: usize) -> u64 {
         let leg = mix_seed(self.options.seed, i as u64);
@@ -468,18 +465,7 @@ impl Around<'_> {
         if !(beads && (proof || gave_up)) {
             return plan;
         }
-        let env = self.env;
-        if self.prepared_on(env).is_err() {
-            return plan;
-        }
-        let (alone, _) = plan_leg(
-            env,
-            ends,
-            self.seed(i, 0),
-            &mut *self.planner,
-            self.options,
-            self.t,
-        );
+        let (alone, _) = self.plan_alone(i, ends);
         if alone.status != PlanStatus::Exact {
             return plan;
         }

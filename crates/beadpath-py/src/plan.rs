@@ -8,8 +8,9 @@ use crate::convert::{
 use crate::errors::{run_core, to_py_err, Stop};
 use beadpath_core::env::Environment;
 use beadpath_core::planning::StructureOptions;
+use beadpath_core::planning::Termination;
 use beadpath_core::smooth::SmoothMode;
-use beadpath_core::structure::{plan_structure, LegResult, PlanOptions, Structure};
+use beadpath_core::structure::{plan_structure, LegResult, PlanOptions, Structure, StructurePlan};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use std::collections::BTreeMap;
@@ -93,17 +94,50 @@ pub fn plan<'py>(
     };
     let params: Vec<(String, f64)> = params.into_iter().collect();
     let (plan, options) = run_core(py, Stop::OnCancel, move |termination| {
-        let mode = SmoothMode::parse(smooth)?;
-        let mut options = PlanOptions::new(seed, mode, &given.resolve(bead_width)?, termination);
-        options.avoid_beads = avoid_beads;
-        if !check_overlap && !avoid_beads {
-            options.bead_width = None;
-        }
+        let options = structure_options(
+            (seed, smooth),
+            &given,
+            bead_width,
+            (check_overlap, avoid_beads),
+            termination,
+        )?;
         let env = Environment::with_site(width, height, clearance, obstacles, &site)?;
         let structure = Structure { vertices, closed };
         let plan = plan_structure(&env, &structure, planner, &params, &options)?;
         Ok((plan, options))
     })?;
+    plan_tuple(py, &plan, &options)
+}
+
+/// The options of a structure plan: the seed and smoothing mode, the structure options
+/// resolved for `bead_width`, the bead checks (`check_overlap`, `avoid_beads`; avoiding
+/// implies the check) and the termination.
+///
+/// # Errors
+/// An unknown smoothing mode or an option out of its range.
+pub(crate) fn structure_options(
+    (seed, smooth): (u64, &str),
+    given: &StructureOptions,
+    bead_width: f64,
+    (check_overlap, avoid_beads): (bool, bool),
+    termination: Termination,
+) -> beadpath_core::Result<PlanOptions> {
+    let mode = SmoothMode::parse(smooth)?;
+    let mut options = PlanOptions::new(seed, mode, &given.resolve(bead_width)?, termination);
+    options.avoid_beads = avoid_beads;
+    if !check_overlap && !avoid_beads {
+        options.bead_width = None;
+    }
+    Ok(options)
+}
+
+/// A structure plan as `plan` returns it: `(status, planner, params, setup_s, smooth,
+/// resolution, fillet_radius, metrics, legs, toolpath_points, toolpath_elements)`.
+pub(crate) fn plan_tuple<'py>(
+    py: Python<'py>,
+    plan: &StructurePlan,
+    options: &PlanOptions,
+) -> PyResult<Bound<'py, PyTuple>> {
     let params_out = PyDict::new(py);
     for (k, v) in plan.params.values() {
         params_out.set_item(*k, *v)?;

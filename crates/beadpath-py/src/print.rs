@@ -6,7 +6,7 @@ use crate::convert::{
     site_from, word,
 };
 use crate::errors::{bad_value, run_core, Stop};
-use crate::plan::leg_tuple;
+use crate::plan::{leg_tuple, structure_options};
 use beadpath_core::env::Environment;
 use beadpath_core::metrics::Metrics;
 use beadpath_core::planning::StructureOptions;
@@ -14,8 +14,6 @@ use beadpath_core::print::travel::Lift;
 use beadpath_core::print::{
     plan_print as core_plan_print, Counts, Pass, PrintSettings, PrintStructure, Seam,
 };
-use beadpath_core::smooth::SmoothMode;
-use beadpath_core::structure::PlanOptions;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use std::collections::BTreeMap;
@@ -152,8 +150,14 @@ pub fn plan_print<'py>(
     };
     let params: Vec<(String, f64)> = params.into_iter().collect();
     let (plan, options) = run_core(py, Stop::OnCancel, move |termination| {
-        let mode = SmoothMode::parse(smooth)?;
-        let options = PlanOptions::new(seed, mode, &given.resolve(bead_width)?, termination);
+        // the bead checks are the print's own (every stroke avoids the beads before it)
+        let options = structure_options(
+            (seed, smooth),
+            &given,
+            bead_width,
+            (true, false),
+            termination,
+        )?;
         let envs = sets
             .into_iter()
             .map(|(obstacles, site)| Environment::with_site(width, height, 0.0, obstacles, &site))

@@ -3,19 +3,16 @@
 
 use crate::convert::{obstacles_from, points_from};
 use crate::errors::{run_core, to_py_err, Stop};
-use crate::plan::leg_tuple;
+use crate::plan::{plan_tuple, structure_options};
 use beadpath_core::env::Obstacle;
 use beadpath_core::geometry::{Point, Polygon};
 use beadpath_core::planning::StructureOptions;
 use beadpath_core::site::Site;
-use beadpath_core::smooth::SmoothMode;
-use beadpath_core::structure::{PlanOptions, Structure};
+use beadpath_core::structure::Structure;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyTuple};
+use pyo3::types::PyTuple;
 use std::collections::BTreeMap;
 use std::sync::Mutex;
-
-use crate::convert::{metrics_dict, packed_elements, points_array, word};
 
 /// A prepared site: circles and polygons with stable ids, planners kept across plans.
 #[pyclass(name = "Site", module = "beadpath._core")]
@@ -125,43 +122,17 @@ impl PySite {
         let mut guard = self.site();
         let site = &mut *guard;
         let (plan, options) = run_core(py, Stop::OnCancel, move |termination| {
-            let mode = SmoothMode::parse(smooth)?;
-            let mut options =
-                PlanOptions::new(seed, mode, &given.resolve(bead_width)?, termination);
-            options.avoid_beads = avoid_beads;
-            if !check_overlap && !avoid_beads {
-                options.bead_width = None;
-            }
+            let options = structure_options(
+                (seed, smooth),
+                &given,
+                bead_width,
+                (check_overlap, avoid_beads),
+                termination,
+            )?;
             let structure = Structure { vertices, closed };
             let plan = site.plan_structure(&structure, planner, &params, &options)?;
             Ok((plan, options))
         })?;
-        let params_out = PyDict::new(py);
-        for (k, v) in plan.params.values() {
-            params_out.set_item(*k, *v)?;
-        }
-        let metrics = match &plan.metrics {
-            Some(m) => metrics_dict(py, m)?,
-            None => PyDict::new(py),
-        };
-        let legs = plan
-            .legs
-            .iter()
-            .map(|leg| leg_tuple(py, leg))
-            .collect::<PyResult<Vec<_>>>()?;
-        (
-            word(py, plan.status.as_str()),
-            plan.planner,
-            params_out,
-            plan.setup_s,
-            word(py, options.smoothing.mode.as_str()),
-            options.resolution,
-            options.fillet_radius(),
-            metrics,
-            PyList::new(py, legs)?,
-            points_array(py, &plan.toolpath_points),
-            packed_elements(py, &plan.toolpath.elements),
-        )
-            .into_pyobject(py)
+        plan_tuple(py, &plan, &options)
     }
 }
