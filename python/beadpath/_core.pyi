@@ -102,6 +102,12 @@ def grid_path(
     goal: tuple[int, int],
     planner: str,
 ) -> dict[str, Any]: ...
+def first_within(
+    elements: npt.NDArray[np.float64],
+    circles: npt.NDArray[np.float64] | list[tuple[float, float, float]],
+    polygons: list[npt.NDArray[np.float64] | list[tuple[float, float]]],
+    range: float,
+) -> list[float | None]: ...
 def _panic_for_test() -> None: ...
 
 @final
@@ -163,4 +169,12 @@ class Site:
         fillet_radius: float | None = None,
         check_overlap: bool = True,
         avoid_beads: bool = False,
+        printed: list[tuple[npt.NDArray[np.float64], tuple[float, float], tuple[float, float]]] | None = None,
     ) -> tuple[Any, ...]: ...
+    def first_unclear(self, elements: npt.NDArray[np.float64]) -> int | None: ...
+    def report(
+        self,
+        legs: list[tuple[npt.NDArray[np.float64], tuple[float, float], tuple[float, float]]],
+        resolution: float,
+        turn_tolerance: float = 1e-6,
+    ) -> tuple[list[tuple[npt.NDArray[np.float64], dict[str, float]]], dict[str, float]]: ...

@@ -26,6 +26,7 @@ pub mod planners;
 pub mod planning;
 mod prefetch;
 pub mod print;
+pub mod sensing;
 pub mod site;
 pub mod smooth;
 pub mod structure;

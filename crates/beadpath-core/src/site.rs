@@ -10,8 +10,12 @@
 //! the revision says what changed. Obstacles keep a stable [`ObstacleId`] across
 //! changes (their index in the environment shifts as others are removed).
 
+use crate::crossing::BeadLeg;
 use crate::env::{Environment, Obstacle};
 use crate::error::{Error, Result};
+use crate::geometry::Point;
+use crate::metrics::{self, Metrics};
+use crate::path::{Element, Toolpath};
 use crate::planning::{self, Params, Planner};
 use crate::structure::{self, PlanOptions, Structure, StructurePlan};
 
@@ -141,6 +145,41 @@ impl Site {
         Ok(gone)
     }
 
+    /// The index of the first element of `path` that comes closer than the clearance
+    /// to an obstacle of the site or leaves the workspace (the exact check of
+    /// [`Environment::segment_clear`] and [`Environment::arc_clear`]), `None` when the
+    /// whole path is clear.
+    #[must_use]
+    pub fn first_unclear(&self, path: &[Element]) -> Option<usize> {
+        path.iter().position(|e| match e {
+            Element::Line(s) => !self.env.segment_clear(s.a, s.b),
+            Element::Arc(a) => !self.env.arc_clear(a),
+        })
+    }
+
+    /// The points (as [`structure::leg_points`]) and the metrics (as
+    /// [`metrics::leg_metrics`], the clearance measured on the site) of `path` as the
+    /// leg from `start` to `goal`: the report of a leg printed in pieces.
+    #[must_use]
+    pub fn leg_report(
+        &self,
+        path: &Toolpath,
+        (start, goal): (Point, Point),
+        resolution: f64,
+        turn_tolerance_deg: f64,
+    ) -> (Vec<Point>, Metrics) {
+        let points = structure::leg_points(&self.env, path, (start, goal), resolution);
+        let m = metrics::leg_metrics(
+            path,
+            start,
+            goal,
+            resolution,
+            Some(&self.env),
+            turn_tolerance_deg,
+        );
+        (points, m)
+    }
+
     fn rebuild(&mut self, obstacles: Vec<Obstacle>) -> Result<()> {
         self.env = Environment::new(self.width, self.height, self.clearance, obstacles)?;
         self.revision += 1;
@@ -159,6 +198,26 @@ impl Site {
         planner: &str,
         params: &[(String, f64)],
         options: &PlanOptions,
+    ) -> Result<StructurePlan> {
+        self.plan_structure_among(structure, planner, params, options, &[], &[])
+    }
+
+    /// [`Site::plan_structure`] after the beads `earlier` were printed (named
+    /// `names[j]` in messages), as [`structure::plan_legs_among`]: the rest of a
+    /// structure planned from the nozzle's position (a mid-leg point) around the bead
+    /// already printed. With [`PlanOptions::avoid_beads`] every leg is planned around
+    /// them; the overlap check fails a leg whose bead overlaps one of them.
+    ///
+    /// # Errors
+    /// As [`structure::plan_structure`].
+    pub fn plan_structure_among(
+        &mut self,
+        structure: &Structure,
+        planner: &str,
+        params: &[(String, f64)],
+        options: &PlanOptions,
+        earlier: &[BeadLeg],
+        names: &[String],
     ) -> Result<StructurePlan> {
         structure.validate(&self.env)?;
         options.validate()?;
@@ -188,13 +247,15 @@ impl Site {
             kept.revision = Some(self.revision);
             s
         };
-        let plan = structure::plan_legs(
+        let plan = structure::plan_legs_among(
             &self.env,
             structure,
             (kept.name, kept.params.clone()),
             &mut *kept.planner,
             setup_s,
             options,
+            earlier,
+            names,
         );
         if options.avoid_beads {
             // planned around the beads: prepared last on a leg's environment, not the site's

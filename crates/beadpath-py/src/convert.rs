@@ -5,7 +5,7 @@
 use crate::errors::{bad_type, bad_value};
 use beadpath_core::env::kinds::{Raster, Region, SiteObstacles, ThickPolyline};
 use beadpath_core::env::Obstacle;
-use beadpath_core::geometry::{Point, Polygon};
+use beadpath_core::geometry::{Arc, Point, Polygon, Segment};
 use beadpath_core::metrics::{Metrics, METRIC_NAMES};
 use beadpath_core::path::Element;
 use beadpath_core::planning::PlanStats;
@@ -339,6 +339,70 @@ pub fn packed_elements<'py>(py: Python<'py>, elements: &[Element]) -> Bound<'py,
             ],
         }),
     )
+}
+
+/// Elements from packed rows (an (n, 6) float array, the form of
+/// [`packed_elements`]): kind 0 a line, 1 or 2 an arc (counter-clockwise or clockwise,
+/// angles in degrees). A row of another kind, a radius that is not positive or a value
+/// that is not finite is refused naming `field[i]`.
+pub fn elements_from(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<Vec<Element>> {
+    let py = obj.py();
+    let Ok(arr) = obj.extract::<PyReadonlyArray2<'_, f64>>() else {
+        return Err(bad_type(
+            py,
+            field,
+            "must be an (n, 6) float array of packed elements",
+        ));
+    };
+    let a = arr.as_array();
+    if a.ncols() != 6 && !a.is_empty() {
+        let value = format!("array of shape {:?}", a.shape());
+        return Err(bad_value(py, field, value, "must have shape (n, 6)"));
+    }
+    let mut out = Vec::with_capacity(a.nrows());
+    for (i, r) in a.rows().into_iter().enumerate() {
+        let at = || format!("{field}[{i}]");
+        if r.iter().any(|v| !v.is_finite()) {
+            return Err(bad_value(
+                py,
+                &at(),
+                format!("{r}"),
+                "must be finite numbers",
+            ));
+        }
+        let e = match r[0] {
+            0.0 => Element::Line(Segment::new(Point::new(r[1], r[2]), Point::new(r[3], r[4]))),
+            k if k == 1.0 || k == 2.0 => {
+                if r[3] <= 0.0 {
+                    return Err(bad_value(
+                        py,
+                        &at(),
+                        format!("{r}"),
+                        "an arc's radius must be > 0",
+                    ));
+                }
+                let (start, end) = (r[4].to_radians(), r[5].to_radians());
+                let mut sweep = end - start;
+                let tau = std::f64::consts::TAU;
+                if k == 1.0 && sweep < 0.0 {
+                    sweep += tau;
+                } else if k == 2.0 && sweep > 0.0 {
+                    sweep -= tau;
+                }
+                Element::Arc(Arc::new(Point::new(r[1], r[2]), r[3], start, sweep))
+            }
+            _ => {
+                return Err(bad_value(
+                    py,
+                    &at(),
+                    format!("{r}"),
+                    "kind must be 0 (line), 1 or 2 (arc)",
+                ));
+            }
+        };
+        out.push(e);
+    }
+    Ok(out)
 }
 
 /// Points as a (k, 2) float64 array.

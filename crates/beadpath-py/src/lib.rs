@@ -11,6 +11,7 @@ mod grid;
 mod plan;
 mod print;
 mod registry;
+mod sensing;
 mod site;
 
 use beadpath_core::Error;
@@ -37,6 +38,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan::check_scene, m)?)?;
     m.add_function(wrap_pyfunction!(print::plan_print, m)?)?;
     m.add_function(wrap_pyfunction!(grid::grid_path, m)?)?;
+    m.add_function(wrap_pyfunction!(sensing::first_within, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<env::PyEnvironment>()?;
     m.add_class::<grid::PyGridMap>()?;

@@ -1,18 +1,24 @@
 //! A prepared site ([`beadpath_core::site::Site`]): obstacles added and removed by id,
 //! the planners prepared on it kept across plans. Convert, call the core, convert.
 
-use crate::convert::{obstacles_from, points_from};
-use crate::errors::{run_core, to_py_err, Stop};
+use crate::convert::{elements_from, metrics_dict, obstacles_from, points_array, points_from};
+use crate::errors::{bad_value, run_core, to_py_err, Stop};
 use crate::plan::{plan_tuple, structure_options};
+use beadpath_core::crossing::BeadLeg;
 use beadpath_core::env::Obstacle;
 use beadpath_core::geometry::{Point, Polygon};
+use beadpath_core::metrics::aggregate;
+use beadpath_core::path::Toolpath;
 use beadpath_core::planning::StructureOptions;
 use beadpath_core::site::Site;
 use beadpath_core::structure::Structure;
 use pyo3::prelude::*;
-use pyo3::types::PyTuple;
+use pyo3::types::{PyDict, PyList, PyTuple};
 use std::collections::BTreeMap;
 use std::sync::Mutex;
+
+/// A piece of path from Python: packed elements and its ends `(x, y)`.
+type Piece<'py> = (Bound<'py, PyAny>, (f64, f64), (f64, f64));
 
 /// A prepared site: circles and polygons with stable ids, planners kept across plans.
 #[pyclass(name = "Site", module = "beadpath._core")]
@@ -79,6 +85,53 @@ impl PySite {
         self.site().ids().to_vec()
     }
 
+    /// The index of the first of `elements` (packed rows) that comes closer than the
+    /// clearance to an obstacle of the site or leaves the workspace, `None` when all
+    /// are clear (the core's exact check).
+    fn first_unclear(&self, elements: Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+        let path = elements_from(&elements, "elements")?;
+        Ok(self.site().first_unclear(&path))
+    }
+
+    /// The report of legs printed in pieces: each of `legs` is `(elements, start,
+    /// goal)` (packed rows and the leg's ends). Returns `(legs, metrics)`: per leg its
+    /// points and metrics on the site (see `Site::leg_report`), and their aggregate
+    /// (a plan's `metrics`, empty for no leg).
+    #[pyo3(signature = (legs, resolution, turn_tolerance=1e-6))]
+    fn report<'py>(
+        &self,
+        py: Python<'py>,
+        legs: Vec<Piece<'py>>,
+        resolution: f64,
+        turn_tolerance: f64,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(bad_value(
+                py,
+                "resolution",
+                format!("{resolution}"),
+                "must be > 0",
+            ));
+        }
+        let site = self.site();
+        let out = PyList::empty(py);
+        let mut all = Vec::with_capacity(legs.len());
+        for (i, (elements, a, b)) in legs.iter().enumerate() {
+            let path = Toolpath {
+                elements: elements_from(elements, &format!("legs[{i}].elements"))?,
+            };
+            let ends = (Point::new(a.0, a.1), Point::new(b.0, b.1));
+            let (points, m) = site.leg_report(&path, ends, resolution, turn_tolerance);
+            out.append((points_array(py, &points), metrics_dict(py, &m)?))?;
+            all.push(m);
+        }
+        let total = match aggregate(&all) {
+            Some(m) => metrics_dict(py, &m)?,
+            None => PyDict::new(py),
+        };
+        (out, total).into_pyobject(py)
+    }
+
     /// How many times the obstacles changed.
     #[getter]
     fn revision(&self) -> u64 {
@@ -92,7 +145,14 @@ impl PySite {
     /// Plan a structure on the site with a planner kept across calls (prepared only when
     /// new or when the site changed since: `setup_s` is then its time, else 0). The
     /// arguments and the answer are `plan`'s (without the obstacles).
-    #[pyo3(signature = (vertices, closed, planner, params, bead_width, seed=0, resolution=None, turn_tolerance=None, time_limit=None, smooth="none", fillet_radius=None, check_overlap=true, avoid_beads=false))]
+    ///
+    /// `printed` is the bead already printed: a list of `(elements, start, goal)`, each
+    /// a piece of a leg as packed rows (see `convert::elements_from`) between the
+    /// points `start` and `goal` (a leg's vertices, or the nozzle's position for a leg
+    /// printed in part), all of `bead_width`. The structure is then planned around it
+    /// as a print plans a stroke around the strokes before it (named `printed i` in
+    /// messages).
+    #[pyo3(signature = (vertices, closed, planner, params, bead_width, seed=0, resolution=None, turn_tolerance=None, time_limit=None, smooth="none", fillet_radius=None, check_overlap=true, avoid_beads=false, printed=None))]
     #[allow(clippy::too_many_arguments)]
     fn plan<'py>(
         &mut self,
@@ -110,8 +170,17 @@ impl PySite {
         fillet_radius: Option<f64>,
         check_overlap: bool,
         avoid_beads: bool,
+        printed: Option<Vec<Piece<'py>>>,
     ) -> PyResult<Bound<'py, PyTuple>> {
         let vertices = points_from(&vertices, "structure.vertices")?;
+        let mut pieces = Vec::new();
+        for (i, (elements, a, b)) in printed.unwrap_or_default().iter().enumerate() {
+            let path = Toolpath {
+                elements: elements_from(elements, &format!("printed[{i}].elements"))?,
+            };
+            pieces.push((path, (Point::new(a.0, a.1), Point::new(b.0, b.1))));
+        }
+        let names: Vec<String> = (0..pieces.len()).map(|i| format!("printed {i}")).collect();
         let given = StructureOptions {
             resolution,
             turn_tolerance,
@@ -130,7 +199,16 @@ impl PySite {
                 termination,
             )?;
             let structure = Structure { vertices, closed };
-            let plan = site.plan_structure(&structure, planner, &params, &options)?;
+            let earlier: Vec<BeadLeg> = pieces
+                .iter()
+                .map(|(path, ends)| BeadLeg {
+                    path,
+                    ends: *ends,
+                    width: bead_width,
+                })
+                .collect();
+            let plan = site
+                .plan_structure_among(&structure, planner, &params, &options, &earlier, &names)?;
             Ok((plan, options))
         })?;
         plan_tuple(py, &plan, &options)
