@@ -170,6 +170,7 @@ class Site:
         check_overlap: bool = True,
         avoid_beads: bool = False,
         printed: list[tuple[npt.NDArray[np.float64], tuple[float, float], tuple[float, float]]] | None = None,
+        continues: bool = False,
     ) -> tuple[Any, ...]: ...
     def first_unclear(self, elements: npt.NDArray[np.float64]) -> int | None: ...
     def report(

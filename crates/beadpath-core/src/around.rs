@@ -47,6 +47,18 @@ pub(crate) struct Around<'a> {
     pub earlier: &'a [BeadLeg<'a>],
     /// Their names in messages (`stroke 2 leg 0`).
     pub names: &'a [String],
+    /// The part of the structure's first leg printed already, when the structure begins
+    /// mid-leg (an online re-plan from the nozzle's position): its `ends` are the leg's
+    /// start vertex and the structure's first vertex. The first leg's bead is then this
+    /// part and the leg's path together, between the leg's start vertex and its goal.
+    pub prefix: Option<BeadLeg<'a>>,
+}
+
+/// `prefix` and `path` run one after the other.
+pub(crate) fn joined(prefix: &Toolpath, path: &Toolpath) -> Toolpath {
+    let mut t = prefix.clone();
+    t.extend(path);
+    t
 }
 
 /// The name of bead `j` of a layer whose first `names.len()` beads are named, the rest
@@ -124,18 +136,27 @@ impl Around<'_> {
         Ok(())
     }
 
-    /// The structure's legs as beads, `own[j]` the path of leg `j`.
+    /// The structure's legs as beads, `own[j]` the path of leg `j` (with a
+    /// [`Around::prefix`], `own[0]` the whole bead of the first leg).
     fn own_beads<'p>(&self, own: &[&'p Toolpath]) -> Vec<BeadLeg<'p>> {
-        self.structure
-            .legs()
-            .into_iter()
-            .zip(own)
-            .map(|(ends, path)| BeadLeg {
-                path,
-                ends,
-                width: self.w,
-            })
-            .collect()
+        own_beads(self.structure, own, self.w, self.prefix.as_ref())
+    }
+
+    /// The design ends of leg `i`'s bead: its vertices, the first leg's start being the
+    /// [`Around::prefix`]'s.
+    fn bead_ends(&self, i: usize, ends: (Point, Point)) -> (Point, Point) {
+        match (&self.prefix, i) {
+            (Some(p), 0) => (p.ends.0, ends.1),
+            _ => ends,
+        }
+    }
+
+    /// Leg `i`'s whole bead for the path `path`: the prefix and `path` for the first leg.
+    fn whole<'p>(&self, i: usize, path: &'p Toolpath) -> std::borrow::Cow<'p, Toolpath> {
+        match (&self.prefix, i) {
+            (Some(p), 0) => std::borrow::Cow::Owned(joined(p.path, path)),
+            _ => std::borrow::Cow::Borrowed(path),
+        }
     }
 
     /// Plan leg `i` around the earlier strokes' beads and those of the exact legs of
@@ -158,13 +179,20 @@ impl Around<'_> {
         let n = self.structure.legs().len();
         let m = self.earlier.len();
         let empty = Toolpath::default();
+        // the first leg's whole bead so far (the prefix and, once planned, its path)
+        let first: Option<Toolpath> = self.prefix.map(|p| match done.first() {
+            Some(l) if l.plan.status == PlanStatus::Exact => joined(p.path, &l.plan.path),
+            _ => p.path.clone(),
+        });
         let own: Vec<&Toolpath> = (0..n)
-            .map(|j| match done.get(j) {
-                Some(l) if l.plan.status == PlanStatus::Exact => &l.plan.path,
+            .map(|j| match (j, &first, done.get(j)) {
+                (0, Some(t), _) => t,
+                (_, _, Some(l)) if l.plan.status == PlanStatus::Exact => &l.plan.path,
                 _ => &empty,
             })
             .collect();
         let mine = self.own_beads(&own);
+        let bead_ends = self.bead_ends(i, ends);
         let before: Vec<BeadLeg> = self
             .earlier
             .iter()
@@ -198,7 +226,8 @@ impl Around<'_> {
                 .collect();
             let k = all.len();
             all.extend(mine.iter().copied());
-            all[k + i].path = &plan.path;
+            let whole = self.whole(i, &plan.path);
+            all[k + i].path = &whole;
             if crossing::first_overlap_among(&all).is_none() {
                 return (plan, smooth_s, None);
             }
@@ -213,7 +242,11 @@ impl Around<'_> {
         let shares = |v: Point| before.iter().any(|b| b.ends.0 == v || b.ends.1 == v);
         let largest = crossing::MAX_ZONE * wide;
         let mut cuts = (
-            if shares(ends.0) { largest } else { least },
+            if shares(bead_ends.0) || self.prefix.is_some() && i == 0 {
+                largest
+            } else {
+                least
+            },
             if shares(ends.1) { largest } else { least },
         );
         let mut overlapped: Option<String> = None;
@@ -237,7 +270,11 @@ impl Around<'_> {
                     .filter(|&(j, _)| everything || j >= m || near_mask[j])
                     .map(|(_, b)| *b)
                     .collect();
-                let beads = layer_bead_obstacles(&used, ends, w, c, cuts);
+                let mut beads = layer_bead_obstacles(&used, bead_ends, w, c, cuts);
+                if let (Some(p), 0) = (&self.prefix, i) {
+                    // the leg's own printed part, cut where the path goes on from it
+                    beads.extend(layer_bead_obstacles(&[*p], ends, w, c, cuts));
+                }
                 leg_env = if beads.is_empty() {
                     None
                 } else {
@@ -294,7 +331,8 @@ impl Around<'_> {
             let overlap_of = |path: &Toolpath| {
                 let mut all: Vec<BeadLeg> = self.earlier.to_vec();
                 all.extend(mine.iter().copied());
-                all[m + i].path = path;
+                let whole = self.whole(i, path);
+                all[m + i].path = &whole;
                 crossing::first_overlap_among(&all)
             };
             let mut found = overlap_of(&plan.path);
@@ -325,7 +363,7 @@ impl Around<'_> {
             let next = if o.first_leg == m + i {
                 cuts // its own bead: smaller zones would not help
             } else {
-                self.smaller_cuts(&before, &plan.path, ends, cuts, least)
+                self.smaller_cuts(&before, &self.whole(i, &plan.path), bead_ends, cuts, least)
             };
             // the same zones again only with another seed (a randomised planner)
             if (next == cuts && !self.randomized)
@@ -486,6 +524,30 @@ impl Around<'_> {
         )
         .with_cause(Cause::SelfCrossing)
     }
+}
+
+/// The legs of `structure` as beads, `own[j]` the path of leg `j`; with a `prefix`
+/// (see [`Around::prefix`]) the first leg's bead starts at the prefix's start.
+pub(crate) fn own_beads<'p>(
+    structure: &Structure,
+    own: &[&'p Toolpath],
+    w: f64,
+    prefix: Option<&BeadLeg>,
+) -> Vec<BeadLeg<'p>> {
+    structure
+        .legs()
+        .into_iter()
+        .zip(own)
+        .enumerate()
+        .map(|(j, (ends, path))| BeadLeg {
+            path,
+            ends: match (prefix, j) {
+                (Some(p), 0) => (p.ends.0, ends.1),
+                _ => ends,
+            },
+            width: w,
+        })
+        .collect()
 }
 
 /// A leg whose environment or planner could not be set up around the beads.

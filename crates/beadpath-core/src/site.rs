@@ -199,14 +199,17 @@ impl Site {
         params: &[(String, f64)],
         options: &PlanOptions,
     ) -> Result<StructurePlan> {
-        self.plan_structure_among(structure, planner, params, options, &[], &[])
+        self.plan_structure_among(structure, planner, params, options, &[], &[], None)
     }
 
     /// [`Site::plan_structure`] after the beads `earlier` were printed (named
     /// `names[j]` in messages), as [`structure::plan_legs_among`]: the rest of a
     /// structure planned from the nozzle's position (a mid-leg point) around the bead
     /// already printed. With [`PlanOptions::avoid_beads`] every leg is planned around
-    /// them; the overlap check fails a leg whose bead overlaps one of them.
+    /// them; the overlap check fails a leg whose bead overlaps one of them. `prefix` is
+    /// the printed part of the structure's first leg when the structure begins mid-leg
+    /// (its ends: the leg's start vertex and the structure's first vertex): the leg's
+    /// bead is that part and its path together.
     ///
     /// # Errors
     /// As [`structure::plan_structure`].
@@ -218,6 +221,7 @@ impl Site {
         options: &PlanOptions,
         earlier: &[BeadLeg],
         names: &[String],
+        prefix: Option<BeadLeg>,
     ) -> Result<StructurePlan> {
         structure.validate(&self.env)?;
         options.validate()?;
@@ -256,6 +260,7 @@ impl Site {
             options,
             earlier,
             names,
+            prefix,
         );
         if options.avoid_beads {
             // planned around the beads: prepared last on a leg's environment, not the site's

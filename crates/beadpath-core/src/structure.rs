@@ -1,6 +1,7 @@
 //! The paper's framework: plan a structure leg by leg between its fixed vertices.
 
 use crate::around::{bead_name, overlap_reason, Around};
+use crate::around::{joined, own_beads};
 use crate::crossing::BeadLeg;
 use crate::env::{Environment, MARGIN_CLEAR};
 use crate::error::{Error, Result};
@@ -370,6 +371,7 @@ pub fn plan_legs(
         options,
         &[],
         &[],
+        None,
     )
 }
 
@@ -377,6 +379,10 @@ pub fn plan_legs(
 /// strokes of a print, named `names[j]` in messages): with
 /// [`PlanOptions::avoid_beads`] every leg is planned around them too, and with the
 /// overlap check a leg whose bead overlaps one of them fails (`self_crossing`).
+/// `prefix` is the printed part of the first leg when the structure begins mid-leg
+/// (an online re-plan; its ends are the leg's start vertex and the structure's first
+/// vertex): the first leg's bead is that part and the leg's path together, its joint
+/// zones those of the leg's start vertex and goal.
 #[must_use]
 #[allow(clippy::too_many_arguments)]
 pub fn plan_legs_among(
@@ -388,6 +394,7 @@ pub fn plan_legs_among(
     options: &PlanOptions,
     earlier: &[BeadLeg],
     names: &[String],
+    prefix: Option<BeadLeg>,
 ) -> StructurePlan {
     let mut legs: Vec<LegResult> = Vec::new();
     let mut toolpath = Toolpath::default();
@@ -410,6 +417,7 @@ pub fn plan_legs_among(
                     randomized: planning::find(name).is_ok_and(|s| s.randomized),
                     earlier,
                     names,
+                    prefix,
                 };
                 around.plan(&legs, i, (start, goal))
             }
@@ -454,7 +462,7 @@ pub fn plan_legs_among(
         });
     }
     if let Some(w) = options.bead_width {
-        fail_overlapping(&mut legs, structure, w, earlier, names);
+        fail_overlapping(&mut legs, structure, w, earlier, names, prefix.as_ref());
     }
     for leg in legs.iter().filter(|l| l.plan.status == PlanStatus::Exact) {
         toolpath.extend(&leg.plan.path);
@@ -491,26 +499,27 @@ fn fail_overlapping(
     w: f64,
     earlier: &[BeadLeg],
     names: &[String],
+    prefix: Option<&BeadLeg>,
 ) {
     let empty = Toolpath::default();
     let m = earlier.len();
     loop {
         let mut all: Vec<BeadLeg> = earlier.to_vec();
-        all.extend(
-            structure
-                .legs()
-                .into_iter()
-                .zip(legs.iter())
-                .map(|(ends, l)| BeadLeg {
-                    path: if l.plan.status == PlanStatus::Exact {
-                        &l.plan.path
-                    } else {
-                        &empty
-                    },
-                    ends,
-                    width: w,
-                }),
-        );
+        // the first leg's whole bead: the printed prefix and its path
+        let first = prefix.map(|p| match legs.first() {
+            Some(l) if l.plan.status == PlanStatus::Exact => joined(p.path, &l.plan.path),
+            _ => p.path.clone(),
+        });
+        let own: Vec<&Toolpath> = legs
+            .iter()
+            .enumerate()
+            .map(|(j, l)| match (j, &first) {
+                (0, Some(t)) => t,
+                _ if l.plan.status == PlanStatus::Exact => &l.plan.path,
+                _ => &empty,
+            })
+            .collect();
+        all.extend(own_beads(structure, &own, w, prefix));
         let Some(o) = crossing::first_overlap_among(&all) else {
             return;
         };

@@ -151,8 +151,10 @@ impl PySite {
     /// points `start` and `goal` (a leg's vertices, or the nozzle's position for a leg
     /// printed in part), all of `bead_width`. The structure is then planned around it
     /// as a print plans a stroke around the strokes before it (named `printed i` in
-    /// messages).
-    #[pyo3(signature = (vertices, closed, planner, params, bead_width, seed=0, resolution=None, turn_tolerance=None, time_limit=None, smooth="none", fillet_radius=None, check_overlap=true, avoid_beads=false, printed=None))]
+    /// messages). With `continues` the last of them is the printed part of the
+    /// structure's first leg (the structure begins mid-leg, at its `goal`): the leg's
+    /// bead is that part and its path together.
+    #[pyo3(signature = (vertices, closed, planner, params, bead_width, seed=0, resolution=None, turn_tolerance=None, time_limit=None, smooth="none", fillet_radius=None, check_overlap=true, avoid_beads=false, printed=None, continues=false))]
     #[allow(clippy::too_many_arguments)]
     fn plan<'py>(
         &mut self,
@@ -171,6 +173,7 @@ impl PySite {
         check_overlap: bool,
         avoid_beads: bool,
         printed: Option<Vec<Piece<'py>>>,
+        continues: bool,
     ) -> PyResult<Bound<'py, PyTuple>> {
         let vertices = points_from(&vertices, "structure.vertices")?;
         let mut pieces = Vec::new();
@@ -181,6 +184,15 @@ impl PySite {
             pieces.push((path, (Point::new(a.0, a.1), Point::new(b.0, b.1))));
         }
         let names: Vec<String> = (0..pieces.len()).map(|i| format!("printed {i}")).collect();
+        if continues && pieces.last().map(|(_, ends)| ends.1) != vertices.first().copied() {
+            let reason = "continues needs a last printed piece that ends at the first vertex";
+            return Err(bad_value(
+                py,
+                "printed",
+                format!("{} pieces", pieces.len()),
+                reason,
+            ));
+        }
         let given = StructureOptions {
             resolution,
             turn_tolerance,
@@ -199,7 +211,7 @@ impl PySite {
                 termination,
             )?;
             let structure = Structure { vertices, closed };
-            let earlier: Vec<BeadLeg> = pieces
+            let mut earlier: Vec<BeadLeg> = pieces
                 .iter()
                 .map(|(path, ends)| BeadLeg {
                     path,
@@ -207,8 +219,10 @@ impl PySite {
                     width: bead_width,
                 })
                 .collect();
-            let plan = site
-                .plan_structure_among(&structure, planner, &params, &options, &earlier, &names)?;
+            let prefix = if continues { earlier.pop() } else { None };
+            let plan = site.plan_structure_among(
+                &structure, planner, &params, &options, &earlier, &names, prefix,
+            )?;
             Ok((plan, options))
         })?;
         plan_tuple(py, &plan, &options)

@@ -54,7 +54,8 @@ SAME = 1e-9
 class Change:
     """One reaction of the machine: what changed at ``at_length`` mm printed (``at_time``
     s) with the nozzle at ``nozzle``, and what it did (``action``): ``kept`` the path,
-    ``replanned`` it from ``from_point`` (the end of the look-ahead) or ``stopped``.
+    ``replanned`` it from ``from_point`` (the end of the look-ahead) or ``stopped``;
+    ``planned`` for what was known at the start (the first plan).
     ``status`` and ``reason`` are the re-plan's (``""`` without one); ``latency_s`` its
     time; ``late`` is true when it took longer than the nozzle needs to reach
     ``from_point``. ``before`` and ``after`` are the path past the look-ahead before and
@@ -158,6 +159,7 @@ class Simulator:
             raise InvalidInputError.of("strategy", repr(strategy), f"must be one of {', '.join(STRATEGIES)}")
         self.scene, self.events, self.planner, self.strategy = scene, events, planner, strategy
         self.seed, res_in, mode = _leg_options(scene, planner, seed, resolution, smooth)
+        _core.resolve_params(planner, _float_params(params))  # the planner and its parameters
         self._plan_args = (
             planner,
             _float_params(params),
@@ -272,6 +274,9 @@ class Simulator:
             self._apply(self._pending.popleft()[1], change)
         v0, v1 = self.vertices[0], self.vertices[1]
         change.seen += self._look(v0, math.atan2(v1[1] - v0[1], v1[0] - v0[0]))
+        if change.seen or change.added or change.removed or change.moved:
+            change.action = "planned"
+            self.changes.append(change)
         raw, latency = self._plan(self.vertices, self.closed, None, self.avoid_beads)
         self.plan_s += latency
         if raw[0] != "exact":
@@ -453,6 +458,10 @@ class Simulator:
             self.rest = []
             self.outcome, self.reason = "stopped", change.reason
             return
+        if self._final and not after:
+            # stopping at the end of a failed re-plan: try again from there
+            self._replan(change, buffer, [])
+            return
         before = [e for e, _ in after]
         clear = not after or self._core.first_unclear(pack(before)) is None
         if not after or (clear and self.strategy == "unclear" and not self._final):
@@ -475,7 +484,9 @@ class Simulator:
             change.action = "kept"
             return
         printed = self._beads(self.printed + buffer)
-        raw, latency = self._plan(verts, False, printed, True)
+        # from mid-leg: the leg's printed part is the first leg's own bead (its last piece)
+        continues = first == leg and bool(printed) and printed[-1][2] == b
+        raw, latency = self._plan(verts, False, printed, True, continues)
         self.plan_s += latency
         self.replans += 1
         change.from_point, change.latency_s, change.status = b, latency, raw[0]
@@ -515,10 +526,15 @@ class Simulator:
     # ----------------------------------------------------------------- planning
 
     def _plan(
-        self, verts: list[Point2], closed: bool, printed: list[Any] | None, avoid: bool
+        self,
+        verts: list[Point2],
+        closed: bool,
+        printed: list[Any] | None,
+        avoid: bool,
+        continues: bool = False,
     ) -> tuple[tuple[Any, ...], float]:
         t0 = time.perf_counter()
-        raw = self._core.plan(verts, closed, *self._plan_args, avoid, printed=printed)
+        raw = self._core.plan(verts, closed, *self._plan_args, avoid, printed=printed, continues=continues)
         return raw, time.perf_counter() - t0
 
     def _pieces(self, raw: tuple[Any, ...], first_leg: int) -> list[Piece]:

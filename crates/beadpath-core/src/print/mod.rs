@@ -428,6 +428,7 @@ pub fn plan_print(
                     &opts,
                     &earlier,
                     &names,
+                    None,
                 );
                 plans.push(StrokePlan {
                     stroke: c.stroke,
