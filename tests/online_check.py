@@ -18,6 +18,7 @@ had not seen it go (``gone_at``). The rules, as the issue states them:
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import Any
 
@@ -117,7 +118,7 @@ def end_problems(result: Any) -> list[str]:
         last = els[-1].end if isinstance(els[-1], Line) else els[-1].point(1.0)
         if math.dist(first, a) > 1e-6 or math.dist(last, b) > 1e-6:
             out.append(f"leg {leg.index} runs {first} -> {last}, not {a} -> {b}")
-        for x, y in zip(els, els[1:], strict=False):
+        for x, y in itertools.pairwise(els):
             p = x.end if isinstance(x, Line) else x.point(1.0)
             q = y.start if isinstance(y, Line) else y.point(0.0)
             if math.dist(p, q) > 1e-6:

@@ -213,6 +213,7 @@ impl Site {
     ///
     /// # Errors
     /// As [`structure::plan_structure`].
+    #[allow(clippy::too_many_arguments)]
     pub fn plan_structure_among(
         &mut self,
         structure: &Structure,
