@@ -90,3 +90,24 @@ def test_bad_input_is_named_and_leaves_the_site_unchanged():
         bp.Site(print_scene)
     with pytest.raises(bp.UnknownPlannerError):
         site.plan("nope")
+
+
+def test_a_leg_from_any_point_is_the_plan_of_that_leg():
+    """A query from mid-leg: the leg bp.plan plans between the same two points."""
+    scene = bp.Scene.paper("open", "periodic", 9)
+    site = bp.Site(scene)
+    pid = site.add_circle(400.0, 400.0, 30.0)
+    for planner in ("tangent", "astar"):
+        leg = site.plan_leg((160.5, 398.25), (700.0, 700.0), planner)
+        d = site.scene().to_dict()
+        d["structure"] = {"kind": "open", "vertices": [[160.5, 398.25], [700.0, 700.0]]}
+        fresh = bp.plan(bp.Scene.from_dict(d), planner)
+        assert leg.status == fresh.legs[0].status == "exact"
+        assert list(leg.elements) == list(fresh.legs[0].elements)
+    site.remove(pid)
+    with pytest.raises(bp.InvalidInputError) as err:
+        site.plan_leg((-1.0, 5.0), (700.0, 400.0))
+    assert err.value.field == "start"
+    with pytest.raises(bp.InvalidInputError) as err:
+        site.plan_leg((1.0, 5.0), "far")
+    assert err.value.field == "goal"

@@ -19,7 +19,7 @@ from beadpath import _core
 from beadpath.api import _flag, _float_params, _leg_options, _number, _plan_result
 from beadpath.errors import InvalidInputError
 from beadpath.scene import Scene
-from beadpath.toolpath import PlanResult
+from beadpath.toolpath import LegResult, PlanResult
 
 __all__ = ["Site"]
 
@@ -183,6 +183,47 @@ class Site:
             _flag("check_overlap", check_overlap),
             _flag("avoid_beads", avoid_beads),
         )
+        return _plan_result(scene, raw, seed, self._renumbering())
+
+    def plan_leg(
+        self,
+        start: Any,
+        goal: Any,
+        planner: str = "tangent",
+        *,
+        seed: int = 0,
+        resolution: float | None = None,
+        **params: Any,
+    ) -> LegResult:
+        """One leg between any two points of the site (the nozzle's position mid-leg, a
+        vertex), with the planner kept across queries: the leg :meth:`plan` would plan
+        between them as a structure's only leg. Bad points are named (``start``,
+        ``goal``).
+
+        >>> import beadpath as bp
+        >>> site = bp.Site(bp.Scene.paper("open", "periodic", 9))
+        >>> site.plan_leg((100.5, 400.0), (700.0, 400.0), "tangent").status
+        'exact'
+        """
+        scene = self.scene()
+        pts = []
+        for name, p in (("start", start), ("goal", goal)):
+            try:
+                x, y = (float(v) for v in p)
+            except (TypeError, ValueError):
+                raise InvalidInputError.of(name, repr(p)[:80], "must be (x, y) numbers") from None
+            ws = scene.workspace
+            if not (0.0 <= x <= ws.width and 0.0 <= y <= ws.height):
+                raise InvalidInputError.of(
+                    name, f"({x:g}, {y:g})", f"outside the workspace [0, {ws.width:g}] x [0, {ws.height:g}]"
+                )
+            pts.append((x, y))
+        seed, res_in, mode = _leg_options(scene, planner, seed, resolution, None)
+        raw = self._core.plan(pts, False, planner, _float_params(params), scene.bead_width, seed, res_in)
+        return _plan_result(scene, raw, seed, self._renumbering()).legs[0]
+
+    def _renumbering(self) -> np.ndarray | None:
+        """The scene's id of each obstacle in the core's order (``None``: the same)."""
         # the core numbers obstacles in the site's order; the scene lists circles first
         order = self.ids()
         scene_order = [i for i in sorted(self._shapes) if self._shapes[i][0] == "circle"] + [
@@ -191,4 +232,4 @@ class Site:
         where = {sid: k for k, sid in enumerate(scene_order)}
         ids = np.array([where[i] for i in order], dtype=np.int64)
         same = bool(np.array_equal(ids, np.arange(len(ids))))
-        return _plan_result(scene, raw, seed, None if same else ids)
+        return None if same else ids
