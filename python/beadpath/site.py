@@ -218,7 +218,7 @@ class Site:
                     name, f"({x:g}, {y:g})", f"outside the workspace [0, {ws.width:g}] x [0, {ws.height:g}]"
                 )
             pts.append((x, y))
-        seed, res_in, mode = _leg_options(scene, planner, seed, resolution, None)
+        seed, res_in, _ = _leg_options(scene, planner, seed, resolution, None)
         raw = self._core.plan(pts, False, planner, _float_params(params), scene.bead_width, seed, res_in)
         return _plan_result(scene, raw, seed, self._renumbering()).legs[0]
 
