@@ -10,8 +10,10 @@ Three tables:
    256 obstacles, 3 ms at 4,096);
 2. **a re-plan after one obstacle appears** on the leg's path 40 % along it, from the
    point 20 mm past the nozzle (the end of the look-ahead) to the goal: on the kept site
-   (the obstacle inserted, the planner prepared again on the new revision) against
-   planning from scratch (a new site: environment, preparation, search); and when the
+   (the obstacle inserted; ``tangent`` prepared again on the new revision, the grid
+   planners' lattice repaired and their D* Lite search towards the goal repaired)
+   against planning from scratch (``_core.plan``, what ``bp.plan`` runs: environment,
+   preparation, the planner's own search); and when the
    obstacle appears off the path, the simulator's exact check that the path ahead is
    still clear (no re-plan: for an optimal planner an obstacle added never shortens the
    path, so a clear path stays optimal) against the same scratch plan (target: x10 at
@@ -153,10 +155,12 @@ def replans(sizes: list[int], planners: list[str], k: int) -> str:
                 blocked = site.first_unclear(pack([e for e, _ in rest])) is not None
                 again = _plan(site, start, b, planner)
                 kept_t.append(time.perf_counter() - t0)
-                # from scratch: a new site with every obstacle
+                # from scratch: the one-shot plan (bp.plan's: environment, preparation,
+                # the planner's own search) with every obstacle
                 t0 = time.perf_counter()
-                fresh = _core.Site(side, side, CLEARANCE, [*circles, (x, y, 5.0)], [])
-                scratch = _plan(fresh, start, b, planner)
+                scratch = _core.plan(
+                    side, side, CLEARANCE, BEAD, [*circles, (x, y, 5.0)], [], [start, b], False, planner, {}
+                )
                 scratch_t.append(time.perf_counter() - t0)
                 assert again[0] == scratch[0] and blocked
                 ratio_ok += again[0] == scratch[0]

@@ -121,7 +121,7 @@ class _Twin(Simulator):
         known = self.known()
         circles = [tuple(t.planned) for t in known if t.kind == "circle"]
         polygons = [np.asarray(t.planned) for t in known if t.kind == "polygon"]
-        fresh = _core.Site(ws.width, ws.height, self.scene.effective_clearance, circles, polygons)
+        fresh = _core.Site(ws.width, ws.height, self.scene.effective_clearance, circles, polygons, repair=True)
         again = fresh.plan(verts, closed, *self._plan_args, avoid, printed=printed, continues=continues)
         self.__dict__.setdefault("pairs", []).append((raw, again))
         return raw, latency
@@ -129,8 +129,10 @@ class _Twin(Simulator):
 
 @pytest.mark.parametrize("planner", ["tangent", "astar", "dijkstra"])
 def test_a_replan_is_the_fresh_plan(planner):
-    """Re-planned on the kept site = planned afresh with the same knowledge (status and
-    path), over many random changes."""
+    """Re-planned on the kept site (the grid planners' lattice and D* Lite searches
+    repaired) = planned afresh with the same knowledge on a new site (status and path),
+    over many random changes; and the length of bp.plan's fresh plan (tested in
+    crates/beadpath-core/src/site.rs for the grids)."""
     rng = np.random.default_rng(5)
     pairs = 0
     for _ in range(6):
@@ -143,6 +145,7 @@ def test_a_replan_is_the_fresh_plan(planner):
             assert raw[0] == again[0]
             for a, b in zip(raw[8], again[8], strict=True):
                 assert a[2] == b[2]
+                # a repaired D* Lite search traces the path a fresh one traces
                 assert np.array_equal(a[5], b[5])
             pairs += 1
     assert pairs >= 5

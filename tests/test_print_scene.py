@@ -28,7 +28,11 @@ from typer.testing import CliRunner
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The one-structure example scenes (the print examples have ``structures:``).
-EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.yaml") if "\nstructures:" not in p.read_text())
+EXAMPLES = sorted(
+    p
+    for p in (ROOT / "examples").glob("*.yaml")
+    if "\nstructures:" not in p.read_text() and not p.name.endswith("-events.yaml")  # events: not scenes
+)
 
 PRINT = """
 workspace: {width: 6000, height: 4000}

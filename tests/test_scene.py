@@ -23,7 +23,10 @@ obstacles:
   polygons: [[[300, 300], [340, 300], [340, 360], [300, 360]]]
 """
 
-EXAMPLES = sorted((Path(__file__).parent.parent / "examples").glob("*.yaml"))
+# the example scenes (an online print's events file is not a scene)
+EXAMPLES = sorted(
+    p for p in (Path(__file__).parent.parent / "examples").glob("*.yaml") if not p.name.endswith("-events.yaml")
+)
 
 
 def _base() -> dict:

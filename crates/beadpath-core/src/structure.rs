@@ -279,6 +279,9 @@ pub struct StructurePlan {
     pub metrics: Option<Metrics>,
     /// Time spent in [`planning::Planner::prepare`] (grid or roadmap shared by the legs), s.
     pub setup_s: f64,
+    /// [`Environment::id`] of the environment the planner was prepared on last: the
+    /// scene's, unless a leg was planned around beads on an environment of its own.
+    pub prepared_on: u64,
 }
 
 /// Plan a structure with a registered planner.
@@ -487,6 +490,7 @@ pub fn plan_legs_among(
         toolpath,
         toolpath_points,
         setup_s,
+        prepared_on: on,
     }
 }
 

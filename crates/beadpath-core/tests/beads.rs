@@ -243,7 +243,8 @@ fn avoid_beads_is_off_by_default_and_needs_a_width() {
 }
 
 /// A site plans around the beads like a fresh plan, and a plan after it on the same
-/// site (its planner last prepared on a leg's environment) is prepared again.
+/// site is prepared again when its planner was last prepared on a leg's environment
+/// (and only then).
 #[test]
 fn a_site_plans_around_the_beads_like_a_fresh_plan() {
     let mut site = beadpath_core::site::Site::new(800.0, 800.0, 20.0, vec![]).unwrap();
@@ -258,11 +259,13 @@ fn a_site_plans_around_the_beads_like_a_fresh_plan() {
             .plan_structure(&zigzag(), planner, &[], &avoiding(20.0))
             .unwrap();
         assert_eq!(kept.toolpath, fresh.toolpath, "{planner}");
+        let around = kept.prepared_on != site.environment().id();
         let fresh = plan_structure(&env, &zigzag(), planner, &[], &plain).unwrap();
         let kept = site
             .plan_structure(&zigzag(), planner, &[], &plain)
             .unwrap();
         assert_eq!(kept.toolpath, fresh.toolpath, "{planner}");
-        assert!(kept.setup_s > 0.0, "{planner}: prepared again");
+        // prepared again exactly when a leg was planned on an environment of its own
+        assert_eq!(kept.setup_s > 0.0, around, "{planner}");
     }
 }

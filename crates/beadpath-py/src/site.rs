@@ -39,7 +39,10 @@ impl PySite {
 
 #[pymethods]
 impl PySite {
+    /// With `repair`, the planners keep the searches they can repair after a change
+    /// (the grid planners' D* Lite searches; see `Site::repair_searches`).
     #[new]
+    #[pyo3(signature = (width, height, clearance, circles, polygons, repair=false))]
     fn new(
         py: Python<'_>,
         width: f64,
@@ -47,9 +50,12 @@ impl PySite {
         clearance: f64,
         circles: Bound<'_, PyAny>,
         polygons: Bound<'_, PyAny>,
+        repair: bool,
     ) -> PyResult<Self> {
         let obstacles = obstacles_from(&circles, &polygons)?;
-        let site = Site::new(width, height, clearance, obstacles).map_err(|e| to_py_err(py, e))?;
+        let mut site =
+            Site::new(width, height, clearance, obstacles).map_err(|e| to_py_err(py, e))?;
+        site.repair_searches(repair);
         Ok(Self {
             site: Mutex::new(site),
         })

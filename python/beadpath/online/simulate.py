@@ -186,7 +186,8 @@ class Simulator:
         }
         self.world = World(scene, events, self.seed)
         ws = scene.workspace
-        self._core = _core.Site(ws.width, ws.height, scene.effective_clearance, [], [])
+        # the site's planners keep the searches they repair after a change (D* Lite)
+        self._core = _core.Site(ws.width, ws.height, scene.effective_clearance, [], [], repair=True)
         self._by_core: dict[int, int] = {}
         self.vertices: list[Point2] = [tuple(v) for v in scene.structure.vertices]
         self.closed = scene.structure.closed

@@ -205,6 +205,18 @@ pub trait Planner: Send {
     /// Plan one leg from `start` to `goal`, both already known to be clear. A returned
     /// `Exact` path starts exactly at `start`, ends exactly at `goal` and is clear.
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan;
+
+    /// Keep what lets later queries repair cheaply after the environment changed (the
+    /// planners of a [`crate::site::Site`]); a planner without such state ignores it.
+    fn keep_searches(&mut self) {}
+
+    /// Make what the planner prepared that of `env`, the environment it was prepared on
+    /// but for obstacles within the box `(lo, hi)` (added or taken away): true when it
+    /// did (it now plans on `env` as if prepared on it), false when it must be prepared
+    /// again (the default).
+    fn update(&mut self, _env: &Environment, _lo: Point, _hi: Point) -> bool {
+        false
+    }
 }
 
 /// `SplitMix64` step: mixes a seed with a stream index into a new seed.

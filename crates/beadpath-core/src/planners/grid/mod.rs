@@ -22,12 +22,14 @@
 pub mod astar;
 mod buckets;
 pub mod dijkstra;
+mod dstar;
 mod heuristic;
 mod lattice;
 pub mod lazy_theta_star;
 mod occupancy;
 mod planner;
 mod raster;
+mod refresh;
 mod search;
 pub mod theta_star;
 

@@ -189,6 +189,84 @@ pub(super) fn stamp_disc(
     }
 }
 
+/// Stamp one obstacle's footprint into `mask` (`dims` = `(nx, ny)` nodes, node `(i, j)`
+/// at `((i + offset.0) size, (j + offset.1) size)`): a disc by [`stamp_disc`]; a polygon
+/// by the exact distance of each node near it and the exact test of each move between
+/// free nodes near it. `extent` is the workspace's size (a polygon beyond it by more
+/// than its reach is skipped).
+pub(super) fn stamp_obstacle(
+    mask: &mut [u16],
+    (nx, ny): (usize, usize),
+    size: f64,
+    node_offset: impl NodeOffset,
+    o: &Obstacle,
+    c: f64,
+    extent: (f64, f64),
+) {
+    let (fx, fy) = node_offset.get();
+    if let Obstacle::Circle { center, radius } = o {
+        stamp_disc(mask, nx, ny, size, node_offset, *center, *radius, c);
+        return;
+    }
+    let reach = c + 1.5 * size;
+    let half_diag = size * SQRT_2 / 2.0 * (1.0 + 1e-9) + CLEARANCE_EPS;
+    let pos = |i: usize, j: usize| Point::new(node_coord(i, size, fx), node_coord(j, size, fy));
+    let idx_lo = |x: f64, f: f64, n: usize| cell_floor(x / size - f, n);
+    let idx_hi = |x: f64, f: f64, n: usize| cell_ceil(x / size - f, n);
+    let (lo, hi) = o.bbox();
+    if hi.x + reach < 0.0
+        || hi.y + reach < 0.0
+        || lo.x - reach > extent.0
+        || lo.y - reach > extent.1
+    {
+        return;
+    }
+    let (i0, i1) = (idx_lo(lo.x - reach, fx, nx), idx_hi(hi.x + reach, fx, nx));
+    let (j0, j1) = (idx_lo(lo.y - reach, fy, ny), idx_hi(hi.y + reach, fy, ny));
+    let w = i1 - i0 + 1;
+    let inside =
+        |vi: i64, vj: i64| vi >= i0 as i64 && vj >= j0 as i64 && vi <= i1 as i64 && vj <= j1 as i64;
+    // per footprint node, its distance to the region (the environment's exact
+    // expression, so grid and environment agree); -1 for a blocked node
+    let mut dist = vec![f64::INFINITY; w * (j1 - j0 + 1)];
+    for j in j0..=j1 {
+        for i in i0..=i1 {
+            let d = o.dist_point(pos(i, j));
+            let blocked = !keeps_clearance(d, c);
+            if blocked {
+                mask[j * nx + i] |= NODE_BLOCKED;
+            }
+            dist[(j - j0) * w + (i - i0)] = if blocked { -1.0 } else { d };
+        }
+    }
+    // every point of a segment is within L / 2 of an end
+    let lim = c + half_diag;
+    for j in j0..=j1 {
+        for i in i0..=i1 {
+            let du = dist[(j - j0) * w + (i - i0)];
+            if du < 0.0 || du >= lim {
+                continue; // blocked nodes' edges are never used; far nodes' edges are decided by the near end
+            }
+            for (d, &(dx, dy)) in DIRS.iter().enumerate() {
+                let (vi, vj) = (i as i64 + dx, j as i64 + dy);
+                if !inside(vi, vj) {
+                    continue;
+                }
+                let (vi, vj) = (vi as usize, vj as usize);
+                let dv = dist[(vj - j0) * w + (vi - i0)];
+                // each edge once: from its end with the smaller key (ties: dirs 0..3)
+                if dv < 0.0 || du.min(dv) >= lim || dv < du || (dv == du && d >= 4) {
+                    continue;
+                }
+                if !keeps_clearance(o.dist_segment(&Segment::new(pos(i, j), pos(vi, vj))), c) {
+                    mask[j * nx + i] |= 1 << d;
+                    mask[vj * nx + vi] |= 1 << ((d + 4) % 8);
+                }
+            }
+        }
+    }
+}
+
 /// Number of nodes `(i + offset) size` (i = 0, 1, ...) within `[0, extent]`, at least 1:
 /// `floor(extent / size + 1 - offset)` (for the default offset 0.5, `floor(extent /
 /// size + 0.5)`, the count of cells whose centre lies in the workspace).
@@ -254,81 +332,16 @@ impl EnvGrid {
         }
         let mut mask = vec![0u16; nx * ny];
         let c = env.clearance();
-        let reach = c + 1.5 * size;
-        let half_diag = size * SQRT_2 / 2.0 * (1.0 + 1e-9) + CLEARANCE_EPS;
-        let pos = |i: usize, j: usize| Point::new(node_coord(i, size, fx), node_coord(j, size, fy));
-        let idx_lo = |x: f64, f: f64, n: usize| cell_floor(x / size - f, n);
-        let idx_hi = |x: f64, f: f64, n: usize| cell_ceil(x / size - f, n);
-        let mut dist = Vec::new();
         for o in env.obstacles() {
-            if let Obstacle::Circle { center, radius } = o {
-                stamp_disc(&mut mask, nx, ny, size, node_offset, *center, *radius, c);
-                continue;
-            }
-            let (lo, hi) = o.bbox();
-            if hi.x + reach < 0.0
-                || hi.y + reach < 0.0
-                || lo.x - reach > env.width()
-                || lo.y - reach > env.height()
-            {
-                continue;
-            }
-            let (i0, i1) = (idx_lo(lo.x - reach, fx, nx), idx_hi(hi.x + reach, fx, nx));
-            let (j0, j1) = (idx_lo(lo.y - reach, fy, ny), idx_hi(hi.y + reach, fy, ny));
-            let w = i1 - i0 + 1;
-            let inside = |vi: i64, vj: i64| {
-                vi >= i0 as i64 && vj >= j0 as i64 && vi <= i1 as i64 && vj <= j1 as i64
-            };
-            // A polygon: `dist` holds, per footprint node, its distance to the region
-            // (the environment's exact expression, so grid and environment agree).
-            dist.clear();
-            dist.resize(w * (j1 - j0 + 1), f64::INFINITY);
-            let (lim_orth, lim_diag) = match o {
-                Obstacle::Circle { .. } => continue, // stamped by `stamp_disc` above
-                Obstacle::Polygon(_) => {
-                    for j in j0..=j1 {
-                        for i in i0..=i1 {
-                            let d = o.dist_point(pos(i, j));
-                            let blocked = !keeps_clearance(d, c);
-                            if blocked {
-                                mask[j * nx + i] |= NODE_BLOCKED;
-                            }
-                            dist[(j - j0) * w + (i - i0)] = if blocked { -1.0 } else { d };
-                        }
-                    }
-                    // every point of a segment is within L / 2 of an end
-                    (c + half_diag, c + half_diag)
-                }
-            };
-            let lim = |d: usize| if d % 2 == 1 { lim_diag } else { lim_orth };
-            let lim_max = lim_orth.max(lim_diag);
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    let du = dist[(j - j0) * w + (i - i0)];
-                    if du < 0.0 || du >= lim_max {
-                        continue; // blocked nodes' edges are never used; far nodes' edges are decided by the near end
-                    }
-                    for (d, &(dx, dy)) in DIRS.iter().enumerate() {
-                        let (vi, vj) = (i as i64 + dx, j as i64 + dy);
-                        if !inside(vi, vj) {
-                            continue;
-                        }
-                        let (vi, vj) = (vi as usize, vj as usize);
-                        let dv = dist[(vj - j0) * w + (vi - i0)];
-                        // each edge once: from its end with the smaller key (ties: dirs 0..3)
-                        if dv < 0.0 || du.min(dv) >= lim(d) || dv < du || (dv == du && d >= 4) {
-                            continue;
-                        }
-                        if !keeps_clearance(
-                            o.dist_segment(&Segment::new(pos(i, j), pos(vi, vj))),
-                            c,
-                        ) {
-                            mask[j * nx + i] |= 1 << d;
-                            mask[vj * nx + vi] |= 1 << ((d + 4) % 8);
-                        }
-                    }
-                }
-            }
+            stamp_obstacle(
+                &mut mask,
+                (nx, ny),
+                size,
+                node_offset,
+                o,
+                c,
+                (env.width(), env.height()),
+            );
         }
         Ok(Self {
             lattice: {

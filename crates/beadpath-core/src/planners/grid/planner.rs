@@ -2,6 +2,7 @@
 //! one search with or without the octile heuristic, vertices joined by checked segments
 //! (the goal's connectors reused as the next leg's start).
 
+use super::dstar::{Answer, DStar};
 use super::occupancy::{Ends, EnvGrid};
 use super::search::{Heuristic, SearchBuffers};
 use crate::env::Environment;
@@ -59,7 +60,17 @@ pub struct GridPlanner {
     pub(super) buffers: SearchBuffers,
     /// The previous leg's goal and its connectors (see [`EnvGrid::endpoints_reusing`]).
     pub(super) last_goal: Option<(Point, Ends)>,
+    /// A site's planner ([`Planner::keep_searches`]): the D* Lite searches kept per
+    /// goal, most recently used last; `None` for plain searches.
+    pub(super) kept: Option<Vec<DStar>>,
 }
+
+/// The most D* Lite searches a site's grid planner keeps (the least recently used goes).
+const MAX_SEARCHES: usize = 8;
+
+/// Lattices of more nodes than this are searched afresh even on a site (a kept search
+/// costs 40 bytes a node).
+const MAX_KEPT_NODES: usize = 1 << 22;
 
 impl GridPlanner {
     /// A grid planner from resolved [`GRID_PARAMS`].
@@ -72,6 +83,7 @@ impl GridPlanner {
             grid: None,
             buffers: SearchBuffers::default(),
             last_goal: None,
+            kept: None,
         }
     }
 }
@@ -80,7 +92,28 @@ impl Planner for GridPlanner {
     fn prepare(&mut self, env: &Environment, _ctx: &LegContext) -> Result<()> {
         self.grid = Some(EnvGrid::build_at(env, self.size, self.offset)?);
         self.last_goal = None;
+        if let Some(k) = &mut self.kept {
+            k.clear();
+        }
         Ok(())
+    }
+
+    fn keep_searches(&mut self) {
+        self.kept.get_or_insert_with(Vec::new);
+    }
+
+    fn update(&mut self, env: &Environment, lo: Point, hi: Point) -> bool {
+        let Some(grid) = &mut self.grid else {
+            return true; // nothing built yet: the next plan builds on `env`
+        };
+        let changed = grid.refresh(env, lo, hi);
+        self.last_goal = None;
+        if let Some(k) = &mut self.kept {
+            for d in k.iter_mut() {
+                d.changed(&changed);
+            }
+        }
+        true
     }
 
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
@@ -101,6 +134,39 @@ impl Planner for GridPlanner {
             Err(leg) => return leg,
         };
         let size = self.size;
+        let n = grid.lattice.nx * grid.lattice.ny;
+        if let Some(kept) = self.kept.as_mut().filter(|_| n <= MAX_KEPT_NODES) {
+            let found = kept
+                .iter()
+                .position(|d| d.goal.0 == goal && d.goal.1 == goals);
+            let mut d = match found {
+                Some(i) => kept.remove(i),
+                None => DStar::new((goal, goals), n, grid.lattice.nx, size, grid.offset),
+            };
+            let answer = d.query(&grid.lattice, start, sources, &ctx.termination);
+            kept.push(d);
+            if kept.len() > MAX_SEARCHES {
+                kept.remove(0);
+            }
+            return match answer {
+                Answer::Path(nodes, expansions) => {
+                    stats.expansions = expansions;
+                    lattice_path(grid, start, goal, &nodes, stats)
+                }
+                Answer::NoPath(expansions) => {
+                    stats.expansions = expansions;
+                    let reason = format!(
+                        "no path on the {size} mm grid (search exhausted the reachable cells)"
+                    );
+                    LegPlan::without_path(PlanStatus::Failed, reason, stats)
+                }
+                Answer::Stopped => LegPlan::without_path(
+                    PlanStatus::Failed,
+                    "stopped by the time limit or cancel".to_string(),
+                    stats,
+                ),
+            };
+        }
         let out = grid.lattice.search(
             &mut self.buffers,
             &sources,
@@ -118,19 +184,30 @@ impl Planner for GridPlanner {
             };
             return LegPlan::without_path(PlanStatus::Failed, reason, stats);
         };
-        let mut pts = Vec::with_capacity(nodes.len() + 2);
-        pts.push(start);
-        for &n in &nodes {
-            let p = grid.position(n);
-            if pts.last() != Some(&p) {
-                pts.push(p);
-            }
-        }
-        if pts.last() != Some(&goal) {
-            pts.push(goal);
-        }
-        LegPlan::exact(Toolpath::polyline(&pts), stats)
+        lattice_path(grid, start, goal, &nodes, stats)
     }
+}
+
+/// The leg through the lattice `nodes` from `start` to `goal`.
+fn lattice_path(
+    grid: &EnvGrid,
+    start: Point,
+    goal: Point,
+    nodes: &[u32],
+    stats: PlanStats,
+) -> LegPlan {
+    let mut pts = Vec::with_capacity(nodes.len() + 2);
+    pts.push(start);
+    for &n in nodes {
+        let p = grid.position(n);
+        if pts.last() != Some(&p) {
+            pts.push(p);
+        }
+    }
+    if pts.last() != Some(&goal) {
+        pts.push(goal);
+    }
+    LegPlan::exact(Toolpath::polyline(&pts), stats)
 }
 
 #[cfg(test)]
