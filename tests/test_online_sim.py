@@ -121,7 +121,8 @@ class _Twin(Simulator):
         known = self.known()
         circles = [tuple(t.planned) for t in known if t.kind == "circle"]
         polygons = [np.asarray(t.planned) for t in known if t.kind == "polygon"]
-        fresh = _core.Site(ws.width, ws.height, self.scene.effective_clearance, circles, polygons, repair=True)
+        c = self.scene.effective_clearance
+        fresh = _core.Site(ws.width, ws.height, c, circles, polygons, repair=True)
         again = fresh.plan(verts, closed, *self._plan_args, avoid, printed=printed, continues=continues)
         self.__dict__.setdefault("pairs", []).append((raw, again))
         return raw, latency

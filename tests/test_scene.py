@@ -24,9 +24,8 @@ obstacles:
 """
 
 # the example scenes (an online print's events file is not a scene)
-EXAMPLES = sorted(
-    p for p in (Path(__file__).parent.parent / "examples").glob("*.yaml") if not p.name.endswith("-events.yaml")
-)
+_EXAMPLE_DIR = Path(__file__).parent.parent / "examples"
+EXAMPLES = sorted(p for p in _EXAMPLE_DIR.glob("*.yaml") if not p.name.endswith("-events.yaml"))
 
 
 def _base() -> dict:
