@@ -95,9 +95,10 @@ impl Site {
         })
     }
 
-    /// Keep each planner with the searches it can repair after a change
-    /// ([`Planner::keep_searches`]: the grid planners' D* Lite searches, one per goal):
-    /// a re-plan after an obstacle appeared expands only what the change touches. A
+    /// Keep each planner with what it can repair after a change ([`Planner::update`],
+    /// [`Planner::keep_searches`]: the grid planners' lattice and D* Lite searches, one
+    /// per goal; `prm`'s roadmap): a re-plan after an obstacle appeared expands only
+    /// what the change touches. A
     /// repaired search finds the same length as a fresh plan but may take another
     /// shortest lattice path than `plan_structure`'s search (every repaired search takes
     /// the path a fresh one of its own kind takes). Off by default: a site then plans as
@@ -199,18 +200,21 @@ impl Site {
     }
 
     /// The site with `obstacles`, changed from the current ones within the box
-    /// `(lo, hi)`: a new environment and revision; each planner prepared on the current
-    /// revision is updated for the new one where it can ([`Planner::update`]: the grid
-    /// planners repair their lattice and keep their searches), else prepared again when
-    /// next asked.
+    /// `(lo, hi)`: a new environment and revision. With [`Site::repair_searches`], each
+    /// planner prepared on the current revision is updated for the new one where it can
+    /// ([`Planner::update`]: the grid planners repair their lattice and searches, `prm`
+    /// takes the edges that are no longer clear out of its roadmap); the others are
+    /// prepared again when next asked.
     fn rebuild(&mut self, obstacles: Vec<Obstacle>, (lo, hi): (Point, Point)) -> Result<()> {
         let env = Environment::new(self.width, self.height, self.clearance, obstacles)?;
         let old = self.revision;
         self.env = env;
         self.revision += 1;
-        for k in &mut self.kept {
-            if k.revision == Some(old) && k.planner.update(&self.env, lo, hi) {
-                k.revision = Some(self.revision);
+        if self.repair {
+            for k in &mut self.kept {
+                if k.revision == Some(old) && k.planner.update(&self.env, lo, hi) {
+                    k.revision = Some(self.revision);
+                }
             }
         }
         Ok(())
@@ -418,6 +422,37 @@ mod tests {
                     let e = Environment::new(800.0, 800.0, 20.0, vec![o.clone()]).unwrap();
                     if hexagon.vertices.iter().all(|&v| e.point_clear(v)) {
                         ids.push(site.insert(o).unwrap());
+                    }
+                }
+            }
+        }
+    }
+
+    /// `prm` on a repairing site keeps its roadmap across changes, the edges no longer
+    /// clear taken out: every path it gives is clear on the current environment.
+    #[test]
+    fn a_kept_roadmap_loses_the_edges_an_obstacle_blocks() {
+        let hexagon = fixtures::hexagon();
+        let mut site = Site::new(800.0, 800.0, 20.0, vec![]).unwrap();
+        site.repair_searches(true);
+        let options = PlanOptions::default();
+        let first = site.plan_structure(&hexagon, "prm", &[], &options).unwrap();
+        assert!(first.setup_s > 0.0);
+        for step in 0..8 {
+            let (a, b) = hexagon.legs()[step % 6];
+            let p = a + (b - a) * 0.5;
+            site.insert(circle(p.x + 3.0 * step as f64, p.y, 12.0))
+                .unwrap();
+            let plan = site.plan_structure(&hexagon, "prm", &[], &options).unwrap();
+            assert_eq!(plan.setup_s, 0.0, "step {step}: the roadmap is kept");
+            for leg in plan
+                .legs
+                .iter()
+                .filter(|l| l.plan.status == PlanStatus::Exact)
+            {
+                for e in &leg.plan.path.elements {
+                    if let Element::Line(s) = e {
+                        assert!(site.environment().segment_clear(s.a, s.b), "step {step}");
                     }
                 }
             }

@@ -349,6 +349,47 @@ impl Planner for Prm {
         Ok(())
     }
 
+    /// The roadmap kept for `env`: every edge that is no longer clear taken out (an
+    /// obstacle added; taken away, every edge stays clear). The roadmap is then sparser
+    /// than a fresh one of the same seed would be, never wrong.
+    fn update(&mut self, env: &Environment, lo: Point, hi: Point) -> bool {
+        let Some(rm) = self.roadmap.as_mut() else {
+            return true; // built by the next leg, on `env`
+        };
+        if rm.failure.is_some() {
+            self.roadmap = None;
+            return true;
+        }
+        let c = env.clearance();
+        let (lo, hi) = (
+            Point::new(lo.x - c, lo.y - c),
+            Point::new(hi.x + c, hi.y + c),
+        );
+        let pts = &rm.pts;
+        let near = |a: Point, b: Point| {
+            a.x.min(b.x) <= hi.x
+                && a.x.max(b.x) >= lo.x
+                && a.y.min(b.y) <= hi.y
+                && a.y.max(b.y) >= lo.y
+        };
+        // each edge judged once, from its lower end, then taken out of both lists
+        let mut gone: Vec<(u32, u32)> = Vec::new();
+        for (u, list) in rm.adj.iter().enumerate() {
+            for &v in list {
+                let (a, b) = (pts[u], pts[v as usize]);
+                if (u as u32) < v && near(a, b) && !env.segment_clear(a, b) {
+                    gone.push((u as u32, v));
+                }
+            }
+        }
+        for &(u, v) in &gone {
+            rm.adj[u as usize].retain(|&w| w != v);
+            rm.adj[v as usize].retain(|&w| w != u);
+        }
+        rm.stats.edges = rm.stats.edges.saturating_sub(gone.len() as u64);
+        true
+    }
+
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
         if self.roadmap.is_none() {
             let built = self.build(env, self.seed.unwrap_or(ctx.seed), ctx);
