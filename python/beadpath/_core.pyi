@@ -108,6 +108,15 @@ def first_within(
     polygons: list[npt.NDArray[np.float64] | list[tuple[float, float]]],
     range: float,
 ) -> list[float | None]: ...
+def motion_profile(
+    points: npt.NDArray[np.float64] | list[tuple[float, float]],
+    v_max: float,
+    a_max: float,
+    junction_deviation: float,
+    radius: list[float] | None = None,
+    v_axis: tuple[float, float] = ...,
+    a_axis: tuple[float, float] = ...,
+) -> tuple[npt.NDArray[np.float64], float]: ...
 def _panic_for_test() -> None: ...
 
 @final

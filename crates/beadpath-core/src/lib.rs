@@ -30,5 +30,6 @@ pub mod sensing;
 pub mod site;
 pub mod smooth;
 pub mod structure;
+pub mod timing;
 
 pub use error::{Error, Result};

@@ -13,6 +13,7 @@ mod print;
 mod registry;
 mod sensing;
 mod site;
+mod timing;
 
 use beadpath_core::Error;
 use pyo3::prelude::*;
@@ -39,6 +40,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(print::plan_print, m)?)?;
     m.add_function(wrap_pyfunction!(grid::grid_path, m)?)?;
     m.add_function(wrap_pyfunction!(sensing::first_within, m)?)?;
+    m.add_function(wrap_pyfunction!(timing::motion_profile, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<env::PyEnvironment>()?;
     m.add_class::<grid::PyGridMap>()?;

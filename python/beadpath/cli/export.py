@@ -49,6 +49,9 @@ def export_cmd(
         s = load_settings(settings)
         inputs = (toolpath, *([settings] if settings and Path(settings).exists() else []))
         target = output or toolpath.with_name("print" + entry.suffix)
-        paths = write_program(result, entry.name, s, target, inputs=inputs, force=force)
+        timing: list = []
+        paths = write_program(result, entry.name, s, target, inputs=inputs, force=force, timing=timing)
     for p in paths:
         console.print(f"wrote {p}", highlight=False)
+    for t in timing:
+        console.print(t.summary(), highlight=False)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from beadpath.api import PlanResult
 from beadpath.errors import InvalidInputError
+from beadpath.export.timing import ProgramTiming, program_timing
 from beadpath.export.program import Arc, Move, PrintProgram, arc_polyline, build_program
 from beadpath.export.registry import EXPORTERS, ExportFormat, exporter
 from beadpath.export.sanitize import check_numbers
@@ -69,7 +70,11 @@ def _numbers(prog: PrintProgram):
 
 
 def render(
-    result: PlanResult | PrintResult, fmt: str, settings: PrintSettings, stem: str = "print"
+    result: PlanResult | PrintResult,
+    fmt: str,
+    settings: PrintSettings,
+    stem: str = "print",
+    timing: list[ProgramTiming] | None = None,
 ) -> dict[str, str]:
     """Render ``result`` (a plan or a print) in ``fmt``: file texts by file name (RAPID and
     KRL give several).
@@ -85,6 +90,8 @@ def render(
         check_toolpath(result)
     prog = build_program(result, settings, arcs="keep" if entry.native_arcs(settings) else "polyline")
     check_numbers(_numbers(prog))
+    if timing is not None:
+        timing.append(program_timing(prog))
     return entry.write(prog, stem)
 
 
@@ -96,15 +103,17 @@ def write_program(
     *,
     inputs: tuple[str | Path, ...] = (),
     force: bool = True,
+    timing: list[ProgramTiming] | None = None,
 ) -> list[Path]:
     """Render and write ``result`` to ``out`` (its stem names the companion files, written
     beside it); return the written paths, ``out`` first.
 
     Nothing is written when any file would replace one of ``inputs``, or an existing file
     while ``force`` is false, or when ``out``'s name is not the one the format needs (a KRL
-    program's file name is its name); see :mod:`beadpath.outputs`."""
+    program's file name is its name); see :mod:`beadpath.outputs`. ``timing``, when
+    given, gets the program's :class:`~beadpath.export.timing.ProgramTiming`."""
     out = Path(out)
-    texts = render(result, fmt, settings, stem=out.stem)
+    texts = render(result, fmt, settings, stem=out.stem, timing=timing)
     first = next(iter(texts))
     if Path(first).stem != out.stem:
         raise InvalidInputError(

@@ -16,6 +16,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 from pydantic_core import PydanticCustomError
 
+from beadpath.export.timing import Motion
 from beadpath.errors import SettingsError, format_field
 from beadpath.io.text import load_yaml
 
@@ -241,6 +242,7 @@ class PrintSettings(_Strict):
     gcode: GcodeOptions = Field(default_factory=GcodeOptions)
     rapid: RapidOptions = Field(default_factory=RapidOptions)
     krl: KrlOptions = Field(default_factory=KrlOptions)
+    motion: Motion = Field(default_factory=Motion, description="The machine's motion limits (timing).")
     #: The keys the settings file itself gave (dotted), not its ``base`` profile's; None:
     #: every key set when the settings were made.
     _explicit: frozenset[str] | None = PrivateAttr(default=None)

@@ -1,0 +1,83 @@
+//! Motion timing ([`beadpath_core::timing::profile`]): the velocity profile along a
+//! polyline under a machine's limits. Convert, call the core, convert.
+
+use crate::convert::points_from;
+use crate::errors::bad_value;
+use beadpath_core::timing::{profile, Limits};
+use numpy::{PyArray2, PyArrayMethods};
+use pyo3::prelude::*;
+
+/// The time-optimal profile along `points` (a list of `(x, y)` or an (n, 2) array) under
+/// the limits (mm/s, mm/s², mm; the axis limits `(x, y)`, infinite for none); `radius`
+/// per move the radius of the arc it is a chord of (infinite: straight; `None`: all
+/// straight). Returns `(moves, time)`: per move `[length, entry, peak, exit, time]` as an
+/// (n - 1, 5) array, and the total time (s).
+#[pyfunction]
+#[pyo3(signature = (points, v_max, a_max, junction_deviation, radius=None, v_axis=(f64::INFINITY, f64::INFINITY), a_axis=(f64::INFINITY, f64::INFINITY)))]
+#[allow(clippy::type_complexity)]
+pub fn motion_profile<'py>(
+    py: Python<'py>,
+    points: Bound<'py, PyAny>,
+    v_max: f64,
+    a_max: f64,
+    junction_deviation: f64,
+    radius: Option<Vec<f64>>,
+    v_axis: (f64, f64),
+    a_axis: (f64, f64),
+) -> PyResult<(Bound<'py, PyArray2<f64>>, f64)> {
+    let pts = points_from(&points, "points")?;
+    if let Some((i, p)) = pts.iter().enumerate().find(|(_, p)| !p.is_finite()) {
+        return Err(bad_value(
+            py,
+            &format!("points[{i}]"),
+            format!("({}, {})", p.x, p.y),
+            "must be finite",
+        ));
+    }
+    let limits = Limits {
+        v_max,
+        a_max,
+        junction_deviation,
+        v_axis,
+        a_axis,
+    };
+    if let Some((field, v)) = limits.problem() {
+        return Err(bad_value(
+            py,
+            field,
+            format!("{v}"),
+            "must be a number > 0 (junction_deviation >= 0)",
+        ));
+    }
+    let radius = radius.unwrap_or_default();
+    if !radius.is_empty() && radius.len() + 1 != pts.len() {
+        let value = format!("{} radii for {} points", radius.len(), pts.len());
+        return Err(bad_value(
+            py,
+            "radius",
+            value,
+            "one per move (len(points) - 1)",
+        ));
+    }
+    if let Some((i, r)) = radius.iter().enumerate().find(|(_, r)| !(**r > 0.0)) {
+        return Err(bad_value(
+            py,
+            &format!("radius[{i}]"),
+            format!("{r}"),
+            "must be > 0 (inf: straight)",
+        ));
+    }
+    let p = py.allow_threads(|| profile(&pts, &radius, &limits));
+    let n = p.moves.len();
+    let arr = PyArray2::<f64>::zeros(py, [n, 5], false);
+    {
+        let mut rw = arr.readwrite();
+        let mut a = rw.as_array_mut();
+        for (i, m) in p.moves.iter().enumerate() {
+            for (j, v) in [m.0, m.1, m.2, m.3, m.4].into_iter().enumerate() {
+                a[[i, j]] = v;
+            }
+        }
+    }
+    Ok((arr, p.time))
+}
