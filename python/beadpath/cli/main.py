@@ -20,6 +20,7 @@ from beadpath.cli.planners import list_planners
 from beadpath.cli.scene import scene_app
 from beadpath.cli.study import study_app
 from beadpath.cli.verify import verify_cmd
+from beadpath.cli.view import view_cmd
 from beadpath.errors import BeadpathError
 
 __all__ = ["app", "main"]
@@ -33,6 +34,7 @@ app = typer.Typer(
 # The order of the help's command list.
 app.command("export")(export_cmd)
 app.command("verify")(verify_cmd)
+app.command("view")(view_cmd)
 app.command("plan")(plan)
 app.command("demo")(demo)
 app.command("planners")(list_planners)
