@@ -28,7 +28,14 @@ __all__ = [
 ]
 
 #: The files ``plan`` and ``demo`` write into their output directory.
-OUTPUT_NAMES: tuple[str, ...] = ("toolpath.json", "toolpath.csv", "metrics.json", "plot.png", "plot.svg")
+OUTPUT_NAMES: tuple[str, ...] = (
+    "toolpath.json",
+    "toolpath.csv",
+    "metrics.json",
+    "plot.png",
+    "plot.svg",
+    "view.html",
+)
 
 SMOOTH_HELP = "Smoothing after planning: none, shortcut, fillet or both."
 FILLET_RADIUS_HELP = "Smallest fillet radius (mm); default half the bead width."
@@ -78,7 +85,8 @@ def write_outputs(
 ) -> None:
     """Save ``result`` into ``out`` (toolpath.json, toolpath.csv, metrics.json) and, with
     ``plot``, plot.png and plot.svg (a print: the whole print, :func:`~beadpath.plot.plot_print`,
-    and each of ``layers`` alone as plot-layer-K.png); bad input (exit 2) when one of them
+    and each of ``layers`` alone as plot-layer-K.png) and the viewer page view.html
+    (:func:`beadpath.view.write_view`); bad input (exit 2) when one of them
     is an input, the directory is a file, or a write fails (see :mod:`beadpath.outputs`)."""
     with bad_input():
         check_dir(out, OUTPUT_NAMES + layer_plot_names(layers), inputs)
@@ -95,6 +103,10 @@ def write_outputs(
                 from beadpath.plot import plot_result
 
                 plot_result(result, out / "plot.png", out / "plot.svg", title=title)
+            if plot:
+                from beadpath.view import write_view
+
+                write_view(result, out / "view.html", source="toolpath.json")
 
 
 # --------------------------------------------------------------------------- prints

@@ -14,6 +14,7 @@ float32, indices as base64 int32, the rest JSON with floats rounded to 1 µm.
 from __future__ import annotations
 
 import base64
+import gzip
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -35,12 +36,21 @@ __all__ = ["KIND_LIFT", "KIND_NO_PATH", "KIND_PRINT", "KIND_TRAVEL", "ViewData",
 #: (drawn as the straight line from its start to its goal).
 KIND_PRINT, KIND_TRAVEL, KIND_LIFT, KIND_NO_PATH = 0, 1, 2, 3
 
-#: Largest angle (radians) of one chord of an arc drawn as a polyline.
-ARC_STEP = math.radians(5.0)
+#: Bit of a move's kind: the move starts where the one before it ends (that point is
+#: stored once).
+CONTINUES = 16
+
+#: Largest angle (radians) of one chord of an arc drawn as a polyline, and the most a
+#: chord may be off the arc (mm).
+ARC_STEP = math.radians(10.0)
+ARC_TOLERANCE = 0.1
 
 
 def _arc_points(cx: float, cy: float, r: float, start: float, sweep: float) -> list[tuple[float, float]]:
-    n = max(2, math.ceil(abs(sweep) / ARC_STEP))
+    step = ARC_STEP
+    if r > ARC_TOLERANCE:
+        step = min(step, 2 * math.acos(1 - ARC_TOLERANCE / r))
+    n = max(2, math.ceil(abs(sweep) / step))
     return [
         (cx + r * math.cos(start + sweep * i / n), cy + r * math.sin(start + sweep * i / n))
         for i in range(n + 1)
@@ -68,8 +78,9 @@ def _metrics(m: dict[str, float] | None) -> dict[str, float | None]:
 class ViewData:
     """The page's data (see the module doc).
 
-    Move ``k`` is the polyline ``points[offsets[k] : offsets[k + 1]]``, of kind
-    ``kinds[k]`` (:data:`KIND_PRINT` ...), in group ``groups[k]`` and layer ``layers_of[k]``;
+    Move ``k`` is the polyline ``points[offsets[k] : offsets[k + 1]]`` (with the point
+    before it first when its kind has the bit :data:`CONTINUES`), of kind ``kinds[k] & 15``
+    (:data:`KIND_PRINT` ...), in group ``groups[k]`` and layer ``layers_of[k]``;
     ``refs[k]`` is its element index in its leg (toolpaths) or its program line (programs,
     with ``texts[k]`` the statement). ``group_info`` lists the groups (``kind``,
     ``label``, ``bead_width``, ``clearance``, ``metrics``...); ``layers`` the layers
@@ -98,7 +109,11 @@ class ViewData:
         return len(self.kinds)
 
     def add_move(self, pts: Sequence[tuple[float, float]], kind: int, group: int, layer: int, ref: int) -> None:
-        """Append one move (a polyline of >= 2 points)."""
+        """Append one move (a polyline of >= 2 points); a group's moves are appended
+        together, after the group."""
+        if self.points and self.kinds and self.points[-1] == tuple(pts[0]):
+            pts = pts[1:]
+            kind |= CONTINUES
         self.points.extend(pts)
         self.offsets.append(len(self.points))
         self.kinds.append(kind)
@@ -114,6 +129,13 @@ class ViewData:
     def payload(self) -> dict[str, Any]:
         """The JSON-ready form the page reads (arrays as base64, little-endian)."""
         pts = np.asarray(self.points, dtype=np.float64).reshape(-1, 2)
+        groups = np.asarray(self.groups, dtype=np.int64)
+        # the groups' moves are consecutive: each group's first move (and the count at the end)
+        starts = np.searchsorted(groups, np.arange(len(self.group_info) + 1))
+        texts = None
+        if self.texts is not None:
+            raw = "\n".join(t.replace("\n", " ") for t in self.texts).encode("utf-8")
+            texts = base64.b64encode(gzip.compress(raw, compresslevel=6, mtime=0)).decode("ascii")
         return {
             "format": "beadpath.view/1",
             "source": self.source,
@@ -125,10 +147,9 @@ class ViewData:
             "points": _b64(pts.astype("<f4")),
             "offsets": _b64(np.asarray(self.offsets, dtype="<u4")),
             "kinds": _b64(np.asarray(self.kinds, dtype="u1")),
-            "groups": _b64(np.asarray(self.groups, dtype="<i4")),
-            "layers_of": _b64(np.asarray(self.layers_of, dtype="<i4")),
+            "group_starts": _b64(starts.astype("<u4")),
             "refs": _b64(np.asarray(self.refs, dtype="<i4")),
-            "texts": self.texts,
+            "texts_gzip": texts,
             "group_info": self.group_info,
             "layers": self.layers,
             "obstacles": self.obstacles,

@@ -13,11 +13,22 @@
   }
   var P = new Float32Array(bytes(D.points));
   var OFF = new Uint32Array(bytes(D.offsets));
-  var KIND = new Uint8Array(bytes(D.kinds));
-  var GROUP = new Int32Array(bytes(D.groups));
-  var LAYER = new Int32Array(bytes(D.layers_of));
+  var RAW = new Uint8Array(bytes(D.kinds)), GS = new Uint32Array(bytes(D.group_starts));
   var REF = new Int32Array(bytes(D.refs));
   var N = D.moves, G = D.group_info, L = D.layers, OB = D.obstacles;
+  // per move: its kind (bit 16 set: it starts at the point before its own), the index
+  // of its first point, its group and layer (the groups' moves are consecutive)
+  var KIND = new Uint8Array(N), START = new Uint32Array(N), GROUP = new Int32Array(N), LAYER = new Int32Array(N);
+  for (var gi0 = 0; gi0 < G.length; gi0++) {
+    for (var k1 = GS[gi0]; k1 < GS[gi0 + 1]; k1++) { GROUP[k1] = gi0; LAYER[k1] = G[gi0].layer || 0; }
+  }
+  for (var k2 = 0; k2 < N; k2++) { KIND[k2] = RAW[k2] & 15; START[k2] = RAW[k2] & 16 ? OFF[k2] - 1 : OFF[k2]; }
+  var TEXTS = null; // the program's statements, unpacked after the first frame
+  function unpackTexts() {
+    if (!D.texts_gzip || typeof DecompressionStream === "undefined") return;
+    var stream = new Blob([bytes(D.texts_gzip)]).stream().pipeThrough(new DecompressionStream("gzip"));
+    new Response(stream).text().then(function (t) { TEXTS = t.split("\n"); api.texts = TEXTS.length; });
+  }
   var KIND_NAMES = ["printing", "travel", "lifted travel", "no path"];
 
   var $ = function (id) { return document.getElementById(id); };
@@ -42,6 +53,8 @@
   var VIRIDIS = [[68, 1, 84], [72, 40, 120], [62, 74, 137], [49, 104, 142], [38, 130, 142],
                  [31, 158, 137], [53, 183, 121], [109, 205, 89], [180, 222, 44], [253, 231, 37]];
   var BUCKETS = 24;
+  // most moves shown with their bead footprint and thicker centre lines (see draw)
+  var FOOTPRINT_MAX = 20000;
   function ramp(t) {
     t = Math.max(0, Math.min(1, t)) * (VIRIDIS.length - 1);
     var i = Math.min(VIRIDIS.length - 2, Math.floor(t)), f = t - i, a = VIRIDIS[i], b = VIRIDIS[i + 1];
@@ -125,7 +138,7 @@
   // ------------------------------------------------------------------ cached paths
   var paths = null; // {batches: [{colour, width, centre: Path2D, bead: Path2D, kind}], context: Path2D}
   function addMove(path, k) {
-    var a = OFF[k], b = OFF[k + 1];
+    var a = START[k], b = OFF[k + 1];
     path.moveTo(P[2 * a], P[2 * a + 1]);
     for (var i = a + 1; i < b; i++) path.lineTo(P[2 * i], P[2 * i + 1]);
   }
@@ -237,7 +250,7 @@
     ctx.setTransform(DPR * state.scale, 0, 0, -DPR * state.scale, DPR * state.tx, DPR * state.ty);
   }
   function draw() {
-    var s = state.scale, px = 1 / s;
+    var s = state.scale, px = 1 / s, hair = 1 / (s * DPR);
     ctx.setTransform(DPR, 0, 0, DPR, 0, 0);
     ctx.fillStyle = "#ffffff"; ctx.fillRect(0, 0, W, H);
     world();
@@ -266,8 +279,11 @@
       ctx.restore();
     });
     // layers below the shown one, faint
-    ctx.strokeStyle = "rgba(0, 0, 0, 0.12)"; ctx.lineWidth = 1.5 * px; ctx.stroke(paths.context);
-    var bead = $("bead").checked;
+    ctx.strokeStyle = "rgba(0, 0, 0, 0.15)"; ctx.lineWidth = hair; ctx.stroke(paths.context);
+    // the footprint only while few enough moves are shown: thick strokes of 10^5 moves
+    // take seconds to fill (the hairlines below take milliseconds)
+    var bead = $("bead").checked && api.drawnMoves <= FOOTPRINT_MAX;
+    api.footprint = bead;
     if (bead) {
       paths.batches.forEach(function (b) {
         if (b.kind !== 0 || !(b.width > 0)) return;
@@ -277,7 +293,7 @@
     }
     paths.batches.forEach(function (b) {
       ctx.strokeStyle = b.colour;
-      ctx.lineWidth = (b.kind === 0 ? 2 : 1.2) * px;
+      ctx.lineWidth = b.kind === 0 && api.drawnMoves <= FOOTPRINT_MAX ? 1.5 * px : hair;
       if (b.kind !== 0) ctx.setLineDash(b.kind === 3 ? [6 * px, 4 * px] : [3 * px, 3 * px]);
       ctx.stroke(b.centre);
       ctx.setLineDash([]);
@@ -344,6 +360,11 @@
     } else {
       row(PALETTE[0], mode === "leg" ? "one colour per leg (cycling)" : "one colour per layer (cycling)");
     }
+    if ($("bead").checked && api.drawnMoves > FOOTPRINT_MAX) {
+      var note = document.createElement("div");
+      note.textContent = "bead footprint off: " + api.drawnMoves + " moves shown (at most " + FOOTPRINT_MAX + "); choose a layer";
+      legend.appendChild(note);
+    }
     row("#888888", "travel (dashed)");
     row("#e31a1c", "no path (start to goal, dashed)");
     row("#5a5a5a", "obstacle");
@@ -357,48 +378,26 @@
 
   // ------------------------------------------------------------------ picking
   var groupStart = new Int32Array(G.length).fill(-1);
-  for (var k0 = 0; k0 < N; k0++) if (groupStart[GROUP[k0]] < 0) groupStart[GROUP[k0]] = k0;
-  // a uniform grid of the moves' chords: cell -> chord indices (chord i runs P[i] -> P[i + 1])
-  var grid = null;
-  function buildGrid() {
-    var e = EXT, cells = Math.max(1, Math.min(1024, Math.ceil(Math.sqrt(N / 2))));
-    var cw = Math.max((e[2] - e[0]) / cells, (e[3] - e[1]) / cells, 1e-9);
-    var nx = Math.ceil((e[2] - e[0]) / cw) + 1, ny = Math.ceil((e[3] - e[1]) / cw) + 1;
-    var counts = new Uint32Array(nx * ny + 1), owner = new Int32Array(P.length / 2);
-    function each(fn) {
-      for (var k = 0; k < N; k++) for (var i = OFF[k]; i < OFF[k + 1] - 1; i++) {
-        owner[i] = k;
-        var ax = Math.floor((Math.min(P[2 * i], P[2 * i + 2]) - e[0]) / cw), bx = Math.floor((Math.max(P[2 * i], P[2 * i + 2]) - e[0]) / cw);
-        var ay = Math.floor((Math.min(P[2 * i + 1], P[2 * i + 3]) - e[1]) / cw), by = Math.floor((Math.max(P[2 * i + 1], P[2 * i + 3]) - e[1]) / cw);
-        if ((bx - ax + 1) * (by - ay + 1) > 4096) { ax = bx = Math.floor((P[2 * i] - e[0]) / cw); ay = by = Math.floor((P[2 * i + 1] - e[1]) / cw); }
-        for (var x = Math.max(0, ax); x <= Math.min(nx - 1, bx); x++) for (var y = Math.max(0, ay); y <= Math.min(ny - 1, by); y++) fn(y * nx + x, i);
-      }
-    }
-    each(function (c) { counts[c + 1]++; });
-    for (var c = 0; c < nx * ny; c++) counts[c + 1] += counts[c];
-    var fillAt = counts.slice(0, nx * ny), items = new Uint32Array(counts[nx * ny]);
-    each(function (c, i) { items[fillAt[c]++] = i; });
-    grid = { cw: cw, nx: nx, ny: ny, start: counts, items: items, owner: owner };
-  }
+  for (var g0 = 0; g0 < G.length; g0++) groupStart[g0] = GS[g0];
   function segDist(px, py, ax, ay, bx, by) {
     var dx = bx - ax, dy = by - ay, l = dx * dx + dy * dy, t = l > 0 ? ((px - ax) * dx + (py - ay) * dy) / l : 0;
     t = Math.max(0, Math.min(1, t));
     var qx = ax + t * dx - px, qy = ay + t * dy - py;
     return Math.sqrt(qx * qx + qy * qy);
   }
+  // the nearest shown move within 6 px (or half its bead) of the cursor: a scan of every
+  // chord with a box test first (a few ms for 10^5 moves, and nothing to build)
   function pick(sx, sy) {
-    var w = toWorld(sx, sy), tol = 6 / state.scale, e = EXT, best = -1, bestD = Infinity;
-    var showTravel = $("travels").checked;
-    var x0 = Math.floor((w[0] - tol - e[0]) / grid.cw), x1 = Math.floor((w[0] + tol - e[0]) / grid.cw);
-    var y0 = Math.floor((w[1] - tol - e[1]) / grid.cw), y1 = Math.floor((w[1] + tol - e[1]) / grid.cw);
-    if ((x1 - x0 + 1) * (y1 - y0 + 1) > 10000) return -1;
-    for (var x = Math.max(0, x0); x <= Math.min(grid.nx - 1, x1); x++) for (var y = Math.max(0, y0); y <= Math.min(grid.ny - 1, y1); y++) {
-      var c = y * grid.nx + x;
-      for (var j = grid.start[c]; j < grid.start[c + 1]; j++) {
-        var i = grid.items[j], k = grid.owner[i];
-        if (!shown(k) || ((KIND[k] === 1 || KIND[k] === 2) && !showTravel)) continue;
-        var d = segDist(w[0], w[1], P[2 * i], P[2 * i + 1], P[2 * i + 2], P[2 * i + 3]);
-        var reach = KIND[k] === 0 ? Math.max(tol, (G[GROUP[k]].bead_width || 0) / 2) : tol;
+    var w = toWorld(sx, sy), tol = 6 / state.scale, best = -1, bestD = Infinity;
+    var showTravel = $("travels").checked, px = w[0], py = w[1];
+    for (var k = 0; k < N; k++) {
+      if (!shown(k) || ((KIND[k] === 1 || KIND[k] === 2) && !showTravel)) continue;
+      var reach = KIND[k] === 0 ? Math.max(tol, (G[GROUP[k]].bead_width || 0) / 2) : tol;
+      for (var i = START[k]; i < OFF[k + 1] - 1; i++) {
+        var ax = P[2 * i], ay = P[2 * i + 1], bx = P[2 * i + 2], by = P[2 * i + 3];
+        if (px < Math.min(ax, bx) - reach || px > Math.max(ax, bx) + reach ||
+            py < Math.min(ay, by) - reach || py > Math.max(ay, by) + reach) continue;
+        var d = segDist(px, py, ax, ay, bx, by);
         if (d <= reach && d < bestD) { bestD = d; best = k; }
       }
     }
@@ -442,7 +441,7 @@
   }
   function describeMove(k) {
     var g = G[GROUP[k]], lines = ["move " + k + " (" + KIND_NAMES[KIND[k]] + ")"];
-    if (D.texts) lines.push("line " + REF[k] + ": " + D.texts[k]);
+    if (D.texts_gzip) lines.push("line " + REF[k] + ": " + (TEXTS ? TEXTS[k] : "…"));
     else if (REF[k] >= 0) lines.push("element " + REF[k] + " of " + (g.kind === "travel" ? "the travel" : "leg " + g.leg));
     var layer = L[LAYER[k]];
     if (layer && L.length > 1) lines.push(layer.label + (layer.z !== null && layer.z !== undefined ? ", z " + fmt(layer.z) + " mm" : ""));
@@ -504,7 +503,8 @@
   $("zoomin").addEventListener("click", function () { zoomAt(W / 2, H / 2, 1.5); });
   $("zoomout").addEventListener("click", function () { zoomAt(W / 2, H / 2, 1 / 1.5); });
   select.addEventListener("change", function () { state.colour = select.value; buildPaths(); redraw(); });
-  ["bead", "zones", "ids"].forEach(function (id) { $(id).addEventListener("change", redraw); });
+  ["zones", "ids"].forEach(function (id) { $(id).addEventListener("change", redraw); });
+  $("bead").addEventListener("change", function () { drawLegend(state.colour); redraw(); });
   $("travels").addEventListener("change", function () { buildPaths(); redraw(); });
   var slider = $("layer"), all = $("all");
   slider.max = String(Math.max(0, L.length - 1));
@@ -513,7 +513,7 @@
     state.layer = all.checked ? -1 : Number(slider.value);
     var l = L[state.layer];
     $("layerlabel").textContent = state.layer < 0 ? "all " + L.length + " layers" : l.label + (l.z !== null ? " (z " + fmt(l.z) + " mm)" : "");
-    state.hover = -1; buildObstacles(); buildPaths(); redraw();
+    state.hover = -1; buildObstacles(); buildPaths(); if (api.ready) redraw();
   }
   slider.addEventListener("input", function () { all.checked = false; setLayer(); });
   all.addEventListener("change", setLayer);
@@ -530,15 +530,16 @@
   api.setLayer = function (k) { if (k < 0) { all.checked = true; } else { all.checked = false; slider.value = String(k); } setLayer(); };
   api.zoom = function (f) { zoomAt(W / 2, H / 2, f); };
   api.screenOf = function (x, y) { var b = canvas.getBoundingClientRect(); return [b.left + state.tx + state.scale * x, b.top + state.ty - state.scale * y]; };
-  api.movePoint = function (k) { var a = OFF[k], b = OFF[k + 1] - 1, m = (a + b) >> 1; if (b - a === 1) return [(P[2 * a] + P[2 * b]) / 2, (P[2 * a + 1] + P[2 * b + 1]) / 2]; return [P[2 * m], P[2 * m + 1]]; };
+  api.movePoint = function (k) { var a = START[k], b = OFF[k + 1] - 1, m = (a + b) >> 1; if (b - a === 1) return [(P[2 * a] + P[2 * b]) / 2, (P[2 * a + 1] + P[2 * b + 1]) / 2]; return [P[2 * m], P[2 * m + 1]]; };
   api.movesOfLayer = function (k) { var n = 0; for (var i = 0; i < N; i++) if (LAYER[i] === k) n++; return n; };
   resize();
   EXT = extent();
   fit();
-  buildGrid();
   buildObstacles();
   setLayer();
   draw();
   api.readyMs = performance.now() - t0;
   api.ready = true;
+  api.startMs = t0;
+  setTimeout(unpackTexts, 0);
 })();
