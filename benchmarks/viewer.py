@@ -29,8 +29,8 @@ import numpy as np
 def write_program(path: Path, moves: int, side: float = 2000.0, layer_height: float = 10.0) -> int:
     """A G-code program of ``moves`` moves (see the module doc); the moves written."""
     per_layer = 2000
-    lines = ["; beadpath viewer benchmark", "G21", "G90", "M83", "G0 X0 Y0 Z10"]
-    written, layer, e = 0, 0, 0.5
+    lines = ["; beadpath viewer benchmark", "G21", "G90", "M82", "G0 X0 Y0 Z10"]
+    written, layer, e = 0, 0, 0.5  # absolute E (M82), growing
     while written < moves:
         z = layer_height * (layer + 1)
         n = min(per_layer, moves - written)
@@ -47,7 +47,7 @@ def write_program(path: Path, moves: int, side: float = 2000.0, layer_height: fl
                 lines.append(f"G2 X{nx:.3f} Y{ny:.3f} I{cx - x:.3f} J{cy - y:.3f} E{e:.4f}")
             else:
                 lines.append(f"G1 X{nx:.3f} Y{ny:.3f} E{e:.4f}")
-            x, y = nx, ny
+            x, y, e = nx, ny, e + 0.5
             written += 1
         layer += 1
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")

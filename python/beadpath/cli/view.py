@@ -6,7 +6,6 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
-
 from rich.markup import escape
 
 from beadpath.cli.common import Force, bad_input, console, or_list
@@ -24,7 +23,9 @@ def view_cmd(
             help="A toolpath.json (a plan or a print) or a program (.gcode, .mod, .src, .csv, .json).",
         ),
     ],
-    output: Annotated[Path, typer.Option("--output", "-o", help="The HTML file to write.")] = Path("view.html"),
+    output: Annotated[Path, typer.Option("--output", "-o", help="The HTML file to write.")] = Path(
+        "view.html"
+    ),
     scene_path: Annotated[
         Path | None,
         typer.Option(

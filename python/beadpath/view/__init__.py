@@ -46,9 +46,7 @@ def _is_toolpath(path: Path) -> bool:
     return isinstance(data, dict) and str(data.get("format", "")).startswith("beadpath.toolpath/")
 
 
-def load_viewable(
-    path: str | Path, fmt: str | None = None
-) -> PlanResult | PrintResult | ParsedProgram:
+def load_viewable(path: str | Path, fmt: str | None = None) -> PlanResult | PrintResult | ParsedProgram:
     """A toolpath.json (v1 or v2, :func:`~beadpath.print_result.load_result`) or, for any
     other file, the program the verifier's parser of its extension (or ``fmt``) reads;
     :class:`~beadpath.errors.InvalidInputError` (or its ``ParseError``) naming the file

@@ -108,7 +108,9 @@ class ViewData:
         """How many moves."""
         return len(self.kinds)
 
-    def add_move(self, pts: Sequence[tuple[float, float]], kind: int, group: int, layer: int, ref: int) -> None:
+    def add_move(
+        self, pts: Sequence[tuple[float, float]], kind: int, group: int, layer: int, ref: int
+    ) -> None:
         """Append one move (a polyline of >= 2 points); a group's moves are appended
         together, after the group."""
         if self.points and self.kinds and self.points[-1] == tuple(pts[0]):
@@ -293,7 +295,12 @@ def _print_data(result: PrintResult, source: str) -> ViewData:
     for layer in result.layers:
         k = layer.index
         data.layers.append(
-            {"index": k, "z": _r(layer.z), "band": [_r(layer.band[0]), _r(layer.band[1])], "label": f"layer {k}"}
+            {
+                "index": k,
+                "z": _r(layer.z),
+                "band": [_r(layer.band[0]), _r(layer.band[1])],
+                "label": f"layer {k}",
+            }
         )
         for p in layer.passes:
             if p.kind == "travel":
@@ -360,7 +367,11 @@ def _program_data(prog: ParsedProgram, source: str, scene: Scene | None) -> View
     runs: list[tuple[bool, int, int]] = []
     for k, m in enumerate(moves):
         z = round(m.end[2], 3)
-        if runs and runs[-1][0] == m.printing and (not m.printing or round(moves[runs[-1][1]].end[2], 3) == z):
+        if (
+            runs
+            and runs[-1][0] == m.printing
+            and (not m.printing or round(moves[runs[-1][1]].end[2], 3) == z)
+        ):
             runs[-1] = (runs[-1][0], runs[-1][1], k + 1)
         else:
             runs.append((m.printing, k, k + 1))

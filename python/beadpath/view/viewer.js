@@ -49,7 +49,7 @@
 
   // ------------------------------------------------------------------ colours
   var PALETTE = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                 "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"];
+                 "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#393b79"];
   var VIRIDIS = [[68, 1, 84], [72, 40, 120], [62, 74, 137], [49, 104, 142], [38, 130, 142],
                  [31, 158, 137], [53, 183, 121], [109, 205, 89], [180, 222, 44], [253, 231, 37]];
   var BUCKETS = 24;
@@ -385,7 +385,8 @@
     var qx = ax + t * dx - px, qy = ay + t * dy - py;
     return Math.sqrt(qx * qx + qy * qy);
   }
-  // the nearest shown move within 6 px (or half its bead) of the cursor: a scan of every
+  // the nearest shown move within 6 px (or half its bead) of the cursor, printing moves
+  // first: a scan of every
   // chord with a box test first (a few ms for 10^5 moves, and nothing to build)
   function pick(sx, sy) {
     var w = toWorld(sx, sy), tol = 6 / state.scale, best = -1, bestD = Infinity;
@@ -398,7 +399,9 @@
         if (px < Math.min(ax, bx) - reach || px > Math.max(ax, bx) + reach ||
             py < Math.min(ay, by) - reach || py > Math.max(ay, by) + reach) continue;
         var d = segDist(px, py, ax, ay, bx, by);
-        if (d <= reach && d < bestD) { bestD = d; best = k; }
+        // a printing move under the cursor wins over a travel along it
+        var score = KIND[k] === 0 ? d : d + tol;
+        if (d <= reach && score < bestD) { bestD = score; best = k; }
       }
     }
     return best;
@@ -531,6 +534,8 @@
   api.zoom = function (f) { zoomAt(W / 2, H / 2, f); };
   api.screenOf = function (x, y) { var b = canvas.getBoundingClientRect(); return [b.left + state.tx + state.scale * x, b.top + state.ty - state.scale * y]; };
   api.movePoint = function (k) { var a = START[k], b = OFF[k + 1] - 1, m = (a + b) >> 1; if (b - a === 1) return [(P[2 * a] + P[2 * b]) / 2, (P[2 * a + 1] + P[2 * b + 1]) / 2]; return [P[2 * m], P[2 * m + 1]]; };
+  api.layerOf = function (k) { return LAYER[k]; };
+  api.kindOf = function (k) { return KIND[k]; };
   api.movesOfLayer = function (k) { var n = 0; for (var i = 0; i < N; i++) if (LAYER[i] === k) n++; return n; };
   resize();
   EXT = extent();
