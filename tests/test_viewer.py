@@ -397,3 +397,42 @@ def test_browser_click_shows_program_line(browser, pages):
     info = browser.find_element(By.ID, "info").text
     assert "line 8: G2 X100 Y400 I-150 J0 E30" in info
     assert browser.execute_script("return window.beadpathView.state.selected") == 2
+
+
+def test_browser_site_kinds(browser, tmp_path):
+    """A region with a hole, a thick polyline with an arc and a raster: drawn, no errors."""
+    from beadpath.scene import Raster
+
+    cells = np.zeros((4, 6), bool)
+    cells[1:3, 2:5] = True
+    scene = bp.Scene.from_dict(
+        {
+            "workspace": {"width": 1000, "height": 800},
+            "bead_width": 20,
+            "structure": {"kind": "open", "vertices": [[50, 750], [950, 750]]},
+            "obstacles": {
+                "regions": [{"outer": [[100, 100], [400, 100], [400, 400], [100, 400]],
+                             "holes": [[[180, 180], [180, 320], [320, 320], [320, 180]]]}],
+                "polylines": [{"points": [[500, 100], [700, 100], [700, 300]], "width": 20,
+                               "bulges": [0.4, 0]}],
+                "rasters": [Raster.of(cells, 40.0, (750.0, 400.0))],
+            },
+        }
+    )  # fmt: skip
+    page = tmp_path / "site.html"
+    write_view(bp.plan(scene, "tangent"), page, "site")
+    api = _open(browser, page)
+    assert api["obstacles"] == api["drawnObstacles"] == 3
+
+    def px(x, y):
+        sx, sy = browser.execute_script(
+            "return window.beadpathView.screenOf(arguments[0], arguments[1]);", x, y
+        )
+        return _pixel(browser, sx, sy)[:3]
+
+    grey = [90, 90, 90]
+    assert px(130, 130) == grey  # the region
+    assert px(250, 250) == [255, 255, 255]  # its hole, outside the clearance zone
+    assert px(700, 200) == grey  # the polyline
+    assert px(750 + 40 * 3.5, 400 + 40 * 1.5) == grey  # an occupied cell (row 1, col 3)
+    assert px(750 + 40 * 0.5, 400 + 40 * 0.5) != grey  # a free one

@@ -192,9 +192,9 @@ def obstacle_data(scene: Scene | None) -> dict[str, Any]:
         if kind == "circles":
             shapes: list[Any] = [[_r(x), _r(y), _r(r)] for x, y, r in items]
         elif kind == "polygons":
-            shapes = [_ring(p) for p in items]
+            shapes = [_ring(p, ccw=True) for p in items]
         elif kind == "regions":
-            shapes = [[_ring(reg.outer), *(_ring(h) for h in reg.holes)] for reg in items]
+            shapes = [[_ring(g.outer, ccw=True), *(_ring(h, ccw=False) for h in g.holes)] for g in items]
         elif kind == "polylines":
             shapes = []
             for pl in items:
@@ -227,8 +227,15 @@ def obstacle_data(scene: Scene | None) -> dict[str, Any]:
     return {"count": first, "lists": lists}
 
 
-def _ring(points: Iterable[Any]) -> list[list[float | None]]:
-    return [[_r(x), _r(y)] for x, y in points]
+def _ring(points: Iterable[Any], ccw: bool | None = None) -> list[list[float | None]]:
+    """Rounded points; a ring turned counter-clockwise (``ccw``) or clockwise, so that the
+    page fills shapes with the non-zero rule (holes the other way round)."""
+    pts = [(float(x), float(y)) for x, y in points]
+    if ccw is not None and len(pts) >= 3:
+        area = sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(pts, pts[1:] + pts[:1], strict=True))
+        if (area > 0) != ccw:
+            pts.reverse()
+    return [[_r(x), _r(y)] for x, y in pts]
 
 
 # --------------------------------------------------------------------------- results

@@ -173,7 +173,10 @@
     path.closePath();
   }
   function buildObstacles() {
-    var fill = new Path2D(), zoneFill = new Path2D(), zoneStroke = new Path2D(), thick = [], rasters = [];
+    // circles and polygons in two paths, each filled with the non-zero rule (every ring
+    // counter-clockwise, holes clockwise), so overlapping obstacles never cancel out
+    var fill = new Path2D(), fillPolygons = new Path2D(), zoneFill = new Path2D(), zoneStroke = new Path2D();
+    var thick = [], rasters = [];
     var c = D.clearance || 0, drawn = 0, labels = [];
     var lists = OB.lists || {};
     Object.keys(lists).forEach(function (kind) {
@@ -189,7 +192,7 @@
           labels.push([s[0], s[1], id, r]);
         } else if (kind === "polygons" || kind === "regions") {
           var rings = kind === "polygons" ? [s] : s;
-          rings.forEach(function (pts) { ring(fill, pts); if (kept && c > 0) { ring(zoneFill, pts); ring(zoneStroke, pts); } });
+          rings.forEach(function (pts) { ring(fillPolygons, pts); if (kept && c > 0) ring(zoneStroke, pts); });
           labels.push(centre(rings[0]).concat([id, 0]));
         } else if (kind === "polylines") {
           thick.push({ line: s.line, width: s.width, kept: kept });
@@ -200,7 +203,7 @@
         }
       });
     });
-    obstaclePaths = { fill: fill, zoneFill: zoneFill, zoneStroke: zoneStroke, thick: thick, rasters: rasters, labels: labels };
+    obstaclePaths = { fill: fill, fillPolygons: fillPolygons, zoneFill: zoneFill, zoneStroke: zoneStroke, thick: thick, rasters: rasters, labels: labels };
     api.drawnObstacles = drawn;
   }
   function centre(pts) {
@@ -262,12 +265,15 @@
     if ($("zones").checked && c > 0) {
       ctx.fillStyle = "rgba(255, 190, 120, 0.35)"; ctx.strokeStyle = "rgba(255, 190, 120, 0.35)";
       ctx.fill(o.zoneFill, "nonzero");
+      // a polygon grown by c: the polygon and its outline stroked 2 c wide, round joins
+      ctx.fill(o.zoneStroke, "nonzero");
       ctx.lineWidth = 2 * c; ctx.lineJoin = "round"; ctx.stroke(o.zoneStroke);
       ctx.lineCap = "round";
       o.thick.forEach(function (t) { if (t.kept) { ctx.lineWidth = t.width + 2 * c; strokeLine(t.line); } });
     }
     ctx.fillStyle = "#5a5a5a"; ctx.strokeStyle = "#5a5a5a";
-    ctx.fill(o.fill, "evenodd");
+    ctx.fill(o.fill, "nonzero");
+    ctx.fill(o.fillPolygons, "nonzero");
     ctx.lineCap = "round"; ctx.lineJoin = "round";
     o.thick.forEach(function (t) { ctx.lineWidth = Math.max(t.width, px); strokeLine(t.line); });
     o.rasters.forEach(function (r) {
