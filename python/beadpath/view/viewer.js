@@ -543,12 +543,19 @@
   api.layerOf = function (k) { return LAYER[k]; };
   api.kindOf = function (k) { return KIND[k]; };
   api.movesOfLayer = function (k) { var n = 0; for (var i = 0; i < N; i++) if (LAYER[i] === k) n++; return n; };
-  resize();
   EXT = extent();
-  fit();
   buildObstacles();
-  setLayer();
+  setLayer(); // sets the layer's label first: the bar's height is final when the canvas is sized
+  resize();
+  fit();
   draw();
+  // the bar may wrap to another line when a label changes: size the canvas again
+  if (typeof ResizeObserver !== "undefined") {
+    new ResizeObserver(function () {
+      var b = canvas.parentElement.getBoundingClientRect();
+      if (Math.abs(b.width - W) > 0.5 || Math.abs(b.height - H) > 0.5) { resize(); redraw(); }
+    }).observe(canvas.parentElement);
+  }
   api.readyMs = performance.now() - t0;
   api.ready = true;
   api.startMs = t0;
