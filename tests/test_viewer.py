@@ -436,3 +436,19 @@ def test_browser_site_kinds(browser, tmp_path):
     assert px(700, 200) == grey  # the polyline
     assert px(750 + 40 * 3.5, 400 + 40 * 1.5) == grey  # an occupied cell (row 1, col 3)
     assert px(750 + 40 * 0.5, 400 + 40 * 0.5) != grey  # a free one
+
+
+def test_benchmark_program_has_the_moves_asked(tmp_path):
+    """benchmarks/viewer.py's program: the verifier's G-code reader finds every move."""
+    import sys
+
+    if str(ROOT) not in sys.path:
+        sys.path.insert(0, str(ROOT))
+    from benchmarks.viewer import write_program
+
+    prog = tmp_path / "b.gcode"
+    assert write_program(prog, 4500) == 4500
+    parsed = load_viewable(prog)
+    assert len(parsed.moves) == 4500
+    assert sum(m.printing for m in parsed.moves) == 4500 - 3  # one travel per layer of 2,000
+    assert sum(m.arc is not None for m in parsed.moves) > 200
