@@ -212,9 +212,7 @@ def browser():
     """Headless Debian chromium under selenium, with the browser's console log kept."""
     if CHROMIUM is None or DRIVER is None:
         pytest.skip("chromium / chromedriver not installed (apt-get install chromium chromium-driver)")
-    webdriver = pytest.importorskip(
-        "selenium.webdriver", reason="selenium not installed (pip: the test extra)"
-    )
+    from selenium import webdriver  # the test extra has it: missing is a failure, not a skip
     from selenium.webdriver.chrome.service import Service
 
     options = webdriver.ChromeOptions()
