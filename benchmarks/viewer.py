@@ -2,7 +2,7 @@
 
 Writes a G-code program of ``--moves`` moves (layers of a zigzag infill over a
 2 x 2 m site, each layer reached by a travel and printed with G1 moves that extrude,
-every tenth printing move an arc G2/G3), a scene of 64 circle obstacles beside it, runs
+every twentieth printing move an arc G2), a scene of 64 circle obstacles beside it, runs
 ``beadpath view PROGRAM --scene SCENE`` and opens the page in Debian's headless
 ``chromium`` (driven by selenium through ``chromedriver``). Reports the HTML size, the
 time to write it, and the time to open it: the wall time of the browser's ``get`` (it
@@ -42,7 +42,7 @@ def write_program(path: Path, moves: int, side: float = 2000.0, layer_height: fl
                 nx, ny = (side - 20.0 if (k // 2) % 2 == 0 else 20.0), y
             else:
                 nx, ny = x, y + step
-            if k % 20 == 1:  # a quarter-ish arc bulging off the vertical step
+            if k % 20 == 1:  # a half circle instead of a vertical step
                 cx, cy = x, (y + ny) / 2
                 lines.append(f"G2 X{nx:.3f} Y{ny:.3f} I{cx - x:.3f} J{cy - y:.3f} E{e:.4f}")
             else:
