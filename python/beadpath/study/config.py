@@ -61,6 +61,7 @@ __all__ = [
     "Table1Row",
     "estimate_trials",
     "load_config",
+    "online_config_path",
     "paper_config_path",
     "print_config_path",
 ]
@@ -163,6 +164,17 @@ class Sweep(_Strict):
         description="Print options to sweep (cartesian product): layer_mode, join, order, seam, "
         "seam_vertex, max_layer_shift, lift, lift_height, layers.",
     )
+    online: dict[str, list[Any]] = Field(
+        default_factory=dict,
+        description="Online scenario axes to sweep (cartesian product; see beadpath.study.online): "
+        "hidden, late, range, fov, noise, margin, lookahead, speed, strategy.",
+    )
+    scene_seeds: list[Annotated[int, Field(ge=0, le=MAX_SEED, strict=True)]] | None = Field(
+        default=None,
+        min_length=1,
+        max_length=MAX_SEEDS,
+        description="Explicit scene seeds (e.g. feasible ones) instead of seed_start .. + seeds.",
+    )
     planners: Literal["all"] | list[str | PlannerEntry] = Field(
         description="`all` (every registered planner) or a list of names / entries."
     )
@@ -233,7 +245,14 @@ class Sweep(_Strict):
     @property
     def is_print(self) -> bool:
         """True when the sweep plans print scenes (files, floor plans) or sweeps print options."""
-        return self.scenes is not None or self.floor_plans is not None or bool(self.print_axes)
+        return not self.online and (
+            self.scenes is not None or self.floor_plans is not None or bool(self.print_axes)
+        )
+
+    @property
+    def is_online(self) -> bool:
+        """True when the sweep prints online under drawn scenarios (an ``online:`` section)."""
+        return bool(self.online)
 
     @field_validator("grid")
     @classmethod
@@ -351,6 +370,8 @@ class StudyConfig(_Strict):
         for s in data["sweeps"]:
             if s["seeds"] is not None:
                 s["seeds"] = min(s["seeds"], seeds)
+            if s["scene_seeds"] is not None:
+                s["scene_seeds"] = s["scene_seeds"][:seeds]
         try:
             cfg = StudyConfig.model_validate(data)
         except ValidationError as exc:
@@ -436,10 +457,12 @@ def _check_registry(cfg: StudyConfig) -> list[str]:
                 if e.name in reg:
                     check_params(f"{base}.{key}", e.name, getattr(s, key), False)
         problems += _print_problems(base, s)
-        axes = {k for e in entries for k in e.grid} | set(s.grid) | set(s.print_axes)
+        problems += _online_problems(base, s)
+        axes = {k for e in entries for k in e.grid} | set(s.grid) | set(s.print_axes) | set(s.online)
         if s.x != "count" and s.x not in axes:
             problems.append(
-                f"invalid {base}.x = {s.x!r}: must be 'count', a parameter of the grid or a print axis"
+                f"invalid {base}.x = {s.x!r}: must be 'count', a parameter of the grid, a print or an "
+                "online axis"
             )
         if s.x == "count" and s.counts is not None and not isinstance(s.counts, list):
             problems.append(f"invalid {base}.x = 'count': counts are derived; sweep a parameter instead")
@@ -469,6 +492,35 @@ def _print_problems(base: str, sweep: Sweep) -> list[str]:
             problems.append(f"invalid {field} = {values!r}: a value repeats")
     if sweep.print_axes and isinstance(sweep.counts, DerivedCount):
         problems.append(f"invalid {base}.print = {sweep.print_axes!r}: not with derived counts")
+    return problems
+
+
+def _online_problems(base: str, sweep: Sweep) -> list[str]:
+    """What is wrong with a sweep's online axes, each naming its field."""
+    from beadpath.study.online import ONLINE_OPTIONS, check_online_option
+
+    problems = []
+    for name, values in sweep.online.items():
+        field = f"{base}.online.{name}"
+        if name not in ONLINE_OPTIONS:
+            problems.append(
+                f"invalid {field} = {values!r}: not an online option; options: {', '.join(ONLINE_OPTIONS)}"
+            )
+            continue
+        if not values:
+            problems.append(f"invalid {field} = []: give at least one value")
+        for i, x in enumerate(values):
+            try:
+                check_online_option(name, x, f"{field}[{i}]")
+            except InvalidInputError as exc:
+                problems.append(str(exc))
+        if len({repr(x) for x in values}) != len(values):
+            problems.append(f"invalid {field} = {values!r}: a value repeats")
+    if sweep.online:
+        if sweep.print_axes or sweep.floor_plans is not None:
+            problems.append(f"invalid {base}.online = {sweep.online!r}: not with print options or floor plans")
+        if isinstance(sweep.counts, DerivedCount):
+            problems.append(f"invalid {base}.online = {sweep.online!r}: not with derived counts")
     return problems
 
 
@@ -548,9 +600,10 @@ def estimate_trials(cfg: StudyConfig) -> int:
             for values in e.grid.values():
                 combos *= len(values)
             per_planner += combos
-        for values in s.print_axes.values():
+        for values in [*s.print_axes.values(), *s.online.values()]:
             per_planner *= len(values)
-        total += families * (s.seeds or cfg.seeds) * s.repetitions * per_planner
+        n_seeds = len(s.scene_seeds) if s.scene_seeds is not None else (s.seeds or cfg.seeds)
+        total += families * n_seeds * s.repetitions * per_planner
     return total
 
 
@@ -569,6 +622,11 @@ def load_config(path: str | Path) -> StudyConfig:
 def paper_config_path() -> Path:
     """The shipped config of the paper's study (``beadpath/study/paper.yaml``)."""
     return Path(__file__).with_name("paper.yaml")
+
+
+def online_config_path() -> Path:
+    """The shipped study of online printing (``beadpath/study/online.yaml``)."""
+    return Path(__file__).with_name("online.yaml")
 
 
 def print_config_path() -> Path:

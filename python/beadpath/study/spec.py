@@ -15,6 +15,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
@@ -280,10 +281,13 @@ class TrialSpec:
     time_limit: float | None = None
     #: Print options set over the scene's ``print:`` section (sorted by name).
     print_options: tuple[tuple[str, Any], ...] = ()
+    #: The online scenario's every axis (sorted by name; :mod:`beadpath.study.online`).
+    online: tuple[tuple[str, Any], ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """Plain dict: what the id hashes and what a worker receives (``print`` only when
-        print options are set: the ids of the paper's trials are unchanged)."""
+        print options are set, ``online`` only for an online trial: the ids of the
+        paper's trials are unchanged)."""
         d = {
             "scene": self.scene.to_dict(),
             "planner": self.planner,
@@ -294,6 +298,8 @@ class TrialSpec:
         }
         if self.print_options:
             d["print"] = dict(self.print_options)
+        if self.online:
+            d["online"] = dict(self.online)
         return d
 
     @property
@@ -323,6 +329,8 @@ class Point:
     trials: list[TrialSpec] = field(default_factory=list)
     #: The print options of the point (a print sweep's axes), else empty.
     print_options: dict[str, Any] = field(default_factory=dict)
+    #: The online scenario of the point (every axis), else empty.
+    online: dict[str, Any] = field(default_factory=dict)
 
     @property
     def case(self) -> str:
@@ -331,9 +339,12 @@ class Point:
 
     @property
     def label(self) -> str:
-        """The planner with its print options: ``tangent (join=true, lift=never)``."""
+        """The planner with its print options: ``tangent (join=true, lift=never)``; an
+        online point's with its strategy: ``tangent (unclear)``."""
         from beadpath.study.print_options import print_label
 
+        if self.online:
+            return f"{self.planner} ({self.online['strategy']})"
         return f"{self.planner} ({print_label(self.print_options)})" if self.print_options else self.planner
 
     @property
@@ -377,7 +388,7 @@ def _print_combos(sweep: Sweep) -> list[dict[str, Any]]:
 
 
 def _print_points(
-    cfg: StudyConfig, sweep: Sweep, reg: dict[str, Any], oracle: OracleSpec, seeds: range
+    cfg: StudyConfig, sweep: Sweep, reg: dict[str, Any], oracle: OracleSpec, seeds: Sequence[int]
 ) -> list[Point]:
     """The points of a print sweep: scene files or floor plans x planners x their grids x
     the print options' product."""
@@ -434,6 +445,63 @@ def _print_points(
     return points
 
 
+def _online_combos(sweep: Sweep) -> list[dict[str, Any]]:
+    """Every value of every axis (the defaults filled in) for each combination of the
+    sweep's online axes, in axis order."""
+    from beadpath.study.online import ONLINE_OPTIONS, check_online_option, online_defaults
+
+    axes = [k for k in ONLINE_OPTIONS if k in sweep.online]
+    combos = itertools.product(*([check_online_option(a, v) for v in sweep.online[a]] for a in axes))
+    return [online_defaults(dict(zip(axes, c, strict=True))) for c in combos]
+
+
+def _online_points(
+    cfg: StudyConfig, sweep: Sweep, reg: dict[str, Any], oracle: OracleSpec, seeds: Sequence[int]
+) -> list[Point]:
+    """The points of an online sweep: scene families x planners x their grids x the
+    online axes' product; each trial's seed (the scenario's and the simulation's) is the
+    scene seed times the repetitions plus the repetition, whatever the planner."""
+    from beadpath.study.online import online_x
+
+    if sweep.scenes is not None:
+        files = [FileSceneSpec.of(f) for f in sweep.scenes]
+        families: list[tuple[tuple[str, str, int], list[AnySceneSpec]]] = [
+            ((f.structure, f.arrangement, f.count), [f]) for f in files
+        ]
+    else:
+        families = [
+            ((st, ar, n), [SceneSpec(st, ar, n, s if ar == "random" else None) for s in seeds])
+            for st, ar, n in _families(sweep, list(sweep.counts or []))  # type: ignore[arg-type]
+        ]
+    combos_online = _online_combos(sweep)
+    points: list[Point] = []
+    for entry in resolve_planners(sweep, reg):
+        _, defaults, axes, combos = _grid_of(entry, reg)
+        for (structure, arrangement, count), scenes in families:
+            for combo in combos:
+                given = dict(entry.params) | {a: float(v) for a, v in zip(axes, combo, strict=True)}
+                eff = defaults | given
+                params = tuple(sorted(eff.items()))
+                for online in combos_online:
+                    if sweep.x == "count":
+                        x = float(count)
+                    elif sweep.x in online:
+                        x = online_x(sweep.x, online[sweep.x])
+                    else:
+                        x = float(eff[sweep.x])
+                    pt = Point(sweep.name, entry.name, given, structure, arrangement, count, x, online=online)
+                    key = tuple(sorted(online.items()))
+                    for scene in dict.fromkeys(scenes):
+                        base = scene.seed if scene.seed is not None else 0
+                        for r in range(sweep.repetitions):
+                            seed = base * sweep.repetitions + r
+                            pt.trials.append(
+                                TrialSpec(scene, entry.name, params, seed, oracle, cfg.time_limit, online=key)
+                            )
+                    points.append(pt)
+    return points
+
+
 def expand_sweep(
     cfg: StudyConfig,
     sweep: Sweep,
@@ -448,7 +516,13 @@ def expand_sweep(
     """
     oracle = resolve_oracle(cfg.oracle, reg)
     n_seeds = sweep.seeds or cfg.seeds
-    seeds = range(cfg.seed_start, cfg.seed_start + n_seeds)
+    seeds: Sequence[int] = (
+        sweep.scene_seeds
+        if sweep.scene_seeds is not None
+        else range(cfg.seed_start, cfg.seed_start + n_seeds)
+    )
+    if sweep.is_online:
+        return _online_points(cfg, sweep, reg, oracle, seeds)
     if sweep.is_print:
         return _print_points(cfg, sweep, reg, oracle, seeds)
     points: list[Point] = []

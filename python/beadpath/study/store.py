@@ -9,7 +9,7 @@ primary key makes reruns and resumes idempotent.
 Besides ``trials`` and ``meta``, the ``paths`` table holds the ``toolpath.json`` of the
 example trials the report draws (:mod:`beadpath.study.examples`), keyed by trial id and
 smoothing mode. Stores written before it existed get the table, empty, when opened, and
-the print columns (NULL); :data:`SCHEMA` in ``meta`` says which layout wrote the file.
+the print and online columns (NULL); :data:`SCHEMA` in ``meta`` says which layout wrote the file.
 """
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from beadpath.study.online import ONLINE_COLUMNS
 from beadpath.study.worker import METRICS, PRINT_COLUMNS
 
 __all__ = ["COLUMNS", "DB_NAME", "SCHEMA", "Store"]
@@ -29,8 +30,9 @@ __all__ = ["COLUMNS", "DB_NAME", "SCHEMA", "Store"]
 DB_NAME = "study.sqlite"
 
 #: The layout version the runner records in ``meta`` (2: the ``paths`` table). The print
-#: columns (:data:`~beadpath.study.worker.PRINT_COLUMNS`) are added to any store that
-#: lacks them when it is opened, whatever its version.
+#: and online columns (:data:`~beadpath.study.worker.PRINT_COLUMNS`,
+#: :data:`~beadpath.study.online.ONLINE_COLUMNS`) are added to any store that lacks
+#: them when it is opened, whatever its version.
 SCHEMA = 2
 
 #: Most ids per ``IN (...)`` query.
@@ -67,6 +69,7 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("started_at", "TEXT NOT NULL"),
     ("finished_at", "TEXT NOT NULL"),
     *PRINT_COLUMNS,
+    *ONLINE_COLUMNS,
 )
 
 _NAMES = [c for c, _ in COLUMNS]

@@ -149,6 +149,37 @@ def _now() -> str:
     return datetime.now(timezone.utc).isoformat(timespec="milliseconds")
 
 
+def _plan_trial(spec: dict[str, Any], row: dict[str, Any]) -> dict[str, Any]:
+    """Plan a (non-online) trial into ``row``; its metrics (empty unless exact)."""
+    metrics: dict[str, Any] = {}
+    scene, verdict = _scene_and_oracle(spec)
+    row.update(verdict)
+    r = _plan_any(scene, spec["planner"], spec["seed"] or 0, spec["time_limit"], spec["params"])
+    legs = [leg for plan in r.plans for leg in plan.legs] if isinstance(r, PrintResult) else r.legs
+    bad = [leg for leg in legs if leg.status != "exact"]
+    reason = bad[0].reason if bad else ""
+    if isinstance(r, PrintResult):
+        row.update(print_row(r, spec.get("print") or {}))
+        reason = reason or next(iter(_print_reasons(r)), "")
+    row.update(
+        status=r.status,
+        reason=reason,
+        legs=len(legs),
+        legs_exact=len(legs) - len(bad),
+        runtime_s=r.runtime_s,
+        setup_s=r.setup_s,
+    )
+    if r.status == "exact":
+        metrics = r.metrics
+    stats: dict[str, float] = {}
+    for leg in legs:
+        for k, v in leg.stats.items():
+            if isinstance(v, (int, float)):
+                stats[k] = stats.get(k, 0) + v
+    row["stats"] = json.dumps(stats, sort_keys=True)
+    return metrics
+
+
 def run_trial(spec: dict[str, Any], trial_id: str | None = None) -> dict[str, Any]:
     """Run one trial (a :meth:`TrialSpec.to_dict`) and return its row (see the store's
     columns). Bad input is a row with status ``invalid``, never an exception."""
@@ -175,31 +206,12 @@ def run_trial(spec: dict[str, Any], trial_id: str | None = None) -> dict[str, An
     }
     metrics: dict[str, Any] = {}
     try:
-        scene, verdict = _scene_and_oracle(spec)
-        row.update(verdict)
-        r = _plan_any(scene, spec["planner"], spec["seed"] or 0, spec["time_limit"], spec["params"])
-        legs = [leg for plan in r.plans for leg in plan.legs] if isinstance(r, PrintResult) else r.legs
-        bad = [leg for leg in legs if leg.status != "exact"]
-        reason = bad[0].reason if bad else ""
-        if isinstance(r, PrintResult):
-            row.update(print_row(r, spec.get("print") or {}))
-            reason = reason or next(iter(_print_reasons(r)), "")
-        row.update(
-            status=r.status,
-            reason=reason,
-            legs=len(legs),
-            legs_exact=len(legs) - len(bad),
-            runtime_s=r.runtime_s,
-            setup_s=r.setup_s,
-        )
-        if r.status == "exact":
-            metrics = r.metrics
-        stats: dict[str, float] = {}
-        for leg in legs:
-            for k, v in leg.stats.items():
-                if isinstance(v, (int, float)):
-                    stats[k] = stats.get(k, 0) + v
-        row["stats"] = json.dumps(stats, sort_keys=True)
+        if spec.get("online"):
+            from beadpath.study.online import run_online_trial
+
+            metrics = run_online_trial(spec, row)
+        else:
+            metrics = _plan_trial(spec, row)
     except BeadpathError as exc:
         row.update(status="invalid", reason=str(exc), legs=0, legs_exact=0, runtime_s=None, setup_s=None)
         row.setdefault("feasible", None)
