@@ -13,6 +13,9 @@ every machine and numpy version that keeps PCG64's stream (numpy guarantees this
 shape): a building of rooms on an irregular grid, its walls meeting in T, L and X
 junctions, a closed outer shell, free-standing closed rooms, and obstacles of which some
 have a height range (``obstacles.sources[*].z``) that meets only some layers.
+
+:func:`online_events` draws an online scenario from a scene (hidden obstacles, obstacles
+put down while it prints, the sensor): it lives in :mod:`beadpath.online.scenarios`.
 """
 
 from __future__ import annotations
@@ -26,7 +29,14 @@ import numpy as np
 
 from beadpath.errors import InvalidInputError, ResourceLimitError
 
-__all__ = ["floor_plan", "junctions", "most_square_lattice", "periodic_circles", "random_circles"]
+__all__ = [
+    "floor_plan",
+    "junctions",
+    "most_square_lattice",
+    "online_events",
+    "periodic_circles",
+    "random_circles",
+]
 
 #: Redraw rounds allowed for keep-out rejection before giving up.
 MAX_REDRAW_ROUNDS = 1000
@@ -627,3 +637,13 @@ def junctions(scene: dict[str, Any]) -> dict[str, int]:
             elif len(owners) > 1:
                 out["I"] += 1
     return out
+
+
+def online_events(scene: Any, **options: Any) -> Any:
+    """An online scenario drawn from ``scene``: ``(known scene, Events)``; the options and
+    the rules are :func:`beadpath.online.scenarios.online_events`'s (``hidden``, ``late``,
+    ``range``, ``fov``, ``noise``, ``margin``, ``seed``, ``lookahead``, ``speed``,
+    ``late_radius``, ``late_near``)."""
+    from beadpath.online.scenarios import online_events as draw
+
+    return draw(scene, **options)

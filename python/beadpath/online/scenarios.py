@@ -62,7 +62,8 @@ def _number(name: str, value: Any, low: float, high: float = math.inf, low_open:
 
 
 def _whole(name: str, value: Any, high: int) -> int:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or not 0 <= value <= high:
+    whole = not isinstance(value, (bool, np.bool_)) and isinstance(value, (int, np.integer))
+    if not whole or not 0 <= value <= high:
         raise InvalidInputError.of(name, repr(value), f"must be a whole number in [0, {high:,}]")
     return int(value)
 
@@ -96,11 +97,11 @@ def online_events(
     if not isinstance(scene, Scene):
         raise InvalidInputError.of("scene", type(scene).__name__, "expected a beadpath.Scene")
     if scene.is_print() or scene.structure is None:
-        raise InvalidInputError.of("scene", "a print", "a scenario takes one structure (a scene with structure:)")
+        raise InvalidInputError.of("scene", "a print", "a scenario takes one structure")
     o = scene.obstacles
     if o.regions or o.polylines or o.rasters or not scene.is_plain():
         raise InvalidInputError.of(
-            "scene.obstacles", "regions, polylines, rasters or heights", "a scenario takes circles and polygons"
+            "scene.obstacles", "regions, polylines, rasters or heights", "circles and polygons only"
         )
     share = _number("hidden", hidden, 0.0, 1.0)
     n_late = _whole("late", late, MAX_LATE)
@@ -131,7 +132,8 @@ def online_events(
     d["obstacles"] = {key: val for key, val in obstacles.items() if val}
     known = Scene.from_dict(d, source=scene.name or "scene")
     events = Events.from_dict(
-        {"sensor": sensor, "lookahead": ahead, "speed": v, "hidden": {"circles": gone}}, source="online_events"
+        {"sensor": sensor, "lookahead": ahead, "speed": v, "hidden": {"circles": gone}},
+        source="online_events",
     )
     if n_late == 0:
         return known, events

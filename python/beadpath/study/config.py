@@ -518,7 +518,9 @@ def _online_problems(base: str, sweep: Sweep) -> list[str]:
             problems.append(f"invalid {field} = {values!r}: a value repeats")
     if sweep.online:
         if sweep.print_axes or sweep.floor_plans is not None:
-            problems.append(f"invalid {base}.online = {sweep.online!r}: not with print options or floor plans")
+            problems.append(
+                f"invalid {base}.online = {sweep.online!r}: not with print options or floor plans"
+            )
         if isinstance(sweep.counts, DerivedCount):
             problems.append(f"invalid {base}.online = {sweep.online!r}: not with derived counts")
     return problems

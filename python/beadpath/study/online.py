@@ -150,23 +150,35 @@ def online_x(name: str, value: Any) -> float:
 def online_label(options: dict[str, Any], axes: list[str] | None = None) -> str:
     """``hidden=0.5, range=150`` (the ``axes`` given, default every one; in axis order)."""
     names = [k for k in ONLINE_OPTIONS if k in options and (axes is None or k in axes)]
-    return ", ".join(f"{k}={options[k]:g}" if not isinstance(options[k], str) else f"{k}={options[k]}" for k in names)
+    return ", ".join(
+        f"{k}={options[k]}" if isinstance(options[k], str) else f"{k}={options[k]:g}" for k in names
+    )
 
 
 def stop_cause(outcome: str, reason: str) -> str:
-    """Why an online print stopped, from its reason: ``lookahead`` (a change left the
-    committed look-ahead unclear), ``bead_at_vertex`` (a vertex of the re-plan, its
-    start or the closing vertex, lies within the bead printed or planned: a re-plan
-    from less than a bead width past a vertex), ``no_way`` (no clear way on from the end
-    of the look-ahead for another reason), ``first_plan`` (no first plan); ``""`` when
-    it completed."""
+    """Why an online print stopped, from its reason (``""`` when it completed):
+
+    * ``lookahead``: a change left the committed look-ahead unclear;
+    * ``bead_at_vertex``: a vertex of a re-plan (its start, or the closing vertex) lies
+      within a bead printed or planned: a re-plan from less than a bead width past a
+      vertex (``docs/online.md``);
+    * ``vertex_blocked``: a structure vertex lies within the clearance of an obstacle
+      as planned (a seen obstacle grown by the sensor's margin, placed with its noise);
+    * ``internal``: the core's internal check refused a re-plan;
+    * ``no_way``: no clear way on from the end of the look-ahead otherwise;
+    * ``other``: anything else (no first plan, say)."""
     if outcome == "completed":
         return ""
-    if "committed look-ahead" in reason:
-        return "lookahead"
-    if "no clear way on" in reason:
-        return "bead_at_vertex" if "from the bead of" in reason else "no_way"
-    return "first_plan"
+    for cause, words in (
+        ("lookahead", "committed look-ahead"),
+        ("bead_at_vertex", "from the bead of"),
+        ("internal", "internal check"),
+        ("vertex_blocked", "; clearance is"),
+        ("no_way", "no clear way on"),
+    ):
+        if words in reason:
+            return cause
+    return "other"
 
 
 # ---------------------------------------------------------------------------- the trial

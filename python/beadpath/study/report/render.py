@@ -13,13 +13,16 @@ __all__ = ["draw_figures", "to_html", "to_markdown"]
 
 
 def _draw(fig: Figure, fig_dir: Path) -> list[Path]:
-    from beadpath.study import figures
+    from beadpath.study import figures, online_figures
 
     draw: dict[str, Any] = {
         "sweep": figures.sweep_figure,
         "case": figures.case_figure,
         "summary": figures.summary_figure,
         "example": figures.example_figure,
+        "online_sweep": online_figures.online_sweep_figure,
+        "online_ratio": online_figures.online_ratio_figure,
+        "online_latency": online_figures.online_latency_figure,
     }
     return draw[fig.kind](stem=fig_dir / fig.name, **fig.args)
 

@@ -59,7 +59,8 @@ _TURNS_TOTAL = "turns (total per structure, as the paper)"
 @dataclass(frozen=True)
 class Figure:
     """A figure to draw: ``kind`` (``sweep``, ``case``, ``summary`` or ``example``: the
-    function of :mod:`beadpath.study.figures`), file ``name`` (the stem in ``figures/``)
+    function of :mod:`beadpath.study.figures`; ``online_sweep``, ``online_ratio`` or
+    ``online_latency``: of :mod:`beadpath.study.online_figures`), file ``name`` (the stem in ``figures/``)
     and the function's other arguments."""
 
     kind: str
@@ -117,6 +118,10 @@ def _sweep_section(res: StudyResults, sweep: Any, make_figs: bool) -> list[Block
             + ".",
         )
     )
+    if sweep.is_online:
+        from beadpath.study.report.online import online_sweep
+
+        return blocks + online_sweep(res, sweep, pts, make_figs)
     if sweep.is_print:
         return blocks + _print_sweep(res, sweep, pts)
     if sweep.kind == "performance":
@@ -347,6 +352,8 @@ def _performance(res: StudyResults, sweep: Any, pts: list[Point], make_figs: boo
 
 
 def _table1(res: StudyResults) -> list[Block]:
+    if not res.cfg.table1 and all(s.is_online for s in res.cfg.sweeps):
+        return []  # an online study: nothing of the paper's Table 1
     rows = []
     for row in res.cfg.table1:
         if row.sweep is None:
@@ -719,11 +726,15 @@ def report_blocks(res: StudyResults, figures_on: bool = True) -> list[Block]:
     ]
     for s in res.cfg.sweeps:
         blocks += _sweep_section(res, s, figures_on)
+    from beadpath.study.report.online import online_summary
+
+    blocks += online_summary(res, figures_on)
     blocks += _table1(res)
     blocks += _summary(res, figures_on)
     blocks += _claims(res)
     if figures_on:
         blocks += _examples(res)
     blocks += _smoothing(res)
-    blocks += _notes(res)
+    if not all(s.is_online for s in res.cfg.sweeps):
+        blocks += _notes(res)
     return blocks
