@@ -256,7 +256,10 @@ def test_stop_causes():
     assert stop_cause("stopped", why + " from the bead of printed 2") == "bead_at_vertex"
     blocked = why[:60] + ": vertex (480, 700) lies 16 mm from obstacle 4; clearance is 20 mm"
     assert stop_cause("stopped", blocked) == "vertex_blocked"
+    overlap = why[:60] + ": the bead of printed 2 comes within 13.0 mm of itself near (1, 2); beads need the"
+    assert stop_cause("stopped", overlap + " bead width, 20 mm, between them") == "bead_overlap"
     assert stop_cause("stopped", "added 3: no clear way on from (1, 2): enclosed") == "no_way"
+    assert stop_cause("stopped", "something else") == "other"
 
 
 # --------------------------------------------------------------------------- end to end

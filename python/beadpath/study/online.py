@@ -162,6 +162,8 @@ def stop_cause(outcome: str, reason: str) -> str:
     * ``bead_at_vertex``: a vertex of a re-plan (its start, or the closing vertex) lies
       within a bead printed or planned: a re-plan from less than a bead width past a
       vertex (``docs/online.md``);
+    * ``bead_overlap``: every way on from the end of the look-ahead would bring a bead
+      within the bead width of another (or of itself), the printed bead included;
     * ``vertex_blocked``: a structure vertex lies within the clearance of an obstacle
       as planned (a seen obstacle grown by the sensor's margin, placed with its noise);
     * ``internal``: the core's internal check refused a re-plan;
@@ -173,6 +175,7 @@ def stop_cause(outcome: str, reason: str) -> str:
         ("lookahead", "committed look-ahead"),
         ("bead_at_vertex", "from the bead of"),
         ("internal", "internal check"),
+        ("bead_overlap", "beads need the bead width"),
         ("vertex_blocked", "; clearance is"),
         ("no_way", "no clear way on"),
     ):

@@ -29,7 +29,7 @@ Block = tuple[Any, ...]
 RATIO_QUANTILES: tuple[float, ...] = (0.05, 0.25, 0.5, 0.75, 0.95)
 
 #: The stop causes, in the order the tables list them (see ``stop_cause``).
-_CAUSES = ("lookahead", "bead_at_vertex", "vertex_blocked", "internal", "no_way", "other")
+_CAUSES = ("lookahead", "bead_at_vertex", "bead_overlap", "vertex_blocked", "internal", "no_way", "other")
 
 
 def _img(kind: str, name: str, args: dict[str, Any], caption: str) -> Block:
@@ -190,9 +190,10 @@ def online_summary(res: StudyResults, make_figs: bool) -> list[Block]:
             "the offline plan's with full knowledge (same planner), over the prints that completed. "
             "Stops by cause: `lookahead` a change left the committed look-ahead unclear, "
             "`bead_at_vertex` a re-plan from less than a bead width past a vertex put that vertex in "
-            "the bead, `vertex_blocked` a vertex within the clearance of an obstacle as planned (grown by "
-            "the sensor's margin), `internal` the core's internal check refused a re-plan, `no_way` no "
-            "clear way on otherwise.",
+            "the bead, `bead_overlap` every way on brings a bead within the bead width of another (the "
+            "printed bead included), `vertex_blocked` a vertex within the clearance of an obstacle as "
+            "planned (grown by the sensor's margin), `internal` the core's internal check refused a "
+            "re-plan, `no_way` no clear way on otherwise.",
         ),
     ]
     if make_figs and any(pooled.values()):
