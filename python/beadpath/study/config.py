@@ -32,6 +32,19 @@ layer shifts; :data:`~beadpath.study.worker.PRINT_COLUMNS`)::
         planners: [tangent]
         x: join
         print: {join: [false, true], lift: [never, when_needed]}
+
+**Online.** A sweep with an ``online`` section prints each scene's structure online under
+scenarios drawn from it (:mod:`beadpath.study.online`): its axes (hidden share, late
+obstacles, sensor range, fov, noise, margin, look-ahead, speed, strategy) are swept with
+the planners, ``x`` may name one of them, and ``scene_seeds`` (any sweep) lists the scene
+seeds explicitly (feasible ones, say)::
+
+      - name: range
+        cases: [{structure: closed, arrangement: random, count: 64}]
+        scene_seeds: [5, 6, 9]
+        planners: [tangent, astar]
+        x: range
+        online: {hidden: [0.5], range: [75, 150, 300], strategy: [unclear, always]}
 """
 
 from __future__ import annotations
