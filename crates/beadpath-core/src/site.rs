@@ -428,6 +428,79 @@ mod tests {
         }
     }
 
+    /// The nozzle moved on along a leg and an obstacle appeared ahead: the repaired
+    /// search from the new start finds what a fresh one finds (the moved start of D*
+    /// Lite, with its `km`).
+    #[test]
+    fn a_repaired_search_from_a_moved_start_is_the_fresh_one() {
+        let mut rng = crate::fixtures::XorShift(0x1234_5678_9ABC_DEF1u64);
+        let mut u = move || rng.unit();
+        let hexagon = fixtures::hexagon();
+        let options = PlanOptions::default();
+        let mut checked = 0;
+        for case in 0..40 {
+            let obs: Vec<Obstacle> = (0..30)
+                .map(|_| circle(u() * 800.0, u() * 800.0, 0.0))
+                .filter(|o| {
+                    let e = Environment::new(800.0, 800.0, 20.0, vec![o.clone()]).unwrap();
+                    hexagon.vertices.iter().all(|&v| e.point_clear(v))
+                })
+                .collect();
+            let mut site = Site::new(800.0, 800.0, 20.0, obs).unwrap();
+            site.repair_searches(true);
+            let planner = if case % 2 == 0 { "astar" } else { "dijkstra" };
+            let first = site
+                .plan_structure(&hexagon, planner, &[], &options)
+                .unwrap();
+            let leg = &first.legs[case % 6];
+            if leg.plan.status != PlanStatus::Exact {
+                continue;
+            }
+            let pts = leg.plan.path.points(1.0);
+            let b = pts[pts.len() / 5];
+            let ahead = pts[pts.len() / 2];
+            let o = circle(
+                ahead.x + u() * 20.0 - 10.0,
+                ahead.y + u() * 20.0 - 10.0,
+                0.0,
+            );
+            let e = Environment::new(800.0, 800.0, 20.0, vec![o.clone()]).unwrap();
+            if !e.point_clear(b) || !e.point_clear(leg.goal) {
+                continue;
+            }
+            site.insert(o).unwrap();
+            if !site.environment().point_clear(b) {
+                continue;
+            }
+            let rest = Structure {
+                vertices: vec![b, leg.goal],
+                closed: false,
+            };
+            let kept = site.plan_structure(&rest, planner, &[], &options).unwrap();
+            let fresh =
+                structure::plan_structure(site.environment(), &rest, planner, &[], &options)
+                    .unwrap();
+            let mut new =
+                Site::new(800.0, 800.0, 20.0, site.environment().obstacles().to_vec()).unwrap();
+            new.repair_searches(true);
+            let again = new.plan_structure(&rest, planner, &[], &options).unwrap();
+            let why = |p: &StructurePlan| {
+                format!("{:?} {}", p.legs[0].plan.status, p.legs[0].plan.reason)
+            };
+            assert_eq!(
+                kept.status,
+                fresh.status,
+                "case {case}: kept {} fresh {} new {}",
+                why(&kept),
+                why(&fresh),
+                why(&again)
+            );
+            same_plan(&kept, &fresh, &format!("case {case}"));
+            checked += 1;
+        }
+        assert!(checked > 10, "{checked}");
+    }
+
     /// `prm` on a repairing site keeps its roadmap across changes, the edges no longer
     /// clear taken out: every path it gives is clear on the current environment.
     #[test]

@@ -530,6 +530,11 @@ fn fail_overlapping(
         if o.second_leg < m {
             return; // between earlier beads: not this structure's to fail
         }
+        if legs[o.second_leg - m].plan.status != PlanStatus::Exact {
+            // the overlap is the printed prefix's own (the leg has no path of its own):
+            // printed already, not this plan's to fail
+            return;
+        }
         let reason = overlap_reason(&o, w, |j| bead_name(names, j));
         let leg = &mut legs[o.second_leg - m];
         leg.plan = LegPlan::without_path(PlanStatus::Failed, reason, leg.plan.stats)

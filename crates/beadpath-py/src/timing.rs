@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 /// (n - 1, 5) array, and the total time (s).
 #[pyfunction]
 #[pyo3(signature = (points, v_max, a_max, junction_deviation, radius=None, v_axis=(f64::INFINITY, f64::INFINITY), a_axis=(f64::INFINITY, f64::INFINITY)))]
-#[allow(clippy::type_complexity)]
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
 pub fn motion_profile<'py>(
     py: Python<'py>,
     points: Bound<'py, PyAny>,
@@ -59,7 +59,11 @@ pub fn motion_profile<'py>(
             "one per move (len(points) - 1)",
         ));
     }
-    if let Some((i, r)) = radius.iter().enumerate().find(|(_, r)| !(**r > 0.0)) {
+    if let Some((i, r)) = radius
+        .iter()
+        .enumerate()
+        .find(|(_, r)| r.is_nan() || **r <= 0.0)
+    {
         return Err(bad_value(
             py,
             &format!("radius[{i}]"),

@@ -15,7 +15,6 @@ from pathlib import Path
 
 from beadpath.api import PlanResult
 from beadpath.errors import InvalidInputError
-from beadpath.export.timing import ProgramTiming, program_timing
 from beadpath.export.program import Arc, Move, PrintProgram, arc_polyline, build_program
 from beadpath.export.registry import EXPORTERS, ExportFormat, exporter
 from beadpath.export.sanitize import check_numbers
@@ -26,6 +25,7 @@ from beadpath.export.settings import (
     profile_names,
     settings_from_dict,
 )
+from beadpath.export.timing import ProgramTiming, program_timing
 from beadpath.export.validate import check_print, check_toolpath, load_toolpath
 from beadpath.outputs import check_files, writing
 from beadpath.print_result import PrintResult

@@ -16,8 +16,8 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 from pydantic_core import PydanticCustomError
 
-from beadpath.export.timing import Motion
 from beadpath.errors import SettingsError, format_field
+from beadpath.export.timing import Motion
 from beadpath.io.text import load_yaml
 
 __all__ = [

@@ -268,8 +268,12 @@ impl DStar {
                 self.heap.pop();
                 continue;
             }
+            // done once the start is consistent and every key left is above its key:
+            // keys within rounding of the start's are expanded too (a node straight
+            // ahead of the start has, in exact arithmetic, the start's very first key
+            // component, and may be the one whose cost changed)
             let ks = self.key(s);
-            if !less(k_old, ks) && self.rhs[s] == self.g[s] {
+            if k_old.0 > ks.0 + tie(ks.0) && self.rhs[s] == self.g[s] {
                 break;
             }
             self.heap.pop();

@@ -143,7 +143,12 @@ impl Planner for GridPlanner {
                 Some(i) => kept.remove(i),
                 None => DStar::new((goal, goals), n, grid.lattice.nx, size, grid.offset),
             };
-            let answer = d.query(&grid.lattice, start, sources, &ctx.termination);
+            let mut answer = d.query(&grid.lattice, start, sources.clone(), &ctx.termination);
+            if matches!(answer, Answer::NoPath(_)) && found.is_some() {
+                // a repaired search that finds no path is checked by a fresh one
+                d = DStar::new(d.goal.clone(), n, grid.lattice.nx, size, grid.offset);
+                answer = d.query(&grid.lattice, start, sources, &ctx.termination);
+            }
             kept.push(d);
             if kept.len() > MAX_SEARCHES {
                 kept.remove(0);
