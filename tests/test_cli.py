@@ -127,7 +127,11 @@ def test_scene_paper_and_schema(tmp_path):
             "--seed", "1", "-o", str(out)]  # fmt: skip
     assert runner.invoke(app, args).exit_code == 0
     assert bp.Scene.load(out) == bp.Scene.paper("closed", "random", 64, 1)
-    assert bp.Scene.load(out) == bp.Scene.load(EXAMPLES / "paper-random-closed-64-seed1.yaml")
+    default = tmp_path / "default.yaml"
+    res = runner.invoke(app, ["scene", "paper", "-o", str(default)])  # the default: a feasible seed
+    assert res.exit_code == 0 and "seed 5: a feasible seed" in res.output
+    assert bp.Scene.load(default) == bp.Scene.load(EXAMPLES / "paper-random-closed-64-seed5.yaml")
+    assert bp.Scene.load(default) == bp.Scene.paper("closed", "random", 64, 5)
     res = runner.invoke(app, ["scene", "paper", "--structure", "ring"])
     assert res.exit_code == 2 and "ring" in res.output
     schema = tmp_path / "schema.json"

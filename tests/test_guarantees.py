@@ -289,7 +289,7 @@ def test_no_program_holds_a_non_finite_number():
 
 
 def test_sanitise_leaves_plain_names_alone():
-    assert comment("paper-random-closed-64-seed1") == "paper-random-closed-64-seed1"
+    assert comment("paper-random-closed-64-seed5") == "paper-random-closed-64-seed5"
     assert identifier("BP_Print", RAPID_NAME_LIMIT) == "BP_Print"
 
 

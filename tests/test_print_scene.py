@@ -190,7 +190,7 @@ def test_print_options_are_a_print_section():
 
 
 def test_old_structure_with_print_section_is_a_print():
-    d = yaml.safe_load((ROOT / "examples" / "paper-random-closed-64-seed1.yaml").read_text())
+    d = yaml.safe_load((ROOT / "examples" / "paper-random-closed-64-seed5.yaml").read_text())
     d["print"] = {"layers": 12}
     s = _scene(d)
     assert s.is_print() and s.structure is not None and s.structures is None
@@ -405,7 +405,7 @@ def test_seam_vertex_fits_every_closed_structure():
 
 
 def test_structure_z_is_not_for_a_print():
-    d = yaml.safe_load((ROOT / "examples" / "paper-random-closed-64-seed1.yaml").read_text())
+    d = yaml.safe_load((ROOT / "examples" / "paper-random-closed-64-seed5.yaml").read_text())
     d["structure"]["z"] = [0, 100]
     Scene.from_dict(d)  # not a print: fine
     d["print"] = {}

@@ -7,9 +7,20 @@ choices made on top of them (which planners, which four cases, which seed).
 
 from __future__ import annotations
 
-from beadpath.scene import Scene
+from typing import TYPE_CHECKING
 
-__all__ = ["DEMO_CASES", "DEMO_SEED", "PAPER_PLANNERS", "demo_scene", "planner_order"]
+if TYPE_CHECKING:
+    from beadpath.scene import Scene
+
+__all__ = [
+    "DEMO_CASES",
+    "DEMO_SEED",
+    "FEASIBLE_SEEDS",
+    "PAPER_PLANNERS",
+    "default_seed",
+    "demo_scene",
+    "planner_order",
+]
 
 #: The paper's four planners; ``demo`` runs those of them that are registered.
 PAPER_PLANNERS: tuple[str, ...] = ("dijkstra", "astar", "rrt", "prm")
@@ -25,6 +36,30 @@ DEMO_CASES: tuple[tuple[str, str, str, int], ...] = (
 #: First seed tried for the demo scenes, and the planners' seed.
 DEMO_SEED = 1
 
+#: The first feasible scene seed of random paper scenes (every leg has a clear path:
+#: ``tangent`` exact on each, clearance 20 mm), by (structure, arrangement, count). Copied
+#: from the project's search of seeds from 1 (``shared/data/feasible-seeds.json``: the
+#: first ten feasible seeds of each case; e.g. closed random 64: 5, 6, 9, 11, ...; seed 1
+#: of that case is infeasible). ``beadpath scene paper`` defaults to these.
+FEASIBLE_SEEDS: dict[tuple[str, str, int], int] = {
+    ("open", "random", 128): 1,
+    ("open", "random", 256): 1,
+    ("closed", "random", 32): 1,
+    ("closed", "random", 64): 5,
+}
+
+
+def default_seed(structure: str, arrangement: str, count: int) -> tuple[int, bool]:
+    """The default seed of a paper scene and whether it is known to be feasible.
+
+    A random case of :data:`FEASIBLE_SEEDS` gets its first feasible seed; a periodic
+    arrangement ignores the seed (1, feasible or not is the arrangement's); any other
+    random case gets 1, not checked (``beadpath plan`` tells)."""
+    if arrangement == "random" and (structure, arrangement, count) in FEASIBLE_SEEDS:
+        return FEASIBLE_SEEDS[(structure, arrangement, count)], True
+    return 1, False
+
+
 #: How many seeds :func:`demo_scene` tries before it falls back to :data:`DEMO_SEED`.
 _SEED_TRIES = 1000
 
@@ -36,6 +71,8 @@ def demo_scene(structure: str, arrangement: str, count: int) -> tuple[Scene, int
     planner can print through a vertex inside an obstacle's clearance), so the demo takes
     the first seed from :data:`DEMO_SEED` whose scene has all vertices clear.
     """
+    from beadpath.scene import Scene
+
     for seed in range(DEMO_SEED, DEMO_SEED + _SEED_TRIES):
         scene = Scene.paper(structure=structure, arrangement=arrangement, count=count, seed=seed)  # type: ignore[arg-type]
         if not scene.blocked_vertices():

@@ -11,6 +11,6 @@ from __future__ import annotations
 
 from beadpath.cli.common import BadInput, console
 from beadpath.cli.main import app, main
-from beadpath.paper import DEMO_CASES, DEMO_SEED, PAPER_PLANNERS, demo_scene
+from beadpath.paper import DEMO_CASES, DEMO_SEED, PAPER_PLANNERS, demo_scene  # light: no scene at import
 
 __all__ = ["DEMO_CASES", "DEMO_SEED", "PAPER_PLANNERS", "BadInput", "app", "console", "demo_scene", "main"]

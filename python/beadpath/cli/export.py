@@ -17,8 +17,11 @@ from typing import Annotated
 import typer
 
 from beadpath.cli.common import Force, bad_input, console, or_list
-from beadpath.export import load_settings, load_toolpath, write_program
-from beadpath.export.registry import EXPORTERS, exporter
+
+#: The export formats (``--format``), in the registry's order; the registry itself
+#: (:data:`beadpath.export.registry.EXPORTERS`) is imported when a command runs, and a
+#: test keeps the two equal.
+FORMAT_NAMES: tuple[str, ...] = ("gcode", "rapid", "krl", "csv", "json", "svg", "wkt")
 
 __all__ = ["export_cmd"]
 
@@ -28,7 +31,7 @@ def export_cmd(
         Path,
         typer.Argument(metavar="TOOLPATH", help="toolpath.json from `beadpath plan` (a plan or a print)."),
     ],
-    fmt: Annotated[str, typer.Option("--format", "-f", help=or_list(list(EXPORTERS)) + ".")] = "gcode",
+    fmt: Annotated[str, typer.Option("--format", "-f", help=or_list(list(FORMAT_NAMES)) + ".")] = "gcode",
     settings: Annotated[
         str | None,
         typer.Option("--settings", "-s", help="Settings YAML or a profile name; default generic-marlin."),
@@ -43,6 +46,9 @@ def export_cmd(
     A print (toolpath.json format beadpath.toolpath/2) is written with every structure and
     layer, its travels, lifts and pump stops; its layers and heights win over the settings'.
     """
+    from beadpath.export import load_settings, load_toolpath, write_program
+    from beadpath.export.registry import exporter
+
     with bad_input():
         entry = exporter(fmt, field="--format")
         result = load_toolpath(toolpath)

@@ -9,6 +9,7 @@ and print. Exit codes: see :mod:`beadpath.cli.common`.
 from __future__ import annotations
 
 import sys
+from typing import Annotated
 
 import typer
 
@@ -30,6 +31,27 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     add_completion=False,
 )
+
+
+def _version(value: bool) -> None:
+    """``--version``: print the package version and stop."""
+    if value:
+        from beadpath._core import __version__
+
+        typer.echo(f"beadpath {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _options(
+    version: Annotated[
+        bool | None,
+        typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit."),
+    ] = None,
+) -> None:
+    """beadpath: obstacle-avoiding toolpaths for robotic additive manufacturing."""
+
+
 # The order of the help's command list.
 app.command("export")(export_cmd)
 app.command("verify")(verify_cmd)

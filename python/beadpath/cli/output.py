@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rich.markup import escape
 from rich.table import Table
 
-from beadpath.api import PlanResult
 from beadpath.cli.common import bad_input, fmt_value
 from beadpath.outputs import check_dir, writing
-from beadpath.print_result import PrintResult
+
+if TYPE_CHECKING:
+    from beadpath.api import PlanResult
+    from beadpath.print_result import PrintResult
 
 __all__ = [
     "COLUMNS",
@@ -80,6 +82,8 @@ def write_outputs(
     ``plot``, plot.png and plot.svg (a print: the whole print, :func:`~beadpath.plot.plot_print`,
     and each of ``layers`` alone as plot-layer-K.png); bad input (exit 2) when one of them
     is an input, the directory is a file, or a write fails (see :mod:`beadpath.outputs`)."""
+    from beadpath.print_result import PrintResult
+
     with bad_input():
         check_dir(out, OUTPUT_NAMES + layer_plot_names(layers), inputs)
         with writing(out):

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.markup import escape
 
-from beadpath import api
 from beadpath.cli.common import EXIT_NO, bad_input, console, parse_params
 from beadpath.cli.output import (
     FILLET_RADIUS_HELP,
@@ -23,10 +22,11 @@ from beadpath.cli.output import (
 )
 from beadpath.errors import InvalidInputError
 from beadpath.outputs import check_dir
-from beadpath.print_result import PrintResult
-from beadpath.scene import Scene
 from beadpath.study.print_options import PRINT_OPTIONS, check_print_option, with_print_options
-from beadpath.toolpath import PlanResult
+
+if TYPE_CHECKING:
+    from beadpath.print_result import PrintResult
+    from beadpath.scene import Scene
 
 __all__ = ["plan"]
 
@@ -101,6 +101,10 @@ def plan(
     layer with the travels between them; the print flags override the scene's `print:`
     section (on a one-structure scene they make it a print). --out may exist: those files
     of a previous run are replaced, nothing else; SCENE never."""
+    from beadpath import api
+    from beadpath.scene import Scene
+    from beadpath.toolpath import PlanResult
+
     with bad_input():
         check_dir(out, OUTPUT_NAMES, (scene_path,))
         scene = Scene.load(scene_path)

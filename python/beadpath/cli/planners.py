@@ -9,7 +9,6 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from beadpath import api
 from beadpath.cli.common import console
 
 __all__ = ["CAPABILITIES", "list_planners"]
@@ -22,6 +21,8 @@ def list_planners(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
 ) -> None:
     """List the registered planners, their capabilities and parameters."""
+    from beadpath import api
+
     infos = api.planners()
     if as_json:
         typer.echo(json.dumps([asdict(p) for p in infos], indent=2))

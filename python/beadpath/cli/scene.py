@@ -6,17 +6,21 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from beadpath.cli.common import Force, bad_input, console, err_console, or_list
 from beadpath.errors import InvalidInputError
-from beadpath.io import IMPORTERS, import_files
-from beadpath.io.assemble import merge_parts
-from beadpath.io.roles import parse_role_patterns
 from beadpath.outputs import check_files, writing
-from beadpath.scene import Scene
+
+if TYPE_CHECKING:
+    from beadpath.scene import Scene
+
+#: The site import formats (``--format``), in the io registry's order; the registry
+#: (:data:`beadpath.io.IMPORTERS`) is imported when a command runs, and a test keeps the
+#: two equal.
+IMPORT_FORMAT_NAMES: tuple[str, ...] = ("dxf", "ros", "geojson", "ifc", "las", "ply")
 
 __all__ = ["scene_app", "scene_import", "scene_info", "scene_paper", "scene_plot", "scene_schema"]
 
@@ -30,16 +34,37 @@ def scene_paper(
     structure: Annotated[str, typer.Option(help="open or closed.")] = "closed",
     arrangement: Annotated[str, typer.Option(help="random or periodic.")] = "random",
     count: Annotated[int, typer.Option(min=0, max=1_000_000, help="Number of obstacles.")] = 64,
-    seed: Annotated[int, typer.Option(min=0, max=2**64 - 1, help="Seed of the random arrangement.")] = 1,
+    seed: Annotated[
+        int | None,
+        typer.Option(
+            min=0,
+            max=2**64 - 1,
+            help="Seed of the random arrangement; default a feasible one: the first seed from 1 "
+            "whose structure has a clear path (closed random 64: 5; open random 128 and 256, "
+            "closed random 32: 1), else 1.",
+            show_default=False,
+        ),
+    ] = None,
     output: Annotated[
         Path | None, typer.Option("--output", "-o", help="Scene file (.yaml/.json); stdout when omitted.")
     ] = None,
     force: Force = False,
 ) -> None:
-    """Write a scene of the paper (800 x 800 mm, bead 20 mm, clearance 20 mm, point obstacles)."""
+    """Write a scene of the paper (800 x 800 mm, bead 20 mm, clearance 20 mm, point obstacles).
+
+    Without --seed a random case gets a feasible seed (every leg has a clear path), and
+    the seed is said on stderr."""
+    from beadpath.paper import default_seed
+    from beadpath.scene import Scene
+
     with bad_input():
         if output is not None:
             check_files([output], force=force)
+        if seed is None:
+            seed, feasible = default_seed(structure, arrangement, count)
+            if arrangement == "random":
+                how = "a feasible seed (every leg has a clear path)" if feasible else "not checked feasible"
+                err_console.print(f"seed {seed}: {how}; choose another with --seed", highlight=False)
         scene = Scene.paper(structure=structure, arrangement=arrangement, count=count, seed=seed)  # type: ignore[arg-type]
         _emit(scene, output)
 
@@ -66,7 +91,9 @@ def scene_import(
     ],
     fmt: Annotated[
         str | None,
-        typer.Option("--format", "-f", help=or_list(list(IMPORTERS)) + "; default by suffix, then content."),
+        typer.Option(
+            "--format", "-f", help=or_list(list(IMPORT_FORMAT_NAMES)) + "; default by suffix, then content."
+        ),
     ] = None,
     units: Annotated[
         str | None, typer.Option(help="Length unit of the files (mm, cm, m, in, ft); default the file's own.")
@@ -133,6 +160,10 @@ def scene_import(
 ) -> None:
     """Import a site (obstacles, structure, workspace) from DXF, ROS map, GeoJSON, IFC,
     LAS/LAZ or PLY files, merged into one scene; no FILE is ever replaced."""
+    from beadpath.io import import_files
+    from beadpath.io.assemble import merge_parts
+    from beadpath.io.roles import parse_role_patterns
+
     with bad_input():
         if output is not None:
             check_files([output], sources, force=force)
@@ -172,6 +203,8 @@ def scene_schema(
     force: Force = False,
 ) -> None:
     """Print or write the JSON Schema of the scene format."""
+    from beadpath.scene import Scene
+
     text = json.dumps(Scene.json_schema(), indent=2) + "\n"
     if output is None:
         typer.echo(text, nl=False)
@@ -208,6 +241,7 @@ def scene_info(
     structure, obstacles left out by height, and the source of each obstacle (with the
     obstacle ids other commands use: circles first, then polygons, regions, polylines, rasters)."""
     from beadpath.cli.sceneview import print_info
+    from beadpath.scene import Scene
 
     with bad_input():
         scene = Scene.load(scene_path)
@@ -231,6 +265,7 @@ def scene_plot(
     """Draw SCENE: the workspace, every obstacle as itself coloured by its source layer
     (grey when left out by height), the structure with its vertices numbered."""
     from beadpath.plot import check_plot_paths, plot_scene
+    from beadpath.scene import Scene
 
     with bad_input():
         check_files(output, [scene_path], force=force)

@@ -20,7 +20,10 @@ from beadpath.cli.common import Force, bad_input
 from beadpath.cli.common import console as _out
 from beadpath.errors import InvalidInputError
 from beadpath.outputs import check_dir, check_files, writing
-from beadpath.study.config import MAX_SEEDS
+
+#: Most seeds per point (:data:`beadpath.study.config.MAX_SEEDS`, kept equal by a test;
+#: the config module is imported when a command runs).
+MAX_SEEDS = 100_000
 
 __all__ = ["study_app"]
 

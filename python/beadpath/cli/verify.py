@@ -12,7 +12,7 @@ cannot check and statements it does not understand included unless ``--allow-unc
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.markup import escape
@@ -20,12 +20,14 @@ from rich.table import Table
 
 from beadpath.cli.common import EXIT_NO, BadInput, console, or_list
 from beadpath.errors import BeadpathError
-from beadpath.export.settings import load_settings
-from beadpath.export.validate import load_toolpath
-from beadpath.scene import Scene
-from beadpath.verify import ParseError, Report, check_tolerance, verify_file
-from beadpath.verify.layers import check_length
-from beadpath.verify.registry import PARSERS
+
+if TYPE_CHECKING:
+    from beadpath.verify import Report
+
+#: The program formats (``--format``), in the verify registry's order; the registry
+#: (:data:`beadpath.verify.registry.PARSERS`) is imported when the command runs, and a test
+#: keeps the two equal.
+PROGRAM_FORMAT_NAMES: tuple[str, ...] = ("gcode", "rapid", "krl", "csv", "json")
 
 __all__ = ["MAX_ROWS", "verify_cmd"]
 
@@ -46,7 +48,7 @@ def verify_cmd(
     ] = None,
     fmt: Annotated[
         str | None,
-        typer.Option("--format", "-f", help=or_list(list(PARSERS)) + "; default by extension."),
+        typer.Option("--format", "-f", help=or_list(list(PROGRAM_FORMAT_NAMES)) + "; default by extension."),
     ] = None,
     toolpath: Annotated[
         Path | None, typer.Option("--toolpath", help="toolpath.json: printing must stay on it.")
@@ -86,6 +88,12 @@ def verify_cmd(
     """Check every move of PROGRAM: workspace, clearance, crossings, and the toolpath if given.
 
     Fails (exit 1) on anything it cannot check, unless --allow-unchecked."""
+    from beadpath.export.settings import load_settings
+    from beadpath.export.validate import load_toolpath
+    from beadpath.scene import Scene
+    from beadpath.verify import ParseError, check_tolerance, verify_file
+    from beadpath.verify.layers import check_length
+
     try:
         scene = Scene.load(scene_path)
         check_tolerance("--tolerance", tolerance, scene.bead_width)

@@ -32,6 +32,16 @@ layer shifts; :data:`~beadpath.study.worker.PRINT_COLUMNS`)::
         planners: [tangent]
         x: join
         print: {join: [false, true], lift: [never, when_needed]}
+
+**Your own scenes.** ``scenes`` at the top gives scene files (relative to the study file)
+to every sweep that names no scenes of its own; a sweep may also say ``scene: FILE`` for
+one file. The report then leaves out what compares with the paper::
+
+    name: my-site
+    seeds: 1
+    scenes: [site-a.yaml, site-b.yaml]
+    sweeps:
+      - {name: planners, planners: [tangent, astar, rrt_connect]}
 """
 
 from __future__ import annotations
@@ -198,6 +208,18 @@ class Sweep(_Strict):
         description="The paper's values for the report, e.g. density limits by structure-arrangement.",
     )
 
+    @model_validator(mode="before")
+    @classmethod
+    def _one_scene(cls, data: Any) -> Any:
+        # ``scene: FILE`` is ``scenes: [FILE]``
+        if isinstance(data, dict) and "scene" in data:
+            data = dict(data)
+            one = data.pop("scene")
+            if "scenes" in data:
+                raise ValueError("give scene or scenes, not both")
+            data["scenes"] = [one]
+        return data
+
     @model_validator(mode="after")
     def _scenes(self) -> Sweep:
         given = [
@@ -303,10 +325,27 @@ class StudyConfig(_Strict):
     time_limit: float | None = Field(
         default=None, gt=0, allow_inf_nan=False, strict=True, description="Wall-time budget per leg (s)."
     )
+    scenes: list[str] | None = Field(
+        default=None,
+        description="Scene files (relative to the study file) for every sweep that gives no "
+        "counts, cases, scenes or floor_plans.",
+    )
     sweeps: list[Sweep] = Field(min_length=1)
     table1: list[Table1Row] = Field(default_factory=list)
     paper_claims: list[PaperClaim] = Field(default_factory=list)
     examples: bool = Field(default=True, description="Draw example scenes of the performance cases.")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _own_scenes(cls, data: Any) -> Any:
+        # the study's ``scenes`` go to each sweep that names no scenes of its own
+        return _with_own_scenes(data)
+
+    @property
+    def on_paper_scenes(self) -> bool:
+        """True when some sweep plans the paper's scenes (counts or cases), so the report
+        compares with the paper; False for a study of scene files and floor plans only."""
+        return any(s.scenes is None and s.floor_plans is None for s in self.sweeps)
 
     @model_validator(mode="after")
     def _names(self) -> StudyConfig:
@@ -361,6 +400,25 @@ class StudyConfig(_Strict):
     def to_yaml(self) -> str:
         """The config as YAML (unset defaults included)."""
         return yaml.safe_dump(self.model_dump(mode="json", by_alias=True), sort_keys=False)
+
+
+#: A sweep's keys that choose its scenes (one of them).
+_SCENE_KEYS = ("counts", "cases", "scenes", "scene", "floor_plans")
+
+
+def _with_own_scenes(data: Any) -> Any:
+    """``data`` with the study's ``scenes`` given to every sweep (a mapping) that has none
+    of :data:`_SCENE_KEYS`; anything else unchanged (the models name what is wrong)."""
+    if not isinstance(data, dict) or data.get("scenes") is None or not isinstance(data.get("sweeps"), list):
+        return data
+    files = data["scenes"]
+    return {
+        **data,
+        "sweeps": [
+            {**s, "scenes": files} if isinstance(s, dict) and not any(k in s for k in _SCENE_KEYS) else s
+            for s in data["sweeps"]
+        ],
+    }
 
 
 def _is_union_tag(part: Any) -> bool:
@@ -558,11 +616,20 @@ def load_config(path: str | Path) -> StudyConfig:
     """Read and validate a study YAML file (read under the limits of :mod:`beadpath.io.text`)."""
     p = Path(path)
     data = load_yaml(p, "study", StudyConfigError)
-    if isinstance(data, dict) and isinstance(data.get("sweeps"), list):
-        for sweep in data["sweeps"]:
-            files = sweep.get("scenes") if isinstance(sweep, dict) else None
-            if isinstance(files, list):
-                sweep["scenes"] = [str((p.parent / f).resolve()) if isinstance(f, str) else f for f in files]
+
+    def here(f: Any) -> Any:
+        return str((p.parent / f).resolve()) if isinstance(f, str) else f
+
+    if isinstance(data, dict):
+        if isinstance(data.get("scenes"), list):
+            data["scenes"] = [here(f) for f in data["scenes"]]
+        for sweep in data.get("sweeps") if isinstance(data.get("sweeps"), list) else []:
+            if not isinstance(sweep, dict):
+                continue
+            if isinstance(sweep.get("scenes"), list):
+                sweep["scenes"] = [here(f) for f in sweep["scenes"]]
+            if "scene" in sweep:
+                sweep["scene"] = here(sweep["scene"])
     return parse_config(data, source=str(p))
 
 

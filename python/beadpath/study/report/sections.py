@@ -241,6 +241,37 @@ def _print_sweep(res: StudyResults, sweep: Any, pts: list[Point]) -> list[Block]
             "over the trials whose travels all have a clear path.",
         ),
         ("table", head, table),
+        *_path_metrics(res, pts),
+    ]
+
+
+#: The path metrics of a sweep of scene files: (metric, header, format).
+_PATH_METRICS = (
+    ("length", "length mm", ".1f"),
+    ("min_clearance", "min clearance mm", ".2f"),
+    ("sharpest_corner", "sharpest corner deg", ".1f"),
+    ("roughness", "roughness deg", ".2f"),
+    ("turns", "turns", ".1f"),
+    ("rmse", "rmse mm", ".2f"),
+)
+
+
+def _path_metrics(res: StudyResults, pts: list[Point]) -> list[Block]:
+    """The toolpath's own metrics per point (means over exact trials), for the sweeps of
+    scene files and floor plans; nothing when no point has an exact trial with them."""
+    table = []
+    for pt in pts:
+        st = res.stats(pt)
+        if not st.exact or not any(k in st.metrics for k, _, _ in _PATH_METRICS):
+            continue
+        cells = [_num(st.metrics[k][0], spec) if k in st.metrics else "-" for k, _, spec in _PATH_METRICS]
+        table.append([pt.planner, pt.case, print_label(pt.print_options) or "-", str(st.exact), *cells])
+    if not table:
+        return []
+    head = ["planner", "scenes", "print options", "exact", *(h for _, h, _ in _PATH_METRICS)]
+    return [
+        ("p", "Path metrics: means over the exact trials (a print's: over its structures and layers)."),
+        ("table", head, table),
     ]
 
 
@@ -706,19 +737,16 @@ def report_blocks(res: StudyResults, figures_on: bool = True) -> list[Block]:
                 f"{', '.join(sorted({r['host'] for r in rows})) or '-'}.",
                 f"Compute: {wall:.1f} s of trial wall time in workers (scene generation, oracle and "
                 "planner).",
-                "Metrics: means over exact trials of the structure aggregates (mean over legs), except "
-                "where a table says it counts as the paper does (turns: the total per structure, the sum "
-                "over its legs); paper metrics on the path's "
-                "points discretised at the bead width (20 mm); roughness wrapped to (-180, 180], the "
-                "paper's literal form "
-                "beside it. Success: raw = exact / all trials (the paper's); solved / feasible = exact / "
-                "trials the oracle "
-                "found feasible. Brackets: Wilson 95 % intervals.",
+                _METRICS_NOTE if res.cfg.on_paper_scenes else _OWN_METRICS_NOTE,
             ],
         ),
     ]
     for s in res.cfg.sweeps:
         blocks += _sweep_section(res, s, figures_on)
+    if not res.cfg.on_paper_scenes:  # the user's own scenes: nothing to compare with the paper
+        if figures_on:
+            blocks += _examples(res)
+        return blocks + _smoothing(res)
     blocks += _table1(res)
     blocks += _summary(res, figures_on)
     blocks += _claims(res)
@@ -727,3 +755,23 @@ def report_blocks(res: StudyResults, figures_on: bool = True) -> list[Block]:
     blocks += _smoothing(res)
     blocks += _notes(res)
     return blocks
+
+
+#: The intro's note on metrics of a study on the paper's scenes.
+_METRICS_NOTE = (
+    "Metrics: means over exact trials of the structure aggregates (mean over legs), except "
+    "where a table says it counts as the paper does (turns: the total per structure, the sum "
+    "over its legs); paper metrics on the path's "
+    "points discretised at the bead width (20 mm); roughness wrapped to (-180, 180], the "
+    "paper's literal form "
+    "beside it. Success: raw = exact / all trials (the paper's); solved / feasible = exact / "
+    "trials the oracle "
+    "found feasible. Brackets: Wilson 95 % intervals."
+)
+
+#: The intro's note on metrics of a study on the user's own scene files.
+_OWN_METRICS_NOTE = (
+    "Metrics: means over exact trials of the structure aggregates (mean over legs), on the path's "
+    "points discretised at each scene's bead width. Success: raw = exact / all trials; solved / "
+    "feasible = exact / trials the oracle found feasible. Brackets: Wilson 95 % intervals."
+)
