@@ -246,12 +246,19 @@ def test_rapid_structure_and_split(case, tmp_path):
     zone = 0.1 * result.scene.bead_width
     assert f"CONST zonedata zBead := [FALSE,{zone:g}," in main
     assert "TriggIO trOn, 0 \\Start \\DOp:=doExtrude, 1;" in main
-    calls = re.findall(r"^\s+(BP_Print_\d+);$", main, re.M)
-    assert calls == [f"BP_Print_{k + 1}" for k in range(len(paths) - 1)]
-    for p in paths[1:]:
+    # main calls one procedure per layer (or per part of a layer), after the joint move
+    calls = re.findall(r"^\s+(print_layer_\d+(?:_\d+)?);$", main, re.M)
+    assert calls and main.index("MoveAbsJ jStart") < main.index(calls[0])
+    procs, modules = [], ["BeadpathPrint"]
+    for k, p in enumerate(paths[1:]):
         text = p.read_text()
         assert len(text.splitlines()) <= 60
         assert "[0,1,0,0]" in text  # vertical tool quaternion
+        modules += re.findall(r"^MODULE (\w+)$", text, re.M)
+        assert modules[-1] == f"BeadpathPrint_{k + 1}"
+        procs += re.findall(r"^\s+PROC (\w+)\(\)$", text, re.M)
+    assert procs == calls  # called in order, each once
+    assert not {m.lower() for m in modules} & {p.lower() for p in [*procs, "main"]}
     body = "".join(p.read_text() for p in paths[1:])
     assert "TriggL" in body and "MoveL" in body
 

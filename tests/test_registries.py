@@ -45,7 +45,10 @@ def test_verify_table_and_its_views():
         ".g": "gcode",
         ".mod": "rapid",
         ".modx": "rapid",
+        ".prg": "rapid",
+        ".rapid": "rapid",
         ".src": "krl",
+        ".krl": "krl",
         ".csv": "csv",
         ".json": "json",
     }

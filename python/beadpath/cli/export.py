@@ -56,5 +56,10 @@ def export_cmd(
         inputs = (toolpath, *([settings] if settings and Path(settings).exists() else []))
         target = output or toolpath.with_name("print" + entry.suffix)
         paths = write_program(result, entry.name, s, target, inputs=inputs, force=force)
+    if paths and paths[0] != target:
+        console.print(
+            f"note: {entry.name} programs are {entry.suffix} files: wrote {paths[0].name}, not {target.name}",
+            highlight=False,
+        )
     for p in paths:
         console.print(f"wrote {p}", highlight=False)

@@ -102,8 +102,13 @@ def write_program(
 
     Nothing is written when any file would replace one of ``inputs``, or an existing file
     while ``force`` is false, or when ``out``'s name is not the one the format needs (a KRL
-    program's file name is its name); see :mod:`beadpath.outputs`."""
+    program's file name is its name); see :mod:`beadpath.outputs`. A RAPID or KRL program
+    is written with the suffix its controller reads (``-o wall.rapid`` writes ``wall.mod``;
+    the returned path says so)."""
     out = Path(out)
+    entry = exporter(fmt)
+    if entry.fixed and out.suffix.lower() != entry.suffix:
+        out = out.with_name(out.name + entry.suffix) if not out.suffix else out.with_suffix(entry.suffix)
     texts = render(result, fmt, settings, stem=out.stem)
     first = next(iter(texts))
     if Path(first).stem != out.stem:

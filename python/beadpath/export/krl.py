@@ -1,11 +1,14 @@
 """KUKA KRL from a :class:`~beadpath.export.program.PrintProgram`.
 
-``NAME.src`` holds the main program (``$BASE``, ``$TOOL``, ``$APO.CDIS`` from the bead
-width, a ``PTP`` approach at safe height) and local sub-programs of at most
-``line_budget`` motion lines each, called in order; motion is ``LIN {X, Y, Z, A, B, C}
-C_DIS`` (or ``CIRC``) with ``$VEL.CP`` in m/s. Extrusion is ``$OUT[n]`` switched by
-``TRIGGER WHEN DISTANCE=0`` so the advance run (and the approximation) is not stopped.
-``NAME.dat`` declares the print values.
+``NAME.src`` holds the main program (``DEF NAME( )`` ... ``END``: a header naming what it
+needs, ``$BASE``, ``$TOOL``, ``$APO.CDIS`` from the bead width, a ``PTP`` to the safe start
+pose ``BP_HOME``, a ``PTP`` to the approach point ``BP_START`` at safe height) and local
+sub-programs of at most ``line_budget`` motion lines each, called in order; motion is
+``LIN {X, Y, Z, A, B, C} C_DIS`` (or ``CIRC``) with ``$VEL.CP`` in m/s. Extrusion is
+``$OUT[n]`` switched by ``TRIGGER WHEN DISTANCE=0`` so the advance run (and the
+approximation) is not stopped. ``NAME.dat`` (``DEFDAT NAME`` ... ``ENDDAT``) declares
+every position and value the ``.src`` uses: the start pose (``E6AXIS``), the approach
+point (``E6POS``), layers, speeds and ``BP_CDIS``.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
     name = identifier(stem or o.name, KRL_NAME_LIMIT)
     d = o.decimals
     a, b, c = o.orientation
+    home = identifier(o.start, KRL_NAME_LIMIT)
 
     def frame(p: tuple[float, float, float], full: bool = True) -> str:
         x, y, z = (f"{v:.{d}f}" for v in p)
@@ -60,6 +64,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
     chunks = [body[i : i + per] for i in range(0, len(body), per)] or [[]]
     subs = [f"{name[: KRL_NAME_LIMIT - len(str(k + 1)) - 2]}_p{k + 1}" for k in range(len(chunks))]
     res = prog.result
+    axes = ",".join(f"A{i + 1} {v:g}" for i, v in enumerate(o.start_axes)) + ",E1 0,E2 0,E3 0,E4 0,E5 0,E6 0"
     src = [
         "&ACCESS RVP",
         "&REL 1",
@@ -69,6 +74,12 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         f"; {prog.layers} layers x {prog.layer_height:g} mm, bead {prog.bead_width:g} mm, "
         f"toolpath {prog.toolpath_length:.3f} mm; coordinates in BASE_DATA[{o.base}] (the workspace frame)",
         *([f"; {comment(prog.note, 400)}", f"; {comment(prog.describe(), 400)}"] if prog.note else []),
+        "; The program needs:",
+        f";   TOOL_DATA[{o.tool}] (the nozzle) and BASE_DATA[{o.base}] (the workspace frame) measured",
+        f";   $OUT[{o.output}]: extrusion on (TRUE) / off (FALSE), wired to the pump or extruder",
+        f";   {home}: the safe start pose (axes, deg; in {name}.dat), reached by PTP first; "
+        "check it for your cell",
+        f";   {name}.dat beside this file",
         ";FOLD INI",
         "  BAS (#INITMOV,0 )",
         ";ENDFOLD (INI)",
@@ -78,9 +89,10 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         "$APO.CDIS = BP_CDIS",
         f"$OUT[{o.output}] = FALSE",
         "$VEL.CP = BP_VEL_TRAVEL",
+        f"PTP {home} ; the safe start pose",
     ]
     if approach is not None:
-        src.append(f"PTP {frame(approach)} ; approach at safe height")
+        src.append("PTP BP_START ; approach at safe height")
     src += [f"{sub}( )" for sub in subs]
     src += [f"$OUT[{o.output}] = FALSE", "END", ""]
     for sub, chunk in zip(subs, chunks, strict=False):
@@ -96,6 +108,15 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         f"DECL REAL BP_VEL_PRINT={s.print_speed / 1000:.5f} ; m/s",
         f"DECL REAL BP_VEL_TRAVEL={s.travel_speed / 1000:.5f} ; m/s",
         f"DECL REAL BP_CDIS={o.cdis_fraction * prog.bead_width:.3f} ; mm",
+        f"DECL E6AXIS {home}={{{axes}}} ; the safe start pose (deg)",
+        *(
+            [
+                f"DECL E6POS BP_START={frame(approach)[:-1]},E1 0,E2 0,E3 0,E4 0,E5 0,E6 0}}"
+                " ; approach at safe height"
+            ]
+            if approach is not None
+            else []
+        ),
         "ENDDAT",
     ]
     return {f"{name}.src": "\n".join(src), f"{name}.dat": "\n".join(dat) + "\n"}

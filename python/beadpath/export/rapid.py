@@ -1,9 +1,13 @@
 """ABB RAPID from a :class:`~beadpath.export.program.PrintProgram`.
 
-A main module declares the ``tooldata``/``wobjdata`` placeholders (``PERS``, to be set on
-the controller), ``speeddata`` from the print and travel speeds and ``zonedata`` from the
-bead width, and its ``main`` routine calls the part modules in order. Each part module
-holds ``MoveL`` (or ``MoveC``) to inline robtargets and stays under the line budget.
+A main module (``MODULE BeadpathPrint``) names in its header what the program needs
+(tool and work object, the extrusion output, the start pose), declares the
+``tooldata``/``wobjdata`` placeholders (``PERS``, to be set on the controller), the start
+pose (``CONST jointtarget``), ``speeddata`` from the print and travel speeds and
+``zonedata`` from the bead width; its ``main`` routine moves to the start pose with
+``MoveAbsJ`` and calls one procedure per layer (``print_layer_1``, ...). Program modules
+(``BeadpathPrint_1``, ...) hold those procedures, ``MoveL`` (or ``MoveC``) to inline
+robtargets, each module under the line budget; no module shares a name with a procedure.
 Extrusion is switched by ``SetDO`` (the move before a switch ends ``fine``) or by
 ``TriggL`` with ``TriggIO ... \\Start`` events.
 """
@@ -16,7 +20,7 @@ from beadpath.export.program import Arc, Move, PrintProgram
 from beadpath.export.sanitize import RAPID_NAME_LIMIT, comment, identifier
 from beadpath.export.settings import PrintSettings
 
-__all__ = ["keeps_arcs", "to_rapid"]
+__all__ = ["LAYER_PROC", "OWN_NAMES", "keeps_arcs", "to_rapid"]
 
 
 def _n(x: float, d: int) -> str:
@@ -35,9 +39,33 @@ def _arc_pieces(arc: Arc, start: tuple[float, float, float], z: float) -> list[t
     return out
 
 
+#: Prefix of the per-layer procedures (``print_layer_3``, or ``print_layer_3_2`` for the
+#: second part of a layer longer than the line budget).
+LAYER_PROC = "print_layer"
+
+#: Names the program declares itself (data and routines of the main module); the user's
+#: names (:class:`~beadpath.export.settings.RapidOptions`) must differ from them.
+OWN_NAMES: tuple[str, ...] = ("main", "vPrint", "vTravel", "zBead", "trOn", "trOff")
+
+
+def _procs(layers: dict[int, list[str]], per: int) -> list[tuple[str, int, list[str]]]:
+    """The per-layer procedures: (name, layer, lines), a layer cut into parts of at most
+    ``per`` lines (``print_layer_K`` or ``print_layer_K_P``, layers from 1)."""
+    out = []
+    for layer, lines in layers.items():
+        chunks = [lines[i : i + per] for i in range(0, len(lines), per)] or [[]]
+        for k, chunk in enumerate(chunks):
+            name = f"{LAYER_PROC}_{layer + 1}" + (f"_{k + 1}" if len(chunks) > 1 else "")
+            out.append((name, layer, chunk))
+    return out
+
+
 def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
-    """The program as RAPID module texts by file name: ``{stem}.mod`` (main) and
-    ``{stem}_1.mod``, ``{stem}_2.mod``, ... (parts)."""
+    """The program as RAPID module texts by file name: ``{stem}.mod`` (the main module:
+    data, ``PROC main()`` with the joint move to the start pose, calling one procedure per
+    layer) and ``{stem}_1.mod``, ``{stem}_2.mod``, ... (program modules of per-layer
+    procedures, each under the line budget). Module names (``rapid.module``,
+    ``rapid.module_N``) differ from every procedure name."""
     s = prog.settings
     o = s.rapid
     d = o.decimals
@@ -49,14 +77,20 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
 
     zr = o.zone_fraction * prog.bead_width
     zone = "fine" if zr == 0 else "zBead"
-    tool, wobj, signal = (identifier(v, RAPID_NAME_LIMIT) for v in (o.tool, o.wobj, o.signal))
+    tool, wobj, signal, start = (identifier(v, RAPID_NAME_LIMIT) for v in (o.tool, o.wobj, o.signal, o.start))
     tail = f"{tool} \\WObj:={wobj};"
-    body: list[str] = []
+    layers: dict[int, list[str]] = {}
     state = False  # extruding
     moves = prog.moves
+    body: list[str] = []
     for i, m in enumerate(moves):
         if m.start is None and math.isnan(m.end[0]):
             continue  # a Z lift from an unknown position: the first MoveL goes to safe height
+        body = layers.setdefault(m.layer, [])
+        if not body:
+            body.append(
+                f"! layer {m.layer + 1} of {prog.layers} (index {m.layer}), z={prog.layer_z(m.layer):.3f}"
+            )
         want = m.kind == "print"
         nxt: Move | None = moves[i + 1] if i + 1 < len(moves) else None
         z = "fine" if nxt is None or (nxt.kind == "print") != want else zone
@@ -93,42 +127,57 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                         else (f"MoveC {rt(via)}, {rt(end)}, {speed}, {zk}, {tail}")
                     )
                 body.append(instr)
-        if nxt is not None and nxt.layer != m.layer:
-            body.append(f"! layer {nxt.layer} z={prog.layer_z(nxt.layer):.3f}")
     if state and o.extrusion == "do":
         body.append(f"SetDO {signal}, 0;")
 
     per = max(10, o.line_budget - 8)
-    chunks = [body[i : i + per] for i in range(0, len(body), per)] or [[]]
-    files: dict[str, str] = {}
+    procs = _procs(layers, per) or [(f"{LAYER_PROC}_1", 0, [])]
     module = identifier(o.module, RAPID_NAME_LIMIT - 6)
-    names = [f"{module}_{k + 1}" for k in range(len(chunks))]
-    for k, (name, chunk) in enumerate(zip(names, chunks, strict=False)):
+    groups: list[list[tuple[str, int, list[str]]]] = [[]]
+    size = 0
+    for proc in procs:
+        if groups[-1] and size + len(proc[2]) + 3 > o.line_budget:
+            groups.append([])
+            size = 0
+        groups[-1].append(proc)
+        size += len(proc[2]) + 3
+    files: dict[str, str] = {}
+    for k, group in enumerate(groups):
+        name = f"{module}_{k + 1}"
+        first, last = group[0][1] + 1, group[-1][1] + 1
         lines = [
             f"MODULE {name}",
-            f"  ! beadpath print, part {k + 1} of {len(chunks)}",
-            f"  PROC {name}()",
-            *(f"    {ln}" for ln in chunk),
-            "  ENDPROC",
-            "ENDMODULE",
+            f"  ! beadpath print, part {k + 1} of {len(groups)}: layers {first} to {last}",
         ]
+        for pname, _, chunk in group:
+            lines += [f"  PROC {pname}()", *(f"    {ln}" for ln in chunk), "  ENDPROC"]
+        lines.append("ENDMODULE")
         files[f"{stem}_{k + 1}.mod"] = "\n".join(lines) + "\n"
     tx, ty, tz = o.tool_tcp
     wx, wy, wz = o.wobj_origin
+    joints = ",".join(f"{a:g}" for a in o.start_joints)
     v_print = f"[{s.print_speed:g},500,5000,1000]"
     v_travel = f"[{s.travel_speed:g},500,5000,1000]"
     res = prog.result
+    main_name = identifier(o.module, RAPID_NAME_LIMIT)
     main = [
-        f"MODULE {identifier(o.module, RAPID_NAME_LIMIT)}",
+        f"MODULE {main_name}",
         f"  ! beadpath RAPID, profile {comment(s.name)}; scene {comment(res.scene.name or '-')}, "
         f"planner {comment(res.planner)}",
         f"  ! {prog.layers} layers x {prog.layer_height:g} mm, bead {prog.bead_width:g} mm, "
         f"toolpath {prog.toolpath_length:.3f} mm; coordinates in {wobj} (the workspace frame)",
         *([f"  ! {comment(prog.note, 400)}", f"  ! {comment(prog.describe(), 400)}"] if prog.note else []),
-        "  ! tooldata and wobjdata are placeholders: set them to the real tool and site frame",
+        "  ! The program needs:",
+        f"  !   tooldata {tool} and wobjdata {wobj}: placeholders below, set them to the real tool "
+        "and site frame",
+        f"  !   digital output {signal}: extrusion on (1) / off (0), defined in the I/O configuration",
+        f"  !   jointtarget {start}: the safe start pose [{joints}] deg, reached by MoveAbsJ first; "
+        "check it for your cell",
+        f"  !   the modules {', '.join([f'{stem}.mod', *files])} loaded into the task",
         f"  PERS tooldata {tool} := [TRUE,[[{tx:g},{ty:g},{tz:g}],[1,0,0,0]],"
         f"[{o.tool_mass:g},[0,0,{tz / 2:g}],[1,0,0,0],0,0,0]];",
         f'  PERS wobjdata {wobj} := [FALSE,TRUE,"",[[{wx:g},{wy:g},{wz:g}],[1,0,0,0]],[[0,0,0],[1,0,0,0]]];',
+        f"  CONST jointtarget {start} := [[{joints}],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]];",
         f"  CONST speeddata vPrint := {v_print};",
         f"  CONST speeddata vTravel := {v_travel};",
         f"  CONST zonedata zBead := [FALSE,{zr:g},{1.5 * zr:g},{1.5 * zr:g},{0.15 * zr:g},"
@@ -142,7 +191,8 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
             f"    TriggIO trOn, 0 \\Start \\DOp:={signal}, 1;",
             f"    TriggIO trOff, 0 \\Start \\DOp:={signal}, 0;",
         ]
-    main += [f"    {n};" for n in names]
+    main.append(f"    MoveAbsJ {start}, vTravel, fine, {tail}")
+    main += [f"    {name};" for name, _, _ in procs]
     main += [f"    SetDO {signal}, 0;", "  ENDPROC", "ENDMODULE"]
     return {f"{stem}.mod": "\n".join(main) + "\n", **files}
 

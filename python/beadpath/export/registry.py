@@ -33,13 +33,16 @@ def _always(settings: PrintSettings) -> bool:
 class ExportFormat:
     """One export format: ``name`` (``--format``), default ``suffix``, ``write`` (program,
     stem -> file texts by name, the main file first), ``native_arcs`` (settings -> whether
-    arcs are kept as arcs, else turned into polylines) and a one-line ``doc``."""
+    arcs are kept as arcs, else turned into polylines), a one-line ``doc``, and ``fixed``:
+    the controller reads only files of ``suffix`` (RAPID ``.mod``, KRL ``.src``), so an
+    output named otherwise is written with ``suffix``."""
 
     name: str
     suffix: str
     write: Callable[[PrintProgram, str], dict[str, str]]
     native_arcs: Callable[[PrintSettings], bool]
     doc: str
+    fixed: bool = False
 
 
 #: Every export format by name, in the order the CLI and docs list them.
@@ -47,8 +50,12 @@ EXPORTERS: dict[str, ExportFormat] = {
     f.name: f
     for f in (
         ExportFormat("gcode", ".gcode", gcode.gcode_files, gcode.keeps_arcs, "Marlin / RepRap G-code."),
-        ExportFormat("rapid", ".mod", rapid.to_rapid, rapid.keeps_arcs, "ABB RAPID modules (main + parts)."),
-        ExportFormat("krl", ".src", krl.to_krl, krl.keeps_arcs, "KUKA KRL program (.src + .dat)."),
+        ExportFormat(
+            "rapid", ".mod", rapid.to_rapid, rapid.keeps_arcs, "ABB RAPID modules (main + parts).", fixed=True
+        ),
+        ExportFormat(
+            "krl", ".src", krl.to_krl, krl.keeps_arcs, "KUKA KRL program (.src + .dat).", fixed=True
+        ),
         ExportFormat("csv", ".csv", points.csv_files, _never, "Print points as CSV."),
         ExportFormat("json", ".json", points.json_files, _never, "Print points as JSON."),
         ExportFormat("svg", ".svg", svg.svg_files, _always, "A drawing of the program (SVG)."),

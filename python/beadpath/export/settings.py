@@ -9,11 +9,21 @@ merged key by key. A bad value raises :class:`SettingsError` naming the field pa
 from __future__ import annotations
 
 import math
+import re
 import string
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
 from beadpath.errors import SettingsError, format_field
@@ -151,17 +161,83 @@ class GcodeOptions(_Strict):
         return self
 
 
+#: RAPID's reserved words (a name may not be one; RAPID is case-insensitive).
+RAPID_RESERVED = frozenset(
+    w.lower()
+    for w in str.split(
+        "ALIAS AND BACKWARD CASE CONNECT CONST DEFAULT DIV DO ELSE ELSEIF ENDFOR ENDFUNC ENDIF "
+        "ENDMODULE ENDPROC ENDRECORD ENDTEST ENDTRAP ENDWHILE ERROR EXIT FALSE FOR FROM FUNC GOTO IF "
+        "INOUT LOCAL MOD MODULE NOSTEPIN NOT NOVIEW OR PERS PROC RAISE READONLY RECORD RETRY RETURN "
+        "STEP SYSMODULE TEST THEN TO TRAP TRUE TRYNEXT UNDO VAR VIEWONLY WHILE WITH XOR"
+    )
+)
+#: KRL's reserved words (a name may not be one; KRL is case-insensitive).
+KRL_RESERVED = frozenset(
+    w.lower()
+    for w in str.split(
+        "AND ANIN ANOUT B_AND B_NOT B_OR B_EXOR BOOL BRAKE C_DIS C_ORI C_PTP C_VEL CASE CAST_FROM "
+        "CAST_TO CHAR CIRC CIRC_REL CONST CONTINUE DECL DEF DEFAULT DEFDAT DEFFCT DELAY DIGIN DO ELSE "
+        "END ENDDAT ENDFCT ENDFOR ENDIF ENDLOOP ENDSWITCH ENDWHILE ENUM EXIT EXOR EXT EXTFCT FALSE FOR "
+        "GLOBAL GOTO HALT IF IMPORT INT INTERRUPT IS LIN LIN_REL LOOP MAXIMUM MINIMUM NOT OR PRIO "
+        "PTP PTP_REL PUBLIC PULSE REAL REPEAT RESUME RETURN SEC SIGNAL STRUC SWITCH THEN TO TRIGGER "
+        "TRUE UNTIL WAIT WHEN WHILE"
+    )
+)
+
+
+def _name(field: str, value: Any, limit: int, language: str, reserved: frozenset[str]) -> str:
+    """``value`` if it is a name ``language`` accepts (a letter, then letters, digits or
+    ``_``, at most ``limit`` characters, not a reserved word); else a settings error naming
+    ``field`` (the value shown as ``repr``, cut to 40 characters)."""
+    shown = repr(value) if len(repr(value)) <= 40 else repr(value)[:37] + "..."
+    ok = isinstance(value, str) and len(value) <= limit and re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", value)
+    if not ok:
+        raise _err(
+            field,
+            shown,
+            f"must be a {language} name: a letter, then letters, digits or _, at most {limit} characters",
+        )
+    if value.lower() in reserved:
+        raise _err(field, shown, f"is a reserved word of {language}")
+    return value
+
+
+def _distinct(names: dict[str, str], own: dict[str, str], generated: str) -> None:
+    """Refuse two of ``names`` (field -> name) that are equal (case-insensitive), or one
+    equal to a name the program declares itself: ``own`` (lower-case name -> what it is)
+    or one the regular expression ``generated`` matches in full (lower case)."""
+    seen: dict[str, str] = {}
+    for field, name in names.items():
+        low = name.lower()
+        if low in seen:
+            raise _err(field, repr(name), f"is also {seen[low]}; the names must differ")
+        if low in own:
+            raise _err(field, repr(name), f"is {own[low]}; choose another name")
+        if re.fullmatch(generated, low):
+            raise _err(field, repr(name), "is a name the program declares; choose another name")
+        seen[low] = field
+
+
+#: Names the RAPID program declares itself (besides ``print_layer_N`` and ``MODULE_N``):
+#: kept equal to :data:`beadpath.export.rapid.OWN_NAMES` by a test.
+_RAPID_OWN = ("main", "vPrint", "vTravel", "zBead", "trOn", "trOff")
+
+
 class RapidOptions(_Strict):
     """ABB RAPID options. ``tooldata``/``wobjdata`` are placeholders the user sets on the
-    controller (written as ``PERS`` with the values given here)."""
+    controller (written as ``PERS`` with the values given here); ``start`` is the safe start
+    pose, a ``jointtarget`` of ``start_joints``, reached by ``MoveAbsJ`` before the first
+    linear move. Names are RAPID names (a letter, then letters, digits or ``_``; not a
+    reserved word), all different, and none the program's own (``main``, ``vPrint``, ...)."""
 
     module: str = Field(
-        default="BP_Print", pattern=r"^[A-Za-z][A-Za-z0-9_]{0,15}$", description="Module name."
+        default="BeadpathPrint",
+        description="Main module name (program modules: NAME_1, NAME_2, ...); at most 16 characters.",
     )
-    tool: str = Field(default="tExtruder", pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$", description="tooldata.")
+    tool: str = Field(default="tExtruder", description="tooldata name.")
     tool_tcp: tuple[Finite, Finite, Finite] = Field(default=(0.0, 0.0, 200.0), description="TCP (mm).")
     tool_mass: Positive = Field(default=5.0, description="Tool mass (kg).")
-    wobj: str = Field(default="wobjSite", pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$", description="wobjdata.")
+    wobj: str = Field(default="wobjSite", description="wobjdata name.")
     wobj_origin: tuple[Finite, Finite, Finite] = Field(
         default=(0.0, 0.0, 0.0), description="Origin of the workspace frame in the user frame (mm)."
     )
@@ -172,7 +248,13 @@ class RapidOptions(_Strict):
     extrusion: Literal["do", "triggl"] = Field(
         default="do", description="Switch extrusion by SetDO or by TriggL with TriggIO."
     )
-    signal: str = Field(default="doExtrude", pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$", description="DO name.")
+    signal: str = Field(default="doExtrude", description="Digital output that switches extrusion.")
+    start: str = Field(default="jStart", description="jointtarget name of the safe start pose.")
+    start_joints: tuple[Angle, Angle, Angle, Angle, Angle, Angle] = Field(
+        default=(0.0, 0.0, 0.0, 0.0, 90.0, 0.0),
+        description="Joint angles (deg) of the start pose: axes 1-6; default the wrist turned "
+        "to point the tool down. Check it for your cell.",
+    )
     zone_fraction: Fraction = Field(
         default=0.1, description="Zone radius as a fraction of the bead width (0 = fine)."
     )
@@ -189,12 +271,36 @@ class RapidOptions(_Strict):
             raise _err("rapid.quaternion", list(self.quaternion), f"must have norm 1 (has {n:.6g})")
         return self
 
+    @field_validator("module", "tool", "wobj", "signal", "start", mode="before")
+    @classmethod
+    def _names(cls, v: Any, info: ValidationInfo) -> str:
+        limit = 16 if info.field_name == "module" else 32
+        return _name(f"rapid.{info.field_name}", v, limit, "RAPID", RAPID_RESERVED)
+
+    @model_validator(mode="after")
+    def _distinct_names(self) -> RapidOptions:
+        own = {n.lower(): f"the program's own {n}" for n in _RAPID_OWN}
+        generated = r"print_layer_\d+(_\d+)?|" + re.escape(self.module.lower()) + r"_\d+"
+        _distinct(
+            {f"rapid.{k}": getattr(self, k) for k in ("module", "tool", "wobj", "signal", "start")},
+            own,
+            generated,
+        )
+        return self
+
 
 class KrlOptions(_Strict):
-    """KUKA KRL options (``$BASE = BASE_DATA[base]``, ``$TOOL = TOOL_DATA[tool]``)."""
+    """KUKA KRL options (``$BASE = BASE_DATA[base]``, ``$TOOL = TOOL_DATA[tool]``);
+    ``start`` is the safe start pose, an ``E6AXIS`` of ``start_axes`` declared in the
+    ``.dat`` and reached by ``PTP`` first. Names are KRL names (a letter, then letters,
+    digits or ``_``; not a reserved word) and none the program's own (``BP_...``)."""
 
-    name: str = Field(
-        default="bp_print", pattern=r"^[A-Za-z][A-Za-z0-9_]{0,19}$", description="Program name."
+    name: str = Field(default="bp_print", description="Program name; at most 20 characters.")
+    start: str = Field(default="BP_HOME", description="E6AXIS name of the safe start pose.")
+    start_axes: tuple[Angle, Angle, Angle, Angle, Angle, Angle] = Field(
+        default=(0.0, -90.0, 90.0, 0.0, 0.0, 0.0),
+        description="Axis angles A1-A6 (deg) of the start pose; default KUKA's usual HOME. "
+        "Check it for your cell.",
     )
     base: int = Field(strict=True, default=1, ge=1, le=32, description="BASE_DATA index.")
     tool: int = Field(strict=True, default=1, ge=1, le=16, description="TOOL_DATA index.")
@@ -210,6 +316,22 @@ class KrlOptions(_Strict):
     )
     decimals: int = Field(strict=True, default=3, ge=1, le=6, description="Decimals of coordinates.")
     arcs: Literal["polyline", "circ"] = Field(default="polyline", description="Arcs as LIN or CIRC.")
+
+    @field_validator("name", "start", mode="before")
+    @classmethod
+    def _names(cls, v: Any, info: ValidationInfo) -> str:
+        limit = 20 if info.field_name == "name" else 24
+        return _name(f"krl.{info.field_name}", v, limit, "KRL", KRL_RESERVED)
+
+    @model_validator(mode="after")
+    def _distinct_names(self) -> KrlOptions:
+        generated = r"bp_(layers|layer_height|bead_width|vel_print|vel_travel|cdis|start)|"
+        _distinct(
+            {"krl.name": self.name, "krl.start": self.start},
+            {},
+            generated + re.escape(self.name.lower()) + r"_p\d+",
+        )
+        return self
 
 
 class PrintSettings(_Strict):

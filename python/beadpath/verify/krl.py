@@ -88,7 +88,7 @@ def parse_krl(path: str | Path, output: int = 1) -> ParsedProgram:
                 raise ParseError(f"cannot read: {exc}", str(p)) from None
             for _, s in lines:
                 d = _DECL.match(s)
-                if d and d.group(1).upper() in ("E6POS", "POS", "FRAME"):
+                if d and d.group(1).upper() in ("E6POS", "POS", "FRAME", "E6AXIS", "AXIS"):
                     positions[d.group(2).lower()] = _agg(d.group(3))
 
     def load_src(p: Path) -> None:

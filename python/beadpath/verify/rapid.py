@@ -201,7 +201,7 @@ def parse_rapid(path: str | Path, signal: str = "doExtrude") -> ParsedProgram:
         if name in mod.procs:
             return mod.procs[name]
         for other in sorted(path.parent.iterdir()):
-            if other.suffix.lower() in (".mod", ".modx") and other.resolve() not in loaded:
+            if other.suffix.lower() in (".mod", ".modx", ".prg", ".rapid") and other.resolve() not in loaded:
                 loaded.add(other.resolve())
                 try:
                     _read_module(other.read_text(encoding="utf-8"), str(other), mod)

@@ -46,8 +46,10 @@ PARSERS: dict[str, ProgramFormat] = {
     f.name: f
     for f in (
         ProgramFormat("gcode", (".gcode", ".nc", ".g"), read_gcode, ("e_mode",), "Marlin / RepRap G-code."),
-        ProgramFormat("rapid", (".mod", ".modx"), parse_rapid, ("signal",), "ABB RAPID modules."),
-        ProgramFormat("krl", (".src",), parse_krl, ("output",), "KUKA KRL (.src with its .dat)."),
+        ProgramFormat(
+            "rapid", (".mod", ".modx", ".prg", ".rapid"), parse_rapid, ("signal",), "ABB RAPID modules."
+        ),
+        ProgramFormat("krl", (".src", ".krl"), parse_krl, ("output",), "KUKA KRL (.src with its .dat)."),
         ProgramFormat("csv", (".csv",), read_csv, (), "Print points as CSV."),
         ProgramFormat("json", (".json",), read_json, (), "Print points as JSON."),
     )
