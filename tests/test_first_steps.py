@@ -142,3 +142,12 @@ def test_demo_writes_its_tables(tmp_path):
         if r["status"] == "exact":
             assert float(r["length"]) > 0
     assert md.count("## ") == 4 and "tables.md" in res.output
+
+
+def test_console_script_answers_version_before_typer():
+    code = (
+        "import sys\nsys.argv = ['beadpath', '--version']\nfrom beadpath.cli import main\nmain()\n"
+        "print(sorted(m for m in ('typer', 'rich', 'click', 'numpy', 'pydantic') if m in sys.modules))"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert proc.stdout.splitlines() == [f"beadpath {bp.__version__}", "[]"]

@@ -118,7 +118,10 @@ def test_cli_modules_import_each_other_without_a_circle():
 
     for m in cli:
         visit(m, ())
-    assert all("beadpath.cli" not in graph[m] for m in cli if m != "beadpath.cli")
+    # ``beadpath.cli.__main__`` is an entry point like the console script: it may call the package's main
+    assert all(
+        "beadpath.cli" not in graph[m] for m in cli if m != "beadpath.cli" and not m.endswith(".__main__")
+    )
 
 
 def test_every_module_imports_first_in_a_fresh_interpreter():

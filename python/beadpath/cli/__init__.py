@@ -5,12 +5,47 @@ package (a test checks the import graph). :func:`main` is the console script's e
 
 Exit codes: 0 every leg has a clear path; 1 some leg has none (reasons printed);
 2 bad input (the message, no traceback).
+
+The names below are imported on first use (PEP 562), so ``beadpath --version`` answers
+before typer and rich are imported.
 """
 
 from __future__ import annotations
 
-from beadpath.cli.common import BadInput, console
-from beadpath.cli.main import app, main
+import sys
+from typing import TYPE_CHECKING
+
 from beadpath.paper import DEMO_CASES, DEMO_SEED, PAPER_PLANNERS, demo_scene  # light: no scene at import
 
+if TYPE_CHECKING:
+    from beadpath.cli.common import BadInput, console
+    from beadpath.cli.main import app
+
 __all__ = ["DEMO_CASES", "DEMO_SEED", "PAPER_PLANNERS", "BadInput", "app", "console", "demo_scene", "main"]
+
+#: Where the lazily imported names live.
+_LAZY = {"BadInput": "beadpath.cli.common", "console": "beadpath.cli.common", "app": "beadpath.cli.main"}
+
+
+def __getattr__(name: str) -> object:
+    """``app``, ``console``, ``BadInput``, imported from their modules on first use."""
+    if name not in _LAZY:
+        raise AttributeError(f"module 'beadpath.cli' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(_LAZY[name]), name)
+    globals()[name] = value
+    return value
+
+
+def main() -> None:
+    """Entry point of the ``beadpath`` script (:func:`beadpath.cli.main.main`); a lone
+    ``--version`` is answered at once, as the app's own ``--version`` would."""
+    if sys.argv[1:] == ["--version"]:
+        from beadpath._core import __version__
+
+        print(f"beadpath {__version__}")
+        return
+    from beadpath.cli.main import main as run
+
+    run()

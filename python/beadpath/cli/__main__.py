@@ -1,6 +1,6 @@
 """``python -m beadpath.cli``: the ``beadpath`` command."""
 
-from beadpath.cli.main import main
+from beadpath.cli import main
 
 if __name__ == "__main__":
     main()
