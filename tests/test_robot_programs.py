@@ -173,14 +173,16 @@ BAD = [
     ({"rapid": {"module": "M" * 17}}, "rapid.module", "at most 16"),
     ({"rapid": {"tool": "MODULE"}}, "rapid.tool", "reserved word"),
     ({"rapid": {"signal": "tExtruder"}}, "rapid.signal", "rapid.tool"),
-    ({"rapid": {"start": "print_layer_2"}}, "rapid.start", "the program declares"),
-    ({"rapid": {"wobj": "BeadpathPrint_1"}}, "rapid.wobj", "the program declares"),
+    ({"rapid": {"start": "print_layer_2"}}, "rapid.start", "declares"),
+    ({"rapid": {"wobj": "BeadpathPrint_1"}}, "rapid.wobj", "declares"),
     ({"rapid": {"start": "vPrint"}}, "rapid.start", "the program's own"),
     ({"rapid": {"start_joints": [0, 0, 0, 0, 400, 0]}}, "rapid.start_joints", "360"),
     ({"krl": {"start": "BP HOME"}}, "krl.start", "KRL name"),
     ({"krl": {"start": "h" * 200}}, "krl.start", "at most 24"),
     ({"krl": {"name": "PTP"}}, "krl.name", "reserved word"),
-    ({"krl": {"start": "BP_CDIS"}}, "krl.start", "the program declares"),
+    ({"krl": {"start": "BP_CDIS"}}, "krl.start", "declares"),
+    ({"rapid": {"tool": "tool0"}}, "rapid.tool", "the controller declares"),
+    ({"rapid": {"start": "v1000"}}, "rapid.start", "the controller declares"),
 ]
 
 
@@ -199,6 +201,17 @@ def test_bad_names_exit_2_naming_the_field(planned, tmp_path, data, field, reaso
     with pytest.raises(bp.InvalidInputError) as exc:
         settings_from_dict(data)
     assert exc.value.field.startswith(field)
+
+
+def test_krl_start_pose_differs_from_the_program_named_by_the_file(planned, tmp_path):
+    toolpath, _ = planned
+    s = tmp_path / "s.yaml"
+    s.write_text(yaml.safe_dump({"krl": {"start": "xSafe_p1"}}))
+    res = runner.invoke(
+        app, ["export", str(toolpath), "--format", "krl", "-s", str(s), "-o", str(tmp_path / "xSafe.src")]
+    )
+    assert res.exit_code == 2 and "invalid krl.start = 'xSafe_p1'" in res.output
+    assert not list(tmp_path.glob("xSafe*"))
 
 
 def test_own_names_are_the_writers(planned):

@@ -14,7 +14,9 @@ point (``E6POS``), layers, speeds and ``BP_CDIS``.
 from __future__ import annotations
 
 import math
+import re
 
+from beadpath.errors import InvalidInputError
 from beadpath.export.program import PrintProgram
 from beadpath.export.rapid import _arc_pieces
 from beadpath.export.sanitize import KRL_NAME_LIMIT, comment, identifier
@@ -31,6 +33,12 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
     d = o.decimals
     a, b, c = o.orientation
     home = identifier(o.start, KRL_NAME_LIMIT)
+    if home.lower() == name.lower() or re.fullmatch(re.escape(name.lower()) + r"_p\d+", home.lower()):
+        raise InvalidInputError.of(
+            "krl.start",
+            repr(o.start),
+            f"is the name of the program {name} or of a sub-program; choose another",
+        )
 
     def frame(p: tuple[float, float, float], full: bool = True) -> str:
         x, y, z = (f"{v:.{d}f}" for v in p)

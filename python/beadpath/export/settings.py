@@ -214,7 +214,9 @@ def _distinct(names: dict[str, str], own: dict[str, str], generated: str) -> Non
         if low in own:
             raise _err(field, repr(name), f"is {own[low]}; choose another name")
         if re.fullmatch(generated, low):
-            raise _err(field, repr(name), "is a name the program declares; choose another name")
+            raise _err(
+                field, repr(name), "is a name the program or the controller declares; choose another name"
+            )
         seen[low] = field
 
 
@@ -280,7 +282,9 @@ class RapidOptions(_Strict):
     @model_validator(mode="after")
     def _distinct_names(self) -> RapidOptions:
         own = {n.lower(): f"the program's own {n}" for n in _RAPID_OWN}
-        generated = r"print_layer_\d+(_\d+)?|" + re.escape(self.module.lower()) + r"_\d+"
+        # the program's procedures and modules, and RAPID's predefined data (tool0, v100, z10, fine)
+        generated = r"print_layer_\d+(_\d+)?|tool0|wobj0|load0|fine|vmax|v\d+|z\d+|"
+        generated += re.escape(self.module.lower()) + r"_\d+"
         _distinct(
             {f"rapid.{k}": getattr(self, k) for k in ("module", "tool", "wobj", "signal", "start")},
             own,
