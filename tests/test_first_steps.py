@@ -112,6 +112,7 @@ def test_study_of_own_scene_files(tmp_path):
     assert res.exit_code == 0, res.output
     report = (out / "report.md").read_text()
     assert "## planners" in report and "## one" in report and "Path metrics" in report
+    assert "x = `count`" not in report  # scene files have no obstacle count to sweep
     assert "site" in report and "hexagon" in report
     for paper_only in ("Table 1", "Where beadpath differs from the paper", "paper's literal form"):
         assert paper_only not in report

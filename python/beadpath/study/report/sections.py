@@ -112,7 +112,13 @@ def _sweep_section(res: StudyResults, sweep: Any, make_figs: bool) -> list[Block
     blocks.append(
         (
             "p",
-            f"Sweep `{sweep.name}` ({sweep.kind}); x = `{sweep.x}`; {len(res.pooled(pts))} trials"
+            f"Sweep `{sweep.name}` ({sweep.kind}); "
+            + (
+                ""
+                if sweep.x == "count" and sweep.counts is None and sweep.cases is None
+                else f"x = `{sweep.x}`; "
+            )
+            + f"{len(res.pooled(pts))} trials"
             + (f"; fixed {params}" if params else "")
             + ".",
         )
