@@ -15,6 +15,7 @@ import typer
 from beadpath.cli.common import EXIT_BAD_INPUT, err_console
 from beadpath.cli.demo import demo
 from beadpath.cli.export import export_cmd
+from beadpath.cli.online import online_cmd
 from beadpath.cli.plan import plan
 from beadpath.cli.planners import list_planners
 from beadpath.cli.scene import scene_app
@@ -37,6 +38,7 @@ app.command("verify")(verify_cmd)
 app.command("view")(view_cmd)
 app.command("plan")(plan)
 app.command("demo")(demo)
+app.command("online")(online_cmd)
 app.command("planners")(list_planners)
 app.add_typer(study_app, name="study")
 app.add_typer(scene_app, name="scene")

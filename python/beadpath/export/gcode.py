@@ -4,35 +4,45 @@
 comment per layer and per leg; Z written whenever it changes, F whenever the speed does;
 E per printing move = bead area x length / feedstock area (x 1 volumetric) with at least
 five decimals; ``G0`` for travel; arcs as ``G1`` polylines or ``G2``/``G3`` with I/J.
+
+:func:`to_gcode` writes a whole program: :func:`header_lines`, every move through one
+:class:`GcodeMoves` and :func:`footer_lines`; ``beadpath online`` streams the same three
+parts a move at a time (:mod:`beadpath.online.stream`), so both speak one dialect.
 """
 
 from __future__ import annotations
 
 import math
 
-from beadpath.export.program import PrintProgram
+from beadpath.export.program import Move, PrintProgram
 from beadpath.export.sanitize import comment, template_lines
 from beadpath.export.settings import PrintSettings
 
-__all__ = ["gcode_files", "keeps_arcs", "to_gcode"]
+__all__ = ["GcodeMoves", "footer_lines", "gcode_files", "header_lines", "keeps_arcs", "number", "to_gcode"]
 
 
-def _num(x: float, d: int) -> str:
+def number(x: float, d: int) -> str:
+    """``x`` with at most ``d`` decimals, trailing zeros dropped (``-0`` is ``0``)."""
     s = f"{x:.{d}f}"
     if "." in s:
         s = s.rstrip("0").rstrip(".")
     return "0" if s in ("-0", "") else s
 
 
-def to_gcode(prog: PrintProgram) -> str:
-    """The program as G-code text."""
+_num = number
+
+
+def header_lines(prog: PrintProgram, what: str | None = None) -> list[str]:
+    """The program's opening: comments on the profile, scene, planner, layers, bead and
+    feedstock (``what``: the line on what is printed, default :meth:`PrintProgram.describe`),
+    units and modes, the start template."""
     s = prog.settings
     g = s.gcode
-    dx, de = g.xy_decimals, g.e_decimals
     res = prog.result
     out: list[str] = [
         f"; beadpath G-code, profile {comment(s.name)}",
-        f"; scene {comment(res.scene.name or '-')}, planner {comment(res.planner)}, {prog.describe()}",
+        f"; scene {comment(res.scene.name or '-')}, planner {comment(res.planner)}, "
+        f"{prog.describe() if what is None else comment(what, 400)}",
         f"; {prog.layers} layers x {prog.layer_height:g} mm, bead {s.bead.shape} {prog.bead_width:g} mm "
         f"(area {prog.bead_area:.6g} mm^2)",
         "; feedstock "
@@ -55,29 +65,48 @@ def to_gcode(prog: PrintProgram) -> str:
         out += template_lines(g.start, ctx)
     if g.e_mode == "absolute":
         out.append("G92 E0")
-    e_total = 0.0
-    cur_z: float | None = None
-    cur_f: float | None = None
-    cur_xy: tuple[str, str] | None = None
-    layer: int | None = None
-    leg: int | None = None
-    kind: str | None = None
-    stroke = -1
-    print_f = s.print_speed * 60
-    travel_f = s.travel_speed * 60
-    for m in prog.moves:
-        if m.layer != layer:
-            layer = m.layer
-            leg = kind = None
-            out.append(f";LAYER:{layer} Z={prog.layer_z(layer):.{dx}f}")
-        if m.kind == "print" and (m.leg != leg or kind != "print" or m.stroke != stroke):
+    return out
+
+
+class GcodeMoves:
+    """The moves of ``prog`` as G-code lines, one move at a time (:meth:`lines`): it keeps
+    what the machine was last told (position, Z, feed, absolute E, layer, leg) so a word
+    is written only when it changes."""
+
+    def __init__(self, prog: PrintProgram) -> None:
+        s = prog.settings
+        self.prog = prog
+        self.dx, self.de = s.gcode.xy_decimals, s.gcode.e_decimals
+        self.relative = s.gcode.e_mode == "relative"
+        self.print_f = s.print_speed * 60
+        self.travel_f = s.travel_speed * 60
+        #: The absolute E so far (absolute mode).
+        self.e_total = 0.0
+        self._z: float | None = None
+        self._f: float | None = None
+        self._xy: tuple[str, str] | None = None
+        self._layer: int | None = None
+        self._leg: int | None = None
+        self._kind: str | None = None
+        self._stroke = -1
+
+    def lines(self, m: Move) -> list[str]:
+        """The lines of move ``m``: a layer or leg comment when it begins one, then the
+        motion (none when it tells the machine nothing new)."""
+        prog, dx, de = self.prog, self.dx, self.de
+        out: list[str] = []
+        if m.layer != self._layer:
+            self._layer = m.layer
+            self._leg = self._kind = None
+            out.append(f";LAYER:{m.layer} Z={prog.layer_z(m.layer):.{dx}f}")
+        if m.kind == "print" and (m.leg != self._leg or self._kind != "print" or m.stroke != self._stroke):
             if m.stroke >= 0:
                 out.append(f"; stroke {m.stroke} structure {m.structure} leg {m.leg}")
             else:
                 out.append(f"; leg {m.leg}")
-        elif m.kind == "travel" and kind != "travel":
+        elif m.kind == "travel" and self._kind != "travel":
             out.append("; travel" if m.start != m.end else "; pump stop")
-        leg, kind, stroke = m.leg, m.kind, m.stroke
+        self._leg, self._kind, self._stroke = m.leg, m.kind, m.stroke
         words: list[str] = []
         x, y, z = m.end
         if m.kind == "travel":
@@ -87,31 +116,46 @@ def to_gcode(prog: PrintProgram) -> str:
         else:
             words.append("G1")
         xy = (_num(x, dx), _num(y, dx))
-        if not math.isnan(x) and (xy != cur_xy or m.arc is not None or m.start == m.end):
+        if not math.isnan(x) and (xy != self._xy or m.arc is not None or m.start == m.end):
             words += [f"X{xy[0]}", f"Y{xy[1]}"]
-            cur_xy = xy
-        if cur_z is None or abs(z - cur_z) > 10 ** (-dx) / 2:
+            self._xy = xy
+        if self._z is None or abs(z - self._z) > 10 ** (-dx) / 2:
             words.append(f"Z{_num(z, dx)}")
-            cur_z = z
+            self._z = z
         if m.arc is not None:
             assert m.start is not None
             words += [f"I{_num(m.arc.cx - m.start[0], dx)}", f"J{_num(m.arc.cy - m.start[1], dx)}"]
         if m.kind == "print":
             e = prog.e_of(m)
-            if g.e_mode == "relative":
+            if self.relative:
                 words.append(f"E{e:.{de}f}")
             else:
-                e_total += e
-                words.append(f"E{e_total:.{de}f}")
-        f = print_f if m.kind == "print" else travel_f
-        if f != cur_f:
+                self.e_total += e
+                words.append(f"E{self.e_total:.{de}f}")
+        f = self.print_f if m.kind == "print" else self.travel_f
+        if f != self._f:
             words.append(f"F{_num(f, 1)}")
-            cur_f = f
+            self._f = f
         if len(words) > 1:
             out.append(" ".join(words))
-    out.append("; end")
-    if g.end:
-        out += template_lines(g.end, ctx)
+        return out
+
+
+def footer_lines(prog: PrintProgram) -> list[str]:
+    """The program's closing: ``; end`` and the end template."""
+    out = ["; end"]
+    if prog.settings.gcode.end:
+        out += template_lines(prog.settings.gcode.end, prog.template_context())
+    return out
+
+
+def to_gcode(prog: PrintProgram) -> str:
+    """The program as G-code text."""
+    out = header_lines(prog)
+    moves = GcodeMoves(prog)
+    for m in prog.moves:
+        out += moves.lines(m)
+    out += footer_lines(prog)
     return "\n".join(out) + "\n"
 
 

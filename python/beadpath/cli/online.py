@@ -1,0 +1,119 @@
+"""``beadpath online``: print a scene's structure online as a streaming process for a
+real machine (:mod:`beadpath.online.stream`).
+
+Obstacle events come in as JSON lines on standard input (``{"add": {"circles": [[x, y,
+r]]}}``, ``{"remove": [3]}``, ``{"move": {"id": 4, "by": [10, 0]}}``, ``"hidden": true``),
+each applied where the nozzle is; G-code goes out on standard output a line at a time,
+only for pieces inside the committed look-ahead; status goes to standard error. The
+last line of the program is ``; beadpath: completed: ...`` or ``; beadpath: stopped:
+<reason>``. Exit codes: 0 completed; 1 stopped (a change left no clear way to finish, or
+the committed look-ahead unclear); 2 bad input (the scene, events, settings or an
+option, before anything is written; a bad stdin line is skipped with a warning and
+makes the exit code 2 at the end, or stops the print at once with ``--strict``).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from beadpath.cli.common import bad_input, err_console, or_list, parse_params
+from beadpath.online.events import load_events
+from beadpath.online.simulate import STRATEGIES
+from beadpath.online.stream import FORMATS, LineReader, Stream, check_format
+from beadpath.outputs import check_dir, writing
+from beadpath.scene import Scene
+
+__all__ = ["OUT_NAMES", "online_cmd"]
+
+#: The files ``--out`` receives (:meth:`SimulationResult.save` without the offline plan).
+OUT_NAMES = ("toolpath.json", "toolpath.csv", "metrics.json", "world.yaml", "replans.json", "simulation.json")
+
+
+def online_cmd(
+    scene_path: Annotated[Path, typer.Argument(metavar="SCENE", help="Scene file (.yaml, .yml or .json).")],
+    planner: Annotated[
+        str, typer.Option("--planner", "-p", help="Registry name (see `beadpath planners`).")
+    ] = "tangent",
+    events_path: Annotated[
+        Path | None,
+        typer.Option(
+            "--events",
+            help="Events file (sensor, lookahead, speed, hidden obstacles, timed events), as "
+            "`beadpath simulate` reads it.",
+        ),
+    ] = None,
+    fmt: Annotated[str, typer.Option("--format", "-f", help=or_list(list(FORMATS)) + ".")] = "gcode",
+    settings: Annotated[
+        str | None,
+        typer.Option(
+            "--settings", "-s", help="Export settings YAML or a profile name; default generic-marlin."
+        ),
+    ] = None,
+    time_scale: Annotated[
+        float,
+        typer.Option(
+            "--time-scale",
+            help="Run the clock this many times faster than real time; 0: as fast as possible "
+            "(only the stdin lines already arrived are applied).",
+        ),
+    ] = 1.0,
+    strict: Annotated[
+        bool, typer.Option("--strict", help="Stop at a bad stdin line (exit 2) instead of skipping it.")
+    ] = False,
+    strategy: Annotated[str, typer.Option(help=f"Re-planning: {or_list(list(STRATEGIES))}.")] = "unclear",
+    param: Annotated[
+        list[str] | None,
+        typer.Option("--param", help="Planner parameter key=value (repeatable), e.g. grid_size=12."),
+    ] = None,
+    seed: Annotated[int, typer.Option(min=0, max=2**64 - 1, help="Seed (planners, sensor noise).")] = 0,
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            help="Also write the executed toolpath, world.yaml (every obstacle) and the re-plan log here "
+            "at the end.",
+        ),
+    ] = None,
+) -> None:
+    """Print SCENE online: obstacle events as JSON lines on stdin, G-code on stdout.
+
+    A line is written only once its piece is inside the committed look-ahead (never
+    re-planned). The last line is `; beadpath: completed: ...` or `; beadpath: stopped:
+    <reason>`; exit 0 completed, 1 stopped, 2 bad input (a bad stdin line is skipped and
+    counted, or stops the print with --strict)."""
+    with bad_input():
+        check_format(fmt)
+        inputs = (
+            scene_path,
+            events_path,
+            *([Path(settings)] if settings and Path(settings).exists() else []),
+        )
+        if out is not None:
+            check_dir(out, OUT_NAMES, inputs)
+        scene = Scene.load(scene_path)
+        events = load_events(events_path) if events_path is not None else None
+        stream = Stream(
+            scene,
+            events,
+            planner,
+            settings=settings,
+            out=sys.stdout,
+            err=sys.stderr,
+            time_scale=time_scale,
+            strict=strict,
+            strategy=strategy,
+            seed=seed,
+            **parse_params(param),
+        )
+        stream.start()
+    code = stream.run(LineReader(sys.stdin.buffer))
+    if out is not None:
+        with bad_input(), writing(out):
+            stream.result().save(out)
+        err_console.print(f"wrote {out}/", highlight=False)
+    raise typer.Exit(code=code)
