@@ -351,3 +351,90 @@ def test_the_line_reader_reports_long_and_undecodable_lines():
     assert "51 bytes" in items[1].error
     assert "not UTF-8" in items[2].error
     assert items[3].text == "last" and items[4].eof
+
+
+def _stream(events: dict | None = None, **kw):
+    out, err = io.StringIO(), io.StringIO()
+    ev = None if events is None else bp.online.Events.from_dict(events)
+    st = Stream(bp.Scene.load(SCENE), ev, "tangent", out=out, err=err, **kw)
+    return st, out, err
+
+
+def test_no_clear_first_plan_writes_only_the_status_line():
+    st, out, _ = _stream({"events": [{"add": {"circles": [[700.0, 480.0, 30.0]]}}]}, time_scale=0)
+    assert st.run(Scripted([])) == 1
+    lines = out.getvalue().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("; beadpath: stopped: ")
+
+
+def test_no_clear_way_on_prints_the_look_ahead_then_stops_and_lifts():
+    src = Scripted([(0.5, json.dumps({"add": {"circles": [[100.0, 319.0, 30.0]]}}))])
+    st, out, err = _stream(time_scale=1, clock=src.clock)
+    assert st.run(src) == 1
+    lines = out.getvalue().splitlines()
+    assert "no clear way on" in lines[-1] and "vertex (100, 319)" in lines[-1]
+    assert not any(ln.startswith("M410") for ln in lines)
+    assert lines[-3:-1] == ["G0 Z15.000 F7200", "M84 ; motors off"]  # generic-marlin's end
+    assert abs(st.emitted - st.sim.s) <= 1e-6  # the whole look-ahead printed, nothing more
+    assert "stdin line 1: added 32: stop" in err.getvalue()
+
+
+def test_hidden_stdin_obstacles_need_a_sensor():
+    line = json.dumps({"add": {"circles": [[400.0, 790.0, 1.0]]}, "hidden": True})
+    st, out, err = _stream(time_scale=0)
+    assert st.run(Scripted([(0.0, line)])) == 2
+    assert "stdin line 1.hidden" in err.getvalue() and "needs a sensor" in err.getvalue()
+    st, out, err = _stream({"sensor": {"range": 100}}, time_scale=0)
+    assert st.run(Scripted([(0.0, line)])) == 0
+    assert st.applied == 1 and st.sim.world.obstacles[-1].hidden
+
+
+def test_a_stream_needs_a_look_ahead():
+    with pytest.raises(bp.InvalidInputError, match=r"events\.lookahead"):
+        _stream({"lookahead": 0})
+
+
+def test_as_fast_as_possible_takes_every_line_already_in_the_pipe():
+    r, w = os.pipe()
+    lines = [json.dumps({"add": {"circles": [[10.0 * k, 790.0, 1.0]]}}) for k in range(1, 6)]
+    os.write(w, ("\n".join(lines) + "\n").encode())
+    os.close(w)
+    with os.fdopen(r, "rb") as fh:
+        st, _, _ = _stream(time_scale=0)
+        assert st.run(LineReader(fh)) == 0
+    assert st.applied == 5
+    assert [c.at_length for c in st.sim.changes] == [0.0] * 5
+
+
+class Closing(io.StringIO):
+    """An output whose reader goes away after ``n`` lines."""
+
+    def __init__(self, n: int) -> None:
+        super().__init__()
+        self.n = n
+
+    def write(self, s: str) -> int:
+        if self.getvalue().count("\n") >= self.n:
+            raise BrokenPipeError(32, "Broken pipe")
+        return super().write(s)
+
+
+def test_a_closed_output_stops_the_stream():
+    out, err = Closing(30), io.StringIO()
+    st = Stream(bp.Scene.load(SCENE), out=out, err=err, time_scale=0)
+    assert st.run(Scripted([])) == 1
+    assert st.broken and "output closed" in st.reason
+    assert "output closed" in err.getvalue()
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process is POSIX")
+def test_ctrl_c_ends_the_program_with_a_status_line():
+    import signal
+
+    run = Running(str(SCENE), "--time-scale", "2")
+    assert run.printing.wait(HANG)
+    run.proc.send_signal(signal.SIGINT)
+    code, lines, err = run.finish()
+    assert code == 130, err
+    assert _status(lines).startswith("; beadpath: stopped: interrupted")
+    assert "Traceback" not in err

@@ -14,6 +14,7 @@ makes the exit code 2 at the end, or stops the print at once with ``--strict``).
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 from typing import Annotated
@@ -112,6 +113,8 @@ def online_cmd(
         )
         stream.start()
     code = stream.run(LineReader(sys.stdin.buffer))
+    if stream.broken:  # nothing more can reach the closed output (not even Python's last flush)
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     if out is not None:
         with bad_input(), writing(out):
             stream.result().save(out)

@@ -255,6 +255,12 @@ class Stream:
                 ) from None
         else:
             events = events.model_copy(update={"speed": s.print_speed})
+        if events.lookahead <= 0:
+            raise InvalidInputError.of(
+                "events.lookahead",
+                f"{events.lookahead:g}",
+                "a stream writes a line once its piece is committed: give a look-ahead > 0 mm",
+            )
         self.settings, self.out, self.err = s, out, err
         self.time_scale, self.strict, self.clock = float(time_scale), strict, clock
         self.sim = Simulator(scene, events, planner, **options)
@@ -298,7 +304,10 @@ class Stream:
         #: The bad lines skipped (their messages).
         self.skipped: list[str] = []
         self._reported = 0
-        self._halt = ""  # a bad line with strict: why the stream stopped
+        self._halt = ""  # why the stream stopped on its own (strict bad line, output closed, interrupt)
+        self._halt_code = 0
+        #: True once the program's output could not be written (the machine's side closed).
+        self.broken = False
         self._added = 0  # obstacles the stream's events added
         self._eof = False
         #: ``completed`` or ``stopped`` once done.
@@ -308,10 +317,20 @@ class Stream:
     # ----------------------------------------------------------------- output
 
     def _write(self, lines: list[str]) -> None:
-        for ln in lines:
-            self.out.write(ln + "\n")
-            self.out.flush()
-            self.lines_written += 1
+        if self.broken:
+            return
+        try:
+            for ln in lines:
+                self.out.write(ln + "\n")
+                self.out.flush()
+                self.lines_written += 1
+        except OSError as exc:  # the reader of the program went away (a broken pipe)
+            self.broken = True
+            self._stop(f"the program's output closed ({exc.strerror or exc})", 1)
+
+    def _stop(self, reason: str, code: int) -> None:
+        if not self._halt:
+            self._halt, self._halt_code = reason, code
 
     def _say(self, text: str) -> None:
         self.err.write(f"beadpath online: {text}\n")
@@ -342,7 +361,16 @@ class Stream:
 
     def run(self, source: LineSource) -> int:
         """Print to the end, the stop or a strict bad line, taking event lines from
-        ``source``; the exit code (:meth:`exit_code`)."""
+        ``source``; the exit code (:meth:`exit_code`). An interrupt (Ctrl-C) ends the
+        program after the lines already sent (exit 130)."""
+        try:
+            return self._run(source)
+        except KeyboardInterrupt:
+            self._stop("interrupted", 130)
+            self._emit()
+            return self._close()
+
+    def _run(self, source: LineSource) -> int:
         sim = self.sim
         self.start()
         if sim.done:  # no clear first plan: nothing moves
@@ -355,7 +383,7 @@ class Stream:
         self._move("travel", v0, self.safe_z, -1)
         self._move("travel", v0, self.z, -1)
         rate = sim.events.speed * self.time_scale
-        step = sim.events.lookahead / 2 or self.scene.bead_width
+        step = sim.events.lookahead / 2
         t0 = self.clock()
         s0 = sim.s
         settle = getattr(source, "settle", None)
@@ -451,7 +479,7 @@ class Stream:
     def _bad(self, message: str) -> None:
         self.skipped.append(message)
         if self.strict:
-            self._halt = f"bad input: {message}"
+            self._stop(f"bad input: {message}", 2)
             self._say(f"error: {message}; stopping (--strict) after the lines already sent")
         else:
             self._say(f"warning: {message}; line skipped ({len(self.skipped)} so far)")
@@ -548,9 +576,10 @@ class Stream:
         return self.exit_code()
 
     def exit_code(self) -> int:
-        """0 completed, 1 stopped, 2 a bad line was skipped (or stopped on, strict)."""
+        """0 completed, 1 stopped (or the output closed), 2 a bad line was skipped (or
+        stopped on, strict), 130 interrupted."""
         if self._halt:
-            return 2
+            return self._halt_code
         if self.outcome != "completed":
             return 1
         return 2 if self.skipped else 0
