@@ -381,10 +381,10 @@ def test_no_clear_way_on_prints_the_look_ahead_then_stops_and_lifts():
 
 def test_hidden_stdin_obstacles_need_a_sensor():
     line = json.dumps({"add": {"circles": [[400.0, 790.0, 1.0]]}, "hidden": True})
-    st, out, err = _stream(time_scale=0)
+    st, _, err = _stream(time_scale=0)
     assert st.run(Scripted([(0.0, line)])) == 2
     assert "stdin line 1.hidden" in err.getvalue() and "needs a sensor" in err.getvalue()
-    st, out, err = _stream({"sensor": {"range": 100}}, time_scale=0)
+    st, _, err = _stream({"sensor": {"range": 100}}, time_scale=0)
     assert st.run(Scripted([(0.0, line)])) == 0
     assert st.applied == 1 and st.sim.world.obstacles[-1].hidden
 
