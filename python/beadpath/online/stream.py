@@ -446,14 +446,16 @@ class Stream:
                 return None
             event = parse_event(item.text, where)
             self._check(event, where)
-            k = len(self.sim.changes)
+            k, first = len(self.sim.changes), len(self.sim.world.obstacles)
             change = self.sim.push(event, where)
         except InvalidInputError as exc:
             self._bad(str(exc))
             return None
         self.applied += 1
         self._added += 0 if event.add is None else event.add.count()
-        self._report(k, where)
+        new = range(first, len(self.sim.world.obstacles))
+        hidden = [i for i in new if self.sim.world.obstacles[i].hidden and i not in change.added]
+        self._report(k, where, f"hidden {', '.join(map(str, hidden))} (known once the sensor sees it)")
         return change
 
     def _check(self, e: Event, where: str) -> None:
@@ -484,14 +486,15 @@ class Stream:
         else:
             self._say(f"warning: {message}; line skipped ({len(self.skipped)} so far)")
 
-    def _report(self, stdin: int | None = None, where: str = "") -> None:
+    def _report(self, stdin: int | None = None, where: str = "", quiet: str = "") -> None:
         """Tell the error stream about the re-plans and stops since the last report (and
-        every reaction to a stream's event: change ``stdin`` on, from ``where``)."""
+        every reaction to a stream's event: change ``stdin`` on, from ``where``; ``quiet``
+        says what it did when the change names nothing)."""
         for k, c in enumerate(self.sim.changes[self._reported :], start=self._reported):
             ours = stdin is not None and k >= stdin
             if c.action == "kept" and not ours:
                 continue
-            what = (f"{where}: " if ours else "") + (c.what() or "a change")
+            what = (f"{where}: " if ours else "") + (c.what() or (quiet if ours else "") or "a change")
             if c.action == "replanned":
                 x, y = c.from_point
                 did = f"re-planned from ({x:.1f}, {y:.1f}) in {c.latency_s * 1e3:.2f} ms"
