@@ -438,3 +438,25 @@ def test_ctrl_c_ends_the_program_with_a_status_line():
     assert code == 130, err
     assert _status(lines).startswith("; beadpath: stopped: interrupted")
     assert "Traceback" not in err
+
+
+def test_the_feed_is_the_speed_the_loop_models():
+    # the events' speed when given: the program's print feed follows it
+    st, out, _ = _stream({"speed": 25}, time_scale=0)
+    st.run(Scripted([]))
+    feeds = {
+        float(g.params["F"])
+        for g in parse_gcode_lines(out.getvalue())
+        if g.command == ("G", 1) and "F" in g.params
+    }
+    assert feeds == {25 * 60.0} and "events' speed 25 mm/s" in out.getvalue()
+    # else the settings' print speed is both (generic-marlin: 40 mm/s)
+    st, out, _ = _stream(time_scale=0)
+    st.run(Scripted([]))
+    feeds = {
+        float(g.params["F"])
+        for g in parse_gcode_lines(out.getvalue())
+        if g.command == ("G", 1) and "F" in g.params
+    }
+    assert feeds == {40 * 60.0} and st.sim.events.speed == 40
+    assert "speed 40 mm/s from the settings" in out.getvalue()

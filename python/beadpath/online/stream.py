@@ -246,7 +246,8 @@ class Stream:
         if not isinstance(events, Events):
             raise InvalidInputError.of("events", type(events).__name__, "expected beadpath.online.Events")
         s = s.model_copy(deep=True)
-        if "speed" in events.model_fields_set:
+        given = "speed" in events.model_fields_set
+        if given:
             try:
                 s.print_speed = events.speed  # the program's feed is the speed the loop models
             except ValidationError:
@@ -271,7 +272,7 @@ class Stream:
         self.keep_arcs = keeps_arcs(s)
         speed_note = (
             f"feed from the events' speed {events.speed:g} mm/s"
-            if "speed" in events.model_fields_set
+            if given
             else f"speed {s.print_speed:g} mm/s from the settings"
         )
         self.program = PrintProgram(
@@ -455,7 +456,9 @@ class Stream:
         self._added += 0 if event.add is None else event.add.count()
         new = range(first, len(self.sim.world.obstacles))
         hidden = [i for i in new if self.sim.world.obstacles[i].hidden and i not in change.added]
-        self._report(k, where, f"hidden {', '.join(map(str, hidden))} (known once the sensor sees it)")
+        ids = ", ".join(map(str, hidden))
+        quiet = f"hidden {ids} (known once the sensor sees it)" if hidden else "nothing"
+        self._report(k, where, quiet)
         return change
 
     def _check(self, e: Event, where: str) -> None:
