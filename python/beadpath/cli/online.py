@@ -9,7 +9,9 @@ last line of the program is ``; beadpath: completed: ...`` or ``; beadpath: stop
 <reason>``. Exit codes: 0 completed; 1 stopped (a change left no clear way to finish, or
 the committed look-ahead unclear); 2 bad input (the scene, events, settings or an
 option, before anything is written; a bad stdin line is skipped with a warning and
-makes the exit code 2 at the end, or stops the print at once with ``--strict``).
+makes the exit code 2 at the end, or stops the print at once with ``--strict``); 130
+interrupted (Ctrl-C: the program ends after the lines already sent). An output that
+closes stops the print (exit 1).
 """
 
 from __future__ import annotations
@@ -47,7 +49,10 @@ def online_cmd(
             "`beadpath simulate` reads it.",
         ),
     ] = None,
-    fmt: Annotated[str, typer.Option("--format", "-f", help=or_list(list(FORMATS)) + ".")] = "gcode",
+    fmt: Annotated[
+        str,
+        typer.Option("--format", "-f", help=or_list(list(FORMATS)) + " (RAPID and KRL cannot be streamed)."),
+    ] = "gcode",
     settings: Annotated[
         str | None,
         typer.Option(
@@ -86,7 +91,7 @@ def online_cmd(
     A line is written only once its piece is inside the committed look-ahead (never
     re-planned). The last line is `; beadpath: completed: ...` or `; beadpath: stopped:
     <reason>`; exit 0 completed, 1 stopped, 2 bad input (a bad stdin line is skipped and
-    counted, or stops the print with --strict)."""
+    counted, or stops the print with --strict), 130 interrupted."""
     with bad_input():
         check_format(fmt)
         inputs = (

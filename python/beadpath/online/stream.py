@@ -18,8 +18,9 @@ and no end template. A bad line (not JSON, a bad field, an id not on the site, a
 a hidden obstacle without a sensor) is reported on the error stream naming ``stdin line
 N`` and the field, counted, and skipped: stopping a print half done for a typing error
 wastes the structure and leaves the machine where it is; ``strict`` stops instead
-(after the lines already sent). :meth:`Stream.exit_code`: 0 completed, 1 stopped, 2 a
-bad line (skipped, or stopped on with ``strict``).
+(after the lines already sent). An interrupt or an output that closes ends the program
+after the lines already sent. :meth:`Stream.exit_code`: 0 completed, 1 stopped (or the
+output closed), 2 a bad line (skipped, or stopped on with ``strict``), 130 interrupted.
 """
 
 from __future__ import annotations
