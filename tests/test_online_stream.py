@@ -460,3 +460,22 @@ def test_the_feed_is_the_speed_the_loop_models():
     }
     assert feeds == {40 * 60.0} and st.sim.events.speed == 40
     assert "speed 40 mm/s from the settings" in out.getvalue()
+
+
+class Trickle(io.BytesIO):
+    """A stream that gives at most 7 bytes a read (a line arrives in pieces)."""
+
+    def read1(self, n: int = -1) -> bytes:
+        return super().read1(min(7, n if n > 0 else 7))
+
+
+def test_the_line_reader_reads_past_a_long_line_arriving_in_pieces():
+    data = b"y" * 45 + b"\n" + b'{"remove": [1]}\n' + b"z" * 30
+    reader = LineReader(Trickle(data), limit=20)
+    items: list[Incoming] = []
+    while not (items and items[-1].eof):
+        reader.wait(0.01)
+        items += reader.ready()
+    assert "46 bytes" in items[0].error
+    assert items[1].text == '{"remove": [1]}'
+    assert "30 bytes" in items[2].error and items[3].eof

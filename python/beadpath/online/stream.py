@@ -26,6 +26,7 @@ output closed), 2 a bad line (skipped, or stopped on with ``strict``), 130 inter
 from __future__ import annotations
 
 import math
+import os
 import queue
 import threading
 import time
@@ -117,7 +118,15 @@ class LineSource(Protocol):
 class LineReader:
     """Lines of a binary stream (standard input) read on a daemon thread and queued, so
     the stream's motion never waits for input; a line longer than ``limit`` bytes is
-    reported (and read past) without being held in memory whole."""
+    reported (and read past) without being held in memory whole.
+
+    A stream with a file descriptor is read with :func:`os.read` on it, not through its
+    buffered reader: a thread blocked in the buffered reader holds its lock, and the
+    interpreter aborts at exit when it cannot take that lock (an input still open when
+    the print ends, or at Ctrl-C)."""
+
+    #: Bytes asked for per read.
+    CHUNK = 1 << 16
 
     def __init__(self, stream: BinaryIO, limit: int = MAX_LINE) -> None:
         self._q: queue.Queue[Incoming] = queue.Queue()
@@ -125,38 +134,73 @@ class LineReader:
         self._eof = False
         self._limit = limit
         self._stream = stream
+        try:
+            self._fd: int | None = stream.fileno()
+        except (AttributeError, OSError, ValueError):
+            self._fd = None
         self._waiting = threading.Event()  # the thread waits in a read, everything before queued
         self._done = threading.Event()  # the thread read the end of the input
-        self._thread = threading.Thread(target=self._read, args=(stream,), daemon=True)
+        self._thread = threading.Thread(target=self._read, daemon=True)
         self._thread.start()
 
-    def _read(self, stream: BinaryIO) -> None:
+    def _chunk(self) -> bytes:
+        if self._fd is not None:
+            return os.read(self._fd, self.CHUNK)
+        read1 = getattr(self._stream, "read1", None)
+        return read1(self.CHUNK) if read1 is not None else self._stream.read(self.CHUNK)
+
+    def _read(self) -> None:
         n = 0
+        buf = bytearray()
+        skipping = 0  # bytes of a line too long, read past so far (0: not in one)
         try:
             while True:
                 self._waiting.set()
-                raw = stream.readline(self._limit + 1)
+                data = self._chunk()
                 self._waiting.clear()
-                if not raw:
+                if not data:
                     break
+                buf += data
+                while True:
+                    k = buf.find(b"\n")
+                    if k < 0:
+                        if skipping or len(buf) > self._limit:
+                            skipping += len(buf)
+                            buf.clear()
+                        break
+                    line = bytes(buf[:k])
+                    del buf[: k + 1]
+                    n += 1
+                    if skipping:
+                        self._long(n, skipping + len(line) + 1)
+                        skipping = 0
+                    else:
+                        self._line(n, line + b"\n")
+            if skipping:
+                self._long(n + 1, skipping)
                 n += 1
-                if len(raw) > self._limit and not raw.endswith(b"\n"):
-                    size = len(raw)
-                    while raw and not raw.endswith(b"\n"):  # read past the rest of the line
-                        raw = stream.readline(self._limit + 1)
-                        size += len(raw)
-                    self._q.put(Incoming(n, error=f"a line of {size:,} bytes; at most {self._limit:,}"))
-                    continue
-                try:
-                    text = raw.decode("utf-8")
-                except UnicodeDecodeError as exc:
-                    self._q.put(Incoming(n, error=f"not UTF-8 ({exc.reason} at byte {exc.start})"))
-                    continue
-                self._q.put(Incoming(n, text=text.rstrip("\r\n")))
+            elif buf:
+                n += 1
+                self._line(n, bytes(buf))
         except (OSError, ValueError) as exc:  # a closed or broken input ends it
-            self._q.put(Incoming(n + 1, error=f"cannot read the input ({exc})"))
+            n += 1
+            self._q.put(Incoming(n, error=f"cannot read the input ({exc})"))
         self._q.put(Incoming(n + 1, eof=True))
         self._done.set()
+
+    def _long(self, n: int, size: int) -> None:
+        self._q.put(Incoming(n, error=f"a line of {size:,} bytes; at most {self._limit:,}"))
+
+    def _line(self, n: int, raw: bytes) -> None:
+        if len(raw) > self._limit:
+            self._long(n, len(raw))
+            return
+        try:
+            text = raw.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            self._q.put(Incoming(n, error=f"not UTF-8 ({exc.reason} at byte {exc.start})"))
+            return
+        self._q.put(Incoming(n, text=text.rstrip("\r\n")))
 
     def settle(self, timeout: float = 5.0) -> None:
         """Return once every byte the input holds now is read and its lines queued (or
@@ -164,9 +208,8 @@ class LineReader:
         ``time_scale`` 0. Without a pollable file descriptor it returns at once."""
         import select
 
-        try:
-            fd = self._stream.fileno()
-        except (AttributeError, OSError, ValueError):
+        fd = self._fd
+        if fd is None:
             return
         end = time.monotonic() + timeout
         while not self._done.is_set() and time.monotonic() < end:
