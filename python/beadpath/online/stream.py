@@ -547,6 +547,8 @@ class Stream:
                 did = f"re-planned from ({x:.1f}, {y:.1f}) in {c.latency_s * 1e3:.2f} ms"
             elif c.action == "stopped":
                 did = f"stop: {c.reason}"
+            elif c.action == "planned":
+                did = "known at the start, in the first plan"
             else:
                 did = "the path stays clear"
             self._say(f"{c.at_length:.1f} mm ({c.at_time:.2f} s): {what}: {did}")
