@@ -313,6 +313,8 @@ class Simulator:
         """A change happening now (a stream's event): its ids are given here (see
         :meth:`World.stream_event`) and the machine reacts at once."""
         self.start()
+        if event.add is not None and event.hidden and self.events.sensor is None:
+            raise InvalidInputError.of(f"{where}.hidden", "true", "a hidden obstacle needs a sensor (events file)")
         added, removed, moved = self.world.stream_event(event, self.s, where)
         change = self._change()
         self._take(event, added, removed, moved, change)
@@ -403,9 +405,11 @@ class Simulator:
                 self._know(t)
                 change.added.append(k)
         for k in removed:
+            if obstacles[k].gone_at is not None:
+                continue  # gone already (a stream's line took it away first)
             self._forget(obstacles[k])
             change.removed.append(k)
-        if moved is not None and e.move is not None:
+        if moved is not None and e.move is not None and obstacles[e.move.id].gone_at is None:
             old = obstacles[e.move.id]
             was_known = old.core is not None
             self._forget(old)
