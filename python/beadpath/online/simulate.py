@@ -314,7 +314,8 @@ class Simulator:
         :meth:`World.stream_event`) and the machine reacts at once."""
         self.start()
         if event.add is not None and event.hidden and self.events.sensor is None:
-            raise InvalidInputError.of(f"{where}.hidden", "true", "a hidden obstacle needs a sensor (events file)")
+            why = "a hidden obstacle needs a sensor (the events file's)"
+            raise InvalidInputError.of(f"{where}.hidden", "true", why)
         added, removed, moved = self.world.stream_event(event, self.s, where)
         change = self._change()
         self._take(event, added, removed, moved, change)
