@@ -10,6 +10,7 @@ The planners, geometry and metrics live in the Rust core (:mod:`beadpath._core`)
 package holds the scene model, the API, plotting and the CLI.
 """
 
+from beadpath import online  # bp.online: online printing (issue 17); bp.simulate its one call
 from beadpath._core import Environment, __version__
 from beadpath.api import (
     GridMap,
@@ -32,6 +33,7 @@ from beadpath.errors import (
     SceneError,
     UnknownPlannerError,
 )
+from beadpath.online import simulate
 from beadpath.print_result import PrintResult
 from beadpath.scene import Obstacles, Scene, Structure, Workspace
 from beadpath.site import Site
@@ -59,7 +61,9 @@ __all__ = [
     "Workspace",
     "__version__",
     "grid_path",
+    "online",
     "plan",
     "plan_print",
     "planners",
+    "simulate",
 ]

@@ -18,6 +18,7 @@ from beadpath.cli.export import export_cmd
 from beadpath.cli.plan import plan
 from beadpath.cli.planners import list_planners
 from beadpath.cli.scene import scene_app
+from beadpath.cli.simulate import simulate_cmd
 from beadpath.cli.study import study_app
 from beadpath.cli.verify import verify_cmd
 from beadpath.cli.view import view_cmd
@@ -36,6 +37,7 @@ app.command("export")(export_cmd)
 app.command("verify")(verify_cmd)
 app.command("view")(view_cmd)
 app.command("plan")(plan)
+app.command("simulate")(simulate_cmd)
 app.command("demo")(demo)
 app.command("planners")(list_planners)
 app.add_typer(study_app, name="study")
