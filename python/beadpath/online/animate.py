@@ -201,6 +201,13 @@ def _differing(before: Sequence[Element], after: Sequence[Element]) -> tuple[lis
     return list(before[i : len(before) - j]), list(after[i : len(after) - j])
 
 
+def _wrap(text: str, width: int = 72, lines: int = 3) -> str:
+    """``text`` in at most ``lines`` lines of ``width`` characters (the last shortened)."""
+    import textwrap
+
+    return "\n".join(textwrap.wrap(text, width, max_lines=lines, placeholder=" \u2026"))
+
+
 def _short(text: str, n: int) -> str:
     return text if len(text) <= n else text[: n - 1] + "\u2026"
 
@@ -244,7 +251,7 @@ class Animation:
         #: Render time of the last :meth:`render` (s).
         self.render_s = 0.0
         self._images: list[np.ndarray] | None = None
-        self._palette: Any = None
+        self._paletted_frames: list[Any] | None = None
 
     # ----------------------------------------------------------------- schedule
 
@@ -583,12 +590,12 @@ class Animation:
             lat = f", {c.latency_s * 1e3:.2f} ms" if c.from_point is not None else ""
             note = f"{c.at_length:.0f} mm: {_short(c.what(), 40)}: {c.action}{lat}"
             if c.action == "stopped":
-                note += "\n" + _short(c.reason, 90)
+                note += "\n" + _wrap(c.reason)
         else:
             for line in (self.before_line, self.after_line, self.from_mark):
                 line.set_data([], [])
         if last:
-            note = r.outcome if r.outcome == "completed" else "stopped: " + _short(r.reason, 90)
+            note = r.outcome if r.outcome == "completed" else _wrap("stopped: " + r.reason)
         return clock, note
 
     def _texts(self, image: Any, clock: str, note: str) -> None:
@@ -671,12 +678,15 @@ class Animation:
         as Pillow images."""
         from PIL import Image
 
-        images = self.render()
-        if self._palette is None:
+        if self._paletted_frames is None:
+            images = self.render()
             picks = sorted({len(images) - 1, 0, *list(self.moments.values())[:6]})
             sample_img = Image.fromarray(np.concatenate([images[k] for k in picks], axis=0))
-            self._palette = sample_img.quantize(colors=256, method=Image.Quantize.MEDIANCUT)
-        return [Image.fromarray(a).quantize(palette=self._palette, dither=Image.Dither.NONE) for a in images]
+            palette = sample_img.quantize(colors=256, method=Image.Quantize.MEDIANCUT)
+            self._paletted_frames = [
+                Image.fromarray(a).quantize(palette=palette, dither=Image.Dither.NONE) for a in images
+            ]
+        return self._paletted_frames
 
     def save_gif(self, path: str | Path) -> Path:
         """Write the animation as a GIF (looping); the path."""

@@ -10,7 +10,7 @@ images, so it plays the same from a file, offline, as an e-mail attachment.
 matplotlib's ``to_jshtml`` was not taken: its page loads Font Awesome from a CDN (a
 network reference), it draws every frame again (without the animation's blitting) and
 embeds full-colour PNGs; this player embeds the frames already drawn for the GIF, in
-its palette (about a third of the size).
+its palette (a third of the size: 0.31 MB against 0.90 MB for 12 frames of the example).
 """
 
 from __future__ import annotations
