@@ -215,12 +215,20 @@ def simulate_cmd(
         console.print(anim_line, highlight=False)
     console.print(f"wrote {out}/", highlight=False)
     gcode = out / "print.gcode"
-    console.print(
-        f"export and verify:\n  beadpath export {out / 'toolpath.json'} --format gcode -o {gcode}\n"
-        f"  beadpath verify {gcode} --scene {out / 'world.yaml'}",
-        highlight=False,
-        markup=False,
-    )
+    if result.outcome == "completed":
+        console.print(
+            f"export and verify:\n  beadpath export {out / 'toolpath.json'} --format gcode -o {gcode}\n"
+            f"  beadpath verify {gcode} --scene {out / 'world.yaml'}",
+            highlight=False,
+            markup=False,
+        )
+    else:
+        console.print(
+            "the machine stopped: toolpath.json holds what was printed (a leg ends where the print "
+            "stopped, so `beadpath export` refuses it)",
+            highlight=False,
+            markup=False,
+        )
     if result.outcome != "completed":
         raise typer.Exit(code=EXIT_NO)
 
@@ -253,7 +261,9 @@ def changes_table(result: SimulationResult) -> Table:
             f"{c.latency_s * 1e3:.2f}" if c.from_point is not None else "-",
             escape(_short(c.reason, 60)),
         )
-    if len(shown) < len(changes):
+    if not changes:
+        table.caption = "no change: the site held nothing the start did not know"
+    elif len(shown) < len(changes):
         table.caption = f"{len(changes) - len(shown)} kept changes not listed"
     return table
 
@@ -278,7 +288,8 @@ def summary_table(result: SimulationResult, wall_s: float, name: str) -> Table:
     table.add_row("changes", str(len(result.changes)))
     table.add_row("re-plans", f"{result.replans} ({s['late_replans']} late)")
     table.add_row(
-        "latency max / median ms", f"{max(lat, default=0.0) * 1e3:.2f} / {s['latency_s']['median'] * 1e3:.2f}"
+        "latency max / median ms",
+        f"{max(lat) * 1e3:.2f} / {s['latency_s']['median'] * 1e3:.2f}" if lat else "- (no re-plan)",
     )
     if offline is None:
         table.add_row("offline length mm", "- (--no-offline)")
