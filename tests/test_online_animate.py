@@ -99,7 +99,7 @@ def test_the_frames_hold_each_replan_at_its_moment(result, anim):
     assert len(anim.lengths) == 40 and len(anim.render()) == 40
     assert anim.lengths[0] == 0.0 and math.isclose(anim.lengths[-1], result.printed_length)
     assert np.all(np.diff(anim.lengths) >= 0)
-    acted = [c for c in result.changes if c.action != "kept"]
+    acted = [c for c in result.changes if c.action in ("replanned", "stopped")]
     assert sorted(anim.moments) == [c.index for c in acted]
     for c in acted:
         k = anim.moments[c.index]

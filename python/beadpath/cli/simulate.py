@@ -26,7 +26,7 @@ from beadpath.cli.common import EXIT_NO, Force, bad_input, console, fmt_value, p
 from beadpath.cli.output import FILLET_RADIUS_HELP, SMOOTH_HELP
 from beadpath.errors import InvalidInputError
 from beadpath.online import STRATEGIES, load_events, simulate
-from beadpath.online.animate import ANIMATION_FORMATS, DEFAULT_FRAMES, MAX_FRAMES
+from beadpath.online.animate import ACTED, ANIMATION_FORMATS, DEFAULT_FRAMES, MAX_FRAMES
 from beadpath.online.result import SimulationResult
 from beadpath.outputs import check_dir, same_file, writing
 from beadpath.scene import Scene
@@ -243,13 +243,13 @@ def changes_table(result: SimulationResult) -> Table:
     changes = result.changes
     shown = changes
     if len(changes) > MAX_ROWS:
-        acted = [c for c in changes if c.action != "kept"]
-        kept = [c for c in changes if c.action == "kept"]
+        acted = [c for c in changes if c.action in ACTED]
+        kept = [c for c in changes if c.action not in ACTED]
         shown = sorted((acted + kept)[:MAX_ROWS], key=lambda c: c.index)
     table = Table(title=f"changes ({len(changes)}; replans.json has each in full)", title_justify="left")
     for h in ("#", "length mm", "time s", "what", "action", "latency ms", "reason"):
         table.add_column(h, justify="right" if h in ("#", "length mm", "time s", "latency ms") else "left")
-    style = {"kept": "", "replanned": "green", "stopped": "red"}
+    style = {"replanned": "green", "stopped": "red"}
     for c in shown:
         action = escape(c.action + (" (late)" if c.late else ""))
         table.add_row(

@@ -48,6 +48,7 @@ from beadpath.outputs import writing
 from beadpath.toolpath import Arc, Element
 
 __all__ = [
+    "ACTED",
     "ANIMATION_FORMATS",
     "DEFAULT_FRAMES",
     "MAX_FRAMES",
@@ -59,6 +60,9 @@ __all__ = [
 
 #: The formats :func:`animate` writes, by name: the file each writes.
 ANIMATION_FORMATS = {"gif": "animation.gif", "html": "animation.html"}
+#: The actions a frame is held for and highlighted (a ``kept`` change, or ``planned``:
+#: what was known at the start, changes no path).
+ACTED = ("replanned", "stopped")
 #: Frames of an animation unless told.
 DEFAULT_FRAMES = 120
 #: The most frames an animation may have.
@@ -259,7 +263,7 @@ class Animation:
         """The printed length of each frame, and the frame of each re-plan or stop
         (change index -> frame)."""
         tl = self.timeline
-        events = [c for c in self.result.changes if c.action != "kept"]
+        events = [c for c in self.result.changes if c.action in ACTED]
         keep = events[: self.frames // 3]
         base = np.linspace(0.0, tl.total, self.frames - len(keep))
         lengths = np.sort(np.concatenate((base, [c.at_length for c in keep])))
