@@ -26,7 +26,7 @@ from beadpath.cli.common import EXIT_NO, Force, bad_input, console, fmt_value, p
 from beadpath.cli.output import FILLET_RADIUS_HELP, SMOOTH_HELP
 from beadpath.errors import InvalidInputError
 from beadpath.online import STRATEGIES, load_events, simulate
-from beadpath.online.animate import ACTED, ANIMATION_FORMATS, DEFAULT_FRAMES, MAX_FRAMES
+from beadpath.online.animate import ACTED, ANIMATION_FORMATS, DEFAULT_FRAMES, MAX_FRAMES, animate
 from beadpath.online.result import SimulationResult
 from beadpath.outputs import check_dir, same_file, writing
 from beadpath.scene import Scene
@@ -198,8 +198,6 @@ def simulate_cmd(
             result.save(out)
     anim_line = ""
     if formats:
-        from beadpath.online.animate import animate
-
         with bad_input():
             t1 = time.perf_counter()
             _, anim = animate(result, out, formats, frames)
