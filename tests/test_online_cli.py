@@ -137,7 +137,11 @@ def test_no_animation_writes_none(tmp_path):
     out = tmp_path / "n"
     assert not any((out / n).exists() for n in ("animation.gif", "animation.html", "frame.png"))
     summary = json.loads((out / "simulation.json").read_text())
-    assert summary["strategy"] == "always" and summary["replans"] == summary["changes"]
+    changes = json.loads((out / "replans.json").read_text())["changes"]
+    assert summary["strategy"] == "always"
+    # every change after the start is a re-plan
+    assert all(c["from_point"] is not None for c in changes if c["action"] != "planned")
+    assert summary["replans"] == sum(c["action"] != "planned" for c in changes) > 0
     assert code == (0 if summary["outcome"] == "completed" else 1), text
 
 

@@ -183,14 +183,16 @@ def _shapely_path(geom: Any) -> Any:
     return MPath(verts, codes)
 
 
+def _numbers(e: Element) -> tuple[float, ...]:
+    if isinstance(e, Arc):
+        return (1.0, e.cx, e.cy, e.r, e.start, e.sweep)
+    return (0.0, *e.start, *e.end)
+
+
 def _same(a: Element, b: Element) -> bool:
-    if type(a) is not type(b):
-        return False
-    if isinstance(a, Arc) and isinstance(b, Arc):
-        va, vb = (a.cx, a.cy, a.r, a.start, a.sweep), (b.cx, b.cy, b.r, b.start, b.sweep)
-    else:
-        va, vb = (*a.start, *a.end), (*b.start, *b.end)  # type: ignore[union-attr]
-    return all(abs(x - y) <= 1e-6 for x, y in zip(va, vb, strict=True))
+    """``a`` and ``b`` are the same element (to 1e-6)."""
+    va, vb = _numbers(a), _numbers(b)
+    return len(va) == len(vb) and all(abs(x - y) <= 1e-6 for x, y in zip(va, vb, strict=True))
 
 
 def _differing(before: Sequence[Element], after: Sequence[Element]) -> tuple[list[Element], list[Element]]:
@@ -327,7 +329,7 @@ class Animation:
             fontsize=9,
             y=0.985,
         )
-        verts = np.asarray(r.scene.structure.vertices, dtype=np.float64)
+        verts = np.asarray(tl.vertices, dtype=np.float64)
         ax.plot(verts[:, 0], verts[:, 1], "o", color="darkgreen", markersize=4, zorder=6)
         for i, (x, y) in enumerate(verts):
             ax.annotate(str(i), (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, zorder=6)
@@ -434,7 +436,7 @@ class Animation:
             )
         )
         ax.add_collection(self.bead, autolim=False)
-        kw = {"solid_capstyle": "round", "animated": True}
+        kw: dict[str, Any] = {"solid_capstyle": "round", "animated": True}
         (self.centre,) = ax.plot([], [], "-", color=_BEAD, linewidth=1.2, zorder=4, **kw)
         (self.after_line,) = ax.plot([], [], "-", color=_AFTER, linewidth=2.2, alpha=0.9, zorder=4.4, **kw)
         (self.before_line,) = ax.plot([], [], "--", color=_BEFORE, linewidth=1.8, zorder=4.5, **kw)

@@ -66,6 +66,10 @@ class Timeline:
         ]
         #: The length printed in all (mm).
         self.total = length_of(self.printed)
+        structure = result.scene.structure
+        assert structure is not None  # an online print has one structure
+        #: The structure's vertices.
+        self.vertices: list[Point2] = [(float(x), float(y)) for x, y in structure.vertices]
         self.lookahead = float(result.lookahead)
         self.speed = float(result.speed)
         self.plans = self._plans()
@@ -114,7 +118,7 @@ class Timeline:
             return start_of(rest[0][0])
         if head:
             return end_of(head[-1][0])
-        return tuple(self.result.scene.structure.vertices[0])  # type: ignore[return-value]
+        return self.vertices[0]
 
     def heading(self, s: float) -> float:
         """The direction of travel (radians) at ``s`` mm printed (at the end: the last)."""
@@ -123,7 +127,7 @@ class Timeline:
             return heading_at(rest[0][0], 0.0)
         if head:
             return heading_at(head[-1][0], 1.0)
-        v = self.result.scene.structure.vertices
+        v = self.vertices
         return math.atan2(v[1][1] - v[0][1], v[1][0] - v[0][0])
 
     def ahead(self, s: float) -> tuple[list[Element], list[Element]]:
