@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rich.markup import escape
 from rich.table import Table
 
-from beadpath.api import PlanResult
 from beadpath.cli.common import bad_input, fmt_value
 from beadpath.outputs import check_dir, writing
-from beadpath.print_result import PrintResult
+
+if TYPE_CHECKING:
+    from beadpath.api import PlanResult
+    from beadpath.print_result import PrintResult
 
 __all__ = [
     "COLUMNS",
@@ -88,6 +90,8 @@ def write_outputs(
     and each of ``layers`` alone as plot-layer-K.png) and the viewer page view.html
     (:func:`beadpath.view.write_view`); bad input (exit 2) when one of them
     is an input, the directory is a file, or a write fails (see :mod:`beadpath.outputs`)."""
+    from beadpath.print_result import PrintResult
+
     with bad_input():
         check_dir(out, OUTPUT_NAMES + layer_plot_names(layers), inputs)
         with writing(out):

@@ -32,6 +32,29 @@ layer shifts; :data:`~beadpath.study.worker.PRINT_COLUMNS`)::
         planners: [tangent]
         x: join
         print: {join: [false, true], lift: [never, when_needed]}
+
+**Online.** A sweep with an ``online`` section prints each scene's structure online under
+scenarios drawn from it (:mod:`beadpath.study.online`): its axes (hidden share, late
+obstacles, sensor range, fov, noise, margin, look-ahead, speed, strategy) are swept with
+the planners, ``x`` may name one of them, and ``scene_seeds`` (any sweep) lists the scene
+seeds explicitly (feasible ones, say)::
+
+      - name: range
+        cases: [{structure: closed, arrangement: random, count: 64}]
+        scene_seeds: [5, 6, 9]
+        planners: [tangent, astar]
+        x: range
+        online: {hidden: [0.5], range: [75, 150, 300], strategy: [unclear, always]}
+
+**Your own scenes.** ``scenes`` at the top gives scene files (relative to the study file)
+to every sweep that names no scenes of its own; a sweep may also say ``scene: FILE`` for
+one file. The report then leaves out what compares with the paper::
+
+    name: my-site
+    seeds: 1
+    scenes: [site-a.yaml, site-b.yaml]
+    sweeps:
+      - {name: planners, planners: [tangent, astar, rrt_connect]}
 """
 
 from __future__ import annotations
@@ -61,6 +84,7 @@ __all__ = [
     "Table1Row",
     "estimate_trials",
     "load_config",
+    "online_config_path",
     "paper_config_path",
     "print_config_path",
 ]
@@ -163,6 +187,17 @@ class Sweep(_Strict):
         description="Print options to sweep (cartesian product): layer_mode, join, order, seam, "
         "seam_vertex, max_layer_shift, lift, lift_height, layers.",
     )
+    online: dict[str, list[Any]] = Field(
+        default_factory=dict,
+        description="Online scenario axes to sweep (cartesian product; see beadpath.study.online): "
+        "hidden, late, range, fov, noise, margin, lookahead, speed, strategy.",
+    )
+    scene_seeds: list[Annotated[int, Field(ge=0, le=MAX_SEED, strict=True)]] | None = Field(
+        default=None,
+        min_length=1,
+        max_length=MAX_SEEDS,
+        description="Explicit scene seeds (e.g. feasible ones) instead of seed_start .. + seeds.",
+    )
     planners: Literal["all"] | list[str | PlannerEntry] = Field(
         description="`all` (every registered planner) or a list of names / entries."
     )
@@ -197,6 +232,18 @@ class Sweep(_Strict):
         default_factory=dict,
         description="The paper's values for the report, e.g. density limits by structure-arrangement.",
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _one_scene(cls, data: Any) -> Any:
+        # ``scene: FILE`` is ``scenes: [FILE]``
+        if isinstance(data, dict) and "scene" in data:
+            data = dict(data)
+            one = data.pop("scene")
+            if "scenes" in data:
+                raise ValueError("give scene or scenes, not both")
+            data["scenes"] = [one]
+        return data
 
     @model_validator(mode="after")
     def _scenes(self) -> Sweep:
@@ -233,7 +280,14 @@ class Sweep(_Strict):
     @property
     def is_print(self) -> bool:
         """True when the sweep plans print scenes (files, floor plans) or sweeps print options."""
-        return self.scenes is not None or self.floor_plans is not None or bool(self.print_axes)
+        return not self.online and (
+            self.scenes is not None or self.floor_plans is not None or bool(self.print_axes)
+        )
+
+    @property
+    def is_online(self) -> bool:
+        """True when the sweep prints online under drawn scenarios (an ``online:`` section)."""
+        return bool(self.online)
 
     @field_validator("grid")
     @classmethod
@@ -303,10 +357,27 @@ class StudyConfig(_Strict):
     time_limit: float | None = Field(
         default=None, gt=0, allow_inf_nan=False, strict=True, description="Wall-time budget per leg (s)."
     )
+    scenes: list[str] | None = Field(
+        default=None,
+        description="Scene files (relative to the study file) for every sweep that gives no "
+        "counts, cases, scenes or floor_plans.",
+    )
     sweeps: list[Sweep] = Field(min_length=1)
     table1: list[Table1Row] = Field(default_factory=list)
     paper_claims: list[PaperClaim] = Field(default_factory=list)
     examples: bool = Field(default=True, description="Draw example scenes of the performance cases.")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _own_scenes(cls, data: Any) -> Any:
+        # the study's ``scenes`` go to each sweep that names no scenes of its own
+        return _with_own_scenes(data)
+
+    @property
+    def on_paper_scenes(self) -> bool:
+        """True when some sweep plans the paper's scenes (counts or cases), so the report
+        compares with the paper; False for a study of scene files and floor plans only."""
+        return any(s.scenes is None and s.floor_plans is None for s in self.sweeps)
 
     @model_validator(mode="after")
     def _names(self) -> StudyConfig:
@@ -351,6 +422,8 @@ class StudyConfig(_Strict):
         for s in data["sweeps"]:
             if s["seeds"] is not None:
                 s["seeds"] = min(s["seeds"], seeds)
+            if s["scene_seeds"] is not None:
+                s["scene_seeds"] = s["scene_seeds"][:seeds]
         try:
             cfg = StudyConfig.model_validate(data)
         except ValidationError as exc:
@@ -361,6 +434,25 @@ class StudyConfig(_Strict):
     def to_yaml(self) -> str:
         """The config as YAML (unset defaults included)."""
         return yaml.safe_dump(self.model_dump(mode="json", by_alias=True), sort_keys=False)
+
+
+#: A sweep's keys that choose its scenes (one of them).
+_SCENE_KEYS = ("counts", "cases", "scenes", "scene", "floor_plans")
+
+
+def _with_own_scenes(data: Any) -> Any:
+    """``data`` with the study's ``scenes`` given to every sweep (a mapping) that has none
+    of :data:`_SCENE_KEYS`; anything else unchanged (the models name what is wrong)."""
+    if not isinstance(data, dict) or data.get("scenes") is None or not isinstance(data.get("sweeps"), list):
+        return data
+    files = data["scenes"]
+    return {
+        **data,
+        "sweeps": [
+            {**s, "scenes": files} if isinstance(s, dict) and not any(k in s for k in _SCENE_KEYS) else s
+            for s in data["sweeps"]
+        ],
+    }
 
 
 def _is_union_tag(part: Any) -> bool:
@@ -436,10 +528,12 @@ def _check_registry(cfg: StudyConfig) -> list[str]:
                 if e.name in reg:
                     check_params(f"{base}.{key}", e.name, getattr(s, key), False)
         problems += _print_problems(base, s)
-        axes = {k for e in entries for k in e.grid} | set(s.grid) | set(s.print_axes)
+        problems += _online_problems(base, s)
+        axes = {k for e in entries for k in e.grid} | set(s.grid) | set(s.print_axes) | set(s.online)
         if s.x != "count" and s.x not in axes:
             problems.append(
-                f"invalid {base}.x = {s.x!r}: must be 'count', a parameter of the grid or a print axis"
+                f"invalid {base}.x = {s.x!r}: must be 'count', a parameter of the grid, a print or an "
+                "online axis"
             )
         if s.x == "count" and s.counts is not None and not isinstance(s.counts, list):
             problems.append(f"invalid {base}.x = 'count': counts are derived; sweep a parameter instead")
@@ -469,6 +563,37 @@ def _print_problems(base: str, sweep: Sweep) -> list[str]:
             problems.append(f"invalid {field} = {values!r}: a value repeats")
     if sweep.print_axes and isinstance(sweep.counts, DerivedCount):
         problems.append(f"invalid {base}.print = {sweep.print_axes!r}: not with derived counts")
+    return problems
+
+
+def _online_problems(base: str, sweep: Sweep) -> list[str]:
+    """What is wrong with a sweep's online axes, each naming its field."""
+    from beadpath.study.online import ONLINE_OPTIONS, check_online_option
+
+    problems = []
+    for name, values in sweep.online.items():
+        field = f"{base}.online.{name}"
+        if name not in ONLINE_OPTIONS:
+            problems.append(
+                f"invalid {field} = {values!r}: not an online option; options: {', '.join(ONLINE_OPTIONS)}"
+            )
+            continue
+        if not values:
+            problems.append(f"invalid {field} = []: give at least one value")
+        for i, x in enumerate(values):
+            try:
+                check_online_option(name, x, f"{field}[{i}]")
+            except InvalidInputError as exc:
+                problems.append(str(exc))
+        if len({repr(x) for x in values}) != len(values):
+            problems.append(f"invalid {field} = {values!r}: a value repeats")
+    if sweep.online:
+        if sweep.print_axes or sweep.floor_plans is not None:
+            problems.append(
+                f"invalid {base}.online = {sweep.online!r}: not with print options or floor plans"
+            )
+        if isinstance(sweep.counts, DerivedCount):
+            problems.append(f"invalid {base}.online = {sweep.online!r}: not with derived counts")
     return problems
 
 
@@ -548,9 +673,10 @@ def estimate_trials(cfg: StudyConfig) -> int:
             for values in e.grid.values():
                 combos *= len(values)
             per_planner += combos
-        for values in s.print_axes.values():
+        for values in [*s.print_axes.values(), *s.online.values()]:
             per_planner *= len(values)
-        total += families * (s.seeds or cfg.seeds) * s.repetitions * per_planner
+        n_seeds = len(s.scene_seeds) if s.scene_seeds is not None else (s.seeds or cfg.seeds)
+        total += families * n_seeds * s.repetitions * per_planner
     return total
 
 
@@ -558,17 +684,31 @@ def load_config(path: str | Path) -> StudyConfig:
     """Read and validate a study YAML file (read under the limits of :mod:`beadpath.io.text`)."""
     p = Path(path)
     data = load_yaml(p, "study", StudyConfigError)
-    if isinstance(data, dict) and isinstance(data.get("sweeps"), list):
-        for sweep in data["sweeps"]:
-            files = sweep.get("scenes") if isinstance(sweep, dict) else None
-            if isinstance(files, list):
-                sweep["scenes"] = [str((p.parent / f).resolve()) if isinstance(f, str) else f for f in files]
+
+    def here(f: Any) -> Any:
+        return str((p.parent / f).resolve()) if isinstance(f, str) else f
+
+    if isinstance(data, dict):
+        if isinstance(data.get("scenes"), list):
+            data["scenes"] = [here(f) for f in data["scenes"]]
+        for sweep in data.get("sweeps") if isinstance(data.get("sweeps"), list) else []:
+            if not isinstance(sweep, dict):
+                continue
+            if isinstance(sweep.get("scenes"), list):
+                sweep["scenes"] = [here(f) for f in sweep["scenes"]]
+            if "scene" in sweep:
+                sweep["scene"] = here(sweep["scene"])
     return parse_config(data, source=str(p))
 
 
 def paper_config_path() -> Path:
     """The shipped config of the paper's study (``beadpath/study/paper.yaml``)."""
     return Path(__file__).with_name("paper.yaml")
+
+
+def online_config_path() -> Path:
+    """The shipped study of online printing (``beadpath/study/online.yaml``)."""
+    return Path(__file__).with_name("online.yaml")
 
 
 def print_config_path() -> Path:
