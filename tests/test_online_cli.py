@@ -217,3 +217,16 @@ def test_a_stop_exits_1_with_the_files_written(tmp_path):
     assert summary["printed_length"] == pytest.approx(300.0)
     with Image.open(tmp_path / "s" / "animation.gif") as gif:
         assert gif.n_frames == 8
+
+
+def test_the_command_line_copies_of_the_library_constants_agree_and_start_light():
+    from beadpath.cli import simulate as cli
+    from beadpath.online import STRATEGIES, animate
+
+    assert tuple(s.value for s in cli.Strategy) == STRATEGIES
+    assert cli.ANIMATION_FILES == animate.ANIMATION_FORMATS
+    assert (cli.DEFAULT_FRAMES, cli.MAX_FRAMES) == (animate.DEFAULT_FRAMES, animate.MAX_FRAMES)
+    # `beadpath --help` imports the command without numpy, pydantic or shapely
+    code = "import sys, beadpath.cli.main; print(sorted({'numpy', 'pydantic', 'shapely'} & set(sys.modules)))"
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert proc.stdout.strip() == "[]"

@@ -16,7 +16,7 @@ from __future__ import annotations
 import time
 from enum import Enum
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.markup import escape
@@ -25,11 +25,10 @@ from rich.table import Table
 from beadpath.cli.common import EXIT_NO, Force, bad_input, console, fmt_value, parse_params
 from beadpath.cli.output import FILLET_RADIUS_HELP, SMOOTH_HELP
 from beadpath.errors import InvalidInputError
-from beadpath.online import STRATEGIES, load_events, simulate
-from beadpath.online.animate import ACTED, ANIMATION_FORMATS, DEFAULT_FRAMES, MAX_FRAMES, animate
-from beadpath.online.result import SimulationResult
 from beadpath.outputs import check_dir, same_file, writing
-from beadpath.scene import Scene
+
+if TYPE_CHECKING:
+    from beadpath.online.result import SimulationResult
 
 __all__ = ["SIMULATION_NAMES", "simulate_cmd"]
 
@@ -48,6 +47,12 @@ OFFLINE_NAMES: tuple[str, ...] = ("offline/toolpath.json", "offline/toolpath.csv
 FRAME_NAME = "frame.png"
 #: Most changes listed in the table (the re-plans and stops first); replans.json has all.
 MAX_ROWS = 40
+#: The animation's formats and files, its default and largest frame counts: those of
+#: :mod:`beadpath.online.animate` (pinned by tests/test_online_cli.py), written here so
+#: that the command line starts without numpy and pydantic (``beadpath --help``).
+ANIMATION_FILES = {"gif": "animation.gif", "html": "animation.html"}
+DEFAULT_FRAMES = 120
+MAX_FRAMES = 1000
 
 
 class AnimationFormat(str, Enum):
@@ -59,19 +64,17 @@ class AnimationFormat(str, Enum):
 
 
 class Strategy(str, Enum):
-    """The re-planning strategies (``--strategy``; :data:`beadpath.online.STRATEGIES`)."""
+    """The re-planning strategies (``--strategy``; :data:`beadpath.online.STRATEGIES`,
+    pinned by tests/test_online_cli.py)."""
 
     unclear = "unclear"
     always = "always"
 
 
-assert tuple(s.value for s in Strategy) == STRATEGIES
-
-
 def output_names(offline: bool, formats: tuple[str, ...]) -> tuple[str, ...]:
     """The files a run writes into ``--out``."""
     names = SIMULATION_NAMES + (OFFLINE_NAMES if offline else ())
-    names += tuple(ANIMATION_FORMATS[f] for f in formats)
+    names += tuple(ANIMATION_FILES[f] for f in formats)
     return names + ((FRAME_NAME,) if formats else ())
 
 
@@ -176,6 +179,10 @@ def simulate_cmd(
     formats: tuple[str, ...] = ()
     if not no_animation:
         formats = ("gif", "html") if animation is AnimationFormat.both else (animation.value,)
+    from beadpath.online import load_events, simulate
+    from beadpath.online.animate import animate
+    from beadpath.scene import Scene
+
     inputs = (scene_path, events)
     with bad_input():
         check_out(out, output_names(offline, formats), inputs, force)
@@ -205,7 +212,7 @@ def simulate_cmd(
         w, h = anim.size
         anim_line = (
             f"animation: {len(anim.lengths)} frames of {w} x {h} px "
-            f"({', '.join(ANIMATION_FORMATS[f] for f in formats)}, {FRAME_NAME}) in {took:.2f} s"
+            f"({', '.join(ANIMATION_FILES[f] for f in formats)}, {FRAME_NAME}) in {took:.2f} s"
         )
     console.print(changes_table(result))
     console.print(summary_table(result, wall, scene.name or scene_path.name))
@@ -238,6 +245,8 @@ def _short(text: str, n: int) -> str:
 def changes_table(result: SimulationResult) -> Table:
     """The changes and the machine's reactions (the re-plans and stops first when there
     are more than :data:`MAX_ROWS`)."""
+    from beadpath.online.animate import ACTED
+
     changes = result.changes
     shown = changes
     if len(changes) > MAX_ROWS:
