@@ -15,6 +15,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
+    from beadpath import online
     from beadpath._core import Environment, __version__
     from beadpath.api import (
         GridMap,
@@ -37,6 +38,7 @@ if TYPE_CHECKING:
         SceneError,
         UnknownPlannerError,
     )
+    from beadpath.online import simulate
     from beadpath.print_result import PrintResult
     from beadpath.scene import Obstacles, Scene, Structure, Workspace
     from beadpath.site import Site
@@ -75,6 +77,7 @@ _LAZY: dict[str, str] = {
     "PrintResult": "beadpath.print_result",
     **dict.fromkeys(("Obstacles", "Scene", "Structure", "Workspace"), "beadpath.scene"),
     "Site": "beadpath.site",
+    "simulate": "beadpath.online",  # bp.online (a submodule, imported on use) holds the rest
 }
 
 
@@ -126,7 +129,9 @@ __all__ = [
     "Workspace",
     "__version__",
     "grid_path",
+    "online",
     "plan",
     "plan_print",
     "planners",
+    "simulate",
 ]

@@ -20,6 +20,7 @@ from beadpath.cli.online import online_cmd
 from beadpath.cli.plan import plan
 from beadpath.cli.planners import list_planners
 from beadpath.cli.scene import scene_app
+from beadpath.cli.simulate import simulate_cmd
 from beadpath.cli.study import study_app
 from beadpath.cli.verify import verify_cmd
 from beadpath.cli.view import view_cmd
@@ -59,6 +60,7 @@ app.command("export")(export_cmd)
 app.command("verify")(verify_cmd)
 app.command("view")(view_cmd)
 app.command("plan")(plan)
+app.command("simulate")(simulate_cmd)
 app.command("demo")(demo)
 app.command("online")(online_cmd)
 app.command("planners")(list_planners)
