@@ -479,3 +479,12 @@ def test_the_line_reader_reads_past_a_long_line_arriving_in_pieces():
     assert "46 bytes" in items[0].error
     assert items[1].text == '{"remove": [1]}'
     assert "30 bytes" in items[2].error and items[3].eof
+
+
+def test_the_command_line_copies_of_the_stream_constants_agree():
+    """The CLI keeps copies (its help imports no library); they are the library's."""
+    from beadpath.cli import online as cli
+    from beadpath.online import STRATEGIES
+    from beadpath.online.stream import FORMATS
+
+    assert cli.FORMATS == FORMATS and cli.STRATEGIES == STRATEGIES

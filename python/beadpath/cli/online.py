@@ -24,16 +24,19 @@ from typing import Annotated
 import typer
 
 from beadpath.cli.common import bad_input, err_console, or_list, parse_params
-from beadpath.online.events import load_events
-from beadpath.online.simulate import STRATEGIES
-from beadpath.online.stream import FORMATS, LineReader, Stream, check_format
 from beadpath.outputs import check_dir, writing
-from beadpath.scene import Scene
 
 __all__ = ["OUT_NAMES", "online_cmd"]
 
 #: The files ``--out`` receives (:meth:`SimulationResult.save` without the offline plan).
 OUT_NAMES = ("toolpath.json", "toolpath.csv", "metrics.json", "world.yaml", "replans.json", "simulation.json")
+
+
+#: The formats a stream writes (:data:`beadpath.online.stream.FORMATS`) and the
+#: re-planning strategies (:data:`beadpath.online.STRATEGIES`), copied so the help
+#: needs no library import (tests/test_online_stream.py keeps them equal).
+FORMATS = ("gcode",)
+STRATEGIES = ("unclear", "always")
 
 
 def online_cmd(
@@ -93,6 +96,10 @@ def online_cmd(
     <reason>`; exit 0 completed, 1 stopped, 2 bad input (a bad stdin line is skipped and
     counted, or stops the print with --strict), 130 interrupted."""
     with bad_input():
+        from beadpath.online.events import load_events
+        from beadpath.online.stream import LineReader, Stream, check_format
+        from beadpath.scene import Scene
+
         check_format(fmt)
         inputs = (
             scene_path,
