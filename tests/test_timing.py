@@ -4,6 +4,7 @@ time-stepping integration of the same limits, and the program timing of exports.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import beadpath as bp
 import numpy as np
@@ -108,3 +109,33 @@ def test_a_program_is_timed_per_layer_and_leg_and_its_bead_widens_at_corners():
     t2 = program_timing(build_program(res, fast, arcs="keep"))
     assert t2.print_s < t.print_s and t2.bead_width_max < t.bead_width_max
     assert "time estimate" in t.summary()
+
+
+def test_export_prints_the_time_estimate_and_lists_the_profiles(tmp_path):
+    from beadpath.cli.main import app
+    from typer.testing import CliRunner
+
+    scene = bp.Scene.load(Path(__file__).resolve().parent.parent / "examples/site-columns-and-walls.yaml")
+    res = bp.plan(scene, "tangent")
+    res.save(tmp_path / "out")
+    runner = CliRunner()
+    got = runner.invoke(
+        app,
+        [
+            "export",
+            str(tmp_path / "out/toolpath.json"),
+            "--format",
+            "gcode",
+            "--settings",
+            "concrete-pump",
+            "-o",
+            str(tmp_path / "wall.gcode"),
+        ],
+    )
+    assert got.exit_code == 0, got.output
+    assert "time estimate" in got.output and "bead width at constant flow" in got.output
+    listed = runner.invoke(app, ["export", "--list-settings"])
+    assert listed.exit_code == 0
+    assert {"concrete-pump", "gantry-pump", "generic-marlin"} <= {
+        ln.split()[0] for ln in listed.output.splitlines()
+    }

@@ -26,6 +26,16 @@ FORMAT_NAMES: tuple[str, ...] = ("gcode", "rapid", "krl", "csv", "json", "svg", 
 __all__ = ["export_cmd"]
 
 
+def _list_settings() -> None:
+    """Print each shipped profile with its first comment line, and exit."""
+    from beadpath.export.settings import PROFILE_DIR, profile_names
+
+    for name in profile_names():
+        first = (PROFILE_DIR / f"{name}.yaml").read_text(encoding="utf-8").splitlines()[0]
+        console.print(f"{name:16} {first.lstrip('# ').strip()}", highlight=False)
+    raise typer.Exit(0)
+
+
 def export_cmd(
     toolpath: Annotated[
         Path,
@@ -40,6 +50,15 @@ def export_cmd(
         Path | None, typer.Option("--output", "-o", help="Output file; default print.<ext> beside TOOLPATH.")
     ] = None,
     force: Force = False,
+    list_settings: Annotated[
+        bool,
+        typer.Option(
+            "--list-settings",
+            is_eager=True,
+            callback=lambda v: _list_settings() if v else None,
+            help="List the shipped machine profiles (--settings NAME) and exit.",
+        ),
+    ] = False,
 ) -> None:
     """Export TOOLPATH as G-code, ABB RAPID, KUKA KRL, print-points (CSV/JSON) or SVG.
 
