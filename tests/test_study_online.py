@@ -206,8 +206,12 @@ def test_the_shipped_online_studies_are_valid_and_share_their_trials():
     full = load_config(online_config_path().with_name("online-full.yaml"))
     every = {t for ps in expand_study(full).values() for p in ps for t in p.trial_ids}
     assert len(every) == 4 * 3 * 3 * 2 * 2 * 3 * len(SEEDS) and ids <= every
-    seeds = json.loads((ROOT.parent / "shared/data/feasible-seeds.json").read_text())
-    if seeds:
+    from conftest import shared_dir
+
+    shared = shared_dir()
+    path = None if shared is None else shared / "data" / "feasible-seeds.json"
+    if path is not None and path.is_file():  # the seeds copied are the shared data's (when it is here)
+        seeds = json.loads(path.read_text())
         case = next(
             c for c in seeds["cases"] if (c["structure"], c["count"], c["clearance"]) == ("closed", 64, 20.0)
         )
