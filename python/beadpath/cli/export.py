@@ -27,12 +27,11 @@ __all__ = ["export_cmd"]
 
 
 def _list_settings() -> None:
-    """Print each shipped profile with its first comment line, and exit."""
-    from beadpath.export.settings import PROFILE_DIR, profile_names
+    """Print each shipped profile (its comment and its main settings), and exit."""
+    from beadpath.export.settings import profile_lines
 
-    for name in profile_names():
-        first = (PROFILE_DIR / f"{name}.yaml").read_text(encoding="utf-8").splitlines()[0]
-        console.print(f"{name:16} {first.lstrip('# ').strip()}", highlight=False)
+    for line in profile_lines():
+        console.print(line, highlight=False)
     raise typer.Exit(0)
 
 
@@ -44,7 +43,7 @@ def export_cmd(
     fmt: Annotated[str, typer.Option("--format", "-f", help=or_list(list(FORMAT_NAMES)) + ".")] = "gcode",
     settings: Annotated[
         str | None,
-        typer.Option("--settings", "-s", help="Settings YAML or a profile name; default generic-marlin."),
+        typer.Option("--settings", "-s", help="Settings YAML or a profile name; default concrete-pump for beads of 5 mm or more, else generic-marlin."),
     ] = None,
     output: Annotated[
         Path | None, typer.Option("--output", "-o", help="Output file; default print.<ext> beside TOOLPATH.")
@@ -67,11 +66,20 @@ def export_cmd(
     """
     from beadpath.export import load_settings, load_toolpath, write_program
     from beadpath.export.registry import exporter
+    from beadpath.export.settings import default_profile
 
     with bad_input():
         entry = exporter(fmt, field="--format")
         result = load_toolpath(toolpath)
-        s = load_settings(settings)
+        chosen = settings
+        if settings is None:
+            chosen = default_profile(result.scene.bead_width)
+            console.print(
+                f"settings: {chosen} (the default for a {result.scene.bead_width:g} mm bead; "
+                "--settings to choose, --list-settings to see them)",
+                highlight=False,
+            )
+        s = load_settings(chosen)
         inputs = (toolpath, *([settings] if settings and Path(settings).exists() else []))
         target = output or toolpath.with_name("print" + entry.suffix)
         timing: list = []
@@ -85,3 +93,5 @@ def export_cmd(
         console.print(f"wrote {p}", highlight=False)
     for t in timing:
         console.print(t.summary(), highlight=False)
+        for note in t.notes:
+            console.print(note, highlight=False)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from beadpath.api import PlanResult
 from beadpath.errors import InvalidInputError
+from beadpath.export.events import apply_process
 from beadpath.export.program import Arc, Move, PrintProgram, arc_polyline, build_program
 from beadpath.export.registry import EXPORTERS, ExportFormat, exporter
 from beadpath.export.sanitize import check_numbers
@@ -25,7 +26,7 @@ from beadpath.export.settings import (
     profile_names,
     settings_from_dict,
 )
-from beadpath.export.timing import ProgramTiming, program_timing
+from beadpath.export.timing import ProgramTiming
 from beadpath.export.validate import check_print, check_toolpath, load_toolpath
 from beadpath.outputs import check_files, writing
 from beadpath.print_result import PrintResult
@@ -67,6 +68,14 @@ def _numbers(prog: PrintProgram):
         for axis, v in zip("xyz", m.end, strict=True):
             if not (m.start is None and axis != "z"):
                 yield f"move {k} {axis}", v
+    for k, events in prog.events.items():
+        for e in events:
+            yield f"{e.kind} before move {k} (seconds)", e.seconds
+            yield f"{e.kind} before move {k} (amount)", e.amount
+            yield f"{e.kind} before move {k} (heading)", e.heading
+    for name, values in (("heading", prog.headings), ("speed", prog.speeds)):
+        for k, v in enumerate(values or []):
+            yield f"move {k} {name}", v
 
 
 def render(
@@ -89,9 +98,10 @@ def render(
     else:
         check_toolpath(result)
     prog = build_program(result, settings, arcs="keep" if entry.native_arcs(settings) else "polyline")
+    apply_process(prog, gcode=entry.name == "gcode")
     check_numbers(_numbers(prog))
     if timing is not None:
-        timing.append(program_timing(prog))
+        timing.append(prog.timing)
     return entry.write(prog, stem)
 
 

@@ -18,7 +18,16 @@ from beadpath.export.program import Move, PrintProgram
 from beadpath.export.sanitize import comment, template_lines
 from beadpath.export.settings import PrintSettings
 
-__all__ = ["GcodeMoves", "footer_lines", "gcode_files", "header_lines", "keeps_arcs", "number", "to_gcode"]
+__all__ = [
+    "GcodeMoves",
+    "footer_lines",
+    "gcode_files",
+    "header_lines",
+    "keeps_arcs",
+    "number",
+    "process_line",
+    "to_gcode",
+]
 
 
 def number(x: float, d: int) -> str:
@@ -53,6 +62,8 @@ def header_lines(prog: PrintProgram, what: str | None = None) -> list[str]:
         )
         + f", E per mm {prog.e_for(1.0):.6g}",
         *([f"; {comment(prog.note, 400)}"] if prog.note else []),
+        *(f"; {comment(n, 400)}" for n in prog.notes),
+        *([f"; {comment(process_line(s), 400)}"] if process_line(s) else []),
         "G21 ; millimetres",
         "G90 ; absolute XYZ",
     ]
@@ -89,10 +100,53 @@ class GcodeMoves:
         self._leg: int | None = None
         self._kind: str | None = None
         self._stroke = -1
+        proc = s.process
+        self.axis = proc.orientation.rotary_axis if prog.headings is not None else ""
+        self._a: float | None = None
+        self._rate: float | None = None
 
-    def lines(self, m: Move) -> list[str]:
-        """The lines of move ``m``: a layer or leg comment when it begins one, then the
-        motion (none when it tells the machine nothing new)."""
+    def _rotary(self, heading: float) -> list[str]:
+        if not self.axis or (self._a is not None and abs(heading - self._a) <= 5e-4):
+            return []
+        self._a = heading
+        return [f"{self.axis}{_num(heading, 3)}"]
+
+    def event_lines(self, events: list) -> list[str]:
+        """The lines of the process ``events`` (:class:`~beadpath.export.events.Event`)
+        before a move: pump commands, retraction, priming, waits, turns in place."""
+        p = self.prog.settings.process
+        out: list[str] = []
+        for e in events:
+            if e.kind == "pump_on":
+                out.append(f"{p.pump.on_command} ; pump on ({p.pump.lead:g} mm ahead of the bead)")
+            elif e.kind == "pump_off":
+                out.append(f"{p.pump.off_command} ; pump off ({p.pump.lag:g} mm before the bead's end)")
+            elif e.kind in ("retract", "unretract", "prime"):
+                amount = -e.amount if e.kind == "retract" else e.amount
+                if e.kind == "prime":
+                    feed = abs(amount) / e.seconds * 60
+                else:
+                    feed = p.retract.speed * 60
+                if self.relative:
+                    word = f"E{amount:.{self.de}f}"
+                else:
+                    self.e_total += amount
+                    word = f"E{self.e_total:.{self.de}f}"
+                what = f"prime {e.seconds:g} s" if e.kind == "prime" else e.kind
+                out.append(f"G1 {word} F{_num(feed, 1)} ; {what}")
+                self._f = None  # the next move says its feed again
+            elif e.kind == "wait":
+                out.append(f"G4 P{round(e.seconds * 1000)} ; wait {e.seconds:.1f} s: layer_time.min")
+            elif e.kind == "turn" and self.axis:
+                words = self._rotary(e.heading)
+                if words:
+                    out.append(f"G1 {words[0]} ; turn the nozzle in place")
+        return out
+
+    def lines(self, m: Move, index: int | None = None) -> list[str]:
+        """The lines of move ``m`` (move ``index`` of the program, for its heading and
+        speed): a layer or leg comment when it begins one, then the motion (none when it
+        tells the machine nothing new)."""
         prog, dx, de = self.prog, self.dx, self.de
         out: list[str] = []
         if m.layer != self._layer:
@@ -125,6 +179,8 @@ class GcodeMoves:
         if m.arc is not None:
             assert m.start is not None
             words += [f"I{_num(m.arc.cx - m.start[0], dx)}", f"J{_num(m.arc.cy - m.start[1], dx)}"]
+        if index is not None and prog.headings is not None:
+            words += self._rotary(prog.headings[index])
         if m.kind == "print":
             e = prog.e_of(m)
             if self.relative:
@@ -133,12 +189,50 @@ class GcodeMoves:
                 self.e_total += e
                 words.append(f"E{self.e_total:.{de}f}")
         f = self.print_f if m.kind == "print" else self.travel_f
+        if m.kind == "print" and index is not None and prog.speeds is not None:
+            v = prog.speeds[index]
+            f = round(v * 60, 1)
+            out += self._flow(m, v)
         if f != self._f:
             words.append(f"F{_num(f, 1)}")
             self._f = f
         if len(words) > 1:
             out.append(" ".join(words))
         return out
+
+    def _flow(self, m: Move, v: float) -> list[str]:
+        """The pump's rate command for a printing move at ``v`` mm/s (matched flow)."""
+        s = self.prog.settings
+        cmd = s.process.pump.flow_command
+        if not cmd:
+            return []
+        area = self.prog.areas.get(m.stroke, self.prog.bead_area)
+        rate = area * v
+        if self._rate is not None and abs(rate - self._rate) <= 0.005 * max(self._rate, 1e-9):
+            return []
+        self._rate = rate
+        return [cmd.format(rate=rate, percent=100 * v / s.print_speed)]
+
+
+def process_line(s: PrintSettings) -> str:
+    """One comment on the process settings in use ('' when none is)."""
+    p = s.process
+    parts = []
+    if p.pump.on_command or p.pump.off_command:
+        parts.append(f"pump on {p.pump.lead:g} mm ahead, off {p.pump.lag:g} mm before the end")
+    if p.retract.length > 0:
+        parts.append(f"retract {p.retract.length:g} mm for travels of {p.retract.min_travel:g} mm or more")
+    if p.purge.prime > 0:
+        parts.append(f"prime {p.purge.prime:g} s")
+    if p.layer_time.min > 0 or p.layer_time.max > 0:
+        most = f"{p.layer_time.max:g}" if p.layer_time.max > 0 else "any"
+        parts.append(f"layer time {p.layer_time.min:g} to {most} s ({p.layer_time.action})")
+    if p.orientation.mode == "tangent":
+        axis = f" on axis {p.orientation.rotary_axis}" if p.orientation.rotary_axis else ""
+        parts.append(f"nozzle along the tangent{axis}, offset {p.orientation.offset:g} deg")
+    if p.pump.flow == "matched":
+        parts.append("flow matched")
+    return "process: " + "; ".join(parts) if parts else ""
 
 
 def footer_lines(prog: PrintProgram) -> list[str]:
@@ -153,8 +247,12 @@ def to_gcode(prog: PrintProgram) -> str:
     """The program as G-code text."""
     out = header_lines(prog)
     moves = GcodeMoves(prog)
-    for m in prog.moves:
-        out += moves.lines(m)
+    for i, m in enumerate(prog.moves):
+        if i in prog.events:
+            out += moves.event_lines(prog.events[i])
+        out += moves.lines(m, i)
+    if len(prog.moves) in prog.events:
+        out += moves.event_lines(prog.events[len(prog.moves)])
     out += footer_lines(prog)
     return "\n".join(out) + "\n"
 

@@ -40,34 +40,68 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
             f"is the name of the program {name} or of a sub-program; choose another",
         )
 
+    heading: list[float | None] = [None]
+
     def frame(p: tuple[float, float, float], full: bool = True) -> str:
         x, y, z = (f"{v:.{d}f}" for v in p)
         if not full:
             return f"{{X {x},Y {y},Z {z}}}"
-        return f"{{X {x},Y {y},Z {z},A {a:g},B {b:g},C {c:g}}}"
+        # the controller reads A in (-180, 180] and turns the shorter way
+        ang = f"{a:g}" if heading[0] is None else f"{(a + heading[0] + 180) % 360 - 180:.3f}"
+        return f"{{X {x},Y {y},Z {z},A {ang},B {b:g},C {c:g}}}"
 
+    pump = s.process.pump
+    # the bead starts (ends) at the motion's start point; the pump is switched its dead time ahead
+    delay = {True: round(1000 * pump.lead / s.travel_speed), False: round(1000 * pump.lag / s.print_speed)}
     body: list[str] = []
     state = False
     vel: str | None = None
     approach: tuple[float, float, float] | None = None
-    for m in prog.moves:
+    last: tuple[float, float, float] | None = None
+
+    def process(events: list) -> None:
+        nonlocal state
+        for e in events:
+            if e.kind == "wait" and state:  # the bead has ended: the pump stops before the wait
+                body.append(f"$OUT[{o.output}] = FALSE")
+                state = False
+            if e.kind == "wait":
+                body.append(f"WAIT SEC {e.seconds:.2f} ; layer_time.min: the layer below sets")
+            elif e.kind == "prime":
+                body.extend([f"$OUT[{o.output}] = TRUE", f"WAIT SEC {e.seconds:.2f} ; prime: the pump runs first"])
+                state = True
+            elif e.kind == "turn" and last is not None:
+                heading[0] = e.heading
+                body.append(f"LIN {frame(last)} C_DIS ; turn the nozzle in place")
+
+    for i, m in enumerate(prog.moves):
         if m.start is None:
             if not math.isnan(m.end[0]):
                 approach = m.end
             continue
+        if i in prog.events:
+            process(prog.events[i])
+        if prog.headings is not None:
+            heading[0] = prog.headings[i]
+        last = m.end
         want = m.kind == "print"
         v = "BP_VEL_PRINT" if want else "BP_VEL_TRAVEL"
         if v != vel:
             body.append(f"$VEL.CP = {v}")
             vel = v
         if want != state:
-            body.append(f"TRIGGER WHEN DISTANCE=0 DELAY=0 DO $OUT[{o.output}]={'TRUE' if want else 'FALSE'}")
+            ms = -delay[want]
+            body.append(
+                f"TRIGGER WHEN DISTANCE=0 DELAY={ms} DO $OUT[{o.output}]={'TRUE' if want else 'FALSE'}"
+            )
             state = want
         if m.arc is not None and o.arcs == "circ":
             for via, end in _arc_pieces(m.arc, m.start, m.end[2]):
                 body.append(f"CIRC {frame(via, False)}, {frame(end)} C_DIS")
         else:
             body.append(f"LIN {frame(m.end)} C_DIS")
+    if len(prog.moves) in prog.events:
+        process(prog.events[len(prog.moves)])
     per = max(10, o.line_budget)
     chunks = [body[i : i + per] for i in range(0, len(body), per)] or [[]]
     subs = [f"{name[: KRL_NAME_LIMIT - len(str(k + 1)) - 2]}_p{k + 1}" for k in range(len(chunks))]
@@ -82,6 +116,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         f"; {prog.layers} layers x {prog.layer_height:g} mm, bead {prog.bead_width:g} mm, "
         f"toolpath {prog.toolpath_length:.3f} mm; coordinates in BASE_DATA[{o.base}] (the workspace frame)",
         *([f"; {comment(prog.note, 400)}", f"; {comment(prog.describe(), 400)}"] if prog.note else []),
+        *(f"; {comment(n, 400)}" for n in prog.notes),
         "; The program needs:",
         f";   TOOL_DATA[{o.tool}] (the nozzle) and BASE_DATA[{o.base}] (the workspace frame) measured",
         f";   $OUT[{o.output}]: extrusion on (TRUE) / off (FALSE), wired to the pump or extruder",

@@ -96,6 +96,20 @@ class PrintProgram:
     layer_zs: dict[int, float] = field(default_factory=dict)
     areas: dict[int, float] = field(default_factory=dict)
     note: str = ""
+    #: What the process adds between moves (:func:`beadpath.export.events.apply_process`):
+    #: ``events[i]`` happen before move ``i`` (``len(moves)``: after the last).
+    events: dict[int, list[Any]] = field(default_factory=dict)
+    #: The nozzle's heading about z at each move's end (deg, unwound), when it follows the
+    #: path's tangent; None otherwise.
+    headings: list[float] | None = None
+    #: Each move's speed (mm/s) when the flow is matched to the motion profile; None otherwise.
+    speeds: list[float] | None = None
+    #: Notes for the operator (a bead that does not fit the nozzle, layer times), written
+    #: into the program's header and printed by ``beadpath export``.
+    notes: list[str] = field(default_factory=list)
+    #: The program's timing (:class:`~beadpath.export.timing.ProgramTiming`) once the
+    #: process is applied.
+    timing: Any = None
 
     @property
     def is_print(self) -> bool:

@@ -16,16 +16,35 @@ from __future__ import annotations
 
 import math
 
+from beadpath.errors import InvalidInputError
 from beadpath.export.program import Arc, Move, PrintProgram
 from beadpath.export.sanitize import RAPID_NAME_LIMIT, comment, identifier
 from beadpath.export.settings import PrintSettings
 
-__all__ = ["LAYER_PROC", "OWN_NAMES", "keeps_arcs", "to_rapid"]
+__all__ = ["LAYER_PROC", "OWN_NAMES", "keeps_arcs", "to_rapid", "turned"]
 
 
 def _n(x: float, d: int) -> str:
     s = f"{x:.{d}f}"
     return "0" if float(s) == 0 else s
+
+
+def turned(q: tuple[float, float, float, float], heading: float) -> tuple[float, float, float, float]:
+    """The orientation ``q`` (q1 scalar) turned by ``heading`` deg about the work object's z."""
+    h = math.radians(heading) / 2
+    w1, z1 = math.cos(h), math.sin(h)
+    w2, x2, y2, z2 = q
+    # (w1 + z1 k) * q, the Hamilton product
+    return (w1 * w2 - z1 * z2, w1 * x2 - z1 * y2, w1 * y2 + z1 * x2, w1 * z2 + z1 * w2)
+
+
+def _quaternion_text(q: tuple[float, float, float, float]) -> str:
+    """``q`` with at most 6 decimals, trailing zeros dropped (``-0`` as ``0``)."""
+    out = []
+    for v in q:
+        t = f"{v:.6f}".rstrip("0").rstrip(".")
+        out.append("0" if t in ("", "-0") or float(t) == 0 else t)
+    return ",".join(out)
 
 
 def _arc_pieces(arc: Arc, start: tuple[float, float, float], z: float) -> list[tuple[tuple, tuple]]:
@@ -69,10 +88,20 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
     s = prog.settings
     o = s.rapid
     d = o.decimals
-    q = ",".join(f"{v:.6f}".rstrip("0").rstrip(".") or "0" for v in o.quaternion)
+    pump = s.process.pump
+    if (pump.lead > 0 or pump.lag > 0) and o.extrusion == "do":
+        raise InvalidInputError.of(
+            "rapid.extrusion",
+            repr(o.extrusion),
+            f"the pump's lead ({pump.lead:g} mm) and lag ({pump.lag:g} mm) need rapid.extrusion: triggl "
+            "(TriggEquip switches ahead of the path; SetDO cannot)",
+        )
+    fixed = _quaternion_text(o.quaternion)
+    heading: list[float | None] = [None]
 
     def rt(p: tuple[float, float, float]) -> str:
         x, y, z = p
+        q = fixed if heading[0] is None else _quaternion_text(turned(o.quaternion, heading[0]))
         return f"[[{_n(x, d)},{_n(y, d)},{_n(z, d)}],[{q}],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]]"
 
     zr = o.zone_fraction * prog.bead_width
@@ -83,6 +112,24 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
     state = False  # extruding
     moves = prog.moves
     body: list[str] = []
+    last_end: list[tuple[float, float, float] | None] = [None]
+
+    def process(events: list, body: list[str]) -> None:
+        nonlocal state
+        for e in events:
+            if e.kind == "wait" and state:  # the bead has ended (its move ends fine): stop the pump first
+                body.append(f"SetDO {signal}, 0;")
+                state = False
+            if e.kind == "wait":
+                body.append(f"WaitTime \\InPos, {e.seconds:.2f}; ! layer_time.min: the layer below sets")
+            elif e.kind == "prime":
+                body.append(f"SetDO {signal}, 1;")
+                body.append(f"WaitTime \\InPos, {e.seconds:.2f}; ! prime: the pump runs before the first bead")
+                state = True
+            elif e.kind == "turn" and last_end[0] is not None:
+                heading[0] = e.heading
+                body.append(f"MoveL {rt(last_end[0])}, vTravel, fine, {tail} ! turn the nozzle in place")
+
     for i, m in enumerate(moves):
         if m.start is None and math.isnan(m.end[0]):
             continue  # a Z lift from an unknown position: the first MoveL goes to safe height
@@ -91,6 +138,11 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
             body.append(
                 f"! layer {m.layer + 1} of {prog.layers} (index {m.layer}), z={prog.layer_z(m.layer):.3f}"
             )
+        if i in prog.events:
+            process(prog.events[i], body)
+        if prog.headings is not None:
+            heading[0] = prog.headings[i]
+        last_end[0] = m.end
         want = m.kind == "print"
         nxt: Move | None = moves[i + 1] if i + 1 < len(moves) else None
         z = "fine" if nxt is None or (nxt.kind == "print") != want else zone
@@ -127,6 +179,8 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                         else (f"MoveC {rt(via)}, {rt(end)}, {speed}, {zk}, {tail}")
                     )
                 body.append(instr)
+    if len(moves) in prog.events:
+        process(prog.events[len(moves)], body)
     if state and o.extrusion == "do":
         body.append(f"SetDO {signal}, 0;")
 
@@ -167,6 +221,7 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
         f"  ! {prog.layers} layers x {prog.layer_height:g} mm, bead {prog.bead_width:g} mm, "
         f"toolpath {prog.toolpath_length:.3f} mm; coordinates in {wobj} (the workspace frame)",
         *([f"  ! {comment(prog.note, 400)}", f"  ! {comment(prog.describe(), 400)}"] if prog.note else []),
+        *(f"  ! {comment(n, 400)}" for n in prog.notes),
         "  ! The program needs:",
         f"  !   tooldata {tool} and wobjdata {wobj}: placeholders below, set them to the real tool "
         "and site frame",
@@ -186,7 +241,14 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
     if o.extrusion == "triggl":
         main += ["  VAR triggdata trOn;", "  VAR triggdata trOff;"]
     main += ["", "  PROC main()", "    ConfL \\Off;", f"    SetDO {signal}, 0;"]
-    if o.extrusion == "triggl":
+    if o.extrusion == "triggl" and (pump.lead > 0 or pump.lag > 0):
+        # the bead starts (ends) at the move's start; the pump is told its dead time ahead
+        lead_s, lag_s = pump.lead / s.travel_speed, pump.lag / s.print_speed
+        main += [
+            f"    TriggEquip trOn, 0 \\Start, {lead_s:.3f} \\DOp:={signal}, 1; ! lead {pump.lead:g} mm",
+            f"    TriggEquip trOff, 0 \\Start, {lag_s:.3f} \\DOp:={signal}, 0; ! lag {pump.lag:g} mm",
+        ]
+    elif o.extrusion == "triggl":
         main += [
             f"    TriggIO trOn, 0 \\Start \\DOp:={signal}, 1;",
             f"    TriggIO trOff, 0 \\Start \\DOp:={signal}, 0;",

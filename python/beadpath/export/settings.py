@@ -27,6 +27,7 @@ from pydantic import (
 from pydantic_core import PydanticCustomError
 
 from beadpath.errors import SettingsError, format_field
+from beadpath.export.process import Process
 from beadpath.export.timing import Motion
 from beadpath.io.text import load_yaml
 
@@ -42,7 +43,9 @@ __all__ = [
     "PrintSettings",
     "RapidOptions",
     "SettingsError",
+    "default_profile",
     "load_settings",
+    "profile_lines",
     "profile_names",
     "settings_from_dict",
 ]
@@ -369,6 +372,10 @@ class PrintSettings(_Strict):
     rapid: RapidOptions = Field(default_factory=RapidOptions)
     krl: KrlOptions = Field(default_factory=KrlOptions)
     motion: Motion = Field(default_factory=Motion, description="The machine's motion limits (timing).")
+    process: Process = Field(
+        default_factory=Process,
+        description="Pump lead and lag, retraction, priming, layer times, orientation, flow (process.py).",
+    )
     #: The keys the settings file itself gave (dotted), not its ``base`` profile's; None:
     #: every key set when the settings were made.
     _explicit: frozenset[str] | None = PrivateAttr(default=None)
@@ -381,10 +388,23 @@ class PrintSettings(_Strict):
         if self._explicit is not None:
             return self._explicit
         keys = set(self.model_fields_set)
-        for name in ("bead", "feedstock", "gcode", "rapid", "krl"):
+        for name in ("bead", "feedstock", "gcode", "rapid", "krl", "motion", "process"):
             if name in keys:
                 keys |= {f"{name}.{k}" for k in getattr(self, name).model_fields_set}
         return frozenset(keys)
+
+    @model_validator(mode="after")
+    def _process(self) -> PrintSettings:
+        if self.process.retract.length > 0 and self.feedstock.kind == "volumetric":
+            raise _err(
+                "process.retract.length",
+                f"{self.process.retract.length:g}",
+                "a volumetric feedstock (a pump) does not retract; use process.pump.lag",
+            )
+        pump = self.process.pump
+        if pump.flow_command and pump.flow != "matched":
+            raise _err("process.pump.flow_command", repr(pump.flow_command), "needs process.pump.flow: matched")
+        return self
 
     @model_validator(mode="after")
     def _layers(self) -> PrintSettings:
@@ -444,6 +464,69 @@ class PrintSettings(_Strict):
     def layer_z(self, k: int, bead_width: float) -> float:
         """Z of layer ``k`` (0-based)."""
         return self.z_offset + (k + 1) * self.resolved_layer_height(bead_width)
+
+
+#: Beads at least this wide (mm) default to :data:`PUMP_PROFILE`, narrower ones to
+#: :data:`FILAMENT_PROFILE` (``beadpath export`` without ``--settings``).
+PUMP_BEAD_WIDTH = 5.0
+PUMP_PROFILE = "concrete-pump"
+FILAMENT_PROFILE = "generic-marlin"
+
+
+def default_profile(bead_width: float) -> str:
+    """The shipped profile for a bead of ``bead_width`` mm: a pump for 5 mm and more."""
+    return PUMP_PROFILE if bead_width >= PUMP_BEAD_WIDTH else FILAMENT_PROFILE
+
+
+def profile_lines() -> list[str]:
+    """For each shipped profile: its name and first comment line, then its machine, feed,
+    speeds and the process settings it sets (``beadpath export --list-settings``)."""
+    out: list[str] = []
+    for name in profile_names():
+        text = (PROFILE_DIR / f"{name}.yaml").read_text(encoding="utf-8")
+        head = []
+        for line in text.splitlines():
+            if not line.startswith("#"):
+                break
+            head.append(line.lstrip("# ").strip())
+        sentence = " ".join(head).split(". ")[0].split(": ")[0].rstrip(".")
+        first = sentence if len(sentence) <= 100 else sentence[:97] + "..."
+        s = load_settings(name)
+        p = s.process
+        feed = "pump (E in mm^3)" if s.feedstock.kind == "volumetric" else f"filament {s.feedstock.diameter:g} mm"
+        layers = f"{s.layers} layers" if s.layers else f"walls of {s.wall_height:g} mm"
+        lh = f"{s.layer_height:g} mm" if s.layer_height else "w/2"
+        bits = [
+            f"{feed}, {s.bead.shape} bead, layers {lh}, {layers}",
+            f"print {s.print_speed:g} mm/s, travel {s.travel_speed:g} mm/s, acceleration "
+            f"{s.motion.acceleration:g} mm/s^2",
+        ]
+        proc = []
+        if p.pump.lead or p.pump.lag:
+            proc.append(f"pump lead {p.pump.lead:g} mm / lag {p.pump.lag:g} mm")
+        if p.purge.prime:
+            proc.append(f"prime {p.purge.prime:g} s")
+        if p.retract.length:
+            proc.append(f"retract {p.retract.length:g} mm")
+        if p.layer_time.min or p.layer_time.max:
+            proc.append(f"layer time {p.layer_time.min:g} to {p.layer_time.max:g} s")
+        if p.orientation.mode == "tangent":
+            proc.append("nozzle along the tangent")
+        if p.nozzle.diameter:
+            proc.append(f"nozzle {p.nozzle.diameter:g} mm")
+        if "rapid:" in text:
+            proc.append(f"RAPID tool {s.rapid.tool}, wobj {s.rapid.wobj}, {s.rapid.extrusion} on {s.rapid.signal}")
+        if "krl:" in text:
+            proc.append(f"KRL TOOL_DATA[{s.krl.tool}], BASE_DATA[{s.krl.base}], $OUT[{s.krl.output}]")
+        out.append(f"{name:16} {first}")
+        out += [f"{'':16}   {b}" for b in bits]
+        if proc:
+            out.append(f"{'':16}   " + "; ".join(proc))
+    out.append(
+        f"default: {PUMP_PROFILE} for beads of {PUMP_BEAD_WIDTH:g} mm or more, else {FILAMENT_PROFILE}; "
+        "a settings file may start from one with `base: NAME` (docs/export.md)"
+    )
+    return out
 
 
 def profile_names() -> list[str]:

@@ -66,12 +66,21 @@ class ProgramTiming:
     bead_width_max: float = 0.0
     slow_share: float = 0.0
     runs: list[dict[str, Any]] = field(default_factory=list)
+    #: The time of each move of the program (s), in its order (a lift's too).
+    per_move: list[float] = field(default_factory=list)
+    #: Time (s) the program waits (priming, layer waits), included in ``total_s``.
+    wait_s: float = 0.0
+    #: The layer waits: layer -> seconds waited after it.
+    waits: dict[int, float] = field(default_factory=dict)
+    #: Notes for the operator (:attr:`beadpath.export.program.PrintProgram.notes`).
+    notes: list[str] = field(default_factory=list)
 
     def summary(self) -> str:
         """One line for a person: the time and the bead width range."""
+        waiting = f", waiting {_clock(self.wait_s)}" if self.wait_s > 0 else ""
         return (
             f"time estimate {_clock(self.total_s)} (printing {_clock(self.print_s)}, travel "
-            f"{_clock(self.travel_s)}); bead width at constant flow {self.bead_width_min:.1f} to "
+            f"{_clock(self.travel_s)}{waiting}); bead width at constant flow {self.bead_width_min:.1f} to "
             f"{self.bead_width_max:.1f} mm ({100 * self.slow_share:.0f} % of the print below 90 % speed)"
         )
 
@@ -115,22 +124,30 @@ def program_timing(prog: PrintProgram) -> ProgramTiming:
     slow = 0.0
     printed = 0.0
     # runs of one kind, each move continuing the last
-    runs: list[list[Move]] = []
-    for m in prog.moves:
-        if runs and runs[-1][-1].kind == m.kind and m.start is not None and runs[-1][-1].end == m.start:
-            runs[-1].append(m)
+    runs: list[list[int]] = []
+    moves_all = prog.moves
+    out.per_move = [0.0] * len(moves_all)
+    for i, m in enumerate(moves_all):
+        last = moves_all[runs[-1][-1]] if runs else None
+        if last is not None and last.kind == m.kind and m.start is not None and last.end == m.start:
+            runs[-1].append(i)
         else:
-            runs.append([m])
-    for run in runs:
+            runs.append([i])
+    for run_index in runs:
+        run = [moves_all[i] for i in run_index]
         kind = run[0].kind
         speed = s.print_speed if kind == "print" else s.travel_speed
         lift = 0.0
         flat: list[Move] = []
-        for m in run:
+        flat_index: list[int] = []
+        for i, m in zip(run_index, run, strict=True):
             if m.start is not None and m.xy_length == 0.0 and m.end[2] != m.start[2]:
-                lift += _straight_time(abs(m.end[2] - m.start[2]), s.travel_speed, motion)
+                dt = _straight_time(abs(m.end[2] - m.start[2]), s.travel_speed, motion)
+                out.per_move[i] = dt
+                lift += dt
             elif m.start is not None or m.arc is not None:
                 flat.append(m)
+                flat_index.append(i)
         t = lift
         if flat:
             pts, radius, owner = _polyline(flat, max(s.arc_tolerance, 1e-3))
@@ -144,8 +161,10 @@ def program_timing(prog: PrintProgram) -> ProgramTiming:
                 motion.axis_acceleration or inf,
             )
             t += total
+            per_move = np.bincount(np.asarray(owner), weights=moves[:, 4], minlength=len(flat))
+            for i, dt in zip(flat_index, per_move, strict=True):
+                out.per_move[i] = float(dt)
             if kind == "print":
-                per_move = np.bincount(np.asarray(owner), weights=moves[:, 4], minlength=len(flat))
                 for m, dt in zip(flat, per_move, strict=True):
                     out.per_leg[m.leg] = out.per_leg.get(m.leg, 0.0) + float(dt)
                 inner = moves[1:, 1] if len(moves) > 1 else np.zeros(0)

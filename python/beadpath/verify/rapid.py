@@ -3,7 +3,8 @@
 Reads modules (the given file; ``PROC``s it calls but does not define are looked up in
 the other ``.mod``/``.modx`` files of its directory) and runs ``main`` (or the first
 ``PROC``) statement by statement: ``MoveL``/``MoveC``/``MoveJ``, ``TriggL``/``TriggC``,
-``SetDO``/``Set``/``Reset``, ``TriggIO``, procedure calls, ``robtarget`` declarations and
+``SetDO``/``Set``/``Reset``, ``TriggIO`` and ``TriggEquip`` (the event where the
+equipment acts, its lag ahead of it not modelled), procedure calls, ``robtarget`` declarations and
 ``Offs(...)``; instructions that neither move nor extrude (:data:`HARMLESS`) are skipped;
 any other instruction (``MoveLDO``, ``SearchL``, an unknown procedure, an assignment of a
 position) is recorded as unsupported.
@@ -68,7 +69,6 @@ HARMLESS = frozenset(
         "incr",
         "decr",
         "clear",
-        "triggequip",
         "triggint",
         "idelete",
         "connect",
@@ -278,7 +278,9 @@ def parse_rapid(path: str | Path, signal: str = "doExtrude") -> ParsedProgram:
                 target = st.text.split(":=", 1)[0].strip().split(".")[0].split("{")[0].lower()
                 if target in mod.targets or re.search(r"robt|offs|reltool|\[\s*\[", st.text, re.I):
                     prog.unsupported(st.file, st.line, st.text, "assigns a position verify does not follow")
-            elif word == "triggio":
+            elif word in ("triggio", "triggequip"):
+                # TriggEquip: the event's place on the path is where the equipment acts (the
+                # bead starts or ends); its EquipLag only tells the controller to switch early
                 dop = re.search(r"\\DOp\s*:=\s*(\w+)\s*,\s*(\w+)", rest, re.IGNORECASE)
                 if dop and args and dop.group(1).lower() == sig:
                     at_start = re.search(r"\\Start\b", rest, re.IGNORECASE) is not None

@@ -10,6 +10,9 @@ bead: {shape: rectangle}  # width: the scene's bead_width
 feedstock: {kind: filament, diameter: 1.75}
 open_wall: travel
 arc_tolerance: 0.02
+process:
+  nozzle: {diameter: 0.4}   # export warns when the bead does not fit it (0.4 to 1 mm)
+  retract: {length: 0}      # e.g. {length: 0.8, speed: 35, min_travel: 2} to retract the filament
 gcode:
   e_mode: relative
   arcs: polyline

@@ -1,0 +1,332 @@
+"""The process settings applied to a program: events between moves, the nozzle's
+heading and each printing move's speed (issue 18, parts 2 and 3).
+
+:func:`apply_process` takes a :class:`~beadpath.export.program.PrintProgram` as built
+from the toolpath and adds, per :class:`~beadpath.export.process.Process`:
+
+- **pump events** (G-code with ``pump.on_command`` / ``pump.off_command``): the pump switched on
+  ``lead`` mm of travel before each bead and off ``lag`` mm before its end, the move
+  there split in two so the command falls exactly at that distance;
+- **retraction** (G-code, filament): pulled back before a travel of at least
+  ``min_travel`` mm, pushed forward before the next bead;
+- **priming**: the pump run for ``prime`` s at the first bead's start;
+- **layer waits**: a layer faster than the material's ``layer_time.min`` gets a wait
+  before the next layer (or a note only); one slower than ``max`` a note;
+- **headings** (``orientation.mode: tangent``): the nozzle's angle about z at each move's
+  end, unwound, with a turn in place before a move whose start is sharper than
+  ``max_step`` from where the nozzle points (and at each bead's start);
+- **speeds** (``pump.flow: matched``): each printing move's mean speed from the motion
+  profile (:func:`~beadpath.export.timing.program_timing`), for its F and pump rate;
+- **notes**: a bead that does not fit the nozzle, a layer out of the material's window.
+
+Events sit *before* a move (``events[i]``: before move ``i``; ``len(moves)``: after the
+last). The moves keep the toolpath's geometry: a split move's parts join where it was cut.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Literal
+
+from beadpath.export.program import Arc, Move
+from beadpath.export.timing import program_timing
+
+if TYPE_CHECKING:
+    from beadpath.export.program import PrintProgram
+    from beadpath.export.timing import ProgramTiming
+
+__all__ = ["Event", "apply_process", "bead_runs"]
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something done between two moves. ``kind``: ``pump_on`` / ``pump_off`` (G-code
+    commands), ``retract`` / ``unretract`` (filament, ``amount`` mm), ``prime`` (the pump
+    run ``seconds`` at the nozzle's place, ``amount`` the E it gives), ``wait`` (``seconds``
+    for the material, after layer ``layer``), ``turn`` (the nozzle turned in place to
+    ``heading`` deg)."""
+
+    kind: Literal["pump_on", "pump_off", "retract", "unretract", "prime", "wait", "turn"]
+    seconds: float = 0.0
+    amount: float = 0.0
+    heading: float = 0.0
+    layer: int = -1
+
+
+def bead_runs(moves: list[Move]) -> list[tuple[int, int]]:
+    """The beads of ``moves``: ``(first, last)`` indices of each run of printing moves."""
+    out: list[tuple[int, int]] = []
+    for i, m in enumerate(moves):
+        if m.kind != "print":
+            continue
+        if out and out[-1][1] == i - 1:
+            out[-1] = (out[-1][0], i)
+        else:
+            out.append((i, i))
+    return out
+
+
+def _length(m: Move) -> float:
+    """The move's path length in space (mm): a lift counts its height."""
+    if m.start is None:
+        return 0.0
+    if m.arc is not None:
+        return math.hypot(m.arc.length, m.end[2] - m.start[2])
+    return math.dist(m.start, m.end)
+
+
+def _split(m: Move, f: float) -> tuple[Move, Move]:
+    """``m`` cut at the fraction ``f`` of its length: two moves that join there."""
+    assert m.start is not None and 0 < f < 1
+    if m.arc is not None:
+        a = m.arc
+        first = Arc(a.cx, a.cy, a.r, a.start, a.sweep * f)
+        second = Arc(a.cx, a.cy, a.r, a.start + a.sweep * f, a.sweep * (1 - f))
+        x, y = first.point(1.0)
+        mid = (x, y, m.start[2] + f * (m.end[2] - m.start[2]))
+        return (
+            Move(m.kind, m.start, mid, m.layer, m.leg, first, m.stroke, m.structure),
+            Move(m.kind, mid, m.end, m.layer, m.leg, second, m.stroke, m.structure),
+        )
+    mid = tuple(s + f * (e - s) for s, e in zip(m.start, m.end, strict=True))
+    return (
+        Move(m.kind, m.start, mid, m.layer, m.leg, None, m.stroke, m.structure),  # type: ignore[arg-type]
+        Move(m.kind, mid, m.end, m.layer, m.leg, None, m.stroke, m.structure),  # type: ignore[arg-type]
+    )
+
+
+def _at_distance_before(
+    moves: list[Move], index: int, distance: float, kind: str
+) -> tuple[int, float] | None:
+    """Where the path is ``distance`` mm before the start of move ``index``, walking back
+    over the moves of ``kind`` just before it: ``(move, fraction)``; ``None`` when it lies
+    before all of them (then the first of them is meant)."""
+    left = distance
+    j = index - 1
+    while j >= 0 and moves[j].kind == kind and moves[j].start is not None:
+        d = _length(moves[j])
+        if d >= left and d > 0:
+            return j, 1 - left / d
+        left -= d
+        j -= 1
+    return None
+
+
+def _chain_start(moves: list[Move], index: int, kind: str) -> int:
+    """The first of the moves of ``kind`` just before ``index`` (``index`` with none)."""
+    j = index
+    while j - 1 >= 0 and moves[j - 1].kind == kind and moves[j - 1].start is not None:
+        j -= 1
+    return j
+
+
+def _split_for_pump(prog: PrintProgram) -> list[tuple[int, str]]:
+    """Split ``prog``'s moves at the pump's lead and lag points; return the pump events
+    ``(before move, kind)`` in the new list."""
+    p = prog.settings.process.pump
+    moves = prog.moves
+    cuts: dict[int, list[tuple[float, int, str]]] = {}  # move -> (fraction, order, event)
+    order = 0
+    for first, last in bead_runs(moves):
+        # on: lead mm of travel before the bead
+        where = _at_distance_before(moves, first, p.lead, "travel") if p.lead > 0 else None
+        if where is None:
+            at = (_chain_start(moves, first, "travel") if p.lead > 0 else first, 0.0)
+        else:
+            at = where
+        cuts.setdefault(at[0], []).append((at[1], order, "pump_on"))
+        order += 1
+        # off: lag mm before the bead's end (at its start when the bead is shorter)
+        where = _at_distance_before(moves, last + 1, p.lag, "print") if p.lag > 0 else None
+        if where is None:
+            at = (first, 0.0) if p.lag > 0 else (last + 1, 0.0)
+        else:
+            at = where
+        cuts.setdefault(at[0], []).append((at[1], order, "pump_off"))
+        order += 1
+    out: list[Move] = []
+    events: list[tuple[int, str]] = []
+    for i in range(len(moves) + 1):
+        here = sorted(cuts.get(i, []))
+        m = moves[i] if i < len(moves) else None
+        done = 0.0  # fraction of m already written
+        rest = m
+        for f, _, kind in here:
+            if f <= 1e-12 or rest is None or f >= 1 - 1e-12:
+                if rest is not None and f >= 1 - 1e-12:
+                    out.append(rest)
+                    rest = None
+                events.append((len(out), kind))
+                continue
+            local = (f - done) / (1 - done)
+            a, b = _split(rest, local)
+            out.append(a)
+            events.append((len(out), kind))
+            rest, done = b, f
+        if rest is not None:
+            out.append(rest)
+    prog.moves = out
+    return events
+
+
+def _heading(m: Move, end: bool) -> float | None:
+    """The direction (deg) of ``m``'s path at its end (or start); ``None`` with no length."""
+    if m.start is None:
+        return None
+    if m.arc is not None:
+        a = m.arc
+        ang = a.start + (a.sweep if end else 0.0)
+        t = ang + (math.pi / 2 if a.sweep > 0 else -math.pi / 2)
+        return math.degrees(math.atan2(math.sin(t), math.cos(t)))
+    dx, dy = m.end[0] - m.start[0], m.end[1] - m.start[1]
+    if math.hypot(dx, dy) <= 1e-9:
+        return None
+    return math.degrees(math.atan2(dy, dx))
+
+
+def _unwind(h: float, current: float) -> float:
+    """``h`` plus a whole number of turns, nearest ``current``."""
+    return h + 360.0 * round((current - h) / 360.0)
+
+
+def _headings(prog: PrintProgram) -> tuple[list[float], list[tuple[int, float]]]:
+    """The nozzle's heading at each move's end (deg, unwound) and the turns in place
+    ``(before move, heading)``."""
+    o = prog.settings.process.orientation
+    moves = prog.moves
+    first_print = next((m for m in moves if m.kind == "print"), None)
+    h0 = _heading(first_print, False) if first_print is not None else None
+    current = (h0 or 0.0) + o.offset
+    out: list[float] = []
+    turns: list[tuple[int, float]] = []
+    prev_kind = "travel"
+    for i, m in enumerate(moves):
+        if m.kind == "print":
+            start = _heading(m, False)
+            if start is not None:
+                want = _unwind(start + o.offset, current)
+                if prev_kind != "print" or abs(want - current) > o.max_step:
+                    if abs(want - current) > 1e-9:
+                        turns.append((i, want))
+                    current = want
+            end = _heading(m, True)
+            if end is not None:
+                current = _unwind(end + o.offset, current)
+        out.append(current)
+        prev_kind = m.kind
+    return out, turns
+
+
+def _nozzle_note(prog: PrintProgram) -> str | None:
+    n = prog.settings.process.nozzle
+    if n.diameter is None:
+        return None
+    widths = sorted({prog.bead_width, *(st.bead_width for st in getattr(prog.result, "strokes", []))})
+    lo, hi = widths[0], widths[-1]
+    if lo >= n.diameter and hi <= n.max_ratio * n.diameter:
+        return None
+    unit = "mm^3" if prog.settings.feedstock.kind == "volumetric" else "mm of filament"
+    return (
+        f"warning: the bead width {hi if hi > n.max_ratio * n.diameter else lo:g} mm does not fit the "
+        f"{n.diameter:g} mm nozzle (it prints beads of {n.diameter:g} to {n.max_ratio * n.diameter:g} mm): "
+        f"the program asks for {prog.e_for(1.0):.3g} {unit} per mm of path"
+    )
+
+
+def _first_index_of_layer(moves: list[Move], layer: int) -> int | None:
+    return next((i for i, m in enumerate(moves) if m.layer == layer), None)
+
+
+def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
+    """Apply the settings' process to ``prog`` (its moves, ``events``, ``headings``,
+    ``speeds`` and ``notes``; ``gcode``: the program is for G-code, whose pump commands
+    split moves); return its timing with the waits added."""
+    s = prog.settings
+    proc = s.process
+    events: dict[int, list[Event]] = {}
+
+    def add(i: int, e: Event) -> None:
+        events.setdefault(i, []).append(e)
+
+    pump = proc.pump
+    if gcode and (pump.on_command or pump.off_command):
+        for i, kind in _split_for_pump(prog):
+            if (kind == "pump_on" and pump.on_command) or (kind == "pump_off" and pump.off_command):
+                add(i, Event(kind))  # type: ignore[arg-type]
+    moves = prog.moves
+    beads = bead_runs(moves)
+    timing = program_timing(prog)
+    note = _nozzle_note(prog)
+    if note:
+        prog.notes.append(note)
+    # retraction: before a long enough travel, forward again before the next bead
+    r = proc.retract
+    if gcode and r.length > 0:
+        for (_, last), (nxt, _) in zip(beads, beads[1:], strict=False):
+            travel = sum(_length(m) for m in moves[last + 1 : nxt])
+            if travel >= r.min_travel:
+                add(last + 1, Event("retract", amount=r.length))
+                add(nxt, Event("unretract", amount=r.length))
+    # priming at the first bead's start
+    if proc.purge.prime > 0 and beads:
+        rate = prog.bead_area * s.print_speed / prog.feed_area  # E per second at print speed
+        add(beads[0][0], Event("prime", seconds=proc.purge.prime, amount=rate * proc.purge.prime))
+        timing.wait_s += proc.purge.prime
+    # the material's window between layers
+    lt = proc.layer_time
+    layers = sorted(timing.per_layer)
+    for n, k in enumerate(layers):
+        t = timing.per_layer[k]
+        last_layer = n == len(layers) - 1
+        if lt.min > 0 and t < lt.min and not last_layer:
+            if lt.action == "wait":
+                i = _first_index_of_layer(moves, layers[n + 1])
+                if i is not None:
+                    add(i, Event("wait", seconds=lt.min - t, layer=k))
+                    timing.wait_s += lt.min - t
+                    timing.waits[k] = lt.min - t
+            else:
+                prog.notes.append(
+                    f"layer {k} takes {t:.1f} s, under the material's layer_time.min = {lt.min:g} s"
+                )
+        if lt.max > 0 and t > lt.max:
+            prog.notes.append(
+                f"layer {k} takes {t:.1f} s, over the material's layer_time.max = {lt.max:g} s "
+                "(the layer below may have set: a cold joint)"
+            )
+    if timing.waits:
+        shown = ", ".join(f"{k}: {w:.1f} s" for k, w in list(timing.waits.items())[:8])
+        more = f", ... ({len(timing.waits)} layers)" if len(timing.waits) > 8 else ""
+        prog.notes.append(
+            f"waits for layer_time.min = {lt.min:g} s after the layers {shown}{more}; "
+            f"{timing.wait_s:.1f} s in all"
+        )
+    timing.total_s += timing.wait_s
+    # the nozzle's heading
+    if proc.orientation.mode == "tangent":
+        prog.headings, turns = _headings(prog)
+        for i, h in turns:
+            add(i, Event("turn", heading=h))
+    # each printing move's speed from the profile
+    if pump.flow == "matched":
+        speeds: list[float] = []
+        for m, dt in zip(moves, timing.per_move, strict=True):
+            v = s.print_speed if m.kind != "print" else m.xy_length / dt if dt > 0 else s.print_speed
+            speeds.append(min(s.print_speed, max(v, 1e-3)))
+        prog.speeds = speeds
+        prog.notes.append(
+            "flow matched to the motion profile: each printing move's F and pump rate follow its speed, "
+            "so the bead keeps its width"
+        )
+    elif not gcode or pump.on_command:  # a pump switched on and off runs at one rate
+        prog.notes.append(
+            f"flow constant: the bead widens where the machine slows down (to {timing.bead_width_max:.1f} mm "
+            f"at the slowest point; set process.pump.flow: matched to follow the speed)"
+        )
+    # at one place: stop the pump and retract, wait for the material, turn, then start again
+    rank = {"pump_off": 0, "retract": 1, "wait": 2, "turn": 3, "unretract": 4, "pump_on": 5, "prime": 6}
+    prog.events = {i: sorted(es, key=lambda e: rank[e.kind]) for i, es in sorted(events.items())}
+    timing.notes = list(prog.notes)
+    prog.timing = timing
+    return timing
