@@ -128,7 +128,7 @@ def test_krl_src_and_dat(planned, tmp_path):
     used = {w for ln in code if not ln.startswith(("DEF ", "&")) for w in re.findall(r"\b[A-Za-z_]\w*\b", ln)}
     keywords = {"BAS", "INITMOV", "BASE_DATA", "TOOL_DATA", "PTP", "LIN", "CIRC", "C_DIS", "TRIGGER", "WHEN",
                 "DISTANCE", "DELAY", "DO", "TRUE", "FALSE", "END", "X", "Y", "Z", "A", "B", "C", "BASE",
-                "TOOL", "ADVANCE", "APO", "CDIS", "OUT", "VEL", "CP"}  # fmt: skip
+                "TOOL", "ADVANCE", "APO", "CDIS", "OUT", "VEL", "CP", "WAIT", "SEC"}  # fmt: skip
     assert used - keywords - subs <= declared, used - keywords - subs - declared
     assert {"BP_HOME", "BP_START", "BP_VEL_PRINT", "BP_VEL_TRAVEL", "BP_CDIS"} <= declared
     assert "DECL E6AXIS BP_HOME={A1 0,A2 -90,A3 90,A4 0,A5 0,A6 0," in dat

@@ -1,6 +1,7 @@
 MODULE BeadpathPrint
   ! beadpath RAPID, profile gantry-pump; scene golden-open, planner hand
   ! 2 layers x 10 mm, bead 10 mm, toolpath 161.258 mm; coordinates in wobjSite (the workspace frame)
+  ! flow constant: the bead widens where the machine slows down (to 10.0 mm at the slowest point; the output is on or off)
   ! The program needs:
   !   tooldata tExtruder and wobjdata wobjSite: placeholders below, set them to the real tool and site frame
   !   digital output doExtrude: extrusion on (1) / off (0), defined in the I/O configuration

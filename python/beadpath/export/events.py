@@ -320,9 +320,10 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
             "so the bead keeps its width"
         )
     elif not gcode or pump.on_command:  # a pump switched on and off runs at one rate
+        hint = "set process.pump.flow: matched to follow the speed" if gcode else "the output is on or off"
         prog.notes.append(
             f"flow constant: the bead widens where the machine slows down (to {timing.bead_width_max:.1f} mm "
-            f"at the slowest point; set process.pump.flow: matched to follow the speed)"
+            f"at the slowest point; {hint})"
         )
     # at one place: stop the pump and retract, wait for the material, turn, then start again
     rank = {"pump_off": 0, "retract": 1, "wait": 2, "turn": 3, "unretract": 4, "pump_on": 5, "prime": 6}

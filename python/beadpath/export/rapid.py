@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 
-from beadpath.errors import InvalidInputError
 from beadpath.export.program import Arc, Move, PrintProgram
 from beadpath.export.sanitize import RAPID_NAME_LIMIT, comment, identifier
 from beadpath.export.settings import PrintSettings
@@ -90,11 +89,9 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
     d = o.decimals
     pump = s.process.pump
     if (pump.lead > 0 or pump.lag > 0) and o.extrusion == "do":
-        raise InvalidInputError.of(
-            "rapid.extrusion",
-            repr(o.extrusion),
+        prog.notes.append(
             f"the pump's lead ({pump.lead:g} mm) and lag ({pump.lag:g} mm) need rapid.extrusion: triggl "
-            "(TriggEquip switches ahead of the path; SetDO cannot)",
+            "(TriggEquip switches ahead of the path); SetDO switches at the beads' ends"
         )
     fixed = _quaternion_text(o.quaternion)
     heading: list[float | None] = [None]
