@@ -91,7 +91,7 @@ def verify_cmd(
     from beadpath.export.settings import load_settings
     from beadpath.export.validate import load_toolpath
     from beadpath.scene import Scene
-    from beadpath.verify import ParseError, check_tolerance, verify_file
+    from beadpath.verify import ParseError, check_tolerance, purge_path, verify_file
     from beadpath.verify.layers import check_length
 
     try:
@@ -107,6 +107,7 @@ def verify_cmd(
         opts = {}
         if s is not None:
             opts = {"e_mode": s.gcode.e_mode, "signal": s.rapid.signal, "output": s.krl.output}
+            opts["extra_path"] = purge_path(s)  # the purge line is printed besides the toolpath
         rep = verify_file(
             program,
             scene,

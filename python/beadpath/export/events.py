@@ -238,6 +238,78 @@ def _first_index_of_layer(moves: list[Move], layer: int) -> int | None:
     return next((i for i, m in enumerate(moves) if m.layer == layer), None)
 
 
+def _purge(prog: PrintProgram) -> None:
+    """Print the purge line first: from the approach height down to the first layer at its
+    start, along it, back up to the approach height; refused (naming
+    ``process.purge.line``) when it leaves the workspace, comes closer than the
+    clearance to an obstacle of the first layer, or within a bead width of a stroke of
+    the first layer (the strokes would run over it)."""
+    import numpy as np
+
+    from beadpath.errors import InvalidInputError
+    from beadpath.export.validate import _Clear
+    from beadpath.verify.check import toolpath_shapes
+    from beadpath.verify.geometry import path_distance
+
+    line = prog.settings.process.purge.line
+    moves = prog.moves
+    if line is None or not moves:
+        return
+    a, b = (float(line[0][0]), float(line[0][1])), (float(line[1][0]), float(line[1][1]))
+    field = "process.purge.line"
+    shown = f"[[{a[0]:g}, {a[1]:g}], [{b[0]:g}, {b[1]:g}]]"
+    length = math.dist(a, b)
+    if length <= 1e-6:
+        raise InvalidInputError.of(field, shown, "a purge line needs two different ends")
+    first_layer = min(m.layer for m in moves)
+    z = prog.layer_z(first_layer)
+    scene = prog.result.scene
+    clear = _Clear(scene)
+    clear.add([(a, b, None)], [field], scene.effective_clearance, (z - prog.layer_height, z))
+    clear.check()
+    step = min(1.0, prog.bead_width / 10)
+    n = max(2, math.ceil(length / step) + 1)
+    pts = np.linspace(a, b, n)
+    shapes = toolpath_shapes(prog.result, layer=first_layer if prog.is_print else None)
+    near = float(path_distance(pts, shapes).min()) if shapes else math.inf
+    if near < prog.bead_width + step:
+        raise InvalidInputError.of(
+            field,
+            shown,
+            f"comes {near:.3g} mm from the toolpath of the first layer; keep it a bead width "
+            f"({prog.bead_width:g} mm) away so the strokes do not run over it",
+        )
+    # after the first lift (position unknown) and before the approach above the first bead
+    safe = prog.safe_z
+    k = 1 if moves[0].start is None and math.isnan(moves[0].end[0]) else 0
+    # the travel from the line's end to the first bead is straight: it must be clear too
+    first = moves[k].end
+    travel = scene.travel_clearance() if hasattr(scene, "travel_clearance") else scene.effective_clearance
+    route = _Clear(scene)
+    route.add([(b, (first[0], first[1]), None)], [field], travel, (z - prog.layer_height, safe))
+    try:
+        route.check()
+    except InvalidInputError as exc:
+        raise InvalidInputError.of(
+            field,
+            shown,
+            f"the straight travel from its end to the first bead is not clear ({exc.reason}); "
+            "put the line where the nozzle can travel straight to the first bead",
+        ) from None
+    before = moves[k].start  # None: the first move's XY is where the approach begins
+    pa, pb = (a[0], a[1], safe), (a[0], a[1], z)
+    new = [
+        Move("travel", before, pa, first_layer, -1),
+        Move("travel", pa, pb, first_layer, -1),
+        Move("print", pb, (b[0], b[1], z), first_layer, -1),
+        Move("travel", (b[0], b[1], z), (b[0], b[1], safe), first_layer, -1),
+    ]
+    nxt = moves[k]
+    moves[k] = Move(nxt.kind, new[-1].end, nxt.end, nxt.layer, nxt.leg, nxt.arc, nxt.stroke, nxt.structure)
+    prog.moves = moves[:k] + new + moves[k:]
+    prog.notes.append(f"purge line {shown} printed first at z {z:g} ({length:.1f} mm)")
+
+
 def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
     """Apply the settings' process to ``prog`` (its moves, ``events``, ``headings``,
     ``speeds`` and ``notes``; ``gcode``: the program is for G-code, whose pump commands
@@ -249,6 +321,7 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
     def add(i: int, e: Event) -> None:
         events.setdefault(i, []).append(e)
 
+    _purge(prog)
     pump = proc.pump
     if gcode and (pump.on_command or pump.off_command):
         for i, kind in _split_for_pump(prog):

@@ -156,6 +156,8 @@ class GcodeMoves:
         if m.kind == "print" and (m.leg != self._leg or self._kind != "print" or m.stroke != self._stroke):
             if m.stroke >= 0:
                 out.append(f"; stroke {m.stroke} structure {m.structure} leg {m.leg}")
+            elif m.leg < 0:
+                out.append("; purge line")
             else:
                 out.append(f"; leg {m.leg}")
         elif m.kind == "travel" and self._kind != "travel":

@@ -10,11 +10,14 @@ table of formats, :data:`~beadpath.verify.registry.PARSERS`.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from beadpath.api import PlanResult
 from beadpath.print_result import PrintResult
 from beadpath.scene import Scene
+from beadpath.verify.geometry import Shape
 from beadpath.verify.check import Report, Violation, check_program, check_tolerance, toolpath_shapes
 from beadpath.verify.gcode import parse_gcode
 from beadpath.verify.krl import parse_krl
@@ -25,6 +28,7 @@ from beadpath.verify.rapid import parse_rapid
 from beadpath.verify.registry import EXTENSIONS, PARSERS, ProgramFormat, format_for, parser
 
 __all__ = [
+    "purge_path",
     "EXTENSIONS",
     "PARSERS",
     "ParseError",
@@ -80,6 +84,7 @@ def verify_file(
     z0: float | None = None,
     travel_clearance: float | None = None,
     lift_height: float | None = None,
+    extra_path: Sequence[Shape] = (),
     **parse_options: object,
 ) -> Report:
     """Parse ``path`` and check it against ``scene`` (and ``toolpath`` when given); what
@@ -88,7 +93,8 @@ def verify_file(
     A print scene is checked layer by layer (:mod:`beadpath.verify.layers`), and so is any
     scene when ``by_layer`` or one of the layer options is given: ``layer_height`` and
     ``z0`` (mm; default the scene's print section, else read from the printing moves' Z),
-    ``travel_clearance`` and ``lift_height`` (mm; default the scene's)."""
+    ``travel_clearance`` and ``lift_height`` (mm; default the scene's). ``extra_path``:
+    segments printed besides the toolpath (:func:`purge_path` of the settings)."""
     check_tolerance("tolerance", tolerance, scene.bead_width)
     check_tolerance("path_tolerance", path_tolerance, scene.bead_width)
     prog = parse_file(path, fmt, **parse_options)  # type: ignore[arg-type]
@@ -114,4 +120,15 @@ def verify_file(
         path_tolerance=path_tolerance,
         allow_unchecked=allow_unchecked,
         layers=spec,
+        extra_path=extra_path,
     )
+
+
+def purge_path(settings: Any) -> list[Shape]:
+    """The purge line of export ``settings`` (``process.purge.line``) as a segment, or none:
+    the program prints it besides the toolpath."""
+    line = settings.process.purge.line if settings is not None else None
+    if line is None:
+        return []
+    (x0, y0), (x1, y1) = line
+    return [((float(x0), float(y0)), (float(x1), float(y1)), None)]

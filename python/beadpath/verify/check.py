@@ -39,6 +39,7 @@ moves before the first known position that do not print — is expected and coun
 from __future__ import annotations
 
 import itertools
+from collections.abc import Sequence
 import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -233,14 +234,17 @@ def _off_path_layers(
     result: PrintResult,
     layer_of: dict[int, int],
     path_tolerance: float,
+    extra_path: Sequence[Shape] = (),
 ) -> list[tuple[int, Violation]]:
-    """:func:`_off_path` layer by layer, against the stroke plans of each layer."""
+    """:func:`_off_path` layer by layer, against the stroke plans of each layer (and, in
+    the first, ``extra_path``)."""
     by_layer: dict[int, list[int]] = {}
     for k, layer in layer_of.items():
         by_layer.setdefault(layer, []).append(k)
     found = []
+    first = min(by_layer, default=0)
     for layer, ks in sorted(by_layer.items()):
-        path = toolpath_shapes(result, layer)
+        path = toolpath_shapes(result, layer) + (list(extra_path) if layer == first else [])
         sub = [moves[k] for k in ks]
         for n, v in _off_path(sub, boxes[ks], path, path_tolerance):
             found.append(
@@ -288,12 +292,14 @@ def check_program(
     path_tolerance: float = 0.1,
     allow_unchecked: bool = False,
     layers: PrintSpec | None = None,
+    extra_path: Sequence[Shape] = (),
 ) -> Report:
     """Check every move of ``prog`` against ``scene`` (see the module doc); the violations
     come move by move, in the order workspace, clearance, crossing, off-path, then what
     could not be checked (unless ``allow_unchecked``); for a print (or with ``layers``)
     layer by layer, in the order workspace, layer, clearance, crossing, wet-bead,
-    off-path. Raises :class:`ParseError` for a move with a non-finite coordinate,
+    off-path. ``extra_path``: segments the program prints besides the toolpath (the
+    settings' purge line, in the first layer). Raises :class:`ParseError` for a move with a non-finite coordinate,
     :class:`~beadpath.errors.InvalidInputError` for a bad tolerance."""
     from beadpath.verify.layers import check_layers, print_spec
 
@@ -318,10 +324,10 @@ def check_program(
         rep.notes += layers.notes
         by_layer, layer_stats, layer_of = check_layers(moves, shapes, scene, layers, tolerance)
         found = [_workspace(moves, boxes, scene, tolerance), *by_layer]
-    path = toolpath_shapes(toolpath) if toolpath is not None else None
+    path = toolpath_shapes(toolpath) + list(extra_path) if toolpath is not None else None
     if path is not None:
         if layer_of is not None and hasattr(toolpath, "plans"):
-            found.append(_off_path_layers(moves, boxes, toolpath, layer_of, path_tolerance))
+            found.append(_off_path_layers(moves, boxes, toolpath, layer_of, path_tolerance, extra_path))
         else:
             found.append(_off_path(moves, boxes, path, path_tolerance))
     ranked = [(k, rank, v) for rank, vs in enumerate(found) for k, v in vs]
