@@ -43,7 +43,12 @@ def export_cmd(
     fmt: Annotated[str, typer.Option("--format", "-f", help=or_list(list(FORMAT_NAMES)) + ".")] = "gcode",
     settings: Annotated[
         str | None,
-        typer.Option("--settings", "-s", help="Settings YAML or a profile name; default concrete-pump for beads of 5 mm or more, else generic-marlin."),
+        typer.Option(
+            "--settings",
+            "-s",
+            help="Settings YAML or a profile name; default concrete-pump for beads of 5 mm or more, "
+            "else generic-marlin.",
+        ),
     ] = None,
     output: Annotated[
         Path | None, typer.Option("--output", "-o", help="Output file; default print.<ext> beside TOOLPATH.")

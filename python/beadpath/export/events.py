@@ -25,6 +25,7 @@ last). The moves keep the toolpath's geometry: a split move's parts join where i
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
@@ -128,10 +129,12 @@ def _split_for_pump(prog: PrintProgram) -> list[tuple[int, str]]:
     moves = prog.moves
     cuts: dict[int, list[tuple[float, int, str]]] = {}  # move -> (fraction, order, event)
     order = 0
+    short = 0
     for first, last in bead_runs(moves):
         # on: lead mm of travel before the bead
         where = _at_distance_before(moves, first, p.lead, "travel") if p.lead > 0 else None
         if where is None:
+            short += p.lead > 0
             at = (_chain_start(moves, first, "travel") if p.lead > 0 else first, 0.0)
         else:
             at = where
@@ -139,10 +142,7 @@ def _split_for_pump(prog: PrintProgram) -> list[tuple[int, str]]:
         order += 1
         # off: lag mm before the bead's end (at its start when the bead is shorter)
         where = _at_distance_before(moves, last + 1, p.lag, "print") if p.lag > 0 else None
-        if where is None:
-            at = (first, 0.0) if p.lag > 0 else (last + 1, 0.0)
-        else:
-            at = where
+        at = where if where is not None else (first, 0.0) if p.lag > 0 else (last + 1, 0.0)
         cuts.setdefault(at[0], []).append((at[1], order, "pump_off"))
         order += 1
     out: list[Move] = []
@@ -167,6 +167,11 @@ def _split_for_pump(prog: PrintProgram) -> list[tuple[int, str]]:
         if rest is not None:
             out.append(rest)
     prog.moves = out
+    if short:
+        prog.notes.append(
+            f"the pump's lead ({p.lead:g} mm) is longer than the travel before {short} beads: "
+            "switched on where that travel begins"
+        )
     return events
 
 
@@ -336,7 +341,7 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
     # retraction: before a long enough travel, forward again before the next bead
     r = proc.retract
     if gcode and r.length > 0:
-        for (_, last), (nxt, _) in zip(beads, beads[1:], strict=False):
+        for (_, last), (nxt, _) in itertools.pairwise(beads):
             travel = sum(_length(m) for m in moves[last + 1 : nxt])
             if travel >= r.min_travel:
                 add(last + 1, Event("retract", amount=r.length))

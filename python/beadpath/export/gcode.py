@@ -123,10 +123,7 @@ class GcodeMoves:
                 out.append(f"{p.pump.off_command} ; pump off ({p.pump.lag:g} mm before the bead's end)")
             elif e.kind in ("retract", "unretract", "prime"):
                 amount = -e.amount if e.kind == "retract" else e.amount
-                if e.kind == "prime":
-                    feed = abs(amount) / e.seconds * 60
-                else:
-                    feed = p.retract.speed * 60
+                feed = abs(amount) / e.seconds * 60 if e.kind == "prime" else p.retract.speed * 60
                 if self.relative:
                     word = f"E{amount:.{self.de}f}"
                 else:

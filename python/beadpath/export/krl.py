@@ -68,7 +68,9 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
             if e.kind == "wait":
                 body.append(f"WAIT SEC {e.seconds:.2f} ; layer_time.min: the layer below sets")
             elif e.kind == "prime":
-                body.extend([f"$OUT[{o.output}] = TRUE", f"WAIT SEC {e.seconds:.2f} ; prime: the pump runs first"])
+                body.extend(
+                    [f"$OUT[{o.output}] = TRUE", f"WAIT SEC {e.seconds:.2f} ; prime: the pump runs first"]
+                )
                 state = True
             elif e.kind == "turn" and last is not None:
                 heading[0] = e.heading

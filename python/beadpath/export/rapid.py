@@ -121,7 +121,9 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                 body.append(f"WaitTime \\InPos, {e.seconds:.2f}; ! layer_time.min: the layer below sets")
             elif e.kind == "prime":
                 body.append(f"SetDO {signal}, 1;")
-                body.append(f"WaitTime \\InPos, {e.seconds:.2f}; ! prime: the pump runs before the first bead")
+                body.append(
+                    f"WaitTime \\InPos, {e.seconds:.2f}; ! prime: the pump runs before the first bead"
+                )
                 state = True
             elif e.kind == "turn" and last_end[0] is not None:
                 heading[0] = e.heading

@@ -403,7 +403,9 @@ class PrintSettings(_Strict):
             )
         pump = self.process.pump
         if pump.flow_command and pump.flow != "matched":
-            raise _err("process.pump.flow_command", repr(pump.flow_command), "needs process.pump.flow: matched")
+            raise _err(
+                "process.pump.flow_command", repr(pump.flow_command), "needs process.pump.flow: matched"
+            )
         return self
 
     @model_validator(mode="after")
@@ -493,7 +495,11 @@ def profile_lines() -> list[str]:
         first = sentence if len(sentence) <= 100 else sentence[:97] + "..."
         s = load_settings(name)
         p = s.process
-        feed = "pump (E in mm^3)" if s.feedstock.kind == "volumetric" else f"filament {s.feedstock.diameter:g} mm"
+        feed = (
+            "pump (E in mm^3)"
+            if s.feedstock.kind == "volumetric"
+            else f"filament {s.feedstock.diameter:g} mm"
+        )
         layers = f"{s.layers} layers" if s.layers else f"walls of {s.wall_height:g} mm"
         lh = f"{s.layer_height:g} mm" if s.layer_height else "w/2"
         bits = [
@@ -515,7 +521,9 @@ def profile_lines() -> list[str]:
         if p.nozzle.diameter:
             proc.append(f"nozzle {p.nozzle.diameter:g} mm")
         if "rapid:" in text:
-            proc.append(f"RAPID tool {s.rapid.tool}, wobj {s.rapid.wobj}, {s.rapid.extrusion} on {s.rapid.signal}")
+            proc.append(
+                f"RAPID tool {s.rapid.tool}, wobj {s.rapid.wobj}, {s.rapid.extrusion} on {s.rapid.signal}"
+            )
         if "krl:" in text:
             proc.append(f"KRL TOOL_DATA[{s.krl.tool}], BASE_DATA[{s.krl.base}], $OUT[{s.krl.output}]")
         out.append(f"{name:16} {first}")

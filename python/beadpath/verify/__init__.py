@@ -17,9 +17,9 @@ from typing import Any
 from beadpath.api import PlanResult
 from beadpath.print_result import PrintResult
 from beadpath.scene import Scene
-from beadpath.verify.geometry import Shape
 from beadpath.verify.check import Report, Violation, check_program, check_tolerance, toolpath_shapes
 from beadpath.verify.gcode import parse_gcode
+from beadpath.verify.geometry import Shape
 from beadpath.verify.krl import parse_krl
 from beadpath.verify.layers import PrintSpec, check_layers, print_spec
 from beadpath.verify.model import ParsedProgram, ParseError, Skipped, VArc, VMove
@@ -28,7 +28,6 @@ from beadpath.verify.rapid import parse_rapid
 from beadpath.verify.registry import EXTENSIONS, PARSERS, ProgramFormat, format_for, parser
 
 __all__ = [
-    "purge_path",
     "EXTENSIONS",
     "PARSERS",
     "ParseError",
@@ -51,6 +50,7 @@ __all__ = [
     "parse_rapid",
     "parser",
     "print_spec",
+    "purge_path",
     "toolpath_shapes",
     "verify_file",
 ]

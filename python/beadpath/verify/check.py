@@ -39,8 +39,8 @@ moves before the first known position that do not print — is expected and coun
 from __future__ import annotations
 
 import itertools
-from collections.abc import Sequence
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -299,8 +299,8 @@ def check_program(
     could not be checked (unless ``allow_unchecked``); for a print (or with ``layers``)
     layer by layer, in the order workspace, layer, clearance, crossing, wet-bead,
     off-path. ``extra_path``: segments the program prints besides the toolpath (the
-    settings' purge line, in the first layer). Raises :class:`ParseError` for a move with a non-finite coordinate,
-    :class:`~beadpath.errors.InvalidInputError` for a bad tolerance."""
+    settings' purge line, in the first layer). Raises :class:`ParseError` for a move with a
+    non-finite coordinate, :class:`~beadpath.errors.InvalidInputError` for a bad tolerance."""
     from beadpath.verify.layers import check_layers, print_spec
 
     tolerance = check_tolerance("tolerance", tolerance, scene.bead_width)
