@@ -675,14 +675,23 @@ def plot_result(
     (legs without a path as a dashed chord), the vertices numbered, and the status in
     the title. Equal aspect, mm.
     """
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    from beadpath.plotmarks import bead_footprint, legend_outside, obstacle_ids, scale_bar
+    from beadpath.sceneinfo import kept_masks
+
     plt = _pyplot()
     scene = result.scene
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig, ax = plt.subplots(figsize=(9, 7))
     try:
         draw_obstacles(ax, scene, clearance=True)
+        statuses: list[str] = []
         for leg in result.legs:
             colour = _STATUS_COLOURS.get(leg.status, "black")
+            statuses.append(leg.status)
             if leg.status == "exact" and len(leg.points):
+                bead_footprint(ax, leg.points, scene.bead_width, colour)
                 ax.plot(leg.points[:, 0], leg.points[:, 1], "-", color=colour, linewidth=1.6, zorder=4)
             else:
                 ax.plot(
@@ -696,9 +705,26 @@ def plot_result(
                 )
         _draw_vertices(ax, scene, chords=False)
         _frame(ax, scene)
+        masks = kept_masks(scene)
+        obstacle_ids(ax, scene, np.concatenate([masks[k] for k in OBSTACLE_LISTS]))
+        scale_bar(ax)
         exact = sum(leg.status == "exact" for leg in result.legs)
         head = title or (scene.name or "scene")
         ax.set_title(f"{head}\n{result.planner}: {result.status} ({exact}/{len(result.legs)} legs exact)")
+        blue = _STATUS_COLOURS["exact"]
+        handles: list[Any] = [
+            Line2D([], [], color=blue, lw=1.6, label="path (exact leg)"),
+            Line2D([], [], color=blue, lw=7, alpha=0.25, label=f"bead ({scene.bead_width:g} mm)"),
+        ]
+        for st in dict.fromkeys(s for s in statuses if s != "exact"):
+            colour = _STATUS_COLOURS.get(st, "black")
+            handles.append(Line2D([], [], color=colour, ls="--", label=f"{st} leg (chord)"))
+        handles += [
+            Line2D([], [], color="tab:green", lw=0, marker="o", label="structure vertex"),
+            Patch(facecolor=_OBSTACLE, edgecolor="black", linewidth=0.4, label="obstacle (grey: its id)"),
+            Patch(facecolor=_ZONE, label=f"clearance {scene.effective_clearance:g} mm"),
+        ]
+        legend_outside(ax, handles)
         fig.savefig(path_png, dpi=110, bbox_inches="tight")
         if path_svg is not None:
             fig.savefig(path_svg, bbox_inches="tight")
@@ -896,6 +922,10 @@ def plot_print(
                 bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": palette[ranks[0]], "lw": 1},
             )  # fmt: skip
         _frame(ax, scene, obstacle_bounds(scene))
+        from beadpath.plotmarks import obstacle_ids, scale_bar
+
+        obstacle_ids(ax, scene, np.concatenate([kept[k] for k in OBSTACLE_LISTS]))
+        scale_bar(ax)
         head = title or scene.name or "print"
         m = layers[0].metrics if layer is not None else result.metrics
         where = (
@@ -936,10 +966,17 @@ def plot_print(
                 handles.append(
                     Line2D([], [], color=NO_TRAVEL_COLOUR, ls=":", lw=1.4, label="no clear travel")
                 )
+            if layer is not None and palette:
+                widths = sorted({result.strokes[s].bead_width for s in rank})
+                label = "bead (" + ", ".join(f"{w:g}" for w in widths) + " mm)"
+                handles.append(Line2D([], [], color=palette[0], lw=7, alpha=0.22, label=label))
+            if clearance:
+                handles.append(Patch(facecolor=_ZONE, label=f"clearance {scene.effective_clearance:g} mm"))
             handles += [
                 Patch(facecolor=cast(Any, rgba), edgecolor="black", linewidth=0.4, label=_short(k, 40))
                 for k, rgba in entries[:12]
             ]
+            handles.append(Line2D([], [], lw=0, label="grey numbers: obstacle ids"))
         return _save(fig, ax, targets, dpi, handles if legend else None)
     finally:
         plt.close(fig)

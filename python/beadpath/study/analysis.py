@@ -150,6 +150,24 @@ class PointStats:
     metrics: dict[str, tuple[float, float, float]] = field(default_factory=dict)
     statuses: dict[str, int] = field(default_factory=dict)
     paper: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+    #: ``(median, q25, q75)`` of the run time over all trials that ran (``runtime``) and of
+    #: every metric over exact trials: the spread the figures draw (never below the data).
+    spread: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+
+
+def quantiles(values: Sequence[float], lo: float = 0.25, hi: float = 0.75) -> tuple[float, float, float]:
+    """``(median, q_lo, q_hi)`` of the finite ``values`` (linear interpolation); ``nan``
+    three times when there are none. Unlike a mean's interval it stays inside the data."""
+    vals = sorted(float(v) for v in values if v is not None and math.isfinite(float(v)))
+    if not vals:
+        return math.nan, math.nan, math.nan
+
+    def at(p: float) -> float:  # numpy's default (linear) rule
+        x = p * (len(vals) - 1)
+        k = math.floor(x)
+        return vals[k] if k + 1 >= len(vals) else vals[k] + (x - k) * (vals[k + 1] - vals[k])
+
+    return at(0.5), at(lo), at(hi)
 
 
 def point_stats(rows: Iterable[dict[str, Any]]) -> PointStats:
@@ -177,6 +195,10 @@ def point_stats(rows: Iterable[dict[str, Any]]) -> PointStats:
         metrics={m: mean_ci([r.get(m) for r in exact]) for m in (*METRICS, *PRINT_METRICS, "runtime_s")},
         statuses=dict(statuses),
         paper={m: mean_ci([paper_form(r, m) for r in exact]) for m in PAPER_FORMS},
+        spread={
+            "runtime": quantiles([r["runtime_s"] for r in rows if r.get("runtime_s") is not None]),
+            **{m: quantiles([r.get(m) for r in exact]) for m in (*METRICS, *PRINT_METRICS, "runtime_s")},
+        },
     )
 
 
