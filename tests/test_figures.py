@@ -60,14 +60,16 @@ def test_quantiles_stay_inside_the_data():
     med, q25, q75 = quantiles(vals)
     assert med == pytest.approx(0.001) and q25 >= 0 and q75 <= 5.0
     st = point_stats(_rows(0))
-    m, lo, _ = st.runtime
+    _, lo, _ = st.runtime
     assert lo < 0  # the mean's normal interval of a heavy tail goes below zero ...
     assert st.spread["runtime"][1] > 0  # ... its quartiles do not
     assert nice_length(1000) == 200 and nice_length(8818.6) == 1000 and nice_length(37) == 5
 
 
 def test_the_sweep_legend_covers_no_data_and_the_band_stays_above_zero(renderer):
-    series = {(p, "random"): [(x, point_stats(_rows(k + x))) for x in (1, 2, 4, 8)] for k, p in enumerate(PLANNERS)}
+    series = {
+        (p, "random"): [(x, point_stats(_rows(k + x))) for x in (1, 2, 4, 8)] for k, p in enumerate(PLANNERS)
+    }
     fig = sweep_fig(series, "obstacles", "a sweep", PLANNERS)
     fig.canvas.draw()
     r = fig.canvas.get_renderer()

@@ -43,10 +43,10 @@ __all__ = ["Event", "apply_process", "bead_runs"]
 @dataclass(frozen=True)
 class Event:
     """Something done between two moves. ``kind``: ``pump_on`` / ``pump_off`` (G-code
-    commands), ``retract`` / ``unretract`` (filament, ``amount`` mm), ``prime`` (the pump
-    run ``seconds`` at the nozzle's place, ``amount`` the E it gives), ``wait`` (``seconds``
-    for the material, after layer ``layer``), ``turn`` (the nozzle turned in place to
-    ``heading`` deg)."""
+    commands, ``amount`` mm ahead of the bead's start or end), ``retract`` / ``unretract``
+    (filament, ``amount`` mm), ``prime`` (the pump run ``seconds`` at the nozzle's place,
+    ``amount`` the E it gives), ``wait`` (``seconds`` for the material, after layer
+    ``layer``), ``turn`` (the nozzle turned in place to ``heading`` deg)."""
 
     kind: Literal["pump_on", "pump_off", "retract", "unretract", "prime", "wait", "turn"]
     seconds: float = 0.0
@@ -122,47 +122,49 @@ def _chain_start(moves: list[Move], index: int, kind: str) -> int:
     return j
 
 
-def _split_for_pump(prog: PrintProgram) -> list[tuple[int, str]]:
+def _split_for_pump(prog: PrintProgram) -> list[tuple[int, str, float]]:
     """Split ``prog``'s moves at the pump's lead and lag points; return the pump events
-    ``(before move, kind)`` in the new list."""
+    ``(before move, kind, distance ahead in mm)`` in the new list."""
     p = prog.settings.process.pump
     moves = prog.moves
-    cuts: dict[int, list[tuple[float, int, str]]] = {}  # move -> (fraction, order, event)
+    cuts: dict[int, list[tuple[float, int, str, float]]] = {}  # move -> (fraction, order, event, mm)
     order = 0
     short = 0
     for first, last in bead_runs(moves):
         # on: lead mm of travel before the bead
         where = _at_distance_before(moves, first, p.lead, "travel") if p.lead > 0 else None
+        lead = p.lead
         if where is None:
             short += p.lead > 0
             at = (_chain_start(moves, first, "travel") if p.lead > 0 else first, 0.0)
+            lead = sum(_length(m) for m in moves[at[0] : first])
         else:
             at = where
-        cuts.setdefault(at[0], []).append((at[1], order, "pump_on"))
+        cuts.setdefault(at[0], []).append((at[1], order, "pump_on", lead))
         order += 1
         # off: lag mm before the bead's end (at its start when the bead is shorter)
         where = _at_distance_before(moves, last + 1, p.lag, "print") if p.lag > 0 else None
         at = where if where is not None else (first, 0.0) if p.lag > 0 else (last + 1, 0.0)
-        cuts.setdefault(at[0], []).append((at[1], order, "pump_off"))
+        cuts.setdefault(at[0], []).append((at[1], order, "pump_off", p.lag))
         order += 1
     out: list[Move] = []
-    events: list[tuple[int, str]] = []
+    events: list[tuple[int, str, float]] = []
     for i in range(len(moves) + 1):
         here = sorted(cuts.get(i, []))
         m = moves[i] if i < len(moves) else None
         done = 0.0  # fraction of m already written
         rest = m
-        for f, _, kind in here:
+        for f, _, kind, mm in here:
             if f <= 1e-12 or rest is None or f >= 1 - 1e-12:
                 if rest is not None and f >= 1 - 1e-12:
                     out.append(rest)
                     rest = None
-                events.append((len(out), kind))
+                events.append((len(out), kind, mm))
                 continue
             local = (f - done) / (1 - done)
             a, b = _split(rest, local)
             out.append(a)
-            events.append((len(out), kind))
+            events.append((len(out), kind, mm))
             rest, done = b, f
         if rest is not None:
             out.append(rest)
@@ -329,9 +331,9 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
     _purge(prog)
     pump = proc.pump
     if gcode and (pump.on_command or pump.off_command):
-        for i, kind in _split_for_pump(prog):
+        for i, kind, mm in _split_for_pump(prog):
             if (kind == "pump_on" and pump.on_command) or (kind == "pump_off" and pump.off_command):
-                add(i, Event(kind))  # type: ignore[arg-type]
+                add(i, Event(kind, amount=mm))  # type: ignore[arg-type]
     moves = prog.moves
     beads = bead_runs(moves)
     timing = program_timing(prog)

@@ -118,9 +118,9 @@ class GcodeMoves:
         out: list[str] = []
         for e in events:
             if e.kind == "pump_on":
-                out.append(f"{p.pump.on_command} ; pump on ({p.pump.lead:g} mm ahead of the bead)")
+                out.append(f"{p.pump.on_command} ; pump on ({e.amount:.4g} mm ahead of the bead)")
             elif e.kind == "pump_off":
-                out.append(f"{p.pump.off_command} ; pump off ({p.pump.lag:g} mm before the bead's end)")
+                out.append(f"{p.pump.off_command} ; pump off ({e.amount:.4g} mm before the bead's end)")
             elif e.kind in ("retract", "unretract", "prime"):
                 amount = -e.amount if e.kind == "retract" else e.amount
                 feed = abs(amount) / e.seconds * 60 if e.kind == "prime" else p.retract.speed * 60
