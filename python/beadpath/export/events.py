@@ -389,7 +389,7 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
         for i, h in turns:
             add(i, Event("turn", heading=h))
     # each printing move's speed from the profile
-    if pump.flow == "matched":
+    if pump.flow == "matched" and gcode:
         speeds: list[float] = []
         for m, dt in zip(moves, timing.per_move, strict=True):
             v = s.print_speed if m.kind != "print" else m.xy_length / dt if dt > 0 else s.print_speed
@@ -400,7 +400,12 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
             "so the bead keeps its width"
         )
     elif not gcode or pump.on_command:  # a pump switched on and off runs at one rate
-        hint = "set process.pump.flow: matched to follow the speed" if gcode else "the output is on or off"
+        hint = (
+            "set process.pump.flow: matched to follow the speed"
+            if gcode
+            else "the output is on or off"
+            + ("; flow: matched is G-code's only" if pump.flow == "matched" else "")
+        )
         prog.notes.append(
             f"flow constant: the bead widens where the machine slows down (to {timing.bead_width_max:.1f} mm "
             f"at the slowest point; {hint})"
@@ -408,6 +413,6 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
     # at one place: stop the pump and retract, wait for the material, turn, then start again
     rank = {"pump_off": 0, "retract": 1, "wait": 2, "turn": 3, "unretract": 4, "pump_on": 5, "prime": 6}
     prog.events = {i: sorted(es, key=lambda e: rank[e.kind]) for i, es in sorted(events.items())}
-    timing.notes = list(prog.notes)
+    timing.notes = prog.notes  # one list: a writer's notes (RAPID under SetDO) show too
     prog.timing = timing
     return timing

@@ -63,7 +63,8 @@ def header_lines(prog: PrintProgram, what: str | None = None) -> list[str]:
         + f", E per mm {prog.e_for(1.0):.6g}",
         *([f"; {comment(prog.note, 400)}"] if prog.note else []),
         *(f"; {comment(n, 400)}" for n in prog.notes),
-        *([f"; {comment(process_line(s), 400)}"] if process_line(s) else []),
+        # the process applied (beadpath.export.events; a stream of moves has none)
+        *([f"; {comment(process_line(s), 400)}"] if process_line(s) and prog.timing is not None else []),
         "G21 ; millimetres",
         "G90 ; absolute XYZ",
     ]
