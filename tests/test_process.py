@@ -342,3 +342,42 @@ def test_bead_runs():
         bp.export.Move(k, (0, 0, 0), (1, 0, 0), 0, 0) for k in ("travel", "print", "print", "travel")
     ]
     assert bead_runs(res_moves) == [(1, 2)]
+
+
+# ----------------------------------------------------------------------------- a print
+
+
+@pytest.fixture(scope="module")
+def floor_plan(tmp_path_factory):
+    """The shipped floor plan cut to two layers (room0 starts on layer 1): quick to verify."""
+    text = (ROOT / "examples/floor-plan.yaml").read_text()
+    text = re.sub(r"^(\s+)layers: \d+$", r"\1layers: 2", text, flags=re.M)
+    path = tmp_path_factory.mktemp("fp") / "floor-plan.yaml"
+    path.write_text(text)
+    scene = bp.Scene.load(path)
+    return scene, bp.plan(scene, "tangent")
+
+
+@pytest.mark.parametrize(
+    ("fmt", "profile", "opts"),
+    [
+        (
+            "gcode",
+            {"base": "concrete-pump", "process": {"orientation": {"mode": "tangent", "rotary_axis": "A"}}},
+            {},
+        ),
+        ("rapid", {"base": "abb-robot"}, {"signal": "doPump"}),
+    ],
+)
+def test_a_print_with_the_process_verifies_clean(floor_plan, tmp_path, fmt, profile, opts):
+    """Many strokes, pump stops where strokes meet, lifted travels, two layers: every
+    format with lead and lag, priming, layer times and the tangent verifies clean."""
+    scene, res = floor_plan
+    s = settings_from_dict(profile)
+    timing: list = []
+    files = render(res, fmt, s, stem="fp", timing=timing)
+    path = _write(tmp_path, files)
+    rep = verify_file(path, scene, toolpath=res, e_mode="relative", **opts)
+    assert rep.ok, rep.violations[:3]
+    assert rep.stats["layers"] == len(res.layers)
+    assert timing[0].total_s > timing[0].print_s + timing[0].travel_s  # the prime is waited
