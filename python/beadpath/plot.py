@@ -683,7 +683,11 @@ def plot_result(
 
     plt = _pyplot()
     scene = result.scene
-    fig, ax = plt.subplots(figsize=(9, 7))
+    # the figure follows the workspace's shape; fixed margins (no second layout pass per file)
+    w, h = scene.workspace.width, scene.workspace.height
+    height = min(9.0, max(4.0, 6.3 * h / w + 1.2))
+    fig, ax = plt.subplots(figsize=(9.5, height))
+    fig.subplots_adjust(left=0.08, right=0.74, bottom=0.55 / height, top=1 - 0.7 / height)
     try:
         draw_obstacles(ax, scene, clearance=True)
         statuses: list[str] = []
@@ -725,9 +729,9 @@ def plot_result(
             Patch(facecolor=_ZONE, label=f"clearance {scene.effective_clearance:g} mm"),
         ]
         legend_outside(ax, handles)
-        fig.savefig(path_png, dpi=110, bbox_inches="tight")
+        fig.savefig(path_png, dpi=110)
         if path_svg is not None:
-            fig.savefig(path_svg, bbox_inches="tight")
+            fig.savefig(path_svg)
     finally:
         plt.close(fig)
 
