@@ -8,6 +8,11 @@ in flight, so an interruption or a crash loses at most those.
 - :class:`ProcessExecutor`: a local process pool (``forkserver``, workers ignore SIGINT).
 - :class:`DaskExecutor`: Dask distributed, an existing scheduler or a local cluster.
 
+An executor states its cost per batch (:attr:`Executor.task_overhead_s`); the runner sizes
+batches so that cost stays a small share of the work (:data:`~beadpath.study.runner.MAX_OVERHEAD_SHARE`).
+The Dask executor measures it when it connects (:func:`measure_overhead`: the round trip of
+an empty batch through the scheduler), after importing the trial code on every worker.
+
 Safety of the Dask path: a local cluster listens on the loopback interface only, on
 ports the system picks (never the dashboard's 8787), and serves no dashboard and only
 the ``/health`` HTTP route. Any local user could still connect to a plain TCP scheduler and
@@ -22,6 +27,8 @@ from __future__ import annotations
 import concurrent.futures as cf
 import importlib.util
 import os
+import statistics
+import time
 from collections.abc import Callable
 from typing import Any
 
@@ -36,6 +43,7 @@ __all__ = [
     "ProcessExecutor",
     "SerialExecutor",
     "make_executor",
+    "measure_overhead",
 ]
 
 #: The only HTTP routes a local cluster's scheduler and workers serve (no dashboard, no
@@ -54,6 +62,9 @@ class Executor:
     slots: int = 1
     #: A short description for the progress line.
     label: str = ""
+    #: Wall time (s) one batch costs beyond its trials (submit, schedule, return): 0 when
+    #: negligible; measured by the Dask executor (:func:`measure_overhead`).
+    task_overhead_s: float = 0.0
 
     def submit(self, batch: Batch) -> Any:
         """Start running ``batch``; return a future whose ``result()`` is the rows."""
@@ -164,6 +175,9 @@ class DaskExecutor(Executor):
         threads = sum(self.client.nthreads().values()) or 1
         self.slots = 2 * threads
         self.label = f"dask {self.client.scheduler.address} ({threads} threads)"
+        # every worker imports the trial code now, not inside the first timed batch
+        self.client.run(_warm)
+        self.task_overhead_s = measure_overhead(self)
 
     def submit(self, batch: Batch) -> Any:
         """Submit ``batch`` to the cluster (not pure: every batch runs)."""
@@ -181,6 +195,27 @@ class DaskExecutor(Executor):
         self.client.close()
         if self.cluster is not None:
             self.cluster.close()
+
+
+def _warm() -> None:
+    """Import what a trial needs (run once on every Dask worker)."""
+    import beadpath.api
+    import beadpath.study.worker  # noqa: F401
+
+
+def measure_overhead(executor: Executor, rounds: int = 12) -> float:
+    """The median wall time (s) of an empty batch sent through ``executor`` and back,
+    one at a time (after two unmeasured ones): what a batch costs beyond its trials when
+    nothing else is in flight, an upper bound on the cost when batches overlap."""
+    times = []
+    for i in range(rounds + 2):
+        t0 = time.perf_counter()
+        fut = executor.submit([])
+        executor.wait({fut})
+        fut.result()
+        if i >= 2:
+            times.append(time.perf_counter() - t0)
+    return statistics.median(times)
 
 
 def make_executor(

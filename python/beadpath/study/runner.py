@@ -3,7 +3,10 @@ commit each finished batch, show progress, stop cleanly on Ctrl-C.
 
 Sweeps whose counts derive from an earlier sweep's results run after that sweep.
 Batches are sized from the observed time per trial of the same point (target
-:data:`TARGET_BATCH_S`), so a commit lands about every fraction of a second.
+:data:`TARGET_BATCH_S`), so a commit lands about every fraction of a second; on an executor
+whose batches cost more (a Dask scheduler's round trip, :attr:`Executor.task_overhead_s`)
+the target grows so that cost stays under :data:`MAX_OVERHEAD_SHARE` of a batch's work
+(:func:`batch_target`).
 """
 
 from __future__ import annotations
@@ -23,12 +26,22 @@ from beadpath.study.executors import Executor, SerialExecutor
 from beadpath.study.spec import Point, TrialSpec, expand_sweep, registry
 from beadpath.study.store import SCHEMA, Store
 
-__all__ = ["TARGET_BATCH_S", "RunSummary", "expand_study", "run_study"]
+__all__ = ["MAX_OVERHEAD_SHARE", "TARGET_BATCH_S", "RunSummary", "batch_target", "expand_study", "run_study"]
 
-#: Wanted wall time of one batch (s).
+#: Wanted wall time of one batch (s) when the executor's cost per batch is small.
 TARGET_BATCH_S = 0.15
-#: Largest batch (trials).
+#: Largest batch (trials) at :data:`TARGET_BATCH_S`; scaled with a longer target.
 MAX_BATCH = 256
+#: Most of a batch's work the executor's cost per batch may take (5 %).
+MAX_OVERHEAD_SHARE = 0.05
+
+
+def batch_target(task_overhead_s: float) -> tuple[float, int]:
+    """The wanted wall time of a batch (s) and its largest size (trials), for an executor
+    costing ``task_overhead_s`` per batch: at least :data:`TARGET_BATCH_S`, and long enough
+    that the cost is at most :data:`MAX_OVERHEAD_SHARE` of it."""
+    target = max(TARGET_BATCH_S, max(task_overhead_s, 0.0) / MAX_OVERHEAD_SHARE)
+    return target, int(MAX_BATCH * target / TARGET_BATCH_S)
 
 
 @dataclass
@@ -44,6 +57,14 @@ class RunSummary:
     executor: str = ""
     points: dict[str, list[Point]] = field(default_factory=dict)
     examples: int = 0
+    #: The executor's measured cost per batch (s) and the batch wall time aimed at (s).
+    task_overhead_s: float = 0.0
+    batch_s: float = TARGET_BATCH_S
+    #: Batches submitted, the trials' own wall time summed (s) and the wall time spent
+    #: running trials (s, ``elapsed_s`` less expansion and examples): how busy workers were.
+    batches: int = 0
+    work_s: float = 0.0
+    run_s: float = 0.0
 
     @property
     def rate(self) -> float:
@@ -130,7 +151,8 @@ def run_study(
     out.mkdir(parents=True, exist_ok=True)
     (out / "study.yaml").write_text(cfg.to_yaml(), encoding="utf-8")
     executor = executor or SerialExecutor()
-    summary = RunSummary(executor=executor.label)
+    summary = RunSummary(executor=executor.label, task_overhead_s=executor.task_overhead_s)
+    summary.batch_s, max_batch = batch_target(executor.task_overhead_s)
     t0 = time.perf_counter()
     with Store.in_dir(out) as store:
         old = store.get_meta("study")
@@ -168,7 +190,9 @@ def run_study(
                 if max_trials is not None:
                     pending = pending[: max(0, max_trials - summary.ran)]
                 bar.add(stage_total, stage_total - len(pending))
-                ran = _run_pending(pending, executor, store, cfg.name, bar, stopper)
+                t_run = time.perf_counter()
+                ran = _run_pending(pending, executor, store, cfg.name, bar, stopper, summary, max_batch)
+                summary.run_s += time.perf_counter() - t_run
                 summary.ran += ran
                 done = store.done_ids()
                 if stopper.stop or (max_trials is not None and summary.ran >= max_trials):
@@ -188,15 +212,23 @@ def run_study(
     return summary
 
 
+#: Trials in the first batch of a point before any time per trial is known.
+FIRST_BATCH = 8
+
+
 def _batches(
-    pending: list[tuple[str, str, dict[str, Any]]], per_trial: dict[str, float]
+    pending: list[tuple[str, str, dict[str, Any]]],
+    per_trial: dict[str, float],
+    target_s: float = TARGET_BATCH_S,
+    max_batch: int = MAX_BATCH,
 ) -> Iterator[list[tuple[str, dict[str, Any]]]]:
-    """Cut ``pending`` into batches of one point key, sized by the observed time per trial."""
+    """Cut ``pending`` into batches of one point key, sized by the observed time per trial
+    (``target_s`` of work each, at most ``max_batch`` trials)."""
     i = 0
     while i < len(pending):
         key = pending[i][1]
         est = per_trial.get(key)
-        size = 8 if est is None else int(min(MAX_BATCH, max(1, TARGET_BATCH_S / max(est, 1e-6))))
+        size = FIRST_BATCH if est is None else int(min(max_batch, max(1, target_s / max(est, 1e-6))))
         batch = []
         while i < len(pending) and len(batch) < size and pending[i][1] == key:
             batch.append((pending[i][0], pending[i][2]))
@@ -211,10 +243,12 @@ def _run_pending(
     study: str,
     bar: _Progress,
     stopper: _Stopper,
+    summary: RunSummary,
+    max_batch: int = MAX_BATCH,
 ) -> int:
     per_trial: dict[str, float] = {}
     key_of = {tid: key for tid, key, _ in pending}
-    batches = _batches(pending, per_trial)
+    batches = _batches(pending, per_trial, summary.batch_s, max_batch)
     in_flight: set[Any] = set()
     ran = 0
     exhausted = False
@@ -225,6 +259,7 @@ def _run_pending(
                 exhausted = True
                 break
             in_flight.add(executor.submit(b))
+            summary.batches += 1
         if not in_flight:
             break
         finished, in_flight = executor.wait(in_flight)
@@ -236,6 +271,7 @@ def _run_pending(
             by_key: dict[str, list[float]] = collections.defaultdict(list)
             for r in rows:
                 by_key[key_of[r["trial_id"]]].append(r["wall_s"])
+                summary.work_s += r["wall_s"]
             for k, ws in by_key.items():
                 m = sum(ws) / len(ws)
                 per_trial[k] = m if k not in per_trial else 0.5 * per_trial[k] + 0.5 * m
