@@ -62,6 +62,7 @@ STUDY_FILES: tuple[str, ...] = (
     "study.yaml",
     "report.md",
     "report.html",
+    "report.fingerprint.json",
 )
 
 
@@ -105,11 +106,28 @@ def _run(
         )
         raise typer.Exit(code=130)
     if report:
+        _report(out, rebuild=False)
+
+
+def _report(out: Path, rebuild: bool) -> None:
+    """Write the report of ``out`` and its fingerprint; unless ``rebuild``, only when the
+    store, config or code changed since the last one (:mod:`beadpath.study.fingerprint`)."""
+    from beadpath.study import fingerprint
+
+    with bad_input(), _writing(out):
+        if not rebuild and fingerprint.report_is_current(out):
+            _out.print(
+                f"report up to date: {escape(str(out / 'report.md'))} and report.html (the store and "
+                f"config are unchanged since they were written; `beadpath study report "
+                f"{escape(shlex.quote(str(out)))}` rebuilds them)",
+                highlight=False,
+            )
+            return
         from beadpath.study.report import write_report
 
-        with bad_input(), _writing(out):
-            paths = write_report(out)
-        _out.print(f"wrote {paths['md']} and {paths['html']}", highlight=False)
+        paths = write_report(out)
+        fingerprint.save(out)
+    _out.print(f"wrote {paths['md']} and {paths['html']}", highlight=False)
 
 
 @contextmanager
@@ -174,13 +192,9 @@ def paper(
 @study_app.command("report")
 def report_cmd(directory: Annotated[Path, typer.Argument(metavar="DIR", help="Study directory.")]) -> None:
     """(Re)write figures, tables, report.md and report.html of a study directory."""
-    from beadpath.study.report import write_report
-
     with bad_input():
-        check_dir(directory, ("report.md", "report.html"))
-        with _writing(directory):
-            paths = write_report(directory)
-    _out.print(f"wrote {paths['md']} and {paths['html']}", highlight=False)
+        check_dir(directory, ("report.md", "report.html", "report.fingerprint.json"))
+    _report(directory, rebuild=True)
 
 
 @study_app.command("export")
