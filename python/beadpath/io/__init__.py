@@ -20,8 +20,40 @@ field, e.g. ``invalid features[2].properties.radius = -5: must be a number >= 0`
 
 from __future__ import annotations
 
-from beadpath.io.model import ImportedObstacle, ImportedStructure, Importer, Provenance, SceneParts
-from beadpath.io.registry import IMPORTERS, ImporterEntry, import_file, import_files, importer_for
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from beadpath.io.model import ImportedObstacle, ImportedStructure, Importer, Provenance, SceneParts
+    from beadpath.io.registry import IMPORTERS, ImporterEntry, import_file, import_files, importer_for
+
+#: Where each name lives: imported on first use (PEP 562), so that reading a scene file
+#: (:mod:`beadpath.io.text`) does not import every format's importer.
+_LAZY: dict[str, str] = {
+    **dict.fromkeys(
+        ("ImportedObstacle", "ImportedStructure", "Importer", "Provenance", "SceneParts"), "beadpath.io.model"
+    ),
+    **dict.fromkeys(
+        ("IMPORTERS", "ImporterEntry", "import_file", "import_files", "importer_for"), "beadpath.io.registry"
+    ),
+}
+
+
+def __getattr__(name: str) -> object:
+    """A name of :data:`__all__`, imported from its module on first use."""
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'beadpath.io' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    """The module's names with the lazy ones."""
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = [
     "IMPORTERS",
