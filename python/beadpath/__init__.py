@@ -102,8 +102,8 @@ def __getattr__(name: str) -> object:
 
 
 def __dir__() -> list[str]:
-    """The module's names with the lazy public ones."""
-    return sorted(set(globals()) | set(_LAZY))
+    """The module's names with the lazy public ones (``online``, a submodule, included)."""
+    return sorted(set(globals()) | set(_LAZY) | set(__all__))
 
 
 __all__ = [

@@ -9,30 +9,160 @@ and print. Exit codes: see :mod:`beadpath.cli.common`.
 from __future__ import annotations
 
 import sys
-from typing import Annotated
+from collections.abc import Iterator, MutableMapping
+from typing import Annotated, Any
 
 import typer
+from typer.core import TyperGroup
 
 from beadpath.cli.common import EXIT_BAD_INPUT, err_console
-from beadpath.cli.demo import demo
-from beadpath.cli.export import export_cmd
-from beadpath.cli.online import online_cmd
-from beadpath.cli.plan import plan
-from beadpath.cli.planners import list_planners
-from beadpath.cli.scene import scene_app
-from beadpath.cli.simulate import simulate_cmd
-from beadpath.cli.study import study_app
-from beadpath.cli.verify import verify_cmd
-from beadpath.cli.view import view_cmd
 from beadpath.errors import BeadpathError
 
-__all__ = ["app", "main"]
+__all__ = ["COMMANDS", "app", "main"]
+
+#: Every command in the help's order: name -> (module, attribute: a command function or a
+#: typer sub-app, its one-line help). A command's module is imported only when that command
+#: runs or shows its own help, so ``beadpath plan`` does not import the other commands;
+#: the help line is the command's own (its docstring's first line or its sub-app's help;
+#: a test keeps them equal).
+COMMANDS: dict[str, tuple[str, str, str]] = {
+    "export": (
+        "beadpath.cli.export",
+        "export_cmd",
+        "Export TOOLPATH as G-code, ABB RAPID, KUKA KRL, print-points (CSV/JSON) or SVG.",
+    ),
+    "verify": (
+        "beadpath.cli.verify",
+        "verify_cmd",
+        "Check every move of PROGRAM: workspace, clearance, crossings, and the toolpath if given.",
+    ),
+    "view": (
+        "beadpath.cli.view",
+        "view_cmd",
+        "Write one self-contained HTML page (no network) to view TOOLPATH_OR_PROGRAM.",
+    ),
+    "plan": (
+        "beadpath.cli.plan",
+        "plan",
+        "Plan SCENE; write toolpath.json, toolpath.csv, metrics.json and plot.png/.svg to --out.",
+    ),
+    "simulate": (
+        "beadpath.cli.simulate",
+        "simulate_cmd",
+        "Print SCENE's structure online under EVENTS, re-planning as the site reveals itself.",
+    ),
+    "demo": (
+        "beadpath.cli.demo",
+        "demo",
+        "The paper's four headline cases with every registered planner; tables and plots.",
+    ),
+    "online": (
+        "beadpath.cli.online",
+        "online_cmd",
+        "Print SCENE online: obstacle events as JSON lines on stdin, G-code on stdout.",
+    ),
+    "planners": (
+        "beadpath.cli.planners",
+        "list_planners",
+        "List the registered planners, their capabilities and parameters.",
+    ),
+    "study": (
+        "beadpath.cli.study",
+        "study_app",
+        "Run the paper's study or your own: resumable, parallel, on Dask.",
+    ),
+    "scene": (
+        "beadpath.cli.scene",
+        "scene_app",
+        "Make scene files and their schema; show what a scene holds.",
+    ),
+}
+
+
+class _Commands(MutableMapping[str, Any]):
+    """The top-level commands by name: every name of :data:`COMMANDS`, each imported and
+    built on first access (plus any command added later)."""
+
+    def __init__(self, markup: Any) -> None:
+        self.markup = markup
+        self.built: dict[str, Any] = {}
+
+    def __getitem__(self, name: str) -> Any:
+        if name not in self.built:
+            if name not in COMMANDS:
+                raise KeyError(name)
+            module, attr, _ = COMMANDS[name]
+            self.built[name] = _build(name, module, attr, self.markup)
+        return self.built[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in COMMANDS or name in self.built
+
+    def __iter__(self) -> Iterator[str]:
+        return iter([*COMMANDS, *(n for n in self.built if n not in COMMANDS)])
+
+    def __len__(self) -> int:
+        return len(COMMANDS) + sum(n not in COMMANDS for n in self.built)
+
+    def __setitem__(self, name: str, cmd: Any) -> None:
+        self.built[name] = cmd
+
+    def __delitem__(self, name: str) -> None:
+        raise TypeError(f"the command {name!r} cannot be removed")
+
+
+class _LazyGroup(TyperGroup):
+    """The top-level group: its commands are built from :data:`COMMANDS` on first use;
+    while the group's own help is written, a stand-in with each command's help line."""
+
+    _listing = False
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.commands = _Commands(self.rich_markup_mode)
+
+    def list_commands(self, ctx: Any) -> list[str]:
+        """The command names, in the help's order."""
+        return list(self.commands)
+
+    def get_command(self, ctx: Any, cmd_name: str) -> Any:
+        """The command ``cmd_name``, or None."""
+        if self._listing and cmd_name in COMMANDS:
+            short = COMMANDS[cmd_name][2]
+            return typer.core.TyperCommand(cmd_name, help=short, short_help=short)
+        return self.commands.get(cmd_name)
+
+    def format_help(self, ctx: Any, formatter: Any) -> None:
+        """The group's help, listing the commands without importing them."""
+        self._listing = True
+        try:
+            super().format_help(ctx, formatter)
+        finally:
+            self._listing = False
+
+
+def _build(name: str, module: str, attr: str, markup: Any) -> Any:
+    """The click command of ``module.attr`` (a function or a typer sub-app) named ``name``."""
+    import importlib
+
+    from typer.main import get_command_from_info, get_group
+    from typer.models import CommandInfo
+
+    obj = getattr(importlib.import_module(module), attr)
+    if isinstance(obj, typer.Typer):
+        group = get_group(obj)
+        group.name = name
+        return group
+    info = CommandInfo(name=name, callback=obj)
+    return get_command_from_info(info, pretty_exceptions_short=True, rich_markup_mode=markup)
+
 
 app = typer.Typer(
     help="beadpath: obstacle-avoiding toolpaths for robotic additive manufacturing.",
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     add_completion=False,
+    cls=_LazyGroup,
 )
 
 
@@ -53,19 +183,6 @@ def _options(
     ] = None,
 ) -> None:
     """beadpath: obstacle-avoiding toolpaths for robotic additive manufacturing."""
-
-
-# The order of the help's command list.
-app.command("export")(export_cmd)
-app.command("verify")(verify_cmd)
-app.command("view")(view_cmd)
-app.command("plan")(plan)
-app.command("simulate")(simulate_cmd)
-app.command("demo")(demo)
-app.command("online")(online_cmd)
-app.command("planners")(list_planners)
-app.add_typer(study_app, name="study")
-app.add_typer(scene_app, name="scene")
 
 
 def main() -> None:
