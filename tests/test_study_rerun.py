@@ -45,8 +45,9 @@ def test_fingerprint_follows_the_store_config_and_files(tmp_path):
     _fake_report(tmp_path)
     fingerprint.save(tmp_path)
     assert fingerprint.report_is_current(tmp_path)
-    # a rerun that runs nothing changes nothing
-    assert run_study(cfg, tmp_path, SerialExecutor(), progress=False).ran == 0
+    # a rerun finds the run recorded as complete: nothing expanded, nothing run, nothing changed
+    again = run_study(cfg, tmp_path, SerialExecutor(), progress=False)
+    assert again.already_complete and again.ran == 0 and again.skipped == again.total > 0
     assert fingerprint.fingerprint(tmp_path) == first and fingerprint.report_is_current(tmp_path)
     # the report's options are part of it
     assert fingerprint.fingerprint(tmp_path, figures_on=False) != first
@@ -54,7 +55,9 @@ def test_fingerprint_follows_the_store_config_and_files(tmp_path):
     with sqlite3.connect(tmp_path / "study.sqlite") as conn:
         conn.execute("DELETE FROM trials WHERE rowid = (SELECT MAX(rowid) FROM trials)")
     conn.close()
-    assert run_study(cfg, tmp_path, SerialExecutor(), progress=False).ran == 1
+    redo = run_study(cfg, tmp_path, SerialExecutor(), progress=False)
+    assert redo.ran == 1 and not redo.already_complete
+    assert run_study(cfg, tmp_path, SerialExecutor(), progress=False).already_complete
     assert fingerprint.fingerprint(tmp_path) != first and not fingerprint.report_is_current(tmp_path)
     fingerprint.save(tmp_path)
     assert fingerprint.report_is_current(tmp_path)
@@ -66,7 +69,8 @@ def test_fingerprint_follows_the_store_config_and_files(tmp_path):
     assert not fingerprint.report_is_current(tmp_path)
     # more seeds: another config, another fingerprint
     fingerprint.save(tmp_path)
-    run_study(cfg.with_seeds(3), tmp_path, SerialExecutor(), progress=False)
+    more = run_study(cfg.with_seeds(3), tmp_path, SerialExecutor(), progress=False)
+    assert not more.already_complete and more.ran > 0
     assert not fingerprint.report_is_current(tmp_path)
 
 

@@ -94,11 +94,24 @@ def _run(
             summary = run_study(cfg, out, ex, progress=progress, console=_err)
     finally:
         ex.close()
-    _out.print(
-        f"{summary.total} trials: {summary.skipped} already done, {summary.ran} run in "
-        f"{summary.elapsed_s:.1f} s ({summary.rate:,.0f} trials/s, {escape(summary.executor)})",
-        highlight=False,
-    )
+    if summary.already_complete:
+        _out.print(
+            f"{summary.total} trials: {summary.skipped} already done, 0 run (the store records this "
+            "study as finished with this config and code)",
+            highlight=False,
+        )
+    else:
+        cost = ""
+        if summary.task_overhead_s > 0:
+            cost = (
+                f"; {summary.task_overhead_s * 1e3:.1f} ms per batch through the scheduler, "
+                f"batches of ~{summary.batch_s:.2f} s"
+            )
+        _out.print(
+            f"{summary.total} trials: {summary.skipped} already done, {summary.ran} run in "
+            f"{summary.elapsed_s:.1f} s ({summary.rate:,.0f} trials/s, {escape(summary.executor)}{cost})",
+            highlight=False,
+        )
     if summary.interrupted:
         _out.print(
             f"interrupted: finished trials are saved in {out / 'study.sqlite'}; resume with:\n  {resume_cmd}",

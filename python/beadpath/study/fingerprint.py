@@ -21,7 +21,7 @@ from pathlib import Path
 
 from beadpath.study.store import DB_NAME
 
-__all__ = ["FINGERPRINT_NAME", "fingerprint", "report_is_current", "save"]
+__all__ = ["FINGERPRINT_NAME", "code_digest", "fingerprint", "report_is_current", "save"]
 
 #: The fingerprint file in a study directory.
 FINGERPRINT_NAME = "report.fingerprint.json"
@@ -29,14 +29,16 @@ FINGERPRINT_NAME = "report.fingerprint.json"
 _VERSION = 1
 
 
-def _code_digest(h: hashlib._Hash) -> None:
-    """The package version and every module's size and modification time."""
+def code_digest(h: hashlib._Hash) -> None:
+    """Feed ``h`` the package version and the size and modification time of every module
+    of the package (the compiled extension's included)."""
     import beadpath
     from beadpath._core import __version__
 
     h.update(__version__.encode())
     root = Path(beadpath.__file__).parent
-    for p in sorted(root.rglob("*.py")):
+    files = [*root.rglob("*.py"), *root.glob("_core*.so"), *root.glob("_core*.pyd")]
+    for p in sorted(files):
         st = p.stat()
         h.update(f"{p.relative_to(root)}:{st.st_size}:{st.st_mtime_ns}\n".encode())
 
@@ -66,7 +68,7 @@ def fingerprint(directory: str | Path, figures_on: bool = True) -> str:
                     h.update(f"{tid}/{smooth}".encode())
         finally:
             conn.close()
-    _code_digest(h)
+    code_digest(h)
     return h.hexdigest()
 
 

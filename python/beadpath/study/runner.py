@@ -2,6 +2,9 @@
 commit each finished batch, show progress, stop cleanly on Ctrl-C.
 
 Sweeps whose counts derive from an earlier sweep's results run after that sweep.
+A run that finishes records in the store's ``meta`` that this config was completed by this
+code (:func:`completion_key`) with so many rows; a rerun that finds the same key and row
+counts has nothing to do and returns at once, without expanding the trials again.
 Batches are sized from the observed time per trial of the same point (target
 :data:`TARGET_BATCH_S`), so a commit lands about every fraction of a second; on an executor
 whose batches cost more (a Dask scheduler's round trip, :attr:`Executor.task_overhead_s`)
@@ -26,7 +29,15 @@ from beadpath.study.executors import Executor, SerialExecutor
 from beadpath.study.spec import Point, TrialSpec, expand_sweep, registry
 from beadpath.study.store import SCHEMA, Store
 
-__all__ = ["MAX_OVERHEAD_SHARE", "TARGET_BATCH_S", "RunSummary", "batch_target", "expand_study", "run_study"]
+__all__ = [
+    "MAX_OVERHEAD_SHARE",
+    "TARGET_BATCH_S",
+    "RunSummary",
+    "batch_target",
+    "completion_key",
+    "expand_study",
+    "run_study",
+]
 
 #: Wanted wall time of one batch (s) when the executor's cost per batch is small.
 TARGET_BATCH_S = 0.15
@@ -65,6 +76,9 @@ class RunSummary:
     batches: int = 0
     work_s: float = 0.0
     run_s: float = 0.0
+    #: True when the store said this config was already completed by this code: nothing
+    #: was expanded or run (``points`` is then empty).
+    already_complete: bool = False
 
     @property
     def rate(self) -> float:
@@ -149,7 +163,6 @@ def run_study(
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "study.yaml").write_text(cfg.to_yaml(), encoding="utf-8")
     executor = executor or SerialExecutor()
     summary = RunSummary(executor=executor.label, task_overhead_s=executor.task_overhead_s)
     summary.batch_s, max_batch = batch_target(executor.task_overhead_s)
@@ -162,9 +175,17 @@ def run_study(
             raise StudyConfigError(
                 f"invalid name = {cfg.name!r}: {out / 'study.sqlite'} holds study {old!r}; use another --out"
             )
+        key = completion_key(cfg)
+        if max_trials is None and _completed(store, key) and (out / "study.yaml").is_file():
+            summary.total = summary.skipped = int(store.get_meta("complete")["total"])
+            summary.already_complete = True
+            summary.elapsed_s = time.perf_counter() - t0
+            return summary
+        (out / "study.yaml").write_text(cfg.to_yaml(), encoding="utf-8")
         store.set_meta("study", cfg.name)
         store.set_meta("config", cfg.model_dump(mode="json", by_alias=True))
         store.set_meta("schema", SCHEMA)
+        store.set_meta("complete", None)
         done = store.done_ids()
         done_before = set(done)
         seen: set[str] = set()
@@ -208,8 +229,33 @@ def run_study(
         summary.skipped = len((every | seen) & done_before)
         if not summary.interrupted:
             summary.examples = store_examples(cfg, summary.points, store)
+            if summary.skipped + summary.ran >= summary.total:
+                counts = {"trials": store.count(), "paths": store.path_count()}
+                store.set_meta("complete", {"key": key, "total": summary.total, **counts})
     summary.elapsed_s = time.perf_counter() - t0
     return summary
+
+
+def completion_key(cfg: StudyConfig) -> str:
+    """What a finished run of ``cfg`` is recorded under: the config and the code (the
+    package version and its modules' sizes and times, the extension's included), hashed."""
+    import hashlib
+    import json
+
+    from beadpath.study.fingerprint import code_digest
+
+    h = hashlib.sha256(json.dumps(cfg.model_dump(mode="json", by_alias=True), sort_keys=True).encode())
+    code_digest(h)
+    return h.hexdigest()
+
+
+def _completed(store: Store, key: str) -> bool:
+    """True when ``store`` records a finished run under ``key`` and still holds the rows
+    and toolpaths it had then (rows are only ever added, so equal counts are equal sets)."""
+    mark = store.get_meta("complete")
+    if not isinstance(mark, dict) or mark.get("key") != key:
+        return False
+    return mark.get("trials") == store.count() and mark.get("paths") == store.path_count()
 
 
 #: Trials in the first batch of a point before any time per trial is known.

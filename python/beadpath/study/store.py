@@ -192,6 +192,12 @@ class Store:
         q = "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'paths'"
         return self.conn.execute(q).fetchone() is not None
 
+    def path_count(self) -> int:
+        """Number of stored toolpaths."""
+        if not self._has_paths():
+            return 0
+        return int(self.conn.execute("SELECT COUNT(*) FROM paths").fetchone()[0])
+
     def path_keys(self) -> set[tuple[str, str]]:
         """The ``(trial id, smooth mode)`` keys of the stored toolpaths."""
         if not self._has_paths():
