@@ -175,8 +175,8 @@ def run_study(
             raise StudyConfigError(
                 f"invalid name = {cfg.name!r}: {out / 'study.sqlite'} holds study {old!r}; use another --out"
             )
-        key = completion_key(cfg)
-        if max_trials is None and _completed(store, key) and (out / "study.yaml").is_file():
+        finished_key = completion_key(cfg)
+        if max_trials is None and _completed(store, finished_key) and (out / "study.yaml").is_file():
             summary.total = summary.skipped = int(store.get_meta("complete")["total"])
             summary.already_complete = True
             summary.elapsed_s = time.perf_counter() - t0
@@ -231,7 +231,7 @@ def run_study(
             summary.examples = store_examples(cfg, summary.points, store)
             if summary.skipped + summary.ran >= summary.total:
                 counts = {"trials": store.count(), "paths": store.path_count()}
-                store.set_meta("complete", {"key": key, "total": summary.total, **counts})
+                store.set_meta("complete", {"key": finished_key, "total": summary.total, **counts})
     summary.elapsed_s = time.perf_counter() - t0
     return summary
 
