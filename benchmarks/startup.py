@@ -1,33 +1,86 @@
-"""Start-up wall time of the ``beadpath`` command (``--help``, ``--version``): two source
+"""Everyday latency from a cold start: ``import beadpath``, ``beadpath --help`` and
+``--version``, and ``beadpath plan`` without plots on the paper's four headline cases; source
 trees alternated round after round in fresh processes, median and minimum per command.
 
 ``python -m benchmarks.startup --rounds 9 old=/path/to/old/python new=python``
 
-Each ``NAME=DIR`` runs ``python -m beadpath.cli ARGS`` with ``PYTHONPATH=DIR`` (the
-package's own ``python -m beadpath`` exists only in newer trees; both start the same
-app). A tree without ``--version`` exits 2 after the same imports: its time is still its
-start-up. On a shared machine only times alternated in one loop are compared.
+Each ``NAME=DIR`` runs ``python -m beadpath.cli ARGS`` (and ``python -c "import beadpath"``)
+with ``PYTHONPATH=DIR`` (the package's own ``python -m beadpath`` exists only in newer
+trees; both start the same app). A tree without ``--version`` exits 2 after the same
+imports: its time is still its start-up. ``import beadpath`` is also timed by the
+interpreter itself (``python -X importtime``: the package's cumulative import time, which
+leaves out the interpreter's own start). The headline scenes are written once, by the tree
+this script runs in, into a temporary directory; ``plan`` writes into another (``--planner``,
+default ``tangent``). On a shared machine only times alternated in one loop are compared.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import re
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
-#: The command lines timed (arguments after ``beadpath``).
+#: The command lines timed (arguments after ``beadpath``), besides ``plan``.
 COMMANDS: tuple[tuple[str, ...], ...] = (("--help",), ("--version",))
+#: (arrangement, structure, count) of the paper's headline cases (``benchmarks.headline``).
+CASES = (
+    ("random", "open", 256),
+    ("random", "closed", 64),
+    ("periodic", "open", 128),
+    ("periodic", "closed", 128),
+)
+#: The label of ``import beadpath`` timed from outside and by ``-X importtime``.
+IMPORT = "import beadpath"
+IMPORTTIME = "import beadpath (-X importtime)"
+
+
+def _env(tree: str) -> dict[str, str]:
+    return {**os.environ, "PYTHONPATH": tree, "COLUMNS": "100"}
 
 
 def time_once(tree: str, args: tuple[str, ...]) -> float:
     """Wall time (s) of one ``python -m beadpath.cli ARGS`` with ``PYTHONPATH=tree``."""
-    env = {**os.environ, "PYTHONPATH": tree, "COLUMNS": "100"}
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "beadpath.cli", *args], env=env, capture_output=True, check=False)
+    subprocess.run(
+        [sys.executable, "-m", "beadpath.cli", *args], env=_env(tree), capture_output=True, check=False
+    )
     return time.perf_counter() - t0
+
+
+def time_import(tree: str) -> tuple[float, float]:
+    """Wall time (s) of ``python -c "import beadpath"`` and the package's cumulative import
+    time (s) as ``-X importtime`` reports it, in two fresh processes."""
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import beadpath"], env=_env(tree), check=True)
+    wall = time.perf_counter() - t0
+    proc = subprocess.run(
+        [sys.executable, "-X", "importtime", "-c", "import beadpath"],
+        env=_env(tree),
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    match = re.search(r"^import time:\s+\d+ \|\s+(\d+) \| beadpath$", proc.stderr, re.M)
+    return wall, (int(match.group(1)) * 1e-6 if match else float("nan"))
+
+
+def write_cases(directory: Path) -> list[tuple[str, Path]]:
+    """The headline scenes as scene files in ``directory``: (label, path)."""
+    from beadpath.cli import demo_scene
+
+    out = []
+    for arrangement, structure, count in CASES:
+        scene, _seed = demo_scene(structure, arrangement, count)
+        path = directory / f"{arrangement}-{structure}-{count}.yaml"
+        scene.save(path)
+        out.append((f"{arrangement} {structure} {count}", path))
+    return out
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -35,18 +88,33 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("trees", nargs="+", metavar="NAME=DIR")
     ap.add_argument("--rounds", type=int, default=9)
+    ap.add_argument("--planner", default="tangent", help="planner of the timed plan runs")
+    ap.add_argument("--no-plan", action="store_true", help="time only import, --help and --version")
     a = ap.parse_args(argv)
     trees = [t.split("=", 1) for t in a.trees]
-    times: dict[tuple[str, tuple[str, ...]], list[float]] = {(n, c): [] for n, _ in trees for c in COMMANDS}
+    work = Path(tempfile.mkdtemp(prefix="beadpath-startup-"))
+    cases = [] if a.no_plan else write_cases(work)
+    runs: list[tuple[str, tuple[str, ...]]] = [(" ".join(c), c) for c in COMMANDS]
+    runs += [(f"plan {label}", ("plan", str(p), "--no-plot", "--planner", a.planner)) for label, p in cases]
+    labels = [IMPORT, IMPORTTIME, *(r[0] for r in runs)]
+    times: dict[tuple[str, str], list[float]] = {(n, lab): [] for n, _ in trees for lab in labels}
     for _ in range(a.rounds):
-        for args in COMMANDS:
+        for name, tree in trees:
+            wall, own = time_import(tree)
+            times[(name, IMPORT)].append(wall)
+            times[(name, IMPORTTIME)].append(own)
+        for label, args in runs:
             for name, tree in trees:
-                times[(name, args)].append(time_once(tree, args))
-    for (name, args), ts in times.items():
-        print(
-            f"{name:>6} beadpath {' '.join(args):<10} median {statistics.median(ts) * 1e3:7.1f} ms, "
-            f"min {min(ts) * 1e3:7.1f} ms ({len(ts)} runs)"
-        )
+                extra = ("-o", str(work / f"out-{name}")) if args[0] == "plan" else ()
+                times[(name, label)].append(time_once(tree, (*args, *extra)))
+    width = max(len(lab) for lab in labels)
+    for label in labels:
+        for name, _ in trees:
+            ts = times[(name, label)]
+            print(
+                f"{name:>6} {label:<{width}} median {statistics.median(ts) * 1e3:7.1f} ms, "
+                f"min {min(ts) * 1e3:7.1f} ms ({len(ts)} runs)"
+            )
 
 
 if __name__ == "__main__":
