@@ -62,6 +62,24 @@ def test_batch_target_keeps_the_overhead_under_its_share():
     assert batch_target(0.05)[0] == pytest.approx(1.0)
 
 
+def test_batches_span_points_and_aim_at_the_target():
+    from beadpath.study.runner import ANY_POINT, FIRST_BATCH, _batches
+
+    # ten points of ten trials, 10 ms each once known: batches of 0.5 s hold 50 trials
+    pending = [(f"t{p}-{k}", f"p{p}", {}) for p in range(10) for k in range(10)]
+    known = {f"p{p}": 0.01 for p in range(10)}
+    sizes = [len(b) for b in _batches(pending, known, target_s=0.5, max_batch=10_000)]
+    assert sizes == [50, 50]
+    assert [t for b in _batches(pending, known, 0.5, 10_000) for t, _ in b] == [t for t, _, _ in pending]
+    # nothing known: FIRST_BATCH trials fill a batch of the default target
+    assert len(next(_batches(pending, {}))) == FIRST_BATCH
+    # a point not seen yet counts as the mean so far (but never below the default share)
+    assert len(next(_batches(pending, {ANY_POINT: 0.05}, target_s=0.5))) == 10
+    assert len(next(_batches(pending, {ANY_POINT: 1e-5}, target_s=TARGET_BATCH_S))) == FIRST_BATCH
+    # the size cap holds
+    assert max(len(b) for b in _batches(pending, known, target_s=10.0, max_batch=7)) == 7
+
+
 def test_study_on_separate_dask_processes_equals_the_serial_run(tmp_path):
     pytest.importorskip("distributed")
     from benchmarks.cluster import LoopbackCluster, compare_stores

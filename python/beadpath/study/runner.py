@@ -258,8 +258,11 @@ def _completed(store: Store, key: str) -> bool:
     return mark.get("trials") == store.count() and mark.get("paths") == store.path_count()
 
 
-#: Trials in the first batch of a point before any time per trial is known.
+#: Trials of a point without an observed time per trial that fill a batch of
+#: :data:`TARGET_BATCH_S` when nothing else is known.
 FIRST_BATCH = 8
+#: The key of the mean time per trial over every point (a point key is never empty).
+ANY_POINT = ""
 
 
 def _batches(
@@ -268,15 +271,20 @@ def _batches(
     target_s: float = TARGET_BATCH_S,
     max_batch: int = MAX_BATCH,
 ) -> Iterator[list[tuple[str, dict[str, Any]]]]:
-    """Cut ``pending`` into batches of one point key, sized by the observed time per trial
-    (``target_s`` of work each, at most ``max_batch`` trials)."""
+    """Cut ``pending`` into batches of about ``target_s`` of work (at most ``max_batch``
+    trials), in order, so a batch may hold the end of one point and the start of the next.
+    A trial's work is the observed time per trial of its point (``per_trial``, updated as
+    results come in); while its point has none, the mean over every point so far
+    (``per_trial[ANY_POINT]``) but at least ``TARGET_BATCH_S / FIRST_BATCH``."""
     i = 0
     while i < len(pending):
-        key = pending[i][1]
-        est = per_trial.get(key)
-        size = FIRST_BATCH if est is None else int(min(max_batch, max(1, target_s / max(est, 1e-6))))
-        batch = []
-        while i < len(pending) and len(batch) < size and pending[i][1] == key:
+        batch: list[tuple[str, dict[str, Any]]] = []
+        work = 0.0
+        while i < len(pending) and len(batch) < max_batch and work < target_s * (1 - 1e-9):
+            est = per_trial.get(pending[i][1])
+            if est is None:
+                est = max(per_trial.get(ANY_POINT, 0.0), TARGET_BATCH_S / FIRST_BATCH)
+            work += max(est, 1e-6)
             batch.append((pending[i][0], pending[i][2]))
             i += 1
         yield batch
@@ -318,6 +326,8 @@ def _run_pending(
             for r in rows:
                 by_key[key_of[r["trial_id"]]].append(r["wall_s"])
                 summary.work_s += r["wall_s"]
+            if rows:
+                by_key[ANY_POINT] = [r["wall_s"] for r in rows]
             for k, ws in by_key.items():
                 m = sum(ws) / len(ws)
                 per_trial[k] = m if k not in per_trial else 0.5 * per_trial[k] + 0.5 * m
