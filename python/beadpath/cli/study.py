@@ -80,7 +80,7 @@ def _run(
     progress: bool,
 ) -> None:
     from beadpath.study.config import load_config
-    from beadpath.study.executors import make_executor
+    from beadpath.study.executors import SerialExecutor, check_options, make_executor
     from beadpath.study.runner import run_study
 
     with bad_input():
@@ -88,7 +88,10 @@ def _run(
         cfg = load_config(cfg_path)
         if quick or seeds:
             cfg = cfg.with_seeds(seeds or QUICK_SEEDS)
-        ex = make_executor(executor, workers, scheduler, dask_workers)
+        check_options(executor, workers, dask_workers)
+        # a finished study has nothing to run: no workers are started
+        done = _done(cfg, out)
+        ex = SerialExecutor() if done else make_executor(executor, workers, scheduler, dask_workers)
     try:
         with bad_input(), _writing(out):
             summary = run_study(cfg, out, ex, progress=progress, console=_err)
@@ -141,6 +144,18 @@ def _report(out: Path, rebuild: bool) -> None:
         paths = write_report(out)
         fingerprint.save(out)
     _out.print(f"wrote {paths['md']} and {paths['html']}", highlight=False)
+
+
+def _done(cfg: object, out: Path) -> bool:
+    """True when ``out`` holds a finished run of ``cfg`` (see :func:`~beadpath.study.runner.is_complete`)."""
+    import sqlite3
+
+    from beadpath.study.runner import is_complete
+
+    try:
+        return is_complete(cfg, out)  # type: ignore[arg-type]
+    except (OSError, sqlite3.Error):
+        return False  # the run itself says what is wrong
 
 
 @contextmanager

@@ -36,12 +36,14 @@ from beadpath.errors import InvalidInputError
 from beadpath.study.worker import run_batch
 
 __all__ = [
+    "KINDS",
     "LOCAL_HTTP_ROUTES",
     "LOCAL_TLS",
     "DaskExecutor",
     "Executor",
     "ProcessExecutor",
     "SerialExecutor",
+    "check_options",
     "make_executor",
     "measure_overhead",
 ]
@@ -218,6 +220,21 @@ def measure_overhead(executor: Executor, rounds: int = 12) -> float:
     return statistics.median(times)
 
 
+#: The executor kinds :func:`make_executor` builds.
+KINDS = ("serial", "process", "dask")
+
+
+def check_options(kind: str = "process", workers: int | None = None, dask_workers: int | None = None) -> None:
+    """Refuse an unknown executor kind, or a number of workers that is not a whole number
+    >= 1 (naming the option)."""
+    if kind not in KINDS:
+        raise InvalidInputError(f"invalid executor = {kind!r}: must be serial, process or dask")
+    for name, value in (("workers", workers), ("dask_workers", dask_workers)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 1):
+            option = "--workers/-j" if name == "workers" else "--dask-workers"
+            raise InvalidInputError(f"invalid {name} = {value!r}: must be a whole number >= 1 ({option})")
+
+
 def make_executor(
     kind: str = "process",
     workers: int | None = None,
@@ -226,10 +243,7 @@ def make_executor(
 ) -> Executor:
     """Build an executor: ``serial``, ``process`` (``workers``) or ``dask`` (``scheduler``
     or ``dask_workers``). A scheduler or dask_workers implies ``dask``."""
-    for name, value in (("workers", workers), ("dask_workers", dask_workers)):
-        if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 1):
-            option = "--workers/-j" if name == "workers" else "--dask-workers"
-            raise InvalidInputError(f"invalid {name} = {value!r}: must be a whole number >= 1 ({option})")
+    check_options(kind, workers, dask_workers)
     if scheduler or dask_workers:
         kind = "dask"
     makers: dict[str, Callable[[], Executor]] = {

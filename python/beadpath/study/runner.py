@@ -27,7 +27,7 @@ from beadpath.study.config import DerivedCount, StudyConfig, resolve_planners
 from beadpath.study.examples import store_examples
 from beadpath.study.executors import Executor, SerialExecutor
 from beadpath.study.spec import Point, TrialSpec, expand_sweep, registry
-from beadpath.study.store import SCHEMA, Store
+from beadpath.study.store import DB_NAME, SCHEMA, Store
 
 __all__ = [
     "MAX_OVERHEAD_SHARE",
@@ -36,6 +36,7 @@ __all__ = [
     "batch_target",
     "completion_key",
     "expand_study",
+    "is_complete",
     "run_study",
 ]
 
@@ -247,6 +248,16 @@ def completion_key(cfg: StudyConfig) -> str:
     h = hashlib.sha256(json.dumps(cfg.model_dump(mode="json", by_alias=True), sort_keys=True).encode())
     code_digest(h)
     return h.hexdigest()
+
+
+def is_complete(cfg: StudyConfig, out_dir: str | Path) -> bool:
+    """True when ``out_dir`` holds a finished run of ``cfg`` by this code (a rerun would
+    do nothing): the CLI then starts no workers."""
+    out = Path(out_dir)
+    if not (out / "study.yaml").is_file() or not (out / DB_NAME).is_file():
+        return False
+    with Store.in_dir(out) as store:
+        return store.get_meta("study") == cfg.name and _completed(store, completion_key(cfg))
 
 
 def _completed(store: Store, key: str) -> bool:
