@@ -14,6 +14,7 @@ A rerun of a finished study then skips the report (``beadpath study run`` says s
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import json
 import sqlite3
@@ -31,16 +32,22 @@ _VERSION = 1
 
 def code_digest(h: hashlib._Hash) -> None:
     """Feed ``h`` the package version and the size and modification time of every module
-    of the package (the compiled extension's included)."""
+    of the package (the compiled extension's included); read once per process."""
+    h.update(_code_state().encode())
+
+
+@functools.lru_cache(maxsize=1)
+def _code_state() -> str:
     import beadpath
     from beadpath._core import __version__
 
-    h.update(__version__.encode())
     root = Path(beadpath.__file__).parent
     files = [*root.rglob("*.py"), *root.glob("_core*.so"), *root.glob("_core*.pyd")]
+    parts = [__version__]
     for p in sorted(files):
         st = p.stat()
-        h.update(f"{p.relative_to(root)}:{st.st_size}:{st.st_mtime_ns}\n".encode())
+        parts.append(f"{p.relative_to(root)}:{st.st_size}:{st.st_mtime_ns}")
+    return "\n".join(parts)
 
 
 def fingerprint(directory: str | Path, figures_on: bool = True) -> str:
@@ -60,12 +67,12 @@ def fingerprint(directory: str | Path, figures_on: bool = True) -> str:
                 h.update(f"{key}={value}\n".encode())
             q = "SELECT COUNT(*), MAX(rowid), TOTAL(wall_s), TOTAL(runtime_s), TOTAL(setup_s) FROM trials"
             h.update(repr(conn.execute(q).fetchone()).encode())
-            for (tid,) in conn.execute("SELECT trial_id FROM trials ORDER BY trial_id"):
-                h.update(tid.encode())
+            ids = conn.execute("SELECT trial_id FROM trials ORDER BY trial_id").fetchall()
+            h.update("\n".join(t for (t,) in ids).encode())
             with contextlib.suppress(sqlite3.OperationalError):  # a store without paths
                 h.update(repr(conn.execute("SELECT COUNT(*), MAX(rowid) FROM paths").fetchone()).encode())
-                for tid, smooth in conn.execute("SELECT trial_id, smooth FROM paths ORDER BY 1, 2"):
-                    h.update(f"{tid}/{smooth}".encode())
+                keys = conn.execute("SELECT trial_id, smooth FROM paths ORDER BY 1, 2").fetchall()
+                h.update("\n".join(f"{t}/{m}" for t, m in keys).encode())
         finally:
             conn.close()
     code_digest(h)

@@ -104,8 +104,8 @@ def _stages(cfg: StudyConfig) -> list[list[int]]:
 def expand_study(
     cfg: StudyConfig, rows_by_id: dict[str, dict[str, Any]] | None = None
 ) -> dict[str, list[Point]]:
-    """Every sweep's points. Derived sweeps use ``rows_by_id`` (finished rows) of their source;
-    without those rows they are empty."""
+    """Every sweep's points. Derived sweeps use ``rows_by_id`` (finished rows, at least their
+    ``status``: :meth:`Store.statuses`) of their source; without those rows they are empty."""
     reg = registry()
     points: dict[str, list[Point]] = {}
     for s in cfg.sweeps:
@@ -195,7 +195,7 @@ def run_study(
             rows_by_id: dict[str, dict[str, Any]] = {}
             for stage in _stages(cfg):
                 if any(isinstance(cfg.sweeps[i].counts, DerivedCount) for i in stage):
-                    rows_by_id = {r["trial_id"]: r for r in store.rows()}
+                    rows_by_id = store.statuses()
                 pts = expand_study(cfg, rows_by_id)
                 todo: dict[str, tuple[str, TrialSpec]] = {}
                 for i in stage:
@@ -223,7 +223,7 @@ def run_study(
         # rows are needed only by derived sweeps; reuse the ones read when nothing ran since
         derived = any(isinstance(s.counts, DerivedCount) for s in cfg.sweeps)
         if derived and (summary.ran > 0 or not rows_by_id):
-            rows_by_id = {r["trial_id"]: r for r in store.rows()}
+            rows_by_id = store.statuses()
         summary.points = expand_study(cfg, rows_by_id)
         every = {t for pts in summary.points.values() for p in pts for t in p.trial_ids}
         summary.total = len(every | seen)

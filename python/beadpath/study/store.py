@@ -183,6 +183,12 @@ class Store:
             out += self._select(q, part)
         return out
 
+    def statuses(self) -> dict[str, dict[str, Any]]:
+        """Every row's ``trial_id`` and ``status`` only, by trial id (what a derived
+        sweep's counts are chosen from), without reading the other columns."""
+        q = "SELECT trial_id, status FROM trials"
+        return {t: {"trial_id": t, "status": st} for t, st in self.conn.execute(q)}
+
     def _select(self, query: str, args: Sequence[Any]) -> list[dict[str, Any]]:
         cur = self.conn.execute(query, args)
         names = [d[0] for d in cur.description]
