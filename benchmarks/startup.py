@@ -11,7 +11,12 @@ imports: its time is still its start-up. ``import beadpath`` is also timed by th
 interpreter itself (``python -X importtime``: the package's cumulative import time, which
 leaves out the interpreter's own start). The headline scenes are written once, by the tree
 this script runs in, into a temporary directory; ``plan`` writes into another (``--planner``,
-default ``tangent``). On a shared machine only times alternated in one loop are compared.
+default ``tangent``). The children may write bytecode (``PYTHONDONTWRITEBYTECODE`` is
+dropped from their environment, as an installed package has its ``.pyc`` files) and one
+untimed round per tree comes first (``--warmup``), so no tree is timed compiling its sources.
+On a shared machine only times alternated in one loop are compared; ``--instructions``
+also counts each command's instructions once per tree under valgrind's cachegrind (the
+same on a busy machine as on an idle one).
 """
 
 from __future__ import annotations
@@ -41,7 +46,9 @@ IMPORTTIME = "import beadpath (-X importtime)"
 
 
 def _env(tree: str) -> dict[str, str]:
-    return {**os.environ, "PYTHONPATH": tree, "COLUMNS": "100"}
+    env = {**os.environ, "PYTHONPATH": tree, "COLUMNS": "100"}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    return env
 
 
 def time_once(tree: str, args: tuple[str, ...]) -> float:
@@ -70,6 +77,18 @@ def time_import(tree: str) -> tuple[float, float]:
     return wall, (int(match.group(1)) * 1e-6 if match else float("nan"))
 
 
+def instructions(tree: str, argv: list[str]) -> int:
+    """Instructions one ``python ARGV`` executes with ``PYTHONPATH=tree`` (cachegrind's
+    ``I refs``), or -1 when valgrind is missing or says nothing."""
+    cmd = ["valgrind", "--tool=cachegrind", "--cache-sim=no", "--cachegrind-out-file=/dev/null"]
+    try:
+        proc = subprocess.run([*cmd, sys.executable, *argv], env=_env(tree), capture_output=True, text=True)
+    except FileNotFoundError:
+        return -1
+    match = re.search(r"I\s+refs:\s+([\d,]+)", proc.stderr)
+    return int(match.group(1).replace(",", "")) if match else -1
+
+
 def write_cases(directory: Path) -> list[tuple[str, Path]]:
     """The headline scenes as scene files in ``directory``: (label, path)."""
     from beadpath.cli import demo_scene
@@ -88,8 +107,10 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("trees", nargs="+", metavar="NAME=DIR")
     ap.add_argument("--rounds", type=int, default=9)
+    ap.add_argument("--warmup", type=int, default=1, help="untimed rounds first")
     ap.add_argument("--planner", default="tangent", help="planner of the timed plan runs")
     ap.add_argument("--no-plan", action="store_true", help="time only import, --help and --version")
+    ap.add_argument("--instructions", action="store_true", help="also count instructions (valgrind)")
     a = ap.parse_args(argv)
     trees = [t.split("=", 1) for t in a.trees]
     work = Path(tempfile.mkdtemp(prefix="beadpath-startup-"))
@@ -98,7 +119,9 @@ def main(argv: list[str] | None = None) -> None:
     runs += [(f"plan {label}", ("plan", str(p), "--no-plot", "--planner", a.planner)) for label, p in cases]
     labels = [IMPORT, IMPORTTIME, *(r[0] for r in runs)]
     times: dict[tuple[str, str], list[float]] = {(n, lab): [] for n, _ in trees for lab in labels}
-    for _ in range(a.rounds):
+    for k in range(a.warmup + a.rounds):
+        if k == a.warmup:
+            times = {key: [] for key in times}  # the warm-up rounds are not counted
         for name, tree in trees:
             wall, own = time_import(tree)
             times[(name, IMPORT)].append(wall)
@@ -115,6 +138,14 @@ def main(argv: list[str] | None = None) -> None:
                 f"{name:>6} {label:<{width}} median {statistics.median(ts) * 1e3:7.1f} ms, "
                 f"min {min(ts) * 1e3:7.1f} ms ({len(ts)} runs)"
             )
+    if a.instructions:
+        counted = [("python -c pass", ["-c", "pass"]), (IMPORT, ["-c", "import beadpath"])]
+        for label, args in runs:
+            extra = ["-o", str(work / "out-instructions")] if args[0] == "plan" else []
+            counted.append((label, ["-m", "beadpath.cli", *args, *extra]))
+        for label, argv in counted:
+            for name, tree in trees:
+                print(f"{name:>6} {label:<{width}} {instructions(tree, argv):>15,} instructions")
 
 
 if __name__ == "__main__":
