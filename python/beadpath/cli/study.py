@@ -62,6 +62,7 @@ STUDY_FILES: tuple[str, ...] = (
     "study.yaml",
     "report.md",
     "report.html",
+    "report.fingerprint.json",
 )
 
 
@@ -79,7 +80,7 @@ def _run(
     progress: bool,
 ) -> None:
     from beadpath.study.config import load_config
-    from beadpath.study.executors import make_executor
+    from beadpath.study.executors import SerialExecutor, check_options, make_executor
     from beadpath.study.runner import run_study
 
     with bad_input():
@@ -87,17 +88,33 @@ def _run(
         cfg = load_config(cfg_path)
         if quick or seeds:
             cfg = cfg.with_seeds(seeds or QUICK_SEEDS)
-        ex = make_executor(executor, workers, scheduler, dask_workers)
+        check_options(executor, workers, dask_workers)
+        # a finished study has nothing to run: no workers are started
+        done = _done(cfg, out)
+        ex = SerialExecutor() if done else make_executor(executor, workers, scheduler, dask_workers)
     try:
         with bad_input(), _writing(out):
             summary = run_study(cfg, out, ex, progress=progress, console=_err)
     finally:
         ex.close()
-    _out.print(
-        f"{summary.total} trials: {summary.skipped} already done, {summary.ran} run in "
-        f"{summary.elapsed_s:.1f} s ({summary.rate:,.0f} trials/s, {escape(summary.executor)})",
-        highlight=False,
-    )
+    if summary.already_complete:
+        _out.print(
+            f"{summary.total} trials: {summary.skipped} already done, 0 run (the store records this "
+            "study as finished with this config and code)",
+            highlight=False,
+        )
+    else:
+        cost = ""
+        if summary.task_overhead_s > 0:
+            cost = (
+                f"; {summary.task_overhead_s * 1e3:.1f} ms per batch through the scheduler, "
+                f"batches of ~{summary.batch_s:.2f} s"
+            )
+        _out.print(
+            f"{summary.total} trials: {summary.skipped} already done, {summary.ran} run in "
+            f"{summary.elapsed_s:.1f} s ({summary.rate:,.0f} trials/s, {escape(summary.executor)}{cost})",
+            highlight=False,
+        )
     if summary.interrupted:
         _out.print(
             f"interrupted: finished trials are saved in {out / 'study.sqlite'}; resume with:\n  {resume_cmd}",
@@ -105,11 +122,40 @@ def _run(
         )
         raise typer.Exit(code=130)
     if report:
+        _report(out, rebuild=False)
+
+
+def _report(out: Path, rebuild: bool) -> None:
+    """Write the report of ``out`` and its fingerprint; unless ``rebuild``, only when the
+    store, config or code changed since the last one (:mod:`beadpath.study.fingerprint`)."""
+    from beadpath.study import fingerprint
+
+    with bad_input(), _writing(out):
+        if not rebuild and fingerprint.report_is_current(out):
+            _out.print(
+                f"report up to date: {escape(str(out / 'report.md'))} and report.html (the store and "
+                f"config are unchanged since they were written; `beadpath study report "
+                f"{escape(shlex.quote(str(out)))}` rebuilds them)",
+                highlight=False,
+            )
+            return
         from beadpath.study.report import write_report
 
-        with bad_input(), _writing(out):
-            paths = write_report(out)
-        _out.print(f"wrote {paths['md']} and {paths['html']}", highlight=False)
+        paths = write_report(out)
+        fingerprint.save(out)
+    _out.print(f"wrote {paths['md']} and {paths['html']}", highlight=False)
+
+
+def _done(cfg: object, out: Path) -> bool:
+    """True when ``out`` holds a finished run of ``cfg`` (see :func:`~beadpath.study.runner.is_complete`)."""
+    import sqlite3
+
+    from beadpath.study.runner import is_complete
+
+    try:
+        return is_complete(cfg, out)  # type: ignore[arg-type]
+    except (OSError, sqlite3.Error):
+        return False  # the run itself says what is wrong
 
 
 @contextmanager
@@ -174,13 +220,9 @@ def paper(
 @study_app.command("report")
 def report_cmd(directory: Annotated[Path, typer.Argument(metavar="DIR", help="Study directory.")]) -> None:
     """(Re)write figures, tables, report.md and report.html of a study directory."""
-    from beadpath.study.report import write_report
-
     with bad_input():
-        check_dir(directory, ("report.md", "report.html"))
-        with _writing(directory):
-            paths = write_report(directory)
-    _out.print(f"wrote {paths['md']} and {paths['html']}", highlight=False)
+        check_dir(directory, ("report.md", "report.html", "report.fingerprint.json"))
+    _report(directory, rebuild=True)
 
 
 @study_app.command("export")

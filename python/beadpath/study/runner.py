@@ -2,8 +2,14 @@
 commit each finished batch, show progress, stop cleanly on Ctrl-C.
 
 Sweeps whose counts derive from an earlier sweep's results run after that sweep.
+A run that finishes records in the store's ``meta`` that this config was completed by this
+code (:func:`completion_key`) with so many rows; a rerun that finds the same key and row
+counts has nothing to do and returns at once, without expanding the trials again.
 Batches are sized from the observed time per trial of the same point (target
-:data:`TARGET_BATCH_S`), so a commit lands about every fraction of a second.
+:data:`TARGET_BATCH_S`), so a commit lands about every fraction of a second; on an executor
+whose batches cost more (a Dask scheduler's round trip, :attr:`Executor.task_overhead_s`)
+the target grows so that cost stays under :data:`MAX_OVERHEAD_SHARE` of a batch's work
+(:func:`batch_target`).
 """
 
 from __future__ import annotations
@@ -21,14 +27,33 @@ from beadpath.study.config import DerivedCount, StudyConfig, resolve_planners
 from beadpath.study.examples import store_examples
 from beadpath.study.executors import Executor, SerialExecutor
 from beadpath.study.spec import Point, TrialSpec, expand_sweep, registry
-from beadpath.study.store import SCHEMA, Store
+from beadpath.study.store import DB_NAME, SCHEMA, Store
 
-__all__ = ["TARGET_BATCH_S", "RunSummary", "expand_study", "run_study"]
+__all__ = [
+    "MAX_OVERHEAD_SHARE",
+    "TARGET_BATCH_S",
+    "RunSummary",
+    "batch_target",
+    "completion_key",
+    "expand_study",
+    "is_complete",
+    "run_study",
+]
 
-#: Wanted wall time of one batch (s).
+#: Wanted wall time of one batch (s) when the executor's cost per batch is small.
 TARGET_BATCH_S = 0.15
-#: Largest batch (trials).
+#: Largest batch (trials) at :data:`TARGET_BATCH_S`; scaled with a longer target.
 MAX_BATCH = 256
+#: Most of a batch's work the executor's cost per batch may take (5 %).
+MAX_OVERHEAD_SHARE = 0.05
+
+
+def batch_target(task_overhead_s: float) -> tuple[float, int]:
+    """The wanted wall time of a batch (s) and its largest size (trials), for an executor
+    costing ``task_overhead_s`` per batch: at least :data:`TARGET_BATCH_S`, and long enough
+    that the cost is at most :data:`MAX_OVERHEAD_SHARE` of it."""
+    target = max(TARGET_BATCH_S, max(task_overhead_s, 0.0) / MAX_OVERHEAD_SHARE)
+    return target, int(MAX_BATCH * target / TARGET_BATCH_S)
 
 
 @dataclass
@@ -44,6 +69,17 @@ class RunSummary:
     executor: str = ""
     points: dict[str, list[Point]] = field(default_factory=dict)
     examples: int = 0
+    #: The executor's measured cost per batch (s) and the batch wall time aimed at (s).
+    task_overhead_s: float = 0.0
+    batch_s: float = TARGET_BATCH_S
+    #: Batches submitted, the trials' own wall time summed (s) and the wall time spent
+    #: running trials (s, ``elapsed_s`` less expansion and examples): how busy workers were.
+    batches: int = 0
+    work_s: float = 0.0
+    run_s: float = 0.0
+    #: True when the store said this config was already completed by this code: nothing
+    #: was expanded or run (``points`` is then empty).
+    already_complete: bool = False
 
     @property
     def rate(self) -> float:
@@ -68,8 +104,8 @@ def _stages(cfg: StudyConfig) -> list[list[int]]:
 def expand_study(
     cfg: StudyConfig, rows_by_id: dict[str, dict[str, Any]] | None = None
 ) -> dict[str, list[Point]]:
-    """Every sweep's points. Derived sweeps use ``rows_by_id`` (finished rows) of their source;
-    without those rows they are empty."""
+    """Every sweep's points. Derived sweeps use ``rows_by_id`` (finished rows, at least their
+    ``status``: :meth:`Store.statuses`) of their source; without those rows they are empty."""
     reg = registry()
     points: dict[str, list[Point]] = {}
     for s in cfg.sweeps:
@@ -128,9 +164,9 @@ def run_study(
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "study.yaml").write_text(cfg.to_yaml(), encoding="utf-8")
     executor = executor or SerialExecutor()
-    summary = RunSummary(executor=executor.label)
+    summary = RunSummary(executor=executor.label, task_overhead_s=executor.task_overhead_s)
+    summary.batch_s, max_batch = batch_target(executor.task_overhead_s)
     t0 = time.perf_counter()
     with Store.in_dir(out) as store:
         old = store.get_meta("study")
@@ -140,9 +176,17 @@ def run_study(
             raise StudyConfigError(
                 f"invalid name = {cfg.name!r}: {out / 'study.sqlite'} holds study {old!r}; use another --out"
             )
+        finished_key = completion_key(cfg)
+        if max_trials is None and _completed(store, finished_key) and (out / "study.yaml").is_file():
+            summary.total = summary.skipped = int(store.get_meta("complete")["total"])
+            summary.already_complete = True
+            summary.elapsed_s = time.perf_counter() - t0
+            return summary
+        (out / "study.yaml").write_text(cfg.to_yaml(), encoding="utf-8")
         store.set_meta("study", cfg.name)
         store.set_meta("config", cfg.model_dump(mode="json", by_alias=True))
         store.set_meta("schema", SCHEMA)
+        store.set_meta("complete", None)
         done = store.done_ids()
         done_before = set(done)
         seen: set[str] = set()
@@ -151,7 +195,7 @@ def run_study(
             rows_by_id: dict[str, dict[str, Any]] = {}
             for stage in _stages(cfg):
                 if any(isinstance(cfg.sweeps[i].counts, DerivedCount) for i in stage):
-                    rows_by_id = {r["trial_id"]: r for r in store.rows()}
+                    rows_by_id = store.statuses()
                 pts = expand_study(cfg, rows_by_id)
                 todo: dict[str, tuple[str, TrialSpec]] = {}
                 for i in stage:
@@ -168,7 +212,9 @@ def run_study(
                 if max_trials is not None:
                     pending = pending[: max(0, max_trials - summary.ran)]
                 bar.add(stage_total, stage_total - len(pending))
-                ran = _run_pending(pending, executor, store, cfg.name, bar, stopper)
+                t_run = time.perf_counter()
+                ran = _run_pending(pending, executor, store, cfg.name, bar, stopper, summary, max_batch)
+                summary.run_s += time.perf_counter() - t_run
                 summary.ran += ran
                 done = store.done_ids()
                 if stopper.stop or (max_trials is not None and summary.ran >= max_trials):
@@ -177,28 +223,79 @@ def run_study(
         # rows are needed only by derived sweeps; reuse the ones read when nothing ran since
         derived = any(isinstance(s.counts, DerivedCount) for s in cfg.sweeps)
         if derived and (summary.ran > 0 or not rows_by_id):
-            rows_by_id = {r["trial_id"]: r for r in store.rows()}
+            rows_by_id = store.statuses()
         summary.points = expand_study(cfg, rows_by_id)
         every = {t for pts in summary.points.values() for p in pts for t in p.trial_ids}
         summary.total = len(every | seen)
         summary.skipped = len((every | seen) & done_before)
         if not summary.interrupted:
             summary.examples = store_examples(cfg, summary.points, store)
+            if summary.skipped + summary.ran >= summary.total:
+                counts = {"trials": store.count(), "paths": store.path_count()}
+                store.set_meta("complete", {"key": finished_key, "total": summary.total, **counts})
     summary.elapsed_s = time.perf_counter() - t0
     return summary
 
 
+def completion_key(cfg: StudyConfig) -> str:
+    """What a finished run of ``cfg`` is recorded under: the config and the code (the
+    package version and its modules' sizes and times, the extension's included), hashed."""
+    import hashlib
+    import json
+
+    from beadpath.study.fingerprint import code_digest
+
+    h = hashlib.sha256(json.dumps(cfg.model_dump(mode="json", by_alias=True), sort_keys=True).encode())
+    code_digest(h)
+    return h.hexdigest()
+
+
+def is_complete(cfg: StudyConfig, out_dir: str | Path) -> bool:
+    """True when ``out_dir`` holds a finished run of ``cfg`` by this code (a rerun would
+    do nothing): the CLI then starts no workers."""
+    out = Path(out_dir)
+    if not (out / "study.yaml").is_file() or not (out / DB_NAME).is_file():
+        return False
+    with Store.in_dir(out) as store:
+        return store.get_meta("study") == cfg.name and _completed(store, completion_key(cfg))
+
+
+def _completed(store: Store, key: str) -> bool:
+    """True when ``store`` records a finished run under ``key`` and still holds the rows
+    and toolpaths it had then (rows are only ever added, so equal counts are equal sets)."""
+    mark = store.get_meta("complete")
+    if not isinstance(mark, dict) or mark.get("key") != key:
+        return False
+    return mark.get("trials") == store.count() and mark.get("paths") == store.path_count()
+
+
+#: Trials of a point without an observed time per trial that fill a batch of
+#: :data:`TARGET_BATCH_S` when nothing else is known.
+FIRST_BATCH = 8
+#: The key of the mean time per trial over every point (a point key is never empty).
+ANY_POINT = ""
+
+
 def _batches(
-    pending: list[tuple[str, str, dict[str, Any]]], per_trial: dict[str, float]
+    pending: list[tuple[str, str, dict[str, Any]]],
+    per_trial: dict[str, float],
+    target_s: float = TARGET_BATCH_S,
+    max_batch: int = MAX_BATCH,
 ) -> Iterator[list[tuple[str, dict[str, Any]]]]:
-    """Cut ``pending`` into batches of one point key, sized by the observed time per trial."""
+    """Cut ``pending`` into batches of about ``target_s`` of work (at most ``max_batch``
+    trials), in order, so a batch may hold the end of one point and the start of the next.
+    A trial's work is the observed time per trial of its point (``per_trial``, updated as
+    results come in); while its point has none, the mean over every point so far
+    (``per_trial[ANY_POINT]``) but at least ``TARGET_BATCH_S / FIRST_BATCH``."""
     i = 0
     while i < len(pending):
-        key = pending[i][1]
-        est = per_trial.get(key)
-        size = 8 if est is None else int(min(MAX_BATCH, max(1, TARGET_BATCH_S / max(est, 1e-6))))
-        batch = []
-        while i < len(pending) and len(batch) < size and pending[i][1] == key:
+        batch: list[tuple[str, dict[str, Any]]] = []
+        work = 0.0
+        while i < len(pending) and len(batch) < max_batch and work < target_s * (1 - 1e-9):
+            est = per_trial.get(pending[i][1])
+            if est is None:
+                est = max(per_trial.get(ANY_POINT, 0.0), TARGET_BATCH_S / FIRST_BATCH)
+            work += max(est, 1e-6)
             batch.append((pending[i][0], pending[i][2]))
             i += 1
         yield batch
@@ -211,10 +308,12 @@ def _run_pending(
     study: str,
     bar: _Progress,
     stopper: _Stopper,
+    summary: RunSummary,
+    max_batch: int = MAX_BATCH,
 ) -> int:
     per_trial: dict[str, float] = {}
     key_of = {tid: key for tid, key, _ in pending}
-    batches = _batches(pending, per_trial)
+    batches = _batches(pending, per_trial, summary.batch_s, max_batch)
     in_flight: set[Any] = set()
     ran = 0
     exhausted = False
@@ -225,6 +324,7 @@ def _run_pending(
                 exhausted = True
                 break
             in_flight.add(executor.submit(b))
+            summary.batches += 1
         if not in_flight:
             break
         finished, in_flight = executor.wait(in_flight)
@@ -236,6 +336,9 @@ def _run_pending(
             by_key: dict[str, list[float]] = collections.defaultdict(list)
             for r in rows:
                 by_key[key_of[r["trial_id"]]].append(r["wall_s"])
+                summary.work_s += r["wall_s"]
+            if rows:
+                by_key[ANY_POINT] = [r["wall_s"] for r in rows]
             for k, ws in by_key.items():
                 m = sum(ws) / len(ws)
                 per_trial[k] = m if k not in per_trial else 0.5 * per_trial[k] + 0.5 * m

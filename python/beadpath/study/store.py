@@ -183,6 +183,12 @@ class Store:
             out += self._select(q, part)
         return out
 
+    def statuses(self) -> dict[str, dict[str, Any]]:
+        """Every row's ``trial_id`` and ``status`` only, by trial id (what a derived
+        sweep's counts are chosen from), without reading the other columns."""
+        q = "SELECT trial_id, status FROM trials"
+        return {t: {"trial_id": t, "status": st} for t, st in self.conn.execute(q)}
+
     def _select(self, query: str, args: Sequence[Any]) -> list[dict[str, Any]]:
         cur = self.conn.execute(query, args)
         names = [d[0] for d in cur.description]
@@ -191,6 +197,12 @@ class Store:
     def _has_paths(self) -> bool:
         q = "SELECT 1 FROM sqlite_master WHERE type = 'table' AND name = 'paths'"
         return self.conn.execute(q).fetchone() is not None
+
+    def path_count(self) -> int:
+        """Number of stored toolpaths."""
+        if not self._has_paths():
+            return 0
+        return int(self.conn.execute("SELECT COUNT(*) FROM paths").fetchone()[0])
 
     def path_keys(self) -> set[tuple[str, str]]:
         """The ``(trial id, smooth mode)`` keys of the stored toolpaths."""
