@@ -120,7 +120,9 @@ class Tool:
     ``rules`` names the optimisation problem a grid tool solves exactly (``octile-nocut``,
     ``octile-cut``, ``chebyshev-cut``) so that tools with the same rules are cross-checked;
     ``None`` for tools that are not exact grid searches. ``supports(task)`` says whether the
-    tool is run on a task at all, and ``skip_reason(task)`` why not.
+    tool is run on a task at all, and ``skip_reason(task)`` why not. ``separate`` marks a
+    tool run as a separate program under the task's hard ``peer_cap_s`` (in-process tools
+    answer to ``time_cap_s``).
     """
 
     name: str
@@ -129,6 +131,7 @@ class Tool:
     supports: Callable[[Task], bool]
     rules: str | None = None
     skip_reason: Callable[[Task], str] = lambda task: "not applicable"
+    separate: bool = False
 
 
 def timer() -> float:

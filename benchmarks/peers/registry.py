@@ -15,6 +15,8 @@ ADAPTERS = (
     "networkx_adapter",
     "pathfinding_adapter",
     "ompl_adapter",
+    "polyanya_adapter",
+    "extremitypathfinder_adapter",
 )
 
 

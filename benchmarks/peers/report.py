@@ -5,7 +5,9 @@ Ratios are written as ``peer time / beadpath time`` ("x12" = beadpath 12 times f
 Each peer is set against its beadpath counterpart (:func:`counterpart`): grid peers against
 ``beadpath astar`` end to end (bp.plan builds its own grid) and against ``beadpath
 grid_path astar`` for the search alone (same raster); OMPL planners against the beadpath
-planner of the same algorithm when it is registered.
+planner of the same algorithm when it is registered; Polyanya and extremitypathfinder
+(exact shortest paths around polygonal stand-ins of the circles) against ``beadpath
+tangent``, end to end and for the query alone on their kept mesh or graph.
 """
 
 from __future__ import annotations
@@ -47,6 +49,8 @@ def counterpart(tool: str, names: set[str], plan: bool = False) -> str | None:
             if f"beadpath {p}" in names:
                 return f"beadpath {p}"
         return None
+    if tool.startswith(("Polyanya", "extremitypathfinder")):
+        return "beadpath tangent" if "beadpath tangent" in names else None
     want = "beadpath grid_path astar" if plan else "beadpath astar"
     return want if want in names else None
 
@@ -203,7 +207,20 @@ def summary(records: list[dict[str, Any]]) -> dict[str, Any]:
                         "clearance": t["clearance"],
                     }
                 )
+    for t in records:
+        for r in t["results"]:
+            sh = r.get("info", {}).get("shapely")
+            if sh and sh.get("keeps_clearance") is False:
+                clear.append(
+                    {
+                        "task": t["name"],
+                        "tool": r["tool"] + " (shapely)",
+                        "min_clearance": sh["min_clearance"],
+                        "clearance": t["clearance"],
+                    }
+                )
     out["clearance_violations"] = clear
+    out["exact_peers"] = exact_peers(records)
     out["crosscheck_disagreements"] = [
         {"task": t["name"], **c} for t in records for c in t["crosscheck"] if not c["agree"]
     ]
@@ -236,6 +253,7 @@ def markdown(records: list[dict[str, Any]], status: dict[str, Any], meta: dict[s
         lines += _task_md(t)
     lines += _scaling_md(records, "cells", "cells", lambda t: f"{t['grid_size']:g} mm ({t['cells']:,} cells)")
     lines += _scaling_md(records, "obstacles", "obstacles", lambda t: f"{t['obstacles']:,}")
+    lines += _exact_peers_md(s["exact_peers"])
     lines += _search_md(records, s)
     lines += _crosscheck_md(records)
     lines += _clearance_md(s)
@@ -363,13 +381,19 @@ def _scaling_md(records: list[dict[str, Any]], group: str, key: str, label: Any)
             r = _by_tool(t)
             rec = r.get(tool)
             if rec is None:
-                row.append("skipped")
+                why = next((k for k in t.get("skipped", []) if k["tool"] == tool), None)
+                row.append("over cap" if why and why.get("over_cap") else "skipped")
                 continue
             if "error" in rec:
                 row.append("error")
                 continue
+            if "e2e_s" not in rec:
+                row.append(f"over cap ({rec['cap_s']:g} s)")
+                continue
             cp = counterpart(tool, set(r))
             cell = f"{_ms(rec['e2e_s'])} ({_ms(rec['plan_s'])})"
+            if rec.get("over_cap"):
+                cell += " over cap"
             if not rec.get("success"):
                 cell += f" {rec['legs_solved']}/{rec['legs']} solved"
             elif not rec.get("keeps_clearance"):
@@ -379,6 +403,112 @@ def _scaling_md(records: list[dict[str, Any]], group: str, key: str, label: Any)
             row.append(cell)
         rows.append(row)
     out += _table(["tool"] + [label(t) for t in tasks], rows)
+    out.append("")
+    return out
+
+
+def exact_peers(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per obstacle-scaling task: ``beadpath tangent`` beside Polyanya and
+    extremitypathfinder (end to end, query alone, length and shapely clearance), with
+    ratios peer / tangent."""
+    rows = []
+    for t in records:
+        if t["group"] != "obstacles":
+            continue
+        r = _by_tool(t)
+        tan = r.get("beadpath tangent")
+        row: dict[str, Any] = {"task": t["name"], "obstacles": t["obstacles"], "peers": {}}
+        if tan and "e2e_s" in tan:
+            row["tangent"] = {k: tan.get(k) for k in ("e2e_s", "plan_s", "length", "success")}
+        over = {k["tool"]: k["reason"] for k in t.get("skipped", []) if k.get("over_cap")}
+        for name in sorted({*r, *over}):
+            if not name.startswith(("Polyanya", "extremitypathfinder")):
+                continue
+            rec = r.get(name)
+            if rec is None or "e2e_s" not in rec:
+                row["peers"][name] = {"over_cap": over.get(name) or f"over the {rec['cap_s']:g} s cap"}
+                continue
+            info = rec.get("info", {})
+            p: dict[str, Any] = {
+                "e2e_s": rec["e2e_s"],
+                "plan_s": rec["plan_s"],
+                "build_s": info.get("build_s"),
+                "length": rec.get("length"),
+                "success": rec.get("success"),
+                "keeps_clearance": rec.get("keeps_clearance"),
+                "shapely_min_clearance": (info.get("shapely") or {}).get("min_clearance"),
+                "shapely_keeps_clearance": (info.get("shapely") or {}).get("keeps_clearance"),
+            }
+            tt = row.get("tangent")
+            if tt and tt.get("e2e_s"):
+                p["e2e_vs_tangent"] = rec["e2e_s"] / tt["e2e_s"]
+                p["query_vs_tangent"] = rec["plan_s"] / tt["e2e_s"]
+                if tt.get("length") and rec.get("length"):
+                    p["length_vs_tangent"] = rec["length"] / tt["length"]
+            row["peers"][name] = p
+        rows.append(row)
+    return rows
+
+
+def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
+    if not any(r["peers"] for r in rows):
+        return []
+    out = [
+        "### Exact any-angle peers against `tangent` (obstacle scaling)",
+        "",
+        "Polyanya and extremitypathfinder plan around the circles inflated by the clearance and "
+        "replaced by circumscribed 16- or 64-gons. *e2e*: mesh or graph build + query; *query*: "
+        "the query alone on the kept mesh or graph (median). Ratios are peer time / `tangent` end to "
+        "end (x2 = `tangent` twice as fast); *length* is peer length / `tangent`'s (>= 1: the "
+        "stand-ins contain the circles); *shapely* is the least distance from the path to an "
+        "obstacle by shapely (required: the clearance).",
+        "",
+    ]
+    body = []
+    for r in rows:
+        tt = r.get("tangent") or {}
+        body.append(
+            [
+                f"{r['obstacles']:,}",
+                "beadpath tangent",
+                _ms(tt.get("e2e_s")),
+                "",
+                _ms(tt.get("plan_s")),
+                "",
+                _num(tt.get("length")),
+                "",
+            ]
+        )
+        for name, v in sorted(r["peers"].items()):
+            if "over_cap" in v:
+                body.append(["", name, v["over_cap"], "", "", "", "", ""])
+                continue
+            solved = bool(v.get("success"))
+            body.append(
+                [
+                    "",
+                    name,
+                    f"{_ms(v['e2e_s'])} ({_ms(v.get('build_s'))} build)",
+                    _ratio(v.get("e2e_vs_tangent"), 1.0),
+                    _ms(v["plan_s"]),
+                    _ratio(v.get("query_vs_tangent"), 1.0),
+                    f"{_num(v.get('length'))} ({_num(v.get('length_vs_tangent'), '.4f')})"
+                    if solved
+                    else "not solved",
+                    _num(v.get("shapely_min_clearance"), ".3f"),
+                ]
+            )
+    header = [
+        "obstacles",
+        "tool",
+        "e2e ms",
+        "e2e / tangent",
+        "query ms",
+        "query / tangent e2e",
+        "length mm (/ tangent)",
+        "shapely clearance mm",
+    ]
+    out += _table(header, body)
     out.append("")
     return out
 
@@ -478,8 +608,12 @@ def _clearance_md(s: dict[str, Any]) -> list[str]:
 
 
 def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> list[Path]:
-    """Log-log time against cells (``cells``) or obstacles (``obstacles``): end to end and
-    planning alone, one line per tool. Returns the PNG and SVG paths."""
+    """Log-log time against cells (``cells``) or obstacles (``obstacles``), every tool on
+    one figure: end to end (left) and planning alone (right: for Polyanya and
+    extremitypathfinder the query on the kept mesh or graph). Runs over their time cap keep
+    their measured point; tools killed at the cap end where they were last measured, and the
+    caps are drawn as dotted lines. The legend sits under the axes. Returns the PNG and SVG
+    paths."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -489,36 +623,63 @@ def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> li
     if not tasks:
         return []
     xkey = "cells" if group == "cells" else "obstacles"
-    fig, axes = plt.subplots(1, 2, figsize=(13, 5.2), sharey=True)
     series: dict[str, list[tuple[float, float, float]]] = {}
     for t in tasks:
         for rec in t["results"]:
-            if "error" in rec or not rec.get("success"):
+            if "error" in rec or "e2e_s" not in rec or not rec.get("success"):
                 continue
             series.setdefault(rec["tool"], []).append((t[xkey], rec["e2e_s"], rec["plan_s"]))
-    markers = "osD^v<>ph*xP"
-    for i, (tool, pts) in enumerate(sorted(series.items())):
-        pts.sort()
+    if not series:
+        return []
+    fig, axes = plt.subplots(1, 2, figsize=(14, 6.2), sharey=True)
+    colours = plt.get_cmap("tab20").colors
+    markers = "osD^v<>ph*XP"
+    names = sorted(series, key=lambda n: (not n.startswith("beadpath"), n))
+    for i, tool in enumerate(names):
+        pts = sorted(series[tool])
         xs = [p[0] for p in pts]
-        style = {"marker": markers[i % len(markers)], "lw": 2.0 if tool.startswith("beadpath") else 1.2}
-        if not tool.startswith("beadpath"):
-            style["ls"] = "--"
+        ours = tool.startswith("beadpath")
+        style: dict[str, Any] = {
+            "marker": markers[i % len(markers)],
+            "color": colours[i % len(colours)],
+            "ms": 4,
+            "lw": 2.6 if tool == "beadpath tangent" else (1.6 if ours else 1.2),
+            "ls": "-" if ours else "--",
+        }
+        if tool == "beadpath tangent":
+            style["color"] = "black"
         axes[0].plot(xs, [max(p[1], 1e-7) for p in pts], label=tool, **style)
         axes[1].plot(xs, [max(p[2], 1e-7) for p in pts], label=tool, **style)
-    for ax, what in zip(axes, ("end to end", "planning alone"), strict=True):
+    caps = sorted(
+        {float(t["params"][k]) for t in tasks for k in ("time_cap_s", "peer_cap_s") if t["params"].get(k)}
+    )
+    for ax, what in zip(axes, ("end to end", "planning alone (query on a kept mesh or graph)"), strict=True):
+        for cap in caps:
+            ax.axhline(cap, color="grey", ls=":", lw=1)
+            ax.annotate(
+                f"cap {cap:g} s",
+                (0.01, cap),
+                xycoords=("axes fraction", "data"),
+                fontsize=7,
+                color="grey",
+                va="bottom",
+            )
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("grid cells" if group == "cells" else "obstacles (fixed density)")
-        ax.set_title(what)
+        ax.set_title(what, fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_ylabel("time per structure, s (median)")
-    axes[1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    handles, labels = axes[0].get_legend_handles_labels()
+    ncol = 4 if len(labels) > 8 else max(1, len(labels))
+    rows = math.ceil(len(labels) / ncol)
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
     fig.suptitle(
         "time vs grid cells (closed hexagon, 64 random obstacles)"
         if group == "cells"
         else "time vs obstacles (random points at fixed density, open leg)"
     )
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, min(0.45, 0.035 * rows + 0.02), 1.0, 1.0))
     paths = []
     for ext in ("png", "svg"):
         p = out_dir / f"scaling_{group}.{ext}"

@@ -15,6 +15,14 @@ numpy arrays included; native allocations of Rust / C++ are invisible to it); fo
 ``cells`` and ``search_rate`` tasks ``rss_delta_bytes`` is the growth of ``ru_maxrss`` over
 one run (of runs under :data:`VERY_SLOW_S`) in a fresh subprocess
 (:mod:`benchmarks.peers.memprobe`), which does see native allocations.
+
+Time caps (the ``obstacles`` group, up to 65,536 obstacles): a tool run as a separate
+program is killed at the task's ``peer_cap_s`` (:class:`~benchmarks.peers.worker.OverCapError`);
+an in-process tool whose first run took longer than the task's ``time_cap_s`` is kept but
+marked over the cap. Either way the tool is not run on the larger tasks of the group
+("over cap at N"), nor where the growth of its last two sizes predicts more than
+:data:`PREDICT_FACTOR` times the cap ("predicted over cap"): slow tools are reported, not
+waited for.
 """
 
 from __future__ import annotations
@@ -28,6 +36,7 @@ from collections.abc import Callable
 from typing import Any
 
 from .common import Outcome, Task, Tool, corner_cuts, measure_paths, octile_cost, timer
+from .worker import OverCapError
 
 SLOW_S = 4.0
 VERY_SLOW_S = 20.0
@@ -36,6 +45,8 @@ WARMUP_S = 1.0
 #: A tool whose (warm) first run is shorter than this (s) runs FAST_REPS x reps times.
 FAST_S = 0.01
 FAST_REPS = 5
+#: A tool is not run on a larger task when its trend predicts this many caps or more.
+PREDICT_FACTOR = 3.0
 
 
 def _median(xs: list[float]) -> float:
@@ -64,6 +75,10 @@ def run_tool(
             n = min(reps, 3)
         for _ in range(n - 1):
             outs.append(tool.run(task))
+    except OverCapError as exc:
+        if not outs:
+            rec.update({"over_cap": True, "cap_s": exc.cap_s, "success": False, "legs_solved": 0})
+            return rec
     except Exception as exc:  # a tool failing is a result, not a crash of the benchmark
         rec.update({"error": f"{type(exc).__name__}: {exc}", "success": False})
         return rec
@@ -93,6 +108,10 @@ def run_tool(
         rec["corner_cuts"] = sum(corner_cuts(c, occ) for c in cells if c is not None)
         rec["octile_costs"] = [None if c is None else octile_cost(c) for c in cells]
     rec["info"] = _median_info([o.info for o in outs])
+    cap = task.params.get("time_cap_s")
+    if cap is not None and outs[0].e2e_s > cap:
+        rec["over_cap"] = True
+        rec["cap_s"] = cap
     if memory and rec["e2e_s"] < SLOW_S:
         tracemalloc.start()
         try:
@@ -188,6 +207,7 @@ def run_all(
 ) -> list[dict[str, Any]]:
     """Run the matrix; one record per task with its tool results, skips and cross-check."""
     records = []
+    capped = CapTracker()
     for task in tasks:
         t0 = timer()
         results, skipped = [], []
@@ -195,11 +215,20 @@ def run_all(
             if not tool.supports(task):
                 skipped.append({"tool": tool.name, "reason": tool.skip_reason(task)})
                 continue
+            why = capped.skip(task, tool)
+            if why:
+                skipped.append({"tool": tool.name, "reason": why, "over_cap": True})
+                log(f"  [{task.group}] {task.name:<24} {tool.name:<34} {why}")
+                continue
             want_rss = rss and task.group in ("cells", "search_rate")
             rec = run_tool(task, tool, reps, memory, want_rss, smoke)
+            capped.note(task, tool, rec)
             results.append(rec)
             status = rec.get("error") or (
-                f"e2e {rec['e2e_s'] * 1e3:.3f} ms plan {rec['plan_s'] * 1e3:.3f} ms x{rec['reps']}"
+                f"over the {rec['cap_s']:g} s cap"
+                if "e2e_s" not in rec
+                else f"e2e {rec['e2e_s'] * 1e3:.3f} ms plan {rec['plan_s'] * 1e3:.3f} ms x{rec['reps']}"
+                + (" (over cap)" if rec.get("over_cap") else "")
             )
             log(f"  [{task.group}] {task.name:<24} {tool.name:<34} {status}")
         rec_task = task.describe()
@@ -209,3 +238,42 @@ def run_all(
         rec_task["wall_s"] = timer() - t0
         records.append(rec_task)
     return records
+
+
+class CapTracker:
+    """Per (group, tool): the times measured so far by task size, and the task where the
+    tool went over its cap."""
+
+    def __init__(self) -> None:
+        self.times: dict[tuple[str, str], list[tuple[float, float]]] = {}
+        self.over: dict[tuple[str, str], str] = {}
+
+    @staticmethod
+    def _size(task: Task) -> float:
+        return float(task.obstacles if task.group == "obstacles" else task.cells)
+
+    def note(self, task: Task, tool: Tool, rec: dict[str, Any]) -> None:
+        """Remember the first run's time, or that the tool went over the cap."""
+        key = (task.group, tool.name)
+        if rec.get("over_cap"):
+            self.over.setdefault(key, task.name)
+        elif "e2e_s" in rec:
+            self.times.setdefault(key, []).append((self._size(task), float(rec["e2e_all_s"][0])))
+
+    def skip(self, task: Task, tool: Tool) -> str | None:
+        """Why ``tool`` is not run on ``task`` (``None``: run it)."""
+        key = (task.group, tool.name)
+        if key in self.over:
+            return f"over cap at {self.over[key]}"
+        cap = float(task.params.get("peer_cap_s" if tool.separate else "time_cap_s") or 0.0)
+        seen = self.times.get(key, [])
+        if cap <= 0 or len(seen) < 2:
+            return None
+        (n0, t0), (n1, t1) = seen[-2], seen[-1]
+        if t0 <= 0 or n1 <= n0:
+            return None
+        growth = (t1 / t0) ** (math.log(self._size(task) / n1) / math.log(n1 / n0))
+        predicted = t1 * max(growth, 1.0)
+        if predicted > PREDICT_FACTOR * cap:
+            return f"predicted over cap ({predicted:.0f} s from the last two sizes)"
+        return None

@@ -6,10 +6,12 @@
   grid, the paper's RRT ``max_iter`` 500, anytime planners 0.5 s per leg.
 - ``cells``: the random closed hexagon with 64 obstacles at grid cells of 12 mm (67^2),
   1 mm (800^2), 0.2 mm (4000^2) and 0.08 mm (10000^2).
-- ``obstacles``: 64 ... 16384 random point obstacles at the *fixed density* of the paper's
+- ``obstacles``: 64 ... 65536 random point obstacles at the *fixed density* of the paper's
   64-obstacle case (workspace side 800 * sqrt(N / 64) mm, clearance 20 mm), an open leg
   from (1/8, 1/8) to (7/8, 7/8) of the workspace, 12 mm grid; RRT-type iteration caps and
-  PRM sample counts scaled with the area so the problem stays alike.
+  PRM sample counts scaled with the area so the problem stays alike; time caps
+  (``time_cap_s`` for in-process tools, a hard ``peer_cap_s`` for tools run as a separate
+  program: :mod:`benchmarks.peers.runner`) so slow tools are reported "over cap".
 - ``search_rate``: the 0.2 mm raster (4000^2) of the closed-hexagon scene as a raw
   occupancy: ``exhaust`` walls in the goal so every search settles the start's whole
   component (cells per second), ``trivial`` asks for a neighbour cell (the fixed cost of a
@@ -40,8 +42,15 @@ CELL_SIZES = (12.0, 1.0, 0.2, 0.08)
 SMOKE_CELL_SIZES = (12.0, 6.0)
 
 #: Obstacle counts of the obstacle scaling, and the smoke subset's.
-OBSTACLE_COUNTS = (64, 256, 1024, 4096, 16384)
-SMOKE_OBSTACLE_COUNTS = (64, 256)
+OBSTACLE_COUNTS = (64, 256, 1024, 4096, 16384, 65536)
+SMOKE_OBSTACLE_COUNTS = (4, 64)
+
+#: Obstacle scaling: the time (s) over which an in-process tool is not run on larger
+#: tasks, and the hard cap (s) of a tool run as a separate program.
+TIME_CAP_S = 30.0
+PEER_CAP_S = 120.0
+#: The smoke run's hard cap (s): extremitypathfinder meets it on the 64-obstacle task.
+SMOKE_PEER_CAP_S = 3.0
 
 
 def headline_tasks(smoke: bool = False) -> list[Task]:
@@ -112,7 +121,8 @@ def obstacle_tasks(smoke: bool = False) -> list[Task]:
                 grid_size=12.0,
                 params={
                     "max_iter": int(2000 * scale),
-                    "time_cap_s": 30.0,
+                    "time_cap_s": TIME_CAP_S,
+                    "peer_cap_s": SMOKE_PEER_CAP_S if smoke else PEER_CAP_S,
                     "scene_seed": seed,
                     "beadpath": {"prm": {"n_sample": int(500 * scale)}},
                 },
