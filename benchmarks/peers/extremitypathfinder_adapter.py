@@ -6,7 +6,9 @@ Each run is one worker process (:mod:`benchmarks.peers.epf_worker`, killed at th
 ``peer_cap_s`` and then reported "over cap"): end to end = the stand-ins and
 ``PolygonEnvironment.store`` (which prepares the visibility graph) + one
 ``find_shortest_path`` per leg; the query alone is the median of :data:`QUERY_REPS` calls on
-the kept environment. The worker's start-up and imports are not counted. Its paths are
+the kept environment. The worker's start-up and imports are not counted (the cap counts
+them). A task's ``epf_max_vertices`` (the smoke run's) skips it where the stand-ins have
+more vertices. Its paths are
 measured by the runner and by shapely, as Polyanya's are. extremitypathfinder 2.7 pins
 ``numpy<2`` (it runs on numpy 2 here): install it with ``pip install --no-deps
 extremitypathfinder`` beside networkx (``numba`` speeds it up where it is installed).
@@ -72,12 +74,21 @@ def _tool(sides: int) -> Tool:
         }
         return Outcome(paths=paths, e2e_s=ans["build_s"] + query, plan_s=query, info=info)
 
+    def supports(task: Task) -> bool:
+        limit = task.params.get("epf_max_vertices")
+        return task.group == "obstacles" and (limit is None or task.obstacles * sides <= limit)
+
+    def skip_reason(task: Task) -> str:
+        if task.group != "obstacles":
+            return "about a minute per 1,000 stand-in vertices: obstacle-scaling tasks only"
+        return f"{task.obstacles * sides:,} stand-in vertices: over the run's limit"
+
     return Tool(
         name=f"extremitypathfinder {sides}-gon",
         family="exact",
         run=run,
-        supports=lambda task: task.group == "obstacles",
-        skip_reason=lambda task: "a minute per 64 obstacles: obstacle-scaling tasks only",
+        supports=supports,
+        skip_reason=skip_reason,
         separate=True,
     )
 

@@ -49,8 +49,10 @@ SMOKE_OBSTACLE_COUNTS = (4, 64)
 #: tasks, and the hard cap (s) of a tool run as a separate program.
 TIME_CAP_S = 30.0
 PEER_CAP_S = 120.0
-#: The smoke run's hard cap (s): extremitypathfinder meets it on the 64-obstacle task.
-SMOKE_PEER_CAP_S = 3.0
+#: The smoke run's hard cap (s).
+SMOKE_PEER_CAP_S = 20.0
+#: The smoke run gives extremitypathfinder only its smallest case (seconds, not minutes).
+SMOKE_EPF_MAX_VERTICES = 64
 
 
 def headline_tasks(smoke: bool = False) -> list[Task]:
@@ -123,6 +125,7 @@ def obstacle_tasks(smoke: bool = False) -> list[Task]:
                     "max_iter": int(2000 * scale),
                     "time_cap_s": TIME_CAP_S,
                     "peer_cap_s": SMOKE_PEER_CAP_S if smoke else PEER_CAP_S,
+                    **({"epf_max_vertices": SMOKE_EPF_MAX_VERTICES} if smoke else {}),
                     "scene_seed": seed,
                     "beadpath": {"prm": {"n_sample": int(500 * scale)}},
                 },
