@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-PEERS = ("ompl", "pyastar2d", "skimage", "networkx", "pathfinding")
+PEERS = ("ompl", "pyastar2d", "skimage", "networkx", "pathfinding", "extremitypathfinder")
 
 
 def _installed() -> list[str]:
@@ -30,9 +30,11 @@ pytestmark = pytest.mark.skipif(
 )
 
 
-def test_peers_smoke(tmp_path):
+def test_peers_smoke(tmp_path, monkeypatch):
     from benchmarks.peers.__main__ import main
 
+    # Polyanya's program is used where it is built, never built here (minutes of cargo)
+    monkeypatch.setenv("BEADPATH_PEERS_NO_BUILD", "1")
     assert main(["--out", str(tmp_path), "--smoke", "--no-memory"]) == 0
     data = json.loads((tmp_path / "results.json").read_text())
     assert (tmp_path / "report.md").read_text().startswith("Run of")
@@ -48,6 +50,7 @@ def test_peers_smoke(tmp_path):
         # tools solving the same optimal grid problem agree on its cost
         for c in task["crosscheck"]:
             assert c["agree"], (task["name"], c)
+        _check_exact_peers(task)
     # the search-rate queries run a second time on the kept map, and that second run is
     # neither counted in the settled cells nor in the end-to-end time
     import beadpath as bp
@@ -62,6 +65,22 @@ def test_peers_smoke(tmp_path):
         assert rec["info"]["expansions"] == once.expansions
         assert rec["info"]["repeat_plan_s"] > 0
         assert rec["e2e_s"] >= rec["plan_s"]
+
+
+def _check_exact_peers(task):
+    """Polyanya and extremitypathfinder (where they ran and finished within their cap) keep
+    the clearance, by beadpath's environment and by shapely, and are no shorter than
+    ``tangent`` (their stand-ins contain the inflated circles)."""
+    by_tool = {r["tool"]: r for r in task["results"]}
+    tangent = by_tool.get("beadpath tangent")
+    for name, rec in by_tool.items():
+        if not name.startswith(("Polyanya", "extremitypathfinder")) or rec.get("over_cap"):
+            continue
+        assert rec["success"], (task["name"], name)
+        assert rec["keeps_clearance"], (task["name"], name, rec["min_clearance"])
+        assert rec["info"]["shapely"]["keeps_clearance"], (task["name"], name, rec["info"]["shapely"])
+        if tangent and tangent.get("success"):
+            assert rec["length"] >= tangent["length"] * (1 - 1e-6), (task["name"], name)
 
 
 def test_baseline_smoke():
