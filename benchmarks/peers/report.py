@@ -631,44 +631,40 @@ def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> li
             series.setdefault(rec["tool"], []).append((t[xkey], rec["e2e_s"], rec["plan_s"]))
     if not series:
         return []
-    fig, axes = plt.subplots(1, 2, figsize=(14, 6.2), sharey=True)
-    colours = plt.get_cmap("tab20").colors
+    fig, axes = plt.subplots(1, 2, figsize=(14, 6.6), sharey=True)
+    others = plt.get_cmap("tab20b").colors  # clear of the peers' red, orange, green, cyan
+    strong = {"Polyanya 16-gon": "#d62728", "Polyanya 64-gon": "#ff7f0e"}
+    strong |= {"extremitypathfinder 16-gon": "#2ca02c", "extremitypathfinder 64-gon": "#17becf"}
     markers = "osD^v<>ph*XP"
-    names = sorted(series, key=lambda n: (not n.startswith("beadpath"), n))
+    names = sorted(series, key=lambda n: (n != "beadpath tangent", n not in strong, n))
     for i, tool in enumerate(names):
         pts = sorted(series[tool])
         xs = [p[0] for p in pts]
-        ours = tool.startswith("beadpath")
-        style: dict[str, Any] = {
-            "marker": markers[i % len(markers)],
-            "color": colours[i % len(colours)],
-            "ms": 4,
-            "lw": 2.6 if tool == "beadpath tangent" else (1.6 if ours else 1.2),
-            "ls": "-" if ours else "--",
-        }
+        style: dict[str, Any] = {"marker": markers[i % len(markers)], "ms": 4}
         if tool == "beadpath tangent":
-            style["color"] = "black"
+            style.update(color="black", lw=2.8, ms=6, zorder=5)
+        elif tool in strong:
+            style.update(color=strong[tool], lw=2.2, ls="--", ms=6, zorder=4)
+        else:
+            ours = tool.startswith("beadpath")
+            style.update(color=others[i % len(others)], lw=1.2, ls="-" if ours else "-.", alpha=0.75)
         axes[0].plot(xs, [max(p[1], 1e-7) for p in pts], label=tool, **style)
         axes[1].plot(xs, [max(p[2], 1e-7) for p in pts], label=tool, **style)
     caps = sorted(
         {float(t["params"][k]) for t in tasks for k in ("time_cap_s", "peer_cap_s") if t["params"].get(k)}
     )
+    xs_all = sorted({float(t[xkey]) for t in tasks})
     for ax, what in zip(axes, ("end to end", "planning alone (query on a kept mesh or graph)"), strict=True):
-        for cap in caps:
-            ax.axhline(cap, color="grey", ls=":", lw=1)
-            ax.annotate(
-                f"cap {cap:g} s",
-                (0.01, cap),
-                xycoords=("axes fraction", "data"),
-                fontsize=7,
-                color="grey",
-                va="bottom",
-            )
+        for j, cap in enumerate(caps):
+            ax.axhline(cap, color="grey", ls=":", lw=1.2, label="time caps" if j == 0 else None)
         ax.set_xscale("log")
         ax.set_yscale("log")
+        ax.set_xticks(xs_all)
+        ax.set_xticklabels([f"{x:,.0f}" if group == "obstacles" else f"{x:.2g}" for x in xs_all], fontsize=8)
+        ax.minorticks_off()
         ax.set_xlabel("grid cells" if group == "cells" else "obstacles (fixed density)")
         ax.set_title(what, fontsize=10)
-        ax.grid(True, which="both", alpha=0.3)
+        ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("time per structure, s (median)")
     handles, labels = axes[0].get_legend_handles_labels()
     ncol = 4 if len(labels) > 8 else max(1, len(labels))
