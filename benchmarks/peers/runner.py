@@ -108,7 +108,7 @@ def run_tool(
         rec["corner_cuts"] = sum(corner_cuts(c, occ) for c in cells if c is not None)
         rec["octile_costs"] = [None if c is None else octile_cost(c) for c in cells]
     rec["info"] = _median_info([o.info for o in outs])
-    cap = task.params.get("time_cap_s")
+    cap = task.params.get("peer_cap_s" if tool.separate else "time_cap_s")
     if cap is not None and outs[0].e2e_s > cap:
         rec["over_cap"] = True
         rec["cap_s"] = cap
