@@ -92,3 +92,17 @@ def test_the_trend_predicts_over_cap():
     why = tracker.skip(tc, tool)
     assert why is not None and why.startswith("predicted over cap")
     assert math.isclose(float(why.split("(")[1].split()[0]), 8 * cap, rel_tol=0.01)
+
+
+def test_each_tool_answers_to_its_own_cap():
+    from benchmarks.peers.common import Outcome
+    from benchmarks.peers.runner import run_tool
+
+    task = obstacle_tasks(smoke=True)[0]
+    task.params = {**task.params, "time_cap_s": 30.0, "peer_cap_s": 120.0}
+    a, b = task.legs[0]
+    slow = Outcome(paths=[np.array([a, b])], e2e_s=45.0, plan_s=1.0)
+    for separate, over in ((True, False), (False, True)):
+        tool = Tool("t", "exact", lambda t: slow, lambda t: True, separate=separate)
+        rec = run_tool(task, tool, reps=1, memory=False, rss=False, smoke=True)
+        assert bool(rec.get("over_cap")) is over, separate
