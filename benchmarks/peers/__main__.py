@@ -33,6 +33,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-memory", action="store_true", help="skip the tracemalloc and RSS runs")
     ap.add_argument("--docs", action="store_true", help="update docs/benchmarks.md and docs/img/")
     ap.add_argument("--from-json", type=Path, help="re-render the outputs of a saved results.json, no run")
+    ap.add_argument(
+        "--time-cap", type=float, help="obstacle scaling: cap (s) of in-process tools (default 30)"
+    )
+    ap.add_argument(
+        "--peer-cap", type=float, help="obstacle scaling: hard cap (s) of separate programs (default 120)"
+    )
     a = ap.parse_args(argv)
     if a.from_json:
         saved = json.loads(a.from_json.read_text(encoding="utf-8"))
@@ -48,6 +54,10 @@ def main(argv: list[str] | None = None) -> int:
     for name, st in status.items():
         print(f"peer {name}: {'ok ' + st['version'] if st['available'] else 'MISSING: ' + st['reason']}")
     tasks = all_tasks(a.smoke, tuple(a.group) if a.group else None)
+    for t in tasks:
+        for key, value in (("time_cap_s", a.time_cap), ("peer_cap_s", a.peer_cap)):
+            if value is not None and key in t.params:
+                t.params[key] = value
     records = run_all(
         tasks,
         tools,
