@@ -440,7 +440,7 @@ def exact_peers(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
                 "shapely_keeps_clearance": (info.get("shapely") or {}).get("keeps_clearance"),
             }
             tt = row.get("tangent")
-            if tt and tt.get("e2e_s"):
+            if tt and tt.get("e2e_s") and tt.get("success"):
                 p["e2e_vs_tangent"] = rec["e2e_s"] / tt["e2e_s"]
                 p["query_vs_tangent"] = rec["plan_s"] / tt["e2e_s"]
                 if tt.get("length") and rec.get("length"):
@@ -475,7 +475,7 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
                 "",
                 _ms(tt.get("plan_s")),
                 "",
-                _num(tt.get("length")),
+                _num(tt.get("length")) if tt.get("success", True) else "not solved",
                 "",
             ]
         )
