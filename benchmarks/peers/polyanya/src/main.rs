@@ -68,22 +68,19 @@ fn circumscribed(cx: f64, cy: f64, apothem: f64, sides: u32) -> Vec<Vec2> {
     (0..sides)
         .map(|i| {
             let a = 2.0 * PI * i as f64 / sides as f64;
-            vec2((cx + corner * a.cos()) as f32, (cy + corner * a.sin()) as f32)
+            vec2(
+                (cx + corner * a.cos()) as f32,
+                (cy + corner * a.sin()) as f32,
+            )
         })
         .collect()
 }
 
+/// The median of the query times (the upper one of the middle two for an even count).
 fn median(xs: &[f64]) -> f64 {
     let mut v = xs.to_vec();
     v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n == 0 {
-        f64::NAN
-    } else if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
+    v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
 }
 
 fn run(task: &Task) -> Result<Answer, String> {
@@ -177,7 +174,10 @@ fn main() {
         }
     };
     match run(&task) {
-        Ok(answer) => println!("{}", serde_json::to_string(&answer).expect("answer is JSON")),
+        Ok(answer) => println!(
+            "{}",
+            serde_json::to_string(&answer).expect("answer is JSON")
+        ),
         Err(e) => {
             eprintln!("polyanya-peer: {e}");
             std::process::exit(2);
