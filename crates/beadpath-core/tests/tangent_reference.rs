@@ -105,6 +105,49 @@ fn same_answers_as_the_reference_on_paper_scenes() {
 }
 
 #[test]
+fn same_answers_as_the_reference_on_larger_sites() {
+    // sites at the paper's density whose centres all lie inside the workspace, so
+    // the far rings of the lists are visited by sectors; points, circles and some
+    // polygons, legs across the site
+    let mut rng = Rng(29);
+    let mut exact = 0;
+    for (n, polygons) in [(2048usize, false), (2048, true), (4096, true)] {
+        let w = 800.0 * (n as f64 / 64.0).sqrt();
+        let mut obstacles = Vec::new();
+        for _ in 0..n {
+            let center = Point::new(rng.range(0.0, w), rng.range(0.0, w));
+            if polygons && rng.unit() < 0.05 {
+                let r = rng.range(5.0, 40.0);
+                let v: Vec<Point> = (0..4)
+                    .map(|i| {
+                        let a = std::f64::consts::FRAC_PI_2 * f64::from(i) + rng.range(0.0, 0.5);
+                        let p = center + Point::from_angle(a) * r;
+                        Point::new(p.x.clamp(0.0, w * 0.999), p.y.clamp(0.0, w * 0.999))
+                    })
+                    .collect();
+                let poly = beadpath_core::geometry::Polygon::new(v);
+                if poly.is_simple() {
+                    obstacles.push(Obstacle::Polygon(poly));
+                }
+            } else {
+                let radius = if rng.unit() < 0.7 {
+                    0.0
+                } else {
+                    rng.range(0.0, 25.0)
+                };
+                obstacles.push(Obstacle::Circle { center, radius });
+            }
+        }
+        let env = Environment::new(w, w, 20.0, obstacles).unwrap();
+        let pts: Vec<Point> = (0..4).filter_map(|_| clear_point(&mut rng, &env)).collect();
+        let pairs: Vec<(Point, Point)> = pts.windows(2).map(|w| (w[0], w[1])).collect();
+        exact += compare(&env, &pairs, 0.0);
+    }
+    eprintln!("{exact} exact");
+    assert!(exact >= 5, "{exact} exact");
+}
+
+#[test]
 fn kept_lists_follow_the_environment() {
     // prepare on one scene, plan on another of the same size and clearance: the
     // lists kept from the first must not be used for the second

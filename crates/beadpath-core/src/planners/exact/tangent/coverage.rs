@@ -1,12 +1,17 @@
-//! Direction bins and coverage: pseudo-angles name 256 direction bins without a
+//! Direction bins and coverage: pseudo-angles name 1,024 direction bins without a
 //! transcendental function; a [`Coverage`] holds, per bin, the distance within which every
 //! ray leaving a disc is proved blocked (by blocking discs or by the workspace walls), the
 //! exact bound that stops the ring-by-ring visit of a tangent list.
 
 use crate::geometry::Point;
 
-/// Direction bins of a [`Coverage`].
-pub(super) const BINS: usize = 256;
+/// Direction bins of a [`Coverage`]. A disc proves a bin blocked only when it covers
+/// the bin's whole angle, so the finer the bins, the farther a disc still closes one:
+/// with 1,024 bins a disc of radius 20 mm closes bins up to 6.5 m away (1.6 m with 256),
+/// and at the paper's density nearly every bin of a list is closed within 2 to 3 m
+/// instead of staying open to the workspace edge (measured at 16,384 obstacles on a
+/// 12.8 m site: a tenth of the tangents and of the pushes of 256 bins).
+pub(super) const BINS: usize = 1024;
 
 /// Pseudo-angle of a non-zero direction `v`: a number in `[0, 4]` that increases
 /// with the angle of `v` counter-clockwise from the positive x axis (`0` at

@@ -41,6 +41,8 @@ pub(super) struct DiscGrid {
     pub(super) size: f64,
     pub(super) nx: usize,
     pub(super) ny: usize,
+    /// Some centre lies outside the cells' extent (clamped into a border cell).
+    pub(super) outside: bool,
     pub(super) start: Vec<u32>,
     pub(super) items: Vec<u32>,
 }
@@ -61,6 +63,10 @@ impl DiscGrid {
             size,
             nx,
             ny,
+            outside: discs.iter().any(|d| {
+                let (x, y) = (d.center.x, d.center.y);
+                !(x >= 0.0 && y >= 0.0 && x < nx as f64 * size && y < ny as f64 * size)
+            }),
             start: vec![0; nx * ny + 1],
             items: vec![0; discs.len()],
         };

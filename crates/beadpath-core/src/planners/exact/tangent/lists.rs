@@ -46,6 +46,9 @@ pub(super) struct Build {
     /// Bit per bin: not yet closed before [`Scene::exit_bound`] of the last ring
     /// visited (only these can hold tangents still missing).
     pub(super) open: [u64; BINS / 64],
+    /// Bit per bin: closed by the workspace walls (the tangents the rings beyond
+    /// add there still tell that the edge took part).
+    pub(super) walled_bins: [u64; BINS / 64],
     /// The last [`TanList::bound`]: for this goal, at this stage (reset by a ring).
     pub(super) last_bound: std::cell::Cell<Option<(Point, f64)>>,
 }
@@ -90,7 +93,7 @@ pub(super) const FIRST_RINGS: usize = 3;
 
 /// Bins on either side of the goal's direction whose continuation bound is taken
 /// one by one (see [`TanList::bound`]).
-pub(super) const WINDOW: usize = 32;
+pub(super) const WINDOW: usize = 48;
 
 /// The most two wrap circles may overlap (mm) and still meet in a contact tangent
 /// ([`contact`]): each arc then ends within half of it from the contact point, and
@@ -159,6 +162,7 @@ impl TanList {
                 kept: Vec::with_capacity(LIST_CAPACITY),
                 walled: Vec::new(),
                 open: [u64::MAX; BINS / 64],
+                walled_bins: [0; BINS / 64],
                 last_bound: std::cell::Cell::new(None),
             })),
         }
@@ -171,6 +175,7 @@ impl TanList {
         env: &Environment,
         scene: &Scene,
         cands: &mut Vec<Cand>,
+        spans: &mut Vec<(u8, i64, i64)>,
     ) -> Option<Box<Build>> {
         let (center, radius) = (self.center, self.radius);
         let s = if self.ccw { radius } else { -radius };
@@ -178,7 +183,11 @@ impl TanList {
         let b = self.build.as_mut()?;
         let r = b.next;
         cands.clear();
-        scene.visit_ring(center, s, r, &mut b.cov, cands);
+        let mut wanted = b.open;
+        for (w, &x) in wanted.iter_mut().zip(&b.walled_bins) {
+            *w |= x;
+        }
+        scene.visit_ring((center, s), r, &wanted, &mut b.cov, cands, spans);
         b.next += 1;
         b.last_bound.set(None);
         for cand in cands.iter() {
@@ -267,6 +276,14 @@ impl TanList {
                     }
                 }
                 *word &= !closed;
+                let mut bits = closed;
+                while bits != 0 {
+                    let j = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    if b.cov.by_wall(scene.walls, w * 64 + j) {
+                        b.walled_bins[w] |= 1 << j;
+                    }
+                }
             }
         }
         let any_open = b.open.iter().any(|&w| w != 0);
@@ -372,6 +389,8 @@ pub(super) struct ListCache {
     pub(super) lists: Vec<TanList>,
     /// Scratch for [`Scene::visit_ring`].
     pub(super) cands: Vec<Cand>,
+    /// Scratch for [`Scene::ring_spans`].
+    pub(super) spans: Vec<(u8, i64, i64)>,
 }
 
 impl ListCache {
@@ -380,6 +399,7 @@ impl ListCache {
             of: vec![NONE; 2 * discs],
             lists: Vec::new(),
             cands: Vec::new(),
+            spans: Vec::new(),
         }
     }
 }
@@ -388,6 +408,103 @@ impl ListCache {
 mod tests {
     use super::*;
     use crate::fixtures::{random_scene as scene, SplitMix64 as Rng};
+
+    /// A scene of `n` obstacles whose centres all lie inside the `w x w`
+    /// workspace (so the bucket grid's cells hold their own centres and rings are
+    /// visited by sectors): points, circles of a few radii, and some polygons.
+    fn inside_scene(rng: &mut Rng, w: f64, n: usize, c: f64) -> Environment {
+        let mut obstacles = Vec::new();
+        for _ in 0..n {
+            let center = Point::new(rng.range(0.0, w), rng.range(0.0, w));
+            let kind = rng.unit();
+            if kind < 0.08 {
+                let r = rng.range(5.0, 40.0);
+                let k = 3 + (rng.unit() * 4.0) as usize;
+                let v: Vec<Point> = (0..k)
+                    .map(|i| {
+                        let a = std::f64::consts::TAU * i as f64 / k as f64;
+                        let p = center + Point::from_angle(a) * r;
+                        Point::new(p.x.clamp(0.0, w * 0.999), p.y.clamp(0.0, w * 0.999))
+                    })
+                    .collect();
+                let poly = crate::geometry::Polygon::new(v);
+                if poly.is_simple() {
+                    obstacles.push(crate::env::Obstacle::Polygon(poly));
+                }
+            } else {
+                let radius = if kind < 0.6 {
+                    0.0
+                } else {
+                    rng.range(0.0, 30.0)
+                };
+                obstacles.push(crate::env::Obstacle::Circle { center, radius });
+            }
+        }
+        Environment::new(w, w, c, obstacles).expect("valid scene")
+    }
+
+    /// The tangents of a complete list, in an order that does not depend on the
+    /// order the rings' cells were visited in.
+    fn complete(list: &mut TanList, env: &Environment, sc: &Scene) -> Vec<(u32, bool, u64, u8)> {
+        let (mut cands, mut spans) = (Vec::new(), Vec::new());
+        while list.build.is_some() {
+            list.extend(env, sc, &mut cands, &mut spans);
+        }
+        let mut out: Vec<_> = list
+            .tans
+            .iter()
+            .zip(&list.seg)
+            .map(|(t, &seg)| (t.to_disc, t.to_ccw, t.len.to_bits(), seg))
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    #[test]
+    fn rings_by_sectors_keep_every_list_as_whole_rings_do() {
+        // the same tangents, the same judgement and the same wall flag as when every
+        // ring is visited whole; on sparse sites (far rings, few open bins) and dense ones
+        let mut rng = Rng(23);
+        let (mut lists, mut sectored) = (0, 0);
+        for i in 0..24 {
+            let (w, n, c) = match i % 3 {
+                0 => (3200.0, 1024, 20.0),
+                1 => (1600.0, 1024, rng.range(2.0, 20.0)),
+                _ => (800.0, 120, rng.range(5.0, 30.0)),
+            };
+            let env = inside_scene(&mut rng, w, n, c);
+            let sc = Scene::build(&env, 0.0);
+            let mut whole = sc.clone();
+            whole.sectors = false;
+            assert!(!sc.grid.outside);
+            for _ in 0..12 {
+                let id = (rng.unit() * sc.discs.len() as f64) as usize;
+                let (src, skip) = if rng.unit() < 0.2 {
+                    let p = Point::new(rng.range(0.0, w), rng.range(0.0, w));
+                    ((p, 0.0, true), NONE)
+                } else if sc.discs[id].wraps {
+                    let d = sc.discs[id];
+                    ((d.center, d.radius, rng.unit() < 0.5), id as u32)
+                } else {
+                    continue;
+                };
+                let mut a = TanList::new(&sc, src, skip);
+                let mut b = TanList::new(&whole, src, skip);
+                let (ta, tb) = (complete(&mut a, &env, &sc), complete(&mut b, &env, &whole));
+                assert_eq!(ta, tb, "scene {i}, source {src:?}");
+                assert_eq!(a.wall, b.wall, "scene {i}, source {src:?}");
+                lists += 1;
+                let mut spans = Vec::new();
+                let mut wanted = [0u64; BINS / 64];
+                wanted[0] = 1;
+                sectored += usize::from(sc.ring_spans((src.0, src.1), 8, &wanted, &mut spans));
+            }
+        }
+        assert!(
+            lists > 150 && sectored > 50,
+            "{lists} lists, {sectored} by sectors"
+        );
+    }
 
     #[test]
     fn continuation_bound_is_a_lower_bound() {
@@ -404,7 +521,7 @@ mod tests {
             let c = rng.range(2.0, 10.0);
             let env = scene(&mut rng, w, n, c, i % 4 == 1);
             let sc = Scene::build(&env, 0.0);
-            let mut cands = Vec::new();
+            let (mut cands, mut spans) = (Vec::new(), Vec::new());
             for _ in 0..10 {
                 let id = (rng.unit() * sc.discs.len() as f64) as usize;
                 let disc = sc.discs[id];
@@ -415,13 +532,13 @@ mod tests {
                 let goal = Point::new(rng.range(0.0, w), rng.range(0.0, w));
                 let src = (disc.center, disc.radius, ccw);
                 let mut list = TanList::new(&sc, src, id as u32);
-                list.extend(&env, &sc, &mut cands);
+                list.extend(&env, &sc, &mut cands, &mut spans);
                 let mut bound = f64::NEG_INFINITY;
                 while list.build.is_some() {
                     // each bound holds for every tangent added later, not only next
                     bound = bound.max(list.bound(&sc, goal));
                     let before = list.tans.len();
-                    list.extend(&env, &sc, &mut cands);
+                    list.extend(&env, &sc, &mut cands, &mut spans);
                     for t in &list.tans[before..] {
                         assert!(
                             t.len + t.to.dist(goal) >= bound - 1e-9,

@@ -16,8 +16,10 @@
 //!   departure point; they are generated when the state is popped (lazily), from
 //!   the discs near `i` only: discs are visited ring by ring in a bucket grid, and
 //!   the visit stops once every ray leaving `i` is proved blocked closer than any
-//!   unvisited disc (an exact bound, see `Coverage`); the list of a (disc, sense)
-//!   is kept across the legs of a structure;
+//!   unvisited disc (an exact bound, see `Coverage`); a ring beyond the first few is
+//!   visited only where a ray in a bin still open can meet it (`Scene::ring_spans`),
+//!   so a list that reaches far costs the cells along its open directions, not whole
+//!   rings; the list of a (disc, sense) is kept across the legs of a structure;
 //! - partial expansion: a state's list is grown only as far as the search needs.
 //!   Popping a state pushes the tangents found so far and a continuation keyed by a
 //!   lower bound on the cost of the rest (`TanList::bound`); popping that grows
@@ -185,21 +187,27 @@ impl Planner for TangentPlanner {
         // backward path proves that one exists: the forward search then runs to the end.
         let mut cap = RACE_START;
         let mut enclosed_goal: Option<(Vec<u32>, bool)> = None;
+        // both directions resume where their last round stopped; the lists go with the
+        // direction that runs
+        let mut fwd = Search::new(env, &scene, std::mem::take(&mut lists), start, goal);
+        fwd.max_f = ctx.max_length.unwrap_or(f64::INFINITY);
+        let mut back: Option<Search> = None;
         let outcome = loop {
-            let mut search = Search::new(env, &scene, &mut lists, start, goal);
-            search.max_records = cap;
-            search.max_f = ctx.max_length.unwrap_or(f64::INFINITY);
-            let o = search.run(&ctx.termination);
-            add(&mut stats, &search.stats);
+            fwd.max_records = cap;
+            let o = fwd.run(&ctx.termination);
             if !matches!(o, Outcome::Capped) {
                 break o;
             }
-            let mut back = Search::new(env, &scene, &mut lists, goal, start);
-            back.max_records = cap;
-            back.max_f = search_bound(ctx);
-            let b = back.run(&ctx.termination);
-            add(&mut stats, &back.stats);
-            match b {
+            let b = back.get_or_insert_with(|| {
+                let mut b = Search::new(env, &scene, ListCache::default(), goal, start);
+                b.max_f = search_bound(ctx);
+                b
+            });
+            b.lists = std::mem::take(&mut fwd.lists);
+            b.max_records = cap;
+            let r = b.run(&ctx.termination);
+            fwd.lists = std::mem::take(&mut b.lists);
+            match r {
                 Outcome::Capped => cap = cap.saturating_mul(4),
                 Outcome::Found(_) => cap = usize::MAX,
                 Outcome::Longer => break Outcome::Longer,
@@ -216,6 +224,12 @@ impl Planner for TangentPlanner {
                 other => break other,
             }
         };
+        add(&mut stats, &fwd.stats);
+        if let Some(b) = &back {
+            add(&mut stats, &b.stats);
+        }
+        lists = std::mem::take(&mut fwd.lists);
+        drop((fwd, back));
         let plan = match outcome {
             Outcome::Found(path) => LegPlan::exact(path, stats),
             Outcome::Stopped => LegPlan::without_path(
@@ -253,10 +267,12 @@ impl Planner for TangentPlanner {
                 let (v, ids, wall) = if let Some((e2, w2)) = enclosed_goal {
                     (goal, e2, w2)
                 } else {
-                    let mut back = Search::new(env, &scene, &mut lists, goal, start);
+                    let mut back =
+                        Search::new(env, &scene, std::mem::take(&mut lists), goal, start);
                     back.max_records = reached;
                     let other = back.run(&ctx.termination);
                     add(&mut stats, &back.stats);
+                    lists = std::mem::take(&mut back.lists);
                     match other {
                         Outcome::Exhausted {
                             enclosing: e2,

@@ -2,7 +2,9 @@
 //! grid, the shared bin tables and the identity of the environment it was built from), and the ring-by-ring
 //! visit of the discs around a source that feeds the tangent lists.
 
-use super::coverage::{bin_tables, turned, Coverage, Walls, BINS};
+use super::coverage::{
+    bin_tables, next_bit, pseudo_direction, turned, Coverage, Walls, BINS, BIN_WIDTH,
+};
 use super::discs::{wrap_radius, Disc, DiscGrid, ABS_INFLATE, ABS_SHRINK, REL_INFLATE, REL_SHRINK};
 use crate::env::{Environment, Obstacle};
 use crate::geometry::Point;
@@ -28,6 +30,13 @@ pub(super) struct Scene {
     pub(super) discs: Vec<Disc>,
     pub(super) grid: DiscGrid,
     pub(super) max_wrap: f64,
+    /// The largest wrap or blocking radius of any disc: a disc whose tangent, or
+    /// whose block, meets a ray from a source's centre has its centre within this
+    /// and the source's radius of the ray.
+    pub(super) max_reach: f64,
+    /// Visit only the cells of a ring that the wanted bins can meet
+    /// ([`Scene::ring_spans`]); `false` visits whole rings (the tests' reference).
+    pub(super) sectors: bool,
     pub(super) width: f64,
     pub(super) height: f64,
     pub(super) walls: &'static Walls,
@@ -149,11 +158,23 @@ impl Scene {
             .filter(|d| d.wraps)
             .map(|d| d.radius)
             .fold(0.0, f64::max);
+        let max_reach = discs
+            .iter()
+            .map(|d| {
+                if d.wraps {
+                    d.radius.max(d.block)
+                } else {
+                    d.block
+                }
+            })
+            .fold(0.0, f64::max);
         let grid = DiscGrid::build(env.width(), env.height(), &discs);
         Self {
             discs,
             grid,
             max_wrap,
+            max_reach,
+            sectors: true,
             width: env.width(),
             height: env.height(),
             walls: &bin_tables().walls,
@@ -166,61 +187,239 @@ impl Scene {
     /// Visit ring `r` of the bucket grid around the cell of `center` (the cells at
     /// Chebyshev distance `r` from it): every blocking disc met blocks `cov`, every
     /// wrap disc met is added to `cands`. `s` is the source's signed radius.
+    ///
+    /// Only the cells that can matter to the direction bins of `wanted` are visited
+    /// (see [`Scene::ring_spans`]): a disc whose tangent from the source leaves in a
+    /// bin, or that blocks a ray of it, has its centre within `|s| + max_reach` of a
+    /// ray from `center` in that bin; the discs of the other cells could only add
+    /// tangents, or blocks, in the other bins.
     #[inline]
     pub(super) fn visit_ring(
         &self,
-        center: Point,
-        s: f64,
+        (center, s): (Point, f64),
         r: usize,
+        wanted: &[u64; BINS / 64],
         cov: &mut Coverage,
         cands: &mut Vec<Cand>,
+        spans: &mut Vec<(u8, i64, i64)>,
     ) {
         let g = &self.grid;
         let (ci, cj) = g.cell(center);
-        let mut visit = |k: u32| {
-            let disc = &self.discs[k as usize];
-            let v = disc.center - center;
-            let d = v.norm();
-            if !(d > 0.0 && d.is_finite()) {
-                return; // no tangent to a disc of the same centre; it blocks nothing
+        let mut visit = |i: i64, j: i64| {
+            if i < 0 || j < 0 || i >= g.nx as i64 || j >= g.ny as i64 {
+                return;
             }
-            let inv_d = 1.0 / d;
-            let vh = v * inv_d;
-            if disc.wraps {
-                cands.push(Cand {
-                    disc: k,
-                    vh,
-                    d,
-                    inv_d,
-                });
-            }
-            if disc.block > 0.0 {
-                let lo = ((-disc.block - s) * inv_d).max(-1.0);
-                let hi = ((disc.block - s) * inv_d).min(1.0);
-                if lo < hi {
-                    cov.block_dirs(turned(vh, hi), turned(vh, lo), d, k);
+            for &k in g.items(i as usize, j as usize) {
+                let disc = &self.discs[k as usize];
+                let v = disc.center - center;
+                let d = v.norm();
+                if !(d > 0.0 && d.is_finite()) {
+                    continue; // no tangent to a disc of the same centre; it blocks nothing
+                }
+                let inv_d = 1.0 / d;
+                let vh = v * inv_d;
+                if disc.wraps {
+                    cands.push(Cand {
+                        disc: k,
+                        vh,
+                        d,
+                        inv_d,
+                    });
+                }
+                if disc.block > 0.0 {
+                    let lo = ((-disc.block - s) * inv_d).max(-1.0);
+                    let hi = ((disc.block - s) * inv_d).min(1.0);
+                    if lo < hi {
+                        cov.block_dirs(turned(vh, hi), turned(vh, lo), d, k);
+                    }
                 }
             }
         };
         let (r_i, ci_i, cj_i) = (r as i64, ci as i64, cj as i64);
-        for j in (cj_i - r_i)..=(cj_i + r_i) {
-            if j < 0 || j >= g.ny as i64 {
+        if !self.ring_spans((center, s.abs()), r, wanted, spans) {
+            for j in (cj_i - r_i)..=(cj_i + r_i) {
+                let edge_row = j == cj_i - r_i || j == cj_i + r_i;
+                let step = if edge_row || r == 0 { 1 } else { 2 * r_i };
+                let mut i = ci_i - r_i;
+                while i <= ci_i + r_i {
+                    visit(i, j);
+                    i += step;
+                }
+            }
+            return;
+        }
+        for &(side, lo, hi) in spans.iter() {
+            for k in lo..=hi {
+                match side {
+                    0 => visit(k, cj_i + r_i),
+                    1 => visit(k, cj_i - r_i),
+                    2 => visit(ci_i + r_i, k),
+                    _ => visit(ci_i - r_i, k),
+                }
+            }
+        }
+    }
+
+    /// The cells of ring `r` around the cell of `center` that a ray from `center` in
+    /// a bin of `wanted` comes within `reach` (the source's radius) plus
+    /// [`Scene::max_reach`] of, as merged runs `(side, first, last)` in `spans`: side
+    /// 0 is the top row and 1 the bottom row (columns `first..=last`, corners
+    /// included), 2 the right column and 3 the left column (rows, corners
+    /// excluded). Each side is a band at distance `[a, b]` from `center` along its
+    /// outward normal; a wedge of directions (a run of wanted bins) meets the band
+    /// dilated by the reach in the tangential range of its two edge rays, which a
+    /// cell meets when its own range dilated by the reach does. `false` when the
+    /// whole ring must be visited: every bin wanted, a ring so near that a band
+    /// starts within the reach, or discs outside the grid (the clamped cells at its
+    /// border then hold centres beyond their own extent).
+    pub(super) fn ring_spans(
+        &self,
+        (center, reach): (Point, f64),
+        r: usize,
+        wanted: &[u64; BINS / 64],
+        spans: &mut Vec<(u8, i64, i64)>,
+    ) -> bool {
+        spans.clear();
+        let g = &self.grid;
+        if !self.sectors || g.outside || r < 2 || wanted.iter().all(|&w| w == u64::MAX) {
+            return false;
+        }
+        let m = (reach + self.max_reach) * (1.0 + 1e-9) + 1e-6;
+        let (ci, cj) = g.cell(center);
+        let (r_i, ci, cj) = (r as i64, ci as i64, cj as i64);
+        let sz = g.size;
+        // per side: (band from, band to) along the normal; the tangential offset of
+        // the cell index origin; the first and last cell index of the side
+        let sides: [(f64, f64, f64, i64, i64); 4] = [
+            (
+                (cj + r_i) as f64 * sz - center.y,
+                (cj + r_i + 1) as f64 * sz - center.y,
+                center.x,
+                ci - r_i,
+                ci + r_i,
+            ),
+            (
+                center.y - (cj - r_i + 1) as f64 * sz,
+                center.y - (cj - r_i) as f64 * sz,
+                center.x,
+                ci - r_i,
+                ci + r_i,
+            ),
+            (
+                (ci + r_i) as f64 * sz - center.x,
+                (ci + r_i + 1) as f64 * sz - center.x,
+                center.y,
+                cj - r_i + 1,
+                cj + r_i - 1,
+            ),
+            (
+                center.x - (ci - r_i + 1) as f64 * sz,
+                center.x - (ci - r_i) as f64 * sz,
+                center.y,
+                cj - r_i + 1,
+                cj + r_i - 1,
+            ),
+        ];
+        if sides.iter().any(|sd| sd.0 - m <= 0.0) {
+            return false;
+        }
+        // runs of wanted bins, at most a quarter turn of pseudo-angle each (well under
+        // a half turn), so that a wedge lies in a half-plane; found word by word from a
+        // bin not wanted, once around
+        let unwanted = wanted.map(|w| !w);
+        let Some(start) = next_bit(&unwanted, 0, true) else {
+            return false;
+        };
+        let mut k = 0usize;
+        while k < BINS {
+            let p = (start + k) % BINS;
+            let Some(b) = next_bit(wanted, p, true) else {
+                break;
+            };
+            k += (b + BINS - p) % BINS;
+            if k >= BINS {
+                break;
+            }
+            let end = next_bit(&unwanted, b, true).unwrap_or(start);
+            let run = (end + BINS - b) % BINS;
+            k += run;
+            for piece in (0..run).step_by(BINS / 8) {
+                let len = (run - piece).min(BINS / 8);
+                Self::wedge_spans(m, (b + piece) % BINS, len, &sides, spans, sz);
+            }
+        }
+        spans.sort_unstable();
+        let mut w = 0;
+        for q in 0..spans.len() {
+            if w > 0 && spans[w - 1].0 == spans[q].0 && spans[q].1 <= spans[w - 1].2 + 1 {
+                spans[w - 1].2 = spans[w - 1].2.max(spans[q].2);
+            } else {
+                spans[w] = spans[q];
+                w += 1;
+            }
+        }
+        spans.truncate(w);
+        true
+    }
+
+    /// The cells of the four sides of a ring (`sides`: per side the band along its
+    /// outward normal, the tangential offset of the cell origin, the first and last
+    /// cell) that the wedge of bins `b..b + len` dilated by `m` meets, added to
+    /// `spans` (see [`Scene::ring_spans`]).
+    fn wedge_spans(
+        m: f64,
+        b: usize,
+        len: usize,
+        sides: &[(f64, f64, f64, i64, i64); 4],
+        spans: &mut Vec<(u8, i64, i64)>,
+        sz: f64,
+    ) {
+        let p0 = b as f64 * BIN_WIDTH - 1e-9;
+        let p1 = ((b + len) % BINS) as f64 * BIN_WIDTH + 1e-9;
+        let (u0, u1) = (pseudo_direction(p0), pseudo_direction(p1));
+        for (side, &(a, bb, off, first, last)) in sides.iter().enumerate() {
+            if first > last {
                 continue;
             }
-            let edge_row = j == cj_i - r_i || j == cj_i + r_i;
-            let step = if edge_row || r == 0 {
-                1
-            } else {
-                (2 * r_i) as usize
+            // the directions in the side's frame: (normal, tangential)
+            let local = |u: Point| match side {
+                0 => (u.y, u.x),
+                1 => (-u.y, u.x),
+                2 => (u.x, u.y),
+                _ => (-u.x, u.y),
             };
-            let mut i = ci_i - r_i;
-            while i <= ci_i + r_i {
-                if i >= 0 && i < g.nx as i64 {
-                    for &k in g.items(i as usize, j as usize) {
-                        visit(k);
+            let (e0, e1) = (local(u0), local(u1));
+            if e0.0 <= 0.0 && e1.0 <= 0.0 {
+                continue; // the wedge points away from the band
+            }
+            let (na, nb) = (a - m, bb + m);
+            let (mut tmin, mut tmax) = (f64::INFINITY, f64::NEG_INFINITY);
+            for (n, t) in [e0, e1] {
+                if n > 0.0 {
+                    for x in [na * t / n, nb * t / n] {
+                        tmin = tmin.min(x);
+                        tmax = tmax.max(x);
                     }
+                } else if t > 0.0 {
+                    tmax = f64::INFINITY;
+                } else {
+                    tmin = f64::NEG_INFINITY;
                 }
-                i += step as i64;
+            }
+            let lo = ((tmin + off - m) / sz - 1.0).floor();
+            let hi = ((tmax + off + m) / sz).floor();
+            let lo = if lo.is_nan() {
+                first
+            } else {
+                lo.max(first as f64) as i64
+            };
+            let hi = if hi.is_nan() {
+                last
+            } else {
+                hi.min(last as f64) as i64
+            };
+            if lo <= hi {
+                spans.push((side as u8, lo, hi));
             }
         }
     }

@@ -102,6 +102,17 @@ pub(super) enum Outcome {
     TooBig(usize),
 }
 
+/// A search between two calls of [`Search::run`].
+pub(super) struct RunState {
+    heap: BinaryHeap<Entry>,
+    closed: HashSet<u64, KeyBuild>,
+    seg_ok: HashMap<u64, bool, KeyBuild>,
+    records: Vec<Record>,
+    /// The record to expand before the next pop.
+    to_expand: Option<u32>,
+    pops: u64,
+}
+
 /// Most memory one search may hold (heap, records, closed set, segment verdicts),
 /// looked at with the termination: a dense scene (10^6 circles) otherwise grows the
 /// heap until the allocator aborts the process.
@@ -119,7 +130,12 @@ pub(super) struct Search<'a> {
     pub(super) scene: &'a Scene,
     pub(super) start: Point,
     pub(super) goal: Point,
-    pub(super) lists: &'a mut ListCache,
+    /// The lists kept across searches, lent to this one (handed back, or on to the
+    /// other direction of a race, by moving them out).
+    pub(super) lists: ListCache,
+    /// The heap, records and closed set between two calls of [`Search::run`]: a
+    /// capped search resumes where it stopped.
+    pub(super) state: Option<Box<RunState>>,
     /// The lists of this search only besides the point start's: per circle of
     /// `start_on`, one per sense (slot `1 + 2 j + ccw`, at index `slot - 1`).
     pub(super) local: Vec<Option<TanList>>,
@@ -152,7 +168,7 @@ impl<'a> Search<'a> {
     pub(super) fn new(
         env: &'a Environment,
         scene: &'a Scene,
-        lists: &'a mut ListCache,
+        lists: ListCache,
         start: Point,
         goal: Point,
     ) -> Self {
@@ -164,6 +180,7 @@ impl<'a> Search<'a> {
             start,
             goal,
             lists,
+            state: None,
             local: Vec::new(),
             start_list: None,
             start_on,
@@ -251,7 +268,7 @@ impl<'a> Search<'a> {
     /// Grow list `li` by a ring (when it is not complete yet).
     pub(super) fn extend(&mut self, li: u32) {
         let (env, scene) = (self.env, self.scene);
-        let cands = &mut self.lists.cands;
+        let (cands, spans) = (&mut self.lists.cands, &mut self.lists.spans);
         let list = if li >= LOCAL {
             let slot = (li - LOCAL) as usize;
             let list = if slot == 0 {
@@ -263,7 +280,7 @@ impl<'a> Search<'a> {
         } else {
             &mut self.lists.lists[li as usize]
         };
-        if let Some(b) = list.extend(env, scene, cands) {
+        if let Some(b) = list.extend(env, scene, cands, spans) {
             if li == START_LIST {
                 self.start_cover = b.cov.by.map(|by| by.to_vec()).unwrap_or_default();
             }
@@ -524,48 +541,77 @@ impl<'a> Search<'a> {
         }
     }
 
+    /// Run the search until an answer, or until it reaches more than
+    /// [`Search::max_records`] states ([`Outcome::Capped`]): called again (with a
+    /// larger cap), it goes on from there, as a search run with the larger cap from
+    /// the start would.
     pub(super) fn run(&mut self, term: &crate::planning::Termination) -> Outcome {
-        let mut heap = BinaryHeap::with_capacity(256);
-        let mut closed: HashSet<u64, KeyBuild> = HashSet::default();
-        let mut seg_ok: HashMap<u64, bool, KeyBuild> = HashMap::default();
-        let mut records: Vec<Record> = vec![Record {
-            disc: self.start_id(),
-            ccw: true,
-            theta: 0.0,
-            parent: NONE,
-            sweep: 0.0,
-            from: self.start,
-            to: self.start,
-            g: 0.0,
-        }];
+        let mut st = match self.state.take() {
+            Some(st) => st,
+            None => self.begin(),
+        };
+        let outcome = self.advance(&mut st, term);
+        self.state = Some(st);
+        outcome
+    }
+
+    /// The search's first state: the start's records, those on a circle expanded.
+    fn begin(&mut self) -> Box<RunState> {
+        let mut st = Box::new(RunState {
+            heap: BinaryHeap::with_capacity(256),
+            closed: HashSet::default(),
+            seg_ok: HashMap::default(),
+            records: vec![Record {
+                disc: self.start_id(),
+                ccw: true,
+                theta: 0.0,
+                parent: NONE,
+                sweep: 0.0,
+                from: self.start,
+                to: self.start,
+                g: 0.0,
+            }],
+            to_expand: Some(0),
+            pops: 0,
+        });
         // a start on a wrap disc's circle may also leave along it, in either sense
         for j in 0..self.start_on.len() {
             let theta = (self.start - self.start_on[j].center).angle();
             for ccw in [true, false] {
-                records.push(Record {
+                st.records.push(Record {
                     disc: self.on_id(false, j),
                     ccw,
                     theta,
-                    ..records[0]
+                    ..st.records[0]
                 });
             }
         }
-        for ri in 1..records.len() as u32 {
-            let rec = records[ri as usize];
-            self.expand(&mut heap, &closed, (ri, &rec));
+        for ri in 1..st.records.len() as u32 {
+            let rec = st.records[ri as usize];
+            self.expand(&mut st.heap, &st.closed, (ri, &rec));
         }
-        let mut to_expand = Some(0u32);
-        let mut pops = 0u64;
+        st
+    }
+
+    fn advance(&mut self, st: &mut RunState, term: &crate::planning::Termination) -> Outcome {
+        let RunState {
+            heap,
+            closed,
+            seg_ok,
+            records,
+            to_expand,
+            pops,
+        } = st;
         loop {
             if let Some(ri) = to_expand.take() {
                 let rec = records[ri as usize];
-                self.expand(&mut heap, &closed, (ri, &rec));
+                self.expand(heap, closed, (ri, &rec));
             }
             let Some(e) = heap.pop() else {
                 // the graph is exhausted: finish the lists of the states reached, so
                 // that what took part (the workspace edge, the start's blockers) is
                 // judged on complete lists
-                for rec in &records {
+                for rec in records.iter() {
                     if self.is_goal_on(rec.disc) {
                         continue; // no list of its own
                     }
@@ -608,7 +654,7 @@ impl<'a> Search<'a> {
             if e.f() > self.max_f {
                 return Outcome::Longer;
             }
-            pops += 1;
+            *pops += 1;
             if pops.is_multiple_of(STOP_CHECK_EVERY) {
                 if term.should_stop() {
                     return Outcome::Stopped;
@@ -625,8 +671,8 @@ impl<'a> Search<'a> {
                 self.extend(e.item.list);
                 let rec = records[e.item.parent as usize];
                 self.push_list(
-                    &mut heap,
-                    &closed,
+                    heap,
+                    closed,
                     (e.item.parent, &rec),
                     (e.item.list, e.item.idx),
                 );
@@ -682,14 +728,14 @@ impl<'a> Search<'a> {
                 g: e.g(),
             });
             self.stats.nodes += 1;
+            let ri = (records.len() - 1) as u32;
+            if tan.to_disc == self.goal_id() {
+                return Outcome::Found(self.path(records, ri));
+            }
+            *to_expand = Some(ri);
             if records.len() > self.max_records {
                 return Outcome::Capped;
             }
-            let ri = (records.len() - 1) as u32;
-            if tan.to_disc == self.goal_id() {
-                return Outcome::Found(self.path(&records, ri));
-            }
-            to_expand = Some(ri);
         }
     }
 
@@ -741,8 +787,8 @@ mod tests {
         let scene = Scene::build(&env, 0.0);
         let (start, goal) = (Point::new(3.0, 3.0), Point::new(797.0, 797.0));
         assert!(env.point_clear(start) && env.point_clear(goal));
-        let mut lists = ListCache::new(scene.discs.len());
-        let mut search = Search::new(&env, &scene, &mut lists, start, goal);
+        let lists = ListCache::new(scene.discs.len());
+        let mut search = Search::new(&env, &scene, lists, start, goal);
         search.max_bytes = 1024;
         assert!(matches!(
             search.run(&Termination::default()),
