@@ -105,6 +105,21 @@ impl BucketQueue {
         Some(Entry::from_keys(slot.keys, slot.node, ()))
     }
 
+    /// The nodes of the current bucket's newest entries, up to `depth` of them, newest
+    /// first (what [`BucketQueue::pop_current`] returns next), for prefetching.
+    #[inline]
+    pub fn peek_current(&self, depth: usize, mut f: impl FnMut(u32)) {
+        let mut s = self.heads[self.cur & self.mask];
+        for _ in 0..depth {
+            if s == NONE {
+                return;
+            }
+            let slot = &self.slots[s as usize];
+            f(slot.node);
+            s = slot.next;
+        }
+    }
+
     /// Move to the first non-empty bucket and return a lower bound of the `f` of every
     /// queued entry (one bucket of slack for rounding), or `None` when the queue is empty.
     #[inline]

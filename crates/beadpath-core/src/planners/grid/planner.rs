@@ -92,6 +92,7 @@ impl Planner for GridPlanner {
     fn prepare(&mut self, env: &Environment, _ctx: &LegContext) -> Result<()> {
         self.grid = Some(EnvGrid::build_at(env, self.size, self.offset)?);
         self.last_goal = None;
+        self.buffers.forget();
         if let Some(k) = &mut self.kept {
             k.clear();
         }
@@ -108,6 +109,7 @@ impl Planner for GridPlanner {
         };
         let changed = grid.refresh(env, lo, hi);
         self.last_goal = None;
+        self.buffers.forget();
         if let Some(k) = &mut self.kept {
             for d in k.iter_mut() {
                 d.changed(&changed);
@@ -119,6 +121,7 @@ impl Planner for GridPlanner {
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
         if self.grid.is_none() {
             self.last_goal = None; // a grid built here: no list of another grid's
+            self.buffers.forget(); // nor a search on it
         }
         let grid = match EnvGrid::ensure(&mut self.grid, env, self.size, self.offset) {
             Ok(g) => g,
@@ -221,9 +224,10 @@ mod tests {
     use crate::fixtures::random_circles;
 
     /// A planner that reuses the previous leg's goal connectors as the next start's
-    /// plans every leg of a closed structure exactly as a fresh planner per leg does
-    /// (same status, path and cost), for A* and Dijkstra, including legs whose vertex
-    /// has no clear connector and legs planned out of order.
+    /// plans every leg of a closed structure as a fresh planner per leg does (same
+    /// status and cost; for A* the same path and expansions, for Dijkstra, which also
+    /// resumes the previous leg's backward search, a clear path of the same length),
+    /// including legs whose vertex has no clear connector and legs planned out of order.
     #[test]
     fn reused_connectors_plan_like_fresh_ones() {
         let mut rng = crate::planners::sampling::rng::Sampler::new(11);
@@ -248,11 +252,23 @@ mod tests {
                     let (x, y) = (reused.plan(&env, a, b, &ctx), fresh.plan(&env, a, b, &ctx));
                     assert_eq!(x.status, y.status, "case {case} leg {k}");
                     assert_eq!(x.reason, y.reason, "case {case} leg {k}");
-                    assert_eq!(x.path, y.path, "case {case} leg {k}");
-                    assert_eq!(
-                        x.stats.expansions, y.stats.expansions,
-                        "case {case} leg {k}"
-                    );
+                    if h == Heuristic::Octile {
+                        assert_eq!(x.path, y.path, "case {case} leg {k}");
+                        assert_eq!(
+                            x.stats.expansions, y.stats.expansions,
+                            "case {case} leg {k}"
+                        );
+                    } else {
+                        let (p, q) = (&x.path, &y.path);
+                        // Dijkstra resumes the previous leg's backward search on a
+                        // consecutive leg: the same cost, a path through the same
+                        // lattice (among equally short ones, perhaps another)
+                        let (a, b) = (p.length(), q.length());
+                        assert!((a - b).abs() <= 1e-9 * b, "case {case} leg {k}: {a} vs {b}");
+                        for w in p.points(1.0).windows(2) {
+                            assert!(env.segment_clear(w[0], w[1]), "case {case} leg {k}");
+                        }
+                    }
                 }
             }
         }

@@ -27,6 +27,13 @@ pub(super) struct SearchBuffers {
     pub(super) rings: Vec<Vec<(u32, f64)>>,
     /// A*'s open list, kept for its allocations.
     pub(super) open: buckets::BucketQueue,
+    /// The ends (node, end cost) the backward side of the last bidirectional Dijkstra
+    /// was seeded from, while that side's state (`back`, the second half of `rings`,
+    /// `back_bucket`) is intact: a search from exactly these sources resumes it as its
+    /// forward side (see [`Lattice::dijkstra_bidirectional`]).
+    pub(super) resumable: Option<Vec<(u32, f64)>>,
+    /// The bucket the backward side of the last bidirectional Dijkstra stopped at.
+    pub(super) back_bucket: u64,
 }
 
 /// The key of a cost (larger key = smaller cost).
@@ -60,10 +67,19 @@ pub(super) const FLOOD_AFTER: u64 = 4096;
 pub(super) const PREFETCH_AHEAD: usize = 8;
 /// ... on lattices of at least this many nodes (smaller ones stay in cache).
 pub(super) const PREFETCH_FROM: usize = 1 << 18;
+/// A* starts loading the memory of this many of the next entries of its current
+/// bucket whenever it takes one from the queue (see [`Lattice::astar`]).
+pub(super) const ASTAR_PREFETCH_DEPTH: usize = 2;
 /// A*'s buckets of f per orthogonal move length.
 pub(super) const BUCKETS_PER_STEP: f64 = 32.0;
 
 impl SearchBuffers {
+    /// Forget the kept backward search (the lattice changed, or another search is
+    /// about to use its memory).
+    pub(super) fn forget(&mut self) {
+        self.resumable = None;
+    }
+
     /// Size the arrays for `n` nodes and forget the previous search.
     pub(super) fn begin(&mut self, n: usize) {
         if self.key.len() == n {
@@ -295,8 +311,29 @@ impl Lattice {
         const RING: usize = 8; // a move adds at most sqrt 2 steps; end costs span < 4
         let n = self.nx * self.ny;
         let mut bwd = fwd.back.take().unwrap_or_default();
-        fwd.begin(n);
-        bwd.begin(n);
+        let mut kept = std::mem::take(&mut fwd.rings);
+        let mut k = [u64::MAX; 2];
+        // The last search's backward side grew from these very ends on this lattice: it
+        // goes on as this search's forward side (its costs below its bucket are final,
+        // the rest are tentative, as in any Dijkstra stopped between two buckets), and
+        // the old forward side's memory becomes the new backward side.
+        let resume = fwd.resumable.take().is_some_and(|ends| ends == sources)
+            && bwd.key.len() == n
+            && kept.len() == 2 * RING;
+        if resume {
+            std::mem::swap(&mut fwd.key, &mut bwd.key);
+            std::mem::swap(&mut fwd.touched, &mut bwd.touched);
+            let (a, b) = kept.split_at_mut(RING);
+            a.swap_with_slice(b);
+            k[0] = fwd.back_bucket;
+            bwd.begin(n);
+            kept[RING..].iter_mut().for_each(Vec::clear);
+        } else {
+            fwd.begin(n);
+            bwd.begin(n);
+            kept.resize_with(2 * RING, Vec::new);
+            kept.iter_mut().for_each(Vec::clear);
+        }
         let inv_step = 1.0 / step;
         // on a lattice whose costs outgrow the caches, load each node's memory ahead
         let ahead_by = if n >= PREFETCH_FROM {
@@ -307,9 +344,6 @@ impl Lattice {
         let weight = [step, step * SQRT_2];
         // truncation = floor here (c >= 0); through i64, a cheaper conversion than to u64
         let bucket = |c: f64| (c * inv_step).max(0.0) as i64 as u64;
-        let mut kept = std::mem::take(&mut fwd.rings);
-        kept.resize_with(2 * RING, Vec::new);
-        kept.iter_mut().for_each(Vec::clear);
         let (r0, r1) = kept.split_at_mut(RING);
         type Ring = [Vec<(u32, f64)>; RING];
         let (r0, r1): (&mut Ring, &mut Ring) = (
@@ -319,10 +353,14 @@ impl Lattice {
         let rings = [r0, r1];
         // whether a side has queued entries: asked once per bucket, not counted per entry
         let queued = |ring: &Ring| ring.iter().any(|b| !b.is_empty());
-        let mut k = [u64::MAX; 2];
         let mut mu = f64::INFINITY;
         let mut meet = NONE;
-        for (side, ends) in [(0usize, sources), (1usize, goals)] {
+        let seeded: &[(usize, &[(u32, f64)])] = if resume {
+            &[(1, goals)]
+        } else {
+            &[(0, sources), (1, goals)]
+        };
+        for &(side, ends) in seeded {
             let buf: &mut SearchBuffers = if side == 0 { &mut *fwd } else { &mut bwd };
             for &(v, c) in ends {
                 if buf.relax(v as usize, c) {
@@ -331,7 +369,8 @@ impl Lattice {
                 }
             }
         }
-        // a node that is both a source and a goal
+        // a node that is both a source and a goal, or (resumed) a goal the forward side
+        // has reached already
         for &(v, _) in goals {
             if let (Some(a), Some(b)) = (fwd.get(v as usize), bwd.get(v as usize)) {
                 if a + b < mu {
@@ -407,6 +446,9 @@ impl Lattice {
         });
         fwd.back = Some(bwd);
         fwd.rings = kept;
+        // a stopped search left a popped entry unexpanded: not resumable
+        fwd.back_bucket = k[1];
+        fwd.resumable = (!stopped).then(|| goals.to_vec());
         SearchOutcome {
             cost: if nodes.is_some() { mu } else { f64::INFINITY },
             nodes,
@@ -446,6 +488,7 @@ impl Lattice {
         term: &Termination,
         per_step: f64,
     ) -> SearchOutcome {
+        buf.forget(); // the goal-side flood below reuses the kept backward memory
         buf.begin(self.nx * self.ny);
         let nx = self.nx;
         let mut to_goals = heuristic::OctileToGoals::new(
@@ -511,6 +554,7 @@ impl Lattice {
         let mut flood_head = 0usize;
         let mut flooding = true;
         let weight = [step, step * SQRT_2];
+        let prefetching = self.nx * self.ny >= PREFETCH_FROM;
         'search: while let Some(floor) = open.advance() {
             if floor >= best_total {
                 break;
@@ -518,7 +562,19 @@ impl Lattice {
             // the best successor of the last expansion when it belongs in the current
             // bucket: it would go on top and come straight back out, so it skips the queue
             let mut next: Option<Entry> = None;
-            while let Some(e) = next.take().or_else(|| open.pop_current()) {
+            while let Some(e) = next.take().or_else(|| {
+                let e = open.pop_current();
+                // The entries below it are expanded once the run of successors that
+                // starts here ends, and on a large lattice they lie anywhere along the
+                // search's front (a plateau of f spans the whole corridor): load their
+                // memory now, while this run is expanded.
+                if prefetching {
+                    open.peek_current(ASTAR_PREFETCH_DEPTH, |v| {
+                        self.prefetch_node(buf, v as usize);
+                    });
+                }
+                e
+            }) {
                 let (ef, eg) = (e.f_non_negative(), e.g_non_negative());
                 if ef >= best_total {
                     continue;
@@ -680,5 +736,103 @@ mod tests {
             }
         }
         assert!(checked >= 30, "only {checked} cases with a path");
+    }
+
+    /// The cost of `nodes` as a path from `src` to `dst`: its end terms plus its moves.
+    fn path_cost(grid: &EnvGrid, src: &[(u32, f64)], dst: &[(u32, f64)], nodes: &[u32]) -> f64 {
+        let pos = |v: u32| grid.position(v);
+        let term = |ends: &[(u32, f64)], v: u32| {
+            ends.iter()
+                .filter(|e| e.0 == v)
+                .map(|e| e.1)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let len: f64 = nodes.windows(2).map(|p| pos(p[0]).dist(pos(p[1]))).sum();
+        term(src, nodes[0]) + len + term(dst, *nodes.last().unwrap())
+    }
+
+    /// A chain of queries, each from the previous one's goals (so each resumes the
+    /// previous backward search as its forward side), costs what fresh searches cost,
+    /// and its paths are lattice paths of that cost; a query from other ends, or after
+    /// an A* search on the same memory, starts afresh and agrees too. Walls in some
+    /// cases leave ends unreachable (a resumed side that has exhausted its component).
+    #[test]
+    fn resumed_dijkstra_costs_what_a_fresh_one_costs() {
+        let mut rng = Sampler::new(0x5EED_D1);
+        let mut compared = 0;
+        for case in 0..30 {
+            let (w, h) = (300.0 + 200.0 * rng.unit(), 250.0 + 200.0 * rng.unit());
+            let obs = random_circles(&mut || rng.unit(), 20 + case * 4, w, h, 10.0);
+            let env = Environment::new(w, h, 6.0, obs).unwrap();
+            let size = [9.0, 6.5, 5.0][case % 3];
+            let grid = EnvGrid::build(&env, size).unwrap();
+            let l = &grid.lattice;
+            let n = (l.nx * l.ny) as u32;
+            let ends = |rng: &mut Sampler| -> Vec<(u32, f64)> {
+                let c = ((rng.unit() * f64::from(n)) as u32).min(n - 1);
+                let (ci, cj) = ((c as usize % l.nx) as i64, (c as usize / l.nx) as i64);
+                // a vertex's connectors: a few free nodes of one small block
+                (0..(1 + (rng.unit() * 4.0) as usize))
+                    .filter_map(|_| {
+                        let i = (ci + (rng.unit() * 3.0) as i64).min(l.nx as i64 - 1);
+                        let j = (cj + (rng.unit() * 3.0) as i64).min(l.ny as i64 - 1);
+                        let v = (j as usize * l.nx + i as usize) as u32;
+                        (!l.blocked(v as usize)).then(|| (v, rng.unit() * 1.5 * size))
+                    })
+                    .collect()
+            };
+            let chain: Vec<Vec<(u32, f64)>> = (0..7).map(|_| ends(&mut rng)).collect();
+            if chain.iter().any(Vec::is_empty) {
+                continue;
+            }
+            let term = Termination::default();
+            let mut kept = SearchBuffers::default();
+            // legs 0->1, 1->2, ..., then one from unrelated ends, an A* on the same
+            // memory, and a leg that would resume had A* not run
+            let mut legs: Vec<(usize, usize, bool)> = (0..6).map(|i| (i, i + 1, false)).collect();
+            legs.extend([(0, 3, false), (3, 5, true), (5, 2, false), (2, 4, false)]);
+            for (a, b, astar_first) in legs {
+                let (src, dst) = (&chain[a], &chain[b]);
+                if astar_first {
+                    l.astar(
+                        &mut kept,
+                        &chain[4],
+                        &chain[5],
+                        size,
+                        &term,
+                        BUCKETS_PER_STEP,
+                    );
+                }
+                let got = l.dijkstra_bidirectional(&mut kept, src, dst, size, &term);
+                let want =
+                    l.dijkstra_bidirectional(&mut SearchBuffers::default(), src, dst, size, &term);
+                assert_eq!(
+                    got.nodes.is_some(),
+                    want.nodes.is_some(),
+                    "case {case} leg {a}->{b}"
+                );
+                if let Some(nodes) = &got.nodes {
+                    assert!(
+                        (got.cost - want.cost).abs() <= 1e-9 * want.cost,
+                        "case {case} leg {a}->{b}: {} vs {}",
+                        got.cost,
+                        want.cost
+                    );
+                    let c = path_cost(&grid, src, dst, nodes);
+                    assert!(
+                        (c - want.cost).abs() <= 1e-9 * want.cost,
+                        "case {case}: path cost {c}"
+                    );
+                    for p in nodes.windows(2) {
+                        let (u, v) = (p[0] as usize, p[1] as usize);
+                        let mut usable = false;
+                        l.moves(u, size, |x, _| usable |= x == v);
+                        assert!(usable, "case {case}: move {u} -> {v} not in the lattice");
+                    }
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared >= 100, "only {compared} legs with a path");
     }
 }

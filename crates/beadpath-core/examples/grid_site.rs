@@ -1,0 +1,64 @@
+//! One leg on a large site with a grid planner kept across queries (the site-scale
+//! benchmark in Rust alone): `cargo run --release -p beadpath-core --example grid_site --
+//! astar SCENE 3`, with SCENE a file in `profile_planner`'s format (first line `width
+//! height clearance closed resolution`, then `v x y`, `c x y r`, `k name value` lines;
+//! `python -m benchmarks.grid_scale --dump DIR` writes the 16 M-cell site). Prints the
+//! lattice's build time and each query's time as `... in X ms` lines (the format
+//! `benchmarks/alternate.py` reads), with the nodes each query expanded.
+use beadpath_core::env::{Environment, Obstacle};
+use beadpath_core::geometry::Point;
+use beadpath_core::planners::grid::{GridPlanner, Heuristic, GRID_PARAMS};
+use beadpath_core::planning::{LegContext, Params, Planner};
+use std::time::Instant;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let planner = args.get(1).map_or("astar", String::as_str);
+    let path = args.get(2).expect("a scene file");
+    let reps: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(3);
+    let text = std::fs::read_to_string(path).expect("scene file");
+    let mut lines = text.lines();
+    let head: Vec<f64> = lines
+        .next()
+        .expect("header line")
+        .split_whitespace()
+        .map(|t| t.parse().expect("header number"))
+        .collect();
+    let (mut vertices, mut obstacles, mut params) = (Vec::new(), Vec::new(), Vec::new());
+    for line in lines {
+        let t: Vec<&str> = line.split_whitespace().collect();
+        let num = |i: usize| -> f64 { t[i].parse().expect("number") };
+        match t.first() {
+            Some(&"v") => vertices.push(Point::new(num(1), num(2))),
+            Some(&"c") => obstacles.push(Obstacle::Circle {
+                center: Point::new(num(1), num(2)),
+                radius: num(3),
+            }),
+            Some(&"k") => params.push((t[1].to_string(), num(2))),
+            _ => {}
+        }
+    }
+    let env = Environment::new(head[0], head[1], head[2], obstacles).expect("environment");
+    let heuristic = if planner == "dijkstra" {
+        Heuristic::None
+    } else {
+        Heuristic::Octile
+    };
+    let params = Params::resolve(planner, &GRID_PARAMS, &params).expect("grid parameters");
+    let mut grid = GridPlanner::new(&params, heuristic);
+    let ctx = LegContext::default();
+    let t = Instant::now();
+    grid.prepare(&env, &ctx).expect("lattice");
+    println!("build in {:.3} ms", t.elapsed().as_secs_f64() * 1e3);
+    for k in 0..reps {
+        let t = Instant::now();
+        let leg = grid.plan(&env, vertices[0], vertices[1], &ctx);
+        println!(
+            "query {k} ({:?}, {} expansions, {:.1} mm) in {:.3} ms",
+            leg.status,
+            leg.stats.expansions,
+            leg.path.length(),
+            t.elapsed().as_secs_f64() * 1e3
+        );
+    }
+}
