@@ -390,6 +390,21 @@ impl Lattice {
             if (k[0] + k[1]) as f64 * step >= mu {
                 break;
             }
+            // Within two steps of the end, the sides' least queued costs (the least of
+            // each one's lowest bucket; its later buckets hold costs of at least the
+            // next edge) bound every path not yet found more tightly than the floors:
+            // once they add up to `mu`, no path is shorter.
+            if (k[0] + k[1] + 2) as f64 * step >= mu {
+                let least = |side: usize| {
+                    let next_edge = (k[side] + 1) as f64 * step;
+                    rings[side][(k[side] as usize) % RING]
+                        .iter()
+                        .fold(next_edge, |m, &(_, g)| m.min(g))
+                };
+                if least(0) + least(1) >= mu {
+                    break;
+                }
+            }
             let side = usize::from(k[1] < k[0]);
             let (me, other) = if side == 0 {
                 (&mut *fwd, &*bwd)
@@ -760,6 +775,7 @@ mod tests {
     fn resumed_dijkstra_costs_what_a_fresh_one_costs() {
         let mut rng = Sampler::new(0x5EED_D1);
         let mut compared = 0;
+        let mut chained = (0u64, 0u64);
         for case in 0..30 {
             let (w, h) = (300.0 + 200.0 * rng.unit(), 250.0 + 200.0 * rng.unit());
             let obs = random_circles(&mut || rng.unit(), 20 + case * 4, w, h, 10.0);
@@ -830,9 +846,20 @@ mod tests {
                         assert!(usable, "case {case}: move {u} -> {v} not in the lattice");
                     }
                     compared += 1;
+                    if b == a + 1 && a > 0 {
+                        // a leg of the chain: it went on from the last backward side
+                        chained.0 += got.expansions;
+                        chained.1 += want.expansions;
+                    }
                 }
             }
         }
         assert!(compared >= 100, "only {compared} legs with a path");
+        assert!(
+            chained.0 < chained.1,
+            "resumed legs expanded {} nodes, fresh ones {}",
+            chained.0,
+            chained.1
+        );
     }
 }
