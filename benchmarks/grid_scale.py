@@ -8,9 +8,9 @@ Cases (``--case``, default all):
 - ``site``: a 20 m x 20 m site at the paper's density (64 point obstacles per 800 x 800 mm,
   so 40,000 of them; clearance 20 mm) at 5 mm cells, 4000 x 4000 = 16 M nodes, planned on a
   ``bp.Site`` (the lattice kept between queries) for the open leg from 1/8 to 7/8 of the
-  diagonal (a far query, 17 m; the first seed whose vertices are clear). ``build`` is the plan's ``setup_s`` (the lattice of the
-  environment), ``first`` the first query's time in the core, ``warm`` the same query again
-  on the kept lattice.
+  diagonal (a far query, 17 m; the first seed whose vertices are clear). ``build`` is the
+  plan's ``setup_s`` (the lattice of the environment), ``first`` the first query's time in
+  the core, ``warm`` the same query again on the kept lattice.
 - ``raster``: the 0.2 mm raster of the peers' search-rate task (the random closed hexagon,
   4000 x 4000 cells, one byte per cell), as ``bp.GridMap`` (``build``), and the ``far``
   query between opposite hexagon corners (``first``, then ``warm``).
@@ -21,6 +21,8 @@ in one loop are compared). A process reports its times, the minor page faults of
 (``getrusage``: the operating system's first touch of fresh memory), and its resident set
 after the build and after the first query (``/proc/self/statm``), per node of the grid.
 The table gives medians over the rounds; ``--out FILE`` writes every round as JSON.
+``--dump DIR`` writes the site for the Rust example alone (``cargo run --release -p
+beadpath-core --example grid_site -- astar DIR/site_16M.txt 4``).
 """
 
 from __future__ import annotations
@@ -52,14 +54,35 @@ def _faults() -> int:
     return resource.getrusage(resource.RUSAGE_SELF).ru_minflt
 
 
+def site_scene() -> Any:
+    """The 20 m site: the first seed from 1 whose vertices are clear."""
+    from benchmarks.peers.tasks import density_scene
+
+    scenes = (density_scene(SITE_COUNT, seed) for seed in range(1, 1000))
+    return next(sc for sc in scenes if not sc.blocked_vertices())
+
+
+def dump_site(directory: Path) -> Path:
+    """Write the site as ``site_16M.txt`` in ``directory`` in the scene format of the Rust
+    examples ``profile_planner`` and ``grid_site`` (an existing file is not overwritten)."""
+    scene = site_scene()
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / "site_16M.txt"
+    if path.exists():
+        raise SystemExit(f"--dump: {path} exists (not overwritten)")
+    w, h = scene.workspace.width, scene.workspace.height
+    lines = [f"{w!r} {h!r} {scene.effective_clearance!r} 0 {scene.bead_width!r}"]
+    lines += [f"v {x!r} {y!r}" for x, y in scene.structure.vertices]
+    lines += [f"c {x!r} {y!r} {r!r}" for x, y, r in scene.obstacles.circles]
+    lines.append(f"k grid_size {SITE_CELL!r}")
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
 def _site(planner: str) -> dict[str, Any]:
     import beadpath as bp
 
-    from benchmarks.peers.tasks import density_scene
-
-    scene = next(
-        sc for sc in (density_scene(SITE_COUNT, seed) for seed in range(1, 1000)) if not sc.blocked_vertices()
-    )
+    scene = site_scene()
     site = bp.Site(scene)
     base, f0 = _rss(), _faults()
     first = site.plan(planner, grid_size=SITE_CELL, check_overlap=False)
@@ -151,7 +174,7 @@ def _table(rows: dict[tuple[str, str, str], list[dict[str, Any]]], labels: list[
     lines = [head, "|" + "---|" * (3 + len(keys))]
     for (case, planner, label), runs in rows.items():
         med = {k: statistics.median(r[k] for r in runs) for k in keys}
-        cells = [f"{med[k]:,.1f}" if k.endswith("node") or k.endswith("ms") else f"{med[k]:,.0f}" for k in keys]
+        cells = [f"{med[k]:,.0f}" if k.endswith("faults") else f"{med[k]:,.1f}" for k in keys]
         lines.append(f"| {case} | {planner} | {label} | " + " | ".join(cells) + " |")
         if label != labels[0] and (case, planner, labels[0]) in rows:
             ref = rows[(case, planner, labels[0])]
@@ -159,7 +182,9 @@ def _table(rows: dict[tuple[str, str, str], list[dict[str, Any]]], labels: list[
             for k in keys[:3]:
                 a, b = statistics.median(r[k] for r in ref), med[k]
                 ratio.append(f"x{a / b:.2f}" if b > 0 else "-")
-            lines.append(f"| {case} | {planner} | {labels[0]} / {label} | " + " | ".join(ratio) + " |   |   |   |")
+            blank = " |" * (len(keys) - len(ratio))
+            head = f"| {case} | {planner} | {labels[0]} / {label} | "
+            lines.append(head + " | ".join(ratio) + " |" + blank)
     return "\n".join(lines)
 
 
@@ -170,10 +195,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--planner", action="append", choices=PLANNERS, help="astar or dijkstra (default both)")
     ap.add_argument("--rounds", type=int, default=3, help="rounds (default 3)")
     ap.add_argument("--out", type=Path, help="write every round as JSON here")
+    ap.add_argument("--dump", type=Path, metavar="DIR", help="write the site for the Rust examples and stop")
     ap.add_argument("--child", nargs=2, metavar=("CASE", "PLANNER"), help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
         _child(*a.child)
+        return 0
+    if a.dump is not None:
+        print(f"wrote {dump_site(a.dump)}")
         return 0
     if a.rounds < 1:
         ap.error(f"--rounds = {a.rounds}: must be at least 1")

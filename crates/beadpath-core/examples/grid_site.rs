@@ -2,7 +2,8 @@
 //! benchmark in Rust alone): `cargo run --release -p beadpath-core --example grid_site --
 //! astar SCENE 3`, with SCENE a file in `profile_planner`'s format (first line `width
 //! height clearance closed resolution`, then `v x y`, `c x y r`, `k name value` lines;
-//! `python -m benchmarks.grid_scale --dump DIR` writes the 16 M-cell site). Prints the
+//! `python -m benchmarks.grid_scale --dump DIR` writes the 16 M-cell site as
+//! `DIR/site_16M.txt`). Prints the
 //! lattice's build time and each query's time as `... in X ms` lines (the format
 //! `benchmarks/alternate.py` reads), with the nodes each query expanded.
 use beadpath_core::env::{Environment, Obstacle};

@@ -23,6 +23,7 @@ pub mod astar;
 mod buckets;
 pub mod dijkstra;
 mod dstar;
+mod flood;
 mod heuristic;
 mod lattice;
 pub mod lazy_theta_star;

@@ -4,7 +4,7 @@
 //! parent-free trace back of the path.
 
 use super::lattice::{Lattice, DIRS};
-use super::{buckets, heuristic};
+use super::{buckets, flood, heuristic};
 use crate::planners::heap::HeapEntry;
 use crate::planning::Termination;
 use crate::prefetch::prefetch;
@@ -27,6 +27,8 @@ pub(super) struct SearchBuffers {
     pub(super) rings: Vec<Vec<(u32, f64)>>,
     /// A*'s open list, kept for its allocations.
     pub(super) open: buckets::BucketQueue,
+    /// A*'s reachability flood from the goals.
+    pub(super) flood: flood::Flood,
     /// The ends (node, end cost) the backward side of the last bidirectional Dijkstra
     /// was seeded from, while that side's state (`back`, the second half of `rings`,
     /// `back_bucket`) is intact: a search from exactly these sources resumes it as its
@@ -174,15 +176,6 @@ impl SearchBuffers {
     #[inline]
     pub(super) fn stale(&self, v: usize, c: f64) -> bool {
         key_of(c) < self.key[v]
-    }
-
-    /// Mark `v` reached (reachability floods: cost 0), listing it when new.
-    #[inline]
-    pub(super) fn mark(&mut self, v: usize) {
-        if self.key[v] == 0 {
-            self.key[v] = key_of(0.0);
-            self.touched.push(v as u32);
-        }
     }
 
     /// The cost of `v` in this search, if it has one.
@@ -503,7 +496,7 @@ impl Lattice {
         term: &Termination,
         per_step: f64,
     ) -> SearchOutcome {
-        buf.forget(); // the goal-side flood below reuses the kept backward memory
+        buf.forget(); // a kept Dijkstra side is not resumed across an A* search
         buf.begin(self.nx * self.ny);
         let nx = self.nx;
         let mut to_goals = heuristic::OctileToGoals::new(
@@ -560,12 +553,12 @@ impl Lattice {
             open.push(e);
         }
         // Beside a long search, a flood from the goals (reachability only, one node per
-        // FLOOD_EVERY expansions from expansion FLOOD_AFTER on, in the backward
-        // buffers): once it has exhausted the goals' component without holding a
+        // FLOOD_EVERY expansions from expansion FLOOD_AFTER on, one bit per node: see
+        // `flood`): once it has exhausted the goals' component without holding a
         // source, no path exists. So a goal walled into a pocket is proved unreachable
         // after a few times the pocket's size, not after the start's whole component;
         // short searches never start it.
-        let mut flood: Option<Box<SearchBuffers>> = None;
+        let mut flood_on = false;
         let mut flood_head = 0usize;
         let mut flooding = true;
         let weight = [step, step * SQRT_2];
@@ -604,20 +597,20 @@ impl Lattice {
                     break 'search;
                 }
                 if flooding && expansions >= FLOOD_AFTER && expansions.is_multiple_of(FLOOD_EVERY) {
-                    let fl = flood.get_or_insert_with(|| {
-                        let mut fl = buf.back.take().unwrap_or_default();
+                    let fl = &mut buf.flood;
+                    if !flood_on {
+                        flood_on = true;
                         fl.begin(self.nx * self.ny);
                         for &(g, _) in goals {
                             fl.mark(g as usize);
                         }
-                        fl
-                    });
-                    if let Some(&x) = fl.touched.get(flood_head) {
+                    }
+                    if let Some(x) = fl.at(flood_head) {
                         flood_head += 1;
-                        self.moves(x as usize, step, |y, _| fl.mark(y));
+                        self.moves(x, step, |y, _| fl.mark(y));
                     } else {
                         flooding = false;
-                        if !sources.iter().any(|&(s, _)| fl.get(s as usize).is_some()) {
+                        if !sources.iter().any(|&(s, _)| fl.contains(s as usize)) {
                             break 'search; // the goals' component holds no source
                         }
                     }
@@ -660,9 +653,6 @@ impl Lattice {
             }
         }
         buf.open = open;
-        if flood.is_some() {
-            buf.back = flood;
-        }
         let nodes = (best_goal != NONE).then(|| {
             let mut path = self.trace(buf, best_goal, sources, step);
             path.reverse();
