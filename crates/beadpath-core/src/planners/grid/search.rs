@@ -763,7 +763,7 @@ mod tests {
     /// cases leave ends unreachable (a resumed side that has exhausted its component).
     #[test]
     fn resumed_dijkstra_costs_what_a_fresh_one_costs() {
-        let mut rng = Sampler::new(0x5EED_D1);
+        let mut rng = Sampler::new(0x005E_EDD1);
         let mut compared = 0;
         let mut chained = (0u64, 0u64);
         for case in 0..30 {
