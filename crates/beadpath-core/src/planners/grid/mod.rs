@@ -16,8 +16,8 @@
 //! moves), `occupancy.rs` (the lattice of an environment, [`EnvGrid`]), `search.rs` (the
 //! A*/Dijkstra machinery shared by both entries, [`astar`] and [`dijkstra`]),
 //! `planner.rs` ([`GridPlanner`]), `raster.rs` (raw occupancy grids, [`GridMap`]),
-//! `buckets.rs` and `heuristic.rs` (A*'s open list and heuristic); then one file per
-//! planner.
+//! `buckets.rs`, `heuristic.rs` and `flood.rs` (A*'s open list, heuristic and goal-side
+//! reachability flood); then one file per planner.
 
 pub mod astar;
 mod buckets;
