@@ -383,21 +383,6 @@ impl Lattice {
             if (k[0] + k[1]) as f64 * step >= mu {
                 break;
             }
-            // Within two steps of the end, the sides' least queued costs (the least of
-            // each one's lowest bucket; its later buckets hold costs of at least the
-            // next edge) bound every path not yet found more tightly than the floors:
-            // once they add up to `mu`, no path is shorter.
-            if (k[0] + k[1] + 2) as f64 * step >= mu {
-                let least = |side: usize| {
-                    let next_edge = (k[side] + 1) as f64 * step;
-                    rings[side][(k[side] as usize) % RING]
-                        .iter()
-                        .fold(next_edge, |m, &(_, g)| m.min(g))
-                };
-                if least(0) + least(1) >= mu {
-                    break;
-                }
-            }
             let side = usize::from(k[1] < k[0]);
             let (me, other) = if side == 0 {
                 (&mut *fwd, &*bwd)
