@@ -144,6 +144,11 @@ impl GridMap {
         } else {
             Heuristic::None
         };
+        // Each query on its own: a Dijkstra from the last query's goal cell does not go
+        // on from that query's backward side, so a query traces the path it traces on a
+        // fresh map (the raster's cells are not checked exactly, and another of the
+        // equally short paths could pass nearer an obstacle than the one users get now).
+        self.buffers.forget();
         let out = self.lattice.search(
             &mut self.buffers,
             &[(s, 0.0)],
