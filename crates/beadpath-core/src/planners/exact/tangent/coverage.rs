@@ -5,13 +5,18 @@
 
 use crate::geometry::Point;
 
-/// Direction bins of a [`Coverage`]. A disc proves a bin blocked only when it covers
-/// the bin's whole angle, so the finer the bins, the farther a disc still closes one:
-/// with 1,024 bins a disc of radius 20 mm closes bins up to 6.5 m away (1.6 m with 256),
-/// and at the paper's density nearly every bin of a list is closed within 2 to 3 m
-/// instead of staying open to the workspace edge (measured at 16,384 obstacles on a
-/// 12.8 m site: a tenth of the tangents and of the pushes of 256 bins).
+/// Most direction bins of a [`Coverage`] (the size of its arrays); a scene uses
+/// [`FEW_BINS`] or this many ([`BinTables::for_site`]). A disc proves a bin blocked
+/// only when it covers the bin's whole angle, so the finer the bins, the farther a
+/// disc still closes one: with 1,024 bins a disc of radius 20 mm closes bins up to
+/// 6.5 m away (1.6 m with 256), and at the paper's density nearly every bin of a list
+/// is closed within 2 to 3 m instead of staying open to the workspace edge (measured
+/// at 16,384 obstacles on a 12.8 m site: a tenth of the tangents and of the pushes of
+/// 256 bins). On a small site every ray meets a wall first, and 256 bins cost a quarter.
 pub(super) const BINS: usize = 1024;
+
+/// The direction bins of a small site.
+pub(super) const FEW_BINS: usize = 256;
 
 /// Pseudo-angle of a non-zero direction `v`: a number in `[0, 4]` that increases
 /// with the angle of `v` counter-clockwise from the positive x axis (`0` at
@@ -43,22 +48,15 @@ pub(super) fn pseudo_direction(p: f64) -> Point {
     v * (1.0 / v.norm())
 }
 
-/// The end directions of each bin, in order.
-pub(super) fn bin_ends() -> impl Iterator<Item = (Point, Point)> {
-    (0..BINS).map(|k| {
+/// The end directions of each of `n` bins, in order.
+pub(super) fn bin_ends(n: usize) -> impl Iterator<Item = (Point, Point)> {
+    let width = 4.0 / n as f64;
+    (0..n).map(move |k| {
         (
-            pseudo_direction(k as f64 * BIN_WIDTH),
-            pseudo_direction((k + 1) as f64 * BIN_WIDTH),
+            pseudo_direction(k as f64 * width),
+            pseudo_direction((k + 1) as f64 * width),
         )
     })
-}
-
-/// Width of one direction bin in pseudo-angle.
-pub(super) const BIN_WIDTH: f64 = 4.0 / BINS as f64;
-
-/// The bin holding direction `v` (non-zero).
-pub(super) fn bin_of(v: Point) -> usize {
-    ((pseudo_angle(v) * (1.0 / BIN_WIDTH)) as usize).min(BINS - 1)
 }
 
 /// The direction of `vh` (unit) turned clockwise by `asin(x)`: `cos = sqrt(1 - x^2)`.
@@ -81,7 +79,10 @@ pub(super) fn turned(vh: Point, x: f64) -> Point {
 /// covered whole.
 #[derive(Clone, Debug)]
 pub(super) struct Coverage {
+    /// Per bin (the first `n`).
     pub(super) dist: [f64; BINS],
+    /// Bins in use ([`BinTables::n`]).
+    pub(super) n: usize,
     /// Room from the disc to the walls ([`Coverage::walls`]): a bin whose distance
     /// is still its wall distance was set by a wall ([`Coverage::by_wall`]).
     pub(super) room: [f64; 4],
@@ -97,15 +98,16 @@ impl Coverage {
     /// bin bounds below are exact.
     #[inline]
     pub(super) fn block(&mut self, p0: f64, p1: f64, d: f64, who: u32) {
-        let b0 = (p0 + 1e-9) * (1.0 / BIN_WIDTH);
-        let b1 = (p1 - 1e-9) * (1.0 / BIN_WIDTH);
+        let per = self.n as f64 * 0.25;
+        let b0 = (p0 + 1e-9) * per;
+        let b1 = (p1 - 1e-9) * per;
         // bins k with k >= b0 and k + 1 <= b1
         let k0 = b0.ceil();
         let k1 = b1.floor();
         if k1 <= k0 {
             return;
         }
-        let (k0, k1) = (k0 as usize, k1 as usize);
+        let (k0, k1, n) = (k0 as usize, k1 as usize, self.n);
         let mut mark = |range: std::ops::Range<usize>| {
             if let Some(by) = self.by.as_deref_mut() {
                 for (dist, by) in self.dist[range.clone()].iter_mut().zip(&mut by[range]) {
@@ -119,13 +121,13 @@ impl Coverage {
                 }
             }
         };
-        if k1 <= BINS {
+        if k1 <= n {
             mark(k0..k1);
-        } else if k0 >= BINS {
-            mark(k0 - BINS..k1 - BINS);
+        } else if k0 >= n {
+            mark(k0 - n..k1 - n);
         } else {
-            mark(k0..BINS);
-            mark(0..k1 - BINS);
+            mark(k0..n);
+            mark(0..k1 - n);
         }
     }
 
@@ -151,7 +153,7 @@ impl Coverage {
     /// of `c` leaves through the wall `x = 0` within `(c_x + r) / v`, `v` the bin's
     /// least speed towards it, and so on. `track`: keep which disc blocks each bin.
     pub(super) fn walls(
-        walls: &Walls,
+        bins: &BinTables,
         (c, r): (Point, f64),
         (width, height): (f64, f64),
         track: bool,
@@ -160,11 +162,12 @@ impl Coverage {
         // directions and infinite for the others
         let room = [c.x + r, width - c.x + r, c.y + r, height - c.y + r].map(|x| x.max(1e-300));
         let mut dist = [0.0; BINS];
-        for (k, d) in dist.iter_mut().enumerate() {
-            *d = Self::wall_dist(walls, &room, k);
+        for (k, d) in dist[..bins.n].iter_mut().enumerate() {
+            *d = Self::wall_dist(&bins.walls, &room, k);
         }
         Self {
             dist,
+            n: bins.n,
             room,
             by: track.then(|| Box::new([u32::MAX; BINS])),
         }
@@ -185,7 +188,7 @@ impl Coverage {
     }
 
     pub(super) fn max(&self) -> f64 {
-        self.dist
+        self.dist[..self.n]
             .iter()
             .fold(0.0, |m: f64, &d| if d > m { d } else { m })
     }
@@ -202,7 +205,7 @@ pub(super) struct Walls {
 }
 
 impl Walls {
-    pub(super) fn new() -> Self {
+    pub(super) fn new(n: usize) -> Self {
         let inv = |v: f64| {
             if v > 1e-9 {
                 (1.0 + 1e-9) / v
@@ -213,7 +216,7 @@ impl Walls {
         let mut w = Self {
             inv: [[0.0; BINS]; 4],
         };
-        for (k, (e0, e1)) in bin_ends().enumerate() {
+        for (k, (e0, e1)) in bin_ends(n).enumerate() {
             w.inv[0][k] = inv((-e0.x).min(-e1.x));
             w.inv[1][k] = inv(e0.x.min(e1.x));
             w.inv[2][k] = inv((-e0.y).min(-e1.y));
@@ -223,40 +226,89 @@ impl Walls {
     }
 }
 
-/// The tables of the direction bins (the same for every scene), built once.
+/// The tables of `n` direction bins (the same for every scene of that many), built
+/// once per count.
+#[derive(Debug)]
 pub(super) struct BinTables {
+    /// Bins in use: [`FEW_BINS`] or [`BINS`].
+    pub(super) n: usize,
+    /// Width of one bin in pseudo-angle (`4 / n`, a power of two).
+    pub(super) width: f64,
+    /// Bins on either side of the goal's direction whose continuation bound is
+    /// taken one by one (see `TanList::bound`).
+    pub(super) window: usize,
     pub(super) walls: Walls,
+    /// Middle direction of each bin.
     pub(super) mid: [Point; BINS],
+    /// Per side (`-x`, `+x`, `-y`, `+y`) and bin, `1 / (largest speed over the
+    /// bin's directions towards that side)`, infinite when none approaches it.
     pub(super) inv: [[f64; BINS]; 4],
 }
 
-pub(super) fn bin_tables() -> &'static BinTables {
-    static TABLES: std::sync::OnceLock<BinTables> = std::sync::OnceLock::new();
-    TABLES.get_or_init(|| {
+impl BinTables {
+    fn new(n: usize) -> Self {
+        let width = 4.0 / n as f64;
         let mut mid = [Point::new(0.0, 0.0); BINS];
-        for (k, m) in mid.iter_mut().enumerate() {
-            *m = pseudo_direction((k as f64 + 0.5) * BIN_WIDTH);
+        for (k, m) in mid[..n].iter_mut().enumerate() {
+            *m = pseudo_direction((k as f64 + 0.5) * width);
         }
         let mut inv = [[0.0; BINS]; 4];
         // a bin lies in one quadrant: its end directions bound the speeds
         let f = |s: f64| if s > 1e-12 { 1.0 / s } else { f64::INFINITY };
-        for (k, (e0, e1)) in bin_ends().enumerate() {
+        for (k, (e0, e1)) in bin_ends(n).enumerate() {
             inv[0][k] = f((-e0.x).max(-e1.x));
             inv[1][k] = f(e0.x.max(e1.x));
             inv[2][k] = f((-e0.y).max(-e1.y));
             inv[3][k] = f(e0.y.max(e1.y));
         }
-        BinTables {
-            walls: Walls::new(),
+        Self {
+            n,
+            width,
+            window: if n == FEW_BINS { 32 } else { 48 },
+            walls: Walls::new(n),
             mid,
             inv,
         }
-    })
+    }
+
+    /// The tables of `n` bins ([`FEW_BINS`] or [`BINS`]).
+    pub(super) fn of(n: usize) -> &'static Self {
+        static FEW: std::sync::OnceLock<BinTables> = std::sync::OnceLock::new();
+        static MANY: std::sync::OnceLock<BinTables> = std::sync::OnceLock::new();
+        if n == FEW_BINS {
+            FEW.get_or_init(|| Self::new(FEW_BINS))
+        } else {
+            MANY.get_or_init(|| Self::new(BINS))
+        }
+    }
+
+    /// The bins for a site of diagonal `diag` whose thinnest wrap disc has radius
+    /// `rho`: [`BINS`] when a ray can run more than three times as far as such a
+    /// disc still closes one of [`FEW_BINS`] (about `81 rho`), else [`FEW_BINS`].
+    pub(super) fn for_site(diag: f64, rho: f64) -> &'static Self {
+        if diag > 3.0 * 81.0 * rho {
+            Self::of(BINS)
+        } else {
+            Self::of(FEW_BINS)
+        }
+    }
+
+    /// The bin holding direction `v` (non-zero).
+    #[inline]
+    pub(super) fn bin_of(&self, v: Point) -> usize {
+        ((pseudo_angle(v) * (self.n as f64 * 0.25)) as usize).min(self.n - 1)
+    }
+
+    /// Words of a bit set of the bins in use.
+    #[inline]
+    pub(super) fn words(&self) -> usize {
+        self.n / 64
+    }
 }
 
 /// The first set bit of `bits` at or after `from`, going up (`up`) or down,
 /// circularly.
-pub(super) fn next_bit(bits: &[u64; BINS / 64], from: usize, up: bool) -> Option<usize> {
+pub(super) fn next_bit(bits: &[u64], from: usize, up: bool) -> Option<usize> {
     let words = bits.len();
     let (w0, k) = (from / 64, from % 64);
     // the part of the first word on the right side of `from`, then whole words,
@@ -333,18 +385,18 @@ mod tests {
         for w in v.windows(2) {
             assert!(pseudo_angle(w[0]) <= pseudo_angle(w[1]), "{w:?}");
         }
-        for k in 0..BINS {
-            let p = k as f64 * BIN_WIDTH;
-            assert!((pseudo_angle(pseudo_direction(p)) - p).abs() < 1e-12);
-        }
-        // the bin slack covers every bin: each direction is within BIN_SLACK of
-        // its bin's middle
-        let mids: Vec<Point> = (0..BINS)
-            .map(|k| pseudo_direction((k as f64 + 0.5) * BIN_WIDTH))
-            .collect();
-        for p in &v {
-            let u = *p * (1.0 / p.norm());
-            assert!(u.dist(mids[bin_of(u)]) <= BIN_SLACK * 0.8);
+        for n in [FEW_BINS, BINS] {
+            let bins = BinTables::of(n);
+            for k in 0..n {
+                let p = k as f64 * bins.width;
+                assert!((pseudo_angle(pseudo_direction(p)) - p).abs() < 1e-12);
+            }
+            // the bin slack covers every bin: each direction is within BIN_SLACK of
+            // its bin's middle
+            for p in &v {
+                let u = *p * (1.0 / p.norm());
+                assert!(u.dist(bins.mid[bins.bin_of(u)]) <= BIN_SLACK * 0.8);
+            }
         }
     }
 }

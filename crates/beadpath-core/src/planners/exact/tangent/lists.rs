@@ -3,7 +3,7 @@
 //! missing; and the cache that keeps each disc's lists across the legs of a structure.
 
 use super::bitangent::{tangent, OrientedCircle};
-use super::coverage::{bin_of, next_bit, Coverage, BINS, BIN_SLACK};
+use super::coverage::{next_bit, Coverage, BINS, BIN_SLACK};
 use super::scene::{Cand, Scene};
 use super::search::NONE;
 use crate::env::Environment;
@@ -91,10 +91,6 @@ pub(super) const LIST_CAPACITY: usize = 16;
 /// Rings a list visits when it is first needed.
 pub(super) const FIRST_RINGS: usize = 3;
 
-/// Bins on either side of the goal's direction whose continuation bound is taken
-/// one by one (see [`TanList::bound`]).
-pub(super) const WINDOW: usize = 48;
-
 /// The most two wrap circles may overlap (mm) and still meet in a contact tangent
 /// ([`contact`]): each arc then ends within half of it from the contact point, and
 /// at least the clearance less [`crate::env::CLEARANCE_EPS`] from the other obstacle.
@@ -106,6 +102,7 @@ pub(super) const CONTACT_OVERLAP: f64 = 8e-10;
 /// where they meet, exactly at the clearance from both obstacles (a gap of exactly
 /// twice the clearance). `None` when they do not touch or that point is not clear.
 fn contact(
+    scene: &Scene,
     env: &Environment,
     (center, radius, ccw): (Point, f64, bool),
     cand: &Cand,
@@ -131,7 +128,7 @@ fn contact(
     let judged = Judged {
         gap: cand.d - rb,
         len: 0.0,
-        bin: bin_of(heading) as u16,
+        bin: scene.bins.bin_of(heading) as u16,
     };
     Some((tan, judged))
 }
@@ -142,7 +139,7 @@ impl TanList {
         // the reason of an enclosed vertex
         let track = skip == NONE;
         let cov = Coverage::walls(
-            scene.walls,
+            scene.bins,
             (center, radius),
             (scene.width, scene.height),
             track,
@@ -161,7 +158,7 @@ impl TanList {
                 last: scene.last_ring(center),
                 kept: Vec::with_capacity(LIST_CAPACITY),
                 walled: Vec::new(),
-                open: [u64::MAX; BINS / 64],
+                open: std::array::from_fn(|w| if w < scene.bins.words() { u64::MAX } else { 0 }),
                 walled_bins: [0; BINS / 64],
                 last_bound: std::cell::Cell::new(None),
             })),
@@ -202,7 +199,8 @@ impl TanList {
                 if k.abs() >= 1.0 {
                     if to_ccw != self.ccw && radius > 0.0 {
                         let src = (center, radius, self.ccw);
-                        if let Some((t, j)) = contact(env, src, cand, (disc.radius, to_ccw)) {
+                        if let Some((t, j)) = contact(scene, env, src, cand, (disc.radius, to_ccw))
+                        {
                             self.tans.push(t);
                             self.seg.push(UNKNOWN);
                             b.kept.push(j);
@@ -215,7 +213,7 @@ impl TanList {
                 let judged = Judged {
                     gap: cand.d - disc.radius,
                     len: cand.d * q,
-                    bin: bin_of(u) as u16,
+                    bin: scene.bins.bin_of(u) as u16,
                 };
                 // the ray in this direction is proved blocked within cov.dist
                 let bin = usize::from(judged.bin);
@@ -323,7 +321,7 @@ impl TanList {
     /// s l(u)` in a direction `u` of an open bin `b`, with length `L >= D_b`
     /// ([`Scene::exit_bound`]); `L + |P + L u - goal|` grows with `L`, so it is at
     /// least `D_b + |P(u) + D_b u - goal|`, and `u` (so `l(u)`) is within
-    /// `BIN_SLACK` of the bin's middle direction. Bins within `WINDOW` of the
+    /// `BIN_SLACK` of the bin's middle direction. Bins within `BinTables::window` of the
     /// goal's direction are bounded that way one by one; the others together by
     /// the least `D` over all bins and `|P - c| = r`, where the distance grows with
     /// the angle from the goal's direction, so the nearest open bin on either side
@@ -343,14 +341,15 @@ impl TanList {
         let rooms = scene.ring_rooms(c, b.next.saturating_sub(1), r);
         let inside = rooms.iter().all(|&x| x > 0.0);
         let v = goal - c;
+        let (n, window) = (scene.bins.n, scene.bins.window);
         let gb = if v.x == 0.0 && v.y == 0.0 {
             0
         } else {
-            bin_of(v)
+            scene.bins.bin_of(v)
         };
         let mut best = f64::INFINITY;
-        for off in 0..=2 * WINDOW {
-            let k = (gb + BINS - WINDOW + off) % BINS;
+        for off in 0..=2 * window {
+            let k = (gb + n - window + off) % n;
             if b.open[k / 64] & (1u64 << (k % 64)) == 0 {
                 continue;
             }
@@ -359,18 +358,18 @@ impl TanList {
             } else {
                 0.0
             };
-            let u = scene.bin_mid[k];
+            let u = scene.bins.mid[k];
             let p = c - Point::new(-u.y, u.x) * s;
             best = best.min(d * (1.0 - BIN_SLACK) + (p + u * d).dist(goal));
         }
         best -= r * BIN_SLACK;
         let dmin = (rooms.iter().fold(f64::INFINITY, |m, &x| m.min(x)) - 1e-9).max(0.0);
         for (from, up) in [
-            ((gb + WINDOW + 1) % BINS, true),
-            ((gb + BINS - WINDOW - 1) % BINS, false),
+            ((gb + window + 1) % n, true),
+            ((gb + n - window - 1) % n, false),
         ] {
-            if let Some(k) = next_bit(&b.open, from, up) {
-                let far = (c + scene.bin_mid[k] * dmin).dist(goal);
+            if let Some(k) = next_bit(&b.open[..scene.bins.words()], from, up) {
+                let far = (c + scene.bins.mid[k] * dmin).dist(goal);
                 best = best.min(far + dmin * (1.0 - BIN_SLACK) - r);
             }
         }

@@ -2,9 +2,7 @@
 //! grid, the shared bin tables and the identity of the environment it was built from), and the ring-by-ring
 //! visit of the discs around a source that feeds the tangent lists.
 
-use super::coverage::{
-    bin_tables, next_bit, pseudo_direction, turned, Coverage, Walls, BINS, BIN_WIDTH,
-};
+use super::coverage::{next_bit, pseudo_direction, turned, BinTables, Coverage, Walls, BINS};
 use super::discs::{wrap_radius, Disc, DiscGrid, ABS_INFLATE, ABS_SHRINK, REL_INFLATE, REL_SHRINK};
 use crate::env::{Environment, Obstacle};
 use crate::geometry::Point;
@@ -40,11 +38,8 @@ pub(super) struct Scene {
     pub(super) width: f64,
     pub(super) height: f64,
     pub(super) walls: &'static Walls,
-    /// Middle direction of each bin.
-    pub(super) bin_mid: &'static [Point; BINS],
-    /// Per side (`-x`, `+x`, `-y`, `+y`) and bin, `1 / (largest speed over the
-    /// bin's directions towards that side)`, infinite when none approaches it.
-    pub(super) bin_inv: &'static [[f64; BINS]; 4],
+    /// The direction bins of this scene ([`BinTables::for_site`]).
+    pub(super) bins: &'static BinTables,
     /// [`Environment::id`] of the environment it was built from.
     pub(super) env_id: u64,
 }
@@ -169,6 +164,12 @@ impl Scene {
             })
             .fold(0.0, f64::max);
         let grid = DiscGrid::build(env.width(), env.height(), &discs);
+        let rho = discs
+            .iter()
+            .filter(|d| d.wraps && d.radius > 0.0)
+            .map(|d| d.radius)
+            .fold(f64::INFINITY, f64::min);
+        let bins = BinTables::for_site(env.width().hypot(env.height()), rho.min(c.max(1e-9)));
         Self {
             discs,
             grid,
@@ -177,9 +178,8 @@ impl Scene {
             sectors: true,
             width: env.width(),
             height: env.height(),
-            walls: &bin_tables().walls,
-            bin_mid: &bin_tables().mid,
-            bin_inv: &bin_tables().inv,
+            walls: &bins.walls,
+            bins,
             env_id: env.id(),
         }
     }
@@ -281,7 +281,8 @@ impl Scene {
     ) -> bool {
         spans.clear();
         let g = &self.grid;
-        if !self.sectors || g.outside || r < 2 || wanted.iter().all(|&w| w == u64::MAX) {
+        let (n, words) = (self.bins.n, self.bins.words());
+        if !self.sectors || g.outside || r < 2 || wanted[..words].iter().all(|&w| w == u64::MAX) {
             return false;
         }
         let m = (reach + self.max_reach) * (1.0 + 1e-9) + 1e-6;
@@ -327,25 +328,26 @@ impl Scene {
         // a half turn), so that a wedge lies in a half-plane; found word by word from a
         // bin not wanted, once around
         let unwanted = wanted.map(|w| !w);
-        let Some(start) = next_bit(&unwanted, 0, true) else {
+        let (wanted, unwanted) = (&wanted[..words], &unwanted[..words]);
+        let Some(start) = next_bit(unwanted, 0, true) else {
             return false;
         };
         let mut k = 0usize;
-        while k < BINS {
-            let p = (start + k) % BINS;
+        while k < n {
+            let p = (start + k) % n;
             let Some(b) = next_bit(wanted, p, true) else {
                 break;
             };
-            k += (b + BINS - p) % BINS;
-            if k >= BINS {
+            k += (b + n - p) % n;
+            if k >= n {
                 break;
             }
-            let end = next_bit(&unwanted, b, true).unwrap_or(start);
-            let run = (end + BINS - b) % BINS;
+            let end = next_bit(unwanted, b, true).unwrap_or(start);
+            let run = (end + n - b) % n;
             k += run;
-            for piece in (0..run).step_by(BINS / 8) {
-                let len = (run - piece).min(BINS / 8);
-                Self::wedge_spans(m, (b + piece) % BINS, len, &sides, spans, sz);
+            for piece in (0..run).step_by(n / 8) {
+                let len = (run - piece).min(n / 8);
+                self.wedge_spans(m, ((b + piece) % n, len), &sides, spans);
             }
         }
         spans.sort_unstable();
@@ -367,15 +369,15 @@ impl Scene {
     /// cell) that the wedge of bins `b..b + len` dilated by `m` meets, added to
     /// `spans` (see [`Scene::ring_spans`]).
     fn wedge_spans(
+        &self,
         m: f64,
-        b: usize,
-        len: usize,
+        (b, len): (usize, usize),
         sides: &[(f64, f64, f64, i64, i64); 4],
         spans: &mut Vec<(u8, i64, i64)>,
-        sz: f64,
     ) {
-        let p0 = b as f64 * BIN_WIDTH - 1e-9;
-        let p1 = ((b + len) % BINS) as f64 * BIN_WIDTH + 1e-9;
+        let (n, width, sz) = (self.bins.n, self.bins.width, self.grid.size);
+        let p0 = b as f64 * width - 1e-9;
+        let p1 = ((b + len) % n) as f64 * width + 1e-9;
         let (u0, u1) = (pseudo_direction(p0), pseudo_direction(p1));
         for (side, &(a, bb, off, first, last)) in sides.iter().enumerate() {
             if first > last {
@@ -456,7 +458,7 @@ impl Scene {
     /// of the square whose sides are `rooms` away ([`Scene::ring_rooms`], all
     /// positive: `c` inside), rounded down.
     pub(super) fn exit_bound(&self, rooms: &[f64; 4], b: usize) -> f64 {
-        let inv = self.bin_inv;
+        let inv = &self.bins.inv;
         let d = (rooms[0] * inv[0][b])
             .min(rooms[1] * inv[1][b])
             .min(rooms[2] * inv[2][b])

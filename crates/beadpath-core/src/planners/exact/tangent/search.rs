@@ -282,7 +282,8 @@ impl<'a> Search<'a> {
         };
         if let Some(b) = list.extend(env, scene, cands, spans) {
             if li == START_LIST {
-                self.start_cover = b.cov.by.map(|by| by.to_vec()).unwrap_or_default();
+                let n = b.cov.n;
+                self.start_cover = b.cov.by.map(|by| by[..n].to_vec()).unwrap_or_default();
             }
         }
         self.wall |= list.wall;
