@@ -87,13 +87,17 @@ _ZONE = (1.0, 0.86, 0.86, 1.0)
 _HAIRLINE = 0.6  # points: the narrowest a polyline is drawn (a width-0 polyline)
 
 
-def _pyplot() -> Any:
-    import matplotlib
+def _figure(figsize: tuple[float, float], dpi: float | None = None) -> tuple[Any, Any]:
+    """A figure and its axes without :mod:`matplotlib.pyplot` (:func:`beadpath.plotlib.figure`)."""
+    from beadpath.plotlib import figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    return figure(figsize, dpi)
 
-    return plt
+
+def _title(ax: Any, text: str) -> None:
+    """``text`` as the title of ``ax``, at a fixed height (the axes have no ticks on top):
+    matplotlib otherwise measures every artist of the axes at each draw to place it."""
+    ax.set_title(text, y=1.0)
 
 
 # --------------------------------------------------------------------------- colours
@@ -542,12 +546,15 @@ def _draw_vertices(ax: Any, scene: Scene, chords: bool) -> None:
             x, y = verts[0]
             ax.annotate(
                 _short(str(st.id), 24), (x, y), textcoords="offset points", xytext=(6, -12), fontsize=8,
-                color="darkgreen", zorder=6,
+                color="darkgreen", zorder=6, annotation_clip=False,
             )  # fmt: skip
             continue
         for i in range(0, len(verts), step):
             x, y = verts[i]
-            ax.annotate(str(i), (x, y), textcoords="offset points", xytext=(6, 6), fontsize=9, zorder=6)
+            ax.annotate(
+                str(i), (x, y), textcoords="offset points", xytext=(6, 6), fontsize=9, zorder=6,
+                annotation_clip=False,  # vertices lie in the workspace, which the view holds
+            )  # fmt: skip
 
 
 def _frame(ax: Any, scene: Scene, extra: Any = None) -> None:
@@ -631,34 +638,30 @@ def plot_scene(
     from beadpath.sceneinfo import obstacle_bounds
 
     targets = check_plot_paths([paths] if isinstance(paths, (str, Path)) else list(paths), "paths")
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(9.5, 7), dpi=dpi)
+    fig, ax = _figure((9.5, 7), dpi)
     # fixed margins (a layout engine would measure every artist again, for each output)
     fig.subplots_adjust(left=0.09, right=0.7 if legend else 0.97, bottom=0.08, top=0.9)
-    try:
-        colours, entries = obstacle_colours(scene, by_source=True)
-        draw_obstacles(ax, scene, colours, clearance=clearance)
-        _draw_vertices(ax, scene, chords=True)
-        _frame(ax, scene, obstacle_bounds(scene))
-        o = scene.obstacles
-        head = title or scene.name or "scene"
-        counts = ", ".join(f"{k} {len(getattr(o, k)):,}" for k in OBSTACLE_LISTS if len(getattr(o, k)))
-        extra = f"clearance {scene.effective_clearance:g} mm" if clearance else ""
-        ax.set_title(f"{head}\n{counts or 'no obstacles'}" + (f"; {extra}" if extra else ""))
-        handles: list[Any] = []
-        if legend and entries:
-            from matplotlib.patches import Patch
+    colours, entries = obstacle_colours(scene, by_source=True)
+    draw_obstacles(ax, scene, colours, clearance=clearance)
+    _draw_vertices(ax, scene, chords=True)
+    _frame(ax, scene, obstacle_bounds(scene))
+    o = scene.obstacles
+    head = title or scene.name or "scene"
+    counts = ", ".join(f"{k} {len(getattr(o, k)):,}" for k in OBSTACLE_LISTS if len(getattr(o, k)))
+    extra = f"clearance {scene.effective_clearance:g} mm" if clearance else ""
+    _title(ax, f"{head}\n{counts or 'no obstacles'}" + (f"; {extra}" if extra else ""))
+    handles: list[Any] = []
+    if legend and entries:
+        from matplotlib.patches import Patch
 
-            shown = entries[:16]
-            handles = [
-                Patch(facecolor=cast(Any, rgba), edgecolor="black", linewidth=0.4, label=_short(k, 40))
-                for k, rgba in shown
-            ]
-            if len(entries) > len(shown):
-                handles.append(Patch(facecolor="white", label=f"... {len(entries) - len(shown)} more layers"))
-        return _save(fig, ax, targets, dpi, handles)
-    finally:
-        plt.close(fig)
+        shown = entries[:16]
+        handles = [
+            Patch(facecolor=cast(Any, rgba), edgecolor="black", linewidth=0.4, label=_short(k, 40))
+            for k, rgba in shown
+        ]
+        if len(entries) > len(shown):
+            handles.append(Patch(facecolor="white", label=f"... {len(entries) - len(shown)} more layers"))
+    return _save(fig, ax, targets, dpi, handles)
 
 
 def plot_result(
@@ -681,59 +684,55 @@ def plot_result(
     from beadpath.plotmarks import bead_footprint, legend_outside, obstacle_ids, scale_bar
     from beadpath.sceneinfo import kept_masks
 
-    plt = _pyplot()
     scene = result.scene
     # the figure follows the workspace's shape; fixed margins (no second layout pass per file)
     w, h = scene.workspace.width, scene.workspace.height
     height = min(9.0, max(4.0, 6.3 * h / w + 1.2))
-    fig, ax = plt.subplots(figsize=(9.5, height))
+    fig, ax = _figure((9.5, height))
     fig.subplots_adjust(left=0.08, right=0.74, bottom=0.55 / height, top=1 - 0.7 / height)
-    try:
-        draw_obstacles(ax, scene, clearance=True)
-        statuses: list[str] = []
-        for leg in result.legs:
-            colour = _STATUS_COLOURS.get(leg.status, "black")
-            statuses.append(leg.status)
-            if leg.status == "exact" and len(leg.points):
-                bead_footprint(ax, leg.points, scene.bead_width, colour)
-                ax.plot(leg.points[:, 0], leg.points[:, 1], "-", color=colour, linewidth=1.6, zorder=4)
-            else:
-                ax.plot(
-                    [leg.start[0], leg.goal[0]],
-                    [leg.start[1], leg.goal[1]],
-                    "--",
-                    color=colour,
-                    linewidth=1.0,
-                    alpha=0.8,
-                    zorder=4,
-                )
-        _draw_vertices(ax, scene, chords=False)
-        _frame(ax, scene)
-        masks = kept_masks(scene)
-        obstacle_ids(ax, scene, np.concatenate([masks[k] for k in OBSTACLE_LISTS]))
-        scale_bar(ax)
-        exact = sum(leg.status == "exact" for leg in result.legs)
-        head = title or (scene.name or "scene")
-        ax.set_title(f"{head}\n{result.planner}: {result.status} ({exact}/{len(result.legs)} legs exact)")
-        blue = _STATUS_COLOURS["exact"]
-        handles: list[Any] = [
-            Line2D([], [], color=blue, lw=1.6, label="path (exact leg)"),
-            Line2D([], [], color=blue, lw=7, alpha=0.25, label=f"bead ({scene.bead_width:g} mm)"),
-        ]
-        for st in dict.fromkeys(s for s in statuses if s != "exact"):
-            colour = _STATUS_COLOURS.get(st, "black")
-            handles.append(Line2D([], [], color=colour, ls="--", label=f"{st} leg (chord)"))
-        handles += [
-            Line2D([], [], color="tab:green", lw=0, marker="o", label="structure vertex"),
-            Patch(facecolor=_OBSTACLE, edgecolor="black", linewidth=0.4, label="obstacle (grey: its id)"),
-            Patch(facecolor=_ZONE, label=f"clearance {scene.effective_clearance:g} mm"),
-        ]
-        legend_outside(ax, handles)
-        fig.savefig(path_png, dpi=110)
-        if path_svg is not None:
-            fig.savefig(path_svg)
-    finally:
-        plt.close(fig)
+    draw_obstacles(ax, scene, clearance=True)
+    statuses: list[str] = []
+    for leg in result.legs:
+        colour = _STATUS_COLOURS.get(leg.status, "black")
+        statuses.append(leg.status)
+        if leg.status == "exact" and len(leg.points):
+            bead_footprint(ax, leg.points, scene.bead_width, colour)
+            ax.plot(leg.points[:, 0], leg.points[:, 1], "-", color=colour, linewidth=1.6, zorder=4)
+        else:
+            ax.plot(
+                [leg.start[0], leg.goal[0]],
+                [leg.start[1], leg.goal[1]],
+                "--",
+                color=colour,
+                linewidth=1.0,
+                alpha=0.8,
+                zorder=4,
+            )
+    _draw_vertices(ax, scene, chords=False)
+    _frame(ax, scene)
+    masks = kept_masks(scene)
+    obstacle_ids(ax, scene, np.concatenate([masks[k] for k in OBSTACLE_LISTS]))
+    scale_bar(ax)
+    exact = sum(leg.status == "exact" for leg in result.legs)
+    head = title or (scene.name or "scene")
+    _title(ax, f"{head}\n{result.planner}: {result.status} ({exact}/{len(result.legs)} legs exact)")
+    blue = _STATUS_COLOURS["exact"]
+    handles: list[Any] = [
+        Line2D([], [], color=blue, lw=1.6, label="path (exact leg)"),
+        Line2D([], [], color=blue, lw=7, alpha=0.25, label=f"bead ({scene.bead_width:g} mm)"),
+    ]
+    for st in dict.fromkeys(s for s in statuses if s != "exact"):
+        colour = _STATUS_COLOURS.get(st, "black")
+        handles.append(Line2D([], [], color=colour, ls="--", label=f"{st} leg (chord)"))
+    handles += [
+        Line2D([], [], color="tab:green", lw=0, marker="o", label="structure vertex"),
+        Patch(facecolor=_OBSTACLE, edgecolor="black", linewidth=0.4, label="obstacle (grey: its id)"),
+        Patch(facecolor=_ZONE, label=f"clearance {scene.effective_clearance:g} mm"),
+    ]
+    legend_outside(ax, handles)
+    fig.savefig(path_png, dpi=110)
+    if path_svg is not None:
+        fig.savefig(path_svg)
 
 
 # --------------------------------------------------------------------------- prints
@@ -876,111 +875,107 @@ def plot_print(
     scene = result.scene
     layers = list(result.layers) if layer is None else [_find_layer(result, layer)]
     kept = layer_masks(scene, [lay.band for lay in layers])
-    plt = _pyplot()
     # the figure's height follows the workspace's shape (the axes keep equal aspect)
     w, h = scene.workspace.width, scene.workspace.height
     right = 0.72 if legend else 0.97
     height = min(9.0, max(4.5, 9.5 * (right - 0.09) * h / w / 0.8 + 0.3))
-    fig, ax = plt.subplots(figsize=(9.5, height), dpi=dpi)
+    fig, ax = _figure((9.5, height), dpi)
     fig.subplots_adjust(left=0.09, right=right, bottom=0.5 / height, top=1 - 0.85 / height)
-    try:
-        band = (min(lay.band[0] for lay in layers), max(lay.band[1] for lay in layers)) if layers else None
-        colours, entries = obstacle_colours(scene, by_source=True, kept=kept, band=band)
-        draw_obstacles(ax, scene, colours, clearance=clearance, kept=kept)
-        order = _print_order(result, layers)
-        if layer is not None:  # this layer's own order
-            order = [result.plans[p.plan].stroke for p in layers[0].passes if p.kind == "stroke"]
-        rank = {s: i for i, s in enumerate(dict.fromkeys(order))}
-        palette = _order_colours(len(rank))
-        starts: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
-        drawn: set[int] = set()
-        travels: dict[Any, Any] = {}
-        for lay in layers:
-            for p in lay.passes:
-                if p.kind == "travel" and p.travel is not None:
-                    t = p.travel
-                    key = (t.start, t.goal, t.lift, t.status, round(float(t.length), 6))
-                    travels.setdefault(key, t)
-                    continue
-                plan = result.plans[p.plan]
-                stroke = result.strokes[plan.stroke]
-                if plan.index not in drawn:
-                    drawn.add(plan.index)
-                    _draw_plan(ax, plan, stroke, palette[rank[plan.stroke]], band=layer is not None)
-                starts.setdefault(plan.stroke, (_pass_start(stroke, p), _pass_end(stroke, p)))
-        for t in travels.values():
-            _draw_travel(ax, t)
-        step = max(1, math.ceil(len(starts) / MAX_VERTEX_LABELS))
-        at: dict[tuple[float, float], list[int]] = {}  # strokes starting at one point: one label
-        for s, (a, b) in starts.items():
-            colour = palette[rank[s]]
-            ax.plot(*a, "o", color=colour, markeredgecolor="black", markersize=6, zorder=5)
-            ax.plot(*b, "s", color=colour, markeredgecolor="black", markersize=4, zorder=5)
-            if rank[s] % step == 0:
-                at.setdefault((round(a[0], 6), round(a[1], 6)), []).append(rank[s])
-        for a, ranks in at.items():
-            ranks.sort()
-            ax.annotate(
-                ",".join(str(r + 1) for r in ranks), a, textcoords="offset points", xytext=(6, 6), fontsize=9,
-                zorder=6, color="black",
-                bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": palette[ranks[0]], "lw": 1},
-            )  # fmt: skip
-        _frame(ax, scene, obstacle_bounds(scene))
-        from beadpath.plotmarks import obstacle_ids, scale_bar
+    band = (min(lay.band[0] for lay in layers), max(lay.band[1] for lay in layers)) if layers else None
+    colours, entries = obstacle_colours(scene, by_source=True, kept=kept, band=band)
+    draw_obstacles(ax, scene, colours, clearance=clearance, kept=kept)
+    order = _print_order(result, layers)
+    if layer is not None:  # this layer's own order
+        order = [result.plans[p.plan].stroke for p in layers[0].passes if p.kind == "stroke"]
+    rank = {s: i for i, s in enumerate(dict.fromkeys(order))}
+    palette = _order_colours(len(rank))
+    starts: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
+    drawn: set[int] = set()
+    travels: dict[Any, Any] = {}
+    for lay in layers:
+        for p in lay.passes:
+            if p.kind == "travel" and p.travel is not None:
+                t = p.travel
+                key = (t.start, t.goal, t.lift, t.status, round(float(t.length), 6))
+                travels.setdefault(key, t)
+                continue
+            plan = result.plans[p.plan]
+            stroke = result.strokes[plan.stroke]
+            if plan.index not in drawn:
+                drawn.add(plan.index)
+                _draw_plan(ax, plan, stroke, palette[rank[plan.stroke]], band=layer is not None)
+            starts.setdefault(plan.stroke, (_pass_start(stroke, p), _pass_end(stroke, p)))
+    for t in travels.values():
+        _draw_travel(ax, t)
+    step = max(1, math.ceil(len(starts) / MAX_VERTEX_LABELS))
+    at: dict[tuple[float, float], list[int]] = {}  # strokes starting at one point: one label
+    for s, (a, b) in starts.items():
+        colour = palette[rank[s]]
+        ax.plot(*a, "o", color=colour, markeredgecolor="black", markersize=6, zorder=5)
+        ax.plot(*b, "s", color=colour, markeredgecolor="black", markersize=4, zorder=5)
+        if rank[s] % step == 0:
+            at.setdefault((round(a[0], 6), round(a[1], 6)), []).append(rank[s])
+    for a, ranks in at.items():
+        ranks.sort()
+        ax.annotate(
+            ",".join(str(r + 1) for r in ranks), a, textcoords="offset points", xytext=(6, 6), fontsize=9,
+            zorder=6, color="black",
+            bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": palette[ranks[0]], "lw": 1},
+            annotation_clip=False,  # stroke starts lie in the workspace
+        )  # fmt: skip
+    _frame(ax, scene, obstacle_bounds(scene))
+    from beadpath.plotmarks import obstacle_ids, scale_bar
 
-        obstacle_ids(ax, scene, np.concatenate([kept[k] for k in OBSTACLE_LISTS]))
-        scale_bar(ax)
-        head = title or scene.name or "print"
-        m = layers[0].metrics if layer is not None else result.metrics
-        where = (
-            f"layer {layers[0].index} (z {layers[0].z:g} mm)"
-            if layer is not None
-            else f"{len(result.layers)} layers"
-        )
-        ax.set_title(
-            f"{head}\n{result.planner}: {result.status}; {where}: {len(rank)} strokes, "
-            f"{int(m.get('travels', len(travels)))} travels ({float(m.get('travel_length', 0.0)):.0f} mm), "
-            f"{int(m.get('lifts', 0))} lifts"
-        )
-        if legend:
-            from matplotlib.lines import Line2D
-            from matplotlib.patches import Patch
+    obstacle_ids(ax, scene, np.concatenate([kept[k] for k in OBSTACLE_LISTS]))
+    scale_bar(ax)
+    head = title or scene.name or "print"
+    m = layers[0].metrics if layer is not None else result.metrics
+    where = (
+        f"layer {layers[0].index} (z {layers[0].z:g} mm)"
+        if layer is not None
+        else f"{len(result.layers)} layers"
+    )
+    _title(
+        ax,
+        f"{head}\n{result.planner}: {result.status}; {where}: {len(rank)} strokes, "
+        f"{int(m.get('travels', len(travels)))} travels ({float(m.get('travel_length', 0.0)):.0f} mm), "
+        f"{int(m.get('lifts', 0))} lifts",
+    )
+    if legend:
+        from matplotlib.lines import Line2D
+        from matplotlib.patches import Patch
 
-            handles: list[Any] = []
-            if palette:
-                handles.append(Line2D([], [], color=palette[0], lw=1.8, marker="o", label="stroke 1 (first)"))
-                if len(palette) > 1:
-                    handles.append(
-                        Line2D(
-                            [],
-                            [],
-                            color=palette[-1],
-                            lw=1.8,
-                            marker="o",
-                            label=f"stroke {len(palette)} (last)",
-                        )
+        handles: list[Any] = []
+        if palette:
+            handles.append(Line2D([], [], color=palette[0], lw=1.8, marker="o", label="stroke 1 (first)"))
+            if len(palette) > 1:
+                handles.append(
+                    Line2D(
+                        [],
+                        [],
+                        color=palette[-1],
+                        lw=1.8,
+                        marker="o",
+                        label=f"stroke {len(palette)} (last)",
                     )
-                handles.append(Line2D([], [], color="black", lw=0, marker="s", ms=4, label="stroke end"))
-            handles.append(Line2D([], [], color=TRAVEL_COLOUR, ls="--", lw=1.6, label="travel"))
-            if any(t.lift for t in travels.values()):
-                handles.append(
-                    Line2D([], [], color=LIFT_COLOUR, ls="-.", lw=1.6, marker="^", label="lifted travel")
                 )
-            if any(t.status != "exact" for t in travels.values()):
-                handles.append(
-                    Line2D([], [], color=NO_TRAVEL_COLOUR, ls=":", lw=1.4, label="no clear travel")
-                )
-            if layer is not None and palette:
-                widths = sorted({result.strokes[s].bead_width for s in rank})
-                label = "bead (" + ", ".join(f"{w:g}" for w in widths) + " mm)"
-                handles.append(Line2D([], [], color=palette[0], lw=7, alpha=0.22, label=label))
-            if clearance:
-                handles.append(Patch(facecolor=_ZONE, label=f"clearance {scene.effective_clearance:g} mm"))
-            handles += [
-                Patch(facecolor=cast(Any, rgba), edgecolor="black", linewidth=0.4, label=_short(k, 40))
-                for k, rgba in entries[:12]
-            ]
-            handles.append(Line2D([], [], lw=0, label="grey numbers: obstacle ids"))
-        return _save(fig, ax, targets, dpi, handles if legend else None)
-    finally:
-        plt.close(fig)
+            handles.append(Line2D([], [], color="black", lw=0, marker="s", ms=4, label="stroke end"))
+        handles.append(Line2D([], [], color=TRAVEL_COLOUR, ls="--", lw=1.6, label="travel"))
+        if any(t.lift for t in travels.values()):
+            handles.append(
+                Line2D([], [], color=LIFT_COLOUR, ls="-.", lw=1.6, marker="^", label="lifted travel")
+            )
+        if any(t.status != "exact" for t in travels.values()):
+            handles.append(Line2D([], [], color=NO_TRAVEL_COLOUR, ls=":", lw=1.4, label="no clear travel"))
+        if layer is not None and palette:
+            widths = sorted({result.strokes[s].bead_width for s in rank})
+            label = "bead (" + ", ".join(f"{w:g}" for w in widths) + " mm)"
+            handles.append(Line2D([], [], color=palette[0], lw=7, alpha=0.22, label=label))
+        if clearance:
+            handles.append(Patch(facecolor=_ZONE, label=f"clearance {scene.effective_clearance:g} mm"))
+        handles += [
+            Patch(facecolor=cast(Any, rgba), edgecolor="black", linewidth=0.4, label=_short(k, 40))
+            for k, rgba in entries[:12]
+        ]
+        handles.append(Line2D([], [], lw=0, label="grey numbers: obstacle ids"))
+    return _save(fig, ax, targets, dpi, handles if legend else None)

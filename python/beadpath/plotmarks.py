@@ -89,11 +89,16 @@ def _anchors(scene: Scene) -> list[tuple[int, float, float, float]]:
 
 def obstacle_ids(ax: Any, scene: Scene, keep: Sequence[bool] | None = None) -> int:
     """Write each obstacle's scene id beside it (up and right of a disc, on a polygon's
-    centre), for the obstacles ``keep`` says (default all); at most :data:`MAX_IDS`
+    centre), for the obstacles ``keep`` says (default all) whose anchor lies in the view
+    (call it once the limits are set); at most :data:`MAX_IDS`
     labels (every k-th beyond). Return how many were written."""
     anchors = _anchors(scene)
     if keep is not None:
         anchors = [a for a, k in zip(anchors, keep, strict=True) if k]
+    # only the obstacles in view, decided here once (matplotlib would test each label's
+    # point against the axes at every draw)
+    (x0, x1), (y0, y1) = sorted(ax.get_xlim()), sorted(ax.get_ylim())
+    anchors = [a for a in anchors if x0 <= a[1] <= x1 and y0 <= a[2] <= y1]
     step = max(1, math.ceil(len(anchors) / MAX_IDS))
     n = 0
     for i, (k, x, y, size) in enumerate(anchors):
@@ -103,6 +108,7 @@ def obstacle_ids(ax: Any, scene: Scene, keep: Sequence[bool] | None = None) -> i
         ax.annotate(
             str(k), (x + d, y + d), textcoords="offset points", xytext=(2, 2), fontsize=7, color="#333333",
             zorder=7, bbox={"boxstyle": "round,pad=0.1", "fc": "white", "ec": "none", "alpha": 0.7},
+            annotation_clip=False,
         )  # fmt: skip
         n += 1
     if step > 1:

@@ -40,12 +40,15 @@ def __getattr__(name: str) -> object:
 
 def main() -> None:
     """Entry point of the ``beadpath`` script (:func:`beadpath.cli.main.main`); a lone
-    ``--version`` is answered at once, as the app's own ``--version`` would."""
+    ``--version`` is answered at once, as the app's own ``--version`` would. matplotlib,
+    when a command draws, is imported leanly (:func:`beadpath.plotlib.lean_import`)."""
     if sys.argv[1:] == ["--version"]:
         from beadpath._core import __version__
 
         print(f"beadpath {__version__}")
         return
     from beadpath.cli.main import main as run
+    from beadpath.plotlib import lean_import
 
+    lean_import()  # figures only: matplotlib's set() docstrings are not needed here
     run()
