@@ -138,6 +138,25 @@ def test_a_plan_figure_has_its_legend_scale_bar_ids_and_a_viewbox(tmp_path):
     assert all(str(k) in _svg_text(text) for k in range(n))
 
 
+@pytest.mark.parametrize("legend", [True, False])
+def test_a_scene_figure_has_obstacle_ids_and_a_scale_bar(tmp_path, legend):
+    from beadpath.plot import plot_scene
+
+    scene = bp.Scene.load(ROOT / "examples/floor-plan.yaml")
+    drawn = plot_scene(scene, [tmp_path / "s.png", tmp_path / "s.svg"], clearance=True, legend=legend)
+    assert drawn.size[0] > drawn.size[1] > 300
+    texts = set(_svg_texts((tmp_path / "s.svg").read_text()))
+    n = scene.obstacles.count()
+    assert {str(k) for k in range(n)} <= texts  # every id, each a text of its own
+    assert "1 m" in texts  # the scale bar of a 9 m wide view
+    assert ("grey numbers: obstacle ids" in texts) == legend
+
+
+def _svg_texts(svg: str) -> list[str]:
+    """Each text matplotlib drew into an SVG, whole (it keeps each in a comment)."""
+    return [t.strip() for t in re.findall(r"<!--\s*(.*?)\s*-->", svg, re.S)]
+
+
 def _svg_text(svg: str) -> str:
     """The strings matplotlib drew into an SVG (it keeps each text in a comment)."""
     return " ".join(re.findall(r"<!--\s*(.*?)\s*-->", svg, re.S))

@@ -633,25 +633,32 @@ def plot_scene(
 ) -> ScenePlot:
     """Draw ``scene`` into each of ``paths`` (``.png``, ``.svg`` or ``.pdf``): the
     workspace, every obstacle as itself coloured by its source layer (grey when left out
-    by height), the clearance zones when ``clearance``, the structure with its vertices
-    numbered, and a legend by layer. Equal aspect, mm; PNG at ``dpi``."""
+    by height) with its scene id beside it (:func:`~beadpath.plotmarks.obstacle_ids`), the
+    clearance zones when ``clearance``, the structure with its vertices numbered, a scale
+    bar right of the axes at their foot (:func:`~beadpath.plotmarks.scale_bar`) and, with
+    ``legend``, a legend by layer above it. Equal aspect, mm; PNG at ``dpi``."""
+    from beadpath.plotmarks import obstacle_ids, scale_bar
     from beadpath.sceneinfo import obstacle_bounds
 
     targets = check_plot_paths([paths] if isinstance(paths, (str, Path)) else list(paths), "paths")
     fig, ax = _figure((9.5, 7), dpi)
-    # fixed margins (a layout engine would measure every artist again, for each output)
-    fig.subplots_adjust(left=0.09, right=0.7 if legend else 0.97, bottom=0.08, top=0.9)
+    # fixed margins (a layout engine would measure every artist again, for each output);
+    # without a legend, room on the right for the scale bar still
+    fig.subplots_adjust(left=0.09, right=0.7 if legend else 0.82, bottom=0.08, top=0.9)
     colours, entries = obstacle_colours(scene, by_source=True)
     draw_obstacles(ax, scene, colours, clearance=clearance)
     _draw_vertices(ax, scene, chords=True)
     _frame(ax, scene, obstacle_bounds(scene))
+    ids = obstacle_ids(ax, scene)
+    scale_bar(ax)
     o = scene.obstacles
     head = title or scene.name or "scene"
     counts = ", ".join(f"{k} {len(getattr(o, k)):,}" for k in OBSTACLE_LISTS if len(getattr(o, k)))
     extra = f"clearance {scene.effective_clearance:g} mm" if clearance else ""
     _title(ax, f"{head}\n{counts or 'no obstacles'}" + (f"; {extra}" if extra else ""))
     handles: list[Any] = []
-    if legend and entries:
+    if legend:
+        from matplotlib.lines import Line2D
         from matplotlib.patches import Patch
 
         shown = entries[:16]
@@ -661,6 +668,13 @@ def plot_scene(
         ]
         if len(entries) > len(shown):
             handles.append(Patch(facecolor="white", label=f"... {len(entries) - len(shown)} more layers"))
+        handles.append(
+            Line2D([], [], color="tab:green", ls="--", lw=1.0, marker="o", ms=5, label="structure (vertices)")
+        )
+        if clearance:
+            handles.append(Patch(facecolor=_ZONE, label=f"clearance {scene.effective_clearance:g} mm"))
+        if ids:
+            handles.append(Line2D([], [], lw=0, label="grey numbers: obstacle ids"))
     return _save(fig, ax, targets, dpi, handles)
 
 

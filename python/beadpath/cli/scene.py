@@ -263,7 +263,10 @@ def scene_plot(
     force: Force = False,
 ) -> None:
     """Draw SCENE: the workspace, every obstacle as itself coloured by its source layer
-    (grey when left out by height), the structure with its vertices numbered."""
+    (grey when left out by height), the structure with its vertices numbered.
+
+    Each obstacle carries its id (the numbers errors and `scene info` use) and a scale
+    bar sits right of the plot."""
     from beadpath.plot import check_plot_paths, plot_scene
     from beadpath.scene import Scene
 
