@@ -375,6 +375,21 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
                 f"layer {k} takes {t:.1f} s, over the material's layer_time.max = {lt.max:g} s "
                 "(the layer below may have set: a cold joint)"
             )
+    # a robot's bead that goes on across a layer wait: the pump stops (its lag ahead) before
+    # the wait and runs its lead time at the place before the nozzle moves on
+    restarts = 0
+    if not gcode:
+        for i, es in events.items():
+            waits = any(e.kind == "wait" for e in es) and 0 < i < len(moves)
+            if waits and moves[i - 1].kind == "print" and moves[i].kind == "print":
+                restarts += 1
+    if restarts and pump.lead > 0:
+        lead_s = pump.lead / s.travel_speed
+        timing.wait_s += restarts * lead_s
+        prog.notes.append(
+            f"{restarts} beads go on across a layer wait: the pump stops {pump.lag:g} mm ahead before it "
+            f"and runs {lead_s:.2f} s (its lead) before the nozzle moves on"
+        )
     if timing.waits:
         shown = ", ".join(f"{k}: {w:.1f} s" for k, w in list(timing.waits.items())[:8])
         more = f", ... ({len(timing.waits)} layers)" if len(timing.waits) > 8 else ""
@@ -389,7 +404,7 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
         for i, h in turns:
             add(i, Event("turn", heading=h))
     # each printing move's speed from the profile
-    if pump.flow == "matched" and gcode:
+    if pump.flow == "matched":
         speeds: list[float] = []
         for m, dt in zip(moves, timing.per_move, strict=True):
             v = s.print_speed if m.kind != "print" else m.xy_length / dt if dt > 0 else s.print_speed
@@ -398,13 +413,15 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
         prog.notes.append(
             "flow matched to the motion profile: each printing move's F and pump rate follow its speed, "
             "so the bead keeps its width"
+            if gcode
+            else "flow matched: the pump rate is an analog output that follows the speed, "
+            "so the bead keeps its width"
         )
     elif not gcode or pump.on_command:  # a pump switched on and off runs at one rate
         hint = (
             "set process.pump.flow: matched to follow the speed"
             if gcode
-            else "the output is on or off"
-            + ("; flow: matched is G-code's only" if pump.flow == "matched" else "")
+            else "the output is on or off; process.pump.flow: matched adds an analog rate"
         )
         prog.notes.append(
             f"flow constant: the bead widens where the machine slows down (to {timing.bead_width_max:.1f} mm "

@@ -9,7 +9,13 @@ pose (``CONST jointtarget``), ``speeddata`` from the print and travel speeds and
 (``BeadpathPrint_1``, ...) hold those procedures, ``MoveL`` (or ``MoveC``) to inline
 robtargets, each module under the line budget; no module shares a name with a procedure.
 Extrusion is switched by ``SetDO`` (the move before a switch ends ``fine``) or by
-``TriggL`` with ``TriggIO ... \\Start`` events.
+``TriggL`` with ``TriggIO``/``TriggEquip ... \\Start`` events (the pump's lead and lag as
+its equipment lag). Before a layer wait the bead's last move ends ``fine`` with the pump
+stopped its lag ahead (``trStop``); a bead that goes on after the wait restarts the pump
+and waits its lead first. With ``process.pump.flow: matched`` the pump rate is the analog
+output ``rapid.flow_signal``: ``TriggSpeed`` (on every printing ``TriggL``) keeps it
+proportional to the actual TCP speed, or, under ``SetDO``, ``SetAO`` sets it per move
+from the motion profile.
 """
 
 from __future__ import annotations
@@ -57,13 +63,28 @@ def _arc_pieces(arc: Arc, start: tuple[float, float, float], z: float) -> list[t
     return out
 
 
+def _motion_line(via: str | None, end: str, speed: str, zone: str, trigs: list[str], tail: str) -> str:
+    """``MoveL``/``MoveC`` to the robtarget texts, or ``TriggL``/``TriggC`` with the
+    triggers ``trigs`` (the first, then ``\\T2:=``, ``\\T3:=``, ...)."""
+    if not trigs:
+        if via:
+            return f"MoveC {via}, {end}, {speed}, {zone}, {tail}"
+        return f"MoveL {end}, {speed}, {zone}, {tail}"
+    t = trigs[0] + "".join(f" \\T{k + 2}:={n}" for k, n in enumerate(trigs[1:]))
+    if via:
+        return f"TriggC {via}, {end}, {speed}, {t}, {zone}, {tail}"
+    return f"TriggL {end}, {speed}, {t}, {zone}, {tail}"
+
+
 #: Prefix of the per-layer procedures (``print_layer_3``, or ``print_layer_3_2`` for the
 #: second part of a layer longer than the line budget).
 LAYER_PROC = "print_layer"
 
 #: Names the program declares itself (data and routines of the main module); the user's
 #: names (:class:`~beadpath.export.settings.RapidOptions`) must differ from them.
-OWN_NAMES: tuple[str, ...] = ("main", "vPrint", "vTravel", "zBead", "trOn", "trOff")
+OWN_NAMES: tuple[str, ...] = (
+    "main", "vPrint", "vTravel", "zBead", "trOn", "trOff", "trStop", "trFlow", "trFlowOff",
+)  # fmt: skip
 
 
 def _procs(layers: dict[int, list[str]], per: int) -> list[tuple[str, int, list[str]]]:
@@ -104,21 +125,55 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
     zr = o.zone_fraction * prog.bead_width
     zone = "fine" if zr == 0 else "zBead"
     tool, wobj, signal, start = (identifier(v, RAPID_NAME_LIMIT) for v in (o.tool, o.wobj, o.signal, o.start))
+    flow = identifier(o.flow_signal, RAPID_NAME_LIMIT)
+    matched = pump.flow == "matched"
+    triggl = o.extrusion == "triggl"
+    lead_s, lag_s = pump.lead / s.travel_speed, pump.lag / s.print_speed
     tail = f"{tool} \\WObj:={wobj};"
     layers: dict[int, list[str]] = {}
     state = False  # extruding
     moves = prog.moves
     body: list[str] = []
     last_end: list[tuple[float, float, float] | None] = [None]
+    # the last motion written: its list, its index there and its parts (targets as text),
+    # so that a stop before a wait can be put on it
+    last_motion: list[tuple[list[str], int, str | None, str, str, str, list[str]] | None] = [None]
+    ao: list[str | None] = [None]  # the flow output's value as last set (extrusion: do)
 
-    def process(events: list, body: list[str]) -> None:
+    def motion(out: list[str], via: str | None, end: str, speed: str, zk: str, trigs: list[str]) -> None:
+        last_motion[0] = (out, len(out), via, end, speed, zk, trigs)
+        out.append(_motion_line(via, end, speed, zk, trigs, tail))
+
+    def set_ao(out: list[str], value: str) -> None:
+        if matched and value != ao[0]:
+            out.append(f"SetAO {flow}, {value};")
+            ao[0] = value
+
+    def process(events: list, body: list[str], next_prints: bool) -> None:
         nonlocal state
         for e in events:
-            if e.kind == "wait" and state:  # the bead has ended (its move ends fine): stop the pump first
-                body.append(f"SetDO {signal}, 0;")
+            restart = False
+            if e.kind == "wait" and state:  # the pump stops before the wait, with its lag ahead
+                lm = last_motion[0]
+                if triggl and lm is not None:
+                    out, k, via, end, speed, _, trigs = lm
+                    extra = ["trStop", *(["trFlowOff"] if matched else [])]
+                    out[k] = _motion_line(via, end, speed, "fine", [*trigs, *extra], tail)
+                else:  # SetDO: the bead's move ends fine; the output goes off there
+                    body.append(f"SetDO {signal}, 0;")
+                    set_ao(body, "0")
                 state = False
+                restart = next_prints  # the bead goes on after the wait: the pump restarts first
             if e.kind == "wait":
                 body.append(f"WaitTime \\InPos, {e.seconds:.2f}; ! layer_time.min: the layer below sets")
+                if restart:
+                    body.append(f"SetDO {signal}, 1;")
+                    if pump.lead > 0:
+                        body.append(
+                            f"WaitTime \\InPos, {lead_s:.2f}; ! the pump's lead: material arrives as the "
+                            "nozzle moves on"
+                        )
+                    state = True
             elif e.kind == "prime":
                 body.append(f"SetDO {signal}, 1;")
                 body.append(
@@ -127,7 +182,8 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                 state = True
             elif e.kind == "turn" and last_end[0] is not None:
                 heading[0] = e.heading
-                body.append(f"MoveL {rt(last_end[0])}, vTravel, fine, {tail} ! turn the nozzle in place")
+                motion(body, None, rt(last_end[0]), "vTravel", "fine", [])
+                body[-1] += " ! turn the nozzle in place"
 
     for i, m in enumerate(moves):
         if m.start is None and math.isnan(m.end[0]):
@@ -138,7 +194,7 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                 f"! layer {m.layer + 1} of {prog.layers} (index {m.layer}), z={prog.layer_z(m.layer):.3f}"
             )
         if i in prog.events:
-            process(prog.events[i], body)
+            process(prog.events[i], body, m.kind == "print")
         if prog.headings is not None:
             heading[0] = prog.headings[i]
         last_end[0] = m.end
@@ -152,36 +208,31 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
             pieces = [(None, m.end)]
         for k, (via, end) in enumerate(pieces):
             zk = z if k == len(pieces) - 1 else zone
-            if o.extrusion == "do":
+            target, via_text = rt(end), (rt(via) if via is not None else None)
+            if not triggl:
                 if want != state:
                     body.append(f"SetDO {signal}, {int(want)};")
                     state = want
-                if via is None:
-                    body.append(f"MoveL {rt(end)}, {speed}, {zk}, {tail}")
-                else:
-                    body.append(f"MoveC {rt(via)}, {rt(end)}, {speed}, {zk}, {tail}")
+                if want and prog.speeds is not None:
+                    set_ao(body, f"{o.flow_at_print * prog.speeds[i] / s.print_speed:.2f}")
+                elif ao[0] is not None:
+                    set_ao(body, "0")
+                motion(body, via_text, target, speed, zk, [])
             else:
-                trig = ""
+                trigs: list[str] = []
                 if want != state:
-                    trig = "trOn" if want else "trOff"
+                    trigs.append("trOn" if want else "trOff")
+                    if matched and not want:
+                        trigs.append("trFlowOff")
                     state = want
-                if via is None:
-                    instr = (
-                        f"TriggL {rt(end)}, {speed}, {trig}, {zk}, {tail}"
-                        if trig
-                        else (f"MoveL {rt(end)}, {speed}, {zk}, {tail}")
-                    )
-                else:
-                    instr = (
-                        f"TriggC {rt(via)}, {rt(end)}, {speed}, {trig}, {zk}, {tail}"
-                        if trig
-                        else (f"MoveC {rt(via)}, {rt(end)}, {speed}, {zk}, {tail}")
-                    )
-                body.append(instr)
+                if matched and want:
+                    trigs.append("trFlow")  # TriggSpeed acts on the moves that carry it
+                motion(body, via_text, target, speed, zk, trigs)
     if len(moves) in prog.events:
-        process(prog.events[len(moves)], body)
-    if state and o.extrusion == "do":
+        process(prog.events[len(moves)], body, False)
+    if state and not triggl:
         body.append(f"SetDO {signal}, 0;")
+        set_ao(body, "0")
 
     per = max(10, o.line_budget - 8)
     procs = _procs(layers, per) or [(f"{LAYER_PROC}_1", 0, [])]
@@ -225,6 +276,15 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
         f"  !   tooldata {tool} and wobjdata {wobj}: placeholders below, set them to the real tool "
         "and site frame",
         f"  !   digital output {signal}: extrusion on (1) / off (0), defined in the I/O configuration",
+        *(
+            [
+                f"  !   analog output {flow}: the pump rate, {o.flow_at_print:g} at print speed "
+                f"({s.print_speed:g} mm/s), proportional to the speed"
+                + (" (TriggSpeed)" if triggl else " (SetAO per move from the motion profile)")
+            ]
+            if matched
+            else []
+        ),
         f"  !   jointtarget {start}: the safe start pose [{joints}] deg, reached by MoveAbsJ first; "
         "check it for your cell",
         f"  !   the modules {', '.join([f'{stem}.mod', *files])} loaded into the task",
@@ -237,20 +297,32 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
         f"  CONST zonedata zBead := [FALSE,{zr:g},{1.5 * zr:g},{1.5 * zr:g},{0.15 * zr:g},"
         f"{1.5 * zr:g},{0.15 * zr:g}];",
     ]
-    if o.extrusion == "triggl":
-        main += ["  VAR triggdata trOn;", "  VAR triggdata trOff;"]
+    if triggl:
+        main += [f"  VAR triggdata {t};" for t in ("trOn", "trOff", "trStop")]
+        if matched:
+            main += ["  VAR triggdata trFlow;", "  VAR triggdata trFlowOff;"]
     main += ["", "  PROC main()", "    ConfL \\Off;", f"    SetDO {signal}, 0;"]
-    if o.extrusion == "triggl" and (pump.lead > 0 or pump.lag > 0):
+    if matched:
+        main.append(f"    SetAO {flow}, 0;")
+    if triggl and (pump.lead > 0 or pump.lag > 0):
         # the bead starts (ends) at the move's start; the pump is told its dead time ahead
-        lead_s, lag_s = pump.lead / s.travel_speed, pump.lag / s.print_speed
         main += [
             f"    TriggEquip trOn, 0 \\Start, {lead_s:.3f} \\DOp:={signal}, 1; ! lead {pump.lead:g} mm",
             f"    TriggEquip trOff, 0 \\Start, {lag_s:.3f} \\DOp:={signal}, 0; ! lag {pump.lag:g} mm",
+            f"    TriggEquip trStop, 0, {lag_s:.3f} \\DOp:={signal}, 0; ! at a move's end, before a wait",
         ]
-    elif o.extrusion == "triggl":
+    elif triggl:
         main += [
             f"    TriggIO trOn, 0 \\Start \\DOp:={signal}, 1;",
             f"    TriggIO trOff, 0 \\Start \\DOp:={signal}, 0;",
+            f"    TriggIO trStop, 0 \\DOp:={signal}, 0; ! at a move's end, before a wait",
+        ]
+    if triggl and matched:
+        # the output follows the actual TCP speed: flow_at_print at print_speed
+        main += [
+            f"    TriggSpeed trFlow, 0 \\Start, {lag_s:.3f}, {flow}, {o.flow_at_print / s.print_speed:.6g}; "
+            f"! {o.flow_at_print:g} at {s.print_speed:g} mm/s",
+            f"    TriggSpeed trFlowOff, 0 \\Start, {lag_s:.3f}, {flow}, 0;",
         ]
     main.append(f"    MoveAbsJ {start}, vTravel, fine, {tail}")
     main += [f"    {name};" for name, _, _ in procs]

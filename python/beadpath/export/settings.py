@@ -226,7 +226,9 @@ def _distinct(names: dict[str, str], own: dict[str, str], generated: str) -> Non
 
 #: Names the RAPID program declares itself (besides ``print_layer_N`` and ``MODULE_N``):
 #: kept equal to :data:`beadpath.export.rapid.OWN_NAMES` by a test.
-_RAPID_OWN = ("main", "vPrint", "vTravel", "zBead", "trOn", "trOff")
+_RAPID_OWN = (
+    "main", "vPrint", "vTravel", "zBead", "trOn", "trOff", "trStop", "trFlow", "trFlowOff",
+)  # fmt: skip
 
 
 class RapidOptions(_Strict):
@@ -255,6 +257,17 @@ class RapidOptions(_Strict):
         default="do", description="Switch extrusion by SetDO or by TriggL with TriggIO."
     )
     signal: str = Field(default="doExtrude", description="Digital output that switches extrusion.")
+    flow_signal: str = Field(
+        default="aoFlow",
+        description="Analog output of the pump rate when process.pump.flow is matched: TriggSpeed "
+        "(extrusion: triggl) keeps it proportional to the TCP speed, SetAO (extrusion: do) sets it "
+        "per move from the motion profile.",
+    )
+    flow_at_print: Positive = Field(
+        default=100.0,
+        description="The flow signal's logical value at print_speed (default 100: percent of the pump "
+        "rate at print speed); the output is this times the speed over print_speed.",
+    )
     start: str = Field(default="jStart", description="jointtarget name of the safe start pose.")
     start_joints: tuple[Angle, Angle, Angle, Angle, Angle, Angle] = Field(
         default=(0.0, 0.0, 0.0, 0.0, 90.0, 0.0),
@@ -277,7 +290,7 @@ class RapidOptions(_Strict):
             raise _err("rapid.quaternion", list(self.quaternion), f"must have norm 1 (has {n:.6g})")
         return self
 
-    @field_validator("module", "tool", "wobj", "signal", "start", mode="before")
+    @field_validator("module", "tool", "wobj", "signal", "flow_signal", "start", mode="before")
     @classmethod
     def _names(cls, v: Any, info: ValidationInfo) -> str:
         limit = 16 if info.field_name == "module" else 32
@@ -290,7 +303,10 @@ class RapidOptions(_Strict):
         generated = r"print_layer_\d+(_\d+)?|tool0|wobj0|load0|fine|vmax|v\d+|z\d+|"
         generated += re.escape(self.module.lower()) + r"_\d+"
         _distinct(
-            {f"rapid.{k}": getattr(self, k) for k in ("module", "tool", "wobj", "signal", "start")},
+            {
+                f"rapid.{k}": getattr(self, k)
+                for k in ("module", "tool", "wobj", "signal", "flow_signal", "start")
+            },
             own,
             generated,
         )
@@ -318,6 +334,22 @@ class KrlOptions(_Strict):
     output: int = Field(
         strict=True, default=1, ge=1, le=4096, description="$OUT index that switches extrusion."
     )
+    flow_output: int = Field(
+        strict=True,
+        default=1,
+        ge=1,
+        le=32,
+        description="$ANOUT index of the pump rate when process.pump.flow is matched (declared as the "
+        "signal BP_FLOW; ANOUT ON keeps it proportional to $VEL_ACT).",
+    )
+    flow_at_print: float = Field(
+        default=0.8,
+        gt=0,
+        le=1,
+        allow_inf_nan=False,
+        strict=True,
+        description="The flow output's value at print_speed (of its range, -1 to 1: 0.8 = 8 V of 10).",
+    )
     cdis_fraction: Fraction = Field(default=0.1, description="$APO.CDIS as a fraction of the bead width.")
     line_budget: int = Field(
         strict=True, default=5000, ge=50, description="Most motion lines per sub-program."
@@ -333,7 +365,7 @@ class KrlOptions(_Strict):
 
     @model_validator(mode="after")
     def _distinct_names(self) -> KrlOptions:
-        generated = r"bp_(layers|layer_height|bead_width|vel_print|vel_travel|cdis|start)|"
+        generated = r"bp_(layers|layer_height|bead_width|vel_print|vel_travel|cdis|start|flow)|"
         _distinct(
             {"krl.name": self.name, "krl.start": self.start},
             {},
