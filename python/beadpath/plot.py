@@ -116,6 +116,9 @@ def obstacle_colours(
     by their height range are light grey either way: those outside ``kept`` (per list,
     as :func:`layer_masks` gives them, with ``band`` the heights they were kept for;
     default the structure's band, :func:`~beadpath.sceneinfo.kept_masks`)."""
+    from beadpath.plotlib import import_matplotlib
+
+    import_matplotlib()
     from matplotlib.colors import to_rgba
 
     from beadpath.sceneinfo import kept_masks, meets_band
@@ -692,6 +695,9 @@ def plot_result(
     (legs without a path as a dashed chord), the vertices numbered, and the status in
     the title. Equal aspect, mm.
     """
+    from beadpath.plotlib import import_matplotlib
+
+    import_matplotlib()  # first: leanly in the command line (beadpath.plotlib)
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 

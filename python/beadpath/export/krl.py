@@ -6,7 +6,12 @@ pose ``BP_HOME``, a ``PTP`` to the approach point ``BP_START`` at safe height) a
 sub-programs of at most ``line_budget`` motion lines each, called in order; motion is
 ``LIN {X, Y, Z, A, B, C} C_DIS`` (or ``CIRC``) with ``$VEL.CP`` in m/s. Extrusion is
 ``$OUT[n]`` switched by ``TRIGGER WHEN DISTANCE=0`` so the advance run (and the
-approximation) is not stopped. ``NAME.dat`` (``DEFDAT NAME`` ... ``ENDDAT``) declares
+approximation) is not stopped; before a layer wait the bead's last motion carries a
+``TRIGGER WHEN DISTANCE=1`` that stops the pump its lag ahead of the end, and a bead that
+goes on after the wait restarts the pump and waits its lead first. With
+``process.pump.flow: matched`` the pump rate is ``$ANOUT[flow_output]`` (the signal
+``BP_FLOW``), kept proportional to the actual path speed by ``ANOUT ON ... * $VEL_ACT``.
+``NAME.dat`` (``DEFDAT NAME`` ... ``ENDDAT``) declares
 every position and value the ``.src`` uses: the start pose (``E6AXIS``), the approach
 point (``E6POS``), layers, speeds and ``BP_CDIS``.
 """
@@ -51,6 +56,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         return f"{{X {x},Y {y},Z {z},A {ang},B {b:g},C {c:g}}}"
 
     pump = s.process.pump
+    matched = pump.flow == "matched"
     # the bead starts (ends) at the motion's start point; the pump is switched its dead time ahead
     delay = {True: round(1000 * pump.lead / s.travel_speed), False: round(1000 * pump.lag / s.print_speed)}
     body: list[str] = []
@@ -58,15 +64,34 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
     vel: str | None = None
     approach: tuple[float, float, float] | None = None
     last: tuple[float, float, float] | None = None
+    last_motion: list[int | None] = [None]  # index in body of the last motion statement
 
-    def process(events: list) -> None:
+    def process(events: list, next_prints: bool) -> None:
         nonlocal state
         for e in events:
-            if e.kind == "wait" and state:  # the bead has ended: the pump stops before the wait
-                body.append(f"$OUT[{o.output}] = FALSE")
+            restart = False
+            if e.kind == "wait" and state:
+                # the pump stops before the wait: its lag ahead of the end of the bead's last
+                # motion (WAIT SEC stops the advance run, so that motion ends exactly)
+                off = f"TRIGGER WHEN DISTANCE=1 DELAY={-delay[False]} DO $OUT[{o.output}]=FALSE"
+                k = last_motion[0]
+                if k is None:
+                    body.append(f"$OUT[{o.output}] = FALSE")
+                else:
+                    body.insert(k, off)
+                    last_motion[0] = k + 1
                 state = False
+                restart = next_prints  # the bead goes on after the wait
             if e.kind == "wait":
                 body.append(f"WAIT SEC {e.seconds:.2f} ; layer_time.min: the layer below sets")
+                if restart:
+                    body.append(f"$OUT[{o.output}] = TRUE")
+                    if pump.lead > 0:
+                        body.append(
+                            f"WAIT SEC {delay[True] / 1000:.2f} ; the pump's lead: material arrives as the "
+                            "nozzle moves on"
+                        )
+                    state = True
             elif e.kind == "prime":
                 body.extend(
                     [f"$OUT[{o.output}] = TRUE", f"WAIT SEC {e.seconds:.2f} ; prime: the pump runs first"]
@@ -74,6 +99,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
                 state = True
             elif e.kind == "turn" and last is not None:
                 heading[0] = e.heading
+                last_motion[0] = len(body)
                 body.append(f"LIN {frame(last)} C_DIS ; turn the nozzle in place")
 
     for i, m in enumerate(prog.moves):
@@ -82,7 +108,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
                 approach = m.end
             continue
         if i in prog.events:
-            process(prog.events[i])
+            process(prog.events[i], m.kind == "print")
         if prog.headings is not None:
             heading[0] = prog.headings[i]
         last = m.end
@@ -99,11 +125,13 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
             state = want
         if m.arc is not None and o.arcs == "circ":
             for via, end in _arc_pieces(m.arc, m.start, m.end[2]):
+                last_motion[0] = len(body)
                 body.append(f"CIRC {frame(via, False)}, {frame(end)} C_DIS")
         else:
+            last_motion[0] = len(body)
             body.append(f"LIN {frame(m.end)} C_DIS")
     if len(prog.moves) in prog.events:
-        process(prog.events[len(prog.moves)])
+        process(prog.events[len(prog.moves)], False)
     per = max(10, o.line_budget)
     chunks = [body[i : i + per] for i in range(0, len(body), per)] or [[]]
     subs = [f"{name[: KRL_NAME_LIMIT - len(str(k + 1)) - 2]}_p{k + 1}" for k in range(len(chunks))]
@@ -113,6 +141,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         "&ACCESS RVP",
         "&REL 1",
         f"DEF {name}( )",
+        *([f"SIGNAL BP_FLOW $ANOUT[{o.flow_output}]"] if matched else []),
         f"; beadpath KRL, profile {comment(s.name)}; scene {comment(res.scene.name or '-')}, "
         f"planner {comment(res.planner)}",
         f"; {prog.layers} layers x {prog.layer_height:g} mm, bead {prog.bead_width:g} mm, "
@@ -122,6 +151,14 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         "; The program needs:",
         f";   TOOL_DATA[{o.tool}] (the nozzle) and BASE_DATA[{o.base}] (the workspace frame) measured",
         f";   $OUT[{o.output}]: extrusion on (TRUE) / off (FALSE), wired to the pump or extruder",
+        *(
+            [
+                f";   $ANOUT[{o.flow_output}] (BP_FLOW): the pump rate, {o.flow_at_print:g} of its range at "
+                f"print speed ({s.print_speed:g} mm/s), proportional to $VEL_ACT"
+            ]
+            if matched
+            else []
+        ),
         f";   {home}: the safe start pose (axes, deg; in {name}.dat), reached by PTP first; "
         "check it for your cell",
         f";   {name}.dat beside this file",
@@ -136,10 +173,19 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         "$VEL.CP = BP_VEL_TRAVEL",
         f"PTP {home} ; the safe start pose",
     ]
+    if matched:
+        # the rate follows the actual path speed ($VEL_ACT, m/s), its lag ahead (at most the 0.2 s
+        # the controller accepts); the pump itself is switched by $OUT
+        factor = o.flow_at_print / (s.print_speed / 1000)
+        ahead = min(delay[False] / 1000, 0.2)
+        src.append(
+            f"ANOUT ON BP_FLOW = {factor:.5g} * $VEL_ACT DELAY={-ahead:.3f} MINIMUM=0.0 MAXIMUM=1.0"
+            " ; the pump rate follows the speed"
+        )
     if approach is not None:
         src.append("PTP BP_START ; approach at safe height")
     src += [f"{sub}( )" for sub in subs]
-    src += [f"$OUT[{o.output}] = FALSE", "END", ""]
+    src += [f"$OUT[{o.output}] = FALSE", *(["ANOUT OFF BP_FLOW"] if matched else []), "END", ""]
     for sub, chunk in zip(subs, chunks, strict=False):
         src += [f"DEF {sub}( )", *chunk, "END", ""]
     dat = [

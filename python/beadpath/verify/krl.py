@@ -5,8 +5,10 @@ Reads ``NAME.src`` (and ``NAME.dat`` beside it for declared positions), runs the
 ``PTP``/``LIN``/``CIRC`` to aggregates (``{X .., Y .., Z ..}``, partial ones keep the other
 components) or declared ``E6POS``/``POS``/``FRAME`` names, ``LIN_REL``/``PTP_REL``,
 ``$OUT[n]=TRUE|FALSE`` and ``TRIGGER WHEN DISTANCE=0|1 ... DO $OUT[n]=...`` (0: at the
-start of the next motion, 1: at its end). A motion to joint angles makes the position
-unknown; other motion (``SPLINE``, ``SLIN``, ``CIRC_REL``, ...), calls to unknown
+start of the next motion, 1: at its end); ``ANOUT ON``/``OFF`` (an analog output that
+follows the speed) neither moves nor switches extrusion and is skipped. A motion to
+joint angles makes the position unknown; other motion (``SPLINE``, ``SLIN``, ``CIRC_REL``,
+...), calls to unknown
 sub-programs, assignments to declared positions and a ``$BASE``/``$TOOL`` change after
 motion began are recorded as unsupported. Coordinates are read in the base, which must be
 the workspace frame. ``PTP`` is checked as a straight line (its real path is not); the
@@ -34,7 +36,7 @@ _AXIS = re.compile(r"[AE]\d")
 _HARMLESS = re.compile(
     r"^(WAIT|HALT|BAS|DECL|INT|REAL|BOOL|CHAR|E6POS|POS|FRAME|E6AXIS|AXIS|IF|THEN|ELSE|ENDIF|FOR|"
     r"ENDFOR|WHILE|ENDWHILE|LOOP|ENDLOOP|REPEAT|UNTIL|SWITCH|CASE|DEFAULT|ENDSWITCH|EXIT|CONTINUE|"
-    r"RETURN|GLOBAL|INTERRUPT|PULSE|SIGNAL|ENUM|STRUC)\b",
+    r"RETURN|GLOBAL|INTERRUPT|PULSE|SIGNAL|ENUM|STRUC|ANOUT)\b",
     re.I,
 )
 

@@ -4,7 +4,8 @@ Reads modules (the given file; ``PROC``s it calls but does not define are looked
 the other ``.mod``/``.modx`` files of its directory) and runs ``main`` (or the first
 ``PROC``) statement by statement: ``MoveL``/``MoveC``/``MoveJ``, ``TriggL``/``TriggC``,
 ``SetDO``/``Set``/``Reset``, ``TriggIO`` and ``TriggEquip`` (the event where the
-equipment acts, its lag ahead of it not modelled), procedure calls, ``robtarget`` declarations and
+equipment acts, its lag ahead of it not modelled), ``TriggSpeed`` (an analog output
+that follows the speed: noted, it does not switch extrusion), procedure calls, ``robtarget`` declarations and
 ``Offs(...)``; instructions that neither move nor extrude (:data:`HARMLESS`) are skipped;
 any other instruction (``MoveLDO``, ``SearchL``, an unknown procedure, an assignment of a
 position) is recorded as unsupported.
@@ -215,6 +216,7 @@ def parse_rapid(path: str | Path, signal: str = "doExtrude") -> ParsedProgram:
     sig = signal.lower()
     triggers: dict[str, tuple[bool, bool]] = {}  # name -> (at start, value)
     state = {"on": False, "pos": None, "seen": False}
+    speed_ao: list[str] = []  # analog outputs that follow the TCP speed (TriggSpeed)
 
     def move(st: _Stmt, end, printing: bool, via=None) -> None:
         start = state["pos"]
@@ -278,6 +280,11 @@ def parse_rapid(path: str | Path, signal: str = "doExtrude") -> ParsedProgram:
                 target = st.text.split(":=", 1)[0].strip().split(".")[0].split("{")[0].lower()
                 if target in mod.targets or re.search(r"robt|offs|reltool|\[\s*\[", st.text, re.I):
                     prog.unsupported(st.file, st.line, st.text, "assigns a position verify does not follow")
+            elif word == "triggspeed":
+                # an analog output proportional to the TCP speed (the pump rate): it neither
+                # moves nor switches the extrusion output
+                if len(args) > 3 and args[3].strip() not in speed_ao:
+                    speed_ao.append(args[3].strip())
             elif word in ("triggio", "triggequip"):
                 # TriggEquip: the event's place on the path is where the equipment acts (the
                 # bead starts or ends); its EquipLag only tells the controller to switch early
@@ -301,4 +308,6 @@ def parse_rapid(path: str | Path, signal: str = "doExtrude") -> ParsedProgram:
         prog.notes.append(f"{mod.flow} IF/FOR/WHILE/TEST blocks were read once, in order, not simulated")
     if not state["seen"]:
         prog.notes.append(f"signal {signal!r} is never set: every move is treated as travel")
+    if speed_ao:
+        prog.notes.append(f"the analog output {', '.join(speed_ao)} follows the TCP speed (TriggSpeed)")
     return prog
