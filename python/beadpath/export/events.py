@@ -421,7 +421,7 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
         hint = (
             "set process.pump.flow: matched to follow the speed"
             if gcode
-            else "the output is on or off; process.pump.flow: matched adds an analog rate"
+            else "the output is on or off"
         )
         prog.notes.append(
             f"flow constant: the bead widens where the machine slows down (to {timing.bead_width_max:.1f} mm "
