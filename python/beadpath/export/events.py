@@ -418,11 +418,7 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
             "so the bead keeps its width"
         )
     elif not gcode or pump.on_command:  # a pump switched on and off runs at one rate
-        hint = (
-            "set process.pump.flow: matched to follow the speed"
-            if gcode
-            else "the output is on or off"
-        )
+        hint = "set process.pump.flow: matched to follow the speed" if gcode else "the output is on or off"
         prog.notes.append(
             f"flow constant: the bead widens where the machine slows down (to {timing.bead_width_max:.1f} mm "
             f"at the slowest point; {hint})"
