@@ -15,7 +15,6 @@ from typing import Annotated, Any
 import typer
 from typer.core import TyperGroup
 
-from beadpath.cli.common import EXIT_BAD_INPUT, err_console
 from beadpath.errors import BeadpathError
 
 __all__ = ["COMMANDS", "app", "main"]
@@ -157,9 +156,15 @@ def _build(name: str, module: str, attr: str, markup: Any) -> Any:
     return get_command_from_info(info, pretty_exceptions_short=True, rich_markup_mode=markup)
 
 
+#: The help's markup: ``None``, click's plain help. With rich's boxed help (``"rich"``) a
+#: ``--help`` imports ``typer.rich_utils`` (rich's console, markdown, syntax, traceback:
+#: 42 % of the instructions of ``beadpath --help``); the commands' tables still use rich.
+HELP_MARKUP: Any = None
+
 app = typer.Typer(
     help="beadpath: obstacle-avoiding toolpaths for robotic additive manufacturing.",
     no_args_is_help=True,
+    rich_markup_mode=HELP_MARKUP,
     pretty_exceptions_enable=False,
     add_completion=False,
     cls=_LazyGroup,
@@ -190,5 +195,7 @@ def main() -> None:
     try:
         app()
     except BeadpathError as exc:  # anything that slipped past a command's own handling
+        from beadpath.cli.common import EXIT_BAD_INPUT, err_console  # rich: not for --help
+
         err_console.print(f"error: {exc}", highlight=False, markup=False)
         sys.exit(EXIT_BAD_INPUT)

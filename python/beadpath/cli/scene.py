@@ -25,7 +25,9 @@ IMPORT_FORMAT_NAMES: tuple[str, ...] = ("dxf", "ros", "geojson", "ifc", "las", "
 __all__ = ["scene_app", "scene_import", "scene_info", "scene_paper", "scene_plot", "scene_schema"]
 
 scene_app = typer.Typer(
-    help="Make scene files and their schema; show what a scene holds.", no_args_is_help=True
+    help="Make scene files and their schema; show what a scene holds.",
+    no_args_is_help=True,
+    rich_markup_mode=None,
 )
 
 

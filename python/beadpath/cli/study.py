@@ -28,7 +28,9 @@ MAX_SEEDS = 100_000
 __all__ = ["study_app"]
 
 study_app = typer.Typer(
-    help="Run the paper's study or your own: resumable, parallel, on Dask.", no_args_is_help=True
+    help="Run the paper's study or your own: resumable, parallel, on Dask.",
+    no_args_is_help=True,
+    rich_markup_mode=None,
 )
 #: The progress bar's console (stderr, its own width).
 _err = Console(stderr=True)
