@@ -1,5 +1,6 @@
 """Everyday latency from a cold start: ``import beadpath``, ``beadpath --help`` and
-``--version``, and ``beadpath plan`` without plots on the paper's four headline cases; source
+``--version``, ``beadpath plan`` without plots on the paper's four headline cases and with
+its figures on ``examples/site-columns-and-walls.yaml`` (:data:`PLOT_CASE`); source
 trees alternated round after round in fresh processes, median and minimum per command.
 
 ``python -m benchmarks.startup --rounds 9 old=/path/to/old/python new=python``
@@ -40,6 +41,9 @@ CASES = (
     ("periodic", "open", 128),
     ("periodic", "closed", 128),
 )
+#: The case planned with its figures (``plot.png``, ``plot.svg``, ``view.html``): issue 18's
+#: "``beadpath plan`` on a headline case, plots included, under 1 s".
+PLOT_CASE = Path(__file__).resolve().parents[1] / "examples" / "site-columns-and-walls.yaml"
 #: The label of ``import beadpath`` timed from outside and by ``-X importtime``.
 IMPORT = "import beadpath"
 IMPORTTIME = "import beadpath (-X importtime)"
@@ -117,6 +121,8 @@ def main(argv: list[str] | None = None) -> None:
     cases = [] if a.no_plan else write_cases(work)
     runs: list[tuple[str, tuple[str, ...]]] = [(" ".join(c), c) for c in COMMANDS]
     runs += [(f"plan {label}", ("plan", str(p), "--no-plot", "--planner", a.planner)) for label, p in cases]
+    if not a.no_plan:
+        runs.append((f"plan {PLOT_CASE.stem} + plots", ("plan", str(PLOT_CASE), "--planner", a.planner)))
     labels = [IMPORT, IMPORTTIME, *(r[0] for r in runs)]
     times: dict[tuple[str, str], list[float]] = {(n, lab): [] for n, _ in trees for lab in labels}
     for k in range(a.warmup + a.rounds):
