@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::geometry::Point;
 use crate::metrics::{self, Metrics};
 use crate::path::{Element, Toolpath};
-use crate::planning::{self, Params, Planner};
+use crate::planning::{self, LegPlan, Params, Planner};
 use crate::structure::{self, PlanOptions, Structure, StructurePlan};
 
 /// A stable name of an obstacle of a [`Site`], never reused.
@@ -139,10 +139,10 @@ impl Site {
     /// # Errors
     /// [`Error::InvalidInput`] for a malformed obstacle (the site is unchanged).
     pub fn insert(&mut self, obstacle: Obstacle) -> Result<ObstacleId> {
-        let mut obstacles = self.env.obstacles().to_vec();
-        let bbox = obstacle.bbox();
-        obstacles.push(obstacle);
-        self.rebuild(obstacles, bbox)?;
+        let (lo, hi) = obstacle.bbox();
+        // added after the others, into the index in place ([`Environment::push`])
+        self.env.push(obstacle)?;
+        self.changed((lo, hi));
         let id = self.next_id;
         self.next_id += 1;
         self.ids.push(id);
@@ -206,9 +206,16 @@ impl Site {
     /// takes the edges that are no longer clear out of its roadmap); the others are
     /// prepared again when next asked.
     fn rebuild(&mut self, obstacles: Vec<Obstacle>, (lo, hi): (Point, Point)) -> Result<()> {
-        let env = Environment::new(self.width, self.height, self.clearance, obstacles)?;
+        self.env = Environment::new(self.width, self.height, self.clearance, obstacles)?;
+        self.changed((lo, hi));
+        Ok(())
+    }
+
+    /// A new revision: the environment changed within the box `(lo, hi)`; with
+    /// [`Site::repair_searches`], each planner prepared on the last revision is
+    /// updated for the new one where it can.
+    fn changed(&mut self, (lo, hi): (Point, Point)) {
         let old = self.revision;
-        self.env = env;
         self.revision += 1;
         if self.repair {
             for k in &mut self.kept {
@@ -217,7 +224,6 @@ impl Site {
                 }
             }
         }
-        Ok(())
     }
 
     /// Plan a structure on the current site, as [`structure::plan_structure`], with
@@ -260,6 +266,81 @@ impl Site {
     ) -> Result<StructurePlan> {
         structure.validate(&self.env)?;
         options.validate()?;
+        let (mut kept, setup_s) = self.ready(planner, params, options)?;
+        let plan = structure::plan_legs_among(
+            &self.env,
+            structure,
+            (kept.name, kept.params.clone()),
+            &mut *kept.planner,
+            setup_s,
+            options,
+            earlier,
+            names,
+            prefix,
+        );
+        if plan.prepared_on != self.env.id() {
+            // a leg planned around beads: prepared last on its environment, not the site's
+            kept.revision = None;
+        }
+        self.put_back(kept);
+        Ok(plan)
+    }
+
+    /// One leg from `start` to `goal` with the planner kept on the site: its own query
+    /// (the vertex checks, the planner, the exact check of its path, the smoothing of
+    /// `options`), without the structure's metrics, machine points and bead checks that
+    /// [`Site::plan_structure`] adds. The leg's seed is the one
+    /// [`Site::plan_structure`] gives a structure's first leg.
+    ///
+    /// ```
+    /// use beadpath_core::geometry::Point;
+    /// use beadpath_core::planning::PlanStatus;
+    /// use beadpath_core::site::Site;
+    /// use beadpath_core::structure::PlanOptions;
+    /// let mut site = Site::new(800.0, 800.0, 20.0, beadpath_core::fixtures::periodic(8, 16)).unwrap();
+    /// let (a, b) = (Point::new(100.0, 400.0), Point::new(700.0, 400.0));
+    /// let leg = site.query("tangent", &[], (a, b), &PlanOptions::default()).unwrap();
+    /// assert_eq!(leg.status, PlanStatus::Exact);
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] for an unknown planner, bad parameters or options, or a
+    /// point outside the workspace; as [`Planner::prepare`].
+    pub fn query(
+        &mut self,
+        planner: &str,
+        params: &[(String, f64)],
+        (start, goal): (Point, Point),
+        options: &PlanOptions,
+    ) -> Result<LegPlan> {
+        Structure {
+            vertices: vec![start, goal],
+            closed: false,
+        }
+        .validate(&self.env)?;
+        options.validate()?;
+        let (mut kept, _) = self.ready(planner, params, options)?;
+        let (plan, _) = structure::plan_leg(
+            &self.env,
+            (start, goal),
+            planning::mix_seed(options.seed, 0),
+            &mut *kept.planner,
+            options,
+            std::time::Instant::now(),
+        );
+        self.put_back(kept);
+        Ok(plan)
+    }
+
+    /// The planner kept for this configuration (taken out of the site; give it back
+    /// with [`Site::put_back`]), prepared on the current revision, and the seconds its
+    /// preparation took now (0 when it was ready).
+    fn ready(
+        &mut self,
+        planner: &str,
+        params: &[(String, f64)],
+        options: &PlanOptions,
+    ) -> Result<(Kept, f64)> {
         let spec = planning::find(planner)?;
         let found = self
             .kept
@@ -289,27 +370,16 @@ impl Site {
             kept.revision = Some(self.revision);
             s
         };
-        let plan = structure::plan_legs_among(
-            &self.env,
-            structure,
-            (kept.name, kept.params.clone()),
-            &mut *kept.planner,
-            setup_s,
-            options,
-            earlier,
-            names,
-            prefix,
-        );
-        if plan.prepared_on != self.env.id() {
-            // a leg planned around beads: prepared last on its environment, not the site's
-            kept.revision = None;
-        }
-        // most recently used last; the oldest goes when too many are kept
+        Ok((kept, setup_s))
+    }
+
+    /// Keep `kept` as the most recently used configuration (the oldest goes when too
+    /// many are kept).
+    fn put_back(&mut self, kept: Kept) {
         self.kept.push(kept);
         if self.kept.len() > MAX_KEPT {
             self.kept.remove(0);
         }
-        Ok(plan)
     }
 }
 
@@ -587,5 +657,106 @@ mod tests {
             )
             .unwrap();
         assert_eq!(plan.status, PlanStatus::Exact);
+    }
+
+    /// Circles added one at a time to a repairing site keep `tangent`'s scene and the
+    /// lists that have not seen them ([`Planner::update`]): every query after each change
+    /// answers as a fresh site of the same obstacles (same status, same length), also
+    /// when the new circle lies on the path just planned, touches another inflated
+    /// obstacle exactly (gap of twice the clearance), or puts a vertex exactly at the
+    /// clearance; and the kept planner is never prepared again.
+    #[test]
+    fn kept_tangent_lists_plan_like_fresh_ones_after_added_circles() {
+        let mut rng = crate::fixtures::SplitMix64(0x5EED_7A46);
+        let options = PlanOptions::default();
+        let c = 20.0;
+        for case in 0..8 {
+            let side = if case % 4 == 3 { 3200.0 } else { 800.0 };
+            let n = if case % 4 == 3 { 1024 } else { 40 + 20 * case };
+            let obs = fixtures::random_points(n, side, side, case as u64 + 1);
+            let mut site = Site::new(side, side, c, obs).unwrap();
+            site.repair_searches(true);
+            let clear_point = |site: &Site, rng: &mut crate::fixtures::SplitMix64| loop {
+                let p = Point::new(rng.range(1.0, side - 1.0), rng.range(1.0, side - 1.0));
+                if site.environment().point_clear(p) {
+                    break p;
+                }
+            };
+            let (mut a, mut b) = (clear_point(&site, &mut rng), clear_point(&site, &mut rng));
+            let mut last: Option<LegPlan> = None;
+            for step in 0..30 {
+                let kept = site.query("tangent", &[], (a, b), &options).unwrap();
+                let mut fresh_site =
+                    Site::new(side, side, c, site.environment().obstacles().to_vec()).unwrap();
+                let fresh = fresh_site.query("tangent", &[], (a, b), &options).unwrap();
+                let what = format!(
+                    "case {case} step {step}: {} / {}",
+                    kept.reason, fresh.reason
+                );
+                assert_eq!(kept.status, fresh.status, "{what}");
+                let (x, y) = (kept.path.length(), fresh.path.length());
+                assert!((x - y).abs() <= 1e-9 * y.max(1.0), "{what}: {x} vs {y}");
+                for e in &kept.path.elements {
+                    let clear = match e {
+                        Element::Line(seg) => site.environment().segment_clear(seg.a, seg.b),
+                        Element::Arc(arc) => site.environment().arc_clear(arc),
+                    };
+                    assert!(clear, "{what}");
+                }
+                if kept.status == PlanStatus::Exact {
+                    last = Some(kept);
+                }
+                // the next circle: on the last path, touching an obstacle's inflated
+                // disc, exactly at the clearance from the next start, or anywhere
+                let kind = step % 4;
+                let o = match (&last, kind) {
+                    (Some(p), 0) => {
+                        let pts = p.path.points(5.0);
+                        let q = pts[(rng.unit() * pts.len() as f64) as usize % pts.len()];
+                        circle(q.x, q.y, rng.range(0.0, 12.0))
+                    }
+                    (_, 1) => {
+                        let env = site.environment();
+                        let k = (rng.unit() * env.obstacles().len() as f64) as usize;
+                        match &env.obstacles()[k % env.obstacles().len()] {
+                            Obstacle::Circle { center, radius } => {
+                                let r = rng.range(0.0, 10.0);
+                                let u = Point::from_angle(rng.range(0.0, std::f64::consts::TAU));
+                                let q = *center + u * (radius + r + 2.0 * c);
+                                circle(q.x, q.y, r)
+                            }
+                            Obstacle::Polygon(_) => circle(side / 2.0, side / 2.0, 1.0),
+                        }
+                    }
+                    (_, 2) => {
+                        let u = Point::from_angle(rng.range(0.0, std::f64::consts::TAU));
+                        let r = rng.range(0.0, 10.0);
+                        let q = a + u * (r + c);
+                        circle(q.x, q.y, r)
+                    }
+                    _ => circle(
+                        rng.range(0.0, side),
+                        rng.range(0.0, side),
+                        rng.range(0.0, 15.0),
+                    ),
+                };
+                let before = site.revision();
+                if site.insert(o).is_err() {
+                    continue;
+                }
+                assert_eq!(site.revision(), before + 1);
+                assert!(
+                    site.kept.iter().all(|k| k.revision == Some(site.revision)),
+                    "{what}"
+                );
+                // the next leg: from a point of the path (the nozzle), or new ends
+                if !site.environment().point_clear(a) || rng.unit() < 0.3 {
+                    a = clear_point(&site, &mut rng);
+                }
+                if !site.environment().point_clear(b) || rng.unit() < 0.3 {
+                    b = clear_point(&site, &mut rng);
+                }
+            }
+        }
     }
 }

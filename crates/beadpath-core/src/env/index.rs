@@ -136,6 +136,53 @@ impl SpatialHash {
         me
     }
 
+    /// Register obstacle `index` (the last of the obstacles, `o`) in every cell its
+    /// clearance-inflated bounding box touches, at the end of each cell's list: the
+    /// lists then hold what [`SpatialHash::build`] on the longer obstacle list would put
+    /// in cells of this size, in the same order. The cell size stays the one chosen for
+    /// the obstacles of the build (every query stays exact; only their cost depends on
+    /// the size). Costs one move of the entries after each cell touched.
+    pub fn insert(&mut self, index: u32, o: &Obstacle, clearance: f64, eps: f64) {
+        let (lo, hi) = o.bbox();
+        let (i0, i1, j0, j1) = self.cell_range(
+            Point::new(lo.x - clearance, lo.y - clearance),
+            Point::new(hi.x + clearance, hi.y + clearance),
+        );
+        let screen = Screen::new(o, clearance, eps);
+        let cells = (i1 - i0 + 1) * (j1 - j0 + 1);
+        // in place, from the back: the entries after each touched cell move up by the
+        // number of touched cells up to it, the new entry goes after the cell's own
+        let old = self.items.len();
+        self.items.resize(old + cells, index);
+        self.screens.resize(old + cells, screen);
+        let (mut src_end, mut dst_end) = (old, old + cells);
+        for j in (j0..=j1).rev() {
+            for i in (i0..=i1).rev() {
+                let end = self.start[j * self.nx + i + 1] as usize;
+                let len = src_end - end;
+                self.items.copy_within(end..src_end, dst_end - len);
+                self.screens.copy_within(end..src_end, dst_end - len);
+                dst_end -= len + 1;
+                self.items[dst_end] = index;
+                self.screens[dst_end] = screen;
+                src_end = end;
+            }
+        }
+        // each cell's end moves up by the touched cells up to it
+        let mut added = 0;
+        for k in j0 * self.nx + i0..self.nx * self.ny {
+            let (i, j) = (k % self.nx, k / self.nx);
+            if j > j1 {
+                for s in &mut self.start[k + 1..] {
+                    *s += added;
+                }
+                break;
+            }
+            added += u32::from((i0..=i1).contains(&i));
+            self.start[k + 1] += added;
+        }
+    }
+
     /// Obstacle and screen of entry `k` of the cell lists.
     #[inline]
     pub fn entry(&self, k: usize) -> (u32, &Screen) {

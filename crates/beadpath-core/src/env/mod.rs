@@ -139,6 +139,8 @@ pub struct Environment {
     index: SpatialHash,
     /// The number, in what the user gave, of each obstacle's owner (empty: each its own).
     owners: Vec<usize>,
+    /// How many of the obstacles are circles (each kind is numbered on its own).
+    circles: usize,
 }
 
 /// Index of the obstacle nearest to a point and the distance to its region.
@@ -148,6 +150,12 @@ pub struct Nearest {
     pub index: usize,
     /// Distance from the point to the obstacle region (mm).
     pub distance: f64,
+}
+
+/// A new environment identity (see [`Environment::id`]).
+fn next_id() -> u64 {
+    static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+    NEXT_ID.fetch_add(1, Ordering::Relaxed)
 }
 
 impl Environment {
@@ -202,15 +210,15 @@ impl Environment {
             *counter += 1;
         }
         let index = SpatialHash::build(width, height, clearance, CLEARANCE_EPS, &obstacles);
-        static NEXT_ID: AtomicU64 = AtomicU64::new(1);
         Ok(Self {
-            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            id: next_id(),
             width,
             height,
             clearance,
             obstacles,
             index,
             owners: Vec::new(),
+            circles,
         })
     }
 
@@ -235,6 +243,46 @@ impl Environment {
             env.owners = owners;
         }
         Ok(env)
+    }
+
+    /// Add `obstacle` after the others: the environment is then the one
+    /// [`Environment::new`] would make of the longer list (the same answers to every
+    /// query), with a new [`Environment::id`], at the cost of one insertion into the
+    /// index instead of a new index (its cells keep their size). For a site that
+    /// changes as obstacles appear ([`crate::site::Site::insert`]).
+    ///
+    /// ```
+    /// use beadpath_core::env::{Environment, Obstacle};
+    /// use beadpath_core::geometry::Point;
+    /// let mut env = Environment::new(100.0, 100.0, 5.0, vec![]).unwrap();
+    /// let before = env.id();
+    /// env.push(Obstacle::Circle { center: Point::new(50.0, 50.0), radius: 10.0 }).unwrap();
+    /// assert!(!env.point_clear(Point::new(50.0, 64.0)) && env.id() != before);
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming the obstacle (`obstacles.circles[i]`, numbered
+    /// among those of its kind) when it is malformed; the environment is unchanged.
+    pub fn push(&mut self, obstacle: Obstacle) -> Result<()> {
+        let circle = matches!(obstacle, Obstacle::Circle { .. });
+        let same_kind = if circle {
+            self.circles
+        } else {
+            self.obstacles.len() - self.circles
+        };
+        obstacle.validate(same_kind)?;
+        let index = u32::try_from(self.obstacles.len())
+            .map_err(|_| Error::invalid("obstacles", self.obstacles.len(), "too many obstacles"))?;
+        self.index
+            .insert(index, &obstacle, self.clearance, CLEARANCE_EPS);
+        if !self.owners.is_empty() {
+            self.owners
+                .push(self.owners.iter().max().map_or(0, |m| m + 1));
+        }
+        self.obstacles.push(obstacle);
+        self.circles += usize::from(circle);
+        self.id = next_id();
+        Ok(())
     }
 
     /// The same obstacles (and owners) with another `clearance`.
@@ -665,6 +713,58 @@ mod tests {
             let env = Environment::new(200.0, 200.0, c, obs).unwrap();
             prop_assert_eq!(env.segment_clear(a, b), reference_clear(&env, a, b));
             prop_assert_eq!(env.segment_clear(b, a), reference_clear(&env, b, a));
+        }
+
+        /// An environment grown by `push` answers every query as the one built with
+        /// all the obstacles at once: points, segments (short, long, grazing the new
+        /// obstacle), arcs and distances; and a malformed pushed obstacle is refused by
+        /// name with the environment unchanged.
+        #[test]
+        fn pushed_obstacles_answer_as_a_fresh_build(
+            obs in scene(),
+            more in scene(),
+            c in prop_oneof![Just(0.0), 0.0..25.0f64],
+            queries in prop::collection::vec(
+                ((-5.0..205.0f64, -5.0..205.0f64), (-1.0..1.0f64, -1.0..1.0f64), 0.0..120.0f64),
+                24,
+            ),
+        ) {
+            let mut grown = Environment::new(200.0, 200.0, c, obs.clone()).unwrap();
+            let mut all = obs;
+            for o in more.into_iter().take(12) {
+                let id = grown.id();
+                grown.push(o.clone()).unwrap();
+                prop_assert_ne!(id, grown.id());
+                all.push(o);
+            }
+            let fresh = Environment::new(200.0, 200.0, c, all).unwrap();
+            prop_assert_eq!(grown.obstacles(), fresh.obstacles());
+            let last = fresh.obstacles().last().cloned();
+            for ((ax, ay), (vx, vy), len) in queries {
+                let a = Point::new(ax, ay);
+                let b = a + Point::new(vx, vy) * len;
+                prop_assert_eq!(grown.point_clear(a), fresh.point_clear(a));
+                prop_assert_eq!(grown.segment_clear(a, b), fresh.segment_clear(a, b));
+                prop_assert_eq!(grown.segment_clear(a, b), reference_clear(&fresh, a, b));
+                // the margin test may leave undecided what its cells do not screen: sound
+                prop_assert!(!grown.segment_clear_with_margin(a, b) || reference_clear(&fresh, a, b));
+                prop_assert_eq!(grown.point_distance(a), fresh.point_distance(a));
+                let arc = Arc::new(a, 5.0 + len * 0.2, vx * 3.0, vy * 6.0);
+                prop_assert_eq!(grown.arc_clear(&arc), fresh.arc_clear(&arc));
+                // a segment that grazes the last obstacle pushed
+                if let Some(o) = &last {
+                    let (lo, hi) = o.bbox();
+                    let mid = (lo + hi) * 0.5;
+                    let p = Point::new(mid.x + vx * 40.0, hi.y + c);
+                    let q = Point::new(mid.x - vx * 40.0, hi.y + c);
+                    prop_assert_eq!(grown.segment_clear(p, q), fresh.segment_clear(p, q));
+                }
+            }
+            let bad = Obstacle::Circle { center: Point::new(f64::NAN, 1.0), radius: 1.0 };
+            let n = grown.obstacles().len();
+            let err = grown.push(bad).unwrap_err().to_string();
+            prop_assert!(err.contains("obstacles.circles["), "{}", err);
+            prop_assert_eq!(grown.obstacles().len(), n);
         }
     }
 }

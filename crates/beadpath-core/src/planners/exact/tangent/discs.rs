@@ -63,13 +63,11 @@ impl DiscGrid {
             size,
             nx,
             ny,
-            outside: discs.iter().any(|d| {
-                let (x, y) = (d.center.x, d.center.y);
-                !(x >= 0.0 && y >= 0.0 && x < nx as f64 * size && y < ny as f64 * size)
-            }),
+            outside: false,
             start: vec![0; nx * ny + 1],
             items: vec![0; discs.len()],
         };
+        g.outside = discs.iter().any(|d| !g.holds(d.center));
         let cells: Vec<usize> = discs
             .iter()
             .map(|d| {
@@ -89,6 +87,26 @@ impl DiscGrid {
             fill[k] += 1;
         }
         g
+    }
+
+    /// Bucket disc `k` (centre `center`, inside the cells' extent) at the end of its
+    /// cell's list, as [`DiscGrid::build`] on the longer disc list would in cells of
+    /// this size.
+    pub(super) fn insert(&mut self, k: u32, center: Point) {
+        let (i, j) = self.cell(center);
+        let cell = j * self.nx + i;
+        self.items.insert(self.start[cell + 1] as usize, k);
+        for s in &mut self.start[cell + 1..] {
+            *s += 1;
+        }
+    }
+
+    /// True when `p` lies inside the cells' extent (its cell holds it unclamped).
+    pub(super) fn holds(&self, p: Point) -> bool {
+        p.x >= 0.0
+            && p.y >= 0.0
+            && p.x < self.nx as f64 * self.size
+            && p.y < self.ny as f64 * self.size
     }
 
     pub(super) fn axis(v: f64, size: f64, n: usize) -> usize {

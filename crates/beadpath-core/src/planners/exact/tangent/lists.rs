@@ -77,6 +77,10 @@ pub(super) struct TanList {
     pub(super) seg: Vec<u8>,
     /// A tangent was dropped at the workspace edge, or had an end beyond it.
     pub(super) wall: bool,
+    /// Rings of the bucket grid visited so far (`0..rings`).
+    pub(super) rings: usize,
+    /// The longest tangent of the list (0 when none).
+    pub(super) longest: f64,
     /// `None` once complete.
     pub(super) build: Option<Box<Build>>,
 }
@@ -152,6 +156,8 @@ impl TanList {
             tans: Vec::with_capacity(LIST_CAPACITY),
             seg: Vec::with_capacity(LIST_CAPACITY),
             wall: false,
+            rings: 0,
+            longest: 0.0,
             build: Some(Box::new(Build {
                 cov,
                 next: 0,
@@ -186,7 +192,9 @@ impl TanList {
         }
         scene.visit_ring((center, s), r, &wanted, &mut b.cov, cands, spans);
         b.next += 1;
+        self.rings = b.next;
         b.last_bound.set(None);
+        let had = self.tans.len();
         for cand in cands.iter() {
             if cand.disc == self.skip {
                 continue;
@@ -249,6 +257,9 @@ impl TanList {
                     b.kept.push(judged);
                 }
             }
+        }
+        for t in &self.tans[had..] {
+            self.longest = self.longest.max(t.len);
         }
         // close the bins whose rays are all blocked before any unvisited disc; once
         // all are, the list holds every tangent a complete build would keep (an
@@ -399,6 +410,67 @@ impl ListCache {
             lists: Vec::new(),
             cands: Vec::new(),
             spans: Vec::new(),
+        }
+    }
+
+    /// Make the lists those of `scene` after its wrap disc `k` was added
+    /// ([`Scene::add_last_circle`], with the `extra` rings of its radius), as if built
+    /// on it: a list that has visited the disc's bucket cell, or comes within `extra`
+    /// rings of it (whose tangents and coverage it would change) is dropped, to
+    /// be built again when next needed; a list that has not would find it in a ring
+    /// still to visit, so it stays, but every tangent of it judged clear that passes
+    /// within the new disc's radius is judged again by the search. (A tangent judged
+    /// blocked stays so: an obstacle added blocks, it never clears.) The lists dropped.
+    pub(super) fn note_added(&mut self, scene: &Scene, (k, extra): (u32, usize)) -> usize {
+        let disc = scene.discs[k as usize];
+        self.of.resize(2 * scene.discs.len(), NONE);
+        // a margin far above the rounding of the distances, far below any length
+        let reach = disc.radius + 1e-6 * (1.0 + disc.radius);
+        let (ci, cj) = scene.grid.cell(disc.center);
+        let mut dropped = 0;
+        for list in &mut self.lists {
+            if list.rings == 0 {
+                continue; // dropped before
+            }
+            let (li, lj) = scene.grid.cell(list.center);
+            if ci.abs_diff(li).max(cj.abs_diff(lj)) < list.rings + extra {
+                // the source disc's slot: lists of the cache all have one
+                let slot = list.skip as usize * 2 + usize::from(list.ccw);
+                self.of[slot] = NONE;
+                *list = TanList::dropped();
+                dropped += 1;
+                continue;
+            }
+            // every tangent lies within its length and the source's radius of the centre
+            if list.center.dist(disc.center) > list.longest + list.radius + reach {
+                continue;
+            }
+            for (t, seg) in list.tans.iter().zip(&mut list.seg) {
+                if *seg == CLEAR
+                    && crate::geometry::Segment::new(t.from, t.to).dist_point(disc.center) <= reach
+                {
+                    *seg = UNKNOWN;
+                }
+            }
+        }
+        dropped
+    }
+}
+
+impl TanList {
+    /// The empty stand-in of a list dropped from the cache (its memory given back).
+    fn dropped() -> Self {
+        Self {
+            center: Point::new(0.0, 0.0),
+            radius: 0.0,
+            ccw: true,
+            skip: NONE,
+            tans: Vec::new(),
+            seg: Vec::new(),
+            wall: false,
+            rings: 0,
+            longest: 0.0,
+            build: None,
         }
     }
 }

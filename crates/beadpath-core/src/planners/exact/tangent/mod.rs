@@ -135,6 +135,7 @@ fn add(total: &mut crate::planning::PlanStats, more: &crate::planning::PlanStats
     total.expansions += more.expansions;
     total.collision_checks += more.collision_checks;
     total.nodes += more.nodes;
+    total.edges += more.edges;
 }
 
 fn list(ids: &[u32]) -> String {
@@ -152,6 +153,26 @@ impl Planner for TangentPlanner {
         self.lists = ListCache::new(scene.discs.len());
         self.scene = Some(scene);
         Ok(())
+    }
+
+    /// A circle added after the others ([`crate::site::Site::insert`]) joins the
+    /// scene, and only the lists that have visited its bucket cell are built again
+    /// ([`ListCache::note_added`]); any other change prepares the scene again.
+    fn update(&mut self, env: &Environment, _lo: Point, _hi: Point) -> bool {
+        let Some(scene) = self.scene.as_mut() else {
+            return false;
+        };
+        match scene.add_last_circle(env, self.min_radius) {
+            Some(added) => {
+                self.lists.note_added(scene, added);
+                true
+            }
+            None => {
+                self.scene = None;
+                self.lists = ListCache::default();
+                false
+            }
+        }
     }
 
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {

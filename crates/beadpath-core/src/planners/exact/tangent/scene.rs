@@ -42,6 +42,8 @@ pub(super) struct Scene {
     pub(super) bins: &'static BinTables,
     /// [`Environment::id`] of the environment it was built from.
     pub(super) env_id: u64,
+    /// How many obstacles that environment had.
+    pub(super) obstacles: usize,
 }
 
 /// A leg's end that lies inside a wrap disc by no more than the disc's inflation
@@ -181,7 +183,59 @@ impl Scene {
             walls: &bins.walls,
             bins,
             env_id: env.id(),
+            obstacles: env.obstacles().len(),
         }
+    }
+
+    /// Make this the scene of `env`, the environment it was built from with one more
+    /// obstacle after the others: a circle, whose wrap disc is added (bucketed at the
+    /// end of its cell, as a build would). Returns the disc's index (the last) and the
+    /// rings its radius adds to the reach of a list's visited square: a list built
+    /// before rests on every unvisited disc having its centre outside that square and a
+    /// wrap radius of at most [`Scene::max_wrap`], so a larger disc counts as inside the
+    /// square when it lies within that many more rings ([`ListCache::note_added`]).
+    /// `None`, with the scene unchanged, when the change is not that: then build again.
+    ///
+    /// [`ListCache::note_added`]: super::lists::ListCache::note_added
+    pub(super) fn add_last_circle(
+        &mut self,
+        env: &Environment,
+        min_radius: f64,
+    ) -> Option<(u32, usize)> {
+        if env.obstacles().len() != self.obstacles + 1
+            || env.width() != self.width
+            || env.height() != self.height
+        {
+            return None;
+        }
+        let Some(Obstacle::Circle { center, radius }) = env.obstacles().last() else {
+            return None;
+        };
+        let r = radius + env.clearance();
+        let disc = Disc {
+            center: *center,
+            radius: wrap_radius(r.max(min_radius)),
+            block: (r * (1.0 - REL_SHRINK) - ABS_SHRINK).max(0.0),
+            obstacle: u32::try_from(self.obstacles).ok()?,
+            wraps: true,
+        };
+        // a centre outside the cells is clamped into a border cell, whose ring is never
+        // farther from a source than the centre's own: the lists' test below still
+        // holds, and the rings visited from now on are visited whole
+        self.grid.outside |= !self.grid.holds(disc.center);
+        let k = u32::try_from(self.discs.len()).ok()?;
+        let extra = if disc.radius > self.max_wrap {
+            ((disc.radius - self.max_wrap) / self.grid.size).ceil() as usize
+        } else {
+            0
+        };
+        self.max_wrap = self.max_wrap.max(disc.radius);
+        self.discs.push(disc);
+        self.grid.insert(k, disc.center);
+        self.max_reach = self.max_reach.max(disc.radius).max(disc.block);
+        self.obstacles += 1;
+        self.env_id = env.id();
+        Some((k, extra))
     }
 
     /// Visit ring `r` of the bucket grid around the cell of `center` (the cells at
