@@ -1,0 +1,354 @@
+//! Memory of `tangent` at site scale, measured by a counting global allocator in this
+//! bench binary (every byte the process asks the allocator for, live and peak; the
+//! allocator's own overhead and the pages it keeps are not counted).
+//!
+//! The open wall at the paper's density (64 point obstacles per 800 x 800 mm, clearance
+//! 20) on a square site of `n` obstacles, `n` from 1,024 to 65,536 (or the sizes given as
+//! arguments; `quick` for 1,024 and 4,096 only), the leg from (1/8, 1/8) to (7/8, 7/8) of
+//! the site, the first seed whose leg ends are clear. Per size, bytes per obstacle of:
+//!
+//! - `env`: the [`Environment`] (the obstacles it holds and its index), live after the
+//!   build;
+//! - `scene`: what `tangent`'s `prepare` keeps (wrap discs, their bucket grid, the empty
+//!   list cache);
+//! - `leg`: what one leg leaves behind (the tangent lists it built, kept for later legs),
+//!   and `leg peak`: the most held during the leg above what was live before it (the
+//!   search's heap, records, closed set and segment verdicts, dropped at its end);
+//! - `site`: a prepared [`Site`] after 10 legs planned on it with `tangent` (the
+//!   diagonal and 9 seeded legs of at least half the side), all it holds: environment,
+//!   kept planner, scene and lists.
+//!
+//! With `grid`, the grid planners' bytes per lattice node on the same sites (cell 12 mm):
+//! the lattice `prepare` keeps, and the most held during the diagonal leg.
+//! `BEADPATH_MEMORY_SIZES=1` also prints, per stage, the allocation sizes holding the
+//! most bytes (what dominates). Figures are for notes, never for pass/fail.
+//! `cargo bench -p beadpath-core --bench tangent_memory [-- quick] [-- grid] [-- 1024 4096]`.
+
+use beadpath_core::env::{Environment, Obstacle};
+use beadpath_core::fixtures::{random_points, SplitMix64};
+use beadpath_core::geometry::Point;
+use beadpath_core::planning::{registry, LegContext, Planner};
+use beadpath_core::site::Site;
+use beadpath_core::structure::{PlanOptions, Structure};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+use std::time::Instant;
+
+/// Allocation sizes counted one by one; larger ones share the last slot.
+const SIZES: usize = 1 << 15;
+
+/// The system allocator, counting live bytes, their peak and live allocations per size.
+struct Counting;
+
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+/// Live allocations of each size below [`SIZES`].
+static BY_SIZE: [AtomicUsize; SIZES] = [const { AtomicUsize::new(0) }; SIZES];
+/// Live bytes in allocations of [`SIZES`] bytes or more.
+static BIG: AtomicUsize = AtomicUsize::new(0);
+
+fn added(size: usize) {
+    let now = LIVE.fetch_add(size, Relaxed) + size;
+    PEAK.fetch_max(now, Relaxed);
+    if size < SIZES {
+        BY_SIZE[size].fetch_add(1, Relaxed);
+    } else {
+        BIG.fetch_add(size, Relaxed);
+    }
+}
+
+fn removed(size: usize) {
+    LIVE.fetch_sub(size, Relaxed);
+    if size < SIZES {
+        BY_SIZE[size].fetch_sub(1, Relaxed);
+    } else {
+        BIG.fetch_sub(size, Relaxed);
+    }
+}
+
+// SAFETY: every call is passed on to `System` unchanged; only counters are added.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        // SAFETY: the caller's contract for `layout` is the one `System` needs.
+        let p = unsafe { System.alloc(layout) };
+        if !p.is_null() {
+            added(layout.size());
+        }
+        p
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        // SAFETY: as `alloc`.
+        let p = unsafe { System.alloc_zeroed(layout) };
+        if !p.is_null() {
+            added(layout.size());
+        }
+        p
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System` with this `layout` (all allocations do).
+        unsafe { System.dealloc(ptr, layout) };
+        removed(layout.size());
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        // SAFETY: as `dealloc`, and the caller's contract for `new_size`.
+        let p = unsafe { System.realloc(ptr, layout, new_size) };
+        if !p.is_null() {
+            removed(layout.size());
+            added(new_size);
+        }
+        p
+    }
+}
+
+#[global_allocator]
+static ALLOC: Counting = Counting;
+
+/// Live allocations per size and the bytes of the big ones, at one moment.
+struct Snapshot(Vec<usize>, usize);
+
+fn snapshot() -> Snapshot {
+    Snapshot(
+        BY_SIZE.iter().map(|c| c.load(Relaxed)).collect(),
+        BIG.load(Relaxed),
+    )
+}
+
+/// What a stage held: bytes live at its end and the most held during it, both above
+/// what was live when it began.
+struct Held {
+    live: isize,
+    peak: usize,
+    /// Allocation sizes that gained the most live bytes: (size, allocations, bytes);
+    /// size 0 stands for every allocation of [`SIZES`] bytes or more.
+    top: Vec<(usize, isize, isize)>,
+}
+
+/// Run `f`, measuring what it holds (its result is kept: returned with the figures).
+fn measure<T>(f: impl FnOnce() -> T) -> (T, Held) {
+    let before = snapshot();
+    let base = LIVE.load(Relaxed);
+    PEAK.store(base, Relaxed);
+    let out = f();
+    let live = LIVE.load(Relaxed) as isize - base as isize;
+    let peak = PEAK.load(Relaxed) - base;
+    let after = snapshot();
+    let mut top: Vec<(usize, isize, isize)> = (1..SIZES)
+        .filter_map(|s| {
+            let d = after.0[s] as isize - before.0[s] as isize;
+            (d != 0).then_some((s, d, d * s as isize))
+        })
+        .collect();
+    top.push((0, 0, after.1 as isize - before.1 as isize));
+    top.sort_by_key(|t| std::cmp::Reverse(t.2));
+    top.truncate(4);
+    (out, Held { live, peak, top })
+}
+
+fn per(bytes: isize, n: usize) -> f64 {
+    bytes as f64 / n as f64
+}
+
+fn show_top(stage: &str, h: &Held) {
+    if std::env::var_os("BEADPATH_MEMORY_SIZES").is_none() {
+        return;
+    }
+    let parts: Vec<String> = h
+        .top
+        .iter()
+        .filter(|t| t.2 > 0)
+        .map(|&(s, c, b)| {
+            if s == 0 {
+                format!("{:.1} MB in allocations of 32 KiB or more", b as f64 / 1e6)
+            } else {
+                format!("{c} x {s} B = {:.1} MB", b as f64 / 1e6)
+            }
+        })
+        .collect();
+    println!("    {stage}: {}", parts.join("; "));
+}
+
+fn tangent() -> Box<dyn Planner> {
+    let spec = registry().iter().find(|s| s.name == "tangent").unwrap();
+    spec.instantiate(&[]).unwrap().1
+}
+
+/// The diagonal leg and 9 seeded legs between clear points at least `side / 2` apart.
+fn legs(env: &Environment, seed: u64) -> Vec<(Point, Point)> {
+    let side = env.width();
+    let mut out = vec![(
+        Point::new(side / 8.0, side / 8.0),
+        Point::new(side * 7.0 / 8.0, side * 7.0 / 8.0),
+    )];
+    let mut rng = SplitMix64(seed);
+    let clear = |rng: &mut SplitMix64| loop {
+        let p = Point::new(
+            rng.range(0.05 * side, 0.95 * side),
+            rng.range(0.05 * side, 0.95 * side),
+        );
+        if env.point_clear(p) {
+            break p;
+        }
+    };
+    while out.len() < 10 {
+        let (a, b) = (clear(&mut rng), clear(&mut rng));
+        if (a - b).norm() >= side / 2.0 {
+            out.push((a, b));
+        }
+    }
+    out
+}
+
+/// Figures of one site size.
+struct Row {
+    n: usize,
+    env: Held,
+    scene: Held,
+    leg: Held,
+    site: Held,
+    leg_ms: f64,
+    site_ms: f64,
+}
+
+fn site_row(n: usize) -> Row {
+    let side = 800.0 * (n as f64 / 64.0).sqrt();
+    let (a, b) = (
+        Point::new(side / 8.0, side / 8.0),
+        Point::new(side * 7.0 / 8.0, side * 7.0 / 8.0),
+    );
+    let seed = (1..)
+        .find(|&s| {
+            let e = Environment::new(side, side, 20.0, random_points(n, side, side, s)).unwrap();
+            e.point_clear(a) && e.point_clear(b)
+        })
+        .unwrap();
+    let (env, env_h) = measure(|| {
+        Environment::new(side, side, 20.0, random_points(n, side, side, seed)).unwrap()
+    });
+    let ctx = LegContext::default();
+    let (mut planner, scene_h) = measure(|| {
+        let mut p = tangent();
+        p.prepare(&env, &ctx).unwrap();
+        p
+    });
+    let t = Instant::now();
+    let (plan, leg_h) = measure(|| planner.plan(&env, a, b, &ctx).status);
+    let leg_ms = t.elapsed().as_secs_f64() * 1e3;
+    assert_eq!(plan.as_str(), "exact", "the diagonal leg of seed {seed}");
+    let legs = legs(&env, seed);
+    drop(planner);
+    drop(env);
+    let t = Instant::now();
+    let (site, site_h) = measure(|| {
+        let obstacles = random_points(n, side, side, seed);
+        let mut site = Site::new(side, side, 20.0, obstacles).unwrap();
+        for &(p, q) in &legs {
+            let s = Structure {
+                vertices: vec![p, q],
+                closed: false,
+            };
+            let plan = site
+                .plan_structure(&s, "tangent", &[], &PlanOptions::default())
+                .unwrap();
+            std::hint::black_box(plan.status);
+        }
+        site
+    });
+    let site_ms = t.elapsed().as_secs_f64() * 1e3;
+    drop(site);
+    Row {
+        n,
+        env: env_h,
+        scene: scene_h,
+        leg: leg_h,
+        site: site_h,
+        leg_ms,
+        site_ms,
+    }
+}
+
+/// Bytes per lattice node of `name` (cell 12 mm) on the site of `n` obstacles: kept by
+/// `prepare`, and the most held during the diagonal leg.
+fn grid_row(name: &str, n: usize) -> (f64, f64, f64, String) {
+    let side = 800.0 * (n as f64 / 64.0).sqrt();
+    let (a, b) = (
+        Point::new(side / 8.0, side / 8.0),
+        Point::new(side * 7.0 / 8.0, side * 7.0 / 8.0),
+    );
+    let seed = (1..)
+        .find(|&s| {
+            let e = Environment::new(side, side, 20.0, random_points(n, side, side, s)).unwrap();
+            e.point_clear(a) && e.point_clear(b)
+        })
+        .unwrap();
+    let env = Environment::new(side, side, 20.0, random_points(n, side, side, seed)).unwrap();
+    let nodes = (side / 12.0).ceil().powi(2);
+    let spec = registry().iter().find(|s| s.name == name).unwrap();
+    let ctx = LegContext::default();
+    let (mut planner, prep) = measure(|| {
+        let mut p = spec.instantiate(&[]).unwrap().1;
+        p.prepare(&env, &ctx).unwrap();
+        p
+    });
+    let (status, leg) = measure(|| planner.plan(&env, a, b, &ctx).status);
+    (
+        nodes,
+        prep.live as f64 / nodes,
+        leg.peak as f64 / nodes,
+        status.as_str().to_string(),
+    )
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut sizes: Vec<usize> = args.iter().filter_map(|a| a.parse().ok()).collect();
+    if sizes.is_empty() {
+        sizes = if args.iter().any(|a| a == "quick") {
+            vec![1024, 4096]
+        } else {
+            vec![1024, 4096, 16384, 65536]
+        };
+    }
+    println!(
+        "bytes per obstacle (open wall, 64 per 800 x 800 mm, clearance 20; Obstacle is {} B)",
+        std::mem::size_of::<Obstacle>()
+    );
+    println!(
+        "{:>7} {:>9} {:>9} {:>9} {:>10} {:>9} {:>9} {:>10} {:>10}",
+        "n", "env", "env_peak", "scene", "leg_lists", "leg_peak", "site_10", "leg_ms", "site_ms"
+    );
+    for &n in &sizes {
+        let r = site_row(n);
+        println!(
+            "{:>7} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>9.1} {:>9.1} {:>10.1} {:>10.1}",
+            r.n,
+            per(r.env.live, n),
+            per(r.env.peak as isize, n),
+            per(r.scene.live, n),
+            per(r.leg.live, n),
+            per(r.leg.peak as isize, n),
+            per(r.site.live, n),
+            r.leg_ms,
+            r.site_ms
+        );
+        show_top("env", &r.env);
+        show_top("scene", &r.scene);
+        show_top("leg (kept)", &r.leg);
+        show_top("site after 10 legs", &r.site);
+    }
+    if args.iter().any(|a| a == "grid") {
+        println!("grid planners, cell 12 mm: bytes per lattice node");
+        println!(
+            "{:>7} {:<10} {:>11} {:>9} {:>10} {:>9}",
+            "n", "planner", "nodes", "prepared", "leg_peak", "status"
+        );
+        for &n in &sizes {
+            for name in ["astar", "theta_star", "dijkstra"] {
+                let (nodes, prep, peak, status) = grid_row(name, n);
+                println!("{n:>7} {name:<10} {nodes:>11.0} {prep:>9.2} {peak:>10.2} {status:>9}");
+            }
+        }
+    }
+}
