@@ -5,7 +5,8 @@
 //! The open wall at the paper's density (64 point obstacles per 800 x 800 mm, clearance
 //! 20) on a square site of `n` obstacles, `n` from 1,024 to 65,536 (or the sizes given as
 //! arguments; `quick` for 1,024 and 4,096 only), the leg from (1/8, 1/8) to (7/8, 7/8) of
-//! the site, the first seed whose leg ends are clear. Per size, bytes per obstacle of:
+//! the site, on the first 3 seeds whose leg ends are clear (`seeds=N` for more). Per
+//! size, the median over the seeds of the bytes per obstacle of:
 //!
 //! - `env`: the [`Environment`] (the obstacles it holds and its index), live after the
 //!   build;
@@ -20,9 +21,10 @@
 //!
 //! With `grid`, the grid planners' bytes per lattice node on the same sites (cell 12 mm):
 //! the lattice `prepare` keeps, and the most held during the diagonal leg.
-//! `BEADPATH_MEMORY_SIZES=1` also prints, per stage, the allocation sizes holding the
-//! most bytes (what dominates). Figures are for notes, never for pass/fail.
-//! `cargo bench -p beadpath-core --bench tangent_memory [-- quick] [-- grid] [-- 1024 4096]`.
+//! `BEADPATH_MEMORY_SIZES=1` also prints, per seed and stage, the allocation sizes
+//! holding the most bytes (what dominates). Figures are for notes, never for pass/fail.
+//! `cargo bench -p beadpath-core --bench tangent_memory [-- quick] [-- grid] [-- seeds=N]
+//! [-- 1024 4096]`.
 
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::fixtures::{random_points, SplitMix64};
@@ -106,7 +108,8 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOC: Counting = Counting;
 
-/// Live allocations per size and the bytes of the big ones, at one moment.
+/// Live allocations per size and the bytes of the big ones (its own vector included), at
+/// one moment.
 struct Snapshot(Vec<usize>, usize);
 
 fn snapshot() -> Snapshot {
@@ -141,10 +144,17 @@ fn measure<T>(f: impl FnOnce() -> T) -> (T, Held) {
             (d != 0).then_some((s, d, d * s as isize))
         })
         .collect();
-    top.push((0, 0, after.1 as isize - before.1 as isize));
+    // `after.1` counts the vector of `before` too (it is live, and of SIZES words)
+    let own = (SIZES * std::mem::size_of::<usize>()) as isize;
+    top.push((0, 0, after.1 as isize - before.1 as isize - own));
     top.sort_by_key(|t| std::cmp::Reverse(t.2));
-    top.truncate(4);
+    top.truncate(6);
     (out, Held { live, peak, top })
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }
 
 fn per(bytes: isize, n: usize) -> f64 {
@@ -155,15 +165,20 @@ fn show_top(stage: &str, h: &Held) {
     if std::env::var_os("BEADPATH_MEMORY_SIZES").is_none() {
         return;
     }
+    let share = |b: isize| 100.0 * b as f64 / h.live.max(1) as f64;
     let parts: Vec<String> = h
         .top
         .iter()
         .filter(|t| t.2 > 0)
         .map(|&(s, c, b)| {
             if s == 0 {
-                format!("{:.1} MB in allocations of 32 KiB or more", b as f64 / 1e6)
+                format!(
+                    "{:.1} MB ({:.0} %) in allocations of 32 KiB or more",
+                    b as f64 / 1e6,
+                    share(b)
+                )
             } else {
-                format!("{c} x {s} B = {:.1} MB", b as f64 / 1e6)
+                format!("{c} x {s} B = {:.1} MB ({:.0} %)", b as f64 / 1e6, share(b))
             }
         })
         .collect();
@@ -203,7 +218,6 @@ fn legs(env: &Environment, seed: u64) -> Vec<(Point, Point)> {
 
 /// Figures of one site size.
 struct Row {
-    n: usize,
     env: Held,
     scene: Held,
     leg: Held,
@@ -212,18 +226,30 @@ struct Row {
     site_ms: f64,
 }
 
-fn site_row(n: usize) -> Row {
+/// The side of the site of `n` obstacles and its diagonal leg.
+fn site(n: usize) -> (f64, Point, Point) {
     let side = 800.0 * (n as f64 / 64.0).sqrt();
-    let (a, b) = (
+    (
+        side,
         Point::new(side / 8.0, side / 8.0),
         Point::new(side * 7.0 / 8.0, side * 7.0 / 8.0),
-    );
-    let seed = (1..)
-        .find(|&s| {
+    )
+}
+
+/// The first `k` seeds whose diagonal leg has clear ends on the site of `n` obstacles.
+fn clear_seeds(n: usize, k: usize) -> Vec<u64> {
+    let (side, a, b) = site(n);
+    (1..)
+        .filter(|&s| {
             let e = Environment::new(side, side, 20.0, random_points(n, side, side, s)).unwrap();
             e.point_clear(a) && e.point_clear(b)
         })
-        .unwrap();
+        .take(k)
+        .collect()
+}
+
+fn site_row(n: usize, seed: u64) -> Row {
+    let (side, a, b) = site(n);
     let (env, env_h) = measure(|| {
         Environment::new(side, side, 20.0, random_points(n, side, side, seed)).unwrap()
     });
@@ -259,7 +285,6 @@ fn site_row(n: usize) -> Row {
     let site_ms = t.elapsed().as_secs_f64() * 1e3;
     drop(site);
     Row {
-        n,
         env: env_h,
         scene: scene_h,
         leg: leg_h,
@@ -272,17 +297,8 @@ fn site_row(n: usize) -> Row {
 /// Bytes per lattice node of `name` (cell 12 mm) on the site of `n` obstacles: kept by
 /// `prepare`, and the most held during the diagonal leg.
 fn grid_row(name: &str, n: usize) -> (f64, f64, f64, String) {
-    let side = 800.0 * (n as f64 / 64.0).sqrt();
-    let (a, b) = (
-        Point::new(side / 8.0, side / 8.0),
-        Point::new(side * 7.0 / 8.0, side * 7.0 / 8.0),
-    );
-    let seed = (1..)
-        .find(|&s| {
-            let e = Environment::new(side, side, 20.0, random_points(n, side, side, s)).unwrap();
-            e.point_clear(a) && e.point_clear(b)
-        })
-        .unwrap();
+    let (side, a, b) = site(n);
+    let seed = clear_seeds(n, 1)[0];
     let env = Environment::new(side, side, 20.0, random_points(n, side, side, seed)).unwrap();
     let nodes = (side / 12.0).ceil().powi(2);
     let spec = registry().iter().find(|s| s.name == name).unwrap();
@@ -312,31 +328,47 @@ fn main() {
         };
     }
     println!(
-        "bytes per obstacle (open wall, 64 per 800 x 800 mm, clearance 20; Obstacle is {} B)",
+        "bytes per obstacle, median of the seeds (open wall, 64 per 800 x 800 mm, clearance 20; \
+         an Obstacle is {} B)",
         std::mem::size_of::<Obstacle>()
     );
     println!(
         "{:>7} {:>9} {:>9} {:>9} {:>10} {:>9} {:>9} {:>10} {:>10}",
         "n", "env", "env_peak", "scene", "leg_lists", "leg_peak", "site_10", "leg_ms", "site_ms"
     );
+    let verbose = std::env::var_os("BEADPATH_MEMORY_SIZES").is_some();
+    let seeds = args
+        .iter()
+        .find_map(|a| a.strip_prefix("seeds=").and_then(|s| s.parse().ok()))
+        .unwrap_or(3);
     for &n in &sizes {
-        let r = site_row(n);
+        let rows: Vec<Row> = clear_seeds(n, seeds)
+            .into_iter()
+            .map(|seed| {
+                let r = site_row(n, seed);
+                if verbose {
+                    println!("  n {n}, seed {seed}:");
+                    show_top("env", &r.env);
+                    show_top("scene", &r.scene);
+                    show_top("leg (kept)", &r.leg);
+                    show_top("site after 10 legs", &r.site);
+                }
+                r
+            })
+            .collect();
+        let col = |f: &dyn Fn(&Row) -> f64| median(rows.iter().map(f).collect());
         println!(
             "{:>7} {:>9.1} {:>9.1} {:>9.1} {:>10.1} {:>9.1} {:>9.1} {:>10.1} {:>10.1}",
-            r.n,
-            per(r.env.live, n),
-            per(r.env.peak as isize, n),
-            per(r.scene.live, n),
-            per(r.leg.live, n),
-            per(r.leg.peak as isize, n),
-            per(r.site.live, n),
-            r.leg_ms,
-            r.site_ms
+            n,
+            col(&|r| per(r.env.live, n)),
+            col(&|r| per(r.env.peak as isize, n)),
+            col(&|r| per(r.scene.live, n)),
+            col(&|r| per(r.leg.live, n)),
+            col(&|r| per(r.leg.peak as isize, n)),
+            col(&|r| per(r.site.live, n)),
+            col(&|r| r.leg_ms),
+            col(&|r| r.site_ms)
         );
-        show_top("env", &r.env);
-        show_top("scene", &r.scene);
-        show_top("leg (kept)", &r.leg);
-        show_top("site after 10 legs", &r.site);
     }
     if args.iter().any(|a| a == "grid") {
         println!("grid planners, cell 12 mm: bytes per lattice node");
