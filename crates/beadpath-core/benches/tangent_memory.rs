@@ -250,9 +250,8 @@ fn clear_seeds(n: usize, k: usize) -> Vec<u64> {
 
 fn site_row(n: usize, seed: u64) -> Row {
     let (side, a, b) = site(n);
-    let (env, env_h) = measure(|| {
-        Environment::new(side, side, 20.0, random_points(n, side, side, seed)).unwrap()
-    });
+    let (env, env_h) =
+        measure(|| Environment::new(side, side, 20.0, random_points(n, side, side, seed)).unwrap());
     let ctx = LegContext::default();
     let (mut planner, scene_h) = measure(|| {
         let mut p = tangent();
