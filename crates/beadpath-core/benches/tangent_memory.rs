@@ -15,16 +15,16 @@
 //! - `leg`: what one leg leaves behind (the tangent lists it built, kept for later legs),
 //!   and `leg peak`: the most held during the leg above what was live before it (the
 //!   search's heap, records, closed set and segment verdicts, dropped at its end);
-//! - `site`: a prepared [`Site`] after 10 legs planned on it with `tangent` (the
-//!   diagonal and 9 seeded legs of at least half the side), all it holds: environment,
-//!   kept planner, scene and lists.
+//! - `site`: a prepared [`Site`] after 10 legs (`legs=N` for another count) planned on
+//!   it with `tangent` (the diagonal and seeded legs of at least half the side), all it
+//!   holds: environment, kept planner, scene and lists.
 //!
 //! With `grid`, the grid planners' bytes per lattice node on the same sites (cell 12 mm):
 //! the lattice `prepare` keeps, and the most held during the diagonal leg.
 //! `BEADPATH_MEMORY_SIZES=1` also prints, per seed and stage, the allocation sizes
-//! holding the most bytes (what dominates). Figures are for notes, never for pass/fail.
+//! holding the most bytes (what dominates), and the site's bytes after 1, 2, 4, ... legs. Figures are for notes, never for pass/fail.
 //! `cargo bench -p beadpath-core --bench tangent_memory [-- quick] [-- grid] [-- seeds=N]
-//! [-- 1024 4096]`.
+//! [-- legs=N] [-- 1024 4096]`.
 
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::fixtures::{random_points, SplitMix64};
@@ -190,8 +190,9 @@ fn tangent() -> Box<dyn Planner> {
     spec.instantiate(&[]).unwrap().1
 }
 
-/// The diagonal leg and 9 seeded legs between clear points at least `side / 2` apart.
-fn legs(env: &Environment, seed: u64) -> Vec<(Point, Point)> {
+/// The diagonal leg and `count - 1` seeded legs between clear points at least `side / 2`
+/// apart.
+fn legs(env: &Environment, seed: u64, count: usize) -> Vec<(Point, Point)> {
     let side = env.width();
     let mut out = vec![(
         Point::new(side / 8.0, side / 8.0),
@@ -207,7 +208,7 @@ fn legs(env: &Environment, seed: u64) -> Vec<(Point, Point)> {
             break p;
         }
     };
-    while out.len() < 10 {
+    while out.len() < count {
         let (a, b) = (clear(&mut rng), clear(&mut rng));
         if (a - b).norm() >= side / 2.0 {
             out.push((a, b));
@@ -224,6 +225,8 @@ struct Row {
     site: Held,
     leg_ms: f64,
     site_ms: f64,
+    /// Bytes the site held after each leg, above what was live before it.
+    site_curve: Vec<isize>,
 }
 
 /// The side of the site of `n` obstacles and its diagonal leg.
@@ -248,7 +251,7 @@ fn clear_seeds(n: usize, k: usize) -> Vec<u64> {
         .collect()
 }
 
-fn site_row(n: usize, seed: u64) -> Row {
+fn site_row(n: usize, seed: u64, count: usize) -> Row {
     let (side, a, b) = site(n);
     let (env, env_h) =
         measure(|| Environment::new(side, side, 20.0, random_points(n, side, side, seed)).unwrap());
@@ -262,11 +265,13 @@ fn site_row(n: usize, seed: u64) -> Row {
     let (plan, leg_h) = measure(|| planner.plan(&env, a, b, &ctx).status);
     let leg_ms = t.elapsed().as_secs_f64() * 1e3;
     assert_eq!(plan.as_str(), "exact", "the diagonal leg of seed {seed}");
-    let legs = legs(&env, seed);
+    let legs = legs(&env, seed, count);
     drop(planner);
     drop(env);
     let t = Instant::now();
-    let (site, site_h) = measure(|| {
+    let ((site, site_curve), site_h) = measure(|| {
+        let base = LIVE.load(Relaxed) as isize;
+        let mut curve = Vec::with_capacity(legs.len());
         let obstacles = random_points(n, side, side, seed);
         let mut site = Site::new(side, side, 20.0, obstacles).unwrap();
         for &(p, q) in &legs {
@@ -278,8 +283,10 @@ fn site_row(n: usize, seed: u64) -> Row {
                 .plan_structure(&s, "tangent", &[], &PlanOptions::default())
                 .unwrap();
             std::hint::black_box(plan.status);
+            drop(plan);
+            curve.push(LIVE.load(Relaxed) as isize - base);
         }
-        site
+        (site, curve)
     });
     let site_ms = t.elapsed().as_secs_f64() * 1e3;
     drop(site);
@@ -290,6 +297,7 @@ fn site_row(n: usize, seed: u64) -> Row {
         site: site_h,
         leg_ms,
         site_ms,
+        site_curve,
     }
 }
 
@@ -331,26 +339,48 @@ fn main() {
          an Obstacle is {} B)",
         std::mem::size_of::<Obstacle>()
     );
+    let option = |name: &str, default: usize| {
+        args.iter()
+            .find_map(|a| a.strip_prefix(name).and_then(|s| s.parse().ok()))
+            .unwrap_or(default)
+    };
+    let seeds = option("seeds=", 3);
+    let count = option("legs=", 10).max(1);
     println!(
         "{:>7} {:>9} {:>9} {:>9} {:>10} {:>9} {:>9} {:>10} {:>10}",
-        "n", "env", "env_peak", "scene", "leg_lists", "leg_peak", "site_10", "leg_ms", "site_ms"
+        "n",
+        "env",
+        "env_peak",
+        "scene",
+        "leg_lists",
+        "leg_peak",
+        format!("site_{count}"),
+        "leg_ms",
+        "site_ms"
     );
     let verbose = std::env::var_os("BEADPATH_MEMORY_SIZES").is_some();
-    let seeds = args
-        .iter()
-        .find_map(|a| a.strip_prefix("seeds=").and_then(|s| s.parse().ok()))
-        .unwrap_or(3);
     for &n in &sizes {
         let rows: Vec<Row> = clear_seeds(n, seeds)
             .into_iter()
             .map(|seed| {
-                let r = site_row(n, seed);
+                let r = site_row(n, seed, count);
                 if verbose {
                     println!("  n {n}, seed {seed}:");
                     show_top("env", &r.env);
                     show_top("scene", &r.scene);
                     show_top("leg (kept)", &r.leg);
-                    show_top("site after 10 legs", &r.site);
+                    show_top(&format!("site after {count} legs"), &r.site);
+                    let curve: Vec<String> = r
+                        .site_curve
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| (i + 1).is_power_of_two() || i + 1 == count)
+                        .map(|(i, &b)| format!("{}: {:.0}", i + 1, per(b, n)))
+                        .collect();
+                    println!(
+                        "    site, bytes per obstacle after legs {}",
+                        curve.join(", ")
+                    );
                 }
                 r
             })
