@@ -21,7 +21,11 @@
 //! neither grid planner (passages narrower than the lattice sees), `+G` the legs exact by
 //! a grid planner and not by `tangent` (never expected: it would contradict a proof).
 //! Figures are for notes, never for pass/fail.
-//! `cargo bench -p beadpath-core --bench density [-- quick] [-- seeds=N] [-- 64 512]`.
+//! `side=MM` scales the workspace and the shapes (the open wall from (1/8, 1/8) to (7/8,
+//! 7/8) of the side, the hexagon likewise), densities still per 800 x 800 mm; `shape=wall`
+//! or `shape=hexagon` runs one.
+//! `cargo bench -p beadpath-core --bench density [-- quick] [-- seeds=N] [-- side=MM]
+//! [-- shape=wall] [-- 64 512]`.
 
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::fixtures::{self, XorShift};
@@ -30,16 +34,21 @@ use beadpath_core::planning::{registry, LegContext, PlanStatus};
 use beadpath_core::structure::Structure;
 use std::time::Instant;
 
-const SIDE: f64 = 800.0;
 const CLEARANCE: f64 = 20.0;
 /// Redraw rounds allowed before the keep-out gives up (as the Python generator's).
 const MAX_REDRAW_ROUNDS: usize = 1000;
 
-/// `n` uniform points for `seed`; with `keep_out`, points closer than it to a vertex are
-/// drawn again (x then y, in index order, round after round).
-fn scene(n: usize, seed: u64, vertices: &[Point], keep_out: Option<f64>) -> Vec<Obstacle> {
+/// `n` uniform points in `side x side` for `seed`; with `keep_out`, points closer than it
+/// to a vertex are drawn again (x then y, in index order, round after round).
+fn scene(
+    n: usize,
+    side: f64,
+    seed: u64,
+    vertices: &[Point],
+    keep_out: Option<f64>,
+) -> Vec<Obstacle> {
     let mut r = XorShift(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
-    let draw = |r: &mut XorShift| Point::new(r.unit() * SIDE, r.unit() * SIDE);
+    let draw = |r: &mut XorShift| Point::new(r.unit() * side, r.unit() * side);
     let mut pts: Vec<Point> = (0..n).map(|_| draw(&mut r)).collect();
     if let Some(k) = keep_out {
         let near = |p: Point| vertices.iter().any(|&v| p.dist(v) < k);
@@ -84,13 +93,19 @@ struct Tally {
     structure_ms: Vec<f64>,
 }
 
-/// Legs exact by `a` and not by `b`.
-fn only(a: &Tally, b: &Tally) -> usize {
-    a.statuses
-        .iter()
-        .zip(&b.statuses)
-        .filter(|(x, y)| **x == PlanStatus::Exact && **y != PlanStatus::Exact)
-        .count()
+/// Legs exact by `tangent` and by no grid planner, and legs exact by a grid planner and
+/// not by `tangent`.
+fn only(tangent: &Tally, grids: &[&Tally]) -> (usize, usize) {
+    let exact = |t: &Tally, i: usize| t.statuses[i] == PlanStatus::Exact;
+    let legs = 0..tangent.statuses.len();
+    let by_tangent = legs
+        .clone()
+        .filter(|&i| exact(tangent, i) && grids.iter().all(|g| !exact(g, i)))
+        .count();
+    let by_grid = legs
+        .filter(|&i| !exact(tangent, i) && grids.iter().any(|g| exact(g, i)))
+        .count();
+    (by_tangent, by_grid)
 }
 
 fn run(planner: &str, structure: &Structure, scenes: &[Environment]) -> Tally {
@@ -127,6 +142,12 @@ fn main() {
         .iter()
         .find_map(|a| a.strip_prefix("seeds=").and_then(|s| s.parse().ok()))
         .unwrap_or(if quick { 3 } else { 20 });
+    let side: f64 = args
+        .iter()
+        .find_map(|a| a.strip_prefix("side=").and_then(|s| s.parse().ok()))
+        .filter(|s: &f64| s.is_finite() && *s >= 100.0)
+        .unwrap_or(800.0);
+    let only_shape = args.iter().find_map(|a| a.strip_prefix("shape="));
     let mut densities: Vec<usize> = args.iter().filter_map(|a| a.parse().ok()).collect();
     if densities.is_empty() {
         densities = if quick {
@@ -135,10 +156,24 @@ fn main() {
             vec![64, 128, 256, 384, 448, 512, 576, 640, 768, 1024]
         };
     }
-    let shapes = [
-        ("open wall", fixtures::open_wall()),
-        ("hexagon", fixtures::hexagon()),
-    ];
+    // the headline shapes, scaled with the workspace
+    let scaled = |s: Structure| Structure {
+        vertices: s.vertices.iter().map(|&v| v * (side / 800.0)).collect(),
+        closed: s.closed,
+    };
+    let shapes: Vec<(&str, Structure)> = [
+        ("wall", scaled(fixtures::open_wall())),
+        ("hexagon", scaled(fixtures::hexagon())),
+    ]
+    .into_iter()
+    .filter(|(name, _)| !matches!(only_shape, Some(o) if o != *name))
+    .collect();
+    let per_800 = |n: usize| (n as f64 * (side / 800.0).powi(2)).round() as usize;
+    println!(
+        "workspace {side} x {side} mm, clearance {CLEARANCE} mm; n per 800 x 800 mm ({} obstacles \
+         per n = 64)",
+        per_800(64)
+    );
     println!(
         "{seeds} seeds per row. tangent: seeds with every leg exact, legs exact/infeasible/failed, \
          ms per leg (median, max), ms per structure (median); A* and Theta* (12 mm cells): \
@@ -151,35 +186,30 @@ fn main() {
         "A*", "exact", "ms", "Th*", "exact", "ms", "+T", "+G"
     );
     for (name, structure) in &shapes {
-        for &n in &densities {
+        for &density in &densities {
+            let n = per_800(density);
             let clear = (1..=seeds)
                 .filter(|&s| {
-                    let env = Environment::new(
-                        SIDE,
-                        SIDE,
-                        CLEARANCE,
-                        scene(n, s, &structure.vertices, None),
-                    )
-                    .unwrap();
+                    let obstacles = scene(n, side, s, &structure.vertices, None);
+                    let env = Environment::new(side, side, CLEARANCE, obstacles).unwrap();
                     structure.vertices.iter().all(|&v| env.point_clear(v))
                 })
                 .count();
             let scenes: Vec<Environment> = (1..=seeds)
                 .map(|s| {
-                    let obstacles = scene(n, s, &structure.vertices, Some(CLEARANCE));
-                    Environment::new(SIDE, SIDE, CLEARANCE, obstacles).unwrap()
+                    let obstacles = scene(n, side, s, &structure.vertices, Some(CLEARANCE));
+                    Environment::new(side, side, CLEARANCE, obstacles).unwrap()
                 })
                 .collect();
             let mut tan = run("tangent", structure, &scenes);
             let mut astar = run("astar", structure, &scenes);
             let mut theta = run("theta_star", structure, &scenes);
-            let eta = n as f64 * std::f64::consts::PI * CLEARANCE * CLEARANCE / (SIDE * SIDE);
+            let eta = n as f64 * std::f64::consts::PI * CLEARANCE * CLEARANCE / (side * side);
             let max = tan.leg_ms.iter().copied().fold(0.0, f64::max);
             let legs = structure.legs().len() * seeds as usize;
-            let grid_only = only(&astar, &tan).max(only(&theta, &tan));
-            let tangent_only = only(&tan, &astar).min(only(&tan, &theta));
+            let (tangent_only, grid_only) = only(&tan, &[&astar, &theta]);
             println!(
-                "{name:<9} {n:>5} {eta:>5.2} {clear:>5} | {:>6} {:>11} {:>7.3} {:>7.2} {:>7.3} | {:>6} {:>7} {:>7.3} | {:>6} {:>7} {:>7.3} | {tangent_only:>4} {grid_only:>3}",
+                "{name:<9} {density:>5} {eta:>5.2} {clear:>5} | {:>6} {:>11} {:>7.3} {:>7.2} {:>7.3} | {:>6} {:>7} {:>7.3} | {:>6} {:>7} {:>7.3} | {tangent_only:>4} {grid_only:>3}",
                 tan.feasible,
                 format!("{}/{}/{}", tan.exact, tan.infeasible, tan.failed),
                 median(&mut tan.leg_ms),
