@@ -44,6 +44,8 @@ struct Counting;
 
 static LIVE: AtomicUsize = AtomicUsize::new(0);
 static PEAK: AtomicUsize = AtomicUsize::new(0);
+/// The most bytes ever live in the process (never reset, unlike [`PEAK`]).
+static MOST: AtomicUsize = AtomicUsize::new(0);
 /// Live allocations of each size below [`SIZES`].
 static BY_SIZE: [AtomicUsize; SIZES] = [const { AtomicUsize::new(0) }; SIZES];
 /// Live bytes in allocations of [`SIZES`] bytes or more.
@@ -52,6 +54,7 @@ static BIG: AtomicUsize = AtomicUsize::new(0);
 fn added(size: usize) {
     let now = LIVE.fetch_add(size, Relaxed) + size;
     PEAK.fetch_max(now, Relaxed);
+    MOST.fetch_max(now, Relaxed);
     if size < SIZES {
         BY_SIZE[size].fetch_add(1, Relaxed);
     } else {
@@ -412,4 +415,22 @@ fn main() {
             }
         }
     }
+    // a check against the kernel's count: the resident peak differs from the count by the
+    // allocator's overhead, the binary and stacks (more) and pages allocated but never
+    // touched (less)
+    let hwm = std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<f64>().ok())
+        })
+        .map_or_else(
+            || "not known".to_string(),
+            |kb| format!("{:.1} MB", kb * 1024.0 / 1e6),
+        );
+    println!(
+        "process: {:.1} MB most live by the count, resident peak (VmHWM) {hwm}",
+        MOST.load(Relaxed) as f64 / 1e6
+    );
 }
