@@ -242,16 +242,15 @@ impl Around<'_> {
         let shares = |v: Point| before.iter().any(|b| b.ends.0 == v || b.ends.1 == v);
         let largest = crossing::MAX_ZONE * wide;
         let mut cuts = (
-            if shares(bead_ends.0) || self.prefix.is_some() && i == 0 {
-                largest
-            } else {
-                least
-            },
+            if shares(bead_ends.0) { largest } else { least },
             if shares(ends.1) { largest } else { least },
         );
+        // the zone cut from the leg's own printed part (the prefix) where the path goes on
+        // from it: the largest first, smaller when the path comes back near that part
+        let mut at_b = largest;
         let mut overlapped: Option<String> = None;
         let mut leg_env: Option<Environment> = None;
-        let mut built: Option<((f64, f64), bool)> = None;
+        let mut built: Option<((f64, f64), f64, bool)> = None;
         // the earlier strokes' beads near the leg are its obstacles first; a path found is
         // checked against all of them, and one that meets a far bead is planned again
         // among all
@@ -263,7 +262,7 @@ impl Around<'_> {
         // one more plan when a far bead was met (that happens once at most)
         let mut switched = false;
         for attempt in 0..=MAX_ATTEMPTS {
-            if built != Some((cuts, everything)) {
+            if built != Some((cuts, at_b, everything)) {
                 let used: Vec<BeadLeg> = before
                     .iter()
                     .enumerate()
@@ -273,7 +272,7 @@ impl Around<'_> {
                 let mut beads = layer_bead_obstacles(&used, bead_ends, w, c, cuts);
                 if let (Some(p), 0) = (&self.prefix, i) {
                     // the leg's own printed part, cut where the path goes on from it
-                    beads.extend(layer_bead_obstacles(&[*p], ends, w, c, cuts));
+                    beads.extend(layer_bead_obstacles(&[*p], ends, w, c, (at_b, cuts.1)));
                 }
                 leg_env = if beads.is_empty() {
                     None
@@ -285,7 +284,7 @@ impl Around<'_> {
                         Err(err) => return (failed_setup(&err.to_string()), smooth_s, None),
                     }
                 };
-                built = Some((cuts, everything));
+                built = Some((cuts, at_b, everything));
             }
             let e = leg_env.as_ref().unwrap_or(env);
             let done = |plan: LegPlan, smooth_s: f64, leg_env: Option<Environment>| {
@@ -360,13 +359,22 @@ impl Around<'_> {
                 continue;
             }
             let why = overlap_reason(&o, w, name);
-            let next = if o.first_leg == m + i {
-                cuts // its own bead: smaller zones would not help
+            let (next, next_b) = if o.first_leg == m + i {
+                // its own bead: smaller zones at the leg's ends would not help, a smaller
+                // one cut from its printed part where the path goes on from it may
+                match (&self.prefix, i) {
+                    (Some(p), 0) => (cuts, smaller_at_b(p.path, &plan.path, at_b, w, least)),
+                    _ => (cuts, at_b),
+                }
             } else {
-                self.smaller_cuts(&before, &self.whole(i, &plan.path), bead_ends, cuts, least)
+                let whole = self.whole(i, &plan.path);
+                (
+                    self.smaller_cuts(&before, &whole, bead_ends, cuts, least),
+                    at_b,
+                )
             };
             // the same zones again only with another seed (a randomised planner)
-            if (next == cuts && !self.randomized)
+            if (next == cuts && next_b == at_b && !self.randomized)
                 || attempt + 1 >= MAX_ATTEMPTS + usize::from(switched)
             {
                 let plan = LegPlan::without_path(PlanStatus::Failed, why, plan.stats)
@@ -375,6 +383,7 @@ impl Around<'_> {
             }
             overlapped.get_or_insert(why);
             cuts = next;
+            at_b = next_b;
         }
         unreachable!("the last attempt returns")
     }
@@ -548,6 +557,22 @@ pub(crate) fn own_beads<'p>(
             width: w,
         })
         .collect()
+}
+
+/// A smaller zone to cut from a leg's printed part `prefix` around the point where
+/// `path` goes on from it, after `path` came back near that part with the zone `at_b`
+/// (`at_b` again when none is smaller): first the joint zone of the corner the two make
+/// there (two straight pieces leaving it at that angle keep `w` apart outside it), then
+/// `least`; the first that shrinks it by more than a hundredth.
+fn smaller_at_b(prefix: &Toolpath, path: &Toolpath, at_b: f64, w: f64, least: f64) -> f64 {
+    let corner = match (away(prefix, false), away(path, true)) {
+        (Some(x), Some(y)) => zone_of_angle(angle_between(x, y), w).max(least),
+        _ => least,
+    };
+    [corner, least]
+        .into_iter()
+        .find(|&z| z < 0.99 * at_b)
+        .unwrap_or(at_b)
 }
 
 /// A leg whose environment or planner could not be set up around the beads.

@@ -196,11 +196,21 @@ fn sweep(pieces: &[Element], h: f64, tol: f64, out: &mut Vec<Obstacle>) {
         }
         match e {
             Element::Line(s) => {
-                if let Some(r) = rectangle(s, h) {
+                let scale = magnitude(s.a).max(magnitude(s.b));
+                if too_thin(s.length(), h, scale) {
+                    out.push(disc_around((s.a + s.b) * 0.5, 0.5 * s.length(), h));
+                } else if let Some(r) = rectangle(s, h) {
                     out.push(Obstacle::Polygon(r));
                 }
             }
-            Element::Arc(a) => out.extend(arc_band(a, h, tol).into_iter().map(Obstacle::Polygon)),
+            Element::Arc(a) => {
+                let scale = magnitude(a.center) + a.radius + h;
+                if too_thin(a.length(), h, scale) {
+                    out.push(disc_around(a.point_at(0.5), 0.5 * a.length(), h));
+                } else {
+                    out.extend(arc_band(a, h, tol).into_iter().map(Obstacle::Polygon));
+                }
+            }
         }
     }
     for p in ends {
@@ -208,6 +218,27 @@ fn sweep(pieces: &[Element], h: f64, tol: f64, out: &mut Vec<Obstacle>) {
             center: p,
             radius: grown(h, magnitude(p)),
         });
+    }
+}
+
+/// Area (relative to the squared magnitude of the coordinates, `(1 + scale)^2`) below
+/// which a piece's rectangle or band polygon is too thin for the polygon checks'
+/// rounding (its signed area, summed from the absolute coordinates, may come out 0).
+const THIN: f64 = 1e-12;
+
+/// True when the band of half-width `h` along a piece of length `len` among coordinates
+/// of magnitude `scale` is too thin to be a polygon ([`THIN`]).
+fn too_thin(len: f64, h: f64, scale: f64) -> bool {
+    len * h <= THIN * (1.0 + scale) * (1.0 + scale)
+}
+
+/// The disc that contains the band of half-width `h` along a piece of length at most
+/// `2 * half` around its point `mid` (every point of the piece is within `half` of it
+/// along the piece), grown.
+fn disc_around(mid: Point, half: f64, h: f64) -> Obstacle {
+    Obstacle::Circle {
+        center: mid,
+        radius: grown(h + half, magnitude(mid)),
     }
 }
 
@@ -321,6 +352,42 @@ mod tests {
             }
             if d > h + tol + 1e-9 {
                 assert!(!covered, "{q:?} at {d} from the path is covered");
+            }
+        }
+    }
+
+    /// A piece far shorter than the coordinates' rounding allows a polygon of (a
+    /// sub-micrometre segment of an online print, far from the origin, with the
+    /// clearance equal to the bead width so that the band is 2e-5 mm thin) is a disc
+    /// that contains its band: the environment takes it, and the band is covered.
+    #[test]
+    fn a_piece_too_thin_for_a_polygon_is_a_disc() {
+        let (w, c) = (20.0, 20.0);
+        let h = half_width(w, c);
+        let a = p(442.959_777_541_085_15, 706.906_856_605_859);
+        let b = p(442.959_776_702_239_2, 706.906_856_522_912_2);
+        let arc = Arc::new(p(400.0, 700.0), 43.0, 0.1, 2e-8);
+        for e in [Element::Line(Segment::new(a, b)), Element::Arc(arc)] {
+            let before = Element::Line(Segment::new(e.start() - p(10.0, 0.0), e.start()));
+            let path = Toolpath {
+                elements: vec![before, e],
+            };
+            let leg = BeadLeg {
+                path: &path,
+                ends: (p(0.0, 0.0), p(800.0, 800.0)),
+                width: w,
+            };
+            let obs = layer_bead_obstacles(&[leg], (p(1.0, 1.0), p(2.0, 2.0)), w, c, (0.0, 0.0));
+            crate::env::Environment::new(800.0, 800.0, c, obs.clone()).expect("valid obstacles");
+            for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+                let on = match e {
+                    Element::Line(s) => s.a + (s.b - s.a) * t,
+                    Element::Arc(a) => a.point_at(t),
+                };
+                for k in 0..8 {
+                    let q = on + Point::from_angle(f64::from(k) * 0.785) * h;
+                    assert_eq!(dist(&obs, q), 0.0, "{q:?} on the band is not covered");
+                }
             }
         }
     }
