@@ -368,10 +368,14 @@ impl Around<'_> {
                 }
             } else {
                 let whole = self.whole(i, &plan.path);
-                (
-                    self.smaller_cuts(&before, &whole, bead_ends, cuts, least),
-                    at_b,
-                )
+                let mut next = self.smaller_cuts(&before, &whole, bead_ends, cuts, least);
+                if self.prefix.is_some() && i == 0 {
+                    // the nozzle's point stays outside the earlier beads at the leg's
+                    // start vertex: their zone there reaches past it by the least cut
+                    let floor = (ends.0 - bead_ends.0).norm() + least;
+                    next.0 = next.0.max(floor.min(cuts.0));
+                }
+                (next, at_b)
             };
             // the same zones again only with another seed (a randomised planner)
             if (next == cuts && next_b == at_b && !self.randomized)

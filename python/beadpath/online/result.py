@@ -9,13 +9,19 @@
   competitive ratio;
 * ``replans.json``: every change and the machine's reaction (when, why, latency, the
   path before and after);
-* ``simulation.json``: the outcome, the figures and the obstacles' history.
+* ``simulation.json``: the outcome, the figures and the obstacles' history;
+* ``printed.json`` (a stopped print that printed something): what was printed as a plan
+  of its own (:meth:`SimulationResult.printed_part`), every leg exact and the last one
+  ending where the machine stopped, so ``beadpath export`` makes the program of what was
+  printed and ``beadpath verify`` checks it against ``world.yaml``; its scene's name says
+  that the print stopped, and where (the program's header repeats it).
 """
 
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -23,6 +29,7 @@ import numpy as np
 
 from beadpath import _core
 from beadpath.online.pieces import end_of, pack
+from beadpath.online.simulate import SAME
 from beadpath.scene import Scene
 from beadpath.toolpath import LegResult, PlanResult, _jsonable
 
@@ -30,10 +37,16 @@ if TYPE_CHECKING:
     from beadpath.online.simulate import Change, Simulator
     from beadpath.online.world import Tracked
 
-__all__ = ["SIMULATION_FORMAT", "SimulationResult", "build_result"]
+__all__ = ["PRINTED_FILE", "PRINTED_WORLD_FILE", "SIMULATION_FORMAT", "SimulationResult", "build_result"]
 
 #: The ``format`` value of simulation.json.
 SIMULATION_FORMAT = "beadpath.simulation/1"
+
+#: The file of a stopped print's printed part (a toolpath.json of its own).
+PRINTED_FILE = "printed.json"
+
+#: The file of a stopped print's site while it printed (the scene of ``printed.json``).
+PRINTED_WORLD_FILE = "printed-world.yaml"
 
 
 @dataclass
@@ -64,6 +77,9 @@ class SimulationResult:
     sensor: dict[str, Any] | None
     lookahead: float
     speed: float
+    #: A stopped print's site while it printed: ``world`` without the obstacles that came
+    #: when it stopped or later (``None`` for a completed print).
+    printed_world: Scene | None = None
 
     @property
     def competitive_ratio(self) -> float | None:
@@ -114,11 +130,65 @@ class SimulationResult:
             }
         )
 
+    def printed_part(self) -> PlanResult | None:
+        """What a stopped print printed, as a plan of its own (``None`` when it completed
+        or printed nothing): the legs printed, in order and all ``exact``, the last one
+        ending where the machine stopped; its scene is :attr:`printed_world` (the site
+        while it printed: an obstacle put down when the machine stopped, on the bead
+        just printed, is left out) with the structure of those legs (open: the vertices
+        reached and the stop) and a name that says the print stopped there.
+        ``beadpath export`` takes it (``printed.json``) and the program verifies against
+        ``printed-world.yaml`` (and ``world.yaml`` when nothing came at the stop)."""
+        if self.outcome != "stopped" or self.printed_world is None:
+            return None
+        legs = [leg for leg in self.executed.legs if leg.status == "exact" and leg.elements]
+        if not legs:
+            return None
+        vertices = [tuple(map(float, legs[0].start))] + [tuple(map(float, leg.goal)) for leg in legs]
+        stop = vertices[-1]
+        if any(math.dist(a, b) <= 0.0 for a, b in zip(vertices, vertices[1:], strict=False)):
+            return None  # a leg printed in nothing but a point: no structure of its own
+        site = self.printed_world
+        name = site.name or "online print"
+        label = f"{name}: STOPPED after {self.printed_length:.1f} mm at ({stop[0]:.1f}, {stop[1]:.1f}), printed part"
+        structure = site.structure
+        assert structure is not None  # an online print has one structure
+        scene = site.model_copy(
+            update={
+                "name": label,
+                "structure": structure.model_copy(update={"kind": "open", "vertices": [list(v) for v in vertices]}),
+            }
+        )
+        part = [replace(leg, index=k) for k, leg in enumerate(legs)]
+        return PlanResult(
+            "exact",
+            self.executed.planner,
+            dict(self.executed.params),
+            self.executed.seed,
+            self.executed.resolution,
+            part,
+            dict(self.executed.metrics),  # the printed legs' (those of `executed`)
+            0.0,
+            scene,
+            self.executed.smooth,
+            self.executed.fillet_radius,
+        )
+
     def save(self, out_dir: str | Path) -> dict[str, Path]:
         """Write the files of the module docs into ``out_dir`` (created); their paths."""
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         paths = dict(self.executed.save(out))
+        part = self.printed_part()
+        stale = out / PRINTED_FILE
+        stale_world = out / PRINTED_WORLD_FILE
+        if part is not None and self.printed_world is not None:
+            paths[PRINTED_FILE] = stale
+            stale.write_text(json.dumps(part.to_dict(), indent=2) + "\n", encoding="utf-8")
+            paths[PRINTED_WORLD_FILE] = self.printed_world.save(stale_world)
+        else:  # an earlier run's (the directory is replaced only with --force)
+            stale.unlink(missing_ok=True)
+            stale_world.unlink(missing_ok=True)
         paths["world.yaml"] = self.world.save(out / "world.yaml")
         if self.offline is not None:
             for k, v in self.offline.save(out / "offline").items():
@@ -169,7 +239,18 @@ def build_result(sim: Simulator, offline: bool) -> SimulationResult:
         sensor=None if sensor is None else sensor.model_dump(),
         lookahead=sim.events.lookahead,
         speed=sim.events.speed,
+        printed_world=_printed_world(sim),
     )
+
+
+def _printed_world(sim: Simulator) -> Scene | None:
+    """A stopped print's site while it printed: every obstacle but those that came when
+    it stopped or later (``None`` unless it stopped)."""
+    if sim.outcome != "stopped":
+        return None
+    at = sim.s - SAME
+    ids = [t.id for t in sim.world.obstacles if t.appears_at is not None and t.appears_at < at]
+    return sim.world.scene_with(sim.scene, ids)
 
 
 def _executed(sim: Simulator, world: Scene, site: Any) -> PlanResult:
