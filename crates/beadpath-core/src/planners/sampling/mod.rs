@@ -2,6 +2,7 @@
 //! seeded by the leg's seed: same seed, same path, bit for bit.
 
 pub mod informed_rrt_star;
+mod kept;
 pub mod nn;
 pub mod prm;
 pub mod prm_star;

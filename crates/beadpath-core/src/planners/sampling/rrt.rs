@@ -10,6 +10,7 @@
 //! through [`dist_at_most`] (the same answer as comparing the square root): same seed,
 //! same tree, node for node.
 
+use super::kept::{reroot, KeptTrees, Tree};
 use super::nn::NnGrid;
 use super::rng::{dist_at_most, Sampler};
 use crate::env::Environment;
@@ -18,6 +19,7 @@ use crate::path::Toolpath;
 use crate::planning::{
     LegContext, LegPlan, ParamSpec, Params, PlanStats, PlanStatus, Planner, PlannerSpec,
 };
+use crate::Result;
 
 const PARAMS: [ParamSpec; 4] = [
     ParamSpec {
@@ -76,6 +78,8 @@ pub struct Rrt {
     max_iter: usize,
     /// The tree of the last leg (nodes, parents), kept for its allocations.
     tree: Option<Box<(NnGrid, Vec<u32>)>>,
+    /// The trees kept for later queries on a prepared site ([`super::kept`]).
+    kept: KeptTrees,
 }
 
 impl Rrt {
@@ -88,6 +92,7 @@ impl Rrt {
             goal_sample_rate: p.get("goal_sample_rate") as u64,
             max_iter: p.get_usize("max_iter"),
             tree: None,
+            kept: KeptTrees::default(),
         }
     }
 
@@ -110,26 +115,82 @@ impl Rrt {
 }
 
 impl Planner for Rrt {
+    fn prepare(&mut self, env: &Environment, _ctx: &LegContext) -> Result<()> {
+        self.kept.prepared(env);
+        Ok(())
+    }
+
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
         let (w, h) = (env.width(), env.height());
         let mut tree = self
             .tree
             .take()
             .unwrap_or_else(|| Box::new((NnGrid::new(w, h), Vec::new())));
-        // the single-node tree at the start, in the kept allocations
         tree.0.reset(w, h);
-        tree.0.insert(start);
         tree.1.clear();
-        tree.1.push(u32::MAX);
+        // the tree kept for this goal, re-rooted at the start; else the single node
+        let mut checks = 0;
+        let kept = self.kept.take(env, goal).and_then(|mut trees| {
+            let mut t = trees.pop()?;
+            reroot(&mut t, env, start, &mut checks).map(|_| t)
+        });
+        let reused = kept.is_some();
+        match kept {
+            Some(t) => {
+                for &p in &t.pts {
+                    tree.0.insert(p);
+                }
+                tree.1.extend_from_slice(&t.parent);
+            }
+            None => {
+                tree.0.insert(start);
+                tree.1.push(u32::MAX);
+            }
+        }
         let (nodes, parent) = &mut *tree;
-        let plan = self.grow(env, goal, ctx, nodes, parent);
+        let mut plan = self.grow(env, goal, ctx, nodes, parent, reused);
+        plan.stats.collision_checks += checks;
+        if self.kept.on {
+            let t = Tree {
+                pts: nodes.points().to_vec(),
+                parent: parent.clone(),
+            };
+            self.kept.put(env, goal, vec![t]);
+        }
         self.tree = Some(tree);
         plan
+    }
+
+    fn keep_searches(&mut self) {
+        self.kept.on = true;
+    }
+
+    /// The kept trees lose the edges the change blocks (and what hangs below them).
+    fn update(&mut self, env: &Environment, lo: Point, hi: Point) -> bool {
+        self.kept.update(env, lo, hi);
+        true
     }
 }
 
 impl Rrt {
-    /// The search of one leg from the tree holding only the start.
+    /// The path from the goal's side: `goal`, then node `from` and its way to the root.
+    fn path_from(goal: Point, from: u32, nodes: &NnGrid, parent: &[u32]) -> Toolpath {
+        let mut pts = vec![goal];
+        let mut cur = from;
+        while cur != u32::MAX {
+            let q = nodes.point(cur);
+            if pts.last() != Some(&q) {
+                pts.push(q);
+            }
+            cur = parent[cur as usize];
+        }
+        pts.reverse();
+        Toolpath::polyline(&pts)
+    }
+
+    /// The search of one leg from the tree holding only the start, or (`reused`) from a
+    /// kept tree rooted at the start: its node nearest to the goal is first tried for
+    /// the final connection.
     fn grow(
         &self,
         env: &Environment,
@@ -137,14 +198,31 @@ impl Rrt {
         ctx: &LegContext,
         nodes: &mut NnGrid,
         parent: &mut Vec<u32>,
+        reused: bool,
     ) -> LegPlan {
         let mut rng = Sampler::new(ctx.seed);
         let (w, h) = (env.width(), env.height());
         let mut stats = PlanStats::default();
         // the node nearest to the goal and its squared distance (the tree's first
         // node when this starts), as `nodes.nearest(goal)` would find it
-        debug_assert_eq!(nodes.len(), 1);
-        let mut goal_near = (goal.dist_sq(nodes.point(0)), 0u32);
+        let first = if reused {
+            nodes.nearest(goal).unwrap_or(0)
+        } else {
+            0
+        };
+        let mut goal_near = (goal.dist_sq(nodes.point(first)), first);
+        if reused {
+            let pn = nodes.point(first);
+            if dist_at_most(pn, goal, self.expand_dis)
+                && self.steer(pn, goal, self.expand_dis) == goal
+            {
+                stats.collision_checks += 1;
+                if env.segment_clear(pn, goal) {
+                    stats.nodes = nodes.len() as u64;
+                    return LegPlan::exact(Self::path_from(goal, first, nodes, parent), stats);
+                }
+            }
+        }
         for it in 0..self.max_iter {
             stats.iterations = it as u64 + 1;
             if (it + 1).is_multiple_of(256) && ctx.termination.should_stop() {
@@ -191,18 +269,8 @@ impl Rrt {
                 let fin = self.steer(pl, goal, self.expand_dis);
                 stats.collision_checks += 1;
                 if fin == goal && env.segment_clear(pl, goal) {
-                    let mut pts = vec![goal];
-                    let mut cur = last;
-                    while cur != u32::MAX {
-                        let q = nodes.point(cur);
-                        if pts.last() != Some(&q) {
-                            pts.push(q);
-                        }
-                        cur = parent[cur as usize];
-                    }
-                    pts.reverse();
                     stats.nodes = nodes.len() as u64;
-                    return LegPlan::exact(Toolpath::polyline(&pts), stats);
+                    return LegPlan::exact(Self::path_from(goal, last, nodes, parent), stats);
                 }
             }
         }

@@ -10,6 +10,7 @@
 //! ([`NnGrid`]); the two trees are kept by the planner between legs for their
 //! allocations (each leg starts from the two single-node trees).
 
+use super::kept::{self, reroot, KeptTrees};
 use super::nn::NnGrid;
 use super::rng::Sampler;
 use super::shortcut::{shortcut_param, tighten};
@@ -19,6 +20,7 @@ use crate::path::Toolpath;
 use crate::planning::{
     LegContext, LegPlan, ParamSpec, Params, PlanStats, PlanStatus, Planner, PlannerSpec,
 };
+use crate::Result;
 use std::time::{Duration, Instant};
 
 const PARAMS: [ParamSpec; 4] = [
@@ -78,6 +80,9 @@ pub struct RrtConnect {
     shortcut: bool,
     /// The two trees of the last leg, kept for their allocations.
     trees: Option<Box<[Tree; 2]>>,
+    /// The trees kept for later queries on a prepared site ([`super::kept`]): the
+    /// start's, re-rooted at the next start, and the goal's, rooted at the goal.
+    kept: KeptTrees,
 }
 
 /// One tree: points in a nearest-neighbour grid and parent links.
@@ -103,6 +108,24 @@ impl Tree {
         self.nn.insert(root);
         self.parent.clear();
         self.parent.push(u32::MAX);
+    }
+
+    /// The kept tree `t` in this one's allocations.
+    fn load(&mut self, t: &kept::Tree, w: f64, h: f64) {
+        self.nn.reset(w, h);
+        for &p in &t.pts {
+            self.nn.insert(p);
+        }
+        self.parent.clear();
+        self.parent.extend_from_slice(&t.parent);
+    }
+
+    /// This tree as a kept one.
+    fn kept(&self) -> kept::Tree {
+        kept::Tree {
+            pts: self.nn.points().to_vec(),
+            parent: self.parent.clone(),
+        }
     }
 
     fn add(&mut self, p: Point, parent: u32) -> u32 {
@@ -137,6 +160,7 @@ impl RrtConnect {
             max_time: p.get("max_time"),
             shortcut: p.get("shortcut") != 0.0,
             trees: None,
+            kept: KeptTrees::default(),
         }
     }
 
@@ -206,6 +230,11 @@ impl RrtConnect {
 }
 
 impl Planner for RrtConnect {
+    fn prepare(&mut self, env: &Environment, _ctx: &LegContext) -> Result<()> {
+        self.kept.prepared(env);
+        Ok(())
+    }
+
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
         let (w, h) = (env.width(), env.height());
         let mut trees = match self.trees.take() {
@@ -216,9 +245,32 @@ impl Planner for RrtConnect {
             }
             None => Box::new([Tree::new(start, w, h), Tree::new(goal, w, h)]),
         };
-        let plan = self.grow(env, &mut trees, ctx);
+        // the trees kept for this goal: the start's re-rooted at the start
+        let mut checks = 0;
+        if let Some(mut kept) = self.kept.take(env, goal) {
+            if kept.len() == 2 && reroot(&mut kept[0], env, start, &mut checks).is_some() {
+                trees[0].load(&kept[0], w, h);
+                trees[1].load(&kept[1], w, h);
+            }
+        }
+        let mut plan = self.grow(env, &mut trees, ctx);
+        plan.stats.collision_checks += checks;
+        if self.kept.on {
+            self.kept
+                .put(env, goal, vec![trees[0].kept(), trees[1].kept()]);
+        }
         self.trees = Some(trees);
         plan
+    }
+
+    fn keep_searches(&mut self) {
+        self.kept.on = true;
+    }
+
+    /// The kept trees lose the edges the change blocks (and what hangs below them).
+    fn update(&mut self, env: &Environment, lo: Point, hi: Point) -> bool {
+        self.kept.update(env, lo, hi);
+        true
     }
 }
 
