@@ -18,7 +18,13 @@ Three tables:
    still clear (no re-plan: for an optimal planner an obstacle added never shortens the
    path, so a clear path stays optimal) against the same scratch plan (target: x10 at
    1,024 obstacles and more);
-3. **the online hexagon** (``examples/online-hexagon.yaml`` with
+3. **the sampling planners' kept trees and roadmap**: the same re-plan (an obstacle on
+   the path 30 mm past the look-ahead's end) for ``rrt``, ``rrt_connect`` and ``prm`` on
+   a site that keeps its searches (``repair=True``: the RRTs keep their trees, pruned by
+   the change and re-rooted at the new start; prm its roadmap) against the same query on
+   a site that keeps nothing (a fresh tree), both timed from the obstacle's insertion
+   to the answer; every kept re-plan is checked clear by the core's exact check;
+4. **the online hexagon** (``examples/online-hexagon.yaml`` with
    ``examples/online-events.yaml``: 32 known, 32 hidden, a bucket put down, an obstacle
    taken away): ``Simulator.run`` without the animation and without the offline plan,
    median of ``--rounds`` (target < 50 ms), per planner and strategy.
@@ -205,6 +211,72 @@ def replans(sizes: list[int], planners: list[str], k: int) -> str:
     return table(rows, head)
 
 
+def tree_replans(sizes: list[int], planners: list[str], k: int) -> str:
+    """Table 3 of the module docs."""
+    rows = []
+    for n in sizes:
+        side, circles = site_of(n)
+        pairs = clear_pairs(side, circles, k, seed=3)
+        for planner in planners:
+            times: dict[bool, list[float]] = {True: [], False: []}
+            lengths: dict[bool, list[float]] = {True: [], False: []}
+            exact = {True: 0, False: 0}
+            tried = 0
+            for a, b in pairs:
+                sites = {k: _core.Site(side, side, CLEARANCE, circles, [], repair=k) for k in (True, False)}
+                first = {keep: _plan(site, a, b, planner) for keep, site in sites.items()}
+                if first[True][0] != "exact":
+                    continue
+                elements = [element_from_row(r) for r in first[True][8][0][5]]
+                pieces = [(e, 0) for e in elements]
+                total = sum(e.length for e in elements)
+                buf, _ = cut(pieces, 0.4 * total + 20.0)
+                start = end_of(buf[-1][0])
+                on, _ = cut(pieces, 0.4 * total + 50.0)
+                x, y = end_of(on[-1][0])
+                tried += 1
+                for keep, site in sites.items():
+                    t0 = time.perf_counter()
+                    site.add_circle(x, y, 5.0)
+                    again = _plan(site, start, b, planner)
+                    times[keep].append(time.perf_counter() - t0)
+                    if again[0] == "exact":
+                        exact[keep] += 1
+                        rows_ = again[8][0][5]
+                        assert site.first_unclear(np.asarray(rows_, dtype=np.float64)) is None
+                        lengths[keep].append(sum(element_from_row(r).length for r in rows_))
+            if not tried:
+                continue
+            mk, mf = statistics.median(times[True]), statistics.median(times[False])
+            lk = statistics.median(lengths[True]) if lengths[True] else math.nan
+            lf = statistics.median(lengths[False]) if lengths[False] else math.nan
+            rows.append(
+                [
+                    n,
+                    planner,
+                    tried,
+                    f"{mk * 1e3:.2f}",
+                    f"{mf * 1e3:.2f}",
+                    f"x{mf / mk:.2f}",
+                    f"{exact[True]}/{tried}",
+                    f"{exact[False]}/{tried}",
+                    f"{lk:.0f} / {lf:.0f}",
+                ]
+            )
+    head = [
+        "obstacles",
+        "planner",
+        "legs",
+        "kept re-plan ms",
+        "fresh tree ms",
+        "gain",
+        "exact kept",
+        "exact fresh",
+        "median length kept / fresh mm",
+    ]
+    return table(rows, head)
+
+
 def hexagon(rounds: int) -> str:
     scene = bp.Scene.load(ROOT / "examples/online-hexagon.yaml")
     events = load_events(ROOT / "examples/online-events.yaml")
@@ -251,11 +323,19 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--queries", type=int, default=40)
     ap.add_argument("--sizes", type=int, nargs="+", default=[256, 1024, 4096])
     ap.add_argument("--planners", nargs="+", default=["tangent", "astar", "dijkstra"])
+    ap.add_argument("--tree-sizes", type=int, nargs="+", default=[256, 1024])
+    ap.add_argument("--tree-planners", nargs="+", default=["rrt", "rrt_connect", "prm"])
+    ap.add_argument("--only-trees", action="store_true", help="only the sampling planners' table")
     a = ap.parse_args(argv)
+    if a.only_trees:
+        print(tree_replans(a.tree_sizes, a.tree_planners, max(5, a.queries // 4)))
+        return
     print("## Repeated leg queries on a prepared site\n")
     print(queries(a.sizes, a.planners, a.queries))
     print("\n## A re-plan after one obstacle appears\n")
     print(replans([n for n in a.sizes if n >= 1024] or a.sizes, a.planners, max(5, a.queries // 4)))
+    print("\n## Sampling planners: the kept tree or roadmap against a fresh one\n")
+    print(tree_replans(a.tree_sizes, a.tree_planners, max(5, a.queries // 4)))
     print("\n## The online hexagon (64 obstacles, half hidden)\n")
     print(hexagon(a.rounds))
 
