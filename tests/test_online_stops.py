@@ -8,6 +8,7 @@ Checked by ``tests/online_check.py`` (numpy and shapely) and the bead rule of
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -74,7 +75,7 @@ def test_a_sub_micrometre_bead_piece_is_no_internal_error():
 
 
 def _rows(pts):
-    return np.array([[0.0, *a, *b, 0.0] for a, b in zip(pts, pts[1:], strict=False)], dtype=np.float64)
+    return np.array([[0.0, *a, *b, 0.0] for a, b in itertools.pairwise(pts)], dtype=np.float64)
 
 
 def _replan_from(prefix, goal, planner="tangent", circles=()):
@@ -183,7 +184,8 @@ def test_a_stop_at_once_exports_what_was_printed(tmp_path):
     assert data["status"] == "exact" and all(leg["status"] == "exact" for leg in data["legs"])
     assert "STOPPED after 300.0 mm" in data["scene"]["name"]
     # toolpath.json (the whole structure, legs not printed failed) is still refused
-    res = runner.invoke(app, ["export", str(out / "toolpath.json"), "--format", "gcode", "-o", str(tmp_path / "x.g")])
+    whole = ["export", str(out / "toolpath.json"), "--format", "gcode", "-o", str(tmp_path / "x.g")]
+    res = runner.invoke(app, whole)
     assert res.exit_code == 2
     text = _export_and_verify(out, tmp_path, "printed-world.yaml")
     assert "; scene " in text and "STOPPED after 300.0 mm at (487.9, 692.1)" in text.splitlines()[1]

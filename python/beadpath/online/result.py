@@ -19,6 +19,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from dataclasses import dataclass, replace
@@ -146,17 +147,20 @@ class SimulationResult:
             return None
         vertices = [tuple(map(float, legs[0].start))] + [tuple(map(float, leg.goal)) for leg in legs]
         stop = vertices[-1]
-        if any(math.dist(a, b) <= 0.0 for a, b in zip(vertices, vertices[1:], strict=False)):
+        if any(math.dist(a, b) <= 0.0 for a, b in itertools.pairwise(vertices)):
             return None  # a leg printed in nothing but a point: no structure of its own
         site = self.printed_world
         name = site.name or "online print"
-        label = f"{name}: STOPPED after {self.printed_length:.1f} mm at ({stop[0]:.1f}, {stop[1]:.1f}), printed part"
+        at = f"({stop[0]:.1f}, {stop[1]:.1f})"
+        label = f"{name}: STOPPED after {self.printed_length:.1f} mm at {at}, printed part"
         structure = site.structure
         assert structure is not None  # an online print has one structure
         scene = site.model_copy(
             update={
                 "name": label,
-                "structure": structure.model_copy(update={"kind": "open", "vertices": [list(v) for v in vertices]}),
+                "structure": structure.model_copy(
+                    update={"kind": "open", "vertices": [list(v) for v in vertices]}
+                ),
             }
         )
         part = [replace(leg, index=k) for k, leg in enumerate(legs)]
