@@ -112,13 +112,14 @@ def test_a_continued_leg_keeps_the_rule_with_its_printed_part():
 
 
 def test_a_way_that_overlaps_the_printed_part_still_stops():
-    """The goal sits in a pocket the printed part wraps around, its mouth narrower than
-    two bead widths: every way in comes within the bead width of the part, so the
-    re-plan fails with the bead rule's reason (no internal error, no path)."""
-    # a C around (400, 400): down, across, up, and back in over the top to 30 mm short
-    prefix = [(300.0, 500.0), (300.0, 300.0), (500.0, 300.0), (500.0, 500.0), (330.0, 500.0)]
+    """The nozzle is inside a pocket the printed part wraps around, its mouth (35 mm)
+    narrower than two bead widths, and the goal outside: every way out comes within the
+    bead width of the part, so the re-plan fails with the bead rule's reason (no
+    internal error, no path)."""
+    # a square from (300, 500) round to 35 mm short of it, then down into the square
+    prefix = [(300.0, 500.0), (300.0, 300.0), (500.0, 300.0), (500.0, 500.0), (335.0, 500.0), (335.0, 400.0)]
     for planner in ("tangent", "rrt_connect"):
-        raw = _replan_from(prefix, (400.0, 400.0), planner)
+        raw = _replan_from(prefix, (400.0, 700.0), planner)
         assert raw[0] != "exact"
         reason = str(raw[8][0][3])
         assert "internal check" not in reason

@@ -153,16 +153,10 @@ class SimulationResult:
         name = site.name or "online print"
         at = f"({stop[0]:.1f}, {stop[1]:.1f})"
         label = f"{name}: STOPPED after {self.printed_length:.1f} mm at {at}, printed part"
-        structure = site.structure
-        assert structure is not None  # an online print has one structure
-        scene = site.model_copy(
-            update={
-                "name": label,
-                "structure": structure.model_copy(
-                    update={"kind": "open", "vertices": [list(v) for v in vertices]}
-                ),
-            }
-        )
+        d = site.to_dict()
+        d["name"] = label
+        d["structure"] = {**d["structure"], "kind": "open", "vertices": [list(v) for v in vertices]}
+        scene = Scene.from_dict(d, source="printed part")
         part = [replace(leg, index=k) for k, leg in enumerate(legs)]
         return PlanResult(
             "exact",
