@@ -220,6 +220,7 @@ def tree_replans(sizes: list[int], planners: list[str], k: int) -> str:
         for planner in planners:
             times: dict[bool, list[float]] = {True: [], False: []}
             lengths: dict[bool, list[float]] = {True: [], False: []}
+            iters: dict[bool, list[int]] = {True: [], False: []}
             exact = {True: 0, False: 0}
             tried = 0
             for a, b in pairs:
@@ -240,6 +241,7 @@ def tree_replans(sizes: list[int], planners: list[str], k: int) -> str:
                     site.add_circle(x, y, 5.0)
                     again = _plan(site, start, b, planner)
                     times[keep].append(time.perf_counter() - t0)
+                    iters[keep].append(int(again[8][0][7]["iterations"]))
                     if again[0] == "exact":
                         exact[keep] += 1
                         rows_ = again[8][0][5]
@@ -261,6 +263,7 @@ def tree_replans(sizes: list[int], planners: list[str], k: int) -> str:
                     f"{exact[True]}/{tried}",
                     f"{exact[False]}/{tried}",
                     f"{lk:.0f} / {lf:.0f}",
+                    f"{statistics.median(iters[True]):.0f} / {statistics.median(iters[False]):.0f}",
                 ]
             )
     head = [
@@ -273,6 +276,7 @@ def tree_replans(sizes: list[int], planners: list[str], k: int) -> str:
         "exact kept",
         "exact fresh",
         "median length kept / fresh mm",
+        "median iterations kept / fresh",
     ]
     return table(rows, head)
 

@@ -184,14 +184,18 @@ pub(crate) fn reroot(
     let at = match t.pts.iter().position(|&p| p == start) {
         Some(i) => i as u32,
         None => {
+            let key = |i: u32| (start.dist_sq(t.pts[i as usize]), i);
+            let by = |a: &u32, b: &u32| {
+                let (x, y) = (key(*a), key(*b));
+                x.0.total_cmp(&y.0).then(x.1.cmp(&y.1))
+            };
             let mut order: Vec<u32> = (0..t.pts.len() as u32).collect();
-            order.sort_by(|&a, &b| {
-                start
-                    .dist_sq(t.pts[a as usize])
-                    .total_cmp(&start.dist_sq(t.pts[b as usize]))
-                    .then(a.cmp(&b))
-            });
-            let join = order.into_iter().take(JOIN_TRIES).find(|&i| {
+            if order.len() > JOIN_TRIES {
+                order.select_nth_unstable_by(JOIN_TRIES - 1, by);
+                order.truncate(JOIN_TRIES);
+            }
+            order.sort_by(by);
+            let join = order.into_iter().find(|&i| {
                 *checks += 1;
                 env.segment_clear(start, t.pts[i as usize])
             })?;
