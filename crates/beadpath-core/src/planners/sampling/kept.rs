@@ -150,22 +150,24 @@ pub(crate) fn prune(t: &mut Tree, env: &Environment, lo: Point, hi: Point) {
     }
     let mut index = vec![u32::MAX; n];
     let mut k = 0u32;
-    for i in 0..n {
-        if state[i] == 1 {
-            index[i] = k;
-            k += 1;
-        }
+    for (slot, _) in index.iter_mut().zip(&state).filter(|(_, &s)| s == 1) {
+        *slot = k;
+        k += 1;
     }
     let mut pts = Vec::with_capacity(k as usize);
     let mut parent = Vec::with_capacity(k as usize);
-    for i in 0..n {
-        if state[i] == 1 {
-            pts.push(t.pts[i]);
-            parent.push(match t.parent[i] {
-                u32::MAX => u32::MAX,
-                p => index[p as usize],
-            });
-        }
+    for ((&p, &up), _) in t
+        .pts
+        .iter()
+        .zip(&t.parent)
+        .zip(&state)
+        .filter(|(_, &s)| s == 1)
+    {
+        pts.push(p);
+        parent.push(match up {
+            u32::MAX => u32::MAX,
+            up => index[up as usize],
+        });
     }
     *t = Tree { pts, parent };
 }
