@@ -224,6 +224,7 @@ def test_a_print_of_several_structures_is_refused_clearly(tmp_path):
     """Online prints take one structure in one layer (yet): a print scene (structures,
     layers) is refused by `simulate` with exit 2 naming the scene, no traceback."""
     res = runner.invoke(app, ["simulate", str(ROOT / "examples" / "floor-plan.yaml"),
+                              "--events", str(ROOT / "examples" / "online-events.yaml"),
                               "--out", str(tmp_path / "f"), "--no-animation"])  # fmt: skip
     assert res.exit_code == 2
     assert "invalid scene = a print" in res.output and "one structure" in res.output
