@@ -6,7 +6,7 @@
 //! joint zones of the leg's ends where an earlier leg ends too (by position); the rule
 //! is [`crate::crossing::first_overlap_among`]'s.
 
-use crate::beads::{half_width, layer_bead_obstacles};
+use crate::beads::{arc_tolerance, half_width, layer_bead_obstacles};
 use crate::crossing::{self, angle_between, away, zone_of_angle, BeadLeg, Overlap};
 use crate::env::Environment;
 use crate::geometry::{Point, Segment};
@@ -363,7 +363,12 @@ impl Around<'_> {
                 // its own bead: smaller zones at the leg's ends would not help, a smaller
                 // one cut from its printed part where the path goes on from it may
                 match (&self.prefix, i) {
-                    (Some(p), 0) => (cuts, smaller_at_b(p.path, &plan.path, at_b, w, least)),
+                    (Some(p), 0) => {
+                        // past the least cut by the arc bands' tolerance, so that the
+                        // nozzle's point stays clear of a curved part's band too
+                        let least_b = least + 2.0 * arc_tolerance(w);
+                        (cuts, smaller_at_b(p.path, &plan.path, at_b, w, least_b))
+                    }
                     _ => (cuts, at_b),
                 }
             } else {

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from beadpath import _core
-from beadpath.api import _flag, _float_params, _leg_options, _number, _renumber
+from beadpath.api import _OBSTACLE_NUMBER, _flag, _float_params, _leg_options, _number, _renumber
 from beadpath.errors import InvalidInputError
 from beadpath.online.events import Event, Events
 from beadpath.online.pieces import Piece, cut, end_of, heading_at, length_of, pack, start_of
@@ -555,7 +555,13 @@ class Simulator:
         ids = np.array([self._by_core.get(int(c), -1) for c in order], dtype=np.int64)
         for leg in raw[8]:
             if leg[2] != "exact":
-                return _renumber(str(leg[3]), ids)
+                # a number past the site's obstacles is one of the leg's bead obstacles
+                # (a re-plan's environment around the printed bead)
+                why = _OBSTACLE_NUMBER.sub(
+                    lambda m: m.group(0) if int(m.group(1)) < len(ids) else "the bead printed",
+                    str(leg[3]),
+                )
+                return _renumber(why, ids)
         return str(raw[0])
 
     # ----------------------------------------------------------------- result
