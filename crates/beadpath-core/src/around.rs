@@ -290,6 +290,19 @@ impl Around<'_> {
             let done = |plan: LegPlan, smooth_s: f64, leg_env: Option<Environment>| {
                 (plan, smooth_s, leg_env.map(|e| (e, cuts)))
             };
+            // a zone at the leg's start vertex so small that the nozzle's point (a
+            // mid-leg start) falls in an earlier bead: once, the zone that reaches past
+            // that point by the least cut (it keeps the point clear of those beads)
+            let floor = (ends.0 - bead_ends.0).norm() + least;
+            if self.prefix.is_some()
+                && i == 0
+                && attempt < MAX_ATTEMPTS
+                && cuts.0 < floor
+                && !e.point_clear(ends.0)
+            {
+                cuts.0 = floor;
+                continue;
+            }
             if let Some(reason) = self.bead_on_vertex(e, &before, ends) {
                 let plan = match &overlapped {
                     None => LegPlan::without_path(
@@ -373,14 +386,10 @@ impl Around<'_> {
                 }
             } else {
                 let whole = self.whole(i, &plan.path);
-                let mut next = self.smaller_cuts(&before, &whole, bead_ends, cuts, least);
-                if self.prefix.is_some() && i == 0 {
-                    // the nozzle's point stays outside the earlier beads at the leg's
-                    // start vertex: their zone there reaches past it by the least cut
-                    let floor = (ends.0 - bead_ends.0).norm() + least;
-                    next.0 = next.0.max(floor.min(cuts.0));
-                }
-                (next, at_b)
+                (
+                    self.smaller_cuts(&before, &whole, bead_ends, cuts, least),
+                    at_b,
+                )
             };
             // the same zones again only with another seed (a randomised planner)
             if (next == cuts && next_b == at_b && !self.randomized)
