@@ -17,6 +17,14 @@ fn main() {
     let planner = args.get(1).map_or("astar", String::as_str);
     let path = args.get(2).expect("a scene file");
     let reps: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(3);
+    let on_cpu = args.get(4).is_some_and(|s| s == "cpu");
+    let clock = || -> f64 {
+        if on_cpu {
+            cpu_ns() * 1e-6
+        } else {
+            START.with(|t| t.elapsed().as_secs_f64() * 1e3)
+        }
+    };
     let text = std::fs::read_to_string(path).expect("scene file");
     let mut lines = text.lines();
     let head: Vec<f64> = lines
@@ -48,18 +56,31 @@ fn main() {
     let params = Params::resolve(planner, &GRID_PARAMS, &params).expect("grid parameters");
     let mut grid = GridPlanner::new(&params, heuristic);
     let ctx = LegContext::default();
-    let t = Instant::now();
+    let t = clock();
     grid.prepare(&env, &ctx).expect("lattice");
-    println!("build in {:.3} ms", t.elapsed().as_secs_f64() * 1e3);
+    println!("build in {:.3} ms", clock() - t);
     for k in 0..reps {
-        let t = Instant::now();
+        let t = clock();
         let leg = grid.plan(&env, vertices[0], vertices[1], &ctx);
         println!(
             "query {k} ({:?}, {} expansions, {:.1} mm) in {:.3} ms",
             leg.status,
             leg.stats.expansions,
             leg.path.length(),
-            t.elapsed().as_secs_f64() * 1e3
+            clock() - t
         );
     }
+}
+
+thread_local! {
+    static START: Instant = Instant::now();
+}
+
+/// Nanoseconds this thread has spent on a CPU (first field of its schedstat).
+fn cpu_ns() -> f64 {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").expect("schedstat");
+    text.split_whitespace()
+        .next()
+        .and_then(|t| t.parse().ok())
+        .expect("schedstat's first field")
 }
