@@ -238,4 +238,147 @@ mod tests {
             other => panic!("expected ResourceLimit, got {other:?}"),
         }
     }
+
+    /// Costs from a plain Dijkstra on a binary heap over the raw occupancy (8-connected,
+    /// diagonal sqrt 2, no corner cutting), written apart from the lattice: the reference
+    /// of the test below.
+    fn reference_cost(occ: &[bool], rows: usize, cols: usize, s: usize, g: usize) -> f64 {
+        use std::cmp::Reverse;
+        use std::collections::BinaryHeap;
+        let mut dist = vec![f64::INFINITY; rows * cols];
+        let mut heap = BinaryHeap::new();
+        dist[s] = 0.0;
+        heap.push((Reverse(0u64), s));
+        let free = |r: i64, c: i64| {
+            r >= 0
+                && c >= 0
+                && r < rows as i64
+                && c < cols as i64
+                && !occ[r as usize * cols + c as usize]
+        };
+        while let Some((Reverse(bits), u)) = heap.pop() {
+            let d = f64::from_bits(bits);
+            if d > dist[u] {
+                continue;
+            }
+            if u == g {
+                return d;
+            }
+            let (r, c) = ((u / cols) as i64, (u % cols) as i64);
+            for (dr, dc) in [
+                (0, 1),
+                (1, 1),
+                (1, 0),
+                (1, -1),
+                (0, -1),
+                (-1, -1),
+                (-1, 0),
+                (-1, 1),
+            ] {
+                let (nr, nc) = (r + dr, c + dc);
+                let diagonal = dr != 0 && dc != 0;
+                if !free(nr, nc) || (diagonal && !(free(r + dr, c) && free(r, c + dc))) {
+                    continue;
+                }
+                let v = nr as usize * cols + nc as usize;
+                let nd = d + if diagonal {
+                    std::f64::consts::SQRT_2
+                } else {
+                    1.0
+                };
+                if nd < dist[v] {
+                    dist[v] = nd;
+                    heap.push((Reverse(nd.to_bits()), v));
+                }
+            }
+        }
+        f64::INFINITY
+    }
+
+    /// On rasters past the size where the searches prefetch (2^18 cells and more), A*
+    /// and Dijkstra find the reference's cost, and a path of that cost made of legal moves,
+    /// on degenerate layouts: a serpentine of corridors one cell wide, random blocks,
+    /// diagonal walls with one-cell gaps, with start and goal on the border or in corners.
+    #[test]
+    fn large_rasters_agree_with_a_reference_on_degenerate_layouts() {
+        let (rows, cols) = (514usize, 512usize);
+        let mut rng = crate::fixtures::XorShift(0x5EED_0F_6A1D);
+        let mut layouts: Vec<Vec<bool>> = Vec::new();
+        // serpentine: a wall on every other row, open at alternate ends
+        layouts.push(
+            (0..rows * cols)
+                .map(|k| {
+                    let (r, c) = (k / cols, k % cols);
+                    r % 2 == 1 && if r % 4 == 1 { c != cols - 1 } else { c != 0 }
+                })
+                .collect(),
+        );
+        // random blocks at 25 %
+        layouts.push((0..rows * cols).map(|_| rng.unit() < 0.25).collect());
+        // diagonal walls every 7 columns with a gap of one cell
+        layouts.push(
+            (0..rows * cols)
+                .map(|k| {
+                    let (r, c) = (k / cols, k % cols);
+                    (r + c) % 7 == 0 && r % 97 != 13
+                })
+                .collect(),
+        );
+        let ends = [
+            ((0, 0), (rows - 1, cols - 1)),
+            ((rows / 2, 0), (rows / 3, cols - 1)),
+            ((0, cols / 2), (rows - 1, cols / 3)),
+        ];
+        let mut found = 0;
+        for (li, occ) in layouts.iter_mut().enumerate() {
+            for &((sr, sc), (gr, gc)) in &ends {
+                occ[sr * cols + sc] = false;
+                occ[gr * cols + gc] = false;
+            }
+            let mut map = GridMap::new(occ.iter().copied(), rows, cols).unwrap();
+            for &(s, g) in &ends {
+                let want = reference_cost(occ, rows, cols, s.0 * cols + s.1, g.0 * cols + g.1);
+                for astar in [true, false] {
+                    let got = map.path(s, g, astar).unwrap();
+                    let what = format!("layout {li}, {s:?} -> {g:?}, astar {astar}");
+                    if !want.is_finite() {
+                        assert!(got.cells.is_none(), "{what}: a path where none exists");
+                        continue;
+                    }
+                    assert!(
+                        (got.cost - want).abs() <= 1e-9 * want,
+                        "{what}: {} vs {want}",
+                        got.cost
+                    );
+                    let cells = got.cells.expect("a path");
+                    assert_eq!((cells[0], *cells.last().unwrap()), (s, g), "{what}");
+                    let mut len = 0.0;
+                    for w in cells.windows(2) {
+                        let ((r0, c0), (r1, c1)) = (w[0], w[1]);
+                        let (dr, dc) = (r1 as i64 - r0 as i64, c1 as i64 - c0 as i64);
+                        assert!(
+                            dr.abs() <= 1 && dc.abs() <= 1 && (dr, dc) != (0, 0),
+                            "{what}"
+                        );
+                        assert!(!occ[r1 * cols + c1], "{what}: through a blocked cell");
+                        if dr != 0 && dc != 0 {
+                            assert!(
+                                !occ[r0 * cols + c1] && !occ[r1 * cols + c0],
+                                "{what}: corner cut"
+                            );
+                            len += std::f64::consts::SQRT_2;
+                        } else {
+                            len += 1.0;
+                        }
+                    }
+                    assert!(
+                        (len - want).abs() <= 1e-9 * want,
+                        "{what}: path length {len}"
+                    );
+                    found += 1;
+                }
+            }
+        }
+        assert!(found >= 12, "only {found} paths");
+    }
 }
