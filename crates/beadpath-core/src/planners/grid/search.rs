@@ -59,9 +59,11 @@ pub(super) fn improve_below(k: u64) -> u64 {
 /// grid that fits in memory (about 1e-9 relative at 20000 cells per side).
 pub(super) const NOISE_ULPS: u64 = 1 << 16;
 
-/// A*'s flood from the goals advances one node per this many expansions (a few per cent
-/// of the search's work while the goal is reachable)...
-pub(super) const FLOOD_EVERY: u64 = 4;
+/// A*'s flood from the goals advances one node per this many expansions (a walled-in
+/// goal is proved unreachable after 16 times its pocket's size; on the 16 M-node site one
+/// node per 4 cost about 15 % of a far query, since its nodes lie away from the search's
+/// band and miss the caches)...
+pub(super) const FLOOD_EVERY: u64 = 16;
 /// ... from this many expansions on.
 pub(super) const FLOOD_AFTER: u64 = 4096;
 /// Dijkstra starts loading a node's memory this many expansions before it expands it
