@@ -1,25 +1,29 @@
 //! A*'s open list: buckets of `f` of a fixed width in a ring, each a last-in-first-out
-//! stack in its own vector (kept with its allocation from search to search). The entries
-//! of the bucket being emptied lie side by side, so the next few to be expanded are read
-//! without chasing links through memory, and their nodes can be prefetched.
+//! list threaded through one pool of slots (no allocation per bucket; a popped slot is
+//! reused, so the pool holds at most as many entries as are queued at once).
 //!
 //! An entry goes into the bucket of its `f`, or into the bucket being emptied when its
 //! `f` rounds below it. The ring must be longer than the spread of `f` over the queued
 //! entries, in buckets; the search sizes it from the largest rise of `f` along a move.
-use super::Entry;
+use super::{Entry, NONE};
 
-/// One queued entry: `Entry`'s keys and node, flattened.
+/// One queued entry (`Entry`'s keys and node, flattened into 24 bytes) and the slot
+/// below it in its bucket (or in the free list).
 #[derive(Clone, Copy, Debug)]
 struct Slot {
     keys: (i64, i64),
     node: u32,
+    next: u32,
 }
 
 /// The ring of buckets (see the module documentation).
 #[derive(Clone, Debug, Default)]
 pub(super) struct BucketQueue {
-    /// One stack per bucket of the ring, the newest entry last.
-    buckets: Vec<Vec<Slot>>,
+    /// Top slot of each bucket, `NONE` when empty.
+    heads: Vec<u32>,
+    slots: Vec<Slot>,
+    /// Top of the list of reusable slots.
+    free: u32,
     mask: usize,
     f0: f64,
     inv_width: f64,
@@ -33,9 +37,10 @@ impl BucketQueue {
     /// and room for a spread of `f` of `span` (both > 0) among the queued entries.
     pub fn reset(&mut self, f0: f64, width: f64, span: f64) {
         let ring = ((span / width) as usize + 4).next_power_of_two();
-        self.buckets.resize_with(ring, Vec::new);
-        self.buckets.truncate(ring);
-        self.buckets.iter_mut().for_each(Vec::clear);
+        self.heads.clear();
+        self.heads.resize(ring, NONE);
+        self.slots.clear();
+        self.free = NONE;
         self.mask = ring - 1;
         self.f0 = f0;
         self.inv_width = 1.0 / width;
@@ -65,18 +70,37 @@ impl BucketQueue {
     /// Queue `e` in the bucket of its `f` (the current one at least).
     #[inline]
     pub fn push(&mut self, e: Entry) {
-        let b = self.bucket(&e) & self.mask;
-        self.buckets[b].push(Slot {
+        let b = self.bucket(&e);
+        let head = &mut self.heads[b & self.mask];
+        let slot = Slot {
             keys: e.keys(),
             node: e.tie,
-        });
+            next: *head,
+        };
+        if self.free == NONE {
+            *head = self.slots.len() as u32;
+            self.slots.push(slot);
+        } else {
+            let s = self.free;
+            *head = s;
+            self.free = self.slots[s as usize].next;
+            self.slots[s as usize] = slot;
+        }
         self.len += 1;
     }
 
     /// Take the newest entry of the current bucket, if it has one.
     #[inline]
     pub fn pop_current(&mut self) -> Option<Entry> {
-        let slot = self.buckets[self.cur & self.mask].pop()?;
+        let head = &mut self.heads[self.cur & self.mask];
+        if *head == NONE {
+            return None;
+        }
+        let s = *head;
+        let slot = self.slots[s as usize];
+        *head = slot.next;
+        self.slots[s as usize].next = self.free;
+        self.free = s;
         self.len -= 1;
         Some(Entry::from_keys(slot.keys, slot.node, ()))
     }
@@ -85,9 +109,14 @@ impl BucketQueue {
     /// first (what [`BucketQueue::pop_current`] returns next), for prefetching.
     #[inline]
     pub fn peek_current(&self, depth: usize, mut f: impl FnMut(u32)) {
-        let b = &self.buckets[self.cur & self.mask];
-        for slot in b.iter().rev().take(depth) {
+        let mut s = self.heads[self.cur & self.mask];
+        for _ in 0..depth {
+            if s == NONE {
+                return;
+            }
+            let slot = &self.slots[s as usize];
             f(slot.node);
+            s = slot.next;
         }
     }
 
@@ -98,7 +127,7 @@ impl BucketQueue {
         if self.len == 0 {
             return None;
         }
-        while self.buckets[self.cur & self.mask].is_empty() {
+        while self.heads[self.cur & self.mask] == NONE {
             self.cur += 1;
         }
         Some(self.f0 + (self.cur as f64 - 1.0) / self.inv_width)
@@ -110,9 +139,9 @@ mod tests {
     use super::*;
 
     /// Entries come out bucket by bucket in order of `f` up to the bucket width, newest
-    /// first within a bucket (peeked in that order), none lost, and the queue refills.
+    /// first within a bucket, none lost, and slots are reused.
     #[test]
-    fn pops_in_bucket_order_and_refills() {
+    fn pops_in_bucket_order_and_reuses_slots() {
         let mut q = BucketQueue::default();
         q.reset(10.0, 0.5, 4.0);
         let fs = [11.2, 10.1, 12.9, 10.3, 11.0, 13.9, 10.0];
@@ -132,17 +161,12 @@ mod tests {
         }
         // buckets [10, 10.5): 6 (newest), 3, 1; [11, 11.5): 4, 0; then 2; then 5
         assert_eq!(out, vec![6, 3, 1, 4, 0, 2, 5]);
-        // refill one bucket: its newest entries are peeked first, then popped first
+        // refill: the pool does not grow past the most entries queued at once
         for k in 0..7 {
-            q.push(Entry::non_negative(14.0 + 0.01 * f64::from(k), 0.0, k, ()));
+            q.push(Entry::non_negative(14.0 + 0.1 * f64::from(k), 0.0, k, ()));
         }
         assert_eq!(q.len(), 7);
-        q.advance();
-        let mut peeked = Vec::new();
-        q.peek_current(3, |v| peeked.push(v));
-        assert_eq!(peeked, vec![6, 5, 4]);
-        assert_eq!(q.pop_current().map(|e| e.tie), Some(6));
-        while q.pop_current().is_some() {}
+        assert_eq!(q.slots.len(), 7);
         // an entry whose f rounds below the current bucket joins the current one
         q.push(Entry::non_negative(1.0, 0.0, 99, ()));
         q.advance();

@@ -42,4 +42,4 @@ pub use planner::{GridPlanner, GRID_PARAMS};
 pub use raster::{grid_path, GridMap, GridPathResult};
 pub use search::{Heuristic, SearchOutcome};
 
-use search::Entry;
+use search::{Entry, NONE};

@@ -61,7 +61,7 @@ pub(super) const NOISE_ULPS: u64 = 1 << 16;
 
 /// A*'s flood from the goals advances one node per this many expansions (a walled-in
 /// goal is proved unreachable after 16 times its pocket's size; on the 16 M-node site one
-/// node per 4 cost about 15 % of a far query, since its nodes lie away from the search's
+/// node per 4 cost about 10 % of a far query, since its nodes lie away from the search's
 /// band and miss the caches)...
 pub(super) const FLOOD_EVERY: u64 = 16;
 /// ... from this many expansions on.
