@@ -302,7 +302,7 @@ mod tests {
     #[test]
     fn large_rasters_agree_with_a_reference_on_degenerate_layouts() {
         let (rows, cols) = (514usize, 512usize);
-        let mut rng = crate::fixtures::XorShift(0x5EED_0F_6A1D);
+        let mut rng = crate::fixtures::XorShift(0x005E_ED0F_6A1D);
         let mut layouts: Vec<Vec<bool>> = Vec::new();
         // serpentine: a wall on every other row, open at alternate ends
         layouts.push(
