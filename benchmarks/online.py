@@ -6,12 +6,15 @@ Three tables:
 1. **repeated leg queries on a prepared site** (``_core.Site``, the planner kept): random
    point obstacles at the paper's density (64 per 800 x 800 mm, clearance 20) on a square
    site of ``n`` obstacles, legs between random clear points 400 to 800 mm apart; the
-   median time of a query once the site is prepared (target for ``tangent``: 0.05 ms at
-   256 obstacles, 3 ms at 4,096);
+   median time of a query once the site is prepared, as a structure's leg (``Site.plan``:
+   the planner, its exact check, the metrics and the machine points) and as the
+   planner's own query (``Site.query``: the path only, as Polyanya's query gives it)
+   (target for ``tangent``: 0.05 ms at 256 obstacles, 3 ms at 4,096);
 2. **a re-plan after one obstacle appears** on the leg's path 40 % along it, from the
    point 20 mm past the nozzle (the end of the look-ahead) to the goal: on the kept site
-   (the obstacle inserted; ``tangent`` prepared again on the new revision, the grid
-   planners' lattice repaired and their D* Lite search towards the goal repaired)
+   (one repairing site for the whole run, the obstacles that appeared kept; the obstacle
+   inserted in place; ``tangent``'s scene and the lists that have not seen it kept, the
+   grid planners' lattice repaired and their D* Lite search towards the goal repaired)
    against planning from scratch (``_core.plan``, what ``bp.plan`` runs: environment,
    preparation, the planner's own search); and when the
    obstacle appears off the path, the simulator's exact check that the path ahead is
@@ -103,12 +106,16 @@ def queries(sizes: list[int], planners: list[str], k: int) -> str:
             t0 = time.perf_counter()
             _plan(site, *pairs[0], planner)
             first = time.perf_counter() - t0
-            times, exact = [], 0
+            times, lean, exact = [], [], 0
             for a, b in pairs:
                 t0 = time.perf_counter()
                 raw = _plan(site, a, b, planner)
                 times.append(time.perf_counter() - t0)
                 exact += raw[0] == "exact"
+                t0 = time.perf_counter()
+                q = site.query(a, b, planner)
+                lean.append(time.perf_counter() - t0)
+                assert q[0] == raw[0]
             target = {256: "0.05", 4096: "3"}.get(n, "") if planner == "tangent" else ""
             rows.append(
                 [
@@ -116,6 +123,7 @@ def queries(sizes: list[int], planners: list[str], k: int) -> str:
                     planner,
                     f"{first * 1e3:.2f}",
                     f"{statistics.median(times) * 1e3:.3f}",
+                    f"{statistics.median(lean) * 1e3:.3f}",
                     f"{max(times) * 1e3:.2f}",
                     f"{exact}/{len(pairs)}",
                     target,
@@ -125,8 +133,9 @@ def queries(sizes: list[int], planners: list[str], k: int) -> str:
         "obstacles",
         "planner",
         "first (prepare + query) ms",
-        "query median ms",
-        "query max ms",
+        "leg as a structure, median ms",
+        "planner's query, median ms",
+        "structure max ms",
         "exact",
         "target ms",
     ]
@@ -140,8 +149,11 @@ def replans(sizes: list[int], planners: list[str], k: int) -> str:
         pairs = clear_pairs(side, circles, k, seed=3)
         for planner in planners:
             kept_t, scratch_t, check_t, ratio_ok = [], [], [], 0
+            # one site for the whole run, as a print keeps it: the obstacles that appear
+            # stay (a repairing site: the planners update what they keep)
+            site = _core.Site(side, side, CLEARANCE, circles, [], repair=True)
+            now = list(circles)
             for a, b in pairs:
-                site = _core.Site(side, side, CLEARANCE, circles, [])
                 raw = _plan(site, a, b, planner)
                 if raw[0] != "exact":
                     continue
@@ -155,31 +167,29 @@ def replans(sizes: list[int], planners: list[str], k: int) -> str:
                 # on the path 30 mm past the look-ahead's end: the path ahead is blocked
                 on, _ = cut(pieces, 0.4 * total + 50.0)
                 x, y = end_of(on[-1][0])
+                # an obstacle off the path: the exact check says the path ahead holds
+                off = (nozzle[0] + 200.0, nozzle[1] + 200.0)
+                t0 = time.perf_counter()
+                site.add_circle(off[0], off[1], 2.0)
+                clear = site.first_unclear(pack([e for e, _ in rest])) is None
+                check_t.append(time.perf_counter() - t0)
+                now.append((off[0], off[1], 2.0))
+                if not clear:
+                    check_t.pop()
                 # kept site: insert, plan from the look-ahead's end
                 t0 = time.perf_counter()
-                cid = site.add_circle(x, y, 5.0)
+                site.add_circle(x, y, 5.0)
                 blocked = site.first_unclear(pack([e for e, _ in rest])) is not None
                 again = _plan(site, start, b, planner)
                 kept_t.append(time.perf_counter() - t0)
+                now.append((x, y, 5.0))
                 # from scratch: the one-shot plan (bp.plan's: environment, preparation,
                 # the planner's own search) with every obstacle
                 t0 = time.perf_counter()
-                scratch = _core.plan(
-                    side, side, CLEARANCE, BEAD, [*circles, (x, y, 5.0)], [], [start, b], False, planner, {}
-                )
+                scratch = _core.plan(side, side, CLEARANCE, BEAD, now, [], [start, b], False, planner, {})
                 scratch_t.append(time.perf_counter() - t0)
                 assert again[0] == scratch[0] and blocked
                 ratio_ok += again[0] == scratch[0]
-                # an obstacle off the path: the exact check says the path ahead holds
-                site.remove(cid)
-                off = (nozzle[0] + 200.0, nozzle[1] + 200.0)
-                t0 = time.perf_counter()
-                cid = site.add_circle(off[0], off[1], 2.0)
-                clear = site.first_unclear(pack([e for e, _ in rest])) is None
-                check_t.append(time.perf_counter() - t0)
-                if not clear:
-                    check_t.pop()
-                site.remove(cid)
             if not kept_t:
                 continue
             mk, ms = statistics.median(kept_t), statistics.median(scratch_t)

@@ -185,6 +185,14 @@ class Site:
         continues: bool = False,
     ) -> tuple[Any, ...]: ...
     def first_unclear(self, elements: npt.NDArray[np.float64]) -> int | None: ...
+    def query(
+        self,
+        start: tuple[float, float],
+        goal: tuple[float, float],
+        planner: str,
+        params: dict[str, float] = ...,
+        seed: int = 0,
+    ) -> tuple[str, str, npt.NDArray[np.float64], float]: ...
     def report(
         self,
         legs: list[tuple[npt.NDArray[np.float64], tuple[float, float], tuple[float, float]]],

@@ -1,7 +1,10 @@
 //! A prepared site ([`beadpath_core::site::Site`]): obstacles added and removed by id,
 //! the planners prepared on it kept across plans. Convert, call the core, convert.
 
-use crate::convert::{elements_from, metrics_dict, obstacles_from, points_array, points_from};
+use crate::convert::{
+    elements_from, metrics_dict, obstacles_from, packed_elements, points_array, points_from,
+    reason_str, word,
+};
 use crate::errors::{bad_value, run_core, to_py_err, Stop};
 use crate::plan::{plan_tuple, structure_options};
 use beadpath_core::crossing::BeadLeg;
@@ -11,7 +14,7 @@ use beadpath_core::metrics::aggregate;
 use beadpath_core::path::Toolpath;
 use beadpath_core::planning::StructureOptions;
 use beadpath_core::site::Site;
-use beadpath_core::structure::Structure;
+use beadpath_core::structure::{PlanOptions, Structure};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use std::collections::BTreeMap;
@@ -189,7 +192,6 @@ impl PySite {
             };
             pieces.push((path, (Point::new(a.0, a.1), Point::new(b.0, b.1))));
         }
-        let names: Vec<String> = (0..pieces.len()).map(|i| format!("printed {i}")).collect();
         if continues && pieces.last().map(|(_, ends)| ends.1) != vertices.first().copied() {
             let reason = "continues needs a last printed piece that ends at the first vertex";
             return Err(bad_value(
@@ -199,6 +201,10 @@ impl PySite {
                 reason,
             ));
         }
+        // the piece a structure continues is its first leg's prefix, not an earlier bead
+        let names: Vec<String> = (0..pieces.len() - usize::from(continues))
+            .map(|i| format!("printed {i}"))
+            .collect();
         let given = StructureOptions {
             resolution,
             turn_tolerance,
@@ -232,5 +238,40 @@ impl PySite {
             Ok((plan, options))
         })?;
         plan_tuple(py, &plan, &options)
+    }
+
+    /// One leg between the points `start` and `goal` with the planner kept on the site:
+    /// the planner's own query (vertex checks, search, the exact check of its path),
+    /// without the metrics, machine points and bead checks of `plan`
+    /// (`Site::query`). Returns `(status, reason, elements, length)`, the elements as
+    /// packed rows.
+    #[pyo3(signature = (start, goal, planner, params=BTreeMap::new(), seed=0))]
+    fn query<'py>(
+        &mut self,
+        py: Python<'py>,
+        start: (f64, f64),
+        goal: (f64, f64),
+        planner: &str,
+        params: BTreeMap<String, f64>,
+        seed: u64,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let params: Vec<(String, f64)> = params.into_iter().collect();
+        let options = PlanOptions {
+            seed,
+            ..PlanOptions::default()
+        };
+        let ends = (Point::new(start.0, start.1), Point::new(goal.0, goal.1));
+        let plan = {
+            let mut guard = self.site();
+            guard.query(planner, &params, ends, &options)
+        }
+        .map_err(|e| to_py_err(py, e))?;
+        (
+            word(py, plan.status.as_str()),
+            reason_str(py, &plan.reason),
+            packed_elements(py, &plan.path.elements),
+            plan.path.length(),
+        )
+            .into_pyobject(py)
     }
 }

@@ -227,10 +227,18 @@ def simulate_cmd(
             highlight=False,
             markup=False,
         )
+    elif (out / "printed.json").exists():
+        console.print(
+            "the machine stopped: toolpath.json holds the whole structure (a leg ends where the "
+            "print stopped, so `beadpath export` refuses it); printed.json is what was printed:\n"
+            f"  beadpath export {out / 'printed.json'} --format gcode -o {out / 'printed.gcode'}\n"
+            f"  beadpath verify {out / 'printed.gcode'} --scene {out / 'printed-world.yaml'}",
+            highlight=False,
+            markup=False,
+        )
     else:
         console.print(
-            "the machine stopped: toolpath.json holds what was printed (a leg ends where the print "
-            "stopped, so `beadpath export` refuses it)",
+            "the machine stopped before printing anything: there is no program to export",
             highlight=False,
             markup=False,
         )

@@ -192,6 +192,20 @@ impl Planner for TangentPlanner {
                 .with_cause(crate::planning::Cause::VertexInClearance);
             }
         }
+        // the straight segment, when clear, is the shortest path: the search would pop
+        // it first (its f is the least any path has) after building the start's list
+        if start != goal && ctx.max_length.is_none_or(|m| start.dist(goal) <= m) {
+            stats.collision_checks += 1;
+            if env.segment_clear(start, goal) {
+                let line = crate::path::Element::Line(crate::geometry::Segment::new(start, goal));
+                return LegPlan::exact(
+                    crate::path::Toolpath {
+                        elements: vec![line],
+                    },
+                    stats,
+                );
+            }
+        }
         let scene = match self.scene.take() {
             Some(s) if s.env_id == env.id() => s,
             _ => {
