@@ -211,7 +211,8 @@ def test_a_stop_exits_1_with_the_files_written(tmp_path):
     code, text = _run(SCENE, "--events", events, "--out", tmp_path / "s", "--frames", "8")
     assert code == 1, text
     assert "stopped" in text and "Traceback" not in text
-    assert "refuses" in text and "beadpath verify" not in text  # no export hint for a part
+    # toolpath.json is refused; the hint is printed.json's program and its printing site
+    assert "refuses" in text and "printed.json" in text and "printed-world.yaml" in text
     summary = json.loads((tmp_path / "s" / "simulation.json").read_text())
     assert summary["outcome"] == "stopped" and summary["stops"] == 1
     assert summary["printed_length"] == pytest.approx(300.0)

@@ -58,7 +58,8 @@ def test_verify_table_and_its_views():
     ):
         parse_file("x.gcode", "svg")
     res = runner.invoke(app, ["verify", "--help"], env={"COLUMNS": "200"})
-    assert "gcode, rapid, krl, csv or json; default by extension." in res.output
+    # click wraps the help to the terminal: compare the words
+    assert "gcode, rapid, krl, csv or json; default by extension." in " ".join(res.output.split())
 
 
 def _count_writer(prog, stem):
