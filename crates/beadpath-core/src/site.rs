@@ -659,8 +659,8 @@ mod tests {
         assert_eq!(plan.status, PlanStatus::Exact);
     }
 
-    /// Circles added one at a time to a repairing site keep `tangent`'s scene and the
-    /// lists that have not seen them ([`Planner::update`]): every query after each change
+    /// Circles added one at a time to a repairing site (24 sites, 50 changes each, 1,200
+    /// in all) keep `tangent`'s scene and the lists that have not seen them ([`Planner::update`]): every query after each change
     /// answers as a fresh site of the same obstacles (same status, same length), also
     /// when the new circle lies on the path just planned, touches another inflated
     /// obstacle exactly (gap of twice the clearance), or puts a vertex exactly at the
@@ -670,9 +670,9 @@ mod tests {
         let mut rng = crate::fixtures::SplitMix64(0x5EED_7A46);
         let options = PlanOptions::default();
         let c = 20.0;
-        for case in 0..8 {
+        for case in 0..24 {
             let side = if case % 4 == 3 { 3200.0 } else { 800.0 };
-            let n = if case % 4 == 3 { 1024 } else { 40 + 20 * case };
+            let n = if case % 4 == 3 { 1024 } else { 40 + 10 * case };
             let obs = fixtures::random_points(n, side, side, case as u64 + 1);
             let mut site = Site::new(side, side, c, obs).unwrap();
             site.repair_searches(true);
@@ -684,7 +684,7 @@ mod tests {
             };
             let (mut a, mut b) = (clear_point(&site, &mut rng), clear_point(&site, &mut rng));
             let mut last: Option<LegPlan> = None;
-            for step in 0..30 {
+            for step in 0..50 {
                 let kept = site.query("tangent", &[], (a, b), &options).unwrap();
                 let mut fresh_site =
                     Site::new(side, side, c, site.environment().obstacles().to_vec()).unwrap();

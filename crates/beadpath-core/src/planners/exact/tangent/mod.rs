@@ -157,7 +157,7 @@ impl Planner for TangentPlanner {
 
     /// A circle added after the others ([`crate::site::Site::insert`]) joins the
     /// scene, and only the lists that have visited its bucket cell are built again
-    /// ([`ListCache::note_added`]); any other change prepares the scene again.
+    /// (`ListCache::note_added`); any other change prepares the scene again.
     fn update(&mut self, env: &Environment, _lo: Point, _hi: Point) -> bool {
         let Some(scene) = self.scene.as_mut() else {
             return false;
