@@ -403,7 +403,38 @@ pub(super) struct ListCache {
     pub(super) spans: Vec<(u8, i64, i64)>,
 }
 
+/// Most bytes the lists kept across legs may hold: past it, a leg starts with an empty
+/// cache (the lists are rebuilt as the search needs them, the answers are the same), so a
+/// site planned on for many legs does not grow without bound.
+pub(super) const MAX_KEPT_BYTES: usize = 256 << 20;
+
 impl ListCache {
+    /// About the bytes the lists hold (their tangents, verdicts and build states).
+    pub(super) fn bytes(&self) -> usize {
+        let per = |l: &TanList| {
+            std::mem::size_of::<TanList>()
+                + l.tans.capacity() * std::mem::size_of::<Tan>()
+                + l.seg.capacity()
+                + l.build.as_ref().map_or(0, |b| {
+                    std::mem::size_of::<Build>()
+                        + (b.kept.capacity() + b.walled.capacity())
+                            * std::mem::size_of::<(Judged, bool)>()
+                })
+        };
+        self.of.capacity() * 4 + self.lists.iter().map(per).sum::<usize>()
+    }
+
+    /// Empty the cache when it holds more than `max` bytes ([`ListCache::bytes`]): true
+    /// when it did.
+    pub(super) fn trim(&mut self, max: usize) -> bool {
+        if self.bytes() <= max {
+            return false;
+        }
+        let slots = self.of.len();
+        *self = Self::new(slots / 2);
+        true
+    }
+
     pub(super) fn new(discs: usize) -> Self {
         Self {
             of: vec![NONE; 2 * discs],

@@ -96,6 +96,9 @@ pub struct TangentPlanner {
     scene: Option<Scene>,
     /// Tangent lists of `scene`, shared by the legs planned in it.
     lists: ListCache,
+    /// Most bytes the kept lists may hold before a leg ([`lists::MAX_KEPT_BYTES`];
+    /// lowered by tests).
+    max_kept_bytes: usize,
 }
 
 impl TangentPlanner {
@@ -106,6 +109,7 @@ impl TangentPlanner {
             min_radius,
             scene: None,
             lists: ListCache::default(),
+            max_kept_bytes: lists::MAX_KEPT_BYTES,
         }
     }
 
@@ -214,6 +218,8 @@ impl Planner for TangentPlanner {
                 s
             }
         };
+        // lists kept over many legs of a large site are let go past a budget
+        self.lists.trim(self.max_kept_bytes);
         let mut lists = std::mem::take(&mut self.lists);
         let relaxed = self.min_radius > env.clearance();
         // The two directions race: the forward search runs up to `cap` states, then the
@@ -345,5 +351,48 @@ impl Planner for TangentPlanner {
         self.scene = Some(scene);
         self.lists = lists;
         plan
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::paper_env;
+
+    /// Past its budget the cache of kept lists is emptied before a leg: the legs plan
+    /// the same paths as with every list kept, and the cache stays small.
+    #[test]
+    fn kept_lists_let_go_past_their_budget_plan_the_same() {
+        let env = paper_env(256, 20.0, 3);
+        let legs = [
+            (100.0, 100.0, 700.0, 650.0),
+            (700.0, 650.0, 120.0, 600.0),
+            (120.0, 600.0, 650.0, 120.0),
+        ];
+        let ctx = LegContext::default();
+        let mut kept = TangentPlanner::new(0.0);
+        let mut small = TangentPlanner::new(0.0);
+        small.max_kept_bytes = 64 << 10;
+        kept.prepare(&env, &ctx).unwrap();
+        small.prepare(&env, &ctx).unwrap();
+        let mut checked = 0;
+        for round in 0..3 {
+            for &(ax, ay, bx, by) in &legs {
+                let (a, b) = (Point::new(ax, ay), Point::new(bx, by));
+                if !(env.point_clear(a) && env.point_clear(b)) {
+                    continue;
+                }
+                let (x, y) = (kept.plan(&env, a, b, &ctx), small.plan(&env, a, b, &ctx));
+                assert_eq!((x.status, &x.path), (y.status, &y.path), "round {round}");
+                checked += 1;
+            }
+            assert!(small.lists.bytes() <= kept.lists.bytes());
+        }
+        assert!(checked > 0);
+        assert!(
+            kept.lists.bytes() > 64 << 10,
+            "the budget was passed: {}",
+            kept.lists.bytes()
+        );
     }
 }
