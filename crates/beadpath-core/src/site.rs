@@ -1,11 +1,12 @@
 //! A prepared site: one workspace and clearance whose obstacles change by explicit
 //! insertions and removals, with the planners prepared on it kept across queries.
 //!
-//! An [`Environment`] never changes. A site holds the current one and, per planner
+//! An [`Environment`] changes only by [`Environment::push`], under a new id. A site
+//! holds the current one and, per planner
 //! configuration (name, parameters, structure seed), the planner prepared on it: a
 //! query on an unchanged site reuses that planner's grid, roadmap or tangent lists
-//! (no `prepare`, `setup_s` 0). Inserting or removing an obstacle makes a new
-//! environment and a new revision; a planner kept from an older revision is prepared
+//! (no `prepare`, `setup_s` 0). Inserting an obstacle adds it to the environment in
+//! place, removing one builds a new environment; either makes a new revision; a planner kept from an older revision is prepared
 //! again when it is next asked. Nothing is guessed from the obstacles' coordinates:
 //! the revision says what changed. Obstacles keep a stable [`ObstacleId`] across
 //! changes (their index in the environment shifts as others are removed).

@@ -304,9 +304,9 @@ impl Environment {
         self.owners.get(index).copied().unwrap_or(index)
     }
 
-    /// The identity of this environment's contents: every [`Environment::new`] makes a
-    /// new one and a clone keeps it. Planners key what they keep across calls on it
-    /// (an environment never changes; a changed site is a new environment, see
+    /// The identity of this environment's contents: every [`Environment::new`] and
+    /// every [`Environment::push`] makes a new one and a clone keeps it. Planners key
+    /// what they keep across calls on it (the contents never change under one id; see
     /// [`crate::site::Site`]).
     #[must_use]
     pub fn id(&self) -> u64 {
