@@ -95,20 +95,37 @@ def _whole(prefix, raw) -> np.ndarray:
 
 def test_a_continued_leg_keeps_the_rule_with_its_printed_part():
     """From the study's case, alone on an empty site: the part printed heads east-south-
-    east, the goal lies west. Before: the largest zone cut, a straight way back, refused.
-    Now a way found keeps the within-leg rule (independent: print_check's sampled
+    east, the goal lies west, so the leg must turn back along its own bead. Before: every
+    cut of the part gave a path hugging the cut end's clearance circle, which comes back
+    within the bead width of the part just inside the cut (tangent, astar and dijkstra
+    failed). Now each planner finds a way (a stub square to the part, then around the whole
+    part), and it keeps the within-leg rule (independent: print_check's sampled
     self-overlap test on the whole leg, printed part and new path)."""
     prefix = [(180.0, 619.0), (128.5, 377.2), (209.8, 329.7), (227.0, 319.55)]
-    ok = 0
-    for planner in ("rrt_connect", "tangent"):
+    for planner in ("tangent", "astar", "dijkstra", "rrt_connect"):
         raw = _replan_from(prefix, (100.0, 319.0), planner)
-        if raw[0] != "exact":
-            assert "bead width" in str(raw[8][0][3])  # a bead-rule refusal, not an error
-            continue
-        ok += 1
-        leg = LegPath(0, 0, 0, _whole(prefix, raw), prefix[0], (100.0, 319.0), 20.0)
-        assert _self_problem(leg) is None
-    assert ok >= 1
+        assert raw[0] == "exact", (planner, raw[8][0][3])
+        whole = _whole(prefix, raw)
+        assert np.allclose(whole[-1], (100.0, 319.0))
+        leg = LegPath(0, 0, 0, whole, prefix[0], (100.0, 319.0), 20.0)
+        assert _self_problem(leg) is None, planner
+
+
+def test_a_turn_back_on_either_side_keeps_the_rule():
+    """The same turn back in four mirror images (the stub goes to the side the goal is
+    easier from), with a column beside the part: the leg completes and keeps the rule."""
+    base = [(180.0, 619.0), (128.5, 377.2), (209.8, 329.7), (227.0, 319.55)]
+    for sx, sy in ((1, 1), (-1, 1), (1, -1), (-1, -1)):
+
+        def f(q, sx=sx, sy=sy):
+            return (400.0 + sx * (q[0] - 400.0), 400.0 + sy * (q[1] - 400.0))
+
+        prefix = [f(q) for q in base]
+        goal = f((100.0, 319.0))
+        raw = _replan_from(prefix, goal, "tangent", circles=[(*f((300.0, 250.0)), 5.0)])
+        assert raw[0] == "exact", ((sx, sy), raw[8][0][3])
+        leg = LegPath(0, 0, 0, _whole(prefix, raw), prefix[0], goal, 20.0)
+        assert _self_problem(leg) is None, (sx, sy)
 
 
 def test_a_way_that_overlaps_the_printed_part_still_stops():

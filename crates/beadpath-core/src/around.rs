@@ -340,13 +340,7 @@ impl Around<'_> {
                 };
                 return done(plan, smooth_s, leg_env);
             }
-            let overlap_of = |path: &Toolpath| {
-                let mut all: Vec<BeadLeg> = self.earlier.to_vec();
-                all.extend(mine.iter().copied());
-                let whole = self.whole(i, path);
-                all[m + i].path = &whole;
-                crossing::first_overlap_among(&all)
-            };
+            let overlap_of = |path: &Toolpath| self.overlap_among(&mine, i, path);
             let mut found = overlap_of(&plan.path);
             let mut plan = plan;
             if found.is_some() {
@@ -380,7 +374,11 @@ impl Around<'_> {
                         // past the least cut by the arc bands' tolerance, so that the
                         // nozzle's point stays clear of a curved part's band too
                         let least_b = least + 2.0 * arc_tolerance(w);
-                        (cuts, smaller_at_b(p.path, &plan.path, at_b, w, least_b))
+                        let first = at_b >= largest;
+                        (
+                            cuts,
+                            smaller_at_b(p.path, &plan.path, at_b, w, least_b, first),
+                        )
                     }
                     _ => (cuts, at_b),
                 }
@@ -395,6 +393,11 @@ impl Around<'_> {
             if (next == cuts && next_b == at_b && !self.randomized)
                 || attempt + 1 >= MAX_ATTEMPTS + usize::from(switched)
             {
+                if o.first_leg == m + i {
+                    if let Some(turned) = self.turn_back(e, &mine, ends, cuts.1) {
+                        return done(turned, smooth_s, leg_env);
+                    }
+                }
                 let plan = LegPlan::without_path(PlanStatus::Failed, why, plan.stats)
                     .with_cause(Cause::SelfCrossing);
                 return done(plan, smooth_s, leg_env);
@@ -404,6 +407,79 @@ impl Around<'_> {
             at_b = next_b;
         }
         unreachable!("the last attempt returns")
+    }
+
+    /// Whether leg `i` with the path `path` breaks the bead rule with an earlier bead
+    /// or its own (`mine`: the structure's legs as beads): the first overlap.
+    fn overlap_among(&self, mine: &[BeadLeg], i: usize, path: &Toolpath) -> Option<Overlap> {
+        let mut all: Vec<BeadLeg> = self.earlier.to_vec();
+        let m = all.len();
+        all.extend(mine.iter().copied());
+        let whole = self.whole(i, path);
+        all[m + i].path = &whole;
+        crossing::first_overlap_among(&all)
+    }
+
+    /// The first leg's path when it must turn back along its own printed part (the
+    /// [`Around::prefix`]) and no cut of that part gave a path that keeps the rule:
+    /// a straight stub of one bead width (and two arc tolerances) square to the part's
+    /// end, on either side, then the planner's path from the stub's end around the
+    /// whole part (cut by two arc tolerances only) and the environment `e` the leg was
+    /// planned on. The shorter of the two that keeps the rule with every bead; `None`
+    /// when neither does.
+    ///
+    /// Any path that leaves the part's clearance circle at its cut end along a tangent
+    /// comes back within the bead width of the part just inside the cut, whatever the
+    /// cut (see [`smaller_at_b`]): the bead needs half a turn of its width before its
+    /// centre line may run alongside itself, which the stub gives (two straight pieces
+    /// square to each other keep `w` apart once `pi w / 2` of path lies between them).
+    fn turn_back(
+        &mut self,
+        e: &Environment,
+        mine: &[BeadLeg],
+        ends: (Point, Point),
+        cut_goal: f64,
+    ) -> Option<LegPlan> {
+        let p = self.prefix?;
+        let back = away(p.path, false)?;
+        let (w, c) = (self.w, e.clearance());
+        let tol = arc_tolerance(w);
+        let mut obstacles = e.obstacles().to_vec();
+        obstacles.extend(layer_bead_obstacles(&[p], ends, w, c, (tol, cut_goal)));
+        let around = Environment::new(e.width(), e.height(), c, obstacles).ok()?;
+        let mut best: Option<LegPlan> = None;
+        for side in [FRAC_PI_2, -FRAC_PI_2] {
+            let h = back + side;
+            let x = ends.0 + Point::new(h.cos(), h.sin()) * (w + 2.0 * tol);
+            if !e.segment_clear(ends.0, x) || !around.point_clear(x) {
+                continue;
+            }
+            if self.prepared_on(&around).is_err() {
+                return None;
+            }
+            let seed = self.seed(0, MAX_ATTEMPTS + 1);
+            let (rest, _) = plan_leg(
+                &around,
+                (x, ends.1),
+                seed,
+                &mut *self.planner,
+                self.options,
+                self.t,
+            );
+            if rest.status != PlanStatus::Exact {
+                continue;
+            }
+            let mut elements = vec![Element::Line(Segment { a: ends.0, b: x })];
+            elements.extend(rest.path.elements.iter().cloned());
+            let path = Toolpath { elements };
+            let shorter = best
+                .as_ref()
+                .is_none_or(|b| path.length() < b.path.length());
+            if shorter && self.overlap_among(mine, 0, &path).is_none() {
+                best = Some(LegPlan::exact(path, rest.stats));
+            }
+        }
+        best
     }
 
     /// Leg `i` planned on the scene's environment alone (no bead), with its first seed;
@@ -579,12 +655,25 @@ pub(crate) fn own_beads<'p>(
 
 /// A smaller zone to cut from a leg's printed part `prefix` around the point where
 /// `path` goes on from it, after `path` came back near that part with the zone `at_b`
-/// (`at_b` again when none is smaller): first the joint zone of the corner the two make
-/// there (two straight pieces leaving it at that angle keep `w` apart outside it), then
-/// `least`; the first that shrinks it by more than a hundredth.
-fn smaller_at_b(prefix: &Toolpath, path: &Toolpath, at_b: f64, w: f64, least: f64) -> f64 {
-    let corner = match (away(prefix, false), away(path, true)) {
-        (Some(x), Some(y)) => zone_of_angle(angle_between(x, y), w).max(least),
+/// (`at_b` again when none is smaller): on the `first` shrink, the joint zone of the
+/// corner the two make there (two straight pieces leaving it at that angle keep `w`
+/// apart outside it), else `least`; the first that shrinks it by more than a hundredth.
+///
+/// A corner zone is tried once only. A path that leaves the cut end of a part along
+/// the tangent to its clearance circle (a turn back) makes a corner whose joint zone
+/// is always smaller than the cut (`w / (2 sin(t / 2)) < w / sin t`), so each corner
+/// zone in turn would only shrink the cut by a few per cent; the least cut is the one
+/// such a path keeps the rule with.
+fn smaller_at_b(
+    prefix: &Toolpath,
+    path: &Toolpath,
+    at_b: f64,
+    w: f64,
+    least: f64,
+    first: bool,
+) -> f64 {
+    let corner = match (first, away(prefix, false), away(path, true)) {
+        (true, Some(x), Some(y)) => zone_of_angle(angle_between(x, y), w).max(least),
         _ => least,
     };
     [corner, least]
