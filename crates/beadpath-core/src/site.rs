@@ -686,10 +686,13 @@ mod tests {
             let (mut a, mut b) = (clear_point(&site, &mut rng), clear_point(&site, &mut rng));
             let mut last: Option<LegPlan> = None;
             for step in 0..50 {
-                let kept = site.query("tangent", &[], (a, b), &options).unwrap();
+                // every other step the leg the other way: the goal's kept point list
+                // (the race's backward search) becomes the start's
+                let ends = if step % 2 == 1 { (b, a) } else { (a, b) };
+                let kept = site.query("tangent", &[], ends, &options).unwrap();
                 let mut fresh_site =
                     Site::new(side, side, c, site.environment().obstacles().to_vec()).unwrap();
-                let fresh = fresh_site.query("tangent", &[], (a, b), &options).unwrap();
+                let fresh = fresh_site.query("tangent", &[], ends, &options).unwrap();
                 let what = format!(
                     "case {case} step {step}: {} / {}",
                     kept.reason, fresh.reason

@@ -79,8 +79,8 @@ pub(super) fn turned(vh: Point, x: f64) -> Point {
 /// covered whole.
 #[derive(Clone, Debug)]
 pub(super) struct Coverage {
-    /// Per bin (the first `n`).
-    pub(super) dist: [f64; BINS],
+    /// Per bin in use (`n` of them: a list on a small scene holds no more).
+    pub(super) dist: Box<[f64]>,
     /// Bins in use ([`BinTables::n`]).
     pub(super) n: usize,
     /// Room from the disc to the walls ([`Coverage::walls`]): a bin whose distance
@@ -88,7 +88,7 @@ pub(super) struct Coverage {
     pub(super) room: [f64; 4],
     /// When asked for: the blocking disc (or `u32::MAX` for a wall) that set each
     /// bin's distance.
-    pub(super) by: Option<Box<[u32; BINS]>>,
+    pub(super) by: Option<Box<[u32]>>,
 }
 
 impl Coverage {
@@ -161,15 +161,14 @@ impl Coverage {
         // a room of 0 (a disc beyond the edge) stays 0 for the approaching
         // directions and infinite for the others
         let room = [c.x + r, width - c.x + r, c.y + r, height - c.y + r].map(|x| x.max(1e-300));
-        let mut dist = [0.0; BINS];
-        for (k, d) in dist[..bins.n].iter_mut().enumerate() {
-            *d = Self::wall_dist(&bins.walls, &room, k);
-        }
+        let dist = (0..bins.n)
+            .map(|k| Self::wall_dist(&bins.walls, &room, k))
+            .collect();
         Self {
             dist,
             n: bins.n,
             room,
-            by: track.then(|| Box::new([u32::MAX; BINS])),
+            by: track.then(|| vec![u32::MAX; bins.n].into_boxed_slice()),
         }
     }
 

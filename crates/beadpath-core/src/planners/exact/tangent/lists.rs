@@ -401,7 +401,31 @@ pub(super) struct ListCache {
     pub(super) cands: Vec<Cand>,
     /// Scratch for [`Scene::ring_spans`].
     pub(super) spans: Vec<(u8, i64, i64)>,
+    /// The lists of the points searched from (a leg's start, or its goal for the
+    /// race's backward search): a search from the same point again
+    /// (a prepared site queried from one vertex many times, a print's layers) goes on
+    /// with that point's list instead of building it anew.
+    pub(super) points: Vec<PointList>,
+    /// Point lists kept so far (the next [`PointList::stamp`]).
+    pub(super) stamp: u64,
 }
+
+/// A point's own list, kept by [`ListCache::keep_point`].
+#[derive(Clone, Debug)]
+pub(super) struct PointList {
+    /// The point (compared exactly).
+    pub(super) at: Point,
+    pub(super) list: TanList,
+    /// The discs (or walls) that set each direction bin once the list is complete
+    /// (the search's `start_cover`), else empty.
+    pub(super) cover: Vec<u32>,
+    /// When it was kept ([`ListCache::stamp`]): the oldest goes first.
+    pub(super) stamp: u64,
+}
+
+/// Most point lists kept ([`ListCache::points`]), about a few hundred kilobytes on
+/// the paper's scenes: a structure's vertices, or a site's, over its layers.
+pub(super) const MAX_POINT_LISTS: usize = 256;
 
 /// Most bytes the lists kept across legs may hold: past it, a leg starts with an empty
 /// cache (the lists are rebuilt as the search needs them, the answers are the same), so a
@@ -421,7 +445,40 @@ impl ListCache {
                             * std::mem::size_of::<(Judged, bool)>()
                 })
         };
-        self.of.capacity() * 4 + self.lists.iter().map(per).sum::<usize>()
+        self.of.capacity() * 4
+            + self.lists.iter().map(per).sum::<usize>()
+            + self
+                .points
+                .iter()
+                .map(|p| per(&p.list) + p.cover.capacity() * 4)
+                .sum::<usize>()
+    }
+
+    /// The list of point `at` kept by [`ListCache::keep_point`] (and its cover), taken
+    /// out of the cache.
+    pub(super) fn take_point(&mut self, at: Point) -> Option<(TanList, Vec<u32>)> {
+        let i = self.points.iter().position(|p| p.at == at)?;
+        let p = self.points.swap_remove(i);
+        Some((p.list, p.cover))
+    }
+
+    /// Keep point `at`'s list `list` (with the cover of a complete one) for the next
+    /// search from there; the oldest kept goes past [`MAX_POINT_LISTS`].
+    pub(super) fn keep_point(&mut self, at: Point, list: TanList, cover: Vec<u32>) {
+        if self.points.len() >= MAX_POINT_LISTS {
+            let oldest = (0..self.points.len()).min_by_key(|&i| self.points[i].stamp);
+            if let Some(i) = oldest {
+                self.points.swap_remove(i);
+            }
+        }
+        self.stamp += 1;
+        let stamp = self.stamp;
+        self.points.push(PointList {
+            at,
+            list,
+            cover,
+            stamp,
+        });
     }
 
     /// Empty the cache when it holds more than `max` bytes ([`ListCache::bytes`]): true
@@ -441,6 +498,8 @@ impl ListCache {
             lists: Vec::new(),
             cands: Vec::new(),
             spans: Vec::new(),
+            points: Vec::new(),
+            stamp: 0,
         }
     }
 
@@ -457,34 +516,55 @@ impl ListCache {
         self.of.resize(2 * scene.discs.len(), NONE);
         // a margin far above the rounding of the distances, far below any length
         let reach = disc.radius + 1e-6 * (1.0 + disc.radius);
-        let (ci, cj) = scene.grid.cell(disc.center);
+        let cell = scene.grid.cell(disc.center);
         let mut dropped = 0;
         for list in &mut self.lists {
             if list.rings == 0 {
                 continue; // dropped before
             }
-            let (li, lj) = scene.grid.cell(list.center);
-            if ci.abs_diff(li).max(cj.abs_diff(lj)) < list.rings + extra {
+            if list.note_added(scene, (disc, cell), extra, reach) {
                 // the source disc's slot: lists of the cache all have one
                 let slot = list.skip as usize * 2 + usize::from(list.ccw);
                 self.of[slot] = NONE;
                 *list = TanList::dropped();
                 dropped += 1;
-                continue;
-            }
-            // every tangent lies within its length and the source's radius of the centre
-            if list.center.dist(disc.center) > list.longest + list.radius + reach {
-                continue;
-            }
-            for (t, seg) in list.tans.iter().zip(&mut list.seg) {
-                if *seg == CLEAR
-                    && crate::geometry::Segment::new(t.from, t.to).dist_point(disc.center) <= reach
-                {
-                    *seg = UNKNOWN;
-                }
             }
         }
-        dropped
+        let before = self.points.len();
+        self.points
+            .retain_mut(|p| !p.list.note_added(scene, (disc, cell), extra, reach));
+        dropped + (before - self.points.len())
+    }
+}
+
+impl TanList {
+    /// [`ListCache::note_added`] for this list (visited at least one ring): true when
+    /// it must be dropped (it visited the new disc's bucket cell `cell`, or comes within
+    /// `extra` rings of it); else every tangent judged clear that passes within `reach`
+    /// of the disc's centre is judged again.
+    fn note_added(
+        &mut self,
+        scene: &Scene,
+        (disc, (ci, cj)): (super::discs::Disc, (usize, usize)),
+        extra: usize,
+        reach: f64,
+    ) -> bool {
+        let (li, lj) = scene.grid.cell(self.center);
+        if ci.abs_diff(li).max(cj.abs_diff(lj)) < self.rings + extra {
+            return true;
+        }
+        // every tangent lies within its length and the source's radius of the centre
+        if self.center.dist(disc.center) > self.longest + self.radius + reach {
+            return false;
+        }
+        for (t, seg) in self.tans.iter().zip(&mut self.seg) {
+            if *seg == CLEAR
+                && crate::geometry::Segment::new(t.from, t.to).dist_point(disc.center) <= reach
+            {
+                *seg = UNKNOWN;
+            }
+        }
+        false
     }
 }
 

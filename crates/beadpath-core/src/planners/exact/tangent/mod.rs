@@ -269,7 +269,12 @@ impl Planner for TangentPlanner {
         if let Some(b) = &back {
             add(&mut stats, &b.stats);
         }
+        // the two points' own lists stay for the next search from either
         lists = std::mem::take(&mut fwd.lists);
+        if let Some(b) = back.as_mut() {
+            b.give_start(&mut lists);
+        }
+        fwd.give_start(&mut lists);
         drop((fwd, back));
         let plan = match outcome {
             Outcome::Found(path) => LegPlan::exact(path, stats),
@@ -314,6 +319,7 @@ impl Planner for TangentPlanner {
                     let other = back.run(&ctx.termination);
                     add(&mut stats, &back.stats);
                     lists = std::mem::take(&mut back.lists);
+                    back.give_start(&mut lists);
                     match other {
                         Outcome::Exhausted {
                             enclosing: e2,

@@ -282,8 +282,7 @@ impl<'a> Search<'a> {
         };
         if let Some(b) = list.extend(env, scene, cands, spans) {
             if li == START_LIST {
-                let n = b.cov.n;
-                self.start_cover = b.cov.by.map(|by| by[..n].to_vec()).unwrap_or_default();
+                self.start_cover = b.cov.by.map(Vec::from).unwrap_or_default();
             }
         }
         self.wall |= list.wall;
@@ -305,6 +304,13 @@ impl<'a> Search<'a> {
                 self.local.resize_with(slot, || None);
             }
             let li = LOCAL + slot as u32;
+            if slot == 0 && self.start_list.is_none() {
+                // the point's list as the last search from it left it
+                if let Some((list, cover)) = self.lists.take_point(self.start) {
+                    self.start_list = Some(list);
+                    self.start_cover = cover;
+                }
+            }
             let list = if slot == 0 {
                 &mut self.start_list
             } else {
@@ -333,6 +339,14 @@ impl<'a> Search<'a> {
         };
         self.wall |= self.list(li).wall;
         li
+    }
+
+    /// Hand the point start's list (and its cover) to `cache` for the next search
+    /// from the same point ([`ListCache::keep_point`]).
+    pub(super) fn give_start(&mut self, cache: &mut ListCache) {
+        if let Some(list) = self.start_list.take() {
+            cache.keep_point(self.start, list, std::mem::take(&mut self.start_cover));
+        }
     }
 
     /// The tangent from `(c, r, ccw)` to the goal, if it exists and has clear ends.
@@ -420,12 +434,7 @@ impl<'a> Search<'a> {
     /// list) and those to the goal; a state on a circle of `goal_on` has one
     /// successor, the arc along it to the goal.
     #[inline]
-    fn expand(
-        &mut self,
-        heap: &mut BinaryHeap<Entry>,
-        closed: &HashSet<u64, KeyBuild>,
-        (ri, rec): (u32, &Record),
-    ) {
+    fn expand(&mut self, heap: &mut BinaryHeap<Entry>, (ri, rec): (u32, &Record)) {
         self.stats.expansions += 1;
         let first_goal = self.goal_tans.len();
         if self.is_goal_on(rec.disc) {
@@ -446,10 +455,10 @@ impl<'a> Search<'a> {
             if !self.goal_on.is_empty() {
                 self.goal_circle_tangents(rec.disc, (c, r, rec.ccw));
             }
-            self.push_list(heap, closed, (ri, rec), (li, 0));
+            self.push_list(heap, (ri, rec), (li, 0));
         }
         for idx in first_goal..self.goal_tans.len() {
-            self.push(heap, closed, (ri, rec), (GOAL_LIST, idx as u32));
+            self.push(heap, (ri, rec), (GOAL_LIST, idx as u32));
         }
     }
 
@@ -468,49 +477,21 @@ impl<'a> Search<'a> {
     }
 
     /// Push the successor of record `ri` along tangent `idx` of list `li`.
+    ///
+    /// A state already closed is pushed too: the pop skips it (the heap never pops an
+    /// entry before one of smaller `f`, so the order of the others is the same as when
+    /// it was left out, and a push need not look up the closed set).
     pub(super) fn push(
         &mut self,
         heap: &mut BinaryHeap<Entry>,
-        closed: &HashSet<u64, KeyBuild>,
         (ri, rec): (u32, &Record),
         (li, idx): (u32, u32),
     ) {
         let t = self.tan(li, idx);
-        let key = self.key(rec.disc, rec.ccw, t.to_disc, t.to_ccw);
-        if closed.contains(&key) {
-            return;
-        }
         let (_, r) = self.circle(rec.disc);
-        let sweep = if r > 0.0 {
-            let d = if rec.ccw {
-                t.phi - rec.theta
-            } else {
-                rec.theta - t.phi
-            };
-            // both angles are in [-pi, pi]: this is d.rem_euclid(TAU)
-            let s = if d < 0.0 { d + TAU } else { d };
-            let s = if s > TAU - 1e-12 { 0.0 } else { s };
-            if rec.ccw {
-                s
-            } else {
-                -s
-            }
-        } else {
-            0.0
-        };
-        let g = rec.g + r * sweep.abs() + t.len;
+        let key = self.key(rec.disc, rec.ccw, t.to_disc, t.to_ccw);
         self.stats.edges += 1;
-        heap.push(Entry::new(
-            g + t.to.dist(self.goal),
-            g,
-            key,
-            Step {
-                parent: ri,
-                sweep,
-                list: li,
-                idx,
-            },
-        ));
+        heap.push(successor((ri, rec, r), (li, idx, &t), key, self.goal));
     }
 
     /// Push the tangents of list `li` from `from` on, leaving record `ri`, and a
@@ -518,14 +499,20 @@ impl<'a> Search<'a> {
     pub(super) fn push_list(
         &mut self,
         heap: &mut BinaryHeap<Entry>,
-        closed: &HashSet<u64, KeyBuild>,
         (ri, rec): (u32, &Record),
         (li, from): (u32, u32),
     ) {
-        let n = self.list(li).tans.len() as u32;
-        for idx in from..n {
-            self.push(heap, closed, (ri, rec), (li, idx));
+        let (_, r) = self.circle(rec.disc);
+        let goal = self.goal;
+        // the state keys of this record's successors: `base + to * 2 + to_ccw`
+        let base = (u64::from(rec.disc) * 2 + u64::from(rec.ccw)) * self.ids * 2;
+        let list = self.list(li);
+        let n = list.tans.len() as u32;
+        for (idx, t) in list.tans.iter().enumerate().skip(from as usize) {
+            let key = base + u64::from(t.to_disc) * 2 + u64::from(t.to_ccw);
+            heap.push(successor((ri, rec, r), (li, idx as u32, t), key, goal));
         }
+        self.stats.edges += u64::from(n.saturating_sub(from));
         let bound = self.list(li).bound(self.scene, self.goal);
         if bound < f64::INFINITY {
             heap.push(Entry::new(
@@ -589,7 +576,7 @@ impl<'a> Search<'a> {
         }
         for ri in 1..st.records.len() as u32 {
             let rec = st.records[ri as usize];
-            self.expand(&mut st.heap, &st.closed, (ri, &rec));
+            self.expand(&mut st.heap, (ri, &rec));
         }
         st
     }
@@ -606,7 +593,7 @@ impl<'a> Search<'a> {
         loop {
             if let Some(ri) = to_expand.take() {
                 let rec = records[ri as usize];
-                self.expand(heap, closed, (ri, &rec));
+                self.expand(heap, (ri, &rec));
             }
             let Some(e) = heap.pop() else {
                 // the graph is exhausted: finish the lists of the states reached, so
@@ -671,12 +658,7 @@ impl<'a> Search<'a> {
             if e.tie == CONTINUE {
                 self.extend(e.item.list);
                 let rec = records[e.item.parent as usize];
-                self.push_list(
-                    heap,
-                    closed,
-                    (e.item.parent, &rec),
-                    (e.item.list, e.item.idx),
-                );
+                self.push_list(heap, (e.item.parent, &rec), (e.item.list, e.item.idx));
                 continue;
             }
             if closed.contains(&e.tie) {
@@ -763,6 +745,46 @@ impl<'a> Search<'a> {
         rev.reverse();
         Toolpath { elements: rev }
     }
+}
+
+/// The heap entry of the successor of record `ri` (on a circle of radius `r`) along
+/// tangent `t` (index `idx` of list `li`), whose state key is `key`, towards `goal`.
+#[inline]
+fn successor(
+    (ri, rec, r): (u32, &Record, f64),
+    (li, idx, t): (u32, u32, &Tan),
+    key: u64,
+    goal: Point,
+) -> Entry {
+    let sweep = if r > 0.0 {
+        let d = if rec.ccw {
+            t.phi - rec.theta
+        } else {
+            rec.theta - t.phi
+        };
+        // both angles are in [-pi, pi]: this is d.rem_euclid(TAU)
+        let s = if d < 0.0 { d + TAU } else { d };
+        let s = if s > TAU - 1e-12 { 0.0 } else { s };
+        if rec.ccw {
+            s
+        } else {
+            -s
+        }
+    } else {
+        0.0
+    };
+    let g = rec.g + r * sweep.abs() + t.len;
+    Entry::new(
+        g + t.to.dist(goal),
+        g,
+        key,
+        Step {
+            parent: ri,
+            sweep,
+            list: li,
+            idx,
+        },
+    )
 }
 
 #[cfg(test)]
