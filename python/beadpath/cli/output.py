@@ -86,7 +86,8 @@ def write_outputs(
     layers: list[int] | tuple[int, ...] = (),
 ) -> None:
     """Save ``result`` into ``out`` (toolpath.json, toolpath.csv, metrics.json) and, with
-    ``plot``, plot.png and plot.svg (a print: the whole print, :func:`~beadpath.plot.plot_print`,
+    ``plot``, plot.png and plot.svg (a plan: :func:`beadpath.figure.plan_figure`, without
+    matplotlib; a print: the whole print, :func:`~beadpath.plot.plot_print`,
     and each of ``layers`` alone as plot-layer-K.png) and the viewer page view.html
     (:func:`beadpath.view.write_view`); bad input (exit 2) when one of them
     is an input, the directory is a file, or a write fails (see :mod:`beadpath.outputs`)."""
@@ -103,10 +104,10 @@ def write_outputs(
                     plot_print(result, None, [out / "plot.png", out / "plot.svg"], title=title)
                 for k, name in zip(layers, layer_plot_names(layers), strict=True):
                     plot_print(result, k, out / name, title=title)
-            elif plot:
-                from beadpath.plot import plot_result
+            elif plot:  # beadpath's own renderer: no matplotlib import (issue 18)
+                from beadpath.figure.plan import plan_figure
 
-                plot_result(result, out / "plot.png", out / "plot.svg", title=title)
+                plan_figure(result, out / "plot.png", out / "plot.svg", title=title)
             if plot:
                 from beadpath.view import write_view
 
