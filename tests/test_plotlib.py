@@ -1,6 +1,8 @@
 """matplotlib imported for figures (``beadpath.plotlib``): the command line's lean import
 leaves out only the ``set()`` docstrings' property lists; a library process keeps them,
-and a plan's figure is the same image either way (checked pixel by pixel with Pillow)."""
+and a plan's figure is the same image either way (checked pixel by pixel with Pillow).
+``beadpath plan`` draws its figures without matplotlib (tests/test_plan_figure.py); the
+command line's matplotlib figures are ``scene plot``'s and a print's."""
 
 from __future__ import annotations
 
@@ -51,8 +53,8 @@ def test_the_lean_import_leaves_out_docstrings_only(tmp_path):
 def test_the_command_line_imports_matplotlib_leanly(tmp_path):
     code = (
         "import sys\n"
-        f"sys.argv = ['beadpath', 'plan', {str(ROOT / 'examples/site-columns-and-walls.yaml')!r}, "
-        f"'-o', {str(tmp_path / 'out')!r}]\n"
+        f"sys.argv = ['beadpath', 'scene', 'plot', {str(ROOT / 'examples/site-columns-and-walls.yaml')!r}, "
+        f"'-o', {str(tmp_path / 'out.png')!r}, '-o', {str(tmp_path / 'out.svg')!r}]\n"
         "from beadpath.cli import main\n"
         "try:\n    main()\nexcept SystemExit:\n    pass\n"
         "from matplotlib.lines import Line2D\n"
@@ -63,4 +65,4 @@ def test_the_command_line_imports_matplotlib_leanly(tmp_path):
 
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.splitlines()[-2:] == [LEFT_OUT, "False"]  # lean, and without pyplot
-    assert (tmp_path / "out" / "plot.png").is_file() and (tmp_path / "out" / "plot.svg").is_file()
+    assert (tmp_path / "out.png").is_file() and (tmp_path / "out.svg").is_file()

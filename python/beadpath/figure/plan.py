@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from beadpath.figure.layout import Frame
     from beadpath.scene import Scene
 
-__all__ = ["DPI", "STATUS_COLOURS", "plan_drawing", "plan_figure"]
+__all__ = ["DPI", "STATUS_COLOURS", "page", "plan_drawing", "plan_figure"]
 
 #: Pixels per inch of the figures (matplotlib's figures were saved at 110).
 DPI = 110.0
@@ -67,12 +67,10 @@ def _vertices(d: Drawing, f: Frame, scene: Scene) -> None:
             d.text(px[i, 0] + 6 * pt, px[i, 1] - 6 * pt, str(i), 9 * pt)
 
 
-def plan_drawing(result: PlanResult, title: str | None = None) -> Drawing:
-    """The :class:`~beadpath.figure.marks.Drawing` of ``result`` (see the module doc)."""
-    from beadpath.scene import OBSTACLE_LISTS
-    from beadpath.sceneinfo import kept_masks
-
-    scene = result.scene
+def page(scene: Scene) -> tuple[int, int, Frame]:
+    """The page's width and height (pixels) of ``scene``'s figure and its axes' frame:
+    9.5 inches wide, as high as the workspace's shape asks (4 to 9 inches), the view the
+    workspace and 2 % around it."""
     w, h = scene.workspace.width, scene.workspace.height
     height_in = min(9.0, max(4.0, 6.3 * h / w + 1.2))
     width, height = round(9.5 * DPI), round(height_in * DPI)
@@ -80,7 +78,17 @@ def plan_drawing(result: PlanResult, title: str | None = None) -> Drawing:
     view = (-pad, -pad, w + pad, h + pad)
     # the axes' area as matplotlib's subplots_adjust(left=0.08, right=0.74, ...) gave it
     area = (0.08 * width, 0.7 * DPI, 0.74 * width, height - 0.55 * DPI)
-    f = layout.frame(view, area, DPI)
+    return width, height, layout.frame(view, area, DPI)
+
+
+def plan_drawing(result: PlanResult, title: str | None = None) -> Drawing:
+    """The :class:`~beadpath.figure.marks.Drawing` of ``result`` (see the module doc)."""
+    from beadpath.scene import OBSTACLE_LISTS
+    from beadpath.sceneinfo import kept_masks
+
+    scene = result.scene
+    w, h = scene.workspace.width, scene.workspace.height
+    width, height, f = page(scene)
     head = title or (scene.name or "scene")
     exact = sum(leg.status == "exact" for leg in result.legs)
     status = f"{result.planner}: {result.status} ({exact}/{len(result.legs)} legs exact)"
