@@ -4,6 +4,7 @@ its figures on ``examples/site-columns-and-walls.yaml`` (:data:`PLOT_CASE`); sou
 trees alternated round after round in fresh processes, median and minimum per command.
 
 ``python -m benchmarks.startup --rounds 9 old=/path/to/old/python new=python``
+(``--plot-cases``: the headline cases also with their figures)
 
 Each ``NAME=DIR`` runs ``python -m beadpath.cli ARGS`` (and ``python -c "import beadpath"``)
 with ``PYTHONPATH=DIR`` (the package's own ``python -m beadpath`` exists only in newer
@@ -114,6 +115,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--warmup", type=int, default=1, help="untimed rounds first")
     ap.add_argument("--planner", default="tangent", help="planner of the timed plan runs")
     ap.add_argument("--no-plan", action="store_true", help="time only import, --help and --version")
+    ap.add_argument("--plot-cases", action="store_true", help="also plan the headline cases with plots")
     ap.add_argument("--instructions", action="store_true", help="also count instructions (valgrind)")
     a = ap.parse_args(argv)
     trees = [t.split("=", 1) for t in a.trees]
@@ -121,6 +123,8 @@ def main(argv: list[str] | None = None) -> None:
     cases = [] if a.no_plan else write_cases(work)
     runs: list[tuple[str, tuple[str, ...]]] = [(" ".join(c), c) for c in COMMANDS]
     runs += [(f"plan {label}", ("plan", str(p), "--no-plot", "--planner", a.planner)) for label, p in cases]
+    if a.plot_cases:
+        runs += [(f"plan {label} + plots", ("plan", str(p), "--planner", a.planner)) for label, p in cases]
     if not a.no_plan:
         runs.append((f"plan {PLOT_CASE.stem} + plots", ("plan", str(PLOT_CASE), "--planner", a.planner)))
     labels = [IMPORT, IMPORTTIME, *(r[0] for r in runs)]

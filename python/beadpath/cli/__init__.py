@@ -41,12 +41,19 @@ def __getattr__(name: str) -> object:
 def main() -> None:
     """Entry point of the ``beadpath`` script (:func:`beadpath.cli.main.main`); a lone
     ``--version`` is answered at once, as the app's own ``--version`` would. matplotlib,
-    when a command draws, is imported leanly (:func:`beadpath.plotlib.lean_import`)."""
+    when a command draws, is imported leanly (:func:`beadpath.plotlib.lean_import`), and
+    pydantic loads no plugins (``PYDANTIC_DISABLE_PLUGINS``, unless set)."""
     if sys.argv[1:] == ["--version"]:
         from beadpath._core import __version__
 
         print(f"beadpath {__version__}")
         return
+    import os
+
+    # pydantic (the scene's models, typer's option types) otherwise looks for plugins
+    # among every installed distribution's entry points at its first validation; the
+    # command line uses none (a user's own setting of the variable wins)
+    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     from beadpath.cli.main import main as run
     from beadpath.plotlib import lean_import
 

@@ -194,20 +194,23 @@ def _draw_text(img: Any, draw: Any, t: Text) -> None:
 
 def render(d: Drawing) -> Any:
     """``d`` as a Pillow RGB image of ``d.width`` x ``d.height`` pixels: the clipped
-    layers on a canvas of the clip box, the others on the page above them, reduced by
-    :data:`SUPERSAMPLE`, then the texts."""
+    layers, the page outside the clip box made white again (what they drew past it is
+    cut), the other layers above them, all reduced by :data:`SUPERSAMPLE` (each pixel
+    the mean of its k x k block: the share of it a mark covers), then the texts."""
     from PIL import Image, ImageDraw
 
     k = SUPERSAMPLE
     page = Image.new("RGB", (d.width * k, d.height * k), "white")
+    for lay in d.layers:
+        if lay.clip:
+            _draw_layer(page, lay, k, (0, 0))
     x0, y0 = max(0, math.floor(d.clip[0] * k)), max(0, math.floor(d.clip[1] * k))
     x1, y1 = min(page.width, math.ceil(d.clip[2] * k)), min(page.height, math.ceil(d.clip[3] * k))
-    if x1 > x0 and y1 > y0:
-        axes = Image.new("RGB", (x1 - x0, y1 - y0), "white")
-        for lay in d.layers:
-            if lay.clip:
-                _draw_layer(axes, lay, k, (x0, y0))
-        page.paste(axes, (x0, y0))
+    white = ImageDraw.Draw(page)
+    w, h = page.size
+    for box in ((0, 0, w, y0), (0, y1, w, h), (0, y0, x0, y1), (x1, y0, w, y1)):
+        if box[2] > box[0] and box[3] > box[1]:
+            white.rectangle((box[0], box[1], box[2] - 1, box[3] - 1), fill=(255, 255, 255))
     for lay in d.layers:
         if not lay.clip:
             _draw_layer(page, lay, k, (0, 0))
