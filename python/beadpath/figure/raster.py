@@ -26,6 +26,8 @@ __all__ = ["SUPERSAMPLE", "dashes", "render", "write_png"]
 
 #: How many times larger than the page the marks are drawn before the reduction.
 SUPERSAMPLE = 3
+#: Side (canvas pixels) of the tiles a translucent layer is painted by (empty ones skipped).
+TILE = 192
 
 
 def dashes(points: np.ndarray, on: float, off: float, closed: bool = False) -> list[np.ndarray]:
@@ -56,9 +58,12 @@ def _along(pts: np.ndarray, at: np.ndarray, s: float) -> np.ndarray:
 
 @cache
 def _font(size: int) -> Any:
+    """Pillow's built-in font at ``size`` pixels, laid out by its basic engine (the
+    labels are short and left to right: no shaping needed, a fifth of the time)."""
     from PIL import ImageFont
 
-    return ImageFont.load_default(size=size)
+    font = ImageFont.load_default(size=size)
+    return font.font_variant(layout_engine=ImageFont.Layout.BASIC)
 
 
 def _bounds(lay: Layer) -> tuple[float, float, float, float] | None:
@@ -145,8 +150,13 @@ def _draw_layer(img: Any, lay: Layer, k: int, origin: tuple[int, int]) -> None:
         elif isinstance(m, Discs):
             for (x, y), r in zip(px(m.xy), np.asarray(m.r, np.float64).reshape(-1) * k, strict=True):
                 disc(x, y, max(r, 0.5))
-    if target is not img:
-        img.paste(colour, (ox, oy, ex, ey), target)
+    if target is not img:  # painted tile by tile, only where the mask holds something
+        for ty in range(0, ey - oy, TILE):
+            for tx in range(0, ex - ox, TILE):
+                box = (tx, ty, min(tx + TILE, ex - ox), min(ty + TILE, ey - oy))
+                tile = target.crop(box)
+                if tile.getbbox() is not None:
+                    img.paste(colour, (ox + box[0], oy + box[1], ox + box[2], oy + box[3]), tile)
     for pic in pictures:
         _paste_picture(img, pic, k, origin)
 
