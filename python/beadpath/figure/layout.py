@@ -93,14 +93,18 @@ def axes(d: Drawing, f: Frame, xlabel: str = "x (mm)", ylabel: str = "y (mm)") -
         lay.marks.append(Area((np.array([[x - 0.4 * pt, y1], [x + 0.4 * pt, y1], [x + 0.4 * pt, y1 + tick],
                                          [x - 0.4 * pt, y1 + tick]]),)))  # fmt: skip
         d.text(x, y1 + tick + 3.5 * pt, _tick_label(v), size, align="middle", valign="top")
+    widest = 0
     for v in ticks(f.view[1], f.view[3], y1 - y0):
         y = f.px([f.view[0], v])[1]
         lay.marks.append(Area((np.array([[x0 - tick, y - 0.4 * pt], [x0, y - 0.4 * pt], [x0, y + 0.4 * pt],
                                          [x0 - tick, y + 0.4 * pt]]),)))  # fmt: skip
-        d.text(x0 - tick - 3.5 * pt, y, _tick_label(v), size, align="end", valign="middle")
+        label = _tick_label(v)
+        widest = max(widest, len(label))
+        d.text(x0 - tick - 3.5 * pt, y, label, size, align="end", valign="middle")
     d.text((x0 + x1) / 2, y1 + tick + 3.5 * pt + 1.35 * size, xlabel, size, align="middle", valign="top")
-    d.text(x0 - tick - 3.5 * pt - 2.6 * size, (y0 + y1) / 2, ylabel, size, align="middle", valign="top",
-           rotate=90)  # fmt: skip
+    # left of the widest tick label (its width estimated: digits are about 0.6 em wide)
+    left = x0 - tick - 3.5 * pt - 0.6 * size * widest - 4 * pt
+    d.text(left - 1.1 * size, (y0 + y1) / 2, ylabel, size, align="middle", valign="top", rotate=90)
 
 
 def title(d: Drawing, f: Frame, lines: Sequence[str]) -> None:
