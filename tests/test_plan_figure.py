@@ -178,10 +178,12 @@ def test_a_leg_without_a_path_is_a_dashed_chord_in_the_legend(tmp_path):
 
 
 def test_dashes_cover_the_line_on_and_off():
-    pieces = dashes(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), 3.0, 1.0)
+    pieces = dashes(np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]]), (3.0, 1.0))
     on = sum(float(np.hypot(*np.diff(p, axis=0).T).sum()) for p in pieces)
     assert len(pieces) == 5 and on == pytest.approx(15)  # 20 long: dashes from 0, 4, 8, 12, 16
     assert np.allclose(pieces[2], [[8, 0], [10, 0], [10, 1]])  # a dash turns the corner
+    dash_dot = dashes(np.array([[0.0, 0.0], [20.0, 0.0]]), (6.0, 2.0, 1.0, 2.0))
+    assert [p[0, 0] for p in dash_dot] == [0, 8, 11, 19]  # 6 on, 2 off, 1 on, 2 off, ...
 
 
 def test_the_command_writes_its_figures_without_matplotlib(tmp_path):

@@ -52,6 +52,7 @@ __all__ = [
     "plot_print",
     "plot_result",
     "plot_scene",
+    "to_rgba",
 ]
 
 #: The figure formats :func:`plot_scene` writes, by file suffix.
@@ -82,6 +83,23 @@ _PALETTE = (
     "indigo",
 )
 _OBSTACLE = "dimgray"
+#: The named colours above as hex (matplotlib's values), so that the colours of a scene's
+#: obstacles are known without importing matplotlib (:mod:`beadpath.figure` draws
+#: without it).
+NAMED_COLOURS: dict[str, str] = {
+    "tab:blue": "#1f77b4", "tab:orange": "#ff7f0e", "tab:green": "#2ca02c", "tab:red": "#d62728",
+    "tab:purple": "#9467bd", "tab:brown": "#8c564b", "tab:pink": "#e377c2", "tab:gray": "#7f7f7f",
+    "tab:olive": "#bcbd22", "tab:cyan": "#17becf", "navy": "#000080", "darkgoldenrod": "#b8860b",
+    "teal": "#008080", "indigo": "#4b0082", "dimgray": "#696969",
+}  # fmt: skip
+
+
+def to_rgba(name: str) -> tuple[float, float, float, float]:
+    """The RGBA (0 .. 1) of a colour of :data:`NAMED_COLOURS` (or ``#rrggbb``)."""
+    h = NAMED_COLOURS.get(name, name).lstrip("#")
+    return (int(h[0:2], 16) / 255, int(h[2:4], 16) / 255, int(h[4:6], 16) / 255, 1.0)
+
+
 _LEFT_OUT = (0.82, 0.82, 0.82, 1.0)
 _ZONE = (1.0, 0.86, 0.86, 1.0)
 _HAIRLINE = 0.6  # points: the narrowest a polyline is drawn (a width-0 polyline)
@@ -116,11 +134,6 @@ def obstacle_colours(
     by their height range are light grey either way: those outside ``kept`` (per list,
     as :func:`layer_masks` gives them, with ``band`` the heights they were kept for;
     default the structure's band, :func:`~beadpath.sceneinfo.kept_masks`)."""
-    from beadpath.plotlib import import_matplotlib
-
-    import_matplotlib()
-    from matplotlib.colors import to_rgba
-
     from beadpath.sceneinfo import kept_masks, meets_band
 
     o = scene.obstacles

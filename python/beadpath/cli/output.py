@@ -86,8 +86,9 @@ def write_outputs(
     layers: list[int] | tuple[int, ...] = (),
 ) -> None:
     """Save ``result`` into ``out`` (toolpath.json, toolpath.csv, metrics.json) and, with
-    ``plot``, plot.png and plot.svg (a plan: :func:`beadpath.figure.plan_figure`, without
-    matplotlib; a print: the whole print, :func:`~beadpath.plot.plot_print`,
+    ``plot``, plot.png and plot.svg, drawn without matplotlib (a plan:
+    :func:`beadpath.figure.plan_figure`; a print: the whole print,
+    :func:`beadpath.figure.printing.print_figure`,
     and each of ``layers`` alone as plot-layer-K.png) and the viewer page view.html
     (:func:`beadpath.view.write_view`); bad input (exit 2) when one of them
     is an input, the directory is a file, or a write fails (see :mod:`beadpath.outputs`)."""
@@ -97,13 +98,13 @@ def write_outputs(
         check_dir(out, OUTPUT_NAMES + layer_plot_names(layers), inputs)
         with writing(out):
             result.save(out)
-            if isinstance(result, PrintResult):
-                from beadpath.plot import plot_print
+            if isinstance(result, PrintResult):  # beadpath's own renderer, as for a plan
+                from beadpath.figure.printing import print_figure
 
                 if plot:
-                    plot_print(result, None, [out / "plot.png", out / "plot.svg"], title=title)
+                    print_figure(result, None, [out / "plot.png", out / "plot.svg"], title=title)
                 for k, name in zip(layers, layer_plot_names(layers), strict=True):
-                    plot_print(result, k, out / name, title=title)
+                    print_figure(result, k, [out / name], title=title)
             elif plot:  # beadpath's own renderer: no matplotlib import (issue 18)
                 from beadpath.figure.plan import plan_figure
 

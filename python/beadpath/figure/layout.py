@@ -121,14 +121,16 @@ def title(d: Drawing, f: Frame, lines: Sequence[str]) -> None:
 class LegendEntry:
     """A legend row: its ``label`` and how its sample looks: a ``line`` (``width`` points,
     ``dash`` or not), a ``marker`` (a disc) or a ``patch`` (a filled box, with an
-    outline of ``edge`` when given), in ``colour``; ``kind`` ``none`` has no sample."""
+    outline of ``edge`` when given), a ``square`` marker, in ``colour``; ``kind``
+    ``none`` has no sample."""
 
     label: str
-    kind: Literal["line", "marker", "patch", "none"]
+    kind: Literal["line", "marker", "square", "patch", "none"]
     colour: RGBA = BLACK
     width: float = 1.5
     dash: bool = False
     edge: RGBA | None = None
+    dash_pattern: tuple[float, ...] | None = None
 
 
 def legend(d: Drawing, f: Frame, entries: Sequence[LegendEntry], size_pt: float = 8) -> float:
@@ -143,10 +145,15 @@ def legend(d: Drawing, f: Frame, entries: Sequence[LegendEntry], size_pt: float 
     for e in entries:
         a, b = np.array([x, y]), np.array([x + handle, y])
         if e.kind == "line":
-            dash = (3.7 * e.width * pt, 1.6 * e.width * pt) if e.dash else None
+            dash = e.dash_pattern or ((3.7, 1.6) if e.dash else None)
+            dash = tuple(v * e.width * pt for v in dash) if dash else None
             d.layer(e.colour, Stroke(np.vstack((a, b)), e.width * pt, dash=dash), clip=False)
         elif e.kind == "marker":
             d.layer(e.colour, Discs(((a + b) / 2)[None], np.array([3 * pt])), clip=False)
+        elif e.kind == "square":
+            c, r = (a + b) / 2, 2 * pt
+            square = c + r * np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+            d.layer(e.colour, Area((square,)), clip=False)
         elif e.kind == "patch":
             h = 0.7 * size
             rect = np.array([[a[0], y - h / 2], [b[0], y - h / 2], [b[0], y + h / 2], [a[0], y + h / 2]])

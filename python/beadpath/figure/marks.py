@@ -40,13 +40,13 @@ class Area:
 @dataclass(frozen=True)
 class Stroke:
     """A line through ``points`` ((n, 2) pixels), ``width`` pixels wide, with round caps
-    and joins; ``closed`` joins the last point to the first; ``dash`` is (on, off) in
-    pixels, or None for a solid line."""
+    and joins; ``closed`` joins the last point to the first; ``dash`` is a dash pattern
+    (on, off, on, off, ... pixels, an even count), or None for a solid line."""
 
     points: np.ndarray
     width: float
     closed: bool = False
-    dash: tuple[float, float] | None = None
+    dash: tuple[float, ...] | None = None
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,7 @@ and joins are discs at a stroke's points.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from functools import cache
 from pathlib import Path
 from typing import Any
@@ -30,25 +31,28 @@ SUPERSAMPLE = 3
 TILE = 192
 
 
-def dashes(points: np.ndarray, on: float, off: float, closed: bool = False) -> list[np.ndarray]:
-    """The pieces ``on`` long, ``off`` apart, of the line through ``points`` ((n, 2))."""
+def dashes(points: np.ndarray, pattern: Sequence[float], closed: bool = False) -> list[np.ndarray]:
+    """The drawn pieces of the line through ``points`` ((n, 2)) under a dash ``pattern``
+    (on, off, on, off, ... lengths, repeated from the line's start)."""
     pts = np.asarray(points, np.float64).reshape(-1, 2)
     if closed and len(pts) > 1:
         pts = np.vstack((pts, pts[:1]))
-    out: list[np.ndarray] = []
-    period = on + off
-    if len(pts) < 2 or on <= 0 or period <= 0:
+    period = float(sum(pattern))
+    if len(pts) < 2 or len(pattern) < 2 or len(pattern) % 2 or period <= 0:
         return [pts]
     seg = np.hypot(*np.diff(pts, axis=0).T)
     at = np.concatenate(([0.0], np.cumsum(seg)))
     total = float(at[-1])
-    s = 0.0
+    out: list[np.ndarray] = []
+    s, k = 0.0, 0
     while s < total:
+        on, off = pattern[k], pattern[k + 1]
         e = min(s + on, total)
-        inner = pts[1:-1][(at[1:-1] > s) & (at[1:-1] < e)]
-        piece = [_along(pts, at, s), *inner, _along(pts, at, e)]
-        out.append(np.asarray(piece, np.float64))
-        s += period
+        if on > 0:
+            inner = pts[1:-1][(at[1:-1] > s) & (at[1:-1] < e)]
+            out.append(np.asarray([_along(pts, at, s), *inner, _along(pts, at, e)], np.float64))
+        s += on + off
+        k = (k + 2) % len(pattern)
     return out
 
 
@@ -136,7 +140,7 @@ def _draw_layer(img: Any, lay: Layer, k: int, origin: tuple[int, int]) -> None:
                 target = ImageChops.lighter(target, own.convert("L").point(lambda v: value if v else 0))
                 draw = ImageDraw.Draw(target)
         elif isinstance(m, Stroke):
-            pieces = [m.points] if m.dash is None else dashes(m.points, *m.dash, closed=m.closed)
+            pieces = [m.points] if m.dash is None else dashes(m.points, m.dash, closed=m.closed)
             w = max(1.0, m.width * k)
             for piece in pieces:
                 pts = px(piece)

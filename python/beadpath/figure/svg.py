@@ -72,7 +72,7 @@ def _mark(m: Mark, colour: str) -> str:
     if isinstance(m, Stroke):
         if len(m.points) == 0:
             return ""
-        dash = f' stroke-dasharray="{_num(m.dash[0])} {_num(m.dash[1])}"' if m.dash else ""
+        dash = f' stroke-dasharray="{" ".join(_num(v) for v in m.dash)}"' if m.dash else ""
         return (
             f'<path d="{_ring_d(m.points, m.closed)}" fill="none" stroke="{colour}" '
             f'stroke-width="{_num(m.width)}" stroke-linecap="round" stroke-linejoin="round"{dash}/>'
