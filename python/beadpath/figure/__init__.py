@@ -8,8 +8,9 @@ read the same drawing:
 
 - :mod:`beadpath.figure.svg`: SVG text with a ``viewBox`` (every user string escaped);
 - :mod:`beadpath.figure.raster`: PNG with Pillow, the marks drawn on a canvas
-  :data:`~beadpath.figure.raster.SUPERSAMPLE` times larger and reduced with a Lanczos
-  filter (antialiasing), the texts drawn at the final size.
+  :data:`~beadpath.figure.raster.SUPERSAMPLE` times larger and reduced by the mean of
+  each block (each pixel the share of it the marks cover: antialiasing), the texts drawn
+  at the final size.
 
 :mod:`beadpath.figure.layout` places the axes, ticks, legend and scale bar;
 :mod:`beadpath.figure.obstacles` turns a scene's obstacles into marks;

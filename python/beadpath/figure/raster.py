@@ -1,14 +1,17 @@
 """A :class:`~beadpath.figure.marks.Drawing` written as PNG with Pillow.
 
 Pillow's polygons, lines and ellipses are not antialiased, so the marks are drawn on a
-canvas :data:`SUPERSAMPLE` times the page's size and reduced with a Lanczos filter; the
-texts are drawn afterwards at the final size (FreeType antialiases them itself), in
-Pillow's built-in font (Aileron, :func:`PIL.ImageFont.load_default`).
+canvas :data:`SUPERSAMPLE` times the page's size and reduced by the mean of each block
+(:meth:`PIL.Image.Image.reduce`: each pixel the share of it the marks cover; a Lanczos
+filter would ring at the edges and cost more); the texts are drawn afterwards at the
+final size (FreeType antialiases them itself), in Pillow's built-in font (Aileron,
+:func:`PIL.ImageFont.load_default`).
 
-Each layer is drawn into a greyscale mask of its own extent (cut to the axes when it
-clips) with its opacity as the mask's value, then its colour is painted through the
-mask: overlapping marks of one layer do not add up, as in the SVG's groups. Round caps
-and joins are discs at a stroke's points.
+An opaque layer is drawn straight onto the canvas. A translucent one (or one with holes)
+is drawn into a greyscale mask of its own extent with its opacity as the mask's value,
+then its colour is painted through the mask, tile by tile where the mask holds something:
+overlapping marks of one layer do not add up, as in the SVG's groups. Round caps and
+joins are discs at a stroke's points.
 """
 
 from __future__ import annotations
@@ -25,8 +28,9 @@ from beadpath.figure.marks import Area, Discs, Drawing, Layer, Picture, Stroke, 
 
 __all__ = ["SUPERSAMPLE", "dashes", "render", "write_png"]
 
-#: How many times larger than the page the marks are drawn before the reduction.
-SUPERSAMPLE = 3
+#: How many times larger than the page the marks are drawn before the reduction (3 looked
+#: the same at twice the cost: the canvas is most of the figure's time).
+SUPERSAMPLE = 2
 #: Side (canvas pixels) of the tiles a translucent layer is painted by (empty ones skipped).
 TILE = 192
 
@@ -64,10 +68,15 @@ def _along(pts: np.ndarray, at: np.ndarray, s: float) -> np.ndarray:
 def _font(size: int) -> Any:
     """Pillow's built-in font at ``size`` pixels, laid out by its basic engine (the
     labels are short and left to right: no shaping needed, a fifth of the time)."""
+
+    return _base_font().font_variant(size=size)
+
+
+@cache
+def _base_font() -> Any:
     from PIL import ImageFont
 
-    font = ImageFont.load_default(size=size)
-    return font.font_variant(layout_engine=ImageFont.Layout.BASIC)
+    return ImageFont.load_default(size=10).font_variant(layout_engine=ImageFont.Layout.BASIC)
 
 
 def _bounds(lay: Layer) -> tuple[float, float, float, float] | None:
