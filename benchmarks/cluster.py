@@ -140,11 +140,37 @@ def compare_stores(a: str | Path, b: str | Path) -> list[str]:
     return out
 
 
-def run_once(cfg: Any, out: Path, executor: Any, workers: int) -> dict[str, Any]:
-    """Run ``cfg`` into ``out`` on ``executor``; the run's figures."""
+def _cpu_s(pids: list[int]) -> float:
+    """User + system CPU time (s) used so far by the processes ``pids`` (0 without psutil)."""
+    try:
+        import psutil
+    except ImportError:
+        return 0.0
+    total = 0.0
+    for pid in pids:
+        try:
+            t = psutil.Process(pid).cpu_times()
+        except psutil.Error:
+            continue
+        total += t.user + t.system
+    return total
+
+
+def run_once(
+    cfg: Any, out: Path, executor: Any, workers: int, pids: list[int] | None = None
+) -> dict[str, Any]:
+    """Run ``cfg`` into ``out`` on ``executor``; the run's figures. ``pids``: the cluster's
+    processes (scheduler first, then the workers), whose CPU time is reported."""
     from beadpath.study.runner import run_study
 
+    pids = pids or []
+    load0 = os.getloadavg()[0]
+    cpu0 = [_cpu_s([p]) for p in pids]
+    me0 = time.process_time()
     s = run_study(cfg, out, executor, progress=False)
+    me = time.process_time() - me0
+    cpu = [_cpu_s([p]) - c for p, c in zip(pids, cpu0, strict=True)]
+    shares = sorted(s.task_overhead_s / max(w, 1e-12) for w in s.batch_work_s)
     return {
         "workers": workers,
         "executor": s.executor,
@@ -156,8 +182,18 @@ def run_once(cfg: Any, out: Path, executor: Any, workers: int) -> dict[str, Any]
         "batch_s": s.batch_s,
         "batches": s.batches,
         "batch_work_s": s.work_s / max(s.batches, 1),
+        "work_s": s.work_s,
         "overhead_share": s.task_overhead_s / max(s.work_s / max(s.batches, 1), 1e-12),
         "busy": s.work_s / max(workers * s.run_s, 1e-12),
+        "batch_work_median_s": statistics.median(s.batch_work_s) if s.batch_work_s else 0.0,
+        "batch_work_min_s": min(s.batch_work_s, default=0.0),
+        "share_median": statistics.median(shares) if shares else 0.0,
+        "share_over_5pc": sum(x > 0.05 for x in shares),
+        "client_cpu_s": me,
+        "scheduler_cpu_s": cpu[0] if cpu else 0.0,
+        "workers_cpu_s": sum(cpu[1:]),
+        "load_before": load0,
+        "load_after": os.getloadavg()[0],
     }
 
 
@@ -187,7 +223,7 @@ def main(argv: list[str] | None = None) -> None:
             with LoopbackCluster(n) as cluster:
                 ex = DaskExecutor(cluster.address)
                 try:
-                    r = run_once(cfg, out, ex, n)
+                    r = run_once(cfg, out, ex, n, [p.pid for p in cluster.procs])
                 finally:
                     ex.close()
             runs.append(r)
@@ -197,6 +233,15 @@ def main(argv: list[str] | None = None) -> None:
                 f"overhead {r['task_overhead_s'] * 1e3:.1f} ms per batch, target {r['batch_s']:.2f} s, "
                 f"{r['batches']} batches of {r['batch_work_s'] * 1e3:.0f} ms work "
                 f"(overhead {100 * r['overhead_share']:.1f} %), workers busy {100 * r['busy']:.0f} %",
+                flush=True,
+            )
+            print(
+                f"    batch work median {r['batch_work_median_s'] * 1e3:.0f} ms, smallest "
+                f"{r['batch_work_min_s'] * 1e3:.0f} ms; overhead share median "
+                f"{100 * r['share_median']:.1f} %, {r['share_over_5pc']} of {r['batches']} batches over 5 %; "
+                f"CPU s: workers {r['workers_cpu_s']:.1f} (trials' wall {r['work_s']:.1f}), "
+                f"scheduler {r['scheduler_cpu_s']:.1f}, client {r['client_cpu_s']:.1f}; "
+                f"load {r['load_before']:.2f} -> {r['load_after']:.2f}",
                 flush=True,
             )
     rates = {n: [r["rate"] for r in runs if r["workers"] == n] for n in a.workers}

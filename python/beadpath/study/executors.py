@@ -27,6 +27,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import importlib.util
 import os
+import pickle
 import statistics
 import time
 from collections.abc import Callable
@@ -46,6 +47,7 @@ __all__ = [
     "check_options",
     "make_executor",
     "measure_overhead",
+    "run_packed_batch",
 ]
 
 #: The only HTTP routes a local cluster's scheduler and workers serve (no dashboard, no
@@ -62,6 +64,8 @@ class Executor:
 
     #: Batches kept in flight at once.
     slots: int = 1
+    #: Trials that run at the same time (worker processes or threads).
+    workers: int = 1
     #: A short description for the progress line.
     label: str = ""
     #: Wall time (s) one batch costs beyond its trials (submit, schedule, return): 0 when
@@ -75,6 +79,10 @@ class Executor:
     def wait(self, futures: set[Any]) -> tuple[set[Any], set[Any]]:
         """Block until at least one of ``futures`` is done; return (done, not done)."""
         raise NotImplementedError
+
+    def rows(self, future: Any) -> list[dict[str, Any]]:
+        """The rows of a finished ``future`` (raises the trial code's bug, if any)."""
+        return future.result()
 
     def close(self) -> None:
         """Release workers (in-flight work is waited for by the runner first)."""
@@ -112,6 +120,7 @@ class ProcessExecutor(Executor):
         from beadpath.study.worker import ignore_sigint
 
         self.pool = cf.ProcessPoolExecutor(max_workers=n, mp_context=ctx, initializer=ignore_sigint)
+        self.workers = n
         self.slots = 2 * n
         self.label = f"{n} processes"
 
@@ -175,6 +184,7 @@ class DaskExecutor(Executor):
                 )
                 self.client = Client(self.cluster, security=security)
         threads = sum(self.client.nthreads().values()) or 1
+        self.workers = threads
         self.slots = 2 * threads
         self.label = f"dask {self.client.scheduler.address} ({threads} threads)"
         # every worker imports the trial code now, not inside the first timed batch
@@ -182,8 +192,14 @@ class DaskExecutor(Executor):
         self.task_overhead_s = measure_overhead(self)
 
     def submit(self, batch: Batch) -> Any:
-        """Submit ``batch`` to the cluster (not pure: every batch runs)."""
-        return self.client.submit(run_batch, batch, pure=False)
+        """Submit ``batch`` to the cluster (not pure: every batch runs), packed as one
+        pickle: Dask then neither walks the specs for futures nor serialises them piece
+        by piece, on the client or the scheduler."""
+        return self.client.submit(run_packed_batch, pickle.dumps(batch, protocol=5), pure=False)
+
+    def rows(self, future: Any) -> list[dict[str, Any]]:
+        """The rows of a finished batch, unpacked."""
+        return pickle.loads(future.result())
 
     def wait(self, futures: set[Any]) -> tuple[set[Any], set[Any]]:
         """Block until the first of ``futures`` is done."""
@@ -197,6 +213,12 @@ class DaskExecutor(Executor):
         self.client.close()
         if self.cluster is not None:
             self.cluster.close()
+
+
+def run_packed_batch(packed: bytes) -> bytes:
+    """:func:`~beadpath.study.worker.run_batch` on a pickled batch, its rows pickled (what
+    a Dask worker runs)."""
+    return pickle.dumps(run_batch(pickle.loads(packed)), protocol=5)
 
 
 def _warm() -> None:
@@ -214,7 +236,7 @@ def measure_overhead(executor: Executor, rounds: int = 12) -> float:
         t0 = time.perf_counter()
         fut = executor.submit([])
         executor.wait({fut})
-        fut.result()
+        executor.rows(fut)
         if i >= 2:
             times.append(time.perf_counter() - t0)
     return statistics.median(times)

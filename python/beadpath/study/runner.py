@@ -5,24 +5,32 @@ Sweeps whose counts derive from an earlier sweep's results run after that sweep.
 A run that finishes records in the store's ``meta`` that this config was completed by this
 code (:func:`completion_key`) with so many rows; a rerun that finds the same key and row
 counts has nothing to do and returns at once, without expanding the trials again.
-Batches are sized from the observed time per trial of the same point (target
-:data:`TARGET_BATCH_S`), so a commit lands about every fraction of a second; on an executor
-whose batches cost more (a Dask scheduler's round trip, :attr:`Executor.task_overhead_s`)
-the target grows so that cost stays under :data:`MAX_OVERHEAD_SHARE` of a batch's work
-(:func:`batch_target`).
+Batches are cut by :mod:`beadpath.study.batching` from the observed time per trial
+(target :data:`TARGET_BATCH_S`), so a commit lands about every fraction of a second; on an
+executor whose batches cost more (a Dask scheduler's round trip,
+:attr:`Executor.task_overhead_s`) the target grows so that cost stays under
+:data:`MAX_OVERHEAD_SHARE` of a batch's work (:func:`batch_target`).
 """
 
 from __future__ import annotations
 
-import collections
 import signal
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from beadpath.study.analysis import derive_counts
+from beadpath.study.batching import (
+    MAX_BATCH,
+    MAX_OVERHEAD_SHARE,
+    TARGET_BATCH_S,
+    Batcher,
+    TrialCosts,
+    batch_target,
+    smallest_batch,
+)
 from beadpath.study.config import DerivedCount, StudyConfig, resolve_planners
 from beadpath.study.examples import store_examples
 from beadpath.study.executors import Executor, SerialExecutor
@@ -39,21 +47,6 @@ __all__ = [
     "is_complete",
     "run_study",
 ]
-
-#: Wanted wall time of one batch (s) when the executor's cost per batch is small.
-TARGET_BATCH_S = 0.15
-#: Largest batch (trials) at :data:`TARGET_BATCH_S`; scaled with a longer target.
-MAX_BATCH = 256
-#: Most of a batch's work the executor's cost per batch may take (5 %).
-MAX_OVERHEAD_SHARE = 0.05
-
-
-def batch_target(task_overhead_s: float) -> tuple[float, int]:
-    """The wanted wall time of a batch (s) and its largest size (trials), for an executor
-    costing ``task_overhead_s`` per batch: at least :data:`TARGET_BATCH_S`, and long enough
-    that the cost is at most :data:`MAX_OVERHEAD_SHARE` of it."""
-    target = max(TARGET_BATCH_S, max(task_overhead_s, 0.0) / MAX_OVERHEAD_SHARE)
-    return target, int(MAX_BATCH * target / TARGET_BATCH_S)
 
 
 @dataclass
@@ -76,6 +69,8 @@ class RunSummary:
     #: running trials (s, ``elapsed_s`` less expansion and examples): how busy workers were.
     batches: int = 0
     work_s: float = 0.0
+    #: Each finished batch's work: its trials' wall times summed (s), in finishing order.
+    batch_work_s: list[float] = field(default_factory=list)
     run_s: float = 0.0
     #: True when the store said this config was already completed by this code: nothing
     #: was expanded or run (``points`` is then empty).
@@ -200,14 +195,16 @@ def run_study(
                 todo: dict[str, tuple[str, TrialSpec]] = {}
                 for i in stage:
                     for pt in pts[cfg.sweeps[i].name]:
-                        key = f"{pt.planner}|{sorted(pt.params.items())}|{pt.count}"
+                        key = _point_key(pt)
                         for t in pt.trials:
                             tid = t.trial_id
                             if tid not in todo:
                                 todo[tid] = (key, t)
                 stage_total = len(todo)
                 # only the trials still to run need their spec as a plain dict
-                pending = [(tid, key, t.to_dict()) for tid, (key, t) in todo.items() if tid not in done]
+                pending = [
+                    (tid, key, t.planner, t.to_dict()) for tid, (key, t) in _by_scene(todo) if tid not in done
+                ]
                 seen |= set(todo)
                 if max_trials is not None:
                     pending = pending[: max(0, max_trials - summary.ran)]
@@ -269,40 +266,33 @@ def _completed(store: Store, key: str) -> bool:
     return mark.get("trials") == store.count() and mark.get("paths") == store.path_count()
 
 
-#: Trials of a point without an observed time per trial that fill a batch of
-#: :data:`TARGET_BATCH_S` when nothing else is known.
-FIRST_BATCH = 8
-#: The key of the mean time per trial over every point (a point key is never empty).
-ANY_POINT = ""
+def _by_scene(todo: dict[str, tuple[str, TrialSpec]]) -> list[tuple[str, tuple[str, TrialSpec]]]:
+    """``todo``'s items with the trials of one scene (and oracle) next to each other, scenes
+    in the order they first appear, trials in their order: a batch then holds most of a
+    scene's trials, and its worker builds the scene and asks the oracle once (the worker's
+    cache) where trials in sweep order would meet it again on other workers, or after the
+    cache has let it go."""
+    groups: dict[tuple[Any, ...], list[tuple[str, tuple[str, TrialSpec]]]] = {}
+    for item in todo.items():
+        t = item[1][1]
+        key: Any = (t.scene, t.print_options, t.oracle, t.time_limit)
+        try:
+            hash(key)
+        except TypeError:  # a value held in a list: compare it by its text
+            key = repr(key)
+        groups.setdefault(key, []).append(item)
+    return [item for g in groups.values() for item in g]
 
 
-def _batches(
-    pending: list[tuple[str, str, dict[str, Any]]],
-    per_trial: dict[str, float],
-    target_s: float = TARGET_BATCH_S,
-    max_batch: int = MAX_BATCH,
-) -> Iterator[list[tuple[str, dict[str, Any]]]]:
-    """Cut ``pending`` into batches of about ``target_s`` of work (at most ``max_batch``
-    trials), in order, so a batch may hold the end of one point and the start of the next.
-    A trial's work is the observed time per trial of its point (``per_trial``, updated as
-    results come in); while its point has none, the mean over every point so far
-    (``per_trial[ANY_POINT]``) but at least ``TARGET_BATCH_S / FIRST_BATCH``."""
-    i = 0
-    while i < len(pending):
-        batch: list[tuple[str, dict[str, Any]]] = []
-        work = 0.0
-        while i < len(pending) and len(batch) < max_batch and work < target_s * (1 - 1e-9):
-            est = per_trial.get(pending[i][1])
-            if est is None:
-                est = max(per_trial.get(ANY_POINT, 0.0), TARGET_BATCH_S / FIRST_BATCH)
-            work += max(est, 1e-6)
-            batch.append((pending[i][0], pending[i][2]))
-            i += 1
-        yield batch
+def _point_key(pt: Point) -> str:
+    """What trials share an observed cost: a planner and its parameters on one scene family
+    (with the point's print options or online scenario)."""
+    params = sorted(pt.params.items())
+    return f"{pt.planner}|{params}|{pt.case}|{sorted(pt.print_options.items())}|{sorted(pt.online.items())}"
 
 
 def _run_pending(
-    pending: list[tuple[str, str, dict[str, Any]]],
+    pending: list[tuple[str, str, str, dict[str, Any]]],
     executor: Executor,
     store: Store,
     study: str,
@@ -311,9 +301,10 @@ def _run_pending(
     summary: RunSummary,
     max_batch: int = MAX_BATCH,
 ) -> int:
-    per_trial: dict[str, float] = {}
-    key_of = {tid: key for tid, key, _ in pending}
-    batches = _batches(pending, per_trial, summary.batch_s, max_batch)
+    costs = TrialCosts()
+    point_of = {tid: (key, planner) for tid, key, planner, _ in pending}
+    floor = smallest_batch(executor.task_overhead_s)
+    batches = Batcher(pending, costs, summary.batch_s, floor, executor.workers, max_batch)
     in_flight: set[Any] = set()
     ran = 0
     exhausted = False
@@ -329,19 +320,16 @@ def _run_pending(
             break
         finished, in_flight = executor.wait(in_flight)
         for fut in finished:
-            rows = fut.result()
+            rows = executor.rows(fut)
             store.add(rows, study)
             ran += len(rows)
             bar.advance(len(rows))
-            by_key: dict[str, list[float]] = collections.defaultdict(list)
+            work = 0.0
             for r in rows:
-                by_key[key_of[r["trial_id"]]].append(r["wall_s"])
-                summary.work_s += r["wall_s"]
-            if rows:
-                by_key[ANY_POINT] = [r["wall_s"] for r in rows]
-            for k, ws in by_key.items():
-                m = sum(ws) / len(ws)
-                per_trial[k] = m if k not in per_trial else 0.5 * per_trial[k] + 0.5 * m
+                costs.add(*point_of[r["trial_id"]], r["wall_s"])
+                work += r["wall_s"]
+            summary.work_s += work
+            summary.batch_work_s.append(work)
     return ran
 
 
