@@ -9,9 +9,21 @@ from pathlib import Path
 
 import pytest
 from beadpath.cli.study import study_app
+from beadpath.study.batching import (
+    FIRST_GUESS_S,
+    MAX_BATCH,
+    MAX_OVERHEAD_SHARE,
+    MIN_BATCH_S,
+    OVERHEAD_MARGIN,
+    TARGET_BATCH_S,
+    Batcher,
+    TrialCosts,
+    batch_target,
+    smallest_batch,
+)
 from beadpath.study.config import parse_config
 from beadpath.study.executors import DaskExecutor, SerialExecutor
-from beadpath.study.runner import MAX_BATCH, MAX_OVERHEAD_SHARE, TARGET_BATCH_S, batch_target, run_study
+from beadpath.study.runner import _by_scene, cost_groups, expand_study, run_study
 from beadpath.study.store import Store
 from typer.testing import CliRunner
 
@@ -53,31 +65,91 @@ SMALL = {
 }
 
 
-def test_batch_target_keeps_the_overhead_under_its_share():
+def test_batch_target_keeps_the_overhead_under_its_share_with_a_margin():
     assert batch_target(0.0) == (TARGET_BATCH_S, MAX_BATCH)
     for cost in (1e-4, 2e-3, 0.01, 0.05):
         target, biggest = batch_target(cost)
-        assert target >= TARGET_BATCH_S and cost / target <= MAX_OVERHEAD_SHARE + 1e-12
+        assert target >= TARGET_BATCH_S and cost / target <= MAX_OVERHEAD_SHARE / OVERHEAD_MARGIN + 1e-12
         assert biggest >= MAX_BATCH
-    assert batch_target(0.05)[0] == pytest.approx(1.0)
+        assert smallest_batch(cost) * MAX_OVERHEAD_SHARE == pytest.approx(max(cost, MIN_BATCH_S * 0.05))
+    assert batch_target(0.05)[0] == pytest.approx(2.0)
 
 
-def test_batches_span_points_and_aim_at_the_target():
-    from beadpath.study.runner import ANY_POINT, FIRST_BATCH, _batches
+def _pending(points: int, trials: int, planner: str = "p") -> list:
+    return [
+        (f"t{p}-{k}", (f"pt{p}", f"fam{p % 2}", planner), {}) for p in range(points) for k in range(trials)
+    ]
 
-    # ten points of ten trials, 10 ms each once known: batches of 0.5 s hold 50 trials
-    pending = [(f"t{p}-{k}", f"p{p}", {}) for p in range(10) for k in range(10)]
-    known = {f"p{p}": 0.01 for p in range(10)}
-    sizes = [len(b) for b in _batches(pending, known, target_s=0.5, max_batch=10_000)]
+
+def test_trial_costs_guess_from_the_narrowest_group_with_finished_trials():
+    costs = TrialCosts()
+    assert costs.guess(("a", "f", "p")) == FIRST_GUESS_S
+    costs.add(("a", "f", "p"), 0.010)
+    costs.add(("a", "f", "p"), 0.030)
+    costs.add(("b", "g", "q"), 0.100)
+    assert costs.guess(("a", "f", "p")) == pytest.approx(0.020)  # its point
+    assert costs.guess(("c", "f", "p")) == pytest.approx(0.020)  # its family
+    assert costs.guess(("c", "h", "p")) == pytest.approx(0.020)  # its planner
+    assert costs.guess(("c", "h", "r")) == pytest.approx(0.140 / 3)  # every trial
+
+
+def test_batches_span_points_aim_at_the_target_and_keep_the_order():
+    pending = _pending(10, 10)
+    costs = TrialCosts()
+    for p in range(10):
+        costs.add((f"pt{p}", f"fam{p % 2}", "p"), 0.01)
+    # 10 ms each: batches of 0.5 s hold 50 trials (one worker, a floor as long as the target)
+    sizes = [len(b) for b in Batcher(pending, costs, 0.5, 0.5, 1, 10_000)]
     assert sizes == [50, 50]
-    assert [t for b in _batches(pending, known, 0.5, 10_000) for t, _ in b] == [t for t, _, _ in pending]
-    # nothing known: FIRST_BATCH trials fill a batch of the default target
-    assert len(next(_batches(pending, {}))) == FIRST_BATCH
-    # a point not seen yet counts as the mean so far (but never below the default share)
-    assert len(next(_batches(pending, {ANY_POINT: 0.05}, target_s=0.5))) == 10
-    assert len(next(_batches(pending, {ANY_POINT: 1e-5}, target_s=TARGET_BATCH_S))) == FIRST_BATCH
+    assert [t for b in Batcher(pending, costs, 0.5, 0.5) for t, _ in b] == [t for t, _, _ in pending]
+    # nothing known: each trial counts FIRST_GUESS_S
+    fresh = TrialCosts()
+    assert len(next(Batcher(pending, fresh, 0.15, 0.15))) == round(0.15 / FIRST_GUESS_S)
+    # a point not run yet counts as its planner's trials so far (2 ms: 250 per 0.5 s)
+    other = TrialCosts()
+    other.add(("elsewhere", "x", "p"), 0.002)
+    assert len(next(Batcher(pending, other, 0.5, 0.5))) == 250 or len(pending) < 250
+    assert len(next(Batcher(_pending(10, 40), other, 0.5, 0.5))) == 250
     # the size cap holds
-    assert max(len(b) for b in _batches(pending, known, target_s=10.0, max_batch=7)) == 7
+    assert max(len(b) for b in Batcher(pending, costs, 10.0, 10.0, 1, 7)) == 7
+
+
+def test_the_end_of_a_stage_spreads_over_the_workers_but_not_below_the_floor():
+    costs = TrialCosts()
+    for p in range(10):
+        costs.add((f"pt{p}", f"fam{p % 2}", "p"), 0.01)
+    pending = _pending(10, 100)  # 10 s of work
+    # two workers, target 1 s, floor 0.4 s: 1 s batches until 8 batches' worth is left,
+    # then shares of what is left, never guessed under 0.4 s but for the very last
+    works = [0.01 * len(b) for b in Batcher(pending, costs, 1.0, 0.4, workers=2)]
+    assert sum(works) == pytest.approx(10.0)
+    assert max(works) == pytest.approx(1.0)
+    assert all(w >= 0.4 - 1e-9 for w in works[:-1])
+    assert len(works) >= 4 * 2
+    tail = works[works.index(next(w for w in works if w < 1.0 - 1e-9)) :]
+    assert tail == sorted(tail, reverse=True)[: len(tail) - 1] + tail[-1:]
+    # a study with too little work for the floor: batches of the floor
+    small = _pending(2, 10)  # 0.2 s
+    assert [len(b) for b in Batcher(small, costs, 1.0, 0.1, workers=2)] == [10, 10]
+
+
+def test_trials_of_one_scene_are_run_together_in_order():
+    cfg = parse_config(SMALL)
+    pts = expand_study(cfg)
+    todo = {}
+    for p in pts["obstacles"]:
+        for t in p.trials:
+            todo.setdefault(t.trial_id, (cost_groups(p), t))
+    grouped = [tid for tid, _ in _by_scene(todo)]
+    assert sorted(grouped) == sorted(todo)
+    scenes = [todo[tid][1].scene for tid in grouped]
+    # each scene's trials are contiguous, scenes in first-seen order, trials in their order
+    firsts = list(dict.fromkeys(t.scene for _, t in todo.values()))
+    assert [s for i, s in enumerate(scenes) if i == 0 or scenes[i - 1] != s] == firsts
+    for s in firsts:
+        mine = [tid for tid in todo if todo[tid][1].scene == s]
+        assert [tid for tid in grouped if todo[tid][1].scene == s] == mine
+    assert len(firsts) < len(grouped)  # astar and tangent share each scene
 
 
 def test_study_on_separate_dask_processes_equals_the_serial_run(tmp_path):

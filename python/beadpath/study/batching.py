@@ -9,8 +9,10 @@ still spread over the workers (:data:`BATCHES_PER_WORKER`), but never below the 
 that keeps the cost under its share (:func:`smallest_batch`).
 
 A trial's cost is guessed from the trials already finished (:class:`TrialCosts`): the
-mean wall time of its own point, else of its planner, else of every trial; before any
-trial has finished, :data:`FIRST_GUESS_S`. Batches hold trials in order (the end of one
+mean wall time of the narrowest group of trials it belongs to that has finished trials
+(the runner's groups: its point, then its planner with the same parameters on any scene
+family, then its planner), else of every trial; before any trial has finished,
+:data:`FIRST_GUESS_S`. Batches hold trials in order (the end of one
 point and the start of the next may share one); how they are cut changes no result.
 """
 
@@ -52,8 +54,10 @@ MIN_BATCH_S = 0.02
 #: first batches return quickly and teach the real times.
 FIRST_GUESS_S = TARGET_BATCH_S / 8
 
-#: ``(trial_id, point key, planner, spec)``: a trial waiting to run.
-Pending = tuple[str, str, str, dict[str, Any]]
+#: A trial's cost groups, narrowest first (for example its point, then its planner).
+Groups = tuple[str, ...]
+#: ``(trial_id, groups, spec)``: a trial waiting to run.
+Pending = tuple[str, Groups, dict[str, Any]]
 
 
 def batch_target(task_overhead_s: float) -> tuple[float, int]:
@@ -72,25 +76,31 @@ def smallest_batch(task_overhead_s: float) -> float:
 
 
 class TrialCosts:
-    """The finished trials' wall times, summed per point, per planner and over all: a
-    pending trial's guessed cost is the mean of the narrowest of those that has one."""
+    """The finished trials' wall times, summed per group and over all: a pending trial's
+    guessed cost is the mean of the narrowest of its groups that has finished trials."""
 
     def __init__(self) -> None:
-        self._sum: dict[tuple[str, ...], float] = collections.defaultdict(float)
-        self._n: dict[tuple[str, ...], int] = collections.defaultdict(int)
+        self._sum: dict[tuple[int, str], float] = collections.defaultdict(float)
+        self._n: dict[tuple[int, str], int] = collections.defaultdict(int)
+        self._all_sum = 0.0
+        self._all_n = 0
 
-    def add(self, point: str, planner: str, wall_s: float) -> None:
-        """Record a finished trial of ``point`` (its key) run by ``planner``."""
-        for k in (("point", point), ("planner", planner), ("all",)):
-            self._sum[k] += wall_s
-            self._n[k] += 1
+    def add(self, groups: Groups, wall_s: float) -> None:
+        """Record a finished trial of ``groups`` (narrowest first) that took ``wall_s``."""
+        for level, g in enumerate(groups):
+            self._sum[level, g] += wall_s
+            self._n[level, g] += 1
+        self._all_sum += wall_s
+        self._all_n += 1
 
-    def guess(self, point: str, planner: str) -> float:
-        """The guessed wall time (s) of a trial of ``point`` run by ``planner``."""
-        for k in (("point", point), ("planner", planner), ("all",)):
-            n = self._n.get(k)
+    def guess(self, groups: Groups) -> float:
+        """The guessed wall time (s) of a trial of ``groups``."""
+        for level, g in enumerate(groups):
+            n = self._n.get((level, g))
             if n:
-                return max(self._sum[k] / n, 1e-6)
+                return max(self._sum[level, g] / n, 1e-6)
+        if self._all_n:
+            return max(self._all_sum / self._all_n, 1e-6)
         return FIRST_GUESS_S
 
 
@@ -120,14 +130,12 @@ class Batcher:
         self.workers = max(1, workers)
         self.max_batch = max(1, max_batch)
         self._i = 0
-        #: trials not yet cut, per (point, planner)
-        self._left: collections.Counter[tuple[str, str]] = collections.Counter(
-            (key, planner) for _, key, planner, _ in pending
-        )
+        #: trials not yet cut, per groups
+        self._left: collections.Counter[Groups] = collections.Counter(groups for _, groups, _ in pending)
 
     def left_s(self) -> float:
         """The guessed work (s) of the trials not yet in a batch."""
-        return sum(n * self.costs.guess(key, planner) for (key, planner), n in self._left.items())
+        return sum(n * self.costs.guess(groups) for groups, n in self._left.items())
 
     def aim(self) -> float:
         """The work (s) the next batch aims at."""
@@ -144,13 +152,13 @@ class Batcher:
         batch: list[tuple[str, dict[str, Any]]] = []
         work = 0.0
         while self._i < len(self.pending) and len(batch) < self.max_batch and work < aim:
-            tid, key, planner, spec = self.pending[self._i]
-            work += self.costs.guess(key, planner)
+            tid, groups, spec = self.pending[self._i]
+            work += self.costs.guess(groups)
             batch.append((tid, spec))
-            left = self._left[key, planner] - 1
+            left = self._left[groups] - 1
             if left:
-                self._left[key, planner] = left
+                self._left[groups] = left
             else:
-                del self._left[key, planner]
+                del self._left[groups]
             self._i += 1
         return batch

@@ -27,6 +27,7 @@ from beadpath.study.batching import (
     MAX_OVERHEAD_SHARE,
     TARGET_BATCH_S,
     Batcher,
+    Groups,
     TrialCosts,
     batch_target,
     smallest_batch,
@@ -43,6 +44,7 @@ __all__ = [
     "RunSummary",
     "batch_target",
     "completion_key",
+    "cost_groups",
     "expand_study",
     "is_complete",
     "run_study",
@@ -192,18 +194,18 @@ def run_study(
                 if any(isinstance(cfg.sweeps[i].counts, DerivedCount) for i in stage):
                     rows_by_id = store.statuses()
                 pts = expand_study(cfg, rows_by_id)
-                todo: dict[str, tuple[str, TrialSpec]] = {}
+                todo: dict[str, tuple[Groups, TrialSpec]] = {}
                 for i in stage:
                     for pt in pts[cfg.sweeps[i].name]:
-                        key = _point_key(pt)
+                        groups = cost_groups(pt)
                         for t in pt.trials:
                             tid = t.trial_id
                             if tid not in todo:
-                                todo[tid] = (key, t)
+                                todo[tid] = (groups, t)
                 stage_total = len(todo)
                 # only the trials still to run need their spec as a plain dict
                 pending = [
-                    (tid, key, t.planner, t.to_dict()) for tid, (key, t) in _by_scene(todo) if tid not in done
+                    (tid, groups, t.to_dict()) for tid, (groups, t) in _by_scene(todo) if tid not in done
                 ]
                 seen |= set(todo)
                 if max_trials is not None:
@@ -266,13 +268,13 @@ def _completed(store: Store, key: str) -> bool:
     return mark.get("trials") == store.count() and mark.get("paths") == store.path_count()
 
 
-def _by_scene(todo: dict[str, tuple[str, TrialSpec]]) -> list[tuple[str, tuple[str, TrialSpec]]]:
+def _by_scene(todo: dict[str, tuple[Groups, TrialSpec]]) -> list[tuple[str, tuple[Groups, TrialSpec]]]:
     """``todo``'s items with the trials of one scene (and oracle) next to each other, scenes
     in the order they first appear, trials in their order: a batch then holds most of a
     scene's trials, and its worker builds the scene and asks the oracle once (the worker's
     cache) where trials in sweep order would meet it again on other workers, or after the
     cache has let it go."""
-    groups: dict[tuple[Any, ...], list[tuple[str, tuple[str, TrialSpec]]]] = {}
+    scenes: dict[Any, list[tuple[str, tuple[Groups, TrialSpec]]]] = {}
     for item in todo.items():
         t = item[1][1]
         key: Any = (t.scene, t.print_options, t.oracle, t.time_limit)
@@ -280,19 +282,21 @@ def _by_scene(todo: dict[str, tuple[str, TrialSpec]]) -> list[tuple[str, tuple[s
             hash(key)
         except TypeError:  # a value held in a list: compare it by its text
             key = repr(key)
-        groups.setdefault(key, []).append(item)
-    return [item for g in groups.values() for item in g]
+        scenes.setdefault(key, []).append(item)
+    return [item for g in scenes.values() for item in g]
 
 
-def _point_key(pt: Point) -> str:
-    """What trials share an observed cost: a planner and its parameters on one scene family
-    (with the point's print options or online scenario)."""
-    params = sorted(pt.params.items())
-    return f"{pt.planner}|{params}|{pt.case}|{sorted(pt.print_options.items())}|{sorted(pt.online.items())}"
+def cost_groups(pt: Point) -> Groups:
+    """The groups whose observed trial times guess the cost of ``pt``'s trials, narrowest
+    first: the point (a planner and its parameters on one scene family, with its print
+    options or online scenario), the same on any scene family, the planner."""
+    extra = f"{sorted(pt.print_options.items())}|{sorted(pt.online.items())}"
+    same = f"{pt.planner}|{sorted(pt.params.items())}|{extra}"
+    return (f"{same}|{pt.case}", same, pt.planner)
 
 
 def _run_pending(
-    pending: list[tuple[str, str, str, dict[str, Any]]],
+    pending: list[tuple[str, Groups, dict[str, Any]]],
     executor: Executor,
     store: Store,
     study: str,
@@ -302,7 +306,7 @@ def _run_pending(
     max_batch: int = MAX_BATCH,
 ) -> int:
     costs = TrialCosts()
-    point_of = {tid: (key, planner) for tid, key, planner, _ in pending}
+    groups_of = {tid: groups for tid, groups, _ in pending}
     floor = smallest_batch(executor.task_overhead_s)
     batches = Batcher(pending, costs, summary.batch_s, floor, executor.workers, max_batch)
     in_flight: set[Any] = set()
@@ -326,7 +330,7 @@ def _run_pending(
             bar.advance(len(rows))
             work = 0.0
             for r in rows:
-                costs.add(*point_of[r["trial_id"]], r["wall_s"])
+                costs.add(groups_of[r["trial_id"]], r["wall_s"])
                 work += r["wall_s"]
             summary.work_s += work
             summary.batch_work_s.append(work)
