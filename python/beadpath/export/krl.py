@@ -24,6 +24,7 @@ import re
 from beadpath.errors import InvalidInputError
 from beadpath.export.program import PrintProgram
 from beadpath.export.rapid import _arc_pieces
+from beadpath.export.robot_events import RobotEventWriter, walk_events
 from beadpath.export.sanitize import KRL_NAME_LIMIT, comment, identifier
 from beadpath.export.settings import PrintSettings
 
@@ -66,41 +67,40 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
     last: tuple[float, float, float] | None = None
     last_motion: list[int | None] = [None]  # index in body of the last motion statement
 
-    def process(events: list, next_prints: bool) -> None:
-        nonlocal state
-        for e in events:
-            restart = False
-            if e.kind == "wait" and state:
-                # the pump stops before the wait: its lag ahead of the end of the bead's last
-                # motion (WAIT SEC stops the advance run, so that motion ends exactly)
-                off = f"TRIGGER WHEN DISTANCE=1 DELAY={-delay[False]} DO $OUT[{o.output}]=FALSE"
-                k = last_motion[0]
-                if k is None:
-                    body.append(f"$OUT[{o.output}] = FALSE")
-                else:
-                    body.insert(k, off)
-                    last_motion[0] = k + 1
-                state = False
-                restart = next_prints  # the bead goes on after the wait
-            if e.kind == "wait":
-                body.append(f"WAIT SEC {e.seconds:.2f} ; layer_time.min: the layer below sets")
-                if restart:
-                    body.append(f"$OUT[{o.output}] = TRUE")
-                    if pump.lead > 0:
-                        body.append(
-                            f"WAIT SEC {delay[True] / 1000:.2f} ; the pump's lead: material arrives as the "
-                            "nozzle moves on"
-                        )
-                    state = True
-            elif e.kind == "prime":
-                body.extend(
-                    [f"$OUT[{o.output}] = TRUE", f"WAIT SEC {e.seconds:.2f} ; prime: the pump runs first"]
+    class Events(RobotEventWriter):
+        """KRL's statements at events (into ``body``)."""
+
+        def stop_before_wait(self) -> None:
+            # its lag ahead of the end of the bead's last motion (WAIT SEC stops the advance
+            # run, so that motion ends exactly)
+            k = last_motion[0]
+            if k is None:
+                body.append(f"$OUT[{o.output}] = FALSE")
+            else:
+                body.insert(k, f"TRIGGER WHEN DISTANCE=1 DELAY={-delay[False]} DO $OUT[{o.output}]=FALSE")
+                last_motion[0] = k + 1
+
+        def wait(self, seconds: float) -> None:
+            body.append(f"WAIT SEC {seconds:.2f} ; layer_time.min: the layer below sets")
+
+        def restart_after_wait(self) -> None:
+            body.append(f"$OUT[{o.output}] = TRUE")
+            if pump.lead > 0:
+                body.append(
+                    f"WAIT SEC {delay[True] / 1000:.2f} ; the pump's lead: material arrives as the "
+                    "nozzle moves on"
                 )
-                state = True
-            elif e.kind == "turn" and last is not None:
-                heading[0] = e.heading
+
+        def prime(self, seconds: float) -> None:
+            body.extend([f"$OUT[{o.output}] = TRUE", f"WAIT SEC {seconds:.2f} ; prime: the pump runs first"])
+
+        def turn(self, to: float) -> None:
+            if last is not None:
+                heading[0] = to
                 last_motion[0] = len(body)
                 body.append(f"LIN {frame(last)} C_DIS ; turn the nozzle in place")
+
+    events = Events()
 
     for i, m in enumerate(prog.moves):
         if m.start is None:
@@ -108,7 +108,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
                 approach = m.end
             continue
         if i in prog.events:
-            process(prog.events[i], m.kind == "print")
+            state = walk_events(prog.events[i], events, state, m.kind == "print")
         if prog.headings is not None:
             heading[0] = prog.headings[i]
         last = m.end
@@ -131,7 +131,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
             last_motion[0] = len(body)
             body.append(f"LIN {frame(m.end)} C_DIS")
     if len(prog.moves) in prog.events:
-        process(prog.events[len(prog.moves)], False)
+        state = walk_events(prog.events[len(prog.moves)], events, state, False)
     per = max(10, o.line_budget)
     chunks = [body[i : i + per] for i in range(0, len(body), per)] or [[]]
     subs = [f"{name[: KRL_NAME_LIMIT - len(str(k + 1)) - 2]}_p{k + 1}" for k in range(len(chunks))]

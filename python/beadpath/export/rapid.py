@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 
 from beadpath.export.program import Arc, Move, PrintProgram
+from beadpath.export.robot_events import RobotEventWriter, walk_events
 from beadpath.export.sanitize import RAPID_NAME_LIMIT, comment, identifier
 from beadpath.export.settings import PrintSettings
 
@@ -149,41 +150,42 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
             out.append(f"SetAO {flow}, {value};")
             ao[0] = value
 
-    def process(events: list, body: list[str], next_prints: bool) -> None:
-        nonlocal state
-        for e in events:
-            restart = False
-            if e.kind == "wait" and state:  # the pump stops before the wait, with its lag ahead
-                lm = last_motion[0]
-                if triggl and lm is not None:
-                    out, k, via, end, speed, _, trigs = lm
-                    extra = ["trStop", *(["trFlowOff"] if matched else [])]
-                    out[k] = _motion_line(via, end, speed, "fine", [*trigs, *extra], tail)
-                else:  # SetDO: the bead's move ends fine; the output goes off there
-                    body.append(f"SetDO {signal}, 0;")
-                    set_ao(body, "0")
-                state = False
-                restart = next_prints  # the bead goes on after the wait: the pump restarts first
-            if e.kind == "wait":
-                body.append(f"WaitTime \\InPos, {e.seconds:.2f}; ! layer_time.min: the layer below sets")
-                if restart:
-                    body.append(f"SetDO {signal}, 1;")
-                    if pump.lead > 0:
-                        body.append(
-                            f"WaitTime \\InPos, {lead_s:.2f}; ! the pump's lead: material arrives as the "
-                            "nozzle moves on"
-                        )
-                    state = True
-            elif e.kind == "prime":
-                body.append(f"SetDO {signal}, 1;")
-                body.append(
-                    f"WaitTime \\InPos, {e.seconds:.2f}; ! prime: the pump runs before the first bead"
+    class Events(RobotEventWriter):
+        """RAPID's statements at events (into ``out``, the layer's procedure)."""
+
+        def __init__(self, out: list[str]) -> None:
+            self.out = out
+
+        def stop_before_wait(self) -> None:
+            lm = last_motion[0]
+            if triggl and lm is not None:  # trStop on the bead's last move, which ends fine
+                out, k, via, end, speed, _, trigs = lm
+                extra = ["trStop", *(["trFlowOff"] if matched else [])]
+                out[k] = _motion_line(via, end, speed, "fine", [*trigs, *extra], tail)
+            else:  # SetDO: the bead's move ends fine; the output goes off there
+                self.out.append(f"SetDO {signal}, 0;")
+                set_ao(self.out, "0")
+
+        def wait(self, seconds: float) -> None:
+            self.out.append(f"WaitTime \\InPos, {seconds:.2f}; ! layer_time.min: the layer below sets")
+
+        def restart_after_wait(self) -> None:
+            self.out.append(f"SetDO {signal}, 1;")
+            if pump.lead > 0:
+                self.out.append(
+                    f"WaitTime \\InPos, {lead_s:.2f}; ! the pump's lead: material arrives as the "
+                    "nozzle moves on"
                 )
-                state = True
-            elif e.kind == "turn" and last_end[0] is not None:
-                heading[0] = e.heading
-                motion(body, None, rt(last_end[0]), "vTravel", "fine", [])
-                body[-1] += " ! turn the nozzle in place"
+
+        def prime(self, seconds: float) -> None:
+            self.out.append(f"SetDO {signal}, 1;")
+            self.out.append(f"WaitTime \\InPos, {seconds:.2f}; ! prime: the pump runs before the first bead")
+
+        def turn(self, to: float) -> None:
+            if last_end[0] is not None:
+                heading[0] = to
+                motion(self.out, None, rt(last_end[0]), "vTravel", "fine", [])
+                self.out[-1] += " ! turn the nozzle in place"
 
     for i, m in enumerate(moves):
         if m.start is None and math.isnan(m.end[0]):
@@ -194,7 +196,7 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                 f"! layer {m.layer + 1} of {prog.layers} (index {m.layer}), z={prog.layer_z(m.layer):.3f}"
             )
         if i in prog.events:
-            process(prog.events[i], body, m.kind == "print")
+            state = walk_events(prog.events[i], Events(body), state, m.kind == "print")
         if prog.headings is not None:
             heading[0] = prog.headings[i]
         last_end[0] = m.end
@@ -229,7 +231,7 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                     trigs.append("trFlow")  # TriggSpeed acts on the moves that carry it
                 motion(body, via_text, target, speed, zk, trigs)
     if len(moves) in prog.events:
-        process(prog.events[len(moves)], body, False)
+        state = walk_events(prog.events[len(moves)], Events(body), state, False)
     if state and not triggl:
         body.append(f"SetDO {signal}, 0;")
         set_ao(body, "0")
