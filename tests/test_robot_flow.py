@@ -96,13 +96,89 @@ def test_krl_anout_follows_vel_act(planned, tmp_path):
     assert src[3] == "SIGNAL BP_FLOW $ANOUT[3]"  # in the declaration part, right after DEF
     on = [ln for ln in src if ln.startswith("ANOUT ON BP_FLOW")]
     assert len(on) == 1
-    factor = float(re.search(r"= ([\d.]+) \* \$VEL_ACT", on[0]).group(1))
+    # KRL's form: signal = factor * control element, DELAY (s, negative: ahead), the limits
+    lag = s.process.pump.lag / s.print_speed
+    assert on[0].split(" ;")[0] == (
+        f"ANOUT ON BP_FLOW = BP_FLOW_K * $VEL_ACT DELAY={-min(lag, 0.2):.3f} MINIMUM=0.0 MAXIMUM=1.0"
+    )
+    # a variable in ANOUT is declared in a data list: the program's own .dat
+    dat = files["bp_print.dat"]
+    factor = float(re.search(r"^DECL REAL BP_FLOW_K=([\d.]+) ;", dat, re.M).group(1))
     assert factor * s.print_speed / 1000 == pytest.approx(0.6, rel=1e-4)  # 0.6 at print speed
     assert src.index(on[0]) < min(i for i, ln in enumerate(src) if ln.startswith("LIN {"))
     assert "ANOUT OFF BP_FLOW" in src
     path = _write(tmp_path, files)
     assert [k for k in parse_krl(path, output=5).skipped if k.what == "unsupported"] == []
     assert verify_file(path, scene, toolpath=res, output=5).ok
+
+
+def test_krl_anout_without_a_lag_has_no_delay(planned):
+    _, res = planned
+    s = settings_from_dict({"base": "kuka-robot", "process": {"pump": {"flow": "matched", "lag": 0}}})
+    src = render(res, "krl", s, stem="bp_print")["bp_print.src"].splitlines()
+    on = next(ln for ln in src if ln.startswith("ANOUT ON"))
+    assert on.startswith("ANOUT ON BP_FLOW = BP_FLOW_K * $VEL_ACT MINIMUM=0.0 MAXIMUM=1.0 ;")
+
+
+_KRL = """DEF t( )
+SIGNAL FLOW $ANOUT[1]
+SIGNAL GLUE $ANOUT[2]
+$OUT[1] = FALSE
+LIN {{X 0,Y 0,Z 5}} C_DIS
+{anout}
+$OUT[1] = TRUE
+LIN {{X 10,Y 0,Z 5}} C_DIS
+END
+"""
+
+
+@pytest.mark.parametrize(
+    "anout",
+    [
+        "ANOUT ON FLOW = 0.5 * $VEL_ACT",
+        "ANOUT ON FLOW = K * $VEL_ACT + 0.1 DELAY=-0.12",
+        "ANOUT ON FLOW = 0.5 * $VEL_ACT DELAY=0.1 MINIMUM=-0.5 MAXIMUM=0.9",
+        "ANOUT ON FLOW = 0.5 * $ANIN[1] MAXIMUM=1.0\nANOUT OFF FLOW",
+        "ANOUT ON FLOW = 0.5 * $VEL_ACT\nANOUT ON GLUE = 0.2 * $VEL_ACT\nANOUT OFF FLOW\nANOUT OFF GLUE",
+    ],
+)
+def test_krl_reader_takes_anout_in_krls_form(tmp_path, anout):
+    p = tmp_path / "t.src"
+    p.write_text(_KRL.format(anout=anout))
+    prog = parse_krl(p)
+    assert [k.detail for k in prog.skipped if k.what == "unsupported"] == []
+    assert not any("ANOUT" in n for n in prog.notes)
+    assert len(prog.moves) == 1 and prog.moves[0].printing
+
+
+@pytest.mark.parametrize(
+    ("anout", "why"),
+    [
+        ("ANOUT ON FLOW = $VEL_ACT", "not in KRL's form"),
+        ("ANOUT ON FLOW 0.5 * $VEL_ACT", "not in KRL's form"),
+        ("ANOUT FLOW = 0.5 * $VEL_ACT", "not in KRL's form"),
+        ("ANOUT ON FLOW = 0.5 * $VEL_ACT LAG=0.1", "option LAG"),
+        ("ANOUT ON FLOW = 0.5 * $VEL_ACT DELAY=0.1 DELAY=0.2", "DELAY given twice"),
+        ("ANOUT ON FLOW = 0.5 * $VEL_ACT MAXIMUM=1.5", "MAXIMUM=1.5: outside -1.0 to 1.0"),
+        ("ANOUT ON FLOW = 0.5 * $VEL_ACT MINIMUM=0.8 MAXIMUM=0.2", "not below MAXIMUM"),
+        ("ANOUT OFF GLUE", "without an ANOUT ON"),
+    ],
+)
+def test_krl_reader_names_an_anout_not_in_krls_form(tmp_path, anout, why):
+    p = tmp_path / "t.src"
+    p.write_text(_KRL.format(anout=anout))
+    details = [k.detail for k in parse_krl(p).skipped if k.what == "unsupported"]
+    assert len(details) == 1 and why in details[0], details
+
+
+def test_krl_reader_counts_the_analog_outputs_on_and_notes_undeclared_signals(tmp_path):
+    p = tmp_path / "t.src"
+    five = "\n".join(f"ANOUT ON S{i} = 0.1 * $VEL_ACT" for i in range(5))
+    p.write_text(_KRL.format(anout=five))
+    prog = parse_krl(p)
+    details = [k.detail for k in prog.skipped if k.what == "unsupported"]
+    assert len(details) == 1 and "more than 4 ANOUT ON at once" in details[0]
+    assert any("ANOUT signal S0, S1, S2, S3 is not declared here" in n for n in prog.notes)
 
 
 def test_rapid_stops_the_pump_its_lag_ahead_before_each_layer_wait(planned, tmp_path):

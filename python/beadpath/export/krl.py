@@ -10,10 +10,11 @@ approximation) is not stopped; before a layer wait the bead's last motion carrie
 ``TRIGGER WHEN DISTANCE=1`` that stops the pump its lag ahead of the end, and a bead that
 goes on after the wait restarts the pump and waits its lead first. With
 ``process.pump.flow: matched`` the pump rate is ``$ANOUT[flow_output]`` (the signal
-``BP_FLOW``), kept proportional to the actual path speed by ``ANOUT ON ... * $VEL_ACT``.
-``NAME.dat`` (``DEFDAT NAME`` ... ``ENDDAT``) declares
+``BP_FLOW``), kept proportional to the actual path speed by KRL's cyclic analog output,
+``ANOUT ON BP_FLOW = BP_FLOW_K * $VEL_ACT DELAY=-lag MINIMUM=0.0 MAXIMUM=1.0`` (stopped by
+``ANOUT OFF BP_FLOW``). ``NAME.dat`` (``DEFDAT NAME`` ... ``ENDDAT``) declares
 every position and value the ``.src`` uses: the start pose (``E6AXIS``), the approach
-point (``E6POS``), layers, speeds and ``BP_CDIS``.
+point (``E6POS``), layers, speeds, ``BP_CDIS`` and ``BP_FLOW_K``.
 """
 
 from __future__ import annotations
@@ -174,13 +175,15 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         f"PTP {home} ; the safe start pose",
     ]
     if matched:
-        # the rate follows the actual path speed ($VEL_ACT, m/s), its lag ahead (at most the 0.2 s
-        # the controller accepts); the pump itself is switched by $OUT
-        factor = o.flow_at_print / (s.print_speed / 1000)
+        # KRL's cyclic analog output, ANOUT ON signal = factor * control element, the optional
+        # DELAY (s; negative: ahead), MINIMUM and MAXIMUM (of -1.0 to 1.0) after it; a variable
+        # in it must be declared in a data list (BP_FLOW_K, in NAME.dat). The rate follows the
+        # actual path speed ($VEL_ACT, m/s), its lag ahead (at most 0.2 s); the pump itself
+        # is switched by $OUT
         ahead = min(delay[False] / 1000, 0.2)
         src.append(
-            f"ANOUT ON BP_FLOW = {factor:.5g} * $VEL_ACT DELAY={-ahead:.3f} MINIMUM=0.0 MAXIMUM=1.0"
-            " ; the pump rate follows the speed"
+            f"ANOUT ON BP_FLOW = BP_FLOW_K * $VEL_ACT{f' DELAY={-ahead:.3f}' if ahead > 0 else ''}"
+            " MINIMUM=0.0 MAXIMUM=1.0 ; the pump rate follows the speed"
         )
     if approach is not None:
         src.append("PTP BP_START ; approach at safe height")
@@ -199,6 +202,14 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         f"DECL REAL BP_VEL_PRINT={s.print_speed / 1000:.5f} ; m/s",
         f"DECL REAL BP_VEL_TRAVEL={s.travel_speed / 1000:.5f} ; m/s",
         f"DECL REAL BP_CDIS={o.cdis_fraction * prog.bead_width:.3f} ; mm",
+        *(
+            [
+                f"DECL REAL BP_FLOW_K={o.flow_at_print / (s.print_speed / 1000):.5g} ; BP_FLOW per m/s of "
+                f"$VEL_ACT: {o.flow_at_print:g} at print speed"
+            ]
+            if matched
+            else []
+        ),
         f"DECL E6AXIS {home}={{{axes}}} ; the safe start pose (deg)",
         *(
             [

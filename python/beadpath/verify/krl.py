@@ -5,8 +5,12 @@ Reads ``NAME.src`` (and ``NAME.dat`` beside it for declared positions), runs the
 ``PTP``/``LIN``/``CIRC`` to aggregates (``{X .., Y .., Z ..}``, partial ones keep the other
 components) or declared ``E6POS``/``POS``/``FRAME`` names, ``LIN_REL``/``PTP_REL``,
 ``$OUT[n]=TRUE|FALSE`` and ``TRIGGER WHEN DISTANCE=0|1 ... DO $OUT[n]=...`` (0: at the
-start of the next motion, 1: at its end); ``ANOUT ON``/``OFF`` (an analog output that
-follows the speed) neither moves nor switches extrusion and is skipped. A motion to
+start of the next motion, 1: at its end). ``ANOUT ON``/``OFF`` (a cyclic analog output, for
+example a pump rate that follows the speed) neither moves nor switches extrusion; it is
+checked against KRL's form, ``ANOUT ON signal = factor * element [+|- offset] [DELAY=t]
+[MINIMUM=a] [MAXIMUM=b]`` and ``ANOUT OFF signal`` (limits within -1.0 to 1.0, at most
+four outputs on at once), and its signal should be declared ``SIGNAL name $ANOUT[n]``
+(else a note: it may be in ``$CONFIG.DAT``). A motion to
 joint angles makes the position unknown; other motion (``SPLINE``, ``SLIN``, ``CIRC_REL``,
 ...), calls to unknown
 sub-programs, assignments to declared positions and a ``$BASE``/``$TOOL`` change after
@@ -22,7 +26,7 @@ from pathlib import Path
 
 from beadpath.verify.model import ParsedProgram, ParseError, VMove, arc_through
 
-__all__ = ["parse_krl"]
+__all__ = ["ANOUT_MAX", "parse_krl"]
 
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _AGG = re.compile(r"\{([^}]*)\}")
@@ -30,6 +34,16 @@ _COMP = re.compile(rf"\b([A-Za-z]\w*)\s+({_NUM})")
 _DECL = re.compile(r"^(?:DECL\s+)?(?:GLOBAL\s+)?(E6POS|POS|FRAME|E6AXIS|AXIS)\s+(\w+)\s*=\s*(\{.*\})", re.I)
 _OUT = re.compile(r"\$OUT\s*\[\s*(\d+)\s*\]\s*=\s*(TRUE|FALSE)", re.I)
 _FLOW = re.compile(r"^(IF|FOR|WHILE|LOOP|REPEAT|SWITCH)\b", re.I)
+#: A value in ``ANOUT``: a constant, a variable or signal name, or a system variable.
+_VALUE = rf"(?:{_NUM}|\$?[A-Za-z_]\w*(?:\[\s*\d+\s*\])?)"
+_ANOUT_ON = re.compile(
+    rf"^ANOUT\s+ON\s+(\w+)\s*=\s*{_VALUE}\s*\*\s*{_VALUE}(?:\s*[-+]\s*{_VALUE})?((?:\s+\w+\s*=\s*\S+)*)\s*$",
+    re.I,
+)
+_ANOUT_OFF = re.compile(r"^ANOUT\s+OFF\s+(\w+)\s*$", re.I)
+_ANOUT_SIGNAL = re.compile(r"^SIGNAL\s+(\w+)\s+\$ANOUT\s*\[\s*\d+\s*\]\s*$", re.I)
+#: Cyclic analog outputs KRL runs at once.
+ANOUT_MAX = 4
 _AXIS = re.compile(r"[AE]\d")
 #: Statements that neither move the robot nor switch extrusion (declarations, waits, flow
 #: keywords, system variables other than the frames): read and ignored.
@@ -52,6 +66,41 @@ def _unsupported(s: str, positions: dict[str, dict[str, float]], moved: bool) ->
     if a:
         return f"assigns the position {a.group(1)}" if a.group(1).lower() in positions else ""
     return "statement not understood (it may move)"
+
+
+def _anout_problem(s: str, on: set[str]) -> str:
+    """What is wrong with the ``ANOUT`` statement ``s`` ('' when it is KRL's form), given the
+    signals ``on`` (updated: ON adds, OFF removes)."""
+    off = _ANOUT_OFF.match(s)
+    if off:
+        name = off.group(1).lower()
+        if name not in on:
+            return f"ANOUT OFF {off.group(1)} without an ANOUT ON of it"
+        on.discard(name)
+        return ""
+    m = _ANOUT_ON.match(s)
+    if m is None:
+        return "ANOUT not in KRL's form ANOUT ON signal = factor * element [DELAY=t] [MINIMUM=a] [MAXIMUM=b]"
+    seen: dict[str, str] = {}
+    for key, value in re.findall(r"(\w+)\s*=\s*(\S+)", m.group(2)):
+        key = key.upper()
+        if key not in ("DELAY", "MINIMUM", "MAXIMUM"):
+            return f"ANOUT option {key} (only DELAY, MINIMUM and MAXIMUM)"
+        if key in seen:
+            return f"ANOUT option {key} given twice"
+        if not re.fullmatch(_VALUE, value):
+            return f"ANOUT {key}={value}: not a number or variable"
+        seen[key] = value
+    limits = {k: float(v) for k, v in seen.items() if k != "DELAY" and re.fullmatch(_NUM, v)}
+    for k, v in limits.items():
+        if not -1.0 <= v <= 1.0:
+            return f"ANOUT {k}={v:g}: outside -1.0 to 1.0"
+    if len(limits) == 2 and limits["MINIMUM"] >= limits["MAXIMUM"]:
+        return f"ANOUT MINIMUM={limits['MINIMUM']:g} is not below MAXIMUM={limits['MAXIMUM']:g}"
+    on.add(m.group(1).lower())
+    if len(on) > ANOUT_MAX:
+        return f"more than {ANOUT_MAX} ANOUT ON at once"
+    return ""
 
 
 def _lines(text: str) -> list[tuple[int, str]]:
@@ -81,6 +130,9 @@ def parse_krl(path: str | Path, output: int = 1) -> ParsedProgram:
     order: list[str] = []
     loaded: set[Path] = set()
     flow = [0]
+    analog: set[str] = set()  # signals declared on $ANOUT
+    anout_on: set[str] = set()
+    undeclared: set[str] = set()
 
     def load_dat(p: Path) -> None:
         if p.exists():
@@ -92,6 +144,9 @@ def parse_krl(path: str | Path, output: int = 1) -> ParsedProgram:
                 d = _DECL.match(s)
                 if d and d.group(1).upper() in ("E6POS", "POS", "FRAME", "E6AXIS", "AXIS"):
                     positions[d.group(2).lower()] = _agg(d.group(3))
+                sig = _ANOUT_SIGNAL.match(s)
+                if sig:
+                    analog.add(sig.group(1).lower())
 
     def load_src(p: Path) -> None:
         loaded.add(p.resolve())
@@ -117,6 +172,9 @@ def parse_krl(path: str | Path, output: int = 1) -> ParsedProgram:
             if d:
                 positions[d.group(2).lower()] = _agg(d.group(3))
                 continue
+            sig = _ANOUT_SIGNAL.match(s)
+            if sig:
+                analog.add(sig.group(1).lower())
             if _FLOW.match(s):
                 flow[0] += 1
             defs[cur].append((str(p), ln, s))
@@ -223,6 +281,14 @@ def parse_krl(path: str | Path, output: int = 1) -> ParsedProgram:
                 else:
                     prog.unsupported(f, ln, s, f"{c.group(1)} is not a sub-program of this program")
                 continue
+            if re.match(r"^ANOUT\b", s, re.I):
+                why = _anout_problem(s, anout_on)
+                name = s.split("=")[0].split()[-1]
+                if not why and name.lower() not in analog:
+                    undeclared.add(name)
+                if why:
+                    prog.unsupported(f, ln, s, why)
+                continue
             why = _unsupported(s, positions, bool(prog.moves or prog.approach))
             if why:
                 prog.unsupported(f, ln, s, why)
@@ -232,4 +298,9 @@ def parse_krl(path: str | Path, output: int = 1) -> ParsedProgram:
         prog.notes.append(f"{flow[0]} IF/FOR/WHILE/LOOP blocks were read once, in order, not simulated")
     if not st["seen"]:
         prog.notes.append(f"$OUT[{output}] is never set: every move is treated as travel")
+    if undeclared:
+        names = ", ".join(sorted(undeclared))
+        prog.notes.append(
+            f"ANOUT signal {names} is not declared here (SIGNAL name $ANOUT[n]; maybe in $CONFIG.DAT)"
+        )
     return prog
