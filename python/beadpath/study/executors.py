@@ -222,8 +222,13 @@ def run_packed_batch(packed: bytes) -> bytes:
 
 
 def _warm() -> None:
-    """Import what a trial needs (run once on every Dask worker)."""
+    """Import what a trial needs (run once on every Dask worker): the scene generator
+    (numpy's random module) and the spec readers too, which a first trial would otherwise
+    import inside the first timed batch."""
     import beadpath.api
+    import beadpath.generate
+    import beadpath.study.print_options
+    import beadpath.study.spec
     import beadpath.study.worker  # noqa: F401
 
 
