@@ -72,7 +72,7 @@ def test_batch_target_keeps_the_overhead_under_its_share_with_a_margin():
         assert target >= TARGET_BATCH_S and cost / target <= MAX_OVERHEAD_SHARE / OVERHEAD_MARGIN + 1e-12
         assert biggest >= MAX_BATCH
         assert smallest_batch(cost) * MAX_OVERHEAD_SHARE == pytest.approx(max(cost, MIN_BATCH_S * 0.05))
-    assert batch_target(0.05)[0] == pytest.approx(2.0)
+    assert batch_target(0.05)[0] == pytest.approx(3.0)
 
 
 def _pending(points: int, trials: int, planner: str = "p") -> list:

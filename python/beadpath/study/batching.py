@@ -44,7 +44,7 @@ MAX_BATCH = 256
 MAX_OVERHEAD_SHARE = 0.05
 #: How much longer than the shortest batch that meets :data:`MAX_OVERHEAD_SHARE` a batch
 #: aims to be, so a batch whose trials were guessed too slow still meets it.
-OVERHEAD_MARGIN = 2.0
+OVERHEAD_MARGIN = 3.0
 #: Batches per worker the end of a stage is cut into (so the last worker does not idle
 #: while another runs one long batch).
 BATCHES_PER_WORKER = 4
