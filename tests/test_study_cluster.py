@@ -186,3 +186,19 @@ def _write(tmp_path: Path) -> Path:
     p = tmp_path / "small.yaml"
     p.write_text(yaml.safe_dump(SMALL), encoding="utf-8")
     return p
+
+
+def test_replayed_batches_keep_the_cost_under_its_share_and_spread_over_the_workers():
+    from benchmarks.batch_replay import replay
+
+    cfg = parse_config({**SMALL, "seeds": 40})
+    ids = [t.trial_id for p in expand_study(cfg)["obstacles"] + expand_study(cfg)["rrt"] for t in p.trials]
+    # a trial of the first planner of each scene pays for the scene (4x), the others not
+    times = {tid: (0.02 if k % 4 == 0 else 0.005) for k, tid in enumerate(dict.fromkeys(ids))}
+    works, wall, total = replay(cfg, times, workers=2, overhead_s=0.002)
+    assert sum(works) == pytest.approx(total)
+    assert 0.002 * len(works) / total <= MAX_OVERHEAD_SHARE  # the mean batch
+    assert len(works) >= 4 * 2  # spread over the workers
+    assert wall <= 1.1 * total / 2 + 0.1  # the last worker hardly idles
+    # past the first batches (cut before any trial came back), under 5 % but for the end
+    assert sum(0.002 / w > MAX_OVERHEAD_SHARE for w in works[4:-4]) <= len(works) // 10
