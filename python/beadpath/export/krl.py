@@ -10,10 +10,11 @@ approximation) is not stopped; before a layer wait the bead's last motion carrie
 ``TRIGGER WHEN DISTANCE=1`` that stops the pump its lag ahead of the end, and a bead that
 goes on after the wait restarts the pump and waits its lead first. With
 ``process.pump.flow: matched`` the pump rate is ``$ANOUT[flow_output]`` (the signal
-``BP_FLOW``), kept proportional to the actual path speed by ``ANOUT ON ... * $VEL_ACT``.
-``NAME.dat`` (``DEFDAT NAME`` ... ``ENDDAT``) declares
+``BP_FLOW``), kept proportional to the actual path speed by KRL's cyclic analog output,
+``ANOUT ON BP_FLOW = BP_FLOW_K * $VEL_ACT DELAY=-lag MINIMUM=0.0 MAXIMUM=1.0`` (stopped by
+``ANOUT OFF BP_FLOW``). ``NAME.dat`` (``DEFDAT NAME`` ... ``ENDDAT``) declares
 every position and value the ``.src`` uses: the start pose (``E6AXIS``), the approach
-point (``E6POS``), layers, speeds and ``BP_CDIS``.
+point (``E6POS``), layers, speeds, ``BP_CDIS`` and ``BP_FLOW_K``.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ import re
 from beadpath.errors import InvalidInputError
 from beadpath.export.program import PrintProgram
 from beadpath.export.rapid import _arc_pieces
+from beadpath.export.robot_events import RobotEventWriter, walk_events
 from beadpath.export.sanitize import KRL_NAME_LIMIT, comment, identifier
 from beadpath.export.settings import PrintSettings
 
@@ -66,41 +68,40 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
     last: tuple[float, float, float] | None = None
     last_motion: list[int | None] = [None]  # index in body of the last motion statement
 
-    def process(events: list, next_prints: bool) -> None:
-        nonlocal state
-        for e in events:
-            restart = False
-            if e.kind == "wait" and state:
-                # the pump stops before the wait: its lag ahead of the end of the bead's last
-                # motion (WAIT SEC stops the advance run, so that motion ends exactly)
-                off = f"TRIGGER WHEN DISTANCE=1 DELAY={-delay[False]} DO $OUT[{o.output}]=FALSE"
-                k = last_motion[0]
-                if k is None:
-                    body.append(f"$OUT[{o.output}] = FALSE")
-                else:
-                    body.insert(k, off)
-                    last_motion[0] = k + 1
-                state = False
-                restart = next_prints  # the bead goes on after the wait
-            if e.kind == "wait":
-                body.append(f"WAIT SEC {e.seconds:.2f} ; layer_time.min: the layer below sets")
-                if restart:
-                    body.append(f"$OUT[{o.output}] = TRUE")
-                    if pump.lead > 0:
-                        body.append(
-                            f"WAIT SEC {delay[True] / 1000:.2f} ; the pump's lead: material arrives as the "
-                            "nozzle moves on"
-                        )
-                    state = True
-            elif e.kind == "prime":
-                body.extend(
-                    [f"$OUT[{o.output}] = TRUE", f"WAIT SEC {e.seconds:.2f} ; prime: the pump runs first"]
+    class Events(RobotEventWriter):
+        """KRL's statements at events (into ``body``)."""
+
+        def stop_before_wait(self) -> None:
+            # its lag ahead of the end of the bead's last motion (WAIT SEC stops the advance
+            # run, so that motion ends exactly)
+            k = last_motion[0]
+            if k is None:
+                body.append(f"$OUT[{o.output}] = FALSE")
+            else:
+                body.insert(k, f"TRIGGER WHEN DISTANCE=1 DELAY={-delay[False]} DO $OUT[{o.output}]=FALSE")
+                last_motion[0] = k + 1
+
+        def wait(self, seconds: float) -> None:
+            body.append(f"WAIT SEC {seconds:.2f} ; layer_time.min: the layer below sets")
+
+        def restart_after_wait(self) -> None:
+            body.append(f"$OUT[{o.output}] = TRUE")
+            if pump.lead > 0:
+                body.append(
+                    f"WAIT SEC {delay[True] / 1000:.2f} ; the pump's lead: material arrives as the "
+                    "nozzle moves on"
                 )
-                state = True
-            elif e.kind == "turn" and last is not None:
-                heading[0] = e.heading
+
+        def prime(self, seconds: float) -> None:
+            body.extend([f"$OUT[{o.output}] = TRUE", f"WAIT SEC {seconds:.2f} ; prime: the pump runs first"])
+
+        def turn(self, to: float) -> None:
+            if last is not None:
+                heading[0] = to
                 last_motion[0] = len(body)
                 body.append(f"LIN {frame(last)} C_DIS ; turn the nozzle in place")
+
+    events = Events()
 
     for i, m in enumerate(prog.moves):
         if m.start is None:
@@ -108,7 +109,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
                 approach = m.end
             continue
         if i in prog.events:
-            process(prog.events[i], m.kind == "print")
+            state = walk_events(prog.events[i], events, state, m.kind == "print")
         if prog.headings is not None:
             heading[0] = prog.headings[i]
         last = m.end
@@ -131,7 +132,7 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
             last_motion[0] = len(body)
             body.append(f"LIN {frame(m.end)} C_DIS")
     if len(prog.moves) in prog.events:
-        process(prog.events[len(prog.moves)], False)
+        state = walk_events(prog.events[len(prog.moves)], events, state, False)
     per = max(10, o.line_budget)
     chunks = [body[i : i + per] for i in range(0, len(body), per)] or [[]]
     subs = [f"{name[: KRL_NAME_LIMIT - len(str(k + 1)) - 2]}_p{k + 1}" for k in range(len(chunks))]
@@ -174,13 +175,15 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         f"PTP {home} ; the safe start pose",
     ]
     if matched:
-        # the rate follows the actual path speed ($VEL_ACT, m/s), its lag ahead (at most the 0.2 s
-        # the controller accepts); the pump itself is switched by $OUT
-        factor = o.flow_at_print / (s.print_speed / 1000)
+        # KRL's cyclic analog output, ANOUT ON signal = factor * control element, the optional
+        # DELAY (s; negative: ahead), MINIMUM and MAXIMUM (of -1.0 to 1.0) after it; a variable
+        # in it must be declared in a data list (BP_FLOW_K, in NAME.dat). The rate follows the
+        # actual path speed ($VEL_ACT, m/s), its lag ahead (at most 0.2 s); the pump itself
+        # is switched by $OUT
         ahead = min(delay[False] / 1000, 0.2)
         src.append(
-            f"ANOUT ON BP_FLOW = {factor:.5g} * $VEL_ACT DELAY={-ahead:.3f} MINIMUM=0.0 MAXIMUM=1.0"
-            " ; the pump rate follows the speed"
+            f"ANOUT ON BP_FLOW = BP_FLOW_K * $VEL_ACT{f' DELAY={-ahead:.3f}' if ahead > 0 else ''}"
+            " MINIMUM=0.0 MAXIMUM=1.0 ; the pump rate follows the speed"
         )
     if approach is not None:
         src.append("PTP BP_START ; approach at safe height")
@@ -199,6 +202,14 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
         f"DECL REAL BP_VEL_PRINT={s.print_speed / 1000:.5f} ; m/s",
         f"DECL REAL BP_VEL_TRAVEL={s.travel_speed / 1000:.5f} ; m/s",
         f"DECL REAL BP_CDIS={o.cdis_fraction * prog.bead_width:.3f} ; mm",
+        *(
+            [
+                f"DECL REAL BP_FLOW_K={o.flow_at_print / (s.print_speed / 1000):.5g} ; BP_FLOW per m/s of "
+                f"$VEL_ACT: {o.flow_at_print:g} at print speed"
+            ]
+            if matched
+            else []
+        ),
         f"DECL E6AXIS {home}={{{axes}}} ; the safe start pose (deg)",
         *(
             [
