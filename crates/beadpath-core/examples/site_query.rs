@@ -5,7 +5,8 @@
 //! `cargo run --release -p beadpath-core --example site_query -- [n] [queries] [rounds]`
 //! prints the median time of a query through `Site::plan_structure` (the whole leg as a
 //! structure: the planner, the exact check, the metrics, the machine points) and of the
-//! planner's own query (`Site::query`), once every pair was planned once (lists warm).
+//! planner's own query (`Site::query`), once every pair was planned once (lists warm),
+//! and of the query from a start moved a little (a new point: its own list is built).
 use beadpath_core::fixtures::{random_points, SplitMix64};
 use beadpath_core::geometry::Point;
 use beadpath_core::site::Site;
@@ -76,6 +77,23 @@ fn main() {
         }
         query.push(t0.elapsed().as_secs_f64() * 1e3 / k as f64);
     }
+    // the same legs from a start moved a little each round (a nozzle's new point: its
+    // own list is built anew, the discs' lists are kept)
+    let mut moved = Vec::new();
+    for r in 1..=rounds {
+        let off = Point::new(0.37 * r as f64, 0.21 * r as f64);
+        let legs: Vec<(Point, Point)> = pairs
+            .iter()
+            .map(|&(a, b)| (a + off, b))
+            .filter(|&(a, _)| site.environment().point_clear(a))
+            .collect();
+        let t0 = Instant::now();
+        for &(a, b) in &legs {
+            site.query("tangent", &[], (a, b), &options).unwrap();
+        }
+        moved.push(t0.elapsed().as_secs_f64() * 1e3 / legs.len().max(1) as f64);
+    }
+    moved.sort_by(f64::total_cmp);
     let (mut e, mut p, mut c) = (0, 0, 0);
     for &(a, b) in &pairs {
         let s = site.query("tangent", &[], (a, b), &options).unwrap().stats;
@@ -96,5 +114,10 @@ fn main() {
         whole[0],
         query[rounds / 2],
         query[0]
+    );
+    println!(
+        "  query from a new start point median {:.4} ms (least {:.4})",
+        moved[rounds / 2],
+        moved[0]
     );
 }
