@@ -7,7 +7,7 @@
 //! structure: the planner, the exact check, the metrics, the machine points) and of the
 //! planner's own query (`Site::query`), once every pair was planned once (lists warm),
 //! and of the query from a start moved a little (a new point: its own list is built).
-use beadpath_core::fixtures::{random_points, SplitMix64};
+use beadpath_core::fixtures::{clear_leg, random_points, SplitMix64};
 use beadpath_core::geometry::Point;
 use beadpath_core::site::Site;
 use beadpath_core::structure::{PlanOptions, Structure};
@@ -26,22 +26,7 @@ fn main() {
     let mut rng = SplitMix64(2);
     let mut pairs = Vec::new();
     while pairs.len() < k {
-        let a = Point::new(rng.range(50.0, side - 50.0), rng.range(50.0, side - 50.0));
-        let (ang, d) = (
-            rng.range(0.0, std::f64::consts::TAU),
-            rng.range(400.0, 800.0),
-        );
-        let b = a + Point::new(d * ang.cos(), d * ang.sin());
-        let env = site.environment();
-        if b.x > 0.0
-            && b.x < side
-            && b.y > 0.0
-            && b.y < side
-            && env.point_clear(a)
-            && env.point_clear(b)
-        {
-            pairs.push((a, b));
-        }
+        pairs.push(clear_leg(site.environment(), side, &mut rng));
     }
     let options = PlanOptions::default();
     let structure = |(a, b): (Point, Point)| Structure {

@@ -7,7 +7,7 @@
 //! prints the median times (insert, re-plan, scratch) and their ratio; both answers
 //! are compared (same status, same length).
 use beadpath_core::env::Obstacle;
-use beadpath_core::fixtures::{random_points, SplitMix64};
+use beadpath_core::fixtures::{clear_leg, random_points, SplitMix64};
 use beadpath_core::geometry::Point;
 use beadpath_core::path::Element;
 use beadpath_core::planning::PlanStatus;
@@ -49,22 +49,7 @@ fn main() {
     let mut site = Site::new(side, side, 20.0, obstacles.clone()).unwrap();
     site.repair_searches(true);
     while kept.len() < legs {
-        let a = Point::new(rng.range(50.0, side - 50.0), rng.range(50.0, side - 50.0));
-        let (ang, d) = (
-            rng.range(0.0, std::f64::consts::TAU),
-            rng.range(400.0, 800.0),
-        );
-        let b = a + Point::new(d * ang.cos(), d * ang.sin());
-        let env = site.environment();
-        if !(b.x > 0.0
-            && b.x < side
-            && b.y > 0.0
-            && b.y < side
-            && env.point_clear(a)
-            && env.point_clear(b))
-        {
-            continue;
-        }
+        let (a, b) = clear_leg(site.environment(), side, &mut rng);
         let first = site.query(planner, &[], (a, b), &options).unwrap();
         if first.status != PlanStatus::Exact {
             continue;

@@ -104,6 +104,34 @@ pub fn random_points(n: usize, w: f64, h: f64, seed: u64) -> Vec<Obstacle> {
     )
 }
 
+/// A random leg of a square `side x side` site: a start at least 50 mm inside the
+/// edges, a goal 400 to 800 mm from it in a random direction inside the site, both
+/// clear on `env`; drawn from `rng` until one is (the examples' repeated legs).
+///
+/// # Panics
+/// When no clear leg turns up in a million draws (a site with no room).
+#[must_use]
+pub fn clear_leg(
+    env: &crate::env::Environment,
+    side: f64,
+    rng: &mut SplitMix64,
+) -> (crate::geometry::Point, crate::geometry::Point) {
+    use crate::geometry::Point;
+    for _ in 0..1_000_000 {
+        let a = Point::new(rng.range(50.0, side - 50.0), rng.range(50.0, side - 50.0));
+        let (ang, d) = (
+            rng.range(0.0, std::f64::consts::TAU),
+            rng.range(400.0, 800.0),
+        );
+        let b = a + Point::new(d * ang.cos(), d * ang.sin());
+        let inside = b.x > 0.0 && b.x < side && b.y > 0.0 && b.y < side;
+        if inside && env.point_clear(a) && env.point_clear(b) {
+            return (a, b);
+        }
+    }
+    panic!("no clear leg in a million draws");
+}
+
 /// A `rows x cols` lattice of point obstacles over 800 x 800 (cell centres), like the
 /// paper's periodic arrangement.
 #[must_use]
