@@ -66,6 +66,31 @@ def test_plan_without_plots_imports_only_its_own_command(tmp_path):
     assert not others & loaded, sorted(others & loaded)
     # reading a scene file imports no site importer
     assert not {"beadpath.io.dxf", "beadpath.io.cloud", "beadpath.io.ifc"} & loaded
+    # a scene that is not a print: the print's result classes are not imported
+    assert "beadpath.print_result" not in loaded
+
+
+def test_scene_models_are_built_on_first_validation():
+    code = (
+        "import beadpath.scene as s\n"
+        "print(s.Scene.__pydantic_complete__, s.Obstacles.__pydantic_complete__)\n"
+        "scene = s.Scene.paper(structure='open', count=4)\n"
+        "print(s.Scene.__pydantic_complete__, len(scene.obstacles.circles))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert proc.stdout.split() == ["False", "False", "True", "4"]
+
+
+def test_default_lists_are_fresh_per_instance():
+    from beadpath.scene import Obstacles, PlannerDefaults, PrintOptions, Scene
+
+    a, b = Obstacles(), Obstacles()
+    a.circles.append((1.0, 2.0, 3.0))
+    assert b.circles == [] and b.sources == [] and a.regions is not b.regions
+    assert PlannerDefaults(name="astar").params == {}
+    assert PrintOptions().travel == PrintOptions().travel and PrintOptions().travel is not PrintOptions().travel
+    scene = Scene.paper(structure="open", count=1)
+    assert scene.meta is not Scene.paper(structure="open", count=1).meta
 
 
 def test_help_imports_no_command_module():

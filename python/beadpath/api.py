@@ -10,16 +10,18 @@ from __future__ import annotations
 import re
 import time
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from beadpath import _core
 from beadpath.errors import InvalidInputError, ResourceLimitError
 from beadpath.primitives import core_ids, core_inputs
-from beadpath.print_result import Layer, LayerShift, Pass, PrintResult, Stroke, StrokePart, StrokePlan, Travel
 from beadpath.scene import Scene, check_seed
 from beadpath.toolpath import TOOLPATH_FORMAT, Elements, LegResult, PlanResult, Toolpath
+
+if TYPE_CHECKING:  # imported where a print is planned: a plan's start-up skips it
+    from beadpath.print_result import PrintResult
 
 __all__ = [
     "MAX_GRID_CELLS",
@@ -593,6 +595,17 @@ def _print_result(
 ) -> PrintResult:
     """The :class:`PrintResult` of the binding's answer (obstacle numbers in reasons made
     the scene's ids, per obstacle set)."""
+    from beadpath.print_result import (
+        Layer,
+        LayerShift,
+        Pass,
+        PrintResult,
+        Stroke,
+        StrokePart,
+        StrokePlan,
+        Travel,
+    )
+
     ids = [core_ids(scene, mask) for mask in sets]
     strokes = [
         Stroke(

@@ -169,7 +169,18 @@ StructureId = Annotated[
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, defer_build=True)
+
+
+# Default factories are plain Python functions: pydantic inspects a factory's signature,
+# and a builtin's (``list``, ``dict``) or a model's costs a parse of its text signature
+# (``inspect`` tokenizes it) or the model's whole signature, at every start-up.
+def _new_list() -> list[Any]:
+    return []
+
+
+def _new_dict() -> dict[str, Any]:
+    return {}
 
 
 def _scene_error(field: str, value: Any, reason: str) -> PydanticCustomError:
@@ -276,7 +287,7 @@ class Region(_Strict):
     without a repeated closing point, none crossing another."""
 
     outer: Polygon = Field(description="The outer ring [[x, y], ...] (>= 3 points).")
-    holes: list[Polygon] = Field(default_factory=list, description="The inner rings, each >= 3 points.")
+    holes: list[Polygon] = Field(default_factory=_new_list, description="The inner rings, each >= 3 points.")
 
     @field_validator("outer")
     @classmethod
@@ -310,7 +321,7 @@ class Polyline(_Strict):
 
     points: Annotated[list[Point], Field(min_length=2)] = Field(description="Centre-line points (mm).")
     width: NonNegative = Field(description="Width of the swept band (mm), >= 0.")
-    bulges: list[Finite] = Field(default_factory=list, description="One bulge per segment, or none.")
+    bulges: list[Finite] = Field(default_factory=_new_list, description="One bulge per segment, or none.")
     closed: bool = Field(default=False, description="True: the last point joins the first.")
 
     @model_validator(mode="after")
@@ -429,24 +440,26 @@ class Obstacles(_Strict):
     their ``sources``."""
 
     circles: list[Circle] = Field(
-        default_factory=list, max_length=MAX_CIRCLES, description="Circles [[x, y, radius], ...] (mm)."
+        default_factory=_new_list, max_length=MAX_CIRCLES, description="Circles [[x, y, radius], ...] (mm)."
     )
     polygons: list[Polygon] = Field(
-        default_factory=list,
+        default_factory=_new_list,
         max_length=MAX_POLYGONS,
         description="Simple polygons, each [[x, y], ...] with >= 3 vertices (mm).",
     )
     regions: list[Region] = Field(
-        default_factory=list, max_length=MAX_SITE_ITEMS, description="Polygons with holes."
+        default_factory=_new_list, max_length=MAX_SITE_ITEMS, description="Polygons with holes."
     )
     polylines: list[Polyline] = Field(
-        default_factory=list, max_length=MAX_SITE_ITEMS, description="Thick polylines."
+        default_factory=_new_list, max_length=MAX_SITE_ITEMS, description="Thick polylines."
     )
     rasters: list[Raster] = Field(
-        default_factory=list, max_length=MAX_SITE_ITEMS, description="Occupancy rasters."
+        default_factory=_new_list, max_length=MAX_SITE_ITEMS, description="Occupancy rasters."
     )
     sources: list[Source] = Field(
-        default_factory=list, max_length=MAX_SITE_ITEMS, description="Provenance and heights of obstacles."
+        default_factory=_new_list,
+        max_length=MAX_SITE_ITEMS,
+        description="Provenance and heights of obstacles.",
     )
 
     @model_validator(mode="after")
@@ -496,7 +509,7 @@ class PlannerDefaults(_Strict):
     """Planner defaults for ``beadpath plan`` when the command line gives none."""
 
     name: str = Field(default="astar", description="Registry name of the planner.")
-    params: dict[str, Finite] = Field(default_factory=dict, description="Planner parameters by name.")
+    params: dict[str, Finite] = Field(default_factory=_new_dict, description="Planner parameters by name.")
     seed: Seed = Field(default=0, description="Seed for randomised planners (unsigned 64-bit).")
 
 
@@ -518,6 +531,10 @@ class TravelOptions(_Strict):
     lift_height: Positive | None = Field(
         default=None, description="How far a lifted travel rises (mm); default 2 * layer_height."
     )
+
+
+def _new_travel() -> TravelOptions:
+    return TravelOptions()
 
 
 class PrintOptions(_Strict):
@@ -570,8 +587,12 @@ class PrintOptions(_Strict):
         "the vertex count of every closed structure). Not 0 only with seam `vertex`.",
     )
     travel: TravelOptions = Field(
-        default_factory=TravelOptions, description="Travels between strokes: clearance and lifts."
+        default_factory=_new_travel, description="Travels between strokes: clearance and lifts."
     )
+
+
+def _new_obstacles() -> Obstacles:
+    return Obstacles()
 
 
 class Scene(_Strict):
@@ -605,9 +626,11 @@ class Scene(_Strict):
     print: PrintOptions | None = Field(
         default=None, description="Layers, order, joins, seams and travels of a print; every key optional."
     )
-    obstacles: Obstacles = Field(default_factory=Obstacles)
+    obstacles: Obstacles = Field(default_factory=_new_obstacles)
     planner: PlannerDefaults | None = Field(default=None, description="Planner defaults.")
-    meta: dict[str, Any] = Field(default_factory=dict, description="Free-form metadata (generator spec).")
+    meta: dict[str, Any] = Field(
+        default_factory=_new_dict, description="Free-form metadata (generator spec)."
+    )
 
     @model_validator(mode="after")
     def _check(self) -> Scene:

@@ -92,13 +92,13 @@ def write_outputs(
     and each of ``layers`` alone as plot-layer-K.png) and the viewer page view.html
     (:func:`beadpath.view.write_view`); bad input (exit 2) when one of them
     is an input, the directory is a file, or a write fails (see :mod:`beadpath.outputs`)."""
-    from beadpath.print_result import PrintResult
+    from beadpath.toolpath import PlanResult  # not print_result: a plan's start-up skips it
 
     with bad_input():
         check_dir(out, OUTPUT_NAMES + layer_plot_names(layers), inputs)
         with writing(out):
             result.save(out)
-            if isinstance(result, PrintResult):  # beadpath's own renderer, as for a plan
+            if not isinstance(result, PlanResult):  # a print; beadpath's own renderer, as for a plan
                 from beadpath.figure.printing import print_figure
 
                 if plot:
