@@ -88,7 +88,8 @@ def test_default_lists_are_fresh_per_instance():
     a.circles.append((1.0, 2.0, 3.0))
     assert b.circles == [] and b.sources == [] and a.regions is not b.regions
     assert PlannerDefaults(name="astar").params == {}
-    assert PrintOptions().travel == PrintOptions().travel and PrintOptions().travel is not PrintOptions().travel
+    p, q = PrintOptions(), PrintOptions()
+    assert p.travel == q.travel and p.travel is not q.travel
     scene = Scene.paper(structure="open", count=1)
     assert scene.meta is not Scene.paper(structure="open", count=1).meta
 
