@@ -879,6 +879,45 @@ def _print_order(result: PrintResult, layers: Sequence[Any]) -> list[int]:
     return list(seen)
 
 
+@dataclass
+class PrintMarks:
+    """What a print figure draws, from one walk over its layers' passes
+    (:func:`print_marks`)."""
+
+    #: Stroke index -> its place in the order drawn (0 first).
+    rank: dict[int, int]
+    #: ``(plan, stroke)``, each stroke plan once, in pass order.
+    plans: list[tuple[Any, Any]]
+    #: The distinct travels (by ends, lift, status and length), in pass order.
+    travels: list[Any]
+    #: Stroke index -> the first and last point of its first pass.
+    starts: dict[int, tuple[tuple[float, float], tuple[float, float]]]
+
+
+def print_marks(result: PrintResult, layers: Sequence[Any], layer: int | None) -> PrintMarks:
+    """The strokes, plans, travels and pass ends a print figure of ``layers`` draws: the
+    strokes ranked in the print's order (:func:`_print_order`), or in the layer's own
+    order when ``layer`` is given (``layers`` is then that layer alone)."""
+    order = _print_order(result, layers)
+    if layer is not None:  # this layer's own order
+        order = [result.plans[p.plan].stroke for p in layers[0].passes if p.kind == "stroke"]
+    rank = {s: i for i, s in enumerate(dict.fromkeys(order))}
+    plans: dict[int, tuple[Any, Any]] = {}
+    travels: dict[Any, Any] = {}
+    starts: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
+    for lay in layers:
+        for p in lay.passes:
+            if p.kind == "travel" and p.travel is not None:
+                t = p.travel
+                travels.setdefault((t.start, t.goal, t.lift, t.status, round(float(t.length), 6)), t)
+                continue
+            plan = result.plans[p.plan]
+            stroke = result.strokes[plan.stroke]
+            plans.setdefault(plan.index, (plan, stroke))
+            starts.setdefault(plan.stroke, (_pass_start(stroke, p), _pass_end(stroke, p)))
+    return PrintMarks(rank, list(plans.values()), list(travels.values()), starts)
+
+
 def plot_print(
     result: PrintResult,
     layer: int | None = None,
@@ -917,28 +956,12 @@ def plot_print(
     band = (min(lay.band[0] for lay in layers), max(lay.band[1] for lay in layers)) if layers else None
     colours, entries = obstacle_colours(scene, by_source=True, kept=kept, band=band)
     draw_obstacles(ax, scene, colours, clearance=clearance, kept=kept)
-    order = _print_order(result, layers)
-    if layer is not None:  # this layer's own order
-        order = [result.plans[p.plan].stroke for p in layers[0].passes if p.kind == "stroke"]
-    rank = {s: i for i, s in enumerate(dict.fromkeys(order))}
+    marks = print_marks(result, layers, layer)
+    rank, starts, travels = marks.rank, marks.starts, marks.travels
     palette = _order_colours(len(rank))
-    starts: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
-    drawn: set[int] = set()
-    travels: dict[Any, Any] = {}
-    for lay in layers:
-        for p in lay.passes:
-            if p.kind == "travel" and p.travel is not None:
-                t = p.travel
-                key = (t.start, t.goal, t.lift, t.status, round(float(t.length), 6))
-                travels.setdefault(key, t)
-                continue
-            plan = result.plans[p.plan]
-            stroke = result.strokes[plan.stroke]
-            if plan.index not in drawn:
-                drawn.add(plan.index)
-                _draw_plan(ax, plan, stroke, palette[rank[plan.stroke]], band=layer is not None)
-            starts.setdefault(plan.stroke, (_pass_start(stroke, p), _pass_end(stroke, p)))
-    for t in travels.values():
+    for plan, stroke in marks.plans:
+        _draw_plan(ax, plan, stroke, palette[rank[plan.stroke]], band=layer is not None)
+    for t in travels:
         _draw_travel(ax, t)
     step = max(1, math.ceil(len(starts) / MAX_VERTEX_LABELS))
     at: dict[tuple[float, float], list[int]] = {}  # strokes starting at one point: one label
@@ -994,11 +1017,11 @@ def plot_print(
                 )
             handles.append(Line2D([], [], color="black", lw=0, marker="s", ms=4, label="stroke end"))
         handles.append(Line2D([], [], color=TRAVEL_COLOUR, ls="--", lw=1.6, label="travel"))
-        if any(t.lift for t in travels.values()):
+        if any(t.lift for t in travels):
             handles.append(
                 Line2D([], [], color=LIFT_COLOUR, ls="-.", lw=1.6, marker="^", label="lifted travel")
             )
-        if any(t.status != "exact" for t in travels.values()):
+        if any(t.status != "exact" for t in travels):
             handles.append(Line2D([], [], color=NO_TRAVEL_COLOUR, ls=":", lw=1.4, label="no clear travel"))
         if layer is not None and palette:
             widths = sorted({result.strokes[s].bead_width for s in rank})

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -115,13 +115,11 @@ def print_drawing(result: PrintResult, layer: int | None = None, title: str | No
         NO_TRAVEL_COLOUR,
         TRAVEL_COLOUR,
         _find_layer,
-        _pass_end,
-        _pass_start,
-        _print_order,
         _short,
         _travel_xy,
         layer_masks,
         obstacle_colours,
+        print_marks,
         to_rgba,
     )  # fmt: skip
     from beadpath.scene import OBSTACLE_LISTS
@@ -139,42 +137,27 @@ def print_drawing(result: PrintResult, layer: int | None = None, title: str | No
     draw_obstacles(d, f, scene, colours, kept, float(scene.effective_clearance))
     workspace = f.px(np.array([[0, 0], [w, 0], [w, h], [0, h]], np.float64))
     d.layer(BLACK, Stroke(workspace, 1.2 * pt, closed=True))
-    order = _print_order(result, layers)
-    if layer is not None:
-        order = [result.plans[p.plan].stroke for p in layers[0].passes if p.kind == "stroke"]
-    rank = {s: i for i, s in enumerate(dict.fromkeys(order))}
+    marks = print_marks(result, layers, layer)
+    rank, starts = marks.rank, marks.starts
     palette = order_colours(len(rank))
-    starts: dict[int, tuple[tuple[float, float], tuple[float, float]]] = {}
-    drawn: set[int] = set()
-    travels: dict[Any, Any] = {}
-    for lay in layers:
-        for p in lay.passes:
-            if p.kind == "travel" and p.travel is not None:
-                t = p.travel
-                travels.setdefault((t.start, t.goal, t.lift, t.status, round(float(t.length), 6)), t)
-                continue
-            plan = result.plans[p.plan]
-            stroke = result.strokes[plan.stroke]
-            if plan.index not in drawn:
-                drawn.add(plan.index)
-                colour = palette[rank[plan.stroke]]
-                paths = []
-                for k, leg in enumerate(plan.legs):
-                    if leg.status == "exact" and len(leg.points):
-                        paths.append(f.px(np.asarray(leg.points, np.float64).reshape(-1, 2)))
-                    else:
-                        a = stroke.vertices[k]
-                        b = stroke.vertices[(k + 1) % len(stroke.vertices)]
-                        dash = (3.7 * 1.2 * pt, 1.6 * 1.2 * pt)
-                        chord = Stroke(f.px(np.array([a, b], np.float64)), 1.2 * pt, dash=dash)
-                        d.layer(to_rgba(_STATUS_COLOURS.get(leg.status, "#000000")), chord)
-                if layer is not None and paths:
-                    beads = (Stroke(px, stroke.bead_width * f.scale) for px in paths)
-                    d.layer((colour[0], colour[1], colour[2], 0.22), *beads)
-                d.layer(colour, *(Stroke(px, 1.8 * pt) for px in paths))
-            starts.setdefault(plan.stroke, (_pass_start(stroke, p), _pass_end(stroke, p)))
+    for plan, stroke in marks.plans:
+        colour = palette[rank[plan.stroke]]
+        paths = []
+        for k, leg in enumerate(plan.legs):
+            if leg.status == "exact" and len(leg.points):
+                paths.append(f.px(np.asarray(leg.points, np.float64).reshape(-1, 2)))
+            else:
+                a = stroke.vertices[k]
+                b = stroke.vertices[(k + 1) % len(stroke.vertices)]
+                dash = (3.7 * 1.2 * pt, 1.6 * 1.2 * pt)
+                chord = Stroke(f.px(np.array([a, b], np.float64)), 1.2 * pt, dash=dash)
+                d.layer(to_rgba(_STATUS_COLOURS.get(leg.status, "#000000")), chord)
+        if layer is not None and paths:
+            beads = (Stroke(px, stroke.bead_width * f.scale) for px in paths)
+            d.layer((colour[0], colour[1], colour[2], 0.22), *beads)
+        d.layer(colour, *(Stroke(px, 1.8 * pt) for px in paths))
     travel_rgb, lift_rgb, none_rgb = to_rgba(TRAVEL_COLOUR), to_rgba(LIFT_COLOUR), to_rgba(NO_TRAVEL_COLOUR)
-    for t in travels.values():
+    for t in marks.travels:
         xy, ok = _travel_xy(t)
         px = f.px(xy)
         if not ok:
@@ -206,7 +189,7 @@ def print_drawing(result: PrintResult, layer: int | None = None, title: str | No
         where = f"layer {layers[0].index} (z {layers[0].z:g} mm)"
     line = (
         f"{result.planner}: {result.status}; {where}: {len(rank)} strokes, "
-        f"{int(m.get('travels', len(travels)))} travels ({float(m.get('travel_length', 0.0)):.0f} mm), "
+        f"{int(m.get('travels', len(marks.travels)))} travels ({float(m.get('travel_length', 0.0)):.0f} mm), "
         f"{int(m.get('lifts', 0))} lifts"
     )
     layout.title(d, f, [head, line])
@@ -218,9 +201,9 @@ def print_drawing(result: PrintResult, layer: int | None = None, title: str | No
             legend.append(LegendEntry(f"stroke {len(palette)} (last)", "line", palette[-1], 1.8))
         legend.append(LegendEntry("stroke end", "square", BLACK))
     legend.append(LegendEntry("travel", "line", travel_rgb, 1.6, dash_pattern=(4, 2)))
-    if any(t.lift for t in travels.values()):
+    if any(t.lift for t in marks.travels):
         legend.append(LegendEntry("lifted travel", "line", lift_rgb, 1.6, dash_pattern=DASH_DOT))
-    if any(t.status != "exact" for t in travels.values()):
+    if any(t.status != "exact" for t in marks.travels):
         legend.append(LegendEntry("no clear travel", "line", none_rgb, 1.4, dash=True))
     if layer is not None and palette:
         widths = sorted({result.strokes[s].bead_width for s in rank})
