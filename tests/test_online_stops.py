@@ -246,3 +246,40 @@ def test_a_print_of_several_structures_is_refused_clearly(tmp_path):
     assert res.exit_code == 2
     assert "invalid scene = a print" in res.output and "one structure" in res.output
     assert "Traceback" not in res.output
+
+
+@pytest.mark.parametrize(
+    ("seed", "axes"),
+    [(15, {"late": 2, "range": 300.0}), (17, {"hidden": 1.0, "late": 8, "range": 75.0})],
+)
+def test_a_re_plan_just_before_a_vertex_goes_straight_to_it(seed, axes):
+    """The study's astar stops "the bead of leg 1 comes within 0.0 mm of leg 0's": the
+    look-ahead ended 5 to 15 mm before a vertex, and the rest of that leg went to the
+    lattice node nearest the vertex, past it, and back (a spike); the next leg left the
+    vertex through that node, so the two centre lines met there. Start and goal that
+    share connector candidates are now joined by their own clear segment."""
+    r = _trial(seed, "astar", "always", **axes)
+    assert r.outcome == "completed", r.reason
+    _checked(r)
+
+
+def _short_first_leg(planner: str):
+    """An open wall whose first leg is 14.9 mm long and ends 2.2 mm short of the
+    12 mm lattice node nearest its end vertex, on an empty site."""
+    scene = bp.Scene(
+        workspace=bp.Workspace(width=800.0, height=800.0),
+        bead_width=20.0,
+        clearance=20.0,
+        structure=bp.Structure(kind="open", vertices=[[94.05, 332.685], [100.0, 319.0], [319.0, 100.0]]),
+        obstacles=bp.Obstacles(),
+    )
+    return bp.plan(scene, planner, grid_size=12.0)
+
+
+@pytest.mark.parametrize("planner", ["astar", "dijkstra"])
+def test_a_short_leg_is_its_own_straight_connector(planner):
+    """The same spike offline: a leg shorter than the connectors' reach used to run to
+    the node past its end and back, and the next leg's bead then met it at that node."""
+    r = _short_first_leg(planner)
+    assert r.status == "exact", [leg.reason for leg in r.legs]
+    assert np.allclose(r.legs[0].points, [(94.05, 332.685), (100.0, 319.0)])

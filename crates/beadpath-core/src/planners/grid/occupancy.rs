@@ -445,6 +445,25 @@ impl EnvGrid {
         Ok((sources, goals))
     }
 
+    /// The cell whose 4 x 4 block of nodes (from one below to two above) holds the
+    /// candidates for `v`'s connectors.
+    fn window_of(&self, v: Point) -> (i64, i64) {
+        (
+            (v.x / self.size - self.offset.0).floor() as i64,
+            (v.y / self.size - self.offset.1).floor() as i64,
+        )
+    }
+
+    /// Whether the connector windows of `a` and `b` overlap: a node could join both, so
+    /// the two points are near enough to be joined by a connector of their own (a leg
+    /// that starts mid-way, a short design leg). Only then do the grid planners try the
+    /// straight segment between them; far apart, a leg stays on the lattice.
+    pub(crate) fn windows_meet(&self, a: Point, b: Point) -> bool {
+        let (ai, aj) = self.window_of(a);
+        let (bi, bj) = self.window_of(b);
+        (ai - bi).abs() <= 3 && (aj - bj).abs() <= 3
+    }
+
     /// Free nodes near `v` that `v` reaches by a clear segment, with that segment's length.
     pub(super) fn connectors(
         &self,
@@ -453,8 +472,7 @@ impl EnvGrid {
         stats: &mut PlanStats,
     ) -> Vec<(u32, f64)> {
         let (nx, ny) = (self.lattice.nx as i64, self.lattice.ny as i64);
-        let ci = (v.x / self.size - self.offset.0).floor() as i64;
-        let cj = (v.y / self.size - self.offset.1).floor() as i64;
+        let (ci, cj) = self.window_of(v);
         let mut out = Vec::with_capacity(16);
         for j in (cj - 1)..=(cj + 2) {
             for i in (ci - 1)..=(ci + 2) {

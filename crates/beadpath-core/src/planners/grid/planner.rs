@@ -131,6 +131,16 @@ impl Planner for GridPlanner {
             nodes: (grid.lattice.nx * grid.lattice.ny) as u64,
             ..PlanStats::default()
         };
+        // a start and a goal near enough to share connector candidates are joined by
+        // their own connector when it is clear: the straight segment, the shortest of all
+        // paths (a lattice path between them could only overshoot and come back, a
+        // spike the next leg's bead would have to cross)
+        if grid.windows_meet(start, goal) {
+            stats.collision_checks += 1;
+            if env.segment_clear(start, goal) {
+                return LegPlan::exact(Toolpath::polyline(&[start, goal]), stats);
+            }
+        }
         let ends = grid.endpoints_reusing(env, start, goal, &mut stats, &mut self.last_goal);
         let (sources, goals) = match ends {
             Ok(ends) => ends,
