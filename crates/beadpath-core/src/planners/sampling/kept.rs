@@ -272,6 +272,22 @@ mod tests {
         }
     }
 
+    /// The point of the polyline `path` at the fraction `f` of its length.
+    fn along(path: &crate::path::Toolpath, f: f64) -> Point {
+        let mut left = f * path.length();
+        for e in &path.elements {
+            let Element::Line(s) = e else {
+                panic!("a tree's path is a polyline")
+            };
+            let len = s.a.dist(s.b);
+            if left <= len {
+                return s.a + (s.b - s.a) * (left / len);
+            }
+            left -= len;
+        }
+        path.end().expect("a path")
+    }
+
     /// One online re-plan on a planner that keeps its trees: plan `a -> goal`, then an
     /// obstacle put down across that path, then from a point of the path (the nozzle
     /// moved on) to the same goal. The second plan, the nozzle and the new site.
@@ -289,9 +305,8 @@ mod tests {
         let first = p.plan(&env0, a, goal, &ctx(5));
         assert_eq!(first.status, PlanStatus::Exact, "{name}: {}", first.reason);
         // the nozzle is a quarter of the way along; a disc lands on the path ahead
-        let pts = first.path.points(1.0);
-        let nozzle = pts[pts.len() / 4];
-        let ahead = pts[pts.len() / 2];
+        let nozzle = along(&first.path, 0.25);
+        let ahead = along(&first.path, 0.5);
         let disc = Obstacle::Circle {
             center: ahead,
             radius: 30.0,
@@ -319,9 +334,9 @@ mod tests {
             let (again, _, _) = replan(name, true);
             assert_eq!(again.path, kept.path, "{name}: same seed, same path");
             assert_eq!(again.stats, kept.stats);
-            let (fresh, _, _) = replan(name, false);
+            let (fresh, fresh_nozzle, fresh_env) = replan(name, false);
             assert_eq!(fresh.status, PlanStatus::Exact);
-            clear_between(&env, &fresh.path, nozzle, goal);
+            clear_between(&fresh_env, &fresh.path, fresh_nozzle, goal);
         }
     }
 
