@@ -12,6 +12,7 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod arc_chords;
 mod around;
 pub mod beads;
 pub mod crossing;
@@ -19,6 +20,7 @@ pub mod discretize;
 pub mod env;
 pub mod error;
 pub mod fixtures;
+pub mod gcode_lines;
 pub mod geometry;
 pub mod metrics;
 pub mod path;
@@ -26,6 +28,8 @@ pub mod planners;
 pub mod planning;
 mod prefetch;
 pub mod print;
+pub mod program_moves;
+pub mod program_timing;
 pub mod sensing;
 pub mod site;
 pub mod smooth;

@@ -7,9 +7,11 @@
 mod convert;
 mod env;
 mod errors;
+mod gcode;
 mod grid;
 mod plan;
 mod print;
+mod program;
 mod registry;
 mod sensing;
 mod site;
@@ -41,6 +43,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(grid::grid_path, m)?)?;
     m.add_function(wrap_pyfunction!(sensing::first_within, m)?)?;
     m.add_function(wrap_pyfunction!(timing::motion_profile, m)?)?;
+    m.add_function(wrap_pyfunction!(timing::program_timing, m)?)?;
+    m.add_function(wrap_pyfunction!(gcode::gcode_lines, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<env::PyEnvironment>()?;
     m.add_class::<grid::PyGridMap>()?;

@@ -1,10 +1,14 @@
 //! Motion timing ([`beadpath_core::timing::profile`]): the velocity profile along a
-//! polyline under a machine's limits. Convert, call the core, convert.
+//! polyline under a machine's limits, and the timing of a whole program
+//! ([`beadpath_core::program_timing`]). Convert, call the core, convert.
 
 use crate::convert::points_from;
-use crate::errors::bad_value;
+use crate::errors::{bad_value, run_core, Stop};
+use beadpath_core::program_timing::{
+    program_timing as timed, ProgramLimits, TimingProblem, MAX_CHORDS,
+};
 use beadpath_core::timing::{profile, Limits};
-use numpy::{PyArray2, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 
 /// The time-optimal profile along `points` (a list of `(x, y)` or an (n, 2) array) under
@@ -84,4 +88,106 @@ pub fn motion_profile<'py>(
         }
     }
     Ok((arr, p.time))
+}
+
+/// The timing of a whole program ([`beadpath_core::program_timing::program_timing`]):
+/// `moves` its packed move table (an (n, 19) float64 array), the print and travel
+/// speeds, the limits as [`motion_profile`] takes them and the arc tolerance of the
+/// chords. Returns `(per_move, runs, per_leg)`: each move's time (an (n,) array); per run
+/// `[print, first, moves, time, layer, profiled, inner_min, slow, length]` (an (r, 9)
+/// array, `inner_min` NaN when the run has fewer than two chords); `(leg, seconds)` of
+/// printing per leg in the order the legs are first printed.
+#[pyfunction]
+#[pyo3(signature = (moves, print_speed, travel_speed, a_max, junction_deviation, tolerance, v_axis=(f64::INFINITY, f64::INFINITY), a_axis=(f64::INFINITY, f64::INFINITY)))]
+#[allow(clippy::type_complexity, clippy::too_many_arguments)]
+pub fn program_timing<'py>(
+    py: Python<'py>,
+    moves: Bound<'py, PyAny>,
+    print_speed: f64,
+    travel_speed: f64,
+    a_max: f64,
+    junction_deviation: f64,
+    tolerance: f64,
+    v_axis: (f64, f64),
+    a_axis: (f64, f64),
+) -> PyResult<(
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray2<f64>>,
+    Vec<(i64, f64)>,
+)> {
+    let moves = crate::program::moves_from(py, &moves, "moves")?;
+    for (field, v) in [
+        ("print_speed", print_speed),
+        ("travel_speed", travel_speed),
+        ("tolerance", tolerance),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(bad_value(py, field, format!("{v}"), "must be a number > 0"));
+        }
+    }
+    let limits = Limits {
+        v_max: print_speed,
+        a_max,
+        junction_deviation,
+        v_axis,
+        a_axis,
+    };
+    if let Some((field, v)) = limits.problem() {
+        return Err(bad_value(
+            py,
+            field,
+            format!("{v}"),
+            "must be a number > 0 (junction_deviation >= 0)",
+        ));
+    }
+    let lim = ProgramLimits {
+        print_speed,
+        travel_speed,
+        limits,
+        tolerance,
+    };
+    let answer = run_core(py, Stop::Never, |_| Ok(timed(&moves, &lim)))?;
+    let t = match answer {
+        Ok(t) => t,
+        Err(TimingProblem::Radius(i, r)) => {
+            return Err(bad_value(
+                py,
+                &format!("moves[{i}].arc.r"),
+                format!("{r}"),
+                "must be > 0",
+            ))
+        }
+        Err(TimingProblem::TooManyChords(i)) => {
+            return Err(bad_value(
+                py,
+                &format!("moves[{i}]"),
+                format!("more than {MAX_CHORDS} chords"),
+                "too many arc chords to time (a huge radius at a tiny arc tolerance)",
+            ))
+        }
+    };
+    let per_move = PyArray1::from_vec(py, t.per_move);
+    let runs = PyArray2::<f64>::zeros(py, [t.runs.len(), 9], false);
+    {
+        let mut rw = runs.readwrite();
+        let mut a = rw.as_array_mut();
+        for (i, r) in t.runs.iter().enumerate() {
+            #[allow(clippy::cast_precision_loss)]
+            let row = [
+                f64::from(u8::from(r.print)),
+                r.first as f64,
+                r.moves as f64,
+                r.time,
+                r.layer as f64,
+                f64::from(u8::from(r.profiled)),
+                r.inner_min,
+                r.slow,
+                r.length,
+            ];
+            for (j, v) in row.into_iter().enumerate() {
+                a[[i, j]] = v;
+            }
+        }
+    }
+    Ok((per_move, runs, t.per_leg))
 }
