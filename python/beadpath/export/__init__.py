@@ -13,12 +13,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from beadpath.api import PlanResult
 from beadpath.errors import InvalidInputError
 from beadpath.export.events import apply_process
 from beadpath.export.program import Arc, Move, PrintProgram, arc_polyline, build_program
 from beadpath.export.registry import EXPORTERS, ExportFormat, exporter
-from beadpath.export.sanitize import check_numbers
+from beadpath.export.sanitize import NUMBER_LIMIT, check_numbers
 from beadpath.export.settings import (
     PrintSettings,
     SettingsError,
@@ -26,6 +28,7 @@ from beadpath.export.settings import (
     profile_names,
     settings_from_dict,
 )
+from beadpath.export.table import program_table
 from beadpath.export.timing import ProgramTiming
 from beadpath.export.validate import check_print, check_toolpath, load_toolpath
 from beadpath.outputs import check_files, writing
@@ -57,25 +60,54 @@ __all__ = [
 FORMATS: dict[str, str] = {name: f.suffix for name, f in EXPORTERS.items()}
 
 
-def _numbers(prog: PrintProgram):
-    """Every number of ``prog`` a writer prints, named (the first lift's unknown XY aside)."""
+def _scalars(prog: PrintProgram):
+    """The program-wide numbers a writer prints, named."""
     yield "bead area", prog.bead_area
     yield "E per mm", prog.e_for(1.0)
     for key, value in prog.template_context().items():
         if isinstance(value, int | float):
             yield key, float(value)
-    for k, m in enumerate(prog.moves):
-        for axis, v in zip("xyz", m.end, strict=True):
-            if not (m.start is None and axis != "z"):
-                yield f"move {k} {axis}", v
-    for k, events in prog.events.items():
-        for e in events:
-            yield f"{e.kind} before move {k} (seconds)", e.seconds
-            yield f"{e.kind} before move {k} (amount)", e.amount
-            yield f"{e.kind} before move {k} (heading)", e.heading
+
+
+def _first_bad(values: np.ndarray, checked: np.ndarray | None = None) -> int | None:
+    """The flat index of the first value that is not finite or over the limit."""
+    bad = ~np.isfinite(values)
+    with np.errstate(invalid="ignore"):
+        bad |= np.abs(values) > NUMBER_LIMIT
+    if checked is not None:
+        bad &= checked
+    hits = np.flatnonzero(bad)
+    return int(hits[0]) if len(hits) else None
+
+
+def _check_program_numbers(prog: PrintProgram) -> None:
+    """Every number of ``prog`` a writer prints must be finite and at most
+    :data:`~beadpath.export.sanitize.NUMBER_LIMIT` in magnitude (the first lift's unknown
+    XY aside): the program-wide ones, each move's end, the events', the headings and
+    speeds; :class:`InvalidInputError` naming the first that is not
+    (:func:`~beadpath.export.sanitize.check_numbers`), in that order. The moves are
+    checked at once on their packed table (:func:`~beadpath.export.table.program_table`)."""
+    check_numbers(_scalars(prog))
+    table = program_table(prog)
+    ends = table[:, 5:8]
+    checked = np.ones(ends.shape, dtype=bool)
+    checked[:, :2] = table[:, 1:2] != 0.0  # no start: the x and y are not written
+    k = _first_bad(ends, checked)
+    if k is not None:
+        row, axis = divmod(k, 3)
+        check_numbers([(f"move {row} {'xyz'[axis]}", float(ends[row, axis]))])
+    for i, events in prog.events.items():
+        check_numbers(
+            (f"{e.kind} before move {i} ({what})", getattr(e, what))
+            for e in events
+            for what in ("seconds", "amount", "heading")
+        )
     for name, values in (("heading", prog.headings), ("speed", prog.speeds)):
-        for k, v in enumerate(values or []):
-            yield f"move {k} {name}", v
+        if values:
+            arr = np.asarray(values, dtype=np.float64)
+            k = _first_bad(arr)
+            if k is not None:
+                check_numbers([(f"move {k} {name}", float(arr[k]))])
 
 
 def render(
@@ -99,7 +131,7 @@ def render(
         check_toolpath(result)
     prog = build_program(result, settings, arcs="keep" if entry.native_arcs(settings) else "polyline")
     apply_process(prog, gcode=entry.name == "gcode")
-    check_numbers(_numbers(prog))
+    _check_program_numbers(prog)
     if timing is not None:
         timing.append(prog.timing)
     return entry.write(prog, stem)

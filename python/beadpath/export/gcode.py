@@ -20,10 +20,12 @@ from beadpath.export.settings import PrintSettings
 
 __all__ = [
     "GcodeMoves",
+    "event_op",
     "footer_lines",
     "gcode_files",
     "header_lines",
     "keeps_arcs",
+    "move_text",
     "number",
     "process_line",
     "to_gcode",
@@ -114,29 +116,26 @@ class GcodeMoves:
 
     def event_lines(self, events: list) -> list[str]:
         """The lines of the process ``events`` (:class:`~beadpath.export.events.Event`)
-        before a move: pump commands, retraction, priming, waits, turns in place."""
-        p = self.prog.settings.process
+        before a move: pump commands, retraction, priming, waits, turns in place
+        (:func:`event_op`)."""
         out: list[str] = []
         for e in events:
-            if e.kind == "pump_on":
-                out.append(f"{p.pump.on_command} ; pump on ({e.amount:.4g} mm ahead of the bead)")
-            elif e.kind == "pump_off":
-                out.append(f"{p.pump.off_command} ; pump off ({e.amount:.4g} mm before the bead's end)")
-            elif e.kind in ("retract", "unretract", "prime"):
-                amount = -e.amount if e.kind == "retract" else e.amount
-                feed = abs(amount) / e.seconds * 60 if e.kind == "prime" else p.retract.speed * 60
+            op = event_op(e, self.prog.settings, self.axis)
+            if op is None:
+                continue
+            kind, amount, text = op
+            if kind == 0:
+                out.append(text)
+            elif kind == 1:
                 if self.relative:
                     word = f"E{amount:.{self.de}f}"
                 else:
                     self.e_total += amount
                     word = f"E{self.e_total:.{self.de}f}"
-                what = f"prime {e.seconds:g} s" if e.kind == "prime" else e.kind
-                out.append(f"G1 {word} F{_num(feed, 1)} ; {what}")
+                out.append(f"G1 {word}{text}")
                 self._f = None  # the next move says its feed again
-            elif e.kind == "wait":
-                out.append(f"G4 P{round(e.seconds * 1000)} ; wait {e.seconds:.1f} s: layer_time.min")
-            elif e.kind == "turn" and self.axis:
-                words = self._rotary(e.heading)
+            else:
+                words = self._rotary(amount)
                 if words:
                     out.append(f"G1 {words[0]} ; turn the nozzle in place")
         return out
@@ -243,8 +242,79 @@ def footer_lines(prog: PrintProgram) -> list[str]:
     return out
 
 
+def event_op(e, settings: PrintSettings, axis: str) -> tuple[int, float, str] | None:
+    """A process event (:class:`~beadpath.export.events.Event`) as a G-code writer takes
+    it: ``(kind, amount, text)`` with kind 0 a whole line (pump commands from the
+    settings, waits), 1 an E move of ``amount`` followed by ``text`` (its feed and
+    comment: retraction, priming), 2 a turn in place to ``amount`` deg (with a rotary
+    ``axis`` only); ``None`` when it writes nothing."""
+    p = settings.process
+    if e.kind == "pump_on":
+        return 0, 0.0, f"{p.pump.on_command} ; pump on ({e.amount:.4g} mm ahead of the bead)"
+    if e.kind == "pump_off":
+        return 0, 0.0, f"{p.pump.off_command} ; pump off ({e.amount:.4g} mm before the bead's end)"
+    if e.kind in ("retract", "unretract", "prime"):
+        amount = -e.amount if e.kind == "retract" else e.amount
+        feed = abs(amount) / e.seconds * 60 if e.kind == "prime" else p.retract.speed * 60
+        what = f"prime {e.seconds:g} s" if e.kind == "prime" else e.kind
+        return 1, amount, f" F{_num(feed, 1)} ; {what}"
+    if e.kind == "wait":
+        return 0, 0.0, f"G4 P{round(e.seconds * 1000)} ; wait {e.seconds:.1f} s: layer_time.min"
+    if e.kind == "turn" and axis:
+        return 2, e.heading, ""
+    return None
+
+
+def _event_ops(prog: PrintProgram, axis: str) -> list[tuple[int, int, float, str]]:
+    """``prog``'s events for the core's writer: ``(before move, kind, amount, text)``
+    (:func:`event_op`), in the order they are written."""
+    ops: list[tuple[int, int, float, str]] = []
+    for i, events in sorted(prog.events.items()):
+        for e in events:
+            op = event_op(e, prog.settings, axis)
+            if op is not None:
+                ops.append((i, *op))
+    return ops
+
+
+def move_text(prog: PrintProgram) -> str | None:
+    """Every move and event line of ``prog`` (each ending in a newline), written by the
+    core (:func:`beadpath._core.gcode_lines`) exactly as :class:`GcodeMoves` writes
+    them; ``None`` when the program needs a pump rate command per move (matched flow
+    with ``pump.flow_command``: a settings template only Python renders)."""
+    from beadpath import _core
+    from beadpath.export.table import program_table
+
+    s = prog.settings
+    if prog.speeds is not None and s.process.pump.flow_command:
+        return None
+    table = program_table(prog)
+    axis = s.process.orientation.rotary_axis if prog.headings is not None else ""
+    layers = dict.fromkeys(int(k) for k in table[:, 14]) if len(table) else {}
+    return _core.gcode_lines(
+        table,
+        s.gcode.xy_decimals,
+        s.gcode.e_decimals,
+        s.gcode.e_mode == "relative",
+        s.print_speed * 60,
+        s.travel_speed * 60,
+        axis,
+        prog.bead_area,
+        prog.feed_area,
+        {int(k): float(v) for k, v in prog.areas.items()},
+        {k: float(prog.layer_z(k)) for k in layers},
+        _event_ops(prog, axis),
+        list(prog.headings) if prog.headings is not None and axis else [],
+        list(prog.speeds) if prog.speeds is not None else [],
+    )
+
+
 def to_gcode(prog: PrintProgram) -> str:
-    """The program as G-code text."""
+    """The program as G-code text (its moves written by the core, :func:`move_text`;
+    by :class:`GcodeMoves` when they need Python)."""
+    body = move_text(prog)
+    if body is not None:
+        return "\n".join(header_lines(prog)) + "\n" + body + "\n".join(footer_lines(prog)) + "\n"
     out = header_lines(prog)
     moves = GcodeMoves(prog)
     for i, m in enumerate(prog.moves):

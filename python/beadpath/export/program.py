@@ -110,6 +110,9 @@ class PrintProgram:
     #: The program's timing (:class:`~beadpath.export.timing.ProgramTiming`) once the
     #: process is applied.
     timing: Any = None
+    #: The moves packed for the core (:func:`beadpath.export.table.program_table`):
+    #: ``(moves list, its length, table)``, rebuilt when ``moves`` changes.
+    packed: Any = field(default=None, repr=False, compare=False)
 
     @property
     def is_print(self) -> bool:

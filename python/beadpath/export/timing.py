@@ -22,13 +22,12 @@ import math
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Annotated, Any
 
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from beadpath import _core
 
 if TYPE_CHECKING:
-    from beadpath.export.program import Move, PrintProgram
+    from beadpath.export.program import PrintProgram
 
 __all__ = ["Motion", "ProgramTiming", "program_timing"]
 
@@ -92,109 +91,49 @@ def _clock(s: float) -> str:
     return f"{h} h {m:02d} min {sec:02d} s" if h else f"{m} min {sec:02d} s"
 
 
-def _polyline(moves: list[Move], tolerance: float) -> tuple[np.ndarray, list[float], list[int]]:
-    """The run's XY points (arcs as chords), each chord's arc radius (inf: straight) and
-    the index of the move each chord belongs to."""
-    from beadpath.export.program import arc_polyline
-
-    first = moves[0].start or moves[0].end
-    pts = [(first[0], first[1])]
-    radius: list[float] = []
-    owner: list[int] = []
-    for k, m in enumerate(moves):
-        if m.arc is not None:
-            chord = arc_polyline(m.arc, tolerance)[1:]
-            pts += chord
-            radius += [m.arc.r] * len(chord)
-            owner += [k] * len(chord)
-        else:
-            pts.append((m.end[0], m.end[1]))
-            radius.append(math.inf)
-            owner.append(k)
-    return np.asarray(pts, dtype=np.float64), radius, owner
-
-
 def program_timing(prog: PrintProgram) -> ProgramTiming:
-    """Time ``prog`` under its settings' motion limits (see the module docs)."""
+    """Time ``prog`` under its settings' motion limits (see the module docs).
+
+    The per-move work runs in the core (:func:`beadpath._core.program_timing` on the
+    packed moves, :func:`~beadpath.export.table.program_table`); this adds up its runs."""
+    from beadpath.export.table import program_table
+
     s = prog.settings
     motion: Motion = getattr(s, "motion", None) or Motion()
     inf = (math.inf, math.inf)
     out = ProgramTiming(bead_width=prog.bead_width)
+    per_move, runs, per_leg = _core.program_timing(
+        program_table(prog),
+        s.print_speed,
+        s.travel_speed,
+        motion.acceleration,
+        motion.junction_deviation,
+        max(s.arc_tolerance, 1e-3),
+        motion.axis_speed or inf,
+        motion.axis_acceleration or inf,
+    )
+    out.per_move = per_move.tolist()
     widths: list[float] = []
     slow = 0.0
     printed = 0.0
-    # runs of one kind, each move continuing the last
-    runs: list[list[int]] = []
-    moves_all = prog.moves
-    out.per_move = [0.0] * len(moves_all)
-    for i, m in enumerate(moves_all):
-        last = moves_all[runs[-1][-1]] if runs else None
-        if last is not None and last.kind == m.kind and m.start is not None and last.end == m.start:
-            runs[-1].append(i)
-        else:
-            runs.append([i])
-    for run_index in runs:
-        run = [moves_all[i] for i in run_index]
-        kind = run[0].kind
-        speed = s.print_speed if kind == "print" else s.travel_speed
-        lift = 0.0
-        flat: list[Move] = []
-        flat_index: list[int] = []
-        for i, m in zip(run_index, run, strict=True):
-            if m.start is not None and m.xy_length == 0.0 and m.end[2] != m.start[2]:
-                dt = _straight_time(abs(m.end[2] - m.start[2]), s.travel_speed, motion)
-                out.per_move[i] = dt
-                lift += dt
-            elif m.start is not None or m.arc is not None:
-                flat.append(m)
-                flat_index.append(i)
-        t = lift
-        if flat:
-            pts, radius, owner = _polyline(flat, max(s.arc_tolerance, 1e-3))
-            moves, total = _core.motion_profile(
-                pts,
-                speed,
-                motion.acceleration,
-                motion.junction_deviation,
-                radius,
-                motion.axis_speed or inf,
-                motion.axis_acceleration or inf,
-            )
-            t += total
-            per_move = np.bincount(np.asarray(owner), weights=moves[:, 4], minlength=len(flat))
-            for i, dt in zip(flat_index, per_move, strict=True):
-                out.per_move[i] = float(dt)
-            if kind == "print":
-                for m, dt in zip(flat, per_move, strict=True):
-                    out.per_leg[m.leg] = out.per_leg.get(m.leg, 0.0) + float(dt)
-                inner = moves[1:, 1] if len(moves) > 1 else np.zeros(0)
-                if len(inner):
-                    widths.append(float(prog.bead_width * speed / max(inner.min(), 1e-9)))
-                # printed length below 90 % of the speed: per chord, the part not at peak
-                lengths, v0, peak, v1 = moves[:, 0], moves[:, 1], moves[:, 2], moves[:, 3]
-                a = motion.acceleration
-                below = np.minimum(
-                    lengths,
-                    np.maximum(0.0, (0.81 * speed**2 - v0**2) / (2 * a))
-                    + np.maximum(0.0, (0.81 * speed**2 - v1**2) / (2 * a)),
-                )
-                below = np.where(peak < 0.9 * speed, lengths, below)
-                slow += float(below.sum())
-                printed += float(lengths.sum())
-            out.runs.append({"kind": kind, "moves": len(run), "time_s": t})
-        if kind == "print":
+    for is_print, _first, count, t, layer, profiled, inner_min, run_slow, length in runs.tolist():
+        kind = "print" if is_print else "travel"
+        if profiled:
+            if is_print:
+                if not math.isnan(inner_min):
+                    widths.append(prog.bead_width * s.print_speed / max(inner_min, 1e-9))
+                slow += run_slow
+                printed += length
+            out.runs.append({"kind": kind, "moves": int(count), "time_s": t})
+        if is_print:
             out.print_s += t
         else:
             out.travel_s += t
-        layer = run[0].layer
-        out.per_layer[layer] = out.per_layer.get(layer, 0.0) + t
+        k = int(layer)
+        out.per_layer[k] = out.per_layer.get(k, 0.0) + t
+    out.per_leg = {int(leg): dt for leg, dt in per_leg}
     out.total_s = out.print_s + out.travel_s
     out.bead_width_min = prog.bead_width
     out.bead_width_max = max(widths, default=prog.bead_width)
     out.slow_share = slow / printed if printed > 0 else 0.0
     return out
-
-
-def _straight_time(length: float, speed: float, motion: Motion) -> float:
-    _, t = _core.motion_profile([(0.0, 0.0), (length, 0.0)], speed, motion.acceleration, 0.0)
-    return float(t)
