@@ -15,18 +15,54 @@ import filecmp
 import sys
 from pathlib import Path
 
+#: Settings beyond the shipped profiles, so every path of the writers is taken: absolute
+#: E with retraction, a rotary axis following the tangent, matched flow with and
+#: without a pump rate command, a gantry's per-axis limits.
+VARIANTS: dict[str, dict] = {
+    "marlin-absolute-retract": {
+        "base": "generic-marlin",
+        "gcode": {"e_mode": "absolute"},
+        "process": {"retract": {"length": 0.8, "speed": 35, "min_travel": 2}},
+    },
+    "pump-rotary-matched": {
+        "base": "concrete-pump",
+        "process": {"orientation": {"mode": "tangent", "rotary_axis": "A"}, "pump": {"flow": "matched"}},
+    },
+    "pump-flow-command": {
+        "base": "concrete-pump",
+        "process": {"pump": {"flow": "matched", "flow_command": "M710 S{rate}"}},
+    },
+    "gantry-axes": {
+        "base": "gantry-pump",
+        "motion": {"axis_speed": [60, 40], "axis_acceleration": [400, 250], "junction_deviation": 1.0},
+    },
+}
+
 
 def export_all(out: Path, toolpaths: list[str]) -> int:
-    """Write every case x format x profile into ``out``; return how many were written."""
+    """Write every case x format x settings (profiles and :data:`VARIANTS`) into
+    ``out``; return how many files were written."""
     from beadpath.errors import BeadpathError
-    from beadpath.export import FORMATS, load_settings, load_toolpath, profile_names, render
+    from beadpath.export import (
+        FORMATS,
+        load_settings,
+        load_toolpath,
+        profile_names,
+        render,
+        settings_from_dict,
+    )
 
     out.mkdir(parents=True, exist_ok=True)
     count = 0
+    every = [(p, load_settings(p)) for p in profile_names()]
+    for name, data in VARIANTS.items():
+        try:
+            every.append((name, settings_from_dict(data, source=name)))
+        except BeadpathError as exc:
+            print(f"variant {name}: {exc}", file=sys.stderr)
     for tp in toolpaths:
         case = Path(tp).parent.name
-        for profile in profile_names():
-            settings = load_settings(profile)
+        for profile, settings in every:
             for fmt in FORMATS:
                 result = load_toolpath(tp)  # fresh: rendering must not depend on an earlier one
                 timing: list = []
