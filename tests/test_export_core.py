@@ -148,7 +148,7 @@ def test_hostile_move_tables_are_named_not_panics(plan):
         bad[row, col] = value
         with pytest.raises(InvalidInputError) as err:
             _core.program_timing(bad, *args)
-        assert err.value.field == field and str(value) in str(err.value)
+        assert err.value.field == field and repr(value) in str(err.value)
         with pytest.raises(InvalidInputError) as err:
             _core.gcode_lines(bad, 3, 5, True, 2400.0, 7200.0, "", 1.0, 1.0, {}, {}, [])
         assert err.value.field == field
@@ -168,10 +168,10 @@ def test_a_nan_in_a_toolpath_is_refused_naming_it(plan, tmp_path):
     plan.save(tmp_path / "out")
     path = tmp_path / "out" / "toolpath.json"
     data = json.loads(path.read_text())
-    data["legs"][0]["points"][1][0] = float("nan")
+    data["legs"][0]["elements"][1]["end"][0] = float("nan")
     path.write_text(json.dumps(data))
     from beadpath.export import load_toolpath
 
     with pytest.raises(InvalidInputError) as err:
         render(load_toolpath(path), "gcode", load_settings("generic-marlin"))
-    assert "legs[0]" in str(err.value) or "nan" in str(err.value).lower()
+    assert "legs[0].elements[1].end[0] = nan" in str(err.value)

@@ -6,6 +6,21 @@ use beadpath_core::program_moves::{ProgramMove, COLUMNS};
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 
+/// `v` as Python shows a float (`nan`, `inf`, `1e+300`).
+pub fn py_float(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf" } else { "-inf" }.into()
+    } else {
+        let s = format!("{v:?}");
+        match s.split_once('e') {
+            Some((m, e)) if !e.starts_with('-') => format!("{m}e+{e}"),
+            _ => s,
+        }
+    }
+}
+
 /// The moves of `table` (`field` names it in errors): an `InvalidInputError` naming the
 /// row and column of the first bad value.
 pub fn moves_from(
@@ -38,7 +53,7 @@ pub fn moves_from(
                 return Err(bad_value(
                     py,
                     &format!("{field}[{}].{}", p.row, p.field),
-                    format!("{}", p.value),
+                    py_float(p.value),
                     "must be finite (a flag 0 or 1, a whole number where a count is meant)",
                 ))
             }
