@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from beadpath.export.program import Move, PrintProgram
 from beadpath.export.sanitize import comment, template_lines
 from beadpath.export.settings import PrintSettings
@@ -290,7 +292,7 @@ def move_text(prog: PrintProgram) -> str | None:
         return None
     table = program_table(prog)
     axis = s.process.orientation.rotary_axis if prog.headings is not None else ""
-    layers = dict.fromkeys(int(k) for k in table[:, 14]) if len(table) else {}
+    layers = [int(k) for k in np.unique(table[:, 14])]
     return _core.gcode_lines(
         table,
         s.gcode.xy_decimals,

@@ -26,39 +26,31 @@ __all__ = ["COLUMNS", "move_table", "program_table"]
 COLUMNS = 19
 
 _NONE3 = (math.nan, math.nan, math.nan)
-_NOARC = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 def move_table(moves: list[Move]) -> np.ndarray:
-    """``moves`` as an ``(n, 19)`` float64 array (see the module docs)."""
-    rows = []
-    add = rows.append
-    for m in moves:
-        s = m.start
+    """``moves`` as an ``(n, 19)`` float64 array (see the module docs), filled column by
+    column."""
+    n = len(moves)
+    t = np.zeros((n, COLUMNS), dtype=np.float64)
+    if n == 0:
+        return t
+    starts = [m.start for m in moves]
+    t[:, 0] = [m.kind == "print" for m in moves]
+    t[:, 1] = [s is not None for s in starts]
+    t[:, 2:5] = [_NONE3 if s is None else s for s in starts]
+    t[:, 5:8] = [m.end for m in moves]
+    for i, m in enumerate(moves):
         a = m.arc
         if a is not None:
-            xy = a.length
-        elif s is None:
-            xy = 0.0
-        else:
-            xy = math.hypot(m.end[0] - s[0], m.end[1] - s[1])
-        add(
-            (
-                1.0 if m.kind == "print" else 0.0,
-                0.0 if s is None else 1.0,
-                *(_NONE3 if s is None else s),
-                *m.end,
-                *(_NOARC if a is None else (1.0, a.cx, a.cy, a.r, a.start, a.sweep)),
-                m.layer,
-                m.leg,
-                m.stroke,
-                m.structure,
-                xy,
-            )
-        )
-    if not rows:
-        return np.zeros((0, COLUMNS), dtype=np.float64)
-    return np.array(rows, dtype=np.float64)
+            t[i, 8:14] = (1.0, a.cx, a.cy, a.r, a.start, a.sweep)
+    t[:, 14] = [m.layer for m in moves]
+    t[:, 15] = [m.leg for m in moves]
+    t[:, 16] = [m.stroke for m in moves]
+    t[:, 17] = [m.structure for m in moves]
+    # the length as Move.xy_length computes it (math.hypot), so Python and the core agree
+    t[:, 18] = [m.xy_length for m in moves]
+    return t
 
 
 def program_table(prog: PrintProgram) -> np.ndarray:
