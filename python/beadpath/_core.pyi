@@ -17,6 +17,7 @@ __all__ = [
     "_panic_for_test",
     "check_scene",
     "first_within",
+    "gcode_lines",
     "grid_path",
     "metric_names",
     "motion_profile",
@@ -24,6 +25,7 @@ __all__ = [
     "plan",
     "plan_print",
     "planners",
+    "program_timing",
     "resolve_params",
 ]
 
@@ -119,6 +121,32 @@ def motion_profile(
     v_axis: tuple[float, float] = ...,
     a_axis: tuple[float, float] = ...,
 ) -> tuple[npt.NDArray[np.float64], float]: ...
+def program_timing(
+    moves: npt.NDArray[np.float64],
+    print_speed: float,
+    travel_speed: float,
+    a_max: float,
+    junction_deviation: float,
+    tolerance: float,
+    v_axis: tuple[float, float] = ...,
+    a_axis: tuple[float, float] = ...,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], list[tuple[int, float]]]: ...
+def gcode_lines(
+    moves: npt.NDArray[np.float64],
+    xy_decimals: int,
+    e_decimals: int,
+    relative: bool,
+    print_feed: float,
+    travel_feed: float,
+    axis: str,
+    bead_area: float,
+    feed_area: float,
+    areas: dict[int, float],
+    layer_z: dict[int, float],
+    events: list[tuple[int, int, float, str]],
+    headings: list[float] = ...,
+    speeds: list[float] = ...,
+) -> str: ...
 def _panic_for_test() -> None: ...
 
 @final
