@@ -6,8 +6,9 @@
 //! ([`metrics`]) and leg-by-leg structure planning ([`structure`]); a prepared site
 //! changed by obstacle insertions and removals ([`site`]); the points a machine is
 //! given ([`discretize`]), where beads meet ([`crossing`]) and the printed bead as an
-//! obstacle ([`beads`]); seeded test scenes for
-//! tests, benches and examples ([`fixtures`]).
+//! obstacle ([`beads`]); a print program's moves ([`program_moves`]), their timing
+//! ([`timing`], [`program_timing`], [`arc_chords`]) and G-code lines ([`gcode_lines`]);
+//! seeded test scenes for tests, benches and examples ([`fixtures`]).
 // `unsafe` is denied everywhere but in the one prefetch hint (`prefetch.rs`).
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
