@@ -8,12 +8,17 @@ layers whose band it meets only.
 from __future__ import annotations
 
 import math
-from xml.sax.saxutils import escape
 
 from beadpath.export.program import PrintProgram
 from beadpath.export.sanitize import comment
 
 __all__ = ["svg_files", "to_svg"]
+
+
+def _escape(text: str) -> str:
+    """``text`` with ``&``, ``<`` and ``>`` as entities (what :func:`xml.sax.saxutils.escape`
+    does, without its import of :mod:`urllib.request`, a tenth of a second of start-up)."""
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
 def to_svg(prog: PrintProgram) -> str:
@@ -30,7 +35,7 @@ def to_svg(prog: PrintProgram) -> str:
         f'<svg xmlns="http://www.w3.org/2000/svg" '
         f'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" '
         f'width="{w:g}mm" height="{h:g}mm" viewBox="0 0 {w:g} {h:g}">',
-        f"<title>{escape(comment(sc.name or 'beadpath print'))}: {prog.layers} layers</title>",
+        f"<title>{_escape(comment(sc.name or 'beadpath print'))}: {prog.layers} layers</title>",
         f'<rect x="0" y="0" width="{w:g}" height="{h:g}" fill="white" stroke="black" stroke-width="1"/>',
         '<g id="obstacles">',
     ]
