@@ -6,12 +6,14 @@
 //! ([`metrics`]) and leg-by-leg structure planning ([`structure`]); a prepared site
 //! changed by obstacle insertions and removals ([`site`]); the points a machine is
 //! given ([`discretize`]), where beads meet ([`crossing`]) and the printed bead as an
-//! obstacle ([`beads`]); seeded test scenes for
-//! tests, benches and examples ([`fixtures`]).
+//! obstacle ([`beads`]); a print program's moves ([`program_moves`]), their timing
+//! ([`timing`], [`program_timing`], [`arc_chords`]) and G-code lines ([`gcode_lines`]);
+//! seeded test scenes for tests, benches and examples ([`fixtures`]).
 // `unsafe` is denied everywhere but in the one prefetch hint (`prefetch.rs`).
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+pub mod arc_chords;
 mod around;
 pub mod beads;
 pub mod crossing;
@@ -19,6 +21,7 @@ pub mod discretize;
 pub mod env;
 pub mod error;
 pub mod fixtures;
+pub mod gcode_lines;
 pub mod geometry;
 pub mod metrics;
 pub mod path;
@@ -26,6 +29,8 @@ pub mod planners;
 pub mod planning;
 mod prefetch;
 pub mod print;
+pub mod program_moves;
+pub mod program_timing;
 pub mod sensing;
 pub mod site;
 pub mod smooth;
