@@ -5,6 +5,8 @@
 //! scenes written by `python -m benchmarks.peers.dump_scenes DIR`: a first line
 //! `width height clearance closed(0/1) resolution`, then `v x y` (structure vertices),
 //! `c x y r` (circles) and `k name value` (planner parameters, used where the planner takes them) lines.
+//! With `PROFILE_LEGS` set, the first run also prints one line per leg: its status, the
+//! bits of its path's length and the nodes it expanded (to compare two builds exactly).
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::fixtures::{hexagon, xorshift_points};
 use beadpath_core::geometry::Point;
@@ -79,6 +81,17 @@ fn main() {
             };
             let p = plan_structure(&sc.env, &sc.structure, planner, &params, &opts).unwrap();
             exact += p.legs.iter().filter(|l| l.metrics.is_some()).count();
+            if i == 0 && std::env::var_os("PROFILE_LEGS").is_some() {
+                // one line per leg: status, the path's length as exact bits, expansions
+                for l in &p.legs {
+                    println!(
+                        "leg {:?} {:x} {}",
+                        l.plan.status,
+                        l.plan.path.length().to_bits(),
+                        l.plan.stats.expansions
+                    );
+                }
+            }
         }
         println!(
             "{planner} on {path}: {:.1} us per structure, {exact} exact legs",
