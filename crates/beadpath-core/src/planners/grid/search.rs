@@ -382,7 +382,7 @@ impl Lattice {
                     k[side] += 1;
                 }
             }
-            if (k[0] + k[1]) as f64 * step >= mu {
+            if (k[0] + k[1] + 1) as f64 * step >= mu {
                 break;
             }
             let side = usize::from(k[1] < k[0]);
