@@ -6,7 +6,8 @@ use crate::convert::{
     site_from, stats_dict, word,
 };
 use crate::errors::{run_core, to_py_err, Stop};
-use beadpath_core::env::Environment;
+use beadpath_core::env::{Environment, Obstacle};
+use beadpath_core::planners::grid::GRID_PARAMS;
 use beadpath_core::planning::StructureOptions;
 use beadpath_core::planning::Termination;
 use beadpath_core::smooth::SmoothMode;
@@ -93,7 +94,17 @@ pub fn plan<'py>(
         time_limit,
     };
     let params: Vec<(String, f64)> = params.into_iter().collect();
-    let (plan, options) = run_core(py, Stop::OnCancel, move |termination| {
+    let discs = obstacles
+        .iter()
+        .all(|o| matches!(o, Obstacle::Circle { .. }));
+    let count = vertices.len() + obstacles.len();
+    let small = discs && site.is_empty() && !avoid_beads;
+    let stop = if small && grid_work(planner, width, height, &params, count) <= INLINE_WORK {
+        Stop::Never
+    } else {
+        Stop::OnCancel
+    };
+    let (plan, options) = run_core(py, stop, move |termination| {
         let options = structure_options(
             (seed, smooth),
             &given,
@@ -107,6 +118,34 @@ pub fn plan<'py>(
         Ok((plan, options))
     })?;
     plan_tuple(py, &plan, &options)
+}
+
+/// Grid plans of at most this much work (lattice nodes times legs and discs, see
+/// [`grid_work`]) run on the calling thread: they finish well within the 25 ms poll of
+/// a watched call, and a watched call starts a thread (20 to 90 µs on the test machine,
+/// as long as a whole headline plan). Every other plan (another planner, polygons or
+/// site obstacles, beads avoided, a larger lattice) runs watched, so that Ctrl-C stops it.
+const INLINE_WORK: f64 = (1u64 << 22) as f64;
+
+/// The lattice nodes of a plan by a grid planner (`dijkstra`, `astar`) times `count`
+/// (its legs plus its discs: each leg searches the lattice at most once, each disc is
+/// stamped on it at most once): the bound of its work. Infinite for another planner or
+/// a grid size that is not a number > 0 (the core names it).
+fn grid_work(planner: &str, width: f64, height: f64, params: &[(String, f64)], count: usize) -> f64 {
+    if !matches!(planner, "dijkstra" | "astar") {
+        return f64::INFINITY;
+    }
+    let size = params
+        .iter()
+        .find(|(k, _)| k == "grid_size")
+        .map_or(GRID_PARAMS[0].default, |&(_, v)| v);
+    let nodes = (width / size).ceil().max(1.0) * (height / size).ceil().max(1.0);
+    let work = nodes * count as f64;
+    if size > 0.0 && work.is_finite() {
+        work
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// The options of a structure plan: the seed and smoothing mode, the structure options
