@@ -131,7 +131,13 @@ const INLINE_WORK: f64 = (1u64 << 22) as f64;
 /// (its legs plus its discs: each leg searches the lattice at most once, each disc is
 /// stamped on it at most once): the bound of its work. Infinite for another planner or
 /// a grid size that is not a number > 0 (the core names it).
-fn grid_work(planner: &str, width: f64, height: f64, params: &[(String, f64)], count: usize) -> f64 {
+fn grid_work(
+    planner: &str,
+    width: f64,
+    height: f64,
+    params: &[(String, f64)],
+    count: usize,
+) -> f64 {
     if !matches!(planner, "dijkstra" | "astar") {
         return f64::INFINITY;
     }
