@@ -36,7 +36,26 @@ pub(super) struct SearchBuffers {
     pub(super) resumable: Option<Vec<(u32, f64)>>,
     /// The bucket the backward side of the last bidirectional Dijkstra stopped at.
     pub(super) back_bucket: u64,
+    /// The forward side of the last bidirectional Dijkstra that started afresh, kept
+    /// whole: a later search whose goals are exactly its sources (the last leg of a
+    /// closed structure, back to the first vertex) resumes it as its backward side.
+    pub(super) first: Option<Box<KeptSide>>,
 }
+
+/// One side of a bidirectional Dijkstra kept to be resumed: its costs and reached
+/// nodes, its bucket vectors, the bucket it stopped at and the ends it grew from.
+#[derive(Clone, Debug, Default)]
+pub(super) struct KeptSide {
+    pub(super) side: SearchBuffers,
+    pub(super) rings: Vec<Vec<(u32, f64)>>,
+    pub(super) bucket: u64,
+    pub(super) ends: Vec<(u32, f64)>,
+}
+
+/// A fresh search's forward side is kept for the last leg (see [`SearchBuffers::first`])
+/// on lattices of at most this many nodes (8 bytes a node; larger lattices reuse that
+/// memory for the next search instead).
+pub(super) const KEEP_FIRST_NODES: usize = 1 << 20;
 
 /// The key of a cost (larger key = smaller cost).
 #[inline]
@@ -82,6 +101,7 @@ impl SearchBuffers {
     /// about to use its memory).
     pub(super) fn forget(&mut self) {
         self.resumable = None;
+        self.first = None;
     }
 
     /// Size the arrays for `n` nodes and forget the previous search.
@@ -291,10 +311,14 @@ impl Lattice {
     /// (exact, since no move is shorter than `step`; a node whose cost rounds across a
     /// bucket edge is at worst expanded again). The side with the lower bucket floor
     /// expands a bucket; `mu`, the best start-to-goal cost through a node both sides
-    /// have reached, is final once the two floors add up to it. The moves are symmetric
-    /// (an edge is blocked from both ends, and a diagonal needs the same two orthogonal
-    /// nodes both ways), so the backward search runs on the same lattice. About half the
-    /// nodes of a one-sided search, and the same cost.
+    /// have reached, is final once the two floors plus one move add up to it. The moves
+    /// are symmetric (an edge is blocked from both ends, and a diagonal needs the same
+    /// two orthogonal nodes both ways), so the backward search runs on the same lattice.
+    /// About half the nodes of a one-sided search, and the same cost. Both sides stay
+    /// uniform-cost searches (no heuristic orders them): a side resumed from an earlier
+    /// search (the last backward side as this forward side, the first fresh forward side
+    /// as the backward side of a search back to its sources) goes on expanding by cost
+    /// exactly as if it had never stopped.
     pub(super) fn dijkstra_bidirectional(
         &self,
         fwd: &mut SearchBuffers,
@@ -321,13 +345,32 @@ impl Lattice {
             let (a, b) = kept.split_at_mut(RING);
             a.swap_with_slice(b);
             k[0] = fwd.back_bucket;
-            bwd.begin(n);
-            kept[RING..].iter_mut().for_each(Vec::clear);
         } else {
             fwd.begin(n);
-            bwd.begin(n);
             kept.resize_with(2 * RING, Vec::new);
-            kept.iter_mut().for_each(Vec::clear);
+            kept[..RING].iter_mut().for_each(Vec::clear);
+        }
+        // The first search's forward side grew from these very ends (a closed
+        // structure's last leg ends where its first began): it goes on as this search's
+        // backward side, for the same reason (the moves are symmetric).
+        let back_to_first = fwd
+            .first
+            .as_ref()
+            .is_some_and(|f| f.ends == goals && f.side.key.len() == n && f.rings.len() == RING);
+        let first = if back_to_first {
+            fwd.first.take()
+        } else {
+            None
+        };
+        let resume_back = first.is_some();
+        if let Some(mut f) = first {
+            std::mem::swap(&mut bwd.key, &mut f.side.key);
+            std::mem::swap(&mut bwd.touched, &mut f.side.touched);
+            kept[RING..].swap_with_slice(&mut f.rings);
+            k[1] = f.bucket;
+        } else {
+            bwd.begin(n);
+            kept[RING..].iter_mut().for_each(Vec::clear);
         }
         let inv_step = 1.0 / step;
         // on a lattice whose costs outgrow the caches, load each node's memory ahead
@@ -350,12 +393,9 @@ impl Lattice {
         let queued = |ring: &Ring| ring.iter().any(|b| !b.is_empty());
         let mut mu = f64::INFINITY;
         let mut meet = NONE;
-        let seeded: &[(usize, &[(u32, f64)])] = if resume {
-            &[(1, goals)]
-        } else {
-            &[(0, sources), (1, goals)]
-        };
-        for &(side, ends) in seeded {
+        let seeded = [(0, sources), (1, goals)];
+        let fresh = [!resume, !resume_back];
+        for &(side, ends) in seeded.iter().filter(|(side, _)| fresh[*side]) {
             let buf: &mut SearchBuffers = if side == 0 { &mut *fwd } else { &mut bwd };
             for &(v, c) in ends {
                 if buf.relax(v as usize, c) {
@@ -365,8 +405,9 @@ impl Lattice {
             }
         }
         // a node that is both a source and a goal, or (resumed) a goal the forward side
-        // has reached already
-        for &(v, _) in goals {
+        // has reached already; with both sides resumed, any node both have reached
+        let both: &[u32] = if resume_back { &fwd.touched } else { &[] };
+        for v in goals.iter().map(|&(v, _)| v).chain(both.iter().copied()) {
             if let (Some(a), Some(b)) = (fwd.get(v as usize), bwd.get(v as usize)) {
                 if a + b < mu {
                     mu = a + b;
@@ -439,6 +480,21 @@ impl Lattice {
             path.extend(self.trace(&bwd, meet, goals, step).into_iter().skip(1));
             path
         });
+        // a fresh forward side is kept whole for a search back to its sources; its
+        // memory is then not reused by the next search (which takes new memory)
+        let keep = !resume && !stopped && n <= KEEP_FIRST_NODES;
+        if keep && fwd.first.is_none() {
+            fwd.first = Some(Box::new(KeptSide {
+                side: SearchBuffers {
+                    key: std::mem::take(&mut fwd.key),
+                    touched: std::mem::take(&mut fwd.touched),
+                    ..SearchBuffers::default()
+                },
+                rings: kept[..RING].iter_mut().map(std::mem::take).collect(),
+                bucket: k[0],
+                ends: sources.to_vec(),
+            }));
+        }
         fwd.back = Some(bwd);
         fwd.rings = kept;
         // a stopped search left a popped entry unexpanded: not resumable
@@ -744,7 +800,8 @@ mod tests {
     }
 
     /// A chain of queries, each from the previous one's goals (so each resumes the
-    /// previous backward search as its forward side), costs what fresh searches cost,
+    /// previous backward search as its forward side), and one back to the first one's
+    /// sources (which also resumes the first forward side), costs what fresh searches cost,
     /// and its paths are lattice paths of that cost; a query from other ends, or after
     /// an A* search on the same memory, starts afresh and agrees too. Walls in some
     /// cases leave ends unreachable (a resumed side that has exhausted its component).
@@ -782,8 +839,16 @@ mod tests {
             let mut kept = SearchBuffers::default();
             // legs 0->1, 1->2, ..., then one from unrelated ends, an A* on the same
             // memory, and a leg that would resume had A* not run
+            // the chain closed back to its first ends (both sides resumed: the last
+            // backward side, and the first leg's forward side kept whole),
             let mut legs: Vec<(usize, usize, bool)> = (0..6).map(|i| (i, i + 1, false)).collect();
-            legs.extend([(0, 3, false), (3, 5, true), (5, 2, false), (2, 4, false)]);
+            legs.extend([
+                (6, 0, false),
+                (0, 3, false),
+                (3, 5, true),
+                (5, 2, false),
+                (2, 4, false),
+            ]);
             for (a, b, astar_first) in legs {
                 let (src, dst) = (&chain[a], &chain[b]);
                 if astar_first {
@@ -823,7 +888,7 @@ mod tests {
                         assert!(usable, "case {case}: move {u} -> {v} not in the lattice");
                     }
                     compared += 1;
-                    if b == a + 1 && a > 0 {
+                    if (b == a + 1 && a > 0) || (a, b) == (6, 0) {
                         // a leg of the chain: it went on from the last backward side
                         chained.0 += got.expansions;
                         chained.1 += want.expansions;
