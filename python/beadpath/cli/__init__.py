@@ -42,7 +42,8 @@ def main() -> None:
     """Entry point of the ``beadpath`` script (:func:`beadpath.cli.main.main`); a lone
     ``--version`` is answered at once, as the app's own ``--version`` would. matplotlib,
     when a command draws, is imported leanly (:func:`beadpath.plotlib.lean_import`), and
-    pydantic loads no plugins (``PYDANTIC_DISABLE_PLUGINS``, unless set)."""
+    pydantic loads no plugins (``PYDANTIC_DISABLE_PLUGINS``, unless set) and, while it loads
+    none, does not import its plugin loader (:func:`beadpath.cli.plugins.skip_plugin_loader`)."""
     if sys.argv[1:] == ["--version"]:
         from beadpath._core import __version__
 
@@ -54,6 +55,9 @@ def main() -> None:
     # among every installed distribution's entry points at its first validation; the
     # command line uses none (a user's own setting of the variable wins)
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
+    from beadpath.cli.plugins import skip_plugin_loader
+
+    skip_plugin_loader()  # nor does it import the plugin loader's importlib.metadata
     from beadpath.cli.main import main as run
     from beadpath.plotlib import lean_import
 
