@@ -58,16 +58,18 @@ def _get_plugins() -> Iterable[Any]:
     return _real_loader().get_plugins()
 
 
+def _loader_attribute(name: str) -> Any:
+    """Any other name of the stand-in: pydantic's own module's (the import system's
+    questions, ``__path__`` and the like, are answered as for a plain module)."""
+    if name.startswith("__"):
+        raise AttributeError(name)
+    return getattr(_real_loader(), name)
+
+
 def _stand_in() -> types.ModuleType:
     module = types.ModuleType(LOADER, "Stand-in for pydantic's plugin loader (beadpath.cli.plugins).")
     module.get_plugins = _get_plugins  # type: ignore[attr-defined]
-
-    def __getattr__(name: str) -> Any:  # any other public name: pydantic's own module has it
-        if name.startswith("__"):  # the import system's questions (``__path__``, ...)
-            raise AttributeError(name)
-        return getattr(_real_loader(), name)
-
-    module.__getattr__ = __getattr__  # type: ignore[attr-defined]
+    module.__getattr__ = _loader_attribute  # type: ignore[attr-defined]
     return module
 
 
