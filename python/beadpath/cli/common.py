@@ -38,8 +38,10 @@ EXIT_NO = 1
 EXIT_BAD_INPUT = 2
 
 # Wide tables when the output is not a terminal (files, CI logs); the terminal's width otherwise.
-console = Console(width=None if sys.stdout.isatty() else 160)
-err_console = Console(stderr=True, width=None if sys.stderr.isatty() else 160)
+# No emoji codes: a ``:name:`` in a user's string (a scene name, a path) is printed as it is,
+# and rich's table of emoji (12 M instructions) is not imported.
+console = Console(width=None if sys.stdout.isatty() else 160, emoji=False)
+err_console = Console(stderr=True, width=None if sys.stderr.isatty() else 160, emoji=False)
 
 
 #: The ``--force`` option of every command that writes files (see :mod:`beadpath.outputs`).
