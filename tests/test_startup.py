@@ -7,6 +7,7 @@ from __future__ import annotations
 import importlib
 import inspect
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -70,6 +71,69 @@ def test_plan_without_plots_imports_only_its_own_command(tmp_path):
     assert "beadpath.print_result" not in loaded
 
 
+def test_plan_without_plots_imports_no_plugin_loader_nor_emoji_table(tmp_path):
+    # pydantic's plugin loader (importlib.metadata, email, zipfile) is not imported while
+    # the command line disables plugins, nor rich's table of emoji codes
+    scene = ROOT / "examples" / "paper-random-closed-64-seed5.yaml"
+    out = tmp_path / "out"
+    loaded = _modules_after(_cli(["plan", str(scene), "--no-plot", "--planner", "tangent", "-o", str(out)]))
+    assert (out / "toolpath.json").is_file()
+    assert {"pydantic", "beadpath.scene"} <= loaded  # the scene was validated by pydantic
+    for name in ("importlib.metadata", "email", "zipfile", "rich._emoji_codes"):
+        assert name not in loaded, name
+    assert "beadpath.cli.plugins" in loaded  # pydantic.plugin._loader is its stand-in
+
+
+def _run(code: str, **env: str) -> list[str]:
+    """The words ``code`` prints in a fresh interpreter, ``PYDANTIC_DISABLE_PLUGINS`` as in ``env``."""
+    environ = {k: v for k, v in os.environ.items() if k != "PYDANTIC_DISABLE_PLUGINS"} | env
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=environ
+    )
+    return proc.stdout.split()
+
+
+SKIP = (
+    "import sys, os\n"
+    "from beadpath.cli.plugins import LOADER, skip_plugin_loader\n"
+    "print(skip_plugin_loader())\n"
+    "from pydantic import TypeAdapter\n"
+    "print(TypeAdapter(int).validate_python('3'), 'importlib.metadata' in sys.modules)\n"
+)
+
+
+def test_the_plugin_loader_stand_in_answers_as_pydantic_does():
+    # disabled: no plugins, importlib.metadata never imported
+    assert _run(SKIP, PYDANTIC_DISABLE_PLUGINS="__all__") == ["True", "3", "False"]
+    # not disabled: nothing is put in place, pydantic's own loader runs
+    assert _run(SKIP) == ["False", "3", "True"]
+    # enabled again after the stand-in was put in place: pydantic's own loader takes its place
+    later = (
+        "del os.environ['PYDANTIC_DISABLE_PLUGINS']\n"
+        "print(list(sys.modules[LOADER].get_plugins()), 'importlib.metadata' in sys.modules)\n"
+        "print(sys.modules[LOADER].PYDANTIC_ENTRY_POINT_GROUP, TypeAdapter(float).validate_python(2))\n"
+    )
+    assert _run(SKIP + later, PYDANTIC_DISABLE_PLUGINS="1") == [
+        "True",
+        "3",
+        "False",
+        "[]",
+        "True",
+        "pydantic",
+        "2.0",
+    ]
+
+
+def test_emoji_codes_in_user_strings_are_printed_as_they_are(tmp_path):
+    scene = ROOT / "examples" / "paper-periodic-open-128.yaml"
+    out = tmp_path / ":thumbs_up:"
+    proc = subprocess.run(
+        [sys.executable, "-m", "beadpath.cli", "plan", str(scene), "--no-plot", "-o", str(out)],
+        capture_output=True, text=True, check=False, env={**os.environ, "COLUMNS": "200"},
+    )  # fmt: skip
+    assert f"wrote {out}/" in proc.stdout, proc.stdout + proc.stderr
+
+
 def test_scene_models_are_built_on_first_validation():
     code = (
         "import beadpath.scene as s\n"
@@ -96,8 +160,9 @@ def test_default_lists_are_fresh_per_instance():
 
 def test_help_imports_no_command_module():
     loaded = _modules_after(_cli(["--help"]))
-    assert not any(m.startswith("beadpath.cli.") and m not in {"beadpath.cli.main", "beadpath.cli.common"}
-                   for m in loaded), sorted(m for m in loaded if m.startswith("beadpath.cli."))  # fmt: skip
+    not_commands = {"beadpath.cli.main", "beadpath.cli.common", "beadpath.cli.plugins"}
+    commands = sorted(m for m in loaded if m.startswith("beadpath.cli.") and m not in not_commands)
+    assert commands == [], commands
 
 
 def test_the_command_list_is_the_commands_own_help():
