@@ -9,7 +9,8 @@ trees alternated round after round in fresh processes, median and minimum per co
 Each ``NAME=DIR`` runs ``python -m beadpath.cli ARGS`` (and ``python -c "import beadpath"``)
 with ``PYTHONPATH=DIR`` (the package's own ``python -m beadpath`` exists only in newer
 trees; both start the same app). A tree without ``--version`` exits 2 after the same
-imports: its time is still its start-up. ``import beadpath`` is also timed by the
+imports: its time is still its start-up. A bare ``python -c pass`` is timed in the same
+rounds (the machine's speed then) and the load average printed. ``import beadpath`` is also timed by the
 interpreter itself (``python -X importtime``: the package's cumulative import time, which
 leaves out the interpreter's own start). The headline scenes are written once, by the tree
 this script runs in, into a temporary directory; ``plan`` writes into another (``--planner``,
@@ -48,6 +49,9 @@ PLOT_CASE = Path(__file__).resolve().parents[1] / "examples" / "site-columns-and
 #: The label of ``import beadpath`` timed from outside and by ``-X importtime``.
 IMPORT = "import beadpath"
 IMPORTTIME = "import beadpath (-X importtime)"
+#: The label of a bare interpreter's start (``python -c pass``), timed in the same rounds:
+#: the machine's speed at the time (about 0.02 s on a quiet machine).
+BARE = "python -c pass"
 
 
 def _env(tree: str) -> dict[str, str]:
@@ -62,6 +66,13 @@ def time_once(tree: str, args: tuple[str, ...]) -> float:
     subprocess.run(
         [sys.executable, "-m", "beadpath.cli", *args], env=_env(tree), capture_output=True, check=False
     )
+    return time.perf_counter() - t0
+
+
+def time_bare() -> float:
+    """Wall time (s) of one ``python -c pass`` (no source tree: the interpreter alone)."""
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "pass"], env=_env(""), check=True)
     return time.perf_counter() - t0
 
 
@@ -127,11 +138,14 @@ def main(argv: list[str] | None = None) -> None:
         runs += [(f"plan {label} + plots", ("plan", str(p), "--planner", a.planner)) for label, p in cases]
     if not a.no_plan:
         runs.append((f"plan {PLOT_CASE.stem} + plots", ("plan", str(PLOT_CASE), "--planner", a.planner)))
-    labels = [IMPORT, IMPORTTIME, *(r[0] for r in runs)]
+    labels = [BARE, IMPORT, IMPORTTIME, *(r[0] for r in runs)]
     times: dict[tuple[str, str], list[float]] = {(n, lab): [] for n, _ in trees for lab in labels}
+    load = [os.getloadavg()[0]]
     for k in range(a.warmup + a.rounds):
         if k == a.warmup:
             times = {key: [] for key in times}  # the warm-up rounds are not counted
+        for name, _ in trees:
+            times[(name, BARE)].append(time_bare())
         for name, tree in trees:
             wall, own = time_import(tree)
             times[(name, IMPORT)].append(wall)
@@ -140,6 +154,8 @@ def main(argv: list[str] | None = None) -> None:
             for name, tree in trees:
                 extra = ("-o", str(work / f"out-{name}")) if args[0] == "plan" else ()
                 times[(name, label)].append(time_once(tree, (*args, *extra)))
+    load.append(os.getloadavg()[0])
+    print(f"load average (1 min) {load[0]:.2f} at the start, {load[1]:.2f} at the end")
     width = max(len(lab) for lab in labels)
     for label in labels:
         for name, _ in trees:
@@ -149,7 +165,7 @@ def main(argv: list[str] | None = None) -> None:
                 f"min {min(ts) * 1e3:7.1f} ms ({len(ts)} runs)"
             )
     if a.instructions:
-        counted = [("python -c pass", ["-c", "pass"]), (IMPORT, ["-c", "import beadpath"])]
+        counted = [(BARE, ["-c", "pass"]), (IMPORT, ["-c", "import beadpath"])]
         for label, args in runs:
             extra = ["-o", str(work / "out-instructions")] if args[0] == "plan" else []
             counted.append((label, ["-m", "beadpath.cli", *args, *extra]))
