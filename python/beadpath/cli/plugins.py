@@ -26,7 +26,7 @@ LOADER = "pydantic.plugin._loader"
 #: The values of ``PYDANTIC_DISABLE_PLUGINS`` for which pydantic loads no plugin at all.
 _DISABLED = ("__all__", "1", "true")
 
-
+#: pydantic's own loader, once the stand-in imported it.
 _real: types.ModuleType | None = None
 
 
