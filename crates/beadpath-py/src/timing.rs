@@ -38,21 +38,16 @@ pub fn motion_profile<'py>(
             "must be finite",
         ));
     }
-    let limits = Limits {
-        v_max,
-        a_max,
-        junction_deviation,
-        v_axis,
-        a_axis,
-    };
-    if let Some((field, v)) = limits.problem() {
-        return Err(bad_value(
-            py,
-            field,
-            format!("{v}"),
-            "must be a number > 0 (junction_deviation >= 0)",
-        ));
-    }
+    let limits = checked(
+        py,
+        Limits {
+            v_max,
+            a_max,
+            junction_deviation,
+            v_axis,
+            a_axis,
+        },
+    )?;
     let radius = radius.unwrap_or_default();
     if !radius.is_empty() && radius.len() + 1 != pts.len() {
         let value = format!("{} radii for {} points", radius.len(), pts.len());
@@ -125,21 +120,16 @@ pub fn program_timing<'py>(
             return Err(bad_value(py, field, format!("{v}"), "must be a number > 0"));
         }
     }
-    let limits = Limits {
-        v_max: print_speed,
-        a_max,
-        junction_deviation,
-        v_axis,
-        a_axis,
-    };
-    if let Some((field, v)) = limits.problem() {
-        return Err(bad_value(
-            py,
-            field,
-            format!("{v}"),
-            "must be a number > 0 (junction_deviation >= 0)",
-        ));
-    }
+    let limits = checked(
+        py,
+        Limits {
+            v_max: print_speed,
+            a_max,
+            junction_deviation,
+            v_axis,
+            a_axis,
+        },
+    )?;
     let lim = ProgramLimits {
         print_speed,
         travel_speed,
@@ -190,4 +180,18 @@ pub fn program_timing<'py>(
         }
     }
     Ok((per_move, runs, t.per_leg))
+}
+
+/// `limits` when every one is a number > 0 (the junction deviation >= 0), else the error
+/// naming the first that is not.
+fn checked(py: Python<'_>, limits: Limits) -> PyResult<Limits> {
+    match limits.problem() {
+        Some((field, v)) => Err(bad_value(
+            py,
+            field,
+            format!("{v}"),
+            "must be a number > 0 (junction_deviation >= 0)",
+        )),
+        None => Ok(limits),
+    }
 }
