@@ -4,8 +4,9 @@
 //! point obstacles at the paper's density (64 per 800 x 800 mm, clearance 20).
 //!
 //! `cargo run --release -p beadpath-core --example site_replan -- [n] [legs] [planner]`
-//! prints the median times (insert, re-plan, scratch) and their ratio; both answers
-//! are compared (same status, same length).
+//! prints the median times (insert, re-plan, scratch) and their ratio, then the same
+//! for the re-plan after that obstacle is taken away again; both answers are compared
+//! each time (same status, same length).
 use beadpath_core::env::Obstacle;
 use beadpath_core::fixtures::{clear_leg, random_points, SplitMix64};
 use beadpath_core::geometry::Point;
@@ -46,6 +47,7 @@ fn main() {
     let options = PlanOptions::default();
     let mut rng = SplitMix64(3);
     let (mut ins, mut kept, mut scratch) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut gone, mut gone_scratch) = (Vec::new(), Vec::new());
     let mut site = Site::new(side, side, 20.0, obstacles.clone()).unwrap();
     site.repair_searches(true);
     while kept.len() < legs {
@@ -79,9 +81,31 @@ fn main() {
         ins.push((t1 - t0).as_secs_f64() * 1e3);
         kept.push((t2 - t0).as_secs_f64() * 1e3);
         scratch.push((t3 - t2).as_secs_f64() * 1e3);
-        if std::env::var_os("SITE_REPLAN_REMOVE").is_some() {
-            site.remove(id).unwrap();
+        // the obstacle taken away again: the re-plan of the same rest of the leg
+        let t0 = Instant::now();
+        site.remove(id).unwrap();
+        let back = site.query(planner, &[], (from, b), &options).unwrap();
+        let t1 = Instant::now();
+        let mut fresh_site =
+            Site::new(side, side, 20.0, site.environment().obstacles().to_vec()).unwrap();
+        let fresh = fresh_site.query(planner, &[], (from, b), &options).unwrap();
+        let t2 = Instant::now();
+        assert_eq!(
+            back.status,
+            fresh.status,
+            "leg {} after the removal",
+            kept.len()
+        );
+        if back.status == PlanStatus::Exact {
+            let (x, y) = (back.path.length(), fresh.path.length());
+            assert!(
+                (x - y).abs() <= 1e-9 * y,
+                "leg {} after the removal: {x} vs {y}",
+                kept.len()
+            );
         }
+        gone.push((t1 - t0).as_secs_f64() * 1e3);
+        gone_scratch.push((t2 - t1).as_secs_f64() * 1e3);
     }
     // the environment's part of an insert
     let mut env = site.environment().clone();
@@ -102,5 +126,10 @@ fn main() {
     println!(
         "{planner} n {n}: {legs} legs; insert {i:.3} ms, re-plan on the kept site {k:.3} ms (insert included), from scratch {s:.3} ms: x{:.2}",
         s / k
+    );
+    let (g, gs) = (median(&mut gone), median(&mut gone_scratch));
+    println!(
+        "{planner} n {n}: after the removal, re-plan on the kept site {g:.3} ms (removal included), from scratch {gs:.3} ms: x{:.2}",
+        gs / g
     );
 }

@@ -143,7 +143,7 @@ impl Site {
         let (lo, hi) = obstacle.bbox();
         // added after the others, into the index in place ([`Environment::push`])
         self.env.push(obstacle)?;
-        self.changed((lo, hi));
+        self.changed((lo, hi), None);
         let id = self.next_id;
         self.next_id += 1;
         self.ids.push(id);
@@ -160,7 +160,8 @@ impl Site {
         })?;
         let mut obstacles = self.env.obstacles().to_vec();
         let gone = obstacles.remove(i);
-        self.rebuild(obstacles, gone.bbox())?;
+        self.env = Environment::new(self.width, self.height, self.clearance, obstacles)?;
+        self.changed(gone.bbox(), Some((i, &gone)));
         self.ids.remove(i);
         Ok(gone)
     }
@@ -200,27 +201,26 @@ impl Site {
         (points, m)
     }
 
-    /// The site with `obstacles`, changed from the current ones within the box
-    /// `(lo, hi)`: a new environment and revision. With [`Site::repair_searches`], each
-    /// planner prepared on the current revision is updated for the new one where it can
-    /// ([`Planner::update`]: the grid planners repair their lattice and searches, `prm`
-    /// takes the edges that are no longer clear out of its roadmap); the others are
-    /// prepared again when next asked.
-    fn rebuild(&mut self, obstacles: Vec<Obstacle>, (lo, hi): (Point, Point)) -> Result<()> {
-        self.env = Environment::new(self.width, self.height, self.clearance, obstacles)?;
-        self.changed((lo, hi));
-        Ok(())
-    }
-
-    /// A new revision: the environment changed within the box `(lo, hi)`; with
+    /// A new revision: the environment changed within the box `(lo, hi)` (an obstacle
+    /// added after the others, or `removed`: its index before and the obstacle); with
     /// [`Site::repair_searches`], each planner prepared on the last revision is
-    /// updated for the new one where it can.
-    fn changed(&mut self, (lo, hi): (Point, Point)) {
+    /// updated for the new one where it can ([`Planner::update`]: the grid planners
+    /// repair their lattice and searches, `prm` takes the edges that are no longer
+    /// clear out of its roadmap, `tangent` its lists); the others are prepared again
+    /// when next asked.
+    fn changed(&mut self, (lo, hi): (Point, Point), removed: Option<(usize, &Obstacle)>) {
         let old = self.revision;
         self.revision += 1;
         if self.repair {
             for k in &mut self.kept {
-                if k.revision == Some(old) && k.planner.update(&self.env, lo, hi) {
+                if k.revision != Some(old) {
+                    continue; // prepared on an older revision: prepared again when asked
+                }
+                let updated = match removed {
+                    Some(gone) => k.planner.update_removed(&self.env, gone, lo, hi),
+                    None => k.planner.update(&self.env, lo, hi),
+                };
+                if updated {
                     k.revision = Some(self.revision);
                 }
             }
@@ -666,9 +666,21 @@ mod tests {
     /// when the new circle lies on the path just planned, touches another inflated
     /// obstacle exactly (gap of twice the clearance), or puts a vertex exactly at the
     /// clearance; and the kept planner is never prepared again.
-    #[test]
-    fn kept_tangent_lists_plan_like_fresh_ones_after_added_circles() {
-        let mut rng = crate::fixtures::SplitMix64(0x5EED_7A46);
+    /// One site per case (40 to 1,024 obstacles), 50 legs on it, after each leg one
+    /// change made by `change` (false: none this step); every query on the kept site
+    /// has the status and length of a fresh site's, its path clear, and the kept
+    /// planner is never prepared again.
+    fn kept_tangent_like_fresh(
+        seed: u64,
+        mut change: impl FnMut(
+            &mut Site,
+            &mut crate::fixtures::SplitMix64,
+            usize,
+            Option<&LegPlan>,
+            Point,
+        ) -> bool,
+    ) {
+        let mut rng = crate::fixtures::SplitMix64(seed);
         let options = PlanOptions::default();
         let c = 20.0;
         for case in 0..24 {
@@ -710,42 +722,8 @@ mod tests {
                 if kept.status == PlanStatus::Exact {
                     last = Some(kept);
                 }
-                // the next circle: on the last path, touching an obstacle's inflated
-                // disc, exactly at the clearance from the next start, or anywhere
-                let kind = step % 4;
-                let o = match (&last, kind) {
-                    (Some(p), 0) => {
-                        let pts = p.path.points(5.0);
-                        let q = pts[(rng.unit() * pts.len() as f64) as usize % pts.len()];
-                        circle(q.x, q.y, rng.range(0.0, 12.0))
-                    }
-                    (_, 1) => {
-                        let env = site.environment();
-                        let k = (rng.unit() * env.obstacles().len() as f64) as usize;
-                        match &env.obstacles()[k % env.obstacles().len()] {
-                            Obstacle::Circle { center, radius } => {
-                                let r = rng.range(0.0, 10.0);
-                                let u = Point::from_angle(rng.range(0.0, std::f64::consts::TAU));
-                                let q = *center + u * (radius + r + 2.0 * c);
-                                circle(q.x, q.y, r)
-                            }
-                            Obstacle::Polygon(_) => circle(side / 2.0, side / 2.0, 1.0),
-                        }
-                    }
-                    (_, 2) => {
-                        let u = Point::from_angle(rng.range(0.0, std::f64::consts::TAU));
-                        let r = rng.range(0.0, 10.0);
-                        let q = a + u * (r + c);
-                        circle(q.x, q.y, r)
-                    }
-                    _ => circle(
-                        rng.range(0.0, side),
-                        rng.range(0.0, side),
-                        rng.range(0.0, 15.0),
-                    ),
-                };
                 let before = site.revision();
-                if site.insert(o).is_err() {
+                if !change(&mut site, &mut rng, step, last.as_ref(), a) {
                     continue;
                 }
                 assert_eq!(site.revision(), before + 1);
@@ -762,5 +740,124 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A point of `plan`'s path, picked by `rng`.
+    fn on_path(plan: &LegPlan, rng: &mut crate::fixtures::SplitMix64) -> Point {
+        let pts = plan.path.points(5.0);
+        pts[(rng.unit() * pts.len() as f64) as usize % pts.len()]
+    }
+
+    /// Kept tangent lists after added circles (1,200 changes): on the path just
+    /// planned, touching another inflated obstacle exactly (a gap of twice the
+    /// clearance), exactly at the clearance from the next start, or anywhere.
+    #[test]
+    fn kept_tangent_lists_plan_like_fresh_ones_after_added_circles() {
+        let c = 20.0;
+        kept_tangent_like_fresh(0x5EED_7A46, |site, rng, step, last, a| {
+            let side = site.environment().width();
+            let o = match (last, step % 4) {
+                (Some(p), 0) => {
+                    let q = on_path(p, rng);
+                    circle(q.x, q.y, rng.range(0.0, 12.0))
+                }
+                (_, 1) => {
+                    let env = site.environment();
+                    let k = (rng.unit() * env.obstacles().len() as f64) as usize;
+                    match &env.obstacles()[k % env.obstacles().len()] {
+                        Obstacle::Circle { center, radius } => {
+                            let r = rng.range(0.0, 10.0);
+                            let u = Point::from_angle(rng.range(0.0, std::f64::consts::TAU));
+                            let q = *center + u * (radius + r + 2.0 * c);
+                            circle(q.x, q.y, r)
+                        }
+                        Obstacle::Polygon(_) => circle(side / 2.0, side / 2.0, 1.0),
+                    }
+                }
+                (_, 2) => {
+                    let u = Point::from_angle(rng.range(0.0, std::f64::consts::TAU));
+                    let r = rng.range(0.0, 10.0);
+                    let q = a + u * (r + c);
+                    circle(q.x, q.y, r)
+                }
+                _ => circle(
+                    rng.range(0.0, side),
+                    rng.range(0.0, side),
+                    rng.range(0.0, 15.0),
+                ),
+            };
+            site.insert(o).is_ok()
+        });
+    }
+
+    /// Kept tangent lists after removals and added polygons (1,200 changes): the
+    /// obstacle the last path wraps round taken away (the path gets shorter), any
+    /// obstacle taken away, a square put on the path, a triangle with a corner exactly
+    /// at the clearance from the next start, a thin long sliver (its edges sampled
+    /// more sparsely than the clearance) across the path.
+    #[test]
+    fn kept_tangent_lists_plan_like_fresh_ones_after_removals_and_polygons() {
+        let c = 20.0;
+        kept_tangent_like_fresh(0x5EED_7A47, |site, rng, step, last, a| {
+            let env = site.environment();
+            let n = env.obstacles().len();
+            let remove = |site: &mut Site, i: usize| {
+                let id = site.ids()[i];
+                site.remove(id).is_ok()
+            };
+            let poly = |v: Vec<Point>| Obstacle::Polygon(crate::geometry::Polygon::new(v));
+            match (last, step % 5) {
+                (Some(p), 0) => {
+                    let wrapped = p.path.elements.iter().find_map(|e| {
+                        match e {
+                        Element::Arc(arc) => env.obstacles().iter().position(|o| {
+                            matches!(o, Obstacle::Circle { center, .. } if *center == arc.center)
+                        }),
+                        Element::Line(_) => None,
+                    }
+                    });
+                    match wrapped {
+                        Some(i) => remove(site, i),
+                        None => n > 0 && remove(site, (rng.unit() * n as f64) as usize % n),
+                    }
+                }
+                (Some(p), 2) => {
+                    let q = on_path(p, rng);
+                    let h = rng.range(2.0, 15.0);
+                    site.insert(poly(vec![
+                        q + Point::new(-h, -h),
+                        q + Point::new(h, -h),
+                        q + Point::new(h, h),
+                        q + Point::new(-h, h),
+                    ]))
+                    .is_ok()
+                }
+                (_, 3) => {
+                    // the corner nearest `a` exactly at the clearance
+                    let u = Point::from_angle(rng.range(0.0, std::f64::consts::TAU));
+                    let q = a + u * c;
+                    let w = Point::new(-u.y, u.x);
+                    site.insert(poly(vec![
+                        q,
+                        q + u * 30.0 + w * 15.0,
+                        q + u * 30.0 - w * 15.0,
+                    ]))
+                    .is_ok()
+                }
+                (Some(p), 4) => {
+                    let q = on_path(p, rng);
+                    let u = Point::from_angle(rng.range(0.0, std::f64::consts::TAU));
+                    let w = Point::new(-u.y, u.x);
+                    // long enough on the small sites to leave the long edges without
+                    // blocking discs (past 256 samples); shorter on the large ones,
+                    // where a sliver across the site makes every query prove it
+                    // infeasible by exhausting the tangent graph (minutes)
+                    let l = rng.range(100.0, if env.width() < 1000.0 { 3_000.0 } else { 600.0 });
+                    site.insert(poly(vec![q - u * l, q + u * l, q + u * l + w * 0.5]))
+                        .is_ok()
+                }
+                _ => n > 0 && remove(site, (rng.unit() * n as f64) as usize % n),
+            }
+        });
     }
 }

@@ -217,6 +217,20 @@ pub trait Planner: Send {
     fn update(&mut self, _env: &Environment, _lo: Point, _hi: Point) -> bool {
         false
     }
+
+    /// [`Planner::update`] for the change that took obstacle `index` (`gone`, within the
+    /// box `(lo, hi)`) away from the environment it was prepared on (the later obstacles
+    /// moved down by one): a planner that needs to know which one overrides it; the
+    /// default is [`Planner::update`].
+    fn update_removed(
+        &mut self,
+        env: &Environment,
+        (_index, _gone): (usize, &crate::env::Obstacle),
+        lo: Point,
+        hi: Point,
+    ) -> bool {
+        self.update(env, lo, hi)
+    }
 }
 
 /// `SplitMix64` step: mixes a seed with a stream index into a new seed.

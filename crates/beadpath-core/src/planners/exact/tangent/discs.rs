@@ -101,6 +101,22 @@ impl DiscGrid {
         }
     }
 
+    /// Take disc `k` (centre `center`) out of its cell's list, the others of the cell
+    /// kept in their order; false when the cell does not hold it.
+    pub(super) fn remove(&mut self, k: u32, center: Point) -> bool {
+        let (i, j) = self.cell(center);
+        let cell = j * self.nx + i;
+        let (lo, hi) = (self.start[cell] as usize, self.start[cell + 1] as usize);
+        let Some(at) = self.items[lo..hi].iter().position(|&d| d == k) else {
+            return false;
+        };
+        self.items.remove(lo + at);
+        for s in &mut self.start[cell + 1..] {
+            *s -= 1;
+        }
+        true
+    }
+
     /// True when `p` lies inside the cells' extent (its cell holds it unclamped).
     pub(super) fn holds(&self, p: Point) -> bool {
         p.x >= 0.0

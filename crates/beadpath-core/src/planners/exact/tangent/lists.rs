@@ -4,7 +4,7 @@
 
 use super::bitangent::{tangent, OrientedCircle};
 use super::coverage::{next_bit, Coverage, BINS, BIN_SLACK};
-use super::scene::{Cand, Scene};
+use super::scene::{Cand, Changed, Scene};
 use super::search::NONE;
 use crate::env::Environment;
 use crate::geometry::Point;
@@ -503,26 +503,44 @@ impl ListCache {
         }
     }
 
-    /// Make the lists those of `scene` after its wrap disc `k` was added
-    /// ([`Scene::add_last_circle`], with the `extra` rings of its radius), as if built
-    /// on it: a list that has visited the disc's bucket cell, or comes within `extra`
-    /// rings of it (whose tangents and coverage it would change) is dropped, to
-    /// be built again when next needed; a list that has not would find it in a ring
-    /// still to visit, so it stays, but every tangent of it judged clear that passes
-    /// within the new disc's radius is judged again by the search. (A tangent judged
+    /// Make the lists those of `scene` after an obstacle was added
+    /// ([`Scene::add_last`], its discs and the `extra` rings of their radius), as if
+    /// built on it: a list that has visited one of the discs' bucket cells, or comes
+    /// within `extra` rings of it (whose tangents and coverage it would change), is
+    /// dropped, to be built again when next needed; a list that has not would find
+    /// them in a ring still to visit, so it stays, but every tangent of it judged clear
+    /// that meets the obstacle's zone is judged again by the search. (A tangent judged
     /// blocked stays so: an obstacle added blocks, it never clears.) The lists dropped.
-    pub(super) fn note_added(&mut self, scene: &Scene, (k, extra): (u32, usize)) -> usize {
-        let disc = scene.discs[k as usize];
+    pub(super) fn note_added(&mut self, scene: &Scene, changed: &Changed) -> usize {
         self.of.resize(2 * scene.discs.len(), NONE);
-        // a margin far above the rounding of the distances, far below any length
-        let reach = disc.radius + 1e-6 * (1.0 + disc.radius);
-        let cell = scene.grid.cell(disc.center);
+        self.note(scene, changed, CLEAR)
+    }
+
+    /// Make the lists those of `scene` after an obstacle was taken away
+    /// ([`Scene::remove`]): a list whose visited square, grown by the largest wrap
+    /// radius, meets the obstacle's zone is dropped (it may hold a tangent to its
+    /// discs or bins they closed, or have left out a tangent whose end the obstacle
+    /// made unclear: such an end lies on a visited disc's circle); any other stays,
+    /// every tangent of it judged blocked that meets the zone judged again (it may be
+    /// clear now). The lists dropped.
+    pub(super) fn note_removed(&mut self, scene: &Scene, changed: &Changed) -> usize {
+        self.note(scene, changed, BLOCKED)
+    }
+
+    /// The lists the change reaches ([`TanList::note_changed`]) dropped, the verdicts
+    /// `stale` of the others' tangents that meet the zone reset: the lists dropped.
+    fn note(&mut self, scene: &Scene, changed: &Changed, stale: u8) -> usize {
+        let cells: Vec<(usize, usize)> = changed
+            .discs
+            .iter()
+            .map(|&k| scene.grid.cell(scene.discs[k as usize].center))
+            .collect();
         let mut dropped = 0;
         for list in &mut self.lists {
             if list.rings == 0 {
                 continue; // dropped before
             }
-            if list.note_added(scene, (disc, cell), extra, reach) {
+            if list.note_changed(scene, (&cells, changed), stale) {
                 // the source disc's slot: lists of the cache all have one
                 let slot = list.skip as usize * 2 + usize::from(list.ccw);
                 self.of[slot] = NONE;
@@ -532,35 +550,43 @@ impl ListCache {
         }
         let before = self.points.len();
         self.points
-            .retain_mut(|p| !p.list.note_added(scene, (disc, cell), extra, reach));
+            .retain_mut(|p| !p.list.note_changed(scene, (&cells, changed), stale));
         dropped + (before - self.points.len())
     }
 }
 
 impl TanList {
-    /// [`ListCache::note_added`] for this list (visited at least one ring): true when
-    /// it must be dropped (it visited the new disc's bucket cell `cell`, or comes within
-    /// `extra` rings of it); else every tangent judged clear that passes within `reach`
-    /// of the disc's centre is judged again.
-    fn note_added(
+    /// [`ListCache::note_added`] (`stale` = `CLEAR`) and [`ListCache::note_removed`]
+    /// (`stale` = `BLOCKED`) for this list (visited at least one ring): true when it
+    /// must be dropped (an addition: it visited one of the bucket `cells` of the
+    /// changed discs, or comes within the change's `extra` rings of one; a removal:
+    /// its visited square grown by [`Scene::max_wrap`] meets the zone); else every
+    /// tangent whose verdict is `stale` and that meets the change's zone is judged
+    /// again.
+    fn note_changed(
         &mut self,
         scene: &Scene,
-        (disc, (ci, cj)): (super::discs::Disc, (usize, usize)),
-        extra: usize,
-        reach: f64,
+        (cells, changed): (&[(usize, usize)], &Changed),
+        stale: u8,
     ) -> bool {
         let (li, lj) = scene.grid.cell(self.center);
-        if ci.abs_diff(li).max(cj.abs_diff(lj)) < self.rings + extra {
+        let reached = if stale == BLOCKED {
+            let (lo, hi) = self.visited_box(scene, scene.max_wrap);
+            changed.zone.meets_box(lo, hi)
+        } else {
+            cells
+                .iter()
+                .any(|&(ci, cj)| ci.abs_diff(li).max(cj.abs_diff(lj)) < self.rings + changed.extra)
+        };
+        if reached {
             return true;
         }
         // every tangent lies within its length and the source's radius of the centre
-        if self.center.dist(disc.center) > self.longest + self.radius + reach {
+        if changed.zone.dist_point(self.center) > self.longest + self.radius {
             return false;
         }
         for (t, seg) in self.tans.iter().zip(&mut self.seg) {
-            if *seg == CLEAR
-                && crate::geometry::Segment::new(t.from, t.to).dist_point(disc.center) <= reach
-            {
+            if *seg == stale && changed.zone.meets(t.from, t.to) {
                 *seg = UNKNOWN;
             }
         }
@@ -569,6 +595,30 @@ impl TanList {
 }
 
 impl TanList {
+    /// The box of the bucket cells this list has visited, grown by `by` (unbounded on
+    /// a side where the square reaches the grid's border: a border cell also holds the
+    /// centres clamped into it).
+    fn visited_box(&self, scene: &Scene, by: f64) -> (Point, Point) {
+        let g = &scene.grid;
+        let (li, lj) = g.cell(self.center);
+        let r = self.rings.saturating_sub(1);
+        let side = |c: usize, n: usize| {
+            let lo = if c <= r {
+                f64::NEG_INFINITY
+            } else {
+                (c - r) as f64 * g.size - by
+            };
+            let hi = if c + r + 1 >= n {
+                f64::INFINITY
+            } else {
+                (c + r + 1) as f64 * g.size + by
+            };
+            (lo, hi)
+        };
+        let ((x0, x1), (y0, y1)) = (side(li, g.nx), side(lj, g.ny));
+        (Point::new(x0, y0), Point::new(x1, y1))
+    }
+
     /// The empty stand-in of a list dropped from the cache (its memory given back).
     fn dropped() -> Self {
         Self {

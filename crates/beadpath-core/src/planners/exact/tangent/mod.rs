@@ -102,6 +102,12 @@ pub struct TangentPlanner {
 }
 
 impl TangentPlanner {
+    /// Let the scene and its lists go (the next plan prepares again).
+    fn forget(&mut self) {
+        self.scene = None;
+        self.lists = ListCache::default();
+    }
+
     /// A planner wrapping small obstacles at `min_radius` (0 = the clearance).
     #[must_use]
     pub fn new(min_radius: f64) -> Self {
@@ -159,23 +165,42 @@ impl Planner for TangentPlanner {
         Ok(())
     }
 
-    /// A circle added after the others ([`crate::site::Site::insert`]) joins the
-    /// scene, and only the lists that have visited its bucket cell are built again
-    /// (`ListCache::note_added`); any other change prepares the scene again.
+    /// An obstacle added after the others ([`crate::site::Site::insert`], a circle or a
+    /// polygon) joins the scene, and only the lists that have visited its bucket cells
+    /// are built again (`ListCache::note_added`); any other change but a removal
+    /// ([`Planner::update_removed`]) prepares the scene again.
     fn update(&mut self, env: &Environment, _lo: Point, _hi: Point) -> bool {
         let Some(scene) = self.scene.as_mut() else {
             return false;
         };
-        match scene.add_last_circle(env, self.min_radius) {
-            Some(added) => {
-                self.lists.note_added(scene, added);
-                true
-            }
-            None => {
-                self.scene = None;
-                self.lists = ListCache::default();
-                false
-            }
+        if let Some(changed) = scene.add_last(env, self.min_radius) {
+            self.lists.note_added(scene, &changed);
+            true
+        } else {
+            self.forget();
+            false
+        }
+    }
+
+    /// An obstacle taken away ([`crate::site::Site::remove`]) leaves the scene (its
+    /// discs out of the bucket grid, the others keeping their indices), and only the
+    /// lists it could have changed are built again (`ListCache::note_removed`).
+    fn update_removed(
+        &mut self,
+        env: &Environment,
+        (index, gone): (usize, &crate::env::Obstacle),
+        _lo: Point,
+        _hi: Point,
+    ) -> bool {
+        let Some(scene) = self.scene.as_mut() else {
+            return false;
+        };
+        if let Some(changed) = scene.remove(env, index, gone) {
+            self.lists.note_removed(scene, &changed);
+            true
+        } else {
+            self.forget();
+            false
         }
     }
 

@@ -94,61 +94,9 @@ impl Scene {
     }
 
     pub(super) fn build(env: &Environment, min_radius: f64) -> Self {
-        let c = env.clearance();
-        let shrink = |r: f64| (r * (1.0 - REL_SHRINK) - ABS_SHRINK).max(0.0);
         let mut discs = Vec::with_capacity(env.obstacles().len());
         for (k, o) in env.obstacles().iter().enumerate() {
-            let obstacle = k as u32;
-            match o {
-                Obstacle::Circle { center, radius } => {
-                    // a point with no clearance still forbids touching it (`keeps_clearance`
-                    // asks d > 0): it is wrapped at the least radius and blocks nothing
-                    let r = radius + c;
-                    discs.push(Disc {
-                        center: *center,
-                        radius: wrap_radius(r.max(min_radius)),
-                        block: shrink(r),
-                        obstacle,
-                        wraps: true,
-                    });
-                }
-                Obstacle::Polygon(poly) => {
-                    let v = &poly.vertices;
-                    let n = v.len();
-                    let orient = poly.signed_area().signum();
-                    for i in 0..n {
-                        let (a, b, d) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
-                        let convex = (b - a).cross(d - b) * orient > 0.0;
-                        discs.push(Disc {
-                            center: b,
-                            radius: wrap_radius(c.max(min_radius)),
-                            block: shrink(c),
-                            obstacle,
-                            wraps: convex,
-                        });
-                        // blocking-only discs along the edge b-d, spaced <= c
-                        if c > 0.0 {
-                            let len = b.dist(d);
-                            let m = ((len / c).ceil() as usize).min(MAX_EDGE_SAMPLES);
-                            for s in 1..m {
-                                let t = s as f64 / m as f64;
-                                // spacing len/m; a disc of radius c still covers the
-                                // edge band when len/m <= c, else it is only a hint
-                                let block = if len / m as f64 <= c { shrink(c) } else { 0.0 };
-                                if block > 0.0 {
-                                    discs.push(Disc {
-                                        center: b + (d - b) * t,
-                                        radius: 0.0,
-                                        block,
-                                        obstacle,
-                                        wraps: false,
-                                    });
-                                }
-                            }
-                        }
-                    }
-                }
-            }
+            push_discs(&mut discs, o, k as u32, env.clearance(), min_radius);
         }
         let max_wrap = discs
             .iter()
@@ -171,7 +119,10 @@ impl Scene {
             .filter(|d| d.wraps && d.radius > 0.0)
             .map(|d| d.radius)
             .fold(f64::INFINITY, f64::min);
-        let bins = BinTables::for_site(env.width().hypot(env.height()), rho.min(c.max(1e-9)));
+        let bins = BinTables::for_site(
+            env.width().hypot(env.height()),
+            rho.min(env.clearance().max(1e-9)),
+        );
         Self {
             discs,
             grid,
@@ -188,54 +139,110 @@ impl Scene {
     }
 
     /// Make this the scene of `env`, the environment it was built from with one more
-    /// obstacle after the others: a circle, whose wrap disc is added (bucketed at the
-    /// end of its cell, as a build would). Returns the disc's index (the last) and the
-    /// rings its radius adds to the reach of a list's visited square: a list built
-    /// before rests on every unvisited disc having its centre outside that square and a
-    /// wrap radius of at most [`Scene::max_wrap`], so a larger disc counts as inside the
-    /// square when it lies within that many more rings ([`ListCache::note_added`]).
-    /// `None`, with the scene unchanged, when the change is not that: then build again.
+    /// obstacle after the others (a circle or a polygon), whose discs are added
+    /// (bucketed at the end of their cells, as a build would). Returns what changed,
+    /// with the rings by which the new discs' radius adds to the reach of a list's
+    /// visited square: a list built before rests on every unvisited disc having its
+    /// centre outside that square and a wrap radius of at most [`Scene::max_wrap`],
+    /// so a larger disc counts as inside the square when it lies within that many more
+    /// rings ([`ListCache::note_added`]). `None`, with the scene unchanged, when the
+    /// change is not that: then build again.
     ///
     /// [`ListCache::note_added`]: super::lists::ListCache::note_added
-    pub(super) fn add_last_circle(
-        &mut self,
-        env: &Environment,
-        min_radius: f64,
-    ) -> Option<(u32, usize)> {
+    pub(super) fn add_last(&mut self, env: &Environment, min_radius: f64) -> Option<Changed> {
         if env.obstacles().len() != self.obstacles + 1
             || env.width() != self.width
             || env.height() != self.height
         {
             return None;
         }
-        let Some(Obstacle::Circle { center, radius }) = env.obstacles().last() else {
-            return None;
-        };
-        let r = radius + env.clearance();
-        let disc = Disc {
-            center: *center,
-            radius: wrap_radius(r.max(min_radius)),
-            block: (r * (1.0 - REL_SHRINK) - ABS_SHRINK).max(0.0),
-            obstacle: u32::try_from(self.obstacles).ok()?,
-            wraps: true,
-        };
-        // a centre outside the cells is clamped into a border cell, whose ring is never
-        // farther from a source than the centre's own: the lists' test below still
-        // holds, and the rings visited from now on are visited whole
-        self.grid.outside |= !self.grid.holds(disc.center);
-        let k = u32::try_from(self.discs.len()).ok()?;
-        let extra = if disc.radius > self.max_wrap {
-            ((disc.radius - self.max_wrap) / self.grid.size).ceil() as usize
+        let o = env.obstacles().last()?;
+        let obstacle = u32::try_from(self.obstacles).ok()?;
+        let first = self.discs.len();
+        let mut added = Vec::new();
+        push_discs(&mut added, o, obstacle, env.clearance(), min_radius);
+        u32::try_from(first + added.len()).ok()?;
+        let widest = added
+            .iter()
+            .filter(|d| d.wraps)
+            .map(|d| d.radius)
+            .fold(0.0, f64::max);
+        let extra = if widest > self.max_wrap {
+            ((widest - self.max_wrap) / self.grid.size).ceil() as usize
         } else {
             0
         };
-        self.max_wrap = self.max_wrap.max(disc.radius);
-        self.discs.push(disc);
-        self.grid.insert(k, disc.center);
-        self.max_reach = self.max_reach.max(disc.radius).max(disc.block);
+        self.max_wrap = self.max_wrap.max(widest);
+        for (i, disc) in added.into_iter().enumerate() {
+            // a centre outside the cells is clamped into a border cell, whose ring is
+            // never farther from a source than the centre's own: the lists' test still
+            // holds, and the rings visited from now on are visited whole
+            self.grid.outside |= !self.grid.holds(disc.center);
+            let reach = if disc.wraps {
+                disc.radius.max(disc.block)
+            } else {
+                disc.block
+            };
+            self.max_reach = self.max_reach.max(reach);
+            self.grid.insert((first + i) as u32, disc.center);
+            self.discs.push(disc);
+        }
         self.obstacles += 1;
         self.env_id = env.id();
-        Some((k, extra))
+        Some(Changed {
+            discs: (first as u32..self.discs.len() as u32).collect(),
+            extra,
+            zone: Zone::of(o, env.clearance()),
+        })
+    }
+
+    /// Make this the scene of `env`, the environment it was built from without its
+    /// obstacle `index` (`gone`, the later ones moved down by one): the obstacle's
+    /// discs leave the bucket grid and stay in the disc list as discs that neither wrap
+    /// nor block (so the other discs keep their indices). Returns what changed; `None`,
+    /// with the scene unchanged, when the change is not that.
+    pub(super) fn remove(
+        &mut self,
+        env: &Environment,
+        index: usize,
+        gone: &Obstacle,
+    ) -> Option<Changed> {
+        if env.obstacles().len() + 1 != self.obstacles
+            || index >= self.obstacles
+            || env.width() != self.width
+            || env.height() != self.height
+        {
+            return None;
+        }
+        let index = u32::try_from(index).ok()?;
+        let mine: Vec<u32> = (0..self.discs.len() as u32)
+            .filter(|&k| self.discs[k as usize].obstacle == index)
+            .collect();
+        for &k in &mine {
+            let disc = &mut self.discs[k as usize];
+            if !self.grid.remove(k, disc.center) {
+                return None; // not reached: every disc of the scene is bucketed
+            }
+            *disc = Disc {
+                center: disc.center,
+                radius: 0.0,
+                block: 0.0,
+                obstacle: u32::MAX,
+                wraps: false,
+            };
+        }
+        for disc in &mut self.discs {
+            if disc.obstacle != u32::MAX && disc.obstacle > index {
+                disc.obstacle -= 1;
+            }
+        }
+        self.obstacles -= 1;
+        self.env_id = env.id();
+        Some(Changed {
+            discs: mine,
+            extra: 0,
+            zone: Zone::of(gone, env.clearance()),
+        })
     }
 
     /// Visit ring `r` of the bucket grid around the cell of `center` (the cells at
@@ -518,5 +525,158 @@ impl Scene {
             .min(rooms[2] * inv[2][b])
             .min(rooms[3] * inv[3][b]);
         (d * (1.0 - 1e-12) - 1e-9).max(0.0)
+    }
+}
+
+/// The discs of obstacle `o` (index `obstacle`, clearance `c`), pushed onto `discs`:
+/// an inflated circle's wrap disc, or a polygon's corner discs (wrapped at convex
+/// corners) and the blocking discs along its edges.
+fn push_discs(discs: &mut Vec<Disc>, o: &Obstacle, obstacle: u32, c: f64, min_radius: f64) {
+    let shrink = |r: f64| (r * (1.0 - REL_SHRINK) - ABS_SHRINK).max(0.0);
+    match o {
+        Obstacle::Circle { center, radius } => {
+            // a point with no clearance still forbids touching it (`keeps_clearance`
+            // asks d > 0): it is wrapped at the least radius and blocks nothing
+            let r = radius + c;
+            discs.push(Disc {
+                center: *center,
+                radius: wrap_radius(r.max(min_radius)),
+                block: shrink(r),
+                obstacle,
+                wraps: true,
+            });
+        }
+        Obstacle::Polygon(poly) => {
+            let v = &poly.vertices;
+            let n = v.len();
+            let orient = poly.signed_area().signum();
+            for i in 0..n {
+                let (a, b, d) = (v[(i + n - 1) % n], v[i], v[(i + 1) % n]);
+                let convex = (b - a).cross(d - b) * orient > 0.0;
+                discs.push(Disc {
+                    center: b,
+                    radius: wrap_radius(c.max(min_radius)),
+                    block: shrink(c),
+                    obstacle,
+                    wraps: convex,
+                });
+                // blocking-only discs along the edge b-d, spaced <= c
+                if c > 0.0 {
+                    let len = b.dist(d);
+                    let m = ((len / c).ceil() as usize).min(MAX_EDGE_SAMPLES);
+                    for s in 1..m {
+                        let t = s as f64 / m as f64;
+                        // spacing len/m; a disc of radius c still covers the
+                        // edge band when len/m <= c, else it is only a hint
+                        let block = if len / m as f64 <= c { shrink(c) } else { 0.0 };
+                        if block > 0.0 {
+                            discs.push(Disc {
+                                center: b + (d - b) * t,
+                                radius: 0.0,
+                                block,
+                                obstacle,
+                                wraps: false,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// What an obstacle added to a scene, or taken from it, changed: its scene discs, the
+/// rings its radius adds to a list's visited square ([`Scene::add_last`]), and the
+/// zone that holds every point within the clearance of it.
+#[derive(Clone, Debug)]
+pub(super) struct Changed {
+    pub(super) discs: Vec<u32>,
+    pub(super) extra: usize,
+    pub(super) zone: Zone,
+}
+
+/// A region that holds every point within the clearance of one obstacle, with a margin
+/// far above the rounding of the distances and far below any length.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Zone {
+    /// The points within `reach` of `center` (an inflated circle).
+    Disc { center: Point, reach: f64 },
+    /// The points of the box (a polygon's box grown by the clearance).
+    Box { lo: Point, hi: Point },
+}
+
+impl Zone {
+    fn of(o: &Obstacle, c: f64) -> Self {
+        let margin = |r: f64| 1e-6 * (1.0 + r);
+        match o {
+            Obstacle::Circle { center, radius } => {
+                let r = wrap_radius(radius + c);
+                Self::Disc {
+                    center: *center,
+                    reach: r + margin(r),
+                }
+            }
+            Obstacle::Polygon(_) => {
+                let (lo, hi) = o.bbox();
+                let m = c + margin(c + (hi - lo).norm());
+                Self::Box {
+                    lo: lo - Point::new(m, m),
+                    hi: hi + Point::new(m, m),
+                }
+            }
+        }
+    }
+
+    /// The least distance from `p` to the zone (0 inside).
+    pub(super) fn dist_point(&self, p: Point) -> f64 {
+        match *self {
+            Self::Disc { center, reach } => (p.dist(center) - reach).max(0.0),
+            Self::Box { lo, hi } => {
+                let dx = (lo.x - p.x).max(p.x - hi.x).max(0.0);
+                let dy = (lo.y - p.y).max(p.y - hi.y).max(0.0);
+                dx.hypot(dy)
+            }
+        }
+    }
+
+    /// True when the box `(lo, hi)` (its sides may be infinite) may meet the zone.
+    pub(super) fn meets_box(&self, lo: Point, hi: Point) -> bool {
+        match *self {
+            Self::Disc { center, reach } => {
+                let dx = (lo.x - center.x).max(center.x - hi.x).max(0.0);
+                let dy = (lo.y - center.y).max(center.y - hi.y).max(0.0);
+                dx.hypot(dy).partial_cmp(&reach) != Some(std::cmp::Ordering::Greater)
+            }
+            Self::Box { lo: a, hi: b } => !(a.x > hi.x || b.x < lo.x || a.y > hi.y || b.y < lo.y),
+        }
+    }
+
+    /// True when the segment `a`-`b` may meet the zone (never false when it does).
+    pub(super) fn meets(&self, a: Point, b: Point) -> bool {
+        match *self {
+            Self::Disc { center, reach } => {
+                crate::geometry::Segment::new(a, b).dist_point(center) <= reach
+            }
+            Self::Box { lo, hi } => {
+                // clip the segment's parameter range to the box's slabs
+                let (mut t0, mut t1) = (0.0f64, 1.0f64);
+                for (p, d, l, h) in [(a.x, b.x - a.x, lo.x, hi.x), (a.y, b.y - a.y, lo.y, hi.y)] {
+                    if d == 0.0 {
+                        if p < l || p > h {
+                            return false;
+                        }
+                    } else {
+                        let (u, v) = ((l - p) / d, (h - p) / d);
+                        let (u, v) = if u <= v { (u, v) } else { (v, u) };
+                        t0 = t0.max(u);
+                        t1 = t1.min(v);
+                        if t0 > t1 {
+                            return false;
+                        }
+                    }
+                }
+                true
+            }
+        }
     }
 }
