@@ -9,18 +9,20 @@ from __future__ import annotations
 
 import re
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
-
-import numpy as np
 
 from beadpath import _core
 from beadpath.errors import InvalidInputError, ResourceLimitError
 from beadpath.primitives import core_ids, core_inputs
+from beadpath.scalars import is_flag, is_real, is_whole
 from beadpath.scene import Scene, check_seed
 from beadpath.toolpath import TOOLPATH_FORMAT, Elements, LegResult, PlanResult, Toolpath
 
-if TYPE_CHECKING:  # imported where a print is planned: a plan's start-up skips it
+if TYPE_CHECKING:  # imported where used: a plan's start-up skips numpy and the print's result
+    import numpy as np
+
     from beadpath.print_result import PrintResult
 
 __all__ = [
@@ -140,7 +142,7 @@ def _number(name: str, value: Any, *, lenient: bool = True) -> float | None:
     ``lenient`` also takes what ``float()`` reads (``"5"``), as these options always have."""
     if value is None:
         return None
-    if not isinstance(value, bool) and isinstance(value, (int, float, np.integer, np.floating)):
+    if is_real(value):
         return float(value)
     number = _float_or_none(value) if lenient else None
     if number is None:
@@ -191,7 +193,7 @@ def _leg_options(
 _OBSTACLE_NUMBER = re.compile(r"\bobstacle (\d+)\b")
 
 
-def _renumber(reason: str, ids: np.ndarray | None) -> str:
+def _renumber(reason: str, ids: Sequence[int] | None) -> str:
     """``reason`` with the core's obstacle numbers as the scene's ids (see
     :func:`beadpath.primitives.core_ids`); as it is when they agree."""
     if ids is None or not reason:
@@ -287,7 +289,7 @@ def plan(
     return _plan_result(scene, raw, seed, None if plain else core_ids(scene))
 
 
-def _plan_result(scene: Scene, raw: tuple[Any, ...], seed: int, ids: np.ndarray | None) -> PlanResult:
+def _plan_result(scene: Scene, raw: tuple[Any, ...], seed: int, ids: Sequence[int] | None) -> PlanResult:
     """The :class:`PlanResult` of the binding's answer to a structure plan (``_core.plan``,
     ``_core.Site.plan``): obstacle numbers in reasons made the scene's ids by ``ids``."""
     (
@@ -303,10 +305,11 @@ def _plan_result(scene: Scene, raw: tuple[Any, ...], seed: int, ids: np.ndarray 
         tp_points,
         tp_packed,
     ) = raw
-    # The binding made these objects (floats, (x, y) tuples, str, (k, 2) float64 arrays,
+    # The binding made these objects (floats, (x, y) tuples, str, (k, 2) float64 rows,
     # fresh dicts) for this call alone: used as they are, no conversions. Each leg is
     # LegResult's fields after ``index``, in order; the elements are packed rows,
-    # decoded when first read.
+    # decoded when first read. ``_core.plan``'s rows are buffers, made numpy arrays
+    # when first read (``toolpath.PointRows``), a ``Site``'s are arrays.
     legs = [
         LegResult(
             i, start, goal, st, _renumber(why, ids), points, Elements(packed), m, stats, t, t_smooth, cause
@@ -397,7 +400,7 @@ MAX_GRID_CELLS = 4 * 1024**3 // 26
 
 
 def _flag(field: str, value: Any) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
+    if not is_flag(value):
         raise InvalidInputError.of(field, repr(value), "must be True or False")
     return bool(value)
 
@@ -411,6 +414,8 @@ def _name(field: str, value: Any) -> str:
 def _occupancy(occupancy: Any) -> np.ndarray:
     """``occupancy`` as a C-contiguous bool array, its shape, size and dtype checked
     before anything is copied: bool, or integers / floats that are all 0 or 1."""
+    import numpy as np
+
     if not isinstance(occupancy, np.ndarray):
         try:
             occupancy = np.asarray(occupancy)
@@ -455,10 +460,12 @@ def _cell(field: str, c: Any) -> tuple[int, int]:
 
 def _whole(v: Any) -> bool:
     # a negative cell is the core's to name ("outside the grid"), as any cell outside
-    return not isinstance(v, (bool, np.bool_)) and isinstance(v, (int, np.integer)) and -(2**63) <= v < 2**63
+    return is_whole(v) and -(2**63) <= v < 2**63
 
 
 def _grid_result(raw: dict[str, Any]) -> GridPathResult:
+    import numpy as np
+
     cells = raw["cells"]
     return GridPathResult(
         status=raw["status"],
@@ -503,6 +510,8 @@ def plan_print(
     >>> r.status, len(r.layers), r.summary["after_join"]["starts"]
     ('exact', 3, 6)
     """
+    import numpy as np
+
     from beadpath.primitives import layer_groups
 
     if not isinstance(scene, Scene):

@@ -39,9 +39,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, NamedTuple
 
-import numpy as np
+if TYPE_CHECKING:  # numpy is imported where an array is made: a plan's command line skips it
+    import numpy as np
 
-if TYPE_CHECKING:
     from beadpath.scene import Polyline, Raster, Region, Scene
 
 __all__ = [
@@ -113,6 +113,7 @@ def check_regions(regions: Sequence[Region]) -> tuple[str, str, str] | None:
 
 def _region_pieces(r: Region) -> list[np.ndarray]:
     """The region's constrained Delaunay triangles (corners: its own vertices)."""
+    import numpy as np
     import shapely
 
     if not r.holes:
@@ -145,6 +146,8 @@ def _arc_band(
     cx: float, cy: float, radius: float, start: float, sweep: float, half: float
 ) -> list[np.ndarray]:
     """Polygons around the band of half-width ``half`` along an arc (each spans <= pi/2)."""
+    import numpy as np
+
     outer = (radius + half) * (1.0 + GROW) + GROW
     inner = max((radius - half) * (1.0 - GROW) - GROW, 0.0)
     pieces = max(1, math.ceil(abs(sweep) / (math.pi / 2)))
@@ -174,6 +177,8 @@ def _arc_band(
 
 def _polyline_parts(pl: Polyline) -> tuple[list[list[float]], list[np.ndarray]]:
     """Discs and polygons whose union is (around) the band of the thick polyline."""
+    import numpy as np
+
     half = pl.width / 2.0
     pts = [tuple(p) for p in pl.points]
     circles = [[x, y, half] for x, y in pts]
@@ -214,6 +219,8 @@ def raster_rectangles(cells: np.ndarray) -> np.ndarray:
     """The occupied cells of a boolean ``(rows, cols)`` array as rectangles ``[c0, r0, c1,
     r1]`` (half-open cell ranges): the runs of each row, equal runs of consecutive rows
     joined. The rectangles do not overlap and cover the occupied cells exactly."""
+    import numpy as np
+
     rows, cols = cells.shape
     pad = np.zeros((rows, cols + 2), np.int8)
     pad[:, 1:-1] = cells
@@ -233,6 +240,8 @@ def raster_rectangles(cells: np.ndarray) -> np.ndarray:
 
 def _raster_parts(r: Raster) -> list[np.ndarray]:
     """The raster's rectangles as 4-point polygons in scene coordinates."""
+    import numpy as np
+
     rect = raster_rectangles(r.occupied()).astype(np.float64) * r.resolution
     u0, v0, u1, v1 = rect.T
     corners_u = np.stack((u0, u1, u1, u0), axis=1)
@@ -254,18 +263,22 @@ def _meets(z: tuple[float, float] | None, band: tuple[float, float] | None) -> b
 def kept(scene: Scene) -> dict[str, np.ndarray]:
     """Per obstacle list, which obstacles meet the scene's band of heights
     (:meth:`Scene.height_band`: the structure's, or for a print all its layers')."""
-    return _kept_in(scene, scene.height_band())
+    import numpy as np
+
+    return {kind: np.array(mask, bool) for kind, mask in _kept_in(scene, scene.height_band()).items()}
 
 
-def _kept_in(scene: Scene, band: tuple[float, float] | None) -> dict[str, np.ndarray]:
+def _kept_in(scene: Scene, band: tuple[float, float] | None) -> dict[str, list[bool]]:
+    """:func:`kept`'s masks as lists (no numpy: a plan's command line skips it)."""
     obs = scene.obstacles
-    keep: dict[str, np.ndarray] = {}
+    keep: dict[str, list[bool]] = {}
     for kind in KIND_CODES:
-        mask = np.ones(len(getattr(obs, kind)), bool)
+        mask = [True] * len(getattr(obs, kind))
         if band is not None:
             for src in obs.sources:
                 if src.kind == kind and not _meets(src.z, band):
-                    mask[src.first : src.first + src.count] = False
+                    span = slice(src.first, src.first + src.count)
+                    mask[span] = [False] * len(mask[span])
         keep[kind] = mask
     return keep
 
@@ -295,6 +308,8 @@ def layer_groups(scene: Scene, layers: int, lift: float) -> list[LayerGroup]:
 
     >>> # for layers, keep, travel_keep in layer_groups(scene, scene.layer_count(), scene.lift_height()): ...
     """
+    import numpy as np
+
     from beadpath.errors import InvalidInputError
     from beadpath.scene import MAX_LAYERS
 
@@ -360,6 +375,8 @@ def _masks_of(
 ) -> dict[str, np.ndarray]:
     """Per list, a (segments, obstacles) array: True where no source of the obstacle
     misses the segment (``meets[j, i]`` False: source ``i`` of ``sized`` misses segment ``j``)."""
+    import numpy as np
+
     out: dict[str, np.ndarray] = {}
     for kind, mask in full.items():
         idx = [i for i, (src, _) in enumerate(sized) if src.kind == kind]
@@ -378,48 +395,51 @@ def _masks_of(
 
 
 def core_inputs(
-    scene: Scene, keep: dict[str, np.ndarray] | None = None
+    scene: Scene, keep: dict[str, Sequence[bool]] | None = None
 ) -> tuple[list[Any], list[Any], tuple[list[Any], list[Any], list[Any]]]:
     """What the core plans among: the circles, the polygons and the site obstacles
     ``(regions, polylines, rasters)`` that meet the band of heights (or those ``keep``
-    says, per list a boolean mask as :func:`kept` and :func:`layer_groups` give), as the
-    core's binding reads them (the core lowers the site obstacles itself)."""
+    says, per list a boolean mask as :func:`kept` and :func:`layer_groups` give, an array
+    or a list), as the core's binding reads them (the core lowers the site obstacles
+    itself)."""
     obs = scene.obstacles
-    keep = kept(scene) if keep is None else keep
-    circles = [obs.circles[i] for i in np.flatnonzero(keep["circles"])]
-    polygons = [obs.polygons[i] for i in np.flatnonzero(keep["polygons"])]
-    regions = [(obs.regions[i].outer, obs.regions[i].holes) for i in np.flatnonzero(keep["regions"])]
+    keep = _kept_in(scene, scene.height_band()) if keep is None else keep
+    circles = list(itertools.compress(obs.circles, keep["circles"]))
+    polygons = list(itertools.compress(obs.polygons, keep["polygons"]))
+    regions = [(r.outer, r.holes) for r in itertools.compress(obs.regions, keep["regions"])]
     polylines = [
-        (p.points, p.width, p.bulges, p.closed)
-        for p in (obs.polylines[i] for i in np.flatnonzero(keep["polylines"]))
+        (p.points, p.width, p.bulges, p.closed) for p in itertools.compress(obs.polylines, keep["polylines"])
     ]
     rasters = [
         (r.origin[0], r.origin[1], r.resolution, r.yaw, r.rows, r.cols, r.packed())
-        for r in (obs.rasters[i] for i in np.flatnonzero(keep["rasters"]))
+        for r in itertools.compress(obs.rasters, keep["rasters"])
     ]
     return circles, polygons, (regions, polylines, rasters)
 
 
-def core_ids(scene: Scene, keep: dict[str, np.ndarray] | None = None) -> np.ndarray | None:
+def core_ids(scene: Scene, keep: dict[str, Sequence[bool]] | None = None) -> list[int] | None:
     """The scene id (``beadpath scene info``'s numbering: circles, polygons, regions,
     polylines, rasters) of each obstacle :func:`core_inputs` gives the core (with the same
     ``keep``), in the core's numbering of them; ``None`` when the two agree (no obstacle
     left out)."""
-    keep = kept(scene) if keep is None else keep
-    if all(m.all() for m in keep.values()):
+    keep = _kept_in(scene, scene.height_band()) if keep is None else keep
+    if all(all(m) for m in keep.values()):
         return None
-    parts, offset = [], 0
+    ids: list[int] = []
+    offset = 0
     for kind in KIND_CODES:
         mask = keep[kind]
-        parts.append(np.flatnonzero(mask) + offset)
+        ids.extend(offset + i for i, k in enumerate(mask) if k)
         offset += len(mask)
-    return np.concatenate(parts)
+    return ids
 
 
 def lower(scene: Scene, keep: dict[str, np.ndarray] | None = None) -> Primitives:
     """The planners' circles and polygons of ``scene`` (see the module doc): of the
     obstacles that meet its band of heights, or of those ``keep`` says (per list a boolean
     mask, as :func:`kept` and :func:`layer_groups` give)."""
+    import numpy as np
+
     obs = scene.obstacles
     keep = kept(scene) if keep is None else keep
     circles: list[list[float]] = []

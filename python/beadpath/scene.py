@@ -63,7 +63,6 @@ import zlib
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Literal
 
-import numpy as np
 import yaml
 from pydantic import (
     BaseModel,
@@ -79,6 +78,10 @@ from pydantic_core import PydanticCustomError
 from beadpath import _core
 from beadpath.errors import InvalidInputError, SceneError, scene_error_from_validation
 from beadpath.primitives import Primitives, check_regions
+from beadpath.scalars import is_whole
+
+if TYPE_CHECKING:  # numpy is imported where an array is made: a plan's command line skips it
+    import numpy as np
 
 __all__ = [
     "MAX_CIRCLES",
@@ -347,7 +350,7 @@ class Raster(_Strict):
     rows: Annotated[int, Field(ge=1, le=MAX_RASTER_CELLS, strict=True)]
     cols: Annotated[int, Field(ge=1, le=MAX_RASTER_CELLS, strict=True)]
     cells: str = Field(description="base64(zlib(packbits(occupied))), row-major.")
-    _bits: np.ndarray | None = PrivateAttr(default=None)
+    _bits: Any = PrivateAttr(default=None)  # the cells' boolean array, made on first use
     _packed: bytes | None = PrivateAttr(default=None)
 
     @model_validator(mode="after")
@@ -382,6 +385,8 @@ class Raster(_Strict):
 
     def occupied(self) -> np.ndarray:
         """The cells as a read-only boolean array of shape ``(rows, cols)``."""
+        import numpy as np
+
         if self._bits is None:
             packed = self.packed()
             bits = np.unpackbits(np.frombuffer(packed, np.uint8), count=self.rows * self.cols).astype(bool)
@@ -395,6 +400,8 @@ class Raster(_Strict):
         cls, cells: np.ndarray, resolution: float, origin: tuple[float, float] = (0.0, 0.0), yaw: float = 0.0
     ) -> Raster:
         """The raster of a boolean array ``cells`` (rows, cols), row 0 at the origin."""
+        import numpy as np
+
         a = np.asarray(cells, dtype=bool)
         if a.ndim != 2 or a.size == 0:
             raise SceneError.of("cells", f"shape {a.shape}", "must be a non-empty 2-D array")
@@ -801,7 +808,7 @@ class Scene(_Strict):
         h)``, ``h`` the :meth:`layer_height`. Any ``k`` in ``[0, MAX_LAYERS)`` (the print's
         layers are ``0 .. layer_count() - 1``); :class:`InvalidInputError` naming ``layer``
         otherwise."""
-        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 0 <= k < MAX_LAYERS:
+        if not is_whole(k) or not 0 <= k < MAX_LAYERS:
             raise InvalidInputError.of("layer", repr(k), f"must be a whole number in [0, {MAX_LAYERS - 1:,}]")
         z0 = self.print.z0 if self.print is not None else 0.0
         h = self.layer_height()
@@ -875,6 +882,8 @@ class Scene(_Strict):
     def circles_array(self) -> np.ndarray:
         """The planners' circles as a float64 array of shape (n, 3): x, y, radius (the
         scene's circles, then the discs of its polylines; see :meth:`primitives`)."""
+        import numpy as np
+
         if not self.is_plain():
             return self.primitives().circles
         c = self.obstacles.circles
@@ -884,6 +893,8 @@ class Scene(_Strict):
     def polygons_arrays(self) -> list[np.ndarray]:
         """The planners' simple polygons as float64 arrays of shape (k, 2) (the scene's
         polygons, then the pieces of its regions, polylines and rasters)."""
+        import numpy as np
+
         if not self.is_plain():
             return self.primitives().polygons
         return [np.asarray(p, dtype=np.float64).reshape(-1, 2) for p in self.obstacles.polygons]
@@ -891,6 +902,8 @@ class Scene(_Strict):
     def vertices_array(self) -> np.ndarray:
         """Structure vertices as a float64 array of shape (m, 2) (the one ``structure:``;
         :class:`InvalidInputError` for a scene with ``structures:``)."""
+        import numpy as np
+
         v = self._single().vertices
         return np.fromiter(itertools.chain.from_iterable(v), np.float64, count=2 * len(v)).reshape(-1, 2)
 
@@ -900,6 +913,8 @@ class Scene(_Strict):
         says (per list a boolean mask, as :func:`beadpath.primitives.kept` and
         :func:`~beadpath.primitives.layer_groups` give; default: those meeting
         :meth:`height_band`)."""
+        import numpy as np
+
         from beadpath._core import Environment
 
         c = self.effective_clearance if clearance is None else clearance
@@ -1054,11 +1069,7 @@ class Scene(_Strict):
         if arrangement not in ("random", "periodic"):
             raise SceneError.of("arrangement", repr(arrangement), "must be 'random' or 'periodic'")
         check_seed("seed", seed)
-        if (
-            isinstance(count, bool)
-            or not isinstance(count, (int, np.integer))
-            or not 0 <= count <= MAX_CIRCLES
-        ):
+        if isinstance(count, bool) or not is_whole(count) or not 0 <= count <= MAX_CIRCLES:
             raise SceneError.of("count", repr(count), f"must be a whole number in [0, {MAX_CIRCLES:,}]")
         width = height = 800.0
         vertices = PAPER_OPEN_VERTICES if structure == "open" else PAPER_CLOSED_VERTICES
@@ -1151,7 +1162,7 @@ def _check_counts(data: dict[str, Any], source: str | None) -> None:
 def check_seed(field: str, value: Any) -> int:
     """``value`` as a seed: an unsigned 64-bit integer (a bool or a float is refused);
     :class:`InvalidInputError` naming ``field`` otherwise."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value <= MAX_SEED:
+    if not is_whole(value) or not 0 <= value <= MAX_SEED:
         raise InvalidInputError.of(field, repr(value), "must be a whole number in [0, 2^64 - 1]")
     return int(value)
 

@@ -13,16 +13,17 @@ from __future__ import annotations
 import csv
 import json
 import math
+import sys
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
 from beadpath.errors import InvalidInputError
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # numpy is imported where an array is made: a plan's command line skips it
+    import numpy as np
+
     from beadpath.scene import Scene
 
 __all__ = [
@@ -203,14 +204,15 @@ def _short(value: Any, limit: int = 80) -> str:
 
 
 class Elements(Sequence[dict[str, Any]]):
-    """Elements as toolpath.json's dictionaries, from the core's packed rows decoded the
-    first time they are read (a caller that only wants metrics or points never builds
-    them), or from a list of dictionaries. Compares equal to the same list.
+    """Elements as toolpath.json's dictionaries, from the core's packed rows (an (n, 6)
+    array or the binding's buffer of rows, see :class:`PointRows`) decoded the first time
+    they are read (a caller that only wants metrics or points never builds them), or from
+    a list of dictionaries. Compares equal to the same list.
     :meth:`geometry` gives them as :class:`Line` / :class:`Arc`."""
 
     __slots__ = ("_items", "_packed")
 
-    def __init__(self, packed: np.ndarray | None = None, items: list[dict[str, Any]] | None = None) -> None:
+    def __init__(self, packed: Any = None, items: list[dict[str, Any]] | None = None) -> None:
         self._packed = packed
         self._items = items
 
@@ -261,6 +263,41 @@ def elements_of(elements: Iterable[dict[str, Any]] | Elements, where: str = "ele
     return [element_from_dict(d, where) for d in elements]
 
 
+# --------------------------------------------------------------------------- points
+
+
+class PointRows:
+    """A dataclass field of (k, 2) float64 points that the binding may give as a buffer
+    of rows (``_core.plan``'s ``memoryview`` of ``f64``, see ``convert.rs``) instead of a
+    numpy array: the array is made from it, without a copy, the first time the field is
+    read, so every reader sees the same ndarray (dtype, shape, values) as before, and a
+    writer of files (:func:`points_list`) never imports numpy. Any other value is kept
+    as it is given."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self._slot = "_" + name
+
+    def __get__(self, obj: Any, owner: type | None = None) -> Any:
+        if obj is None:  # read on the class: no default, the field is required
+            raise AttributeError(self._slot[1:])
+        value = obj.__dict__[self._slot]
+        if isinstance(value, memoryview):
+            import numpy as np
+
+            value = np.asarray(value, dtype=np.float64).reshape(-1, 2)
+            obj.__dict__[self._slot] = value
+        return value
+
+    def __set__(self, obj: Any, value: Any) -> None:
+        obj.__dict__[self._slot] = value
+
+
+def points_list(obj: Any, name: str = "points") -> list[list[float]]:
+    """``obj``'s :class:`PointRows` field ``name`` as ``[[x, y], ...]`` (the array's
+    ``tolist()``), read from the binding's buffer when it was not made an array yet."""
+    return obj.__dict__["_" + name].tolist()
+
+
 # --------------------------------------------------------------------------- results
 
 
@@ -269,7 +306,7 @@ class Toolpath:
     """The concatenated exact legs: ``points`` (k, 2) with the shared joint vertices kept
     once, and ``elements`` (line/arc dicts as in toolpath.json, angles in degrees)."""
 
-    points: np.ndarray
+    points: np.ndarray = PointRows()  # type: ignore[assignment]
     elements: list[dict[str, Any]]
 
     def geometry(self) -> list[Element]:
@@ -293,7 +330,7 @@ class LegResult:
     goal: tuple[float, float]
     status: str
     reason: str
-    points: np.ndarray
+    points: np.ndarray = PointRows()  # type: ignore[assignment]
     elements: Sequence[dict[str, Any]]
     metrics: dict[str, float] | None
     stats: dict[str, Any]
@@ -315,7 +352,7 @@ class LegResult:
                 "status": self.status,
                 "reason": self.reason,
                 "cause": self.cause,
-                "points": self.points.tolist(),
+                "points": points_list(self),
                 "elements": list(self.elements),
                 "metrics": self.metrics,
                 "stats": self.stats,
@@ -327,6 +364,8 @@ class LegResult:
     @classmethod
     def from_dict(cls, leg: dict[str, Any]) -> LegResult:
         """A leg read back from toolpath.json (``null`` metrics read as infinity)."""
+        import numpy as np
+
         return cls(
             index=int(leg["index"]),
             start=(float(leg["start"][0]), float(leg["start"][1])),
@@ -369,8 +408,9 @@ class PlanResult:
     smooth: str = "none"
     fillet_radius: float | None = None
     runtime_s: float = field(init=False)
-    #: The core's concatenated toolpath (points, packed elements), when planned here.
-    _toolpath: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
+    #: The core's concatenated toolpath (points, packed elements: arrays or the binding's
+    #: buffers of rows), when planned here.
+    _toolpath: tuple[Any, Any] | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         self.runtime_s = self.setup_s + sum([leg.runtime_s for leg in self.legs])
@@ -387,6 +427,8 @@ class PlanResult:
         if self._toolpath is not None:
             points, packed = self._toolpath
             return Toolpath(points=points, elements=list(Elements(packed)))
+        import numpy as np
+
         chunks: list[np.ndarray] = []
         elements: list[dict[str, Any]] = []
         for leg in self.legs:
@@ -493,7 +535,7 @@ class PlanResult:
             w = csv.writer(fh)
             w.writerow(["leg", "index", "x", "y"])
             for leg in self.legs:
-                for k, (x, y) in enumerate(leg.points.tolist()):
+                for k, (x, y) in enumerate(points_list(leg)):
                     w.writerow([leg.index, k, repr(x), repr(y)])
         return paths
 
@@ -511,18 +553,28 @@ class PlanResult:
 
 
 def _jsonable(x: Any) -> Any:
-    """Plain JSON types; non-finite floats become ``None``."""
+    """Plain JSON types; non-finite floats become ``None`` (numpy's arrays and scalars
+    are read when numpy is imported: without it there are none)."""
     if isinstance(x, dict):
         return {str(k): _jsonable(v) for k, v in x.items()}
     if isinstance(x, (list, tuple)):
         return [_jsonable(v) for v in x]
+    if isinstance(x, bool):
+        return x
+    if isinstance(x, int):
+        return int(x)
+    if isinstance(x, float):
+        return float(x) if math.isfinite(x) else None
+    np = sys.modules.get("numpy")
+    if np is None:
+        return x
     if isinstance(x, np.ndarray):
         return _jsonable(x.tolist())
-    if isinstance(x, (bool, np.bool_)):
+    if isinstance(x, np.bool_):
         return bool(x)
-    if isinstance(x, (int, np.integer)):
+    if isinstance(x, np.integer):
         return int(x)
-    if isinstance(x, (float, np.floating)):
+    if isinstance(x, np.floating):
         return float(x) if math.isfinite(x) else None
     return x
 

@@ -13,7 +13,7 @@ use numpy::{PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::sync::GILOnceCell;
-use pyo3::types::{PyBytes, PyDict, PyList, PyString, PyTuple};
+use pyo3::types::{PyByteArray, PyBytes, PyDict, PyList, PyMemoryView, PyString, PyTuple};
 
 /// The repr of a Python value, for a message (`?` when it has none).
 fn repr(item: &Bound<'_, PyAny>) -> String {
@@ -320,25 +320,65 @@ fn array_of_rows<'py, const N: usize>(
     }
 }
 
+/// A fresh buffer of `f64` rows of `N` columns filled from `rows`, without numpy: a
+/// `memoryview` (format `d`, native byte order) over a new `bytearray`, of shape
+/// `(rows, N)`, or one-dimensional and empty when there are no rows (a `memoryview`
+/// cannot have a zero in its shape). `tolist()` gives the rows as lists, `numpy.asarray`
+/// the same `(rows, N)` float64 array [`array_of_rows`] makes (writable, no copy; an
+/// empty one reshaped by its reader), so the command line's plan need not import numpy.
+fn buffer_of_rows<'py, const N: usize>(
+    py: Python<'py>,
+    rows: impl ExactSizeIterator<Item = [f64; N]>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let n = rows.len();
+    let bytes = PyByteArray::new_with(py, n * N * 8, |buf| {
+        let mut written = 0;
+        for (chunk, row) in buf.chunks_exact_mut(N * 8).zip(rows) {
+            for (out, v) in chunk.chunks_exact_mut(8).zip(row) {
+                out.copy_from_slice(&v.to_ne_bytes());
+            }
+            written += 1;
+        }
+        assert_eq!(written, n, "row iterator shorter than its length");
+        Ok(())
+    })?;
+    let view = PyMemoryView::from(bytes.as_any())?;
+    if n == 0 {
+        view.call_method1(intern!(py, "cast"), (intern!(py, "d"),))
+    } else {
+        view.call_method1(intern!(py, "cast"), (intern!(py, "d"), (n, N)))
+    }
+}
+
 /// Elements packed one row each, `[kind, a, b, c, d, e]`: a line is kind 0 with its
 /// start and end (`a, b` and `c, d`); an arc is kind 1 (counter-clockwise) or 2
 /// (clockwise) with its centre, radius and start and end angles in degrees. Python's
 /// codec (`beadpath.toolpath.element_from_row`) reads a row.
 pub fn packed_elements<'py>(py: Python<'py>, elements: &[Element]) -> Bound<'py, PyArray2<f64>> {
-    array_of_rows(
-        py,
-        elements.iter().map(|e| match e {
-            Element::Line(s) => [0.0, s.a.x, s.a.y, s.b.x, s.b.y, 0.0],
-            Element::Arc(a) => [
-                if a.ccw() { 1.0 } else { 2.0 },
-                a.center.x,
-                a.center.y,
-                a.radius,
-                a.start_angle.to_degrees(),
-                a.end_angle().to_degrees(),
-            ],
-        }),
-    )
+    array_of_rows(py, elements.iter().map(element_row))
+}
+
+/// [`packed_elements`]' rows in a buffer (see [`buffer_of_rows`]): no numpy.
+pub fn packed_elements_buffer<'py>(
+    py: Python<'py>,
+    elements: &[Element],
+) -> PyResult<Bound<'py, PyAny>> {
+    buffer_of_rows(py, elements.iter().map(element_row))
+}
+
+/// One element's packed row (see [`packed_elements`]).
+fn element_row(e: &Element) -> [f64; 6] {
+    match e {
+        Element::Line(s) => [0.0, s.a.x, s.a.y, s.b.x, s.b.y, 0.0],
+        Element::Arc(a) => [
+            if a.ccw() { 1.0 } else { 2.0 },
+            a.center.x,
+            a.center.y,
+            a.radius,
+            a.start_angle.to_degrees(),
+            a.end_angle().to_degrees(),
+        ],
+    }
 }
 
 /// Elements from packed rows (an (n, 6) float array, the form of
@@ -408,6 +448,11 @@ pub fn elements_from(obj: &Bound<'_, PyAny>, field: &str) -> PyResult<Vec<Elemen
 /// Points as a (k, 2) float64 array.
 pub fn points_array<'py>(py: Python<'py>, pts: &[Point]) -> Bound<'py, PyArray2<f64>> {
     array_of_rows(py, pts.iter().map(|p| [p.x, p.y]))
+}
+
+/// Points as a `(k, 2)` buffer of `f64` (see [`buffer_of_rows`]): no numpy.
+pub fn points_buffer<'py>(py: Python<'py>, pts: &[Point]) -> PyResult<Bound<'py, PyAny>> {
+    buffer_of_rows(py, pts.iter().map(|p| [p.x, p.y]))
 }
 
 /// A word of the core (status, cause, mode) as an interned Python string.

@@ -2,11 +2,13 @@
 //! scene rules of a structure). Convert, call the core, convert.
 
 use crate::convert::{
-    metrics_dict, obstacles_from, packed_elements, points_array, points_from, reason_str,
-    site_from, stats_dict, word,
+    metrics_dict, obstacles_from, packed_elements, packed_elements_buffer, points_array,
+    points_buffer, points_from, reason_str, site_from, stats_dict, word,
 };
 use crate::errors::{run_core, to_py_err, Stop};
 use beadpath_core::env::{Environment, Obstacle};
+use beadpath_core::geometry::Point;
+use beadpath_core::path::Element;
 use beadpath_core::planners::grid::GRID_PARAMS;
 use beadpath_core::planning::StructureOptions;
 use beadpath_core::planning::Termination;
@@ -16,10 +18,47 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use std::collections::BTreeMap;
 
+/// How a plan's points and elements cross to Python: numpy arrays (`Array`: a
+/// `Site`'s plans and a print's) or buffers of `f64` rows that need no numpy (`Buffer`:
+/// `plan`'s, see `convert::buffer_of_rows`), the same values either way.
+#[derive(Clone, Copy)]
+pub(crate) enum Rows {
+    Array,
+    Buffer,
+}
+
+impl Rows {
+    /// `pts` as a `(k, 2)` array or buffer.
+    fn points<'py>(self, py: Python<'py>, pts: &[Point]) -> PyResult<Bound<'py, PyAny>> {
+        match self {
+            Rows::Array => Ok(points_array(py, pts).into_any()),
+            Rows::Buffer => points_buffer(py, pts),
+        }
+    }
+
+    /// `elements` as packed rows, `(n, 6)`, in an array or a buffer.
+    fn elements<'py>(self, py: Python<'py>, elements: &[Element]) -> PyResult<Bound<'py, PyAny>> {
+        match self {
+            Rows::Array => Ok(packed_elements(py, elements).into_any()),
+            Rows::Buffer => packed_elements_buffer(py, elements),
+        }
+    }
+}
+
 /// One leg as the tuple `(start, goal, status, reason, points, elements, metrics,
 /// stats, runtime_s, smooth_s, cause)`: `LegResult`'s fields after `index`, in
-/// Python's order, with `elements` packed rows and `metrics` `None` without a path.
+/// Python's order, with `elements` packed rows and `metrics` `None` without a path;
+/// points and elements as numpy arrays.
 pub(crate) fn leg_tuple<'py>(py: Python<'py>, leg: &LegResult) -> PyResult<Bound<'py, PyTuple>> {
+    leg_tuple_as(py, leg, Rows::Array)
+}
+
+/// [`leg_tuple`] with the points and elements in the form `rows` says.
+fn leg_tuple_as<'py>(
+    py: Python<'py>,
+    leg: &LegResult,
+    rows: Rows,
+) -> PyResult<Bound<'py, PyTuple>> {
     let metrics = leg
         .metrics
         .as_ref()
@@ -30,8 +69,8 @@ pub(crate) fn leg_tuple<'py>(py: Python<'py>, leg: &LegResult) -> PyResult<Bound
         (leg.goal.x, leg.goal.y),
         word(py, leg.plan.status.as_str()),
         reason_str(py, &leg.plan.reason),
-        points_array(py, &leg.points),
-        packed_elements(py, &leg.plan.path.elements),
+        rows.points(py, &leg.points)?,
+        rows.elements(py, &leg.plan.path.elements)?,
         metrics,
         stats_dict(py, &leg.plan.stats)?,
         leg.runtime_s,
@@ -58,7 +97,8 @@ pub(crate) fn leg_tuple<'py>(py: Python<'py>, leg: &LegResult) -> PyResult<Bound
 /// metrics, legs, toolpath_points, toolpath_elements)`: `fillet_radius` `None` unless
 /// the smoothing fillets, `metrics` a dict (empty when no leg is exact), each leg a
 /// tuple (see `leg_tuple`), the toolpath the exact legs concatenated (points (k, 2),
-/// elements packed rows).
+/// elements packed rows). Points and elements (the legs' too) are `memoryview`s of
+/// `f64` rows, not numpy arrays (see `convert::buffer_of_rows`): a plan imports no numpy.
 #[pyfunction]
 #[pyo3(signature = (width, height, clearance, bead_width, circles, polygons, vertices, closed, planner, params, seed=0, resolution=None, turn_tolerance=None, time_limit=None, smooth="none", fillet_radius=None, check_overlap=true, avoid_beads=false, site=None))]
 #[allow(clippy::too_many_arguments)]
@@ -117,7 +157,7 @@ pub fn plan<'py>(
         let plan = plan_structure(&env, &structure, planner, &params, &options)?;
         Ok((plan, options))
     })?;
-    plan_tuple(py, &plan, &options)
+    plan_tuple_as(py, &plan, &options, Rows::Buffer)
 }
 
 /// Grid plans of at most this much work (lattice nodes times legs and discs, see
@@ -177,11 +217,22 @@ pub(crate) fn structure_options(
 }
 
 /// A structure plan as `plan` returns it: `(status, planner, params, setup_s, smooth,
-/// resolution, fillet_radius, metrics, legs, toolpath_points, toolpath_elements)`.
+/// resolution, fillet_radius, metrics, legs, toolpath_points, toolpath_elements)`, its
+/// points and elements numpy arrays (a `Site`'s plans).
 pub(crate) fn plan_tuple<'py>(
     py: Python<'py>,
     plan: &StructurePlan,
     options: &PlanOptions,
+) -> PyResult<Bound<'py, PyTuple>> {
+    plan_tuple_as(py, plan, options, Rows::Array)
+}
+
+/// [`plan_tuple`] with the points and elements in the form `rows` says.
+fn plan_tuple_as<'py>(
+    py: Python<'py>,
+    plan: &StructurePlan,
+    options: &PlanOptions,
+    rows: Rows,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let params_out = PyDict::new(py);
     for (k, v) in plan.params.values() {
@@ -194,7 +245,7 @@ pub(crate) fn plan_tuple<'py>(
     let legs = plan
         .legs
         .iter()
-        .map(|leg| leg_tuple(py, leg))
+        .map(|leg| leg_tuple_as(py, leg, rows))
         .collect::<PyResult<Vec<_>>>()?;
     (
         word(py, plan.status.as_str()),
@@ -206,8 +257,8 @@ pub(crate) fn plan_tuple<'py>(
         options.fillet_radius(),
         metrics,
         PyList::new(py, legs)?,
-        points_array(py, &plan.toolpath_points),
-        packed_elements(py, &plan.toolpath.elements),
+        rows.points(py, &plan.toolpath_points)?,
+        rows.elements(py, &plan.toolpath.elements)?,
     )
         .into_pyobject(py)
 }
