@@ -76,6 +76,8 @@ def _bits(x: Any) -> Any:
         return (type(x).__name__, [_bits(v) for v in x])
     if isinstance(x, np.ndarray):
         return (x.dtype.str, x.shape, x.flags["C_CONTIGUOUS"], x.tobytes())
+    if isinstance(x, memoryview):  # the binding's rows: compared as the array they make
+        return _bits(np.asarray(x).reshape(-1, *x.shape[1:]))
     return x
 
 

@@ -84,6 +84,32 @@ def test_plan_without_plots_imports_no_plugin_loader_nor_emoji_table(tmp_path):
     assert "beadpath.cli.plugins" in loaded  # pydantic.plugin._loader is its stand-in
 
 
+@pytest.mark.parametrize(
+    "name", ["paper-random-closed-64-seed5.yaml", "paper-periodic-open-128.yaml", "site-columns-and-walls.yaml"]
+)
+def test_plan_without_plots_imports_no_numpy(tmp_path, name):
+    # the binding's plan answers with buffers of rows, the API makes numpy arrays from
+    # them only when they are read, and the files are written from the buffers
+    out = tmp_path / "out"
+    loaded = _modules_after(_cli(["plan", str(ROOT / "examples" / name), "--no-plot", "-o", str(out)]))
+    assert {"toolpath.json", "toolpath.csv", "metrics.json"} <= {p.name for p in out.iterdir()}
+    assert "numpy" not in loaded, sorted(m for m in loaded if m.startswith("numpy"))[:5]
+
+
+def test_a_plans_arrays_are_made_when_read():
+    code = (
+        "import sys, beadpath as bp\n"
+        "r = bp.plan(bp.Scene.load(sys.argv[1]), 'tangent')\n"
+        "d = r.to_dict(); m = r.metrics_dict()\n"
+        "print('numpy' in sys.modules, len(d['legs'][0]['points']) > 1)\n"
+        "p = r.legs[0].points\n"
+        "print('numpy' in sys.modules, type(p).__name__, p.dtype, p.ndim, p.flags.writeable)\n"
+    )
+    scene = str(ROOT / "examples" / "site-columns-and-walls.yaml")
+    proc = subprocess.run([sys.executable, "-c", code, scene], capture_output=True, text=True, check=True)
+    assert proc.stdout.split() == ["False", "True", "True", "ndarray", "float64", "2", "True"]
+
+
 def _run(code: str, **env: str) -> list[str]:
     """The words ``code`` prints in a fresh interpreter, ``PYDANTIC_DISABLE_PLUGINS`` as in ``env``."""
     environ = {k: v for k, v in os.environ.items() if k != "PYDANTIC_DISABLE_PLUGINS"} | env
