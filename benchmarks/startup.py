@@ -1,7 +1,8 @@
 """Everyday latency from a cold start: ``import beadpath``, ``beadpath --help`` and
-``--version``, ``beadpath plan`` without plots on the paper's four headline cases and with
-its figures on ``examples/site-columns-and-walls.yaml`` (:data:`PLOT_CASE`); source
-trees alternated round after round in fresh processes, median and minimum per command.
+``--version``, ``beadpath plan`` without plots on the paper's four headline cases and on
+``examples/site-columns-and-walls.yaml`` (:data:`PLOT_CASE`), and with its figures on the
+latter; source trees alternated round after round in fresh processes, median and minimum
+per command.
 
 ``python -m benchmarks.startup --rounds 9 old=/path/to/old/python new=python``
 (``--plot-cases``: the headline cases also with their figures)
@@ -137,6 +138,7 @@ def main(argv: list[str] | None = None) -> None:
     if a.plot_cases:
         runs += [(f"plan {label} + plots", ("plan", str(p), "--planner", a.planner)) for label, p in cases]
     if not a.no_plan:
+        runs.append((f"plan {PLOT_CASE.stem}", ("plan", str(PLOT_CASE), "--no-plot", "--planner", a.planner)))
         runs.append((f"plan {PLOT_CASE.stem} + plots", ("plan", str(PLOT_CASE), "--planner", a.planner)))
     labels = [BARE, IMPORT, IMPORTTIME, *(r[0] for r in runs)]
     times: dict[tuple[str, str], list[float]] = {(n, lab): [] for n, _ in trees for lab in labels}

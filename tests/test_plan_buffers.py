@@ -5,9 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 import beadpath as bp
+import numpy as np
 from beadpath import _core
 from beadpath.toolpath import PlanResult
 

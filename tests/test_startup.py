@@ -84,9 +84,14 @@ def test_plan_without_plots_imports_no_plugin_loader_nor_emoji_table(tmp_path):
     assert "beadpath.cli.plugins" in loaded  # pydantic.plugin._loader is its stand-in
 
 
-@pytest.mark.parametrize(
-    "name", ["paper-random-closed-64-seed5.yaml", "paper-periodic-open-128.yaml", "site-columns-and-walls.yaml"]
-)
+NO_NUMPY_CASES = [
+    "paper-random-closed-64-seed5.yaml",
+    "paper-periodic-open-128.yaml",
+    "site-columns-and-walls.yaml",
+]
+
+
+@pytest.mark.parametrize("name", NO_NUMPY_CASES)
 def test_plan_without_plots_imports_no_numpy(tmp_path, name):
     # the binding's plan answers with buffers of rows, the API makes numpy arrays from
     # them only when they are read, and the files are written from the buffers

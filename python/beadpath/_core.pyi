@@ -38,7 +38,10 @@ def resolve_params(planner: str, params: dict[str, float]) -> dict[str, float]: 
 
 # (status, planner, params, setup_s, smooth, resolution, fillet_radius, metrics, legs,
 # toolpath_points, toolpath_elements), each leg (start, goal, status, reason, points,
-# packed elements, metrics, stats, runtime_s, smooth_s, cause).
+# packed elements, metrics, stats, runtime_s, smooth_s, cause). Points and packed
+# elements are memoryviews of f64 rows (format "d", shape (k, 2) and (n, 6); without rows
+# one-dimensional and empty), so that a plan imports no numpy: numpy.asarray makes the
+# arrays (beadpath.toolpath.PointRows).
 def plan(
     width: float,
     height: float,
@@ -69,8 +72,8 @@ def plan(
     float | None,
     dict[str, float],
     list[tuple[Any, ...]],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.float64],
+    memoryview,
+    memoryview,
 ]: ...
 def plan_print(
     width: float,
