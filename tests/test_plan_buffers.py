@@ -3,6 +3,8 @@ make the same numpy arrays from them when first read: dtype, shape, values, writ
 
 from __future__ import annotations
 
+import copy
+import pickle
 from pathlib import Path
 
 import beadpath as bp
@@ -80,3 +82,15 @@ def test_a_leg_given_an_array_keeps_it():
     mine = np.zeros((3, 2))
     leg.points = mine
     assert leg.points is mine and leg.to_dict()["points"] == [[0.0, 0.0]] * 3
+
+
+def test_a_result_pickles_and_copies_with_its_arrays():
+    r = bp.plan(_scene(), "tangent")
+    for other in (pickle.loads(pickle.dumps(r)), copy.deepcopy(r)):
+        assert other.to_dict()["legs"] == r.to_dict()["legs"]
+        assert other.toolpath.points.tobytes() == r.toolpath.points.tobytes()
+        assert list(other.toolpath.elements) == list(r.toolpath.elements)
+        assert isinstance(other.legs[0].points, np.ndarray)
+    leg = copy.copy(r.legs[1])
+    assert leg.points.shape == r.legs[1].points.shape
+    assert pickle.loads(pickle.dumps(r.legs[0].elements)) == list(r.legs[0].elements)

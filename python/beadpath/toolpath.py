@@ -216,6 +216,10 @@ class Elements(Sequence[dict[str, Any]]):
         self._packed = packed
         self._items = items
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # pickled and copied with the rows as an array: a buffer cannot be pickled
+        return (Elements, (rows_array(self._packed, 6), self._items))
+
     def _list(self) -> list[dict[str, Any]]:
         if self._items is None:
             self._items = [e.to_dict() for e in self.geometry()]
@@ -282,14 +286,23 @@ class PointRows:
             raise AttributeError(self._slot[1:])
         value = obj.__dict__[self._slot]
         if isinstance(value, memoryview):
-            import numpy as np
-
-            value = np.asarray(value, dtype=np.float64).reshape(-1, 2)
+            value = rows_array(value, 2)
             obj.__dict__[self._slot] = value
         return value
 
     def __set__(self, obj: Any, value: Any) -> None:
         obj.__dict__[self._slot] = value
+
+
+def rows_array(rows: Any, cols: int) -> Any:
+    """The binding's buffer of ``cols``-column rows as the (n, cols) float64 array it
+    holds (no copy: the array is writable and owns the buffer; an empty buffer, which is
+    one-dimensional, as (0, cols)); any other value as it is."""
+    if not isinstance(rows, memoryview):
+        return rows
+    import numpy as np
+
+    return np.asarray(rows, dtype=np.float64).reshape(-1, cols)
 
 
 def points_list(obj: Any, name: str = "points") -> list[list[float]]:
@@ -308,6 +321,11 @@ class Toolpath:
 
     points: np.ndarray = PointRows()  # type: ignore[assignment]
     elements: list[dict[str, Any]]
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled and copied with its points as an array (a buffer cannot be pickled)."""
+        _ = self.points
+        return self.__dict__
 
     def geometry(self) -> list[Element]:
         """The elements as :class:`Line` / :class:`Arc`."""
@@ -337,6 +355,11 @@ class LegResult:
     runtime_s: float
     smooth_s: float = 0.0
     cause: str = ""
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled and copied with its points as an array (a buffer cannot be pickled)."""
+        _ = self.points
+        return self.__dict__
 
     def geometry(self) -> list[Element]:
         """The leg's elements as :class:`Line` / :class:`Arc`."""
@@ -414,6 +437,13 @@ class PlanResult:
 
     def __post_init__(self) -> None:
         self.runtime_s = self.setup_s + sum([leg.runtime_s for leg in self.legs])
+
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled and copied with the core's toolpath as arrays (a buffer cannot be pickled)."""
+        if self._toolpath is not None:
+            points, packed = self._toolpath
+            self._toolpath = (rows_array(points, 2), rows_array(packed, 6))
+        return self.__dict__
 
     @property
     def exact(self) -> bool:
