@@ -10,20 +10,36 @@ from __future__ import annotations
 import re
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from beadpath import _core
 from beadpath.errors import InvalidInputError, ResourceLimitError
 from beadpath.primitives import core_ids, core_inputs
-from beadpath.scalars import is_flag, is_real, is_whole
+from beadpath.scalars import is_flag, is_real
 from beadpath.scene import Scene, check_seed
 from beadpath.toolpath import TOOLPATH_FORMAT, Elements, LegResult, PlanResult, Toolpath
 
 if TYPE_CHECKING:  # imported where used: a plan's start-up skips numpy and the print's result
     import numpy as np
 
+    from beadpath.grids import MAX_GRID_CELLS, GridMap, GridPathResult, grid_path
     from beadpath.print_result import PrintResult
+    from beadpath.registry import OptionInfo, ParamInfo, PlannerInfo, metric_names, option_specs, planners
+
+#: The names this module gives from the modules that define them, imported on first use
+#: (PEP 562): a plan's start-up builds neither the registry's classes nor the grids'.
+_ELSEWHERE = {
+    "ParamInfo": "beadpath.registry",
+    "PlannerInfo": "beadpath.registry",
+    "OptionInfo": "beadpath.registry",
+    "planners": "beadpath.registry",
+    "option_specs": "beadpath.registry",
+    "metric_names": "beadpath.registry",
+    "GridPathResult": "beadpath.grids",
+    "GridMap": "beadpath.grids",
+    "grid_path": "beadpath.grids",
+    "MAX_GRID_CELLS": "beadpath.grids",
+}
 
 __all__ = [
     "MAX_GRID_CELLS",
@@ -48,73 +64,16 @@ __all__ = [
 ]
 
 
-# --------------------------------------------------------------------------- registry
+def __getattr__(name: str) -> Any:
+    """The registry's and the grids' names (:data:`_ELSEWHERE`), imported on first use."""
+    module = _ELSEWHERE.get(name)
+    if module is None:
+        raise AttributeError(f"module 'beadpath.api' has no attribute {name!r}")
+    import importlib
 
-
-@dataclass(frozen=True)
-class ParamInfo:
-    """One planner parameter: name, default, inclusive range, whole-number flag, doc (unit)."""
-
-    name: str
-    default: float
-    min: float
-    max: float
-    integer: bool
-    doc: str
-
-
-@dataclass(frozen=True)
-class PlannerInfo:
-    """A registered planner with its capabilities and parameters."""
-
-    name: str
-    summary: str
-    complete: bool
-    optimal: bool
-    any_angle: bool
-    randomized: bool
-    params: list[ParamInfo]
-    asymptotically_optimal: bool = False
-
-
-def planners() -> list[PlannerInfo]:
-    """Every registered planner, in the registry's order."""
-    return [
-        PlannerInfo(
-            name=d["name"],
-            summary=d["summary"],
-            complete=bool(d["complete"]),
-            optimal=bool(d["optimal"]),
-            any_angle=bool(d["any_angle"]),
-            randomized=bool(d["randomized"]),
-            params=[ParamInfo(**p) for p in d["params"]],
-            asymptotically_optimal=bool(d.get("asymptotically_optimal", False)),
-        )
-        for d in _core.planners()
-    ]
-
-
-@dataclass(frozen=True)
-class OptionInfo:
-    """A structure-level option of :func:`plan` (``resolution``, ``turn_tolerance``,
-    ``fillet_radius``, ``time_limit``): its default rule in words (``the bead width``),
-    the smallest value (excluded when ``min_exclusive``) and its doc (unit)."""
-
-    name: str
-    default: str
-    min: float
-    min_exclusive: bool
-    doc: str
-
-
-def option_specs() -> list[OptionInfo]:
-    """The structure-level options of :func:`plan`, as the core states and applies them."""
-    return [OptionInfo(**d) for d in _core.option_specs()]
-
-
-def metric_names() -> tuple[str, ...]:
-    """The metric names (DESIGN section 3) in the order of every metrics dict."""
-    return tuple(_core.metric_names())
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
 
 
 # --------------------------------------------------------------------------- planning
@@ -332,73 +291,6 @@ def _plan_result(scene: Scene, raw: tuple[Any, ...], seed: int, ids: Sequence[in
     )
 
 
-# --------------------------------------------------------------------------- raw grids
-
-
-@dataclass
-class GridPathResult:
-    """A path on an occupancy grid: ``status`` (``exact``/``infeasible``), ``cells`` (k, 2)
-    int64 (row, col) from start to goal (``None`` without a path), ``cost`` (straight 1,
-    diagonal sqrt 2; infinity without a path), ``expansions`` and ``reason``."""
-
-    status: str
-    cells: np.ndarray | None
-    cost: float
-    expansions: int
-    reason: str
-
-
-def grid_path(
-    occupancy: np.ndarray,
-    start: tuple[int, int],
-    goal: tuple[int, int],
-    planner: str = "astar",
-) -> GridPathResult:
-    """Shortest 8-connected path on a bool grid (True = blocked), no corner cutting.
-
-    ``start`` and ``goal`` are ``(row, col)``; ``planner`` is ``astar`` or ``dijkstra``.
-
-    >>> import numpy as np
-    >>> grid_path(np.zeros((3, 3), bool), (0, 0), (2, 2)).cost
-    2.8284271247461903
-    """
-    occ = _occupancy(occupancy)
-    raw = _core.grid_path(occ, _cell("start", start), _cell("goal", goal), _name("planner", planner))
-    return _grid_result(raw)
-
-
-class GridMap:
-    """An occupancy grid (bool, True = blocked) kept for many queries: the grid is read
-    once, and each :meth:`path` costs what its search visits, not the grid size.
-
-    >>> import numpy as np
-    >>> m = GridMap(np.zeros((100, 100), bool))
-    >>> m.path((0, 0), (99, 99)).status, m.shape
-    ('exact', (100, 100))
-    """
-
-    def __init__(self, occupancy: np.ndarray) -> None:
-        """Read ``occupancy`` (2-D, True = blocked); :class:`InvalidInputError` naming it
-        when it is not such an array, :class:`ResourceLimitError` past
-        :data:`MAX_GRID_CELLS` cells."""
-        self._map = _core.GridMap(_occupancy(occupancy))
-
-    @property
-    def shape(self) -> tuple[int, int]:
-        """``(rows, cols)``."""
-        return tuple(self._map.shape)
-
-    def path(self, start: tuple[int, int], goal: tuple[int, int], planner: str = "astar") -> GridPathResult:
-        """As :func:`grid_path` on this grid."""
-        raw = self._map.path(_cell("start", start), _cell("goal", goal), _name("planner", planner))
-        return _grid_result(raw)
-
-
-#: Most cells of an occupancy grid (:func:`grid_path`, :class:`GridMap`): the core
-#: keeps about 26 bytes per cell, so this is the 4 GiB limit of :func:`plan`'s grids.
-MAX_GRID_CELLS = 4 * 1024**3 // 26
-
-
 def _flag(field: str, value: Any) -> bool:
     if not is_flag(value):
         raise InvalidInputError.of(field, repr(value), "must be True or False")
@@ -409,71 +301,6 @@ def _name(field: str, value: Any) -> str:
     if not isinstance(value, str):
         raise InvalidInputError.of(field, repr(value), "must be a name (a string)")
     return value
-
-
-def _occupancy(occupancy: Any) -> np.ndarray:
-    """``occupancy`` as a C-contiguous bool array, its shape, size and dtype checked
-    before anything is copied: bool, or integers / floats that are all 0 or 1."""
-    import numpy as np
-
-    if not isinstance(occupancy, np.ndarray):
-        try:
-            occupancy = np.asarray(occupancy)
-        except (TypeError, ValueError) as exc:
-            raise InvalidInputError.of(
-                "occupancy", type(occupancy).__name__, f"not an array: {exc}"
-            ) from None
-    shape = occupancy.shape
-    if occupancy.ndim != 2 or 0 in shape:
-        raise InvalidInputError.of(
-            "occupancy", f"array of shape {shape}", "must be a non-empty 2-D array (rows, cols)"
-        )
-    cells = shape[0] * shape[1]
-    if cells > MAX_GRID_CELLS:
-        raise ResourceLimitError.of(
-            "occupancy",
-            f"a {shape[0]} x {shape[1]} grid",
-            f"{cells:,} cells, over the limit of {MAX_GRID_CELLS:,} (about 4 GiB): use a coarser grid",
-        )
-    kind = occupancy.dtype.kind
-    if kind not in "biuf":
-        raise InvalidInputError.of(
-            "occupancy", f"array of dtype {occupancy.dtype}", "must be bool (True = blocked)"
-        )
-    if kind != "b" and not np.all((occupancy == 0) | (occupancy == 1)):
-        raise InvalidInputError.of(
-            "occupancy", f"array of dtype {occupancy.dtype}", "must be bool, or numbers that are all 0 or 1"
-        )
-    return np.ascontiguousarray(occupancy, dtype=np.bool_)
-
-
-def _cell(field: str, c: Any) -> tuple[int, int]:
-    """``c`` as a ``(row, col)`` pair of whole numbers (not bools, not floats)."""
-    try:
-        pair = tuple(c)
-    except TypeError:
-        pair = ()
-    if len(pair) != 2 or not all(_whole(v) for v in pair):
-        raise InvalidInputError.of(field, repr(c), "must be (row, col), two whole numbers")
-    return (int(pair[0]), int(pair[1]))
-
-
-def _whole(v: Any) -> bool:
-    # a negative cell is the core's to name ("outside the grid"), as any cell outside
-    return is_whole(v) and -(2**63) <= v < 2**63
-
-
-def _grid_result(raw: dict[str, Any]) -> GridPathResult:
-    import numpy as np
-
-    cells = raw["cells"]
-    return GridPathResult(
-        status=raw["status"],
-        cells=None if cells is None else np.asarray(cells, dtype=np.int64).reshape(-1, 2),
-        cost=float(raw["cost"]),
-        expansions=int(raw["expansions"]),
-        reason=raw["reason"],
-    )
 
 
 # --------------------------------------------------------------------------- prints
