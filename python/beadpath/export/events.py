@@ -27,10 +27,15 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
 
-from beadpath.export.program import Arc, Move
+import numpy as np
+
+from beadpath import _core
+from beadpath.export.program import Move
+from beadpath.export.table import MoveRows, move_table
 from beadpath.export.timing import program_timing
 
 if TYPE_CHECKING:
@@ -55,17 +60,16 @@ class Event:
     layer: int = -1
 
 
-def bead_runs(moves: list[Move]) -> list[tuple[int, int]]:
+def bead_runs(moves: Sequence[Move]) -> list[tuple[int, int]]:
     """The beads of ``moves``: ``(first, last)`` indices of each run of printing moves."""
-    out: list[tuple[int, int]] = []
-    for i, m in enumerate(moves):
-        if m.kind != "print":
-            continue
-        if out and out[-1][1] == i - 1:
-            out[-1] = (out[-1][0], i)
-        else:
-            out.append((i, i))
-    return out
+    return _runs_of(move_table(moves))
+
+
+def _runs_of(table: np.ndarray) -> list[tuple[int, int]]:
+    """The runs of printing rows of a packed table: ``(first, last)``."""
+    p = np.concatenate(([False], table[:, 0] == 1.0, [False]))
+    edges = np.flatnonzero(p[1:] != p[:-1])
+    return [(int(a), int(b) - 1) for a, b in zip(edges[::2].tolist(), edges[1::2].tolist(), strict=True)]
 
 
 def _length(m: Move) -> float:
@@ -77,104 +81,19 @@ def _length(m: Move) -> float:
     return math.dist(m.start, m.end)
 
 
-def _split(m: Move, f: float) -> tuple[Move, Move]:
-    """``m`` cut at the fraction ``f`` of its length: two moves that join there."""
-    assert m.start is not None and 0 < f < 1
-    if m.arc is not None:
-        a = m.arc
-        first = Arc(a.cx, a.cy, a.r, a.start, a.sweep * f)
-        second = Arc(a.cx, a.cy, a.r, a.start + a.sweep * f, a.sweep * (1 - f))
-        x, y = first.point(1.0)
-        mid = (x, y, m.start[2] + f * (m.end[2] - m.start[2]))
-        return (
-            Move(m.kind, m.start, mid, m.layer, m.leg, first, m.stroke, m.structure),
-            Move(m.kind, mid, m.end, m.layer, m.leg, second, m.stroke, m.structure),
-        )
-    mid = tuple(s + f * (e - s) for s, e in zip(m.start, m.end, strict=True))
-    return (
-        Move(m.kind, m.start, mid, m.layer, m.leg, None, m.stroke, m.structure),  # type: ignore[arg-type]
-        Move(m.kind, mid, m.end, m.layer, m.leg, None, m.stroke, m.structure),  # type: ignore[arg-type]
-    )
-
-
-def _at_distance_before(
-    moves: list[Move], index: int, distance: float, kind: str
-) -> tuple[int, float] | None:
-    """Where the path is ``distance`` mm before the start of move ``index``, walking back
-    over the moves of ``kind`` just before it: ``(move, fraction)``; ``None`` when it lies
-    before all of them (then the first of them is meant)."""
-    left = distance
-    j = index - 1
-    while j >= 0 and moves[j].kind == kind and moves[j].start is not None:
-        d = _length(moves[j])
-        if d >= left and d > 0:
-            return j, 1 - left / d
-        left -= d
-        j -= 1
-    return None
-
-
-def _chain_start(moves: list[Move], index: int, kind: str) -> int:
-    """The first of the moves of ``kind`` just before ``index`` (``index`` with none)."""
-    j = index
-    while j - 1 >= 0 and moves[j - 1].kind == kind and moves[j - 1].start is not None:
-        j -= 1
-    return j
-
-
 def _split_for_pump(prog: PrintProgram) -> list[tuple[int, str, float]]:
-    """Split ``prog``'s moves at the pump's lead and lag points; return the pump events
-    ``(before move, kind, distance ahead in mm)`` in the new list."""
+    """Split ``prog``'s moves at the pump's lead and lag points (in the core,
+    :func:`beadpath._core.pump_split`); return the pump events ``(before move, kind,
+    distance ahead in mm)`` in the new list."""
     p = prog.settings.process.pump
-    moves = prog.moves
-    cuts: dict[int, list[tuple[float, int, str, float]]] = {}  # move -> (fraction, order, event, mm)
-    order = 0
-    short = 0
-    for first, last in bead_runs(moves):
-        # on: lead mm of travel before the bead
-        where = _at_distance_before(moves, first, p.lead, "travel") if p.lead > 0 else None
-        lead = p.lead
-        if where is None:
-            short += p.lead > 0
-            at = (_chain_start(moves, first, "travel") if p.lead > 0 else first, 0.0)
-            lead = sum(_length(m) for m in moves[at[0] : first])
-        else:
-            at = where
-        cuts.setdefault(at[0], []).append((at[1], order, "pump_on", lead))
-        order += 1
-        # off: lag mm before the bead's end (at its start when the bead is shorter)
-        where = _at_distance_before(moves, last + 1, p.lag, "print") if p.lag > 0 else None
-        at = where if where is not None else (first, 0.0) if p.lag > 0 else (last + 1, 0.0)
-        cuts.setdefault(at[0], []).append((at[1], order, "pump_off", p.lag))
-        order += 1
-    out: list[Move] = []
-    events: list[tuple[int, str, float]] = []
-    for i in range(len(moves) + 1):
-        here = sorted(cuts.get(i, []))
-        m = moves[i] if i < len(moves) else None
-        done = 0.0  # fraction of m already written
-        rest = m
-        for f, _, kind, mm in here:
-            if f <= 1e-12 or rest is None or f >= 1 - 1e-12:
-                if rest is not None and f >= 1 - 1e-12:
-                    out.append(rest)
-                    rest = None
-                events.append((len(out), kind, mm))
-                continue
-            local = (f - done) / (1 - done)
-            a, b = _split(rest, local)
-            out.append(a)
-            events.append((len(out), kind, mm))
-            rest, done = b, f
-        if rest is not None:
-            out.append(rest)
-    prog.moves = out
+    table, events, short = _core.pump_split(move_table(prog.moves), p.lead, p.lag)
+    prog.moves = MoveRows(table)
     if short:
         prog.notes.append(
             f"the pump's lead ({p.lead:g} mm) is longer than the travel before {short} beads: "
             "switched on where that travel begins"
         )
-    return events
+    return [(i, "pump_on" if on else "pump_off", mm) for i, on, mm in events]
 
 
 def _heading(m: Move, end: bool) -> float | None:
@@ -241,8 +160,9 @@ def _nozzle_note(prog: PrintProgram) -> str | None:
     )
 
 
-def _first_index_of_layer(moves: list[Move], layer: int) -> int | None:
-    return next((i for i, m in enumerate(moves) if m.layer == layer), None)
+def _first_index_of_layer(table: np.ndarray, layer: int) -> int | None:
+    hits = np.flatnonzero(table[:, 14] == layer)
+    return int(hits[0]) if len(hits) else None
 
 
 def _purge(prog: PrintProgram) -> None:
@@ -260,7 +180,7 @@ def _purge(prog: PrintProgram) -> None:
 
     line = prog.settings.process.purge.line
     moves = prog.moves
-    if line is None or not moves:
+    if line is None or not len(moves):
         return
     a, b = (float(line[0][0]), float(line[0][1])), (float(line[1][0]), float(line[1][1]))
     field = "process.purge.line"
@@ -268,7 +188,7 @@ def _purge(prog: PrintProgram) -> None:
     length = math.dist(a, b)
     if length <= 1e-6:
         raise InvalidInputError.of(field, shown, "a purge line needs two different ends")
-    first_layer = min(m.layer for m in moves)
+    first_layer = int(move_table(moves)[:, 14].min())
     z = prog.layer_z(first_layer)
     scene = prog.result.scene
     clear = _Clear(scene)
@@ -312,8 +232,9 @@ def _purge(prog: PrintProgram) -> None:
         Move("travel", (b[0], b[1], z), (b[0], b[1], safe), first_layer, -1),
     ]
     nxt = moves[k]
-    moves[k] = Move(nxt.kind, new[-1].end, nxt.end, nxt.layer, nxt.leg, nxt.arc, nxt.stroke, nxt.structure)
-    prog.moves = moves[:k] + new + moves[k:]
+    nxt = Move(nxt.kind, new[-1].end, nxt.end, nxt.layer, nxt.leg, nxt.arc, nxt.stroke, nxt.structure)
+    table = move_table(moves)
+    prog.moves = MoveRows(np.concatenate((table[:k], move_table([*new, nxt]), table[k + 1 :])))
     prog.notes.append(f"purge line {shown} printed first at z {z:g} ({length:.1f} mm)")
 
 
@@ -335,7 +256,8 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
             if (kind == "pump_on" and pump.on_command) or (kind == "pump_off" and pump.off_command):
                 add(i, Event(kind, amount=mm))  # type: ignore[arg-type]
     moves = prog.moves
-    beads = bead_runs(moves)
+    table = move_table(moves)
+    beads = _runs_of(table)
     timing = program_timing(prog)
     note = _nozzle_note(prog)
     if note:
@@ -344,7 +266,7 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
     r = proc.retract
     if gcode and r.length > 0:
         for (_, last), (nxt, _) in itertools.pairwise(beads):
-            travel = sum(_length(m) for m in moves[last + 1 : nxt])
+            travel = sum(_length(m) for m in moves[last + 1 : nxt])  # a few moves: objects
             if travel >= r.min_travel:
                 add(last + 1, Event("retract", amount=r.length))
                 add(nxt, Event("unretract", amount=r.length))
@@ -361,7 +283,7 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
         last_layer = n == len(layers) - 1
         if lt.min > 0 and t < lt.min and not last_layer:
             if lt.action == "wait":
-                i = _first_index_of_layer(moves, layers[n + 1])
+                i = _first_index_of_layer(table, layers[n + 1])
                 if i is not None:
                     add(i, Event("wait", seconds=lt.min - t, layer=k))
                     timing.wait_s += lt.min - t
@@ -381,7 +303,7 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
     if not gcode:
         for i, es in events.items():
             waits = any(e.kind == "wait" for e in es) and 0 < i < len(moves)
-            if waits and moves[i - 1].kind == "print" and moves[i].kind == "print":
+            if waits and table[i - 1, 0] == 1.0 and table[i, 0] == 1.0:
                 restarts += 1
     if restarts and pump.lead > 0:
         lead_s = pump.lead / s.travel_speed
@@ -406,8 +328,10 @@ def apply_process(prog: PrintProgram, gcode: bool) -> ProgramTiming:
     # each printing move's speed from the profile
     if pump.flow == "matched":
         speeds: list[float] = []
-        for m, dt in zip(moves, timing.per_move, strict=True):
-            v = s.print_speed if m.kind != "print" else m.xy_length / dt if dt > 0 else s.print_speed
+        for is_print, length, dt in zip(
+            table[:, 0].tolist(), table[:, 18].tolist(), timing.per_move, strict=True
+        ):
+            v = s.print_speed if is_print != 1.0 else length / dt if dt > 0 else s.print_speed
             speeds.append(min(s.print_speed, max(v, 1e-3)))
         prog.speeds = speeds
         prog.notes.append(

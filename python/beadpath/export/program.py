@@ -21,8 +21,11 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
+
+import numpy as np
 
 from beadpath.errors import InvalidInputError
 from beadpath.export.settings import PrintSettings
@@ -83,7 +86,9 @@ class PrintProgram:
 
     settings: PrintSettings
     result: PlanResult | PrintResult
-    moves: list[Move]
+    #: The moves: a :class:`~beadpath.export.table.MoveRows` over the packed table when
+    #: built by the core, or a list.
+    moves: Sequence[Move]
     layers: int
     layer_height: float
     bead_width: float
@@ -140,11 +145,8 @@ class PrintProgram:
         structures, strokes, starts and travel length of a print."""
         res = self.result
         if isinstance(res, PrintResult):
-            starts = sum(
-                1
-                for a, b in itertools.pairwise([None, *self.moves])
-                if b.kind == "print" and (a is None or a.kind != "print")
-            )
+            p = self.table[:, 0] == 1.0
+            starts = int(np.count_nonzero(p[1:] & ~p[:-1])) + int(p[0]) if len(p) else 0
             lifts = int(self.meta.get("lifts", 0))
             structures = len({p.structure for s in res.strokes for p in s.parts})
             return (
@@ -156,7 +158,15 @@ class PrintProgram:
     @property
     def print_length(self) -> float:
         """Total printed length (mm) over all layers."""
-        return sum(m.xy_length for m in self.moves if m.kind == "print")
+        t = self.table
+        return sum(t[t[:, 0] == 1.0, 18].tolist())
+
+    @property
+    def table(self) -> np.ndarray:
+        """The moves' packed table (:func:`~beadpath.export.table.program_table`)."""
+        from beadpath.export.table import program_table
+
+        return program_table(self)
 
     def template_context(self) -> dict[str, Any]:
         """Values for the start/end templates (see :data:`settings.TEMPLATE_FIELDS`)."""
@@ -396,24 +406,26 @@ def plan_settings_conflicts(result: PrintResult, settings: PrintSettings) -> Non
             )
 
 
-def _leg_elements(
-    leg: LegResult, reverse: bool
-) -> list[tuple[tuple[float, float], tuple[float, float], Arc | None]]:
-    """A leg's geometry as ``(start, end, arc or None)`` in the direction it is printed."""
-    out: list[tuple[tuple[float, float], tuple[float, float], Arc | None]] = []
+def _leg_rows(leg: LegResult) -> np.ndarray:
+    """A leg's geometry in the direction it was planned, as the core's element rows
+    ``[is_arc, ax, ay, bx, by, cx, cy, r, start, sweep]``: its elements (zero-length ones
+    dropped; an arc's ends are its points at 0 and 1), or its points as straight segments
+    (a point equal to the one before dropped)."""
     if not leg.elements:
-        pts = [tuple(map(float, p)) for p in leg.points.tolist()]
-        out = [(a, b, None) for a, b in itertools.pairwise(pts) if a != b]  # type: ignore[misc]
-    else:
-        for el in leg.geometry():
-            if isinstance(el, Line):
-                if el.start != el.end:
-                    out.append((el.start, el.end, None))
-            elif el.length > 0:
-                out.append((el.point(0.0), el.point(1.0), el))
-    if reverse:
-        out = [(b, a, None if arc is None else arc.reversed()) for a, b, arc in reversed(out)]
-    return out
+        pts = np.asarray(leg.points, dtype=np.float64).reshape(-1, 2)
+        keep = np.any(pts[1:] != pts[:-1], axis=1)
+        out = np.zeros((int(keep.sum()), 10), dtype=np.float64)
+        out[:, 1:3] = pts[:-1][keep]
+        out[:, 3:5] = pts[1:][keep]
+        return out
+    rows: list[tuple[float, ...]] = []
+    for el in leg.geometry():
+        if isinstance(el, Line):
+            if el.start != el.end:
+                rows.append((0.0, *el.start, *el.end, 0.0, 0.0, 0.0, 0.0, 0.0))
+        elif el.length > 0:
+            rows.append((1.0, *el.point(0.0), *el.point(1.0), el.cx, el.cy, el.r, el.start, el.sweep))
+    return np.array(rows, dtype=np.float64).reshape(-1, 10)
 
 
 def _travel_points(t: Any, tolerance: float) -> list[tuple[float, float]]:
@@ -450,7 +462,14 @@ def build_print_program(
     ``exact``, every pass must start where the nozzle is, and no layer shift may be over
     its limit; :class:`InvalidInputError` naming the pass, plan or shift otherwise.
     Settings that contradict the plan's layers are refused (:func:`plan_settings_conflicts`).
+
+    The passes become building steps and the legs element rows here; the core makes the
+    moves (:func:`beadpath._core.build_print_moves`), so ``moves`` is a
+    :class:`~beadpath.export.table.MoveRows` over the packed table.
     """
+    from beadpath import _core
+    from beadpath.export.table import MoveRows
+
     s = settings
     if not result.layers or not any(p.kind == "stroke" for x in result.layers for p in x.passes):
         raise InvalidInputError("invalid toolpath layers = []: nothing to print")
@@ -470,35 +489,17 @@ def build_print_program(
     safe = top + s.travel_lift
     widths = [st.bead_width for st in result.strokes] or [result.scene.bead_width]
     areas = {st.index: s.area_of(st.bead_width, h) for st in result.strokes}
-    moves: list[Move] = []
-    pos: list[tuple[float, float, float] | None] = [None]
+    steps: list[tuple[float, ...]] = []
+    #: what each check names: (where, what it is)
+    checks: list[tuple[str, str]] = []
     lifts = 0
 
-    def go(
-        kind: str, xy, z: float, layer: int, leg: int = -1, arc: Arc | None = None, stroke=-1, structure=-1
-    ):
-        end = (float(xy[0]), float(xy[1]), float(z))
-        if pos[0] is not None and math.dist(pos[0], end) <= _GAP:
-            return
-        moves.append(Move(kind, pos[0], end, layer, leg, arc, stroke, structure))  # type: ignore[arg-type]
-        pos[0] = end
+    def go(kind: str, xy, z: float, layer: int) -> None:  # a travel (print moves are legs)
+        steps.append((1, kind == "print", float(xy[0]), float(xy[1]), float(z), layer, -1, -1, -1, 0))
 
     def here(where: str, xy: tuple[float, float], what: str) -> None:
-        cur = pos[0]
-        assert cur is not None
-        gap = math.dist(cur[:2], xy)
-        if gap > _GAP:
-            raise InvalidInputError(
-                f"invalid toolpath {where} = {what} from ({xy[0]:.6g}, {xy[1]:.6g}): the nozzle is at "
-                f"({cur[0]:.6g}, {cur[1]:.6g}), {gap:.6g} mm away, and no travel joins them",
-                field=where,
-            )
-
-    def climb(z: float, layer: int) -> None:
-        cur = pos[0]
-        assert cur is not None
-        if cur[2] < z - _GAP:  # up over what was just printed: straight up
-            go("travel", cur[:2], z, layer)
+        checks.append((where, what))
+        steps.append((2, float(xy[0]), float(xy[1]), len(checks) - 1, 0, 0, 0, 0, 0, 0))
 
     def first_point(p: Pass) -> tuple[float, float]:
         if p.kind == "travel":
@@ -507,87 +508,97 @@ def build_print_program(
         _, leg, rev = result.pass_legs(p)[0]
         return leg.goal if rev else leg.start
 
-    printed = 0.0
     started = False
-    geometry: dict[
-        tuple[int, int, bool], list[tuple[tuple[float, float], tuple[float, float], Arc | None]]
-    ] = {}
-    for i, layer in enumerate(result.layers):
-        z = zs[layer.index]
-        for j, p in enumerate(layer.passes):
-            where = _where_pass(i, j)
-            if p.kind == "travel":
-                t = p.travel
-                if t is None:
-                    raise InvalidInputError(
-                        f"invalid toolpath {where}.travel = None: a travel pass needs its travel"
-                    )
-                if t.status != "exact":
-                    raise InvalidInputError(
-                        f"invalid toolpath {where}.travel.status = {t.status!r}: every travel must be "
-                        f"exact to print ({t.reason or t.cause or 'no path'})",
-                        field=f"{where}.travel.status",
-                    )
-                if not started:
-                    continue  # before the first stroke: the approach goes to the first stroke
-                if math.dist(t.start, t.goal) <= _GAP and len(t.elements) == 0:
+    spans: dict[tuple[int, int], tuple[int, int]] = {}  # (plan, leg) -> its element rows
+    blocks: list[np.ndarray] = []
+    count = 0
+    pending: InvalidInputError | None = None
+    try:
+        for i, layer in enumerate(result.layers):
+            z = zs[layer.index]
+            for j, p in enumerate(layer.passes):
+                where = _where_pass(i, j)
+                if p.kind == "travel":
+                    t = p.travel
+                    if t is None:
+                        raise InvalidInputError(
+                            f"invalid toolpath {where}.travel = None: a travel pass needs its travel"
+                        )
+                    if t.status != "exact":
+                        raise InvalidInputError(
+                            f"invalid toolpath {where}.travel.status = {t.status!r}: every travel must be "
+                            f"exact to print ({t.reason or t.cause or 'no path'})",
+                            field=f"{where}.travel.status",
+                        )
+                    if not started:
+                        continue  # before the first stroke: the approach goes to the first stroke
+                    if math.dist(t.start, t.goal) <= _GAP and len(t.elements) == 0:
+                        continue
+                    here(f"{where}.travel.start", t.start, "a travel")
+                    zt = z + lift if t.lift else z
+                    steps.append((3, zt, layer.index, 0, 0, 0, 0, 0, 0, 0))  # rise straight up
+                    if t.lift:
+                        lifts += 1
+                    go("travel", t.start, zt, layer.index)
+                    for xy in _travel_points(t, s.arc_tolerance)[1:]:
+                        go("travel", xy, zt, layer.index)
+                    go("travel", t.goal, z, layer.index)
                     continue
-                here(f"{where}.travel.start", t.start, "a travel")
-                zt = z + lift if t.lift else z
-                climb(zt, layer.index)  # a lifted travel rises straight to its height
-                if t.lift:
-                    lifts += 1
-                go("travel", t.start, zt, layer.index)
-                for xy in _travel_points(t, s.arc_tolerance)[1:]:
-                    go("travel", xy, zt, layer.index)
-                go("travel", t.goal, z, layer.index)
-                continue
-            plan = result.plans[p.plan]
-            bad = [leg for leg in plan.legs if leg.status != "exact"]
-            if bad:
-                raise InvalidInputError(
-                    f"invalid toolpath plans[{plan.index}].legs[{bad[0].index}].status = {bad[0].status!r}: "
-                    f"every leg printed must be exact ({bad[0].reason or 'no path'}); used by {where}",
-                    field=f"plans[{plan.index}].legs[{bad[0].index}].status",
-                )
-            stroke = result.strokes[plan.stroke]
-            legs = result.pass_legs(p)
-            start = first_point(p)
-            if not started:
-                moves.append(Move("travel", None, (math.nan, math.nan, safe), layer.index, -1))
-                pos[0] = None
-                go("travel", start, safe, layer.index)
-                go("travel", start, z, layer.index)
-                started = True
-            else:
-                prev = moves[-1]
-                climb(z, layer.index)
-                here(where, start, f"stroke {stroke.index}")
-                cur = pos[0]
-                assert cur is not None
-                if cur[2] > z + _GAP:
-                    go("travel", cur[:2], z, layer.index)
-                elif moves[-1] is prev and prev.kind == "print":
-                    # the strokes meet: stop the pump between them (no motion)
-                    moves.append(Move("travel", cur, cur, layer.index, -1))
-            for k, leg, rev in legs:
-                part = stroke.parts[k]
-                key = (p.plan, k, rev)
-                if key not in geometry:  # a plan prints in many layers: read its legs once
-                    geometry[key] = _leg_elements(leg, rev)
-                for a, b, arc in geometry[key]:
-                    here(f"{where} (stroke {stroke.index} leg {k})", a, "an element")
-                    printed += arc.length if arc is not None else math.dist(a, b)
-                    if arc is None:
-                        go("print", b, z, layer.index, part.leg, None, stroke.index, part.structure)
-                    elif arcs == "keep":
-                        go("print", b, z, layer.index, part.leg, arc, stroke.index, part.structure)
-                    else:
-                        for q in arc_polyline(arc, s.arc_tolerance)[1:]:
-                            go("print", q, z, layer.index, part.leg, None, stroke.index, part.structure)
-    cur = pos[0]
-    assert cur is not None
-    go("travel", cur[:2], safe, result.layers[-1].index)
+                plan = result.plans[p.plan]
+                bad = [leg for leg in plan.legs if leg.status != "exact"]
+                if bad:
+                    raise InvalidInputError(
+                        f"invalid toolpath plans[{plan.index}].legs[{bad[0].index}].status = "
+                        f"{bad[0].status!r}: every leg printed must be exact ({bad[0].reason or 'no path'}); "
+                        f"used by {where}",
+                        field=f"plans[{plan.index}].legs[{bad[0].index}].status",
+                    )
+                stroke = result.strokes[plan.stroke]
+                legs = result.pass_legs(p)
+                start = first_point(p)
+                if not started:
+                    steps.append((0, safe, layer.index, 0, 0, 0, 0, 0, 0, 0))
+                    go("travel", start, safe, layer.index)
+                    go("travel", start, z, layer.index)
+                    started = True
+                else:
+                    steps.append((4, 0, 0, 0, 0, 0, 0, 0, 0, 0))  # mark: the strokes may meet
+                    steps.append((3, z, layer.index, 0, 0, 0, 0, 0, 0, 0))
+                    here(where, start, f"stroke {stroke.index}")
+                    steps.append((5, z, layer.index, 0, 0, 0, 0, 0, 0, 0))
+                for k, leg, rev in legs:
+                    part = stroke.parts[k]
+                    key = (p.plan, k)
+                    if key not in spans:  # a plan prints in many layers: read its legs once
+                        rows = _leg_rows(leg)
+                        spans[key] = (count, count + len(rows))
+                        blocks.append(rows)
+                        count += len(rows)
+                    first, end = spans[key]
+                    checks.append((f"{where} (stroke {stroke.index} leg {k})", "an element"))
+                    steps.append(
+                        (6, first, end, rev, z, layer.index, part.leg, stroke.index, part.structure, len(checks) - 1)
+                    )
+    except InvalidInputError as exc:
+        pending = exc  # raised unless a gap before it comes first
+    if pending is None:
+        steps.append((7, safe, result.layers[-1].index, 0, 0, 0, 0, 0, 0, 0))
+    elements = np.concatenate(blocks) if blocks else np.zeros((0, 10))
+    table, printed, gap = _core.build_print_moves(
+        np.array(steps, dtype=np.float64).reshape(-1, 10), elements, s.arc_tolerance, arcs == "keep"
+    )
+    if gap is not None:
+        check, x, y, cx, cy, _ = gap
+        where, what = checks[check]
+        dist = math.dist((cx, cy), (x, y))
+        raise InvalidInputError(
+            f"invalid toolpath {where} = {what} from ({x:.6g}, {y:.6g}): the nozzle is at "
+            f"({cx:.6g}, {cy:.6g}), {dist:.6g} mm away, and no travel joins them",
+            field=where,
+        )
+    if pending is not None:
+        raise pending
+    moves = MoveRows(table)
     n = len(result.layers)
     w = min(widths)
     note = (
