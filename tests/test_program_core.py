@@ -22,7 +22,9 @@ ON, OFF = "M42 P0 S1", "M42 P0 S0"
 
 
 def _settings(**process):
-    return settings_from_dict({"base": "concrete-pump", "process": process} if process else {"base": "concrete-pump"})
+    return settings_from_dict(
+        {"base": "concrete-pump", "process": process} if process else {"base": "concrete-pump"}
+    )
 
 
 def _printed_by_plan(res) -> float:
@@ -61,7 +63,9 @@ def test_the_core_program_reads_back_as_the_print_says(arcs):
     parsed = parse_gcode(text, "p", e_mode="relative")
     moves = [m for m in parsed.moves if m.start is not None]
     printing = [m for m in moves if m.printing]
-    printed = sum(m.arc.r * abs(m.arc.sweep) if m.arc else math.dist(m.start[:2], m.end[:2]) for m in printing)
+    printed = sum(
+        m.arc.r * abs(m.arc.sweep) if m.arc else math.dist(m.start[:2], m.end[:2]) for m in printing
+    )
     # polylines circumscribe the arcs: a little longer, within the tolerance's share
     assert printed == pytest.approx(_printed_by_plan(res), rel=1e-6 if arcs == "g2g3" else 1e-3)
     # E: bead area x printed length (volumetric), plus the prime
@@ -69,7 +73,9 @@ def test_the_core_program_reads_back_as_the_print_says(arcs):
     prime = area * s.print_speed * s.process.purge.prime
     assert parsed.extruded == pytest.approx(area * printed + prime, rel=1e-6)
     # lifts: a lifted travel ends coming down by the plan's lift height at one XY
-    lifts = [m for m in moves if not m.printing and m.start[:2] == m.end[:2] and m.start[2] - m.end[2] == LIFT]
+    lifts = [
+        m for m in moves if not m.printing and m.start[:2] == m.end[:2] and m.start[2] - m.end[2] == LIFT
+    ]
     want = sum(1 for x in res.layers for p in x.passes if p.kind == "travel" and p.travel.lift)
     assert len(lifts) == want == 3
     # the pump: on `lead` mm of path before every bead, off `lag` mm before its end
@@ -112,9 +118,7 @@ def test_python_lengths_are_the_cores():
     rng = random.Random(5)
     pts = [(rng.uniform(-5e3, 5e3), rng.uniform(-5e3, 5e3)) for _ in range(300)]
     steps = [(1, 1, *p, 1.0, 0, 0, 0, 0, 0) for p in pts]
-    table, _, gap = _core.build_print_moves(
-        np.array(steps, dtype=np.float64), np.zeros((0, 10)), 0.05, False
-    )
+    table, _, gap = _core.build_print_moves(np.array(steps, dtype=np.float64), np.zeros((0, 10)), 0.05, False)
     assert gap is None
     for r in table[1:].tolist():
         assert r[18] == math.hypot(r[5] - r[2], r[6] - r[3])
@@ -168,5 +172,7 @@ def test_a_gap_is_named_by_the_pass():
     res = make_print()
     # layer 1 starts its wall where the nozzle is not (the travel to it left out)
     res.layers[1].passes.pop(0)
-    with pytest.raises(InvalidInputError, match=r"layers\[1\]\.passes\[0\] = stroke 0 .* no travel joins them"):
+    with pytest.raises(
+        InvalidInputError, match=r"layers\[1\]\.passes\[0\] = stroke 0 .* no travel joins them"
+    ):
         build_program(res, _settings())

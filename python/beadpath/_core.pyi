@@ -15,6 +15,7 @@ __all__ = [
     "Site",
     "__version__",
     "_panic_for_test",
+    "build_print_moves",
     "check_scene",
     "first_within",
     "gcode_lines",
@@ -26,6 +27,7 @@ __all__ = [
     "plan_print",
     "planners",
     "program_timing",
+    "pump_split",
     "resolve_params",
 ]
 
@@ -227,3 +229,19 @@ class Site:
         resolution: float,
         turn_tolerance: float = 1e-6,
     ) -> tuple[list[tuple[npt.NDArray[np.float64], dict[str, float]]], dict[str, float]]: ...
+
+# A program's moves from building steps ((n, 10): code, then its numbers) and the legs'
+# elements ((m, 10): is_arc, ax, ay, bx, by, cx, cy, r, start, sweep); returns the (k, 19)
+# move table, the printed length and None or the first gap (check, x, y, nozzle x, y, z).
+def build_print_moves(
+    steps: npt.NDArray[np.float64],
+    elements: npt.NDArray[np.float64],
+    tolerance: float,
+    keep_arcs: bool,
+) -> tuple[npt.NDArray[np.float64], float, tuple[int, float, float, float, float, float] | None]: ...
+
+# The move table split for the pump's lead and lag (mm): (table, [(before move, on, mm
+# ahead)], beads with less travel before them than the lead).
+def pump_split(
+    moves: npt.NDArray[np.float64], lead: float, lag: float
+) -> tuple[npt.NDArray[np.float64], list[tuple[int, bool, float]], int]: ...

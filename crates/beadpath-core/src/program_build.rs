@@ -114,9 +114,12 @@ pub enum Step {
         /// Layer.
         layer: i64,
     },
-    /// Code 6 `[6, first, end, reverse, z, layer, leg, stroke, structure, check]`: print
-    /// the elements `first..end` (in reverse order, each reversed, when `reverse`) at
-    /// `z`, each checked to start where the nozzle is (`check` names it).
+    /// Code 6 `[6, first, end, flags, z, layer, leg, stroke, structure, check]`: print
+    /// the elements `first..end` (in reverse order, each reversed, when `reverse`, flag
+    /// 1) at `z`, each checked to start where the nozzle is (`check` names it). Flag 2
+    /// (`travel`): travel along them instead (no leg, arcs always as chords). Flag 4
+    /// (`gap_lift`): where an element does not start at the nozzle, rise by `check`'s
+    /// column read as a height (mm), travel to it and come down, instead of stopping.
     Print {
         /// First element.
         first: usize,
@@ -124,12 +127,29 @@ pub enum Step {
         end: usize,
         /// Print them backwards.
         reverse: bool,
+        /// Travel along them.
+        travel: bool,
+        /// Travel over a gap, lifted by this height (mm), instead of stopping.
+        gap_lift: Option<f64>,
         /// Height (mm).
         z: f64,
         /// What the moves belong to.
         owner: Owner,
         /// The check's number (names it in errors).
         check: usize,
+    },
+    /// Code 8 `[8, x, y, count]`: unless the nozzle is within [`GAP`] of `(x, y)` in XY,
+    /// skip the next `count` steps.
+    UnlessNear {
+        /// The point.
+        at: (f64, f64),
+        /// Steps skipped.
+        count: usize,
+    },
+    /// Code 9 `[9, count]`: skip the next `count` steps.
+    Skip {
+        /// Steps skipped.
+        count: usize,
     },
     /// Code 7 `[7, z, layer]`: a travel straight up or down to `z`.
     Rise {
@@ -234,6 +254,7 @@ pub fn elements_from(rows: &[f64]) -> Result<Vec<Element>, BuildProblem> {
 #[allow(clippy::too_many_lines)]
 pub fn steps_from(rows: &[f64], elements: usize) -> Result<Vec<Step>, BuildProblem> {
     let mut out = Vec::with_capacity(rows.len() / STEP_COLUMNS);
+    let total = rows.len() / STEP_COLUMNS;
     for (row, r) in rows.chunks(STEP_COLUMNS).enumerate() {
         let bad = |column: usize| BuildProblem::Bad {
             table: "steps",
@@ -301,15 +322,26 @@ pub fn steps_from(rows: &[f64], elements: usize) -> Result<Vec<Step>, BuildProbl
                 if end < first {
                     return Err(bad(2));
                 }
+                let flags = index(3, 7)?;
+                let gap_lift = flags & 4 != 0;
                 Step::Print {
                     first,
                     end,
-                    reverse: flag(3)?,
+                    reverse: flags & 1 != 0,
+                    travel: flags & 2 != 0,
+                    gap_lift: if gap_lift { Some(num(9)?) } else { None },
                     z: num(4)?,
                     owner: owner(5)?,
-                    check: index(9, usize::MAX)?,
+                    check: if gap_lift { 0 } else { index(9, usize::MAX)? },
                 }
             }
+            8.0 => Step::UnlessNear {
+                at: (num(1)?, num(2)?),
+                count: index(3, total - row - 1)?,
+            },
+            9.0 => Step::Skip {
+                count: index(1, total - row - 1)?,
+            },
             7.0 => Step::Rise {
                 z: num(1)?,
                 layer: int(2)?,
@@ -437,10 +469,26 @@ pub fn build_moves(
     };
     let mut printed = 0.0;
     let mut mark = 0usize;
-    for step in steps {
-        match *step {
+    let mut i = 0;
+    while i < steps.len() {
+        let step = steps[i];
+        i += 1;
+        match step {
+            Step::UnlessNear { at, count } => {
+                let near = b.pos.is_some_and(|p| py_dist2((p[0], p[1]), at) <= GAP);
+                if !near {
+                    i += count;
+                }
+            }
+            Step::Skip { count } => i += count,
             Step::LiftUnknown { z, layer } => {
-                b.push(false, None, [f64::NAN, f64::NAN, z], None, Owner::travel(layer))?;
+                b.push(
+                    false,
+                    None,
+                    [f64::NAN, f64::NAN, z],
+                    None,
+                    Owner::travel(layer),
+                )?;
                 b.pos = None;
             }
             Step::Go { print, to, owner } => b.go(print, to, None, owner)?,
@@ -480,11 +528,19 @@ pub fn build_moves(
                 first,
                 end,
                 reverse,
+                travel,
+                gap_lift,
                 z,
                 owner,
                 check,
             } => {
                 let run = &elements[first..end];
+                let print = !travel;
+                let owner = if travel {
+                    Owner::travel(owner.layer)
+                } else {
+                    owner
+                };
                 for k in 0..run.len() {
                     let idx = if reverse { run.len() - 1 - k } else { k };
                     let el = &run[idx];
@@ -493,14 +549,34 @@ pub fn build_moves(
                     } else {
                         (el.a, el.b, el.arc)
                     };
-                    b.here(a, check)?;
-                    printed += match &arc {
-                        Some(arc) => arc.r * arc.sweep.abs(),
-                        None => py_dist2(a, to),
-                    };
+                    match gap_lift {
+                        None => b.here(a, check)?,
+                        Some(lift) => {
+                            let cur = b.pos.ok_or(BuildProblem::Gap {
+                                check: usize::MAX,
+                                at: a,
+                                nozzle: [f64::NAN; 3],
+                            })?;
+                            if py_dist2((cur[0], cur[1]), a) > GAP {
+                                // not continuous here: up, over and down
+                                let t = Owner::travel(owner.layer);
+                                b.go(false, [cur[0], cur[1], z + lift], None, t)?;
+                                b.go(false, [a.0, a.1, z + lift], None, t)?;
+                                b.go(false, [a.0, a.1, z], None, t)?;
+                            }
+                        }
+                    }
+                    if print {
+                        printed += match &arc {
+                            Some(arc) => arc.r * arc.sweep.abs(),
+                            None => py_dist2(a, to),
+                        };
+                    }
                     match &arc {
-                        None => b.go(true, [to.0, to.1, z], None, owner)?,
-                        Some(arc) if keep_arcs => b.go(true, [to.0, to.1, z], Some(arc), owner)?,
+                        None => b.go(print, [to.0, to.1, z], None, owner)?,
+                        Some(arc) if keep_arcs && print => {
+                            b.go(true, [to.0, to.1, z], Some(arc), owner)?;
+                        }
                         Some(arc) => {
                             let steps = chord_count(arc, tolerance);
                             if steps > MAX_ARC_CHORDS {
@@ -509,7 +585,7 @@ pub fn build_moves(
                                 });
                             }
                             for q in arc_chords(arc, tolerance).into_iter().skip(1) {
-                                b.go(true, [q.0, q.1, z], None, owner)?;
+                                b.go(print, [q.0, q.1, z], None, owner)?;
                             }
                         }
                     }
@@ -582,6 +658,8 @@ mod tests {
                 first: 0,
                 end: 2,
                 reverse: false,
+                travel: false,
+                gap_lift: None,
                 z: 5.0,
                 owner,
                 check: 7,
@@ -592,6 +670,8 @@ mod tests {
                 first: 0,
                 end: 2,
                 reverse: true,
+                travel: false,
+                gap_lift: None,
                 z: 5.0,
                 owner,
                 check: 8,
@@ -643,6 +723,8 @@ mod tests {
                 first: 0,
                 end: 1,
                 reverse: false,
+                travel: false,
+                gap_lift: None,
                 z: 1.0,
                 owner: Owner::travel(0),
                 check: 0,
@@ -653,6 +735,54 @@ mod tests {
         assert!(chords.table.len() / COLUMNS > 4);
         assert_eq!(kept.table.len() / COLUMNS, 2);
         assert_eq!(kept.table[COLUMNS + 8], 1.0);
-        assert_eq!(build_moves(&steps, &els, 1e-300, false).unwrap_err(), BuildProblem::TooMany { element: Some(0) });
+        assert_eq!(
+            build_moves(&steps, &els, 1e-300, false).unwrap_err(),
+            BuildProblem::TooMany { element: Some(0) }
+        );
+    }
+
+    #[test]
+    fn a_plan_lifts_over_gaps_and_skips_by_the_nozzles_place() {
+        let els = elements_from(&[
+            0.0, 0.0, 0.0, 10.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, //
+            0.0, 20.0, 0.0, 30.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        ])
+        .unwrap();
+        let mut rows = vec![
+            1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, -1.0, -1.0, 0.0, // to the start
+            6.0, 0.0, 2.0, 4.0, 1.0, 0.0, 3.0, -1.0, -1.0, 5.0, // print, gaps lifted by 5
+            8.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, // unless at (0, 0): skip 2
+            1.0, 0.0, 99.0, 99.0, 1.0, 0.0, -1.0, -1.0, -1.0, 0.0, // (skipped)
+            9.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, // skip 1
+            6.0, 0.0, 2.0, 7.0, 1.0, 0.0, 3.0, -1.0, -1.0, 0.0, // travel back, gaps at z
+        ];
+        let steps = steps_from(&rows, els.len()).unwrap();
+        let built = build_moves(&steps, &els, 0.05, false).unwrap();
+        let ends: Vec<[f64; 3]> = built
+            .table
+            .chunks(COLUMNS)
+            .map(|r| [r[5], r[6], r[7]])
+            .collect();
+        // to the start, print, up, over, down, print; then the travel back over the
+        // gap at the same height
+        assert_eq!(ends[1], [10.0, 0.0, 1.0]);
+        assert_eq!(
+            ends[2..5],
+            [[10.0, 0.0, 6.0], [20.0, 0.0, 6.0], [20.0, 0.0, 1.0]]
+        );
+        assert_eq!(ends[5], [30.0, 0.0, 1.0]);
+        assert!(built
+            .table
+            .chunks(COLUMNS)
+            .skip(6)
+            .all(|r| r[0] == 0.0 && r[15] == -1.0));
+        assert_eq!(
+            ends[6..],
+            [[20.0, 0.0, 1.0], [10.0, 0.0, 1.0], [0.0, 0.0, 1.0]]
+        );
+        assert!((built.printed - 20.0).abs() < 1e-12);
+        // a skip past the end is refused
+        rows[2 * STEP_COLUMNS + 3] = 9.0;
+        assert!(steps_from(&rows, els.len()).is_err());
     }
 }

@@ -123,7 +123,11 @@ fn split(r: &[f64], f: f64) -> ([f64; COLUMNS], [f64; COLUMNS]) {
         a[18] = rad * a[13].abs();
         b[18] = rad * b[13].abs();
         let ang = start + 1.0 * first;
-        [cx + rad * ang.cos(), cy + rad * ang.sin(), s[2] + f * (e[2] - s[2])]
+        [
+            cx + rad * ang.cos(),
+            cy + rad * ang.sin(),
+            s[2] + f * (e[2] - s[2]),
+        ]
     } else {
         let m = [
             s[0] + f * (e[0] - s[0]),
@@ -160,7 +164,11 @@ pub fn split_for_pump(t: &[f64], lead: f64, lag: f64) -> PumpSplit {
                 if lead > 0.0 {
                     short += 1;
                 }
-                let from = if lead > 0.0 { chain_start(t, first, false) } else { first };
+                let from = if lead > 0.0 {
+                    chain_start(t, first, false)
+                } else {
+                    first
+                };
                 let mut sum = 0.0;
                 for i in from..first {
                     sum += move_length(row(t, i));
@@ -175,16 +183,16 @@ pub fn split_for_pump(t: &[f64], lead: f64, lag: f64) -> PumpSplit {
         } else {
             None
         };
-        let at = found.unwrap_or(if lag > 0.0 { (first, 0.0) } else { (last + 1, 0.0) });
+        let at = found.unwrap_or(if lag > 0.0 {
+            (first, 0.0)
+        } else {
+            (last + 1, 0.0)
+        });
         cuts.push((at.0, at.1, order, false, lag));
         order += 1;
     }
     // by move, then fraction, then order (as Python sorts its tuples)
-    cuts.sort_by(|x, y| {
-        x.0.cmp(&y.0)
-            .then(x.1.total_cmp(&y.1))
-            .then(x.2.cmp(&y.2))
-    });
+    cuts.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)).then(x.2.cmp(&y.2)));
     let mut out: Vec<f64> = Vec::with_capacity(t.len() + cuts.len() * COLUMNS);
     let mut events = Vec::with_capacity(cuts.len());
     let mut c = 0;
@@ -264,7 +272,10 @@ mod tests {
         assert_eq!(s.short, 0);
         // a lead longer than the travel: on where the travel begins, its length the lead
         let s = split_for_pump(&t, 40.0, 0.0);
-        assert_eq!((s.short, s.events[0].before, s.events[0].ahead), (1, 0, 10.0));
+        assert_eq!(
+            (s.short, s.events[0].before, s.events[0].ahead),
+            (1, 0, 10.0)
+        );
         assert_eq!((s.events[1].before, s.events[1].on), (2, false));
         assert_eq!(bead_runs(&t), vec![(1, 1)]);
     }

@@ -104,7 +104,10 @@ mod tests {
         assert_eq!(py_hypot(f64::INFINITY, f64::NAN), f64::INFINITY);
         assert_eq!(py_hypot(5e-324, 0.0), 5e-324);
         // values Python 3.11 gives (math.hypot / math.dist)
-        assert_eq!(py_hypot(0.1, 0.2).to_bits(), 0.223_606_797_749_979_f64.to_bits());
+        assert_eq!(
+            py_hypot(0.1, 0.2).to_bits(),
+            0.223_606_797_749_979_f64.to_bits()
+        );
         assert_eq!(py_dist2((1.0, 1.0), (0.0, 0.0)), std::f64::consts::SQRT_2);
     }
 }

@@ -12,6 +12,7 @@ mod grid;
 mod plan;
 mod print;
 mod program;
+mod program_build;
 mod registry;
 mod sensing;
 mod site;
@@ -45,6 +46,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(timing::motion_profile, m)?)?;
     m.add_function(wrap_pyfunction!(timing::program_timing, m)?)?;
     m.add_function(wrap_pyfunction!(gcode::gcode_lines, m)?)?;
+    m.add_function(wrap_pyfunction!(program_build::build_print_moves, m)?)?;
+    m.add_function(wrap_pyfunction!(program_build::pump_split, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<env::PyEnvironment>()?;
     m.add_class::<grid::PyGridMap>()?;

@@ -228,10 +228,6 @@ def toolpath_elements(result: PlanResult) -> list[Element]:
     return out
 
 
-def _reverse(elements: list[Element]) -> list[Element]:
-    return [(leg, b, a, None if arc is None else arc.reversed()) for leg, a, b, arc in reversed(elements)]
-
-
 def build_program(
     result: PlanResult, settings: PrintSettings, arcs: Literal["keep", "polyline"] = "polyline"
 ) -> PrintProgram:
@@ -254,69 +250,70 @@ def build_program(
             f"invalid toolpath legs[{leg.index}].status = {leg.status!r}: every leg must be exact to "
             f"print ({leg.reason or 'no path'})"
         )
+    from beadpath import _core
+    from beadpath.export.table import MoveRows
+
     scene_w = result.scene.bead_width
     s = settings
     h = s.resolved_layer_height(scene_w)
     n = s.resolved_layers(scene_w)
-    elements = toolpath_elements(result)
-    if not elements:
+    blocks = [(leg.index, _leg_rows(leg)) for leg in result.legs if leg.status == "exact"]
+    blocks = [(i, rows) for i, rows in blocks if len(rows)]
+    if not blocks:
         raise InvalidInputError("invalid toolpath legs = []: nothing to print")
-    length = sum((arc.length if arc else math.dist(a, b)) for _, a, b, arc in elements)
+    elements = np.concatenate([rows for _, rows in blocks])
+    spans: list[tuple[int, int, int]] = []  # (leg, first row, end row)
+    count = 0
+    for leg, rows in blocks:
+        spans.append((leg, count, count + len(rows)))
+        count += len(rows)
+    length = sum(
+        r[7] * abs(r[9]) if r[0] == 1.0 else math.dist((r[1], r[2]), (r[3], r[4])) for r in elements.tolist()
+    )
     top = s.layer_z(n - 1, scene_w)
     safe = top + s.travel_lift
-    closed = math.dist(elements[0][1], elements[-1][2]) <= _GAP
-    moves: list[Move] = []
-    pos: list[tuple[float, float, float] | None] = [None]
+    first_a = (float(elements[0, 1]), float(elements[0, 2]))
+    last_b = (float(elements[-1, 3]), float(elements[-1, 4]))
+    closed = math.dist(first_a, last_b) <= _GAP
+    steps: list[tuple[float, ...]] = []
 
-    def go(kind: str, xy: tuple[float, float], z: float, layer: int, leg: int, arc: Arc | None = None):
-        end = (xy[0], xy[1], z)
-        if pos[0] is not None and math.dist(pos[0], end) <= _GAP:
-            return  # nothing to move
-        moves.append(Move(kind, pos[0], end, layer, leg, arc))  # type: ignore[arg-type]
-        pos[0] = end
+    def go(xy: tuple[float, float], z: float, layer: int) -> None:  # a travel
+        steps.append((1, 0, xy[0], xy[1], z, layer, -1, -1, -1, 0))
 
-    def run(kind: str, els: list[Element], z: float, layer: int, lift: float) -> None:
-        for leg, a, b, arc in els:
-            cur = pos[0]
-            assert cur is not None
-            if math.dist(cur[:2], a) > _GAP:  # the structure is not continuous here
-                go("travel", cur[:2], z + lift, layer, -1)
-                go("travel", a, z + lift, layer, -1)
-                go("travel", a, z, layer, -1)
-            lg = leg if kind == "print" else -1
-            if arc is None:
-                go(kind, b, z, layer, lg)
-            elif kind == "print" and arcs == "keep":
-                go(kind, b, z, layer, lg, arc)
-            else:
-                for p in arc_polyline(arc, s.arc_tolerance)[1:]:
-                    go(kind, p, z, layer, lg)
+    def run(backward: bool, z: float, layer: int, travel: bool, lift: float) -> None:
+        # every leg's elements, at z; where they do not join: up by lift, over, down
+        flags = 4 | (2 if travel else 0) | (1 if backward else 0)
+        for leg, first, end in reversed(spans) if backward else spans:
+            steps.append((6, first, end, flags, z, layer, leg, -1, -1, lift))
 
-    forward, backward = elements, _reverse(elements)
-    els_prev = forward
     z0 = s.layer_z(0, scene_w)
     # Lift to the safe height first (XY unknown: the end's x, y are NaN), then approach.
-    moves.append(Move("travel", None, (math.nan, math.nan, safe), 0, -1))
-    go("travel", forward[0][1], safe, 0, -1)
-    go("travel", forward[0][1], z0, 0, -1)
+    steps.append((0, safe, 0, 0, 0, 0, 0, 0, 0, 0))
+    go(first_a, safe, 0)
+    go(first_a, z0, 0)
+    prev_backward = False
     for k in range(n):
         z = s.layer_z(k, scene_w)
-        els = backward if (not closed and s.open_wall == "alternate" and k % 2 == 1) else forward
+        backward = not closed and s.open_wall == "alternate" and k % 2 == 1
         if k > 0:
-            cur = pos[0]
-            assert cur is not None
-            if math.dist(cur[:2], els[0][1]) <= _GAP:
-                go("travel", els[0][1], z, k, -1)
-            else:  # lift, travel back along the toolpath, descend
-                prev_z = cur[2]
-                go("travel", cur[:2], prev_z + s.travel_lift, k - 1, -1)
-                run("travel", _reverse(els_prev), prev_z + s.travel_lift, k - 1, 0.0)
-                go("travel", els[0][1], z, k, -1)
-        run("print", els, z, k, s.travel_lift)
-        els_prev = els
-    cur = pos[0]
-    assert cur is not None
-    go("travel", cur[:2], safe, n - 1, -1)
+            start = last_b if backward else first_a
+            prev_z = s.layer_z(k - 1, scene_w)  # where the last layer's moves are
+            steps.append((8, start[0], start[1], 2, 0, 0, 0, 0, 0, 0))  # unless there already:
+            go(start, z, k)  # there: straight up
+            skip = len(steps)
+            steps.append((9, 0, 0, 0, 0, 0, 0, 0, 0, 0))  # else: lift, travel back, descend
+            steps.append((7, prev_z + s.travel_lift, k - 1, 0, 0, 0, 0, 0, 0, 0))
+            run(not prev_backward, prev_z + s.travel_lift, k - 1, True, 0.0)
+            go(start, z, k)
+            steps[skip] = (9, len(steps) - skip - 1, 0, 0, 0, 0, 0, 0, 0, 0)
+        run(backward, z, k, False, s.travel_lift)
+        prev_backward = backward
+    steps.append((7, safe, n - 1, 0, 0, 0, 0, 0, 0, 0))
+    table, _, gap = _core.build_print_moves(
+        np.array(steps, dtype=np.float64).reshape(-1, 10), elements, s.arc_tolerance, arcs == "keep"
+    )
+    assert gap is None  # the steps of a plan check no places
+    moves = MoveRows(table)
     return PrintProgram(
         settings=s,
         result=result,
@@ -577,7 +574,18 @@ def build_print_program(
                     first, end = spans[key]
                     checks.append((f"{where} (stroke {stroke.index} leg {k})", "an element"))
                     steps.append(
-                        (6, first, end, rev, z, layer.index, part.leg, stroke.index, part.structure, len(checks) - 1)
+                        (
+                            6,
+                            first,
+                            end,
+                            rev,
+                            z,
+                            layer.index,
+                            part.leg,
+                            stroke.index,
+                            part.structure,
+                            len(checks) - 1,
+                        )
                     )
     except InvalidInputError as exc:
         pending = exc  # raised unless a gap before it comes first

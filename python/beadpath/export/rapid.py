@@ -133,7 +133,7 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
     tail = f"{tool} \\WObj:={wobj};"
     layers: dict[int, list[str]] = {}
     state = False  # extruding
-    moves = prog.moves
+    moves = list(prog.moves)  # built once (a MoveRows builds a move per read)
     body: list[str] = []
     last_end: list[tuple[float, float, float] | None] = [None]
     # the last motion written: its list, its index there and its parts (targets as text),
