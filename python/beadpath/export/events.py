@@ -96,16 +96,17 @@ def _split_for_pump(prog: PrintProgram) -> list[tuple[int, str, float]]:
     return [(i, "pump_on" if on else "pump_off", mm) for i, on, mm in events]
 
 
-def _heading(m: Move, end: bool) -> float | None:
-    """The direction (deg) of ``m``'s path at its end (or start); ``None`` with no length."""
-    if m.start is None:
+def _heading(r: list[float], end: bool) -> float | None:
+    """The direction (deg) of a packed move's path (its row, :mod:`~beadpath.export.table`)
+    at its end (or start); ``None`` with no length."""
+    if r[1] != 1.0:
         return None
-    if m.arc is not None:
-        a = m.arc
-        ang = a.start + (a.sweep if end else 0.0)
-        t = ang + (math.pi / 2 if a.sweep > 0 else -math.pi / 2)
+    if r[8] == 1.0:
+        sweep = r[13]
+        ang = r[12] + (sweep if end else 0.0)
+        t = ang + (math.pi / 2 if sweep > 0 else -math.pi / 2)
         return math.degrees(math.atan2(math.sin(t), math.cos(t)))
-    dx, dy = m.end[0] - m.start[0], m.end[1] - m.start[1]
+    dx, dy = r[5] - r[2], r[6] - r[3]
     if math.hypot(dx, dy) <= 1e-9:
         return None
     return math.degrees(math.atan2(dy, dx))
@@ -120,27 +121,28 @@ def _headings(prog: PrintProgram) -> tuple[list[float], list[tuple[int, float]]]
     """The nozzle's heading at each move's end (deg, unwound) and the turns in place
     ``(before move, heading)``."""
     o = prog.settings.process.orientation
-    moves = prog.moves
-    first_print = next((m for m in moves if m.kind == "print"), None)
+    rows = move_table(prog.moves).tolist()
+    first_print = next((r for r in rows if r[0] == 1.0), None)
     h0 = _heading(first_print, False) if first_print is not None else None
     current = (h0 or 0.0) + o.offset
     out: list[float] = []
     turns: list[tuple[int, float]] = []
-    prev_kind = "travel"
-    for i, m in enumerate(moves):
-        if m.kind == "print":
-            start = _heading(m, False)
+    prev_print = False
+    for i, r in enumerate(rows):
+        printing = r[0] == 1.0
+        if printing:
+            start = _heading(r, False)
             if start is not None:
                 want = _unwind(start + o.offset, current)
-                if prev_kind != "print" or abs(want - current) > o.max_step:
+                if not prev_print or abs(want - current) > o.max_step:
                     if abs(want - current) > 1e-9:
                         turns.append((i, want))
                     current = want
-            end = _heading(m, True)
+            end = _heading(r, True)
             if end is not None:
                 current = _unwind(end + o.offset, current)
         out.append(current)
-        prev_kind = m.kind
+        prev_print = printing
     return out, turns
 
 

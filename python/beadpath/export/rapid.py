@@ -26,6 +26,7 @@ from beadpath.export.program import Arc, Move, PrintProgram
 from beadpath.export.robot_events import RobotEventWriter, walk_events
 from beadpath.export.sanitize import RAPID_NAME_LIMIT, comment, identifier
 from beadpath.export.settings import PrintSettings
+from beadpath.export.table import MoveRows
 
 __all__ = ["LAYER_PROC", "OWN_NAMES", "keeps_arcs", "to_rapid", "turned"]
 
@@ -133,7 +134,7 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
     tail = f"{tool} \\WObj:={wobj};"
     layers: dict[int, list[str]] = {}
     state = False  # extruding
-    moves = list(prog.moves)  # built once (a MoveRows builds a move per read)
+    moves = prog.moves.objects() if isinstance(prog.moves, MoveRows) else list(prog.moves)  # looked ahead
     body: list[str] = []
     last_end: list[tuple[float, float, float] | None] = [None]
     # the last motion written: its list, its index there and its parts (targets as text),
