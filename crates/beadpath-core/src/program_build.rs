@@ -115,11 +115,12 @@ pub enum Step {
         layer: i64,
     },
     /// Code 6 `[6, first, end, flags, z, layer, leg, stroke, structure, check]`: print
-    /// the elements `first..end` (in reverse order, each reversed, when `reverse`, flag
-    /// 1) at `z`, each checked to start where the nozzle is (`check` names it). Flag 2
-    /// (`travel`): travel along them instead (no leg, arcs always as chords). Flag 4
-    /// (`gap_lift`): where an element does not start at the nozzle, rise by `check`'s
-    /// column read as a height (mm), travel to it and come down, instead of stopping.
+    /// the elements `first..end` at `z`, each checked to start where the nozzle is
+    /// (`check` names it). The flags add up: with 1 (`reverse`) in reverse order, each
+    /// reversed; with 2 (`travel`) travelling along them (no leg, arcs always as
+    /// chords); with 4 (`gap_lift`), where an element does not start at the nozzle,
+    /// rising by the last column read as a height (mm), over to it and down, instead of
+    /// stopping.
     Print {
         /// First element.
         first: usize,

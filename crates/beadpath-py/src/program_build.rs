@@ -111,7 +111,9 @@ pub fn build_print_moves<'py>(
     })?;
     match answer {
         Ok(b) => Ok((table(py, b.table, COLUMNS)?, b.printed, None)),
-        Err(BuildProblem::Gap { check: usize::MAX, .. }) => Err(bad_value(
+        Err(BuildProblem::Gap {
+            check: usize::MAX, ..
+        }) => Err(bad_value(
             py,
             "steps",
             format!("{} steps", stp.len() / STEP_COLUMNS),
