@@ -22,11 +22,11 @@ from __future__ import annotations
 
 import math
 
-from beadpath.export.program import Arc, Move, PrintProgram
+from beadpath.export.program import Arc, PrintProgram
 from beadpath.export.robot_events import RobotEventWriter, walk_events
 from beadpath.export.sanitize import RAPID_NAME_LIMIT, comment, identifier
 from beadpath.export.settings import PrintSettings
-from beadpath.export.table import MoveRows
+from beadpath.export.table import move_table
 
 __all__ = ["LAYER_PROC", "OWN_NAMES", "keeps_arcs", "to_rapid", "turned"]
 
@@ -134,7 +134,7 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
     tail = f"{tool} \\WObj:={wobj};"
     layers: dict[int, list[str]] = {}
     state = False  # extruding
-    moves = prog.moves.objects() if isinstance(prog.moves, MoveRows) else list(prog.moves)  # looked ahead
+    moves = prog.moves
     body: list[str] = []
     last_end: list[tuple[float, float, float] | None] = [None]
     # the last motion written: its list, its index there and its parts (targets as text),
@@ -188,27 +188,30 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                 motion(self.out, None, rt(last_end[0]), "vTravel", "fine", [])
                 self.out[-1] += " ! turn the nozzle in place"
 
-    for i, m in enumerate(moves):
-        if m.start is None and math.isnan(m.end[0]):
+    rows = move_table(prog.moves).tolist()  # the packed rows: no move objects needed
+    last = len(rows) - 1
+    for i, r in enumerate(rows):
+        has_start = r[1] == 1.0
+        m_end = (r[5], r[6], r[7])
+        if not has_start and math.isnan(r[5]):
             continue  # a Z lift from an unknown position: the first MoveL goes to safe height
-        body = layers.setdefault(m.layer, [])
+        layer = int(r[14])
+        body = layers.setdefault(layer, [])
         if not body:
-            body.append(
-                f"! layer {m.layer + 1} of {prog.layers} (index {m.layer}), z={prog.layer_z(m.layer):.3f}"
-            )
+            body.append(f"! layer {layer + 1} of {prog.layers} (index {layer}), z={prog.layer_z(layer):.3f}")
+        want = r[0] == 1.0
         if i in prog.events:
-            state = walk_events(prog.events[i], Events(body), state, m.kind == "print")
+            state = walk_events(prog.events[i], Events(body), state, want)
         if prog.headings is not None:
             heading[0] = prog.headings[i]
-        last_end[0] = m.end
-        want = m.kind == "print"
-        nxt: Move | None = moves[i + 1] if i + 1 < len(moves) else None
-        z = "fine" if nxt is None or (nxt.kind == "print") != want else zone
+        last_end[0] = m_end
+        z = "fine" if i == last or (rows[i + 1][0] == 1.0) != want else zone
         speed = "vPrint" if want else "vTravel"
-        if m.arc is not None and o.arcs == "movec" and m.start is not None:
-            pieces = _arc_pieces(m.arc, m.start, m.end[2])
+        if r[8] == 1.0 and o.arcs == "movec" and has_start:
+            arc = Arc(r[9], r[10], r[11], r[12], r[13])
+            pieces = _arc_pieces(arc, (r[2], r[3], r[4]), r[7])
         else:
-            pieces = [(None, m.end)]
+            pieces = [(None, m_end)]
         for k, (via, end) in enumerate(pieces):
             zk = z if k == len(pieces) - 1 else zone
             target, via_text = rt(end), (rt(via) if via is not None else None)

@@ -21,8 +21,11 @@ from typing import TYPE_CHECKING, overload
 
 import numpy as np
 
+from beadpath.export.program import Move
+from beadpath.toolpath import Arc
+
 if TYPE_CHECKING:
-    from beadpath.export.program import Move, PrintProgram
+    from beadpath.export.program import PrintProgram
 
 __all__ = ["COLUMNS", "MoveRows", "move_of_row", "move_table", "program_table"]
 
@@ -60,48 +63,30 @@ def move_table(moves: Sequence[Move]) -> np.ndarray:
 
 
 def move_of_row(r: Sequence[float]) -> Move:
-    """The :class:`~beadpath.export.program.Move` of one packed row (a list of 19 floats).
-
-    Its fields are set at once (a frozen dataclass's ``__init__`` sets them one by one
-    through ``object.__setattr__``, several times slower for a program's 100,000 moves);
-    the result is equal to ``Move(...)`` with the same values."""
-    from beadpath.export.program import Move
-    from beadpath.toolpath import Arc
-
-    m = object.__new__(Move)
-    m.__dict__.update(
-        kind="print" if r[0] == 1.0 else "travel",
-        start=(r[2], r[3], r[4]) if r[1] == 1.0 else None,
-        end=(r[5], r[6], r[7]),
-        layer=int(r[14]),
-        leg=int(r[15]),
-        arc=Arc(r[9], r[10], r[11], r[12], r[13]) if r[8] == 1.0 else None,
-        stroke=int(r[16]),
-        structure=int(r[17]),
+    """The :class:`~beadpath.export.program.Move` of one packed row (a list of 19 floats)."""
+    return Move(
+        "print" if r[0] == 1.0 else "travel",
+        (r[2], r[3], r[4]) if r[1] == 1.0 else None,
+        (r[5], r[6], r[7]),
+        int(r[14]),
+        int(r[15]),
+        Arc(r[9], r[10], r[11], r[12], r[13]) if r[8] == 1.0 else None,
+        int(r[16]),
+        int(r[17]),
     )
-    return m
 
 
 class MoveRows(Sequence["Move"]):
     """A packed move table read as a sequence of moves: ``rows[i]`` builds move ``i``
     (:func:`move_of_row`); iterating builds them one by one. The table is not copied."""
 
-    __slots__ = ("_built", "table")
+    __slots__ = ("table",)
 
     def __init__(self, table: np.ndarray) -> None:
         if table.ndim != 2 or table.shape[1] != COLUMNS:
             raise ValueError(f"a move table has shape (n, {COLUMNS}), not {table.shape}")
-        #: The packed table, ``(n, 19)`` float64 (not to be changed: the moves read from
-        #: it are kept).
+        #: The packed table, ``(n, 19)`` float64.
         self.table = table
-        self._built: list[Move] | None = None
-
-    def objects(self) -> list[Move]:
-        """All the moves as objects, built once and kept (a writer that walks the moves
-        more than once, or looks ahead, reads them from this list)."""
-        if self._built is None:
-            self._built = [move_of_row(r) for r in self.table.tolist()]
-        return self._built
 
     def __len__(self) -> int:
         return int(self.table.shape[0])
@@ -111,16 +96,11 @@ class MoveRows(Sequence["Move"]):
     @overload
     def __getitem__(self, i: slice) -> list[Move]: ...
     def __getitem__(self, i: int | slice) -> Move | list[Move]:
-        if self._built is not None:
-            return self._built[i]
         if isinstance(i, slice):
             return [move_of_row(r) for r in self.table[i].tolist()]
         return move_of_row(self.table[i].tolist())
 
     def __iter__(self) -> Iterator[Move]:
-        if self._built is not None:
-            yield from self._built
-            return
         for r in self.table.tolist():
             yield move_of_row(r)
 
