@@ -135,7 +135,8 @@ def _step(*values):
     [
         (_step(1, 0, math.nan, 0, 0), np.zeros((0, 10)), "steps[0][2]"),
         (_step(1, 0, 0, 0, math.inf), np.zeros((0, 10)), "steps[0][4]"),
-        (_step(9), np.zeros((0, 10)), "steps[0][0]"),
+        (_step(12), np.zeros((0, 10)), "steps[0][0]"),
+        (_step(9, 5), np.zeros((0, 10)), "steps[0][1]"),
         (_step(6, 0, 5, 0, 0), np.zeros((2, 10)), "steps[0][2]"),
         (_step(6, 0, 1e300, 0, 0), np.zeros((2, 10)), "steps[0][2]"),
         (_step(1, 0, 0, 0, 0, 1e300), np.zeros((0, 10)), "steps[0][5]"),
