@@ -23,11 +23,12 @@ import math
 import re
 
 from beadpath.errors import InvalidInputError
-from beadpath.export.program import PrintProgram
+from beadpath.export.program import Arc, PrintProgram
 from beadpath.export.rapid import _arc_pieces
 from beadpath.export.robot_events import RobotEventWriter, walk_events
 from beadpath.export.sanitize import KRL_NAME_LIMIT, comment, identifier
 from beadpath.export.settings import PrintSettings
+from beadpath.export.table import move_table
 
 __all__ = ["keeps_arcs", "to_krl"]
 
@@ -103,17 +104,18 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
 
     events = Events()
 
-    for i, m in enumerate(prog.moves):
-        if m.start is None:
-            if not math.isnan(m.end[0]):
-                approach = m.end
+    for i, r in enumerate(move_table(prog.moves).tolist()):  # the packed rows: no objects
+        end = (r[5], r[6], r[7])
+        if r[1] != 1.0:  # no start
+            if not math.isnan(r[5]):
+                approach = end
             continue
+        want = r[0] == 1.0
         if i in prog.events:
-            state = walk_events(prog.events[i], events, state, m.kind == "print")
+            state = walk_events(prog.events[i], events, state, want)
         if prog.headings is not None:
             heading[0] = prog.headings[i]
-        last = m.end
-        want = m.kind == "print"
+        last = end
         v = "BP_VEL_PRINT" if want else "BP_VEL_TRAVEL"
         if v != vel:
             body.append(f"$VEL.CP = {v}")
@@ -124,13 +126,14 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
                 f"TRIGGER WHEN DISTANCE=0 DELAY={ms} DO $OUT[{o.output}]={'TRUE' if want else 'FALSE'}"
             )
             state = want
-        if m.arc is not None and o.arcs == "circ":
-            for via, end in _arc_pieces(m.arc, m.start, m.end[2]):
+        if r[8] == 1.0 and o.arcs == "circ":
+            arc = Arc(r[9], r[10], r[11], r[12], r[13])
+            for via, to in _arc_pieces(arc, (r[2], r[3], r[4]), r[7]):
                 last_motion[0] = len(body)
-                body.append(f"CIRC {frame(via, False)}, {frame(end)} C_DIS")
+                body.append(f"CIRC {frame(via, False)}, {frame(to)} C_DIS")
         else:
             last_motion[0] = len(body)
-            body.append(f"LIN {frame(m.end)} C_DIS")
+            body.append(f"LIN {frame(end)} C_DIS")
     if len(prog.moves) in prog.events:
         state = walk_events(prog.events[len(prog.moves)], events, state, False)
     per = max(10, o.line_budget)
