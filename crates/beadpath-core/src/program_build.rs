@@ -23,8 +23,9 @@ pub const ELEMENT_COLUMNS: usize = 10;
 /// Numbers per step row: `[code, c1, ..., c9]` (see [`Step`]).
 pub const STEP_COLUMNS: usize = 10;
 
-/// The most moves one build may make (a bound on what the steps can ask for).
-pub const MAX_MOVES: usize = 50_000_000;
+/// The most moves one build may make (1.5 GB of table; 80 times the 30-layer astar
+/// floor plan): steps that ask for more are refused before memory runs out.
+pub const MAX_MOVES: usize = 10_000_000;
 
 /// The most chords one arc may become.
 pub const MAX_ARC_CHORDS: usize = 1_000_000;
