@@ -1,7 +1,7 @@
 //! A* on the 8-connected lattice with the admissible, consistent octile heuristic
 //! (PythonRobotics `AStarPlanner`, corrected as for Dijkstra). Same cost as Dijkstra.
 
-use super::{GridPlanner, Heuristic, GRID_PARAMS};
+use super::{GridPlanner, Heuristic, ASTAR_PARAMS};
 use crate::planning::PlannerSpec;
 
 /// Registry entry.
@@ -13,6 +13,6 @@ pub const SPEC: PlannerSpec = PlannerSpec {
     asymptotically_optimal: false,
     any_angle: false,
     randomized: false,
-    params: &GRID_PARAMS,
+    params: &ASTAR_PARAMS,
     build: |p| Box::new(GridPlanner::new(p, Heuristic::Octile)),
 };

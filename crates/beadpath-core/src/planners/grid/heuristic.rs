@@ -201,6 +201,25 @@ impl OctileToGoals {
     }
 }
 
+/// A lower bound on the cost to the goals of one A* search, consistent along every move:
+/// the octile one ([`OctileToGoals`]) or the landmarks' (`landmarks::AltToGoals`).
+pub(crate) trait GoalBound {
+    /// `h` at node `v`, which sits at `(i, j)`.
+    fn at(&mut self, i: i32, j: i32, v: usize) -> f64;
+
+    /// Start loading what [`GoalBound::at`] reads for the neighbours of node `v`, on a
+    /// lattice of `nx` columns (nothing, for a bound computed from coordinates alone).
+    #[inline(always)]
+    fn prefetch(&self, _v: usize, _nx: usize) {}
+}
+
+impl GoalBound for OctileToGoals {
+    #[inline(always)]
+    fn at(&mut self, i: i32, j: i32, _v: usize) -> f64 {
+        OctileToGoals::at(self, i, j)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

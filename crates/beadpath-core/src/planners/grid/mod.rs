@@ -25,6 +25,7 @@ pub mod dijkstra;
 mod dstar;
 mod flood;
 mod heuristic;
+mod landmarks;
 mod lattice;
 pub mod lazy_theta_star;
 mod occupancy;
@@ -38,7 +39,8 @@ pub use lattice::Lattice;
 #[cfg(test)]
 pub(crate) use lattice::DIRS;
 pub use occupancy::{EnvGrid, CELL_CENTRES};
-pub use planner::{GridPlanner, GRID_PARAMS};
+pub use landmarks::{Landmarks, MAX_LANDMARKS};
+pub use planner::{GridPlanner, ASTAR_PARAMS, GRID_PARAMS};
 pub use raster::{grid_path, GridMap, GridPathResult};
 pub use search::{Heuristic, SearchOutcome};
 

@@ -3,8 +3,9 @@
 //! (the goal's connectors reused as the next leg's start).
 
 use super::dstar::{Answer, DStar};
+use super::landmarks::{Landmarks, MAX_LANDMARKS};
 use super::occupancy::{Ends, EnvGrid};
-use super::search::{Heuristic, SearchBuffers};
+use super::search::{Heuristic, SearchBuffers, BUCKETS_PER_STEP};
 use crate::env::Environment;
 use crate::error::Result;
 use crate::geometry::Point;
@@ -43,6 +44,21 @@ pub const GRID_PARAMS: [ParamSpec; 3] = [
     },
 ];
 
+/// A*'s parameters: [`GRID_PARAMS`] and the landmarks it keeps on its lattice.
+pub const ASTAR_PARAMS: [ParamSpec; 4] = [
+    GRID_PARAMS[0],
+    GRID_PARAMS[1],
+    GRID_PARAMS[2],
+    ParamSpec {
+        name: "landmarks",
+        default: 0.0,
+        min: 0.0,
+        max: MAX_LANDMARKS as f64,
+        integer: true,
+        doc: "landmarks (ALT) kept on the lattice for a tighter heuristic, 4 k bytes per node; for a kept site, 0 none",
+    },
+];
+
 /// The node offset (in cells) of resolved [`GRID_PARAMS`].
 pub(super) fn node_offset(params: &Params) -> (f64, f64) {
     (params.get("node_offset_x"), params.get("node_offset_y"))
@@ -63,6 +79,13 @@ pub struct GridPlanner {
     /// A site's planner ([`Planner::keep_searches`]): the D* Lite searches kept per
     /// goal, most recently used last; `None` for plain searches.
     pub(super) kept: Option<Vec<DStar>>,
+    /// Landmarks asked for (A*'s `landmarks` parameter; 0 for none).
+    pub(super) want_landmarks: usize,
+    /// The landmarks of the current lattice, once built (see [`GridPlanner::landmarks`]).
+    pub(super) landmarks: Option<Landmarks>,
+    /// The lattice changed since the landmarks were dropped and has answered no query
+    /// since: the next query runs without them, the one after builds them again.
+    pub(super) landmarks_wait: bool,
 }
 
 /// The most D* Lite searches a site's grid planner keeps (the least recently used goes).
@@ -84,7 +107,33 @@ impl GridPlanner {
             buffers: SearchBuffers::default(),
             last_goal: None,
             kept: None,
+            want_landmarks: params
+                .values()
+                .get("landmarks")
+                .map_or(0, |&k| k as usize),
+            landmarks: None,
+            landmarks_wait: false,
         }
+    }
+
+    /// The landmarks kept on the lattice (built when the lattice is prepared, with the
+    /// `landmarks` parameter above 0; dropped on any change of the lattice and built again
+    /// at the second query after it, so that a site changed between every two queries
+    /// never pays for them); `None` without.
+    #[must_use]
+    pub fn landmarks(&self) -> Option<&Landmarks> {
+        self.landmarks.as_ref()
+    }
+
+    /// Build the landmarks asked for on the current lattice, if any.
+    fn build_landmarks(&mut self) {
+        self.landmarks_wait = false;
+        self.landmarks = match (&self.grid, self.want_landmarks) {
+            (Some(grid), k) if k > 0 && self.heuristic == Heuristic::Octile => {
+                Landmarks::build(&grid.lattice, k)
+            }
+            _ => None,
+        };
     }
 }
 
@@ -96,6 +145,7 @@ impl Planner for GridPlanner {
         if let Some(k) = &mut self.kept {
             k.clear();
         }
+        self.build_landmarks();
         Ok(())
     }
 
@@ -108,6 +158,12 @@ impl Planner for GridPlanner {
             return true; // nothing built yet: the next plan builds on `env`
         };
         let changed = grid.refresh(env, lo, hi);
+        // an added obstacle lengthens paths, so an old field's bound could exceed the new
+        // distance: the landmarks go (and come back at the second query from now)
+        if self.want_landmarks > 0 {
+            self.landmarks = None;
+            self.landmarks_wait = true;
+        }
         self.last_goal = None;
         self.buffers.forget();
         if let Some(k) = &mut self.kept {
@@ -119,13 +175,23 @@ impl Planner for GridPlanner {
     }
 
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan {
-        if self.grid.is_none() {
+        let fresh = self.grid.is_none();
+        if fresh {
             self.last_goal = None; // a grid built here: no list of another grid's
             self.buffers.forget(); // nor a search on it
         }
-        let grid = match EnvGrid::ensure(&mut self.grid, env, self.size, self.offset) {
-            Ok(g) => g,
-            Err(leg) => return leg,
+        if let Err(leg) = EnvGrid::ensure(&mut self.grid, env, self.size, self.offset) {
+            return leg;
+        }
+        if self.want_landmarks > 0 && self.landmarks.is_none() {
+            if self.landmarks_wait {
+                self.landmarks_wait = false; // this query without, the next one builds
+            } else {
+                self.build_landmarks();
+            }
+        }
+        let Some(grid) = self.grid.as_ref() else {
+            return LegPlan::without_path(PlanStatus::Invalid, "grid not prepared", PlanStats::default());
         };
         let mut stats = PlanStats {
             nodes: (grid.lattice.nx * grid.lattice.ny) as u64,
@@ -148,7 +214,9 @@ impl Planner for GridPlanner {
         };
         let size = self.size;
         let n = grid.lattice.nx * grid.lattice.ny;
-        if let Some(kept) = self.kept.as_mut().filter(|_| n <= MAX_KEPT_NODES) {
+        // with landmarks asked for, A* on them replaces the kept D* Lite searches
+        let kept = self.kept.as_mut().filter(|_| n <= MAX_KEPT_NODES && self.want_landmarks == 0);
+        if let Some(kept) = kept {
             let found = kept
                 .iter()
                 .position(|d| d.goal.0 == goal && d.goal.1 == goals);
@@ -185,14 +253,28 @@ impl Planner for GridPlanner {
                 ),
             };
         }
-        let out = grid.lattice.search(
-            &mut self.buffers,
-            &sources,
-            &goals,
-            self.heuristic,
-            size,
-            &ctx.termination,
-        );
+        let out = match &self.landmarks {
+            Some(marks) if self.heuristic == Heuristic::Octile => {
+                let to_goals = marks.to_goals(grid.lattice.octile_to(&goals, size), &goals, size);
+                grid.lattice.astar_by(
+                    &mut self.buffers,
+                    &sources,
+                    &goals,
+                    size,
+                    &ctx.termination,
+                    BUCKETS_PER_STEP,
+                    to_goals,
+                )
+            }
+            _ => grid.lattice.search(
+                &mut self.buffers,
+                &sources,
+                &goals,
+                self.heuristic,
+                size,
+                &ctx.termination,
+            ),
+        };
         stats.expansions = out.expansions;
         let Some(nodes) = out.nodes else {
             let reason = if out.stopped {

@@ -4,6 +4,7 @@
 //! parent-free trace back of the path.
 
 use super::lattice::{Lattice, DIRS};
+use super::heuristic::GoalBound;
 use super::{buckets, flood, heuristic};
 use crate::planners::heap::HeapEntry;
 use crate::planning::Termination;
@@ -539,16 +540,37 @@ impl Lattice {
         term: &Termination,
         per_step: f64,
     ) -> SearchOutcome {
-        buf.forget(); // a kept Dijkstra side is not resumed across an A* search
-        buf.begin(self.nx * self.ny);
+        let to_goals = self.octile_to(goals, step);
+        self.astar_by(buf, sources, goals, step, term, per_step, to_goals)
+    }
+
+    /// The octile heuristic towards `goals` for moves of length `step`.
+    pub(super) fn octile_to(&self, goals: &[(u32, f64)], step: f64) -> heuristic::OctileToGoals {
         let nx = self.nx;
-        let mut to_goals = heuristic::OctileToGoals::new(
+        heuristic::OctileToGoals::new(
             goals
                 .iter()
                 .map(|&(g, t)| ((g as usize % nx) as i32, (g as usize / nx) as i32, t))
                 .collect(),
             step,
-        );
+        )
+    }
+
+    /// [`Lattice::astar`] with the heuristic `to_goals` (consistent: see [`GoalBound`]).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn astar_by<H: GoalBound>(
+        &self,
+        buf: &mut SearchBuffers,
+        sources: &[(u32, f64)],
+        goals: &[(u32, f64)],
+        step: f64,
+        term: &Termination,
+        per_step: f64,
+        mut to_goals: H,
+    ) -> SearchOutcome {
+        buf.forget(); // a kept Dijkstra side is not resumed across an A* search
+        buf.begin(self.nx * self.ny);
+        let nx = self.nx;
         // goals sit in a small block; test the block before the list
         let (gmin, gmax) = goals
             .iter()
@@ -580,7 +602,7 @@ impl Lattice {
         for &(s, c) in sources {
             if buf.relax(s as usize, c) {
                 let (i, j) = coords(s as usize);
-                seeds.push(Entry::non_negative(c + to_goals.at(i, j), c, s, ()));
+                seeds.push(Entry::non_negative(c + to_goals.at(i, j, s as usize), c, s, ()));
             }
         }
         let (f0, f_hi) = seeds.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), e| {
@@ -622,6 +644,7 @@ impl Lattice {
                 if prefetching {
                     open.peek_current(ASTAR_PREFETCH_DEPTH, |v| {
                         self.prefetch_node(buf, v as usize);
+                        to_goals.prefetch(v as usize, nx);
                     });
                 }
                 e
@@ -671,7 +694,7 @@ impl Lattice {
                 let mut best: Option<Entry> = None;
                 buf.relax_moves(self, u, eg, weight, |v, ng, d| {
                     let (dx, dy) = DIRS[d];
-                    let h = to_goals.at(ui + dx as i32, uj + dy as i32);
+                    let h = to_goals.at(ui + dx as i32, uj + dy as i32, v);
                     let entry = Entry::non_negative(ng + h, ng, v as u32, ());
                     let out = match best {
                         Some(b) if b >= entry => entry,
