@@ -1,14 +1,16 @@
 //! One leg on a large site with a grid planner kept across queries (the site-scale
 //! benchmark in Rust alone): `cargo run --release -p beadpath-core --example grid_site --
-//! astar SCENE 3`, with SCENE a file in `profile_planner`'s format (first line `width
+//! astar SCENE 3 [cpu] [landmarks=K]`, with SCENE a file in `profile_planner`'s format (first line `width
 //! height clearance closed resolution`, then `v x y`, `c x y r`, `k name value` lines;
 //! `python -m benchmarks.grid_scale --dump DIR` writes the 16 M-cell site as
 //! `DIR/site_16M.txt`). Prints the
 //! lattice's build time and each query's time as `... in X ms` lines (the format
-//! `benchmarks/alternate.py` reads), with the nodes each query expanded.
+//! `benchmarks/alternate.py` reads), with the nodes each query expanded. `cpu` times
+//! the thread's time on a core instead of wall time; `landmarks=K` keeps K landmarks on
+//! the lattice for A* (its build is then part of `build`, and also printed alone).
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::geometry::Point;
-use beadpath_core::planners::grid::{GridPlanner, Heuristic, GRID_PARAMS};
+use beadpath_core::planners::grid::{GridPlanner, Heuristic, ASTAR_PARAMS, GRID_PARAMS};
 use beadpath_core::planning::{LegContext, Params, Planner};
 use std::time::Instant;
 
@@ -17,7 +19,12 @@ fn main() {
     let planner = args.get(1).map_or("astar", String::as_str);
     let path = args.get(2).expect("a scene file");
     let reps: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(3);
-    let on_cpu = args.get(4).is_some_and(|s| s == "cpu");
+    let on_cpu = args.iter().skip(4).any(|s| s == "cpu");
+    let landmarks = args
+        .iter()
+        .skip(4)
+        .find_map(|s| s.strip_prefix("landmarks="))
+        .map(|k| k.parse::<f64>().expect("landmarks=K, K a count"));
     let clock = || -> f64 {
         if on_cpu {
             cpu_ns() * 1e-6
@@ -53,12 +60,26 @@ fn main() {
     } else {
         Heuristic::Octile
     };
-    let params = Params::resolve(planner, &GRID_PARAMS, &params).expect("grid parameters");
+    let specs: &[_] = if planner == "astar" {
+        &ASTAR_PARAMS
+    } else {
+        &GRID_PARAMS
+    };
+    params.extend(landmarks.map(|k| ("landmarks".to_string(), k)));
+    let params = Params::resolve(planner, specs, &params).expect("grid parameters");
     let mut grid = GridPlanner::new(&params, heuristic);
     let ctx = LegContext::default();
     let t = clock();
     grid.prepare(&env, &ctx).expect("lattice");
     println!("build in {:.3} ms", clock() - t);
+    if let Some(marks) = grid.landmarks() {
+        println!(
+            "landmarks {} ({:.1} MB) in {:.3} ms (wall)",
+            marks.count(),
+            marks.bytes() as f64 / 1e6,
+            marks.build_s() * 1e3
+        );
+    }
     for k in 0..reps {
         let t = clock();
         let leg = grid.plan(&env, vertices[0], vertices[1], &ctx);

@@ -68,6 +68,8 @@ pub struct Landmarks {
     nodes: Vec<u32>,
     /// `dist[v * k + l]`: integer distance from landmark `l` to node `v`.
     dist: Vec<u32>,
+    /// Seconds the build took.
+    build_s: f64,
 }
 
 /// One Dijkstra's reusable memory.
@@ -132,6 +134,7 @@ impl Landmarks {
     /// farthest points). `None` when `k` is 0 or no node is free.
     #[must_use]
     pub fn build(lattice: &Lattice, k: usize) -> Option<Self> {
+        let t0 = std::time::Instant::now();
         let k = k.min(MAX_LANDMARKS);
         let n = lattice.nx * lattice.ny;
         let free_count = lattice
@@ -182,7 +185,12 @@ impl Landmarks {
             dist = dist.chunks_exact(k).flat_map(|row| row[..m].iter().copied()).collect();
         }
         let k = nodes.len();
-        Some(Self { k, nodes, dist })
+        Some(Self {
+            k,
+            nodes,
+            dist,
+            build_s: t0.elapsed().as_secs_f64(),
+        })
     }
 
     /// Number of landmarks.
@@ -195,6 +203,12 @@ impl Landmarks {
     #[must_use]
     pub fn nodes(&self) -> &[u32] {
         &self.nodes
+    }
+
+    /// Seconds the build took (the `k` searches and the choice of landmarks).
+    #[must_use]
+    pub fn build_s(&self) -> f64 {
+        self.build_s
     }
 
     /// Bytes held by the fields (`4 k` per node).
