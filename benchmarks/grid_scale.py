@@ -3,6 +3,11 @@ cell on a 16 M-cell site and on a 4000 x 4000 raster, for one or more builds sid
 
 ``python -m benchmarks.grid_scale --rounds 3 --build base=/tmp/base/python --build new=python``
 
+A build given as ``LABEL=PYTHONPATH@K`` runs its A* with ``K`` landmarks (``astar``'s
+``landmarks`` parameter on the site, ``bp.GridMap(occ, landmarks=K)`` on the raster; see
+``docs/planners.md``): their build is part of ``build`` and also reported alone
+(``landmarks_ms``), ``first`` and ``warm`` are the queries on the kept fields.
+
 Cases (``--case``, default all):
 
 - ``site``: a 20 m x 20 m site at the paper's density (64 point obstacles per 800 x 800 mm,
@@ -79,15 +84,16 @@ def dump_site(directory: Path) -> Path:
     return path
 
 
-def _site(planner: str) -> dict[str, Any]:
+def _site(planner: str, landmarks: int) -> dict[str, Any]:
     import beadpath as bp
 
     scene = site_scene()
     site = bp.Site(scene)
+    extra = {"landmarks": landmarks} if landmarks and planner == "astar" else {}
     base, f0 = _rss(), _faults()
-    first = site.plan(planner, grid_size=SITE_CELL, check_overlap=False)
+    first = site.plan(planner, grid_size=SITE_CELL, check_overlap=False, **extra)
     f1, rss1 = _faults(), _rss()
-    warm = site.plan(planner, grid_size=SITE_CELL, check_overlap=False)
+    warm = site.plan(planner, grid_size=SITE_CELL, check_overlap=False, **extra)
     f2 = _faults()
     legs = (first.legs[0], warm.legs[0])
     if any(leg.status != "exact" for leg in legs):
@@ -109,7 +115,7 @@ def _site(planner: str) -> dict[str, Any]:
     }
 
 
-def _raster(planner: str) -> dict[str, Any]:
+def _raster(planner: str, landmarks: int) -> dict[str, Any]:
     import beadpath as bp
 
     from benchmarks.peers.tasks import search_rate_tasks
@@ -120,6 +126,16 @@ def _raster(planner: str) -> dict[str, Any]:
     t0 = time.perf_counter()
     grid = bp.GridMap(occ)
     t1 = time.perf_counter()
+    lm_ms = 0.0
+    if landmarks and planner == "astar":
+        # the plain map's build, then the map with fields (its build less the plain one)
+        plain_ms = (t1 - t0) * 1e3
+        del grid
+        base, f0 = _rss(), _faults()
+        t0 = time.perf_counter()
+        grid = bp.GridMap(occ, landmarks=landmarks)
+        t1 = time.perf_counter()
+        lm_ms = (t1 - t0) * 1e3 - plain_ms
     f1, rss1 = _faults(), _rss()
     first = grid.path(task.start_cell, task.goal_cell, planner=planner)
     t2 = time.perf_counter()
@@ -142,20 +158,21 @@ def _raster(planner: str) -> dict[str, Any]:
         "build_bytes_per_node": (rss1 - base) / nodes,
         "cost": first.cost,
         "expansions": first.expansions,
+        "landmarks_ms": lm_ms,
     }
 
 
-def _child(case: str, planner: str) -> None:
-    out = _site(planner) if case == "site" else _raster(planner)
+def _child(case: str, planner: str, landmarks: int) -> None:
+    out = _site(planner, landmarks) if case == "site" else _raster(planner, landmarks)
     print("RESULT " + json.dumps(out))
 
 
-def _run(pythonpath: str, case: str, planner: str) -> dict[str, Any]:
+def _run(pythonpath: str, case: str, planner: str, landmarks: int) -> dict[str, Any]:
     env = dict(os.environ)
     root = str(Path(__file__).resolve().parent.parent)
     env["PYTHONPATH"] = os.pathsep.join([str(Path(pythonpath).resolve()), root])
     done = subprocess.run(
-        [sys.executable, "-m", "benchmarks.grid_scale", "--child", case, planner],
+        [sys.executable, "-m", "benchmarks.grid_scale", "--child", case, planner, str(landmarks)],
         capture_output=True,
         text=True,
         env=env,
@@ -169,12 +186,13 @@ def _run(pythonpath: str, case: str, planner: str) -> dict[str, Any]:
 
 
 def _table(rows: dict[tuple[str, str, str], list[dict[str, Any]]], labels: list[str]) -> str:
-    keys = ("build_ms", "first_ms", "warm_ms", "first_faults", "warm_faults", "bytes_per_node")
+    keys = ("build_ms", "first_ms", "warm_ms", "expansions", "first_faults", "warm_faults", "bytes_per_node")
     head = "| case | planner | build | " + " | ".join(keys) + " |"
     lines = [head, "|" + "---|" * (3 + len(keys))]
     for (case, planner, label), runs in rows.items():
         med = {k: statistics.median(r[k] for r in runs) for k in keys}
-        cells = [f"{med[k]:,.0f}" if k.endswith("faults") else f"{med[k]:,.1f}" for k in keys]
+        whole = ("faults", "expansions")
+        cells = [f"{med[k]:,.0f}" if k.endswith(whole) else f"{med[k]:,.1f}" for k in keys]
         lines.append(f"| {case} | {planner} | {label} | " + " | ".join(cells) + " |")
         if label != labels[0] and (case, planner, labels[0]) in rows:
             ref = rows[(case, planner, labels[0])]
@@ -190,36 +208,39 @@ def _table(rows: dict[tuple[str, str, str], list[dict[str, Any]]], labels: list[
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--build", action="append", default=[], help="LABEL=PYTHONPATH (default: this=python)")
+    ap.add_argument(
+        "--build", action="append", default=[], help="LABEL=PYTHONPATH[@K] (K landmarks for A*; default: this=python)"
+    )
     ap.add_argument("--case", action="append", choices=CASES, help="site or raster (default both)")
     ap.add_argument("--planner", action="append", choices=PLANNERS, help="astar or dijkstra (default both)")
     ap.add_argument("--rounds", type=int, default=3, help="rounds (default 3)")
     ap.add_argument("--out", type=Path, help="write every round as JSON here")
     ap.add_argument("--dump", type=Path, metavar="DIR", help="write the site for the Rust examples and stop")
-    ap.add_argument("--child", nargs=2, metavar=("CASE", "PLANNER"), help=argparse.SUPPRESS)
+    ap.add_argument("--child", nargs=3, metavar=("CASE", "PLANNER", "LANDMARKS"), help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     if a.child:
-        _child(*a.child)
+        _child(a.child[0], a.child[1], int(a.child[2]))
         return 0
     if a.dump is not None:
         print(f"wrote {dump_site(a.dump)}")
         return 0
     if a.rounds < 1:
         ap.error(f"--rounds = {a.rounds}: must be at least 1")
-    builds: list[tuple[str, str]] = []
+    builds: list[tuple[str, str, int]] = []
     for spec in a.build or ["this=python"]:
-        label, sep, path = spec.partition("=")
-        if not sep or not label or not path:
-            ap.error(f"--build = {spec!r}: expected LABEL=PYTHONPATH")
-        builds.append((label, path))
+        label, sep, rest = spec.partition("=")
+        path, _, count = rest.rpartition("@") if "@" in rest else (rest, "", "0")
+        if not sep or not label or not path or not count.isdigit() or int(count) > 16:
+            ap.error(f"--build = {spec!r}: expected LABEL=PYTHONPATH or LABEL=PYTHONPATH@K, K 0 to 16")
+        builds.append((label, path, int(count)))
     if a.out is not None and a.out.exists():
         ap.error(f"--out = {a.out}: exists (not overwritten)")
     rows: dict[tuple[str, str, str], list[dict[str, Any]]] = {}
     for r in range(a.rounds):
         for case in a.case or CASES:
             for planner in a.planner or PLANNERS:
-                for label, path in builds:
-                    rows.setdefault((case, planner, label), []).append(_run(path, case, planner))
+                for label, path, landmarks in builds:
+                    rows.setdefault((case, planner, label), []).append(_run(path, case, planner, landmarks))
         print(f"round {r + 1}/{a.rounds} done", file=sys.stderr)
     print(_table(rows, [b[0] for b in builds]))
     if a.out is not None:

@@ -374,11 +374,16 @@ class GridMap:
     ('exact', (100, 100))
     """
 
-    def __init__(self, occupancy: np.ndarray) -> None:
+    def __init__(self, occupancy: np.ndarray, landmarks: int = 0) -> None:
         """Read ``occupancy`` (2-D, True = blocked); :class:`InvalidInputError` naming it
         when it is not such an array, :class:`ResourceLimitError` past
-        :data:`MAX_GRID_CELLS` cells."""
-        self._map = _core.GridMap(_occupancy(occupancy))
+        :data:`MAX_GRID_CELLS` cells. ``landmarks`` (0 to 16) keeps that many landmark
+        distance fields for A* (``docs/planners.md``): that many full searches of the grid
+        now, 4 bytes per cell each, the same costs with fewer expansions later."""
+        k = _number("landmarks", landmarks, lenient=False)
+        if k is None or k != int(k) or not 0 <= k <= 16:
+            raise InvalidInputError.of("landmarks", repr(landmarks), "must be a whole number from 0 to 16")
+        self._map = _core.GridMap(_occupancy(occupancy), int(k))
 
     @property
     def shape(self) -> tuple[int, int]:

@@ -90,10 +90,19 @@ pub struct PyGridMap {
 
 #[pymethods]
 impl PyGridMap {
+    /// `landmarks`: landmarks kept for A* (0 to 16; `GridMap::keep_landmarks`).
     #[new]
-    fn new(py: Python<'_>, occupancy: PyReadonlyArray2<'_, bool>) -> PyResult<Self> {
+    #[pyo3(signature = (occupancy, landmarks = 0))]
+    fn new(py: Python<'_>, occupancy: PyReadonlyArray2<'_, bool>, landmarks: usize) -> PyResult<Self> {
+        let mut map = grid_map_of(py, &occupancy)?;
+        if landmarks > 0 {
+            // the build is not cancellable (a few full searches of the grid)
+            map = run_core(py, Stop::Never, move |_| {
+                map.keep_landmarks(landmarks).map(|()| map)
+            })?;
+        }
         Ok(Self {
-            map: Mutex::new(grid_map_of(py, &occupancy)?),
+            map: Mutex::new(map),
         })
     }
 

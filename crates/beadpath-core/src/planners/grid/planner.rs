@@ -315,6 +315,70 @@ mod tests {
     use super::*;
     use crate::fixtures::random_circles;
 
+    /// A* with landmarks plans every leg as plain A* does (same status, same length),
+    /// on a site kept across changes too: after an obstacle is added across the path
+    /// (which can make an old field's bound too large) and after one is taken away, the
+    /// next queries (the first without landmarks, the second with new ones) give the
+    /// fresh plan's length.
+    #[test]
+    fn landmarks_plan_like_plain_astar_across_changes() {
+        use crate::env::Obstacle;
+        let mut rng = crate::planners::sampling::rng::Sampler::new(0x1A2D);
+        let mut u = move || rng.unit();
+        let params = |k: f64| {
+            let given = [("grid_size".into(), 6.0), ("landmarks".into(), k)];
+            Params::resolve("astar", &ASTAR_PARAMS, &given).unwrap()
+        };
+        let ctx = LegContext::default();
+        let mut rebuilt = 0;
+        for case in 0..12 {
+            let mut obs = random_circles(&mut u, 20 + 3 * case, 300.0, 300.0, 9.0);
+            let env = Environment::new(300.0, 300.0, 6.0, obs.clone()).unwrap();
+            let (a, b) = (Point::new(20.0, 25.0 + u() * 20.0), Point::new(280.0, 270.0));
+            if !env.point_clear(a) || !env.point_clear(b) {
+                continue;
+            }
+            let mut alt = GridPlanner::new(&params(4.0), Heuristic::Octile);
+            alt.keep_searches();
+            alt.prepare(&env, &ctx).unwrap();
+            assert!(alt.landmarks().is_some_and(|m| m.count() == 4));
+            let same = |alt: &mut GridPlanner, env: &Environment, what: &str| {
+                let mut fresh = GridPlanner::new(&params(0.0), Heuristic::Octile);
+                fresh.prepare(env, &ctx).unwrap();
+                let (x, y) = (alt.plan(env, a, b, &ctx), fresh.plan(env, a, b, &ctx));
+                assert_eq!(x.status, y.status, "case {case} {what}");
+                let (p, q) = (x.path.length(), y.path.length());
+                assert!((p - q).abs() <= 1e-9 * q, "case {case} {what}: {p} vs {q}");
+            };
+            same(&mut alt, &env, "kept");
+            // a disc across the straight line, then the first one taken away
+            let t = 0.3 + 0.4 * u();
+            let c = Point::new(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+            let disc = Obstacle::Circle {
+                center: c,
+                radius: 25.0,
+            };
+            let (lo, hi) = disc.bbox();
+            obs.push(disc);
+            let added = Environment::new(300.0, 300.0, 6.0, obs.clone()).unwrap();
+            if !added.point_clear(a) || !added.point_clear(b) {
+                continue;
+            }
+            assert!(alt.update(&added, lo, hi));
+            assert!(alt.landmarks().is_none(), "case {case}: kept across a change");
+            same(&mut alt, &added, "added, first query");
+            same(&mut alt, &added, "added, second query");
+            rebuilt += usize::from(alt.landmarks().is_some());
+            let gone = obs.remove(0);
+            let (lo, hi) = gone.bbox();
+            let removed = Environment::new(300.0, 300.0, 6.0, obs).unwrap();
+            assert!(alt.update(&removed, lo, hi));
+            same(&mut alt, &removed, "removed");
+            same(&mut alt, &removed, "removed, again");
+        }
+        assert!(rebuilt >= 6, "landmarks rebuilt in only {rebuilt} cases");
+    }
+
     /// A planner that reuses the previous leg's goal connectors as the next start's
     /// plans every leg of a closed structure as a fresh planner per leg does (same
     /// status and cost; for A* the same path and expansions, for Dijkstra, which also

@@ -2,9 +2,10 @@
 //! blocked cells for many shortest-path queries between cells ([`grid_path`] for one
 //! query), the same search as the grid planners.
 
+use super::landmarks::{Landmarks, MAX_LANDMARKS};
 use super::lattice::{Lattice, NODE_BLOCKED};
 use super::occupancy::{BYTES_PER_NODE, MAX_GRID_BYTES};
-use super::search::{Heuristic, SearchBuffers};
+use super::search::{Heuristic, SearchBuffers, BUCKETS_PER_STEP};
 use crate::error::{Error, Result};
 use crate::planning::Termination;
 
@@ -37,6 +38,8 @@ pub struct GridPathResult {
 pub struct GridMap {
     pub(super) lattice: Lattice,
     pub(super) buffers: SearchBuffers,
+    /// Landmarks for A* (see [`GridMap::keep_landmarks`]).
+    pub(super) landmarks: Option<Landmarks>,
 }
 
 impl GridMap {
@@ -76,7 +79,32 @@ impl GridMap {
         Ok(Self {
             lattice,
             buffers: SearchBuffers::default(),
+            landmarks: None,
         })
+    }
+
+    /// Keep `k` landmarks on the grid for A*'s heuristic (see `landmarks.rs`): `k`
+    /// full searches of the grid now, `4 k` bytes per cell, and the same costs with
+    /// fewer expansions on every later A* query; 0 drops them.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming `landmarks` when `k` is above [`MAX_LANDMARKS`].
+    pub fn keep_landmarks(&mut self, k: usize) -> Result<()> {
+        if k > MAX_LANDMARKS {
+            return Err(Error::invalid(
+                "landmarks",
+                k,
+                format!("must be 0 to {MAX_LANDMARKS}"),
+            ));
+        }
+        self.landmarks = Landmarks::build(&self.lattice, k);
+        Ok(())
+    }
+
+    /// The landmarks kept (see [`GridMap::keep_landmarks`]).
+    #[must_use]
+    pub fn landmarks(&self) -> Option<&Landmarks> {
+        self.landmarks.as_ref()
     }
 
     /// Rows of the grid.
@@ -149,14 +177,18 @@ impl GridMap {
         // fresh map (the raster's cells are not checked exactly, and another of the
         // equally short paths could pass nearer an obstacle than the one users get now).
         self.buffers.forget();
-        let out = self.lattice.search(
-            &mut self.buffers,
-            &[(s, 0.0)],
-            &[(g, 0.0)],
-            heuristic,
-            1.0,
-            term,
-        );
+        let (src, dst) = ([(s, 0.0)], [(g, 0.0)]);
+        let out = match &self.landmarks {
+            Some(marks) if astar => {
+                let to_goals = marks.to_goals(self.lattice.octile_to(&dst, 1.0), &dst, 1.0);
+                let (buf, per_step) = (&mut self.buffers, BUCKETS_PER_STEP);
+                self.lattice
+                    .astar_by(buf, &src, &dst, 1.0, term, per_step, to_goals)
+            }
+            _ => self
+                .lattice
+                .search(&mut self.buffers, &src, &dst, heuristic, 1.0, term),
+        };
         let reason = if out.nodes.is_none() && term.should_stop() {
             "stopped (cancelled) before the search ended".to_string()
         } else if out.nodes.is_none() {
