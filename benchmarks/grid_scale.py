@@ -208,9 +208,8 @@ def _table(rows: dict[tuple[str, str, str], list[dict[str, Any]]], labels: list[
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument(
-        "--build", action="append", default=[], help="LABEL=PYTHONPATH[@K] (K landmarks for A*; default: this=python)"
-    )
+    builds_help = "LABEL=PYTHONPATH[@K] (K landmarks for A*; default: this=python)"
+    ap.add_argument("--build", action="append", default=[], help=builds_help)
     ap.add_argument("--case", action="append", choices=CASES, help="site or raster (default both)")
     ap.add_argument("--planner", action="append", choices=PLANNERS, help="astar or dijkstra (default both)")
     ap.add_argument("--rounds", type=int, default=3, help="rounds (default 3)")
