@@ -93,7 +93,11 @@ impl PyGridMap {
     /// `landmarks`: landmarks kept for A* (0 to 16; `GridMap::keep_landmarks`).
     #[new]
     #[pyo3(signature = (occupancy, landmarks = 0))]
-    fn new(py: Python<'_>, occupancy: PyReadonlyArray2<'_, bool>, landmarks: usize) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        occupancy: PyReadonlyArray2<'_, bool>,
+        landmarks: usize,
+    ) -> PyResult<Self> {
         let mut map = grid_map_of(py, &occupancy)?;
         if landmarks > 0 {
             // the build is not cancellable (a few full searches of the grid)

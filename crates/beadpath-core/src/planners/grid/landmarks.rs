@@ -163,11 +163,10 @@ impl Landmarks {
         let mut least = std::mem::replace(&mut field.dist, vec![FAR; n]);
         field.touched.clear();
         while nodes.len() < k {
-            let (far, at) = least
-                .iter()
-                .enumerate()
-                .filter(|&(_, &d)| d != FAR)
-                .fold((0u32, 0usize), |b, (v, &d)| if d > b.0 { (d, v) } else { b });
+            let (far, at) = least.iter().enumerate().filter(|&(_, &d)| d != FAR).fold(
+                (0u32, 0usize),
+                |b, (v, &d)| if d > b.0 { (d, v) } else { b },
+            );
             if far == 0 {
                 break; // every reached node is a landmark already
             }
@@ -182,7 +181,10 @@ impl Landmarks {
         if nodes.len() < k {
             // fewer distinct landmarks than asked: repack the rows
             let m = nodes.len();
-            dist = dist.chunks_exact(k).flat_map(|row| row[..m].iter().copied()).collect();
+            dist = dist
+                .chunks_exact(k)
+                .flat_map(|row| row[..m].iter().copied())
+                .collect();
         }
         let k = nodes.len();
         Some(Self {
@@ -349,7 +351,13 @@ mod tests {
     /// A random `nx x ny` lattice: nodes blocked with probability `p_node`, and moves
     /// blocked (from both ends, as the lattice of an environment blocks them) with
     /// probability `p_move`.
-    fn random_lattice(rng: &mut Sampler, nx: usize, ny: usize, p_node: f64, p_move: f64) -> Lattice {
+    fn random_lattice(
+        rng: &mut Sampler,
+        nx: usize,
+        ny: usize,
+        p_node: f64,
+        p_move: f64,
+    ) -> Lattice {
         let mut mask: Vec<u16> = (0..nx * ny)
             .map(|_| if rng.unit() < p_node { NODE_BLOCKED } else { 0 })
             .collect();
@@ -436,7 +444,15 @@ mod tests {
         step: f64,
     ) -> crate::planners::grid::SearchOutcome {
         let h = marks.to_goals(l.octile_to(dst, step), dst, step);
-        l.astar_by(buf, src, dst, step, &Termination::default(), BUCKETS_PER_STEP, h)
+        l.astar_by(
+            buf,
+            src,
+            dst,
+            step,
+            &Termination::default(),
+            BUCKETS_PER_STEP,
+            h,
+        )
     }
 
     /// A* with landmarks finds the cost plain A* finds (and the independent Dijkstra
@@ -447,7 +463,10 @@ mod tests {
         let mut rng = Sampler::new(0xA17_0001);
         let (mut with, mut without, mut paths) = (0u64, 0u64, 0);
         for case in 0..60 {
-            let (nx, ny) = (20 + (rng.unit() * 60.0) as usize, 15 + (rng.unit() * 60.0) as usize);
+            let (nx, ny) = (
+                20 + (rng.unit() * 60.0) as usize,
+                15 + (rng.unit() * 60.0) as usize,
+            );
             let (pn, pm) = (0.05 + 0.25 * rng.unit(), 0.2 * rng.unit());
             let l = random_lattice(&mut rng, nx, ny, pn, pm);
             let step = [1.0, 5.0, 0.7][case % 3];
@@ -462,7 +481,14 @@ mod tests {
                 if src.is_empty() || dst.is_empty() {
                     continue;
                 }
-                let want = l.astar(&mut buf, &src, &dst, step, &Termination::default(), BUCKETS_PER_STEP);
+                let want = l.astar(
+                    &mut buf,
+                    &src,
+                    &dst,
+                    step,
+                    &Termination::default(),
+                    BUCKETS_PER_STEP,
+                );
                 let got = alt_astar(&l, &marks, &mut buf, &src, &dst, step);
                 let exact = exact_to_goals(&l, &dst, step);
                 let best = src
@@ -486,7 +512,10 @@ mod tests {
             }
         }
         assert!(paths >= 200, "only {paths} queries with a path");
-        assert!(with <= without, "landmarks expanded {with} nodes, octile {without}");
+        assert!(
+            with <= without,
+            "landmarks expanded {with} nodes, octile {without}"
+        );
     }
 
     /// On small lattices, edge by edge: the heuristic with landmarks is at most the
@@ -497,7 +526,10 @@ mod tests {
         let mut rng = Sampler::new(0xA17_0002);
         let mut moves = 0u64;
         for case in 0..40 {
-            let (nx, ny) = (8 + (rng.unit() * 25.0) as usize, 8 + (rng.unit() * 25.0) as usize);
+            let (nx, ny) = (
+                8 + (rng.unit() * 25.0) as usize,
+                8 + (rng.unit() * 25.0) as usize,
+            );
             let (pn, pm) = (0.3 * rng.unit(), 0.3 * rng.unit());
             let l = random_lattice(&mut rng, nx, ny, pn, pm);
             let step = [1.0, 3.0, 0.25][case % 3];
@@ -516,12 +548,19 @@ mod tests {
             for u in (0..nx * ny).filter(|&u| !l.blocked(u)) {
                 let (i, j) = coords(u);
                 let hu = h.at(i, j, u);
-                assert!(hu <= exact[u] + tol, "case {case} node {u}: h {hu} > {}", exact[u]);
+                assert!(
+                    hu <= exact[u] + tol,
+                    "case {case} node {u}: h {hu} > {}",
+                    exact[u]
+                );
                 assert!(hu >= octile.at(i, j) - tol, "case {case} node {u}");
                 l.moves(u, step, |v, w| {
                     let (a, b) = coords(v);
                     let hv = h.at(a, b, v);
-                    assert!(hu <= w + hv + tol, "case {case}: {u} -> {v}: {hu} > {w} + {hv}");
+                    assert!(
+                        hu <= w + hv + tol,
+                        "case {case}: {u} -> {v}: {hu} > {w} + {hv}"
+                    );
                     moves += 1;
                 });
             }
@@ -568,7 +607,11 @@ mod tests {
                 let v = j * nx + i;
                 mask[v] &= !0xFF;
                 let ring = j == 17 || j == 23 || i == 27 || i == 33;
-                mask[v] = if ring { NODE_BLOCKED } else { mask[v] & !NODE_BLOCKED };
+                mask[v] = if ring {
+                    NODE_BLOCKED
+                } else {
+                    mask[v] & !NODE_BLOCKED
+                };
             }
         }
         l.mask = mask;

@@ -35,11 +35,11 @@ mod refresh;
 mod search;
 pub mod theta_star;
 
+pub use landmarks::{Landmarks, MAX_LANDMARKS};
 pub use lattice::Lattice;
 #[cfg(test)]
 pub(crate) use lattice::DIRS;
 pub use occupancy::{EnvGrid, CELL_CENTRES};
-pub use landmarks::{Landmarks, MAX_LANDMARKS};
 pub use planner::{GridPlanner, ASTAR_PARAMS, GRID_PARAMS};
 pub use raster::{grid_path, GridMap, GridPathResult};
 pub use search::{Heuristic, SearchOutcome};

@@ -107,10 +107,7 @@ impl GridPlanner {
             buffers: SearchBuffers::default(),
             last_goal: None,
             kept: None,
-            want_landmarks: params
-                .values()
-                .get("landmarks")
-                .map_or(0, |&k| k as usize),
+            want_landmarks: params.values().get("landmarks").map_or(0, |&k| k as usize),
             landmarks: None,
             landmarks_wait: false,
         }
@@ -191,7 +188,11 @@ impl Planner for GridPlanner {
             }
         }
         let Some(grid) = self.grid.as_ref() else {
-            return LegPlan::without_path(PlanStatus::Invalid, "grid not prepared", PlanStats::default());
+            return LegPlan::without_path(
+                PlanStatus::Invalid,
+                "grid not prepared",
+                PlanStats::default(),
+            );
         };
         let mut stats = PlanStats {
             nodes: (grid.lattice.nx * grid.lattice.ny) as u64,
@@ -215,7 +216,10 @@ impl Planner for GridPlanner {
         let size = self.size;
         let n = grid.lattice.nx * grid.lattice.ny;
         // with landmarks asked for, A* on them replaces the kept D* Lite searches
-        let kept = self.kept.as_mut().filter(|_| n <= MAX_KEPT_NODES && self.want_landmarks == 0);
+        let kept = self
+            .kept
+            .as_mut()
+            .filter(|_| n <= MAX_KEPT_NODES && self.want_landmarks == 0);
         if let Some(kept) = kept {
             let found = kept
                 .iter()
@@ -334,7 +338,10 @@ mod tests {
         for case in 0..12 {
             let mut obs = random_circles(&mut u, 20 + 3 * case, 300.0, 300.0, 9.0);
             let env = Environment::new(300.0, 300.0, 6.0, obs.clone()).unwrap();
-            let (a, b) = (Point::new(20.0, 25.0 + u() * 20.0), Point::new(280.0, 270.0));
+            let (a, b) = (
+                Point::new(20.0, 25.0 + u() * 20.0),
+                Point::new(280.0, 270.0),
+            );
             if !env.point_clear(a) || !env.point_clear(b) {
                 continue;
             }
@@ -365,7 +372,10 @@ mod tests {
                 continue;
             }
             assert!(alt.update(&added, lo, hi));
-            assert!(alt.landmarks().is_none(), "case {case}: kept across a change");
+            assert!(
+                alt.landmarks().is_none(),
+                "case {case}: kept across a change"
+            );
             same(&mut alt, &added, "added, first query");
             same(&mut alt, &added, "added, second query");
             rebuilt += usize::from(alt.landmarks().is_some());

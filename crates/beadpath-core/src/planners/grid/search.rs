@@ -3,8 +3,8 @@
 //! Dijkstra on bucket queues, A* on buckets of f with the octile heuristic, and the
 //! parent-free trace back of the path.
 
-use super::lattice::{Lattice, DIRS};
 use super::heuristic::GoalBound;
+use super::lattice::{Lattice, DIRS};
 use super::{buckets, flood, heuristic};
 use crate::planners::heap::HeapEntry;
 use crate::planning::Termination;
@@ -602,7 +602,12 @@ impl Lattice {
         for &(s, c) in sources {
             if buf.relax(s as usize, c) {
                 let (i, j) = coords(s as usize);
-                seeds.push(Entry::non_negative(c + to_goals.at(i, j, s as usize), c, s, ()));
+                seeds.push(Entry::non_negative(
+                    c + to_goals.at(i, j, s as usize),
+                    c,
+                    s,
+                    (),
+                ));
             }
         }
         let (f0, f_hi) = seeds.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), e| {
