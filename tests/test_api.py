@@ -53,7 +53,7 @@ def test_planners_registry():
 def test_plan_result_shape(scene):
     r = bp.plan(scene, "astar", grid_size=12)
     assert r.status == "exact" and r.exact
-    assert r.params == {"grid_size": 12.0, "node_offset_x": 0.5, "node_offset_y": 0.5}
+    assert r.params == {"grid_size": 12.0, "node_offset_x": 0.5, "node_offset_y": 0.5, "landmarks": 0.0}
     assert set(r.metrics) == METRIC_KEYS
     assert r.runtime_s == pytest.approx(r.setup_s + sum(leg.runtime_s for leg in r.legs))
     tp = r.toolpath

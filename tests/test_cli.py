@@ -16,6 +16,8 @@ from typer.testing import CliRunner
 runner = CliRunner()
 #: The grid planners' default node offsets (cell centres), in every resolved parameter set.
 _CENTRES = {"node_offset_x": 0.5, "node_offset_y": 0.5}
+#: astar's parameters beyond the grid's (no landmarks by default)
+_ASTAR = {**_CENTRES, "landmarks": 0.0}
 EXAMPLES = Path(__file__).parent.parent / "examples"
 
 
@@ -44,7 +46,7 @@ def test_plan_writes_everything(tmp_path):
         assert (out / name).stat().st_size > 0, name
     data = json.loads((out / "toolpath.json").read_text())
     assert {"status", "planner", "params", "metrics", "legs", "seed", "scene"} <= set(data)
-    assert data["params"] == {"grid_size": 10.0, **_CENTRES} and data["seed"] == 3
+    assert data["params"] == {"grid_size": 10.0, **_ASTAR} and data["seed"] == 3
     for leg in data["legs"]:
         assert {"status", "reason", "points", "elements", "metrics", "runtime_s"} <= set(leg)
     assert "rmse" in res.output and "astar" in res.output
@@ -57,7 +59,7 @@ def test_plan_uses_scene_planner_defaults(tmp_path):
     )
     assert res.exit_code == 0, res.output
     data = json.loads((tmp_path / "toolpath.json").read_text())
-    assert data["planner"] == "astar" and data["params"] == {"grid_size": 10.0, **_CENTRES}
+    assert data["planner"] == "astar" and data["params"] == {"grid_size": 10.0, **_ASTAR}
 
 
 def test_plan_exit_1_when_a_leg_has_no_path(tmp_path):
