@@ -1,12 +1,12 @@
 //! A prepared site: one workspace and clearance whose obstacles change by explicit
 //! insertions and removals, with the planners prepared on it kept across queries.
 //!
-//! An [`Environment`] changes only by [`Environment::push`], under a new id. A site
+//! An [`Environment`] changes only by [`Environment::push`] and [`Environment::remove`], under a new id. A site
 //! holds the current one and, per planner
 //! configuration (name, parameters, structure seed), the planner prepared on it: a
 //! query on an unchanged site reuses that planner's grid, roadmap or tangent lists
 //! (no `prepare`, `setup_s` 0). Inserting an obstacle adds it to the environment in
-//! place, removing one builds a new environment; either makes a new revision; a planner kept from an older revision is prepared
+//! place, removing one takes it out in place; either makes a new revision; a planner kept from an older revision is prepared
 //! again when it is next asked. Nothing is guessed from the obstacles' coordinates:
 //! the revision says what changed. Obstacles keep a stable [`ObstacleId`] across
 //! changes (their index in the environment shifts as others are removed).
@@ -36,9 +36,6 @@ struct Kept {
 
 /// A prepared site (see the module docs).
 pub struct Site {
-    width: f64,
-    height: f64,
-    clearance: f64,
     ids: Vec<ObstacleId>,
     next_id: ObstacleId,
     env: Environment,
@@ -84,9 +81,6 @@ impl Site {
         let n = obstacles.len() as u64;
         let env = Environment::new(width, height, clearance, obstacles)?;
         Ok(Self {
-            width,
-            height,
-            clearance,
             ids: (0..n).collect(),
             next_id: n,
             env,
@@ -158,9 +152,8 @@ impl Site {
         let i = self.index_of(id).ok_or_else(|| {
             Error::invalid("obstacle id", id, "no obstacle of the site has this id")
         })?;
-        let mut obstacles = self.env.obstacles().to_vec();
-        let gone = obstacles.remove(i);
-        self.env = Environment::new(self.width, self.height, self.clearance, obstacles)?;
+        // out of the index in place ([`Environment::remove`])
+        let gone = self.env.remove(i)?;
         self.changed(gone.bbox(), Some((i, &gone)));
         self.ids.remove(i);
         Ok(gone)

@@ -183,6 +183,27 @@ impl SpatialHash {
         }
     }
 
+    /// Take obstacle `index` out of the cell lists, the later obstacles numbered one
+    /// lower, every other entry kept in its cell and order (one pass, no geometry).
+    pub fn remove(&mut self, index: u32) {
+        let (mut w, mut r) = (0usize, 0usize);
+        for k in 0..self.start.len() - 1 {
+            let end = self.start[k + 1] as usize;
+            while r < end {
+                let item = self.items[r];
+                if item != index {
+                    self.items[w] = item - u32::from(item > index);
+                    self.screens[w] = self.screens[r];
+                    w += 1;
+                }
+                r += 1;
+            }
+            self.start[k + 1] = w as u32;
+        }
+        self.items.truncate(w);
+        self.screens.truncate(w);
+    }
+
     /// Obstacle and screen of entry `k` of the cell lists.
     #[inline]
     pub fn entry(&self, k: usize) -> (u32, &Screen) {

@@ -285,6 +285,31 @@ impl Environment {
         Ok(())
     }
 
+    /// Take obstacle `index` away, in place, under a new [`Environment::id`]: the later
+    /// obstacles move down by one, the index keeps its cells (the same answers as an
+    /// environment built without it), and each obstacle becomes its own owner again
+    /// (as [`Environment::new`] makes them). The obstacle taken away.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] naming `index` when there is no such obstacle; the
+    /// environment is unchanged.
+    pub fn remove(&mut self, index: usize) -> Result<Obstacle> {
+        if index >= self.obstacles.len() {
+            return Err(Error::invalid(
+                "obstacle index",
+                index,
+                "no obstacle has this index",
+            ));
+        }
+        // `push` keeps the count below u32::MAX, so the index fits
+        self.index.remove(index as u32);
+        let gone = self.obstacles.remove(index);
+        self.circles -= usize::from(matches!(gone, Obstacle::Circle { .. }));
+        self.owners.clear();
+        self.id = next_id();
+        Ok(gone)
+    }
+
     /// The same obstacles (and owners) with another `clearance`.
     ///
     /// # Errors
@@ -305,7 +330,7 @@ impl Environment {
     }
 
     /// The identity of this environment's contents: every [`Environment::new`] and
-    /// every [`Environment::push`] makes a new one and a clone keeps it. Planners key
+    /// every [`Environment::push`] and [`Environment::remove`] makes a new one and a clone keeps it. Planners key
     /// what they keep across calls on it (the contents never change under one id; see
     /// [`crate::site::Site`]).
     #[must_use]
@@ -730,6 +755,7 @@ mod tests {
             ),
         ) {
             let mut grown = Environment::new(200.0, 200.0, c, obs.clone()).unwrap();
+            let obs_len = obs.len();
             let mut all = obs;
             for o in more.into_iter().take(12) {
                 let id = grown.id();
@@ -758,6 +784,30 @@ mod tests {
                     let p = Point::new(mid.x + vx * 40.0, hi.y + c);
                     let q = Point::new(mid.x - vx * 40.0, hi.y + c);
                     prop_assert_eq!(grown.segment_clear(p, q), fresh.segment_clear(p, q));
+                }
+            }
+            // then taken away again one by one, from anywhere: as a fresh build of the rest
+            let mut shrunk = grown.clone();
+            let mut rest = fresh.obstacles().to_vec();
+            let mut k = 7usize;
+            while rest.len() > obs_len / 2 {
+                k = (k * 31 + 3) % rest.len();
+                let id = shrunk.id();
+                prop_assert_eq!(shrunk.remove(k).unwrap(), rest.remove(k));
+                prop_assert_ne!(id, shrunk.id());
+            }
+            prop_assert!(shrunk.remove(rest.len()).is_err());
+            let kept = Environment::new(200.0, 200.0, c, rest).unwrap();
+            prop_assert_eq!(shrunk.obstacles(), kept.obstacles());
+            for o in fresh.obstacles().iter().take(8) {
+                let (lo, hi) = o.bbox();
+                for p in [lo, hi, (lo + hi) * 0.5, Point::new(lo.x - c, hi.y + c)] {
+                    let q = p + Point::new(13.0, -7.0);
+                    prop_assert_eq!(shrunk.point_clear(p), kept.point_clear(p));
+                    prop_assert_eq!(shrunk.segment_clear(p, q), kept.segment_clear(p, q));
+                    prop_assert_eq!(shrunk.segment_clear(p, q), reference_clear(&kept, p, q));
+                    prop_assert_eq!(shrunk.point_distance(p), kept.point_distance(p));
+                    prop_assert_eq!(shrunk.nearest_obstacle(p), kept.nearest_obstacle(p));
                 }
             }
             let bad = Obstacle::Circle { center: Point::new(f64::NAN, 1.0), radius: 1.0 };
