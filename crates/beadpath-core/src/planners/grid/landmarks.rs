@@ -373,14 +373,7 @@ mod tests {
                 }
             }
         }
-        let mut l = Lattice {
-            nx,
-            ny,
-            mask,
-            off: [0; 8],
-        };
-        l.finish(false);
-        l
+        Lattice::from_masks(nx, ny, mask, false)
     }
 
     /// Exact least cost from every node to the goals (end costs included): a plain
@@ -648,14 +641,9 @@ mod tests {
             assert!((got.cost - 1.0).abs() < 1e-12);
         }
         // a single free node: one landmark, on it
-        let mut one = Lattice {
-            nx: 3,
-            ny: 3,
-            mask: vec![NODE_BLOCKED; 9],
-            off: [0; 8],
-        };
-        one.mask[4] = 0;
-        one.finish(false);
+        let mut mask = vec![NODE_BLOCKED; 9];
+        mask[4] = 0;
+        let mut one = Lattice::from_masks(3, 3, mask, false);
         let marks = Landmarks::build(&one, 8).expect("a free node");
         assert_eq!(marks.nodes(), &[4]);
         let got = alt_astar(&one, &marks, &mut buf, &[(4, 0.0)], &[(4, 0.0)], step);

@@ -47,6 +47,24 @@ impl Lattice {
         self.ny
     }
 
+    /// The lattice of `nx` x `ny` nodes whose masks (blocked bits and blocked edges)
+    /// are `mask`, finished ([`Lattice::finish`] with `no_corner_cutting`).
+    pub(super) fn from_masks(
+        nx: usize,
+        ny: usize,
+        mask: Vec<u16>,
+        no_corner_cutting: bool,
+    ) -> Self {
+        let mut l = Self {
+            nx,
+            ny,
+            mask,
+            off: [0; 8],
+        };
+        l.finish(no_corner_cutting);
+        l
+    }
+
     pub(super) fn blocked(&self, n: usize) -> bool {
         self.mask[n] & NODE_BLOCKED != 0
     }

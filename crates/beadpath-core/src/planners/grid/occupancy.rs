@@ -344,17 +344,8 @@ impl EnvGrid {
             );
         }
         Ok(Self {
-            lattice: {
-                let mut l = Lattice {
-                    nx,
-                    ny,
-                    mask,
-                    off: [0; 8],
-                };
-                // every move was judged exactly above: no rule on top removes clear moves
-                l.finish(false);
-                l
-            },
+            // every move was judged exactly above: no rule on top removes clear moves
+            lattice: Lattice::from_masks(nx, ny, mask, false),
             size,
             offset,
         })

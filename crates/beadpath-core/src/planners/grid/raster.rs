@@ -69,13 +69,8 @@ impl GridMap {
                 limit: format!("{:.0} GiB", MAX_GRID_BYTES / 1024f64.powi(3)),
             });
         }
-        let mut lattice = Lattice {
-            nx: cols,
-            ny: rows,
-            mask: occ.map(|b| if b { NODE_BLOCKED } else { 0 }).collect(),
-            off: [0; 8],
-        };
-        lattice.finish(true); // the MovingAI rule: no corner cutting
+        let mask = occ.map(|b| if b { NODE_BLOCKED } else { 0 }).collect();
+        let lattice = Lattice::from_masks(cols, rows, mask, true); // the MovingAI rule: no corner cutting
         Ok(Self {
             lattice,
             buffers: SearchBuffers::default(),
