@@ -229,3 +229,25 @@ def test_library_write_program_uses_the_real_suffix(planned, tmp_path):
     assert paths[0] == tmp_path / "a.mod"
     paths = write_program(result, "krl", settings_from_dict({}), tmp_path / "b")
     assert paths == [tmp_path / "b.src", tmp_path / "b.dat"]
+
+
+@pytest.mark.parametrize(
+    ("fmt", "profile", "name", "switched"),
+    [("rapid", "abb-robot", "wall.mod", "doPump"), ("krl", "kuka-robot", "wall.src", "$OUT[")],
+)
+def test_verify_without_the_signal_names_the_outputs_the_program_switches(
+    planned, tmp_path, fmt, profile, name, switched
+):
+    # a robot program written with a profile whose extrusion output is not the default one,
+    # verified without that profile: every move is travel, and the note says which outputs
+    # the program does switch (so the operator knows what to pass)
+    toolpath, _ = planned
+    _export(toolpath, fmt, tmp_path / name, "--settings", profile)
+    res = runner.invoke(app, ["verify", str(tmp_path / name), "--scene", str(SCENE)])
+    assert res.exit_code == 0, res.output
+    note = next(ln for ln in res.output.splitlines() if "is never set" in ln)
+    assert f"the program switches {switched}" in note and "--settings" in note
+    assert "printing moves 0" in res.output
+    # with the profile the same program prints, and the note is gone
+    res = runner.invoke(app, ["verify", str(tmp_path / name), "--scene", str(SCENE), "--settings", profile])
+    assert res.exit_code == 0 and "is never set" not in res.output and "printing moves 0" not in res.output

@@ -195,6 +195,7 @@ def parse_krl(path: str | Path, output: int = 1) -> ParsedProgram:
 
     prog = ParsedProgram(format="krl")
     st = {"on": False, "pos": None, "pending": [], "seen": False}
+    others: set[int] = set()  # outputs the program switches that are not `output`
     full = {"X": None, "Y": None, "Z": None}
 
     def target(arg: str, f: str, ln: int, rel: bool) -> dict[str, float]:
@@ -266,12 +267,16 @@ def parse_krl(path: str | Path, output: int = 1) -> ParsedProgram:
                 if o and int(o.group(1)) == output:
                     st["pending"].append((int(t.group(1)), o.group(2).upper() == "TRUE"))
                     st["seen"] = True
+                elif o:
+                    others.add(int(o.group(1)))
                 continue
             o = _OUT.match(s)
             if o:
                 if int(o.group(1)) == output:
                     st["on"] = o.group(2).upper() == "TRUE"
                     st["seen"] = True
+                else:
+                    others.add(int(o.group(1)))
                 continue
             c = re.match(r"^(\w+)\s*\(.*\)$", s)
             if c and not re.match(r"^(BAS|WAIT|IF|FOR|WHILE)$", c.group(1), re.I):
@@ -297,7 +302,14 @@ def parse_krl(path: str | Path, output: int = 1) -> ParsedProgram:
     if flow[0]:
         prog.notes.append(f"{flow[0]} IF/FOR/WHILE/LOOP blocks were read once, in order, not simulated")
     if not st["seen"]:
-        prog.notes.append(f"$OUT[{output}] is never set: every move is treated as travel")
+        note = f"$OUT[{output}] is never set: every move is treated as travel"
+        if others:
+            names = ", ".join(f"$OUT[{n}]" for n in sorted(others)[:5])
+            note += (
+                f"; the program switches {names}: name its extrusion output with --settings "
+                "(krl.output, or the profile the program was written with)"
+            )
+        prog.notes.append(note)
     if undeclared:
         names = ", ".join(sorted(undeclared))
         prog.notes.append(

@@ -217,6 +217,11 @@ def parse_rapid(path: str | Path, signal: str = "doExtrude") -> ParsedProgram:
     triggers: dict[str, tuple[bool, bool]] = {}  # name -> (at start, value)
     state = {"on": False, "pos": None, "seen": False}
     speed_ao: list[str] = []  # analog outputs that follow the TCP speed (TriggSpeed)
+    others: list[str] = []  # digital outputs the program switches that are not `signal`
+
+    def other(name: str) -> None:
+        if name.lower() != sig and name not in others:
+            others.append(name)
 
     def move(st: _Stmt, end, printing: bool, via=None) -> None:
         start = state["pos"]
@@ -272,10 +277,14 @@ def parse_rapid(path: str | Path, signal: str = "doExtrude") -> ParsedProgram:
                 if len(args) >= 2 and args[0].lower() == sig:
                     state["on"] = args[1].strip() in ("1", "high")
                     state["seen"] = True
+                elif args:
+                    other(args[0].strip())
             elif word in ("set", "reset"):
                 if args and args[0].lower() == sig:
                     state["on"] = word == "set"
                     state["seen"] = True
+                elif args:
+                    other(args[0].strip())
             elif _ASSIGN.match(st.text):
                 target = st.text.split(":=", 1)[0].strip().split(".")[0].split("{")[0].lower()
                 if target in mod.targets or re.search(r"robt|offs|reltool|\[\s*\[", st.text, re.I):
@@ -293,6 +302,8 @@ def parse_rapid(path: str | Path, signal: str = "doExtrude") -> ParsedProgram:
                     at_start = re.search(r"\\Start\b", rest, re.IGNORECASE) is not None
                     triggers[args[0].lower()] = (at_start, dop.group(2) in ("1", "high"))
                     state["seen"] = True
+                elif dop:
+                    other(dop.group(1))
             elif word not in HARMLESS:
                 body = find(word)
                 if body is not None:
@@ -307,7 +318,13 @@ def parse_rapid(path: str | Path, signal: str = "doExtrude") -> ParsedProgram:
     if mod.flow:
         prog.notes.append(f"{mod.flow} IF/FOR/WHILE/TEST blocks were read once, in order, not simulated")
     if not state["seen"]:
-        prog.notes.append(f"signal {signal!r} is never set: every move is treated as travel")
+        note = f"signal {signal!r} is never set: every move is treated as travel"
+        if others:
+            note += (
+                f"; the program switches {', '.join(others[:5])}: name its extrusion output with "
+                "--settings (rapid.signal, or the profile the program was written with)"
+            )
+        prog.notes.append(note)
     if speed_ao:
         prog.notes.append(f"the analog output {', '.join(speed_ao)} follows the TCP speed (TriggSpeed)")
     return prog
