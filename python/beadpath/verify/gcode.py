@@ -29,14 +29,31 @@ KNOWN_G = frozenset({0, 1, 2, 3, 4, 20, 21, 28, 90, 91, 92})
 MOVING_M = frozenset({125, 206, 420, 428, 600, 701, 702})
 
 _WORD = re.compile(r"([A-Za-z])\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)?")
+_COMMENT = re.compile(r"\([^)]*\)")
 
 
 def _strip(line: str) -> str:
-    line = re.sub(r"\([^)]*\)", " ", line)
-    line = line.split(";", 1)[0]
+    if "(" in line:
+        line = _COMMENT.sub(" ", line)
+    if ";" in line:
+        line = line.split(";", 1)[0]
     if "*" in line:
         line = line.split("*", 1)[0]
     return line.strip()
+
+
+def _words(body: str, file: str, ln: int) -> list[tuple[str, float | None]]:
+    """The words of a line's body (letter upper-cased, its number or None); a character
+    that is neither a word nor a space between words is a :class:`ParseError`."""
+    # the words as finditer finds them; what lies between them must be spaces only
+    if _WORD.sub("", body).strip():
+        pos_i = 0
+        for m in _WORD.finditer(body):
+            if body[pos_i : m.start()].strip():
+                raise ParseError(f"cannot read {body[pos_i : m.start()].strip()!r} in {body!r}", file, ln)
+            pos_i = m.end()
+        raise ParseError(f"cannot read {body[pos_i:].strip()!r} in {body!r}", file, ln)
+    return [(letter.upper(), float(num) if num else None) for letter, num in _WORD.findall(body)]
 
 
 def parse_gcode(text: str, file: str = "", e_mode: str = "absolute") -> ParsedProgram:
@@ -53,24 +70,13 @@ def parse_gcode(text: str, file: str = "", e_mode: str = "absolute") -> ParsedPr
         body = _strip(raw)
         if not body:
             continue
-        pos_i = 0
-        words: list[tuple[str, float | None]] = []
-        for m in _WORD.finditer(body):
-            if body[pos_i : m.start()].strip():
-                raise ParseError(f"cannot read {body[pos_i : m.start()].strip()!r} in {body!r}", file, ln)
-            letter, num = m.group(1).upper(), m.group(2)
-            words.append((letter, None if num is None else float(num)))
-            pos_i = m.end()
-        if body[pos_i:].strip():
-            raise ParseError(f"cannot read {body[pos_i:].strip()!r} in {body!r}", file, ln)
+        words = _words(body, file, ln)
         if words and words[0][0] == "N":
             words = words[1:]
         if not words:
             continue
         cmd, num = words[0]
-        params: dict[str, float | None] = {}
-        for letter, val in words[1:]:
-            params[letter] = val
+        params: dict[str, float | None] = dict(words[1:])
         if cmd == "T":
             continue
         code = -1 if num is None else num
@@ -111,9 +117,8 @@ def parse_gcode(text: str, file: str = "", e_mode: str = "absolute") -> ParsedPr
                 if de > 0:
                     printing = True
                     extruded += de
-            known = all(pos[a] is not None for a in "XY") and all(target[a] is not None for a in "XY")
-            if not known:
-                arrives = all(target[a] is not None for a in "XY")
+            arrives = target["X"] is not None and target["Y"] is not None
+            if not (arrives and pos["X"] is not None and pos["Y"] is not None):
                 prog.skip(file, ln, raw.strip(), printing, arrives=arrives)
                 pos = target
                 continue
