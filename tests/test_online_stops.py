@@ -283,3 +283,24 @@ def test_a_short_leg_is_its_own_straight_connector(planner):
     r = _short_first_leg(planner)
     assert r.status == "exact", [leg.reason for leg in r.legs]
     assert np.allclose(r.legs[0].points, [(94.05, 332.685), (100.0, 319.0)])
+
+
+SEED9 = {"hidden": 0.25, "late": 8, "margin": 5.0, "noise": 5.0, "range": 300.0}
+
+
+@pytest.mark.parametrize("strategy", ["unclear", "always"])
+def test_a_first_leg_re_planned_keeps_the_closing_legs_way_in(strategy, monkeypatch):
+    """The study's astar seed 9 stops "the bead of leg 5 comes within 0.0 mm of leg
+    0's": 13 to 33 mm into the first leg of the closed hexagon an obstacle appeared, and
+    the rest of that leg looped round the start vertex, where the closing leg must
+    arrive. The first leg is now planned again keeping a bead width from the later legs'
+    previous paths, then the later legs after it; the print completes, keeping every
+    rule. Without that second try (patched out) it stops as before."""
+    r = _trial(9, "astar", strategy, **SEED9)
+    assert r.outcome == "completed", r.reason
+    _checked(r)
+    from beadpath.online.simulate import Simulator
+
+    monkeypatch.setattr(Simulator, "_replan_reserving", lambda self, *a: ([], 0.0))
+    old = _trial(9, "astar", strategy, **SEED9)
+    assert old.outcome == "stopped" and "leg 5" in old.reason and "leg 0" in old.reason

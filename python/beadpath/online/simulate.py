@@ -466,7 +466,7 @@ class Simulator:
             return
         if self._final and not after:
             # stopping at the end of a failed re-plan: try again from there
-            self._replan(change, buffer, [])
+            self._replan(change, buffer, [], [])
             return
         before = [e for e, _ in after]
         clear = not after or self._core.first_unclear(pack(before)) is None
@@ -476,9 +476,9 @@ class Simulator:
             self._refresh(only=self._new_lurking)
             self._new_lurking = []
             return
-        self._replan(change, buffer, before)
+        self._replan(change, buffer, before, after)
 
-    def _replan(self, change: Change, buffer: list[Piece], before: list[Element]) -> None:
+    def _replan(self, change: Change, buffer: list[Piece], before: list[Element], after: list[Piece]) -> None:
         b = end_of(buffer[-1][0]) if buffer else self.nozzle
         leg = buffer[-1][1] if buffer else self.rest[0][1]
         goal = self.vertices[(leg + 1) % len(self.vertices)]
@@ -493,13 +493,22 @@ class Simulator:
         # from mid-leg: the leg's printed part is the first leg's own bead (its last piece)
         continues = first == leg and bool(printed) and printed[-1][2] == b
         raw, latency = self._plan(verts, False, printed, True, continues)
+        new: list[Piece] = self._pieces(raw, first) if raw[0] == "exact" else []
+        if raw[0] != "exact" and len(verts) > 2 and raw[8] and raw[8][0][2] == "exact":
+            # the first leg was found but a later one cannot get past its new bead (the
+            # rest of the first leg of a closed structure looping round its start vertex,
+            # where the closing leg must arrive): plan the first leg again keeping a bead
+            # width from the later legs' previous paths, then the later legs after it
+            kept, spent = self._replan_reserving(verts, printed, continues, first, after)
+            latency += spent
+            if kept:
+                raw, new = ("exact",), kept
         self.plan_s += latency
         self.replans += 1
         change.from_point, change.latency_s, change.status = b, latency, raw[0]
         change.before = before
         change.late = latency * self.events.speed > length_of(buffer)
         if raw[0] == "exact":
-            new = self._pieces(raw, first)
             change.action, change.after = "replanned", [e for e, _ in new]
             self.rest = buffer + new
             self._final = ""
@@ -513,6 +522,32 @@ class Simulator:
             )
         self._refresh()
         self._new_lurking = []
+
+    def _replan_reserving(
+        self,
+        verts: list[Point2],
+        printed: list[Any],
+        continues: bool,
+        first: int,
+        after: list[Piece],
+    ) -> tuple[list[Piece], float]:
+        """The rest planned in two steps: leg ``first`` (from ``verts[0]``) around the
+        printed bead and the later legs' paths of the plan before (``after``), as beads it
+        must keep a bead width from; then the later legs around the printed bead and that
+        leg. The pieces (empty when either step fails) and the time spent."""
+        reserved = self._beads([p for p in after if p[1] > first])
+        if not reserved:
+            return [], 0.0
+        # the printed part a leg continues stays the last piece (``continues``)
+        raw1, t1 = self._plan(verts[:2], False, reserved + printed, True, continues)
+        if raw1[0] != "exact":
+            return [], t1
+        lead = self._pieces(raw1, first)
+        bead = (pack([e for e, _ in lead]), verts[0], verts[1])
+        raw2, t2 = self._plan(verts[1:], False, [*printed, bead], True, False)
+        if raw2[0] != "exact":
+            return [], t1 + t2
+        return lead + self._pieces(raw2, first + 1), t1 + t2
 
     def _beads(self, pieces: list[Piece]) -> list[tuple[np.ndarray, Point2, Point2]]:
         """The printed bead as the core's pieces: per leg its elements from the leg's
