@@ -86,6 +86,8 @@ pub(super) struct Coverage {
     /// Room from the disc to the walls ([`Coverage::walls`]): a bin whose distance
     /// is still its wall distance was set by a wall ([`Coverage::by_wall`]).
     pub(super) room: [f64; 4],
+    /// The least of `room`.
+    pub(super) room_min: f64,
     /// When asked for: the blocking disc (or `u32::MAX` for a wall) that set each
     /// bin's distance.
     pub(super) by: Option<Box<[u32]>>,
@@ -168,22 +170,35 @@ impl Coverage {
             dist,
             n: bins.n,
             room,
+            room_min: room
+                .iter()
+                .fold(f64::INFINITY, |m, &x| if x < m { x } else { m }),
             by: track.then(|| vec![u32::MAX; bins.n].into_boxed_slice()),
         }
     }
 
     /// The wall distance of bin `k`.
+    #[inline]
     pub(super) fn wall_dist(walls: &Walls, room: &[f64; 4], k: usize) -> f64 {
-        let m = (room[0] * walls.inv[0][k])
-            .min(room[1] * walls.inv[1][k])
-            .min(room[2] * walls.inv[2][k])
-            .min(room[3] * walls.inv[3][k]);
+        // plain comparisons, not `f64::min` (its NaN rule costs branches): every room
+        // is positive (at least 1e-300) and every table entry positive or infinite, so
+        // no product is NaN
+        let lt = |a: f64, b: f64| if a < b { a } else { b };
+        let m = lt(
+            lt(room[0] * walls.inv[0][k], room[1] * walls.inv[1][k]),
+            lt(room[2] * walls.inv[2][k], room[3] * walls.inv[3][k]),
+        );
         m + 1e-9
     }
 
-    /// True when bin `k`'s distance was set by a wall (no disc blocks it closer).
+    /// True when bin `k`'s distance was set by a wall (no disc blocks it closer). A
+    /// wall distance is at least the least room (every table entry is at least 1, and
+    /// a product with a factor of at least 1 rounds to at least the other), so a
+    /// nearer distance is a disc's without computing it.
+    #[inline]
     pub(super) fn by_wall(&self, walls: &Walls, k: usize) -> bool {
-        self.dist[k] == Self::wall_dist(walls, &self.room, k)
+        let d = self.dist[k];
+        d >= self.room_min && d == Self::wall_dist(walls, &self.room, k)
     }
 
     pub(super) fn max(&self) -> f64 {

@@ -518,13 +518,23 @@ impl Scene {
     /// The least distance along any direction of bin `b` from `c` to the boundary
     /// of the square whose sides are `rooms` away ([`Scene::ring_rooms`], all
     /// positive: `c` inside), rounded down.
+    #[inline]
     pub(super) fn exit_bound(&self, rooms: &[f64; 4], b: usize) -> f64 {
+        // plain comparisons, not `f64::min`/`max` (whose NaN rule costs branches and
+        // keeps the bins' loop from vectorising): every product here is positive or
+        // infinite (rooms > 0, the tables' entries positive or infinite), never NaN
+        let lt = |a: f64, b: f64| if a < b { a } else { b };
         let inv = &self.bins.inv;
-        let d = (rooms[0] * inv[0][b])
-            .min(rooms[1] * inv[1][b])
-            .min(rooms[2] * inv[2][b])
-            .min(rooms[3] * inv[3][b]);
-        (d * (1.0 - 1e-12) - 1e-9).max(0.0)
+        let d = lt(
+            lt(rooms[0] * inv[0][b], rooms[1] * inv[1][b]),
+            lt(rooms[2] * inv[2][b], rooms[3] * inv[3][b]),
+        );
+        let d = d * (1.0 - 1e-12) - 1e-9;
+        if d > 0.0 {
+            d
+        } else {
+            0.0
+        }
     }
 }
 
