@@ -274,3 +274,35 @@ pub fn kept_plans_like_fresh(
     }
     exact
 }
+
+/// A site split in two by a thin polygon: `n` point obstacles uniform over a square of
+/// side `800 sqrt(n / 64)` (the paper's density, 64 per 800 x 800) from
+/// `SplitMix64(seed)`, clearance 20, and a 4 mm thick quadrilateral from beyond the left
+/// edge to beyond the right one, rising from 45 % to 55 % of the height; with the open
+/// wall scaled to the site, whose two vertices lie on either side of the polygon (the
+/// points within 25 mm of them left out, so both are clear). No clear path joins them.
+/// Returns the environment (the polygon last) and the two vertices.
+///
+/// # Panics
+/// If `n` is 0.
+#[must_use]
+pub fn split_site(n: usize, seed: u64) -> (Environment, Point, Point) {
+    assert!(n > 0, "a split site needs obstacles");
+    let side = 800.0 * (n as f64 / 64.0).sqrt();
+    let k = side / 800.0;
+    let (a, b) = (Point::new(100.0 * k, 100.0 * k), Point::new(700.0 * k, 700.0 * k));
+    let mut rng = SplitMix64(seed);
+    let mut obstacles: Vec<Obstacle> = uniform_points(&mut rng, n, side, side)
+        .into_iter()
+        .filter(|o| o.dist_point(a) > 25.0 && o.dist_point(b) > 25.0)
+        .collect();
+    let (y0, y1) = (0.45 * side, 0.55 * side);
+    obstacles.push(Obstacle::Polygon(Polygon::new(vec![
+        Point::new(-10.0, y0 - 2.0),
+        Point::new(side + 10.0, y1 - 2.0),
+        Point::new(side + 10.0, y1 + 2.0),
+        Point::new(-10.0, y0 + 2.0),
+    ])));
+    let env = Environment::new(side, side, 20.0, obstacles).expect("valid split site");
+    (env, a, b)
+}

@@ -2,8 +2,11 @@
 //! and the exact clearance queries every planner asks. Collision checking lives here
 //! and nowhere else.
 
+mod blocked;
 mod index;
 pub mod kinds;
+
+pub use blocked::{BlockedRaster, BLOCK_MARGIN, MAX_CELLS};
 
 use crate::error::{Error, Result};
 use crate::geometry::{Arc, Point, Polygon, Segment};

@@ -52,6 +52,7 @@ mod discs;
 mod lists;
 mod scene;
 mod search;
+mod split;
 
 pub use discs::{wrap_radius, ABS_INFLATE, REL_INFLATE};
 
@@ -99,6 +100,10 @@ pub struct TangentPlanner {
     /// Most bytes the kept lists may hold before a leg ([`lists::MAX_KEPT_BYTES`];
     /// lowered by tests).
     max_kept_bytes: usize,
+    /// Whether a costly leg tries the split certificate (`split.rs`).
+    split_check: bool,
+    /// How many times a leg has tried it.
+    split_checks: u64,
 }
 
 impl TangentPlanner {
@@ -116,7 +121,41 @@ impl TangentPlanner {
             scene: None,
             lists: ListCache::default(),
             max_kept_bytes: lists::MAX_KEPT_BYTES,
+            split_check: true,
+            split_checks: 0,
         }
+    }
+
+    /// The same planner with the split certificate on (the default) or off. On, a leg
+    /// whose search has spent more than a few expansions per wrap disc tries once to
+    /// prove on a raster that its two vertices lie in different pieces of the free
+    /// space, and is `infeasible` when it does; off, only exhausting the tangent graph
+    /// proves it. The paths found are the same either way.
+    ///
+    /// ```
+    /// use beadpath_core::fixtures::split_site;
+    /// use beadpath_core::planners::exact::tangent::TangentPlanner;
+    /// use beadpath_core::planning::{LegContext, PlanStatus, Planner};
+    /// let (env, a, b) = split_site(64, 1);
+    /// let mut on = TangentPlanner::new(0.0);
+    /// let plan = on.plan(&env, a, b, &LegContext::default());
+    /// assert_eq!(plan.status, PlanStatus::Infeasible);
+    /// assert_eq!(on.split_checks(), 1);
+    /// let mut off = TangentPlanner::new(0.0).with_split_check(false);
+    /// assert_eq!(off.plan(&env, a, b, &LegContext::default()).status, PlanStatus::Infeasible);
+    /// assert_eq!(off.split_checks(), 0);
+    /// ```
+    #[must_use]
+    pub fn with_split_check(mut self, on: bool) -> Self {
+        self.split_check = on;
+        self
+    }
+
+    /// How many legs planned by this planner have tried the split certificate (whether
+    /// it proved anything or not).
+    #[must_use]
+    pub fn split_checks(&self) -> u64 {
+        self.split_checks
     }
 
     /// A planner from resolved [`PARAMS`].
@@ -155,6 +194,23 @@ fn list(ids: &[u32]) -> String {
         s.push(format!("... ({} in all)", ids.len()));
     }
     s.join(", ")
+}
+
+/// The reason of an enclosed vertex `v`: the obstacles `ids` (and the workspace edge
+/// when `wall`) bound its region, which `how` proved.
+fn enclosed_reason(env: &Environment, v: Point, ids: &[u32], wall: bool, how: &str) -> String {
+    let edge = if wall { " and the workspace edge" } else { "" };
+    let what = if ids.is_empty() {
+        format!("the workspace edge{}", if wall { "" } else { " (none)" })
+    } else {
+        format!("obstacles {}{edge}", list(ids))
+    };
+    format!(
+        "no clear path: vertex ({}, {}) is enclosed by {what} (clearance {} mm; {how})",
+        fmt(v.x),
+        fmt(v.y),
+        fmt(env.clearance())
+    )
 }
 
 impl Planner for TangentPlanner {
@@ -258,11 +314,30 @@ impl Planner for TangentPlanner {
         let mut fwd = Search::new(env, &scene, std::mem::take(&mut lists), start, goal);
         fwd.max_f = ctx.max_length.unwrap_or(f64::INFINITY);
         let mut back: Option<Search> = None;
+        // the split certificate, once, when the search has grown costly
+        let split_after = split::SPLIT_AFTER_MIN
+            .max(split::SPLIT_AFTER_PER_DISC.saturating_mul(scene.discs.len() as u64));
+        let mut split_due = self.split_check;
+        let mut proved: Option<split::Split> = None;
+        let mut try_split = |spent: u64, checks: &mut u64| {
+            if split_due && spent > split_after {
+                split_due = false;
+                *checks += 1;
+                split::prove_split(env, start, goal)
+            } else {
+                None
+            }
+        };
         let outcome = loop {
             fwd.max_records = cap;
             let o = fwd.run(&ctx.termination);
             if !matches!(o, Outcome::Capped) {
                 break o;
+            }
+            let spent = fwd.stats.expansions + back.as_ref().map_or(0, |b| b.stats.expansions);
+            if let Some(p) = try_split(spent, &mut self.split_checks) {
+                proved = Some(p);
+                break Outcome::Capped;
             }
             let b = back.get_or_insert_with(|| {
                 let mut b = Search::new(env, &scene, ListCache::default(), goal, start);
@@ -274,7 +349,14 @@ impl Planner for TangentPlanner {
             let r = b.run(&ctx.termination);
             fwd.lists = std::mem::take(&mut b.lists);
             match r {
-                Outcome::Capped => cap = cap.saturating_mul(4),
+                Outcome::Capped => {
+                    let spent = fwd.stats.expansions + b.stats.expansions;
+                    if let Some(p) = try_split(spent, &mut self.split_checks) {
+                        proved = Some(p);
+                        break Outcome::Capped;
+                    }
+                    cap = cap.saturating_mul(4);
+                }
                 Outcome::Found(_) => cap = usize::MAX,
                 Outcome::Longer => break Outcome::Longer,
                 Outcome::Exhausted {
@@ -302,13 +384,29 @@ impl Planner for TangentPlanner {
         fwd.give_start(&mut lists);
         drop((fwd, back));
         let plan = match outcome {
+            _ if proved.is_some() => {
+                let p = proved.take().expect("a proof");
+                let how = format!(
+                    "proved on a raster of {} x {} mm cells: the {} cells around the vertex \
+                     not surely within the clearance of an obstacle do not reach the other \
+                     vertex",
+                    fmt(p.cell.0),
+                    fmt(p.cell.1),
+                    p.cells
+                );
+                LegPlan::without_path(
+                    PlanStatus::Infeasible,
+                    enclosed_reason(env, p.vertex, &p.blockers, p.wall, &how),
+                    stats,
+                )
+            }
             Outcome::Found(path) => LegPlan::exact(path, stats),
             Outcome::Stopped => LegPlan::without_path(
                 PlanStatus::Failed,
                 "stopped by the time limit or cancel",
                 stats,
             ),
-            Outcome::Capped => unreachable!("the race runs until an answer"),
+            Outcome::Capped => unreachable!("the race runs until an answer or a split proof"),
             Outcome::Longer => LegPlan::without_path(
                 PlanStatus::Failed,
                 format!(
@@ -354,19 +452,8 @@ impl Planner for TangentPlanner {
                         _ => (start, enclosing, wall),
                     }
                 };
-                let edge = if wall { " and the workspace edge" } else { "" };
-                let what = if ids.is_empty() {
-                    format!("the workspace edge{}", if wall { "" } else { " (none)" })
-                } else {
-                    format!("obstacles {}{edge}", list(&ids))
-                };
-                let mut reason = format!(
-                    "no clear path: vertex ({}, {}) is enclosed by {what} (clearance {} mm; \
-                     the tangent graph is exhausted)",
-                    fmt(v.x),
-                    fmt(v.y),
-                    fmt(env.clearance())
-                );
+                let mut reason =
+                    enclosed_reason(env, v, &ids, wall, "the tangent graph is exhausted");
                 if relaxed {
                     reason.push_str(&format!(
                         "; with min_radius {} mm > clearance, this is no proof: lower \
