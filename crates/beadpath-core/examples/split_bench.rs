@@ -7,7 +7,7 @@
 //! `cargo run --release -p beadpath-core --example split_bench -- [on|off|both] [n...]`
 //! (defaults: both, n = 64 256 1024).
 use beadpath_core::fixtures::split_site;
-use beadpath_core::planners::exact::tangent::TangentPlanner;
+use beadpath_core::planners::exact::tangent::{SplitCheck, TangentPlanner};
 use beadpath_core::planning::{LegContext, Planner};
 use std::time::Instant;
 
@@ -26,7 +26,12 @@ fn main() {
     for &n in &ns {
         let (env, a, b) = split_site(n, 1);
         for &on in &modes {
-            let mut p = TangentPlanner::new(0.0).with_split_check(on);
+            let when = if on {
+                SplitCheck::Costly
+            } else {
+                SplitCheck::Off
+            };
+            let mut p = TangentPlanner::new(0.0).with_split_check(when);
             let t0 = Instant::now();
             p.prepare(&env, &ctx).expect("prepared");
             let plan = p.plan(&env, a, b, &ctx);

@@ -290,7 +290,10 @@ pub fn split_site(n: usize, seed: u64) -> (Environment, Point, Point) {
     assert!(n > 0, "a split site needs obstacles");
     let side = 800.0 * (n as f64 / 64.0).sqrt();
     let k = side / 800.0;
-    let (a, b) = (Point::new(100.0 * k, 100.0 * k), Point::new(700.0 * k, 700.0 * k));
+    let (a, b) = (
+        Point::new(100.0 * k, 100.0 * k),
+        Point::new(700.0 * k, 700.0 * k),
+    );
     let mut rng = SplitMix64(seed);
     let mut obstacles: Vec<Obstacle> = uniform_points(&mut rng, n, side, side)
         .into_iter()

@@ -10,7 +10,7 @@ use super::{Environment, Obstacle, CLEARANCE_EPS};
 use crate::geometry::Point;
 
 /// Most cells of a raster: a larger workspace gets coarser cells (so no input can
-/// inflate the allocation, one byte a cell).
+/// inflate the allocation: four bytes a cell).
 pub const MAX_CELLS: usize = 1 << 22;
 
 /// Room (mm) below `clearance - CLEARANCE_EPS` that a cell's every point must keep to
@@ -29,8 +29,12 @@ pub struct BlockedRaster {
     sy: f64,
     /// Distance below which a point is not clear, less the margins.
     reach: f64,
-    blocked: Vec<bool>,
+    /// Per cell, the least index of an obstacle that blocks it, or [`NONE`].
+    blocker: Vec<u32>,
 }
+
+/// The `blocker` of a cell not blocked.
+const NONE: u32 = u32::MAX;
 
 /// True when every point of the box `lo..hi` lies closer than `reach` to `o`'s region.
 /// A disc is convex: the box is inside it when its farthest corner is; a polygon is
@@ -94,7 +98,14 @@ impl BlockedRaster {
     /// True when cell `(i, j)` is surely blocked.
     #[must_use]
     pub fn is_blocked(&self, i: usize, j: usize) -> bool {
-        self.blocked[j * self.nx + i]
+        self.blocker[j * self.nx + i] != NONE
+    }
+
+    /// The obstacle (its index in the environment, the least one) that blocks every
+    /// point of cell `(i, j)`, or `None` when the cell is not blocked.
+    #[must_use]
+    pub fn blocker(&self, i: usize, j: usize) -> Option<u32> {
+        Some(self.blocker[j * self.nx + i]).filter(|&k| k != NONE)
     }
 
     /// The closed rectangle of cell `(i, j)`.
@@ -106,10 +117,15 @@ impl BlockedRaster {
         )
     }
 
-    /// Mark the cells of columns `i0..i1` and rows `j0..j1` that `o` blocks: the block
-    /// is skipped when `o` misses it, marked whole when `o` blocks it whole, else cut
-    /// in two along its longer side.
-    fn mark(&mut self, o: &Obstacle, (i0, i1): (usize, usize), (j0, j1): (usize, usize)) {
+    /// Mark the cells of columns `i0..i1` and rows `j0..j1` that obstacle `k` (`o`)
+    /// blocks (those not marked yet): the block is skipped when `o` misses it, marked
+    /// whole when `o` blocks it whole, else cut in two along its longer side.
+    fn mark(
+        &mut self,
+        (k, o): (u32, &Obstacle),
+        (i0, i1): (usize, usize),
+        (j0, j1): (usize, usize),
+    ) {
         let (lo, _) = self.cell_box(i0, j0);
         let (_, hi) = self.cell_box(i1 - 1, j1 - 1);
         if misses_box(o, lo, hi, self.reach) {
@@ -117,20 +133,24 @@ impl BlockedRaster {
         }
         if blocks_box(o, lo, hi, self.reach) {
             for j in j0..j1 {
-                self.blocked[j * self.nx + i0..j * self.nx + i1].fill(true);
+                for b in &mut self.blocker[j * self.nx + i0..j * self.nx + i1] {
+                    if *b == NONE {
+                        *b = k;
+                    }
+                }
             }
             return;
         }
         if i1 - i0 >= j1 - j0 {
             if i1 - i0 > 1 {
                 let m = i0.midpoint(i1);
-                self.mark(o, (i0, m), (j0, j1));
-                self.mark(o, (m, i1), (j0, j1));
+                self.mark((k, o), (i0, m), (j0, j1));
+                self.mark((k, o), (m, i1), (j0, j1));
             }
         } else {
             let m = j0.midpoint(j1);
-            self.mark(o, (i0, i1), (j0, m));
-            self.mark(o, (i0, i1), (m, j1));
+            self.mark((k, o), (i0, i1), (j0, m));
+            self.mark((k, o), (i0, i1), (m, j1));
         }
     }
 }
@@ -140,7 +160,7 @@ impl Environment {
     /// (mm), coarser when the workspace would need more than [`MAX_CELLS`]: each
     /// obstacle marks the cells within its clearance, a block of cells at a time.
     /// Costs about the cells near the obstacles' inflated outlines, plus one byte a
-    /// cell.
+    /// cell (and four bytes a cell: the obstacle that blocks it).
     ///
     /// ```
     /// use beadpath_core::env::{Environment, Obstacle};
@@ -177,12 +197,13 @@ impl Environment {
             sx: self.width / nx as f64,
             sy: self.height / ny as f64,
             reach: self.clearance - CLEARANCE_EPS - margin,
-            blocked: vec![false; nx * ny],
+            blocker: vec![NONE; nx * ny],
         };
         if raster.reach <= 0.0 {
             return raster;
         }
-        for o in &self.obstacles {
+        // `push` keeps the count below u32::MAX, so the index fits
+        for (k, o) in self.obstacles.iter().enumerate() {
             let (lo, hi) = o.bbox();
             let r = raster.reach;
             let (lo, hi) = (
@@ -194,33 +215,9 @@ impl Environment {
             }
             let (i0, j0) = raster.cell_of(lo);
             let (i1, j1) = raster.cell_of(hi);
-            raster.mark(o, (i0, i1 + 1), (j0, j1 + 1));
+            raster.mark((k as u32, o), (i0, i1 + 1), (j0, j1 + 1));
         }
         raster
-    }
-
-    /// The obstacle (its index, the least one) that blocks every point of cell `(i, j)`
-    /// of `raster` (built by [`Environment::blocked_raster`] on this environment), or
-    /// `None` when the cell is not blocked.
-    #[must_use]
-    pub fn cell_blocker(&self, raster: &BlockedRaster, (i, j): (usize, usize)) -> Option<usize> {
-        if !raster.is_blocked(i, j) {
-            return None;
-        }
-        let (lo, hi) = raster.cell_box(i, j);
-        let mut best: Option<usize> = None;
-        self.index.for_cells_in_box(lo, hi, |items| {
-            for &k in items {
-                let k = k as usize;
-                if best.is_none_or(|b| k < b)
-                    && blocks_box(&self.obstacles[k], lo, hi, raster.reach)
-                {
-                    best = Some(k);
-                }
-            }
-            true
-        });
-        best
     }
 }
 
@@ -229,28 +226,24 @@ mod tests {
     use super::*;
     use crate::fixtures::{random_scene, SplitMix64};
 
-    /// No point the environment calls clear lies in a blocked cell, and each blocked
-    /// cell names an obstacle that blocks it.
+    /// No point the environment calls clear lies in a blocked cell, nor within the
+    /// clearance of the cell's blocker.
     #[test]
     fn no_clear_point_lies_in_a_blocked_cell() {
         let mut rng = SplitMix64(7);
         for round in 0..20 {
             let env = random_scene(&mut rng, 200.0, 30, 6.0, true);
             let raster = env.blocked_raster(3.0);
-            assert!(raster.blocked.iter().any(|&b| b), "round {round}");
+            assert!(raster.blocker.iter().any(|&b| b != NONE), "round {round}");
             for _ in 0..20_000 {
                 let p = Point::new(rng.range(0.0, 200.0), rng.range(0.0, 200.0));
                 let (i, j) = raster.cell_of(p);
                 if env.point_clear(p) {
                     assert!(!raster.is_blocked(i, j), "round {round}: {p:?}");
                 }
-            }
-            for j in 0..raster.rows() {
-                for i in 0..raster.columns() {
-                    assert_eq!(
-                        env.cell_blocker(&raster, (i, j)).is_some(),
-                        raster.is_blocked(i, j)
-                    );
+                if let Some(k) = raster.blocker(i, j) {
+                    let d = env.obstacles()[k as usize].dist_point(p);
+                    assert!(d < env.clearance() - 1e-6, "round {round}: {p:?}");
                 }
             }
         }

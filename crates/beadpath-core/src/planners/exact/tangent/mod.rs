@@ -90,6 +90,19 @@ pub const SPEC: PlannerSpec = PlannerSpec {
     build: |p| Box::new(TangentPlanner::new(p.get("min_radius"))),
 };
 
+/// When `tangent` tries its split certificate on a leg (at most once a leg, and never
+/// on a leg whose straight segment is clear).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SplitCheck {
+    /// Never: only exhausting the tangent graph proves a leg `infeasible`.
+    Off,
+    /// Once the search has spent more than a few expansions per wrap disc (the
+    /// default): the legs the search answers fast never pay for it.
+    Costly,
+    /// Before the search (the tests compare it with `Off`).
+    Always,
+}
+
 /// The `tangent` planner.
 #[derive(Debug)]
 pub struct TangentPlanner {
@@ -100,8 +113,8 @@ pub struct TangentPlanner {
     /// Most bytes the kept lists may hold before a leg ([`lists::MAX_KEPT_BYTES`];
     /// lowered by tests).
     max_kept_bytes: usize,
-    /// Whether a costly leg tries the split certificate (`split.rs`).
-    split_check: bool,
+    /// When a leg tries the split certificate (`split.rs`).
+    split_check: SplitCheck,
     /// How many times a leg has tried it.
     split_checks: u64,
 }
@@ -121,33 +134,34 @@ impl TangentPlanner {
             scene: None,
             lists: ListCache::default(),
             max_kept_bytes: lists::MAX_KEPT_BYTES,
-            split_check: true,
+            split_check: SplitCheck::Costly,
             split_checks: 0,
         }
     }
 
-    /// The same planner with the split certificate on (the default) or off. On, a leg
-    /// whose search has spent more than a few expansions per wrap disc tries once to
-    /// prove on a raster that its two vertices lie in different pieces of the free
-    /// space, and is `infeasible` when it does; off, only exhausting the tangent graph
-    /// proves it. The paths found are the same either way.
+    /// The same planner with another [`SplitCheck`] (the default:
+    /// [`SplitCheck::Costly`]). The certificate proves on a raster that the two vertices
+    /// of a leg lie in different pieces of the free space; the leg is then `infeasible`
+    /// at once. Without it, only exhausting the tangent graph proves that. The paths
+    /// found and the statuses are the same whatever the setting (the certificate is
+    /// sound: it never answers a leg that has a path).
     ///
     /// ```
     /// use beadpath_core::fixtures::split_site;
-    /// use beadpath_core::planners::exact::tangent::TangentPlanner;
+    /// use beadpath_core::planners::exact::tangent::{SplitCheck, TangentPlanner};
     /// use beadpath_core::planning::{LegContext, PlanStatus, Planner};
-    /// let (env, a, b) = split_site(64, 1);
+    /// let (env, a, b) = split_site(256, 1);
     /// let mut on = TangentPlanner::new(0.0);
     /// let plan = on.plan(&env, a, b, &LegContext::default());
     /// assert_eq!(plan.status, PlanStatus::Infeasible);
     /// assert_eq!(on.split_checks(), 1);
-    /// let mut off = TangentPlanner::new(0.0).with_split_check(false);
+    /// let mut off = TangentPlanner::new(0.0).with_split_check(SplitCheck::Off);
     /// assert_eq!(off.plan(&env, a, b, &LegContext::default()).status, PlanStatus::Infeasible);
     /// assert_eq!(off.split_checks(), 0);
     /// ```
     #[must_use]
-    pub fn with_split_check(mut self, on: bool) -> Self {
-        self.split_check = on;
+    pub fn with_split_check(mut self, when: SplitCheck) -> Self {
+        self.split_check = when;
         self
     }
 
@@ -315,12 +329,15 @@ impl Planner for TangentPlanner {
         fwd.max_f = ctx.max_length.unwrap_or(f64::INFINITY);
         let mut back: Option<Search> = None;
         // the split certificate, once, when the search has grown costly
-        let split_after = split::SPLIT_AFTER_MIN
-            .max(split::SPLIT_AFTER_PER_DISC.saturating_mul(scene.discs.len() as u64));
-        let mut split_due = self.split_check;
+        let split_after = match self.split_check {
+            SplitCheck::Always => 0,
+            _ => split::SPLIT_AFTER_MIN
+                .max(split::SPLIT_AFTER_PER_DISC.saturating_mul(scene.discs.len() as u64)),
+        };
+        let mut split_due = self.split_check != SplitCheck::Off;
         let mut proved: Option<split::Split> = None;
         let mut try_split = |spent: u64, checks: &mut u64| {
-            if split_due && spent > split_after {
+            if split_due && spent >= split_after {
                 split_due = false;
                 *checks += 1;
                 split::prove_split(env, start, goal)
@@ -328,7 +345,13 @@ impl Planner for TangentPlanner {
                 None
             }
         };
+        if let Some(p) = try_split(0, &mut self.split_checks) {
+            proved = Some(p);
+        }
         let outcome = loop {
+            if proved.is_some() {
+                break Outcome::Capped;
+            }
             fwd.max_records = cap;
             let o = fwd.run(&ctx.termination);
             if !matches!(o, Outcome::Capped) {
