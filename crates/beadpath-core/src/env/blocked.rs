@@ -3,8 +3,8 @@
 //! closer than the clearance to one obstacle, so that no clear point lies in it. What is
 //! not marked is not claimed clear: a planner may use the raster to prove that two
 //! points are disconnected (a clear path only passes through cells left unmarked, and
-//! two cells it visits one after the other share a side or a corner), never that a path
-//! exists.
+//! two cells it visits one after the other share a side, see the tangent planner's
+//! `split.rs`), never that a path exists.
 
 use super::{Environment, Obstacle, CLEARANCE_EPS};
 use crate::geometry::Point;

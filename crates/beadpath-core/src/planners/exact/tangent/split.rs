@@ -2,12 +2,16 @@
 //! pieces of the free space, found on the environment's surely-blocked raster
 //! ([`Environment::blocked_raster`]) instead of by exhausting the tangent graph.
 //!
-//! A clear path only passes through cells that are not surely blocked, and two cells it
-//! visits one after the other share a side or a corner (the cells are closed
-//! rectangles tiling the workspace; two of them meet exactly when they are
-//! 8-neighbours). So when an 8-connected flood over the unblocked cells from the
-//! start's cell never reaches the goal's cell, no clear path exists, whatever the
-//! search has done. Two floods race, one from each vertex, a cell at a time: the
+//! The cells are closed rectangles tiling the workspace, and a blocked cell holds no
+//! clear point, not even on its sides and corners. A clear path only passes through
+//! cells that are not blocked, and it goes from one cell to another across a point
+//! they share: a point of a side (both cells then share that side), or a corner, which
+//! lies in four cells, all four then not blocked, each sharing a side with the next.
+//! So the cells a clear path visits are joined by shared sides (4-connected), and when
+//! a 4-connected flood over the unblocked cells from the start's cell never reaches the
+//! goal's cell, no clear path exists, whatever the search has done. (Where two
+//! inflated discs touch, the path through their contact point passes a point at exactly
+//! the clearance: clear, so no cell holding it is blocked.) Two floods race, one from each vertex, a cell at a time: the
 //! first whose region is exhausted proves it, and that vertex is the enclosed one (its
 //! side is the smaller). When the floods meet, nothing is proved.
 //!
@@ -114,16 +118,19 @@ pub(super) fn prove_split(env: &Environment, start: Point, goal: Point) -> Optio
     }
 }
 
-/// The 8-neighbours of cell `(i, j)` of an `nx x ny` raster.
+/// The cells sharing a side with cell `(i, j)` of an `nx x ny` raster.
 fn neighbours(
     (i, j): (usize, usize),
     (nx, ny): (usize, usize),
 ) -> impl Iterator<Item = (usize, usize)> {
-    let (i0, i1) = (i.saturating_sub(1), (i + 1).min(nx - 1));
-    let (j0, j1) = (j.saturating_sub(1), (j + 1).min(ny - 1));
-    (j0..=j1)
-        .flat_map(move |nj| (i0..=i1).map(move |ni| (ni, nj)))
-        .filter(move |&n| n != (i, j))
+    [
+        (i > 0).then(|| (i - 1, j)),
+        (i + 1 < nx).then_some((i + 1, j)),
+        (j > 0).then(|| (i, j - 1)),
+        (j + 1 < ny).then_some((i, j + 1)),
+    ]
+    .into_iter()
+    .flatten()
 }
 
 /// The proof for the region `cells` of `vertex`: the obstacles of the blocked cells
