@@ -35,6 +35,11 @@
 //! holds only paths whose arcs have radius `>= min_radius`, and exhausting it is not
 //! a proof that no clear path exists, so the leg is `failed`.
 //!
+//! A leg whose search has grown costly (a thin obstacle splitting a large site in two:
+//! both regions large) tries once the split certificate (`split.rs`): a flood on the
+//! environment's surely-blocked raster that, when the vertices' regions do not meet,
+//! proves the leg `infeasible` (whatever `min_radius`); else the search goes on.
+//!
 //! Numerics: wrap discs use radius `R (1 + 1e-12) + 1e-10` so that tangent points
 //! computed by rounding stay clear; the path is longer than the true optimum by at
 //! most that inflation times its total turning.
@@ -44,7 +49,8 @@
 //! and blocking discs, their bucket grid), `coverage.rs` (direction bins, the blocked-ray
 //! coverage and the walls), `scene.rs` (the prepared scene and its ring visit),
 //! `lists.rs` (tangent lists and their cache), `search.rs` (the A* over the tangent
-//! graph) and [`bitangent`] (the tangent geometry of oriented circles).
+//! graph), `split.rs` (the split certificate) and [`bitangent`] (the tangent geometry
+//! of oriented circles).
 
 pub mod bitangent;
 mod coverage;
