@@ -274,7 +274,8 @@ mod tests {
     fn the_enclosed_vertex_is_named() {
         let ring: Vec<Obstacle> = (0..16)
             .map(|k| {
-                let q = pt(100.0, 100.0) + Point::from_angle(f64::from(k) * 0.3927) * 40.0;
+                let q = pt(100.0, 100.0)
+                    + Point::from_angle(f64::from(k) * std::f64::consts::FRAC_PI_8) * 40.0;
                 Obstacle::Circle {
                     center: q,
                     radius: 6.0,
