@@ -275,6 +275,17 @@ pub fn kept_plans_like_fresh(
     exact
 }
 
+/// The axis-aligned rectangle `[x0, x1] x [y0, y1]` as a polygon obstacle.
+#[must_use]
+pub fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Obstacle {
+    Obstacle::Polygon(Polygon::new(vec![
+        Point::new(x0, y0),
+        Point::new(x1, y0),
+        Point::new(x1, y1),
+        Point::new(x0, y1),
+    ]))
+}
+
 /// A site split in two by a thin polygon: `n` point obstacles uniform over a square of
 /// side `800 sqrt(n / 64)` (the paper's density, 64 per 800 x 800) from
 /// `SplitMix64(seed)`, clearance 20, and a 4 mm thick quadrilateral from beyond the left

@@ -3,7 +3,7 @@
 //! the same inflated obstacle. Each length is checked against a closed form.
 
 use beadpath_core::env::{Environment, Obstacle};
-use beadpath_core::fixtures::SplitMix64;
+use beadpath_core::fixtures::{rect, SplitMix64};
 use beadpath_core::geometry::{Point, Polygon};
 use beadpath_core::planning::PlanStatus;
 use beadpath_core::structure::{plan_structure, PlanOptions, Structure, StructurePlan};
@@ -152,15 +152,6 @@ fn through_a_gap_of_exactly_twice_the_clearance() {
     // straight through the contact point
     let r = plan(obs, 20.0, p(300.0, 400.0), p(500.0, 400.0), "tangent");
     assert!((length(&r) - 200.0).abs() < 1e-9, "{}", length(&r));
-}
-
-fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Obstacle {
-    Obstacle::Polygon(Polygon::new(vec![
-        p(x0, y0),
-        p(x1, y0),
-        p(x1, y1),
-        p(x0, y1),
-    ]))
 }
 
 #[test]

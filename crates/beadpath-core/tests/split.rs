@@ -9,7 +9,8 @@ use beadpath_core::crossing::BeadLeg;
 use beadpath_core::env::kinds::{SiteObstacles, ThickPolyline};
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::fixtures::{
-    clear_point, hexagon, open_wall, paper_env, periodic, random_scene, split_site, SplitMix64,
+    clear_point, hexagon, open_wall, paper_env, periodic, random_scene, rect, split_site,
+    SplitMix64,
 };
 use beadpath_core::geometry::{Point, Polygon, Segment};
 use beadpath_core::path::{Element, Toolpath};
@@ -146,7 +147,6 @@ fn random_scenes_answer_the_same_with_and_without_the_certificate() {
             infeasible += usize::from(plan.status == PlanStatus::Infeasible);
         }
     }
-    eprintln!("legs {legs} proved {proved} infeasible {infeasible}");
     assert!(legs > 600, "{legs} legs");
     assert!(
         proved * 3 > infeasible && proved > 30,
@@ -175,13 +175,7 @@ fn degenerate_gaps_answer_the_same() {
         assert!(!proved, "{angle}: {}", plan.reason);
     }
     // a vertex at exactly the clearance, below a wall across the site
-    let wall = Obstacle::Polygon(Polygon::new(vec![
-        p(-5.0, 95.0),
-        p(205.0, 95.0),
-        p(205.0, 105.0),
-        p(-5.0, 105.0),
-    ]));
-    let env = Environment::new(200.0, 200.0, c, vec![wall.clone()]).unwrap();
+    let env = Environment::new(200.0, 200.0, c, vec![rect(-5.0, 95.0, 205.0, 105.0)]).unwrap();
     let (plan, proved) = same_with_and_without(&env, p(70.0, 95.0 - c), p(100.0, 180.0));
     assert!(
         proved && plan.status == PlanStatus::Infeasible,
@@ -193,18 +187,10 @@ fn degenerate_gaps_answer_the_same() {
     assert_eq!(plan.status, PlanStatus::Exact);
     // a corridor exactly 2c wide through the wall
     for x0 in [80.0, 81.7] {
-        let left = Obstacle::Polygon(Polygon::new(vec![
-            p(-5.0, 95.0),
-            p(x0, 95.0),
-            p(x0, 105.0),
-            p(-5.0, 105.0),
-        ]));
-        let right = Obstacle::Polygon(Polygon::new(vec![
-            p(x0 + 2.0 * c, 95.0),
-            p(205.0, 95.0),
-            p(205.0, 105.0),
-            p(x0 + 2.0 * c, 105.0),
-        ]));
+        let (left, right) = (
+            rect(-5.0, 95.0, x0, 105.0),
+            rect(x0 + 2.0 * c, 95.0, 205.0, 105.0),
+        );
         let env = Environment::new(200.0, 200.0, c, vec![left, right]).unwrap();
         let (plan, proved) = same_with_and_without(&env, p(x0 + c, 20.0), p(x0 + c, 180.0));
         assert!(!proved, "{x0}: {}", plan.reason);

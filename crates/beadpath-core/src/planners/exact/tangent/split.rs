@@ -167,7 +167,7 @@ fn report(raster: &BlockedRaster, state: &mut [u8], cells: &[u32], vertex: Point
 mod tests {
     use super::*;
     use crate::env::Obstacle;
-    use crate::geometry::Polygon;
+    use crate::fixtures::rect;
 
     fn pt(x: f64, y: f64) -> Point {
         Point::new(x, y)
@@ -178,15 +178,6 @@ mod tests {
             center: pt(x, y),
             radius: 0.0,
         }
-    }
-
-    fn rect(x0: f64, y0: f64, x1: f64, y1: f64) -> Obstacle {
-        Obstacle::Polygon(Polygon::new(vec![
-            pt(x0, y0),
-            pt(x1, y0),
-            pt(x1, y1),
-            pt(x0, y1),
-        ]))
     }
 
     /// A thin wall across the workspace splits it: proved, the smaller side named, the
