@@ -35,6 +35,11 @@
 //! holds only paths whose arcs have radius `>= min_radius`, and exhausting it is not
 //! a proof that no clear path exists, so the leg is `failed`.
 //!
+//! A leg whose search has grown costly (a thin obstacle splitting a large site in two:
+//! both regions large) tries once the split certificate (`split.rs`): a flood on the
+//! environment's surely-blocked raster that, when the vertices' regions do not meet,
+//! proves the leg `infeasible` (whatever `min_radius`); else the search goes on.
+//!
 //! Numerics: wrap discs use radius `R (1 + 1e-12) + 1e-10` so that tangent points
 //! computed by rounding stay clear; the path is longer than the true optimum by at
 //! most that inflation times its total turning.
@@ -44,7 +49,8 @@
 //! and blocking discs, their bucket grid), `coverage.rs` (direction bins, the blocked-ray
 //! coverage and the walls), `scene.rs` (the prepared scene and its ring visit),
 //! `lists.rs` (tangent lists and their cache), `search.rs` (the A* over the tangent
-//! graph) and [`bitangent`] (the tangent geometry of oriented circles).
+//! graph), `split.rs` (the split certificate) and [`bitangent`] (the tangent geometry
+//! of oriented circles).
 
 pub mod bitangent;
 mod coverage;
@@ -52,6 +58,7 @@ mod discs;
 mod lists;
 mod scene;
 mod search;
+mod split;
 
 pub use discs::{wrap_radius, ABS_INFLATE, REL_INFLATE};
 
@@ -89,6 +96,19 @@ pub const SPEC: PlannerSpec = PlannerSpec {
     build: |p| Box::new(TangentPlanner::new(p.get("min_radius"))),
 };
 
+/// When `tangent` tries its split certificate on a leg (at most once a leg, and never
+/// on a leg whose straight segment is clear).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SplitCheck {
+    /// Never: only exhausting the tangent graph proves a leg `infeasible`.
+    Off,
+    /// Once the search has spent more than a few expansions per wrap disc (the
+    /// default): the legs the search answers fast never pay for it.
+    Costly,
+    /// Before the search (the tests compare it with `Off`).
+    Always,
+}
+
 /// The `tangent` planner.
 #[derive(Debug)]
 pub struct TangentPlanner {
@@ -99,6 +119,10 @@ pub struct TangentPlanner {
     /// Most bytes the kept lists may hold before a leg ([`lists::MAX_KEPT_BYTES`];
     /// lowered by tests).
     max_kept_bytes: usize,
+    /// When a leg tries the split certificate (`split.rs`).
+    split_check: SplitCheck,
+    /// How many times a leg has tried it.
+    split_checks: u64,
 }
 
 impl TangentPlanner {
@@ -116,7 +140,42 @@ impl TangentPlanner {
             scene: None,
             lists: ListCache::default(),
             max_kept_bytes: lists::MAX_KEPT_BYTES,
+            split_check: SplitCheck::Costly,
+            split_checks: 0,
         }
+    }
+
+    /// The same planner with another [`SplitCheck`] (the default:
+    /// [`SplitCheck::Costly`]). The certificate proves on a raster that the two vertices
+    /// of a leg lie in different pieces of the free space; the leg is then `infeasible`
+    /// at once. Without it, only exhausting the tangent graph proves that. The paths
+    /// found and the statuses are the same whatever the setting (the certificate is
+    /// sound: it never answers a leg that has a path).
+    ///
+    /// ```
+    /// use beadpath_core::fixtures::split_site;
+    /// use beadpath_core::planners::exact::tangent::{SplitCheck, TangentPlanner};
+    /// use beadpath_core::planning::{LegContext, PlanStatus, Planner};
+    /// let (env, a, b) = split_site(256, 1);
+    /// let mut on = TangentPlanner::new(0.0);
+    /// let plan = on.plan(&env, a, b, &LegContext::default());
+    /// assert_eq!(plan.status, PlanStatus::Infeasible);
+    /// assert_eq!(on.split_checks(), 1);
+    /// let mut off = TangentPlanner::new(0.0).with_split_check(SplitCheck::Off);
+    /// assert_eq!(off.plan(&env, a, b, &LegContext::default()).status, PlanStatus::Infeasible);
+    /// assert_eq!(off.split_checks(), 0);
+    /// ```
+    #[must_use]
+    pub fn with_split_check(mut self, when: SplitCheck) -> Self {
+        self.split_check = when;
+        self
+    }
+
+    /// How many legs planned by this planner have tried the split certificate (whether
+    /// it proved anything or not).
+    #[must_use]
+    pub fn split_checks(&self) -> u64 {
+        self.split_checks
     }
 
     /// A planner from resolved [`PARAMS`].
@@ -155,6 +214,23 @@ fn list(ids: &[u32]) -> String {
         s.push(format!("... ({} in all)", ids.len()));
     }
     s.join(", ")
+}
+
+/// The reason of an enclosed vertex `v`: the obstacles `ids` (and the workspace edge
+/// when `wall`) bound its region, which `how` proved.
+fn enclosed_reason(env: &Environment, v: Point, ids: &[u32], wall: bool, how: &str) -> String {
+    let edge = if wall { " and the workspace edge" } else { "" };
+    let what = if ids.is_empty() {
+        format!("the workspace edge{}", if wall { "" } else { " (none)" })
+    } else {
+        format!("obstacles {}{edge}", list(ids))
+    };
+    format!(
+        "no clear path: vertex ({}, {}) is enclosed by {what} (clearance {} mm; {how})",
+        fmt(v.x),
+        fmt(v.y),
+        fmt(env.clearance())
+    )
 }
 
 impl Planner for TangentPlanner {
@@ -258,11 +334,39 @@ impl Planner for TangentPlanner {
         let mut fwd = Search::new(env, &scene, std::mem::take(&mut lists), start, goal);
         fwd.max_f = ctx.max_length.unwrap_or(f64::INFINITY);
         let mut back: Option<Search> = None;
+        // the split certificate, once, when the search has grown costly
+        let split_after = match self.split_check {
+            SplitCheck::Always => 0,
+            _ => split::SPLIT_AFTER_MIN
+                .max(split::SPLIT_AFTER_PER_DISC.saturating_mul(scene.discs.len() as u64)),
+        };
+        let mut split_due = self.split_check != SplitCheck::Off;
+        let mut proved: Option<split::Split> = None;
+        let mut try_split = |spent: u64, checks: &mut u64| {
+            if split_due && spent >= split_after {
+                split_due = false;
+                *checks += 1;
+                split::prove_split(env, start, goal)
+            } else {
+                None
+            }
+        };
+        if let Some(p) = try_split(0, &mut self.split_checks) {
+            proved = Some(p);
+        }
         let outcome = loop {
+            if proved.is_some() {
+                break Outcome::Capped;
+            }
             fwd.max_records = cap;
             let o = fwd.run(&ctx.termination);
             if !matches!(o, Outcome::Capped) {
                 break o;
+            }
+            let spent = fwd.stats.expansions + back.as_ref().map_or(0, |b| b.stats.expansions);
+            if let Some(p) = try_split(spent, &mut self.split_checks) {
+                proved = Some(p);
+                break Outcome::Capped;
             }
             let b = back.get_or_insert_with(|| {
                 let mut b = Search::new(env, &scene, ListCache::default(), goal, start);
@@ -274,7 +378,14 @@ impl Planner for TangentPlanner {
             let r = b.run(&ctx.termination);
             fwd.lists = std::mem::take(&mut b.lists);
             match r {
-                Outcome::Capped => cap = cap.saturating_mul(4),
+                Outcome::Capped => {
+                    let spent = fwd.stats.expansions + b.stats.expansions;
+                    if let Some(p) = try_split(spent, &mut self.split_checks) {
+                        proved = Some(p);
+                        break Outcome::Capped;
+                    }
+                    cap = cap.saturating_mul(4);
+                }
                 Outcome::Found(_) => cap = usize::MAX,
                 Outcome::Longer => break Outcome::Longer,
                 Outcome::Exhausted {
@@ -302,13 +413,29 @@ impl Planner for TangentPlanner {
         fwd.give_start(&mut lists);
         drop((fwd, back));
         let plan = match outcome {
+            _ if proved.is_some() => {
+                let p = proved.take().expect("a proof");
+                let how = format!(
+                    "proved on a raster of {} x {} mm cells: the {} cells around the vertex \
+                     not surely within the clearance of an obstacle do not reach the other \
+                     vertex",
+                    fmt(p.cell.0),
+                    fmt(p.cell.1),
+                    p.cells
+                );
+                LegPlan::without_path(
+                    PlanStatus::Infeasible,
+                    enclosed_reason(env, p.vertex, &p.blockers, p.wall, &how),
+                    stats,
+                )
+            }
             Outcome::Found(path) => LegPlan::exact(path, stats),
             Outcome::Stopped => LegPlan::without_path(
                 PlanStatus::Failed,
                 "stopped by the time limit or cancel",
                 stats,
             ),
-            Outcome::Capped => unreachable!("the race runs until an answer"),
+            Outcome::Capped => unreachable!("the race runs until an answer or a split proof"),
             Outcome::Longer => LegPlan::without_path(
                 PlanStatus::Failed,
                 format!(
@@ -354,19 +481,8 @@ impl Planner for TangentPlanner {
                         _ => (start, enclosing, wall),
                     }
                 };
-                let edge = if wall { " and the workspace edge" } else { "" };
-                let what = if ids.is_empty() {
-                    format!("the workspace edge{}", if wall { "" } else { " (none)" })
-                } else {
-                    format!("obstacles {}{edge}", list(&ids))
-                };
-                let mut reason = format!(
-                    "no clear path: vertex ({}, {}) is enclosed by {what} (clearance {} mm; \
-                     the tangent graph is exhausted)",
-                    fmt(v.x),
-                    fmt(v.y),
-                    fmt(env.clearance())
-                );
+                let mut reason =
+                    enclosed_reason(env, v, &ids, wall, "the tangent graph is exhausted");
                 if relaxed {
                     reason.push_str(&format!(
                         "; with min_radius {} mm > clearance, this is no proof: lower \
