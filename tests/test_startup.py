@@ -218,3 +218,59 @@ def test_a_command_still_shows_its_own_help(args):
 
     r = CliRunner().invoke(app, args)
     assert r.exit_code == 0 and "Usage" in r.output and args[-2] in r.output, r.output
+
+
+def test_export_runs_without_typer_rich_nor_the_verify_parsers(tmp_path):
+    # the common form of `beadpath export` is read without typer (and the pydantic type
+    # adapters it builds per option); its lines are printed without rich; export's
+    # re-check imports verify's geometry, not its parsers; numpy.ma is not imported
+    scene = ROOT / "examples" / "site-columns-and-walls.yaml"
+    plan = tmp_path / "plan"
+    subprocess.run(
+        [sys.executable, "-m", "beadpath.cli", "plan", str(scene), "--no-plot", "-o", str(plan)],
+        capture_output=True, check=True,
+    )  # fmt: skip
+    out = tmp_path / "x.gcode"
+    args = ["export", str(plan / "toolpath.json"), "-s", "concrete-pump", "--output", str(out)]
+    loaded = _modules_after(_cli(args))
+    assert out.is_file()
+    for name in ("typer", "rich", "beadpath.cli.main", "beadpath.cli.common", "numpy.ma"):
+        assert name not in loaded, name
+    parsers = {f"beadpath.verify.{n}" for n in ("gcode", "rapid", "krl", "points", "check", "layers")}
+    assert not parsers & loaded, sorted(parsers & loaded)
+    # a form the direct reader leaves to typer still works, through typer
+    loaded = _modules_after(_cli([*args, "--force", "--force"]))
+    assert "typer" in loaded
+
+
+def test_export_answers_the_same_without_typer(tmp_path):
+    # the same lines, errors and exit codes through the direct reader and through typer
+    # (a repeated --force is typer's)
+    scene = ROOT / "examples" / "site-columns-and-walls.yaml"
+    plan = tmp_path / "plan"
+    subprocess.run(
+        [sys.executable, "-m", "beadpath.cli", "plan", str(scene), "--no-plot", "-o", str(plan)],
+        capture_output=True, check=True,
+    )  # fmt: skip
+    tp = str(plan / "toolpath.json")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("process:\n  pump:\n    lead: -3\n")
+    cases = [
+        [tp, "-o", str(tmp_path / "a.gcode")],
+        [tp, "--format=rapid", "-sabb-robot", "-o", str(tmp_path / "a.mod")],
+        [tp, "-f", "nope"],
+        [tp, "--settings", str(bad), "-o", str(tmp_path / "b.gcode")],
+        [tp, "-o", tp],
+    ]
+    for case in cases:
+        runs = []
+        for extra in ([], ["--force", "--force"]):
+            proc = subprocess.run(
+                [sys.executable, "-m", "beadpath.cli", "export", *case, *extra],
+                capture_output=True, text=True, check=False,
+            )  # fmt: skip
+            runs.append((proc.returncode, proc.stdout, proc.stderr))
+            for p in tmp_path.glob("a*"):
+                p.unlink()
+        assert runs[0] == runs[1], case
+    assert [r for r in runs[0][:1]] == [2]

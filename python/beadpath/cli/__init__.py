@@ -43,7 +43,8 @@ def main() -> None:
     ``--version`` is answered at once, as the app's own ``--version`` would. matplotlib,
     when a command draws, is imported leanly (:func:`beadpath.plotlib.lean_import`), and
     pydantic loads no plugins (``PYDANTIC_DISABLE_PLUGINS``, unless set) and, while it loads
-    none, does not import its plugin loader (:func:`beadpath.cli.plugins.skip_plugin_loader`)."""
+    none, does not import its plugin loader (:func:`beadpath.cli.plugins.skip_plugin_loader`).
+    ``export`` in its common forms runs without typer (:func:`beadpath.cli.export_run.direct`)."""
     if sys.argv[1:] == ["--version"]:
         from beadpath._core import __version__
 
@@ -58,8 +59,14 @@ def main() -> None:
     from beadpath.cli.plugins import skip_plugin_loader
 
     skip_plugin_loader()  # nor does it import the plugin loader's importlib.metadata
-    from beadpath.cli.main import main as run
     from beadpath.plotlib import lean_import
 
     lean_import()  # figures only: matplotlib's set() docstrings are not needed here
+    if sys.argv[1:2] == ["export"]:
+        from beadpath.cli.export_run import direct
+
+        if direct(sys.argv[2:]):  # the common forms of export run without typer (and exit)
+            return
+    from beadpath.cli.main import main as run
+
     run()

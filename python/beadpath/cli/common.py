@@ -8,15 +8,14 @@ without a path, a program with violations); 2 bad input (the message, no traceba
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import Annotated, Any
 
 import typer
-from rich.console import Console
-from rich.markup import escape
 
+from beadpath.cli.consoles import err_console as _err_console
+from beadpath.cli.consoles import out_console, print_error
 from beadpath.errors import BeadpathError
 
 __all__ = [
@@ -40,8 +39,9 @@ EXIT_BAD_INPUT = 2
 # Wide tables when the output is not a terminal (files, CI logs); the terminal's width otherwise.
 # No emoji codes: a ``:name:`` in a user's string (a scene name, a path) is printed as it is,
 # and rich's table of emoji (12 M instructions) is not imported.
-console = Console(width=None if sys.stdout.isatty() else 160, emoji=False)
-err_console = Console(stderr=True, width=None if sys.stderr.isatty() else 160, emoji=False)
+# (:mod:`beadpath.cli.consoles`)
+console = out_console()
+err_console = _err_console()
 
 
 #: The ``--force`` option of every command that writes files (see :mod:`beadpath.outputs`).
@@ -54,7 +54,7 @@ class BadInput(typer.Exit):
     """Bad input: the message was printed; exit code 2."""
 
     def __init__(self, message: str) -> None:
-        err_console.print(f"[bold red]error:[/] {escape(message)}", highlight=False, soft_wrap=True)
+        print_error(message)
         super().__init__(code=EXIT_BAD_INPUT)
 
 

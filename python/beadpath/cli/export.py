@@ -6,7 +6,8 @@ stops; its layers and heights win over the settings', and a setting that contrad
 them exits 2 naming it). The toolpath is re-checked against its scene before anything is
 written (:func:`beadpath.export.check_toolpath`, :func:`beadpath.export.check_print`);
 outputs never replace an input, nor an existing file without ``--force``
-(:mod:`beadpath.outputs`).
+(:mod:`beadpath.outputs`). The work is :func:`beadpath.cli.export_run.run_export`; the
+common forms of the command run it without typer (:func:`beadpath.cli.export_run.direct`).
 """
 
 from __future__ import annotations
@@ -69,34 +70,9 @@ def export_cmd(
     A print (toolpath.json format beadpath.toolpath/2) is written with every structure and
     layer, its travels, lifts and pump stops; its layers and heights win over the settings'.
     """
-    from beadpath.export import load_settings, load_toolpath, write_program
-    from beadpath.export.registry import exporter
-    from beadpath.export.settings import default_profile
+    from beadpath.cli.export_run import run_export
 
     with bad_input():
-        entry = exporter(fmt, field="--format")
-        result = load_toolpath(toolpath)
-        chosen = settings
-        if settings is None:
-            chosen = default_profile(result.scene.bead_width)
-            console.print(
-                f"settings: {chosen} (the default for a {result.scene.bead_width:g} mm bead; "
-                "--settings to choose, --list-settings to see them)",
-                highlight=False,
-            )
-        s = load_settings(chosen)
-        inputs = (toolpath, *([settings] if settings and Path(settings).exists() else []))
-        target = output or toolpath.with_name("print" + entry.suffix)
-        timing: list = []
-        paths = write_program(result, entry.name, s, target, inputs=inputs, force=force, timing=timing)
-    if paths and paths[0] != target:
-        console.print(
-            f"note: {entry.name} programs are {entry.suffix} files: wrote {paths[0].name}, not {target.name}",
-            highlight=False,
+        run_export(
+            toolpath, fmt, settings, output, force, say=lambda text: console.print(text, highlight=False)
         )
-    for p in paths:
-        console.print(f"wrote {p}", highlight=False)
-    for t in timing:
-        console.print(t.summary(), highlight=False)
-        for note in t.notes:
-            console.print(note, highlight=False)

@@ -173,6 +173,10 @@ def _purge(prog: PrintProgram) -> None:
     ``process.purge.line``) when it leaves the workspace, comes closer than the
     clearance to an obstacle of the first layer, or within a bead width of a stroke of
     the first layer (the strokes would run over it)."""
+    line = prog.settings.process.purge.line
+    moves = prog.moves
+    if line is None or not len(moves):
+        return
     import numpy as np
 
     from beadpath.errors import InvalidInputError
@@ -180,10 +184,6 @@ def _purge(prog: PrintProgram) -> None:
     from beadpath.verify.check import toolpath_shapes
     from beadpath.verify.geometry import path_distance
 
-    line = prog.settings.process.purge.line
-    moves = prog.moves
-    if line is None or not len(moves):
-        return
     a, b = (float(line[0][0]), float(line[0][1])), (float(line[1][0]), float(line[1][1]))
     field = "process.purge.line"
     shown = f"[[{a[0]:g}, {a[1]:g}], [{b[0]:g}, {b[1]:g}]]"

@@ -14,8 +14,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from beadpath.export.program import Move, PrintProgram
 from beadpath.export.sanitize import comment, template_lines
 from beadpath.export.settings import PrintSettings
@@ -292,7 +290,7 @@ def move_text(prog: PrintProgram) -> str | None:
         return None
     table = program_table(prog)
     axis = s.process.orientation.rotary_axis if prog.headings is not None else ""
-    layers = [int(k) for k in np.unique(table[:, 14])]
+    layers = sorted({int(k) for k in table[:, 14].tolist()})  # np.unique would import numpy.ma
     return _core.gcode_lines(
         table,
         s.gcode.xy_decimals,

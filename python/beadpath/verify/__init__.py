@@ -12,20 +12,52 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from beadpath.api import PlanResult
-from beadpath.print_result import PrintResult
-from beadpath.scene import Scene
-from beadpath.verify.check import Report, Violation, check_program, check_tolerance, toolpath_shapes
-from beadpath.verify.gcode import parse_gcode
-from beadpath.verify.geometry import Shape
-from beadpath.verify.krl import parse_krl
-from beadpath.verify.layers import PrintSpec, check_layers, print_spec
-from beadpath.verify.model import ParsedProgram, ParseError, Skipped, VArc, VMove
-from beadpath.verify.points import parse_points
-from beadpath.verify.rapid import parse_rapid
-from beadpath.verify.registry import EXTENSIONS, PARSERS, ProgramFormat, format_for, parser
+if TYPE_CHECKING:
+    from beadpath.api import PlanResult
+    from beadpath.print_result import PrintResult
+    from beadpath.scene import Scene
+    from beadpath.verify.check import Report, Violation, check_program, check_tolerance, toolpath_shapes
+    from beadpath.verify.gcode import parse_gcode
+    from beadpath.verify.geometry import Shape
+    from beadpath.verify.krl import parse_krl
+    from beadpath.verify.layers import PrintSpec, check_layers, print_spec
+    from beadpath.verify.model import ParsedProgram, ParseError, Skipped, VArc, VMove
+    from beadpath.verify.points import parse_points
+    from beadpath.verify.rapid import parse_rapid
+    from beadpath.verify.registry import EXTENSIONS, PARSERS, ProgramFormat, format_for, parser
+
+#: Where the names the package exports live: each is imported on first use (PEP 562), so
+#: importing one module of the package (export's re-check imports its geometry) does not
+#: import every parser.
+_LAZY: dict[str, str] = {
+    **dict.fromkeys(
+        ("Report", "Violation", "check_program", "check_tolerance", "toolpath_shapes"),
+        "beadpath.verify.check",
+    ),
+    "parse_gcode": "beadpath.verify.gcode",
+    "parse_krl": "beadpath.verify.krl",
+    **dict.fromkeys(("PrintSpec", "check_layers", "print_spec"), "beadpath.verify.layers"),
+    **dict.fromkeys(("ParsedProgram", "ParseError", "Skipped", "VArc", "VMove"), "beadpath.verify.model"),
+    "parse_points": "beadpath.verify.points",
+    "parse_rapid": "beadpath.verify.rapid",
+    **dict.fromkeys(
+        ("EXTENSIONS", "PARSERS", "ProgramFormat", "format_for", "parser"), "beadpath.verify.registry"
+    ),
+}
+
+
+def __getattr__(name: str) -> object:
+    """A name of :data:`_LAZY`, imported from its module on first use."""
+    if name not in _LAZY:
+        raise AttributeError(f"module 'beadpath.verify' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(_LAZY[name]), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = [
     "EXTENSIONS",
@@ -66,6 +98,8 @@ def parse_file(
 ) -> ParsedProgram:
     """Parse a program file (``fmt``: a name of :data:`~beadpath.verify.registry.PARSERS`;
     default by extension). Raises :class:`ParseError` when it cannot be read."""
+    from beadpath.verify.registry import format_for, parser
+
     entry = parser(fmt or format_for(path))
     return entry.parse(path, e_mode=e_mode, signal=signal, output=output)
 
@@ -95,6 +129,10 @@ def verify_file(
     ``z0`` (mm; default the scene's print section, else read from the printing moves' Z),
     ``travel_clearance`` and ``lift_height`` (mm; default the scene's). ``extra_path``:
     segments printed besides the toolpath (:func:`purge_path` of the settings)."""
+    from beadpath.verify.check import check_program, check_tolerance
+    from beadpath.verify.layers import print_spec
+    from beadpath.verify.model import ParseError
+
     check_tolerance("tolerance", tolerance, scene.bead_width)
     check_tolerance("path_tolerance", path_tolerance, scene.bead_width)
     prog = parse_file(path, fmt, **parse_options)  # type: ignore[arg-type]

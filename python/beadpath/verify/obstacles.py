@@ -72,6 +72,16 @@ def _near(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     )
 
 
+def _median(values: np.ndarray) -> float:
+    """``np.median`` of a non-empty 1-D array, the same bits, without importing
+    ``numpy.ma`` (which ``np.median`` does, for its check of NaN)."""
+    s = np.sort(values)
+    n = len(s)
+    if math.isnan(s[-1]):  # NaN sorts last; numpy's median is then NaN
+        return math.nan
+    return float(s[n // 2]) if n % 2 else float((s[n // 2 - 1] + s[n // 2]) / 2)
+
+
 def box_pairs(a: np.ndarray, b: np.ndarray, reach: float) -> tuple[np.ndarray, np.ndarray]:
     """All ``(i, j)``, sorted, where box ``a[i]`` comes within ``reach`` of box ``b[j]``
     (per axis; boxes are ``xmin, ymin, xmax, ymax`` rows).
@@ -87,7 +97,7 @@ def box_pairs(a: np.ndarray, b: np.ndarray, reach: float) -> tuple[np.ndarray, n
     grown = b + np.array([-reach, -reach, reach, reach])
     origin = np.minimum(a[:, :2].min(0), grown[:, :2].min(0))
     extent = float(max((np.maximum(a[:, 2:].max(0), grown[:, 2:].max(0)) - origin).max(), 1e-9))
-    typical = float(np.median(np.maximum(grown[:, 2] - grown[:, 0], grown[:, 3] - grown[:, 1])))
+    typical = _median(np.maximum(grown[:, 2] - grown[:, 0], grown[:, 3] - grown[:, 1]))
     cell = max(typical, extent / math.sqrt(len(b)), extent / MAX_GRID)
     side = min(MAX_GRID, int(extent / cell) + 1)
     span, b_span = _span(a, origin, cell, side), _span(grown, origin, cell, side)
