@@ -175,3 +175,122 @@ def test_a_nan_in_a_toolpath_is_refused_naming_it(plan, tmp_path):
     with pytest.raises(InvalidInputError) as err:
         render(load_toolpath(path), "gcode", load_settings("generic-marlin"))
     assert "legs[0].elements[1].end[0] = nan" in str(err.value)
+
+
+# --- a robot's headings and robtargets (``tangent_headings``, ``rapid_targets``) ---------
+
+
+def _py_heading(r: list[float], end: bool) -> float | None:
+    """The direction (deg) of a packed move at its end (or start), written out in Python."""
+    if r[1] != 1.0:
+        return None
+    if r[8] == 1.0:
+        ang = r[12] + (r[13] if end else 0.0)
+        t = ang + (math.pi / 2 if r[13] > 0 else -math.pi / 2)
+        return math.degrees(math.atan2(math.sin(t), math.cos(t)))
+    dx, dy = r[5] - r[2], r[6] - r[3]
+    if math.hypot(dx, dy) <= 1e-9:
+        return None
+    return math.degrees(math.atan2(dy, dx))
+
+
+def _py_headings(rows: list[list[float]], offset: float, max_step: float):
+    """The headings and turns in place, as the exporter computed them in Python."""
+
+    def unwind(h: float, current: float) -> float:
+        return h + 360.0 * round((current - h) / 360.0)
+
+    first = next((r for r in rows if r[0] == 1.0), None)
+    h0 = _py_heading(first, False) if first is not None else None
+    current = (h0 or 0.0) + offset
+    out, turns, prev = [], [], False
+    for i, r in enumerate(rows):
+        if r[0] == 1.0:
+            start = _py_heading(r, False)
+            if start is not None:
+                want = unwind(start + offset, current)
+                if not prev or abs(want - current) > max_step:
+                    if abs(want - current) > 1e-9:
+                        turns.append((i, want))
+                    current = want
+            end = _py_heading(r, True)
+            if end is not None:
+                current = unwind(end + offset, current)
+        out.append(current)
+        prev = r[0] == 1.0
+    return out, turns
+
+
+def _py_targets(rows, d: int, q, headings, movec: bool) -> list[list[str]]:
+    """Each move's robtargets, as the RAPID writer wrote them in Python."""
+    from beadpath.export.rapid import _arc_pieces, _n, _quaternion_text, turned
+    from beadpath.toolpath import Arc
+
+    def rt(p, h):
+        qt = _quaternion_text(q if h is None else turned(q, h))
+        xyz = ",".join(_n(v, d) for v in p)
+        return f"[[{xyz}],[{qt}],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]]"
+
+    out = []
+    for i, r in enumerate(rows):
+        if r[1] != 1.0 and math.isnan(r[5]):
+            out.append([])
+            continue
+        h = headings[i] if headings else None
+        if r[8] == 1.0 and movec and r[1] == 1.0:
+            pieces = _arc_pieces(Arc(r[9], r[10], r[11], r[12], r[13]), (r[2], r[3], r[4]), r[7])
+            out.append([t for via, end in pieces for t in (rt(via, h), rt(end, h))])
+        else:
+            out.append([rt((r[5], r[6], r[7]), h)])
+    return out
+
+
+def _robot_table(plan, seed: int) -> np.ndarray:
+    """A print's packed moves with degenerate moves mixed in: zero-length lines, arcs of
+    every sweep (a quarter turn exactly, a full turn, tiny, both ways), headings on the
+    half turn, coordinates on a rounding tie."""
+    prog = build_program(plan, _settings("abb-robot"), arcs="keep")
+    t = move_table(prog.moves).copy()
+    rng = np.random.default_rng(seed)
+    k = len(t)
+    extra = np.repeat(t[1:2], 40, axis=0)
+    extra[:, 0:2] = 1.0  # printing, with a start
+    for j, row in enumerate(extra):
+        row[2:5] = rng.choice([0.0, 0.0005, 1.25, -3.0], 3)
+        kind = j % 4
+        if kind == 0:  # no length
+            row[5:8], row[8] = row[2:5], 0.0
+        elif kind == 1:  # straight, often exactly at 180 deg or on a tie
+            row[5:8] = row[2:5] + rng.choice([-1.0, 0.0, 0.0625, 2.5], 3)
+            row[8] = 0.0
+        else:
+            row[8] = 1.0
+            row[9:11] = rng.choice([0.0, 1.5, -2.25], 2)
+            row[11] = rng.choice([0.5, 10.0, 1e-6])
+            row[12] = rng.choice([0.0, math.pi, -math.pi / 2, 1.0])
+            row[13] = rng.choice([math.pi / 2, -math.pi / 2, 2 * math.pi, -1e-9, 3.0, -5.0])
+            a = row[12] + row[13]
+            row[5:7] = (row[9] + row[11] * math.cos(a), row[10] + row[11] * math.sin(a))
+    return np.concatenate([t[: k // 2], extra, t[k // 2 :]])
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_headings_and_robtargets_in_the_core_are_pythons(plan, seed):
+    table = _robot_table(plan, seed)
+    rows = table.tolist()
+    for offset, max_step in ((0.0, 5.0), (-90.0, 0.0), (33.3, 400.0)):
+        assert _core.tangent_headings(table, offset, max_step) == _py_headings(rows, offset, max_step)
+    headings, _ = _py_headings(rows, 12.5, 5.0)
+    q = (0.0, 0.0, 1.0, 0.0)
+    for d, hs, movec in ((1, headings, True), (3, [], True), (0, headings, False), (6, [], False)):
+        assert _core.rapid_targets(table, d, q, hs, movec) == _py_targets(rows, d, q, hs, movec)
+
+
+def test_robot_numbers_refuse_bad_input(plan):
+    table = move_table(build_program(plan, _settings("abb-robot"), arcs="keep").moves)
+    with pytest.raises(InvalidInputError, match="headings"):
+        _core.rapid_targets(table, 1, (1.0, 0.0, 0.0, 0.0), [0.0], True)
+    with pytest.raises(InvalidInputError, match="decimals"):
+        _core.rapid_targets(table, 99, (1.0, 0.0, 0.0, 0.0), [], True)
+    with pytest.raises(InvalidInputError, match="moves"):
+        _core.tangent_headings(np.zeros((2, 3)), 0.0, 5.0)

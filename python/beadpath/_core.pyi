@@ -28,7 +28,9 @@ __all__ = [
     "planners",
     "program_timing",
     "pump_split",
+    "rapid_targets",
     "resolve_params",
+    "tangent_headings",
 ]
 
 __version__: str
@@ -248,3 +250,20 @@ def build_print_moves(
 def pump_split(
     moves: npt.NDArray[np.float64], lead: float, lag: float
 ) -> tuple[npt.NDArray[np.float64], list[tuple[int, bool, float]], int]: ...
+
+# The nozzle's heading (deg, unwound) at each move's end and the turns in place
+# (before move, heading), with offset deg added and a turn where a bead's start turns
+# it more than max_step deg.
+def tangent_headings(
+    moves: npt.NDArray[np.float64], offset: float, max_step: float
+) -> tuple[list[float], list[tuple[int, float]]]: ...
+
+# Each move's RAPID robtargets (texts): [end], or with movec an arc's pieces of at most
+# 90 deg as [via, end, ...]; none for a lift from an unknown position.
+def rapid_targets(
+    moves: npt.NDArray[np.float64],
+    decimals: int,
+    quaternion: tuple[float, float, float, float],
+    headings: list[float],
+    movec: bool,
+) -> list[list[str]]: ...

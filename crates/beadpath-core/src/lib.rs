@@ -34,6 +34,7 @@ pub mod program_moves;
 pub mod program_process;
 pub mod program_timing;
 pub mod py_norm;
+pub mod robot_targets;
 pub mod sensing;
 pub mod site;
 pub mod smooth;

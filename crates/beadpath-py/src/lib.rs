@@ -14,6 +14,7 @@ mod print;
 mod program;
 mod program_build;
 mod registry;
+mod robot;
 mod sensing;
 mod site;
 mod timing;
@@ -48,6 +49,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(gcode::gcode_lines, m)?)?;
     m.add_function(wrap_pyfunction!(program_build::build_print_moves, m)?)?;
     m.add_function(wrap_pyfunction!(program_build::pump_split, m)?)?;
+    m.add_function(wrap_pyfunction!(robot::tangent_headings, m)?)?;
+    m.add_function(wrap_pyfunction!(robot::rapid_targets, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<env::PyEnvironment>()?;
     m.add_class::<grid::PyGridMap>()?;

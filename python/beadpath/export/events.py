@@ -96,54 +96,14 @@ def _split_for_pump(prog: PrintProgram) -> list[tuple[int, str, float]]:
     return [(i, "pump_on" if on else "pump_off", mm) for i, on, mm in events]
 
 
-def _heading(r: list[float], end: bool) -> float | None:
-    """The direction (deg) of a packed move's path (its row, :mod:`~beadpath.export.table`)
-    at its end (or start); ``None`` with no length."""
-    if r[1] != 1.0:
-        return None
-    if r[8] == 1.0:
-        sweep = r[13]
-        ang = r[12] + (sweep if end else 0.0)
-        t = ang + (math.pi / 2 if sweep > 0 else -math.pi / 2)
-        return math.degrees(math.atan2(math.sin(t), math.cos(t)))
-    dx, dy = r[5] - r[2], r[6] - r[3]
-    if math.hypot(dx, dy) <= 1e-9:
-        return None
-    return math.degrees(math.atan2(dy, dx))
-
-
-def _unwind(h: float, current: float) -> float:
-    """``h`` plus a whole number of turns, nearest ``current``."""
-    return h + 360.0 * round((current - h) / 360.0)
-
-
 def _headings(prog: PrintProgram) -> tuple[list[float], list[tuple[int, float]]]:
     """The nozzle's heading at each move's end (deg, unwound) and the turns in place
-    ``(before move, heading)``."""
+    ``(before move, heading)``, computed in the core on the packed table
+    (:func:`beadpath._core.tangent_headings`)."""
+    from beadpath import _core
+
     o = prog.settings.process.orientation
-    rows = move_table(prog.moves).tolist()
-    first_print = next((r for r in rows if r[0] == 1.0), None)
-    h0 = _heading(first_print, False) if first_print is not None else None
-    current = (h0 or 0.0) + o.offset
-    out: list[float] = []
-    turns: list[tuple[int, float]] = []
-    prev_print = False
-    for i, r in enumerate(rows):
-        printing = r[0] == 1.0
-        if printing:
-            start = _heading(r, False)
-            if start is not None:
-                want = _unwind(start + o.offset, current)
-                if not prev_print or abs(want - current) > o.max_step:
-                    if abs(want - current) > 1e-9:
-                        turns.append((i, want))
-                    current = want
-            end = _heading(r, True)
-            if end is not None:
-                current = _unwind(end + o.offset, current)
-        out.append(current)
-        prev_print = printing
-    return out, turns
+    return _core.tangent_headings(move_table(prog.moves), o.offset, o.max_step)
 
 
 def _nozzle_note(prog: PrintProgram) -> str | None:

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 
+from beadpath import _core
 from beadpath.export.program import Arc, PrintProgram
 from beadpath.export.robot_events import RobotEventWriter, walk_events
 from beadpath.export.sanitize import RAPID_NAME_LIMIT, comment, identifier
@@ -188,33 +189,33 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                 motion(self.out, None, rt(last_end[0]), "vTravel", "fine", [])
                 self.out[-1] += " ! turn the nozzle in place"
 
-    rows = move_table(prog.moves).tolist()  # the packed rows: no move objects needed
-    last = len(rows) - 1
-    for i, r in enumerate(rows):
-        has_start = r[1] == 1.0
-        m_end = (r[5], r[6], r[7])
-        if not has_start and math.isnan(r[5]):
+    table = move_table(prog.moves)  # the packed rows: no move objects needed
+    # every move's robtargets, written in the core: [end], or an arc's pieces as
+    # [via, end, ...] (MoveC)
+    targets = _core.rapid_targets(table, d, tuple(o.quaternion), list(prog.headings or ()), o.arcs == "movec")
+    prints = table[:, 0].tolist()
+    ends = table[:, 5:8].tolist()
+    layer_of = table[:, 14].tolist()
+    last = len(prints) - 1
+    for i, texts in enumerate(targets):
+        if not texts:
             continue  # a Z lift from an unknown position: the first MoveL goes to safe height
-        layer = int(r[14])
+        layer = int(layer_of[i])
         body = layers.setdefault(layer, [])
         if not body:
             body.append(f"! layer {layer + 1} of {prog.layers} (index {layer}), z={prog.layer_z(layer):.3f}")
-        want = r[0] == 1.0
+        want = prints[i] == 1.0
         if i in prog.events:
             state = walk_events(prog.events[i], Events(body), state, want)
         if prog.headings is not None:
             heading[0] = prog.headings[i]
-        last_end[0] = m_end
-        z = "fine" if i == last or (rows[i + 1][0] == 1.0) != want else zone
+        last_end[0] = tuple(ends[i])
+        z = "fine" if i == last or (prints[i + 1] == 1.0) != want else zone
         speed = "vPrint" if want else "vTravel"
-        if r[8] == 1.0 and o.arcs == "movec" and has_start:
-            arc = Arc(r[9], r[10], r[11], r[12], r[13])
-            pieces = _arc_pieces(arc, (r[2], r[3], r[4]), r[7])
-        else:
-            pieces = [(None, m_end)]
-        for k, (via, end) in enumerate(pieces):
-            zk = z if k == len(pieces) - 1 else zone
-            target, via_text = rt(end), (rt(via) if via is not None else None)
+        pieces = len(texts) // 2 if len(texts) > 1 else 1
+        for k in range(pieces):
+            zk = z if k == pieces - 1 else zone
+            via_text, target = (texts[2 * k], texts[2 * k + 1]) if len(texts) > 1 else (None, texts[0])
             if not triggl:
                 if want != state:
                     body.append(f"SetDO {signal}, {int(want)};")
