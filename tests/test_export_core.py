@@ -283,7 +283,10 @@ def test_headings_and_robtargets_in_the_core_are_pythons(plan, seed):
     headings, _ = _py_headings(rows, 12.5, 5.0)
     q = (0.0, 0.0, 1.0, 0.0)
     for d, hs, movec in ((1, headings, True), (3, [], True), (0, headings, False), (6, [], False)):
-        assert _core.rapid_targets(table, d, q, hs, movec) == _py_targets(rows, d, q, hs, movec)
+        text, counts = _core.rapid_targets(table, d, q, hs, movec)
+        want = _py_targets(rows, d, q, hs, movec)
+        assert counts == [len(t) for t in want]
+        assert text.split("\n") == [t for ts in want for t in ts]
 
 
 def test_robot_numbers_refuse_bad_input(plan):

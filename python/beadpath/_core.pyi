@@ -258,12 +258,13 @@ def tangent_headings(
     moves: npt.NDArray[np.float64], offset: float, max_step: float
 ) -> tuple[list[float], list[tuple[int, float]]]: ...
 
-# Each move's RAPID robtargets (texts): [end], or with movec an arc's pieces of at most
-# 90 deg as [via, end, ...]; none for a lift from an unknown position.
+# Each move's RAPID robtargets, one a line of the text, and how many each move has: its
+# end, or with movec an arc's pieces of at most 90 deg as via, end, ...; none for a lift
+# from an unknown position.
 def rapid_targets(
     moves: npt.NDArray[np.float64],
     decimals: int,
     quaternion: tuple[float, float, float, float],
     headings: list[float],
     movec: bool,
-) -> list[list[str]]: ...
+) -> tuple[str, list[int]]: ...

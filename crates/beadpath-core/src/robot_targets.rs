@@ -14,6 +14,7 @@ use crate::gcode_lines::number;
 use crate::program_moves::ProgramMove;
 use crate::py_norm::py_hypot;
 use std::f64::consts::PI;
+use std::fmt::Write;
 
 /// CPython's `math.degrees` factor.
 const RAD_TO_DEG: f64 = 180.0 / PI;
@@ -103,30 +104,41 @@ pub fn quaternion_text(q: [f64; 4]) -> String {
     q.map(|v| number(v, 6)).join(",")
 }
 
-/// `x` with `d` decimals, `0` for a value that reads back as zero (`-0.000`).
-fn coordinate(x: f64, d: usize) -> String {
-    let s = format!("{x:.d$}");
-    if s.parse::<f64>().is_ok_and(|v| v == 0.0) {
-        "0".to_string()
-    } else {
-        s
+/// Write `x` with `d` decimals to `out`, `0` for a value that reads back as zero
+/// (`-0.000`): Python's `"0" if float(s) == 0 else s` of `s = f"{x:.{d}f}"`.
+fn write_coordinate(out: &mut String, x: f64, d: usize) {
+    let at = out.len();
+    let _ = write!(out, "{x:.d$}");
+    // reads back as zero: fixed notation of nothing but zeros (and a sign)
+    if out.as_bytes()[at..]
+        .iter()
+        .all(|b| matches!(b, b'0' | b'.' | b'-'))
+    {
+        out.truncate(at);
+        out.push('0');
     }
 }
 
-/// One robtarget: position with `d` decimals, the orientation text `q`, no external axes.
-fn robtarget(p: [f64; 3], q: &str, d: usize) -> String {
-    format!(
-        "[[{},{},{}],[{q}],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]]",
-        coordinate(p[0], d),
-        coordinate(p[1], d),
-        coordinate(p[2], d)
-    )
+/// Write one robtarget to `out`: position with `d` decimals, the orientation text `q`,
+/// no external axes.
+fn write_robtarget(out: &mut String, p: [f64; 3], q: &str, d: usize) {
+    out.push_str("[[");
+    for (k, v) in p.iter().enumerate() {
+        if k > 0 {
+            out.push(',');
+        }
+        write_coordinate(out, *v, d);
+    }
+    out.push_str("],[");
+    out.push_str(q);
+    out.push_str("],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]]");
 }
 
-/// The robtargets each move goes to: `[end]`, or with `movec` an arc's pieces of at most
-/// 90 deg as `[via, end, via, end, ...]` (at the arc's end height); none for a lift from
-/// an unknown position (no start, no x). Positions with `decimals` decimals; the
-/// orientation `q` turned by `headings[i]` about z (empty `headings`: `q` throughout).
+/// The robtargets each move goes to, one per line of the text, and how many each move
+/// has: `[end]`, or with `movec` an arc's pieces of at most 90 deg as `via, end, via,
+/// end, ...` (at the arc's end height); none for a lift from an unknown position (no
+/// start, no x). Positions with `decimals` decimals; the orientation `q` turned by
+/// `headings[i]` about z (empty `headings`: `q` throughout).
 #[must_use]
 pub fn rapid_targets(
     moves: &[ProgramMove],
@@ -134,40 +146,51 @@ pub fn rapid_targets(
     q: [f64; 4],
     headings: &[f64],
     movec: bool,
-) -> Vec<Vec<String>> {
+) -> (String, Vec<u32>) {
     let fixed = quaternion_text(q);
-    moves
-        .iter()
-        .enumerate()
-        .map(|(i, m)| {
-            if m.start.is_none() && m.end[0].is_nan() {
-                return Vec::new();
-            }
-            let turned_q;
-            let qt = match headings.get(i) {
-                Some(h) => {
-                    turned_q = quaternion_text(turned(q, *h));
-                    turned_q.as_str()
+    // the last heading's text: consecutive moves mostly share their heading
+    let mut last: Option<(u64, String)> = None;
+    let mut text = String::with_capacity(moves.len() * 80);
+    let mut counts = Vec::with_capacity(moves.len());
+    for (i, m) in moves.iter().enumerate() {
+        if m.start.is_none() && m.end[0].is_nan() {
+            counts.push(0);
+            continue;
+        }
+        let qt = match headings.get(i) {
+            Some(h) => {
+                if last.as_ref().is_none_or(|(bits, _)| *bits != h.to_bits()) {
+                    last = Some((h.to_bits(), quaternion_text(turned(q, *h))));
                 }
-                None => fixed.as_str(),
-            };
-            match m.arc {
-                Some(arc) if movec && m.start.is_some() => {
-                    let z = m.end[2];
-                    let n = ((arc.sweep.abs() / (PI / 2.0) - 1e-12).ceil()).max(1.0) as usize;
-                    let mut out = Vec::with_capacity(2 * n);
-                    for k in 0..n {
-                        let mid = arc.point((k as f64 + 0.5) / n as f64);
-                        let end = arc.point((k + 1) as f64 / n as f64);
-                        out.push(robtarget([mid.0, mid.1, z], qt, decimals));
-                        out.push(robtarget([end.0, end.1, z], qt, decimals));
-                    }
-                    out
-                }
-                _ => vec![robtarget(m.end, qt, decimals)],
+                last.as_ref().map_or("", |(_, t)| t.as_str())
             }
-        })
-        .collect()
+            None => fixed.as_str(),
+        };
+        let mut put = |p: [f64; 3]| {
+            if !text.is_empty() {
+                text.push('\n');
+            }
+            write_robtarget(&mut text, p, qt, decimals);
+        };
+        match m.arc {
+            Some(arc) if movec && m.start.is_some() => {
+                let z = m.end[2];
+                let n = ((arc.sweep.abs() / (PI / 2.0) - 1e-12).ceil()).max(1.0) as usize;
+                for k in 0..n {
+                    let mid = arc.point((k as f64 + 0.5) / n as f64);
+                    let end = arc.point((k + 1) as f64 / n as f64);
+                    put([mid.0, mid.1, z]);
+                    put([end.0, end.1, z]);
+                }
+                counts.push(u32::try_from(2 * n).unwrap_or(u32::MAX));
+            }
+            _ => {
+                put(m.end);
+                counts.push(1);
+            }
+        }
+    }
+    (text, counts)
 }
 
 #[cfg(test)]
@@ -191,9 +214,14 @@ mod tests {
 
     #[test]
     fn coordinates_and_quaternions_are_written_like_python() {
-        assert_eq!(coordinate(-0.0001, 3), "0");
-        assert_eq!(coordinate(2.5, 0), "2");
-        assert_eq!(coordinate(1.0, 3), "1.000");
+        let c = |x: f64, d: usize| {
+            let mut s = String::from("x");
+            write_coordinate(&mut s, x, d);
+            s
+        };
+        assert_eq!(c(-0.0001, 3), "x0");
+        assert_eq!(c(2.5, 0), "x2");
+        assert_eq!(c(1.0, 3), "x1.000");
         assert_eq!(quaternion_text([1.0, -0.0, 0.5, 1e-7]), "1,0,0.5,0");
         let q = turned([0.0, 0.0, 1.0, 0.0], 90.0);
         assert_eq!(quaternion_text(q), "0,-0.707107,0.707107,0");
@@ -222,14 +250,15 @@ mod tests {
             start: 0.0,
             sweep: PI,
         });
-        let t = rapid_targets(&[m], 1, [1.0, 0.0, 0.0, 0.0], &[], true);
-        assert_eq!(t[0].len(), 4);
+        let (text, counts) = rapid_targets(&[m], 1, [1.0, 0.0, 0.0, 0.0], &[], true);
+        assert_eq!(counts, vec![4]);
+        let lines: Vec<&str> = text.split('\n').collect();
         assert!(
-            t[0][3].starts_with("[[-1.0,0,5.0],[1,0,0,0]"),
+            lines[3].starts_with("[[-1.0,0,5.0],[1,0,0,0]"),
             "{}",
-            t[0][3]
+            lines[3]
         );
-        let t = rapid_targets(&[m], 1, [1.0, 0.0, 0.0, 0.0], &[], false);
-        assert_eq!(t[0].len(), 1);
+        let (text, counts) = rapid_targets(&[m], 1, [1.0, 0.0, 0.0, 0.0], &[], false);
+        assert_eq!((text.split('\n').count(), counts), (1, vec![1]));
     }
 }

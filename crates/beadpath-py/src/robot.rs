@@ -25,9 +25,9 @@ pub fn tangent_headings(
     })
 }
 
-/// The RAPID robtargets (texts) each move of `moves` (the packed move table) goes to:
-/// `[end]`, or with `movec` an arc's pieces of at most 90 deg as `[via, end, ...]`; none
-/// for a lift from an unknown position. `decimals` of the positions, the orientation
+/// The RAPID robtargets each move of `moves` (the packed move table) goes to, one per
+/// line of a text, and how many each move has: its end, or with `movec` an arc's pieces
+/// of at most 90 deg as `via, end, ...`; none for a lift from an unknown position. `decimals` of the positions, the orientation
 /// `quaternion` (scalar first) turned about z by `headings[i]` deg (empty: not turned).
 #[pyfunction]
 pub fn rapid_targets(
@@ -37,7 +37,7 @@ pub fn rapid_targets(
     quaternion: [f64; 4],
     headings: Vec<f64>,
     movec: bool,
-) -> PyResult<Vec<Vec<String>>> {
+) -> PyResult<(String, Vec<u32>)> {
     let moves = crate::program::moves_from(py, &moves, "moves")?;
     if decimals > 12 {
         return Err(bad_value(

@@ -190,16 +190,21 @@ def to_rapid(prog: PrintProgram, stem: str = "print") -> dict[str, str]:
                 self.out[-1] += " ! turn the nozzle in place"
 
     table = move_table(prog.moves)  # the packed rows: no move objects needed
-    # every move's robtargets, written in the core: [end], or an arc's pieces as
-    # [via, end, ...] (MoveC)
-    targets = _core.rapid_targets(table, d, tuple(o.quaternion), list(prog.headings or ()), o.arcs == "movec")
+    # every move's robtargets, written in the core, one a line: its end, or an arc's
+    # pieces as via, end, ... (MoveC); counts[i] of them for move i
+    headings = list(prog.headings or ())
+    text, counts = _core.rapid_targets(table, d, tuple(o.quaternion), headings, o.arcs == "movec")
+    flat = text.split("\n")
     prints = table[:, 0].tolist()
     ends = table[:, 5:8].tolist()
     layer_of = table[:, 14].tolist()
     last = len(prints) - 1
-    for i, texts in enumerate(targets):
-        if not texts:
+    at = 0
+    for i, count in enumerate(counts):
+        if not count:
             continue  # a Z lift from an unknown position: the first MoveL goes to safe height
+        texts = flat[at : at + count]
+        at += count
         layer = int(layer_of[i])
         body = layers.setdefault(layer, [])
         if not body:
