@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from beadpath.export.program import Move, PrintProgram
 from beadpath.export.sanitize import comment, template_lines
 from beadpath.export.settings import PrintSettings
@@ -277,6 +279,13 @@ def _event_ops(prog: PrintProgram, axis: str) -> list[tuple[int, int, float, str
     return ops
 
 
+def _layers(table: np.ndarray) -> list[int]:
+    """The layers of a packed move table, ascending, each once (``np.unique``'s answer
+    without its import of ``numpy.ma``)."""
+    s = np.sort(table[:, 14])
+    return [int(k) for k in s[np.concatenate(([True], s[1:] != s[:-1]))]] if len(s) else []
+
+
 def move_text(prog: PrintProgram) -> str | None:
     """Every move and event line of ``prog`` (each ending in a newline), written by the
     core (:func:`beadpath._core.gcode_lines`) exactly as :class:`GcodeMoves` writes
@@ -290,7 +299,7 @@ def move_text(prog: PrintProgram) -> str | None:
         return None
     table = program_table(prog)
     axis = s.process.orientation.rotary_axis if prog.headings is not None else ""
-    layers = sorted({int(k) for k in table[:, 14].tolist()})  # np.unique would import numpy.ma
+    layers = _layers(table)
     return _core.gcode_lines(
         table,
         s.gcode.xy_decimals,
