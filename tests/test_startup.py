@@ -220,16 +220,22 @@ def test_a_command_still_shows_its_own_help(args):
     assert r.exit_code == 0 and "Usage" in r.output and args[-2] in r.output, r.output
 
 
-def test_export_runs_without_typer_rich_nor_the_verify_parsers(tmp_path):
-    # the common form of `beadpath export` is read without typer (and the pydantic type
-    # adapters it builds per option); its lines are printed without rich; export's
-    # re-check imports verify's geometry, not its parsers; numpy.ma is not imported
+def _site_plan(tmp_path: Path) -> Path:
+    """The site example planned into ``tmp_path / "plan"`` (its folder)."""
     scene = ROOT / "examples" / "site-columns-and-walls.yaml"
     plan = tmp_path / "plan"
     subprocess.run(
         [sys.executable, "-m", "beadpath.cli", "plan", str(scene), "--no-plot", "-o", str(plan)],
         capture_output=True, check=True,
     )  # fmt: skip
+    return plan
+
+
+def test_export_runs_without_typer_rich_nor_the_verify_parsers(tmp_path):
+    # the common form of `beadpath export` is read without typer (and the pydantic type
+    # adapters it builds per option); its lines are printed without rich; export's
+    # re-check imports verify's geometry, not its parsers; numpy.ma is not imported
+    plan = _site_plan(tmp_path)
     out = tmp_path / "x.gcode"
     args = ["export", str(plan / "toolpath.json"), "-s", "concrete-pump", "--output", str(out)]
     loaded = _modules_after(_cli(args))
@@ -246,12 +252,7 @@ def test_export_runs_without_typer_rich_nor_the_verify_parsers(tmp_path):
 def test_export_answers_the_same_without_typer(tmp_path):
     # the same lines, errors and exit codes through the direct reader and through typer
     # (a repeated --force is typer's)
-    scene = ROOT / "examples" / "site-columns-and-walls.yaml"
-    plan = tmp_path / "plan"
-    subprocess.run(
-        [sys.executable, "-m", "beadpath.cli", "plan", str(scene), "--no-plot", "-o", str(plan)],
-        capture_output=True, check=True,
-    )  # fmt: skip
+    plan = _site_plan(tmp_path)
     tp = str(plan / "toolpath.json")
     bad = tmp_path / "bad.yaml"
     bad.write_text("process:\n  pump:\n    lead: -3\n")
@@ -273,4 +274,4 @@ def test_export_answers_the_same_without_typer(tmp_path):
             for p in tmp_path.glob("a*"):
                 p.unlink()
         assert runs[0] == runs[1], case
-    assert [r for r in runs[0][:1]] == [2]
+    assert runs[0][0] == 2 and "error:" in runs[0][2]  # the last case: the output is its input
