@@ -140,5 +140,8 @@ def direct(args: list[str]) -> bool:
     except OSError as exc:
         if exc.errno != errno.EPIPE:
             raise
+        # the reader went away (`| head`): exit 1 quietly, as typer does, with nothing
+        # left to flush into the closed pipe at exit
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         sys.exit(1)
     sys.exit(0)
