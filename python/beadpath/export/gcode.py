@@ -279,6 +279,13 @@ def _event_ops(prog: PrintProgram, axis: str) -> list[tuple[int, int, float, str
     return ops
 
 
+def _layers(table: np.ndarray) -> list[int]:
+    """The layers of a packed move table, ascending, each once (``np.unique``'s answer
+    without its import of ``numpy.ma``)."""
+    s = np.sort(table[:, 14])
+    return [int(k) for k in s[np.concatenate(([True], s[1:] != s[:-1]))]] if len(s) else []
+
+
 def move_text(prog: PrintProgram) -> str | None:
     """Every move and event line of ``prog`` (each ending in a newline), written by the
     core (:func:`beadpath._core.gcode_lines`) exactly as :class:`GcodeMoves` writes
@@ -292,7 +299,7 @@ def move_text(prog: PrintProgram) -> str | None:
         return None
     table = program_table(prog)
     axis = s.process.orientation.rotary_axis if prog.headings is not None else ""
-    layers = [int(k) for k in np.unique(table[:, 14])]
+    layers = _layers(table)
     return _core.gcode_lines(
         table,
         s.gcode.xy_decimals,
