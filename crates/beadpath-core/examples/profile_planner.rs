@@ -7,6 +7,8 @@
 //! `c x y r` (circles) and `k name value` (planner parameters, used where the planner takes them) lines.
 //! With `PROFILE_LEGS` set, the first run also prints one line per leg: its status, the
 //! bits of its path's length and the nodes it expanded (to compare two builds exactly).
+//! With `PROFILE_OVERLAP` set, a scene file's plans also check the bead overlap at the
+//! scene's bead width (the header's resolution), as `beadpath.plan` does by default.
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::fixtures::{hexagon, xorshift_points};
 use beadpath_core::geometry::Point;
@@ -71,12 +73,14 @@ fn main() {
             .filter(|(k, _)| known.iter().any(|p| p.name == k))
             .cloned()
             .collect();
+        let overlap = std::env::var_os("PROFILE_OVERLAP").is_some();
         let t = Instant::now();
         let mut exact = 0;
         for i in 0..reps {
             let opts = PlanOptions {
                 seed: i as u64,
                 resolution: sc.resolution,
+                bead_width: overlap.then_some(sc.resolution),
                 ..Default::default()
             };
             let p = plan_structure(&sc.env, &sc.structure, planner, &params, &opts).unwrap();

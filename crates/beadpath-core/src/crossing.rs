@@ -20,6 +20,7 @@
 use crate::env::CLEARANCE_EPS;
 use crate::geometry::{Arc, Point, Segment};
 use crate::path::{Element, Toolpath};
+use std::collections::HashMap;
 use std::f64::consts::{PI, TAU};
 
 /// Where two parts of a structure's bead meet.
@@ -103,7 +104,7 @@ pub fn first_overlap_among(legs: &[BeadLeg]) -> Option<Overlap> {
         return None;
     }
     let reach = legs.iter().map(|l| l.width).fold(0.0, f64::max);
-    let mut pieces = Vec::new();
+    let mut pieces = Vec::with_capacity(legs.iter().map(|l| l.path.elements.len()).sum());
     for (i, leg) in legs.iter().enumerate() {
         let mut at = 0.0;
         for (k, e) in leg.path.elements.iter().enumerate() {
@@ -121,31 +122,43 @@ pub fn first_overlap_among(legs: &[BeadLeg]) -> Option<Overlap> {
         }
     }
     // sweep the pieces by x: only boxes within `reach` of each other are compared
-    let mut order: Vec<usize> = (0..pieces.len()).collect();
-    order.sort_by(|&a, &b| pieces[a].lo.x.total_cmp(&pieces[b].lo.x));
+    // (the boxes in that order, side by side: the scan reads nothing else)
+    let mut order: Vec<(Point, Point, usize)> = pieces
+        .iter()
+        .enumerate()
+        .map(|(k, p)| (p.lo, p.hi, k))
+        .collect();
+    order.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
     let mut best: Option<Overlap> = None;
-    for (oa, &a) in order.iter().enumerate() {
-        let pa = pieces[a];
-        for &b in &order[oa + 1..] {
-            let pb = pieces[b];
-            if pb.lo.x > pa.hi.x + reach {
+    // the joint zones of each pair of legs that has pieces near each other, found once
+    let mut zones_of: HashMap<(usize, usize), Vec<(Point, f64)>> = HashMap::new();
+    for (oa, &(a_lo, a_hi, a)) in order.iter().enumerate() {
+        for &(b_lo, b_hi, b) in &order[oa + 1..] {
+            if b_lo.x > a_hi.x + reach {
                 break;
             }
-            if pb.lo.y > pa.hi.y + reach || pa.lo.y > pb.hi.y + reach {
+            if b_lo.y > a_hi.y + reach || a_lo.y > b_hi.y + reach {
                 continue;
             }
+            let (pa, pb) = (&pieces[a], &pieces[b]);
             let (p, q) = if (pa.leg, pa.element) < (pb.leg, pb.element) {
                 (pa, pb)
             } else {
                 (pb, pa)
             };
             let found = if p.leg == q.leg {
-                same_leg(&p, &q, legs[p.leg].width)
+                same_leg(p, q, legs[p.leg].width)
             } else {
                 let (a, b) = (&legs[p.leg], &legs[q.leg]);
                 let w = 0.5 * (a.width + b.width);
-                let zones = shared_zones(a, b, w);
-                other_legs(&p, &q, &zones, w)
+                if apart_lines(&p.shape, &q.shape, w) {
+                    None
+                } else {
+                    let zones = zones_of
+                        .entry((p.leg, q.leg))
+                        .or_insert_with(|| shared_zones(a, b, w));
+                    other_legs(p, q, zones, w)
+                }
             };
             if let Some((distance, near)) = found {
                 let o = Overlap {
@@ -166,6 +179,24 @@ pub fn first_overlap_among(legs: &[BeadLeg]) -> Option<Overlap> {
     }
     best
 }
+
+/// True when `p` and `q` are both lines whose whole segments are so far apart that no
+/// part of them left by [`outside`] can be closer than either limit of [`other_legs`]
+/// (`w - CLEARANCE_EPS` outside the joint zones, `CLEARANCE_EPS` inside): the parts
+/// are sub-segments, whose ends lie on the segment up to rounding (a few units in the
+/// last place of the coordinates), far within [`APART_SLACK`]. So skipping the pair
+/// gives the answer that cutting it would: most pairs of pieces of a grid polyline near
+/// another leg are apart, and cutting them allocates.
+fn apart_lines(p: &Element, q: &Element, w: f64) -> bool {
+    let (Element::Line(s), Element::Line(t)) = (p, q) else {
+        return false;
+    };
+    let limit = (w - CLEARANCE_EPS).max(CLEARANCE_EPS);
+    s.dist_segment(t) >= limit + APART_SLACK * (1.0 + limit)
+}
+
+/// Relative room (see [`apart_lines`]) above the limits of [`other_legs`].
+const APART_SLACK: f64 = 1e-9;
 
 /// The points that are an end of both `a` and `b` (by position), each with the radius
 /// of its joint zone for beads `w` apart (see [`zone_of_angle`]).

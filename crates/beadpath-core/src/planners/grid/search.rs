@@ -96,6 +96,12 @@ pub(super) const PREFETCH_FROM: usize = 1 << 18;
 pub(super) const ASTAR_PREFETCH_DEPTH: usize = 2;
 /// A*'s buckets of f per orthogonal move length.
 pub(super) const BUCKETS_PER_STEP: f64 = 32.0;
+/// Nodes a fresh search's list of reached nodes has room for at once (at most the
+/// lattice's); beyond, it grows by doubling.
+const RESERVE_TOUCHED: usize = 4096;
+/// Entries each of Dijkstra's bucket vectors has room for at once (a front of a few
+/// hundred nodes on a lattice of a few thousand); beyond, they grow by doubling.
+const RESERVE_BUCKET: usize = 256;
 
 impl SearchBuffers {
     /// Forget the kept backward search (the lattice changed, or another search is
@@ -113,6 +119,9 @@ impl SearchBuffers {
             }
         } else {
             self.key = vec![0; n];
+            // room for the nodes a short search reaches, taken at once rather than by
+            // doubling (a plan's buffers start empty)
+            self.touched.reserve(n.min(RESERVE_TOUCHED));
         }
         self.touched.clear();
     }
@@ -351,6 +360,10 @@ impl Lattice {
             kept.resize_with(2 * RING, Vec::new);
             kept[..RING].iter_mut().for_each(Vec::clear);
         }
+        // bucket vectors that start empty (a new search, a side kept away) take their
+        // room at once rather than by doubling
+        let room = (n / RING).clamp(1, RESERVE_BUCKET);
+        kept.iter_mut().for_each(|r| r.reserve(room));
         // The first search's forward side grew from these very ends (a closed
         // structure's last leg ends where its first began): it goes on as this search's
         // backward side, for the same reason (the moves are symmetric).
