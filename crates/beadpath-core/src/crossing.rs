@@ -568,6 +568,154 @@ mod tests {
     }
 
     /// The exact element distance against dense sampling of both elements.
+    /// A pair of lines [`apart_lines`] skips is one that cutting the joint zones and
+    /// measuring the parts finds no overlap in ([`other_legs`]), at random and at the
+    /// edge: parallel lines exactly `w - CLEARANCE_EPS` apart (and a few ulps either
+    /// side), lines that meet, lines crossing a zone; and the whole check over grid
+    /// polylines gives the overlap an all-pairs search over their pieces gives.
+    #[test]
+    fn skipped_pairs_are_apart() {
+        let mut rng = crate::fixtures::XorShift(0x9E37_79B9_7F4A_7C15);
+        let mut unit = move || rng.unit();
+        let piece = |leg: usize, e: Element| {
+            let (lo, hi) = bbox(&e);
+            Piece {
+                leg,
+                element: 0,
+                shape: e,
+                at: 0.0,
+                lo,
+                hi,
+            }
+        };
+        let w = 20.0;
+        let gap = w - CLEARANCE_EPS;
+        let mut skipped = 0;
+        for case in 0..4000 {
+            let (a, b) = if case % 4 == 0 {
+                // parallel at the limit, nudged by a few ulps
+                let y = f64::from_bits((gap.to_bits() as i64 + (case / 4 % 9) as i64 - 4) as u64);
+                let x0 = unit() * 30.0;
+                (
+                    Segment::new(p(x0, 0.0), p(x0 + 12.0, 0.0)),
+                    Segment::new(p(unit() * 30.0, y), p(unit() * 30.0 + 12.0, y)),
+                )
+            } else {
+                let q = |u: &mut dyn FnMut() -> f64| p(u() * 60.0, u() * 60.0);
+                let a0 = q(&mut unit);
+                let a1 = a0 + p(unit() * 17.0 - 8.5, unit() * 17.0 - 8.5);
+                let b0 = if case % 3 == 0 { a1 } else { q(&mut unit) };
+                (Segment::new(a0, a1), Segment::new(b0, q(&mut unit)))
+            };
+            let zones = match case % 3 {
+                0 => vec![(a.b, w * (1.0 + 2.0 * unit()))],
+                1 => vec![(p(unit() * 60.0, unit() * 60.0), w * (1.0 + 9.0 * unit()))],
+                _ => vec![],
+            };
+            let (pp, pq) = (piece(0, Element::Line(a)), piece(1, Element::Line(b)));
+            if apart_lines(&pp.shape, &pq.shape, w) {
+                skipped += 1;
+                assert_eq!(
+                    other_legs(&pp, &pq, &zones, w),
+                    None,
+                    "case {case}: {a:?} {b:?}"
+                );
+            }
+        }
+        assert!(skipped > 1000, "only {skipped} pairs skipped");
+        // closed lattice polylines (12 mm steps, diagonals among them) around a ring,
+        // some folding near each other: the check against every pair of pieces
+        let mut found = 0;
+        for case in 0..60 {
+            let n = 3 + case % 4;
+            let centre = p(200.0, 200.0);
+            let verts: Vec<Point> = (0..n)
+                .map(|k| {
+                    let t = TAU * k as f64 / n as f64;
+                    let r = 60.0 + unit() * 100.0;
+                    let v = centre + p(t.cos(), t.sin()) * r;
+                    p((v.x / 12.0).round() * 12.0, (v.y / 12.0).round() * 12.0)
+                })
+                .collect();
+            let paths: Vec<Toolpath> = (0..n)
+                .map(|k| {
+                    let (s, g) = (verts[k], verts[(k + 1) % n]);
+                    let mut pts = vec![s];
+                    let mut cur = s;
+                    while cur != g {
+                        let step = |d: f64| 12.0 * d.signum() * f64::from(u8::from(d != 0.0));
+                        let (dx, dy) = (g.x - cur.x, g.y - cur.y);
+                        // wander off the straight line now and then
+                        let (sx, sy) = if case % 3 == 0 && unit() < 0.15 {
+                            (step(-dy), step(dx))
+                        } else {
+                            (step(dx), step(dy))
+                        };
+                        cur = p(cur.x + sx, cur.y + sy);
+                        pts.push(cur);
+                        if pts.len() > 200 {
+                            pts.push(g);
+                            break;
+                        }
+                    }
+                    poly(&pts)
+                })
+                .collect();
+            let beads: Vec<BeadLeg> = paths
+                .iter()
+                .enumerate()
+                .map(|(k, path)| BeadLeg {
+                    path,
+                    ends: (verts[k], verts[(k + 1) % n]),
+                    width: w,
+                })
+                .collect();
+            let mut pieces = Vec::new();
+            for (i, leg) in beads.iter().enumerate() {
+                let mut at = 0.0;
+                for (k, e) in leg.path.elements.iter().enumerate() {
+                    let (lo, hi) = bbox(e);
+                    pieces.push(Piece {
+                        leg: i,
+                        element: k,
+                        shape: *e,
+                        at,
+                        lo,
+                        hi,
+                    });
+                    at += e.length();
+                }
+            }
+            let mut best: Option<Overlap> = None;
+            let key = |o: &Overlap| (o.second_leg, o.second_element, o.first_leg, o.first_element);
+            for (x, a) in pieces.iter().enumerate() {
+                for b in &pieces[x + 1..] {
+                    let found = if a.leg == b.leg {
+                        same_leg(a, b, w)
+                    } else {
+                        other_legs(a, b, &shared_zones(&beads[a.leg], &beads[b.leg], w), w)
+                    };
+                    if let Some((distance, near)) = found {
+                        let o = Overlap {
+                            first_leg: a.leg,
+                            second_leg: b.leg,
+                            first_element: a.element,
+                            second_element: b.element,
+                            distance,
+                            near,
+                        };
+                        if best.is_none_or(|b| key(&o) < key(&b)) {
+                            best = Some(o);
+                        }
+                    }
+                }
+            }
+            found += usize::from(best.is_some());
+            assert_eq!(first_overlap_among(&beads), best, "case {case}");
+        }
+        assert!((5..60).contains(&found), "{found} of 60 with an overlap");
+    }
+
     #[test]
     fn distance_against_sampling() {
         let mut state = 12345u64;
