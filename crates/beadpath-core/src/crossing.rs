@@ -104,23 +104,7 @@ pub fn first_overlap_among(legs: &[BeadLeg]) -> Option<Overlap> {
         return None;
     }
     let reach = legs.iter().map(|l| l.width).fold(0.0, f64::max);
-    let mut pieces = Vec::with_capacity(legs.iter().map(|l| l.path.elements.len()).sum());
-    for (i, leg) in legs.iter().enumerate() {
-        let mut at = 0.0;
-        for (k, e) in leg.path.elements.iter().enumerate() {
-            // each piece keeps its full extent here; joint zones are cut per pair
-            let (lo, hi) = bbox(e);
-            pieces.push(Piece {
-                leg: i,
-                element: k,
-                shape: *e,
-                at,
-                lo,
-                hi,
-            });
-            at += e.length();
-        }
-    }
+    let pieces = pieces_of(legs);
     // sweep the pieces by x: only boxes within `reach` of each other are compared
     // (the boxes in that order, side by side: the scan reads nothing else)
     let mut order: Vec<(Point, Point, usize)> = pieces
@@ -160,21 +144,7 @@ pub fn first_overlap_among(legs: &[BeadLeg]) -> Option<Overlap> {
                     other_legs(p, q, zones, w)
                 }
             };
-            if let Some((distance, near)) = found {
-                let o = Overlap {
-                    first_leg: p.leg,
-                    second_leg: q.leg,
-                    first_element: p.element,
-                    second_element: q.element,
-                    distance,
-                    near,
-                };
-                let key =
-                    |o: &Overlap| (o.second_leg, o.second_element, o.first_leg, o.first_element);
-                if best.is_none_or(|b| key(&o) < key(&b)) {
-                    best = Some(o);
-                }
-            }
+            keep_first(&mut best, p, q, found);
         }
     }
     best
@@ -197,6 +167,49 @@ fn apart_lines(p: &Element, q: &Element, w: f64) -> bool {
 
 /// Relative room (see [`apart_lines`]) above the limits of [`other_legs`].
 const APART_SLACK: f64 = 1e-9;
+
+/// Keep in `best` the overlap `found` (distance, a point near it) between pieces `p`
+/// and `q` (`p` the earlier) if it comes first: by the later leg and element, then the
+/// earlier ones (so the answer does not depend on the order the pairs are met in).
+fn keep_first(best: &mut Option<Overlap>, p: &Piece, q: &Piece, found: Option<(f64, Point)>) {
+    let Some((distance, near)) = found else {
+        return;
+    };
+    let o = Overlap {
+        first_leg: p.leg,
+        second_leg: q.leg,
+        first_element: p.element,
+        second_element: q.element,
+        distance,
+        near,
+    };
+    let key = |o: &Overlap| (o.second_leg, o.second_element, o.first_leg, o.first_element);
+    if best.is_none_or(|b| key(&o) < key(&b)) {
+        *best = Some(o);
+    }
+}
+
+/// Every element of `legs` as a piece, in order, each with its full extent (joint zones
+/// are cut per pair).
+fn pieces_of(legs: &[BeadLeg]) -> Vec<Piece> {
+    let mut pieces = Vec::with_capacity(legs.iter().map(|l| l.path.elements.len()).sum());
+    for (i, leg) in legs.iter().enumerate() {
+        let mut at = 0.0;
+        for (k, e) in leg.path.elements.iter().enumerate() {
+            let (lo, hi) = bbox(e);
+            pieces.push(Piece {
+                leg: i,
+                element: k,
+                shape: *e,
+                at,
+                lo,
+                hi,
+            });
+            at += e.length();
+        }
+    }
+    pieces
+}
 
 /// The points that are an end of both `a` and `b` (by position), each with the radius
 /// of its joint zone for beads `w` apart (see [`zone_of_angle`]).
@@ -670,24 +683,8 @@ mod tests {
                     width: w,
                 })
                 .collect();
-            let mut pieces = Vec::new();
-            for (i, leg) in beads.iter().enumerate() {
-                let mut at = 0.0;
-                for (k, e) in leg.path.elements.iter().enumerate() {
-                    let (lo, hi) = bbox(e);
-                    pieces.push(Piece {
-                        leg: i,
-                        element: k,
-                        shape: *e,
-                        at,
-                        lo,
-                        hi,
-                    });
-                    at += e.length();
-                }
-            }
+            let pieces = pieces_of(&beads);
             let mut best: Option<Overlap> = None;
-            let key = |o: &Overlap| (o.second_leg, o.second_element, o.first_leg, o.first_element);
             for (x, a) in pieces.iter().enumerate() {
                 for b in &pieces[x + 1..] {
                     let found = if a.leg == b.leg {
@@ -695,19 +692,7 @@ mod tests {
                     } else {
                         other_legs(a, b, &shared_zones(&beads[a.leg], &beads[b.leg], w), w)
                     };
-                    if let Some((distance, near)) = found {
-                        let o = Overlap {
-                            first_leg: a.leg,
-                            second_leg: b.leg,
-                            first_element: a.element,
-                            second_element: b.element,
-                            distance,
-                            near,
-                        };
-                        if best.is_none_or(|b| key(&o) < key(&b)) {
-                            best = Some(o);
-                        }
-                    }
+                    keep_first(&mut best, a, b, found);
                 }
             }
             found += usize::from(best.is_some());
