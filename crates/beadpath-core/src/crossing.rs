@@ -48,6 +48,8 @@ struct Piece {
     shape: Element,
     /// Path length from the leg's start to the piece's start.
     at: f64,
+    /// The piece's length (found once: the same-leg test and the trim read it per pair).
+    len: f64,
     lo: Point,
     hi: Point,
 }
@@ -197,15 +199,17 @@ fn pieces_of(legs: &[BeadLeg]) -> Vec<Piece> {
         let mut at = 0.0;
         for (k, e) in leg.path.elements.iter().enumerate() {
             let (lo, hi) = bbox(e);
+            let len = e.length();
             pieces.push(Piece {
                 leg: i,
                 element: k,
                 shape: *e,
                 at,
+                len,
                 lo,
                 hi,
             });
-            at += e.length();
+            at += len;
         }
     }
     pieces
@@ -271,12 +275,12 @@ pub const MAX_ZONE: f64 = 10.0;
 /// Two pieces of one leg: closer than `w` with more than `pi w / 2` of path between
 /// (the pieces' near ends are trimmed, half of the missing path length each).
 fn same_leg(p: &Piece, q: &Piece, w: f64) -> Option<(f64, Point)> {
-    let between = q.at - (p.at + p.shape.length());
+    let between = q.at - (p.at + p.len);
     let missing = 0.5 * PI * w - between;
     let (a, b) = if missing > 0.0 {
         (
-            trim(&p.shape, 0.0, 0.5 * missing)?,
-            trim(&q.shape, 0.5 * missing, 0.0)?,
+            trim(&p.shape, p.len, 0.0, 0.5 * missing)?,
+            trim(&q.shape, q.len, 0.5 * missing, 0.0)?,
         )
     } else {
         (p.shape, q.shape)
@@ -285,10 +289,9 @@ fn same_leg(p: &Piece, q: &Piece, w: f64) -> Option<(f64, Point)> {
     (d < w - CLEARANCE_EPS).then(|| (d, a.start()))
 }
 
-/// `e` without its first `head` and last `tail` mm of length, or `None` when
-/// nothing is left.
-fn trim(e: &Element, head: f64, tail: f64) -> Option<Element> {
-    let len = e.length();
+/// `e` (of length `len`) without its first `head` and last `tail` mm of length, or
+/// `None` when nothing is left.
+fn trim(e: &Element, len: f64, head: f64, tail: f64) -> Option<Element> {
     if head + tail >= len {
         return None;
     }
@@ -597,6 +600,7 @@ mod tests {
                 element: 0,
                 shape: e,
                 at: 0.0,
+                len: e.length(),
                 lo,
                 hi,
             }
