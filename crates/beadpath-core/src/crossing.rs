@@ -20,6 +20,7 @@
 use crate::env::CLEARANCE_EPS;
 use crate::geometry::{Arc, Point, Segment};
 use crate::path::{Element, Toolpath};
+use std::collections::HashMap;
 use std::f64::consts::{PI, TAU};
 
 /// Where two parts of a structure's bead meet.
@@ -47,6 +48,8 @@ struct Piece {
     shape: Element,
     /// Path length from the leg's start to the piece's start.
     at: f64,
+    /// The piece's length (found once: the same-leg test and the trim read it per pair).
+    len: f64,
     lo: Point,
     hi: Point,
 }
@@ -103,68 +106,113 @@ pub fn first_overlap_among(legs: &[BeadLeg]) -> Option<Overlap> {
         return None;
     }
     let reach = legs.iter().map(|l| l.width).fold(0.0, f64::max);
-    let mut pieces = Vec::new();
-    for (i, leg) in legs.iter().enumerate() {
-        let mut at = 0.0;
-        for (k, e) in leg.path.elements.iter().enumerate() {
-            // each piece keeps its full extent here; joint zones are cut per pair
-            let (lo, hi) = bbox(e);
-            pieces.push(Piece {
-                leg: i,
-                element: k,
-                shape: *e,
-                at,
-                lo,
-                hi,
-            });
-            at += e.length();
-        }
-    }
+    let pieces = pieces_of(legs);
     // sweep the pieces by x: only boxes within `reach` of each other are compared
-    let mut order: Vec<usize> = (0..pieces.len()).collect();
-    order.sort_by(|&a, &b| pieces[a].lo.x.total_cmp(&pieces[b].lo.x));
+    // (the boxes in that order, side by side: the scan reads nothing else)
+    let mut order: Vec<(Point, Point, usize)> = pieces
+        .iter()
+        .enumerate()
+        .map(|(k, p)| (p.lo, p.hi, k))
+        .collect();
+    order.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
     let mut best: Option<Overlap> = None;
-    for (oa, &a) in order.iter().enumerate() {
-        let pa = pieces[a];
-        for &b in &order[oa + 1..] {
-            let pb = pieces[b];
-            if pb.lo.x > pa.hi.x + reach {
+    // the joint zones of each pair of legs that has pieces near each other, found once
+    let mut zones_of: HashMap<(usize, usize), Vec<(Point, f64)>> = HashMap::new();
+    for (oa, &(a_lo, a_hi, a)) in order.iter().enumerate() {
+        for &(b_lo, b_hi, b) in &order[oa + 1..] {
+            if b_lo.x > a_hi.x + reach {
                 break;
             }
-            if pb.lo.y > pa.hi.y + reach || pa.lo.y > pb.hi.y + reach {
+            if b_lo.y > a_hi.y + reach || a_lo.y > b_hi.y + reach {
                 continue;
             }
+            let (pa, pb) = (&pieces[a], &pieces[b]);
             let (p, q) = if (pa.leg, pa.element) < (pb.leg, pb.element) {
                 (pa, pb)
             } else {
                 (pb, pa)
             };
             let found = if p.leg == q.leg {
-                same_leg(&p, &q, legs[p.leg].width)
+                same_leg(p, q, legs[p.leg].width)
             } else {
                 let (a, b) = (&legs[p.leg], &legs[q.leg]);
                 let w = 0.5 * (a.width + b.width);
-                let zones = shared_zones(a, b, w);
-                other_legs(&p, &q, &zones, w)
-            };
-            if let Some((distance, near)) = found {
-                let o = Overlap {
-                    first_leg: p.leg,
-                    second_leg: q.leg,
-                    first_element: p.element,
-                    second_element: q.element,
-                    distance,
-                    near,
-                };
-                let key =
-                    |o: &Overlap| (o.second_leg, o.second_element, o.first_leg, o.first_element);
-                if best.is_none_or(|b| key(&o) < key(&b)) {
-                    best = Some(o);
+                if apart_lines(&p.shape, &q.shape, w) {
+                    None
+                } else {
+                    let zones = zones_of
+                        .entry((p.leg, q.leg))
+                        .or_insert_with(|| shared_zones(a, b, w));
+                    other_legs(p, q, zones, w)
                 }
-            }
+            };
+            keep_first(&mut best, p, q, found);
         }
     }
     best
+}
+
+/// True when `p` and `q` are both lines whose whole segments are so far apart that no
+/// part of them left by [`outside`] can be closer than either limit of [`other_legs`]
+/// (`w - CLEARANCE_EPS` outside the joint zones, `CLEARANCE_EPS` inside): the parts
+/// are sub-segments, whose ends lie on the segment up to rounding (a few units in the
+/// last place of the coordinates), far within [`APART_SLACK`]. So skipping the pair
+/// gives the answer that cutting it would: most pairs of pieces of a grid polyline near
+/// another leg are apart, and cutting them allocates.
+fn apart_lines(p: &Element, q: &Element, w: f64) -> bool {
+    let (Element::Line(s), Element::Line(t)) = (p, q) else {
+        return false;
+    };
+    let limit = (w - CLEARANCE_EPS).max(CLEARANCE_EPS);
+    s.dist_segment(t) >= limit + APART_SLACK * (1.0 + limit)
+}
+
+/// Relative room (see [`apart_lines`]) above the limits of [`other_legs`].
+const APART_SLACK: f64 = 1e-9;
+
+/// Keep in `best` the overlap `found` (distance, a point near it) between pieces `p`
+/// and `q` (`p` the earlier) if it comes first: by the later leg and element, then the
+/// earlier ones (so the answer does not depend on the order the pairs are met in).
+fn keep_first(best: &mut Option<Overlap>, p: &Piece, q: &Piece, found: Option<(f64, Point)>) {
+    let Some((distance, near)) = found else {
+        return;
+    };
+    let o = Overlap {
+        first_leg: p.leg,
+        second_leg: q.leg,
+        first_element: p.element,
+        second_element: q.element,
+        distance,
+        near,
+    };
+    let key = |o: &Overlap| (o.second_leg, o.second_element, o.first_leg, o.first_element);
+    if best.is_none_or(|b| key(&o) < key(&b)) {
+        *best = Some(o);
+    }
+}
+
+/// Every element of `legs` as a piece, in order, each with its full extent (joint zones
+/// are cut per pair).
+fn pieces_of(legs: &[BeadLeg]) -> Vec<Piece> {
+    let mut pieces = Vec::with_capacity(legs.iter().map(|l| l.path.elements.len()).sum());
+    for (i, leg) in legs.iter().enumerate() {
+        let mut at = 0.0;
+        for (k, e) in leg.path.elements.iter().enumerate() {
+            let (lo, hi) = bbox(e);
+            let len = e.length();
+            pieces.push(Piece {
+                leg: i,
+                element: k,
+                shape: *e,
+                at,
+                len,
+                lo,
+                hi,
+            });
+            at += len;
+        }
+    }
+    pieces
 }
 
 /// The points that are an end of both `a` and `b` (by position), each with the radius
@@ -227,12 +275,12 @@ pub const MAX_ZONE: f64 = 10.0;
 /// Two pieces of one leg: closer than `w` with more than `pi w / 2` of path between
 /// (the pieces' near ends are trimmed, half of the missing path length each).
 fn same_leg(p: &Piece, q: &Piece, w: f64) -> Option<(f64, Point)> {
-    let between = q.at - (p.at + p.shape.length());
+    let between = q.at - (p.at + p.len);
     let missing = 0.5 * PI * w - between;
     let (a, b) = if missing > 0.0 {
         (
-            trim(&p.shape, 0.0, 0.5 * missing)?,
-            trim(&q.shape, 0.5 * missing, 0.0)?,
+            trim(&p.shape, p.len, 0.0, 0.5 * missing)?,
+            trim(&q.shape, q.len, 0.5 * missing, 0.0)?,
         )
     } else {
         (p.shape, q.shape)
@@ -241,10 +289,9 @@ fn same_leg(p: &Piece, q: &Piece, w: f64) -> Option<(f64, Point)> {
     (d < w - CLEARANCE_EPS).then(|| (d, a.start()))
 }
 
-/// `e` without its first `head` and last `tail` mm of length, or `None` when
-/// nothing is left.
-fn trim(e: &Element, head: f64, tail: f64) -> Option<Element> {
-    let len = e.length();
+/// `e` (of length `len`) without its first `head` and last `tail` mm of length, or
+/// `None` when nothing is left.
+fn trim(e: &Element, len: f64, head: f64, tail: f64) -> Option<Element> {
     if head + tail >= len {
         return None;
     }
@@ -537,6 +584,127 @@ mod tests {
     }
 
     /// The exact element distance against dense sampling of both elements.
+    /// A pair of lines [`apart_lines`] skips is one that cutting the joint zones and
+    /// measuring the parts finds no overlap in ([`other_legs`]), at random and at the
+    /// edge: parallel lines exactly `w - CLEARANCE_EPS` apart (and a few ulps either
+    /// side), lines that meet, lines crossing a zone; and the whole check over grid
+    /// polylines gives the overlap an all-pairs search over their pieces gives.
+    #[test]
+    fn skipped_pairs_are_apart() {
+        let mut rng = crate::fixtures::XorShift(0x9E37_79B9_7F4A_7C15);
+        let mut unit = move || rng.unit();
+        let piece = |leg: usize, e: Element| {
+            let (lo, hi) = bbox(&e);
+            Piece {
+                leg,
+                element: 0,
+                shape: e,
+                at: 0.0,
+                len: e.length(),
+                lo,
+                hi,
+            }
+        };
+        let w = 20.0;
+        let gap = w - CLEARANCE_EPS;
+        let mut skipped = 0;
+        for case in 0..4000 {
+            let (a, b) = if case % 4 == 0 {
+                // parallel at the limit, nudged by a few ulps
+                let y = f64::from_bits((gap.to_bits() as i64 + (case / 4 % 9) as i64 - 4) as u64);
+                let x0 = unit() * 30.0;
+                (
+                    Segment::new(p(x0, 0.0), p(x0 + 12.0, 0.0)),
+                    Segment::new(p(unit() * 30.0, y), p(unit() * 30.0 + 12.0, y)),
+                )
+            } else {
+                let q = |u: &mut dyn FnMut() -> f64| p(u() * 60.0, u() * 60.0);
+                let a0 = q(&mut unit);
+                let a1 = a0 + p(unit() * 17.0 - 8.5, unit() * 17.0 - 8.5);
+                let b0 = if case % 3 == 0 { a1 } else { q(&mut unit) };
+                (Segment::new(a0, a1), Segment::new(b0, q(&mut unit)))
+            };
+            let zones = match case % 3 {
+                0 => vec![(a.b, w * (1.0 + 2.0 * unit()))],
+                1 => vec![(p(unit() * 60.0, unit() * 60.0), w * (1.0 + 9.0 * unit()))],
+                _ => vec![],
+            };
+            let (pp, pq) = (piece(0, Element::Line(a)), piece(1, Element::Line(b)));
+            if apart_lines(&pp.shape, &pq.shape, w) {
+                skipped += 1;
+                assert_eq!(
+                    other_legs(&pp, &pq, &zones, w),
+                    None,
+                    "case {case}: {a:?} {b:?}"
+                );
+            }
+        }
+        assert!(skipped > 1000, "only {skipped} pairs skipped");
+        // closed lattice polylines (12 mm steps, diagonals among them) around a ring,
+        // some folding near each other: the check against every pair of pieces
+        let mut found = 0;
+        for case in 0..60 {
+            let n = 3 + case % 4;
+            let centre = p(200.0, 200.0);
+            let verts: Vec<Point> = (0..n)
+                .map(|k| {
+                    let t = TAU * k as f64 / n as f64;
+                    let r = 60.0 + unit() * 100.0;
+                    let v = centre + p(t.cos(), t.sin()) * r;
+                    p((v.x / 12.0).round() * 12.0, (v.y / 12.0).round() * 12.0)
+                })
+                .collect();
+            let paths: Vec<Toolpath> = (0..n)
+                .map(|k| {
+                    let (s, g) = (verts[k], verts[(k + 1) % n]);
+                    let mut pts = vec![s];
+                    let mut cur = s;
+                    while cur != g {
+                        let step = |d: f64| 12.0 * d.signum() * f64::from(u8::from(d != 0.0));
+                        let (dx, dy) = (g.x - cur.x, g.y - cur.y);
+                        // wander off the straight line now and then
+                        let (sx, sy) = if case % 3 == 0 && unit() < 0.15 {
+                            (step(-dy), step(dx))
+                        } else {
+                            (step(dx), step(dy))
+                        };
+                        cur = p(cur.x + sx, cur.y + sy);
+                        pts.push(cur);
+                        if pts.len() > 200 {
+                            pts.push(g);
+                            break;
+                        }
+                    }
+                    poly(&pts)
+                })
+                .collect();
+            let beads: Vec<BeadLeg> = paths
+                .iter()
+                .enumerate()
+                .map(|(k, path)| BeadLeg {
+                    path,
+                    ends: (verts[k], verts[(k + 1) % n]),
+                    width: w,
+                })
+                .collect();
+            let pieces = pieces_of(&beads);
+            let mut best: Option<Overlap> = None;
+            for (x, a) in pieces.iter().enumerate() {
+                for b in &pieces[x + 1..] {
+                    let found = if a.leg == b.leg {
+                        same_leg(a, b, w)
+                    } else {
+                        other_legs(a, b, &shared_zones(&beads[a.leg], &beads[b.leg], w), w)
+                    };
+                    keep_first(&mut best, a, b, found);
+                }
+            }
+            found += usize::from(best.is_some());
+            assert_eq!(first_overlap_among(&beads), best, "case {case}");
+        }
+        assert!((5..60).contains(&found), "{found} of 60 with an overlap");
+    }
+
     #[test]
     fn distance_against_sampling() {
         let mut state = 12345u64;
