@@ -53,6 +53,8 @@ def _words(body: str, file: str, ln: int) -> list[tuple[str, float | None]]:
                 raise ParseError(f"cannot read {body[pos_i : m.start()].strip()!r} in {body!r}", file, ln)
             pos_i = m.end()
         raise ParseError(f"cannot read {body[pos_i:].strip()!r} in {body!r}", file, ln)
+    if body.isascii():  # one upper-casing of the line (a non-ASCII letter may grow)
+        return [(letter, float(num) if num else None) for letter, num in _WORD.findall(body.upper())]
     return [(letter.upper(), float(num) if num else None) for letter, num in _WORD.findall(body)]
 
 
