@@ -17,7 +17,8 @@ from pathlib import Path
 
 #: Settings beyond the shipped profiles, so every path of the writers is taken: absolute
 #: E with retraction, a rotary axis following the tangent, matched flow with and
-#: without a pump rate command, a gantry's per-axis limits.
+#: without a pump rate command, a gantry's per-axis limits; the robots' other writers
+#: (RAPID's SetDO with SetAO, TriggL with TriggSpeed, KRL's LIN with a fixed orientation).
 VARIANTS: dict[str, dict] = {
     "marlin-absolute-retract": {
         "base": "generic-marlin",
@@ -35,6 +36,21 @@ VARIANTS: dict[str, dict] = {
     "gantry-axes": {
         "base": "gantry-pump",
         "motion": {"axis_speed": [60, 40], "axis_acceleration": [400, 250], "junction_deviation": 1.0},
+    },
+    "abb-do-matched-fixed": {
+        "base": "abb-robot",
+        "rapid": {"extrusion": "do", "arcs": "polyline", "flow_signal": "aoFlow"},
+        "process": {"orientation": {"mode": "fixed"}, "pump": {"flow": "matched"}},
+    },
+    "abb-triggl-matched": {
+        "base": "abb-robot",
+        "rapid": {"flow_signal": "aoFlow"},
+        "process": {"pump": {"flow": "matched", "lead": 0}},
+    },
+    "kuka-lin-matched-fixed": {
+        "base": "kuka-robot",
+        "krl": {"arcs": "polyline", "decimals": 2},
+        "process": {"orientation": {"mode": "fixed"}, "pump": {"flow": "matched"}},
     },
 }
 

@@ -20,6 +20,7 @@ __all__ = [
     "first_within",
     "gcode_lines",
     "grid_path",
+    "krl_motions",
     "metric_names",
     "motion_profile",
     "option_specs",
@@ -261,6 +262,15 @@ def tangent_headings(
 # Each move's RAPID robtargets, one a line of the text, and how many each move has: its
 # end, or with movec an arc's pieces of at most 90 deg as via, end, ...; none for a lift
 # from an unknown position.
+def krl_motions(
+    moves: npt.NDArray[np.float64],
+    decimals: int,
+    a: float,
+    a_text: str,
+    bc_text: str,
+    headings: list[float],
+    circ: bool,
+) -> tuple[str, list[int]]: ...
 def rapid_targets(
     moves: npt.NDArray[np.float64],
     decimals: int,

@@ -23,6 +23,7 @@ pub mod error;
 pub mod fixtures;
 pub mod gcode_lines;
 pub mod geometry;
+pub mod krl_lines;
 pub mod metrics;
 pub mod path;
 pub mod planners;

@@ -11,7 +11,7 @@
 //! does).
 
 use crate::gcode_lines::number;
-use crate::program_moves::ProgramMove;
+use crate::program_moves::{MoveArc, ProgramMove};
 use crate::py_norm::py_hypot;
 use std::f64::consts::PI;
 use std::fmt::Write;
@@ -134,6 +134,20 @@ fn write_robtarget(out: &mut String, p: [f64; 3], q: &str, d: usize) {
     out.push_str("],[0,0,0,0],[9E+09,9E+09,9E+09,9E+09,9E+09,9E+09]]");
 }
 
+/// An arc cut into pieces of at most 90 deg, each as (via point, end point) at height
+/// `z`: `beadpath.export.rapid._arc_pieces`, for RAPID's `MoveC` and KRL's `CIRC`.
+#[must_use]
+pub fn arc_pieces(arc: &MoveArc, z: f64) -> Vec<([f64; 3], [f64; 3])> {
+    let n = ((arc.sweep.abs() / (PI / 2.0) - 1e-12).ceil()).max(1.0) as usize;
+    (0..n)
+        .map(|k| {
+            let mid = arc.point((k as f64 + 0.5) / n as f64);
+            let end = arc.point((k + 1) as f64 / n as f64);
+            ([mid.0, mid.1, z], [end.0, end.1, z])
+        })
+        .collect()
+}
+
 /// The robtargets each move goes to, one per line of the text, and how many each move
 /// has: `[end]`, or with `movec` an arc's pieces of at most 90 deg as `via, end, via,
 /// end, ...` (at the arc's end height); none for a lift from an unknown position (no
@@ -174,15 +188,12 @@ pub fn rapid_targets(
         };
         match m.arc {
             Some(arc) if movec && m.start.is_some() => {
-                let z = m.end[2];
-                let n = ((arc.sweep.abs() / (PI / 2.0) - 1e-12).ceil()).max(1.0) as usize;
-                for k in 0..n {
-                    let mid = arc.point((k as f64 + 0.5) / n as f64);
-                    let end = arc.point((k + 1) as f64 / n as f64);
-                    put([mid.0, mid.1, z]);
-                    put([end.0, end.1, z]);
+                let pieces = arc_pieces(&arc, m.end[2]);
+                for (via, end) in &pieces {
+                    put(*via);
+                    put(*end);
                 }
-                counts.push(u32::try_from(2 * n).unwrap_or(u32::MAX));
+                counts.push(u32::try_from(2 * pieces.len()).unwrap_or(u32::MAX));
             }
             _ => {
                 put(m.end);
@@ -196,7 +207,6 @@ pub fn rapid_targets(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::program_moves::MoveArc;
 
     fn line(print: bool, a: [f64; 3], b: [f64; 3]) -> ProgramMove {
         ProgramMove {

@@ -51,6 +51,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(program_build::pump_split, m)?)?;
     m.add_function(wrap_pyfunction!(robot::tangent_headings, m)?)?;
     m.add_function(wrap_pyfunction!(robot::rapid_targets, m)?)?;
+    m.add_function(wrap_pyfunction!(robot::krl_motions, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<env::PyEnvironment>()?;
     m.add_class::<grid::PyGridMap>()?;

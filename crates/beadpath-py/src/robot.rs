@@ -1,8 +1,9 @@
-//! A robot program's per-move numbers ([`beadpath_core::robot_targets`]): the nozzle's
-//! tangent headings and the RAPID robtargets of the packed move table. Convert, call the
-//! core, convert.
+//! A robot program's per-move numbers ([`beadpath_core::robot_targets`],
+//! [`beadpath_core::krl_lines`]): the nozzle's tangent headings, the RAPID robtargets and
+//! the KRL motion lines of the packed move table. Convert, call the core, convert.
 
 use crate::errors::{bad_value, run_core, Stop};
+use beadpath_core::krl_lines::{krl_motions as motions, KrlFrames};
 use beadpath_core::robot_targets::{rapid_targets as targets, tangent_headings as headings_of};
 use pyo3::prelude::*;
 
@@ -38,7 +39,21 @@ pub fn rapid_targets(
     headings: Vec<f64>,
     movec: bool,
 ) -> PyResult<(String, Vec<u32>)> {
-    let moves = crate::program::moves_from(py, &moves, "moves")?;
+    let moves = checked_moves(py, &moves, decimals, &headings)?;
+    run_core(py, Stop::Never, |_| {
+        Ok(targets(&moves, decimals, quaternion, &headings, movec))
+    })
+}
+
+/// The packed move table `moves`, with `decimals` at most 12 and `headings` empty or one
+/// per move.
+fn checked_moves(
+    py: Python<'_>,
+    moves: &Bound<'_, PyAny>,
+    decimals: usize,
+    headings: &[f64],
+) -> PyResult<Vec<beadpath_core::program_moves::ProgramMove>> {
+    let moves = crate::program::moves_from(py, moves, "moves")?;
     if decimals > 12 {
         return Err(bad_value(
             py,
@@ -51,7 +66,34 @@ pub fn rapid_targets(
         let value = format!("{} values for {} moves", headings.len(), moves.len());
         return Err(bad_value(py, "headings", value, "one per move"));
     }
-    run_core(py, Stop::Never, |_| {
-        Ok(targets(&moves, decimals, quaternion, &headings, movec))
-    })
+    Ok(moves)
+}
+
+/// The KRL motion lines of each move of `moves` (the packed move table) that has a start,
+/// one per line of a text, and how many each move has: `LIN` to its end, or with `circ`
+/// an arc's pieces of at most 90 deg as `CIRC`; positions with `decimals` decimals, the
+/// tool's A angle `a` turned by `headings[i]` deg (empty: `a_text`, Python's `f"{a:g}"`),
+/// then `bc_text` (`B ..,C ..`, as Python writes them). The texts are numbers Python
+/// formatted, no user text.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+pub fn krl_motions(
+    py: Python<'_>,
+    moves: Bound<'_, PyAny>,
+    decimals: usize,
+    a: f64,
+    a_text: String,
+    bc_text: String,
+    headings: Vec<f64>,
+    circ: bool,
+) -> PyResult<(String, Vec<u32>)> {
+    let moves = checked_moves(py, &moves, decimals, &headings)?;
+    let frames = KrlFrames {
+        decimals,
+        a,
+        a_text,
+        bc_text,
+        circ,
+    };
+    run_core(py, Stop::Never, |_| Ok(motions(&moves, &frames, &headings)))
 }

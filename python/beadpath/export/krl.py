@@ -22,9 +22,9 @@ from __future__ import annotations
 import math
 import re
 
+from beadpath import _core
 from beadpath.errors import InvalidInputError
-from beadpath.export.program import Arc, PrintProgram
-from beadpath.export.rapid import _arc_pieces
+from beadpath.export.program import PrintProgram
 from beadpath.export.robot_events import RobotEventWriter, walk_events
 from beadpath.export.sanitize import KRL_NAME_LIMIT, comment, identifier
 from beadpath.export.settings import PrintSettings
@@ -104,18 +104,26 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
 
     events = Events()
 
-    for i, r in enumerate(move_table(prog.moves).tolist()):  # the packed rows: no objects
-        end = (r[5], r[6], r[7])
-        if r[1] != 1.0:  # no start
-            if not math.isnan(r[5]):
-                approach = end
+    table = move_table(prog.moves)  # the packed rows: no move objects needed
+    # every motion line of the moves with a start, written in the core, one a line: LIN
+    # to the end, or an arc's CIRC pieces; counts[i] of them for move i
+    headings = list(prog.headings or ())
+    text, counts = _core.krl_motions(table, d, a, f"{a:g}", f"B {b:g},C {c:g}", headings, o.arcs == "circ")
+    flat = text.split("\n")
+    prints = table[:, 0].tolist()
+    ends = table[:, 5:8].tolist()
+    at = 0
+    for i, count in enumerate(counts):
+        if not count:  # no start
+            if not math.isnan(ends[i][0]):
+                approach = tuple(ends[i])
             continue
-        want = r[0] == 1.0
+        want = prints[i] == 1.0
         if i in prog.events:
             state = walk_events(prog.events[i], events, state, want)
         if prog.headings is not None:
             heading[0] = prog.headings[i]
-        last = end
+        last = tuple(ends[i])
         v = "BP_VEL_PRINT" if want else "BP_VEL_TRAVEL"
         if v != vel:
             body.append(f"$VEL.CP = {v}")
@@ -126,14 +134,9 @@ def to_krl(prog: PrintProgram, stem: str | None = None) -> dict[str, str]:
                 f"TRIGGER WHEN DISTANCE=0 DELAY={ms} DO $OUT[{o.output}]={'TRUE' if want else 'FALSE'}"
             )
             state = want
-        if r[8] == 1.0 and o.arcs == "circ":
-            arc = Arc(r[9], r[10], r[11], r[12], r[13])
-            for via, to in _arc_pieces(arc, (r[2], r[3], r[4]), r[7]):
-                last_motion[0] = len(body)
-                body.append(f"CIRC {frame(via, False)}, {frame(to)} C_DIS")
-        else:
-            last_motion[0] = len(body)
-            body.append(f"LIN {frame(end)} C_DIS")
+        body.extend(flat[at : at + count])
+        at += count
+        last_motion[0] = len(body) - 1
     if len(prog.moves) in prog.events:
         state = walk_events(prog.events[len(prog.moves)], events, state, False)
     per = max(10, o.line_budget)
