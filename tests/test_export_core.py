@@ -297,3 +297,55 @@ def test_robot_numbers_refuse_bad_input(plan):
         _core.rapid_targets(table, 99, (1.0, 0.0, 0.0, 0.0), [], True)
     with pytest.raises(InvalidInputError, match="moves"):
         _core.tangent_headings(np.zeros((2, 3)), 0.0, 5.0)
+
+
+def _py_krl(rows, d: int, a: float, b: float, c: float, headings, circ: bool) -> list[list[str]]:
+    """Each move's KRL motion lines, formatted here independently of the writer."""
+
+    def pos(p) -> str:
+        return ",".join(f"{k} {v:.{d}f}" for k, v in zip("XYZ", p, strict=True))
+
+    out = []
+    for i, r in enumerate(rows):
+        if r[1] != 1.0:
+            out.append([])
+            continue
+        ang = f"{a:g}" if not headings else f"{(a + headings[i] + 180) % 360 - 180:.3f}"
+        tail = f",A {ang},B {b:g},C {c:g}}} C_DIS"
+        if r[8] == 1.0 and circ:
+            cx, cy, rad, start, sweep = r[9:14]
+            n = max(1, math.ceil(abs(sweep) / (math.pi / 2) - 1e-12))
+            pts = [
+                (cx + rad * math.cos(start + t * sweep), cy + rad * math.sin(start + t * sweep), r[7])
+                for t in (j / (2 * n) for j in range(1, 2 * n + 1))
+            ]
+            out.append([f"CIRC {{{pos(pts[2 * k])}}}, {{{pos(pts[2 * k + 1])}{tail}" for k in range(n)])
+        else:
+            out.append([f"LIN {{{pos(r[5:8])}{tail}"])
+    return out
+
+
+def test_krl_lines_in_the_core_are_pythons():
+    # hand-made rows: rounding ties (0.125, 2.5, -0.0625), negative zero and values that
+    # round to it, huge and tiny values, arcs of a quarter turn exactly, more than a turn,
+    # tiny, both ways, and a lift without a start
+    nan = math.nan
+    rows = [
+        [0, 0, nan, nan, nan, 5.0, 6.0, 7.0] + [0.0] * 11,
+        [1, 1, 0, 0, 0, 0.125, 2.5, -0.0625] + [0.0] * 11,
+        [1, 1, 0, 0, 0, -0.0, -0.0004, 1e-300] + [0.0] * 11,
+        [0, 1, 0, 0, 0, 987654321.0, -123456789.5, 0.0005] + [0.0] * 11,
+        [1, 1, 1, 0, 3, 0, 1, 3.0, 1, 0.0, 0.0, 1.0, 0.0, math.pi / 2] + [0.0] * 5,
+        [1, 1, 1, 0, 3, 1, 0, 3.0, 1, 0.0, 0.0, 1.0, 0.0, -2.5 * math.pi] + [0.0] * 5,
+        [1, 1, 1, 0, 3, 1, 0, 3.0, 1, 0.0, 0.0, 1e-6, 0.0, 1e-9] + [0.0] * 5,
+        [1, 1, 2.5, -1.5, 0, 2.5, -1.5, 0.0] + [0.0] * 11,
+    ]
+    table = np.array(rows, dtype=np.float64)
+    rows = table.tolist()
+    headings = [0.0, 180.0, -180.0, 540.0, 179.9995, -0.0, 1e6 + 0.0625, -359.9999]
+    for d, a, hs, circ in ((3, 0.0, [], True), (1, -90.5, headings, True), (6, 12.0, headings, False)):
+        text, counts = _core.krl_motions(table, d, a, f"{a:g}", "B 90,C 0", hs, circ)
+        want = _py_krl(rows, d, a, 90.0, 0.0, hs, circ)
+        assert counts == [len(t) for t in want]
+        assert text.split("\n") == [t for ts in want for t in ts]
+    assert "A 180.000" in _core.krl_motions(table, 3, 0.0, "0", "B 90,C 0", headings, False)[0]
