@@ -102,8 +102,6 @@ pub fn krl_motions(moves: &[ProgramMove], f: &KrlFrames, headings: &[f64]) -> (S
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::program_moves::MoveArc;
-    use std::f64::consts::PI;
 
     fn frames(circ: bool) -> KrlFrames {
         KrlFrames {
@@ -116,17 +114,7 @@ mod tests {
     }
 
     fn line(a: Option<[f64; 3]>, b: [f64; 3]) -> ProgramMove {
-        ProgramMove {
-            print: true,
-            start: a,
-            end: b,
-            arc: None,
-            layer: 0,
-            leg: 0,
-            stroke: -1,
-            structure: -1,
-            xy_length: 0.0,
-        }
+        ProgramMove::straight(true, a, b)
     }
 
     #[test]
@@ -152,14 +140,7 @@ mod tests {
 
     #[test]
     fn a_half_circle_is_two_circ_pieces() {
-        let mut m = line(Some([1.0, 0.0, 5.0]), [-1.0, 0.0, 5.0]);
-        m.arc = Some(MoveArc {
-            cx: 0.0,
-            cy: 0.0,
-            r: 1.0,
-            start: 0.0,
-            sweep: PI,
-        });
+        let m = ProgramMove::half_circle(5.0);
         let (text, counts) = krl_motions(&[m], &frames(true), &[]);
         assert_eq!(counts, vec![2]);
         let lines: Vec<&str> = text.split('\n').collect();

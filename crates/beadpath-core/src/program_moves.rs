@@ -70,6 +70,41 @@ fn whole(v: f64) -> Option<i64> {
 }
 
 impl ProgramMove {
+    /// A straight move from `start` to `end` on layer 0 of no stroke (for tests).
+    #[cfg(test)]
+    #[must_use]
+    pub fn straight(print: bool, start: Option<[f64; 3]>, end: [f64; 3]) -> Self {
+        Self {
+            print,
+            start,
+            end,
+            arc: None,
+            layer: 0,
+            leg: 0,
+            stroke: -1,
+            structure: -1,
+            xy_length: 0.0,
+        }
+    }
+
+    /// A printing half circle about the origin of radius 1 at height `z`, from (1, 0)
+    /// to (-1, 0) counter-clockwise (for tests).
+    #[cfg(test)]
+    #[must_use]
+    pub fn half_circle(z: f64) -> Self {
+        let arc = MoveArc {
+            cx: 0.0,
+            cy: 0.0,
+            r: 1.0,
+            start: 0.0,
+            sweep: std::f64::consts::PI,
+        };
+        Self {
+            arc: Some(arc),
+            ..Self::straight(true, Some([1.0, 0.0, z]), [-1.0, 0.0, z])
+        }
+    }
+
     /// The move of a packed row: `[print, has_start, sx, sy, sz, ex, ey, ez, has_arc, cx,
     /// cy, r, start, sweep, layer, leg, stroke, structure, xy_length]` (flags 0 or 1).
     ///

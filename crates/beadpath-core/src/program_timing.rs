@@ -277,15 +277,8 @@ mod tests {
     fn mv(print: bool, start: Option<[f64; 3]>, end: [f64; 3]) -> ProgramMove {
         let xy = start.map_or(0.0, |s| (end[0] - s[0]).hypot(end[1] - s[1]));
         ProgramMove {
-            print,
-            start,
-            end,
-            arc: None,
-            layer: 0,
-            leg: 0,
-            stroke: -1,
-            structure: -1,
             xy_length: xy,
+            ..ProgramMove::straight(print, start, end)
         }
     }
 

@@ -209,17 +209,7 @@ mod tests {
     use super::*;
 
     fn line(print: bool, a: [f64; 3], b: [f64; 3]) -> ProgramMove {
-        ProgramMove {
-            print,
-            start: Some(a),
-            end: b,
-            arc: None,
-            layer: 0,
-            leg: 0,
-            stroke: -1,
-            structure: -1,
-            xy_length: 0.0,
-        }
+        ProgramMove::straight(print, Some(a), b)
     }
 
     #[test]
@@ -252,14 +242,7 @@ mod tests {
 
     #[test]
     fn a_half_circle_is_two_movec_pieces() {
-        let mut m = line(true, [1.0, 0.0, 5.0], [-1.0, 0.0, 5.0]);
-        m.arc = Some(MoveArc {
-            cx: 0.0,
-            cy: 0.0,
-            r: 1.0,
-            start: 0.0,
-            sweep: PI,
-        });
+        let m = ProgramMove::half_circle(5.0);
         let (text, counts) = rapid_targets(&[m], 1, [1.0, 0.0, 0.0, 0.0], &[], true);
         assert_eq!(counts, vec![4]);
         let lines: Vec<&str> = text.split('\n').collect();
