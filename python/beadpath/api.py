@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from beadpath import _core
+from beadpath._lazy import lazy_getattr
 from beadpath.errors import InvalidInputError, ResourceLimitError
 from beadpath.primitives import core_ids, core_inputs
 from beadpath.scalars import is_flag, is_real
@@ -64,16 +65,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    """The registry's and the grids' names (:data:`_ELSEWHERE`), imported on first use."""
-    module = _ELSEWHERE.get(name)
-    if module is None:
-        raise AttributeError(f"module 'beadpath.api' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_getattr("beadpath.api", _ELSEWHERE, globals())
 
 
 # --------------------------------------------------------------------------- planning

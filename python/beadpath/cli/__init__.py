@@ -15,6 +15,7 @@ from __future__ import annotations
 import sys
 from typing import TYPE_CHECKING
 
+from beadpath._lazy import lazy_getattr
 from beadpath.paper import DEMO_CASES, DEMO_SEED, PAPER_PLANNERS, demo_scene  # light: no scene at import
 
 if TYPE_CHECKING:
@@ -27,15 +28,7 @@ __all__ = ["DEMO_CASES", "DEMO_SEED", "PAPER_PLANNERS", "BadInput", "app", "cons
 _LAZY = {"BadInput": "beadpath.cli.common", "console": "beadpath.cli.common", "app": "beadpath.cli.main"}
 
 
-def __getattr__(name: str) -> object:
-    """``app``, ``console``, ``BadInput``, imported from their modules on first use."""
-    if name not in _LAZY:
-        raise AttributeError(f"module 'beadpath.cli' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(_LAZY[name]), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_getattr("beadpath.cli", _LAZY, globals())
 
 
 def main() -> None:

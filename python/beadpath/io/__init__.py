@@ -22,6 +22,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from beadpath._lazy import lazy_getattr
+
 if TYPE_CHECKING:
     from beadpath.io.model import ImportedObstacle, ImportedStructure, Importer, Provenance, SceneParts
     from beadpath.io.registry import IMPORTERS, ImporterEntry, import_file, import_files, importer_for
@@ -38,16 +40,7 @@ _LAZY: dict[str, str] = {
 }
 
 
-def __getattr__(name: str) -> object:
-    """A name of :data:`__all__`, imported from its module on first use."""
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'beadpath.io' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_getattr("beadpath.io", _LAZY, globals())
 
 
 def __dir__() -> list[str]:

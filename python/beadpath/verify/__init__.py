@@ -14,6 +14,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from beadpath._lazy import lazy_getattr
+
 if TYPE_CHECKING:
     from beadpath.api import PlanResult
     from beadpath.print_result import PrintResult
@@ -48,15 +50,7 @@ _LAZY: dict[str, str] = {
 }
 
 
-def __getattr__(name: str) -> object:
-    """A name of :data:`_LAZY`, imported from its module on first use."""
-    if name not in _LAZY:
-        raise AttributeError(f"module 'beadpath.verify' has no attribute {name!r}")
-    import importlib
-
-    value = getattr(importlib.import_module(_LAZY[name]), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_getattr("beadpath.verify", _LAZY, globals())
 
 
 __all__ = [
