@@ -49,13 +49,15 @@
 //! and blocking discs, their bucket grid), `coverage.rs` (direction bins, the blocked-ray
 //! coverage and the walls), `scene.rs` (the prepared scene and its ring visit),
 //! `lists.rs` (tangent lists and their cache), `search.rs` (the A* over the tangent
-//! graph), `split.rs` (the split certificate) and [`bitangent`] (the tangent geometry
+//! graph), `queue.rs` (its open list, which keeps an expansion's successors in a group
+//! with only the best in the heap), `split.rs` (the split certificate) and [`bitangent`] (the tangent geometry
 //! of oriented circles).
 
 pub mod bitangent;
 mod coverage;
 mod discs;
 mod lists;
+mod queue;
 mod scene;
 mod search;
 mod split;

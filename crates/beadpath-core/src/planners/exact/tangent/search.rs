@@ -4,13 +4,14 @@
 
 use super::bitangent::{tangent, OrientedCircle};
 use super::lists::{ListCache, Tan, TanList, BLOCKED, CLEAR, FIRST_RINGS, UNKNOWN};
+use super::queue::Queue;
 use super::scene::{OnDisc, Scene};
 use crate::env::{arc_bbox, Environment};
 use crate::geometry::{Arc, Point};
 use crate::path::{Element, Toolpath};
 use crate::planners::heap::HeapEntry;
 use crate::planning::PlanStats;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 use std::f64::consts::TAU;
 use std::hash::{BuildHasherDefault, Hasher};
 
@@ -43,6 +44,8 @@ pub(super) struct Step {
     pub(super) sweep: f64,
     pub(super) list: u32,
     pub(super) idx: u32,
+    /// The [`Queue`] group the entry waited in, or `NONE`.
+    pub(super) group: u32,
 }
 
 /// A heap entry of the search: the shared [`HeapEntry`] keyed by the state reached
@@ -104,7 +107,7 @@ pub(super) enum Outcome {
 
 /// A search between two calls of [`Search::run`].
 pub(super) struct RunState {
-    heap: BinaryHeap<Entry>,
+    heap: Queue,
     closed: HashSet<u64, KeyBuild>,
     seg_ok: HashMap<u64, bool, KeyBuild>,
     records: Vec<Record>,
@@ -434,7 +437,7 @@ impl<'a> Search<'a> {
     /// list) and those to the goal; a state on a circle of `goal_on` has one
     /// successor, the arc along it to the goal.
     #[inline]
-    fn expand(&mut self, heap: &mut BinaryHeap<Entry>, (ri, rec): (u32, &Record)) {
+    fn expand(&mut self, heap: &mut Queue, (ri, rec): (u32, &Record)) {
         self.stats.expansions += 1;
         let first_goal = self.goal_tans.len();
         if self.is_goal_on(rec.disc) {
@@ -483,7 +486,7 @@ impl<'a> Search<'a> {
     /// it was left out, and a push need not look up the closed set).
     pub(super) fn push(
         &mut self,
-        heap: &mut BinaryHeap<Entry>,
+        heap: &mut Queue,
         (ri, rec): (u32, &Record),
         (li, idx): (u32, u32),
     ) {
@@ -498,7 +501,7 @@ impl<'a> Search<'a> {
     /// continuation when the list is not complete.
     pub(super) fn push_list(
         &mut self,
-        heap: &mut BinaryHeap<Entry>,
+        heap: &mut Queue,
         (ri, rec): (u32, &Record),
         (li, from): (u32, u32),
     ) {
@@ -508,10 +511,12 @@ impl<'a> Search<'a> {
         let base = (u64::from(rec.disc) * 2 + u64::from(rec.ccw)) * self.ids * 2;
         let list = self.list(li);
         let n = list.tans.len() as u32;
+        let group = heap.open();
         for (idx, t) in list.tans.iter().enumerate().skip(from as usize) {
             let key = base + u64::from(t.to_disc) * 2 + u64::from(t.to_ccw);
-            heap.push(successor((ri, rec, r), (li, idx as u32, t), key, goal));
+            heap.add(successor((ri, rec, r), (li, idx as u32, t), key, goal));
         }
+        heap.close(group);
         self.stats.edges += u64::from(n.saturating_sub(from));
         let bound = self.list(li).bound(self.scene, self.goal);
         if bound < f64::INFINITY {
@@ -524,6 +529,7 @@ impl<'a> Search<'a> {
                     sweep: 0.0,
                     list: li,
                     idx: n,
+                    group: NONE,
                 },
             ));
         }
@@ -546,7 +552,7 @@ impl<'a> Search<'a> {
     /// The search's first state: the start's records, those on a circle expanded.
     fn begin(&mut self) -> Box<RunState> {
         let mut st = Box::new(RunState {
-            heap: BinaryHeap::with_capacity(256),
+            heap: Queue::with_capacity(256),
             closed: HashSet::default(),
             seg_ok: HashMap::default(),
             records: vec![Record {
@@ -648,7 +654,7 @@ impl<'a> Search<'a> {
                     return Outcome::Stopped;
                 }
                 // capacities: what is allocated, not what is used
-                let bytes = heap.capacity() * std::mem::size_of::<Entry>()
+                let bytes = heap.bytes()
                     + records.capacity() * std::mem::size_of::<Record>()
                     + (closed.capacity() + seg_ok.capacity()) * 2 * std::mem::size_of::<u64>();
                 if bytes > self.max_bytes {
@@ -783,6 +789,7 @@ fn successor(
             sweep,
             list: li,
             idx,
+            group: NONE,
         },
     )
 }
