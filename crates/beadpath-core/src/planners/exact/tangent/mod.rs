@@ -196,6 +196,12 @@ fn fmt(x: f64) -> String {
 /// more each round).
 const RACE_START: usize = 1024;
 
+/// The backward search reaches this share of the forward one's states each round
+/// (`cap / BACK_SHARE`): on a feasible leg its work is not used by the answer (its lists
+/// are mostly those of the other senses), and an enclosed goal is still proved at about
+/// `1 + BACK_SHARE` times its region's cost.
+const BACK_SHARE: usize = 4;
+
 /// The bound of the race's backward search: the forward one's.
 fn search_bound(ctx: &LegContext) -> f64 {
     ctx.max_length.unwrap_or(f64::INFINITY)
@@ -326,8 +332,9 @@ impl Planner for TangentPlanner {
         let mut lists = std::mem::take(&mut self.lists);
         let relaxed = self.min_radius > env.clearance();
         // The two directions race: the forward search runs up to `cap` states, then the
-        // backward one; a side whose region is exhausted within the cap is enclosed (no
-        // path), so proving that costs about the smaller region, not the larger. A
+        // backward one up to `cap / BACK_SHARE`; a side whose region is exhausted within
+        // its cap is enclosed (no path), so proving that costs about the smaller region
+        // (times `1 + BACK_SHARE` for the goal's), not the larger. A
         // backward path proves that one exists: the forward search then runs to the end.
         let mut cap = RACE_START;
         let mut enclosed_goal: Option<(Vec<u32>, bool)> = None;
@@ -376,7 +383,7 @@ impl Planner for TangentPlanner {
                 b
             });
             b.lists = std::mem::take(&mut fwd.lists);
-            b.max_records = cap;
+            b.max_records = cap / BACK_SHARE;
             let r = b.run(&ctx.termination);
             fwd.lists = std::mem::take(&mut b.lists);
             match r {
