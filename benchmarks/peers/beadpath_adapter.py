@@ -1,5 +1,7 @@
-"""beadpath itself: every registered planner through ``bp.plan``, and ``bp.grid_path`` on
-the same numpy raster the grid peers get (for the same-problem cross-check).
+"""beadpath itself: every registered planner through ``bp.plan``, ``bp.grid_path`` on
+the same numpy raster the grid peers get (for the same-problem cross-check), and
+``tangent``'s query on a prepared site (:mod:`benchmarks.peers.site_query`, the
+counterpart of Polyanya's query on its kept mesh).
 
 The registry is read at run time, so planners added later are benchmarked without edits:
 a planner with a ``grid_size`` parameter is a grid planner (run on the ``cells`` tasks at
@@ -13,6 +15,7 @@ from typing import Any
 import beadpath as bp
 import numpy as np
 
+from . import site_query
 from ._grid import run_grid_workflow
 from .common import Outcome, Task, Tool, timer
 
@@ -113,9 +116,19 @@ def _grid_path_tool(planner: str) -> Tool:
     )
 
 
+def _site_tool() -> Tool:
+    return Tool(
+        name=site_query.TOOL_NAME,
+        family="exact",
+        run=site_query.run,
+        supports=lambda task: task.group == "obstacles",
+        skip_reason=lambda task: "prepared-site query: the obstacle scaling only",
+    )
+
+
 def tools() -> list[Tool]:
     """``beadpath <planner>`` for every registered planner, then ``beadpath grid_path``
-    A* and Dijkstra on the peers' raster."""
+    A* and Dijkstra on the peers' raster, then ``tangent`` on a prepared site."""
     out = [_plan_tool(info) for info in bp.planners()]
-    out += [_grid_path_tool("astar"), _grid_path_tool("dijkstra")]
+    out += [_grid_path_tool("astar"), _grid_path_tool("dijkstra"), _site_tool()]
     return out

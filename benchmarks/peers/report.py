@@ -25,6 +25,8 @@ from typing import Any
 
 import beadpath as bp
 
+from .site_query import TOOL_NAME as SITE_TOOL
+
 #: OMPL planner -> beadpath planners to compare with, first registered one wins.
 OMPL_COUNTERPARTS: dict[str, tuple[str, ...]] = {
     "RRT": ("rrt",),
@@ -420,6 +422,9 @@ def exact_peers(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
         row: dict[str, Any] = {"task": t["name"], "obstacles": t["obstacles"], "peers": {}}
         if tan and "e2e_s" in tan:
             row["tangent"] = {k: tan.get(k) for k in ("e2e_s", "plan_s", "length", "success")}
+        site = _site_row(r.get(SITE_TOOL), row.get("tangent"))
+        if site:
+            row["site"] = site
         over = {k["tool"]: k["reason"] for k in t.get("skipped", []) if k.get("over_cap")}
         for name in sorted({*r, *over}):
             if not name.startswith(("Polyanya", "extremitypathfinder")):
@@ -445,9 +450,41 @@ def exact_peers(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
                 p["query_vs_tangent"] = rec["plan_s"] / tt["e2e_s"]
                 if tt.get("length") and rec.get("length"):
                     p["length_vs_tangent"] = rec["length"] / tt["length"]
+            if site and site.get("success"):
+                for key in SITE_QUERIES:
+                    if site.get(key):
+                        p[f"query_vs_site_{key[:-2]}"] = rec["plan_s"] / site[key]
             row["peers"][name] = p
         rows.append(row)
     return rows
+
+
+#: The prepared site's query times, in the order the report shows them.
+SITE_QUERIES = ("first_s", "again_s", "warmed_s")
+
+
+def _site_row(rec: dict[str, Any] | None, tangent: dict[str, Any] | None) -> dict[str, Any] | None:
+    """``tangent`` on a prepared site (:mod:`benchmarks.peers.site_query`): the site's
+    build, its first, repeated and warmed query, and whether its length is ``tangent``'s
+    by ``bp.plan``."""
+    if rec is None or "e2e_s" not in rec:
+        return None
+    info = rec.get("info", {})
+    out: dict[str, Any] = {
+        "e2e_s": rec["e2e_s"],
+        "build_s": info.get("build_s"),
+        "first_s": rec["plan_s"],
+        "again_s": info.get("again_s"),
+        "again_reps": info.get("again_reps"),
+        "warmed_s": info.get("warmed_s"),
+        "warm_legs": info.get("warm_legs"),
+        "length": rec.get("length"),
+        "success": rec.get("success"),
+        "keeps_clearance": rec.get("keeps_clearance"),
+    }
+    if tangent and tangent.get("success") and rec.get("success"):
+        out["same_length_as_tangent"] = rec.get("length") == tangent.get("length")
+    return out
 
 
 def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
@@ -463,6 +500,14 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
         "stand-ins contain the circles); *shapely* is the least distance from the path to an "
         "obstacle by shapely (required: the clearance).",
         "",
+        "*`tangent`, prepared site*: `tangent`'s own query (the path only) on a site made from "
+        "the scene with `tangent` prepared on it beforehand (its e2e adds that build, like the "
+        "peers' mesh build): *first* the leg's first query on the fresh site (its tangent lists "
+        "built on demand), *again* the same leg asked again on that site (median of as many "
+        "repetitions as Polyanya's query), *warmed* the leg's first query after other legs "
+        "warmed a fresh site. *query / site first* and *query / site again*: the peer's query / "
+        "that query (x0.5 = the peer's query twice as fast).",
+        "",
     ]
     body = []
     for r in rows:
@@ -475,13 +520,37 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
                 "",
                 _ms(tt.get("plan_s")),
                 "",
+                "",
+                "",
                 _num(tt.get("length")) if tt.get("success", True) else "not solved",
                 "",
             ]
         )
+        site = r.get("site")
+        if site:
+            body.append(
+                [
+                    "",
+                    "`tangent`, prepared site",
+                    f"{_ms(site['e2e_s'])} ({_ms(site.get('build_s'))} build)",
+                    "",
+                    f"first {_ms(site['first_s'])}, again {_ms(site.get('again_s'))}, "
+                    f"warmed {_ms(site.get('warmed_s'))}",
+                    "",
+                    "",
+                    "",
+                    (
+                        _num(site.get("length"))
+                        + ("" if site.get("same_length_as_tangent", True) else " (differs)")
+                    )
+                    if site.get("success")
+                    else "not solved",
+                    "",
+                ]
+            )
         for name, v in sorted(r["peers"].items()):
             if "over_cap" in v:
-                body.append(["", name, v["over_cap"], "", "", "", "", ""])
+                body.append(["", name, v["over_cap"], "", "", "", "", "", "", ""])
                 continue
             solved = bool(v.get("success"))
             body.append(
@@ -492,6 +561,8 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
                     _ratio(v.get("e2e_vs_tangent"), 1.0),
                     _ms(v["plan_s"]),
                     _ratio(v.get("query_vs_tangent"), 1.0),
+                    _ratio(v.get("query_vs_site_first"), 1.0),
+                    _ratio(v.get("query_vs_site_again"), 1.0),
                     f"{_num(v.get('length'))} ({_num(v.get('length_vs_tangent'), '.4f')})"
                     if solved
                     else "not solved",
@@ -505,10 +576,43 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
         "e2e / tangent",
         "query ms",
         "query / tangent e2e",
+        "query / site first",
+        "query / site again",
         "length mm (/ tangent)",
         "shapely clearance mm",
     ]
     out += _table(header, body)
+    out.append("")
+    out += _targets_md(rows)
+    return out
+
+
+#: The peer the targets of issue 19 part 3 name.
+TARGET_PEER = "Polyanya 16-gon"
+
+
+def _targets_md(rows: list[dict[str, Any]]) -> list[str]:
+    """Issue 19's targets against :data:`TARGET_PEER`, size by size: `tangent` end to end
+    faster than its build + query, and the prepared site's query within x2 of its query."""
+    e2e, first, again = [], [], []
+    for r in rows:
+        v = r["peers"].get(TARGET_PEER)
+        if not v or "over_cap" in v:
+            continue
+        n = f"{r['obstacles']:,}"
+        if v.get("e2e_vs_tangent"):
+            e2e.append(
+                f"{n} {'yes' if v['e2e_vs_tangent'] > 1 else 'no'} ({_ratio(v['e2e_vs_tangent'], 1.0)})"
+            )
+        for key, acc in (("query_vs_site_first", first), ("query_vs_site_again", again)):
+            if v.get(key):
+                acc.append(f"{n} {'yes' if v[key] >= 0.5 else 'no'} ({_ratio(v[key], 1.0)})")
+    if not (e2e or first or again):
+        return []
+    out = [f"Targets against {TARGET_PEER} (issue 19, part 3):", ""]
+    out.append(f"- `tangent` end to end faster than its build + query: {'; '.join(e2e) or '-'}")
+    out.append(f"- prepared site, first query within x2 of its query: {'; '.join(first) or '-'}")
+    out.append(f"- prepared site, the same query again within x2 of its query: {'; '.join(again) or '-'}")
     out.append("")
     return out
 
@@ -610,7 +714,8 @@ def _clearance_md(s: dict[str, Any]) -> list[str]:
 def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> list[Path]:
     """Log-log time against cells (``cells``) or obstacles (``obstacles``), every tool on
     one figure: end to end (left) and planning alone (right: for Polyanya and
-    extremitypathfinder the query on the kept mesh or graph). Runs over their time cap keep
+    extremitypathfinder the query on the kept mesh or graph, and beside them ``tangent``'s
+    query on a prepared site, first (dashed) and again (dotted)). Runs over their time cap keep
     their measured point; tools killed at the cap end where they were last measured, and the
     caps are drawn as dotted lines. The legend sits under the axes. Returns the PNG and SVG
     paths."""
@@ -624,9 +729,14 @@ def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> li
         return []
     xkey = "cells" if group == "cells" else "obstacles"
     series: dict[str, list[tuple[float, float, float]]] = {}
+    site: list[tuple[float, float, float]] = []
     for t in tasks:
         for rec in t["results"]:
             if "error" in rec or "e2e_s" not in rec or not rec.get("success"):
+                continue
+            if rec["tool"] == SITE_TOOL:
+                again = rec.get("info", {}).get("again_s")
+                site.append((t[xkey], rec["plan_s"], again if again else math.nan))
                 continue
             series.setdefault(rec["tool"], []).append((t[xkey], rec["e2e_s"], rec["plan_s"]))
     if not series:
@@ -650,11 +760,32 @@ def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> li
             style.update(color=others[i % len(others)], lw=1.2, ls="-" if ours else "-.", alpha=0.75)
         axes[0].plot(xs, [max(p[1], 1e-7) for p in pts], label=tool, **style)
         axes[1].plot(xs, [max(p[2], 1e-7) for p in pts], label=tool, **style)
+    if site:
+        # tangent's query on a prepared site, beside the peers' query on their kept mesh
+        pts = sorted(site)
+        style = {"color": "black", "lw": 2.0, "ms": 5, "zorder": 5}
+        axes[1].plot(
+            [p[0] for p in pts],
+            [max(p[1], 1e-7) for p in pts],
+            ls="--",
+            marker="o",
+            **style,
+            label="tangent, prepared site query",
+        )
+        axes[1].plot(
+            [p[0] for p in pts],
+            [max(p[2], 1e-7) for p in pts],
+            ls=":",
+            marker="s",
+            **style,
+            label="tangent, prepared site, same query again",
+        )
     caps = sorted(
         {float(t["params"][k]) for t in tasks for k in ("time_cap_s", "peer_cap_s") if t["params"].get(k)}
     )
     xs_all = sorted({float(t[xkey]) for t in tasks})
-    for ax, what in zip(axes, ("end to end", "planning alone (query on a kept mesh or graph)"), strict=True):
+    titles = ("end to end", "planning alone (query on a kept mesh, graph or site)")
+    for ax, what in zip(axes, titles, strict=True):
         for j, cap in enumerate(caps):
             ax.axhline(cap, color="grey", ls=":", lw=1.2, label="time caps" if j == 0 else None)
         ax.set_xscale("log")
@@ -667,9 +798,13 @@ def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> li
         ax.grid(True, which="major", alpha=0.3)
     axes[0].set_ylabel("time per structure, s (median)")
     handles, labels = axes[0].get_legend_handles_labels()
+    for h, label in zip(*axes[1].get_legend_handles_labels(), strict=True):
+        if label not in labels:  # the lines drawn on the right only (the prepared site)
+            handles.append(h)
+            labels.append(label)
     ncol = 4 if len(labels) > 8 else max(1, len(labels))
     rows = math.ceil(len(labels) / ncol)
-    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=8, frameon=False, handlelength=3.5)
     fig.suptitle(
         "time vs grid cells (closed hexagon, 64 random obstacles)"
         if group == "cells"

@@ -280,6 +280,38 @@ impl Site {
         Ok(plan)
     }
 
+    /// Prepare `planner` (with `params` and the seed of `options`) on the current
+    /// revision now, as the next [`Site::query`] or plan with that configuration would,
+    /// and keep it: what a site prepared beforehand holds (for `tangent` its scene of
+    /// wrap discs and their bucket grid; the tangent lists are still built on demand by
+    /// the queries). Returns the seconds the preparation took, 0 when the planner was
+    /// ready.
+    ///
+    /// ```
+    /// use beadpath_core::geometry::Point;
+    /// use beadpath_core::site::Site;
+    /// use beadpath_core::structure::PlanOptions;
+    /// let mut site = Site::new(800.0, 800.0, 20.0, beadpath_core::fixtures::periodic(8, 16)).unwrap();
+    /// let options = PlanOptions::default();
+    /// site.prepare("tangent", &[], &options).unwrap();
+    /// assert_eq!(site.prepare("tangent", &[], &options).unwrap(), 0.0);
+    /// ```
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] for an unknown planner, bad parameters or options; as
+    /// [`Planner::prepare`].
+    pub fn prepare(
+        &mut self,
+        planner: &str,
+        params: &[(String, f64)],
+        options: &PlanOptions,
+    ) -> Result<f64> {
+        options.validate()?;
+        let (kept, setup_s) = self.ready(planner, params, options)?;
+        self.put_back(kept);
+        Ok(setup_s)
+    }
+
     /// One leg from `start` to `goal` with the planner kept on the site: its own query
     /// (the vertex checks, the planner, the exact check of its path, the smoothing of
     /// `options`), without the structure's metrics, machine points and bead checks that

@@ -240,6 +240,28 @@ impl PySite {
         plan_tuple(py, &plan, &options)
     }
 
+    /// Prepare `planner` on the site now and keep it (`Site::prepare`): the seconds it
+    /// took, 0 when it was ready. A later `query` or `plan` with the same planner,
+    /// parameters and seed starts from it.
+    #[pyo3(signature = (planner, params=BTreeMap::new(), seed=0))]
+    fn prepare(
+        &mut self,
+        py: Python<'_>,
+        planner: &str,
+        params: BTreeMap<String, f64>,
+        seed: u64,
+    ) -> PyResult<f64> {
+        let params: Vec<(String, f64)> = params.into_iter().collect();
+        let options = PlanOptions {
+            seed,
+            ..PlanOptions::default()
+        };
+        let mut guard = self.site();
+        guard
+            .prepare(planner, &params, &options)
+            .map_err(|e| to_py_err(py, e))
+    }
+
     /// One leg between the points `start` and `goal` with the planner kept on the site:
     /// the planner's own query (vertex checks, search, the exact check of its path),
     /// without the metrics, machine points and bead checks of `plan`
