@@ -1,4 +1,4 @@
-"""``python -m benchmarks.peers --out DIR [--smoke] [--reps N] [--group G ...] [--docs]``.
+"""``python -m benchmarks.peers --out DIR [--smoke] [--reps N] [--slow-reps N] [--group G ...] [--docs]``.
 
 Runs beadpath and every installed peer on the same tasks (:mod:`benchmarks.peers.tasks`),
 writes ``results.json``, ``report.md`` and the scaling plots (PNG + SVG) into ``DIR``;
@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 from .report import write_outputs
-from .runner import run_all
+from .runner import SLOW_REPS, SLOW_S, run_all
 from .tasks import all_tasks
 
 GROUPS = ("headline", "cells", "obstacles", "search_rate")
@@ -28,6 +28,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", required=True, type=Path, help="output directory")
     ap.add_argument("--smoke", action="store_true", help="tiny sizes, one repetition")
     ap.add_argument("--reps", type=int, default=None, help="runs per task and tool (default 5; smoke 1)")
+    ap.add_argument(
+        "--slow-reps",
+        type=int,
+        default=None,
+        help=f"runs of a tool whose first run takes over {SLOW_S:g} s (default {SLOW_REPS}; "
+        "1: fewer runs at the largest sizes)",
+    )
     ap.add_argument("--group", action="append", choices=GROUPS, help="only these task groups")
     ap.add_argument("--tool", action="append", help="only tools whose name contains this")
     ap.add_argument("--no-memory", action="store_true", help="skip the tracemalloc and RSS runs")
@@ -48,6 +55,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"wrote {p}")
         return 0
     reps = a.reps or (1 if a.smoke else 5)
+    slow_reps = SLOW_REPS if a.slow_reps is None else a.slow_reps
+    if slow_reps < 1:
+        ap.error(f"--slow-reps {slow_reps}: must be at least 1")
     tools, status = all_tools()
     if a.tool:
         tools = [t for t in tools if any(s.lower() in t.name.lower() for s in a.tool)]
@@ -65,9 +75,12 @@ def main(argv: list[str] | None = None) -> int:
         memory=not a.no_memory,
         rss=not a.no_memory and not a.smoke,
         smoke=a.smoke,
+        slow_reps=slow_reps,
     )
     a.out.mkdir(parents=True, exist_ok=True)
-    written = write_outputs(records, status, a.out, smoke=a.smoke, reps=reps, docs=a.docs)
+    written = write_outputs(
+        records, status, a.out, smoke=a.smoke, reps=reps, docs=a.docs, slow_reps=slow_reps
+    )
     for p in written:
         print(f"wrote {p}")
     json.dumps(records)  # fail loudly here rather than in a reader if something is not JSON

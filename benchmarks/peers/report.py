@@ -7,7 +7,9 @@ Each peer is set against its beadpath counterpart (:func:`counterpart`): grid pe
 grid_path astar`` for the search alone (same raster); OMPL planners against the beadpath
 planner of the same algorithm when it is registered; Polyanya and extremitypathfinder
 (exact shortest paths around polygonal stand-ins of the circles) against ``beadpath
-tangent``, end to end and for the query alone on their kept mesh or graph.
+tangent``, end to end and for the query alone on their kept mesh or graph, and their
+query also against ``tangent``'s query on a prepared site (``beadpath tangent site``,
+:mod:`benchmarks.peers.site_query`).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from typing import Any
 
 import beadpath as bp
 
+from .runner import SLOW_REPS
 from .site_query import TOOL_NAME as SITE_TOOL
 
 #: OMPL planner -> beadpath planners to compare with, first registered one wins.
@@ -463,6 +466,11 @@ def exact_peers(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
 SITE_QUERIES = ("first_s", "again_s", "warmed_s")
 
 
+def _count(x: float | None) -> int | None:
+    """A count the runner's medians turned into a float, as an int again."""
+    return None if x is None else round(x)
+
+
 def _site_row(rec: dict[str, Any] | None, tangent: dict[str, Any] | None) -> dict[str, Any] | None:
     """``tangent`` on a prepared site (:mod:`benchmarks.peers.site_query`): the site's
     build, its first, repeated and warmed query, and whether its length is ``tangent``'s
@@ -475,9 +483,9 @@ def _site_row(rec: dict[str, Any] | None, tangent: dict[str, Any] | None) -> dic
         "build_s": info.get("build_s"),
         "first_s": rec["plan_s"],
         "again_s": info.get("again_s"),
-        "again_reps": info.get("again_reps"),
+        "again_reps": _count(info.get("again_reps")),
         "warmed_s": info.get("warmed_s"),
-        "warm_legs": info.get("warm_legs"),
+        "warm_legs": _count(info.get("warm_legs")),
         "length": rec.get("length"),
         "success": rec.get("success"),
         "keeps_clearance": rec.get("keeps_clearance"),
@@ -823,7 +831,7 @@ def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> li
 # --------------------------------------------------------------------------- writing
 
 
-def run_meta(smoke: bool, reps: int) -> dict[str, Any]:
+def run_meta(smoke: bool, reps: int, slow_reps: int = SLOW_REPS) -> dict[str, Any]:
     """Where and how this run happened."""
     try:
         commit = subprocess.run(
@@ -839,8 +847,10 @@ def run_meta(smoke: bool, reps: int) -> dict[str, Any]:
         "commit": commit or "?",
         "smoke": smoke,
         "reps": reps,
+        "slow_reps": slow_reps,
         "reps_policy": f"after one uncounted warm-up run when it takes under 1 s, the median of {reps} "
-        f"runs per task and tool ({reps * 5} when a run takes under 10 ms; 3 over 4 s, 1 over 20 s)"
+        f"runs per task and tool ({reps * 5} when a run takes under 10 ms; "
+        f"{min(reps, slow_reps)} over 4 s, 1 over 20 s)"
         if reps > 1
         else "one run per task and tool (smoke)",
         "loadavg": os.getloadavg(),
@@ -855,11 +865,13 @@ def write_outputs(
     reps: int,
     docs: bool = False,
     meta: dict[str, Any] | None = None,
+    slow_reps: int = SLOW_REPS,
 ) -> list[Path]:
     """Write results.json, report.md and the plots into ``out``; with ``docs`` also
     update docs/benchmarks.md (between its markers) and docs/img/. ``meta`` (when
-    re-rendering a saved run) keeps that run's date, machine and commit."""
-    meta = meta or run_meta(smoke, reps)
+    re-rendering a saved run) keeps that run's date, machine and commit; ``slow_reps`` is
+    the runner's count for slow tools (recorded in a new run's meta)."""
+    meta = meta or run_meta(smoke, reps, slow_reps)
     data = {"meta": meta, "peers": status, "summary": summary(records), "tasks": records}
     paths = [out / "results.json", out / "report.md"]
     paths[0].write_text(json.dumps(data, indent=1, default=_json_default) + "\n", encoding="utf-8")

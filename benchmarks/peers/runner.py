@@ -1,8 +1,10 @@
 """Run every tool on every task it supports; medians, memory, path facts, cross-checks.
 
 Repetitions: ``reps`` runs per (task, tool) (5 by default, 1 in the smoke run); a tool whose
-first run takes more than :data:`SLOW_S` gets 3 runs and one over :data:`VERY_SLOW_S` gets
-1, so the full run stays within minutes on a shared machine (the JSON records the count).
+first run takes more than :data:`SLOW_S` gets ``slow_reps`` runs (:data:`SLOW_REPS` by
+default; ``--slow-reps 1`` keeps the first run alone, which in practice means fewer runs at
+the largest sizes only) and one over :data:`VERY_SLOW_S` gets 1, so the full run stays
+within minutes on a shared machine (the JSON records the count).
 Outside the smoke run, a first run shorter than :data:`WARMUP_S` is a warm-up and is not
 counted: right after another tool has run, caches and branch predictors are cold, and the
 first run of a sub-millisecond planner measured 2-3 times its steady time (the JSON records
@@ -39,6 +41,8 @@ from .common import Outcome, Task, Tool, corner_cuts, measure_paths, octile_cost
 from .worker import OverCapError
 
 SLOW_S = 4.0
+#: Runs of a tool whose first run takes more than SLOW_S (at most ``reps``).
+SLOW_REPS = 3
 VERY_SLOW_S = 20.0
 #: A first run shorter than this (s) is a warm-up, not counted (outside the smoke run).
 WARMUP_S = 1.0
@@ -54,9 +58,16 @@ def _median(xs: list[float]) -> float:
 
 
 def run_tool(
-    task: Task, tool: Tool, reps: int, memory: bool, rss: bool, smoke: bool = False
+    task: Task,
+    tool: Tool,
+    reps: int,
+    memory: bool,
+    rss: bool,
+    smoke: bool = False,
+    slow_reps: int = SLOW_REPS,
 ) -> dict[str, Any]:
-    """All measurements of ``tool`` on ``task`` as a JSON-ready dict."""
+    """All measurements of ``tool`` on ``task`` as a JSON-ready dict (``slow_reps``: the
+    runs of a tool whose first run takes more than :data:`SLOW_S`)."""
     rec: dict[str, Any] = {"tool": tool.name, "family": tool.family, "rules": tool.rules}
     outs: list[Outcome] = []
     try:
@@ -72,7 +83,7 @@ def run_tool(
         elif first.e2e_s > VERY_SLOW_S:
             n = 1
         elif first.e2e_s > SLOW_S:
-            n = min(reps, 3)
+            n = max(1, min(reps, slow_reps))
         for _ in range(n - 1):
             outs.append(tool.run(task))
     except OverCapError as exc:
@@ -204,8 +215,10 @@ def run_all(
     rss: bool = False,
     smoke: bool = False,
     log: Callable[[str], None] = print,
+    slow_reps: int = SLOW_REPS,
 ) -> list[dict[str, Any]]:
-    """Run the matrix; one record per task with its tool results, skips and cross-check."""
+    """Run the matrix; one record per task with its tool results, skips and cross-check
+    (``slow_reps``: see :func:`run_tool`)."""
     records = []
     capped = CapTracker()
     for task in tasks:
@@ -221,7 +234,7 @@ def run_all(
                 log(f"  [{task.group}] {task.name:<24} {tool.name:<34} {why}")
                 continue
             want_rss = rss and task.group in ("cells", "search_rate")
-            rec = run_tool(task, tool, reps, memory, want_rss, smoke)
+            rec = run_tool(task, tool, reps, memory, want_rss, smoke, slow_reps)
             capped.note(task, tool, rec)
             results.append(rec)
             status = rec.get("error") or (
