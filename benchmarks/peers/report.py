@@ -771,23 +771,14 @@ def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> li
     if site:
         # tangent's query on a prepared site, beside the peers' query on their kept mesh
         pts = sorted(site)
-        style = {"color": "black", "lw": 2.0, "ms": 5, "zorder": 5}
-        axes[1].plot(
-            [p[0] for p in pts],
-            [max(p[1], 1e-7) for p in pts],
-            ls="--",
-            marker="o",
-            **style,
-            label="tangent, prepared site query",
+        xs = [p[0] for p in pts]
+        lines = (
+            (1, "--", "o", "tangent, prepared site query"),
+            (2, ":", "s", "tangent, prepared site, same query again"),
         )
-        axes[1].plot(
-            [p[0] for p in pts],
-            [max(p[2], 1e-7) for p in pts],
-            ls=":",
-            marker="s",
-            **style,
-            label="tangent, prepared site, same query again",
-        )
+        for k, ls, marker, label in lines:
+            ys = [max(p[k], 1e-7) for p in pts]
+            axes[1].plot(xs, ys, ls=ls, marker=marker, color="black", lw=2.0, ms=5, zorder=5, label=label)
     caps = sorted(
         {float(t["params"][k]) for t in tasks for k in ("time_cap_s", "peer_cap_s") if t["params"].get(k)}
     )
