@@ -246,8 +246,6 @@ impl Walls {
 pub(super) struct BinTables {
     /// Bins in use: [`FEW_BINS`] or [`BINS`].
     pub(super) n: usize,
-    /// Width of one bin in pseudo-angle (`4 / n`, a power of two).
-    pub(super) width: f64,
     /// Bins on either side of the goal's direction whose continuation bound is
     /// taken one by one (see `TanList::bound`).
     pub(super) window: usize,
@@ -257,7 +255,21 @@ pub(super) struct BinTables {
     /// Per side (`-x`, `+x`, `-y`, `+y`) and bin, `1 / (largest speed over the
     /// bin's directions towards that side)`, infinite when none approaches it.
     pub(super) inv: [[f64; BINS]; 4],
+    /// Per bin `k`, the direction of pseudo-angle `k * width - 1e-9` (the first edge
+    /// of a wedge of bins from `k`, [`Scene::ring_spans`]).
+    ///
+    /// [`Scene::ring_spans`]: super::scene::Scene::ring_spans
+    pub(super) wedge_from: [Point; BINS],
+    /// Per bin `k`, the direction of pseudo-angle `k * width + 1e-9` (the last edge of
+    /// a wedge of bins ending before `k`).
+    pub(super) wedge_to: [Point; BINS],
 }
+
+/// The two sides (indices into [`BinTables::inv`] and the rooms of a square: `-x`,
+/// `+x`, `-y`, `+y`) that the directions of a quadrant of pseudo-angle approach; the
+/// other two entries of every bin of the quadrant are infinite (a bin lies in one
+/// quadrant: its directions do not approach them), so they never set a least time.
+pub(super) const APPROACHED: [[usize; 2]; 4] = [[1, 3], [0, 3], [0, 2], [1, 2]];
 
 impl BinTables {
     fn new(n: usize) -> Self {
@@ -275,14 +287,34 @@ impl BinTables {
             inv[2][k] = f((-e0.y).max(-e1.y));
             inv[3][k] = f(e0.y.max(e1.y));
         }
+        let mut wedge_from = [Point::new(0.0, 0.0); BINS];
+        let mut wedge_to = [Point::new(0.0, 0.0); BINS];
+        for k in 0..n {
+            wedge_from[k] = pseudo_direction(k as f64 * width - 1e-9);
+            wedge_to[k] = pseudo_direction(k as f64 * width + 1e-9);
+        }
         Self {
             n,
-            width,
             window: if n == FEW_BINS { 32 } else { 48 },
             walls: Walls::new(n),
             mid,
             inv,
+            wedge_from,
+            wedge_to,
         }
+    }
+
+    /// The bin `k` taken circularly (`n` is a power of two).
+    #[inline]
+    pub(super) fn wrap(&self, k: usize) -> usize {
+        k & (self.n - 1)
+    }
+
+    /// The sides the bins of word `w` of a bin set approach ([`APPROACHED`]): a
+    /// quadrant holds a whole number of words.
+    #[inline]
+    pub(super) fn word_sides(&self, w: usize) -> [usize; 2] {
+        APPROACHED[(w * 64 * 4 / self.n) & 3]
     }
 
     /// The tables of `n` bins ([`FEW_BINS`] or [`BINS`]).
@@ -320,10 +352,11 @@ impl BinTables {
     }
 }
 
-/// The first set bit of `bits` at or after `from`, going up (`up`) or down,
-/// circularly.
+/// The first set bit of `bits` (a power of two of words) at or after `from`, going up
+/// (`up`) or down, circularly.
 pub(super) fn next_bit(bits: &[u64], from: usize, up: bool) -> Option<usize> {
     let words = bits.len();
+    debug_assert!(words.is_power_of_two());
     let (w0, k) = (from / 64, from % 64);
     // the part of the first word on the right side of `from`, then whole words,
     // then the rest of the first word
@@ -342,11 +375,12 @@ pub(super) fn next_bit(bits: &[u64], from: usize, up: bool) -> Option<usize> {
     if first != 0 {
         return Some(pick(w0, first));
     }
+    let mask = words - 1;
     for step in 1..=words {
         let w = if up {
-            (w0 + step) % words
+            (w0 + step) & mask
         } else {
-            (w0 + words - step) % words
+            (w0 + words - step) & mask
         };
         if bits[w] != 0 {
             return Some(pick(w, bits[w]));
@@ -402,7 +436,7 @@ mod tests {
         for n in [FEW_BINS, BINS] {
             let bins = BinTables::of(n);
             for k in 0..n {
-                let p = k as f64 * bins.width;
+                let p = k as f64 * 4.0 / n as f64;
                 assert!((pseudo_angle(pseudo_direction(p)) - p).abs() < 1e-12);
             }
             // the bin slack covers every bin: each direction is within BIN_SLACK of

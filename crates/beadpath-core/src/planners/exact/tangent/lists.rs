@@ -2,7 +2,7 @@
 //! far as the search needs, with the lower bound on the cost of the tangents still
 //! missing; and the cache that keeps each disc's lists across the legs of a structure.
 
-use super::bitangent::{tangent, OrientedCircle};
+use super::bitangent::TangentSegment;
 use super::coverage::{next_bit, Coverage, BINS, BIN_SLACK};
 use super::scene::{Cand, Changed, Scene};
 use super::search::NONE;
@@ -137,6 +137,32 @@ fn contact(
     Some((tan, judged))
 }
 
+/// [`tangent`] from the circle `(center, radius)` of signed radius `s` to the disc of
+/// `cand` (`center`, `radius`, signed radius `rb`), the same segment bit for bit from
+/// the centre distance and direction the ring visit already took (`tangent` takes them
+/// again from the centres, by the same operations).
+#[inline]
+fn tangent_to(
+    (center, radius, s): (Point, f64, f64),
+    cand: &Cand,
+    (to, rb_abs, rb): (Point, f64, f64),
+) -> Option<TangentSegment> {
+    let k = (rb - s) / cand.d;
+    if k.abs() >= 1.0 {
+        return None;
+    }
+    let vh = cand.vh;
+    let vp = Point::new(-vh.y, vh.x);
+    let l = vh * k + vp * (1.0 - k * k).sqrt();
+    let from = if radius == 0.0 {
+        center
+    } else {
+        center - l * s
+    };
+    let to = if rb_abs == 0.0 { to } else { to - l * rb };
+    Some(TangentSegment { from, to })
+}
+
 impl TanList {
     pub(super) fn new(scene: &Scene, (center, radius, ccw): (Point, f64, bool), skip: u32) -> Self {
         // the start's list (no disc of its own) keeps the blockers of its rays, for
@@ -182,7 +208,6 @@ impl TanList {
     ) -> Option<Box<Build>> {
         let (center, radius) = (self.center, self.radius);
         let s = if self.ccw { radius } else { -radius };
-        let src = OrientedCircle::new(center, radius, self.ccw);
         let b = self.build.as_mut()?;
         let r = b.next;
         cands.clear();
@@ -231,8 +256,8 @@ impl TanList {
                     }
                     continue;
                 }
-                let dst = OrientedCircle::new(disc.center, disc.radius, to_ccw);
-                let Some(t) = tangent(&src, &dst) else {
+                let Some(t) = tangent_to((center, radius, s), cand, (disc.center, disc.radius, rb))
+                else {
                     continue;
                 };
                 // a clear segment has clear ends: drop tangents that start or end
@@ -268,22 +293,12 @@ impl TanList {
         let rooms = scene.ring_rooms(center, r, radius);
         if rooms.iter().all(|&x| x > 0.0) {
             for (w, word) in b.open.iter_mut().enumerate() {
-                let mut closed = 0u64;
-                if word.count_ones() > 16 {
-                    // many open: every bin of the word, without branches
-                    for j in 0..64 {
-                        let k = w * 64 + j;
-                        closed |= u64::from(b.cov.dist[k] < scene.exit_bound(&rooms, k)) << j;
-                    }
-                } else {
-                    let mut bits = *word;
-                    while bits != 0 {
-                        let j = bits.trailing_zeros() as usize;
-                        bits &= bits - 1;
-                        let k = w * 64 + j;
-                        closed |= u64::from(b.cov.dist[k] < scene.exit_bound(&rooms, k)) << j;
-                    }
+                if *word == 0 {
+                    continue;
                 }
+                // (a bin closed before that the walls set was marked then: a disc's
+                // block only lowers a bin's distance, below its wall distance)
+                let closed = scene.closed_in_word(&rooms, &b.cov.dist, w, *word);
                 *word &= !closed;
                 let mut bits = closed;
                 while bits != 0 {
@@ -360,7 +375,7 @@ impl TanList {
         };
         let mut best = f64::INFINITY;
         for off in 0..=2 * window {
-            let k = (gb + n - window + off) % n;
+            let k = scene.bins.wrap(gb + n - window + off);
             if b.open[k / 64] & (1u64 << (k % 64)) == 0 {
                 continue;
             }
@@ -376,8 +391,8 @@ impl TanList {
         best -= r * BIN_SLACK;
         let dmin = (rooms.iter().fold(f64::INFINITY, |m, &x| m.min(x)) - 1e-9).max(0.0);
         for (from, up) in [
-            ((gb + window + 1) % n, true),
-            ((gb + n - window - 1) % n, false),
+            (scene.bins.wrap(gb + window + 1), true),
+            (scene.bins.wrap(gb + n - window - 1), false),
         ] {
             if let Some(k) = next_bit(&b.open[..scene.bins.words()], from, up) {
                 let far = (c + scene.bins.mid[k] * dmin).dist(goal);

@@ -2,7 +2,7 @@
 //! grid, the shared bin tables and the identity of the environment it was built from), and the ring-by-ring
 //! visit of the discs around a source that feeds the tangent lists.
 
-use super::coverage::{next_bit, pseudo_direction, turned, BinTables, Coverage, Walls, BINS};
+use super::coverage::{next_bit, turned, BinTables, Coverage, Walls, BINS};
 use super::discs::{wrap_radius, Disc, DiscGrid, ABS_INFLATE, ABS_SHRINK, REL_INFLATE, REL_SHRINK};
 use crate::env::{Environment, Obstacle};
 use crate::geometry::Point;
@@ -395,20 +395,20 @@ impl Scene {
         };
         let mut k = 0usize;
         while k < n {
-            let p = (start + k) % n;
+            let p = self.bins.wrap(start + k);
             let Some(b) = next_bit(wanted, p, true) else {
                 break;
             };
-            k += (b + n - p) % n;
+            k += self.bins.wrap(b + n - p);
             if k >= n {
                 break;
             }
             let end = next_bit(unwanted, b, true).unwrap_or(start);
-            let run = (end + n - b) % n;
+            let run = self.bins.wrap(end + n - b);
             k += run;
             for piece in (0..run).step_by(n / 8) {
                 let len = (run - piece).min(n / 8);
-                self.wedge_spans(m, ((b + piece) % n, len), &sides, spans);
+                self.wedge_spans(m, (self.bins.wrap(b + piece), len), &sides, spans);
             }
         }
         spans.sort_unstable();
@@ -436,10 +436,11 @@ impl Scene {
         sides: &[(f64, f64, f64, i64, i64); 4],
         spans: &mut Vec<(u8, i64, i64)>,
     ) {
-        let (n, width, sz) = (self.bins.n, self.bins.width, self.grid.size);
-        let p0 = b as f64 * width - 1e-9;
-        let p1 = ((b + len) % n) as f64 * width + 1e-9;
-        let (u0, u1) = (pseudo_direction(p0), pseudo_direction(p1));
+        let sz = self.grid.size;
+        // the directions of pseudo-angle `b * width - 1e-9` and `(b + len) * width +
+        // 1e-9` (circularly)
+        let u0 = self.bins.wedge_from[b];
+        let u1 = self.bins.wedge_to[self.bins.wrap(b + len)];
         for (side, &(a, bb, off, first, last)) in sides.iter().enumerate() {
             if first > last {
                 continue;
@@ -520,21 +521,64 @@ impl Scene {
     /// positive: `c` inside), rounded down.
     #[inline]
     pub(super) fn exit_bound(&self, rooms: &[f64; 4], b: usize) -> f64 {
-        // plain comparisons, not `f64::min`/`max` (whose NaN rule costs branches and
-        // keeps the bins' loop from vectorising): every product here is positive or
-        // infinite (rooms > 0, the tables' entries positive or infinite), never NaN
-        let lt = |a: f64, b: f64| if a < b { a } else { b };
+        // only the two sides the bin's quadrant approaches: the other two times are
+        // infinite (`coverage::APPROACHED`)
+        let [s0, s1] = self.bins.word_sides(b / 64);
         let inv = &self.bins.inv;
-        let d = lt(
-            lt(rooms[0] * inv[0][b], rooms[1] * inv[1][b]),
-            lt(rooms[2] * inv[2][b], rooms[3] * inv[3][b]),
+        exit_of(rooms[s0] * inv[s0][b], rooms[s1] * inv[s1][b])
+    }
+
+    /// The bins of word `w` of `open` that the coverage `dist` closes before the
+    /// exit bound of the square whose sides are `rooms` away (all positive): bit `j`
+    /// when `dist[w * 64 + j] < self.exit_bound(rooms, w * 64 + j)`.
+    #[inline]
+    pub(super) fn closed_in_word(
+        &self,
+        rooms: &[f64; 4],
+        dist: &[f64],
+        w: usize,
+        open: u64,
+    ) -> u64 {
+        let [s0, s1] = self.bins.word_sides(w);
+        let (r0, r1) = (rooms[s0], rooms[s1]);
+        let range = w * 64..w * 64 + 64;
+        let (i0, i1) = (
+            &self.bins.inv[s0][range.clone()],
+            &self.bins.inv[s1][range.clone()],
         );
-        let d = d * (1.0 - 1e-12) - 1e-9;
-        if d > 0.0 {
-            d
+        let dist = &dist[range];
+        let mut closed = 0u64;
+        if open.count_ones() > 16 {
+            // many open: every bin of the word, without branches
+            for j in 0..64 {
+                closed |= u64::from(dist[j] < exit_of(r0 * i0[j], r1 * i1[j])) << j;
+            }
+            closed &= open;
         } else {
-            0.0
+            let mut bits = open;
+            while bits != 0 {
+                let j = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                closed |= u64::from(dist[j] < exit_of(r0 * i0[j], r1 * i1[j])) << j;
+            }
         }
+        closed
+    }
+}
+
+/// The exit bound of a bin from its two times to the sides it approaches, rounded
+/// down ([`Scene::exit_bound`]).
+#[inline]
+fn exit_of(t0: f64, t1: f64) -> f64 {
+    // plain comparisons, not `f64::min`/`max` (whose NaN rule costs branches and
+    // keeps the bins' loop from vectorising): every product here is positive or
+    // infinite (rooms > 0, the tables' entries positive or infinite), never NaN
+    let d = if t0 < t1 { t0 } else { t1 };
+    let d = d * (1.0 - 1e-12) - 1e-9;
+    if d > 0.0 {
+        d
+    } else {
+        0.0
     }
 }
 
