@@ -304,6 +304,53 @@ impl BinTables {
         }
     }
 
+    /// False only when no ray in a bin of `bits` can leave within `asin(x)` of
+    /// direction `vh` (unit), `x >= 0`: the bins a disc seen in direction `vh` blocks
+    /// ([`Coverage::block_dirs`] from `turned(vh, hi)` to `turned(vh, lo)`, `|lo|,
+    /// |hi| <= x`). The pseudo-angle turns no faster than the angle, and `asin(x) <=
+    /// x pi / 2`, so those bins lie within `1.6 x` of pseudo-angle (and a bin) of
+    /// `vh`'s.
+    #[inline]
+    pub(super) fn may_meet(&self, bits: &[u64; BINS / 64], vh: Point, x: f64) -> bool {
+        if !(x < 0.5) {
+            return true; // a wide block: not worth the test
+        }
+        let per = self.n as f64 * 0.25;
+        let c = pseudo_angle(vh) * per;
+        let half = (x * 1.6 + 1e-6) * per + 1.0;
+        // `c - half > -n`: the first bin taken circularly
+        let first = ((c - half).floor() + self.n as f64) as usize;
+        let last = ((c + half).ceil() + self.n as f64) as usize;
+        self.words_of(first, last - first + 1)
+            .any(|(w, mask)| bits[w] & mask != 0)
+    }
+
+    /// The bins `first, first + 1, ...` (`len` of them, at most `n`), taken
+    /// circularly, as `(word, mask)` of a bin set, in that order.
+    #[inline]
+    pub(super) fn words_of(
+        &self,
+        first: usize,
+        len: usize,
+    ) -> impl Iterator<Item = (usize, u64)> + '_ {
+        let (mut k, mut left) = (self.wrap(first), len);
+        std::iter::from_fn(move || {
+            if left == 0 {
+                return None;
+            }
+            let (w, j) = (k / 64, k % 64);
+            let take = (64 - j).min(left);
+            let mask = if take == 64 {
+                u64::MAX
+            } else {
+                ((1u64 << take) - 1) << j
+            };
+            left -= take;
+            k = self.wrap(k + take);
+            Some((w, mask))
+        })
+    }
+
     /// The bin `k` taken circularly (`n` is a power of two).
     #[inline]
     pub(super) fn wrap(&self, k: usize) -> usize {

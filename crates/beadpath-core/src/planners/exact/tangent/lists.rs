@@ -374,19 +374,21 @@ impl TanList {
             scene.bins.bin_of(v)
         };
         let mut best = f64::INFINITY;
-        for off in 0..=2 * window {
-            let k = scene.bins.wrap(gb + n - window + off);
-            if b.open[k / 64] & (1u64 << (k % 64)) == 0 {
-                continue;
+        // the open bins of the window, in order (the least does not depend on it)
+        for (w, mask) in scene.bins.words_of(gb + n - window, 2 * window + 1) {
+            let mut bits = b.open[w] & mask;
+            while bits != 0 {
+                let k = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let d = if inside {
+                    scene.exit_bound(&rooms, k)
+                } else {
+                    0.0
+                };
+                let u = scene.bins.mid[k];
+                let p = c - Point::new(-u.y, u.x) * s;
+                best = best.min(d * (1.0 - BIN_SLACK) + (p + u * d).dist(goal));
             }
-            let d = if inside {
-                scene.exit_bound(&rooms, k)
-            } else {
-                0.0
-            };
-            let u = scene.bins.mid[k];
-            let p = c - Point::new(-u.y, u.x) * s;
-            best = best.min(d * (1.0 - BIN_SLACK) + (p + u * d).dist(goal));
         }
         best -= r * BIN_SLACK;
         let dmin = (rooms.iter().fold(f64::INFINITY, |m, &x| m.min(x)) - 1e-9).max(0.0);

@@ -290,7 +290,14 @@ impl Scene {
                 if disc.block > 0.0 {
                     let lo = ((-disc.block - s) * inv_d).max(-1.0);
                     let hi = ((disc.block - s) * inv_d).min(1.0);
-                    if lo < hi {
+                    // a disc that can block no wanted bin is not marked: the bins
+                    // closed before this ring are set nearer than it blocks (see
+                    // `Scene::ring_rooms`), so marking them would change nothing
+                    let meets = !self.sectors
+                        || self
+                            .bins
+                            .may_meet(wanted, vh, (disc.block + s.abs()) * inv_d);
+                    if lo < hi && meets {
                         cov.block_dirs(turned(vh, hi), turned(vh, lo), d, k);
                     }
                 }
@@ -411,7 +418,9 @@ impl Scene {
                 self.wedge_spans(m, (self.bins.wrap(b + piece), len), &sides, spans);
             }
         }
-        spans.sort_unstable();
+        // by side and first cell (the merge below does not depend on the order of
+        // runs that start at the same cell)
+        spans.sort_unstable_by_key(|&(side, lo, _)| (side, lo));
         let mut w = 0;
         for q in 0..spans.len() {
             if w > 0 && spans[w - 1].0 == spans[q].0 && spans[q].1 <= spans[w - 1].2 + 1 {
