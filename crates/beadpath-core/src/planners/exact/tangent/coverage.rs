@@ -304,27 +304,6 @@ impl BinTables {
         }
     }
 
-    /// False only when no ray in a bin of `bits` can leave within `asin(x)` of
-    /// direction `vh` (unit), `x >= 0`: the bins a disc seen in direction `vh` blocks
-    /// ([`Coverage::block_dirs`] from `turned(vh, hi)` to `turned(vh, lo)`, `|lo|,
-    /// |hi| <= x`). The pseudo-angle turns no faster than the angle, and `asin(x) <=
-    /// x pi / 2`, so those bins lie within `1.6 x` of pseudo-angle (and a bin) of
-    /// `vh`'s.
-    #[inline]
-    pub(super) fn may_meet(&self, bits: &[u64; BINS / 64], vh: Point, x: f64) -> bool {
-        if !(x < 0.5) {
-            return true; // a wide block: not worth the test
-        }
-        let per = self.n as f64 * 0.25;
-        let c = pseudo_angle(vh) * per;
-        let half = (x * 1.6 + 1e-6) * per + 1.0;
-        // `c - half > -n`: the first bin taken circularly
-        let first = ((c - half).floor() + self.n as f64) as usize;
-        let last = ((c + half).ceil() + self.n as f64) as usize;
-        self.words_of(first, last - first + 1)
-            .any(|(w, mask)| bits[w] & mask != 0)
-    }
-
     /// The bins `first, first + 1, ...` (`len` of them, at most `n`), taken
     /// circularly, as `(word, mask)` of a bin set, in that order.
     #[inline]

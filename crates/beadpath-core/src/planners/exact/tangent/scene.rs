@@ -290,14 +290,7 @@ impl Scene {
                 if disc.block > 0.0 {
                     let lo = ((-disc.block - s) * inv_d).max(-1.0);
                     let hi = ((disc.block - s) * inv_d).min(1.0);
-                    // a disc that can block no wanted bin is not marked: the bins
-                    // closed before this ring are set nearer than it blocks (see
-                    // `Scene::ring_rooms`), so marking them would change nothing
-                    let meets = !self.sectors
-                        || self
-                            .bins
-                            .may_meet(wanted, vh, (disc.block + s.abs()) * inv_d);
-                    if lo < hi && meets {
+                    if lo < hi {
                         cov.block_dirs(turned(vh, hi), turned(vh, lo), d, k);
                     }
                 }
@@ -558,9 +551,17 @@ impl Scene {
         let dist = &dist[range];
         let mut closed = 0u64;
         if open.count_ones() > 16 {
-            // many open: every bin of the word, without branches
-            for j in 0..64 {
-                closed |= u64::from(dist[j] < exit_of(r0 * i0[j], r1 * i1[j])) << j;
+            // many open: every bin of the word, without branches (a loop the compiler
+            // vectorises: one byte per bin, then eight bytes to eight bits at a time)
+            let mut flags = [0u8; 64];
+            for (j, f) in flags.iter_mut().enumerate() {
+                *f = u8::from(dist[j] < exit_of(r0 * i0[j], r1 * i1[j]));
+            }
+            for (c, bytes) in flags.chunks_exact(8).enumerate() {
+                let x = u64::from_le_bytes(bytes.try_into().unwrap_or_default());
+                // byte i (0 or 1) to bit i: the product gathers the bytes' low bits in
+                // its top byte
+                closed |= (x.wrapping_mul(0x0102_0408_1020_4080) >> 56) << (8 * c);
             }
             closed &= open;
         } else {
