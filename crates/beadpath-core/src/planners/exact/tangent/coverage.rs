@@ -164,7 +164,7 @@ impl Coverage {
         // directions and infinite for the others
         let room = [c.x + r, width - c.x + r, c.y + r, height - c.y + r].map(|x| x.max(1e-300));
         let dist = (0..bins.n)
-            .map(|k| Self::wall_dist(&bins.walls, &room, k))
+            .map(|k| Self::wall_dist(&bins.walls, &room, k, bins.n))
             .collect();
         Self {
             dist,
@@ -177,17 +177,16 @@ impl Coverage {
         }
     }
 
-    /// The wall distance of bin `k`.
+    /// The wall distance of bin `k` of `n`.
     #[inline]
-    pub(super) fn wall_dist(walls: &Walls, room: &[f64; 4], k: usize) -> f64 {
-        // plain comparisons, not `f64::min` (its NaN rule costs branches): every room
-        // is positive (at least 1e-300) and every table entry positive or infinite, so
-        // no product is NaN
-        let lt = |a: f64, b: f64| if a < b { a } else { b };
-        let m = lt(
-            lt(room[0] * walls.inv[0][k], room[1] * walls.inv[1][k]),
-            lt(room[2] * walls.inv[2][k], room[3] * walls.inv[3][k]),
-        );
+    pub(super) fn wall_dist(walls: &Walls, room: &[f64; 4], k: usize, n: usize) -> f64 {
+        // only the two walls the bin's quadrant approaches: the other two times are
+        // infinite ([`APPROACHED`]). Plain comparisons, not `f64::min` (its NaN rule
+        // costs branches): every room is positive (at least 1e-300) and every table
+        // entry positive or infinite, so no product is NaN
+        let [s0, s1] = APPROACHED[quadrant(k, n)];
+        let (t0, t1) = (room[s0] * walls.inv[s0][k], room[s1] * walls.inv[s1][k]);
+        let m = if t0 < t1 { t0 } else { t1 };
         m + 1e-9
     }
 
@@ -198,7 +197,7 @@ impl Coverage {
     #[inline]
     pub(super) fn by_wall(&self, walls: &Walls, k: usize) -> bool {
         let d = self.dist[k];
-        d >= self.room_min && d == Self::wall_dist(walls, &self.room, k)
+        d >= self.room_min && d == Self::wall_dist(walls, &self.room, k, self.n)
     }
 
     pub(super) fn max(&self) -> f64 {
@@ -265,10 +264,18 @@ pub(super) struct BinTables {
     pub(super) wedge_to: [Point; BINS],
 }
 
-/// The two sides (indices into [`BinTables::inv`] and the rooms of a square: `-x`,
-/// `+x`, `-y`, `+y`) that the directions of a quadrant of pseudo-angle approach; the
-/// other two entries of every bin of the quadrant are infinite (a bin lies in one
-/// quadrant: its directions do not approach them), so they never set a least time.
+/// The quadrant of pseudo-angle (0 to 3) of bin `k` of `n` (a power of two, at least 4).
+#[inline]
+pub(super) fn quadrant(k: usize, n: usize) -> usize {
+    (k >> (n.trailing_zeros() - 2)) & 3
+}
+
+/// The two sides (indices into [`BinTables::inv`], [`Walls::inv`] and the rooms of a
+/// square or a disc: `-x`, `+x`, `-y`, `+y`) that the directions of a quadrant of
+/// pseudo-angle approach; the other two entries of every bin of the quadrant are
+/// infinite (a bin lies in one quadrant: its directions do not approach them), so
+/// they never set a least time, and a least over the two is the least over the four
+/// bit for bit.
 pub(super) const APPROACHED: [[usize; 2]; 4] = [[1, 3], [0, 3], [0, 2], [1, 2]];
 
 impl BinTables {
@@ -340,7 +347,7 @@ impl BinTables {
     /// quadrant holds a whole number of words.
     #[inline]
     pub(super) fn word_sides(&self, w: usize) -> [usize; 2] {
-        APPROACHED[(w * 64 * 4 / self.n) & 3]
+        APPROACHED[quadrant(w * 64, self.n)]
     }
 
     /// The tables of `n` bins ([`FEW_BINS`] or [`BINS`]).
@@ -440,6 +447,42 @@ mod tests {
         assert_eq!(next_bit(&bits, 2, false), Some(200));
         assert_eq!(next_bit(&bits, 255, false), Some(200));
         assert_eq!(next_bit(&bits, 199, false), Some(64));
+    }
+
+    #[test]
+    fn approached_sides_hold_every_finite_time() {
+        // the two sides of a bin's quadrant hold its only finite entries, in both
+        // tables and for both bin counts; and the wall distance from them is the least
+        // over the four walls bit for bit
+        let mut rng = Rng(11);
+        for n in [FEW_BINS, BINS] {
+            let bins = BinTables::of(n);
+            for k in 0..n {
+                let sides = APPROACHED[quadrant(k, n)];
+                assert_eq!(sides, bins.word_sides(k / 64), "bin {k} of {n}");
+                for side in (0..4).filter(|x| !sides.contains(x)) {
+                    assert_eq!(bins.inv[side][k], f64::INFINITY, "bin {k} of {n}");
+                    assert_eq!(bins.walls.inv[side][k], f64::INFINITY, "bin {k} of {n}");
+                }
+            }
+            for _ in 0..200 {
+                let room: [f64; 4] = std::array::from_fn(|_| {
+                    if rng.unit() < 0.1 {
+                        1e-300
+                    } else {
+                        rng.range(0.0, 5e4)
+                    }
+                });
+                for k in 0..n {
+                    let four = (0..4)
+                        .map(|s| room[s] * bins.walls.inv[s][k])
+                        .fold(f64::INFINITY, f64::min)
+                        + 1e-9;
+                    let two = Coverage::wall_dist(&bins.walls, &room, k, n);
+                    assert_eq!(two.to_bits(), four.to_bits(), "bin {k} of {n}, {room:?}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -756,6 +756,55 @@ mod tests {
     }
 
     #[test]
+    fn tangent_from_the_ring_visit_is_bitangent_bit_for_bit() {
+        // every sense pair, points and circles, near-tangent and far discs: the same
+        // segment (or none) as `bitangent::tangent` from the centres
+        use super::super::bitangent::{tangent, OrientedCircle};
+        let mut rng = Rng(29);
+        let mut some = 0;
+        for i in 0..20_000 {
+            let a = Point::new(rng.range(-1e3, 1e3), rng.range(-1e3, 1e3));
+            let b = a + Point::from_angle(rng.range(-3.2, 3.2)) * rng.range(1e-3, 3e3);
+            let ra = if i % 5 == 0 {
+                0.0
+            } else {
+                rng.range(0.0, 50.0)
+            };
+            let rb = if i % 7 == 0 {
+                1e-10
+            } else {
+                rng.range(0.0, 50.0)
+            };
+            let (ccw, to_ccw) = (rng.unit() < 0.5, rng.unit() < 0.5);
+            let v = b - a;
+            let d = v.norm();
+            let inv_d = 1.0 / d;
+            let cand = Cand {
+                disc: 0,
+                vh: v * inv_d,
+                d,
+                inv_d,
+            };
+            let (s, sb) = (if ccw { ra } else { -ra }, if to_ccw { rb } else { -rb });
+            let mine = tangent_to((a, ra, s), &cand, (b, rb, sb));
+            let theirs = tangent(
+                &OrientedCircle::new(a, ra, ccw),
+                &OrientedCircle::new(b, rb, to_ccw),
+            );
+            let bits = |t: Option<TangentSegment>| {
+                t.map(|t| [t.from.x, t.from.y, t.to.x, t.to.y].map(f64::to_bits))
+            };
+            assert_eq!(
+                bits(mine),
+                bits(theirs),
+                "{a:?} {ra} {ccw} {b:?} {rb} {to_ccw}"
+            );
+            some += usize::from(mine.is_some());
+        }
+        assert!(some > 10_000, "{some}");
+    }
+
+    #[test]
     fn continuation_bound_is_a_lower_bound() {
         // every tangent a list gains after `bound` was taken costs at least the
         // bound (length + distance from its end to the goal), on every stage

@@ -744,3 +744,74 @@ impl Zone {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::{random_scene, SplitMix64 as Rng};
+
+    /// The exit bound as the least over the four sides (the form before the two
+    /// approached sides, `coverage::APPROACHED`).
+    fn exit_bound_of_four(scene: &Scene, rooms: &[f64; 4], b: usize) -> f64 {
+        let inv = &scene.bins.inv;
+        let d = (0..4)
+            .map(|s| rooms[s] * inv[s][b])
+            .fold(f64::INFINITY, f64::min);
+        (d * (1.0 - 1e-12) - 1e-9).max(0.0)
+    }
+
+    #[test]
+    fn exit_bounds_and_closed_bins_are_those_of_the_four_sides() {
+        // on small sites (256 bins) and large ones (1,024), from sources and rings
+        // at random: the same bound bit for bit, and the same bins closed whether a
+        // word holds many open bins (every bin tested) or few (one by one)
+        let mut rng = Rng(17);
+        let mut closed = 0;
+        for (w, n, c) in [(200.0, 40, 5.0), (6400.0, 4096, 20.0)] {
+            let env = random_scene(&mut rng, w, n, c, false);
+            let sc = Scene::build(&env, 0.0);
+            for _ in 0..60 {
+                let center = Point::new(rng.range(0.0, w), rng.range(0.0, w));
+                let r = (rng.unit() * 12.0) as usize;
+                let rooms = sc.ring_rooms(center, r, rng.range(0.0, 30.0));
+                if !rooms.iter().all(|&x| x > 0.0) {
+                    continue;
+                }
+                let dist: Vec<f64> = (0..BINS)
+                    .map(|k| {
+                        let e = exit_bound_of_four(&sc, &rooms, k);
+                        // near the bound, either side of it, or exactly on it
+                        match (rng.unit() * 4.0) as u8 {
+                            0 => e,
+                            1 => e * (1.0 - 1e-15),
+                            2 => rng.range(0.0, 2.0 * e + 1.0),
+                            _ => f64::INFINITY,
+                        }
+                    })
+                    .collect();
+                for k in 0..sc.bins.n {
+                    let (two, four) =
+                        (sc.exit_bound(&rooms, k), exit_bound_of_four(&sc, &rooms, k));
+                    assert_eq!(two.to_bits(), four.to_bits(), "bin {k}");
+                }
+                for word in 0..sc.bins.words() {
+                    for open in [
+                        u64::MAX,
+                        rng.next_u64(),
+                        rng.next_u64() & rng.next_u64() & rng.next_u64(),
+                    ] {
+                        let want = (0..64)
+                            .filter(|&j| open >> j & 1 == 1)
+                            .filter(|&j| {
+                                dist[word * 64 + j] < exit_bound_of_four(&sc, &rooms, word * 64 + j)
+                            })
+                            .fold(0u64, |m, j| m | 1 << j);
+                        assert_eq!(sc.closed_in_word(&rooms, &dist, word, open), want);
+                        closed += want.count_ones();
+                    }
+                }
+            }
+        }
+        assert!(closed > 10_000, "{closed}");
+    }
+}
