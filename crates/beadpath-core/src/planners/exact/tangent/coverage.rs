@@ -163,9 +163,22 @@ impl Coverage {
         // a room of 0 (a disc beyond the edge) stays 0 for the approaching
         // directions and infinite for the others
         let room = [c.x + r, width - c.x + r, c.y + r, height - c.y + r].map(|x| x.max(1e-300));
-        let dist = (0..bins.n)
-            .map(|k| Self::wall_dist(&bins.walls, &room, k, bins.n))
-            .collect();
+        // quadrant by quadrant, each from its two walls (a loop the compiler
+        // vectorises; the same values as `wall_dist`)
+        let quarter = bins.n / 4;
+        let mut dist = vec![0.0; bins.n].into_boxed_slice();
+        for (q, out) in dist.chunks_exact_mut(quarter).enumerate() {
+            let [s0, s1] = APPROACHED[q];
+            let range = q * quarter..(q + 1) * quarter;
+            let (i0, i1) = (
+                &bins.walls.inv[s0][range.clone()],
+                &bins.walls.inv[s1][range],
+            );
+            for ((d, &a), &b) in out.iter_mut().zip(i0).zip(i1) {
+                let (t0, t1) = (room[s0] * a, room[s1] * b);
+                *d = (if t0 < t1 { t0 } else { t1 }) + 1e-9;
+            }
+        }
         Self {
             dist,
             n: bins.n,
@@ -473,13 +486,28 @@ mod tests {
                         rng.range(0.0, 5e4)
                     }
                 });
+                // a disc's wall coverage, from the walls of a workspace around it
+                let (c, r) = (
+                    Point::new(rng.range(0.0, 5e4), rng.range(0.0, 5e4)),
+                    rng.range(0.0, 30.0),
+                );
+                let (w, h) = (c.x + rng.range(0.0, 5e4), c.y + rng.range(0.0, 5e4));
+                let cov = Coverage::walls(bins, (c, r), (w, h), false);
                 for k in 0..n {
-                    let four = (0..4)
-                        .map(|s| room[s] * bins.walls.inv[s][k])
-                        .fold(f64::INFINITY, f64::min)
-                        + 1e-9;
+                    let four = |room: &[f64; 4]| {
+                        (0..4)
+                            .map(|s| room[s] * bins.walls.inv[s][k])
+                            .fold(f64::INFINITY, f64::min)
+                            + 1e-9
+                    };
                     let two = Coverage::wall_dist(&bins.walls, &room, k, n);
-                    assert_eq!(two.to_bits(), four.to_bits(), "bin {k} of {n}, {room:?}");
+                    assert_eq!(
+                        two.to_bits(),
+                        four(&room).to_bits(),
+                        "bin {k} of {n}, {room:?}"
+                    );
+                    let at = four(&cov.room).to_bits();
+                    assert_eq!(cov.dist[k].to_bits(), at, "bin {k} of {n}, {c:?} {r}");
                 }
             }
         }
