@@ -163,22 +163,9 @@ impl Coverage {
         // a room of 0 (a disc beyond the edge) stays 0 for the approaching
         // directions and infinite for the others
         let room = [c.x + r, width - c.x + r, c.y + r, height - c.y + r].map(|x| x.max(1e-300));
-        // quadrant by quadrant, each from its two walls (a loop the compiler
-        // vectorises; the same values as `wall_dist`)
-        let quarter = bins.n / 4;
-        let mut dist = vec![0.0; bins.n].into_boxed_slice();
-        for (q, out) in dist.chunks_exact_mut(quarter).enumerate() {
-            let [s0, s1] = APPROACHED[q];
-            let range = q * quarter..(q + 1) * quarter;
-            let (i0, i1) = (
-                &bins.walls.inv[s0][range.clone()],
-                &bins.walls.inv[s1][range],
-            );
-            for ((d, &a), &b) in out.iter_mut().zip(i0).zip(i1) {
-                let (t0, t1) = (room[s0] * a, room[s1] * b);
-                *d = (if t0 < t1 { t0 } else { t1 }) + 1e-9;
-            }
-        }
+        let dist = (0..bins.n)
+            .map(|k| Self::wall_dist(&bins.walls, &room, k))
+            .collect();
         Self {
             dist,
             n: bins.n,
@@ -190,16 +177,17 @@ impl Coverage {
         }
     }
 
-    /// The wall distance of bin `k` of `n`.
+    /// The wall distance of bin `k`.
     #[inline]
-    pub(super) fn wall_dist(walls: &Walls, room: &[f64; 4], k: usize, n: usize) -> f64 {
-        // only the two walls the bin's quadrant approaches: the other two times are
-        // infinite ([`APPROACHED`]). Plain comparisons, not `f64::min` (its NaN rule
-        // costs branches): every room is positive (at least 1e-300) and every table
-        // entry positive or infinite, so no product is NaN
-        let [s0, s1] = APPROACHED[quadrant(k, n)];
-        let (t0, t1) = (room[s0] * walls.inv[s0][k], room[s1] * walls.inv[s1][k]);
-        let m = if t0 < t1 { t0 } else { t1 };
+    pub(super) fn wall_dist(walls: &Walls, room: &[f64; 4], k: usize) -> f64 {
+        // plain comparisons, not `f64::min` (its NaN rule costs branches): every room
+        // is positive (at least 1e-300) and every table entry positive or infinite, so
+        // no product is NaN
+        let lt = |a: f64, b: f64| if a < b { a } else { b };
+        let m = lt(
+            lt(room[0] * walls.inv[0][k], room[1] * walls.inv[1][k]),
+            lt(room[2] * walls.inv[2][k], room[3] * walls.inv[3][k]),
+        );
         m + 1e-9
     }
 
@@ -210,7 +198,7 @@ impl Coverage {
     #[inline]
     pub(super) fn by_wall(&self, walls: &Walls, k: usize) -> bool {
         let d = self.dist[k];
-        d >= self.room_min && d == Self::wall_dist(walls, &self.room, k, self.n)
+        d >= self.room_min && d == Self::wall_dist(walls, &self.room, k)
     }
 
     pub(super) fn max(&self) -> f64 {
@@ -283,8 +271,8 @@ pub(super) fn quadrant(k: usize, n: usize) -> usize {
     (k >> (n.trailing_zeros() - 2)) & 3
 }
 
-/// The two sides (indices into [`BinTables::inv`], [`Walls::inv`] and the rooms of a
-/// square or a disc: `-x`, `+x`, `-y`, `+y`) that the directions of a quadrant of
+/// The two sides (indices into [`BinTables::inv`] and the rooms of a square: `-x`,
+/// `+x`, `-y`, `+y`) that the directions of a quadrant of
 /// pseudo-angle approach; the other two entries of every bin of the quadrant are
 /// infinite (a bin lies in one quadrant: its directions do not approach them), so
 /// they never set a least time, and a least over the two is the least over the four
@@ -465,9 +453,7 @@ mod tests {
     #[test]
     fn approached_sides_hold_every_finite_time() {
         // the two sides of a bin's quadrant hold its only finite entries, in both
-        // tables and for both bin counts; and the wall distance from them is the least
-        // over the four walls bit for bit
-        let mut rng = Rng(11);
+        // tables and for both bin counts
         for n in [FEW_BINS, BINS] {
             let bins = BinTables::of(n);
             for k in 0..n {
@@ -476,38 +462,6 @@ mod tests {
                 for side in (0..4).filter(|x| !sides.contains(x)) {
                     assert_eq!(bins.inv[side][k], f64::INFINITY, "bin {k} of {n}");
                     assert_eq!(bins.walls.inv[side][k], f64::INFINITY, "bin {k} of {n}");
-                }
-            }
-            for _ in 0..200 {
-                let room: [f64; 4] = std::array::from_fn(|_| {
-                    if rng.unit() < 0.1 {
-                        1e-300
-                    } else {
-                        rng.range(0.0, 5e4)
-                    }
-                });
-                // a disc's wall coverage, from the walls of a workspace around it
-                let (c, r) = (
-                    Point::new(rng.range(0.0, 5e4), rng.range(0.0, 5e4)),
-                    rng.range(0.0, 30.0),
-                );
-                let (w, h) = (c.x + rng.range(0.0, 5e4), c.y + rng.range(0.0, 5e4));
-                let cov = Coverage::walls(bins, (c, r), (w, h), false);
-                for k in 0..n {
-                    let four = |room: &[f64; 4]| {
-                        (0..4)
-                            .map(|s| room[s] * bins.walls.inv[s][k])
-                            .fold(f64::INFINITY, f64::min)
-                            + 1e-9
-                    };
-                    let two = Coverage::wall_dist(&bins.walls, &room, k, n);
-                    assert_eq!(
-                        two.to_bits(),
-                        four(&room).to_bits(),
-                        "bin {k} of {n}, {room:?}"
-                    );
-                    let at = four(&cov.room).to_bits();
-                    assert_eq!(cov.dist[k].to_bits(), at, "bin {k} of {n}, {c:?} {r}");
                 }
             }
         }
