@@ -2,7 +2,7 @@
 //! far as the search needs, with the lower bound on the cost of the tangents still
 //! missing; and the cache that keeps each disc's lists across the legs of a structure.
 
-use super::bitangent::{tangent, OrientedCircle};
+use super::bitangent::TangentSegment;
 use super::coverage::{next_bit, Coverage, BINS, BIN_SLACK};
 use super::scene::{Cand, Changed, Scene};
 use super::search::NONE;
@@ -137,6 +137,32 @@ fn contact(
     Some((tan, judged))
 }
 
+/// [`tangent`] from the circle `(center, radius)` of signed radius `s` to the disc of
+/// `cand` (`center`, `radius`, signed radius `rb`), the same segment bit for bit from
+/// the centre distance and direction the ring visit already took (`tangent` takes them
+/// again from the centres, by the same operations).
+#[inline]
+fn tangent_to(
+    (center, radius, s): (Point, f64, f64),
+    cand: &Cand,
+    (to, rb_abs, rb): (Point, f64, f64),
+) -> Option<TangentSegment> {
+    let k = (rb - s) / cand.d;
+    if k.abs() >= 1.0 {
+        return None;
+    }
+    let vh = cand.vh;
+    let vp = Point::new(-vh.y, vh.x);
+    let l = vh * k + vp * (1.0 - k * k).sqrt();
+    let from = if radius == 0.0 {
+        center
+    } else {
+        center - l * s
+    };
+    let to = if rb_abs == 0.0 { to } else { to - l * rb };
+    Some(TangentSegment { from, to })
+}
+
 impl TanList {
     pub(super) fn new(scene: &Scene, (center, radius, ccw): (Point, f64, bool), skip: u32) -> Self {
         // the start's list (no disc of its own) keeps the blockers of its rays, for
@@ -182,7 +208,6 @@ impl TanList {
     ) -> Option<Box<Build>> {
         let (center, radius) = (self.center, self.radius);
         let s = if self.ccw { radius } else { -radius };
-        let src = OrientedCircle::new(center, radius, self.ccw);
         let b = self.build.as_mut()?;
         let r = b.next;
         cands.clear();
@@ -231,8 +256,8 @@ impl TanList {
                     }
                     continue;
                 }
-                let dst = OrientedCircle::new(disc.center, disc.radius, to_ccw);
-                let Some(t) = tangent(&src, &dst) else {
+                let Some(t) = tangent_to((center, radius, s), cand, (disc.center, disc.radius, rb))
+                else {
                     continue;
                 };
                 // a clear segment has clear ends: drop tangents that start or end
@@ -268,22 +293,12 @@ impl TanList {
         let rooms = scene.ring_rooms(center, r, radius);
         if rooms.iter().all(|&x| x > 0.0) {
             for (w, word) in b.open.iter_mut().enumerate() {
-                let mut closed = 0u64;
-                if word.count_ones() > 16 {
-                    // many open: every bin of the word, without branches
-                    for j in 0..64 {
-                        let k = w * 64 + j;
-                        closed |= u64::from(b.cov.dist[k] < scene.exit_bound(&rooms, k)) << j;
-                    }
-                } else {
-                    let mut bits = *word;
-                    while bits != 0 {
-                        let j = bits.trailing_zeros() as usize;
-                        bits &= bits - 1;
-                        let k = w * 64 + j;
-                        closed |= u64::from(b.cov.dist[k] < scene.exit_bound(&rooms, k)) << j;
-                    }
+                if *word == 0 {
+                    continue;
                 }
+                // (a bin closed before that the walls set was marked then: a disc's
+                // block only lowers a bin's distance, below its wall distance)
+                let closed = scene.closed_in_word(&rooms, &b.cov.dist, w, *word);
                 *word &= !closed;
                 let mut bits = closed;
                 while bits != 0 {
@@ -359,25 +374,27 @@ impl TanList {
             scene.bins.bin_of(v)
         };
         let mut best = f64::INFINITY;
-        for off in 0..=2 * window {
-            let k = (gb + n - window + off) % n;
-            if b.open[k / 64] & (1u64 << (k % 64)) == 0 {
-                continue;
+        // the open bins of the window, in order (the least does not depend on it)
+        for (w, mask) in scene.bins.words_of(gb + n - window, 2 * window + 1) {
+            let mut bits = b.open[w] & mask;
+            while bits != 0 {
+                let k = w * 64 + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                let d = if inside {
+                    scene.exit_bound(&rooms, k)
+                } else {
+                    0.0
+                };
+                let u = scene.bins.mid[k];
+                let p = c - Point::new(-u.y, u.x) * s;
+                best = best.min(d * (1.0 - BIN_SLACK) + (p + u * d).dist(goal));
             }
-            let d = if inside {
-                scene.exit_bound(&rooms, k)
-            } else {
-                0.0
-            };
-            let u = scene.bins.mid[k];
-            let p = c - Point::new(-u.y, u.x) * s;
-            best = best.min(d * (1.0 - BIN_SLACK) + (p + u * d).dist(goal));
         }
         best -= r * BIN_SLACK;
         let dmin = (rooms.iter().fold(f64::INFINITY, |m, &x| m.min(x)) - 1e-9).max(0.0);
         for (from, up) in [
-            ((gb + window + 1) % n, true),
-            ((gb + n - window - 1) % n, false),
+            (scene.bins.wrap(gb + window + 1), true),
+            (scene.bins.wrap(gb + n - window - 1), false),
         ] {
             if let Some(k) = next_bit(&b.open[..scene.bins.words()], from, up) {
                 let far = (c + scene.bins.mid[k] * dmin).dist(goal);
@@ -736,6 +753,55 @@ mod tests {
             lists > 150 && sectored > 50,
             "{lists} lists, {sectored} by sectors"
         );
+    }
+
+    #[test]
+    fn tangent_from_the_ring_visit_is_bitangent_bit_for_bit() {
+        // every sense pair, points and circles, near-tangent and far discs: the same
+        // segment (or none) as `bitangent::tangent` from the centres
+        use super::super::bitangent::{tangent, OrientedCircle};
+        let mut rng = Rng(29);
+        let mut some = 0;
+        for i in 0..20_000 {
+            let a = Point::new(rng.range(-1e3, 1e3), rng.range(-1e3, 1e3));
+            let b = a + Point::from_angle(rng.range(-3.2, 3.2)) * rng.range(1e-3, 3e3);
+            let ra = if i % 5 == 0 {
+                0.0
+            } else {
+                rng.range(0.0, 50.0)
+            };
+            let rb = if i % 7 == 0 {
+                1e-10
+            } else {
+                rng.range(0.0, 50.0)
+            };
+            let (ccw, to_ccw) = (rng.unit() < 0.5, rng.unit() < 0.5);
+            let v = b - a;
+            let d = v.norm();
+            let inv_d = 1.0 / d;
+            let cand = Cand {
+                disc: 0,
+                vh: v * inv_d,
+                d,
+                inv_d,
+            };
+            let (s, sb) = (if ccw { ra } else { -ra }, if to_ccw { rb } else { -rb });
+            let mine = tangent_to((a, ra, s), &cand, (b, rb, sb));
+            let theirs = tangent(
+                &OrientedCircle::new(a, ra, ccw),
+                &OrientedCircle::new(b, rb, to_ccw),
+            );
+            let bits = |t: Option<TangentSegment>| {
+                t.map(|t| [t.from.x, t.from.y, t.to.x, t.to.y].map(f64::to_bits))
+            };
+            assert_eq!(
+                bits(mine),
+                bits(theirs),
+                "{a:?} {ra} {ccw} {b:?} {rb} {to_ccw}"
+            );
+            some += usize::from(mine.is_some());
+        }
+        assert!(some > 10_000, "{some}");
     }
 
     #[test]

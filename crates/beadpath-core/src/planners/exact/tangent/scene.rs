@@ -2,7 +2,7 @@
 //! grid, the shared bin tables and the identity of the environment it was built from), and the ring-by-ring
 //! visit of the discs around a source that feeds the tangent lists.
 
-use super::coverage::{next_bit, pseudo_direction, turned, BinTables, Coverage, Walls, BINS};
+use super::coverage::{next_bit, turned, BinTables, Coverage, Walls, BINS};
 use super::discs::{wrap_radius, Disc, DiscGrid, ABS_INFLATE, ABS_SHRINK, REL_INFLATE, REL_SHRINK};
 use crate::env::{Environment, Obstacle};
 use crate::geometry::Point;
@@ -395,23 +395,25 @@ impl Scene {
         };
         let mut k = 0usize;
         while k < n {
-            let p = (start + k) % n;
+            let p = self.bins.wrap(start + k);
             let Some(b) = next_bit(wanted, p, true) else {
                 break;
             };
-            k += (b + n - p) % n;
+            k += self.bins.wrap(b + n - p);
             if k >= n {
                 break;
             }
             let end = next_bit(unwanted, b, true).unwrap_or(start);
-            let run = (end + n - b) % n;
+            let run = self.bins.wrap(end + n - b);
             k += run;
             for piece in (0..run).step_by(n / 8) {
                 let len = (run - piece).min(n / 8);
-                self.wedge_spans(m, ((b + piece) % n, len), &sides, spans);
+                self.wedge_spans(m, (self.bins.wrap(b + piece), len), &sides, spans);
             }
         }
-        spans.sort_unstable();
+        // by side and first cell (the merge below does not depend on the order of
+        // runs that start at the same cell)
+        spans.sort_unstable_by_key(|&(side, lo, _)| (side, lo));
         let mut w = 0;
         for q in 0..spans.len() {
             if w > 0 && spans[w - 1].0 == spans[q].0 && spans[q].1 <= spans[w - 1].2 + 1 {
@@ -436,10 +438,11 @@ impl Scene {
         sides: &[(f64, f64, f64, i64, i64); 4],
         spans: &mut Vec<(u8, i64, i64)>,
     ) {
-        let (n, width, sz) = (self.bins.n, self.bins.width, self.grid.size);
-        let p0 = b as f64 * width - 1e-9;
-        let p1 = ((b + len) % n) as f64 * width + 1e-9;
-        let (u0, u1) = (pseudo_direction(p0), pseudo_direction(p1));
+        let sz = self.grid.size;
+        // the directions of pseudo-angle `b * width - 1e-9` and `(b + len) * width +
+        // 1e-9` (circularly)
+        let u0 = self.bins.wedge_from[b];
+        let u1 = self.bins.wedge_to[self.bins.wrap(b + len)];
         for (side, &(a, bb, off, first, last)) in sides.iter().enumerate() {
             if first > last {
                 continue;
@@ -520,21 +523,72 @@ impl Scene {
     /// positive: `c` inside), rounded down.
     #[inline]
     pub(super) fn exit_bound(&self, rooms: &[f64; 4], b: usize) -> f64 {
-        // plain comparisons, not `f64::min`/`max` (whose NaN rule costs branches and
-        // keeps the bins' loop from vectorising): every product here is positive or
-        // infinite (rooms > 0, the tables' entries positive or infinite), never NaN
-        let lt = |a: f64, b: f64| if a < b { a } else { b };
+        // only the two sides the bin's quadrant approaches: the other two times are
+        // infinite (`coverage::APPROACHED`)
+        let [s0, s1] = self.bins.word_sides(b / 64);
         let inv = &self.bins.inv;
-        let d = lt(
-            lt(rooms[0] * inv[0][b], rooms[1] * inv[1][b]),
-            lt(rooms[2] * inv[2][b], rooms[3] * inv[3][b]),
+        exit_of(rooms[s0] * inv[s0][b], rooms[s1] * inv[s1][b])
+    }
+
+    /// The bins of word `w` of `open` that the coverage `dist` closes before the
+    /// exit bound of the square whose sides are `rooms` away (all positive): bit `j`
+    /// when `dist[w * 64 + j] < self.exit_bound(rooms, w * 64 + j)`.
+    #[inline]
+    pub(super) fn closed_in_word(
+        &self,
+        rooms: &[f64; 4],
+        dist: &[f64],
+        w: usize,
+        open: u64,
+    ) -> u64 {
+        let [s0, s1] = self.bins.word_sides(w);
+        let (r0, r1) = (rooms[s0], rooms[s1]);
+        let range = w * 64..w * 64 + 64;
+        let (i0, i1) = (
+            &self.bins.inv[s0][range.clone()],
+            &self.bins.inv[s1][range.clone()],
         );
-        let d = d * (1.0 - 1e-12) - 1e-9;
-        if d > 0.0 {
-            d
+        let dist = &dist[range];
+        let mut closed = 0u64;
+        if open.count_ones() > 16 {
+            // many open: every bin of the word, without branches (a loop the compiler
+            // vectorises: one byte per bin, then eight bytes to eight bits at a time)
+            let mut flags = [0u8; 64];
+            for (j, f) in flags.iter_mut().enumerate() {
+                *f = u8::from(dist[j] < exit_of(r0 * i0[j], r1 * i1[j]));
+            }
+            for (c, bytes) in flags.chunks_exact(8).enumerate() {
+                let x = u64::from_le_bytes(bytes.try_into().unwrap_or_default());
+                // byte i (0 or 1) to bit i: the product gathers the bytes' low bits in
+                // its top byte
+                closed |= (x.wrapping_mul(0x0102_0408_1020_4080) >> 56) << (8 * c);
+            }
+            closed &= open;
         } else {
-            0.0
+            let mut bits = open;
+            while bits != 0 {
+                let j = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                closed |= u64::from(dist[j] < exit_of(r0 * i0[j], r1 * i1[j])) << j;
+            }
         }
+        closed
+    }
+}
+
+/// The exit bound of a bin from its two times to the sides it approaches, rounded
+/// down ([`Scene::exit_bound`]).
+#[inline]
+fn exit_of(t0: f64, t1: f64) -> f64 {
+    // plain comparisons, not `f64::min`/`max` (whose NaN rule costs branches and
+    // keeps the bins' loop from vectorising): every product here is positive or
+    // infinite (rooms > 0, the tables' entries positive or infinite), never NaN
+    let d = if t0 < t1 { t0 } else { t1 };
+    let d = d * (1.0 - 1e-12) - 1e-9;
+    if d > 0.0 {
+        d
+    } else {
+        0.0
     }
 }
 
@@ -688,5 +742,76 @@ impl Zone {
                 true
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixtures::{random_scene, SplitMix64 as Rng};
+
+    /// The exit bound as the least over the four sides (the form before the two
+    /// approached sides, `coverage::APPROACHED`).
+    fn exit_bound_of_four(scene: &Scene, rooms: &[f64; 4], b: usize) -> f64 {
+        let inv = &scene.bins.inv;
+        let d = (0..4)
+            .map(|s| rooms[s] * inv[s][b])
+            .fold(f64::INFINITY, f64::min);
+        (d * (1.0 - 1e-12) - 1e-9).max(0.0)
+    }
+
+    #[test]
+    fn exit_bounds_and_closed_bins_are_those_of_the_four_sides() {
+        // on small sites (256 bins) and large ones (1,024), from sources and rings
+        // at random: the same bound bit for bit, and the same bins closed whether a
+        // word holds many open bins (every bin tested) or few (one by one)
+        let mut rng = Rng(17);
+        let mut closed = 0;
+        for (w, n, c) in [(200.0, 40, 5.0), (6400.0, 4096, 20.0)] {
+            let env = random_scene(&mut rng, w, n, c, false);
+            let sc = Scene::build(&env, 0.0);
+            for _ in 0..60 {
+                let center = Point::new(rng.range(0.0, w), rng.range(0.0, w));
+                let r = (rng.unit() * 12.0) as usize;
+                let rooms = sc.ring_rooms(center, r, rng.range(0.0, 30.0));
+                if !rooms.iter().all(|&x| x > 0.0) {
+                    continue;
+                }
+                let dist: Vec<f64> = (0..BINS)
+                    .map(|k| {
+                        let e = exit_bound_of_four(&sc, &rooms, k);
+                        // near the bound, either side of it, or exactly on it
+                        match (rng.unit() * 4.0) as u8 {
+                            0 => e,
+                            1 => e * (1.0 - 1e-15),
+                            2 => rng.range(0.0, 2.0 * e + 1.0),
+                            _ => f64::INFINITY,
+                        }
+                    })
+                    .collect();
+                for k in 0..sc.bins.n {
+                    let (two, four) =
+                        (sc.exit_bound(&rooms, k), exit_bound_of_four(&sc, &rooms, k));
+                    assert_eq!(two.to_bits(), four.to_bits(), "bin {k}");
+                }
+                for word in 0..sc.bins.words() {
+                    for open in [
+                        u64::MAX,
+                        rng.next_u64(),
+                        rng.next_u64() & rng.next_u64() & rng.next_u64(),
+                    ] {
+                        let want = (0..64)
+                            .filter(|&j| open >> j & 1 == 1)
+                            .filter(|&j| {
+                                dist[word * 64 + j] < exit_bound_of_four(&sc, &rooms, word * 64 + j)
+                            })
+                            .fold(0u64, |m, j| m | 1 << j);
+                        assert_eq!(sc.closed_in_word(&rooms, &dist, word, open), want);
+                        closed += want.count_ones();
+                    }
+                }
+            }
+        }
+        assert!(closed > 10_000, "{closed}");
     }
 }
