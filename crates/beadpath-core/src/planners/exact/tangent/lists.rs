@@ -260,11 +260,12 @@ impl TanList {
                 else {
                     continue;
                 };
-                // a clear segment has clear ends: drop tangents that start or end
-                // inside another inflated obstacle before they reach the heap
+                // an end inside another inflated obstacle is left to the segment's
+                // exact check, made only when the search pops the tangent (most are
+                // never popped): that check fails it, so the records are the same
                 if !(env.in_workspace(t.from) && env.in_workspace(t.to)) {
                     b.walled.push((judged, true));
-                } else if env.point_clear(t.from) && env.point_clear(t.to) {
+                } else {
                     let phi = if radius > 0.0 {
                         (t.from - center).angle()
                     } else {
