@@ -7,7 +7,11 @@
 //! lattice's build time and each query's time as `... in X ms` lines (the format
 //! `benchmarks/alternate.py` reads), with the nodes each query expanded. `cpu` times
 //! the thread's time on a core instead of wall time; `landmarks=K` keeps K landmarks on
-//! the lattice for A* (its build is then part of `build`, and also printed alone).
+//! the lattice for A* (its build is then part of `build`, and also printed alone). Each
+//! line also gives the process's minor page faults of that step (the operating system's
+//! first touch of fresh memory). With four vertices or more, query `k` plans pair `k mod
+//! (vertices / 2)`: from vertex `2m` to vertex `2m + 1` (a query on memory a search has
+//! used, but along another band of the lattice); with two, every query plans the same leg.
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::geometry::Point;
 use beadpath_core::planners::grid::{GridPlanner, Heuristic, ASTAR_PARAMS, GRID_PARAMS};
@@ -69,9 +73,13 @@ fn main() {
     let params = Params::resolve(planner, specs, &params).expect("grid parameters");
     let mut grid = GridPlanner::new(&params, heuristic);
     let ctx = LegContext::default();
-    let t = clock();
+    let (t, f) = (clock(), minor_faults());
     grid.prepare(&env, &ctx).expect("lattice");
-    println!("build in {:.3} ms", clock() - t);
+    println!(
+        "build ({} faults) in {:.3} ms",
+        minor_faults() - f,
+        clock() - t
+    );
     if let Some(marks) = grid.landmarks() {
         println!(
             "landmarks {} ({:.1} MB) in {:.3} ms (wall)",
@@ -81,14 +89,16 @@ fn main() {
         );
     }
     for k in 0..reps {
-        let t = clock();
-        let leg = grid.plan(&env, vertices[0], vertices[1], &ctx);
+        let (t, f) = (clock(), minor_faults());
+        let m = 2 * (k % (vertices.len() / 2).max(1));
+        let leg = grid.plan(&env, vertices[m], vertices[m + 1], &ctx);
+        let (t, f) = (clock() - t, minor_faults() - f);
         println!(
-            "query {k} ({:?}, {} expansions, {:.1} mm) in {:.3} ms",
+            "query {k} (leg {}, {:?}, {} expansions, {:.1} mm, {f} faults) in {t:.3} ms",
+            m / 2,
             leg.status,
             leg.stats.expansions,
             leg.path.length(),
-            clock() - t
         );
     }
 }
@@ -104,4 +114,16 @@ fn cpu_ns() -> f64 {
         .next()
         .and_then(|t| t.parse().ok())
         .expect("schedstat's first field")
+}
+
+/// Minor page faults of this process so far (field 10 of `/proc/self/stat`, counted
+/// after the command name, which may hold spaces).
+fn minor_faults() -> u64 {
+    let text = std::fs::read_to_string("/proc/self/stat").expect("stat");
+    let (_, fields) = text.rsplit_once(')').expect("stat's command name");
+    fields
+        .split_whitespace()
+        .nth(7)
+        .and_then(|t| t.parse().ok())
+        .expect("stat's minflt field")
 }
