@@ -20,6 +20,7 @@ pub mod crossing;
 pub mod discretize;
 pub mod env;
 pub mod error;
+mod first_touch;
 pub mod fixtures;
 pub mod gcode_lines;
 pub mod geometry;

@@ -6,6 +6,7 @@
 //! `f` rounds below it. The ring must be longer than the spread of `f` over the queued
 //! entries, in buckets; the search sizes it from the largest rise of `f` along a move.
 use super::{Entry, NONE};
+use crate::first_touch;
 
 /// One queued entry (`Entry`'s keys and node, flattened into 24 bytes) and the slot
 /// below it in its bucket (or in the free list).
@@ -46,6 +47,23 @@ impl BucketQueue {
         self.inv_width = 1.0 / width;
         self.cur = 0;
         self.len = 0;
+    }
+
+    /// Room for `room` queued entries at once, mapped now (see [`crate::first_touch`]):
+    /// a search that queues no more neither reallocates nor faults in its pool of slots.
+    pub fn prime(&mut self, room: usize) {
+        let free = Slot {
+            keys: (0, 0),
+            node: NONE,
+            next: NONE,
+        };
+        first_touch::spare(&mut self.slots, room, free);
+    }
+
+    /// Entries the pool of slots holds without reallocating.
+    #[cfg(test)]
+    pub fn capacity(&self) -> usize {
+        self.slots.capacity()
     }
 
     /// Number of queued entries.

@@ -3,6 +3,8 @@
 //! the next flood clears. A bit per node where a cost key takes 64: on a 16 M-node site
 //! the flood's marks take 2 MB, not 128 MB, so they stay in the caches beside the search.
 
+use crate::first_touch;
+
 /// Reachability marks and the breadth-first list of marked nodes (see the module
 /// documentation).
 #[derive(Clone, Debug, Default)]
@@ -24,6 +26,20 @@ impl Flood {
             self.bits = vec![0; words];
         }
         self.list.clear();
+    }
+
+    /// [`Flood::begin`] for `n` nodes with every page of the marks mapped now and room
+    /// for `room` marked nodes (see [`crate::first_touch`]).
+    pub(super) fn prime(&mut self, n: usize, room: usize) {
+        self.begin(n);
+        first_touch::pages(&mut self.bits, 0);
+        first_touch::spare(&mut self.list, room, 0);
+    }
+
+    /// The marks' words and the room of the list (tests).
+    #[cfg(test)]
+    pub(super) fn sizes(&self) -> (usize, usize) {
+        (self.bits.len(), self.list.capacity())
     }
 
     /// Mark `v` reached, listing it when new.

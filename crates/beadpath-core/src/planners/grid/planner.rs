@@ -122,15 +122,24 @@ impl GridPlanner {
         self.landmarks.as_ref()
     }
 
-    /// Build the landmarks asked for on the current lattice, if any.
+    /// Build the landmarks asked for on the current lattice, if any, and then prime the
+    /// search memory ([`SearchBuffers::prime`]), so that the first query after the build
+    /// costs what a later one does. The search memory is let go while the landmarks are
+    /// built: the build's peak of memory stays its own.
     fn build_landmarks(&mut self) {
         self.landmarks_wait = false;
-        self.landmarks = match (&self.grid, self.want_landmarks) {
-            (Some(grid), k) if k > 0 && self.heuristic == Heuristic::Octile => {
-                Landmarks::build(&grid.lattice, k)
-            }
-            _ => None,
+        self.landmarks = None;
+        let Some(grid) = &self.grid else {
+            return;
         };
+        if self.want_landmarks == 0 || self.heuristic != Heuristic::Octile {
+            return;
+        }
+        self.buffers = SearchBuffers::default();
+        self.landmarks = Landmarks::build(&grid.lattice, self.want_landmarks);
+        if self.landmarks.is_some() {
+            self.buffers.prime(&grid.lattice);
+        }
     }
 }
 
@@ -387,6 +396,77 @@ mod tests {
             same(&mut alt, &removed, "removed, again");
         }
         assert!(rebuilt >= 6, "landmarks rebuilt in only {rebuilt} cases");
+    }
+
+    /// With landmarks, `prepare` leaves the search memory primed (the cost keys sized
+    /// for the lattice, room in the lists), and so does the rebuild at the second query
+    /// after a change; the first query after either plans what a later (warm) query
+    /// plans and what a planner on fresh search memory plans: the same path, to the
+    /// bit, and the same expansions.
+    #[test]
+    fn first_query_after_a_primed_prepare_plans_as_a_warm_one() {
+        use crate::env::Obstacle;
+        let mut rng = crate::planners::sampling::rng::Sampler::new(0x6F1E);
+        let mut u = move || rng.unit();
+        let given = [("grid_size".into(), 4.0), ("landmarks".into(), 3.0)];
+        let params = Params::resolve("astar", &ASTAR_PARAMS, &given).unwrap();
+        let ctx = LegContext::default();
+        let mut planned = 0;
+        for case in 0..8 {
+            let mut obs = random_circles(&mut u, 30 + 5 * case, 400.0, 300.0, 10.0);
+            let env = Environment::new(400.0, 300.0, 6.0, obs.clone()).unwrap();
+            let (a, b) = (
+                Point::new(15.0, 20.0 + 50.0 * u()),
+                Point::new(385.0, 280.0),
+            );
+            if !env.point_clear(a) || !env.point_clear(b) {
+                continue;
+            }
+            let primed_for = |p: &GridPlanner| {
+                let l = &p.grid.as_ref().unwrap().lattice;
+                let room = (super::super::search::PRIMED_BAND * (l.nx + l.ny)).min(l.nx * l.ny);
+                p.buffers.key.len() == l.nx * l.ny && p.buffers.touched.capacity() >= room
+            };
+            let mut alt = GridPlanner::new(&params, Heuristic::Octile);
+            alt.keep_searches();
+            alt.prepare(&env, &ctx).unwrap();
+            assert!(primed_for(&alt), "case {case}: not primed after prepare");
+            let first = alt.plan(&env, a, b, &ctx);
+            let warm = alt.plan(&env, a, b, &ctx);
+            let mut unprimed = GridPlanner::new(&params, Heuristic::Octile);
+            unprimed.prepare(&env, &ctx).unwrap();
+            unprimed.buffers = SearchBuffers::default();
+            let fresh = unprimed.plan(&env, a, b, &ctx);
+            for other in [&warm, &fresh] {
+                assert_eq!(first.status, other.status, "case {case}");
+                assert_eq!(first.path, other.path, "case {case}");
+                assert_eq!(
+                    first.stats.expansions, other.stats.expansions,
+                    "case {case}"
+                );
+            }
+            planned += usize::from(first.status == PlanStatus::Exact);
+            // a disc off the path's ends: the query after it runs without landmarks, the
+            // one after that builds and primes them again
+            let disc = Obstacle::Circle {
+                center: Point::new(200.0, 150.0),
+                radius: 20.0,
+            };
+            let (lo, hi) = disc.bbox();
+            obs.push(disc);
+            let changed = Environment::new(400.0, 300.0, 6.0, obs).unwrap();
+            assert!(alt.update(&changed, lo, hi));
+            alt.plan(&changed, a, b, &ctx);
+            let rebuilt = alt.plan(&changed, a, b, &ctx);
+            assert!(alt.landmarks().is_some() && primed_for(&alt), "case {case}");
+            let again = alt.plan(&changed, a, b, &ctx);
+            assert_eq!(rebuilt.path, again.path, "case {case}");
+            assert_eq!(
+                rebuilt.stats.expansions, again.stats.expansions,
+                "case {case}"
+            );
+        }
+        assert!(planned >= 5, "only {planned} cases planned");
     }
 
     /// A planner that reuses the previous leg's goal connectors as the next start's

@@ -80,7 +80,9 @@ impl GridMap {
 
     /// Keep `k` landmarks on the grid for A*'s heuristic (see `landmarks.rs`): `k`
     /// full searches of the grid now, `4 k` bytes per cell, and the same costs with
-    /// fewer expansions on every later A* query; 0 drops them.
+    /// fewer expansions on every later A* query; 0 drops them. With landmarks, the
+    /// search memory is then primed (`SearchBuffers::prime`: 8 more bytes per cell
+    /// resident), so that the first query costs what a later one does.
     ///
     /// # Errors
     /// [`Error::InvalidInput`] naming `landmarks` when `k` is above [`MAX_LANDMARKS`].
@@ -92,7 +94,13 @@ impl GridMap {
                 format!("must be 0 to {MAX_LANDMARKS}"),
             ));
         }
+        // the search memory goes while the fields are built (the build's peak of memory
+        // stays its own) and comes back primed
+        self.buffers = SearchBuffers::default();
         self.landmarks = Landmarks::build(&self.lattice, k);
+        if self.landmarks.is_some() {
+            self.buffers.prime(&self.lattice);
+        }
         Ok(())
     }
 
@@ -231,6 +239,43 @@ pub fn grid_path(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `keep_landmarks` leaves the search memory primed (keys for every cell), and the
+    /// first A* query after it returns what a later one and a map on fresh search memory
+    /// return: the same cells, cost bits and expansions; 0 landmarks lets it go.
+    #[test]
+    fn first_query_after_keep_landmarks_is_a_warm_one() {
+        let mut rng = crate::planners::sampling::rng::Sampler::new(0x5A17);
+        let (rows, cols) = (90, 140);
+        let occ: Vec<bool> = (0..rows * cols).map(|_| rng.unit() < 0.25).collect();
+        let mut map = GridMap::new(occ.iter().copied(), rows, cols).unwrap();
+        map.keep_landmarks(4).unwrap();
+        assert_eq!(map.buffers.key.len(), rows * cols);
+        let free: Vec<(usize, usize)> = (0..rows * cols)
+            .filter(|&v| !occ[v])
+            .step_by(613)
+            .map(|v| (v / cols, v % cols))
+            .collect();
+        let (mut with_path, mut unprimed) = (0, map.clone());
+        for (k, &a) in free.iter().enumerate() {
+            let b = free[(k * 7 + 3) % free.len()];
+            unprimed.buffers = SearchBuffers::default();
+            let first = map.path(a, b, true).unwrap();
+            let warm = map.path(a, b, true).unwrap();
+            let fresh = unprimed.path(a, b, true).unwrap();
+            for other in [&warm, &fresh] {
+                assert_eq!(first.cells, other.cells, "{a:?} -> {b:?}");
+                assert_eq!(first.cost.to_bits(), other.cost.to_bits(), "{a:?} -> {b:?}");
+                assert_eq!(first.expansions, other.expansions, "{a:?} -> {b:?}");
+            }
+            with_path += usize::from(first.cells.is_some());
+            // primed again before the next query (kept landmarks rebuilt)
+            map.keep_landmarks(4).unwrap();
+        }
+        assert!(with_path >= 5, "only {with_path} queries with a path");
+        map.keep_landmarks(0).unwrap();
+        assert!(map.landmarks().is_none() && map.buffers.key.is_empty());
+    }
 
     /// A raised cancel flag stops a raw grid search (looked at every 4096 expansions):
     /// no cells, a reason that says so, far fewer expansions than the full search.

@@ -6,6 +6,7 @@
 use super::heuristic::GoalBound;
 use super::lattice::{Lattice, DIRS};
 use super::{buckets, flood, heuristic};
+use crate::first_touch;
 use crate::planners::heap::HeapEntry;
 use crate::planning::Termination;
 use crate::prefetch::prefetch;
@@ -99,6 +100,12 @@ pub(super) const BUCKETS_PER_STEP: f64 = 32.0;
 /// Nodes a fresh search's list of reached nodes has room for at once (at most the
 /// lattice's); beyond, it grows by doubling.
 const RESERVE_TOUCHED: usize = 4096;
+/// A primed search memory ([`SearchBuffers::prime`]) has room for the reached nodes and
+/// queue entries of a band this many nodes wide across the lattice (`PRIMED_BAND (nx +
+/// ny)` of each). The site's far query with 4 landmarks reaches 10.4 (nx + ny) nodes and
+/// queues at most 14.9 (nx + ny) entries at once; a search that needs more grows its
+/// lists as an unprimed one does.
+pub(super) const PRIMED_BAND: usize = 32;
 /// Entries each of Dijkstra's bucket vectors has room for at once (a front of a few
 /// hundred nodes on a lattice of a few thousand); beyond, they grow by doubling.
 const RESERVE_BUCKET: usize = 256;
@@ -124,6 +131,25 @@ impl SearchBuffers {
             self.touched.reserve(n.min(RESERVE_TOUCHED));
         }
         self.touched.clear();
+    }
+
+    /// Make the first A* search on `lattice` cost what a later one does: the cost keys
+    /// sized for its nodes and every page of them mapped now, and room, mapped too, for
+    /// the reached nodes and queue entries of a band [`PRIMED_BAND`] nodes wide across the
+    /// lattice, the goal-side flood's marks and its list (see [`crate::first_touch`]).
+    /// Otherwise a search pays the operating system's first touch of each page it
+    /// reaches. The memory is then resident whether a search reaches it or not: 8 bytes
+    /// a node of keys, an eighth of a byte of flood marks, and `28 PRIMED_BAND (nx + ny)`
+    /// bytes of lists.
+    pub(super) fn prime(&mut self, lattice: &Lattice) {
+        let n = lattice.nx * lattice.ny;
+        let room = (PRIMED_BAND * (lattice.nx + lattice.ny)).min(n);
+        self.forget();
+        self.begin(n);
+        first_touch::pages(&mut self.key, 0);
+        first_touch::spare(&mut self.touched, room, 0);
+        self.flood.prime(n, room / FLOOD_EVERY as usize);
+        self.open.prime(room);
     }
 
     /// Lower the cost of `v` to `c` if that improves it by more than rounding noise
@@ -754,8 +780,9 @@ impl Lattice {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::env::Environment;
+    use crate::env::{Environment, Obstacle};
     use crate::fixtures::random_circles;
+    use crate::geometry::Point;
     use crate::planners::grid::EnvGrid;
     use crate::planners::sampling::rng::Sampler;
 
@@ -825,6 +852,87 @@ mod tests {
             }
         }
         assert!(checked >= 30, "only {checked} cases with a path");
+    }
+
+    /// Primed memory ([`SearchBuffers::prime`]) is sized for the lattice with the room
+    /// it promises, clean after any earlier search (no key set, no flood mark, empty
+    /// lists), and A* on it finds what A* on fresh memory finds: the same cost bits,
+    /// nodes and expansions, also when a search reaches more nodes than the room (the
+    /// lists then grow) and on lattices smaller than the room.
+    #[test]
+    fn primed_memory_searches_as_fresh_memory_does() {
+        let mut rng = Sampler::new(0x0098_173E);
+        let (mut compared, mut beyond, mut small) = (0, 0, 0);
+        for case in 0..32 {
+            let (w, h) = (150.0 + 400.0 * rng.unit(), 120.0 + 400.0 * rng.unit());
+            let mut obs = random_circles(&mut || rng.unit(), 30 + case * 6, w, h, 12.0);
+            if case % 2 == 0 {
+                // a wall across 90 % of the width: a search from one side to the other
+                // floods the first side, beyond the primed room
+                obs.extend((0..(0.9 * w / 8.0) as usize).map(|k| Obstacle::Circle {
+                    center: Point::new(8.0 * k as f64, h / 2.0),
+                    radius: 6.0,
+                }));
+            }
+            let env = Environment::new(w, h, 6.0, obs).unwrap();
+            let size = [2.0, 3.0, 9.0][case % 3];
+            let grid = EnvGrid::build(&env, size).unwrap();
+            let l = &grid.lattice;
+            let n = l.nx * l.ny;
+            let room = (PRIMED_BAND * (l.nx + l.ny)).min(n);
+            let term = Termination::default();
+            // a node in the left fifth of row `j` (a fraction of the lattice's height)
+            let pick = |rng: &mut Sampler, j: f64| {
+                let (i, j) = (
+                    (rng.unit() * 0.2 * l.nx as f64) as usize,
+                    (j * l.ny as f64) as usize,
+                );
+                let v = (j.min(l.ny - 1) * l.nx + i) as u32;
+                (!l.blocked(v as usize)).then(|| vec![(v, rng.unit() * size)])
+            };
+            let mut primed = SearchBuffers::default();
+            for q in 0..4 {
+                let (a, b) = (0.1 + 0.3 * rng.unit(), 0.6 + 0.3 * rng.unit());
+                let (Some(src), Some(dst)) = (pick(&mut rng, a), pick(&mut rng, b)) else {
+                    continue;
+                };
+                // an earlier search on the memory (A* or Dijkstra) before it is primed
+                if q % 2 == 1 {
+                    l.dijkstra_bidirectional(&mut primed, &dst, &src, size, &term);
+                }
+                primed.prime(l);
+                assert_eq!(primed.key.len(), n, "case {case}");
+                assert!(
+                    primed.key.iter().all(|&k| k == 0),
+                    "case {case}: a key left"
+                );
+                assert!(primed.touched.is_empty() && primed.touched.capacity() >= room);
+                assert!(primed.open.capacity() >= room, "case {case}");
+                assert_eq!(primed.flood.sizes().0, n.div_ceil(64));
+                assert!((0..n).all(|v| !primed.flood.contains(v)), "case {case}");
+                assert!(primed.flood.sizes().1 >= room / FLOOD_EVERY as usize);
+                let got = l.astar(&mut primed, &src, &dst, size, &term, BUCKETS_PER_STEP);
+                let want = l.astar(
+                    &mut SearchBuffers::default(),
+                    &src,
+                    &dst,
+                    size,
+                    &term,
+                    BUCKETS_PER_STEP,
+                );
+                assert_eq!(got.cost.to_bits(), want.cost.to_bits(), "case {case}");
+                assert_eq!(got.nodes, want.nodes, "case {case}");
+                assert_eq!(got.expansions, want.expansions, "case {case}");
+                compared += usize::from(got.nodes.is_some());
+                beyond += usize::from(primed.touched.len() > room);
+                small += usize::from(room == n);
+            }
+        }
+        assert!(compared >= 20, "only {compared} searches with a path");
+        assert!(
+            beyond >= 3 && small >= 3,
+            "{beyond} beyond the room, {small} small"
+        );
     }
 
     /// The cost of `nodes` as a path from `src` to `dst`: its end terms plus its moves.
