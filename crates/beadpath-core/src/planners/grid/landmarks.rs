@@ -38,7 +38,8 @@
 //! cost.
 //!
 //! **Memory.** `4 k` bytes per node for `k` landmarks (16 bytes at 4: 256 MB on a
-//! 16 M-node site), plus, while building, a 4-byte distance per node and the queue.
+//! 16 M-node site), plus, while building, a 4-byte distance per node, the list of the
+//! nodes a Dijkstra reached (4 bytes per node of the component) and the queue.
 
 use super::heuristic::{GoalBound, OctileToGoals};
 use super::lattice::{Lattice, NODE_BLOCKED};
@@ -153,28 +154,30 @@ impl Landmarks {
         let first = first_landmark(lattice, &mut field, free_count);
         let mut nodes = vec![first];
         let mut dist = vec![FAR; n * k];
+        // Landmark `l`'s field into column `l`, and the node farthest from landmarks 0 to
+        // `l` (the first of the largest least distance, over the first one's component):
+        // read from each row while it is written, so the build keeps no array of least
+        // distances (4 bytes a node) and makes no pass of its own for them.
         let keep = |dist: &mut [u32], l: usize, f: &[u32]| {
-            for (row, &d) in dist.chunks_exact_mut(k).zip(f) {
+            let mut far = (0u32, 0usize);
+            for (v, (row, &d)) in dist.chunks_exact_mut(k).zip(f).enumerate() {
                 row[l] = d;
+                let least = row[..=l].iter().copied().fold(FAR, u32::min);
+                if least != FAR && least > far.0 {
+                    far = (least, v);
+                }
             }
+            far
         };
-        keep(&mut dist, 0, &field.dist);
-        // least distance to the landmarks so far, over the first one's component
-        let mut least = std::mem::replace(&mut field.dist, vec![FAR; n]);
-        field.touched.clear();
+        let mut far = keep(&mut dist, 0, &field.dist);
+        field.clear();
         while nodes.len() < k {
-            let (far, at) = least.iter().enumerate().filter(|&(_, &d)| d != FAR).fold(
-                (0u32, 0usize),
-                |b, (v, &d)| if d > b.0 { (d, v) } else { b },
-            );
-            if far == 0 {
+            let (d, at) = far;
+            if d == 0 {
                 break; // every reached node is a landmark already
             }
             field.grow(lattice, at);
-            for (m, &d) in least.iter_mut().zip(&field.dist) {
-                *m = (*m).min(d);
-            }
-            keep(&mut dist, nodes.len(), &field.dist);
+            far = keep(&mut dist, nodes.len(), &field.dist);
             nodes.push(at as u32);
             field.clear();
         }
@@ -581,6 +584,45 @@ mod tests {
                         Some(d) => assert!(d <= e && d >= e * (1.0 - 1e-4) - 1e-9, "{d} vs {e}"),
                     }
                 }
+            }
+        }
+    }
+
+    /// The landmarks after the first follow the farthest-point rule: landmark `l` is the
+    /// first node (least index) of the largest least distance to landmarks `0..l` among
+    /// the nodes the first one reaches; fewer landmarks than asked only when every
+    /// reached node is one already.
+    #[test]
+    fn each_next_landmark_is_the_farthest_from_those_before() {
+        let mut rng = Sampler::new(0xA17_0005);
+        for case in 0..20 {
+            let (nx, ny) = (10 + case * 3, 8 + case * 2);
+            let l = random_lattice(&mut rng, nx, ny, 0.2, 0.1);
+            let k = 1 + case % 6;
+            let Some(marks) = Landmarks::build(&l, k) else {
+                continue;
+            };
+            let units =
+                |m: usize, v: usize| marks.steps(m, v).map(|d| d * f64::from(UNITS_PER_STEP));
+            for at in 1..marks.count() {
+                let far = (0..nx * ny)
+                    .filter_map(|v| {
+                        let least = (0..at)
+                            .filter_map(|m| units(m, v))
+                            .fold(f64::INFINITY, f64::min);
+                        units(0, v).map(|_| (least, v))
+                    })
+                    .fold((0.0, 0), |b, (d, v)| if d > b.0 { (d, v) } else { b });
+                assert!(far.0 > 0.0, "case {case}");
+                assert_eq!(
+                    marks.nodes()[at] as usize,
+                    far.1,
+                    "case {case}, landmark {at}"
+                );
+            }
+            if marks.count() < k {
+                let reached = (0..nx * ny).filter(|&v| units(0, v).is_some()).count();
+                assert_eq!(marks.count(), reached, "case {case}");
             }
         }
     }
