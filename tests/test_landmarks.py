@@ -41,6 +41,22 @@ def test_site_with_landmarks_plans_what_a_fresh_plan_plans(count):
     _same(site.plan("astar", grid_size=8, landmarks=count), bp.plan(site.scene(), "astar", grid_size=8))
 
 
+def test_the_first_plan_after_the_landmarks_are_built_is_a_warm_one():
+    # the build primes the search memory (mapped ahead of the first query): the first
+    # plan's legs are the warm plan's, point for point, with the same expansions
+    site = bp.Site(bp.Scene.paper("closed", "random", 64, seed=5))
+    first, warm = (site.plan("astar", grid_size=6, landmarks=3) for _ in range(2))
+    for a, b in zip(first.legs, warm.legs, strict=True):
+        assert a.status == b.status and a.stats["expansions"] == b.stats["expansions"]
+        assert np.array_equal(a.points, b.points)
+    occ = np.random.default_rng(7).random((150, 110)) < 0.25
+    occ[0, 0] = occ[149, 109] = False
+    grid = bp.GridMap(occ, landmarks=3)
+    p, q = grid.path((0, 0), (149, 109)), grid.path((0, 0), (149, 109))
+    assert p.cells is not None and np.array_equal(p.cells, q.cells)
+    assert p.cost == q.cost and p.expansions == q.expansions
+
+
 def test_a_one_shot_plan_with_landmarks_is_the_plain_plan():
     scene = bp.Scene.paper("open", "periodic", 128)
     _same(bp.plan(scene, "astar", landmarks=2), bp.plan(scene, "astar"))
