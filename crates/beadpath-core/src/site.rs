@@ -45,6 +45,17 @@ pub struct Site {
     repair: bool,
 }
 
+/// What [`Site::prepare_graph`] did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedGraph {
+    /// Seconds [`Site::prepare`]'s part took (0 when the planner was ready).
+    pub setup_s: f64,
+    /// Seconds building the graph took.
+    pub graph_s: f64,
+    /// The graph's lists, tangents and bytes.
+    pub size: planning::GraphSize,
+}
+
 /// The most planner configurations a site keeps (the least recently used goes).
 const MAX_KEPT: usize = 8;
 
@@ -310,6 +321,58 @@ impl Site {
         let (kept, setup_s) = self.ready(planner, params, options)?;
         self.put_back(kept);
         Ok(setup_s)
+    }
+
+    /// [`Site::prepare`], then the planner's whole graph built in advance
+    /// ([`Planner::build_graph`]; `tangent`: every wrap disc's two tangent lists,
+    /// complete), holding at most `max_bytes`
+    /// ([`crate::planners::exact::tangent::MAX_GRAPH_BYTES`] is the usual budget): the
+    /// counterpart of a navigation mesh kept for queries. A later [`Site::query`] or plan
+    /// with this configuration answers as without the graph (the same status, path and
+    /// length) and builds no list. The graph is that of the current revision: a change
+    /// the site repairs drops the lists it reaches (the queries build them again), any
+    /// other prepares the planner again without it.
+    ///
+    /// ```
+    /// use beadpath_core::site::Site;
+    /// use beadpath_core::structure::PlanOptions;
+    /// let mut site = Site::new(800.0, 800.0, 20.0, beadpath_core::fixtures::periodic(8, 16)).unwrap();
+    /// let built = site.prepare_graph("tangent", &[], &PlanOptions::default(), 64 << 20).unwrap();
+    /// assert_eq!(built.size.lists, 2 * 64);
+    /// assert!(site.prepare_graph("tangent", &[], &PlanOptions::default(), 1 << 10).is_err());
+    /// assert!(site.prepare_graph("astar", &[], &PlanOptions::default(), 1 << 30).is_err());
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Site::prepare`]; [`Error::InvalidInput`] for a planner without such a graph;
+    /// [`Error::ResourceLimit`] when the graph would hold more than `max_bytes` (the
+    /// planner stays prepared, without the graph).
+    pub fn prepare_graph(
+        &mut self,
+        planner: &str,
+        params: &[(String, f64)],
+        options: &PlanOptions,
+        max_bytes: usize,
+    ) -> Result<PreparedGraph> {
+        options.validate()?;
+        let (mut kept, setup_s) = self.ready(planner, params, options)?;
+        let t0 = std::time::Instant::now();
+        let built = kept.planner.build_graph(&self.env, max_bytes);
+        let graph_s = t0.elapsed().as_secs_f64();
+        let name = kept.name;
+        self.put_back(kept);
+        match built? {
+            Some(size) => Ok(PreparedGraph {
+                setup_s,
+                graph_s,
+                size,
+            }),
+            None => Err(Error::invalid(
+                "planner",
+                name,
+                "has no graph to build in advance (tangent has: its tangent lists)",
+            )),
+        }
     }
 
     /// One leg from `start` to `goal` with the planner kept on the site: its own query

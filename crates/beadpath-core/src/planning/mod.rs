@@ -64,6 +64,17 @@ pub struct PlanStats {
     pub collision_checks: u64,
 }
 
+/// The size of a planner's graph built in advance ([`Planner::build_graph`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GraphSize {
+    /// Lists (or nodes) built.
+    pub lists: usize,
+    /// Edges they hold (`tangent`: tangent segments, before their clearance check).
+    pub tangents: usize,
+    /// About the bytes the planner keeps for them.
+    pub bytes: usize,
+}
+
 /// Machine-readable cause of a leg without a path (the `reason` says it for people).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Cause {
@@ -205,6 +216,17 @@ pub trait Planner: Send {
     /// Plan one leg from `start` to `goal`, both already known to be clear. A returned
     /// `Exact` path starts exactly at `start`, ends exactly at `goal` and is clear.
     fn plan(&mut self, env: &Environment, start: Point, goal: Point, ctx: &LegContext) -> LegPlan;
+
+    /// Build, after [`Planner::prepare`] on `env`, the whole graph the queries would
+    /// otherwise build on demand (`tangent`: every wrap disc's tangent lists), holding at
+    /// most `max_bytes`: its size, or `None` for a planner without such a graph (the
+    /// default). The answers are the same; only the queries' work changes.
+    ///
+    /// # Errors
+    /// [`crate::Error::ResourceLimit`] past `max_bytes` (what was built is let go).
+    fn build_graph(&mut self, _env: &Environment, _max_bytes: usize) -> Result<Option<GraphSize>> {
+        Ok(None)
+    }
 
     /// Keep what lets later queries repair cheaply after the environment changed (the
     /// planners of a [`crate::site::Site`]); a planner without such state ignores it.

@@ -48,7 +48,8 @@
 //! The concepts, one file each under `planners/exact/tangent/`: `discs.rs` (the wrap
 //! and blocking discs, their bucket grid), `coverage.rs` (direction bins, the blocked-ray
 //! coverage and the walls), `scene.rs` (the prepared scene and its ring visit),
-//! `lists.rs` (tangent lists and their cache), `search.rs` (the A* over the tangent
+//! `lists.rs` (tangent lists and their cache), `graph.rs` (every list built in advance,
+//! [`crate::site::Site::prepare_graph`]), `search.rs` (the A* over the tangent
 //! graph), `queue.rs` (its open list, which keeps an expansion's successors in a group
 //! with only the best in the heap), `split.rs` (the split certificate) and [`bitangent`] (the tangent geometry
 //! of oriented circles).
@@ -56,6 +57,7 @@
 pub mod bitangent;
 mod coverage;
 mod discs;
+mod graph;
 mod lists;
 mod queue;
 mod scene;
@@ -63,6 +65,7 @@ mod search;
 mod split;
 
 pub use discs::{wrap_radius, ABS_INFLATE, REL_INFLATE};
+pub use graph::MAX_GRAPH_BYTES;
 
 use crate::env::Environment;
 use crate::geometry::Point;
@@ -121,6 +124,10 @@ pub struct TangentPlanner {
     /// Most bytes the kept lists may hold before a leg ([`lists::MAX_KEPT_BYTES`];
     /// lowered by tests).
     max_kept_bytes: usize,
+    /// The bytes of the whole graph built on `scene` ([`Planner::build_graph`]), 0 when
+    /// none: the kept lists are trimmed only past `max_kept_bytes` more than that, so the
+    /// first query does not let the graph go.
+    graph_bytes: usize,
     /// When a leg tries the split certificate (`split.rs`).
     split_check: SplitCheck,
     /// How many times a leg has tried it.
@@ -132,6 +139,7 @@ impl TangentPlanner {
     fn forget(&mut self) {
         self.scene = None;
         self.lists = ListCache::default();
+        self.graph_bytes = 0;
     }
 
     /// A planner wrapping small obstacles at `min_radius` (0 = the clearance).
@@ -142,6 +150,7 @@ impl TangentPlanner {
             scene: None,
             lists: ListCache::default(),
             max_kept_bytes: lists::MAX_KEPT_BYTES,
+            graph_bytes: 0,
             split_check: SplitCheck::Costly,
             split_checks: 0,
         }
@@ -245,8 +254,34 @@ impl Planner for TangentPlanner {
     fn prepare(&mut self, env: &Environment, _ctx: &LegContext) -> crate::error::Result<()> {
         let scene = Scene::build(env, self.min_radius);
         self.lists = ListCache::new(scene.discs.len());
+        self.graph_bytes = 0;
         self.scene = Some(scene);
         Ok(())
+    }
+
+    /// Every wrap disc's two tangent lists built to completion (`graph.rs`), kept with
+    /// the scene: a query then only searches (and judges the segments it pops). The
+    /// lists kept stay past [`lists::MAX_KEPT_BYTES`] while the graph is there (the trim
+    /// budget is the graph's bytes plus that); a change the site repairs
+    /// ([`Planner::update`]) drops the lists it reaches, which the queries build again
+    /// on demand; a new `prepare` lets the graph go.
+    fn build_graph(
+        &mut self,
+        env: &Environment,
+        max_bytes: usize,
+    ) -> crate::error::Result<Option<crate::planning::GraphSize>> {
+        let scene = match self.scene.take() {
+            Some(s) if s.env_id == env.id() => s,
+            _ => {
+                let s = Scene::build(env, self.min_radius);
+                self.lists = ListCache::new(s.discs.len());
+                s
+            }
+        };
+        let built = graph::build(env, &scene, &mut self.lists, max_bytes);
+        self.scene = Some(scene);
+        self.graph_bytes = built.as_ref().map_or(0, |g| g.bytes);
+        built.map(Some)
     }
 
     /// An obstacle added after the others ([`crate::site::Site::insert`], a circle or a
@@ -328,7 +363,12 @@ impl Planner for TangentPlanner {
             }
         };
         // lists kept over many legs of a large site are let go past a budget
-        self.lists.trim(self.max_kept_bytes);
+        if self
+            .lists
+            .trim(self.max_kept_bytes.saturating_add(self.graph_bytes))
+        {
+            self.graph_bytes = 0;
+        }
         let mut lists = std::mem::take(&mut self.lists);
         let relaxed = self.min_radius > env.clearance();
         // The two directions race: the forward search runs up to `cap` states, then the
