@@ -17,7 +17,13 @@ path only, as Polyanya's ``Mesh::path`` returns a path. Per run of the tool:
   summed over the legs): what a kept site answers for a leg it has seen;
 - ``warmed_s``: on a second site, prepared the same way, :data:`WARM_LEGS` other legs
   first (between seeded random clear points of the workspace's inner three quarters),
-  then the task's legs once each (timed): a site that has served other legs before.
+  then the task's legs once each (timed): a site that has served other legs before;
+- ``graph_first_s``: on a third site, prepared the same way and then with ``tangent``'s
+  whole graph built (``Site.prepare_graph``: every wrap disc's two tangent lists complete,
+  the counterpart of Polyanya's kept mesh; ``graph_build_s`` the seconds and
+  ``graph_bytes`` the bytes it took, budget :data:`GRAPH_MAX_BYTES`), each leg queried
+  once; ``graph_same`` says whether every leg had the first query's status and length,
+  bit for bit. Past the budget ``graph_refused`` holds the error instead.
 
 End to end = build + first queries. The paths are those of the first queries; the
 runner measures them on the scene's exact environment (lines and arcs) like every tool's.
@@ -30,6 +36,7 @@ import statistics
 
 import numpy as np
 from beadpath import _core
+from beadpath.errors import ResourceLimitError
 from beadpath.toolpath import Elements
 
 from .common import Outcome, Task, timer
@@ -46,6 +53,9 @@ WARM_LEGS = 3
 
 #: Seed of the warm legs' end points.
 WARM_SEED = 7
+
+#: Most bytes the built graph may take (4 GiB: the 65,536-obstacle site fits).
+GRAPH_MAX_BYTES = 4 << 30
 
 #: Least distance (mm) beyond the clearance of a warm leg's end point from every obstacle.
 WARM_MARGIN = 1.0
@@ -108,6 +118,33 @@ def _polyline(elements: Elements) -> np.ndarray:
     return np.asarray(pts, dtype=np.float64)
 
 
+def _graph_queries(task: Task, first: list[tuple[str, float]]) -> dict:
+    """The legs' first queries on a site whose whole graph is built (module docs), against
+    the ``first`` queries' statuses and lengths."""
+    site, build_s = prepared_site(task)
+    t0 = timer()
+    try:
+        built = site.prepare_graph(PLANNER, max_bytes=GRAPH_MAX_BYTES)
+    except ResourceLimitError as e:
+        return {"graph_refused": str(e)}
+    graph_build_s = timer() - t0
+    graph_s = 0.0
+    same = True
+    for (a, b), (status0, length0) in zip(task.legs, first, strict=True):
+        t0 = timer()
+        status, _reason, _rows, length = site.query(a, b, PLANNER)
+        graph_s += timer() - t0
+        same &= status == status0 and float(length).hex() == float(length0).hex()
+    return {
+        "graph_build_s": build_s + graph_build_s,
+        "graph_bytes": built["bytes"],
+        "graph_lists": built["lists"],
+        "graph_tangents": built["tangents"],
+        "graph_first_s": graph_s,
+        "graph_same": same,
+    }
+
+
 def run(task: Task) -> Outcome:
     """One run: the first, repeated and warmed queries of every leg (module docs)."""
     site, build_s = prepared_site(task)
@@ -115,11 +152,13 @@ def run(task: Task) -> Outcome:
     elements: list[list[dict] | None] = []
     first_s = 0.0
     statuses = []
+    lengths: list[float] = []
     for a, b in task.legs:
         t0 = timer()
-        status, _reason, rows, _length = site.query(a, b, PLANNER)
+        status, _reason, rows, length = site.query(a, b, PLANNER)
         first_s += timer() - t0
         statuses.append(status)
+        lengths.append(length)
         if status == "exact":
             els = Elements(rows)
             paths.append(_polyline(els))
@@ -144,6 +183,8 @@ def run(task: Task) -> Outcome:
         t0 = timer()
         warm.query(a, b, PLANNER)
         warmed_s += timer() - t0
+    del warm
+    graph = _graph_queries(task, [(st, ln) for st, ln in zip(statuses, lengths, strict=True)])
     return Outcome(
         paths=paths,
         e2e_s=build_s + first_s,
@@ -157,5 +198,6 @@ def run(task: Task) -> Outcome:
             "warmed_s": warmed_s,
             "warm_legs": WARM_LEGS,
             "statuses": statuses,
+            **graph,
         },
     )

@@ -262,6 +262,50 @@ impl PySite {
             .map_err(|e| to_py_err(py, e))
     }
 
+    /// `prepare`, then the planner's whole graph built in advance (`Site::prepare_graph`;
+    /// `tangent`: every wrap disc's tangent lists), at most `max_bytes` bytes (`None`:
+    /// `MAX_GRAPH_BYTES`, 1 GiB). Returns `{"setup_s", "graph_s", "lists", "tangents",
+    /// "bytes"}`; past the budget a `ResourceLimitError` (the planner stays prepared).
+    #[pyo3(signature = (planner, params=BTreeMap::new(), seed=0, max_bytes=None))]
+    fn prepare_graph<'py>(
+        &mut self,
+        py: Python<'py>,
+        planner: &str,
+        params: BTreeMap<String, f64>,
+        seed: u64,
+        max_bytes: Option<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let max_bytes = match max_bytes {
+            None => beadpath_core::planners::exact::tangent::MAX_GRAPH_BYTES,
+            Some(b) if b.is_finite() && b >= 0.0 => b.min(usize::MAX as f64) as usize,
+            Some(b) => {
+                return Err(bad_value(
+                    py,
+                    "max_bytes",
+                    b.to_string(),
+                    "must be a number of bytes >= 0",
+                ))
+            }
+        };
+        let params: Vec<(String, f64)> = params.into_iter().collect();
+        let options = PlanOptions {
+            seed,
+            ..PlanOptions::default()
+        };
+        let built = {
+            let mut guard = self.site();
+            guard.prepare_graph(planner, &params, &options, max_bytes)
+        }
+        .map_err(|e| to_py_err(py, e))?;
+        let out = PyDict::new(py);
+        out.set_item("setup_s", built.setup_s)?;
+        out.set_item("graph_s", built.graph_s)?;
+        out.set_item("lists", built.size.lists)?;
+        out.set_item("tangents", built.size.tangents)?;
+        out.set_item("bytes", built.size.bytes)?;
+        Ok(out)
+    }
+
     /// One leg between the points `start` and `goal` with the planner kept on the site:
     /// the planner's own query (vertex checks, search, the exact check of its path),
     /// without the metrics, machine points and bead checks of `plan`
