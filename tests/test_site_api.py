@@ -111,3 +111,32 @@ def test_a_leg_from_any_point_is_the_plan_of_that_leg():
     with pytest.raises(bp.InvalidInputError) as err:
         site.plan_leg((1.0, 5.0), "far")
     assert err.value.field == "goal"
+
+
+def test_a_site_whose_graph_is_built_plans_what_plan_plans():
+    """``prepare(graph=True)`` builds tangent's whole graph; the plans are bp.plan's, bit
+    for bit (an exact structure, a leg from a point on an inflated circle, an infeasible
+    leg), and a bad budget or planner is named."""
+    scene = bp.Scene.paper("closed", "random", 64, seed=9)
+    site = bp.Site(scene)
+    built = site.prepare("tangent", graph=True)
+    assert built["lists"] > 0 and built["bytes"] > 0 and built["tangents"] > built["lists"]
+    assert site.prepare("tangent")["setup_s"] == 0.0
+    _same(site.plan("tangent"), bp.plan(scene, "tangent"))
+    (x, y, r) = scene.obstacles.circles[0]
+    on = (x + r + scene.effective_clearance, y)  # on its inflated circle
+    inside = (x, y)  # within the clearance: infeasible
+    for a, b in ((on, (700.0, 700.0)), ((100.0, 100.0), inside)):
+        fresh = bp.Site(scene).plan_leg(a, b, "tangent")
+        leg = site.plan_leg(a, b, "tangent")
+        assert (leg.status, (leg.metrics or {}).get("length")) == (
+            fresh.status,
+            (fresh.metrics or {}).get("length"),
+        )
+    assert site.plan_leg(inside, (700.0, 700.0), "tangent").status == "infeasible"
+    with pytest.raises(bp.errors.ResourceLimitError, match="max_graph_bytes"):
+        bp.Site(scene).prepare("tangent", graph=True, max_graph_bytes=1000)
+    with pytest.raises(InvalidInputError, match="max_graph_bytes"):
+        site.prepare("tangent", graph=True, max_graph_bytes=-1)
+    with pytest.raises(InvalidInputError, match="no graph"):
+        site.prepare("astar", graph=True)

@@ -185,6 +185,37 @@ class Site:
         )
         return _plan_result(scene, raw, seed, self._renumbering())
 
+    def prepare(
+        self,
+        planner: str = "tangent",
+        *,
+        graph: bool = False,
+        max_graph_bytes: float | None = None,
+        seed: int = 0,
+        **params: Any,
+    ) -> dict[str, float]:
+        """Prepare ``planner`` (with ``params`` and ``seed``) on the site now, as its next
+        :meth:`plan` or :meth:`plan_leg` would: ``{"setup_s": seconds}`` (0 when it was
+        ready). With ``graph``, ``tangent``'s whole graph is built too (every wrap disc's
+        tangent lists, complete; the queries then build none and answer the same), at most
+        ``max_graph_bytes`` (default 1 GiB, past it a :class:`ResourceLimitError`), and the
+        dict adds ``graph_s``, ``lists``, ``tangents`` and ``bytes``.
+
+        >>> import beadpath as bp
+        >>> site = bp.Site(bp.Scene.paper("open", "periodic", 9))
+        >>> site.prepare("tangent", graph=True)["lists"]
+        18
+        """
+        p = _float_params(params)
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            raise InvalidInputError.of("seed", repr(seed), "must be an integer >= 0")
+        if not _flag("graph", graph):
+            return {"setup_s": self._core.prepare(planner, p, seed)}
+        limit = _number("max_graph_bytes", max_graph_bytes)
+        if limit is not None and not (0.0 <= limit < float("inf")):
+            raise InvalidInputError.of("max_graph_bytes", repr(max_graph_bytes), "must be a number of bytes >= 0")
+        return dict(self._core.prepare_graph(planner, p, seed, limit))
+
     def plan_leg(
         self,
         start: Any,
