@@ -71,6 +71,9 @@ def test_the_site_tool_finds_tangents_paths(task):
     assert out.e2e_s == pytest.approx(info["build_s"] + info["first_query_s"])
     assert info["again_s"] > 0.0 and info["warmed_s"] > 0.0
     assert info["again_reps"] == site_query.QUERY_REPS and info["warm_legs"] == site_query.WARM_LEGS
+    # the site whose graph is built answers as the first queries did, bit for bit
+    assert info["graph_same"] is True and info["graph_first_s"] > 0.0
+    assert info["graph_bytes"] > 0 and info["graph_build_s"] > 0.0
 
 
 def test_warm_legs_are_clear_long_and_seeded(task):
@@ -132,6 +135,10 @@ def _records() -> list[dict]:
                         again_reps=5.0,
                         warmed_s=0.0015 * k,
                         warm_legs=3.0,
+                        graph_build_s=0.004 * k,
+                        graph_bytes=3.0 * (1 << 20),
+                        graph_first_s=0.001 * k,
+                        graph_same=True,
                     ),
                     rec("Polyanya 16-gon", 0.5 * k, 0.0008 * k, 100.01, build_s=0.5 * k),
                     rec("Polyanya 64-gon", 0.002 * k, 0.004 * k, 100.0, build_s=0.002 * k),
@@ -151,18 +158,21 @@ def test_report_sets_the_peers_query_against_the_sites():
         assert p16["query_vs_site_first"] == pytest.approx(0.4)  # 0.0008 / 0.002
         assert p16["query_vs_site_again"] == pytest.approx(1.6)  # 0.0008 / 0.0005
         assert p16["query_vs_site_warmed"] == pytest.approx(0.0008 / 0.0015)
+        assert p16["query_vs_site_graph_first"] == pytest.approx(0.8)  # 0.0008 / 0.001
         assert p16["query_vs_tangent"] == pytest.approx(0.2)  # against tangent end to end
     md = "\n".join(report._exact_peers_md(rows))
-    assert "| query / site first | query / site again |" in md
+    assert "| query / site first | query / site again | query / site graph |" in md
     assert (
-        "| `tangent`, prepared site | 3.000 (1.000 build) |  | first 2.000, again 0.500, warmed 1.500 |" in md
+        "| `tangent`, prepared site | 3.000 (1.000 build) |  | first 2.000, again 0.500, warmed 1.500, "
+        "graph 1.000 (4.000 build, 3 MiB) |" in md
     )
-    assert "| x0.40 | x1.6 |" in md
+    assert "| x0.40 | x1.6 | x0.80 |" in md
     # the targets against Polyanya 16-gon: e2e faster (x125), first query not within x2
     # (x0.40), the same query again within x2 (x1.6)
     assert "faster than its build + query: 64 yes (x125); 65,536 yes (x125)" in md
     assert "first query within x2 of its query: 64 no (x0.40); 65,536 no (x0.40)" in md
     assert "again within x2 of its query: 64 yes (x1.6); 65,536 yes (x1.6)" in md
+    assert "graph built, first query within x2 of its query: 64 yes (x0.80); 65,536 yes (x0.80)" in md
 
 
 def test_report_without_the_site_tool_has_no_site_columns_filled():
@@ -183,6 +193,7 @@ def test_plot_draws_the_prepared_site_query(tmp_path):
     svg = next(p for p in paths if p.suffix == ".svg").read_text()
     assert "tangent, prepared site query" in svg
     assert "tangent, prepared site, same query again" in svg
+    assert "tangent, site with its graph built, first query" in svg
     assert "beadpath tangent site" not in svg  # not drawn as a tool of its own
 
 

@@ -463,7 +463,7 @@ def exact_peers(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 #: The prepared site's query times, in the order the report shows them.
-SITE_QUERIES = ("first_s", "again_s", "warmed_s")
+SITE_QUERIES = ("first_s", "again_s", "warmed_s", "graph_first_s")
 
 
 def _count(x: float | None) -> int | None:
@@ -486,6 +486,11 @@ def _site_row(rec: dict[str, Any] | None, tangent: dict[str, Any] | None) -> dic
         "again_reps": _count(info.get("again_reps")),
         "warmed_s": info.get("warmed_s"),
         "warm_legs": _count(info.get("warm_legs")),
+        "graph_build_s": info.get("graph_build_s"),
+        "graph_bytes": info.get("graph_bytes"),
+        "graph_first_s": info.get("graph_first_s"),
+        "graph_same": info.get("graph_same"),
+        "graph_refused": info.get("graph_refused"),
         "length": rec.get("length"),
         "success": rec.get("success"),
         "keeps_clearance": rec.get("keeps_clearance"),
@@ -493,6 +498,18 @@ def _site_row(rec: dict[str, Any] | None, tangent: dict[str, Any] | None) -> dic
     if tangent and tangent.get("success") and rec.get("success"):
         out["same_length_as_tangent"] = rec.get("length") == tangent.get("length")
     return out
+
+
+def _graph_cell(site: dict[str, Any]) -> str:
+    """The site-with-its-graph-built part of the prepared site's row."""
+    if site.get("graph_refused"):
+        return f"graph refused ({site['graph_refused']})"
+    if site.get("graph_first_s") is None:
+        return "graph -"
+    mib = (site.get("graph_bytes") or 0) / (1 << 20)
+    same = "" if site.get("graph_same", True) else ", differs"
+    build = _ms(site.get("graph_build_s"))
+    return f"graph {_ms(site['graph_first_s'])} ({build} build, {mib:,.0f} MiB{same})"
 
 
 def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
@@ -513,8 +530,11 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
         "peers' mesh build): *first* the leg's first query on the fresh site (its tangent lists "
         "built on demand), *again* the same leg asked again on that site (median of as many "
         "repetitions as Polyanya's query), *warmed* the leg's first query after other legs "
-        "warmed a fresh site. *query / site first* and *query / site again*: the peer's query / "
-        "that query (x0.5 = the peer's query twice as fast).",
+        "warmed a fresh site, *graph* the leg's first query on a site whose whole tangent graph "
+        "was built beforehand (every wrap disc's lists complete: the counterpart of the kept mesh; "
+        "its build time and bytes beside it). *query / site first*, *query / site again* and "
+        "*query / site graph*: the peer's query / that query (x0.5 = the peer's query twice as "
+        "fast).",
         "",
     ]
     body = []
@@ -527,6 +547,7 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
                 _ms(tt.get("e2e_s")),
                 "",
                 _ms(tt.get("plan_s")),
+                "",
                 "",
                 "",
                 "",
@@ -543,7 +564,8 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
                     f"{_ms(site['e2e_s'])} ({_ms(site.get('build_s'))} build)",
                     "",
                     f"first {_ms(site['first_s'])}, again {_ms(site.get('again_s'))}, "
-                    f"warmed {_ms(site.get('warmed_s'))}",
+                    f"warmed {_ms(site.get('warmed_s'))}, {_graph_cell(site)}",
+                    "",
                     "",
                     "",
                     "",
@@ -558,7 +580,7 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
             )
         for name, v in sorted(r["peers"].items()):
             if "over_cap" in v:
-                body.append(["", name, v["over_cap"], "", "", "", "", "", "", ""])
+                body.append(["", name, v["over_cap"], "", "", "", "", "", "", "", ""])
                 continue
             solved = bool(v.get("success"))
             body.append(
@@ -571,6 +593,7 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
                     _ratio(v.get("query_vs_tangent"), 1.0),
                     _ratio(v.get("query_vs_site_first"), 1.0),
                     _ratio(v.get("query_vs_site_again"), 1.0),
+                    _ratio(v.get("query_vs_site_graph_first"), 1.0),
                     f"{_num(v.get('length'))} ({_num(v.get('length_vs_tangent'), '.4f')})"
                     if solved
                     else "not solved",
@@ -586,6 +609,7 @@ def _exact_peers_md(rows: list[dict[str, Any]]) -> list[str]:
         "query / tangent e2e",
         "query / site first",
         "query / site again",
+        "query / site graph",
         "length mm (/ tangent)",
         "shapely clearance mm",
     ]
@@ -602,7 +626,7 @@ TARGET_PEER = "Polyanya 16-gon"
 def _targets_md(rows: list[dict[str, Any]]) -> list[str]:
     """Issue 19's targets against :data:`TARGET_PEER`, size by size: `tangent` end to end
     faster than its build + query, and the prepared site's query within x2 of its query."""
-    e2e, first, again = [], [], []
+    e2e, first, again, graph = [], [], [], []
     for r in rows:
         v = r["peers"].get(TARGET_PEER)
         if not v or "over_cap" in v:
@@ -612,7 +636,12 @@ def _targets_md(rows: list[dict[str, Any]]) -> list[str]:
             e2e.append(
                 f"{n} {'yes' if v['e2e_vs_tangent'] > 1 else 'no'} ({_ratio(v['e2e_vs_tangent'], 1.0)})"
             )
-        for key, acc in (("query_vs_site_first", first), ("query_vs_site_again", again)):
+        pairs = (
+            ("query_vs_site_first", first),
+            ("query_vs_site_again", again),
+            ("query_vs_site_graph_first", graph),
+        )
+        for key, acc in pairs:
             if v.get(key):
                 acc.append(f"{n} {'yes' if v[key] >= 0.5 else 'no'} ({_ratio(v[key], 1.0)})")
     if not (e2e or first or again):
@@ -621,6 +650,7 @@ def _targets_md(rows: list[dict[str, Any]]) -> list[str]:
     out.append(f"- `tangent` end to end faster than its build + query: {'; '.join(e2e) or '-'}")
     out.append(f"- prepared site, first query within x2 of its query: {'; '.join(first) or '-'}")
     out.append(f"- prepared site, the same query again within x2 of its query: {'; '.join(again) or '-'}")
+    out.append(f"- site with its graph built, first query within x2 of its query: {'; '.join(graph) or '-'}")
     out.append("")
     return out
 
@@ -737,14 +767,15 @@ def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> li
         return []
     xkey = "cells" if group == "cells" else "obstacles"
     series: dict[str, list[tuple[float, float, float]]] = {}
-    site: list[tuple[float, float, float]] = []
+    site: list[tuple[float, float, float, float]] = []
     for t in tasks:
         for rec in t["results"]:
             if "error" in rec or "e2e_s" not in rec or not rec.get("success"):
                 continue
             if rec["tool"] == SITE_TOOL:
                 again = rec.get("info", {}).get("again_s")
-                site.append((t[xkey], rec["plan_s"], again if again else math.nan))
+                graph = rec.get("info", {}).get("graph_first_s")
+                site.append((t[xkey], rec["plan_s"], again or math.nan, graph or math.nan))
                 continue
             series.setdefault(rec["tool"], []).append((t[xkey], rec["e2e_s"], rec["plan_s"]))
     if not series:
@@ -775,6 +806,7 @@ def plot_scaling(records: list[dict[str, Any]], group: str, out_dir: Path) -> li
         lines = (
             (1, "--", "o", "tangent, prepared site query"),
             (2, ":", "s", "tangent, prepared site, same query again"),
+            (3, "-.", "^", "tangent, site with its graph built, first query"),
         )
         for k, ls, marker, label in lines:
             ys = [max(p[k], 1e-7) for p in pts]

@@ -213,7 +213,8 @@ class Site:
             return {"setup_s": self._core.prepare(planner, p, seed)}
         limit = _number("max_graph_bytes", max_graph_bytes)
         if limit is not None and not (0.0 <= limit < float("inf")):
-            raise InvalidInputError.of("max_graph_bytes", repr(max_graph_bytes), "must be a number of bytes >= 0")
+            why = "must be a number of bytes >= 0"
+            raise InvalidInputError.of("max_graph_bytes", repr(max_graph_bytes), why)
         return dict(self._core.prepare_graph(planner, p, seed, limit))
 
     def plan_leg(
