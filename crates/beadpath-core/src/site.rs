@@ -295,7 +295,7 @@ impl Site {
     /// revision now, as the next [`Site::query`] or plan with that configuration would,
     /// and keep it: what a site prepared beforehand holds (for `tangent` its scene of
     /// wrap discs and their bucket grid; the tangent lists are still built on demand by
-    /// the queries). Returns the seconds the preparation took, 0 when the planner was
+    /// the queries, unless [`Site::prepare_graph`] builds them all). Returns the seconds the preparation took, 0 when the planner was
     /// ready.
     ///
     /// ```
