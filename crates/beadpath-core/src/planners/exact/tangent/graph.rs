@@ -61,7 +61,7 @@ pub(super) fn build(
                 list.extend(env, scene, cands, spans);
             }
             made += 1;
-            if made % BYTES_EVERY == 0 || made == total {
+            if made.is_multiple_of(BYTES_EVERY) || made == total {
                 let bytes = cache.bytes();
                 if bytes > max_bytes {
                     *cache = ListCache::new(scene.discs.len());
