@@ -338,7 +338,7 @@ impl Site {
     /// use beadpath_core::structure::PlanOptions;
     /// let mut site = Site::new(800.0, 800.0, 20.0, beadpath_core::fixtures::periodic(8, 16)).unwrap();
     /// let built = site.prepare_graph("tangent", &[], &PlanOptions::default(), 64 << 20).unwrap();
-    /// assert_eq!(built.size.lists, 2 * 64);
+    /// assert_eq!(built.size.lists, 2 * 8 * 16); // every disc, both senses
     /// assert!(site.prepare_graph("tangent", &[], &PlanOptions::default(), 1 << 10).is_err());
     /// assert!(site.prepare_graph("astar", &[], &PlanOptions::default(), 1 << 30).is_err());
     /// ```
