@@ -261,7 +261,7 @@ impl Planner for TangentPlanner {
 
     /// Every wrap disc's two tangent lists built to completion (`graph.rs`), kept with
     /// the scene: a query then only searches (and judges the segments it pops). The
-    /// lists kept stay past [`lists::MAX_KEPT_BYTES`] while the graph is there (the trim
+    /// lists kept stay past `MAX_KEPT_BYTES` (256 MiB) while the graph is there (the trim
     /// budget is the graph's bytes plus that); a change the site repairs
     /// ([`Planner::update`]) drops the lists it reaches, which the queries build again
     /// on demand; a new `prepare` lets the graph go.
