@@ -140,3 +140,20 @@ def test_a_site_whose_graph_is_built_plans_what_plan_plans():
         site.prepare("tangent", graph=True, max_graph_bytes=-1)
     with pytest.raises(InvalidInputError, match="no graph"):
         site.prepare("astar", graph=True)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"seed": 2**70}, "seed"),
+        ({"seed": -1}, "seed"),
+        ({"seed": True}, "seed"),
+        ({"graph": "yes"}, "graph"),
+        ({"graph": True, "max_graph_bytes": -1.0}, "max_graph_bytes"),
+        ({"graph": True, "max_graph_bytes": float("inf")}, "max_graph_bytes"),
+    ],
+)
+def test_prepare_refuses_bad_options_by_name(kwargs: dict, field: str) -> None:
+    site = bp.Site(bp.Scene.paper("open", "periodic", 9))
+    with pytest.raises(bp.BeadpathError, match=field):
+        site.prepare("tangent", **kwargs)

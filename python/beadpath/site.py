@@ -18,7 +18,7 @@ import numpy as np
 from beadpath import _core
 from beadpath.api import _flag, _float_params, _leg_options, _number, _plan_result
 from beadpath.errors import InvalidInputError
-from beadpath.scene import Scene
+from beadpath.scene import Scene, check_seed
 from beadpath.toolpath import LegResult, PlanResult
 
 __all__ = ["Site"]
@@ -207,8 +207,7 @@ class Site:
         18
         """
         p = _float_params(params)
-        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-            raise InvalidInputError.of("seed", repr(seed), "must be an integer >= 0")
+        seed = check_seed("seed", seed)
         if not _flag("graph", graph):
             return {"setup_s": self._core.prepare(planner, p, seed)}
         limit = _number("max_graph_bytes", max_graph_bytes)
