@@ -41,21 +41,9 @@ pub(super) fn build(
     let mut made = 0usize;
     for &k in &wraps {
         for ccw in [true, false] {
-            let slot = k as usize * 2 + usize::from(ccw);
-            let li = match cache.of[slot] {
-                super::search::NONE => {
-                    let d = &scene.discs[k as usize];
-                    let li = cache.lists.len();
-                    cache.of[slot] = li as u32;
-                    cache
-                        .lists
-                        .push(TanList::new(scene, (d.center, d.radius, ccw), k));
-                    li
-                }
-                li => li as usize,
-            };
+            let (li, _) = cache.list_of(scene, k, ccw);
             let (lists, cands, spans) = (&mut cache.lists, &mut cache.cands, &mut cache.spans);
-            let list = &mut lists[li];
+            let list = &mut lists[li as usize];
             // ring after ring, as the search grows a list (the same list whenever built)
             while list.build.is_some() {
                 list.extend(env, scene, cands, spans);

@@ -510,6 +510,21 @@ impl ListCache {
         true
     }
 
+    /// The index of wrap disc `k`'s list in sense `ccw`, and whether it was created
+    /// (empty, no ring visited) by this call because the cache had none.
+    pub(super) fn list_of(&mut self, scene: &Scene, k: u32, ccw: bool) -> (u32, bool) {
+        let slot = k as usize * 2 + usize::from(ccw);
+        if self.of[slot] != NONE {
+            return (self.of[slot], false);
+        }
+        let d = &scene.discs[k as usize];
+        let li = self.lists.len() as u32;
+        self.of[slot] = li;
+        self.lists
+            .push(TanList::new(scene, (d.center, d.radius, ccw), k));
+        (li, true)
+    }
+
     pub(super) fn new(discs: usize) -> Self {
         Self {
             of: vec![NONE; 2 * discs],

@@ -327,18 +327,13 @@ impl<'a> Search<'a> {
             }
             li
         } else {
-            let slot = (id * 2 + u32::from(ccw)) as usize;
-            if self.lists.of[slot] == NONE {
-                let li = self.lists.lists.len() as u32;
-                self.lists.of[slot] = li;
-                self.lists
-                    .lists
-                    .push(TanList::new(self.scene, (c, r, ccw), id));
+            let (li, created) = self.lists.list_of(self.scene, id, ccw);
+            if created {
                 for _ in 0..FIRST_RINGS {
                     self.extend(li);
                 }
             }
-            self.lists.of[slot]
+            li
         };
         self.wall |= self.list(li).wall;
         li
