@@ -17,7 +17,8 @@
 //! A*/Dijkstra machinery shared by both entries, [`astar`] and [`dijkstra`]),
 //! `planner.rs` ([`GridPlanner`]), `raster.rs` (raw occupancy grids, [`GridMap`]),
 //! `buckets.rs`, `heuristic.rs` and `flood.rs` (A*'s open list, heuristic and goal-side
-//! reachability flood); then one file per planner.
+//! reachability flood), `spare.rs` (zeroed cost arrays kept on a thread between plans);
+//! then one file per planner.
 
 pub mod astar;
 mod buckets;
@@ -33,6 +34,7 @@ mod planner;
 mod raster;
 mod refresh;
 mod search;
+mod spare;
 pub mod theta_star;
 
 pub use landmarks::{Landmarks, MAX_LANDMARKS};

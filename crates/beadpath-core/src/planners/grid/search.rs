@@ -5,7 +5,7 @@
 
 use super::heuristic::GoalBound;
 use super::lattice::{Lattice, DIRS};
-use super::{buckets, flood, heuristic};
+use super::{buckets, flood, heuristic, spare};
 use crate::first_touch;
 use crate::planners::heap::HeapEntry;
 use crate::planning::Termination;
@@ -42,6 +42,14 @@ pub(super) struct SearchBuffers {
     /// whole: a later search whose goals are exactly its sources (the last leg of a
     /// closed structure, back to the first vertex) resumes it as its backward side.
     pub(super) first: Option<Box<KeptSide>>,
+}
+
+impl Drop for SearchBuffers {
+    /// The cost array goes back to the thread's spares (see [`spare`]) for the next
+    /// plan's searches.
+    fn drop(&mut self) {
+        spare::give(std::mem::take(&mut self.key), &self.touched);
+    }
 }
 
 /// One side of a bidirectional Dijkstra kept to be resumed: its costs and reached
@@ -125,7 +133,8 @@ impl SearchBuffers {
                 self.key[v as usize] = 0;
             }
         } else {
-            self.key = vec![0; n];
+            spare::give(std::mem::take(&mut self.key), &self.touched);
+            self.key = spare::zeroed(n);
             // room for the nodes a short search reaches, taken at once rather than by
             // doubling (a plan's buffers start empty)
             self.touched.reserve(n.min(RESERVE_TOUCHED));
@@ -190,11 +199,14 @@ impl SearchBuffers {
         // only those of the usable moves are taken. (A window that wraps to the next row
         // at the first or last column reads a key the mask then discards.)
         let nx = lattice.nx;
-        let row =
-            |r: usize| -> Option<&[u64; 3]> { key.get(r.checked_sub(1)?..r + 2)?.try_into().ok() };
-        let better = match (u.checked_sub(nx).and_then(row), row(u), row(u + nx)) {
-            // the three rows through the node, one bounds check each (directions as DIRS)
-            (Some(s), Some(m), Some(n)) => {
+        // the three rows through the node, one window of 2 nx + 3 keys (directions as
+        // DIRS; within the window every row is in bounds)
+        let window = u
+            .checked_sub(nx + 1)
+            .and_then(|lo| key.get(lo..lo + 2 * nx + 3));
+        let better = match window {
+            Some(w) => {
+                let (s, m, n) = (&w[..3], &w[nx..nx + 3], &w[2 * nx..2 * nx + 3]);
                 let (o, d) = (need[0], need[1]);
                 u16::from(m[2] < o)
                     | u16::from(n[2] < d) << 1
@@ -414,11 +426,7 @@ impl Lattice {
         }
         let inv_step = 1.0 / step;
         // on a lattice whose costs outgrow the caches, load each node's memory ahead
-        let ahead_by = if n >= PREFETCH_FROM {
-            PREFETCH_AHEAD
-        } else {
-            usize::MAX
-        };
+        let prefetching = n >= PREFETCH_FROM;
         let weight = [step, step * SQRT_2];
         // truncation = floor here (c >= 0); through i64, a cheaper conversion than to u64
         let bucket = |c: f64| (c * inv_step).max(0.0) as i64 as u64;
@@ -479,10 +487,14 @@ impl Lattice {
             // cost rounds below the next edge stays in this bucket (expanded in this pass).
             let edge = [(k[side] + 1) as f64 * step, (k[side] + 2) as f64 * step];
             while let Some((u, g)) = rings[side][slot].pop() {
-                // the node expanded `ahead_by` expansions from now (newest first)
-                let now = &rings[side][slot];
-                if let Some(&(ahead, _)) = now.len().checked_sub(ahead_by).map(|i| &now[i]) {
-                    self.prefetch_node(me, ahead as usize);
+                // the node expanded `PREFETCH_AHEAD` expansions from now (newest first)
+                if prefetching {
+                    let now = &rings[side][slot];
+                    if let Some(&(ahead, _)) =
+                        now.len().checked_sub(PREFETCH_AHEAD).map(|i| &now[i])
+                    {
+                        self.prefetch_node(me, ahead as usize);
+                    }
                 }
                 let uu = u as usize;
                 if me.stale(uu, g) {
@@ -524,12 +536,11 @@ impl Lattice {
         // memory is then not reused by the next search (which takes new memory)
         let keep = !resume && !stopped && n <= KEEP_FIRST_NODES;
         if keep && fwd.first.is_none() {
+            let mut side = SearchBuffers::default();
+            std::mem::swap(&mut side.key, &mut fwd.key);
+            std::mem::swap(&mut side.touched, &mut fwd.touched);
             fwd.first = Some(Box::new(KeptSide {
-                side: SearchBuffers {
-                    key: std::mem::take(&mut fwd.key),
-                    touched: std::mem::take(&mut fwd.touched),
-                    ..SearchBuffers::default()
-                },
+                side,
                 rings: kept[..RING].iter_mut().map(std::mem::take).collect(),
                 bucket: k[0],
                 ends: sources.to_vec(),
