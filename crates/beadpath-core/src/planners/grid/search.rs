@@ -512,7 +512,8 @@ impl Lattice {
                     (slot + usize::from(diag >= edge[0]) + usize::from(diag >= edge[1])) % RING,
                 ];
                 me.relax_moves(self, uu, g, weight, |v, ng, d| {
-                    ring[slot[d & 1]].push((v as u32, ng));
+                    // (the slots are below RING already: the mask only drops a bounds check)
+                    ring[slot[d & 1] % RING].push((v as u32, ng));
                     if let Some(oc) = other.get(v) {
                         if ng + oc < mu {
                             mu = ng + oc;
