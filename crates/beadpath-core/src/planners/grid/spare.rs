@@ -73,6 +73,50 @@ pub(super) fn kept() -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::env::Environment;
+    use crate::fixtures::{hexagon, xorshift_points};
+    use crate::structure::{plan_structure, PlanOptions};
+
+    /// Plans on one thread take the arrays the plans before them gave back (their
+    /// searches' memory is not new), and give the same answers as the first plan, on
+    /// fresh memory, did: leg statuses, path bits and expansions, for both planners,
+    /// with plans of other grid sizes (other array lengths) in between.
+    #[test]
+    fn plans_on_kept_arrays_give_the_same_answers() {
+        std::thread::spawn(|| {
+            let env = Environment::new(800.0, 800.0, 20.0, xorshift_points(64, 800.0, 800.0, 99))
+                .unwrap();
+            let st = hexagon();
+            let run = |planner: &str, size: f64| {
+                let params = [("grid_size".to_string(), size)];
+                let p =
+                    plan_structure(&env, &st, planner, &params, &PlanOptions::default()).unwrap();
+                p.legs
+                    .iter()
+                    .map(|l| {
+                        let pts: Vec<(u64, u64)> = l
+                            .points
+                            .iter()
+                            .map(|q| (q.x.to_bits(), q.y.to_bits()))
+                            .collect();
+                        (l.plan.status, l.plan.stats.expansions, pts)
+                    })
+                    .collect::<Vec<_>>()
+            };
+            for planner in ["dijkstra", "astar"] {
+                let first = run(planner, 12.0);
+                assert!(kept() > 0, "{planner}: no array given back");
+                for size in [10.0, 12.0, 7.0, 12.0] {
+                    let again = run(planner, size);
+                    if size == 12.0 {
+                        assert_eq!(again, first, "{planner}");
+                    }
+                }
+            }
+        })
+        .join()
+        .unwrap();
+    }
 
     /// An array given back comes out zeroed, at its length only; the pool keeps no more
     /// than its caps.
