@@ -14,7 +14,7 @@ use std::cell::RefCell;
 
 /// Arrays kept per thread.
 pub(super) const MAX_ARRAYS: usize = 4;
-/// Entries of the largest array kept (2 MiB lattices and up allocate their own).
+/// Entries of the largest array kept (256 KiB; larger lattices allocate their own).
 pub(super) const MAX_NODES: usize = 1 << 15;
 
 thread_local! {
