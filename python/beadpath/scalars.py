@@ -19,8 +19,15 @@ def _numpy_types(*names: str) -> tuple[type, ...]:
     return () if np is None else tuple(getattr(np, n) for n in names)
 
 
+# Each check answers a plain ``int``, ``float`` or ``bool`` (what a call passes nearly
+# always) by its exact type first: with numpy imported, collecting numpy's types costs
+# about 2 µs a call, a per cent of a small grid plan (``docs/benchmarks.md``, session 17).
+
+
 def is_whole(value: Any) -> bool:
     """True for a Python or numpy integer (a bool is not one)."""
+    if type(value) is int:
+        return True
     if isinstance(value, bool):
         return False
     return isinstance(value, (int, *_numpy_types("integer")))
@@ -28,6 +35,8 @@ def is_whole(value: Any) -> bool:
 
 def is_real(value: Any) -> bool:
     """True for a Python or numpy integer or float (a bool is not one)."""
+    if type(value) is float or type(value) is int:
+        return True
     if isinstance(value, bool):
         return False
     return isinstance(value, (int, float, *_numpy_types("integer", "floating")))
@@ -35,4 +44,6 @@ def is_real(value: Any) -> bool:
 
 def is_flag(value: Any) -> bool:
     """True for a Python or numpy bool."""
+    if type(value) is bool:
+        return True
     return isinstance(value, (bool, *_numpy_types("bool_")))
