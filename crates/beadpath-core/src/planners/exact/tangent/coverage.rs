@@ -163,32 +163,41 @@ impl Coverage {
         // a room of 0 (a disc beyond the edge) stays 0 for the approaching
         // directions and infinite for the others
         let room = [c.x + r, width - c.x + r, c.y + r, height - c.y + r].map(|x| x.max(1e-300));
-        let dist = (0..bins.n)
-            .map(|k| Self::wall_dist(&bins.walls, &room, k))
-            .collect();
+        // quadrant by quadrant: the two sides it approaches are fixed there, and the
+        // loop over its bins vectorises
+        let n = bins.n;
+        let mut dist = Vec::with_capacity(n);
+        for (q, &[s0, s1]) in APPROACHED.iter().enumerate() {
+            let range = q * n / 4..(q + 1) * n / 4;
+            let (i0, i1) = (
+                &bins.walls.inv[s0][range.clone()],
+                &bins.walls.inv[s1][range],
+            );
+            let (r0, r1) = (room[s0], room[s1]);
+            dist.extend(i0.iter().zip(i1).map(|(&a, &b)| wall_of(r0 * a, r1 * b)));
+        }
+        let dist = dist.into_boxed_slice();
         Self {
             dist,
-            n: bins.n,
+            n,
             room,
             room_min: room
                 .iter()
                 .fold(f64::INFINITY, |m, &x| if x < m { x } else { m }),
-            by: track.then(|| vec![u32::MAX; bins.n].into_boxed_slice()),
+            by: track.then(|| vec![u32::MAX; n].into_boxed_slice()),
         }
     }
 
-    /// The wall distance of bin `k`.
+    /// The wall distance of bin `k`: the least over the two walls its quadrant
+    /// approaches (`APPROACHED`; the other two entries of [`Walls`] are infinite
+    /// there, so the least over four is the same bit for bit).
     #[inline]
-    pub(super) fn wall_dist(walls: &Walls, room: &[f64; 4], k: usize) -> f64 {
-        // plain comparisons, not `f64::min` (its NaN rule costs branches): every room
-        // is positive (at least 1e-300) and every table entry positive or infinite, so
-        // no product is NaN
-        let lt = |a: f64, b: f64| if a < b { a } else { b };
-        let m = lt(
-            lt(room[0] * walls.inv[0][k], room[1] * walls.inv[1][k]),
-            lt(room[2] * walls.inv[2][k], room[3] * walls.inv[3][k]),
-        );
-        m + 1e-9
+    pub(super) fn wall_dist(&self, walls: &Walls, k: usize) -> f64 {
+        let [s0, s1] = APPROACHED[quadrant(k, self.n)];
+        wall_of(
+            self.room[s0] * walls.inv[s0][k],
+            self.room[s1] * walls.inv[s1][k],
+        )
     }
 
     /// True when bin `k`'s distance was set by a wall (no disc blocks it closer). A
@@ -198,7 +207,7 @@ impl Coverage {
     #[inline]
     pub(super) fn by_wall(&self, walls: &Walls, k: usize) -> bool {
         let d = self.dist[k];
-        d >= self.room_min && d == Self::wall_dist(walls, &self.room, k)
+        d >= self.room_min && d == self.wall_dist(walls, k)
     }
 
     pub(super) fn max(&self) -> f64 {
@@ -206,6 +215,15 @@ impl Coverage {
             .iter()
             .fold(0.0, |m: f64, &d| if d > m { d } else { m })
     }
+}
+
+/// A bin's wall distance from its times to the two walls it approaches.
+#[inline]
+fn wall_of(t0: f64, t1: f64) -> f64 {
+    // plain comparisons, not `f64::min` (its NaN rule costs branches): every room
+    // is positive (at least 1e-300) and every table entry positive or infinite, so
+    // no product is NaN
+    (if t0 < t1 { t0 } else { t1 }) + 1e-9
 }
 
 /// Per wall (`x = 0`, `x = W`, `y = 0`, `y = H`) and direction bin, `(1 + 1e-9) /
@@ -463,6 +481,35 @@ mod tests {
                     assert_eq!(bins.inv[side][k], f64::INFINITY, "bin {k} of {n}");
                     assert_eq!(bins.walls.inv[side][k], f64::INFINITY, "bin {k} of {n}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn wall_distances_are_the_least_over_the_four_walls() {
+        // the two approached walls give every bin's wall distance bit for bit, for
+        // discs inside, on the edge of and beyond the workspace
+        let mut rng = Rng(41);
+        for i in 0..400 {
+            let n = if i % 2 == 0 { BINS } else { FEW_BINS };
+            let bins = BinTables::of(n);
+            let (w, h) = (rng.range(10.0, 2e4), rng.range(10.0, 2e4));
+            let c = Point::new(rng.range(-0.1 * w, 1.1 * w), rng.range(-0.1 * h, 1.1 * h));
+            let r = if i % 3 == 0 {
+                0.0
+            } else {
+                rng.range(0.0, 40.0)
+            };
+            let cov = Coverage::walls(bins, (c, r), (w, h), false);
+            let room = cov.room;
+            for k in 0..n {
+                let four = (0..4)
+                    .map(|side| room[side] * bins.walls.inv[side][k])
+                    .fold(f64::INFINITY, f64::min)
+                    + 1e-9;
+                assert_eq!(cov.dist[k].to_bits(), four.to_bits(), "bin {k} of {n}");
+                assert_eq!(cov.wall_dist(&bins.walls, k).to_bits(), four.to_bits());
+                assert!(cov.by_wall(&bins.walls, k), "bin {k} of {n}");
             }
         }
     }

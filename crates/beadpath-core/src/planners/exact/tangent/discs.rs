@@ -35,6 +35,34 @@ pub(super) struct Disc {
     pub(super) wraps: bool,
 }
 
+/// What the ring visit reads of a disc, kept in the bucket grid in cell order: a ring's
+/// cells are then read from consecutive memory instead of from the scene's disc list,
+/// which is in obstacle order (a cache miss per disc on a large site).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Spot {
+    pub(super) center: Point,
+    /// [`Disc::radius`].
+    pub(super) radius: f64,
+    /// [`Disc::block`].
+    pub(super) block: f64,
+    /// The disc's index in the scene.
+    pub(super) disc: u32,
+    /// [`Disc::wraps`].
+    pub(super) wraps: bool,
+}
+
+impl Spot {
+    fn of(k: u32, d: &Disc) -> Self {
+        Self {
+            center: d.center,
+            radius: d.radius,
+            block: d.block,
+            disc: k,
+            wraps: d.wraps,
+        }
+    }
+}
+
 /// Discs bucketed by centre on a uniform grid.
 #[derive(Clone, Debug, Default)]
 pub(super) struct DiscGrid {
@@ -44,7 +72,8 @@ pub(super) struct DiscGrid {
     /// Some centre lies outside the cells' extent (clamped into a border cell).
     pub(super) outside: bool,
     pub(super) start: Vec<u32>,
-    pub(super) items: Vec<u32>,
+    /// The discs of each cell, cell after cell (`start` indexes it).
+    pub(super) items: Vec<Spot>,
 }
 
 impl DiscGrid {
@@ -65,7 +94,7 @@ impl DiscGrid {
             ny,
             outside: false,
             start: vec![0; nx * ny + 1],
-            items: vec![0; discs.len()],
+            items: Vec::new(),
         };
         g.outside = discs.iter().any(|d| !g.holds(d.center));
         let cells: Vec<usize> = discs
@@ -82,20 +111,26 @@ impl DiscGrid {
             g.start[k + 1] += g.start[k];
         }
         let mut fill = g.start.clone();
+        let mut at = vec![0u32; discs.len()];
         for (d, &k) in cells.iter().enumerate() {
-            g.items[fill[k] as usize] = d as u32;
+            at[fill[k] as usize] = d as u32;
             fill[k] += 1;
         }
+        g.items = at
+            .iter()
+            .map(|&k| Spot::of(k, &discs[k as usize]))
+            .collect();
         g
     }
 
     /// Bucket disc `k` (centre `center`, inside the cells' extent) at the end of its
     /// cell's list, as [`DiscGrid::build`] on the longer disc list would in cells of
     /// this size.
-    pub(super) fn insert(&mut self, k: u32, center: Point) {
-        let (i, j) = self.cell(center);
+    pub(super) fn insert(&mut self, k: u32, disc: &Disc) {
+        let (i, j) = self.cell(disc.center);
         let cell = j * self.nx + i;
-        self.items.insert(self.start[cell + 1] as usize, k);
+        self.items
+            .insert(self.start[cell + 1] as usize, Spot::of(k, disc));
         for s in &mut self.start[cell + 1..] {
             *s += 1;
         }
@@ -107,7 +142,7 @@ impl DiscGrid {
         let (i, j) = self.cell(center);
         let cell = j * self.nx + i;
         let (lo, hi) = (self.start[cell] as usize, self.start[cell + 1] as usize);
-        let Some(at) = self.items[lo..hi].iter().position(|&d| d == k) else {
+        let Some(at) = self.items[lo..hi].iter().position(|d| d.disc == k) else {
             return false;
         };
         self.items.remove(lo + at);
@@ -142,7 +177,7 @@ impl DiscGrid {
         )
     }
 
-    pub(super) fn items(&self, i: usize, j: usize) -> &[u32] {
+    pub(super) fn items(&self, i: usize, j: usize) -> &[Spot] {
         let k = j * self.nx + i;
         &self.items[self.start[k] as usize..self.start[k + 1] as usize]
     }

@@ -224,15 +224,14 @@ impl TanList {
             if cand.disc == self.skip {
                 continue;
             }
-            let disc = &scene.discs[cand.disc as usize];
             for to_ccw in [true, false] {
                 // the tangent's direction and length, as in `bitangent::tangent`
-                let rb = if to_ccw { disc.radius } else { -disc.radius };
+                let rb = if to_ccw { cand.radius } else { -cand.radius };
                 let k = (rb - s) * cand.inv_d;
                 if k.abs() >= 1.0 {
                     if to_ccw != self.ccw && radius > 0.0 {
                         let src = (center, radius, self.ccw);
-                        if let Some((t, j)) = contact(scene, env, src, cand, (disc.radius, to_ccw))
+                        if let Some((t, j)) = contact(scene, env, src, cand, (cand.radius, to_ccw))
                         {
                             self.tans.push(t);
                             self.seg.push(UNKNOWN);
@@ -244,7 +243,7 @@ impl TanList {
                 let q = (1.0 - k * k).sqrt();
                 let u = Point::new(cand.vh.x * q + cand.vh.y * k, cand.vh.y * q - cand.vh.x * k);
                 let judged = Judged {
-                    gap: cand.d - disc.radius,
+                    gap: cand.d - cand.radius,
                     len: cand.d * q,
                     bin: scene.bins.bin_of(u) as u16,
                 };
@@ -256,7 +255,7 @@ impl TanList {
                     }
                     continue;
                 }
-                let Some(t) = tangent_to((center, radius, s), cand, (disc.center, disc.radius, rb))
+                let Some(t) = tangent_to((center, radius, s), cand, (cand.center, cand.radius, rb))
                 else {
                     continue;
                 };
@@ -800,6 +799,8 @@ mod tests {
                 vh: v * inv_d,
                 d,
                 inv_d,
+                center: b,
+                radius: rb,
             };
             let (s, sb) = (if ccw { ra } else { -ra }, if to_ccw { rb } else { -rb });
             let mine = tangent_to((a, ra, s), &cand, (b, rb, sb));

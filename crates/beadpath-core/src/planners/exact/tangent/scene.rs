@@ -20,6 +20,10 @@ pub(super) struct Cand {
     pub(super) d: f64,
     /// `1 / d`.
     pub(super) inv_d: f64,
+    /// The disc's centre and wrap radius (read with the visit's cell, not again from
+    /// the scene's disc list).
+    pub(super) center: Point,
+    pub(super) radius: f64,
 }
 
 /// The planner's view of one environment.
@@ -72,8 +76,8 @@ impl Scene {
         let (i1, j1) = g.cell(v + reach);
         for j in j0..=j1 {
             for i in i0..=i1 {
-                for &k in g.items(i, j) {
-                    let disc = &self.discs[k as usize];
+                for disc in g.items(i, j) {
+                    let k = disc.disc;
                     if !disc.wraps {
                         continue;
                     }
@@ -184,7 +188,7 @@ impl Scene {
                 disc.block
             };
             self.max_reach = self.max_reach.max(reach);
-            self.grid.insert((first + i) as u32, disc.center);
+            self.grid.insert((first + i) as u32, &disc);
             self.discs.push(disc);
         }
         self.obstacles += 1;
@@ -270,8 +274,8 @@ impl Scene {
             if i < 0 || j < 0 || i >= g.nx as i64 || j >= g.ny as i64 {
                 return;
             }
-            for &k in g.items(i as usize, j as usize) {
-                let disc = &self.discs[k as usize];
+            for disc in g.items(i as usize, j as usize) {
+                let k = disc.disc;
                 let v = disc.center - center;
                 let d = v.norm();
                 if !(d > 0.0 && d.is_finite()) {
@@ -285,6 +289,8 @@ impl Scene {
                         vh,
                         d,
                         inv_d,
+                        center: disc.center,
+                        radius: disc.radius,
                     });
                 }
                 if disc.block > 0.0 {
@@ -413,7 +419,11 @@ impl Scene {
         }
         // by side and first cell (the merge below does not depend on the order of
         // runs that start at the same cell)
-        spans.sort_unstable_by_key(|&(side, lo, _)| (side, lo));
+        // (one integer key: a grid has at most 512 cells a side, so `lo` is within
+        // `2^31` of 0)
+        spans.sort_unstable_by_key(|&(side, lo, _)| {
+            (u64::from(side) << 32) + (lo + (1 << 31)) as u64
+        });
         let mut w = 0;
         for q in 0..spans.len() {
             if w > 0 && spans[w - 1].0 == spans[q].0 && spans[q].1 <= spans[w - 1].2 + 1 {
