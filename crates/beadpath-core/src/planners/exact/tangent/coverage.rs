@@ -515,6 +515,24 @@ mod tests {
     }
 
     #[test]
+    fn exit_times_are_at_most_wall_times() {
+        // per bin and side, the exit table (largest speed) is at most the wall table
+        // (least speed, grown by 1e-9): what lets a list skip the wall test of the
+        // bins its square closes while the square lies within the walls
+        for n in [FEW_BINS, BINS] {
+            let bins = BinTables::of(n);
+            for k in 0..n {
+                for side in 0..4 {
+                    assert!(
+                        bins.inv[side][k] <= bins.walls.inv[side][k],
+                        "bin {k} of {n}, side {side}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn pseudo_angle_orders_like_atan2() {
         let mut rng = Rng(3);
         let mut v: Vec<Point> = (0..2000)

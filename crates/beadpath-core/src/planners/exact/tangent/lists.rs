@@ -292,6 +292,11 @@ impl TanList {
         // blocked rays beyond the exit bound: the final judgement is the same)
         let rooms = scene.ring_rooms(center, r, radius);
         if rooms.iter().all(|&x| x > 0.0) {
+            // while the square's sides are no farther than the walls, no bin it closes
+            // was set by a wall: per bin, the square's exit bound is at most the wall
+            // distance (`BinTables::inv` is at most `Walls::inv`, entry by entry, and
+            // the roundings are monotone), and a closed bin's distance lies below it
+            let inside = rooms.iter().zip(&b.cov.room).all(|(x, y)| x <= y);
             for (w, word) in b.open.iter_mut().enumerate() {
                 if *word == 0 {
                     continue;
@@ -300,6 +305,14 @@ impl TanList {
                 // block only lowers a bin's distance, below its wall distance)
                 let closed = scene.closed_in_word(&rooms, &b.cov.dist, w, *word);
                 *word &= !closed;
+                if inside {
+                    debug_assert!(
+                        (0..64).all(|j| closed >> j & 1 == 0
+                            || !b.cov.by_wall(scene.walls, w * 64 + j)),
+                        "a bin closed inside the walls was set by a wall"
+                    );
+                    continue;
+                }
                 let mut bits = closed;
                 while bits != 0 {
                     let j = bits.trailing_zeros() as usize;
