@@ -307,8 +307,9 @@ impl TanList {
                 *word &= !closed;
                 if inside {
                     debug_assert!(
-                        (0..64).all(|j| closed >> j & 1 == 0
-                            || !b.cov.by_wall(scene.walls, w * 64 + j)),
+                        (0..64).all(
+                            |j| closed >> j & 1 == 0 || !b.cov.by_wall(scene.walls, w * 64 + j)
+                        ),
                         "a bin closed inside the walls was set by a wall"
                     );
                     continue;

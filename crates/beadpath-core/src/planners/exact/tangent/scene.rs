@@ -417,23 +417,11 @@ impl Scene {
                 self.wedge_spans(m, (self.bins.wrap(b + piece), len), &sides, spans);
             }
         }
-        // by side and first cell (the merge below does not depend on the order of
-        // runs that start at the same cell)
-        // (one integer key: a grid has at most 512 cells a side, so `lo` is within
-        // `2^31` of 0)
-        spans.sort_unstable_by_key(|&(side, lo, _)| {
-            (u64::from(side) << 32) + (lo + (1 << 31)) as u64
-        });
-        let mut w = 0;
-        for q in 0..spans.len() {
-            if w > 0 && spans[w - 1].0 == spans[q].0 && spans[q].1 <= spans[w - 1].2 + 1 {
-                spans[w - 1].2 = spans[w - 1].2.max(spans[q].2);
-            } else {
-                spans[w] = spans[q];
-                w += 1;
-            }
-        }
-        spans.truncate(w);
+        merge_spans(
+            spans,
+            [ci - r_i, ci - r_i, cj - r_i + 1, cj - r_i + 1],
+            2 * r + 1,
+        );
         true
     }
 
@@ -602,6 +590,51 @@ fn exit_of(t0: f64, t1: f64) -> f64 {
     }
 }
 
+/// The runs of `spans` (`(side, first, last)`, each within its side's cells `first_of[side]
+/// ..first_of[side] + cells`) merged into the maximal runs of the cells they cover, by
+/// side and first cell. A ring of at most 64 cells a side marks each side's cells in a
+/// word and reads the runs back (no sort); a larger one sorts and merges. Both give the
+/// one union of the runs, so the same spans in the same order.
+fn merge_spans(spans: &mut Vec<(u8, i64, i64)>, first_of: [i64; 4], cells: usize) {
+    if cells <= 64 {
+        let mut marks = [0u64; 4];
+        for &(side, lo, hi) in spans.iter() {
+            let base = first_of[usize::from(side)];
+            let (a, b) = ((lo - base) as u32, (hi - base) as u32);
+            marks[usize::from(side)] |= (u64::MAX >> (63 - b)) & (u64::MAX << a);
+        }
+        spans.clear();
+        for (side, (mut m, base)) in marks.into_iter().zip(first_of).enumerate() {
+            while m != 0 {
+                let a = m.trailing_zeros();
+                let len = (!(m >> a)).trailing_zeros();
+                spans.push((
+                    side as u8,
+                    base + i64::from(a),
+                    base + i64::from(a + len) - 1,
+                ));
+                // clear the lowest run: adding its lowest bit carries through it
+                m &= m.wrapping_add(m & m.wrapping_neg());
+            }
+        }
+        return;
+    }
+    // by side and first cell (the merge below does not depend on the order of runs
+    // that start at the same cell); one integer key: a grid has at most 512 cells a
+    // side, so `lo` is within `2^31` of 0
+    spans.sort_unstable_by_key(|&(side, lo, _)| (u64::from(side) << 32) + (lo + (1 << 31)) as u64);
+    let mut w = 0;
+    for q in 0..spans.len() {
+        if w > 0 && spans[w - 1].0 == spans[q].0 && spans[q].1 <= spans[w - 1].2 + 1 {
+            spans[w - 1].2 = spans[w - 1].2.max(spans[q].2);
+        } else {
+            spans[w] = spans[q];
+            w += 1;
+        }
+    }
+    spans.truncate(w);
+}
+
 /// The discs of obstacle `o` (index `obstacle`, clearance `c`), pushed onto `discs`:
 /// an inflated circle's wrap disc, or a polygon's corner discs (wrapped at convex
 /// corners) and the blocking discs along its edges.
@@ -768,6 +801,34 @@ mod tests {
             .map(|s| rooms[s] * inv[s][b])
             .fold(f64::INFINITY, f64::min);
         (d * (1.0 - 1e-12) - 1e-9).max(0.0)
+    }
+
+    #[test]
+    fn spans_merged_in_words_are_those_sorted_and_merged() {
+        // random runs on the four sides of rings of 1 to 64 cells a side: the runs read
+        // back from the words are the sorted merge's, in its order
+        let mut rng = crate::fixtures::SplitMix64(47);
+        let mut merged = 0;
+        for i in 0..3000 {
+            let cells = 1 + (rng.unit() * 64.0) as usize;
+            let first_of = [0, 1, 2, 3].map(|_| (rng.unit() * 200.0) as i64 - 100);
+            let mut spans = Vec::new();
+            for _ in 0..(rng.unit() * 40.0) as usize {
+                let side = (rng.unit() * 4.0) as u8;
+                let a = (rng.unit() * cells as f64) as i64;
+                let b = a + (rng.unit() * (cells as i64 - a) as f64) as i64;
+                let base = first_of[usize::from(side)];
+                spans.push((side, base + a, base + b));
+            }
+            let mut words = spans.clone();
+            merge_spans(&mut words, first_of, cells);
+            // the reference: over 64 cells, so sorted and merged
+            let mut sorted = spans.clone();
+            merge_spans(&mut sorted, first_of, 65 + i % 7);
+            assert_eq!(words, sorted, "{spans:?}");
+            merged += usize::from(words.len() < spans.len());
+        }
+        assert!(merged > 1000, "{merged}");
     }
 
     #[test]
