@@ -109,7 +109,9 @@ impl Coverage {
         if k1 <= k0 {
             return;
         }
-        let (k0, k1, n) = (k0 as usize, k1 as usize, self.n);
+        // (through `u32`: a shorter saturating conversion, exact here, where both
+        // are at most `2 n`)
+        let (k0, k1, n) = (k0 as u32 as usize, k1 as u32 as usize, self.n);
         let mut mark = |range: std::ops::Range<usize>| {
             if let Some(by) = self.by.as_deref_mut() {
                 for (dist, by) in self.dist[range.clone()].iter_mut().zip(&mut by[range]) {
@@ -394,7 +396,8 @@ impl BinTables {
     /// The bin holding direction `v` (non-zero).
     #[inline]
     pub(super) fn bin_of(&self, v: Point) -> usize {
-        ((pseudo_angle(v) * (self.n as f64 * 0.25)) as usize).min(self.n - 1)
+        // (through `u32`: a shorter saturating conversion, the same bin after the `min`)
+        ((pseudo_angle(v) * (self.n as f64 * 0.25)) as u32 as usize).min(self.n - 1)
     }
 
     /// Words of a bit set of the bins in use.
