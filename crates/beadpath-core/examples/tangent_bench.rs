@@ -14,7 +14,8 @@
 //! path and computes its metrics); "of which prepare + legs" is the planner's share
 //! (`setup_s` plus the legs' `runtime_s`). With `TANGENT_BENCH_SLOW=1` every all-exact
 //! structure and every exact leg over 1 ms is listed; with `TANGENT_BENCH_LENGTHS=1`
-//! every exact leg's length is printed (to compare two builds' answers).
+//! every exact leg's length is printed, to 12 decimals and as its bits in hex (to
+//! compare two builds' answers bit for bit).
 use beadpath_core::env::{Environment, Obstacle};
 use beadpath_core::fixtures::{hexagon, open_wall, paper_env, periodic};
 use beadpath_core::planners::exact::tangent::TangentPlanner;
@@ -164,7 +165,11 @@ fn main() {
                         expansions.0 += plan.stats.expansions;
                         expansions.1 += 1;
                         if show_lengths {
-                            println!("len n {n} seed {seed} leg {k} {:.12}", plan.path.length());
+                            let len = plan.path.length();
+                            println!(
+                                "len n {n} seed {seed} leg {k} {len:.12} {:016x}",
+                                len.to_bits()
+                            );
                         }
                     }
                     _ if !(env.point_clear(a) && env.point_clear(b)) => l_blocked.push(ms),
