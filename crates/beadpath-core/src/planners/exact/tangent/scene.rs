@@ -530,7 +530,8 @@ impl Scene {
 
     /// The bins of word `w` of `open` that the coverage `dist` closes before the
     /// exit bound of the square whose sides are `rooms` away (all positive): bit `j`
-    /// when `dist[w * 64 + j] < self.exit_bound(rooms, w * 64 + j)`.
+    /// when `dist[w * 64 + j] < self.exit_bound(rooms, w * 64 + j)` (`dist` is never
+    /// negative: a coverage's distances are positive).
     #[inline]
     pub(super) fn closed_in_word(
         &self,
@@ -553,7 +554,7 @@ impl Scene {
             // vectorises: one byte per bin, then eight bytes to eight bits at a time)
             let mut flags = [0u8; 64];
             for (j, f) in flags.iter_mut().enumerate() {
-                *f = u8::from(dist[j] < exit_of(r0 * i0[j], r1 * i1[j]));
+                *f = u8::from(dist[j] < exit_unclamped(r0 * i0[j], r1 * i1[j]));
             }
             for (c, bytes) in flags.chunks_exact(8).enumerate() {
                 let x = u64::from_le_bytes(bytes.try_into().unwrap_or_default());
@@ -567,7 +568,7 @@ impl Scene {
             while bits != 0 {
                 let j = bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                closed |= u64::from(dist[j] < exit_of(r0 * i0[j], r1 * i1[j])) << j;
+                closed |= u64::from(dist[j] < exit_unclamped(r0 * i0[j], r1 * i1[j])) << j;
             }
         }
         closed
@@ -578,16 +579,24 @@ impl Scene {
 /// down ([`Scene::exit_bound`]).
 #[inline]
 fn exit_of(t0: f64, t1: f64) -> f64 {
-    // plain comparisons, not `f64::min`/`max` (whose NaN rule costs branches and
-    // keeps the bins' loop from vectorising): every product here is positive or
-    // infinite (rooms > 0, the tables' entries positive or infinite), never NaN
-    let d = if t0 < t1 { t0 } else { t1 };
-    let d = d * (1.0 - 1e-12) - 1e-9;
+    let d = exit_unclamped(t0, t1);
     if d > 0.0 {
         d
     } else {
         0.0
     }
+}
+
+/// [`exit_of`] before it is clamped at 0: a distance (never negative) lies below the
+/// one exactly when it lies below the other, so the test that closes bins skips the
+/// clamp.
+#[inline]
+fn exit_unclamped(t0: f64, t1: f64) -> f64 {
+    // plain comparisons, not `f64::min`/`max` (whose NaN rule costs branches and
+    // keeps the bins' loop from vectorising): every product here is positive or
+    // infinite (rooms > 0, the tables' entries positive or infinite), never NaN
+    let d = if t0 < t1 { t0 } else { t1 };
+    d * (1.0 - 1e-12) - 1e-9
 }
 
 /// The runs of `spans` (`(side, first, last)`, each within its side's cells `first_of[side]
