@@ -46,7 +46,8 @@
 
 //!
 //! The concepts, one file each under `planners/exact/tangent/`: `discs.rs` (the wrap
-//! and blocking discs, their bucket grid), `coverage.rs` (direction bins, the blocked-ray
+//! and blocking discs, their bucket grid, which keeps a copy of each cell's discs in
+//! cell order for the ring visit), `coverage.rs` (direction bins, the blocked-ray
 //! coverage and the walls), `scene.rs` (the prepared scene and its ring visit),
 //! `lists.rs` (tangent lists and their cache), `graph.rs` (every list built in advance,
 //! [`crate::site::Site::prepare_graph`]), `search.rs` (the A* over the tangent
