@@ -224,15 +224,14 @@ impl TanList {
             if cand.disc == self.skip {
                 continue;
             }
-            let disc = &scene.discs[cand.disc as usize];
             for to_ccw in [true, false] {
                 // the tangent's direction and length, as in `bitangent::tangent`
-                let rb = if to_ccw { disc.radius } else { -disc.radius };
+                let rb = if to_ccw { cand.radius } else { -cand.radius };
                 let k = (rb - s) * cand.inv_d;
                 if k.abs() >= 1.0 {
                     if to_ccw != self.ccw && radius > 0.0 {
                         let src = (center, radius, self.ccw);
-                        if let Some((t, j)) = contact(scene, env, src, cand, (disc.radius, to_ccw))
+                        if let Some((t, j)) = contact(scene, env, src, cand, (cand.radius, to_ccw))
                         {
                             self.tans.push(t);
                             self.seg.push(UNKNOWN);
@@ -244,7 +243,7 @@ impl TanList {
                 let q = (1.0 - k * k).sqrt();
                 let u = Point::new(cand.vh.x * q + cand.vh.y * k, cand.vh.y * q - cand.vh.x * k);
                 let judged = Judged {
-                    gap: cand.d - disc.radius,
+                    gap: cand.d - cand.radius,
                     len: cand.d * q,
                     bin: scene.bins.bin_of(u) as u16,
                 };
@@ -256,7 +255,7 @@ impl TanList {
                     }
                     continue;
                 }
-                let Some(t) = tangent_to((center, radius, s), cand, (disc.center, disc.radius, rb))
+                let Some(t) = tangent_to((center, radius, s), cand, (cand.center, cand.radius, rb))
                 else {
                     continue;
                 };
@@ -293,6 +292,11 @@ impl TanList {
         // blocked rays beyond the exit bound: the final judgement is the same)
         let rooms = scene.ring_rooms(center, r, radius);
         if rooms.iter().all(|&x| x > 0.0) {
+            // while the square's sides are no farther than the walls, no bin it closes
+            // was set by a wall: per bin, the square's exit bound is at most the wall
+            // distance (`BinTables::inv` is at most `Walls::inv`, entry by entry, and
+            // the roundings are monotone), and a closed bin's distance lies below it
+            let inside = rooms.iter().zip(&b.cov.room).all(|(x, y)| x <= y);
             for (w, word) in b.open.iter_mut().enumerate() {
                 if *word == 0 {
                     continue;
@@ -301,6 +305,15 @@ impl TanList {
                 // block only lowers a bin's distance, below its wall distance)
                 let closed = scene.closed_in_word(&rooms, &b.cov.dist, w, *word);
                 *word &= !closed;
+                if inside {
+                    debug_assert!(
+                        (0..64).all(
+                            |j| closed >> j & 1 == 0 || !b.cov.by_wall(scene.walls, w * 64 + j)
+                        ),
+                        "a bin closed inside the walls was set by a wall"
+                    );
+                    continue;
+                }
                 let mut bits = closed;
                 while bits != 0 {
                     let j = bits.trailing_zeros() as usize;
@@ -800,6 +813,8 @@ mod tests {
                 vh: v * inv_d,
                 d,
                 inv_d,
+                center: b,
+                radius: rb,
             };
             let (s, sb) = (if ccw { ra } else { -ra }, if to_ccw { rb } else { -rb });
             let mine = tangent_to((a, ra, s), &cand, (b, rb, sb));

@@ -20,6 +20,10 @@ pub(super) struct Cand {
     pub(super) d: f64,
     /// `1 / d`.
     pub(super) inv_d: f64,
+    /// The disc's centre and wrap radius (read with the visit's cell, not again from
+    /// the scene's disc list).
+    pub(super) center: Point,
+    pub(super) radius: f64,
 }
 
 /// The planner's view of one environment.
@@ -72,8 +76,8 @@ impl Scene {
         let (i1, j1) = g.cell(v + reach);
         for j in j0..=j1 {
             for i in i0..=i1 {
-                for &k in g.items(i, j) {
-                    let disc = &self.discs[k as usize];
+                for disc in g.items(i, j) {
+                    let k = disc.disc;
                     if !disc.wraps {
                         continue;
                     }
@@ -184,7 +188,7 @@ impl Scene {
                 disc.block
             };
             self.max_reach = self.max_reach.max(reach);
-            self.grid.insert((first + i) as u32, disc.center);
+            self.grid.insert((first + i) as u32, &disc);
             self.discs.push(disc);
         }
         self.obstacles += 1;
@@ -270,8 +274,8 @@ impl Scene {
             if i < 0 || j < 0 || i >= g.nx as i64 || j >= g.ny as i64 {
                 return;
             }
-            for &k in g.items(i as usize, j as usize) {
-                let disc = &self.discs[k as usize];
+            for disc in g.items(i as usize, j as usize) {
+                let k = disc.disc;
                 let v = disc.center - center;
                 let d = v.norm();
                 if !(d > 0.0 && d.is_finite()) {
@@ -285,6 +289,8 @@ impl Scene {
                         vh,
                         d,
                         inv_d,
+                        center: disc.center,
+                        radius: disc.radius,
                     });
                 }
                 if disc.block > 0.0 {
@@ -411,19 +417,11 @@ impl Scene {
                 self.wedge_spans(m, (self.bins.wrap(b + piece), len), &sides, spans);
             }
         }
-        // by side and first cell (the merge below does not depend on the order of
-        // runs that start at the same cell)
-        spans.sort_unstable_by_key(|&(side, lo, _)| (side, lo));
-        let mut w = 0;
-        for q in 0..spans.len() {
-            if w > 0 && spans[w - 1].0 == spans[q].0 && spans[q].1 <= spans[w - 1].2 + 1 {
-                spans[w - 1].2 = spans[w - 1].2.max(spans[q].2);
-            } else {
-                spans[w] = spans[q];
-                w += 1;
-            }
-        }
-        spans.truncate(w);
+        merge_spans(
+            spans,
+            [ci - r_i, ci - r_i, cj - r_i + 1, cj - r_i + 1],
+            2 * r + 1,
+        );
         true
     }
 
@@ -532,7 +530,8 @@ impl Scene {
 
     /// The bins of word `w` of `open` that the coverage `dist` closes before the
     /// exit bound of the square whose sides are `rooms` away (all positive): bit `j`
-    /// when `dist[w * 64 + j] < self.exit_bound(rooms, w * 64 + j)`.
+    /// when `dist[w * 64 + j] < self.exit_bound(rooms, w * 64 + j)` (`dist` is never
+    /// negative: a coverage's distances are positive).
     #[inline]
     pub(super) fn closed_in_word(
         &self,
@@ -555,7 +554,7 @@ impl Scene {
             // vectorises: one byte per bin, then eight bytes to eight bits at a time)
             let mut flags = [0u8; 64];
             for (j, f) in flags.iter_mut().enumerate() {
-                *f = u8::from(dist[j] < exit_of(r0 * i0[j], r1 * i1[j]));
+                *f = u8::from(dist[j] < exit_unclamped(r0 * i0[j], r1 * i1[j]));
             }
             for (c, bytes) in flags.chunks_exact(8).enumerate() {
                 let x = u64::from_le_bytes(bytes.try_into().unwrap_or_default());
@@ -569,7 +568,7 @@ impl Scene {
             while bits != 0 {
                 let j = bits.trailing_zeros() as usize;
                 bits &= bits - 1;
-                closed |= u64::from(dist[j] < exit_of(r0 * i0[j], r1 * i1[j])) << j;
+                closed |= u64::from(dist[j] < exit_unclamped(r0 * i0[j], r1 * i1[j])) << j;
             }
         }
         closed
@@ -580,16 +579,69 @@ impl Scene {
 /// down ([`Scene::exit_bound`]).
 #[inline]
 fn exit_of(t0: f64, t1: f64) -> f64 {
-    // plain comparisons, not `f64::min`/`max` (whose NaN rule costs branches and
-    // keeps the bins' loop from vectorising): every product here is positive or
-    // infinite (rooms > 0, the tables' entries positive or infinite), never NaN
-    let d = if t0 < t1 { t0 } else { t1 };
-    let d = d * (1.0 - 1e-12) - 1e-9;
+    let d = exit_unclamped(t0, t1);
     if d > 0.0 {
         d
     } else {
         0.0
     }
+}
+
+/// [`exit_of`] before it is clamped at 0: a distance (never negative) lies below the
+/// one exactly when it lies below the other, so the test that closes bins skips the
+/// clamp.
+#[inline]
+fn exit_unclamped(t0: f64, t1: f64) -> f64 {
+    // plain comparisons, not `f64::min`/`max` (whose NaN rule costs branches and
+    // keeps the bins' loop from vectorising): every product here is positive or
+    // infinite (rooms > 0, the tables' entries positive or infinite), never NaN
+    let d = if t0 < t1 { t0 } else { t1 };
+    d * (1.0 - 1e-12) - 1e-9
+}
+
+/// The runs of `spans` (`(side, first, last)`, each within its side's cells `first_of[side]
+/// ..first_of[side] + cells`) merged into the maximal runs of the cells they cover, by
+/// side and first cell. A ring of at most 64 cells a side marks each side's cells in a
+/// word and reads the runs back (no sort); a larger one sorts and merges. Both give the
+/// one union of the runs, so the same spans in the same order.
+fn merge_spans(spans: &mut Vec<(u8, i64, i64)>, first_of: [i64; 4], cells: usize) {
+    if cells <= 64 {
+        let mut marks = [0u64; 4];
+        for &(side, lo, hi) in spans.iter() {
+            let base = first_of[usize::from(side)];
+            let (a, b) = ((lo - base) as u32, (hi - base) as u32);
+            marks[usize::from(side)] |= (u64::MAX >> (63 - b)) & (u64::MAX << a);
+        }
+        spans.clear();
+        for (side, (mut m, base)) in marks.into_iter().zip(first_of).enumerate() {
+            while m != 0 {
+                let a = m.trailing_zeros();
+                let len = (!(m >> a)).trailing_zeros();
+                spans.push((
+                    side as u8,
+                    base + i64::from(a),
+                    base + i64::from(a + len) - 1,
+                ));
+                // clear the lowest run: adding its lowest bit carries through it
+                m &= m.wrapping_add(m & m.wrapping_neg());
+            }
+        }
+        return;
+    }
+    // by side and first cell (the merge below does not depend on the order of runs
+    // that start at the same cell); one integer key: a grid has at most 512 cells a
+    // side, so `lo` is within `2^31` of 0
+    spans.sort_unstable_by_key(|&(side, lo, _)| (u64::from(side) << 32) + (lo + (1 << 31)) as u64);
+    let mut w = 0;
+    for q in 0..spans.len() {
+        if w > 0 && spans[w - 1].0 == spans[q].0 && spans[q].1 <= spans[w - 1].2 + 1 {
+            spans[w - 1].2 = spans[w - 1].2.max(spans[q].2);
+        } else {
+            spans[w] = spans[q];
+            w += 1;
+        }
+    }
+    spans.truncate(w);
 }
 
 /// The discs of obstacle `o` (index `obstacle`, clearance `c`), pushed onto `discs`:
@@ -758,6 +810,34 @@ mod tests {
             .map(|s| rooms[s] * inv[s][b])
             .fold(f64::INFINITY, f64::min);
         (d * (1.0 - 1e-12) - 1e-9).max(0.0)
+    }
+
+    #[test]
+    fn spans_merged_in_words_are_those_sorted_and_merged() {
+        // random runs on the four sides of rings of 1 to 64 cells a side: the runs read
+        // back from the words are the sorted merge's, in its order
+        let mut rng = crate::fixtures::SplitMix64(47);
+        let mut merged = 0;
+        for i in 0..3000 {
+            let cells = 1 + (rng.unit() * 64.0) as usize;
+            let first_of = [0, 1, 2, 3].map(|_| (rng.unit() * 200.0) as i64 - 100);
+            let mut spans = Vec::new();
+            for _ in 0..(rng.unit() * 40.0) as usize {
+                let side = (rng.unit() * 4.0) as u8;
+                let a = (rng.unit() * cells as f64) as i64;
+                let b = a + (rng.unit() * (cells as i64 - a) as f64) as i64;
+                let base = first_of[usize::from(side)];
+                spans.push((side, base + a, base + b));
+            }
+            let mut words = spans.clone();
+            merge_spans(&mut words, first_of, cells);
+            // the reference: over 64 cells, so sorted and merged
+            let mut sorted = spans.clone();
+            merge_spans(&mut sorted, first_of, 65 + i % 7);
+            assert_eq!(words, sorted, "{spans:?}");
+            merged += usize::from(words.len() < spans.len());
+        }
+        assert!(merged > 1000, "{merged}");
     }
 
     #[test]
