@@ -25,6 +25,11 @@
 //!   lower bound on the cost of the rest (`TanList::bound`); popping that grows
 //!   the list by one ring, so the far rings in directions away from the goal are
 //!   never visited, and the search stays exactly A*;
+//! - a state is not expanded when an earlier expanded state on the same disc, in the
+//!   same sense, reaches its point along the disc by a clear arc at no more cost
+//!   (`Search::dominated`): every successor it would push, the earlier state has
+//!   pushed no dearer, so on a large site a disc is expanded about once per sense
+//!   instead of once per tangent arriving on it;
 //! - arcs and segments are checked exactly by the environment when their state is
 //!   popped (lazy A*), so a state can be reached by a longer arc when its shorter
 //!   one is blocked, which keeps overlapping discs and the workspace edge exact.
@@ -107,7 +112,7 @@ pub const SPEC: PlannerSpec = PlannerSpec {
 pub enum SplitCheck {
     /// Never: only exhausting the tangent graph proves a leg `infeasible`.
     Off,
-    /// Once the search has spent more than a few expansions per wrap disc (the
+    /// Once the search has reached more than a few states per wrap disc (the
     /// default): the legs the search answers fast never pay for it.
     Costly,
     /// Before the search (the tests compare it with `Off`).
@@ -383,7 +388,9 @@ impl Planner for TangentPlanner {
         let mut fwd = Search::new(env, &scene, std::mem::take(&mut lists), start, goal);
         fwd.max_f = ctx.max_length.unwrap_or(f64::INFINITY);
         let mut back: Option<Search> = None;
-        // the split certificate, once, when the search has grown costly
+        // the split certificate, once, when the search has grown costly (states reached,
+        // not expansions: a state dominated by an earlier one on its disc is reached but
+        // not expanded, `Search::dominated`)
         let split_after = match self.split_check {
             SplitCheck::Always => 0,
             _ => split::SPLIT_AFTER_MIN
@@ -412,7 +419,7 @@ impl Planner for TangentPlanner {
             if !matches!(o, Outcome::Capped) {
                 break o;
             }
-            let spent = fwd.stats.expansions + back.as_ref().map_or(0, |b| b.stats.expansions);
+            let spent = fwd.stats.nodes + back.as_ref().map_or(0, |b| b.stats.nodes);
             if let Some(p) = try_split(spent, &mut self.split_checks) {
                 proved = Some(p);
                 break Outcome::Capped;
@@ -428,7 +435,7 @@ impl Planner for TangentPlanner {
             fwd.lists = std::mem::take(&mut b.lists);
             match r {
                 Outcome::Capped => {
-                    let spent = fwd.stats.expansions + b.stats.expansions;
+                    let spent = fwd.stats.nodes + b.stats.nodes;
                     if let Some(p) = try_split(spent, &mut self.split_checks) {
                         proved = Some(p);
                         break Outcome::Capped;

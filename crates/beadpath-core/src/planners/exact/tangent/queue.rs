@@ -27,9 +27,24 @@ pub(super) struct Queue {
 /// Groups of at most this many entries go to the heap entry by entry.
 const SMALL_GROUP: usize = 2;
 
+/// Most bytes of a dropped queue's memory kept for the next search of the thread.
+const MAX_SPARE_BYTES: usize = 64 << 20;
+
+thread_local! {
+    /// The memory of the last queue dropped on this thread (its vectors emptied), for
+    /// the next search: a search's queue grows to megabytes on a large site, and
+    /// growing it again by doubling from empty copies and faults in as much memory at
+    /// every leg.
+    static SPARE: std::cell::Cell<Option<Queue>> = const { std::cell::Cell::new(None) };
+}
+
 impl Queue {
-    /// An empty queue with room for `n` entries in the heap.
+    /// An empty queue with room for `n` entries in the heap (or more: the memory
+    /// of the last queue dropped on this thread).
     pub(super) fn with_capacity(n: usize) -> Self {
+        if let Some(q) = SPARE.take() {
+            return q;
+        }
         Self {
             heap: BinaryHeap::with_capacity(n),
             waiting: Vec::new(),
@@ -121,6 +136,47 @@ impl Queue {
     }
 }
 
+impl Drop for Queue {
+    /// Keep the memory for the next queue of the thread (emptied), unless it is large
+    /// or the thread's spare is larger.
+    fn drop(&mut self) {
+        let bytes = self.bytes();
+        if bytes == 0 || bytes > MAX_SPARE_BYTES {
+            return;
+        }
+        // `try_with`: the spare itself is dropped when the thread ends
+        let Ok(held) = SPARE.try_with(std::cell::Cell::take) else {
+            return;
+        };
+        if let Some(mut old) = held {
+            if old.bytes() >= bytes {
+                let _ = SPARE.try_with(|c| c.set(Some(old)));
+                return;
+            }
+            old.release();
+        }
+        let mut heap = std::mem::take(&mut self.heap).into_vec();
+        heap.clear();
+        let mut spare = Self {
+            heap: BinaryHeap::from(heap),
+            waiting: std::mem::take(&mut self.waiting),
+            groups: std::mem::take(&mut self.groups),
+        };
+        spare.waiting.clear();
+        spare.groups.clear();
+        let _ = SPARE.try_with(|c| c.set(Some(spare)));
+    }
+}
+
+impl Queue {
+    /// Give the memory back now (the drop that follows keeps nothing).
+    fn release(&mut self) {
+        self.heap = BinaryHeap::new();
+        self.waiting = Vec::new();
+        self.groups = Vec::new();
+    }
+}
+
 /// Restore the max-heap order of `h` below position `i`.
 #[inline]
 fn sift_down(h: &mut [Entry], mut i: usize) {
@@ -205,5 +261,36 @@ mod tests {
             }
             assert!(q.pop().is_none());
         }
+    }
+
+    /// A queue dropped with entries left (a search that found its goal) gives the next
+    /// queue of its thread its memory, empty: nothing of the last search comes out.
+    #[test]
+    fn a_dropped_queue_leaves_its_memory_and_nothing_else() {
+        std::thread::spawn(|| {
+            let mut q = Queue::with_capacity(4);
+            for k in 0..1000u64 {
+                let lo = q.open();
+                for j in 0..10 {
+                    q.add(entry((k + j) as f64, 0.0, k * 10 + j));
+                }
+                q.close(lo);
+            }
+            q.pop();
+            let bytes = q.bytes();
+            drop(q);
+            let mut next = Queue::with_capacity(4);
+            assert_eq!(next.bytes(), bytes, "the memory is kept");
+            assert!(next.pop().is_none(), "no entry of the last queue is left");
+            let lo = next.open();
+            for j in 0..5u32 {
+                next.add(entry(f64::from(5 - j), 0.0, j as u64));
+            }
+            next.close(lo);
+            let order: Vec<u64> = std::iter::from_fn(|| next.pop().map(|e| e.tie)).collect();
+            assert_eq!(order, [4, 3, 2, 1, 0]);
+        })
+        .join()
+        .unwrap();
     }
 }

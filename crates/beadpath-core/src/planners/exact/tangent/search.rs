@@ -114,7 +114,13 @@ pub(super) struct RunState {
     /// The record to expand before the next pop.
     to_expand: Option<u32>,
     pops: u64,
+    /// Per wrap disc and sense (`disc * 2 + ccw`): the records on it expanded so far
+    /// (see [`Search::dominated`]).
+    expanded: HashMap<u32, Vec<u32>, KeyBuild>,
 }
+
+/// Most arcs [`Search::dominated`] checks for one record.
+const DOMINANCE_ARCS: usize = 4;
 
 /// Most memory one search may hold (heap, records, closed set, segment verdicts),
 /// looked at with the termination: a dense scene (10^6 circles) otherwise grows the
@@ -562,6 +568,7 @@ impl<'a> Search<'a> {
             }],
             to_expand: Some(0),
             pops: 0,
+            expanded: HashMap::default(),
         });
         // a start on a wrap disc's circle may also leave along it, in either sense
         for j in 0..self.start_on.len() {
@@ -590,11 +597,22 @@ impl<'a> Search<'a> {
             records,
             to_expand,
             pops,
+            expanded,
         } = st;
         loop {
             if let Some(ri) = to_expand.take() {
                 let rec = records[ri as usize];
-                self.expand(heap, (ri, &rec));
+                if (rec.disc as usize) < self.scene.discs.len() {
+                    let on = expanded
+                        .entry(rec.disc * 2 + u32::from(rec.ccw))
+                        .or_default();
+                    if !self.dominated(&rec, on, records) {
+                        on.push(ri);
+                        self.expand(heap, (ri, &rec));
+                    }
+                } else {
+                    self.expand(heap, (ri, &rec));
+                }
             }
             let Some(e) = heap.pop() else {
                 // the graph is exhausted: finish the lists of the states reached, so
@@ -723,6 +741,40 @@ impl<'a> Search<'a> {
         }
     }
 
+    /// Whether record `rec`, on a wrap disc, need not be expanded: an earlier record
+    /// `a` expanded on the same disc and sense reaches `rec`'s point along the disc at
+    /// no more cost, `a.g + r * sweep <= rec.g`, by a clear arc. Then every successor
+    /// of `rec` is also one of `a`, no dearer, by an arc that is `a`'s arc to `rec`
+    /// followed by `rec`'s own (both clear when `rec`'s is), or part of `a`'s arc to
+    /// `rec` (a departure between the two points): `a`'s entry closes each such
+    /// state first, and `rec`'s would only be popped and skipped.
+    ///
+    /// At most [`DOMINANCE_ARCS`] arcs are checked (the latest records first): on a
+    /// disc whose circle other obstacles cut into pieces, most arcs are blocked.
+    fn dominated(&mut self, rec: &Record, on: &[u32], records: &[Record]) -> bool {
+        let (c, r) = self.circle(rec.disc);
+        let mut arcs = 0;
+        for &ai in on.iter().rev() {
+            let a = &records[ai as usize];
+            let sweep = sweep_between(a.theta, rec.theta, rec.ccw);
+            if a.g + r * sweep.abs() > rec.g {
+                continue;
+            }
+            if sweep == 0.0 {
+                return true;
+            }
+            self.stats.collision_checks += 1;
+            if self.env.arc_clear(&Arc::new(c, r, a.theta, sweep)) {
+                return true;
+            }
+            arcs += 1;
+            if arcs == DOMINANCE_ARCS {
+                return false;
+            }
+        }
+        false
+    }
+
     pub(super) fn path(&self, records: &[Record], last: u32) -> Toolpath {
         let mut rev = Vec::new();
         let mut k = last;
@@ -748,6 +800,22 @@ impl<'a> Search<'a> {
     }
 }
 
+/// The signed sweep from angle `from` to angle `to` (both in `[-pi, pi]`) travelling
+/// in sense `ccw`: in `[0, 2 pi)` counter-clockwise, `(-2 pi, 0]` clockwise, a sweep
+/// within 1e-12 of a full turn taken as none.
+#[inline]
+fn sweep_between(from: f64, to: f64, ccw: bool) -> f64 {
+    let d = if ccw { to - from } else { from - to };
+    // both angles are in [-pi, pi]: this is d.rem_euclid(TAU)
+    let s = if d < 0.0 { d + TAU } else { d };
+    let s = if s > TAU - 1e-12 { 0.0 } else { s };
+    if ccw {
+        s
+    } else {
+        -s
+    }
+}
+
 /// The heap entry of the successor of record `ri` (on a circle of radius `r`) along
 /// tangent `t` (index `idx` of list `li`), whose state key is `key`, towards `goal`.
 #[inline]
@@ -758,19 +826,7 @@ fn successor(
     goal: Point,
 ) -> Entry {
     let sweep = if r > 0.0 {
-        let d = if rec.ccw {
-            t.phi - rec.theta
-        } else {
-            rec.theta - t.phi
-        };
-        // both angles are in [-pi, pi]: this is d.rem_euclid(TAU)
-        let s = if d < 0.0 { d + TAU } else { d };
-        let s = if s > TAU - 1e-12 { 0.0 } else { s };
-        if rec.ccw {
-            s
-        } else {
-            -s
-        }
+        sweep_between(rec.theta, t.phi, rec.ccw)
     } else {
         0.0
     };

@@ -16,16 +16,16 @@
 //! side is the smaller). When the floods meet, nothing is proved.
 //!
 //! The planner runs it once per leg, and only after its search has spent more than
-//! [`SPLIT_AFTER_PER_DISC`] expansions per wrap disc (at least [`SPLIT_AFTER_MIN`]): the
+//! [`SPLIT_AFTER_PER_DISC`] states reached per wrap disc (at least [`SPLIT_AFTER_MIN`]): the
 //! legs that the search answers fast never pay for it.
 
 use crate::env::{BlockedRaster, Environment};
 use crate::geometry::Point;
 
-/// Expansions per wrap disc of the scene after which the certificate is tried.
+/// States reached per wrap disc of the scene after which the certificate is tried.
 pub(super) const SPLIT_AFTER_PER_DISC: u64 = 4;
 
-/// Fewest expansions after which the certificate is tried.
+/// Fewest states reached after which the certificate is tried.
 pub(super) const SPLIT_AFTER_MIN: u64 = 2049;
 
 /// Side of the raster's cells, as a share of the clearance (coarser on a huge site,
