@@ -3,7 +3,9 @@
 crash or a hang.
 
 CLI cases run through one runner subprocess (``tests/corpus/driver.py``) with a timeout
-per case: exit code 2, no ``Traceback`` in stderr, the message's substring present. API
+per case: exit code 2, no ``Traceback`` in stderr, the message's substring present and
+stderr at most ``LONGEST_MESSAGE`` characters (or, for a program verify must reject,
+exit 1 and the violation on stdout). API
 cases call ``CALLS[name]``: the exception class and its ``.field``. Big inputs are
 generated here at run time (``GENERATORS``), never committed.
 """
@@ -28,6 +30,7 @@ import yaml
 from beadpath import errors, generate
 from beadpath.export.settings import settings_from_dict
 from beadpath.export.validate import load_toolpath
+from beadpath.io import import_file
 from beadpath.scene import MAX_STRUCTURE_VERTICES, Scene
 from beadpath.study.config import load_config, parse_config
 
@@ -35,6 +38,8 @@ CORPUS = Path(__file__).parent / "corpus"
 CASES: list[dict[str, Any]] = yaml.safe_load((CORPUS / "cases.yaml").read_text(encoding="utf-8"))
 #: Seconds a case may take before it counts as a hang.
 TIMEOUT = 20.0
+#: Most characters of a bad input's stderr: longer, it quotes what the input made long.
+LONGEST_MESSAGE = 3000
 
 # --------------------------------------------------------------------------- generated inputs
 
@@ -178,6 +183,7 @@ CALLS: dict[str, Callable[[], Any]] = {
     "parse_config_seeds": lambda: parse_config({**_STUDY, "seeds": 10**9}),
     "with_seeds_huge": lambda: parse_config(_STUDY).with_seeds(10**9),
     "load_toolpath_missing": lambda: load_toolpath(CORPUS / "no-such-toolpath.json"),
+    "import_file_unknown_format": lambda: import_file(CORPUS / "base" / "study.yaml"),
 }
 
 # --------------------------------------------------------------------------- the runner
@@ -267,7 +273,11 @@ def test_cli_case(case: dict[str, Any], runner: Runner, tmp_path: Path) -> None:
     stderr = got["stderr"]
     assert "Traceback" not in stderr, stderr
     assert got["code"] == case["exit"], stderr
-    assert case["message"] in stderr, stderr
+    if case["exit"] == 2:
+        assert case["message"] in stderr, stderr
+        assert len(stderr) <= LONGEST_MESSAGE, stderr[:500]
+    else:  # a program checked (exit 1): the violation is in the report on stdout
+        assert case["message"] in got["stdout"], got["stdout"][-2000:]
 
 
 @pytest.mark.parametrize("case", API_CASES, ids=[c["id"] for c in API_CASES])

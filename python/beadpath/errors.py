@@ -102,7 +102,7 @@ class SiteFileError(InvalidInputError):
 
     def __init__(self, source: str, item: str, field: str, value: Any, reason: str) -> None:
         self.source, self.item = source, item
-        text = _short(value, 60) if not isinstance(value, str) else value
+        text = _short(value, 60) if not isinstance(value, str) else _cut(value, 200)
         where = f"{source}: " + (f"{item}: " if item else "")
         super().__init__(f"{where}invalid {field} = {text}: {reason}", field=field, value=text, reason=reason)
 
@@ -119,7 +119,12 @@ def format_field(loc: tuple[Any, ...] | list[Any]) -> str:
 
 
 def _short(value: Any, limit: int = 80) -> str:
-    text = repr(value)
+    return _cut(repr(value), limit)
+
+
+def _cut(text: str, limit: int) -> str:
+    """``text``, cut to ``limit`` characters (``...`` at the end) when longer: a value the
+    input can make as long as it likes (a 5,000-character name) never fills a message."""
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 

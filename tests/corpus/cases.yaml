@@ -2081,3 +2081,71 @@
   call: load_toolpath_missing
   error: InvalidInputError
   field: toolpath path
+- id: sites/laz_chunk_count.laz
+  class: found by fuzzing
+  file: sites/laz_chunk_count.laz
+  cli: &id005
+  - scene
+  - import
+  - '{file}'
+  - --output
+  - '{out}/scene.yaml'
+  exit: 2
+  message: number_of_chunks
+- id: sites/laz_chunk_version.laz
+  class: found by fuzzing
+  file: sites/laz_chunk_version.laz
+  cli: *id005
+  exit: 2
+  message: chunk_table_version
+- id: sites/ifc_long_entity.ifc
+  class: found by fuzzing
+  file: sites/ifc_long_entity.ifc
+  cli: *id005
+  exit: 2
+  message: invalid entity = corrupt
+- id: sites/ros_long_origin.yaml
+  class: found by fuzzing
+  file: sites/ros_long_origin.yaml
+  cli: *id005
+  exit: 2
+  message: origin
+- id: programs/huge_move.gcode
+  class: found by fuzzing
+  file: programs/huge_move.gcode
+  cli:
+  - verify
+  - '{file}'
+  - --scene
+  - '{scene}'
+  - --toolpath
+  - '{toolpath}'
+  exit: 1
+  message: at least 1e+15
+- id: programs/csv_z_1e23.csv
+  class: found by fuzzing
+  file: programs/csv_z_1e23.csv
+  cli:
+  - verify
+  - '{file}'
+  - --scene
+  - '{scene}'
+  - --allow-unchecked
+  - --by-layer
+  exit: 1
+  message: layer 100000
+- id: toolpaths/view_goal_missing.json
+  class: found by fuzzing
+  file: toolpaths/view_goal_missing.json
+  cli:
+  - view
+  - '{file}'
+  - --output
+  - '{out}/view.html'
+  exit: 2
+  message: legs[0].goal
+- id: api/import_file_unknown_format
+  class: found by fuzzing
+  call: import_file_unknown_format
+  error: InvalidInputError
+  field: path

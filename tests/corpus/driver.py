@@ -1,8 +1,8 @@
 """The corpus's CLI runner: a subprocess that runs ``beadpath`` command lines, one per line.
 
 ``tests/test_corpus.py`` starts it once and writes each case's command line as a JSON
-list on stdin; it answers one JSON object per command, ``{"code", "stderr"}``: the exit
-code and what the command wrote to stderr. An exception that escapes the command is
+list on stdin; it answers one JSON object per command, ``{"code", "stderr", "stdout"}``:
+the exit code and what the command wrote to stderr and stdout. An exception that escapes the command is
 answered with code ``-1`` and its traceback in ``stderr``. A command that aborts the
 process (a Rust abort, a crash) ends the runner; one that hangs is seen by the test's
 timeout. One interpreter for every case keeps the corpus fast (no import per case) while
@@ -19,7 +19,7 @@ import traceback
 
 
 def run(argv: list[str]) -> dict[str, object]:
-    """Run ``beadpath ARGV`` in this process: its exit code and stderr."""
+    """Run ``beadpath ARGV`` in this process: its exit code, stderr and stdout."""
     from beadpath.cli.main import main
 
     err, out = io.StringIO(), io.StringIO()
@@ -33,7 +33,7 @@ def run(argv: list[str]) -> dict[str, object]:
         except BaseException:
             code = -1
             err.write(traceback.format_exc())
-    return {"code": code, "stderr": err.getvalue()}
+    return {"code": code, "stderr": err.getvalue(), "stdout": out.getvalue()}
 
 
 def serve() -> None:

@@ -120,9 +120,20 @@ def toolpath(name: str, data: Any, field: str, klass: str) -> None:
     add("toolpaths", name + ".json", text, EXPORT, field, klass)
 
 
-def program(name: str, text: str | bytes, field: str, klass: str, extra: list[str] | None = None) -> None:
+def program(
+    name: str, text: str | bytes, field: str, klass: str, extra: list[str] | None = None, exit_code: int = 2
+) -> None:
     """A program read by ``verify`` against the base scene."""
-    add("programs", name, text, VERIFY + (extra or []), field, klass)
+    add("programs", name, text, VERIFY + (extra or []), field, klass, exit_code)
+
+
+IMPORT = ["scene", "import", "{file}", "--output", "{out}/scene.yaml"]
+VIEW = ["view", "{file}", "--output", "{out}/view.html"]
+
+
+def site(name: str, text: str | bytes, field: str, klass: str) -> None:
+    """A site file read by ``scene import``."""
+    add("sites", name, text, IMPORT, field, klass)
 
 
 def option(name: str, cmd: list[str], field: str, klass: str) -> None:
@@ -551,6 +562,70 @@ def build_options() -> None:
     option("verify_scene_missing", ["verify", "{toolpath}", "--scene", "{out}/none.yaml"], "none.yaml", o)
 
 
+def _laz(chunks: int, version: int = 0) -> bytes:
+    """A LAZ of 20 points (laspy, lazrs) whose chunk table says ``version`` and ``chunks``."""
+    import struct
+    import tempfile
+
+    import laspy
+    import numpy as np
+
+    header = laspy.LasHeader(point_format=0, version="1.2")
+    header.scales, header.offsets = np.array([0.001] * 3), np.zeros(3)
+    las = laspy.LasData(header)
+    las.x, las.y, las.z = np.linspace(0, 1, 20), np.linspace(0, 2, 20), np.zeros(20)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "scan.laz"
+        las.write(path)
+        data = bytearray(path.read_bytes())
+    to_points = struct.unpack_from("<I", data, 96)[0]
+    table = struct.unpack_from("<q", data, to_points)[0]
+    struct.pack_into("<II", data, table, version, chunks)
+    return bytes(data)
+
+
+def build_fuzzed() -> None:
+    """The findings of ``benchmarks/fuzz_inputs.py``, one case each (reduced by hand)."""
+    f = "found by fuzzing"
+    # lazrs allocated the chunk table's count first: 4e9 chunks, 64 GB, an abort
+    site("laz_chunk_count.laz", _laz(0xF000_0000), "number_of_chunks", f)
+    site("laz_chunk_version.laz", _laz(1, version=0xF8E6_C40B), "chunk_table_version", f)
+    # the library's message quoted a 5,000-character entity name whole
+    ifc = (
+        "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('ViewDefinition [DesignTransferView]'),'2;1');\n"
+        "FILE_NAME('a.ifc','2024-01-01T00:00:00',(''),(''),'','','');\nFILE_SCHEMA(('IFC4'));\nENDSEC;\n"
+        f"DATA;\n#1=IF{'X' * 5000}CBEAM('0001',$,$,$,$,$,$,$,$);\nENDSEC;\nEND-ISO-10303-21;\n"
+    )
+    site("ifc_long_entity.ifc", ifc, "invalid entity = corrupt", f)
+    # an origin of 3,000 numbers quoted whole
+    origin = ", ".join(["1.5"] * 3000)
+    site(
+        "ros_long_origin.yaml",
+        f"image: map.pgm\nresolution: 0.05\norigin: [{origin}]\nnegate: 0\n",
+        "origin",
+        f,
+    )
+    # the off-path check sampled a 1e15 mm move every 0.05 mm: 142 PiB asked of numpy
+    huge = "G21\nG90\nM83\nG0 X100 Y100 Z10\nG1 X100 Y1e15 E1 F1000\n"
+    program("huge_move.gcode", huge, "at least 1e+15", f, ["--toolpath", "{toolpath}"], exit_code=1)
+    # Z 1e23 made a layer number of 23 digits: OverflowError in numpy
+    rows = [
+        "100.0,100.0,10.0,120.0,0,0,-1",
+        "400.0,420.0,99999999999999999999999,40.0,1,0,0",
+        "700.0,700.0,10.0,40.0,1,0,0",
+        "700.0,700.0,20.0,120.0,0,1,-1",
+        "100.0,100.0,20.0,120.0,0,1,-1",
+        "400.0,420.0,20.0,40.0,1,1,1",
+    ]
+    csv = "x,y,z,speed,extrude,layer,leg\n" + "".join(r + "\n" for r in rows)
+    program("csv_z_1e23.csv", csv, "layer 100000", f, ["--allow-unchecked", "--by-layer"], exit_code=1)
+    # view read a toolpath without export's checks: "KeyError: 'goal'"
+    good = json.loads((HERE / "base" / "toolpath.json").read_text(encoding="utf-8"))
+    del good["legs"][0]["goal"]
+    add("toolpaths", "view_goal_missing.json", json.dumps(good), VIEW, "legs[0].goal", f)
+    api("import_file_unknown_format", "InvalidInputError", "path", f)
+
+
 def build_generated() -> None:
     big = "too big / too deep"  # also too much work
     generated("scene_alias_bomb", "alias_bomb_scene", PLAN, "nodes", big)
@@ -664,6 +739,7 @@ def main() -> None:
     build_options()
     build_generated()
     build_api()
+    build_fuzzed()
     ids = [c["id"] for c in cases]
     dupes = {i for i in ids if ids.count(i) > 1}
     if dupes:

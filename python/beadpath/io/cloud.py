@@ -34,6 +34,7 @@ from __future__ import annotations
 import math
 import os
 import struct
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -395,6 +396,39 @@ def _check_las_header(path: Path, src: str) -> None:
         first_evlr, n_evlrs = struct.unpack_from("<QI", head, 235)
         if n_evlrs and (first_evlr > size or n_evlrs * 60 > size - first_evlr):
             raise bad("number_of_evlrs", f"{n_evlrs:,}", "more than fit in the file")
+    if head[104] & 0x80:
+        _check_laz_chunk_table(path, to_points, size, bad)
+
+
+def _check_laz_chunk_table(path: Path, to_points: int, size: int, bad: Callable[..., SiteFileError]) -> None:
+    """Refuse a LAZ chunk table that is not in the file or counts more chunks than it can hold
+    (each chunk is at least a byte): lazrs would allocate its count first (tens of GB)."""
+    with open(path, "rb") as fh:
+        fh.seek(to_points)
+        start = fh.read(8)
+        if len(start) < 8:
+            raise bad(
+                "chunk_table_offset",
+                "(missing)",
+                f"the file ends at byte {size}, before the compressed points",
+            )
+        (table,) = struct.unpack("<q", start)
+        if table == -1:  # written at the end (a streamed file): its offset is in the last 8 bytes
+            return
+        if not to_points + 8 <= table <= size - 8:
+            raise bad(
+                "chunk_table_offset", str(table), f"must be {to_points + 8}..{size - 8} (inside the file)"
+            )
+        fh.seek(table)
+        version, chunks = struct.unpack("<II", fh.read(8))
+    if version != 0:
+        raise bad("chunk_table_version", str(version), "must be 0")
+    if chunks > table - to_points - 8:
+        raise bad(
+            "number_of_chunks",
+            f"{chunks:,}",
+            f"more than fit in the {table - to_points - 8:,} bytes of points",
+        )
 
 
 def _las_units(header: Any, units: str | None, src: str, warns: list[str]) -> tuple[float, float]:

@@ -221,10 +221,14 @@ def _open(p: Path, source: str, ifcopenshell: Any) -> Any:
     try:
         model = ifcopenshell.open(str(p))
     except Exception as exc:  # ifcopenshell.Error, a schema it does not know
-        raise SiteFileError(source, "header", "IFC", "unreadable", f"{exc}: export it again") from None
+        raise SiteFileError(
+            source, "header", "IFC", "unreadable", f"{str(exc)[:300]}: export it again"
+        ) from None
     errors = [ln for ln in wrapper.get_log().splitlines() if ln.startswith("[error]")]
     if errors:
         first = re.sub(r"^\[error\]\s*(\[\w+\]\s*)?\[[^\]]*\]\s*", "", errors[0])
+        if len(first) > 300:  # the file's own text quoted (a 5,000-character name): its ends
+            first = first[:200] + " ... " + first[-95:]
         raise SiteFileError(
             source, "DATA", "entity", "corrupt",
             f"{len(errors)} parse error(s), the first: {first}; export the file again",

@@ -102,7 +102,7 @@ def importer_for(path: str | Path, fmt: str | None = None) -> ImporterEntry:
     """The importer of ``path``: ``fmt`` when given, else by suffix, else by content."""
     if fmt is not None:
         if fmt not in IMPORTERS:
-            raise InvalidInputError(f"invalid format = {fmt!r}: must be one of {', '.join(IMPORTERS)}")
+            raise InvalidInputError.of("format", repr(fmt), f"must be one of {', '.join(IMPORTERS)}")
         return IMPORTERS[fmt]
     p = Path(path)
     suffix = p.suffix.lower()
@@ -113,18 +113,21 @@ def importer_for(path: str | Path, fmt: str | None = None) -> ImporterEntry:
         with p.open("rb") as fh:
             head = fh.read(SNIFF_BYTES)
     except OSError as exc:
-        raise InvalidInputError(f"invalid path = {str(p)!r}: cannot read: {exc}") from None
+        raise InvalidInputError.of("path", repr(str(p)), f"cannot read: {exc}") from None
     for e in IMPORTERS.values():
         if e.sniff(head):
             return e
     if suffix in (".yaml", ".yml", ".json") and b"workspace" in head and b"structure" in head:
-        raise InvalidInputError(
-            f"invalid path = {str(p)!r}: this is a beadpath scene already: plan it as it is "
-            "(beadpath plan), or import the site files it was made from"
+        raise InvalidInputError.of(
+            "path",
+            repr(str(p)),
+            "this is a beadpath scene already: plan it as it is (beadpath plan), "
+            "or import the site files it was made from",
         )
-    raise InvalidInputError(
-        f"invalid path = {str(p)!r}: not a known scene format (by suffix or content): "
-        f"{', '.join(IMPORTERS)}; give the format"
+    raise InvalidInputError.of(
+        "path",
+        repr(str(p)),
+        f"not a known scene format (by suffix or content): {', '.join(IMPORTERS)}; give the format",
     )
 
 

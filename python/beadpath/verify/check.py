@@ -117,9 +117,17 @@ def toolpath_shapes(result: PlanResult | PrintResult, layer: int | None = None) 
     return shapes
 
 
-def _samples(m: VMove, step: float) -> np.ndarray:
+#: Most points of a move sampled at once (the off-path check runs a longer move in pieces).
+SAMPLE_CHUNK = 100_000
+
+
+def _samples(m: VMove, step: float, lo: int = 0, hi: int | None = None) -> np.ndarray:
+    """The points ``lo..hi`` (default all) of ``m`` sampled every ``step`` at most, ends included."""
     n = max(1, math.ceil(m.xy_length / step))
-    t = np.linspace(0.0, 1.0, n + 1)
+    end = n + 1 if hi is None else min(hi, n + 1)
+    t = np.arange(lo, end, dtype=float) * (1.0 / n)  # as np.linspace(0, 1, n + 1) computes them
+    if end == n + 1:
+        t[-1] = 1.0
     if m.arc is not None:
         a = m.arc.start + t * m.arc.sweep
         return np.column_stack([m.arc.cx + m.arc.r * np.cos(a), m.arc.cy + m.arc.r * np.sin(a)])
@@ -210,22 +218,43 @@ def _off_path(
     """Printing moves that extrude more than ``path_tolerance`` off the toolpath ``path``
     (measured against the path's pieces whose boxes come within twice the tolerance)."""
     printing = [k for k, m in enumerate(moves) if m.printing]
-    move, piece = box_pairs(boxes[printing], Shapes.of(path).boxes(), path_tolerance * 2)
+    path_boxes = Shapes.of(path).boxes()
+    move, piece = box_pairs(boxes[printing], path_boxes, path_tolerance * 2)
     bounds, piece = _groups(move, len(printing)), piece.tolist()
+    # a move longer than the path's box (its diagonal) and twice the tolerance leaves it for sure
+    lo = path_boxes[:, :2].min(axis=0, initial=math.inf) if len(path_boxes) else np.zeros(2)
+    hi = path_boxes[:, 2:].max(axis=0, initial=-math.inf) if len(path_boxes) else np.zeros(2)
+    longest = math.hypot(*(hi - lo)) + 2 * path_tolerance
+    step = max(path_tolerance, MIN_STEP) / 2
     found = []
-    cache: dict[tuple, float] = {}
+    cache: dict[tuple, tuple[float, bool]] = {}
     for n, k in enumerate(printing):
         m = moves[k]
         key = (round(m.start[0], 4), round(m.start[1], 4), round(m.end[0], 4), round(m.end[1], 4), m.arc)
         if key not in cache:
             near = [path[j] for j in piece[bounds[n] : bounds[n + 1]]]
-            pts = _samples(m, max(path_tolerance, MIN_STEP) / 2)
-            cache[key] = float(path_distance(pts, near).max()) if near else math.inf
-        dev = cache[key]
+            cache[key] = _deviation(m, near, step, longest) if near else (math.inf, False)
+        dev, bound = cache[key]
         if dev > path_tolerance:
-            detail = f"extrudes up to {dev:.4g} mm off the toolpath (tolerance {path_tolerance:g})"
+            up_to = "at least" if bound else "up to"
+            detail = f"extrudes {up_to} {dev:.4g} mm off the toolpath (tolerance {path_tolerance:g})"
             found.append((k, Violation(m.file, m.line, m.text, "off-path", detail, dev)))
     return found
+
+
+def _deviation(m: VMove, near: list[Shape], step: float, longest: float) -> tuple[float, bool]:
+    """How far ``m`` goes from ``near`` (sampled every ``step``, in pieces of
+    :data:`SAMPLE_CHUNK` points) and whether that is only a lower bound: a move longer than
+    ``longest`` (it surely leaves the path) is sampled at :data:`SAMPLE_CHUNK` points only,
+    so that a program's huge move costs no more than a short one."""
+    if m.xy_length > longest and m.xy_length / step > SAMPLE_CHUNK:
+        return float(path_distance(_samples(m, m.xy_length / SAMPLE_CHUNK), near).max()), True
+    n = max(1, math.ceil(m.xy_length / step))
+    dev = max(
+        float(path_distance(_samples(m, step, a, a + SAMPLE_CHUNK), near).max())
+        for a in range(0, n + 1, SAMPLE_CHUNK)
+    )
+    return dev, False
 
 
 def _off_path_layers(

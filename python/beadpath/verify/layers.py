@@ -52,6 +52,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from beadpath.errors import InvalidInputError
+from beadpath.scene import MAX_LAYERS
 from beadpath.verify import pieces as pc
 from beadpath.verify.check import Violation
 from beadpath.verify.model import VMove
@@ -114,8 +115,13 @@ class PrintSpec:
         return self.z0 + (k + 1) * self.layer_height
 
     def layer_of(self, z: float) -> int:
-        """The layer printed at (or nearest to) nozzle height ``z``."""
-        return round((z - self.z0) / self.layer_height) - 1
+        """The layer printed at (or nearest to) nozzle height ``z``, within
+        ±:data:`~beadpath.scene.MAX_LAYERS` (a Z of 1e300 or inf is a layer above every print,
+        not an integer of 300 digits)."""
+        k = (z - self.z0) / self.layer_height
+        if not math.isfinite(k):
+            return MAX_LAYERS if k > 0 else -MAX_LAYERS
+        return min(max(round(k) - 1, -MAX_LAYERS), MAX_LAYERS)
 
     @property
     def z_tolerance(self) -> float:

@@ -36,7 +36,7 @@ def _is_toolpath(path: Path) -> bool:
         with path.open("rb") as fh:
             head = fh.read(4096).decode("utf-8", "replace")
     except OSError:
-        return True  # load_result names the file and the error
+        return True  # load_toolpath names the file and the error
     if '"beadpath.toolpath/' in head:
         return True
     try:
@@ -47,7 +47,8 @@ def _is_toolpath(path: Path) -> bool:
 
 
 def load_viewable(path: str | Path, fmt: str | None = None) -> PlanResult | PrintResult | ParsedProgram:
-    """A toolpath.json (v1 or v2, :func:`~beadpath.print_result.load_result`) or, for any
+    """A toolpath.json (v1 or v2, read and checked key by key by
+    :func:`~beadpath.export.validate.load_toolpath`, as ``export`` reads it) or, for any
     other file, the program the verifier's parser of its extension (or ``fmt``) reads;
     :class:`~beadpath.errors.InvalidInputError` (or its ``ParseError``) naming the file
     otherwise."""
@@ -55,9 +56,9 @@ def load_viewable(path: str | Path, fmt: str | None = None) -> PlanResult | Prin
 
     p = Path(path)
     if fmt is None and _is_toolpath(p):
-        from beadpath.print_result import load_result
+        from beadpath.export.validate import load_toolpath
 
-        return load_result(p)
+        return load_toolpath(p)
     from beadpath.verify import parse_file
 
     prog = parse_file(p, fmt)
