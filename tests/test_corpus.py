@@ -64,6 +64,11 @@ def _scene_json(**over: Any) -> str:
     return json.dumps({k: v for k, v in data.items() if v != {}})
 
 
+def _piled(n: int) -> str:
+    """A program that prints the same move ``n`` times (a block of lines repeated)."""
+    return "G21\nG90\nM83\nG0 X100 Y100 Z10\n" + "G1 X700 Y700 E1 F1000\nG0 X100 Y100\n" * n
+
+
 # 1,000,001 circles (one over the limit) as the JSON text of an obstacles key
 _CIRCLES_JSON = '"obstacles": {"circles": [' + ",".join(["[1, 2, 0]"] * 1_000_001) + "]}"
 
@@ -96,6 +101,8 @@ GENERATORS: dict[str, tuple[str, Callable[[], str]]] = {
         lambda: _scene_json(obstacles={})[:-1] + ", " + _CIRCLES_JSON + "}",
     ),
     "huge_gcode_line": ("huge.gcode", lambda: "G21\nG1 X1 Y1 " + "Q" * 100_000 + "\n"),
+    "repeated_gcode_block": ("repeated.gcode", lambda: _piled(40)),
+    "piled_gcode_moves": ("piled.gcode", lambda: _piled(3000)),
 }
 
 # --------------------------------------------------------------------------- API calls

@@ -255,7 +255,8 @@ def test_corrupt_and_truncated_las(tmp_path):
     laz = write_las(tmp_path / "ok.laz", np.random.default_rng(0).uniform(0, 1, (5000, 3)))
     data = laz.read_bytes()
     (tmp_path / "cut.laz").write_bytes(data[: len(data) // 2])
-    with pytest.raises(SiteFileError, match=r"cut\.laz: points"):
+    # its chunk table (at the end) is cut off: refused before lazrs reads a chunk
+    with pytest.raises(SiteFileError, match=r"cut\.laz: header: invalid chunk_table_offset = \d+: must be"):
         load_las(tmp_path / "cut.laz")
 
 

@@ -1749,7 +1749,7 @@
 - id: generated/program_huge_gcode_line
   class: too big / too deep
   generate: huge_gcode_line
-  cli:
+  cli: &id006
   - verify
   - '{file}'
   - --scene
@@ -2149,3 +2149,23 @@
   call: import_file_unknown_format
   error: InvalidInputError
   field: path
+- id: generated/program_repeated_block
+  class: found by fuzzing
+  generate: repeated_gcode_block
+  cli: *id006
+  exit: 1
+  message: maybe more
+- id: generated/program_piled_moves
+  class: found by fuzzing
+  generate: piled_gcode_moves
+  cli:
+  - verify
+  - '{file}'
+  - --scene
+  - '{scene}'
+  - --by-layer
+  - --layer-height
+  - '10'
+  - --allow-unchecked
+  exit: 2
+  message: 'invalid moves = '

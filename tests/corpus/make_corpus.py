@@ -141,10 +141,17 @@ def option(name: str, cmd: list[str], field: str, klass: str) -> None:
     cases.append({"id": f"options/{name}", "class": klass, "cli": cmd, "exit": 2, "message": field})
 
 
-def generated(name: str, gen: str, cmd: list[str], field: str, klass: str) -> None:
+def generated(name: str, gen: str, cmd: list[str], field: str, klass: str, exit_code: int = 2) -> None:
     """A big input made by the test at run time (``gen`` names the generator)."""
     cases.append(
-        {"id": f"generated/{name}", "class": klass, "generate": gen, "cli": cmd, "exit": 2, "message": field}
+        {
+            "id": f"generated/{name}",
+            "class": klass,
+            "generate": gen,
+            "cli": cmd,
+            "exit": exit_code,
+            "message": field,
+        }
     )
 
 
@@ -624,6 +631,10 @@ def build_fuzzed() -> None:
     del good["legs"][0]["goal"]
     add("toolpaths", "view_goal_missing.json", json.dumps(good), VIEW, "legs[0].goal", f)
     api("import_file_unknown_format", "InvalidInputError", "path", f)
+    # a block of lines repeated: every move met every copy, a report (and work) of n^2
+    generated("program_repeated_block", "repeated_gcode_block", VERIFY, "maybe more", f, exit_code=1)
+    by_layer = [*VERIFY, "--by-layer", "--layer-height", "10", "--allow-unchecked"]
+    generated("program_piled_moves", "piled_gcode_moves", by_layer, "invalid moves = ", f)
 
 
 def build_generated() -> None:

@@ -64,6 +64,9 @@ __all__ = ["MIN_STEP", "Report", "Violation", "check_program", "check_tolerance"
 
 #: Smallest sampling step of the off-path check (mm), used when ``path_tolerance`` is below it.
 MIN_STEP = 0.01
+#: Most beads one move is said to meet (``crossing``): a block of lines repeated a thousand
+#: times would make every move meet every copy, a report the square of the program's size.
+MAX_MEETINGS = 16
 
 
 @dataclass(frozen=True)
@@ -189,7 +192,7 @@ def _meetings(m: VMove, earlier: list[VMove], skip: VMove | None, tolerance: flo
 
 def _crossings(moves: list[VMove], boxes: np.ndarray, tolerance: float) -> list[tuple[int, Violation]]:
     """Printing moves that meet a bead printed earlier in their layer (see the module doc),
-    one violation per bead met.
+    one violation per bead met (at most :data:`MAX_MEETINGS` per move).
 
     Per layer, the candidates are the earlier moves whose bounding boxes come within
     ``tolerance`` (:func:`~beadpath.verify.obstacles.box_pairs`)."""
@@ -206,8 +209,11 @@ def _crossings(moves: list[VMove], boxes: np.ndarray, tolerance: float) -> list[
             m, prev = moves[k], moves[ks[n - 1]] if n else None
             connected = prev is not None and math.dist(prev.end[:2], m.start[:2]) <= tolerance
             earlier = [moves[ks[j]] for j in first[bounds[n] : bounds[n + 1]]]
-            for (x, y), o in _meetings(m, earlier, prev if connected else None, tolerance):
+            met = _meetings(m, earlier, prev if connected else None, tolerance)
+            for n_met, ((x, y), o) in enumerate(itertools.islice(met, MAX_MEETINGS), 1):
                 detail = f"meets the bead of line {o.line} (layer z={key}) at ({x:.3f}, {y:.3f})"
+                if n_met == MAX_MEETINGS:
+                    detail += f" (and maybe more: at most {MAX_MEETINGS} are named per move)"
                 found.append((k, Violation(m.file, m.line, m.text, "crossing", detail, 0.0)))
     return found
 

@@ -54,9 +54,9 @@ import numpy as np
 from beadpath.errors import InvalidInputError
 from beadpath.scene import MAX_LAYERS
 from beadpath.verify import pieces as pc
-from beadpath.verify.check import Violation
+from beadpath.verify.check import MAX_MEETINGS, Violation
 from beadpath.verify.model import VMove
-from beadpath.verify.obstacles import ObstacleSet, box_pairs
+from beadpath.verify.obstacles import MAX_CLOSE_PAIRS, ObstacleSet, box_pairs, within_budget
 from beadpath.verify.shapes import Shapes
 
 if TYPE_CHECKING:
@@ -490,11 +490,34 @@ class _Found:
 
     def __init__(self) -> None:
         self.best: dict[tuple[int, int], tuple[float, str, float]] = {}
+        self.others: dict[int, int] = {}
 
     def add(self, k: int, other: int, d: float, what: str, limit: float) -> None:
         key = (k, other)
+        if key not in self.best:
+            self.others[k] = self.others.get(k, 0) + 1
         if key not in self.best or d < self.best[key][0]:
             self.best[key] = (d, what, limit)
+
+    def full(self, k: int, other: int) -> bool:
+        """Whether move ``k`` has :data:`~beadpath.verify.check.MAX_MEETINGS` other moves
+        already and ``other`` is not one of them (a block of lines repeated a thousand times
+        would make every move meet every copy: the square of the program's size)."""
+        return self.others.get(k, 0) >= MAX_MEETINGS and (k, other) not in self.best
+
+    def sorted(self) -> list[tuple[int, int, tuple[float, str, float], str]]:
+        """``(k, other, (distance, what, limit), note)`` by move; ``note`` says, on a move's
+        :data:`~beadpath.verify.check.MAX_MEETINGS`-th finding, that more are not named."""
+        out, named = [], dict.fromkeys(self.others, 0)
+        for (k, other), best in sorted(self.best.items()):
+            named[k] += 1
+            note = (
+                f" (and maybe more: at most {MAX_MEETINGS} are named per move)"
+                if named[k] == MAX_MEETINGS
+                else ""
+            )
+            out.append((k, other, best, note))
+        return out
 
 
 def check_layers(
@@ -650,6 +673,7 @@ def _crossings(
     width = np.array([g.width for g in beads.legs])[leg]
     reach = float(width.max())
     found = _Found()
+    examined = 0
     # inside a joint zone only a true crossing or touch counts (exactly 0 for crossing shapes),
     # as in the core: two legs leaving a point at a shallow angle are close just past it
     eps = 1e-9 * reach
@@ -662,9 +686,14 @@ def _crossings(
             continue
         w = np.where(leg[gi] == leg[gj], width[gi], 0.5 * (width[gi] + width[gj]))
         d = ps.shape_distance(gi, ps, gj)
-        for p, q, wp in zip(*(a[d < w - tolerance].tolist() for a in (gi, gj, w)), strict=True):
+        close = d < w - tolerance
+        examined += int(close.sum())
+        within_budget(examined, MAX_CLOSE_PAIRS, "pairs of beads closer than their width")
+        for p, q, wp in zip(*(a[close].tolist() for a in (gi, gj, w)), strict=True):
             a, b = beads.shapes[p], beads.shapes[q]
             mp, mq = beads.move[p], beads.move[q]
+            if found.full(mq, mp):
+                continue
             if beads.leg[p] == beads.leg[q]:
                 between = beads.at[q] - (beads.at[p] + pc.length(a))
                 missing = 0.5 * math.pi * wp - between
@@ -686,7 +715,7 @@ def _crossings(
                 if dd <= eps:
                     found.add(mq, mp, dd, "zone", wp)
     out = []
-    for (k, other), (d, what, w) in sorted(found.best.items()):
+    for k, other, (d, what, w), more in found.sorted():
         m, o = moves[k], moves[other]
         lay = layer_of[k]
         if what == "zone":
@@ -697,7 +726,7 @@ def _crossings(
                 f"layer {lay}: {_fmt(d)} mm from the bead of line {o.line}{same}; centre lines must "
                 f"be {w:g} mm apart outside the joint zones"
             )
-        out.append((k, Violation(m.file, m.line, m.text, "crossing", detail, w - d, lay)))
+        out.append((k, Violation(m.file, m.line, m.text, "crossing", detail + more, w - d, lay)))
     return out
 
 
@@ -752,6 +781,7 @@ def _wet_beads(
         return []
     d = shapes.shape_distance(tk, ps, pj)
     close = d < need[pj] - tolerance
+    within_budget(int(close.sum()), MAX_CLOSE_PAIRS, "pairs of travels and wet beads within reach")
     found = _Found()
     legs = beads.legs
     ends = np.array([(*g.start, *g.end) for g in legs], np.float64).reshape(-1, 4)
@@ -768,19 +798,21 @@ def _wet_beads(
             zones_of[(g, lay)] = [
                 (x, _end_zone(legs, wet, ends, leg_width, x, spec.travel_clearance, tol_j)) for x in (s, e)
             ]
+        if found.full(k, beads.move[p]):
+            continue
         zones = zones_of[(g, lay)]
         dd = pc.distance([_shape(moves[k])], pc.outside(beads.shapes[p], zones))
         if dd < need[p] - tolerance:
             found.add(k, beads.move[p], dd, "near", float(need[p]))
     out = []
-    for (k, other), (dist, _, need_k) in sorted(found.best.items()):
+    for k, other, (dist, _, need_k), more in found.sorted():
         m, o = moves[k], moves[other]
         lay = travel_of[k]
         half = need_k - spec.travel_clearance
         detail = (
             f"layer {lay}: travel {_fmt(dist)} mm from the centre line of the wet bead of line "
             f"{o.line}; needs {need_k:g} mm (half the bead {half:g} + travel clearance "
-            f"{spec.travel_clearance:g})"
+            f"{spec.travel_clearance:g}){more}"
         )
         out.append((k, Violation(m.file, m.line, m.text, "wet-bead", detail, need_k - dist, lay)))
     return out

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from beadpath.errors import InvalidInputError
+from beadpath.errors import InvalidInputError, ResourceLimitError
 from beadpath.verify.distance import point_in_polygon_parity
 from beadpath.verify.shapes import Shapes
 
@@ -34,6 +34,13 @@ __all__ = ["MAX_BOX_CELLS", "MAX_GRID", "Nearest", "ObstacleSet", "box_pairs"]
 MAX_GRID = 256
 #: A box covering more cells than this is tested against every box instead.
 MAX_BOX_CELLS = 256
+#: Most candidate pairs :func:`box_pairs` lists (about 1 GB of index arrays): a program
+#: whose moves lie on one another by the thousand (a block of lines repeated) would ask
+#: for the square of their count.
+MAX_PAIRS = 20_000_000
+#: Most pairs of moves the layer checks (crossing, wet-bead) examine one by one in Python
+#: (about 20 s): past it, moves lie on one another by the thousand.
+MAX_CLOSE_PAIRS = 1_000_000
 
 
 def _ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
@@ -90,7 +97,8 @@ def box_pairs(a: np.ndarray, b: np.ndarray, reach: float) -> tuple[np.ndarray, n
     box per cell, at most :data:`MAX_GRID` cells a side); each of ``a``'s boxes looks up
     the cells it covers, or, when it covers more than :data:`MAX_BOX_CELLS` (a long
     travel move), is tested against every box. The pairs found are de-duplicated and
-    tested exactly.
+    tested exactly. More than :data:`MAX_PAIRS` candidates is a
+    :class:`~beadpath.errors.ResourceLimitError`, before they are listed.
     """
     if len(a) == 0 or len(b) == 0:
         return np.zeros(0, np.int64), np.zeros(0, np.int64)
@@ -109,15 +117,32 @@ def box_pairs(a: np.ndarray, b: np.ndarray, reach: float) -> tuple[np.ndarray, n
     b_cell, b_item = b_cell[order], b_item[order]
     first = np.searchsorted(b_cell, a_cell, "left")
     counts = np.searchsorted(b_cell, a_cell, "right") - first
+    within_budget(int(counts.sum()))
     i, j, at = np.repeat(a_item, counts), b_item[_ranges(first, counts)], np.repeat(a_cell, counts)
     # a pair shares a block of cells: keep it once, in the block's lowest cell
     once = at == np.maximum(span[1][i], b_span[1][j]) * side + np.maximum(span[0][i], b_span[0][j])
     pairs = [i[once] * len(b) + j[once]]
-    pairs += [k * len(b) + np.nonzero(_near(a[k], grown))[0] for k in np.nonzero(~small)[0].tolist()]
+    listed = len(pairs[0])
+    for k in np.nonzero(~small)[0].tolist():
+        pairs.append(k * len(b) + np.nonzero(_near(a[k], grown))[0])
+        listed += len(pairs[-1])
+        within_budget(listed)
     pair = np.sort(np.concatenate(pairs))
     i, j = pair // len(b), pair % len(b)
     near = _near(a[i], grown[j])
     return i[near], j[near]
+
+
+def within_budget(pairs: int, limit: int = MAX_PAIRS, what: str = "pairs of boxes within reach") -> None:
+    """:class:`~beadpath.errors.ResourceLimitError` naming ``moves`` when ``pairs`` (of
+    ``what``) is more than ``limit``: the work a program's piled-up moves would ask for."""
+    if pairs > limit:
+        raise ResourceLimitError.of(
+            "moves",
+            f"{pairs:,} {what}",
+            f"more than verify compares ({limit:,}): moves lie on one another by the thousand "
+            "(a block of lines repeated?)",
+        )
 
 
 def _bad(field: str, value: str, reason: str) -> InvalidInputError:
