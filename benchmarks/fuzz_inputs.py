@@ -12,8 +12,8 @@ commands and the API calls that read such a file. A finding is:
 - ``no field``: an exit-2 message that names nothing (no ``invalid FIELD = VALUE``, no
   ``FILE:LINE:``, no file and no ``key``/``field``), or an API error whose ``field`` is None;
 - ``leak``: an error message that passes on a Python exception (``KeyError: 'goal'``);
-- ``long message``: an exit-2 message longer than :data:`LONGEST_MESSAGE` (a value the
-  input made huge, quoted whole);
+- ``long message``: an exit-2 run whose stderr has a line longer than
+  :data:`LONGEST_MESSAGE` (a value the input made huge, quoted whole);
 - ``api``: an API call raised an exception that is not a :class:`~beadpath.errors.BeadpathError`;
 - ``crash``: the process died (a signal: an abort, a segfault);
 - ``timeout``: no answer within ``--timeout`` seconds;
@@ -979,7 +979,7 @@ def judge(target: Target, answer: dict[str, Any]) -> tuple[str, str] | None:
         return "no field", _where(stderr)
     if code == 2 and _LEAK.search(stderr):
         return "leak", _LEAK.search(stderr).group(0)
-    if code == 2 and len(stderr) > LONGEST_MESSAGE:
+    if code == 2 and max(map(len, stderr.splitlines()), default=0) > LONGEST_MESSAGE:
         return "long message", _where(stderr)[:40]
     return None
 

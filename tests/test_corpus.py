@@ -101,6 +101,7 @@ GENERATORS: dict[str, tuple[str, Callable[[], str]]] = {
         lambda: _scene_json(obstacles={})[:-1] + ", " + _CIRCLES_JSON + "}",
     ),
     "huge_gcode_line": ("huge.gcode", lambda: "G21\nG1 X1 Y1 " + "Q" * 100_000 + "\n"),
+    "many_bad_circles_json": ("circles.json", lambda: _scene_json(obstacles={"circles": [-1.5] * 5000})),
     "repeated_gcode_block": ("repeated.gcode", lambda: _piled(40)),
     "piled_gcode_moves": ("piled.gcode", lambda: _piled(3000)),
 }

@@ -25,8 +25,13 @@ __all__ = [
     "StudyConfigError",
     "UnknownPlannerError",
     "format_field",
+    "join_problems",
     "scene_error_from_validation",
+    "shorten",
 ]
+
+#: Most problems one message lists (a list of 10,000 bad items is not 10,000 lines).
+MOST_PROBLEMS = 10
 
 
 class BeadpathError(Exception):
@@ -107,6 +112,21 @@ class SiteFileError(InvalidInputError):
         super().__init__(f"{where}invalid {field} = {text}: {reason}", field=field, value=text, reason=reason)
 
 
+def shorten(text: str, limit: int = 300) -> str:
+    """``text`` when at most ``limit`` characters, else its start and end around `` ... ``:
+    a library's message that quotes the file (a 5,000-character line) stays readable."""
+    if len(text) <= limit:
+        return text
+    tail = limit // 3
+    return text[: limit - tail - 5] + " ... " + text[-tail:]
+
+
+def join_problems(lines: list[str], most: int = MOST_PROBLEMS) -> str:
+    """``lines`` joined by ``; ``, the first ``most`` only and then how many more."""
+    text = "; ".join(lines[:most])
+    return text + (f"; ... and {len(lines) - most} more" if len(lines) > most else "")
+
+
 def format_field(loc: tuple[Any, ...] | list[Any]) -> str:
     """Format a pydantic error location as a field path: ``obstacles.circles[3][2]``."""
     out = ""
@@ -153,4 +173,4 @@ def scene_error_from_validation(exc: Any, source: str | None = None) -> SceneErr
         lines.append(f"invalid {field} = {value}: {reason}")
     head = f"{source}: " if source else ""
     field, value, reason = first or (None, None, None)
-    return SceneError(head + "; ".join(lines), field=field, value=value, reason=reason)
+    return SceneError(head + join_problems(lines), field=field, value=value, reason=reason)

@@ -2149,6 +2149,30 @@
   call: import_file_unknown_format
   error: InvalidInputError
   field: path
+- id: sites/dxf_long_line.dxf
+  class: found by fuzzing
+  file: sites/dxf_long_line.dxf
+  cli: *id005
+  exit: 2
+  message: not readable DXF
+- id: studies/many_bad_planners.yaml
+  class: found by fuzzing
+  file: studies/many_bad_planners.yaml
+  cli: *id003
+  exit: 2
+  message: more
+- id: generated/scene_many_bad_circles
+  class: found by fuzzing
+  generate: many_bad_circles_json
+  cli: *id001
+  exit: 2
+  message: more
+- id: toolpaths/smooth_str.json
+  class: found by fuzzing
+  file: toolpaths/smooth_str.json
+  cli: *id004
+  exit: 2
+  message: 'invalid smooth = '
 - id: generated/program_repeated_block
   class: found by fuzzing
   generate: repeated_gcode_block

@@ -631,6 +631,15 @@ def build_fuzzed() -> None:
     del good["legs"][0]["goal"]
     add("toolpaths", "view_goal_missing.json", json.dumps(good), VIEW, "legs[0].goal", f)
     api("import_file_unknown_format", "InvalidInputError", "path", f)
+    # ezdxf's message quoted a 5,000-character line whole
+    long_line = "0\nSECTION\n2\nENTITIES\n" + "x" * 5000 + " 3\nLINE\n0\nENDSEC\n0\nEOF\n"
+    site("dxf_long_line.dxf", long_line, "not readable DXF", f)
+    # every one of 500 bad items listed in one message
+    study("many_bad_planners", {}, "more", f, sweep={"planners": [[1.5, 2.5, 3.5]] * 500})
+    generated("scene_many_bad_circles", "many_bad_circles_json", PLAN, "more", f)
+    # an optional key of the wrong type: "AttributeError: 'str' object has no attribute 'get'"
+    good = json.loads((HERE / "base" / "toolpath.json").read_text(encoding="utf-8"))
+    toolpath("smooth_str", {**good, "smooth": "'"}, "invalid smooth = ", f)
     # a block of lines repeated: every move met every copy, a report (and work) of n^2
     generated("program_repeated_block", "repeated_gcode_block", VERIFY, "maybe more", f, exit_code=1)
     by_layer = [*VERIFY, "--by-layer", "--layer-height", "10", "--allow-unchecked"]

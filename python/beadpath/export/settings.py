@@ -26,7 +26,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from beadpath.errors import SettingsError, format_field
+from beadpath.errors import SettingsError, format_field, join_problems
 from beadpath.export.process import Process
 from beadpath.export.timing import Motion
 from beadpath.io.text import load_yaml
@@ -628,7 +628,7 @@ def settings_from_dict(data: Any, source: str = "settings") -> PrintSettings:
             if len(value) > 60:
                 value = value[:57] + "..."
             problems.append((field, value, reason))
-        text = "; ".join(f"invalid {f} = {v}: {r}" for f, v, r in problems)
+        text = join_problems([f"invalid {f} = {v}: {r}" for f, v, r in problems])
         field, value, reason = problems[0]
         raise SettingsError(f"{source}: {text}", field=field, value=value, reason=reason) from None
     own = data if isinstance(data, dict) else {}

@@ -101,6 +101,19 @@ def _require_metrics(value: dict[str, Any] | None, field: str) -> None:
             raise _bad(f"{field}.{key}", v, "must be a number or null")
 
 
+def _require_smooth(value: Any) -> None:
+    """The optional ``smooth``: null or ``{mode: str, fillet_radius: number or null}``."""
+    if value is None:
+        return
+    if not isinstance(value, dict):
+        raise _bad("smooth", value, "must be an object {mode, fillet_radius} or null")
+    mode, radius = value.get("mode", "none"), value.get("fillet_radius")
+    if not isinstance(mode, str):
+        raise _bad("smooth.mode", mode, "must be str")
+    if radius is not None and (isinstance(radius, bool) or not isinstance(radius, _NUMBER)):
+        raise _bad("smooth.fillet_radius", radius, "must be a number or null")
+
+
 def _require_point(value: Any, field: str) -> None:
     ok = isinstance(value, list) and len(value) == 2
     if not ok or any(isinstance(v, bool) or not isinstance(v, _NUMBER) for v in value):
@@ -123,6 +136,7 @@ def load_toolpath(path: str | Path) -> PlanResult | PrintResult:
         if data.get("format") != TOOLPATH_FORMAT:
             raise _bad("format", data.get("format"), f"expected {TOOLPATH_FORMAT!r} or {PRINT_FORMAT!r}")
         _require(data, _TOP, "")
+        _require_smooth(data.get("smooth"))
         _require_metrics(data["metrics"], "metrics")
         for i, leg in enumerate(data["legs"]):
             if not isinstance(leg, dict):

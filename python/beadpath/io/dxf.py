@@ -72,7 +72,7 @@ from typing import Any
 
 import numpy as np
 
-from beadpath.errors import InvalidInputError, SiteFileError
+from beadpath.errors import InvalidInputError, SiteFileError, shorten
 from beadpath.io.model import ImportedObstacle, ImportedStructure, Provenance, SceneParts, ThickPolyline
 from beadpath.io.roles import RoleMap
 from beadpath.io.units import mm_per
@@ -686,7 +686,7 @@ def load_dxf(
     except (MemoryError, RecursionError):
         raise SiteFileError(src, "", "file", "not readable DXF", "too large or nested too deeply") from None
     except Exception as exc:  # ezdxf raises many kinds on a damaged file: never a traceback
-        reason = str(exc).strip() or type(exc).__name__
+        reason = shorten(str(exc).strip()) or type(exc).__name__
         raise SiteFileError(
             src,
             "",

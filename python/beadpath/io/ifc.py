@@ -50,7 +50,7 @@ from typing import Any
 
 import numpy as np
 
-from beadpath.errors import InvalidInputError, SiteFileError
+from beadpath.errors import InvalidInputError, SiteFileError, shorten
 from beadpath.io.model import ImportedObstacle, ImportedStructure, Provenance, SceneParts
 from beadpath.io.roles import RoleMap, parse_role_patterns
 from beadpath.io.units import mm_per
@@ -222,13 +222,12 @@ def _open(p: Path, source: str, ifcopenshell: Any) -> Any:
         model = ifcopenshell.open(str(p))
     except Exception as exc:  # ifcopenshell.Error, a schema it does not know
         raise SiteFileError(
-            source, "header", "IFC", "unreadable", f"{str(exc)[:300]}: export it again"
+            source, "header", "IFC", "unreadable", f"{shorten(str(exc))}: export it again"
         ) from None
     errors = [ln for ln in wrapper.get_log().splitlines() if ln.startswith("[error]")]
     if errors:
         first = re.sub(r"^\[error\]\s*(\[\w+\]\s*)?\[[^\]]*\]\s*", "", errors[0])
-        if len(first) > 300:  # the file's own text quoted (a 5,000-character name): its ends
-            first = first[:200] + " ... " + first[-95:]
+        first = shorten(first)  # it may quote the file's text (a 5,000-character name)
         raise SiteFileError(
             source, "DATA", "entity", "corrupt",
             f"{len(errors)} parse error(s), the first: {first}; export the file again",

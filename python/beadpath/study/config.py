@@ -65,7 +65,13 @@ from typing import Annotated, Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
-from beadpath.errors import InvalidInputError, ResourceLimitError, StudyConfigError, format_field
+from beadpath.errors import (
+    InvalidInputError,
+    ResourceLimitError,
+    StudyConfigError,
+    format_field,
+    join_problems,
+)
 from beadpath.io.text import load_yaml
 
 __all__ = [
@@ -479,7 +485,9 @@ def _errors(exc: ValidationError, source: str | None) -> StudyConfigError:
         lines.append(f"invalid {field or 'study'} = {value}: {reason}")
         fields.append(field or "study")
     head = f"{source}: " if source else ""
-    return StudyConfigError(head + "; ".join(dict.fromkeys(lines)), field=fields[0] if fields else None)
+    return StudyConfigError(
+        head + join_problems(list(dict.fromkeys(lines))), field=fields[0] if fields else None
+    )
 
 
 def _check_registry(cfg: StudyConfig) -> list[str]:
