@@ -1000,6 +1000,16 @@ class Finding:
     confirmed: str = ""
 
 
+@dataclass
+class FuzzRun:
+    """What a run found: the distinct findings, the runs per format (mutants times the
+    targets that read them) and the valid seed files a target refused (should be none)."""
+
+    findings: list[Finding]
+    ran: Counter[str]
+    rejected: list[str]
+
+
 def _fill(argv: tuple[str, ...], values: dict[str, str]) -> list[str]:
     return [re.sub(r"\{(\w+)\}", lambda m: values[m.group(1)], a) for a in argv]
 
@@ -1031,9 +1041,9 @@ def run(
     memory_mb: int = 4096,
     log: Callable[[str], None] = print,
     check_confirm: bool = True,
-) -> tuple[list[Finding], Counter[str]]:
-    """Fuzz ``formats`` (all by default) with ``mutants`` mutants each: the distinct findings
-    and the mutants run per format."""
+) -> FuzzRun:
+    """Fuzz ``formats`` (all by default) with ``mutants`` mutants each, after running every
+    valid seed file as it is (each must be accepted: else the mutants test nothing)."""
     tmp = out if out is not None else Path(tempfile.mkdtemp(prefix="beadpath-fuzz-"))
     if out is not None:
         shutil.rmtree(out, ignore_errors=True)
@@ -1050,6 +1060,7 @@ def run(
         w = Worker(memory_mb, timeout, env)
         found: dict[tuple[str, str, str, str], Finding] = {}
         ran: Counter[str] = Counter()
+        rejected: list[str] = []
         try:
             for fmt in formats or list(table):
                 sd = tmp / "seeds" / fmt
@@ -1091,12 +1102,13 @@ def run(
                             argv: list[str] = []
                         else:
                             argv = _fill(t.cli, values)
-                            if t.output is not None and rng.random() < 0.05:
+                            if t.output is not None and i >= 0 and rng.random() < 0.05:
                                 argv[t.output] = str(mfile)  # the output is the input
                             job = {"cli": argv, "stdin": _fill((t.stdin,), values)[0] if t.stdin else ""}
                         answer = w.run(job)
                         if i < 0:
                             if answer["code"] not in t.ok:
+                                rejected.append(f"{fmt} {src.name} {t.name}: {answer['code']}")
                                 log(
                                     f"SEED {src.name} {t.name}: {answer['code']} "
                                     f"{answer.get('stderr', '')[-300:]}"
@@ -1132,7 +1144,7 @@ def run(
         if check_confirm:
             for f in found.values():
                 f.confirmed = confirm(f, env)
-        return list(found.values()), ran
+        return FuzzRun(list(found.values()), ran, rejected)
     finally:
         if out is None:
             shutil.rmtree(tmp, ignore_errors=True)
@@ -1155,7 +1167,8 @@ def main(argv: list[str] | None = None) -> int:
     signal.signal(signal.SIGINT, signal.default_int_handler)
     start = time.perf_counter()
     formats = [f for f in args.formats.split(",") if f] or None
-    found, ran = run(formats, args.mutants, args.seed, args.out, args.timeout, args.memory)
+    result = run(formats, args.mutants, args.seed, args.out, args.timeout, args.memory)
+    found, ran = result.findings, result.ran
     secs = time.perf_counter() - start
     print(
         f"{sum(ran.values())} runs of {args.mutants} mutants per format in {secs:.0f} s: "
@@ -1171,8 +1184,8 @@ def main(argv: list[str] | None = None) -> int:
         (args.out / "findings.json").write_text(
             json.dumps([f.__dict__ for f in found], indent=1), encoding="utf-8"
         )
-    print(f"{len(found)} distinct findings")
-    return 1 if found else 0
+    print(f"{len(found)} distinct findings; {len(result.rejected)} valid files refused")
+    return 1 if found or result.rejected else 0
 
 
 if __name__ == "__main__":

@@ -133,8 +133,8 @@ def format_field(loc: tuple[Any, ...] | list[Any]) -> str:
     for part in loc:
         if isinstance(part, int):
             out += f"[{part}]"
-        else:
-            out += ("." if out else "") + str(part)
+        else:  # a key as the input wrote it, cut when it is long (a 5,000-character key)
+            out += ("." if out else "") + shorten(str(part), 80)
     return out
 
 

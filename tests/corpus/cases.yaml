@@ -2155,6 +2155,12 @@
   cli: *id005
   exit: 2
   message: not readable DXF
+- id: scenes/long_key.json
+  class: found by fuzzing
+  file: scenes/long_key.json
+  cli: *id001
+  exit: 2
+  message: unknown key
 - id: studies/many_bad_planners.yaml
   class: found by fuzzing
   file: studies/many_bad_planners.yaml

@@ -634,6 +634,8 @@ def build_fuzzed() -> None:
     # ezdxf's message quoted a 5,000-character line whole
     long_line = "0\nSECTION\n2\nENTITIES\n" + "x" * 5000 + " 3\nLINE\n0\nENDSEC\n0\nEOF\n"
     site("dxf_long_line.dxf", long_line, "not readable DXF", f)
+    # a key of 5,000 characters named whole in the field path (an online stdin line's too)
+    scene_text("long_key.json", json.dumps({**SCENE, "x" * 5000: 1}), "unknown key", f)
     # every one of 500 bad items listed in one message
     study("many_bad_planners", {}, "more", f, sweep={"planners": [[1.5, 2.5, 3.5]] * 500})
     generated("scene_many_bad_circles", "many_bad_circles_json", PLAN, "more", f)
