@@ -927,7 +927,7 @@ class Worker:
 
 # --------------------------------------------------------------------------- findings
 
-_NAMED = re.compile(r"invalid \S+( = |: )|:\d+: |\bkey\b|field|\w+\[\d+\]|\w+ = ")
+_NAMED = re.compile(r"invalid \S+( = |: )|unknown \w+ |:\d+: |\bkey\b|field|\w+\[\d+\]|\w+ = ")
 #: A file named at the head of a message (``error: site.dxf: ...``): a whole-file error names it.
 _FILE = re.compile(r"[\w.-]+\.\w{2,8}(:\d+)?: ")
 #: Python's exception names in a message: an error passed on as Python said it, not as the input's.

@@ -1749,7 +1749,7 @@
 - id: generated/program_huge_gcode_line
   class: too big / too deep
   generate: huge_gcode_line
-  cli: &id006
+  cli: &id007
   - verify
   - '{file}'
   - --scene
@@ -2121,7 +2121,17 @@
   - --toolpath
   - '{toolpath}'
   exit: 1
-  message: at least 1e+15
+  message: at least 1e+11
+- id: programs/x_1e308.gcode
+  class: found by fuzzing
+  file: programs/x_1e308.gcode
+  cli:
+  - verify
+  - '{file}'
+  - --scene
+  - '{scene}'
+  exit: 2
+  message: 'x_1e308.gcode:5: invalid move'
 - id: programs/csv_z_1e23.csv
   class: found by fuzzing
   file: programs/csv_z_1e23.csv
@@ -2137,7 +2147,7 @@
 - id: toolpaths/view_goal_missing.json
   class: found by fuzzing
   file: toolpaths/view_goal_missing.json
-  cli:
+  cli: &id006
   - view
   - '{file}'
   - --output
@@ -2179,10 +2189,22 @@
   cli: *id004
   exit: 2
   message: 'invalid smooth = '
+- id: toolpaths/smooth_s_str.json
+  class: found by fuzzing
+  file: toolpaths/smooth_s_str.json
+  cli: *id004
+  exit: 2
+  message: 'invalid legs[0].smooth_s = '
+- id: toolpaths/view_element_int.json
+  class: found by fuzzing
+  file: toolpaths/view_element_int.json
+  cli: *id006
+  exit: 2
+  message: invalid legs[0].elements[0] = -1
 - id: generated/program_repeated_block
   class: found by fuzzing
   generate: repeated_gcode_block
-  cli: *id006
+  cli: *id007
   exit: 1
   message: maybe more
 - id: generated/program_piled_moves

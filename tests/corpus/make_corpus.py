@@ -612,9 +612,12 @@ def build_fuzzed() -> None:
         "origin",
         f,
     )
-    # the off-path check sampled a 1e15 mm move every 0.05 mm: 142 PiB asked of numpy
-    huge = "G21\nG90\nM83\nG0 X100 Y100 Z10\nG1 X100 Y1e15 E1 F1000\n"
-    program("huge_move.gcode", huge, "at least 1e+15", f, ["--toolpath", "{toolpath}"], exit_code=1)
+    # the off-path check sampled a 1e11 mm move every 0.05 mm: 16 TB asked of numpy
+    huge = "G21\nG90\nM83\nG0 X100 Y100 Z10\nG1 X100 Y1e11 E1 F1000\n"
+    program("huge_move.gcode", huge, "at least 1e+11", f, ["--toolpath", "{toolpath}"], exit_code=1)
+    # X 1e308: distances overflowed to inf - inf = nan, and the nearest obstacle's index with them
+    far = "G21\nG90\nM83\nG0 X100 Y100 Z10\nG1 X1e308 Y100 E1 F1000\n"
+    program("x_1e308.gcode", far, "x_1e308.gcode:5: invalid move", f)
     # Z 1e23 made a layer number of 23 digits: OverflowError in numpy
     rows = [
         "100.0,100.0,10.0,120.0,0,0,-1",
@@ -642,6 +645,13 @@ def build_fuzzed() -> None:
     # an optional key of the wrong type: "AttributeError: 'str' object has no attribute 'get'"
     good = json.loads((HERE / "base" / "toolpath.json").read_text(encoding="utf-8"))
     toolpath("smooth_str", {**good, "smooth": "'"}, "invalid smooth = ", f)
+    bad = json.loads(json.dumps(good))
+    bad["legs"][0]["smooth_s"] = "0x10"
+    toolpath("smooth_s_str", bad, "invalid legs[0].smooth_s = ", f)
+    # an element that is not an object: view's traceback when it drew the leg
+    bad = json.loads(json.dumps(good))
+    bad["legs"][0]["elements"][0] = -1
+    add("toolpaths", "view_element_int.json", json.dumps(bad), VIEW, "invalid legs[0].elements[0] = -1", f)
     # a block of lines repeated: every move met every copy, a report (and work) of n^2
     generated("program_repeated_block", "repeated_gcode_block", VERIFY, "maybe more", f, exit_code=1)
     by_layer = [*VERIFY, "--by-layer", "--layer-height", "10", "--allow-unchecked"]

@@ -35,6 +35,7 @@ from beadpath.api import TOOLPATH_FORMAT, PlanResult
 from beadpath.errors import BeadpathError, InvalidInputError
 from beadpath.io.text import load_json
 from beadpath.print_result import PRINT_FORMAT, PrintResult
+from beadpath.toolpath import element_from_dict
 from beadpath.verify.elements import element_shape
 from beadpath.verify.model import VArc
 from beadpath.verify.obstacles import ObstacleSet
@@ -101,6 +102,12 @@ def _require_metrics(value: dict[str, Any] | None, field: str) -> None:
             raise _bad(f"{field}.{key}", v, "must be a number or null")
 
 
+def _require_optional(data: dict[str, Any], spec: dict[str, tuple[type, ...]], where: str) -> None:
+    """The keys of ``spec`` that ``data`` has are of their types (a missing one is fine)."""
+    present = {k: t for k, t in spec.items() if k in data}
+    _require(data, present, where)
+
+
 def _require_smooth(value: Any) -> None:
     """The optional ``smooth``: null or ``{mode: str, fillet_radius: number or null}``."""
     if value is None:
@@ -143,10 +150,15 @@ def load_toolpath(path: str | Path) -> PlanResult | PrintResult:
                 raise _bad(f"legs[{i}]", leg, "must be an object")
             _require(leg, _LEG, f"legs[{i}].")
             _require_metrics(leg["metrics"], f"legs[{i}].metrics")
+            _require_optional(leg, {"smooth_s": _NUMBER, "cause": (str,)}, f"legs[{i}].")
             for key in ("start", "goal"):
                 _require_point(leg[key], f"legs[{i}].{key}")
             for k, pt in enumerate(leg["points"]):
                 _require_point(pt, f"legs[{i}].points[{k}]")
+            for k, el in enumerate(leg["elements"]):  # read by the one codec, as export will
+                if not isinstance(el, dict):
+                    raise _bad(f"legs[{i}].elements[{k}]", el, "must be an object")
+                element_from_dict(el, f"legs[{i}].elements[{k}]")
         return PlanResult.load(p)
     except BeadpathError as exc:
         field = getattr(exc, "field", None)

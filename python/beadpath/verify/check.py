@@ -64,6 +64,8 @@ __all__ = ["MIN_STEP", "Report", "Violation", "check_program", "check_tolerance"
 
 #: Smallest sampling step of the off-path check (mm), used when ``path_tolerance`` is below it.
 MIN_STEP = 0.01
+#: Most |X| or |Y| of a move (mm, a million km): past it a distance squared overflows.
+MAX_COORDINATE = 1e12
 #: Most beads one move is said to meet (``crossing``): a block of lines repeated a thousand
 #: times would make every move meet every copy, a report the square of the program's size.
 MAX_MEETINGS = 16
@@ -299,11 +301,18 @@ def _groups(sorted_index: np.ndarray, n: int) -> list[int]:
 
 
 def _require_finite(moves: list[VMove], boxes: np.ndarray) -> None:
-    """Raise :class:`ParseError` at the first move with a non-finite coordinate (e.g. ``X1e400``)."""
-    bad = np.flatnonzero(~np.isfinite(boxes).all(axis=1))
+    """Raise :class:`ParseError` at the first move with a coordinate that is not finite
+    (``X1e400``) or past ±:data:`MAX_COORDINATE` (``X1e308``: its distances overflow)."""
+    with np.errstate(invalid="ignore"):
+        bad = np.flatnonzero(~(np.abs(boxes) <= MAX_COORDINATE).all(axis=1))
     if len(bad):
         m = moves[int(bad[0])]
-        raise ParseError(f"invalid move = {m.text!r}: its X and Y must be finite", m.file, m.line)
+        raise ParseError(
+            f"invalid move = {m.text[:80]!r}: its X and Y must be finite numbers within "
+            f"±{MAX_COORDINATE:g} mm",
+            m.file,
+            m.line,
+        )
 
 
 def check_tolerance(name: str, value: float, bead_width: float) -> float:
