@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import io
 import json
 import os
 import random
@@ -825,29 +824,24 @@ def _work(job: dict[str, Any]) -> dict[str, Any]:
         except BaseException:  # every other exception is the finding
             return {"code": -1, "stderr": traceback.format_exc()[-4000:]}
         return {"code": 0, "stderr": ""}
-    from beadpath.cli.main import main
-
-    err, out = io.StringIO(), io.StringIO()
-    code: Any = 0
-    sys.argv = ["beadpath", *job["cli"]]
-    old_stdin = sys.stdin
-    sys.stdin = io.TextIOWrapper(io.BytesIO(Path(job["stdin"]).read_bytes() if job.get("stdin") else b""))
-    try:
-        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-            try:
-                main()
-            except SystemExit as exc:
-                code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
-            except MemoryError:
-                code = -2
-                err.write(traceback.format_exc())
-            except BaseException:
-                code = -1
-                err.write(traceback.format_exc())
-    finally:
-        sys.stdin = old_stdin
-    text = err.getvalue()
+    driver = _driver()
+    stdin = Path(job["stdin"]).read_bytes() if job.get("stdin") else b""
+    answer = driver.run(job["cli"], stdin)
+    code, text = answer["code"], str(answer["stderr"])
     return {"code": code, "stderr": text if len(text) <= 8000 else text[:4000] + text[-4000:]}
+
+
+def _driver() -> Any:
+    """``tests/corpus/driver.py`` (the corpus's in-process runner of a command line)."""
+    import importlib.util
+
+    if "beadpath_corpus_driver" not in sys.modules:
+        spec = importlib.util.spec_from_file_location("beadpath_corpus_driver", CORPUS / "driver.py")
+        assert spec is not None and spec.loader is not None
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        sys.modules["beadpath_corpus_driver"] = module
+    return sys.modules["beadpath_corpus_driver"]
 
 
 def worker() -> None:

@@ -18,21 +18,26 @@ import sys
 import traceback
 
 
-def run(argv: list[str]) -> dict[str, object]:
-    """Run ``beadpath ARGV`` in this process: its exit code, stderr and stdout."""
+def run(argv: list[str], stdin: bytes = b"") -> dict[str, object]:
+    """Run ``beadpath ARGV`` in this process, ``stdin`` its standard input: its exit code,
+    stderr and stdout (also the fuzzer's runner, ``benchmarks/fuzz_inputs.py``)."""
     from beadpath.cli.main import main
 
     err, out = io.StringIO(), io.StringIO()
     code: object = 0
     sys.argv = ["beadpath", *argv]
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        try:
-            main()
-        except SystemExit as exc:
-            code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
-        except BaseException:
-            code = -1
-            err.write(traceback.format_exc())
+    old_stdin, sys.stdin = sys.stdin, io.TextIOWrapper(io.BytesIO(stdin))
+    try:
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+            try:
+                main()
+            except SystemExit as exc:
+                code = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+            except BaseException:
+                code = -1
+                err.write(traceback.format_exc())
+    finally:
+        sys.stdin = old_stdin
     return {"code": code, "stderr": err.getvalue(), "stdout": out.getvalue()}
 
 
