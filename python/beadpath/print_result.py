@@ -733,6 +733,10 @@ def _leg(d: Any, where: str) -> LegResult:
         r.metrics("metrics")
     r.mapping("stats")
     r.number("runtime_s")
+    if "smooth_s" in d:  # optional keys
+        r.number("smooth_s")
+    if "cause" in d:
+        r.text("cause")
     return LegResult.from_dict(d)
 
 

@@ -2195,6 +2195,12 @@
   cli: *id004
   exit: 2
   message: 'invalid legs[0].smooth_s = '
+- id: toolpaths/print_smooth_s_list.json
+  class: found by fuzzing
+  file: toolpaths/print_smooth_s_list.json
+  cli: *id004
+  exit: 2
+  message: plans[0].legs[0].smooth_s
 - id: toolpaths/view_element_int.json
   class: found by fuzzing
   file: toolpaths/view_element_int.json

@@ -591,6 +591,31 @@ def _laz(chunks: int, version: int = 0) -> bytes:
     return bytes(data)
 
 
+def _print_toolpath() -> dict[str, Any]:
+    """The toolpath.json of a small print (two layers of one square): ``base/print-toolpath.json``,
+    planned once and kept (so that the corpus files stay the same)."""
+    import subprocess
+    import sys
+    import tempfile
+
+    kept = HERE / "base" / "print-toolpath.json"
+    if kept.exists():
+        return json.loads(kept.read_text(encoding="utf-8"))
+
+    scene = {
+        "workspace": {"width": 400, "height": 400},
+        "bead_width": 20,
+        "structures": [{"kind": "closed", "vertices": [[100, 100], [300, 100], [300, 300], [100, 300]]}],
+        "print": {"layers": 2, "layer_height": 10},
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        (Path(tmp) / "print.yaml").write_text(_dump(scene), encoding="utf-8")
+        cmd = [sys.executable, "-m", "beadpath.cli", "plan", str(Path(tmp) / "print.yaml"), "--out", tmp]
+        subprocess.run([*cmd, "--planner", "tangent", "--no-plot"], check=True, capture_output=True)
+        kept.write_text((Path(tmp) / "toolpath.json").read_text(encoding="utf-8"), encoding="utf-8")
+    return json.loads(kept.read_text(encoding="utf-8"))
+
+
 def build_fuzzed() -> None:
     """The findings of ``benchmarks/fuzz_inputs.py``, one case each (reduced by hand)."""
     f = "found by fuzzing"
@@ -648,6 +673,9 @@ def build_fuzzed() -> None:
     bad = json.loads(json.dumps(good))
     bad["legs"][0]["smooth_s"] = "0x10"
     toolpath("smooth_s_str", bad, "invalid legs[0].smooth_s = ", f)
+    printed = json.loads(json.dumps(_print_toolpath()))
+    printed["plans"][0]["legs"][0]["smooth_s"] = [1.5]
+    toolpath("print_smooth_s_list", printed, "plans[0].legs[0].smooth_s", f)
     # an element that is not an object: view's traceback when it drew the leg
     bad = json.loads(json.dumps(good))
     bad["legs"][0]["elements"][0] = -1
