@@ -91,6 +91,7 @@ class ParseError(InvalidInputError):
     """
 
     def __init__(self, message: str, file: str = "", line: int = 0) -> None:
+        message = shorten(message, 1000)  # it may quote the line (a 5,000-character cell)
         self.file, self.line, self.message = file, line, message
         where = f"{file}:{line}: " if line else (f"{file}: " if file else "")
         super().__init__(where + message, field=file or None, reason=message)

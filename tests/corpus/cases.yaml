@@ -2132,6 +2132,16 @@
   - '{scene}'
   exit: 2
   message: 'x_1e308.gcode:5: invalid move'
+- id: programs/csv_long_cell.csv
+  class: found by fuzzing
+  file: programs/csv_long_cell.csv
+  cli:
+  - verify
+  - '{file}'
+  - --scene
+  - '{scene}'
+  exit: 2
+  message: csv_long_cell.csv:3
 - id: programs/csv_z_1e23.csv
   class: found by fuzzing
   file: programs/csv_z_1e23.csv

@@ -643,6 +643,11 @@ def build_fuzzed() -> None:
     # X 1e308: distances overflowed to inf - inf = nan, and the nearest obstacle's index with them
     far = "G21\nG90\nM83\nG0 X100 Y100 Z10\nG1 X1e308 Y100 E1 F1000\n"
     program("x_1e308.gcode", far, "x_1e308.gcode:5: invalid move", f)
+    # a cell of 5,000 characters quoted whole in the reader's message
+    long_cell = (
+        "x,y,z,speed,extrude,layer,leg\n100.0,100.0,10.0,120.0,0,0,-1\n" + "x" * 5000 + ",1,1,1,1,0,0\n"
+    )
+    program("csv_long_cell.csv", long_cell, "csv_long_cell.csv:3", f)
     # Z 1e23 made a layer number of 23 digits: OverflowError in numpy
     rows = [
         "100.0,100.0,10.0,120.0,0,0,-1",
