@@ -3,7 +3,9 @@
 crash or a hang.
 
 CLI cases run through one runner subprocess (``tests/corpus/driver.py``) with a timeout
-per case: exit code 2, no ``Traceback`` in stderr, the message's substring present. API
+per case: exit code 2, no ``Traceback`` in stderr, the message's substring present and
+stderr at most ``LONGEST_MESSAGE`` characters (or, for a program verify must reject,
+exit 1 and the violation on stdout). API
 cases call ``CALLS[name]``: the exception class and its ``.field``. Big inputs are
 generated here at run time (``GENERATORS``), never committed.
 """
@@ -28,6 +30,7 @@ import yaml
 from beadpath import errors, generate
 from beadpath.export.settings import settings_from_dict
 from beadpath.export.validate import load_toolpath
+from beadpath.io import import_file
 from beadpath.scene import MAX_STRUCTURE_VERTICES, Scene
 from beadpath.study.config import load_config, parse_config
 
@@ -35,6 +38,8 @@ CORPUS = Path(__file__).parent / "corpus"
 CASES: list[dict[str, Any]] = yaml.safe_load((CORPUS / "cases.yaml").read_text(encoding="utf-8"))
 #: Seconds a case may take before it counts as a hang.
 TIMEOUT = 20.0
+#: Most characters of a bad input's stderr: longer, it quotes what the input made long.
+LONGEST_MESSAGE = 3000
 
 # --------------------------------------------------------------------------- generated inputs
 
@@ -57,6 +62,11 @@ def _circles_yaml(n: int, spaced: bool = False) -> str:
 def _scene_json(**over: Any) -> str:
     data = yaml.safe_load((CORPUS / "base" / "scene.yaml").read_text(encoding="utf-8")) | over
     return json.dumps({k: v for k, v in data.items() if v != {}})
+
+
+def _piled(n: int) -> str:
+    """A program that prints the same move ``n`` times (a block of lines repeated)."""
+    return "G21\nG90\nM83\nG0 X100 Y100 Z10\n" + "G1 X700 Y700 E1 F1000\nG0 X100 Y100\n" * n
 
 
 # 1,000,001 circles (one over the limit) as the JSON text of an obstacles key
@@ -91,6 +101,9 @@ GENERATORS: dict[str, tuple[str, Callable[[], str]]] = {
         lambda: _scene_json(obstacles={})[:-1] + ", " + _CIRCLES_JSON + "}",
     ),
     "huge_gcode_line": ("huge.gcode", lambda: "G21\nG1 X1 Y1 " + "Q" * 100_000 + "\n"),
+    "many_bad_circles_json": ("circles.json", lambda: _scene_json(obstacles={"circles": [-1.5] * 5000})),
+    "repeated_gcode_block": ("repeated.gcode", lambda: _piled(40)),
+    "piled_gcode_moves": ("piled.gcode", lambda: _piled(3000)),
 }
 
 # --------------------------------------------------------------------------- API calls
@@ -178,6 +191,7 @@ CALLS: dict[str, Callable[[], Any]] = {
     "parse_config_seeds": lambda: parse_config({**_STUDY, "seeds": 10**9}),
     "with_seeds_huge": lambda: parse_config(_STUDY).with_seeds(10**9),
     "load_toolpath_missing": lambda: load_toolpath(CORPUS / "no-such-toolpath.json"),
+    "import_file_unknown_format": lambda: import_file(CORPUS / "base" / "study.yaml"),
 }
 
 # --------------------------------------------------------------------------- the runner
@@ -267,7 +281,11 @@ def test_cli_case(case: dict[str, Any], runner: Runner, tmp_path: Path) -> None:
     stderr = got["stderr"]
     assert "Traceback" not in stderr, stderr
     assert got["code"] == case["exit"], stderr
-    assert case["message"] in stderr, stderr
+    if case["exit"] == 2:
+        assert case["message"] in stderr, stderr
+        assert len(stderr) <= LONGEST_MESSAGE, stderr[:500]
+    else:  # a program checked (exit 1): the violation is in the report on stdout
+        assert case["message"] in got["stdout"], got["stdout"][-2000:]
 
 
 @pytest.mark.parametrize("case", API_CASES, ids=[c["id"] for c in API_CASES])

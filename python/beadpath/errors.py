@@ -25,8 +25,13 @@ __all__ = [
     "StudyConfigError",
     "UnknownPlannerError",
     "format_field",
+    "join_problems",
     "scene_error_from_validation",
+    "shorten",
 ]
+
+#: Most problems one message lists (a list of 10,000 bad items is not 10,000 lines).
+MOST_PROBLEMS = 10
 
 
 class BeadpathError(Exception):
@@ -86,6 +91,7 @@ class ParseError(InvalidInputError):
     """
 
     def __init__(self, message: str, file: str = "", line: int = 0) -> None:
+        message = shorten(message, 1000)  # it may quote the line (a 5,000-character cell)
         self.file, self.line, self.message = file, line, message
         where = f"{file}:{line}: " if line else (f"{file}: " if file else "")
         super().__init__(where + message, field=file or None, reason=message)
@@ -102,9 +108,24 @@ class SiteFileError(InvalidInputError):
 
     def __init__(self, source: str, item: str, field: str, value: Any, reason: str) -> None:
         self.source, self.item = source, item
-        text = _short(value, 60) if not isinstance(value, str) else value
+        text = _short(value, 60) if not isinstance(value, str) else _cut(value, 200)
         where = f"{source}: " + (f"{item}: " if item else "")
         super().__init__(f"{where}invalid {field} = {text}: {reason}", field=field, value=text, reason=reason)
+
+
+def shorten(text: str, limit: int = 300) -> str:
+    """``text`` when at most ``limit`` characters, else its start and end around `` ... ``:
+    a library's message that quotes the file (a 5,000-character line) stays readable."""
+    if len(text) <= limit:
+        return text
+    tail = limit // 3
+    return text[: limit - tail - 5] + " ... " + text[-tail:]
+
+
+def join_problems(lines: list[str], most: int = MOST_PROBLEMS) -> str:
+    """``lines`` joined by ``; ``, the first ``most`` only and then how many more."""
+    text = "; ".join(lines[:most])
+    return text + (f"; ... and {len(lines) - most} more" if len(lines) > most else "")
 
 
 def format_field(loc: tuple[Any, ...] | list[Any]) -> str:
@@ -113,13 +134,18 @@ def format_field(loc: tuple[Any, ...] | list[Any]) -> str:
     for part in loc:
         if isinstance(part, int):
             out += f"[{part}]"
-        else:
-            out += ("." if out else "") + str(part)
+        else:  # a key as the input wrote it, cut when it is long (a 5,000-character key)
+            out += ("." if out else "") + shorten(str(part), 80)
     return out
 
 
 def _short(value: Any, limit: int = 80) -> str:
-    text = repr(value)
+    return _cut(repr(value), limit)
+
+
+def _cut(text: str, limit: int) -> str:
+    """``text``, cut to ``limit`` characters (``...`` at the end) when longer: a value the
+    input can make as long as it likes (a 5,000-character name) never fills a message."""
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
@@ -148,4 +174,4 @@ def scene_error_from_validation(exc: Any, source: str | None = None) -> SceneErr
         lines.append(f"invalid {field} = {value}: {reason}")
     head = f"{source}: " if source else ""
     field, value, reason = first or (None, None, None)
-    return SceneError(head + "; ".join(lines), field=field, value=value, reason=reason)
+    return SceneError(head + join_problems(lines), field=field, value=value, reason=reason)

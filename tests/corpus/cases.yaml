@@ -1749,7 +1749,7 @@
 - id: generated/program_huge_gcode_line
   class: too big / too deep
   generate: huge_gcode_line
-  cli:
+  cli: &id007
   - verify
   - '{file}'
   - --scene
@@ -2081,3 +2081,159 @@
   call: load_toolpath_missing
   error: InvalidInputError
   field: toolpath path
+- id: sites/laz_chunk_count.laz
+  class: found by fuzzing
+  file: sites/laz_chunk_count.laz
+  cli: &id005
+  - scene
+  - import
+  - '{file}'
+  - --output
+  - '{out}/scene.yaml'
+  exit: 2
+  message: number_of_chunks
+- id: sites/laz_chunk_version.laz
+  class: found by fuzzing
+  file: sites/laz_chunk_version.laz
+  cli: *id005
+  exit: 2
+  message: chunk_table_version
+- id: sites/ifc_long_entity.ifc
+  class: found by fuzzing
+  file: sites/ifc_long_entity.ifc
+  cli: *id005
+  exit: 2
+  message: invalid entity = corrupt
+- id: sites/ros_long_origin.yaml
+  class: found by fuzzing
+  file: sites/ros_long_origin.yaml
+  cli: *id005
+  exit: 2
+  message: origin
+- id: programs/huge_move.gcode
+  class: found by fuzzing
+  file: programs/huge_move.gcode
+  cli:
+  - verify
+  - '{file}'
+  - --scene
+  - '{scene}'
+  - --toolpath
+  - '{toolpath}'
+  exit: 1
+  message: at least 1e+11
+- id: programs/x_1e308.gcode
+  class: found by fuzzing
+  file: programs/x_1e308.gcode
+  cli:
+  - verify
+  - '{file}'
+  - --scene
+  - '{scene}'
+  exit: 2
+  message: 'x_1e308.gcode:5: invalid move'
+- id: programs/csv_long_cell.csv
+  class: found by fuzzing
+  file: programs/csv_long_cell.csv
+  cli:
+  - verify
+  - '{file}'
+  - --scene
+  - '{scene}'
+  exit: 2
+  message: csv_long_cell.csv:3
+- id: programs/csv_z_1e23.csv
+  class: found by fuzzing
+  file: programs/csv_z_1e23.csv
+  cli:
+  - verify
+  - '{file}'
+  - --scene
+  - '{scene}'
+  - --allow-unchecked
+  - --by-layer
+  exit: 1
+  message: layer 100000
+- id: toolpaths/view_goal_missing.json
+  class: found by fuzzing
+  file: toolpaths/view_goal_missing.json
+  cli: &id006
+  - view
+  - '{file}'
+  - --output
+  - '{out}/view.html'
+  exit: 2
+  message: legs[0].goal
+- id: api/import_file_unknown_format
+  class: found by fuzzing
+  call: import_file_unknown_format
+  error: InvalidInputError
+  field: path
+- id: sites/dxf_long_line.dxf
+  class: found by fuzzing
+  file: sites/dxf_long_line.dxf
+  cli: *id005
+  exit: 2
+  message: not readable DXF
+- id: scenes/long_key.json
+  class: found by fuzzing
+  file: scenes/long_key.json
+  cli: *id001
+  exit: 2
+  message: unknown key
+- id: studies/many_bad_planners.yaml
+  class: found by fuzzing
+  file: studies/many_bad_planners.yaml
+  cli: *id003
+  exit: 2
+  message: more
+- id: generated/scene_many_bad_circles
+  class: found by fuzzing
+  generate: many_bad_circles_json
+  cli: *id001
+  exit: 2
+  message: more
+- id: toolpaths/smooth_str.json
+  class: found by fuzzing
+  file: toolpaths/smooth_str.json
+  cli: *id004
+  exit: 2
+  message: 'invalid smooth = '
+- id: toolpaths/smooth_s_str.json
+  class: found by fuzzing
+  file: toolpaths/smooth_s_str.json
+  cli: *id004
+  exit: 2
+  message: 'invalid legs[0].smooth_s = '
+- id: toolpaths/print_smooth_s_list.json
+  class: found by fuzzing
+  file: toolpaths/print_smooth_s_list.json
+  cli: *id004
+  exit: 2
+  message: plans[0].legs[0].smooth_s
+- id: toolpaths/view_element_int.json
+  class: found by fuzzing
+  file: toolpaths/view_element_int.json
+  cli: *id006
+  exit: 2
+  message: invalid legs[0].elements[0] = -1
+- id: generated/program_repeated_block
+  class: found by fuzzing
+  generate: repeated_gcode_block
+  cli: *id007
+  exit: 1
+  message: maybe more
+- id: generated/program_piled_moves
+  class: found by fuzzing
+  generate: piled_gcode_moves
+  cli:
+  - verify
+  - '{file}'
+  - --scene
+  - '{scene}'
+  - --by-layer
+  - --layer-height
+  - '10'
+  - --allow-unchecked
+  exit: 2
+  message: 'invalid moves = '

@@ -120,9 +120,20 @@ def toolpath(name: str, data: Any, field: str, klass: str) -> None:
     add("toolpaths", name + ".json", text, EXPORT, field, klass)
 
 
-def program(name: str, text: str | bytes, field: str, klass: str, extra: list[str] | None = None) -> None:
+def program(
+    name: str, text: str | bytes, field: str, klass: str, extra: list[str] | None = None, exit_code: int = 2
+) -> None:
     """A program read by ``verify`` against the base scene."""
-    add("programs", name, text, VERIFY + (extra or []), field, klass)
+    add("programs", name, text, VERIFY + (extra or []), field, klass, exit_code)
+
+
+IMPORT = ["scene", "import", "{file}", "--output", "{out}/scene.yaml"]
+VIEW = ["view", "{file}", "--output", "{out}/view.html"]
+
+
+def site(name: str, text: str | bytes, field: str, klass: str) -> None:
+    """A site file read by ``scene import``."""
+    add("sites", name, text, IMPORT, field, klass)
 
 
 def option(name: str, cmd: list[str], field: str, klass: str) -> None:
@@ -130,10 +141,17 @@ def option(name: str, cmd: list[str], field: str, klass: str) -> None:
     cases.append({"id": f"options/{name}", "class": klass, "cli": cmd, "exit": 2, "message": field})
 
 
-def generated(name: str, gen: str, cmd: list[str], field: str, klass: str) -> None:
+def generated(name: str, gen: str, cmd: list[str], field: str, klass: str, exit_code: int = 2) -> None:
     """A big input made by the test at run time (``gen`` names the generator)."""
     cases.append(
-        {"id": f"generated/{name}", "class": klass, "generate": gen, "cli": cmd, "exit": 2, "message": field}
+        {
+            "id": f"generated/{name}",
+            "class": klass,
+            "generate": gen,
+            "cli": cmd,
+            "exit": exit_code,
+            "message": field,
+        }
     )
 
 
@@ -551,6 +569,128 @@ def build_options() -> None:
     option("verify_scene_missing", ["verify", "{toolpath}", "--scene", "{out}/none.yaml"], "none.yaml", o)
 
 
+def _laz(chunks: int, version: int = 0) -> bytes:
+    """A LAZ of 20 points (laspy, lazrs) whose chunk table says ``version`` and ``chunks``."""
+    import struct
+    import tempfile
+
+    import laspy
+    import numpy as np
+
+    header = laspy.LasHeader(point_format=0, version="1.2")
+    header.scales, header.offsets = np.array([0.001] * 3), np.zeros(3)
+    las = laspy.LasData(header)
+    las.x, las.y, las.z = np.linspace(0, 1, 20), np.linspace(0, 2, 20), np.zeros(20)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "scan.laz"
+        las.write(path)
+        data = bytearray(path.read_bytes())
+    to_points = struct.unpack_from("<I", data, 96)[0]
+    table = struct.unpack_from("<q", data, to_points)[0]
+    struct.pack_into("<II", data, table, version, chunks)
+    return bytes(data)
+
+
+def _print_toolpath() -> dict[str, Any]:
+    """The toolpath.json of a small print (two layers of one square): ``base/print-toolpath.json``,
+    planned once and kept (so that the corpus files stay the same)."""
+    import subprocess
+    import sys
+    import tempfile
+
+    kept = HERE / "base" / "print-toolpath.json"
+    if kept.exists():
+        return json.loads(kept.read_text(encoding="utf-8"))
+
+    scene = {
+        "workspace": {"width": 400, "height": 400},
+        "bead_width": 20,
+        "structures": [{"kind": "closed", "vertices": [[100, 100], [300, 100], [300, 300], [100, 300]]}],
+        "print": {"layers": 2, "layer_height": 10},
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        (Path(tmp) / "print.yaml").write_text(_dump(scene), encoding="utf-8")
+        cmd = [sys.executable, "-m", "beadpath.cli", "plan", str(Path(tmp) / "print.yaml"), "--out", tmp]
+        subprocess.run([*cmd, "--planner", "tangent", "--no-plot"], check=True, capture_output=True)
+        kept.write_text((Path(tmp) / "toolpath.json").read_text(encoding="utf-8"), encoding="utf-8")
+    return json.loads(kept.read_text(encoding="utf-8"))
+
+
+def build_fuzzed() -> None:
+    """The findings of ``benchmarks/fuzz_inputs.py``, one case each (reduced by hand)."""
+    f = "found by fuzzing"
+    # lazrs allocated the chunk table's count first: 4e9 chunks, 64 GB, an abort
+    site("laz_chunk_count.laz", _laz(0xF000_0000), "number_of_chunks", f)
+    site("laz_chunk_version.laz", _laz(1, version=0xF8E6_C40B), "chunk_table_version", f)
+    # the library's message quoted a 5,000-character entity name whole
+    ifc = (
+        "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('ViewDefinition [DesignTransferView]'),'2;1');\n"
+        "FILE_NAME('a.ifc','2024-01-01T00:00:00',(''),(''),'','','');\nFILE_SCHEMA(('IFC4'));\nENDSEC;\n"
+        f"DATA;\n#1=IF{'X' * 5000}CBEAM('0001',$,$,$,$,$,$,$,$);\nENDSEC;\nEND-ISO-10303-21;\n"
+    )
+    site("ifc_long_entity.ifc", ifc, "invalid entity = corrupt", f)
+    # an origin of 3,000 numbers quoted whole
+    origin = ", ".join(["1.5"] * 3000)
+    site(
+        "ros_long_origin.yaml",
+        f"image: map.pgm\nresolution: 0.05\norigin: [{origin}]\nnegate: 0\n",
+        "origin",
+        f,
+    )
+    # the off-path check sampled a 1e11 mm move every 0.05 mm: 16 TB asked of numpy
+    huge = "G21\nG90\nM83\nG0 X100 Y100 Z10\nG1 X100 Y1e11 E1 F1000\n"
+    program("huge_move.gcode", huge, "at least 1e+11", f, ["--toolpath", "{toolpath}"], exit_code=1)
+    # X 1e308: distances overflowed to inf - inf = nan, and the nearest obstacle's index with them
+    far = "G21\nG90\nM83\nG0 X100 Y100 Z10\nG1 X1e308 Y100 E1 F1000\n"
+    program("x_1e308.gcode", far, "x_1e308.gcode:5: invalid move", f)
+    # a cell of 5,000 characters quoted whole in the reader's message
+    long_cell = (
+        "x,y,z,speed,extrude,layer,leg\n100.0,100.0,10.0,120.0,0,0,-1\n" + "x" * 5000 + ",1,1,1,1,0,0\n"
+    )
+    program("csv_long_cell.csv", long_cell, "csv_long_cell.csv:3", f)
+    # Z 1e23 made a layer number of 23 digits: OverflowError in numpy
+    rows = [
+        "100.0,100.0,10.0,120.0,0,0,-1",
+        "400.0,420.0,99999999999999999999999,40.0,1,0,0",
+        "700.0,700.0,10.0,40.0,1,0,0",
+        "700.0,700.0,20.0,120.0,0,1,-1",
+        "100.0,100.0,20.0,120.0,0,1,-1",
+        "400.0,420.0,20.0,40.0,1,1,1",
+    ]
+    csv = "x,y,z,speed,extrude,layer,leg\n" + "".join(r + "\n" for r in rows)
+    program("csv_z_1e23.csv", csv, "layer 100000", f, ["--allow-unchecked", "--by-layer"], exit_code=1)
+    # view read a toolpath without export's checks: "KeyError: 'goal'"
+    good = json.loads((HERE / "base" / "toolpath.json").read_text(encoding="utf-8"))
+    del good["legs"][0]["goal"]
+    add("toolpaths", "view_goal_missing.json", json.dumps(good), VIEW, "legs[0].goal", f)
+    api("import_file_unknown_format", "InvalidInputError", "path", f)
+    # ezdxf's message quoted a 5,000-character line whole
+    long_line = "0\nSECTION\n2\nENTITIES\n" + "x" * 5000 + " 3\nLINE\n0\nENDSEC\n0\nEOF\n"
+    site("dxf_long_line.dxf", long_line, "not readable DXF", f)
+    # a key of 5,000 characters named whole in the field path (an online stdin line's too)
+    scene_text("long_key.json", json.dumps({**SCENE, "x" * 5000: 1}), "unknown key", f)
+    # every one of 500 bad items listed in one message
+    study("many_bad_planners", {}, "more", f, sweep={"planners": [[1.5, 2.5, 3.5]] * 500})
+    generated("scene_many_bad_circles", "many_bad_circles_json", PLAN, "more", f)
+    # an optional key of the wrong type: "AttributeError: 'str' object has no attribute 'get'"
+    good = json.loads((HERE / "base" / "toolpath.json").read_text(encoding="utf-8"))
+    toolpath("smooth_str", {**good, "smooth": "'"}, "invalid smooth = ", f)
+    bad = json.loads(json.dumps(good))
+    bad["legs"][0]["smooth_s"] = "0x10"
+    toolpath("smooth_s_str", bad, "invalid legs[0].smooth_s = ", f)
+    printed = json.loads(json.dumps(_print_toolpath()))
+    printed["plans"][0]["legs"][0]["smooth_s"] = [1.5]
+    toolpath("print_smooth_s_list", printed, "plans[0].legs[0].smooth_s", f)
+    # an element that is not an object: view's traceback when it drew the leg
+    bad = json.loads(json.dumps(good))
+    bad["legs"][0]["elements"][0] = -1
+    add("toolpaths", "view_element_int.json", json.dumps(bad), VIEW, "invalid legs[0].elements[0] = -1", f)
+    # a block of lines repeated: every move met every copy, a report (and work) of n^2
+    generated("program_repeated_block", "repeated_gcode_block", VERIFY, "maybe more", f, exit_code=1)
+    by_layer = [*VERIFY, "--by-layer", "--layer-height", "10", "--allow-unchecked"]
+    generated("program_piled_moves", "piled_gcode_moves", by_layer, "invalid moves = ", f)
+
+
 def build_generated() -> None:
     big = "too big / too deep"  # also too much work
     generated("scene_alias_bomb", "alias_bomb_scene", PLAN, "nodes", big)
@@ -664,6 +804,7 @@ def main() -> None:
     build_options()
     build_generated()
     build_api()
+    build_fuzzed()
     ids = [c["id"] for c in cases]
     dupes = {i for i in ids if ids.count(i) > 1}
     if dupes:
