@@ -129,6 +129,13 @@ impl Queue {
         Some(e)
     }
 
+    /// Give the memory back now (the drop that follows keeps nothing).
+    fn release(&mut self) {
+        self.heap = BinaryHeap::new();
+        self.waiting = Vec::new();
+        self.groups = Vec::new();
+    }
+
     /// The bytes the queue has allocated.
     pub(super) fn bytes(&self) -> usize {
         (self.heap.capacity() + self.waiting.capacity()) * std::mem::size_of::<Entry>()
@@ -165,15 +172,6 @@ impl Drop for Queue {
         spare.waiting.clear();
         spare.groups.clear();
         let _ = SPARE.try_with(|c| c.set(Some(spare)));
-    }
-}
-
-impl Queue {
-    /// Give the memory back now (the drop that follows keeps nothing).
-    fn release(&mut self) {
-        self.heap = BinaryHeap::new();
-        self.waiting = Vec::new();
-        self.groups = Vec::new();
     }
 }
 
