@@ -3,11 +3,12 @@
 //! missing; and the cache that keeps each disc's lists across the legs of a structure.
 
 use super::bitangent::TangentSegment;
-use super::coverage::{next_bit, Coverage, BINS, BIN_SLACK};
+use super::coverage::{Coverage, BINS, BIN_SLACK};
 use super::scene::{Cand, Changed, Scene};
 use super::search::NONE;
 use crate::env::Environment;
 use crate::geometry::Point;
+use std::cell::Cell;
 
 /// A tangent segment leaving a wrap disc (or the start) in a given sense.
 #[derive(Clone, Copy, Debug)]
@@ -35,8 +36,10 @@ pub(super) struct Judged {
 #[derive(Clone, Debug)]
 pub(super) struct Build {
     pub(super) cov: Coverage,
-    /// Rings visited: `0..next`.
-    pub(super) next: usize,
+    /// Per word of bins (64 directions): the rings visited in its directions, `0..next`.
+    /// Every word visits the same rings while the list is built in one go
+    /// ([`TanList::extend`]); [`TanList::extend_toward`] visits one word's next ring.
+    pub(super) next: [u16; BINS / 64],
     pub(super) last: usize,
     /// Per tangent of the list.
     pub(super) kept: Vec<Judged>,
@@ -49,8 +52,16 @@ pub(super) struct Build {
     /// Bit per bin: closed by the workspace walls (the tangents the rings beyond
     /// add there still tell that the edge took part).
     pub(super) walled_bins: [u64; BINS / 64],
-    /// The last [`TanList::bound`]: for this goal, at this stage (reset by a ring).
-    pub(super) last_bound: std::cell::Cell<Option<(Point, f64)>>,
+    /// The goal of the bounds kept in `word_bound` (`None`: none kept).
+    pub(super) bound_goal: Cell<Option<Point>>,
+    /// Per word of bins: the least bound of its bins towards `bound_goal`
+    /// ([`TanList::bound_word`]), valid unless its bit in `stale` is set (a ring
+    /// visited in its directions sets it).
+    pub(super) word_bound: [Cell<f64>; BINS / 64],
+    pub(super) stale: Cell<u16>,
+    /// The least of `word_bound` over the active words and its word, when no word is
+    /// stale.
+    pub(super) least: Cell<(f64, usize)>,
 }
 
 /// The tangent segments leaving one (disc, sense) towards other wrap discs, and
@@ -81,8 +92,35 @@ pub(super) struct TanList {
     pub(super) rings: usize,
     /// The longest tangent of the list (0 when none).
     pub(super) longest: f64,
+    /// Some ring was visited in some words' directions only ([`TanList::extend_toward`]):
+    /// the list holds the tangents a build in one go would, but which tangents left at
+    /// the workspace edge it saw is not the same, so [`TanList::wall`] is not that of a
+    /// build in one go (the search judges the edge's part with one, `Search::walls`).
+    pub(super) diverged: bool,
     /// `None` once complete.
     pub(super) build: Option<Box<Build>>,
+}
+
+impl Build {
+    /// Whether word `w` of bins still has rings to visit: some bin of it open, and
+    /// rings left.
+    #[inline]
+    fn active(&self, w: usize) -> bool {
+        self.open[w] != 0 && usize::from(self.next[w]) <= self.last
+    }
+
+    /// The words (of the first `words`) still active at ring `r`, as a bit set.
+    fn words_at(&self, words: usize, r: u16) -> u16 {
+        (0..words)
+            .filter(|&w| self.active(w) && self.next[w] == r)
+            .fold(0, |m, w| m | 1 << w)
+    }
+}
+
+/// Every word of a bin set of `words` words, as a bit set of words.
+#[inline]
+fn all_words(words: usize) -> u16 {
+    ((1u32 << words) - 1) as u16
 }
 
 pub(super) const UNKNOWN: u8 = 0;
@@ -184,21 +222,27 @@ impl TanList {
             wall: false,
             rings: 0,
             longest: 0.0,
+            diverged: false,
             build: Some(Box::new(Build {
                 cov,
-                next: 0,
+                next: [0; BINS / 64],
                 last: scene.last_ring(center),
                 kept: Vec::with_capacity(LIST_CAPACITY),
                 walled: Vec::new(),
                 open: std::array::from_fn(|w| if w < scene.bins.words() { u64::MAX } else { 0 }),
                 walled_bins: [0; BINS / 64],
-                last_bound: std::cell::Cell::new(None),
+                bound_goal: Cell::new(None),
+                word_bound: Default::default(),
+                stale: Cell::new(u16::MAX),
+                least: Cell::new((f64::INFINITY, usize::MAX)),
             })),
         }
     }
 
-    /// Visit the next ring and add its tangents. When that completes the list,
-    /// return the final build state (its coverage names the blocking discs).
+    /// Visit the next ring and add its tangents, in every direction (the words still
+    /// open at the least ring visited, once [`TanList::extend_toward`] has visited some
+    /// words farther). When that completes the list, return the final build state
+    /// (its coverage names the blocking discs).
     pub(super) fn extend(
         &mut self,
         env: &Environment,
@@ -206,19 +250,96 @@ impl TanList {
         cands: &mut Vec<Cand>,
         spans: &mut Vec<(u8, i64, i64)>,
     ) -> Option<Box<Build>> {
+        let b = self.build.as_ref()?;
+        let words = scene.bins.words();
+        let mask = if self.diverged {
+            let r = (0..words)
+                .filter(|&w| b.active(w))
+                .map(|w| b.next[w])
+                .min()
+                .unwrap_or(b.next[0]);
+            b.words_at(words, r)
+        } else {
+            all_words(words)
+        };
+        self.visit(env, scene, mask, cands, spans)
+    }
+
+    /// Visit the next ring in the directions of the word of bins whose continuation
+    /// bound towards `goal` is the least ([`TanList::bound`]), and add its tangents:
+    /// the search grows a list only where the tangents still missing can be short
+    /// enough. The words at the same ring go with it when that ring is visited whole
+    /// anyway ([`Scene::ring_by_spans`]). When that completes the list, return the
+    /// final build state.
+    pub(super) fn extend_toward(
+        &mut self,
+        env: &Environment,
+        scene: &Scene,
+        goal: Point,
+        cands: &mut Vec<Cand>,
+        spans: &mut Vec<(u8, i64, i64)>,
+    ) -> Option<Box<Build>> {
+        let (_, w) = self.bound_word(scene, goal)?;
+        let b = self.build.as_ref()?;
+        let words = scene.bins.words();
+        let r = b.next[w];
+        let mask = if scene.ring_by_spans((self.center, self.radius), usize::from(r)) {
+            1 << w
+        } else if self.diverged {
+            b.words_at(words, r)
+        } else {
+            all_words(words) // the whole ring, every word with it: as a build in one go
+        };
+        self.visit(env, scene, mask, cands, spans)
+    }
+
+    /// Visit the next ring of the words of `mask` (all at the same ring) and add their
+    /// tangents; `mask` holds every word for a build in one go. When that completes the
+    /// list, return the final build state.
+    fn visit(
+        &mut self,
+        env: &Environment,
+        scene: &Scene,
+        mask: u16,
+        cands: &mut Vec<Cand>,
+        spans: &mut Vec<(u8, i64, i64)>,
+    ) -> Option<Box<Build>> {
         let (center, radius) = (self.center, self.radius);
         let s = if self.ccw { radius } else { -radius };
+        let words = scene.bins.words();
+        let whole = mask == all_words(words);
         let b = self.build.as_mut()?;
-        let r = b.next;
+        let first = mask.trailing_zeros() as usize;
+        let r = usize::from(b.next[first]);
+        debug_assert!((0..words).all(|w| mask >> w & 1 == 0 || usize::from(b.next[w]) == r));
         cands.clear();
-        let mut wanted = b.open;
-        for (w, &x) in wanted.iter_mut().zip(&b.walled_bins) {
-            *w |= x;
+        let mut wanted = [0u64; BINS / 64];
+        for (w, x) in wanted.iter_mut().enumerate().take(words) {
+            if mask >> w & 1 == 0 {
+                continue;
+            }
+            *x = if whole {
+                b.open[w] | b.walled_bins[w]
+            } else {
+                // by words: the run from the word's first open bin to its last, one
+                // wedge whose cells are about those of the open bins (the reach
+                // dilates each far wider than the gaps between them); the walls'
+                // bins are left out (a list built by words has its edge's part
+                // judged by a build in one go)
+                let m = b.open[w];
+                let (lo, hi) = (m.trailing_zeros(), 63 - m.leading_zeros());
+                (u64::MAX >> (63 - hi)) & (u64::MAX << lo)
+            };
         }
         scene.visit_ring((center, s), r, &wanted, &mut b.cov, cands, spans);
-        b.next += 1;
-        self.rings = b.next;
-        b.last_bound.set(None);
+        for w in 0..words {
+            if mask >> w & 1 == 1 {
+                b.next[w] += 1;
+            }
+        }
+        self.diverged |= !whole;
+        self.rings = self.rings.max(r + 1);
+        b.stale.set(b.stale.get() | mask);
         let had = self.tans.len();
         for cand in cands.iter() {
             if cand.disc == self.skip {
@@ -233,9 +354,11 @@ impl TanList {
                         let src = (center, radius, self.ccw);
                         if let Some((t, j)) = contact(scene, env, src, cand, (cand.radius, to_ccw))
                         {
-                            self.tans.push(t);
-                            self.seg.push(UNKNOWN);
-                            b.kept.push(j);
+                            if mask >> (j.bin / 64) & 1 == 1 {
+                                self.tans.push(t);
+                                self.seg.push(UNKNOWN);
+                                b.kept.push(j);
+                            }
                         }
                     }
                     continue;
@@ -249,6 +372,9 @@ impl TanList {
                 };
                 // the ray in this direction is proved blocked within cov.dist
                 let bin = usize::from(judged.bin);
+                if mask >> (bin / 64) & 1 == 0 {
+                    continue; // another word's: it visits this ring for itself
+                }
                 if judged.len > b.cov.dist[bin] {
                     if b.cov.by_wall(scene.walls, bin) {
                         b.walled.push((judged, false));
@@ -298,7 +424,7 @@ impl TanList {
             // the roundings are monotone), and a closed bin's distance lies below it
             let inside = rooms.iter().zip(&b.cov.room).all(|(x, y)| x <= y);
             for (w, word) in b.open.iter_mut().enumerate() {
-                if *word == 0 {
+                if *word == 0 || mask >> w & 1 == 0 {
                     continue;
                 }
                 // (a bin closed before that the walls set was marked then: a disc's
@@ -324,8 +450,7 @@ impl TanList {
                 }
             }
         }
-        let any_open = b.open.iter().any(|&w| w != 0);
-        if r < b.last && any_open {
+        if (0..words).any(|w| b.active(w)) {
             return None;
         }
         // complete: judge every tangent again with the final coverage, as a list
@@ -359,64 +484,141 @@ impl TanList {
     /// A lower bound on `length + |end - goal|` over the tangents not yet in the
     /// list (infinite when it is complete). Such a tangent leaves from `P(u) = c -
     /// s l(u)` in a direction `u` of an open bin `b`, with length `L >= D_b`
-    /// ([`Scene::exit_bound`]); `L + |P + L u - goal|` grows with `L`, so it is at
-    /// least `D_b + |P(u) + D_b u - goal|`, and `u` (so `l(u)`) is within
-    /// `BIN_SLACK` of the bin's middle direction. Bins within `BinTables::window` of the
-    /// goal's direction are bounded that way one by one; the others together by
-    /// the least `D` over all bins and `|P - c| = r`, where the distance grows with
-    /// the angle from the goal's direction, so the nearest open bin on either side
-    /// gives their least.
+    /// ([`Scene::exit_bound`] of the rings its word has visited); `L + |P + L u -
+    /// goal|` grows with `L`, so it is at least `D_b + |P(u) + D_b u - goal|`, and `u`
+    /// (so `l(u)`) is within `BIN_SLACK` of the bin's middle direction. Bins within
+    /// `BinTables::window` of the goal's direction are bounded that way one by one;
+    /// the others of a word together by the least `D` over its square's sides and
+    /// `|P - c| = r`, where the distance grows with the angle from the goal's
+    /// direction, so the word's open bins nearest to the goal's direction on either
+    /// side of the window (going round) give their least.
     #[inline]
     pub(super) fn bound(&self, scene: &Scene, goal: Point) -> f64 {
-        let Some(b) = self.build.as_ref() else {
-            return f64::INFINITY;
-        };
-        if let Some((g, v)) = b.last_bound.get() {
-            if g == goal {
-                return v;
+        self.bound_word(scene, goal)
+            .map_or(f64::INFINITY, |(v, _)| v)
+    }
+
+    /// [`TanList::bound`] and the word of bins that sets it (`None` when complete).
+    pub(super) fn bound_word(&self, scene: &Scene, goal: Point) -> Option<(f64, usize)> {
+        let b = self.build.as_ref()?;
+        let (n, window, words) = (scene.bins.n, scene.bins.window, scene.bins.words());
+        if b.bound_goal.get() != Some(goal) {
+            b.bound_goal.set(Some(goal));
+            b.stale.set(u16::MAX);
+        }
+        let stale = b.stale.get();
+        if stale == 0 {
+            return Some(b.least.get());
+        }
+        b.stale.set(0);
+        let active = (0..words)
+            .filter(|&w| b.active(w))
+            .fold(0u16, |m, w| m | 1 << w);
+        let todo = stale & active;
+        for w in bits_of(stale & !active & all_words(words)) {
+            b.word_bound[w].set(f64::INFINITY);
+        }
+        if todo != 0 {
+            let (c, r) = (self.center, self.radius);
+            let s = if self.ccw { r } else { -r };
+            let v = goal - c;
+            let gb = if v.x == 0.0 && v.y == 0.0 {
+                0
+            } else {
+                scene.bins.bin_of(v)
+            };
+            // per word: the rooms of its square, then its least bound
+            let mut rooms = [[0.0; 4]; BINS / 64];
+            for w in bits_of(todo) {
+                rooms[w] = scene.ring_rooms(c, usize::from(b.next[w]).saturating_sub(1), r);
+            }
+            let mut best = [f64::INFINITY; BINS / 64];
+            // the open bins of the window, word by word: every bin from the first to
+            // the last, the others' values left out (a loop without branches)
+            for (w, mask) in scene.bins.words_of(gb + n - window, 2 * window + 1) {
+                let bits = b.open[w] & mask;
+                if todo >> w & 1 == 0 || bits == 0 {
+                    continue;
+                }
+                let inside = rooms[w].iter().all(|&x| x > 0.0);
+                let (lo, hi) = (
+                    bits.trailing_zeros() as usize,
+                    63 - bits.leading_zeros() as usize,
+                );
+                let mut least = f64::INFINITY;
+                for j in lo..=hi {
+                    let k = w * 64 + j;
+                    let d = if inside {
+                        scene.exit_bound(&rooms[w], k)
+                    } else {
+                        0.0
+                    };
+                    let u = scene.bins.mid[k];
+                    let p = c - Point::new(-u.y, u.x) * s;
+                    let x = d * (1.0 - BIN_SLACK) + (p + u * d).dist(goal);
+                    let x = if bits >> j & 1 == 1 { x } else { f64::INFINITY };
+                    least = if x < least { x } else { least };
+                }
+                best[w] = least;
+            }
+            let (up, down) = (
+                scene.bins.wrap(gb + window + 1),
+                scene.bins.wrap(gb + n - window - 1),
+            );
+            for w in bits_of(todo) {
+                let mut bw = best[w] - r * BIN_SLACK;
+                let room = rooms[w].iter().fold(f64::INFINITY, |m, &x| m.min(x));
+                let dmin = (room - 1e-9).max(0.0);
+                for k in [
+                    first_going(b.open[w], w, up, true),
+                    first_going(b.open[w], w, down, false),
+                ] {
+                    let far = (c + scene.bins.mid[k] * dmin).dist(goal);
+                    bw = bw.min(far + dmin * (1.0 - BIN_SLACK) - r);
+                }
+                b.word_bound[w].set(bw);
             }
         }
-        let (c, r) = (self.center, self.radius);
-        let s = if self.ccw { r } else { -r };
-        let rooms = scene.ring_rooms(c, b.next.saturating_sub(1), r);
-        let inside = rooms.iter().all(|&x| x > 0.0);
-        let v = goal - c;
-        let (n, window) = (scene.bins.n, scene.bins.window);
-        let gb = if v.x == 0.0 && v.y == 0.0 {
-            0
-        } else {
-            scene.bins.bin_of(v)
-        };
-        let mut best = f64::INFINITY;
-        // the open bins of the window, in order (the least does not depend on it)
-        for (w, mask) in scene.bins.words_of(gb + n - window, 2 * window + 1) {
-            let mut bits = b.open[w] & mask;
-            while bits != 0 {
-                let k = w * 64 + bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                let d = if inside {
-                    scene.exit_bound(&rooms, k)
-                } else {
-                    0.0
-                };
-                let u = scene.bins.mid[k];
-                let p = c - Point::new(-u.y, u.x) * s;
-                best = best.min(d * (1.0 - BIN_SLACK) + (p + u * d).dist(goal));
+        let mut least = (f64::INFINITY, usize::MAX);
+        for w in bits_of(active) {
+            let bw = b.word_bound[w].get();
+            if bw < least.0 || least.1 == usize::MAX {
+                least = (bw, w);
             }
         }
-        best -= r * BIN_SLACK;
-        let dmin = (rooms.iter().fold(f64::INFINITY, |m, &x| m.min(x)) - 1e-9).max(0.0);
-        for (from, up) in [
-            (scene.bins.wrap(gb + window + 1), true),
-            (scene.bins.wrap(gb + n - window - 1), false),
-        ] {
-            if let Some(k) = next_bit(&b.open[..scene.bins.words()], from, up) {
-                let far = (c + scene.bins.mid[k] * dmin).dist(goal);
-                best = best.min(far + dmin * (1.0 - BIN_SLACK) - r);
-            }
+        b.least.set(least);
+        Some(least)
+    }
+}
+
+/// The set bits of a bit set of words, lowest first.
+#[inline]
+fn bits_of(mut m: u16) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        if m == 0 {
+            return None;
         }
-        b.last_bound.set(Some((goal, best)));
-        best
+        let w = m.trailing_zeros() as usize;
+        m &= m - 1;
+        Some(w)
+    })
+}
+
+/// The first set bit of word `w`'s bits `m` (not zero) met going round the bins from
+/// bin `from`, up or down.
+#[inline]
+fn first_going(m: u64, w: usize, from: usize, up: bool) -> usize {
+    let j = from % 64;
+    let part = match (from / 64 == w, up) {
+        (true, true) => m & (u64::MAX << j),
+        (true, false) => m & (u64::MAX >> (63 - j)),
+        _ => 0,
+    };
+    let m = if part != 0 { part } else { m };
+    if up {
+        w * 64 + m.trailing_zeros() as usize
+    } else {
+        w * 64 + 63 - m.leading_zeros() as usize
     }
 }
 
@@ -677,6 +879,7 @@ impl TanList {
             wall: false,
             rings: 0,
             longest: 0.0,
+            diverged: false,
             build: None,
         }
     }
@@ -833,6 +1036,82 @@ mod tests {
             some += usize::from(mine.is_some());
         }
         assert!(some > 10_000, "{some}");
+    }
+
+    /// The clear tangents of a complete list: those not judged blocked whose segment
+    /// the environment finds clear, in an order that does not depend on the visit.
+    fn clear_tangents(list: &TanList, env: &Environment) -> Vec<(u32, bool, u64)> {
+        let mut out: Vec<_> = list
+            .tans
+            .iter()
+            .zip(&list.seg)
+            .filter(|(t, &seg)| seg != BLOCKED && env.segment_clear(t.from, t.to))
+            .map(|(t, _)| (t.to_disc, t.to_ccw, t.len.to_bits()))
+            .collect();
+        out.sort_unstable();
+        out
+    }
+
+    #[test]
+    fn lists_grown_by_words_hold_the_clear_tangents_of_one_go() {
+        // a list grown word by word towards a goal, the least bound first (as the
+        // search grows it), holds the same clear tangents as one built in one go, and
+        // every bound it gave holds for the tangents it gained later; on sparse sites
+        // (far rings, most words apart), dense ones and small ones, from discs and
+        // points
+        let mut rng = Rng(31);
+        let (mut lists, mut apart, mut checked) = (0, 0, 0);
+        for i in 0..24 {
+            let (w, n, c) = match i % 3 {
+                0 => (3200.0, 1024, 20.0),
+                1 => (1600.0, 1024, rng.range(2.0, 20.0)),
+                _ => (800.0, 120, rng.range(5.0, 30.0)),
+            };
+            let env = inside_scene(&mut rng, w, n, c);
+            let sc = Scene::build(&env, 0.0);
+            let (mut cands, mut spans) = (Vec::new(), Vec::new());
+            for _ in 0..12 {
+                let id = (rng.unit() * sc.discs.len() as f64) as usize;
+                let (src, skip) = if rng.unit() < 0.2 {
+                    let p = Point::new(rng.range(0.0, w), rng.range(0.0, w));
+                    ((p, 0.0, true), NONE)
+                } else if sc.discs[id].wraps {
+                    let d = sc.discs[id];
+                    ((d.center, d.radius, rng.unit() < 0.5), id as u32)
+                } else {
+                    continue;
+                };
+                let goal = Point::new(rng.range(0.0, w), rng.range(0.0, w));
+                let mut a = TanList::new(&sc, src, skip);
+                for _ in 0..FIRST_RINGS {
+                    a.extend(&env, &sc, &mut cands, &mut spans);
+                }
+                let mut bound = f64::NEG_INFINITY;
+                while a.build.is_some() {
+                    bound = bound.max(a.bound(&sc, goal));
+                    let before = a.tans.len();
+                    a.extend_toward(&env, &sc, goal, &mut cands, &mut spans);
+                    for t in &a.tans[before..] {
+                        assert!(t.len + t.to.dist(goal) >= bound - 1e-9);
+                        checked += 1;
+                    }
+                }
+                let mut b = TanList::new(&sc, src, skip);
+                complete(&mut b, &env, &sc);
+                assert_eq!(
+                    clear_tangents(&a, &env),
+                    clear_tangents(&b, &env),
+                    "scene {i}, source {src:?}, goal {goal:?}"
+                );
+                assert!(!b.diverged);
+                lists += 1;
+                apart += usize::from(a.diverged);
+            }
+        }
+        assert!(
+            lists > 150 && apart > 50 && checked > 1000,
+            "{lists} lists, {apart} grown apart, {checked} bounds checked"
+        );
     }
 
     #[test]

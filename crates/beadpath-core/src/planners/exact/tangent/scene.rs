@@ -327,6 +327,37 @@ impl Scene {
         }
     }
 
+    /// Whether ring `r` around the cell of `center` can be visited by the cells of some
+    /// bins only ([`Scene::ring_spans`]), for a source of radius `reach`: not when the
+    /// scene's rings are visited whole, when some centre lies outside the grid, on the
+    /// two nearest rings, or when a side's band starts within the reach.
+    pub(super) fn ring_by_spans(&self, (center, reach): (Point, f64), r: usize) -> bool {
+        let g = &self.grid;
+        if !self.sectors || g.outside || r < 2 {
+            return false;
+        }
+        let m = self.span_margin(reach);
+        let (ci, cj) = g.cell(center);
+        let (r, ci, cj) = (r as f64, ci as f64, cj as f64);
+        let sz = g.size;
+        // the near edge of each side's band, along its outward normal
+        [
+            (cj + r) * sz - center.y,
+            center.y - (cj - r + 1.0) * sz,
+            (ci + r) * sz - center.x,
+            center.x - (ci - r + 1.0) * sz,
+        ]
+        .iter()
+        .all(|&a| a - m > 0.0)
+    }
+
+    /// How far from a ray of a wanted bin a disc's centre may lie and still matter to
+    /// it ([`Scene::ring_spans`]): the source's radius `reach` plus
+    /// [`Scene::max_reach`], rounded up.
+    fn span_margin(&self, reach: f64) -> f64 {
+        (reach + self.max_reach) * (1.0 + 1e-9) + 1e-6
+    }
+
     /// The cells of ring `r` around the cell of `center` that a ray from `center` in
     /// a bin of `wanted` comes within `reach` (the source's radius) plus
     /// [`Scene::max_reach`] of, as merged runs `(side, first, last)` in `spans`: side
@@ -349,10 +380,11 @@ impl Scene {
         spans.clear();
         let g = &self.grid;
         let (n, words) = (self.bins.n, self.bins.words());
-        if !self.sectors || g.outside || r < 2 || wanted[..words].iter().all(|&w| w == u64::MAX) {
+        if wanted[..words].iter().all(|&w| w == u64::MAX) || !self.ring_by_spans((center, reach), r)
+        {
             return false;
         }
-        let m = (reach + self.max_reach) * (1.0 + 1e-9) + 1e-6;
+        let m = self.span_margin(reach);
         let (ci, cj) = g.cell(center);
         let (r_i, ci, cj) = (r as i64, ci as i64, cj as i64);
         let sz = g.size;
@@ -388,8 +420,13 @@ impl Scene {
                 cj + r_i - 1,
             ),
         ];
-        if sides.iter().any(|sd| sd.0 - m <= 0.0) {
-            return false;
+        // one run within one word (a list built by words): its one wedge gives at most
+        // one span a side, which the merge below would leave as they are
+        if let Some((b, len)) = one_run(&wanted[..words]) {
+            if len <= n / 8 {
+                self.wedge_spans(m, (b, len), &sides, spans);
+                return true;
+            }
         }
         // runs of wanted bins, at most a quarter turn of pseudo-angle each (well under
         // a half turn), so that a wedge lies in a half-plane; found word by word from a
@@ -573,6 +610,29 @@ impl Scene {
         }
         closed
     }
+}
+
+/// The bins of `wanted` as `(first, len)` when they are one run within one word (and
+/// not the whole word set), else `None`.
+fn one_run(wanted: &[u64]) -> Option<(usize, usize)> {
+    let mut found = None;
+    for (w, &m) in wanted.iter().enumerate() {
+        if m == 0 {
+            continue;
+        }
+        if found.is_some() {
+            return None;
+        }
+        let x = m >> m.trailing_zeros();
+        if x & x.wrapping_add(1) != 0 {
+            return None; // two runs in the word
+        }
+        found = Some((
+            w * 64 + m.trailing_zeros() as usize,
+            m.count_ones() as usize,
+        ));
+    }
+    found
 }
 
 /// The exit bound of a bin from its two times to the sides it approaches, rounded

@@ -274,9 +274,11 @@ impl<'a> Search<'a> {
         }
     }
 
-    /// Grow list `li` by a ring (when it is not complete yet).
-    pub(super) fn extend(&mut self, li: u32) {
-        let (env, scene) = (self.env, self.scene);
+    /// Grow list `li` by a ring (when it is not complete yet): in every direction, or
+    /// (`toward`, a list of the cache) in the word of bins whose tangents still
+    /// missing can be the shortest towards the goal ([`TanList::extend_toward`]).
+    pub(super) fn extend(&mut self, li: u32, toward: bool) {
+        let (env, scene, goal) = (self.env, self.scene, self.goal);
         let (cands, spans) = (&mut self.lists.cands, &mut self.lists.spans);
         let list = if li >= LOCAL {
             let slot = (li - LOCAL) as usize;
@@ -289,12 +291,39 @@ impl<'a> Search<'a> {
         } else {
             &mut self.lists.lists[li as usize]
         };
-        if let Some(b) = list.extend(env, scene, cands, spans) {
+        let done = if toward && li < LOCAL {
+            list.extend_toward(env, scene, goal, cands, spans)
+        } else {
+            list.extend(env, scene, cands, spans)
+        };
+        if let Some(b) = done {
             if li == START_LIST {
                 self.start_cover = b.cov.by.map(Vec::from).unwrap_or_default();
             }
         }
-        self.wall |= list.wall;
+        // (a list built by words judges the edge's part at the end, `Search::walls`)
+        self.wall |= list.wall && !list.diverged;
+    }
+
+    /// Complete list `li` (the graph is exhausted), and take the workspace edge's part in
+    /// it as a build in one go judges it: a list of the cache built by words
+    /// ([`TanList::diverged`]) is replaced by one built so (the same tangents; which of
+    /// those the search has judged is forgotten), so that the edge's part, and the
+    /// reason of an enclosed vertex, do not depend on the order the search grew it in.
+    fn finish_list(&mut self, li: u32) {
+        while self.list(li).build.is_some() {
+            self.extend(li, false);
+        }
+        if li < LOCAL && self.list(li).diverged {
+            let old = &self.lists.lists[li as usize];
+            let mut list = TanList::new(self.scene, (old.center, old.radius, old.ccw), old.skip);
+            let (cands, spans) = (&mut self.lists.cands, &mut self.lists.spans);
+            while list.build.is_some() {
+                list.extend(self.env, self.scene, cands, spans);
+            }
+            self.wall |= list.wall;
+            self.lists.lists[li as usize] = list;
+        }
     }
 
     /// The tangent list of `(id, ccw)`, created (and grown by `FIRST_RINGS`) when
@@ -328,7 +357,7 @@ impl<'a> Search<'a> {
             if list.is_none() {
                 *list = Some(TanList::new(self.scene, (c, r, ccw), skip));
                 for _ in 0..FIRST_RINGS {
-                    self.extend(li);
+                    self.extend(li, false);
                 }
             }
             li
@@ -336,12 +365,13 @@ impl<'a> Search<'a> {
             let (li, created) = self.lists.list_of(self.scene, id, ccw);
             if created {
                 for _ in 0..FIRST_RINGS {
-                    self.extend(li);
+                    self.extend(li, false);
                 }
             }
             li
         };
-        self.wall |= self.list(li).wall;
+        let list = self.list(li);
+        self.wall |= list.wall && !list.diverged;
         li
     }
 
@@ -630,9 +660,7 @@ impl<'a> Search<'a> {
                             li => li,
                         }
                     };
-                    while self.list(li).build.is_some() {
-                        self.extend(li);
-                    }
+                    self.finish_list(li);
                 }
                 let mut enclosing: Vec<u32> = records
                     .iter()
@@ -675,7 +703,7 @@ impl<'a> Search<'a> {
                 }
             }
             if e.tie == CONTINUE {
-                self.extend(e.item.list);
+                self.extend(e.item.list, true);
                 let rec = records[e.item.parent as usize];
                 self.push_list(heap, (e.item.parent, &rec), (e.item.list, e.item.idx));
                 continue;
