@@ -91,6 +91,10 @@ pub(super) struct Coverage {
     /// When asked for: the blocking disc (or `u32::MAX` for a wall) that set each
     /// bin's distance.
     pub(super) by: Option<Box<[u32]>>,
+    /// Per word of bins, at most the least distance of its bins (the least room, or a
+    /// block's distance): a word no farther than that from the exit bounds closes no
+    /// bin (`Scene::closes_none`).
+    pub(super) word_min: [f64; BINS / 64],
 }
 
 impl Coverage {
@@ -125,6 +129,19 @@ impl Coverage {
                 }
             }
         };
+        let mut lower = |range: std::ops::Range<usize>| {
+            for m in &mut self.word_min[range.start / 64..=(range.end - 1) / 64] {
+                *m = if d < *m { d } else { *m };
+            }
+        };
+        if k1 <= n {
+            lower(k0..k1);
+        } else if k0 >= n {
+            lower(k0 - n..k1 - n);
+        } else {
+            lower(k0..n);
+            lower(0..k1 - n);
+        }
         if k1 <= n {
             mark(k0..k1);
         } else if k0 >= n {
@@ -179,14 +196,17 @@ impl Coverage {
             dist.extend(i0.iter().zip(i1).map(|(&a, &b)| wall_of(r0 * a, r1 * b)));
         }
         let dist = dist.into_boxed_slice();
+        let room_min = room
+            .iter()
+            .fold(f64::INFINITY, |m, &x| if x < m { x } else { m });
         Self {
             dist,
             n,
             room,
-            room_min: room
-                .iter()
-                .fold(f64::INFINITY, |m, &x| if x < m { x } else { m }),
+            room_min,
             by: track.then(|| vec![u32::MAX; n].into_boxed_slice()),
+            // (a wall distance is at least the least room, `Coverage::by_wall`)
+            word_min: [room_min; BINS / 64],
         }
     }
 
@@ -267,7 +287,10 @@ pub(super) struct BinTables {
     /// Bins in use: [`FEW_BINS`] or [`BINS`].
     pub(super) n: usize,
     /// Bins on either side of the goal's direction whose continuation bound is
-    /// taken one by one (see `TanList::bound`).
+    /// taken one by one (see `TanList::bound`): of 1,024, 16 (5.6 degrees; a list grown
+    /// by words re-takes its word's at every ring, and at 65,536 obstacles 16 bins cost
+    /// 7 % fewer instructions than 48, every other bin of a word bounded with its least
+    /// room).
     pub(super) window: usize,
     pub(super) walls: Walls,
     /// Middle direction of each bin.
@@ -275,6 +298,10 @@ pub(super) struct BinTables {
     /// Per side (`-x`, `+x`, `-y`, `+y`) and bin, `1 / (largest speed over the
     /// bin's directions towards that side)`, infinite when none approaches it.
     pub(super) inv: [[f64; BINS]; 4],
+    /// Per word of bins, the most over its bins of the lesser `inv` entry of the two
+    /// sides its quadrant approaches (finite: a direction approaches one of them at a
+    /// speed of at least `1 / sqrt 2`).
+    pub(super) word_inv: [f64; BINS / 64],
     /// Per bin `k`, the direction of pseudo-angle `k * width - 1e-9` (the first edge
     /// of a wedge of bins from `k`, [`Scene::ring_spans`]).
     ///
@@ -321,9 +348,15 @@ impl BinTables {
             wedge_from[k] = pseudo_direction(k as f64 * width - 1e-9);
             wedge_to[k] = pseudo_direction(k as f64 * width + 1e-9);
         }
+        let mut word_inv = [0.0; BINS / 64];
+        for (w, x) in word_inv.iter_mut().enumerate().take(n / 64) {
+            let [s0, s1] = APPROACHED[quadrant(w * 64, n)];
+            *x = (w * 64..w * 64 + 64).fold(0.0, |m: f64, k| m.max(inv[s0][k].min(inv[s1][k])));
+        }
         Self {
+            word_inv,
             n,
-            window: if n == FEW_BINS { 32 } else { 48 },
+            window: if n == FEW_BINS { 32 } else { 16 },
             walls: Walls::new(n),
             mid,
             inv,

@@ -265,6 +265,23 @@ impl TanList {
         self.visit(env, scene, mask, cands, spans)
     }
 
+    /// A list of the same source built anew in one go and completed: the list a build
+    /// by words ([`TanList::diverged`]) is replaced by when the workspace edge's part in
+    /// it must be judged (an exhausted search).
+    pub(super) fn built_whole(
+        &self,
+        env: &Environment,
+        scene: &Scene,
+        cands: &mut Vec<Cand>,
+        spans: &mut Vec<(u8, i64, i64)>,
+    ) -> TanList {
+        let mut list = TanList::new(scene, (self.center, self.radius, self.ccw), self.skip);
+        while list.build.is_some() {
+            list.extend(env, scene, cands, spans);
+        }
+        list
+    }
+
     /// Visit the next ring in the directions of the word of bins whose continuation
     /// bound towards `goal` is the least ([`TanList::bound`]), and add its tangents:
     /// the search grows a list only where the tangents still missing can be short
@@ -424,7 +441,10 @@ impl TanList {
             // the roundings are monotone), and a closed bin's distance lies below it
             let inside = rooms.iter().zip(&b.cov.room).all(|(x, y)| x <= y);
             for (w, word) in b.open.iter_mut().enumerate() {
-                if *word == 0 || mask >> w & 1 == 0 {
+                if *word == 0
+                    || mask >> w & 1 == 0
+                    || scene.closes_none(&rooms, w, b.cov.word_min[w])
+                {
                     continue;
                 }
                 // (a bin closed before that the walls set was marked then: a disc's
@@ -1060,10 +1080,10 @@ mod tests {
         // (far rings, most words apart), dense ones and small ones, from discs and
         // points
         let mut rng = Rng(31);
-        let (mut lists, mut apart, mut checked) = (0, 0, 0);
-        for i in 0..24 {
+        let (mut lists, mut apart, mut checked, mut walls_apart) = (0, 0, 0, 0);
+        for i in 0..WORD_SCENES {
             let (w, n, c) = match i % 3 {
-                0 => (3200.0, 1024, 20.0),
+                0 => (3200.0, 1024, rng.range(2.0, 20.0)),
                 1 => (1600.0, 1024, rng.range(2.0, 20.0)),
                 _ => (800.0, 120, rng.range(5.0, 30.0)),
             };
@@ -1104,15 +1124,26 @@ mod tests {
                     "scene {i}, source {src:?}, goal {goal:?}"
                 );
                 assert!(!b.diverged);
+                // the edge's part as a build in one go judges it
+                let whole = a.built_whole(&env, &sc, &mut cands, &mut spans);
+                assert_eq!(whole.wall, b.wall);
+                assert_eq!(clear_tangents(&whole, &env), clear_tangents(&b, &env));
+                walls_apart += usize::from(a.wall != b.wall);
                 lists += 1;
                 apart += usize::from(a.diverged);
             }
         }
         assert!(
-            lists > 150 && apart > 50 && checked > 1000,
+            lists > 3000 && apart > 1000 && checked > 10_000,
             "{lists} lists, {apart} grown apart, {checked} bounds checked"
         );
+        // the edge's part can differ from a build in one go's (2 of these lists):
+        // so an exhausted search judges it with one (`Search::finish_list`)
+        assert!(walls_apart > 0, "{walls_apart}");
     }
+
+    /// Scenes of [`lists_grown_by_words_hold_the_clear_tangents_of_one_go`].
+    const WORD_SCENES: usize = 400;
 
     #[test]
     fn continuation_bound_is_a_lower_bound() {

@@ -565,6 +565,24 @@ impl Scene {
         exit_of(rooms[s0] * inv[s0][b], rooms[s1] * inv[s1][b])
     }
 
+    /// True when no bin of word `w` can close before the exit bounds of the square whose
+    /// sides are `rooms` away (all positive) with distances of at least `least`: every
+    /// exit bound of the word is at most the larger room of its two sides times
+    /// [`BinTables::word_inv`] (the products and the least over the two sides round
+    /// monotonically), so none exceeds a distance `least` or more.
+    ///
+    /// [`BinTables::word_inv`]: super::coverage::BinTables::word_inv
+    #[inline]
+    pub(super) fn closes_none(&self, rooms: &[f64; 4], w: usize, least: f64) -> bool {
+        let [s0, s1] = self.bins.word_sides(w);
+        let far = if rooms[s0] < rooms[s1] {
+            rooms[s1]
+        } else {
+            rooms[s0]
+        };
+        least >= far * self.bins.word_inv[w]
+    }
+
     /// The bins of word `w` of `open` that the coverage `dist` closes before the
     /// exit bound of the square whose sides are `rooms` away (all positive): bit `j`
     /// when `dist[w * 64 + j] < self.exit_bound(rooms, w * 64 + j)` (`dist` is never

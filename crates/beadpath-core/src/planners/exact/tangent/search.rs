@@ -315,12 +315,9 @@ impl<'a> Search<'a> {
             self.extend(li, false);
         }
         if li < LOCAL && self.list(li).diverged {
-            let old = &self.lists.lists[li as usize];
-            let mut list = TanList::new(self.scene, (old.center, old.radius, old.ccw), old.skip);
             let (cands, spans) = (&mut self.lists.cands, &mut self.lists.spans);
-            while list.build.is_some() {
-                list.extend(self.env, self.scene, cands, spans);
-            }
+            let list =
+                self.lists.lists[li as usize].built_whole(self.env, self.scene, cands, spans);
             self.wall |= list.wall;
             self.lists.lists[li as usize] = list;
         }
