@@ -117,6 +117,9 @@ impl Coverage {
         // are at most `2 n`)
         let (k0, k1, n) = (k0 as u32 as usize, k1 as u32 as usize, self.n);
         let mut mark = |range: std::ops::Range<usize>| {
+            for m in &mut self.word_min[range.start / 64..=(range.end - 1) / 64] {
+                *m = if d < *m { d } else { *m };
+            }
             if let Some(by) = self.by.as_deref_mut() {
                 for (dist, by) in self.dist[range.clone()].iter_mut().zip(&mut by[range]) {
                     let nearer = d < *dist;
@@ -129,19 +132,6 @@ impl Coverage {
                 }
             }
         };
-        let mut lower = |range: std::ops::Range<usize>| {
-            for m in &mut self.word_min[range.start / 64..=(range.end - 1) / 64] {
-                *m = if d < *m { d } else { *m };
-            }
-        };
-        if k1 <= n {
-            lower(k0..k1);
-        } else if k0 >= n {
-            lower(k0 - n..k1 - n);
-        } else {
-            lower(k0..n);
-            lower(0..k1 - n);
-        }
         if k1 <= n {
             mark(k0..k1);
         } else if k0 >= n {

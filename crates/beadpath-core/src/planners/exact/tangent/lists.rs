@@ -944,6 +944,21 @@ mod tests {
         Environment::new(w, w, c, obstacles).expect("valid scene")
     }
 
+    /// A list's source for the tests: a point of the `w x w` workspace (a fifth of the
+    /// time) or a wrap disc of `sc` in a random sense (`None`: the disc drawn only blocks).
+    fn random_source(rng: &mut Rng, sc: &Scene, w: f64) -> Option<((Point, f64, bool), u32)> {
+        let id = (rng.unit() * sc.discs.len() as f64) as usize;
+        if rng.unit() < 0.2 {
+            let p = Point::new(rng.range(0.0, w), rng.range(0.0, w));
+            Some(((p, 0.0, true), NONE))
+        } else if sc.discs[id].wraps {
+            let d = sc.discs[id];
+            Some(((d.center, d.radius, rng.unit() < 0.5), id as u32))
+        } else {
+            None
+        }
+    }
+
     /// The tangents of a complete list, in an order that does not depend on the
     /// order the rings' cells were visited in.
     fn complete(list: &mut TanList, env: &Environment, sc: &Scene) -> Vec<(u32, bool, u64, u8)> {
@@ -979,14 +994,7 @@ mod tests {
             whole.sectors = false;
             assert!(!sc.grid.outside);
             for _ in 0..12 {
-                let id = (rng.unit() * sc.discs.len() as f64) as usize;
-                let (src, skip) = if rng.unit() < 0.2 {
-                    let p = Point::new(rng.range(0.0, w), rng.range(0.0, w));
-                    ((p, 0.0, true), NONE)
-                } else if sc.discs[id].wraps {
-                    let d = sc.discs[id];
-                    ((d.center, d.radius, rng.unit() < 0.5), id as u32)
-                } else {
+                let Some((src, skip)) = random_source(&mut rng, &sc, w) else {
                     continue;
                 };
                 let mut a = TanList::new(&sc, src, skip);
@@ -1091,14 +1099,7 @@ mod tests {
             let sc = Scene::build(&env, 0.0);
             let (mut cands, mut spans) = (Vec::new(), Vec::new());
             for _ in 0..12 {
-                let id = (rng.unit() * sc.discs.len() as f64) as usize;
-                let (src, skip) = if rng.unit() < 0.2 {
-                    let p = Point::new(rng.range(0.0, w), rng.range(0.0, w));
-                    ((p, 0.0, true), NONE)
-                } else if sc.discs[id].wraps {
-                    let d = sc.discs[id];
-                    ((d.center, d.radius, rng.unit() < 0.5), id as u32)
-                } else {
+                let Some((src, skip)) = random_source(&mut rng, &sc, w) else {
                     continue;
                 };
                 let goal = Point::new(rng.range(0.0, w), rng.range(0.0, w));
