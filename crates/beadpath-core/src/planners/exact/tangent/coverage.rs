@@ -117,9 +117,6 @@ impl Coverage {
         // are at most `2 n`)
         let (k0, k1, n) = (k0 as u32 as usize, k1 as u32 as usize, self.n);
         let mut mark = |range: std::ops::Range<usize>| {
-            for m in &mut self.word_min[range.start / 64..=(range.end - 1) / 64] {
-                *m = if d < *m { d } else { *m };
-            }
             if let Some(by) = self.by.as_deref_mut() {
                 for (dist, by) in self.dist[range.clone()].iter_mut().zip(&mut by[range]) {
                     let nearer = d < *dist;
@@ -132,13 +129,21 @@ impl Coverage {
                 }
             }
         };
-        if k1 <= n {
-            mark(k0..k1);
+        let (first, second) = if k1 <= n {
+            (k0..k1, 0..0)
         } else if k0 >= n {
-            mark(k0 - n..k1 - n);
+            (k0 - n..k1 - n, 0..0)
         } else {
-            mark(k0..n);
-            mark(0..k1 - n);
+            (k0..n, 0..k1 - n)
+        };
+        for range in [first, second] {
+            if range.is_empty() {
+                continue;
+            }
+            for m in &mut self.word_min[range.start / 64..=(range.end - 1) / 64] {
+                *m = if d < *m { d } else { *m };
+            }
+            mark(range);
         }
     }
 
