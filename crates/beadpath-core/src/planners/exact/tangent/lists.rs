@@ -58,6 +58,7 @@ pub(super) struct Build {
     /// ([`TanList::bound_word`]), valid unless its bit in `stale` is set (a ring
     /// visited in its directions sets it).
     pub(super) word_bound: [Cell<f64>; BINS / 64],
+    /// Bit per word: its `word_bound` is to be taken again.
     pub(super) stale: Cell<u16>,
     /// The least of `word_bound` over the active words and its word, when no word is
     /// stale.
@@ -67,7 +68,8 @@ pub(super) struct Build {
 /// The tangent segments leaving one (disc, sense) towards other wrap discs, and
 /// what is known about them; the goal's tangent is not in it (it is per search).
 ///
-/// The list is built ring by ring ([`TanList::extend`]): each ring's wrap discs
+/// The list is built ring by ring ([`TanList::extend`]; for the search, past the first
+/// rings, one word of bins at a time, [`TanList::extend_toward`]): each ring's wrap discs
 /// add their tangents, dropped when the coverage so far proves them blocked or
 /// when an end is not clear. Once the coverage closes every direction bin before
 /// the next ring, the list is complete and every tangent is judged again with the
@@ -95,7 +97,8 @@ pub(super) struct TanList {
     /// Some ring was visited in some words' directions only ([`TanList::extend_toward`]):
     /// the list holds the tangents a build in one go would, but which tangents left at
     /// the workspace edge it saw is not the same, so [`TanList::wall`] is not that of a
-    /// build in one go (the search judges the edge's part with one, `Search::walls`).
+    /// build in one go (an exhausted search judges the edge's part with one,
+    /// `Search::finish_list`).
     pub(super) diverged: bool,
     /// `None` once complete.
     pub(super) build: Option<Box<Build>>,

@@ -23,8 +23,10 @@
 //! - partial expansion: a state's list is grown only as far as the search needs.
 //!   Popping a state pushes the tangents found so far and a continuation keyed by a
 //!   lower bound on the cost of the rest (`TanList::bound`); popping that grows
-//!   the list by one ring, so the far rings in directions away from the goal are
-//!   never visited, and the search stays exactly A*;
+//!   the list by one ring, past the first three in the directions of one word of 64
+//!   bins only, the word whose bound is the least (`TanList::extend_toward`), so the
+//!   far rings in directions away from the goal are never visited, and the search
+//!   stays exactly A*;
 //! - a state is not expanded when an earlier expanded state on the same disc, in the
 //!   same sense, reaches its point along the disc by a clear arc at no more cost
 //!   (`Search::dominated`): every successor it would push, the earlier state has
